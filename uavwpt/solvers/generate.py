@@ -1,0 +1,29 @@
+"""The paper's scenario: IoTDs scattered around latent centres in a square."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .layout import Iotd, LayoutRequest, Point
+
+
+def generate_layout(n_iotds: int = 500, n_centers: int = 100, seed: int = 1,
+                    side_m: float = 1000.0, spread_m: float = 4.0,
+                    data_mb: tuple[float, float] = (0.2, 0.5),
+                    depot: tuple[float, float] | None = None) -> LayoutRequest:
+    """Centres uniform in the square, IoTDs Gaussian (sigma spread_m) around a random
+    centre each (every centre gets at least one while n_iotds >= n_centers), clipped to
+    the square; data uniform in data_mb; depot at the centre unless given."""
+    if n_iotds < 1 or n_centers < 1:
+        raise ValueError("n_iotds and n_centers must be >= 1")
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform(0.0, side_m, size=(n_centers, 2))
+    first = np.arange(min(n_centers, n_iotds))
+    rest = rng.integers(0, n_centers, size=n_iotds - first.size)
+    owner = rng.permutation(np.concatenate([first, rest]))
+    xy = np.clip(centres[owner] + rng.normal(0.0, spread_m, size=(n_iotds, 2)), 0.0, side_m)
+    data = rng.uniform(*data_mb, size=n_iotds)
+    dx, dy = depot if depot is not None else (side_m / 2, side_m / 2)
+    iotds = [Iotd(id=i, x=round(float(x), 3), y=round(float(y), 3), data_mb=round(float(d), 6))
+             for i, ((x, y), d) in enumerate(zip(xy, data, strict=True))]
+    return LayoutRequest(depot=Point(x=dx, y=dy), iotds=iotds)

@@ -1,0 +1,171 @@
+"""The request body: a layout of IoTDs and a depot, with options. Validated once, here."""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .params import ChannelParams, Params, UavParams
+
+Id = int | str
+MAX_BODY_BYTES = 8 * 1024 * 1024
+Method = Literal["heuristic", "nn2opt", "slm", "agentic"]
+Mode = Literal["fast", "quality", "auto"]
+Finite = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class FieldError(BaseModel):
+    loc: str
+    msg: str
+
+
+class InvalidLayout(ValueError):
+    """Bad input: every offending field with its reason."""
+
+    def __init__(self, errors: list[FieldError]):
+        self.errors = errors
+        super().__init__("; ".join(f"{e.loc}: {e.msg}" for e in errors))
+
+    @classmethod
+    def one(cls, loc: str, msg: str) -> InvalidLayout:
+        return cls([FieldError(loc=loc, msg=msg)])
+
+
+class Point(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    x: Finite
+    y: Finite
+
+
+class Iotd(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    id: Id
+    x: Finite
+    y: Finite
+    data_mb: float = Field(gt=0, allow_inf_nan=False)
+
+
+class ExplicitHoverPoint(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    id: Id
+    x: Finite
+    y: Finite
+    iotd_ids: list[Id] | None = None
+
+
+class HoverPointSpec(BaseModel):
+    """Either a count K for LS-FCM, or explicit points (clustering is skipped)."""
+
+    model_config = ConfigDict(extra="forbid")
+    count: int | None = Field(None, ge=1)
+    points: list[ExplicitHoverPoint] | None = Field(None, min_length=1)
+
+    @model_validator(mode="after")
+    def _one_of(self) -> HoverPointSpec:
+        if (self.count is None) == (self.points is None):
+            raise ValueError("give exactly one of 'count' or 'points'")
+        return self
+
+
+class LayoutRequest(BaseModel):
+    """The body of POST /plan and the input of `uavwpt plan`."""
+
+    model_config = ConfigDict(extra="forbid")
+    depot: Point = Point(x=500.0, y=500.0)
+    iotds: list[Iotd] = Field(min_length=1)
+    hover_points: HoverPointSpec | None = None
+    uav: UavParams = UavParams()
+    channel: ChannelParams = ChannelParams()
+    max_uavs: int | None = Field(None, ge=1)
+    mode: Mode = "auto"
+    method: Method | None = None
+    time_limit_s: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
+    seed: int = Field(0, ge=0)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> LayoutRequest:
+        errors: list[str] = []
+        dup = [i for i, c in Counter(d.id for d in self.iotds).items() if c > 1]
+        if dup:
+            errors.append(f"iotds: duplicate ids {dup[:5]}")
+        hp = self.hover_points
+        if hp is not None and hp.count is not None and hp.count > len(self.iotds):
+            errors.append(f"hover_points.count: {hp.count} hover points for "
+                          f"{len(self.iotds)} IoTDs")
+        if hp is not None and hp.points is not None:
+            errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
+        if errors:
+            raise ValueError("; ".join(errors))
+        return self
+
+    @property
+    def params(self) -> Params:
+        return Params(uav=self.uav, channel=self.channel)
+
+
+def _check_explicit(points: list[ExplicitHoverPoint], iotd_ids: set[Id]) -> list[str]:
+    errors = []
+    dup = [i for i, c in Counter(p.id for p in points).items() if c > 1]
+    if dup:
+        errors.append(f"hover_points.points: duplicate ids {dup[:5]}")
+    given = [p for p in points if p.iotd_ids is not None]
+    if given and len(given) != len(points):
+        errors.append("hover_points.points: give iotd_ids for every point or for none")
+    if given:
+        seen = Counter(i for p in given for i in p.iotd_ids or [])
+        unknown = [i for i in seen if i not in iotd_ids]
+        twice = [i for i, c in seen.items() if c > 1]
+        missing = [i for i in iotd_ids if i not in seen]
+        if unknown:
+            errors.append(f"hover_points.points.iotd_ids: unknown IoTDs {unknown[:5]}")
+        if twice:
+            errors.append(f"hover_points.points.iotd_ids: IoTDs assigned twice {twice[:5]}")
+        if missing:
+            errors.append(f"hover_points.points.iotd_ids: IoTDs not assigned {missing[:5]}")
+    return errors
+
+
+def _errors_of(exc: ValidationError) -> list[FieldError]:
+    out = []
+    for e in exc.errors():
+        loc = ".".join(str(p) for p in e["loc"]) or "body"
+        msg = e["msg"].removeprefix("Value error, ")
+        out.append(FieldError(loc=loc, msg=msg))
+    return out
+
+
+def parse_layout(body: bytes | str | dict[str, Any],
+                 max_bytes: int = MAX_BODY_BYTES) -> LayoutRequest:
+    """Validate a request body; raise InvalidLayout naming every bad field."""
+    if isinstance(body, bytes | str):
+        size = len(body.encode() if isinstance(body, str) else body)
+        if size > max_bytes:
+            raise InvalidLayout.one("body", f"{size} bytes is over the limit of {max_bytes}")
+        try:
+            body = json.loads(body)
+        except json.JSONDecodeError as exc:
+            raise InvalidLayout.one("body", f"not JSON: {exc.msg} at char {exc.pos}") from None
+    if not isinstance(body, dict):
+        raise InvalidLayout.one("body", "expected a JSON object")
+    try:
+        return LayoutRequest.model_validate(body)
+    except ValidationError as exc:
+        raise InvalidLayout(_errors_of(exc)) from None
+
+
+class LayoutArrays:
+    """The numeric view the solvers work on."""
+
+    def __init__(self, req: LayoutRequest):
+        self.ids: list[Id] = [d.id for d in req.iotds]
+        self.xy = np.array([[d.x, d.y] for d in req.iotds], dtype=float)
+        self.data_mb = np.array([d.data_mb for d in req.iotds], dtype=float)
+        self.depot = np.array([req.depot.x, req.depot.y], dtype=float)
+
+    @property
+    def n(self) -> int:
+        return len(self.ids)

@@ -1,0 +1,76 @@
+"""System parameters with the defaults and units of DESIGN.md, validated once."""
+
+from __future__ import annotations
+
+import math
+
+from pydantic import BaseModel, ConfigDict, Field
+
+BITS_PER_MB = 8e6  # 1 MB = 10^6 bytes
+J_PER_WH = 3600.0
+
+
+class UavParams(BaseModel):
+    """A UAV as the API names it; energies in Wh, data in MB, SI otherwise."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    battery_wh: float = Field(2.550 * 11.1, gt=0, allow_inf_nan=False,
+                              description="E_max: 2550 mAh at 11.1 V (3S LiPo nominal)")
+    storage_mb: float = Field(50.0, gt=0, allow_inf_nan=False, description="C_max")
+    speed_mps: float = Field(10.0, gt=0, allow_inf_nan=False)
+    altitude_m: float = Field(20.0, gt=0, allow_inf_nan=False, description="H")
+    flight_power_w: float = Field(75.0, gt=0, allow_inf_nan=False, description="P^F")
+    hover_power_w: float = Field(50.0, ge=0, allow_inf_nan=False, description="P^H")
+    transmit_power_w: float = Field(10.0, gt=0, allow_inf_nan=False, description="P^T")
+
+    @property
+    def battery_j(self) -> float:
+        return self.battery_wh * J_PER_WH
+
+    @property
+    def storage_bits(self) -> float:
+        return self.storage_mb * BITS_PER_MB
+
+    @property
+    def flight_j_per_m(self) -> float:
+        return self.flight_power_w / self.speed_mps
+
+
+class ChannelParams(BaseModel):
+    """Radio channel and harvesting; dB figures as in the paper's table."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    bandwidth_hz: float = Field(2e6, gt=0, allow_inf_nan=False, description="B")
+    beta0_db: float = Field(-30.0, allow_inf_nan=False, description="gain at 1 m, LoS")
+    noise_dbw: float = Field(-110.0, allow_inf_nan=False, description="sigma^2")
+    nlos_attenuation: float = Field(0.8, gt=0, le=1, description="mu")
+    harvest_efficiency: float = Field(0.9, gt=0, le=1, description="eta")
+    alpha_los: float = Field(2.5, gt=0, allow_inf_nan=False)
+    alpha_nlos: float = Field(3.5, gt=0, allow_inf_nan=False)
+    b1: float = Field(-0.45, allow_inf_nan=False)
+    b2: float = Field(0.04, allow_inf_nan=False)
+    b3: float = Field(-0.63, allow_inf_nan=False)
+    b4: float = Field(1.63, allow_inf_nan=False)
+
+    @property
+    def beta0(self) -> float:
+        return 10.0 ** (self.beta0_db / 10.0)
+
+    @property
+    def noise_w(self) -> float:
+        return 10.0 ** (self.noise_dbw / 10.0)
+
+
+class Params(BaseModel):
+    """Everything the model needs: one UAV type and one channel."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    uav: UavParams = UavParams()
+    channel: ChannelParams = ChannelParams()
+
+
+DEFAULT_PARAMS = Params()
+assert math.isclose(DEFAULT_PARAMS.uav.battery_wh, 28.305)

@@ -1,0 +1,166 @@
+"""P2 solvers: the default heuristic (savings + iterated local search) and the paper's
+nearest neighbour + 2-opt baseline."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from . import _kernels as K
+from .construction import cheapest_insertion, nearest_neighbour, savings
+from .problem import RoutingProblem, RoutingResult
+
+Progress = Callable[[float, float], None]  # (elapsed s, best length m)
+
+
+def _to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int) -> tuple[np.ndarray,
+                                                                           np.ndarray]:
+    R = np.zeros((n_rows, n_nodes + 2), dtype=np.int64)
+    size = np.zeros(n_rows, dtype=np.int64)
+    for r, route in enumerate(routes):
+        R[r, 1:len(route) + 1] = route
+        size[r] = len(route)
+    return R, size
+
+
+def _from_arrays(R: np.ndarray, size: np.ndarray) -> list[list[int]]:
+    return [[int(x) for x in R[r, 1:size[r] + 1]] for r in range(R.shape[0]) if size[r] > 0]
+
+
+def split_unroutable(problem: RoutingProblem) -> tuple[list[int], list[tuple[int, str]]]:
+    """Hover points a UAV can serve alone, and the others with the reason."""
+    fits = problem.alone_fits()
+    ok, bad = [], []
+    for i in range(1, problem.n_hovers + 1):
+        if fits[i]:
+            ok.append(i)
+        elif problem.demand[i] > problem.cap_data:
+            bad.append((i, f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
+                           f"{problem.cap_data:.3f} MB"))
+        else:
+            bad.append((i, "out-and-back flight plus hover needs more than one battery"))
+    return ok, bad
+
+
+def _capacity_bound(problem: RoutingProblem, nodes: list[int]) -> int:
+    idx = np.asarray(nodes, dtype=np.int64)
+    by_data = problem.demand[idx].sum() / problem.cap_data
+    by_energy = problem.hover_m[idx].sum() / problem.cap_len
+    return int(np.ceil(max(by_data, by_energy) - 1e-9))
+
+
+def _enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
+                       unrouted: list[tuple[int, str]]) -> list[list[int]]:
+    cap = problem.max_routes
+    if cap is None or len(routes) <= cap:
+        return routes
+    routes = sorted(routes, key=lambda r: problem.demand[np.asarray(r)].sum(), reverse=True)
+    need = _capacity_bound(problem, [i for r in routes for i in r])
+    while len(routes) > cap:
+        victim = routes.pop()
+        for c in cheapest_insertion(problem, routes, victim):
+            unrouted.append((c, f"max_uavs={cap} UAVs cannot carry every hover point "
+                                f"(storage and battery need at least {need}; "
+                                "this one found no room)"))
+    return routes
+
+
+def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
+                    max_iterations: int | None = None, neighbours: int = 16,
+                    progress: Progress | None = None) -> RoutingResult:
+    """Savings construction, then iterated local search (ruin and recreate + descent with
+    relocate/Or-opt, swap, 2-opt, 2-opt*) until the time limit or max_iterations."""
+    start = time.perf_counter()
+    nodes, unrouted = split_unroutable(problem)
+    if not nodes:
+        return RoutingResult([], unrouted)
+    routes = _enforce_route_cap(problem, savings(problem, nodes), unrouted)
+    routed = sorted(i for r in routes for i in r)
+    if not routed:
+        return RoutingResult([], unrouted)
+    n_nodes = problem.n_hovers + 1
+    spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
+    R, size = _to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
+    # hover points left out stay out of the search: give them a huge demand is not needed,
+    # they are simply absent from every route and from the neighbour lists.
+    mask = np.zeros(n_nodes, dtype=bool)
+    mask[routed] = True
+    nb = problem.neighbours(neighbours)
+    nb_full = problem.neighbours(n_nodes)
+    nb = _restrict(nb, mask)
+    nb_full = _restrict(nb_full, mask)
+    args = (problem.dist, problem.demand.astype(float), problem.hover_m.astype(float),
+            float(problem.cap_data), float(problem.cap_len))
+    K.seed_rng(seed)
+    order = np.asarray(routed, dtype=np.int64)
+    K.local_search(R, size, R.shape[0], *args, nb, order, True)
+    best_R, best_size = R.copy(), size.copy()
+    best = K.total_length(R, size, R.shape[0], problem.dist)
+    history = [(time.perf_counter() - start, best)]
+    n = len(routed)
+    remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
+    temp0 = 0.01 * best / max(1.0, np.sqrt(n))  # metres; tuned on K=100 instances
+    iterations, batch = 0, 8
+    while n > 1:
+        elapsed = time.perf_counter() - start
+        if elapsed >= time_limit_s or (max_iterations is not None
+                                       and iterations >= max_iterations):
+            break
+        frac = elapsed / time_limit_s
+        if max_iterations is not None:
+            frac = max(frac, iterations / max_iterations)
+            batch = min(batch, max_iterations - iterations)
+        t_from = temp0 * max(0.0, 1.0 - frac)
+        bR, bs, val = K.ils(R, size, R.shape[0], *args, nb, nb_full, batch, t_from,
+                            t_from * 0.9, remove_min, remove_max, True)
+        iterations += batch
+        if val < best - 1e-7:
+            best, best_R, best_size = val, bR.copy(), bs.copy()
+            history.append((time.perf_counter() - start, best))
+            if progress:
+                progress(time.perf_counter() - start, best)
+        batch = min(batch * 2, 64)
+    return RoutingResult(_from_arrays(best_R, best_size), unrouted, iterations, history)
+
+
+def _restrict(nb: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Neighbour lists holding only routed hover points (rows keep their width by
+    repeating the nearest one; repeats are harmless to the moves)."""
+    out = nb.copy()
+    for i in range(nb.shape[0]):
+        keep = nb[i][mask[nb[i]]]
+        if keep.size == 0:
+            keep = np.flatnonzero(mask)[:1]
+        out[i] = np.resize(keep, nb.shape[1])
+    return out
+
+
+def solve_nn2opt(problem: RoutingProblem, seed: int = 0) -> RoutingResult:
+    """The paper's baseline: nearest neighbour under both capacities, then 2-opt per route."""
+    nodes, unrouted = split_unroutable(problem)
+    if not nodes:
+        return RoutingResult([], unrouted)
+    routes = _enforce_route_cap(problem, nearest_neighbour(problem, nodes), unrouted)
+    routes = [two_opt(problem.dist, r) for r in routes]
+    return RoutingResult(routes, unrouted)
+
+
+def two_opt(dist: np.ndarray, route: list[int]) -> list[int]:
+    """Best-improvement 2-opt on one closed route through the depot (vectorised scan)."""
+    seq = np.array([0, *route, 0], dtype=np.int64)
+    m = seq.size
+    if m < 5:
+        return list(route)
+    while True:
+        a, b = seq[:-1], seq[1:]
+        # delta[i, j] for reversing seq[i+1..j]: d(a_i, a_j) + d(b_i, b_j) - d(a_i,b_i) - d(a_j,b_j)
+        delta = (dist[a[:, None], a[None, :]] + dist[b[:, None], b[None, :]]
+                 - dist[a, b][:, None] - dist[a, b][None, :])
+        delta = np.triu(delta, k=2)
+        i, j = np.unravel_index(int(np.argmin(delta)), delta.shape)
+        if delta[i, j] >= -1e-9:
+            break
+        seq[i + 1:j + 1] = seq[i + 1:j + 1][::-1]
+    return [int(x) for x in seq[1:-1]]

@@ -1,0 +1,63 @@
+"""The routing problem P2 in the form the route solvers take."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class RoutingProblem:
+    """Node 0 is the depot, nodes 1..K the hover points.
+
+    demand: data per node (MB); hover_m: each hover's energy in metres of flight
+    (e_k / flight J per m), so a route is feasible when its data <= cap_data and
+    its length + sum(hover_m) <= cap_len (the battery in metres of flight).
+    """
+
+    xy: np.ndarray
+    demand: np.ndarray
+    hover_m: np.ndarray
+    cap_data: float
+    cap_len: float
+    max_routes: int | None = None
+    dist: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        diff = self.xy[:, None, :] - self.xy[None, :, :]
+        object.__setattr__(self, "dist", np.sqrt((diff**2).sum(axis=2)))
+
+    @property
+    def n_hovers(self) -> int:
+        return self.xy.shape[0] - 1
+
+    def route_length(self, route: list[int]) -> float:
+        nodes = [0, *route, 0]
+        return float(sum(self.dist[a, b] for a, b in zip(nodes, nodes[1:], strict=False)))
+
+    def route_fits(self, route: list[int]) -> bool:
+        idx = np.asarray(route, dtype=np.int64)
+        return bool(self.demand[idx].sum() <= self.cap_data
+                    and self.route_length(route) + self.hover_m[idx].sum() <= self.cap_len)
+
+    def alone_fits(self) -> np.ndarray:
+        """Which hover points one UAV can serve on its own (out and back)."""
+        out_back = 2.0 * self.dist[0]
+        return (self.demand <= self.cap_data) & (out_back + self.hover_m <= self.cap_len)
+
+    def neighbours(self, k: int) -> np.ndarray:
+        """(K+1, k) nearest hover points of every node, node 0 row unused."""
+        d = self.dist.copy()
+        np.fill_diagonal(d, np.inf)
+        d[:, 0] = np.inf
+        k = max(1, min(k, self.n_hovers - 1)) if self.n_hovers > 1 else 1
+        return np.argsort(d, axis=1, kind="stable")[:, :k].astype(np.int64)
+
+
+@dataclass
+class RoutingResult:
+    routes: list[list[int]]  # hover indices 1..K per UAV, visiting order
+    unrouted: list[tuple[int, str]]  # hover index and reason
+    iterations: int = 0
+    history: list[tuple[float, float]] = field(default_factory=list)  # (elapsed s, length)
