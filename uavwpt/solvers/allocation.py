@@ -61,13 +61,18 @@ def collect_s(gain: np.ndarray, data_bits: np.ndarray, charge_s: np.ndarray,
     a_ok = np.broadcast_to(a, out.shape)[ok]
     c_ok = np.broadcast_to(c, out.shape)[ok]
     n_ok = np.broadcast_to(need, out.shape)[ok]
-    y = -lambertw(-c_ok * np.exp(-c_ok), k=-1).real / c_ok
-    t = a_ok / np.maximum(y - 1.0, 1e-300)
-    for _ in range(3):  # Newton on f(T) = T ln(1 + a/T) - need: polishes W near c -> 1
+    arg = np.maximum(-c_ok * np.exp(-c_ok), -np.exp(-1.0))
+    x = -lambertw(arg, k=-1).real / c_ok - 1.0
+    near_branch = ~np.isfinite(x) | (x <= 0.0)  # c -> 1: ln(1+x) = cx gives x ~ 2(1-c)
+    x = np.where(near_branch, 2.0 * (1.0 - c_ok), x)
+    t = a_ok / x
+    for _ in range(4):  # Newton on f(T) = T ln(1 + a/T) - need: polishes W near c -> 1
         ln = np.log1p(a_ok / t)
         f = t * ln - n_ok
         df = ln - a_ok / (t + a_ok)
-        t = np.where(df > 0, t - f / df, t)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            step = t - f / df
+        t = np.where((df > 0) & np.isfinite(step) & (step > 0), step, t)
     out[ok] = t
     return np.where(need == 0, 0.0, out)
 

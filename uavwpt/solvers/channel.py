@@ -31,7 +31,8 @@ def received_power_w(gain: np.ndarray, params: Params) -> np.ndarray:
     return np.asarray(gain) * params.uav.transmit_power_w
 
 
-def harvested_energy_j(gain: np.ndarray, charge_s: np.ndarray | float, params: Params) -> np.ndarray:
+def harvested_energy_j(gain: np.ndarray, charge_s: np.ndarray | float,
+                       params: Params) -> np.ndarray:
     """E_i = eta h_i P^T T^E."""
     return params.channel.harvest_efficiency * received_power_w(gain, params) * charge_s
 

@@ -80,8 +80,9 @@ def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: flo
     rng = np.random.default_rng(seed)
     centres = _seed_centres(xy, k, rng)
     expo = 1.0 / (fuzzifier - 1.0)
-    it = 0
+    iterations = 0
     for it in range(1, max_iter + 1):
+        iterations = it
         loss, slope = _loss_and_slope(_sq_dist(centres, xy), params)
         affinity = loss**-expo  # (k, n)
         u = affinity / affinity.sum(axis=0, keepdims=True)
@@ -92,7 +93,7 @@ def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: flo
             break
     labels = np.argmin(path_loss(_sq_dist(centres, xy), params), axis=0)  # top membership
     centres, labels = _compact(centres, labels)
-    return Clustering(polish_centres(xy, labels, centres, params), labels, it)
+    return Clustering(polish_centres(xy, labels, centres, params), labels, iterations)
 
 
 def _compact(centres: np.ndarray, labels: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

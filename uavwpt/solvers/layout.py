@@ -13,7 +13,7 @@ from .params import ChannelParams, Params, UavParams
 
 Id = int | str
 MAX_BODY_BYTES = 8 * 1024 * 1024
-Method = Literal["heuristic", "nn2opt", "slm", "agentic"]
+Method = Literal["heuristic", "nn2opt"]
 Mode = Literal["fast", "quality", "auto"]
 Finite = Annotated[float, Field(allow_inf_nan=False)]
 

@@ -37,10 +37,6 @@ def rebuild(r, R, size, route_of, pos_of, load, wsum, length, pre_len, pre_load,
     wsum[r] = pre_w[r, m + 1]
 
 
-class _S:  # documentation only: the tuple layout passed around below
-    pass
-
-
 @njit(cache=True)
 def _set_route(r, seq, m, R, size):
     R[r, 0] = 0
@@ -241,12 +237,10 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                         if ru != rv:
                             dl = demand[v] - demand[u]
                             dw = w[v] - w[u]
-                            if load[ru] + dl > cap_data or load[rv] - dl > cap_data:
-                                ok = False
-                            elif length[ru] + du + wsum[ru] + dw > cap_len:
-                                ok = False
-                            elif length[rv] + dv + wsum[rv] - dw > cap_len:
-                                ok = False
+                            over_data = load[ru] + dl > cap_data or load[rv] - dl > cap_data
+                            over_len = (length[ru] + du + wsum[ru] + dw > cap_len
+                                        or length[rv] + dv + wsum[rv] - dw > cap_len)
+                            ok = not (over_data or over_len)
                         if ok:
                             R[ru, pu] = v
                             R[rv, pv] = u
@@ -288,8 +282,8 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                 # --- 2-opt* between ru and rv, creating edge (u, v)
                 best = -EPS
                 kind = -1
-                m1 = size[ru]
-                m2 = size[rv]
+                size[ru]
+                size[rv]
                 # (a) tails swap after pu and pv-1: r1 = A(..u) + (v..), r2 = C(..pv-1) + (u+1..)
                 un = R[ru, pu + 1]
                 vp = R[rv, pv - 1]

@@ -29,7 +29,7 @@ def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
         if ri == rj:
             continue
         A, B = routes[ri], routes[rj]
-        if A[0] != i and A[-1] != i or B[0] != j and B[-1] != j:
+        if (A[0] != i and A[-1] != i) or (B[0] != j and B[-1] != j):
             continue
         if load[ri] + load[rj] > problem.cap_data:
             continue

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,7 +35,7 @@ class RoutingProblem:
 
     def route_length(self, route: list[int]) -> float:
         nodes = [0, *route, 0]
-        return float(sum(self.dist[a, b] for a, b in zip(nodes, nodes[1:], strict=False)))
+        return float(sum(self.dist[a, b] for a, b in itertools.pairwise(nodes)))
 
     def route_fits(self, route: list[int]) -> bool:
         idx = np.asarray(route, dtype=np.int64)

@@ -1,0 +1,129 @@
+"""The `uavwpt` command line."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .solvers.layout import InvalidLayout, parse_layout
+
+
+def _progress(stage: str, info: dict) -> None:
+    print(f"[{stage}] " + " ".join(f"{k}={v}" for k, v in info.items()), file=sys.stderr,
+          flush=True)
+
+
+def _summary_table(plan) -> str:
+    s = plan.summary
+    rows = [("uav", "hovers", "length m", "data MB", "energy Wh", "battery")]
+    for r in plan.routes:
+        rows.append((str(r.uav), str(len(r.hover_point_ids)), f"{r.length_m:.1f}",
+                     f"{r.data_mb:.2f}", f"{r.energy_j.total / 3600:.3f}",
+                     f"{r.battery_used:.1%}"))
+    rows.append(("all", str(s.hover_point_count), f"{s.total_length_m:.1f}",
+                 f"{sum(r.data_mb for r in plan.routes):.2f}", f"{s.total_energy_wh:.3f}", ""))
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    lines.append(f"solver {s.solver.method}  feasible {s.feasible}  unassigned "
+                 f"{len(plan.unassigned)}  violations {len(s.violations)}  "
+                 f"time {s.timings_ms.get('total', 0):.0f} ms")
+    return "\n".join(lines)
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    from .solvers.generate import generate_layout
+
+    req = generate_layout(args.iotds, args.centers, args.seed, side_m=args.side,
+                          spread_m=args.spread)
+    body = req.model_dump(include={"depot", "iotds"})
+    if args.hover_points:
+        body["hover_points"] = {"count": args.hover_points}
+    text = json.dumps(body, indent=1)
+    if args.output in (None, "-"):
+        print(text)
+    else:
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output}: {args.iotds} IoTDs", file=sys.stderr)
+    return 0
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from .solvers.pipeline import plan_layout
+
+    raw = sys.stdin.read() if args.layout == "-" else Path(args.layout).read_text()
+    try:
+        req = parse_layout(raw)
+        plan = plan_layout(req, method=args.method, time_limit_s=args.time_limit,
+                           progress=_progress if not args.quiet else None)
+    except InvalidLayout as exc:
+        print("invalid layout:", file=sys.stderr)
+        for e in exc.errors:
+            print(f"  {e.loc}: {e.msg}", file=sys.stderr)
+        return 2
+    text = plan.model_dump_json(indent=1)
+    if args.output and args.output != "-":
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output}", file=sys.stderr)
+    elif not sys.stdout.isatty():
+        print(text)
+    if sys.stdout.isatty() or (args.output and args.output != "-"):
+        print(_summary_table(plan), file=sys.stdout if sys.stdout.isatty() else sys.stderr)
+    if args.plot:
+        from .solvers.plot import plot_plan
+
+        plot_plan(req, plan, args.plot)
+        print(f"wrote {args.plot}", file=sys.stderr)
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    from .bench import run_bench
+
+    return run_bench(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="uavwpt", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+
+    g = sub.add_parser("generate", help="write a seeded layout in the paper's setting")
+    g.add_argument("--iotds", type=int, default=500)
+    g.add_argument("--centers", type=int, default=100)
+    g.add_argument("--seed", type=int, default=1)
+    g.add_argument("--side", type=float, default=1000.0, help="square side, m")
+    g.add_argument("--spread", type=float, default=4.0, help="IoTD sigma around a centre, m")
+    g.add_argument("--hover-points", type=int, default=None, help="add hover_points.count")
+    g.add_argument("-o", "--output", default=None)
+    g.set_defaults(func=cmd_generate)
+
+    pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
+    pl.add_argument("layout", help="layout JSON file, or - for stdin")
+    pl.add_argument("--method", choices=["heuristic", "nn2opt"], default=None)
+    pl.add_argument("--time-limit", type=float, default=None, help="routing time limit, s")
+    pl.add_argument("-o", "--output", default=None, help="plan JSON file")
+    pl.add_argument("--plot", default=None, help="draw the plan to this PNG")
+    pl.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    pl.set_defaults(func=cmd_plan)
+
+    b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
+    b.add_argument("suite", choices=["routing", "core"])
+    b.add_argument("--sizes", default="20,50,100,200")
+    b.add_argument("--instances", type=int, default=2)
+    b.add_argument("--time-limit", type=float, default=1.0)
+    b.add_argument("--reference-time", type=float, default=30.0,
+                   help="PyVRP time limit per instance, s")
+    b.add_argument("-o", "--output", default=None, help="write the markdown here")
+    b.set_defaults(func=cmd_bench)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    return int(args.func(args) or 0)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

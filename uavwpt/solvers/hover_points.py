@@ -1,0 +1,211 @@
+"""Hover points: LS-FCM (K given or searched), splits, or the request's explicit points."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .allocation import Allocation, allocate
+from .channel import expected_gain, flight_energy_j, mb_to_bits
+from .clustering import _loss_and_slope, ls_fcm, polish_centres
+from .layout import Id, LayoutArrays, LayoutRequest
+from .params import Params
+
+
+@dataclass
+class HoverPoints:
+    ids: list[Id]
+    xy: np.ndarray  # (K, 2)
+    labels: np.ndarray  # (n,) hover index per IoTD, -1 when unassigned
+    unassigned: dict[int, str] = field(default_factory=dict)  # IoTD index -> reason
+    source: str = "ls-fcm"
+    notes: list[str] = field(default_factory=list)
+
+
+def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
+                 params: Params) -> Allocation:
+    """P1 for hover points xy with the given association (IoTDs with label -1 skipped)."""
+    served = labels >= 0
+    horizontal = np.hypot(*(layout.xy[served] - xy[labels[served]]).T)
+    return allocate(expected_gain(horizontal, params), mb_to_bits(layout.data_mb[served]),
+                    labels[served], xy.shape[0], params)
+
+
+def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, data_mb: np.ndarray,
+                  energy_j: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarray]:
+    out_back = flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
+    return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.battery_j
+
+
+def _two_means(pts: np.ndarray) -> np.ndarray:
+    """Split >= 2 points in two along their main axis (Lloyd iterations from the ends)."""
+    centred = pts - pts.mean(axis=0)
+    axis = np.linalg.svd(centred, full_matrices=False)[2][0]
+    proj = centred @ axis
+    if np.ptp(proj) == 0:
+        return (np.arange(pts.shape[0]) % 2).astype(np.int64)
+    c = np.stack([pts[np.argmin(proj)], pts[np.argmax(proj)]])
+    lab = np.zeros(pts.shape[0], dtype=np.int64)
+    for _ in range(10):
+        lab = np.argmin(((pts[:, None, :] - c[None]) ** 2).sum(axis=2), axis=1)
+        if lab.min() == lab.max():
+            lab = (proj > np.median(proj)).astype(np.int64)
+        c = np.stack([pts[lab == j].mean(axis=0) for j in (0, 1)])
+    return lab
+
+
+def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Params,
+           beneficial: bool, max_rounds: int = 12) -> tuple[np.ndarray, np.ndarray,
+                                                            dict[int, str], int]:
+    """Split hover points that break storage or battery alone, and (beneficial=True) those
+    whose hover energy exceeds that of two halves plus the flight between them (there and
+    back, an upper bound of the detour). Single IoTDs that still break are unassigned."""
+    labels = labels.copy()
+    unassigned: dict[int, str] = {}
+    splits = 0
+    for _ in range(max_rounds):
+        alloc = allocate_for(layout, xy, labels, params)
+        served = labels >= 0
+        data = np.bincount(labels[served], weights=layout.data_mb[served],
+                           minlength=xy.shape[0])
+        count = np.bincount(labels[served], minlength=xy.shape[0])
+        over_data, over_energy = _breaks_alone(layout, xy, data, alloc.hover_energy_j, params)
+        must = over_data | over_energy
+        for k in np.flatnonzero(must & (count == 1)):
+            i = int(np.flatnonzero(labels == k)[0])
+            unassigned[i] = ("data exceeds the UAV storage" if over_data[k] else
+                             f"hover energy {alloc.hover_energy_j[k] / 3600:.2f} Wh plus the "
+                             "flight there and back exceeds one battery")
+            labels[i] = -1
+        cand = np.flatnonzero((must | beneficial) & (count >= 2))
+        if cand.size == 0:
+            break
+        new_xy, new_labels, owner = [], labels.copy(), []
+        next_id = xy.shape[0]
+        for k in cand:
+            members = np.flatnonzero(labels == k)
+            half = _two_means(layout.xy[members])
+            new_labels[members[half == 1]] = next_id + len(owner)
+            owner.append(k)
+            new_xy.append(layout.xy[members[half == 1]].mean(axis=0))
+        trial_xy = np.vstack([xy, np.asarray(new_xy)]) if new_xy else xy.copy()
+        for k in cand:  # re-centre the remaining halves on their members
+            trial_xy[k] = layout.xy[new_labels == k].mean(axis=0)
+        trial_xy = polish_centres(layout.xy[new_labels >= 0], new_labels[new_labels >= 0],
+                                  trial_xy, params)
+        trial = allocate_for(layout, trial_xy, new_labels, params)
+        accept = np.zeros(trial_xy.shape[0], dtype=bool)
+        for j, k in enumerate(owner):
+            b = xy.shape[0] + j
+            gap = flight_energy_j(2.0 * np.hypot(*(trial_xy[k] - trial_xy[b])), params)
+            better = trial.hover_energy_j[k] + trial.hover_energy_j[b] + gap < \
+                alloc.hover_energy_j[k]
+            if must[k] or better:
+                accept[k] = accept[b] = True
+        if not accept.any():
+            break
+        keep_new = accept[xy.shape[0]:]
+        for j, k in enumerate(owner):
+            if not keep_new[j]:
+                new_labels[new_labels == xy.shape[0] + j] = k
+        remap = np.full(trial_xy.shape[0], -1)
+        kept = np.r_[np.ones(xy.shape[0], dtype=bool), keep_new]
+        remap[kept] = np.arange(kept.sum())
+        labels = np.where(new_labels >= 0, remap[np.maximum(new_labels, 0)], -1)
+        xy = np.vstack([np.where(accept[:xy.shape[0], None], trial_xy[:xy.shape[0]], xy),
+                        trial_xy[xy.shape[0]:][keep_new]])
+        xy = polish_centres(layout.xy[labels >= 0], labels[labels >= 0], xy, params)
+        splits += int(keep_new.sum())
+    return xy, labels, unassigned, splits
+
+
+def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
+                       energy_j: np.ndarray, params: Params) -> float:
+    """Flight energy of a savings construction: the cheap yardstick of the K search."""
+    from .routing.construction import savings
+    from .routing.problem import RoutingProblem
+
+    fj = params.uav.flight_j_per_m
+    problem = RoutingProblem(np.vstack([layout.depot, xy]), np.r_[0.0, data],
+                             np.r_[0.0, energy_j / fj], params.uav.storage_mb,
+                             params.uav.battery_j / fj)
+    nodes = [i + 1 for i in range(xy.shape[0]) if problem.alone_fits()[i + 1]]
+    routes = savings(problem, nodes)
+    return float(flight_energy_j(sum(problem.route_length(r) for r in routes), params))
+
+
+def _lsfcm(layout: LayoutArrays, k: int, params: Params, seed: int,
+           beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, str], int]:
+    c = ls_fcm(layout.xy, k, params, seed=seed)
+    return refine(layout, c.centres, c.labels, params, beneficial)
+
+
+def auto_k_candidates(n: int) -> list[int]:
+    return sorted({max(1, min(n, round(n / f))) for f in (10.0, 5.0, 3.0)})
+
+
+def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
+    params = req.params
+    spec = req.hover_points
+    if spec is not None and spec.points is not None:
+        return _explicit(req, layout)
+    if spec is not None and spec.count is not None:
+        xy, labels, unassigned, splits = _lsfcm(layout, spec.count, params, req.seed, False)
+        notes = [f"LS-FCM with K={spec.count}"]
+        if splits:
+            notes.append(f"{splits} hover points split off clusters that broke storage or "
+                         "battery alone")
+        return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm", notes)
+    best: tuple[float, int, tuple] | None = None
+    tried = []
+    for k in auto_k_candidates(layout.n):
+        xy, labels, unassigned, splits = _lsfcm(layout, k, params, req.seed, True)
+        alloc = allocate_for(layout, xy, labels, params)
+        served = labels >= 0
+        data = np.bincount(labels[served], weights=layout.data_mb[served],
+                           minlength=xy.shape[0])
+        total = float(alloc.hover_energy_j.sum()) + _flight_estimate_j(
+            layout, xy, data, alloc.hover_energy_j, params)
+        total += 1e12 * len(unassigned)  # never prefer leaving IoTDs out
+        tried.append(f"K0={k}->{xy.shape[0]}: {total / 3600:.2f} Wh")
+        if best is None or total < best[0]:
+            best = (total, k, (xy, labels, unassigned))
+    assert best is not None
+    xy, labels, unassigned = best[2]
+    notes = [f"auto K: LS-FCM from K0 in {auto_k_candidates(layout.n)} with energy-driven "
+             f"splits, estimated totals {'; '.join(tried)}; chose K={xy.shape[0]}"]
+    return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm-auto", notes)
+
+
+def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
+    params = req.params
+    pts = req.hover_points.points if req.hover_points else None
+    assert pts is not None
+    xy = np.array([[p.x, p.y] for p in pts], dtype=float)
+    ids = [p.id for p in pts]
+    if pts[0].iotd_ids is not None:
+        index = {iid: i for i, iid in enumerate(layout.ids)}
+        labels = np.full(layout.n, -1, dtype=np.int64)
+        for k, p in enumerate(pts):
+            for iid in p.iotd_ids or []:
+                labels[index[iid]] = k
+        source = "explicit-assigned"
+    else:
+        s = ((xy[:, None, :] - layout.xy[None]) ** 2).sum(axis=2)
+        labels = np.argmin(_loss_and_slope(s, params)[0], axis=0).astype(np.int64)
+        source = "explicit"
+    alloc = allocate_for(layout, xy, labels, params)
+    data = np.bincount(labels, weights=layout.data_mb, minlength=xy.shape[0])
+    over_data, over_energy = _breaks_alone(layout, xy, data, alloc.hover_energy_j, params)
+    unassigned: dict[int, str] = {}
+    for k in np.flatnonzero(over_data | over_energy):
+        why = (f"hover point {ids[k]} holds {data[k]:.3f} MB, over the UAV storage"
+               if over_data[k] else
+               f"hover point {ids[k]} needs {alloc.hover_energy_j[k] / 3600:.2f} Wh of hover "
+               "plus the flight there and back, over one battery")
+        for i in np.flatnonzero(labels == k):
+            unassigned[int(i)] = why
+            labels[i] = -1
+    return HoverPoints(ids, xy, labels, unassigned, source, [f"{len(ids)} explicit hover "
+                                                             f"points ({source})"])

@@ -1,0 +1,148 @@
+"""layout -> hover points -> P1 -> P2 -> evaluate -> plan."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .. import __version__
+from .allocation import allocate
+from .channel import expected_gain, flight_energy_j, mb_to_bits
+from .evaluate import Evaluation, evaluate
+from .hover_points import HoverPoints, choose_hover_points
+from .layout import InvalidLayout, LayoutArrays, LayoutRequest
+from .params import J_PER_WH
+from .plan import (
+    AllocationOut,
+    EnergyParts,
+    HoverPointOut,
+    Plan,
+    RouteOut,
+    Solver,
+    Summary,
+    Unassigned,
+)
+from .routing.heuristic import solve_heuristic, solve_nn2opt
+from .routing.problem import RoutingProblem, RoutingResult
+
+DEFAULT_METHOD = "heuristic"
+DEFAULT_TIME_LIMIT_S = 1.0
+Progress = Callable[[str, dict], None]  # (stage, details)
+
+
+def check_reachable(req: LayoutRequest, layout: LayoutArrays) -> None:
+    """A battery that cannot fly to the nearest IoTD and back is bad input."""
+    nearest = float(np.hypot(*(layout.xy - layout.depot).T).min())
+    need = float(flight_energy_j(2.0 * nearest, req.params))
+    if need > req.uav.battery_wh * J_PER_WH:
+        raise InvalidLayout.one("uav.battery_wh", f"{req.uav.battery_wh} Wh cannot reach the "
+                                f"nearest IoTD ({nearest:.1f} m away) and come back: that "
+                                f"flight alone needs {need / J_PER_WH:.3f} Wh")
+
+
+def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
+                    energy_j: np.ndarray, nodes: np.ndarray) -> RoutingProblem:
+    """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i]."""
+    u = req.uav
+    served = hp.labels >= 0
+    data = np.bincount(hp.labels[served], weights=layout.data_mb[served],
+                       minlength=hp.xy.shape[0])
+    fj = u.flight_j_per_m
+    return RoutingProblem(np.vstack([layout.depot, hp.xy[nodes]]), np.r_[0.0, data[nodes]],
+                          np.r_[0.0, energy_j[nodes] / fj], u.storage_mb, u.battery_j / fj,
+                          req.max_uavs)
+
+
+def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
+                progress: Progress | None = None) -> Plan:
+    method = method or req.method or DEFAULT_METHOD
+    time_limit_s = time_limit_s or req.time_limit_s or DEFAULT_TIME_LIMIT_S
+    timings: dict[str, float] = {}
+    t0 = time.perf_counter()
+    layout = LayoutArrays(req)
+    check_reachable(req, layout)
+    params = req.params
+
+    hp = choose_hover_points(req, layout)
+    timings["cluster"] = (time.perf_counter() - t0) * 1e3
+    if progress:
+        progress("cluster", {"hover_points": int(hp.xy.shape[0])})
+
+    t = time.perf_counter()
+    served = hp.labels >= 0
+    gain = expected_gain(np.hypot(*(layout.xy[served] - hp.xy[hp.labels[served]]).T), params)
+    alloc = allocate(gain, mb_to_bits(layout.data_mb[served]), hp.labels[served],
+                     hp.xy.shape[0], params)
+    timings["allocate"] = (time.perf_counter() - t) * 1e3
+
+    t = time.perf_counter()
+    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
+    problem = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
+    result = _route(problem, method, time_limit_s, req.seed, progress)
+    timings["route"] = (time.perf_counter() - t) * 1e3
+
+    unassigned = dict(hp.unassigned)
+    labels = hp.labels.copy()
+    for node, reason in result.unrouted:
+        k = int(nodes[node - 1])
+        for i in np.flatnonzero(labels == k):
+            unassigned[int(i)] = f"hover point {hp.ids[k]}: {reason}"
+            labels[i] = -1
+    routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
+
+    t = time.perf_counter()
+    ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, alloc.charge_s,
+                  excused=set(unassigned))
+    timings["evaluate"] = (time.perf_counter() - t) * 1e3
+    timings["total"] = (time.perf_counter() - t0) * 1e3
+    solver = Solver(method=method, version=__version__, iterations=result.iterations or None)
+    return build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
+
+
+def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
+           progress: Progress | None) -> RoutingResult:
+    if method == "nn2opt":
+        return solve_nn2opt(problem, seed=seed)
+    if method == "heuristic":
+        def report(elapsed: float, best: float) -> None:
+            if progress:
+                progress("route", {"elapsed_s": round(elapsed, 3), "best_length_m": best})
+        return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=report)
+    raise InvalidLayout.one("method", f"unknown method {method!r}")
+
+
+def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
+               routes: list[list[int]], ev: Evaluation, unassigned: dict[int, str],
+               solver: Solver, timings: dict[str, float]) -> Plan:
+    members: dict[int, list] = {}
+    for i in np.flatnonzero(labels >= 0):
+        members.setdefault(int(labels[i]), []).append(layout.ids[i])
+    shown = sorted(members) if members else []
+    hover_points = [HoverPointOut(id=hp.ids[k], x=float(hp.xy[k, 0]), y=float(hp.xy[k, 1]),
+                                  iotd_ids=members[k], data_mb=float(ev.hover_data_mb[k]),
+                                  charge_s=float(ev.charge_s[k]),
+                                  collect_s=float(ev.max_collect_s[k]),
+                                  energy_j=float(ev.hover_energy_j[k])) for k in shown]
+    route_out = [RouteOut(uav=r, hover_point_ids=[hp.ids[k] for k in route],
+                          length_m=float(ev.length_m[r]), flight_s=float(ev.flight_s[r]),
+                          data_mb=float(ev.route_data_mb[r]), energy_j=ev.route_energy[r],
+                          battery_used=float(ev.battery_used[r]))
+                 for r, route in enumerate(routes)]
+    allocations = [AllocationOut(iotd_id=layout.ids[i], hover_point_id=hp.ids[labels[i]],
+                                 charge_s=float(ev.charge_s[labels[i]]),
+                                 collect_s=float(ev.collect_s[i]),
+                                 harvested_j=float(ev.harvested_j[i]))
+                   for i in np.flatnonzero(labels >= 0)]
+    wh = EnergyParts(**{k: v / J_PER_WH for k, v in ev.total.model_dump().items()})
+    summary = Summary(uav_count=len(routes), hover_point_count=len(hover_points),
+                      total_length_m=ev.total_length_m, total_energy_wh=wh.total,
+                      energy_wh=wh, feasible=ev.feasible and not unassigned,
+                      violations=ev.violations, solver=solver,
+                      timings_ms={k: round(v, 3) for k, v in timings.items()},
+                      notes=hp.notes)
+    return Plan(hover_points=hover_points, routes=route_out, allocations=allocations,
+                unassigned=[Unassigned(id=layout.ids[i], reason=r)
+                            for i, r in sorted(unassigned.items())],
+                summary=summary)

@@ -1,0 +1,85 @@
+"""The plan JSON of DESIGN.md ("The API"), as pydantic models."""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, Field
+
+from .layout import Id
+
+
+class HoverPointOut(BaseModel):
+    id: Id
+    x: float
+    y: float
+    iotd_ids: list[Id]
+    data_mb: float
+    charge_s: float = Field(description="T^E: the common charging time")
+    collect_s: float = Field(description="max T^C_i: the collect phase")
+    energy_j: float = Field(description="e_k = (P^H + P^T) T^E + P^H max T^C")
+
+
+class EnergyParts(BaseModel):
+    flight: float
+    hover: float
+    transfer: float
+    total: float
+
+
+class RouteOut(BaseModel):
+    uav: int
+    hover_point_ids: list[Id] = Field(description="visiting order; the depot is implicit "
+                                                  "at both ends")
+    length_m: float
+    flight_s: float
+    data_mb: float
+    energy_j: EnergyParts
+    battery_used: float = Field(description="total energy / battery, 0..1 when feasible")
+
+
+class AllocationOut(BaseModel):
+    iotd_id: Id
+    hover_point_id: Id
+    charge_s: float
+    collect_s: float
+    harvested_j: float
+
+
+class Unassigned(BaseModel):
+    id: Id
+    reason: str
+
+
+class Violation(BaseModel):
+    kind: str
+    subject: str
+    detail: str
+
+
+class Solver(BaseModel):
+    method: str
+    version: str
+    model: str | None = None
+    iterations: int | None = None
+    mode: str | None = None
+    mode_reason: str | None = None
+
+
+class Summary(BaseModel):
+    uav_count: int
+    hover_point_count: int
+    total_length_m: float
+    total_energy_wh: float
+    energy_wh: EnergyParts
+    feasible: bool
+    violations: list[Violation]
+    solver: Solver
+    timings_ms: dict[str, float]
+    notes: list[str] = []
+
+
+class Plan(BaseModel):
+    hover_points: list[HoverPointOut]
+    routes: list[RouteOut]
+    allocations: list[AllocationOut]
+    unassigned: list[Unassigned]
+    summary: Summary
