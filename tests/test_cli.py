@@ -1,0 +1,54 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+
+def run(*args: str, stdin: str | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "uavwpt.cli", *args], input=stdin,
+                          capture_output=True, text=True, timeout=300)
+
+
+def test_generate_then_plan_then_plot(tmp_path: Path):
+    layout = tmp_path / "layout.json"
+    r = run("generate", "--iotds", "120", "--centers", "25", "--seed", "2", "-o", str(layout))
+    assert r.returncode == 0, r.stderr
+    body = json.loads(layout.read_text())
+    assert len(body["iotds"]) == 120 and body["depot"] == {"x": 500.0, "y": 500.0}
+    data = [d["data_mb"] for d in body["iotds"]]
+    assert min(data) >= 0.2 and max(data) <= 0.5
+    out, png = tmp_path / "plan.json", tmp_path / "map.png"
+    r = run("plan", str(layout), "--method", "nn2opt", "--time-limit", "0.2", "-o", str(out),
+            "--plot", str(png))
+    assert r.returncode == 0, r.stderr
+    plan = json.loads(out.read_text())
+    assert plan["summary"]["solver"]["method"] == "nn2opt"
+    assert plan["summary"]["feasible"] is True
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "[cluster]" in r.stderr  # progress on stderr
+    assert "battery" in r.stderr  # the summary table
+
+
+def test_generate_is_seeded():
+    a = run("generate", "--iotds", "30", "--centers", "5", "--seed", "9")
+    b = run("generate", "--iotds", "30", "--centers", "5", "--seed", "9")
+    c = run("generate", "--iotds", "30", "--centers", "5", "--seed", "10")
+    assert a.stdout == b.stdout != c.stdout
+
+
+def test_plan_reads_stdin_and_writes_json_to_a_pipe():
+    body = {"iotds": [{"id": "a", "x": 490, "y": 500, "data_mb": 0.3},
+                      {"id": "b", "x": 520, "y": 505, "data_mb": 0.2}],
+            "method": "nn2opt"}
+    r = run("plan", "-", "-q", stdin=json.dumps(body))
+    assert r.returncode == 0, r.stderr
+    plan = json.loads(r.stdout)
+    assert sorted(a["iotd_id"] for a in plan["allocations"]) == ["a", "b"]
+
+
+def test_bad_input_is_a_clear_error_not_a_traceback():
+    body = {"iotds": [{"id": 1, "x": "nan", "y": 0, "data_mb": -2}]}
+    r = run("plan", "-", stdin=json.dumps(body).replace('"nan"', "NaN"))
+    assert r.returncode == 2
+    assert "iotds.0.x" in r.stderr and "iotds.0.data_mb" in r.stderr
+    assert "Traceback" not in r.stderr

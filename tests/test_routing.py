@@ -1,0 +1,103 @@
+import numpy as np
+import pytest
+
+from uavwpt.solvers.routing.construction import nearest_neighbour, savings
+from uavwpt.solvers.routing.heuristic import solve_heuristic, solve_nn2opt, two_opt
+from uavwpt.solvers.routing.problem import RoutingProblem
+
+
+def random_problem(n=60, seed=0, cap_data=8.0, cap_len=4000.0, max_routes=None):
+    rng = np.random.default_rng(seed)
+    xy = np.vstack([[500.0, 500.0], rng.uniform(0, 1000, (n, 2))])
+    demand = np.r_[0.0, rng.uniform(0.5, 2.0, n)]
+    hover = np.r_[0.0, rng.uniform(20, 120, n)]
+    return RoutingProblem(xy, demand, hover, cap_data, cap_len, max_routes)
+
+
+def total(problem, routes):
+    return sum(problem.route_length(r) for r in routes)
+
+
+def check_solution(problem, routes, unrouted=()):
+    seen = sorted(i for r in routes for i in r) + sorted(i for i, _ in unrouted)
+    assert sorted(seen) == list(range(1, problem.n_hovers + 1))
+    for r in routes:
+        assert problem.route_fits(r), r
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_constructions_respect_both_capacities(seed):
+    p = random_problem(seed=seed)
+    nodes = list(range(1, p.n_hovers + 1))
+    check_solution(p, savings(p, nodes))
+    check_solution(p, nearest_neighbour(p, nodes))
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_heuristic_is_feasible_and_beats_its_baselines(seed):
+    p = random_problem(seed=seed)
+    nodes = list(range(1, p.n_hovers + 1))
+    res = solve_heuristic(p, time_limit_s=5.0, seed=seed, max_iterations=300)
+    check_solution(p, res.routes, res.unrouted)
+    assert total(p, res.routes) < total(p, savings(p, nodes)) - 1.0
+    base = solve_nn2opt(p)
+    check_solution(p, base.routes, base.unrouted)
+    assert total(p, res.routes) < total(p, base.routes)
+
+
+def test_same_seed_and_iterations_give_the_same_routes():
+    p = random_problem(seed=5)
+    a = solve_heuristic(p, time_limit_s=30, seed=7, max_iterations=120)
+    b = solve_heuristic(p, time_limit_s=30, seed=7, max_iterations=120)
+    assert a.routes == b.routes
+
+
+def test_single_uav_tsp_reaches_the_optimum_of_a_circle():
+    angles = np.linspace(0, 2 * np.pi, 41)[:-1]
+    rng = np.random.default_rng(1)
+    order = rng.permutation(40)
+    xy = np.vstack([[0.0, 0.0], np.c_[np.cos(angles), np.sin(angles)][order] * 100 + [0, 100]])
+    p = RoutingProblem(xy, np.zeros(41), np.zeros(41), np.inf, np.inf, 1)
+    res = solve_heuristic(p, time_limit_s=5, seed=0, max_iterations=200)
+    assert len(res.routes) == 1
+    # optimal: the polygon through all 40 points, the depot sits on the circle at angle 270 deg
+    polygon = 40 * 2 * 100 * np.sin(np.pi / 40)
+    assert total(p, res.routes) == pytest.approx(polygon, rel=1e-6)
+
+
+def test_two_opt_removes_crossings():
+    d = random_problem(n=30, seed=2).dist
+    route = list(range(1, 31))
+    better = two_opt(d, route)
+    assert sorted(better) == route
+    seq = [0, *better, 0]
+    length = sum(d[a, b] for a, b in zip(seq, seq[1:], strict=False))
+    seq0 = [0, *route, 0]
+    assert length < sum(d[a, b] for a, b in zip(seq0, seq0[1:], strict=False))
+    # no improving 2-opt move is left
+    m = len(seq)
+    for i in range(m - 3):
+        for j in range(i + 2, m - 1):
+            delta = d[seq[i], seq[j]] + d[seq[i + 1], seq[j + 1]] - d[seq[i], seq[i + 1]] \
+                - d[seq[j], seq[j + 1]]
+            assert delta > -1e-6
+
+
+def test_a_tight_uav_cap_is_reported_with_the_reason():
+    p = random_problem(n=40, seed=1, cap_data=8.0, max_routes=2)
+    res = solve_heuristic(p, time_limit_s=0.5, seed=0, max_iterations=50)
+    assert len(res.routes) <= 2
+    check_solution(p, res.routes, res.unrouted)
+    assert res.unrouted
+    assert all("max_uavs=2" in why for _, why in res.unrouted)
+
+
+def test_hover_points_no_uav_can_serve_alone_are_unrouted():
+    p = random_problem(n=10, seed=1)
+    demand = p.demand.copy()
+    demand[3] = 100.0
+    p2 = RoutingProblem(p.xy, demand, p.hover_m, p.cap_data, p.cap_len)
+    res = solve_heuristic(p2, time_limit_s=0.5, seed=0, max_iterations=20)
+    assert [i for i, _ in res.unrouted] == [3]
+    assert "storage" in res.unrouted[0][1]
+    check_solution(p2, res.routes, res.unrouted)

@@ -1,0 +1,92 @@
+"""An independent recount of a plan, from its JSON and the request alone.
+
+Plain-Python arithmetic straight from DESIGN.md, sharing no code with the solvers, so that
+a benchmark's "feasible" does not rest on the evaluator it is checking.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+
+@dataclass
+class Recount:
+    problems: list[str] = field(default_factory=list)
+    total_length_m: float = 0.0
+    total_energy_j: float = 0.0
+
+    @property
+    def feasible(self) -> bool:
+        return not self.problems
+
+
+def _gain(horizontal: float, uav: dict, ch: dict) -> float:
+    alt = uav["altitude_m"]
+    theta = math.degrees(math.atan2(alt, horizontal))
+    p = ch["b3"] + ch["b4"] / (1 + math.exp(-(ch["b1"] + ch["b2"] * theta)))
+    p = min(1.0, max(0.0, p))
+    d = math.hypot(horizontal, alt)
+    beta0 = 10 ** (ch["beta0_db"] / 10)
+    return beta0 * (p * d ** -ch["alpha_los"] + (1 - p) * ch["nlos_attenuation"]
+                    * d ** -ch["alpha_nlos"])
+
+
+def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) -> Recount:
+    out = Recount()
+    uav, ch = request["uav"], request["channel"]
+    noise = 10 ** (ch["noise_dbw"] / 10)
+    iotds = {d["id"]: d for d in request["iotds"]}
+    hovers = {h["id"]: h for h in plan["hover_points"]}
+    alloc = {a["iotd_id"]: a for a in plan["allocations"]}
+    unassigned = {u["id"] for u in plan["unassigned"]}
+    served = Counter(a["iotd_id"] for a in plan["allocations"])
+    for iid in iotds:
+        if served[iid] + (iid in unassigned) != 1:
+            out.problems.append(f"IoTD {iid} served {served[iid]} times, "
+                                f"unassigned={iid in unassigned}")
+    if unassigned:
+        out.problems.append(f"{len(unassigned)} IoTDs unassigned")
+    hover_energy = {}
+    for hid, h in hovers.items():
+        t_e, t_c_max = h["charge_s"], 0.0
+        for iid in h["iotd_ids"]:
+            d, a = iotds[iid], alloc[iid]
+            g = _gain(math.hypot(d["x"] - h["x"], d["y"] - h["y"]), uav, ch)
+            energy = ch["harvest_efficiency"] * g * uav["transmit_power_w"] * t_e
+            t_c = a["collect_s"]
+            bits = t_c * ch["bandwidth_hz"] * math.log2(1 + g * energy / (noise * t_c))
+            if bits < d["data_mb"] * 8e6 * (1 - rel):
+                out.problems.append(f"IoTD {iid} uploads {bits:.0f} of "
+                                    f"{d['data_mb'] * 8e6:.0f} bits")
+            t_c_max = max(t_c_max, t_c)
+        e = ((uav["hover_power_w"] + uav["transmit_power_w"]) * t_e
+             + uav["hover_power_w"] * t_c_max)
+        hover_energy[hid] = e
+        if abs(e - h["energy_j"]) > rel * max(1.0, e):
+            out.problems.append(f"hover {hid}: energy {h['energy_j']} J, recounted {e} J")
+    visits = Counter(hid for r in plan["routes"] for hid in r["hover_point_ids"])
+    for hid in hovers:
+        if visits[hid] != 1:
+            out.problems.append(f"hover point {hid} visited {visits[hid]} times")
+    depot = request["depot"]
+    for r in plan["routes"]:
+        pts = [(depot["x"], depot["y"])] + [(hovers[h]["x"], hovers[h]["y"])
+                                           for h in r["hover_point_ids"]]
+        pts.append((depot["x"], depot["y"]))
+        length = sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
+        energy = (uav["flight_power_w"] * length / uav["speed_mps"]
+                  + sum(hover_energy[h] for h in r["hover_point_ids"]))
+        data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"]
+                   for i in hovers[h]["iotd_ids"])
+        out.total_length_m += length
+        out.total_energy_j += energy
+        if energy > uav["battery_wh"] * 3600 * (1 + 1e-9):
+            out.problems.append(f"UAV {r['uav']}: {energy / 3600:.3f} Wh over the battery")
+        if data > uav["storage_mb"] * (1 + 1e-9):
+            out.problems.append(f"UAV {r['uav']}: {data:.3f} MB over the storage")
+        if abs(length - r["length_m"]) > 1e-6 * max(1.0, length):
+            out.problems.append(f"UAV {r['uav']}: length {r['length_m']}, recounted {length}")
+    return out
