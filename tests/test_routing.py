@@ -1,3 +1,5 @@
+import itertools
+
 import numpy as np
 import pytest
 
@@ -71,9 +73,9 @@ def test_two_opt_removes_crossings():
     better = two_opt(d, route)
     assert sorted(better) == route
     seq = [0, *better, 0]
-    length = sum(d[a, b] for a, b in zip(seq, seq[1:], strict=False))
+    length = sum(d[a, b] for a, b in itertools.pairwise(seq))
     seq0 = [0, *route, 0]
-    assert length < sum(d[a, b] for a, b in zip(seq0, seq0[1:], strict=False))
+    assert length < sum(d[a, b] for a, b in itertools.pairwise(seq0))
     # no improving 2-opt move is left
     m = len(seq)
     for i in range(m - 3):

@@ -6,6 +6,7 @@ a benchmark's "feasible" does not rest on the evaluator it is checking.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections import Counter
 from dataclasses import dataclass, field
@@ -76,7 +77,7 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         pts = [(depot["x"], depot["y"])] + [(hovers[h]["x"], hovers[h]["y"])
                                            for h in r["hover_point_ids"]]
         pts.append((depot["x"], depot["y"]))
-        length = sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
+        length = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
         energy = (uav["flight_power_w"] * length / uav["speed_mps"]
                   + sum(hover_energy[h] for h in r["hover_point_ids"]))
         data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"]
