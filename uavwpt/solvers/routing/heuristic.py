@@ -69,9 +69,15 @@ def _enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
 
 def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
                     max_iterations: int | None = None, neighbours: int = 16,
+                    stall_iterations: int | None = None,
                     progress: Progress | None = None) -> RoutingResult:
     """Savings construction, then iterated local search (ruin and recreate + descent with
-    relocate/Or-opt, swap, 2-opt, 2-opt*) until the time limit or max_iterations."""
+    relocate/Or-opt, swap, 2-opt, 2-opt*) until the time limit, max_iterations, or
+    stall_iterations without a better plan (default 100 per hover point, at least 2000).
+
+    The annealing temperature follows elapsed time, or iterations when max_iterations is
+    given: for a seed the result is reproducible when max_iterations is given and reached
+    within the time limit; otherwise it depends on the machine's speed."""
     start = time.perf_counter()
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
@@ -102,21 +108,25 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     n = len(routed)
     remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
     temp0 = 0.01 * best / max(1.0, np.sqrt(n))  # metres; tuned on K=100 instances
-    iterations, batch = 0, 8
+    iterations, batch, last_gain = 0, 8, 0
+    stall = stall_iterations if stall_iterations is not None else max(2000, 100 * n)
     while n > 1:
         elapsed = time.perf_counter() - start
         if elapsed >= time_limit_s or (max_iterations is not None
                                        and iterations >= max_iterations):
             break
+        if iterations - last_gain >= stall:
+            break
         frac = elapsed / time_limit_s
         if max_iterations is not None:
-            frac = max(frac, iterations / max_iterations)
+            frac = iterations / max_iterations
             batch = min(batch, max_iterations - iterations)
         t_from = temp0 * max(0.0, 1.0 - frac)
         bR, bs, val = K.ils(R, size, R.shape[0], *args, nb, nb_full, batch, t_from,
                             t_from * 0.9, remove_min, remove_max, True)
         iterations += batch
         if val < best - 1e-7:
+            last_gain = iterations
             best, best_R, best_size = val, bR.copy(), bs.copy()
             history.append((time.perf_counter() - start, best))
             if progress:
