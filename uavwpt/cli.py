@@ -5,14 +5,25 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+import time
 from pathlib import Path
 
 from .solvers.layout import InvalidLayout, parse_layout
 
 
-def _progress(stage: str, info: dict) -> None:
-    print(f"[{stage}] " + " ".join(f"{k}={v}" for k, v in info.items()), file=sys.stderr,
-          flush=True)
+class _Progress:
+    """Progress lines on stderr, at most a few per second."""
+
+    def __init__(self) -> None:
+        self.last = 0.0
+
+    def __call__(self, stage: str, info: dict) -> None:
+        now = time.monotonic()
+        if stage == "route" and now - self.last < 0.25:
+            return
+        self.last = now
+        print(f"[{stage}] " + " ".join(f"{k}={v}" for k, v in info.items()), file=sys.stderr,
+              flush=True)
 
 
 def _summary_table(plan) -> str:
@@ -57,7 +68,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     try:
         req = parse_layout(raw)
         plan = plan_layout(req, method=args.method, time_limit_s=args.time_limit,
-                           progress=_progress if not args.quiet else None)
+                           progress=_Progress() if not args.quiet else None)
     except InvalidLayout as exc:
         print("invalid layout:", file=sys.stderr)
         for e in exc.errors:
@@ -85,6 +96,36 @@ def cmd_bench(args: argparse.Namespace) -> int:
     return run_bench(args)
 
 
+def cmd_serve(args: argparse.Namespace) -> int:
+    import uvicorn
+
+    from .service.app import create_app
+    from .service.settings import get_settings
+
+    uvicorn.run(create_app(get_settings()), host=args.host, port=args.port,
+                log_level=args.log_level, access_log=False)
+    return 0
+
+
+def cmd_worker(args: argparse.Namespace) -> int:
+    from .service.settings import get_settings
+    from .service.worker import run_worker
+
+    run_worker(get_settings(), burst=args.burst, name=args.name)
+    return 0
+
+
+def cmd_openapi(args: argparse.Namespace) -> int:
+    from .service.openapi import openapi_yaml
+
+    text = openapi_yaml()
+    if args.output:
+        Path(args.output).write_text(text)
+    else:
+        print(text, end="")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="uavwpt", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -107,6 +148,22 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--plot", default=None, help="draw the plan to this PNG")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     pl.set_defaults(func=cmd_plan)
+
+    sv = sub.add_parser("serve", help="run the HTTP service (jobs in-process unless "
+                                      "UAVWPT_REDIS_URL is set)")
+    sv.add_argument("--host", default="127.0.0.1")
+    sv.add_argument("--port", type=int, default=8000)
+    sv.add_argument("--log-level", default="info")
+    sv.set_defaults(func=cmd_serve)
+
+    w = sub.add_parser("worker", help="run an RQ worker for quality jobs (UAVWPT_REDIS_URL)")
+    w.add_argument("--burst", action="store_true", help="exit when the queue is empty")
+    w.add_argument("--name", default=None)
+    w.set_defaults(func=cmd_worker)
+
+    o = sub.add_parser("openapi", help="print the OpenAPI document as YAML")
+    o.add_argument("-o", "--output", default=None)
+    o.set_defaults(func=cmd_openapi)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core"])

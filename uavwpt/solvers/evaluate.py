@@ -23,6 +23,11 @@ from .plan import EnergyParts, Violation
 REL_TOL = 1e-9
 
 
+def energy_of_length_j(length_m: float, hover_energy_j: np.ndarray, params: Params) -> float:
+    """Total energy of routes of this total length serving these hover points."""
+    return float(flight_energy_j(length_m, params)) + float(np.sum(hover_energy_j))
+
+
 @dataclass
 class Evaluation:
     # per hover point

@@ -10,7 +10,7 @@ import numpy as np
 from .. import __version__
 from .allocation import allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
-from .evaluate import Evaluation, evaluate
+from .evaluate import Evaluation, energy_of_length_j, evaluate
 from .hover_points import HoverPoints, choose_hover_points
 from .layout import InvalidLayout, LayoutArrays, LayoutRequest
 from .params import J_PER_WH
@@ -80,7 +80,9 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     t = time.perf_counter()
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     problem = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
-    result = _route(problem, method, time_limit_s, req.seed, progress)
+    hover_total = alloc.hover_energy_j[nodes]
+    result = _route(problem, method, time_limit_s, req.seed,
+                    _route_progress(progress, hover_total, req) if progress else None)
     timings["route"] = (time.perf_counter() - t) * 1e3
 
     unassigned = dict(hp.unassigned)
@@ -101,15 +103,22 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     return build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
 
 
+def _route_progress(progress: Progress, hover_energy_j: np.ndarray,
+                    req: LayoutRequest) -> Callable[[float, float, int], None]:
+    def report(elapsed: float, best_length: float, iterations: int) -> None:
+        energy = energy_of_length_j(best_length, hover_energy_j, req.params)
+        progress("route", {"elapsed_s": round(elapsed, 3), "iteration": iterations,
+                           "best_length_m": round(best_length, 3),
+                           "best_energy_wh": round(energy / J_PER_WH, 6)})
+    return report
+
+
 def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
-           progress: Progress | None) -> RoutingResult:
+           progress: Callable[[float, float, int], None] | None) -> RoutingResult:
     if method == "nn2opt":
         return solve_nn2opt(problem, seed=seed)
     if method == "heuristic":
-        def report(elapsed: float, best: float) -> None:
-            if progress:
-                progress("route", {"elapsed_s": round(elapsed, 3), "best_length_m": best})
-        return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=report)
+        return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=progress)
     raise InvalidLayout.one("method", f"unknown method {method!r}")
 
 

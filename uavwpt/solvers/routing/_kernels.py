@@ -16,7 +16,7 @@ from numba import njit
 EPS = 1e-7
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def rebuild(r, R, size, route_of, pos_of, load, wsum, length, pre_len, pre_load, pre_w, D,
             demand, w):
     m = size[r]
@@ -37,7 +37,7 @@ def rebuild(r, R, size, route_of, pos_of, load, wsum, length, pre_len, pre_load,
     wsum[r] = pre_w[r, m + 1]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _set_route(r, seq, m, R, size):
     R[r, 0] = 0
     for i in range(m):
@@ -46,7 +46,7 @@ def _set_route(r, seq, m, R, size):
     size[r] = m
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _relocate_apply(ru, pu, L, rev, rv, pa, R, size, buf):
     """Move R[ru, pu:pu+L] to sit after position pa of route rv (positions before removal)."""
     seg = np.empty(L, np.int64)
@@ -90,7 +90,7 @@ def _relocate_apply(ru, pu, L, rev, rv, pa, R, size, buf):
     _set_route(rv, buf, m, R, size)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _reverse(r, i, j, R):
     while i < j:
         t = R[r, i]
@@ -100,7 +100,7 @@ def _reverse(r, i, j, R):
         j -= 1
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _two_opt_star_apply(r1, p1, r2, p2, reverse, R, size, buf):
     """Tails swap after p1 / p2 (reverse=False): A|B, C|E -> A+E, C+B.
     reverse=True: A+rev(C) and rev(B)+E."""
@@ -139,7 +139,7 @@ def _two_opt_star_apply(r1, p1, r2, p2, reverse, R, size, buf):
     _set_route(r2, buf[k:m], m - k, R, size)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, order,
                  allow_inter):
     """First-improvement descent to a local optimum. Returns the number of moves applied."""
@@ -361,7 +361,7 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
     return moves
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def total_length(R, size, n_routes, D):
     t = 0.0
     for r in range(n_routes):
@@ -370,7 +370,7 @@ def total_length(R, size, n_routes, D):
     return t
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _route_stats(r, R, size, D, demand, w):
     ln = 0.0
     ld = 0.0
@@ -382,7 +382,7 @@ def _route_stats(r, R, size, D, demand, w):
     return ln, ld, ws
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full, n_remove,
                   blink):
     """Remove a seed customer and its nearest neighbours, reinsert greedily (cheapest
@@ -445,12 +445,12 @@ def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def seed_rng(seed):
     np.random.seed(seed)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, iterations,
         temperature0, temperature1, remove_min, remove_max, allow_inter):
     """Iterated local search from (R, size) for a number of iterations; simulated-annealing

@@ -12,7 +12,7 @@ from . import _kernels as K
 from .construction import cheapest_insertion, nearest_neighbour, savings
 from .problem import RoutingProblem, RoutingResult
 
-Progress = Callable[[float, float], None]  # (elapsed s, best length m)
+Progress = Callable[[float, float, int], None]  # (elapsed s, best length m, iterations)
 
 
 def _to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int) -> tuple[np.ndarray,
@@ -129,8 +129,8 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
             last_gain = iterations
             best, best_R, best_size = val, bR.copy(), bs.copy()
             history.append((time.perf_counter() - start, best))
-            if progress:
-                progress(time.perf_counter() - start, best)
+        if progress:
+            progress(time.perf_counter() - start, best, iterations)
         batch = min(batch * 2, 64)
     return RoutingResult(_from_arrays(best_R, best_size), unrouted, iterations, history)
 
@@ -174,3 +174,11 @@ def two_opt(dist: np.ndarray, route: list[int]) -> list[int]:
             break
         seq[i + 1:j + 1] = seq[i + 1:j + 1][::-1]
     return [int(x) for x in seq[1:-1]]
+
+
+def warm_up() -> None:
+    """Load (or compile) the numba kernels, so the first plan's time limit is its own."""
+    rng = np.random.default_rng(0)
+    xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
+    problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
+    solve_heuristic(problem, time_limit_s=5.0, max_iterations=4)

@@ -1,0 +1,1 @@
+"""The FastAPI service: POST /plan, jobs, models, health and metrics."""

@@ -1,0 +1,176 @@
+"""Jobs on Redis with RQ: the API enqueues, `uavwpt worker` processes run them."""
+
+from __future__ import annotations
+
+import json
+import time
+import uuid
+
+from redis import Redis
+from redis.exceptions import RedisError
+from rq import Callback, Queue, Retry
+from rq.command import send_stop_job_command
+from rq.exceptions import InvalidJobOperation, NoSuchJobError
+from rq.job import Job, JobStatus
+from rq.registry import StartedJobRegistry
+from rq.timeouts import TimerDeathPenalty
+
+from .jobs import OUTCOMES, IdempotencyConflict, JobSpec, JobView, Progress, QueueUnavailable
+from .settings import Settings
+from .tasks import OUTCOMES_KEY, on_failure, on_stopped, on_success, rq_plan_job
+
+IDEMPOTENCY_PREFIX = "uavwpt:idempotency:"
+JOB_TIMEOUT_MARGIN_S = 60
+# RQ keeps a running job in its StartedJobRegistry until min(job time left, heartbeat
+# interval) + 60 s after the worker's last heartbeat; cleaning up "that far ahead" finds
+# jobs whose worker has been silent for heartbeat_timeout_s.
+RQ_HEARTBEAT_SLACK_S = 60
+
+_STATUS = {
+    JobStatus.QUEUED: "queued", JobStatus.DEFERRED: "queued", JobStatus.SCHEDULED: "queued",
+    JobStatus.STARTED: "running", JobStatus.FINISHED: "succeeded", JobStatus.FAILED: "failed",
+    JobStatus.STOPPED: "cancelled", JobStatus.CANCELED: "cancelled",
+}
+
+
+def _ts(dt) -> float | None:
+    return dt.timestamp() if dt is not None else None
+
+
+class RedisJobs:
+    name = "redis"
+
+    def __init__(self, settings: Settings, connection: Redis | None = None) -> None:
+        self.settings = settings
+        self.redis = connection or Redis.from_url(settings.redis_url or "redis://127.0.0.1:6379",
+                                                  socket_connect_timeout=2, socket_timeout=5)
+        self.queue = Queue(settings.queue_name, connection=self.redis)
+
+    def _guard(self, fn, *args):
+        try:
+            return fn(*args)
+        except RedisError as exc:
+            raise QueueUnavailable(f"Redis at {self.settings.redis_url}: {exc}") from exc
+
+    def submit(self, spec: JobSpec) -> tuple[JobView, bool]:
+        return self._guard(self._submit, spec)
+
+    def _submit(self, spec: JobSpec) -> tuple[JobView, bool]:
+        job_id = uuid.uuid4().hex
+        if spec.idempotency_key:
+            key = IDEMPOTENCY_PREFIX + spec.idempotency_key
+            value = f"{spec.body_hash}:{job_id}"
+            if not self.redis.set(key, value, nx=True, ex=self.settings.result_ttl_s):
+                old = (self.redis.get(key) or b"").decode()
+                old_hash, _, old_id = old.partition(":")
+                if old_hash != spec.body_hash:
+                    raise IdempotencyConflict("this Idempotency-Key was used with another body")
+                view = self.get(old_id)
+                if view is not None:
+                    return view, False
+                self.redis.set(key, value, ex=self.settings.result_ttl_s)
+        ttl = self.settings.result_ttl_s
+        self.queue.enqueue_call(
+            rq_plan_job, kwargs={"body": spec.body, "time_limit_s": spec.time_limit_s,
+                                 "mode": "quality", "mode_reason": spec.mode_reason},
+            timeout=int(spec.time_limit_s + JOB_TIMEOUT_MARGIN_S), result_ttl=ttl,
+            failure_ttl=ttl, ttl=ttl, job_id=job_id,
+            retry=Retry(max=self.settings.job_retries) if self.settings.job_retries else None,
+            on_success=Callback(on_success), on_failure=Callback(on_failure),
+            on_stopped=Callback(on_stopped),
+            meta={"mode_reason": spec.mode_reason, "created_at": time.time()},
+            description=f"plan {len(spec.body.get('iotds', []))} IoTDs")
+        view = self.get(job_id)
+        assert view is not None
+        return view, True
+
+    def sweep_lost(self) -> None:
+        """Retry or fail running jobs whose worker stopped sending heartbeats."""
+        registry = StartedJobRegistry(queue=self.queue, death_penalty_class=TimerDeathPenalty)
+        cutoff = (time.time() + RQ_HEARTBEAT_SLACK_S + self.settings.worker_heartbeat_s
+                  - self.settings.heartbeat_timeout_s)
+        registry.cleanup(timestamp=cutoff)
+
+    def get(self, job_id: str) -> JobView | None:
+        return self._guard(self._get, job_id)
+
+    def _get(self, job_id: str) -> JobView | None:
+        try:
+            job = Job.fetch(job_id, connection=self.redis)
+        except NoSuchJobError:
+            return None
+        status = job.get_status(refresh=True)
+        if status == JobStatus.STARTED:
+            self.sweep_lost()
+            status = job.get_status(refresh=True)
+        job.refresh()
+        meta = job.meta or {}
+        view = JobView(job_id=job.id, status=_STATUS.get(status, "queued"),
+                       mode_reason=meta.get("mode_reason"), created_at=meta.get("created_at"),
+                       started_at=_ts(job.started_at), ended_at=_ts(job.ended_at),
+                       attempt=int(meta.get("attempt", 0)),
+                       retried=list(meta.get("failures", []))
+                       if status != JobStatus.FAILED else list(meta.get("failures", []))[:-1])
+        if meta.get("progress") and view.status in ("running", "succeeded", "failed",
+                                                    "cancelled"):
+            view.progress = Progress(**meta["progress"])
+        if view.status == "succeeded":
+            view.plan = json.loads(job.return_value())
+        elif view.status == "failed":
+            view.reason = meta.get("reason") or _last_line(job)
+        elif view.status == "cancelled":
+            view.reason = meta.get("reason", "cancelled")
+        return view
+
+    def cancel(self, job_id: str) -> JobView | None:
+        return self._guard(self._cancel, job_id)
+
+    def _cancel(self, job_id: str) -> JobView | None:
+        try:
+            job = Job.fetch(job_id, connection=self.redis)
+        except NoSuchJobError:
+            return None
+        status = job.get_status(refresh=True)
+        job.meta["reason"] = "cancelled by DELETE /jobs/{id}"
+        job.save_meta()
+        if status in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED):
+            job.cancel()
+            self.redis.hincrby(OUTCOMES_KEY, "cancelled", 1)
+        elif status == JobStatus.STARTED:
+            try:
+                send_stop_job_command(self.redis, job.id)
+            except InvalidJobOperation:
+                pass  # it ended meanwhile
+            for _ in range(50):  # the worker kills the work horse: wait for the status
+                if job.get_status(refresh=True) != JobStatus.STARTED:
+                    break
+                time.sleep(0.05)
+        return self._get(job_id)
+
+    def depth(self) -> dict[str, int]:
+        def read() -> dict[str, int]:
+            return {"queued": self.queue.count,
+                    "running": StartedJobRegistry(queue=self.queue).count}
+        return self._guard(read)
+
+    def outcomes(self) -> dict[str, int]:
+        raw = self._guard(self.redis.hgetall, OUTCOMES_KEY)
+        counts = {k.decode(): int(v) for k, v in raw.items()}
+        return {o: counts.get(o, 0) for o in OUTCOMES}
+
+    def ping(self) -> str | None:
+        try:
+            self.redis.ping()
+            return None
+        except RedisError as exc:
+            return f"Redis at {self.settings.redis_url} unreachable: {exc}"
+
+    def close(self) -> None:
+        self.redis.close()
+
+
+def _last_line(job: Job) -> str:
+    result = job.latest_result()
+    text = (result.exc_string if result is not None else None) or "failed"
+    lines = [line for line in text.strip().splitlines() if line.strip()]
+    return lines[-1] if lines else "failed"

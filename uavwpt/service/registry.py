@@ -1,0 +1,75 @@
+"""The model registry: `models/manifest.json` and the files it names, checked at load."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, Field
+
+
+class RegistryError(RuntimeError):
+    """A manifest entry whose file is missing or does not match its sha256."""
+
+
+class ModelEntry(BaseModel):
+    name: str
+    version: str
+    default: bool = False
+    kind: str = "onnx"
+    files: list[str]
+    sha256: dict[str, str]
+    size_bytes: int | None = None
+    signature: dict[str, Any] = {}
+    training: dict[str, Any] = {}
+    quality: dict[str, Any] = {}
+
+
+class Manifest(BaseModel):
+    models: list[ModelEntry] = Field(default_factory=list)
+
+
+class Registry(BaseModel):
+    directory: str
+    models: list[ModelEntry]
+
+    @property
+    def default(self) -> ModelEntry | None:
+        return next((m for m in self.models if m.default), None)
+
+
+def _sha256(path: Path) -> str:
+    h = hashlib.sha256()
+    with path.open("rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()
+
+
+def load_registry(directory: Path) -> Registry:
+    """Read the manifest and check every file's sha256; raise RegistryError on any fault."""
+    manifest_path = directory / "manifest.json"
+    if not manifest_path.exists():
+        raise RegistryError(f"no model manifest at {manifest_path}")
+    try:
+        manifest = Manifest.model_validate(json.loads(manifest_path.read_text()))
+    except (ValueError, json.JSONDecodeError) as exc:
+        raise RegistryError(f"bad manifest {manifest_path}: {exc}") from exc
+    defaults = [m.name for m in manifest.models if m.default]
+    if len(defaults) > 1:
+        raise RegistryError(f"more than one default model: {defaults}")
+    for m in manifest.models:
+        total = 0
+        for name in m.files:
+            path = directory / name
+            if not path.exists():
+                raise RegistryError(f"model {m.name} {m.version}: file {path} is missing")
+            digest = _sha256(path)
+            if digest != m.sha256.get(name):
+                raise RegistryError(f"model {m.name} {m.version}: {name} has sha256 {digest}, "
+                                    f"the manifest says {m.sha256.get(name)}")
+            total += path.stat().st_size
+        m.size_bytes = total
+    return Registry(directory=str(directory), models=manifest.models)

@@ -1,0 +1,42 @@
+"""All service settings, from the environment (prefix UAVWPT_)."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+from ..solvers.layout import MAX_BODY_BYTES
+
+REPO_MODELS = Path(__file__).resolve().parents[2] / "models"
+
+
+class Settings(BaseSettings):
+    model_config = SettingsConfigDict(env_prefix="UAVWPT_", extra="ignore")
+
+    redis_url: str | None = Field(None, description="redis://host:port/db; unset: in-process "
+                                                    "jobs")
+    queue_name: str = "uavwpt"
+    max_iotds: int = Field(5000, ge=1)
+    max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024)
+    fast_time_limit_s: float = Field(0.3, gt=0, description="routing time of a fast plan "
+                                                            "that names none")
+    fast_max_time_s: float = Field(5.0, gt=0, description="cap on a fast plan's time limit")
+    quality_time_limit_s: float = Field(10.0, gt=0, description="default for quality jobs")
+    max_job_time_s: float = Field(600.0, gt=0, description="cap on a job's time limit")
+    result_ttl_s: int = Field(24 * 3600, ge=1, description="how long finished jobs are kept")
+    job_retries: int = Field(1, ge=0, description="retries of a job whose worker died")
+    heartbeat_timeout_s: float = Field(10.0, gt=0, description="a running job with no worker "
+                                                               "heartbeat this long is lost")
+    worker_heartbeat_s: int = Field(2, ge=1)
+    local_workers: int = Field(1, ge=1, description="processes for jobs without Redis")
+    fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
+    retry_after_s: int = Field(2, ge=1)
+    models_dir: Path = REPO_MODELS
+
+
+@lru_cache
+def get_settings() -> Settings:
+    return Settings()

@@ -1,0 +1,88 @@
+"""The work of a quality job, shared by the RQ worker and the in-process pool."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from typing import Any
+
+from ..solvers.layout import parse_layout
+from ..solvers.pipeline import plan_layout
+
+OUTCOMES_KEY = "uavwpt:job_outcomes"
+Report = Callable[[dict[str, Any]], None]
+
+
+class ThrottledProgress:
+    """Turns pipeline progress into a dict for the job, at most every `every_s`."""
+
+    def __init__(self, report: Report, every_s: float = 0.5) -> None:
+        self.report = report
+        self.every_s = every_s
+        self.start = time.monotonic()
+        self.last = 0.0
+        self.state: dict[str, Any] = {}
+
+    def __call__(self, stage: str, info: dict[str, Any]) -> None:
+        self.state.update(info)
+        self.state["stage"] = stage
+        self.state["elapsed_s"] = round(time.monotonic() - self.start, 3)
+        now = time.monotonic()
+        if stage != "route" or now - self.last >= self.every_s:
+            self.last = now
+            self.report(dict(self.state))
+
+
+def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: str,
+             report: Report | None = None) -> str:
+    """Plan a validated body; returns the plan JSON."""
+    req = parse_layout(body)
+    progress = ThrottledProgress(report) if report else None
+    plan = plan_layout(req, time_limit_s=time_limit_s, progress=progress)
+    plan.summary.solver.mode = mode
+    plan.summary.solver.mode_reason = mode_reason
+    return plan.model_dump_json()
+
+
+# --- RQ: the function a worker runs, and the callbacks that count outcomes in Redis
+
+
+def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: str) -> str:
+    from rq import get_current_job
+
+    job = get_current_job()
+
+    def report(state: dict[str, Any]) -> None:
+        if job is not None:
+            job.meta["progress"] = state
+            job.save_meta()
+
+    if job is not None:
+        job.meta["attempt"] = int(job.meta.get("attempt", 0)) + 1
+        job.meta.pop("progress", None)
+        job.save_meta()
+    return plan_job(body, time_limit_s, mode, mode_reason, report)
+
+
+def on_success(job, connection, result, *args, **kwargs) -> None:
+    connection.hincrby(OUTCOMES_KEY, "succeeded", 1)
+
+
+def on_failure(job, connection, exc_type=None, exc_value=None, tb=None, *args, **kwargs) -> None:
+    from rq.exceptions import AbandonedJobError
+
+    lost = exc_type is AbandonedJobError or isinstance(exc_value, AbandonedJobError)
+    reason = ("the worker running it stopped sending heartbeats (killed or lost)" if lost
+              else f"{getattr(exc_type, '__name__', 'error')}: {exc_value}")
+    job.meta.setdefault("failures", []).append(reason)
+    will_retry = bool(job.retries_left and job.retries_left > 0)
+    job.meta["reason"] = reason
+    job.meta["retrying"] = will_retry
+    job.save_meta()
+    outcome = ("retried" if will_retry else "lost") if lost else (
+        "retried" if will_retry else "failed")
+    connection.hincrby(OUTCOMES_KEY, outcome, 1)
+
+
+def on_stopped(job, connection, *args, **kwargs) -> None:
+    connection.hincrby(OUTCOMES_KEY, "cancelled", 1)
