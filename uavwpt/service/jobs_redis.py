@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 import uuid
@@ -137,10 +138,8 @@ class RedisJobs:
             job.cancel()
             self.redis.hincrby(OUTCOMES_KEY, "cancelled", 1)
         elif status == JobStatus.STARTED:
-            try:
+            with contextlib.suppress(InvalidJobOperation):  # it ended meanwhile
                 send_stop_job_command(self.redis, job.id)
-            except InvalidJobOperation:
-                pass  # it ended meanwhile
             for _ in range(50):  # the worker kills the work horse: wait for the status
                 if job.get_status(refresh=True) != JobStatus.STARTED:
                     break
