@@ -41,6 +41,10 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
     plan = plan_layout(req, time_limit_s=time_limit_s, progress=progress)
     plan.summary.solver.mode = mode
     plan.summary.solver.mode_reason = mode_reason
+    if progress:  # the last word: what the plan reached
+        progress("done", {"best_energy_wh": round(plan.summary.total_energy_wh, 6),
+                          "best_length_m": round(plan.summary.total_length_m, 3),
+                          "iteration": plan.summary.solver.iterations})
     return plan.model_dump_json()
 
 

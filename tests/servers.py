@@ -1,0 +1,105 @@
+"""Real processes on loopback for the service tests: uvicorn API and RQ workers."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import httpx
+
+REDIS_URL = os.environ.get("UAVWPT_TEST_REDIS_URL", "redis://127.0.0.1:6379/15")
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def redis_available() -> bool:
+    import redis
+
+    try:
+        return bool(redis.Redis.from_url(REDIS_URL, socket_connect_timeout=1).ping())
+    except redis.RedisError:
+        return False
+
+
+class Proc:
+    def __init__(self, args: list[str], env: dict[str, str], log: Path) -> None:
+        self.log = log
+        self.handle = log.open("w")
+        self.popen = subprocess.Popen(args, env=env, stdout=self.handle, stderr=subprocess.STDOUT,
+                                      start_new_session=True)
+
+    def kill(self, sig: int = signal.SIGKILL) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(self.popen.pid, sig)
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            self.popen.wait(10)
+
+    def stop(self) -> None:
+        self.kill(signal.SIGTERM)
+        if self.popen.poll() is None:
+            self.kill(signal.SIGKILL)
+        self.handle.close()
+
+    def output(self) -> str:
+        self.handle.flush()
+        return self.log.read_text()
+
+
+def env_with(**settings: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("UAVWPT_")}
+    env.update({f"UAVWPT_{k.upper()}": v for k, v in settings.items()})
+    return env
+
+
+def wait_ready(url: str, proc: Proc, timeout: float = 90.0, status: int = 200) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if proc.popen.poll() is not None:
+            raise RuntimeError(f"server exited:\n{proc.output()}")
+        with contextlib.suppress(httpx.HTTPError):
+            # readyz may be 503 by design (queue down); healthz says the app is up
+            if (httpx.get(url + "/healthz", timeout=2).status_code == 200
+                    and httpx.get(url + "/readyz", timeout=5).status_code == status):
+                return
+        time.sleep(0.2)
+    raise RuntimeError(f"server not ready in {timeout} s:\n{proc.output()}")
+
+
+@contextlib.contextmanager
+def api(tmp: Path, ready_status: int = 200, **settings: str) -> Iterator[str]:
+    port = free_port()
+    proc = Proc([sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
+                 "--log-level", "warning"], env_with(**settings), tmp / f"api-{port}.log")
+    url = f"http://127.0.0.1:{port}"
+    try:
+        wait_ready(url, proc, status=ready_status)
+        yield url
+    finally:
+        proc.stop()
+
+
+def worker(tmp: Path, name: str, **settings: str) -> Proc:
+    return Proc([sys.executable, "-m", "uavwpt.cli", "worker", "--name", name],
+                env_with(**settings), tmp / f"worker-{name}.log")
+
+
+def wait_job(url: str, job_id: str, until: set[str], timeout: float = 120.0) -> dict:
+    deadline = time.monotonic() + timeout
+    view: dict = {}
+    while time.monotonic() < deadline:
+        view = httpx.get(f"{url}/jobs/{job_id}", timeout=10).json()
+        if view["status"] in until:
+            return view
+        time.sleep(0.2)
+    raise AssertionError(f"job {job_id} still {view.get('status')} after {timeout} s: {view}")
