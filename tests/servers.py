@@ -40,6 +40,11 @@ class Proc:
                                       start_new_session=True)
 
     def kill(self, sig: int = signal.SIGKILL) -> None:
+        """Signal the process, its group and every descendant (an RQ work horse starts a
+        session of its own), as when a container or machine goes away."""
+        for pid in [*descendants(self.popen.pid), self.popen.pid]:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, sig)
         with contextlib.suppress(ProcessLookupError):
             os.killpg(self.popen.pid, sig)
         with contextlib.suppress(subprocess.TimeoutExpired):
@@ -54,6 +59,20 @@ class Proc:
     def output(self) -> str:
         self.handle.flush()
         return self.log.read_text()
+
+
+def descendants(pid: int) -> list[int]:
+    children: dict[int, list[int]] = {}
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError, ValueError, IndexError):
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
+    out, todo = [], [pid]
+    while todo:
+        for child in children.get(todo.pop(), []):
+            out.append(child)
+            todo.append(child)
+    return out
 
 
 def env_with(**settings: str) -> dict[str, str]:

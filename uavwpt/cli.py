@@ -111,7 +111,7 @@ def cmd_worker(args: argparse.Namespace) -> int:
     from .service.settings import get_settings
     from .service.worker import run_worker
 
-    run_worker(get_settings(), burst=args.burst, name=args.name)
+    run_worker(get_settings(), burst=args.burst, name=args.name, metrics_port=args.metrics_port)
     return 0
 
 
@@ -159,6 +159,8 @@ def build_parser() -> argparse.ArgumentParser:
     w = sub.add_parser("worker", help="run an RQ worker for quality jobs (UAVWPT_REDIS_URL)")
     w.add_argument("--burst", action="store_true", help="exit when the queue is empty")
     w.add_argument("--name", default=None)
+    w.add_argument("--metrics-port", type=int, default=None,
+                   help="serve this worker's Prometheus metrics on this port")
     w.set_defaults(func=cmd_worker)
 
     o = sub.add_parser("openapi", help="print the OpenAPI document as YAML")

@@ -31,6 +31,7 @@ class JobView(BaseModel):
     started_at: float | None = None
     ended_at: float | None = None
     attempt: int = 0
+    worker: str | None = None
     retried: list[str] = []
     progress: Progress | None = None
     plan: dict[str, Any] | None = None

@@ -220,6 +220,7 @@ class LocalJobs:
             rec.view.status = "running"
             rec.view.started_at = time.time()
             rec.view.attempt += 1
+            rec.view.worker = f"local-{self.slots.index(slot)}"
             slot.job_id = job_id
             slot.conn.send((job_id, rec.spec.body, rec.spec.time_limit_s, rec.spec.mode_reason))
 

@@ -109,7 +109,7 @@ class RedisJobs:
         view = JobView(job_id=job.id, status=_STATUS.get(status, "queued"),
                        mode_reason=meta.get("mode_reason"), created_at=meta.get("created_at"),
                        started_at=_ts(job.started_at), ended_at=_ts(job.ended_at),
-                       attempt=int(meta.get("attempt", 0)),
+                       attempt=int(meta.get("attempt", 0)), worker=job.worker_name,
                        retried=list(meta.get("failures", []))
                        if status != JobStatus.FAILED else list(meta.get("failures", []))[:-1])
         if meta.get("progress") and view.status in ("running", "succeeded", "failed",

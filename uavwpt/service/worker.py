@@ -1,21 +1,46 @@
-"""`uavwpt worker`: an RQ worker for quality jobs."""
+"""`uavwpt worker`: an RQ worker for quality jobs, with its own small /metrics."""
 
 from __future__ import annotations
 
+import time
+
+from prometheus_client import Counter, Gauge, Histogram, start_http_server
 from redis import Redis
 from rq import Queue, Worker
 
 from ..solvers.routing.heuristic import warm_up
 from .settings import Settings
 
+# Written in the worker's main process only (not in the forked work horses).
+JOBS_TAKEN = Counter("uavwpt_worker_jobs", "Jobs this worker took", ["worker"])
+JOB_SECONDS = Histogram("uavwpt_worker_job_duration_seconds", "Wall time of this worker's jobs",
+                        ["worker"], buckets=(0.5, 1, 2, 5, 10, 30, 60, 120, 300, 600))
+BUSY = Gauge("uavwpt_worker_busy", "1 while this worker runs a job", ["worker"])
 
-def run_worker(settings: Settings, burst: bool = False, name: str | None = None) -> None:
+
+class PlanWorker(Worker):
+    def execute_job(self, job, queue):  # type: ignore[no-untyped-def]
+        JOBS_TAKEN.labels(self.name).inc()
+        BUSY.labels(self.name).set(1)
+        start = time.perf_counter()
+        try:
+            return super().execute_job(job, queue)
+        finally:
+            JOB_SECONDS.labels(self.name).observe(time.perf_counter() - start)
+            BUSY.labels(self.name).set(0)
+
+
+def run_worker(settings: Settings, burst: bool = False, name: str | None = None,
+               metrics_port: int | None = None) -> None:
     if not settings.redis_url:
         raise SystemExit("uavwpt worker needs UAVWPT_REDIS_URL (e.g. redis://127.0.0.1:6379/0)")
     warm_up()  # load the numba kernels once; every job's fork inherits them
     connection = Redis.from_url(settings.redis_url)
     queue = Queue(settings.queue_name, connection=connection)
-    worker = Worker([queue], connection=connection, name=name,
-                    job_monitoring_interval=settings.worker_heartbeat_s,
-                    default_result_ttl=settings.result_ttl_s)
+    worker = PlanWorker([queue], connection=connection, name=name,
+                        job_monitoring_interval=settings.worker_heartbeat_s,
+                        default_result_ttl=settings.result_ttl_s)
+    if metrics_port is not None:
+        start_http_server(metrics_port)
+        BUSY.labels(worker.name).set(0)
     worker.work(burst=burst, with_scheduler=False)

@@ -1,0 +1,20 @@
+# The uavwpt service image: API and workers (no torch: the service runs numpy, numba,
+# onnxruntime). Build from the repository root: docker build -f docker/Dockerfile .
+FROM python:3.11-slim AS build
+WORKDIR /src
+COPY pyproject.toml README.md ./
+COPY uavwpt ./uavwpt
+RUN pip install --no-cache-dir --prefix=/install .
+
+FROM python:3.11-slim
+RUN useradd --create-home --uid 10001 uavwpt
+COPY --from=build /install /usr/local
+COPY models /app/models
+ENV UAVWPT_MODELS_DIR=/app/models \
+    NUMBA_CACHE_DIR=/tmp/numba-cache \
+    PYTHONUNBUFFERED=1
+WORKDIR /app
+USER uavwpt
+EXPOSE 8000
+HEALTHCHECK --interval=10s --timeout=3s CMD python -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/healthz')"
+CMD ["uavwpt", "serve", "--host", "0.0.0.0", "--port", "8000"]
