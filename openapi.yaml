@@ -190,11 +190,13 @@ components:
           anyOf:
           - type: integer
           - type: string
+            maxLength: 200
           title: Iotd Id
         hover_point_id:
           anyOf:
           - type: integer
           - type: string
+            maxLength: 200
           title: Hover Point Id
         charge_s:
           type: number
@@ -217,17 +219,22 @@ components:
       properties:
         bandwidth_hz:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 10000000000.0
+          minimum: 1000.0
           title: Bandwidth Hz
           description: B
           default: 2000000.0
         beta0_db:
           type: number
+          maximum: 0.0
+          minimum: -100.0
           title: Beta0 Db
           description: gain at 1 m, LoS
           default: -30.0
         noise_dbw:
           type: number
+          maximum: 0.0
+          minimum: -200.0
           title: Noise Dbw
           description: sigma^2
           default: -110.0
@@ -247,28 +254,38 @@ components:
           default: 0.9
         alpha_los:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 6.0
+          minimum: 1.0
           title: Alpha Los
           default: 2.5
         alpha_nlos:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 6.0
+          minimum: 1.0
           title: Alpha Nlos
           default: 3.5
         b1:
           type: number
+          maximum: 100.0
+          minimum: -100.0
           title: B1
           default: -0.45
         b2:
           type: number
+          maximum: 10.0
+          minimum: -10.0
           title: B2
           default: 0.04
         b3:
           type: number
+          maximum: 10.0
+          minimum: -10.0
           title: B3
           default: -0.63
         b4:
           type: number
+          maximum: 10.0
+          minimum: -10.0
           title: B4
           default: 1.63
       additionalProperties: false
@@ -302,12 +319,17 @@ components:
           anyOf:
           - type: integer
           - type: string
+            maxLength: 200
           title: Id
         x:
           type: number
+          maximum: 10000000.0
+          minimum: -10000000.0
           title: X
         y:
           type: number
+          maximum: 10000000.0
+          minimum: -10000000.0
           title: Y
         iotd_ids:
           anyOf:
@@ -315,6 +337,7 @@ components:
               anyOf:
               - type: integer
               - type: string
+                maxLength: 200
             type: array
           - type: 'null'
           title: Iotd Ids
@@ -340,6 +363,7 @@ components:
           anyOf:
           - type: integer
           - type: string
+            maxLength: 200
           title: Id
         x:
           type: number
@@ -352,6 +376,7 @@ components:
             anyOf:
             - type: integer
             - type: string
+              maxLength: 200
           type: array
           title: Iotd Ids
         data_mb:
@@ -385,6 +410,7 @@ components:
         count:
           anyOf:
           - type: integer
+            maximum: 100000.0
             minimum: 1.0
           - type: 'null'
           title: Count
@@ -407,15 +433,21 @@ components:
           anyOf:
           - type: integer
           - type: string
+            maxLength: 200
           title: Id
         x:
           type: number
+          maximum: 10000000.0
+          minimum: -10000000.0
           title: X
         y:
           type: number
+          maximum: 10000000.0
+          minimum: -10000000.0
           title: Y
         data_mb:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Data Mb
       additionalProperties: false
@@ -494,6 +526,11 @@ components:
           type: integer
           title: Attempt
           default: 0
+        worker:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Worker
         retried:
           items:
             type: string
@@ -564,6 +601,7 @@ components:
         max_uavs:
           anyOf:
           - type: integer
+            maximum: 10000.0
             minimum: 1.0
           - type: 'null'
           title: Max Uavs
@@ -592,6 +630,7 @@ components:
           title: Time Limit S
         seed:
           type: integer
+          maximum: 4294967295.0
           minimum: 0.0
           title: Seed
           default: 0
@@ -690,9 +729,13 @@ components:
       properties:
         x:
           type: number
+          maximum: 10000000.0
+          minimum: -10000000.0
           title: X
         y:
           type: number
+          maximum: 10000000.0
+          minimum: -10000000.0
           title: Y
       additionalProperties: false
       type: object
@@ -792,6 +835,7 @@ components:
             anyOf:
             - type: integer
             - type: string
+              maxLength: 200
           type: array
           title: Hover Point Ids
           description: visiting order; the depot is implicit at both ends
@@ -906,55 +950,66 @@ components:
       properties:
         battery_wh:
           type: number
+          maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Battery Wh
           description: 'E_max: 2550 mAh at 11.1 V (3S LiPo nominal)'
           default: 28.304999999999996
         storage_mb:
           type: number
+          maximum: 1000000000.0
           exclusiveMinimum: 0.0
           title: Storage Mb
           description: C_max
           default: 50.0
         speed_mps:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 500.0
+          minimum: 0.1
           title: Speed Mps
           default: 10.0
         altitude_m:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 10000.0
+          minimum: 1.0
           title: Altitude M
           description: H
           default: 20.0
         flight_power_w:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 1000000.0
+          minimum: 0.001
           title: Flight Power W
           description: P^F
           default: 75.0
         hover_power_w:
           type: number
+          maximum: 1000000.0
           minimum: 0.0
           title: Hover Power W
           description: P^H
           default: 50.0
         transmit_power_w:
           type: number
-          exclusiveMinimum: 0.0
+          maximum: 1000000.0
+          minimum: 0.001
           title: Transmit Power W
           description: P^T
           default: 10.0
       additionalProperties: false
       type: object
       title: UavParams
-      description: A UAV as the API names it; energies in Wh, data in MB, SI otherwise.
+      description: 'A UAV as the API names it; energies in Wh, data in MB, SI otherwise.
+        The bounds keep
+
+        the arithmetic finite; they are far outside any real UAV.'
     Unassigned:
       properties:
         id:
           anyOf:
           - type: integer
           - type: string
+            maxLength: 200
           title: Id
         reason:
           type: string

@@ -95,12 +95,19 @@ def wait_ready(url: str, proc: Proc, timeout: float = 90.0, status: int = 200) -
     raise RuntimeError(f"server not ready in {timeout} s:\n{proc.output()}")
 
 
+class Url(str):
+    """The base URL of a running API; .pid is its process."""
+
+    pid: int
+
+
 @contextlib.contextmanager
-def api(tmp: Path, ready_status: int = 200, **settings: str) -> Iterator[str]:
+def api(tmp: Path, ready_status: int = 200, **settings: str) -> Iterator[Url]:
     port = free_port()
     proc = Proc([sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
                  "--log-level", "warning"], env_with(**settings), tmp / f"api-{port}.log")
-    url = f"http://127.0.0.1:{port}"
+    url = Url(f"http://127.0.0.1:{port}")
+    url.pid = proc.popen.pid
     try:
         wait_ready(url, proc, status=ready_status)
         yield url

@@ -11,8 +11,8 @@ from pathlib import Path
 import httpx
 import pytest
 import yaml
-
 from servers import Proc, env_with, free_port, wait_job, wait_ready
+
 from uavwpt.solvers.generate import generate_layout
 
 DOCKER = Path(__file__).resolve().parents[1] / "docker"

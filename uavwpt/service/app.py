@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import logging
 import time
 from collections.abc import AsyncIterator
 from concurrent.futures import ThreadPoolExecutor
@@ -27,6 +28,7 @@ from .router import choose_mode
 from .settings import Settings, get_settings
 
 PROBLEM = "application/problem+json"
+log = logging.getLogger("uavwpt.service")
 
 
 class Problem(BaseModel):
@@ -140,6 +142,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         code = "too_many_iotds" if "UAVWPT_MAX_IOTDS" in str(exc) else "invalid_layout"
         return problem(422, code, "The layout is not valid", str(exc),
                        [e.model_dump() for e in exc.errors])
+
+    @app.exception_handler(Exception)
+    async def on_unexpected(request: Request, exc: Exception) -> JSONResponse:
+        log.exception("unexpected error on %s %s", request.method, request.url.path)
+        return problem(500, "internal_error", "Internal error",
+                       f"{type(exc).__name__} (logged on the server)")
 
     @app.exception_handler(QueueUnavailable)
     async def on_queue_down(request: Request, exc: QueueUnavailable) -> JSONResponse:

@@ -11,11 +11,12 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from .params import ChannelParams, Params, UavParams
 
-Id = int | str
+Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
 Method = Literal["heuristic", "nn2opt"]
 Mode = Literal["fast", "quality", "auto"]
-Finite = Annotated[float, Field(allow_inf_nan=False)]
+COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite
+Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False)]
 
 
 class FieldError(BaseModel):
@@ -46,7 +47,7 @@ class Iotd(BaseModel):
     id: Id
     x: Finite
     y: Finite
-    data_mb: float = Field(gt=0, allow_inf_nan=False)
+    data_mb: float = Field(gt=0, le=1e6, allow_inf_nan=False)
 
 
 class ExplicitHoverPoint(BaseModel):
@@ -61,7 +62,7 @@ class HoverPointSpec(BaseModel):
     """Either a count K for LS-FCM, or explicit points (clustering is skipped)."""
 
     model_config = ConfigDict(extra="forbid")
-    count: int | None = Field(None, ge=1)
+    count: int | None = Field(None, ge=1, le=100_000)
     points: list[ExplicitHoverPoint] | None = Field(None, min_length=1)
 
     @model_validator(mode="after")
@@ -80,11 +81,11 @@ class LayoutRequest(BaseModel):
     hover_points: HoverPointSpec | None = None
     uav: UavParams = UavParams()
     channel: ChannelParams = ChannelParams()
-    max_uavs: int | None = Field(None, ge=1)
+    max_uavs: int | None = Field(None, ge=1, le=10_000)
     mode: Mode = "auto"
     method: Method | None = None
     time_limit_s: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0, le=2**32 - 1)
 
     @model_validator(mode="after")
     def _consistent(self) -> LayoutRequest:

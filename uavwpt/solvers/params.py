@@ -11,18 +11,21 @@ J_PER_WH = 3600.0
 
 
 class UavParams(BaseModel):
-    """A UAV as the API names it; energies in Wh, data in MB, SI otherwise."""
+    """A UAV as the API names it; energies in Wh, data in MB, SI otherwise. The bounds keep
+    the arithmetic finite; they are far outside any real UAV."""
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    battery_wh: float = Field(2.550 * 11.1, gt=0, allow_inf_nan=False,
+    battery_wh: float = Field(2.550 * 11.1, gt=0, le=1e6, allow_inf_nan=False,
                               description="E_max: 2550 mAh at 11.1 V (3S LiPo nominal)")
-    storage_mb: float = Field(50.0, gt=0, allow_inf_nan=False, description="C_max")
-    speed_mps: float = Field(10.0, gt=0, allow_inf_nan=False)
-    altitude_m: float = Field(20.0, gt=0, allow_inf_nan=False, description="H")
-    flight_power_w: float = Field(75.0, gt=0, allow_inf_nan=False, description="P^F")
-    hover_power_w: float = Field(50.0, ge=0, allow_inf_nan=False, description="P^H")
-    transmit_power_w: float = Field(10.0, gt=0, allow_inf_nan=False, description="P^T")
+    storage_mb: float = Field(50.0, gt=0, le=1e9, allow_inf_nan=False, description="C_max")
+    speed_mps: float = Field(10.0, ge=0.1, le=500, allow_inf_nan=False)
+    altitude_m: float = Field(20.0, ge=1, le=10_000, allow_inf_nan=False, description="H")
+    flight_power_w: float = Field(75.0, ge=1e-3, le=1e6, allow_inf_nan=False,
+                                  description="P^F")
+    hover_power_w: float = Field(50.0, ge=0, le=1e6, allow_inf_nan=False, description="P^H")
+    transmit_power_w: float = Field(10.0, ge=1e-3, le=1e6, allow_inf_nan=False,
+                                    description="P^T")
 
     @property
     def battery_j(self) -> float:
@@ -42,17 +45,17 @@ class ChannelParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    bandwidth_hz: float = Field(2e6, gt=0, allow_inf_nan=False, description="B")
-    beta0_db: float = Field(-30.0, allow_inf_nan=False, description="gain at 1 m, LoS")
-    noise_dbw: float = Field(-110.0, allow_inf_nan=False, description="sigma^2")
+    bandwidth_hz: float = Field(2e6, ge=1e3, le=1e10, allow_inf_nan=False, description="B")
+    beta0_db: float = Field(-30.0, ge=-100, le=0, description="gain at 1 m, LoS")
+    noise_dbw: float = Field(-110.0, ge=-200, le=0, description="sigma^2")
     nlos_attenuation: float = Field(0.8, gt=0, le=1, description="mu")
     harvest_efficiency: float = Field(0.9, gt=0, le=1, description="eta")
-    alpha_los: float = Field(2.5, gt=0, allow_inf_nan=False)
-    alpha_nlos: float = Field(3.5, gt=0, allow_inf_nan=False)
-    b1: float = Field(-0.45, allow_inf_nan=False)
-    b2: float = Field(0.04, allow_inf_nan=False)
-    b3: float = Field(-0.63, allow_inf_nan=False)
-    b4: float = Field(1.63, allow_inf_nan=False)
+    alpha_los: float = Field(2.5, ge=1, le=6)
+    alpha_nlos: float = Field(3.5, ge=1, le=6)
+    b1: float = Field(-0.45, ge=-100, le=100)
+    b2: float = Field(0.04, ge=-10, le=10)
+    b3: float = Field(-0.63, ge=-10, le=10)
+    b4: float = Field(1.63, ge=-10, le=10)
 
     @property
     def beta0(self) -> float:

@@ -1,0 +1,35 @@
+"""openapi.yaml is the app's own, and the running app answers every generated request
+without a server error (schemathesis against a real uvicorn)."""
+
+from pathlib import Path
+
+import pytest
+import schemathesis
+from hypothesis import HealthCheck, settings
+from servers import api
+
+from uavwpt.service.openapi import openapi_yaml
+
+SPEC = Path(__file__).resolve().parents[1] / "openapi.yaml"
+schema = schemathesis.openapi.from_path(str(SPEC))
+
+
+def test_openapi_yaml_is_in_sync():
+    assert SPEC.read_text() == openapi_yaml(), "run: uavwpt openapi -o openapi.yaml"
+
+
+@pytest.fixture(scope="module")
+def server(tmp_path_factory):
+    with api(tmp_path_factory.mktemp("fuzz"), max_iotds="60", fast_max_time_s="0.1",
+             quality_time_limit_s="0.2", max_job_time_s="0.5") as url:
+        yield url
+
+
+@schema.parametrize()
+@settings(max_examples=80, deadline=None,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
+                                 HealthCheck.function_scoped_fixture])
+def test_no_server_errors(case, server):
+    response = case.call(base_url=server, timeout=60)
+    assert response.status_code < 500 or response.status_code == 503, (
+        f"{case.method} {case.path} -> {response.status_code}: {response.text[:500]}")
