@@ -168,12 +168,15 @@ def build_parser() -> argparse.ArgumentParser:
     o.set_defaults(func=cmd_openapi)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
-    b.add_argument("suite", choices=["routing", "core"])
+    b.add_argument("suite", choices=["routing", "core", "service"])
     b.add_argument("--sizes", default="20,50,100,200")
     b.add_argument("--instances", type=int, default=2)
     b.add_argument("--time-limit", type=float, default=1.0)
     b.add_argument("--reference-time", type=float, default=30.0,
                    help="PyVRP time limit per instance, s")
+    b.add_argument("--requests", type=int, default=48, help="service: requests per level")
+    b.add_argument("--job-time", type=float, default=2.0, help="service: quality job limit, s")
+    b.add_argument("--threads", type=int, default=2, help="service: fast planning threads")
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)
     return p

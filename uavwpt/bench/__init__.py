@@ -14,4 +14,8 @@ def run_bench(args: argparse.Namespace) -> int:
         from .core import main
 
         return main(args)
+    if args.suite == "service":
+        from .service import main
+
+        return main(args)
     raise SystemExit(f"unknown suite {args.suite}")
