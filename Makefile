@@ -3,7 +3,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-dev
 
-.PHONY: install plan test lint bench clean
+.PHONY: install serve plan test lint bench openapi clean
 
 $(PY):
 	python3 -m venv $(VENV)
@@ -15,7 +15,11 @@ $(STAMP): pyproject.toml | $(PY)
 
 install: $(STAMP)
 
-# The main job on embedded defaults: generate the paper's layout and plan it.
+# The main job on embedded defaults: the service on 127.0.0.1:8000, jobs in-process.
+serve: $(STAMP)
+	$(VENV)/bin/uavwpt serve --host 127.0.0.1 --port 8000
+
+# Generate the paper's layout and plan it from the command line.
 plan: $(STAMP)
 	mkdir -p out
 	$(VENV)/bin/uavwpt generate --iotds 500 --centers 100 --seed 1 -o out/layout.json
@@ -34,7 +38,12 @@ $(VENV)/.installed-bench: $(STAMP)
 	touch $@
 
 bench: $(VENV)/.installed-bench
-	$(VENV)/bin/uavwpt bench routing -o docs/benchmarks-routing.md
+	$(VENV)/bin/uavwpt bench core -o docs/bench-core.md
+	$(VENV)/bin/uavwpt bench routing --instances 4 -o docs/bench-routing.md
+	$(VENV)/bin/uavwpt bench service -o docs/bench-service.md
+
+openapi: $(STAMP)
+	$(VENV)/bin/uavwpt openapi -o openapi.yaml
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache

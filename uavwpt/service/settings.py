@@ -19,21 +19,23 @@ class Settings(BaseSettings):
     redis_url: str | None = Field(None, description="redis://host:port/db; unset: in-process "
                                                     "jobs")
     queue_name: str = "uavwpt"
-    max_iotds: int = Field(5000, ge=1)
-    max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024)
+    max_iotds: int = Field(5000, ge=1, description="more IoTDs in a request: 422")
+    max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024, description="larger body: 413")
     fast_time_limit_s: float = Field(0.3, gt=0, description="routing time of a fast plan "
                                                             "that names none")
     fast_max_time_s: float = Field(5.0, gt=0, description="cap on a fast plan's time limit")
     quality_time_limit_s: float = Field(10.0, gt=0, description="default for quality jobs")
     max_job_time_s: float = Field(600.0, gt=0, description="cap on a job's time limit")
     result_ttl_s: int = Field(24 * 3600, ge=1, description="how long finished jobs are kept")
-    job_retries: int = Field(1, ge=0, description="retries of a job whose worker died")
+    job_retries: int = Field(1, ge=0, description="retries of a failed job (e.g. its worker "
+                                                "died)")
     heartbeat_timeout_s: float = Field(10.0, gt=0, description="a running job with no worker "
                                                                "heartbeat this long is lost")
-    worker_heartbeat_s: int = Field(2, ge=1)
+    worker_heartbeat_s: int = Field(2, ge=1, description="how often a worker reports a running "
+                                                         "job alive")
     local_workers: int = Field(1, ge=1, description="processes for jobs without Redis")
     fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
-    retry_after_s: int = Field(2, ge=1)
+    retry_after_s: int = Field(2, ge=1, description="Retry-After on 202 and running jobs")
     models_dir: Path = REPO_MODELS
 
 

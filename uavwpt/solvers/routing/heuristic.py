@@ -73,7 +73,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                     progress: Progress | None = None) -> RoutingResult:
     """Savings construction, then iterated local search (ruin and recreate + descent with
     relocate/Or-opt, swap, 2-opt, 2-opt*) until the time limit, max_iterations, or
-    stall_iterations without a better plan (default 500 per hover point, at least 20000).
+    stall_iterations without a better plan (default 500 per hover point, at least 2000).
 
     The annealing temperature follows elapsed time, or iterations when max_iterations is
     given: for a seed the result is reproducible when max_iterations is given and reached
@@ -109,8 +109,8 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
     temp0 = 0.01 * best / max(1.0, np.sqrt(n))  # metres; tuned on K=100 instances
     iterations, batch, last_gain = 0, 8, 0
-    stall = stall_iterations if stall_iterations is not None else max(20000, 500 * n)
-    while n > 1:
+    stall = stall_iterations if stall_iterations is not None else max(2000, 500 * n)
+    while n > 3:  # up to 3 hover points the descent is already optimal
         elapsed = time.perf_counter() - start
         if elapsed >= time_limit_s or (max_iterations is not None
                                        and iterations >= max_iterations):
