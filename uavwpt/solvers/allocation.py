@@ -22,7 +22,7 @@ from .params import Params
 _LN2 = float(np.log(2.0))
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 _SEARCH_SPAN = float(np.log(1e3))  # search T^E in [T_min, 1e3 T_min]
-_ITERATIONS = 72
+_ITERATIONS = 40  # bracket 6.9 * 0.618^40 = 3e-8 in log T^E
 
 
 @dataclass(frozen=True)
