@@ -126,6 +126,29 @@ def cmd_openapi(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_train(args: argparse.Namespace) -> int:
+    from .solvers.slm.policy import SlmConfig
+    from .solvers.slm.train import TrainConfig, train
+
+    model = SlmConfig(backbone=args.backbone, d_model=args.d_model, layers=args.layers,
+                      angles=not args.no_angles, context=not args.no_context,
+                      geometry=not args.no_geometry)
+    cfg = TrainConfig(out=args.out, minutes=args.minutes,
+                      sizes=tuple(int(s) for s in args.sizes.split(",")),
+                      warm_instances=args.warm_start, seed=args.seed, threads=args.threads,
+                      starts=args.starts, model=model)
+    train(cfg, resume=args.resume)
+    return 0
+
+
+def cmd_export(args: argparse.Namespace) -> int:
+    from .solvers.slm.export import export
+
+    export(Path(args.checkpoint), Path(args.models_dir), args.name, args.version,
+           make_default=not args.not_default)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="uavwpt", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -166,6 +189,32 @@ def build_parser() -> argparse.ArgumentParser:
     o = sub.add_parser("openapi", help="print the OpenAPI document as YAML")
     o.add_argument("-o", "--output", default=None)
     o.set_defaults(func=cmd_openapi)
+
+    t = sub.add_parser("train", help="train the SLM route planner (needs the train extra)")
+    t.add_argument("--out", default="runs/slm")
+    t.add_argument("--minutes", type=float, default=60.0)
+    t.add_argument("--sizes", default="20,50,100")
+    t.add_argument("--warm-start", type=int, default=1500,
+                   help="instances solved by the heuristic for imitation (0: none)")
+    t.add_argument("--starts", type=int, default=20, help="POMO starts per instance")
+    t.add_argument("--backbone", choices=["small", "minilm"], default="small")
+    t.add_argument("--d-model", type=int, default=128)
+    t.add_argument("--layers", type=int, default=3)
+    t.add_argument("--no-angles", action="store_true", help="ablation: no -E")
+    t.add_argument("--no-context", action="store_true", help="ablation: no -C")
+    t.add_argument("--no-geometry", action="store_true", help="ablation: no -G")
+    t.add_argument("--threads", type=int, default=2)
+    t.add_argument("--seed", type=int, default=0)
+    t.add_argument("--resume", action="store_true")
+    t.set_defaults(func=cmd_train)
+
+    ex = sub.add_parser("export", help="export a checkpoint to ONNX into the model registry")
+    ex.add_argument("checkpoint")
+    ex.add_argument("--models-dir", default="models")
+    ex.add_argument("--name", default="slm-small")
+    ex.add_argument("--version", default="1")
+    ex.add_argument("--not-default", action="store_true")
+    ex.set_defaults(func=cmd_export)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service"])
