@@ -150,8 +150,12 @@ def test_health_models_and_metrics(service):
     ready = httpx.get(f"{url}/readyz").json()
     assert ready["status"] == "ready" and ready["checks"]["queue_backend"] == backend
     models = httpx.get(f"{url}/models").json()
-    assert "models" in models and models["fast_planner"] in {"heuristic"} | {
-        m["name"] for m in models["models"]}
+    default = [m for m in models["models"] if m["default"]]
+    if default:
+        assert models["fast_planner"] == f"slm {default[0]['name']} v{default[0]['version']}"
+        assert all(len(h) == 64 for h in default[0]["sha256"].values())
+    else:
+        assert models["fast_planner"] == "heuristic"
     text = httpx.get(f"{url}/metrics").text
     for name in ("uavwpt_http_request_duration_seconds_bucket",
                  "uavwpt_plan_stage_duration_seconds_bucket", "uavwpt_plan_energy_wh_bucket",

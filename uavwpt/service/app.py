@@ -17,13 +17,13 @@ from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
 from pydantic import BaseModel
 
 from .. import __version__
+from ..registry import Registry, RegistryError, load_registry, load_runtime
 from ..solvers.layout import InvalidLayout, LayoutArrays, LayoutRequest
 from ..solvers.pipeline import check_reachable, plan_layout
 from ..solvers.plan import Plan
 from ..solvers.routing.heuristic import warm_up
 from .jobs import IdempotencyConflict, JobBackend, JobSpec, JobView, QueueUnavailable
 from .metrics import Metrics
-from .registry import Registry, RegistryError, load_registry
 from .router import choose_mode
 from .settings import Settings, get_settings
 
@@ -81,11 +81,16 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         app.state.metrics = Metrics()
         app.state.registry_error = None
+        app.state.slm = None
         try:
             app.state.registry = load_registry(settings.models_dir)
-        except RegistryError as exc:
+            if app.state.registry.default is not None:
+                app.state.slm = load_runtime(app.state.registry.default, settings.models_dir)
+        except (RegistryError, OSError, ValueError) as exc:
             app.state.registry = None
             app.state.registry_error = str(exc)
+            log.error("model registry did not load (fast mode falls back to the heuristic): "
+                      "%s", exc)
         await asyncio.get_running_loop().run_in_executor(None, warm_up)
         app.state.executor = ThreadPoolExecutor(settings.fast_threads, "fast-plan")
         app.state.jobs = make_backend(settings)
@@ -167,9 +172,13 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         state = request.app.state
         if choice.mode == "fast":
             limit = min(req.time_limit_s or settings.fast_time_limit_s, settings.fast_max_time_s)
+            method = req.method or ("slm" if state.slm is not None else "heuristic")
+            if method == "slm" and state.slm is None:
+                raise InvalidLayout.one("method", "no SLM model is loaded: "
+                                        f"{state.registry_error or 'the registry has none'}")
             loop = asyncio.get_running_loop()
             plan = await loop.run_in_executor(state.executor, lambda: plan_layout(
-                req, time_limit_s=limit))
+                req, method=method, time_limit_s=limit, slm=state.slm))
             plan.summary.solver.mode = "fast"
             plan.summary.solver.mode_reason = choice.reason
             state.metrics.observe_stages(plan.summary.timings_ms)
@@ -240,7 +249,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             return problem(503, "registry_unavailable", "The model registry did not load",
                            state.registry_error)
         body = state.registry.model_dump(mode="json")
-        body["fast_planner"] = (state.registry.default.name if state.registry.default
+        default = state.registry.default
+        body["fast_planner"] = (f"slm {default.name} v{default.version}" if state.slm
                                 else "heuristic")
         return JSONResponse(body)
 

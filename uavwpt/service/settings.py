@@ -8,9 +8,8 @@ from pathlib import Path
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from ..registry import DEFAULT_MODELS_DIR
 from ..solvers.layout import MAX_BODY_BYTES
-
-REPO_MODELS = Path(__file__).resolve().parents[2] / "models"
 
 
 class Settings(BaseSettings):
@@ -36,7 +35,7 @@ class Settings(BaseSettings):
     local_workers: int = Field(1, ge=1, description="processes for jobs without Redis")
     fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
     retry_after_s: int = Field(2, ge=1, description="Retry-After on 202 and running jobs")
-    models_dir: Path = REPO_MODELS
+    models_dir: Path = DEFAULT_MODELS_DIR
 
 
 @lru_cache

@@ -13,7 +13,7 @@ from .params import ChannelParams, Params, UavParams
 
 Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
-Method = Literal["heuristic", "nn2opt"]
+Method = Literal["heuristic", "nn2opt", "slm"]
 Mode = Literal["fast", "quality", "auto"]
 COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite
 Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False)]

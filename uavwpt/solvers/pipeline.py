@@ -56,7 +56,9 @@ def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
-                progress: Progress | None = None) -> Plan:
+                progress: Progress | None = None, slm: object | None = None) -> Plan:
+    """Plan a validated layout. method: heuristic | nn2opt | slm (slm: the given runtime,
+    or the registry's default model)."""
     method = method or req.method or DEFAULT_METHOD
     time_limit_s = time_limit_s or req.time_limit_s or DEFAULT_TIME_LIMIT_S
     timings: dict[str, float] = {}
@@ -81,8 +83,10 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     problem = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
     hover_total = alloc.hover_energy_j[nodes]
+    model_info: dict = {}
     result = _route(problem, method, time_limit_s, req.seed,
-                    _route_progress(progress, hover_total, req) if progress else None)
+                    _route_progress(progress, hover_total, req) if progress else None,
+                    slm, model_info)
     timings["route"] = (time.perf_counter() - t) * 1e3
 
     unassigned = dict(hp.unassigned)
@@ -99,7 +103,10 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
                   excused=set(unassigned))
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
     timings["total"] = (time.perf_counter() - t0) * 1e3
-    solver = Solver(method=method, version=__version__, iterations=result.iterations or None)
+    solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
+                    model=model_info.get("model"))
+    if "inference_ms" in model_info:
+        timings["inference"] = model_info["inference_ms"]
     return build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
 
 
@@ -114,12 +121,38 @@ def _route_progress(progress: Progress, hover_energy_j: np.ndarray,
 
 
 def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
-           progress: Callable[[float, float, int], None] | None) -> RoutingResult:
+           progress: Callable[[float, float, int], None] | None, slm: object | None,
+           info: dict) -> RoutingResult:
+    if method == "slm":
+        from .slm.solve import solve_slm
+
+        runtime = slm if slm is not None else default_slm()
+        result, slm_info = solve_slm(problem, runtime, time_limit_s=time_limit_s, seed=seed,
+                                     progress=progress)
+        info.update(slm_info)
+        return result
     if method == "nn2opt":
         return solve_nn2opt(problem, seed=seed)
     if method == "heuristic":
         return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=progress)
     raise InvalidLayout.one("method", f"unknown method {method!r}")
+
+
+def default_slm() -> object:
+    """The registry's default SLM (loaded once per process)."""
+    global _DEFAULT_SLM
+    if _DEFAULT_SLM is None:
+        from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
+
+        registry = load_registry(DEFAULT_MODELS_DIR)
+        if registry.default is None:
+            raise InvalidLayout.one("method", "no SLM model in the registry "
+                                    f"({DEFAULT_MODELS_DIR}/manifest.json)")
+        _DEFAULT_SLM = load_runtime(registry.default, DEFAULT_MODELS_DIR)
+    return _DEFAULT_SLM
+
+
+_DEFAULT_SLM: object | None = None
 
 
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,

@@ -70,19 +70,26 @@ def _enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
 def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
                     max_iterations: int | None = None, neighbours: int = 16,
                     stall_iterations: int | None = None,
-                    progress: Progress | None = None) -> RoutingResult:
+                    progress: Progress | None = None,
+                    initial: list[list[int]] | None = None) -> RoutingResult:
     """Savings construction, then iterated local search (ruin and recreate + descent with
     relocate/Or-opt, swap, 2-opt, 2-opt*) until the time limit, max_iterations, or
     stall_iterations without a better plan (default 500 per hover point, at least 2000).
 
     The annealing temperature follows elapsed time, or iterations when max_iterations is
     given: for a seed the result is reproducible when max_iterations is given and reached
-    within the time limit; otherwise it depends on the machine's speed."""
+    within the time limit; otherwise it depends on the machine's speed. `initial` routes
+    (e.g. the SLM's) replace the savings construction when they cover every routable
+    hover point."""
     start = time.perf_counter()
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted)
-    routes = _enforce_route_cap(problem, savings(problem, nodes), unrouted)
+    start_routes = savings(problem, nodes)
+    if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
+            and all(problem.route_fits(r) for r in initial):
+        start_routes = [list(r) for r in initial]
+    routes = _enforce_route_cap(problem, start_routes, unrouted)
     routed = sorted(i for r in routes for i in r)
     if not routed:
         return RoutingResult([], unrouted)

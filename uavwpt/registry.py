@@ -23,6 +23,7 @@ class ModelEntry(BaseModel):
     sha256: dict[str, str]
     size_bytes: int | None = None
     signature: dict[str, Any] = {}
+    model: dict[str, Any] = {}
     training: dict[str, Any] = {}
     quality: dict[str, Any] = {}
 
@@ -73,3 +74,16 @@ def load_registry(directory: Path) -> Registry:
             total += path.stat().st_size
         m.size_bytes = total
     return Registry(directory=str(directory), models=manifest.models)
+
+
+DEFAULT_MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
+
+
+def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1):  # type: ignore[no-untyped-def]
+    """An SLM entry as a ready onnxruntime decoder."""
+    from .solvers.slm.runtime import SlmRuntime
+
+    enc = next(f for f in entry.files if f.endswith("-encoder.onnx"))
+    step = next(f for f in entry.files if f.endswith("-step.onnx"))
+    return SlmRuntime(directory / enc, directory / step, entry.name, entry.version,
+                      entry.model, threads=threads)

@@ -1,0 +1,41 @@
+"""P2 with the SLM: decode (multi-start, x8 images), then the core's local search as a polish."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..routing.heuristic import Progress, solve_heuristic, split_unroutable
+from ..routing.problem import RoutingProblem, RoutingResult
+from .runtime import SlmRuntime
+
+
+def sub_problem(problem: RoutingProblem, nodes: list[int]) -> RoutingProblem:
+    idx = np.r_[0, nodes]
+    return RoutingProblem(problem.xy[idx], problem.demand[idx], problem.hover_m[idx],
+                          problem.cap_data, problem.cap_len, problem.max_routes)
+
+
+def solve_slm(problem: RoutingProblem, runtime: SlmRuntime, time_limit_s: float = 0.1,
+              seed: int = 0, starts: int = 16, augment: int = 8,
+              progress: Progress | None = None) -> tuple[RoutingResult, dict]:
+    """The SLM's best decoded plan, polished by the heuristic's local search for what is
+    left of time_limit_s. Returns the result and inference figures for the plan."""
+    t0 = time.perf_counter()
+    nodes, _ = split_unroutable(problem)
+    initial = None
+    info: dict = {"model": f"{runtime.name} v{runtime.version}"}
+    if nodes:
+        sub = sub_problem(problem, nodes)
+        decoded = runtime.decode(sub, starts=starts, augment=augment)
+        info.update(inference_ms=round(decoded.inference_ms, 3),
+                    decoded_length_m=round(decoded.length, 3),
+                    candidates=decoded.candidates, feasible_candidates=decoded.feasible_candidates)
+        if decoded.routes:
+            initial = [[nodes[i - 1] for i in r] for r in decoded.routes]
+    left = max(0.0, time_limit_s - (time.perf_counter() - t0))
+    result = solve_heuristic(problem, time_limit_s=left, seed=seed, progress=progress,
+                             initial=initial)
+    info["polished"] = initial is not None
+    return result, info
