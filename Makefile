@@ -13,6 +13,11 @@ $(STAMP): pyproject.toml | $(PY)
 	$(PY) -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
+# torch (CPU build, 2.13.0) for training, export and their tests; the service does not need it
+$(VENV)/.installed-train: $(STAMP)
+	$(PY) -m pip install -q -e '.[dev,train]'
+	touch $@
+
 install: $(STAMP)
 
 # The main job on embedded defaults: the service on 127.0.0.1:8000, jobs in-process.
@@ -26,7 +31,7 @@ plan: $(STAMP)
 	$(VENV)/bin/uavwpt plan out/layout.json --method heuristic --time-limit 1 \
 		-o out/plan.json --plot out/map.png
 
-test: $(STAMP)
+test: $(VENV)/.installed-train
 	$(PY) -m pytest
 
 lint: $(STAMP)

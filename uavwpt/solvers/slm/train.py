@@ -38,6 +38,8 @@ class TrainConfig:
     penalty: float = 2.0  # per unvisited hover point, in layout scales
     seed: int = 0
     threads: int = 2
+    val_instances: int = 24
+    val_time_s: float = 0.5  # heuristic time per validation instance (the yardstick)
     model: SlmConfig = field(default_factory=SlmConfig)
 
 
@@ -86,13 +88,14 @@ def teacher_sequences(batch: Batch, time_limit_s: float, seed: int) -> tuple[np.
     return out[:, :1], out
 
 
-def validation_set(k: int = 50, n: int = 24, seed: int = 12345) -> tuple[Batch, np.ndarray]:
+def validation_set(k: int = 50, n: int = 24, seed: int = 12345,
+                   time_s: float = 0.5) -> tuple[Batch, np.ndarray]:
     batch = sample_batch(n, k, np.random.default_rng(seed))
     ref = []
     for i in range(n):
         problem = RoutingProblem(batch.xy[i], batch.demand[i], batch.hover_m[i],
                                  float(batch.cap_data[i]), float(batch.cap_len[i]))
-        res = solve_heuristic(problem, time_limit_s=0.5, seed=0)
+        res = solve_heuristic(problem, time_limit_s=time_s, seed=0)
         ref.append(sum(problem.route_length(r) for r in res.routes))
     return batch, np.asarray(ref)
 
@@ -147,7 +150,7 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
         log(event="resume", **{k: v for k, v in state.items() if k != "best_gap"})
     budget = cfg.minutes * 60.0
     t0 = time.monotonic() - state["elapsed_s"]
-    val_batch, val_ref = validation_set()
+    val_batch, val_ref = validation_set(n=cfg.val_instances, time_s=cfg.val_time_s)
     spec = spec_of(cfg.model)
     last_ckpt = time.monotonic()
 
