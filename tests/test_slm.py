@@ -84,14 +84,13 @@ def test_registry_checks_sha256(exported, tmp_path):
 
 @pytest.mark.parametrize("k", [7, 23, 61])
 def test_torch_and_onnxruntime_decode_the_same_tours(exported, trained, k):
-    models, entry = exported
+    models, _ = exported
     runtime = load_runtime(load_registry(models).default, models)
     policy, _ = load_policy(trained)
     batch = sample_batch(2, k, np.random.default_rng(k))
+    from uavwpt.solvers.slm.runtime import _greedy, _routes_of  # the decoder itself
+
     for i in range(2):
-        problem = RoutingProblem(batch.xy[i], batch.demand[i], batch.hover_m[i],
-                                 float(batch.cap_data[i]), float(batch.cap_len[i]))
-        from uavwpt.solvers.slm.runtime import _greedy, _routes_of  # the decoder itself
 
         one = Batch(batch.xy[i:i + 1], batch.demand[i:i + 1], batch.hover_m[i:i + 1],
                     batch.cap_data[i:i + 1], batch.cap_len[i:i + 1])
