@@ -619,6 +619,8 @@ components:
             enum:
             - heuristic
             - nn2opt
+            - slm
+            - agentic
           - type: 'null'
           title: Method
         time_limit_s:
@@ -634,6 +636,18 @@ components:
           minimum: 0.0
           title: Seed
           default: 0
+        agentic_config:
+          type: string
+          enum:
+          - A1
+          - A2
+          - A3
+          - A4
+          - A5
+          - A6
+          title: Agentic Config
+          description: quality mode's agent configuration (the paper's A1..A6)
+          default: A6
       additionalProperties: false
       type: object
       required:
@@ -675,6 +689,11 @@ components:
           additionalProperties: true
           type: object
           title: Signature
+          default: {}
+        model:
+          additionalProperties: true
+          type: object
+          title: Model
           default: {}
         training:
           additionalProperties: true
@@ -892,6 +911,14 @@ components:
           - type: string
           - type: 'null'
           title: Mode Reason
+        agentic:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Agentic
+          description: 'quality mode: configuration, back end, degraded, LLM calls
+            and tokens, tool calls'
       type: object
       required:
       - method

@@ -165,7 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
     pl.add_argument("layout", help="layout JSON file, or - for stdin")
-    pl.add_argument("--method", choices=["heuristic", "nn2opt", "slm"], default=None)
+    pl.add_argument("--method", choices=["heuristic", "nn2opt", "slm", "agentic"], default=None)
     pl.add_argument("--time-limit", type=float, default=None, help="routing time limit, s")
     pl.add_argument("-o", "--output", default=None, help="plan JSON file")
     pl.add_argument("--plot", default=None, help="draw the plan to this PNG")

@@ -36,6 +36,16 @@ class Settings(BaseSettings):
     fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
     retry_after_s: int = Field(2, ge=1, description="Retry-After on 202 and running jobs")
     models_dir: Path = DEFAULT_MODELS_DIR
+    quality_method: str = Field("agentic", description="planner of quality jobs that name none")
+    llm_backend: str = Field("offline", description="offline | openai: the agents' LLM")
+    llm_base_url: str | None = Field(None, description="OpenAI-compatible endpoint, e.g. "
+                                                       "http://127.0.0.1:8080/v1")
+    llm_model: str = "gpt-4o-mini"
+    llm_api_key: str = "none"
+    llm_output_method: str = Field("json_object", description="json_schema | tool_call | "
+                                                              "json_object | prompted")
+    llm_max_calls: int = Field(40, ge=0)
+    llm_timeout_s: float = Field(30.0, gt=0)
 
 
 @lru_cache

@@ -36,9 +36,14 @@ class ThrottledProgress:
 def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: str,
              report: Report | None = None) -> str:
     """Plan a validated body; returns the plan JSON."""
+    from .settings import get_settings
+
     req = parse_layout(body)
+    settings = get_settings()
     progress = ThrottledProgress(report) if report else None
-    plan = plan_layout(req, time_limit_s=time_limit_s, progress=progress)
+    method = req.method or settings.quality_method
+    plan = plan_layout(req, method=method, time_limit_s=time_limit_s, progress=progress,
+                       llm=llm_backend(settings) if method == "agentic" else None)
     plan.summary.solver.mode = mode
     plan.summary.solver.mode_reason = mode_reason
     if progress:  # the last word: what the plan reached
@@ -46,6 +51,18 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
                           "best_length_m": round(plan.summary.total_length_m, 3),
                           "iteration": plan.summary.solver.iterations})
     return plan.model_dump_json()
+
+
+def llm_backend(settings):  # type: ignore[no-untyped-def]
+    """The agents' back end from the settings (None: offline)."""
+    if settings.llm_backend != "openai" or not settings.llm_base_url:
+        return None
+    from ..solvers.agentic.backends import OpenAIBackend, OpenAISettings
+
+    return OpenAIBackend(OpenAISettings(
+        base_url=settings.llm_base_url, model=settings.llm_model, api_key=settings.llm_api_key,
+        output_method=settings.llm_output_method, max_calls=settings.llm_max_calls,
+        timeout_s=settings.llm_timeout_s))
 
 
 # --- RQ: the function a worker runs, and the callbacks that count outcomes in Redis

@@ -25,7 +25,12 @@ REL_TOL = 1e-9
 
 def energy_of_length_j(length_m: float, hover_energy_j: np.ndarray, params: Params) -> float:
     """Total energy of routes of this total length serving these hover points."""
-    return float(flight_energy_j(length_m, params)) + float(np.sum(hover_energy_j))
+    return route_energy_j(length_m, params.uav.flight_j_per_m, float(np.sum(hover_energy_j)))
+
+
+def route_energy_j(length_m: float, flight_j_per_m: float, hover_energy_j: float) -> float:
+    """A route's energy from its length and its hover points' energy (P^F len / v + sum e_k)."""
+    return float(length_m) * flight_j_per_m + hover_energy_j
 
 
 @dataclass

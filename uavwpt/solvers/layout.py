@@ -13,7 +13,7 @@ from .params import ChannelParams, Params, UavParams
 
 Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
-Method = Literal["heuristic", "nn2opt", "slm"]
+Method = Literal["heuristic", "nn2opt", "slm", "agentic"]
 Mode = Literal["fast", "quality", "auto"]
 COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite
 Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False)]
@@ -86,6 +86,8 @@ class LayoutRequest(BaseModel):
     method: Method | None = None
     time_limit_s: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
     seed: int = Field(0, ge=0, le=2**32 - 1)
+    agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
+        "A6", description="quality mode's agent configuration (the paper's A1..A6)")
 
     @model_validator(mode="after")
     def _consistent(self) -> LayoutRequest:

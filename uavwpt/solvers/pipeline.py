@@ -56,7 +56,8 @@ def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
-                progress: Progress | None = None, slm: object | None = None) -> Plan:
+                progress: Progress | None = None, slm: object | None = None,
+                llm: object | None = None) -> Plan:
     """Plan a validated layout. method: heuristic | nn2opt | slm (slm: the given runtime,
     or the registry's default model)."""
     method = method or req.method or DEFAULT_METHOD
@@ -84,9 +85,13 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     problem = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
     hover_total = alloc.hover_energy_j[nodes]
     model_info: dict = {}
-    result = _route(problem, method, time_limit_s, req.seed,
-                    _route_progress(progress, hover_total, req) if progress else None,
-                    slm, model_info)
+    if method == "agentic":
+        result = _route_agentic(problem, req, time_limit_s, hover_total, progress, llm,
+                                model_info)
+    else:
+        result = _route(problem, method, time_limit_s, req.seed,
+                        _route_progress(progress, hover_total, req) if progress else None,
+                        slm, model_info)
     timings["route"] = (time.perf_counter() - t) * 1e3
 
     unassigned = dict(hp.unassigned)
@@ -104,7 +109,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
     timings["total"] = (time.perf_counter() - t0) * 1e3
     solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
-                    model=model_info.get("model"))
+                    model=model_info.get("model"), agentic=model_info.get("agentic"))
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]
     return build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
@@ -136,6 +141,40 @@ def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
     if method == "heuristic":
         return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=progress)
     raise InvalidLayout.one("method", f"unknown method {method!r}")
+
+
+def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: float,
+                   hover_total: np.ndarray, progress: Progress | None, llm: object | None,
+                   info: dict) -> RoutingResult:
+    """Quality mode: the fast plan (heuristic, a tenth of the budget) is the loop's start,
+    so the result is never worse than fast mode's."""
+    from .agentic.loop import AgenticConfig, solve_agentic
+
+    t0 = time.perf_counter()
+    start = solve_heuristic(problem, time_limit_s=min(1.0, 0.1 * time_limit_s),
+                            seed=req.seed)
+    cfg = AgenticConfig(config=req.agentic_config, seed=req.seed,
+                        time_limit_s=max(0.05, time_limit_s - (time.perf_counter() - t0)))
+
+    def report(rnd: int, best_length: float, elapsed: float) -> None:
+        if progress:
+            energy = energy_of_length_j(best_length, hover_total, req.params)
+            progress("agentic", {"iteration": rnd, "elapsed_s": round(elapsed, 3),
+                                 "best_length_m": round(best_length, 3),
+                                 "best_energy_wh": round(energy / J_PER_WH, 6)})
+
+    routed = sorted(i for r in start.routes for i in r)
+    if not routed:
+        return start
+    res = solve_agentic(problem, req.uav.flight_j_per_m, cfg, llm, start.routes, report)  # type: ignore[arg-type]
+    routes = res.routes
+    if sorted(i for r in routes for i in r) != routed:  # never trade coverage for length
+        routes = start.routes
+    info["agentic"] = {"config": cfg.config, "backend": res.backend, "degraded": res.degraded,
+                       "rounds": res.rounds, "llm_calls": res.llm_calls,
+                       "llm_tokens": res.llm_tokens, "tool_calls": res.tool_calls,
+                       "start_length_m": round(res.start_length_m, 3)}
+    return RoutingResult(routes, start.unrouted, res.rounds, [])
 
 
 def default_slm() -> object:

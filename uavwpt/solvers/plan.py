@@ -62,6 +62,8 @@ class Solver(BaseModel):
     iterations: int | None = None
     mode: str | None = None
     mode_reason: str | None = None
+    agentic: dict | None = Field(None, description="quality mode: configuration, back end, "
+                                                   "degraded, LLM calls and tokens, tool calls")
 
 
 class Summary(BaseModel):

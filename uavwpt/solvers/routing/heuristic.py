@@ -189,3 +189,30 @@ def warm_up() -> None:
     xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
     problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
     solve_heuristic(problem, time_limit_s=5.0, max_iterations=4)
+
+
+def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, seed: int,
+            neighbours: int = 16) -> list[list[int]] | None:
+    """Ruin a string of n_remove nearby hover points, recreate greedily, then descend.
+    None when the recreate found no room (the caller keeps what it had)."""
+    n_nodes = problem.n_hovers + 1
+    routed = sorted(i for r in routes for i in r)
+    if len(routed) < 2:
+        return [list(r) for r in routes]
+    rows = len(routes) + (1 if problem.max_routes is None or len(routes) < problem.max_routes
+                          else 0)
+    R, size = _to_arrays(routes, rows, n_nodes)
+    mask = np.zeros(n_nodes, dtype=bool)
+    mask[routed] = True
+    nb = _restrict(problem.neighbours(neighbours), mask)
+    nb_full = _restrict(problem.neighbours(n_nodes), mask)
+    args = (problem.dist, problem.demand.astype(float), problem.hover_m.astype(float),
+            float(problem.cap_data), float(problem.cap_len))
+    K.seed_rng(seed)
+    if not K.ruin_recreate(R, size, rows, *args, nb_full, max(1, min(n_remove, len(routed))),
+                           0.01):
+        return None
+    order = np.asarray(routed, dtype=np.int64)
+    np.random.default_rng(seed).shuffle(order)
+    K.local_search(R, size, rows, *args, nb, order, True)
+    return _from_arrays(R, size)

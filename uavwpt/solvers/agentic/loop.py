@@ -1,0 +1,185 @@
+"""The anytime loop: Initializer -> (Actor -> Critic -> Reflector) per round, to a budget.
+It keeps the best plan the evaluator has verified and never returns worse than its start."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from mcp import Client
+from pydantic import BaseModel, Field
+
+from ..routing.problem import RoutingProblem
+from . import moves
+from .agents import Actor, Initializer, Reflector, score
+from .backends import Backend, OfflineBackend
+from .models import Candidate, Evaluation, Instance, Suggestion
+from .tools import build_server, evaluate_routes
+
+ConfigName = Literal["A1", "A2", "A3", "A4", "A5", "A6"]
+# which agents (and the local-search tool) each configuration of the paper uses
+CONFIGS: dict[str, dict[str, bool]] = {
+    "A1": {"initializer": False, "actor": True, "critic": False, "reflector": False,
+           "local_search": False},  # one agent refining its own proposal
+    "A2": {"initializer": True, "actor": True, "critic": False, "reflector": False,
+           "local_search": False},
+    "A3": {"initializer": True, "actor": True, "critic": True, "reflector": False,
+           "local_search": False},
+    "A4": {"initializer": True, "actor": False, "critic": True, "reflector": True,
+           "local_search": False},
+    "A5": {"initializer": True, "actor": True, "critic": True, "reflector": True,
+           "local_search": False},
+    "A6": {"initializer": True, "actor": True, "critic": True, "reflector": True,
+           "local_search": True},
+}
+
+
+class AgenticConfig(BaseModel):
+    config: ConfigName = "A6"
+    rounds: int = Field(200, ge=1)
+    time_limit_s: float = Field(10.0, gt=0)
+    candidates: int = Field(4, ge=1, le=16)
+    temperature: float = Field(0.7, ge=0, le=2)
+    tool_time_s: float = Field(0.5, gt=0, description="local search per tool call")
+    seed: int = 0
+
+
+@dataclass
+class LoopResult:
+    routes: list[list[int]]
+    length_m: float
+    start_length_m: float
+    rounds: int
+    history: list[dict] = field(default_factory=list)
+    tool_calls: dict[str, int] = field(default_factory=dict)
+    backend: str = "offline"
+    degraded: bool = False
+    llm_calls: int = 0
+    llm_tokens: int = 0
+    transcript: list[dict] = field(default_factory=list)
+
+
+Progress = Callable[[int, float, float], None]  # (round, best length m, elapsed s)
+
+
+class Critic:
+    """Scores candidates; constraints and (A6) local search through the MCP tools."""
+
+    def __init__(self, client: Client | None, instance: Instance, local_search: bool,
+                 tool_time_s: float) -> None:
+        self.client, self.instance = client, instance
+        self.local_search, self.tool_time_s = local_search, tool_time_s
+        self.calls: dict[str, int] = {}
+
+    async def _tool(self, name: str, args: dict) -> dict:
+        assert self.client is not None
+        self.calls[name] = self.calls.get(name, 0) + 1
+        r = await self.client.call_tool(name, args)
+        if r.is_error or r.structured_content is None:
+            raise RuntimeError(f"tool {name} failed: {r.content}")
+        return r.structured_content
+
+    async def evaluate(self, routes: list[list[int]]) -> Evaluation:
+        if self.client is None:  # configurations without a Critic check in code directly
+            return evaluate_routes(self.instance, routes)
+        data = await self._tool("evaluate_plan", {"instance": self.instance.model_dump(),
+                                                  "routes": routes})
+        return Evaluation.model_validate(data)
+
+    async def improve(self, routes: list[list[int]], seed: int) -> list[list[int]]:
+        if self.client is None or not self.local_search:
+            return routes
+        data = await self._tool("improve_routes", {
+            "instance": self.instance.model_dump(), "routes": routes,
+            "time_limit_s": self.tool_time_s, "seed": seed})
+        return data["routes"]
+
+
+async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,
+                   backend: Backend | None = None, start: list[list[int]] | None = None,
+                   progress: Progress | None = None) -> LoopResult:
+    backend = backend or OfflineBackend()
+    use = CONFIGS[cfg.config]
+    t0 = time.monotonic()
+    rng = np.random.default_rng(cfg.seed)
+    instance = Instance.of(problem, flight_j_per_m)
+    server = build_server()
+    async with Client(server) as client:
+        critic = Critic(client if use["critic"] else None, instance, use["local_search"],
+                        cfg.tool_time_s)
+        initializer, actor = Initializer(backend), Actor(backend, cfg.temperature,
+                                                         cfg.candidates)
+        reflector = Reflector(backend)
+        suggestions: list[Suggestion] = []
+        if use["initializer"]:
+            pool = [Candidate(routes=r, origin="initializer")
+                    for r in initializer(problem, suggestions)]
+        else:  # one agent alone: a single construction
+            from ..routing.construction import savings
+            from ..routing.heuristic import split_unroutable
+
+            pool = [Candidate(routes=savings(problem, split_unroutable(problem)[0]),
+                              origin="construction")]
+        if start:
+            pool.append(Candidate(routes=start, origin="start plan"))
+        best, best_ev = None, None
+        for cand in pool:
+            if time.monotonic() - t0 >= cfg.time_limit_s / 2:
+                break
+            routes = cand.routes if cand.origin == "start plan" else await critic.improve(
+                cand.routes, int(rng.integers(2**31)))
+            ev = await critic.evaluate(routes)
+            cand = Candidate(routes=routes, origin=cand.origin)
+            if ev.feasible and (best_ev is None or ev.total_length_m < best_ev.total_length_m):
+                best, best_ev = cand.routes, ev
+        if best is None:  # nothing feasible to start from: take the most covering
+            best = pool[-1].routes
+            best_ev = await critic.evaluate(best)
+        start_len = best_ev.total_length_m
+        history = [{"round": 0, "best_length_m": start_len, "elapsed_s": 0.0}]
+        rounds = 0
+        for rnd in range(1, cfg.rounds + 1):
+            if time.monotonic() - t0 >= cfg.time_limit_s:
+                break
+            rounds = rnd
+            cands: list[Candidate] = []
+            if use["actor"]:
+                cands += await asyncio.to_thread(actor, problem, best, rng, suggestions)
+            for s in suggestions:
+                routes = moves.apply(problem, best, s)
+                if routes is not None:
+                    cands.append(Candidate(routes=routes, origin=f"reflector {s.move}"))
+            if not cands:
+                cands = [Candidate(routes=best, origin="keep")]
+            improved = False
+            for c in cands:
+                if time.monotonic() - t0 >= cfg.time_limit_s:
+                    break
+                routes = await critic.improve(c.routes, int(rng.integers(2**31)))
+                ev = await critic.evaluate(routes)
+                s = score(ev, problem.n_hovers)
+                if s.feasible and ev.total_length_m < best_ev.total_length_m - 1e-6:
+                    best, best_ev, improved = routes, ev, True
+            if use["reflector"]:
+                reflection = await asyncio.to_thread(reflector, problem, best, best_ev)
+                suggestions = reflection.suggestions
+            history.append({"round": rnd, "best_length_m": best_ev.total_length_m,
+                            "elapsed_s": round(time.monotonic() - t0, 3),
+                            "improved": improved})
+            if progress:
+                progress(rnd, best_ev.total_length_m, time.monotonic() - t0)
+        calls = dict(critic.calls)
+    u = backend.usage
+    return LoopResult(best, best_ev.total_length_m, start_len, rounds, history, calls,
+                      backend.name, u.degraded, u.calls, u.prompt_tokens + u.completion_tokens,
+                      u.transcript)
+
+
+def solve_agentic(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,
+                  backend: Backend | None = None, start: list[list[int]] | None = None,
+                  progress: Progress | None = None) -> LoopResult:
+    return asyncio.run(run_loop(problem, flight_j_per_m, cfg, backend, start, progress))

@@ -1,0 +1,127 @@
+"""Typed inputs and outputs of the MCP tools and the agents."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, Field
+
+from ..routing.problem import RoutingProblem
+
+
+class HoverPointIn(BaseModel):
+    id: int = Field(ge=1, description="1..K; 0 is the depot")
+    x: float
+    y: float
+    data_mb: float = Field(ge=0)
+    energy_j: float = Field(ge=0, description="hover energy e_k (P1)")
+
+
+class Instance(BaseModel):
+    """P2 with the hover points fixed: what the routing tools work on."""
+
+    depot: tuple[float, float]
+    hover_points: list[HoverPointIn]
+    battery_wh: float = Field(gt=0)
+    storage_mb: float = Field(gt=0)
+    flight_j_per_m: float = Field(gt=0)
+    max_uavs: int | None = None
+
+    def problem(self) -> RoutingProblem:
+        pts = sorted(self.hover_points, key=lambda h: h.id)
+        if [h.id for h in pts] != list(range(1, len(pts) + 1)):
+            raise ValueError("hover point ids must be 1..K")
+        xy = np.array([self.depot, *[(h.x, h.y) for h in pts]], dtype=float)
+        return RoutingProblem(xy, np.r_[0.0, [h.data_mb for h in pts]],
+                              np.r_[0.0, [h.energy_j / self.flight_j_per_m for h in pts]],
+                              self.storage_mb, self.battery_wh * 3600 / self.flight_j_per_m,
+                              self.max_uavs)
+
+    @classmethod
+    def of(cls, problem: RoutingProblem, flight_j_per_m: float) -> Instance:
+        return cls(depot=(float(problem.xy[0, 0]), float(problem.xy[0, 1])),
+                   hover_points=[HoverPointIn(id=i, x=float(problem.xy[i, 0]),
+                                              y=float(problem.xy[i, 1]),
+                                              data_mb=float(problem.demand[i]),
+                                              energy_j=float(problem.hover_m[i] * flight_j_per_m))
+                                 for i in range(1, problem.n_hovers + 1)],
+                   battery_wh=float(problem.cap_len * flight_j_per_m / 3600),
+                   storage_mb=float(problem.cap_data), flight_j_per_m=flight_j_per_m,
+                   max_uavs=problem.max_routes)
+
+
+class RouteFigures(BaseModel):
+    length_m: float
+    energy_wh: float
+    data_mb: float
+    battery_used: float
+    storage_used: float
+
+
+class Evaluation(BaseModel):
+    feasible: bool
+    total_length_m: float
+    total_energy_wh: float
+    routes: list[RouteFigures]
+    uncovered: list[int]
+    duplicated: list[int]
+    violations: list[str]
+    crossings: int
+
+
+class RoutesOut(BaseModel):
+    routes: list[list[int]]
+    total_length_m: float
+    feasible: bool
+
+
+class ClusterOut(BaseModel):
+    hover_points: list[tuple[float, float]]
+    labels: list[int]
+
+
+class HoverTimes(BaseModel):
+    charge_s: float
+    collect_s: list[float]
+    energy_j: float
+
+
+# --- the agents' decisions
+
+
+Move = Literal["relocate", "swap", "reverse", "split", "merge", "local_search"]
+
+
+class Suggestion(BaseModel):
+    """One targeted move for the next round; code applies it and re-checks."""
+
+    move: Move
+    route: int | None = None
+    other_route: int | None = None
+    node: int | None = None
+    other_node: int | None = None
+    i: int | None = None
+    j: int | None = None
+    why: str = ""
+
+
+class Candidate(BaseModel):
+    routes: list[list[int]]
+    origin: str
+
+
+class Score(BaseModel):
+    coverage: float = Field(ge=0, le=1)
+    closure: float = Field(ge=0, le=1)
+    geometry: float = Field(ge=0, le=1, description="1 - crossings per route")
+    balance: float = Field(ge=0, le=1)
+    constraints: float = Field(ge=0, le=1)
+    total: float
+    length_m: float
+    feasible: bool
+
+
+class Reflection(BaseModel):
+    diagnosis: list[str]
+    suggestions: list[Suggestion]
