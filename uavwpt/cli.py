@@ -149,6 +149,17 @@ def cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_mcp(args: argparse.Namespace) -> int:
+    from .solvers.agentic.tools import build_server
+
+    server = build_server()
+    if args.http:
+        server.run("streamable-http", host=args.host, port=args.port)
+    else:
+        server.run("stdio")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="uavwpt", description=__doc__)
     sub = p.add_subparsers(dest="command", required=True)
@@ -215,6 +226,12 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--version", default="1")
     ex.add_argument("--not-default", action="store_true")
     ex.set_defaults(func=cmd_export)
+
+    m = sub.add_parser("mcp", help="serve the planning tools over MCP (stdio by default)")
+    m.add_argument("--http", action="store_true", help="streamable HTTP instead of stdio")
+    m.add_argument("--host", default="127.0.0.1")
+    m.add_argument("--port", type=int, default=8001)
+    m.set_defaults(func=cmd_mcp)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "slm"])
