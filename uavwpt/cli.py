@@ -234,7 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=cmd_mcp)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
-    b.add_argument("suite", choices=["routing", "core", "service", "slm"])
+    b.add_argument("suite", choices=["routing", "core", "service", "slm", "agentic"])
     b.add_argument("--sizes", default="20,50,100,200")
     b.add_argument("--instances", type=int, default=2)
     b.add_argument("--time-limit", type=float, default=1.0)
@@ -243,6 +243,8 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--requests", type=int, default=48, help="service: requests per level")
     b.add_argument("--job-time", type=float, default=2.0, help="service: quality job limit, s")
     b.add_argument("--threads", type=int, default=2, help="service: fast planning threads")
+    b.add_argument("--agent-time", type=float, default=5.0,
+                   help="agentic: seconds per configuration run")
     b.add_argument("--fast-time", type=float, default=0.15,
                    help="slm: fast mode's whole routing time (decode + polish), s")
     b.add_argument("-o", "--output", default=None, help="write the markdown here")

@@ -14,6 +14,10 @@ def run_bench(args: argparse.Namespace) -> int:
         from .core import main
 
         return main(args)
+    if args.suite == "agentic":
+        from .agentic import main
+
+        return main(args)
     if args.suite == "slm":
         from .slm import main
 

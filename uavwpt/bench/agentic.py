@@ -1,0 +1,109 @@
+"""`uavwpt bench agentic`: the paper's configurations A1..A6 (Experiment 4 set-up: 550 m
+square, 150 IoTDs, 30/40/50 hover points), and quality mode at K=100 against PyVRP at the
+same and at long time limits and against the fast-mode plan (Experiment 5 style)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+
+import numpy as np
+
+from ..solvers.agentic.loop import CONFIGS, AgenticConfig, solve_agentic
+from ..solvers.generate import generate_layout
+from ..solvers.hover_points import allocate_for, choose_hover_points
+from ..solvers.layout import HoverPointSpec, LayoutArrays
+from ..solvers.pipeline import routing_problem
+from ..solvers.routing.heuristic import solve_heuristic
+from .routing import Instance, machine, make_instance, pyvrp_routes, score
+
+FJ = 7.5
+
+
+def exp4_instance(k: int, seed: int) -> Instance:
+    req = generate_layout(150, k, seed=seed, side_m=550.0).model_copy(
+        update={"hover_points": HoverPointSpec(count=k)})
+    layout = LayoutArrays(req)
+    hp = choose_hover_points(req, layout)
+    alloc = allocate_for(layout, hp.xy, hp.labels, req.params)
+    nodes = np.arange(hp.xy.shape[0])
+    multi = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
+    return Instance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, multi)
+
+
+def run(inst: Instance, label: str, fn) -> dict:
+    t = time.perf_counter()
+    routes = fn()
+    dt = time.perf_counter() - t
+    return {"k": inst.k, "seed": inst.seed, "solver": label, "time_s": dt,
+            **score(inst, inst.multi, routes, label)}
+
+
+def table(rows: list[dict], title: str) -> list[str]:
+    best = {}
+    for r in rows:
+        if r["feasible"]:
+            key = (r["k"], r["seed"])
+            best[key] = min(best.get(key, np.inf), r["length_m"])
+    lines = [f"### {title}", "", "| K | solver | length m | energy Wh | gap mean | gap max | "
+             "feasible | time s (median) |", "|---|---|---|---|---|---|---|---|"]
+    for k in sorted({r["k"] for r in rows}):
+        sel = [r for r in rows if r["k"] == k]
+        for label in dict.fromkeys(r["solver"] for r in sel):
+            g = [r for r in sel if r["solver"] == label]
+            gaps = [r["length_m"] / best[(r["k"], r["seed"])] - 1 for r in g if r["feasible"]]
+            lines.append(f"| {k} | {label} | {np.mean([r['length_m'] for r in g]):.1f} | "
+                         f"{np.mean([r['energy_wh'] for r in g]):.3f} | "
+                         f"{100 * np.mean(gaps):.3f}% | {100 * max(gaps):.3f}% | "
+                         f"{sum(r['feasible'] for r in g)}/{len(g)} | "
+                         f"{statistics.median(r['time_s'] for r in g):.2f} |")
+    return [*lines, ""]
+
+
+def main(args: argparse.Namespace) -> int:
+    ablation, quality = [], []
+    for k in (30, 40, 50):
+        for seed in range(1, args.instances + 1):
+            inst = exp4_instance(k, seed)
+            p = inst.multi
+            start = solve_heuristic(p, time_limit_s=0.2, seed=0).routes
+            ablation.append(run(inst, "start: heuristic 0.2 s", lambda s=start: s))
+            for cfg in sorted(CONFIGS):
+                ablation.append(run(inst, cfg, lambda c=cfg, p=p, s=start: solve_agentic(
+                    p, FJ, AgenticConfig(config=c, time_limit_s=args.agent_time,
+                                         seed=0), start=s).routes))
+            for r in ablation[-7:]:
+                print(f"exp4 K={k} seed={seed} {r['solver']:24s} {r['length_m']:9.1f} "
+                      f"{r['time_s']:6.2f} s feasible={r['feasible']}", flush=True)
+    for seed in range(1, args.instances + 1):
+        inst = make_instance(100, seed)
+        p = inst.multi
+        fast = solve_heuristic(p, time_limit_s=0.3, seed=0).routes
+        quality.append(run(inst, "fast mode plan (heuristic 0.3 s)", lambda f=fast: f))
+        for t in (10.0, 30.0):
+            quality.append(run(inst, f"quality A6, {t:g} s", lambda t=t, p=p, f=fast:
+                               solve_agentic(p, FJ, AgenticConfig(time_limit_s=t - 0.3),
+                                             start=f).routes))
+        for t in (10.0, args.reference_time):
+            quality.append(run(inst, f"pyvrp {t:g} s", lambda t=t, p=p: pyvrp_routes(p, t, 0)))
+        for r in quality[-5:]:
+            print(f"K=100 seed={seed} {r['solver']:34s} {r['length_m']:9.1f} "
+                  f"{r['time_s']:6.2f} s feasible={r['feasible']}", flush=True)
+    lines = [f"Machine: {machine()}. Back end: offline (no LLM).",
+             f"Command: `uavwpt bench agentic --instances {args.instances} --agent-time "
+             f"{args.agent_time:g} --reference-time {args.reference_time:g}`.",
+             "Gap: length over the best feasible length of the instance across the rows of "
+             "its table.", ""]
+    lines += table(ablation, f"Configurations A1..A6 (550 m square, 150 IoTDs, "
+                             f"{args.agent_time:g} s each, from the same 0.2 s start)")
+    lines += table(quality, "Quality mode at K=100 (500 IoTDs), multi-UAV, battery and storage")
+    text = "\n".join(lines)
+    print(text)
+    if args.output:
+        with open(args.output, "w") as f:
+            f.write(text)
+        with open(args.output.rsplit(".", 1)[0] + ".json", "w") as f:
+            json.dump(ablation + quality, f, indent=1, default=float)
+    return 0
