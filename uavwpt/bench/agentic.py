@@ -5,32 +5,22 @@ same and at long time limits and against the fast-mode plan (Experiment 5 style)
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import time
 
 import numpy as np
 
 from ..solvers.agentic.loop import CONFIGS, AgenticConfig, solve_agentic
-from ..solvers.generate import generate_layout
-from ..solvers.hover_points import allocate_for, choose_hover_points
-from ..solvers.layout import HoverPointSpec, LayoutArrays
-from ..solvers.pipeline import routing_problem
 from ..solvers.routing.heuristic import solve_heuristic
+from . import publish
 from .routing import Instance, machine, make_instance, pyvrp_routes, score
 
 FJ = 7.5
 
 
 def exp4_instance(k: int, seed: int) -> Instance:
-    req = generate_layout(150, k, seed=seed, side_m=550.0).model_copy(
-        update={"hover_points": HoverPointSpec(count=k)})
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
-    alloc = allocate_for(layout, hp.xy, hp.labels, req.params)
-    nodes = np.arange(hp.xy.shape[0])
-    multi = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
-    return Instance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, multi)
+    """The paper's Experiment 4: 150 IoTDs in a 550 m square."""
+    return make_instance(k, seed, n_iotds=150, side_m=550.0)
 
 
 def run(inst: Instance, label: str, fn) -> dict:
@@ -100,10 +90,5 @@ def main(args: argparse.Namespace) -> int:
                              f"{args.agent_time:g} s each, from the same 0.2 s start)")
     lines += table(quality, "Quality mode at K=100 (500 IoTDs), multi-UAV, battery and storage")
     text = "\n".join(lines)
-    print(text)
-    if args.output:
-        with open(args.output, "w") as f:
-            f.write(text)
-        with open(args.output.rsplit(".", 1)[0] + ".json", "w") as f:
-            json.dump(ablation + quality, f, indent=1, default=float)
+    publish(text, args.output, ablation + quality)
     return 0

@@ -12,6 +12,7 @@ from ..solvers.generate import generate_layout
 from ..solvers.hover_points import allocate_for, choose_hover_points
 from ..solvers.layout import HoverPointSpec, LayoutArrays
 from ..solvers.pipeline import plan_layout
+from . import publish
 from .routing import machine
 
 
@@ -48,8 +49,5 @@ def main(args: argparse.Namespace) -> int:
              "| stage | instance (seed) | median ms |", "|---|---|---|"]
     lines += [f"| {name} | {seed} | {ms:.1f} |" for name, seed, ms in rows]
     text = "\n".join(lines) + "\n"
-    print(text)
-    if args.output:
-        with open(args.output, "w") as f:
-            f.write(text)
+    publish(text, args.output)
     return 0

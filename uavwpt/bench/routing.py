@@ -26,6 +26,7 @@ from ..solvers.pipeline import build_plan, routing_problem
 from ..solvers.plan import Solver
 from ..solvers.routing.heuristic import solve_heuristic, solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
+from . import publish
 from .recount import recount
 
 SCALE = 1000  # PyVRP works in integers: millimetres and milli-metre-equivalents
@@ -44,8 +45,10 @@ class Instance:
     single: RoutingProblem
 
 
-def make_instance(k: int, seed: int) -> Instance:
-    req = generate_layout(5 * k, k, seed=seed).model_copy(
+def make_instance(k: int, seed: int, n_iotds: int | None = None,
+                  side_m: float = 1000.0) -> Instance:
+    """The paper's layout (5K IoTDs around K centres unless n_iotds), LS-FCM with K."""
+    req = generate_layout(n_iotds or 5 * k, k, seed=seed, side_m=side_m).model_copy(
         update={"hover_points": HoverPointSpec(count=k)})
     layout = LayoutArrays(req)
     hp = choose_hover_points(req, layout)
@@ -196,10 +199,5 @@ def main(args: argparse.Namespace) -> int:
                           f"{r['length_m']:9.1f} m gap {100 * r['gap_length']:5.2f}% "
                           f"{r['time_s']:.3f} s feasible={r['feasible']}", flush=True)
     text = to_markdown(rows, args)
-    print(text)
-    if args.output:
-        with open(args.output, "w") as f:
-            f.write(text)
-        with open(args.output.rsplit(".", 1)[0] + ".json", "w") as f:
-            json.dump(rows, f, indent=1, default=float)
+    publish(text, args.output, rows)
     return 0

@@ -22,6 +22,7 @@ from collections.abc import Iterator
 import httpx
 
 from ..solvers.generate import generate_layout
+from . import publish
 from .routing import machine
 
 
@@ -171,8 +172,5 @@ def main(args: argparse.Namespace) -> int:
     lines += [f"| {d['workers']} | {d['jobs']} | {d['succeeded']} | {d['wall_s']:.1f} | "
               f"{d['jobs_per_min']:.1f} |" for d in drains]
     text = "\n".join(lines) + "\n"
-    print(text)
-    if args.output:
-        with open(args.output, "w") as f:
-            f.write(text)
+    publish(text, args.output)
     return 0

@@ -6,7 +6,6 @@ points). Rows: SLM greedy from one start without images (the plain decoder), SLM
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import time
 
@@ -15,6 +14,7 @@ import numpy as np
 from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
 from ..solvers.routing.heuristic import solve_heuristic, solve_nn2opt
 from ..solvers.slm.solve import solve_slm
+from . import publish
 from .routing import elkai_route, machine, make_instance, pyvrp_routes, score
 
 
@@ -84,10 +84,5 @@ def main(args: argparse.Namespace) -> int:
                 f"{sum(r['feasible'] for r in g)}/{len(g)} | "
                 f"{statistics.median(r['time_ms'] for r in g):.1f} |")
     text = "\n".join(lines) + "\n"
-    print(text)
-    if args.output:
-        with open(args.output, "w") as f:
-            f.write(text)
-        with open(args.output.rsplit(".", 1)[0] + ".json", "w") as f:
-            json.dump(rows, f, indent=1, default=float)
+    publish(text, args.output, rows)
     return 0
