@@ -181,7 +181,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                 req, method=method, time_limit_s=limit, slm=state.slm))
             plan.summary.solver.mode = "fast"
             plan.summary.solver.mode_reason = choice.reason
-            state.metrics.observe_stages(plan.summary.timings_ms)
+            state.metrics.observe_stages(plan.summary.timings_ms, plan.summary.solver.model)
             body = plan.model_dump(mode="json")
             state.metrics.observe_plan(body, "fast")
             return JSONResponse(body, headers={"x-uavwpt-mode": "fast"})

@@ -23,6 +23,9 @@ class Metrics:
         self.stage_seconds = Histogram(
             "uavwpt_plan_stage_duration_seconds", "Planning stage duration (fast plans)",
             ["stage"], buckets=LATENCY_BUCKETS, registry=self.registry)
+        self.inference_seconds = Histogram(
+            "uavwpt_model_inference_duration_seconds", "SLM decoding time (ONNX), fast plans",
+            ["model"], buckets=LATENCY_BUCKETS, registry=self.registry)
         self.plan_energy_wh = Histogram(
             "uavwpt_plan_energy_wh", "Total energy of returned plans, Wh", ["mode"],
             buckets=(1, 2, 5, 10, 20, 50, 100, 200, 500, 1000), registry=self.registry)
@@ -35,10 +38,12 @@ class Metrics:
         self.plan_energy_wh.labels(mode).observe(s["total_energy_wh"])
         self.plan_uavs.labels(mode).observe(s["uav_count"])
 
-    def observe_stages(self, timings_ms: dict[str, float]) -> None:
+    def observe_stages(self, timings_ms: dict[str, float], model: str | None = None) -> None:
         for stage in STAGES:
             if stage in timings_ms:
                 self.stage_seconds.labels(stage).observe(timings_ms[stage] / 1e3)
+        if model and "inference" in timings_ms:
+            self.inference_seconds.labels(model).observe(timings_ms["inference"] / 1e3)
 
     def watch_jobs(self, depth: Callable[[], dict[str, int]],
                    outcomes: Callable[[], dict[str, int]], backend: str) -> None:
