@@ -177,3 +177,23 @@ def test_redis_down_fast_works_quality_is_503(tmp_path):
         ready = httpx.get(f"{url}/readyz")
         assert ready.status_code == 503 and "unreachable" in ready.json()["checks"]["queue"]
         assert 'uavwpt_queue_up{backend="redis"} 0.0' in httpx.get(f"{url}/metrics").text
+
+
+def test_a_bad_model_registry_is_reported_and_fast_mode_still_plans(tmp_path):
+    models = tmp_path / "models"
+    models.mkdir()
+    (models / "manifest.json").write_text(json.dumps({"models": [{
+        "name": "slm-broken", "version": "9", "default": True,
+        "files": ["slm-broken-v9-encoder.onnx", "slm-broken-v9-step.onnx"],
+        "sha256": {"slm-broken-v9-encoder.onnx": "0" * 64,
+                   "slm-broken-v9-step.onnx": "0" * 64}}]}))
+    (models / "slm-broken-v9-encoder.onnx").write_bytes(b"not a model")
+    with api(tmp_path, ready_status=503, models_dir=str(models)) as url:
+        ready = httpx.get(f"{url}/readyz").json()
+        assert "sha256" in ready["checks"]["registry"]
+        assert httpx.get(f"{url}/models").status_code == 503
+        r = httpx.post(f"{url}/plan", json=layout(mode="fast", time_limit_s=0.1), timeout=60)
+        assert r.status_code == 200
+        assert r.json()["summary"]["solver"]["method"] == "heuristic"
+        r = httpx.post(f"{url}/plan", json=layout(mode="fast", method="slm"), timeout=60)
+        assert r.status_code == 422 and "no SLM model is loaded" in r.text
