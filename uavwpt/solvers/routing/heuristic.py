@@ -85,32 +85,37 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted)
-    start_routes = savings(problem, nodes)
+    starts = [savings(problem, nodes)]
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
-        start_routes = [list(r) for r in initial]
-    routes = _enforce_route_cap(problem, start_routes, unrouted)
-    routed = sorted(i for r in routes for i in r)
-    if not routed:
-        return RoutingResult([], unrouted)
+        starts.append([list(r) for r in initial])
     n_nodes = problem.n_hovers + 1
-    spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
-    R, size = _to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
-    # hover points left out stay out of the search: give them a huge demand is not needed,
-    # they are simply absent from every route and from the neighbour lists.
-    mask = np.zeros(n_nodes, dtype=bool)
-    mask[routed] = True
-    nb = problem.neighbours(neighbours)
-    nb_full = problem.neighbours(n_nodes)
-    nb = _restrict(nb, mask)
-    nb_full = _restrict(nb_full, mask)
     args = (problem.dist, problem.demand.astype(float), problem.hover_m.astype(float),
             float(problem.cap_data), float(problem.cap_len))
     K.seed_rng(seed)
-    order = np.asarray(routed, dtype=np.int64)
-    K.local_search(R, size, R.shape[0], *args, nb, order, True)
+    chosen = None
+    for cand in starts:  # descend every start; the ILS goes on from the best one
+        left_out = list(unrouted)
+        routes = _enforce_route_cap(problem, cand, left_out)
+        routed = sorted(i for r in routes for i in r)
+        if not routed:
+            continue
+        spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
+        R, size = _to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
+        mask = np.zeros(n_nodes, dtype=bool)  # hover points left out stay out of the search
+        mask[routed] = True
+        nb = _restrict(problem.neighbours(neighbours), mask)
+        nb_full = _restrict(problem.neighbours(n_nodes), mask)
+        K.local_search(R, size, R.shape[0], *args, nb, np.asarray(routed, dtype=np.int64),
+                       True)
+        length = K.total_length(R, size, R.shape[0], problem.dist)
+        key = (len(left_out), length)
+        if chosen is None or key < chosen[0]:
+            chosen = (key, R, size, routed, left_out, nb, nb_full)
+    if chosen is None:
+        return RoutingResult([], unrouted)
+    (_, best), R, size, routed, unrouted, nb, nb_full = chosen
     best_R, best_size = R.copy(), size.copy()
-    best = K.total_length(R, size, R.shape[0], problem.dist)
     history = [(time.perf_counter() - start, best)]
     n = len(routed)
     remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
