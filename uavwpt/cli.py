@@ -135,7 +135,8 @@ def cmd_train(args: argparse.Namespace) -> int:
                       geometry=not args.no_geometry)
     cfg = TrainConfig(out=args.out, minutes=args.minutes,
                       sizes=tuple(int(s) for s in args.sizes.split(",")),
-                      warm_instances=args.warm_start, seed=args.seed, threads=args.threads,
+                      warm_instances=args.warm_start, warm_epochs=args.warm_epochs,
+                      warm_share=args.warm_share, seed=args.seed, threads=args.threads,
                       starts=args.starts, model=model)
     train(cfg, resume=args.resume)
     return 0
@@ -208,6 +209,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--warm-start", type=int, default=1500,
                    help="instances solved by the heuristic for imitation (0: none)")
     t.add_argument("--starts", type=int, default=20, help="POMO starts per instance")
+    t.add_argument("--warm-epochs", type=int, default=6)
+    t.add_argument("--warm-share", type=float, default=0.2,
+                   help="at most this share of the time for imitation")
     t.add_argument("--backbone", choices=["small", "minilm"], default="small")
     t.add_argument("--d-model", type=int, default=128)
     t.add_argument("--layers", type=int, default=3)
