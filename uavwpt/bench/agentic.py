@@ -58,8 +58,9 @@ def main(args: argparse.Namespace) -> int:
         for seed in range(1, args.instances + 1):
             inst = exp4_instance(k, seed)
             p = inst.multi
+            ablation.append(run(inst, "start: heuristic 0.2 s", lambda p=p: solve_heuristic(
+                p, time_limit_s=0.2, seed=0).routes))
             start = solve_heuristic(p, time_limit_s=0.2, seed=0).routes
-            ablation.append(run(inst, "start: heuristic 0.2 s", lambda s=start: s))
             for cfg in sorted(CONFIGS):
                 ablation.append(run(inst, cfg, lambda c=cfg, p=p, s=start: solve_agentic(
                     p, FJ, AgenticConfig(config=c, time_limit_s=args.agent_time,
@@ -70,8 +71,9 @@ def main(args: argparse.Namespace) -> int:
     for seed in range(1, args.instances + 1):
         inst = make_instance(100, seed)
         p = inst.multi
+        quality.append(run(inst, "fast mode plan (heuristic 0.3 s)", lambda p=p: solve_heuristic(
+            p, time_limit_s=0.3, seed=0).routes))
         fast = solve_heuristic(p, time_limit_s=0.3, seed=0).routes
-        quality.append(run(inst, "fast mode plan (heuristic 0.3 s)", lambda f=fast: f))
         for t in (10.0, 30.0):
             quality.append(run(inst, f"quality A6, {t:g} s", lambda t=t, p=p, f=fast:
                                solve_agentic(p, FJ, AgenticConfig(time_limit_s=t - 0.3),
