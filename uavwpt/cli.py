@@ -145,8 +145,9 @@ def cmd_train(args: argparse.Namespace) -> int:
 def cmd_export(args: argparse.Namespace) -> int:
     from .solvers.slm.export import export
 
+    quality = json.loads(Path(args.quality).read_text()) if args.quality else None
     export(Path(args.checkpoint), Path(args.models_dir), args.name, args.version,
-           make_default=not args.not_default)
+           make_default=not args.not_default, quality=quality)
     return 0
 
 
@@ -229,6 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--name", default="slm-small")
     ex.add_argument("--version", default="1")
     ex.add_argument("--not-default", action="store_true")
+    ex.add_argument("--quality", default=None, help="JSON file of measured quality figures")
     ex.set_defaults(func=cmd_export)
 
     m = sub.add_parser("mcp", help="serve the planning tools over MCP (stdio by default)")
