@@ -1,0 +1,23 @@
+"""Write docs/benchmarks.md from the bench-*.md files the `uavwpt bench` commands wrote."""
+
+from pathlib import Path
+
+DOCS = Path(__file__).parent
+SECTIONS = [
+    ("Core stages (`uavwpt bench core`)", "bench-core.md"),
+    ("Routing, P2 (`uavwpt bench routing`)", "bench-routing.md"),
+    ("Fast mode, the SLM (`uavwpt bench slm`)", "bench-slm.md"),
+    ("Quality mode, the agents (`uavwpt bench agentic`)", "bench-agentic.md"),
+    ("The service under load (`uavwpt bench service`)", "bench-service.md"),
+]
+
+parts = ["# Benchmarks", "",
+         "Every table below was written by the command named in it, on the machine named in "
+         "it; `python docs/assemble.py` gathers them here. Targets are in the issues and the "
+         "README; they are checked against these numbers, not in tests.", ""]
+for title, name in SECTIONS:
+    path = DOCS / name
+    if path.exists():
+        body = path.read_text().replace("\n### ", "\n#### ")
+        parts += [f"## {title}", "", body.strip(), ""]
+(DOCS / "benchmarks.md").write_text("\n".join(parts))
