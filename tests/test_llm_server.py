@@ -24,21 +24,19 @@ from uavwpt.solvers.agentic.tools import evaluate_routes  # noqa: E402
 from uavwpt.solvers.routing.problem import RoutingProblem  # noqa: E402
 
 
-def gguf_path() -> Path:
-    root = Path(gguf_pkg.__file__).parent
-    files = sorted(root.rglob("*.gguf"))
-    if not files:
-        pytest.skip(f"no .gguf file under {root}")
-    return files[0]
+def gguf_path(tmp: Path) -> Path:
+    """The package ships the model in chunks; assemble() joins and checks them."""
+    return gguf_pkg.assemble(tmp / gguf_pkg.MODEL_NAME)
 
 
 @pytest.fixture(scope="module")
 def llm_url(tmp_path_factory):
     port = free_port()
-    proc = Proc([sys.executable, "-m", "llama_cpp.server", "--model", str(gguf_path()),
+    tmp = tmp_path_factory.mktemp("llm")
+    proc = Proc([sys.executable, "-m", "llama_cpp.server", "--model", str(gguf_path(tmp)),
                  "--chat_format", "gemma", "--n_threads", "1", "--n_ctx", "4096",
                  "--host", "127.0.0.1", "--port", str(port)], env_with(),
-                tmp_path_factory.mktemp("llm") / "llama.log")
+                tmp / "llama.log")
     url = f"http://127.0.0.1:{port}/v1"
     deadline = time.monotonic() + 180
     try:
@@ -67,7 +65,7 @@ def problem() -> RoutingProblem:
 def test_real_llm_ends_in_a_valid_plan(llm_url, method):
     backend = OpenAIBackend(OpenAISettings(base_url=llm_url, model="gemma3-270m",
                                            output_method=method, timeout_s=60,
-                                           max_tokens_per_call=256, max_calls=6))
+                                           max_tokens_per_call=160, max_calls=3))
     p = problem()
     res = solve_agentic(p, 7.5, AgenticConfig(config="A5", rounds=2, time_limit_s=120),
                         backend)

@@ -73,7 +73,7 @@ class MiniLmEncoder(nn.Module):
         self.width = bert.config.hidden_size
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.layers(x).last_hidden_state
+        return self.layers(x)[0]
 
 
 class SlmPolicy(nn.Module):
