@@ -12,6 +12,7 @@ import numpy as np
 
 from ..solvers.agentic.loop import CONFIGS, AgenticConfig, solve_agentic
 from ..solvers.routing.heuristic import solve_heuristic
+from ..solvers.slm.solve import solve_slm
 from . import publish
 from .routing import Instance, machine, make_instance, pyvrp_routes, score
 
@@ -21,6 +22,13 @@ FJ = 7.5
 def exp4_instance(k: int, seed: int) -> Instance:
     """The paper's Experiment 4: 150 IoTDs in a 550 m square."""
     return make_instance(k, seed, n_iotds=150, side_m=550.0)
+
+
+def _slm_runtime():  # type: ignore[no-untyped-def]
+    from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
+
+    registry = load_registry(DEFAULT_MODELS_DIR)
+    return load_runtime(registry.default, DEFAULT_MODELS_DIR) if registry.default else None
 
 
 def run(inst: Instance, label: str, fn) -> dict:
@@ -68,21 +76,29 @@ def main(args: argparse.Namespace) -> int:
             for r in ablation[-7:]:
                 print(f"exp4 K={k} seed={seed} {r['solver']:24s} {r['length_m']:9.1f} "
                       f"{r['time_s']:6.2f} s feasible={r['feasible']}", flush=True)
-    for seed in range(1, args.instances + 1):
-        inst = make_instance(100, seed)
-        p = inst.multi
-        quality.append(run(inst, "fast mode plan (heuristic 0.3 s)", lambda p=p: solve_heuristic(
-            p, time_limit_s=0.3, seed=0).routes))
-        fast = solve_heuristic(p, time_limit_s=0.3, seed=0).routes
-        for t in (10.0, 30.0):
-            quality.append(run(inst, f"quality A6, {t:g} s", lambda t=t, p=p, f=fast:
-                               solve_agentic(p, FJ, AgenticConfig(time_limit_s=t - 0.3),
-                                             start=f).routes))
-        for t in (10.0, args.reference_time):
-            quality.append(run(inst, f"pyvrp {t:g} s", lambda t=t, p=p: pyvrp_routes(p, t, 0)))
-        for r in quality[-5:]:
-            print(f"K=100 seed={seed} {r['solver']:34s} {r['length_m']:9.1f} "
-                  f"{r['time_s']:6.2f} s feasible={r['feasible']}", flush=True)
+    runtime = _slm_runtime()
+    for k in (20, 100):
+        for seed in range(1, args.instances + 1):
+            inst = make_instance(k, seed)
+            p = inst.multi
+            quality.append(run(inst, "fast mode, heuristic 0.3 s", lambda p=p: solve_heuristic(
+                p, time_limit_s=0.3, seed=0).routes))
+            if runtime is not None:
+                quality.append(run(inst, "fast mode, SLM + polish 0.3 s",
+                                   lambda p=p: solve_slm(p, runtime, 0.3)[0].routes))
+            start = solve_heuristic(p, time_limit_s=0.3, seed=0).routes
+            for cfg, t in (("A5", 10.0), ("A6", 10.0), ("A6", 30.0)):
+                tool = "+ local search tool" if cfg == "A6" else "no local search tool"
+                label = f"quality {cfg} ({tool}), {t:g} s"
+                quality.append(run(inst, label, lambda t=t, c=cfg, p=p, s=start:
+                                   solve_agentic(p, FJ, AgenticConfig(
+                                       config=c, time_limit_s=t - 0.3), start=s).routes))
+            for t in (10.0, args.reference_time):
+                quality.append(run(inst, f"pyvrp {t:g} s", lambda t=t, p=p: pyvrp_routes(
+                    p, t, 0)))
+            for r in quality[-7:]:
+                print(f"K={k} seed={seed} {r['solver']:48s} {r['length_m']:9.1f} "
+                      f"{r['time_s']:6.2f} s feasible={r['feasible']}", flush=True)
     lines = [f"Machine: {machine()}. Back end: offline (no LLM).",
              f"Command: `uavwpt bench agentic --instances {args.instances} --agent-time "
              f"{args.agent_time:g} --reference-time {args.reference_time:g}`.",
@@ -90,7 +106,8 @@ def main(args: argparse.Namespace) -> int:
              "its table.", ""]
     lines += table(ablation, f"Configurations A1..A6 (550 m square, 150 IoTDs, "
                              f"{args.agent_time:g} s each, from the same 0.2 s start)")
-    lines += table(quality, "Quality mode at K=100 (500 IoTDs), multi-UAV, battery and storage")
+    lines += table(quality, "Quality mode against fast mode and PyVRP (5K IoTDs, multi-UAV, "
+                            "battery and storage)")
     text = "\n".join(lines)
     publish(text, args.output, ablation + quality)
     return 0
