@@ -103,8 +103,11 @@ def export(checkpoint: Path, models_dir: Path, name: str, version: str,
         "training": {"sizes": cfg["sizes"], "steps": ck["state"]["step"],
                      "minutes": round(ck["state"]["elapsed_s"] / 60, 1),
                      "warm_instances": cfg["warm_instances"], "starts": cfg["starts"],
-                     "lr": cfg["lr"], "machine": _machine(),
-                     "validation_gap_vs_heuristic_k50": ck["state"].get("best_gap")},
+                     "lr": cfg["lr"], "machine": _machine(), "checkpoint": checkpoint.name,
+                     "validation": "greedy, all starts, 24 instances K=50, gap to the "
+                                   "heuristic at 0.5 s",
+                     "validation_gap_of_this_checkpoint": _last_val(checkpoint),
+                     "best_validation_gap_of_the_run": ck["state"].get("best_gap")},
         "quality": quality or {},
     }
     manifest_path = models_dir / "manifest.json"
@@ -118,6 +121,15 @@ def export(checkpoint: Path, models_dir: Path, name: str, version: str,
     manifest["models"] = models
     manifest_path.write_text(json.dumps(manifest, indent=1) + "\n")
     return entry
+
+
+def _last_val(checkpoint: Path) -> float | None:
+    """The last validation gap logged beside the checkpoint (its own, for checkpoint.pt)."""
+    log = checkpoint.parent / "log.jsonl"
+    if not log.exists() or checkpoint.name != "checkpoint.pt":
+        return None
+    vals = [json.loads(line) for line in log.read_text().splitlines() if '"val_gap"' in line]
+    return vals[-1]["val_gap"] if vals else None
 
 
 def _machine() -> str:
