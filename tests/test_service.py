@@ -150,12 +150,9 @@ def test_health_models_and_metrics(service):
     ready = httpx.get(f"{url}/readyz").json()
     assert ready["status"] == "ready" and ready["checks"]["queue_backend"] == backend
     models = httpx.get(f"{url}/models").json()
-    default = [m for m in models["models"] if m["default"]]
-    if default:
-        assert models["fast_planner"] == f"slm {default[0]['name']} v{default[0]['version']}"
-        assert all(len(h) == 64 for h in default[0]["sha256"].values())
-    else:
-        assert models["fast_planner"] == "heuristic"
+    assert models["fast_planner"] == "heuristic"  # the default setting
+    for m in models["models"]:
+        assert all(len(h) == 64 for h in m["sha256"].values()) and m["size_bytes"] > 0
     text = httpx.get(f"{url}/metrics").text
     for name in ("uavwpt_http_request_duration_seconds_bucket",
                  "uavwpt_plan_stage_duration_seconds_bucket", "uavwpt_plan_energy_wh_bucket",
@@ -197,3 +194,21 @@ def test_a_bad_model_registry_is_reported_and_fast_mode_still_plans(tmp_path):
         assert r.json()["summary"]["solver"]["method"] == "heuristic"
         r = httpx.post(f"{url}/plan", json=layout(mode="fast", method="slm"), timeout=60)
         assert r.status_code == 422 and "no SLM model is loaded" in r.text
+
+
+def test_fast_mode_with_the_slm(tmp_path):
+    from uavwpt.registry import DEFAULT_MODELS_DIR, load_registry
+
+    registry = load_registry(DEFAULT_MODELS_DIR)
+    if registry.default is None:
+        pytest.skip("no SLM in the registry")
+    name = f"{registry.default.name} v{registry.default.version}"
+    with api(tmp_path, fast_planner="slm") as url:
+        assert httpx.get(f"{url}/models").json()["fast_planner"] == f"slm {name}"
+        r = httpx.post(f"{url}/plan", json=layout(mode="fast", time_limit_s=0.2), timeout=60)
+        assert r.status_code == 200, r.text
+        s = r.json()["summary"]
+        assert s["feasible"] and s["solver"]["method"] == "slm" and s["solver"]["model"] == name
+        assert s["timings_ms"]["inference"] > 0
+        text = httpx.get(f"{url}/metrics").text
+        assert f'uavwpt_model_inference_duration_seconds_count{{model="{name}"}} 1.0' in text

@@ -172,7 +172,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         state = request.app.state
         if choice.mode == "fast":
             limit = min(req.time_limit_s or settings.fast_time_limit_s, settings.fast_max_time_s)
-            method = req.method or ("slm" if state.slm is not None else "heuristic")
+            use_slm = settings.fast_planner == "slm" and state.slm is not None
+            method = req.method or ("slm" if use_slm else "heuristic")
             if method == "slm" and state.slm is None:
                 raise InvalidLayout.one("method", "no SLM model is loaded: "
                                         f"{state.registry_error or 'the registry has none'}")
@@ -182,9 +183,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             plan.summary.solver.mode = "fast"
             plan.summary.solver.mode_reason = choice.reason
             state.metrics.observe_stages(plan.summary.timings_ms, plan.summary.solver.model)
-            body = plan.model_dump(mode="json")
-            state.metrics.observe_plan(body, "fast")
-            return JSONResponse(body, headers={"x-uavwpt-mode": "fast"})
+            state.metrics.observe_plan(plan.summary, "fast")
+            return Response(plan.model_dump_json(), media_type="application/json",
+                            headers={"x-uavwpt-mode": "fast"})
         limit = min(req.time_limit_s or settings.quality_time_limit_s, settings.max_job_time_s)
         spec = JobSpec(body=req.model_dump(mode="json"), time_limit_s=limit,
                        mode_reason=choice.reason, idempotency_key=idempotency_key)
@@ -250,8 +251,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                            state.registry_error)
         body = state.registry.model_dump(mode="json")
         default = state.registry.default
-        body["fast_planner"] = (f"slm {default.name} v{default.version}" if state.slm
-                                else "heuristic")
+        body["fast_planner"] = (f"slm {default.name} v{default.version}"
+                                if state.slm and settings.fast_planner == "slm" else "heuristic")
         return JSONResponse(body)
 
     @app.get("/metrics", include_in_schema=False)

@@ -33,10 +33,9 @@ class Metrics:
             "uavwpt_plan_uavs", "UAVs in returned plans", ["mode"],
             buckets=(1, 2, 3, 4, 5, 6, 8, 10, 15, 20, 50), registry=self.registry)
 
-    def observe_plan(self, plan: dict, mode: str) -> None:
-        s = plan["summary"]
-        self.plan_energy_wh.labels(mode).observe(s["total_energy_wh"])
-        self.plan_uavs.labels(mode).observe(s["uav_count"])
+    def observe_plan(self, summary, mode: str) -> None:  # type: ignore[no-untyped-def]
+        self.plan_energy_wh.labels(mode).observe(summary.total_energy_wh)
+        self.plan_uavs.labels(mode).observe(summary.uav_count)
 
     def observe_stages(self, timings_ms: dict[str, float], model: str | None = None) -> None:
         for stage in STAGES:

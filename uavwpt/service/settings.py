@@ -36,6 +36,8 @@ class Settings(BaseSettings):
     fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
     retry_after_s: int = Field(2, ge=1, description="Retry-After on 202 and running jobs")
     models_dir: Path = DEFAULT_MODELS_DIR
+    fast_planner: str = Field("heuristic", description="heuristic | slm: fast mode's planner "
+                              "when a request names none (slm: the registry's default model)")
     quality_method: str = Field("agentic", description="planner of quality jobs that name none")
     llm_backend: str = Field("offline", description="offline | openai: the agents' LLM")
     llm_base_url: str | None = Field(None, description="OpenAI-compatible endpoint, e.g. "

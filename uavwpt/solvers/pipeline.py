@@ -107,12 +107,13 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, alloc.charge_s,
                   excused=set(unassigned))
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
-    timings["total"] = (time.perf_counter() - t0) * 1e3
     solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
                     model=model_info.get("model"), agentic=model_info.get("agentic"))
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]
-    return build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
+    plan = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
+    plan.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
+    return plan
 
 
 def _route_progress(progress: Progress, hover_energy_j: np.ndarray,
