@@ -78,6 +78,7 @@ def _pct(values: list[float], q: float) -> float:
 def fast_load(url: str, bodies: list[dict], clients: int, per_client: int) -> dict:
     latencies: list[float] = []
     overheads: list[float] = []
+    server_share: list[float] = []
     errors = 0
     lock = threading.Lock()
 
@@ -94,7 +95,10 @@ def fast_load(url: str, bodies: list[dict], clients: int, per_client: int) -> di
                         errors += 1
                         continue
                     latencies.append(dt * 1e3)
-                    overheads.append(dt * 1e3 - r.json()["summary"]["timings_ms"]["total"])
+                    planner = r.json()["summary"]["timings_ms"]["total"]
+                    overheads.append(dt * 1e3 - planner)
+                    app = float(r.headers["server-timing"].split("dur=")[1])
+                    server_share.append(app - planner)
 
     start = time.perf_counter()
     threads = [threading.Thread(target=client, args=(i,)) for i in range(clients)]
@@ -106,7 +110,8 @@ def fast_load(url: str, bodies: list[dict], clients: int, per_client: int) -> di
     return {"clients": clients, "requests": len(latencies), "errors": errors,
             "throughput_rps": len(latencies) / wall, "p50_ms": _pct(latencies, 0.5),
             "p99_ms": _pct(latencies, 0.99), "overhead_p50_ms": _pct(overheads, 0.5),
-            "overhead_p99_ms": _pct(overheads, 0.99)}
+            "overhead_p99_ms": _pct(overheads, 0.99), "server_p50_ms": _pct(server_share, 0.5),
+            "server_p99_ms": _pct(server_share, 0.99)}
 
 
 def quality_drain(redis_url: str, bodies: list[dict], workers: int) -> dict:
@@ -159,12 +164,17 @@ def main(args: argparse.Namespace) -> int:
              f"{args.time_limit:g} --job-time {args.job_time:g} --threads {args.threads}`. "
              "Client, API and workers share the machine.", "",
              f"Fast mode, K=100 hover points from 500 IoTDs, routing limit "
-             f"{args.time_limit:g} s, {args.threads} planning threads. Service share = "
-             "latency minus the plan's own timings_ms.total.", "",
-             "| clients | requests | errors | throughput req/s | p50 ms | p99 ms | service share "
-             "p50 ms | service share p99 ms |", "|---|---|---|---|---|---|---|---|"]
+             f"{args.time_limit:g} s, {args.threads} planning threads. Server share = the "
+             "app's own time (its Server-Timing header) minus the plan's timings_ms.total; "
+             "end-to-end share = the client's latency minus the same (adds the client's JSON "
+             "encoding and the loopback transfer). With more clients than planning threads the "
+             "share is mostly waiting for a thread.", "",
+             "| clients | requests | errors | throughput req/s | p50 ms | p99 ms | server share "
+             "p50 ms | p99 ms | end-to-end share p50 ms | p99 ms |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     lines += [f"| {r['clients']} | {r['requests']} | {r['errors']} | {r['throughput_rps']:.2f} "
-              f"| {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {r['overhead_p50_ms']:.1f} | "
+              f"| {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | {r['server_p50_ms']:.1f} | "
+              f"{r['server_p99_ms']:.1f} | {r['overhead_p50_ms']:.1f} | "
               f"{r['overhead_p99_ms']:.1f} |" for r in rows]
     lines += ["", f"Quality jobs (K=100, {args.job_time:g} s limit each), {len(quality)} jobs "
               "drained through Redis:", "",

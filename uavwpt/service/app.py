@@ -119,14 +119,15 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                                f"{length} bytes is over the limit of {settings.max_body_bytes}")
         else:
             response = await call_next(request)
+        elapsed = time.perf_counter() - start
+        response.headers["server-timing"] = f"app;dur={elapsed * 1e3:.2f}"
         route = request.scope.get("route")
         template = getattr(route, "path", "unmatched")
         mode = response.headers.get("x-uavwpt-mode", "")
         metrics: Metrics | None = getattr(request.app.state, "metrics", None)
         if metrics is not None:
             metrics.request_seconds.labels(template, request.method, mode,
-                                           str(response.status_code)).observe(
-                time.perf_counter() - start)
+                                           str(response.status_code)).observe(elapsed)
         return response
 
     @app.exception_handler(RequestValidationError)
