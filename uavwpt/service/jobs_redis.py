@@ -110,8 +110,7 @@ class RedisJobs:
                        mode_reason=meta.get("mode_reason"), created_at=meta.get("created_at"),
                        started_at=_ts(job.started_at), ended_at=_ts(job.ended_at),
                        attempt=int(meta.get("attempt", 0)), worker=job.worker_name,
-                       retried=list(meta.get("failures", []))
-                       if status != JobStatus.FAILED else list(meta.get("failures", []))[:-1])
+                       retried=_retried(meta.get("failures", []), status))
         if meta.get("progress") and view.status in ("running", "succeeded", "failed",
                                                     "cancelled"):
             view.progress = Progress(**meta["progress"])
@@ -166,6 +165,11 @@ class RedisJobs:
 
     def close(self) -> None:
         self.redis.close()
+
+
+def _retried(failures: list[str], status: str) -> list[str]:
+    """Why earlier attempts ended: every failure, but a failed job's last is its reason."""
+    return list(failures[:-1] if status == JobStatus.FAILED else failures)
 
 
 def _last_line(job: Job) -> str:

@@ -111,14 +111,3 @@ def polish_centres(xy: np.ndarray, labels: np.ndarray, centres: np.ndarray, para
         _, slope = _loss_and_slope(_sq_dist(centres, xy), params)
         centres = _weighted_centres(onehot * slope, xy, centres)
     return centres
-
-
-def split_in_two(xy: np.ndarray, params: Params, seed: int = 0) -> np.ndarray:
-    """Labels 0/1 splitting a group of >= 2 IoTDs along its widest spread."""
-    if xy.shape[0] == 2:
-        return np.array([0, 1])
-    result = ls_fcm(xy, 2, params, seed=seed, max_iter=30)
-    if result.centres.shape[0] == 2:
-        return result.labels
-    axis = int(np.argmax(xy.std(axis=0)))  # FCM merged them: cut at the median
-    return (xy[:, axis] > np.median(xy[:, axis])).astype(int)
