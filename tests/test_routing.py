@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from uavwpt.solvers.routing.construction import nearest_neighbour, savings
-from uavwpt.solvers.routing.heuristic import solve_heuristic, solve_nn2opt, two_opt
+from uavwpt.solvers.routing.heuristic import solve_heuristic
+from uavwpt.solvers.routing.nn2opt import solve_nn2opt, two_opt
 from uavwpt.solvers.routing.problem import RoutingProblem
 
 

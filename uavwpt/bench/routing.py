@@ -24,7 +24,8 @@ from ..solvers.hover_points import HoverPoints, allocate_for, choose_hover_point
 from ..solvers.layout import HoverPointSpec, LayoutArrays, LayoutRequest
 from ..solvers.pipeline import build_plan, routing_problem
 from ..solvers.plan import Solver
-from ..solvers.routing.heuristic import solve_heuristic, solve_nn2opt
+from ..solvers.routing.heuristic import solve_heuristic
+from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
 from . import publish
 from .recount import recount

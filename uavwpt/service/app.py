@@ -21,7 +21,7 @@ from ..registry import Registry, RegistryError, load_registry, load_runtime
 from ..solvers.layout import InvalidLayout, LayoutArrays, LayoutRequest
 from ..solvers.pipeline import check_reachable, plan_layout
 from ..solvers.plan import Plan
-from ..solvers.routing.heuristic import warm_up
+from ..solvers.routing.warmup import warm_up
 from .jobs import IdempotencyConflict, JobBackend, JobSpec, JobView, QueueUnavailable
 from .metrics import Metrics
 from .router import choose_mode

@@ -23,7 +23,7 @@ from .settings import Settings
 
 
 def _slot_main(conn: Connection) -> None:
-    from ..solvers.routing.heuristic import warm_up
+    from ..solvers.routing.warmup import warm_up
     from .tasks import plan_job
 
     warm_up()

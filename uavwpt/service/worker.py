@@ -8,7 +8,7 @@ from prometheus_client import Counter, Gauge, Histogram, start_http_server
 from redis import Redis
 from rq import Queue, Worker
 
-from ..solvers.routing.heuristic import warm_up
+from ..solvers.routing.warmup import warm_up
 from .settings import Settings
 
 # Written in the worker's main process only (not in the forked work horses).

@@ -24,7 +24,9 @@ from .plan import (
     Summary,
     Unassigned,
 )
-from .routing.heuristic import solve_heuristic, solve_nn2opt
+from .routing.flyable import make_flyable
+from .routing.heuristic import solve_heuristic
+from .routing.nn2opt import solve_nn2opt
 from .routing.problem import RoutingProblem, RoutingResult
 
 DEFAULT_METHOD = "heuristic"
@@ -92,6 +94,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
         result = _route(problem, method, time_limit_s, req.seed,
                         _route_progress(progress, hover_total, req) if progress else None,
                         slm, model_info)
+    result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
     timings["route"] = (time.perf_counter() - t) * 1e3
 
     unassigned = dict(hp.unassigned)
@@ -138,7 +141,7 @@ def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
         info.update(slm_info)
         return result
     if method == "nn2opt":
-        return solve_nn2opt(problem, seed=seed)
+        return solve_nn2opt(problem)
     if method == "heuristic":
         return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=progress)
     raise InvalidLayout.one("method", f"unknown method {method!r}")

@@ -9,7 +9,8 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from ..routing.construction import savings
-from ..routing.heuristic import perturb, split_unroutable
+from ..routing.flyable import split_unroutable
+from ..routing.perturb import perturb
 from ..routing.problem import RoutingProblem
 from . import moves
 from .backends import Backend

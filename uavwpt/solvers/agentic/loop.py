@@ -120,7 +120,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                     for r in initializer(problem, suggestions)]
         else:  # one agent alone: a single construction
             from ..routing.construction import savings
-            from ..routing.heuristic import split_unroutable
+            from ..routing.flyable import split_unroutable
 
             pool = [Candidate(routes=savings(problem, split_unroutable(problem)[0]),
                               origin="construction")]

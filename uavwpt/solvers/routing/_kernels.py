@@ -187,6 +187,7 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                     gain = D[a0, s0] + D[se, b0] - D[a0, b0]
                     seg_load = pre_load[ru, pu + L - 1] - pre_load[ru, pu - 1]
                     seg_w = pre_w[ru, pu + L - 1] - pre_w[ru, pu - 1]
+                    seg_len = pre_len[ru, pu + L - 1] - pre_len[ru, pu]  # inside the segment
                     for side in range(2):
                         pa = pv if side == 0 else pv - 1
                         if ru == rv and (pa == pu - 1 or pa == pu + L - 1):
@@ -206,7 +207,7 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                             if ru != rv:
                                 if load[rv] + seg_load > cap_data:
                                     continue
-                                if length[rv] + add + wsum[rv] + seg_w > cap_len:
+                                if length[rv] + add + seg_len + wsum[rv] + seg_w > cap_len:
                                     continue
                             _relocate_apply(ru, pu, L, rev == 1, rv, pa, R, size, buf)
                             rebuild(ru, R, size, route_of, pos_of, load, wsum, length,
@@ -282,8 +283,6 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                 # --- 2-opt* between ru and rv, creating edge (u, v)
                 best = -EPS
                 kind = -1
-                size[ru]
-                size[rv]
                 # (a) tails swap after pu and pv-1: r1 = A(..u) + (v..), r2 = C(..pv-1) + (u+1..)
                 un = R[ru, pu + 1]
                 vp = R[rv, pv - 1]
@@ -383,24 +382,28 @@ def _route_stats(r, R, size, D, demand, w):
 
 
 @njit(cache=True, nogil=True)
-def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full, n_remove,
-                  blink):
-    """Remove a seed customer and its nearest neighbours, reinsert greedily (cheapest
-    feasible position, with a small chance to skip a position). Returns False when some
-    customer found no room (R is then unusable)."""
+def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full, routed,
+                  n_remove, blink):
+    """Remove a seed customer (drawn from `routed`, the hover points in the routes) and its
+    nearest neighbours, reinsert greedily (cheapest feasible position, with a small chance
+    to skip a position). Returns False when some customer found no room (R is then
+    unusable)."""
     n = D.shape[0]
-    seed = np.random.randint(1, n)
+    seed = routed[np.random.randint(0, routed.shape[0])]
     removed = np.empty(n_remove, np.int64)
+    is_removed = np.zeros(n, np.bool_)
     removed[0] = seed
+    is_removed[seed] = True
     k = 1
     for j in range(neigh_full.shape[1]):
         if k >= n_remove:
             break
-        removed[k] = neigh_full[seed, j]
+        c = neigh_full[seed, j]
+        if is_removed[c]:  # restricted neighbour lists repeat entries
+            continue
+        removed[k] = c
+        is_removed[c] = True
         k += 1
-    is_removed = np.zeros(n, np.bool_)
-    for i in range(k):
-        is_removed[removed[i]] = True
     for r in range(n_routes):
         m = 0
         for p in range(1, size[r] + 1):
@@ -451,19 +454,18 @@ def seed_rng(seed):
 
 
 @njit(cache=True, nogil=True)
-def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, iterations,
-        temperature0, temperature1, remove_min, remove_max, allow_inter):
+def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, routed,
+        iterations, temperature0, temperature1, remove_min, remove_max, allow_inter):
     """Iterated local search from (R, size) for a number of iterations; simulated-annealing
     acceptance with the temperature falling linearly from temperature0 to temperature1
     (in metres). Returns (best R, best size, best length); R, size hold the current one."""
-    n = D.shape[0]
     cur = total_length(R, size, n_routes, D)
     best_R = R.copy()
     best_size = size.copy()
     best = cur
     cand_R = R.copy()
     cand_size = size.copy()
-    order = np.arange(1, n)
+    order = routed.copy()
     for it in range(iterations):
         frac = it / max(iterations, 1)
         temp = temperature0 + (temperature1 - temperature0) * frac
@@ -471,7 +473,7 @@ def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, i
         cand_size[:] = size
         n_remove = np.random.randint(remove_min, remove_max + 1)
         if not ruin_recreate(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len,
-                             neigh_full, n_remove, 0.01):
+                             neigh_full, routed, n_remove, 0.01):
             continue
         np.random.shuffle(order)
         local_search(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len, neigh,

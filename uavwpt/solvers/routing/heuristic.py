@@ -1,223 +1,155 @@
-"""P2 solvers: the default heuristic (savings + iterated local search) and the paper's
-nearest neighbour + 2-opt baseline."""
+"""The default P2 solver: savings construction, then iterated local search (ruin and
+recreate + descent with relocate/Or-opt, swap, 2-opt, 2-opt*) until a stopping criterion."""
 
 from __future__ import annotations
 
+import logging
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 
-from . import _kernels as K
-from .construction import cheapest_insertion, nearest_neighbour, savings
+from . import _kernels as kernels
+from .construction import savings
+from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, to_arrays
+from .flyable import enforce_route_cap, make_flyable, split_unroutable
 from .problem import RoutingProblem, RoutingResult
+from .stop import (
+    FirstOf,
+    MaxIterations,
+    MaxRuntime,
+    NoImprovement,
+    StoppingCriterion,
+    iteration_budget,
+    stopped_by,
+)
 
+log = logging.getLogger(__name__)
 Progress = Callable[[float, float, int], None]  # (elapsed s, best length m, iterations)
 
 
-def _to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int) -> tuple[np.ndarray,
-                                                                           np.ndarray]:
-    R = np.zeros((n_rows, n_nodes + 2), dtype=np.int64)
-    size = np.zeros(n_rows, dtype=np.int64)
-    for r, route in enumerate(routes):
-        R[r, 1:len(route) + 1] = route
-        size[r] = len(route)
-    return R, size
+@dataclass(frozen=True)
+class HeuristicParams:
+    """The heuristic's tuning numbers (tuned on the paper's K=50..200 instances)."""
+
+    neighbours: int = 16  # granular neighbourhood of the descent
+    temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
+    anneal_per_hover: int = 60  # annealing horizon, iterations per hover point ...
+    min_anneal: int = 1_000  # ... and at least this many
+    no_improvement_per_hover: int = 20  # converged after this many iterations per hover
+    min_no_improvement: int = 500  # point without a better plan, and at least this many
+    batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
+
+    def anneal_iterations(self, n: int) -> int:
+        return max(self.min_anneal, self.anneal_per_hover * n)
+
+    def no_improvement(self, n: int) -> int:
+        return max(self.min_no_improvement, self.no_improvement_per_hover * n)
 
 
-def _from_arrays(R: np.ndarray, size: np.ndarray) -> list[list[int]]:
-    return [[int(x) for x in R[r, 1:size[r] + 1]] for r in range(R.shape[0]) if size[r] > 0]
+DEFAULT_PARAMS = HeuristicParams()
 
 
-def split_unroutable(problem: RoutingProblem) -> tuple[list[int], list[tuple[int, str]]]:
-    """Hover points a UAV can serve alone, and the others with the reason."""
-    fits = problem.alone_fits()
-    ok, bad = [], []
-    for i in range(1, problem.n_hovers + 1):
-        if fits[i]:
-            ok.append(i)
-        elif problem.demand[i] > problem.cap_data:
-            bad.append((i, f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
-                           f"{problem.cap_data:.3f} MB"))
-        else:
-            bad.append((i, "out-and-back flight plus hover needs more than one battery"))
-    return ok, bad
-
-
-def _capacity_bound(problem: RoutingProblem, nodes: list[int]) -> int:
-    idx = np.asarray(nodes, dtype=np.int64)
-    by_data = problem.demand[idx].sum() / problem.cap_data
-    by_energy = problem.hover_m[idx].sum() / problem.cap_len
-    return int(np.ceil(max(by_data, by_energy) - 1e-9))
-
-
-def _enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
-                       unrouted: list[tuple[int, str]]) -> list[list[int]]:
-    cap = problem.max_routes
-    if cap is None or len(routes) <= cap:
-        return routes
-    routes = sorted(routes, key=lambda r: problem.demand[np.asarray(r)].sum(), reverse=True)
-    need = _capacity_bound(problem, [i for r in routes for i in r])
-    while len(routes) > cap:
-        victim = routes.pop()
-        for c in cheapest_insertion(problem, routes, victim):
-            unrouted.append((c, f"max_uavs={cap} UAVs cannot carry every hover point "
-                                f"(storage and battery need at least {need}; "
-                                "this one found no room)"))
-    return routes
+def default_stop(n: int, time_limit_s: float, max_iterations: int | None = None,
+                 params: HeuristicParams = DEFAULT_PARAMS) -> FirstOf:
+    """Converged (counted in iterations, sized to the instance), or the time limit as a
+    cap, or max_iterations when given."""
+    criteria: list[StoppingCriterion] = [NoImprovement(params.no_improvement(n)),
+                                         MaxRuntime(time_limit_s)]
+    if max_iterations is not None:
+        criteria.append(MaxIterations(max_iterations))
+    return FirstOf(*criteria)
 
 
 def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
-                    max_iterations: int | None = None, neighbours: int = 16,
-                    stall_iterations: int | None = None,
-                    progress: Progress | None = None,
-                    initial: list[list[int]] | None = None) -> RoutingResult:
-    """Savings construction, then iterated local search (ruin and recreate + descent with
-    relocate/Or-opt, swap, 2-opt, 2-opt*) until the time limit, max_iterations, or
-    stall_iterations without a better plan (default 500 per hover point, at least 2000).
-
-    The annealing temperature follows elapsed time, or iterations when max_iterations is
-    given: for a seed the result is reproducible when max_iterations is given and reached
-    within the time limit; otherwise it depends on the machine's speed. `initial` routes
-    (e.g. the SLM's) replace the savings construction when they cover every routable
-    hover point."""
+                    max_iterations: int | None = None, progress: Progress | None = None,
+                    initial: list[list[int]] | None = None,
+                    stop: StoppingCriterion | None = None,
+                    params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
+    """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
+    point and fit), each descended; the ILS goes on from the better one until `stop`
+    (default: `default_stop`). The temperature falls with iterations, so a run that
+    is not stopped by the clock is the same for a seed on any machine. Every route of the
+    result is within battery and storage."""
     start = time.perf_counter()
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
-        return RoutingResult([], unrouted)
+        return RoutingResult([], unrouted, stopped_by="converged")
+    stop = stop if stop is not None else default_stop(len(nodes), time_limit_s,
+                                                      max_iterations, params)
     starts = [savings(problem, nodes)]
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
         starts.append([list(r) for r in initial])
+    kernels.seed_rng(seed)
+    best_start = _descend_starts(problem, starts, unrouted, params)
+    if best_start is None:
+        return RoutingResult([], unrouted, stopped_by="converged")
+    R, size, routed, unrouted = best_start
+    best_R, best_size = R.copy(), size.copy()
+    best = kernels.total_length(R, size, R.shape[0], problem.dist)
+    history = [(time.perf_counter() - start, best)]
+    iterations, why = 0, "converged"  # up to 3 hover points the descent is optimal
+    if len(routed) > 3:
+        best, best_R, best_size, iterations, why = _iterate(
+            problem, R, size, routed, best, stop, params, progress, start, history)
+    routes = make_flyable(problem, from_arrays(best_R, best_size), unrouted)
+    return RoutingResult(routes, unrouted, iterations, history, why)
+
+
+def _descend_starts(problem: RoutingProblem, starts: list[list[list[int]]],
+                    unrouted: list[tuple[int, str]], params: HeuristicParams):
+    """Descend every start under the UAV cap; the one leaving fewest out, then shortest."""
     n_nodes = problem.n_hovers + 1
-    args = (problem.dist, problem.demand.astype(float), problem.hover_m.astype(float),
-            float(problem.cap_data), float(problem.cap_len))
-    K.seed_rng(seed)
+    args = kernel_args(problem)
     chosen = None
-    for cand in starts:  # descend every start; the ILS goes on from the best one
+    for cand in starts:
         left_out = list(unrouted)
-        routes = _enforce_route_cap(problem, cand, left_out)
+        routes = enforce_route_cap(problem, cand, left_out)
         routed = sorted(i for r in routes for i in r)
         if not routed:
             continue
         spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
-        R, size = _to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
-        mask = np.zeros(n_nodes, dtype=bool)  # hover points left out stay out of the search
-        mask[routed] = True
-        nb = _restrict(problem.neighbours(neighbours), mask)
-        nb_full = _restrict(problem.neighbours(n_nodes), mask)
-        K.local_search(R, size, R.shape[0], *args, nb, np.asarray(routed, dtype=np.int64),
-                       True)
-        length = K.total_length(R, size, R.shape[0], problem.dist)
-        key = (len(left_out), length)
+        R, size = to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
+        nb, _ = neighbour_lists(problem, routed, params.neighbours)
+        kernels.local_search(R, size, R.shape[0], *args, nb,
+                             np.asarray(routed, dtype=np.int64), True)
+        key = (len(left_out), kernels.total_length(R, size, R.shape[0], problem.dist))
         if chosen is None or key < chosen[0]:
-            chosen = (key, R, size, routed, left_out, nb, nb_full)
-    if chosen is None:
-        return RoutingResult([], unrouted)
-    (_, best), R, size, routed, unrouted, nb, nb_full = chosen
-    best_R, best_size = R.copy(), size.copy()
-    history = [(time.perf_counter() - start, best)]
+            chosen = (key, R, size, routed, left_out)
+    return None if chosen is None else chosen[1:]
+
+
+def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
+             best: float, stop: StoppingCriterion, params: HeuristicParams,
+             progress: Progress | None, start: float, history: list[tuple[float, float]]):
+    """The ILS loop, in batches between which `stop` is asked."""
+    args = kernel_args(problem)
+    nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
+    routed_arr = np.asarray(routed, dtype=np.int64)
     n = len(routed)
     remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
-    temp0 = 0.01 * best / max(1.0, np.sqrt(n))  # metres; tuned on K=100 instances
-    iterations, batch, last_gain = 0, 8, 0
-    stall = stall_iterations if stall_iterations is not None else max(2000, 500 * n)
-    while n > 3:  # up to 3 hover points the descent is already optimal
-        elapsed = time.perf_counter() - start
-        if elapsed >= time_limit_s or (max_iterations is not None
-                                       and iterations >= max_iterations):
-            break
-        if iterations - last_gain >= stall:
-            break
-        frac = elapsed / time_limit_s
-        if max_iterations is not None:
-            frac = iterations / max_iterations
-            batch = min(batch, max_iterations - iterations)
-        t_from = temp0 * max(0.0, 1.0 - frac)
-        bR, bs, val = K.ils(R, size, R.shape[0], *args, nb, nb_full, batch, t_from,
-                            t_from * 0.9, remove_min, remove_max, True)
+    temp0 = params.temperature * best / max(1.0, np.sqrt(n))  # metres
+    horizon = iteration_budget(stop) or params.anneal_iterations(n)
+    best_R, best_size = R.copy(), size.copy()
+    iterations, batch = 0, 8
+    while not stop(iterations, best):
+        budget = iteration_budget(stop)
+        if budget is not None:
+            batch = min(batch, budget - iterations)
+        t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
+        t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
+        bR, bs, val = kernels.ils(R, size, R.shape[0], *args, nb, nb_full, routed_arr, batch,
+                                  t_from, t_to, remove_min, remove_max, True)
         iterations += batch
         if val < best - 1e-7:
-            last_gain = iterations
-            best, best_R, best_size = val, bR.copy(), bs.copy()
-            history.append((time.perf_counter() - start, best))
+            if all_fit(problem, bR, bs):
+                best, best_R, best_size = val, bR.copy(), bs.copy()
+                history.append((time.perf_counter() - start, best))
+            else:  # a kernel bug: never keep a plan a UAV cannot fly
+                log.error("route search produced a route over battery or storage; dropped")
         if progress:
             progress(time.perf_counter() - start, best, iterations)
-        batch = min(batch * 2, 64)
-    return RoutingResult(_from_arrays(best_R, best_size), unrouted, iterations, history)
-
-
-def _restrict(nb: np.ndarray, mask: np.ndarray) -> np.ndarray:
-    """Neighbour lists holding only routed hover points (rows keep their width by
-    repeating the nearest one; repeats are harmless to the moves)."""
-    out = nb.copy()
-    for i in range(nb.shape[0]):
-        keep = nb[i][mask[nb[i]]]
-        if keep.size == 0:
-            keep = np.flatnonzero(mask)[:1]
-        out[i] = np.resize(keep, nb.shape[1])
-    return out
-
-
-def solve_nn2opt(problem: RoutingProblem, seed: int = 0) -> RoutingResult:
-    """The paper's baseline: nearest neighbour under both capacities, then 2-opt per route."""
-    nodes, unrouted = split_unroutable(problem)
-    if not nodes:
-        return RoutingResult([], unrouted)
-    routes = _enforce_route_cap(problem, nearest_neighbour(problem, nodes), unrouted)
-    routes = [two_opt(problem.dist, r) for r in routes]
-    return RoutingResult(routes, unrouted)
-
-
-def two_opt(dist: np.ndarray, route: list[int]) -> list[int]:
-    """Best-improvement 2-opt on one closed route through the depot (vectorised scan)."""
-    seq = np.array([0, *route, 0], dtype=np.int64)
-    m = seq.size
-    if m < 5:
-        return list(route)
-    while True:
-        a, b = seq[:-1], seq[1:]
-        # delta[i, j] for reversing seq[i+1..j]: d(a_i, a_j) + d(b_i, b_j) - d(a_i,b_i) - d(a_j,b_j)
-        delta = (dist[a[:, None], a[None, :]] + dist[b[:, None], b[None, :]]
-                 - dist[a, b][:, None] - dist[a, b][None, :])
-        delta = np.triu(delta, k=2)
-        i, j = np.unravel_index(int(np.argmin(delta)), delta.shape)
-        if delta[i, j] >= -1e-9:
-            break
-        seq[i + 1:j + 1] = seq[i + 1:j + 1][::-1]
-    return [int(x) for x in seq[1:-1]]
-
-
-def warm_up() -> None:
-    """Load (or compile) the numba kernels, so the first plan's time limit is its own."""
-    rng = np.random.default_rng(0)
-    xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
-    problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
-    solve_heuristic(problem, time_limit_s=5.0, max_iterations=4)
-
-
-def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, seed: int,
-            neighbours: int = 16) -> list[list[int]] | None:
-    """Ruin a string of n_remove nearby hover points, recreate greedily, then descend.
-    None when the recreate found no room (the caller keeps what it had)."""
-    n_nodes = problem.n_hovers + 1
-    routed = sorted(i for r in routes for i in r)
-    if len(routed) < 2:
-        return [list(r) for r in routes]
-    rows = len(routes) + (1 if problem.max_routes is None or len(routes) < problem.max_routes
-                          else 0)
-    R, size = _to_arrays(routes, rows, n_nodes)
-    mask = np.zeros(n_nodes, dtype=bool)
-    mask[routed] = True
-    nb = _restrict(problem.neighbours(neighbours), mask)
-    nb_full = _restrict(problem.neighbours(n_nodes), mask)
-    args = (problem.dist, problem.demand.astype(float), problem.hover_m.astype(float),
-            float(problem.cap_data), float(problem.cap_len))
-    K.seed_rng(seed)
-    if not K.ruin_recreate(R, size, rows, *args, nb_full, max(1, min(n_remove, len(routed))),
-                           0.01):
-        return None
-    order = np.asarray(routed, dtype=np.int64)
-    np.random.default_rng(seed).shuffle(order)
-    K.local_search(R, size, rows, *args, nb, order, True)
-    return _from_arrays(R, size)
+        batch = min(batch * 2, params.batch_max)
+    return best, best_R, best_size, iterations, stopped_by(stop)

@@ -62,3 +62,4 @@ class RoutingResult:
     unrouted: list[tuple[int, str]]  # hover index and reason
     iterations: int = 0
     history: list[tuple[float, float]] = field(default_factory=list)  # (elapsed s, length)
+    stopped_by: str = "converged"  # converged | iterations | time_limit

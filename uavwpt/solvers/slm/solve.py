@@ -6,7 +6,8 @@ import time
 
 import numpy as np
 
-from ..routing.heuristic import Progress, solve_heuristic, split_unroutable
+from ..routing.flyable import split_unroutable
+from ..routing.heuristic import Progress, solve_heuristic
 from ..routing.problem import RoutingProblem, RoutingResult
 from .runtime import SlmRuntime
 

@@ -1,0 +1,85 @@
+"""What a fleet can fly: hover points no UAV can serve alone, the UAV cap, and a last
+check that every returned route is within battery and storage."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .construction import cheapest_insertion
+from .problem import RoutingProblem
+
+
+def split_unroutable(problem: RoutingProblem) -> tuple[list[int], list[tuple[int, str]]]:
+    """Hover points a UAV can serve alone, and the others with the reason."""
+    fits = problem.alone_fits()
+    ok, bad = [], []
+    for i in range(1, problem.n_hovers + 1):
+        if fits[i]:
+            ok.append(i)
+        elif problem.demand[i] > problem.cap_data:
+            bad.append((i, f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
+                           f"{problem.cap_data:.3f} MB"))
+        else:
+            bad.append((i, "out-and-back flight plus hover needs more than one battery"))
+    return ok, bad
+
+
+def capacity_bound(problem: RoutingProblem, nodes: list[int]) -> int:
+    """A lower bound on the UAVs these hover points need: data, and battery counting
+    hover energy plus the out-and-back flight to the farthest of them."""
+    idx = np.asarray(nodes, dtype=np.int64)
+    by_data = problem.demand[idx].sum() / problem.cap_data
+    by_energy = problem.hover_m[idx].sum() / problem.cap_len
+    return max(1, int(np.ceil(max(by_data, by_energy) - 1e-9)))
+
+
+def uav_limit_reason(problem: RoutingProblem, need: int) -> str:
+    return (f"max_uavs={problem.max_routes} UAVs cannot carry every hover point (storage "
+            f"and battery need at least {need}); this one found no room")
+
+
+def enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
+                      unrouted: list[tuple[int, str]]) -> list[list[int]]:
+    """At most max_routes routes: the lightest routes are dissolved into the others;
+    what finds no room joins `unrouted` with the reason."""
+    cap = problem.max_routes
+    if cap is None or len(routes) <= cap:
+        return routes
+    routes = sorted(routes, key=lambda r: problem.demand[np.asarray(r)].sum(), reverse=True)
+    need = capacity_bound(problem, [i for r in routes for i in r])
+    while len(routes) > cap:
+        victim = routes.pop()
+        for c in cheapest_insertion(problem, routes, victim):
+            unrouted.append((c, uav_limit_reason(problem, need)))
+    return routes
+
+
+def make_flyable(problem: RoutingProblem, routes: list[list[int]],
+                 unrouted: list[tuple[int, str]]) -> list[list[int]]:
+    """Every route within battery and storage, whatever produced it. A route over either
+    gives up hover points (the one whose removal saves the most first) until it fits;
+    those are inserted elsewhere, on a new UAV while max_routes allows, or join
+    `unrouted`. Routes that already fit are returned unchanged."""
+    if all(problem.route_fits(r) for r in routes):
+        return routes
+    out = [list(r) for r in routes if problem.route_fits(r)]
+    evicted: list[int] = []
+    for route in (list(r) for r in routes if not problem.route_fits(r)):
+        while route and not problem.route_fits(route):
+            seq = [0, *route, 0]
+            saves = [problem.dist[seq[p - 1], seq[p]] + problem.dist[seq[p], seq[p + 1]]
+                     - problem.dist[seq[p - 1], seq[p + 1]] + problem.hover_m[seq[p]]
+                     for p in range(1, len(seq) - 1)]
+            evicted.append(route.pop(int(np.argmax(saves))))
+        if route:
+            out.append(route)
+    alone = problem.alone_fits()
+    unrouted.extend(s for s in split_unroutable(problem)[1] if s[0] in evicted)
+    left = cheapest_insertion(problem, out, [c for c in evicted if alone[c]])
+    while left and (problem.max_routes is None or len(out) < problem.max_routes):
+        out.append([])
+        left = cheapest_insertion(problem, out, left)
+        out = [r for r in out if r]
+    need = capacity_bound(problem, [i for r in out for i in r] + left)
+    unrouted.extend((c, uav_limit_reason(problem, need)) for c in left)
+    return out

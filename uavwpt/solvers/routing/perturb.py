@@ -1,0 +1,31 @@
+"""One ruin-and-recreate step and a descent on given routes (the agentic Actor's move)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import _kernels as kernels
+from .encoding import from_arrays, kernel_args, neighbour_lists, to_arrays
+from .problem import RoutingProblem
+
+
+def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, seed: int,
+            neighbours: int = 16) -> list[list[int]] | None:
+    """Ruin a string of n_remove nearby hover points, recreate greedily, then descend.
+    None when the recreate found no room (the caller keeps what it had)."""
+    routed = sorted(i for r in routes for i in r)
+    if len(routed) < 2:
+        return [list(r) for r in routes]
+    rows = len(routes) + (1 if problem.max_routes is None or len(routes) < problem.max_routes
+                          else 0)
+    R, size = to_arrays(routes, rows, problem.n_hovers + 1)
+    nb, nb_full = neighbour_lists(problem, routed, neighbours)
+    args = kernel_args(problem)
+    order = np.asarray(routed, dtype=np.int64)
+    kernels.seed_rng(seed)
+    if not kernels.ruin_recreate(R, size, rows, *args, nb_full, order,
+                                 max(1, min(n_remove, len(routed))), 0.01):
+        return None
+    np.random.default_rng(seed).shuffle(order)
+    kernels.local_search(R, size, rows, *args, nb, order, True)
+    return from_arrays(R, size)

@@ -1,0 +1,98 @@
+"""Stopping criteria of the route search, PyVRP style: small callables that combine.
+
+A criterion is called after every batch of iterations with the iterations done so far and
+the best length; it answers whether to stop. `reason` is what `summary.solver.stopped_by`
+says when it fired. Only `MaxRuntime` reads the clock: a search stopped by the others
+does the same work, and gives the same plan, on any machine.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import ClassVar, Protocol
+
+
+class StoppingCriterion(Protocol):
+    reason: ClassVar[str]
+
+    def __call__(self, iterations: int, best_length: float) -> bool: ...
+
+
+@dataclass
+class MaxIterations:
+    """Stop after this many iterations."""
+
+    max_iterations: int
+    reason: ClassVar[str] = "iterations"
+
+    def __call__(self, iterations: int, best_length: float) -> bool:
+        return iterations >= self.max_iterations
+
+
+@dataclass
+class MaxRuntime:
+    """Stop when this many seconds have passed since the criterion was made."""
+
+    max_runtime_s: float
+    reason: ClassVar[str] = "time_limit"
+    started: float = field(default_factory=time.perf_counter)
+
+    def __call__(self, iterations: int, best_length: float) -> bool:
+        return self.elapsed_s() >= self.max_runtime_s
+
+    def elapsed_s(self) -> float:
+        return time.perf_counter() - self.started
+
+
+@dataclass
+class NoImprovement:
+    """Stop after this many iterations without a shorter best plan (converged)."""
+
+    max_iterations: int
+    reason: ClassVar[str] = "converged"
+    _best: float = field(default=float("inf"), repr=False)
+    _since: int = field(default=0, repr=False)
+
+    def __call__(self, iterations: int, best_length: float) -> bool:
+        if best_length < self._best - 1e-7:
+            self._best, self._since = best_length, iterations
+        return iterations - self._since >= self.max_iterations
+
+
+@dataclass
+class FirstOf:
+    """Stop when any of the criteria does; `fired` is the one that did."""
+
+    criteria: tuple[StoppingCriterion, ...]
+    reason: ClassVar[str] = "first_of"
+    fired: StoppingCriterion | None = None
+
+    def __init__(self, *criteria: StoppingCriterion) -> None:
+        self.criteria = criteria
+        self.fired = None
+
+    def __call__(self, iterations: int, best_length: float) -> bool:
+        for c in self.criteria:  # every criterion sees every call (NoImprovement counts)
+            if c(iterations, best_length) and self.fired is None:
+                self.fired = c
+        return self.fired is not None
+
+    def stopped_by(self) -> str | None:
+        if self.fired is None:
+            return None
+        return self.fired.stopped_by() if isinstance(self.fired, FirstOf) else self.fired.reason
+
+
+def iteration_budget(stop: StoppingCriterion) -> int | None:
+    """The smallest MaxIterations inside `stop` (the annealing horizon), if any."""
+    if isinstance(stop, MaxIterations):
+        return stop.max_iterations
+    if isinstance(stop, FirstOf):
+        found = [b for c in stop.criteria if (b := iteration_budget(c)) is not None]
+        return min(found) if found else None
+    return None
+
+
+def stopped_by(stop: StoppingCriterion) -> str:
+    return (stop.stopped_by() or "none") if isinstance(stop, FirstOf) else stop.reason
