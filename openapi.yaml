@@ -901,6 +901,19 @@ components:
           - type: integer
           - type: 'null'
           title: Iterations
+        stopped_by:
+          anyOf:
+          - type: string
+            enum:
+            - converged
+            - iterations
+            - time_limit
+          - type: 'null'
+          title: Stopped By
+          description: 'why the route search stopped: converged (no better plan in
+            the last iterations, counted in work: the same request and seed give the
+            same plan), iterations, or time_limit (the cap on the clock: only then
+            may two runs differ)'
         mode:
           anyOf:
           - type: string

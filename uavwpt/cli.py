@@ -242,6 +242,8 @@ def build_parser() -> argparse.ArgumentParser:
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "slm", "agentic"])
     b.add_argument("--sizes", default="20,50,100,200")
+    b.add_argument("--layouts", choices=["paper", "battery"], default="paper",
+                   help="routing: the paper's layouts, or layouts where the battery binds")
     b.add_argument("--instances", type=int, default=2)
     b.add_argument("--time-limit", type=float, default=1.0)
     b.add_argument("--reference-time", type=float, default=30.0,

@@ -12,9 +12,10 @@ import numpy as np
 
 from ..solvers.agentic.loop import CONFIGS, AgenticConfig, solve_agentic
 from ..solvers.routing.heuristic import solve_heuristic
+from ..solvers.routing.reference import pyvrp_routes
 from ..solvers.slm.solve import solve_slm
 from . import publish
-from .routing import Instance, machine, make_instance, pyvrp_routes, score
+from .routing import Instance, machine, make_instance, score
 
 FJ = 7.5
 

@@ -19,18 +19,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..solvers.evaluate import evaluate
-from ..solvers.generate import generate_layout
+from ..solvers.generate import generate_layout, generate_uniform
 from ..solvers.hover_points import HoverPoints, allocate_for, choose_hover_points
 from ..solvers.layout import HoverPointSpec, LayoutArrays, LayoutRequest
+from ..solvers.params import UavParams
 from ..solvers.pipeline import build_plan, routing_problem
 from ..solvers.plan import Solver
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
+from ..solvers.routing.reference import elkai_route, pyvrp_routes
 from . import publish
 from .recount import recount
-
-SCALE = 1000  # PyVRP works in integers: millimetres and milli-metre-equivalents
 
 
 @dataclass
@@ -44,63 +44,55 @@ class Instance:
     nodes: np.ndarray
     multi: RoutingProblem
     single: RoutingProblem
+    name: str = "paper"
 
 
 def make_instance(k: int, seed: int, n_iotds: int | None = None,
                   side_m: float = 1000.0) -> Instance:
     """The paper's layout (5K IoTDs around K centres unless n_iotds), LS-FCM with K."""
-    req = generate_layout(n_iotds or 5 * k, k, seed=seed, side_m=side_m).model_copy(
-        update={"hover_points": HoverPointSpec(count=k)})
+    req = generate_layout(n_iotds or 5 * k, k, seed=seed, side_m=side_m)
+    return instance_of(req, k, seed)
+
+
+SMALL_PACK_WH = 2.550 * 3.7  # the paper's 2550 mAh at one cell's 3.7 V
+
+
+def battery_instance(name: str, seed: int) -> Instance:
+    """Layouts where the battery binds before storage (`--layouts battery`)."""
+    small = UavParams(battery_wh=SMALL_PACK_WH)
+    if name.startswith("paper K="):  # paper layout, 3.7 V pack
+        k = int(name.split("=")[1])
+        req = generate_layout(5 * k, k, seed=seed).model_copy(update={"uav": small})
+    elif name == "uniform":
+        k, req = 40, generate_uniform(200, seed=seed)
+    elif name == "remote sensor":
+        k, req = 41, generate_uniform(200, seed=seed, remote=[(5500.0, 500.0)])
+    elif name == "corner depot":
+        k = 100
+        req = generate_layout(500, k, seed=seed, depot=(0.0, 0.0)).model_copy(
+            update={"uav": small})
+    elif name == "small battery":
+        k, req = 40, generate_uniform(200, seed=seed).model_copy(
+            update={"uav": UavParams(battery_wh=9.0)})
+    else:
+        raise ValueError(f"unknown battery-bound layout {name!r}")
+    return instance_of(req, k, seed, name)
+
+
+BATTERY_LAYOUTS = ["paper K=50", "paper K=100", "paper K=200", "uniform", "remote sensor",
+                   "corner depot", "small battery"]
+
+
+def instance_of(req: LayoutRequest, k: int, seed: int, name: str = "paper") -> Instance:
+    """LS-FCM with K hover points on a layout, P1 for their energies."""
+    req = req.model_copy(update={"hover_points": HoverPointSpec(count=k)})
     layout = LayoutArrays(req)
     hp = choose_hover_points(req, layout)
     alloc = allocate_for(layout, hp.xy, hp.labels, req.params)
     nodes = np.arange(hp.xy.shape[0])
     multi = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
     single = RoutingProblem(multi.xy, multi.demand, multi.hover_m, np.inf, np.inf, 1)
-    return Instance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, single)
-
-
-def pyvrp_routes(problem: RoutingProblem, seconds: float, seed: int) -> list[list[int]]:
-    from pyvrp import Model
-    from pyvrp.stop import MaxRuntime
-
-    m = Model()
-    single = not np.isfinite(problem.cap_data)
-    n = problem.n_hovers
-    if single:
-        m.add_vehicle_type(num_available=1)
-    else:
-        m.add_vehicle_type(num_available=n, capacity=[int(problem.cap_data * 1e6)],
-                           shift_duration=int(problem.cap_len * SCALE))
-    locs = [m.add_location(x=float(x), y=float(y)) for x, y in problem.xy]
-    m.add_depot(locs[0])
-    for i in range(1, n + 1):
-        if single:
-            m.add_client(locs[i])
-        else:
-            # ceil the demand and hover time so PyVRP's routes are feasible for us too
-            m.add_client(locs[i], delivery=[int(np.ceil(problem.demand[i] * 1e6))],
-                         service_duration=int(np.ceil(problem.hover_m[i] * SCALE)))
-    d = np.ceil(problem.dist * SCALE).astype(np.int64)
-    for i, a in enumerate(locs):
-        for j, b in enumerate(locs):
-            if i != j:
-                m.add_edge(a, b, distance=int(d[i, j]), duration=int(d[i, j]))
-    res = m.solve(stop=MaxRuntime(seconds), display=False, seed=seed)
-    if not res.is_feasible():
-        raise RuntimeError("PyVRP found no feasible solution")
-    # activities name clients by their index among clients, added here as nodes 1..K
-    return [[int(a.idx) + 1 for a in r if a.is_client()] for r in res.best.routes()]
-
-
-def elkai_route(problem: RoutingProblem) -> list[list[int]]:
-    import elkai
-
-    tour = elkai.DistanceMatrix(problem.dist.tolist()).solve_tsp(runs=10)
-    tour = tour[:-1] if tour[-1] == tour[0] else tour
-    start = tour.index(0)
-    tour = tour[start:] + tour[:start]
-    return [[int(v) for v in tour[1:]]]
+    return Instance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, single, name)
 
 
 def score(inst: Instance, problem: RoutingProblem, routes: list[list[int]],
@@ -129,7 +121,8 @@ def run_case(inst: Instance, case: str, time_limit: float, ref_time: float) -> l
         t = time.perf_counter()
         routes = fn()
         dt = time.perf_counter() - t
-        rows.append({"k": inst.k, "seed": inst.seed, "case": case, "solver": name,
+        rows.append({"layout": inst.name, "k": inst.k, "seed": inst.seed, "case": case,
+                     "solver": name,
                      "time_s": dt, **score(inst, problem, routes, name)})
 
     timed("nn2opt", lambda: solve_nn2opt(problem).routes)
@@ -184,11 +177,49 @@ def to_markdown(rows: list[dict], args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
+def battery_markdown(rows: list[dict], args: argparse.Namespace) -> str:
+    lines = [f"Machine: {machine()}.",
+             f"Command: `uavwpt bench routing --layouts battery --instances {args.instances} "
+             f"--time-limit {args.time_limit:g} --reference-time {args.reference_time:g}`.",
+             "Layouts where the battery binds before storage (`battery_instance` in "
+             "`uavwpt/bench/routing.py`): the paper's layout with a 2550 mAh pack at 3.7 V "
+             "(9.435 Wh), 200 uniform IoTDs with K=40 (default battery; 9 Wh for 'small "
+             "battery'), the same plus one sensor 5 km out, and the paper's K=100 layout with "
+             "the depot in the corner (0, 0) and the 3.7 V pack. Gap: length over the best "
+             "feasible length any row found.", "",
+             "| layout | K | solver | length m (mean) | UAVs | gap mean | gap max | time s "
+             "(mean) | feasible (recounted) |", "|---|---|---|---|---|---|---|---|---|"]
+    for name in dict.fromkeys(r["layout"] for r in rows):
+        sel = [r for r in rows if r["layout"] == name]
+        for solver in dict.fromkeys(r["solver"] for r in sel):
+            g = [r for r in sel if r["solver"] == solver]
+            lines.append(
+                f"| {name} | {g[0]['k']} | {solver} | {np.mean([r['length_m'] for r in g]):.1f}"
+                f" | {np.mean([r['uavs'] for r in g]):.1f} | "
+                f"{100 * np.mean([r['gap_length'] for r in g]):.2f}% | "
+                f"{100 * max(r['gap_length'] for r in g):.2f}% | "
+                f"{np.mean([r['time_s'] for r in g]):.3f} | "
+                f"{sum(r['feasible'] for r in g)}/{len(g)} |")
+    return "\n".join([*lines, ""])
+
+
 def main(args: argparse.Namespace) -> int:
-    sizes = [int(s) for s in args.sizes.split(",")]
     rows: list[dict] = []
     warm = make_instance(20, 99)  # compile / load the numba kernels outside the timings
     solve_heuristic(warm.multi, time_limit_s=0.05)
+    if getattr(args, "layouts", "paper") == "battery":
+        for name in BATTERY_LAYOUTS:
+            for seed in range(1, args.instances + 1):
+                case_rows = run_case(battery_instance(name, seed), "multi", args.time_limit,
+                                     args.reference_time)
+                rows += case_rows
+                for r in case_rows:
+                    print(f"{name} seed={seed} {r['solver']:16s} {r['length_m']:9.1f} m gap "
+                          f"{100 * r['gap_length']:5.2f}% {r['time_s']:.3f} s "
+                          f"feasible={r['feasible']}", flush=True)
+        publish(battery_markdown(rows, args), args.output, rows)
+        return 0
+    sizes = [int(s) for s in args.sizes.split(",")]
     for k in sizes:
         for seed in range(1, args.instances + 1):
             inst = make_instance(k, seed)

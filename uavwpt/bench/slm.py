@@ -14,9 +14,10 @@ import numpy as np
 from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
+from ..solvers.routing.reference import elkai_route, pyvrp_routes
 from ..solvers.slm.solve import solve_slm
 from . import publish
-from .routing import elkai_route, machine, make_instance, pyvrp_routes, score
+from .routing import machine, make_instance, score
 
 
 def main(args: argparse.Namespace) -> int:

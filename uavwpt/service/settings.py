@@ -20,8 +20,9 @@ class Settings(BaseSettings):
     queue_name: str = "uavwpt"
     max_iotds: int = Field(5000, ge=1, description="more IoTDs in a request: 422")
     max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024, description="larger body: 413")
-    fast_time_limit_s: float = Field(0.3, gt=0, description="routing time of a fast plan "
-                                                            "that names none")
+    fast_time_limit_s: float = Field(5.0, gt=0, description="cap on the routing time of a "
+                                     "fast plan that names none (the search stops when it "
+                                     "has converged, usually well before)")
     fast_max_time_s: float = Field(5.0, gt=0, description="cap on a fast plan's time limit")
     quality_time_limit_s: float = Field(10.0, gt=0, description="default for quality jobs")
     max_job_time_s: float = Field(600.0, gt=0, description="cap on a job's time limit")

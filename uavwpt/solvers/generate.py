@@ -27,3 +27,20 @@ def generate_layout(n_iotds: int = 500, n_centers: int = 100, seed: int = 1,
     iotds = [Iotd(id=i, x=round(float(x), 3), y=round(float(y), 3), data_mb=round(float(d), 6))
              for i, ((x, y), d) in enumerate(zip(xy, data, strict=True))]
     return LayoutRequest(depot=Point(x=dx, y=dy), iotds=iotds)
+
+
+def generate_uniform(n_iotds: int = 200, seed: int = 0, side_m: float = 1000.0,
+                     data_mb: tuple[float, float] = (0.2, 0.5),
+                     depot: tuple[float, float] | None = None,
+                     remote: list[tuple[float, float]] | None = None) -> LayoutRequest:
+    """IoTDs uniform over the square (no clusters: the battery binds before storage), plus
+    `remote` sensors at the given points; depot at the centre unless given."""
+    rng = np.random.default_rng(seed)
+    xy = rng.uniform(0.0, side_m, size=(n_iotds, 2))
+    data = rng.uniform(*data_mb, size=n_iotds)
+    iotds = [Iotd(id=i, x=round(float(x), 3), y=round(float(y), 3), data_mb=round(float(d), 6))
+             for i, ((x, y), d) in enumerate(zip(xy, data, strict=True))]
+    for j, (x, y) in enumerate(remote or []):
+        iotds.append(Iotd(id=n_iotds + j, x=x, y=y, data_mb=round(float(np.mean(data_mb)), 6)))
+    dx, dy = depot if depot is not None else (side_m / 2, side_m / 2)
+    return LayoutRequest(depot=Point(x=dx, y=dy), iotds=iotds)

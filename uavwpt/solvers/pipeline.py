@@ -30,7 +30,7 @@ from .routing.nn2opt import solve_nn2opt
 from .routing.problem import RoutingProblem, RoutingResult
 
 DEFAULT_METHOD = "heuristic"
-DEFAULT_TIME_LIMIT_S = 1.0
+DEFAULT_TIME_LIMIT_S = 5.0  # a cap: the route search stops when it has converged
 Progress = Callable[[str, dict], None]  # (stage, details)
 
 
@@ -111,6 +111,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
                   excused=set(unassigned))
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
     solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
+                    stopped_by=result.stopped_by,
                     model=model_info.get("model"), agentic=model_info.get("agentic"))
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
 from pydantic import BaseModel, Field
 
 from .layout import Id
@@ -60,6 +62,11 @@ class Solver(BaseModel):
     version: str
     model: str | None = None
     iterations: int | None = None
+    stopped_by: Literal["converged", "iterations", "time_limit"] | None = Field(
+        None, description="why the route search stopped: converged (no better plan in the "
+                          "last iterations, counted in work: the same request and seed give "
+                          "the same plan), iterations, or time_limit (the cap on the clock: "
+                          "only then may two runs differ)")
     mode: str | None = None
     mode_reason: str | None = None
     agentic: dict | None = Field(None, description="quality mode: configuration, back end, "

@@ -10,6 +10,7 @@ from pydantic import BaseModel, Field
 
 from ..routing.construction import savings
 from ..routing.flyable import split_unroutable
+from ..routing.heuristic import sweep
 from ..routing.perturb import perturb
 from ..routing.problem import RoutingProblem
 from . import moves
@@ -28,24 +29,6 @@ class ActorOut(BaseModel):
     """Moves to apply to the best plan, one list per candidate."""
 
     candidates: list[list[Suggestion]] = Field(default_factory=list, max_length=8)
-
-
-def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
-          offset_rad: float = 0.0) -> list[list[int]]:
-    """Hover points by angle around the depot (from offset_rad), cut into routes as they
-    fill up."""
-    rel = problem.xy[nodes] - problem.xy[0]
-    angle = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - offset_rad, 2 * np.pi)
-    order = [nodes[i] for i in np.argsort(angle)]
-    per = max(1, int(np.ceil(len(order) / n_routes)))
-    routes: list[list[int]] = [[]]
-    for node in order:
-        trial = [*routes[-1], node]
-        if routes[-1] and (len(routes[-1]) >= per or not problem.route_fits(trial)):
-            routes.append([node])
-        else:
-            routes[-1] = trial
-    return routes
 
 
 class Initializer:

@@ -140,7 +140,7 @@ def build_server() -> MCPServer:
     @server.tool()
     def reference_solver(instance: Instance, time_limit_s: float = 5.0) -> RoutesOut:
         """PyVRP (hybrid genetic search) on the instance; needs the bench extra."""
-        from ...bench.routing import pyvrp_routes
+        from ..routing.reference import pyvrp_routes
 
         problem = instance.problem()
         routes = pyvrp_routes(problem, max(0.1, min(time_limit_s, 120.0)), 0)

@@ -171,6 +171,8 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                 pu = pos_of[u]
                 rv = route_of[v]
                 pv = pos_of[v]
+                if pv == 0 or R[rv, pv] != v:  # v is in no route (left out)
+                    continue
                 if not allow_inter and ru != rv:
                     continue
                 done = False
@@ -383,14 +385,15 @@ def _route_stats(r, R, size, D, demand, w):
 
 @njit(cache=True, nogil=True)
 def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full, routed,
-                  n_remove, blink):
-    """Remove a seed customer (drawn from `routed`, the hover points in the routes) and its
-    nearest neighbours, reinsert greedily (cheapest feasible position, with a small chance
-    to skip a position). Returns False when some customer found no room (R is then
-    unusable)."""
+                  n_remove, blink, leave_out=False):
+    """Remove a seed customer (drawn from `routed`, the hover points the search may route)
+    and its nearest neighbours, reinsert greedily (cheapest feasible position, with a small
+    chance to skip a position). Returns the number of customers that found no room: without
+    `leave_out` the first such one ends the call (R is then unusable); with it, the
+    customers of `routed` not in any route are tried too, and those without room stay out."""
     n = D.shape[0]
     seed = routed[np.random.randint(0, routed.shape[0])]
-    removed = np.empty(n_remove, np.int64)
+    removed = np.empty(n_remove + (routed.shape[0] if leave_out else 0), np.int64)
     is_removed = np.zeros(n, np.bool_)
     removed[0] = seed
     is_removed[seed] = True
@@ -413,12 +416,23 @@ def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full
                 R[r, m] = c
         R[r, m + 1] = 0
         size[r] = m
+    if leave_out:  # the customers left out so far get another try
+        in_route = np.zeros(n, np.bool_)
+        for r in range(n_routes):
+            for p in range(1, size[r] + 1):
+                in_route[R[r, p]] = True
+        for c in routed:
+            if not in_route[c] and not is_removed[c]:
+                removed[k] = c
+                is_removed[c] = True
+                k += 1
     lens = np.zeros(n_routes)
     loads = np.zeros(n_routes)
     ws = np.zeros(n_routes)
     for r in range(n_routes):
         lens[r], loads[r], ws[r] = _route_stats(r, R, size, D, demand, w)
     np.random.shuffle(removed[:k])
+    out = 0
     for i in range(k):
         c = removed[i]
         best = np.inf
@@ -437,7 +451,10 @@ def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full
                     br = r
                     bp = p
         if br < 0:
-            return False
+            out += 1
+            if not leave_out:
+                return out
+            continue
         for p in range(size[br] + 1, bp, -1):
             R[br, p + 1] = R[br, p]
         R[br, bp + 1] = c
@@ -445,7 +462,7 @@ def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full
         lens[br] += best
         loads[br] += demand[c]
         ws[br] += w[c]
-    return True
+    return out
 
 
 @njit(cache=True, nogil=True)
@@ -455,11 +472,15 @@ def seed_rng(seed):
 
 @njit(cache=True, nogil=True)
 def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, routed,
-        iterations, temperature0, temperature1, remove_min, remove_max, allow_inter):
+        iterations, temperature0, temperature1, remove_min, remove_max, allow_inter,
+        out_penalty=0.0):
     """Iterated local search from (R, size) for a number of iterations; simulated-annealing
     acceptance with the temperature falling linearly from temperature0 to temperature1
-    (in metres). Returns (best R, best size, best length); R, size hold the current one."""
-    cur = total_length(R, size, n_routes, D)
+    (in metres). With out_penalty > 0 customers of `routed` may be left out, each costing
+    out_penalty metres. Returns (best R, best size, best cost); R, size hold the current
+    one."""
+    leave_out = out_penalty > 0
+    cur = total_length(R, size, n_routes, D) + out_penalty * (routed.shape[0] - size.sum())
     best_R = R.copy()
     best_size = size.copy()
     best = cur
@@ -472,13 +493,14 @@ def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, r
         cand_R[:, :] = R
         cand_size[:] = size
         n_remove = np.random.randint(remove_min, remove_max + 1)
-        if not ruin_recreate(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len,
-                             neigh_full, routed, n_remove, 0.01):
+        out = ruin_recreate(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len,
+                            neigh_full, routed, n_remove, 0.01, leave_out)
+        if out > 0 and not leave_out:
             continue
         np.random.shuffle(order)
         local_search(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len, neigh,
                      order, allow_inter)
-        val = total_length(cand_R, cand_size, n_routes, D)
+        val = total_length(cand_R, cand_size, n_routes, D) + out_penalty * out
         if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
             R[:, :] = cand_R
             size[:] = cand_size

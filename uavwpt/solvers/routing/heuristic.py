@@ -11,9 +11,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _kernels as kernels
-from .construction import savings
+from .construction import cheapest_insertion, savings
 from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, to_arrays
-from .flyable import enforce_route_cap, make_flyable, split_unroutable
+from .flyable import (
+    capacity_bound,
+    enforce_route_cap,
+    make_flyable,
+    split_unroutable,
+    uav_limit_reason,
+)
 from .problem import RoutingProblem, RoutingResult
 from .stop import (
     FirstOf,
@@ -31,14 +37,16 @@ Progress = Callable[[float, float, int], None]  # (elapsed s, best length m, ite
 
 @dataclass(frozen=True)
 class HeuristicParams:
-    """The heuristic's tuning numbers (tuned on the paper's K=50..200 instances)."""
+    """The heuristic's tuning numbers (tuned on the paper's and battery-bound K=50..200
+    instances, `uavwpt bench routing`)."""
 
     neighbours: int = 16  # granular neighbourhood of the descent
     temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
     anneal_per_hover: int = 60  # annealing horizon, iterations per hover point ...
     min_anneal: int = 1_000  # ... and at least this many
-    no_improvement_per_hover: int = 20  # converged after this many iterations per hover
-    min_no_improvement: int = 500  # point without a better plan, and at least this many
+    no_improvement_per_hover: int = 10  # a run has converged after this many iterations
+    min_no_improvement: int = 300  # per hover point without a better plan (at least this)
+    restarts: int = 3  # further runs from sweep partitions at evenly spread angles
     batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
 
     def anneal_iterations(self, n: int) -> int:
@@ -51,15 +59,23 @@ class HeuristicParams:
 DEFAULT_PARAMS = HeuristicParams()
 
 
-def default_stop(n: int, time_limit_s: float, max_iterations: int | None = None,
-                 params: HeuristicParams = DEFAULT_PARAMS) -> FirstOf:
-    """Converged (counted in iterations, sized to the instance), or the time limit as a
-    cap, or max_iterations when given."""
-    criteria: list[StoppingCriterion] = [NoImprovement(params.no_improvement(n)),
-                                         MaxRuntime(time_limit_s)]
-    if max_iterations is not None:
-        criteria.append(MaxIterations(max_iterations))
-    return FirstOf(*criteria)
+def default_stop(time_limit_s: float, max_iterations: int | None = None) -> StoppingCriterion:
+    """The caps on the whole search: the time limit, and max_iterations when given. Each
+    run of the search ends when it has converged (`HeuristicParams.no_improvement`)."""
+    if max_iterations is None:
+        return MaxRuntime(time_limit_s)
+    return FirstOf(MaxRuntime(time_limit_s), MaxIterations(max_iterations))
+
+
+@dataclass
+class _Best:
+    unrouted: list[tuple[int, str]]
+    length: float
+    R: np.ndarray
+    size: np.ndarray
+
+    def key(self) -> tuple[int, float]:
+        return len(self.unrouted), self.length
 
 
 def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
@@ -68,39 +84,111 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                     stop: StoppingCriterion | None = None,
                     params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
     """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
-    point and fit), each descended; the ILS goes on from the better one until `stop`
-    (default: `default_stop`). The temperature falls with iterations, so a run that
-    is not stopped by the clock is the same for a seed on any machine. Every route of the
-    result is within battery and storage."""
+    point and fit), each descended; an ILS run from the better one until it converges, then
+    `params.restarts` runs from sweep partitions; the best plan wins. `stop` (default: the
+    time limit, and max_iterations when given) caps the whole search. The temperature
+    falls with iterations, so a search that the clock does not stop is the same for a
+    seed on any machine. Every route of the result is within battery and storage."""
     start = time.perf_counter()
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
-    stop = stop if stop is not None else default_stop(len(nodes), time_limit_s,
-                                                      max_iterations, params)
+    stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     starts = [savings(problem, nodes)]
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
         starts.append([list(r) for r in initial])
     kernels.seed_rng(seed)
-    best_start = _descend_starts(problem, starts, unrouted, params)
-    if best_start is None:
+    history: list[tuple[float, float]] = []
+    best: _Best | None = None
+    iterations, why = 0, "converged"
+    for run in range(params.restarts + 1):
+        if run > 0:
+            if why != "converged":
+                break
+            starts = _restart(problem, nodes, best, run, params)
+        begun = _descend_starts(problem, nodes, starts, unrouted, params)
+        if begun is None:
+            continue
+        R, size, routed, left_out = begun
+        length = kernels.total_length(R, size, R.shape[0], problem.dist)
+        cand = _Best(left_out, length, R.copy(), size.copy())
+        capped = len(left_out) > len(unrouted)  # the UAV cap left some out: the search
+        search = nodes if capped else routed  # may route them, at a penalty when it does not
+        if len(search) > 3:  # up to 3 hover points the descent is optimal
+            run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(search))))
+            report = None
+            if progress is not None:
+                so_far = best.length if best is not None else np.inf
+
+                def report(elapsed: float, length: float, its: int,
+                           so_far: float = so_far) -> None:
+                    progress(elapsed, min(length, so_far), its)
+            penalty = 4.0 * float(problem.dist.max()) + 1.0 if capped else 0.0
+            _, cand.R, cand.size, done = _iterate(
+                problem, R, size, search, length + penalty * (len(search) - len(routed)),
+                penalty, run_stop, iterations, params, report, start)
+            cand.length = kernels.total_length(cand.R, cand.size, R.shape[0], problem.dist)
+            if capped:
+                cand.unrouted = _left_out(problem, nodes, unrouted, cand)
+            iterations += done
+            why = stopped_by(run_stop)
+        if best is None or cand.key() < best.key():
+            best = cand
+            history.append((time.perf_counter() - start, best.length))
+    if best is None:
         return RoutingResult([], unrouted, stopped_by="converged")
-    R, size, routed, unrouted = best_start
-    best_R, best_size = R.copy(), size.copy()
-    best = kernels.total_length(R, size, R.shape[0], problem.dist)
-    history = [(time.perf_counter() - start, best)]
-    iterations, why = 0, "converged"  # up to 3 hover points the descent is optimal
-    if len(routed) > 3:
-        best, best_R, best_size, iterations, why = _iterate(
-            problem, R, size, routed, best, stop, params, progress, start, history)
-    routes = make_flyable(problem, from_arrays(best_R, best_size), unrouted)
-    return RoutingResult(routes, unrouted, iterations, history, why)
+    routes = make_flyable(problem, from_arrays(best.R, best.size), best.unrouted)
+    return RoutingResult(routes, best.unrouted, iterations, history, why)
 
 
-def _descend_starts(problem: RoutingProblem, starts: list[list[list[int]]],
-                    unrouted: list[tuple[int, str]], params: HeuristicParams):
-    """Descend every start under the UAV cap; the one leaving fewest out, then shortest."""
+def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
+          offset_rad: float = 0.0) -> list[list[int]]:
+    """Hover points by angle around the depot (from offset_rad), cut into routes as they
+    fill up (about len(nodes) / n_routes each, fewer when a route is full)."""
+    rel = problem.xy[nodes] - problem.xy[0]
+    angle = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - offset_rad, 2 * np.pi)
+    order = [nodes[i] for i in np.argsort(angle, kind="stable")]
+    per = max(1, int(np.ceil(len(order) / n_routes)))
+    routes: list[list[int]] = [[]]
+    for node in order:
+        trial = [*routes[-1], node]
+        if routes[-1] and (len(routes[-1]) >= per or not problem.route_fits(trial)):
+            routes.append([node])
+        else:
+            routes[-1] = trial
+    return routes
+
+
+def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run: int,
+             params: HeuristicParams) -> list[list[list[int]]]:
+    """The start of a further run: when the UAV cap left hover points out, the best plan
+    with as many of them inserted as now find room (its routes are shorter than at the
+    start); otherwise (or also) a sweep partition at the run's angle."""
+    m = int(np.count_nonzero(best.size)) if best is not None else 1
+    if problem.max_routes is not None:
+        m = min(m, problem.max_routes)
+    starts = [sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)]
+    if best is not None and len(best.unrouted) > len(nodes_out(problem, nodes)):
+        routes = from_arrays(best.R, best.size)
+        routed = {i for r in routes for i in r}
+        left = [c for c in nodes if c not in routed]
+        if len(cheapest_insertion(problem, routes, left)) < len(left):
+            starts.insert(0, routes)
+    return starts
+
+
+def nodes_out(problem: RoutingProblem, nodes: list[int]) -> list[int]:
+    """Hover points that no UAV can serve alone (never routed)."""
+    routable = set(nodes)
+    return [i for i in range(1, problem.n_hovers + 1) if i not in routable]
+
+
+def _descend_starts(problem: RoutingProblem, nodes: list[int],
+                    starts: list[list[list[int]]], unrouted: list[tuple[int, str]],
+                    params: HeuristicParams):
+    """Descend every start under the UAV cap; the one leaving fewest out, then shortest.
+    Routable hover points a start lacks are left out for the UAV cap."""
     n_nodes = problem.n_hovers + 1
     args = kernel_args(problem)
     chosen = None
@@ -108,6 +196,10 @@ def _descend_starts(problem: RoutingProblem, starts: list[list[list[int]]],
         left_out = list(unrouted)
         routes = enforce_route_cap(problem, cand, left_out)
         routed = sorted(i for r in routes for i in r)
+        missing = sorted(set(nodes) - set(routed) - {c for c, _ in left_out})
+        if missing:
+            reason = uav_limit_reason(problem, capacity_bound(problem, nodes))
+            left_out += [(c, reason) for c in missing]
         if not routed:
             continue
         spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
@@ -121,35 +213,45 @@ def _descend_starts(problem: RoutingProblem, starts: list[list[list[int]]],
     return None if chosen is None else chosen[1:]
 
 
+def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: list[tuple[int, str]],
+              plan: _Best) -> list[tuple[int, str]]:
+    routed = {i for r in from_arrays(plan.R, plan.size) for i in r}
+    reason = uav_limit_reason(problem, capacity_bound(problem, nodes))
+    return [*unrouted, *((c, reason) for c in nodes if c not in routed)]
+
+
 def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
-             best: float, stop: StoppingCriterion, params: HeuristicParams,
-             progress: Progress | None, start: float, history: list[tuple[float, float]]):
-    """The ILS loop, in batches between which `stop` is asked."""
+             best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
+             params: HeuristicParams, progress: Progress | None, start: float):
+    """One ILS run over the hover points `routed`, in batches between which `stop` is asked
+    (with the iterations of the whole search). With out_penalty > 0 some of them may stay
+    out, each costing that many metres. Returns the best cost, its routes and the
+    iterations of this run."""
     args = kernel_args(problem)
     nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
     routed_arr = np.asarray(routed, dtype=np.int64)
     n = len(routed)
     remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
-    temp0 = params.temperature * best / max(1.0, np.sqrt(n))  # metres
-    horizon = iteration_budget(stop) or params.anneal_iterations(n)
+    length = kernels.total_length(R, size, R.shape[0], problem.dist)
+    temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
+    horizon = params.anneal_iterations(n)
     best_R, best_size = R.copy(), size.copy()
     iterations, batch = 0, 8
-    while not stop(iterations, best):
+    while not stop(done_before + iterations, best):
         budget = iteration_budget(stop)
         if budget is not None:
-            batch = min(batch, budget - iterations)
+            batch = max(1, min(batch, budget - done_before - iterations))
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
         t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
         bR, bs, val = kernels.ils(R, size, R.shape[0], *args, nb, nb_full, routed_arr, batch,
-                                  t_from, t_to, remove_min, remove_max, True)
+                                  t_from, t_to, remove_min, remove_max, True, out_penalty)
         iterations += batch
         if val < best - 1e-7:
             if all_fit(problem, bR, bs):
                 best, best_R, best_size = val, bR.copy(), bs.copy()
-                history.append((time.perf_counter() - start, best))
             else:  # a kernel bug: never keep a plan a UAV cannot fly
                 log.error("route search produced a route over battery or storage; dropped")
         if progress:
-            progress(time.perf_counter() - start, best, iterations)
+            progress(time.perf_counter() - start, best, done_before + iterations)
         batch = min(batch * 2, params.batch_max)
-    return best, best_R, best_size, iterations, stopped_by(stop)
+    return best, best_R, best_size, iterations

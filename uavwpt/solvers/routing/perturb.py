@@ -23,8 +23,8 @@ def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, see
     args = kernel_args(problem)
     order = np.asarray(routed, dtype=np.int64)
     kernels.seed_rng(seed)
-    if not kernels.ruin_recreate(R, size, rows, *args, nb_full, order,
-                                 max(1, min(n_remove, len(routed))), 0.01):
+    if kernels.ruin_recreate(R, size, rows, *args, nb_full, order,
+                             max(1, min(n_remove, len(routed))), 0.01) > 0:
         return None
     np.random.default_rng(seed).shuffle(order)
     kernels.local_search(R, size, rows, *args, nb, order, True)

@@ -1,0 +1,58 @@
+"""Reference solvers of P2 (PyVRP; LKH through elkai), from the `bench` extra. The
+benchmarks measure against them and the MCP tool `reference_solver` offers PyVRP."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .problem import RoutingProblem
+
+SCALE = 1000  # PyVRP works in integers: millimetres and milli-metre-equivalents
+
+
+class NoFeasiblePlan(RuntimeError):
+    """The reference solver found no plan within battery, storage and the UAV cap."""
+
+
+def pyvrp_routes(problem: RoutingProblem, seconds: float, seed: int) -> list[list[int]]:
+    from pyvrp import Model
+    from pyvrp.stop import MaxRuntime
+
+    m = Model()
+    single = not np.isfinite(problem.cap_data)
+    n = problem.n_hovers
+    if single:
+        m.add_vehicle_type(num_available=1)
+    else:
+        m.add_vehicle_type(num_available=min(n, problem.max_routes or n),
+                           capacity=[int(problem.cap_data * 1e6)],
+                           shift_duration=int(problem.cap_len * SCALE))
+    locs = [m.add_location(x=float(x), y=float(y)) for x, y in problem.xy]
+    m.add_depot(locs[0])
+    for i in range(1, n + 1):
+        if single:
+            m.add_client(locs[i])
+        else:
+            # ceil the demand and hover time so PyVRP's routes are feasible for us too
+            m.add_client(locs[i], delivery=[int(np.ceil(problem.demand[i] * 1e6))],
+                         service_duration=int(np.ceil(problem.hover_m[i] * SCALE)))
+    d = np.ceil(problem.dist * SCALE).astype(np.int64)
+    for i, a in enumerate(locs):
+        for j, b in enumerate(locs):
+            if i != j:
+                m.add_edge(a, b, distance=int(d[i, j]), duration=int(d[i, j]))
+    res = m.solve(stop=MaxRuntime(seconds), display=False, seed=seed)
+    if not res.is_feasible():
+        raise NoFeasiblePlan("PyVRP found no feasible solution")
+    # activities name clients by their index among clients, added here as nodes 1..K
+    return [[int(a.idx) + 1 for a in r if a.is_client()] for r in res.best.routes()]
+
+
+def elkai_route(problem: RoutingProblem) -> list[list[int]]:
+    import elkai
+
+    tour = elkai.DistanceMatrix(problem.dist.tolist()).solve_tsp(runs=10)
+    tour = tour[:-1] if tour[-1] == tour[0] else tour
+    start = tour.index(0)
+    tour = tour[start:] + tour[:start]
+    return [[int(v) for v in tour[1:]]]
