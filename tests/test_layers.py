@@ -1,0 +1,54 @@
+"""The layers point one way: the planning core knows nothing of the benchmarks, the
+service or the CLI; the service knows nothing of the benchmarks."""
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parents[1] / "uavwpt"
+FORBIDDEN = {
+    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli"),
+    "service": ("uavwpt.bench",),
+}
+
+
+def imported_modules(source: str, package: str) -> list[str]:
+    """Absolute names of every module a file of `package` imports (relative resolved)."""
+    names = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = package.split(".")
+            if node.level:
+                base = base[:len(base) - node.level + 1]
+                mod = ".".join([*base, node.module] if node.module else base)
+            else:
+                mod = node.module or ""
+            names.append(mod)
+            names += [f"{mod}.{a.name}" for a in node.names]
+    return names
+
+
+def wrong_way(layer: str) -> list[str]:
+    bad = []
+    for path in sorted((PACKAGE / layer).rglob("*.py")):
+        package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+        for name in imported_modules(path.read_text(), package):
+            if name.startswith(FORBIDDEN[layer]):
+                bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
+    return bad
+
+
+@pytest.mark.parametrize("layer", sorted(FORBIDDEN))
+def test_no_wrong_way_imports(layer):
+    assert not wrong_way(layer)
+
+
+def test_the_check_resolves_relative_imports():
+    names = imported_modules("from ...bench.routing import pyvrp_routes\nimport uavwpt.cli\n"
+                             "from ..routing import problem\n", "uavwpt.solvers.agentic")
+    assert "uavwpt.bench.routing" in names
+    assert "uavwpt.cli" in names
+    assert "uavwpt.solvers.routing.problem" in names
