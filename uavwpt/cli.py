@@ -67,8 +67,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
     raw = sys.stdin.read() if args.layout == "-" else Path(args.layout).read_text()
     try:
         req = parse_layout(raw)
-        plan = plan_layout(req, method=args.method, time_limit_s=args.time_limit,
-                           progress=_Progress() if not args.quiet else None)
+        method = args.method or req.method
+        plan = plan_layout(req, method=method, time_limit_s=args.time_limit,
+                           progress=_Progress() if not args.quiet else None,
+                           slm=_slm(args.models_dir) if method == "slm" else None)
     except InvalidLayout as exc:
         print("invalid layout:", file=sys.stderr)
         for e in exc.errors:
@@ -88,6 +90,17 @@ def cmd_plan(args: argparse.Namespace) -> int:
         plot_plan(req, plan, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
     return 0
+
+
+def _slm(models_dir: str | None):  # type: ignore[no-untyped-def]
+    from .registry import RegistryError, default_runtime
+    from .service.settings import get_settings
+
+    directory = Path(models_dir) if models_dir else get_settings().models_dir
+    try:
+        return default_runtime(directory)
+    except RegistryError as exc:
+        raise InvalidLayout.one("method", f"slm: {exc}") from exc
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -179,6 +192,8 @@ def build_parser() -> argparse.ArgumentParser:
     pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
     pl.add_argument("layout", help="layout JSON file, or - for stdin")
     pl.add_argument("--method", choices=["heuristic", "nn2opt", "slm", "agentic"], default=None)
+    pl.add_argument("--models-dir", default=None,
+                    help="model registry for --method slm (default: UAVWPT_MODELS_DIR)")
     pl.add_argument("--time-limit", type=float, default=None, help="routing time limit, s")
     pl.add_argument("-o", "--output", default=None, help="plan JSON file")
     pl.add_argument("--plot", default=None, help="draw the plan to this PNG")

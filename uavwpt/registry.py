@@ -87,3 +87,12 @@ def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1):  # type:
     step = next(f for f in entry.files if f.endswith("-step.onnx"))
     return SlmRuntime(directory / enc, directory / step, entry.name, entry.version,
                       entry.model, threads=threads)
+
+
+def default_runtime(directory: Path):  # type: ignore[no-untyped-def]
+    """The registry's default SLM in `directory`, ready to decode; RegistryError when the
+    registry does not load or names no default."""
+    registry = load_registry(directory)
+    if registry.default is None:
+        raise RegistryError(f"no default SLM model in {directory}/manifest.json")
+    return load_runtime(registry.default, directory)

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
-from ..solvers.layout import parse_layout
+from ..solvers.layout import InvalidLayout, parse_layout
 from ..solvers.pipeline import plan_layout
 
 OUTCOMES_KEY = "uavwpt:job_outcomes"
@@ -43,7 +45,8 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
     progress = ThrottledProgress(report) if report else None
     method = req.method or settings.quality_method
     plan = plan_layout(req, method=method, time_limit_s=time_limit_s, progress=progress,
-                       llm=llm_backend(settings) if method == "agentic" else None)
+                       llm=llm_backend(settings) if method == "agentic" else None,
+                       slm=slm_runtime(str(settings.models_dir)) if method == "slm" else None)
     plan.summary.solver.mode = mode
     plan.summary.solver.mode_reason = mode_reason
     if progress:  # the last word: what the plan reached
@@ -51,6 +54,18 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
                           "best_length_m": round(plan.summary.total_length_m, 3),
                           "iteration": plan.summary.solver.iterations})
     return plan.model_dump_json()
+
+
+@functools.cache
+def slm_runtime(models_dir: str):  # type: ignore[no-untyped-def]
+    """The default SLM of the worker's models directory (UAVWPT_MODELS_DIR), loaded once
+    per worker process."""
+    from ..registry import RegistryError, default_runtime
+
+    try:
+        return default_runtime(Path(models_dir))
+    except RegistryError as exc:
+        raise InvalidLayout.one("method", f"slm: {exc}") from exc
 
 
 def llm_backend(settings):  # type: ignore[no-untyped-def]

@@ -60,8 +60,8 @@ def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
                 progress: Progress | None = None, slm: object | None = None,
                 llm: object | None = None) -> Plan:
-    """Plan a validated layout. method: heuristic | nn2opt | slm (slm: the given runtime,
-    or the registry's default model)."""
+    """Plan a validated layout. method: heuristic | nn2opt | slm | agentic; slm decodes with
+    the given runtime (the caller loads it: `registry.default_runtime`)."""
     method = method or req.method or DEFAULT_METHOD
     time_limit_s = time_limit_s or req.time_limit_s or DEFAULT_TIME_LIMIT_S
     timings: dict[str, float] = {}
@@ -136,8 +136,10 @@ def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
     if method == "slm":
         from .slm.solve import solve_slm
 
-        runtime = slm if slm is not None else default_slm()
-        result, slm_info = solve_slm(problem, runtime, time_limit_s=time_limit_s, seed=seed,
+        if slm is None:
+            raise InvalidLayout.one("method", "no SLM model is loaded (the model registry "
+                                    "did not load or names no default)")
+        result, slm_info = solve_slm(problem, slm, time_limit_s=time_limit_s, seed=seed,
                                      progress=progress)
         info.update(slm_info)
         return result
@@ -180,23 +182,6 @@ def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: fl
                        "llm_tokens": res.llm_tokens, "tool_calls": res.tool_calls,
                        "start_length_m": round(res.start_length_m, 3)}
     return RoutingResult(routes, start.unrouted, res.rounds, [])
-
-
-def default_slm() -> object:
-    """The registry's default SLM (loaded once per process)."""
-    global _DEFAULT_SLM
-    if _DEFAULT_SLM is None:
-        from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
-
-        registry = load_registry(DEFAULT_MODELS_DIR)
-        if registry.default is None:
-            raise InvalidLayout.one("method", "no SLM model in the registry "
-                                    f"({DEFAULT_MODELS_DIR}/manifest.json)")
-        _DEFAULT_SLM = load_runtime(registry.default, DEFAULT_MODELS_DIR)
-    return _DEFAULT_SLM
-
-
-_DEFAULT_SLM: object | None = None
 
 
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
