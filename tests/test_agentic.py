@@ -98,8 +98,14 @@ def test_reflector_diagnoses_violations():
     p = problem(10)
     routes = [list(range(1, 11))]  # 10 hover points with ~12 MB on one UAV of 12 MB
     ev = evaluate_routes(Instance.of(p, FJ), routes)
+    assert not ev.feasible
     r = diagnose(p, routes, ev)
-    assert isinstance(r, Reflection) and r.diagnosis
+    assert isinstance(r, Reflection)
+    assert "route 0 breaks its battery or storage" in r.diagnosis
+    assert Suggestion(move="split", route=0, why="over capacity") in r.suggestions
+    fine = [list(range(1, 6)), list(range(6, 11))]
+    calm = diagnose(p, fine, evaluate_routes(Instance.of(p, FJ), fine))
+    assert not any(s.move == "split" for s in calm.suggestions)
 
 
 def scripted(replies: list) -> httpx.MockTransport:
@@ -140,11 +146,15 @@ def test_openai_backend_falls_back_on_every_failure(script, expect_offline):
     assert backend.usage.transcript
 
 
+VALID_REFLECTION = json.dumps({"diagnosis": ["from the model"], "suggestions": []})
+
+
 def test_openai_backend_budget():
     backend = OpenAIBackend(OpenAISettings(base_url="http://llm.invalid/v1", model="m",
                                            max_calls=1),
-                            transport=scripted(["{}", "{}"]))
-    backend.decide("Reflector", {}, Reflection, OFFLINE)
+                            transport=scripted([VALID_REFLECTION, VALID_REFLECTION]))
+    first = backend.decide("Reflector", {}, Reflection, OFFLINE)
+    assert first != OFFLINE and first.diagnosis == ["from the model"]  # the one call
     assert backend.decide("Reflector", {}, Reflection, OFFLINE) == OFFLINE
     assert any(t.get("fallback") == "call budget spent" for t in backend.usage.transcript)
 

@@ -50,7 +50,9 @@ def test_paper_layout_plan_is_feasible_and_recounts(paper_layout):
 
 
 def test_heuristic_beats_the_baseline(paper_layout):
-    ours = plan_layout(paper_layout, method="heuristic", time_limit_s=0.3)
+    """Counted in work (the search converges well inside the cap), not in speed."""
+    ours = plan_layout(paper_layout, method="heuristic", time_limit_s=60)
+    assert ours.summary.solver.stopped_by == "converged"
     base = plan_layout(paper_layout, method="nn2opt")
     assert base.summary.feasible
     assert ours.summary.total_length_m < base.summary.total_length_m * 0.97

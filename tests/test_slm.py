@@ -117,7 +117,7 @@ def test_decoded_plans_respect_storage_and_battery(exported):
     for i in range(2):
         problem = RoutingProblem(batch.xy[i], batch.demand[i], batch.hover_m[i], 12.0,
                                  float(batch.cap_len[i]) / 3)
-        res = runtime.decode(problem, starts=4, augment=8)
+        res = runtime.decode(problem, starts=4, augment=8, altitude_m=20.0)
         assert res.candidates == 32
         assert res.feasible_candidates >= 1
         assert sorted(x for r in res.routes for x in r) == list(range(1, 41))

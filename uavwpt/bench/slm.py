@@ -15,6 +15,7 @@ from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.reference import elkai_route, pyvrp_routes
+from ..solvers.routing.stop import MaxRuntime
 from ..solvers.slm.solve import solve_slm
 from . import publish
 from .routing import machine, make_instance, score
@@ -34,6 +35,7 @@ def main(args: argparse.Namespace) -> int:
         for seed in range(1, args.instances + 1):
             inst = make_instance(k, seed)
             problem = inst.multi if case == "multi" else inst.single
+            alt = inst.req.uav.altitude_m
             found = []
 
             def timed(label: str, fn, inst=inst, problem=problem, found=found,
@@ -46,14 +48,15 @@ def main(args: argparse.Namespace) -> int:
                 return dt
 
             timed("nn2opt", lambda p=problem: solve_nn2opt(p).routes)
-            timed("slm greedy, 1 start, no images",
-                  lambda p=problem: runtime.decode(p, starts=1, augment=1).routes)
-            timed("slm 16 starts x 8 images",
-                  lambda p=problem: runtime.decode(p, starts=16, augment=8).routes)
+            timed("slm greedy, 1 start, no images", lambda p=problem, alt=alt: runtime.decode(
+                p, starts=1, augment=1, altitude_m=alt).routes)
+            timed("slm 16 starts x 8 images", lambda p=problem, alt=alt: runtime.decode(
+                p, starts=16, augment=8, altitude_m=alt).routes)
             fast = timed(f"fast: slm + polish ({args.fast_time:g} s)",
-                         lambda p=problem: solve_slm(p, runtime, args.fast_time)[0].routes)
+                         lambda p=problem, alt=alt: solve_slm(p, runtime, args.fast_time,
+                                                             altitude_m=alt)[0].routes)
             timed("heuristic, same time", lambda p=problem, f=fast: solve_heuristic(
-                p, time_limit_s=f, seed=0).routes)
+                p, seed=0, stop=MaxRuntime(f)).routes)
             if case == "multi":
                 timed(f"pyvrp {args.reference_time:g}s",
                       lambda p=problem: pyvrp_routes(p, args.reference_time, 0))

@@ -33,6 +33,28 @@ def route_energy_j(length_m: float, flight_j_per_m: float, hover_energy_j: float
     return float(length_m) * flight_j_per_m + hover_energy_j
 
 
+def route_violations(subject: str, energy_j: float, data_mb: float, battery_j: float,
+                     storage_mb: float) -> list[Violation]:
+    """A route over its battery or its storage (within the evaluator's tolerance)."""
+    out = []
+    if energy_j > battery_j * (1 + REL_TOL):
+        out.append(Violation(kind="battery", subject=subject,
+                             detail=f"needs {energy_j / J_PER_WH:.3f} Wh of "
+                                    f"{battery_j / J_PER_WH:.3f} Wh"))
+    if data_mb > storage_mb * (1 + REL_TOL):
+        out.append(Violation(kind="storage", subject=subject,
+                             detail=f"collects {data_mb:.3f} MB of {storage_mb:.3f} MB"))
+    return out
+
+
+def fleet_violations(n_routes: int, max_uavs: int | None) -> list[Violation]:
+    """More routes than the request's max_uavs."""
+    if max_uavs is None or n_routes <= max_uavs:
+        return []
+    return [Violation(kind="too_many_uavs", subject="fleet",
+                      detail=f"{n_routes} routes for max_uavs={max_uavs}")]
+
+
 @dataclass
 class Evaluation:
     # per hover point
@@ -63,7 +85,7 @@ class Evaluation:
 
 def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_ids: list[Id],
              labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
-             excused: set[int] | None = None) -> Evaluation:
+             excused: set[int] | None = None, max_uavs: int | None = None) -> Evaluation:
     """Figures of a plan.
 
     labels: hover index per IoTD (-1: not served); routes: hover indices per UAV;
@@ -127,14 +149,9 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
         rdata.append(float(data[idx].sum()))
         parts.append(e)
         used.append(e.total / u.battery_j)
-        if e.total > u.battery_j * (1 + REL_TOL):
-            violations.append(Violation(kind="battery", subject=f"uav {r}",
-                                        detail=f"needs {e.total / J_PER_WH:.3f} Wh of "
-                                               f"{u.battery_wh:.3f} Wh"))
-        if rdata[-1] > u.storage_mb * (1 + REL_TOL):
-            violations.append(Violation(kind="storage", subject=f"uav {r}",
-                                        detail=f"collects {rdata[-1]:.3f} MB of "
-                                               f"{u.storage_mb:.3f} MB"))
+        violations += route_violations(f"uav {r}", e.total, rdata[-1], u.battery_j,
+                                       u.storage_mb)
+    violations += fleet_violations(sum(1 for r in routes if r), max_uavs)
     total = EnergyParts(flight=sum(p.flight for p in parts), hover=sum(p.hover for p in parts),
                         transfer=sum(p.transfer for p in parts), total=0.0)
     total.total = total.flight + total.hover + total.transfer

@@ -10,7 +10,7 @@ from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .clustering import _loss_and_slope, ls_fcm, polish_centres
 from .layout import Id, LayoutArrays, LayoutRequest
-from .params import Params
+from .params import J_PER_WH, Params
 
 
 @dataclass
@@ -75,7 +75,7 @@ def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Par
         for k in np.flatnonzero(must & (count == 1)):
             i = int(np.flatnonzero(labels == k)[0])
             unassigned[i] = ("data exceeds the UAV storage" if over_data[k] else
-                             f"hover energy {alloc.hover_energy_j[k] / 3600:.2f} Wh plus the "
+                             f"hover energy {alloc.hover_energy_j[k] / J_PER_WH:.2f} Wh plus the "
                              "flight there and back exceeds one battery")
             labels[i] = -1
         cand = np.flatnonzero((must | beneficial) & (count >= 2))
@@ -126,10 +126,9 @@ def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
     from .routing.construction import savings
     from .routing.problem import RoutingProblem
 
-    fj = params.uav.flight_j_per_m
-    problem = RoutingProblem(np.vstack([layout.depot, xy]), np.r_[0.0, data],
-                             np.r_[0.0, energy_j / fj], params.uav.storage_mb,
-                             params.uav.battery_j / fj)
+    u = params.uav
+    problem = RoutingProblem.from_energy(layout.depot, xy, data, energy_j, u.storage_mb,
+                                         u.battery_j, u.flight_j_per_m)
     nodes = [i + 1 for i in range(xy.shape[0]) if problem.alone_fits()[i + 1]]
     routes = savings(problem, nodes)
     return float(flight_energy_j(sum(problem.route_length(r) for r in routes), params))
@@ -168,7 +167,7 @@ def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints
         total = float(alloc.hover_energy_j.sum()) + _flight_estimate_j(
             layout, xy, data, alloc.hover_energy_j, params)
         total += 1e12 * len(unassigned)  # never prefer leaving IoTDs out
-        tried.append(f"K0={k}->{xy.shape[0]}: {total / 3600:.2f} Wh")
+        tried.append(f"K0={k}->{xy.shape[0]}: {total / J_PER_WH:.2f} Wh")
         if best is None or total < best[0]:
             best = (total, k, (xy, labels, unassigned))
     assert best is not None
@@ -202,7 +201,7 @@ def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
     for k in np.flatnonzero(over_data | over_energy):
         why = (f"hover point {ids[k]} holds {data[k]:.3f} MB, over the UAV storage"
                if over_data[k] else
-               f"hover point {ids[k]} needs {alloc.hover_energy_j[k] / 3600:.2f} Wh of hover "
+               f"hover point {ids[k]} needs {alloc.hover_energy_j[k] / J_PER_WH:.2f} Wh of hover "
                "plus the flight there and back, over one battery")
         for i in np.flatnonzero(labels == k):
             unassigned[int(i)] = why

@@ -51,10 +51,9 @@ def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
     served = hp.labels >= 0
     data = np.bincount(hp.labels[served], weights=layout.data_mb[served],
                        minlength=hp.xy.shape[0])
-    fj = u.flight_j_per_m
-    return RoutingProblem(np.vstack([layout.depot, hp.xy[nodes]]), np.r_[0.0, data[nodes]],
-                          np.r_[0.0, energy_j[nodes] / fj], u.storage_mb, u.battery_j / fj,
-                          req.max_uavs)
+    return RoutingProblem.from_energy(layout.depot, hp.xy[nodes], data[nodes], energy_j[nodes],
+                                      u.storage_mb, u.battery_j, u.flight_j_per_m,
+                                      req.max_uavs)
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
@@ -91,7 +90,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
         result = _route_agentic(problem, req, time_limit_s, hover_total, progress, llm,
                                 model_info)
     else:
-        result = _route(problem, method, time_limit_s, req.seed,
+        result = _route(problem, method, time_limit_s, req,
                         _route_progress(progress, hover_total, req) if progress else None,
                         slm, model_info)
     result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
@@ -108,10 +107,11 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
 
     t = time.perf_counter()
     ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, alloc.charge_s,
-                  excused=set(unassigned))
+                  excused=set(unassigned), max_uavs=req.max_uavs)
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
     solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
                     stopped_by=result.stopped_by,
+                    start=model_info.get("start") or result.start or None,
                     model=model_info.get("model"), agentic=model_info.get("agentic"))
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]
@@ -130,9 +130,10 @@ def _route_progress(progress: Progress, hover_energy_j: np.ndarray,
     return report
 
 
-def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
+def _route(problem: RoutingProblem, method: str, time_limit_s: float, req: LayoutRequest,
            progress: Callable[[float, float, int], None] | None, slm: object | None,
            info: dict) -> RoutingResult:
+    seed = req.seed
     if method == "slm":
         from .slm.solve import solve_slm
 
@@ -140,7 +141,7 @@ def _route(problem: RoutingProblem, method: str, time_limit_s: float, seed: int,
             raise InvalidLayout.one("method", "no SLM model is loaded (the model registry "
                                     "did not load or names no default)")
         result, slm_info = solve_slm(problem, slm, time_limit_s=time_limit_s, seed=seed,
-                                     progress=progress)
+                                     progress=progress, altitude_m=req.uav.altitude_m)
         info.update(slm_info)
         return result
     if method == "nn2opt":

@@ -67,6 +67,8 @@ class Solver(BaseModel):
                           "last iterations, counted in work: the same request and seed give "
                           "the same plan), iterations, or time_limit (the cap on the clock: "
                           "only then may two runs differ)")
+    start: str | None = Field(None, description="the start the returned routes grew from: "
+                              "savings, slm (the SLM's decoded plan), sweep i, ...")
     mode: str | None = None
     mode_reason: str | None = None
     agentic: dict | None = Field(None, description="quality mode: configuration, back end, "

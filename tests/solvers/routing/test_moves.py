@@ -63,7 +63,7 @@ def test_iterated_search_keeps_every_route_flyable(seed, n, spread, battery_shar
     R, size, nodes = start(problem)
     nb, nb_full = neighbour_lists(problem, nodes, 8)
     kernels.seed_rng(seed)
-    best_R, best_size, best = kernels.ils(
+    best_R, best_size, _ = kernels.ils(
         R, size, R.shape[0], *kernel_args(problem), nb, nb_full,
         np.asarray(nodes, dtype=np.int64), 30, 50.0, 0.0, min(3, n), min(n, 6), True)
     for arrays in ((R, size), (best_R, best_size)):  # the current and the best plan

@@ -81,12 +81,9 @@ class Actor:
         return llm + offline
 
 
-WEIGHTS = {"coverage": 0.3, "closure": 0.1, "geometry": 0.1, "balance": 0.1,
-           "constraints": 0.4}
-
-
 def score(ev: Evaluation, k: int) -> Score:
-    """The Critic's weighted score; ties between feasible plans go to the shorter."""
+    """The Critic's scores of a plan, each in [0, 1]; plans are compared by feasibility,
+    then length (the loop's rule), the parts explain the comparison to the agents."""
     coverage = 1 - len(ev.uncovered) / max(k, 1)
     closure = 1.0  # routes are closed at the depot by construction of the representation
     geometry = 1 / (1 + ev.crossings / max(1, len(ev.routes)))
@@ -95,8 +92,7 @@ def score(ev: Evaluation, k: int) -> Score:
     constraints = 1 / (1 + len(ev.violations))
     parts = {"coverage": coverage, "closure": closure, "geometry": geometry,
              "balance": balance, "constraints": constraints}
-    return Score(**parts, total=sum(WEIGHTS[p] * v for p, v in parts.items()),
-                 length_m=ev.total_length_m, feasible=ev.feasible)
+    return Score(**parts, length_m=ev.total_length_m, feasible=ev.feasible)
 
 
 class Reflector:

@@ -7,6 +7,7 @@ from typing import Literal
 import numpy as np
 from pydantic import BaseModel, Field
 
+from ..params import J_PER_WH
 from ..routing.problem import RoutingProblem
 
 
@@ -32,11 +33,11 @@ class Instance(BaseModel):
         pts = sorted(self.hover_points, key=lambda h: h.id)
         if [h.id for h in pts] != list(range(1, len(pts) + 1)):
             raise ValueError("hover point ids must be 1..K")
-        xy = np.array([self.depot, *[(h.x, h.y) for h in pts]], dtype=float)
-        return RoutingProblem(xy, np.r_[0.0, [h.data_mb for h in pts]],
-                              np.r_[0.0, [h.energy_j / self.flight_j_per_m for h in pts]],
-                              self.storage_mb, self.battery_wh * 3600 / self.flight_j_per_m,
-                              self.max_uavs)
+        return RoutingProblem.from_energy(
+            np.array(self.depot, dtype=float),
+            np.array([(h.x, h.y) for h in pts], dtype=float).reshape(-1, 2),
+            np.array([h.data_mb for h in pts]), np.array([h.energy_j for h in pts]),
+            self.storage_mb, self.battery_wh * J_PER_WH, self.flight_j_per_m, self.max_uavs)
 
     @classmethod
     def of(cls, problem: RoutingProblem, flight_j_per_m: float) -> Instance:
@@ -44,9 +45,10 @@ class Instance(BaseModel):
                    hover_points=[HoverPointIn(id=i, x=float(problem.xy[i, 0]),
                                               y=float(problem.xy[i, 1]),
                                               data_mb=float(problem.demand[i]),
-                                              energy_j=float(problem.hover_m[i] * flight_j_per_m))
+                                              energy_j=problem.energy_j(problem.hover_m[i],
+                                                                        flight_j_per_m))
                                  for i in range(1, problem.n_hovers + 1)],
-                   battery_wh=float(problem.cap_len * flight_j_per_m / 3600),
+                   battery_wh=problem.energy_j(problem.cap_len, flight_j_per_m) / J_PER_WH,
                    storage_mb=float(problem.cap_data), flight_j_per_m=flight_j_per_m,
                    max_uavs=problem.max_routes)
 
@@ -117,7 +119,6 @@ class Score(BaseModel):
     geometry: float = Field(ge=0, le=1, description="1 - crossings per route")
     balance: float = Field(ge=0, le=1)
     constraints: float = Field(ge=0, le=1)
-    total: float
     length_m: float
     feasible: bool
 

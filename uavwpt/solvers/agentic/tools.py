@@ -14,8 +14,8 @@ from mcp.server.mcpserver.utilities.types import Image
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..clustering import ls_fcm
-from ..evaluate import route_energy_j
-from ..params import DEFAULT_PARAMS
+from ..evaluate import fleet_violations, route_energy_j, route_violations
+from ..params import DEFAULT_PARAMS, J_PER_WH
 from ..routing.heuristic import solve_heuristic
 from ..routing.problem import RoutingProblem
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut
@@ -55,25 +55,21 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
     violations += [f"hover point {i} visited {seen[i]} times" for i in duplicated]
     violations += [f"unknown hover point {i}" for i in bad]
     figures = []
-    battery_j = instance.battery_wh * 3600
+    battery_j = instance.battery_wh * J_PER_WH
+    found = []
     for r, route in enumerate(routes):
         route = [i for i in route if 1 <= i <= k]
         length = problem.route_length(route) if route else 0.0
         idx = np.asarray(route, dtype=np.int64)
-        hover_j = float(problem.hover_m[idx].sum() * instance.flight_j_per_m)
+        hover_j = problem.energy_j(problem.hover_m[idx].sum(), instance.flight_j_per_m)
         energy = route_energy_j(length, instance.flight_j_per_m, hover_j)
         data = float(problem.demand[idx].sum())
-        figures.append(RouteFigures(length_m=length, energy_wh=energy / 3600, data_mb=data,
-                                    battery_used=energy / battery_j,
+        figures.append(RouteFigures(length_m=length, energy_wh=energy / J_PER_WH,
+                                    data_mb=data, battery_used=energy / battery_j,
                                     storage_used=data / instance.storage_mb))
-        if energy > battery_j * (1 + 1e-9):
-            violations.append(f"route {r}: {energy / 3600:.3f} Wh over the battery "
-                              f"{instance.battery_wh:.3f} Wh")
-        if data > instance.storage_mb * (1 + 1e-9):
-            violations.append(f"route {r}: {data:.3f} MB over the storage "
-                              f"{instance.storage_mb:.3f} MB")
-    if instance.max_uavs is not None and len([r for r in routes if r]) > instance.max_uavs:
-        violations.append(f"{len(routes)} routes for max_uavs={instance.max_uavs}")
+        found += route_violations(f"route {r}", energy, data, battery_j, instance.storage_mb)
+    found += fleet_violations(sum(1 for r in routes if r), instance.max_uavs)
+    violations += [f"{v.kind}: {v.subject} {v.detail}" for v in found]
     return Evaluation(feasible=not violations,
                       total_length_m=sum(f.length_m for f in figures),
                       total_energy_wh=sum(f.energy_wh for f in figures), routes=figures,

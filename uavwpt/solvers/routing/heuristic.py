@@ -73,6 +73,7 @@ class _Best:
     length: float
     R: np.ndarray
     size: np.ndarray
+    start: str = "savings"
 
     def key(self) -> tuple[int, float]:
         return len(self.unrouted), self.length
@@ -94,10 +95,10 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
-    starts = [savings(problem, nodes)]
+    starts = {"savings": savings(problem, nodes)}
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
-        starts.append([list(r) for r in initial])
+        starts["initial"] = [list(r) for r in initial]
     kernels.seed_rng(seed)
     history: list[tuple[float, float]] = []
     best: _Best | None = None
@@ -110,9 +111,9 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
         begun = _descend_starts(problem, nodes, starts, unrouted, params)
         if begun is None:
             continue
-        R, size, routed, left_out = begun
+        R, size, routed, left_out, label = begun
         length = kernels.total_length(R, size, R.shape[0], problem.dist)
-        cand = _Best(left_out, length, R.copy(), size.copy())
+        cand = _Best(left_out, length, R.copy(), size.copy(), label)
         capped = len(left_out) > len(unrouted)  # the UAV cap left some out: the search
         search = nodes if capped else routed  # may route them, at a penalty when it does not
         if len(search) > 3:  # up to 3 hover points the descent is optimal
@@ -139,7 +140,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     if best is None:
         return RoutingResult([], unrouted, stopped_by="converged")
     routes = make_flyable(problem, from_arrays(best.R, best.size), best.unrouted)
-    return RoutingResult(routes, best.unrouted, iterations, history, why)
+    return RoutingResult(routes, best.unrouted, iterations, history, why, best.start)
 
 
 def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
@@ -161,20 +162,20 @@ def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
 
 
 def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run: int,
-             params: HeuristicParams) -> list[list[list[int]]]:
+             params: HeuristicParams) -> dict[str, list[list[int]]]:
     """The start of a further run: when the UAV cap left hover points out, the best plan
     with as many of them inserted as now find room (its routes are shorter than at the
     start); otherwise (or also) a sweep partition at the run's angle."""
     m = int(np.count_nonzero(best.size)) if best is not None else 1
     if problem.max_routes is not None:
         m = min(m, problem.max_routes)
-    starts = [sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)]
+    starts = {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)}
     if best is not None and len(best.unrouted) > len(nodes_out(problem, nodes)):
         routes = from_arrays(best.R, best.size)
         routed = {i for r in routes for i in r}
         left = [c for c in nodes if c not in routed]
         if len(cheapest_insertion(problem, routes, left)) < len(left):
-            starts.insert(0, routes)
+            starts = {f"{best.start} + reinserted": routes, **starts}
     return starts
 
 
@@ -185,14 +186,14 @@ def nodes_out(problem: RoutingProblem, nodes: list[int]) -> list[int]:
 
 
 def _descend_starts(problem: RoutingProblem, nodes: list[int],
-                    starts: list[list[list[int]]], unrouted: list[tuple[int, str]],
+                    starts: dict[str, list[list[int]]], unrouted: list[tuple[int, str]],
                     params: HeuristicParams):
     """Descend every start under the UAV cap; the one leaving fewest out, then shortest.
     Routable hover points a start lacks are left out for the UAV cap."""
     n_nodes = problem.n_hovers + 1
     args = kernel_args(problem)
     chosen = None
-    for cand in starts:
+    for label, cand in starts.items():
         left_out = list(unrouted)
         routes = enforce_route_cap(problem, cand, left_out)
         routed = sorted(i for r in routes for i in r)
@@ -209,7 +210,7 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
                              np.asarray(routed, dtype=np.int64), True)
         key = (len(left_out), kernels.total_length(R, size, R.shape[0], problem.dist))
         if chosen is None or key < chosen[0]:
-            chosen = (key, R, size, routed, left_out)
+            chosen = (key, R, size, routed, left_out, label)
     return None if chosen is None else chosen[1:]
 
 

@@ -8,6 +8,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+def metres_of_flight(energy_j, flight_j_per_m: float):  # type: ignore[no-untyped-def]
+    """Energy (J, scalar or array) as the metres of flight it would pay for: the unit in
+    which routing counts the battery."""
+    return energy_j / flight_j_per_m
+
+
 @dataclass(frozen=True)
 class RoutingProblem:
     """Node 0 is the depot, nodes 1..K the hover points.
@@ -28,6 +34,21 @@ class RoutingProblem:
     def __post_init__(self) -> None:
         diff = self.xy[:, None, :] - self.xy[None, :, :]
         object.__setattr__(self, "dist", np.sqrt((diff**2).sum(axis=2)))
+
+    @classmethod
+    def from_energy(cls, depot_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
+                    hover_energy_j: np.ndarray, storage_mb: float, battery_j: float,
+                    flight_j_per_m: float, max_routes: int | None = None) -> RoutingProblem:
+        """P2 from the model's units: hover energy and battery in joules."""
+        return cls(np.vstack([np.reshape(depot_xy, (1, 2)), hover_xy]),
+                   np.r_[0.0, data_mb],
+                   np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)],
+                   float(storage_mb), float(metres_of_flight(battery_j, flight_j_per_m)),
+                   max_routes)
+
+    def energy_j(self, metres: float, flight_j_per_m: float) -> float:
+        """Back from metres of flight to joules."""
+        return float(metres) * flight_j_per_m
 
     @property
     def n_hovers(self) -> int:
@@ -63,3 +84,4 @@ class RoutingResult:
     iterations: int = 0
     history: list[tuple[float, float]] = field(default_factory=list)  # (elapsed s, length)
     stopped_by: str = "converged"  # converged | iterations | time_limit
+    start: str = ""  # which start the returned plan grew from: savings, initial, sweep i

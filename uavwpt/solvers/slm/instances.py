@@ -11,6 +11,7 @@ import numpy as np
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..params import DEFAULT_PARAMS, Params
+from ..routing.problem import metres_of_flight
 
 
 @dataclass
@@ -49,10 +50,11 @@ def sample_batch(batch: int, k: int, rng: np.random.Generator, params: Params = 
                              np.bincount(flat, weights=data.ravel(), minlength=batch * k)
                              .reshape(batch, k)], axis=1)
     hover_m = np.concatenate([np.zeros((batch, 1)),
-                              (alloc.hover_energy_j / fj).reshape(batch, k)], axis=1)
+                              metres_of_flight(alloc.hover_energy_j, fj).reshape(batch, k)],
+                             axis=1)
     if constrained:
         cap_data = np.full(batch, params.uav.storage_mb)
-        cap_len = np.full(batch, params.uav.battery_j / fj)
+        cap_len = np.full(batch, metres_of_flight(params.uav.battery_j, fj))
     else:
         cap_data = np.full(batch, np.inf)
         cap_len = np.full(batch, np.inf)

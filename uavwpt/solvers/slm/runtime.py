@@ -13,8 +13,6 @@ from ..routing.problem import RoutingProblem
 from .augment import d4_transforms
 from .features import FeatureSpec, node_features, normalised_dist, scale_of
 
-MASK_VALUE = -1e9
-
 
 @dataclass(frozen=True)
 class DecodeResult:
@@ -42,8 +40,8 @@ class SlmRuntime:
         self.cfg = model_cfg
         self.spec = FeatureSpec(angles=bool(model_cfg.get("angles", True)))
 
-    def decode(self, problem: RoutingProblem, starts: int = 16, augment: int = 8,
-               altitude_m: float = 20.0) -> DecodeResult:
+    def decode(self, problem: RoutingProblem, starts: int = 16, augment: int = 8, *,
+               altitude_m: float) -> DecodeResult:
         t0 = time.perf_counter()
         k = problem.n_hovers
         rel = problem.xy - problem.xy[0]

@@ -21,7 +21,7 @@ from .features import FeatureSpec, node_features, normalised_dist, scale_of
 from .instances import Batch, sample_batch
 from .policy import SlmConfig, SlmPolicy, rollout
 
-ALTITUDE_M = 20.0
+ALTITUDE_M = 20.0  # the training layouts' flight altitude (the paper's H)
 
 
 @dataclass
