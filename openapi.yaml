@@ -178,10 +178,7 @@ paths:
           content:
             application/json:
               schema:
-                anyOf:
-                - $ref: '#/components/schemas/Registry'
-                - type: 'null'
-                title: Response Models Models Get
+                $ref: '#/components/schemas/ModelsView'
 components:
   schemas:
     AllocationOut:
@@ -712,6 +709,27 @@ components:
       - files
       - sha256
       title: ModelEntry
+    ModelsView:
+      properties:
+        directory:
+          type: string
+          title: Directory
+        models:
+          items:
+            $ref: '#/components/schemas/ModelEntry'
+          type: array
+          title: Models
+        fast_planner:
+          type: string
+          title: Fast Planner
+      type: object
+      required:
+      - directory
+      - models
+      - fast_planner
+      title: ModelsView
+      description: 'GET /models: the registry and the planner fast mode uses when
+        a request names none.'
     Plan:
       properties:
         hover_points:
@@ -829,21 +847,6 @@ components:
           title: Hover Points
       type: object
       title: Progress
-    Registry:
-      properties:
-        directory:
-          type: string
-          title: Directory
-        models:
-          items:
-            $ref: '#/components/schemas/ModelEntry'
-          type: array
-          title: Models
-      type: object
-      required:
-      - directory
-      - models
-      title: Registry
     RouteOut:
       properties:
         uav:
@@ -914,6 +917,13 @@ components:
             the last iterations, counted in work: the same request and seed give the
             same plan), iterations, or time_limit (the cap on the clock: only then
             may two runs differ)'
+        start:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Start
+          description: 'the start the returned routes grew from: savings, slm (the
+            SLM''s decoded plan), sweep i, ...'
         mode:
           anyOf:
           - type: string

@@ -41,6 +41,12 @@ class Registry(BaseModel):
         return next((m for m in self.models if m.default), None)
 
 
+class ModelsView(Registry):
+    """GET /models: the registry and the planner fast mode uses when a request names none."""
+
+    fast_planner: str
+
+
 def _sha256(path: Path) -> str:
     h = hashlib.sha256()
     with path.open("rb") as f:

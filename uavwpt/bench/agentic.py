@@ -82,6 +82,7 @@ def main(args: argparse.Namespace) -> int:
         for seed in range(1, args.instances + 1):
             inst = make_instance(k, seed)
             p = inst.multi
+            first = len(quality)
             quality.append(run(inst, "fast mode, heuristic 0.3 s", lambda p=p: solve_heuristic(
                 p, time_limit_s=0.3, seed=0).routes))
             if runtime is not None:
@@ -97,7 +98,7 @@ def main(args: argparse.Namespace) -> int:
             for t in (10.0, args.reference_time):
                 quality.append(run(inst, f"pyvrp {t:g} s", lambda t=t, p=p: pyvrp_routes(
                     p, t, 0)))
-            for r in quality[-7:]:
+            for r in quality[first:]:
                 print(f"K={k} seed={seed} {r['solver']:48s} {r['length_m']:9.1f} "
                       f"{r['time_s']:6.2f} s feasible={r['feasible']}", flush=True)
     lines = [f"Machine: {machine()}. Back end: offline (no LLM).",

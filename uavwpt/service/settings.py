@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
+from typing import Literal
 
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from ..registry import DEFAULT_MODELS_DIR
-from ..solvers.layout import MAX_BODY_BYTES
+from ..solvers.layout import MAX_BODY_BYTES, Method
 
 
 class Settings(BaseSettings):
@@ -37,16 +38,18 @@ class Settings(BaseSettings):
     fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
     retry_after_s: int = Field(2, ge=1, description="Retry-After on 202 and running jobs")
     models_dir: Path = DEFAULT_MODELS_DIR
-    fast_planner: str = Field("heuristic", description="heuristic | slm: fast mode's planner "
-                              "when a request names none (slm: the registry's default model)")
-    quality_method: str = Field("agentic", description="planner of quality jobs that name none")
-    llm_backend: str = Field("offline", description="offline | openai: the agents' LLM")
+    fast_planner: Literal["heuristic", "slm"] = Field(
+        "heuristic", description="fast mode's planner when a request names none (slm: the "
+                                 "registry's default model)")
+    quality_method: Method = Field("agentic", description="planner of quality jobs that "
+                                                          "name none")
+    llm_backend: Literal["offline", "openai"] = Field("offline", description="the agents' LLM")
     llm_base_url: str | None = Field(None, description="OpenAI-compatible endpoint, e.g. "
                                                        "http://127.0.0.1:8080/v1")
     llm_model: str = "gpt-4o-mini"
     llm_api_key: str = "none"
-    llm_output_method: str = Field("json_object", description="json_schema | tool_call | "
-                                                              "json_object | prompted")
+    llm_output_method: Literal["json_schema", "tool_call", "json_object", "prompted"] = Field(
+        "json_object", description="how the OpenAI back end asks for structured output")
     llm_max_calls: int = Field(40, ge=0)
     llm_timeout_s: float = Field(30.0, gt=0)
 

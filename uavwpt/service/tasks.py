@@ -10,6 +10,7 @@ from typing import Any
 
 from ..solvers.layout import InvalidLayout, parse_layout
 from ..solvers.pipeline import plan_layout
+from .mode import stamp_mode
 
 OUTCOMES_KEY = "uavwpt:job_outcomes"
 Report = Callable[[dict[str, Any]], None]
@@ -47,8 +48,7 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
     plan = plan_layout(req, method=method, time_limit_s=time_limit_s, progress=progress,
                        llm=llm_backend(settings) if method == "agentic" else None,
                        slm=slm_runtime(str(settings.models_dir)) if method == "slm" else None)
-    plan.summary.solver.mode = mode
-    plan.summary.solver.mode_reason = mode_reason
+    stamp_mode(plan, mode, mode_reason)
     if progress:  # the last word: what the plan reached
         progress("done", {"best_energy_wh": round(plan.summary.total_energy_wh, 6),
                           "best_length_m": round(plan.summary.total_length_m, 3),

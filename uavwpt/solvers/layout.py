@@ -25,15 +25,17 @@ class FieldError(BaseModel):
 
 
 class InvalidLayout(ValueError):
-    """Bad input: every offending field with its reason."""
+    """Bad input: every offending field with its reason, and the error's stable code
+    (`invalid_layout`, `too_many_iotds`, ...)."""
 
-    def __init__(self, errors: list[FieldError]):
+    def __init__(self, errors: list[FieldError], code: str = "invalid_layout"):
         self.errors = errors
+        self.code = code
         super().__init__("; ".join(f"{e.loc}: {e.msg}" for e in errors))
 
     @classmethod
-    def one(cls, loc: str, msg: str) -> InvalidLayout:
-        return cls([FieldError(loc=loc, msg=msg)])
+    def one(cls, loc: str, msg: str, code: str = "invalid_layout") -> InvalidLayout:
+        return cls([FieldError(loc=loc, msg=msg)], code)
 
 
 class Point(BaseModel):

@@ -154,13 +154,12 @@ def _route(problem: RoutingProblem, method: str, time_limit_s: float, req: Layou
 def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: float,
                    hover_total: np.ndarray, progress: Progress | None, llm: object | None,
                    info: dict) -> RoutingResult:
-    """Quality mode: the fast plan (heuristic, a tenth of the budget) is the loop's start,
-    so the result is never worse than fast mode's."""
+    """Quality mode: the fast plan (the heuristic to convergence, at most half the budget)
+    is the loop's start, so the result is never worse than fast mode's."""
     from .agentic.loop import AgenticConfig, solve_agentic
 
     t0 = time.perf_counter()
-    start = solve_heuristic(problem, time_limit_s=min(1.0, 0.1 * time_limit_s),
-                            seed=req.seed)
+    start = solve_heuristic(problem, time_limit_s=0.5 * time_limit_s, seed=req.seed)
     cfg = AgenticConfig(config=req.agentic_config, seed=req.seed,
                         time_limit_s=max(0.05, time_limit_s - (time.perf_counter() - t0)))
 
@@ -182,7 +181,8 @@ def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: fl
                        "rounds": res.rounds, "llm_calls": res.llm_calls,
                        "llm_tokens": res.llm_tokens, "tool_calls": res.tool_calls,
                        "start_length_m": round(res.start_length_m, 3)}
-    return RoutingResult(routes, start.unrouted, res.rounds, [])
+    why = res.stopped_by if start.stopped_by == "converged" else start.stopped_by
+    return RoutingResult(routes, start.unrouted, res.rounds, [], why, "agentic")
 
 
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,

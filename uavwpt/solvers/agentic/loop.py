@@ -14,6 +14,7 @@ from mcp import Client
 from pydantic import BaseModel, Field
 
 from ..routing.problem import RoutingProblem
+from ..routing.stop import FirstOf, MaxIterations, MaxRuntime, NoImprovement
 from . import moves
 from .agents import Actor, Initializer, Reflector, score
 from .backends import Backend, OfflineBackend
@@ -41,7 +42,9 @@ CONFIGS: dict[str, dict[str, bool]] = {
 class AgenticConfig(BaseModel):
     config: ConfigName = "A6"
     rounds: int = Field(200, ge=1)
-    time_limit_s: float = Field(10.0, gt=0)
+    stall_rounds: int = Field(20, ge=1, description="converged after this many rounds "
+                                                    "without a shorter plan")
+    time_limit_s: float = Field(10.0, gt=0, description="a cap on the clock")
     candidates: int = Field(4, ge=1, le=16)
     temperature: float = Field(0.7, ge=0, le=2)
     tool_time_s: float = Field(0.5, gt=0, description="local search per tool call")
@@ -56,6 +59,7 @@ class LoopResult:
     rounds: int
     history: list[dict] = field(default_factory=list)
     tool_calls: dict[str, int] = field(default_factory=dict)
+    stopped_by: str = "converged"
     backend: str = "offline"
     degraded: bool = False
     llm_calls: int = 0
@@ -128,7 +132,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
             pool.append(Candidate(routes=start, origin="start plan"))
         best, best_ev = None, None
         for cand in pool:
-            if time.monotonic() - t0 >= cfg.time_limit_s / 2:
+            if time.monotonic() - t0 >= cfg.time_limit_s / 2:  # the cap only
                 break
             routes = cand.routes if cand.origin == "start plan" else await critic.improve(
                 cand.routes, int(rng.integers(2**31)))
@@ -142,10 +146,10 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
         start_len = best_ev.total_length_m
         history = [{"round": 0, "best_length_m": start_len, "elapsed_s": 0.0}]
         rounds = 0
-        for rnd in range(1, cfg.rounds + 1):
-            if time.monotonic() - t0 >= cfg.time_limit_s:
-                break
-            rounds = rnd
+        stop = FirstOf(MaxIterations(cfg.rounds), NoImprovement(cfg.stall_rounds),
+                       MaxRuntime(cfg.time_limit_s))
+        while not stop(rounds, best_ev.total_length_m):
+            rounds = rnd = rounds + 1
             cands: list[Candidate] = []
             if use["actor"]:
                 cands += await asyncio.to_thread(actor, problem, best, rng, suggestions)
@@ -175,8 +179,8 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
         calls = dict(critic.calls)
     u = backend.usage
     return LoopResult(best, best_ev.total_length_m, start_len, rounds, history, calls,
-                      backend.name, u.degraded, u.calls, u.prompt_tokens + u.completion_tokens,
-                      u.transcript)
+                      stop.stopped_by() or "converged", backend.name, u.degraded, u.calls,
+                      u.prompt_tokens + u.completion_tokens, u.transcript)
 
 
 def solve_agentic(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,

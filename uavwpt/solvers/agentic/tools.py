@@ -16,9 +16,11 @@ from ..channel import expected_gain, mb_to_bits
 from ..clustering import ls_fcm
 from ..evaluate import fleet_violations, route_energy_j, route_violations
 from ..params import DEFAULT_PARAMS, J_PER_WH
-from ..routing.heuristic import solve_heuristic
+from ..routing.heuristic import HeuristicParams, solve_heuristic
 from ..routing.problem import RoutingProblem
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut
+
+LOCAL = HeuristicParams(restarts=0)  # improve_routes: one run from the routes given
 
 
 def crossings(problem: RoutingProblem, routes: list[list[int]]) -> int:
@@ -98,7 +100,7 @@ def build_server() -> MCPServer:
         limit. Never returns worse than a feasible input."""
         problem = instance.problem()
         res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
-                              seed=seed, initial=routes)
+                              seed=seed, initial=routes, params=LOCAL)
         out = res.routes
         before = evaluate_routes(instance, routes)
         after = evaluate_routes(instance, out)

@@ -1,0 +1,54 @@
+"""Health, readiness, the model registry and Prometheus metrics."""
+
+from __future__ import annotations
+
+import asyncio
+
+from fastapi import APIRouter, Response
+from fastapi.responses import JSONResponse
+from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
+
+from ... import __version__
+from ...registry import ModelsView
+from ..deps import JobsDep, MetricsDep, PlannerDep, SettingsDep
+from ..errors import Problem, problem
+
+router = APIRouter()
+
+
+@router.get("/healthz")
+async def healthz() -> dict[str, str]:
+    """The process is up."""
+    return {"status": "ok", "version": __version__}
+
+
+@router.get("/readyz", responses={503: {"model": Problem}})
+async def readyz(jobs: JobsDep, planner: PlannerDep) -> Response:
+    """Ready: the model registry loaded and the job queue reachable."""
+    checks = {"registry": planner.registry_error or "ok"}
+    queue = await asyncio.get_running_loop().run_in_executor(None, jobs.ping)
+    checks["queue"] = queue or "ok"
+    checks["queue_backend"] = jobs.name
+    ok = planner.registry_error is None and queue is None
+    return JSONResponse({"status": "ready" if ok else "not ready", "checks": checks},
+                        status_code=200 if ok else 503)
+
+
+@router.get("/models", response_model=ModelsView)
+async def models(planner: PlannerDep, settings: SettingsDep) -> Response:
+    """The model registry: names, versions, default, sizes and measured quality."""
+    if planner.registry is None:
+        return problem(503, "registry_unavailable", "The model registry did not load",
+                       planner.registry_error)
+    default = planner.registry.default
+    name = (f"slm {default.name} v{default.version}"
+            if planner.slm and settings.fast_planner == "slm" else "heuristic")
+    view = ModelsView(**planner.registry.model_dump(), fast_planner=name)
+    return JSONResponse(view.model_dump(mode="json"))
+
+
+@router.get("/metrics", include_in_schema=False)
+async def metrics(metrics: MetricsDep) -> Response:
+    data = await asyncio.get_running_loop().run_in_executor(None, generate_latest,
+                                                            metrics.registry)
+    return Response(data, media_type=CONTENT_TYPE_LATEST)
