@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
 
 import numpy as np
 
@@ -24,6 +23,7 @@ from .plan import (
     Summary,
     Unassigned,
 )
+from .progress import SearchProgress, SearchReport, StageReport
 from .routing.flyable import make_flyable
 from .routing.heuristic import solve_heuristic
 from .routing.nn2opt import solve_nn2opt
@@ -31,7 +31,6 @@ from .routing.problem import RoutingProblem, RoutingResult
 
 DEFAULT_METHOD = "heuristic"
 DEFAULT_TIME_LIMIT_S = 5.0  # a cap: the route search stops when it has converged
-Progress = Callable[[str, dict], None]  # (stage, details)
 
 
 def check_reachable(req: LayoutRequest, layout: LayoutArrays) -> None:
@@ -57,7 +56,7 @@ def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
-                progress: Progress | None = None, slm: object | None = None,
+                progress: StageReport | None = None, slm: object | None = None,
                 llm: object | None = None) -> Plan:
     """Plan a validated layout. method: heuristic | nn2opt | slm | agentic; slm decodes with
     the given runtime (the caller loads it: `registry.default_runtime`)."""
@@ -91,7 +90,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
                                 model_info)
     else:
         result = _route(problem, method, time_limit_s, req,
-                        _route_progress(progress, hover_total, req) if progress else None,
+                        _search_reporter(progress, "route", hover_total, req) if progress else None,
                         slm, model_info)
     result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
     timings["route"] = (time.perf_counter() - t) * 1e3
@@ -120,18 +119,19 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     return plan
 
 
-def _route_progress(progress: Progress, hover_energy_j: np.ndarray,
-                    req: LayoutRequest) -> Callable[[float, float, int], None]:
-    def report(elapsed: float, best_length: float, iterations: int) -> None:
-        energy = energy_of_length_j(best_length, hover_energy_j, req.params)
-        progress("route", {"elapsed_s": round(elapsed, 3), "iteration": iterations,
-                           "best_length_m": round(best_length, 3),
-                           "best_energy_wh": round(energy / J_PER_WH, 6)})
+def _search_reporter(progress: StageReport, stage: str, hover_energy_j: np.ndarray,
+                     req: LayoutRequest) -> SearchReport:
+    """A route search's progress as a stage event, with the best plan's energy."""
+    def report(p: SearchProgress) -> None:
+        energy = energy_of_length_j(p.best_length_m, hover_energy_j, req.params)
+        progress(stage, {"elapsed_s": round(p.elapsed_s, 3), "iteration": p.iterations,
+                         "best_length_m": round(p.best_length_m, 3),
+                         "best_energy_wh": round(energy / J_PER_WH, 6)})
     return report
 
 
 def _route(problem: RoutingProblem, method: str, time_limit_s: float, req: LayoutRequest,
-           progress: Callable[[float, float, int], None] | None, slm: object | None,
+           progress: SearchReport | None, slm: object | None,
            info: dict) -> RoutingResult:
     seed = req.seed
     if method == "slm":
@@ -152,7 +152,7 @@ def _route(problem: RoutingProblem, method: str, time_limit_s: float, req: Layou
 
 
 def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: float,
-                   hover_total: np.ndarray, progress: Progress | None, llm: object | None,
+                   hover_total: np.ndarray, progress: StageReport | None, llm: object | None,
                    info: dict) -> RoutingResult:
     """Quality mode: the fast plan (the heuristic to convergence, at most half the budget)
     is the loop's start, so the result is never worse than fast mode's."""
@@ -163,17 +163,11 @@ def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: fl
     cfg = AgenticConfig(config=req.agentic_config, seed=req.seed,
                         time_limit_s=max(0.05, time_limit_s - (time.perf_counter() - t0)))
 
-    def report(rnd: int, best_length: float, elapsed: float) -> None:
-        if progress:
-            energy = energy_of_length_j(best_length, hover_total, req.params)
-            progress("agentic", {"iteration": rnd, "elapsed_s": round(elapsed, 3),
-                                 "best_length_m": round(best_length, 3),
-                                 "best_energy_wh": round(energy / J_PER_WH, 6)})
-
+    report = _search_reporter(progress, "agentic", hover_total, req) if progress else None
     routed = sorted(i for r in start.routes for i in r)
     if not routed:
         return start
-    res = solve_agentic(problem, req.uav.flight_j_per_m, cfg, llm, start.routes, report)  # type: ignore[arg-type]
+    res = solve_agentic(problem, req.uav.flight_j_per_m, cfg, llm, start.routes, report)
     routes = res.routes
     if sorted(i for r in routes for i in r) != routed:  # never trade coverage for length
         routes = start.routes

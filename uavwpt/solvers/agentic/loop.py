@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import asyncio
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -13,6 +12,7 @@ import numpy as np
 from mcp import Client
 from pydantic import BaseModel, Field
 
+from ..progress import SearchProgress, SearchReport
 from ..routing.problem import RoutingProblem
 from ..routing.stop import FirstOf, MaxIterations, MaxRuntime, NoImprovement
 from . import moves
@@ -67,7 +67,6 @@ class LoopResult:
     transcript: list[dict] = field(default_factory=list)
 
 
-Progress = Callable[[int, float, float], None]  # (round, best length m, elapsed s)
 
 
 class Critic:
@@ -105,7 +104,7 @@ class Critic:
 
 async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,
                    backend: Backend | None = None, start: list[list[int]] | None = None,
-                   progress: Progress | None = None) -> LoopResult:
+                   progress: SearchReport | None = None) -> LoopResult:
     backend = backend or OfflineBackend()
     use = CONFIGS[cfg.config]
     t0 = time.monotonic()
@@ -175,7 +174,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                             "elapsed_s": round(time.monotonic() - t0, 3),
                             "improved": improved})
             if progress:
-                progress(rnd, best_ev.total_length_m, time.monotonic() - t0)
+                progress(SearchProgress(time.monotonic() - t0, best_ev.total_length_m, rnd))
         calls = dict(critic.calls)
     u = backend.usage
     return LoopResult(best, best_ev.total_length_m, start_len, rounds, history, calls,
@@ -185,5 +184,5 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
 
 def solve_agentic(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,
                   backend: Backend | None = None, start: list[list[int]] | None = None,
-                  progress: Progress | None = None) -> LoopResult:
+                  progress: SearchReport | None = None) -> LoopResult:
     return asyncio.run(run_loop(problem, flight_j_per_m, cfg, backend, start, progress))

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..progress import SearchProgress, SearchReport
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
 from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, to_arrays
@@ -32,7 +32,6 @@ from .stop import (
 )
 
 log = logging.getLogger(__name__)
-Progress = Callable[[float, float, int], None]  # (elapsed s, best length m, iterations)
 
 
 @dataclass(frozen=True)
@@ -80,7 +79,7 @@ class _Best:
 
 
 def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
-                    max_iterations: int | None = None, progress: Progress | None = None,
+                    max_iterations: int | None = None, progress: SearchReport | None = None,
                     initial: list[list[int]] | None = None,
                     stop: StoppingCriterion | None = None,
                     params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
@@ -122,9 +121,9 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
             if progress is not None:
                 so_far = best.length if best is not None else np.inf
 
-                def report(elapsed: float, length: float, its: int,
-                           so_far: float = so_far) -> None:
-                    progress(elapsed, min(length, so_far), its)
+                def report(p: SearchProgress, so_far: float = so_far) -> None:
+                    progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far),
+                                            p.iterations))
             penalty = 4.0 * float(problem.dist.max()) + 1.0 if capped else 0.0
             _, cand.R, cand.size, done = _iterate(
                 problem, R, size, search, length + penalty * (len(search) - len(routed)),
@@ -223,7 +222,7 @@ def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: list[tuple[in
 
 def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
              best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
-             params: HeuristicParams, progress: Progress | None, start: float):
+             params: HeuristicParams, progress: SearchReport | None, start: float):
     """One ILS run over the hover points `routed`, in batches between which `stop` is asked
     (with the iterations of the whole search). With out_penalty > 0 some of them may stay
     out, each costing that many metres. Returns the best cost, its routes and the
@@ -253,6 +252,6 @@ def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: l
             else:  # a kernel bug: never keep a plan a UAV cannot fly
                 log.error("route search produced a route over battery or storage; dropped")
         if progress:
-            progress(time.perf_counter() - start, best, done_before + iterations)
+            progress(SearchProgress(time.perf_counter() - start, best, done_before + iterations))
         batch = min(batch * 2, params.batch_max)
     return best, best_R, best_size, iterations

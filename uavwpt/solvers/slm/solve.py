@@ -6,8 +6,9 @@ import time
 
 import numpy as np
 
+from ..progress import SearchReport
 from ..routing.flyable import split_unroutable
-from ..routing.heuristic import Progress, solve_heuristic
+from ..routing.heuristic import solve_heuristic
 from ..routing.problem import RoutingProblem, RoutingResult
 from .runtime import SlmRuntime
 
@@ -20,7 +21,7 @@ def sub_problem(problem: RoutingProblem, nodes: list[int]) -> RoutingProblem:
 
 def solve_slm(problem: RoutingProblem, runtime: SlmRuntime, time_limit_s: float = 0.1,
               seed: int = 0, starts: int = 16, augment: int = 8,
-              progress: Progress | None = None,
+              progress: SearchReport | None = None,
               altitude_m: float = 20.0) -> tuple[RoutingResult, dict]:
     """The SLM's best decoded plan (features at the UAV's altitude_m), polished by the
     heuristic's local search for what is left of time_limit_s. Returns the result and
