@@ -9,6 +9,7 @@ from dataclasses import asdict, dataclass
 import torch
 from torch import nn
 
+from .env import DecodeState, action_mask, finished
 from .features import N_FEATURES
 
 MASK_VALUE = -1e9  # finite: a row with every option masked stays finite (no NaN)
@@ -162,24 +163,17 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
     count = torch.zeros(b, p, device=dev)
     routes = torch.zeros(b, p, device=dev)
     log_prob = torch.zeros(b, p, device=dev)
-    home = dist[:, 0, :]  # (B, N+1) distance to the depot
+    home = dist[:, None, 0, :]  # (B, 1, N+1) distance to the depot
     actions = []
     finite_data = torch.isfinite(cap_data)[:, None]
     finite_len = torch.isfinite(cap_len)[:, None]
     steps = forced.shape[2] if forced is not None else 2 * n1 + 2
     for t in range(steps):
         d_row = dist[idx_b, cur]  # (B,P,N+1)
-        fits_data = demand[:, None, :] <= load_left[..., None] + 1e-9
-        need = d_row + hover[:, None, :] + home[:, None, :]
-        fits_len = need <= len_left[..., None] + 1e-9
-        allowed = ~visited & torch.where(finite_data[..., None], fits_data, True) \
-            & torch.where(finite_len[..., None], fits_len, True)
-        allowed[..., 0] = False
-        all_done = visited[..., 1:].all(dim=-1)
         at_depot = cur == 0
-        none_left = ~allowed[..., 1:].any(dim=-1)
-        allowed[..., 0] = ~at_depot | (none_left & at_depot)
-        finished = all_done & at_depot
+        state_now = DecodeState(cur, visited, load_left, len_left)
+        allowed = action_mask(state_now, d_row, demand[:, None, :], hover[:, None, :], home)
+        done = finished(state_now)
         if t == 0:
             action = starts
         else:
@@ -199,8 +193,8 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
                 action = (logp.argmax(dim=-1) if greedy else
                           torch.distributions.Categorical(logits=logp).sample())
             step_lp = logp.gather(-1, action[..., None]).squeeze(-1)
-            log_prob = log_prob + torch.where(finished, 0.0, step_lp)
-        action = torch.where(finished, torch.zeros_like(action), action)
+            log_prob = log_prob + torch.where(done, 0.0, step_lp)
+        action = torch.where(done, torch.zeros_like(action), action)
         actions.append(action)
         step_len = d_row.gather(-1, action[..., None]).squeeze(-1)
         length = length + step_len
@@ -214,7 +208,8 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
         sum_emb = sum_emb + torch.where(to_depot[..., None], 0.0, h[idx_b, action])
         count = count + (~to_depot).float()
         cur = action
-        if forced is None and bool((visited[..., 1:].all(dim=-1) & (cur == 0)).all()):
+        if forced is None and bool(finished(DecodeState(cur, visited, load_left,
+                                                        len_left)).all()):
             break
     unvisited = (~visited[..., 1:]).sum(dim=-1).float()
     return Rollout(torch.stack(actions, dim=-1), log_prob, length, unvisited, routes)

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..routing.problem import RoutingProblem
 from .augment import d4_transforms
+from .env import DecodeState, action_mask, finished
 from .features import FeatureSpec, node_features, normalised_dist, scale_of
 
 
@@ -108,22 +109,15 @@ def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.
     count = np.zeros((a, p), dtype=np.float32)
     h_global = h.mean(axis=1, keepdims=True)
     h_depot = h[:, :1]
-    home = dist[0]
+    home = dist[None, None, 0]
     finite_data, finite_len = np.isfinite(cap_data), np.isfinite(cap_len)
     out = []
     for t in range(2 * n1 + 2):
         d_row = dist[cur]  # (A,P,N+1)
-        allowed = ~visited
-        if finite_data:
-            allowed &= demand[None, None, :] <= load_left[..., None] + 1e-9
-        if finite_len:
-            allowed &= d_row + hover[None, None, :] + home[None, None, :] <= \
-                len_left[..., None] + 1e-9
-        allowed[..., 0] = False
-        at_depot = cur == 0
-        none_left = ~allowed[..., 1:].any(axis=-1)
-        allowed[..., 0] = ~at_depot | (none_left & at_depot)
-        finished = visited[..., 1:].all(axis=-1) & at_depot
+        state_now = DecodeState(cur, visited, load_left, len_left)
+        allowed = action_mask(state_now, d_row, demand[None, None, :], hover[None, None, :],
+                              home)
+        done = finished(state_now)
         if t == 0:
             action = np.broadcast_to(start_nodes, (a, p)).copy()
         else:
@@ -138,7 +132,7 @@ def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.
             (logp,) = step.run(None, {"context": ctx.astype(np.float32), "state": state,
                                       "keys": keys, "dist_row": d_row, "mask": allowed})
             action = logp.argmax(axis=-1)
-        action = np.where(finished, 0, action)
+        action = np.where(done, 0, action)
         out.append(action)
         step_len = np.take_along_axis(d_row, action[..., None], -1)[..., 0]
         to_depot = action == 0
@@ -149,6 +143,6 @@ def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.
         sum_emb = sum_emb + np.where(to_depot[..., None], 0.0, h[ia, action])
         count = count + (~to_depot)
         cur = action
-        if (visited[..., 1:].all(axis=-1) & (cur == 0)).all():
+        if finished(DecodeState(cur, visited, load_left, len_left)).all():
             break
     return np.stack(out, axis=-1)
