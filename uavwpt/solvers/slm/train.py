@@ -19,7 +19,7 @@ from ..routing.problem import RoutingProblem
 from .augment import d4_transforms
 from .features import FeatureSpec, node_features, normalised_dist, scale_of
 from .instances import Batch, sample_batch
-from .policy import SlmConfig, SlmPolicy, rollout
+from .policy import Rollout, SlmConfig, SlmPolicy, rollout
 
 ALTITUDE_M = 20.0  # the training layouts' flight altitude (the paper's H)
 
@@ -131,10 +131,52 @@ class Log:
                        for k, v in row.items()), file=sys.stderr, flush=True)
 
 
-def train(cfg: TrainConfig, resume: bool = False) -> Path:
-    torch.set_num_threads(cfg.threads)
-    torch.manual_seed(cfg.seed)
-    rng = np.random.default_rng(cfg.seed)
+@dataclass
+class Run:
+    """One training run: the policy, its optimiser, the resumable state and checkpoints."""
+
+    cfg: TrainConfig
+    out: Path
+    policy: SlmPolicy
+    opt: torch.optim.Optimizer
+    state: dict
+    log: Log
+    val_batch: Batch
+    val_ref: np.ndarray
+    t0: float
+    last_ckpt: float = 0.0
+
+    def elapsed(self) -> float:
+        return time.monotonic() - self.t0
+
+    def save(self, tag: str = "checkpoint") -> None:
+        self.state["elapsed_s"] = self.elapsed()
+        torch.save({"model": self.policy.state_dict(), "optim": self.opt.state_dict(),
+                    "state": self.state, "config": asdict(self.cfg)}, self.out / f"{tag}.pt")
+
+    def validate_and_save(self, event: str = "val", every_s: float = 120.0) -> None:
+        """Validate, keep the best model, checkpoint; at most every `every_s`."""
+        if time.monotonic() - self.last_ckpt < every_s:
+            return
+        gap, feas = validate(self.policy, self.val_batch, self.val_ref)
+        self.log(event=event, phase=self.state["phase"], step=self.state["step"],
+                 val_gap=gap, val_feasible=feas, elapsed_min=self.elapsed() / 60)
+        if gap < self.state["best_gap"]:
+            self.state["best_gap"] = gap
+            self.save("best")
+        self.save()
+        self.last_ckpt = time.monotonic()
+
+    def update(self, loss: torch.Tensor) -> None:
+        self.opt.zero_grad()
+        loss.backward()
+        torch.nn.utils.clip_grad_norm_(self.policy.parameters(), 1.0)
+        self.opt.step()
+        self.state["step"] += 1
+
+
+def start_run(cfg: TrainConfig, resume: bool) -> Run:
+    """A fresh run, or the checkpointed one in cfg.out when resuming."""
     out = Path(cfg.out)
     out.mkdir(parents=True, exist_ok=True)
     ckpt_path = out / "checkpoint.pt"
@@ -148,95 +190,91 @@ def train(cfg: TrainConfig, resume: bool = False) -> Path:
         opt.load_state_dict(ck["optim"])
         state = ck["state"]
         log(event="resume", **{k: v for k, v in state.items() if k != "best_gap"})
-    budget = cfg.minutes * 60.0
-    t0 = time.monotonic() - state["elapsed_s"]
     val_batch, val_ref = validation_set(n=cfg.val_instances, time_s=cfg.val_time_s)
-    spec = spec_of(cfg.model)
-    last_ckpt = time.monotonic()
+    t0 = time.monotonic() - state["elapsed_s"]
+    return Run(cfg, out, policy, opt, state, log, val_batch, val_ref, t0, time.monotonic())
 
-    def elapsed() -> float:
-        return time.monotonic() - t0
 
-    def save(tag: str = "checkpoint") -> None:
-        state["elapsed_s"] = elapsed()
-        torch.save({"model": policy.state_dict(), "optim": opt.state_dict(), "state": state,
-                    "config": asdict(cfg)}, out / f"{tag}.pt")
-
-    def maybe_validate() -> None:
-        nonlocal last_ckpt
-        if time.monotonic() - last_ckpt < 120:
-            return
-        gap, feas = validate(policy, val_batch, val_ref)
-        log(event="val", phase=state["phase"], step=state["step"], val_gap=gap,
-            val_feasible=feas, elapsed_min=elapsed() / 60)
-        if gap < state["best_gap"]:
-            state["best_gap"] = gap
-            save("best")
-        save()
-        last_ckpt = time.monotonic()
-
-    if state["phase"] == "warm" and cfg.warm_instances > 0:
-        data = []
-        per = cfg.warm_instances // len(cfg.sizes)
-        for k in cfg.sizes:
-            for i in range(0, per, 32):
-                b = sample_batch(min(32, per - i), k, rng)
-                data.append((b, *teacher_sequences(b, 0.1, seed=i)))
-            log(event="teacher", k=k, instances=per)
-        for epoch in range(cfg.warm_epochs):
-            for b, starts, forced in data:
-                t = tensors(b, spec, None)
-                r = rollout(policy, t["features"], t["dist"], t["demand"], t["hover"],
-                            t["cap_data"], t["cap_len"], torch.tensor(starts),
-                            forced=torch.tensor(forced)[:, None, :])
-                loss = -r.log_prob.mean() / forced.shape[1]
-                opt.zero_grad()
-                loss.backward()
-                torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
-                opt.step()
-                state["step"] += 1
-            gap, feas = validate(policy, val_batch, val_ref)
-            log(event="warm", epoch=epoch, loss=float(loss.detach()), val_gap=gap,
+def imitation_phase(run: Run, rng: np.random.Generator) -> None:
+    """Warm start: teacher forcing on the heuristic's plans, epochs until warm_share of
+    the budget."""
+    cfg, spec = run.cfg, spec_of(run.cfg.model)
+    data = []
+    per = cfg.warm_instances // len(cfg.sizes)
+    for k in cfg.sizes:
+        for i in range(0, per, 32):
+            b = sample_batch(min(32, per - i), k, rng)
+            data.append((b, *teacher_sequences(b, 0.1, seed=i)))
+        run.log(event="teacher", k=k, instances=per)
+    for epoch in range(cfg.warm_epochs):
+        loss = torch.zeros(())
+        for b, starts, forced in data:
+            t = tensors(b, spec, None)
+            r = rollout(run.policy, t["features"], t["dist"], t["demand"], t["hover"],
+                        t["cap_data"], t["cap_len"], torch.tensor(starts),
+                        forced=torch.tensor(forced)[:, None, :])
+            loss = -r.log_prob.mean() / forced.shape[1]
+            run.update(loss)
+        gap, feas = validate(run.policy, run.val_batch, run.val_ref)
+        run.log(event="warm", epoch=epoch, loss=float(loss.detach()), val_gap=gap,
                 val_feasible=feas)
-            if elapsed() > cfg.warm_share * budget:
-                break
-        state["phase"] = "rl"
-        save()
-    rl_start = elapsed()
+        if run.elapsed() > cfg.warm_share * cfg.minutes * 60.0:
+            break
+
+
+def reinforce_step(run: Run, k: int, rng: np.random.Generator) -> tuple[float, dict, Rollout]:
+    """One POMO REINFORCE step at K=k: shared multi-start baseline, per-instance normalised
+    advantage, a random D4 image per instance (in `tensors`)."""
+    cfg = run.cfg
+    bsz = batch_size_for(k)
+    t = tensors(sample_batch(bsz, k, rng), spec_of(cfg.model), rng)
+    p = min(cfg.starts, k)
+    starts = torch.stack([torch.randperm(k)[:p] + 1 for _ in range(bsz)])
+    r = rollout(run.policy, t["features"], t["dist"], t["demand"], t["hover"], t["cap_data"],
+                t["cap_len"], starts)
+    reward = -(r.length + cfg.penalty * r.unvisited)
+    adv = (reward - reward.mean(dim=1, keepdim=True)) / (reward.std(dim=1, keepdim=True)
+                                                          + 1e-6)
+    loss = -(adv.detach() * r.log_prob).mean()
+    run.update(loss)
+    return float(loss.detach()), t, r
+
+
+def reinforce_phase(run: Run, rng: np.random.Generator) -> None:
+    """REINFORCE over the size curriculum (cfg.sizes in turn, by cfg.size_share of the time
+    left) until the budget is spent, validating and checkpointing on the way."""
+    cfg = run.cfg
+    budget = cfg.minutes * 60.0
+    rl_start = run.elapsed()
     rl_budget = max(1.0, budget - rl_start)
     share = (cfg.size_share if len(cfg.size_share) == len(cfg.sizes)
              else (1.0,) * len(cfg.sizes))
     shares = np.cumsum(share) / np.sum(share)
     last_print = 0.0
-    while elapsed() < budget:
-        frac = (elapsed() - rl_start) / rl_budget
+    while run.elapsed() < budget:
+        frac = (run.elapsed() - rl_start) / rl_budget
         k = cfg.sizes[int(np.searchsorted(shares, frac, side="right").clip(0, len(shares) - 1))]
-        bsz = batch_size_for(k)
-        batch = sample_batch(bsz, k, rng)
-        t = tensors(batch, spec, rng)
-        p = min(cfg.starts, k)
-        starts = torch.stack([torch.randperm(k)[:p] + 1 for _ in range(bsz)])
-        r = rollout(policy, t["features"], t["dist"], t["demand"], t["hover"], t["cap_data"],
-                    t["cap_len"], starts)
-        reward = -(r.length + cfg.penalty * r.unvisited)
-        adv = (reward - reward.mean(dim=1, keepdim=True)) / (reward.std(dim=1, keepdim=True)
-                                                              + 1e-6)
-        loss = -(adv.detach() * r.log_prob).mean()
-        opt.zero_grad()
-        loss.backward()
-        torch.nn.utils.clip_grad_norm_(policy.parameters(), 1.0)
-        opt.step()
-        state["step"] += 1
+        loss, t, r = reinforce_step(run, k, rng)
         if time.monotonic() - last_print > 30:
             last_print = time.monotonic()
-            log(event="rl", step=state["step"], k=k, loss=float(loss),
-                length=float((r.length * torch.tensor(t["scale"])[:, None]).mean()),
-                unvisited=float(r.unvisited.mean()), elapsed_min=elapsed() / 60)
-        maybe_validate()
-    gap, feas = validate(policy, val_batch, val_ref)
-    log(event="final", step=state["step"], val_gap=gap, val_feasible=feas)
-    if gap < state["best_gap"]:
-        state["best_gap"] = gap
-        save("best")
-    save()
-    return out
+            run.log(event="rl", step=run.state["step"], k=k, loss=loss,
+                    length=float((r.length * torch.tensor(t["scale"])[:, None]).mean()),
+                    unvisited=float(r.unvisited.mean()), elapsed_min=run.elapsed() / 60)
+        run.validate_and_save()
+
+
+def train(cfg: TrainConfig, resume: bool = False) -> Path:
+    """Imitation warm start, then REINFORCE, in cfg.minutes; checkpoints and the best model
+    (by validation gap to the heuristic) in cfg.out; `resume` goes on from a checkpoint."""
+    torch.set_num_threads(cfg.threads)
+    torch.manual_seed(cfg.seed)
+    rng = np.random.default_rng(cfg.seed)
+    run = start_run(cfg, resume)
+    if run.state["phase"] == "warm" and cfg.warm_instances > 0:
+        imitation_phase(run, rng)
+    if run.state["phase"] == "warm":
+        run.state["phase"] = "rl"
+        run.save()
+    reinforce_phase(run, rng)
+    run.validate_and_save("final", every_s=0.0)
+    return run.out
