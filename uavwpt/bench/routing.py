@@ -165,16 +165,19 @@ def to_markdown(rows: list[dict], args: argparse.Namespace) -> str:
             sel = [r for r in rows if r["k"] == k and r["case"] == case]
             for name in dict.fromkeys(r["solver"] for r in sel):
                 g = [r for r in sel if r["solver"] == name]
-                lines.append(
-                    f"| {k} | {name} | {np.mean([r['length_m'] for r in g]):.1f} | "
-                    f"{np.mean([r['energy_wh'] for r in g]):.3f} | "
-                    f"{np.mean([r['uavs'] for r in g]):.1f} | "
-                    f"{100 * np.mean([r['gap_length'] for r in g]):.2f}% | "
-                    f"{100 * max(r['gap_length'] for r in g):.2f}% | "
-                    f"{np.mean([r['time_s'] for r in g]):.3f} | "
-                    f"{sum(r['feasible'] for r in g)}/{len(g)} |")
+                lines.append(f"| {k} | {name} | {np.mean([r['length_m'] for r in g]):.1f} | "
+                             f"{np.mean([r['energy_wh'] for r in g]):.3f} | {_stats(g)}")
         lines.append("")
     return "\n".join(lines)
+
+
+def _stats(g: list[dict]) -> str:
+    """UAVs, gap mean and max, time and feasible share of a group of rows, as table cells."""
+    return (f"{np.mean([r['uavs'] for r in g]):.1f} | "
+            f"{100 * np.mean([r['gap_length'] for r in g]):.2f}% | "
+            f"{100 * max(r['gap_length'] for r in g):.2f}% | "
+            f"{np.mean([r['time_s'] for r in g]):.3f} | "
+            f"{sum(r['feasible'] for r in g)}/{len(g)} |")
 
 
 def battery_markdown(rows: list[dict], args: argparse.Namespace) -> str:
@@ -193,13 +196,8 @@ def battery_markdown(rows: list[dict], args: argparse.Namespace) -> str:
         sel = [r for r in rows if r["layout"] == name]
         for solver in dict.fromkeys(r["solver"] for r in sel):
             g = [r for r in sel if r["solver"] == solver]
-            lines.append(
-                f"| {name} | {g[0]['k']} | {solver} | {np.mean([r['length_m'] for r in g]):.1f}"
-                f" | {np.mean([r['uavs'] for r in g]):.1f} | "
-                f"{100 * np.mean([r['gap_length'] for r in g]):.2f}% | "
-                f"{100 * max(r['gap_length'] for r in g):.2f}% | "
-                f"{np.mean([r['time_s'] for r in g]):.3f} | "
-                f"{sum(r['feasible'] for r in g)}/{len(g)} |")
+            lines.append(f"| {name} | {g[0]['k']} | {solver} | "
+                         f"{np.mean([r['length_m'] for r in g]):.1f} | {_stats(g)}")
     return "\n".join([*lines, ""])
 
 

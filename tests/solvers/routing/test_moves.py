@@ -28,6 +28,10 @@ def tight_problem(seed: int, n: int, spread: float, battery_share: float) -> Rou
     return RoutingProblem(xy, demand, hover_m, 8.0, far * (1 + battery_share))
 
 
+TIGHT = st.builds(tight_problem, st.integers(0, 10_000), st.integers(4, 30),
+                  st.floats(50.0, 3000.0), st.floats(0.0, 1.5))
+
+
 def start(problem: RoutingProblem) -> tuple[np.ndarray, np.ndarray, list[int]]:
     nodes, _ = split_unroutable(problem)
     routes = solve_nn2opt(problem).routes
@@ -36,10 +40,8 @@ def start(problem: RoutingProblem) -> tuple[np.ndarray, np.ndarray, list[int]]:
 
 
 @settings(max_examples=60, deadline=None)
-@given(seed=st.integers(0, 10_000), n=st.integers(4, 30),
-       spread=st.floats(50.0, 3000.0), battery_share=st.floats(0.0, 1.5))
-def test_descent_keeps_every_route_flyable(seed, n, spread, battery_share):
-    problem = tight_problem(seed, n, spread, battery_share)
+@given(problem=TIGHT)
+def test_descent_keeps_every_route_flyable(problem):
     R, size, nodes = start(problem)
     assert all_fit(problem, R, size)
     before = kernels.total_length(R, size, R.shape[0], problem.dist)
@@ -56,13 +58,12 @@ def test_descent_keeps_every_route_flyable(seed, n, spread, battery_share):
 
 
 @settings(max_examples=40, deadline=None)
-@given(seed=st.integers(0, 10_000), n=st.integers(4, 30),
-       spread=st.floats(50.0, 3000.0), battery_share=st.floats(0.0, 1.5))
-def test_iterated_search_keeps_every_route_flyable(seed, n, spread, battery_share):
-    problem = tight_problem(seed, n, spread, battery_share)
+@given(problem=TIGHT, seed=st.integers(0, 10_000))
+def test_iterated_search_keeps_every_route_flyable(problem, seed):
     R, size, nodes = start(problem)
     nb, nb_full = neighbour_lists(problem, nodes, 8)
     kernels.seed_rng(seed)
+    n = len(nodes)
     best_R, best_size, _ = kernels.ils(
         R, size, R.shape[0], *kernel_args(problem), nb, nb_full,
         np.asarray(nodes, dtype=np.int64), 30, 50.0, 0.0, min(3, n), min(n, 6), True)
