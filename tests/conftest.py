@@ -1,4 +1,9 @@
+import sys
+from pathlib import Path
+
 import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))  # tests/servers.py for the service tests
 
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.layout import HoverPointSpec, LayoutRequest

@@ -15,7 +15,7 @@ from servers import Proc, env_with, free_port, wait_job, wait_ready
 
 from uavwpt.solvers.generate import generate_layout
 
-DOCKER = Path(__file__).resolve().parents[1] / "docker"
+DOCKER = Path(__file__).resolve().parents[2] / "docker"
 COMPOSE = yaml.safe_load((DOCKER / "compose.yaml").read_text())
 
 

@@ -11,13 +11,11 @@ from uavwpt.solvers.allocation import allocate, collect_s, min_charge_s
 from uavwpt.solvers.channel import expected_gain, hover_energy_j
 from uavwpt.solvers.params import DEFAULT_PARAMS as P
 
-REFERENCE = Path(__file__).resolve().parents[2] / "shared" / "reference" / "p1-vectors.json"
-LOCAL_REFERENCE = Path(__file__).parent / "data" / "p1-vectors.json"
+REFERENCE = Path(__file__).parent / "data" / "p1-vectors.json"  # the design's vectors
 
 
 def _reference() -> dict:
-    path = REFERENCE if REFERENCE.exists() else LOCAL_REFERENCE
-    return json.loads(path.read_text())
+    return json.loads(REFERENCE.read_text())
 
 
 @pytest.mark.parametrize("case", range(len(_reference()["clusters"])))

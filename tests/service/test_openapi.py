@@ -10,7 +10,7 @@ from servers import api
 
 from uavwpt.service.openapi import openapi_yaml
 
-SPEC = Path(__file__).resolve().parents[1] / "openapi.yaml"
+SPEC = Path(__file__).resolve().parents[2] / "openapi.yaml"
 schema = schemathesis.openapi.from_path(str(SPEC))
 
 
