@@ -19,11 +19,20 @@ print(plan_job(body, 1.0, "quality", "test"))
 """
 
 
+def _has_setuptools_68() -> bool:
+    """Build in this venv when its setuptools can (fast, offline); else pip isolates."""
+    try:
+        import setuptools
+    except ImportError:
+        return False
+    return int(setuptools.__version__.split(".")[0]) >= 68
+
+
 def test_quality_slm_job_reads_models_dir(tmp_path):
     site = tmp_path / "site"
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
-                    "--no-build-isolation", "--target", str(site), str(REPO)], check=True,
-                   cwd=tmp_path)
+    offline = ["--no-build-isolation"] if _has_setuptools_68() else []
+    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", *offline,
+                    "--target", str(site), str(REPO)], check=True, cwd=tmp_path)
     models = tmp_path / "elsewhere" / "models"
     shutil.copytree(REPO / "models", models)
     body = {"iotds": [{"id": i, "x": 100.0 + 40 * i, "y": 300.0 + (i % 3) * 50,
