@@ -6,6 +6,8 @@ DOCS = Path(__file__).parent
 SECTIONS = [
     ("Core stages (`uavwpt bench core`)", "bench-core.md"),
     ("Routing, P2 (`uavwpt bench routing`)", "bench-routing.md"),
+    ("Routing where the battery binds (`uavwpt bench routing --layouts battery`)",
+     "bench-routing-battery.md"),
     ("Fast mode, the SLM (`uavwpt bench slm`)", "bench-slm.md"),
     ("Quality mode, the agents (`uavwpt bench agentic`)", "bench-agentic.md"),
     ("The service under load (`uavwpt bench service`)", "bench-service.md"),
