@@ -2,6 +2,7 @@
 within battery and storage, and the length the search reports is the recomputed one."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -85,3 +86,37 @@ def test_or_opt_between_routes_counts_the_segment_length():
     nb, _ = neighbour_lists(p, [1, 2, 3, 4], 4)
     kernels.local_search(R, size, 3, *kernel_args(p), nb, np.array([1, 2, 3, 4]), True)
     assert all_fit(p, R, size), from_arrays(R, size)
+
+
+@pytest.mark.parametrize("move", [kernels.RELOCATE, kernels.SWAP, kernels.TWO_OPT,
+                                  kernels.TWO_OPT_STAR])
+@settings(max_examples=25, deadline=None)
+@given(problem=TIGHT)
+def test_each_move_alone_shortens_and_keeps_routes_flyable(move, problem):
+    """One move kind at a time: every applied move is within battery and storage, the
+    reported length is the recomputed one, and the plan only gets shorter."""
+    R, size, nodes = start(problem)
+    before = kernels.total_length(R, size, R.shape[0], problem.dist)
+    nb, _ = neighbour_lists(problem, nodes, 8)
+    applied = kernels.local_search(R, size, R.shape[0], *kernel_args(problem), nb,
+                                   np.asarray(nodes, dtype=np.int64), True, move)
+    routes = from_arrays(R, size)
+    assert all_fit(problem, R, size)
+    assert sorted(i for r in routes for i in r) == nodes
+    after = kernels.total_length(R, size, R.shape[0], problem.dist)
+    assert abs(after - sum(problem.route_length(r) for r in routes)) < 1e-6
+    assert after <= before + 1e-9
+    if applied:
+        assert after < before
+    else:
+        assert after == before
+
+
+def test_two_opt_alone_never_moves_a_hover_point_between_routes():
+    problem = tight_problem(3, 20, 800.0, 0.8)
+    R, size, nodes = start(problem)
+    members = [set(r) for r in from_arrays(R, size)]
+    nb, _ = neighbour_lists(problem, nodes, 8)
+    kernels.local_search(R, size, R.shape[0], *kernel_args(problem), nb,
+                         np.asarray(nodes, dtype=np.int64), True, kernels.TWO_OPT)
+    assert [set(r) for r in from_arrays(R, size)] == members

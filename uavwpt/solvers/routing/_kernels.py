@@ -14,6 +14,8 @@ import numpy as np
 from numba import njit
 
 EPS = 1e-7
+RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR = 1, 2, 4, 8  # the moves of local_search, as bits
+ALL_MOVES = RELOCATE | SWAP | TWO_OPT | TWO_OPT_STAR
 
 
 @njit(cache=True, nogil=True)
@@ -141,8 +143,9 @@ def _two_opt_star_apply(r1, p1, r2, p2, reverse, R, size, buf):
 
 @njit(cache=True, nogil=True)
 def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, order,
-                 allow_inter):
-    """First-improvement descent to a local optimum. Returns the number of moves applied."""
+                 allow_inter, moves_on=ALL_MOVES):
+    """First-improvement descent to a local optimum with the moves whose bits are set in
+    moves_on (RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR). Returns the number of moves applied."""
     n = D.shape[0]
     max_r = R.shape[0]
     route_of = np.zeros(n, np.int64)
@@ -177,7 +180,7 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                     continue
                 done = False
                 # --- relocate segments starting at u, to after v or before v
-                for L in range(1, 4):
+                for L in range(1, 4 if moves_on & RELOCATE else 1):
                     if pu + L - 1 > size[ru]:
                         break
                     s0 = R[ru, pu]
@@ -228,7 +231,7 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                     improved = True
                     continue
                 # --- swap u and v
-                if not (ru == rv and (pv == pu + 1 or pv == pu - 1)):
+                if moves_on & SWAP and not (ru == rv and (pv == pu + 1 or pv == pu - 1)):
                     ua = R[ru, pu - 1]
                     ub = R[ru, pu + 1]
                     va = R[rv, pv - 1]
@@ -256,6 +259,8 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                             improved = True
                             continue
                 if ru == rv:
+                    if not moves_on & TWO_OPT:
+                        continue
                     # --- 2-opt: create edge (u, v)
                     i = pu
                     j = pv
@@ -283,6 +288,8 @@ def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, orde
                     improved = True
                     continue
                 # --- 2-opt* between ru and rv, creating edge (u, v)
+                if not moves_on & TWO_OPT_STAR:
+                    continue
                 best = -EPS
                 kind = -1
                 # (a) tails swap after pu and pv-1: r1 = A(..u) + (v..), r2 = C(..pv-1) + (u+1..)
