@@ -146,7 +146,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
         history = [{"round": 0, "best_length_m": start_len, "elapsed_s": 0.0}]
         rounds = 0
         stop = FirstOf(MaxIterations(cfg.rounds), NoImprovement(cfg.stall_rounds),
-                       MaxRuntime(cfg.time_limit_s))
+                       MaxRuntime(max(0.0, cfg.time_limit_s - (time.monotonic() - t0))))
         while not stop(rounds, best_ev.total_length_m):
             rounds = rnd = rounds + 1
             cands: list[Candidate] = []

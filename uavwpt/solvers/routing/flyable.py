@@ -43,9 +43,11 @@ def enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
     """At most max_routes routes: the lightest routes are dissolved into the others;
     what finds no room joins `unrouted` with the reason."""
     cap = problem.max_routes
+    routes = [r for r in routes if r]
     if cap is None or len(routes) <= cap:
         return routes
-    routes = sorted(routes, key=lambda r: problem.demand[np.asarray(r)].sum(), reverse=True)
+    routes = sorted(routes, key=lambda r: problem.demand[np.asarray(r, dtype=np.int64)].sum(),
+                    reverse=True)
     need = capacity_bound(problem, [i for r in routes for i in r])
     while len(routes) > cap:
         victim = routes.pop()
@@ -78,8 +80,11 @@ def make_flyable(problem: RoutingProblem, routes: list[list[int]],
     left = cheapest_insertion(problem, out, [c for c in evicted if alone[c]])
     while left and (problem.max_routes is None or len(out) < problem.max_routes):
         out.append([])
-        left = cheapest_insertion(problem, out, left)
+        still = cheapest_insertion(problem, out, left)
         out = [r for r in out if r]
+        if len(still) == len(left):  # a fresh UAV took none (rounding at the alone limit)
+            break
+        left = still
     need = capacity_bound(problem, [i for r in out for i in r] + left)
     unrouted.extend((c, uav_limit_reason(problem, need)) for c in left)
     return out

@@ -124,7 +124,9 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                 def report(p: SearchProgress, so_far: float = so_far) -> None:
                     progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far),
                                             p.iterations))
-            penalty = 4.0 * float(problem.dist.max()) + 1.0 if capped else 0.0
+            # above any plan's length: a plan leaving fewer out is always cheaper
+            penalty = (len(nodes) + R.shape[0] + 1) * float(problem.dist.max()) + 1.0 \
+                if capped else 0.0
             _, cand.R, cand.size, done = _iterate(
                 problem, R, size, search, length + penalty * (len(search) - len(routed)),
                 penalty, run_stop, iterations, params, report, start)
@@ -252,6 +254,7 @@ def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: l
             else:  # a kernel bug: never keep a plan a UAV cannot fly
                 log.error("route search produced a route over battery or storage; dropped")
         if progress:
-            progress(SearchProgress(time.perf_counter() - start, best, done_before + iterations))
+            shown = kernels.total_length(best_R, best_size, R.shape[0], problem.dist)
+            progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         batch = min(batch * 2, params.batch_max)
     return best, best_R, best_size, iterations
