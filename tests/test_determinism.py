@@ -92,3 +92,45 @@ def test_cli_service_and_quality_job_agree(tmp_path):
         assert routes(cli[i]) == routes(served[i]) == routes(served[i + 3])
     assert view["status"] == "succeeded", view
     assert routes(view["plan"]) == routes(cli[0])
+
+
+def test_slm_and_the_agentic_loop_follow_the_same_rule(small_layout):
+    """The SLM's decoding is greedy and its polish converges; the offline agents stop after
+    rounds without a better plan: the same request twice gives the same routes."""
+    from pathlib import Path
+
+    from uavwpt.registry import default_runtime
+
+    runtime = default_runtime(Path(__file__).resolve().parents[1] / "models")
+    body = json.loads(small_layout.model_dump_json())
+    a, b = (plan_json(body, method="slm", time_limit_s=30, slm=runtime) for _ in range(2))
+    assert routes(a) == routes(b) and a["summary"]["solver"]["stopped_by"] == "converged"
+    a, b = (plan_json(body | {"agentic_config": "A6"}, method="agentic", time_limit_s=60)
+            for _ in range(2))
+    assert routes(a) == routes(b)
+    assert a["summary"]["solver"]["stopped_by"] == "converged"
+
+
+def test_a_quality_job_on_an_rq_worker_gives_the_cli_plan(tmp_path):
+    import uuid
+
+    from servers import REDIS_URL, redis_available, worker
+
+    if not redis_available():
+        import pytest
+
+        pytest.skip("needs Redis at " + REDIS_URL)
+    body = BODIES[5] | {"time_limit_s": 30}
+    local = plan_json(body, method="heuristic", time_limit_s=30)
+    settings = {"redis_url": REDIS_URL, "queue_name": f"det-{uuid.uuid4().hex[:8]}"}
+    w = worker(tmp_path, "det", **settings)
+    try:
+        with api(tmp_path, **settings) as url:
+            job = httpx.post(f"{url}/plan", json=body | {"mode": "quality",
+                                                         "method": "heuristic"}, timeout=30)
+            assert job.status_code == 202, job.text
+            view = wait_job(url, job.json()["job_id"], {"succeeded", "failed"})
+    finally:
+        w.stop()
+    assert view["status"] == "succeeded", view
+    assert routes(view["plan"]) == routes(local)
