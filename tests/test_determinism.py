@@ -84,12 +84,16 @@ def test_cli_service_and_quality_job_agree(tmp_path):
 
         with ThreadPoolExecutor(2) as pool:  # both planning threads busy
             served = list(pool.map(fast, bodies + bodies))
+            every = list(pool.map(fast, BODIES + BODIES[::-1]))
         job = httpx.post(f"{url}/plan", json=bodies[0] | {"mode": "quality", "time_limit_s": 30,
                                                           "method": "heuristic"}, timeout=30)
         assert job.status_code == 202, job.text
         view = wait_job(url, job.json()["job_id"], {"succeeded", "failed"})
     for i in range(3):
         assert routes(cli[i]) == routes(served[i]) == routes(served[i + 3])
+    n = len(BODIES)
+    for i in range(n):  # a few dozen layouts, twice, through the live service
+        assert routes(every[i]) == routes(every[2 * n - 1 - i])
     assert view["status"] == "succeeded", view
     assert routes(view["plan"]) == routes(cli[0])
 
