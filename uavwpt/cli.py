@@ -93,14 +93,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _slm(models_dir: str | None):  # type: ignore[no-untyped-def]
-    from .registry import RegistryError, default_runtime
+    from .registry import runtime_for_request
     from .service.settings import get_settings
 
-    directory = Path(models_dir) if models_dir else get_settings().models_dir
-    try:
-        return default_runtime(directory)
-    except RegistryError as exc:
-        raise InvalidLayout.one("method", f"slm: {exc}") from exc
+    return runtime_for_request(Path(models_dir) if models_dir else get_settings().models_dir)
 
 
 def cmd_bench(args: argparse.Namespace) -> int:

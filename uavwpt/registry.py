@@ -95,6 +95,17 @@ def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1):  # type:
                       entry.model, threads=threads)
 
 
+def runtime_for_request(directory: Path):  # type: ignore[no-untyped-def]
+    """`default_runtime` for a request that asked for method slm: a registry fault is the
+    request's error (InvalidLayout on `method`), not the server's."""
+    from .solvers.layout import InvalidLayout
+
+    try:
+        return default_runtime(directory)
+    except RegistryError as exc:
+        raise InvalidLayout.one("method", f"slm: {exc}") from exc
+
+
 def default_runtime(directory: Path):  # type: ignore[no-untyped-def]
     """The registry's default SLM in `directory`, ready to decode; RegistryError when the
     registry does not load or names no default."""

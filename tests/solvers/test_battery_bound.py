@@ -1,14 +1,18 @@
-"""Layouts unlike the paper's, where the battery binds: no returned route is over battery
-or storage (by the independent recount), every IoTD is served or unassigned with a reason,
-and nothing is unassigned where every hover point fits alone and max_uavs is unset."""
+"""Layouts unlike the paper's, where the battery binds: no returned route of any fast
+method (heuristic, nn2opt, slm) is over battery or storage (by the independent recount),
+every IoTD is served or unassigned with a reason, and nothing is unassigned where every
+hover point fits alone and max_uavs is unset."""
 
+import functools
 import json
+from pathlib import Path
 
 import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from uavwpt.bench.recount import recount
+from uavwpt.registry import default_runtime
 from uavwpt.solvers.generate import generate_uniform
 from uavwpt.solvers.layout import HoverPointSpec, InvalidLayout, Iotd, LayoutRequest, Point
 from uavwpt.solvers.params import UavParams
@@ -53,11 +57,17 @@ def fits_alone(req: LayoutRequest, plan) -> bool:
     return True
 
 
+@functools.cache
+def slm():
+    return default_runtime(Path(__file__).resolve().parents[2] / "models")
+
+
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(req=layouts())
-def test_no_route_over_battery_or_storage(req):
+@given(req=layouts(), method=st.sampled_from(["heuristic", "nn2opt", "slm"]))
+def test_no_route_over_battery_or_storage(req, method):
     try:
-        plan = plan_layout(req, method="heuristic", time_limit_s=2.0)
+        plan = plan_layout(req, method=method, time_limit_s=2.0,
+                           slm=slm() if method == "slm" else None)
     except InvalidLayout:  # the battery cannot reach the nearest IoTD: a 422, not a plan
         return
     body, out = json.loads(req.model_dump_json()), json.loads(plan.model_dump_json())

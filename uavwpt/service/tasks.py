@@ -8,7 +8,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from ..solvers.layout import InvalidLayout, parse_layout
+from ..solvers.layout import parse_layout
 from ..solvers.pipeline import plan_layout
 from .mode import stamp_mode
 
@@ -60,12 +60,9 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
 def slm_runtime(models_dir: str):  # type: ignore[no-untyped-def]
     """The default SLM of the worker's models directory (UAVWPT_MODELS_DIR), loaded once
     per worker process."""
-    from ..registry import RegistryError, default_runtime
+    from ..registry import runtime_for_request
 
-    try:
-        return default_runtime(Path(models_dir))
-    except RegistryError as exc:
-        raise InvalidLayout.one("method", f"slm: {exc}") from exc
+    return runtime_for_request(Path(models_dir))
 
 
 def llm_backend(settings):  # type: ignore[no-untyped-def]

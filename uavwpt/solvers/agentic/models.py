@@ -8,7 +8,7 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from ..params import J_PER_WH
-from ..routing.problem import RoutingProblem
+from ..routing.problem import RoutingProblem, energy_of_metres
 
 
 class HoverPointIn(BaseModel):
@@ -45,10 +45,11 @@ class Instance(BaseModel):
                    hover_points=[HoverPointIn(id=i, x=float(problem.xy[i, 0]),
                                               y=float(problem.xy[i, 1]),
                                               data_mb=float(problem.demand[i]),
-                                              energy_j=problem.energy_j(problem.hover_m[i],
-                                                                        flight_j_per_m))
+                                              energy_j=float(energy_of_metres(
+                                                  problem.hover_m[i], flight_j_per_m)))
                                  for i in range(1, problem.n_hovers + 1)],
-                   battery_wh=problem.energy_j(problem.cap_len, flight_j_per_m) / J_PER_WH,
+                   battery_wh=float(energy_of_metres(problem.cap_len, flight_j_per_m))
+                   / J_PER_WH,
                    storage_mb=float(problem.cap_data), flight_j_per_m=flight_j_per_m,
                    max_uavs=problem.max_routes)
 

@@ -17,7 +17,7 @@ from ..clustering import ls_fcm
 from ..evaluate import fleet_violations, route_energy_j, route_violations
 from ..params import DEFAULT_PARAMS, J_PER_WH
 from ..routing.heuristic import HeuristicParams, solve_heuristic
-from ..routing.problem import RoutingProblem
+from ..routing.problem import RoutingProblem, energy_of_metres
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut
 
 LOCAL = HeuristicParams(restarts=0)  # improve_routes: one run from the routes given
@@ -63,7 +63,7 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
         route = [i for i in route if 1 <= i <= k]
         length = problem.route_length(route) if route else 0.0
         idx = np.asarray(route, dtype=np.int64)
-        hover_j = problem.energy_j(problem.hover_m[idx].sum(), instance.flight_j_per_m)
+        hover_j = float(energy_of_metres(problem.hover_m[idx].sum(), instance.flight_j_per_m))
         energy = route_energy_j(length, instance.flight_j_per_m, hover_j)
         data = float(problem.demand[idx].sum())
         figures.append(RouteFigures(length_m=length, energy_wh=energy / J_PER_WH,

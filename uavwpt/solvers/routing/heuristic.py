@@ -171,19 +171,13 @@ def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run:
     if problem.max_routes is not None:
         m = min(m, problem.max_routes)
     starts = {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)}
-    if best is not None and len(best.unrouted) > len(nodes_out(problem, nodes)):
+    if best is not None and len(best.unrouted) > problem.n_hovers - len(nodes):  # capped
         routes = from_arrays(best.R, best.size)
         routed = {i for r in routes for i in r}
         left = [c for c in nodes if c not in routed]
         if len(cheapest_insertion(problem, routes, left)) < len(left):
             starts = {f"{best.start} + reinserted": routes, **starts}
     return starts
-
-
-def nodes_out(problem: RoutingProblem, nodes: list[int]) -> list[int]:
-    """Hover points that no UAV can serve alone (never routed)."""
-    routable = set(nodes)
-    return [i for i in range(1, problem.n_hovers + 1) if i not in routable]
 
 
 def _descend_starts(problem: RoutingProblem, nodes: list[int],
@@ -239,8 +233,8 @@ def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: l
     horizon = params.anneal_iterations(n)
     best_R, best_size = R.copy(), size.copy()
     iterations, batch = 0, 8
+    budget = iteration_budget(stop)
     while not stop(done_before + iterations, best):
-        budget = iteration_budget(stop)
         if budget is not None:
             batch = max(1, min(batch, budget - done_before - iterations))
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -12,6 +13,11 @@ def metres_of_flight(energy_j, flight_j_per_m: float):  # type: ignore[no-untype
     """Energy (J, scalar or array) as the metres of flight it would pay for: the unit in
     which routing counts the battery."""
     return energy_j / flight_j_per_m
+
+
+def energy_of_metres(metres, flight_j_per_m: float):  # type: ignore[no-untyped-def]
+    """Back from metres of flight to joules."""
+    return metres * flight_j_per_m
 
 
 @dataclass(frozen=True)
@@ -46,10 +52,6 @@ class RoutingProblem:
                    float(storage_mb), float(metres_of_flight(battery_j, flight_j_per_m)),
                    max_routes)
 
-    def energy_j(self, metres: float, flight_j_per_m: float) -> float:
-        """Back from metres of flight to joules."""
-        return float(metres) * flight_j_per_m
-
     @property
     def n_hovers(self) -> int:
         return self.xy.shape[0] - 1
@@ -68,13 +70,18 @@ class RoutingProblem:
         out_back = 2.0 * self.dist[0]
         return (self.demand <= self.cap_data) & (out_back + self.hover_m <= self.cap_len)
 
-    def neighbours(self, k: int) -> np.ndarray:
-        """(K+1, k) nearest hover points of every node, node 0 row unused."""
+    @cached_property
+    def _nearest_first(self) -> np.ndarray:
+        """Every node's hover points by distance (itself and the depot last); sorted once."""
         d = self.dist.copy()
         np.fill_diagonal(d, np.inf)
         d[:, 0] = np.inf
+        return np.argsort(d, axis=1, kind="stable").astype(np.int64)
+
+    def neighbours(self, k: int) -> np.ndarray:
+        """(K+1, k) nearest hover points of every node, node 0 row unused."""
         k = max(1, min(k, self.n_hovers - 1)) if self.n_hovers > 1 else 1
-        return np.argsort(d, axis=1, kind="stable")[:, :k].astype(np.int64)
+        return self._nearest_first[:, :k]
 
 
 @dataclass

@@ -60,17 +60,14 @@ class NoImprovement:
         return iterations - self._since >= self.max_iterations
 
 
-@dataclass
 class FirstOf:
     """Stop when any of the criteria does; `fired` is the one that did."""
 
-    criteria: tuple[StoppingCriterion, ...]
     reason: ClassVar[str] = "first_of"
-    fired: StoppingCriterion | None = None
 
     def __init__(self, *criteria: StoppingCriterion) -> None:
         self.criteria = criteria
-        self.fired = None
+        self.fired: StoppingCriterion | None = None
 
     def __call__(self, iterations: int, best_length: float) -> bool:
         for c in self.criteria:  # every criterion sees every call (NoImprovement counts)
