@@ -125,40 +125,25 @@ def reverse(r, i, j, R):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
+def put_run(buf, m, R, r, first, stop, step):
+    """buf[m:] = R[r, first:stop:step]; returns the new end of buf."""
+    for p in range(first, stop, step):
+        buf[m] = R[r, p]
+        m += 1
+    return m
+
+
+@njit(cache=True, nogil=True, _nrt=False)
 def swap_tails(r1, p1, r2, p2, flip, R, size, buf):
-    """Tails swap after p1 / p2 (flip=False): A|B, C|E -> A+E, C+B.
+    """Cut routes r1 = A|B after p1 and r2 = C|E after p2; flip=False: A+E and C+B;
     flip=True: A+rev(C) and rev(B)+E."""
-    m1 = size[r1]
-    m2 = size[r2]
-    m = 0
     if not flip:
-        for p in range(1, p1 + 1):
-            buf[m] = R[r1, p]
-            m += 1
-        for p in range(p2 + 1, m2 + 1):
-            buf[m] = R[r2, p]
-            m += 1
-        k = m
-        for p in range(1, p2 + 1):
-            buf[m] = R[r2, p]
-            m += 1
-        for p in range(p1 + 1, m1 + 1):
-            buf[m] = R[r1, p]
-            m += 1
+        k = put_run(buf, put_run(buf, 0, R, r1, 1, p1 + 1, 1), R, r2, p2 + 1, size[r2] + 1, 1)
+        m = put_run(buf, put_run(buf, k, R, r2, 1, p2 + 1, 1), R, r1, p1 + 1, size[r1] + 1, 1)
     else:
-        for p in range(1, p1 + 1):
-            buf[m] = R[r1, p]
-            m += 1
-        for p in range(p2, 0, -1):
-            buf[m] = R[r2, p]
-            m += 1
-        k = m
-        for p in range(m1, p1, -1):
-            buf[m] = R[r1, p]
-            m += 1
-        for p in range(p2 + 1, m2 + 1):
-            buf[m] = R[r2, p]
-            m += 1
+        k = put_run(buf, put_run(buf, 0, R, r1, 1, p1 + 1, 1), R, r2, p2, 0, -1)
+        m = put_run(buf, put_run(buf, k, R, r1, size[r1], p1, -1), R, r2, p2 + 1,
+                    size[r2] + 1, 1)
     set_route(r1, buf, 0, k, R, size)
     set_route(r2, buf, k, m - k, R, size)
 
