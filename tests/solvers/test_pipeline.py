@@ -64,6 +64,8 @@ def test_a_uav_cap_too_small_is_reported(paper_layout):
     assert not plan.summary.feasible
     assert plan.summary.uav_count <= 2
     assert plan.unassigned and all("max_uavs=2" in u.reason for u in plan.unassigned)
+    assert {u.code for u in plan.unassigned} == {"uav_limit"}
+    assert all(u.hover_point_id is not None for u in plan.unassigned)
     check_accounting(req, plan)
 
 
@@ -79,7 +81,9 @@ def test_explicit_hover_points_skip_clustering(small_layout):
     plan = plan_layout(parse_layout(body), time_limit_s=0.2)
     # one hover point for IoTDs hundreds of metres away cannot be served by one battery
     assert not plan.summary.feasible
-    assert plan.unassigned and "over one battery" in plan.unassigned[0].reason
+    assert plan.unassigned and "exceeds one battery" in plan.unassigned[0].reason
+    assert {u.code for u in plan.unassigned} == {"battery_exceeded_alone"}
+    assert {u.hover_point_id for u in plan.unassigned} == {"only"}
 
 
 def test_auto_k_picks_hover_points_and_says_how(small_layout):

@@ -90,4 +90,44 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
             out.problems.append(f"UAV {r['uav']}: {data:.3f} MB over the storage")
         if abs(length - r["length_m"]) > 1e-6 * max(1.0, length):
             out.problems.append(f"UAV {r['uav']}: length {r['length_m']}, recounted {length}")
+        if "steps" in r:
+            out.problems += _recount_steps(r, pts, hovers, hover_energy, iotds, uav, rel)
     return out
+
+
+def _recount_steps(route: dict, pts: list[tuple[float, float]], hovers: dict,
+                   hover_energy: dict, iotds: dict, uav: dict, rel: float) -> list[str]:
+    """The route's timeline, step by step: positions, times, distance, energy, battery and
+    data on board, recounted from the legs and the hover points."""
+    steps = route["steps"]
+    ids = route["hover_point_ids"]
+    kinds = [s["type"] for s in steps]
+    if kinds != ["start", *["hover"] * len(ids), "end"]:
+        return [f"UAV {route['uav']}: steps {kinds}"]
+    problems = []
+    battery = uav["battery_wh"] * 3600
+    t = dist = energy = data = 0.0
+    for j, step in enumerate(steps):
+        if j > 0:
+            leg = math.dist(pts[j - 1], pts[j])
+            dist += leg
+            t += leg / uav["speed_mps"]
+            energy += uav["flight_power_w"] * leg / uav["speed_mps"]
+        arrival = t
+        if step["type"] == "hover":
+            h = hovers[ids[j - 1]]
+            if step["hover_point_id"] != ids[j - 1]:
+                problems.append(f"UAV {route['uav']} step {j}: hover point "
+                                f"{step['hover_point_id']}, route says {ids[j - 1]}")
+            t += h["charge_s"] + h["collect_s"]
+            energy += hover_energy[ids[j - 1]]
+            data += sum(iotds[i]["data_mb"] for i in h["iotd_ids"])
+        want = {"x": pts[j][0], "y": pts[j][1], "arrival_s": arrival, "departure_s": t,
+                "distance_m": dist, "energy_used_j": energy,
+                "battery_left_j": battery - energy, "data_mb": data,
+                "altitude_m": uav["altitude_m"] if step["type"] == "hover" else 0.0}
+        for key, value in want.items():
+            if abs(step[key] - value) > rel * max(1.0, abs(value)):
+                problems.append(f"UAV {route['uav']} step {j}: {key} {step[key]}, "
+                                f"recounted {value}")
+    return problems

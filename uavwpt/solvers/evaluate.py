@@ -18,7 +18,7 @@ from .channel import (
 )
 from .layout import Id, LayoutArrays
 from .params import J_PER_WH, Params
-from .plan import EnergyParts, Violation
+from .plan import EnergyParts, Step, Violation
 
 REL_TOL = 1e-9
 
@@ -73,6 +73,7 @@ class Evaluation:
     route_data_mb: np.ndarray
     route_energy: list[EnergyParts]
     battery_used: np.ndarray
+    steps: list[list[Step]]  # the timeline of each route
     # totals
     total: EnergyParts
     total_length_m: float
@@ -135,9 +136,11 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
     if bad:
         violations.append(Violation(kind="unknown_hover", subject=str(bad[:5]),
                                     detail="routes name hover points that do not exist"))
-    lengths, flights, rdata, parts, used = [], [], [], [], []
+    lengths, flights, rdata, parts, used, steps = [], [], [], [], [], []
     for r, route in enumerate(routes):
         idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
+        steps.append(timeline(layout.depot, hover_xy, [hover_ids[h] for h in idx], idx,
+                              charge_s + max_tc, e_hover, data, params))
         pts = np.vstack([layout.depot, hover_xy[idx], layout.depot])
         length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
         e = EnergyParts(flight=float(flight_energy_j(length, params)),
@@ -157,4 +160,37 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
     total.total = total.flight + total.hover + total.transfer
     return Evaluation(data, charge_s, max_tc, e_hover, hover_part, transfer_part, all_tc,
                       harvested, np.asarray(lengths), np.asarray(flights), np.asarray(rdata),
-                      parts, np.asarray(used), total, float(sum(lengths)), violations)
+                      parts, np.asarray(used), steps, total, float(sum(lengths)), violations)
+
+
+def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.ndarray,
+             hover_s: np.ndarray, hover_j: np.ndarray, data_mb: np.ndarray,
+             params: Params) -> list[Step]:
+    """A route's steps: take-off, each hover (hover_s long, hover_j spent, data_mb
+    collected), landing; flight at the UAV's speed and energy per metre."""
+    u = params.uav
+    pts = np.vstack([depot, hover_xy[route], depot])
+    legs = np.hypot(*np.diff(pts, axis=0).T)
+    t = dist = energy = data = 0.0
+    out = [Step(type="start", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
+                arrival_s=0.0, departure_s=0.0, distance_m=0.0, energy_used_j=0.0,
+                battery_left_j=u.battery_j, data_mb=0.0)]
+    for j, h in enumerate(route):
+        dist += float(legs[j])
+        t += float(legs[j]) / u.speed_mps
+        energy += float(legs[j]) * u.flight_j_per_m
+        arrival = t
+        t += float(hover_s[h])
+        energy += float(hover_j[h])
+        data += float(data_mb[h])
+        out.append(Step(type="hover", hover_point_id=ids[j], x=float(pts[j + 1, 0]),
+                        y=float(pts[j + 1, 1]), altitude_m=u.altitude_m, arrival_s=arrival,
+                        departure_s=t, distance_m=dist, energy_used_j=energy,
+                        battery_left_j=u.battery_j - energy, data_mb=data))
+    dist += float(legs[-1])
+    t += float(legs[-1]) / u.speed_mps
+    energy += float(legs[-1]) * u.flight_j_per_m
+    out.append(Step(type="end", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
+                    arrival_s=t, departure_s=t, distance_m=dist, energy_used_j=energy,
+                    battery_left_j=u.battery_j - energy, data_mb=data))
+    return out

@@ -11,6 +11,7 @@ from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .clustering import _loss_and_slope, ls_fcm, polish_centres
 from .layout import Id, LayoutArrays, LayoutRequest
 from .params import J_PER_WH, Params
+from .reasons import Reason, battery_reason
 
 
 @dataclass
@@ -18,9 +19,10 @@ class HoverPoints:
     ids: list[Id]
     xy: np.ndarray  # (K, 2)
     labels: np.ndarray  # (n,) hover index per IoTD, -1 when unassigned
-    unassigned: dict[int, str] = field(default_factory=dict)  # IoTD index -> reason
+    unassigned: dict[int, Reason] = field(default_factory=dict)  # IoTD index -> reason
     source: str = "ls-fcm"
     notes: list[str] = field(default_factory=list)
+    left_with: dict[int, int] = field(default_factory=dict)  # IoTD -> its unserved hover
 
 
 def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
@@ -34,8 +36,25 @@ def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
 
 def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, data_mb: np.ndarray,
                   energy_j: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarray]:
-    out_back = flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
+    out_back = _out_back_j(layout, xy, params)
     return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.battery_j
+
+
+def _out_back_j(layout: LayoutArrays, xy: np.ndarray, params: Params) -> np.ndarray:
+    """The flight from the depot to each point and back."""
+    return flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
+
+
+def _alone_reason(layout: LayoutArrays, xy: np.ndarray, k: int, over_data: bool,
+                  data_mb: float, energy_j: float, params: Params) -> Reason:
+    """Why hover point k cannot be served by one UAV alone."""
+    if over_data:
+        return Reason("storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds the UAV "
+                      f"storage {params.uav.storage_mb:.3f} MB")
+    flight = float(_out_back_j(layout, xy[k:k + 1], params)[0])
+    return battery_reason(f"hover energy {energy_j / J_PER_WH:.2f} Wh plus the flight there "
+                          f"and back ({flight / J_PER_WH:.2f} Wh) exceeds one battery",
+                          flight > params.uav.battery_j)
 
 
 def _two_means(pts: np.ndarray) -> np.ndarray:
@@ -57,12 +76,12 @@ def _two_means(pts: np.ndarray) -> np.ndarray:
 
 def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Params,
            beneficial: bool, max_rounds: int = 12) -> tuple[np.ndarray, np.ndarray,
-                                                            dict[int, str], int]:
+                                                            dict[int, Reason], int]:
     """Split hover points that break storage or battery alone, and (beneficial=True) those
     whose hover energy exceeds that of two halves plus the flight between them (there and
     back, an upper bound of the detour). Single IoTDs that still break are unassigned."""
     labels = labels.copy()
-    unassigned: dict[int, str] = {}
+    unassigned: dict[int, Reason] = {}
     splits = 0
     for _ in range(max_rounds):
         alloc = allocate_for(layout, xy, labels, params)
@@ -74,9 +93,8 @@ def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Par
         must = over_data | over_energy
         for k in np.flatnonzero(must & (count == 1)):
             i = int(np.flatnonzero(labels == k)[0])
-            unassigned[i] = ("data exceeds the UAV storage" if over_data[k] else
-                             f"hover energy {alloc.hover_energy_j[k] / J_PER_WH:.2f} Wh plus the "
-                             "flight there and back exceeds one battery")
+            unassigned[i] = _alone_reason(layout, xy, k, bool(over_data[k]), float(data[k]),
+                                          float(alloc.hover_energy_j[k]), params)
             labels[i] = -1
         cand = np.flatnonzero((must | beneficial) & (count >= 2))
         if cand.size == 0:
@@ -135,7 +153,7 @@ def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
 
 
 def _lsfcm(layout: LayoutArrays, k: int, params: Params, seed: int,
-           beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, str], int]:
+           beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int]:
     c = ls_fcm(layout.xy, k, params, seed=seed)
     return refine(layout, c.centres, c.labels, params, beneficial)
 
@@ -197,14 +215,14 @@ def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
     alloc = allocate_for(layout, xy, labels, params)
     data = np.bincount(labels, weights=layout.data_mb, minlength=xy.shape[0])
     over_data, over_energy = _breaks_alone(layout, xy, data, alloc.hover_energy_j, params)
-    unassigned: dict[int, str] = {}
+    unassigned: dict[int, Reason] = {}
+    left_with: dict[int, int] = {}
     for k in np.flatnonzero(over_data | over_energy):
-        why = (f"hover point {ids[k]} holds {data[k]:.3f} MB, over the UAV storage"
-               if over_data[k] else
-               f"hover point {ids[k]} needs {alloc.hover_energy_j[k] / J_PER_WH:.2f} Wh of hover "
-               "plus the flight there and back, over one battery")
+        why = _alone_reason(layout, xy, k, bool(over_data[k]), float(data[k]),
+                            float(alloc.hover_energy_j[k]), params).about(f"hover point {ids[k]}")
         for i in np.flatnonzero(labels == k):
             unassigned[int(i)] = why
+            left_with[int(i)] = int(k)
             labels[i] = -1
     return HoverPoints(ids, xy, labels, unassigned, source, [f"{len(ids)} explicit hover "
-                                                             f"points ({source})"])
+                                                             f"points ({source})"], left_with)

@@ -7,7 +7,14 @@ from collections import Counter
 from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    AwareDatetime,
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    model_validator,
+)
 
 from .params import ChannelParams, Params, UavParams
 
@@ -50,6 +57,9 @@ class Iotd(BaseModel):
     x: Finite
     y: Finite
     data_mb: float = Field(gt=0, le=1e6, allow_inf_nan=False)
+    priority: int = Field(0, ge=-1_000_000, le=1_000_000, strict=True,
+                          description="higher first: when the UAVs cannot carry everything, "
+                                      "the lowest-priority IoTDs are left out first")
 
 
 class ExplicitHoverPoint(BaseModel):
@@ -88,6 +98,9 @@ class LayoutRequest(BaseModel):
     method: Method | None = None
     time_limit_s: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
     seed: int = Field(0, ge=0, le=2**32 - 1)
+    start_time: AwareDatetime | None = Field(
+        None, description="take-off time (RFC 3339, with its offset): every step of the "
+                          "plan then carries arrival_time and departure_time")
     agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
         "A6", description="quality mode's agent configuration (the paper's A1..A6)")
 
@@ -170,6 +183,7 @@ class LayoutArrays:
         self.xy = np.array([[d.x, d.y] for d in req.iotds], dtype=float)
         self.data_mb = np.array([d.data_mb for d in req.iotds], dtype=float)
         self.depot = np.array([req.depot.x, req.depot.y], dtype=float)
+        self.priority = np.array([d.priority for d in req.iotds], dtype=np.int64)
 
     @property
     def n(self) -> int:

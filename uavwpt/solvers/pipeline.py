@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import time
+from datetime import datetime, timedelta
 
 import numpy as np
 
@@ -20,11 +21,13 @@ from .plan import (
     Plan,
     RouteOut,
     Solver,
+    Step,
     Summary,
     Unassigned,
 )
 from .progress import SearchProgress, SearchReport, StageReport
-from .routing.flyable import make_flyable
+from .reasons import Reason
+from .routing.flyable import make_flyable, prefer_priority
 from .routing.heuristic import solve_heuristic
 from .routing.nn2opt import solve_nn2opt
 from .routing.problem import RoutingProblem, RoutingResult
@@ -93,14 +96,22 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
                         _search_reporter(progress, "route", hover_total, req) if progress else None,
                         slm, model_info)
     result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
+    hover_priority = _hover_priority(layout, hp)
+    result.routes = prefer_priority(problem, result.routes, result.unrouted,
+                                    np.r_[0, hover_priority[nodes]])
     timings["route"] = (time.perf_counter() - t) * 1e3
 
     unassigned = dict(hp.unassigned)
+    left_with = dict(hp.left_with)  # IoTD index -> the hover point left out with it
     labels = hp.labels.copy()
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
+        if reason.code == "uav_limit" and np.ptp(layout.priority) > 0:
+            reason = Reason(reason.code, f"{reason.text} (priority {hover_priority[k]}: the "
+                            "lowest priorities are left out first)")
         for i in np.flatnonzero(labels == k):
-            unassigned[int(i)] = f"hover point {hp.ids[k]}: {reason}"
+            unassigned[int(i)] = reason.about(f"hover point {hp.ids[k]}")
+            left_with[int(i)] = k
             labels[i] = -1
     routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
 
@@ -114,9 +125,18 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
                     model=model_info.get("model"), agentic=model_info.get("agentic"))
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]
-    plan = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings)
+    plan = build_plan(layout, hp, labels, routes, ev, unassigned, left_with, solver, timings,
+                      req.start_time)
     plan.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return plan
+
+
+def _hover_priority(layout: LayoutArrays, hp: HoverPoints) -> np.ndarray:
+    """A hover point's priority: the highest of its IoTDs'."""
+    out = np.full(hp.xy.shape[0], np.iinfo(np.int64).min, dtype=np.int64)
+    served = hp.labels >= 0
+    np.maximum.at(out, hp.labels[served], layout.priority[served])
+    return out
 
 
 def _search_reporter(progress: StageReport, stage: str, hover_energy_j: np.ndarray,
@@ -179,9 +199,19 @@ def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: fl
     return RoutingResult(routes, start.unrouted, res.rounds, [], why, "agentic")
 
 
+def with_clock(steps: list[Step], start_time: datetime | None) -> list[Step]:
+    """Steps with arrival_time / departure_time from the take-off time, when one is given."""
+    if start_time is None:
+        return steps
+    return [s.model_copy(update={"arrival_time": start_time + timedelta(seconds=s.arrival_s),
+                                 "departure_time": start_time
+                                 + timedelta(seconds=s.departure_s)}) for s in steps]
+
+
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
-               routes: list[list[int]], ev: Evaluation, unassigned: dict[int, str],
-               solver: Solver, timings: dict[str, float]) -> Plan:
+               routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
+               left_with: dict[int, int], solver: Solver, timings: dict[str, float],
+               start_time: datetime | None = None) -> Plan:
     members: dict[int, list] = {}
     for i in np.flatnonzero(labels >= 0):
         members.setdefault(int(labels[i]), []).append(layout.ids[i])
@@ -193,8 +223,10 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                                   energy_j=float(ev.hover_energy_j[k])) for k in shown]
     route_out = [RouteOut(uav=r, hover_point_ids=[hp.ids[k] for k in route],
                           length_m=float(ev.length_m[r]), flight_s=float(ev.flight_s[r]),
+                          duration_s=ev.steps[r][-1].arrival_s,
                           data_mb=float(ev.route_data_mb[r]), energy_j=ev.route_energy[r],
-                          battery_used=float(ev.battery_used[r]))
+                          battery_used=float(ev.battery_used[r]),
+                          steps=with_clock(ev.steps[r], start_time))
                  for r, route in enumerate(routes)]
     allocations = [AllocationOut(iotd_id=layout.ids[i], hover_point_id=hp.ids[labels[i]],
                                  charge_s=float(ev.charge_s[labels[i]]),
@@ -209,6 +241,8 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                       timings_ms={k: round(v, 3) for k, v in timings.items()},
                       notes=hp.notes)
     return Plan(hover_points=hover_points, routes=route_out, allocations=allocations,
-                unassigned=[Unassigned(id=layout.ids[i], reason=r)
+                unassigned=[Unassigned(id=layout.ids[i], code=r.code, reason=r.text,
+                                       hover_point_id=hp.ids[left_with[i]]
+                                       if i in left_with else None)
                             for i, r in sorted(unassigned.items())],
                 summary=summary)

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, Field
+from pydantic import AwareDatetime, BaseModel, Field
 
 from .layout import Id
+from .reasons import ReasonCode, ViolationKind
 
 
 class HoverPointOut(BaseModel):
@@ -27,15 +28,37 @@ class EnergyParts(BaseModel):
     total: float
 
 
+class Step(BaseModel):
+    """One stop of a route's timeline. Times are seconds from take-off; the cumulative
+    figures are as the UAV leaves the stop (at the end: as it lands)."""
+
+    type: Literal["start", "hover", "end"]
+    hover_point_id: Id | None = Field(None, description="for hover steps")
+    x: float
+    y: float
+    altitude_m: float = Field(description="0 at the depot, the flight altitude at hovers")
+    arrival_s: float
+    departure_s: float = Field(description="hover: arrival + charge_s + collect_s")
+    distance_m: float = Field(description="flown so far")
+    energy_used_j: float = Field(description="flight and hover energy spent so far")
+    battery_left_j: float
+    data_mb: float = Field(description="data on board")
+    arrival_time: AwareDatetime | None = Field(None, description="RFC 3339, when the "
+                                               "request gives start_time")
+    departure_time: AwareDatetime | None = None
+
+
 class RouteOut(BaseModel):
     uav: int
     hover_point_ids: list[Id] = Field(description="visiting order; the depot is implicit "
                                                   "at both ends")
     length_m: float
     flight_s: float
+    duration_s: float = Field(description="take-off to landing: flight plus every hover")
     data_mb: float
     energy_j: EnergyParts
     battery_used: float = Field(description="total energy / battery, 0..1 when feasible")
+    steps: list[Step] = Field(description="start, one hover per hover point, end")
 
 
 class AllocationOut(BaseModel):
@@ -47,12 +70,17 @@ class AllocationOut(BaseModel):
 
 
 class Unassigned(BaseModel):
-    id: Id
-    reason: str
+    """An IoTD the plan does not serve."""
+
+    id: Id = Field(description="the IoTD's id")
+    code: ReasonCode = Field(description="why, as a stable code (see the README's table)")
+    reason: str = Field(description="why, in words")
+    hover_point_id: Id | None = Field(None, description="the hover point left out with it, "
+                                      "when the whole hover point found no UAV")
 
 
 class Violation(BaseModel):
-    kind: str
+    kind: ViolationKind
     subject: str
     detail: str
 

@@ -27,7 +27,7 @@ def test_make_flyable_leaves_out_what_the_cap_cannot_carry():
     routes = make_flyable(p, [[1, 2, 3, 4, 5, 6]], unrouted)
     assert len(routes) == 1 and p.route_fits(routes[0])
     assert len(routes[0]) + len(unrouted) == 6
-    assert all("max_uavs=1" in why for _, why in unrouted)
+    assert all("max_uavs=1" in why.text and why.code == "uav_limit" for _, why in unrouted)
 
 
 def test_routes_that_fit_come_back_unchanged_and_empty_routes_are_harmless():

@@ -92,7 +92,7 @@ def test_a_tight_uav_cap_is_reported_with_the_reason():
     assert len(res.routes) <= 2
     check_solution(p, res.routes, res.unrouted)
     assert res.unrouted
-    assert all("max_uavs=2" in why for _, why in res.unrouted)
+    assert all("max_uavs=2" in why.text and why.code == "uav_limit" for _, why in res.unrouted)
 
 
 def test_hover_points_no_uav_can_serve_alone_are_unrouted():
@@ -102,5 +102,6 @@ def test_hover_points_no_uav_can_serve_alone_are_unrouted():
     p2 = RoutingProblem(p.xy, demand, p.hover_m, p.cap_data, p.cap_len)
     res = solve_heuristic(p2, time_limit_s=0.5, seed=0, max_iterations=20)
     assert [i for i, _ in res.unrouted] == [3]
-    assert "storage" in res.unrouted[0][1]
+    assert "storage" in res.unrouted[0][1].text
+    assert res.unrouted[0][1].code == "storage_exceeded_alone"
     check_solution(p2, res.routes, res.unrouted)

@@ -5,11 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..reasons import Reason, battery_reason
 from .construction import cheapest_insertion
 from .problem import RoutingProblem
 
+Unrouted = list[tuple[int, Reason]]  # hover index and why it is in no route
 
-def split_unroutable(problem: RoutingProblem) -> tuple[list[int], list[tuple[int, str]]]:
+
+def split_unroutable(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
     """Hover points a UAV can serve alone, and the others with the reason."""
     fits = problem.alone_fits()
     ok, bad = [], []
@@ -17,10 +20,16 @@ def split_unroutable(problem: RoutingProblem) -> tuple[list[int], list[tuple[int
         if fits[i]:
             ok.append(i)
         elif problem.demand[i] > problem.cap_data:
-            bad.append((i, f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
-                           f"{problem.cap_data:.3f} MB"))
+            bad.append((i, Reason("storage_exceeded_alone",
+                                  f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
+                                  f"{problem.cap_data:.3f} MB")))
         else:
-            bad.append((i, "out-and-back flight plus hover needs more than one battery"))
+            out_back = 2.0 * problem.dist[0, i]
+            bad.append((i, battery_reason(
+                "out-and-back flight alone needs more than one battery" if
+                out_back > problem.cap_len else
+                "out-and-back flight plus hover needs more than one battery",
+                out_back > problem.cap_len)))
     return ok, bad
 
 
@@ -33,13 +42,13 @@ def capacity_bound(problem: RoutingProblem, nodes: list[int]) -> int:
     return max(1, int(np.ceil(max(by_data, by_energy) - 1e-9)))
 
 
-def uav_limit_reason(problem: RoutingProblem, need: int) -> str:
-    return (f"max_uavs={problem.max_routes} UAVs cannot carry every hover point (storage "
-            f"and battery need at least {need}); this one found no room")
+def uav_limit_reason(problem: RoutingProblem, need: int) -> Reason:
+    return Reason("uav_limit", f"max_uavs={problem.max_routes} UAVs cannot carry every hover "
+                  f"point (storage and battery need at least {need}); this one found no room")
 
 
 def enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
-                      unrouted: list[tuple[int, str]]) -> list[list[int]]:
+                      unrouted: Unrouted) -> list[list[int]]:
     """At most max_routes routes: the lightest routes are dissolved into the others;
     what finds no room joins `unrouted` with the reason."""
     cap = problem.max_routes
@@ -57,7 +66,7 @@ def enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
 
 
 def make_flyable(problem: RoutingProblem, routes: list[list[int]],
-                 unrouted: list[tuple[int, str]]) -> list[list[int]]:
+                 unrouted: Unrouted) -> list[list[int]]:
     """Every route within battery and storage, whatever produced it. A route over either
     gives up hover points (the one whose removal saves the most first) until it fits;
     those are inserted elsewhere, on a new UAV while max_routes allows, or join
@@ -88,3 +97,35 @@ def make_flyable(problem: RoutingProblem, routes: list[list[int]],
     need = capacity_bound(problem, [i for r in out for i in r] + left)
     unrouted.extend((c, uav_limit_reason(problem, need)) for c in left)
     return out
+
+
+def prefer_priority(problem: RoutingProblem, routes: list[list[int]], unrouted: Unrouted,
+                    priority: np.ndarray) -> list[list[int]]:
+    """What the UAV limit leaves out, lowest priority first. priority: per node (index 0
+    the depot). For each hover point left out for the limit, highest priority first:
+    take routed hover points of lower priority out (lowest first, nearest first) until it
+    fits; then put them back where they fit. The trade stands when what stays out is all of
+    lower priority; `unrouted` is updated. Without differing priorities nothing changes."""
+    capped = [c for c, why in unrouted if why.code == "uav_limit"]
+    if not capped or np.ptp(priority[1:]) == 0:
+        return routes
+    out = set(capped)
+    for c in sorted(capped, key=lambda c: -priority[c]):
+        lower = sorted((i for r in routes for i in r if priority[i] < priority[c]),
+                       key=lambda i: (priority[i], problem.dist[c, i]))
+        trial = [list(r) for r in routes]
+        taken: list[int] = []
+        for i in lower:
+            next(r for r in trial if i in r).remove(i)
+            taken.append(i)
+            if not cheapest_insertion(problem, trial, [c]):
+                still = cheapest_insertion(problem, trial, taken)
+                routes = [r for r in trial if r]
+                out = (out - {c}) | set(still)
+                break
+            # c did not fit yet: its insertion attempt changed nothing, take the next one
+    need = capacity_bound(problem, [i for r in routes for i in r] + sorted(out))
+    reason = uav_limit_reason(problem, need)
+    kept = [(c, why) for c, why in unrouted if why.code != "uav_limit"]
+    unrouted[:] = kept + [(c, reason) for c in sorted(out)]
+    return routes

@@ -14,6 +14,7 @@ from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
 from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, to_arrays
 from .flyable import (
+    Unrouted,
     capacity_bound,
     enforce_route_cap,
     make_flyable,
@@ -68,7 +69,7 @@ def default_stop(time_limit_s: float, max_iterations: int | None = None) -> Stop
 
 @dataclass
 class _Best:
-    unrouted: list[tuple[int, str]]
+    unrouted: Unrouted
     length: float
     R: np.ndarray
     size: np.ndarray
@@ -181,7 +182,7 @@ def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run:
 
 
 def _descend_starts(problem: RoutingProblem, nodes: list[int],
-                    starts: dict[str, list[list[int]]], unrouted: list[tuple[int, str]],
+                    starts: dict[str, list[list[int]]], unrouted: Unrouted,
                     params: HeuristicParams):
     """Descend every start under the UAV cap; the one leaving fewest out, then shortest.
     Routable hover points a start lacks are left out for the UAV cap."""
@@ -209,8 +210,8 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
     return None if chosen is None else chosen[1:]
 
 
-def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: list[tuple[int, str]],
-              plan: _Best) -> list[tuple[int, str]]:
+def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted,
+              plan: _Best) -> Unrouted:
     routed = {i for r in from_arrays(plan.R, plan.size) for i in r}
     reason = uav_limit_reason(problem, capacity_bound(problem, nodes))
     return [*unrouted, *((c, reason) for c in nodes if c not in routed)]

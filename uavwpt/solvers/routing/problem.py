@@ -8,6 +8,8 @@ from functools import cached_property
 
 import numpy as np
 
+from ..reasons import Reason
+
 
 def metres_of_flight(energy_j, flight_j_per_m: float):  # type: ignore[no-untyped-def]
     """Energy (J, scalar or array) as the metres of flight it would pay for: the unit in
@@ -87,7 +89,7 @@ class RoutingProblem:
 @dataclass
 class RoutingResult:
     routes: list[list[int]]  # hover indices 1..K per UAV, visiting order
-    unrouted: list[tuple[int, str]]  # hover index and reason
+    unrouted: list[tuple[int, Reason]]  # hover index and why it is in no route
     iterations: int = 0
     history: list[tuple[float, float]] = field(default_factory=list)  # (elapsed s, length)
     stopped_by: str = "converged"  # converged | iterations | time_limit
