@@ -5,12 +5,14 @@ info:
     points, one route per UAV, charge and collect times.'
   version: 0.1.0
 paths:
-  /plan:
+  /v1/plan:
     post:
+      tags:
+      - plans
       summary: Post Plan
       description: 'Plan a layout. fast: the plan (200); quality: a job (202); auto
         picks.'
-      operationId: post_plan_plan_post
+      operationId: createPlan
       parameters:
       - name: idempotency-key
         in: header
@@ -27,15 +29,269 @@ paths:
           application/json:
             schema:
               $ref: '#/components/schemas/LayoutRequest'
+            examples:
+              six_sensors:
+                summary: six sensors, three hover points, a fast plan
+                value:
+                  depot:
+                    x: 500.0
+                    y: 500.0
+                  iotds:
+                  - id: s0
+                    x: 420.0
+                    y: 610.0
+                    data_mb: 0.4
+                  - id: s1
+                    x: 445.0
+                    y: 640.0
+                    data_mb: 0.3
+                  - id: s2
+                    x: 700.0
+                    y: 520.0
+                    data_mb: 0.5
+                  - id: s3
+                    x: 720.0
+                    y: 480.0
+                    data_mb: 0.2
+                  - id: s4
+                    x: 560.0
+                    y: 300.0
+                    data_mb: 0.4
+                  - id: s5
+                    x: 530.0
+                    y: 280.0
+                    data_mb: 0.3
+                  hover_points:
+                    count: 3
+                  mode: fast
+                  time_limit_s: 1.0
+                  start_time: '2026-12-14T08:00:00Z'
+              quality_job:
+                summary: the same as a quality job (202, then GET the job)
+                value:
+                  depot:
+                    x: 500.0
+                    y: 500.0
+                  iotds:
+                  - id: s0
+                    x: 420.0
+                    y: 610.0
+                    data_mb: 0.4
+                  - id: s1
+                    x: 445.0
+                    y: 640.0
+                    data_mb: 0.3
+                  - id: s2
+                    x: 700.0
+                    y: 520.0
+                    data_mb: 0.5
+                  - id: s3
+                    x: 720.0
+                    y: 480.0
+                    data_mb: 0.2
+                  - id: s4
+                    x: 560.0
+                    y: 300.0
+                    data_mb: 0.4
+                  - id: s5
+                    x: 530.0
+                    y: 280.0
+                    data_mb: 0.3
+                  hover_points:
+                    count: 3
+                  mode: quality
+                  time_limit_s: 5.0
+                  start_time: '2026-12-14T08:00:00Z'
       responses:
         '200':
-          description: Successful Response
+          description: a fast plan
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Plan'
+              example:
+                schema_version: '1.0'
+                hover_points:
+                - id: 0
+                  x: 545.0000602646298
+                  y: 290.0000401764199
+                  iotd_ids:
+                  - s4
+                  - s5
+                  data_mb: 0.7
+                  charge_s: 39.21927544048384
+                  collect_s: 5.1985153176407195
+                  energy_j: 2613.0822923110663
+                - id: 1
+                  x: 432.4999854369616
+                  y: 624.9999825243539
+                  iotd_ids:
+                  - s0
+                  - s1
+                  data_mb: 0.7
+                  charge_s: 49.89501676198418
+                  collect_s: 5.852282574308812
+                  energy_j: 3286.3151344344915
+                - id: 2
+                  x: 709.9992363153582
+                  y: 500.0015273692837
+                  iotd_ids:
+                  - s2
+                  - s3
+                  data_mb: 0.7
+                  charge_s: 98.90612994825676
+                  collect_s: 9.183507554656531
+                  energy_j: 6393.543174628232
+                routes:
+                - uav: 0
+                  hover_point_ids:
+                  - 1
+                  - 2
+                  - 0
+                  length_m: 928.2485810640374
+                  flight_s: 92.82485810640374
+                  duration_s: 301.07958570373455
+                  data_mb: 2.0999999999999996
+                  energy_j:
+                    flight: 6961.86435798028
+                    hover: 10412.736379866543
+                    transfer: 1880.204221507248
+                    total: 19254.80495935407
+                  battery_used: 0.18896155919992613
+                  steps:
+                  - type: start
+                    x: 500.0
+                    y: 500.0
+                    altitude_m: 0.0
+                    arrival_s: 0.0
+                    departure_s: 0.0
+                    distance_m: 0.0
+                    energy_used_j: 0.0
+                    battery_left_j: 101897.99999999999
+                    data_mb: 0.0
+                    arrival_time: '2026-12-14T08:00:00Z'
+                    departure_time: '2026-12-14T08:00:00Z'
+                  - type: hover
+                    hover_point_id: 1
+                    x: 432.4999854369616
+                    y: 624.9999825243539
+                    altitude_m: 20.0
+                    arrival_s: 14.206071799445184
+                    departure_s: 69.95337113573817
+                    distance_m: 142.06071799445184
+                    energy_used_j: 4351.7705193928805
+                    battery_left_j: 97546.2294806071
+                    data_mb: 0.7
+                    arrival_time: '2026-12-14T08:00:14.206072Z'
+                    departure_time: '2026-12-14T08:01:09.953371Z'
+                  - type: hover
+                    hover_point_id: 2
+                    x: 709.9992363153582
+                    y: 500.0015273692837
+                    altitude_m: 20.0
+                    arrival_s: 100.3886217555746
+                    departure_s: 208.4782592584879
+                    distance_m: 446.4132241928162
+                    energy_used_j: 13027.957490508845
+                    battery_left_j: 88870.04250949115
+                    data_mb: 1.4
+                    arrival_time: '2026-12-14T08:01:40.388622Z'
+                    departure_time: '2026-12-14T08:03:28.478259Z'
+                  - type: hover
+                    hover_point_id: 0
+                    x: 545.0000602646298
+                    y: 290.0000401764199
+                    altitude_m: 20.0
+                    arrival_s: 235.18506601643517
+                    departure_s: 279.6028567745597
+                    distance_m: 713.4812917722888
+                    energy_used_j: 17644.050289665956
+                    battery_left_j: 84253.94971033403
+                    data_mb: 2.0999999999999996
+                    arrival_time: '2026-12-14T08:03:55.185066Z'
+                    departure_time: '2026-12-14T08:04:39.602857Z'
+                  - type: end
+                    x: 500.0
+                    y: 500.0
+                    altitude_m: 0.0
+                    arrival_s: 301.07958570373455
+                    departure_s: 301.07958570373455
+                    distance_m: 928.2485810640374
+                    energy_used_j: 19254.80495935407
+                    battery_left_j: 82643.19504064592
+                    data_mb: 2.0999999999999996
+                    arrival_time: '2026-12-14T08:05:01.079586Z'
+                    departure_time: '2026-12-14T08:05:01.079586Z'
+                allocations:
+                - iotd_id: s0
+                  hover_point_id: 1
+                  charge_s: 49.89501676198418
+                  collect_s: 5.852282574308812
+                  harvested_j: 7.40495818521564e-05
+                - iotd_id: s1
+                  hover_point_id: 1
+                  charge_s: 49.89501676198418
+                  collect_s: 1.1483624170838405
+                  harvested_j: 7.40492962816026e-05
+                - iotd_id: s2
+                  hover_point_id: 2
+                  charge_s: 98.90612994825676
+                  collect_s: 9.183507554656531
+                  harvested_j: 0.00011541345195595918
+                - iotd_id: s3
+                  hover_point_id: 2
+                  charge_s: 98.90612994825676
+                  collect_s: 0.3189679563089955
+                  harvested_j: 0.00011538006273404174
+                - iotd_id: s4
+                  hover_point_id: 0
+                  charge_s: 39.21927544048384
+                  collect_s: 5.1985153176407195
+                  harvested_j: 6.605689561370479e-05
+                - iotd_id: s5
+                  hover_point_id: 0
+                  charge_s: 39.21927544048384
+                  collect_s: 1.1146088892075294
+                  harvested_j: 6.605609098297278e-05
+                unassigned: []
+                summary:
+                  uav_count: 1
+                  hover_point_count: 3
+                  total_length_m: 928.2485810640374
+                  total_energy_wh: 5.348556933153908
+                  energy_wh:
+                    flight: 1.9338512105500778
+                    hover: 2.892426772185151
+                    transfer: 0.52227895041868
+                    total: 5.348556933153908
+                  feasible: true
+                  violations: []
+                  solver:
+                    method: heuristic
+                    version: 0.1.0
+                    stopped_by: converged
+                    start: savings
+                    mode: fast
+                    mode_reason: requested
+                  timings_ms:
+                    cluster: 12.349
+                    allocate: 6.436
+                    route: 293.708
+                    evaluate: 0.712
+                    total: 313.461
+                  notes:
+                  - LS-FCM with K=3
         '202':
           description: quality job queued
+          headers:
+            Location:
+              description: 'the job: GET for status and plan, DELETE to cancel'
+              schema:
+                type: string
+            Retry-After:
+              description: seconds to wait before the first poll
+              schema:
+                type: integer
           content:
             application/json:
               schema:
@@ -58,14 +314,78 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
-  /jobs/{job_id}:
+  /v1/jobs:
     get:
+      tags:
+      - jobs
+      summary: List Jobs
+      description: 'The jobs, newest first, a page at a time (plans left out: GET
+        the job for it).'
+      operationId: listJobs
+      parameters:
+      - name: status
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - enum:
+            - queued
+            - running
+            - succeeded
+            - failed
+            - cancelled
+            type: string
+          - type: 'null'
+          description: only these
+          title: Status
+        description: only these
+      - name: limit
+        in: query
+        required: false
+        schema:
+          type: integer
+          maximum: 200
+          minimum: 1
+          default: 50
+          title: Limit
+      - name: cursor
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Cursor
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobList'
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
+        '503':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Service Unavailable
+  /v1/jobs/{job_id}:
+    get:
+      tags:
+      - jobs
       summary: Get Job
       description: 'A job''s status: queued, running (with progress), succeeded (with
         the plan),
 
         failed (with the reason) or cancelled.'
-      operationId: get_job_jobs__job_id__get
+      operationId: getJob
       parameters:
       - name: job_id
         in: path
@@ -80,6 +400,11 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobView'
+          headers:
+            Retry-After:
+              description: 'while queued or running: seconds until the next poll'
+              schema:
+                type: integer
         '404':
           content:
             application/json:
@@ -99,9 +424,11 @@ paths:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
     delete:
-      summary: Delete Job
+      tags:
+      - jobs
+      summary: Cancel Job
       description: Cancel a queued or running job (a running one is stopped).
-      operationId: delete_job_jobs__job_id__delete
+      operationId: cancelJob
       parameters:
       - name: job_id
         in: path
@@ -134,11 +461,516 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/HTTPValidationError'
+  /v1/models:
+    get:
+      tags:
+      - models
+      summary: Models
+      description: 'The model registry: names, versions, default, sizes and measured
+        quality.'
+      operationId: getModels
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelsView'
+        '503':
+          description: Service Unavailable
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+  /plan:
+    post:
+      tags:
+      - plans
+      summary: Post Plan
+      description: 'Plan a layout. fast: the plan (200); quality: a job (202); auto
+        picks.'
+      operationId: createPlanLegacy
+      deprecated: true
+      parameters:
+      - name: idempotency-key
+        in: header
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Idempotency-Key
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/LayoutRequest'
+            examples:
+              six_sensors:
+                summary: six sensors, three hover points, a fast plan
+                value:
+                  depot:
+                    x: 500.0
+                    y: 500.0
+                  iotds:
+                  - id: s0
+                    x: 420.0
+                    y: 610.0
+                    data_mb: 0.4
+                  - id: s1
+                    x: 445.0
+                    y: 640.0
+                    data_mb: 0.3
+                  - id: s2
+                    x: 700.0
+                    y: 520.0
+                    data_mb: 0.5
+                  - id: s3
+                    x: 720.0
+                    y: 480.0
+                    data_mb: 0.2
+                  - id: s4
+                    x: 560.0
+                    y: 300.0
+                    data_mb: 0.4
+                  - id: s5
+                    x: 530.0
+                    y: 280.0
+                    data_mb: 0.3
+                  hover_points:
+                    count: 3
+                  mode: fast
+                  time_limit_s: 1.0
+                  start_time: '2026-12-14T08:00:00Z'
+              quality_job:
+                summary: the same as a quality job (202, then GET the job)
+                value:
+                  depot:
+                    x: 500.0
+                    y: 500.0
+                  iotds:
+                  - id: s0
+                    x: 420.0
+                    y: 610.0
+                    data_mb: 0.4
+                  - id: s1
+                    x: 445.0
+                    y: 640.0
+                    data_mb: 0.3
+                  - id: s2
+                    x: 700.0
+                    y: 520.0
+                    data_mb: 0.5
+                  - id: s3
+                    x: 720.0
+                    y: 480.0
+                    data_mb: 0.2
+                  - id: s4
+                    x: 560.0
+                    y: 300.0
+                    data_mb: 0.4
+                  - id: s5
+                    x: 530.0
+                    y: 280.0
+                    data_mb: 0.3
+                  hover_points:
+                    count: 3
+                  mode: quality
+                  time_limit_s: 5.0
+                  start_time: '2026-12-14T08:00:00Z'
+      responses:
+        '200':
+          description: a fast plan
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Plan'
+              example:
+                schema_version: '1.0'
+                hover_points:
+                - id: 0
+                  x: 545.0000602646298
+                  y: 290.0000401764199
+                  iotd_ids:
+                  - s4
+                  - s5
+                  data_mb: 0.7
+                  charge_s: 39.21927544048384
+                  collect_s: 5.1985153176407195
+                  energy_j: 2613.0822923110663
+                - id: 1
+                  x: 432.4999854369616
+                  y: 624.9999825243539
+                  iotd_ids:
+                  - s0
+                  - s1
+                  data_mb: 0.7
+                  charge_s: 49.89501676198418
+                  collect_s: 5.852282574308812
+                  energy_j: 3286.3151344344915
+                - id: 2
+                  x: 709.9992363153582
+                  y: 500.0015273692837
+                  iotd_ids:
+                  - s2
+                  - s3
+                  data_mb: 0.7
+                  charge_s: 98.90612994825676
+                  collect_s: 9.183507554656531
+                  energy_j: 6393.543174628232
+                routes:
+                - uav: 0
+                  hover_point_ids:
+                  - 1
+                  - 2
+                  - 0
+                  length_m: 928.2485810640374
+                  flight_s: 92.82485810640374
+                  duration_s: 301.07958570373455
+                  data_mb: 2.0999999999999996
+                  energy_j:
+                    flight: 6961.86435798028
+                    hover: 10412.736379866543
+                    transfer: 1880.204221507248
+                    total: 19254.80495935407
+                  battery_used: 0.18896155919992613
+                  steps:
+                  - type: start
+                    x: 500.0
+                    y: 500.0
+                    altitude_m: 0.0
+                    arrival_s: 0.0
+                    departure_s: 0.0
+                    distance_m: 0.0
+                    energy_used_j: 0.0
+                    battery_left_j: 101897.99999999999
+                    data_mb: 0.0
+                    arrival_time: '2026-12-14T08:00:00Z'
+                    departure_time: '2026-12-14T08:00:00Z'
+                  - type: hover
+                    hover_point_id: 1
+                    x: 432.4999854369616
+                    y: 624.9999825243539
+                    altitude_m: 20.0
+                    arrival_s: 14.206071799445184
+                    departure_s: 69.95337113573817
+                    distance_m: 142.06071799445184
+                    energy_used_j: 4351.7705193928805
+                    battery_left_j: 97546.2294806071
+                    data_mb: 0.7
+                    arrival_time: '2026-12-14T08:00:14.206072Z'
+                    departure_time: '2026-12-14T08:01:09.953371Z'
+                  - type: hover
+                    hover_point_id: 2
+                    x: 709.9992363153582
+                    y: 500.0015273692837
+                    altitude_m: 20.0
+                    arrival_s: 100.3886217555746
+                    departure_s: 208.4782592584879
+                    distance_m: 446.4132241928162
+                    energy_used_j: 13027.957490508845
+                    battery_left_j: 88870.04250949115
+                    data_mb: 1.4
+                    arrival_time: '2026-12-14T08:01:40.388622Z'
+                    departure_time: '2026-12-14T08:03:28.478259Z'
+                  - type: hover
+                    hover_point_id: 0
+                    x: 545.0000602646298
+                    y: 290.0000401764199
+                    altitude_m: 20.0
+                    arrival_s: 235.18506601643517
+                    departure_s: 279.6028567745597
+                    distance_m: 713.4812917722888
+                    energy_used_j: 17644.050289665956
+                    battery_left_j: 84253.94971033403
+                    data_mb: 2.0999999999999996
+                    arrival_time: '2026-12-14T08:03:55.185066Z'
+                    departure_time: '2026-12-14T08:04:39.602857Z'
+                  - type: end
+                    x: 500.0
+                    y: 500.0
+                    altitude_m: 0.0
+                    arrival_s: 301.07958570373455
+                    departure_s: 301.07958570373455
+                    distance_m: 928.2485810640374
+                    energy_used_j: 19254.80495935407
+                    battery_left_j: 82643.19504064592
+                    data_mb: 2.0999999999999996
+                    arrival_time: '2026-12-14T08:05:01.079586Z'
+                    departure_time: '2026-12-14T08:05:01.079586Z'
+                allocations:
+                - iotd_id: s0
+                  hover_point_id: 1
+                  charge_s: 49.89501676198418
+                  collect_s: 5.852282574308812
+                  harvested_j: 7.40495818521564e-05
+                - iotd_id: s1
+                  hover_point_id: 1
+                  charge_s: 49.89501676198418
+                  collect_s: 1.1483624170838405
+                  harvested_j: 7.40492962816026e-05
+                - iotd_id: s2
+                  hover_point_id: 2
+                  charge_s: 98.90612994825676
+                  collect_s: 9.183507554656531
+                  harvested_j: 0.00011541345195595918
+                - iotd_id: s3
+                  hover_point_id: 2
+                  charge_s: 98.90612994825676
+                  collect_s: 0.3189679563089955
+                  harvested_j: 0.00011538006273404174
+                - iotd_id: s4
+                  hover_point_id: 0
+                  charge_s: 39.21927544048384
+                  collect_s: 5.1985153176407195
+                  harvested_j: 6.605689561370479e-05
+                - iotd_id: s5
+                  hover_point_id: 0
+                  charge_s: 39.21927544048384
+                  collect_s: 1.1146088892075294
+                  harvested_j: 6.605609098297278e-05
+                unassigned: []
+                summary:
+                  uav_count: 1
+                  hover_point_count: 3
+                  total_length_m: 928.2485810640374
+                  total_energy_wh: 5.348556933153908
+                  energy_wh:
+                    flight: 1.9338512105500778
+                    hover: 2.892426772185151
+                    transfer: 0.52227895041868
+                    total: 5.348556933153908
+                  feasible: true
+                  violations: []
+                  solver:
+                    method: heuristic
+                    version: 0.1.0
+                    stopped_by: converged
+                    start: savings
+                    mode: fast
+                    mode_reason: requested
+                  timings_ms:
+                    cluster: 12.349
+                    allocate: 6.436
+                    route: 293.708
+                    evaluate: 0.712
+                    total: 313.461
+                  notes:
+                  - LS-FCM with K=3
+        '202':
+          description: quality job queued
+          headers:
+            Location:
+              description: 'the job: GET for status and plan, DELETE to cancel'
+              schema:
+                type: string
+            Retry-After:
+              description: seconds to wait before the first poll
+              schema:
+                type: integer
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobAccepted'
+        '413':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Request Entity Too Large
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
+        '503':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Service Unavailable
+  /jobs:
+    get:
+      tags:
+      - jobs
+      summary: List Jobs
+      description: 'The jobs, newest first, a page at a time (plans left out: GET
+        the job for it).'
+      operationId: listJobsLegacy
+      deprecated: true
+      parameters:
+      - name: status
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - enum:
+            - queued
+            - running
+            - succeeded
+            - failed
+            - cancelled
+            type: string
+          - type: 'null'
+          description: only these
+          title: Status
+        description: only these
+      - name: limit
+        in: query
+        required: false
+        schema:
+          type: integer
+          maximum: 200
+          minimum: 1
+          default: 50
+          title: Limit
+      - name: cursor
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Cursor
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobList'
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
+        '503':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Service Unavailable
+  /jobs/{job_id}:
+    get:
+      tags:
+      - jobs
+      summary: Get Job
+      description: 'A job''s status: queued, running (with progress), succeeded (with
+        the plan),
+
+        failed (with the reason) or cancelled.'
+      operationId: getJobLegacy
+      deprecated: true
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+          headers:
+            Retry-After:
+              description: 'while queued or running: seconds until the next poll'
+              schema:
+                type: integer
+        '404':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Not Found
+        '503':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Service Unavailable
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+    delete:
+      tags:
+      - jobs
+      summary: Cancel Job
+      description: Cancel a queued or running job (a running one is stopped).
+      operationId: cancelJobLegacy
+      deprecated: true
+      parameters:
+      - name: job_id
+        in: path
+        required: true
+        schema:
+          type: string
+          title: Job Id
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobView'
+        '404':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Not Found
+        '503':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Service Unavailable
+        '422':
+          description: Validation Error
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/HTTPValidationError'
+  /models:
+    get:
+      tags:
+      - models
+      summary: Models
+      description: 'The model registry: names, versions, default, sizes and measured
+        quality.'
+      operationId: getModelsLegacy
+      responses:
+        '200':
+          description: Successful Response
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ModelsView'
+        '503':
+          description: Service Unavailable
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      deprecated: true
   /healthz:
     get:
+      tags:
+      - operations
       summary: Healthz
       description: The process is up.
-      operationId: healthz_healthz_get
+      operationId: getHealth
       responses:
         '200':
           description: Successful Response
@@ -148,37 +980,27 @@ paths:
                 additionalProperties:
                   type: string
                 type: object
-                title: Response Healthz Healthz Get
+                title: Response Gethealth
   /readyz:
     get:
+      tags:
+      - operations
       summary: Readyz
       description: 'Ready: the model registry loaded and the job queue reachable.'
-      operationId: readyz_readyz_get
+      operationId: getReadiness
       responses:
         '200':
           description: Successful Response
           content:
             application/json:
-              schema: {}
+              schema:
+                $ref: '#/components/schemas/Readiness'
         '503':
-          description: Service Unavailable
+          description: not ready, and why
           content:
             application/json:
               schema:
-                $ref: '#/components/schemas/Problem'
-  /models:
-    get:
-      summary: Models
-      description: 'The model registry: names, versions, default, sizes and measured
-        quality.'
-      operationId: models_models_get
-      responses:
-        '200':
-          description: Successful Response
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/ModelsView'
+                $ref: '#/components/schemas/Readiness'
 components:
   schemas:
     AllocationOut:
@@ -212,6 +1034,38 @@ components:
       - collect_s
       - harvested_j
       title: AllocationOut
+    CallbackState:
+      properties:
+        url:
+          type: string
+          title: Url
+        status:
+          type: string
+          enum:
+          - pending
+          - delivered
+          - failed
+          title: Status
+          default: pending
+        attempts:
+          type: integer
+          title: Attempts
+          default: 0
+        last_error:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Last Error
+        delivered_at:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Delivered At
+      type: object
+      required:
+      - url
+      title: CallbackState
     ChannelParams:
       properties:
         bandwidth_hz:
@@ -447,6 +1301,14 @@ components:
           maximum: 1000000.0
           exclusiveMinimum: 0.0
           title: Data Mb
+        priority:
+          type: integer
+          maximum: 1000000.0
+          minimum: -1000000.0
+          title: Priority
+          description: 'higher first: when the UAVs cannot carry everything, the lowest-priority
+            IoTDs are left out first'
+          default: 0
       additionalProperties: false
       type: object
       required:
@@ -457,11 +1319,21 @@ components:
       title: Iotd
     JobAccepted:
       properties:
+        schema_version:
+          type: string
+          title: Schema Version
+          default: '1.0'
         job_id:
           type: string
           title: Job Id
         status:
           type: string
+          enum:
+          - queued
+          - running
+          - succeeded
+          - failed
+          - cancelled
           title: Status
         mode:
           type: string
@@ -475,14 +1347,37 @@ components:
         location:
           type: string
           title: Location
+          description: 'the job''s URL: GET it for progress and the plan'
       type: object
       required:
       - job_id
       - status
       - location
       title: JobAccepted
+    JobList:
+      properties:
+        jobs:
+          items:
+            $ref: '#/components/schemas/JobView'
+          type: array
+          title: Jobs
+          description: newest first, without their plans
+        next_cursor:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Next Cursor
+          description: 'pass as `cursor` for the next page; none: this is the last'
+      type: object
+      required:
+      - jobs
+      title: JobList
     JobView:
       properties:
+        schema_version:
+          type: string
+          title: Schema Version
+          default: '1.0'
         job_id:
           type: string
           title: Job Id
@@ -506,19 +1401,25 @@ components:
           title: Mode Reason
         created_at:
           anyOf:
-          - type: number
+          - type: string
+            format: date-time
           - type: 'null'
           title: Created At
+          description: RFC 3339
         started_at:
           anyOf:
-          - type: number
+          - type: string
+            format: date-time
           - type: 'null'
           title: Started At
+          description: RFC 3339
         ended_at:
           anyOf:
-          - type: number
+          - type: string
+            format: date-time
           - type: 'null'
           title: Ended At
+          description: RFC 3339
         attempt:
           type: integer
           title: Attempt
@@ -540,15 +1441,20 @@ components:
           - type: 'null'
         plan:
           anyOf:
-          - additionalProperties: true
-            type: object
+          - $ref: '#/components/schemas/Plan'
           - type: 'null'
-          title: Plan
+          description: when succeeded
         reason:
           anyOf:
           - type: string
           - type: 'null'
           title: Reason
+          description: when failed or cancelled
+        callback:
+          anyOf:
+          - $ref: '#/components/schemas/CallbackState'
+          - type: 'null'
+          description: the callback_url's delivery
       type: object
       required:
       - job_id
@@ -633,6 +1539,23 @@ components:
           minimum: 0.0
           title: Seed
           default: 0
+        callback_url:
+          anyOf:
+          - type: string
+            maxLength: 2000
+            pattern: ^https?://
+          - type: 'null'
+          title: Callback Url
+          description: 'quality jobs: POST the job view here when it ends (signed;
+            see the README''s callbacks section); a fast answer has none'
+        start_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Start Time
+          description: 'take-off time (RFC 3339, with its offset): every step of the
+            plan then carries arrival_time and departure_time'
         agentic_config:
           type: string
           enum:
@@ -732,6 +1655,12 @@ components:
         a request names none.'
     Plan:
       properties:
+        schema_version:
+          type: string
+          title: Schema Version
+          description: 'the plan JSON''s version: a minor step adds fields, a major
+            one changes or removes'
+          default: '1.0'
         hover_points:
           items:
             $ref: '#/components/schemas/HoverPointOut'
@@ -794,6 +1723,17 @@ components:
           title: Status
         code:
           type: string
+          enum:
+          - invalid_layout
+          - too_many_iotds
+          - body_too_large
+          - job_not_found
+          - idempotency_conflict
+          - invalid_cursor
+          - callback_not_allowed
+          - queue_unavailable
+          - registry_unavailable
+          - internal_error
           title: Code
         detail:
           anyOf:
@@ -813,6 +1753,7 @@ components:
       - status
       - code
       title: Problem
+      description: An error, as RFC 9457 problem details with a stable `code`.
     Progress:
       properties:
         stage:
@@ -840,13 +1781,40 @@ components:
           - type: number
           - type: 'null'
           title: Elapsed S
+          description: seconds since the job started
         hover_points:
           anyOf:
           - type: integer
           - type: 'null'
           title: Hover Points
+        updated_at:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Updated At
+          description: RFC 3339
       type: object
       title: Progress
+    Readiness:
+      properties:
+        status:
+          type: string
+          enum:
+          - ready
+          - not ready
+          title: Status
+        checks:
+          additionalProperties:
+            type: string
+          type: object
+          title: Checks
+          description: 'registry, queue: ok or why not; queue_backend: redis or local'
+      type: object
+      required:
+      - status
+      - checks
+      title: Readiness
     RouteOut:
       properties:
         uav:
@@ -867,6 +1835,10 @@ components:
         flight_s:
           type: number
           title: Flight S
+        duration_s:
+          type: number
+          title: Duration S
+          description: 'take-off to landing: flight plus every hover'
         data_mb:
           type: number
           title: Data Mb
@@ -876,15 +1848,23 @@ components:
           type: number
           title: Battery Used
           description: total energy / battery, 0..1 when feasible
+        steps:
+          items:
+            $ref: '#/components/schemas/Step'
+          type: array
+          title: Steps
+          description: start, one hover per hover point, end
       type: object
       required:
       - uav
       - hover_point_ids
       - length_m
       - flight_s
+      - duration_s
       - data_mb
       - energy_j
       - battery_used
+      - steps
       title: RouteOut
     Solver:
       properties:
@@ -947,6 +1927,85 @@ components:
       - method
       - version
       title: Solver
+    Step:
+      properties:
+        type:
+          type: string
+          enum:
+          - start
+          - hover
+          - end
+          title: Type
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Hover Point Id
+          description: for hover steps
+        x:
+          type: number
+          title: X
+        y:
+          type: number
+          title: Y
+        altitude_m:
+          type: number
+          title: Altitude M
+          description: 0 at the depot, the flight altitude at hovers
+        arrival_s:
+          type: number
+          title: Arrival S
+        departure_s:
+          type: number
+          title: Departure S
+          description: 'hover: arrival + charge_s + collect_s'
+        distance_m:
+          type: number
+          title: Distance M
+          description: flown so far
+        energy_used_j:
+          type: number
+          title: Energy Used J
+          description: flight and hover energy spent so far
+        battery_left_j:
+          type: number
+          title: Battery Left J
+        data_mb:
+          type: number
+          title: Data Mb
+          description: data on board
+        arrival_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Arrival Time
+          description: RFC 3339, when the request gives start_time
+        departure_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Departure Time
+      type: object
+      required:
+      - type
+      - x
+      - y
+      - altitude_m
+      - arrival_s
+      - departure_s
+      - distance_m
+      - energy_used_j
+      - battery_left_j
+      - data_mb
+      title: Step
+      description: 'One stop of a route''s timeline. Times are seconds from take-off;
+        the cumulative
+
+        figures are as the UAV leaves the stop (at the end: as it lands).'
     Summary:
       properties:
         uav_count:
@@ -1061,14 +2120,36 @@ components:
           - type: string
             maxLength: 200
           title: Id
+          description: the IoTD's id
+        code:
+          type: string
+          enum:
+          - storage_exceeded_alone
+          - battery_exceeded_alone
+          - unreachable
+          - uav_limit
+          title: Code
+          description: why, as a stable code (see the README's table)
         reason:
           type: string
           title: Reason
+          description: why, in words
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Hover Point Id
+          description: the hover point left out with it, when the whole hover point
+            found no UAV
       type: object
       required:
       - id
+      - code
       - reason
       title: Unassigned
+      description: An IoTD the plan does not serve.
     ValidationError:
       properties:
         loc:
@@ -1099,6 +2180,15 @@ components:
       properties:
         kind:
           type: string
+          enum:
+          - battery
+          - storage
+          - too_many_uavs
+          - iotd_unserved
+          - charge_too_short
+          - hover_visited_twice
+          - hover_not_visited
+          - unknown_hover
           title: Kind
         subject:
           type: string

@@ -11,7 +11,8 @@ from servers import api
 from uavwpt.service.openapi import openapi_yaml
 
 SPEC = Path(__file__).resolve().parents[2] / "openapi.yaml"
-schema = schemathesis.openapi.from_path(str(SPEC))
+# the deprecated aliases are the same handlers as their /v1 paths: fuzzed once
+schema = schemathesis.openapi.from_path(str(SPEC)).exclude(deprecated=True)
 
 
 def test_openapi_yaml_is_in_sync():
@@ -33,3 +34,28 @@ def test_no_server_errors(case, server):
     response = case.call(base_url=server, timeout=60)
     assert response.status_code < 500 or response.status_code == 503, (
         f"{case.method} {case.path} -> {response.status_code}: {response.text[:500]}")
+
+
+def test_the_example_plan_is_what_the_service_gives_for_the_example_request():
+    """The /docs example is not a stale hand-written one (timings aside)."""
+    from uavwpt.service.examples import PLAN_EXAMPLE, example_plan
+
+    now = example_plan()
+    for plan in (now, PLAN_EXAMPLE):
+        plan["summary"].pop("timings_ms")
+    assert now == PLAN_EXAMPLE, "run: python -m uavwpt.service.examples"
+
+
+def test_the_spec_names_every_error_code_and_reason_code():
+    import yaml
+
+    from uavwpt.service.errors import ERRORS
+    from uavwpt.solvers.reasons import REASONS, VIOLATIONS
+
+    schemas = yaml.safe_load(SPEC.read_text())["components"]["schemas"]
+    assert set(schemas["Problem"]["properties"]["code"]["enum"]) == set(ERRORS)
+    assert set(schemas["Unassigned"]["properties"]["code"]["enum"]) == set(REASONS)
+    assert set(schemas["Violation"]["properties"]["kind"]["enum"]) == set(VIOLATIONS)
+    readme = (SPEC.parent / "README.md").read_text()
+    for code in (*ERRORS, *REASONS, *VIOLATIONS):
+        assert f"`{code}`" in readme, f"README: no {code}"

@@ -12,6 +12,7 @@ from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
 from fastapi import FastAPI, Request
+from fastapi.routing import APIRoute
 
 from .. import __version__
 from ..registry import RegistryError, load_registry, load_runtime
@@ -20,6 +21,7 @@ from .errors import install_handlers, problem
 from .jobs import JobBackend
 from .metrics import Metrics
 from .routes import jobs, ops, plan
+from .routes.plan import API_PREFIX
 from .settings import Settings, get_settings
 
 log = logging.getLogger("uavwpt.service")
@@ -92,15 +94,33 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         return response
 
     install_handlers(app, settings.retry_after_s)
-    for routes in (plan.router, jobs.router, ops.router):
-        app.include_router(routes)
+    versioned = (plan.router, jobs.router, ops.models_router)
+    for routes in versioned:
+        app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id)
+    for routes in versioned:  # the unversioned paths of before /v1, for now
+        app.include_router(routes, deprecated=True,
+                           generate_unique_id_function=lambda r: operation_id(r) + "Legacy")
+    app.include_router(ops.router, generate_unique_id_function=operation_id)
     return app
 
 
+OPERATION_IDS = {"post_plan": "createPlan", "list_jobs": "listJobs", "get_job": "getJob",
+                 "cancel_job": "cancelJob", "models": "getModels", "healthz": "getHealth",
+                 "readyz": "getReadiness", "metrics": "getMetrics"}
+
+
+def operation_id(route: APIRoute) -> str:
+    """Operation ids a generated client can live with (createPlan, getJob, ...)."""
+    return OPERATION_IDS[route.name]
+
+
 async def _sweep(jobs: Any, every_s: float = 2.0) -> None:
-    """Find running jobs whose worker died, so they are retried or failed even unpolled."""
+    """Find running jobs whose worker died, so they are retried or failed even unpolled;
+    send the callbacks of jobs that ended."""
     loop = asyncio.get_running_loop()
     while True:
         await asyncio.sleep(every_s)
         with contextlib.suppress(Exception):
             await loop.run_in_executor(None, jobs.sweep_lost)
+        with contextlib.suppress(Exception):
+            await loop.run_in_executor(None, jobs.deliver_ended)

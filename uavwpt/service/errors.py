@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from typing import Any
+from typing import Any, Literal, get_args
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -16,17 +16,40 @@ from .jobs import QueueUnavailable
 PROBLEM = "application/problem+json"
 log = logging.getLogger("uavwpt.service")
 
+ErrorCode = Literal["invalid_layout", "too_many_iotds", "body_too_large", "job_not_found",
+                    "idempotency_conflict", "invalid_cursor", "callback_not_allowed",
+                    "queue_unavailable", "registry_unavailable", "internal_error"]
+ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
+    "invalid_layout": (422, "a field is missing, out of range or inconsistent (`errors` "
+                            "names each)"),
+    "too_many_iotds": (422, "more IoTDs than UAVWPT_MAX_IOTDS"),
+    "body_too_large": (413, "a body over UAVWPT_MAX_BODY_BYTES"),
+    "job_not_found": (404, "no such job (or it expired after UAVWPT_RESULT_TTL_S)"),
+    "idempotency_conflict": (422, "an Idempotency-Key reused with another body"),
+    "invalid_cursor": (422, "a GET /v1/jobs cursor that this service did not give"),
+    "callback_not_allowed": (422, "a callback_url whose host is not allowed "
+                                  "(UAVWPT_CALLBACK_ALLOWED_HOSTS), or callbacks without "
+                                  "UAVWPT_CALLBACK_SECRET"),
+    "queue_unavailable": (503, "the job queue (Redis) cannot be reached; retry after "
+                               "Retry-After"),
+    "registry_unavailable": (503, "GET /v1/models: the model registry did not load"),
+    "internal_error": (500, "a bug: logged on the server with the request"),
+}
+assert set(ERRORS) == set(get_args(ErrorCode))
+
 
 class Problem(BaseModel):
+    """An error, as RFC 9457 problem details with a stable `code`."""
+
     type: str = "about:blank"
     title: str
     status: int
-    code: str
+    code: ErrorCode
     detail: str | None = None
     errors: list[dict[str, Any]] = []
 
 
-def problem(status: int, code: str, title: str, detail: str | None = None,
+def problem(status: int, code: ErrorCode, title: str, detail: str | None = None,
             errors: list[dict[str, Any]] | None = None,
             headers: dict[str, str] | None = None) -> JSONResponse:
     body = Problem(title=title, status=status, code=code, detail=detail, errors=errors or [])

@@ -7,7 +7,6 @@ when the API stops (use Redis for durability).
 
 from __future__ import annotations
 
-import json
 import multiprocessing as mp
 import multiprocessing.connection
 import threading
@@ -18,7 +17,18 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from typing import Any
 
-from .jobs import OUTCOMES, IdempotencyConflict, JobSpec, JobView, Progress
+from ..solvers.plan import Plan
+from .callbacks import CallbackState, deliver_in_background
+from .jobs import (
+    OUTCOMES,
+    IdempotencyConflict,
+    JobSpec,
+    JobView,
+    Progress,
+    callback_body,
+    now,
+    page_of,
+)
 from .settings import Settings
 
 
@@ -94,7 +104,8 @@ class LocalJobs:
                         return self.jobs[known[1]].view.model_copy(), False
             job_id = uuid.uuid4().hex
             view = JobView(job_id=job_id, status="queued", mode_reason=spec.mode_reason,
-                           created_at=time.time())
+                           created_at=now(), callback=CallbackState(url=spec.callback_url)
+                           if spec.callback_url else None)
             self.jobs[job_id] = _Record(view, spec)
             if spec.idempotency_key:
                 self.idempotency[spec.idempotency_key] = (spec.body_hash, job_id)
@@ -108,8 +119,14 @@ class LocalJobs:
                 return None
             view = rec.view.model_copy(deep=True)
             if view.status == "succeeded" and rec.plan_json is not None:
-                view.plan = json.loads(rec.plan_json)
+                view.plan = Plan.model_validate_json(rec.plan_json)
             return view
+
+    def list(self, status: str | None, limit: int,
+             cursor: str | None) -> tuple[list[JobView], str | None]:
+        with self.lock:
+            views = [r.view.model_copy(deep=True) for r in self.jobs.values()]
+        return page_of(views, status, limit, cursor)
 
     def cancel(self, job_id: str) -> JobView | None:
         with self.lock:
@@ -153,9 +170,19 @@ class LocalJobs:
     def _end(self, rec: _Record, status: str, reason: str | None = None,
              outcome: str | None = None) -> None:
         rec.view.status = status  # type: ignore[assignment]
-        rec.view.ended_at = time.time()
+        rec.view.ended_at = now()
         rec.view.reason = reason
         self.counts[outcome or status] += 1
+        if rec.view.callback is not None:
+            view = self.get(rec.view.job_id)
+            assert view is not None
+            body, event = callback_body(view)
+            deliver_in_background(rec.view.callback.url, body, event, self.settings,
+                                  lambda state, r=rec: self._set_callback(r, state))
+
+    def _set_callback(self, rec: _Record, state: CallbackState) -> None:
+        with self.lock:
+            rec.view.callback = state.model_copy()
 
     def _loop(self) -> None:
         while not self.stopping:
@@ -218,17 +245,17 @@ class LocalJobs:
             job_id = self.pending.popleft()
             rec = self.jobs[job_id]
             rec.view.status = "running"
-            rec.view.started_at = time.time()
+            rec.view.started_at = now()
             rec.view.attempt += 1
             rec.view.worker = f"local-{self.slots.index(slot)}"
             slot.job_id = job_id
             slot.conn.send((job_id, rec.spec.body, rec.spec.time_limit_s, rec.spec.mode_reason))
 
     def _expire(self) -> None:
-        now = time.time()
+        t = now()
         ttl = self.settings.result_ttl_s
         old = [j for j, r in self.jobs.items()
-               if r.view.ended_at is not None and now - r.view.ended_at > ttl]
+               if r.view.ended_at is not None and (t - r.view.ended_at).total_seconds() > ttl]
         for j in old:
             del self.jobs[j]
         if old:

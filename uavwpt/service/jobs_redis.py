@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import contextlib
-import json
 import time
 import uuid
+from datetime import UTC, datetime
 
 from redis import Redis
 from redis.exceptions import RedisError
@@ -16,11 +16,27 @@ from rq.job import Job, JobStatus
 from rq.registry import StartedJobRegistry
 from rq.timeouts import TimerDeathPenalty
 
-from .jobs import OUTCOMES, IdempotencyConflict, JobSpec, JobView, Progress, QueueUnavailable
+from ..solvers.plan import Plan
+from .callbacks import CallbackState, deliver_in_background
+from .jobs import (
+    OUTCOMES,
+    IdempotencyConflict,
+    JobSpec,
+    JobView,
+    Progress,
+    QueueUnavailable,
+    callback_body,
+    make_cursor,
+    read_cursor,
+)
 from .settings import Settings
 from .tasks import OUTCOMES_KEY, on_failure, on_stopped, on_success, rq_plan_job
 
 IDEMPOTENCY_PREFIX = "uavwpt:idempotency:"
+CALLBACKS_PREFIX = "uavwpt:callbacks:"  # + queue name: jobs whose callback is not yet sent
+CALLBACK_STATE_PREFIX = "uavwpt:callback:"  # + job id: its CallbackState
+INDEX_PREFIX = "uavwpt:jobs:"  # + queue name: a sorted set of job ids by creation time
+LIST_SCAN_MAX = 2000  # jobs one GET /v1/jobs page reads at most (then a cursor goes on)
 JOB_TIMEOUT_MARGIN_S = 60
 # RQ keeps a running job in its StartedJobRegistry until min(job time left, heartbeat
 # interval) + 60 s after the worker's last heartbeat; cleaning up "that far ahead" finds
@@ -34,8 +50,11 @@ _STATUS = {
 }
 
 
-def _ts(dt) -> float | None:
-    return dt.timestamp() if dt is not None else None
+def _ts(dt: datetime | None) -> datetime | None:
+    """RQ's times (UTC, naive in some versions) as aware datetimes."""
+    if dt is None:
+        return None
+    return dt if dt.tzinfo is not None else dt.replace(tzinfo=UTC)
 
 
 class RedisJobs:
@@ -46,6 +65,8 @@ class RedisJobs:
         self.redis = connection or Redis.from_url(settings.redis_url or "redis://127.0.0.1:6379",
                                                   socket_connect_timeout=2, socket_timeout=5)
         self.queue = Queue(settings.queue_name, connection=self.redis)
+        self.index = INDEX_PREFIX + settings.queue_name
+        self.callbacks = CALLBACKS_PREFIX + settings.queue_name
 
     def _guard(self, fn, *args):
         try:
@@ -71,6 +92,7 @@ class RedisJobs:
                     return view, False
                 self.redis.set(key, value, ex=self.settings.result_ttl_s)
         ttl = self.settings.result_ttl_s
+        created = time.time()
         self.queue.enqueue_call(
             rq_plan_job, kwargs={"body": spec.body, "time_limit_s": spec.time_limit_s,
                                  "mode": "quality", "mode_reason": spec.mode_reason},
@@ -79,8 +101,12 @@ class RedisJobs:
             retry=Retry(max=self.settings.job_retries) if self.settings.job_retries else None,
             on_success=Callback(on_success), on_failure=Callback(on_failure),
             on_stopped=Callback(on_stopped),
-            meta={"mode_reason": spec.mode_reason, "created_at": time.time()},
+            meta={"mode_reason": spec.mode_reason, "created_at": created},
             description=f"plan {len(spec.body.get('iotds', []))} IoTDs")
+        self.redis.zadd(self.index, {job_id: created})
+        if spec.callback_url:
+            self._save_callback(job_id, CallbackState(url=spec.callback_url))
+            self.redis.sadd(self.callbacks, job_id)
         view = self.get(job_id)
         assert view is not None
         return view, True
@@ -92,6 +118,25 @@ class RedisJobs:
                   - self.settings.heartbeat_timeout_s)
         registry.cleanup(timestamp=cutoff)
 
+    def deliver_ended(self) -> None:
+        """Send the callbacks of jobs that have ended. SREM decides which API process sends
+        one: exactly one, also with several."""
+        for member in self.redis.smembers(self.callbacks):
+            job_id = member.decode()
+            view = self._get(job_id)
+            if view is None:
+                self.redis.srem(self.callbacks, member)
+            elif view.status in ("succeeded", "failed", "cancelled") and view.callback and \
+                    self.redis.srem(self.callbacks, member):
+                body, event = callback_body(view)
+                deliver_in_background(view.callback.url, body, event, self.settings,
+                                      lambda state, j=job_id: self._save_callback(j, state))
+
+    def _save_callback(self, job_id: str, state: CallbackState) -> None:
+        with contextlib.suppress(RedisError):  # a lost state write does not stop the send
+            self.redis.set(CALLBACK_STATE_PREFIX + job_id, state.model_dump_json(),
+                           ex=self.settings.result_ttl_s)
+
     def get(self, job_id: str) -> JobView | None:
         return self._guard(self._get, job_id)
 
@@ -100,11 +145,49 @@ class RedisJobs:
             job = Job.fetch(job_id, connection=self.redis)
         except NoSuchJobError:
             return None
-        status = job.get_status(refresh=True)
-        if status == JobStatus.STARTED:
+        if job.get_status(refresh=True) == JobStatus.STARTED:
             self.sweep_lost()
-            status = job.get_status(refresh=True)
         job.refresh()
+        return self._view(job, with_plan=True)
+
+    def list(self, status: str | None, limit: int,
+             cursor: str | None) -> tuple[list[JobView], str | None]:
+        return self._guard(self._list, status, limit, cursor)
+
+    def _list(self, status: str | None, limit: int,
+              cursor: str | None) -> tuple[list[JobView], str | None]:
+        self.redis.zremrangebyscore(self.index, "-inf",
+                                    time.time() - self.settings.result_ttl_s - 3600)
+        after = read_cursor(cursor) if cursor else (float("inf"), "")
+        top: float | str = after[0] if cursor else "+inf"
+        page: list[tuple[float, JobView]] = []
+        scanned = 0
+        while scanned < LIST_SCAN_MAX:
+            chunk = self.redis.zrevrangebyscore(self.index, top, "-inf", start=scanned,
+                                                num=100, withscores=True)
+            if not chunk:
+                return [v for _, v in page], None
+            scanned += len(chunk)
+            ids = [m.decode() for m, _ in chunk]
+            for (member, score), job in zip(chunk, Job.fetch_many(ids, self.redis),
+                                            strict=True):
+                if job is None:  # expired
+                    self.redis.zrem(self.index, member)
+                    continue
+                if cursor and (score, member.decode()) >= after:
+                    continue
+                view = self._view(job, with_plan=False)
+                if status is None or view.status == status:
+                    page.append((score, view))
+                if len(page) > limit:
+                    last = page[limit - 1]
+                    return [v for _, v in page[:limit]], make_cursor(last[0], last[1].job_id)
+        # scanned LIST_SCAN_MAX: go on from the last one read
+        member, score = chunk[-1]
+        return [v for _, v in page], make_cursor(score, member.decode())
+
+    def _view(self, job: Job, with_plan: bool) -> JobView:
+        status = job.get_status(refresh=False)
         meta = job.meta or {}
         view = JobView(job_id=job.id, status=_STATUS.get(status, "queued"),
                        mode_reason=meta.get("mode_reason"), created_at=meta.get("created_at"),
@@ -114,8 +197,11 @@ class RedisJobs:
         if meta.get("progress") and view.status in ("running", "succeeded", "failed",
                                                     "cancelled"):
             view.progress = Progress(**meta["progress"])
-        if view.status == "succeeded":
-            view.plan = json.loads(job.return_value())
+        raw = self.redis.get(CALLBACK_STATE_PREFIX + job.id)
+        if raw:
+            view.callback = CallbackState.model_validate_json(raw)
+        if view.status == "succeeded" and with_plan:
+            view.plan = Plan.model_validate_json(job.return_value())
         elif view.status == "failed":
             view.reason = meta.get("reason") or _last_line(job)
         elif view.status == "cancelled":

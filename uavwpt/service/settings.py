@@ -6,7 +6,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, SecretStr
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from ..registry import DEFAULT_MODELS_DIR
@@ -50,8 +50,17 @@ class Settings(BaseSettings):
     llm_api_key: str = "none"
     llm_output_method: Literal["json_schema", "tool_call", "json_object", "prompted"] = Field(
         "json_object", description="how the OpenAI back end asks for structured output")
-    llm_max_calls: int = Field(40, ge=0)
-    llm_timeout_s: float = Field(30.0, gt=0)
+    llm_max_calls: int = Field(40, ge=0, description="LLM calls per quality job at most")
+    llm_timeout_s: float = Field(30.0, gt=0, description="per LLM call")
+    callback_secret: SecretStr | None = Field(None, description="HMAC key that signs job "
+                                              "callbacks; unset: callback_url is refused")
+    callback_allowed_hosts: str = Field("", description="comma-separated host names, IPs or "
+                                        "networks a callback may reach besides public "
+                                        "addresses (e.g. 10.0.0.0/8, hooks.internal)")
+    callback_attempts: int = Field(5, ge=1, le=20, description="tries per callback")
+    callback_backoff_s: float = Field(1.0, gt=0, description="wait after the first failed "
+                                      "try, doubled after each")
+    callback_timeout_s: float = Field(5.0, gt=0, description="per callback try")
 
 
 @lru_cache

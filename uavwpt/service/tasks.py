@@ -5,6 +5,7 @@ from __future__ import annotations
 import functools
 import time
 from collections.abc import Callable
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +31,7 @@ class ThrottledProgress:
         self.state.update(info)
         self.state["stage"] = stage
         self.state["elapsed_s"] = round(time.monotonic() - self.start, 3)
+        self.state["updated_at"] = datetime.now(UTC).isoformat()
         now = time.monotonic()
         if stage != "route" or now - self.last >= self.every_s:
             self.last = now

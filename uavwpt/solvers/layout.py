@@ -98,6 +98,9 @@ class LayoutRequest(BaseModel):
     method: Method | None = None
     time_limit_s: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
     seed: int = Field(0, ge=0, le=2**32 - 1)
+    callback_url: Annotated[str, Field(max_length=2000, pattern=r"^https?://")] | None = Field(
+        None, description="quality jobs: POST the job view here when it ends (signed; see "
+                          "the README's callbacks section); a fast answer has none")
     start_time: AwareDatetime | None = Field(
         None, description="take-off time (RFC 3339, with its offset): every step of the "
                           "plan then carries arrival_time and departure_time")

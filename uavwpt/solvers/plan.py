@@ -116,7 +116,12 @@ class Summary(BaseModel):
     notes: list[str] = []
 
 
+SCHEMA_VERSION = "1.0"  # of the plan and job JSON; CHANGELOG.md says what each changed
+
+
 class Plan(BaseModel):
+    schema_version: str = Field(SCHEMA_VERSION, description="the plan JSON's version: a "
+                                "minor step adds fields, a major one changes or removes")
     hover_points: list[HoverPointOut]
     routes: list[RouteOut]
     allocations: list[AllocationOut]

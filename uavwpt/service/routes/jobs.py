@@ -1,21 +1,49 @@
-"""GET and DELETE /jobs/{job_id}: a quality job's status, plan or reason; cancel."""
+"""/v1/jobs: list the jobs; GET and DELETE /v1/jobs/{job_id}: a quality job's status,
+plan or reason; cancel."""
 
 from __future__ import annotations
 
 import asyncio
+from typing import Annotated
 
-from fastapi import APIRouter, Response
+from fastapi import APIRouter, Query, Response
 from fastapi.responses import JSONResponse
+from pydantic import BaseModel, Field
 
 from ..deps import JobsDep, SettingsDep
 from ..errors import Problem, problem
-from ..jobs import JobView
+from ..jobs import InvalidCursor, JobView, Status
 
-router = APIRouter()
+router = APIRouter(tags=["jobs"])
+
+
+class JobList(BaseModel):
+    jobs: list[JobView] = Field(description="newest first, without their plans")
+    next_cursor: str | None = Field(None, description="pass as `cursor` for the next page; "
+                                                      "none: this is the last")
+
+
+@router.get("/jobs", response_model=JobList, responses={422: {"model": Problem},
+                                                         503: {"model": Problem}})
+async def list_jobs(jobs: JobsDep,
+                    status: Annotated[Status | None, Query(description="only these")] = None,
+                    limit: Annotated[int, Query(ge=1, le=200)] = 50,
+                    cursor: Annotated[str | None, Query(max_length=200)] = None) -> Response:
+    """The jobs, newest first, a page at a time (plans left out: GET the job for it)."""
+    try:
+        views, nxt = await asyncio.get_running_loop().run_in_executor(
+            None, jobs.list, status, limit, cursor)
+    except InvalidCursor as exc:
+        return problem(422, "invalid_cursor", "Invalid cursor", str(exc))
+    page = JobList(jobs=views, next_cursor=nxt)
+    return JSONResponse(page.model_dump(mode="json"))
 
 
 @router.get("/jobs/{job_id}", response_model=JobView,
-            responses={404: {"model": Problem}, 503: {"model": Problem}})
+            responses={200: {"headers": {"Retry-After": {
+                "description": "while queued or running: seconds until the next poll",
+                "schema": {"type": "integer"}}}},
+                404: {"model": Problem}, 503: {"model": Problem}})
 async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep) -> Response:
     """A job's status: queued, running (with progress), succeeded (with the plan),
     failed (with the reason) or cancelled."""
@@ -30,7 +58,7 @@ async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep) -> Response
 
 @router.delete("/jobs/{job_id}", response_model=JobView,
                responses={404: {"model": Problem}, 503: {"model": Problem}})
-async def delete_job(job_id: str, jobs: JobsDep) -> Response:
+async def cancel_job(job_id: str, jobs: JobsDep) -> Response:
     """Cancel a queued or running job (a running one is stopped)."""
     view = await asyncio.get_running_loop().run_in_executor(None, jobs.cancel, job_id)
     if view is None:

@@ -3,17 +3,26 @@
 from __future__ import annotations
 
 import asyncio
+from typing import Literal
 
 from fastapi import APIRouter, Response
 from fastapi.responses import JSONResponse
 from prometheus_client import CONTENT_TYPE_LATEST, generate_latest
+from pydantic import BaseModel, Field
 
 from ... import __version__
 from ...registry import ModelsView
 from ..deps import JobsDep, MetricsDep, PlannerDep, SettingsDep
 from ..errors import Problem, problem
 
-router = APIRouter()
+router = APIRouter(tags=["operations"])
+models_router = APIRouter(tags=["models"])
+
+
+class Readiness(BaseModel):
+    status: Literal["ready", "not ready"]
+    checks: dict[str, str] = Field(description="registry, queue: ok or why not; "
+                                               "queue_backend: redis or local")
 
 
 @router.get("/healthz")
@@ -22,7 +31,8 @@ async def healthz() -> dict[str, str]:
     return {"status": "ok", "version": __version__}
 
 
-@router.get("/readyz", responses={503: {"model": Problem}})
+@router.get("/readyz", response_model=Readiness,
+            responses={503: {"model": Readiness, "description": "not ready, and why"}})
 async def readyz(jobs: JobsDep, planner: PlannerDep) -> Response:
     """Ready: the model registry loaded and the job queue reachable."""
     checks = {"registry": planner.registry_error or "ok"}
@@ -30,11 +40,12 @@ async def readyz(jobs: JobsDep, planner: PlannerDep) -> Response:
     checks["queue"] = queue or "ok"
     checks["queue_backend"] = jobs.name
     ok = planner.registry_error is None and queue is None
-    return JSONResponse({"status": "ready" if ok else "not ready", "checks": checks},
-                        status_code=200 if ok else 503)
+    body = Readiness(status="ready" if ok else "not ready", checks=checks)
+    return JSONResponse(body.model_dump(), status_code=200 if ok else 503)
 
 
-@router.get("/models", response_model=ModelsView)
+@models_router.get("/models", response_model=ModelsView,
+                   responses={503: {"model": Problem}})
 async def models(planner: PlannerDep, settings: SettingsDep) -> Response:
     """The model registry: names, versions, default, sizes and measured quality."""
     if planner.registry is None:

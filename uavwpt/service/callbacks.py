@@ -1,0 +1,148 @@
+"""Job callbacks: when a quality job with a `callback_url` ends, its view is POSTed there,
+signed with HMAC-SHA256 from UAVWPT_CALLBACK_SECRET, retried with doubling waits, from a
+background thread (never from a planning worker).
+
+The signature header is `X-Uavwpt-Signature: t=<unix seconds>,v1=<hex>` where hex is
+HMAC-SHA256(secret, "<t>." + body). A receiver recomputes it, compares in constant time and
+refuses old timestamps. Outbound addresses are public ones only, unless a host or network
+is in UAVWPT_CALLBACK_ALLOWED_HOSTS; the check runs again before every attempt (a name
+that resolves elsewhere later is caught) and redirects are not followed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import hmac
+import ipaddress
+import socket
+import threading
+import time
+import uuid
+from collections.abc import Callable
+from typing import Literal
+from urllib.parse import urlsplit
+
+import httpx
+from pydantic import AwareDatetime, BaseModel
+
+from .settings import Settings
+
+SIGNATURE_HEADER = "X-Uavwpt-Signature"
+
+
+class CallbackNotAllowed(ValueError):
+    """The service will not call this URL."""
+
+
+class CallbackState(BaseModel):
+    url: str
+    status: Literal["pending", "delivered", "failed"] = "pending"
+    attempts: int = 0
+    last_error: str | None = None
+    delivered_at: AwareDatetime | None = None
+
+
+def signature(secret: str, timestamp: int, body: bytes) -> str:
+    return hmac.new(secret.encode(), f"{timestamp}.".encode() + body,
+                    hashlib.sha256).hexdigest()
+
+
+def verify(secret: str, header: str, body: bytes, max_age_s: float = 300) -> bool:
+    """What a receiver does with the header (also used by the tests)."""
+    try:
+        parts = dict(p.split("=", 1) for p in header.split(","))
+        t = int(parts["t"])
+    except (KeyError, ValueError):
+        return False
+    fresh = abs(time.time() - t) <= max_age_s
+    return fresh and hmac.compare_digest(parts.get("v1", ""), signature(secret, t, body))
+
+
+def _allowed(settings: Settings) -> tuple[set[str], list[ipaddress.IPv4Network |
+                                                      ipaddress.IPv6Network]]:
+    names, nets = set(), []
+    for item in filter(None, (s.strip() for s in settings.callback_allowed_hosts.split(","))):
+        try:
+            nets.append(ipaddress.ip_network(item, strict=False))
+        except ValueError:
+            names.add(item.lower())
+    return names, nets
+
+
+def check_url(url: str, settings: Settings) -> None:
+    """Raise CallbackNotAllowed unless the service may POST to url now."""
+    if settings.callback_secret is None:
+        raise CallbackNotAllowed("callbacks need UAVWPT_CALLBACK_SECRET set on the service")
+    parts = urlsplit(url)
+    host = (parts.hostname or "").lower()
+    if parts.scheme not in ("http", "https") or not host:
+        raise CallbackNotAllowed(f"{url!r} is not an http(s) URL")
+    names, nets = _allowed(settings)
+    try:
+        infos = socket.getaddrinfo(host, parts.port or (443 if parts.scheme == "https" else 80),
+                                   type=socket.SOCK_STREAM)
+    except OSError as exc:
+        raise CallbackNotAllowed(f"{host} does not resolve: {exc}") from exc
+    for info in infos:
+        addr = ipaddress.ip_address(info[4][0])
+        if host in names or any(addr in net for net in nets):
+            continue
+        if not addr.is_global:
+            raise CallbackNotAllowed(f"{host} is {addr}, not a public address; allow it with "
+                                     "UAVWPT_CALLBACK_ALLOWED_HOSTS")
+
+
+def deliver(url: str, body: bytes, event: str, settings: Settings,
+            on_update: Callable[[CallbackState], None] = lambda s: None,
+            sleep: Callable[[float], None] = time.sleep) -> CallbackState:
+    """POST body to url until a 2xx answer or settings.callback_attempts tries, waiting
+    callback_backoff_s, then twice as long each time. on_update sees every attempt."""
+    state = CallbackState(url=url)
+    secret = settings.callback_secret.get_secret_value() if settings.callback_secret else ""
+    wait = settings.callback_backoff_s
+    delivery = uuid.uuid4().hex
+    for attempt in range(1, settings.callback_attempts + 1):
+        state.attempts = attempt
+        try:
+            check_url(url, settings)
+            t = int(time.time())
+            r = httpx.post(url, content=body, timeout=settings.callback_timeout_s,
+                           follow_redirects=False,
+                           headers={"Content-Type": "application/json",
+                                    SIGNATURE_HEADER: f"t={t},v1={signature(secret, t, body)}",
+                                    "X-Uavwpt-Event": event, "X-Uavwpt-Delivery": delivery})
+            if 200 <= r.status_code < 300:
+                state.status = "delivered"
+                state.delivered_at = _now()
+                state.last_error = None
+                on_update(state.model_copy())
+                return state
+            state.last_error = f"HTTP {r.status_code}"
+        except CallbackNotAllowed as exc:
+            state.last_error = str(exc)
+            state.status = "failed"  # not a passing fault: no retry
+            on_update(state.model_copy())
+            return state
+        except httpx.HTTPError as exc:
+            state.last_error = f"{type(exc).__name__}: {exc}"
+        on_update(state.model_copy())
+        if attempt < settings.callback_attempts:
+            sleep(wait)
+            wait *= 2
+    state.status = "failed"
+    on_update(state.model_copy())
+    return state
+
+
+def deliver_in_background(url: str, body: bytes, event: str, settings: Settings,
+                          on_update: Callable[[CallbackState], None]) -> threading.Thread:
+    thread = threading.Thread(target=deliver, args=(url, body, event, settings, on_update),
+                              name="callback", daemon=True)
+    thread.start()
+    return thread
+
+
+def _now():  # type: ignore[no-untyped-def]
+    from .jobs import now
+
+    return now()
