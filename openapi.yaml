@@ -411,18 +411,18 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
         '503':
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
-        '422':
-          description: Validation Error
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/HTTPValidationError'
     delete:
       tags:
       - jobs
@@ -449,18 +449,18 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
         '503':
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
-        '422':
-          description: Validation Error
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/HTTPValidationError'
   /v1/models:
     get:
       tags:
@@ -891,18 +891,18 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
         '503':
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
-        '422':
-          description: Validation Error
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/HTTPValidationError'
     delete:
       tags:
       - jobs
@@ -930,18 +930,18 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
+        '422':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unprocessable Entity
         '503':
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
-        '422':
-          description: Validation Error
-          content:
-            application/json:
-              schema:
-                $ref: '#/components/schemas/HTTPValidationError'
   /models:
     get:
       tags:
@@ -1199,15 +1199,6 @@ components:
       - x
       - y
       title: ExplicitHoverPoint
-    HTTPValidationError:
-      properties:
-        detail:
-          items:
-            $ref: '#/components/schemas/ValidationError'
-          type: array
-          title: Detail
-      type: object
-      title: HTTPValidationError
     HoverPointOut:
       properties:
         id:
@@ -2150,32 +2141,6 @@ components:
       - reason
       title: Unassigned
       description: An IoTD the plan does not serve.
-    ValidationError:
-      properties:
-        loc:
-          items:
-            anyOf:
-            - type: string
-            - type: integer
-          type: array
-          title: Location
-        msg:
-          type: string
-          title: Message
-        type:
-          type: string
-          title: Error Type
-        input:
-          title: Input
-        ctx:
-          type: object
-          title: Context
-      type: object
-      required:
-      - loc
-      - msg
-      - type
-      title: ValidationError
     Violation:
       properties:
         kind:

@@ -1,6 +1,6 @@
 """An independent recount of a plan, from its JSON and the request alone.
 
-Plain-Python arithmetic straight from DESIGN.md, sharing no code with the solvers, so that
+Plain-Python arithmetic straight from docs/model.md, sharing no code with the solvers, so that
 a benchmark's "feasible" does not rest on the evaluator it is checking.
 """
 

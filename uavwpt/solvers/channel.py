@@ -1,4 +1,4 @@
-"""The channel and energy model of DESIGN.md, vectorised over numpy arrays."""
+"""The channel and energy model of docs/model.md, vectorised over numpy arrays."""
 
 from __future__ import annotations
 

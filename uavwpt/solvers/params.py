@@ -1,4 +1,4 @@
-"""System parameters with the defaults and units of DESIGN.md, validated once."""
+"""System parameters with the defaults and units of docs/model.md, validated once."""
 
 from __future__ import annotations
 

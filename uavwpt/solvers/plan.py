@@ -1,4 +1,4 @@
-"""The plan JSON of DESIGN.md ("The API"), as pydantic models."""
+"""The plan JSON (README "The plan"), as pydantic models."""
 
 from __future__ import annotations
 

@@ -43,7 +43,7 @@ async def list_jobs(jobs: JobsDep,
             responses={200: {"headers": {"Retry-After": {
                 "description": "while queued or running: seconds until the next poll",
                 "schema": {"type": "integer"}}}},
-                404: {"model": Problem}, 503: {"model": Problem}})
+                404: {"model": Problem}, 422: {"model": Problem}, 503: {"model": Problem}})
 async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep) -> Response:
     """A job's status: queued, running (with progress), succeeded (with the plan),
     failed (with the reason) or cancelled."""
@@ -57,7 +57,8 @@ async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep) -> Response
 
 
 @router.delete("/jobs/{job_id}", response_model=JobView,
-               responses={404: {"model": Problem}, 503: {"model": Problem}})
+               responses={404: {"model": Problem}, 422: {"model": Problem},
+                          503: {"model": Problem}})
 async def cancel_job(job_id: str, jobs: JobsDep) -> Response:
     """Cancel a queued or running job (a running one is stopped)."""
     view = await asyncio.get_running_loop().run_in_executor(None, jobs.cancel, job_id)
