@@ -52,3 +52,16 @@ def test_bad_input_is_a_clear_error_not_a_traceback():
     assert r.returncode == 2
     assert "iotds.0.x" in r.stderr and "iotds.0.data_mb" in r.stderr
     assert "Traceback" not in r.stderr
+
+
+def test_bench_routing_runs_end_to_end(tmp_path: Path):
+    """A smoke run of the routing bench (tiny sizes, short reference), so a change to the
+    plan building cannot break the benchmarks unnoticed."""
+    import pytest
+
+    pytest.importorskip("pyvrp")
+    out = tmp_path / "bench.md"
+    r = run("bench", "routing", "--sizes", "10", "--instances", "1", "--time-limit", "0.2",
+            "--reference-time", "0.3", "-o", str(out))
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert "| 10 | heuristic" in out.read_text()

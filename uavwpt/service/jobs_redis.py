@@ -6,6 +6,7 @@ import contextlib
 import time
 import uuid
 from datetime import UTC, datetime
+from urllib.parse import urlsplit
 
 from redis import Redis
 from redis.exceptions import RedisError
@@ -14,6 +15,7 @@ from rq.command import send_stop_job_command
 from rq.exceptions import InvalidJobOperation, NoSuchJobError
 from rq.job import Job, JobStatus
 from rq.registry import StartedJobRegistry
+from rq.serializers import JSONSerializer
 from rq.timeouts import TimerDeathPenalty
 
 from ..solvers.plan import Plan
@@ -29,7 +31,7 @@ from .jobs import (
     make_cursor,
     read_cursor,
 )
-from .settings import Settings
+from .settings import Settings, redact_url
 from .tasks import OUTCOMES_KEY, on_failure, on_stopped, on_success, rq_plan_job
 
 IDEMPOTENCY_PREFIX = "uavwpt:idempotency:"
@@ -64,15 +66,18 @@ class RedisJobs:
         self.settings = settings
         self.redis = connection or Redis.from_url(settings.redis_url or "redis://127.0.0.1:6379",
                                                   socket_connect_timeout=2, socket_timeout=5)
-        self.queue = Queue(settings.queue_name, connection=self.redis)
+        self.queue = Queue(settings.queue_name, connection=self.redis,
+                           serializer=JSONSerializer)
         self.index = INDEX_PREFIX + settings.queue_name
+        self.where = redact_url(settings.redis_url)
         self.callbacks = CALLBACKS_PREFIX + settings.queue_name
 
     def _guard(self, fn, *args):
         try:
             return fn(*args)
         except RedisError as exc:
-            raise QueueUnavailable(f"Redis at {self.settings.redis_url}: {exc}") from exc
+            raise QueueUnavailable(f"Redis at {self.where}: {_redacted(exc, self.settings)}"
+                                   ) from exc
 
     def submit(self, spec: JobSpec) -> tuple[JobView, bool]:
         return self._guard(self._submit, spec)
@@ -142,7 +147,7 @@ class RedisJobs:
 
     def _get(self, job_id: str) -> JobView | None:
         try:
-            job = Job.fetch(job_id, connection=self.redis)
+            job = Job.fetch(job_id, connection=self.redis, serializer=JSONSerializer)
         except NoSuchJobError:
             return None
         if job.get_status(refresh=True) == JobStatus.STARTED:
@@ -169,8 +174,8 @@ class RedisJobs:
                 return [v for _, v in page], None
             scanned += len(chunk)
             ids = [m.decode() for m, _ in chunk]
-            for (member, score), job in zip(chunk, Job.fetch_many(ids, self.redis),
-                                            strict=True):
+            fetched = Job.fetch_many(ids, self.redis, serializer=JSONSerializer)
+            for (member, score), job in zip(chunk, fetched, strict=True):
                 if job is None:  # expired
                     self.redis.zrem(self.index, member)
                     continue
@@ -213,7 +218,7 @@ class RedisJobs:
 
     def _cancel(self, job_id: str) -> JobView | None:
         try:
-            job = Job.fetch(job_id, connection=self.redis)
+            job = Job.fetch(job_id, connection=self.redis, serializer=JSONSerializer)
         except NoSuchJobError:
             return None
         status = job.get_status(refresh=True)
@@ -247,10 +252,17 @@ class RedisJobs:
             self.redis.ping()
             return None
         except RedisError as exc:
-            return f"Redis at {self.settings.redis_url} unreachable: {exc}"
+            return f"Redis at {self.where} unreachable: {_redacted(exc, self.settings)}"
 
     def close(self) -> None:
         self.redis.close()
+
+
+def _redacted(exc: Exception, settings: Settings) -> str:
+    """An error's text without the Redis password, should the client library quote it."""
+    text = str(exc)
+    password = urlsplit(settings.redis_url or "").password
+    return text.replace(password, "***") if password else text
 
 
 def _retried(failures: list[str], status: str) -> list[str]:

@@ -2,14 +2,20 @@
 
 from __future__ import annotations
 
+import logging
 import time
 
 from prometheus_client import Counter, Gauge, Histogram, start_http_server
 from redis import Redis
 from rq import Queue, Worker
+from rq.job import Job, JobStatus
+from rq.registry import FailedJobRegistry
+from rq.serializers import JSONSerializer
 
 from ..solvers.routing.warmup import warm_up
 from .settings import Settings
+
+log = logging.getLogger("uavwpt.worker")
 
 # Written in the worker's main process only (not in the forked work horses).
 JOBS_TAKEN = Counter("uavwpt_worker_jobs", "Jobs this worker took", ["worker"])
@@ -18,8 +24,32 @@ JOB_SECONDS = Histogram("uavwpt_worker_job_duration_seconds", "Wall time of this
 BUSY = Gauge("uavwpt_worker_busy", "1 while this worker runs a job", ["worker"])
 
 
+# What a worker runs: the service's own task and its callbacks, nothing else. Payloads are
+# JSON (rq's JSONSerializer), so reading a foreign job executes nothing either.
+ALLOWED_FUNCTIONS = frozenset({
+    "uavwpt.service.tasks.rq_plan_job", "uavwpt.service.tasks.on_success",
+    "uavwpt.service.tasks.on_failure", "uavwpt.service.tasks.on_stopped"})
+
+
+def refusal(job: Job) -> str | None:
+    """Why a job must not run here, or None. Reading it may fail (not our serializer)."""
+    try:
+        names = [job.func_name, job._success_callback_name, job._failure_callback_name,
+                 job._stopped_callback_name]
+    except Exception as exc:  # DeserializationError and the like: not one of ours
+        return f"refused: its payload does not read as JSON ({type(exc).__name__})"
+    foreign = [n for n in names if n is not None and n not in ALLOWED_FUNCTIONS]
+    return f"refused: {foreign[0]!r} is not a uavwpt task" if foreign else None
+
+
 class PlanWorker(Worker):
     def execute_job(self, job, queue):  # type: ignore[no-untyped-def]
+        why = refusal(job)
+        if why is not None:
+            log.warning("job %s %s", job.id, why)
+            job.set_status(JobStatus.FAILED)
+            FailedJobRegistry(queue=queue).add(job, ttl=job.failure_ttl, exc_string=why)
+            return
         JOBS_TAKEN.labels(self.name).inc()
         BUSY.labels(self.name).set(1)
         start = time.perf_counter()
@@ -36,8 +66,8 @@ def run_worker(settings: Settings, burst: bool = False, name: str | None = None,
         raise SystemExit("uavwpt worker needs UAVWPT_REDIS_URL (e.g. redis://127.0.0.1:6379/0)")
     warm_up()  # load the numba kernels once; every job's fork inherits them
     connection = Redis.from_url(settings.redis_url)
-    queue = Queue(settings.queue_name, connection=connection)
-    worker = PlanWorker([queue], connection=connection, name=name,
+    queue = Queue(settings.queue_name, connection=connection, serializer=JSONSerializer)
+    worker = PlanWorker([queue], connection=connection, name=name, serializer=JSONSerializer,
                         job_monitoring_interval=settings.worker_heartbeat_s,
                         default_result_ttl=settings.result_ttl_s)
     if metrics_port is not None:

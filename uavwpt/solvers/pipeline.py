@@ -125,7 +125,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
                     model=model_info.get("model"), agentic=model_info.get("agentic"))
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]
-    plan = build_plan(layout, hp, labels, routes, ev, unassigned, left_with, solver, timings,
+    plan = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings, left_with,
                       req.start_time)
     plan.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return plan
@@ -210,8 +210,12 @@ def with_clock(steps: list[Step], start_time: datetime | None) -> list[Step]:
 
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
-               left_with: dict[int, int], solver: Solver, timings: dict[str, float],
+               solver: Solver, timings: dict[str, float],
+               left_with: dict[int, int] | None = None,
                start_time: datetime | None = None) -> Plan:
+    """The plan JSON from the evaluation. left_with: IoTD -> the hover point it was left
+    out with; start_time: take-off, for the steps' clock times."""
+    left_with = left_with or {}
     members: dict[int, list] = {}
     for i in np.flatnonzero(labels >= 0):
         members.setdefault(int(labels[i]), []).append(layout.ids[i])
