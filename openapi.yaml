@@ -13,6 +13,8 @@ paths:
       description: 'Plan a layout. fast: the plan (200); quality: a job (202); auto
         picks.'
       operationId: createPlan
+      security:
+      - HTTPBearer: []
       parameters:
       - name: idempotency-key
         in: header
@@ -292,10 +294,27 @@ paths:
               description: seconds to wait before the first poll
               schema:
                 type: integer
+          links:
+            getJob:
+              operationId: getJob
+              parameters:
+                job_id: $response.body#/job_id
+              description: the job's status, progress and plan
+            cancelJob:
+              operationId: cancelJob
+              parameters:
+                job_id: $response.body#/job_id
+              description: cancel the job
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobAccepted'
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '413':
           content:
             application/json:
@@ -308,6 +327,17 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
+        '429':
+          headers:
+            Retry-After:
+              description: seconds to wait before the first poll
+              schema:
+                type: integer
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Too Many Requests
         '503':
           content:
             application/json:
@@ -322,6 +352,8 @@ paths:
       description: 'The jobs, newest first, a page at a time (plans left out: GET
         the job for it).'
       operationId: listJobs
+      security:
+      - HTTPBearer: []
       parameters:
       - name: status
         in: query
@@ -364,6 +396,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobList'
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '422':
           content:
             application/json:
@@ -386,6 +424,8 @@ paths:
 
         failed (with the reason) or cancelled.'
       operationId: getJob
+      security:
+      - HTTPBearer: []
       parameters:
       - name: job_id
         in: path
@@ -405,6 +445,12 @@ paths:
               description: 'while queued or running: seconds until the next poll'
               schema:
                 type: integer
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '404':
           content:
             application/json:
@@ -427,8 +473,11 @@ paths:
       tags:
       - jobs
       summary: Cancel Job
-      description: Cancel a queued or running job (a running one is stopped).
+      description: Cancel a queued or running job (a running one is stopped); 409
+        if it has ended.
       operationId: cancelJob
+      security:
+      - HTTPBearer: []
       parameters:
       - name: job_id
         in: path
@@ -443,12 +492,24 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobView'
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '404':
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
+        '409':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Conflict
         '422':
           content:
             application/json:
@@ -476,12 +537,20 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ModelsView'
+        '401':
+          description: Unauthorized
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '503':
           description: Service Unavailable
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
   /plan:
     post:
       tags:
@@ -491,6 +560,8 @@ paths:
         picks.'
       operationId: createPlanLegacy
       deprecated: true
+      security:
+      - HTTPBearer: []
       parameters:
       - name: idempotency-key
         in: header
@@ -770,10 +841,27 @@ paths:
               description: seconds to wait before the first poll
               schema:
                 type: integer
+          links:
+            getJob:
+              operationId: getJob
+              parameters:
+                job_id: $response.body#/job_id
+              description: the job's status, progress and plan
+            cancelJob:
+              operationId: cancelJob
+              parameters:
+                job_id: $response.body#/job_id
+              description: cancel the job
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobAccepted'
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '413':
           content:
             application/json:
@@ -786,6 +874,17 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
+        '429':
+          headers:
+            Retry-After:
+              description: seconds to wait before the first poll
+              schema:
+                type: integer
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Too Many Requests
         '503':
           content:
             application/json:
@@ -801,6 +900,8 @@ paths:
         the job for it).'
       operationId: listJobsLegacy
       deprecated: true
+      security:
+      - HTTPBearer: []
       parameters:
       - name: status
         in: query
@@ -843,6 +944,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobList'
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '422':
           content:
             application/json:
@@ -866,6 +973,8 @@ paths:
         failed (with the reason) or cancelled.'
       operationId: getJobLegacy
       deprecated: true
+      security:
+      - HTTPBearer: []
       parameters:
       - name: job_id
         in: path
@@ -885,6 +994,12 @@ paths:
               description: 'while queued or running: seconds until the next poll'
               schema:
                 type: integer
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '404':
           content:
             application/json:
@@ -907,9 +1022,12 @@ paths:
       tags:
       - jobs
       summary: Cancel Job
-      description: Cancel a queued or running job (a running one is stopped).
+      description: Cancel a queued or running job (a running one is stopped); 409
+        if it has ended.
       operationId: cancelJobLegacy
       deprecated: true
+      security:
+      - HTTPBearer: []
       parameters:
       - name: job_id
         in: path
@@ -924,12 +1042,24 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobView'
+        '401':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Unauthorized
         '404':
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
+        '409':
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+          description: Conflict
         '422':
           content:
             application/json:
@@ -957,6 +1087,12 @@ paths:
             application/json:
               schema:
                 $ref: '#/components/schemas/ModelsView'
+        '401':
+          description: Unauthorized
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Problem'
         '503':
           description: Service Unavailable
           content:
@@ -964,6 +1100,8 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
       deprecated: true
+      security:
+      - HTTPBearer: []
   /healthz:
     get:
       tags:
@@ -1290,8 +1428,9 @@ components:
         data_mb:
           type: number
           maximum: 1000000.0
-          exclusiveMinimum: 0.0
+          minimum: 1.0e-06
           title: Data Mb
+          description: at least one byte
         priority:
           type: integer
           maximum: 1000000.0
@@ -1521,9 +1660,11 @@ components:
           anyOf:
           - type: number
             maximum: 3600.0
-            exclusiveMinimum: 0.0
+            minimum: 0.01
           - type: 'null'
           title: Time Limit S
+          description: 'the whole plan''s deadline, s: choosing hover points, P1 and
+            routing together'
         seed:
           type: integer
           maximum: 4294967295.0
@@ -1717,11 +1858,16 @@ components:
           enum:
           - invalid_layout
           - too_many_iotds
+          - too_much_work
           - body_too_large
+          - unauthorized
           - job_not_found
+          - job_finished
           - idempotency_conflict
           - invalid_cursor
           - callback_not_allowed
+          - rate_limited
+          - overloaded
           - queue_unavailable
           - registry_unavailable
           - internal_error
@@ -2167,3 +2313,8 @@ components:
       - subject
       - detail
       title: Violation
+  securitySchemes:
+    HTTPBearer:
+      type: http
+      description: an API key, when the service has them (UAVWPT_API_KEYS)
+      scheme: bearer

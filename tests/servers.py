@@ -96,18 +96,21 @@ def wait_ready(url: str, proc: Proc, timeout: float = 90.0, status: int = 200) -
 
 
 class Url(str):
-    """The base URL of a running API; .pid is its process."""
+    """The base URL of a running API; .pid is its process, .log its output."""
 
     pid: int
+    log: Path
 
 
 @contextlib.contextmanager
-def api(tmp: Path, ready_status: int = 200, **settings: str) -> Iterator[Url]:
+def api(tmp: Path, ready_status: int = 200, log_level: str = "warning",
+        **settings: str) -> Iterator[Url]:
     port = free_port()
     proc = Proc([sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
-                 "--log-level", "warning"], env_with(**settings), tmp / f"api-{port}.log")
+                 "--log-level", log_level], env_with(**settings), tmp / f"api-{port}.log")
     url = Url(f"http://127.0.0.1:{port}")
     url.pid = proc.popen.pid
+    url.log = proc.log
     try:
         wait_ready(url, proc, status=ready_status)
         yield url

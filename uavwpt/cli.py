@@ -108,11 +108,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
 def cmd_serve(args: argparse.Namespace) -> int:
     import uvicorn
 
+    from .service import logs
     from .service.app import create_app
     from .service.settings import get_settings
 
+    logs.configure(args.log_level)  # JSON lines, with the request id
     uvicorn.run(create_app(get_settings()), host=args.host, port=args.port,
-                log_level=args.log_level, access_log=False)
+                log_level=args.log_level, access_log=False, log_config=None)
     return 0
 
 
@@ -121,6 +123,19 @@ def cmd_worker(args: argparse.Namespace) -> int:
     from .service.worker import run_worker
 
     run_worker(get_settings(), burst=args.burst, name=args.name, metrics_port=args.metrics_port)
+    return 0
+
+
+def cmd_hash_key(args: argparse.Namespace) -> int:
+    """A line for UAVWPT_API_KEYS_FILE: the key's name and its SHA-256 (the key itself is
+    read from stdin, so it stays out of the shell history)."""
+    from .service.auth import hash_key
+
+    key = sys.stdin.readline().strip()
+    if not key:
+        print("give the key on stdin", file=sys.stderr)
+        return 2
+    print(f"{args.name}:{hash_key(key)}")
     return 0
 
 
@@ -209,6 +224,11 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("--metrics-port", type=int, default=None,
                    help="serve this worker's Prometheus metrics on this port")
     w.set_defaults(func=cmd_worker)
+
+    hk = sub.add_parser("hash-key", help="print a UAVWPT_API_KEYS_FILE line for the API "
+                                         "key read from stdin")
+    hk.add_argument("name", help="the key's name (in logs and job ownership)")
+    hk.set_defaults(func=cmd_hash_key)
 
     o = sub.add_parser("openapi", help="print the OpenAPI document as YAML")
     o.add_argument("-o", "--output", default=None)

@@ -59,3 +59,21 @@ def test_the_spec_names_every_error_code_and_reason_code():
     readme = (SPEC.parent / "README.md").read_text()
     for code in (*ERRORS, *REASONS, *VIOLATIONS):
         assert f"`{code}`" in readme, f"README: no {code}"
+
+
+def test_stateful_links_from_a_job_to_its_status_and_cancel(server):
+    """Schemathesis's stateful phase: POST /v1/plan's 202 links to GET and DELETE
+    /v1/jobs/{job_id}; no sequence of calls gets a server error."""
+    base = schema.as_state_machine()
+    assert any("getJob" in name for name in dir(base))  # the link is in the spec
+
+    class Workflow(base):
+        def get_call_kwargs(self, case):
+            return {"base_url": server, "timeout": 60}
+
+        def validate_response(self, response, case, **kwargs):
+            assert response.status_code < 500 or response.status_code == 503, (
+                f"{case.method} {case.path} -> {response.status_code}: {response.text[:300]}")
+
+    Workflow.run(settings=settings(max_examples=15, stateful_step_count=5, deadline=None,
+                                   suppress_health_check=list(HealthCheck)))

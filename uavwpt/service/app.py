@@ -6,20 +6,23 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
-import time
 from collections.abc import AsyncIterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
-from fastapi import FastAPI, Request
+from fastapi import FastAPI, Request, Response
 from fastapi.routing import APIRoute
 
 from .. import __version__
 from ..registry import RegistryError, load_registry, load_runtime
 from ..solvers.routing.warmup import warm_up
+from .admission import FastAdmission
+from .auth import load_keys
 from .errors import install_handlers, problem
 from .jobs import JobBackend
 from .metrics import Metrics
+from .middleware import BodyLimit, BodyTooLarge, RequestContext
+from .ratelimit import make_limiter
 from .routes import jobs, ops, plan
 from .routes.plan import API_PREFIX
 from .settings import Settings, get_settings
@@ -43,6 +46,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     @contextlib.asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         app.state.metrics = Metrics()
+        if app.state.keys is None:
+            log.warning("no API keys (UAVWPT_API_KEYS, UAVWPT_API_KEYS_FILE): the API is "
+                        "open to anyone who reaches it")
         app.state.registry_error = None
         app.state.slm = None
         try:
@@ -56,6 +62,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                       "%s", exc)
         await asyncio.get_running_loop().run_in_executor(None, warm_up)
         app.state.executor = ThreadPoolExecutor(settings.fast_threads, "fast-plan")
+        app.state.admission = FastAdmission(settings.fast_threads, settings.fast_queue)
         app.state.jobs = make_backend(settings)
         backend = app.state.jobs
         app.state.metrics.watch_jobs(backend.depth, backend.outcomes, backend.name)
@@ -73,25 +80,19 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                               "hover points, one route per UAV, charge and collect times.")
     app.state.settings = settings
 
-    @app.middleware("http")
-    async def limit_and_measure(request: Request, call_next):
-        start = time.perf_counter()
-        length = request.headers.get("content-length")
-        if length is not None and length.isdigit() and int(length) > settings.max_body_bytes:
-            response = problem(413, "body_too_large", "Request body too large",
-                               f"{length} bytes is over the limit of {settings.max_body_bytes}")
-        else:
-            response = await call_next(request)
-        elapsed = time.perf_counter() - start
-        response.headers["server-timing"] = f"app;dur={elapsed * 1e3:.2f}"
-        route = request.scope.get("route")
-        template = getattr(route, "path", "unmatched")
-        mode = response.headers.get("x-uavwpt-mode", "")
-        metrics: Metrics | None = getattr(request.app.state, "metrics", None)
-        if metrics is not None:
-            metrics.request_seconds.labels(template, request.method, mode,
-                                           str(response.status_code)).observe(elapsed)
-        return response
+    app.state.keys = load_keys(settings)
+    app.state.limiter = make_limiter(settings)
+    # outermost first: the request's context (id, metrics, a 500 for any escaped error),
+    # then the body limit
+    app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes,
+                       drain_bytes=max(64 * 2**20, 8 * settings.max_body_bytes))
+    app.add_middleware(RequestContext,
+                       metrics_of=lambda: getattr(app.state, "metrics", None))
+
+    @app.exception_handler(BodyTooLarge)
+    async def on_too_large(request: Request, exc: BodyTooLarge) -> Response:
+        return problem(413, "body_too_large", "Request body too large", exc.detail,
+                       headers={"Connection": "close"})
 
     install_handlers(app, settings.retry_after_s)
     versioned = (plan.router, jobs.router, ops.models_router)

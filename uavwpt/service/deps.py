@@ -6,7 +6,10 @@ from dataclasses import dataclass
 from typing import Annotated, Any
 
 from fastapi import Depends, Request
+from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
+from . import logs
+from .auth import ANONYMOUS
 from .jobs import JobBackend
 from .metrics import Metrics
 from .settings import Settings
@@ -39,7 +42,23 @@ def get_planner(request: Request) -> Planner:
     return Planner(s.executor, s.slm, s.registry, s.registry_error)
 
 
+bearer = HTTPBearer(auto_error=False, description="an API key, when the service has them "
+                                                 "(UAVWPT_API_KEYS)")
+
+
+async def get_caller(request: Request,
+                     _: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer)]) -> str:
+    """The API key's name (raises Unauthorized), counted against the rate limit."""
+    ring = request.app.state.keys
+    caller = ANONYMOUS if ring is None else ring.identify(request.headers.get("authorization"))
+    logs.caller.set(caller)
+    if request.app.state.limiter is not None:
+        request.app.state.limiter.hit(caller)
+    return caller
+
+
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
+CallerDep = Annotated[str, Depends(get_caller)]
 JobsDep = Annotated[JobBackend, Depends(get_jobs)]
 MetricsDep = Annotated[Metrics, Depends(get_metrics)]
 PlannerDep = Annotated[Planner, Depends(get_planner)]

@@ -11,25 +11,38 @@ from fastapi.responses import JSONResponse
 from pydantic import BaseModel
 
 from ..solvers.layout import InvalidLayout
+from .auth import Unauthorized
 from .jobs import QueueUnavailable
+from .ratelimit import RateLimited
 
 PROBLEM = "application/problem+json"
 log = logging.getLogger("uavwpt.service")
 
-ErrorCode = Literal["invalid_layout", "too_many_iotds", "body_too_large", "job_not_found",
-                    "idempotency_conflict", "invalid_cursor", "callback_not_allowed",
+ErrorCode = Literal["invalid_layout", "too_many_iotds", "too_much_work", "body_too_large",
+                    "unauthorized", "job_not_found", "job_finished", "idempotency_conflict",
+                    "invalid_cursor", "callback_not_allowed", "rate_limited", "overloaded",
                     "queue_unavailable", "registry_unavailable", "internal_error"]
 ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
     "invalid_layout": (422, "a field is missing, out of range or inconsistent (`errors` "
                             "names each)"),
     "too_many_iotds": (422, "more IoTDs than UAVWPT_MAX_IOTDS"),
+    "too_much_work": (422, "IoTDs x hover points over UAVWPT_MAX_WORK, or (fast mode) more "
+                           "than the time limit can plan"),
     "body_too_large": (413, "a body over UAVWPT_MAX_BODY_BYTES"),
-    "job_not_found": (404, "no such job (or it expired after UAVWPT_RESULT_TTL_S)"),
+    "unauthorized": (401, "no API key, or not a valid one (with `WWW-Authenticate: Bearer`)"),
+    "job_not_found": (404, "no such job of this API key (or it expired after "
+                           "UAVWPT_RESULT_TTL_S)"),
+    "job_finished": (409, "DELETE on a job that has already ended (the body says its "
+                          "status)"),
     "idempotency_conflict": (422, "an Idempotency-Key reused with another body"),
     "invalid_cursor": (422, "a GET /v1/jobs cursor that this service did not give"),
     "callback_not_allowed": (422, "a callback_url whose host is not allowed "
                                   "(UAVWPT_CALLBACK_ALLOWED_HOSTS), or callbacks without "
                                   "UAVWPT_CALLBACK_SECRET"),
+    "rate_limited": (429, "over UAVWPT_RATE_LIMIT for this API key, or over "
+                          "UAVWPT_MAX_QUEUED_JOBS_PER_KEY; retry after Retry-After"),
+    "overloaded": (429, "every planning thread busy and UAVWPT_FAST_QUEUE waiting, or "
+                        "UAVWPT_MAX_QUEUED_JOBS queued; retry after Retry-After"),
     "queue_unavailable": (503, "the job queue (Redis) cannot be reached; retry after "
                                "Retry-After"),
     "registry_unavailable": (503, "GET /v1/models: the model registry did not load"),
@@ -76,11 +89,15 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
         return problem(422, exc.code, "The layout is not valid", str(exc),
                        [e.model_dump() for e in exc.errors])
 
-    @app.exception_handler(Exception)
-    async def on_unexpected(request: Request, exc: Exception) -> JSONResponse:
-        log.exception("unexpected error on %s %s", request.method, request.url.path)
-        return problem(500, "internal_error", "Internal error",
-                       f"{type(exc).__name__} (logged on the server)")
+    @app.exception_handler(Unauthorized)
+    async def on_unauthorized(request: Request, exc: Unauthorized) -> JSONResponse:
+        return problem(401, "unauthorized", "An API key is needed", str(exc),
+                       headers={"WWW-Authenticate": "Bearer"})
+
+    @app.exception_handler(RateLimited)
+    async def on_rate_limited(request: Request, exc: RateLimited) -> JSONResponse:
+        return problem(429, "rate_limited", "Too many requests", str(exc),
+                       headers={"Retry-After": str(exc.retry_after_s)})
 
     @app.exception_handler(QueueUnavailable)
     async def on_queue_down(request: Request, exc: QueueUnavailable) -> JSONResponse:

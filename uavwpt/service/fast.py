@@ -6,17 +6,40 @@ from ..solvers.layout import InvalidLayout, LayoutArrays, LayoutRequest
 from ..solvers.pipeline import check_reachable, plan_layout
 from ..solvers.plan import Plan
 from .deps import Planner
-from .mode import ModeChoice, stamp_mode
+from .mode import ModeChoice, clustering_estimate_s, clustering_work, stamp_mode
 from .settings import Settings
 
 
 def validate_plan_request(req: LayoutRequest, settings: Settings) -> None:
-    """Checks beyond the schema: the configured size limit and a reachable battery."""
+    """Checks beyond the schema: the configured size limits, the work a request asks for,
+    and a reachable battery."""
     if len(req.iotds) > settings.max_iotds:
         raise InvalidLayout.one("iotds", f"{len(req.iotds)} IoTDs is over the limit of "
                                          f"{settings.max_iotds} (UAVWPT_MAX_IOTDS)",
                                 code="too_many_iotds")
+    work = clustering_work(req)
+    if work > settings.max_work:
+        raise InvalidLayout.one("hover_points", f"{len(req.iotds)} IoTDs x "
+                                f"{work // len(req.iotds)} hover points = {work} is over the "
+                                f"limit of {settings.max_work} (UAVWPT_MAX_WORK); give fewer "
+                                "hover points", code="too_much_work")
     check_reachable(req, LayoutArrays(req))
+
+
+def check_fast_budget(req: LayoutRequest, settings: Settings) -> None:
+    """A fast request whose clustering alone would outlast fast mode's cap is refused."""
+    need = clustering_estimate_s(req)
+    cap = fast_limit_s(req, settings)
+    if need > cap:
+        raise InvalidLayout.one("hover_points", f"choosing these hover points takes about "
+                                f"{need:.1f} s, over the fast limit of {cap:g} s "
+                                "(UAVWPT_FAST_MAX_TIME_S); use mode quality",
+                                code="too_much_work")
+
+
+def fast_limit_s(req: LayoutRequest, settings: Settings) -> float:
+    """The whole fast plan's deadline: the request's time limit (or the default), capped."""
+    return min(req.time_limit_s or settings.fast_time_limit_s, settings.fast_max_time_s)
 
 
 def fast_method(req: LayoutRequest, settings: Settings, planner: Planner) -> str:
@@ -31,7 +54,7 @@ def fast_method(req: LayoutRequest, settings: Settings, planner: Planner) -> str
 def plan_fast(req: LayoutRequest, choice: ModeChoice, settings: Settings,
               planner: Planner) -> Plan:
     """Plan in the calling thread: the request's time limit (or the default) as a cap."""
-    limit = min(req.time_limit_s or settings.fast_time_limit_s, settings.fast_max_time_s)
+    limit = fast_limit_s(req, settings)
     plan = plan_layout(req, method=fast_method(req, settings, planner), time_limit_s=limit,
                        slm=planner.slm)
     return stamp_mode(plan, "fast", choice.reason)

@@ -58,6 +58,7 @@ class JobSpec:
     idempotency_key: str | None = None
     body_hash: str = field(default="")
     callback_url: str | None = None
+    owner: str = "anonymous"  # the API key's name: only it sees the job
 
     def __post_init__(self) -> None:
         if not self.body_hash:
@@ -103,6 +104,14 @@ def page_of(views: list[JobView], status: str | None, limit: int,
     return page, make_cursor(*key(page[-1])) if len(order) > limit else None
 
 
+class JobFinished(Exception):
+    """DELETE on a job that has ended: nothing to cancel."""
+
+    def __init__(self, view: JobView) -> None:
+        self.view = view
+        super().__init__(f"job {view.job_id} has already ended: {view.status}")
+
+
 class QueueUnavailable(RuntimeError):
     """The job queue cannot be reached."""
 
@@ -122,13 +131,18 @@ class JobBackend(Protocol):
     def submit(self, spec: JobSpec) -> tuple[JobView, bool]:
         """Queue a job; (view, created). An idempotency hit returns the earlier job."""
 
-    def get(self, job_id: str) -> JobView | None: ...
+    def get(self, job_id: str, owner: str | None = None) -> JobView | None:
+        """The job (None: no such job, or owner given and not its owner)."""
 
-    def list(self, status: str | None, limit: int,
-             cursor: str | None) -> tuple[list[JobView], str | None]:
+    def list(self, status: str | None, limit: int, cursor: str | None,
+             owner: str | None = None) -> tuple[list[JobView], str | None]:
         """Jobs newest first without their plans: a page and the cursor of the next."""
 
-    def cancel(self, job_id: str) -> JobView | None: ...
+    def cancel(self, job_id: str, owner: str | None = None) -> JobView | None:
+        """Cancel a queued or running job; JobFinished if it has ended."""
+
+    def active(self, owner: str) -> int:
+        """The owner's queued and running jobs."""
 
     def depth(self) -> dict[str, int]:
         """Jobs by state now: queued and running."""

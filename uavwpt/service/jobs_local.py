@@ -22,6 +22,7 @@ from .callbacks import CallbackState, deliver_in_background
 from .jobs import (
     OUTCOMES,
     IdempotencyConflict,
+    JobFinished,
     JobSpec,
     JobView,
     Progress,
@@ -65,6 +66,9 @@ class _Slot:
     job_id: str | None = None
     ready: bool = False
     started: float = field(default_factory=time.time)
+
+
+WATCHDOG_SLACK = 0.2  # a job may overrun its limit by job_grace_s plus this share of it
 
 
 class LocalJobs:
@@ -112,27 +116,35 @@ class LocalJobs:
             self.pending.append(job_id)
             return view.model_copy(), True
 
-    def get(self, job_id: str) -> JobView | None:
+    def get(self, job_id: str, owner: str | None = None) -> JobView | None:
         with self.lock:
             rec = self.jobs.get(job_id)
-            if rec is None:
+            if rec is None or (owner is not None and rec.spec.owner != owner):
                 return None
             view = rec.view.model_copy(deep=True)
             if view.status == "succeeded" and rec.plan_json is not None:
                 view.plan = Plan.model_validate_json(rec.plan_json)
             return view
 
-    def list(self, status: str | None, limit: int,
-             cursor: str | None) -> tuple[list[JobView], str | None]:
+    def list(self, status: str | None, limit: int, cursor: str | None,
+             owner: str | None = None) -> tuple[list[JobView], str | None]:
         with self.lock:
-            views = [r.view.model_copy(deep=True) for r in self.jobs.values()]
+            views = [r.view.model_copy(deep=True) for r in self.jobs.values()
+                     if owner is None or r.spec.owner == owner]
         return page_of(views, status, limit, cursor)
 
-    def cancel(self, job_id: str) -> JobView | None:
+    def active(self, owner: str) -> int:
+        with self.lock:
+            return sum(1 for r in self.jobs.values() if r.spec.owner == owner
+                       and r.view.status in ("queued", "running"))
+
+    def cancel(self, job_id: str, owner: str | None = None) -> JobView | None:
         with self.lock:
             rec = self.jobs.get(job_id)
-            if rec is None:
+            if rec is None or (owner is not None and rec.spec.owner != owner):
                 return None
+            if rec.view.status not in ("queued", "running"):
+                raise JobFinished(rec.view.model_copy(deep=True))
             if rec.view.status == "queued":
                 self.pending.remove(job_id)
                 self._end(rec, "cancelled", "cancelled by DELETE /jobs/{id}")
@@ -188,6 +200,7 @@ class LocalJobs:
         while not self.stopping:
             with self.lock:
                 self._reap()
+                self._watch()
                 self._dispatch()
                 self._expire()
             conns = [s.conn for s in self.slots]
@@ -235,6 +248,22 @@ class LocalJobs:
                     else:
                         self._end(rec, "failed", why, outcome="lost")
             self.slots[i] = self._spawn()
+
+    def _watch(self) -> None:
+        """A job past its time limit plus grace is killed and failed with the reason."""
+        t = now()
+        for i, slot in enumerate(self.slots):
+            rec = self.jobs.get(slot.job_id or "")
+            if rec is None or rec.view.started_at is None:
+                continue
+            limit = rec.spec.time_limit_s
+            grace = self.settings.job_grace_s + WATCHDOG_SLACK * limit
+            if (t - rec.view.started_at).total_seconds() > limit + grace:
+                slot.process.terminate()
+                slot.process.join(5)
+                self.slots[i] = self._spawn()
+                self._end(rec, "failed", f"ran past its time limit of {limit:g} s plus "
+                                         f"{grace:g} s of grace: stopped by the watchdog")
 
     def _dispatch(self) -> None:
         for slot in self.slots:

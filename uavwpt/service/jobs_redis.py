@@ -23,6 +23,7 @@ from .callbacks import CallbackState, deliver_in_background
 from .jobs import (
     OUTCOMES,
     IdempotencyConflict,
+    JobFinished,
     JobSpec,
     JobView,
     Progress,
@@ -38,6 +39,7 @@ IDEMPOTENCY_PREFIX = "uavwpt:idempotency:"
 CALLBACKS_PREFIX = "uavwpt:callbacks:"  # + queue name: jobs whose callback is not yet sent
 CALLBACK_STATE_PREFIX = "uavwpt:callback:"  # + job id: its CallbackState
 INDEX_PREFIX = "uavwpt:jobs:"  # + queue name: a sorted set of job ids by creation time
+ACTIVE_PREFIX = "uavwpt:active:"  # + owner: job ids maybe still queued or running
 LIST_SCAN_MAX = 2000  # jobs one GET /v1/jobs page reads at most (then a cursor goes on)
 JOB_TIMEOUT_MARGIN_S = 60
 # RQ keeps a running job in its StartedJobRegistry until min(job time left, heartbeat
@@ -106,9 +108,11 @@ class RedisJobs:
             retry=Retry(max=self.settings.job_retries) if self.settings.job_retries else None,
             on_success=Callback(on_success), on_failure=Callback(on_failure),
             on_stopped=Callback(on_stopped),
-            meta={"mode_reason": spec.mode_reason, "created_at": created},
+            meta={"mode_reason": spec.mode_reason, "created_at": created,
+                  "owner": spec.owner},
             description=f"plan {len(spec.body.get('iotds', []))} IoTDs")
         self.redis.zadd(self.index, {job_id: created})
+        self.redis.sadd(ACTIVE_PREFIX + spec.owner, job_id)
         if spec.callback_url:
             self._save_callback(job_id, CallbackState(url=spec.callback_url))
             self.redis.sadd(self.callbacks, job_id)
@@ -142,25 +146,46 @@ class RedisJobs:
             self.redis.set(CALLBACK_STATE_PREFIX + job_id, state.model_dump_json(),
                            ex=self.settings.result_ttl_s)
 
-    def get(self, job_id: str) -> JobView | None:
-        return self._guard(self._get, job_id)
+    def get(self, job_id: str, owner: str | None = None) -> JobView | None:
+        return self._guard(self._get, job_id, owner)
 
-    def _get(self, job_id: str) -> JobView | None:
+    def _fetch(self, job_id: str, owner: str | None) -> Job | None:
         try:
             job = Job.fetch(job_id, connection=self.redis, serializer=JSONSerializer)
         except NoSuchJobError:
+            return None
+        if owner is not None and (job.meta or {}).get("owner", "anonymous") != owner:
+            return None
+        return job
+
+    def active(self, owner: str) -> int:
+        def count() -> int:
+            key = ACTIVE_PREFIX + owner
+            n = 0
+            for member in self.redis.smembers(key):
+                view = self._get(member.decode())
+                if view is None or view.status not in ("queued", "running"):
+                    self.redis.srem(key, member)
+                else:
+                    n += 1
+            return n
+        return self._guard(count)
+
+    def _get(self, job_id: str, owner: str | None = None) -> JobView | None:
+        job = self._fetch(job_id, owner)
+        if job is None:
             return None
         if job.get_status(refresh=True) == JobStatus.STARTED:
             self.sweep_lost()
         job.refresh()
         return self._view(job, with_plan=True)
 
-    def list(self, status: str | None, limit: int,
-             cursor: str | None) -> tuple[list[JobView], str | None]:
-        return self._guard(self._list, status, limit, cursor)
+    def list(self, status: str | None, limit: int, cursor: str | None,
+             owner: str | None = None) -> tuple[list[JobView], str | None]:
+        return self._guard(self._list, status, limit, cursor, owner)
 
-    def _list(self, status: str | None, limit: int,
-              cursor: str | None) -> tuple[list[JobView], str | None]:
+    def _list(self, status: str | None, limit: int, cursor: str | None,
+              owner: str | None) -> tuple[list[JobView], str | None]:
         self.redis.zremrangebyscore(self.index, "-inf",
                                     time.time() - self.settings.result_ttl_s - 3600)
         after = read_cursor(cursor) if cursor else (float("inf"), "")
@@ -180,6 +205,8 @@ class RedisJobs:
                     self.redis.zrem(self.index, member)
                     continue
                 if cursor and (score, member.decode()) >= after:
+                    continue
+                if owner is not None and (job.meta or {}).get("owner", "anonymous") != owner:
                     continue
                 view = self._view(job, with_plan=False)
                 if status is None or view.status == status:
@@ -213,15 +240,19 @@ class RedisJobs:
             view.reason = meta.get("reason", "cancelled")
         return view
 
-    def cancel(self, job_id: str) -> JobView | None:
-        return self._guard(self._cancel, job_id)
+    def cancel(self, job_id: str, owner: str | None = None) -> JobView | None:
+        return self._guard(self._cancel, job_id, owner)
 
-    def _cancel(self, job_id: str) -> JobView | None:
-        try:
-            job = Job.fetch(job_id, connection=self.redis, serializer=JSONSerializer)
-        except NoSuchJobError:
+    def _cancel(self, job_id: str, owner: str | None) -> JobView | None:
+        job = self._fetch(job_id, owner)
+        if job is None:
             return None
         status = job.get_status(refresh=True)
+        if status not in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED,
+                          JobStatus.STARTED):
+            view = self._get(job_id)
+            assert view is not None
+            raise JobFinished(view)  # the reason it ended with stays as it is
         job.meta["reason"] = "cancelled by DELETE /jobs/{id}"
         job.save_meta()
         if status in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED):

@@ -10,6 +10,30 @@ from ..solvers.plan import Plan
 
 AUTO_FAST_TIME_S = 2.0
 AUTO_FAST_MAX_K = 200
+# LS-FCM's cost per IoTD x hover point, from `uavwpt bench core` (500 x 100 in 77-115 ms),
+# with a margin; the auto-K search runs it about four times
+CLUSTER_S_PER_UNIT = 3e-6
+AUTO_K_RUNS = 4
+
+
+def clustering_work(req: LayoutRequest) -> int:
+    """IoTDs x hover points: the size of the clustering (its memberships, its time)."""
+    n = len(req.iotds)
+    hp = req.hover_points
+    if hp is not None and hp.points is not None:
+        return n * len(hp.points)
+    if hp is not None and hp.count is not None:
+        return n * hp.count
+    return n * max(1, n // 3)  # the auto-K search's largest K
+
+
+def clustering_estimate_s(req: LayoutRequest) -> float:
+    """About how long choosing the hover points takes, before any routing."""
+    hp = req.hover_points
+    if hp is not None and hp.points is not None:
+        return clustering_work(req) * CLUSTER_S_PER_UNIT / 50  # an association, no LS-FCM
+    runs = 1 if hp is not None and hp.count is not None else AUTO_K_RUNS
+    return clustering_work(req) * CLUSTER_S_PER_UNIT * runs
 
 
 @dataclass(frozen=True)
@@ -27,12 +51,17 @@ def expected_hover_points(req: LayoutRequest) -> int:
     return max(1, round(len(req.iotds) / 5))  # the middle of the auto-K search
 
 
-def choose_mode(req: LayoutRequest) -> ModeChoice:
-    """fast plans in the request, quality queues a job; auto picks by time limit and K."""
+def choose_mode(req: LayoutRequest, fast_cap_s: float = float("inf")) -> ModeChoice:
+    """fast plans in the request, quality queues a job; auto picks by time limit, K and the
+    estimated clustering time (over fast_cap_s: quality)."""
     if req.mode == "fast":
         return ModeChoice("fast", "requested")
     if req.mode == "quality":
         return ModeChoice("quality", "requested")
+    need = clustering_estimate_s(req)
+    if need > fast_cap_s:
+        return ModeChoice("quality", f"auto: choosing the hover points takes about "
+                                     f"{need:.1f} s, over fast mode's {fast_cap_s:g} s")
     if req.time_limit_s is not None:
         if req.time_limit_s < AUTO_FAST_TIME_S:
             return ModeChoice("fast", f"auto: time_limit_s {req.time_limit_s:g} < "

@@ -19,6 +19,20 @@ class Settings(BaseSettings):
 
     redis_url: str | None = Field(None, description="redis://host:port/db; unset: in-process "
                                                     "jobs")
+    api_keys: SecretStr | None = Field(None, description="comma-separated `key` or "
+                                       "`name=key`; unset (and no file): the API is open")
+    api_keys_file: Path | None = Field(None, description="one `name:sha256-hex` per line "
+                                       "(`uavwpt hash-key` makes them)")
+    rate_limit: str = Field("", description="per API key, e.g. `600/minute` (the `limits` "
+                            "notation); empty: none")
+    max_queued_jobs: int = Field(1000, ge=1, description="quality jobs waiting at most; "
+                                 "beyond: 429")
+    max_queued_jobs_per_key: int = Field(100, ge=1, description="queued or running quality "
+                                         "jobs of one API key at most; beyond: 429")
+    fast_queue: int = Field(8, ge=0, description="fast plans waiting for a planning thread "
+                            "at most; beyond: 429")
+    max_work: int = Field(5_000_000, ge=1, description="IoTDs x hover points of one request "
+                          "at most (the clustering's size); beyond: 422")
     queue_name: str = "uavwpt"
     max_iotds: int = Field(5000, ge=1, description="more IoTDs in a request: 422")
     max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024, description="larger body: 413")
@@ -36,6 +50,9 @@ class Settings(BaseSettings):
     worker_heartbeat_s: int = Field(2, ge=1, description="how often a worker reports a running "
                                                          "job alive")
     local_workers: int = Field(1, ge=1, description="processes for jobs without Redis")
+    job_grace_s: float = Field(30.0, ge=0, description="in-process jobs: one still running "
+                               "this long (plus 20%) past its time limit is killed and "
+                               "failed")
     fast_threads: int = Field(2, ge=1, description="threads planning fast requests")
     retry_after_s: int = Field(2, ge=1, description="Retry-After on 202 and running jobs")
     models_dir: Path = DEFAULT_MODELS_DIR

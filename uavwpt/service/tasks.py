@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
+
+from redis.exceptions import RedisError
 
 from ..solvers.layout import parse_layout
 from ..solvers.pipeline import plan_layout
@@ -90,7 +93,8 @@ def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reaso
     def report(state: dict[str, Any]) -> None:
         if job is not None:
             job.meta["progress"] = state
-            job.save_meta()
+            with contextlib.suppress(RedisError):  # a lost progress write is no failure
+                job.save_meta()
 
     if job is not None:
         job.meta["attempt"] = int(job.meta.get("attempt", 0)) + 1

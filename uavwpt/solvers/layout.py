@@ -56,7 +56,8 @@ class Iotd(BaseModel):
     id: Id
     x: Finite
     y: Finite
-    data_mb: float = Field(gt=0, le=1e6, allow_inf_nan=False)
+    data_mb: float = Field(ge=1e-6, le=1e6, allow_inf_nan=False,
+                           description="at least one byte")
     priority: int = Field(0, ge=-1_000_000, le=1_000_000, strict=True,
                           description="higher first: when the UAVs cannot carry everything, "
                                       "the lowest-priority IoTDs are left out first")
@@ -96,8 +97,10 @@ class LayoutRequest(BaseModel):
     max_uavs: int | None = Field(None, ge=1, le=10_000)
     mode: Mode = "auto"
     method: Method | None = None
-    time_limit_s: float | None = Field(None, gt=0, le=3600, allow_inf_nan=False)
-    seed: int = Field(0, ge=0, le=2**32 - 1)
+    time_limit_s: float | None = Field(None, ge=0.01, le=3600, allow_inf_nan=False,
+                                       description="the whole plan's deadline, s: choosing "
+                                                   "hover points, P1 and routing together")
+    seed: int = Field(0, ge=0, le=2**32 - 1, strict=True)
     callback_url: Annotated[str, Field(max_length=2000, pattern=r"^https?://")] | None = Field(
         None, description="quality jobs: POST the job view here when it ends (signed; see "
                           "the README's callbacks section); a fast answer has none")
@@ -118,6 +121,9 @@ class LayoutRequest(BaseModel):
             errors.append(f"hover_points.count: {hp.count} hover points for "
                           f"{len(self.iotds)} IoTDs")
         if hp is not None and hp.points is not None:
+            if len(hp.points) > len(self.iotds):
+                errors.append(f"hover_points.points: {len(hp.points)} hover points for "
+                              f"{len(self.iotds)} IoTDs")
             errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
         if errors:
             raise ValueError("; ".join(errors))

@@ -84,6 +84,8 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     timings["allocate"] = (time.perf_counter() - t) * 1e3
 
     t = time.perf_counter()
+    # one deadline for the whole plan: routing gets what clustering and P1 left
+    time_limit_s = max(0.01, time_limit_s - (t - t0))
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     problem = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
     hover_total = alloc.hover_energy_j[nodes]

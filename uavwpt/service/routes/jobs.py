@@ -10,9 +10,9 @@ from fastapi import APIRouter, Query, Response
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
 
-from ..deps import JobsDep, SettingsDep
+from ..deps import CallerDep, JobsDep, SettingsDep
 from ..errors import Problem, problem
-from ..jobs import InvalidCursor, JobView, Status
+from ..jobs import InvalidCursor, JobFinished, JobView, Status
 
 router = APIRouter(tags=["jobs"])
 
@@ -23,16 +23,17 @@ class JobList(BaseModel):
                                                       "none: this is the last")
 
 
-@router.get("/jobs", response_model=JobList, responses={422: {"model": Problem},
+@router.get("/jobs", response_model=JobList, responses={401: {"model": Problem},
+                                                         422: {"model": Problem},
                                                          503: {"model": Problem}})
-async def list_jobs(jobs: JobsDep,
+async def list_jobs(jobs: JobsDep, caller: CallerDep,
                     status: Annotated[Status | None, Query(description="only these")] = None,
                     limit: Annotated[int, Query(ge=1, le=200)] = 50,
                     cursor: Annotated[str | None, Query(max_length=200)] = None) -> Response:
     """The jobs, newest first, a page at a time (plans left out: GET the job for it)."""
     try:
         views, nxt = await asyncio.get_running_loop().run_in_executor(
-            None, jobs.list, status, limit, cursor)
+            None, jobs.list, status, limit, cursor, caller)
     except InvalidCursor as exc:
         return problem(422, "invalid_cursor", "Invalid cursor", str(exc))
     page = JobList(jobs=views, next_cursor=nxt)
@@ -43,11 +44,13 @@ async def list_jobs(jobs: JobsDep,
             responses={200: {"headers": {"Retry-After": {
                 "description": "while queued or running: seconds until the next poll",
                 "schema": {"type": "integer"}}}},
-                404: {"model": Problem}, 422: {"model": Problem}, 503: {"model": Problem}})
-async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep) -> Response:
+                401: {"model": Problem}, 404: {"model": Problem}, 422: {"model": Problem},
+                503: {"model": Problem}})
+async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep,
+                  caller: CallerDep) -> Response:
     """A job's status: queued, running (with progress), succeeded (with the plan),
     failed (with the reason) or cancelled."""
-    view = await asyncio.get_running_loop().run_in_executor(None, jobs.get, job_id)
+    view = await asyncio.get_running_loop().run_in_executor(None, jobs.get, job_id, caller)
     if view is None:
         return problem(404, "job_not_found", "No such job", f"no job {job_id}")
     headers = {}
@@ -57,11 +60,17 @@ async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep) -> Response
 
 
 @router.delete("/jobs/{job_id}", response_model=JobView,
-               responses={404: {"model": Problem}, 422: {"model": Problem},
-                          503: {"model": Problem}})
-async def cancel_job(job_id: str, jobs: JobsDep) -> Response:
-    """Cancel a queued or running job (a running one is stopped)."""
-    view = await asyncio.get_running_loop().run_in_executor(None, jobs.cancel, job_id)
+               responses={401: {"model": Problem}, 404: {"model": Problem},
+                          409: {"model": Problem},
+                          422: {"model": Problem}, 503: {"model": Problem}})
+async def cancel_job(job_id: str, jobs: JobsDep, caller: CallerDep) -> Response:
+    """Cancel a queued or running job (a running one is stopped); 409 if it has ended."""
+    try:
+        view = await asyncio.get_running_loop().run_in_executor(None, jobs.cancel, job_id,
+                                                                caller)
+    except JobFinished as exc:
+        return problem(409, "job_finished", "The job has already ended",
+                       f"job {job_id} is {exc.view.status}; nothing to cancel")
     if view is None:
         return problem(404, "job_not_found", "No such job", f"no job {job_id}")
     return JSONResponse(view.model_dump(mode="json"))

@@ -12,7 +12,7 @@ from pydantic import BaseModel, Field
 
 from ... import __version__
 from ...registry import ModelsView
-from ..deps import JobsDep, MetricsDep, PlannerDep, SettingsDep
+from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
 from ..errors import Problem, problem
 
 router = APIRouter(tags=["operations"])
@@ -45,8 +45,8 @@ async def readyz(jobs: JobsDep, planner: PlannerDep) -> Response:
 
 
 @models_router.get("/models", response_model=ModelsView,
-                   responses={503: {"model": Problem}})
-async def models(planner: PlannerDep, settings: SettingsDep) -> Response:
+                   responses={401: {"model": Problem}, 503: {"model": Problem}})
+async def models(planner: PlannerDep, settings: SettingsDep, caller: CallerDep) -> Response:
     """The model registry: names, versions, default, sizes and measured quality."""
     if planner.registry is None:
         return problem(503, "registry_unavailable", "The model registry did not load",

@@ -11,13 +11,15 @@ from pydantic import BaseModel, Field
 
 from ...solvers.layout import LayoutRequest
 from ...solvers.plan import SCHEMA_VERSION, Plan
+from ..admission import ClientGone, Overloaded
 from ..callbacks import CallbackNotAllowed, check_url
-from ..deps import JobsDep, MetricsDep, PlannerDep, SettingsDep
+from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
 from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
-from ..fast import plan_fast, validate_plan_request
-from ..jobs import IdempotencyConflict, JobSpec, Status
+from ..fast import check_fast_budget, fast_limit_s, plan_fast, validate_plan_request
+from ..jobs import IdempotencyConflict, JobBackend, JobSpec, Status
 from ..mode import choose_mode
+from ..settings import Settings
 
 router = APIRouter(tags=["plans"])
 API_PREFIX = "/v1"
@@ -40,45 +42,79 @@ ACCEPTED_HEADERS = {
 }
 
 
+JOB_LINKS = {op: {"operationId": op, "parameters": {"job_id": "$response.body#/job_id"},
+                  "description": what}
+             for op, what in (("getJob", "the job's status, progress and plan"),
+                              ("cancelJob", "cancel the job"))}
+
+
 @router.post("/plan", response_model=Plan, status_code=200,
              responses={200: {"description": "a fast plan",
                               "content": {"application/json": {"example": PLAN_EXAMPLE}}},
                         202: {"model": JobAccepted, "description": "quality job queued",
-                              "headers": ACCEPTED_HEADERS},
-                        413: {"model": Problem}, 422: {"model": Problem},
+                              "headers": ACCEPTED_HEADERS, "links": JOB_LINKS},
+                        401: {"model": Problem}, 413: {"model": Problem},
+                        422: {"model": Problem}, 429: {"model": Problem, "headers": {
+                            "Retry-After": ACCEPTED_HEADERS["Retry-After"]}},
                         503: {"model": Problem}})
 async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_EXAMPLES)],
-                    request: Request, settings: SettingsDep, jobs: JobsDep,
+                    request: Request, caller: CallerDep, settings: SettingsDep, jobs: JobsDep,
                     planner: PlannerDep, metrics: MetricsDep,
                     idempotency_key: Annotated[str | None, Header(max_length=200)] = None
                     ) -> Response:
     """Plan a layout. fast: the plan (200); quality: a job (202); auto picks."""
     validate_plan_request(req, settings)
-    choice = choose_mode(req)
+    choice = choose_mode(req, fast_limit_s(req, settings))
     if choice.mode == "fast":
-        plan = await asyncio.get_running_loop().run_in_executor(
-            planner.executor, plan_fast, req, choice, settings, planner)
+        check_fast_budget(req, settings)
+        try:
+            async with request.app.state.admission.slot(request):
+                plan = await asyncio.get_running_loop().run_in_executor(
+                    planner.executor, plan_fast, req, choice, settings, planner)
+        except Overloaded as exc:
+            return problem(429, "overloaded", "Too busy to plan now", str(exc),
+                           headers={"Retry-After": str(settings.retry_after_s)})
+        except ClientGone:
+            return Response(status_code=499)  # nobody to answer: nothing was planned
         metrics.observe_stages(plan.summary.timings_ms, plan.summary.solver.model)
         metrics.observe_plan(plan.summary, "fast")
         return Response(plan.model_dump_json(), media_type="application/json",
                         headers={"x-uavwpt-mode": "fast"})
+    return await _queue_job(req, request, caller, choice.reason, settings, jobs,
+                            idempotency_key)
+
+
+async def _queue_job(req: LayoutRequest, request: Request, caller: str, mode_reason: str,
+                     settings: Settings, jobs: JobBackend,
+                     idempotency_key: str | None) -> Response:
+    """A quality job (202), unless the queue or the caller's share of it is full."""
+    loop = asyncio.get_running_loop()
+    depth = await loop.run_in_executor(None, jobs.depth)
+    if depth["queued"] >= settings.max_queued_jobs:
+        return problem(429, "overloaded", "The job queue is full",
+                       f"{depth['queued']} jobs queued (UAVWPT_MAX_QUEUED_JOBS)",
+                       headers={"Retry-After": str(settings.retry_after_s)})
+    mine = await loop.run_in_executor(None, jobs.active, caller)
+    if mine >= settings.max_queued_jobs_per_key:
+        return problem(429, "rate_limited", "Too many jobs of this API key",
+                       f"{mine} queued or running (UAVWPT_MAX_QUEUED_JOBS_PER_KEY)",
+                       headers={"Retry-After": str(settings.retry_after_s)})
     limit = min(req.time_limit_s or settings.quality_time_limit_s, settings.max_job_time_s)
     if req.callback_url:
         try:
-            await asyncio.get_running_loop().run_in_executor(None, check_url, req.callback_url,
-                                                             settings)
+            await loop.run_in_executor(None, check_url, req.callback_url, settings)
         except CallbackNotAllowed as exc:
             return problem(422, "callback_not_allowed", "callback_url not allowed", str(exc))
     spec = JobSpec(body=req.model_dump(mode="json"), time_limit_s=limit,
-                   mode_reason=choice.reason, idempotency_key=idempotency_key,
-                   callback_url=req.callback_url)
+                   mode_reason=mode_reason, callback_url=req.callback_url, owner=caller,
+                   idempotency_key=f"{caller}:{idempotency_key}" if idempotency_key else None)
     try:
         view, _ = jobs.submit(spec)
     except IdempotencyConflict as exc:
         return problem(422, "idempotency_conflict", "Idempotency-Key reused", str(exc))
     prefix = API_PREFIX if request.url.path.startswith(API_PREFIX + "/") else ""
     location = f"{prefix}/jobs/{view.job_id}"  # under the path the client used
-    accepted = JobAccepted(job_id=view.job_id, status=view.status, mode_reason=choice.reason,
+    accepted = JobAccepted(job_id=view.job_id, status=view.status, mode_reason=mode_reason,
                            location=location)
     return JSONResponse(accepted.model_dump(), status_code=202,
                         headers={"Location": location,

@@ -112,7 +112,6 @@ def ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out):
         removed[k] = c
         is_removed[c] = True
         k += 1
-    in_route = np.zeros(n, np.bool_)
     for r in range(n_routes):
         m = 0
         for p in range(1, size[r] + 1):
@@ -120,10 +119,13 @@ def ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out):
             if not is_removed[c]:
                 m += 1
                 R[r, m] = c
-                in_route[c] = True
         R[r, m + 1] = 0
         size[r] = m
     if leave_out:  # the hover points left out so far get another try
+        in_route = np.zeros(n, np.bool_)
+        for r in range(n_routes):
+            for p in range(1, size[r] + 1):
+                in_route[R[r, p]] = True
         for c in routed:
             if not in_route[c] and not is_removed[c]:
                 removed[k] = c
