@@ -4,6 +4,8 @@ scrape_configs:
   - job_name: uavwpt-api
     static_configs:
       - targets: ["api:8000"]
-  - job_name: uavwpt-workers
-    static_configs:
-      - targets: ["worker-1:9100", "worker-2:9100"]
+  - job_name: uavwpt-workers  # every replica of the scaled `worker` service
+    dns_sd_configs:
+      - names: ["worker"]
+        type: A
+        port: 9100

@@ -3,6 +3,8 @@ not run here). A quality job goes through a worker; a worker killed mid-job is n
 its job retried on the other worker."""
 
 import json
+import re
+import secrets
 import shutil
 import sys
 import time
@@ -19,13 +21,46 @@ DOCKER = Path(__file__).resolve().parents[2] / "docker"
 COMPOSE = yaml.safe_load((DOCKER / "compose.yaml").read_text())
 
 
+def substitute(value: str, env: dict[str, str]) -> str:
+    """Compose's ${VAR:?message} and ${VAR:-default} with the given variables."""
+    def one(m: re.Match) -> str:
+        name, op, rest = m.group(1), m.group(2), m.group(3)
+        if env.get(name):
+            return env[name]
+        if op == ":?":
+            raise KeyError(f"{name}: {rest}")
+        return rest
+    return re.sub(r"\$\{(\w+)(:[?-])?([^}]*)\}", one, value)
+
+
 def test_compose_has_the_stack():
     s = COMPOSE["services"]
-    assert {"redis", "api", "worker-1", "worker-2", "prometheus", "grafana"} <= set(s)
+    assert {"redis", "api", "worker", "prometheus", "grafana"} <= set(s)
     scrape = yaml.safe_load((DOCKER / "prometheus.yml").read_text())
-    targets = {t for job in scrape["scrape_configs"] for c in job["static_configs"]
-               for t in c["targets"]}
-    assert {"api:8000", "worker-1:9100", "worker-2:9100"} <= targets
+    static = {t for job in scrape["scrape_configs"] for c in job.get("static_configs", [])
+              for t in c["targets"]}
+    dns = [c for job in scrape["scrape_configs"] for c in job.get("dns_sd_configs", [])]
+    assert "api:8000" in static and dns == [{"names": ["worker"], "type": "A", "port": 9100}]
+
+
+def test_compose_is_fit_to_run_exposed():
+    s = COMPOSE["services"]
+    for name, svc in s.items():
+        assert svc["restart"] == "unless-stopped" and "mem_limit" in svc, name
+    redis_cmd = " ".join(s["redis"]["command"])
+    assert "--requirepass ${REDIS_PASSWORD:?" in redis_cmd and "--appendonly yes" in redis_cmd
+    assert ":${REDIS_PASSWORD:?" in COMPOSE["x-env"]["UAVWPT_REDIS_URL"]
+    assert "--name" not in s["worker"]["command"]  # unique names under --scale
+    assert "9100" in " ".join(s["worker"]["healthcheck"]["test"])
+    assert "8000" not in " ".join(s["worker"]["healthcheck"]["test"])
+    for name in ("prometheus", "grafana"):
+        assert all(p.startswith("127.0.0.1:") for p in s[name]["ports"]), name
+    assert s["api"]["ports"] == ["${UAVWPT_BIND:-127.0.0.1}:8000:8000"]
+    g = s["grafana"]["environment"]
+    assert g["GF_AUTH_ANONYMOUS_ENABLED"] == "false"
+    assert g["GF_SECURITY_ADMIN_PASSWORD"].startswith("${GRAFANA_ADMIN_PASSWORD:?")
+    with pytest.raises(KeyError, match="REDIS_PASSWORD"):  # no default password
+        substitute(COMPOSE["x-env"]["UAVWPT_REDIS_URL"], {})
     dockerfile = (DOCKER / "Dockerfile").read_text()
     assert "USER uavwpt" in dockerfile and "torch" not in dockerfile.replace("no torch", "")
     dash = json.loads((DOCKER / "grafana" / "dashboards" / "uavwpt.json").read_text())
@@ -51,21 +86,23 @@ def native(command: list[str], ports: dict[str, int]) -> list[str]:
 def test_compose_stack_natively_survives_a_killed_worker(tmp_path):
     s = COMPOSE["services"]
     redis_port, api_port = free_port(), free_port()
-    redis_cmd = s["redis"]["command"] + ["--port", str(redis_port), "--bind", "127.0.0.1"]
+    dot_env = {"REDIS_PASSWORD": secrets.token_urlsafe(16)}
+    redis_cmd = [substitute(a, dot_env) for a in s["redis"]["command"]]
+    redis_cmd = [a for a in redis_cmd if a != "everysec" and a != "--appendfsync"]
+    redis_cmd = [a if a != "yes" else "no" for a in redis_cmd]  # no AOF file in the test
+    redis_cmd += ["--port", str(redis_port), "--bind", "127.0.0.1", "--dir", str(tmp_path)]
     procs = [Proc(redis_cmd, env_with(), tmp_path / "redis.log")]
     try:
-        env = {k.removeprefix("UAVWPT_").lower(): str(v).replace(
+        env = {k.removeprefix("UAVWPT_").lower(): substitute(str(v), dot_env).replace(
             "redis:6379", f"127.0.0.1:{redis_port}") for k, v in s["api"]["environment"].items()}
+        env = {k: v for k, v in env.items() if v}
         api = Proc(native(s["api"]["command"], {"8000": api_port}), env_with(**env),
                    tmp_path / "api.log")
         procs.append(api)
         workers = {}
-        for name in ("worker-1", "worker-2"):
-            w_env = {k.removeprefix("UAVWPT_").lower(): str(v).replace(
-                "redis:6379", f"127.0.0.1:{redis_port}")
-                for k, v in s[name]["environment"].items()}
-            workers[name] = Proc(native(s[name]["command"], {"9100": free_port()}),
-                                 env_with(**w_env), tmp_path / f"{name}.log")
+        for name in ("worker-a", "worker-b"):  # two replicas; named here to find them
+            command = [*native(s["worker"]["command"], {"9100": free_port()}), "--name", name]
+            workers[name] = Proc(command, env_with(**env), tmp_path / f"{name}.log")
             procs.append(workers[name])
         url = f"http://127.0.0.1:{api_port}"
         wait_ready(url, api)

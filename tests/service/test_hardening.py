@@ -79,8 +79,9 @@ def test_data_endpoints_need_a_valid_key_and_ops_ones_do_not(keyed):
 
 def test_a_job_belongs_to_its_key(keyed):
     url, _, _ = keyed
+    same = uuid.uuid4().hex
     r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                   headers=auth(ALICE) | {"Idempotency-Key": "same"}, timeout=30)
+                   headers=auth(ALICE) | {"Idempotency-Key": same}, timeout=30)
     assert r.status_code == 202
     job = r.json()["job_id"]
     assert httpx.get(f"{url}/v1/jobs/{job}", headers=auth(BOB)).status_code == 404
@@ -89,12 +90,12 @@ def test_a_job_belongs_to_its_key(keyed):
                        httpx.get(f"{url}/v1/jobs", headers=auth(BOB)).json()["jobs"]]
     assert job in [j["job_id"] for j in
                    httpx.get(f"{url}/v1/jobs", headers=auth(ALICE)).json()["jobs"]]
-    # idempotency keys are per API key: bob's "same" is another job
+    # idempotency keys are per API key: bob's is another job
     other = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                       headers=auth(BOB) | {"Idempotency-Key": "same"}, timeout=30)
+                       headers=auth(BOB) | {"Idempotency-Key": same}, timeout=30)
     assert other.status_code == 202 and other.json()["job_id"] != job
     again = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                       headers=auth(ALICE) | {"Idempotency-Key": "same"}, timeout=30)
+                       headers=auth(ALICE) | {"Idempotency-Key": same}, timeout=30)
     assert again.json()["job_id"] == job
     deadline = time.monotonic() + 60
     while httpx.get(f"{url}/v1/jobs/{job}", headers=auth(ALICE)).json()["status"] in (

@@ -87,7 +87,7 @@ class RedisJobs:
     def _submit(self, spec: JobSpec) -> tuple[JobView, bool]:
         job_id = uuid.uuid4().hex
         if spec.idempotency_key:
-            key = IDEMPOTENCY_PREFIX + spec.idempotency_key
+            key = f"{IDEMPOTENCY_PREFIX}{self.settings.queue_name}:{spec.idempotency_key}"
             value = f"{spec.body_hash}:{job_id}"
             if not self.redis.set(key, value, nx=True, ex=self.settings.result_ttl_s):
                 old = (self.redis.get(key) or b"").decode()
