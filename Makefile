@@ -3,7 +3,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed-dev
 
-.PHONY: install serve plan test lint bench openapi clean
+.PHONY: install serve plan test lint bench openapi lock loadtest clean
 
 $(PY):
 	python3 -m venv $(VENV)
@@ -52,3 +52,14 @@ openapi: $(STAMP)
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .ruff_cache
+
+# the image's pinned, hashed dependencies (pip-tools)
+lock: $(STAMP)
+	$(PY) -m pip install -q pip-tools
+	PIP_CONSTRAINT= $(VENV)/bin/pip-compile --quiet --generate-hashes --strip-extras \
+	    --no-emit-index-url --no-emit-find-links -o docker/requirements.lock pyproject.toml
+
+# locust against a local API: 48 and 96 clients, 60 s each, and three hostile requests
+loadtest: $(STAMP)
+	$(PY) -m pip install -q -e '.[bench]'
+	$(VENV)/bin/uavwpt bench load -o docs/bench-load.md

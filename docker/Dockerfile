@@ -2,9 +2,13 @@
 # onnxruntime). Build from the repository root: docker build -f docker/Dockerfile .
 FROM python:3.11-slim AS build
 WORKDIR /src
+# the exact versions of docker/requirements.lock (`make lock`), every file's hash checked;
+# then uavwpt itself without resolving anything again
+COPY docker/requirements.lock ./
+RUN pip install --no-cache-dir --prefix=/install --require-hashes -r requirements.lock
 COPY pyproject.toml README.md ./
 COPY uavwpt ./uavwpt
-RUN pip install --no-cache-dir --prefix=/install .
+RUN pip install --no-cache-dir --prefix=/install --no-deps .
 
 FROM python:3.11-slim
 RUN useradd --create-home --uid 10001 uavwpt

@@ -271,7 +271,8 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=cmd_mcp)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
-    b.add_argument("suite", choices=["routing", "core", "service", "slm", "agentic"])
+    b.add_argument("suite", choices=["routing", "core", "service", "load", "slm", "agentic"])
+    b.add_argument("--duration", type=int, default=60, help="load: seconds per client level")
     b.add_argument("--sizes", default="20,50,100,200")
     b.add_argument("--layouts", choices=["paper", "battery"], default="paper",
                    help="routing: the paper's layouts, or layouts where the battery binds")

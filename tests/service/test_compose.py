@@ -8,6 +8,7 @@ import secrets
 import shutil
 import sys
 import time
+import tomllib
 from pathlib import Path
 
 import httpx
@@ -41,6 +42,19 @@ def test_compose_has_the_stack():
               for t in c["targets"]}
     dns = [c for job in scrape["scrape_configs"] for c in job.get("dns_sd_configs", [])]
     assert "api:8000" in static and dns == [{"names": ["worker"], "type": "A", "port": 9100}]
+
+
+def test_the_image_installs_the_locked_versions():
+    dockerfile = (DOCKER / "Dockerfile").read_text()
+    assert "--require-hashes -r requirements.lock" in dockerfile and "--no-deps ." in dockerfile
+    lock = (DOCKER / "requirements.lock").read_text()
+    pinned = {m.group(1).lower().replace("_", "-")
+              for m in re.finditer(r"^([A-Za-z0-9_.-]+)==", lock, re.M)}
+    project = tomllib.loads((DOCKER.parent / "pyproject.toml").read_text())["project"]
+    needed = {re.split(r"[<>=\[ ]", d)[0].lower().replace("_", "-")
+              for d in project["dependencies"]}
+    assert needed <= pinned, needed - pinned
+    assert lock.count("--hash=sha256:") >= len(pinned)
 
 
 def test_compose_is_fit_to_run_exposed():

@@ -54,10 +54,17 @@ def _process(args: list[str], env: dict[str, str]) -> Iterator[subprocess.Popen]
 
 @contextlib.contextmanager
 def _api(**settings: str) -> Iterator[str]:
+    with _api_with_pid(**settings) as (url, _):
+        yield url
+
+
+@contextlib.contextmanager
+def _api_with_pid(**settings: str) -> Iterator[tuple[str, int]]:
+    """A uvicorn on loopback, ready: its URL and process id."""
     port = _free_port()
     cmd = [sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
            "--log-level", "warning"]
-    with _process(cmd, _env(**settings)):
+    with _process(cmd, _env(**settings)) as proc:
         url = f"http://127.0.0.1:{port}"
         deadline = time.monotonic() + 120
         while True:
@@ -67,7 +74,7 @@ def _api(**settings: str) -> Iterator[str]:
             if time.monotonic() > deadline:
                 raise RuntimeError("the API did not start")
             time.sleep(0.2)
-        yield url
+        yield url, proc.pid
 
 
 def _pct(values: list[float], q: float) -> float:

@@ -39,6 +39,7 @@ IDEMPOTENCY_PREFIX = "uavwpt:idempotency:"
 CALLBACKS_PREFIX = "uavwpt:callbacks:"  # + queue name: jobs whose callback is not yet sent
 CALLBACK_STATE_PREFIX = "uavwpt:callback:"  # + job id: its CallbackState
 INDEX_PREFIX = "uavwpt:jobs:"  # + queue name: a sorted set of job ids by creation time
+CANCEL_PREFIX = "uavwpt:cancel:"  # + job id: why the API cancelled it
 ACTIVE_PREFIX = "uavwpt:active:"  # + owner: job ids maybe still queued or running
 LIST_SCAN_MAX = 2000  # jobs one GET /v1/jobs page reads at most (then a cursor goes on)
 JOB_TIMEOUT_MARGIN_S = 60
@@ -123,7 +124,8 @@ class RedisJobs:
     def sweep_lost(self) -> None:
         """Retry or fail running jobs whose worker stopped sending heartbeats."""
         registry = StartedJobRegistry(queue=self.queue, death_penalty_class=TimerDeathPenalty)
-        cutoff = (time.time() + RQ_HEARTBEAT_SLACK_S + self.settings.worker_heartbeat_s
+        seconds, micros = self.redis.time()  # Redis's clock, not this host's
+        cutoff = (seconds + micros / 1e6 + RQ_HEARTBEAT_SLACK_S + self.settings.worker_heartbeat_s
                   - self.settings.heartbeat_timeout_s)
         registry.cleanup(timestamp=cutoff)
 
@@ -237,7 +239,8 @@ class RedisJobs:
         elif view.status == "failed":
             view.reason = meta.get("reason") or _last_line(job)
         elif view.status == "cancelled":
-            view.reason = meta.get("reason", "cancelled")
+            said = self.redis.get(CANCEL_PREFIX + job.id)
+            view.reason = said.decode() if said else meta.get("reason", "cancelled")
         return view
 
     def cancel(self, job_id: str, owner: str | None = None) -> JobView | None:
@@ -253,8 +256,9 @@ class RedisJobs:
             view = self._get(job_id)
             assert view is not None
             raise JobFinished(view)  # the reason it ended with stays as it is
-        job.meta["reason"] = "cancelled by DELETE /jobs/{id}"
-        job.save_meta()
+        # the API's word in a key of its own: the worker writes the job's meta meanwhile
+        self.redis.set(CANCEL_PREFIX + job_id, "cancelled by DELETE /jobs/{id}",
+                       ex=self.settings.result_ttl_s)
         if status in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED):
             job.cancel()
             self.redis.hincrby(OUTCOMES_KEY, "cancelled", 1)

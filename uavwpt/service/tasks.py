@@ -114,6 +114,8 @@ def on_failure(job, connection, exc_type=None, exc_value=None, tb=None, *args, *
     reason = ("the worker running it stopped sending heartbeats (killed or lost)" if lost
               else f"{getattr(exc_type, '__name__', 'error')}: {exc_value}")
     job.meta.setdefault("failures", []).append(reason)
+    if not lost:  # a plan that failed fails again: retries are for lost workers only
+        job.retries_left = 0
     will_retry = bool(job.retries_left and job.retries_left > 0)
     job.meta["reason"] = reason
     job.meta["retrying"] = will_retry

@@ -1,0 +1,39 @@
+"""Locust users for `uavwpt bench load`: each asks a fast K=100 plan (500 IoTDs, a 1 s
+limit) again and again. A 429 must carry Retry-After (then counted as shed, not failed);
+anything else but 200 is a failure. Run by the bench, not by hand:
+`locust -f uavwpt/bench/locustfile.py --headless ...`."""
+
+from __future__ import annotations
+
+import json
+import os
+
+from locust import HttpUser, constant, events, task
+
+BODY = json.loads(os.environ["UAVWPT_LOAD_BODY"]) if "UAVWPT_LOAD_BODY" in os.environ else {}
+SHED = {"count": 0, "without_retry_after": 0, "admitted_ms": []}
+
+
+class Planner(HttpUser):
+    wait_time = constant(0.1)
+
+    @task
+    def plan(self) -> None:
+        with self.client.post("/v1/plan", json=BODY, catch_response=True,
+                              name="POST /v1/plan") as r:
+            if r.status_code == 200:
+                SHED["admitted_ms"].append(r.request_meta["response_time"])
+                r.success()
+            elif r.status_code == 429:
+                SHED["count"] += 1
+                if not r.headers.get("Retry-After"):
+                    SHED["without_retry_after"] += 1
+                r.success()  # shed, as designed: not a failure
+            else:
+                r.failure(f"HTTP {r.status_code}")
+
+
+@events.quitting.add_listener
+def _report(environment, **kwargs) -> None:
+    with open(os.environ.get("UAVWPT_LOAD_SHED", "/dev/null"), "w") as f:
+        json.dump(SHED, f)
