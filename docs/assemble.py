@@ -11,6 +11,7 @@ SECTIONS = [
     ("Fast mode, the SLM (`uavwpt bench slm`)", "bench-slm.md"),
     ("Quality mode, the agents (`uavwpt bench agentic`)", "bench-agentic.md"),
     ("The service under load (`uavwpt bench service`)", "bench-service.md"),
+    ("Overload and hostile requests (`uavwpt bench load`, locust)", "bench-load.md"),
 ]
 
 parts = ["# Benchmarks", "",

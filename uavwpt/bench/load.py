@@ -75,6 +75,7 @@ def run_locust(url: str, body: dict, users: int, duration_s: int) -> dict:
             "failures": int(row["Failure Count"]), "failure_kinds": failures,
             "admitted": len(shed.get("admitted_ms", [])),
             "admitted_p99_ms": _p99(shed.get("admitted_ms", [])),
+            "admitted_server_p99_ms": _p99(shed.get("admitted_server_ms", [])),
             "shed": shed.get("count", 0), "shed_without_retry_after":
             shed.get("without_retry_after", 0), "p50_ms": float(row["50%"]),
             "p99_ms": float(row["99%"]), "max_ms": float(row["Max Response Time"]),
@@ -144,21 +145,25 @@ def main(args: argparse.Namespace) -> int:
              f"{args.time_limit:g} --threads {args.threads}` (locust headless on loopback; "
              "client and API share the machine).", "",
              f"Fast K=100 plans from 500 IoTDs, limit {args.time_limit:g} s, {args.threads} "
-             "planning threads, the default waiting room (UAVWPT_FAST_QUEUE=8). Shed = 429 "
+             "planning threads, the default waiting room (UAVWPT_FAST_QUEUE=1). Shed = 429 "
              "`overloaded` with Retry-After. Targets: no 5xx, every answer within 10 s, the "
              f"admitted p99 within 2x the limit ({2 * limit_ms:.0f} ms), /healthz within 1 s.",
              "",
-             "| clients | requests | failures (5xx, other) | planned (200) | admitted p99 ms | "
-             "shed (429) | 429 without Retry-After | req/s | p50 ms (all) | max ms (all) | "
-             "/healthz worst s |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| clients | requests | failures (5xx, other) | planned (200) | admitted p99 ms "
+             "(client) | admitted p99 ms (server) | shed (429) | 429 without Retry-After | "
+             "req/s | p50 ms (all) | max ms (all) | /healthz worst s |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['users']} | {r['requests']} | {r['failures']} | {r['admitted']} | "
-                     f"{r['admitted_p99_ms']:.0f} | {r['shed']} | "
+                     f"{r['admitted_p99_ms']:.0f} | {r['admitted_server_p99_ms']:.0f} | "
+                     f"{r['shed']} | "
                      f"{r['shed_without_retry_after']} | {r['rps']:.1f} | {r['p50_ms']:.0f} | "
                      f"{r['max_ms']:.0f} | {r['healthz_worst_s']:.3f} |")
-    lines += ["", "Each client asks again 0.1 s after an answer, so most requests find the "
-              "planning threads and the waiting room full and are shed at once.", "",
+    lines += ["", "Each client asks again 0.1 s after a plan, and after Retry-After (2 s) when "
+              "shed. Requests the fast path cannot take are refused from their raw bytes, "
+              "before any parsing. Client = locust's measure (its own process shares the 2 "
+              "cores with the planners); server = the app's Server-Timing (arrival to answer, "
+              "the wait for a thread included).", "",
               "The API's memory (RSS) around requests that used to grow it:", "",
               "| request | status | code | seconds | RSS before MB | RSS after MB |",
               "|---|---|---|---|---|---|"]

@@ -1,6 +1,7 @@
 """Locust users for `uavwpt bench load`: each asks a fast K=100 plan (500 IoTDs, a 1 s
-limit) again and again. A 429 must carry Retry-After (then counted as shed, not failed);
-anything else but 200 is a failure. Run by the bench, not by hand:
+limit) again and again, 0.1 s after each answer, or after Retry-After when shed, as a
+client should. A 429 must carry Retry-After (then counted as shed, not failed); anything
+else but 200 is a failure. Run by the bench, not by hand:
 `locust -f uavwpt/bench/locustfile.py --headless ...`."""
 
 from __future__ import annotations
@@ -8,10 +9,11 @@ from __future__ import annotations
 import json
 import os
 
+import gevent
 from locust import HttpUser, constant, events, task
 
 BODY = json.loads(os.environ["UAVWPT_LOAD_BODY"]) if "UAVWPT_LOAD_BODY" in os.environ else {}
-SHED = {"count": 0, "without_retry_after": 0, "admitted_ms": []}
+SHED = {"count": 0, "without_retry_after": 0, "admitted_ms": [], "admitted_server_ms": []}
 
 
 class Planner(HttpUser):
@@ -23,12 +25,17 @@ class Planner(HttpUser):
                               name="POST /v1/plan") as r:
             if r.status_code == 200:
                 SHED["admitted_ms"].append(r.request_meta["response_time"])
+                timing = r.headers.get("Server-Timing", "")  # app;dur=<ms>
+                if "dur=" in timing:
+                    SHED["admitted_server_ms"].append(float(timing.split("dur=")[1]))
                 r.success()
             elif r.status_code == 429:
                 SHED["count"] += 1
-                if not r.headers.get("Retry-After"):
+                wait = r.headers.get("Retry-After")
+                if not wait:
                     SHED["without_retry_after"] += 1
                 r.success()  # shed, as designed: not a failure
+                gevent.sleep(float(wait or 1))
             else:
                 r.failure(f"HTTP {r.status_code}")
 

@@ -9,9 +9,13 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-from collections.abc import AsyncIterator
+import re
+from collections.abc import AsyncIterator, Callable
 
 from fastapi import Request
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from .errors import problem
 
 
 class Overloaded(Exception):
@@ -29,23 +33,73 @@ class FastAdmission:
         self.waiting = 0
         self.poll_s = poll_s
 
+    def full(self) -> bool:
+        """Every thread busy and the waiting room full: a fast plan now would be shed."""
+        return self.slots.locked() and self.waiting >= self.queue
+
     @contextlib.asynccontextmanager
     async def slot(self, request: Request) -> AsyncIterator[None]:
         """Hold a planning thread for the block; Overloaded or ClientGone instead."""
-        if self.slots.locked() and self.waiting >= self.queue:
+        if self.full():
             raise Overloaded(f"{self.waiting} fast plans already wait for a planning thread")
         self.waiting += 1
+        acquire = asyncio.ensure_future(self.slots.acquire())  # keeps its place in line
         try:
-            while True:
-                try:
-                    await asyncio.wait_for(self.slots.acquire(), self.poll_s)
-                    break
-                except TimeoutError:
-                    if await request.is_disconnected():
-                        raise ClientGone from None
+            while not acquire.done():
+                await asyncio.wait({acquire}, timeout=self.poll_s)
+                if not acquire.done() and await request.is_disconnected():
+                    acquire.cancel()
+                    with contextlib.suppress(asyncio.CancelledError):
+                        await acquire
+                    if not acquire.cancelled():  # it got the slot as we cancelled
+                        self.slots.release()
+                    raise ClientGone
         finally:
             self.waiting -= 1
         try:
             yield
         finally:
             self.slots.release()
+
+
+QUALITY = re.compile(rb'"mode"\s*:\s*"quality"')
+PLAN_PATHS = ("/v1/plan", "/plan")
+
+
+class ShedEarly:
+    """While fast mode is full, a POST /plan not marked `"mode": "quality"` is answered 429
+    from its raw bytes, before any JSON parsing or validation: under overload the refusals
+    must cost next to nothing, or they starve the plans being made (measured: parsing
+    170 refused 500-IoTD bodies a second took the planners' CPU on 2 cores). Quality
+    requests go through (their queue has its own bound)."""
+
+    def __init__(self, app: ASGIApp, admission_of: Callable[[], FastAdmission | None],
+                 retry_after_s: int) -> None:
+        self.app, self.admission_of, self.retry_after_s = app, admission_of, retry_after_s
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        admission = self.admission_of()
+        if (scope["type"] != "http" or scope["method"] != "POST"
+                or scope["path"] not in PLAN_PATHS or admission is None
+                or not admission.full()):
+            return await self.app(scope, receive, send)
+        chunks, more = [], True
+        while more:
+            message = await receive()
+            if message["type"] != "http.request":
+                return
+            chunks.append(message.get("body", b""))
+            more = message.get("more_body", False)
+        body = b"".join(chunks)
+        if not QUALITY.search(body):
+            response = problem(429, "overloaded", "Too busy to plan now",
+                               f"{admission.waiting} fast plans already wait for a planning "
+                               "thread", headers={"Retry-After": str(self.retry_after_s)})
+            return await response(scope, receive, send)
+
+        async def replay() -> Message:
+            nonlocal body
+            out, body = body, b""
+            return {"type": "http.request", "body": out, "more_body": False}
+
+        await self.app(scope, replay, send)

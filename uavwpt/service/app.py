@@ -16,7 +16,7 @@ from fastapi.routing import APIRoute
 from .. import __version__
 from ..registry import RegistryError, load_registry, load_runtime
 from ..solvers.routing.warmup import warm_up
-from .admission import FastAdmission
+from .admission import FastAdmission, ShedEarly
 from .auth import load_keys
 from .errors import install_handlers, problem
 from .jobs import JobBackend
@@ -83,7 +83,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.keys = load_keys(settings)
     app.state.limiter = make_limiter(settings)
     # outermost first: the request's context (id, metrics, a 500 for any escaped error),
-    # then the body limit
+    # the body limit, then shedding fast plans before their bodies are parsed
+    app.add_middleware(ShedEarly, admission_of=lambda: getattr(app.state, "admission", None),
+                       retry_after_s=settings.retry_after_s)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes,
                        drain_bytes=max(64 * 2**20, 8 * settings.max_body_bytes))
     app.add_middleware(RequestContext,

@@ -29,8 +29,9 @@ class Settings(BaseSettings):
                                  "beyond: 429")
     max_queued_jobs_per_key: int = Field(100, ge=1, description="queued or running quality "
                                          "jobs of one API key at most; beyond: 429")
-    fast_queue: int = Field(8, ge=0, description="fast plans waiting for a planning thread "
-                            "at most; beyond: 429")
+    fast_queue: int = Field(1, ge=0, description="fast plans waiting for a planning thread "
+                            "at most; beyond: 429 (an admitted plan waits at most about one "
+                            "plan's time, and its deadline counts from its arrival)")
     max_work: int = Field(5_000_000, ge=1, description="IoTDs x hover points of one request "
                           "at most (the clustering's size); beyond: 422")
     queue_name: str = "uavwpt"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import time
 from typing import Annotated
 
 from fastapi import APIRouter, Body, Header, Request, Response
@@ -67,10 +68,12 @@ async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_
     choice = choose_mode(req, fast_limit_s(req, settings))
     if choice.mode == "fast":
         check_fast_budget(req, settings)
+        arrived = time.perf_counter()
         try:
             async with request.app.state.admission.slot(request):
                 plan = await asyncio.get_running_loop().run_in_executor(
-                    planner.executor, plan_fast, req, choice, settings, planner)
+                    planner.executor, plan_fast, req, choice, settings, planner,
+                    time.perf_counter() - arrived)
         except Overloaded as exc:
             return problem(429, "overloaded", "Too busy to plan now", str(exc),
                            headers={"Retry-After": str(settings.retry_after_s)})
