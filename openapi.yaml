@@ -311,19 +311,19 @@ paths:
                 $ref: '#/components/schemas/JobAccepted'
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '413':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Request Entity Too Large
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
@@ -334,13 +334,13 @@ paths:
               schema:
                 type: integer
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Too Many Requests
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -398,19 +398,19 @@ paths:
                 $ref: '#/components/schemas/JobList'
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -447,25 +447,25 @@ paths:
                 type: integer
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '404':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -494,31 +494,31 @@ paths:
                 $ref: '#/components/schemas/JobView'
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '404':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
         '409':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Conflict
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -540,13 +540,13 @@ paths:
         '401':
           description: Unauthorized
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '503':
           description: Service Unavailable
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
       security:
@@ -858,19 +858,19 @@ paths:
                 $ref: '#/components/schemas/JobAccepted'
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '413':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Request Entity Too Large
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
@@ -881,13 +881,13 @@ paths:
               schema:
                 type: integer
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Too Many Requests
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -946,19 +946,19 @@ paths:
                 $ref: '#/components/schemas/JobList'
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -996,25 +996,25 @@ paths:
                 type: integer
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '404':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -1044,31 +1044,31 @@ paths:
                 $ref: '#/components/schemas/JobView'
         '401':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unauthorized
         '404':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Not Found
         '409':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Conflict
         '422':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Unprocessable Entity
         '503':
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
@@ -1090,13 +1090,13 @@ paths:
         '401':
           description: Unauthorized
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
         '503':
           description: Service Unavailable
           content:
-            application/json:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
       deprecated: true
@@ -1390,8 +1390,8 @@ components:
         count:
           anyOf:
           - type: integer
-            maximum: 100000.0
-            minimum: 1.0
+            ge: 1
+            le: 100000
           - type: 'null'
           title: Count
         points:
@@ -1634,8 +1634,8 @@ components:
         max_uavs:
           anyOf:
           - type: integer
-            maximum: 10000.0
-            minimum: 1.0
+            ge: 1
+            le: 10000
           - type: 'null'
           title: Max Uavs
         mode:
@@ -1870,6 +1870,8 @@ components:
           - overloaded
           - queue_unavailable
           - registry_unavailable
+          - not_found
+          - method_not_allowed
           - internal_error
           title: Code
         detail:

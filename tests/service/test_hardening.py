@@ -257,3 +257,28 @@ def test_the_in_process_watchdog_stops_a_job_past_its_limit(tmp_path):
             assert time.monotonic() < deadline
             time.sleep(0.2)
         assert httpx.get(f"{url}/v1/jobs/{job}").json()["status"] == "succeeded"
+
+
+def test_one_idempotency_key_is_one_job_across_two_api_processes(tmp_path):
+    queue = f"test-{uuid.uuid4().hex[:8]}"
+    settings = {"redis_url": REDIS_URL, "queue_name": queue}
+    key = uuid.uuid4().hex
+    body = layout(mode="quality", time_limit_s=0.3)
+    with api(tmp_path, **settings) as one, api(tmp_path, **settings) as two:
+        answers: list[httpx.Response] = []
+        barrier = threading.Barrier(8)
+
+        def ask(url):
+            barrier.wait()
+            answers.append(httpx.post(f"{url}/v1/plan", json=body, timeout=30,
+                                      headers={"Idempotency-Key": key}))
+
+        threads = [threading.Thread(target=ask, args=(u,)) for u in [one, two] * 4]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+    assert [r.status_code for r in answers] == [202] * 8
+    assert len({r.json()["job_id"] for r in answers}) == 1
+    indexed = redis.Redis.from_url(REDIS_URL).zcard(f"uavwpt:jobs:{queue}")
+    assert indexed == 1  # one job enqueued, not one per process

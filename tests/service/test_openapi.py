@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
+from schemathesis.specs.openapi.checks import positive_data_acceptance
 from servers import api
 
 from uavwpt.service.openapi import openapi_yaml
@@ -19,10 +20,15 @@ def test_openapi_yaml_is_in_sync():
     assert SPEC.read_text() == openapi_yaml(), "run: uavwpt openapi -o openapi.yaml"
 
 
+FUZZ_KEY = "fuzz-key-0123456789"
+AUTH = {"Authorization": f"Bearer {FUZZ_KEY}"}
+
+
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
     with api(tmp_path_factory.mktemp("fuzz"), max_iotds="60", fast_max_time_s="0.1",
-             quality_time_limit_s="0.2", max_job_time_s="0.5") as url:
+             quality_time_limit_s="0.2", max_job_time_s="0.5",
+             api_keys=f"fuzz={FUZZ_KEY}") as url:
         yield url
 
 
@@ -30,10 +36,14 @@ def server(tmp_path_factory):
 @settings(max_examples=80, deadline=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
                                  HealthCheck.function_scoped_fixture])
-def test_no_server_errors(case, server):
-    response = case.call(base_url=server, timeout=60)
-    assert response.status_code < 500 or response.status_code == 503, (
-        f"{case.method} {case.path} -> {response.status_code}: {response.text[:500]}")
+def test_every_schemathesis_check_passes(case, server):
+    """All of schemathesis's checks: no server error, status codes, content types and
+    bodies as the spec says, authentication enforced, schema-violating input refused, and
+    so on. One is left out: that schema-valid input is accepted, since some 422s are rules
+    JSON Schema cannot state (more hover points than IoTDs, a callback without a secret,
+    the work limit)."""
+    case.call_and_validate(base_url=server, timeout=60, headers=AUTH,
+                           excluded_checks=[positive_data_acceptance])
 
 
 def test_the_example_plan_is_what_the_service_gives_for_the_example_request():
@@ -63,17 +73,18 @@ def test_the_spec_names_every_error_code_and_reason_code():
 
 def test_stateful_links_from_a_job_to_its_status_and_cancel(server):
     """Schemathesis's stateful phase: POST /v1/plan's 202 links to GET and DELETE
-    /v1/jobs/{job_id}; no sequence of calls gets a server error."""
+    /v1/jobs/{job_id}; every sequence of calls passes all checks."""
     base = schema.as_state_machine()
     assert any("getJob" in name for name in dir(base))  # the link is in the spec
 
     class Workflow(base):
         def get_call_kwargs(self, case):
-            return {"base_url": server, "timeout": 60}
+            return {"base_url": server, "timeout": 60, "headers": AUTH}
 
-        def validate_response(self, response, case, **kwargs):
-            assert response.status_code < 500 or response.status_code == 503, (
-                f"{case.method} {case.path} -> {response.status_code}: {response.text[:300]}")
+        def validate_response(self, response, case, additional_checks=None, **kwargs):
+            case.validate_response(response, additional_checks=additional_checks,
+                                   excluded_checks=[positive_data_acceptance],
+                                   transport_kwargs=kwargs or None, recorder=self.recorder)
 
     Workflow.run(settings=settings(max_examples=15, stateful_step_count=5, deadline=None,
                                    suppress_health_check=list(HealthCheck)))

@@ -10,7 +10,8 @@ from collections.abc import AsyncIterator
 from concurrent.futures import ThreadPoolExecutor
 from typing import Any
 
-from fastapi import FastAPI, Request, Response
+from fastapi import Depends, FastAPI, Request, Response
+from fastapi.openapi.utils import get_openapi
 from fastapi.routing import APIRoute
 
 from .. import __version__
@@ -18,7 +19,8 @@ from ..registry import RegistryError, load_registry, load_runtime
 from ..solvers.routing.warmup import warm_up
 from .admission import FastAdmission, ShedEarly
 from .auth import load_keys
-from .errors import install_handlers, problem
+from .deps import reject_unknown_query
+from .errors import PROBLEM, install_handlers, problem
 from .jobs import JobBackend
 from .metrics import Metrics
 from .middleware import BodyLimit, BodyTooLarge, RequestContext
@@ -97,14 +99,34 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                        headers={"Connection": "close"})
 
     install_handlers(app, settings.retry_after_s)
+    app.openapi = lambda: problem_content_types(app)  # type: ignore[method-assign]
     versioned = (plan.router, jobs.router, ops.models_router)
+    strict = [Depends(reject_unknown_query)]
     for routes in versioned:
-        app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id)
+        app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,
+                           dependencies=strict)
     for routes in versioned:  # the unversioned paths of before /v1, for now
-        app.include_router(routes, deprecated=True,
+        app.include_router(routes, deprecated=True, dependencies=strict,
                            generate_unique_id_function=lambda r: operation_id(r) + "Legacy")
     app.include_router(ops.router, generate_unique_id_function=operation_id)
     return app
+
+
+def problem_content_types(app: FastAPI) -> dict[str, Any]:
+    """The OpenAPI document, with every error response as application/problem+json (what
+    the handlers send), built once."""
+    if app.openapi_schema is None:
+        schema = get_openapi(title=app.title, version=app.version,
+                             description=app.description, routes=app.routes)
+        for path in schema["paths"].values():
+            for op in path.values():
+                for status, response in op.get("responses", {}).items():
+                    content = response.get("content", {})
+                    if status[0] in "45" and "application/json" in content and \
+                            "Problem" in str(content["application/json"]):
+                        content[PROBLEM] = content.pop("application/json")
+        app.openapi_schema = schema
+    return app.openapi_schema
 
 
 OPERATION_IDS = {"post_plan": "createPlan", "list_jobs": "listJobs", "get_job": "getJob",

@@ -62,3 +62,25 @@ CallerDep = Annotated[str, Depends(get_caller)]
 JobsDep = Annotated[JobBackend, Depends(get_jobs)]
 MetricsDep = Annotated[Metrics, Depends(get_metrics)]
 PlannerDep = Annotated[Planner, Depends(get_planner)]
+
+
+def _query_names(dependant: Any) -> set[str]:
+    names = {p.alias for p in dependant.query_params}
+    for sub in dependant.dependencies:
+        names |= _query_names(sub)
+    return names
+
+
+async def reject_unknown_query(request: Request) -> None:
+    """A query parameter the route does not take is a 422 (a typo such as `?staus=` must
+    not pass as no filter at all)."""
+    from ..solvers.layout import InvalidLayout
+
+    route = request.scope.get("route")
+    if route is None or not hasattr(route, "dependant"):
+        return
+    known = _query_names(route.dependant)
+    unknown = sorted(set(request.query_params) - known)
+    if unknown:
+        raise InvalidLayout.one(f"query.{unknown[0]}", "unknown query parameter; this path "
+                                f"takes {', '.join(sorted(known)) or 'none'}")

@@ -8,7 +8,10 @@ from typing import Any, Literal, get_args
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
+from fastapi.routing import APIRoute
 from pydantic import BaseModel
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.routing import Match
 
 from ..solvers.layout import InvalidLayout
 from .auth import Unauthorized
@@ -21,7 +24,8 @@ log = logging.getLogger("uavwpt.service")
 ErrorCode = Literal["invalid_layout", "too_many_iotds", "too_much_work", "body_too_large",
                     "unauthorized", "job_not_found", "job_finished", "idempotency_conflict",
                     "invalid_cursor", "callback_not_allowed", "rate_limited", "overloaded",
-                    "queue_unavailable", "registry_unavailable", "internal_error"]
+                    "queue_unavailable", "registry_unavailable", "not_found",
+                    "method_not_allowed", "internal_error"]
 ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
     "invalid_layout": (422, "a field is missing, out of range or inconsistent (`errors` "
                             "names each)"),
@@ -46,6 +50,8 @@ ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
     "queue_unavailable": (503, "the job queue (Redis) cannot be reached; retry after "
                                "Retry-After"),
     "registry_unavailable": (503, "GET /v1/models: the model registry did not load"),
+    "not_found": (404, "no such path"),
+    "method_not_allowed": (405, "a path without this method (`Allow` lists the ones it has)"),
     "internal_error": (500, "a bug: logged on the server with the request"),
 }
 assert set(ERRORS) == set(get_args(ErrorCode))
@@ -88,6 +94,25 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
     async def on_invalid(request: Request, exc: InvalidLayout) -> JSONResponse:
         return problem(422, exc.code, "The layout is not valid", str(exc),
                        [e.model_dump() for e in exc.errors])
+
+    @app.exception_handler(StarletteHTTPException)
+    async def on_http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
+        if exc.status_code == 405:  # Allow: every method of the path, not one route's
+            allowed = sorted({m for r in app.routes if isinstance(r, APIRoute)
+                              and r.matches(request.scope)[0] != Match.NONE
+                              for m in r.methods})
+            return problem(405, "method_not_allowed", "Method not allowed",
+                           f"{request.method} is not one of {', '.join(allowed)}",
+                           headers={"Allow": ", ".join(allowed)})
+        if exc.status_code == 404:
+            return problem(404, "not_found", "Not found", f"no path {request.url.path}")
+        if exc.status_code == 413:
+            return problem(413, "body_too_large", "Request body too large", str(exc.detail))
+        if exc.status_code == 400:  # FastAPI's answer to a body that is not JSON
+            return problem(422, "invalid_layout", "The layout is not valid",
+                           f"the body is not valid JSON: {exc.detail}")
+        return problem(exc.status_code, "internal_error", "Request not handled",
+                       str(exc.detail))
 
     @app.exception_handler(Unauthorized)
     async def on_unauthorized(request: Request, exc: Unauthorized) -> JSONResponse:

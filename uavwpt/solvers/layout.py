@@ -4,26 +4,41 @@ from __future__ import annotations
 
 import json
 from collections import Counter
+from datetime import datetime
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import (
     AwareDatetime,
     BaseModel,
+    BeforeValidator,
     ConfigDict,
     Field,
     ValidationError,
+    field_validator,
     model_validator,
 )
 
 from .params import ChannelParams, Params, UavParams
 
+
+def _integral(value: Any) -> Any:
+    """JSON Schema's integer: 3 and 3.0 (not 3.5, "3" or true)."""
+    if isinstance(value, float) and value.is_integer():
+        return int(value)
+    return value
+
+
+# strict: true, "3" or 3.5 is an error, not an integer
+Integer = Annotated[int, BeforeValidator(_integral), Field(strict=True)]
 Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
 Method = Literal["heuristic", "nn2opt", "slm", "agentic"]
 Mode = Literal["fast", "quality", "auto"]
 COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite
-Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False)]
+# strict: a number must be a JSON number ("12.5" or true is an error, not a coordinate)
+Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False,
+                                strict=True)]
 
 
 class FieldError(BaseModel):
@@ -56,9 +71,9 @@ class Iotd(BaseModel):
     id: Id
     x: Finite
     y: Finite
-    data_mb: float = Field(ge=1e-6, le=1e6, allow_inf_nan=False,
+    data_mb: float = Field(ge=1e-6, le=1e6, allow_inf_nan=False, strict=True,
                            description="at least one byte")
-    priority: int = Field(0, ge=-1_000_000, le=1_000_000, strict=True,
+    priority: Integer = Field(0, ge=-1_000_000, le=1_000_000,
                           description="higher first: when the UAVs cannot carry everything, "
                                       "the lowest-priority IoTDs are left out first")
 
@@ -75,7 +90,7 @@ class HoverPointSpec(BaseModel):
     """Either a count K for LS-FCM, or explicit points (clustering is skipped)."""
 
     model_config = ConfigDict(extra="forbid")
-    count: int | None = Field(None, ge=1, le=100_000)
+    count: Integer | None = Field(None, ge=1, le=100_000)
     points: list[ExplicitHoverPoint] | None = Field(None, min_length=1)
 
     @model_validator(mode="after")
@@ -94,13 +109,13 @@ class LayoutRequest(BaseModel):
     hover_points: HoverPointSpec | None = None
     uav: UavParams = UavParams()
     channel: ChannelParams = ChannelParams()
-    max_uavs: int | None = Field(None, ge=1, le=10_000)
+    max_uavs: Integer | None = Field(None, ge=1, le=10_000)
     mode: Mode = "auto"
     method: Method | None = None
-    time_limit_s: float | None = Field(None, ge=0.01, le=3600, allow_inf_nan=False,
+    time_limit_s: float | None = Field(None, ge=0.01, le=3600, allow_inf_nan=False, strict=True,
                                        description="the whole plan's deadline, s: choosing "
                                                    "hover points, P1 and routing together")
-    seed: int = Field(0, ge=0, le=2**32 - 1, strict=True)
+    seed: Integer = Field(0, ge=0, le=2**32 - 1)
     callback_url: Annotated[str, Field(max_length=2000, pattern=r"^https?://")] | None = Field(
         None, description="quality jobs: POST the job view here when it ends (signed; see "
                           "the README's callbacks section); a fast answer has none")
@@ -109,6 +124,13 @@ class LayoutRequest(BaseModel):
                           "plan then carries arrival_time and departure_time")
     agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
         "A6", description="quality mode's agent configuration (the paper's A1..A6)")
+
+    @field_validator("start_time", mode="before")
+    @classmethod
+    def _rfc3339_text(cls, value: Any) -> Any:
+        if value is not None and not isinstance(value, str | datetime):
+            raise ValueError("give an RFC 3339 date-time string, e.g. 2026-12-14T08:00:00Z")
+        return value
 
     @model_validator(mode="after")
     def _consistent(self) -> LayoutRequest:

@@ -16,15 +16,18 @@ class UavParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    battery_wh: float = Field(2.550 * 11.1, gt=0, le=1e6, allow_inf_nan=False,
+    battery_wh: float = Field(2.550 * 11.1, strict=True, gt=0, le=1e6, allow_inf_nan=False,
                               description="E_max: 2550 mAh at 11.1 V (3S LiPo nominal)")
-    storage_mb: float = Field(50.0, gt=0, le=1e9, allow_inf_nan=False, description="C_max")
-    speed_mps: float = Field(10.0, ge=0.1, le=500, allow_inf_nan=False)
-    altitude_m: float = Field(20.0, ge=1, le=10_000, allow_inf_nan=False, description="H")
-    flight_power_w: float = Field(75.0, ge=1e-3, le=1e6, allow_inf_nan=False,
+    storage_mb: float = Field(50.0, strict=True, gt=0, le=1e9, allow_inf_nan=False,
+                              description="C_max")
+    speed_mps: float = Field(10.0, strict=True, ge=0.1, le=500, allow_inf_nan=False)
+    altitude_m: float = Field(20.0, strict=True, ge=1, le=10_000, allow_inf_nan=False,
+                              description="H")
+    flight_power_w: float = Field(75.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False,
                                   description="P^F")
-    hover_power_w: float = Field(50.0, ge=0, le=1e6, allow_inf_nan=False, description="P^H")
-    transmit_power_w: float = Field(10.0, ge=1e-3, le=1e6, allow_inf_nan=False,
+    hover_power_w: float = Field(50.0, strict=True, ge=0, le=1e6, allow_inf_nan=False,
+                                 description="P^H")
+    transmit_power_w: float = Field(10.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False,
                                     description="P^T")
 
     @property
@@ -45,17 +48,18 @@ class ChannelParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    bandwidth_hz: float = Field(2e6, ge=1e3, le=1e10, allow_inf_nan=False, description="B")
-    beta0_db: float = Field(-30.0, ge=-100, le=0, description="gain at 1 m, LoS")
-    noise_dbw: float = Field(-110.0, ge=-200, le=0, description="sigma^2")
-    nlos_attenuation: float = Field(0.8, gt=0, le=1, description="mu")
-    harvest_efficiency: float = Field(0.9, gt=0, le=1, description="eta")
-    alpha_los: float = Field(2.5, ge=1, le=6)
-    alpha_nlos: float = Field(3.5, ge=1, le=6)
-    b1: float = Field(-0.45, ge=-100, le=100)
-    b2: float = Field(0.04, ge=-10, le=10)
-    b3: float = Field(-0.63, ge=-10, le=10)
-    b4: float = Field(1.63, ge=-10, le=10)
+    bandwidth_hz: float = Field(2e6, strict=True, ge=1e3, le=1e10, allow_inf_nan=False,
+                                description="B")
+    beta0_db: float = Field(-30.0, strict=True, ge=-100, le=0, description="gain at 1 m, LoS")
+    noise_dbw: float = Field(-110.0, strict=True, ge=-200, le=0, description="sigma^2")
+    nlos_attenuation: float = Field(0.8, strict=True, gt=0, le=1, description="mu")
+    harvest_efficiency: float = Field(0.9, strict=True, gt=0, le=1, description="eta")
+    alpha_los: float = Field(2.5, strict=True, ge=1, le=6)
+    alpha_nlos: float = Field(3.5, strict=True, ge=1, le=6)
+    b1: float = Field(-0.45, strict=True, ge=-100, le=100)
+    b2: float = Field(0.04, strict=True, ge=-10, le=10)
+    b3: float = Field(-0.63, strict=True, ge=-10, le=10)
+    b4: float = Field(1.63, strict=True, ge=-10, le=10)
 
     @property
     def beta0(self) -> float:
