@@ -12,6 +12,7 @@ SECTIONS = [
     ("Quality mode, the agents (`uavwpt bench agentic`)", "bench-agentic.md"),
     ("The service under load (`uavwpt bench service`)", "bench-service.md"),
     ("Overload and hostile requests (`uavwpt bench load`, locust)", "bench-load.md"),
+    ("Killed workers and a killed API (`uavwpt bench chaos`)", "bench-chaos.md"),
 ]
 
 parts = ["# Benchmarks", "",

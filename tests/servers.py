@@ -9,6 +9,7 @@ import socket
 import subprocess
 import sys
 import time
+import uuid
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -127,8 +128,25 @@ def wait_job(url: str, job_id: str, until: set[str], timeout: float = 120.0) -> 
     deadline = time.monotonic() + timeout
     view: dict = {}
     while time.monotonic() < deadline:
-        view = httpx.get(f"{url}/jobs/{job_id}", timeout=10).json()
+        view = httpx.get(f"{url}/v1/jobs/{job_id}", timeout=10).json()
         if view["status"] in until:
             return view
         time.sleep(0.2)
     raise AssertionError(f"job {job_id} still {view.get('status')} after {timeout} s: {view}")
+
+
+@contextlib.contextmanager
+def service_of(backend: str, tmp: Path, **settings: str) -> Iterator[Url]:
+    """An API with in-process jobs (`local`) or on Redis with one RQ worker (`redis`)."""
+    if backend == "local":
+        with api(tmp, **settings) as url:
+            yield url
+        return
+    queue = f"test-{uuid.uuid4().hex[:8]}"
+    settings = settings | {"redis_url": REDIS_URL, "queue_name": queue}
+    w = worker(tmp, f"w-{queue}", **settings)
+    try:
+        with api(tmp, **settings) as url:
+            yield url
+    finally:
+        w.stop()

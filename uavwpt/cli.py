@@ -271,7 +271,12 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=cmd_mcp)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
-    b.add_argument("suite", choices=["routing", "core", "service", "load", "slm", "agentic"])
+    b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
+                                     "agentic"])
+    b.add_argument("--jobs", type=int, default=16, help="chaos: quality jobs")
+    b.add_argument("--kill-every", type=float, default=4.0,
+                   help="chaos: seconds between worker kills")
+    b.add_argument("--max-time", type=float, default=300.0, help="chaos: give up after, s")
     b.add_argument("--duration", type=int, default=60, help="load: seconds per client level")
     b.add_argument("--sizes", default="20,50,100,200")
     b.add_argument("--layouts", choices=["paper", "battery"], default="paper",

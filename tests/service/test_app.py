@@ -5,7 +5,7 @@ import uuid
 
 import httpx
 import pytest
-from servers import REDIS_URL, api, redis_available, wait_job, worker
+from servers import REDIS_URL, api, redis_available, service_of, wait_job
 
 from uavwpt.solvers.generate import generate_layout
 
@@ -20,20 +20,9 @@ def layout(n=100, k=20, seed=4, **extra) -> dict:
 
 @pytest.fixture(scope="module", params=["local", "redis"])
 def service(request, tmp_path_factory):
-    tmp = tmp_path_factory.mktemp(request.param)
-    settings = {"max_iotds": "400", "heartbeat_timeout_s": "5", "retry_after_s": "1"}
-    if request.param == "local":
-        with api(tmp, **settings) as url:
-            yield url, request.param
-        return
-    queue = f"test-{uuid.uuid4().hex[:8]}"
-    settings |= {"redis_url": REDIS_URL, "queue_name": queue}
-    w = worker(tmp, f"w-{queue}", **settings)
-    try:
-        with api(tmp, **settings) as url:
-            yield url, request.param
-    finally:
-        w.stop()
+    with service_of(request.param, tmp_path_factory.mktemp(request.param), max_iotds="400",
+                    heartbeat_timeout_s="5", retry_after_s="1") as url:
+        yield url, request.param
 
 
 def test_fast_plan_answers_with_the_plan(service):

@@ -10,7 +10,7 @@ from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 
 import httpx
 import pytest
-from servers import REDIS_URL, api, redis_available, worker
+from servers import REDIS_URL, api, redis_available, service_of, wait_job
 
 from uavwpt.service.callbacks import SIGNATURE_HEADER, verify
 from uavwpt.solvers.generate import generate_layout
@@ -54,33 +54,14 @@ def layout(seed: int = 4, **extra) -> dict:
 
 @pytest.fixture(scope="module", params=["local", "redis"])
 def service(request, tmp_path_factory):
-    tmp = tmp_path_factory.mktemp(request.param)
-    settings = {"retry_after_s": "1", "callback_secret": SECRET,
-                "callback_allowed_hosts": "127.0.0.1", "callback_backoff_s": "0.2"}
-    if request.param == "local":
-        with api(tmp, **settings) as url:
-            yield url
-        return
-    queue = f"test-{uuid.uuid4().hex[:8]}"
-    settings |= {"redis_url": REDIS_URL, "queue_name": queue}
-    w = worker(tmp, f"w-{queue}", **settings)
-    try:
-        with api(tmp, **settings) as url:
-            yield url
-    finally:
-        w.stop()
+    with service_of(request.param, tmp_path_factory.mktemp(request.param),
+                    retry_after_s="1", callback_secret=SECRET,
+                    callback_allowed_hosts="127.0.0.1", callback_backoff_s="0.2") as url:
+        yield url
 
 
-def wait(url: str, path: str, until: set[str], timeout: float = 60.0) -> dict:
-    import time
-
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        view = httpx.get(f"{url}{path}", timeout=10).json()
-        if view["status"] in until:
-            return view
-        time.sleep(0.2)
-    raise AssertionError(f"{path} not {until} after {timeout} s")
+def wait(url: str, path: str, until: set[str]) -> dict:
+    return wait_job(url, path.rsplit("/", 1)[1], until, timeout=60)
 
 
 def test_v1_fast_plan_and_the_deprecated_alias(service):

@@ -39,7 +39,7 @@ def test_non_finite_coordinates(value):
 def test_zero_or_negative_data(data):
     b = body()
     b["iotds"][0]["data_mb"] = data
-    assert "greater than 0" in errors_of(b)["iotds.0.data_mb"]
+    assert "greater than or equal to 0.000001" in errors_of(b)["iotds.0.data_mb"]  # 1 byte
 
 
 def test_duplicate_ids():

@@ -34,6 +34,10 @@ def run_bench(args: argparse.Namespace) -> int:
         from .slm import main
 
         return main(args)
+    if args.suite == "chaos":
+        from .chaos import main
+
+        return main(args)
     if args.suite == "load":
         from .load import main
 

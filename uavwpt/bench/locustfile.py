@@ -12,7 +12,9 @@ import os
 import gevent
 from locust import HttpUser, constant, events, task
 
-BODY = json.loads(os.environ["UAVWPT_LOAD_BODY"]) if "UAVWPT_LOAD_BODY" in os.environ else {}
+# the body encoded once: the load generator shares the cores with the service
+BODY = os.environ.get("UAVWPT_LOAD_BODY", "{}").encode()
+HEADERS = {"Content-Type": "application/json"}
 SHED = {"count": 0, "without_retry_after": 0, "admitted_ms": [], "admitted_server_ms": []}
 
 
@@ -21,7 +23,7 @@ class Planner(HttpUser):
 
     @task
     def plan(self) -> None:
-        with self.client.post("/v1/plan", json=BODY, catch_response=True,
+        with self.client.post("/v1/plan", data=BODY, headers=HEADERS, catch_response=True,
                               name="POST /v1/plan") as r:
             if r.status_code == 200:
                 SHED["admitted_ms"].append(r.request_meta["response_time"])
