@@ -29,8 +29,10 @@ class ClientGone(Exception):
 class FastAdmission:
     def __init__(self, threads: int, queue: int, poll_s: float = 0.1) -> None:
         self.slots = asyncio.Semaphore(threads)
+        self.capacity = threads + queue
         self.queue = queue
         self.waiting = 0
+        self.inside = 0  # fast-looking POST /plan requests between ShedEarly and the answer
         self.poll_s = poll_s
 
     def full(self) -> bool:
@@ -70,8 +72,10 @@ class ShedEarly:
     """While fast mode is full, a POST /plan not marked `"mode": "quality"` is answered 429
     from its raw bytes, before any JSON parsing or validation: under overload the refusals
     must cost next to nothing, or they starve the plans being made (measured: parsing
-    170 refused 500-IoTD bodies a second took the planners' CPU on 2 cores). Quality
-    requests go through (their queue has its own bound)."""
+    170 refused 500-IoTD bodies a second took the planners' CPU on 2 cores). "Full" counts
+    the requests already let in and still being parsed, so that a burst (96 clients at
+    once) is not parsed whole before the first of it reaches a thread. Quality requests go
+    through (their queue has its own bound)."""
 
     def __init__(self, app: ASGIApp, admission_of: Callable[[], FastAdmission | None],
                  retry_after_s: int) -> None:
@@ -80,8 +84,7 @@ class ShedEarly:
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         admission = self.admission_of()
         if (scope["type"] != "http" or scope["method"] != "POST"
-                or scope["path"] not in PLAN_PATHS or admission is None
-                or not admission.full()):
+                or scope["path"] not in PLAN_PATHS or admission is None):
             return await self.app(scope, receive, send)
         chunks, more = [], True
         while more:
@@ -91,10 +94,12 @@ class ShedEarly:
             chunks.append(message.get("body", b""))
             more = message.get("more_body", False)
         body = b"".join(chunks)
-        if not QUALITY.search(body):
+        fast = not QUALITY.search(body)
+        if fast and (admission.full() or admission.inside >= admission.capacity):
             response = problem(429, "overloaded", "Too busy to plan now",
-                               f"{admission.waiting} fast plans already wait for a planning "
-                               "thread", headers={"Retry-After": str(self.retry_after_s)})
+                               f"{admission.inside} fast plans are already being made or "
+                               "wait for a planning thread",
+                               headers={"Retry-After": str(self.retry_after_s)})
             return await response(scope, receive, send)
 
         async def replay() -> Message:
@@ -102,4 +107,8 @@ class ShedEarly:
             out, body = body, b""
             return {"type": "http.request", "body": out, "more_body": False}
 
-        await self.app(scope, replay, send)
+        admission.inside += fast
+        try:
+            await self.app(scope, replay, send)
+        finally:
+            admission.inside -= fast

@@ -55,7 +55,21 @@ class BodyLimit:
                     raise BodyTooLarge(self.max_bytes)
             return message
 
-        await self.app(scope, counted, send)
+        started = False
+
+        async def tracked(message: Message) -> None:
+            nonlocal started
+            started = started or message["type"] == "http.response.start"
+            await send(message)
+
+        try:
+            await self.app(scope, counted, tracked)
+        except BodyTooLarge as exc:  # read outside FastAPI (e.g. by ShedEarly): answer here
+            if started:
+                raise
+            response = problem(413, "body_too_large", "Request body too large", exc.detail,
+                               headers={"Connection": "close"})
+            await response(scope, receive, send)
         if state["over"]:
             await self._drain(receive, state)
 
