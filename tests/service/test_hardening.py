@@ -282,3 +282,26 @@ def test_one_idempotency_key_is_one_job_across_two_api_processes(tmp_path):
     assert len({r.json()["job_id"] for r in answers}) == 1
     indexed = redis.Redis.from_url(REDIS_URL).zcard(f"uavwpt:jobs:{queue}")
     assert indexed == 1  # one job enqueued, not one per process
+
+
+def test_a_plan_that_fails_is_not_retried_only_a_lost_worker_is(tmp_path):
+    """A job whose planning raises (here: the worker has no SLM model) fails at its first
+    attempt with the reason; retries are kept for workers that die."""
+    queue = f"test-{uuid.uuid4().hex[:8]}"
+    settings = {"redis_url": REDIS_URL, "queue_name": queue, "job_retries": "2"}
+    w = worker(tmp_path, f"w-{queue}", **settings, models_dir=str(tmp_path / "no-models"))
+    try:
+        with api(tmp_path, **settings) as url:
+            r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", method="slm",
+                                                         time_limit_s=0.5), timeout=30)
+            job = r.json()["job_id"]
+            deadline = time.monotonic() + 60
+            while time.monotonic() < deadline:
+                view = httpx.get(f"{url}/v1/jobs/{job}").json()
+                if view["status"] not in ("queued", "running"):
+                    break
+                time.sleep(0.2)
+            assert view["status"] == "failed" and view["attempt"] == 1, view
+            assert view["retried"] == [] and view["reason"]
+    finally:
+        w.stop()
