@@ -305,3 +305,36 @@ def test_a_plan_that_fails_is_not_retried_only_a_lost_worker_is(tmp_path):
             assert view["retried"] == [] and view["reason"]
     finally:
         w.stop()
+
+
+def test_an_attempt_superseded_by_a_later_one_stores_nothing(tmp_path):
+    """A worker judged lost that still finishes (a partition, not a kill) must not write
+    over the attempt that replaced it: here a later attempt is announced while it runs."""
+    from rq.job import Job
+
+    queue = f"test-{uuid.uuid4().hex[:8]}"
+    settings = {"redis_url": REDIS_URL, "queue_name": queue, "worker_heartbeat_s": "1"}
+    conn = redis.Redis.from_url(REDIS_URL)
+    w = worker(tmp_path, f"w-{queue}", **settings)
+    try:
+        with api(tmp_path, **settings) as url:
+            big = generate_layout(750, 150, seed=2).model_dump(mode="json",
+                                                               include={"depot", "iotds"})
+            r = httpx.post(f"{url}/v1/plan", json=big | {
+                "mode": "quality", "method": "heuristic", "hover_points": {"count": 150},
+                "time_limit_s": 3.0}, timeout=30)
+            job_id = r.json()["job_id"]
+            deadline = time.monotonic() + 60
+            while conn.get(f"uavwpt:attempt:{job_id}") is None:
+                assert time.monotonic() < deadline
+                time.sleep(0.05)
+            conn.incr(f"uavwpt:attempt:{job_id}")  # attempt 2 began elsewhere
+            while "superseded" not in w.output():
+                assert time.monotonic() < deadline, w.output()[-2000:]
+                time.sleep(0.2)
+            job = Job.fetch(job_id, connection=conn, serializer=JSONSerializer)
+            assert job.get_status(refresh=True) != "finished"
+            assert job.return_value() is None  # attempt 1's plan was not stored
+            assert httpx.get(f"{url}/v1/jobs/{job_id}").json()["attempt"] == 2
+    finally:
+        w.stop()

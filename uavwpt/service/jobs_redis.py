@@ -33,7 +33,7 @@ from .jobs import (
     read_cursor,
 )
 from .settings import Settings, redact_url
-from .tasks import OUTCOMES_KEY, on_failure, on_stopped, on_success, rq_plan_job
+from .tasks import ATTEMPT_PREFIX, OUTCOMES_KEY, on_failure, on_stopped, on_success, rq_plan_job
 
 IDEMPOTENCY_PREFIX = "uavwpt:idempotency:"
 CALLBACKS_PREFIX = "uavwpt:callbacks:"  # + queue name: jobs whose callback is not yet sent
@@ -220,13 +220,17 @@ class RedisJobs:
         member, score = chunk[-1]
         return [v for _, v in page], make_cursor(score, member.decode())
 
+    def _attempt(self, job_id: str, meta: dict) -> int:
+        latest = self.redis.get(ATTEMPT_PREFIX + job_id)
+        return int(latest) if latest is not None else int(meta.get("attempt", 0))
+
     def _view(self, job: Job, with_plan: bool) -> JobView:
         status = job.get_status(refresh=False)
         meta = job.meta or {}
         view = JobView(job_id=job.id, status=_STATUS.get(status, "queued"),
                        mode_reason=meta.get("mode_reason"), created_at=meta.get("created_at"),
                        started_at=_ts(job.started_at), ended_at=_ts(job.ended_at),
-                       attempt=int(meta.get("attempt", 0)), worker=job.worker_name,
+                       attempt=self._attempt(job.id, meta), worker=job.worker_name,
                        retried=_retried(meta.get("failures", []), status))
         if meta.get("progress") and view.status in ("running", "succeeded", "failed",
                                                     "cancelled"):

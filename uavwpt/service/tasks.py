@@ -17,6 +17,8 @@ from ..solvers.pipeline import plan_layout
 from .mode import stamp_mode
 
 OUTCOMES_KEY = "uavwpt:job_outcomes"
+ATTEMPT_PREFIX = "uavwpt:attempt:"  # + job id: the number of its latest attempt
+_MY_ATTEMPT: dict[str, int] = {}  # job id -> the attempt this work horse runs
 Report = Callable[[dict[str, Any]], None]
 
 
@@ -97,7 +99,11 @@ def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reaso
                 job.save_meta()
 
     if job is not None:
-        job.meta["attempt"] = int(job.meta.get("attempt", 0)) + 1
+        # the attempt's number in a key of its own (INCR: atomic), not in the meta that a
+        # stale attempt's progress writes could set back
+        job.meta["attempt"] = _MY_ATTEMPT[job.id] = int(
+            job.connection.incr(ATTEMPT_PREFIX + job.id))
+        job.connection.expire(ATTEMPT_PREFIX + job.id, 7 * 24 * 3600)
         job.meta.pop("progress", None)
         job.save_meta()
     return plan_job(body, time_limit_s, mode, mode_reason, report)
@@ -127,3 +133,16 @@ def on_failure(job, connection, exc_type=None, exc_value=None, tb=None, *args, *
 
 def on_stopped(job, connection, *args, **kwargs) -> None:
     connection.hincrby(OUTCOMES_KEY, "cancelled", 1)
+
+
+def superseded(job) -> bool:  # type: ignore[no-untyped-def]
+    """Has a later attempt of this job started (after this one's worker was judged lost)?
+    Only a work horse that ran the job knows its attempt; elsewhere: no."""
+    mine = _MY_ATTEMPT.get(job.id)
+    if mine is None:
+        return False
+    try:
+        latest = job.connection.get(ATTEMPT_PREFIX + job.id)
+    except RedisError:
+        return False
+    return latest is not None and int(latest) != int(mine)

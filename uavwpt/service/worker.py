@@ -14,6 +14,7 @@ from rq.serializers import JSONSerializer
 
 from ..solvers.routing.warmup import warm_up
 from .settings import Settings
+from .tasks import superseded
 
 log = logging.getLogger("uavwpt.worker")
 
@@ -43,6 +44,25 @@ def refusal(job: Job) -> str | None:
 
 
 class PlanWorker(Worker):
+    # Run in the work horse when the job ends: an attempt that a later one superseded (its
+    # worker was judged lost, e.g. cut off, yet it went on) stores nothing, so it cannot
+    # overwrite the owning attempt's status or result.
+    def handle_job_success(self, job, queue, started_job_registry, execution):  # type: ignore[no-untyped-def]
+        if superseded(job):
+            log.warning("job %s: attempt %s was superseded; its result is dropped", job.id,
+                        job.meta.get("attempt"))
+            return None
+        return super().handle_job_success(job, queue, started_job_registry, execution)
+
+    def handle_job_failure(self, job, queue, started_job_registry=None, exc_string="",  # type: ignore[no-untyped-def]
+                           execution=None):
+        if superseded(job):
+            log.warning("job %s: attempt %s was superseded; its failure is dropped", job.id,
+                        job.meta.get("attempt"))
+            return None
+        return super().handle_job_failure(job, queue, started_job_registry, exc_string,
+                                          execution)
+
     def execute_job(self, job, queue):  # type: ignore[no-untyped-def]
         why = refusal(job)
         if why is not None:
