@@ -105,7 +105,8 @@ def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reaso
             job.connection.incr(ATTEMPT_PREFIX + job.id))
         job.connection.expire(ATTEMPT_PREFIX + job.id, 7 * 24 * 3600)
         job.meta.pop("progress", None)
-        job.save_meta()
+        with contextlib.suppress(RedisError):  # the view's copy; the key is what counts
+            job.save_meta()
     return plan_job(body, time_limit_s, mode, mode_reason, report)
 
 
