@@ -55,3 +55,43 @@ def test_addresses_outside_the_allowed_ones_are_refused():
         check_url("http://127.0.0.1/x", Settings(callback_allowed_hosts="127.0.0.1"))
     check_url("http://10.9.8.7/x", settings().model_copy(
         update={"callback_allowed_hosts": "10.0.0.0/8"}))
+
+
+def test_a_callback_connects_to_the_address_it_checked():
+    """The try goes to the approved address with the URL's host kept in the Host header
+    and the TLS name: a name re-resolving between check and connection changes nothing."""
+    from uavwpt.service.callbacks import _pinned
+
+    s = settings()
+    address = check_url("http://localhost:8080/hook", s.model_copy(
+        update={"callback_allowed_hosts": "localhost"}))
+    assert address in ("127.0.0.1", "::1")
+    url, host, tls = _pinned("https://hooks.example:8443/x?y=1", "203.0.113.7")
+    assert url == "https://203.0.113.7:8443/x?y=1"
+    assert host == {"Host": "hooks.example:8443"} and tls == {"sni_hostname": "hooks.example"}
+    assert _pinned("http://h/x", "2001:db8::1")[0] == "http://[2001:db8::1]/x"
+    for bad in ("http://h:abc/", "http://" + "a" * 70 + ".example/"):
+        with pytest.raises(CallbackNotAllowed):
+            check_url(bad, s)
+
+
+def test_api_keys_with_base64_padding_are_bare_keys():
+    from uavwpt.service.auth import load_keys
+
+    ring = load_keys(Settings(api_keys="abcDEF012==,alice=s3cr3t"))
+    assert ring.identify("Bearer abcDEF012==") == "key1"
+    assert ring.identify("Bearer s3cr3t") == "alice"
+    from uavwpt.service.auth import Unauthorized
+
+    with pytest.raises(Unauthorized):
+        ring.identify("Bearer =")
+
+
+def test_a_non_finite_cursor_is_refused():
+    import base64
+
+    from uavwpt.service.jobs import InvalidCursor, read_cursor
+
+    forged = base64.urlsafe_b64encode(b'[NaN, "x"]').decode().rstrip("=")
+    with pytest.raises(InvalidCursor):
+        read_cursor(forged)

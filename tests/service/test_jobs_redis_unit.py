@@ -21,7 +21,7 @@ class FlakyJob:
 
     def __init__(self):
         self.meta = {}
-        self.connection = type("Conn", (), {"incr": lambda s, k: 1,
+        self.connection = type("Conn", (), {"incr": lambda s, k: 1, "get": lambda s, k: b"1",
                                             "expire": lambda s, k, t: None})()
         self.writes = 0
 

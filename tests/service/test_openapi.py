@@ -6,7 +6,7 @@ from pathlib import Path
 import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
-from schemathesis.specs.openapi.checks import positive_data_acceptance
+from schemathesis.specs.openapi.checks import positive_data_acceptance, use_after_free
 from servers import api
 
 from uavwpt.service.openapi import openapi_yaml
@@ -82,8 +82,9 @@ def test_stateful_links_from_a_job_to_its_status_and_cancel(server):
             return {"base_url": server, "timeout": 60, "headers": AUTH}
 
         def validate_response(self, response, case, additional_checks=None, **kwargs):
+            # and use_after_free: DELETE cancels a job, which stays readable as cancelled
             case.validate_response(response, additional_checks=additional_checks,
-                                   excluded_checks=[positive_data_acceptance],
+                                   excluded_checks=[positive_data_acceptance, use_after_free],
                                    transport_kwargs=kwargs or None, recorder=self.recorder)
 
     Workflow.run(settings=settings(max_examples=15, stateful_step_count=5, deadline=None,

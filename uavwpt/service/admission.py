@@ -12,9 +12,10 @@ import contextlib
 import re
 from collections.abc import AsyncIterator, Callable
 
-from fastapi import Request
+from fastapi import Request, Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from .auth import KeyRing, Unauthorized
 from .errors import problem
 
 
@@ -35,6 +36,14 @@ class FastAdmission:
         self.inside = 0  # fast-looking POST /plan requests between ShedEarly and the answer
         self.poll_s = poll_s
 
+    async def _withdraw(self, acquire: asyncio.Future) -> None:
+        if not acquire.done():
+            acquire.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await acquire
+        if not acquire.cancelled():  # it got the slot as we left
+            self.slots.release()
+
     def full(self) -> bool:
         """Every thread busy and the waiting room full: a fast plan now would be shed."""
         return self.slots.locked() and self.waiting >= self.queue
@@ -50,12 +59,10 @@ class FastAdmission:
             while not acquire.done():
                 await asyncio.wait({acquire}, timeout=self.poll_s)
                 if not acquire.done() and await request.is_disconnected():
-                    acquire.cancel()
-                    with contextlib.suppress(asyncio.CancelledError):
-                        await acquire
-                    if not acquire.cancelled():  # it got the slot as we cancelled
-                        self.slots.release()
                     raise ClientGone
+        except BaseException:  # gone, or this task cancelled: give the place back
+            await self._withdraw(acquire)
+            raise
         finally:
             self.waiting -= 1
         try:
@@ -78,8 +85,10 @@ class ShedEarly:
     through (their queue has its own bound)."""
 
     def __init__(self, app: ASGIApp, admission_of: Callable[[], FastAdmission | None],
-                 retry_after_s: int) -> None:
+                 retry_after_s: int, keys_of: Callable[[], KeyRing | None] = lambda: None
+                 ) -> None:
         self.app, self.admission_of, self.retry_after_s = app, admission_of, retry_after_s
+        self.keys_of = keys_of
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         admission = self.admission_of()
@@ -89,11 +98,20 @@ class ShedEarly:
         chunks, more = [], True
         while more:
             message = await receive()
-            if message["type"] != "http.request":
-                return
+            if message["type"] != "http.request":  # the client left during the upload
+                return await Response(status_code=499)(scope, receive, send)
             chunks.append(message.get("body", b""))
             more = message.get("more_body", False)
         body = b"".join(chunks)
+        keys = self.keys_of()
+        if keys is not None:
+            try:  # no capacity for requests without a valid key
+                keys.identify(dict(scope["headers"]).get(b"authorization", b"").decode(
+                    "latin-1"))
+            except Unauthorized as exc:
+                response = problem(401, "unauthorized", "An API key is needed", str(exc),
+                                   headers={"WWW-Authenticate": "Bearer"})
+                return await response(scope, receive, send)
         fast = not QUALITY.search(body)
         if fast and (admission.full() or admission.inside >= admission.capacity):
             response = problem(429, "overloaded", "Too busy to plan now",
@@ -102,10 +120,14 @@ class ShedEarly:
                                headers={"Retry-After": str(self.retry_after_s)})
             return await response(scope, receive, send)
 
+        replayed = False
+
         async def replay() -> Message:
-            nonlocal body
-            out, body = body, b""
-            return {"type": "http.request", "body": out, "more_body": False}
+            nonlocal replayed
+            if replayed:  # after the body: the real channel (a disconnect shows there)
+                return await receive()
+            replayed = True
+            return {"type": "http.request", "body": body, "more_body": False}
 
         admission.inside += fast
         try:

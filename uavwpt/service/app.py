@@ -87,7 +87,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     # outermost first: the request's context (id, metrics, a 500 for any escaped error),
     # the body limit, then shedding fast plans before their bodies are parsed
     app.add_middleware(ShedEarly, admission_of=lambda: getattr(app.state, "admission", None),
-                       retry_after_s=settings.retry_after_s)
+                       retry_after_s=settings.retry_after_s, keys_of=lambda: app.state.keys)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes,
                        drain_bytes=max(64 * 2**20, 8 * settings.max_body_bytes))
     app.add_middleware(RequestContext,

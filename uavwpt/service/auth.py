@@ -52,8 +52,9 @@ def load_keys(settings: Settings) -> KeyRing | None:
     raw = settings.api_keys.get_secret_value() if settings.api_keys else ""
     for i, item in enumerate(filter(None, (s.strip() for s in raw.split(",")))):
         name, sep, key = item.partition("=")
-        name, key = (name.strip(), key.strip()) if sep else (f"key{i + 1}", item)
-        entries.append((name, hashlib.sha256(key.encode()).digest()))
+        if not sep or not name.strip() or not key.strip("= "):  # a bare key, padding too
+            name, key = f"key{i + 1}", item
+        entries.append((name.strip(), hashlib.sha256(key.strip().encode()).digest()))
     if settings.api_keys_file is not None:
         entries += _read_file(settings.api_keys_file)
     return KeyRing(tuple(entries)) if entries else None

@@ -5,8 +5,9 @@ background thread (never from a planning worker).
 The signature header is `X-Uavwpt-Signature: t=<unix seconds>,v1=<hex>` where hex is
 HMAC-SHA256(secret, "<t>." + body). A receiver recomputes it, compares in constant time and
 refuses old timestamps. Outbound addresses are public ones only, unless a host or network
-is in UAVWPT_CALLBACK_ALLOWED_HOSTS; the check runs again before every attempt (a name
-that resolves elsewhere later is caught) and redirects are not followed.
+is in UAVWPT_CALLBACK_ALLOWED_HOSTS; the check runs again before every attempt and the
+connection goes to the very address it approved (the Host header and TLS name stay the
+URL's), so a name cannot resolve elsewhere in between; redirects are not followed.
 """
 
 from __future__ import annotations
@@ -20,7 +21,7 @@ import time
 import uuid
 from collections.abc import Callable
 from typing import Literal
-from urllib.parse import urlsplit
+from urllib.parse import urlsplit, urlunsplit
 
 import httpx
 from pydantic import AwareDatetime, BaseModel
@@ -69,27 +70,44 @@ def _allowed(settings: Settings) -> tuple[set[str], list[ipaddress.IPv4Network |
     return names, nets
 
 
-def check_url(url: str, settings: Settings) -> None:
-    """Raise CallbackNotAllowed unless the service may POST to url now."""
+def check_url(url: str, settings: Settings) -> str:
+    """The address the service may POST url to now (the one to connect to, so that a name
+    cannot resolve elsewhere between the check and the connection); CallbackNotAllowed
+    otherwise. The reasons do not echo resolved addresses."""
     if settings.callback_secret is None:
         raise CallbackNotAllowed("callbacks need UAVWPT_CALLBACK_SECRET set on the service")
-    parts = urlsplit(url)
-    host = (parts.hostname or "").lower()
-    if parts.scheme not in ("http", "https") or not host:
-        raise CallbackNotAllowed(f"{url!r} is not an http(s) URL")
-    names, nets = _allowed(settings)
     try:
-        infos = socket.getaddrinfo(host, parts.port or (443 if parts.scheme == "https" else 80),
-                                   type=socket.SOCK_STREAM)
-    except OSError as exc:
-        raise CallbackNotAllowed(f"{host} does not resolve: {exc}") from exc
+        parts = urlsplit(url)
+        host = (parts.hostname or "").lower()
+        port = parts.port or (443 if parts.scheme == "https" else 80)
+        if parts.scheme not in ("http", "https") or not host:
+            raise ValueError
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except (ValueError, UnicodeError, OSError):
+        raise CallbackNotAllowed("callback_url must be an http(s) URL whose host "
+                                 "resolves") from None
+    names, nets = _allowed(settings)
+    chosen = None
     for info in infos:
         addr = ipaddress.ip_address(info[4][0])
-        if host in names or any(addr in net for net in nets):
-            continue
-        if not addr.is_global:
-            raise CallbackNotAllowed(f"{host} is {addr}, not a public address; allow it with "
+        if not (host in names or any(addr in net for net in nets) or addr.is_global):
+            raise CallbackNotAllowed(f"{host} is not a public address; allow it with "
                                      "UAVWPT_CALLBACK_ALLOWED_HOSTS")
+        chosen = chosen or str(addr)
+    if chosen is None:
+        raise CallbackNotAllowed(f"{host} has no address")
+    return chosen
+
+
+def _pinned(url: str, address: str) -> tuple[str, dict[str, str], dict[str, str]]:
+    """url with its host replaced by the checked address, the Host header and TLS name."""
+    parts = urlsplit(url)
+    host = parts.hostname or ""
+    literal = f"[{address}]" if ":" in address else address
+    netloc = literal + (f":{parts.port}" if parts.port else "")
+    port = f":{parts.port}" if parts.port else ""
+    return (urlunsplit(parts._replace(netloc=netloc)), {"Host": host + port},
+            {"sni_hostname": host})
 
 
 def deliver(url: str, body: bytes, event: str, settings: Settings,
@@ -104,13 +122,15 @@ def deliver(url: str, body: bytes, event: str, settings: Settings,
     for attempt in range(1, settings.callback_attempts + 1):
         state.attempts = attempt
         try:
-            check_url(url, settings)
+            target, host, tls = _pinned(url, check_url(url, settings))
             t = int(time.time())
-            r = httpx.post(url, content=body, timeout=settings.callback_timeout_s,
-                           follow_redirects=False,
-                           headers={"Content-Type": "application/json",
-                                    SIGNATURE_HEADER: f"t={t},v1={signature(secret, t, body)}",
-                                    "X-Uavwpt-Event": event, "X-Uavwpt-Delivery": delivery})
+            with httpx.Client(timeout=settings.callback_timeout_s,
+                              follow_redirects=False) as client:
+                r = client.request(
+                    "POST", target, content=body, extensions=tls,
+                    headers={"Content-Type": "application/json",
+                             SIGNATURE_HEADER: f"t={t},v1={signature(secret, t, body)}",
+                             "X-Uavwpt-Event": event, "X-Uavwpt-Delivery": delivery, **host})
             if 200 <= r.status_code < 300:
                 state.status = "delivered"
                 state.delivered_at = _now()

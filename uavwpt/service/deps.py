@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import asyncio
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -53,7 +54,8 @@ async def get_caller(request: Request,
     caller = ANONYMOUS if ring is None else ring.identify(request.headers.get("authorization"))
     logs.caller.set(caller)
     if request.app.state.limiter is not None:
-        request.app.state.limiter.hit(caller)
+        await asyncio.get_running_loop().run_in_executor(None, request.app.state.limiter.hit,
+                                                         caller)
     return caller
 
 

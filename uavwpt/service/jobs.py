@@ -5,6 +5,7 @@ from __future__ import annotations
 import base64
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from typing import Any, Literal, Protocol
@@ -83,6 +84,8 @@ def make_cursor(created: float, job_id: str) -> str:
 def read_cursor(cursor: str) -> tuple[float, str]:
     try:
         t, job_id = json.loads(base64.urlsafe_b64decode(cursor + "=" * (-len(cursor) % 4)))
+        if not math.isfinite(float(t)):
+            raise ValueError("not a finite time")
         return float(t), str(job_id)
     except (ValueError, TypeError) as exc:
         raise InvalidCursor(f"cursor {cursor[:40]!r} is not one this service gave") from exc

@@ -95,10 +95,12 @@ class RedisJobs:
                 old_hash, _, old_id = old.partition(":")
                 if old_hash != spec.body_hash:
                     raise IdempotencyConflict("this Idempotency-Key was used with another body")
-                view = self.get(old_id)
-                if view is not None:
-                    return view, False
-                self.redis.set(key, value, ex=self.settings.result_ttl_s)
+                for _ in range(40):  # the holder may be between its SET and its enqueue
+                    view = self._get(old_id)
+                    if view is not None:
+                        return view, False
+                    time.sleep(0.05)
+                self.redis.set(key, value, ex=self.settings.result_ttl_s)  # it never came
         ttl = self.settings.result_ttl_s
         created = time.time()
         self.queue.enqueue_call(
@@ -193,7 +195,17 @@ class RedisJobs:
         after = read_cursor(cursor) if cursor else (float("inf"), "")
         top: float | str = after[0] if cursor else "+inf"
         page: list[tuple[float, JobView]] = []
+        expired: list[bytes] = []
         scanned = 0
+        try:
+            return self._scan(page, expired, scanned, top, after, cursor, status, limit, owner)
+        finally:
+            if expired:
+                self.redis.zrem(self.index, *expired)
+
+    def _scan(self, page: list, expired: list, scanned: int, top: float | str,
+              after: tuple[float, str], cursor: str | None, status: str | None, limit: int,
+              owner: str | None) -> tuple[list[JobView], str | None]:
         while scanned < LIST_SCAN_MAX:
             chunk = self.redis.zrevrangebyscore(self.index, top, "-inf", start=scanned,
                                                 num=100, withscores=True)
@@ -203,8 +215,8 @@ class RedisJobs:
             ids = [m.decode() for m, _ in chunk]
             fetched = Job.fetch_many(ids, self.redis, serializer=JSONSerializer)
             for (member, score), job in zip(chunk, fetched, strict=True):
-                if job is None:  # expired
-                    self.redis.zrem(self.index, member)
+                if job is None:  # expired: dropped after the scan, not to shift its offsets
+                    expired.append(member)
                     continue
                 if cursor and (score, member.decode()) >= after:
                     continue
@@ -264,7 +276,14 @@ class RedisJobs:
         self.redis.set(CANCEL_PREFIX + job_id, "cancelled by DELETE /jobs/{id}",
                        ex=self.settings.result_ttl_s)
         if status in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED):
-            job.cancel()
+            try:
+                job.cancel()
+            except InvalidJobOperation:  # cancelled or ended meanwhile (another DELETE)
+                view = self._get(job_id)
+                assert view is not None
+                if view.status in ("queued", "running"):
+                    raise
+                raise JobFinished(view) from None
             self.redis.hincrby(OUTCOMES_KEY, "cancelled", 1)
         elif status == JobStatus.STARTED:
             with contextlib.suppress(InvalidJobOperation):  # it ended meanwhile

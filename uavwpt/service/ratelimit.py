@@ -7,7 +7,9 @@ import math
 import time
 
 from limits import parse, storage, strategies
+from redis.exceptions import RedisError
 
+from .jobs import QueueUnavailable
 from .settings import Settings
 
 
@@ -22,11 +24,19 @@ class RateLimiter:
         self.text = settings.rate_limit
         self.item = parse(settings.rate_limit)
         uri = settings.redis_url or "memory://"
-        self.limiter = strategies.MovingWindowRateLimiter(storage.storage_from_string(uri))
+        options = {"socket_timeout": 2, "socket_connect_timeout": 2} if settings.redis_url \
+            else {}
+        self.limiter = strategies.MovingWindowRateLimiter(
+            storage.storage_from_string(uri, **options))
 
     def hit(self, caller: str) -> None:
-        """Count one request of `caller`; raise RateLimited when over the limit."""
-        if not self.limiter.hit(self.item, "uavwpt", caller):
+        """Count one request of `caller`; raise RateLimited when over the limit, and
+        QueueUnavailable when Redis does not answer."""
+        try:
+            allowed = self.limiter.hit(self.item, "uavwpt", caller)
+        except RedisError as exc:
+            raise QueueUnavailable(f"the rate limiter's Redis: {type(exc).__name__}") from exc
+        if not allowed:
             stats = self.limiter.get_window_stats(self.item, "uavwpt", caller)
             raise RateLimited(max(1, math.ceil(stats.reset_time - time.time())), self.text)
 

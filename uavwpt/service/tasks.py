@@ -93,7 +93,7 @@ def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reaso
     job = get_current_job()
 
     def report(state: dict[str, Any]) -> None:
-        if job is not None:
+        if job is not None and not superseded(job):
             job.meta["progress"] = state
             with contextlib.suppress(RedisError):  # a lost progress write is no failure
                 job.save_meta()
@@ -111,12 +111,15 @@ def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reaso
 
 
 def on_success(job, connection, result, *args, **kwargs) -> None:
-    connection.hincrby(OUTCOMES_KEY, "succeeded", 1)
+    if not superseded(job):
+        connection.hincrby(OUTCOMES_KEY, "succeeded", 1)
 
 
 def on_failure(job, connection, exc_type=None, exc_value=None, tb=None, *args, **kwargs) -> None:
     from rq.exceptions import AbandonedJobError
 
+    if superseded(job):  # a later attempt owns the job's meta and outcome
+        return
     lost = exc_type is AbandonedJobError or isinstance(exc_value, AbandonedJobError)
     reason = ("the worker running it stopped sending heartbeats (killed or lost)" if lost
               else f"{getattr(exc_type, '__name__', 'error')}: {exc_value}")

@@ -51,15 +51,21 @@ class PlanWorker(Worker):
         if superseded(job):
             log.warning("job %s: attempt %s was superseded; its result is dropped", job.id,
                         job.meta.get("attempt"))
-            return None
+            return self._forget(job, execution)
         return super().handle_job_success(job, queue, started_job_registry, execution)
+
+    def _forget(self, job, execution) -> None:  # type: ignore[no-untyped-def]
+        """End this attempt's execution record only (no status, no result)."""
+        with self.connection.pipeline() as pipeline:
+            self.cleanup_execution(job, pipeline=pipeline, execution=execution)
+            pipeline.execute()
 
     def handle_job_failure(self, job, queue, started_job_registry=None, exc_string="",  # type: ignore[no-untyped-def]
                            execution=None):
         if superseded(job):
             log.warning("job %s: attempt %s was superseded; its failure is dropped", job.id,
                         job.meta.get("attempt"))
-            return None
+            return self._forget(job, execution)
         return super().handle_job_failure(job, queue, started_job_registry, exc_string,
                                           execution)
 

@@ -110,9 +110,10 @@ async def _queue_job(req: LayoutRequest, request: Request, caller: str, mode_rea
             return problem(422, "callback_not_allowed", "callback_url not allowed", str(exc))
     spec = JobSpec(body=req.model_dump(mode="json"), time_limit_s=limit,
                    mode_reason=mode_reason, callback_url=req.callback_url, owner=caller,
-                   idempotency_key=f"{caller}:{idempotency_key}" if idempotency_key else None)
+                   idempotency_key=f"{len(caller)}:{caller}:{idempotency_key}"  # unambiguous
+                   if idempotency_key else None)
     try:
-        view, _ = jobs.submit(spec)
+        view, _ = await loop.run_in_executor(None, jobs.submit, spec)
     except IdempotencyConflict as exc:
         return problem(422, "idempotency_conflict", "Idempotency-Key reused", str(exc))
     prefix = API_PREFIX if request.url.path.startswith(API_PREFIX + "/") else ""
