@@ -15,6 +15,8 @@ from pathlib import Path
 
 import httpx
 
+from uavwpt.bench.chaos import descendants
+
 REDIS_URL = os.environ.get("UAVWPT_TEST_REDIS_URL", "redis://127.0.0.1:6379/15")
 
 
@@ -60,20 +62,6 @@ class Proc:
     def output(self) -> str:
         self.handle.flush()
         return self.log.read_text()
-
-
-def descendants(pid: int) -> list[int]:
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        with contextlib.suppress(OSError, ValueError, IndexError):
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-            children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
-    out, todo = [], [pid]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            out.append(child)
-            todo.append(child)
-    return out
 
 
 def env_with(**settings: str) -> dict[str, str]:

@@ -16,9 +16,11 @@ import pytest
 import redis
 from rq import Queue
 from rq.serializers import JSONSerializer
-from servers import REDIS_URL, api, redis_available, worker
+from servers import REDIS_URL, api, redis_available, wait_job, worker
 
 from uavwpt.solvers.generate import generate_layout, generate_uniform
+
+ENDED = {"succeeded", "failed", "cancelled"}
 
 pytestmark = pytest.mark.skipif(not redis_available(), reason="needs Redis at " + REDIS_URL)
 ALICE, BOB = secrets.token_urlsafe(24), secrets.token_urlsafe(24)
@@ -242,12 +244,7 @@ def test_the_in_process_watchdog_stops_a_job_past_its_limit(tmp_path):
     with api(tmp_path, job_grace_s="0") as url:
         r = httpx.post(f"{url}/v1/plan", json=body | {"mode": "quality", "time_limit_s": 0.05})
         job = r.json()["job_id"]
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            view = httpx.get(f"{url}/v1/jobs/{job}").json()
-            if view["status"] not in ("queued", "running"):
-                break
-            time.sleep(0.1)
+        view = wait_job(url, job, ENDED, timeout=60)
         assert view["status"] == "failed" and "watchdog" in view["reason"]
         ok = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", method="heuristic",
                                                       time_limit_s=1.0))  # done in time
@@ -295,12 +292,7 @@ def test_a_plan_that_fails_is_not_retried_only_a_lost_worker_is(tmp_path):
             r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", method="slm",
                                                          time_limit_s=0.5), timeout=30)
             job = r.json()["job_id"]
-            deadline = time.monotonic() + 60
-            while time.monotonic() < deadline:
-                view = httpx.get(f"{url}/v1/jobs/{job}").json()
-                if view["status"] not in ("queued", "running"):
-                    break
-                time.sleep(0.2)
+            view = wait_job(url, job, ENDED, timeout=60)
             assert view["status"] == "failed" and view["attempt"] == 1, view
             assert view["retried"] == [] and view["reason"]
     finally:

@@ -33,7 +33,8 @@ def _start(args: list[str], env: dict[str, str], log) -> subprocess.Popen:  # ty
                             start_new_session=True)
 
 
-def _descendants(pid: int) -> list[int]:
+def descendants(pid: int) -> list[int]:
+    """Every process below pid (from /proc)."""
     children: dict[int, list[int]] = {}
     for stat in Path("/proc").glob("[0-9]*/stat"):
         with contextlib.suppress(OSError, ValueError, IndexError):
@@ -50,7 +51,7 @@ def _descendants(pid: int) -> list[int]:
 def _kill(proc: subprocess.Popen) -> None:
     """SIGKILL to the process and every descendant (an RQ work horse has a session of its
     own), as when a machine goes away."""
-    for pid in [*_descendants(proc.pid), proc.pid]:
+    for pid in [*descendants(proc.pid), proc.pid]:
         with contextlib.suppress(ProcessLookupError):
             os.kill(pid, signal.SIGKILL)
     proc.wait(10)
