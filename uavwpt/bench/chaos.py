@@ -25,7 +25,7 @@ import httpx
 from ..solvers.generate import generate_layout
 from . import publish
 from .routing import machine
-from .service import _env, _free_port
+from .service import _env, _free_port, wait_ready
 
 
 def _start(args: list[str], env: dict[str, str], log) -> subprocess.Popen:  # type: ignore[no-untyped-def]
@@ -57,16 +57,6 @@ def _kill(proc: subprocess.Popen) -> None:
     proc.wait(10)
 
 
-def _wait_ready(url: str, timeout: float = 120) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        with contextlib.suppress(httpx.HTTPError):
-            if httpx.get(url + "/readyz", timeout=2).status_code == 200:
-                return
-        time.sleep(0.2)
-    raise RuntimeError("the API did not start")
-
-
 def main(args: argparse.Namespace) -> int:
     redis_url = os.environ.get("UAVWPT_REDIS_URL", "redis://127.0.0.1:6379/14")
     queue = f"chaos-{uuid.uuid4().hex[:8]}"
@@ -85,7 +75,7 @@ def main(args: argparse.Namespace) -> int:
                    for i in range(2)}
         api = _start(api_cmd, env, log)
         try:
-            _wait_ready(url)
+            wait_ready(url)
             time.sleep(3.0)  # the workers load their kernels
             bodies = [generate_layout(300, 60, seed=s).model_dump(
                 mode="json", include={"depot", "iotds"}) | {
@@ -111,7 +101,7 @@ def main(args: argparse.Namespace) -> int:
                     _kill(api)
                     api_kills += 1
                     api = _start(api_cmd, env, log)
-                    _wait_ready(url)
+                    wait_ready(url)
                     api_killed = True
                 for job_id in ids:
                     if job_id in views:

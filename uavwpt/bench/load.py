@@ -25,7 +25,7 @@ import httpx
 from ..solvers.generate import generate_layout, generate_uniform
 from . import publish
 from .routing import machine
-from .service import _api_with_pid
+from .service import _api_with_pid, _pct
 
 LOCUSTFILE = Path(__file__).with_name("locustfile.py")
 
@@ -74,19 +74,16 @@ def run_locust(url: str, body: dict, users: int, duration_s: int) -> dict:
     return {"users": users, "requests": int(row["Request Count"]),
             "failures": int(row["Failure Count"]), "failure_kinds": failures,
             "admitted": len(shed.get("admitted_ms", [])),
-            "admitted_p99_ms": _p99(shed.get("admitted_ms", [])),
-            "admitted_server_p99_ms": _p99(shed.get("admitted_server_ms", [])),
+            "admitted_p99_ms": _pct_or_nan(shed.get("admitted_ms", [])),
+            "admitted_server_p99_ms": _pct_or_nan(shed.get("admitted_server_ms", [])),
             "shed": shed.get("count", 0), "shed_without_retry_after":
             shed.get("without_retry_after", 0), "p50_ms": float(row["50%"]),
             "p99_ms": float(row["99%"]), "max_ms": float(row["Max Response Time"]),
             "rps": float(row["Requests/s"])}
 
 
-def _p99(values: list[float]) -> float:
-    if not values:
-        return float("nan")
-    ordered = sorted(values)
-    return float(ordered[min(len(ordered) - 1, int(0.99 * len(ordered)))])
+def _pct_or_nan(values: list[float]) -> float:
+    return _pct(values, 0.99) if values else float("nan")
 
 
 def hostile(url: str, pid: int) -> list[dict]:

@@ -66,15 +66,20 @@ def _api_with_pid(**settings: str) -> Iterator[tuple[str, int]]:
            "--log-level", "warning"]
     with _process(cmd, _env(**settings)) as proc:
         url = f"http://127.0.0.1:{port}"
-        deadline = time.monotonic() + 120
-        while True:
-            with contextlib.suppress(httpx.HTTPError):
-                if httpx.get(url + "/readyz", timeout=2).status_code == 200:
-                    break
-            if time.monotonic() > deadline:
-                raise RuntimeError("the API did not start")
-            time.sleep(0.2)
+        wait_ready(url)
         yield url, proc.pid
+
+
+def wait_ready(url: str, timeout_s: float = 120.0) -> None:
+    """Until the API at url answers /readyz with 200."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        with contextlib.suppress(httpx.HTTPError):
+            if httpx.get(url + "/readyz", timeout=2).status_code == 200:
+                return
+        if time.monotonic() > deadline:
+            raise RuntimeError("the API did not start")
+        time.sleep(0.2)
 
 
 def _pct(values: list[float], q: float) -> float:

@@ -71,6 +71,7 @@ class FastAdmission:
             self.slots.release()
 
 
+CALLER_KEY = "uavwpt.caller"  # the key's name, once ShedEarly has checked it
 QUALITY = re.compile(rb'"mode"\s*:\s*"quality"')
 PLAN_PATHS = ("/v1/plan", "/plan")
 
@@ -106,8 +107,8 @@ class ShedEarly:
         keys = self.keys_of()
         if keys is not None:
             try:  # no capacity for requests without a valid key
-                keys.identify(dict(scope["headers"]).get(b"authorization", b"").decode(
-                    "latin-1"))
+                scope[CALLER_KEY] = keys.identify(dict(scope["headers"]).get(
+                    b"authorization", b"").decode("latin-1"))
             except Unauthorized as exc:
                 response = problem(401, "unauthorized", "An API key is needed", str(exc),
                                    headers={"WWW-Authenticate": "Bearer"})

@@ -20,6 +20,7 @@ import threading
 import time
 import uuid
 from collections.abc import Callable
+from datetime import UTC, datetime
 from typing import Literal
 from urllib.parse import urlsplit, urlunsplit
 
@@ -133,7 +134,7 @@ def deliver(url: str, body: bytes, event: str, settings: Settings,
                              "X-Uavwpt-Event": event, "X-Uavwpt-Delivery": delivery, **host})
             if 200 <= r.status_code < 300:
                 state.status = "delivered"
-                state.delivered_at = _now()
+                state.delivered_at = datetime.now(UTC)
                 state.last_error = None
                 on_update(state.model_copy())
                 return state
@@ -160,9 +161,3 @@ def deliver_in_background(url: str, body: bytes, event: str, settings: Settings,
                               name="callback", daemon=True)
     thread.start()
     return thread
-
-
-def _now():  # type: ignore[no-untyped-def]
-    from .jobs import now
-
-    return now()

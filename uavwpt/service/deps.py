@@ -9,7 +9,9 @@ from typing import Annotated, Any
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
+from ..solvers.layout import InvalidLayout
 from . import logs
+from .admission import CALLER_KEY
 from .auth import ANONYMOUS
 from .jobs import JobBackend
 from .metrics import Metrics
@@ -51,7 +53,10 @@ async def get_caller(request: Request,
                      _: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer)]) -> str:
     """The API key's name (raises Unauthorized), counted against the rate limit."""
     ring = request.app.state.keys
-    caller = ANONYMOUS if ring is None else ring.identify(request.headers.get("authorization"))
+    caller = request.scope.get(CALLER_KEY)  # POST /plan: checked before its body was parsed
+    if caller is None:
+        caller = ANONYMOUS if ring is None else ring.identify(
+            request.headers.get("authorization"))
     logs.caller.set(caller)
     if request.app.state.limiter is not None:
         await asyncio.get_running_loop().run_in_executor(None, request.app.state.limiter.hit,
@@ -76,8 +81,6 @@ def _query_names(dependant: Any) -> set[str]:
 async def reject_unknown_query(request: Request) -> None:
     """A query parameter the route does not take is a 422 (a typo such as `?staus=` must
     not pass as no filter at all)."""
-    from ..solvers.layout import InvalidLayout
-
     route = request.scope.get("route")
     if route is None or not hasattr(route, "dependant"):
         return

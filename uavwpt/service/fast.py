@@ -55,7 +55,8 @@ def plan_fast(req: LayoutRequest, choice: ModeChoice, settings: Settings,
               planner: Planner, waited_s: float = 0.0) -> Plan:
     """Plan in the calling thread: the request's time limit (or the default) as a cap,
     counted from the request's arrival (waited_s: the wait for this thread)."""
-    limit = max(0.1 * fast_limit_s(req, settings), fast_limit_s(req, settings) - waited_s)
+    cap = fast_limit_s(req, settings)
+    limit = max(0.1 * cap, cap - waited_s)
     plan = plan_layout(req, method=fast_method(req, settings, planner), time_limit_s=limit,
                        slm=planner.slm)
     return stamp_mode(plan, "fast", choice.reason)

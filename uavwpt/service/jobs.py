@@ -33,12 +33,17 @@ class Progress(BaseModel):
     updated_at: AwareDatetime | None = Field(None, description="RFC 3339")
 
 
-class JobView(BaseModel):
+class JobHead(BaseModel):
+    """What every answer about a job starts with."""
+
     schema_version: str = SCHEMA_VERSION
     job_id: str
     status: Status
     mode: str = "quality"
     mode_reason: str | None = None
+
+
+class JobView(JobHead):
     created_at: AwareDatetime | None = Field(None, description="RFC 3339")
     started_at: AwareDatetime | None = Field(None, description="RFC 3339")
     ended_at: AwareDatetime | None = Field(None, description="RFC 3339")

@@ -106,9 +106,10 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     unassigned = dict(hp.unassigned)
     left_with = dict(hp.left_with)  # IoTD index -> the hover point left out with it
     labels = hp.labels.copy()
+    ranked = np.ptp(layout.priority) > 0
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
-        if reason.code == "uav_limit" and np.ptp(layout.priority) > 0:
+        if reason.code == "uav_limit" and ranked:
             reason = Reason(reason.code, f"{reason.text} (priority {hover_priority[k]}: the "
                             "lowest priorities are left out first)")
         for i in np.flatnonzero(labels == k):

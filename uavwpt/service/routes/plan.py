@@ -8,17 +8,17 @@ from typing import Annotated
 
 from fastapi import APIRouter, Body, Header, Request, Response
 from fastapi.responses import JSONResponse
-from pydantic import BaseModel, Field
+from pydantic import Field
 
 from ...solvers.layout import LayoutRequest
-from ...solvers.plan import SCHEMA_VERSION, Plan
+from ...solvers.plan import Plan
 from ..admission import ClientGone, Overloaded
 from ..callbacks import CallbackNotAllowed, check_url
 from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
 from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
 from ..fast import check_fast_budget, fast_limit_s, plan_fast, validate_plan_request
-from ..jobs import IdempotencyConflict, JobBackend, JobSpec, Status
+from ..jobs import IdempotencyConflict, JobBackend, JobHead, JobSpec
 from ..mode import choose_mode
 from ..settings import Settings
 
@@ -26,12 +26,7 @@ router = APIRouter(tags=["plans"])
 API_PREFIX = "/v1"
 
 
-class JobAccepted(BaseModel):
-    schema_version: str = SCHEMA_VERSION
-    job_id: str
-    status: Status
-    mode: str = "quality"
-    mode_reason: str | None = None
+class JobAccepted(JobHead):
     location: str = Field(description="the job's URL: GET it for progress and the plan")
 
 
