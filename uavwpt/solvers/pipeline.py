@@ -16,6 +16,7 @@ from .layout import InvalidLayout, LayoutArrays, LayoutRequest
 from .params import J_PER_WH
 from .plan import (
     AllocationOut,
+    DepotOut,
     EnergyParts,
     HoverPointOut,
     Plan,
@@ -236,6 +237,7 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                           steps=with_clock(ev.steps[r], start_time))
                  for r, route in enumerate(routes)]
     allocations = [AllocationOut(iotd_id=layout.ids[i], hover_point_id=hp.ids[labels[i]],
+                                 x=float(layout.xy[i, 0]), y=float(layout.xy[i, 1]),
                                  charge_s=float(ev.charge_s[labels[i]]),
                                  collect_s=float(ev.collect_s[i]),
                                  harvested_j=float(ev.harvested_j[i]))
@@ -247,8 +249,11 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                       violations=ev.violations, solver=solver,
                       timings_ms={k: round(v, 3) for k, v in timings.items()},
                       notes=hp.notes)
-    return Plan(hover_points=hover_points, routes=route_out, allocations=allocations,
+    return Plan(depots=[DepotOut(id="depot", x=float(layout.depot[0]),
+                                 y=float(layout.depot[1]))],
+                hover_points=hover_points, routes=route_out, allocations=allocations,
                 unassigned=[Unassigned(id=layout.ids[i], code=r.code, reason=r.text,
+                                       x=float(layout.xy[i, 0]), y=float(layout.xy[i, 1]),
                                        hover_point_id=hp.ids[left_with[i]]
                                        if i in left_with else None)
                             for i, r in sorted(unassigned.items())],

@@ -10,10 +10,26 @@ from .layout import Id
 from .reasons import ReasonCode, ViolationKind
 
 
-class HoverPointOut(BaseModel):
+class GeoPoint(BaseModel):
+    """WGS84 degrees, on every point of a plan whose request was in lat/lon or gave an
+    origin (null otherwise)."""
+
+    lat: float | None = None
+    lon: float | None = None
+
+
+class DepotOut(GeoPoint):
     id: Id
     x: float
     y: float
+
+
+class HoverPointOut(GeoPoint):
+    id: Id
+    x: float
+    y: float
+    uav_type: str | None = Field(None, description="the UAV type that serves it (its "
+                                 "altitude and transmit power set the times below)")
     iotd_ids: list[Id]
     data_mb: float
     charge_s: float = Field(description="T^E: the common charging time")
@@ -28,7 +44,7 @@ class EnergyParts(BaseModel):
     total: float
 
 
-class Step(BaseModel):
+class Step(GeoPoint):
     """One stop of a route's timeline. Times are seconds from take-off; the cumulative
     figures are as the UAV leaves the stop (at the end: as it lands)."""
 
@@ -50,6 +66,10 @@ class Step(BaseModel):
 
 class RouteOut(BaseModel):
     uav: int
+    uav_type: str = Field("default", description="the fleet type flying it ('default': the "
+                          "request's `uav`)")
+    depot: Id = Field("depot", description="the depot it starts and ends at ('depot': the "
+                      "request's `depot`)")
     hover_point_ids: list[Id] = Field(description="visiting order; the depot is implicit "
                                                   "at both ends")
     length_m: float
@@ -61,18 +81,22 @@ class RouteOut(BaseModel):
     steps: list[Step] = Field(description="start, one hover per hover point, end")
 
 
-class AllocationOut(BaseModel):
+class AllocationOut(GeoPoint):
     iotd_id: Id
     hover_point_id: Id
+    x: float = Field(description="the IoTD's position")
+    y: float
     charge_s: float
     collect_s: float
     harvested_j: float
 
 
-class Unassigned(BaseModel):
+class Unassigned(GeoPoint):
     """An IoTD the plan does not serve."""
 
     id: Id = Field(description="the IoTD's id")
+    x: float | None = Field(None, description="the IoTD's position")
+    y: float | None = None
     code: ReasonCode = Field(description="why, as a stable code (see the README's table)")
     reason: str = Field(description="why, in words")
     hover_point_id: Id | None = Field(None, description="the hover point left out with it, "
@@ -103,6 +127,16 @@ class Solver(BaseModel):
                                                    "degraded, LLM calls and tokens, tool calls")
 
 
+class Frame(BaseModel):
+    """The metric frame the plan's x, y are in."""
+
+    kind: Literal["local", "aeqd"] = Field(description="local: the request's own metres, "
+                                           "no geography; aeqd: azimuthal equidistant "
+                                           "projection of WGS84 centred on origin")
+    origin: GeoPoint | None = Field(None, description="the (lat, lon) of the frame's (0, 0)")
+    crs: str | None = Field(None, description="the projection as a PROJ string")
+
+
 class Summary(BaseModel):
     uav_count: int
     hover_point_count: int
@@ -114,6 +148,7 @@ class Summary(BaseModel):
     solver: Solver
     timings_ms: dict[str, float]
     notes: list[str] = []
+    frame: Frame = Frame(kind="local")
 
 
 SCHEMA_VERSION = "1.0"  # of the plan and job JSON; CHANGELOG.md says what each changed
@@ -122,6 +157,8 @@ SCHEMA_VERSION = "1.0"  # of the plan and job JSON; CHANGELOG.md says what each 
 class Plan(BaseModel):
     schema_version: str = Field(SCHEMA_VERSION, description="the plan JSON's version: a "
                                 "minor step adds fields, a major one changes or removes")
+    depots: list[DepotOut] = Field(default_factory=list, description="every depot of the "
+                                   "request (one, 'depot', without `depots`)")
     hover_points: list[HoverPointOut]
     routes: list[RouteOut]
     allocations: list[AllocationOut]
