@@ -1,0 +1,62 @@
+"""QGroundControl's `.plan` file (its developer guide, "Plan File Format"), as pydantic
+models: a mission of SimpleItems, an empty geofence and no rally points."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, Field
+
+
+class QgcSimpleItem(BaseModel):
+    """A mission item without a position (e.g. return to launch)."""
+
+    type: Literal["SimpleItem"] = "SimpleItem"
+    command: int = Field(description="MAV_CMD")
+    frame: int = Field(description="MAV_FRAME")
+    params: list[float | None] = Field(min_length=7, max_length=7, description="param1..7; "
+                                       "null is NaN (e.g. yaw: the autopilot's own)")
+    autoContinue: bool = True
+    doJumpId: int = Field(description="1, 2, ... in mission order")
+
+
+class QgcPositionItem(QgcSimpleItem):
+    """A mission item at a position: params 5..7 are lat, lon, altitude."""
+
+    AMSLAltAboveTerrain: None = None
+    Altitude: float = Field(description="above home (AltitudeMode 1)")
+    AltitudeMode: Literal[1] = 1
+
+
+class QgcMission(BaseModel):
+    version: Literal[2] = 2
+    firmwareType: int = Field(description="MAV_AUTOPILOT")
+    vehicleType: int = Field(description="MAV_TYPE")
+    globalPlanAltitudeMode: Literal[1] = 1  # relative to home
+    cruiseSpeed: float = Field(description="m/s, QGC's time estimates")
+    hoverSpeed: float = Field(description="m/s, QGC's time estimates")
+    plannedHomePosition: list[float] = Field(
+        min_length=3, max_length=3, description="[lat, lon, altitude AMSL]")
+    items: list[QgcPositionItem | QgcSimpleItem]
+
+
+class QgcFence(BaseModel):
+    version: Literal[2] = 2
+    polygons: list[dict] = []
+    circles: list[dict] = []
+
+
+class QgcRallyPoints(BaseModel):
+    version: Literal[2] = 2
+    points: list[list[float]] = []
+
+
+class QgcPlan(BaseModel):
+    """A QGroundControl .plan file."""
+
+    fileType: Literal["Plan"] = "Plan"
+    version: Literal[1] = 1
+    groundStation: str = "QGroundControl"
+    mission: QgcMission
+    geoFence: QgcFence = QgcFence()
+    rallyPoints: QgcRallyPoints = QgcRallyPoints()
