@@ -65,3 +65,46 @@ def test_bench_routing_runs_end_to_end(tmp_path: Path):
             "--reference-time", "0.3", "-o", str(out))
     assert r.returncode == 0, r.stderr[-2000:]
     assert "| 10 | heuristic" in out.read_text()
+
+
+def test_plan_as_geojson_of_a_layout_in_metres_says_what_to_send():
+    body = {"iotds": [{"id": "a", "x": 490, "y": 500, "data_mb": 0.3}], "method": "nn2opt"}
+    r = run("plan", "-", "-q", "--format", "geojson", stdin=json.dumps(body))
+    assert r.returncode == 2 and r.stdout == ""
+    assert "lat/lon" in r.stderr and "origin" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+
+
+def test_mission_of_a_plan_file_and_of_stdin(tmp_path: Path):
+    from geoplans import geographic_plan
+    from pymavlink.mavwp import MAVWPLoader
+
+    plan = geographic_plan()
+    plan_file = tmp_path / "plan.json"
+    plan_file.write_text(plan.model_dump_json())
+    out = tmp_path / "uav1.waypoints"
+    r = run("mission", str(plan_file), "--uav", "1", "--format", "wpl", "-o", str(out))
+    assert r.returncode == 0, r.stderr
+    assert MAVWPLoader().load(str(out)) == 3 + len(plan.routes[1].hover_point_ids)
+    r = run("mission", "-", "--uav", "0", "--format", "qgc", stdin=plan.model_dump_json())
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["fileType"] == "Plan"
+    assert len(doc["mission"]["items"]) == 2 + len(plan.routes[0].hover_point_ids)
+    assert run("mission", str(plan_file), "--uav", "0").stdout.startswith("QGC WPL 110\n")
+
+
+def test_mission_errors_are_one_clear_line(tmp_path: Path):
+    from geoplans import geographic_plan, metre_plan
+
+    cases = {"unknown uav": (geographic_plan().model_dump_json(), "7", "no route is flown "
+                                                                        "by uav 7"),
+             "no lat/lon": (metre_plan().model_dump_json(), "0", "origin"),
+             "not a plan": ('{"routes": []}', "0", "is not a plan JSON"),
+             "not JSON": ("QGC WPL 110", "0", "is not a plan JSON")}
+    for stdin, uav, says in cases.values():
+        r = run("mission", "-", "--uav", uav, stdin=stdin)
+        assert r.returncode == 2 and says in r.stderr, r.stderr
+        assert len(r.stderr.strip().splitlines()) == 1 and "Traceback" not in r.stderr
+    r = run("mission", str(tmp_path / "none.json"), "--uav", "0")
+    assert r.returncode == 2 and "cannot read" in r.stderr and "Traceback" not in r.stderr

@@ -76,7 +76,16 @@ def cmd_plan(args: argparse.Namespace) -> int:
         for e in exc.errors:
             print(f"  {e.loc}: {e.msg}", file=sys.stderr)
         return 2
-    text = plan.model_dump_json(indent=1)
+    if args.format == "geojson":
+        from .solvers.geo.geojson import plan_feature_collection
+
+        try:
+            text = plan_feature_collection(plan).model_dump_json(indent=1)
+        except InvalidLayout as exc:  # NotGeographic: a layout in metres without origin
+            print(f"uavwpt plan: no GeoJSON: {exc}", file=sys.stderr)
+            return 2
+    else:
+        text = plan.model_dump_json(indent=1)
     if args.output and args.output != "-":
         Path(args.output).write_text(text)
         print(f"wrote {args.output}", file=sys.stderr)
@@ -89,6 +98,41 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         plot_plan(req, plan, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
+    return 0
+
+
+def cmd_mission(args: argparse.Namespace) -> int:
+    from pydantic import ValidationError
+
+    from .solvers.geo.mission import mission_qgc, mission_wpl
+    from .solvers.plan import Plan
+
+    try:
+        raw = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()
+        plan = Plan.model_validate_json(raw)
+        if args.format == "qgc":
+            text = json.dumps(mission_qgc(plan, args.uav), indent=2) + "\n"
+        else:
+            text = mission_wpl(plan, args.uav)
+    except OSError as exc:
+        print(f"uavwpt mission: cannot read {args.plan}: {exc.strerror}", file=sys.stderr)
+        return 2
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(map(str, first["loc"])) + ": " if first["loc"] else ""
+        more = f" (and {exc.error_count() - 1} more)" if exc.error_count() > 1 else ""
+        source = "stdin" if args.plan == "-" else args.plan
+        print(f"uavwpt mission: {source} is not a plan JSON: {where}{first['msg']}{more}",
+              file=sys.stderr)
+        return 2
+    except InvalidLayout as exc:  # NotGeographic, UnknownRoute, a route without hovers
+        print(f"uavwpt mission: {exc}", file=sys.stderr)
+        return 2
+    if args.output and args.output != "-":
+        Path(args.output).write_text(text)
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(text)
     return 0
 
 
@@ -206,10 +250,21 @@ def build_parser() -> argparse.ArgumentParser:
     pl.add_argument("--models-dir", default=None,
                     help="model registry for --method slm (default: UAVWPT_MODELS_DIR)")
     pl.add_argument("--time-limit", type=float, default=None, help="routing time limit, s")
-    pl.add_argument("-o", "--output", default=None, help="plan JSON file")
+    pl.add_argument("--format", choices=["json", "geojson"], default="json",
+                    help="the plan JSON, or GeoJSON (needs lat/lon: a layout in lat/lon or "
+                         "with origin)")
+    pl.add_argument("-o", "--output", default=None, help="plan JSON (or GeoJSON) file")
     pl.add_argument("--plot", default=None, help="draw the plan to this PNG")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     pl.set_defaults(func=cmd_plan)
+
+    mi = sub.add_parser("mission", help="one route of a plan as a MAVLink mission (QGC WPL "
+                                        "110 waypoints, or a QGroundControl .plan)")
+    mi.add_argument("plan", help="plan JSON file (with lat/lon), or - for stdin")
+    mi.add_argument("--uav", type=int, required=True, help="the route's uav number")
+    mi.add_argument("--format", choices=["wpl", "qgc"], default="wpl")
+    mi.add_argument("-o", "--output", default=None, help="mission file (default: stdout)")
+    mi.set_defaults(func=cmd_mission)
 
     sv = sub.add_parser("serve", help="run the HTTP service (jobs in-process unless "
                                       "UAVWPT_REDIS_URL is set)")
