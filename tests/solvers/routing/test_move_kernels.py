@@ -1,46 +1,67 @@
 """Each move kernel of `_moves` on its own, on every pair (u, v) of a tight instance: an
-applied move changes the plan's length by exactly the delta it returns, keeps every route
-within battery and storage, and keeps every hover point in exactly one route."""
+applied move changes the plan's cost by exactly the delta it returns, keeps every route
+within its type's battery and storage, and keeps every hover point in exactly one route.
+One type (the length) and fleets (several types and depots: the energy) alike."""
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 from test_moves import TIGHT, start
 
 from uavwpt.solvers.routing import _moves as moves
-from uavwpt.solvers.routing.encoding import all_fit, from_arrays, kernel_args, to_arrays
-from uavwpt.solvers.routing.problem import RoutingProblem
+from uavwpt.solvers.routing.encoding import (
+    all_fit,
+    from_arrays,
+    kernel_args,
+    rows_used,
+    to_arrays,
+)
+from uavwpt.solvers.routing.problem import FleetType, RoutingProblem
+
+KINDS = ["relocate", "swap", "two_opt", "two_opt_star"]
 
 
-def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray) -> tuple:
-    D, demand, w, _, _ = kernel_args(problem)
+def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype) -> tuple:
+    D, demand, w, *_ = kernel_args(problem)
     place, totals, prefix, buf = moves.new_state(R, D.shape[0])
     for r in range(R.shape[0]):
-        moves.rebuild(r, R, size, place, totals, prefix, D, demand, w)
+        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w)
     return place, totals, prefix, buf
 
 
-def apply(kind: str, problem: RoutingProblem, u: int, v: int, R, size) -> float:
+def apply(kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=None) -> float:
     """Call one move kernel the way the descent does; returns its delta."""
-    D, demand, w, cap_data, cap_len = kernel_args(problem)
-    place, totals, prefix, buf = route_state(problem, R, size)
+    D, demand, w, cap, scale, exc = kernel_args(problem)
+    place, totals, prefix, buf = route_state(problem, R, size, rtype)
     same_route = place[moves.ROUTE, u] == place[moves.ROUTE, v]
     if kind == "relocate":
-        return moves.relocate(u, v, R, size, place, totals, prefix, buf, D, cap_data,
-                              cap_len)
+        return moves.relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap,
+                              scale, exc)
     if kind == "swap":
-        return moves.swap(u, v, R, place, totals, D, demand, w, cap_data, cap_len)
+        return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
     if kind == "two_opt":
-        return moves.two_opt(u, v, R, place, D) if same_route else 0.0
-    return 0.0 if same_route else moves.two_opt_star(u, v, R, size, place, totals, prefix,
-                                                     buf, D, cap_data, cap_len)
+        return moves.two_opt(u, v, R, rtype, place, D, scale) if same_route else 0.0
+    return 0.0 if same_route else moves.two_opt_star(u, v, R, size, rtype, place, totals,
+                                                     prefix, buf, D, w, cap, scale, exc)
 
 
 def plan_length(problem: RoutingProblem, R, size) -> float:
     return sum(problem.route_length(r) for r in from_arrays(R, size))
 
 
-@pytest.mark.parametrize("kind", ["relocate", "swap", "two_opt", "two_opt_star"])
+def plan_energy(problem: RoutingProblem, R, size, rtype) -> float:
+    """Flight and hover energy of every row, counted from the rows (J)."""
+    total = 0.0
+    for r in range(R.shape[0]):
+        t = problem.types[rtype[r]]
+        nodes = R[r, :size[r] + 2]
+        length = float(np.hypot(*np.diff(problem.xy[nodes], axis=0).T).sum())
+        total += t.flight_j_per_m * (length + t.hover_m[nodes[1:-1]].sum())
+    return total
+
+
+@pytest.mark.parametrize("kind", KINDS)
 @settings(max_examples=15, deadline=None)
 @given(problem=TIGHT)
 def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
@@ -61,6 +82,67 @@ def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
             assert sorted(i for r in from_arrays(R, size) for i in r) == nodes
 
 
+def fleet_problem(seed: int, n: int, spread: float) -> RoutingProblem:
+    """Two depots, two types unlike in battery, storage, J per metre and hover energy."""
+    rng = np.random.default_rng(seed)
+    hover_xy = rng.uniform(-spread, spread, (n, 2))
+    depots = np.array([[-spread, -spread], [spread, 0.3 * spread]])
+    data = rng.uniform(0.5, 3.0, n)
+    hover_j = rng.uniform(0.0, 50.0 * spread, n)
+    far = 2 * np.hypot(*(hover_xy[:, None] - depots[None]).T).max()
+    types = [FleetType("quad", 9.0, 7.5 * (far * (1.6 + rng.uniform(0, 1.5)) + hover_j.max()),
+                       7.5, hover_j, 0, 3),
+             FleetType("wing", 6.0, 3.0 * (far * (1.4 + rng.uniform(0, 1.5))) + 2.0
+                       * hover_j.max(), 3.0, 2.0 * hover_j, 1, 3)]
+    return RoutingProblem.for_fleet(depots, hover_xy, data, types)
+
+
+def fleet_start(problem: RoutingProblem):
+    """Rows of both types, filled nearest-first while they fit; what finds no row is left
+    out of the instance's check."""
+    rtype = np.array([0, 0, 0, 1, 1, 1], dtype=np.int64)
+    depots = np.array([problem.types[t].depot for t in rtype])
+    left = list(range(1, problem.n_hovers + 1))
+    routes: list[list[int]] = []
+    for t in rtype:
+        route: list[int] = []
+        for c in sorted(left, key=lambda c: problem.dist[problem.types[t].depot, c]):
+            if problem.route_fits([*route, c], int(t)):
+                route.append(c)
+        left = [c for c in left if c not in route]
+        routes.append(route)
+    R, size = to_arrays(routes, len(routes), problem.n_nodes, depots)
+    return R, size, rtype, sorted(i for r in routes for i in r)
+
+
+FLEET = st.builds(fleet_problem, st.integers(0, 10_000), st.integers(4, 24),
+                  st.floats(50.0, 3000.0))
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@settings(max_examples=15, deadline=None)
+@given(problem=FLEET)
+def test_fleet_move_delta_is_the_energy_change_and_routes_stay_within_their_type(kind,
+                                                                                 problem):
+    R0, size0, rtype, nodes = fleet_start(problem)
+    ref = problem.types[0].flight_j_per_m
+    before = plan_energy(problem, R0, size0, rtype)
+    for u in nodes:
+        for v in nodes:
+            if u == v:
+                continue
+            R, size = R0.copy(), size0.copy()
+            delta = apply(kind, problem, u, v, R, size, rtype)
+            if delta == 0.0:
+                assert (R == R0).all() and (size == size0).all()
+                continue
+            assert delta < 0
+            change = (plan_energy(problem, R, size, rtype) - before) / ref
+            assert change == pytest.approx(delta, abs=1e-6 * max(1.0, abs(before / ref)))
+            assert all_fit(problem, R, size, rtype)
+            assert sorted(i for r in rows_used(size) for i in R[r, 1:size[r] + 1]) == nodes
+
+
 @pytest.mark.parametrize("kind", ["relocate", "swap", "two_opt", "two_opt_star"])
 def test_each_move_finds_something_on_a_poor_plan(kind):
     """A plan with routes in a bad order and mixed up: every move kind improves some pair
@@ -75,4 +157,24 @@ def test_each_move_finds_something_on_a_poor_plan(kind):
         for v in range(1, 25):
             if u != v:
                 found += apply(kind, problem, u, v, R0.copy(), size0.copy()) < 0
+    assert found > 0
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_each_move_finds_something_on_a_poor_fleet_plan(kind):
+    problem = fleet_problem(3, 24, 500.0)
+    problem = RoutingProblem.for_fleet(
+        problem.xy[[0, problem.n_nodes - 1]], problem.xy[1:-1], np.ones(24),
+        [FleetType(t.name, 1e9, 1e12, t.flight_j_per_m, np.zeros(24), i, 2)
+         for i, t in enumerate(problem.types)])
+    routes = [list(range(1, 25, 4)), list(range(2, 25, 4)), list(range(3, 25, 4)),
+              list(range(4, 25, 4))]
+    rtype = np.array([0, 0, 1, 1], dtype=np.int64)
+    R0, size0 = to_arrays(routes, 4, problem.n_nodes,
+                          np.array([problem.types[t].depot for t in rtype]))
+    found = 0
+    for u in range(1, 25):
+        for v in range(1, 25):
+            if u != v:
+                found += apply(kind, problem, u, v, R0.copy(), size0.copy(), rtype) < 0
     assert found > 0

@@ -47,7 +47,7 @@ def test_descent_keeps_every_route_flyable(problem):
     assert all_fit(problem, R, size)
     before = kernels.total_length(R, size, R.shape[0], problem.dist)
     nb, _ = neighbour_lists(problem, nodes, 8)
-    kernels.local_search(R, size, R.shape[0], *kernel_args(problem), nb,
+    kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
                          np.asarray(nodes, dtype=np.int64), True)
     routes = from_arrays(R, size)
     assert all_fit(problem, R, size), [problem.route_fits(r) for r in routes]
@@ -66,7 +66,7 @@ def test_iterated_search_keeps_every_route_flyable(problem, seed):
     kernels.seed_rng(seed)
     n = len(nodes)
     best_R, best_size, _ = kernels.ils(
-        R, size, R.shape[0], *kernel_args(problem), nb, nb_full,
+        R, size, R.shape[0], None, *kernel_args(problem), nb, nb_full,
         np.asarray(nodes, dtype=np.int64), 30, 50.0, 0.0, min(3, n), min(n, 6), True)
     for arrays in ((R, size), (best_R, best_size)):  # the current and the best plan
         assert all_fit(problem, *arrays)
@@ -84,7 +84,7 @@ def test_or_opt_between_routes_counts_the_segment_length():
     assert all(p.route_fits(r) for r in routes)
     R, size = to_arrays(routes, 3, 5)
     nb, _ = neighbour_lists(p, [1, 2, 3, 4], 4)
-    kernels.local_search(R, size, 3, *kernel_args(p), nb, np.array([1, 2, 3, 4]), True)
+    kernels.local_search(R, size, 3, None, *kernel_args(p), nb, np.array([1, 2, 3, 4]), True)
     assert all_fit(p, R, size), from_arrays(R, size)
 
 
@@ -98,7 +98,7 @@ def test_each_move_alone_shortens_and_keeps_routes_flyable(move, problem):
     R, size, nodes = start(problem)
     before = kernels.total_length(R, size, R.shape[0], problem.dist)
     nb, _ = neighbour_lists(problem, nodes, 8)
-    applied = kernels.local_search(R, size, R.shape[0], *kernel_args(problem), nb,
+    applied = kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
                                    np.asarray(nodes, dtype=np.int64), True, move)
     routes = from_arrays(R, size)
     assert all_fit(problem, R, size)
@@ -117,6 +117,6 @@ def test_two_opt_alone_never_moves_a_hover_point_between_routes():
     R, size, nodes = start(problem)
     members = [set(r) for r in from_arrays(R, size)]
     nb, _ = neighbour_lists(problem, nodes, 8)
-    kernels.local_search(R, size, R.shape[0], *kernel_args(problem), nb,
+    kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
                          np.asarray(nodes, dtype=np.int64), True, kernels.TWO_OPT)
     assert [set(r) for r in from_arrays(R, size)] == members

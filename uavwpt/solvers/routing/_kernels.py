@@ -1,7 +1,8 @@
 """Numba kernels of the routing search (P2): the descent over the moves of `_moves`
 (relocate of segments of 1..3, swap, 2-opt inside a route, 2-opt* between routes, over
 neighbour lists), and the iterated local search with ruin-and-recreate perturbation.
-Routes are rows of R (depot, hover points..., depot); see `_moves` for the constraints.
+Routes are rows of R (start depot, hover points..., end depot), row r of UAV type
+rtype[r]; see `_moves` for the arrays (w, cap, scale, exc) and the cost.
 """
 
 from __future__ import annotations
@@ -9,28 +10,42 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ._moves import EPS, POS, ROUTE, new_state, rebuild, relocate, swap, two_opt, two_opt_star
+from ._moves import (
+    EPS,
+    POS,
+    ROUTE,
+    data_cap,
+    hover,
+    len_cap,
+    new_state,
+    rebuild,
+    relocate,
+    swap,
+    two_opt,
+    two_opt_star,
+    type_of,
+)
 
 RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR = 1, 2, 4, 8  # the moves of local_search, as bits
 ALL_MOVES = RELOCATE | SWAP | TWO_OPT | TWO_OPT_STAR
 
 
 @njit(cache=True, nogil=True)
-def local_search(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, order,
+def local_search(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh, order,
                  allow_inter, moves_on=ALL_MOVES):
     """First-improvement descent to a local optimum with the moves whose bits are set in
     moves_on (RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR), over the pairs (u, v) of neighbour
     lists. Returns the number of moves applied."""
     place, totals, prefix, buf = new_state(R, D.shape[0])
     for r in range(n_routes):
-        rebuild(r, R, size, place, totals, prefix, D, demand, w)
-    return descend(R, size, place, totals, prefix, buf, D, demand, w, cap_data, cap_len,
+        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w)
+    return descend(R, size, rtype, place, totals, prefix, buf, D, demand, w, cap, scale, exc,
                    neigh, order, allow_inter, moves_on)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def descend(R, size, place, totals, prefix, buf, D, demand, w, cap_data, cap_len, neigh,
-            order, allow_inter, moves_on):
+def descend(R, size, rtype, place, totals, prefix, buf, D, demand, w, cap, scale, exc,
+            neigh, order, allow_inter, moves_on):
     """The descent of local_search on a built route state. Without NRT, so that the moves
     inlined here pass their arrays without reference counting (with it, each move's call
     cost more than the move)."""
@@ -51,20 +66,20 @@ def descend(R, size, place, totals, prefix, buf, D, demand, w, cap_data, cap_len
                     continue
                 delta = 0.0
                 if moves_on & RELOCATE:
-                    delta = relocate(u, v, R, size, place, totals, prefix, buf, D, cap_data,
-                                     cap_len)
+                    delta = relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w,
+                                     cap, scale, exc)
                 if delta == 0.0 and moves_on & SWAP:
-                    delta = swap(u, v, R, place, totals, D, demand, w, cap_data, cap_len)
+                    delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
                 if delta == 0.0 and ru == rv and moves_on & TWO_OPT:
-                    delta = two_opt(u, v, R, place, D)
+                    delta = two_opt(u, v, R, rtype, place, D, scale)
                 if delta == 0.0 and ru != rv and moves_on & TWO_OPT_STAR:
-                    delta = two_opt_star(u, v, R, size, place, totals, prefix, buf, D,
-                                         cap_data, cap_len)
+                    delta = two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D,
+                                         w, cap, scale, exc)
                 if delta == 0.0:
                     continue
-                rebuild(ru, R, size, place, totals, prefix, D, demand, w)
+                rebuild(ru, R, size, rtype, place, totals, prefix, D, demand, w)
                 if rv != ru:
-                    rebuild(rv, R, size, place, totals, prefix, D, demand, w)
+                    rebuild(rv, R, size, rtype, place, totals, prefix, D, demand, w)
                 moves += 1
                 improved = True
     return moves
@@ -80,14 +95,31 @@ def total_length(R, size, n_routes, D):
 
 
 @njit(cache=True, nogil=True)
-def _route_stats(r, R, size, D, demand, w):
+def total_cost(R, size, n_routes, rtype, D, scale, exc):
+    """The routes' cost (see `_moves`): their length when there is one type."""
+    if rtype is None:
+        return total_length(R, size, n_routes, D)
+    t = 0.0
+    for r in range(n_routes):
+        ln = 0.0
+        for p in range(size[r] + 1):
+            ln += D[R[r, p], R[r, p + 1]]
+        t += scale[rtype[r]] * ln
+        for p in range(1, size[r] + 1):
+            t += exc[rtype[r], R[r, p]]
+    return t
+
+
+@njit(cache=True, nogil=True)
+def _route_stats(r, R, size, rtype, D, demand, w):
     ln = 0.0
     ld = 0.0
     ws = 0.0
+    t = type_of(rtype, r)
     for p in range(size[r] + 1):
         ln += D[R[r, p], R[r, p + 1]]
         ld += demand[R[r, p + 1]]
-        ws += w[R[r, p + 1]]
+        ws += hover(w, rtype, t, R[r, p + 1])
     return ln, ld, ws
 
 
@@ -113,13 +145,14 @@ def ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out):
         is_removed[c] = True
         k += 1
     for r in range(n_routes):
+        end = R[r, size[r] + 1]
         m = 0
         for p in range(1, size[r] + 1):
             c = R[r, p]
             if not is_removed[c]:
                 m += 1
                 R[r, m] = c
-        R[r, m + 1] = 0
+        R[r, m + 1] = end
         size[r] = m
     if leave_out:  # the hover points left out so far get another try
         in_route = np.zeros(n, np.bool_)
@@ -135,7 +168,7 @@ def ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out):
 
 
 @njit(cache=True, nogil=True)
-def recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, removed, k, blink,
+def recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k, blink,
              leave_out):
     """Reinsert removed[:k] in random order, each at its cheapest position that fits, a
     position skipped with chance `blink`. Returns how many found no room: without
@@ -144,7 +177,7 @@ def recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, removed, k, bli
     loads = np.zeros(n_routes)
     ws = np.zeros(n_routes)
     for r in range(n_routes):
-        lens[r], loads[r], ws[r] = _route_stats(r, R, size, D, demand, w)
+        lens[r], loads[r], ws[r] = _route_stats(r, R, size, rtype, D, demand, w)
     np.random.shuffle(removed[:k])
     out = 0
     for i in range(k):
@@ -152,16 +185,20 @@ def recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, removed, k, bli
         best = np.inf
         br = -1
         bp = -1
+        bl = 0.0
         for r in range(n_routes):
-            if loads[r] + demand[c] > cap_data:
+            t = type_of(rtype, r)
+            if loads[r] + demand[c] > data_cap(cap, rtype, t):
                 continue
-            room = cap_len - lens[r] - ws[r] - w[c]
+            room = len_cap(cap, rtype, t) - lens[r] - ws[r] - hover(w, rtype, t, c)
             for p in range(size[r] + 1):
                 a = R[r, p]
                 b = R[r, p + 1]
                 add = D[a, c] + D[c, b] - D[a, b]
-                if add < best and add <= room and np.random.random() >= blink:
-                    best = add
+                cost = add if rtype is None else scale[t] * add + exc[t, c]
+                if cost < best and add <= room and np.random.random() >= blink:
+                    best = cost
+                    bl = add
                     br = r
                     bp = p
         if br < 0:
@@ -173,20 +210,20 @@ def recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, removed, k, bli
             R[br, p + 1] = R[br, p]
         R[br, bp + 1] = c
         size[br] += 1
-        lens[br] += best
+        lens[br] += bl
         loads[br] += demand[c]
-        ws[br] += w[c]
+        ws[br] += hover(w, rtype, type_of(rtype, br), c)
     return out
 
 
 @njit(cache=True, nogil=True)
-def ruin_recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh_full, routed,
-                  n_remove, blink, leave_out=False):
+def ruin_recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh_full,
+                  routed, n_remove, blink, leave_out=False):
     """The ILS perturbation: `ruin` then `recreate`. Returns the number of hover points
     that found no room (with leave_out they stay out, else R is unusable)."""
     removed, k = ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out)
-    return recreate(R, size, n_routes, D, demand, w, cap_data, cap_len, removed, k, blink,
-                    leave_out)
+    return recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k,
+                    blink, leave_out)
 
 
 @njit(cache=True, nogil=True)
@@ -195,7 +232,7 @@ def seed_rng(seed):
 
 
 @njit(cache=True, nogil=True)
-def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, routed,
+def ils(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh, neigh_full, routed,
         iterations, temperature0, temperature1, remove_min, remove_max, allow_inter,
         out_penalty=0.0):
     """Iterated local search from (R, size) for a number of iterations; simulated-annealing
@@ -204,7 +241,8 @@ def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, r
     out_penalty metres. Returns (best R, best size, best cost); R, size hold the current
     one."""
     leave_out = out_penalty > 0
-    cur = total_length(R, size, n_routes, D) + out_penalty * (routed.shape[0] - size.sum())
+    cur = total_cost(R, size, n_routes, rtype, D, scale, exc) \
+        + out_penalty * (routed.shape[0] - size.sum())
     best_R = R.copy()
     best_size = size.copy()
     best = cur
@@ -217,14 +255,14 @@ def ils(R, size, n_routes, D, demand, w, cap_data, cap_len, neigh, neigh_full, r
         cand_R[:, :] = R
         cand_size[:] = size
         n_remove = np.random.randint(remove_min, remove_max + 1)
-        out = ruin_recreate(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len,
+        out = ruin_recreate(cand_R, cand_size, n_routes, rtype, D, demand, w, cap, scale, exc,
                             neigh_full, routed, n_remove, 0.01, leave_out)
         if out > 0 and not leave_out:
             continue
         np.random.shuffle(order)
-        local_search(cand_R, cand_size, n_routes, D, demand, w, cap_data, cap_len, neigh,
+        local_search(cand_R, cand_size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh,
                      order, allow_inter)
-        val = total_length(cand_R, cand_size, n_routes, D) + out_penalty * out
+        val = total_cost(cand_R, cand_size, n_routes, rtype, D, scale, exc) + out_penalty * out
         if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
             R[:, :] = cand_R
             size[:] = cand_size

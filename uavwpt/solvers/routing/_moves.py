@@ -1,11 +1,21 @@
 """The moves of the routing local search (P2), one numba function each.
 
-A solution is a set of routes R[r, 0..size[r]+1] = depot, hover points..., depot (node 0
-is the depot). Each route must satisfy load <= cap_data and length + hover <= cap_len,
-where a hover point's energy is expressed in metres of flight (so the battery is one
-length budget). A move looks at one pair (u, v) of neighbours, applies the first improving
-move that fits to R and size, and returns its length change (0.0 when none); the caller
-then brings the route state up to date with `rebuild`.
+A solution is a set of routes R[r, 0..size[r]+1] = start depot, hover points..., end
+depot; row r is flown by a UAV of type rtype[r], and its depots stay in R[r, 0] and
+R[r, size[r] + 1] whatever the moves do. A route of type t must satisfy load <=
+cap[DATA, t] and length + hover <= cap[LEN, t], where a hover point's energy is in metres
+of that type's flight, w[t, node] (so the battery is one length budget). The cost of a
+route is scale[t] * length + the sum of exc[t, node] over its hover points: its energy in
+metres of the reference type's flight, less the hover energy the cheapest type would
+spend (so with one type the cost is the length). A move looks at one pair (u, v) of
+neighbours, applies the first improving move that fits to R and size, and returns its
+cost change (0.0 when none); the caller then brings the route state up to date with
+`rebuild`.
+
+One type: rtype is None. numba then compiles a second version of every kernel in which
+the type branches below are gone (`if rtype is None` is decided at compile time), so a
+single-type search runs the arithmetic it ran before fleets existed: carrying the types
+cost it 25% (measured).
 
 Every function here but `new_state` is compiled without NRT (`_nrt=False`: no reference
 counting), and the moves are inlined into the descent (`inline="always"`). A move called
@@ -28,6 +38,37 @@ EPS = 1e-7
 #   prefix (3, m, k): the same as sums up to each position of the route
 ROUTE, POS = 0, 1
 LOAD, HOVER, LENGTH = 0, 1, 2
+DATA, LEN = 0, 1  # rows of cap (2, n_types): storage (MB), battery (metres of flight)
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def type_of(rtype, r):
+    """Row r's UAV type (0 with one type)."""
+    if rtype is None:
+        return 0
+    return rtype[r]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def hover(w, rtype, t, node):
+    """A node's hover energy in metres of type t's flight."""
+    if rtype is None:
+        return w[0, node]
+    return w[t, node]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def data_cap(cap, rtype, t):
+    if rtype is None:
+        return cap[DATA, 0]
+    return cap[DATA, t]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def len_cap(cap, rtype, t):
+    if rtype is None:
+        return cap[LEN, 0]
+    return cap[LEN, t]
 
 
 @njit(cache=True, nogil=True)
@@ -40,9 +81,10 @@ def new_state(R, n_nodes):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def rebuild(r, R, size, place, totals, prefix, D, demand, w):
+def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w):
     """Recompute route r's figures after R[r] changed."""
     m = size[r]
+    t = type_of(rtype, r)
     prefix[LENGTH, r, 0] = 0.0
     prefix[LOAD, r, 0] = 0.0
     prefix[HOVER, r, 0] = 0.0
@@ -51,7 +93,7 @@ def rebuild(r, R, size, place, totals, prefix, D, demand, w):
         b = R[r, p]
         prefix[LENGTH, r, p] = prefix[LENGTH, r, p - 1] + D[a, b]
         prefix[LOAD, r, p] = prefix[LOAD, r, p - 1] + demand[b]
-        prefix[HOVER, r, p] = prefix[HOVER, r, p - 1] + w[b]
+        prefix[HOVER, r, p] = prefix[HOVER, r, p - 1] + hover(w, rtype, t, b)
         if p <= m:
             place[ROUTE, b] = r
             place[POS, b] = p
@@ -62,11 +104,11 @@ def rebuild(r, R, size, place, totals, prefix, D, demand, w):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def set_route(r, seq, start, m, R, size):
-    """Route r becomes depot, seq[start:start+m], depot."""
-    R[r, 0] = 0
+    """Route r becomes its start depot, seq[start:start+m], its end depot."""
+    end = R[r, size[r] + 1]
     for i in range(m):
         R[r, i + 1] = seq[start + i]
-    R[r, m + 1] = 0
+    R[r, m + 1] = end
     size[r] = m
 
 
@@ -149,12 +191,14 @@ def swap_tails(r1, p1, r2, p2, flip, R, size, buf):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def relocate(u, v, R, size, place, totals, prefix, buf, D, cap_data, cap_len):
+def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc):
     """Or-opt: the segment of 1..3 starting at u goes after or before v, either way round."""
     ru = place[ROUTE, u]
     pu = place[POS, u]
     rv = place[ROUTE, v]
     pv = place[POS, v]
+    tu = type_of(rtype, ru)
+    tv = type_of(rtype, rv)
     for L in range(1, 4):
         if pu + L - 1 > size[ru]:
             break
@@ -166,8 +210,16 @@ def relocate(u, v, R, size, place, totals, prefix, buf, D, cap_data, cap_len):
         b0 = R[ru, pu + L]
         gain = D[a0, s0] + D[se, b0] - D[a0, b0]
         seg_load = prefix[LOAD, ru, pu + L - 1] - prefix[LOAD, ru, pu - 1]
-        seg_w = prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1]
         seg_len = prefix[LENGTH, ru, pu + L - 1] - prefix[LENGTH, ru, pu]  # inside it
+        if tu == tv:
+            seg_w = prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1]
+            seg_exc = 0.0
+        else:  # the segment's hover energy as the other type spends it
+            seg_w = 0.0
+            seg_exc = 0.0
+            for p in range(pu, pu + L):
+                seg_w += hover(w, rtype, tv, R[ru, p])
+                seg_exc += exc[tv, R[ru, p]] - exc[tu, R[ru, p]]
         for side in range(2):
             pa = pv if side == 0 else pv - 1
             if ru == rv and (pa == pu - 1 or pa == pu + L - 1):
@@ -181,13 +233,16 @@ def relocate(u, v, R, size, place, totals, prefix, buf, D, cap_data, cap_len):
                     continue
                 else:
                     add = D[a, se] + D[s0, b] - D[a, b]
-                delta = add - gain
+                if rtype is None:
+                    delta = add - gain
+                else:
+                    delta = scale[tv] * add - scale[tu] * gain + seg_exc
                 if delta > -EPS:
                     continue
                 if ru != rv and (
-                        totals[LOAD, rv] + seg_load > cap_data
+                        totals[LOAD, rv] + seg_load > data_cap(cap, rtype, tv)
                         or totals[LENGTH, rv] + add + seg_len + totals[HOVER, rv] + seg_w
-                        > cap_len):
+                        > len_cap(cap, rtype, tv)):
                     continue
                 move_segment(ru, pu, L, rev == 1, rv, pa, R, size, buf)
                 return delta
@@ -195,7 +250,7 @@ def relocate(u, v, R, size, place, totals, prefix, buf, D, cap_data, cap_len):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def swap(u, v, R, place, totals, D, demand, w, cap_data, cap_len):
+def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc):
     """Exchange u and v (not neighbours on one route)."""
     ru = place[ROUTE, u]
     pu = place[POS, u]
@@ -203,29 +258,38 @@ def swap(u, v, R, place, totals, D, demand, w, cap_data, cap_len):
     pv = place[POS, v]
     if ru == rv and (pv == pu + 1 or pv == pu - 1):
         return 0.0
+    tu = type_of(rtype, ru)
+    tv = type_of(rtype, rv)
     ua = R[ru, pu - 1]
     ub = R[ru, pu + 1]
     va = R[rv, pv - 1]
     vb = R[rv, pv + 1]
     du = D[ua, v] + D[v, ub] - D[ua, u] - D[u, ub]
     dv = D[va, u] + D[u, vb] - D[va, v] - D[v, vb]
-    if du + dv >= -EPS:
+    if rtype is None:
+        delta = du + dv
+    else:
+        delta = (scale[tu] * du + scale[tv] * dv + exc[tu, v] - exc[tu, u] + exc[tv, u]
+                 - exc[tv, v])
+    if delta >= -EPS:
         return 0.0
     if ru != rv:
         dl = demand[v] - demand[u]
-        dw = w[v] - w[u]
-        if totals[LOAD, ru] + dl > cap_data or totals[LOAD, rv] - dl > cap_data:
+        if (totals[LOAD, ru] + dl > data_cap(cap, rtype, tu)
+                or totals[LOAD, rv] - dl > data_cap(cap, rtype, tv)):
             return 0.0
-        if (totals[LENGTH, ru] + du + totals[HOVER, ru] + dw > cap_len
-                or totals[LENGTH, rv] + dv + totals[HOVER, rv] - dw > cap_len):
+        if (totals[LENGTH, ru] + du + totals[HOVER, ru]
+                + (hover(w, rtype, tu, v) - hover(w, rtype, tu, u)) > len_cap(cap, rtype, tu)
+                or totals[LENGTH, rv] + dv + totals[HOVER, rv]
+                + (hover(w, rtype, tv, u) - hover(w, rtype, tv, v)) > len_cap(cap, rtype, tv)):
             return 0.0
     R[ru, pu] = v
     R[rv, pv] = u
-    return du + dv
+    return delta
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def two_opt(u, v, R, place, D):
+def two_opt(u, v, R, rtype, place, D, scale):
     """Inside one route: reverse the stretch between u and v to create edge (u, v)."""
     r = place[ROUTE, u]
     i = place[POS, u]
@@ -244,12 +308,13 @@ def two_opt(u, v, R, place, D):
     xp = R[r, i - 1]
     yp = R[r, j - 1]
     d2 = D[xp, yp] + D[x, y] - D[xp, x] - D[yp, y]
+    s = 1.0 if rtype is None else scale[type_of(rtype, r)]
     if d1 < -EPS and d1 <= d2:
         reverse(r, i + 1, j, R)
-        return d1
+        return d1 if rtype is None else s * d1
     if d2 < -EPS:
         reverse(r, i, j - 1, R)
-        return d2
+        return d2 if rtype is None else s * d2
     return 0.0
 
 
@@ -269,7 +334,8 @@ def tails_delta(r1, q1, r2, q2, flip, R, D):
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def tails_fit(r1, q1, r2, q2, flip, R, D, totals, prefix, cap_data, cap_len):
-    """Would both routes of that rejoining be within storage and battery?"""
+    """Would both routes of that rejoining (of one type, at one depot) be within storage
+    and battery?"""
     tail1 = totals[LENGTH, r1] - prefix[LENGTH, r1, q1 + 1]
     tail2 = totals[LENGTH, r2] - prefix[LENGTH, r2, q2 + 1]
     x1 = R[r1, q1]
@@ -293,8 +359,90 @@ def tails_fit(r1, q1, r2, q2, flip, R, D, totals, prefix, cap_data, cap_len):
     return c1 <= cap_data and c2 <= cap_data and l1 + w1 <= cap_len and l2 + w2 <= cap_len
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def joined_length(x, R, r, first, last, reverse_run, end, prefix, D):
+    """Length from node x through R[r, first..last] (backwards if reverse_run) to node
+    end; x straight to end when the run is empty."""
+    if first > last:
+        return D[x, end]
+    a = R[r, last] if reverse_run else R[r, first]
+    b = R[r, first] if reverse_run else R[r, last]
+    return D[x, a] + prefix[LENGTH, r, last] - prefix[LENGTH, r, first] + D[b, end]
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def run_sums(R, r, first, last, t_from, t_to, w, rtype, exc):
+    """Hover metres of R[r, first..last] as type t_to spends them, and the change of their
+    excess cost from type t_from to t_to."""
+    metres = 0.0
+    extra = 0.0
+    for p in range(first, last + 1):
+        metres += hover(w, rtype, t_to, R[r, p])
+        extra += exc[t_to, R[r, p]] - exc[t_from, R[r, p]]
+    return metres, extra
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals,
+                  prefix):
+    """tails_delta for routes of any types and depots: the cost change of that rejoining,
+    or inf when a route would be over its storage or battery. Each row keeps its depots."""
+    n1 = size[r1]
+    n2 = size[r2]
+    t1 = type_of(rtype, r1)
+    t2 = type_of(rtype, r2)
+    x1 = R[r1, q1]
+    e1 = R[r1, n1 + 1]
+    e2 = R[r2, n2 + 1]
+    if flip:  # r1 = head1 + reversed head2; r2 = reversed tail1 + tail2
+        a1, b1 = 1, q2
+        l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, 1, q2, True, e1, prefix, D)
+        y2 = R[r2, q2 + 1]
+        l2 = joined_length(R[r2, 0], R, r1, q1 + 1, n1, True, y2, prefix, D) \
+            + totals[LENGTH, r2] - prefix[LENGTH, r2, q2 + 1]
+        c1 = prefix[LOAD, r1, q1] + prefix[LOAD, r2, q2]
+        keep2_load = totals[LOAD, r2] - prefix[LOAD, r2, q2]
+        keep2_hover = totals[HOVER, r2] - prefix[HOVER, r2, q2]
+    else:  # each head takes the other's tail
+        a1, b1 = q2 + 1, n2
+        l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, q2 + 1, n2, False, e1, prefix,
+                                                    D)
+        l2 = prefix[LENGTH, r2, q2] + joined_length(R[r2, q2], R, r1, q1 + 1, n1, False, e2,
+                                                    prefix, D)
+        c1 = prefix[LOAD, r1, q1] + totals[LOAD, r2] - prefix[LOAD, r2, q2]
+        keep2_load = prefix[LOAD, r2, q2]
+        keep2_hover = prefix[HOVER, r2, q2]
+    c2 = keep2_load + totals[LOAD, r1] - prefix[LOAD, r1, q1]
+    h_in1, x_in1 = run_sums(R, r2, a1, b1, t2, t1, w, rtype, exc)
+    h_in2, x_in2 = run_sums(R, r1, q1 + 1, n1, t1, t2, w, rtype, exc)
+    if (c1 > data_cap(cap, rtype, t1) or c2 > data_cap(cap, rtype, t2)
+            or l1 + prefix[HOVER, r1, q1] + h_in1 > len_cap(cap, rtype, t1)
+            or l2 + keep2_hover + h_in2 > len_cap(cap, rtype, t2)):
+        return np.inf
+    return (scale[t1] * (l1 - totals[LENGTH, r1]) + scale[t2] * (l2 - totals[LENGTH, r2])
+            + x_in1 + x_in2)
+
+
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def two_opt_star(u, v, R, size, place, totals, prefix, buf, D, cap_data, cap_len):
+def tails_try(r1, q1, r2, q2, flip, simple, best, R, size, rtype, D, w, cap, totals, prefix,
+              scale, exc):
+    """The cost change of a 2-opt* rejoining when it is below best and fits, else inf;
+    `simple`: both routes of one type at one depot (the length change, prefix sums only)."""
+    if simple:
+        delta = tails_delta(r1, q1, r2, q2, flip, R, D)
+        if rtype is not None:
+            delta *= scale[type_of(rtype, r1)]
+        if delta < best and tails_fit(r1, q1, r2, q2, flip, R, D, totals, prefix,
+                                      data_cap(cap, rtype, type_of(rtype, r1)),
+                                      len_cap(cap, rtype, type_of(rtype, r1))):
+            return delta
+        return np.inf
+    return tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals,
+                         prefix)
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc):
     """Between two routes: cut both next to u and v and rejoin them to create edge (u, v),
     the best of the four ways (tails exchanged or both reversed, cut after or before u)
     that fits."""
@@ -302,26 +450,32 @@ def two_opt_star(u, v, R, size, place, totals, prefix, buf, D, cap_data, cap_len
     pu = place[POS, u]
     rv = place[ROUTE, v]
     pv = place[POS, v]
+    depot = R[ru, 0]
+    if rtype is None:  # one type, one depot
+        simple = True
+    else:
+        simple = (rtype[ru] == rtype[rv] and R[rv, 0] == depot
+                  and R[ru, size[ru] + 1] == depot and R[rv, size[rv] + 1] == depot)
     best = -EPS
     q1 = q2 = -1
     flip = False
     # the four ways, unrolled (as a loop the descent ran 12% slower): cut after u and
     # before v, cut before u and after v, then the same two with both pieces reversed
-    delta = tails_delta(ru, pu, rv, pv - 1, False, R, D)
-    if delta < best and tails_fit(ru, pu, rv, pv - 1, False, R, D, totals, prefix, cap_data,
-                                  cap_len):
+    delta = tails_try(ru, pu, rv, pv - 1, False, simple, best, R, size, rtype, D, w, cap,
+                      totals, prefix, scale, exc)
+    if delta < best:
         best, q1, q2, flip = delta, pu, pv - 1, False
-    delta = tails_delta(ru, pu - 1, rv, pv, False, R, D)
-    if delta < best and tails_fit(ru, pu - 1, rv, pv, False, R, D, totals, prefix, cap_data,
-                                  cap_len):
+    delta = tails_try(ru, pu - 1, rv, pv, False, simple, best, R, size, rtype, D, w, cap,
+                      totals, prefix, scale, exc)
+    if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv, False
-    delta = tails_delta(ru, pu, rv, pv, True, R, D)
-    if delta < best and tails_fit(ru, pu, rv, pv, True, R, D, totals, prefix, cap_data,
-                                  cap_len):
+    delta = tails_try(ru, pu, rv, pv, True, simple, best, R, size, rtype, D, w, cap,
+                      totals, prefix, scale, exc)
+    if delta < best:
         best, q1, q2, flip = delta, pu, pv, True
-    delta = tails_delta(ru, pu - 1, rv, pv - 1, True, R, D)
-    if delta < best and tails_fit(ru, pu - 1, rv, pv - 1, True, R, D, totals, prefix,
-                                  cap_data, cap_len):
+    delta = tails_try(ru, pu - 1, rv, pv - 1, True, simple, best, R, size, rtype, D, w, cap,
+                      totals, prefix, scale, exc)
+    if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv - 1, True
     if q1 < 0:
         return 0.0

@@ -1,4 +1,5 @@
-"""Routes as the numba kernels hold them: R[r, 0..size[r]+1] = depot, hover points, depot."""
+"""Routes as the numba kernels hold them: R[r, 0..size[r]+1] = start depot, hover points,
+end depot; rtype[r] the row's UAV type."""
 
 from __future__ import annotations
 
@@ -7,18 +8,28 @@ import numpy as np
 from .problem import RoutingProblem
 
 
-def to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int) -> tuple[np.ndarray,
-                                                                          np.ndarray]:
+def to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int,
+              depots: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Rows for the routes (then empty ones up to n_rows); depots: each row's depot node
+    (node 0 when not given)."""
     R = np.zeros((n_rows, n_nodes + 2), dtype=np.int64)
     size = np.zeros(n_rows, dtype=np.int64)
     for r, route in enumerate(routes):
         R[r, 1:len(route) + 1] = route
         size[r] = len(route)
+    if depots is not None:
+        R[:, 0] = depots
+        R[np.arange(n_rows), size + 1] = depots
     return R, size
 
 
 def from_arrays(R: np.ndarray, size: np.ndarray) -> list[list[int]]:
     return [[int(x) for x in R[r, 1:size[r] + 1]] for r in range(R.shape[0]) if size[r] > 0]
+
+
+def rows_used(size: np.ndarray) -> list[int]:
+    """The rows from_arrays returns routes of, in its order."""
+    return [int(r) for r in np.flatnonzero(size > 0)]
 
 
 def restrict(nb: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -34,19 +45,40 @@ def restrict(nb: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 def kernel_args(problem: RoutingProblem) -> tuple:
-    """The problem's arrays in the order every kernel takes them."""
-    return (problem.dist, problem.demand.astype(float), problem.hover_m.astype(float),
-            float(problem.cap_data), float(problem.cap_len))
+    """The problem's arrays in the order every kernel takes them (after rtype): D, demand,
+    w, cap, scale, exc (see `_moves`; the first type's J per metre is the reference).
+    With one type at node 0 (rtype None), exc is zero."""
+    types = problem.types
+    demand = problem.demand.astype(float)
+    w = np.vstack([t.hover_m for t in types]).astype(float)
+    cap = np.array([[t.cap_data for t in types], [t.cap_len for t in types]], dtype=float)
+    scale = np.array([t.flight_j_per_m / types[0].flight_j_per_m for t in types])
+    ref = scale[:, None] * w  # hover energy in metres of the reference type's flight
+    return problem.dist, demand, w, cap, scale, ref - ref.min(axis=0)
+
+
+def one_type(n_rows: int) -> None:
+    """rtype of a problem with one UAV type at one depot (see `_moves`)."""
+    return None
 
 
 def neighbour_lists(problem: RoutingProblem, routed: list[int],
                     k: int) -> tuple[np.ndarray, np.ndarray]:
     """(k nearest, all) neighbours of every node, restricted to the routed hover points."""
-    mask = np.zeros(problem.n_hovers + 1, dtype=bool)
+    mask = np.zeros(problem.n_nodes, dtype=bool)
     mask[routed] = True
     return (restrict(problem.neighbours(k), mask),
             restrict(problem.neighbours(problem.n_hovers + 1), mask))
 
 
-def all_fit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray) -> bool:
-    return all(problem.route_fits(r) for r in from_arrays(R, size))
+def all_fit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
+            rtype: np.ndarray | None = None) -> bool:
+    """Every row within its type's battery and storage (and at its type's depot)."""
+    for r in rows_used(size):
+        t = 0 if rtype is None else int(rtype[r])
+        depot = problem.types[t].depot
+        if R[r, 0] != depot or R[r, size[r] + 1] != depot:
+            return False
+        if not problem.route_fits([int(x) for x in R[r, 1:size[r] + 1]], t):
+            return False
+    return True

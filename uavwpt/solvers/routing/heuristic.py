@@ -12,7 +12,7 @@ import numpy as np
 from ..progress import SearchProgress, SearchReport
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
-from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, to_arrays
+from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
 from .flyable import (
     Unrouted,
     capacity_bound,
@@ -202,7 +202,7 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
         spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
         R, size = to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
         nb, _ = neighbour_lists(problem, routed, params.neighbours)
-        kernels.local_search(R, size, R.shape[0], *args, nb,
+        kernels.local_search(R, size, R.shape[0], one_type(R.shape[0]), *args, nb,
                              np.asarray(routed, dtype=np.int64), True)
         key = (len(left_out), kernels.total_length(R, size, R.shape[0], problem.dist))
         if chosen is None or key < chosen[0]:
@@ -219,17 +219,20 @@ def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted,
 
 def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
              best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
-             params: HeuristicParams, progress: SearchReport | None, start: float):
+             params: HeuristicParams, progress: SearchReport | None, start: float,
+             rtype: np.ndarray | None = None):
     """One ILS run over the hover points `routed`, in batches between which `stop` is asked
     (with the iterations of the whole search). With out_penalty > 0 some of them may stay
-    out, each costing that many metres. Returns the best cost, its routes and the
-    iterations of this run."""
+    out, each costing that many metres. rtype: each row's UAV type (one type when not
+    given). Returns the best cost, its routes and the iterations of this run."""
     args = kernel_args(problem)
+    rtype = one_type(R.shape[0]) if rtype is None else rtype
+    _, _, _, _, scale, exc = args
     nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
     routed_arr = np.asarray(routed, dtype=np.int64)
     n = len(routed)
     remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
-    length = kernels.total_length(R, size, R.shape[0], problem.dist)
+    length = kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
     temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
     horizon = params.anneal_iterations(n)
     best_R, best_size = R.copy(), size.copy()
@@ -240,16 +243,18 @@ def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: l
             batch = max(1, min(batch, budget - done_before - iterations))
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
         t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
-        bR, bs, val = kernels.ils(R, size, R.shape[0], *args, nb, nb_full, routed_arr, batch,
-                                  t_from, t_to, remove_min, remove_max, True, out_penalty)
+        bR, bs, val = kernels.ils(R, size, R.shape[0], rtype, *args, nb, nb_full, routed_arr,
+                                  batch, t_from, t_to, remove_min, remove_max, True,
+                                  out_penalty)
         iterations += batch
         if val < best - 1e-7:
-            if all_fit(problem, bR, bs):
+            if all_fit(problem, bR, bs, rtype):
                 best, best_R, best_size = val, bR.copy(), bs.copy()
             else:  # a kernel bug: never keep a plan a UAV cannot fly
                 log.error("route search produced a route over battery or storage; dropped")
         if progress:
-            shown = kernels.total_length(best_R, best_size, R.shape[0], problem.dist)
+            shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
+                                       scale, exc)
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         batch = min(batch * 2, params.batch_max)
     return best, best_R, best_size, iterations

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _kernels as kernels
-from .encoding import from_arrays, kernel_args, neighbour_lists, to_arrays
+from .encoding import from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
 from .problem import RoutingProblem
 
 
@@ -23,9 +23,10 @@ def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, see
     args = kernel_args(problem)
     order = np.asarray(routed, dtype=np.int64)
     kernels.seed_rng(seed)
-    if kernels.ruin_recreate(R, size, rows, *args, nb_full, order,
+    rtype = one_type(rows)
+    if kernels.ruin_recreate(R, size, rows, rtype, *args, nb_full, order,
                              max(1, min(n_remove, len(routed))), 0.01) > 0:
         return None
     np.random.default_rng(seed).shuffle(order)
-    kernels.local_search(R, size, rows, *args, nb, order, True)
+    kernels.local_search(R, size, rows, rtype, *args, nb, order, True)
     return from_arrays(R, size)

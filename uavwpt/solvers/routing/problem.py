@@ -23,12 +23,28 @@ def energy_of_metres(metres, flight_j_per_m: float):  # type: ignore[no-untyped-
 
 
 @dataclass(frozen=True)
+class UavType:
+    """One UAV type of the fleet as routing sees it: a route of this type is feasible when
+    its data <= cap_data and its length + the sum of hover_m over its hover points <=
+    cap_len (the battery in metres of this type's flight)."""
+
+    name: str
+    cap_data: float
+    cap_len: float
+    hover_m: np.ndarray  # per node: hover energy in metres of this type's flight
+    flight_j_per_m: float = 1.0
+    depot: int = 0  # the node its routes start and end at
+    count: int | None = None  # airframes; None: as many as needed (up to max_routes)
+
+
+@dataclass(frozen=True)
 class RoutingProblem:
-    """Node 0 is the depot, nodes 1..K the hover points.
+    """Node 0 is the (first) depot, nodes 1..K the hover points, nodes K+1.. further depots.
 
     demand: data per node (MB); hover_m: each hover's energy in metres of flight
     (e_k / flight J per m), so a route is feasible when its data <= cap_data and
-    its length + sum(hover_m) <= cap_len (the battery in metres of flight).
+    its length + sum(hover_m) <= cap_len (the battery in metres of flight). Those are
+    the first UAV type's; `types` lists every type (one, from these, when not given).
     """
 
     xy: np.ndarray
@@ -37,11 +53,17 @@ class RoutingProblem:
     cap_data: float
     cap_len: float
     max_routes: int | None = None
+    types: tuple[UavType, ...] = ()
+    n_depots: int = 1
     dist: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         diff = self.xy[:, None, :] - self.xy[None, :, :]
         object.__setattr__(self, "dist", np.sqrt((diff**2).sum(axis=2)))
+        if not self.types:
+            object.__setattr__(self, "types", (UavType(
+                "default", self.cap_data, self.cap_len, self.hover_m, 1.0, 0,
+                self.max_routes),))
 
     @classmethod
     def from_energy(cls, depot_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
@@ -54,36 +76,80 @@ class RoutingProblem:
                    float(storage_mb), float(metres_of_flight(battery_j, flight_j_per_m)),
                    max_routes)
 
+    @classmethod
+    def for_fleet(cls, depots_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
+                  types: list[FleetType]) -> RoutingProblem:
+        """P2 of a fleet: several depots (node 0 and K+1..), several UAV types each with
+        its own hover energies (J, per hover point), battery, storage and J per metre."""
+        k = hover_xy.shape[0]
+        n_extra = depots_xy.shape[0] - 1
+        pad = np.zeros(n_extra)
+        made = tuple(UavType(
+            t.name, float(t.storage_mb), float(metres_of_flight(t.battery_j, t.flight_j_per_m)),
+            np.r_[0.0, metres_of_flight(np.asarray(t.hover_energy_j), t.flight_j_per_m), pad],
+            float(t.flight_j_per_m), 0 if t.depot == 0 else k + t.depot, t.count)
+            for t in types)
+        first = made[0]
+        return cls(np.vstack([depots_xy[:1], hover_xy, depots_xy[1:]]),
+                   np.r_[0.0, data_mb, pad], first.hover_m, first.cap_data, first.cap_len,
+                   None, made, depots_xy.shape[0])
+
     @property
     def n_hovers(self) -> int:
-        return self.xy.shape[0] - 1
+        return self.xy.shape[0] - self.n_depots
 
-    def route_length(self, route: list[int]) -> float:
-        nodes = [0, *route, 0]
+    @property
+    def n_nodes(self) -> int:
+        return self.xy.shape[0]
+
+    @property
+    def is_fleet(self) -> bool:
+        """More than one type or depot: the fleet search (routing/fleet.py) plans it."""
+        return len(self.types) > 1 or self.n_depots > 1 or self.types[0].depot != 0
+
+    def route_length(self, route: list[int], t: int = 0) -> float:
+        depot = self.types[t].depot
+        nodes = [depot, *route, depot]
         return float(sum(self.dist[a, b] for a, b in itertools.pairwise(nodes)))
 
-    def route_fits(self, route: list[int]) -> bool:
+    def route_fits(self, route: list[int], t: int = 0) -> bool:
         idx = np.asarray(route, dtype=np.int64)
-        return bool(self.demand[idx].sum() <= self.cap_data
-                    and self.route_length(route) + self.hover_m[idx].sum() <= self.cap_len)
+        ut = self.types[t]
+        return bool(self.demand[idx].sum() <= ut.cap_data
+                    and self.route_length(route, t) + ut.hover_m[idx].sum() <= ut.cap_len)
 
-    def alone_fits(self) -> np.ndarray:
-        """Which hover points one UAV can serve on its own (out and back)."""
-        out_back = 2.0 * self.dist[0]
-        return (self.demand <= self.cap_data) & (out_back + self.hover_m <= self.cap_len)
+    def alone_fits(self, t: int = 0) -> np.ndarray:
+        """Which nodes one UAV of type t can serve on its own (out and back)."""
+        ut = self.types[t]
+        out_back = 2.0 * self.dist[ut.depot]
+        return (self.demand <= ut.cap_data) & (out_back + ut.hover_m <= ut.cap_len)
 
     @cached_property
     def _nearest_first(self) -> np.ndarray:
-        """Every node's hover points by distance (itself and the depot last); sorted once."""
+        """Every node's hover points by distance (itself and the depots last); sorted once."""
         d = self.dist.copy()
         np.fill_diagonal(d, np.inf)
         d[:, 0] = np.inf
+        d[:, self.n_hovers + 1:] = np.inf
         return np.argsort(d, axis=1, kind="stable").astype(np.int64)
 
     def neighbours(self, k: int) -> np.ndarray:
-        """(K+1, k) nearest hover points of every node, node 0 row unused."""
+        """(n_nodes, k) nearest hover points of every node, depot rows unused."""
         k = max(1, min(k, self.n_hovers - 1)) if self.n_hovers > 1 else 1
         return self._nearest_first[:, :k]
+
+
+@dataclass(frozen=True)
+class FleetType:
+    """A UAV type in the model's units, for RoutingProblem.for_fleet."""
+
+    name: str
+    storage_mb: float
+    battery_j: float
+    flight_j_per_m: float
+    hover_energy_j: np.ndarray  # per hover point, as this type spends it
+    depot: int  # index into the depots
+    count: int | None
 
 
 @dataclass
@@ -94,3 +160,4 @@ class RoutingResult:
     history: list[tuple[float, float]] = field(default_factory=list)  # (elapsed s, length)
     stopped_by: str = "converged"  # converged | iterations | time_limit
     start: str = ""  # which start the returned plan grew from: savings, initial, sweep i
+    route_types: list[int] = field(default_factory=list)  # each route's UAV type (fleets)
