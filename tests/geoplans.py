@@ -40,9 +40,8 @@ def _place(point: GeoPoint) -> None:
         point.lat, point.lon = float(lat), float(lon)
 
 
-def geographic_plan() -> Plan:
-    """The same plan with lat/lon on every point and its frame the AEQD one."""
-    plan = metre_plan()
+def with_latlon(plan: Plan) -> Plan:
+    """The plan (changed in place) with lat/lon on every point, its frame the AEQD one."""
     for group in (plan.depots, plan.hover_points, plan.allocations, plan.unassigned):
         for point in group:
             _place(point)
@@ -52,3 +51,8 @@ def geographic_plan() -> Plan:
     plan.summary.frame = Frame(kind="aeqd", crs=FRAME.crs,
                                origin=GeoPoint(lat=FRAME.origin_lat, lon=FRAME.origin_lon))
     return plan
+
+
+def geographic_plan() -> Plan:
+    """The layout's plan with lat/lon."""
+    return with_latlon(metre_plan())

@@ -25,7 +25,7 @@ from .jobs import JobBackend
 from .metrics import Metrics
 from .middleware import BodyLimit, BodyTooLarge, RequestContext
 from .ratelimit import make_limiter
-from .routes import jobs, ops, plan
+from .routes import jobs, missions, ops, plan
 from .routes.plan import API_PREFIX
 from .settings import Settings, get_settings
 
@@ -100,7 +100,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     install_handlers(app, settings.retry_after_s)
     app.openapi = lambda: problem_content_types(app)  # type: ignore[method-assign]
-    versioned = (plan.router, jobs.router, ops.models_router)
+    versioned = (plan.router, jobs.router, missions.router, ops.models_router)
     strict = [Depends(reject_unknown_query)]
     for routes in versioned:
         app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,
@@ -114,7 +114,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
 def problem_content_types(app: FastAPI) -> dict[str, Any]:
     """The OpenAPI document, with every error response as application/problem+json (what
-    the handlers send), built once."""
+    the handlers send) and the bodies parsed by their handlers among the components, built
+    once."""
     if app.openapi_schema is None:
         schema = get_openapi(title=app.title, version=app.version,
                              description=app.description, routes=app.routes)
@@ -125,12 +126,15 @@ def problem_content_types(app: FastAPI) -> dict[str, Any]:
                     if status[0] in "45" and "application/json" in content and \
                             "Problem" in str(content["application/json"]):
                         content[PROBLEM] = content.pop("application/json")
+        schemas = schema["components"]["schemas"] | missions.BODY_SCHEMAS
+        schema["components"]["schemas"] = dict(sorted(schemas.items()))
         app.openapi_schema = schema
     return app.openapi_schema
 
 
 OPERATION_IDS = {"post_plan": "createPlan", "list_jobs": "listJobs", "get_job": "getJob",
-                 "cancel_job": "cancelJob", "models": "getModels", "healthz": "getHealth",
+                 "cancel_job": "cancelJob", "post_mission": "createMission",
+                 "models": "getModels", "healthz": "getHealth",
                  "readyz": "getReadiness", "metrics": "getMetrics"}
 
 

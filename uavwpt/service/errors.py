@@ -23,7 +23,8 @@ log = logging.getLogger("uavwpt.service")
 
 ErrorCode = Literal["invalid_layout", "too_many_iotds", "too_much_work", "body_too_large",
                     "unauthorized", "job_not_found", "job_finished", "idempotency_conflict",
-                    "invalid_cursor", "callback_not_allowed", "rate_limited", "overloaded",
+                    "invalid_cursor", "callback_not_allowed", "not_geographic",
+                    "unknown_route", "rate_limited", "overloaded",
                     "queue_unavailable", "registry_unavailable", "not_found",
                     "method_not_allowed", "internal_error"]
 ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
@@ -43,6 +44,9 @@ ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
     "callback_not_allowed": (422, "a callback_url whose host is not allowed "
                                   "(UAVWPT_CALLBACK_ALLOWED_HOSTS), or callbacks without "
                                   "UAVWPT_CALLBACK_SECRET"),
+    "not_geographic": (422, "GeoJSON or a mission asked of a plan without lat/lon (its "
+                            "layout in metres without `origin`; `errors` names the point)"),
+    "unknown_route": (422, "POST /v1/missions: no route of the plan is flown by `uav`"),
     "rate_limited": (429, "over UAVWPT_RATE_LIMIT for this API key, or over "
                           "UAVWPT_MAX_QUEUED_JOBS_PER_KEY; retry after Retry-After"),
     "overloaded": (429, "every planning thread busy and UAVWPT_FAST_QUEUE waiting, or "
@@ -92,8 +96,8 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
 
     @app.exception_handler(InvalidLayout)
     async def on_invalid(request: Request, exc: InvalidLayout) -> JSONResponse:
-        return problem(422, exc.code, "The layout is not valid", str(exc),
-                       [e.model_dump() for e in exc.errors])
+        title = getattr(exc, "title", "The layout is not valid")  # NotGeographic, ...
+        return problem(422, exc.code, title, str(exc), [e.model_dump() for e in exc.errors])
 
     @app.exception_handler(StarletteHTTPException)
     async def on_http(request: Request, exc: StarletteHTTPException) -> JSONResponse:

@@ -6,12 +6,13 @@ from __future__ import annotations
 import asyncio
 from typing import Annotated
 
-from fastapi import APIRouter, Query, Response
+from fastapi import APIRouter, Query, Request, Response
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
 
 from ..deps import CallerDep, JobsDep, SettingsDep
 from ..errors import Problem, problem
+from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
 from ..jobs import InvalidCursor, JobFinished, JobView, Status
 
 router = APIRouter(tags=["jobs"])
@@ -43,19 +44,26 @@ async def list_jobs(jobs: JobsDep, caller: CallerDep,
 @router.get("/jobs/{job_id}", response_model=JobView,
             responses={200: {"headers": {"Retry-After": {
                 "description": "while queued or running: seconds until the next poll",
-                "schema": {"type": "integer"}}}},
+                "schema": {"type": "integer"}}} | VARY,
+                "description": "the job; once succeeded, with `Accept: application/geo+json` "
+                               "its plan as GeoJSON (a 422 not_geographic for a plan without "
+                               "lat/lon)",
+                "content": {"application/json": {}, **GEOJSON_CONTENT}},
                 401: {"model": Problem}, 404: {"model": Problem}, 422: {"model": Problem},
                 503: {"model": Problem}})
-async def get_job(job_id: str, jobs: JobsDep, settings: SettingsDep,
+async def get_job(job_id: str, request: Request, jobs: JobsDep, settings: SettingsDep,
                   caller: CallerDep) -> Response:
     """A job's status: queued, running (with progress), succeeded (with the plan),
-    failed (with the reason) or cancelled."""
+    failed (with the reason) or cancelled. GeoJSON asked for: the plan as GeoJSON once
+    the job has succeeded, the job view until then."""
     view = await asyncio.get_running_loop().run_in_executor(None, jobs.get, job_id, caller)
     if view is None:
         return problem(404, "job_not_found", "No such job", f"no job {job_id}")
-    headers = {}
+    headers = {"Vary": "Accept"}
     if view.status in ("queued", "running"):
         headers["Retry-After"] = str(settings.retry_after_s)
+    if view.plan is not None and wants_geojson(request.headers.get("accept")):
+        return geojson_response(view.plan, under="plan.", headers=headers)
     return JSONResponse(view.model_dump(mode="json"), headers=headers)
 
 

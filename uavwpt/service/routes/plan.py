@@ -18,6 +18,7 @@ from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
 from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
 from ..fast import check_fast_budget, fast_limit_s, plan_fast, validate_plan_request
+from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
 from ..jobs import IdempotencyConflict, JobBackend, JobHead, JobSpec
 from ..mode import choose_mode
 from ..settings import Settings
@@ -45,8 +46,11 @@ JOB_LINKS = {op: {"operationId": op, "parameters": {"job_id": "$response.body#/j
 
 
 @router.post("/plan", response_model=Plan, status_code=200,
-             responses={200: {"description": "a fast plan",
-                              "content": {"application/json": {"example": PLAN_EXAMPLE}}},
+             responses={200: {"description": "a fast plan; with `Accept: application/geo+json` "
+                                             "as GeoJSON (a 422 not_geographic for a plan "
+                                             "without lat/lon)", "headers": VARY,
+                              "content": {"application/json": {"example": PLAN_EXAMPLE},
+                                          **GEOJSON_CONTENT}},
                         202: {"model": JobAccepted, "description": "quality job queued",
                               "headers": ACCEPTED_HEADERS, "links": JOB_LINKS},
                         401: {"model": Problem}, 413: {"model": Problem},
@@ -76,8 +80,10 @@ async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_
             return Response(status_code=499)  # nobody to answer: nothing was planned
         metrics.observe_stages(plan.summary.timings_ms, plan.summary.solver.model)
         metrics.observe_plan(plan.summary, "fast")
-        return Response(plan.model_dump_json(), media_type="application/json",
-                        headers={"x-uavwpt-mode": "fast"})
+        headers = {"x-uavwpt-mode": "fast", "Vary": "Accept"}
+        if wants_geojson(request.headers.get("accept")):
+            return geojson_response(plan, headers=headers)
+        return Response(plan.model_dump_json(), media_type="application/json", headers=headers)
     return await _queue_job(req, request, caller, choice.reason, settings, jobs,
                             idempotency_key)
 

@@ -1,0 +1,92 @@
+"""POST /v1/missions: one route of a plan as a MAVLink mission file (QGC WPL 110 or a
+QGroundControl .plan)."""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Literal
+
+from fastapi import APIRouter, Request, Response
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import JSONResponse
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from ...solvers.geo.mission import UnknownRoute, mission_qgc, mission_wpl
+from ...solvers.geo.qgc_plan import QgcPlan
+from ...solvers.layout import Integer, InvalidLayout
+from ...solvers.plan import Plan
+from ..deps import CallerDep
+from ..errors import Problem
+from ..geo import plan_problem
+
+router = APIRouter(tags=["missions"])
+
+MissionFormat = Literal["wpl", "qgc"]
+FILE_NAMES = {"wpl": "uav{uav}.waypoints", "qgc": "uav{uav}.plan"}
+
+
+class MissionRequest(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    plan: Plan = Field(description="a plan as POST /v1/plan or a job gives it, with lat/lon")
+    uav: Integer = Field(description="the `uav` of the route to fly")
+    format: MissionFormat = Field("wpl", description="wpl: a QGC WPL 110 waypoint file "
+                                  "(text/plain); qgc: a QGroundControl .plan (JSON)")
+
+
+REF = "#/components/schemas/{model}"
+# the body's schema, for the OpenAPI components (the plan's are there already)
+BODY_SCHEMAS = {"MissionRequest": {k: v for k, v in MissionRequest.model_json_schema(
+    ref_template=REF).items() if k != "$defs"}}
+DISPOSITION = {"Content-Disposition": {"description": "attachment; filename=uav<N>.waypoints "
+                                                      "or uav<N>.plan",
+                                       "schema": {"type": "string"}}}
+WPL_EXAMPLE = ("QGC WPL 110\n"
+               "0\t1\t0\t16\t0.000000\t0\t0\t0\t48.10000000\t11.50000000\t0.000\t1\n"
+               "1\t0\t3\t22\t0.000000\t0\t0\t0\t48.10000000\t11.50000000\t20.000\t1\n"
+               "2\t0\t3\t16\t7.172115\t0\t0\t0\t48.10003590\t11.50406144\t20.000\t1\n"
+               "3\t0\t2\t20\t0.000000\t0\t0\t0\t0.00000000\t0.00000000\t0.000\t1\n")
+
+
+def parse_body(raw: bytes) -> MissionRequest:
+    """The body, validated strictly as its schema says (a number sent as a string is an
+    error), as a RequestValidationError otherwise."""
+    try:
+        return MissionRequest.model_validate_json(raw or b"null", strict=True)
+    except ValidationError as exc:
+        raise RequestValidationError(exc.errors(include_url=False)) from None
+
+
+def render(req: MissionRequest) -> Response:
+    """The mission file, as an attachment."""
+    headers = {"Content-Disposition":
+               f"attachment; filename={FILE_NAMES[req.format].format(uav=req.uav)}"}
+    if req.format == "qgc":
+        return JSONResponse(mission_qgc(req.plan, req.uav), headers=headers)
+    return Response(mission_wpl(req.plan, req.uav), media_type="text/plain", headers=headers)
+
+
+@router.post("/missions", response_class=Response,
+             openapi_extra={"requestBody": {"required": True, "content": {
+                 "application/json": {"schema": {"$ref": REF.format(model="MissionRequest")}}}}},
+             responses={200: {"model": QgcPlan, "headers": DISPOSITION,
+                              "description": "the mission file: format wpl as text/plain, "
+                                             "qgc as application/json",
+                              "content": {"text/plain": {"schema": {"type": "string"},
+                                                         "example": WPL_EXAMPLE}}},
+                        401: {"model": Problem}, 413: {"model": Problem},
+                        422: {"model": Problem, "description": "the body is not valid "
+                              "(invalid_layout), the plan has no lat/lon (not_geographic), "
+                              "or no route is flown by `uav` (unknown_route)"},
+                        429: {"model": Problem}, 503: {"model": Problem}})
+async def post_mission(request: Request, caller: CallerDep) -> Response:
+    """A route of a plan as a mission: home at its depot, take-off to the hover altitude,
+    a waypoint per hover point holding for its charge and collect time, return to launch.
+    The plan must have lat/lon (a layout in lat/lon, or with `origin`)."""
+    loop = asyncio.get_running_loop()
+    # the key is checked (CallerDep) before the body is read and parsed
+    req = await loop.run_in_executor(None, parse_body, await request.body())
+    try:
+        return await loop.run_in_executor(None, render, req)
+    except InvalidLayout as exc:  # NotGeographic, UnknownRoute, a route without hovers
+        return plan_problem(exc, "" if isinstance(exc, UnknownRoute) else "plan.")
