@@ -19,7 +19,10 @@ def errors_of(b) -> dict[str, str]:
     with pytest.raises(InvalidLayout) as exc:
         plan_layout(parse_layout(json.dumps(b, allow_nan=True)))
     assert isinstance(exc.value, ValueError)
-    return {e.loc: e.msg for e in exc.value.errors}
+    out: dict[str, str] = {}
+    for e in exc.value.errors:
+        out[e.loc] = f"{out[e.loc]}; {e.msg}" if e.loc in out else e.msg
+    return out
 
 
 def test_a_good_body_parses_with_defaults():
@@ -54,8 +57,8 @@ def test_no_iotds():
 
 
 def test_more_hover_points_than_iotds():
-    (msg,) = errors_of(body(hover_points={"count": 3})).values()
-    assert "hover_points.count: 3 hover points for 2 IoTDs" in msg
+    errs = errors_of(body(hover_points={"count": 3}))
+    assert "3 hover points for 2 IoTDs" in errs["hover_points.count"]
 
 
 def test_battery_too_small_to_reach_anything():

@@ -16,7 +16,7 @@ from .channel import (
     hover_parts_j,
     mb_to_bits,
 )
-from .layout import Id, LayoutArrays
+from .layout import FleetMember, Id, LayoutArrays
 from .params import J_PER_WH, Params
 from .plan import EnergyParts, Step, Violation
 
@@ -47,12 +47,13 @@ def route_violations(subject: str, energy_j: float, data_mb: float, battery_j: f
     return out
 
 
-def fleet_violations(n_routes: int, max_uavs: int | None) -> list[Violation]:
-    """More routes than the request's max_uavs."""
+def fleet_violations(n_routes: int, max_uavs: int | None, subject: str = "fleet",
+                     what: str = "max_uavs") -> list[Violation]:
+    """More routes than the request's max_uavs (or a fleet type's count)."""
     if max_uavs is None or n_routes <= max_uavs:
         return []
-    return [Violation(kind="too_many_uavs", subject="fleet",
-                      detail=f"{n_routes} routes for max_uavs={max_uavs}")]
+    return [Violation(kind="too_many_uavs", subject=subject,
+                      detail=f"{n_routes} routes for {what}={max_uavs}")]
 
 
 @dataclass
@@ -78,43 +79,117 @@ class Evaluation:
     total: EnergyParts
     total_length_m: float
     violations: list[Violation]
+    hover_type: np.ndarray | None = None  # per hover point: the fleet type serving it
 
     @property
     def feasible(self) -> bool:
         return not self.violations
 
 
+def hover_types(k: int, routes: list[list[int]], route_types: list[int], default: int
+                ) -> np.ndarray:
+    """The fleet type serving each hover point: its route's (default where none)."""
+    out = np.full(k, default, dtype=np.int64)
+    for route, t in zip(routes, route_types, strict=True):
+        idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
+        out[idx] = t
+    return out
+
+
 def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_ids: list[Id],
              labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
-             excused: set[int] | None = None, max_uavs: int | None = None) -> Evaluation:
+             excused: set[int] | None = None, max_uavs: int | None = None,
+             route_types: list[int] | None = None,
+             fleet: list[FleetMember] | None = None) -> Evaluation:
     """Figures of a plan.
 
     labels: hover index per IoTD (-1: not served); routes: hover indices per UAV;
-    charge_s: T^E per hover point (None: solve P1 here). IoTDs in `excused` are reported
-    unassigned elsewhere with a reason; every other unserved IoTD is a violation.
+    charge_s: T^E per hover point, for the type serving it (None: solve P1 here). IoTDs
+    in `excused` are reported unassigned elsewhere with a reason; every other unserved
+    IoTD is a violation. fleet (None: `params` and max_uavs at layout.depot) and
+    route_types: each route's type, whose altitude, powers, battery, storage and depot
+    its figures use.
     """
-    u = params.uav
+    if fleet is None:
+        fleet = [FleetMember("default", params, -1, max_uavs)]
+    route_types = list(route_types) if route_types is not None else [0] * len(routes)
     k = hover_xy.shape[0]
     served = labels >= 0
-    horizontal = np.hypot(*(layout.xy[served] - hover_xy[labels[served]]).T)
-    gain = expected_gain(horizontal, params)
+    htype = hover_types(k, routes, route_types, layout.design if len(fleet) > 1 else 0)
     bits = mb_to_bits(layout.data_mb[served])
-    if charge_s is None:
-        charge_s = allocate(gain, bits, labels[served], k, params).charge_s
-    charge_s = np.asarray(charge_s, dtype=float)
-    tc = collect_s(gain, bits, charge_s[labels[served]], params)
+    charge_given = charge_s is not None
+    charge_s = np.asarray(charge_s, dtype=float) if charge_given else np.zeros(k)
+    tc = np.zeros(int(served.sum()))
+    harvested_s = np.zeros(int(served.sum()))
+    e_hover, hover_part, transfer_part = np.zeros(k), np.zeros(k), np.zeros(k)
     max_tc = np.zeros(k)
-    np.maximum.at(max_tc, labels[served], tc)
-    e_hover = hover_energy_j(charge_s, max_tc, params)
-    hover_part, transfer_part = hover_parts_j(charge_s, max_tc, params)
-    data = np.bincount(labels[served], weights=layout.data_mb[served], minlength=k)
+    served_labels = labels[served]
+    for t, member in enumerate(fleet):  # P1's figures with the serving type's parameters
+        mine = htype[served_labels] == t
+        if not mine.any() and not (htype == t).any():
+            continue
+        p = member.params
+        horizontal = np.hypot(*(layout.xy[served][mine] - hover_xy[served_labels[mine]]).T)
+        gain = expected_gain(horizontal, p)
+        if not charge_given:
+            alloc = allocate(gain, bits[mine], served_labels[mine], k, p)
+            charge_s = np.where(htype == t, alloc.charge_s, charge_s)
+        tc[mine] = collect_s(gain, bits[mine], charge_s[served_labels[mine]], p)
+        harvested_s[mine] = harvested_energy_j(gain, charge_s[served_labels[mine]], p)
+        type_tc = np.zeros(k)
+        np.maximum.at(type_tc, served_labels[mine], tc[mine])
+        here = htype == t
+        max_tc[here] = type_tc[here]
+        e_hover[here] = hover_energy_j(charge_s, max_tc, p)[here]
+        hp_part, tr_part = hover_parts_j(charge_s, max_tc, p)
+        hover_part[here], transfer_part[here] = hp_part[here], tr_part[here]
+    data = np.bincount(served_labels, weights=layout.data_mb[served], minlength=k)
     all_tc = np.full(layout.n, np.nan)
     all_tc[served] = tc
     harvested = np.full(layout.n, np.nan)
-    harvested[served] = harvested_energy_j(gain, charge_s[labels[served]], params)
+    harvested[served] = harvested_s
 
+    violations = _coverage_violations(layout, labels, served, tc, routes, hover_ids, k,
+                                      excused or set())
+    lengths, flights, rdata, parts, used, steps = [], [], [], [], [], []
+    for r, route in enumerate(routes):
+        member = fleet[route_types[r]]
+        u = member.params.uav
+        depot = layout.depot if member.depot < 0 else layout.depots_xy[member.depot]
+        idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
+        steps.append(timeline(depot, hover_xy, [hover_ids[h] for h in idx], idx,
+                              charge_s + max_tc, e_hover, data, member.params))
+        pts = np.vstack([depot, hover_xy[idx], depot])
+        length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        e = EnergyParts(flight=float(flight_energy_j(length, member.params)),
+                        hover=float(hover_part[idx].sum()),
+                        transfer=float(transfer_part[idx].sum()), total=0.0)
+        e.total = e.flight + e.hover + e.transfer
+        lengths.append(length)
+        flights.append(length / u.speed_mps)
+        rdata.append(float(data[idx].sum()))
+        parts.append(e)
+        used.append(e.total / u.battery_j)
+        violations += route_violations(f"uav {r}", e.total, rdata[-1], u.battery_j,
+                                       u.storage_mb)
+    for t, member in enumerate(fleet):
+        n_t = sum(1 for r, route in enumerate(routes) if route and route_types[r] == t)
+        violations += (fleet_violations(n_t, member.count) if len(fleet) == 1 else
+                       fleet_violations(n_t, member.count, f"fleet {member.name}", "count"))
+    total = EnergyParts(flight=sum(p.flight for p in parts), hover=sum(p.hover for p in parts),
+                        transfer=sum(p.transfer for p in parts), total=0.0)
+    total.total = total.flight + total.hover + total.transfer
+    return Evaluation(data, charge_s, max_tc, e_hover, hover_part, transfer_part, all_tc,
+                      harvested, np.asarray(lengths), np.asarray(flights), np.asarray(rdata),
+                      parts, np.asarray(used), steps, total, float(sum(lengths)), violations,
+                      htype)
+
+
+def _coverage_violations(layout: LayoutArrays, labels: np.ndarray, served: np.ndarray,
+                         tc: np.ndarray, routes: list[list[int]], hover_ids: list[Id], k: int,
+                         excused: set[int]) -> list[Violation]:
+    """IoTDs unserved or unable to upload, hover points visited twice, never or unknown."""
     violations: list[Violation] = []
-    excused = excused or set()
     for i in np.flatnonzero(~served):
         if int(i) not in excused:
             violations.append(Violation(kind="iotd_unserved", subject=str(layout.ids[i]),
@@ -136,31 +211,7 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
     if bad:
         violations.append(Violation(kind="unknown_hover", subject=str(bad[:5]),
                                     detail="routes name hover points that do not exist"))
-    lengths, flights, rdata, parts, used, steps = [], [], [], [], [], []
-    for r, route in enumerate(routes):
-        idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
-        steps.append(timeline(layout.depot, hover_xy, [hover_ids[h] for h in idx], idx,
-                              charge_s + max_tc, e_hover, data, params))
-        pts = np.vstack([layout.depot, hover_xy[idx], layout.depot])
-        length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
-        e = EnergyParts(flight=float(flight_energy_j(length, params)),
-                        hover=float(hover_part[idx].sum()),
-                        transfer=float(transfer_part[idx].sum()), total=0.0)
-        e.total = e.flight + e.hover + e.transfer
-        lengths.append(length)
-        flights.append(length / u.speed_mps)
-        rdata.append(float(data[idx].sum()))
-        parts.append(e)
-        used.append(e.total / u.battery_j)
-        violations += route_violations(f"uav {r}", e.total, rdata[-1], u.battery_j,
-                                       u.storage_mb)
-    violations += fleet_violations(sum(1 for r in routes if r), max_uavs)
-    total = EnergyParts(flight=sum(p.flight for p in parts), hover=sum(p.hover for p in parts),
-                        transfer=sum(p.transfer for p in parts), total=0.0)
-    total.total = total.flight + total.hover + total.transfer
-    return Evaluation(data, charge_s, max_tc, e_hover, hover_part, transfer_part, all_tc,
-                      harvested, np.asarray(lengths), np.asarray(flights), np.asarray(rdata),
-                      parts, np.asarray(used), steps, total, float(sum(lengths)), violations)
+    return violations
 
 
 def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.ndarray,

@@ -199,7 +199,7 @@ def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
     params = req.params
     pts = req.hover_points.points if req.hover_points else None
     assert pts is not None
-    xy = np.array([[p.x, p.y] for p in pts], dtype=float)
+    xy = layout.explicit_xy.copy()
     ids = [p.id for p in pts]
     if pts[0].iotd_ids is not None:
         index = {iid: i for i, iid in enumerate(layout.ids)}

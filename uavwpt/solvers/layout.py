@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 from collections import Counter
+from collections.abc import Sequence
+from dataclasses import dataclass
 from datetime import datetime
 from typing import Annotated, Any, Literal
 
@@ -19,6 +21,7 @@ from pydantic import (
     model_validator,
 )
 
+from .geo.frame import LocalFrame
 from .params import ChannelParams, Params, UavParams
 
 
@@ -39,6 +42,13 @@ COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finit
 # strict: a number must be a JSON number ("12.5" or true is an error, not a coordinate)
 Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False,
                                 strict=True)]
+Latitude = Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False, strict=True,
+                                  description="WGS84 degrees")]
+Longitude = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False, strict=True,
+                                   description="WGS84 degrees")]
+MAX_DEPOTS = 100
+DEFAULT_DEPOT_ID = "depot"  # the id of the request's `depot`
+DEFAULT_TYPE_ID = "default"  # the UAV type of the request's `uav`
 
 
 class FieldError(BaseModel):
@@ -60,17 +70,62 @@ class InvalidLayout(ValueError):
         return cls([FieldError(loc=loc, msg=msg)], code)
 
 
-class Point(BaseModel):
+class Located(BaseModel):
+    """A position: x, y in metres (a local frame), or lat, lon in WGS84 degrees."""
+
     model_config = ConfigDict(extra="forbid")
-    x: Finite
-    y: Finite
+    x: Finite | None = Field(None, description="metres, with y (or give lat, lon)")
+    y: Finite | None = None
+    lat: Latitude | None = Field(None, description="WGS84 degrees, with lon (or give x, y)")
+    lon: Longitude | None = None
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Located:
+        metres = (self.x is not None, self.y is not None)
+        geo = (self.lat is not None, self.lon is not None)
+        if any(metres) and any(geo):
+            raise ValueError("give x, y (metres) or lat, lon (degrees), not both")
+        if any(metres) and not all(metres):
+            raise ValueError("give both x and y")
+        if any(geo) and not all(geo):
+            raise ValueError("give both lat and lon")
+        if not any(metres) and not any(geo):
+            raise ValueError("give x, y (metres) or lat, lon (WGS84 degrees)")
+        return self
+
+    @property
+    def geographic(self) -> bool:
+        return self.lat is not None
 
 
-class Iotd(BaseModel):
+class Point(Located):
+    pass
+
+
+class GeoOrigin(BaseModel):
     model_config = ConfigDict(extra="forbid")
+    lat: Latitude
+    lon: Longitude
+
+
+class Depot(Located):
     id: Id
-    x: Finite
-    y: Finite
+
+
+class FleetEntry(BaseModel):
+    """`count` airframes of one UAV type, based at one depot, each flying one route."""
+
+    model_config = ConfigDict(extra="forbid")
+    id: Annotated[str, Field(min_length=1, max_length=100)] = Field(
+        description="the type's name: routes[].uav_type")
+    depot: Id | None = Field(None, description="a depot id (of `depots`, or 'depot' for "
+                             "`depot`); may be left out when there is one depot")
+    count: Integer = Field(ge=1, le=10_000, description="airframes of this type there")
+    uav: UavParams = UavParams()
+
+
+class Iotd(Located):
+    id: Id
     data_mb: float = Field(ge=1e-6, le=1e6, allow_inf_nan=False, strict=True,
                            description="at least one byte")
     priority: Integer = Field(0, ge=-1_000_000, le=1_000_000,
@@ -78,11 +133,8 @@ class Iotd(BaseModel):
                                       "the lowest-priority IoTDs are left out first")
 
 
-class ExplicitHoverPoint(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+class ExplicitHoverPoint(Located):
     id: Id
-    x: Finite
-    y: Finite
     iotd_ids: list[Id] | None = None
 
 
@@ -104,7 +156,16 @@ class LayoutRequest(BaseModel):
     """The body of POST /plan and the input of `uavwpt plan`."""
 
     model_config = ConfigDict(extra="forbid")
-    depot: Point = Point(x=500.0, y=500.0)
+    depot: Point | None = Field(None, description="the depot (id 'depot'); default x=500, "
+                                "y=500 when neither depot nor depots is given")
+    depots: list[Depot] | None = Field(None, min_length=1, max_length=MAX_DEPOTS,
+                                       description="depots with ids, next to or instead "
+                                                   "of `depot`")
+    origin: GeoOrigin | None = Field(None, description="metre requests: the (lat, lon) of "
+                                     "(0, 0); the plan then carries lat, lon too")
+    fleet: list[FleetEntry] | None = Field(None, min_length=1, max_length=100,
+                                           description="UAV types by depot, instead of "
+                                                       "`uav` and `max_uavs`")
     iotds: list[Iotd] = Field(min_length=1)
     hover_points: HoverPointSpec | None = None
     uav: UavParams = UavParams()
@@ -147,13 +208,47 @@ class LayoutRequest(BaseModel):
                 errors.append(f"hover_points.points: {len(hp.points)} hover points for "
                               f"{len(self.iotds)} IoTDs")
             errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
+        errors += _check_places(self) + _check_fleet(self)
         if errors:
             raise ValueError("; ".join(errors))
         return self
 
     @property
+    def geographic(self) -> bool:
+        """Whether the points are in lat/lon (one kind per request)."""
+        return self.iotds[0].geographic
+
+    def depot_list(self) -> list[Depot]:
+        """Every depot with its id: `depot` ('depot') first, then `depots`."""
+        out = []
+        if self.depot is not None or self.depots is None:
+            d = self.depot or Point(x=500.0, y=500.0)
+            out.append(Depot(id=DEFAULT_DEPOT_ID, x=d.x, y=d.y, lat=d.lat, lon=d.lon))
+        return out + list(self.depots or [])
+
+    def fleet_list(self) -> list[FleetEntry]:
+        """The UAV types: `fleet`, or `uav` (count max_uavs) at the only depot."""
+        if self.fleet is not None:
+            return list(self.fleet)
+        return [FleetEntry.model_construct(id=DEFAULT_TYPE_ID, depot=None,
+                                           count=self.max_uavs, uav=self.uav)]
+
+    @property
+    def design_index(self) -> int:
+        """The fleet type hover points are chosen for: the largest storage (the first of
+        equals), so that a cluster is split only when no type could carry it."""
+        fleet = self.fleet_list()
+        return max(range(len(fleet)), key=lambda i: (fleet[i].uav.storage_mb, -i))
+
+    @property
     def params(self) -> Params:
-        return Params(uav=self.uav, channel=self.channel)
+        """The model's parameters for the design type (the only one without `fleet`)."""
+        return Params(uav=self.fleet_list()[self.design_index].uav, channel=self.channel)
+
+    @property
+    def is_fleet(self) -> bool:
+        """Several types or depots."""
+        return len(self.fleet_list()) > 1 or len(self.depot_list()) > 1
 
 
 def _check_explicit(points: list[ExplicitHoverPoint], iotd_ids: set[Id]) -> list[str]:
@@ -178,12 +273,71 @@ def _check_explicit(points: list[ExplicitHoverPoint], iotd_ids: set[Id]) -> list
     return errors
 
 
+def _check_places(req: LayoutRequest) -> list[str]:
+    """One coordinate kind per request; depot ids unique; origin only with metres."""
+    places: list[tuple[str, Located]] = [("depot", req.depot)] if req.depot else []
+    places += [(f"depots.{i}", d) for i, d in enumerate(req.depots or [])]
+    places += [(f"iotds.{i}", d) for i, d in enumerate(req.iotds)]
+    pts = req.hover_points.points if req.hover_points and req.hover_points.points else []
+    places += [(f"hover_points.points.{i}", p) for i, p in enumerate(pts)]
+    geo = [loc for loc, p in places if p.geographic]
+    metres = [loc for loc, p in places if not p.geographic]
+    errors = []
+    if geo and metres:
+        first, other = (metres, geo) if len(metres) <= len(geo) else (geo, metres)
+        kind = "x/y" if first is metres else "lat/lon"
+        errors.append(f"{first[0]}: mixed coordinate kinds, {', '.join(first[:3])} in {kind} "
+                      f"but {', '.join(other[:3])} not (one kind per request)")
+    if geo and req.origin is not None:
+        errors.append("origin: only for requests in x/y metres (lat/lon requests are "
+                      "projected about their own centre)")
+    if geo and req.depot is None and req.depots is None:
+        errors.append("depot: a lat/lon request must give its depot (or depots) in lat/lon")
+    ids = [d.id for d in req.depots or []] + ([DEFAULT_DEPOT_ID] if req.depot else [])
+    dup = [i for i, c in Counter(ids).items() if c > 1]
+    if dup:
+        errors.append(f"depots: duplicate ids {dup[:5]} ('depot' is the id of `depot`)")
+    return errors
+
+
+def _check_fleet(req: LayoutRequest) -> list[str]:
+    """Fleet types named once, each at a known depot; fleet replaces uav and max_uavs."""
+    depots = [d.id for d in req.depot_list()]
+    if req.fleet is None:
+        if len(depots) > 1:
+            return ["fleet: with several depots, give the fleet (which UAVs are based where)"]
+        return []
+    errors = []
+    for name in ("uav", "max_uavs"):
+        if name in req.model_fields_set:
+            errors.append(f"{name}: give either fleet or uav and max_uavs, not both")
+    dup = [i for i, c in Counter(f.id for f in req.fleet).items() if c > 1]
+    if dup:
+        errors.append(f"fleet: duplicate type ids {dup[:5]}")
+    for i, entry in enumerate(req.fleet):
+        if entry.depot is None and len(depots) > 1:
+            errors.append(f"fleet.{i}.depot: name one of the depots {depots[:10]}")
+        elif entry.depot is not None and entry.depot not in depots:
+            errors.append(f"fleet.{i}.depot: unknown depot {entry.depot!r} (depots: "
+                          f"{depots[:10]})")
+    if sum(f.count for f in req.fleet) > 10_000:
+        errors.append("fleet: more than 10000 UAVs in all")
+    return errors
+
+
 def _errors_of(exc: ValidationError) -> list[FieldError]:
     out = []
     for e in exc.errors():
         loc = ".".join(str(p) for p in e["loc"]) or "body"
         msg = e["msg"].removeprefix("Value error, ")
-        out.append(FieldError(loc=loc, msg=msg))
+        if loc != "body":
+            out.append(FieldError(loc=loc, msg=msg))
+            continue
+        for part in msg.split("; "):  # the request-level checks: "field: what is wrong"
+            field_loc, sep, rest = part.partition(": ")
+            named = sep and " " not in field_loc
+            out.append(FieldError(loc=field_loc if named else "body",
+                                  msg=rest if named else part))
     return out
 
 
@@ -206,15 +360,60 @@ def parse_layout(body: bytes | str | dict[str, Any],
         raise InvalidLayout(_errors_of(exc)) from None
 
 
+@dataclass(frozen=True)
+class FleetMember:
+    """A UAV type as the solvers take it: its parameters, its depot (an index into
+    LayoutArrays.depots_xy) and how many (None: as many as needed)."""
+
+    name: str
+    params: Params
+    depot: int
+    count: int | None
+
+
 class LayoutArrays:
-    """The numeric view the solvers work on."""
+    """The numeric view the solvers work on: every point in metres of one frame (a
+    lat/lon request projected onto its local AEQD frame, `geo.frame`)."""
 
     def __init__(self, req: LayoutRequest):
+        depots = req.depot_list()
+        self.frame: LocalFrame | None = None
+        if req.geographic:
+            lat = np.array([p.lat for p in [*depots, *req.iotds]], dtype=float)
+            lon = np.array([p.lon for p in [*depots, *req.iotds]], dtype=float)
+            self.frame = LocalFrame.centred_on(lat, lon)
+        elif req.origin is not None:
+            self.frame = LocalFrame(req.origin.lat, req.origin.lon)
+        self.projected = req.geographic
         self.ids: list[Id] = [d.id for d in req.iotds]
-        self.xy = np.array([[d.x, d.y] for d in req.iotds], dtype=float)
+        self.xy = self.metres(req.iotds)
         self.data_mb = np.array([d.data_mb for d in req.iotds], dtype=float)
-        self.depot = np.array([req.depot.x, req.depot.y], dtype=float)
         self.priority = np.array([d.priority for d in req.iotds], dtype=np.int64)
+        self.depot_ids: list[Id] = [d.id for d in depots]
+        self.depots_xy = self.metres(depots)
+        index = {d: i for i, d in enumerate(self.depot_ids)}
+        self.fleet = [FleetMember(f.id, Params(uav=f.uav, channel=req.channel),
+                                  0 if f.depot is None else index[f.depot], f.count)
+                      for f in req.fleet_list()]
+        self.design = req.design_index
+        self.depot = self.depots_xy[self.fleet[self.design].depot]
+        pts = req.hover_points.points if req.hover_points and req.hover_points.points else []
+        self.explicit_xy = self.metres(pts) if pts else np.zeros((0, 2))
+
+    def metres(self, points: Sequence[Located]) -> np.ndarray:
+        """(n, 2) x, y of the points in the planning frame."""
+        if not self.projected:
+            return np.array([[p.x, p.y] for p in points], dtype=float).reshape(-1, 2)
+        assert self.frame is not None
+        x, y = self.frame.to_xy([p.lat for p in points], [p.lon for p in points])
+        return np.column_stack([x, y]).reshape(-1, 2)
+
+    def latlon(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+        """(lat, lon) of planning-frame points; None without a geographic frame."""
+        if self.frame is None:
+            return None
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        return self.frame.to_latlon(xy[:, 0], xy[:, 1])
 
     @property
     def n(self) -> int:

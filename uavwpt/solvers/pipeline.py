@@ -8,9 +8,9 @@ from datetime import datetime, timedelta
 import numpy as np
 
 from .. import __version__
-from .allocation import allocate
+from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
-from .evaluate import Evaluation, energy_of_length_j, evaluate
+from .evaluate import Evaluation, energy_of_length_j, evaluate, hover_types
 from .hover_points import HoverPoints, choose_hover_points
 from .layout import InvalidLayout, LayoutArrays, LayoutRequest
 from .params import J_PER_WH
@@ -18,6 +18,8 @@ from .plan import (
     AllocationOut,
     DepotOut,
     EnergyParts,
+    Frame,
+    GeoPoint,
     HoverPointOut,
     Plan,
     RouteOut,
@@ -28,35 +30,67 @@ from .plan import (
 )
 from .progress import SearchProgress, SearchReport, StageReport
 from .reasons import Reason
+from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.heuristic import solve_heuristic
 from .routing.nn2opt import solve_nn2opt
-from .routing.problem import RoutingProblem, RoutingResult
+from .routing.problem import FleetType, RoutingProblem, RoutingResult
 
 DEFAULT_METHOD = "heuristic"
 DEFAULT_TIME_LIMIT_S = 5.0  # a cap: the route search stops when it has converged
 
 
 def check_reachable(req: LayoutRequest, layout: LayoutArrays) -> None:
-    """A battery that cannot fly to the nearest IoTD and back is bad input."""
-    nearest = float(np.hypot(*(layout.xy - layout.depot).T).min())
-    need = float(flight_energy_j(2.0 * nearest, req.params))
-    if need > req.uav.battery_wh * J_PER_WH:
-        raise InvalidLayout.one("uav.battery_wh", f"{req.uav.battery_wh} Wh cannot reach the "
-                                f"nearest IoTD ({nearest:.1f} m away) and come back: that "
-                                f"flight alone needs {need / J_PER_WH:.3f} Wh")
+    """A battery (of any fleet type) that cannot fly from its depot to the nearest IoTD
+    and back is bad input."""
+    for i, member in enumerate(layout.fleet):
+        u = member.params.uav
+        nearest = float(np.hypot(*(layout.xy - layout.depots_xy[member.depot]).T).min())
+        need = float(flight_energy_j(2.0 * nearest, member.params))
+        if need > u.battery_j:
+            loc = "uav.battery_wh" if req.fleet is None else f"fleet.{i}.uav.battery_wh"
+            raise InvalidLayout.one(loc, f"{u.battery_wh} Wh cannot reach the nearest IoTD "
+                                    f"({nearest:.1f} m from its depot) and come back: that "
+                                    f"flight alone needs {need / J_PER_WH:.3f} Wh")
+
+
+def allocate_by_type(layout: LayoutArrays, hp: HoverPoints) -> list[Allocation]:
+    """P1 for every fleet type (its altitude and powers set the times and energies);
+    types with the same radio and powers share one solution."""
+    served = hp.labels >= 0
+    horizontal = np.hypot(*(layout.xy[served] - hp.xy[hp.labels[served]]).T)
+    bits = mb_to_bits(layout.data_mb[served])
+    done: dict[tuple, Allocation] = {}
+    out = []
+    for member in layout.fleet:
+        u = member.params.uav
+        key = (u.altitude_m, u.transmit_power_w, u.hover_power_w)
+        if key not in done:
+            gain = expected_gain(horizontal, member.params)
+            done[key] = allocate(gain, bits, hp.labels[served], hp.xy.shape[0], member.params)
+        out.append(done[key])
+    return out
 
 
 def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
-                    energy_j: np.ndarray, nodes: np.ndarray) -> RoutingProblem:
-    """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i]."""
-    u = req.uav
+                    energy_j: np.ndarray | list[np.ndarray],
+                    nodes: np.ndarray) -> RoutingProblem:
+    """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i].
+    energy_j: the hover energies, one array per fleet type (or one array)."""
+    by_type = energy_j if isinstance(energy_j, list) else [energy_j]
     served = hp.labels >= 0
     data = np.bincount(hp.labels[served], weights=layout.data_mb[served],
                        minlength=hp.xy.shape[0])
-    return RoutingProblem.from_energy(layout.depot, hp.xy[nodes], data[nodes], energy_j[nodes],
-                                      u.storage_mb, u.battery_j, u.flight_j_per_m,
-                                      req.max_uavs)
+    if not req.is_fleet:
+        member = layout.fleet[0]
+        u = member.params.uav
+        return RoutingProblem.from_energy(layout.depots_xy[member.depot], hp.xy[nodes],
+                                          data[nodes], by_type[0][nodes], u.storage_mb,
+                                          u.battery_j, u.flight_j_per_m, member.count)
+    types = [FleetType(m.name, m.params.uav.storage_mb, m.params.uav.battery_j,
+                       m.params.uav.flight_j_per_m, e[nodes], m.depot, m.count)
+             for m, e in zip(layout.fleet, by_type, strict=True)]
+    return RoutingProblem.for_fleet(layout.depots_xy, hp.xy[nodes], data[nodes], types)
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
@@ -79,17 +113,22 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
 
     t = time.perf_counter()
     served = hp.labels >= 0
-    gain = expected_gain(np.hypot(*(layout.xy[served] - hp.xy[hp.labels[served]]).T), params)
-    alloc = allocate(gain, mb_to_bits(layout.data_mb[served]), hp.labels[served],
-                     hp.xy.shape[0], params)
+    allocs = allocate_by_type(layout, hp)
+    alloc = allocs[layout.design]
     timings["allocate"] = (time.perf_counter() - t) * 1e3
 
     t = time.perf_counter()
     # one deadline for the whole plan: routing gets what clustering and P1 left
     time_limit_s = max(0.01, time_limit_s - (t - t0))
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
-    problem = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
+    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
     hover_total = alloc.hover_energy_j[nodes]
+    if problem.is_fleet and method != "heuristic":
+        if req.method is not None:
+            raise InvalidLayout.one("method", f"method {method!r} plans one UAV type at one "
+                                    "depot; fleets (several types or depots) are planned by "
+                                    "'heuristic'")
+        method = "heuristic"  # the service's default for the mode
     model_info: dict = {}
     if method == "agentic":
         result = _route_agentic(problem, req, time_limit_s, hover_total, progress, llm,
@@ -98,10 +137,15 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
         result = _route(problem, method, time_limit_s, req,
                         _search_reporter(progress, "route", hover_total, req) if progress else None,
                         slm, model_info)
-    result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
     hover_priority = _hover_priority(layout, hp)
-    result.routes = prefer_priority(problem, result.routes, result.unrouted,
-                                    np.r_[0, hover_priority[nodes]])
+    if problem.is_fleet:
+        result.routes, result.route_types = fleet_flyable(problem, result.routes,
+                                                          result.route_types, result.unrouted)
+    else:
+        result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
+        result.routes = prefer_priority(problem, result.routes, result.unrouted,
+                                        np.r_[0, hover_priority[nodes]])
+        result.route_types = [0] * len(result.routes)
     timings["route"] = (time.perf_counter() - t) * 1e3
 
     unassigned = dict(hp.unassigned)
@@ -120,8 +164,11 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
 
     t = time.perf_counter()
-    ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, alloc.charge_s,
-                  excused=set(unassigned), max_uavs=req.max_uavs)
+    htype = hover_types(hp.xy.shape[0], routes, result.route_types, layout.design)
+    charge_s = np.choose(htype, [a.charge_s for a in allocs]) if len(allocs) > 1 \
+        else alloc.charge_s
+    ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, charge_s,
+                  excused=set(unassigned), route_types=result.route_types, fleet=layout.fleet)
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
     solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
                     stopped_by=result.stopped_by,
@@ -130,7 +177,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     if "inference_ms" in model_info:
         timings["inference"] = model_info["inference_ms"]
     plan = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings, left_with,
-                      req.start_time)
+                      req.start_time, result.route_types)
     plan.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return plan
 
@@ -212,33 +259,66 @@ def with_clock(steps: list[Step], start_time: datetime | None) -> list[Step]:
                                  + timedelta(seconds=s.departure_s)}) for s in steps]
 
 
+def _geo(layout: LayoutArrays, xy: np.ndarray) -> list[dict[str, float | None]]:
+    """lat, lon of each point (None without a geographic frame)."""
+    ll = layout.latlon(xy)
+    if ll is None:
+        return [{"lat": None, "lon": None}] * len(xy)
+    return [{"lat": float(a), "lon": float(b)} for a, b in zip(*ll, strict=True)]
+
+
+def _geo_steps(layout: LayoutArrays, steps: list[Step]) -> list[Step]:
+    if layout.frame is None:
+        return steps
+    geo = _geo(layout, np.array([[s.x, s.y] for s in steps]))
+    return [s.model_copy(update=g) for s, g in zip(steps, geo, strict=True)]
+
+
+def _frame(layout: LayoutArrays) -> Frame:
+    if layout.frame is None:
+        return Frame(kind="local")
+    return Frame(kind="aeqd", origin=GeoPoint(lat=layout.frame.origin_lat,
+                                              lon=layout.frame.origin_lon),
+                 crs=layout.frame.crs)
+
+
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
                solver: Solver, timings: dict[str, float],
                left_with: dict[int, int] | None = None,
-               start_time: datetime | None = None) -> Plan:
+               start_time: datetime | None = None,
+               route_types: list[int] | None = None) -> Plan:
     """The plan JSON from the evaluation. left_with: IoTD -> the hover point it was left
-    out with; start_time: take-off, for the steps' clock times."""
+    out with; start_time: take-off, for the steps' clock times; route_types: each route's
+    fleet type (the first when not given)."""
     left_with = left_with or {}
+    route_types = route_types if route_types is not None else [0] * len(routes)
     members: dict[int, list] = {}
     for i in np.flatnonzero(labels >= 0):
         members.setdefault(int(labels[i]), []).append(layout.ids[i])
     shown = sorted(members) if members else []
+    hp_geo = _geo(layout, hp.xy)
+    htype = ev.hover_type if ev.hover_type is not None else np.zeros(hp.xy.shape[0], int)
     hover_points = [HoverPointOut(id=hp.ids[k], x=float(hp.xy[k, 0]), y=float(hp.xy[k, 1]),
+                                  **hp_geo[k], uav_type=layout.fleet[htype[k]].name,
                                   iotd_ids=members[k], data_mb=float(ev.hover_data_mb[k]),
                                   charge_s=float(ev.charge_s[k]),
                                   collect_s=float(ev.max_collect_s[k]),
                                   energy_j=float(ev.hover_energy_j[k])) for k in shown]
-    route_out = [RouteOut(uav=r, hover_point_ids=[hp.ids[k] for k in route],
+    fleet = layout.fleet
+    route_out = [RouteOut(uav=r, uav_type=fleet[route_types[r]].name,
+                          depot=layout.depot_ids[fleet[route_types[r]].depot],
+                          hover_point_ids=[hp.ids[k] for k in route],
                           length_m=float(ev.length_m[r]), flight_s=float(ev.flight_s[r]),
                           duration_s=ev.steps[r][-1].arrival_s,
                           data_mb=float(ev.route_data_mb[r]), energy_j=ev.route_energy[r],
                           battery_used=float(ev.battery_used[r]),
-                          steps=with_clock(ev.steps[r], start_time))
+                          steps=with_clock(_geo_steps(layout, ev.steps[r]), start_time))
                  for r, route in enumerate(routes)]
+    iotd_geo = _geo(layout, layout.xy)
     allocations = [AllocationOut(iotd_id=layout.ids[i], hover_point_id=hp.ids[labels[i]],
                                  x=float(layout.xy[i, 0]), y=float(layout.xy[i, 1]),
-                                 charge_s=float(ev.charge_s[labels[i]]),
+                                 **iotd_geo[i], charge_s=float(ev.charge_s[labels[i]]),
                                  collect_s=float(ev.collect_s[i]),
                                  harvested_j=float(ev.harvested_j[i]))
                    for i in np.flatnonzero(labels >= 0)]
@@ -248,12 +328,15 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                       energy_wh=wh, feasible=ev.feasible and not unassigned,
                       violations=ev.violations, solver=solver,
                       timings_ms={k: round(v, 3) for k, v in timings.items()},
-                      notes=hp.notes)
-    return Plan(depots=[DepotOut(id="depot", x=float(layout.depot[0]),
-                                 y=float(layout.depot[1]))],
+                      notes=hp.notes, frame=_frame(layout))
+    depot_geo = _geo(layout, layout.depots_xy)
+    return Plan(depots=[DepotOut(id=d, x=float(xy[0]), y=float(xy[1]), **g)
+                        for d, xy, g in zip(layout.depot_ids, layout.depots_xy, depot_geo,
+                                            strict=True)],
                 hover_points=hover_points, routes=route_out, allocations=allocations,
                 unassigned=[Unassigned(id=layout.ids[i], code=r.code, reason=r.text,
                                        x=float(layout.xy[i, 0]), y=float(layout.xy[i, 1]),
+                                       **iotd_geo[i],
                                        hover_point_id=hp.ids[left_with[i]]
                                        if i in left_with else None)
                             for i, r in sorted(unassigned.items())],

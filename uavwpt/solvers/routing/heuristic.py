@@ -89,12 +89,17 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     `params.restarts` runs from sweep partitions; the best plan wins. `stop` (default: the
     time limit, and max_iterations when given) caps the whole search. The temperature
     falls with iterations, so a search that the clock does not stop is the same for a
-    seed on any machine. Every route of the result is within battery and storage."""
+    seed on any machine. Every route of the result is within battery and storage. A fleet
+    (several types or depots) is planned by `fleet.solve_fleet` under the same stop."""
     start = time.perf_counter()
+    stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
+    if problem.is_fleet:
+        from .fleet import solve_fleet
+
+        return solve_fleet(problem, stop, seed, progress, params.restarts, params)
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
-    stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     starts = {"savings": savings(problem, nodes)}
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):

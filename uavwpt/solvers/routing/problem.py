@@ -92,7 +92,7 @@ class RoutingProblem:
         first = made[0]
         return cls(np.vstack([depots_xy[:1], hover_xy, depots_xy[1:]]),
                    np.r_[0.0, data_mb, pad], first.hover_m, first.cap_data, first.cap_len,
-                   None, made, depots_xy.shape[0])
+                   first.count if len(made) == 1 else None, made, depots_xy.shape[0])
 
     @property
     def n_hovers(self) -> int:

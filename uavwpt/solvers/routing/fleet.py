@@ -1,0 +1,137 @@
+"""The route search for fleets: several UAV types (each its own battery, storage, J per
+metre and hover energies) based at several depots. The same kernels and ILS as the
+single-type heuristic, over one row per airframe; the starts are greedy insertions in
+random orders (savings assumes one type at one depot)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ..progress import SearchReport
+from ..reasons import Reason, battery_reason
+from . import _kernels as kernels
+from .encoding import all_fit, kernel_args, neighbour_lists, rows_used, to_arrays
+from .problem import RoutingProblem, RoutingResult
+from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
+
+Unrouted = list[tuple[int, Reason]]
+
+
+def split_fleet(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
+    """Hover points some UAV type can serve alone from its depot, and the others with the
+    reason (the closest any type comes)."""
+    fits = np.zeros(problem.n_nodes, dtype=bool)
+    for t in range(len(problem.types)):
+        fits |= problem.alone_fits(t)
+    storage = max(t.cap_data for t in problem.types)
+    ok, bad = [], []
+    for i in range(1, problem.n_hovers + 1):
+        if fits[i]:
+            ok.append(i)
+        elif problem.demand[i] > storage:
+            bad.append((i, Reason("storage_exceeded_alone",
+                                  f"data {problem.demand[i]:.3f} MB exceeds the largest "
+                                  f"UAV storage of the fleet, {storage:.3f} MB")))
+        else:
+            flight_over = all(2.0 * problem.dist[t.depot, i] > t.cap_len
+                              for t in problem.types)
+            bad.append((i, battery_reason(
+                "no UAV type of the fleet can fly out from its depot and back" if flight_over
+                else "no UAV type of the fleet can fly out, hover and come back on one "
+                     "battery", flight_over)))
+    return ok, bad
+
+
+def fleet_rows(problem: RoutingProblem, n_nodes: int) -> np.ndarray:
+    """One row per airframe: each type's count (as many as hover points when open),
+    never more rows of a type than hover points to serve."""
+    rows = [np.full(min(t.count if t.count is not None else n_nodes, n_nodes), i)
+            for i, t in enumerate(problem.types)]
+    return np.concatenate(rows).astype(np.int64)
+
+
+def fleet_limit_reason(problem: RoutingProblem) -> Reason:
+    counts = ", ".join(f"{t.count} {t.name}" for t in problem.types)
+    return Reason("uav_limit", f"the fleet ({counts}) cannot carry every hover point within "
+                  "each type's storage and battery; this one found no room")
+
+
+def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
+                progress: SearchReport | None = None, restarts: int = 3,
+                params=None) -> RoutingResult:  # type: ignore[no-untyped-def]
+    """Greedy insertion in a random order, descended, then ILS until it converges; again
+    from `restarts` further orders while `stop` allows; the plan leaving fewest hover
+    points out, then cheapest (least energy), wins. Every route is within its type's
+    battery and storage."""
+    from .heuristic import DEFAULT_PARAMS, _iterate
+
+    params = params or DEFAULT_PARAMS
+    start = time.perf_counter()
+    nodes, unrouted = split_fleet(problem)
+    if not nodes:
+        return RoutingResult([], unrouted, stopped_by="converged")
+    rtype = fleet_rows(problem, len(nodes))
+    depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
+    args = kernel_args(problem)
+    D, _, _, _, scale, exc = args
+    n_rows = rtype.shape[0]
+    # above any plan's cost: a plan leaving fewer out is always cheaper
+    penalty = ((len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
+               + float(exc.max()) * len(nodes) + 1.0)
+    nb, _ = neighbour_lists(problem, nodes, params.neighbours)
+    order = np.asarray(nodes, dtype=np.int64)
+    kernels.seed_rng(seed)
+    best: tuple[int, float, np.ndarray, np.ndarray] | None = None
+    iterations, why = 0, "converged"
+    for _run in range(restarts + 1):
+        if why != "converged":
+            break
+        R, size = to_arrays([], n_rows, problem.n_nodes, depots)
+        pool = order.copy()
+        out = kernels.recreate(R, size, n_rows, rtype, *args, pool, len(nodes), 0.0, True)
+        kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True)
+        cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
+        if len(nodes) > 3 or out:
+            run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes))))
+            _, R, size, done = _iterate(problem, R, size, nodes, cost + penalty * out,
+                                        penalty if out else 0.0, run_stop, iterations, params,
+                                        progress, start, rtype)
+            iterations += done
+            why = stopped_by(run_stop)
+            cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
+        left = len(nodes) - int(size.sum())
+        if best is None or (left, cost) < best[:2]:
+            best = (left, cost, R.copy(), size.copy())
+    _, _, R, size = best
+    assert all_fit(problem, R, size, rtype)
+    used = rows_used(size)
+    routes = [[int(x) for x in R[r, 1:size[r] + 1]] for r in used]
+    routed = {i for r in routes for i in r}
+    reason = fleet_limit_reason(problem)
+    unrouted += [(c, reason) for c in nodes if c not in routed]
+    return RoutingResult(routes, unrouted, iterations, [], why, "insertion",
+                         [int(rtype[r]) for r in used])
+
+
+def fleet_flyable(problem: RoutingProblem, routes: list[list[int]], route_types: list[int],
+                  unrouted: Unrouted) -> tuple[list[list[int]], list[int]]:
+    """Every route within its own type's battery and storage, whatever produced it: a
+    route over either gives up hover points (the one whose removal saves the most first)
+    until it fits; those join `unrouted`. Routes that fit are returned unchanged."""
+    out, types = [], []
+    reason = fleet_limit_reason(problem)
+    for route, t in zip(routes, route_types, strict=True):
+        route = list(route)
+        depot = problem.types[t].depot
+        while route and not problem.route_fits(route, t):
+            seq = [depot, *route, depot]
+            saves = [problem.dist[seq[p - 1], seq[p]] + problem.dist[seq[p], seq[p + 1]]
+                     - problem.dist[seq[p - 1], seq[p + 1]] + problem.types[t].hover_m[seq[p]]
+                     for p in range(1, len(seq) - 1)]
+            unrouted.append((route.pop(int(np.argmax(saves))), reason))
+        if route:
+            out.append(route)
+            types.append(t)
+    return out, types
