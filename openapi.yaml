@@ -106,13 +106,18 @@ paths:
                   start_time: '2026-12-14T08:00:00Z'
       responses:
         '200':
-          description: a fast plan
+          description: 'a fast plan; with `Accept: application/geo+json` as GeoJSON
+            (a 422 not_geographic for a plan without lat/lon)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
                 schema_version: '1.0'
+                depots:
+                - id: depot
+                  x: 500.0
+                  y: 500.0
                 hover_points:
                 - id: 0
                   x: 545.0000602646298
@@ -146,6 +151,8 @@ paths:
                   energy_j: 6393.543174628232
                 routes:
                 - uav: 0
+                  uav_type: default
+                  depot: depot
                   hover_point_ids:
                   - 1
                   - 2
@@ -227,31 +234,43 @@ paths:
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
+                  x: 420.0
+                  y: 610.0
                   charge_s: 49.89501676198418
                   collect_s: 5.852282574308812
                   harvested_j: 7.40495818521564e-05
                 - iotd_id: s1
                   hover_point_id: 1
+                  x: 445.0
+                  y: 640.0
                   charge_s: 49.89501676198418
                   collect_s: 1.1483624170838405
                   harvested_j: 7.40492962816026e-05
                 - iotd_id: s2
                   hover_point_id: 2
+                  x: 700.0
+                  y: 520.0
                   charge_s: 98.90612994825676
                   collect_s: 9.183507554656531
                   harvested_j: 0.00011541345195595918
                 - iotd_id: s3
                   hover_point_id: 2
+                  x: 720.0
+                  y: 480.0
                   charge_s: 98.90612994825676
                   collect_s: 0.3189679563089955
                   harvested_j: 0.00011538006273404174
                 - iotd_id: s4
                   hover_point_id: 0
+                  x: 560.0
+                  y: 300.0
                   charge_s: 39.21927544048384
                   collect_s: 5.1985153176407195
                   harvested_j: 6.605689561370479e-05
                 - iotd_id: s5
                   hover_point_id: 0
+                  x: 530.0
+                  y: 280.0
                   charge_s: 39.21927544048384
                   collect_s: 1.1146088892075294
                   harvested_j: 6.605609098297278e-05
@@ -276,13 +295,236 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 12.349
-                    allocate: 6.436
-                    route: 293.708
-                    evaluate: 0.712
-                    total: 313.461
+                    cluster: 6.657
+                    allocate: 3.37
+                    route: 8604.936
+                    evaluate: 0.492
+                    total: 8615.72
                   notes:
                   - LS-FCM with K=3
+                  frame:
+                    kind: local
+            application/geo+json:
+              schema:
+                type: object
+                title: PlanFeatureCollection
+                description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
+                  points and IoTDs as Points, each route a LineString from its depot
+                  back to it; properties.kind says which'
+                required:
+                - type
+                - features
+                properties:
+                  type:
+                    const: FeatureCollection
+                  features:
+                    type: array
+                    items:
+                      type: object
+                      required:
+                      - type
+                      - geometry
+                      - properties
+                      properties:
+                        type:
+                          const: Feature
+                        id:
+                          type: string
+                          description: kind/id, e.g. hover_point/3
+                        geometry:
+                          anyOf:
+                          - type: object
+                            required:
+                            - type
+                            - coordinates
+                            properties:
+                              type:
+                                enum:
+                                - Point
+                                - LineString
+                              coordinates:
+                                type: array
+                          - type: 'null'
+                        properties:
+                          anyOf:
+                          - properties:
+                              kind:
+                                const: depot
+                                default: depot
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                            required:
+                            - id
+                            title: DepotProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: hover_point
+                                default: hover_point
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              uav_type:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Uav Type
+                              iotd_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Iotd Ids
+                                type: array
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                              charge_s:
+                                title: Charge S
+                                type: number
+                              collect_s:
+                                title: Collect S
+                                type: number
+                              energy_j:
+                                title: Energy J
+                                type: number
+                            required:
+                            - id
+                            - uav_type
+                            - iotd_ids
+                            - data_mb
+                            - charge_s
+                            - collect_s
+                            - energy_j
+                            title: HoverPointProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: iotd
+                                default: iotd
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              hover_point_id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                - type: 'null'
+                                description: the hover point serving it; for an unassigned
+                                  IoTD, the one left out with it
+                                title: Hover Point Id
+                              charge_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Charge S
+                              collect_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Collect S
+                              harvested_j:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Harvested J
+                              code:
+                                anyOf:
+                                - enum:
+                                  - storage_exceeded_alone
+                                  - battery_exceeded_alone
+                                  - unreachable
+                                  - uav_limit
+                                  type: string
+                                - type: 'null'
+                                description: 'unassigned: why, as a stable code'
+                                title: Code
+                              reason:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Reason
+                            required:
+                            - id
+                            - hover_point_id
+                            title: IotdProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: route
+                                default: route
+                                title: Kind
+                                type: string
+                              uav:
+                                title: Uav
+                                type: integer
+                              uav_type:
+                                title: Uav Type
+                                type: string
+                              depot:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Depot
+                              hover_point_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Hover Point Ids
+                                type: array
+                              length_m:
+                                title: Length M
+                                type: number
+                              duration_s:
+                                title: Duration S
+                                type: number
+                              energy_j:
+                                $ref: '#/components/schemas/EnergyParts'
+                                description: flight, hover, transfer and total, J
+                              battery_used:
+                                title: Battery Used
+                                type: number
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                            required:
+                            - uav
+                            - uav_type
+                            - depot
+                            - hover_point_ids
+                            - length_m
+                            - duration_s
+                            - energy_j
+                            - battery_used
+                            - data_mb
+                            title: RouteProperties
+                            type: object
+          headers:
+            Vary:
+              description: 'Accept: the answer depends on it (JSON or GeoJSON)'
+              schema:
+                type: string
         '202':
           description: quality job queued
           headers:
@@ -422,7 +664,10 @@ paths:
       description: 'A job''s status: queued, running (with progress), succeeded (with
         the plan),
 
-        failed (with the reason) or cancelled.'
+        failed (with the reason) or cancelled. GeoJSON asked for: the plan as GeoJSON
+        once
+
+        the job has succeeded, the job view until then.'
       operationId: getJob
       security:
       - HTTPBearer: []
@@ -435,16 +680,237 @@ paths:
           title: Job Id
       responses:
         '200':
-          description: Successful Response
+          description: 'the job; once succeeded, with `Accept: application/geo+json`
+            its plan as GeoJSON (a 422 not_geographic for a plan without lat/lon)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobView'
+            application/geo+json:
+              schema:
+                type: object
+                title: PlanFeatureCollection
+                description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
+                  points and IoTDs as Points, each route a LineString from its depot
+                  back to it; properties.kind says which'
+                required:
+                - type
+                - features
+                properties:
+                  type:
+                    const: FeatureCollection
+                  features:
+                    type: array
+                    items:
+                      type: object
+                      required:
+                      - type
+                      - geometry
+                      - properties
+                      properties:
+                        type:
+                          const: Feature
+                        id:
+                          type: string
+                          description: kind/id, e.g. hover_point/3
+                        geometry:
+                          anyOf:
+                          - type: object
+                            required:
+                            - type
+                            - coordinates
+                            properties:
+                              type:
+                                enum:
+                                - Point
+                                - LineString
+                              coordinates:
+                                type: array
+                          - type: 'null'
+                        properties:
+                          anyOf:
+                          - properties:
+                              kind:
+                                const: depot
+                                default: depot
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                            required:
+                            - id
+                            title: DepotProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: hover_point
+                                default: hover_point
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              uav_type:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Uav Type
+                              iotd_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Iotd Ids
+                                type: array
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                              charge_s:
+                                title: Charge S
+                                type: number
+                              collect_s:
+                                title: Collect S
+                                type: number
+                              energy_j:
+                                title: Energy J
+                                type: number
+                            required:
+                            - id
+                            - uav_type
+                            - iotd_ids
+                            - data_mb
+                            - charge_s
+                            - collect_s
+                            - energy_j
+                            title: HoverPointProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: iotd
+                                default: iotd
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              hover_point_id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                - type: 'null'
+                                description: the hover point serving it; for an unassigned
+                                  IoTD, the one left out with it
+                                title: Hover Point Id
+                              charge_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Charge S
+                              collect_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Collect S
+                              harvested_j:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Harvested J
+                              code:
+                                anyOf:
+                                - enum:
+                                  - storage_exceeded_alone
+                                  - battery_exceeded_alone
+                                  - unreachable
+                                  - uav_limit
+                                  type: string
+                                - type: 'null'
+                                description: 'unassigned: why, as a stable code'
+                                title: Code
+                              reason:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Reason
+                            required:
+                            - id
+                            - hover_point_id
+                            title: IotdProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: route
+                                default: route
+                                title: Kind
+                                type: string
+                              uav:
+                                title: Uav
+                                type: integer
+                              uav_type:
+                                title: Uav Type
+                                type: string
+                              depot:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Depot
+                              hover_point_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Hover Point Ids
+                                type: array
+                              length_m:
+                                title: Length M
+                                type: number
+                              duration_s:
+                                title: Duration S
+                                type: number
+                              energy_j:
+                                $ref: '#/components/schemas/EnergyParts'
+                                description: flight, hover, transfer and total, J
+                              battery_used:
+                                title: Battery Used
+                                type: number
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                            required:
+                            - uav
+                            - uav_type
+                            - depot
+                            - hover_point_ids
+                            - length_m
+                            - duration_s
+                            - energy_j
+                            - battery_used
+                            - data_mb
+                            title: RouteProperties
+                            type: object
           headers:
             Retry-After:
               description: 'while queued or running: seconds until the next poll'
               schema:
                 type: integer
+            Vary:
+              description: 'Accept: the answer depends on it (JSON or GeoJSON)'
+              schema:
+                type: string
         '401':
           content:
             application/problem+json:
@@ -522,6 +988,78 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
+  /v1/missions:
+    post:
+      tags:
+      - missions
+      summary: Post Mission
+      description: 'A route of a plan as a mission: home at its depot, take-off to
+        the hover altitude,
+
+        a waypoint per hover point holding for its charge and collect time, return
+        to launch.
+
+        The plan must have lat/lon (a layout in lat/lon, or with `origin`).'
+      operationId: createMission
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/MissionRequest'
+        required: true
+      responses:
+        '200':
+          description: 'the mission file: format wpl as text/plain, qgc as application/json'
+          headers:
+            Content-Disposition:
+              description: attachment; filename=uav<N>.waypoints or uav<N>.plan
+              schema:
+                type: string
+          content:
+            text/plain:
+              schema:
+                type: string
+              example: "QGC WPL 110\n0\t1\t0\t16\t0.000000\t0\t0\t0\t48.10000000\t\
+                11.50000000\t0.000\t1\n1\t0\t3\t22\t0.000000\t0\t0\t0\t48.10000000\t\
+                11.50000000\t20.000\t1\n2\t0\t3\t16\t7.172115\t0\t0\t0\t48.10003590\t\
+                11.50406144\t20.000\t1\n3\t0\t2\t20\t0.000000\t0\t0\t0\t0.00000000\t\
+                0.00000000\t0.000\t1\n"
+            application/json:
+              schema:
+                $ref: '#/components/schemas/QgcPlan'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Request Entity Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: the body is not valid (invalid_layout), the plan has no lat/lon
+            (not_geographic), or no route is flown by `uav` (unknown_route)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: Too Many Requests
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: Service Unavailable
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
   /v1/models:
     get:
       tags:
@@ -653,13 +1191,18 @@ paths:
                   start_time: '2026-12-14T08:00:00Z'
       responses:
         '200':
-          description: a fast plan
+          description: 'a fast plan; with `Accept: application/geo+json` as GeoJSON
+            (a 422 not_geographic for a plan without lat/lon)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
                 schema_version: '1.0'
+                depots:
+                - id: depot
+                  x: 500.0
+                  y: 500.0
                 hover_points:
                 - id: 0
                   x: 545.0000602646298
@@ -693,6 +1236,8 @@ paths:
                   energy_j: 6393.543174628232
                 routes:
                 - uav: 0
+                  uav_type: default
+                  depot: depot
                   hover_point_ids:
                   - 1
                   - 2
@@ -774,31 +1319,43 @@ paths:
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
+                  x: 420.0
+                  y: 610.0
                   charge_s: 49.89501676198418
                   collect_s: 5.852282574308812
                   harvested_j: 7.40495818521564e-05
                 - iotd_id: s1
                   hover_point_id: 1
+                  x: 445.0
+                  y: 640.0
                   charge_s: 49.89501676198418
                   collect_s: 1.1483624170838405
                   harvested_j: 7.40492962816026e-05
                 - iotd_id: s2
                   hover_point_id: 2
+                  x: 700.0
+                  y: 520.0
                   charge_s: 98.90612994825676
                   collect_s: 9.183507554656531
                   harvested_j: 0.00011541345195595918
                 - iotd_id: s3
                   hover_point_id: 2
+                  x: 720.0
+                  y: 480.0
                   charge_s: 98.90612994825676
                   collect_s: 0.3189679563089955
                   harvested_j: 0.00011538006273404174
                 - iotd_id: s4
                   hover_point_id: 0
+                  x: 560.0
+                  y: 300.0
                   charge_s: 39.21927544048384
                   collect_s: 5.1985153176407195
                   harvested_j: 6.605689561370479e-05
                 - iotd_id: s5
                   hover_point_id: 0
+                  x: 530.0
+                  y: 280.0
                   charge_s: 39.21927544048384
                   collect_s: 1.1146088892075294
                   harvested_j: 6.605609098297278e-05
@@ -823,13 +1380,236 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 12.349
-                    allocate: 6.436
-                    route: 293.708
-                    evaluate: 0.712
-                    total: 313.461
+                    cluster: 6.657
+                    allocate: 3.37
+                    route: 8604.936
+                    evaluate: 0.492
+                    total: 8615.72
                   notes:
                   - LS-FCM with K=3
+                  frame:
+                    kind: local
+            application/geo+json:
+              schema:
+                type: object
+                title: PlanFeatureCollection
+                description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
+                  points and IoTDs as Points, each route a LineString from its depot
+                  back to it; properties.kind says which'
+                required:
+                - type
+                - features
+                properties:
+                  type:
+                    const: FeatureCollection
+                  features:
+                    type: array
+                    items:
+                      type: object
+                      required:
+                      - type
+                      - geometry
+                      - properties
+                      properties:
+                        type:
+                          const: Feature
+                        id:
+                          type: string
+                          description: kind/id, e.g. hover_point/3
+                        geometry:
+                          anyOf:
+                          - type: object
+                            required:
+                            - type
+                            - coordinates
+                            properties:
+                              type:
+                                enum:
+                                - Point
+                                - LineString
+                              coordinates:
+                                type: array
+                          - type: 'null'
+                        properties:
+                          anyOf:
+                          - properties:
+                              kind:
+                                const: depot
+                                default: depot
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                            required:
+                            - id
+                            title: DepotProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: hover_point
+                                default: hover_point
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              uav_type:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Uav Type
+                              iotd_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Iotd Ids
+                                type: array
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                              charge_s:
+                                title: Charge S
+                                type: number
+                              collect_s:
+                                title: Collect S
+                                type: number
+                              energy_j:
+                                title: Energy J
+                                type: number
+                            required:
+                            - id
+                            - uav_type
+                            - iotd_ids
+                            - data_mb
+                            - charge_s
+                            - collect_s
+                            - energy_j
+                            title: HoverPointProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: iotd
+                                default: iotd
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              hover_point_id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                - type: 'null'
+                                description: the hover point serving it; for an unassigned
+                                  IoTD, the one left out with it
+                                title: Hover Point Id
+                              charge_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Charge S
+                              collect_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Collect S
+                              harvested_j:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Harvested J
+                              code:
+                                anyOf:
+                                - enum:
+                                  - storage_exceeded_alone
+                                  - battery_exceeded_alone
+                                  - unreachable
+                                  - uav_limit
+                                  type: string
+                                - type: 'null'
+                                description: 'unassigned: why, as a stable code'
+                                title: Code
+                              reason:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Reason
+                            required:
+                            - id
+                            - hover_point_id
+                            title: IotdProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: route
+                                default: route
+                                title: Kind
+                                type: string
+                              uav:
+                                title: Uav
+                                type: integer
+                              uav_type:
+                                title: Uav Type
+                                type: string
+                              depot:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Depot
+                              hover_point_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Hover Point Ids
+                                type: array
+                              length_m:
+                                title: Length M
+                                type: number
+                              duration_s:
+                                title: Duration S
+                                type: number
+                              energy_j:
+                                $ref: '#/components/schemas/EnergyParts'
+                                description: flight, hover, transfer and total, J
+                              battery_used:
+                                title: Battery Used
+                                type: number
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                            required:
+                            - uav
+                            - uav_type
+                            - depot
+                            - hover_point_ids
+                            - length_m
+                            - duration_s
+                            - energy_j
+                            - battery_used
+                            - data_mb
+                            title: RouteProperties
+                            type: object
+          headers:
+            Vary:
+              description: 'Accept: the answer depends on it (JSON or GeoJSON)'
+              schema:
+                type: string
         '202':
           description: quality job queued
           headers:
@@ -970,7 +1750,10 @@ paths:
       description: 'A job''s status: queued, running (with progress), succeeded (with
         the plan),
 
-        failed (with the reason) or cancelled.'
+        failed (with the reason) or cancelled. GeoJSON asked for: the plan as GeoJSON
+        once
+
+        the job has succeeded, the job view until then.'
       operationId: getJobLegacy
       deprecated: true
       security:
@@ -984,16 +1767,237 @@ paths:
           title: Job Id
       responses:
         '200':
-          description: Successful Response
+          description: 'the job; once succeeded, with `Accept: application/geo+json`
+            its plan as GeoJSON (a 422 not_geographic for a plan without lat/lon)'
           content:
             application/json:
               schema:
                 $ref: '#/components/schemas/JobView'
+            application/geo+json:
+              schema:
+                type: object
+                title: PlanFeatureCollection
+                description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
+                  points and IoTDs as Points, each route a LineString from its depot
+                  back to it; properties.kind says which'
+                required:
+                - type
+                - features
+                properties:
+                  type:
+                    const: FeatureCollection
+                  features:
+                    type: array
+                    items:
+                      type: object
+                      required:
+                      - type
+                      - geometry
+                      - properties
+                      properties:
+                        type:
+                          const: Feature
+                        id:
+                          type: string
+                          description: kind/id, e.g. hover_point/3
+                        geometry:
+                          anyOf:
+                          - type: object
+                            required:
+                            - type
+                            - coordinates
+                            properties:
+                              type:
+                                enum:
+                                - Point
+                                - LineString
+                              coordinates:
+                                type: array
+                          - type: 'null'
+                        properties:
+                          anyOf:
+                          - properties:
+                              kind:
+                                const: depot
+                                default: depot
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                            required:
+                            - id
+                            title: DepotProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: hover_point
+                                default: hover_point
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              uav_type:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Uav Type
+                              iotd_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Iotd Ids
+                                type: array
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                              charge_s:
+                                title: Charge S
+                                type: number
+                              collect_s:
+                                title: Collect S
+                                type: number
+                              energy_j:
+                                title: Energy J
+                                type: number
+                            required:
+                            - id
+                            - uav_type
+                            - iotd_ids
+                            - data_mb
+                            - charge_s
+                            - collect_s
+                            - energy_j
+                            title: HoverPointProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: iotd
+                                default: iotd
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Id
+                              hover_point_id:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                - type: 'null'
+                                description: the hover point serving it; for an unassigned
+                                  IoTD, the one left out with it
+                                title: Hover Point Id
+                              charge_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Charge S
+                              collect_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Collect S
+                              harvested_j:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Harvested J
+                              code:
+                                anyOf:
+                                - enum:
+                                  - storage_exceeded_alone
+                                  - battery_exceeded_alone
+                                  - unreachable
+                                  - uav_limit
+                                  type: string
+                                - type: 'null'
+                                description: 'unassigned: why, as a stable code'
+                                title: Code
+                              reason:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Reason
+                            required:
+                            - id
+                            - hover_point_id
+                            title: IotdProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: route
+                                default: route
+                                title: Kind
+                                type: string
+                              uav:
+                                title: Uav
+                                type: integer
+                              uav_type:
+                                title: Uav Type
+                                type: string
+                              depot:
+                                anyOf:
+                                - type: integer
+                                - maxLength: 200
+                                  type: string
+                                title: Depot
+                              hover_point_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - maxLength: 200
+                                    type: string
+                                title: Hover Point Ids
+                                type: array
+                              length_m:
+                                title: Length M
+                                type: number
+                              duration_s:
+                                title: Duration S
+                                type: number
+                              energy_j:
+                                $ref: '#/components/schemas/EnergyParts'
+                                description: flight, hover, transfer and total, J
+                              battery_used:
+                                title: Battery Used
+                                type: number
+                              data_mb:
+                                title: Data Mb
+                                type: number
+                            required:
+                            - uav
+                            - uav_type
+                            - depot
+                            - hover_point_ids
+                            - length_m
+                            - duration_s
+                            - energy_j
+                            - battery_used
+                            - data_mb
+                            title: RouteProperties
+                            type: object
           headers:
             Retry-After:
               description: 'while queued or running: seconds until the next poll'
               schema:
                 type: integer
+            Vary:
+              description: 'Accept: the answer depends on it (JSON or GeoJSON)'
+              schema:
+                type: string
         '401':
           content:
             application/problem+json:
@@ -1072,6 +2076,79 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
           description: Service Unavailable
+  /missions:
+    post:
+      tags:
+      - missions
+      summary: Post Mission
+      description: 'A route of a plan as a mission: home at its depot, take-off to
+        the hover altitude,
+
+        a waypoint per hover point holding for its charge and collect time, return
+        to launch.
+
+        The plan must have lat/lon (a layout in lat/lon, or with `origin`).'
+      operationId: createMissionLegacy
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/MissionRequest'
+        required: true
+      responses:
+        '200':
+          description: 'the mission file: format wpl as text/plain, qgc as application/json'
+          headers:
+            Content-Disposition:
+              description: attachment; filename=uav<N>.waypoints or uav<N>.plan
+              schema:
+                type: string
+          content:
+            text/plain:
+              schema:
+                type: string
+              example: "QGC WPL 110\n0\t1\t0\t16\t0.000000\t0\t0\t0\t48.10000000\t\
+                11.50000000\t0.000\t1\n1\t0\t3\t22\t0.000000\t0\t0\t0\t48.10000000\t\
+                11.50000000\t20.000\t1\n2\t0\t3\t16\t7.172115\t0\t0\t0\t48.10003590\t\
+                11.50406144\t20.000\t1\n3\t0\t2\t20\t0.000000\t0\t0\t0\t0.00000000\t\
+                0.00000000\t0.000\t1\n"
+            application/json:
+              schema:
+                $ref: '#/components/schemas/QgcPlan'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Request Entity Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: the body is not valid (invalid_layout), the plan has no lat/lon
+            (not_geographic), or no route is flown by `uav` (unknown_route)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: Too Many Requests
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: Service Unavailable
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      deprecated: true
+      security:
+      - HTTPBearer: []
   /models:
     get:
       tags:
@@ -1143,6 +2220,16 @@ components:
   schemas:
     AllocationOut:
       properties:
+        lat:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lon
         iotd_id:
           anyOf:
           - type: integer
@@ -1155,6 +2242,13 @@ components:
           - type: string
             maxLength: 200
           title: Hover Point Id
+        x:
+          type: number
+          title: X
+          description: the IoTD's position
+        y:
+          type: number
+          title: Y
         charge_s:
           type: number
           title: Charge S
@@ -1168,6 +2262,8 @@ components:
       required:
       - iotd_id
       - hover_point_id
+      - x
+      - y
       - charge_s
       - collect_s
       - harvested_j
@@ -1281,6 +2377,36 @@ components:
       type: object
       title: ChannelParams
       description: Radio channel and harvesting; dB figures as in the paper's table.
+    DepotOut:
+      properties:
+        lat:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lon
+        id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Id
+        x:
+          type: number
+          title: X
+        y:
+          type: number
+          title: Y
+      type: object
+      required:
+      - id
+      - x
+      - y
+      title: DepotOut
     EnergyParts:
       properties:
         flight:
@@ -1337,8 +2463,62 @@ components:
       - x
       - y
       title: ExplicitHoverPoint
+    Frame:
+      properties:
+        kind:
+          type: string
+          enum:
+          - local
+          - aeqd
+          title: Kind
+          description: 'local: the request''s own metres, no geography; aeqd: azimuthal
+            equidistant projection of WGS84 centred on origin'
+        origin:
+          anyOf:
+          - $ref: '#/components/schemas/GeoPoint'
+          - type: 'null'
+          description: the (lat, lon) of the frame's (0, 0)
+        crs:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Crs
+          description: the projection as a PROJ string
+      type: object
+      required:
+      - kind
+      title: Frame
+      description: The metric frame the plan's x, y are in.
+    GeoPoint:
+      properties:
+        lat:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lon
+      type: object
+      title: GeoPoint
+      description: 'WGS84 degrees, on every point of a plan whose request was in lat/lon
+        or gave an
+
+        origin (null otherwise).'
     HoverPointOut:
       properties:
+        lat:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lon
         id:
           anyOf:
           - type: integer
@@ -1351,6 +2531,13 @@ components:
         y:
           type: number
           title: Y
+        uav_type:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Uav Type
+          description: the UAV type that serves it (its altitude and transmit power
+            set the times below)
         iotd_ids:
           items:
             anyOf:
@@ -1706,6 +2893,30 @@ components:
       - iotds
       title: LayoutRequest
       description: The body of POST /plan and the input of `uavwpt plan`.
+    MissionRequest:
+      additionalProperties: false
+      properties:
+        plan:
+          $ref: '#/components/schemas/Plan'
+          description: a plan as POST /v1/plan or a job gives it, with lat/lon
+        uav:
+          description: the `uav` of the route to fly
+          title: Uav
+          type: integer
+        format:
+          default: wpl
+          description: 'wpl: a QGC WPL 110 waypoint file (text/plain); qgc: a QGroundControl
+            .plan (JSON)'
+          enum:
+          - wpl
+          - qgc
+          title: Format
+          type: string
+      required:
+      - plan
+      - uav
+      title: MissionRequest
+      type: object
     ModelEntry:
       properties:
         name:
@@ -1793,6 +3004,12 @@ components:
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
           default: '1.0'
+        depots:
+          items:
+            $ref: '#/components/schemas/DepotOut'
+          type: array
+          title: Depots
+          description: every depot of the request (one, 'depot', without `depots`)
         hover_points:
           items:
             $ref: '#/components/schemas/HoverPointOut'
@@ -1866,6 +3083,8 @@ components:
           - idempotency_conflict
           - invalid_cursor
           - callback_not_allowed
+          - not_geographic
+          - unknown_route
           - rate_limited
           - overloaded
           - queue_unavailable
@@ -1935,6 +3154,223 @@ components:
           description: RFC 3339
       type: object
       title: Progress
+    QgcFence:
+      properties:
+        version:
+          type: integer
+          title: Version
+          default: 2
+        polygons:
+          items:
+            additionalProperties: true
+            type: object
+          type: array
+          title: Polygons
+          default: []
+        circles:
+          items:
+            additionalProperties: true
+            type: object
+          type: array
+          title: Circles
+          default: []
+      type: object
+      title: QgcFence
+    QgcMission:
+      properties:
+        version:
+          type: integer
+          title: Version
+          default: 2
+        firmwareType:
+          type: integer
+          title: Firmwaretype
+          description: MAV_AUTOPILOT
+        vehicleType:
+          type: integer
+          title: Vehicletype
+          description: MAV_TYPE
+        globalPlanAltitudeMode:
+          type: integer
+          title: Globalplanaltitudemode
+          description: '1: relative to home'
+          default: 1
+        cruiseSpeed:
+          type: number
+          title: Cruisespeed
+          description: m/s, QGC's time estimates
+        hoverSpeed:
+          type: number
+          title: Hoverspeed
+          description: m/s, QGC's time estimates
+        plannedHomePosition:
+          items:
+            type: number
+          type: array
+          maxItems: 3
+          minItems: 3
+          title: Plannedhomeposition
+          description: '[lat, lon, altitude AMSL]'
+        items:
+          items:
+            anyOf:
+            - $ref: '#/components/schemas/QgcPositionItem'
+            - $ref: '#/components/schemas/QgcSimpleItem'
+          type: array
+          title: Items
+      type: object
+      required:
+      - firmwareType
+      - vehicleType
+      - cruiseSpeed
+      - hoverSpeed
+      - plannedHomePosition
+      - items
+      title: QgcMission
+    QgcPlan:
+      properties:
+        fileType:
+          type: string
+          const: Plan
+          title: Filetype
+          default: Plan
+        version:
+          type: integer
+          title: Version
+          default: 1
+        groundStation:
+          type: string
+          title: Groundstation
+          default: QGroundControl
+        mission:
+          $ref: '#/components/schemas/QgcMission'
+        geoFence:
+          $ref: '#/components/schemas/QgcFence'
+          default:
+            version: 2
+            polygons: []
+            circles: []
+        rallyPoints:
+          $ref: '#/components/schemas/QgcRallyPoints'
+          default:
+            version: 2
+            points: []
+      type: object
+      required:
+      - mission
+      title: QgcPlan
+      description: A QGroundControl .plan file.
+    QgcPositionItem:
+      properties:
+        type:
+          type: string
+          const: SimpleItem
+          title: Type
+          default: SimpleItem
+        command:
+          type: integer
+          title: Command
+          description: MAV_CMD
+        frame:
+          type: integer
+          title: Frame
+          description: MAV_FRAME
+        params:
+          items:
+            anyOf:
+            - type: number
+            - type: 'null'
+          type: array
+          maxItems: 7
+          minItems: 7
+          title: Params
+          description: 'param1..7; null is NaN (e.g. yaw: the autopilot''s own)'
+        autoContinue:
+          type: boolean
+          title: Autocontinue
+          default: true
+        doJumpId:
+          type: integer
+          title: Dojumpid
+          description: 1, 2, ... in mission order
+        AMSLAltAboveTerrain:
+          type: 'null'
+          title: Amslaltaboveterrain
+        Altitude:
+          type: number
+          title: Altitude
+          description: above home (AltitudeMode 1)
+        AltitudeMode:
+          type: integer
+          title: Altitudemode
+          description: '1: relative to home'
+          default: 1
+      type: object
+      required:
+      - command
+      - frame
+      - params
+      - doJumpId
+      - Altitude
+      title: QgcPositionItem
+      description: 'A mission item at a position: params 5..7 are lat, lon, altitude.'
+    QgcRallyPoints:
+      properties:
+        version:
+          type: integer
+          title: Version
+          default: 2
+        points:
+          items:
+            items:
+              type: number
+            type: array
+          type: array
+          title: Points
+          default: []
+      type: object
+      title: QgcRallyPoints
+    QgcSimpleItem:
+      properties:
+        type:
+          type: string
+          const: SimpleItem
+          title: Type
+          default: SimpleItem
+        command:
+          type: integer
+          title: Command
+          description: MAV_CMD
+        frame:
+          type: integer
+          title: Frame
+          description: MAV_FRAME
+        params:
+          items:
+            anyOf:
+            - type: number
+            - type: 'null'
+          type: array
+          maxItems: 7
+          minItems: 7
+          title: Params
+          description: 'param1..7; null is NaN (e.g. yaw: the autopilot''s own)'
+        autoContinue:
+          type: boolean
+          title: Autocontinue
+          default: true
+        doJumpId:
+          type: integer
+          title: Dojumpid
+          description: 1, 2, ... in mission order
+      type: object
+      required:
+      - command
+      - frame
+      - params
+      - doJumpId
+      title: QgcSimpleItem
+      description: A mission item without a position (e.g. return to launch).
     Readiness:
       properties:
         status:
@@ -1959,6 +3395,20 @@ components:
         uav:
           type: integer
           title: Uav
+        uav_type:
+          type: string
+          title: Uav Type
+          description: 'the fleet type flying it (''default'': the request''s `uav`)'
+          default: default
+        depot:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Depot
+          description: 'the depot it starts and ends at (''depot'': the request''s
+            `depot`)'
+          default: depot
         hover_point_ids:
           items:
             anyOf:
@@ -2068,6 +3518,16 @@ components:
       title: Solver
     Step:
       properties:
+        lat:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lon
         type:
           type: string
           enum:
@@ -2182,6 +3642,10 @@ components:
           type: array
           title: Notes
           default: []
+        frame:
+          $ref: '#/components/schemas/Frame'
+          default:
+            kind: local
       type: object
       required:
       - uav_count
@@ -2253,6 +3717,16 @@ components:
         the arithmetic finite; they are far outside any real UAV.'
     Unassigned:
       properties:
+        lat:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Lon
         id:
           anyOf:
           - type: integer
@@ -2260,6 +3734,17 @@ components:
             maxLength: 200
           title: Id
           description: the IoTD's id
+        x:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: X
+          description: the IoTD's position
+        y:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Y
         code:
           type: string
           enum:

@@ -1,5 +1,6 @@
 """QGroundControl's `.plan` file (its developer guide, "Plan File Format"), as pydantic
-models: a mission of SimpleItems, an empty geofence and no rally points."""
+models: a mission of SimpleItems, an empty geofence and no rally points. (Versions are
+plain integers: a client generated from the OpenAPI document mis-writes integer consts.)"""
 
 from __future__ import annotations
 
@@ -25,14 +26,14 @@ class QgcPositionItem(QgcSimpleItem):
 
     AMSLAltAboveTerrain: None = None
     Altitude: float = Field(description="above home (AltitudeMode 1)")
-    AltitudeMode: Literal[1] = 1
+    AltitudeMode: int = Field(1, description="1: relative to home")
 
 
 class QgcMission(BaseModel):
-    version: Literal[2] = 2
+    version: int = 2
     firmwareType: int = Field(description="MAV_AUTOPILOT")
     vehicleType: int = Field(description="MAV_TYPE")
-    globalPlanAltitudeMode: Literal[1] = 1  # relative to home
+    globalPlanAltitudeMode: int = Field(1, description="1: relative to home")
     cruiseSpeed: float = Field(description="m/s, QGC's time estimates")
     hoverSpeed: float = Field(description="m/s, QGC's time estimates")
     plannedHomePosition: list[float] = Field(
@@ -41,13 +42,13 @@ class QgcMission(BaseModel):
 
 
 class QgcFence(BaseModel):
-    version: Literal[2] = 2
+    version: int = 2
     polygons: list[dict] = []
     circles: list[dict] = []
 
 
 class QgcRallyPoints(BaseModel):
-    version: Literal[2] = 2
+    version: int = 2
     points: list[list[float]] = []
 
 
@@ -55,7 +56,7 @@ class QgcPlan(BaseModel):
     """A QGroundControl .plan file."""
 
     fileType: Literal["Plan"] = "Plan"
-    version: Literal[1] = 1
+    version: int = 1
     groundStation: str = "QGroundControl"
     mission: QgcMission
     geoFence: QgcFence = QgcFence()
