@@ -35,13 +35,49 @@ def _gain(horizontal: float, uav: dict, ch: dict) -> float:
                     * d ** -ch["alpha_nlos"])
 
 
+def _fleet(request: dict[str, Any]) -> tuple[dict[str, dict], dict[str, tuple[float, float]]]:
+    """UAV types by name (uav, depot, count) and depot positions by id, from the request."""
+    depots = {}
+    if request.get("depot") is not None or not request.get("depots"):
+        d = request.get("depot") or {"x": 500.0, "y": 500.0}
+        depots["depot"] = d
+    for d in request.get("depots") or []:
+        depots[d["id"]] = d
+    if request.get("fleet"):
+        types = {f["id"]: {"uav": f["uav"], "depot": f.get("depot") or next(iter(depots)),
+                           "count": f["count"]} for f in request["fleet"]}
+    else:
+        types = {"default": {"uav": request["uav"], "depot": next(iter(depots)),
+                             "count": request.get("max_uavs")}}
+    return types, {k: (d["x"], d["y"]) if d.get("x") is not None else None
+                   for k, d in depots.items()}
+
+
 def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) -> Recount:
+    """Recount a plan. Positions: the request's x, y; for a lat/lon request the plan's own
+    x, y of its depots and IoTDs (the projection is checked apart: geodesic lengths)."""
     out = Recount()
-    uav, ch = request["uav"], request["channel"]
+    ch = request["channel"]
+    types, depot_xy = _fleet(request)
+    for d in plan.get("depots", []):
+        if depot_xy.get(d["id"]) is None:
+            depot_xy[d["id"]] = (d["x"], d["y"])
     noise = 10 ** (ch["noise_dbw"] / 10)
     iotds = {d["id"]: d for d in request["iotds"]}
+    for a in [*plan["allocations"], *plan["unassigned"]]:
+        if iotds[a.get("iotd_id", a.get("id"))].get("x") is None:
+            iotds[a.get("iotd_id", a.get("id"))] = {**iotds[a.get("iotd_id", a.get("id"))],
+                                                    "x": a["x"], "y": a["y"]}
     hovers = {h["id"]: h for h in plan["hover_points"]}
     alloc = {a["iotd_id"]: a for a in plan["allocations"]}
+    serving = {h: r.get("uav_type", "default") for r in plan["routes"]
+               for h in r["hover_point_ids"]}
+    per_type = Counter(r.get("uav_type", "default") for r in plan["routes"])
+    for name, n in per_type.items():
+        if name not in types:
+            out.problems.append(f"routes of unknown UAV type {name}")
+        elif types[name]["count"] is not None and n > types[name]["count"]:
+            out.problems.append(f"{n} routes of type {name}, count {types[name]['count']}")
     unassigned = {u["id"] for u in plan["unassigned"]}
     served = Counter(a["iotd_id"] for a in plan["allocations"])
     for iid in iotds:
@@ -52,6 +88,8 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         out.problems.append(f"{len(unassigned)} IoTDs unassigned")
     hover_energy = {}
     for hid, h in hovers.items():
+        uav = types[serving[hid]]["uav"] if serving.get(hid) in types else \
+            next(iter(types.values()))["uav"]
         t_e, t_c_max = h["charge_s"], 0.0
         for iid in h["iotd_ids"]:
             d, a = iotds[iid], alloc[iid]
@@ -72,11 +110,17 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
     for hid in hovers:
         if visits[hid] != 1:
             out.problems.append(f"hover point {hid} visited {visits[hid]} times")
-    depot = request["depot"]
     for r in plan["routes"]:
-        pts = [(depot["x"], depot["y"])] + [(hovers[h]["x"], hovers[h]["y"])
-                                           for h in r["hover_point_ids"]]
-        pts.append((depot["x"], depot["y"]))
+        kind = types.get(r.get("uav_type", "default"))
+        if kind is None:
+            continue
+        uav = kind["uav"]
+        if r.get("depot", kind["depot"]) != kind["depot"]:
+            out.problems.append(f"UAV {r['uav']}: depot {r['depot']}, its type is based at "
+                                f"{kind['depot']}")
+        home = depot_xy[kind["depot"]]
+        pts = [home] + [(hovers[h]["x"], hovers[h]["y"]) for h in r["hover_point_ids"]]
+        pts.append(home)
         length = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
         energy = (uav["flight_power_w"] * length / uav["speed_mps"]
                   + sum(hover_energy[h] for h in r["hover_point_ids"]))
