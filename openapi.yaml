@@ -122,6 +122,7 @@ paths:
                 - id: 0
                   x: 545.0000602646298
                   y: 290.0000401764199
+                  uav_type: default
                   iotd_ids:
                   - s4
                   - s5
@@ -132,6 +133,7 @@ paths:
                 - id: 1
                   x: 432.4999854369616
                   y: 624.9999825243539
+                  uav_type: default
                   iotd_ids:
                   - s0
                   - s1
@@ -142,6 +144,7 @@ paths:
                 - id: 2
                   x: 709.9992363153582
                   y: 500.0015273692837
+                  uav_type: default
                   iotd_ids:
                   - s2
                   - s3
@@ -295,11 +298,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 6.657
-                    allocate: 3.37
-                    route: 8604.936
-                    evaluate: 0.492
-                    total: 8615.72
+                    cluster: 6.959
+                    allocate: 3.354
+                    route: 193.589
+                    evaluate: 0.666
+                    total: 204.875
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1207,6 +1210,7 @@ paths:
                 - id: 0
                   x: 545.0000602646298
                   y: 290.0000401764199
+                  uav_type: default
                   iotd_ids:
                   - s4
                   - s5
@@ -1217,6 +1221,7 @@ paths:
                 - id: 1
                   x: 432.4999854369616
                   y: 624.9999825243539
+                  uav_type: default
                   iotd_ids:
                   - s0
                   - s1
@@ -1227,6 +1232,7 @@ paths:
                 - id: 2
                   x: 709.9992363153582
                   y: 500.0015273692837
+                  uav_type: default
                   iotd_ids:
                   - s2
                   - s3
@@ -1380,11 +1386,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 6.657
-                    allocate: 3.37
-                    route: 8604.936
-                    evaluate: 0.492
-                    total: 8615.72
+                    cluster: 6.959
+                    allocate: 3.354
+                    route: 193.589
+                    evaluate: 0.666
+                    total: 204.875
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -2377,6 +2383,51 @@ components:
       type: object
       title: ChannelParams
       description: Radio channel and harvesting; dB figures as in the paper's table.
+    Depot:
+      properties:
+        x:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: X
+          description: metres, with y (or give lat, lon)
+        y:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: Y
+        lat:
+          anyOf:
+          - type: number
+            maximum: 90.0
+            minimum: -90.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lat
+          description: WGS84 degrees, with lon (or give x, y)
+        lon:
+          anyOf:
+          - type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lon
+        id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Id
+      additionalProperties: false
+      type: object
+      required:
+      - id
+      title: Depot
     DepotOut:
       properties:
         lat:
@@ -2430,22 +2481,44 @@ components:
       title: EnergyParts
     ExplicitHoverPoint:
       properties:
+        x:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: X
+          description: metres, with y (or give lat, lon)
+        y:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: Y
+        lat:
+          anyOf:
+          - type: number
+            maximum: 90.0
+            minimum: -90.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lat
+          description: WGS84 degrees, with lon (or give x, y)
+        lon:
+          anyOf:
+          - type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lon
         id:
           anyOf:
           - type: integer
           - type: string
             maxLength: 200
           title: Id
-        x:
-          type: number
-          maximum: 10000000.0
-          minimum: -10000000.0
-          title: X
-        y:
-          type: number
-          maximum: 10000000.0
-          minimum: -10000000.0
-          title: Y
         iotd_ids:
           anyOf:
           - items:
@@ -2460,9 +2533,48 @@ components:
       type: object
       required:
       - id
-      - x
-      - y
       title: ExplicitHoverPoint
+    FleetEntry:
+      properties:
+        id:
+          type: string
+          maxLength: 100
+          minLength: 1
+          title: Id
+          description: 'the type''s name: routes[].uav_type'
+        depot:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Depot
+          description: a depot id (of `depots`, or 'depot' for `depot`); may be left
+            out when there is one depot
+        count:
+          type: integer
+          maximum: 10000.0
+          minimum: 1.0
+          title: Count
+          description: airframes of this type there
+        uav:
+          $ref: '#/components/schemas/UavParams'
+          default:
+            battery_wh: 28.304999999999996
+            storage_mb: 50.0
+            speed_mps: 10.0
+            altitude_m: 20.0
+            flight_power_w: 75.0
+            hover_power_w: 50.0
+            transmit_power_w: 10.0
+      additionalProperties: false
+      type: object
+      required:
+      - id
+      - count
+      title: FleetEntry
+      description: '`count` airframes of one UAV type, based at one depot, each flying
+        one route.'
     Frame:
       properties:
         kind:
@@ -2489,6 +2601,26 @@ components:
       - kind
       title: Frame
       description: The metric frame the plan's x, y are in.
+    GeoOrigin:
+      properties:
+        lat:
+          type: number
+          maximum: 90.0
+          minimum: -90.0
+          title: Lat
+          description: WGS84 degrees
+        lon:
+          type: number
+          maximum: 180.0
+          minimum: -180.0
+          title: Lon
+          description: WGS84 degrees
+      additionalProperties: false
+      type: object
+      required:
+      - lat
+      - lon
+      title: GeoOrigin
     GeoPoint:
       properties:
         lat:
@@ -2596,22 +2728,44 @@ components:
         skipped).
     Iotd:
       properties:
+        x:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: X
+          description: metres, with y (or give lat, lon)
+        y:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: Y
+        lat:
+          anyOf:
+          - type: number
+            maximum: 90.0
+            minimum: -90.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lat
+          description: WGS84 degrees, with lon (or give x, y)
+        lon:
+          anyOf:
+          - type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lon
         id:
           anyOf:
           - type: integer
           - type: string
             maxLength: 200
           title: Id
-        x:
-          type: number
-          maximum: 10000000.0
-          minimum: -10000000.0
-          title: X
-        y:
-          type: number
-          maximum: 10000000.0
-          minimum: -10000000.0
-          title: Y
         data_mb:
           type: number
           maximum: 1000000.0
@@ -2630,8 +2784,6 @@ components:
       type: object
       required:
       - id
-      - x
-      - y
       - data_mb
       title: Iotd
     JobAccepted:
@@ -2780,10 +2932,37 @@ components:
     LayoutRequest:
       properties:
         depot:
-          $ref: '#/components/schemas/Point'
-          default:
-            x: 500.0
-            y: 500.0
+          anyOf:
+          - $ref: '#/components/schemas/Point'
+          - type: 'null'
+          description: the depot (id 'depot'); default x=500, y=500 when neither depot
+            nor depots is given
+        depots:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/Depot'
+            type: array
+            maxItems: 100
+            minItems: 1
+          - type: 'null'
+          title: Depots
+          description: depots with ids, next to or instead of `depot`
+        origin:
+          anyOf:
+          - $ref: '#/components/schemas/GeoOrigin'
+          - type: 'null'
+          description: 'metre requests: the (lat, lon) of (0, 0); the plan then carries
+            lat, lon too'
+        fleet:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/FleetEntry'
+            type: array
+            maxItems: 100
+            minItems: 1
+          - type: 'null'
+          title: Fleet
+          description: UAV types by depot, instead of `uav` and `max_uavs`
         iotds:
           items:
             $ref: '#/components/schemas/Iotd'
@@ -3043,20 +3222,39 @@ components:
     Point:
       properties:
         x:
-          type: number
-          maximum: 10000000.0
-          minimum: -10000000.0
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
           title: X
+          description: metres, with y (or give lat, lon)
         y:
-          type: number
-          maximum: 10000000.0
-          minimum: -10000000.0
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
           title: Y
+        lat:
+          anyOf:
+          - type: number
+            maximum: 90.0
+            minimum: -90.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lat
+          description: WGS84 degrees, with lon (or give x, y)
+        lon:
+          anyOf:
+          - type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lon
       additionalProperties: false
       type: object
-      required:
-      - x
-      - y
       title: Point
     Problem:
       properties:

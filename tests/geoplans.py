@@ -1,18 +1,16 @@
-"""Plans with lat/lon for the GeoJSON and mission tests: a small layout in metres, planned
-for real, then every point given the lat/lon of its x, y in the AEQD frame centred on
-(48.1, 11.5), as a layout sent in lat/lon gets them."""
+"""Plans for the GeoJSON and mission tests: a small layout in metres planned as it is (no
+lat/lon), and with `origin` (48.1, 11.5), which gives every point its lat/lon."""
 
 from __future__ import annotations
 
 import functools
 import json
 
-from uavwpt.solvers.geo.frame import LocalFrame
 from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
-from uavwpt.solvers.plan import Frame, GeoPoint, Plan
+from uavwpt.solvers.plan import Plan
 
-FRAME = LocalFrame(48.1, 11.5)
+ORIGIN = {"lat": 48.1, "lon": 11.5}
 # two routes on a small battery, and one IoTD too far to reach (unassigned)
 LAYOUT = {"depot": {"x": 0, "y": 0},
           "iotds": [{"id": "a", "x": 300, "y": 0, "data_mb": 0.3},
@@ -24,35 +22,16 @@ LAYOUT = {"depot": {"x": 0, "y": 0},
 
 
 @functools.cache
-def _metre_plan_json() -> str:
-    return plan_layout(parse_layout(json.dumps(LAYOUT))).model_dump_json()
+def _plan_json(geographic: bool) -> str:
+    layout = LAYOUT | {"origin": ORIGIN} if geographic else LAYOUT
+    return plan_layout(parse_layout(json.dumps(layout))).model_dump_json()
 
 
 def metre_plan() -> Plan:
-    """The layout's plan as planned: x, y only, lat/lon null."""
-    return Plan.model_validate_json(_metre_plan_json())
-
-
-def _place(point: GeoPoint) -> None:
-    x, y = getattr(point, "x", None), getattr(point, "y", None)
-    if x is not None and y is not None:
-        lat, lon = FRAME.to_latlon(x, y)
-        point.lat, point.lon = float(lat), float(lon)
-
-
-def with_latlon(plan: Plan) -> Plan:
-    """The plan (changed in place) with lat/lon on every point, its frame the AEQD one."""
-    for group in (plan.depots, plan.hover_points, plan.allocations, plan.unassigned):
-        for point in group:
-            _place(point)
-    for route in plan.routes:
-        for step in route.steps:
-            _place(step)
-    plan.summary.frame = Frame(kind="aeqd", crs=FRAME.crs,
-                               origin=GeoPoint(lat=FRAME.origin_lat, lon=FRAME.origin_lon))
-    return plan
+    """The layout's plan: x, y only, lat/lon null."""
+    return Plan.model_validate_json(_plan_json(False))
 
 
 def geographic_plan() -> Plan:
-    """The layout's plan with lat/lon."""
-    return with_latlon(metre_plan())
+    """The layout's plan with `origin`: lat/lon on every point."""
+    return Plan.model_validate_json(_plan_json(True))

@@ -67,6 +67,20 @@ def test_bench_routing_runs_end_to_end(tmp_path: Path):
     assert "| 10 | heuristic" in out.read_text()
 
 
+def test_plan_as_geojson(tmp_path: Path):
+    from geojson_pydantic import FeatureCollection
+    from geoplans import LAYOUT, ORIGIN
+
+    r = run("plan", "-", "-q", "--format", "geojson", stdin=json.dumps(LAYOUT | {"origin": ORIGIN}))
+    assert r.returncode == 0, r.stderr
+    features = FeatureCollection.model_validate(json.loads(r.stdout)).features
+    assert [f.properties["kind"] for f in features].count("route") == 2
+    out = tmp_path / "plan.geojson"
+    r = run("plan", "-", "-q", "--format", "geojson", "-o", str(out),
+            stdin=json.dumps(LAYOUT | {"origin": ORIGIN}))
+    assert r.returncode == 0 and json.loads(out.read_text())["type"] == "FeatureCollection"
+
+
 def test_plan_as_geojson_of_a_layout_in_metres_says_what_to_send():
     body = {"iotds": [{"id": "a", "x": 490, "y": 500, "data_mb": 0.3}], "method": "nn2opt"}
     r = run("plan", "-", "-q", "--format", "geojson", stdin=json.dumps(body))

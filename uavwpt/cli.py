@@ -49,7 +49,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
     req = generate_layout(args.iotds, args.centers, args.seed, side_m=args.side,
                           spread_m=args.spread)
-    body = req.model_dump(include={"depot", "iotds"})
+    body = req.model_dump(include={"depot", "iotds"}, exclude_none=True)  # x, y: no lat/lon
     if args.hover_points:
         body["hover_points"] = {"count": args.hover_points}
     text = json.dumps(body, indent=1)
@@ -334,8 +334,9 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--max-time", type=float, default=300.0, help="chaos: give up after, s")
     b.add_argument("--duration", type=int, default=60, help="load: seconds per client level")
     b.add_argument("--sizes", default="20,50,100,200")
-    b.add_argument("--layouts", choices=["paper", "battery"], default="paper",
-                   help="routing: the paper's layouts, or layouts where the battery binds")
+    b.add_argument("--layouts", choices=["paper", "battery", "fleet", "geo"], default="paper",
+                   help="routing: the paper's layouts, layouts where the battery binds, two "
+                        "depots and two UAV types (fleet), or lat/lon layouts (geo)")
     b.add_argument("--instances", type=int, default=2)
     b.add_argument("--time-limit", type=float, default=1.0)
     b.add_argument("--reference-time", type=float, default=30.0,

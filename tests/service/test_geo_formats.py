@@ -1,5 +1,5 @@
-"""Missions and GeoJSON over HTTP: POST /v1/missions (and its deprecated alias) against a
-real uvicorn with API keys, `Accept: application/geo+json` on a fast plan and a job, the
+"""Missions and GeoJSON over HTTP, against a real uvicorn with API keys: POST /v1/missions
+(and its deprecated alias), `Accept: application/geo+json` on a fast plan and a job, the
 errors with their codes, and what the OpenAPI document says."""
 
 import json
@@ -7,9 +7,8 @@ import time
 
 import httpx
 import pytest
-from fastapi.testclient import TestClient
 from geojson_pydantic import FeatureCollection
-from geoplans import geographic_plan, metre_plan, with_latlon
+from geoplans import ORIGIN, geographic_plan, metre_plan
 from pymavlink.mavwp import MAVWPLoader
 from servers import api
 
@@ -31,6 +30,17 @@ def service(tmp_path_factory):
 
 def mission(url, body, path="/v1/missions", headers=AUTH):
     return httpx.post(f"{url}{path}", json=body, headers=headers, timeout=30)
+
+
+def wait_for(job_url: str) -> httpx.Response:
+    """GET the job as GeoJSON until it is more than the job view (queued, running)."""
+    deadline = time.monotonic() + 60
+    while (view := httpx.get(job_url, headers=AUTH | {"Accept": GEOJSON}, timeout=10)
+           ).headers["content-type"] == "application/json":
+        assert view.json()["status"] in ("queued", "running"), view.text  # the view until then
+        assert time.monotonic() < deadline
+        time.sleep(0.2)
+    return view
 
 
 def test_a_mission_file_in_either_format_and_under_the_deprecated_path(service, tmp_path):
@@ -99,58 +109,38 @@ def test_geojson_of_a_job_once_it_has_succeeded(service):
                    timeout=30)
     assert r.status_code == 202, r.text
     job_url = f"{service}{r.headers['location']}"
-    deadline = time.monotonic() + 60
-    while (view := httpx.get(job_url, headers=AUTH | {"Accept": GEOJSON}, timeout=10)
-           ).headers["content-type"] == "application/json":
-        assert view.json()["status"] in ("queued", "running"), view.text  # the view until then
-        assert time.monotonic() < deadline
-        time.sleep(0.2)
-    # the plan of a layout in metres has no lat/lon
+    view = wait_for(job_url)  # the plan of a layout in metres has no lat/lon
     assert view.status_code == 422 and view.json()["code"] == "not_geographic"
     assert view.json()["errors"][0]["loc"] == "plan.depots.0"
     plain = httpx.get(job_url, headers=AUTH, timeout=10)
     assert plain.json()["status"] == "succeeded" and plain.headers["vary"] == "Accept"
 
 
-@pytest.fixture(scope="module")
-def app_client():
-    """The app in process, for what needs a plan with lat/lon from the planner (layouts in
-    lat/lon are not taken yet): the planner's own plan, given lat/lon on the way out."""
-    from uavwpt.service.app import create_app
-    from uavwpt.service.settings import Settings
-
-    with TestClient(create_app(Settings(redis_url=None))) as client:
-        yield client
-
-
-def test_a_fast_plan_as_geojson(app_client, monkeypatch):
-    from uavwpt.service.routes import plan as plan_route
-
-    real = plan_route.plan_fast
-    monkeypatch.setattr(plan_route, "plan_fast", lambda *a: with_latlon(real(*a)))
-    r = app_client.post("/v1/plan", json=LAYOUT | {"mode": "fast"},
-                        headers={"Accept": f"{GEOJSON}, application/json;q=0.5"})
+def test_a_fast_plan_as_geojson(service):
+    body = LAYOUT | {"mode": "fast", "origin": ORIGIN}
+    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60,
+                   headers=AUTH | {"Accept": f"{GEOJSON}, application/json;q=0.5"})
     assert r.status_code == 200, r.text
     assert r.headers["content-type"] == GEOJSON and r.headers["vary"] == "Accept"
     features = FeatureCollection.model_validate(r.json()).features
     kinds = [f.properties["kind"] for f in features]
     assert kinds.count("depot") == 1 and kinds.count("iotd") == 3 and "route" in kinds
-    r = app_client.post("/v1/plan", json=LAYOUT | {"mode": "fast"})
+    depot = next(f for f in features if f.properties["kind"] == "depot")
+    assert depot.geometry.coordinates[0] > 11.5 and depot.geometry.coordinates[1] > 48.1
+    r = httpx.post(f"{service}/v1/plan", json=body, headers=AUTH, timeout=60)
     assert r.headers["content-type"] == "application/json" and "routes" in r.json()
 
 
-def test_a_succeeded_jobs_plan_as_geojson(app_client, monkeypatch):
-    from uavwpt.service.jobs import JobView
-
-    jobs = app_client.app.state.jobs
-    view = JobView(job_id="j1", status="succeeded", plan=geographic_plan())
-    monkeypatch.setattr(jobs, "get", lambda job_id, owner=None: view)
-    r = app_client.get("/v1/jobs/j1", headers={"Accept": GEOJSON})
-    assert r.status_code == 200 and r.headers["content-type"] == GEOJSON
-    routes = [f for f in FeatureCollection.model_validate(r.json()).features
+def test_a_succeeded_jobs_plan_as_geojson(service):
+    r = httpx.post(f"{service}/v1/plan", json=LAYOUT | {"mode": "quality", "origin": ORIGIN},
+                   headers=AUTH, timeout=30)
+    assert r.status_code == 202, r.text
+    view = wait_for(f"{service}{r.headers['location']}")
+    assert view.status_code == 200 and view.headers["content-type"] == GEOJSON, view.text
+    plan = httpx.get(f"{service}{r.headers['location']}", headers=AUTH).json()["plan"]
+    routes = [f for f in FeatureCollection.model_validate(view.json()).features
               if f.properties["kind"] == "route"]
-    assert len(routes) == len(view.plan.routes)
-    assert app_client.get("/v1/jobs/j1").json()["job_id"] == "j1"
+    assert [f.properties["uav"] for f in routes] == [r["uav"] for r in plan["routes"]]
 
 
 @pytest.mark.parametrize(("accept", "geo"), [
@@ -162,8 +152,8 @@ def test_content_negotiation(accept, geo):
     assert wants_geojson(accept) is geo
 
 
-def test_the_openapi_document_names_the_media_types(app_client):
-    spec = app_client.get("/openapi.json").json()
+def test_the_openapi_document_names_the_media_types(service):
+    spec = httpx.get(f"{service}/openapi.json").json()
     for path, method in (("/v1/plan", "post"), ("/v1/jobs/{job_id}", "get")):
         content = spec["paths"][path][method]["responses"]["200"]["content"]
         assert list(content) == ["application/json", GEOJSON]
