@@ -63,7 +63,8 @@ async def get_job(job_id: str, request: Request, jobs: JobsDep, settings: Settin
     if view.status in ("queued", "running"):
         headers["Retry-After"] = str(settings.retry_after_s)
     if view.plan is not None and wants_geojson(request.headers.get("accept")):
-        return geojson_response(view.plan, under="plan.", headers=headers)
+        return await asyncio.get_running_loop().run_in_executor(
+            None, geojson_response, view.plan, "plan.", headers)
     return JSONResponse(view.model_dump(mode="json"), headers=headers)
 
 

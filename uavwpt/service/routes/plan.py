@@ -81,8 +81,9 @@ async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_
         metrics.observe_stages(plan.summary.timings_ms, plan.summary.solver.model)
         metrics.observe_plan(plan.summary, "fast")
         headers = {"x-uavwpt-mode": "fast", "Vary": "Accept"}
-        if wants_geojson(request.headers.get("accept")):
-            return geojson_response(plan, headers=headers)
+        if wants_geojson(request.headers.get("accept")):  # ~20 ms at 500 IoTDs: off the loop
+            return await asyncio.get_running_loop().run_in_executor(
+                None, geojson_response, plan, "", headers)
         return Response(plan.model_dump_json(), media_type="application/json", headers=headers)
     return await _queue_job(req, request, caller, choice.reason, settings, jobs,
                             idempotency_key)
