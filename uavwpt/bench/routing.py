@@ -202,6 +202,10 @@ def battery_markdown(rows: list[dict], args: argparse.Namespace) -> str:
 
 
 def main(args: argparse.Namespace) -> int:
+    if getattr(args, "layouts", "paper") in ("fleet", "geo"):
+        from .fleet import main as fleet_main
+
+        return fleet_main(args)
     rows: list[dict] = []
     warm = make_instance(20, 99)  # compile / load the numba kernels outside the timings
     solve_heuristic(warm.multi, time_limit_s=0.05)

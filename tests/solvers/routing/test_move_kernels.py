@@ -23,10 +23,11 @@ KINDS = ["relocate", "swap", "two_opt", "two_opt_star"]
 
 
 def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype) -> tuple:
-    D, demand, w, *_ = kernel_args(problem)
-    place, totals, prefix, buf = moves.new_state(R, D.shape[0])
+    D, demand, w, _, scale, exc = kernel_args(problem)
+    place, totals, prefix, buf = moves.new_state(R, D.shape[0],
+                                                 0 if rtype is None else scale.shape[0])
     for r in range(R.shape[0]):
-        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w)
+        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
     return place, totals, prefix, buf
 
 

@@ -36,9 +36,10 @@ def local_search(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh,
     """First-improvement descent to a local optimum with the moves whose bits are set in
     moves_on (RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR), over the pairs (u, v) of neighbour
     lists. Returns the number of moves applied."""
-    place, totals, prefix, buf = new_state(R, D.shape[0])
+    place, totals, prefix, buf = new_state(R, D.shape[0],
+                                           0 if rtype is None else scale.shape[0])
     for r in range(n_routes):
-        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w)
+        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
     return descend(R, size, rtype, place, totals, prefix, buf, D, demand, w, cap, scale, exc,
                    neigh, order, allow_inter, moves_on)
 
@@ -77,9 +78,9 @@ def descend(R, size, rtype, place, totals, prefix, buf, D, demand, w, cap, scale
                                          w, cap, scale, exc)
                 if delta == 0.0:
                     continue
-                rebuild(ru, R, size, rtype, place, totals, prefix, D, demand, w)
+                rebuild(ru, R, size, rtype, place, totals, prefix, D, demand, w, exc)
                 if rv != ru:
-                    rebuild(rv, R, size, rtype, place, totals, prefix, D, demand, w)
+                    rebuild(rv, R, size, rtype, place, totals, prefix, D, demand, w, exc)
                 moves += 1
                 improved = True
     return moves

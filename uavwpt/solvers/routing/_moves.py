@@ -35,7 +35,9 @@ EPS = 1e-7
 #   place (2, n): [ROUTE] the route row, [POS] the position of each node
 #   totals (3, m): per route [LOAD] data on board, [HOVER] hover energy in metres of
 #     flight, [LENGTH] flight metres
-#   prefix (3, m, k): the same as sums up to each position of the route
+#   prefix (3, m, k): the same as sums up to each position of the route; for fleets
+#     (3 + 2 T, m, k): then also, from row 3 + t, the hover metres as type t would spend
+#     them, and from row 3 + T + t their excess cost exc[t] (2-opt* between types)
 ROUTE, POS = 0, 1
 LOAD, HOVER, LENGTH = 0, 1, 2
 DATA, LEN = 0, 1  # rows of cap (2, n_types): storage (MB), battery (metres of flight)
@@ -72,16 +74,16 @@ def len_cap(cap, rtype, t):
 
 
 @njit(cache=True, nogil=True)
-def new_state(R, n_nodes):
+def new_state(R, n_nodes, n_types=0):
     """Zeroed (place, totals, prefix, buf) for routes R over n_nodes nodes; buf is scratch
-    for rewriting one route."""
+    for rewriting one route. n_types: 0 for one type (rtype None)."""
     m, k = R.shape
-    return (np.zeros((2, n_nodes), np.int64), np.zeros((3, m)), np.zeros((3, m, k)),
-            np.empty(k, np.int64))
+    return (np.zeros((2, n_nodes), np.int64), np.zeros((3, m)),
+            np.zeros((3 + 2 * n_types, m, k)), np.empty(k, np.int64))
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w):
+def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc):
     """Recompute route r's figures after R[r] changed."""
     m = size[r]
     t = type_of(rtype, r)
@@ -97,6 +99,15 @@ def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w):
         if p <= m:
             place[ROUTE, b] = r
             place[POS, b] = p
+    if rtype is not None:  # every type's hover metres and excess cost, for 2-opt*
+        n_types = exc.shape[0]
+        for t2 in range(n_types):
+            prefix[3 + t2, r, 0] = 0.0
+            prefix[3 + n_types + t2, r, 0] = 0.0
+            for p in range(1, m + 2):
+                b = R[r, p]
+                prefix[3 + t2, r, p] = prefix[3 + t2, r, p - 1] + w[t2, b]
+                prefix[3 + n_types + t2, r, p] = prefix[3 + n_types + t2, r, p - 1] + exc[t2, b]
     totals[LENGTH, r] = prefix[LENGTH, r, m + 1]
     totals[LOAD, r] = prefix[LOAD, r, m + 1]
     totals[HOVER, r] = prefix[HOVER, r, m + 1]
@@ -359,7 +370,7 @@ def tails_fit(r1, q1, r2, q2, flip, R, D, totals, prefix, cap_data, cap_len):
     return c1 <= cap_data and c2 <= cap_data and l1 + w1 <= cap_len and l2 + w2 <= cap_len
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def joined_length(x, R, r, first, last, reverse_run, end, prefix, D):
     """Length from node x through R[r, first..last] (backwards if reverse_run) to node
     end; x straight to end when the run is empty."""
@@ -370,19 +381,20 @@ def joined_length(x, R, r, first, last, reverse_run, end, prefix, D):
     return D[x, a] + prefix[LENGTH, r, last] - prefix[LENGTH, r, first] + D[b, end]
 
 
-@njit(cache=True, nogil=True, _nrt=False)
-def run_sums(R, r, first, last, t_from, t_to, w, rtype, exc):
-    """Hover metres of R[r, first..last] as type t_to spends them, and the change of their
-    excess cost from type t_from to t_to."""
-    metres = 0.0
-    extra = 0.0
-    for p in range(first, last + 1):
-        metres += hover(w, rtype, t_to, R[r, p])
-        extra += exc[t_to, R[r, p]] - exc[t_from, R[r, p]]
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def run_sums(prefix, r, first, last, t_from, t_to, n_types):
+    """Hover metres of positions first..last of route r as type t_to spends them, and the
+    change of their excess cost from type t_from to t_to (fleet prefix sums)."""
+    if first > last:
+        return 0.0, 0.0
+    metres = prefix[3 + t_to, r, last] - prefix[3 + t_to, r, first - 1]
+    x = 3 + n_types
+    extra = (prefix[x + t_to, r, last] - prefix[x + t_to, r, first - 1]
+             - (prefix[x + t_from, r, last] - prefix[x + t_from, r, first - 1]))
     return metres, extra
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals,
                   prefix):
     """tails_delta for routes of any types and depots: the cost change of that rejoining,
@@ -413,8 +425,8 @@ def tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, t
         keep2_load = prefix[LOAD, r2, q2]
         keep2_hover = prefix[HOVER, r2, q2]
     c2 = keep2_load + totals[LOAD, r1] - prefix[LOAD, r1, q1]
-    h_in1, x_in1 = run_sums(R, r2, a1, b1, t2, t1, w, rtype, exc)
-    h_in2, x_in2 = run_sums(R, r1, q1 + 1, n1, t1, t2, w, rtype, exc)
+    h_in1, x_in1 = run_sums(prefix, r2, a1, b1, t2, t1, exc.shape[0])
+    h_in2, x_in2 = run_sums(prefix, r1, q1 + 1, n1, t1, t2, exc.shape[0])
     if (c1 > data_cap(cap, rtype, t1) or c2 > data_cap(cap, rtype, t2)
             or l1 + prefix[HOVER, r1, q1] + h_in1 > len_cap(cap, rtype, t1)
             or l2 + keep2_hover + h_in2 > len_cap(cap, rtype, t2)):

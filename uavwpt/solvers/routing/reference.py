@@ -56,3 +56,51 @@ def elkai_route(problem: RoutingProblem) -> list[list[int]]:
     start = tour.index(0)
     tour = tour[start:] + tour[:start]
     return [[int(v) for v in tour[1:]]]
+
+
+def pyvrp_fleet_routes(problem: RoutingProblem, seconds: float,
+                       seed: int) -> tuple[list[list[int]], list[int]]:
+    """A fleet (several types and depots) in PyVRP: one vehicle type and one routing
+    profile per UAV type. A profile's edge distance is the flight energy of the edge plus
+    half the hover energy at either end, in metres of the reference type's flight (so a
+    route's distance is its energy), its duration the same in that type's own metres
+    (so shift_duration is the battery); both rounded so PyVRP's plans fit ours. Returns
+    the routes and each route's type."""
+    from pyvrp import Model
+    from pyvrp.stop import MaxRuntime
+
+    m = Model()
+    n = problem.n_hovers
+    locs = [m.add_location(x=float(x), y=float(y)) for x, y in problem.xy]
+    depot_nodes = [0, *range(n + 1, problem.n_nodes)]
+    depots = {node: m.add_depot(locs[node]) for node in depot_nodes}
+    ref = problem.types[0].flight_j_per_m
+    profiles = []
+    for t in problem.types:
+        profile = m.add_profile(name=t.name)
+        profiles.append(profile)
+        m.add_vehicle_type(num_available=min(n, t.count or n),
+                           capacity=[int(t.cap_data * 1e6)], start_depot=depots[t.depot],
+                           end_depot=depots[t.depot],
+                           shift_duration=int(np.floor(t.cap_len * SCALE)), profile=profile,
+                           name=t.name)
+    for i in range(1, n + 1):
+        m.add_client(locs[i], delivery=[int(np.ceil(problem.demand[i] * 1e6))])
+    for t, profile in zip(problem.types, profiles, strict=True):
+        half = t.hover_m / 2.0
+        duration = np.ceil((problem.dist + half[:, None] + half[None, :]) * SCALE)
+        cost = np.rint((problem.dist + half[:, None] + half[None, :]) * SCALE
+                       * t.flight_j_per_m / ref)
+        for i, a in enumerate(locs):
+            for j, b in enumerate(locs):
+                if i != j:
+                    m.add_edge(a, b, distance=int(cost[i, j]), duration=int(duration[i, j]),
+                               profile=profile)
+    res = m.solve(stop=MaxRuntime(seconds), display=False, seed=seed)
+    if not res.is_feasible():
+        raise NoFeasiblePlan("PyVRP found no feasible solution")
+    routes, types = [], []
+    for r in res.best.routes():  # clients by their index among clients: nodes 1..K
+        routes.append([int(a.idx) + 1 for a in r if a.is_client()])
+        types.append(int(r.vehicle_type()))
+    return routes, types

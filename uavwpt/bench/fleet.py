@@ -1,0 +1,194 @@
+"""`uavwpt bench routing --layouts fleet|geo`: real fleets and WGS84 layouts.
+
+fleet: the paper's layout (500 IoTDs, K=100) flown from two depots by two UAV types
+unlike in every parameter (a quadrotor and a VTOL wing: battery, storage, speed, altitude,
+flight, hover and transmit power), P1 per type; the heuristic against PyVRP with one
+vehicle type and routing profile per UAV type (cost = energy). Every plan is evaluated
+and recounted independently.
+
+geo: the same layouts placed in lat/lon at three places (Munich, Tromso at 70 N, across
+the antimeridian) and planned from lat/lon: route lengths against the WGS84 geodesic
+length of depot -> hover points -> depot, and the plan's energy against the plan of the
+same layout given in metres.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+import numpy as np
+
+from ..solvers.evaluate import evaluate, hover_types
+from ..solvers.generate import generate_layout
+from ..solvers.geo.frame import LocalFrame, geodesic_length_m
+from ..solvers.hover_points import choose_hover_points
+from ..solvers.layout import LayoutArrays, LayoutRequest, parse_layout
+from ..solvers.pipeline import allocate_by_type, build_plan, plan_layout, routing_problem
+from ..solvers.plan import Solver
+from ..solvers.routing.heuristic import solve_heuristic
+from ..solvers.routing.reference import pyvrp_fleet_routes
+from . import publish
+from .recount import recount
+from .routing import machine
+
+WING = {"battery_wh": 50.0, "storage_mb": 60.0, "speed_mps": 16.0, "altitude_m": 30.0,
+        "flight_power_w": 60.0, "hover_power_w": 120.0, "transmit_power_w": 10.0}
+PLACES = {"Munich": (48.137, 11.575), "Tromso 70N": (69.65, 18.96),
+          "antimeridian": (-16.5, 179.95)}
+
+
+def fleet_request(seed: int, k: int = 100) -> LayoutRequest:
+    body = json.loads(generate_layout(5 * k, k, seed=seed).model_dump_json())
+    for key in ("uav", "max_uavs", "depot"):
+        body.pop(key, None)
+    body.update(depots=[{"id": "north", "x": 500.0, "y": 950.0},
+                        {"id": "southwest", "x": 50.0, "y": 50.0}],
+                fleet=[{"id": "quad", "depot": "north", "count": 2, "uav": {}},
+                       {"id": "wing", "depot": "southwest", "count": 3, "uav": WING}],
+                hover_points={"count": k})
+    return parse_layout(body)
+
+
+def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
+    req = fleet_request(seed)
+    layout = LayoutArrays(req)
+    hp = choose_hover_points(req, layout)
+    allocs = allocate_by_type(layout, hp)
+    nodes = np.arange(hp.xy.shape[0])
+    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
+    rows = []
+
+    def timed(name: str, fn) -> None:  # type: ignore[no-untyped-def]
+        t = time.perf_counter()
+        routes, types = fn()
+        dt = time.perf_counter() - t
+        hover_routes = [[int(nodes[i - 1]) for i in r] for r in routes]
+        htype = hover_types(hp.xy.shape[0], hover_routes, types, layout.design)
+        charge = np.choose(htype, [a.charge_s for a in allocs])
+        ev = evaluate(layout, req.params, hp.xy, hp.ids, hp.labels, hover_routes, charge,
+                      route_types=types, fleet=layout.fleet)
+        plan = build_plan(layout, hp, hp.labels, hover_routes, ev, {},
+                          Solver(method=name, version="bench"), {}, route_types=types)
+        rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
+        rows.append({"layout": "fleet K=100", "k": int(hp.xy.shape[0]), "seed": seed,
+                     "solver": name, "time_s": dt, "energy_wh": ev.total.total / 3600,
+                     "recount_wh": rc.total_energy_j / 3600,
+                     "uavs": {m.name: types.count(t) for t, m in enumerate(layout.fleet)},
+                     "feasible": ev.feasible and rc.feasible})
+
+    def heuristic():  # type: ignore[no-untyped-def]
+        res = solve_heuristic(problem, time_limit_s=time_limit, seed=0)
+        return res.routes, res.route_types
+
+    timed(f"heuristic {time_limit:g}s", heuristic)
+    timed(f"pyvrp {ref_time:g}s", lambda: pyvrp_fleet_routes(problem, ref_time, 0))
+    best = min(r["energy_wh"] for r in rows if r["feasible"])
+    for r in rows:
+        r["gap_energy"] = r["energy_wh"] / best - 1
+    return rows
+
+
+def place(body: dict, frame: LocalFrame) -> dict:
+    """A metre layout placed in lat/lon with `frame`."""
+    out = json.loads(json.dumps(body))
+    for p in [out["depot"], *out["iotds"]]:
+        lat, lon = frame.to_latlon(p.pop("x"), p.pop("y"))
+        p.update(lat=float(lat), lon=float(lon))
+    return out
+
+
+def geo_rows(seed: int, time_limit: float) -> list[dict]:
+    rows = []
+    for side_m in (1000.0, 20_000.0):
+        body = json.loads(generate_layout(500, 100, seed=seed, side_m=side_m)
+                          .model_dump_json())
+        body.update(hover_points={"count": 100}, time_limit_s=time_limit)
+        if side_m > 1000.0:
+            body["uav"] = {"battery_wh": 2000.0, "storage_mb": 50.0}
+        metres = plan_layout(parse_layout(body))
+        for name, origin in PLACES.items():
+            t = time.perf_counter()
+            plan = plan_layout(parse_layout(place(body, LocalFrame(*origin))))
+            dt = time.perf_counter() - t
+            ratios = [r.length_m / geodesic_length_m([s.lat for s in r.steps],
+                                                     [s.lon for s in r.steps])
+                      for r in plan.routes]
+            rows.append({"layout": f"{side_m / 1000:g} km square", "place": name,
+                         "seed": seed, "routes": len(plan.routes),
+                         "max_geodesic_gap": float(max(abs(x - 1) for x in ratios)),
+                         "energy_vs_metres": plan.summary.total_energy_wh
+                         / metres.summary.total_energy_wh - 1, "time_s": dt})
+    return rows
+
+
+def fleet_markdown(rows: list[dict], args: argparse.Namespace) -> str:
+    lines = [f"Machine: {machine()}.",
+             f"Command: `uavwpt bench routing --layouts fleet --instances {args.instances} "
+             f"--time-limit {args.time_limit:g} --reference-time {args.reference_time:g}`.",
+             "The paper's layout (500 IoTDs, K=100) from two depots, north (500, 950) and "
+             "southwest (50, 50): 2 quads (the default UAV) at north and 3 VTOL wings at "
+             "southwest (50 Wh, 60 MB, 16 m/s, 30 m altitude, 60 W flight, 120 W hover, "
+             "10 W transmit), P1 per type; PyVRP with one vehicle type and profile per UAV "
+             "type (`pyvrp_fleet_routes`). Gap: energy over the best feasible energy of "
+             "the instance; feasible: the evaluator and the independent recount.", "",
+             "| seed | solver | energy Wh | recount Wh | UAVs (quad, wing) | gap | time s | "
+             "feasible |", "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['seed']} | {r['solver']} | {r['energy_wh']:.3f} | "
+                     f"{r['recount_wh']:.3f} | {r['uavs']['quad']}, {r['uavs']['wing']} | "
+                     f"{100 * r['gap_energy']:.2f}% | {r['time_s']:.2f} | {r['feasible']} |")
+    for solver in dict.fromkeys(r["solver"] for r in rows):
+        g = [r for r in rows if r["solver"] == solver]
+        lines.append(f"| mean | {solver} | {np.mean([r['energy_wh'] for r in g]):.3f} | | | "
+                     f"{100 * np.mean([r['gap_energy'] for r in g]):.2f}% (max "
+                     f"{100 * max(r['gap_energy'] for r in g):.2f}%) | "
+                     f"{np.mean([r['time_s'] for r in g]):.2f} | "
+                     f"{sum(r['feasible'] for r in g)}/{len(g)} |")
+    return "\n".join([*lines, ""])
+
+
+def geo_markdown(rows: list[dict], args: argparse.Namespace) -> str:
+    lines = [f"Machine: {machine()}.",
+             f"Command: `uavwpt bench routing --layouts geo --instances {args.instances} "
+             f"--time-limit {args.time_limit:g}`.",
+             "The paper's generator (500 IoTDs, K=100) in a 1 km and a 20 km square (the "
+             "latter with a 2000 Wh battery so that routes span it), placed in lat/lon at "
+             "three places and planned from lat/lon. Geodesic gap: the largest |route "
+             "length / WGS84 geodesic length of its polyline - 1| over the plan's routes "
+             "(the issue's bound: 0.2%); energy vs metres: the plan's energy over that of "
+             "the same layout given in metres.", "",
+             "| layout | place | seed | routes | max geodesic gap | energy vs metres | "
+             "time s |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['layout']} | {r['place']} | {r['seed']} | {r['routes']} | "
+                     f"{100 * r['max_geodesic_gap']:.5f}% | "
+                     f"{100 * r['energy_vs_metres']:+.4f}% | {r['time_s']:.2f} |")
+    return "\n".join([*lines, ""])
+
+
+def main(args: argparse.Namespace) -> int:
+    rows: list[dict] = []
+    solve_heuristic(routing_problem_warm(), time_limit_s=0.05)
+    for seed in range(1, args.instances + 1):
+        if args.layouts == "fleet":
+            new = fleet_rows(seed, args.time_limit, args.reference_time)
+        else:
+            new = geo_rows(seed, args.time_limit)
+        rows += new
+        for r in new:
+            print({k: v for k, v in r.items()}, flush=True)
+    text = fleet_markdown(rows, args) if args.layouts == "fleet" else geo_markdown(rows, args)
+    publish(text, args.output, rows)
+    return 0
+
+
+def routing_problem_warm():  # type: ignore[no-untyped-def]
+    """A small fleet problem: compiles the fleet kernels outside the timings."""
+    req = fleet_request(99, k=20)
+    layout = LayoutArrays(req)
+    hp = choose_hover_points(req, layout)
+    allocs = allocate_by_type(layout, hp)
+    return routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs],
+                           np.arange(hp.xy.shape[0]))
