@@ -1,4 +1,5 @@
-"""A map of a plan: IoTDs, hover points and one coloured route per UAV."""
+"""A map of a plan: IoTDs, hover points, depots (a marker each) and the routes, coloured
+by UAV type (line styles tell a type's UAVs apart). In the plan's metric frame."""
 
 from __future__ import annotations
 
@@ -6,6 +7,9 @@ from pathlib import Path
 
 from .layout import LayoutRequest
 from .plan import Plan
+
+DEPOT_MARKERS = "sD^vP*Xph"
+LINE_STYLES = ["-", "--", "-.", ":"]
 
 
 def plot_plan(req: LayoutRequest, plan: Plan, path: str | Path, dpi: int = 120) -> None:
@@ -15,17 +19,26 @@ def plot_plan(req: LayoutRequest, plan: Plan, path: str | Path, dpi: int = 120) 
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 7))
-    ax.scatter([d.x for d in req.iotds], [d.y for d in req.iotds], s=4, c="0.6", label="IoTD")
+    iotds = [(a.x, a.y) for a in plan.allocations] + [(u.x, u.y) for u in plan.unassigned
+                                                      if u.x is not None]
+    ax.scatter([p[0] for p in iotds], [p[1] for p in iotds], s=4, c="0.6", label="IoTD")
     hp = {h.id: h for h in plan.hover_points}
     ax.scatter([h.x for h in hp.values()], [h.y for h in hp.values()], s=14, c="k",
                marker="^", label="hover point")
     cmap = plt.get_cmap("tab10")
+    types = list(dict.fromkeys(f.id for f in req.fleet_list()))
+    nth: dict[str, int] = {}
     for r in plan.routes:
-        xs = [req.depot.x] + [hp[i].x for i in r.hover_point_ids] + [req.depot.x]
-        ys = [req.depot.y] + [hp[i].y for i in r.hover_point_ids] + [req.depot.y]
-        ax.plot(xs, ys, "-", lw=1.2, color=cmap(r.uav % 10),
-                label=f"UAV {r.uav}: {r.length_m:.0f} m, {r.battery_used:.0%} battery")
-    ax.scatter([req.depot.x], [req.depot.y], s=80, c="red", marker="s", label="data centre")
+        t = types.index(r.uav_type) if r.uav_type in types else 0
+        i = nth[r.uav_type] = nth.get(r.uav_type, -1) + 1
+        xs = [s.x for s in r.steps]
+        ys = [s.y for s in r.steps]
+        ax.plot(xs, ys, LINE_STYLES[i % len(LINE_STYLES)], lw=1.2, color=cmap(t % 10),
+                label=f"UAV {r.uav} ({r.uav_type}, {r.depot}): {r.length_m:.0f} m, "
+                      f"{r.battery_used:.0%} battery")
+    for j, d in enumerate(plan.depots):
+        ax.scatter([d.x], [d.y], s=90, c="red", marker=DEPOT_MARKERS[j % len(DEPOT_MARKERS)],
+                   edgecolors="k", zorder=5, label=f"depot {d.id}")
     s = plan.summary
     ax.set_title(f"{s.solver.method}: {s.uav_count} UAVs, {s.total_length_m:.0f} m, "
                  f"{s.total_energy_wh:.2f} Wh, {'feasible' if s.feasible else 'INFEASIBLE'}")
