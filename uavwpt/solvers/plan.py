@@ -151,7 +151,7 @@ class Summary(BaseModel):
     frame: Frame = Frame(kind="local")
 
 
-SCHEMA_VERSION = "1.0"  # of the plan and job JSON; CHANGELOG.md says what each changed
+SCHEMA_VERSION = "1.1"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
 class Plan(BaseModel):
