@@ -13,7 +13,7 @@ from pydantic import BaseModel
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
 
-from ..solvers.layout import InvalidLayout
+from ..solvers.layout import InvalidLayout, field_errors
 from .auth import Unauthorized
 from .jobs import QueueUnavailable
 from .ratelimit import RateLimited
@@ -88,9 +88,8 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
             loc = [str(p) for p in e.get("loc", ())]
             if loc and loc[0] == "body":
                 loc = loc[1:]
-            errors.append({"loc": ".".join(loc) or "body",
-                           "msg": str(e.get("msg", "")).removeprefix("Value error, "),
-                           "type": e.get("type")})
+            errors += [{"loc": f.loc, "msg": f.msg, "type": e.get("type")}
+                       for f in field_errors(".".join(loc) or "body", str(e.get("msg", "")))]
         return problem(422, "invalid_layout", "The layout is not valid",
                        f"{len(errors)} invalid field(s)", errors)
 

@@ -325,19 +325,25 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
     return errors
 
 
+def field_errors(loc: str, msg: str) -> list[FieldError]:
+    """One validation error as field errors: the request-level checks ("body") say
+    "field: what is wrong; field: ..." and become one error per named field."""
+    msg = msg.removeprefix("Value error, ")
+    if loc != "body":
+        return [FieldError(loc=loc, msg=msg)]
+    out = []
+    for part in msg.split("; "):
+        field_loc, sep, rest = part.partition(": ")
+        named = bool(sep) and " " not in field_loc
+        out.append(FieldError(loc=field_loc if named else "body",
+                              msg=rest if named else part))
+    return out
+
+
 def _errors_of(exc: ValidationError) -> list[FieldError]:
     out = []
     for e in exc.errors():
-        loc = ".".join(str(p) for p in e["loc"]) or "body"
-        msg = e["msg"].removeprefix("Value error, ")
-        if loc != "body":
-            out.append(FieldError(loc=loc, msg=msg))
-            continue
-        for part in msg.split("; "):  # the request-level checks: "field: what is wrong"
-            field_loc, sep, rest = part.partition(": ")
-            named = sep and " " not in field_loc
-            out.append(FieldError(loc=field_loc if named else "body",
-                                  msg=rest if named else part))
+        out += field_errors(".".join(str(p) for p in e["loc"]) or "body", e["msg"])
     return out
 
 
