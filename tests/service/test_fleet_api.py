@@ -79,3 +79,14 @@ def test_bad_fleets_are_422s_naming_the_field(service):
     r = httpx.post(f"{service}/v1/plan", json=bad, timeout=30)
     assert r.status_code == 422
     assert any("mixed coordinate kinds" in e["msg"] for e in r.json()["errors"])
+
+
+def test_the_openapi_fleet_example_plans_with_both_types_at_their_depots():
+    from uavwpt.service.examples import FLEET_REQUEST
+    from uavwpt.solvers.layout import parse_layout
+    from uavwpt.solvers.pipeline import plan_layout
+
+    plan = plan_layout(parse_layout(FLEET_REQUEST))
+    assert plan.summary.feasible and plan.summary.frame.kind == "aeqd"
+    homes = {"quad": "north", "wing": "south"}
+    assert all(r.depot == homes[r.uav_type] for r in plan.routes)
