@@ -104,6 +104,63 @@ paths:
                   mode: quality
                   time_limit_s: 5.0
                   start_time: '2026-12-14T08:00:00Z'
+              fleet_latlon:
+                summary: 'a fleet in lat/lon: two depots, two UAV types (each route
+                  says its uav_type and depot; send Accept: application/geo+json for
+                  GeoJSON)'
+                value:
+                  depots:
+                  - id: north
+                    lat: 48.1409
+                    lon: 11.575
+                  - id: south
+                    lat: 48.133
+                    lon: 11.571
+                  fleet:
+                  - id: quad
+                    depot: north
+                    count: 2
+                    uav: {}
+                  - id: wing
+                    depot: south
+                    count: 1
+                    uav:
+                      battery_wh: 50.0
+                      storage_mb: 60.0
+                      speed_mps: 16.0
+                      altitude_m: 30.0
+                      flight_power_w: 60.0
+                      hover_power_w: 120.0
+                      transmit_power_w: 10.0
+                  iotds:
+                  - id: s0
+                    lat: 48.138
+                    lon: 11.5741
+                    data_mb: 0.4
+                  - id: s1
+                    lat: 48.1383
+                    lon: 11.5745
+                    data_mb: 0.3
+                  - id: s2
+                    lat: 48.136
+                    lon: 11.579
+                    data_mb: 0.5
+                  - id: s3
+                    lat: 48.1352
+                    lon: 11.5793
+                    data_mb: 0.2
+                  - id: s4
+                    lat: 48.1345
+                    lon: 11.5722
+                    data_mb: 0.4
+                  - id: s5
+                    lat: 48.1342
+                    lon: 11.5718
+                    data_mb: 0.3
+                  hover_points:
+                    count: 3
+                  mode: fast
+                  time_limit_s: 1.0
       responses:
         '200':
           description: 'a fast plan; with `Accept: application/geo+json` as GeoJSON
@@ -1192,6 +1249,63 @@ paths:
                   mode: quality
                   time_limit_s: 5.0
                   start_time: '2026-12-14T08:00:00Z'
+              fleet_latlon:
+                summary: 'a fleet in lat/lon: two depots, two UAV types (each route
+                  says its uav_type and depot; send Accept: application/geo+json for
+                  GeoJSON)'
+                value:
+                  depots:
+                  - id: north
+                    lat: 48.1409
+                    lon: 11.575
+                  - id: south
+                    lat: 48.133
+                    lon: 11.571
+                  fleet:
+                  - id: quad
+                    depot: north
+                    count: 2
+                    uav: {}
+                  - id: wing
+                    depot: south
+                    count: 1
+                    uav:
+                      battery_wh: 50.0
+                      storage_mb: 60.0
+                      speed_mps: 16.0
+                      altitude_m: 30.0
+                      flight_power_w: 60.0
+                      hover_power_w: 120.0
+                      transmit_power_w: 10.0
+                  iotds:
+                  - id: s0
+                    lat: 48.138
+                    lon: 11.5741
+                    data_mb: 0.4
+                  - id: s1
+                    lat: 48.1383
+                    lon: 11.5745
+                    data_mb: 0.3
+                  - id: s2
+                    lat: 48.136
+                    lon: 11.579
+                    data_mb: 0.5
+                  - id: s3
+                    lat: 48.1352
+                    lon: 11.5793
+                    data_mb: 0.2
+                  - id: s4
+                    lat: 48.1345
+                    lon: 11.5722
+                    data_mb: 0.4
+                  - id: s5
+                    lat: 48.1342
+                    lon: 11.5718
+                    data_mb: 0.3
+                  hover_points:
+                    count: 3
+                  mode: fast
+                  time_limit_s: 1.0
       responses:
         '200':
           description: 'a fast plan; with `Accept: application/geo+json` as GeoJSON
@@ -2791,7 +2905,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.0'
+          default: '1.1'
         job_id:
           type: string
           title: Job Id
@@ -2846,7 +2960,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.0'
+          default: '1.1'
         job_id:
           type: string
           title: Job Id
@@ -3182,7 +3296,7 @@ components:
           title: Schema Version
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
-          default: '1.0'
+          default: '1.1'
         depots:
           items:
             $ref: '#/components/schemas/DepotOut'
