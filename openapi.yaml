@@ -170,7 +170,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.0'
+                schema_version: '1.1'
                 depots:
                 - id: depot
                   x: 500.0
@@ -355,11 +355,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 6.959
-                    allocate: 3.354
-                    route: 193.589
-                    evaluate: 0.666
-                    total: 204.875
+                    cluster: 6.668
+                    allocate: 3.15
+                    route: 194.864
+                    evaluate: 0.648
+                    total: 205.617
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1315,7 +1315,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.0'
+                schema_version: '1.1'
                 depots:
                 - id: depot
                   x: 500.0
@@ -1500,11 +1500,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 6.959
-                    allocate: 3.354
-                    route: 193.589
-                    evaluate: 0.666
-                    total: 204.875
+                    cluster: 6.668
+                    allocate: 3.15
+                    route: 194.864
+                    evaluate: 0.648
+                    total: 205.617
                   notes:
                   - LS-FCM with K=3
                   frame:

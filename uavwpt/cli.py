@@ -327,7 +327,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic"])
+                                     "agentic", "fast"])
     b.add_argument("--jobs", type=int, default=16, help="chaos: quality jobs")
     b.add_argument("--kill-every", type=float, default=4.0,
                    help="chaos: seconds between worker kills")

@@ -3,7 +3,8 @@
 Instances: the paper's generator with 5K IoTDs around K latent centres in the 1000 m
 square, LS-FCM with K hover points, P1 for their energies. Two cases on the same hover
 points: multi-UAV under battery and storage (reference PyVRP with a long time limit) and a
-single UAV without limits (reference LKH through elkai, PyVRP beside it). Every plan that
+single UAV without limits (reference LKH through elkai, PyVRP beside it); VROOM (pyvroom,
+exploration levels 0 and 5, 2 threads) beside them in the multi-UAV case. Every plan that
 is called feasible is recounted independently (recount.py).
 """
 
@@ -28,7 +29,7 @@ from ..solvers.plan import Solver
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
-from ..solvers.routing.reference import elkai_route, pyvrp_routes
+from ..solvers.routing.reference import elkai_route, pyvrp_routes, vroom_routes
 from . import publish
 from .recount import recount
 
@@ -129,6 +130,9 @@ def run_case(inst: Instance, case: str, time_limit: float, ref_time: float) -> l
     timed(f"heuristic {time_limit:g}s",
           lambda: solve_heuristic(problem, time_limit_s=time_limit, seed=0).routes)
     timed(f"pyvrp {ref_time:g}s", lambda: pyvrp_routes(problem, ref_time, 0))
+    if case == "multi":
+        for level in (0, 5):
+            timed(f"vroom level {level}", lambda level=level: vroom_routes(problem, level))
     if case == "single":
         timed("lkh (elkai)", lambda: elkai_route(problem))
     best = min(r["length_m"] for r in rows if r["feasible"])

@@ -104,3 +104,35 @@ def pyvrp_fleet_routes(problem: RoutingProblem, seconds: float,
         routes.append([int(a.idx) + 1 for a in r if a.is_client()])
         types.append(int(r.vehicle_type()))
     return routes, types
+
+
+def vroom_routes(problem: RoutingProblem, exploration_level: int = 0,
+                 threads: int = 2) -> list[list[int]]:
+    """One UAV type in VROOM (pyvroom): the battery as the vehicle's time window, each
+    hover point's energy (in metres of flight) as its service time, storage as capacity;
+    durations are metres of flight, rounded up so VROOM's plans fit ours. VROOM minimises
+    travel (the flight), which with one type is the energy up to a constant."""
+    import vroom
+
+    n = problem.n_hovers
+    durations = np.ceil(problem.dist * SCALE).astype(np.uint32)
+    inp = vroom.Input()
+    inp.set_durations_matrix(profile="car", matrix_input=durations)
+    battery = int(np.floor(problem.cap_len * SCALE)) if np.isfinite(problem.cap_len) \
+        else 2**31
+    storage = int(problem.cap_data * 1e6) if np.isfinite(problem.cap_data) else 2**31
+    for v in range(min(n, problem.max_routes or n)):
+        inp.add_vehicle(vroom.Vehicle(id=v, start=0, end=0, capacity=[storage],
+                                      time_window=vroom.TimeWindow(0, battery)))
+    for i in range(1, n + 1):
+        inp.add_job(vroom.Job(id=i, location=i,
+                              delivery=[int(np.ceil(problem.demand[i] * 1e6))],
+                              default_service=int(np.ceil(problem.hover_m[i] * SCALE))))
+    sol = inp.solve(exploration_level=exploration_level, nb_threads=threads)
+    if sol.summary.unassigned:
+        raise NoFeasiblePlan(f"VROOM left {sol.summary.unassigned} hover points out")
+    routes: dict[int, list[int]] = {}
+    for _, row in sol.routes.iterrows():
+        if row["type"] == "job":
+            routes.setdefault(int(row["vehicle_id"]), []).append(int(row["id"]))
+    return [routes[v] for v in sorted(routes)]
