@@ -151,3 +151,29 @@ def test_methods_for_one_type_refuse_a_fleet():
     body = fleet_body()
     body["method"] = "nn2opt"
     assert "fleets" in errors_of(body)["method"]
+
+
+def test_a_sensor_only_a_far_depots_type_reaches_is_served():
+    """Hover points are chosen for the largest-storage type, but one that type cannot
+    reach from its depot is kept when another type reaches it from its own."""
+    body = {"depots": [{"id": "a", "x": 0.0, "y": 0.0}, {"id": "b", "x": 20_000.0, "y": 0.0}],
+            "fleet": [{"id": "big", "depot": "a", "count": 2, "uav": {"storage_mb": 100.0}},
+                      {"id": "small", "depot": "b", "count": 2, "uav": {}}],
+            "iotds": [{"id": "near_a", "x": 100.0, "y": 50.0, "data_mb": 0.5},
+                      {"id": "near_b", "x": 19_900.0, "y": 50.0, "data_mb": 0.5}],
+            "hover_points": {"count": 2}}
+    plan = plan_layout(parse_layout(body))
+    assert not plan.unassigned, plan.unassigned
+    by_type = {r.uav_type: r for r in plan.routes}
+    hp = {h.id: h for h in plan.hover_points}
+    assert [i for h in by_type["small"].hover_point_ids for i in hp[h].iotd_ids] == ["near_b"]
+
+
+def test_many_types_are_planned():
+    """More UAV types than numpy's choose takes (64)."""
+    body = fleet_body(quads=1, hexas=1, n=60, k=12)
+    body["fleet"] = [{"id": f"t{i}", "depot": "north" if i % 2 else "south", "count": 1,
+                      "uav": {"battery_wh": 20.0 + i}} for i in range(70)]
+    plan = plan_layout(parse_layout(body))
+    assert plan.summary.feasible
+    assert all(r.battery_used <= 1 + 1e-9 for r in plan.routes)

@@ -25,7 +25,13 @@ from ..solvers.generate import generate_layout
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m
 from ..solvers.hover_points import choose_hover_points
 from ..solvers.layout import LayoutArrays, LayoutRequest, parse_layout
-from ..solvers.pipeline import allocate_by_type, build_plan, plan_layout, routing_problem
+from ..solvers.pipeline import (
+    allocate_by_type,
+    build_plan,
+    plan_layout,
+    routing_problem,
+    serving_charge_s,
+)
 from ..solvers.plan import Solver
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
@@ -66,7 +72,7 @@ def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
         dt = time.perf_counter() - t
         hover_routes = [[int(nodes[i - 1]) for i in r] for r in routes]
         htype = hover_types(hp.xy.shape[0], hover_routes, types, layout.design)
-        charge = np.choose(htype, [a.charge_s for a in allocs])
+        charge = serving_charge_s(allocs, htype)
         ev = evaluate(layout, req.params, hp.xy, hp.ids, hp.labels, hover_routes, charge,
                       route_types=types, fleet=layout.fleet)
         plan = build_plan(layout, hp, hp.labels, hover_routes, ev, {},

@@ -44,7 +44,8 @@ def _fleet(request: dict[str, Any]) -> tuple[dict[str, dict], dict[str, tuple[fl
     for d in request.get("depots") or []:
         depots[d["id"]] = d
     if request.get("fleet"):
-        types = {f["id"]: {"uav": f["uav"], "depot": f.get("depot") or next(iter(depots)),
+        types = {f["id"]: {"uav": f["uav"], "depot": f["depot"] if f.get("depot") is not None
+                           else next(iter(depots)),
                            "count": f["count"]} for f in request["fleet"]}
     else:
         types = {"default": {"uav": request["uav"], "depot": next(iter(depots)),
@@ -88,8 +89,8 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         out.problems.append(f"{len(unassigned)} IoTDs unassigned")
     hover_energy = {}
     for hid, h in hovers.items():
-        uav = types[serving[hid]]["uav"] if serving.get(hid) in types else \
-            next(iter(types.values()))["uav"]
+        kind = serving.get(hid, h.get("uav_type"))  # unvisited: the plan's own word
+        uav = types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
         t_e, t_c_max = h["charge_s"], 0.0
         for iid in h["iotd_ids"]:
             d, a = iotds[iid], alloc[iid]

@@ -34,10 +34,25 @@ def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
                     labels[served], xy.shape[0], params)
 
 
-def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, data_mb: np.ndarray,
-                  energy_j: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarray]:
-    out_back = _out_back_j(layout, xy, params)
-    return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.battery_j
+def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
+                  data_mb: np.ndarray, energy_j: np.ndarray,
+                  params: Params) -> tuple[np.ndarray, np.ndarray]:
+    """Which hover points no UAV can serve alone: over the storage, or over the battery
+    with the flight out and back. For a fleet: over every type's storage, or over every
+    type's battery from its own depot with its own P1 energy (energy_j is the design
+    type's)."""
+    if len(layout.fleet) == 1:
+        out_back = _out_back_j(layout, xy, params)
+        return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.battery_j
+    storage = max(m.params.uav.storage_mb for m in layout.fleet)
+    over_energy = np.ones(xy.shape[0], dtype=bool)
+    for i, member in enumerate(layout.fleet):
+        e = energy_j if i == layout.design else \
+            allocate_for(layout, xy, labels, member.params).hover_energy_j
+        out_back = flight_energy_j(2.0 * np.hypot(*(xy - layout.depots_xy[member.depot]).T),
+                                   member.params)
+        over_energy &= out_back + e > member.params.uav.battery_j
+    return data_mb > storage, over_energy
 
 
 def _out_back_j(layout: LayoutArrays, xy: np.ndarray, params: Params) -> np.ndarray:
@@ -48,6 +63,15 @@ def _out_back_j(layout: LayoutArrays, xy: np.ndarray, params: Params) -> np.ndar
 def _alone_reason(layout: LayoutArrays, xy: np.ndarray, k: int, over_data: bool,
                   data_mb: float, energy_j: float, params: Params) -> Reason:
     """Why hover point k cannot be served by one UAV alone."""
+    if len(layout.fleet) > 1:
+        if over_data:
+            return Reason("storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds every "
+                          "UAV type's storage")
+        flights = [float(flight_energy_j(2.0 * np.hypot(*(xy[k] - layout.depots_xy[m.depot])),
+                                         m.params)) > m.params.uav.battery_j
+                   for m in layout.fleet]
+        return battery_reason("no UAV type can fly out from its depot, hover there and come "
+                              "back on one battery", all(flights))
     if over_data:
         return Reason("storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds the UAV "
                       f"storage {params.uav.storage_mb:.3f} MB")
@@ -89,7 +113,8 @@ def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Par
         data = np.bincount(labels[served], weights=layout.data_mb[served],
                            minlength=xy.shape[0])
         count = np.bincount(labels[served], minlength=xy.shape[0])
-        over_data, over_energy = _breaks_alone(layout, xy, data, alloc.hover_energy_j, params)
+        over_data, over_energy = _breaks_alone(layout, xy, labels, data, alloc.hover_energy_j,
+                                               params)
         must = over_data | over_energy
         for k in np.flatnonzero(must & (count == 1)):
             i = int(np.flatnonzero(labels == k)[0])
@@ -214,7 +239,8 @@ def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
         source = "explicit"
     alloc = allocate_for(layout, xy, labels, params)
     data = np.bincount(labels, weights=layout.data_mb, minlength=xy.shape[0])
-    over_data, over_energy = _breaks_alone(layout, xy, data, alloc.hover_energy_j, params)
+    over_data, over_energy = _breaks_alone(layout, xy, labels, data, alloc.hover_energy_j,
+                                           params)
     unassigned: dict[int, Reason] = {}
     left_with: dict[int, int] = {}
     for k in np.flatnonzero(over_data | over_energy):

@@ -46,7 +46,9 @@ Latitude = Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False, strict=Tru
                                   description="WGS84 degrees")]
 Longitude = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False, strict=True,
                                    description="WGS84 degrees")]
+ERROR_SEPARATOR = "\n"  # between the request-level errors of one ValueError
 MAX_DEPOTS = 100
+MAX_GEO_RADIUS_M = 500_000.0  # AEQD scale error (r / R)^2 / 6: 0.1% at 500 km
 DEFAULT_DEPOT_ID = "depot"  # the id of the request's `depot`
 DEFAULT_TYPE_ID = "default"  # the UAV type of the request's `uav`
 
@@ -210,7 +212,7 @@ class LayoutRequest(BaseModel):
             errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
         errors += _check_places(self) + _check_fleet(self)
         if errors:
-            raise ValueError("; ".join(errors))
+            raise ValueError(ERROR_SEPARATOR.join(errors))
         return self
 
     @property
@@ -322,17 +324,20 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
                           f"{depots[:10]})")
     if sum(f.count for f in req.fleet) > 10_000:
         errors.append("fleet: more than 10000 UAVs in all")
+    if req.is_fleet and req.method not in (None, "heuristic"):
+        errors.append(f"method: {req.method!r} plans one UAV type at one depot; fleets "
+                      "(several types or depots) are planned by 'heuristic'")
     return errors
 
 
 def field_errors(loc: str, msg: str) -> list[FieldError]:
     """One validation error as field errors: the request-level checks ("body") say
-    "field: what is wrong; field: ..." and become one error per named field."""
+    "field: what is wrong", one per line, and become one error per named field."""
     msg = msg.removeprefix("Value error, ")
     if loc != "body":
         return [FieldError(loc=loc, msg=msg)]
     out = []
-    for part in msg.split("; "):
+    for part in msg.split(ERROR_SEPARATOR):
         field_loc, sep, rest = part.partition(": ")
         named = bool(sep) and " " not in field_loc
         out.append(FieldError(loc=field_loc if named else "body",
@@ -405,6 +410,13 @@ class LayoutArrays:
         self.depot = self.depots_xy[self.fleet[self.design].depot]
         pts = req.hover_points.points if req.hover_points and req.hover_points.points else []
         self.explicit_xy = self.metres(pts) if pts else np.zeros((0, 2))
+        if self.projected:
+            far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
+            if far > MAX_GEO_RADIUS_M:
+                raise InvalidLayout.one("iotds", f"the layout reaches {far / 1000:.0f} km "
+                                        f"from its centre; lat/lon layouts are planned on a "
+                                        f"local frame good to 0.1% within "
+                                        f"{MAX_GEO_RADIUS_M / 1000:.0f} km")
 
     def metres(self, points: Sequence[Located]) -> np.ndarray:
         """(n, 2) x, y of the points in the planning frame."""

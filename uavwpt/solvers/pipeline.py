@@ -13,7 +13,7 @@ from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .evaluate import Evaluation, energy_of_length_j, evaluate, hover_types
 from .hover_points import HoverPoints, choose_hover_points
 from .layout import InvalidLayout, LayoutArrays, LayoutRequest
-from .params import J_PER_WH
+from .params import J_PER_WH, Params
 from .plan import (
     AllocationOut,
     DepotOut,
@@ -72,6 +72,13 @@ def allocate_by_type(layout: LayoutArrays, hp: HoverPoints) -> list[Allocation]:
     return out
 
 
+def serving_charge_s(allocs: list[Allocation], htype: np.ndarray) -> np.ndarray:
+    """T^E of each hover point as P1 solved it for the type serving it."""
+    if len(allocs) == 1:
+        return allocs[0].charge_s
+    return np.stack([a.charge_s for a in allocs])[htype, np.arange(htype.shape[0])]
+
+
 def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
                     energy_j: np.ndarray | list[np.ndarray],
                     nodes: np.ndarray) -> RoutingProblem:
@@ -123,6 +130,9 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
     hover_total = alloc.hover_energy_j[nodes]
+    if problem.is_fleet:  # the search's cost is in the first type's metres, less the
+        # hover energy the cheapest type would spend (see routing/_moves.py)
+        hover_total = np.min([a.hover_energy_j[nodes] for a in allocs], axis=0)
     if problem.is_fleet and method != "heuristic":
         if req.method is not None:
             raise InvalidLayout.one("method", f"method {method!r} plans one UAV type at one "
@@ -154,7 +164,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     ranked = np.ptp(layout.priority) > 0
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
-        if reason.code == "uav_limit" and ranked:
+        if reason.code == "uav_limit" and ranked and not problem.is_fleet:
             reason = Reason(reason.code, f"{reason.text} (priority {hover_priority[k]}: the "
                             "lowest priorities are left out first)")
         for i in np.flatnonzero(labels == k):
@@ -165,8 +175,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
 
     t = time.perf_counter()
     htype = hover_types(hp.xy.shape[0], routes, result.route_types, layout.design)
-    charge_s = np.choose(htype, [a.charge_s for a in allocs]) if len(allocs) > 1 \
-        else alloc.charge_s
+    charge_s = serving_charge_s(allocs, htype)
     ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, charge_s,
                   excused=set(unassigned), route_types=result.route_types, fleet=layout.fleet)
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
@@ -193,8 +202,10 @@ def _hover_priority(layout: LayoutArrays, hp: HoverPoints) -> np.ndarray:
 def _search_reporter(progress: StageReport, stage: str, hover_energy_j: np.ndarray,
                      req: LayoutRequest) -> SearchReport:
     """A route search's progress as a stage event, with the best plan's energy."""
+    params = Params(uav=req.fleet_list()[0].uav, channel=req.channel)  # the reference type
+
     def report(p: SearchProgress) -> None:
-        energy = energy_of_length_j(p.best_length_m, hover_energy_j, req.params)
+        energy = energy_of_length_j(p.best_length_m, hover_energy_j, params)
         progress(stage, {"elapsed_s": round(p.elapsed_s, 3), "iteration": p.iterations,
                          "best_length_m": round(p.best_length_m, 3),
                          "best_energy_wh": round(energy / J_PER_WH, 6)})

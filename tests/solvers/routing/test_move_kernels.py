@@ -83,7 +83,7 @@ def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
             assert sorted(i for r in from_arrays(R, size) for i in r) == nodes
 
 
-def fleet_problem(seed: int, n: int, spread: float) -> RoutingProblem:
+def fleet_problem(seed: int, n: int, spread: float, wing_j_per_m: float = 3.0) -> RoutingProblem:
     """Two depots, two types unlike in battery, storage, J per metre and hover energy."""
     rng = np.random.default_rng(seed)
     hover_xy = rng.uniform(-spread, spread, (n, 2))
@@ -93,8 +93,8 @@ def fleet_problem(seed: int, n: int, spread: float) -> RoutingProblem:
     far = 2 * np.hypot(*(hover_xy[:, None] - depots[None]).T).max()
     types = [FleetType("quad", 9.0, 7.5 * (far * (1.6 + rng.uniform(0, 1.5)) + hover_j.max()),
                        7.5, hover_j, 0, 3),
-             FleetType("wing", 6.0, 3.0 * (far * (1.4 + rng.uniform(0, 1.5))) + 2.0
-                       * hover_j.max(), 3.0, 2.0 * hover_j, 1, 3)]
+             FleetType("wing", 6.0, wing_j_per_m * (far * (1.4 + rng.uniform(0, 1.5))) + 2.0
+                       * hover_j.max(), wing_j_per_m, 2.0 * hover_j, 1, 3)]
     return RoutingProblem.for_fleet(depots, hover_xy, data, types)
 
 
@@ -116,12 +116,14 @@ def fleet_start(problem: RoutingProblem):
     return R, size, rtype, sorted(i for r in routes for i in r)
 
 
+# J per metre of the second type from a tenth to ten times the first's: a segment of 2 or
+# 3 moved between types changes the cost of its inner edges too
 FLEET = st.builds(fleet_problem, st.integers(0, 10_000), st.integers(4, 24),
-                  st.floats(50.0, 3000.0))
+                  st.floats(50.0, 3000.0), st.sampled_from([0.75, 3.0, 30.0, 75.0]))
 
 
 @pytest.mark.parametrize("kind", KINDS)
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(problem=FLEET)
 def test_fleet_move_delta_is_the_energy_change_and_routes_stay_within_their_type(kind,
                                                                                  problem):
@@ -179,3 +181,38 @@ def test_each_move_finds_something_on_a_poor_fleet_plan(kind):
             if u != v:
                 found += apply(kind, problem, u, v, R0.copy(), size0.copy(), rtype) < 0
     assert found > 0
+
+
+@pytest.mark.parametrize("kind", ["relocate", "swap", "two_opt_star"])
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 10_000), ratio=st.sampled_from([0.1, 0.4, 2.5, 7.5]))
+def test_fleet_move_delta_on_poor_plans(kind, seed, ratio):
+    """Routes of random order across two types whose J per metre differ up to 10x: moves of
+    segments of 2 and 3 between types are taken here (on a good plan the first improving
+    move of a pair is mostly a single hover point's)."""
+    rng = np.random.default_rng(seed)
+    n = 12
+    hover_j = rng.uniform(0.0, 500.0, n)
+    problem = RoutingProblem.for_fleet(
+        np.array([[0.0, 0.0], [1000.0, 1000.0]]), rng.uniform(0, 1000, (n, 2)), np.ones(n),
+        [FleetType("a", 1e9, 1e12, 7.5, hover_j, 0, 2),
+         FleetType("b", 1e9, 1e12, 7.5 * ratio, 3.0 * hover_j, 1, 2)])
+    rtype = np.array([0, 0, 1, 1], dtype=np.int64)
+    perm = rng.permutation(np.arange(1, n + 1))
+    R0, size0 = to_arrays([[int(c) for c in perm[i::4]] for i in range(4)], 4,
+                          problem.n_nodes, np.array([problem.types[t].depot for t in rtype]))
+    ref = problem.types[0].flight_j_per_m
+    before = plan_energy(problem, R0, size0, rtype)
+    applied = 0
+    for u in range(1, n + 1):
+        for v in range(1, n + 1):
+            if u == v:
+                continue
+            R, size = R0.copy(), size0.copy()
+            delta = apply(kind, problem, u, v, R, size, rtype)
+            if delta == 0.0:
+                continue
+            applied += 1
+            change = (plan_energy(problem, R, size, rtype) - before) / ref
+            assert change == pytest.approx(delta, abs=1e-6 * max(1.0, before / ref))
+    assert applied > 0

@@ -2,7 +2,9 @@
 (relocate of segments of 1..3, swap, 2-opt inside a route, 2-opt* between routes, over
 neighbour lists), and the iterated local search with ruin-and-recreate perturbation.
 Routes are rows of R (start depot, hover points..., end depot), row r of UAV type
-rtype[r]; see `_moves` for the arrays (w, cap, scale, exc) and the cost.
+rtype[r]; see `_moves` for the arrays (w, cap, scale, exc) and the cost. numba's cache of
+this file embeds the inlined moves but is not invalidated when only `_moves.py` changes:
+edit this file too (or clear __pycache__) when a move changes.
 """
 
 from __future__ import annotations

@@ -247,7 +247,9 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                 if rtype is None:
                     delta = add - gain
                 else:
-                    delta = scale[tv] * add - scale[tu] * gain + seg_exc
+                    # the segment's inner edges are flown by the other type too
+                    delta = (scale[tv] * add - scale[tu] * gain
+                             + (scale[tv] - scale[tu]) * seg_len + seg_exc)
                 if delta > -EPS:
                     continue
                 if ru != rv and (

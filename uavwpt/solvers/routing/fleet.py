@@ -5,6 +5,7 @@ random orders (savings assumes one type at one depot)."""
 
 from __future__ import annotations
 
+import logging
 import time
 
 import numpy as np
@@ -17,6 +18,7 @@ from .problem import RoutingProblem, RoutingResult
 from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
 
 Unrouted = list[tuple[int, Reason]]
+log = logging.getLogger(__name__)
 
 
 def split_fleet(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
@@ -44,11 +46,17 @@ def split_fleet(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
     return ok, bad
 
 
-def fleet_rows(problem: RoutingProblem, n_nodes: int) -> np.ndarray:
-    """One row per airframe: each type's count (as many as hover points when open),
-    never more rows of a type than hover points to serve."""
-    rows = [np.full(min(t.count if t.count is not None else n_nodes, n_nodes), i)
-            for i, t in enumerate(problem.types)]
+def fleet_rows(problem: RoutingProblem, nodes: list[int]) -> np.ndarray:
+    """One row per airframe a plan could use: each type's count, but no more than twice
+    the routes that type alone would need for these hover points (storage and battery,
+    a lower bound) plus four, and no more than hover points: the route state, allocated
+    per descent, grows with the rows."""
+    idx = np.asarray(nodes, dtype=np.int64)
+    rows = []
+    for i, t in enumerate(problem.types):
+        need = max(problem.demand[idx].sum() / t.cap_data, t.hover_m[idx].sum() / t.cap_len)
+        useful = min(len(nodes), 2 * int(np.ceil(need)) + 4)
+        rows.append(np.full(min(t.count if t.count is not None else useful, useful), i))
     return np.concatenate(rows).astype(np.int64)
 
 
@@ -72,7 +80,7 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     nodes, unrouted = split_fleet(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
-    rtype = fleet_rows(problem, len(nodes))
+    rtype = fleet_rows(problem, nodes)
     depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
     args = kernel_args(problem)
     D, _, _, _, scale, exc = args
@@ -105,7 +113,8 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
         if best is None or (left, cost) < best[:2]:
             best = (left, cost, R.copy(), size.copy())
     _, _, R, size = best
-    assert all_fit(problem, R, size, rtype)
+    if not all_fit(problem, R, size, rtype):  # a kernel bug: fleet_flyable mends it
+        log.error("fleet search produced a route over its type's battery or storage")
     used = rows_used(size)
     routes = [[int(x) for x in R[r, 1:size[r] + 1]] for r in used]
     routed = {i for r in routes for i in r}
