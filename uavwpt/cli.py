@@ -327,7 +327,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic", "fast"])
+                                     "agentic", "fast", "scale"])
+    b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
     b.add_argument("--jobs", type=int, default=16, help="chaos: quality jobs")
     b.add_argument("--kill-every", type=float, default=4.0,
                    help="chaos: seconds between worker kills")

@@ -18,6 +18,10 @@ def publish(text: str, output: str | None, rows: list | None = None) -> None:
 
 
 def run_bench(args: argparse.Namespace) -> int:
+    if args.suite == "scale":
+        from .scale import main
+
+        return main(args)
     if args.suite == "fast":
         from .fast import main
 

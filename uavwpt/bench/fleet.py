@@ -176,7 +176,9 @@ def geo_markdown(rows: list[dict], args: argparse.Namespace) -> str:
 
 def main(args: argparse.Namespace) -> int:
     rows: list[dict] = []
-    solve_heuristic(routing_problem_warm(), time_limit_s=0.05)
+    # a cap in iterations, not seconds: the first call compiles, and a clock cap would stop
+    # the warm-up before the ILS kernel is ever called
+    solve_heuristic(routing_problem_warm(), time_limit_s=120.0, max_iterations=64)
     for seed in range(1, args.instances + 1):
         if args.layouts == "fleet":
             new = fleet_rows(seed, args.time_limit, args.reference_time)

@@ -212,7 +212,7 @@ def main(args: argparse.Namespace) -> int:
         return fleet_main(args)
     rows: list[dict] = []
     warm = make_instance(20, 99)  # compile / load the numba kernels outside the timings
-    solve_heuristic(warm.multi, time_limit_s=0.05)
+    solve_heuristic(warm.multi, time_limit_s=120.0, max_iterations=64)  # compiles the ILS too
     if getattr(args, "layouts", "paper") == "battery":
         for name in BATTERY_LAYOUTS:
             for seed in range(1, args.instances + 1):
