@@ -8,7 +8,7 @@ import pytest
 
 from uavwpt.bench.recount import recount
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.geo.frame import LocalFrame, geodesic_length_m
+from uavwpt.solvers.geo.frame import LocalFrame, geodesic_length_m, placed
 from uavwpt.solvers.layout import InvalidLayout, parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
@@ -19,20 +19,11 @@ def metre_body(n: int = 150, k: int = 30, side_m: float = 1000.0) -> dict:
     return body
 
 
-def to_latlon(body: dict, frame: LocalFrame) -> dict:
-    """The same layout in lat/lon, placed with `frame`."""
-    out = json.loads(json.dumps(body))
-    for p in [out["depot"], *out["iotds"]]:
-        lat, lon = frame.to_latlon(p.pop("x"), p.pop("y"))
-        p.update(lat=float(lat), lon=float(lon))
-    return out
-
-
 @pytest.mark.parametrize("origin", [(48.137, 11.575), (69.65, 18.96), (-33.87, 151.21)])
 def test_a_layout_in_latlon_gives_the_plan_of_the_same_layout_in_metres(origin):
     body = metre_body()
     plain = plan_layout(parse_layout(body))
-    geo_req = parse_layout(to_latlon(body, LocalFrame(*origin)))
+    geo_req = parse_layout(placed(body, LocalFrame(*origin)))
     geo = plan_layout(geo_req)
     assert [r.hover_point_ids for r in geo.routes] == [r.hover_point_ids for r in plain.routes]
     assert geo.summary.total_energy_wh == pytest.approx(plain.summary.total_energy_wh,
@@ -52,7 +43,7 @@ def test_route_lengths_agree_with_the_geodesic_length(origin, side_m):
     for a 30 km layout across the antimeridian and one at 70 N."""
     body = metre_body(n=100, k=20, side_m=side_m)
     body["uav"] = {"battery_wh": 1000.0, "storage_mb": 1000.0}
-    plan = plan_layout(parse_layout(to_latlon(body, LocalFrame(*origin))))
+    plan = plan_layout(parse_layout(placed(body, LocalFrame(*origin))))
     assert plan.routes
     for r in plan.routes:
         lat = [s.lat for s in r.steps]
@@ -89,7 +80,7 @@ def errors_of(body: dict) -> dict[str, str]:
 
 
 def test_bad_coordinates_are_refused_naming_the_field():
-    body = to_latlon(metre_body(n=20, k=4), LocalFrame(48.0, 11.0))
+    body = placed(metre_body(n=20, k=4), LocalFrame(48.0, 11.0))
     mixed = json.loads(json.dumps(body))
     mixed["iotds"][3] = {"id": mixed["iotds"][3]["id"], "x": 1.0, "y": 2.0, "data_mb": 1.0}
     errs = errors_of(mixed)

@@ -22,7 +22,7 @@ import numpy as np
 
 from ..solvers.evaluate import evaluate, hover_types
 from ..solvers.generate import generate_layout
-from ..solvers.geo.frame import LocalFrame, geodesic_length_m
+from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
 from ..solvers.hover_points import choose_hover_points
 from ..solvers.layout import LayoutArrays, LayoutRequest, parse_layout
 from ..solvers.pipeline import (
@@ -96,15 +96,6 @@ def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
     return rows
 
 
-def place(body: dict, frame: LocalFrame) -> dict:
-    """A metre layout placed in lat/lon with `frame`."""
-    out = json.loads(json.dumps(body))
-    for p in [out["depot"], *out["iotds"]]:
-        lat, lon = frame.to_latlon(p.pop("x"), p.pop("y"))
-        p.update(lat=float(lat), lon=float(lon))
-    return out
-
-
 def geo_rows(seed: int, time_limit: float) -> list[dict]:
     rows = []
     for side_m in (1000.0, 20_000.0):
@@ -116,7 +107,7 @@ def geo_rows(seed: int, time_limit: float) -> list[dict]:
         metres = plan_layout(parse_layout(body))
         for name, origin in PLACES.items():
             t = time.perf_counter()
-            plan = plan_layout(parse_layout(place(body, LocalFrame(*origin))))
+            plan = plan_layout(parse_layout(placed(body, LocalFrame(*origin))))
             dt = time.perf_counter() - t
             ratios = [r.length_m / geodesic_length_m([s.lat for s in r.steps],
                                                      [s.lon for s in r.steps])

@@ -8,6 +8,7 @@ held to. A local tangent plane would err as much and has no inverse in PROJ's 2D
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -64,3 +65,16 @@ class LocalFrame:
 def geodesic_length_m(lat, lon) -> float:  # type: ignore[no-untyped-def]
     """The WGS84 geodesic length of the polyline through the points, in order."""
     return float(WGS84.line_length(np.asarray(lon, float), np.asarray(lat, float)))
+
+
+def placed(body: dict, frame: LocalFrame) -> dict:
+    """A layout body in metres as the same layout in lat/lon, its (0, 0) at the frame's
+    origin (every point with x, y: depot, depots, IoTDs, explicit hover points)."""
+    out = json.loads(json.dumps(body))
+    points = [out.get("depot"), *(out.get("depots") or []), *out["iotds"],
+              *((out.get("hover_points") or {}).get("points") or [])]
+    for p in points:
+        if p is not None and "x" in p:
+            lat, lon = frame.to_latlon(p.pop("x"), p.pop("y"))
+            p.update(lat=float(lat), lon=float(lon))
+    return out
