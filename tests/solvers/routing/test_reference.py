@@ -42,3 +42,47 @@ def test_heuristic_is_feasible_where_pyvrp_is(seed):
     ours = sum(p.route_length(r) for r in res.routes)
     theirs = sum(p.route_length(r) for r in ref)
     assert ours <= theirs * 1.02
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_vroom_plans_fit_our_battery_and_storage(seed):
+    """VROOM's model of P2 (battery as the time window, hover energy as service) gives
+    plans that are feasible for us too, every hover point routed once."""
+    pytest.importorskip("vroom")
+    from uavwpt.solvers.routing.reference import vroom_routes
+
+    p = battery_bound(seed)
+    try:
+        routes = vroom_routes(p, 0, 1)
+    except NoFeasiblePlan:
+        pytest.skip("VROOM left hover points out")
+    assert sorted(i for r in routes for i in r) == list(range(1, p.n_hovers + 1))
+    assert all(p.route_fits(r) for r in routes)
+    assert p.max_routes is None or len(routes) <= p.max_routes
+
+
+def test_pyvrp_fleet_plans_fit_each_type():
+    """One vehicle type and profile per UAV type: PyVRP's fleet plans are within each
+    type's battery and storage, and no better than ours by more than a little."""
+    from uavwpt.solvers.routing.problem import FleetType
+    from uavwpt.solvers.routing.reference import pyvrp_fleet_routes
+
+    rng = np.random.default_rng(3)
+    hover_xy = rng.uniform(0, 1000, (16, 2))
+    hover_j = rng.uniform(500, 5000, 16)
+    p = RoutingProblem.for_fleet(np.array([[0.0, 0.0], [1000.0, 1000.0]]), hover_xy,
+                                 rng.uniform(0.5, 2.0, 16),
+                                 [FleetType("a", 8.0, 60_000.0, 7.5, hover_j, 0, 3),
+                                  FleetType("b", 6.0, 50_000.0, 4.0, 1.5 * hover_j, 1, 3)])
+    routes, types = pyvrp_fleet_routes(p, 2.0, 0)
+    assert sorted(i for r in routes for i in r) == list(range(1, 17))
+    assert all(p.route_fits(r, t) for r, t in zip(routes, types, strict=True))
+
+    def energy(routes, types):
+        return sum(p.types[t].flight_j_per_m * (p.route_length(r, t)
+                                                + p.types[t].hover_m[r].sum())
+                   for r, t in zip(routes, types, strict=True))
+
+    ours = solve_heuristic(p, time_limit_s=5.0, seed=0)
+    assert not ours.unrouted
+    assert energy(ours.routes, ours.route_types) <= energy(routes, types) * 1.01
