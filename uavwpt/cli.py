@@ -28,12 +28,12 @@ class _Progress:
 
 def _summary_table(plan) -> str:
     s = plan.summary
-    rows = [("uav", "hovers", "length m", "data MB", "energy Wh", "battery")]
+    rows = [("uav", "type", "depot", "hovers", "length m", "data MB", "energy Wh", "battery")]
     for r in plan.routes:
-        rows.append((str(r.uav), str(len(r.hover_point_ids)), f"{r.length_m:.1f}",
-                     f"{r.data_mb:.2f}", f"{r.energy_j.total / 3600:.3f}",
+        rows.append((str(r.uav), r.uav_type, str(r.depot), str(len(r.hover_point_ids)),
+                     f"{r.length_m:.1f}", f"{r.data_mb:.2f}", f"{r.energy_j.total / 3600:.3f}",
                      f"{r.battery_used:.1%}"))
-    rows.append(("all", str(s.hover_point_count), f"{s.total_length_m:.1f}",
+    rows.append(("all", "", "", str(s.hover_point_count), f"{s.total_length_m:.1f}",
                  f"{sum(r.data_mb for r in plan.routes):.2f}", f"{s.total_energy_wh:.3f}", ""))
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
