@@ -20,11 +20,10 @@ import httpx
 import numpy as np
 
 from ..solvers.generate import generate_layout
-from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import LayoutArrays, parse_layout
-from ..solvers.pipeline import allocate_by_type, routing_problem
+from ..solvers.layout import parse_layout
 from ..solvers.routing.reference import pyvrp_routes, vroom_routes
 from . import publish
+from .fleet import problem_of
 from .routing import machine
 from .service import _api, _pct, fast_load
 
@@ -42,12 +41,7 @@ def same_hover_points(body: dict, plan: dict):  # type: ignore[no-untyped-def]
     """The routing problem of the plan's own hover points (and association)."""
     points = [{"id": h["id"], "x": h["x"], "y": h["y"], "iotd_ids": h["iotd_ids"]}
               for h in plan["hover_points"]]
-    req = parse_layout(body | {"hover_points": {"points": points}})
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
-    allocs = allocate_by_type(layout, hp)
-    return routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs],
-                           np.arange(hp.xy.shape[0]))
+    return problem_of(parse_layout(body | {"hover_points": {"points": points}}))[3]
 
 
 def latencies(url: str, body: dict, n: int) -> tuple[list[float], dict]:

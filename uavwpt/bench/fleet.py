@@ -57,13 +57,21 @@ def fleet_request(seed: int, k: int = 100) -> LayoutRequest:
     return parse_layout(body)
 
 
-def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
-    req = fleet_request(seed)
+def problem_of(req: LayoutRequest):  # type: ignore[no-untyped-def]
+    """The pipeline's stages before routing: (layout, hover points, P1 per type, P2 over
+    every hover point)."""
     layout = LayoutArrays(req)
     hp = choose_hover_points(req, layout)
     allocs = allocate_by_type(layout, hp)
+    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs],
+                              np.arange(hp.xy.shape[0]))
+    return layout, hp, allocs, problem
+
+
+def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
+    req = fleet_request(seed)
+    layout, hp, allocs, problem = problem_of(req)
     nodes = np.arange(hp.xy.shape[0])
-    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
     rows = []
 
     def timed(name: str, fn) -> None:  # type: ignore[no-untyped-def]
@@ -185,9 +193,4 @@ def main(args: argparse.Namespace) -> int:
 
 def routing_problem_warm():  # type: ignore[no-untyped-def]
     """A small fleet problem: compiles the fleet kernels outside the timings."""
-    req = fleet_request(99, k=20)
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
-    allocs = allocate_by_type(layout, hp)
-    return routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs],
-                           np.arange(hp.xy.shape[0]))
+    return problem_of(fleet_request(99, k=20))[3]

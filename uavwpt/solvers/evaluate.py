@@ -110,8 +110,8 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
     route_types: each route's type, whose altitude, powers, battery, storage and depot
     its figures use.
     """
-    if fleet is None:
-        fleet = [FleetMember("default", params, -1, max_uavs)]
+    if fleet is None:  # params flown from the layout's (design type's) depot
+        fleet = [FleetMember("default", params, layout.fleet[layout.design].depot, max_uavs)]
     route_types = list(route_types) if route_types is not None else [0] * len(routes)
     k = hover_xy.shape[0]
     served = labels >= 0
@@ -155,7 +155,7 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
     for r, route in enumerate(routes):
         member = fleet[route_types[r]]
         u = member.params.uav
-        depot = layout.depot if member.depot < 0 else layout.depots_xy[member.depot]
+        depot = layout.depots_xy[member.depot]
         idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
         steps.append(timeline(depot, hover_xy, [hover_ids[h] for h in idx], idx,
                               charge_s + max_tc, e_hover, data, member.params))

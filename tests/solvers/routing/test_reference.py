@@ -83,6 +83,7 @@ def test_pyvrp_fleet_plans_fit_each_type():
                                                 + p.types[t].hover_m[r].sum())
                    for r, t in zip(routes, types, strict=True))
 
-    ours = solve_heuristic(p, time_limit_s=5.0, seed=0)
+    ours = solve_heuristic(p, time_limit_s=120.0, seed=0)  # converges; the cap only
+    assert ours.stopped_by == "converged"  # leaves room for compiling the fleet kernels
     assert not ours.unrouted
     assert energy(ours.routes, ours.route_types) <= energy(routes, types) * 1.01

@@ -14,7 +14,9 @@ from ..progress import SearchReport
 from ..reasons import Reason, battery_reason
 from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, neighbour_lists, rows_used, to_arrays
+from .flyable import shed_until_fits
 from .problem import RoutingProblem, RoutingResult
+from .search import DEFAULT_PARAMS, HeuristicParams, run_ils
 from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
 
 Unrouted = list[tuple[int, Reason]]
@@ -60,22 +62,42 @@ def fleet_rows(problem: RoutingProblem, nodes: list[int]) -> np.ndarray:
     return np.concatenate(rows).astype(np.int64)
 
 
-def fleet_limit_reason(problem: RoutingProblem) -> Reason:
+def fleet_limit_reason(problem: RoutingProblem, timed_out: bool = False) -> Reason:
     counts = ", ".join(f"{t.count} {t.name}" for t in problem.types)
+    when = " before the time limit stopped the search" if timed_out else ""
     return Reason("uav_limit", f"the fleet ({counts}) cannot carry every hover point within "
-                  "each type's storage and battery; this one found no room")
+                  f"each type's storage and battery; this one found no room{when}")
+
+
+def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
+                 depots: np.ndarray, args: tuple, nb: np.ndarray,
+                 rounds: int = 3) -> tuple[np.ndarray, np.ndarray, int]:
+    """Cheapest insertion in a random order, descended; what found no room is inserted
+    again into the shorter routes the descent left, up to `rounds` times (a random order
+    spreads early hover points over many rows and fills batteries with detours). Returns
+    the rows and how many hover points are still out."""
+    n_rows = rtype.shape[0]
+    order = np.asarray(nodes, dtype=np.int64)
+    R, size = to_arrays([], n_rows, problem.n_nodes, depots)
+    out = kernels.recreate(R, size, n_rows, rtype, *args, order.copy(), len(nodes), 0.0, True)
+    kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True)
+    for _ in range(rounds):
+        if out == 0:
+            break
+        routed = {int(c) for r in rows_used(size) for c in R[r, 1:size[r] + 1]}
+        left = np.array([c for c in nodes if c not in routed], dtype=np.int64)
+        out = kernels.recreate(R, size, n_rows, rtype, *args, left, left.shape[0], 0.0, True)
+        kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True)
+    return R, size, out
 
 
 def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
                 progress: SearchReport | None = None, restarts: int = 3,
-                params=None) -> RoutingResult:  # type: ignore[no-untyped-def]
+                params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
     """Greedy insertion in a random order, descended, then ILS until it converges; again
     from `restarts` further orders while `stop` allows; the plan leaving fewest hover
     points out, then cheapest (least energy), wins. Every route is within its type's
     battery and storage."""
-    from .heuristic import DEFAULT_PARAMS, _iterate
-
-    params = params or DEFAULT_PARAMS
     start = time.perf_counter()
     nodes, unrouted = split_fleet(problem)
     if not nodes:
@@ -89,21 +111,17 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     penalty = ((len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
                + float(exc.max()) * len(nodes) + 1.0)
     nb, _ = neighbour_lists(problem, nodes, params.neighbours)
-    order = np.asarray(nodes, dtype=np.int64)
     kernels.seed_rng(seed)
     best: tuple[int, float, np.ndarray, np.ndarray] | None = None
     iterations, why = 0, "converged"
     for _run in range(restarts + 1):
         if why != "converged":
             break
-        R, size = to_arrays([], n_rows, problem.n_nodes, depots)
-        pool = order.copy()
-        out = kernels.recreate(R, size, n_rows, rtype, *args, pool, len(nodes), 0.0, True)
-        kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True)
+        R, size, out = greedy_start(problem, nodes, rtype, depots, args, nb)
         cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         if len(nodes) > 3 or out:
             run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes))))
-            _, R, size, done = _iterate(problem, R, size, nodes, cost + penalty * out,
+            _, R, size, done = run_ils(problem, R, size, nodes, cost + penalty * out,
                                         penalty if out else 0.0, run_stop, iterations, params,
                                         progress, start, rtype)
             iterations += done
@@ -118,7 +136,7 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     used = rows_used(size)
     routes = [[int(x) for x in R[r, 1:size[r] + 1]] for r in used]
     routed = {i for r in routes for i in r}
-    reason = fleet_limit_reason(problem)
+    reason = fleet_limit_reason(problem, why == "time_limit")
     unrouted += [(c, reason) for c in nodes if c not in routed]
     return RoutingResult(routes, unrouted, iterations, [], why, "insertion",
                          [int(rtype[r]) for r in used])
@@ -133,13 +151,7 @@ def fleet_flyable(problem: RoutingProblem, routes: list[list[int]], route_types:
     reason = fleet_limit_reason(problem)
     for route, t in zip(routes, route_types, strict=True):
         route = list(route)
-        depot = problem.types[t].depot
-        while route and not problem.route_fits(route, t):
-            seq = [depot, *route, depot]
-            saves = [problem.dist[seq[p - 1], seq[p]] + problem.dist[seq[p], seq[p + 1]]
-                     - problem.dist[seq[p - 1], seq[p + 1]] + problem.types[t].hover_m[seq[p]]
-                     for p in range(1, len(seq) - 1)]
-            unrouted.append((route.pop(int(np.argmax(saves))), reason))
+        unrouted += [(c, reason) for c in shed_until_fits(problem, route, t)]
         if route:
             out.append(route)
             types.append(t)

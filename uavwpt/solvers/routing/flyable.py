@@ -65,6 +65,20 @@ def enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
     return routes
 
 
+def shed_until_fits(problem: RoutingProblem, route: list[int], t: int = 0) -> list[int]:
+    """Take hover points out of `route` (the one whose removal saves the most first) until
+    it is within type t's battery and storage; returns them."""
+    depot, hover_m = problem.types[t].depot, problem.types[t].hover_m
+    shed = []
+    while route and not problem.route_fits(route, t):
+        seq = [depot, *route, depot]
+        saves = [problem.dist[seq[p - 1], seq[p]] + problem.dist[seq[p], seq[p + 1]]
+                 - problem.dist[seq[p - 1], seq[p + 1]] + hover_m[seq[p]]
+                 for p in range(1, len(seq) - 1)]
+        shed.append(route.pop(int(np.argmax(saves))))
+    return shed
+
+
 def make_flyable(problem: RoutingProblem, routes: list[list[int]],
                  unrouted: Unrouted) -> list[list[int]]:
     """Every route within battery and storage, whatever produced it. A route over either
@@ -76,12 +90,7 @@ def make_flyable(problem: RoutingProblem, routes: list[list[int]],
     out = [list(r) for r in routes if problem.route_fits(r)]
     evicted: list[int] = []
     for route in (list(r) for r in routes if not problem.route_fits(r)):
-        while route and not problem.route_fits(route):
-            seq = [0, *route, 0]
-            saves = [problem.dist[seq[p - 1], seq[p]] + problem.dist[seq[p], seq[p + 1]]
-                     - problem.dist[seq[p - 1], seq[p + 1]] + problem.hover_m[seq[p]]
-                     for p in range(1, len(seq) - 1)]
-            evicted.append(route.pop(int(np.argmax(saves))))
+        evicted += shed_until_fits(problem, route)
         if route:
             out.append(route)
     alone = problem.alone_fits()

@@ -12,7 +12,8 @@ import numpy as np
 from ..progress import SearchProgress, SearchReport
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
-from .encoding import all_fit, from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
+from .encoding import from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
+from .fleet import solve_fleet
 from .flyable import (
     Unrouted,
     capacity_bound,
@@ -22,41 +23,18 @@ from .flyable import (
     uav_limit_reason,
 )
 from .problem import RoutingProblem, RoutingResult
+from .search import DEFAULT_PARAMS, HeuristicParams, run_ils
 from .stop import (
     FirstOf,
     MaxIterations,
     MaxRuntime,
     NoImprovement,
     StoppingCriterion,
-    iteration_budget,
     stopped_by,
 )
 
+__all__ = ["DEFAULT_PARAMS", "HeuristicParams", "default_stop", "solve_heuristic", "sweep"]
 log = logging.getLogger(__name__)
-
-
-@dataclass(frozen=True)
-class HeuristicParams:
-    """The heuristic's tuning numbers (tuned on the paper's and battery-bound K=50..200
-    instances, `uavwpt bench routing`)."""
-
-    neighbours: int = 16  # granular neighbourhood of the descent
-    temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
-    anneal_per_hover: int = 60  # annealing horizon, iterations per hover point ...
-    min_anneal: int = 1_000  # ... and at least this many
-    no_improvement_per_hover: int = 10  # a run has converged after this many iterations
-    min_no_improvement: int = 300  # per hover point without a better plan (at least this)
-    restarts: int = 3  # further runs from sweep partitions at evenly spread angles
-    batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
-
-    def anneal_iterations(self, n: int) -> int:
-        return max(self.min_anneal, self.anneal_per_hover * n)
-
-    def no_improvement(self, n: int) -> int:
-        return max(self.min_no_improvement, self.no_improvement_per_hover * n)
-
-
-DEFAULT_PARAMS = HeuristicParams()
 
 
 def default_stop(time_limit_s: float, max_iterations: int | None = None) -> StoppingCriterion:
@@ -94,8 +72,6 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     start = time.perf_counter()
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
-        from .fleet import solve_fleet
-
         return solve_fleet(problem, stop, seed, progress, params.restarts, params)
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
@@ -133,7 +109,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
             # above any plan's length: a plan leaving fewer out is always cheaper
             penalty = (len(nodes) + R.shape[0] + 1) * float(problem.dist.max()) + 1.0 \
                 if capped else 0.0
-            _, cand.R, cand.size, done = _iterate(
+            _, cand.R, cand.size, done = run_ils(
                 problem, R, size, search, length + penalty * (len(search) - len(routed)),
                 penalty, run_stop, iterations, params, report, start)
             cand.length = kernels.total_length(cand.R, cand.size, R.shape[0], problem.dist)
@@ -220,46 +196,3 @@ def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted,
     routed = {i for r in from_arrays(plan.R, plan.size) for i in r}
     reason = uav_limit_reason(problem, capacity_bound(problem, nodes))
     return [*unrouted, *((c, reason) for c in nodes if c not in routed)]
-
-
-def _iterate(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
-             best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
-             params: HeuristicParams, progress: SearchReport | None, start: float,
-             rtype: np.ndarray | None = None):
-    """One ILS run over the hover points `routed`, in batches between which `stop` is asked
-    (with the iterations of the whole search). With out_penalty > 0 some of them may stay
-    out, each costing that many metres. rtype: each row's UAV type (one type when not
-    given). Returns the best cost, its routes and the iterations of this run."""
-    args = kernel_args(problem)
-    rtype = one_type(R.shape[0]) if rtype is None else rtype
-    _, _, _, _, scale, exc = args
-    nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
-    routed_arr = np.asarray(routed, dtype=np.int64)
-    n = len(routed)
-    remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
-    length = kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
-    temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
-    horizon = params.anneal_iterations(n)
-    best_R, best_size = R.copy(), size.copy()
-    iterations, batch = 0, 8
-    budget = iteration_budget(stop)
-    while not stop(done_before + iterations, best):
-        if budget is not None:
-            batch = max(1, min(batch, budget - done_before - iterations))
-        t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
-        t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
-        bR, bs, val = kernels.ils(R, size, R.shape[0], rtype, *args, nb, nb_full, routed_arr,
-                                  batch, t_from, t_to, remove_min, remove_max, True,
-                                  out_penalty)
-        iterations += batch
-        if val < best - 1e-7:
-            if all_fit(problem, bR, bs, rtype):
-                best, best_R, best_size = val, bR.copy(), bs.copy()
-            else:  # a kernel bug: never keep a plan a UAV cannot fly
-                log.error("route search produced a route over battery or storage; dropped")
-        if progress:
-            shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
-                                       scale, exc)
-            progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
-        batch = min(batch * 2, params.batch_max)
-    return best, best_R, best_size, iterations

@@ -1,0 +1,85 @@
+"""The iterated local search run shared by the one-type heuristic and the fleet search,
+and the tuning numbers of both."""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..progress import SearchProgress, SearchReport
+from . import _kernels as kernels
+from .encoding import all_fit, kernel_args, neighbour_lists, one_type
+from .problem import RoutingProblem
+from .stop import StoppingCriterion, iteration_budget
+
+log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class HeuristicParams:
+    """The heuristic's tuning numbers (tuned on the paper's and battery-bound K=50..200
+    instances, `uavwpt bench routing`)."""
+
+    neighbours: int = 16  # granular neighbourhood of the descent
+    temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
+    anneal_per_hover: int = 60  # annealing horizon, iterations per hover point ...
+    min_anneal: int = 1_000  # ... and at least this many
+    no_improvement_per_hover: int = 10  # a run has converged after this many iterations
+    min_no_improvement: int = 300  # per hover point without a better plan (at least this)
+    restarts: int = 3  # further runs from sweep partitions at evenly spread angles
+    batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
+
+    def anneal_iterations(self, n: int) -> int:
+        return max(self.min_anneal, self.anneal_per_hover * n)
+
+    def no_improvement(self, n: int) -> int:
+        return max(self.min_no_improvement, self.no_improvement_per_hover * n)
+
+
+DEFAULT_PARAMS = HeuristicParams()
+
+
+def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
+             best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
+             params: HeuristicParams, progress: SearchReport | None, start: float,
+             rtype: np.ndarray | None = None):
+    """One ILS run over the hover points `routed`, in batches between which `stop` is asked
+    (with the iterations of the whole search). With out_penalty > 0 some of them may stay
+    out, each costing that many metres. rtype: each row's UAV type (one type when not
+    given). Returns the best cost, its routes and the iterations of this run."""
+    args = kernel_args(problem)
+    rtype = one_type(R.shape[0]) if rtype is None else rtype
+    _, _, _, _, scale, exc = args
+    nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
+    routed_arr = np.asarray(routed, dtype=np.int64)
+    n = len(routed)
+    remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
+    length = kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
+    temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
+    horizon = params.anneal_iterations(n)
+    best_R, best_size = R.copy(), size.copy()
+    iterations, batch = 0, 8
+    budget = iteration_budget(stop)
+    while not stop(done_before + iterations, best):
+        if budget is not None:
+            batch = max(1, min(batch, budget - done_before - iterations))
+        t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
+        t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
+        bR, bs, val = kernels.ils(R, size, R.shape[0], rtype, *args, nb, nb_full, routed_arr,
+                                  batch, t_from, t_to, remove_min, remove_max, True,
+                                  out_penalty)
+        iterations += batch
+        if val < best - 1e-7:
+            if all_fit(problem, bR, bs, rtype):
+                best, best_R, best_size = val, bR.copy(), bs.copy()
+            else:  # a kernel bug: never keep a plan a UAV cannot fly
+                log.error("route search produced a route over battery or storage; dropped")
+        if progress:
+            shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
+                                       scale, exc)
+            progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
+        batch = min(batch * 2, params.batch_max)
+    return best, best_R, best_size, iterations
