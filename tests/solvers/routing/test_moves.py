@@ -58,21 +58,6 @@ def test_descent_keeps_every_route_flyable(problem):
     assert after <= before + 1e-6
 
 
-@settings(max_examples=40, deadline=None)
-@given(problem=TIGHT, seed=st.integers(0, 10_000))
-def test_iterated_search_keeps_every_route_flyable(problem, seed):
-    R, size, nodes = start(problem)
-    nb, nb_full = neighbour_lists(problem, nodes, 8)
-    kernels.seed_rng(seed)
-    n = len(nodes)
-    best_R, best_size, _ = kernels.ils(
-        R, size, R.shape[0], None, *kernel_args(problem), nb, nb_full,
-        np.asarray(nodes, dtype=np.int64), 30, 50.0, 0.0, min(3, n), min(n, 6), True)
-    for arrays in ((R, size), (best_R, best_size)):  # the current and the best plan
-        assert all_fit(problem, *arrays)
-        assert sorted(i for r in from_arrays(*arrays) for i in r) == nodes
-
-
 def test_or_opt_between_routes_counts_the_segment_length():
     """A two-point segment whose inner edge is long must not move to a route that has
     room only for its connecting edges (the cause of routes over battery)."""

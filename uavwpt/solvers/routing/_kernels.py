@@ -1,6 +1,7 @@
 """Numba kernels of the routing search (P2): the descent over the moves of `_moves`
 (relocate of segments of 1..3, swap, 2-opt inside a route, 2-opt* between routes, over
-neighbour lists), and the iterated local search with ruin-and-recreate perturbation.
+neighbour lists), and the ruin-and-recreate perturbation (the iterated local search that
+uses them incrementally is `_ils`).
 Routes are rows of R (start depot, hover points..., end depot), row r of UAV type
 rtype[r]; see `_moves` for the arrays (w, cap, scale, exc) and the cost. numba's cache of
 this file embeds the inlined moves but is not invalidated when only `_moves.py` changes:
@@ -13,7 +14,6 @@ import numpy as np
 from numba import njit
 
 from ._moves import (
-    EPS,
     POS,
     ROUTE,
     data_cap,
@@ -232,46 +232,3 @@ def ruin_recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh
 @njit(cache=True, nogil=True)
 def seed_rng(seed):
     np.random.seed(seed)
-
-
-@njit(cache=True, nogil=True)
-def ils(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh, neigh_full, routed,
-        iterations, temperature0, temperature1, remove_min, remove_max, allow_inter,
-        out_penalty=0.0):
-    """Iterated local search from (R, size) for a number of iterations; simulated-annealing
-    acceptance with the temperature falling linearly from temperature0 to temperature1
-    (in metres). With out_penalty > 0 customers of `routed` may be left out, each costing
-    out_penalty metres. Returns (best R, best size, best cost); R, size hold the current
-    one."""
-    leave_out = out_penalty > 0
-    cur = total_cost(R, size, n_routes, rtype, D, scale, exc) \
-        + out_penalty * (routed.shape[0] - size.sum())
-    best_R = R.copy()
-    best_size = size.copy()
-    best = cur
-    cand_R = R.copy()
-    cand_size = size.copy()
-    order = routed.copy()
-    for it in range(iterations):
-        frac = it / max(iterations, 1)
-        temp = temperature0 + (temperature1 - temperature0) * frac
-        cand_R[:, :] = R
-        cand_size[:] = size
-        n_remove = np.random.randint(remove_min, remove_max + 1)
-        out = ruin_recreate(cand_R, cand_size, n_routes, rtype, D, demand, w, cap, scale, exc,
-                            neigh_full, routed, n_remove, 0.01, leave_out)
-        if out > 0 and not leave_out:
-            continue
-        np.random.shuffle(order)
-        local_search(cand_R, cand_size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh,
-                     order, allow_inter)
-        val = total_cost(cand_R, cand_size, n_routes, rtype, D, scale, exc) + out_penalty * out
-        if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
-            R[:, :] = cand_R
-            size[:] = cand_size
-            cur = val
-            if val < best - EPS:
-                best = val
-                best_R[:, :] = cand_R
-                best_size[:] = cand_size
-    return best_R, best_size, best

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..progress import SearchProgress, SearchReport
+from . import _ils
 from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, neighbour_lists, one_type
 from .problem import RoutingProblem
@@ -31,6 +32,7 @@ class HeuristicParams:
     min_no_improvement: int = 300  # per hover point without a better plan (at least this)
     restarts: int = 3  # further runs from sweep partitions at evenly spread angles
     batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
+    max_remove: int = 30  # the most hover points one ruin takes out (and at most n / 6)
 
     def anneal_iterations(self, n: int) -> int:
         return max(self.min_anneal, self.anneal_per_hover * n)
@@ -40,6 +42,18 @@ class HeuristicParams:
 
 
 DEFAULT_PARAMS = HeuristicParams()
+
+
+def reverse_lists(nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For every node x, the nodes u with x in nb[u] (CSR: rev_idx[rev_ptr[x]:rev_ptr[x+1]])."""
+    n = nb.shape[0]
+    u = np.repeat(np.arange(n, dtype=np.int64), nb.shape[1])
+    x = nb.ravel()
+    keep = np.unique(x * n + u)  # restricted lists repeat entries
+    x, u = keep // n, keep % n
+    rev_ptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(np.bincount(x, minlength=n), out=rev_ptr[1:])
+    return rev_ptr, u.astype(np.int64)
 
 
 def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
@@ -56,11 +70,16 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
     nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
     routed_arr = np.asarray(routed, dtype=np.int64)
     n = len(routed)
-    remove_min, remove_max = min(n, 3), max(min(n, 3), min(n, max(4, n // 6)))
+    remove_min = min(n, 3)
+    remove_max = max(remove_min, min(n, max(4, n // 6), params.max_remove))
+    R, size = R.copy(), size.copy()
+    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc)
     length = kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
     temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
     horizon = params.anneal_iterations(n)
     best_R, best_size = R.copy(), size.copy()
+    kept_R, kept_size = best_R.copy(), best_size.copy()  # the best plan checked to fit
+    rev_ptr, rev_idx = reverse_lists(nb)
     iterations, batch = 0, 8
     budget = iteration_budget(stop)
     while not stop(done_before + iterations, best):
@@ -68,15 +87,17 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
             batch = max(1, min(batch, budget - done_before - iterations))
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
         t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
-        bR, bs, val = kernels.ils(R, size, R.shape[0], rtype, *args, nb, nb_full, routed_arr,
-                                  batch, t_from, t_to, remove_min, remove_max, True,
-                                  out_penalty)
+        before = best
+        best = _ils.ils(R, size, rtype, state, best_R, best_size, best, *args, nb, nb_full,
+                        rev_ptr, rev_idx, routed_arr, batch, t_from, t_to, remove_min,
+                        remove_max, 0.01, out_penalty)
         iterations += batch
-        if val < best - 1e-7:
-            if all_fit(problem, bR, bs, rtype):
-                best, best_R, best_size = val, bR.copy(), bs.copy()
+        if best < before - 1e-7:
+            if all_fit(problem, best_R, best_size, rtype):
+                kept_R[:], kept_size[:] = best_R, best_size
             else:  # a kernel bug: never keep a plan a UAV cannot fly
                 log.error("route search produced a route over battery or storage; dropped")
+                best_R[:], best_size[:], best = kept_R, kept_size, before
         if progress:
             shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
                                        scale, exc)

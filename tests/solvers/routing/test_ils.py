@@ -1,0 +1,100 @@
+"""The iterated local search kernel (`_ils`) on tight instances, one type and fleets: the
+current and the best plan stay within every type's battery and storage, every hover point
+is in exactly one route (or, with a penalty, at most one), the running cost sums agree with
+a recount, and the best cost returned is the best plan's."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_move_kernels import FLEET, fleet_start
+from test_moves import TIGHT, start
+
+from uavwpt.solvers.routing import _ils
+from uavwpt.solvers.routing import _kernels as kernels
+from uavwpt.solvers.routing.encoding import (
+    all_fit,
+    from_arrays,
+    kernel_args,
+    neighbour_lists,
+    to_arrays,
+)
+from uavwpt.solvers.routing.problem import RoutingProblem
+from uavwpt.solvers.routing.search import reverse_lists
+
+
+def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0.0):
+    args = kernel_args(problem)
+    D, demand, w, _, scale, exc = args
+    nb, nb_full = neighbour_lists(problem, nodes, 8)
+    rev_ptr, rev_idx = reverse_lists(nb)
+    state = _ils.new_search(R, size, rtype, D, demand, w, scale, exc)
+    best_R, best_size = R.copy(), size.copy()
+    kernels.seed_rng(seed)
+    n = len(nodes)
+    best = _ils.ils(R, size, rtype, state, best_R, best_size, np.inf, *args, nb, nb_full,
+                    rev_ptr, rev_idx, np.asarray(nodes, dtype=np.int64), iterations,
+                    temperature, 0.0, min(3, n), min(n, 6), 0.01, penalty)
+    return state, best, best_R, best_size
+
+
+def cost(problem, R, size, rtype):
+    _, _, _, _, scale, exc = kernel_args(problem)
+    return kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
+
+
+@settings(max_examples=40, deadline=None)
+@given(problem=TIGHT, seed=st.integers(0, 10_000))
+def test_one_type_search_keeps_routes_flyable_and_its_sums_true(problem, seed):
+    R, size, nodes = start(problem)
+    before = cost(problem, R, size, None)
+    state, best, best_R, best_size = run(problem, R, size, None, nodes, seed, 40, 50.0)
+    for arrays in ((R, size), (best_R, best_size)):  # the current and the best plan
+        assert all_fit(problem, *arrays)
+        assert sorted(i for r in from_arrays(*arrays) for i in r) == nodes
+    sums = state[9]
+    assert abs(sums[0] - cost(problem, R, size, None)) < 1e-6 * max(1.0, before)
+    assert sums[1] == len(nodes)
+    assert abs(best - cost(problem, best_R, best_size, None)) < 1e-6 * max(1.0, before)
+    assert best <= before + 1e-6
+
+
+@settings(max_examples=30, deadline=None)
+@given(problem=FLEET, seed=st.integers(0, 10_000))
+def test_fleet_search_keeps_each_route_within_its_type(problem, seed):
+    R, size, rtype, nodes = fleet_start(problem)
+    before = cost(problem, R, size, rtype)
+    state, best, best_R, best_size = run(problem, R, size, rtype, nodes, seed, 40, 50.0)
+    for arrays in ((R, size), (best_R, best_size)):
+        assert all_fit(problem, *arrays, rtype)
+        assert sorted(i for r in from_arrays(*arrays) for i in r) == nodes
+    assert abs(state[9][0] - cost(problem, R, size, rtype)) < 1e-6 * max(1.0, before)
+    assert abs(best - cost(problem, best_R, best_size, rtype)) < 1e-6 * max(1.0, before)
+
+
+@settings(max_examples=30, deadline=None)
+@given(problem=TIGHT, seed=st.integers(0, 10_000))
+def test_with_a_penalty_hover_points_may_stay_out_but_never_twice(problem, seed):
+    R, size, nodes = start(problem)
+    R[1:], size[1:] = 0, 0  # one route only: some hover points find no room
+    first = [int(c) for c in R[0, 1:size[0] + 1]]
+    penalty = 10 * float(problem.dist.max()) + 1.0
+    _, best, best_R, best_size = run(problem, R, size, None, nodes, seed, 40, 0.0, penalty)
+    for arrays in ((R, size), (best_R, best_size)):
+        assert all_fit(problem, *arrays)
+        routed = [i for r in from_arrays(*arrays) for i in r]
+        assert len(routed) == len(set(routed)) and set(routed) <= set(nodes)
+    out = len(nodes) - int(best_size.sum())
+    assert abs(best - cost(problem, best_R, best_size, None) - penalty * out) < 1e-6 * penalty
+    assert int(best_size.sum()) >= len(first)  # never fewer routed than the start
+
+
+def test_a_search_improves_a_poor_plan():
+    rng = np.random.default_rng(3)
+    xy = np.vstack([[0.0, 0.0], rng.uniform(-500, 500, (40, 2))])
+    problem = RoutingProblem(xy, np.ones(41), np.zeros(41), 12.0, 1e9)
+    nodes = list(range(1, 41))
+    R, size = to_arrays([nodes[i::4] for i in range(4)], 6, 41)
+    before = cost(problem, R, size, None)
+    _, best, best_R, best_size = run(problem, R, size, None, nodes, 1, 200, 0.0)
+    assert best < 0.7 * before
+    assert all_fit(problem, best_R, best_size)
