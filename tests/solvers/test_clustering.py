@@ -36,3 +36,14 @@ def test_every_iotd_goes_to_its_lowest_path_loss_hover_point():
     chosen = loss[c.labels, np.arange(xy.shape[0])]
     assert np.all(chosen <= loss.min(axis=0) * (1 + 1e-6) + 1e-12) or \
         np.mean(chosen <= loss.min(axis=0) * (1 + 1e-6)) > 0.95  # centres polished after
+
+
+def test_the_loss_table_agrees_with_the_formula():
+    from uavwpt.solvers.clustering import _loss_and_slope, loss_table, table_loss_and_slope
+
+    table = loss_table(P, 1500.0)
+    r = np.random.default_rng(0).uniform(0.0, 1500.0, 5000)
+    loss, slope = _loss_and_slope(r * r, P)
+    t_loss, t_slope = table_loss_and_slope(table, r)
+    assert np.max(np.abs(t_loss / loss - 1)) < 1e-5
+    assert np.max(np.abs(t_slope / slope - 1)[r > 0.05]) < 1e-5

@@ -6,15 +6,18 @@ T B log2(1 + a_i / T) = D_i. Writing x = a_i / T and c = D_i ln2 / (a_i B) this 
 ln(1 + x) = c x, whose positive root is x = -W_{-1}(-c e^-c) / c - 1 (c < 1).
 No finite T exists when c >= 1: the IoTD then lacks the energy to send its data, so
 T^E has a lower bound per hover point. e(T^E) = (P^H + P^T) T^E + P^H max_i T^C_i is
-convex; it is minimised by a golden-section search over log T^E, all hovers at once.
+convex; it is minimised by a golden-section search over log T^E per hover point.
+Both run in numba (W_{-1} by Halley's iteration, then Newton on T^C): P1 for 100 hover
+points of 500 IoTDs takes about a millisecond (`uavwpt bench core`).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import lambertw
+from numba import njit
 
 from .channel import hover_energy_j
 from .params import Params
@@ -46,42 +49,123 @@ def min_charge_s(gain: np.ndarray, data_bits: np.ndarray, params: Params) -> np.
     return data_bits * _LN2 / (params.channel.bandwidth_hz * _snr_scale(gain, params))
 
 
+@njit(cache=True, nogil=True)
+def _lambert_wm1(z):
+    """W_{-1}(z) for z in [-1/e, 0): Halley's iteration from the branch-point series
+    (z near -1/e) or the asymptotic form (z near 0)."""
+    if z <= -math.exp(-1.0):
+        return -1.0
+    if z < -0.25:
+        p = -math.sqrt(2.0 * (1.0 + math.e * z))
+        w = -1.0 + p - p * p / 3.0 + 11.0 / 72.0 * p * p * p
+    else:
+        l1 = math.log(-z)
+        l2 = math.log(-l1)
+        w = l1 - l2 + l2 / l1
+    for _ in range(30):
+        ew = math.exp(w)
+        f = w * ew - z
+        wp1 = w + 1.0
+        if wp1 == 0.0:
+            break
+        dw = f / (ew * wp1 - (w + 2.0) * f / (2.0 * wp1))
+        w -= dw
+        if abs(dw) <= 1e-12 * (1.0 + abs(w)):  # Newton on T^C polishes the rest
+            break
+    return w
+
+
+@njit(cache=True, nogil=True)
+def _collect_one(a, need):
+    """T^C with T ln(1 + a / T) = need (inf when no finite T does it)."""
+    if need == 0.0:
+        return 0.0
+    c = need / a if a > 0.0 else math.inf
+    if not (0.0 < c < 1.0):
+        return math.inf
+    x = -_lambert_wm1(max(-c * math.exp(-c), -math.exp(-1.0))) / c - 1.0
+    if not math.isfinite(x) or x <= 0.0:  # c -> 1: ln(1+x) = cx gives x ~ 2(1-c)
+        x = 2.0 * (1.0 - c)
+    t = a / x
+    for _ in range(4):  # Newton on f(T) = T ln(1 + a/T) - need: polishes W near c -> 1
+        ln = math.log1p(a / t)
+        df = ln - a / (t + a)
+        if df <= 0.0:
+            break
+        step = t - (t * ln - need) / df
+        if not math.isfinite(step) or step <= 0.0:
+            break
+        done = abs(step - t) <= 1e-15 * t
+        t = step
+        if done:
+            break
+    return t
+
+
+@njit(cache=True, nogil=True)
+def _collect_all(a, need):
+    out = np.empty(a.shape[0])
+    for i in range(a.shape[0]):
+        out[i] = _collect_one(a[i], need[i])
+    return out
+
+
 def collect_s(gain: np.ndarray, data_bits: np.ndarray, charge_s: np.ndarray,
               params: Params) -> np.ndarray:
     """Exact T^C_i for the given T^E (inf where T^E is below the IoTD's minimum)."""
     gain, data_bits = np.asarray(gain, float), np.asarray(data_bits, float)
     a = _snr_scale(gain, params) * charge_s
     need = data_bits * _LN2 / params.channel.bandwidth_hz  # nats
-    out = np.full(np.broadcast(a, need).shape, np.inf)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        c = need / a
-    ok = (c < 1.0) & (c > 0.0)
-    if not np.any(ok):
-        return np.where(need == 0, 0.0, out)
-    a_ok = np.broadcast_to(a, out.shape)[ok]
-    c_ok = np.broadcast_to(c, out.shape)[ok]
-    n_ok = np.broadcast_to(need, out.shape)[ok]
-    arg = np.maximum(-c_ok * np.exp(-c_ok), -np.exp(-1.0))
-    x = -lambertw(arg, k=-1).real / c_ok - 1.0
-    near_branch = ~np.isfinite(x) | (x <= 0.0)  # c -> 1: ln(1+x) = cx gives x ~ 2(1-c)
-    x = np.where(near_branch, 2.0 * (1.0 - c_ok), x)
-    t = a_ok / x
-    for _ in range(4):  # Newton on f(T) = T ln(1 + a/T) - need: polishes W near c -> 1
-        ln = np.log1p(a_ok / t)
-        f = t * ln - n_ok
-        df = ln - a_ok / (t + a_ok)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            step = t - f / df
-        t = np.where((df > 0) & np.isfinite(step) & (step > 0), step, t)
-    out[ok] = t
-    return np.where(need == 0, 0.0, out)
+    a, need = np.broadcast_arrays(np.asarray(a, float), need)
+    shape = a.shape
+    return _collect_all(np.ascontiguousarray(a).ravel(),
+                        np.ascontiguousarray(need).ravel()).reshape(shape)
 
 
-def _cluster_energy(log_t: np.ndarray, member: np.ndarray, gain: np.ndarray, data: np.ndarray,
-                    starts: np.ndarray, params: Params) -> np.ndarray:
-    t = np.exp(log_t)
-    tc = collect_s(gain, data, t[member], params)
-    return hover_energy_j(t, np.maximum.reduceat(tc, starts), params)
+@njit(cache=True, nogil=True)
+def _hover_j(t, max_tc, p_hover, p_transmit):
+    return (p_hover + p_transmit) * t + p_hover * max_tc
+
+
+@njit(cache=True, nogil=True)
+def _cluster_j(log_t, snr, need, lo_i, hi_i, p_hover, p_transmit):
+    t = math.exp(log_t)
+    worst = 0.0
+    for i in range(lo_i, hi_i):
+        worst = max(worst, _collect_one(snr[i] * t, need[i]))
+    return _hover_j(t, worst, p_hover, p_transmit)
+
+
+@njit(cache=True, nogil=True)
+def _golden_charge(snr, need, starts, p_hover, p_transmit, span, iterations, golden):
+    """The T^E of least hover energy for each run snr[starts[k]:starts[k+1]] of IoTDs."""
+    k = starts.shape[0] - 1
+    out = np.empty(k)
+    for c in range(k):
+        i0 = starts[c]
+        i1 = starts[c + 1]
+        t_min = 0.0
+        for i in range(i0, i1):
+            t_min = max(t_min, need[i] / snr[i])
+        lo = math.log(t_min) + 1e-12
+        hi = lo + span
+        x1 = hi - golden * (hi - lo)
+        x2 = lo + golden * (hi - lo)
+        f1 = _cluster_j(x1, snr, need, i0, i1, p_hover, p_transmit)
+        f2 = _cluster_j(x2, snr, need, i0, i1, p_hover, p_transmit)
+        for _ in range(iterations):
+            if f1 < f2:  # minimum in [lo, x2]
+                hi = x2
+                x2, f2 = x1, f1
+                x1 = hi - golden * (hi - lo)
+                f1 = _cluster_j(x1, snr, need, i0, i1, p_hover, p_transmit)
+            else:
+                lo = x1
+                x1, f1 = x2, f2
+                x2 = lo + golden * (hi - lo)
+                f2 = _cluster_j(x2, snr, need, i0, i1, p_hover, p_transmit)
+        out[c] = math.exp(x1 if f1 < f2 else x2)
+    return out
 
 
 def allocate(gain: np.ndarray, data_bits: np.ndarray, hover_index: np.ndarray,
@@ -105,23 +189,13 @@ def allocate(gain: np.ndarray, data_bits: np.ndarray, hover_index: np.ndarray,
     g, d = gain[order], data_bits[order]
     used, starts = np.unique(hv, return_index=True)
     member = np.searchsorted(used, hv)
-    t_min = np.maximum.reduceat(min_charge_s(g, d, params), starts)
-    lo = np.log(t_min) + 1e-12
-    hi = lo + _SEARCH_SPAN
-    x1 = hi - _GOLDEN * (hi - lo)
-    x2 = lo + _GOLDEN * (hi - lo)
-    f1 = _cluster_energy(x1, member, g, d, starts, params)
-    f2 = _cluster_energy(x2, member, g, d, starts, params)
-    for _ in range(_ITERATIONS):
-        left = f1 < f2  # minimum in [lo, x2]
-        hi = np.where(left, x2, hi)
-        lo = np.where(left, lo, x1)
-        new_x = np.where(left, hi - _GOLDEN * (hi - lo), lo + _GOLDEN * (hi - lo))
-        f_new = _cluster_energy(new_x, member, g, d, starts, params)
-        x2, f2, x1, f1 = (np.where(left, x1, new_x), np.where(left, f1, f_new),
-                          np.where(left, new_x, x2), np.where(left, f_new, f2))
-    t_best = np.exp(np.where(f1 < f2, x1, x2))
-    tc_sorted = collect_s(g, d, t_best[member], params)
+    snr = _snr_scale(g, params)
+    need = d * _LN2 / params.channel.bandwidth_hz
+    u = params.uav
+    t_best = _golden_charge(snr, need, np.r_[starts, g.size].astype(np.int64),
+                            u.hover_power_w, u.transmit_power_w, _SEARCH_SPAN, _ITERATIONS,
+                            _GOLDEN)
+    tc_sorted = _collect_all(snr * t_best[member], need)
     charge[used] = t_best
     max_tc[used] = np.maximum.reduceat(tc_sorted, starts)
     energy[used] = hover_energy_j(t_best, max_tc[used], params)

@@ -4,6 +4,15 @@ With fuzzifier m the membership of IoTD j in cluster k is proportional to
 D_kj^(-1/(m-1)); the centre that minimises sum_j u_kj^m D_kj(c) satisfies a
 fixed point c = sum_j w_kj x_j / sum_j w_kj with w_kj = u_kj^m dD/ds (s the squared
 horizontal distance), which is iterated (one step per FCM sweep).
+
+A sweep is one numba loop over IoTDs x hover points that keeps only one IoTD's K
+affinities at a time (memory O(N + K), no N x K matrix), and reads 1/h and its slope from
+a table over the horizontal distance r (`LossTable`: linear interpolation on a grid of
+32768 steps up to the layout's diameter), so a pair costs a few nanoseconds instead of a
+logarithm, three exponentials and an arctan. The slope is tabulated as r x slope (it
+grows like 1/r under the UAV) and divided by r (at least 1 cm, as in `_loss_and_slope`).
+Against the formula: under 1e-5 relative error for both at the paper's altitude
+(tests/solvers/test_clustering.py).
 """
 
 from __future__ import annotations
@@ -11,6 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .channel import expected_gain
 from .params import Params
@@ -49,8 +59,103 @@ def _loss_and_slope(s: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarr
     return 1.0 / h, -dh_ds / (h * h)
 
 
-def _sq_dist(centres: np.ndarray, xy: np.ndarray) -> np.ndarray:
-    return ((centres[:, None, :] - xy[None, :, :]) ** 2).sum(axis=2)
+@dataclass(frozen=True)
+class LossTable:
+    """Rows (1/h, r x d(1/h)/ds) at horizontal distances r = 0, step, 2 step, ..."""
+
+    step_m: float
+    values: np.ndarray  # (steps + 2, 2)
+
+
+MIN_R_M = 1e-2  # the slope's distance floor (s >= 1e-4 in _loss_and_slope)
+
+
+def loss_table(params: Params, r_max_m: float, steps: int = 32768) -> LossTable:
+    step = max(float(r_max_m), 1.0) / steps
+    r = np.arange(steps + 2) * step  # one step past r_max for the interpolation
+    loss, slope = _loss_and_slope(r * r, params)
+    return LossTable(step, np.column_stack([loss, np.maximum(r, MIN_R_M) * slope]))
+
+
+def table_loss_and_slope(table: LossTable, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The table's 1/h and slope at distances r (numpy; the kernels use `_lookup`)."""
+    out = np.array([_lookup(float(x), table.step_m, table.values) for x in np.ravel(r)])
+    return out[:, 0], out[:, 1]
+
+
+def table_for(xy: np.ndarray, params: Params, centres: np.ndarray | None = None) -> LossTable:
+    """A table reaching every distance between points of xy's (and centres') bounding box."""
+    pts = xy if centres is None else np.vstack([xy, centres])
+    return loss_table(params, float(np.hypot(*np.ptp(pts, axis=0))) + 1.0)
+
+
+@njit(cache=True, nogil=True)
+def _lookup(r, step, table):
+    """(1/h, slope) at distance r by linear interpolation."""
+    x = r / step
+    i = min(int(x), table.shape[0] - 2)
+    f = x - i
+    loss = table[i, 0] + f * (table[i + 1, 0] - table[i, 0])
+    r_slope = table[i, 1] + f * (table[i + 1, 1] - table[i, 1])
+    return loss, r_slope / max(r, MIN_R_M)
+
+
+@njit(cache=True, nogil=True)
+def _sweep(xy, centres, step, table, fuzzifier):
+    """One FCM sweep: the centres' fixed-point step from the memberships of every IoTD.
+    Returns the new centres (an empty cluster keeps its centre)."""
+    n = xy.shape[0]
+    k = centres.shape[0]
+    expo = 1.0 / (fuzzifier - 1.0)
+    num = np.zeros((k, 2))
+    den = np.zeros(k)
+    aff = np.empty(k)
+    slp = np.empty(k)
+    for j in range(n):
+        x = xy[j, 0]
+        y = xy[j, 1]
+        total = 0.0
+        for c in range(k):
+            r = np.sqrt((centres[c, 0] - x) ** 2 + (centres[c, 1] - y) ** 2)
+            d, sl = _lookup(r, step, table)
+            a = 1.0 / d if expo == 1.0 else d ** -expo
+            aff[c] = a
+            slp[c] = sl
+            total += a
+        for c in range(k):
+            u = aff[c] / total
+            wgt = (u * u if fuzzifier == 2.0 else u ** fuzzifier) * slp[c]
+            num[c, 0] += wgt * x
+            num[c, 1] += wgt * y
+            den[c] += wgt
+    out = centres.copy()
+    for c in range(k):
+        if den[c] > 0:
+            out[c, 0] = num[c, 0] / den[c]
+            out[c, 1] = num[c, 1] / den[c]
+    return out
+
+
+@njit(cache=True, nogil=True)
+def _lowest_loss(xy, centres, step, table):
+    """Each point's centre of lowest path loss (first of equals)."""
+    labels = np.empty(xy.shape[0], np.int64)
+    for j in range(xy.shape[0]):
+        best = np.inf
+        for c in range(centres.shape[0]):
+            r = np.sqrt((centres[c, 0] - xy[j, 0]) ** 2 + (centres[c, 1] - xy[j, 1]) ** 2)
+            d, _ = _lookup(r, step, table)
+            if d < best:
+                best = d
+                labels[j] = c
+    return labels
+
+
+def lowest_loss_labels(xy: np.ndarray, centres: np.ndarray, params: Params) -> np.ndarray:
+    """The hover point of lowest path loss for every point of xy (top membership)."""
+    table = table_for(xy, params, centres)
+    return _lowest_loss(np.ascontiguousarray(xy, dtype=float),
+                        np.ascontiguousarray(centres, dtype=float), table.step_m, table.values)
 
 
 def _seed_centres(xy: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
@@ -66,32 +171,24 @@ def _seed_centres(xy: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarra
     return xy[idx].copy()
 
 
-def _weighted_centres(weights: np.ndarray, xy: np.ndarray, old: np.ndarray) -> np.ndarray:
-    total = weights.sum(axis=1)
-    new = (weights @ xy) / np.where(total > 0, total, 1.0)[:, None]
-    return np.where(total[:, None] > 0, new, old)
-
-
 def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: float = 2.0,
            tol_m: float = 1e-2, max_iter: int = 100) -> Clustering:
     """Cluster IoTDs at xy (n, 2) into at most k hover points; empty clusters are dropped."""
     n = xy.shape[0]
     k = max(1, min(k, n))
+    xy = np.ascontiguousarray(xy, dtype=float)
     rng = np.random.default_rng(seed)
     centres = _seed_centres(xy, k, rng)
-    expo = 1.0 / (fuzzifier - 1.0)
+    table = table_for(xy, params)  # centres stay inside the IoTDs' convex hull
     iterations = 0
     for it in range(1, max_iter + 1):
         iterations = it
-        loss, slope = _loss_and_slope(_sq_dist(centres, xy), params)
-        affinity = loss**-expo  # (k, n)
-        u = affinity / affinity.sum(axis=0, keepdims=True)
-        new = _weighted_centres(u**fuzzifier * slope, xy, centres)
+        new = _sweep(xy, centres, table.step_m, table.values, float(fuzzifier))
         shift = float(np.sqrt(((new - centres) ** 2).sum(axis=1)).max())
         centres = new
         if shift < tol_m:
             break
-    labels = np.argmin(path_loss(_sq_dist(centres, xy), params), axis=0)  # top membership
+    labels = _lowest_loss(xy, centres, table.step_m, table.values)
     centres, labels = _compact(centres, labels)
     return Clustering(polish_centres(xy, labels, centres, params), labels, iterations)
 
@@ -103,11 +200,15 @@ def _compact(centres: np.ndarray, labels: np.ndarray) -> tuple[np.ndarray, np.nd
 
 def polish_centres(xy: np.ndarray, labels: np.ndarray, centres: np.ndarray, params: Params,
                    steps: int = 5) -> np.ndarray:
-    """With the association fixed, move each centre to minimise its members' path loss."""
+    """With the association fixed, move each centre to minimise its members' path loss
+    (the fixed-point step over each centre's own members: O(n) per step)."""
     k = centres.shape[0]
-    onehot = np.zeros((k, xy.shape[0]))
-    onehot[labels, np.arange(xy.shape[0])] = 1.0
     for _ in range(steps):
-        _, slope = _loss_and_slope(_sq_dist(centres, xy), params)
-        centres = _weighted_centres(onehot * slope, xy, centres)
+        s = ((centres[labels] - xy) ** 2).sum(axis=1)
+        _, slope = _loss_and_slope(s, params)
+        total = np.bincount(labels, weights=slope, minlength=k)
+        new = np.column_stack([np.bincount(labels, weights=slope * xy[:, 0], minlength=k),
+                               np.bincount(labels, weights=slope * xy[:, 1], minlength=k)])
+        centres = np.where(total[:, None] > 0, new / np.where(total > 0, total, 1.0)[:, None],
+                           centres)
     return centres

@@ -8,7 +8,7 @@ import numpy as np
 
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
-from .clustering import _loss_and_slope, ls_fcm, polish_centres
+from .clustering import lowest_loss_labels, ls_fcm, polish_centres
 from .layout import Id, LayoutArrays, LayoutRequest
 from .params import J_PER_WH, Params
 from .reasons import Reason, battery_reason
@@ -234,8 +234,7 @@ def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
                 labels[index[iid]] = k
         source = "explicit-assigned"
     else:
-        s = ((xy[:, None, :] - layout.xy[None]) ** 2).sum(axis=2)
-        labels = np.argmin(_loss_and_slope(s, params)[0], axis=0).astype(np.int64)
+        labels = lowest_loss_labels(layout.xy, xy, params)
         source = "explicit"
     alloc = allocate_for(layout, xy, labels, params)
     data = np.bincount(labels, weights=layout.data_mb, minlength=xy.shape[0])
