@@ -35,8 +35,11 @@ def rows_used(size: np.ndarray) -> list[int]:
 def restrict(nb: np.ndarray, mask: np.ndarray) -> np.ndarray:
     """Neighbour lists holding only routed hover points (rows keep their width by
     repeating entries; the moves and the ruin skip repeats)."""
+    keep_all = mask[nb]
+    if keep_all.all():  # every listed hover point is routed (the usual case)
+        return nb
     out = nb.copy()
-    for i in range(nb.shape[0]):
+    for i in np.flatnonzero(~keep_all.all(axis=1)):
         keep = nb[i][mask[nb[i]]]
         if keep.size == 0:
             keep = np.flatnonzero(mask)[:1]

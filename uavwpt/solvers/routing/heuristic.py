@@ -72,7 +72,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     start = time.perf_counter()
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
-        return solve_fleet(problem, stop, seed, progress, params.restarts, params)
+        return solve_fleet(problem, stop, seed, progress, params.fleet_restarts, params)
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
