@@ -19,6 +19,7 @@ from . import moves
 from .agents import Actor, Initializer, Reflector, score
 from .backends import Backend, OfflineBackend
 from .models import Candidate, Evaluation, Instance, Suggestion
+from .regions import DECOMPOSE_ABOVE, REGION_HOVER_POINTS, RegionQueue, region_of
 from .tools import build_server, evaluate_routes
 
 ConfigName = Literal["A1", "A2", "A3", "A4", "A5", "A6"]
@@ -48,6 +49,10 @@ class AgenticConfig(BaseModel):
     candidates: int = Field(4, ge=1, le=16)
     temperature: float = Field(0.7, ge=0, le=2)
     tool_time_s: float = Field(0.5, gt=0, description="local search per tool call")
+    decompose_above: int = Field(DECOMPOSE_ABOVE, ge=1, description="above this many hover "
+                                 "points (A6) rounds work on regions of a few routes")
+    region_hover_points: int = Field(REGION_HOVER_POINTS, ge=2, description="a region's "
+                                     "first size (it doubles when every region was tried)")
     seed: int = 0
 
 
@@ -86,19 +91,23 @@ class Critic:
             raise RuntimeError(f"tool {name} failed: {r.content}")
         return r.structured_content
 
-    async def evaluate(self, routes: list[list[int]]) -> Evaluation:
+    async def evaluate(self, routes: list[list[int]],
+                       instance: Instance | None = None) -> Evaluation:
+        """The plan's figures and violations (of the whole instance unless given one)."""
+        instance = instance or self.instance
         if self.client is None:  # configurations without a Critic check in code directly
-            return evaluate_routes(self.instance, routes)
-        data = await self._tool("evaluate_plan", {"instance": self.instance.model_dump(),
+            return evaluate_routes(instance, routes)
+        data = await self._tool("evaluate_plan", {"instance": instance.model_dump(),
                                                   "routes": routes})
         return Evaluation.model_validate(data)
 
-    async def improve(self, routes: list[list[int]], seed: int) -> list[list[int]]:
+    async def improve(self, routes: list[list[int]], seed: int,
+                      instance: Instance | None = None, restarts: int = 0) -> list[list[int]]:
         if self.client is None or not self.local_search:
             return routes
         data = await self._tool("improve_routes", {
-            "instance": self.instance.model_dump(), "routes": routes,
-            "time_limit_s": self.tool_time_s, "seed": seed})
+            "instance": (instance or self.instance).model_dump(), "routes": routes,
+            "time_limit_s": self.tool_time_s, "seed": seed, "restarts": restarts})
         return data["routes"]
 
 
@@ -118,7 +127,11 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                                                          cfg.candidates)
         reflector = Reflector(backend)
         suggestions: list[Suggestion] = []
-        if use["initializer"]:
+        regions = (start is not None and use["critic"] and use["local_search"]
+                   and problem.n_hovers > cfg.decompose_above)
+        if regions:  # the start is the core's converged plan; whole-plan rounds cost K
+            pool = []
+        elif use["initializer"]:
             pool = [Candidate(routes=r, origin="initializer")
                     for r in initializer(problem, suggestions)]
         else:  # one agent alone: a single construction
@@ -145,6 +158,15 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
         start_len = best_ev.total_length_m
         history = [{"round": 0, "best_length_m": start_len, "elapsed_s": 0.0}]
         rounds = 0
+        if regions:
+            best, best_ev, rounds, why = await _region_rounds(
+                problem, flight_j_per_m, critic, best, best_ev, cfg, t0, rng, progress,
+                history)
+            calls = dict(critic.calls)
+            u = backend.usage
+            return LoopResult(best, best_ev.total_length_m, start_len, rounds, history, calls,
+                              why, backend.name, u.degraded, u.calls,
+                              u.prompt_tokens + u.completion_tokens, u.transcript)
         stop = FirstOf(MaxIterations(cfg.rounds), NoImprovement(cfg.stall_rounds),
                        MaxRuntime(max(0.0, cfg.time_limit_s - (time.monotonic() - t0))))
         while not stop(rounds, best_ev.total_length_m):
@@ -180,6 +202,57 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
     return LoopResult(best, best_ev.total_length_m, start_len, rounds, history, calls,
                       stop.stopped_by() or "converged", backend.name, u.degraded, u.calls,
                       u.prompt_tokens + u.completion_tokens, u.transcript)
+
+
+async def _region_rounds(problem: RoutingProblem, flight_j_per_m: float, critic: Critic,
+                         best: list[list[int]], best_ev: Evaluation, cfg: AgenticConfig,
+                         t0: float, rng: np.random.Generator, progress: SearchReport | None,
+                         history: list[dict]) -> tuple[list[list[int]], Evaluation, int, str]:
+    """Rounds on regions: the Reflector's queue picks a seed route, the Critic improves the
+    region's sub-plan with the core search and verifies it on the sub-instance; a shorter
+    verified sub-plan replaces the region's routes. Converged when every route's region
+    was tried since the last improvement at the largest region size: when every region of
+    one size was tried without a better plan, regions grow twice as large (up to the whole
+    plan). The whole plan is verified once, at the end."""
+    queue = RegionQueue(problem)
+    queue.reset(best)
+    size = cfg.region_hover_points
+    start, start_ev = best, best_ev
+    length = best_ev.total_length_m
+    rounds, why = 0, "converged"
+    while True:
+        if time.monotonic() - t0 >= cfg.time_limit_s:
+            why = "time_limit"
+            break
+        seed = queue.next_seed(best)
+        if seed is None:
+            if size >= problem.n_hovers:
+                break
+            size *= 2
+            queue.reset(best)
+            continue
+        rounds += 1
+        region = region_of(problem, best, seed, size)
+        sub = region.sub_problem(problem)
+        instance = Instance.of(sub, flight_j_per_m)
+        current = region.sub_routes(best)
+        before = sum(sub.route_length(r) for r in current)
+        routes = await critic.improve(current, int(rng.integers(2**31)), instance, restarts=0)
+        ev = await critic.evaluate(routes, instance)
+        improved = ev.feasible and ev.total_length_m < before - 1e-6
+        if improved:
+            best = region.merged(best, routes)
+            length += ev.total_length_m - before
+            queue.reset(best, first=[[region.nodes[i - 1] for i in r] for r in routes if r])
+        history.append({"round": rounds, "best_length_m": length,
+                        "elapsed_s": round(time.monotonic() - t0, 3), "improved": improved,
+                        "region_routes": len(region.routes), "region_size": size})
+        if progress:
+            progress(SearchProgress(time.monotonic() - t0, length, rounds))
+    final = await critic.evaluate(best)  # the whole plan, once
+    if not final.feasible or final.total_length_m > start_ev.total_length_m + 1e-6:
+        return start, start_ev, rounds, why  # never worse than the start
+    return best, final, rounds, why
 
 
 def solve_agentic(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,

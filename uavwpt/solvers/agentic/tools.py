@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import io
 from collections import Counter
+from dataclasses import replace
 
 import numpy as np
 from mcp.server import MCPServer
@@ -94,13 +95,15 @@ def build_server() -> MCPServer:
 
     @server.tool()
     def improve_routes(instance: Instance, routes: list[list[int]], time_limit_s: float = 0.5,
-                       seed: int = 0, inter_route: bool = True) -> RoutesOut:
+                       seed: int = 0, inter_route: bool = True, restarts: int = 0) -> RoutesOut:
         """Local search from the given routes: 2-opt and Or-opt inside routes, relocate,
-        swap and 2-opt* between them (inter_route), in an iterated search to the time
-        limit. Never returns worse than a feasible input."""
+        swap and 2-opt* between them (inter_route), in an iterated search until it
+        converges or the time limit; `restarts` further runs from sweep partitions. Never
+        returns worse than a feasible input."""
         problem = instance.problem()
+        params = replace(LOCAL, restarts=max(0, min(restarts, 8)))
         res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
-                              seed=seed, initial=routes, params=LOCAL)
+                              seed=seed, initial=routes, params=params)
         out = res.routes
         before = evaluate_routes(instance, routes)
         after = evaluate_routes(instance, out)
