@@ -41,8 +41,8 @@ def test_every_iotd_goes_to_its_lowest_path_loss_hover_point():
 def test_the_loss_table_agrees_with_the_formula():
     from uavwpt.solvers.clustering import _loss_and_slope, loss_table, table_loss_and_slope
 
-    table = loss_table(P, 1500.0)
-    r = np.random.default_rng(0).uniform(0.0, 1500.0, 5000)
+    table = loss_table(P, 2048.0)
+    r = np.random.default_rng(0).uniform(0.0, 2048.0, 5000)
     loss, slope = _loss_and_slope(r * r, P)
     t_loss, t_slope = table_loss_and_slope(table, r)
     assert np.max(np.abs(t_loss / loss - 1)) < 1e-5

@@ -8,11 +8,12 @@ horizontal distance), which is iterated (one step per FCM sweep).
 A sweep is one numba loop over IoTDs x hover points that keeps only one IoTD's K
 affinities at a time (memory O(N + K), no N x K matrix), and reads 1/h and its slope from
 a table over the horizontal distance r (`LossTable`: linear interpolation on a grid of
-32768 steps up to the layout's diameter), so a pair costs a few nanoseconds instead of a
-logarithm, three exponentials and an arctan. The slope is tabulated as r x slope (it
-grows like 1/r under the UAV) and divided by r (at least 1 cm, as in `_loss_and_slope`).
-Against the formula: under 1e-5 relative error for both at the paper's altitude
-(tests/solvers/test_clustering.py).
+65536 steps up to the layout's diameter, rounded up to a power of two metres, cached), so
+a pair costs a few nanoseconds instead of a logarithm, three exponentials and an arctan.
+The slope is tabulated as r x slope (it grows like 1/r under the UAV) and divided by r
+(at least 1 cm, as in `_loss_and_slope`). Against the formula, for a table reaching
+2048 m (layouts up to 1.4 km square): under 1e-5 relative error for both at the paper's
+altitude (tests/solvers/test_clustering.py); the error grows with the square of the step.
 """
 
 from __future__ import annotations
@@ -70,7 +71,7 @@ class LossTable:
 MIN_R_M = 1e-2  # the slope's distance floor (s >= 1e-4 in _loss_and_slope)
 
 
-def loss_table(params: Params, r_max_m: float, steps: int = 32768) -> LossTable:
+def loss_table(params: Params, r_max_m: float, steps: int = 65536) -> LossTable:
     step = max(float(r_max_m), 1.0) / steps
     r = np.arange(steps + 2) * step  # one step past r_max for the interpolation
     loss, slope = _loss_and_slope(r * r, params)
@@ -84,9 +85,24 @@ def table_loss_and_slope(table: LossTable, r: np.ndarray) -> tuple[np.ndarray, n
 
 
 def table_for(xy: np.ndarray, params: Params, centres: np.ndarray | None = None) -> LossTable:
-    """A table reaching every distance between points of xy's (and centres') bounding box."""
+    """A table reaching every distance between points of xy's (and centres') bounding box:
+    up to the next power of two metres, so that layouts of a size share one (cached)."""
     pts = xy if centres is None else np.vstack([xy, centres])
-    return loss_table(params, float(np.hypot(*np.ptp(pts, axis=0))) + 1.0)
+    reach = float(np.hypot(*np.ptp(pts, axis=0))) + 1.0
+    key = (params.uav.altitude_m, tuple(sorted(params.channel.model_dump().items())))
+    return _cached_table(key, 2.0 ** max(6, int(np.ceil(np.log2(reach)))), params)
+
+
+_TABLES: dict[tuple, LossTable] = {}
+
+
+def _cached_table(key: tuple, r_max_m: float, params: Params) -> LossTable:
+    found = _TABLES.get((key, r_max_m))
+    if found is None:
+        if len(_TABLES) >= 64:  # a bound, for services that see many channel models
+            _TABLES.clear()
+        found = _TABLES[(key, r_max_m)] = loss_table(params, r_max_m)
+    return found
 
 
 @njit(cache=True, nogil=True)
@@ -158,17 +174,39 @@ def lowest_loss_labels(xy: np.ndarray, centres: np.ndarray, params: Params) -> n
                         np.ascontiguousarray(centres, dtype=float), table.step_m, table.values)
 
 
-def _seed_centres(xy: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
-    """k-means++ seeding on plain squared distance."""
+@njit(cache=True, nogil=True)
+def _kmeans_pp(xy, first, u):
+    """k-means++ seeding on plain squared distance: the first centre given, each further
+    one drawn with probability proportional to its squared distance (u: the uniforms)."""
     n = xy.shape[0]
-    idx = [int(rng.integers(n))]
-    best = ((xy - xy[idx[0]]) ** 2).sum(axis=1)
-    for _ in range(1, k):
+    k = u.shape[0] + 1
+    idx = np.empty(k, np.int64)
+    idx[0] = first
+    best = np.empty(n)
+    for i in range(n):
+        best[i] = (xy[i, 0] - xy[first, 0]) ** 2 + (xy[i, 1] - xy[first, 1]) ** 2
+    for c in range(1, k):
         total = best.sum()
-        j = int(rng.integers(n)) if total <= 0 else int(rng.choice(n, p=best / total))
-        idx.append(j)
-        best = np.minimum(best, ((xy - xy[j]) ** 2).sum(axis=1))
-    return xy[idx].copy()
+        j = min(int(u[c - 1] * n), n - 1)  # all points taken: any
+        if total > 0:
+            target = u[c - 1] * total
+            acc = 0.0
+            for i in range(n):
+                acc += best[i]
+                if acc > target:
+                    j = i
+                    break
+        idx[c] = j
+        for i in range(n):
+            d = (xy[i, 0] - xy[j, 0]) ** 2 + (xy[i, 1] - xy[j, 1]) ** 2
+            if d < best[i]:
+                best[i] = d
+    return idx
+
+
+def _seed_centres(xy: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarray:
+    first = int(rng.integers(xy.shape[0]))
+    return xy[_kmeans_pp(xy, first, rng.random(k - 1))].copy()
 
 
 def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: float = 2.0,

@@ -23,6 +23,29 @@ class HoverPoints:
     source: str = "ls-fcm"
     notes: list[str] = field(default_factory=list)
     left_with: dict[int, int] = field(default_factory=dict)  # IoTD -> its unserved hover
+    solved: SolvedP1 | None = None  # P1 as choosing these hover points last solved it
+
+
+@dataclass(frozen=True)
+class SolvedP1:
+    """P1 for hover points xy with association labels under one UAV's radio and powers."""
+
+    key: tuple
+    xy: np.ndarray
+    labels: np.ndarray
+    allocation: Allocation
+
+    def for_(self, key: tuple, xy: np.ndarray, labels: np.ndarray) -> Allocation | None:
+        """The allocation when it was solved for these inputs, else None."""
+        same = (key == self.key and xy.shape == self.xy.shape and np.array_equal(xy, self.xy)
+                and np.array_equal(labels, self.labels))
+        return self.allocation if same else None
+
+
+def p1_key(params: Params) -> tuple:
+    u = params.uav
+    return (u.altitude_m, u.transmit_power_w, u.hover_power_w,
+            tuple(sorted(params.channel.model_dump().items())))
 
 
 def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
@@ -100,15 +123,19 @@ def _two_means(pts: np.ndarray) -> np.ndarray:
 
 def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Params,
            beneficial: bool, max_rounds: int = 12) -> tuple[np.ndarray, np.ndarray,
-                                                            dict[int, Reason], int]:
+                                                            dict[int, Reason], int,
+                                                            SolvedP1 | None]:
     """Split hover points that break storage or battery alone, and (beneficial=True) those
     whose hover energy exceeds that of two halves plus the flight between them (there and
-    back, an upper bound of the detour). Single IoTDs that still break are unassigned."""
+    back, an upper bound of the detour). Single IoTDs that still break are unassigned.
+    Also returns the last P1 solved (for the pipeline to reuse when it is for the result)."""
     labels = labels.copy()
     unassigned: dict[int, Reason] = {}
     splits = 0
+    solved = None
     for _ in range(max_rounds):
         alloc = allocate_for(layout, xy, labels, params)
+        solved = SolvedP1(p1_key(params), xy.copy(), labels.copy(), alloc)
         served = labels >= 0
         data = np.bincount(labels[served], weights=layout.data_mb[served],
                            minlength=xy.shape[0])
@@ -160,7 +187,7 @@ def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Par
                         trial_xy[xy.shape[0]:][keep_new]])
         xy = polish_centres(layout.xy[labels >= 0], labels[labels >= 0], xy, params)
         splits += int(keep_new.sum())
-    return xy, labels, unassigned, splits
+    return xy, labels, unassigned, splits, solved
 
 
 def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
@@ -178,7 +205,8 @@ def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
 
 
 def _lsfcm(layout: LayoutArrays, k: int, params: Params, seed: int,
-           beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int]:
+           beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int,
+                                      SolvedP1 | None]:
     c = ls_fcm(layout.xy, k, params, seed=seed)
     return refine(layout, c.centres, c.labels, params, beneficial)
 
@@ -193,17 +221,22 @@ def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints
     if spec is not None and spec.points is not None:
         return _explicit(req, layout)
     if spec is not None and spec.count is not None:
-        xy, labels, unassigned, splits = _lsfcm(layout, spec.count, params, req.seed, False)
+        xy, labels, unassigned, splits, solved = _lsfcm(layout, spec.count, params, req.seed,
+                                                        False)
         notes = [f"LS-FCM with K={spec.count}"]
         if splits:
             notes.append(f"{splits} hover points split off clusters that broke storage or "
                          "battery alone")
-        return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm", notes)
+        return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm", notes,
+                           solved=solved)
     best: tuple[float, int, tuple] | None = None
     tried = []
     for k in auto_k_candidates(layout.n):
-        xy, labels, unassigned, splits = _lsfcm(layout, k, params, req.seed, True)
-        alloc = allocate_for(layout, xy, labels, params)
+        xy, labels, unassigned, _, solved = _lsfcm(layout, k, params, req.seed, True)
+        alloc = solved.for_(p1_key(params), xy, labels) if solved else None
+        if alloc is None:
+            alloc = allocate_for(layout, xy, labels, params)
+            solved = SolvedP1(p1_key(params), xy.copy(), labels.copy(), alloc)
         served = labels >= 0
         data = np.bincount(labels[served], weights=layout.data_mb[served],
                            minlength=xy.shape[0])
@@ -212,12 +245,13 @@ def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints
         total += 1e12 * len(unassigned)  # never prefer leaving IoTDs out
         tried.append(f"K0={k}->{xy.shape[0]}: {total / J_PER_WH:.2f} Wh")
         if best is None or total < best[0]:
-            best = (total, k, (xy, labels, unassigned))
+            best = (total, k, (xy, labels, unassigned, solved))
     assert best is not None
-    xy, labels, unassigned = best[2]
+    xy, labels, unassigned, solved = best[2]
     notes = [f"auto K: LS-FCM from K0 in {auto_k_candidates(layout.n)} with energy-driven "
              f"splits, estimated totals {'; '.join(tried)}; chose K={xy.shape[0]}"]
-    return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm-auto", notes)
+    return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm-auto", notes,
+                       solved=solved)
 
 
 def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:

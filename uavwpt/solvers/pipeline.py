@@ -11,7 +11,7 @@ from .. import __version__
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .evaluate import Evaluation, energy_of_length_j, evaluate, hover_types
-from .hover_points import HoverPoints, choose_hover_points
+from .hover_points import HoverPoints, choose_hover_points, p1_key
 from .layout import InvalidLayout, LayoutArrays, LayoutRequest
 from .params import J_PER_WH, Params
 from .plan import (
@@ -63,8 +63,11 @@ def allocate_by_type(layout: LayoutArrays, hp: HoverPoints) -> list[Allocation]:
     done: dict[tuple, Allocation] = {}
     out = []
     for member in layout.fleet:
-        u = member.params.uav
-        key = (u.altitude_m, u.transmit_power_w, u.hover_power_w)
+        key = p1_key(member.params)
+        if key not in done and hp.solved is not None:  # choosing the points solved it
+            found = hp.solved.for_(key, hp.xy, hp.labels)
+            if found is not None:
+                done[key] = found
         if key not in done:
             gain = expected_gain(horizontal, member.params)
             done[key] = allocate(gain, bits, hp.labels[served], hp.xy.shape[0], member.params)
