@@ -329,6 +329,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
                                      "agentic", "fast", "scale"])
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
+    b.add_argument("--no-routing", action="store_true", help="scale: skip the routing rows")
+    b.add_argument("--heuristic-time", type=float, default=10.0,
+                   help="scale: the heuristic's time limit (a cap) and PyVRP's short run, s")
+    b.add_argument("--quality-time", type=float, default=60.0,
+                   help="scale: quality mode's time limit, s")
     b.add_argument("--jobs", type=int, default=16, help="chaos: quality jobs")
     b.add_argument("--kill-every", type=float, default=4.0,
                    help="chaos: seconds between worker kills")

@@ -5,7 +5,8 @@ IoTDs around K=500 centres and N=5000 around K=1000, in a square grown with sqrt
 the density stays the paper's. Timed: validation (parse), LS-FCM with the given K,
 the auto-K search (no K given), P1 for the chosen hover points, and the routing problem's
 build (its K x K distances); the peak of traced Python allocations (numpy included) per
-stage says which dense structures grow as N x K.
+stage says which dense structures grow as N x K. Then routing at that scale against
+PyVRP (`scale_routing.py`; `--no-routing` skips it).
 """
 
 from __future__ import annotations
@@ -19,9 +20,11 @@ import numpy as np
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
 from ..solvers.layout import HoverPointSpec, LayoutArrays, parse_layout
-from ..solvers.pipeline import allocate_by_type, routing_problem
+from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from . import publish
 from .routing import machine
+from .scale_routing import markdown as routing_markdown
+from .scale_routing import routing_rows
 
 SIZES = [(2500, 500), (5000, 1000)]
 
@@ -66,16 +69,24 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
 
 
 def main(args: argparse.Namespace) -> int:
+    warm = generate_layout(100, 20, seed=99).model_copy(
+        update={"hover_points": HoverPointSpec(count=20)})
+    plan_layout(warm, time_limit_s=5.0)  # load the numba kernels outside the timings
     rows: list[dict] = []
+    routing: list[dict] = []
     for n, k in SIZES:
         for seed in range(1, args.instances + 1):
             new = stage_rows(n, k, seed, auto=not args.no_auto_k)
             rows += new
             for r in new:
                 print(r, flush=True)
+            if not args.no_routing:
+                routing += routing_rows(n, k, seed, args)
     lines = [f"Machine: {machine()}.",
              f"Command: `uavwpt bench scale --instances {args.instances}"
-             f"{' --no-auto-k' if args.no_auto_k else ''}`.",
+             f"{' --no-auto-k' if args.no_auto_k else ''}"
+             f"{' --no-routing' if args.no_routing else ''}"
+             f" --reference-time {args.reference_time:g}`.",
              "The paper's generator at N IoTDs around K centres in a square of side "
              "1000 m x sqrt(N / 500); peak MB: the largest traced Python allocation (numpy "
              "arrays included) during the stage.", "",
@@ -90,5 +101,7 @@ def main(args: argparse.Namespace) -> int:
             lines.append(f"| {n} | {k} | {stage} | {np.mean([r['time_s'] for r in g]):.3f} | "
                          f"{max(r['peak_mb'] for r in g):.1f} | "
                          f"{', '.join(str(h) for h in sorted(hps)) or ''} |")
-    publish("\n".join([*lines, ""]), args.output, rows)
+    if routing:
+        lines += routing_markdown(routing, args)
+    publish("\n".join([*lines, ""]), args.output, rows + routing)
     return 0

@@ -3,8 +3,11 @@ recreate + descent with relocate/Or-opt, swap, 2-opt, 2-opt*) until a stopping c
 
 from __future__ import annotations
 
+import copy
 import logging
+import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -63,12 +66,14 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                     stop: StoppingCriterion | None = None,
                     params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
     """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
-    point and fit), each descended; an ILS run from the better one until it converges, then
-    `params.restarts` runs from sweep partitions; the best plan wins. `stop` (default: the
-    time limit, and max_iterations when given) caps the whole search. The temperature
-    falls with iterations, so a search that the clock does not stop is the same for a
-    seed on any machine. Every route of the result is within battery and storage. A fleet
-    (several types or depots) is planned by `fleet.solve_fleet` under the same stop."""
+    point and fit), each descended; an ILS run from the better one until it converges, and
+    `params.restarts` runs from sweep partitions (beside it, on a second thread, when no
+    hover point is left out; after it, from its plan, when the UAV cap leaves some out);
+    the best plan wins. `stop` (default: the time limit, and max_iterations when given)
+    caps each run. The temperature falls with iterations and each run seeds its own
+    generator, so a search that the clock does not stop is the same for a seed on any
+    machine. Every route of the result is within battery and storage. A fleet (several
+    types or depots) is planned by `fleet.solve_fleet` under the same stop."""
     start = time.perf_counter()
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
@@ -80,50 +85,113 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
         starts["initial"] = [list(r) for r in initial]
-    kernels.seed_rng(seed)
     history: list[tuple[float, float]] = []
     best: _Best | None = None
     iterations, why = 0, "converged"
-    for run in range(params.restarts + 1):
-        if run > 0:
-            if why != "converged":
-                break
-            starts = _restart(problem, nodes, best, run, params)
-        begun = _descend_starts(problem, nodes, starts, unrouted, params)
-        if begun is None:
-            continue
-        R, size, routed, left_out, label = begun
-        length = kernels.total_length(R, size, R.shape[0], problem.dist)
-        cand = _Best(left_out, length, R.copy(), size.copy(), label)
-        capped = len(left_out) > len(unrouted)  # the UAV cap left some out: the search
-        search = nodes if capped else routed  # may route them, at a penalty when it does not
-        if len(search) > 3:  # up to 3 hover points the descent is optimal
-            run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(search))))
-            report = None
-            if progress is not None:
-                so_far = best.length if best is not None else np.inf
+    first = _descend_starts(problem, nodes, starts, unrouted, params)
+    if first is not None and len(first[3]) == len(unrouted) and params.restarts > 0:
+        # nothing left out: the runs are independent, two at a time on their own threads
+        m = int(np.count_nonzero(first[1]))
+        begun = [first] + [_descend_starts(problem, nodes, _sweep_start(problem, nodes, m, run,
+                                                                        params),
+                                           unrouted, params)
+                           for run in range(1, params.restarts + 1)]
+        lock = threading.Lock()
 
-                def report(p: SearchProgress, so_far: float = so_far) -> None:
-                    progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far),
-                                            p.iterations))
-            # above any plan's length: a plan leaving fewer out is always cheaper
-            penalty = (len(nodes) + R.shape[0] + 1) * float(problem.dist.max()) + 1.0 \
-                if capped else 0.0
-            _, cand.R, cand.size, done = run_ils(
-                problem, R, size, search, length + penalty * (len(search) - len(routed)),
-                penalty, run_stop, iterations, params, report, start)
-            cand.length = kernels.total_length(cand.R, cand.size, R.shape[0], problem.dist)
-            if capped:
-                cand.unrouted = _left_out(problem, nodes, unrouted, cand)
+        def one(run: int) -> tuple[_Best, int, str] | None:
+            if begun[run] is None:
+                return None
+            return _run(problem, nodes, unrouted, begun[run], copy.deepcopy(stop), seed, run,
+                        0, params, _locked(progress, lock), start)
+
+        # a pool per search, not per process: a worker that forks (rq) gets no dead threads;
+        # each run seeds its own thread's generator, so no plan depends on the thread
+        with ThreadPoolExecutor(RUN_THREADS, thread_name_prefix="route-run") as pool:
+            outs = list(pool.map(one, range(len(begun))))
+        for out in outs:
+            if out is None:
+                continue
+            cand, done, run_why = out
             iterations += done
-            why = stopped_by(run_stop)
-        if best is None or cand.key() < best.key():
-            best = cand
-            history.append((time.perf_counter() - start, best.length))
+            why = run_why if why == "converged" else why
+            if best is None or cand.key() < best.key():
+                best = cand
+                history.append((time.perf_counter() - start, best.length))
+    else:  # the UAV cap leaves some out: each run starts from the best plan so far
+        for run in range(params.restarts + 1):
+            if run > 0:
+                if why != "converged":
+                    break
+                first = _descend_starts(problem, nodes, _restart(problem, nodes, best, run,
+                                                                  params), unrouted, params)
+            if first is None:
+                continue
+            so_far = best.length if best is not None else np.inf
+            cand, done, why = _run(problem, nodes, unrouted, first, stop, seed, run,
+                                   iterations, params, progress, start, so_far)
+            iterations += done
+            if best is None or cand.key() < best.key():
+                best = cand
+                history.append((time.perf_counter() - start, best.length))
     if best is None:
         return RoutingResult([], unrouted, stopped_by="converged")
     routes = make_flyable(problem, from_arrays(best.R, best.size), best.unrouted)
     return RoutingResult(routes, best.unrouted, iterations, history, why, best.start)
+
+
+RUN_THREADS = 2  # the runs of one search run this many at a time (the kernels release the GIL)
+
+
+def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport | None:
+    """Progress of runs on two threads: one report at a time, the best of both."""
+    if progress is None:
+        return None
+    shown = [np.inf]
+
+    def report(p: SearchProgress) -> None:
+        with lock:
+            shown[0] = min(shown[0], p.best_length_m)
+            progress(SearchProgress(p.elapsed_s, shown[0], p.iterations))
+    return report
+
+
+def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: tuple,
+         stop: StoppingCriterion, seed: int, run: int, done_before: int,
+         params: HeuristicParams, progress: SearchReport | None, start: float,
+         so_far: float = np.inf) -> tuple[_Best, int, str]:
+    """One ILS run from a descended start until it converges (or `stop`): the plan, its
+    iterations and why it stopped."""
+    kernels.seed_rng(seed + 1_000_003 * run)
+    R, size, routed, left_out, label = begun
+    length = kernels.total_length(R, size, R.shape[0], problem.dist)
+    cand = _Best(left_out, length, R.copy(), size.copy(), label)
+    capped = len(left_out) > len(unrouted)  # the UAV cap left some out: the search
+    search = nodes if capped else routed  # may route them, at a penalty when it does not
+    if len(search) <= 3:  # up to 3 hover points the descent is optimal
+        return cand, 0, "converged"
+    run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(search))))
+    report = None
+    if progress is not None:
+
+        def report(p: SearchProgress) -> None:
+            progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far), p.iterations))
+    # above any plan's length: a plan leaving fewer out is always cheaper
+    penalty = (len(nodes) + R.shape[0] + 1) * float(problem.dist.max()) + 1.0 \
+        if capped else 0.0
+    _, cand.R, cand.size, done = run_ils(
+        problem, R, size, search, length + penalty * (len(search) - len(routed)),
+        penalty, run_stop, done_before, params, report, start)
+    cand.length = kernels.total_length(cand.R, cand.size, R.shape[0], problem.dist)
+    if capped:
+        cand.unrouted = _left_out(problem, nodes, unrouted, cand)
+    return cand, done, stopped_by(run_stop)
+
+
+def _sweep_start(problem: RoutingProblem, nodes: list[int], m: int, run: int,
+                 params: HeuristicParams) -> dict[str, list[list[int]]]:
+    if problem.max_routes is not None:
+        m = min(m, problem.max_routes)
+    return {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)}
 
 
 def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
@@ -150,9 +218,7 @@ def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run:
     with as many of them inserted as now find room (its routes are shorter than at the
     start); otherwise (or also) a sweep partition at the run's angle."""
     m = int(np.count_nonzero(best.size)) if best is not None else 1
-    if problem.max_routes is not None:
-        m = min(m, problem.max_routes)
-    starts = {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)}
+    starts = _sweep_start(problem, nodes, m, run, params)
     if best is not None and len(best.unrouted) > problem.n_hovers - len(nodes):  # capped
         routes = from_arrays(best.R, best.size)
         routed = {i for r in routes for i in r}
