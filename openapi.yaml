@@ -177,38 +177,38 @@ paths:
                   y: 500.0
                 hover_points:
                 - id: 0
-                  x: 545.0000602646298
-                  y: 290.0000401764199
+                  x: 545.0000602663018
+                  y: 290.0000401775345
                   uav_type: default
                   iotd_ids:
                   - s4
                   - s5
                   data_mb: 0.7
-                  charge_s: 39.21927544048384
-                  collect_s: 5.1985153176407195
-                  energy_j: 2613.0822923110663
+                  charge_s: 39.21927542722979
+                  collect_s: 5.198515317640694
+                  energy_j: 2613.082291515822
                 - id: 1
-                  x: 432.4999854369616
-                  y: 624.9999825243539
+                  x: 432.4999854306529
+                  y: 624.9999825167835
                   uav_type: default
                   iotd_ids:
                   - s0
                   - s1
                   data_mb: 0.7
-                  charge_s: 49.89501676198418
-                  collect_s: 5.852282574308812
-                  energy_j: 3286.3151344344915
+                  charge_s: 49.89501667862832
+                  collect_s: 5.852282574308808
+                  energy_j: 3286.31512943314
                 - id: 2
-                  x: 709.9992363153582
-                  y: 500.0015273692837
+                  x: 709.9992363580294
+                  y: 500.00152728394124
                   uav_type: default
                   iotd_ids:
                   - s2
                   - s3
                   data_mb: 0.7
-                  charge_s: 98.90612994825676
-                  collect_s: 9.183507554656531
-                  energy_j: 6393.543174628232
+                  charge_s: 98.90613154729637
+                  collect_s: 9.183507554656492
+                  energy_j: 6393.543270570607
                 routes:
                 - uav: 0
                   uav_type: default
@@ -217,16 +217,16 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2485810640374
-                  flight_s: 92.82485810640374
-                  duration_s: 301.07958570373455
+                  length_m: 928.2485810935807
+                  flight_s: 92.82485810935808
+                  duration_s: 301.07958720911853
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.86435798028
-                    hover: 10412.736379866543
-                    transfer: 1880.204221507248
-                    total: 19254.80495935407
-                  battery_used: 0.18896155919992613
+                    flight: 6961.864358201855
+                    hover: 10412.736454988024
+                    transfer: 1880.2042365315447
+                    total: 19254.80504972142
+                  battery_used: 0.1889615600867674
                   steps:
                   - type: start
                     x: 500.0
@@ -242,109 +242,109 @@ paths:
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
                     hover_point_id: 1
-                    x: 432.4999854369616
-                    y: 624.9999825243539
+                    x: 432.4999854306529
+                    y: 624.9999825167835
                     altitude_m: 20.0
-                    arrival_s: 14.206071799445184
-                    departure_s: 69.95337113573817
-                    distance_m: 142.06071799445184
-                    energy_used_j: 4351.7705193928805
-                    battery_left_j: 97546.2294806071
+                    arrival_s: 14.206071799078817
+                    departure_s: 69.95337105201595
+                    distance_m: 142.06071799078816
+                    energy_used_j: 4351.770514364051
+                    battery_left_j: 97546.22948563594
                     data_mb: 0.7
                     arrival_time: '2026-12-14T08:00:14.206072Z'
                     departure_time: '2026-12-14T08:01:09.953371Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9992363153582
-                    y: 500.0015273692837
+                    x: 709.9992363580294
+                    y: 500.00152728394124
                     altitude_m: 20.0
-                    arrival_s: 100.3886217555746
-                    departure_s: 208.4782592584879
-                    distance_m: 446.4132241928162
-                    energy_used_j: 13027.957490508845
-                    battery_left_j: 88870.04250949115
+                    arrival_s: 100.38862167951234
+                    departure_s: 208.4782607814652
+                    distance_m: 446.4132242657521
+                    energy_used_j: 13027.957581996889
+                    battery_left_j: 88870.0424180031
                     data_mb: 1.4
                     arrival_time: '2026-12-14T08:01:40.388622Z'
-                    departure_time: '2026-12-14T08:03:28.478259Z'
+                    departure_time: '2026-12-14T08:03:28.478261Z'
                   - type: hover
                     hover_point_id: 0
-                    x: 545.0000602646298
-                    y: 290.0000401764199
+                    x: 545.0000602663018
+                    y: 290.0000401775345
                     altitude_m: 20.0
-                    arrival_s: 235.18506601643517
-                    departure_s: 279.6028567745597
-                    distance_m: 713.4812917722888
-                    energy_used_j: 17644.050289665956
-                    battery_left_j: 84253.94971033403
+                    arrival_s: 235.18506753514717
+                    departure_s: 279.60285828001764
+                    distance_m: 713.4812918025717
+                    energy_used_j: 17644.050380038858
+                    battery_left_j: 84253.94961996113
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:55.185066Z'
-                    departure_time: '2026-12-14T08:04:39.602857Z'
+                    arrival_time: '2026-12-14T08:03:55.185068Z'
+                    departure_time: '2026-12-14T08:04:39.602858Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
-                    arrival_s: 301.07958570373455
-                    departure_s: 301.07958570373455
-                    distance_m: 928.2485810640374
-                    energy_used_j: 19254.80495935407
-                    battery_left_j: 82643.19504064592
+                    arrival_s: 301.07958720911853
+                    departure_s: 301.07958720911853
+                    distance_m: 928.2485810935807
+                    energy_used_j: 19254.805049721424
+                    battery_left_j: 82643.19495027856
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:05:01.079586Z'
-                    departure_time: '2026-12-14T08:05:01.079586Z'
+                    arrival_time: '2026-12-14T08:05:01.079587Z'
+                    departure_time: '2026-12-14T08:05:01.079587Z'
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
                   x: 420.0
                   y: 610.0
-                  charge_s: 49.89501676198418
-                  collect_s: 5.852282574308812
-                  harvested_j: 7.40495818521564e-05
+                  charge_s: 49.89501667862832
+                  collect_s: 5.852282574308808
+                  harvested_j: 7.404958179030186e-05
                 - iotd_id: s1
                   hover_point_id: 1
                   x: 445.0
                   y: 640.0
-                  charge_s: 49.89501676198418
-                  collect_s: 1.1483624170838405
-                  harvested_j: 7.40492962816026e-05
+                  charge_s: 49.89501667862832
+                  collect_s: 1.148362426546155
+                  harvested_j: 7.404929609603974e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
                   y: 520.0
-                  charge_s: 98.90612994825676
-                  collect_s: 9.183507554656531
-                  harvested_j: 0.00011541345195595918
+                  charge_s: 98.90613154729637
+                  collect_s: 9.183507554656492
+                  harvested_j: 0.00011541345288891795
                 - iotd_id: s3
                   hover_point_id: 2
                   x: 720.0
                   y: 480.0
-                  charge_s: 98.90612994825676
-                  collect_s: 0.3189679563089955
-                  harvested_j: 0.00011538006273404174
+                  charge_s: 98.90613154729637
+                  collect_s: 0.31896794701123593
+                  harvested_j: 0.00011538006553209834
                 - iotd_id: s4
                   hover_point_id: 0
                   x: 560.0
                   y: 300.0
-                  charge_s: 39.21927544048384
-                  collect_s: 5.1985153176407195
-                  harvested_j: 6.605689561370479e-05
+                  charge_s: 39.21927542722979
+                  collect_s: 5.198515317640694
+                  harvested_j: 6.605689560254293e-05
                 - iotd_id: s5
                   hover_point_id: 0
                   x: 530.0
                   y: 280.0
-                  charge_s: 39.21927544048384
-                  collect_s: 1.1146088892075294
-                  harvested_j: 6.605609098297278e-05
+                  charge_s: 39.21927542722979
+                  collect_s: 1.1146088910050644
+                  harvested_j: 6.605609094948752e-05
                 unassigned: []
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2485810640374
-                  total_energy_wh: 5.348556933153908
+                  total_length_m: 928.2485810935807
+                  total_energy_wh: 5.3485569582559505
                   energy_wh:
-                    flight: 1.9338512105500778
-                    hover: 2.892426772185151
-                    transfer: 0.52227895041868
-                    total: 5.348556933153908
+                    flight: 1.9338512106116263
+                    hover: 2.8924267930522287
+                    transfer: 0.5222789545920957
+                    total: 5.3485569582559505
                   feasible: true
                   violations: []
                   solver:
@@ -355,11 +355,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 6.668
-                    allocate: 3.15
-                    route: 194.864
-                    evaluate: 0.648
-                    total: 205.617
+                    cluster: 367.729
+                    allocate: 0.058
+                    route: 15.326
+                    evaluate: 0.43
+                    total: 383.814
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1322,38 +1322,38 @@ paths:
                   y: 500.0
                 hover_points:
                 - id: 0
-                  x: 545.0000602646298
-                  y: 290.0000401764199
+                  x: 545.0000602663018
+                  y: 290.0000401775345
                   uav_type: default
                   iotd_ids:
                   - s4
                   - s5
                   data_mb: 0.7
-                  charge_s: 39.21927544048384
-                  collect_s: 5.1985153176407195
-                  energy_j: 2613.0822923110663
+                  charge_s: 39.21927542722979
+                  collect_s: 5.198515317640694
+                  energy_j: 2613.082291515822
                 - id: 1
-                  x: 432.4999854369616
-                  y: 624.9999825243539
+                  x: 432.4999854306529
+                  y: 624.9999825167835
                   uav_type: default
                   iotd_ids:
                   - s0
                   - s1
                   data_mb: 0.7
-                  charge_s: 49.89501676198418
-                  collect_s: 5.852282574308812
-                  energy_j: 3286.3151344344915
+                  charge_s: 49.89501667862832
+                  collect_s: 5.852282574308808
+                  energy_j: 3286.31512943314
                 - id: 2
-                  x: 709.9992363153582
-                  y: 500.0015273692837
+                  x: 709.9992363580294
+                  y: 500.00152728394124
                   uav_type: default
                   iotd_ids:
                   - s2
                   - s3
                   data_mb: 0.7
-                  charge_s: 98.90612994825676
-                  collect_s: 9.183507554656531
-                  energy_j: 6393.543174628232
+                  charge_s: 98.90613154729637
+                  collect_s: 9.183507554656492
+                  energy_j: 6393.543270570607
                 routes:
                 - uav: 0
                   uav_type: default
@@ -1362,16 +1362,16 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2485810640374
-                  flight_s: 92.82485810640374
-                  duration_s: 301.07958570373455
+                  length_m: 928.2485810935807
+                  flight_s: 92.82485810935808
+                  duration_s: 301.07958720911853
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.86435798028
-                    hover: 10412.736379866543
-                    transfer: 1880.204221507248
-                    total: 19254.80495935407
-                  battery_used: 0.18896155919992613
+                    flight: 6961.864358201855
+                    hover: 10412.736454988024
+                    transfer: 1880.2042365315447
+                    total: 19254.80504972142
+                  battery_used: 0.1889615600867674
                   steps:
                   - type: start
                     x: 500.0
@@ -1387,109 +1387,109 @@ paths:
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
                     hover_point_id: 1
-                    x: 432.4999854369616
-                    y: 624.9999825243539
+                    x: 432.4999854306529
+                    y: 624.9999825167835
                     altitude_m: 20.0
-                    arrival_s: 14.206071799445184
-                    departure_s: 69.95337113573817
-                    distance_m: 142.06071799445184
-                    energy_used_j: 4351.7705193928805
-                    battery_left_j: 97546.2294806071
+                    arrival_s: 14.206071799078817
+                    departure_s: 69.95337105201595
+                    distance_m: 142.06071799078816
+                    energy_used_j: 4351.770514364051
+                    battery_left_j: 97546.22948563594
                     data_mb: 0.7
                     arrival_time: '2026-12-14T08:00:14.206072Z'
                     departure_time: '2026-12-14T08:01:09.953371Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9992363153582
-                    y: 500.0015273692837
+                    x: 709.9992363580294
+                    y: 500.00152728394124
                     altitude_m: 20.0
-                    arrival_s: 100.3886217555746
-                    departure_s: 208.4782592584879
-                    distance_m: 446.4132241928162
-                    energy_used_j: 13027.957490508845
-                    battery_left_j: 88870.04250949115
+                    arrival_s: 100.38862167951234
+                    departure_s: 208.4782607814652
+                    distance_m: 446.4132242657521
+                    energy_used_j: 13027.957581996889
+                    battery_left_j: 88870.0424180031
                     data_mb: 1.4
                     arrival_time: '2026-12-14T08:01:40.388622Z'
-                    departure_time: '2026-12-14T08:03:28.478259Z'
+                    departure_time: '2026-12-14T08:03:28.478261Z'
                   - type: hover
                     hover_point_id: 0
-                    x: 545.0000602646298
-                    y: 290.0000401764199
+                    x: 545.0000602663018
+                    y: 290.0000401775345
                     altitude_m: 20.0
-                    arrival_s: 235.18506601643517
-                    departure_s: 279.6028567745597
-                    distance_m: 713.4812917722888
-                    energy_used_j: 17644.050289665956
-                    battery_left_j: 84253.94971033403
+                    arrival_s: 235.18506753514717
+                    departure_s: 279.60285828001764
+                    distance_m: 713.4812918025717
+                    energy_used_j: 17644.050380038858
+                    battery_left_j: 84253.94961996113
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:55.185066Z'
-                    departure_time: '2026-12-14T08:04:39.602857Z'
+                    arrival_time: '2026-12-14T08:03:55.185068Z'
+                    departure_time: '2026-12-14T08:04:39.602858Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
-                    arrival_s: 301.07958570373455
-                    departure_s: 301.07958570373455
-                    distance_m: 928.2485810640374
-                    energy_used_j: 19254.80495935407
-                    battery_left_j: 82643.19504064592
+                    arrival_s: 301.07958720911853
+                    departure_s: 301.07958720911853
+                    distance_m: 928.2485810935807
+                    energy_used_j: 19254.805049721424
+                    battery_left_j: 82643.19495027856
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:05:01.079586Z'
-                    departure_time: '2026-12-14T08:05:01.079586Z'
+                    arrival_time: '2026-12-14T08:05:01.079587Z'
+                    departure_time: '2026-12-14T08:05:01.079587Z'
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
                   x: 420.0
                   y: 610.0
-                  charge_s: 49.89501676198418
-                  collect_s: 5.852282574308812
-                  harvested_j: 7.40495818521564e-05
+                  charge_s: 49.89501667862832
+                  collect_s: 5.852282574308808
+                  harvested_j: 7.404958179030186e-05
                 - iotd_id: s1
                   hover_point_id: 1
                   x: 445.0
                   y: 640.0
-                  charge_s: 49.89501676198418
-                  collect_s: 1.1483624170838405
-                  harvested_j: 7.40492962816026e-05
+                  charge_s: 49.89501667862832
+                  collect_s: 1.148362426546155
+                  harvested_j: 7.404929609603974e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
                   y: 520.0
-                  charge_s: 98.90612994825676
-                  collect_s: 9.183507554656531
-                  harvested_j: 0.00011541345195595918
+                  charge_s: 98.90613154729637
+                  collect_s: 9.183507554656492
+                  harvested_j: 0.00011541345288891795
                 - iotd_id: s3
                   hover_point_id: 2
                   x: 720.0
                   y: 480.0
-                  charge_s: 98.90612994825676
-                  collect_s: 0.3189679563089955
-                  harvested_j: 0.00011538006273404174
+                  charge_s: 98.90613154729637
+                  collect_s: 0.31896794701123593
+                  harvested_j: 0.00011538006553209834
                 - iotd_id: s4
                   hover_point_id: 0
                   x: 560.0
                   y: 300.0
-                  charge_s: 39.21927544048384
-                  collect_s: 5.1985153176407195
-                  harvested_j: 6.605689561370479e-05
+                  charge_s: 39.21927542722979
+                  collect_s: 5.198515317640694
+                  harvested_j: 6.605689560254293e-05
                 - iotd_id: s5
                   hover_point_id: 0
                   x: 530.0
                   y: 280.0
-                  charge_s: 39.21927544048384
-                  collect_s: 1.1146088892075294
-                  harvested_j: 6.605609098297278e-05
+                  charge_s: 39.21927542722979
+                  collect_s: 1.1146088910050644
+                  harvested_j: 6.605609094948752e-05
                 unassigned: []
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2485810640374
-                  total_energy_wh: 5.348556933153908
+                  total_length_m: 928.2485810935807
+                  total_energy_wh: 5.3485569582559505
                   energy_wh:
-                    flight: 1.9338512105500778
-                    hover: 2.892426772185151
-                    transfer: 0.52227895041868
-                    total: 5.348556933153908
+                    flight: 1.9338512106116263
+                    hover: 2.8924267930522287
+                    transfer: 0.5222789545920957
+                    total: 5.3485569582559505
                   feasible: true
                   violations: []
                   solver:
@@ -1500,11 +1500,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 6.668
-                    allocate: 3.15
-                    route: 194.864
-                    evaluate: 0.648
-                    total: 205.617
+                    cluster: 367.729
+                    allocate: 0.058
+                    route: 15.326
+                    evaluate: 0.43
+                    total: 383.814
                   notes:
                   - LS-FCM with K=3
                   frame:
