@@ -11,10 +11,8 @@ SECTIONS = [
     ("Routing a fleet: two depots, two UAV types (`uavwpt bench routing --layouts fleet`)",
      "bench-routing-fleet.md"),
     ("Layouts in lat/lon (`uavwpt bench routing --layouts geo`)", "bench-routing-geo.md"),
-    ("Routing with VROOM beside PyVRP (`uavwpt bench routing --sizes 100,200`, after the "
-     "fleet kernels)", "bench-routing-vroom.md"),
     ("The default fast plan against VROOM (`uavwpt bench fast`)", "bench-fast.md"),
-    ("City-size layouts before routing (`uavwpt bench scale`)", "bench-scale.md"),
+    ("City-size layouts (`uavwpt bench scale`)", "bench-scale.md"),
     ("Fast mode, the SLM (`uavwpt bench slm`)", "bench-slm.md"),
     ("Quality mode, the agents (`uavwpt bench agentic`)", "bench-agentic.md"),
     ("The service under load (`uavwpt bench service`)", "bench-service.md"),

@@ -56,11 +56,14 @@ def test_two_threads_at_once_give_the_same_routes():
 
 
 def test_a_time_limit_stop_says_so():
-    body = BODIES[4]
-    capped = plan_json(body, time_limit_s=1e-4)
+    from uavwpt.solvers.generate import generate_layout
+
+    # K=150: routing converges in tens of ms, over the 10 ms the pipeline leaves it here
+    big = json.loads(generate_layout(750, 150, seed=4).model_dump_json())
+    capped = plan_json(big | {"hover_points": {"count": 150}}, time_limit_s=1e-4)
     assert capped["summary"]["solver"]["stopped_by"] == "time_limit"
     assert capped["summary"]["feasible"]  # a cap stops early, never leaves a bad plan
-    counted = plan_json(body | {"seed": 3}, time_limit_s=30)
+    counted = plan_json(BODIES[4] | {"seed": 3}, time_limit_s=30)
     assert counted["summary"]["solver"]["stopped_by"] == "converged"
     assert counted["summary"]["solver"]["iterations"] > 0
 
