@@ -12,6 +12,7 @@ PyVRP (`scale_routing.py`; `--no-routing` skips it).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 import tracemalloc
 
@@ -55,7 +56,8 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
     layout = LayoutArrays(req)
     hp, dt, peak = timed(lambda: choose_hover_points(req, layout))
     row("LS-FCM (K given)", dt, peak, hover_points=int(hp.xy.shape[0]))
-    allocs, dt, peak = timed(lambda: allocate_by_type(layout, hp))
+    unsolved = dataclasses.replace(hp, solved=None)  # P1 itself, not the reuse of it
+    allocs, dt, peak = timed(lambda: allocate_by_type(layout, unsolved))
     row("P1", dt, peak)
     nodes = np.arange(hp.xy.shape[0])
     _, dt, peak = timed(lambda: routing_problem(req, hp, layout,

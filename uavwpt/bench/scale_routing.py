@@ -2,7 +2,8 @@
 
 The layout of `scale.py` (the paper's generator, N IoTDs around K centres, the square
 grown with sqrt(N)), with K hover points by k-means (scipy) given as explicit points with
-their IoTDs, so that every solver routes the same hover points. Planned: the heuristic
+their IoTDs, so that every solver routes the same hover points (those the pipeline routes:
+`pipeline_problem`). Planned: the heuristic
 (`method: heuristic`, a time limit as a cap: it stops when it converges), quality mode
 (`method: agentic`, the whole budget), PyVRP on the same routing problem at a short and a
 long time limit. Gap: length over the best length of the row's layout.
@@ -17,10 +18,11 @@ import numpy as np
 from scipy.cluster.vq import kmeans2
 
 from ..solvers.generate import generate_layout
-from ..solvers.layout import LayoutRequest, parse_layout
-from ..solvers.pipeline import plan_layout
+from ..solvers.hover_points import choose_hover_points
+from ..solvers.layout import LayoutArrays, LayoutRequest, parse_layout
+from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
+from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes
-from .fleet import problem_of
 
 
 def kmeans_request(n: int, k: int, seed: int) -> LayoutRequest:
@@ -39,15 +41,28 @@ def kmeans_request(n: int, k: int, seed: int) -> LayoutRequest:
     return parse_layout(body | {"hover_points": {"points": points}, "seed": seed})
 
 
+def pipeline_problem(req: LayoutRequest) -> tuple[RoutingProblem, int]:
+    """The routing problem the pipeline solves for req: the hover points that serve an
+    IoTD (a k-means cluster whose hover energy alone is over the battery is left out with
+    its IoTDs, as the pipeline does); and how many IoTDs are left out."""
+    layout = LayoutArrays(req)
+    hp = choose_hover_points(req, layout)
+    allocs = allocate_by_type(layout, hp)
+    served = hp.labels >= 0
+    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
+    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
+    return problem, int((~served).sum())
+
+
 def routing_rows(n: int, k: int, seed: int, args: argparse.Namespace) -> list[dict]:
     req = kmeans_request(n, k, seed)
-    problem = problem_of(req)[3]
+    problem, left_out = pipeline_problem(req)
     rows: list[dict] = []
 
     def row(solver: str, length: float, seconds: float, uavs: int, **extra: object) -> None:
         rows.append({"n": n, "k": k, "seed": seed, "hover_points": problem.n_hovers,
-                     "solver": solver, "length_m": length, "time_s": seconds, "uavs": uavs,
-                     **extra})
+                     "iotds_left_out": left_out, "solver": solver, "length_m": length,
+                     "time_s": seconds, "uavs": uavs, **extra})
         print(rows[-1], flush=True)
 
     for method, limit in (("heuristic", args.heuristic_time), ("agentic", args.quality_time)):
@@ -55,7 +70,7 @@ def routing_rows(n: int, k: int, seed: int, args: argparse.Namespace) -> list[di
         plan = plan_layout(req, method=method, time_limit_s=limit)
         name = "heuristic" if method == "heuristic" else "quality (agentic)"
         row(f"{name} {limit:g} s", plan.summary.total_length_m, time.perf_counter() - t,
-            len(plan.routes), feasible=plan.summary.feasible,
+            len(plan.routes), feasible=not plan.summary.violations,
             stopped_by=plan.summary.solver.stopped_by,
             route_ms=plan.summary.timings_ms.get("route"))
     for limit in (args.heuristic_time, args.reference_time):
@@ -64,7 +79,7 @@ def routing_rows(n: int, k: int, seed: int, args: argparse.Namespace) -> list[di
         row(f"pyvrp {limit:g} s", sum(problem.route_length(r) for r in routes),
             time.perf_counter() - t, len(routes),
             feasible=all(problem.route_fits(r) for r in routes))
-    best = min(r["length_m"] for r in rows if r["feasible"])
+    best = min([r["length_m"] for r in rows if r["feasible"]] or [np.nan])
     for r in rows:
         r["gap"] = r["length_m"] / best - 1
     return rows

@@ -146,7 +146,7 @@ def _golden_charge(snr, need, starts, p_hover, p_transmit, span, iterations, gol
         i1 = starts[c + 1]
         t_min = 0.0
         for i in range(i0, i1):
-            t_min = max(t_min, need[i] / snr[i])
+            t_min = max(t_min, need[i] / snr[i] if snr[i] > 0.0 else math.inf)
         lo = math.log(t_min) + 1e-12
         hi = lo + span
         x1 = hi - golden * (hi - lo)

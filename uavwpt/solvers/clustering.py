@@ -158,6 +158,7 @@ def _lowest_loss(xy, centres, step, table):
     labels = np.empty(xy.shape[0], np.int64)
     for j in range(xy.shape[0]):
         best = np.inf
+        labels[j] = 0
         for c in range(centres.shape[0]):
             r = np.sqrt((centres[c, 0] - xy[j, 0]) ** 2 + (centres[c, 1] - xy[j, 1]) ** 2)
             d, _ = _lookup(r, step, table)

@@ -127,7 +127,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                                                          cfg.candidates)
         reflector = Reflector(backend)
         suggestions: list[Suggestion] = []
-        regions = (start is not None and use["critic"] and use["local_search"]
+        regions = (bool(start) and use["critic"] and use["local_search"]
                    and problem.n_hovers > cfg.decompose_above)
         if regions:  # the start is the core's converged plan; whole-plan rounds cost K
             pool = []

@@ -37,7 +37,7 @@ def restrict(nb: np.ndarray, mask: np.ndarray) -> np.ndarray:
     repeating entries; the moves and the ruin skip repeats)."""
     keep_all = mask[nb]
     if keep_all.all():  # every listed hover point is routed (the usual case)
-        return nb
+        return np.ascontiguousarray(nb)  # one array layout for the kernels, one compile
     out = nb.copy()
     for i in np.flatnonzero(~keep_all.all(axis=1)):
         keep = nb[i][mask[nb[i]]]

@@ -41,8 +41,9 @@ log = logging.getLogger(__name__)
 
 
 def default_stop(time_limit_s: float, max_iterations: int | None = None) -> StoppingCriterion:
-    """The caps on the whole search: the time limit, and max_iterations when given. Each
-    run of the search ends when it has converged (`HeuristicParams.no_improvement`)."""
+    """The caps of the search: the time limit (on the whole search), and max_iterations
+    when given (on each run: the search's runs count their iterations apart). Each run
+    ends sooner when it has converged (`HeuristicParams.no_improvement`)."""
     if max_iterations is None:
         return MaxRuntime(time_limit_s)
     return FirstOf(MaxRuntime(time_limit_s), MaxIterations(max_iterations))
@@ -70,10 +71,11 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     `params.restarts` runs from sweep partitions (beside it, on a second thread, when no
     hover point is left out; after it, from its plan, when the UAV cap leaves some out);
     the best plan wins. `stop` (default: the time limit, and max_iterations when given)
-    caps each run. The temperature falls with iterations and each run seeds its own
-    generator, so a search that the clock does not stop is the same for a seed on any
-    machine. Every route of the result is within battery and storage. A fleet (several
-    types or depots) is planned by `fleet.solve_fleet` under the same stop."""
+    caps each run (a copy per run: iterations count per run, a deadline is shared). The
+    temperature falls with iterations and each run seeds its own generator, so a search
+    that the clock does not stop is the same for a seed on any machine. Every route of the
+    result is within battery and storage. A fleet (several types or depots) is planned by
+    `fleet.solve_fleet` under the same stop."""
     start = time.perf_counter()
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
@@ -92,22 +94,27 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     if first is not None and len(first[3]) == len(unrouted) and params.restarts > 0:
         # nothing left out: the runs are independent, two at a time on their own threads
         m = int(np.count_nonzero(first[1]))
-        begun = [first] + [_descend_starts(problem, nodes, _sweep_start(problem, nodes, m, run,
-                                                                        params),
-                                           unrouted, params)
-                           for run in range(1, params.restarts + 1)]
-        lock = threading.Lock()
+        report = _locked(progress, threading.Lock())
 
         def one(run: int) -> tuple[_Best, int, str] | None:
-            if begun[run] is None:
+            run_stop = copy.deepcopy(stop)  # each run counts its own iterations
+            if run == 0:
+                begun = first
+            elif run_stop(0, np.inf):  # the cap has passed: no further start
                 return None
-            return _run(problem, nodes, unrouted, begun[run], copy.deepcopy(stop), seed, run,
-                        0, params, _locked(progress, lock), start)
+            else:  # the sweep start is descended on the run's own thread
+                begun = _descend_starts(problem, nodes, _sweep_start(problem, nodes, m, run,
+                                                                     params),
+                                        unrouted, params)
+            if begun is None:
+                return None
+            return _run(problem, nodes, unrouted, begun, run_stop, seed, run, 0, params,
+                        report, start)
 
         # a pool per search, not per process: a worker that forks (rq) gets no dead threads;
         # each run seeds its own thread's generator, so no plan depends on the thread
         with ThreadPoolExecutor(RUN_THREADS, thread_name_prefix="route-run") as pool:
-            outs = list(pool.map(one, range(len(begun))))
+            outs = list(pool.map(one, range(params.restarts + 1)))
         for out in outs:
             if out is None:
                 continue
@@ -127,8 +134,8 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
             if first is None:
                 continue
             so_far = best.length if best is not None else np.inf
-            cand, done, why = _run(problem, nodes, unrouted, first, stop, seed, run,
-                                   iterations, params, progress, start, so_far)
+            cand, done, why = _run(problem, nodes, unrouted, first, copy.deepcopy(stop), seed,
+                                   run, 0, params, progress, start, so_far)
             iterations += done
             if best is None or cand.key() < best.key():
                 best = cand
@@ -143,15 +150,18 @@ RUN_THREADS = 2  # the runs of one search run this many at a time (the kernels r
 
 
 def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport | None:
-    """Progress of runs on two threads: one report at a time, the best of both."""
+    """One report for the runs on two threads: a report at a time, the best length of
+    both and the iterations of both (each run reports its own running count)."""
     if progress is None:
         return None
     shown = [np.inf]
+    counts: dict[int, int] = {}
 
     def report(p: SearchProgress) -> None:
         with lock:
             shown[0] = min(shown[0], p.best_length_m)
-            progress(SearchProgress(p.elapsed_s, shown[0], p.iterations))
+            counts[threading.get_ident()] = p.iterations
+            progress(SearchProgress(p.elapsed_s, shown[0], sum(counts.values())))
     return report
 
 
