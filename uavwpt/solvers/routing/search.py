@@ -24,15 +24,16 @@ class HeuristicParams:
     """The heuristic's tuning numbers. Chosen by a sweep over restarts, patience and
     neighbourhood (restarts 1-3, 0.25-10 iterations per hover point, 8-16 neighbours) on
     six K=100 instances and two K=1000 ones: at K=100 the search converges in about 40 ms
-    within 0.13% of the best known plans on average, at K=1000 in about 10 s within 0.6%
-    of PyVRP at 240 s (`uavwpt bench fast`, `uavwpt bench scale`)."""
+    within 0.13% of the best known plans on average (`uavwpt bench fast`); the patience
+    grows faster than n above K=300 (`no_improvement`; `uavwpt bench scale`)."""
 
     neighbours: int = 12  # granular neighbourhood of the descent
     temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
     anneal_per_hover: int = 5  # annealing horizon, iterations per hover point ...
     min_anneal: int = 200  # ... and at least this many
     no_improvement_per_hover: float = 1.0  # a run has converged after this many iterations
-    min_no_improvement: int = 50  # per hover point without a better plan (at least this)
+    min_no_improvement: int = 50  # per hover point without a better plan (at least this),
+    no_improvement_from: int = 300  # times n / this above this many hover points
     restarts: int = 1  # further runs from sweep partitions at evenly spread angles
     fleet_restarts: int = 3  # further runs of a fleet search (its starts are random)
     batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
@@ -42,7 +43,12 @@ class HeuristicParams:
         return max(self.min_anneal, self.anneal_per_hover * n)
 
     def no_improvement(self, n: int) -> int:
-        return max(self.min_no_improvement, round(self.no_improvement_per_hover * n))
+        """Iterations without a better plan after which a run over n hover points has
+        converged: about n at K <= 300 (a ruin touches a few routes, so n iterations seed
+        one at every hover point), growing as n^2 / 300 above (a better plan is rarer per
+        iteration when one iteration changes a smaller share of the plan)."""
+        grow = max(1.0, n / self.no_improvement_from)
+        return max(self.min_no_improvement, round(self.no_improvement_per_hover * n * grow))
 
 
 DEFAULT_PARAMS = HeuristicParams()
