@@ -21,7 +21,8 @@ from ..routing.heuristic import HeuristicParams, solve_heuristic
 from ..routing.problem import RoutingProblem, energy_of_metres
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut
 
-LOCAL = HeuristicParams(restarts=0)  # improve_routes: one run from the routes given
+# improve_routes: one run from the routes given (restarts on request)
+LOCAL = HeuristicParams(restarts=0, small_restarts=0)
 
 
 def crossings(problem: RoutingProblem, routes: list[list[int]]) -> int:
@@ -101,7 +102,8 @@ def build_server() -> MCPServer:
         converges or the time limit; `restarts` further runs from sweep partitions. Never
         returns worse than a feasible input."""
         problem = instance.problem()
-        params = replace(LOCAL, restarts=max(0, min(restarts, 8)))
+        runs = max(0, min(restarts, 8))
+        params = replace(LOCAL, restarts=runs, small_restarts=runs)
         res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
                               seed=seed, initial=routes, params=params)
         out = res.routes

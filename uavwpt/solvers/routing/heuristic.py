@@ -68,7 +68,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                     params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
     """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
     point and fit), each descended; an ILS run from the better one until it converges, and
-    `params.restarts` runs from sweep partitions (beside it, on a second thread, when no
+    `params.restarts_for(K)` runs from sweep partitions (beside it, on a second thread, when no
     hover point is left out; after it, from its plan, when the UAV cap leaves some out);
     the best plan wins. `stop` (default: the time limit, and max_iterations when given)
     caps each run (a copy per run: iterations count per run, a deadline is shared). The
@@ -91,7 +91,8 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     best: _Best | None = None
     iterations, why = 0, "converged"
     first = _descend_starts(problem, nodes, starts, unrouted, params)
-    if first is not None and len(first[3]) == len(unrouted) and params.restarts > 0:
+    restarts = params.restarts_for(len(nodes))
+    if first is not None and len(first[3]) == len(unrouted) and restarts > 0:
         # nothing left out: the runs are independent, two at a time on their own threads
         m = int(np.count_nonzero(first[1]))
         report = _locked(progress, threading.Lock())
@@ -114,7 +115,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
         # a pool per search, not per process: a worker that forks (rq) gets no dead threads;
         # each run seeds its own thread's generator, so no plan depends on the thread
         with ThreadPoolExecutor(RUN_THREADS, thread_name_prefix="route-run") as pool:
-            outs = list(pool.map(one, range(params.restarts + 1)))
+            outs = list(pool.map(one, range(restarts + 1)))
         for out in outs:
             if out is None:
                 continue
@@ -125,7 +126,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                 best = cand
                 history.append((time.perf_counter() - start, best.length))
     else:  # the UAV cap leaves some out: each run starts from the best plan so far
-        for run in range(params.restarts + 1):
+        for run in range(restarts + 1):
             if run > 0:
                 if why != "converged":
                     break
@@ -201,7 +202,8 @@ def _sweep_start(problem: RoutingProblem, nodes: list[int], m: int, run: int,
                  params: HeuristicParams) -> dict[str, list[list[int]]]:
     if problem.max_routes is not None:
         m = min(m, problem.max_routes)
-    return {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / params.restarts)}
+    runs = params.restarts_for(len(nodes))
+    return {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / runs)}
 
 
 def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,

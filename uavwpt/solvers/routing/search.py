@@ -32,23 +32,30 @@ class HeuristicParams:
     anneal_per_hover: int = 5  # annealing horizon, iterations per hover point ...
     min_anneal: int = 200  # ... and at least this many
     no_improvement_per_hover: float = 1.0  # a run has converged after this many iterations
-    min_no_improvement: int = 50  # per hover point without a better plan (at least this),
-    no_improvement_from: int = 300  # times n / this above this many hover points
-    restarts: int = 1  # further runs from sweep partitions at evenly spread angles
+    min_no_improvement: int = 5000  # per hover point without a better plan (at least this
+    no_improvement_from: int = 100  # / n), times n / this above this many hover points
+    restarts: int = 1  # further runs from sweep partitions at evenly spread angles ...
+    small_restarts: int = 3  # ... and this many below small_below hover points, where
+    small_below: int = 100  # runs are cheap and one run alone often stays in a local optimum
     fleet_restarts: int = 3  # further runs of a fleet search (its starts are random)
     batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
     max_remove: int = 30  # the most hover points one ruin takes out (and at most n / 6)
+
+    def restarts_for(self, n: int) -> int:
+        return self.small_restarts if n < self.small_below else self.restarts
 
     def anneal_iterations(self, n: int) -> int:
         return max(self.min_anneal, self.anneal_per_hover * n)
 
     def no_improvement(self, n: int) -> int:
         """Iterations without a better plan after which a run over n hover points has
-        converged: about n at K <= 300 (a ruin touches a few routes, so n iterations seed
-        one at every hover point), growing as n^2 / 300 above (a better plan is rarer per
-        iteration when one iteration changes a smaller share of the plan)."""
+        converged: n at K=100 (a ruin touches a few routes, so n iterations seed one at
+        every hover point); at least 5000 / n below (small instances are cheap: an
+        iteration costs about n), n^2 / 100 above (a better plan is rarer per iteration
+        when one iteration changes a smaller share of the plan)."""
         grow = max(1.0, n / self.no_improvement_from)
-        return max(self.min_no_improvement, round(self.no_improvement_per_hover * n * grow))
+        return max(round(self.min_no_improvement / max(n, 1)),
+                   round(self.no_improvement_per_hover * n * grow))
 
 
 DEFAULT_PARAMS = HeuristicParams()
