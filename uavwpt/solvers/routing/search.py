@@ -36,7 +36,7 @@ class HeuristicParams:
     no_improvement_from: int = 100  # / n), times n / this above this many hover points
     restarts: int = 1  # further runs from sweep partitions at evenly spread angles ...
     small_restarts: int = 3  # ... and this many below small_below hover points, where
-    small_below: int = 100  # runs are cheap and one run alone often stays in a local optimum
+    small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
     fleet_restarts: int = 3  # further runs of a fleet search (its starts are random)
     batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
     max_remove: int = 30  # the most hover points one ruin takes out (and at most n / 6)
