@@ -89,12 +89,16 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> list[str]:
     lines = ["", f"Routing at scale (`--heuristic-time {args.heuristic_time:g} --quality-time "
              f"{args.quality_time:g} --reference-time {args.reference_time:g}`): k-means "
              "hover points with their IoTDs as explicit points; the heuristic and quality "
-             "mode through the pipeline (`plan_layout`), PyVRP on the same routing problem. "
-             "Gap: length over the best length on that layout.", "",
-             "| N | K | seed | solver | UAVs | length m | gap | time s | stopped by |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "mode through the pipeline (`plan_layout`), PyVRP on the same routing problem "
+             "(the hover points that serve an IoTD: a k-means cluster whose hover alone is "
+             "over the battery is left out with its IoTDs, column 'left out'). Gap: length "
+             "over the best length on that layout.", "",
+             "| N | K | left out | seed | solver | UAVs | length m | gap | time s | "
+             "stopped by |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['n']} | {r['hover_points']} | {r['seed']} | {r['solver']} | "
+        lines.append(f"| {r['n']} | {r['hover_points']} | {r['iotds_left_out']} | "
+                     f"{r['seed']} | {r['solver']} | "
                      f"{r['uavs']} | {r['length_m']:.1f} | {100 * r['gap']:.2f}% | "
                      f"{r['time_s']:.1f} | {r.get('stopped_by', '')} |")
     solvers = list(dict.fromkeys(r["solver"] for r in rows))
