@@ -214,16 +214,16 @@ paths:
                   uav_type: default
                   depot: depot
                   hover_point_ids:
-                  - 1
-                  - 2
                   - 0
-                  length_m: 928.2485810935807
-                  flight_s: 92.82485810935808
+                  - 2
+                  - 1
+                  length_m: 928.2485810935806
+                  flight_s: 92.82485810935806
                   duration_s: 301.07958720911853
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.864358201855
-                    hover: 10412.736454988024
+                    flight: 6961.864358201854
+                    hover: 10412.736454988022
                     transfer: 1880.2042365315447
                     total: 19254.80504972142
                   battery_used: 0.1889615600867674
@@ -241,51 +241,51 @@ paths:
                     arrival_time: '2026-12-14T08:00:00Z'
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
-                    hover_point_id: 1
-                    x: 432.4999854306529
-                    y: 624.9999825167835
+                    hover_point_id: 0
+                    x: 545.0000602663018
+                    y: 290.0000401775345
                     altitude_m: 20.0
-                    arrival_s: 14.206071799078817
-                    departure_s: 69.95337105201595
-                    distance_m: 142.06071799078816
-                    energy_used_j: 4351.770514364051
-                    battery_left_j: 97546.22948563594
+                    arrival_s: 21.476728929100894
+                    departure_s: 65.89451967397137
+                    distance_m: 214.76728929100892
+                    energy_used_j: 4223.836961198389
+                    battery_left_j: 97674.16303880159
                     data_mb: 0.7
-                    arrival_time: '2026-12-14T08:00:14.206072Z'
-                    departure_time: '2026-12-14T08:01:09.953371Z'
+                    arrival_time: '2026-12-14T08:00:21.476729Z'
+                    departure_time: '2026-12-14T08:01:05.894520Z'
                   - type: hover
                     hover_point_id: 2
                     x: 709.9992363580294
                     y: 500.00152728394124
                     altitude_m: 20.0
-                    arrival_s: 100.38862167951234
-                    departure_s: 208.4782607814652
-                    distance_m: 446.4132242657521
-                    energy_used_j: 13027.957581996889
-                    battery_left_j: 88870.0424180031
+                    arrival_s: 92.60132642765333
+                    departure_s: 200.6909655296062
+                    distance_m: 481.83535682782855
+                    energy_used_j: 12620.390738295144
+                    battery_left_j: 89277.60926170484
                     data_mb: 1.4
-                    arrival_time: '2026-12-14T08:01:40.388622Z'
-                    departure_time: '2026-12-14T08:03:28.478261Z'
+                    arrival_time: '2026-12-14T08:01:32.601326Z'
+                    departure_time: '2026-12-14T08:03:20.690966Z'
                   - type: hover
-                    hover_point_id: 0
-                    x: 545.0000602663018
-                    y: 290.0000401775345
+                    hover_point_id: 1
+                    x: 432.4999854306529
+                    y: 624.9999825167835
                     altitude_m: 20.0
-                    arrival_s: 235.18506753514717
-                    departure_s: 279.60285828001764
-                    distance_m: 713.4812918025717
-                    energy_used_j: 17644.050380038858
-                    battery_left_j: 84253.94961996113
+                    arrival_s: 231.1262161571026
+                    departure_s: 286.8735154100397
+                    distance_m: 786.1878631027924
+                    energy_used_j: 18189.349664790512
+                    battery_left_j: 83708.65033520947
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:55.185068Z'
-                    departure_time: '2026-12-14T08:04:39.602858Z'
+                    arrival_time: '2026-12-14T08:03:51.126216Z'
+                    departure_time: '2026-12-14T08:04:46.873515Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
                     arrival_s: 301.07958720911853
                     departure_s: 301.07958720911853
-                    distance_m: 928.2485810935807
+                    distance_m: 928.2485810935806
                     energy_used_j: 19254.805049721424
                     battery_left_j: 82643.19495027856
                     data_mb: 2.0999999999999996
@@ -338,11 +338,11 @@ paths:
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2485810935807
+                  total_length_m: 928.2485810935806
                   total_energy_wh: 5.3485569582559505
                   energy_wh:
-                    flight: 1.9338512106116263
-                    hover: 2.8924267930522287
+                    flight: 1.9338512106116261
+                    hover: 2.8924267930522283
                     transfer: 0.5222789545920957
                     total: 5.3485569582559505
                   feasible: true
@@ -351,15 +351,15 @@ paths:
                     method: heuristic
                     version: 0.1.0
                     stopped_by: converged
-                    start: savings
+                    start: sweep 2
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 367.729
-                    allocate: 0.058
-                    route: 15.326
-                    evaluate: 0.43
-                    total: 383.814
+                    cluster: 445.555
+                    allocate: 0.099
+                    route: 21.794
+                    evaluate: 0.502
+                    total: 468.221
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1359,16 +1359,16 @@ paths:
                   uav_type: default
                   depot: depot
                   hover_point_ids:
-                  - 1
-                  - 2
                   - 0
-                  length_m: 928.2485810935807
-                  flight_s: 92.82485810935808
+                  - 2
+                  - 1
+                  length_m: 928.2485810935806
+                  flight_s: 92.82485810935806
                   duration_s: 301.07958720911853
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.864358201855
-                    hover: 10412.736454988024
+                    flight: 6961.864358201854
+                    hover: 10412.736454988022
                     transfer: 1880.2042365315447
                     total: 19254.80504972142
                   battery_used: 0.1889615600867674
@@ -1386,51 +1386,51 @@ paths:
                     arrival_time: '2026-12-14T08:00:00Z'
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
-                    hover_point_id: 1
-                    x: 432.4999854306529
-                    y: 624.9999825167835
+                    hover_point_id: 0
+                    x: 545.0000602663018
+                    y: 290.0000401775345
                     altitude_m: 20.0
-                    arrival_s: 14.206071799078817
-                    departure_s: 69.95337105201595
-                    distance_m: 142.06071799078816
-                    energy_used_j: 4351.770514364051
-                    battery_left_j: 97546.22948563594
+                    arrival_s: 21.476728929100894
+                    departure_s: 65.89451967397137
+                    distance_m: 214.76728929100892
+                    energy_used_j: 4223.836961198389
+                    battery_left_j: 97674.16303880159
                     data_mb: 0.7
-                    arrival_time: '2026-12-14T08:00:14.206072Z'
-                    departure_time: '2026-12-14T08:01:09.953371Z'
+                    arrival_time: '2026-12-14T08:00:21.476729Z'
+                    departure_time: '2026-12-14T08:01:05.894520Z'
                   - type: hover
                     hover_point_id: 2
                     x: 709.9992363580294
                     y: 500.00152728394124
                     altitude_m: 20.0
-                    arrival_s: 100.38862167951234
-                    departure_s: 208.4782607814652
-                    distance_m: 446.4132242657521
-                    energy_used_j: 13027.957581996889
-                    battery_left_j: 88870.0424180031
+                    arrival_s: 92.60132642765333
+                    departure_s: 200.6909655296062
+                    distance_m: 481.83535682782855
+                    energy_used_j: 12620.390738295144
+                    battery_left_j: 89277.60926170484
                     data_mb: 1.4
-                    arrival_time: '2026-12-14T08:01:40.388622Z'
-                    departure_time: '2026-12-14T08:03:28.478261Z'
+                    arrival_time: '2026-12-14T08:01:32.601326Z'
+                    departure_time: '2026-12-14T08:03:20.690966Z'
                   - type: hover
-                    hover_point_id: 0
-                    x: 545.0000602663018
-                    y: 290.0000401775345
+                    hover_point_id: 1
+                    x: 432.4999854306529
+                    y: 624.9999825167835
                     altitude_m: 20.0
-                    arrival_s: 235.18506753514717
-                    departure_s: 279.60285828001764
-                    distance_m: 713.4812918025717
-                    energy_used_j: 17644.050380038858
-                    battery_left_j: 84253.94961996113
+                    arrival_s: 231.1262161571026
+                    departure_s: 286.8735154100397
+                    distance_m: 786.1878631027924
+                    energy_used_j: 18189.349664790512
+                    battery_left_j: 83708.65033520947
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:55.185068Z'
-                    departure_time: '2026-12-14T08:04:39.602858Z'
+                    arrival_time: '2026-12-14T08:03:51.126216Z'
+                    departure_time: '2026-12-14T08:04:46.873515Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
                     arrival_s: 301.07958720911853
                     departure_s: 301.07958720911853
-                    distance_m: 928.2485810935807
+                    distance_m: 928.2485810935806
                     energy_used_j: 19254.805049721424
                     battery_left_j: 82643.19495027856
                     data_mb: 2.0999999999999996
@@ -1483,11 +1483,11 @@ paths:
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2485810935807
+                  total_length_m: 928.2485810935806
                   total_energy_wh: 5.3485569582559505
                   energy_wh:
-                    flight: 1.9338512106116263
-                    hover: 2.8924267930522287
+                    flight: 1.9338512106116261
+                    hover: 2.8924267930522283
                     transfer: 0.5222789545920957
                     total: 5.3485569582559505
                   feasible: true
@@ -1496,15 +1496,15 @@ paths:
                     method: heuristic
                     version: 0.1.0
                     stopped_by: converged
-                    start: savings
+                    start: sweep 2
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 367.729
-                    allocate: 0.058
-                    route: 15.326
-                    evaluate: 0.43
-                    total: 383.814
+                    cluster: 445.555
+                    allocate: 0.099
+                    route: 21.794
+                    evaluate: 0.502
+                    total: 468.221
                   notes:
                   - LS-FCM with K=3
                   frame:
