@@ -57,8 +57,7 @@ def new_search(R, size, rtype, D, demand, w, scale, exc):
     sums = np.zeros(2)
     for r in range(m):
         rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
-        cost[r] = row_cost(r, size, rtype, totals, prefix, exc,
-                           1.0 if rtype is None else scale[type_of(rtype, r)])
+        cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         sums[0] += cost[r]
         sums[1] += size[r]
         stamps[D.shape[0] + r] = 1
@@ -110,13 +109,14 @@ def enqueue_row(r, R, size, queue, rev_ptr, rev_idx):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def row_cost(r, size, rtype, totals, prefix, exc, scale_t):
+def row_cost(r, size, rtype, totals, prefix, scale, exc):
     """Row r's cost from its built state: its length with one type, else scale * length
     plus its hover points' excess cost."""
     if rtype is None:
         return totals[LENGTH, r]
     n_types = exc.shape[0]
-    return scale_t * totals[LENGTH, r] + prefix[3 + n_types + rtype[r], r, size[r] + 1]
+    return (scale[rtype[r]] * totals[LENGTH, r]
+            + prefix[3 + n_types + rtype[r], r, size[r] + 1])
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -146,8 +146,7 @@ def refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue,
     """Row r changed: rebuild its state, its cost and the sums; stamp it modified and queue
     the nodes with pairs to test again."""
     rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
-    new = row_cost(r, size, rtype, totals, prefix, exc,
-                   1.0 if rtype is None else scale[type_of(rtype, r)])
+    new = row_cost(r, size, rtype, totals, prefix, scale, exc)
     sums[0] += new - cost[r]
     cost[r] = new
     stamps[-1] += 1
@@ -167,8 +166,7 @@ def restore(R, size, rtype, place, totals, prefix, cost, save_R, save_size, logg
             R[r, p] = save_R[r, p]
         size[r] = save_size[r]
         rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
-        cost[r] = row_cost(r, size, rtype, totals, prefix, exc,
-                           1.0 if rtype is None else scale[type_of(rtype, r)])
+        cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         logged[m + 1 + r] = 0
     logged[m] = 0
 
