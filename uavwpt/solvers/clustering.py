@@ -117,38 +117,50 @@ def _lookup(r, step, table):
 
 
 @njit(cache=True, nogil=True)
-def _sweep(xy, centres, step, table, fuzzifier):
-    """One FCM sweep: the centres' fixed-point step from the memberships of every IoTD.
-    Returns the new centres (an empty cluster keeps its centre)."""
-    n = xy.shape[0]
+def _sweep_sums(xy, lo, hi, centres, step, table, fuzzifier, num, den):
+    """Add IoTDs lo..hi's terms of the centres' fixed-point step to num (k, 2), den (k,)."""
     k = centres.shape[0]
     expo = 1.0 / (fuzzifier - 1.0)
-    num = np.zeros((k, 2))
-    den = np.zeros(k)
+    inv_step = 1.0 / step
+    top = table.shape[0] - 2
     aff = np.empty(k)
     slp = np.empty(k)
-    for j in range(n):
+    for j in range(lo, hi):
         x = xy[j, 0]
         y = xy[j, 1]
         total = 0.0
         for c in range(k):
-            r = np.sqrt((centres[c, 0] - x) ** 2 + (centres[c, 1] - y) ** 2)
-            d, sl = _lookup(r, step, table)
+            dx = centres[c, 0] - x
+            dy = centres[c, 1] - y
+            r = np.sqrt(dx * dx + dy * dy)
+            q = r * inv_step  # `_lookup`, inlined
+            i = min(int(q), top)
+            f = q - i
+            d = table[i, 0] + f * (table[i + 1, 0] - table[i, 0])
             a = 1.0 / d if expo == 1.0 else d ** -expo
             aff[c] = a
-            slp[c] = sl
+            slp[c] = (table[i, 1] + f * (table[i + 1, 1] - table[i, 1])) / max(r, MIN_R_M)
             total += a
+        inv_total = 1.0 / total
         for c in range(k):
-            u = aff[c] / total
+            u = aff[c] * inv_total
             wgt = (u * u if fuzzifier == 2.0 else u ** fuzzifier) * slp[c]
             num[c, 0] += wgt * x
             num[c, 1] += wgt * y
             den[c] += wgt
+
+
+def _sweep(xy: np.ndarray, centres: np.ndarray, table: LossTable,
+           fuzzifier: float) -> np.ndarray:
+    """One FCM sweep: the centres' fixed-point step from the memberships of every IoTD
+    (an empty cluster keeps its centre). Split over two threads it was slower on the
+    2-core machine: waking a thread costs about what half a K=100 sweep does."""
+    k = centres.shape[0]
+    num, den = np.zeros((k, 2)), np.zeros(k)
+    _sweep_sums(xy, 0, xy.shape[0], centres, table.step_m, table.values, fuzzifier, num, den)
     out = centres.copy()
-    for c in range(k):
-        if den[c] > 0:
-            out[c, 0] = num[c, 0] / den[c]
-            out[c, 1] = num[c, 1] / den[c]
+    full = den > 0
+    out[full] = num[full] / den[full, None]
     return out
 
 
@@ -222,7 +234,7 @@ def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: flo
     iterations = 0
     for it in range(1, max_iter + 1):
         iterations = it
-        new = _sweep(xy, centres, table.step_m, table.values, float(fuzzifier))
+        new = _sweep(xy, centres, table, float(fuzzifier))
         shift = float(np.sqrt(((new - centres) ** 2).sum(axis=1)).max())
         centres = new
         if shift < tol_m:

@@ -3,51 +3,109 @@
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from .problem import RoutingProblem
 
 
 def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
-    """Clarke-Wright parallel savings over the given hover points."""
-    d = problem.dist
-    routes: dict[int, list[int]] = {i: [i] for i in nodes}
-    owner = {i: i for i in nodes}
-    load = {i: float(problem.demand[i]) for i in nodes}
-    cost = {i: float(2 * d[0, i] + problem.hover_m[i]) for i in nodes}  # length + hover_m
+    """Clarke-Wright parallel savings over the given hover points: pairs by saving
+    d(0, a) + d(0, b) - d(a, b), largest first (ties in pair order), each joining the two
+    routes that end in a and b when the joined route fits storage and battery."""
     idx = np.asarray(nodes, dtype=np.int64)
     if idx.size < 2:
-        return [list(r) for r in routes.values()]
-    ii, jj = np.triu_indices(idx.size, k=1)
-    a, b = idx[ii], idx[jj]
-    s = d[0, a] + d[0, b] - d[a, b]
-    order = np.argsort(-s, kind="stable")
+        return [[int(i)] for i in idx]
+    heads, nxt = _savings(idx, problem.dist, problem.demand, problem.hover_m,
+                          float(problem.cap_data), float(problem.cap_len))
+    routes = []
+    for head in heads:
+        route, node = [], int(head)
+        while node >= 0:
+            route.append(node)
+            node = int(nxt[node])
+        routes.append(route)
+    return routes
+
+
+@njit(cache=True, nogil=True)
+def _savings(idx, D, demand, hover_m, cap_data, cap_len):
+    """The savings merges on linked lists: the first node of every route (in the order of
+    idx), and each node's next (-1 at a route's end)."""
+    n = D.shape[0]
+    nxt = np.full(n, -1, np.int64)
+    prv = np.full(n, -1, np.int64)
+    owner = np.full(n, -1, np.int64)  # a route is named by its first node in idx order
+    head = np.full(n, -1, np.int64)
+    tail = np.full(n, -1, np.int64)
+    load = np.zeros(n)
+    cost = np.zeros(n)  # length + hover_m
+    for i in idx:
+        owner[i] = head[i] = tail[i] = i
+        load[i] = demand[i]
+        cost[i] = 2 * D[0, i] + hover_m[i]
+    k = idx.size
+    pairs = k * (k - 1) // 2
+    a = np.empty(pairs, np.int64)
+    b = np.empty(pairs, np.int64)
+    s = np.empty(pairs)
+    t = 0
+    for x in range(k):
+        for y in range(x + 1, k):
+            a[t] = idx[x]
+            b[t] = idx[y]
+            s[t] = D[0, idx[x]] + D[0, idx[y]] - D[idx[x], idx[y]]
+            t += 1
+    order = np.argsort(-s, kind="mergesort")
     for t in order:
         if s[t] <= 0:
             break
-        i, j = int(a[t]), int(b[t])
-        ri, rj = owner[i], owner[j]
-        if ri == rj:
+        i = a[t]
+        j = b[t]
+        ri = owner[i]
+        rj = owner[j]
+        if ri == rj or (head[ri] != i and tail[ri] != i) or (head[rj] != j and tail[rj] != j):
             continue
-        A, B = routes[ri], routes[rj]
-        if (A[0] != i and A[-1] != i) or (B[0] != j and B[-1] != j):
-            continue
-        if load[ri] + load[rj] > problem.cap_data:
+        if load[ri] + load[rj] > cap_data:
             continue
         new_cost = cost[ri] + cost[rj] - s[t]
-        if new_cost > problem.cap_len:
+        if new_cost > cap_len:
             continue
-        if A[-1] != i:
-            A.reverse()
-        if B[0] != j:
-            B.reverse()
-        A.extend(B)
-        for node in B:
+        if tail[ri] != i:
+            _reverse(ri, head, tail, nxt, prv)
+        if head[rj] != j:
+            _reverse(rj, head, tail, nxt, prv)
+        nxt[tail[ri]] = head[rj]
+        prv[head[rj]] = tail[ri]
+        node = head[rj]
+        while node >= 0:
             owner[node] = ri
-        load[ri] += load.pop(rj)
+            node = nxt[node]
+        tail[ri] = tail[rj]
+        load[ri] += load[rj]
         cost[ri] = new_cost
-        cost.pop(rj)
-        routes.pop(rj)
-    return [list(r) for r in routes.values()]
+        head[rj] = -1
+    count = 0
+    for i in idx:
+        if owner[i] == i and head[i] >= 0:
+            count += 1
+    heads = np.empty(count, np.int64)
+    count = 0
+    for i in idx:
+        if owner[i] == i and head[i] >= 0:
+            heads[count] = head[i]
+            count += 1
+    return heads, nxt
+
+
+@njit(cache=True, nogil=True)
+def _reverse(r, head, tail, nxt, prv):
+    node = head[r]
+    while node >= 0:
+        after = nxt[node]
+        nxt[node] = prv[node]
+        prv[node] = after
+        node = after
+    head[r], tail[r] = tail[r], head[r]
 
 
 def nearest_neighbour(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:

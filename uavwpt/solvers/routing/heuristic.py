@@ -7,12 +7,12 @@ import copy
 import logging
 import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..progress import SearchProgress, SearchReport
+from ..threads import run_all
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
 from .encoding import from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
@@ -112,10 +112,8 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
             return _run(problem, nodes, unrouted, begun, run_stop, seed, run, 0, params,
                         report, start)
 
-        # a pool per search, not per process: a worker that forks (rq) gets no dead threads;
         # each run seeds its own thread's generator, so no plan depends on the thread
-        with ThreadPoolExecutor(RUN_THREADS, thread_name_prefix="route-run") as pool:
-            outs = list(pool.map(one, range(restarts + 1)))
+        outs = run_all(one, range(restarts + 1))
         for out in outs:
             if out is None:
                 continue
@@ -145,9 +143,6 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
         return RoutingResult([], unrouted, stopped_by="converged")
     routes = make_flyable(problem, from_arrays(best.R, best.size), best.unrouted)
     return RoutingResult(routes, best.unrouted, iterations, history, why, best.start)
-
-
-RUN_THREADS = 2  # the runs of one search run this many at a time (the kernels release the GIL)
 
 
 def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport | None:

@@ -39,7 +39,7 @@ class HeuristicParams:
     small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
     fleet_restarts: int = 3  # further runs of a fleet search (its starts are random)
     batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
-    max_remove: int = 30  # the most hover points one ruin takes out (and at most n / 6)
+    max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
 
     def restarts_for(self, n: int) -> int:
         return self.small_restarts if n < self.small_below else self.restarts
