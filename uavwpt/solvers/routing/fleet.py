@@ -120,7 +120,7 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
         R, size, out = greedy_start(problem, nodes, rtype, depots, args, nb)
         cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         if len(nodes) > 3 or out:
-            run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes))))
+            run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
             _, R, size, done = run_ils(problem, R, size, nodes, cost + penalty * out,
                                         penalty if out else 0.0, run_stop, iterations, params,
                                         progress, start, rtype)

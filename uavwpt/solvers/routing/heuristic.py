@@ -26,7 +26,7 @@ from .flyable import (
     uav_limit_reason,
 )
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_PARAMS, HeuristicParams, run_ils
+from .search import DEFAULT_PARAMS, HeuristicParams, binding_limit, run_ils
 from .stop import (
     FirstOf,
     MaxIterations,
@@ -91,6 +91,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     best: _Best | None = None
     iterations, why = 0, "converged"
     first = _descend_starts(problem, nodes, starts, unrouted, params)
+    kind = "storage" if first is None else binding_limit(problem, first[0], first[1])
     restarts = params.restarts_for(len(nodes))
     if first is not None and len(first[3]) == len(unrouted) and restarts > 0:
         # nothing left out: the runs are independent, two at a time on their own threads
@@ -110,7 +111,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
             if begun is None:
                 return None
             return _run(problem, nodes, unrouted, begun, run_stop, seed, run, 0, params,
-                        report, start)
+                        report, start, kind=kind)
 
         # each run seeds its own thread's generator, so no plan depends on the thread
         outs = run_all(one, range(restarts + 1))
@@ -134,7 +135,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                 continue
             so_far = best.length if best is not None else np.inf
             cand, done, why = _run(problem, nodes, unrouted, first, copy.deepcopy(stop), seed,
-                                   run, 0, params, progress, start, so_far)
+                                   run, 0, params, progress, start, so_far, kind)
             iterations += done
             if best is None or cand.key() < best.key():
                 best = cand
@@ -164,9 +165,10 @@ def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport
 def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: tuple,
          stop: StoppingCriterion, seed: int, run: int, done_before: int,
          params: HeuristicParams, progress: SearchReport | None, start: float,
-         so_far: float = np.inf) -> tuple[_Best, int, str]:
-    """One ILS run from a descended start until it converges (or `stop`): the plan, its
-    iterations and why it stopped."""
+         so_far: float = np.inf, kind: str = "storage") -> tuple[_Best, int, str]:
+    """One ILS run from a descended start until it converges (or `stop`; kind: the
+    binding limit, which sets the patience): the plan, its iterations and why it
+    stopped."""
     kernels.seed_rng(seed + 1_000_003 * run)
     R, size, routed, left_out, label = begun
     length = kernels.total_length(R, size, R.shape[0], problem.dist)
@@ -175,7 +177,7 @@ def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: t
     search = nodes if capped else routed  # may route them, at a penalty when it does not
     if len(search) <= 3:  # up to 3 hover points the descent is optimal
         return cand, 0, "converged"
-    run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(search))))
+    run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(search), kind)))
     report = None
     if progress is not None:
 

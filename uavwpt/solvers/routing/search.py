@@ -31,9 +31,11 @@ class HeuristicParams:
     temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
     anneal_per_hover: int = 5  # annealing horizon, iterations per hover point ...
     min_anneal: int = 200  # ... and at least this many
-    no_improvement_per_hover: float = 1.0  # a run has converged after this many iterations
-    min_no_improvement: int = 5000  # per hover point without a better plan (at least this
-    no_improvement_from: int = 100  # / n), times n / this above this many hover points
+    no_improvement_per_hover: float = 0.5  # a run has converged after this many iterations
+    battery_no_improvement_per_hover: float = 2.0  # per hover point without a better plan
+    fleet_no_improvement_per_hover: float = 1.0  # (storage-bound / battery-bound / fleets),
+    min_no_improvement: int = 5000  # at least this / n, times (n / no_improvement_from)^2
+    no_improvement_from: int = 100  # above this many hover points
     restarts: int = 1  # further runs from sweep partitions at evenly spread angles ...
     small_restarts: int = 3  # ... and this many below small_below hover points, where
     small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
@@ -47,15 +49,34 @@ class HeuristicParams:
     def anneal_iterations(self, n: int) -> int:
         return max(self.min_anneal, self.anneal_per_hover * n)
 
-    def no_improvement(self, n: int) -> int:
+    def no_improvement(self, n: int, kind: str = "storage") -> int:
         """Iterations without a better plan after which a run over n hover points has
-        converged: n at K=100 (a ruin touches a few routes, so n iterations seed one at
-        every hover point); at least 5000 / n below (small instances are cheap: an
-        iteration costs about n), n^2 / 100 above (a better plan is rarer per iteration
-        when one iteration changes a smaller share of the plan)."""
-        grow = max(1.0, n / self.no_improvement_from)
-        return max(round(self.min_no_improvement / max(n, 1)),
-                   round(self.no_improvement_per_hover * n * grow))
+        converged: at K=100 n / 2 where storage binds, 2 n where the battery binds (a
+        ruin finds room less often among full batteries), n for fleets; at least 5000 / n
+        (small instances are cheap: an iteration costs about n), and times (n / 100)^2
+        above K=100 (a better plan is rarer per iteration when one iteration changes a
+        smaller share of the plan). kind: storage, battery or fleet."""
+        per_hover = {"storage": self.no_improvement_per_hover,
+                     "battery": self.battery_no_improvement_per_hover,
+                     "fleet": self.fleet_no_improvement_per_hover}[kind]
+        grow = max(1.0, n / self.no_improvement_from) ** 2
+        return max(round(self.min_no_improvement / max(n, 1)), round(per_hover * n * grow))
+
+
+def binding_limit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray) -> str:
+    """'battery' when the battery is the fuller limit on most of the plan's routes (the
+    share of cap_len its length and hovers use over the share of cap_data its data
+    does), else 'storage'. One UAV type."""
+    battery = used = 0
+    for r in range(R.shape[0]):
+        if size[r] == 0:
+            continue
+        route = [int(c) for c in R[r, 1:size[r] + 1]]
+        energy = problem.route_length(route) + float(problem.hover_m[route].sum())
+        used += 1
+        battery += energy / problem.cap_len > float(problem.demand[route].sum()) / \
+            problem.cap_data
+    return "battery" if 2 * battery > used else "storage"
 
 
 DEFAULT_PARAMS = HeuristicParams()
