@@ -177,56 +177,56 @@ paths:
                   y: 500.0
                 hover_points:
                 - id: 0
-                  x: 545.0000602663018
-                  y: 290.0000401775345
+                  x: 545.0000582782285
+                  y: 290.0000388521524
                   uav_type: default
                   iotd_ids:
                   - s4
                   - s5
                   data_mb: 0.7
-                  charge_s: 39.21927542722979
-                  collect_s: 5.198515317640694
-                  energy_j: 2613.082291515822
+                  charge_s: 39.21929045530185
+                  collect_s: 5.19851619570157
+                  energy_j: 2613.0832371031897
                 - id: 1
-                  x: 432.4999854306529
-                  y: 624.9999825167835
+                  x: 432.49995630815187
+                  y: 624.9999475697822
                   uav_type: default
                   iotd_ids:
                   - s0
                   - s1
                   data_mb: 0.7
-                  charge_s: 49.89501667862832
-                  collect_s: 5.852282574308808
-                  energy_j: 3286.31512943314
+                  charge_s: 49.89464952364589
+                  collect_s: 5.8522614122242835
+                  energy_j: 3286.292042029968
                 - id: 2
-                  x: 709.9992363580294
-                  y: 500.00152728394124
+                  x: 709.9963042117978
+                  y: 500.00739157640453
                   uav_type: default
                   iotd_ids:
                   - s2
                   - s3
                   data_mb: 0.7
-                  charge_s: 98.90613154729637
-                  collect_s: 9.183507554656492
-                  energy_j: 6393.543270570607
+                  charge_s: 98.80035539584189
+                  collect_s: 9.178654784374785
+                  energy_j: 6386.954062969253
                 routes:
                 - uav: 0
                   uav_type: default
                   depot: depot
                   hover_point_ids:
-                  - 0
-                  - 2
                   - 1
-                  length_m: 928.2485810935806
-                  flight_s: 92.82485810935806
-                  duration_s: 301.07958720911853
+                  - 2
+                  - 0
+                  length_m: 928.2462973953994
+                  flight_s: 92.82462973953994
+                  duration_s: 300.9683575066302
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.864358201854
-                    hover: 10412.736454988022
-                    transfer: 1880.2042365315447
-                    total: 19254.80504972142
-                  battery_used: 0.1889615600867674
+                    flight: 6961.847230465496
+                    hover: 10407.186388354514
+                    transfer: 1879.1429537478964
+                    total: 19248.176572567907
+                  battery_used: 0.18889650996651464
                   steps:
                   - type: start
                     x: 500.0
@@ -241,125 +241,125 @@ paths:
                     arrival_time: '2026-12-14T08:00:00Z'
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
-                    hover_point_id: 0
-                    x: 545.0000602663018
-                    y: 290.0000401775345
+                    hover_point_id: 1
+                    x: 432.49995630815187
+                    y: 624.9999475697822
                     altitude_m: 20.0
-                    arrival_s: 21.476728929100894
-                    departure_s: 65.89451967397137
-                    distance_m: 214.76728929100892
-                    energy_used_j: 4223.836961198389
-                    battery_left_j: 97674.16303880159
+                    arrival_s: 14.206070107827042
+                    departure_s: 69.95298104369722
+                    distance_m: 142.06070107827043
+                    energy_used_j: 4351.7473001169965
+                    battery_left_j: 97546.25269988299
                     data_mb: 0.7
-                    arrival_time: '2026-12-14T08:00:21.476729Z'
-                    departure_time: '2026-12-14T08:01:05.894520Z'
+                    arrival_time: '2026-12-14T08:00:14.206070Z'
+                    departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9992363580294
-                    y: 500.00152728394124
+                    x: 709.9963042117978
+                    y: 500.00739157640453
                     altitude_m: 20.0
-                    arrival_s: 92.60132642765333
-                    departure_s: 200.6909655296062
-                    distance_m: 481.83535682782855
-                    energy_used_j: 12620.390738295144
-                    battery_left_j: 89277.60926170484
+                    arrival_s: 100.38772470182894
+                    departure_s: 208.36673488204562
+                    distance_m: 446.40813765958774
+                    energy_used_j: 13021.307137446129
+                    battery_left_j: 88876.69286255386
                     data_mb: 1.4
-                    arrival_time: '2026-12-14T08:01:32.601326Z'
-                    departure_time: '2026-12-14T08:03:20.690966Z'
+                    arrival_time: '2026-12-14T08:01:40.387725Z'
+                    departure_time: '2026-12-14T08:03:28.366735Z'
                   - type: hover
-                    hover_point_id: 1
-                    x: 432.4999854306529
-                    y: 624.9999825167835
+                    hover_point_id: 0
+                    x: 545.0000582782285
+                    y: 290.0000388521524
                     altitude_m: 20.0
-                    arrival_s: 231.1262161571026
-                    departure_s: 286.8735154100397
-                    distance_m: 786.1878631027924
-                    energy_used_j: 18189.349664790512
-                    battery_left_j: 83708.65033520947
+                    arrival_s: 235.0738218385857
+                    departure_s: 279.4916284895891
+                    distance_m: 713.4790072249885
+                    energy_used_j: 17637.421896289823
+                    battery_left_j: 84260.57810371017
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:51.126216Z'
-                    departure_time: '2026-12-14T08:04:46.873515Z'
+                    arrival_time: '2026-12-14T08:03:55.073822Z'
+                    departure_time: '2026-12-14T08:04:39.491628Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
-                    arrival_s: 301.07958720911853
-                    departure_s: 301.07958720911853
-                    distance_m: 928.2485810935806
-                    energy_used_j: 19254.805049721424
-                    battery_left_j: 82643.19495027856
+                    arrival_s: 300.9683575066302
+                    departure_s: 300.9683575066302
+                    distance_m: 928.2462973953994
+                    energy_used_j: 19248.176572567903
+                    battery_left_j: 82649.82342743209
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:05:01.079587Z'
-                    departure_time: '2026-12-14T08:05:01.079587Z'
+                    arrival_time: '2026-12-14T08:05:00.968358Z'
+                    departure_time: '2026-12-14T08:05:00.968358Z'
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
                   x: 420.0
                   y: 610.0
-                  charge_s: 49.89501667862832
-                  collect_s: 5.852282574308808
-                  harvested_j: 7.404958179030186e-05
+                  charge_s: 49.89464952364589
+                  collect_s: 5.8522614122242835
+                  harvested_j: 7.404932242719338e-05
                 - iotd_id: s1
                   hover_point_id: 1
                   x: 445.0
                   y: 640.0
-                  charge_s: 49.89501667862832
-                  collect_s: 1.148362426546155
-                  harvested_j: 7.404929609603974e-05
+                  charge_s: 49.89464952364589
+                  collect_s: 1.1484051077020405
+                  harvested_j: 7.404846566824824e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
                   y: 520.0
-                  charge_s: 98.90613154729637
-                  collect_s: 9.183507554656492
-                  harvested_j: 0.00011541345288891795
+                  charge_s: 98.80035539584189
+                  collect_s: 9.178654784374785
+                  harvested_j: 0.00011535408082315586
                 - iotd_id: s3
                   hover_point_id: 2
                   x: 720.0
                   y: 480.0
-                  charge_s: 98.90613154729637
-                  collect_s: 0.31896794701123593
-                  harvested_j: 0.00011538006553209834
+                  charge_s: 98.80035539584189
+                  collect_s: 0.3195964348165665
+                  harvested_j: 0.00011519266925986742
                 - iotd_id: s4
                   hover_point_id: 0
                   x: 560.0
                   y: 300.0
-                  charge_s: 39.21927542722979
-                  collect_s: 5.198515317640694
-                  harvested_j: 6.605689560254293e-05
+                  charge_s: 39.21929045530185
+                  collect_s: 5.19851619570157
+                  harvested_j: 6.605690764219314e-05
                 - iotd_id: s5
                   hover_point_id: 0
                   x: 530.0
                   y: 280.0
-                  charge_s: 39.21927542722979
-                  collect_s: 1.1146088910050644
-                  harvested_j: 6.605609094948752e-05
+                  charge_s: 39.21929045530185
+                  collect_s: 1.114606803263835
+                  harvested_j: 6.605612953284843e-05
                 unassigned: []
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2485810935806
-                  total_energy_wh: 5.3485569582559505
+                  total_length_m: 928.2462973953994
+                  total_energy_wh: 5.346715714602197
                   energy_wh:
-                    flight: 1.9338512106116261
-                    hover: 2.8924267930522283
-                    transfer: 0.5222789545920957
-                    total: 5.3485569582559505
+                    flight: 1.9338464529070822
+                    hover: 2.8908851078762536
+                    transfer: 0.5219841538188601
+                    total: 5.346715714602197
                   feasible: true
                   violations: []
                   solver:
                     method: heuristic
                     version: 0.1.0
                     stopped_by: converged
-                    start: sweep 2
+                    start: savings
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 445.555
-                    allocate: 0.099
-                    route: 21.794
-                    evaluate: 0.502
-                    total: 468.221
+                    cluster: 318.044
+                    allocate: 0.06
+                    route: 23.752
+                    evaluate: 0.494
+                    total: 342.767
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1322,56 +1322,56 @@ paths:
                   y: 500.0
                 hover_points:
                 - id: 0
-                  x: 545.0000602663018
-                  y: 290.0000401775345
+                  x: 545.0000582782285
+                  y: 290.0000388521524
                   uav_type: default
                   iotd_ids:
                   - s4
                   - s5
                   data_mb: 0.7
-                  charge_s: 39.21927542722979
-                  collect_s: 5.198515317640694
-                  energy_j: 2613.082291515822
+                  charge_s: 39.21929045530185
+                  collect_s: 5.19851619570157
+                  energy_j: 2613.0832371031897
                 - id: 1
-                  x: 432.4999854306529
-                  y: 624.9999825167835
+                  x: 432.49995630815187
+                  y: 624.9999475697822
                   uav_type: default
                   iotd_ids:
                   - s0
                   - s1
                   data_mb: 0.7
-                  charge_s: 49.89501667862832
-                  collect_s: 5.852282574308808
-                  energy_j: 3286.31512943314
+                  charge_s: 49.89464952364589
+                  collect_s: 5.8522614122242835
+                  energy_j: 3286.292042029968
                 - id: 2
-                  x: 709.9992363580294
-                  y: 500.00152728394124
+                  x: 709.9963042117978
+                  y: 500.00739157640453
                   uav_type: default
                   iotd_ids:
                   - s2
                   - s3
                   data_mb: 0.7
-                  charge_s: 98.90613154729637
-                  collect_s: 9.183507554656492
-                  energy_j: 6393.543270570607
+                  charge_s: 98.80035539584189
+                  collect_s: 9.178654784374785
+                  energy_j: 6386.954062969253
                 routes:
                 - uav: 0
                   uav_type: default
                   depot: depot
                   hover_point_ids:
-                  - 0
-                  - 2
                   - 1
-                  length_m: 928.2485810935806
-                  flight_s: 92.82485810935806
-                  duration_s: 301.07958720911853
+                  - 2
+                  - 0
+                  length_m: 928.2462973953994
+                  flight_s: 92.82462973953994
+                  duration_s: 300.9683575066302
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.864358201854
-                    hover: 10412.736454988022
-                    transfer: 1880.2042365315447
-                    total: 19254.80504972142
-                  battery_used: 0.1889615600867674
+                    flight: 6961.847230465496
+                    hover: 10407.186388354514
+                    transfer: 1879.1429537478964
+                    total: 19248.176572567907
+                  battery_used: 0.18889650996651464
                   steps:
                   - type: start
                     x: 500.0
@@ -1386,125 +1386,125 @@ paths:
                     arrival_time: '2026-12-14T08:00:00Z'
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
-                    hover_point_id: 0
-                    x: 545.0000602663018
-                    y: 290.0000401775345
+                    hover_point_id: 1
+                    x: 432.49995630815187
+                    y: 624.9999475697822
                     altitude_m: 20.0
-                    arrival_s: 21.476728929100894
-                    departure_s: 65.89451967397137
-                    distance_m: 214.76728929100892
-                    energy_used_j: 4223.836961198389
-                    battery_left_j: 97674.16303880159
+                    arrival_s: 14.206070107827042
+                    departure_s: 69.95298104369722
+                    distance_m: 142.06070107827043
+                    energy_used_j: 4351.7473001169965
+                    battery_left_j: 97546.25269988299
                     data_mb: 0.7
-                    arrival_time: '2026-12-14T08:00:21.476729Z'
-                    departure_time: '2026-12-14T08:01:05.894520Z'
+                    arrival_time: '2026-12-14T08:00:14.206070Z'
+                    departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9992363580294
-                    y: 500.00152728394124
+                    x: 709.9963042117978
+                    y: 500.00739157640453
                     altitude_m: 20.0
-                    arrival_s: 92.60132642765333
-                    departure_s: 200.6909655296062
-                    distance_m: 481.83535682782855
-                    energy_used_j: 12620.390738295144
-                    battery_left_j: 89277.60926170484
+                    arrival_s: 100.38772470182894
+                    departure_s: 208.36673488204562
+                    distance_m: 446.40813765958774
+                    energy_used_j: 13021.307137446129
+                    battery_left_j: 88876.69286255386
                     data_mb: 1.4
-                    arrival_time: '2026-12-14T08:01:32.601326Z'
-                    departure_time: '2026-12-14T08:03:20.690966Z'
+                    arrival_time: '2026-12-14T08:01:40.387725Z'
+                    departure_time: '2026-12-14T08:03:28.366735Z'
                   - type: hover
-                    hover_point_id: 1
-                    x: 432.4999854306529
-                    y: 624.9999825167835
+                    hover_point_id: 0
+                    x: 545.0000582782285
+                    y: 290.0000388521524
                     altitude_m: 20.0
-                    arrival_s: 231.1262161571026
-                    departure_s: 286.8735154100397
-                    distance_m: 786.1878631027924
-                    energy_used_j: 18189.349664790512
-                    battery_left_j: 83708.65033520947
+                    arrival_s: 235.0738218385857
+                    departure_s: 279.4916284895891
+                    distance_m: 713.4790072249885
+                    energy_used_j: 17637.421896289823
+                    battery_left_j: 84260.57810371017
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:51.126216Z'
-                    departure_time: '2026-12-14T08:04:46.873515Z'
+                    arrival_time: '2026-12-14T08:03:55.073822Z'
+                    departure_time: '2026-12-14T08:04:39.491628Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
-                    arrival_s: 301.07958720911853
-                    departure_s: 301.07958720911853
-                    distance_m: 928.2485810935806
-                    energy_used_j: 19254.805049721424
-                    battery_left_j: 82643.19495027856
+                    arrival_s: 300.9683575066302
+                    departure_s: 300.9683575066302
+                    distance_m: 928.2462973953994
+                    energy_used_j: 19248.176572567903
+                    battery_left_j: 82649.82342743209
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:05:01.079587Z'
-                    departure_time: '2026-12-14T08:05:01.079587Z'
+                    arrival_time: '2026-12-14T08:05:00.968358Z'
+                    departure_time: '2026-12-14T08:05:00.968358Z'
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
                   x: 420.0
                   y: 610.0
-                  charge_s: 49.89501667862832
-                  collect_s: 5.852282574308808
-                  harvested_j: 7.404958179030186e-05
+                  charge_s: 49.89464952364589
+                  collect_s: 5.8522614122242835
+                  harvested_j: 7.404932242719338e-05
                 - iotd_id: s1
                   hover_point_id: 1
                   x: 445.0
                   y: 640.0
-                  charge_s: 49.89501667862832
-                  collect_s: 1.148362426546155
-                  harvested_j: 7.404929609603974e-05
+                  charge_s: 49.89464952364589
+                  collect_s: 1.1484051077020405
+                  harvested_j: 7.404846566824824e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
                   y: 520.0
-                  charge_s: 98.90613154729637
-                  collect_s: 9.183507554656492
-                  harvested_j: 0.00011541345288891795
+                  charge_s: 98.80035539584189
+                  collect_s: 9.178654784374785
+                  harvested_j: 0.00011535408082315586
                 - iotd_id: s3
                   hover_point_id: 2
                   x: 720.0
                   y: 480.0
-                  charge_s: 98.90613154729637
-                  collect_s: 0.31896794701123593
-                  harvested_j: 0.00011538006553209834
+                  charge_s: 98.80035539584189
+                  collect_s: 0.3195964348165665
+                  harvested_j: 0.00011519266925986742
                 - iotd_id: s4
                   hover_point_id: 0
                   x: 560.0
                   y: 300.0
-                  charge_s: 39.21927542722979
-                  collect_s: 5.198515317640694
-                  harvested_j: 6.605689560254293e-05
+                  charge_s: 39.21929045530185
+                  collect_s: 5.19851619570157
+                  harvested_j: 6.605690764219314e-05
                 - iotd_id: s5
                   hover_point_id: 0
                   x: 530.0
                   y: 280.0
-                  charge_s: 39.21927542722979
-                  collect_s: 1.1146088910050644
-                  harvested_j: 6.605609094948752e-05
+                  charge_s: 39.21929045530185
+                  collect_s: 1.114606803263835
+                  harvested_j: 6.605612953284843e-05
                 unassigned: []
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2485810935806
-                  total_energy_wh: 5.3485569582559505
+                  total_length_m: 928.2462973953994
+                  total_energy_wh: 5.346715714602197
                   energy_wh:
-                    flight: 1.9338512106116261
-                    hover: 2.8924267930522283
-                    transfer: 0.5222789545920957
-                    total: 5.3485569582559505
+                    flight: 1.9338464529070822
+                    hover: 2.8908851078762536
+                    transfer: 0.5219841538188601
+                    total: 5.346715714602197
                   feasible: true
                   violations: []
                   solver:
                     method: heuristic
                     version: 0.1.0
                     stopped_by: converged
-                    start: sweep 2
+                    start: savings
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 445.555
-                    allocate: 0.099
-                    route: 21.794
-                    evaluate: 0.502
-                    total: 468.221
+                    cluster: 318.044
+                    allocate: 0.06
+                    route: 23.752
+                    evaluate: 0.494
+                    total: 342.767
                   notes:
                   - LS-FCM with K=3
                   frame:

@@ -21,11 +21,13 @@ from numba import njit
 
 from .channel import hover_energy_j
 from .params import Params
+from .threads import run_all
 
 _LN2 = float(np.log(2.0))
 _GOLDEN = (np.sqrt(5.0) - 1.0) / 2.0
 _SEARCH_SPAN = float(np.log(1e3))  # search T^E in [T_min, 1e3 T_min]
 _ITERATIONS = 40  # bracket 6.9 * 0.618^40 = 3e-8 in log T^E
+PARALLEL_HOVERS = 32  # P1 for at least this many hover points runs on two threads
 
 
 @dataclass(frozen=True)
@@ -192,9 +194,16 @@ def allocate(gain: np.ndarray, data_bits: np.ndarray, hover_index: np.ndarray,
     snr = _snr_scale(g, params)
     need = d * _LN2 / params.channel.bandwidth_hz
     u = params.uav
-    t_best = _golden_charge(snr, need, np.r_[starts, g.size].astype(np.int64),
-                            u.hover_power_w, u.transmit_power_w, _SEARCH_SPAN, _ITERATIONS,
-                            _GOLDEN)
+    bounds = np.r_[starts, g.size].astype(np.int64)
+    # two halves of the hover points on two threads when there are many (each hover
+    # point's search is its own: the times do not depend on the split)
+    cuts = [0, used.size // 2, used.size] if used.size >= PARALLEL_HOVERS else [0, used.size]
+
+    def part(j: int) -> np.ndarray:
+        return _golden_charge(snr, need, bounds[cuts[j]:cuts[j + 1] + 1], u.hover_power_w,
+                              u.transmit_power_w, _SEARCH_SPAN, _ITERATIONS, _GOLDEN)
+
+    t_best = np.concatenate(run_all(part, range(len(cuts) - 1)))
     tc_sorted = _collect_all(snr * t_best[member], need)
     charge[used] = t_best
     max_tc[used] = np.maximum.reduceat(tc_sorted, starts)

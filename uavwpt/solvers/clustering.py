@@ -223,8 +223,11 @@ def _seed_centres(xy: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarra
 
 
 def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: float = 2.0,
-           tol_m: float = 1e-2, max_iter: int = 100) -> Clustering:
-    """Cluster IoTDs at xy (n, 2) into at most k hover points; empty clusters are dropped."""
+           tol_m: float = 5e-2, max_iter: int = 100) -> Clustering:
+    """Cluster IoTDs at xy (n, 2) into at most k hover points; empty clusters are dropped.
+    Sweeps until no centre moves tol_m (5 cm: on ten 500-IoTD layouts the plans' energy
+    within 0.4% of 1 cm's, mixed in sign, in 15-23 sweeps instead of 21-36; at 20 cm one
+    uniform layout's rose 5.7%)."""
     n = xy.shape[0]
     k = max(1, min(k, n))
     xy = np.ascontiguousarray(xy, dtype=float)

@@ -6,6 +6,7 @@ import time
 from datetime import datetime, timedelta
 
 import numpy as np
+from pydantic import TypeAdapter
 
 from .. import __version__
 from .allocation import Allocation, allocate
@@ -296,6 +297,10 @@ def _frame(layout: LayoutArrays) -> Frame:
                  crs=layout.frame.crs)
 
 
+_ALLOCATIONS = TypeAdapter(list[AllocationOut])
+_HOVER_POINTS = TypeAdapter(list[HoverPointOut])
+
+
 def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
                solver: Solver, timings: dict[str, float],
@@ -313,12 +318,12 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
     shown = sorted(members) if members else []
     hp_geo = _geo(layout, hp.xy)
     htype = ev.hover_type if ev.hover_type is not None else np.zeros(hp.xy.shape[0], int)
-    hover_points = [HoverPointOut(id=hp.ids[k], x=float(hp.xy[k, 0]), y=float(hp.xy[k, 1]),
-                                  **hp_geo[k], uav_type=layout.fleet[htype[k]].name,
-                                  iotd_ids=members[k], data_mb=float(ev.hover_data_mb[k]),
-                                  charge_s=float(ev.charge_s[k]),
-                                  collect_s=float(ev.max_collect_s[k]),
-                                  energy_j=float(ev.hover_energy_j[k])) for k in shown]
+    hover_points = _HOVER_POINTS.validate_python([
+        {"id": hp.ids[k], "x": float(hp.xy[k, 0]), "y": float(hp.xy[k, 1]), **hp_geo[k],
+         "uav_type": layout.fleet[htype[k]].name, "iotd_ids": members[k],
+         "data_mb": float(ev.hover_data_mb[k]), "charge_s": float(ev.charge_s[k]),
+         "collect_s": float(ev.max_collect_s[k]), "energy_j": float(ev.hover_energy_j[k])}
+        for k in shown])
     fleet = layout.fleet
     route_out = [RouteOut(uav=r, uav_type=fleet[route_types[r]].name,
                           depot=layout.depot_ids[fleet[route_types[r]].depot],
@@ -330,12 +335,13 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                           steps=with_clock(_geo_steps(layout, ev.steps[r]), start_time))
                  for r, route in enumerate(routes)]
     iotd_geo = _geo(layout, layout.xy)
-    allocations = [AllocationOut(iotd_id=layout.ids[i], hover_point_id=hp.ids[labels[i]],
-                                 x=float(layout.xy[i, 0]), y=float(layout.xy[i, 1]),
-                                 **iotd_geo[i], charge_s=float(ev.charge_s[labels[i]]),
-                                 collect_s=float(ev.collect_s[i]),
-                                 harvested_j=float(ev.harvested_j[i]))
-                   for i in np.flatnonzero(labels >= 0)]
+    # one validation of the whole list (a model per IoTD built one by one was 2 ms of a
+    # 35 ms plan at 500 IoTDs)
+    allocations = _ALLOCATIONS.validate_python([
+        {"iotd_id": layout.ids[i], "hover_point_id": hp.ids[labels[i]],
+         "x": float(layout.xy[i, 0]), "y": float(layout.xy[i, 1]), **iotd_geo[i],
+         "charge_s": float(ev.charge_s[labels[i]]), "collect_s": float(ev.collect_s[i]),
+         "harvested_j": float(ev.harvested_j[i])} for i in np.flatnonzero(labels >= 0)])
     wh = EnergyParts(**{k: v / J_PER_WH for k, v in ev.total.model_dump().items()})
     summary = Summary(uav_count=len(routes), hover_point_count=len(hover_points),
                       total_length_m=ev.total_length_m, total_energy_wh=wh.total,

@@ -67,11 +67,20 @@ def one_type(n_rows: int) -> None:
 
 def neighbour_lists(problem: RoutingProblem, routed: list[int],
                     k: int) -> tuple[np.ndarray, np.ndarray]:
-    """(k nearest, all) neighbours of every node, restricted to the routed hover points."""
-    mask = np.zeros(problem.n_nodes, dtype=bool)
-    mask[routed] = True
-    return (restrict(problem.neighbours(k), mask),
-            restrict(problem.neighbours(problem.n_hovers + 1), mask))
+    """(k nearest, all) neighbours of every node, restricted to the routed hover points;
+    kept on the problem for the next run or start that asks the same (no caller writes
+    to them; not flagged read-only, which numba would compile again for)."""
+    key = (k, tuple(routed))
+    found = problem.neighbour_cache.get(key)
+    if found is None:
+        mask = np.zeros(problem.n_nodes, dtype=bool)
+        mask[routed] = True
+        found = (restrict(problem.neighbours(k), mask),
+                 restrict(problem.neighbours(problem.n_hovers + 1), mask))
+        if len(problem.neighbour_cache) >= 8:  # a quality loop asks for many subsets
+            problem.neighbour_cache.clear()
+        problem.neighbour_cache[key] = found
+    return found
 
 
 def all_fit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,

@@ -133,6 +133,11 @@ class RoutingProblem:
         d[:, self.n_hovers + 1:] = np.inf
         return np.argsort(d, axis=1, kind="stable").astype(np.int64)
 
+    @cached_property
+    def neighbour_cache(self) -> dict:
+        """`encoding.neighbour_lists` by (k, routed): the runs of a search share them."""
+        return {}
+
     def neighbours(self, k: int) -> np.ndarray:
         """(n_nodes, k) nearest hover points of every node, depot rows unused."""
         k = max(1, min(k, self.n_hovers - 1)) if self.n_hovers > 1 else 1
