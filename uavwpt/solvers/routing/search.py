@@ -23,9 +23,12 @@ log = logging.getLogger(__name__)
 class HeuristicParams:
     """The heuristic's tuning numbers. Chosen by a sweep over restarts, patience and
     neighbourhood (restarts 1-3, 0.25-10 iterations per hover point, 8-16 neighbours) on
-    six K=100 instances and two K=1000 ones: at K=100 the search converges in about 40 ms
-    within 0.13% of the best known plans on average (`uavwpt bench fast`); the patience
-    grows faster than n above K=300 (`no_improvement`; `uavwpt bench scale`)."""
+    six K=100 instances and two K=1000 ones, then: the patience halved where storage binds
+    (eight K=100 paper layouts: 0.36% over the best known plans, 216 iterations for the
+    longest run, was 0.14% in 360) and doubled where the battery binds (fourteen
+    battery-bound layouts: 0.15%, was 0.28%); ruins up to 60 hover points (K=500, five
+    seeds: 0.14% over PyVRP at 240 s, was 0.35% with 30). `uavwpt bench fast`, `bench
+    routing --layouts battery`, `bench scale`."""
 
     neighbours: int = 12  # granular neighbourhood of the descent
     temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
