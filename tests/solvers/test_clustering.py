@@ -47,3 +47,22 @@ def test_the_loss_table_agrees_with_the_formula():
     t_loss, t_slope = table_loss_and_slope(table, r)
     assert np.max(np.abs(t_loss / loss - 1)) < 1e-5
     assert np.max(np.abs(t_slope / slope - 1)[r > 0.05]) < 1e-5
+
+
+def test_the_sweep_table_agrees_with_the_formula():
+    """The sweep's columns (h, slope; r x slope near the UAV) as `_sweep_sums` reads them."""
+    from uavwpt.solvers.clustering import NEAR_STEPS, _loss_and_slope, loss_table
+
+    table = loss_table(P, 2048.0)
+    r = np.random.default_rng(1).uniform(0.0, 2048.0, 5000)
+    loss, slope = _loss_and_slope(r * r, P)
+    q = r / table.step_m
+    i = q.astype(int)
+    f = q - i
+    rows = table.sweep_values
+    gain = rows[i, 0] + f * (rows[i + 1, 0] - rows[i, 0])
+    direct = rows[i, 1] + f * (rows[i + 1, 1] - rows[i, 1])
+    near = (rows[i, 2] + f * (rows[i + 1, 2] - rows[i, 2])) / np.maximum(r, 1e-2)
+    t_slope = np.where(i >= NEAR_STEPS, direct, near)
+    assert np.max(np.abs(gain * loss - 1)) < 1e-5
+    assert np.max(np.abs(t_slope / slope - 1)[r > 0.05]) < 1e-5
