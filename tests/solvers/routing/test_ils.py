@@ -98,3 +98,30 @@ def test_a_search_improves_a_poor_plan():
     _, best, best_R, best_size = run(problem, R, size, None, nodes, 1, 200, 0.0)
     assert best < 0.7 * before
     assert all_fit(problem, best_R, best_size)
+
+
+def full_descent_moves(problem, R, size, rtype, nodes):
+    """Moves a plain full descent (every pair, `_kernels.local_search`) still finds."""
+    nb, _ = neighbour_lists(problem, nodes, 8)
+    R, size = R.copy(), size.copy()
+    return kernels.local_search(R, size, R.shape[0], rtype, *kernel_args(problem), nb,
+                                np.asarray(nodes, dtype=np.int64), True)
+
+
+@settings(max_examples=40, deadline=None)
+@given(problem=TIGHT, seed=st.integers(0, 10_000))
+def test_the_queued_descent_leaves_a_local_optimum(problem, seed):
+    """The pairs the queued descent skips (on one route: none of their links changed; on
+    two: neither route changed) hold no improving move: after the search the current plan
+    is a local optimum for the full descent too."""
+    R, size, nodes = start(problem)
+    run(problem, R, size, None, nodes, seed, 40, 50.0)
+    assert full_descent_moves(problem, R, size, None, nodes) == 0
+
+
+@settings(max_examples=25, deadline=None)
+@given(problem=FLEET, seed=st.integers(0, 10_000))
+def test_the_queued_descent_leaves_a_local_optimum_for_fleets(problem, seed):
+    R, size, rtype, nodes = fleet_start(problem)
+    run(problem, R, size, rtype, nodes, seed, 40, 50.0)
+    assert full_descent_moves(problem, R, size, rtype, nodes) == 0

@@ -38,8 +38,10 @@ RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR = 1, 2, 4, 8
 
 # The search's state between kernel calls, one tuple of arrays (see `new_search`):
 #   place, totals, prefix, buf: the route state of `_moves`
-#   cost (m,): each row's cost; stamps (n + m + 1,): tested[u] for nodes, then modified[r]
-#   for rows, then the clock; save_R (m, k), save_size (m,): the logged rows;
+#   cost (m,): each row's cost; stamps (4 n + m + 1,): tested[u] for nodes, modified[r]
+#   for rows, linked[x] (when x's predecessor or successor last changed), x's predecessor
+#   and successor then, the clock (see `_linked`); save_R (m, k), save_size (m,): the
+#   logged rows;
 #   logged (2 m + 1,): the log's rows in order, their count, then a flag per row;
 #   sums (2,): total cost, hover points in routes; queue (2 n + 2,): the nodes to test
 #   (a ring), a flag per node, the ring's head and length
@@ -53,15 +55,18 @@ def new_search(R, size, rtype, D, demand, w, scale, exc):
     place, totals, prefix, buf = new_state(R, D.shape[0], n_types)
     m = R.shape[0]
     cost = np.zeros(m)
-    stamps = np.zeros(D.shape[0] + m + 1, np.int64)
+    stamps = np.zeros(4 * D.shape[0] + m + 1, np.int64)
     sums = np.zeros(2)
+    stamps[-1] = 1
     for r in range(m):
         rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         sums[0] += cost[r]
         sums[1] += size[r]
         stamps[D.shape[0] + r] = 1
-    stamps[-1] = 1
+        relink(r, R, size, stamps, D.shape[0], False)
+        for p in range(1, size[r] + 1):  # every pair is tested first
+            stamps[D.shape[0] + m + R[r, p]] = 1
     n = D.shape[0]
     queue = np.zeros(2 * n + 2, np.int64)
     for r in range(m):
@@ -108,6 +113,29 @@ def enqueue_row(r, R, size, queue, rev_ptr, rev_idx):
             enqueue(rev_idx[i], queue, n)
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def relink(r, R, size, stamps, n, stamp):
+    """Note row r's links: each hover point's predecessor and successor; with stamp, a
+    point whose links changed is stamped linked now."""
+    m = size.shape[0]
+    base = n + m
+    for p in range(1, size[r] + 1):
+        x = R[r, p]
+        a = R[r, p - 1]
+        b = R[r, p + 1]
+        if stamps[base + n + x] != a or stamps[base + 2 * n + x] != b:
+            stamps[base + n + x] = a
+            stamps[base + 2 * n + x] = b
+            if stamp:
+                stamps[base + x] = stamps[-1]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _linked(x, stamps, n, m):
+    """When node x's predecessor or successor last changed (a depot's stays 0)."""
+    return stamps[n + m + x]
+
+
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def row_cost(r, size, rtype, totals, prefix, scale, exc):
     """Row r's cost from its built state: its length with one type, else scale * length
@@ -151,14 +179,16 @@ def refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue,
     cost[r] = new
     stamps[-1] += 1
     stamps[n_nodes + r] = stamps[-1]
+    relink(r, R, size, stamps, n_nodes, True)
     enqueue_row(r, R, size, queue, rev_ptr, rev_idx)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def restore(R, size, rtype, place, totals, prefix, cost, save_R, save_size, logged, D,
-            demand, w, scale, exc):
+def restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size, logged,
+            D, demand, w, scale, exc):
     """Put the logged rows back as they were and empty the log. The stamps stay: the
-    plan is again the local optimum it was, so no pair needs a new test."""
+    plan is again the local optimum it was, so no pair needs a new test (the links are
+    noted again without a stamp)."""
     m = size.shape[0]
     for i in range(logged[m]):
         r = logged[i]
@@ -167,6 +197,7 @@ def restore(R, size, rtype, place, totals, prefix, cost, save_R, save_size, logg
         size[r] = save_size[r]
         rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
+        relink(r, R, size, stamps, D.shape[0], False)
         logged[m + 1 + r] = 0
     logged[m] = 0
 
@@ -183,9 +214,13 @@ def forget(logged, m):
 def descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, save_R, save_size,
                    logged, sums, queue, rev_ptr, rev_idx, D, demand, w, cap, scale, exc, neigh):
     """First-improvement descent over the queued nodes u (until the queue is empty) and
-    the pairs (u, v) whose routes changed since u was last tested; every row a move may
+    the pairs (u, v) that may have changed since u was last tested: on two routes, when
+    either route changed; on one route, when a link of u, of the next two hover points
+    (u's segments) or of v changed (a move inside a route depends on those links only:
+    its length change, and it fits when it shortens the route). Every row a move may
     change is logged first. Returns moves applied."""
     n = D.shape[0]
+    m = size.shape[0]
     moves = 0
     while queue[2 * n + 1] > 0:
         u = dequeue(queue, n)
@@ -197,8 +232,15 @@ def descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, sav
             v = neigh[u, jn]
             ru = place[ROUTE, u]
             rv = place[ROUTE, v]
-            if stamps[n + ru] <= since and stamps[n + rv] <= since:
-                continue
+            if ru != rv:
+                if stamps[n + ru] <= since and stamps[n + rv] <= since:
+                    continue
+            else:
+                pu = place[POS, u]
+                if (_linked(u, stamps, n, m) <= since and _linked(v, stamps, n, m) <= since
+                        and _linked(R[ru, pu + 1], stamps, n, m) <= since
+                        and _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m) <= since):
+                    continue
             if not in_route(v, R, size, place):
                 continue
             log_row(ru, R, size, save_R, save_size, logged)
@@ -394,8 +436,8 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
                       neigh, neigh_full, routed, n_remove, blink, leave_out)
         if out > 0 and not leave_out:
             clear_queue(queue, n)
-            restore(R, size, rtype, place, totals, prefix, cost, save_R, save_size, logged, D,
-                    demand, w, scale, exc)
+            restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size,
+                    logged, D, demand, w, scale, exc)
             sums[0] = before0
             sums[1] = before1
             continue
@@ -410,8 +452,8 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
                 best = val
                 copy_rows(R, size, best_R, best_size)
         else:
-            restore(R, size, rtype, place, totals, prefix, cost, save_R, save_size, logged, D,
-                    demand, w, scale, exc)
+            restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size,
+                    logged, D, demand, w, scale, exc)
             sums[0] = before0
             sums[1] = before1
     return best
