@@ -180,7 +180,7 @@ def test_a_chunked_body_over_the_limit_is_refused_without_being_held(tmp_path):
 
 def test_work_is_bounded_before_it_starts(tmp_path):
     big = generate_uniform(5000, seed=1).model_dump(mode="json", include={"depot", "iotds"})
-    with api(tmp_path, max_iotds="5000") as url:
+    with api(tmp_path, max_iotds="5000", fast_max_time_s="2") as url:
         t = time.monotonic()
         r = httpx.post(f"{url}/v1/plan", json=big | {"mode": "fast",
                                                      "hover_points": {"count": 4500}})
