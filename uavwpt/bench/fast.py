@@ -2,9 +2,10 @@
 
 Four layouts of 500 IoTDs (the paper's generator, K=100 hover points), posted to a real
 uvicorn as a default fast request (no time limit: the search stops when it converges).
-Measured side by side in one run: the client's latency (validation, LS-FCM, P1, routing,
-evaluation, JSON, loopback), and VROOM (pyvroom, exploration level 0, 2 threads) routing
-the same hover points alone in-process. The ratio is p50 latency over VROOM's median time.
+Measured side by side in one run, a fast request and a VROOM run in turn: the client's
+latency (validation, LS-FCM, P1, routing, evaluation, JSON, loopback), and VROOM (pyvroom,
+exploration level 0, 2 threads) routing the same hover points alone in-process. The ratio
+is p50 latency over VROOM's median time.
 The gap: the fast plan's length over the best length any solver here found on the same
 hover points (PyVRP at --reference-time beside them). Throughput with 1, 2 and 4 clients;
 the SLM's decode time (`method: slm`) from the same service.
@@ -62,10 +63,12 @@ def main(args: argparse.Namespace) -> int:
     with _api() as url:
         latencies(url, layouts[0], 3)  # warm the kernels and the process
         for i, body in enumerate(layouts):
-            lat, plan = latencies(url, body, args.requests)
+            _, plan = latencies(url, body, 1)
             problem = same_hover_points(body, plan)
-            vroom_s, vroom_len = [], 0.0
-            for _ in range(3):
+            lat, vroom_s, vroom_len = [], [], 0.0
+            for _ in range(args.requests):  # interleaved: a slow spell slows both alike
+                one, plan = latencies(url, body, 1)
+                lat += one
                 t = time.perf_counter()
                 routes = vroom_routes(problem, 0, 2)
                 vroom_s.append(time.perf_counter() - t)
@@ -98,7 +101,8 @@ def markdown(rows: list[dict], throughput: list[dict], slm_lat: list[float], slm
              f"{args.reference_time:g}`.",
              "A default fast request (500 IoTDs, `hover_points.count` 100, no time limit) to "
              "a real uvicorn, 1 client; VROOM level 0 (2 threads) routing the plan's own "
-             "hover points alone, in the same run; ratio = fast p50 / VROOM median. Gap: "
+             "hover points alone, a request and a VROOM run in turn; ratio = fast p50 / "
+             "VROOM median. Gap: "
              "length over the best length found on those hover points (fast plan, VROOM, "
              f"PyVRP {args.reference_time:g} s).", "",
              "| layout | fast p50 ms | p99 ms | VROOM l0 ms | ratio | fast gap | VROOM gap | "
