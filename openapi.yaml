@@ -177,38 +177,38 @@ paths:
                   y: 500.0
                 hover_points:
                 - id: 0
-                  x: 545.0000582782285
-                  y: 290.0000388521524
+                  x: 545.0000582763267
+                  y: 290.0000388508845
                   uav_type: default
                   iotd_ids:
                   - s4
                   - s5
                   data_mb: 0.7
-                  charge_s: 39.21929045530185
-                  collect_s: 5.19851619570157
-                  energy_j: 2613.0832371031897
+                  charge_s: 39.21929047037763
+                  collect_s: 5.198516195701565
+                  energy_j: 2613.0832380077363
                 - id: 1
-                  x: 432.49995630815187
-                  y: 624.9999475697822
+                  x: 432.49995634215855
+                  y: 624.9999476105903
                   uav_type: default
                   iotd_ids:
                   - s0
                   - s1
                   data_mb: 0.7
-                  charge_s: 49.89464952364589
-                  collect_s: 5.8522614122242835
-                  energy_j: 3286.292042029968
+                  charge_s: 49.89464997296867
+                  collect_s: 5.852261412224294
+                  energy_j: 3286.2920689893353
                 - id: 2
-                  x: 709.9963042117978
-                  y: 500.00739157640453
+                  x: 709.9963042948262
+                  y: 500.00739141034757
                   uav_type: default
                   iotd_ids:
                   - s2
                   - s3
                   data_mb: 0.7
-                  charge_s: 98.80035539584189
+                  charge_s: 98.80035850394535
                   collect_s: 9.178654784374785
-                  energy_j: 6386.954062969253
+                  energy_j: 6386.954249455461
                 routes:
                 - uav: 0
                   uav_type: default
@@ -217,16 +217,16 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2462973953994
-                  flight_s: 92.82462973953994
-                  duration_s: 300.9683575066302
+                  length_m: 928.2462974685343
+                  flight_s: 92.82462974685343
+                  duration_s: 300.96836108644567
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.847230465496
-                    hover: 10407.186388354514
-                    transfer: 1879.1429537478964
-                    total: 19248.176572567907
-                  battery_used: 0.18889650996651464
+                    flight: 6961.847231014007
+                    hover: 10407.186566979615
+                    transfer: 1879.1429894729165
+                    total: 19248.17678746654
+                  battery_used: 0.18889651207547292
                   steps:
                   - type: start
                     x: 500.0
@@ -242,109 +242,109 @@ paths:
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
                     hover_point_id: 1
-                    x: 432.49995630815187
-                    y: 624.9999475697822
+                    x: 432.49995634215855
+                    y: 624.9999476105903
                     altitude_m: 20.0
-                    arrival_s: 14.206070107827042
-                    departure_s: 69.95298104369722
-                    distance_m: 142.06070107827043
-                    energy_used_j: 4351.7473001169965
-                    battery_left_j: 97546.25269988299
+                    arrival_s: 14.206070109801946
+                    departure_s: 69.95298149499492
+                    distance_m: 142.06070109801945
+                    energy_used_j: 4351.7473272244815
+                    battery_left_j: 97546.2526727755
                     data_mb: 0.7
                     arrival_time: '2026-12-14T08:00:14.206070Z'
                     departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9963042117978
-                    y: 500.00739157640453
+                    x: 709.9963042948262
+                    y: 500.00739141034757
                     altitude_m: 20.0
-                    arrival_s: 100.38772470182894
-                    departure_s: 208.36673488204562
-                    distance_m: 446.40813765958774
-                    energy_used_j: 13021.307137446129
-                    battery_left_j: 88876.69286255386
+                    arrival_s: 100.38772516609208
+                    departure_s: 208.3667384544122
+                    distance_m: 446.408137808991
+                    energy_used_j: 13021.307352012229
+                    battery_left_j: 88876.69264798776
                     data_mb: 1.4
                     arrival_time: '2026-12-14T08:01:40.387725Z'
-                    departure_time: '2026-12-14T08:03:28.366735Z'
+                    departure_time: '2026-12-14T08:03:28.366738Z'
                   - type: hover
                     hover_point_id: 0
-                    x: 545.0000582782285
-                    y: 290.0000388521524
+                    x: 545.0000582763267
+                    y: 290.0000388508845
                     altitude_m: 20.0
-                    arrival_s: 235.0738218385857
-                    departure_s: 279.4916284895891
-                    distance_m: 713.4790072249885
-                    energy_used_j: 17637.421896289823
-                    battery_left_j: 84260.57810371017
+                    arrival_s: 235.0738254032413
+                    departure_s: 279.4916320693205
+                    distance_m: 713.4790072972821
+                    energy_used_j: 17637.42211118215
+                    battery_left_j: 84260.57788881783
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:55.073822Z'
-                    departure_time: '2026-12-14T08:04:39.491628Z'
+                    arrival_time: '2026-12-14T08:03:55.073825Z'
+                    departure_time: '2026-12-14T08:04:39.491632Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
-                    arrival_s: 300.9683575066302
-                    departure_s: 300.9683575066302
-                    distance_m: 928.2462973953994
-                    energy_used_j: 19248.176572567903
-                    battery_left_j: 82649.82342743209
+                    arrival_s: 300.96836108644567
+                    departure_s: 300.96836108644567
+                    distance_m: 928.2462974685343
+                    energy_used_j: 19248.176787466542
+                    battery_left_j: 82649.82321253345
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:05:00.968358Z'
-                    departure_time: '2026-12-14T08:05:00.968358Z'
+                    arrival_time: '2026-12-14T08:05:00.968361Z'
+                    departure_time: '2026-12-14T08:05:00.968361Z'
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
                   x: 420.0
                   y: 610.0
-                  charge_s: 49.89464952364589
-                  collect_s: 5.8522614122242835
-                  harvested_j: 7.404932242719338e-05
+                  charge_s: 49.89464997296867
+                  collect_s: 5.852261412224294
+                  harvested_j: 7.404932276061637e-05
                 - iotd_id: s1
                   hover_point_id: 1
                   x: 445.0
                   y: 640.0
-                  charge_s: 49.89464952364589
-                  collect_s: 1.1484051077020405
-                  harvested_j: 7.404846566824824e-05
+                  charge_s: 49.89464997296867
+                  collect_s: 1.148405056691832
+                  harvested_j: 7.404846666850582e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
                   y: 520.0
-                  charge_s: 98.80035539584189
+                  charge_s: 98.80035850394535
                   collect_s: 9.178654784374785
-                  harvested_j: 0.00011535408082315586
+                  harvested_j: 0.00011535408263758462
                 - iotd_id: s3
                   hover_point_id: 2
                   x: 720.0
                   y: 480.0
-                  charge_s: 98.80035539584189
-                  collect_s: 0.3195964348165665
-                  harvested_j: 0.00011519266925986742
+                  charge_s: 98.80035850394535
+                  collect_s: 0.31959641664686117
+                  harvested_j: 0.0001151926746954431
                 - iotd_id: s4
                   hover_point_id: 0
                   x: 560.0
                   y: 300.0
-                  charge_s: 39.21929045530185
-                  collect_s: 5.19851619570157
-                  harvested_j: 6.605690764219314e-05
+                  charge_s: 39.21929047037763
+                  collect_s: 5.198516195701565
+                  harvested_j: 6.605690765488919e-05
                 - iotd_id: s5
                   hover_point_id: 0
                   x: 530.0
                   y: 280.0
-                  charge_s: 39.21929045530185
-                  collect_s: 1.114606803263835
-                  harvested_j: 6.605612953284843e-05
+                  charge_s: 39.21929047037763
+                  collect_s: 1.1146068012192523
+                  harvested_j: 6.605612957093603e-05
                 unassigned: []
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2462973953994
-                  total_energy_wh: 5.346715714602197
+                  total_length_m: 928.2462974685343
+                  total_energy_wh: 5.3467157742962605
                   energy_wh:
-                    flight: 1.9338464529070822
-                    hover: 2.8908851078762536
-                    transfer: 0.5219841538188601
-                    total: 5.346715714602197
+                    flight: 1.9338464530594464
+                    hover: 2.8908851574943375
+                    transfer: 0.5219841637424768
+                    total: 5.3467157742962605
                   feasible: true
                   violations: []
                   solver:
@@ -355,11 +355,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 318.044
-                    allocate: 0.06
-                    route: 23.752
-                    evaluate: 0.494
-                    total: 342.767
+                    cluster: 434.935
+                    allocate: 0.064
+                    route: 23.68
+                    evaluate: 0.451
+                    total: 459.406
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1322,38 +1322,38 @@ paths:
                   y: 500.0
                 hover_points:
                 - id: 0
-                  x: 545.0000582782285
-                  y: 290.0000388521524
+                  x: 545.0000582763267
+                  y: 290.0000388508845
                   uav_type: default
                   iotd_ids:
                   - s4
                   - s5
                   data_mb: 0.7
-                  charge_s: 39.21929045530185
-                  collect_s: 5.19851619570157
-                  energy_j: 2613.0832371031897
+                  charge_s: 39.21929047037763
+                  collect_s: 5.198516195701565
+                  energy_j: 2613.0832380077363
                 - id: 1
-                  x: 432.49995630815187
-                  y: 624.9999475697822
+                  x: 432.49995634215855
+                  y: 624.9999476105903
                   uav_type: default
                   iotd_ids:
                   - s0
                   - s1
                   data_mb: 0.7
-                  charge_s: 49.89464952364589
-                  collect_s: 5.8522614122242835
-                  energy_j: 3286.292042029968
+                  charge_s: 49.89464997296867
+                  collect_s: 5.852261412224294
+                  energy_j: 3286.2920689893353
                 - id: 2
-                  x: 709.9963042117978
-                  y: 500.00739157640453
+                  x: 709.9963042948262
+                  y: 500.00739141034757
                   uav_type: default
                   iotd_ids:
                   - s2
                   - s3
                   data_mb: 0.7
-                  charge_s: 98.80035539584189
+                  charge_s: 98.80035850394535
                   collect_s: 9.178654784374785
-                  energy_j: 6386.954062969253
+                  energy_j: 6386.954249455461
                 routes:
                 - uav: 0
                   uav_type: default
@@ -1362,16 +1362,16 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2462973953994
-                  flight_s: 92.82462973953994
-                  duration_s: 300.9683575066302
+                  length_m: 928.2462974685343
+                  flight_s: 92.82462974685343
+                  duration_s: 300.96836108644567
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.847230465496
-                    hover: 10407.186388354514
-                    transfer: 1879.1429537478964
-                    total: 19248.176572567907
-                  battery_used: 0.18889650996651464
+                    flight: 6961.847231014007
+                    hover: 10407.186566979615
+                    transfer: 1879.1429894729165
+                    total: 19248.17678746654
+                  battery_used: 0.18889651207547292
                   steps:
                   - type: start
                     x: 500.0
@@ -1387,109 +1387,109 @@ paths:
                     departure_time: '2026-12-14T08:00:00Z'
                   - type: hover
                     hover_point_id: 1
-                    x: 432.49995630815187
-                    y: 624.9999475697822
+                    x: 432.49995634215855
+                    y: 624.9999476105903
                     altitude_m: 20.0
-                    arrival_s: 14.206070107827042
-                    departure_s: 69.95298104369722
-                    distance_m: 142.06070107827043
-                    energy_used_j: 4351.7473001169965
-                    battery_left_j: 97546.25269988299
+                    arrival_s: 14.206070109801946
+                    departure_s: 69.95298149499492
+                    distance_m: 142.06070109801945
+                    energy_used_j: 4351.7473272244815
+                    battery_left_j: 97546.2526727755
                     data_mb: 0.7
                     arrival_time: '2026-12-14T08:00:14.206070Z'
                     departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9963042117978
-                    y: 500.00739157640453
+                    x: 709.9963042948262
+                    y: 500.00739141034757
                     altitude_m: 20.0
-                    arrival_s: 100.38772470182894
-                    departure_s: 208.36673488204562
-                    distance_m: 446.40813765958774
-                    energy_used_j: 13021.307137446129
-                    battery_left_j: 88876.69286255386
+                    arrival_s: 100.38772516609208
+                    departure_s: 208.3667384544122
+                    distance_m: 446.408137808991
+                    energy_used_j: 13021.307352012229
+                    battery_left_j: 88876.69264798776
                     data_mb: 1.4
                     arrival_time: '2026-12-14T08:01:40.387725Z'
-                    departure_time: '2026-12-14T08:03:28.366735Z'
+                    departure_time: '2026-12-14T08:03:28.366738Z'
                   - type: hover
                     hover_point_id: 0
-                    x: 545.0000582782285
-                    y: 290.0000388521524
+                    x: 545.0000582763267
+                    y: 290.0000388508845
                     altitude_m: 20.0
-                    arrival_s: 235.0738218385857
-                    departure_s: 279.4916284895891
-                    distance_m: 713.4790072249885
-                    energy_used_j: 17637.421896289823
-                    battery_left_j: 84260.57810371017
+                    arrival_s: 235.0738254032413
+                    departure_s: 279.4916320693205
+                    distance_m: 713.4790072972821
+                    energy_used_j: 17637.42211118215
+                    battery_left_j: 84260.57788881783
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:03:55.073822Z'
-                    departure_time: '2026-12-14T08:04:39.491628Z'
+                    arrival_time: '2026-12-14T08:03:55.073825Z'
+                    departure_time: '2026-12-14T08:04:39.491632Z'
                   - type: end
                     x: 500.0
                     y: 500.0
                     altitude_m: 0.0
-                    arrival_s: 300.9683575066302
-                    departure_s: 300.9683575066302
-                    distance_m: 928.2462973953994
-                    energy_used_j: 19248.176572567903
-                    battery_left_j: 82649.82342743209
+                    arrival_s: 300.96836108644567
+                    departure_s: 300.96836108644567
+                    distance_m: 928.2462974685343
+                    energy_used_j: 19248.176787466542
+                    battery_left_j: 82649.82321253345
                     data_mb: 2.0999999999999996
-                    arrival_time: '2026-12-14T08:05:00.968358Z'
-                    departure_time: '2026-12-14T08:05:00.968358Z'
+                    arrival_time: '2026-12-14T08:05:00.968361Z'
+                    departure_time: '2026-12-14T08:05:00.968361Z'
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
                   x: 420.0
                   y: 610.0
-                  charge_s: 49.89464952364589
-                  collect_s: 5.8522614122242835
-                  harvested_j: 7.404932242719338e-05
+                  charge_s: 49.89464997296867
+                  collect_s: 5.852261412224294
+                  harvested_j: 7.404932276061637e-05
                 - iotd_id: s1
                   hover_point_id: 1
                   x: 445.0
                   y: 640.0
-                  charge_s: 49.89464952364589
-                  collect_s: 1.1484051077020405
-                  harvested_j: 7.404846566824824e-05
+                  charge_s: 49.89464997296867
+                  collect_s: 1.148405056691832
+                  harvested_j: 7.404846666850582e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
                   y: 520.0
-                  charge_s: 98.80035539584189
+                  charge_s: 98.80035850394535
                   collect_s: 9.178654784374785
-                  harvested_j: 0.00011535408082315586
+                  harvested_j: 0.00011535408263758462
                 - iotd_id: s3
                   hover_point_id: 2
                   x: 720.0
                   y: 480.0
-                  charge_s: 98.80035539584189
-                  collect_s: 0.3195964348165665
-                  harvested_j: 0.00011519266925986742
+                  charge_s: 98.80035850394535
+                  collect_s: 0.31959641664686117
+                  harvested_j: 0.0001151926746954431
                 - iotd_id: s4
                   hover_point_id: 0
                   x: 560.0
                   y: 300.0
-                  charge_s: 39.21929045530185
-                  collect_s: 5.19851619570157
-                  harvested_j: 6.605690764219314e-05
+                  charge_s: 39.21929047037763
+                  collect_s: 5.198516195701565
+                  harvested_j: 6.605690765488919e-05
                 - iotd_id: s5
                   hover_point_id: 0
                   x: 530.0
                   y: 280.0
-                  charge_s: 39.21929045530185
-                  collect_s: 1.114606803263835
-                  harvested_j: 6.605612953284843e-05
+                  charge_s: 39.21929047037763
+                  collect_s: 1.1146068012192523
+                  harvested_j: 6.605612957093603e-05
                 unassigned: []
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2462973953994
-                  total_energy_wh: 5.346715714602197
+                  total_length_m: 928.2462974685343
+                  total_energy_wh: 5.3467157742962605
                   energy_wh:
-                    flight: 1.9338464529070822
-                    hover: 2.8908851078762536
-                    transfer: 0.5219841538188601
-                    total: 5.346715714602197
+                    flight: 1.9338464530594464
+                    hover: 2.8908851574943375
+                    transfer: 0.5219841637424768
+                    total: 5.3467157742962605
                   feasible: true
                   violations: []
                   solver:
@@ -1500,11 +1500,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 318.044
-                    allocate: 0.06
-                    route: 23.752
-                    evaluate: 0.494
-                    total: 342.767
+                    cluster: 434.935
+                    allocate: 0.064
+                    route: 23.68
+                    evaluate: 0.451
+                    total: 459.406
                   notes:
                   - LS-FCM with K=3
                   frame:
