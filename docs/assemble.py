@@ -13,6 +13,7 @@ SECTIONS = [
     ("Layouts in lat/lon (`uavwpt bench routing --layouts geo`)", "bench-routing-geo.md"),
     ("The default fast plan against VROOM (`uavwpt bench fast`)", "bench-fast.md"),
     ("City-size layouts (`uavwpt bench scale`)", "bench-scale.md"),
+    ("K=500 then and now (`docs/scripts/k500_then_and_now.py`)", "bench-scale-then-now.md"),
     ("Fast mode, the SLM (`uavwpt bench slm`)", "bench-slm.md"),
     ("Quality mode, the agents (`uavwpt bench agentic`)", "bench-agentic.md"),
     ("The service under load (`uavwpt bench service`)", "bench-service.md"),
