@@ -1,7 +1,7 @@
 """The K=500 row of `uavwpt bench scale` planned by another checkout of uavwpt: the
 heuristic (10 s) and quality mode (60 s) on the same request, for the same seeds.
 
-    git worktree add /tmp/then f7731a1          # the code when issue 10 was filed
+    git worktree add /tmp/then f7731a1          # the last commit before the work on issue 10
     python docs/scripts/k500_then_and_now.py /tmp/then 1 2
     python docs/scripts/k500_then_and_now.py . 1 2
 
