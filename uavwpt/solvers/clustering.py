@@ -125,8 +125,8 @@ def _lookup(r, step, table):
 
 
 @njit(cache=True, nogil=True)
-def _sweep_sums(xy, lo, hi, centres, step, table, fuzzifier, num, den):
-    """Add IoTDs lo..hi's terms of the centres' fixed-point step to num (k, 2), den (k,).
+def _sweep_sums(xy, centres, step, table, fuzzifier, num, den):
+    """Add every IoTD's terms of the centres' fixed-point step to num (k, 2), den (k,).
     table: `LossTable.sweep_values`."""
     k = centres.shape[0]
     expo = 1.0 / (fuzzifier - 1.0)
@@ -134,7 +134,7 @@ def _sweep_sums(xy, lo, hi, centres, step, table, fuzzifier, num, den):
     top = table.shape[0] - 2
     aff = np.empty(k)
     slp = np.empty(k)
-    for j in range(lo, hi):
+    for j in range(xy.shape[0]):
         x = xy[j, 0]
         y = xy[j, 1]
         total = 0.0
@@ -169,8 +169,7 @@ def _sweep(xy: np.ndarray, centres: np.ndarray, table: LossTable,
     2-core machine: waking a thread costs about what half a K=100 sweep does."""
     k = centres.shape[0]
     num, den = np.zeros((k, 2)), np.zeros(k)
-    _sweep_sums(xy, 0, xy.shape[0], centres, table.step_m, table.sweep_values, fuzzifier,
-                num, den)
+    _sweep_sums(xy, centres, table.step_m, table.sweep_values, fuzzifier, num, den)
     out = centres.copy()
     full = den > 0
     out[full] = num[full] / den[full, None]

@@ -2,12 +2,13 @@
 iterations, so that an iteration costs what it changes, not the size of the plan.
 
 An iteration ruins a few neighbouring hover points, reinserts each at its cheapest fitting
-place next to one of its neighbours, and descends; only the pairs (u, v) whose routes
-changed since u was last tested are tried (a route's `modified` stamp against the node's
-`tested` stamp, as PyVRP's local search does). The rows an iteration touches are logged
-first, so a rejected candidate costs the restoring of those rows, not a copy of the plan.
-See `_moves` for the arrays and the cost; `ils` in `_kernels` is the same search without
-the bookkeeping (it rebuilds and descends the whole plan every iteration).
+place next to one of its neighbours, and descends; only the pairs (u, v) that may have
+changed since u was last tested are tried (on two routes: a route's `modified` stamp
+against the node's `tested` stamp, as PyVRP's local search does; on one route: the
+`linked` stamps of the hover points the moves read). The rows an iteration touches are
+logged first, so a rejected candidate costs the restoring of those rows, not a copy of the
+plan. See `_moves` for the arrays and the cost; `_kernels.local_search` is the plain full
+descent (the starts use it; the tests check this search's plans are its local optima).
 """
 
 from __future__ import annotations
