@@ -28,19 +28,21 @@ class Planner:
     registry_error: str | None
 
 
-def get_settings_dep(request: Request) -> Settings:
+# async: FastAPI runs a plain `def` dependency on a worker thread (a thread hop per
+# dependency per request, for reading app.state)
+async def get_settings_dep(request: Request) -> Settings:
     return request.app.state.settings
 
 
-def get_jobs(request: Request) -> JobBackend:
+async def get_jobs(request: Request) -> JobBackend:
     return request.app.state.jobs
 
 
-def get_metrics(request: Request) -> Metrics:
+async def get_metrics(request: Request) -> Metrics:
     return request.app.state.metrics
 
 
-def get_planner(request: Request) -> Planner:
+async def get_planner(request: Request) -> Planner:
     s = request.app.state
     return Planner(s.executor, s.slm, s.registry, s.registry_error)
 

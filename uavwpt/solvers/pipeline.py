@@ -337,11 +337,15 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
     iotd_geo = _geo(layout, layout.xy)
     # one validation of the whole list (a model per IoTD built one by one was 2 ms of a
     # 35 ms plan at 500 IoTDs)
+    served = np.flatnonzero(labels >= 0)
+    hover_of = labels[served]
     allocations = _ALLOCATIONS.validate_python([
-        {"iotd_id": layout.ids[i], "hover_point_id": hp.ids[labels[i]],
-         "x": float(layout.xy[i, 0]), "y": float(layout.xy[i, 1]), **iotd_geo[i],
-         "charge_s": float(ev.charge_s[labels[i]]), "collect_s": float(ev.collect_s[i]),
-         "harvested_j": float(ev.harvested_j[i])} for i in np.flatnonzero(labels >= 0)])
+        {"iotd_id": layout.ids[i], "hover_point_id": hp.ids[k], "x": x, "y": y, **iotd_geo[i],
+         "charge_s": charge, "collect_s": collect, "harvested_j": harvested}
+        for i, k, x, y, charge, collect, harvested in zip(
+            served.tolist(), hover_of.tolist(), *layout.xy[served].T.tolist(),
+            ev.charge_s[hover_of].tolist(), ev.collect_s[served].tolist(),
+            ev.harvested_j[served].tolist(), strict=True)])
     wh = EnergyParts(**{k: v / J_PER_WH for k, v in ev.total.model_dump().items()})
     summary = Summary(uav_count=len(routes), hover_point_count=len(hover_points),
                       total_length_m=ev.total_length_m, total_energy_wh=wh.total,

@@ -4,9 +4,12 @@ import numpy as np
 import pytest
 
 from uavwpt.solvers.routing.construction import nearest_neighbour, savings
-from uavwpt.solvers.routing.heuristic import solve_heuristic
+from uavwpt.solvers.routing.encoding import to_arrays
+from uavwpt.solvers.routing.heuristic import solve_heuristic, sweep
 from uavwpt.solvers.routing.nn2opt import solve_nn2opt, two_opt
 from uavwpt.solvers.routing.problem import RoutingProblem
+from uavwpt.solvers.routing.search import DEFAULT_PARAMS, run_ils
+from uavwpt.solvers.routing.stop import FirstOf, NoImprovement
 
 
 def random_problem(n=60, seed=0, cap_data=8.0, cap_len=4000.0, max_routes=None):
@@ -105,3 +108,41 @@ def test_hover_points_no_uav_can_serve_alone_are_unrouted():
     assert "storage" in res.unrouted[0][1].text
     assert res.unrouted[0][1].code == "storage_exceeded_alone"
     check_solution(p2, res.routes, res.unrouted)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_sweep_cuts_a_route_where_it_fills_up_or_reaches_its_share(seed):
+    problem = random_problem(n=70, seed=seed, cap_data=6.0, cap_len=3000.0)
+    nodes = list(range(1, problem.n_hovers + 1))
+    for n_routes in (1, 3, 6):
+        routes = sweep(problem, nodes, n_routes, offset_rad=0.5 * seed)
+        assert sorted(i for r in routes for i in r) == nodes
+        per = int(np.ceil(len(nodes) / n_routes))
+        for before, after in itertools.pairwise(routes):
+            assert problem.route_fits(before) or len(before) == 1
+            assert len(before) == per or not problem.route_fits([*before, after[0]])
+
+
+def test_a_converged_run_stops_where_its_patience_ends():
+    """The run's last batch ends exactly `patience` iterations after the last better plan
+    (not at the end of a longer batch), counted from the iteration that found it."""
+    problem = random_problem(n=60, seed=3)
+    nodes = list(range(1, problem.n_hovers + 1))
+    start_routes = savings(problem, nodes)
+    R, size = to_arrays(start_routes, len(start_routes) + 2, problem.n_hovers + 1)
+    calls = []
+
+    def record(iterations, best_length):
+        calls.append((iterations, best_length))
+        return False
+
+    record.reason = "recorded"
+    patience = 37
+    stop = FirstOf(record, NoImprovement(patience))
+    start = sum(problem.route_length(r) for r in start_routes)
+    _, _, _, done = run_ils(problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_PARAMS,
+                            None, 0.0)
+    improved = [it for (it, b), (_, a) in zip(calls[1:], calls, strict=False) if b < a - 1e-7]
+    assert improved, "the search found no better plan: the test shows nothing"
+    assert done == improved[-1] + patience
+    assert calls[-1][0] == done

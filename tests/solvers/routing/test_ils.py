@@ -31,7 +31,8 @@ def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0
     best_R, best_size = R.copy(), size.copy()
     kernels.seed_rng(seed)
     n = len(nodes)
-    best = _ils.ils(R, size, rtype, state, best_R, best_size, np.inf, *args, nb, nb_full,
+    best, _ = _ils.ils(R, size, rtype, state, best_R, best_size, np.inf, *args, nb,
+                       nb_full,
                     rev_ptr, rev_idx, np.asarray(nodes, dtype=np.int64), iterations,
                     temperature, 0.0, min(3, n), min(n, 6), 0.01, penalty)
     return state, best, best_R, best_size

@@ -408,8 +408,9 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
     `state` (`new_search`), simulated-annealing acceptance with the temperature falling
     linearly from temperature0 to temperature1 (metres). With out_penalty > 0 hover points
     of `routed` may stay out, each costing out_penalty metres. R, size, state hold the
-    current plan after the call; best_R, best_size the best, whose cost (given as `best`)
-    is returned."""
+    current plan after the call; best_R, best_size the best. Returns the best cost (given
+    as `best`) and the iteration of this call (1..iterations) that last lowered it, 0 when
+    none did (the convergence stop counts from there)."""
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     n = D.shape[0]
     leave_out = out_penalty > 0
@@ -423,6 +424,7 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
     for r in range(size.shape[0]):  # no drift from the running sum between calls
         sums[0] += cost[r]
     cur = sums[0] + out_penalty * (n_routed - sums[1])
+    improved_at = 0
     if cur < best - EPS:
         best = cur
         copy_rows(R, size, best_R, best_size)
@@ -451,10 +453,11 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
             cur = val
             if val < best - EPS:
                 best = val
+                improved_at = it + 1
                 copy_rows(R, size, best_R, best_size)
         else:
             restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size,
                     logged, D, demand, w, scale, exc)
             sums[0] = before0
             sums[1] = before1
-    return best
+    return best, improved_at

@@ -91,6 +91,6 @@ def all_fit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
         depot = problem.types[t].depot
         if R[r, 0] != depot or R[r, size[r] + 1] != depot:
             return False
-        if not problem.route_fits([int(x) for x in R[r, 1:size[r] + 1]], t):
+        if not problem.route_fits(R[r, 1:size[r] + 1], t):
             return False
     return True

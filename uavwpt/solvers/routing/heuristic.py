@@ -211,13 +211,28 @@ def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
     angle = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - offset_rad, 2 * np.pi)
     order = [nodes[i] for i in np.argsort(angle, kind="stable")]
     per = max(1, int(np.ceil(len(order) / n_routes)))
+    ut = problem.types[0]
+    dist, demand, hover_m = problem.dist, problem.demand, ut.hover_m
     routes: list[list[int]] = [[]]
+    load = flown = hovered = 0.0  # the last route's, without its flight home
     for node in order:
-        trial = [*routes[-1], node]
-        if routes[-1] and (len(routes[-1]) >= per or not problem.route_fits(trial)):
+        last = routes[-1]
+        if last and len(last) < per:
+            to = flown + dist[last[-1], node]
+            spare_data = ut.cap_data - load - demand[node]
+            spare_len = ut.cap_len - to - dist[node, 0] - hovered - hover_m[node]
+            clear = spare_data > 1e-9 * ut.cap_data and spare_len > 1e-9 * ut.cap_len
+            over = spare_data < -1e-9 * ut.cap_data or spare_len < -1e-9 * ut.cap_len
+            # clear of the caps by the running sums; near them, the exact recount decides
+            if clear or (not over and problem.route_fits([*last, node])):
+                last.append(node)
+                load, flown, hovered = load + demand[node], to, hovered + hover_m[node]
+                continue
+        if last:
             routes.append([node])
         else:
-            routes[-1] = trial
+            last.append(node)
+        load, flown, hovered = demand[node], dist[0, node], hover_m[node]
     return routes
 
 

@@ -112,11 +112,17 @@ class RoutingProblem:
         nodes = [depot, *route, depot]
         return float(sum(self.dist[a, b] for a, b in itertools.pairwise(nodes)))
 
-    def route_fits(self, route: list[int], t: int = 0) -> bool:
+    def route_fits(self, route: list[int] | np.ndarray, t: int = 0) -> bool:
         idx = np.asarray(route, dtype=np.int64)
         ut = self.types[t]
-        return bool(self.demand[idx].sum() <= ut.cap_data
-                    and self.route_length(route, t) + ut.hover_m[idx].sum() <= ut.cap_len)
+        if not self.demand[idx].sum() <= ut.cap_data:
+            return False
+        nodes = np.empty(idx.shape[0] + 2, dtype=np.int64)
+        nodes[0] = nodes[-1] = ut.depot
+        nodes[1:-1] = idx
+        # summed leg by leg in order, as route_length does (the same float)
+        length = float(np.cumsum(self.dist[nodes[:-1], nodes[1:]])[-1])
+        return bool(length + ut.hover_m[idx].sum() <= ut.cap_len)
 
     def alone_fits(self, t: int = 0) -> np.ndarray:
         """Which nodes one UAV of type t can serve on its own (out and back)."""

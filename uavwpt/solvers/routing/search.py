@@ -14,7 +14,7 @@ from . import _ils
 from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, neighbour_lists, one_type
 from .problem import RoutingProblem
-from .stop import StoppingCriterion, iteration_budget
+from .stop import StoppingCriterion, iterations_left
 
 log = logging.getLogger(__name__)
 
@@ -97,6 +97,16 @@ def reverse_lists(nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return rev_ptr, u.astype(np.int64)
 
 
+def _reverse_lists_of(problem: RoutingProblem, routed: list[int], k: int,
+                      nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """reverse_lists(nb) of `neighbour_lists(problem, routed, k)`, kept beside them."""
+    key = ("reverse", k, tuple(routed))
+    found = problem.neighbour_cache.get(key)
+    if found is None:
+        found = problem.neighbour_cache[key] = reverse_lists(nb)
+    return found
+
+
 def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
              best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
              params: HeuristicParams, progress: SearchReport | None, start: float,
@@ -120,18 +130,20 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
     horizon = params.anneal_iterations(n)
     best_R, best_size = R.copy(), size.copy()
     kept_R, kept_size = best_R.copy(), best_size.copy()  # the best plan checked to fit
-    rev_ptr, rev_idx = reverse_lists(nb)
-    iterations, batch = 0, 8
-    budget = iteration_budget(stop)
+    rev_ptr, rev_idx = _reverse_lists_of(problem, routed, params.neighbours, nb)
+    iterations, nominal = 0, 8
     while not stop(done_before + iterations, best):
-        if budget is not None:
-            batch = max(1, min(batch, budget - done_before - iterations))
+        left = iterations_left(stop, done_before + iterations)
+        # a batch ends where a counting criterion would stop
+        batch = nominal if left is None else max(1, min(nominal, left))
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
         t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
         before = best
-        best = _ils.ils(R, size, rtype, state, best_R, best_size, best, *args, nb, nb_full,
-                        rev_ptr, rev_idx, routed_arr, batch, t_from, t_to, remove_min,
-                        remove_max, 0.01, out_penalty)
+        best, improved_at = _ils.ils(R, size, rtype, state, best_R, best_size, best, *args,
+                                     nb, nb_full, rev_ptr, rev_idx, routed_arr, batch, t_from,
+                                     t_to, remove_min, remove_max, 0.01, out_penalty)
+        if best < before - 1e-7 and improved_at < batch:  # the criteria count from there
+            stop(done_before + iterations + improved_at, best)
         iterations += batch
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
@@ -143,5 +155,5 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
             shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
                                        scale, exc)
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
-        batch = min(batch * 2, params.batch_max)
+        nominal = min(nominal * 2, params.batch_max)
     return best, best_R, best_size, iterations

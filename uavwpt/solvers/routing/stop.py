@@ -91,5 +91,20 @@ def iteration_budget(stop: StoppingCriterion) -> int | None:
     return None
 
 
+def iterations_left(stop: StoppingCriterion, iterations: int) -> int | None:
+    """After `iterations`, the fewest further ones after which a counting criterion in
+    `stop` fires if the best plan does not improve (None: none counts). A search runs its
+    batches no longer than this, so that it stops where the criterion says, not at the end
+    of a longer batch."""
+    if isinstance(stop, MaxIterations):
+        return stop.max_iterations - iterations
+    if isinstance(stop, NoImprovement):
+        return stop._since + stop.max_iterations - iterations
+    if isinstance(stop, FirstOf):
+        found = [b for c in stop.criteria if (b := iterations_left(c, iterations)) is not None]
+        return min(found) if found else None
+    return None
+
+
 def stopped_by(stop: StoppingCriterion) -> str:
     return (stop.stopped_by() or "none") if isinstance(stop, FirstOf) else stop.reason
