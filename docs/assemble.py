@@ -12,6 +12,8 @@ SECTIONS = [
      "bench-routing-fleet.md"),
     ("Layouts in lat/lon (`uavwpt bench routing --layouts geo`)", "bench-routing-geo.md"),
     ("The default fast plan against VROOM (`uavwpt bench fast`)", "bench-fast.md"),
+    ("The convergence stop at its iteration (`docs/scripts/batch_end_stop.py`)",
+     "bench-batch-stop.md"),
     ("City-size layouts (`uavwpt bench scale`)", "bench-scale.md"),
     ("K=500 then and now (`docs/scripts/k500_then_and_now.py`)", "bench-scale-then-now.md"),
     ("Fast mode, the SLM (`uavwpt bench slm`)", "bench-slm.md"),
