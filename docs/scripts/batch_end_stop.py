@@ -1,6 +1,6 @@
 """The convergence stop at its iteration against the stop at the end of a batch.
 
-Until 2026-12-16 a run's stop was read only between kernel batches (8, 16, 32, then 64
+Until 2026-12-14 a run's stop was read only between kernel batches (8, 16, 32, then 64
 iterations), and counted from the end of the batch that found a better plan, so a run went on
 up to 63 iterations past its patience. Now the batch ends where the stop would fire and it
 counts from the improving iteration. The search's path is the same (the batches split the same
