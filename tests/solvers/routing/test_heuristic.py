@@ -3,6 +3,7 @@ import itertools
 import numpy as np
 import pytest
 
+from uavwpt.solvers.routing import _kernels as kernels
 from uavwpt.solvers.routing.construction import nearest_neighbour, savings
 from uavwpt.solvers.routing.encoding import to_arrays
 from uavwpt.solvers.routing.heuristic import solve_heuristic, sweep
@@ -110,17 +111,38 @@ def test_hover_points_no_uav_can_serve_alone_are_unrouted():
     check_solution(p2, res.routes, res.unrouted)
 
 
+def sweep_by_recount(problem, nodes, n_routes, offset_rad=0.0):
+    """sweep as the plain algorithm: every trial route recounted by route_fits."""
+    rel = problem.xy[nodes] - problem.xy[0]
+    angle = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - offset_rad, 2 * np.pi)
+    order = [nodes[i] for i in np.argsort(angle, kind="stable")]
+    per = max(1, int(np.ceil(len(order) / n_routes)))
+    routes = [[]]
+    for node in order:
+        trial = [*routes[-1], node]
+        if routes[-1] and (len(routes[-1]) >= per or not problem.route_fits(trial)):
+            routes.append([node])
+        else:
+            routes[-1] = trial
+    return routes
+
+
 @pytest.mark.parametrize("seed", [0, 1, 2])
-def test_sweep_cuts_a_route_where_it_fills_up_or_reaches_its_share(seed):
-    problem = random_problem(n=70, seed=seed, cap_data=6.0, cap_len=3000.0)
-    nodes = list(range(1, problem.n_hovers + 1))
-    for n_routes in (1, 3, 6):
-        routes = sweep(problem, nodes, n_routes, offset_rad=0.5 * seed)
-        assert sorted(i for r in routes for i in r) == nodes
-        per = int(np.ceil(len(nodes) / n_routes))
-        for before, after in itertools.pairwise(routes):
-            assert problem.route_fits(before) or len(before) == 1
-            assert len(before) == per or not problem.route_fits([*before, after[0]])
+def test_sweep_by_running_sums_cuts_where_the_recount_does(seed):
+    """Also with the battery or the storage exactly at a route's total (where the running
+    sums hand over to the recount), with hover points that fit no route alone, and with
+    no limits."""
+    base = random_problem(n=70, seed=seed, cap_data=6.0, cap_len=3000.0)
+    nodes = list(range(1, base.n_hovers + 1))
+    first = sweep_by_recount(base, nodes, 3, 0.5 * seed)[0]
+    exact_len = base.route_length(first) + float(base.hover_m[first].sum())
+    exact_data = float(base.demand[first].sum())
+    for cap_data, cap_len in ((6.0, 3000.0), (6.0, exact_len), (exact_data, 3000.0),
+                              (6.0, 900.0), (np.inf, np.inf)):
+        problem = RoutingProblem(base.xy, base.demand, base.hover_m, cap_data, cap_len)
+        for n_routes in (1, 3, 6):
+            assert sweep(problem, nodes, n_routes, 0.5 * seed) == \
+                sweep_by_recount(problem, nodes, n_routes, 0.5 * seed)
 
 
 def test_a_converged_run_stops_where_its_patience_ends():
@@ -128,6 +150,7 @@ def test_a_converged_run_stops_where_its_patience_ends():
     (not at the end of a longer batch), counted from the iteration that found it."""
     problem = random_problem(n=60, seed=3)
     nodes = list(range(1, problem.n_hovers + 1))
+    kernels.seed_rng(0)
     start_routes = savings(problem, nodes)
     R, size = to_arrays(start_routes, len(start_routes) + 2, problem.n_hovers + 1)
     calls = []

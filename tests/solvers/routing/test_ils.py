@@ -31,10 +31,11 @@ def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0
     best_R, best_size = R.copy(), size.copy()
     kernels.seed_rng(seed)
     n = len(nodes)
-    best, _ = _ils.ils(R, size, rtype, state, best_R, best_size, np.inf, *args, nb,
-                       nb_full,
-                    rev_ptr, rev_idx, np.asarray(nodes, dtype=np.int64), iterations,
-                    temperature, 0.0, min(3, n), min(n, 6), 0.01, penalty)
+    best, improved_at = _ils.ils(R, size, rtype, state, best_R, best_size, np.inf, *args,
+                                 nb, nb_full, rev_ptr, rev_idx,
+                                 np.asarray(nodes, dtype=np.int64), iterations, temperature,
+                                 0.0, min(3, n), min(n, 6), 0.01, penalty)
+    run.improved_at = improved_at
     return state, best, best_R, best_size
 
 
@@ -99,6 +100,23 @@ def test_a_search_improves_a_poor_plan():
     _, best, best_R, best_size = run(problem, R, size, None, nodes, 1, 200, 0.0)
     assert best < 0.7 * before
     assert all_fit(problem, best_R, best_size)
+
+
+@settings(max_examples=20, deadline=None)
+@given(problem=TIGHT, seed=st.integers(0, 10_000))
+def test_the_kernel_names_the_iteration_that_found_its_best(problem, seed):
+    """From the same plan and seed (no annealing), the first improved_at iterations reach
+    the best of a longer call, and one fewer does not."""
+    R0, size0, nodes = start(problem)
+    _, best, _, _ = run(problem, R0.copy(), size0.copy(), None, nodes, seed, 60, 0.0)
+    k = run.improved_at
+    assert 0 <= k <= 60
+    _, best_k, _, _ = run(problem, R0.copy(), size0.copy(), None, nodes, seed, k, 0.0)
+    assert best_k == best
+    if k > 0:
+        _, best_before, _, _ = run(problem, R0.copy(), size0.copy(), None, nodes, seed, k - 1,
+                                   0.0)
+        assert best_before > best + 1e-9
 
 
 def full_descent_moves(problem, R, size, rtype, nodes):

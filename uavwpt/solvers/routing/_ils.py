@@ -410,7 +410,8 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
     of `routed` may stay out, each costing out_penalty metres. R, size, state hold the
     current plan after the call; best_R, best_size the best. Returns the best cost (given
     as `best`) and the iteration of this call (1..iterations) that last lowered it, 0 when
-    none did (the convergence stop counts from there)."""
+    no iteration did (the first descent may still have; the convergence stop counts from
+    there)."""
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     n = D.shape[0]
     leave_out = out_penalty > 0

@@ -77,7 +77,9 @@ def neighbour_lists(problem: RoutingProblem, routed: list[int],
         mask[routed] = True
         found = (restrict(problem.neighbours(k), mask),
                  restrict(problem.neighbours(problem.n_hovers + 1), mask))
-        if len(problem.neighbour_cache) >= 8:  # a quality loop asks for many subsets
+        # a quality loop asks for many subsets (the search keeps each one's reverse
+        # lists here too)
+        if len(problem.neighbour_cache) >= 16:
             problem.neighbour_cache.clear()
         problem.neighbour_cache[key] = found
     return found

@@ -141,7 +141,8 @@ class RoutingProblem:
 
     @cached_property
     def neighbour_cache(self) -> dict:
-        """`encoding.neighbour_lists` by (k, routed): the runs of a search share them."""
+        """`encoding.neighbour_lists` by (k, routed), and their reverse lists by ("reverse",
+        k, routed): the runs of a search share them."""
         return {}
 
     def neighbours(self, k: int) -> np.ndarray:

@@ -43,7 +43,8 @@ class HeuristicParams:
     small_restarts: int = 3  # ... and this many below small_below hover points, where
     small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
     fleet_restarts: int = 3  # further runs of a fleet search (its starts are random)
-    batch_max: int = 64  # iterations per kernel call (the criteria are read between calls)
+    batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
+    # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
 
     def restarts_for(self, n: int) -> int:
@@ -112,7 +113,9 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
              params: HeuristicParams, progress: SearchReport | None, start: float,
              rtype: np.ndarray | None = None):
     """One ILS run over the hover points `routed`, in batches between which `stop` is asked
-    (with the iterations of the whole search). With out_penalty > 0 some of them may stay
+    (with the iterations of the whole search; once more with the iteration that found a
+    better plan, so that NoImprovement counts from there). A batch ends where a counting
+    criterion would fire (`iterations_left`). With out_penalty > 0 some of them may stay
     out, each costing that many metres. rtype: each row's UAV type (one type when not
     given). Returns the best cost, its routes and the iterations of this run."""
     args = kernel_args(problem)
@@ -134,23 +137,27 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
     iterations, nominal = 0, 8
     while not stop(done_before + iterations, best):
         left = iterations_left(stop, done_before + iterations)
-        # a batch ends where a counting criterion would stop
+        # a batch ends where a counting criterion would stop, and not past the horizon (the
+        # temperature falls linearly inside a batch), so how the iterations are cut into
+        # batches does not change the search
         batch = nominal if left is None else max(1, min(nominal, left))
+        if iterations < horizon:
+            batch = min(batch, horizon - iterations)
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
         t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
         before = best
         best, improved_at = _ils.ils(R, size, rtype, state, best_R, best_size, best, *args,
                                      nb, nb_full, rev_ptr, rev_idx, routed_arr, batch, t_from,
                                      t_to, remove_min, remove_max, 0.01, out_penalty)
-        if best < before - 1e-7 and improved_at < batch:  # the criteria count from there
-            stop(done_before + iterations + improved_at, best)
-        iterations += batch
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
                 kept_R[:], kept_size[:] = best_R, best_size
+                if improved_at < batch:  # the criteria count from the improving iteration
+                    stop(done_before + iterations + improved_at, best)
             else:  # a kernel bug: never keep a plan a UAV cannot fly
                 log.error("route search produced a route over battery or storage; dropped")
                 best_R[:], best_size[:], best = kept_R, kept_size, before
+        iterations += batch
         if progress:
             shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
                                        scale, exc)

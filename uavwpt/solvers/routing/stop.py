@@ -1,7 +1,9 @@
 """Stopping criteria of the route search, PyVRP style: small callables that combine.
 
 A criterion is called after every batch of iterations with the iterations done so far and
-the best length; it answers whether to stop. `reason` is what `summary.solver.stopped_by`
+the best length (and once more with the iteration that found a better plan); it answers
+whether to stop. The search cuts its batches where a counting criterion would fire
+(`iterations_left`). `reason` is what `summary.solver.stopped_by`
 says when it fired. Only `MaxRuntime` reads the clock: a search stopped by the others
 does the same work, and gives the same plan, on any machine.
 """
@@ -79,16 +81,6 @@ class FirstOf:
         if self.fired is None:
             return None
         return self.fired.stopped_by() if isinstance(self.fired, FirstOf) else self.fired.reason
-
-
-def iteration_budget(stop: StoppingCriterion) -> int | None:
-    """The smallest MaxIterations inside `stop` (the annealing horizon), if any."""
-    if isinstance(stop, MaxIterations):
-        return stop.max_iterations
-    if isinstance(stop, FirstOf):
-        found = [b for c in stop.criteria if (b := iteration_budget(c)) is not None]
-        return min(found) if found else None
-    return None
 
 
 def iterations_left(stop: StoppingCriterion, iterations: int) -> int | None:
