@@ -124,7 +124,7 @@ def full_descent_moves(problem, R, size, rtype, nodes):
     nb, _ = neighbour_lists(problem, nodes, 8)
     R, size = R.copy(), size.copy()
     return kernels.local_search(R, size, R.shape[0], rtype, *kernel_args(problem), nb,
-                                np.asarray(nodes, dtype=np.int64), True)
+                                np.asarray(nodes, dtype=np.int64), True, kernels.ALL_MOVES)
 
 
 @settings(max_examples=40, deadline=None)

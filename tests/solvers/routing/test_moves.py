@@ -48,7 +48,7 @@ def test_descent_keeps_every_route_flyable(problem):
     before = kernels.total_length(R, size, R.shape[0], problem.dist)
     nb, _ = neighbour_lists(problem, nodes, 8)
     kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
-                         np.asarray(nodes, dtype=np.int64), True)
+                         np.asarray(nodes, dtype=np.int64), True, kernels.ALL_MOVES)
     routes = from_arrays(R, size)
     assert all_fit(problem, R, size), [problem.route_fits(r) for r in routes]
     assert sorted(i for r in routes for i in r) == nodes
@@ -69,7 +69,8 @@ def test_or_opt_between_routes_counts_the_segment_length():
     assert all(p.route_fits(r) for r in routes)
     R, size = to_arrays(routes, 3, 5)
     nb, _ = neighbour_lists(p, [1, 2, 3, 4], 4)
-    kernels.local_search(R, size, 3, None, *kernel_args(p), nb, np.array([1, 2, 3, 4]), True)
+    kernels.local_search(R, size, 3, None, *kernel_args(p), nb, np.array([1, 2, 3, 4]), True,
+                         kernels.ALL_MOVES)
     assert all_fit(p, R, size), from_arrays(R, size)
 
 

@@ -34,10 +34,11 @@ ALL_MOVES = RELOCATE | SWAP | TWO_OPT | TWO_OPT_STAR
 
 @njit(cache=True, nogil=True)
 def local_search(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh, order,
-                 allow_inter, moves_on=ALL_MOVES):
+                 allow_inter, moves_on):
     """First-improvement descent to a local optimum with the moves whose bits are set in
-    moves_on (RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR), over the pairs (u, v) of neighbour
-    lists. Returns the number of moves applied."""
+    moves_on (RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR; ALL_MOVES for all), over the pairs
+    (u, v) of neighbour lists. Returns the number of moves applied. moves_on has no
+    default: a call that left it out would be a second compiled version (~25 s)."""
     place, totals, prefix, buf = new_state(R, D.shape[0],
                                            0 if rtype is None else scale.shape[0])
     for r in range(n_routes):

@@ -80,14 +80,16 @@ def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
     order = np.asarray(nodes, dtype=np.int64)
     R, size = to_arrays([], n_rows, problem.n_nodes, depots)
     out = kernels.recreate(R, size, n_rows, rtype, *args, order.copy(), len(nodes), 0.0, True)
-    kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True)
+    kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True,
+                         kernels.ALL_MOVES)
     for _ in range(rounds):
         if out == 0:
             break
         routed = {int(c) for r in rows_used(size) for c in R[r, 1:size[r] + 1]}
         left = np.array([c for c in nodes if c not in routed], dtype=np.int64)
         out = kernels.recreate(R, size, n_rows, rtype, *args, left, left.shape[0], 0.0, True)
-        kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True)
+        kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True,
+                         kernels.ALL_MOVES)
     return R, size, out
 
 

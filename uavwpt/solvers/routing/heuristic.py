@@ -274,7 +274,7 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
         R, size = to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
         nb, _ = neighbour_lists(problem, routed, params.neighbours)
         kernels.local_search(R, size, R.shape[0], one_type(R.shape[0]), *args, nb,
-                             np.asarray(routed, dtype=np.int64), True)
+                             np.asarray(routed, dtype=np.int64), True, kernels.ALL_MOVES)
         key = (len(left_out), kernels.total_length(R, size, R.shape[0], problem.dist))
         if chosen is None or key < chosen[0]:
             chosen = (key, R, size, routed, left_out, label)

@@ -28,5 +28,6 @@ def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, see
                              max(1, min(n_remove, len(routed))), 0.01) > 0:
         return None
     np.random.default_rng(seed).shuffle(order)
-    kernels.local_search(R, size, rows, rtype, *args, nb, order, True)
+    kernels.local_search(R, size, rows, rtype, *args, nb, order, True,
+                         kernels.ALL_MOVES)
     return from_arrays(R, size)
