@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -107,22 +106,21 @@ class RoutingProblem:
         """More than one type or depot: the fleet search (routing/fleet.py) plans it."""
         return len(self.types) > 1 or self.n_depots > 1 or self.types[0].depot != 0
 
-    def route_length(self, route: list[int], t: int = 0) -> float:
-        depot = self.types[t].depot
-        nodes = [depot, *route, depot]
-        return float(sum(self.dist[a, b] for a, b in itertools.pairwise(nodes)))
+    def route_length(self, route: list[int] | np.ndarray, t: int = 0) -> float:
+        """Depot, the route, depot; summed leg by leg in order (cumsum, not numpy's
+        pairwise sum), so that the same route always gives the same float."""
+        idx = np.asarray(route, dtype=np.int64)
+        nodes = np.empty(idx.shape[0] + 2, dtype=np.int64)
+        nodes[0] = nodes[-1] = self.types[t].depot
+        nodes[1:-1] = idx
+        return float(np.cumsum(self.dist[nodes[:-1], nodes[1:]])[-1])
 
     def route_fits(self, route: list[int] | np.ndarray, t: int = 0) -> bool:
         idx = np.asarray(route, dtype=np.int64)
         ut = self.types[t]
         if not self.demand[idx].sum() <= ut.cap_data:
             return False
-        nodes = np.empty(idx.shape[0] + 2, dtype=np.int64)
-        nodes[0] = nodes[-1] = ut.depot
-        nodes[1:-1] = idx
-        # summed leg by leg in order, as route_length does (the same float)
-        length = float(np.cumsum(self.dist[nodes[:-1], nodes[1:]])[-1])
-        return bool(length + ut.hover_m[idx].sum() <= ut.cap_len)
+        return bool(self.route_length(idx, t) + ut.hover_m[idx].sum() <= ut.cap_len)
 
     def alone_fits(self, t: int = 0) -> np.ndarray:
         """Which nodes one UAV of type t can serve on its own (out and back)."""

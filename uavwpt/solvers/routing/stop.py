@@ -31,6 +31,9 @@ class MaxIterations:
     def __call__(self, iterations: int, best_length: float) -> bool:
         return iterations >= self.max_iterations
 
+    def iterations_left(self, iterations: int) -> int:
+        return self.max_iterations - iterations
+
 
 @dataclass
 class MaxRuntime:
@@ -61,6 +64,10 @@ class NoImprovement:
             self._best, self._since = best_length, iterations
         return iterations - self._since >= self.max_iterations
 
+    def iterations_left(self, iterations: int) -> int:
+        """Until it fires, if the best plan does not improve."""
+        return self._since + self.max_iterations - iterations
+
 
 class FirstOf:
     """Stop when any of the criteria does; `fired` is the one that did."""
@@ -88,10 +95,8 @@ def iterations_left(stop: StoppingCriterion, iterations: int) -> int | None:
     `stop` fires if the best plan does not improve (None: none counts). A search runs its
     batches no longer than this, so that it stops where the criterion says, not at the end
     of a longer batch."""
-    if isinstance(stop, MaxIterations):
-        return stop.max_iterations - iterations
-    if isinstance(stop, NoImprovement):
-        return stop._since + stop.max_iterations - iterations
+    if isinstance(stop, MaxIterations | NoImprovement):
+        return stop.iterations_left(iterations)
     if isinstance(stop, FirstOf):
         found = [b for c in stop.criteria if (b := iterations_left(c, iterations)) is not None]
         return min(found) if found else None
