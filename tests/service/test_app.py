@@ -1,5 +1,6 @@
 """The service against real processes: uvicorn on loopback, Redis and RQ workers."""
 
+import contextlib
 import json
 import uuid
 
@@ -20,9 +21,22 @@ def layout(n=100, k=20, seed=4, **extra) -> dict:
 
 @pytest.fixture(scope="module", params=["local", "redis"])
 def service(request, tmp_path_factory):
-    with service_of(request.param, tmp_path_factory.mktemp(request.param), max_iotds="400",
-                    heartbeat_timeout_s="5", retry_after_s="1") as url:
+    tmp = tmp_path_factory.mktemp(request.param)
+    with service_of(request.param, tmp, max_iotds="400", heartbeat_timeout_s="5",
+                    retry_after_s="1", test_hold_file=str(tmp / "hold")) as url:
+        url.hold = tmp / "hold"
         yield url, request.param
+
+
+@contextlib.contextmanager
+def held(url):
+    """Quality jobs that start inside this block wait, running, until it ends (so a
+    cancel cannot race the job's end on a fast machine)."""
+    url.hold.touch()
+    try:
+        yield
+    finally:
+        url.hold.unlink(missing_ok=True)
 
 
 def test_fast_plan_answers_with_the_plan(service):
@@ -76,11 +90,12 @@ def test_idempotency_key(service):
 def test_cancel_a_running_job(service):
     url, _ = service
     body = layout(400, 80, seed=2, mode="quality", time_limit_s=60)
-    job = httpx.post(f"{url}/plan", json=body, timeout=30).json()["job_id"]
-    wait_job(url, job, {"running"})
-    r = httpx.delete(f"{url}/jobs/{job}", timeout=30)
-    assert r.status_code == 200
-    view = wait_job(url, job, {"cancelled"}, timeout=20)
+    with held(url):
+        job = httpx.post(f"{url}/plan", json=body, timeout=30).json()["job_id"]
+        wait_job(url, job, {"running"})
+        r = httpx.delete(f"{url}/jobs/{job}", timeout=30)
+        assert r.status_code == 200
+        view = wait_job(url, job, {"cancelled"}, timeout=20)
     assert view["plan"] is None
     # the slot or worker is free again: a new job runs to the end
     nxt = httpx.post(f"{url}/plan", json=layout(mode="quality", time_limit_s=0.3)).json()
@@ -89,13 +104,15 @@ def test_cancel_a_running_job(service):
 
 def test_cancel_a_queued_job(service):
     url, _ = service
-    long = httpx.post(f"{url}/plan", json=layout(400, 80, seed=3, mode="quality",
-                                                 time_limit_s=60)).json()["job_id"]
-    queued = httpx.post(f"{url}/plan", json=layout(mode="quality", seed=2)).json()["job_id"]
-    assert httpx.get(f"{url}/jobs/{queued}").json()["status"] == "queued"
-    assert httpx.delete(f"{url}/jobs/{queued}").json()["status"] == "cancelled"
-    httpx.delete(f"{url}/jobs/{long}", timeout=30)
-    assert wait_job(url, long, {"cancelled"})["status"] == "cancelled"
+    with held(url):  # the one slot or worker is busy with `long` until it is cancelled
+        long = httpx.post(f"{url}/plan", json=layout(400, 80, seed=3, mode="quality",
+                                                     time_limit_s=60)).json()["job_id"]
+        queued = httpx.post(f"{url}/plan", json=layout(mode="quality", seed=2)).json()["job_id"]
+        wait_job(url, long, {"running"})
+        assert httpx.get(f"{url}/jobs/{queued}").json()["status"] == "queued"
+        assert httpx.delete(f"{url}/jobs/{queued}").json()["status"] == "cancelled"
+        httpx.delete(f"{url}/jobs/{long}", timeout=30)
+        assert wait_job(url, long, {"cancelled"})["status"] == "cancelled"
 
 
 def test_validation_errors_list_every_field(service):

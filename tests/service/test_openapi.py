@@ -47,13 +47,16 @@ def test_every_schemathesis_check_passes(case, server):
 
 
 def test_the_example_plan_is_what_the_service_gives_for_the_example_request():
-    """The /docs example is not a stale hand-written one (timings aside)."""
+    """The /docs example is not a stale hand-written one: the same plan (timings aside),
+    as `plans.py` defines it across machines."""
+    from plans import assert_same_plan
+
     from uavwpt.service.examples import PLAN_EXAMPLE, example_plan
 
     now = example_plan()
     for plan in (now, PLAN_EXAMPLE):
         plan["summary"].pop("timings_ms")
-    assert now == PLAN_EXAMPLE, "run: python -m uavwpt.service.examples"
+    assert_same_plan(now, PLAN_EXAMPLE, hint="run: python -m uavwpt.service.examples")
 
 
 def test_the_spec_names_every_error_code_and_reason_code():

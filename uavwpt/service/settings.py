@@ -80,6 +80,9 @@ class Settings(BaseSettings):
     callback_backoff_s: float = Field(1.0, gt=0, description="wait after the first failed "
                                       "try, doubled after each")
     callback_timeout_s: float = Field(5.0, gt=0, description="per callback try")
+    test_hold_file: Path | None = Field(None, description="for tests: a quality job that "
+                                        "starts while this file exists waits (running, "
+                                        "cancellable) until it is removed, then plans")
 
 
 def redact_url(url: str | None) -> str:

@@ -51,6 +51,7 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
     req = parse_layout(body)
     settings = get_settings()
     progress = ThrottledProgress(report) if report else None
+    hold_while(settings.test_hold_file)
     method = req.method or settings.quality_method
     plan = plan_layout(req, method=method, time_limit_s=time_limit_s, progress=progress,
                        llm=llm_backend(settings) if method == "agentic" else None,
@@ -61,6 +62,13 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
                           "best_length_m": round(plan.summary.total_length_m, 3),
                           "iteration": plan.summary.solver.iterations})
     return plan.model_dump_json()
+
+
+def hold_while(path: Path | None, poll_s: float = 0.05) -> None:
+    """Wait while `path` exists (the tests' hook for a job that is surely still running
+    when they cancel it; unset in a deployment)."""
+    while path is not None and path.exists():
+        time.sleep(poll_s)
 
 
 @functools.cache
