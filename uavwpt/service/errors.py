@@ -24,7 +24,8 @@ log = logging.getLogger("uavwpt.service")
 ErrorCode = Literal["invalid_layout", "too_many_iotds", "too_much_work", "body_too_large",
                     "unauthorized", "job_not_found", "job_finished", "idempotency_conflict",
                     "invalid_cursor", "callback_not_allowed", "not_geographic",
-                    "unknown_route", "rate_limited", "overloaded",
+                    "unknown_route", "invalid_zone", "depot_in_no_fly_zone",
+                    "too_many_zone_vertices", "rate_limited", "overloaded",
                     "queue_unavailable", "registry_unavailable", "not_found",
                     "method_not_allowed", "internal_error"]
 ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
@@ -47,6 +48,13 @@ ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
     "not_geographic": (422, "GeoJSON or a mission asked of a plan without lat/lon (its "
                             "layout in metres without `origin`; `errors` names the point)"),
     "unknown_route": (422, "POST /v1/missions: no route of the plan is flown by `uav`"),
+    "invalid_zone": (422, "a no-fly zone with an unclosed or self-intersecting ring, no "
+                          "area, or positions in the other coordinate kind (`errors` names "
+                          "the zone)"),
+    "depot_in_no_fly_zone": (422, "a depot inside a no-fly zone that applies to its UAVs, "
+                                  "or within airspace.margin_m of it"),
+    "too_many_zone_vertices": (422, "more no-fly zone vertices in all than "
+                                    "UAVWPT_MAX_ZONE_VERTICES"),
     "rate_limited": (429, "over UAVWPT_RATE_LIMIT for this API key, or over "
                           "UAVWPT_MAX_QUEUED_JOBS_PER_KEY; retry after Retry-After"),
     "overloaded": (429, "every planning thread busy and UAVWPT_FAST_QUEUE waiting, or "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..solvers.airspace.zones import vertex_count, zone_list
 from ..solvers.layout import InvalidLayout, LayoutArrays, LayoutRequest
 from ..solvers.pipeline import check_reachable, plan_layout
 from ..solvers.plan import Plan
@@ -23,6 +24,11 @@ def validate_plan_request(req: LayoutRequest, settings: Settings) -> None:
                                 f"{work // len(req.iotds)} hover points = {work} is over the "
                                 f"limit of {settings.max_work} (UAVWPT_MAX_WORK); give fewer "
                                 "hover points", code="too_much_work")
+    vertices = sum(vertex_count(z) for z in zone_list(req.no_fly_zones))
+    if vertices > settings.max_zone_vertices:
+        raise InvalidLayout.one("no_fly_zones", f"{vertices} zone vertices is over the limit "
+                                f"of {settings.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
+                                code="too_many_zone_vertices")
     check_reachable(req, LayoutArrays(req))
 
 

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 from dataclasses import dataclass
 
 import numpy as np
 
+from .airspace.legs import Legs
 from .allocation import allocate, collect_s
 from .channel import (
     expected_gain,
@@ -100,7 +102,7 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
              labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
              excused: set[int] | None = None, max_uavs: int | None = None,
              route_types: list[int] | None = None,
-             fleet: list[FleetMember] | None = None) -> Evaluation:
+             fleet: list[FleetMember] | None = None, legs: Legs | None = None) -> Evaluation:
     """Figures of a plan.
 
     labels: hover index per IoTD (-1: not served); routes: hover indices per UAV;
@@ -108,7 +110,8 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
     in `excused` are reported unassigned elsewhere with a reason; every other unserved
     IoTD is a violation. fleet (None: `params` and max_uavs at layout.depot) and
     route_types: each route's type, whose altitude, powers, battery, storage and depot
-    its figures use.
+    its figures use. legs: the leg lengths and bends around no-fly zones, over hover_xy
+    then the depots (None: straight legs).
     """
     if fleet is None:  # params flown from the layout's (design type's) depot
         fleet = [FleetMember("default", params, layout.fleet[layout.design].depot, max_uavs)]
@@ -157,10 +160,14 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
         u = member.params.uav
         depot = layout.depots_xy[member.depot]
         idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
+        flown = None if legs is None else flown_legs(legs, k + member.depot, idx)
         steps.append(timeline(depot, hover_xy, [hover_ids[h] for h in idx], idx,
-                              charge_s + max_tc, e_hover, data, member.params))
-        pts = np.vstack([depot, hover_xy[idx], depot])
-        length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+                              charge_s + max_tc, e_hover, data, member.params, flown))
+        if flown is None:
+            pts = np.vstack([depot, hover_xy[idx], depot])
+            length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        else:
+            length = float(np.cumsum(flown[0])[-1])
         e = EnergyParts(flight=float(flight_energy_j(length, member.params)),
                         hover=float(hover_part[idx].sum()),
                         transfer=float(transfer_part[idx].sum()), total=0.0)
@@ -170,7 +177,7 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
         rdata.append(float(data[idx].sum()))
         parts.append(e)
         used.append(e.total / u.battery_j)
-        violations += route_violations(f"uav {r}", e.total, rdata[-1], u.battery_j,
+        violations += route_violations(f"uav {r}", e.total, rdata[-1], u.usable_j,
                                        u.storage_mb)
     for t, member in enumerate(fleet):
         n_t = sum(1 for r, route in enumerate(routes) if route and route_types[r] == t)
@@ -214,22 +221,52 @@ def _coverage_violations(layout: LayoutArrays, labels: np.ndarray, served: np.nd
     return violations
 
 
+def flown_legs(legs: Legs, depot: int, route: np.ndarray
+               ) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Each leg's length and bends on depot, route, depot (indices into `legs`)."""
+    seq = np.r_[depot, route, depot].astype(np.int64)
+    return (legs.dist[seq[:-1], seq[1:]],
+            [legs.path(int(a), int(b)) for a, b in itertools.pairwise(seq.tolist())])
+
+
 def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.ndarray,
              hover_s: np.ndarray, hover_j: np.ndarray, data_mb: np.ndarray,
-             params: Params) -> list[Step]:
+             params: Params, flown: tuple[np.ndarray, list[np.ndarray]] | None = None
+             ) -> list[Step]:
     """A route's steps: take-off, each hover (hover_s long, hover_j spent, data_mb
-    collected), landing; flight at the UAV's speed and energy per metre."""
+    collected), landing; flight at the UAV's speed and energy per metre. flown: the legs'
+    lengths and bends (`flown_legs`) where zones bend them; a bend is a `via` step."""
     u = params.uav
     pts = np.vstack([depot, hover_xy[route], depot])
-    legs = np.hypot(*np.diff(pts, axis=0).T)
+    legs = np.hypot(*np.diff(pts, axis=0).T) if flown is None else flown[0]
     t = dist = energy = data = 0.0
     out = [Step(type="start", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
                 arrival_s=0.0, departure_s=0.0, distance_m=0.0, energy_used_j=0.0,
                 battery_left_j=u.battery_j, data_mb=0.0)]
+
+    def bends(j: int) -> float:
+        """via steps of leg j; returns the metres flown on it up to its last bend."""
+        if flown is None or not len(flown[1][j]):
+            return 0.0
+        nonlocal t, energy
+        here, done = pts[j], 0.0
+        for b in flown[1][j]:
+            seg = float(np.hypot(*(b - here)))
+            done += seg
+            t += seg / u.speed_mps
+            energy += seg * u.flight_j_per_m
+            out.append(Step(type="via", x=float(b[0]), y=float(b[1]), altitude_m=u.altitude_m,
+                            arrival_s=t, departure_s=t, distance_m=dist + done,
+                            energy_used_j=energy, battery_left_j=u.battery_j - energy,
+                            data_mb=data))
+            here = b
+        return done
+
     for j, h in enumerate(route):
+        done = bends(j)
         dist += float(legs[j])
-        t += float(legs[j]) / u.speed_mps
-        energy += float(legs[j]) * u.flight_j_per_m
+        t += float(legs[j] - done) / u.speed_mps
+        energy += float(legs[j] - done) * u.flight_j_per_m
         arrival = t
         t += float(hover_s[h])
         energy += float(hover_j[h])
@@ -238,9 +275,10 @@ def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.n
                         y=float(pts[j + 1, 1]), altitude_m=u.altitude_m, arrival_s=arrival,
                         departure_s=t, distance_m=dist, energy_used_j=energy,
                         battery_left_j=u.battery_j - energy, data_mb=data))
+    done = bends(len(route))
     dist += float(legs[-1])
-    t += float(legs[-1]) / u.speed_mps
-    energy += float(legs[-1]) * u.flight_j_per_m
+    t += float(legs[-1] - done) / u.speed_mps
+    energy += float(legs[-1] - done) * u.flight_j_per_m
     out.append(Step(type="end", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
                     arrival_s=t, departure_s=t, distance_m=dist, energy_used_j=energy,
                     battery_left_j=u.battery_j - energy, data_mb=data))

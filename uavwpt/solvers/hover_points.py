@@ -66,7 +66,7 @@ def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
     type's)."""
     if len(layout.fleet) == 1:
         out_back = _out_back_j(layout, xy, params)
-        return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.battery_j
+        return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.usable_j
     storage = max(m.params.uav.storage_mb for m in layout.fleet)
     over_energy = np.ones(xy.shape[0], dtype=bool)
     for i, member in enumerate(layout.fleet):
@@ -74,7 +74,7 @@ def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
             allocate_for(layout, xy, labels, member.params).hover_energy_j
         out_back = flight_energy_j(2.0 * np.hypot(*(xy - layout.depots_xy[member.depot]).T),
                                    member.params)
-        over_energy &= out_back + e > member.params.uav.battery_j
+        over_energy &= out_back + e > member.params.uav.usable_j
     return data_mb > storage, over_energy
 
 
@@ -91,7 +91,7 @@ def _alone_reason(layout: LayoutArrays, xy: np.ndarray, k: int, over_data: bool,
             return Reason("storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds every "
                           "UAV type's storage")
         flights = [float(flight_energy_j(2.0 * np.hypot(*(xy[k] - layout.depots_xy[m.depot])),
-                                         m.params)) > m.params.uav.battery_j
+                                         m.params)) > m.params.uav.usable_j
                    for m in layout.fleet]
         return battery_reason("no UAV type can fly out from its depot, hover there and come "
                               "back on one battery", all(flights))
@@ -101,7 +101,7 @@ def _alone_reason(layout: LayoutArrays, xy: np.ndarray, k: int, over_data: bool,
     flight = float(_out_back_j(layout, xy[k:k + 1], params)[0])
     return battery_reason(f"hover energy {energy_j / J_PER_WH:.2f} Wh plus the flight there "
                           f"and back ({flight / J_PER_WH:.2f} Wh) exceeds one battery",
-                          flight > params.uav.battery_j)
+                          flight > params.uav.usable_j)
 
 
 def _two_means(pts: np.ndarray) -> np.ndarray:
@@ -198,7 +198,7 @@ def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
 
     u = params.uav
     problem = RoutingProblem.from_energy(layout.depot, xy, data, energy_j, u.storage_mb,
-                                         u.battery_j, u.flight_j_per_m)
+                                         u.usable_j, u.flight_j_per_m)
     nodes = [i + 1 for i in range(xy.shape[0]) if problem.alone_fits()[i + 1]]
     routes = savings(problem, nodes)
     return float(flight_energy_j(sum(problem.route_length(r) for r in routes), params))

@@ -21,6 +21,15 @@ from pydantic import (
     model_validator,
 )
 
+from .airspace.legs import Obstacles, airspace_obstacles
+from .airspace.zones import (
+    AirspaceOptions,
+    NoFlyZone,
+    Zone,
+    ZoneCollection,
+    project_zones,
+    zone_list,
+)
 from .geo.frame import LocalFrame
 from .params import ChannelParams, Params, UavParams
 
@@ -187,6 +196,11 @@ class LayoutRequest(BaseModel):
                           "plan then carries arrival_time and departure_time")
     agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
         "A6", description="quality mode's agent configuration (the paper's A1..A6)")
+    no_fly_zones: list[NoFlyZone] | ZoneCollection | None = Field(
+        None, description="airspace no leg or hover point may enter (with airspace.margin_m): "
+                          "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
+                          "MultiPolygon features (properties id, floor_m, ceiling_m)")
+    airspace: AirspaceOptions = AirspaceOptions()
 
     @field_validator("start_time", mode="before")
     @classmethod
@@ -410,6 +424,13 @@ class LayoutArrays:
         self.depot = self.depots_xy[self.fleet[self.design].depot]
         pts = req.hover_points.points if req.hover_points and req.hover_points.points else []
         self.explicit_xy = self.metres(pts) if pts else np.zeros((0, 2))
+        self.margin_m = req.airspace.margin_m
+        self.zones = _zones_in_frame(req, self)
+        _check_depots_clear(self)
+        altitudes = {m.params.uav.altitude_m for m in self.fleet}
+        # the zones of any type: one set of legs for the fleet (see docs/airspace.md)
+        self.flown_zones = [z for z in self.zones if any(z.applies_at(a) for a in altitudes)]
+        self._obstacles: Obstacles | None = None
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:
@@ -436,3 +457,56 @@ class LayoutArrays:
     @property
     def n(self) -> int:
         return len(self.ids)
+
+    @property
+    def obstacles(self) -> Obstacles | None:
+        """The zones that apply to the fleet, grown by the margin (built once, on use)."""
+        if self._obstacles is None and self.flown_zones:
+            self._obstacles = airspace_obstacles([z.shape for z in self.flown_zones],
+                                                 self.margin_m)
+        return self._obstacles
+
+
+def _zones_in_frame(req: LayoutRequest, layout: LayoutArrays) -> list[Zone]:
+    """The request's zones in the planning frame; a lat/lon request's zones must be in
+    [lon, lat] degrees."""
+    zones = zone_list(req.no_fly_zones)
+    if not zones:
+        return []
+    if layout.projected:
+        assert layout.frame is not None
+        frame = layout.frame
+        for i, zone in enumerate(zones):
+            for ring in (r for poly in _polys(zone) for r in poly):
+                if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring):
+                    raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: "
+                                            "the request is in lat/lon, so its zones are "
+                                            "[lon, lat] degrees; these positions are not",
+                                            "invalid_zone")
+        return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon))
+    return project_zones(zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)))
+
+
+def _polys(zone: NoFlyZone) -> list:
+    from .airspace.zones import polygons_of
+
+    return polygons_of(zone.polygon)
+
+
+def _check_depots_clear(layout: LayoutArrays) -> None:
+    """No depot within a zone (with the margin) that applies to a type based there."""
+    import shapely
+
+    for d, xy in enumerate(layout.depots_xy):
+        alts = [m.params.uav.altitude_m for m in layout.fleet if m.depot == d]
+        for z in layout.zones:
+            if not any(z.applies_at(a) for a in alts):
+                continue
+            gap = float(shapely.distance(shapely.points(xy), z.shape))
+            if gap <= layout.margin_m:
+                where = "inside" if gap == 0 else f"{gap:.1f} m from"
+                raise InvalidLayout.one(z.loc, f"depot {layout.depot_ids[d]!r} is {where} zone "
+                                        f"{z.id!r}; routes start and end there, so it must "
+                                        f"lie outside it and airspace.margin_m "
+                                        f"({layout.margin_m:g} m) away",
+                                        "depot_in_no_fly_zone")

@@ -29,10 +29,20 @@ class UavParams(BaseModel):
                                  description="P^H")
     transmit_power_w: float = Field(10.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False,
                                     description="P^T")
+    reserve_pct: float = Field(0.0, strict=True, ge=0, lt=100, allow_inf_nan=False,
+                               description="the share of the battery a route must not use "
+                                           "(landing reserve); 0: the paper's full battery")
 
     @property
     def battery_j(self) -> float:
         return self.battery_wh * J_PER_WH
+
+    @property
+    def usable_j(self) -> float:
+        """The battery a route may spend: battery_j less the reserve."""
+        if self.reserve_pct == 0:
+            return self.battery_j
+        return self.battery_j * (1.0 - self.reserve_pct / 100.0)
 
     @property
     def storage_bits(self) -> float:

@@ -9,6 +9,9 @@ import numpy as np
 from pydantic import TypeAdapter
 
 from .. import __version__
+from .airspace.hover import keep_clear
+from .airspace.legs import UNREACHABLE_M, Legs
+from .airspace.zones import zone_list
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .evaluate import Evaluation, energy_of_length_j, evaluate, hover_types
@@ -16,6 +19,7 @@ from .hover_points import HoverPoints, choose_hover_points, p1_key
 from .layout import InvalidLayout, LayoutArrays, LayoutRequest
 from .params import J_PER_WH, Params
 from .plan import (
+    AirspaceOut,
     AllocationOut,
     DepotOut,
     EnergyParts,
@@ -28,6 +32,7 @@ from .plan import (
     Step,
     Summary,
     Unassigned,
+    ZoneOut,
 )
 from .progress import SearchProgress, SearchReport, StageReport
 from .reasons import Reason
@@ -48,9 +53,10 @@ def check_reachable(req: LayoutRequest, layout: LayoutArrays) -> None:
         u = member.params.uav
         nearest = float(np.hypot(*(layout.xy - layout.depots_xy[member.depot]).T).min())
         need = float(flight_energy_j(2.0 * nearest, member.params))
-        if need > u.battery_j:
+        if need > u.usable_j:
             loc = "uav.battery_wh" if req.fleet is None else f"fleet.{i}.uav.battery_wh"
-            raise InvalidLayout.one(loc, f"{u.battery_wh} Wh cannot reach the nearest IoTD "
+            less = f" less its {u.reserve_pct:g}% reserve" if u.reserve_pct else ""
+            raise InvalidLayout.one(loc, f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
                                     f"({nearest:.1f} m from its depot) and come back: that "
                                     f"flight alone needs {need / J_PER_WH:.3f} Wh")
 
@@ -85,23 +91,32 @@ def serving_charge_s(allocs: list[Allocation], htype: np.ndarray) -> np.ndarray:
 
 def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
                     energy_j: np.ndarray | list[np.ndarray],
-                    nodes: np.ndarray) -> RoutingProblem:
+                    nodes: np.ndarray, legs: Legs | None = None) -> RoutingProblem:
     """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i].
-    energy_j: the hover energies, one array per fleet type (or one array)."""
+    energy_j: the hover energies, one array per fleet type (or one array); legs: over
+    hp.xy then the depots (around no-fly zones), None for straight legs."""
     by_type = energy_j if isinstance(energy_j, list) else [energy_j]
     served = hp.labels >= 0
-    data = np.bincount(hp.labels[served], weights=layout.data_mb[served],
-                       minlength=hp.xy.shape[0])
+    k = hp.xy.shape[0]
+    data = np.bincount(hp.labels[served], weights=layout.data_mb[served], minlength=k)
     if not req.is_fleet:
         member = layout.fleet[0]
         u = member.params.uav
+        order = np.r_[k + member.depot, nodes]
         return RoutingProblem.from_energy(layout.depots_xy[member.depot], hp.xy[nodes],
                                           data[nodes], by_type[0][nodes], u.storage_mb,
-                                          u.battery_j, u.flight_j_per_m, member.count)
-    types = [FleetType(m.name, m.params.uav.storage_mb, m.params.uav.battery_j,
+                                          u.usable_j, u.flight_j_per_m, member.count,
+                                          dist=_legs_between(legs, order))
+    types = [FleetType(m.name, m.params.uav.storage_mb, m.params.uav.usable_j,
                        m.params.uav.flight_j_per_m, e[nodes], m.depot, m.count)
              for m, e in zip(layout.fleet, by_type, strict=True)]
-    return RoutingProblem.for_fleet(layout.depots_xy, hp.xy[nodes], data[nodes], types)
+    order = np.r_[k, nodes, k + np.arange(1, layout.depots_xy.shape[0])]
+    return RoutingProblem.for_fleet(layout.depots_xy, hp.xy[nodes], data[nodes], types,
+                                    dist=_legs_between(legs, order))
+
+
+def _legs_between(legs: Legs | None, order: np.ndarray) -> np.ndarray | None:
+    return None if legs is None else legs.dist[np.ix_(order, order)]
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
@@ -117,7 +132,7 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     check_reachable(req, layout)
     params = req.params
 
-    hp = choose_hover_points(req, layout)
+    hp = keep_clear(choose_hover_points(req, layout), layout, params)
     timings["cluster"] = (time.perf_counter() - t0) * 1e3
     if progress:
         progress("cluster", {"hover_points": int(hp.xy.shape[0])})
@@ -132,7 +147,11 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     # one deadline for the whole plan: routing gets what clustering and P1 left
     time_limit_s = max(0.01, time_limit_s - (t - t0))
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
-    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
+    legs = plan_legs(layout, hp)
+    if legs is not None:
+        timings["legs"] = (time.perf_counter() - t) * 1e3
+    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
+                              legs)
     hover_total = alloc.hover_energy_j[nodes]
     if problem.is_fleet:  # the search's cost is in the first type's metres, less the
         # hover energy the cheapest type would spend (see routing/_moves.py)
@@ -168,6 +187,9 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     ranked = np.ptp(layout.priority) > 0
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
+        if legs is not None and reason.code == "unreachable" and min(
+                problem.dist[t.depot, node] for t in problem.types) >= UNREACHABLE_M:
+            reason = Reason("unreachable", "no path around the no-fly zones reaches it")
         if reason.code == "uav_limit" and ranked and not problem.is_fleet:
             reason = Reason(reason.code, f"{reason.text} (priority {hover_priority[k]}: the "
                             "lowest priorities are left out first)")
@@ -181,7 +203,8 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     htype = hover_types(hp.xy.shape[0], routes, result.route_types, layout.design)
     charge_s = serving_charge_s(allocs, htype)
     ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, charge_s,
-                  excused=set(unassigned), route_types=result.route_types, fleet=layout.fleet)
+                  excused=set(unassigned), route_types=result.route_types, fleet=layout.fleet,
+                  legs=legs)
     timings["evaluate"] = (time.perf_counter() - t) * 1e3
     solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
                     stopped_by=result.stopped_by,
@@ -191,8 +214,32 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
         timings["inference"] = model_info["inference_ms"]
     plan = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings, left_with,
                       req.start_time, result.route_types)
+    plan.airspace = airspace_out(req, layout, legs)
     plan.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return plan
+
+
+def plan_legs(layout: LayoutArrays, hp: HoverPoints) -> Legs | None:
+    """The legs between hover points and depots around the zones; None without zones."""
+    if layout.obstacles is None:
+        return None
+    return Legs(np.vstack([hp.xy, layout.depots_xy]), layout.obstacles)
+
+
+def airspace_out(req: LayoutRequest, layout: LayoutArrays, legs: Legs | None
+                 ) -> AirspaceOut | None:
+    """The zones as the plan carries them (request geometry and frame metres)."""
+    if not layout.zones:
+        return None
+    given = zone_list(req.no_fly_zones)
+    flown = {id(z) for z in layout.flown_zones}
+    zones = [ZoneOut(id=z.id, floor_m=z.floor_m, ceiling_m=z.ceiling_m,
+                     applies=id(z) in flown, polygon=g.polygon.model_dump(),
+                     xy=[[[list(map(float, c)) for c in ring.coords]
+                          for ring in [p.exterior, *p.interiors]] for p in z.shape.geoms])
+             for z, g in zip(layout.zones, given, strict=True)]
+    return AirspaceOut(margin_m=layout.margin_m, zones=zones,
+                       blocked_legs=0 if legs is None else legs.blocked_legs)
 
 
 def _hover_priority(layout: LayoutArrays, hp: HoverPoints) -> np.ndarray:

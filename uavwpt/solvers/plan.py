@@ -48,7 +48,8 @@ class Step(GeoPoint):
     """One stop of a route's timeline. Times are seconds from take-off; the cumulative
     figures are as the UAV leaves the stop (at the end: as it lands)."""
 
-    type: Literal["start", "hover", "end"]
+    type: Literal["start", "hover", "via", "end"] = Field(description="via: a bend of a leg "
+                                                         "around a no-fly zone (no hold)")
     hover_point_id: Id | None = Field(None, description="for hover steps")
     x: float
     y: float
@@ -151,7 +152,27 @@ class Summary(BaseModel):
     frame: Frame = Frame(kind="local")
 
 
-SCHEMA_VERSION = "1.1"  # of the plan and job JSON; CHANGELOG.md says what each changed
+class ZoneOut(BaseModel):
+    """A no-fly zone of the request, as the plan was made around it."""
+
+    id: int | str
+    floor_m: float
+    ceiling_m: float | None
+    applies: bool = Field(description="whether it applies to a UAV type of the fleet (its "
+                          "altitude within floor_m..ceiling_m); the legs avoid it when so")
+    polygon: dict = Field(description="the request's GeoJSON geometry, as given")
+    xy: list[list[list[list[float]]]] = Field(description="the zone in the plan's frame, "
+                                              "metres: polygons, their rings, [x, y]")
+
+
+class AirspaceOut(BaseModel):
+    margin_m: float
+    zones: list[ZoneOut]
+    blocked_legs: int = Field(description="legs between hover points and depots whose "
+                              "straight line a zone blocks (they bend around it)")
+
+
+SCHEMA_VERSION = "1.2"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
 class Plan(BaseModel):
@@ -164,3 +185,5 @@ class Plan(BaseModel):
     allocations: list[AllocationOut]
     unassigned: list[Unassigned]
     summary: Summary
+    airspace: AirspaceOut | None = Field(None, description="the no-fly zones and margin the "
+                                         "plan keeps clear of; null without zones")

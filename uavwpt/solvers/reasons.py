@@ -8,15 +8,18 @@ from dataclasses import dataclass
 from typing import Literal, get_args
 
 ReasonCode = Literal["storage_exceeded_alone", "battery_exceeded_alone", "unreachable",
-                     "uav_limit"]
+                     "uav_limit", "in_no_fly_zone"]
 REASONS: dict[str, str] = {
     "storage_exceeded_alone": "its data alone is more than one UAV's storage",
     "battery_exceeded_alone": "flying out and back and hovering there alone needs more than "
                               "one battery",
     "unreachable": "the flight out and back alone, without hovering, needs more than one "
-                   "battery",
+                   "battery, or no path around the no-fly zones reaches it",
     "uav_limit": "max_uavs UAVs cannot carry every hover point; with priorities, the "
                  "lowest-priority ones are left out first",
+    "in_no_fly_zone": "the IoTD lies so deep in a no-fly zone (with the margin) that no "
+                      "allowed hover position can charge it and collect its data on one "
+                      "battery",
 }
 
 ViolationKind = Literal["battery", "storage", "too_many_uavs", "iotd_unserved",

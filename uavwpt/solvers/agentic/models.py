@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, Field
+from pydantic import BaseModel, Field, model_validator
 
 from ..params import J_PER_WH
 from ..routing.problem import RoutingProblem, energy_of_metres
@@ -28,6 +28,17 @@ class Instance(BaseModel):
     storage_mb: float = Field(gt=0)
     flight_j_per_m: float = Field(gt=0)
     max_uavs: int | None = None
+    legs_m: list[list[float]] | None = Field(
+        None, description="leg lengths between nodes (0 the depot, then 1..K) where no-fly "
+                          "zones bend them; none: straight")
+
+    @model_validator(mode="after")
+    def _legs_square(self) -> Instance:
+        n = len(self.hover_points) + 1
+        if self.legs_m is not None and (len(self.legs_m) != n
+                                        or any(len(row) != n for row in self.legs_m)):
+            raise ValueError(f"legs_m: give {n} rows of {n} lengths (depot and hover points)")
+        return self
 
     def problem(self) -> RoutingProblem:
         pts = sorted(self.hover_points, key=lambda h: h.id)
@@ -37,7 +48,8 @@ class Instance(BaseModel):
             np.array(self.depot, dtype=float),
             np.array([(h.x, h.y) for h in pts], dtype=float).reshape(-1, 2),
             np.array([h.data_mb for h in pts]), np.array([h.energy_j for h in pts]),
-            self.storage_mb, self.battery_wh * J_PER_WH, self.flight_j_per_m, self.max_uavs)
+            self.storage_mb, self.battery_wh * J_PER_WH, self.flight_j_per_m, self.max_uavs,
+            dist=None if self.legs_m is None else np.asarray(self.legs_m, dtype=float))
 
     @classmethod
     def of(cls, problem: RoutingProblem, flight_j_per_m: float) -> Instance:
@@ -51,7 +63,8 @@ class Instance(BaseModel):
                    battery_wh=float(energy_of_metres(problem.cap_len, flight_j_per_m))
                    / J_PER_WH,
                    storage_mb=float(problem.cap_data), flight_j_per_m=flight_j_per_m,
-                   max_uavs=problem.max_routes)
+                   max_uavs=problem.max_routes,
+                   legs_m=problem.dist.tolist() if problem.bent else None)
 
 
 class RouteFigures(BaseModel):

@@ -29,8 +29,7 @@ class Region:
     def sub_problem(self, problem: RoutingProblem) -> RoutingProblem:
         """The region's hover points as nodes 1..S of a problem of their own."""
         idx = np.r_[0, np.asarray(self.nodes, dtype=np.int64)]
-        return RoutingProblem(problem.xy[idx], problem.demand[idx], problem.hover_m[idx],
-                              problem.cap_data, problem.cap_len, len(self.routes))
+        return problem.sub(idx, len(self.routes))
 
     def sub_routes(self, routes: list[list[int]]) -> list[list[int]]:
         """The region's routes in the sub-problem's numbering."""

@@ -54,11 +54,16 @@ class RoutingProblem:
     max_routes: int | None = None
     types: tuple[UavType, ...] = ()
     n_depots: int = 1
-    dist: np.ndarray = field(init=False, repr=False)
+    dist: np.ndarray | None = field(default=None, repr=False)  # None: straight legs
+    bent: bool = field(default=False, init=False)  # dist was given (legs around zones)
 
     def __post_init__(self) -> None:
-        diff = self.xy[:, None, :] - self.xy[None, :, :]
-        object.__setattr__(self, "dist", np.sqrt((diff**2).sum(axis=2)))
+        if self.dist is None:
+            diff = self.xy[:, None, :] - self.xy[None, :, :]
+            object.__setattr__(self, "dist", np.sqrt((diff**2).sum(axis=2)))
+        else:
+            object.__setattr__(self, "dist", np.ascontiguousarray(self.dist, dtype=float))
+            object.__setattr__(self, "bent", True)
         if not self.types:
             object.__setattr__(self, "types", (UavType(
                 "default", self.cap_data, self.cap_len, self.hover_m, 1.0, 0,
@@ -67,17 +72,18 @@ class RoutingProblem:
     @classmethod
     def from_energy(cls, depot_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
                     hover_energy_j: np.ndarray, storage_mb: float, battery_j: float,
-                    flight_j_per_m: float, max_routes: int | None = None) -> RoutingProblem:
+                    flight_j_per_m: float, max_routes: int | None = None,
+                    dist: np.ndarray | None = None) -> RoutingProblem:
         """P2 from the model's units: hover energy and battery in joules."""
         return cls(np.vstack([np.reshape(depot_xy, (1, 2)), hover_xy]),
                    np.r_[0.0, data_mb],
                    np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)],
                    float(storage_mb), float(metres_of_flight(battery_j, flight_j_per_m)),
-                   max_routes)
+                   max_routes, dist=dist)
 
     @classmethod
     def for_fleet(cls, depots_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
-                  types: list[FleetType]) -> RoutingProblem:
+                  types: list[FleetType], dist: np.ndarray | None = None) -> RoutingProblem:
         """P2 of a fleet: several depots (node 0 and K+1..), several UAV types each with
         its own hover energies (J, per hover point), battery, storage and J per metre."""
         k = hover_xy.shape[0]
@@ -91,7 +97,14 @@ class RoutingProblem:
         first = made[0]
         return cls(np.vstack([depots_xy[:1], hover_xy, depots_xy[1:]]),
                    np.r_[0.0, data_mb, pad], first.hover_m, first.cap_data, first.cap_len,
-                   first.count if len(made) == 1 else None, made, depots_xy.shape[0])
+                   first.count if len(made) == 1 else None, made, depots_xy.shape[0], dist)
+
+    def sub(self, idx: np.ndarray, max_routes: int | None) -> RoutingProblem:
+        """The single-type problem over nodes idx (idx[0] its depot), with these legs."""
+        idx = np.asarray(idx, dtype=np.int64)
+        return RoutingProblem(self.xy[idx], self.demand[idx], self.hover_m[idx], self.cap_data,
+                              self.cap_len, max_routes,
+                              dist=self.dist[np.ix_(idx, idx)] if self.bent else None)
 
     @property
     def n_hovers(self) -> int:

@@ -15,8 +15,7 @@ from .runtime import SlmRuntime
 
 def sub_problem(problem: RoutingProblem, nodes: list[int]) -> RoutingProblem:
     idx = np.r_[0, nodes]
-    return RoutingProblem(problem.xy[idx], problem.demand[idx], problem.hover_m[idx],
-                          problem.cap_data, problem.cap_len, problem.max_routes)
+    return problem.sub(idx, problem.max_routes)
 
 
 def solve_slm(problem: RoutingProblem, runtime: SlmRuntime, time_limit_s: float = 0.1,

@@ -1,0 +1,62 @@
+"""Hover points out of the no-fly zones: each one inside a zone (with the margin) moves to
+the nearest allowed position and keeps its IoTDs (P1 is then solved there); an IoTD so deep
+in a zone that even alone, from the nearest allowed position, its hover would need more
+than a battery is left out with the code `in_no_fly_zone`."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import shapely
+
+from ..allocation import allocate
+from ..channel import expected_gain, mb_to_bits
+from ..hover_points import HoverPoints
+from ..layout import LayoutArrays
+from ..params import J_PER_WH, Params
+from ..reasons import Reason
+
+
+def keep_clear(hp: HoverPoints, layout: LayoutArrays, params: Params) -> HoverPoints:
+    """hp with its points outside the zones that apply to the fleet (unchanged without)."""
+    ob = layout.obstacles
+    if ob is None:
+        return hp
+    inside = ob.inside(hp.xy)
+    labels = hp.labels.copy()
+    unassigned = dict(hp.unassigned)
+    deep = np.flatnonzero(ob.inside(layout.xy) & (labels >= 0))
+    dropped = 0
+    if deep.size:
+        nearest = ob.nearest_allowed(layout.xy[deep])
+        far = np.hypot(*(nearest - layout.xy[deep]).T)
+        alone = allocate(expected_gain(far, params), mb_to_bits(layout.data_mb[deep]),
+                         np.arange(deep.size), deep.size, params).hover_energy_j
+        battery = params.uav.usable_j
+        for i, d, e in zip(deep.tolist(), far.tolist(), alone.tolist(), strict=True):
+            if e > battery:
+                unassigned[i] = Reason("in_no_fly_zone", f"{d:.0f} m from the nearest allowed "
+                                       f"hover position (zone {_zone_of(layout, i)}): alone "
+                                       f"its hover there needs {e / J_PER_WH:.1f} Wh of a "
+                                       f"{battery / J_PER_WH:.1f} Wh battery")
+                labels[i] = -1
+                dropped += 1
+    if not inside.any() and not dropped:
+        return hp
+    notes = list(hp.notes)
+    if inside.any():
+        notes.append(f"{int(inside.sum())} hover points moved out of no-fly zones (to the "
+                     f"nearest position {layout.margin_m:g} m clear)")
+    if dropped:
+        notes.append(f"{dropped} IoTDs too deep in no-fly zones to serve (in_no_fly_zone)")
+    return replace(hp, xy=ob.nearest_allowed(hp.xy), labels=labels, unassigned=unassigned,
+                   notes=notes, solved=None)
+
+
+def _zone_of(layout: LayoutArrays, i: int) -> str:
+    point = shapely.points(layout.xy[i])
+    near = [z for z in layout.flown_zones
+            if shapely.distance(point, z.shape) <= layout.margin_m + 1.0]
+    return ", ".join(repr(z.id) for z in near) or "?"
+
