@@ -26,7 +26,7 @@ from .airspace.zones import (
     AirspaceOptions,
     NoFlyZone,
     Zone,
-    ZoneCollection,
+    features_as_zones,
     project_zones,
     zone_list,
 )
@@ -196,7 +196,7 @@ class LayoutRequest(BaseModel):
                           "plan then carries arrival_time and departure_time")
     agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
         "A6", description="quality mode's agent configuration (the paper's A1..A6)")
-    no_fly_zones: list[NoFlyZone] | ZoneCollection | None = Field(
+    no_fly_zones: Annotated[list[NoFlyZone], BeforeValidator(features_as_zones)] | None = Field(
         None, description="airspace no leg or hover point may enter (with airspace.margin_m): "
                           "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
                           "MultiPolygon features (properties id, floor_m, ceiling_m)")

@@ -83,7 +83,8 @@ class Obstacles:
         xy = np.asarray(xy, dtype=float).reshape(-1, 2).copy()
         for i in np.flatnonzero(self.inside(xy)):
             q = self.allowed_edge.interpolate(self.allowed_edge.project(Point(xy[i])))
-            xy[i] = (q.x, q.y)
+            out = np.array([q.x, q.y]) - xy[i]  # a hair further out: off the corners' edge
+            xy[i] = (q.x, q.y) + DELTA_M * out / max(float(np.hypot(*out)), 1e-12)
         return xy
 
     def crosses(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -140,9 +141,13 @@ def _tangent(v: np.ndarray, prev: np.ndarray, nxt: np.ndarray, w: np.ndarray) ->
     """Whether the line from corner v towards w is tangent to its obstacle at v (both ring
     neighbours on one side): only such lines can carry a shortest path through v."""
     dx, dy = w[..., 0] - v[..., 0], w[..., 1] - v[..., 1]
-    s1 = _cross(dx, dy, prev[..., 0] - v[..., 0], prev[..., 1] - v[..., 1])
-    s2 = _cross(dx, dy, nxt[..., 0] - v[..., 0], nxt[..., 1] - v[..., 1])
-    return s1 * s2 >= 0
+    px, py = prev[..., 0] - v[..., 0], prev[..., 1] - v[..., 1]
+    nx, ny = nxt[..., 0] - v[..., 0], nxt[..., 1] - v[..., 1]
+    s1, s2 = _cross(dx, dy, px, py), _cross(dx, dy, nx, ny)
+    # along an edge (w on it, or beyond) s is 0 up to rounding: tangent too
+    eps = 1e-9 * np.hypot(dx, dy)
+    return (s1 * s2 >= 0) | (np.abs(s1) <= eps * np.hypot(px, py)) \
+        | (np.abs(s2) <= eps * np.hypot(nx, ny))
 
 
 def _corner_paths(corners: np.ndarray, prev: np.ndarray, nxt: np.ndarray, edges: np.ndarray,

@@ -67,38 +67,28 @@ class NoFlyZone(BaseModel):
         return self.floor_m <= altitude_m <= top
 
 
-class ZoneProperties(BaseModel):
-    model_config = ConfigDict(extra="allow")
-    id: ZoneId | None = None
-    floor_m: float = Field(0.0, ge=0, le=1e5, allow_inf_nan=False, strict=True)
-    ceiling_m: float | None = Field(None, ge=0, le=1e5, allow_inf_nan=False, strict=True)
-
-
-class ZoneFeature(BaseModel):
-    model_config = ConfigDict(extra="ignore")
-    type: Literal["Feature"]
-    id: ZoneId | None = None
-    geometry: ZoneGeometry
-    properties: ZoneProperties | None = None
-
-
-class ZoneCollection(BaseModel):
-    """A GeoJSON FeatureCollection of Polygon / MultiPolygon features."""
-
-    model_config = ConfigDict(extra="ignore")
-    type: Literal["FeatureCollection"]
-    features: list[ZoneFeature]
-
-    def zones(self) -> list[NoFlyZone]:
-        """The features as zones; a feature without an id gets `zone-<index>`."""
-        out = []
-        for i, f in enumerate(self.features):
-            props = f.properties or ZoneProperties()
-            zid = props.id if props.id is not None else f.id
-            out.append(NoFlyZone(id=zid if zid is not None else f"zone-{i}",
-                                 polygon=f.geometry, floor_m=props.floor_m,
-                                 ceiling_m=props.ceiling_m))
-        return out
+def features_as_zones(value: Any) -> Any:
+    """A GeoJSON FeatureCollection of Polygon / MultiPolygon features as the list of zones
+    it stands for (properties id, floor_m, ceiling_m; a feature without an id is
+    `zone-<index>`); anything else is left to the schema. Errors then name
+    no_fly_zones.<feature index>."""
+    if not isinstance(value, dict) or value.get("type") != "FeatureCollection":
+        return value
+    features = value.get("features")
+    if not isinstance(features, list):
+        raise ValueError("a FeatureCollection needs a list of features")
+    out = []
+    for i, f in enumerate(features):
+        if not isinstance(f, dict) or f.get("type") != "Feature":
+            raise ValueError(f"features.{i}: not a GeoJSON Feature")
+        props = f.get("properties") or {}
+        if not isinstance(props, dict):
+            raise ValueError(f"features.{i}.properties: not an object")
+        zid = props.get("id", f.get("id"))
+        zone = {"id": zid if zid is not None else f"zone-{i}", "polygon": f.get("geometry")}
+        zone |= {k: props[k] for k in ("floor_m", "ceiling_m") if k in props}
+        out.append(zone)
+    return out
 
 
 class AirspaceOptions(BaseModel):
@@ -108,10 +98,8 @@ class AirspaceOptions(BaseModel):
                             "point keeps from a no-fly zone")
 
 
-def zone_list(zones: list[NoFlyZone] | ZoneCollection | None) -> list[NoFlyZone]:
-    if zones is None:
-        return []
-    return zones.zones() if isinstance(zones, ZoneCollection) else list(zones)
+def zone_list(zones: list[NoFlyZone] | None) -> list[NoFlyZone]:
+    return list(zones or [])
 
 
 def polygons_of(geometry: PolygonGeometry | MultiPolygonGeometry) -> list[list[Ring]]:

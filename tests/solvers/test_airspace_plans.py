@@ -1,0 +1,228 @@
+"""Plans around no-fly zones, on layouts unlike the paper's: checked with shapely alone
+(every leg and hover point clear of the zones by the margin, every IoTD served or listed
+with a code, the reserve kept), in metres and in lat/lon across the antimeridian and near
+a pole."""
+
+import itertools
+import json
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from uavwpt.solvers.layout import InvalidLayout, parse_layout
+from uavwpt.solvers.pipeline import plan_layout
+
+BATTERY_J = 28.305 * 3600
+
+
+def square(x0, y0, x1, y1):
+    return {"type": "Polygon", "coordinates": [[[x0, y0], [x1, y0], [x1, y1], [x0, y1],
+                                                [x0, y0]]]}
+
+
+def disc(cx, cy, r, n=20):
+    a = np.linspace(0, 2 * np.pi, n, endpoint=False)
+    ring = [[cx + r * math.cos(t), cy + r * math.sin(t)] for t in a]
+    return {"type": "Polygon", "coordinates": [[*ring, ring[0]]]}
+
+
+def uniform_body(n=200, k=40, seed=0, depot=(500.0, 500.0), size=1000.0):
+    rng = np.random.default_rng(seed)
+    xy = rng.uniform(0, size, (n, 2))
+    return {"depot": {"x": depot[0], "y": depot[1]}, "hover_points": {"count": k},
+            "iotds": [{"id": i, "x": float(x), "y": float(y),
+                       "data_mb": float(rng.uniform(0.2, 0.5))} for i, (x, y) in enumerate(xy)]}
+
+
+def plan_of(body, **kw):
+    return json.loads(plan_layout(parse_layout(body), time_limit_s=kw.pop("t", 5)
+                                  ).model_dump_json())
+
+
+def metric_zones(plan):
+    return [shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in z["xy"]])
+            for z in plan["airspace"]["zones"] if z["applies"]]
+
+
+def check_clear(body, plan, reserve_pct=0.0):
+    """What the issue asks of every zone plan, by shapely alone."""
+    margin = (body.get("airspace") or {}).get("margin_m", 10.0)
+    zones = metric_zones(plan)
+    tol = 1e-6
+    for r in plan["routes"]:
+        steps = r["steps"]
+        pts = [(s["x"], s["y"]) for s in steps]
+        for a, b in itertools.pairwise(pts):
+            seg = shapely.LineString([a, b]) if a != b else shapely.Point(a)
+            assert all(seg.distance(z) >= margin - tol for z in zones), (r["uav"], a, b)
+        flown = sum(math.dist(a, b) for a, b in itertools.pairwise(pts))
+        assert flown == pytest.approx(r["length_m"], rel=1e-9)
+        assert all(s["arrival_s"] == s["departure_s"] for s in steps if s["type"] == "via")
+        assert steps[-1]["energy_used_j"] <= BATTERY_J * (1 - reserve_pct / 100) * (1 + 1e-9)
+    for h in plan["hover_points"]:
+        assert all(shapely.Point(h["x"], h["y"]).distance(z) >= margin - tol for z in zones)
+    served = {a["iotd_id"] for a in plan["allocations"]}
+    listed = {u["id"]: u["code"] for u in plan["unassigned"]}
+    assert served | set(listed) == {d["id"] for d in body["iotds"]}
+    assert not served & set(listed)
+    assert not plan["summary"]["violations"]
+    return listed
+
+
+def test_an_airport_disc_in_the_middle_of_uniform_sensors():
+    body = uniform_body(seed=1, depot=(0.0, 500.0)) | {
+        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 180)}]}
+    plan = plan_of(body)
+    listed = check_clear(body, plan)
+    # a hover point moved out keeps its IoTDs: where that breaks a battery it is left out
+    assert set(listed.values()) <= {"in_no_fly_zone", "battery_exceeded_alone"}
+    assert "in_no_fly_zone" in listed.values()
+    assert plan["airspace"]["blocked_legs"] > 0
+    assert any(s["type"] == "via" for r in plan["routes"] for s in r["steps"])
+
+
+def test_a_river_of_three_thin_zones_with_bridges():
+    river = [square(-50, 480, 300, 520), square(340, 470, 660, 530), square(700, 480, 1050, 520)]
+    body = uniform_body(seed=2, depot=(500.0, 100.0)) | {
+        "no_fly_zones": [{"id": f"river-{i}", "polygon": p} for i, p in enumerate(river)],
+        "airspace": {"margin_m": 5.0}}
+    plan = plan_of(body)
+    check_clear(body, plan)
+    north = [h for h in plan["hover_points"] if h["y"] > 530]
+    assert north  # across the river, through the bridges
+
+
+def test_a_zone_over_a_whole_cluster_and_a_fence_that_cuts_the_layout_in_two():
+    body = uniform_body(n=150, k=30, seed=3, depot=(100.0, 100.0))
+    body["iotds"] += [{"id": f"c{i}", "x": 700.0 + dx, "y": 300.0 + dy, "data_mb": 0.3}
+                      for i, (dx, dy) in enumerate([(0, 0), (5, 3), (-4, 6), (2, -5)])]
+    # a closed fence round the north of the layout: what lies inside it is cut off
+    fence = {"type": "Polygon", "coordinates": [
+        [[-100, 780], [1100, 780], [1100, 1200], [-100, 1200], [-100, 780]],
+        [[-50, 830], [-50, 1150], [1050, 1150], [1050, 830], [-50, 830]]]}
+    body["no_fly_zones"] = [{"id": "cluster", "polygon": disc(700, 300, 90)},
+                            {"id": "fence", "polygon": fence}]
+    plan = plan_of(body)
+    listed = check_clear(body, plan)
+    assert all(listed.get(f"c{i}") == "in_no_fly_zone" for i in range(4))
+    north = {d["id"] for d in body["iotds"] if d["y"] > 850}
+    assert north and all(listed.get(i) in {"unreachable", "in_no_fly_zone"} for i in north)
+    assert any("no path around the no-fly zones" in u["reason"] for u in plan["unassigned"])
+
+
+def test_a_battery_reserve_is_kept_and_battery_left_reports_the_real_pack():
+    body = uniform_body(seed=4, depot=(0.0, 0.0)) | {"uav": {"reserve_pct": 30}}
+    plan = plan_of(body)
+    check_clear(body | {"no_fly_zones": []}, plan | {"airspace": {"zones": []}}, 30)
+    plain = plan_of(uniform_body(seed=4, depot=(0.0, 0.0)))
+    assert len(plan["routes"]) > len(plain["routes"])
+    for r in plan["routes"]:
+        assert r["steps"][-1]["battery_left_j"] >= 0.3 * BATTERY_J * (1 - 1e-9)
+        assert r["steps"][0]["battery_left_j"] == pytest.approx(BATTERY_J)
+
+
+def test_zones_as_a_feature_collection_with_floors_and_ceilings():
+    low = {"type": "Feature", "properties": {"id": "crane", "ceiling_m": 15},
+           "geometry": disc(300, 300, 80)}
+    high = {"type": "Feature", "id": "tfr", "properties": {"floor_m": 0},
+            "geometry": square(600, 600, 800, 800)}
+    body = uniform_body(seed=5) | {"no_fly_zones": {"type": "FeatureCollection",
+                                                    "features": [low, high]}}
+    plan = plan_of(body)
+    zones = {z["id"]: z["applies"] for z in plan["airspace"]["zones"]}
+    assert zones == {"crane": False, "tfr": True}  # the UAV flies at 20 m, above the crane
+    check_clear(body, plan)
+    crane = shapely.geometry.shape(disc(300, 300, 80))  # flown over: hover points may be in it
+    assert plan["airspace"]["blocked_legs"] > 0 and crane.area > 0
+
+
+def test_the_same_zone_request_gives_the_same_plan():
+    body = uniform_body(seed=6) | {"no_fly_zones": [{"id": "a", "polygon": disc(700, 500, 120)}]}
+    a, b = plan_of(body), plan_of(body)
+    for p in (a, b):
+        p["summary"].pop("timings_ms")
+    assert a == b and a["summary"]["solver"]["stopped_by"] == "converged"
+
+
+def geo_body(lat0, lon0, n=60, spread_deg=0.01, seed=0, k=12):
+    rng = np.random.default_rng(seed)
+    lats = lat0 + rng.uniform(-spread_deg, spread_deg, n)
+    lons = ((lon0 + rng.uniform(-spread_deg, spread_deg, n) / max(0.05, math.cos(math.radians(
+        lat0))) + 180) % 360) - 180
+    return {"depot": {"lat": lat0 - spread_deg, "lon": lon0},
+            "hover_points": {"count": k},
+            "iotds": [{"id": i, "lat": float(a), "lon": float(b), "data_mb": 0.3}
+                      for i, (a, b) in enumerate(zip(lats, lons, strict=True))]}
+
+
+def test_a_zone_across_the_antimeridian_cut_as_rfc_7946_says():
+    body = geo_body(-16.8, 180.0, seed=7)
+    west = [[179.998, -16.803], [180.0, -16.803], [180.0, -16.797], [179.998, -16.797],
+            [179.998, -16.803]]
+    east = [[-180.0, -16.803], [-179.998, -16.803], [-179.998, -16.797], [-180.0, -16.797],
+            [-180.0, -16.803]]
+    body["no_fly_zones"] = [{"id": "dateline", "polygon": {"type": "MultiPolygon",
+                                                          "coordinates": [[west], [east]]}}]
+    plan = plan_of(body)
+    (zone,) = metric_zones(plan)
+    assert len(zone.geoms) == 1  # the two halves are one zone again
+    # 0.004 degrees of longitude at 16.8 S by 0.006 of latitude: about 427 m x 664 m
+    assert zone.area == pytest.approx(427 * 664, rel=0.02)
+    check_clear(body, plan)
+
+
+def test_a_zone_around_the_south_pole():
+    body = geo_body(-89.95, 0.0, seed=8, spread_deg=0.03)
+    ring = [[float(lon), -89.99] for lon in np.linspace(-180, 180, 13)]
+    pole = {"type": "Polygon", "coordinates": [[*ring[:-1], ring[0]]]}
+    body["no_fly_zones"] = [{"id": "station", "polygon": pole}]
+    plan = plan_of(body)
+    (zone,) = metric_zones(plan)
+    assert zone.contains(shapely.Point(*_pole_xy(plan)))
+    check_clear(body, plan)
+
+
+def _pole_xy(plan):
+    from uavwpt.solvers.geo.frame import LocalFrame
+
+    origin = plan["summary"]["frame"]["origin"]
+    x, y = LocalFrame(origin["lat"], origin["lon"]).to_xy([-90.0], [0.0])
+    return float(x[0]), float(y[0])
+
+
+@pytest.mark.parametrize(("zone", "code", "text"), [
+    ({"type": "Polygon", "coordinates": [[[0, 0], [100, 100], [100, 0], [0, 100], [0, 0]]]},
+     "invalid_zone", "not a valid polygon"),
+    ({"type": "Polygon", "coordinates": [[[0, 0], [100, 0], [100, 100], [0, 100]]]},
+     "invalid_zone", "not closed"),
+    (square(450, 450, 550, 550), "depot_in_no_fly_zone", "inside"),
+    (square(505, 450, 600, 550), "depot_in_no_fly_zone", "5.0 m from"),
+])
+def test_bad_zones_are_422s_that_name_the_zone(zone, code, text):
+    body = uniform_body(n=30, k=5) | {"no_fly_zones": [{"id": "z", "polygon": zone}]}
+    with pytest.raises(InvalidLayout) as err:
+        plan_layout(parse_layout(body))
+    assert err.value.code == code and text in str(err.value) and "'z'" in str(err.value)
+    assert err.value.errors[0].loc.startswith("no_fly_zones.0")
+
+
+def test_a_lat_lon_request_with_zones_in_metres_is_refused():
+    body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "m", "polygon": square(0, 0, 500,
+                                                                                   500)}]}
+    with pytest.raises(InvalidLayout) as err:
+        plan_layout(parse_layout(body))
+    assert err.value.code == "invalid_zone" and "[lon, lat]" in str(err.value)
+
+
+def test_nan_and_a_ceiling_below_the_floor_are_schema_errors():
+    bad = {"id": "z", "polygon": square(0, 0, 10, 10), "floor_m": 50, "ceiling_m": 10}
+    with pytest.raises(InvalidLayout) as err:
+        parse_layout(uniform_body(n=20, k=4) | {"no_fly_zones": [bad]})
+    assert "below floor_m" in str(err.value)
+    text = json.dumps(uniform_body(n=20, k=4) | {"no_fly_zones": [
+        {"id": "z", "polygon": square(0, 0, 10, 10)}]}).replace("[0, 0]", "[NaN, 0]", 1)
+    with pytest.raises(InvalidLayout) as err:
+        parse_layout(text)
+    assert "no_fly_zones.0.polygon" in str(err.value)
