@@ -104,7 +104,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_mission(args: argparse.Namespace) -> int:
     from pydantic import ValidationError
 
-    from .solvers.geo.mission import mission_qgc, mission_wpl
+    from .solvers.geo.mission import fence_wpl, mission_qgc, mission_wpl
     from .solvers.plan import Plan
 
     try:
@@ -114,6 +114,7 @@ def cmd_mission(args: argparse.Namespace) -> int:
             text = json.dumps(mission_qgc(plan, args.uav), indent=2) + "\n"
         else:
             text = mission_wpl(plan, args.uav)
+        fence = fence_wpl(plan) if args.fence else None
     except OSError as exc:
         print(f"uavwpt mission: cannot read {args.plan}: {exc.strerror}", file=sys.stderr)
         return 2
@@ -133,7 +134,21 @@ def cmd_mission(args: argparse.Namespace) -> int:
         print(f"wrote {args.output}", file=sys.stderr)
     else:
         sys.stdout.write(text)
+    if fence is not None:
+        _write_fence(args.fence, fence)
     return 0
+
+
+def _write_fence(path: str, text: str) -> None:
+    """The fence file, empty of items when no zone applies (uploaded, it clears the
+    vehicle's fence), and a word on stderr of what it holds."""
+    Path(path).write_text(text)
+    vertices = len(text.splitlines()) - 1  # a line a vertex after the header
+    if vertices:
+        print(f"wrote {path} ({vertices} fence vertices)", file=sys.stderr)
+    else:
+        print(f"wrote {path}: the plan has no no-fly zones that apply, so the fence is empty",
+              file=sys.stderr)
 
 
 def _slm(models_dir: str | None):  # type: ignore[no-untyped-def]
@@ -264,6 +279,11 @@ def build_parser() -> argparse.ArgumentParser:
     mi.add_argument("--uav", type=int, required=True, help="the route's uav number")
     mi.add_argument("--format", choices=["wpl", "qgc"], default="wpl")
     mi.add_argument("-o", "--output", default=None, help="mission file (default: stdout)")
+    mi.add_argument("--fence", default=None, metavar="FENCE",
+                    help="also write the no-fly zones that apply as a geofence, a QGC WPL "
+                         "110 file of exclusion polygon vertices (MAVProxy: fence load); "
+                         "without zones that apply, an empty fence. (The qgc .plan has "
+                         "them in its geoFence already.)")
     mi.set_defaults(func=cmd_mission)
 
     sv = sub.add_parser("serve", help="run the HTTP service (jobs in-process unless "
@@ -327,7 +347,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic", "fast", "scale"])
+                                     "agentic", "fast", "scale", "airspace"])
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
     b.add_argument("--no-routing", action="store_true", help="scale: skip the routing rows")
     b.add_argument("--heuristic-time", type=float, default=10.0,

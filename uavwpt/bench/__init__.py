@@ -30,6 +30,10 @@ def run_bench(args: argparse.Namespace) -> int:
         from .routing import main
 
         return main(args)
+    if args.suite == "airspace":
+        from .airspace import main
+
+        return main(args)
     if args.suite == "core":
         from .core import main
 

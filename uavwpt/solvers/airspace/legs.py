@@ -179,8 +179,11 @@ class Legs:
         self.dist = np.sqrt((diff**2).sum(axis=2))  # as RoutingProblem's straight legs
         self.obstacles = obstacles
         self.blocked_legs = 0
-        self._from: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # i -> (to corner, via)
-        self._sight: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # i -> (corners, metres)
+        # per point with a blocked leg (its row): metres to each corner it sees (inf: none),
+        # and the shortest way to each corner
+        self._row = np.full(self.points.shape[0], -1, dtype=np.int64)
+        self._sight = np.zeros((0, 0))
+        self._to = np.zeros((0, 0))
         if obstacles is not None and self.points.shape[0] > 1:
             self._route_blocked(obstacles)
 
@@ -192,41 +195,14 @@ class Legs:
         self.blocked_legs = int(ia.shape[0])
         if not ia.size:
             return
-        for i in np.unique(np.r_[ia, ib]).tolist():
-            self._sight[i] = self._visible_corners(i, ob)
-        for i in np.unique(ia).tolist():
-            self._from[i] = self._to_corners(i, ob)
-        order = np.argsort(ib, kind="stable")
-        ia, ib = ia[order], ib[order]
-        cuts = np.flatnonzero(np.diff(ib)) + 1
-        for rows, j in zip(np.split(ia, cuts), ib[np.r_[0, cuts]].tolist(), strict=True):
-            corners, metres = self._sight[j]
-            d = np.full(rows.shape[0], np.inf)
-            if corners.size:
-                to_corner = np.stack([self._from[i][0][corners] for i in rows.tolist()])
-                d = (to_corner + metres[None, :]).min(axis=1)
-            d = np.where(np.isfinite(d), d, UNREACHABLE_M)
-            self.dist[rows, j] = d
-            self.dist[j, rows] = d
-
-    def _visible_corners(self, i: int, ob: Obstacles) -> tuple[np.ndarray, np.ndarray]:
-        """The corners seen from point i on a line tangent to their obstacle."""
-        p = self.points[i]
-        cand = np.flatnonzero(_tangent(ob.corners, ob.prev, ob.next, p[None, :]))
-        if cand.size:
-            cand = cand[~ob.crosses(np.repeat(p[None, :], cand.size, axis=0),
-                                    ob.corners[cand])]
-        return cand, np.hypot(*(ob.corners[cand] - p).T)
-
-    def _to_corners(self, i: int, ob: Obstacles) -> tuple[np.ndarray, np.ndarray]:
-        """From point i to every corner: the length, and the first corner on the way."""
-        corners, metres = self._sight[i]
-        if not corners.size:
-            v = ob.corners.shape[0]
-            return np.full(v, np.inf), np.full(v, -1, dtype=np.int64)
-        total = metres[:, None] + ob.between[corners]
-        first = np.argmin(total, axis=0)
-        return total[first, np.arange(total.shape[1])], corners[first]
+        nodes = np.unique(np.r_[ia, ib])
+        self._row[nodes] = np.arange(nodes.size)
+        self._sight = _sight(self.points[nodes], ob)
+        self._to = _to_corners(self._sight, ob.between)
+        d = _through_corners(self._to, self._sight, self._row[ia], self._row[ib])
+        d = np.where(np.isfinite(d), d, UNREACHABLE_M)
+        self.dist[ia, ib] = d
+        self.dist[ib, ia] = d
 
     def blocked(self, i: int, j: int) -> bool:
         return self.obstacles is not None and bool(
@@ -237,14 +213,68 @@ class Legs:
         or when no path exists (its length is then UNREACHABLE_M)."""
         if i == j or not self.blocked(i, j) or self.dist[i, j] >= UNREACHABLE_M:
             return np.zeros((0, 2))
-        a, b = (i, j) if i < j else (j, i)
-        corners, metres = self._sight[b]
-        to_corner, first = self._from[a]
-        last = int(corners[np.argmin(to_corner[corners] + metres)])
+        a, b = (self._row[i], self._row[j]) if i < j else (self._row[j], self._row[i])
         ob = self.obstacles
         assert ob is not None
-        bends = ob.corners[ob.corner_path(int(first[last]), last)]
+        last = int(np.argmin(self._to[a] + self._sight[b]))
+        seen = np.flatnonzero(np.isfinite(self._sight[a]))
+        first = int(seen[np.argmin(self._sight[a, seen] + ob.between[seen, last])])
+        bends = ob.corners[ob.corner_path(first, last)]
         return bends if i < j else bends[::-1]
+
+
+def _sight(points: np.ndarray, ob: Obstacles) -> np.ndarray:
+    """(n, V): metres from each point to each corner it sees on a line tangent to the
+    corner's obstacle; inf where it does not."""
+    tangent = _tangent(ob.corners[None], ob.prev[None], ob.next[None], points[:, None])
+    pi, ci = np.nonzero(tangent)
+    clear = ~ob.crosses(points[pi], ob.corners[ci])
+    pi, ci = pi[clear], ci[clear]
+    out = np.full((points.shape[0], ob.corners.shape[0]), np.inf)
+    out[pi, ci] = np.hypot(*(ob.corners[ci] - points[pi]).T)
+    return out
+
+
+_DENSE = 4_000_000  # at most this many sums at once in a dense min-plus step
+
+
+def _to_corners(sight: np.ndarray, between: np.ndarray) -> np.ndarray:
+    """(n, V): from each point to every corner, the shortest length through a corner it
+    sees (inf: none). The pairs (point, corner seen) are few: each adds its corner's row of
+    `between`, and each point keeps the least (np.minimum.reduceat over its pairs)."""
+    n, v = sight.shape
+    to = np.full((n, v), np.inf)
+    pi, ci = np.nonzero(np.isfinite(sight))  # row-major: grouped by point
+    if not pi.size:
+        return to
+    step = max(1, _DENSE // max(1, v))
+    for s in range(0, pi.size, step):
+        p, c = pi[s:s + step], ci[s:s + step]
+        total = sight[p, c][:, None] + between[c]
+        starts = np.r_[0, np.flatnonzero(np.diff(p)) + 1]
+        least = np.minimum.reduceat(total, starts, axis=0)
+        rows = p[starts]
+        to[rows] = np.minimum(to[rows], least)  # a point cut between two steps: both
+    return to
+
+
+def _through_corners(to: np.ndarray, sight: np.ndarray, ra: np.ndarray, rb: np.ndarray
+                     ) -> np.ndarray:
+    """min over corners c of to[ra[k], c] + sight[rb[k], c], per pair k."""
+    v = sight.shape[1]
+    out = np.full(ra.shape[0], np.inf)
+    if v <= 256:
+        step = max(1, _DENSE // max(1, v))
+        for s in range(0, ra.shape[0], step):
+            out[s:s + step] = (to[ra[s:s + step]] + sight[rb[s:s + step]]).min(axis=1)
+        return out
+    order = np.argsort(rb, kind="stable")  # by the far end: only the corners it sees
+    cuts = np.flatnonzero(np.diff(rb[order])) + 1
+    for group in np.split(order, cuts):
+        seen = np.flatnonzero(np.isfinite(sight[rb[group[0]]]))
+        if seen.size:
+            out[group] = (to[np.ix_(ra[group], seen)] + sight[rb[group[0]], seen]).min(axis=1)
+    return out
 
 
 def airspace_obstacles(zones: list[shapely.Geometry], margin_m: float) -> Obstacles | None:
