@@ -1,6 +1,7 @@
 """Missions and GeoJSON over HTTP, against a real uvicorn with API keys: POST /v1/missions
-(and its deprecated alias), `Accept: application/geo+json` on a fast plan and a job, the
-errors with their codes, and what the OpenAPI document says."""
+(and its deprecated alias), `Accept: application/geo+json` on a fast plan and a job, a
+plan with a no-fly zone as GeoJSON, mission and fence, the errors with their codes, and
+what the OpenAPI document says."""
 
 import json
 import time
@@ -9,8 +10,10 @@ import httpx
 import pytest
 from geojson_pydantic import FeatureCollection
 from geoplans import ORIGIN, geographic_plan, metre_plan
+from pymavlink import mavutil
 from pymavlink.mavwp import MAVWPLoader
 from servers import api
+from zoneplans import ZONE_LATLON
 
 from uavwpt.service.geo import GEOJSON, wants_geojson
 
@@ -164,3 +167,33 @@ def test_the_openapi_document_names_the_media_types(service):
         "/MissionRequest")
     assert "MissionRequest" in spec["components"]["schemas"]
     assert spec["paths"]["/missions"]["post"]["deprecated"] is True
+
+
+def test_a_plan_with_a_zone_as_geojson_mission_and_fence(service, tmp_path):
+    body = ZONE_LATLON | {"mode": "fast", "method": "nn2opt"}
+    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60,
+                   headers=AUTH | {"Accept": GEOJSON})
+    assert r.status_code == 200 and r.headers["content-type"] == GEOJSON, r.text
+    doc = r.json()
+    zones = [f for f in doc["features"] if f["properties"]["kind"] == "no_fly_zone"]
+    assert {f["properties"]["id"]: f["geometry"]["type"] for f in zones} == {
+        "z1": "Polygon", "high": "Polygon"}
+    assert len(doc["bbox"]) == 4 and doc["bbox"][0] < doc["bbox"][2]
+    plan = httpx.post(f"{service}/v1/plan", json=body, headers=AUTH, timeout=60).json()
+    uav = plan["routes"][0]["uav"]
+    r = mission(service, {"plan": plan, "uav": uav, "format": "fence"})
+    assert r.status_code == 200 and r.headers["content-type"].startswith("text/plain")
+    assert r.headers["content-disposition"] == f"attachment; filename=uav{uav}.fence.waypoints"
+    path = tmp_path / "fence.waypoints"
+    path.write_text(r.text)
+    loader = MAVWPLoader()
+    assert loader.load(str(path)) == 4  # z1's four corners; "high" does not apply
+    assert {loader.wp(i).command for i in range(4)} == {
+        mavutil.mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION}
+    fence = mission(service, {"plan": plan, "uav": uav, "format": "qgc"}).json()["geoFence"]
+    assert [len(p["polygon"]) for p in fence["polygons"]] == [4]
+    vias = sum(s["type"] == "via" for s in plan["routes"][0]["steps"])
+    path.write_text(mission(service, {"plan": plan, "uav": uav}).text)
+    assert MAVWPLoader().load(str(path)) == 3 + len(plan["routes"][0]["hover_point_ids"]) + vias
+    r = mission(service, {"plan": plan, "uav": 9, "format": "fence"})
+    assert r.status_code == 422 and r.json()["code"] == "unknown_route"

@@ -13,6 +13,7 @@ from ..solvers.geo.geojson import (
     HoverPointProperties,
     IotdProperties,
     RouteProperties,
+    ZoneProperties,
     plan_feature_collection,
 )
 from ..solvers.layout import InvalidLayout
@@ -80,7 +81,8 @@ def plan_problem(exc: InvalidLayout, under: str = "") -> JSONResponse:
 
 def _properties_schema() -> list[dict[str, Any]]:
     schemas = []
-    for model in (DepotProperties, HoverPointProperties, IotdProperties, RouteProperties):
+    for model in (DepotProperties, HoverPointProperties, IotdProperties, RouteProperties,
+                  ZoneProperties):
         schema = model.model_json_schema(ref_template="#/components/schemas/{model}")
         schema.pop("$defs", None)  # EnergyParts: a component already, the plan's
         schemas.append(schema)
@@ -91,11 +93,15 @@ GEOJSON_SCHEMA: dict[str, Any] = {
     "type": "object",
     "title": "PlanFeatureCollection",
     "description": "RFC 7946, WGS84 positions [lon, lat]: depots, hover points and IoTDs "
-                   "as Points, each route a LineString from its depot back to it; "
-                   "properties.kind says which",
+                   "as Points, each route a LineString from its depot back to it (a "
+                   "MultiLineString when cut at the antimeridian), each no-fly zone a "
+                   "Polygon or MultiPolygon; properties.kind says which",
     "required": ["type", "features"],
     "properties": {
         "type": {"const": "FeatureCollection"},
+        "bbox": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4,
+                 "description": "[west, south, east, north]; west > east across the "
+                                "antimeridian"},
         "features": {"type": "array", "items": {
             "type": "object",
             "required": ["type", "geometry", "properties"],
@@ -104,7 +110,9 @@ GEOJSON_SCHEMA: dict[str, Any] = {
                 "id": {"type": "string", "description": "kind/id, e.g. hover_point/3"},
                 "geometry": {"anyOf": [
                     {"type": "object", "required": ["type", "coordinates"],
-                     "properties": {"type": {"enum": ["Point", "LineString"]},
+                     "properties": {"type": {"enum": ["Point", "LineString",
+                                                     "MultiLineString", "Polygon",
+                                                     "MultiPolygon"]},
                                     "coordinates": {"type": "array"}}},
                     {"type": "null"}]},
                 "properties": {"anyOf": _properties_schema()},

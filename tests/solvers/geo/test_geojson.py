@@ -1,13 +1,15 @@
 """The plan as GeoJSON: valid RFC 7946 by geojson-pydantic, [lon, lat] positions, routes
-from their depot back to it, the plan's figures in the properties."""
+from their depot back to it, the plan's figures in the properties, no-fly zones as
+polygons, a bbox."""
 
 import json
 
 import pytest
 from geojson_pydantic import FeatureCollection
-from geoplans import geographic_plan, metre_plan
+from geoplans import ORIGIN, geographic_plan, metre_plan
+from zoneplans import zone_plan
 
-from uavwpt.solvers.geo.frame import geodesic_length_m
+from uavwpt.solvers.geo.frame import LocalFrame, geodesic_length_m
 from uavwpt.solvers.geo.geojson import plan_feature_collection
 from uavwpt.solvers.geo.lonlat import NotGeographic
 
@@ -92,3 +94,58 @@ def test_a_plan_without_lat_lon_is_a_clear_error():
     assert isinstance(err.value, ValueError) and err.value.code == "not_geographic"
     assert "origin" in str(err.value) and "lat/lon" in str(err.value)
     assert err.value.errors[0].loc == "depots.0"
+
+
+def test_the_collection_has_a_bbox_holding_every_position(plan):
+    doc = json.loads(plan_feature_collection(plan).model_dump_json())
+    west, south, east, north = doc["bbox"]
+    assert west < east and south < north
+    points = [f["geometry"]["coordinates"] for f in doc["features"]
+              if f["geometry"] and f["geometry"]["type"] == "Point"]
+    assert west == min(p[0] for p in points) and north == max(p[1] for p in points)
+
+
+def zone_features(doc):
+    return {f["properties"]["id"]: f for f in doc["features"]
+            if f["properties"]["kind"] == "no_fly_zone"}
+
+
+def test_zones_are_polygon_features_and_routes_bend_round_them():
+    plan = zone_plan("zone_latlon")
+    doc = json.loads(plan_feature_collection(plan).model_dump_json())
+    FeatureCollection.model_validate(doc)
+    zones = zone_features(doc)
+    assert set(zones) == {"z1", "high"}
+    for zone in plan.airspace.zones:
+        f = zones[zone.id]
+        assert f["id"] == f"no_fly_zone/{zone.id}"
+        assert f["geometry"] == zone.polygon  # a lat/lon request's polygon, as given
+        assert f["properties"] == {"kind": "no_fly_zone", "id": zone.id,
+                                   "floor_m": zone.floor_m, "ceiling_m": zone.ceiling_m,
+                                   "applies": zone.applies}
+    assert zones["z1"]["properties"]["applies"] and not zones["high"]["properties"]["applies"]
+    (route,) = plan.routes
+    assert "via" in {s.type for s in route.steps}
+    (line,) = [f for f in doc["features"] if f["properties"]["kind"] == "route"]
+    assert line["geometry"]["type"] == "LineString"
+    assert line["geometry"]["coordinates"] == [pytest.approx([s.lon, s.lat])
+                                               for s in route.steps]
+    # the zones are in the bbox too: "high" is west and south of every other position
+    assert doc["bbox"][:2] == [11.495, 48.098]
+
+
+def test_a_metre_zone_is_converted_with_the_plans_frame_holes_and_all():
+    plan = zone_plan("zone_metres")
+    doc = json.loads(plan_feature_collection(plan).model_dump_json())
+    (zone,) = plan.airspace.zones
+    f = zone_features(doc)[7]
+    assert f["geometry"]["type"] == "Polygon"
+    rings = f["geometry"]["coordinates"]
+    assert len(rings) == 2 == len(zone.xy[0])  # the exterior and its hole
+    frame = LocalFrame(ORIGIN["lat"], ORIGIN["lon"])
+    for ring, xy in zip(rings, zone.xy[0], strict=True):
+        lat, lon = frame.to_latlon([p[0] for p in xy], [p[1] for p in xy])
+        assert ring == [pytest.approx([a, b], abs=1e-12) for a, b in zip(lon, lat,
+                                                                         strict=True)]
+    x0, y0 = frame.to_xy([rings[0][0][1]], [rings[0][0][0]])
+    assert (float(x0[0]), float(y0[0])) == pytest.approx(tuple(zone.xy[0][0][0]), abs=1e-6)

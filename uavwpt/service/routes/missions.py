@@ -1,5 +1,5 @@
 """POST /v1/missions: one route of a plan as a MAVLink mission file (QGC WPL 110 or a
-QGroundControl .plan)."""
+QGroundControl .plan), or the plan's geofence as a QGC WPL 110 file."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from ...solvers.geo.mission import UnknownRoute, mission_qgc, mission_wpl
+from ...solvers.geo.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
 from ...solvers.geo.qgc_plan import QgcPlan
 from ...solvers.layout import Integer, InvalidLayout
 from ...solvers.plan import Plan
@@ -21,8 +21,9 @@ from ..geo import plan_problem
 
 router = APIRouter(tags=["missions"])
 
-MissionFormat = Literal["wpl", "qgc"]
-FILE_NAMES = {"wpl": "uav{uav}.waypoints", "qgc": "uav{uav}.plan"}
+MissionFormat = Literal["wpl", "qgc", "fence"]
+FILE_NAMES = {"wpl": "uav{uav}.waypoints", "qgc": "uav{uav}.plan",
+              "fence": "uav{uav}.fence.waypoints"}
 
 
 class MissionRequest(BaseModel):
@@ -31,15 +32,19 @@ class MissionRequest(BaseModel):
     plan: Plan = Field(description="a plan as POST /v1/plan or a job gives it, with lat/lon")
     uav: Integer = Field(description="the `uav` of the route to fly")
     format: MissionFormat = Field("wpl", description="wpl: a QGC WPL 110 waypoint file "
-                                  "(text/plain); qgc: a QGroundControl .plan (JSON)")
+                                  "(text/plain); qgc: a QGroundControl .plan (JSON), the "
+                                  "no-fly zones that apply in its geoFence; fence: those "
+                                  "zones as a QGC WPL 110 file of fence items "
+                                  "(MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION, text/plain; "
+                                  "no items without zones)")
 
 
 REF = "#/components/schemas/{model}"
 # the body's schema, for the OpenAPI components (the plan's are there already)
 BODY_SCHEMAS = {"MissionRequest": {k: v for k, v in MissionRequest.model_json_schema(
     ref_template=REF).items() if k != "$defs"}}
-DISPOSITION = {"Content-Disposition": {"description": "attachment; filename=uav<N>.waypoints "
-                                                      "or uav<N>.plan",
+DISPOSITION = {"Content-Disposition": {"description": "attachment; filename=uav<N>.waypoints, "
+                                                      "uav<N>.plan or uav<N>.fence.waypoints",
                                        "schema": {"type": "string"}}}
 WPL_EXAMPLE = ("QGC WPL 110\n"
                "0\t1\t0\t16\t0.000000\t0\t0\t0\t48.10000000\t11.50000000\t0.000\t1\n"
@@ -63,6 +68,9 @@ def render(req: MissionRequest) -> Response:
                f"attachment; filename={FILE_NAMES[req.format].format(uav=req.uav)}"}
     if req.format == "qgc":
         return JSONResponse(mission_qgc(req.plan, req.uav), headers=headers)
+    if req.format == "fence":
+        route_of(req.plan, req.uav)  # the same plan-wide fence for every route it has
+        return Response(fence_wpl(req.plan), media_type="text/plain", headers=headers)
     return Response(mission_wpl(req.plan, req.uav), media_type="text/plain", headers=headers)
 
 
@@ -70,8 +78,8 @@ def render(req: MissionRequest) -> Response:
              openapi_extra={"requestBody": {"required": True, "content": {
                  "application/json": {"schema": {"$ref": REF.format(model="MissionRequest")}}}}},
              responses={200: {"model": QgcPlan, "headers": DISPOSITION,
-                              "description": "the mission file: format wpl as text/plain, "
-                                             "qgc as application/json",
+                              "description": "the mission file: format wpl (and fence) as "
+                                             "text/plain, qgc as application/json",
                               "content": {"text/plain": {"schema": {"type": "string"},
                                                          "example": WPL_EXAMPLE}}},
                         401: {"model": Problem}, 413: {"model": Problem},
@@ -81,8 +89,9 @@ def render(req: MissionRequest) -> Response:
                         429: {"model": Problem}, 503: {"model": Problem}})
 async def post_mission(request: Request, caller: CallerDep) -> Response:
     """A route of a plan as a mission: home at its depot, take-off to the hover altitude,
-    a waypoint per hover point holding for its charge and collect time, return to launch.
-    The plan must have lat/lon (a layout in lat/lon, or with `origin`)."""
+    a waypoint per hover point holding for its charge and collect time (and one at each
+    bend round a no-fly zone), return to launch; or, format fence, the zones that apply
+    as a geofence. The plan must have lat/lon (a layout in lat/lon, or with `origin`)."""
     loop = asyncio.get_running_loop()
     # the key is checked (CallerDep) before the body is read and parsed
     req = await loop.run_in_executor(None, parse_body, await request.body())

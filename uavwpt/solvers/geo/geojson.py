@@ -1,21 +1,36 @@
 """A plan as a GeoJSON FeatureCollection (RFC 7946: WGS84, positions [lon, lat]).
 
 Depots, hover points and IoTDs are Points, each route a LineString from its depot through
-its hover points and back; `properties.kind` says which, and carries the plan's figures.
-An unassigned IoTD without a position has a null geometry (RFC 7946, 3.2).
+its steps (hover points, and the bends round no-fly zones) and back, each no-fly zone a
+Polygon or MultiPolygon; `properties.kind` says which, and carries the plan's figures.
+An unassigned IoTD without a position has a null geometry (RFC 7946, 3.2). A route or
+zone across the antimeridian is cut there (a MultiLineString, a MultiPolygon: 3.1.9); the
+collection's `bbox` then has west > east (5.2), or spans -180..180 when a route goes
+round a pole.
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
-from geojson_pydantic import Feature, FeatureCollection, LineString, Point
+from geojson_pydantic import (
+    Feature,
+    FeatureCollection,
+    LineString,
+    MultiLineString,
+    MultiPolygon,
+    Point,
+    Polygon,
+)
+from geojson_pydantic.geometries import Geometry
 from pydantic import BaseModel, Field
 
 from ..layout import Id
 from ..plan import EnergyParts, Plan, RouteOut
 from ..reasons import ReasonCode
+from .antimeridian import bbox, cut_at_antimeridian, cut_polygon
 from .lonlat import lonlat
+from .zones import zone_polygons
 
 
 class DepotProperties(BaseModel):
@@ -59,8 +74,19 @@ class RouteProperties(BaseModel):
     data_mb: float
 
 
-Properties = DepotProperties | HoverPointProperties | IotdProperties | RouteProperties
-PlanFeature = Feature[Point | LineString, Properties]
+class ZoneProperties(BaseModel):
+    kind: Literal["no_fly_zone"] = "no_fly_zone"
+    id: int | str
+    floor_m: float
+    ceiling_m: float | None = Field(description="none: unlimited")
+    applies: bool = Field(description="whether the routes avoid it (it applies to a UAV "
+                          "type of the fleet)")
+
+
+Properties = (DepotProperties | HoverPointProperties | IotdProperties | RouteProperties
+              | ZoneProperties)
+PlanGeometry = Point | LineString | MultiLineString | Polygon | MultiPolygon
+PlanFeature = Feature[PlanGeometry, Properties]
 PlanFeatureCollection = FeatureCollection[PlanFeature]
 
 
@@ -68,20 +94,58 @@ def _point(lon_lat: tuple[float, float]) -> Point:
     return Point(type="Point", coordinates=lon_lat)
 
 
+def _line(positions: list[tuple[float, float]]) -> LineString | MultiLineString | None:
+    """A LineString, or a MultiLineString when it crosses the antimeridian; None for less
+    than two positions."""
+    parts = cut_at_antimeridian(positions) if len(positions) > 1 else []
+    if len(parts) > 1:
+        return MultiLineString(type="MultiLineString", coordinates=parts)
+    return LineString(type="LineString", coordinates=parts[0]) if parts else None
+
+
 def _route(route: RouteOut, i: int) -> PlanFeature:
+    """Through every step in order: start, hovers, vias (bends round zones), end."""
     line = [lonlat(step, f"routes.{i}.steps.{j}") for j, step in enumerate(route.steps)]
     props = RouteProperties(uav=route.uav, uav_type=route.uav_type, depot=route.depot,
                             hover_point_ids=route.hover_point_ids, length_m=route.length_m,
                             duration_s=route.duration_s, energy_j=route.energy_j,
                             battery_used=route.battery_used, data_mb=route.data_mb)
-    geometry = LineString(type="LineString", coordinates=line) if len(line) > 1 else None
-    return PlanFeature(type="Feature", id=f"route/{route.uav}", geometry=geometry,
+    return PlanFeature(type="Feature", id=f"route/{route.uav}", geometry=_line(line),
                        properties=props)
 
 
+def _zone(plan: Plan, i: int) -> PlanFeature:
+    """Zone i as a Polygon, or a MultiPolygon (given so, or cut at the antimeridian)."""
+    assert plan.airspace is not None
+    zone = plan.airspace.zones[i]
+    polys = [part for poly in zone_polygons(plan, i) for part in cut_polygon(poly)]
+    geometry: Polygon | MultiPolygon = (
+        Polygon(type="Polygon", coordinates=polys[0]) if len(polys) == 1
+        else MultiPolygon(type="MultiPolygon", coordinates=polys))
+    props = ZoneProperties(id=zone.id, floor_m=zone.floor_m, ceiling_m=zone.ceiling_m,
+                           applies=zone.applies)
+    return PlanFeature(type="Feature", id=f"no_fly_zone/{zone.id}", geometry=geometry,
+                       properties=props)
+
+
+def _lines_of(geometry: Geometry | None) -> list:
+    """The geometry's positions as lines (a Point: a line of one; rings are lines), for
+    the bbox."""
+    if geometry is None:
+        return []
+    coords = geometry.model_dump()["coordinates"]
+    if geometry.type == "Point":
+        return [[coords]]
+    if geometry.type == "LineString":
+        return [coords]
+    if geometry.type == "MultiPolygon":
+        return [ring for poly in coords for ring in poly]
+    return coords  # MultiLineString: its lines; Polygon: its rings
+
+
 def plan_feature_collection(plan: Plan) -> PlanFeatureCollection:
-    """The plan's depots, hover points, IoTDs and routes as features; NotGeographic when
-    the plan has no lat/lon."""
+    """The plan's depots, hover points, IoTDs, routes and no-fly zones as features, with
+    their bbox; NotGeographic when the plan has no lat/lon."""
     features = [PlanFeature(type="Feature", id=f"depot/{d.id}",
                             geometry=_point(lonlat(d, f"depots.{i}")),
                             properties=DepotProperties(id=d.id))
@@ -107,4 +171,10 @@ def plan_feature_collection(plan: Plan) -> PlanFeatureCollection:
                                                        code=u.code, reason=u.reason))
                  for i, u in enumerate(plan.unassigned)]
     features += [_route(r, i) for i, r in enumerate(plan.routes)]
-    return PlanFeatureCollection(type="FeatureCollection", features=features)
+    zones = plan.airspace.zones if plan.airspace is not None else []
+    features += [_zone(plan, i) for i in range(len(zones))]
+    out = PlanFeatureCollection(type="FeatureCollection", features=features)
+    # set after validation: geojson-pydantic warns on a bbox across the antimeridian
+    box = bbox([line for f in features for line in _lines_of(f.geometry)])
+    out.bbox = None if box is None else (box[0], box[1], box[2], box[3])
+    return out

@@ -3,9 +3,13 @@ QGroundControl `.plan`.
 
 The mission: home at the route's depot, take off to the hover altitude, one waypoint per
 hover point in visiting order holding for its charge and collect time (its step's
-departure - arrival), then return to launch. Altitudes are relative to home. Yaw is left
-to the autopilot: NaN (null) in the .plan as QGC writes it, 0 in the WPL file, which some
-readers cannot parse NaN in and ArduPilot ignores for waypoints.
+departure - arrival), with a waypoint without a hold at each bend round a no-fly zone
+(a via step) where the route has one, then return to launch. Altitudes are relative to
+home. Yaw is left to the autopilot: NaN (null) in the .plan as QGC writes it, 0 in the
+WPL file, which some readers cannot parse NaN in and ArduPilot ignores for waypoints.
+
+The zones that apply are a geofence: exclusion polygons in the .plan's geoFence, or
+MAV_MISSION_TYPE_FENCE items in a WPL file of their own (`fence_wpl`).
 """
 
 from __future__ import annotations
@@ -16,9 +20,17 @@ from dataclasses import dataclass
 from pymavlink.dialects.v20 import common as mavlink
 
 from ..layout import FieldError, InvalidLayout
-from ..plan import Plan, RouteOut
+from ..plan import Plan, RouteOut, Step
 from .lonlat import lonlat
-from .qgc_plan import QgcMission, QgcPlan, QgcPositionItem, QgcSimpleItem
+from .qgc_plan import (
+    QgcFence,
+    QgcFencePolygon,
+    QgcMission,
+    QgcPlan,
+    QgcPositionItem,
+    QgcSimpleItem,
+)
+from .zones import applying_zones, zone_polygons
 
 
 class UnknownRoute(InvalidLayout):
@@ -66,6 +78,17 @@ def route_of(plan: Plan, uav: int) -> tuple[int, RouteOut]:
     raise UnknownRoute(uav, [r.uav for r in plan.routes])
 
 
+def _waypoint(step: Step, loc: str) -> Item:
+    """A hover step's waypoint, holding for its stay; a via step's, without a hold."""
+    lon, lat = lonlat(step, loc)
+    hold = _finite(step.departure_s - step.arrival_s, f"{loc}.departure_s")
+    if hold < 0:
+        raise InvalidLayout.one(f"{loc}.departure_s", "departs before it arrives")
+    return Item(mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                param1=hold if step.type == "hover" else 0.0, lat=lat, lon=lon,
+                alt=_finite(step.altitude_m, f"{loc}.altitude_m"))
+
+
 def mission_of(plan: Plan, uav: int) -> Mission:
     """The mission of `uav`'s route (UnknownRoute, NotGeographic, or InvalidLayout for a
     route without a start or hover steps)."""
@@ -79,36 +102,64 @@ def mission_of(plan: Plan, uav: int) -> Mission:
     altitude = _finite(route.steps[hovers[0]].altitude_m, f"{where}.{hovers[0]}.altitude_m")
     items = [Item(mavlink.MAV_CMD_NAV_TAKEOFF, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
                   lat=home_lat, lon=home_lon, alt=altitude)]
-    for j in hovers:
-        step = route.steps[j]
-        lon, lat = lonlat(step, f"{where}.{j}")
-        hold = _finite(step.departure_s - step.arrival_s, f"{where}.{j}.departure_s")
-        if hold < 0:
-            raise InvalidLayout.one(f"{where}.{j}.departure_s", "departs before it arrives")
-        items.append(Item(mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                          param1=hold, lat=lat, lon=lon,
-                          alt=_finite(step.altitude_m, f"{where}.{j}.altitude_m")))
+    items += [_waypoint(step, f"{where}.{j}") for j, step in enumerate(route.steps)
+              if step.type in ("hover", "via")]
     items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
     speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
     return Mission(home_lat, home_lon, items,
                    speed if math.isfinite(speed) and speed > 0 else None)
 
 
+def fence_polygons(plan: Plan) -> list[list[tuple[float, float]]]:
+    """The exterior rings of the zones that apply, as (lat, lon) vertices, the ring not
+    closed: one polygon per exterior ring of a zone. Holes are left out: a MAVLink or QGC
+    fence polygon has none, so a hole's airspace is fenced off with its zone. A fence is
+    2D: it excludes a zone at every altitude, below its floor and above its ceiling too.
+    NotGeographic for a plan without lat/lon."""
+    out = []
+    for i in applying_zones(plan):
+        for rings in zone_polygons(plan, i):
+            ring = [(lat, lon) for lon, lat in rings[0]]
+            out.append(ring[:-1] if len(ring) > 1 and ring[0] == ring[-1] else ring)
+    return out
+
+
+def fence_items(plan: Plan) -> list[Item]:
+    """The fence as MAVLink items (MAV_MISSION_TYPE_FENCE): a
+    MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION per vertex, param1 its polygon's vertex
+    count."""
+    return [Item(mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION, mavlink.MAV_FRAME_GLOBAL,
+                 param1=float(len(ring)), lat=lat, lon=lon)
+            for ring in fence_polygons(plan) for lat, lon in ring]
+
+
+def _wpl(rows: list[tuple[int, int, Item]]) -> str:
+    """QGC WPL 110 text: per (current, autocontinue, item) a tab-separated line of index,
+    current, frame, command, param1..4, lat, lon, alt, autocontinue."""
+    lines = ["QGC WPL 110"]
+    for k, (current, autocontinue, it) in enumerate(rows):
+        lat, lon = (0.0, 0.0) if it.lat is None or it.lon is None else (it.lat, it.lon)
+        fields = [str(k), str(current), str(it.frame), str(it.command), f"{it.param1:.6f}",
+                  "0", "0", "0", f"{lat:.8f}", f"{lon:.8f}", f"{it.alt:.3f}",
+                  str(autocontinue)]
+        lines.append("\t".join(fields))
+    return "\n".join(lines) + "\n"
+
+
 def mission_wpl(plan: Plan, uav: int) -> str:
     """`uav`'s mission as a QGC WPL 110 file: tab-separated index, current, frame, command,
     param1..4, lat, lon, alt, autocontinue; item 0 is home."""
     m = mission_of(plan, uav)
-    rows = [(0, 1, mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_CMD_NAV_WAYPOINT, 0.0,
-             m.home_lat, m.home_lon, 0.0)]
-    rows += [(k, 0, it.frame, it.command, it.param1, 0.0 if it.lat is None else it.lat,
-              0.0 if it.lon is None else it.lon, it.alt)
-             for k, it in enumerate(m.items, 1)]
-    lines = ["QGC WPL 110"]
-    for k, current, frame, command, p1, lat, lon, alt in rows:
-        fields = [str(k), str(current), str(frame), str(command), f"{p1:.6f}", "0", "0", "0",
-                  f"{lat:.8f}", f"{lon:.8f}", f"{alt:.3f}", "1"]
-        lines.append("\t".join(fields))
-    return "\n".join(lines) + "\n"
+    home = Item(mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL, lat=m.home_lat,
+                lon=m.home_lon)
+    return _wpl([(1, 1, home), *((0, 1, it) for it in m.items)])
+
+
+def fence_wpl(plan: Plan) -> str:
+    """The plan's geofence (`fence_items`) as a QGC WPL 110 file of fence items, from index
+    0 (no home), as MAVProxy's `fence load` reads it; the header alone when no zone
+    applies (uploaded, it clears the vehicle's fence)."""
+    return _wpl([(0, 0, it) for it in fence_items(plan)])
 
 
 # QGC's defaults for a multirotor, when the route gives no speed
@@ -116,7 +167,8 @@ QGC_CRUISE_MPS, QGC_HOVER_MPS = 15.0, 5.0
 
 
 def mission_qgc(plan: Plan, uav: int) -> dict:
-    """`uav`'s mission as a QGroundControl .plan (JSON-ready dict)."""
+    """`uav`'s mission as a QGroundControl .plan (JSON-ready dict), the zones that apply
+    in its geoFence as exclusion polygons (`fence_polygons`: holes left out)."""
     m = mission_of(plan, uav)
     items: list[QgcPositionItem | QgcSimpleItem] = []
     for k, it in enumerate(m.items, 1):
@@ -132,4 +184,6 @@ def mission_qgc(plan: Plan, uav: int) -> dict:
                          cruiseSpeed=m.speed_mps or QGC_CRUISE_MPS,
                          hoverSpeed=m.speed_mps or QGC_HOVER_MPS,
                          plannedHomePosition=[m.home_lat, m.home_lon, 0.0], items=items)
-    return QgcPlan(mission=mission).model_dump(mode="json")
+    fence = QgcFence(polygons=[QgcFencePolygon(polygon=[[lat, lon] for lat, lon in ring])
+                               for ring in fence_polygons(plan)])
+    return QgcPlan(mission=mission, geoFence=fence).model_dump(mode="json")

@@ -1,6 +1,7 @@
 """QGroundControl's `.plan` file (its developer guide, "Plan File Format"), as pydantic
-models: a mission of SimpleItems, an empty geofence and no rally points. (Versions are
-plain integers: a client generated from the OpenAPI document mis-writes integer consts.)"""
+models: a mission of SimpleItems, a geofence of exclusion polygons and no rally points.
+(Versions are plain integers: a client generated from the OpenAPI document mis-writes
+integer consts.)"""
 
 from __future__ import annotations
 
@@ -41,9 +42,17 @@ class QgcMission(BaseModel):
     items: list[QgcPositionItem | QgcSimpleItem]
 
 
+class QgcFencePolygon(BaseModel):
+    """A fence polygon: its vertices [lat, lon] (QGC's order), the ring not closed."""
+
+    inclusion: bool = Field(False, description="false: the vehicle must stay out of it")
+    polygon: list[list[float]] = Field(min_length=3, description="[lat, lon] vertices")
+    version: int = 1
+
+
 class QgcFence(BaseModel):
     version: int = 2
-    polygons: list[dict] = []
+    polygons: list[QgcFencePolygon] = []
     circles: list[dict] = []
 
 
