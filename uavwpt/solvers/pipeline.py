@@ -238,7 +238,8 @@ def airspace_out(req: LayoutRequest, layout: LayoutArrays, legs: Legs | None
                      xy=[[[list(map(float, c)) for c in ring.coords]
                           for ring in [p.exterior, *p.interiors]] for p in z.shape.geoms])
              for z, g in zip(layout.zones, given, strict=True)]
-    return AirspaceOut(margin_m=layout.margin_m, zones=zones,
+    return AirspaceOut(given_in="lonlat" if layout.projected else "metres",
+                       margin_m=layout.margin_m, zones=zones,
                        blocked_legs=0 if legs is None else legs.blocked_legs)
 
 

@@ -166,6 +166,8 @@ class ZoneOut(BaseModel):
 
 
 class AirspaceOut(BaseModel):
+    given_in: Literal["lonlat", "metres"] = Field(description="the kind of the zones' "
+                                                  "`polygon` positions, as the request's")
     margin_m: float
     zones: list[ZoneOut]
     blocked_legs: int = Field(description="legs between hover points and depots whose "

@@ -2,33 +2,13 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
-from ..plan import Plan, ZoneOut
+from ..plan import Plan
 from .frame import LocalFrame
 from .lonlat import NotGeographic
 
 Rings = list[list[list[float]]]  # a polygon: its exterior, then its holes; [lon, lat]
-
-
-def _bounds(rings: list) -> tuple[float, float, float, float]:
-    xs = [float(p[0]) for ring in rings for p in ring]
-    ys = [float(p[1]) for ring in rings for p in ring]
-    return min(xs), min(ys), max(xs), max(ys)
-
-
-def given_in_metres(zone: ZoneOut) -> bool:
-    """Whether the zone's given polygon is in metres: its bounds are those of `xy` (the
-    frame's shape of it), as they are when a metre request gives it; a lat/lon polygon's
-    degrees are not its metres."""
-    coords = zone.polygon["coordinates"]
-    polys = [coords] if zone.polygon["type"] == "Polygon" else coords
-    given = _bounds([ring for poly in polys for ring in poly])
-    shape = _bounds([ring for poly in zone.xy for ring in poly])
-    return all(math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-6)
-               for a, b in zip(given, shape, strict=True))
 
 
 def _frame(plan: Plan, loc: str) -> LocalFrame:
@@ -46,7 +26,7 @@ def zone_polygons(plan: Plan, i: int) -> list[Rings]:
     assert plan.airspace is not None
     zone, loc = plan.airspace.zones[i], f"airspace.zones.{i}"
     frame = _frame(plan, loc)
-    if not given_in_metres(zone):
+    if plan.airspace.given_in == "lonlat":
         coords = zone.polygon["coordinates"]
         polys = [coords] if zone.polygon["type"] == "Polygon" else coords
         return [[[[float(p[0]), float(p[1])] for p in ring] for ring in poly]
