@@ -226,3 +226,48 @@ def test_nan_and_a_ceiling_below_the_floor_are_schema_errors():
     with pytest.raises(InvalidLayout) as err:
         parse_layout(text)
     assert "no_fly_zones.0.polygon" in str(err.value)
+
+
+@pytest.mark.parametrize("method", ["heuristic", "nn2opt", "slm", "agentic"])
+def test_every_planner_flies_around_the_zones(method):
+    from pathlib import Path
+
+    from uavwpt.registry import default_runtime
+
+    body = uniform_body(n=120, k=24, seed=9, depot=(0.0, 500.0)) | {
+        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 150)},
+                         {"id": "tower", "polygon": square(250, 200, 300, 800)}]}
+    slm = default_runtime(Path(__file__).resolve().parents[2] / "models") \
+        if method == "slm" else None
+    plan = json.loads(plan_layout(parse_layout(body), method=method, time_limit_s=3,
+                                  slm=slm).model_dump_json())
+    assert plan["summary"]["solver"]["method"] == method
+    check_clear(body, plan)
+    assert any(s["type"] == "via" for r in plan["routes"] for s in r["steps"])
+
+
+def test_the_mcp_tools_take_the_bent_legs():
+    from uavwpt.solvers.agentic.models import Instance
+    from uavwpt.solvers.agentic.tools import evaluate_routes
+    from uavwpt.solvers.airspace.hover import keep_clear
+    from uavwpt.solvers.hover_points import choose_hover_points
+    from uavwpt.solvers.layout import LayoutArrays
+    from uavwpt.solvers.pipeline import allocate_by_type, plan_legs, routing_problem
+
+    body = uniform_body(n=80, k=16, seed=10, depot=(0.0, 500.0)) | {
+        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 200)}]}
+    req = parse_layout(body)
+    layout = LayoutArrays(req)
+    hp = keep_clear(choose_hover_points(req, layout), layout, req.params)
+    nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0], minlength=len(hp.xy)) > 0)
+    allocs = allocate_by_type(layout, hp)
+    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
+                              plan_legs(layout, hp))
+    inst = Instance.model_validate_json(Instance.of(problem, 7.5).model_dump_json())
+    again = inst.problem()
+    assert again.bent and np.array_equal(again.dist, problem.dist)
+    route = list(range(1, problem.n_hovers + 1))
+    assert evaluate_routes(inst, [route]).total_length_m == pytest.approx(
+        problem.route_length(route), rel=1e-12)
+    straight = Instance.model_validate(inst.model_dump() | {"legs_m": None})
+    assert evaluate_routes(straight, [route]).total_length_m < problem.route_length(route)
