@@ -370,13 +370,22 @@ paths:
                 title: PlanFeatureCollection
                 description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
                   points and IoTDs as Points, each route a LineString from its depot
-                  back to it; properties.kind says which'
+                  back to it (a MultiLineString when cut at the antimeridian), each
+                  no-fly zone a Polygon or MultiPolygon; properties.kind says which'
                 required:
                 - type
                 - features
                 properties:
                   type:
                     const: FeatureCollection
+                  bbox:
+                    type: array
+                    items:
+                      type: number
+                    minItems: 4
+                    maxItems: 4
+                    description: '[west, south, east, north]; west > east across the
+                      antimeridian'
                   features:
                     type: array
                     items:
@@ -402,6 +411,9 @@ paths:
                                 enum:
                                 - Point
                                 - LineString
+                                - MultiLineString
+                                - Polygon
+                                - MultiPolygon
                               coordinates:
                                 type: array
                           - type: 'null'
@@ -513,6 +525,7 @@ paths:
                                   - battery_exceeded_alone
                                   - unreachable
                                   - uav_limit
+                                  - in_no_fly_zone
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -579,6 +592,38 @@ paths:
                             - battery_used
                             - data_mb
                             title: RouteProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: no_fly_zone
+                                default: no_fly_zone
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                title: Id
+                              floor_m:
+                                title: Floor M
+                                type: number
+                              ceiling_m:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: 'none: unlimited'
+                                title: Ceiling M
+                              applies:
+                                description: whether the routes avoid it (it applies
+                                  to a UAV type of the fleet)
+                                title: Applies
+                                type: boolean
+                            required:
+                            - id
+                            - floor_m
+                            - ceiling_m
+                            - applies
+                            title: ZoneProperties
                             type: object
           headers:
             Vary:
@@ -752,13 +797,22 @@ paths:
                 title: PlanFeatureCollection
                 description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
                   points and IoTDs as Points, each route a LineString from its depot
-                  back to it; properties.kind says which'
+                  back to it (a MultiLineString when cut at the antimeridian), each
+                  no-fly zone a Polygon or MultiPolygon; properties.kind says which'
                 required:
                 - type
                 - features
                 properties:
                   type:
                     const: FeatureCollection
+                  bbox:
+                    type: array
+                    items:
+                      type: number
+                    minItems: 4
+                    maxItems: 4
+                    description: '[west, south, east, north]; west > east across the
+                      antimeridian'
                   features:
                     type: array
                     items:
@@ -784,6 +838,9 @@ paths:
                                 enum:
                                 - Point
                                 - LineString
+                                - MultiLineString
+                                - Polygon
+                                - MultiPolygon
                               coordinates:
                                 type: array
                           - type: 'null'
@@ -895,6 +952,7 @@ paths:
                                   - battery_exceeded_alone
                                   - unreachable
                                   - uav_limit
+                                  - in_no_fly_zone
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -961,6 +1019,38 @@ paths:
                             - battery_used
                             - data_mb
                             title: RouteProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: no_fly_zone
+                                default: no_fly_zone
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                title: Id
+                              floor_m:
+                                title: Floor M
+                                type: number
+                              ceiling_m:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: 'none: unlimited'
+                                title: Ceiling M
+                              applies:
+                                description: whether the routes avoid it (it applies
+                                  to a UAV type of the fleet)
+                                title: Applies
+                                type: boolean
+                            required:
+                            - id
+                            - floor_m
+                            - ceiling_m
+                            - applies
+                            title: ZoneProperties
                             type: object
           headers:
             Retry-After:
@@ -1056,10 +1146,13 @@ paths:
       description: 'A route of a plan as a mission: home at its depot, take-off to
         the hover altitude,
 
-        a waypoint per hover point holding for its charge and collect time, return
-        to launch.
+        a waypoint per hover point holding for its charge and collect time (and one
+        at each
 
-        The plan must have lat/lon (a layout in lat/lon, or with `origin`).'
+        bend round a no-fly zone), return to launch; or, format fence, the zones that
+        apply
+
+        as a geofence. The plan must have lat/lon (a layout in lat/lon, or with `origin`).'
       operationId: createMission
       requestBody:
         content:
@@ -1069,10 +1162,11 @@ paths:
         required: true
       responses:
         '200':
-          description: 'the mission file: format wpl as text/plain, qgc as application/json'
+          description: 'the mission file: format wpl (and fence) as text/plain, qgc
+            as application/json'
           headers:
             Content-Disposition:
-              description: attachment; filename=uav<N>.waypoints or uav<N>.plan
+              description: attachment; filename=uav<N>.waypoints, uav<N>.plan or uav<N>.fence.waypoints
               schema:
                 type: string
           content:
@@ -1515,13 +1609,22 @@ paths:
                 title: PlanFeatureCollection
                 description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
                   points and IoTDs as Points, each route a LineString from its depot
-                  back to it; properties.kind says which'
+                  back to it (a MultiLineString when cut at the antimeridian), each
+                  no-fly zone a Polygon or MultiPolygon; properties.kind says which'
                 required:
                 - type
                 - features
                 properties:
                   type:
                     const: FeatureCollection
+                  bbox:
+                    type: array
+                    items:
+                      type: number
+                    minItems: 4
+                    maxItems: 4
+                    description: '[west, south, east, north]; west > east across the
+                      antimeridian'
                   features:
                     type: array
                     items:
@@ -1547,6 +1650,9 @@ paths:
                                 enum:
                                 - Point
                                 - LineString
+                                - MultiLineString
+                                - Polygon
+                                - MultiPolygon
                               coordinates:
                                 type: array
                           - type: 'null'
@@ -1658,6 +1764,7 @@ paths:
                                   - battery_exceeded_alone
                                   - unreachable
                                   - uav_limit
+                                  - in_no_fly_zone
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1724,6 +1831,38 @@ paths:
                             - battery_used
                             - data_mb
                             title: RouteProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: no_fly_zone
+                                default: no_fly_zone
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                title: Id
+                              floor_m:
+                                title: Floor M
+                                type: number
+                              ceiling_m:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: 'none: unlimited'
+                                title: Ceiling M
+                              applies:
+                                description: whether the routes avoid it (it applies
+                                  to a UAV type of the fleet)
+                                title: Applies
+                                type: boolean
+                            required:
+                            - id
+                            - floor_m
+                            - ceiling_m
+                            - applies
+                            title: ZoneProperties
                             type: object
           headers:
             Vary:
@@ -1899,13 +2038,22 @@ paths:
                 title: PlanFeatureCollection
                 description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
                   points and IoTDs as Points, each route a LineString from its depot
-                  back to it; properties.kind says which'
+                  back to it (a MultiLineString when cut at the antimeridian), each
+                  no-fly zone a Polygon or MultiPolygon; properties.kind says which'
                 required:
                 - type
                 - features
                 properties:
                   type:
                     const: FeatureCollection
+                  bbox:
+                    type: array
+                    items:
+                      type: number
+                    minItems: 4
+                    maxItems: 4
+                    description: '[west, south, east, north]; west > east across the
+                      antimeridian'
                   features:
                     type: array
                     items:
@@ -1931,6 +2079,9 @@ paths:
                                 enum:
                                 - Point
                                 - LineString
+                                - MultiLineString
+                                - Polygon
+                                - MultiPolygon
                               coordinates:
                                 type: array
                           - type: 'null'
@@ -2042,6 +2193,7 @@ paths:
                                   - battery_exceeded_alone
                                   - unreachable
                                   - uav_limit
+                                  - in_no_fly_zone
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2108,6 +2260,38 @@ paths:
                             - battery_used
                             - data_mb
                             title: RouteProperties
+                            type: object
+                          - properties:
+                              kind:
+                                const: no_fly_zone
+                                default: no_fly_zone
+                                title: Kind
+                                type: string
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                title: Id
+                              floor_m:
+                                title: Floor M
+                                type: number
+                              ceiling_m:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: 'none: unlimited'
+                                title: Ceiling M
+                              applies:
+                                description: whether the routes avoid it (it applies
+                                  to a UAV type of the fleet)
+                                title: Applies
+                                type: boolean
+                            required:
+                            - id
+                            - floor_m
+                            - ceiling_m
+                            - applies
+                            title: ZoneProperties
                             type: object
           headers:
             Retry-After:
@@ -2204,10 +2388,13 @@ paths:
       description: 'A route of a plan as a mission: home at its depot, take-off to
         the hover altitude,
 
-        a waypoint per hover point holding for its charge and collect time, return
-        to launch.
+        a waypoint per hover point holding for its charge and collect time (and one
+        at each
 
-        The plan must have lat/lon (a layout in lat/lon, or with `origin`).'
+        bend round a no-fly zone), return to launch; or, format fence, the zones that
+        apply
+
+        as a geofence. The plan must have lat/lon (a layout in lat/lon, or with `origin`).'
       operationId: createMissionLegacy
       requestBody:
         content:
@@ -2217,10 +2404,11 @@ paths:
         required: true
       responses:
         '200':
-          description: 'the mission file: format wpl as text/plain, qgc as application/json'
+          description: 'the mission file: format wpl (and fence) as text/plain, qgc
+            as application/json'
           headers:
             Content-Disposition:
-              description: attachment; filename=uav<N>.waypoints or uav<N>.plan
+              description: attachment; filename=uav<N>.waypoints, uav<N>.plan or uav<N>.fence.waypoints
               schema:
                 type: string
           content:
@@ -2338,6 +2526,48 @@ paths:
                 $ref: '#/components/schemas/Readiness'
 components:
   schemas:
+    AirspaceOptions:
+      properties:
+        margin_m:
+          type: number
+          maximum: 10000.0
+          minimum: 0.0
+          title: Margin M
+          description: the distance every leg and hover point keeps from a no-fly
+            zone
+          default: 10.0
+      additionalProperties: false
+      type: object
+      title: AirspaceOptions
+    AirspaceOut:
+      properties:
+        given_in:
+          type: string
+          enum:
+          - lonlat
+          - metres
+          title: Given In
+          description: the kind of the zones' `polygon` positions, as the request's
+        margin_m:
+          type: number
+          title: Margin M
+        zones:
+          items:
+            $ref: '#/components/schemas/ZoneOut'
+          type: array
+          title: Zones
+        blocked_legs:
+          type: integer
+          title: Blocked Legs
+          description: legs between hover points and depots whose straight line a
+            zone blocks (they bend around it)
+      type: object
+      required:
+      - given_in
+      - margin_m
+      - zones
+      - blocked_legs
+      title: AirspaceOut
     AllocationOut:
       properties:
         lat:
@@ -2681,6 +2911,7 @@ components:
             flight_power_w: 75.0
             hover_power_w: 50.0
             transmit_power_w: 10.0
+            reserve_pct: 0.0
       additionalProperties: false
       type: object
       required:
@@ -2905,7 +3136,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.1'
+          default: '1.2'
         job_id:
           type: string
           title: Job Id
@@ -2960,7 +3191,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.1'
+          default: '1.2'
         job_id:
           type: string
           title: Job Id
@@ -3097,6 +3328,7 @@ components:
             flight_power_w: 75.0
             hover_power_w: 50.0
             transmit_power_w: 10.0
+            reserve_pct: 0.0
         channel:
           $ref: '#/components/schemas/ChannelParams'
           default:
@@ -3180,6 +3412,20 @@ components:
           title: Agentic Config
           description: quality mode's agent configuration (the paper's A1..A6)
           default: A6
+        no_fly_zones:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/NoFlyZone'
+            type: array
+          - type: 'null'
+          title: No Fly Zones
+          description: 'airspace no leg or hover point may enter (with airspace.margin_m):
+            a list of zones, or a GeoJSON FeatureCollection of Polygon / MultiPolygon
+            features (properties id, floor_m, ceiling_m)'
+        airspace:
+          $ref: '#/components/schemas/AirspaceOptions'
+          default:
+            margin_m: 10.0
       additionalProperties: false
       type: object
       required:
@@ -3199,10 +3445,13 @@ components:
         format:
           default: wpl
           description: 'wpl: a QGC WPL 110 waypoint file (text/plain); qgc: a QGroundControl
-            .plan (JSON)'
+            .plan (JSON), the no-fly zones that apply in its geoFence; fence: those
+            zones as a QGC WPL 110 file of fence items (MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION,
+            text/plain; no items without zones)'
           enum:
           - wpl
           - qgc
+          - fence
           title: Format
           type: string
       required:
@@ -3289,6 +3538,76 @@ components:
       title: ModelsView
       description: 'GET /models: the registry and the planner fast mode uses when
         a request names none.'
+    MultiPolygonGeometry:
+      properties:
+        type:
+          type: string
+          const: MultiPolygon
+          title: Type
+        coordinates:
+          items:
+            items:
+              items:
+                items:
+                  type: number
+                type: array
+                maxItems: 3
+                minItems: 2
+              type: array
+            type: array
+            minItems: 1
+          type: array
+          minItems: 1
+          title: Coordinates
+      type: object
+      required:
+      - type
+      - coordinates
+      title: MultiPolygonGeometry
+    NoFlyZone:
+      properties:
+        id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Id
+        polygon:
+          oneOf:
+          - $ref: '#/components/schemas/PolygonGeometry'
+          - $ref: '#/components/schemas/MultiPolygonGeometry'
+          title: Polygon
+          description: 'GeoJSON Polygon or MultiPolygon: [lon, lat] in a lat/lon request,
+            [x, y] metres in a metre request'
+          discriminator:
+            propertyName: type
+            mapping:
+              MultiPolygon: '#/components/schemas/MultiPolygonGeometry'
+              Polygon: '#/components/schemas/PolygonGeometry'
+        floor_m:
+          type: number
+          maximum: 100000.0
+          minimum: 0.0
+          title: Floor M
+          default: 0.0
+        ceiling_m:
+          anyOf:
+          - type: number
+            maximum: 100000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Ceiling M
+          description: 'none: unlimited'
+      additionalProperties: false
+      type: object
+      required:
+      - id
+      - polygon
+      title: NoFlyZone
+      description: 'Airspace no route may enter, for UAV types whose altitude lies
+        in [floor_m,
+
+        ceiling_m].'
     Plan:
       properties:
         schema_version:
@@ -3296,7 +3615,7 @@ components:
           title: Schema Version
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
-          default: '1.1'
+          default: '1.2'
         depots:
           items:
             $ref: '#/components/schemas/DepotOut'
@@ -3325,6 +3644,12 @@ components:
           title: Unassigned
         summary:
           $ref: '#/components/schemas/Summary'
+        airspace:
+          anyOf:
+          - $ref: '#/components/schemas/AirspaceOut'
+          - type: 'null'
+          description: the no-fly zones and margin the plan keeps clear of; null without
+            zones
       type: object
       required:
       - hover_points
@@ -3370,6 +3695,29 @@ components:
       additionalProperties: false
       type: object
       title: Point
+    PolygonGeometry:
+      properties:
+        type:
+          type: string
+          const: Polygon
+          title: Type
+        coordinates:
+          items:
+            items:
+              items:
+                type: number
+              type: array
+              maxItems: 3
+              minItems: 2
+            type: array
+          type: array
+          minItems: 1
+          title: Coordinates
+      type: object
+      required:
+      - type
+      - coordinates
+      title: PolygonGeometry
     Problem:
       properties:
         type:
@@ -3397,6 +3745,9 @@ components:
           - callback_not_allowed
           - not_geographic
           - unknown_route
+          - invalid_zone
+          - depot_in_no_fly_zone
+          - too_many_zone_vertices
           - rate_limited
           - overloaded
           - queue_unavailable
@@ -3474,8 +3825,7 @@ components:
           default: 2
         polygons:
           items:
-            additionalProperties: true
-            type: object
+            $ref: '#/components/schemas/QgcFencePolygon'
           type: array
           title: Polygons
           default: []
@@ -3488,6 +3838,32 @@ components:
           default: []
       type: object
       title: QgcFence
+    QgcFencePolygon:
+      properties:
+        inclusion:
+          type: boolean
+          title: Inclusion
+          description: 'false: the vehicle must stay out of it'
+          default: false
+        polygon:
+          items:
+            items:
+              type: number
+            type: array
+          type: array
+          minItems: 3
+          title: Polygon
+          description: '[lat, lon] vertices'
+        version:
+          type: integer
+          title: Version
+          default: 1
+      type: object
+      required:
+      - polygon
+      title: QgcFencePolygon
+      description: 'A fence polygon: its vertices [lat, lon] (QGC''s order), the ring
+        not closed.'
     QgcMission:
       properties:
         version:
@@ -3845,8 +4221,10 @@ components:
           enum:
           - start
           - hover
+          - via
           - end
           title: Type
+          description: 'via: a bend of a leg around a no-fly zone (no hold)'
         hover_point_id:
           anyOf:
           - type: integer
@@ -4020,6 +4398,14 @@ components:
           title: Transmit Power W
           description: P^T
           default: 10.0
+        reserve_pct:
+          type: number
+          exclusiveMaximum: 100.0
+          minimum: 0.0
+          title: Reserve Pct
+          description: 'the share of the battery a route must not use (landing reserve);
+            0: the paper''s full battery'
+          default: 0.0
       additionalProperties: false
       type: object
       title: UavParams
@@ -4064,6 +4450,7 @@ components:
           - battery_exceeded_alone
           - unreachable
           - uav_limit
+          - in_no_fly_zone
           title: Code
           description: why, as a stable code (see the README's table)
         reason:
@@ -4112,6 +4499,54 @@ components:
       - subject
       - detail
       title: Violation
+    ZoneOut:
+      properties:
+        id:
+          anyOf:
+          - type: integer
+          - type: string
+          title: Id
+        floor_m:
+          type: number
+          title: Floor M
+        ceiling_m:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Ceiling M
+        applies:
+          type: boolean
+          title: Applies
+          description: whether it applies to a UAV type of the fleet (its altitude
+            within floor_m..ceiling_m); the legs avoid it when so
+        polygon:
+          additionalProperties: true
+          type: object
+          title: Polygon
+          description: the request's GeoJSON geometry, as given
+        xy:
+          items:
+            items:
+              items:
+                items:
+                  type: number
+                type: array
+              type: array
+            type: array
+          type: array
+          title: Xy
+          description: 'the zone in the plan''s frame, metres: polygons, their rings,
+            [x, y]'
+      type: object
+      required:
+      - id
+      - floor_m
+      - ceiling_m
+      - applies
+      - polygon
+      - xy
+      title: ZoneOut
+      description: A no-fly zone of the request, as the plan was made around it.
   securitySchemes:
     HTTPBearer:
       type: http

@@ -12,16 +12,11 @@ from uavwpt.solvers.layout import HoverPointSpec, LayoutRequest
 @pytest.fixture(scope="session", autouse=True)
 def numba_kernels() -> None:
     """Compile (or load) the numba kernels once, in this process, before any test starts
-    a server: on a fresh machine that takes about two minutes on 2 cores, longer than a
-    server's 90 s to get ready; after it, every server and worker loads them from the
-    cache next to the sources."""
-    from uavwpt.solvers.layout import parse_layout
-    from uavwpt.solvers.pipeline import plan_layout
-    from uavwpt.solvers.routing.warmup import warm_up
+    a server: on a fresh machine that takes minutes on 2 cores, longer than a server's
+    90 s to get ready; after it, every server and worker loads them from the cache."""
+    from uavwpt.solvers.warmup import warm_up
 
     warm_up()
-    body = generate_layout(40, 8, seed=1).model_dump(mode="json")
-    plan_layout(parse_layout(body | {"hover_points": {"count": 8}}), time_limit_s=5.0)
 
 
 @pytest.fixture(scope="session")

@@ -61,12 +61,28 @@ def cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _say(line: str) -> None:
+    print(line, file=sys.stderr, flush=True)
+
+
+def cmd_warm_up(args: argparse.Namespace) -> int:
+    from .solvers.warmup import warm_up
+
+    done = warm_up(say=None if args.quiet else _say)
+    what = (f"compiled {len(done.compiled)} kernels" if done.cold
+            else "every kernel loaded from the cache")
+    print(f"planning kernels ready in {done.seconds:.1f} s: {what}")
+    return 0
+
+
 def cmd_plan(args: argparse.Namespace) -> int:
     from .solvers.pipeline import plan_layout
+    from .solvers.warmup import warm_up
 
     raw = sys.stdin.read() if args.layout == "-" else Path(args.layout).read_text()
     try:
         req = parse_layout(raw)
+        warm_up(say=None if args.quiet else _say)  # before the plan's clock starts
         method = args.method or req.method
         plan = plan_layout(req, method=method, time_limit_s=args.time_limit,
                            progress=_Progress() if not args.quiet else None,
@@ -236,7 +252,9 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 def cmd_mcp(args: argparse.Namespace) -> int:
     from .solvers.agentic.tools import build_server
+    from .solvers.warmup import warm_up
 
+    warm_up(say=_say)  # stderr: stdout is the stdio transport
     server = build_server()
     if args.http:
         server.run("streamable-http", host=args.host, port=args.port)
@@ -258,6 +276,11 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--hover-points", type=int, default=None, help="add hover_points.count")
     g.add_argument("-o", "--output", default=None)
     g.set_defaults(func=cmd_generate)
+
+    w = sub.add_parser("warm-up", help="compile (or load) every planning kernel and cache it "
+                       "for this machine; says what it compiled and how long it took")
+    w.add_argument("-q", "--quiet", action="store_true", help="no line per kernel")
+    w.set_defaults(func=cmd_warm_up)
 
     pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
     pl.add_argument("layout", help="layout JSON file, or - for stdin")

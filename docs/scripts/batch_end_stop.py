@@ -27,7 +27,7 @@ sys.path.insert(0, sys.argv[1])
 import numpy as np
 from uavwpt.solvers.routing.heuristic import solve_heuristic
 from uavwpt.solvers.routing.problem import RoutingProblem
-from uavwpt.solvers.routing.warmup import warm_up
+from uavwpt.solvers.warmup import warm_up
 warm_up()
 data = np.load(sys.argv[2])
 for i in range(int(data["count"])):

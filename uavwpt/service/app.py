@@ -16,7 +16,7 @@ from fastapi.routing import APIRoute
 
 from .. import __version__
 from ..registry import RegistryError, load_registry, load_runtime
-from ..solvers.routing.warmup import warm_up
+from ..solvers.warmup import warm_up
 from .admission import FastAdmission, ShedEarly
 from .auth import load_keys
 from .deps import reject_unknown_query

@@ -34,7 +34,7 @@ from .settings import Settings
 
 
 def _slot_main(conn: Connection) -> None:
-    from ..solvers.routing.warmup import warm_up
+    from ..solvers.warmup import warm_up
     from .tasks import plan_job
 
     warm_up()

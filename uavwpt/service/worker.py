@@ -12,7 +12,7 @@ from rq.job import Job, JobStatus
 from rq.registry import FailedJobRegistry
 from rq.serializers import JSONSerializer
 
-from ..solvers.routing.warmup import warm_up
+from ..solvers.warmup import warm_up
 from .settings import Settings
 from .tasks import superseded
 

@@ -1,0 +1,99 @@
+"""Load (or compile) every numba kernel the planners use, before any plan's clock starts.
+
+numba compiles a kernel on its first call and caches it on disk (`NUMBA_CACHE_DIR`, else
+`__pycache__` beside the sources); a later process loads it in milliseconds. `warm_up`
+plans three tiny layouts that between them call every kernel: one UAV type with a no-fly
+zone (LS-FCM, P1, savings, the ILS and its moves, the legs' segment test), a fleet of two
+types at two depots (the fleet kernels), and the SLM's polish (the same ILS on a
+sub-problem). It reports each kernel it had to compile (numba's compile events fire only on
+a cache miss), so a caller can say so while it happens.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from numba.core import event
+
+# a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`, README)
+COLD_COMPILE_S = 170
+
+
+@dataclass
+class WarmUp:
+    seconds: float = 0.0
+    compiled: list[tuple[str, float]] = field(default_factory=list)  # kernel, seconds
+
+    @property
+    def cold(self) -> bool:
+        return bool(self.compiled)
+
+
+class _Compiles(event.Listener):
+    """Counts the top-level compiles (a kernel's callees compile inside it)."""
+
+    def __init__(self, out: WarmUp, say: Callable[[str], None] | None) -> None:
+        self.out = out
+        self.say = say
+        self.depth = 0
+        self.started = 0.0
+
+    def on_start(self, ev: event.Event) -> None:
+        if self.depth == 0:
+            if not self.out.compiled and self.say:
+                self.say(f"compiling the planning kernels once for this machine, about "
+                         f"{COLD_COMPILE_S} s on 2 cores (later starts load them from the "
+                         "cache)")
+            self.started = time.perf_counter()
+        self.depth += 1
+
+    def on_end(self, ev: event.Event) -> None:
+        self.depth -= 1
+        if self.depth == 0:
+            d = ev.data["dispatcher"]
+            name = f"{d.py_func.__module__}.{d.py_func.__qualname__}"
+            took = time.perf_counter() - self.started
+            self.out.compiled.append((name, took))
+            if self.say:
+                self.say(f"  compiled {name} in {took:.1f} s")
+
+
+def warm_up(say: Callable[[str], None] | None = None) -> WarmUp:
+    """Load or compile every planning kernel; `say` hears of each compile as it ends."""
+    out = WarmUp()
+    t0 = time.perf_counter()
+    with event.install_listener("numba:compile", _Compiles(out, say)):
+        _plan_everything_once()
+    out.seconds = time.perf_counter() - t0
+    return out
+
+
+def _plan_everything_once() -> None:
+    import numpy as np
+
+    from .layout import parse_layout
+    from .pipeline import plan_layout
+    from .routing.heuristic import solve_heuristic
+    from .routing.problem import FleetType, RoutingProblem
+
+    rng = np.random.default_rng(0)
+    iotds = [{"id": i, "x": float(x), "y": float(y), "data_mb": 0.3}
+             for i, (x, y) in enumerate(rng.uniform(0, 400, (40, 2)))]
+    zone = {"type": "Polygon", "coordinates": [[[150, 150], [250, 150], [250, 250],
+                                                [150, 250], [150, 150]]]}
+    plan_layout(parse_layout({"depot": {"x": 0.0, "y": 0.0}, "iotds": iotds,
+                              "hover_points": {"count": 8},
+                              "no_fly_zones": [{"id": "z", "polygon": zone}]}),
+                time_limit_s=60.0)
+    # iteration caps, not the clock: a cold call must reach every kernel
+    xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
+    problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
+    solve_heuristic(problem, time_limit_s=120.0, max_iterations=4)
+    solve_heuristic(problem.sub(np.arange(8), None), time_limit_s=120.0, max_iterations=4)
+    hover_j = rng.uniform(0, 100, 12)
+    fleet = RoutingProblem.for_fleet(np.array([[0.0, 0.0], [100.0, 100.0]]), xy[1:],
+                                     np.ones(12), [FleetType("a", 5.0, 1e6, 7.5, hover_j, 0, 3),
+                                                   FleetType("b", 4.0, 1e6, 5.0, hover_j, 1, 3)])
+    solve_heuristic(fleet, time_limit_s=120.0, max_iterations=4)
