@@ -22,6 +22,7 @@ install: $(STAMP)
 
 # The main job on embedded defaults: the service on 127.0.0.1:8000, jobs in-process.
 serve: $(STAMP)
+	$(VENV)/bin/uavwpt warm-up
 	$(VENV)/bin/uavwpt serve --host 127.0.0.1 --port 8000
 
 # Generate the paper's layout and plan it from the command line.

@@ -14,10 +14,16 @@ FROM python:3.11-slim
 RUN useradd --create-home --uid 10001 uavwpt
 COPY --from=build /install /usr/local
 COPY models /app/models
+# the kernels compiled once, here, for any x86-64 CPU (NUMBA_CPU_NAME=generic: the cache
+# is keyed by the CPU, and a host's own name would miss on another host), into a cache the
+# service user reads; a container then loads them in about a second instead of compiling
+# them for minutes (docs/cold-start.md)
 ENV UAVWPT_MODELS_DIR=/app/models \
-    NUMBA_CACHE_DIR=/tmp/numba-cache \
+    NUMBA_CACHE_DIR=/app/numba-cache \
+    NUMBA_CPU_NAME=generic \
     PYTHONUNBUFFERED=1
 WORKDIR /app
+RUN mkdir -p /app/numba-cache && uavwpt warm-up && chown -R uavwpt /app/numba-cache
 USER uavwpt
 EXPOSE 8000
 HEALTHCHECK --interval=10s --timeout=3s CMD python -c "import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/healthz')"
