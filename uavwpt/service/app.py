@@ -62,7 +62,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             app.state.registry_error = str(exc)
             log.error("model registry did not load (fast mode falls back to the heuristic): "
                       "%s", exc)
-        await asyncio.get_running_loop().run_in_executor(None, warm_up)
+        done = await asyncio.get_running_loop().run_in_executor(None, warm_up, log.warning)
+        log.info("planning kernels ready in %.1f s: %s", done.seconds,
+                 f"compiled {len(done.compiled)}" if done.cold else "loaded from the cache")
         app.state.executor = ThreadPoolExecutor(settings.fast_threads, "fast-plan")
         app.state.admission = FastAdmission(settings.fast_threads, settings.fast_queue)
         app.state.jobs = make_backend(settings)
