@@ -355,11 +355,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 446.257
-                    allocate: 0.111
-                    route: 42.325
-                    evaluate: 0.843
-                    total: 490.07
+                    cluster: 372.833
+                    allocate: 0.125
+                    route: 31.592
+                    evaluate: 0.666
+                    total: 405.616
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1594,11 +1594,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 446.257
-                    allocate: 0.111
-                    route: 42.325
-                    evaluate: 0.843
-                    total: 490.07
+                    cluster: 372.833
+                    allocate: 0.125
+                    route: 31.592
+                    evaluate: 0.666
+                    total: 405.616
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -3417,6 +3417,7 @@ components:
           - items:
               $ref: '#/components/schemas/NoFlyZone'
             type: array
+          - $ref: '#/components/schemas/ZoneFeatureCollection'
           - type: 'null'
           title: No Fly Zones
           description: 'airspace no leg or hover point may enter (with airspace.margin_m):
@@ -3550,6 +3551,8 @@ components:
               items:
                 items:
                   type: number
+                  maximum: 10000000.0
+                  minimum: -10000000.0
                 type: array
                 maxItems: 3
                 minItems: 2
@@ -3706,6 +3709,8 @@ components:
             items:
               items:
                 type: number
+                maximum: 10000000.0
+                minimum: -10000000.0
               type: array
               maxItems: 3
               minItems: 2
@@ -4499,6 +4504,55 @@ components:
       - subject
       - detail
       title: Violation
+    ZoneFeature:
+      properties:
+        type:
+          type: string
+          const: Feature
+          title: Type
+        id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Id
+        geometry:
+          oneOf:
+          - $ref: '#/components/schemas/PolygonGeometry'
+          - $ref: '#/components/schemas/MultiPolygonGeometry'
+          title: Geometry
+          discriminator:
+            propertyName: type
+            mapping:
+              MultiPolygon: '#/components/schemas/MultiPolygonGeometry'
+              Polygon: '#/components/schemas/PolygonGeometry'
+        properties:
+          anyOf:
+          - $ref: '#/components/schemas/ZoneProperties'
+          - type: 'null'
+      type: object
+      required:
+      - type
+      - geometry
+      title: ZoneFeature
+    ZoneFeatureCollection:
+      properties:
+        type:
+          type: string
+          const: FeatureCollection
+          title: Type
+        features:
+          items:
+            $ref: '#/components/schemas/ZoneFeature'
+          type: array
+          title: Features
+      type: object
+      required:
+      - type
+      - features
+      title: ZoneFeatureCollection
+      description: The schema of `no_fly_zones` given as GeoJSON (read by `features_as_zones`).
     ZoneOut:
       properties:
         id:
@@ -4520,10 +4574,16 @@ components:
           description: whether it applies to a UAV type of the fleet (its altitude
             within floor_m..ceiling_m); the legs avoid it when so
         polygon:
-          additionalProperties: true
-          type: object
+          oneOf:
+          - $ref: '#/components/schemas/PolygonGeometry'
+          - $ref: '#/components/schemas/MultiPolygonGeometry'
           title: Polygon
           description: the request's GeoJSON geometry, as given
+          discriminator:
+            propertyName: type
+            mapping:
+              MultiPolygon: '#/components/schemas/MultiPolygonGeometry'
+              Polygon: '#/components/schemas/PolygonGeometry'
         xy:
           items:
             items:
@@ -4532,11 +4592,12 @@ components:
                   type: number
                 type: array
               type: array
+              minItems: 4
             type: array
           type: array
           title: Xy
-          description: 'the zone in the plan''s frame, metres: polygons, their rings,
-            [x, y]'
+          description: 'the zone in the plan''s frame, metres: polygons, their rings
+            (closed), [x, y]'
       type: object
       required:
       - id
@@ -4547,6 +4608,31 @@ components:
       - xy
       title: ZoneOut
       description: A no-fly zone of the request, as the plan was made around it.
+    ZoneProperties:
+      properties:
+        id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          title: Id
+        floor_m:
+          anyOf:
+          - type: number
+            maximum: 100000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Floor M
+        ceiling_m:
+          anyOf:
+          - type: number
+            maximum: 100000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Ceiling M
+      type: object
+      title: ZoneProperties
   securitySchemes:
     HTTPBearer:
       type: http

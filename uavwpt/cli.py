@@ -76,12 +76,14 @@ def cmd_warm_up(args: argparse.Namespace) -> int:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from .solvers.pipeline import plan_layout
+    from .solvers.layout import LayoutArrays
+    from .solvers.pipeline import check_reachable, plan_layout
     from .solvers.warmup import warm_up
 
     raw = sys.stdin.read() if args.layout == "-" else Path(args.layout).read_text()
     try:
         req = parse_layout(raw)
+        check_reachable(req, LayoutArrays(req))  # bad input is said before any compile
         warm_up(say=None if args.quiet else _say)  # before the plan's clock starts
         method = args.method or req.method
         plan = plan_layout(req, method=method, time_limit_s=args.time_limit,

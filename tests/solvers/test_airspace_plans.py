@@ -198,7 +198,9 @@ def _pole_xy(plan):
     ({"type": "Polygon", "coordinates": [[[0, 0], [100, 0], [100, 100], [0, 100]]]},
      "invalid_zone", "not closed"),
     (square(450, 450, 550, 550), "depot_in_no_fly_zone", "inside"),
-    (square(505, 450, 600, 550), "depot_in_no_fly_zone", "5.0 m from"),
+    (square(505, 450, 600, 550), "depot_in_no_fly_zone", "5.000 m from"),
+    # the legs keep the margin and 2 cm: a depot within that cannot take off
+    (square(510.005, 450, 600, 550), "depot_in_no_fly_zone", "10.005 m from"),
 ])
 def test_bad_zones_are_422s_that_name_the_zone(zone, code, text):
     body = uniform_body(n=30, k=5) | {"no_fly_zones": [{"id": "z", "polygon": zone}]}
@@ -269,5 +271,65 @@ def test_the_mcp_tools_take_the_bent_legs():
     route = list(range(1, problem.n_hovers + 1))
     assert evaluate_routes(inst, [route]).total_length_m == pytest.approx(
         problem.route_length(route), rel=1e-12)
-    straight = Instance.model_validate(inst.model_dump() | {"legs_m": None})
+    assert inst.bent_legs and len(inst.bent_legs) < problem.n_nodes ** 2 / 2
+    straight = Instance.model_validate(inst.model_dump() | {"bent_legs": None})
     assert evaluate_routes(straight, [route]).total_length_m < problem.route_length(route)
+
+
+def test_a_depot_inside_a_zone_only_another_type_must_avoid_is_refused():
+    """One set of legs avoids every zone a type of the fleet flies in: a depot inside one
+    could not take off."""
+    body = uniform_body(n=30, k=5)
+    body.pop("depot")
+    body |= {"depots": [{"id": "a", "x": 100.0, "y": 100.0}, {"id": "b", "x": 900.0, "y": 900.0}],
+             "fleet": [{"id": "low", "depot": "a", "count": 2, "uav": {"altitude_m": 20}},
+                       {"id": "high", "depot": "b", "count": 2, "uav": {"altitude_m": 120}}],
+             "no_fly_zones": [{"id": "z", "ceiling_m": 50, "polygon": disc(900, 900, 40)}]}
+    with pytest.raises(InvalidLayout) as err:
+        plan_layout(parse_layout(body))
+    assert err.value.code == "depot_in_no_fly_zone" and "'b'" in str(err.value)
+
+
+def test_duplicate_zone_ids_and_far_zones_are_refused():
+    body = uniform_body(n=30, k=5) | {"no_fly_zones": [
+        {"id": "z", "polygon": disc(100, 100, 20)}, {"id": "z", "polygon": disc(800, 100, 20)}]}
+    with pytest.raises(InvalidLayout) as err:
+        plan_layout(parse_layout(body))
+    assert err.value.code == "invalid_zone" and err.value.errors[0].loc == "no_fly_zones.1.id"
+    far = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "antipode", "polygon": {
+        "type": "Polygon", "coordinates": [[[-168.5, -48.1], [-168.4, -48.1], [-168.4, -48.0],
+                                            [-168.5, -48.1]]]}}]}
+    with pytest.raises(InvalidLayout) as err:
+        plan_layout(parse_layout(far))
+    assert err.value.code == "invalid_zone" and "km from the layout" in str(err.value)
+
+
+def test_a_pole_zone_as_rfc_7946_writes_it_closed_along_the_pole():
+    body = geo_body(-89.95, 0.0, seed=8, spread_deg=0.03)
+    lons = [float(x) for x in np.linspace(-180, 180, 13)]
+    ring = [[lon, -89.99] for lon in lons] + [[180.0, -90.0], [-180.0, -90.0], [-180.0, -89.99]]
+    body["no_fly_zones"] = [{"id": "station", "polygon": {"type": "Polygon",
+                                                         "coordinates": [ring]}}]
+    plan = plan_of(body)
+    (zone,) = metric_zones(plan)
+    assert zone.contains(shapely.Point(*_pole_xy(plan)))
+    check_clear(body, plan)
+
+
+def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
+    """A 30 km edge along the 45th parallel: its middle, straight in lon/lat, lies on the
+    zone's projected edge within centimetres (one chord would pass 19 m off it)."""
+    from uavwpt.solvers.geo.frame import LocalFrame
+    from uavwpt.solvers.layout import LayoutArrays
+
+    body = geo_body(45.0, 10.0, spread_deg=0.005) | {"no_fly_zones": [{"id": "long", "polygon": {
+        "type": "Polygon", "coordinates": [[[9.81, 45.05], [10.19, 45.05], [10.19, 45.2],
+                                            [9.81, 45.2], [9.81, 45.05]]]}}]}
+    layout = LayoutArrays(parse_layout(body))
+    frame = layout.frame
+    assert isinstance(frame, LocalFrame)
+    x, y = frame.to_xy([45.05], [10.0])
+    gap = layout.zones[0].shape.exterior.distance(shapely.Point(float(x[0]), float(y[0]))) \
+        if hasattr(layout.zones[0].shape, "exterior") else \
+        layout.zones[0].shape.boundary.distance(shapely.Point(float(x[0]), float(y[0])))
+    assert gap < 0.05

@@ -84,7 +84,7 @@ def fast_rows(seed: int, repeats: int) -> dict:
             "zones_ms": 1e3 * statistics.median(times["zones"]),
             "legs_ms": statistics.median(legs_ms),
             "blocked_legs": plan.airspace.blocked_legs if plan.airspace else 0,
-            "unassigned": len(plan.unassigned), "feasible_recount": rc.feasible}
+            "unassigned": len(plan.unassigned), "feasible_recount": _clear(rc.problems)}
 
 
 def scale_zones(seed: int) -> list[shapely.Polygon]:
@@ -175,23 +175,31 @@ def quality_rows(seed: int, reference_s: float) -> list[dict]:
         legs = plan_legs(layout, hp)
         problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
                                   legs)
-        fits = problem.alone_fits()
+        # both solvers on the hover points one UAV can serve alone (a moved hover point may
+        # not be), on the same legs
+        problem = problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes)
         t = time.perf_counter()
         ours = solve_heuristic(problem, time_limit_s=10.0, seed=0)
         t_ours = time.perf_counter() - t
-        ref = pyvrp_routes(problem, reference_s, 0) if fits[1:].all() else None
+        ref = pyvrp_routes(problem, reference_s, 0)
         plan = plan_layout(req, time_limit_s=10.0)
         rc = recount(body, json.loads(plan.model_dump_json()))
         length = sum(problem.route_length(r) for r in ours.routes)
-        ref_len = sum(problem.route_length(r) for r in ref) if ref else math.nan
-        rows.append({"part": "quality", "layout": name, "seed": seed, "k": len(nodes),
+        ref_len = sum(problem.route_length(r) for r in ref)
+        rows.append({"part": "quality", "layout": name, "seed": seed, "k": problem.n_hovers,
                      "blocked_legs": legs.blocked_legs if legs else 0,
                      "heuristic_m": length, "heuristic_s": t_ours,
                      "stopped_by": ours.stopped_by, "pyvrp_m": ref_len,
-                     "gap": length / ref_len - 1 if ref else math.nan,
-                     "routes": len(ours.routes), "pyvrp_routes": len(ref) if ref else 0,
-                     "plan_feasible_recount": rc.feasible, "recount_problems": rc.problems[:3]})
+                     "gap": length / ref_len - 1,
+                     "routes": len(ours.routes), "pyvrp_routes": len(ref),
+                     "plan_feasible_recount": _clear(rc.problems),
+                     "unassigned": len(plan.unassigned), "recount_problems": rc.problems[:3]})
     return rows
+
+
+def _clear(problems: list[str]) -> bool:
+    """The recount found nothing but the IoTDs the plan says it left out (in zones)."""
+    return all("unassigned" in p for p in problems)
 
 
 def markdown(rows: list[dict], args: argparse.Namespace) -> str:
@@ -204,7 +212,7 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> str:
              "Fast plan, the paper's K=100 layouts without and with 10 zones (median of "
              f"{args.requests} plans each, in one process, all converged):", "",
              "| seed | plain ms | 10 zones ms | added ms | legs ms | blocked legs | "
-             "unassigned | recount |", "|---|---|---|---|---|---|---|---|"]
+             "unassigned | recount clear |", "|---|---|---|---|---|---|---|---|"]
     for r in fast:
         lines.append(f"| {r['seed']} | {r['plain_ms']:.1f} | {r['zones_ms']:.1f} | "
                      f"{r['zones_ms'] - r['plain_ms']:+.1f} | {r['legs_ms']:.1f} | "
@@ -222,16 +230,23 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> str:
         lines.append(f"| {r['seed']} | {r['corners']} | {r['grow_graph_s']:.2f} | "
                      f"{r['legs_s']:.2f} | {r['total_s']:.2f} | {r['blocked_legs']} | {epf} | "
                      f"{'' if ratio is None else f'{ratio:.6f}'} |")
-    lines += ["", f"Routing on the zone legs, K=100 (the heuristic to convergence, PyVRP "
-              f"{args.reference_time:g} s on the same leg matrix; recount: the whole plan "
-              "checked independently, legs against the zones included):", "",
+    lines += ["", f"Routing on the zone legs, K=100 (the hover points one UAV can serve "
+              f"alone; the heuristic to convergence, PyVRP {args.reference_time:g} s on the "
+              "same leg matrix; recount clear: the whole plan checked independently, legs "
+              "against the zones included, nothing found but the IoTDs it lists as left out "
+              "in zones):", "",
               "| layout | seed | K | blocked legs | heuristic m | time s | stop | PyVRP m | "
-              "gap | routes (PyVRP) | recount |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "gap | routes (PyVRP) | unassigned | recount clear |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in quality:
         lines.append(f"| {r['layout']} | {r['seed']} | {r['k']} | {r['blocked_legs']} | "
                      f"{r['heuristic_m']:.1f} | {r['heuristic_s']:.2f} | {r['stopped_by']} | "
                      f"{r['pyvrp_m']:.1f} | {100 * r['gap']:+.2f}% | {r['routes']} "
-                     f"({r['pyvrp_routes']}) | {r['plan_feasible_recount']} |")
+                     f"({r['pyvrp_routes']}) | {r['unassigned']} | {r['plan_feasible_recount']} |")
+    if quality:
+        gaps = [r["gap"] for r in quality]
+        lines.append(f"| mean | | | | | | | | {100 * statistics.mean(gaps):+.2f}% (max "
+                     f"{100 * max(gaps):+.2f}%) | | | |")
     return "\n".join([*lines, ""])
 
 

@@ -36,10 +36,10 @@ class Settings(BaseSettings):
                           "at most (the clustering's size); beyond: 422")
     queue_name: str = "uavwpt"
     max_iotds: int = Field(5000, ge=1, description="more IoTDs in a request: 422")
-    max_zone_vertices: int = Field(5000, ge=0, description="no-fly zone vertices of one "
+    max_zone_vertices: int = Field(2000, ge=0, description="no-fly zone vertices of one "
                                    "request at most, all zones together; beyond: 422 (the "
-                                   "legs around 1000 vertices build in about 0.5 s, and the "
-                                   "corner graph grows with their square)")
+                                   "zones' corner graph: 1000 vertices 0.7 s, 2000 2.6 s and "
+                                   "0.5 GB, 5000 21 s and 2 GB on 2 cores)")
     max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024, description="larger body: 413")
     fast_time_limit_s: float = Field(5.0, gt=0, description="cap on the routing time of a "
                                      "fast plan that names none (the search stops when it "

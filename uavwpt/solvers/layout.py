@@ -26,6 +26,7 @@ from .airspace.zones import (
     AirspaceOptions,
     NoFlyZone,
     Zone,
+    ZoneFeatureCollection,
     features_as_zones,
     project_zones,
     zone_list,
@@ -58,6 +59,7 @@ Longitude = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False, strict=
 ERROR_SEPARATOR = "\n"  # between the request-level errors of one ValueError
 MAX_DEPOTS = 100
 MAX_GEO_RADIUS_M = 500_000.0  # AEQD scale error (r / R)^2 / 6: 0.1% at 500 km
+FAR_ZONE_M = 2 * MAX_GEO_RADIUS_M  # a zone's nearest vertex at most this far from it
 DEFAULT_DEPOT_ID = "depot"  # the id of the request's `depot`
 DEFAULT_TYPE_ID = "default"  # the UAV type of the request's `uav`
 
@@ -196,7 +198,9 @@ class LayoutRequest(BaseModel):
                           "plan then carries arrival_time and departure_time")
     agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
         "A6", description="quality mode's agent configuration (the paper's A1..A6)")
-    no_fly_zones: Annotated[list[NoFlyZone], BeforeValidator(features_as_zones)] | None = Field(
+    no_fly_zones: Annotated[list[NoFlyZone], BeforeValidator(
+        features_as_zones, json_schema_input_type=list[NoFlyZone] | ZoneFeatureCollection)
+    ] | None = Field(
         None, description="airspace no leg or hover point may enter (with airspace.margin_m): "
                           "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
                           "MultiPolygon features (properties id, floor_m, ceiling_m)")
@@ -424,13 +428,6 @@ class LayoutArrays:
         self.depot = self.depots_xy[self.fleet[self.design].depot]
         pts = req.hover_points.points if req.hover_points and req.hover_points.points else []
         self.explicit_xy = self.metres(pts) if pts else np.zeros((0, 2))
-        self.margin_m = req.airspace.margin_m
-        self.zones = _zones_in_frame(req, self)
-        _check_depots_clear(self)
-        altitudes = {m.params.uav.altitude_m for m in self.fleet}
-        # the zones of any type: one set of legs for the fleet (see docs/airspace.md)
-        self.flown_zones = [z for z in self.zones if any(z.applies_at(a) for a in altitudes)]
-        self._obstacles: Obstacles | None = None
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:
@@ -438,6 +435,13 @@ class LayoutArrays:
                                         f"from its centre; lat/lon layouts are planned on a "
                                         f"local frame good to 0.1% within "
                                         f"{MAX_GEO_RADIUS_M / 1000:.0f} km")
+        self.margin_m = req.airspace.margin_m
+        self.zones = _zones_in_frame(req, self)
+        altitudes = {m.params.uav.altitude_m for m in self.fleet}
+        # the zones of any type: one set of legs for the fleet (see docs/airspace.md)
+        self.flown_zones = [z for z in self.zones if any(z.applies_at(a) for a in altitudes)]
+        _check_depots_clear(self)
+        self._obstacles: Obstacles | None = None
 
     def metres(self, points: Sequence[Located]) -> np.ndarray:
         """(n, 2) x, y of the points in the planning frame."""
@@ -469,22 +473,28 @@ class LayoutArrays:
 
 def _zones_in_frame(req: LayoutRequest, layout: LayoutArrays) -> list[Zone]:
     """The request's zones in the planning frame; a lat/lon request's zones must be in
-    [lon, lat] degrees."""
+    [lon, lat] degrees, and within the reach of its frame."""
     zones = zone_list(req.no_fly_zones)
     if not zones:
         return []
-    if layout.projected:
-        assert layout.frame is not None
-        frame = layout.frame
-        for i, zone in enumerate(zones):
-            for ring in (r for poly in _polys(zone) for r in poly):
-                if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring):
-                    raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: "
-                                            "the request is in lat/lon, so its zones are "
-                                            "[lon, lat] degrees; these positions are not",
-                                            "invalid_zone")
-        return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon))
-    return project_zones(zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)))
+    if not layout.projected:
+        return project_zones(zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)),
+                             False)
+    assert layout.frame is not None
+    frame = layout.frame
+    for i, zone in enumerate(zones):
+        ring_pts = [p for poly in _polys(zone) for r in poly for p in r]
+        if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring_pts):
+            raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: the "
+                                    "request is in lat/lon, so its zones are [lon, lat] "
+                                    "degrees; these positions are not", "invalid_zone")
+        near = frame.distance_m([p[1] for p in ring_pts], [p[0] for p in ring_pts]).min()
+        if near > FAR_ZONE_M:
+            raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r} lies "
+                                    f"{near / 1000:.0f} km from the layout's centre; zones "
+                                    f"must come within {FAR_ZONE_M / 1000:.0f} km of it "
+                                    "(leave out the far ones)", "invalid_zone")
+    return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon), True)
 
 
 def _polys(zone: NoFlyZone) -> list:
@@ -494,17 +504,17 @@ def _polys(zone: NoFlyZone) -> list:
 
 
 def _check_depots_clear(layout: LayoutArrays) -> None:
-    """No depot within a zone (with the margin) that applies to a type based there."""
+    """No depot within a zone the fleet avoids, with the margin (the legs keep the margin
+    and a little: DELTA_M)."""
     import shapely
 
+    from .airspace.legs import DELTA_M
+
     for d, xy in enumerate(layout.depots_xy):
-        alts = [m.params.uav.altitude_m for m in layout.fleet if m.depot == d]
-        for z in layout.zones:
-            if not any(z.applies_at(a) for a in alts):
-                continue
+        for z in layout.flown_zones:
             gap = float(shapely.distance(shapely.points(xy), z.shape))
-            if gap <= layout.margin_m:
-                where = "inside" if gap == 0 else f"{gap:.1f} m from"
+            if gap <= layout.margin_m + 2 * DELTA_M:
+                where = "inside" if gap == 0 else f"{gap:.3f} m from"
                 raise InvalidLayout.one(z.loc, f"depot {layout.depot_ids[d]!r} is {where} zone "
                                         f"{z.id!r}; routes start and end there, so it must "
                                         f"lie outside it and airspace.margin_m "

@@ -144,12 +144,13 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
     timings["allocate"] = (time.perf_counter() - t) * 1e3
 
     t = time.perf_counter()
-    # one deadline for the whole plan: routing gets what clustering and P1 left
-    time_limit_s = max(0.01, time_limit_s - (t - t0))
-    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     legs = plan_legs(layout, hp)
     if legs is not None:
         timings["legs"] = (time.perf_counter() - t) * 1e3
+        t = time.perf_counter()
+    # one deadline for the whole plan: routing gets what clustering, P1 and the legs left
+    time_limit_s = max(0.01, time_limit_s - (t - t0))
+    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
                               legs)
     hover_total = alloc.hover_energy_j[nodes]
@@ -234,7 +235,7 @@ def airspace_out(req: LayoutRequest, layout: LayoutArrays, legs: Legs | None
     given = zone_list(req.no_fly_zones)
     flown = {id(z) for z in layout.flown_zones}
     zones = [ZoneOut(id=z.id, floor_m=z.floor_m, ceiling_m=z.ceiling_m,
-                     applies=id(z) in flown, polygon=g.polygon.model_dump(),
+                     applies=id(z) in flown, polygon=g.polygon,
                      xy=[[[list(map(float, c)) for c in ring.coords]
                           for ring in [p.exterior, *p.interiors]] for p in z.shape.geoms])
              for z, g in zip(layout.zones, given, strict=True)]

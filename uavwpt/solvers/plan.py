@@ -2,10 +2,11 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field
 
+from .airspace.zones import ZoneGeometry
 from .layout import Id
 from .reasons import ReasonCode, ViolationKind
 
@@ -160,9 +161,10 @@ class ZoneOut(BaseModel):
     ceiling_m: float | None
     applies: bool = Field(description="whether it applies to a UAV type of the fleet (its "
                           "altitude within floor_m..ceiling_m); the legs avoid it when so")
-    polygon: dict = Field(description="the request's GeoJSON geometry, as given")
-    xy: list[list[list[list[float]]]] = Field(description="the zone in the plan's frame, "
-                                              "metres: polygons, their rings, [x, y]")
+    polygon: ZoneGeometry = Field(description="the request's GeoJSON geometry, as given")
+    xy: list[list[Annotated[list[list[float]], Field(min_length=4)]]] = Field(
+        description="the zone in the plan's frame, metres: polygons, their rings (closed), "
+                    "[x, y]")
 
 
 class AirspaceOut(BaseModel):

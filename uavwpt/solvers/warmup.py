@@ -1,12 +1,13 @@
 """Load (or compile) every numba kernel the planners use, before any plan's clock starts.
 
 numba compiles a kernel on its first call and caches it on disk (`NUMBA_CACHE_DIR`, else
-`__pycache__` beside the sources); a later process loads it in milliseconds. `warm_up`
-plans three tiny layouts that between them call every kernel: one UAV type with a no-fly
-zone (LS-FCM, P1, savings, the ILS and its moves, the legs' segment test), a fleet of two
-types at two depots (the fleet kernels), and the SLM's polish (the same ILS on a
-sub-problem). It reports each kernel it had to compile (numba's compile events fire only on
-a cache miss), so a caller can say so while it happens.
+`__pycache__` beside the sources); a later process loads them all in under a second.
+`warm_up` plans a tiny layout with a no-fly zone (LS-FCM, P1, savings, the ILS and its
+moves, the legs' segment test) and runs the route search on a tiny single-type and a tiny
+fleet problem (the starts' descent and the fleet versions of every kernel); the SLM's
+polish and quality mode run these same kernels. It reports each kernel it had to compile
+(numba's compile events fire only on a cache miss), so a caller can say so while it
+happens.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from dataclasses import dataclass, field
 from numba.core import event
 
 # a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`, README)
-COLD_COMPILE_S = 170
+COLD_COMPILE_S = 240
 
 
 @dataclass
@@ -91,7 +92,6 @@ def _plan_everything_once() -> None:
     xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
     problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
     solve_heuristic(problem, time_limit_s=120.0, max_iterations=4)
-    solve_heuristic(problem.sub(np.arange(8), None), time_limit_s=120.0, max_iterations=4)
     hover_j = rng.uniform(0, 100, 12)
     fleet = RoutingProblem.for_fleet(np.array([[0.0, 0.0], [100.0, 100.0]]), xy[1:],
                                      np.ones(12), [FleetType("a", 5.0, 1e6, 7.5, hover_j, 0, 3),

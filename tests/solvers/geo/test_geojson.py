@@ -119,7 +119,7 @@ def test_zones_are_polygon_features_and_routes_bend_round_them():
     for zone in plan.airspace.zones:
         f = zones[zone.id]
         assert f["id"] == f"no_fly_zone/{zone.id}"
-        assert f["geometry"] == zone.polygon  # a lat/lon request's polygon, as given
+        assert f["geometry"] == zone.polygon.model_dump()  # the request's polygon, as given
         assert f["properties"] == {"kind": "no_fly_zone", "id": zone.id,
                                    "floor_m": zone.floor_m, "ceiling_m": zone.ceiling_m,
                                    "applies": zone.applies}

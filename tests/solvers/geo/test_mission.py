@@ -165,12 +165,12 @@ def exterior_latlon(plan, zone):
     """The zone's exterior ring as (lat, lon), not closed, from its given lat/lon polygon
     or (the metre layout's) its frame metres."""
     origin = plan.summary.frame.origin
-    if zone.polygon["type"] == "MultiPolygon":  # zone_metres: [x, y]
+    if zone.polygon.type == "MultiPolygon":  # zone_metres: [x, y]
         xy = zone.xy[0][0]
         lat, lon = LocalFrame(origin.lat, origin.lon).to_latlon([p[0] for p in xy],
                                                                 [p[1] for p in xy])
         return list(zip(lat, lon, strict=True))[:-1]
-    return [(lat, lon) for lon, lat in zone.polygon["coordinates"][0]][:-1]
+    return [(lat, lon) for lon, lat in zone.polygon.coordinates[0]][:-1]
 
 
 @pytest.mark.parametrize("name", ["zone_latlon", "zone_metres"])

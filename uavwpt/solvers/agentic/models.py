@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import BaseModel, Field, model_validator
@@ -28,16 +28,17 @@ class Instance(BaseModel):
     storage_mb: float = Field(gt=0)
     flight_j_per_m: float = Field(gt=0)
     max_uavs: int | None = None
-    legs_m: list[list[float]] | None = Field(
-        None, description="leg lengths between nodes (0 the depot, then 1..K) where no-fly "
-                          "zones bend them; none: straight")
+    bent_legs: list[tuple[int, int, Annotated[float, Field(ge=0)]]] | None = Field(
+        None, description="[i, j, metres] for the legs no-fly zones bend (nodes: 0 the "
+                          "depot, 1..K the hover points; i < j, the leg is the same both "
+                          "ways); every other leg is straight")
 
     @model_validator(mode="after")
-    def _legs_square(self) -> Instance:
+    def _legs_known(self) -> Instance:
         n = len(self.hover_points) + 1
-        if self.legs_m is not None and (len(self.legs_m) != n
-                                        or any(len(row) != n for row in self.legs_m)):
-            raise ValueError(f"legs_m: give {n} rows of {n} lengths (depot and hover points)")
+        bad = [leg for leg in self.bent_legs or [] if not 0 <= leg[0] < leg[1] < n]
+        if bad:
+            raise ValueError(f"bent_legs: {bad[:3]}: give node pairs i < j below {n}")
         return self
 
     def problem(self) -> RoutingProblem:
@@ -49,7 +50,19 @@ class Instance(BaseModel):
             np.array([(h.x, h.y) for h in pts], dtype=float).reshape(-1, 2),
             np.array([h.data_mb for h in pts]), np.array([h.energy_j for h in pts]),
             self.storage_mb, self.battery_wh * J_PER_WH, self.flight_j_per_m, self.max_uavs,
-            dist=None if self.legs_m is None else np.asarray(self.legs_m, dtype=float))
+            dist=self._dist())
+
+    def _dist(self) -> np.ndarray | None:
+        """The straight legs (RoutingProblem's arithmetic) with the bent ones set."""
+        if not self.bent_legs:
+            return None
+        pts = sorted(self.hover_points, key=lambda h: h.id)
+        xy = np.array([self.depot, *[(h.x, h.y) for h in pts]], dtype=float)
+        diff = xy[:, None, :] - xy[None, :, :]
+        dist = np.sqrt((diff**2).sum(axis=2))
+        i, j, m = (np.array(c) for c in zip(*self.bent_legs, strict=True))
+        dist[i.astype(int), j.astype(int)] = dist[j.astype(int), i.astype(int)] = m
+        return dist
 
     @classmethod
     def of(cls, problem: RoutingProblem, flight_j_per_m: float) -> Instance:
@@ -63,8 +76,17 @@ class Instance(BaseModel):
                    battery_wh=float(energy_of_metres(problem.cap_len, flight_j_per_m))
                    / J_PER_WH,
                    storage_mb=float(problem.cap_data), flight_j_per_m=flight_j_per_m,
-                   max_uavs=problem.max_routes,
-                   legs_m=problem.dist.tolist() if problem.bent else None)
+                   max_uavs=problem.max_routes, bent_legs=_bent(problem))
+
+
+def _bent(problem: RoutingProblem) -> list[tuple[int, int, float]] | None:
+    """The legs that differ from the straight line (i < j), None with straight legs."""
+    if not problem.bent:
+        return None
+    diff = problem.xy[:, None, :] - problem.xy[None, :, :]
+    straight = np.sqrt((diff**2).sum(axis=2))
+    i, j = np.nonzero(np.triu(problem.dist != straight, 1))
+    return [(int(a), int(b), float(problem.dist[a, b])) for a, b in zip(i, j, strict=True)]
 
 
 class RouteFigures(BaseModel):

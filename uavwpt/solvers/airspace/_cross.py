@@ -49,7 +49,7 @@ def _inside(px: float, py: float, edges: np.ndarray, start: int, stop: int) -> b
     return c
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def segments_touch(a: np.ndarray, b: np.ndarray, edges: np.ndarray, part_start: np.ndarray,
                    bounds: np.ndarray) -> np.ndarray:
     """For each segment a[i]-b[i]: does it touch a part (a polygon with holes, whose ring

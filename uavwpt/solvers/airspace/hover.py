@@ -19,7 +19,8 @@ from ..reasons import Reason
 
 
 def keep_clear(hp: HoverPoints, layout: LayoutArrays, params: Params) -> HoverPoints:
-    """hp with its points outside the zones that apply to the fleet (unchanged without)."""
+    """hp with its points outside the zones that apply to the fleet (unchanged without);
+    params: the design type's, for the reasons' figures."""
     ob = layout.obstacles
     if ob is None:
         return hp
@@ -31,11 +32,21 @@ def keep_clear(hp: HoverPoints, layout: LayoutArrays, params: Params) -> HoverPo
     if deep.size:
         nearest = ob.nearest_allowed(layout.xy[deep])
         far = np.hypot(*(nearest - layout.xy[deep]).T)
-        alone = allocate(expected_gain(far, params), mb_to_bits(layout.data_mb[deep]),
-                         np.arange(deep.size), deep.size, params).hover_energy_j
+        bits = mb_to_bits(layout.data_mb[deep])
+        # over every type's battery (its altitude, powers and reserve), the design type's
+        # figures in the reason
+        over = np.ones(deep.size, dtype=bool)
+        for member in layout.fleet:
+            p = member.params
+            e = allocate(expected_gain(far, p), bits, np.arange(deep.size), deep.size,
+                         p).hover_energy_j
+            over &= e > p.uav.usable_j
+        alone = allocate(expected_gain(far, params), bits, np.arange(deep.size), deep.size,
+                         params).hover_energy_j
         battery = params.uav.usable_j
-        for i, d, e in zip(deep.tolist(), far.tolist(), alone.tolist(), strict=True):
-            if e > battery:
+        for i, d, e, out in zip(deep.tolist(), far.tolist(), alone.tolist(), over.tolist(),
+                                strict=True):
+            if out:
                 unassigned[i] = Reason("in_no_fly_zone", f"{d:.0f} m from the nearest allowed "
                                        f"hover position (zone {_zone_of(layout, i)}): alone "
                                        f"its hover there needs {e / J_PER_WH:.1f} Wh of a "

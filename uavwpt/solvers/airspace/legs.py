@@ -10,8 +10,8 @@ arc step) and its own edges stay clear of `blocked`.
 
 Shortest paths around polygons bend only at convex corners, on lines tangent to the
 obstacle there (the reduced visibility graph), so only such pairs are tested for
-visibility (vectorised shapely `intersects` against the prepared union), the corners'
-all-pairs distances come from scipy's Dijkstra, and a blocked leg i-j is
+visibility (a segment-against-edges loop in numba, `_cross.py`), the corners' all-pairs
+distances come from scipy's Dijkstra, and a blocked leg i-j is
 min over corners a visible from i, b visible from j of |i a| + D[a, b] + |b j|.
 Only legs whose straight line the zones block are routed; the others keep the same float
 as the straight distance.
@@ -28,11 +28,13 @@ from scipy.sparse.csgraph import shortest_path
 from shapely.geometry import MultiPolygon, Point, Polygon
 from shapely.geometry.polygon import orient
 
+from ..routing.problem import UNREACHABLE_M
+from ..threads import run_all
 from ._cross import segments_touch
 
+_SPLIT = 20_000  # segments above which the test runs on the planner's two threads
 DELTA_M = 0.01
 MITRE_LIMIT = 2.0
-UNREACHABLE_M = 1e9  # a leg no path around the zones gives: longer than any battery
 
 
 def grown(shape: shapely.Geometry, by_m: float) -> shapely.Geometry:
@@ -91,7 +93,13 @@ class Obstacles:
         """Which segments a[i]-b[i] touch `blocked`."""
         a = np.ascontiguousarray(a, dtype=float).reshape(-1, 2)
         b = np.ascontiguousarray(b, dtype=float).reshape(-1, 2)
-        return segments_touch(a, b, self.edges, self.part_start, self.bounds)
+        if a.shape[0] < _SPLIT:
+            return segments_touch(a, b, self.edges, self.part_start, self.bounds)
+        cut = a.shape[0] // 2  # the kernel releases the GIL: both halves at once
+        halves = run_all(lambda s: segments_touch(a[s], b[s], self.edges, self.part_start,
+                                                  self.bounds),
+                         [slice(0, cut), slice(cut, None)])
+        return np.concatenate(halves)
 
     def corner_path(self, a: int, b: int) -> list[int]:
         """Corners from a to b along their shortest path (both included)."""

@@ -22,7 +22,9 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.validation import explain_validity
 
 DEFAULT_MARGIN_M = 10.0
-Coordinate = Annotated[float, Field(allow_inf_nan=False, strict=True)]
+COORD_LIMIT = 1e7  # as the points': |x|, |y| at most 10 000 km
+Coordinate = Annotated[float, Field(ge=-COORD_LIMIT, le=COORD_LIMIT, allow_inf_nan=False,
+                                    strict=True)]
 Position = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 Ring = list[Position]
 ZoneId = int | Annotated[str, Field(max_length=200)]
@@ -67,6 +69,26 @@ class NoFlyZone(BaseModel):
         return self.floor_m <= altitude_m <= top
 
 
+class ZoneProperties(BaseModel):
+    id: ZoneId | None = None
+    floor_m: float | None = Field(None, ge=0, le=1e5)
+    ceiling_m: float | None = Field(None, ge=0, le=1e5)
+
+
+class ZoneFeature(BaseModel):
+    type: Literal["Feature"]
+    id: ZoneId | None = None
+    geometry: ZoneGeometry
+    properties: ZoneProperties | None = None
+
+
+class ZoneFeatureCollection(BaseModel):
+    """The schema of `no_fly_zones` given as GeoJSON (read by `features_as_zones`)."""
+
+    type: Literal["FeatureCollection"]
+    features: list[ZoneFeature]
+
+
 def features_as_zones(value: Any) -> Any:
     """A GeoJSON FeatureCollection of Polygon / MultiPolygon features as the list of zones
     it stands for (properties id, floor_m, ceiling_m; a feature without an id is
@@ -84,9 +106,10 @@ def features_as_zones(value: Any) -> Any:
         props = f.get("properties") or {}
         if not isinstance(props, dict):
             raise ValueError(f"features.{i}.properties: not an object")
-        zid = props.get("id", f.get("id"))
+        zid = props.get("id")
+        zid = f.get("id") if zid is None else zid
         zone = {"id": zid if zid is not None else f"zone-{i}", "polygon": f.get("geometry")}
-        zone |= {k: props[k] for k in ("floor_m", "ceiling_m") if k in props}
+        zone |= {k: props[k] for k in ("floor_m", "ceiling_m") if props.get(k) is not None}
         out.append(zone)
     return out
 
@@ -134,41 +157,82 @@ def _ring_error(ring: Ring) -> str | None:
     return None
 
 
-def project_zones(zones: list[NoFlyZone], to_xy: Any, loc: str = "no_fly_zones"
-                  ) -> list[Zone]:
+DEGREES_PER_EDGE = 0.01  # lat/lon edges cut to this before projecting (see below)
+
+
+def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
+                  loc: str = "no_fly_zones") -> list[Zone]:
     """Zones in the planning frame. to_xy(a, b) -> (x, y) maps a position's first two
-    numbers (lon, lat or x, y) to metres. Raises InvalidLayout (invalid_zone) for an
-    unclosed or self-intersecting ring, naming the zone."""
+    numbers (lon, lat or x, y) to metres. Each ring is checked as given (closed, simple:
+    else InvalidLayout `invalid_zone`, naming the zone). A lat/lon ring's longitudes are
+    first taken the short way round from its first vertex (a ring across the antimeridian
+    stays whole) and its edges cut to DEGREES_PER_EDGE, so that an edge straight in lon/lat
+    (RFC 7946's and the autopilots' fences') stays within centimetres of its projection:
+    a 7.9 km edge at 45 N projected as one chord is 1.2 m off. Degenerate edges the
+    projection makes (a ring closed along a pole) are mended."""
     from ..layout import InvalidLayout
 
     out = []
+    seen: set = set()
     for i, zone in enumerate(zones):
         where = f"{loc}.{i}.polygon"
+        if zone.id in seen:
+            raise InvalidLayout.one(f"{loc}.{i}.id", f"zone id {zone.id!r} given twice",
+                                    "invalid_zone")
+        seen.add(zone.id)
         parts = []
         for poly in polygons_of(zone.polygon):
-            rings = []
             for ring in poly:
                 bad = _ring_error(ring)
                 if bad:
                     raise InvalidLayout.one(where, f"zone {zone.id!r}: {bad}", "invalid_zone")
-                arr = np.asarray([p[:2] for p in ring], dtype=float)
-                x, y = to_xy(arr[:, 0], arr[:, 1])
-                rings.append(np.column_stack([x, y]))
-            part = Polygon(rings[0], rings[1:])
-            if not part.is_valid:
+            rings = [np.asarray([p[:2] for p in ring], dtype=float) for ring in poly]
+            if geographic and any((np.abs(np.diff(r[:, 0])) > 180).any() for r in rings):
+                rings = [_unwrapped(r, rings[0][0, 0]) for r in rings]
+            given = Polygon(rings[0], rings[1:])
+            if given.is_valid:
+                if geographic:
+                    given = shapely.segmentize(given, DEGREES_PER_EDGE)
+                parts += _projected(given, to_xy)
+                continue
+            # a ring round a pole along a parallel has no area in lon/lat: as projected
+            around = _projected(given, to_xy) if geographic else []
+            if not around:
                 raise InvalidLayout.one(where, f"zone {zone.id!r}: not a valid polygon "
-                                        f"({explain_validity(part)}); rings must not cross "
+                                        f"({explain_validity(given)}); rings must not cross "
                                         "themselves or each other", "invalid_zone")
-            parts.append(part)
+            parts += around
         # the parts' union: a zone cut at the antimeridian (RFC 7946 3.1.9) is whole again
-        shape = shapely.union_all(parts)
-        shape = shape if isinstance(shape, MultiPolygon) else MultiPolygon(
-            [g for g in getattr(shape, "geoms", [shape]) if isinstance(g, Polygon)])
+        shape = shapely.union_all(parts) if parts else Polygon()
+        shape = MultiPolygon([g for g in getattr(shape, "geoms", [shape])
+                              if isinstance(g, Polygon) and not g.is_empty])
         if shape.area <= 0:
             raise InvalidLayout.one(where, f"zone {zone.id!r}: encloses no area",
                                     "invalid_zone")
         out.append(Zone(zone.id, shape, zone.floor_m, zone.ceiling_m, f"{loc}.{i}"))
     return out
+
+
+def _unwrapped(ring: np.ndarray, ref_lon: float) -> np.ndarray:
+    out = ring.copy()
+    out[:, 0] = ref_lon + (ring[:, 0] - ref_lon + 180.0) % 360.0 - 180.0
+    return out
+
+
+def _projected(given: Polygon, to_xy: Any) -> list[Polygon]:
+    """The polygon's rings through to_xy; mended where the projection made them degenerate
+    (repeated points, a spike along a pole)."""
+    rings = []
+    for ring in [given.exterior, *given.interiors]:
+        c = np.asarray(ring.coords, dtype=float)
+        x, y = to_xy(c[:, 0], c[:, 1])
+        rings.append(np.column_stack([x, y]))
+    poly = Polygon(rings[0], rings[1:])
+    if poly.is_valid:
+        return [poly]
+    fixed = shapely.make_valid(shapely.remove_repeated_points(poly, 1e-6))
+    return [g for g in getattr(fixed, "geoms", [fixed])
+            if isinstance(g, Polygon) and g.area > 0]
 
 
 def merged(zones: list[Zone]) -> shapely.Geometry:

@@ -61,6 +61,14 @@ class LocalFrame:
         lon, lat = self._inverse.transform(np.asarray(x, float), np.asarray(y, float))
         return np.asarray(lat, float), np.asarray(lon, float)
 
+    def distance_m(self, lat, lon) -> np.ndarray:  # type: ignore[no-untyped-def]
+        """WGS84 geodesic distance of each point from the origin."""
+        lat = np.asarray(lat, float)
+        lon = np.asarray(lon, float)
+        _, _, d = WGS84.inv(np.full(lat.shape, self.origin_lon),
+                            np.full(lat.shape, self.origin_lat), lon, lat)
+        return np.asarray(d, float)
+
 
 def geodesic_length_m(lat, lon) -> float:  # type: ignore[no-untyped-def]
     """The WGS84 geodesic length of the polyline through the points, in order."""

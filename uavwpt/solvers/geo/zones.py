@@ -27,8 +27,8 @@ def zone_polygons(plan: Plan, i: int) -> list[Rings]:
     zone, loc = plan.airspace.zones[i], f"airspace.zones.{i}"
     frame = _frame(plan, loc)
     if plan.airspace.given_in == "lonlat":
-        coords = zone.polygon["coordinates"]
-        polys = [coords] if zone.polygon["type"] == "Polygon" else coords
+        coords = zone.polygon.coordinates
+        polys = [coords] if zone.polygon.type == "Polygon" else coords
         return [[[[float(p[0]), float(p[1])] for p in ring] for ring in poly]
                 for poly in polys]
     out = []

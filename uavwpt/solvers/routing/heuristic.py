@@ -184,8 +184,7 @@ def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: t
         def report(p: SearchProgress) -> None:
             progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far), p.iterations))
     # above any plan's length: a plan leaving fewer out is always cheaper
-    penalty = (len(nodes) + R.shape[0] + 1) * float(problem.dist.max()) + 1.0 \
-        if capped else 0.0
+    penalty = (len(nodes) + R.shape[0] + 1) * problem.longest_leg + 1.0 if capped else 0.0
     _, cand.R, cand.size, done = run_ils(
         problem, R, size, search, length + penalty * (len(search) - len(routed)),
         penalty, run_stop, done_before, params, report, start)

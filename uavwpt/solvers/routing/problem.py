@@ -9,6 +9,8 @@ import numpy as np
 
 from ..reasons import Reason
 
+UNREACHABLE_M = 1e9  # a leg no path around the no-fly zones gives: longer than any battery
+
 
 def metres_of_flight(energy_j, flight_j_per_m: float):  # type: ignore[no-untyped-def]
     """Energy (J, scalar or array) as the metres of flight it would pay for: the unit in
@@ -98,6 +100,14 @@ class RoutingProblem:
         return cls(np.vstack([depots_xy[:1], hover_xy, depots_xy[1:]]),
                    np.r_[0.0, data_mb, pad], first.hover_m, first.cap_data, first.cap_len,
                    first.count if len(made) == 1 else None, made, depots_xy.shape[0], dist)
+
+    @cached_property
+    def longest_leg(self) -> float:
+        """The longest leg a route can fly (legs no path gives, UNREACHABLE_M, left out)."""
+        if not self.bent:
+            return float(self.dist.max())
+        flown = self.dist[self.dist < UNREACHABLE_M]
+        return float(flown.max()) if flown.size else 0.0
 
     def sub(self, idx: np.ndarray, max_routes: int | None) -> RoutingProblem:
         """The single-type problem over nodes idx (idx[0] its depot), with these legs."""
