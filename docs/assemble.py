@@ -21,6 +21,8 @@ SECTIONS = [
     ("The service under load (`uavwpt bench service`)", "bench-service.md"),
     ("Overload and hostile requests (`uavwpt bench load`, locust)", "bench-load.md"),
     ("Killed workers and a killed API (`uavwpt bench chaos`)", "bench-chaos.md"),
+    ("No-fly zones: legs, fast plans and routing round them (`uavwpt bench airspace`)",
+     "bench-airspace.md"),
 ]
 
 parts = ["# Benchmarks", "",

@@ -69,7 +69,9 @@ def fast_rows(seed: int, repeats: int) -> dict:
     zoned = plain | {"no_fly_zones": ten_zones(seed, (500.0, 500.0))}
     times: dict[str, list[float]] = {"plain": [], "zones": []}
     legs_ms = []
-    plan = None
+    t = time.perf_counter()
+    plan = plan_layout(parse_layout(zoned), time_limit_s=5.0)  # first: the zones are new
+    first_ms = 1e3 * (time.perf_counter() - t)
     for _ in range(repeats):
         for name, body in (("plain", plain), ("zones", zoned)):
             t = time.perf_counter()
@@ -81,7 +83,7 @@ def fast_rows(seed: int, repeats: int) -> dict:
     assert plan is not None
     rc = recount(zoned, json.loads(plan.model_dump_json()))
     return {"part": "fast", "seed": seed, "plain_ms": 1e3 * statistics.median(times["plain"]),
-            "zones_ms": 1e3 * statistics.median(times["zones"]),
+            "zones_ms": 1e3 * statistics.median(times["zones"]), "first_ms": first_ms,
             "legs_ms": statistics.median(legs_ms),
             "blocked_legs": plan.airspace.blocked_legs if plan.airspace else 0,
             "unassigned": len(plan.unassigned), "feasible_recount": _clear(rc.problems)}
@@ -210,12 +212,16 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> str:
              f"Command: `uavwpt bench airspace --instances {args.instances} "
              f"--reference-time {args.reference_time:g}`.", "",
              "Fast plan, the paper's K=100 layouts without and with 10 zones (median of "
-             f"{args.requests} plans each, in one process, all converged):", "",
-             "| seed | plain ms | 10 zones ms | added ms | legs ms | blocked legs | "
-             "unassigned | recount clear |", "|---|---|---|---|---|---|---|---|"]
+             f"{args.requests} plans each, in one process, all converged; the zones' grown "
+             "shapes and corner graph are kept for the next request with the same zones, so "
+             "the first plan with them is also given):", "",
+             "| seed | plain ms | 10 zones ms | added ms | first with these zones ms | "
+             "legs ms | blocked legs | unassigned | recount clear |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in fast:
         lines.append(f"| {r['seed']} | {r['plain_ms']:.1f} | {r['zones_ms']:.1f} | "
-                     f"{r['zones_ms'] - r['plain_ms']:+.1f} | {r['legs_ms']:.1f} | "
+                     f"{r['zones_ms'] - r['plain_ms']:+.1f} | {r['first_ms']:.1f} | "
+                     f"{r['legs_ms']:.1f} | "
                      f"{r['blocked_legs']} | {r['unassigned']} | {r['feasible_recount']} |")
     lines += ["", "Legs at scale: 1000 points and a depot in a 10 km square, 50 zones of 20 "
               "vertices (margin 10 m); extremitypathfinder on the same grown zones (its time "

@@ -78,3 +78,19 @@ def segments_touch(a: np.ndarray, b: np.ndarray, edges: np.ndarray, part_start: 
                 out[s] = True
                 break
     return out
+
+
+@njit(cache=True, nogil=True)
+def to_corners(sight: np.ndarray, between: np.ndarray, out: np.ndarray) -> None:
+    """out[r, k] = min over the corners c that point r sees (sight[r, c] finite) of
+    sight[r, c] + between[c, k]: from point r to corner k through its first corner."""
+    v = between.shape[0]
+    for r in range(sight.shape[0]):
+        for c in range(v):
+            m = sight[r, c]
+            if m == np.inf:
+                continue
+            for k in range(v):
+                x = m + between[c, k]
+                if x < out[r, k]:
+                    out[r, k] = x

@@ -19,18 +19,20 @@ as the straight distance.
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import shortest_path
-from shapely.geometry import MultiPolygon, Point, Polygon
+from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
 from ..routing.problem import UNREACHABLE_M
 from ..threads import run_all
-from ._cross import segments_touch
+from ._cross import segments_touch, to_corners
 
 _SPLIT = 20_000  # segments above which the test runs on the planner's two threads
 DELTA_M = 0.01
@@ -83,10 +85,13 @@ class Obstacles:
     def nearest_allowed(self, xy: np.ndarray) -> np.ndarray:
         """The nearest position outside every grown zone (points outside stay)."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2).copy()
-        for i in np.flatnonzero(self.inside(xy)):
-            q = self.allowed_edge.interpolate(self.allowed_edge.project(Point(xy[i])))
-            out = np.array([q.x, q.y]) - xy[i]  # a hair further out: off the corners' edge
-            xy[i] = (q.x, q.y) + DELTA_M * out / max(float(np.hypot(*out)), 1e-12)
+        idx = np.flatnonzero(self.inside(xy))
+        if idx.size:
+            at = shapely.line_locate_point(self.allowed_edge, shapely.points(xy[idx]))
+            q = shapely.get_coordinates(shapely.line_interpolate_point(self.allowed_edge, at))
+            out = q - xy[idx]  # a hair further out: off the corners' edge
+            norm = np.maximum(np.hypot(out[:, 0], out[:, 1]), 1e-12)
+            xy[idx] = q + DELTA_M * out / norm[:, None]
         return xy
 
     def crosses(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -243,26 +248,19 @@ def _sight(points: np.ndarray, ob: Obstacles) -> np.ndarray:
     return out
 
 
-_DENSE = 4_000_000  # at most this many sums at once in a dense min-plus step
+_DENSE = 4_000_000  # at most this many sums at once in a dense numpy step
 
 
 def _to_corners(sight: np.ndarray, between: np.ndarray) -> np.ndarray:
     """(n, V): from each point to every corner, the shortest length through a corner it
-    sees (inf: none). The pairs (point, corner seen) are few: each adds its corner's row of
-    `between`, and each point keeps the least (np.minimum.reduceat over its pairs)."""
+    sees (inf: none); the rows split over the planner's two threads."""
     n, v = sight.shape
     to = np.full((n, v), np.inf)
-    pi, ci = np.nonzero(np.isfinite(sight))  # row-major: grouped by point
-    if not pi.size:
+    if not n or not v:
         return to
-    step = max(1, _DENSE // max(1, v))
-    for s in range(0, pi.size, step):
-        p, c = pi[s:s + step], ci[s:s + step]
-        total = sight[p, c][:, None] + between[c]
-        starts = np.r_[0, np.flatnonzero(np.diff(p)) + 1]
-        least = np.minimum.reduceat(total, starts, axis=0)
-        rows = p[starts]
-        to[rows] = np.minimum(to[rows], least)  # a point cut between two steps: both
+    cut = n // 2 if n * v * v > 4_000_000 else n
+    parts = [slice(0, cut), slice(cut, n)] if cut < n else [slice(0, n)]
+    run_all(lambda s: to_corners(sight[s], between, to[s]), parts)
     return to
 
 
@@ -286,10 +284,29 @@ def _through_corners(to: np.ndarray, sight: np.ndarray, ra: np.ndarray, rb: np.n
 
 
 def airspace_obstacles(zones: list[shapely.Geometry], margin_m: float) -> Obstacles | None:
-    """The obstacles of these zone shapes, None without any."""
+    """The obstacles of these zone shapes, None without any. A service is sent the same
+    published zones again and again: the last few sets are kept (keyed by their exact
+    geometry in the frame and the margin), and a later request with the same set skips
+    growing them and building their corner graph."""
     if not zones:
         return None
+    key = (tuple(shapely.to_wkb(z) for z in zones), float(margin_m))
+    with _KEPT_LOCK:
+        kept = _KEPT.get(key)
+        if kept is not None:
+            _KEPT.move_to_end(key)
+            return kept
     shape = shapely.union_all(zones)
     if isinstance(shape, Polygon):
         shape = MultiPolygon([shape])
-    return Obstacles.of(shape, margin_m)
+    made = Obstacles.of(shape, margin_m)
+    with _KEPT_LOCK:
+        _KEPT[key] = made
+        while len(_KEPT) > KEPT_ZONE_SETS:
+            _KEPT.popitem(last=False)
+    return made
+
+
+KEPT_ZONE_SETS = 8  # at most ~12 MB each at 1000 corners (the corner distances, V x V)
+_KEPT: OrderedDict[tuple, Obstacles] = OrderedDict()
+_KEPT_LOCK = threading.Lock()
