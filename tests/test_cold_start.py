@@ -36,3 +36,14 @@ def test_a_copy_of_the_built_cache_serves_without_compiling(tmp_path, monkeypatc
         log = url.log.read_text()
     assert "planning kernels ready" in log and "loaded from the cache" in log, log
     assert "compiling" not in log
+
+
+def test_warm_up_says_what_it_did():
+    import subprocess
+    import sys
+
+    run = subprocess.run([sys.executable, "-m", "uavwpt.cli", "warm-up"], capture_output=True,
+                         text=True, timeout=600)
+    assert run.returncode == 0, run.stderr
+    assert "planning kernels ready in" in run.stdout
+    assert "every kernel loaded from the cache" in run.stdout  # the session compiled them
