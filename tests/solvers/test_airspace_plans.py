@@ -333,3 +333,19 @@ def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
         if hasattr(layout.zones[0].shape, "exterior") else \
         layout.zones[0].shape.boundary.distance(shapely.Point(float(x[0]), float(y[0])))
     assert gap < 0.05
+
+
+def test_the_service_counts_a_lat_lon_zone_as_its_cut_edges():
+    """A four-vertex zone a degree wide is hundreds of vertices once its edges are cut to
+    0.01 degrees: the service's vertex limit counts those (the corner graph gets them)."""
+    from uavwpt.service.fast import validate_plan_request
+    from uavwpt.service.settings import Settings
+
+    body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "wide", "polygon": {
+        "type": "Polygon", "coordinates": [[[11.6, 48.2], [12.6, 48.2], [12.6, 48.6],
+                                            [11.6, 48.6], [11.6, 48.2]]]}}]}
+    req = parse_layout(body)
+    validate_plan_request(req, Settings(max_zone_vertices=1000))
+    with pytest.raises(InvalidLayout) as err:
+        validate_plan_request(req, Settings(max_zone_vertices=100))
+    assert err.value.code == "too_many_zone_vertices" and "cut to 0.01 degrees" in str(err.value)

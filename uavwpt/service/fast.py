@@ -29,7 +29,16 @@ def validate_plan_request(req: LayoutRequest, settings: Settings) -> None:
         raise InvalidLayout.one("no_fly_zones", f"{vertices} zone vertices is over the limit "
                                 f"of {settings.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
                                 code="too_many_zone_vertices")
-    check_reachable(req, LayoutArrays(req))
+    layout = LayoutArrays(req)
+    # a lat/lon zone's edges are cut to 0.01 degrees: count what the corner graph would get
+    cut = sum(len(ring.coords) - 1 for z in layout.flown_zones for p in z.shape.geoms
+              for ring in [p.exterior, *p.interiors])
+    if cut > settings.max_zone_vertices:
+        raise InvalidLayout.one("no_fly_zones", f"{cut} zone vertices once their edges are "
+                                "cut to 0.01 degrees (straight in lon/lat) is over the limit "
+                                f"of {settings.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
+                                code="too_many_zone_vertices")
+    check_reachable(req, layout)
 
 
 def check_fast_budget(req: LayoutRequest, settings: Settings) -> None:
