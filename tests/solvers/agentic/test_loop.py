@@ -3,6 +3,7 @@ and the loop's guarantees."""
 
 import asyncio
 import json
+import os
 import sys
 
 import httpx
@@ -61,7 +62,10 @@ def test_tools_over_an_in_memory_mcp_session():
 
 
 def test_the_mcp_command_over_stdio():
-    params = StdioServerParameters(command=sys.executable, args=["-m", "uavwpt.cli", "mcp"])
+    # the MCP client passes a bare environment by default: give the server the suite's
+    # kernel cache (NUMBA_CACHE_DIR, NUMBA_CPU_NAME), else it compiles them all first
+    params = StdioServerParameters(command=sys.executable, args=["-m", "uavwpt.cli", "mcp"],
+                                   env=dict(os.environ))
 
     async def main():
         async with Client(params) as client:
