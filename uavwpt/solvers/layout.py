@@ -28,6 +28,7 @@ from .airspace.zones import (
     Zone,
     ZoneFeatureCollection,
     features_as_zones,
+    polygons_of,
     project_zones,
     zone_list,
 )
@@ -483,7 +484,7 @@ def _zones_in_frame(req: LayoutRequest, layout: LayoutArrays) -> list[Zone]:
     assert layout.frame is not None
     frame = layout.frame
     for i, zone in enumerate(zones):
-        ring_pts = [p for poly in _polys(zone) for r in poly for p in r]
+        ring_pts = [p for poly in polygons_of(zone.polygon) for r in poly for p in r]
         if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring_pts):
             raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: the "
                                     "request is in lat/lon, so its zones are [lon, lat] "
@@ -495,12 +496,6 @@ def _zones_in_frame(req: LayoutRequest, layout: LayoutArrays) -> list[Zone]:
                                     f"must come within {FAR_ZONE_M / 1000:.0f} km of it "
                                     "(leave out the far ones)", "invalid_zone")
     return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon), True)
-
-
-def _polys(zone: NoFlyZone) -> list:
-    from .airspace.zones import polygons_of
-
-    return polygons_of(zone.polygon)
 
 
 def _check_depots_clear(layout: LayoutArrays) -> None:

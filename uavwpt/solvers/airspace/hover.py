@@ -35,14 +35,14 @@ def keep_clear(hp: HoverPoints, layout: LayoutArrays, params: Params) -> HoverPo
         bits = mb_to_bits(layout.data_mb[deep])
         # over every type's battery (its altitude, powers and reserve), the design type's
         # figures in the reason
+        def alone_j(p: Params) -> np.ndarray:
+            return allocate(expected_gain(far, p), bits, np.arange(deep.size), deep.size,
+                            p).hover_energy_j
+
         over = np.ones(deep.size, dtype=bool)
         for member in layout.fleet:
-            p = member.params
-            e = allocate(expected_gain(far, p), bits, np.arange(deep.size), deep.size,
-                         p).hover_energy_j
-            over &= e > p.uav.usable_j
-        alone = allocate(expected_gain(far, params), bits, np.arange(deep.size), deep.size,
-                         params).hover_energy_j
+            over &= alone_j(member.params) > member.params.uav.usable_j
+        alone = alone_j(params)
         battery = params.uav.usable_j
         for i, d, e, out in zip(deep.tolist(), far.tolist(), alone.tolist(), over.tolist(),
                                 strict=True):

@@ -64,11 +64,6 @@ class NoFlyZone(BaseModel):
             raise ValueError(f"ceiling_m {self.ceiling_m} is below floor_m {self.floor_m}")
         return self
 
-    def applies_at(self, altitude_m: float) -> bool:
-        top = math.inf if self.ceiling_m is None else self.ceiling_m
-        return self.floor_m <= altitude_m <= top
-
-
 class ZoneProperties(BaseModel):
     id: ZoneId | None = None
     floor_m: float | None = Field(None, ge=0, le=1e5)
@@ -233,8 +228,3 @@ def _projected(given: Polygon, to_xy: Any) -> list[Polygon]:
     fixed = shapely.make_valid(shapely.remove_repeated_points(poly, 1e-6))
     return [g for g in getattr(fixed, "geoms", [fixed])
             if isinstance(g, Polygon) and g.area > 0]
-
-
-def merged(zones: list[Zone]) -> shapely.Geometry:
-    """The union of the zones' shapes (empty without zones)."""
-    return shapely.union_all([z.shape for z in zones]) if zones else Polygon()
