@@ -170,7 +170,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.2'
+                schema_version: '1.3'
                 depots:
                 - id: depot
                   x: 500.0
@@ -227,6 +227,7 @@ paths:
                     transfer: 1879.1429894729165
                     total: 19248.17678746654
                   battery_used: 0.18889651207547292
+                  reserve_j: 0.0
                   steps:
                   - type: start
                     x: 500.0
@@ -1409,7 +1410,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.2'
+                schema_version: '1.3'
                 depots:
                 - id: depot
                   x: 500.0
@@ -1466,6 +1467,7 @@ paths:
                     transfer: 1879.1429894729165
                     total: 19248.17678746654
                   battery_used: 0.18889651207547292
+                  reserve_j: 0.0
                   steps:
                   - type: start
                     x: 500.0
@@ -2487,6 +2489,368 @@ paths:
       deprecated: true
       security:
       - HTTPBearer: []
+  /v1/geojson:
+    post:
+      tags:
+      - missions
+      summary: Post Geojson
+      description: 'A plan''s depots, hover points, IoTDs, routes and no-fly zones
+        as GeoJSON, the same
+
+        FeatureCollection `Accept: application/geo+json` gives on POST /v1/plan and
+        jobs. The
+
+        plan must have lat/lon (a layout in lat/lon, or with `origin`).'
+      operationId: createGeojson
+      requestBody:
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/GeojsonRequest'
+        required: true
+      responses:
+        '200':
+          description: the plan as a FeatureCollection (RFC 7946), as a fast plan
+            or a job gives it
+          content:
+            application/geo+json:
+              schema:
+                properties:
+                  type:
+                    const: FeatureCollection
+                  bbox:
+                    items:
+                      type: number
+                    type: array
+                    maxItems: 4
+                    minItems: 4
+                    description: '[west, south, east, north]; west > east across the
+                      antimeridian'
+                  features:
+                    items:
+                      properties:
+                        type:
+                          const: Feature
+                        id:
+                          type: string
+                          description: kind/id, e.g. hover_point/3
+                        geometry:
+                          anyOf:
+                          - properties:
+                              type:
+                                enum:
+                                - Point
+                                - LineString
+                                - MultiLineString
+                                - Polygon
+                                - MultiPolygon
+                              coordinates:
+                                type: array
+                            type: object
+                            required:
+                            - type
+                            - coordinates
+                          - type: 'null'
+                        properties:
+                          anyOf:
+                          - properties:
+                              kind:
+                                type: string
+                                const: depot
+                                title: Kind
+                                default: depot
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                  maxLength: 200
+                                title: Id
+                            type: object
+                            required:
+                            - id
+                            title: DepotProperties
+                          - properties:
+                              kind:
+                                type: string
+                                const: hover_point
+                                title: Kind
+                                default: hover_point
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                  maxLength: 200
+                                title: Id
+                              uav_type:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Uav Type
+                              iotd_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - type: string
+                                    maxLength: 200
+                                type: array
+                                title: Iotd Ids
+                              data_mb:
+                                type: number
+                                title: Data Mb
+                              charge_s:
+                                type: number
+                                title: Charge S
+                              collect_s:
+                                type: number
+                                title: Collect S
+                              energy_j:
+                                type: number
+                                title: Energy J
+                            type: object
+                            required:
+                            - id
+                            - uav_type
+                            - iotd_ids
+                            - data_mb
+                            - charge_s
+                            - collect_s
+                            - energy_j
+                            title: HoverPointProperties
+                          - properties:
+                              kind:
+                                type: string
+                                const: iotd
+                                title: Kind
+                                default: iotd
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                  maxLength: 200
+                                title: Id
+                              hover_point_id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                  maxLength: 200
+                                - type: 'null'
+                                title: Hover Point Id
+                                description: the hover point serving it; for an unassigned
+                                  IoTD, the one left out with it
+                              charge_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Charge S
+                              collect_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Collect S
+                              harvested_j:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Harvested J
+                              code:
+                                anyOf:
+                                - type: string
+                                  enum:
+                                  - storage_exceeded_alone
+                                  - battery_exceeded_alone
+                                  - unreachable
+                                  - uav_limit
+                                  - in_no_fly_zone
+                                - type: 'null'
+                                title: Code
+                                description: 'unassigned: why, as a stable code'
+                              reason:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Reason
+                            type: object
+                            required:
+                            - id
+                            - hover_point_id
+                            title: IotdProperties
+                          - properties:
+                              kind:
+                                type: string
+                                const: route
+                                title: Kind
+                                default: route
+                              uav:
+                                type: integer
+                                title: Uav
+                              uav_type:
+                                type: string
+                                title: Uav Type
+                              depot:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                  maxLength: 200
+                                title: Depot
+                              hover_point_ids:
+                                items:
+                                  anyOf:
+                                  - type: integer
+                                  - type: string
+                                    maxLength: 200
+                                type: array
+                                title: Hover Point Ids
+                              length_m:
+                                type: number
+                                title: Length M
+                              duration_s:
+                                type: number
+                                title: Duration S
+                              energy_j:
+                                $ref: '#/components/schemas/EnergyParts'
+                                description: flight, hover, transfer and total, J
+                              battery_used:
+                                type: number
+                                title: Battery Used
+                              data_mb:
+                                type: number
+                                title: Data Mb
+                            type: object
+                            required:
+                            - uav
+                            - uav_type
+                            - depot
+                            - hover_point_ids
+                            - length_m
+                            - duration_s
+                            - energy_j
+                            - battery_used
+                            - data_mb
+                            title: RouteProperties
+                          - properties:
+                              kind:
+                                type: string
+                                const: no_fly_zone
+                                title: Kind
+                                default: no_fly_zone
+                              id:
+                                anyOf:
+                                - type: integer
+                                - type: string
+                                title: Id
+                              floor_m:
+                                type: number
+                                title: Floor M
+                              ceiling_m:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Ceiling M
+                                description: 'none: unlimited'
+                              applies:
+                                type: boolean
+                                title: Applies
+                                description: whether the routes avoid it (it applies
+                                  to a UAV type of the fleet)
+                            type: object
+                            required:
+                            - id
+                            - floor_m
+                            - ceiling_m
+                            - applies
+                            title: ZoneProperties
+                      type: object
+                      required:
+                      - type
+                      - geometry
+                      - properties
+                    type: array
+                type: object
+                required:
+                - type
+                - features
+                title: PlanFeatureCollection
+                description: 'RFC 7946, WGS84 positions [lon, lat]: depots, hover
+                  points and IoTDs as Points, each route a LineString from its depot
+                  back to it (a MultiLineString when cut at the antimeridian), each
+                  no-fly zone a Polygon or MultiPolygon; properties.kind says which'
+        '401':
+          description: Unauthorized
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          description: Request Entity Too Large
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: the body is not valid (invalid_layout) or the plan has no lat/lon
+            (not_geographic)
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '429':
+          description: Too Many Requests
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: Service Unavailable
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+      security:
+      - HTTPBearer: []
+  /v1/view:
+    get:
+      tags:
+      - view
+      summary: View
+      description: 'The operator''s view: a map of the plan (depots, hover points
+        in route order, routes
+
+        per UAV, IoTDs, unassigned IoTDs with their code, no-fly zones), a timeline
+        and battery
+
+        curve per route, and the summary. The plan comes from a job (`?job=`), a plan
+        or
+
+        GeoJSON file dropped or pasted, or a layout planned from the page as a fast
+        plan.'
+      operationId: getView
+      parameters:
+      - name: job
+        in: query
+        required: false
+        schema:
+          anyOf:
+          - type: string
+            maxLength: 200
+          - type: 'null'
+          description: 'a job id: the page shows its plan (asking for the API key
+            once, kept in the tab''s session storage)'
+          title: Job
+        description: 'a job id: the page shows its plan (asking for the API key once,
+          kept in the tab''s session storage)'
+      responses:
+        '200':
+          description: the page (text/html) with its Content-Security-Policy
+          content:
+            text/html:
+              schema:
+                type: string
+        '422':
+          description: a query parameter it does not take
+          content:
+            text/html:
+              schema:
+                $ref: '#/components/schemas/Problem'
   /healthz:
     get:
       tags:
@@ -2984,6 +3348,16 @@ components:
         or gave an
 
         origin (null otherwise).'
+    GeojsonRequest:
+      additionalProperties: false
+      properties:
+        plan:
+          $ref: '#/components/schemas/Plan'
+          description: a plan as POST /v1/plan or a job gives it, with lat/lon
+      required:
+      - plan
+      title: GeojsonRequest
+      type: object
     HoverPointOut:
       properties:
         lat:
@@ -3136,7 +3510,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.2'
+          default: '1.3'
         job_id:
           type: string
           title: Job Id
@@ -3191,7 +3565,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.2'
+          default: '1.3'
         job_id:
           type: string
           title: Job Id
@@ -3618,7 +3992,7 @@ components:
           title: Schema Version
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
-          default: '1.2'
+          default: '1.3'
         depots:
           items:
             $ref: '#/components/schemas/DepotOut'
@@ -4130,6 +4504,12 @@ components:
           type: number
           title: Battery Used
           description: total energy / battery, 0..1 when feasible
+        reserve_j:
+          type: number
+          title: Reserve J
+          description: 'the battery the route must not use: its type''s battery x
+            reserve_pct / 100 (steps[].battery_left_j stays at or above it)'
+          default: 0.0
         steps:
           items:
             $ref: '#/components/schemas/Step'

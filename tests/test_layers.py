@@ -1,5 +1,6 @@
-"""The layers point one way: the planning core knows nothing of the benchmarks, the
-service or the CLI; the service knows nothing of the benchmarks."""
+"""The layers point one way: the planning core knows nothing of the benchmarks, the view,
+the service or the CLI; the view (the plan's page) nothing of the service, the CLI or the
+benchmarks; the service knows nothing of the benchmarks."""
 
 import ast
 from pathlib import Path
@@ -8,7 +9,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "uavwpt"
 FORBIDDEN = {
-    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli"),
+    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view"),
+    "view": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli"),
     "service": ("uavwpt.bench",),
 }
 

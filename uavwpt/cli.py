@@ -116,6 +116,41 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         plot_plan(req, plan, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
+    if args.view:
+        _write_view(plan.model_dump_json(), Path(args.view).stem, args.view)
+    return 0
+
+
+def _write_view(text: str, name: str, output: str) -> None:
+    """The plan view as one HTML file (tiles from UAVWPT_TILE_URL when set)."""
+    from .service.settings import get_settings
+    from .view.plan_file import view_html
+
+    page = view_html(text, name, get_settings().basemap)
+    if output == "-":
+        sys.stdout.write(page)
+    else:
+        Path(output).write_text(page, encoding="utf-8")
+        print(f"wrote {output} ({len(page.encode()) / 1024:.0f} kB)", file=sys.stderr)
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from pydantic import ValidationError
+
+    source = "stdin" if args.plan == "-" else args.plan
+    output = args.output or ("-" if args.plan == "-" else str(Path(args.plan).with_suffix(
+        ".html").name))
+    try:
+        text = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()
+        _write_view(text, "plan" if args.plan == "-" else Path(args.plan).name, output)
+    except OSError as exc:
+        print(f"uavwpt view: {exc.filename or source}: {exc.strerror}", file=sys.stderr)
+        return 2
+    except (ValueError, ValidationError) as exc:  # not JSON, not a plan nor its GeoJSON
+        first = str(exc).splitlines()[0]
+        print(f"uavwpt view: {source} is not a plan JSON or a plan's GeoJSON: {first}",
+              file=sys.stderr)
+        return 2
     return 0
 
 
@@ -295,6 +330,9 @@ def build_parser() -> argparse.ArgumentParser:
                          "with origin)")
     pl.add_argument("-o", "--output", default=None, help="plan JSON (or GeoJSON) file")
     pl.add_argument("--plot", default=None, help="draw the plan to this PNG")
+    pl.add_argument("--view", default=None, metavar="HTML",
+                    help="write the plan view (map, timeline, battery, summary) as one HTML "
+                         "file that works opened from disk")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     pl.set_defaults(func=cmd_plan)
 
@@ -310,6 +348,13 @@ def build_parser() -> argparse.ArgumentParser:
                          "without zones that apply, an empty fence. (The qgc .plan has "
                          "them in its geoFence already.)")
     mi.set_defaults(func=cmd_mission)
+
+    vw = sub.add_parser("view", help="a plan (or its GeoJSON) as one self-contained HTML "
+                                     "page: map, timeline, battery, summary, exports")
+    vw.add_argument("plan", help="plan JSON or GeoJSON file, or - for stdin")
+    vw.add_argument("-o", "--output", default=None, help="HTML file (default: the plan's "
+                    "name with .html, here; stdout for -)")
+    vw.set_defaults(func=cmd_view)
 
     sv = sub.add_parser("serve", help="run the HTTP service (jobs in-process unless "
                                       "UAVWPT_REDIS_URL is set)")

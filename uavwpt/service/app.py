@@ -25,7 +25,7 @@ from .jobs import JobBackend
 from .metrics import Metrics
 from .middleware import BodyLimit, BodyTooLarge, RequestContext
 from .ratelimit import make_limiter
-from .routes import jobs, missions, ops, plan
+from .routes import geojson, jobs, missions, ops, plan, view
 from .routes.plan import API_PREFIX
 from .settings import Settings, get_settings
 
@@ -110,6 +110,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     for routes in versioned:  # the unversioned paths of before /v1, for now
         app.include_router(routes, deprecated=True, dependencies=strict,
                            generate_unique_id_function=lambda r: operation_id(r) + "Legacy")
+    for routes in (geojson.router, view.router):  # new since /v1: no unversioned alias
+        app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,
+                           dependencies=strict)
+    view.mount_files(app, API_PREFIX)
     app.include_router(ops.router, generate_unique_id_function=operation_id)
     return app
 
@@ -128,7 +132,8 @@ def problem_content_types(app: FastAPI) -> dict[str, Any]:
                     if status[0] in "45" and "application/json" in content and \
                             "Problem" in str(content["application/json"]):
                         content[PROBLEM] = content.pop("application/json")
-        schemas = schema["components"]["schemas"] | missions.BODY_SCHEMAS
+        schemas = (schema["components"]["schemas"] | missions.BODY_SCHEMAS
+                   | geojson.BODY_SCHEMAS)
         schema["components"]["schemas"] = dict(sorted(schemas.items()))
         app.openapi_schema = schema
     return app.openapi_schema
@@ -136,6 +141,7 @@ def problem_content_types(app: FastAPI) -> dict[str, Any]:
 
 OPERATION_IDS = {"post_plan": "createPlan", "list_jobs": "listJobs", "get_job": "getJob",
                  "cancel_job": "cancelJob", "post_mission": "createMission",
+                 "post_geojson": "createGeojson", "view": "getView",
                  "models": "getModels", "healthz": "getHealth",
                  "readyz": "getReadiness", "metrics": "getMetrics"}
 

@@ -7,11 +7,12 @@ from pathlib import Path
 from typing import Literal
 from urllib.parse import urlsplit, urlunsplit
 
-from pydantic import Field, SecretStr
+from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from ..registry import DEFAULT_MODELS_DIR
 from ..solvers.layout import MAX_BODY_BYTES, Method
+from ..view.basemap import Basemap, tile_source
 
 
 class Settings(BaseSettings):
@@ -84,9 +85,29 @@ class Settings(BaseSettings):
     callback_backoff_s: float = Field(1.0, gt=0, description="wait after the first failed "
                                       "try, doubled after each")
     callback_timeout_s: float = Field(5.0, gt=0, description="per callback try")
+    tile_url: str | None = Field(None, description="the operator's view (GET /v1/view, "
+                                 "uavwpt view): a raster tile URL template with {z}, {x}, "
+                                 "{y} (and {s} as the host's first label), e.g. "
+                                 "https://tile.example.org/{z}/{x}/{y}.png; unset: a plain "
+                                 "background with a metric grid, no request leaves the page")
+    tile_attribution: str = Field("", max_length=500, description="the tiles' attribution "
+                                  "(their licence asks for it), shown on the map as text")
     test_hold_file: Path | None = Field(None, description="for tests: a quality job that "
                                         "starts while this file exists waits (running, "
                                         "cancellable) until it is removed, then plans")
+
+
+    @field_validator("tile_url")
+    @classmethod
+    def _tile_url_usable(cls, url: str | None) -> str | None:
+        if url:
+            tile_source(url)  # InvalidTileUrl (a ValueError) names what is wrong
+        return url or None
+
+    @property
+    def basemap(self) -> Basemap | None:
+        """The view's tiles, or None for the plain metric background."""
+        return Basemap(self.tile_url, self.tile_attribution) if self.tile_url else None
 
 
 def redact_url(url: str | None) -> str:

@@ -17,7 +17,7 @@ from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .evaluate import Evaluation, energy_of_length_j, evaluate, hover_types
 from .hover_points import HoverPoints, choose_hover_points, p1_key
 from .layout import InvalidLayout, LayoutArrays, LayoutRequest
-from .params import J_PER_WH, Params
+from .params import J_PER_WH, Params, UavParams
 from .plan import (
     AirspaceOut,
     AllocationOut,
@@ -323,6 +323,11 @@ def with_clock(steps: list[Step], start_time: datetime | None) -> list[Step]:
                                  + timedelta(seconds=s.departure_s)}) for s in steps]
 
 
+def _reserve_j(uav: UavParams) -> float:
+    """The battery a route of this type keeps: its reserve_pct of the pack."""
+    return uav.battery_j - uav.usable_j
+
+
 def _geo(layout: LayoutArrays, xy: np.ndarray) -> list[dict[str, float | None]]:
     """lat, lon of each point (None without a geographic frame)."""
     ll = layout.latlon(xy)
@@ -381,6 +386,7 @@ def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
                           duration_s=ev.steps[r][-1].arrival_s,
                           data_mb=float(ev.route_data_mb[r]), energy_j=ev.route_energy[r],
                           battery_used=float(ev.battery_used[r]),
+                          reserve_j=_reserve_j(fleet[route_types[r]].params.uav),
                           steps=with_clock(_geo_steps(layout, ev.steps[r]), start_time))
                  for r, route in enumerate(routes)]
     iotd_geo = _geo(layout, layout.xy)

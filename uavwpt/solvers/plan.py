@@ -80,6 +80,9 @@ class RouteOut(BaseModel):
     data_mb: float
     energy_j: EnergyParts
     battery_used: float = Field(description="total energy / battery, 0..1 when feasible")
+    reserve_j: float = Field(0.0, description="the battery the route must not use: its "
+                             "type's battery x reserve_pct / 100 (steps[].battery_left_j "
+                             "stays at or above it)")
     steps: list[Step] = Field(description="start, one hover per hover point, end")
 
 
@@ -176,7 +179,7 @@ class AirspaceOut(BaseModel):
                               "straight line a zone blocks (they bend around it)")
 
 
-SCHEMA_VERSION = "1.2"  # of the plan and job JSON; CHANGELOG.md says what each changed
+SCHEMA_VERSION = "1.3"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
 class Plan(BaseModel):

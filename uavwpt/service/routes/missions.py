@@ -4,7 +4,7 @@ QGroundControl .plan), or the plan's geofence as a QGC WPL 110 file."""
 from __future__ import annotations
 
 import asyncio
-from typing import Literal
+from typing import Literal, TypeVar
 
 from fastapi import APIRouter, Request, Response
 from fastapi.exceptions import RequestValidationError
@@ -21,6 +21,7 @@ from ..geo import plan_problem
 
 router = APIRouter(tags=["missions"])
 
+Body = TypeVar("Body", bound=BaseModel)
 MissionFormat = Literal["wpl", "qgc", "fence"]
 FILE_NAMES = {"wpl": "uav{uav}.waypoints", "qgc": "uav{uav}.plan",
               "fence": "uav{uav}.fence.waypoints"}
@@ -53,11 +54,11 @@ WPL_EXAMPLE = ("QGC WPL 110\n"
                "3\t0\t2\t20\t0.000000\t0\t0\t0\t0.00000000\t0.00000000\t0.000\t1\n")
 
 
-def parse_body(raw: bytes) -> MissionRequest:
+def strict_body(model: type[Body], raw: bytes) -> Body:
     """The body, validated strictly as its schema says (a number sent as a string is an
     error), as a RequestValidationError otherwise."""
     try:
-        return MissionRequest.model_validate_json(raw or b"null", strict=True)
+        return model.model_validate_json(raw or b"null", strict=True)
     except ValidationError as exc:
         raise RequestValidationError(exc.errors(include_url=False)) from None
 
@@ -94,7 +95,8 @@ async def post_mission(request: Request, caller: CallerDep) -> Response:
     as a geofence. The plan must have lat/lon (a layout in lat/lon, or with `origin`)."""
     loop = asyncio.get_running_loop()
     # the key is checked (CallerDep) before the body is read and parsed
-    req = await loop.run_in_executor(None, parse_body, await request.body())
+    req = await loop.run_in_executor(None, strict_body, MissionRequest,
+                                     await request.body())
     try:
         return await loop.run_in_executor(None, render, req)
     except InvalidLayout as exc:  # NotGeographic, UnknownRoute, a route without hovers
