@@ -74,7 +74,7 @@ def test_the_fleet_start_leaves_out_nothing_that_fits():
 
     from uavwpt.bench.fleet import problem_of
     from uavwpt.solvers.routing import _kernels as kernels
-    from uavwpt.solvers.routing.encoding import kernel_args, neighbour_lists
+    from uavwpt.solvers.routing.encoding import kernel_args
     from uavwpt.solvers.routing.fleet import fleet_rows, greedy_start, split_fleet
 
     problem = problem_of(parse_layout(layouts()["fleet, 6 km, 3 depots"]))[3]
@@ -83,6 +83,5 @@ def test_the_fleet_start_leaves_out_nothing_that_fits():
     rtype = fleet_rows(problem, nodes)
     depots = np.array([problem.types[t].depot for t in rtype])
     kernels.seed_rng(0)
-    _, _, out = greedy_start(problem, nodes, rtype, depots, kernel_args(problem),
-                             neighbour_lists(problem, nodes, 16)[0])
+    _, _, out = greedy_start(problem, nodes, rtype, depots, kernel_args(problem), 16)
     assert out == 0

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 from numba.core import event
 
 # a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`, README)
-COLD_COMPILE_S = 240
+COLD_COMPILE_S = 100
 
 
 @dataclass

@@ -19,7 +19,7 @@ from uavwpt.solvers.routing.encoding import (
     to_arrays,
 )
 from uavwpt.solvers.routing.problem import RoutingProblem
-from uavwpt.solvers.routing.search import reverse_lists
+from uavwpt.solvers.routing.search import descend, reverse_lists
 
 
 def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0.0):
@@ -120,11 +120,9 @@ def test_the_kernel_names_the_iteration_that_found_its_best(problem, seed):
 
 
 def full_descent_moves(problem, R, size, rtype, nodes):
-    """Moves a plain full descent (every pair, `_kernels.local_search`) still finds."""
-    nb, _ = neighbour_lists(problem, nodes, 8)
-    R, size = R.copy(), size.copy()
-    return kernels.local_search(R, size, R.shape[0], rtype, *kernel_args(problem), nb,
-                                np.asarray(nodes, dtype=np.int64), True, kernels.ALL_MOVES)
+    """Moves a full descent still finds: `search.descend` starts from a fresh state, so it
+    tests every pair (u, v), those the search's stamps let it skip included."""
+    return descend(problem, R.copy(), size.copy(), rtype, nodes, 8)
 
 
 @settings(max_examples=40, deadline=None)

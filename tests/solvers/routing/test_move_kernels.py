@@ -68,6 +68,7 @@ def plan_energy(problem: RoutingProblem, R, size, rtype) -> float:
 def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
     R0, size0, nodes = start(problem)
     before = plan_length(problem, R0, size0)
+    members = [set(r) for r in from_arrays(R0, size0)]
     for u in nodes:
         for v in nodes:
             if u == v:
@@ -81,6 +82,8 @@ def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
             assert plan_length(problem, R, size) - before == pytest.approx(delta, abs=1e-6)
             assert all_fit(problem, R, size)
             assert sorted(i for r in from_arrays(R, size) for i in r) == nodes
+            if kind == "two_opt":  # inside one route: no hover point changes route
+                assert [set(r) for r in from_arrays(R, size)] == members
 
 
 def fleet_problem(seed: int, n: int, spread: float, wing_j_per_m: float = 3.0) -> RoutingProblem:

@@ -1,8 +1,8 @@
-"""The local search kernels on tight instances: every accepted move keeps every route
-within battery and storage, and the length the search reports is the recomputed one."""
+"""The descent (`search.descend`: the ILS kernel's descent from a fresh state) on tight
+instances: every accepted move keeps every route within battery and storage, and the
+length the search reports is the recomputed one. Each move alone: test_move_kernels."""
 
 import numpy as np
-import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -10,13 +10,12 @@ from uavwpt.solvers.routing import _kernels as kernels
 from uavwpt.solvers.routing.encoding import (
     all_fit,
     from_arrays,
-    kernel_args,
-    neighbour_lists,
     to_arrays,
 )
 from uavwpt.solvers.routing.flyable import split_unroutable
 from uavwpt.solvers.routing.nn2opt import solve_nn2opt
 from uavwpt.solvers.routing.problem import RoutingProblem
+from uavwpt.solvers.routing.search import descend
 
 
 def tight_problem(seed: int, n: int, spread: float, battery_share: float) -> RoutingProblem:
@@ -46,9 +45,7 @@ def test_descent_keeps_every_route_flyable(problem):
     R, size, nodes = start(problem)
     assert all_fit(problem, R, size)
     before = kernels.total_length(R, size, R.shape[0], problem.dist)
-    nb, _ = neighbour_lists(problem, nodes, 8)
-    kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
-                         np.asarray(nodes, dtype=np.int64), True, kernels.ALL_MOVES)
+    descend(problem, R, size, None, nodes, 8)
     routes = from_arrays(R, size)
     assert all_fit(problem, R, size), [problem.route_fits(r) for r in routes]
     assert sorted(i for r in routes for i in r) == nodes
@@ -68,41 +65,5 @@ def test_or_opt_between_routes_counts_the_segment_length():
     routes = [[1, 2], [3, 4]]
     assert all(p.route_fits(r) for r in routes)
     R, size = to_arrays(routes, 3, 5)
-    nb, _ = neighbour_lists(p, [1, 2, 3, 4], 4)
-    kernels.local_search(R, size, 3, None, *kernel_args(p), nb, np.array([1, 2, 3, 4]), True,
-                         kernels.ALL_MOVES)
+    descend(p, R, size, None, [1, 2, 3, 4], 4)
     assert all_fit(p, R, size), from_arrays(R, size)
-
-
-@pytest.mark.parametrize("move", [kernels.RELOCATE, kernels.SWAP, kernels.TWO_OPT,
-                                  kernels.TWO_OPT_STAR])
-@settings(max_examples=25, deadline=None)
-@given(problem=TIGHT)
-def test_each_move_alone_shortens_and_keeps_routes_flyable(move, problem):
-    """One move kind at a time: every applied move is within battery and storage, the
-    reported length is the recomputed one, and the plan only gets shorter."""
-    R, size, nodes = start(problem)
-    before = kernels.total_length(R, size, R.shape[0], problem.dist)
-    nb, _ = neighbour_lists(problem, nodes, 8)
-    applied = kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
-                                   np.asarray(nodes, dtype=np.int64), True, move)
-    routes = from_arrays(R, size)
-    assert all_fit(problem, R, size)
-    assert sorted(i for r in routes for i in r) == nodes
-    after = kernels.total_length(R, size, R.shape[0], problem.dist)
-    assert abs(after - sum(problem.route_length(r) for r in routes)) < 1e-6
-    assert after <= before + 1e-9
-    if applied:
-        assert after < before
-    else:
-        assert after == before
-
-
-def test_two_opt_alone_never_moves_a_hover_point_between_routes():
-    problem = tight_problem(3, 20, 800.0, 0.8)
-    R, size, nodes = start(problem)
-    members = [set(r) for r in from_arrays(R, size)]
-    nb, _ = neighbour_lists(problem, nodes, 8)
-    kernels.local_search(R, size, R.shape[0], None, *kernel_args(problem), nb,
-                         np.asarray(nodes, dtype=np.int64), True, kernels.TWO_OPT)
-    assert [set(r) for r in from_arrays(R, size)] == members

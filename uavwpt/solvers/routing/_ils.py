@@ -7,8 +7,11 @@ changed since u was last tested are tried (on two routes: a route's `modified` s
 against the node's `tested` stamp, as PyVRP's local search does; on one route: the
 `linked` stamps of the hover points the moves read). The rows an iteration touches are
 logged first, so a rejected candidate costs the restoring of those rows, not a copy of the
-plan. See `_moves` for the arrays and the cost; `_kernels.local_search` is the plain full
-descent (the starts use it; the tests check this search's plans are its local optima).
+plan. See `_moves` for the arrays and the cost. `descend_queued` from a fresh state
+(`new_search`, every node queued) is also the full descent of the starts (`search.descend`):
+one descent compiled, not two. numba's cache of this file embeds the inlined moves but is
+not invalidated when only `_moves.py` changes: edit this file too (or clear the cache) when
+a move changes.
 """
 
 from __future__ import annotations
@@ -34,8 +37,6 @@ from ._moves import (
     two_opt_star,
     type_of,
 )
-
-RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR = 1, 2, 4, 8
 
 # The search's state between kernel calls, one tuple of arrays (see `new_search`):
 #   place, totals, prefix, buf: the route state of `_moves`

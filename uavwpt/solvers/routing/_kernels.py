@@ -1,11 +1,8 @@
-"""Numba kernels of the routing search (P2): the descent over the moves of `_moves`
-(relocate of segments of 1..3, swap, 2-opt inside a route, 2-opt* between routes, over
-neighbour lists), and the ruin-and-recreate perturbation (the iterated local search that
-uses them incrementally is `_ils`).
+"""Numba kernels of the routing search (P2) besides the iterated local search (`_ils`,
+whose descent every caller uses, see `search.descend`): the plan's cost and length, and the
+ruin-and-recreate step of the starts and the agentic Actor.
 Routes are rows of R (start depot, hover points..., end depot), row r of UAV type
-rtype[r]; see `_moves` for the arrays (w, cap, scale, exc) and the cost. numba's cache of
-this file embeds the inlined moves but is not invalidated when only `_moves.py` changes:
-edit this file too (or clear __pycache__) when a move changes.
+rtype[r]; see `_moves` for the arrays (w, cap, scale, exc) and the cost.
 """
 
 from __future__ import annotations
@@ -14,79 +11,11 @@ import numpy as np
 from numba import njit
 
 from ._moves import (
-    POS,
-    ROUTE,
     data_cap,
     hover,
     len_cap,
-    new_state,
-    rebuild,
-    relocate,
-    swap,
-    two_opt,
-    two_opt_star,
     type_of,
 )
-
-RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR = 1, 2, 4, 8  # the moves of local_search, as bits
-ALL_MOVES = RELOCATE | SWAP | TWO_OPT | TWO_OPT_STAR
-
-
-@njit(cache=True, nogil=True)
-def local_search(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh, order,
-                 allow_inter, moves_on):
-    """First-improvement descent to a local optimum with the moves whose bits are set in
-    moves_on (RELOCATE, SWAP, TWO_OPT, TWO_OPT_STAR; ALL_MOVES for all), over the pairs
-    (u, v) of neighbour lists. Returns the number of moves applied. moves_on has no
-    default: a call that left it out would be a second compiled version (~25 s)."""
-    place, totals, prefix, buf = new_state(R, D.shape[0],
-                                           0 if rtype is None else scale.shape[0])
-    for r in range(n_routes):
-        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
-    return descend(R, size, rtype, place, totals, prefix, buf, D, demand, w, cap, scale, exc,
-                   neigh, order, allow_inter, moves_on)
-
-
-@njit(cache=True, nogil=True, _nrt=False)
-def descend(R, size, rtype, place, totals, prefix, buf, D, demand, w, cap, scale, exc,
-            neigh, order, allow_inter, moves_on):
-    """The descent of local_search on a built route state. Without NRT, so that the moves
-    inlined here pass their arrays without reference counting (with it, each move's call
-    cost more than the move)."""
-    moves = 0
-    improved = True
-    while improved:
-        improved = False
-        for u in order:
-            if size[place[ROUTE, u]] == 0 or R[place[ROUTE, u], place[POS, u]] != u:
-                continue
-            for jn in range(neigh.shape[1]):
-                v = neigh[u, jn]
-                ru = place[ROUTE, u]
-                rv = place[ROUTE, v]
-                if place[POS, v] == 0 or R[rv, place[POS, v]] != v:  # v is in no route
-                    continue
-                if not allow_inter and ru != rv:
-                    continue
-                delta = 0.0
-                if moves_on & RELOCATE:
-                    delta = relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w,
-                                     cap, scale, exc)
-                if delta == 0.0 and moves_on & SWAP:
-                    delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
-                if delta == 0.0 and ru == rv and moves_on & TWO_OPT:
-                    delta = two_opt(u, v, R, rtype, place, D, scale)
-                if delta == 0.0 and ru != rv and moves_on & TWO_OPT_STAR:
-                    delta = two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D,
-                                         w, cap, scale, exc)
-                if delta == 0.0:
-                    continue
-                rebuild(ru, R, size, rtype, place, totals, prefix, D, demand, w, exc)
-                if rv != ru:
-                    rebuild(rv, R, size, rtype, place, totals, prefix, D, demand, w, exc)
-                moves += 1
-                improved = True
-    return moves
 
 
 @njit(cache=True, nogil=True)

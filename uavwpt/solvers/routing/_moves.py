@@ -18,9 +18,11 @@ single-type search runs the arithmetic it ran before fleets existed: carrying th
 cost it 25% (measured).
 
 Every function here but `new_state` is compiled without NRT (`_nrt=False`: no reference
-counting), and the moves are inlined into the descent (`inline="always"`). A move called
-with NRT cost ~50 ns per pair in reference counts of its array arguments, more than the
-move itself: the descent ran 1.8x slower than as one function.
+counting), and the moves but 2-opt* are inlined into the descent (`inline="always"`). A
+move called with NRT cost ~50 ns per pair in reference counts of its array arguments, more
+than the move itself: the descent ran 1.8x slower than as one function. Without NRT a call
+costs less: 2-opt* called, not inlined, is as fast and halves the descent's compile; all
+four called ran the ILS 30% slower (`docs/cold-start.md`).
 """
 
 from __future__ import annotations
@@ -455,7 +457,9 @@ def tails_try(r1, q1, r2, q2, flip, simple, best, R, size, rtype, D, w, cap, tot
                          prefix)
 
 
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
+# not inlined into the descent (the other moves are): half the descent's compile (54 -> 32 s
+# CPU per version), no slower (K=1000, 3000 ILS iterations: 6.3-6.9 s CPU either way)
+@njit(cache=True, nogil=True, _nrt=False)
 def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc):
     """Between two routes: cut both next to u and v and rejoin them to create edge (u, v),
     the best of the four ways (tails exchanged or both reversed, cut after or before u)

@@ -13,10 +13,10 @@ import numpy as np
 from ..progress import SearchReport
 from ..reasons import Reason, battery_reason
 from . import _kernels as kernels
-from .encoding import all_fit, kernel_args, neighbour_lists, rows_used, to_arrays
+from .encoding import all_fit, kernel_args, rows_used, to_arrays
 from .flyable import shed_until_fits
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_PARAMS, HeuristicParams, run_ils
+from .search import DEFAULT_PARAMS, HeuristicParams, descend, run_ils
 from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
 
 Unrouted = list[tuple[int, Reason]]
@@ -70,7 +70,7 @@ def fleet_limit_reason(problem: RoutingProblem, timed_out: bool = False) -> Reas
 
 
 def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
-                 depots: np.ndarray, args: tuple, nb: np.ndarray,
+                 depots: np.ndarray, args: tuple, neighbours: int,
                  rounds: int = 3) -> tuple[np.ndarray, np.ndarray, int]:
     """Cheapest insertion in a random order, descended; what found no room is inserted
     again into the shorter routes the descent left, up to `rounds` times (a random order
@@ -80,16 +80,14 @@ def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
     order = np.asarray(nodes, dtype=np.int64)
     R, size = to_arrays([], n_rows, problem.n_nodes, depots)
     out = kernels.recreate(R, size, n_rows, rtype, *args, order.copy(), len(nodes), 0.0, True)
-    kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True,
-                         kernels.ALL_MOVES)
+    descend(problem, R, size, rtype, nodes, neighbours, order)
     for _ in range(rounds):
         if out == 0:
             break
         routed = {int(c) for r in rows_used(size) for c in R[r, 1:size[r] + 1]}
         left = np.array([c for c in nodes if c not in routed], dtype=np.int64)
         out = kernels.recreate(R, size, n_rows, rtype, *args, left, left.shape[0], 0.0, True)
-        kernels.local_search(R, size, n_rows, rtype, *args, nb, order, True,
-                         kernels.ALL_MOVES)
+        descend(problem, R, size, rtype, nodes, neighbours, order)
     return R, size, out
 
 
@@ -112,14 +110,13 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     # above any plan's cost: a plan leaving fewer out is always cheaper
     penalty = ((len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
                + float(exc.max()) * len(nodes) + 1.0)
-    nb, _ = neighbour_lists(problem, nodes, params.neighbours)
     kernels.seed_rng(seed)
     best: tuple[int, float, np.ndarray, np.ndarray] | None = None
     iterations, why = 0, "converged"
     for _run in range(restarts + 1):
         if why != "converged":
             break
-        R, size, out = greedy_start(problem, nodes, rtype, depots, args, nb)
+        R, size, out = greedy_start(problem, nodes, rtype, depots, args, params.neighbours)
         cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         if len(nodes) > 3 or out:
             run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))

@@ -15,7 +15,7 @@ from ..progress import SearchProgress, SearchReport
 from ..threads import run_all
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
-from .encoding import from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
+from .encoding import from_arrays, one_type, to_arrays
 from .fleet import solve_fleet
 from .flyable import (
     Unrouted,
@@ -26,7 +26,7 @@ from .flyable import (
     uav_limit_reason,
 )
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_PARAMS, HeuristicParams, binding_limit, run_ils
+from .search import DEFAULT_PARAMS, HeuristicParams, binding_limit, descend, run_ils
 from .stop import (
     FirstOf,
     MaxIterations,
@@ -257,7 +257,6 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
     """Descend every start under the UAV cap; the one leaving fewest out, then shortest.
     Routable hover points a start lacks are left out for the UAV cap."""
     n_nodes = problem.n_hovers + 1
-    args = kernel_args(problem)
     chosen = None
     for label, cand in starts.items():
         left_out = list(unrouted)
@@ -271,9 +270,7 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
             continue
         spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
         R, size = to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
-        nb, _ = neighbour_lists(problem, routed, params.neighbours)
-        kernels.local_search(R, size, R.shape[0], one_type(R.shape[0]), *args, nb,
-                             np.asarray(routed, dtype=np.int64), True, kernels.ALL_MOVES)
+        descend(problem, R, size, one_type(R.shape[0]), routed, params.neighbours)
         key = (len(left_out), kernels.total_length(R, size, R.shape[0], problem.dist))
         if chosen is None or key < chosen[0]:
             chosen = (key, R, size, routed, left_out, label)

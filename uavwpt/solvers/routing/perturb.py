@@ -7,6 +7,7 @@ import numpy as np
 from . import _kernels as kernels
 from .encoding import from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
 from .problem import RoutingProblem
+from .search import descend
 
 
 def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, seed: int,
@@ -19,7 +20,7 @@ def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, see
     rows = len(routes) + (1 if problem.max_routes is None or len(routes) < problem.max_routes
                           else 0)
     R, size = to_arrays(routes, rows, problem.n_hovers + 1)
-    nb, nb_full = neighbour_lists(problem, routed, neighbours)
+    _, nb_full = neighbour_lists(problem, routed, neighbours)
     args = kernel_args(problem)
     order = np.asarray(routed, dtype=np.int64)
     kernels.seed_rng(seed)
@@ -28,6 +29,5 @@ def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, see
                              max(1, min(n_remove, len(routed))), 0.01) > 0:
         return None
     np.random.default_rng(seed).shuffle(order)
-    kernels.local_search(R, size, rows, rtype, *args, nb, order, True,
-                         kernels.ALL_MOVES)
+    descend(problem, R, size, rtype, routed, neighbours, order)
     return from_arrays(R, size)

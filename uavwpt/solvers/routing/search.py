@@ -108,6 +108,37 @@ def _reverse_lists_of(problem: RoutingProblem, routed: list[int], k: int,
     return found
 
 
+def descend(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
+            rtype: np.ndarray | None, routed: list[int], neighbours: int,
+            order: np.ndarray | None = None) -> int:
+    """Descend the rows (R, size) in place to a local optimum of the search's moves
+    (relocate, swap, 2-opt, 2-opt*) over the routed hover points' neighbour lists: the ILS
+    kernel's own descent from a fresh state, so that no second descent is compiled. The
+    hover points are tested first in `order` (routed's order when not given). Returns the
+    moves applied."""
+    args = kernel_args(problem)
+    scale, exc = args[4], args[5]
+    nb, _ = neighbour_lists(problem, routed, neighbours)
+    rev_ptr, rev_idx = _reverse_lists_of(problem, routed, neighbours, nb)
+    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc)
+    place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
+    _queue_in_order(queue, routed if order is None else order, problem.n_nodes)
+    return int(_ils.descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps,
+                                   save_R, save_size, logged, sums, queue, rev_ptr, rev_idx,
+                                   *args, nb))
+
+
+def _queue_in_order(queue: np.ndarray, order, n: int) -> None:
+    """Refill the kernel's queue of nodes to test (a ring of n slots, a flag per node, its
+    head and length; see `_ils`) with `order`, each node once."""
+    nodes = np.asarray(order, dtype=np.int64)
+    nodes = nodes[np.sort(np.unique(nodes, return_index=True)[1])]
+    queue[:] = 0
+    queue[:nodes.size] = nodes
+    queue[n + nodes] = 1
+    queue[2 * n + 1] = nodes.size
+
+
 def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
              best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
              params: HeuristicParams, progress: SearchReport | None, start: float,
