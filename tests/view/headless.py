@@ -79,3 +79,20 @@ def open_tab(browser: Any, **context: Any) -> Tab:
 def needs_browser() -> pytest.MarkDecorator:
     reason = skip_reason()
     return pytest.mark.skipif(reason is not None, reason=reason or "")
+
+
+def drawn_near(page: Any, x: float, y: float, colour: str, tolerance: int = 30,
+               half: int = 4) -> bool:
+    """Whether a pixel of the page within `half` px of (x, y) is within `tolerance` (per
+    channel) of `colour` (#rrggbb): a mark that the map says it drew is on screen."""
+    from io import BytesIO
+
+    from PIL import Image
+
+    png = page.screenshot(clip={"x": x - half, "y": y - half, "width": 2 * half + 1,
+                                "height": 2 * half + 1})
+    want = tuple(int(colour[i:i + 2], 16) for i in (1, 3, 5))
+    image = Image.open(BytesIO(png)).convert("RGB")
+    pixels = [image.getpixel((i, j)) for i in range(image.width) for j in range(image.height)]
+    return any(max(abs(a - b) for a, b in zip(p, want, strict=True)) <= tolerance
+               for p in pixels)

@@ -16,7 +16,7 @@ from typing import ClassVar
 
 import httpx
 import pytest
-from headless import chromium, needs_browser, open_tab
+from headless import chromium, drawn_near, needs_browser, open_tab
 from servers import api
 from viewplans import HOSTILE, fleet_plan, hostile_plan, paper_layout, paper_plan
 
@@ -51,6 +51,14 @@ def write(tmp_path: Path, name: str, doc: dict) -> Path:
     path = tmp_path / name
     path.write_text(json.dumps(doc))
     return path
+
+
+def on_screen(page, x_m: float, y_m: float) -> tuple[float, float]:
+    """Where the map (in metres) draws the point (x_m, y_m), in page pixels."""
+    return page.evaluate("""([x, y]) => {
+        const map = window.uavwptView.map, p = map.latLngToContainerPoint([y, x]),
+              box = map.getContainer().getBoundingClientRect();
+        return [box.left + p.x, box.top + p.y]; }""", [x_m, y_m])
 
 
 def finished_job(server: str, body: dict) -> tuple[str, dict]:
@@ -99,10 +107,8 @@ def test_ids_with_html_in_an_opened_file_are_text(browser, server, tmp_path):
     assert HOSTILE in cells and "<b>far</b> " + HOSTILE in cells
     assert "<i>depot</i>" + HOSTILE in page.inner_text("#legend")
     assert page.locator("img[src=x], #unassigned script, #legend i, #unassigned b").count() == 0
-    x, y = page.evaluate("""() => {  // the hostile unassigned IoTD at x = y = 10 m
-        const v = window.uavwptView, p = v.map.latLngToContainerPoint([10, 10]),
-              box = v.map.getContainer().getBoundingClientRect();
-        return [box.left + p.x, box.top + p.y]; }""")
+    x, y = on_screen(page, 10, 10)  # the hostile unassigned IoTD
+    assert drawn_near(page, x, y, "#b00020")  # its cross
     page.mouse.move(x, y)
     tip = page.wait_for_selector(".leaflet-tooltip")
     assert HOSTILE in tip.inner_text()
@@ -190,6 +196,8 @@ def test_the_file_page_highlights_a_clicked_route_and_ends_its_battery_right(bro
     tab = file_tab(browser, tmp_path, plan)
     page = tab.page
     assert legend_count(page) == len(plan["routes"])
+    for depot in plan["depots"]:
+        assert drawn_near(page, *on_screen(page, depot["x"], depot["y"]), "#111827")
     for i, route in enumerate(plan["routes"]):
         curve = page.evaluate(f"window.uavwptView.batteryCurve({i})")
         assert curve[-1][1] == route["steps"][-1]["battery_left_j"]

@@ -41,19 +41,22 @@
     return (name ? name + ": " : "") + parts.join(", ");
   }
 
-  /* Draw a model; the time from here to the frame that shows it is state.drawMs. */
-  function show(m, name) {
+  /* Draw a plan ("plan") or its GeoJSON ("geojson"): state.drawMs is the time from here
+     (the model made, the map, timeline, battery and tables drawn) to the frame that shows
+     it. */
+  function show(kind, doc, name) {
     var t0 = performance.now();
+    var m = kind === "plan" ? model.fromPlan(doc) : model.fromGeojson(doc);
     document.body.dataset.state = "drawing";
     if (state.views) state.views.map.remove();
     state.model = m;
     state.name = name || "";
     state.sel = null;
-    var h = handlers();
+    var h = handlers(), width = $("timeline").clientWidth;  // read before any drawing
     state.views = {
       map: ns.map.draw($("map"), m, data.tiles, h),
-      timeline: ns.timeline.drawTimeline($("timeline"), m, h),
-      battery: ns.timeline.drawBattery($("battery"), m),
+      timeline: ns.timeline.drawTimeline($("timeline"), m, h, width),
+      battery: ns.timeline.drawBattery($("battery"), m, width),
       summary: ns.table.drawSummary($("summary"), m, h)
     };
     ns.timeline.phaseKey($("phase-key"));
@@ -68,9 +71,11 @@
     ns.table.drawUnassigned($("unassigned"), m);
     exportsFor(m);
     say(describe(m, state.name), m.feasible === false ? "warn" : "ok");
-    requestAnimationFrame(function () {  // after Leaflet's canvas draw of this frame
-      state.drawMs = performance.now() - t0;
-      document.body.dataset.state = "ready";
+    requestAnimationFrame(function () {  // Leaflet's canvas draw is in this frame,
+      requestAnimationFrame(function () {  // and this one starts once it is painted
+        state.drawMs = performance.now() - t0;
+        document.body.dataset.state = "ready";
+      });
     });
   }
 
@@ -117,8 +122,7 @@
       if (doc.plan) return load(doc.plan, name);
       throw new Error((name || "it") + " is a job without a plan (" + doc.status + ")");
     }
-    if (kind === "plan") return show(model.fromPlan(doc), name);
-    if (kind === "geojson") return show(model.fromGeojson(doc), name);
+    if (kind === "plan" || kind === "geojson") return show(kind, doc, name);
     if (kind === "layout") {
       if (!served) throw new Error("a layout is planned by the service: open it at /v1/view");
       if (keyFirst("to plan a layout", function () { return load(doc, name); })) return;
@@ -127,7 +131,7 @@
       state.pending = function () { return load(doc, name); };
       return src.fastPlan(doc).then(function (plan) {
         state.pending = null;
-        show(model.fromPlan(plan), (name ? name + " " : "") + "planned");
+        show("plan", plan, (name ? name + " " : "") + "planned");
       });
     }
     throw new Error((name || "it") + " is not a plan, a plan's GeoJSON or a layout");
@@ -159,7 +163,7 @@
           (p.iteration ? ", iteration " + p.iteration : "") + "…", "busy");
     }).then(function (plan) {
       state.pending = null;
-      show(model.fromPlan(plan), "job " + id);
+      show("plan", plan, "job " + id);
     }).catch(failed);
   }
 
@@ -287,9 +291,9 @@
       var job = new URLSearchParams(location.search).get("job");
       if (job) loadJob(job);
     } else if (data.plan) {
-      show(model.fromPlan(data.plan), data.name);
+      show("plan", data.plan, data.name);
     } else if (data.geojson) {
-      show(model.fromGeojson(data.geojson), data.name);
+      show("geojson", data.geojson, data.name);
     }
   }
 

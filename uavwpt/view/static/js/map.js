@@ -14,12 +14,10 @@
     });
   }
 
-  function tip(lines) {  // a tooltip's content: lines of text, the first bold
-    return function () {
-      return el("div", {class: "tip"}, lines().map(function (line, i) {
-        return el(i ? "div" : "strong", {text: line});
-      }));
-    };
+  function tipOf(lines) {  // a tooltip's content: lines of text, the first bold
+    return el("div", {class: "tip"}, lines.map(function (line, i) {
+      return el(i ? "div" : "strong", {text: line});
+    }));
   }
 
   function median(values) {
@@ -70,94 +68,110 @@
     showLabels();
 
     drawZones(map, model, at, geo);
+    var tip = L.tooltip({direction: "top", offset: [0, -6], opacity: 0.95});
     var links = L.polyline([], {color: "#374151", weight: 1, dashArray: "3 3", opacity: 0.8,
                                 interactive: false});
+    var iotdsOf = {};
+    model.iotds.forEach(function (d) { (iotdsOf[d.hover] = iotdsOf[d.hover] || []).push(d); });
     var linkTo = function (hover, points) {
       var h = model.hoverById[hover], from = h && at(h);
       links.setLatLngs(from ? points.map(function (p) { return [from, at(p)]; })
         .filter(function (pair) { return pair[1]; }) : []);
     };
-    var unlink = function () { links.setLatLngs([]); };
-    var iotdsOf = {};
-    model.iotds.forEach(function (d) { (iotdsOf[d.hover] = iotdsOf[d.hover] || []).push(d); });
 
-    model.iotds.forEach(function (d) {
-      var q = at(d);
-      if (!q) return;
-      L.circleMarker(q, {radius: 2, stroke: false, fillColor: "#6b7280", fillOpacity: 0.85})
-        .bindTooltip(tip(function () { return ["IoTD " + d.id, "hover point " + d.hover]; }),
-                     {sticky: true})
-        .on("mouseover", function () { linkTo(d.hover, [d]); })
-        .on("mouseout", unlink)
-        .addTo(map);
-    });
+    /* A Points layer of `items` (at() of each), with the shared tooltip, the IoTD links
+       while the mouse is on a point, and a click's route. */
+    var points = function (items, options, lines, hover, route) {
+      var shown = items.filter(function (p) { return at(p); });
+      if (!shown.length) return null;
+      var layer = new marks.Points(shown.map(at), options).addTo(map), current = -1;
+      layer.on("mousemove", function () {
+        if (layer.hit === current || layer.hit < 0) return;
+        current = layer.hit;
+        var item = shown[current];
+        tip.setContent(tipOf(lines(item))).setLatLng(layer.latLngAt(current));
+        map.openTooltip(tip);
+        var h = hover && hover(item);
+        if (h) linkTo(h, item.iotdIds ? iotdsOf[h] || [] : [item]);
+      });
+      layer.on("mouseout", function () {
+        current = -1;
+        map.closeTooltip(tip);
+        links.setLatLngs([]);
+      });
+      layer.on("click", function (e) {
+        var r = route && layer.hit >= 0 ? route(shown[layer.hit]) : null;
+        if (r === null || r === undefined) return;
+        L.DomEvent.stopPropagation(e);
+        handlers.select(r);
+      });
+      return layer;
+    };
+    var routeOfHover = function (id) {
+      var h = model.hoverById[id];
+      return h ? h.route : null;
+    };
+
+    points(model.iotds, {radius: 2, stroke: false, fillColor: "#6b7280", fillOpacity: 0.85},
+           function (d) { return ["IoTD " + d.id, "hover point " + d.hover]; },
+           function (d) { return d.hover; }, function (d) { return routeOfHover(d.hover); });
 
     var lines = model.routes.map(function (r) {
       var path = r.path.map(at).filter(Boolean);
-      var line = L.polyline(path, {color: r.colour, weight: 3, opacity: 0.9,
-                                   dashArray: r.dash, lineJoin: "round"})
-        .bindTooltip(tip(function () {
-          return [r.label + " · " + r.type, r.hoverIds.length + " hover points, " +
-                  fmt.metres(r.length_m) + ", " + fmt.fixed(r.energy_wh, 2) + " Wh"];
-        }), {sticky: true})
+      return L.polyline(path, {color: r.colour, weight: 3, opacity: 0.9, dashArray: r.dash,
+                               lineJoin: "round"})
+        .bindTooltip(tipOf([r.label + " · " + r.type, r.hoverIds.length + " hover points, " +
+                            fmt.metres(r.length_m) + ", " + fmt.fixed(r.energy_wh, 2) + " Wh"]),
+                     {sticky: true})
         .on("click", function (e) { L.DomEvent.stopPropagation(e); handlers.select(r.index); })
         .addTo(map);
-      r.path.forEach(function (p) {
-        var q = p.type === "via" && at(p);
-        if (q) {
-          L.circleMarker(q, {radius: 3, color: r.colour, weight: 1.5, fillColor: "#fff",
-                             fillOpacity: 1, interactive: false}).addTo(map);
-        }
-      });
-      return line;
+    });
+    model.routes.forEach(function (r) {
+      var vias = r.path.filter(function (p) { return p.type === "via"; });
+      if (vias.length) {
+        new marks.Points(vias.map(at).filter(Boolean), {radius: 3, color: r.colour,
+          weight: 1.5, fillColor: "#fff", fillOpacity: 1, interactive: false}).addTo(map);
+      }
     });
     links.addTo(map);
 
-    var hoverMarks = model.hovers.map(function (h) {
-      var q = at(h);
-      if (!q) return null;
+    var hoverLines = function (h) {
       var r = h.route === null ? null : model.routes[h.route];
-      return new marks.Hover(q, {
-        fillColor: r ? r.colour : "#9ca3af", color: "#fff", weight: 1, fillOpacity: 1,
-        smallRadius: 3.5, bigRadius: 8, label: h.order ? String(h.order) : ""
-      }).bindTooltip(tip(function () {
-        return ["hover point " + h.id,
-                r ? "#" + h.order + " of " + r.label + " (" + r.type + ")" : "not routed",
-                h.iotdIds.length + " IoTDs, " + fmt.fixed(h.data_mb, 2) + " MB",
-                "charge " + fmt.fixed(h.charge_s, 1) + " s, collect " +
-                  fmt.fixed(h.collect_s, 1) + " s"];
-      }), {sticky: true})
-        .on("mouseover", function () { linkTo(h.id, iotdsOf[h.id] || []); })
-        .on("mouseout", unlink)
-        .on("click", function (e) {
-          L.DomEvent.stopPropagation(e);
-          if (r) handlers.select(r.index);
-        })
-        .addTo(map);
+      return ["hover point " + h.id,
+              r ? "#" + h.order + " of " + r.label + " (" + r.type + ")" : "not routed",
+              h.iotdIds.length + " IoTDs, " + fmt.fixed(h.data_mb, 2) + " MB",
+              "charge " + fmt.fixed(h.charge_s, 1) + " s, collect " +
+                fmt.fixed(h.collect_s, 1) + " s"];
+    };
+    var hoverId = function (h) { return h.id; };
+    var stops = model.routes.map(function (r) {  // a layer per route: its numbered stops
+      var hovers = r.hoverIds.map(function (id) { return model.hoverById[id]; })
+        .filter(Boolean);
+      return points(hovers, {fillColor: r.colour, color: "#fff", weight: 1, fillOpacity: 1,
+                             radius: 3.5, bigRadius: 8, labels: hovers.map(function (h) {
+                               return String(h.order);
+                             })}, hoverLines, hoverId, function () { return r.index; });
     });
+    points(model.hovers.filter(function (h) { return h.route === null; }),
+           {fillColor: "#9ca3af", color: "#fff", weight: 1, fillOpacity: 1, radius: 3.5,
+            bigRadius: 6}, hoverLines, hoverId, null);
 
-    var groups = unassignedGroups(model), few = Object.keys(groups).length <= 40;
-    model.unassigned.forEach(function (u) {
-      var q = at(u);
-      if (!q) return;
-      var group = groups[u.group];
-      var label = group[0] === u ? u.code + (group.length > 1 ? " ×" + group.length : "") : "";
-      new marks.Cross(q, {radius: 4.5, color: "#b00020", weight: 2, fill: false,
-                          label: label, labelAlways: few})
-        .bindTooltip(tip(function () {
-          return ["IoTD " + u.id + " unassigned: " + u.code, u.reason];
-        }), {sticky: true})
-        .addTo(map);
-    });
+    var groups = unassignedGroups(model);
+    points(model.unassigned, {shape: "cross", radius: 4.5, color: "#b00020", weight: 2,
+                              fill: false, labelRight: true,
+                              labelAlways: Object.keys(groups).length <= 40,
+                              labels: model.unassigned.filter(function (u) { return at(u); })
+                                .map(function (u) {
+                                  var g = groups[u.group];
+                                  return g[0] === u ? u.code + (g.length > 1 ? " ×" + g.length
+                                    : "") : "";
+                                })},
+           function (u) { return ["IoTD " + u.id + " unassigned: " + u.code, u.reason]; },
+           null, null);
 
-    model.depots.forEach(function (d) {
-      var q = at(d);
-      if (!q) return;
-      new marks.Depot(q, {radius: 6, color: "#fff", weight: 2, fillColor: "#111827",
-                          fillOpacity: 1})
-        .bindTooltip(tip(function () { return ["depot " + d.id]; }), {sticky: true})
-        .addTo(map);
-    });
+    points(model.depots, {shape: "square", radius: 6, color: "#fff", weight: 2,
+                          fillColor: "#111827", fillOpacity: 1},
+           function (d) { return ["depot " + d.id]; }, null, null);
 
     map.on("click", function () { handlers.select(null); });
 
@@ -169,11 +183,11 @@
                          opacity: sel === null || i === sel ? 0.9 : 0.2});
           if (i === sel) line.bringToFront();
         });
-        hoverMarks.forEach(function (m, k) {
-          if (!m) return;
-          var h = model.hovers[k];
-          m.setStyle({fillOpacity: sel === null || h.route === sel ? 1 : 0.3,
-                      opacity: sel === null || h.route === sel ? 1 : 0.3});
+        stops.forEach(function (layer, i) {
+          if (!layer) return;
+          var mine = sel === null || i === sel;
+          layer.setStyle({fillOpacity: mine ? 1 : 0.3, opacity: mine ? 1 : 0.3});
+          if (sel !== null && mine) layer.bringToFront();  // over its route's wider line
         });
         legend.highlight(sel);
       },
@@ -255,10 +269,8 @@
         ? {color: "#c62828", weight: 1.5, fillColor: "#ef5350", fillOpacity: 0.25}
         : {color: "#757575", weight: 1, dashArray: "4 4", fillColor: "#9e9e9e",
            fillOpacity: 0.1})
-        .bindTooltip(tip(function () {
-          return ["no-fly zone " + z.id, band + (z.applies ? ", avoided"
-            : ", does not apply to this fleet's altitudes")];
-        }), {sticky: true})
+        .bindTooltip(tipOf(["no-fly zone " + z.id, band + (z.applies ? ", avoided"
+          : ", does not apply to this fleet's altitudes")]), {sticky: true})
         .addTo(map);
     });
   }

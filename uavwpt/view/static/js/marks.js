@@ -1,9 +1,9 @@
 /* uavwpt plan view: the map's marks, drawn on Leaflet's canvas renderer (one canvas for
-   thousands of points): a hover point with its number in route order, a depot square, an
-   unassigned IoTD's cross with its reason code, and the metric grid. Labels are canvas
-   text: whatever a plan's ids hold, they are never markup. (These extend Leaflet 1.9.4's
-   canvas marks through its private _updatePath/_updateBounds, pinned with the vendored
-   version.) */
+   thousands of points): hover points numbered in route order, depot squares, unassigned
+   IoTDs' crosses with their reason codes, and the metric grid. Labels are canvas text:
+   whatever a plan's ids hold, they are never markup. (Points implements the hooks
+   Leaflet 1.9.4's canvas renderer calls on its paths, _project, _update, _updatePath and
+   _containsPoint: pinned with the vendored version.) */
 (function (ns) {
   "use strict";
 
@@ -12,9 +12,9 @@
   /* Whether the map is zoomed in far enough for labels: set by the map for each zoom. */
   var labels = {shown: false};
 
-  function text(ctx, label, x, y, colour, align) {
+  function text(ctx, label, x, y, colour, align, alpha) {
     ctx.save();
-    ctx.globalAlpha = 1;
+    ctx.globalAlpha = alpha === undefined ? 1 : alpha;
     ctx.font = FONT;
     ctx.textAlign = align || "center";
     ctx.textBaseline = "middle";
@@ -23,55 +23,88 @@
     ctx.restore();
   }
 
-  var Hover = L.CircleMarker.extend({
-    options: {label: "", labelColour: "#fff", radius: 4, bigRadius: 7},
-    _project: function () {
-      this._radius = this.options.radius = labels.shown ? this.options.bigRadius
-        : this.options.smallRadius || 4;
-      L.CircleMarker.prototype._project.call(this);
+  /* Many points as one canvas layer (one draw, one hit test, one projection loop: a K=1000
+     plan has 5000 IoTDs): circles, squares (depots) or crosses (unassigned IoTDs), each
+     with an optional label, centred (hover numbers) or to the right (reason codes).
+     `hit` is the index of the point under the mouse after Leaflet's hit test. */
+  var Points = L.Path.extend({
+    options: {shape: "circle", radius: 4, bigRadius: null, fill: true, labels: null,
+              labelColour: "#fff", labelRight: false, labelAlways: false},
+
+    initialize: function (latlngs, options) {
+      L.setOptions(this, options);
+      this._latlngs = latlngs.map(function (q) { return L.latLng(q); });
+      this._pts = [];
+      this.hit = -1;
     },
-    _updatePath: function () {
-      L.CircleMarker.prototype._updatePath.call(this);
-      var r = this._renderer;
-      if (!r._drawing || !labels.shown || !this.options.label || this._empty()) return;
-      text(r._ctx, this.options.label, this._point.x, this._point.y + 0.5,
-           this.options.labelColour);
-    }
-  });
 
-  var Depot = L.CircleMarker.extend({
-    options: {radius: 7},
-    _updatePath: function () {
-      var r = this._renderer;
-      if (!r._drawing || this._empty()) return;
-      var p = this._point, s = this._radius, ctx = r._ctx;
-      ctx.beginPath();
-      ctx.rect(p.x - s, p.y - s, 2 * s, 2 * s);
-      r._fillStroke(ctx, this);
-    }
-  });
+    /* (Not getLatLng: Leaflet takes a layer that has one for a marker.) */
+    latLngAt: function (i) { return this._latlngs[i]; },
 
-  var Cross = L.CircleMarker.extend({
-    options: {radius: 5, label: "", labelAlways: false},
     _labelled: function () {
-      return this.options.label && (labels.shown || this.options.labelAlways);
+      return !!this.options.labels && (labels.shown || this.options.labelAlways);
     },
+
+    _project: function () {
+      var map = this._map, o = this.options;
+      this._r = labels.shown && o.bigRadius ? o.bigRadius : o.radius;
+      this._pts = this._latlngs.map(function (q) { return map.latLngToLayerPoint(q); });
+      this._updateBounds();
+    },
+
     _updateBounds: function () {
-      L.CircleMarker.prototype._updateBounds.call(this);
-      if (this._labelled()) {  // the code's text to the right is redrawn with the mark
-        var w = 8 + 6.5 * this.options.label.length;
-        this._pxBounds.max = this._pxBounds.max.add([w, 0]);
+      if (!this._pts.length) { this._pxBounds = undefined; return; }
+      var b = L.bounds(this._pts), pad = this._r + (this.options.weight || 0) + 1;
+      var right = pad;
+      if (this._labelled() && this.options.labelRight) {  // the codes' text is redrawn too
+        right += 8 + 6.5 * Math.max.apply(null, this.options.labels.map(function (t) {
+          return t.length;
+        }));
+      }
+      this._pxBounds = L.bounds(b.min.subtract([pad, pad]), b.max.add([right, pad]));
+    },
+
+    _update: function () {
+      if (this._map) this._updatePath();
+    },
+
+    _empty: function () { return !this._pts.length; },
+
+    _updatePath: function () {
+      var ren = this._renderer;
+      if (!ren._drawing || this._empty()) return;
+      var ctx = ren._ctx, r = Math.max(Math.round(this._r), 1), o = this.options;
+      ctx.beginPath();
+      this._pts.forEach(function (p) {
+        if (o.shape === "square") {
+          ctx.rect(p.x - r, p.y - r, 2 * r, 2 * r);
+        } else if (o.shape === "cross") {
+          ctx.moveTo(p.x - r, p.y - r); ctx.lineTo(p.x + r, p.y + r);
+          ctx.moveTo(p.x - r, p.y + r); ctx.lineTo(p.x + r, p.y - r);
+        } else {
+          ctx.moveTo(p.x + r, p.y);
+          ctx.arc(p.x, p.y, r, 0, Math.PI * 2, false);
+        }
+      });
+      ren._fillStroke(ctx, this);
+      if (!this._labelled()) return;
+      var alpha = o.shape === "cross" ? o.opacity : o.fillOpacity;
+      for (var i = 0; i < this._pts.length; i++) {
+        if (!o.labels[i]) continue;
+        var p = this._pts[i];
+        if (o.labelRight) text(ctx, o.labels[i], p.x + r + 3, p.y, o.color, "left", alpha);
+        else text(ctx, o.labels[i], p.x, p.y + 0.5, o.labelColour, "center", alpha);
       }
     },
-    _updatePath: function () {
-      var r = this._renderer;
-      if (!r._drawing || this._empty()) return;
-      var p = this._point, s = this._radius, ctx = r._ctx;
-      ctx.beginPath();
-      ctx.moveTo(p.x - s, p.y - s); ctx.lineTo(p.x + s, p.y + s);
-      ctx.moveTo(p.x - s, p.y + s); ctx.lineTo(p.x + s, p.y - s);
-      r._fillStroke(ctx, this);
-      if (this._labelled()) text(ctx, this.options.label, p.x + s + 3, p.y, "#b00020", "left");
+
+    _containsPoint: function (p) {
+      var best = -1, within = this._r + this._clickTolerance();
+      for (var i = 0; i < this._pts.length; i++) {
+        var d = p.distanceTo(this._pts[i]);
+        if (d <= within) { within = d; best = i; }
+      }
+      this.hit = best;
+      return best >= 0;
     }
   });
 
@@ -135,5 +168,5 @@
       : r + " m";
   }
 
-  ns.marks = {labels: labels, Hover: Hover, Depot: Depot, Cross: Cross, Grid: Grid};
+  ns.marks = {labels: labels, Points: Points, Grid: Grid};
 })(window.uavwpt = window.uavwpt || {});

@@ -18,7 +18,24 @@
     var label = function (t) {
       return clock ? clock.at(t, step < 60) : fmt.duration(t);
     };
-    return {x: x, ticks: ticks, label: label};
+    var t = function (px) { return tmax > 0 ? (px - LEFT) / span * tmax : 0; };
+    return {x: x, t: t, ticks: ticks, label: label};
+  }
+
+  var tip = null;
+
+  /* The chart's readout beside the mouse (lines of text), or hidden for null. */
+  function readout(e, lines) {
+    if (!tip) {
+      tip = fmt.el("div", {class: "chart-tip", role: "tooltip"});
+      document.body.appendChild(tip);
+    }
+    tip.hidden = !lines;
+    if (!lines) return;
+    fmt.clear(tip);
+    lines.forEach(function (line) { tip.appendChild(fmt.el("div", {text: line})); });
+    tip.style.left = Math.min(e.clientX + 14, window.innerWidth - tip.offsetWidth - 4) + "px";
+    tip.style.top = e.clientY + 14 + "px";
   }
 
   function ticksOf(group, ax, top, bottom, width) {
@@ -44,11 +61,11 @@
   }
 
   /* The Gantt chart; handlers.select(routeIndex) when a row is clicked. */
-  function drawTimeline(container, model, handlers) {
+  function drawTimeline(container, model, handlers, widthPx) {
     fmt.clear(container);
     var routes = rowsOf(model), rows = [];
     if (!routes.length) return {highlight: function () {}};
-    var width = Math.max(container.clientWidth || 0, 420), tmax = horizon(model);
+    var width = Math.max(widthPx || container.clientWidth || 0, 420), tmax = horizon(model);
     var ax = axis(width, tmax, model.clock);
     var height = TOP + routes.length * (ROW + GAP) + 4;
     var chart = svg("svg", {width: width, height: height, class: "timeline",
@@ -68,13 +85,19 @@
                                    "dominant-baseline": "central",
                                    text: r.label + (model.types.length > 1 ? " · " + r.type
                                      : "")}));
-      ns.model.phases(model, r).forEach(function (p) {
+      var phases = ns.model.phases(model, r);
+      phases.forEach(function (p) {
         var x0 = ax.x(p.from), x1 = ax.x(p.to);
         row.appendChild(svg("rect", {x: x0, y: y, width: Math.max(x1 - x0, 0.5),
-                                     height: ROW, class: "phase phase-" + p.phase},
-                            [svg("title", {text: p.phase + " " + fmt.duration(p.to - p.from)
-                              + " (" + ax.label(p.from) + "–" + ax.label(p.to) + ")"})]));
+                                     height: ROW, class: "phase phase-" + p.phase}));
       });
+      row.addEventListener("mousemove", function (e) {  // one readout, not a title per bar
+        var t = ax.t(e.clientX - chart.getBoundingClientRect().left);
+        var p = phases.filter(function (q) { return q.from <= t && t <= q.to; })[0];
+        readout(e, p ? [r.label + ": " + p.phase + " " + fmt.duration(p.to - p.from),
+                        ax.label(p.from) + "–" + ax.label(p.to)] : null);
+      });
+      row.addEventListener("mouseleave", function (e) { readout(e, null); });
       row.addEventListener("click", function () { handlers.select(r.index); });
       row.addEventListener("keydown", function (e) {
         if (e.key === "Enter" || e.key === " ") handlers.select(r.index);
@@ -96,11 +119,12 @@
   }
 
   /* The battery left per route; the battery and the reserve of each UAV type as lines. */
-  function drawBattery(container, model) {
+  function drawBattery(container, model, widthPx) {
     fmt.clear(container);
     var routes = rowsOf(model), lines = [], curves = {};
     if (!routes.length) return {highlight: function () {}, curves: curves};
-    var width = Math.max(container.clientWidth || 0, 420), height = 190, bottom = height - 8;
+    var width = Math.max(widthPx || container.clientWidth || 0, 420), height = 190;
+    var bottom = height - 8;
     var tmax = horizon(model), ax = axis(width, tmax, model.clock);
     var limits = {};
     routes.forEach(function (r) {
