@@ -2846,9 +2846,9 @@ paths:
               schema:
                 type: string
         '422':
-          description: a query parameter it does not take
+          description: a query parameter it does not take, or a job id over 200 characters
           content:
-            text/html:
+            application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
   /healthz:

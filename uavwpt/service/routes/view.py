@@ -16,7 +16,7 @@ from ...view.assets import STATIC
 from ...view.basemap import Basemap
 from ...view.page import served_page, served_policy
 from ..deps import SettingsDep
-from ..errors import Problem
+from ..errors import PROBLEM
 
 router = APIRouter(tags=["view"])
 FILES_PATH = "/view/static"
@@ -32,8 +32,9 @@ def _page(basemap: Basemap | None, keys: bool) -> tuple[str, str]:
             responses={200: {"description": "the page (text/html) with its "
                                             "Content-Security-Policy",
                              "content": {"text/html": {"schema": {"type": "string"}}}},
-                       422: {"model": Problem, "description": "a query parameter it does "
-                             "not take"}})
+                       422: {"description": "a query parameter it does not take, or a job "
+                             "id over 200 characters", "content": {PROBLEM: {"schema": {
+                                 "$ref": "#/components/schemas/Problem"}}}}})
 async def view(request: Request, settings: SettingsDep,
                job: Annotated[str | None, Query(max_length=200, description="a job id: the "
                               "page shows its plan (asking for the API key once, kept in "

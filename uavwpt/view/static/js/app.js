@@ -16,10 +16,6 @@
     node.className = kind || "";
   }
 
-  function handlers() {
-    return {select: select};
-  }
-
   function select(i) {
     if (!state.views) return;
     state.sel = i === undefined ? null : i;
@@ -49,16 +45,23 @@
     var m = kind === "plan" ? model.fromPlan(doc) : model.fromGeojson(doc);
     document.body.dataset.state = "drawing";
     if (state.views) state.views.map.remove();
+    state.views = null;
     state.model = m;
     state.name = name || "";
     state.sel = null;
-    var h = handlers(), width = $("timeline").clientWidth;  // read before any drawing
-    state.views = {
-      map: ns.map.draw($("map"), m, data.tiles, h),
-      timeline: ns.timeline.drawTimeline($("timeline"), m, h, width),
-      battery: ns.timeline.drawBattery($("battery"), m, width),
-      summary: ns.table.drawSummary($("summary"), m, h)
-    };
+    var h = {select: select}, width = $("timeline").clientWidth;  // read before drawing
+    try {
+      state.views = {
+        map: ns.map.draw($("map"), m, data.tiles, h),
+        timeline: ns.timeline.drawTimeline($("timeline"), m, h, width),
+        battery: ns.timeline.drawBattery($("battery"), m, width),
+        summary: ns.table.drawSummary($("summary"), m, h)
+      };
+    } catch (err) {  // a document the model took but the drawing did not: a clean map
+      $("map").replaceWith(fmt.el("div", {id: "map"}));
+      state.model = null;
+      throw err;
+    }
     ns.timeline.phaseKey($("phase-key"));
     $("timeline-note").textContent = m.source === "geojson"
       ? "(a GeoJSON file has no steps: load the plan JSON)"
@@ -181,7 +184,7 @@
     src.key.set(value);
     var then = state.pending;
     state.pending = null;
-    if (then) then();
+    if (then) Promise.resolve().then(then).catch(failed);
   }
 
   function exportGeojson() {
@@ -276,8 +279,8 @@
     window.addEventListener("resize", function () {  // the SVG charts follow the width
       clearTimeout(redraw);
       redraw = setTimeout(function () {
-        if (!state.model) return;
-        var h = handlers();
+        if (!state.views) return;
+        var h = {select: select};
         state.views.timeline = ns.timeline.drawTimeline($("timeline"), state.model, h);
         state.views.battery = ns.timeline.drawBattery($("battery"), state.model);
         select(state.sel);

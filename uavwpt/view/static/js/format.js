@@ -37,6 +37,15 @@
     });
   }
 
+  /* `then` on a click, and on Enter or Space while the node has the focus. */
+  function activate(node, then) {
+    node.addEventListener("click", then);
+    node.addEventListener("keydown", function (e) {
+      if (e.key === "Enter" || e.key === " ") { e.preventDefault(); then(); }
+    });
+    return node;
+  }
+
   function clear(node) {
     while (node.firstChild) node.removeChild(node.firstChild);
     return node;
@@ -113,7 +122,7 @@
   function typeDash(i) { return DASHES[i % DASHES.length]; }
 
   ns.fmt = {
-    el: el, svg: svg, clear: clear, fixed: fixed, metres: metres, duration: duration,
+    el: el, svg: svg, clear: clear, activate: activate, fixed: fixed, metres: metres, duration: duration,
     clockOf: clockOf, niceStep: niceStep, timeStep: timeStep, routeColour: routeColour, typeDash: typeDash
   };
 })(window.uavwpt = window.uavwpt || {});

@@ -318,10 +318,7 @@
                                tabindex: 0, role: "button"},
                         [swatch(r.colour, r.dash, "line"),
                          el("span", {text: r.label + " · " + r.hoverIds.length + " hovers"})]);
-            li.addEventListener("click", function () { handlers.select(r.index); });
-            li.addEventListener("keydown", function (e) {
-              if (e.key === "Enter" || e.key === " ") handlers.select(r.index);
-            });
+            fmt.activate(li, function () { handlers.select(r.index); });
             items[r.index] = li;
             list.appendChild(li);
           });

@@ -79,9 +79,7 @@
         });
         fill();
       };
-      th.addEventListener("click", sortBy);
-      th.addEventListener("keydown", function (e) { if (e.key === "Enter") sortBy(); });
-      head.appendChild(th);
+      head.appendChild(fmt.activate(th, sortBy));
     });
     routes.forEach(function (r) {
       var dot = el("span", {class: "dot", "aria-hidden": "true"});
@@ -92,10 +90,7 @@
                     return el("td", {class: c.varies || !k ? null : "num"},
                               k ? [text] : [dot, text]);
                   }));
-      tr.addEventListener("click", function () { handlers.select(r.index); });
-      tr.addEventListener("keydown", function (e) {
-        if (e.key === "Enter") handlers.select(r.index);
-      });
+      fmt.activate(tr, function () { handlers.select(r.index); });
       rows[r.index] = tr;
     });
     var total = el("tr", {class: "total"}, columns.map(function (c, k) {

@@ -98,20 +98,15 @@
                         ax.label(p.from) + "–" + ax.label(p.to)] : null);
       });
       row.addEventListener("mouseleave", function (e) { readout(e, null); });
-      row.addEventListener("click", function () { handlers.select(r.index); });
-      row.addEventListener("keydown", function (e) {
-        if (e.key === "Enter" || e.key === " ") handlers.select(r.index);
-      });
+      fmt.activate(row, function () { handlers.select(r.index); });
       rows[r.index] = row;
       chart.appendChild(row);
     });
     container.appendChild(chart);
     return {
       highlight: function (sel) {
+        mark(rows, sel);
         rows.forEach(function (row, i) {
-          if (!row) return;
-          row.classList.toggle("selected", i === sel);
-          row.classList.toggle("faded", sel !== null && i !== sel);
           row.setAttribute("aria-selected", i === sel ? "true" : "false");
         });
       }
@@ -158,13 +153,8 @@
                     fmt.fixed(l.reserve / J_PER_WH, 2) + " Wh" + name});
       }
     });
-    var right = [], left = [];  // label heights: battery labels right, reserve labels left
-    marks.forEach(function (m) {
-      var ty = m.at + (m.below ? 11 : -3), mine = m.below ? right : left;
-      while (mine.some(function (u) { return Math.abs(u - ty) < 11; })) ty += m.below ? 11 : -11;
-      mine.push(ty);
-      chart.appendChild(limit(width, m.at, ty, m.text, m.cls, !m.below));
-    });
+    limitLines(chart, width, marks.filter(function (m) { return m.below; }));
+    limitLines(chart, width, marks.filter(function (m) { return !m.below; }));
     chart.appendChild(svg("line", {x1: LEFT, x2: width - RIGHT, y1: y(0), y2: y(0),
                                    class: "limit-empty"}));
     routes.forEach(function (r) {
@@ -184,21 +174,42 @@
     return {
       curves: curves,
       highlight: function (sel) {
-        lines.forEach(function (line, i) {
-          if (!line) return;
-          line.classList.toggle("selected", i === sel);
-          line.classList.toggle("faded", sel !== null && i !== sel);
-          if (i === sel) line.parentNode.appendChild(line);  // on top
-        });
+        mark(lines, sel);
+        if (lines[sel]) lines[sel].parentNode.appendChild(lines[sel]);  // on top
       }
     };
   }
 
-  function limit(width, at, textAt, name, cls, left) {
-    return svg("g", {class: cls}, [
-      svg("line", {x1: LEFT, x2: width - RIGHT, y1: at, y2: at}),
-      svg("text", {x: left ? LEFT + 4 : width - RIGHT - 2, y: textAt,
-                   "text-anchor": left ? "start" : "end", text: name})]);
+  /* nodes[sel] selected, the others faded (none while sel is null); gaps skipped. */
+  function mark(nodes, sel) {
+    nodes.forEach(function (node, i) {
+      node.classList.toggle("selected", i === sel);
+      node.classList.toggle("faded", sel !== null && i !== sel);
+    });
+  }
+
+  /* Lines of one kind (battery: labels right, under the line; reserve: left, over it),
+     those closer than a label's height sharing one label, so none crosses another line. */
+  function limitLines(chart, width, marks) {
+    marks.sort(function (a, b) { return a.at - b.at; });
+    var groups = [];
+    marks.forEach(function (m) {
+      var last = groups[groups.length - 1];
+      if (last && m.at - last[last.length - 1].at < 12) last.push(m);
+      else groups.push([m]);
+    });
+    groups.forEach(function (group) {
+      var below = group[0].below, g = svg("g", {class: group[0].cls});
+      group.forEach(function (m) {
+        g.appendChild(svg("line", {x1: LEFT, x2: width - RIGHT, y1: m.at, y2: m.at}));
+      });
+      g.appendChild(svg("text", {
+        x: below ? width - RIGHT - 2 : LEFT + 4,
+        y: below ? group[group.length - 1].at + 11 : group[0].at - 3,
+        "text-anchor": below ? "end" : "start",
+        text: group.map(function (m) { return m.text; }).join(" · ")}));
+      chart.appendChild(g);
+    });
   }
 
   function phaseKey(container) {
