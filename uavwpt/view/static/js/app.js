@@ -62,12 +62,13 @@
       state.model = null;
       throw err;
     }
-    ns.timeline.phaseKey($("phase-key"));
+    fmt.clear($("phase-key"));
+    if (m.source === "plan") ns.timeline.phaseKey($("phase-key"));
     $("timeline-note").textContent = m.source === "geojson"
       ? "(a GeoJSON file has no steps: load the plan JSON)"
       : m.clock ? "clock times, " + m.clock.day + " " + m.clock.zone : "from take-off, m:s";
-    $("battery-note").textContent = m.source === "geojson" ? "" : "the battery's limit and " +
-      "reserve dashed";
+    $("battery-note").textContent = m.source === "geojson" ? "(none in a GeoJSON file)"
+      : "the battery's limit and reserve dashed";
     $("summary-note").textContent = m.routes.length + " routes";
     $("unassigned-card").hidden = !m.unassigned.length;
     $("unassigned-note").textContent = m.unassigned.length ? String(m.unassigned.length) : "";
