@@ -9,6 +9,7 @@ import time
 from pathlib import Path
 
 from .solvers.layout import InvalidLayout, parse_layout
+from .solvers.planners import PLANNERS, needs
 
 
 class _Progress:
@@ -76,19 +77,19 @@ def cmd_warm_up(args: argparse.Namespace) -> int:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from .solvers.layout import LayoutArrays
-    from .solvers.pipeline import check_reachable, plan_layout
+    from .solvers.pipeline import plan as plan_prepared
+    from .solvers.prepare import prepare
     from .solvers.warmup import warm_up
 
     raw = sys.stdin.read() if args.layout == "-" else Path(args.layout).read_text()
     try:
         req = parse_layout(raw)
-        check_reachable(req, LayoutArrays(req))  # bad input is said before any compile
+        layout = prepare(req)  # bad input is said before any compile
         warm_up(say=None if args.quiet else _say)  # before the plan's clock starts
         method = args.method or req.method
-        plan = plan_layout(req, method=method, time_limit_s=args.time_limit,
-                           progress=_Progress() if not args.quiet else None,
-                           slm=_slm(args.models_dir) if method == "slm" else None)
+        plan = plan_prepared(layout, method=method, time_limit_s=args.time_limit,
+                             progress=_Progress() if not args.quiet else None,
+                             slm=_slm(args.models_dir) if needs(method) == "slm" else None)
     except InvalidLayout as exc:
         print("invalid layout:", file=sys.stderr)
         for e in exc.errors:
@@ -321,7 +322,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
     pl.add_argument("layout", help="layout JSON file, or - for stdin")
-    pl.add_argument("--method", choices=["heuristic", "nn2opt", "slm", "agentic"], default=None)
+    pl.add_argument("--method", choices=list(PLANNERS), default=None,
+                    help="; ".join(f"{p.name}: {p.what}" for p in PLANNERS.values()))
     pl.add_argument("--models-dir", default=None,
                     help="model registry for --method slm (default: UAVWPT_MODELS_DIR)")
     pl.add_argument("--time-limit", type=float, default=None, help="routing time limit, s")

@@ -253,17 +253,17 @@ def test_the_mcp_tools_take_the_bent_legs():
     from uavwpt.solvers.agentic.tools import evaluate_routes
     from uavwpt.solvers.airspace.hover import keep_clear
     from uavwpt.solvers.hover_points import choose_hover_points
-    from uavwpt.solvers.layout import LayoutArrays
+    from uavwpt.solvers.layout import Layout
     from uavwpt.solvers.pipeline import allocate_by_type, plan_legs, routing_problem
 
     body = uniform_body(n=80, k=16, seed=10, depot=(0.0, 500.0)) | {
         "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 200)}]}
     req = parse_layout(body)
-    layout = LayoutArrays(req)
-    hp = keep_clear(choose_hover_points(req, layout), layout, req.params)
+    layout = Layout(req)
+    hp = keep_clear(choose_hover_points(layout), layout, req.params)
     nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0], minlength=len(hp.xy)) > 0)
     allocs = allocate_by_type(layout, hp)
-    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
+    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes,
                               plan_legs(layout, hp))
     inst = Instance.model_validate_json(Instance.of(problem, 7.5).model_dump_json())
     again = inst.problem()
@@ -320,12 +320,12 @@ def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
     """A 30 km edge along the 45th parallel: its middle, straight in lon/lat, lies on the
     zone's projected edge within centimetres (one chord would pass 19 m off it)."""
     from uavwpt.solvers.geo.frame import LocalFrame
-    from uavwpt.solvers.layout import LayoutArrays
+    from uavwpt.solvers.layout import Layout
 
     body = geo_body(45.0, 10.0, spread_deg=0.005) | {"no_fly_zones": [{"id": "long", "polygon": {
         "type": "Polygon", "coordinates": [[[9.81, 45.05], [10.19, 45.05], [10.19, 45.2],
                                             [9.81, 45.2], [9.81, 45.05]]]}}]}
-    layout = LayoutArrays(parse_layout(body))
+    layout = Layout(parse_layout(body))
     frame = layout.frame
     assert isinstance(frame, LocalFrame)
     x, y = frame.to_xy([45.05], [10.0])
@@ -338,14 +338,13 @@ def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
 def test_the_service_counts_a_lat_lon_zone_as_its_cut_edges():
     """A four-vertex zone a degree wide is hundreds of vertices once its edges are cut to
     0.01 degrees: the service's vertex limit counts those (the corner graph gets them)."""
-    from uavwpt.service.fast import validate_plan_request
-    from uavwpt.service.settings import Settings
+    from uavwpt.solvers.prepare import Limits, prepare
 
     body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "wide", "polygon": {
         "type": "Polygon", "coordinates": [[[11.6, 48.2], [12.6, 48.2], [12.6, 48.6],
                                             [11.6, 48.6], [11.6, 48.2]]]}}]}
     req = parse_layout(body)
-    validate_plan_request(req, Settings(max_zone_vertices=1000))
+    prepare(req, Limits(max_zone_vertices=1000))
     with pytest.raises(InvalidLayout) as err:
-        validate_plan_request(req, Settings(max_zone_vertices=100))
+        prepare(req, Limits(max_zone_vertices=100))
     assert err.value.code == "too_many_zone_vertices" and "cut to 0.01 degrees" in str(err.value)

@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from uavwpt.bench.recount import recount
 from uavwpt.solvers.evaluate import evaluate
 from uavwpt.solvers.hover_points import choose_hover_points
-from uavwpt.solvers.layout import HoverPointSpec, LayoutArrays, LayoutRequest, parse_layout
+from uavwpt.solvers.layout import HoverPointSpec, Layout, LayoutRequest, parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 
@@ -95,16 +95,16 @@ def test_auto_k_picks_hover_points_and_says_how(small_layout):
 
 def test_same_request_same_hover_points(small_layout):
     req = small_layout.model_copy(update={"hover_points": HoverPointSpec(count=12)})
-    a = choose_hover_points(req, LayoutArrays(req))
-    b = choose_hover_points(req, LayoutArrays(req))
+    a = choose_hover_points(Layout(req))
+    b = choose_hover_points(Layout(req))
     np.testing.assert_array_equal(a.xy, b.xy)
     np.testing.assert_array_equal(a.labels, b.labels)
 
 
 def test_the_evaluator_lists_every_violation(small_layout):
     req = small_layout.model_copy(update={"hover_points": HoverPointSpec(count=12)})
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
+    layout = Layout(req)
+    hp = choose_hover_points(layout)
     k = hp.xy.shape[0]
     labels = hp.labels.copy()
     labels[0] = -1

@@ -163,19 +163,19 @@ def quality_layouts(seed: int) -> dict[str, dict]:
 def quality_rows(seed: int, reference_s: float) -> list[dict]:
     from ..solvers.airspace.hover import keep_clear
     from ..solvers.hover_points import choose_hover_points
-    from ..solvers.layout import LayoutArrays
+    from ..solvers.layout import Layout
     from ..solvers.pipeline import allocate_by_type, plan_legs, routing_problem
 
     rows = []
     for name, body in quality_layouts(seed).items():
         req = parse_layout(body)
-        layout = LayoutArrays(req)
-        hp = keep_clear(choose_hover_points(req, layout), layout, req.params)
+        layout = Layout(req)
+        hp = keep_clear(choose_hover_points(layout), layout, req.params)
         allocs = allocate_by_type(layout, hp)
         served = hp.labels >= 0
         nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
         legs = plan_legs(layout, hp)
-        problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
+        problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes,
                                   legs)
         # both solvers on the hover points one UAV can serve alone (a moved hover point may
         # not be), on the same legs

@@ -10,7 +10,7 @@ from functools import partial
 from ..solvers.clustering import ls_fcm
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import allocate_for, choose_hover_points
-from ..solvers.layout import HoverPointSpec, LayoutArrays
+from ..solvers.layout import HoverPointSpec, Layout
 from ..solvers.pipeline import plan_layout
 from . import publish
 from .routing import machine
@@ -29,14 +29,14 @@ def main(args: argparse.Namespace) -> int:
     rows = []
     for seed in range(1, args.instances + 1):
         req = generate_layout(500, 100, seed=seed)
-        layout = LayoutArrays(req)
         fixed = req.model_copy(update={"hover_points": HoverPointSpec(count=100)})
-        hp = choose_hover_points(fixed, layout)
+        layout = Layout(fixed)
+        hp = choose_hover_points(layout)
         params = req.params
         rows.append(("LS-FCM, 500 IoTDs, K=100", seed,
                      _median_ms(partial(ls_fcm, layout.xy, 100, params, seed=seed), 5)))
         rows.append(("hover points (LS-FCM + splits), K=100", seed,
-                     _median_ms(partial(choose_hover_points, fixed, layout), 5)))
+                     _median_ms(partial(choose_hover_points, layout), 5)))
         rows.append((f"P1 for {hp.xy.shape[0]} hover points", seed,
                      _median_ms(partial(allocate_for, layout, hp.xy, hp.labels, params), 20)))
         rows.append(("hover points, auto K (3 LS-FCM runs + splits)", seed,

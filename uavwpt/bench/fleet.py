@@ -24,7 +24,7 @@ from ..solvers.evaluate import evaluate, hover_types
 from ..solvers.generate import generate_layout
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import LayoutArrays, LayoutRequest, parse_layout
+from ..solvers.layout import Layout, LayoutRequest, parse_layout
 from ..solvers.pipeline import (
     allocate_by_type,
     build_plan,
@@ -60,10 +60,10 @@ def fleet_request(seed: int, k: int = 100) -> LayoutRequest:
 def problem_of(req: LayoutRequest):  # type: ignore[no-untyped-def]
     """The pipeline's stages before routing: (layout, hover points, P1 per type, P2 over
     every hover point)."""
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
+    layout = Layout(req)
+    hp = choose_hover_points(layout)
     allocs = allocate_by_type(layout, hp)
-    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs],
+    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs],
                               np.arange(hp.xy.shape[0]))
     return layout, hp, allocs, problem
 

@@ -22,7 +22,7 @@ import numpy as np
 from ..solvers.evaluate import evaluate
 from ..solvers.generate import generate_layout, generate_uniform
 from ..solvers.hover_points import HoverPoints, allocate_for, choose_hover_points
-from ..solvers.layout import HoverPointSpec, LayoutArrays, LayoutRequest
+from ..solvers.layout import HoverPointSpec, Layout, LayoutRequest
 from ..solvers.params import UavParams
 from ..solvers.pipeline import build_plan, routing_problem
 from ..solvers.plan import Solver
@@ -39,7 +39,7 @@ class Instance:
     k: int
     seed: int
     req: LayoutRequest
-    layout: LayoutArrays
+    layout: Layout
     hp: HoverPoints
     energy_j: np.ndarray
     nodes: np.ndarray
@@ -87,11 +87,11 @@ BATTERY_LAYOUTS = ["paper K=50", "paper K=100", "paper K=200", "uniform", "remot
 def instance_of(req: LayoutRequest, k: int, seed: int, name: str = "paper") -> Instance:
     """LS-FCM with K hover points on a layout, P1 for their energies."""
     req = req.model_copy(update={"hover_points": HoverPointSpec(count=k)})
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
+    layout = Layout(req)
+    hp = choose_hover_points(layout)
     alloc = allocate_for(layout, hp.xy, hp.labels, req.params)
     nodes = np.arange(hp.xy.shape[0])
-    multi = routing_problem(req, hp, layout, alloc.hover_energy_j, nodes)
+    multi = routing_problem(hp, layout, alloc.hover_energy_j, nodes)
     single = RoutingProblem(multi.xy, multi.demand, multi.hover_m, np.inf, np.inf, 1)
     return Instance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, single, name)
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import HoverPointSpec, LayoutArrays, parse_layout
+from ..solvers.layout import HoverPointSpec, Layout, parse_layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from . import publish
 from .routing import machine
@@ -53,19 +53,19 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
     req, dt, peak = timed(lambda: parse_layout(text))
     row("parse", dt, peak)
     req = req.model_copy(update={"hover_points": HoverPointSpec(count=k)})
-    layout = LayoutArrays(req)
-    hp, dt, peak = timed(lambda: choose_hover_points(req, layout))
+    layout = Layout(req)
+    hp, dt, peak = timed(lambda: choose_hover_points(layout))
     row("LS-FCM (K given)", dt, peak, hover_points=int(hp.xy.shape[0]))
     unsolved = dataclasses.replace(hp, solved=None)  # P1 itself, not the reuse of it
     allocs, dt, peak = timed(lambda: allocate_by_type(layout, unsolved))
     row("P1", dt, peak)
     nodes = np.arange(hp.xy.shape[0])
-    _, dt, peak = timed(lambda: routing_problem(req, hp, layout,
+    _, dt, peak = timed(lambda: routing_problem(hp, layout,
                                                 [a.hover_energy_j for a in allocs], nodes))
     row("routing problem", dt, peak)
     if auto:
         free = req.model_copy(update={"hover_points": None})
-        hp_auto, dt, peak = timed(lambda: choose_hover_points(free, LayoutArrays(free)))
+        hp_auto, dt, peak = timed(lambda: choose_hover_points(Layout(free)))
         row("auto-K search", dt, peak, hover_points=int(hp_auto.xy.shape[0]))
     return rows
 

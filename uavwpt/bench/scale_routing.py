@@ -19,7 +19,7 @@ from scipy.cluster.vq import kmeans2
 
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import LayoutArrays, LayoutRequest, parse_layout
+from ..solvers.layout import Layout, LayoutRequest, parse_layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes
@@ -45,12 +45,12 @@ def pipeline_problem(req: LayoutRequest) -> tuple[RoutingProblem, int]:
     """The routing problem the pipeline solves for req: the hover points that serve an
     IoTD (a k-means cluster whose hover energy alone is over the battery is left out with
     its IoTDs, as the pipeline does); and how many IoTDs are left out."""
-    layout = LayoutArrays(req)
-    hp = choose_hover_points(req, layout)
+    layout = Layout(req)
+    hp = choose_hover_points(layout)
     allocs = allocate_by_type(layout, hp)
     served = hp.labels >= 0
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
-    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes)
+    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes)
     return problem, int((~served).sum())
 
 

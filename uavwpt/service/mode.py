@@ -7,6 +7,7 @@ from typing import Literal
 
 from ..solvers.layout import LayoutRequest
 from ..solvers.plan import Plan
+from ..solvers.prepare import clustering_work
 
 AUTO_FAST_TIME_S = 2.0
 AUTO_FAST_MAX_K = 200
@@ -15,17 +16,6 @@ AUTO_FAST_MAX_K = 200
 # bench scale`) on a 2-core EPYC; the auto-K search runs it about four times
 CLUSTER_S_PER_UNIT = 1e-6
 AUTO_K_RUNS = 4
-
-
-def clustering_work(req: LayoutRequest) -> int:
-    """IoTDs x hover points: the size of the clustering (its memberships, its time)."""
-    n = len(req.iotds)
-    hp = req.hover_points
-    if hp is not None and hp.points is not None:
-        return n * len(hp.points)
-    if hp is not None and hp.count is not None:
-        return n * hp.count
-    return n * max(1, n // 3)  # the auto-K search's largest K
 
 
 def clustering_estimate_s(req: LayoutRequest) -> float:

@@ -14,6 +14,7 @@ from redis.exceptions import RedisError
 
 from ..solvers.layout import parse_layout
 from ..solvers.pipeline import plan_layout
+from ..solvers.planners import needs
 from .mode import stamp_mode
 
 OUTCOMES_KEY = "uavwpt:job_outcomes"
@@ -54,8 +55,9 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
     hold_while(settings.test_hold_file)
     method = req.method or settings.quality_method
     plan = plan_layout(req, method=method, time_limit_s=time_limit_s, progress=progress,
-                       llm=llm_backend(settings) if method == "agentic" else None,
-                       slm=slm_runtime(str(settings.models_dir)) if method == "slm" else None)
+                       llm=llm_backend(settings) if needs(method) == "llm" else None,
+                       slm=slm_runtime(str(settings.models_dir)) if needs(method) == "slm"
+                       else None)
     stamp_mode(plan, mode, mode_reason)
     if progress:  # the last word: what the plan reached
         progress("done", {"best_energy_wh": round(plan.summary.total_energy_wh, 6),

@@ -18,7 +18,7 @@ from .channel import (
     hover_parts_j,
     mb_to_bits,
 )
-from .layout import FleetMember, Id, LayoutArrays
+from .layout import FleetMember, Id, Layout
 from .params import J_PER_WH, Params
 from .plan import EnergyParts, Step, Violation
 
@@ -98,7 +98,7 @@ def hover_types(k: int, routes: list[list[int]], route_types: list[int], default
     return out
 
 
-def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_ids: list[Id],
+def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: list[Id],
              labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
              excused: set[int] | None = None, max_uavs: int | None = None,
              route_types: list[int] | None = None,
@@ -192,7 +192,7 @@ def evaluate(layout: LayoutArrays, params: Params, hover_xy: np.ndarray, hover_i
                       htype)
 
 
-def _coverage_violations(layout: LayoutArrays, labels: np.ndarray, served: np.ndarray,
+def _coverage_violations(layout: Layout, labels: np.ndarray, served: np.ndarray,
                          tc: np.ndarray, routes: list[list[int]], hover_ids: list[Id], k: int,
                          excused: set[int]) -> list[Violation]:
     """IoTDs unserved or unable to upload, hover points visited twice, never or unknown."""

@@ -9,7 +9,7 @@ import numpy as np
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .clustering import lowest_loss_labels, ls_fcm, polish_centres
-from .layout import Id, LayoutArrays, LayoutRequest
+from .layout import Id, Layout
 from .params import J_PER_WH, Params
 from .reasons import Reason, battery_reason
 
@@ -48,7 +48,7 @@ def p1_key(params: Params) -> tuple:
             tuple(sorted(params.channel.model_dump().items())))
 
 
-def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
+def allocate_for(layout: Layout, xy: np.ndarray, labels: np.ndarray,
                  params: Params) -> Allocation:
     """P1 for hover points xy with the given association (IoTDs with label -1 skipped)."""
     served = labels >= 0
@@ -57,7 +57,7 @@ def allocate_for(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
                     labels[served], xy.shape[0], params)
 
 
-def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
+def _breaks_alone(layout: Layout, xy: np.ndarray, labels: np.ndarray,
                   data_mb: np.ndarray, energy_j: np.ndarray,
                   params: Params) -> tuple[np.ndarray, np.ndarray]:
     """Which hover points no UAV can serve alone: over the storage, or over the battery
@@ -78,12 +78,12 @@ def _breaks_alone(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray,
     return data_mb > storage, over_energy
 
 
-def _out_back_j(layout: LayoutArrays, xy: np.ndarray, params: Params) -> np.ndarray:
+def _out_back_j(layout: Layout, xy: np.ndarray, params: Params) -> np.ndarray:
     """The flight from the depot to each point and back."""
     return flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
 
 
-def _alone_reason(layout: LayoutArrays, xy: np.ndarray, k: int, over_data: bool,
+def _alone_reason(layout: Layout, xy: np.ndarray, k: int, over_data: bool,
                   data_mb: float, energy_j: float, params: Params) -> Reason:
     """Why hover point k cannot be served by one UAV alone."""
     if len(layout.fleet) > 1:
@@ -121,7 +121,7 @@ def _two_means(pts: np.ndarray) -> np.ndarray:
     return lab
 
 
-def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Params,
+def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
            beneficial: bool, max_rounds: int = 12) -> tuple[np.ndarray, np.ndarray,
                                                             dict[int, Reason], int,
                                                             SolvedP1 | None]:
@@ -190,7 +190,7 @@ def refine(layout: LayoutArrays, xy: np.ndarray, labels: np.ndarray, params: Par
     return xy, labels, unassigned, splits, solved
 
 
-def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
+def _flight_estimate_j(layout: Layout, xy: np.ndarray, data: np.ndarray,
                        energy_j: np.ndarray, params: Params) -> float:
     """Flight energy of a savings construction: the cheap yardstick of the K search."""
     from .routing.construction import savings
@@ -204,7 +204,7 @@ def _flight_estimate_j(layout: LayoutArrays, xy: np.ndarray, data: np.ndarray,
     return float(flight_energy_j(sum(problem.route_length(r) for r in routes), params))
 
 
-def _lsfcm(layout: LayoutArrays, k: int, params: Params, seed: int,
+def _lsfcm(layout: Layout, k: int, params: Params, seed: int,
            beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int,
                                       SolvedP1 | None]:
     c = ls_fcm(layout.xy, k, params, seed=seed)
@@ -215,15 +215,17 @@ def auto_k_candidates(n: int) -> list[int]:
     return sorted({max(1, min(n, round(n / f))) for f in (10.0, 5.0, 3.0)})
 
 
-def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
-    params = req.params
-    spec = req.hover_points
-    if spec is not None and spec.points is not None:
-        return _explicit(req, layout)
-    if spec is not None and spec.count is not None:
-        xy, labels, unassigned, splits, solved = _lsfcm(layout, spec.count, params, req.seed,
-                                                        False)
-        notes = [f"LS-FCM with K={spec.count}"]
+def choose_hover_points(layout: Layout) -> HoverPoints:
+    """The hover points and their IoTDs: the explicit ones, LS-FCM with the request's K, or
+    LS-FCM with K chosen by estimated energy (auto K)."""
+    params = layout.params
+    seed = layout.options.seed
+    if layout.explicit_ids:
+        return _explicit(layout)
+    if layout.hover_count is not None:
+        xy, labels, unassigned, splits, solved = _lsfcm(layout, layout.hover_count, params,
+                                                        seed, False)
+        notes = [f"LS-FCM with K={layout.hover_count}"]
         if splits:
             notes.append(f"{splits} hover points split off clusters that broke storage or "
                          "battery alone")
@@ -232,7 +234,7 @@ def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints
     best: tuple[float, int, tuple] | None = None
     tried = []
     for k in auto_k_candidates(layout.n):
-        xy, labels, unassigned, _, solved = _lsfcm(layout, k, params, req.seed, True)
+        xy, labels, unassigned, _, solved = _lsfcm(layout, k, params, seed, True)
         alloc = solved.for_(p1_key(params), xy, labels) if solved else None
         if alloc is None:
             alloc = allocate_for(layout, xy, labels, params)
@@ -254,18 +256,12 @@ def choose_hover_points(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints
                        solved=solved)
 
 
-def _explicit(req: LayoutRequest, layout: LayoutArrays) -> HoverPoints:
-    params = req.params
-    pts = req.hover_points.points if req.hover_points else None
-    assert pts is not None
+def _explicit(layout: Layout) -> HoverPoints:
+    params = layout.params
     xy = layout.explicit_xy.copy()
-    ids = [p.id for p in pts]
-    if pts[0].iotd_ids is not None:
-        index = {iid: i for i, iid in enumerate(layout.ids)}
-        labels = np.full(layout.n, -1, dtype=np.int64)
-        for k, p in enumerate(pts):
-            for iid in p.iotd_ids or []:
-                labels[index[iid]] = k
+    ids = list(layout.explicit_ids)
+    if layout.explicit_labels is not None:
+        labels = layout.explicit_labels.copy()
         source = "explicit-assigned"
     else:
         labels = lowest_loss_labels(layout.xy, xy, params)

@@ -343,9 +343,6 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
                           f"{depots[:10]})")
     if sum(f.count for f in req.fleet) > 10_000:
         errors.append("fleet: more than 10000 UAVs in all")
-    if req.is_fleet and req.method not in (None, "heuristic"):
-        errors.append(f"method: {req.method!r} plans one UAV type at one depot; fleets "
-                      "(several types or depots) are planned by 'heuristic'")
     return errors
 
 
@@ -393,7 +390,7 @@ def parse_layout(body: bytes | str | dict[str, Any],
 @dataclass(frozen=True)
 class FleetMember:
     """A UAV type as the solvers take it: its parameters, its depot (an index into
-    LayoutArrays.depots_xy) and how many (None: as many as needed)."""
+    Layout.depots_xy) and how many (None: as many as needed)."""
 
     name: str
     params: Params
@@ -401,9 +398,22 @@ class FleetMember:
     count: int | None
 
 
-class LayoutArrays:
-    """The numeric view the solvers work on: every point in metres of one frame (a
-    lat/lon request projected onto its local AEQD frame, `geo.frame`)."""
+@dataclass(frozen=True)
+class PlanOptions:
+    """What a request asks of the planner rather than of the layout."""
+
+    method: str | None  # None: the entry's default
+    time_limit_s: float | None  # the whole plan's deadline; None: the entry's default
+    seed: int
+    agentic_config: str
+    start_time: datetime | None  # take-off: the steps' clock times
+
+
+class Layout:
+    """The layout as the planning core takes it, alone: every point in metres of one frame
+    (a lat/lon request projected onto its local AEQD frame, `geo.frame`), the fleet, the
+    zones, the hover point spec and the planner's options. Built by `prepare.prepare`,
+    which also runs the checks that need these numbers."""
 
     def __init__(self, req: LayoutRequest):
         depots = req.depot_list()
@@ -427,8 +437,18 @@ class LayoutArrays:
                       for f in req.fleet_list()]
         self.design = req.design_index
         self.depot = self.depots_xy[self.fleet[self.design].depot]
+        self.params = req.params  # the design type's (hover points are chosen for it)
+        self.is_fleet = req.is_fleet
+        self.given_fleet = req.fleet is not None  # `fleet`, not `uav` (errors name it)
+        self.channel = req.channel
+        self.hover_count = req.hover_points.count if req.hover_points else None
         pts = req.hover_points.points if req.hover_points and req.hover_points.points else []
+        self.explicit_ids: list[Id] = [p.id for p in pts]
         self.explicit_xy = self.metres(pts) if pts else np.zeros((0, 2))
+        # explicit points with their IoTDs: each IoTD's point (-1: none); None: not given
+        self.explicit_labels = _explicit_labels(pts, self.ids)
+        self.options = PlanOptions(req.method, req.time_limit_s, req.seed, req.agentic_config,
+                                   req.start_time)
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:
@@ -438,6 +458,7 @@ class LayoutArrays:
                                         f"{MAX_GEO_RADIUS_M / 1000:.0f} km")
         self.margin_m = req.airspace.margin_m
         self.zones = _zones_in_frame(req, self)
+        self.zone_polygons = [z.polygon for z in zone_list(req.no_fly_zones)]  # as given
         altitudes = {m.params.uav.altitude_m for m in self.fleet}
         # the zones of any type: one set of legs for the fleet (see docs/airspace.md)
         self.flown_zones = [z for z in self.zones if any(z.applies_at(a) for a in altitudes)]
@@ -472,7 +493,18 @@ class LayoutArrays:
         return self._obstacles
 
 
-def _zones_in_frame(req: LayoutRequest, layout: LayoutArrays) -> list[Zone]:
+def _explicit_labels(points: list[ExplicitHoverPoint], ids: list[Id]) -> np.ndarray | None:
+    if not points or points[0].iotd_ids is None:
+        return None
+    index = {iid: i for i, iid in enumerate(ids)}
+    labels = np.full(len(ids), -1, dtype=np.int64)
+    for k, p in enumerate(points):
+        for iid in p.iotd_ids or []:
+            labels[index[iid]] = k
+    return labels
+
+
+def _zones_in_frame(req: LayoutRequest, layout: Layout) -> list[Zone]:
     """The request's zones in the planning frame; a lat/lon request's zones must be in
     [lon, lat] degrees, and within the reach of its frame."""
     zones = zone_list(req.no_fly_zones)
@@ -498,7 +530,7 @@ def _zones_in_frame(req: LayoutRequest, layout: LayoutArrays) -> list[Zone]:
     return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon), True)
 
 
-def _check_depots_clear(layout: LayoutArrays) -> None:
+def _check_depots_clear(layout: Layout) -> None:
     """No depot within a zone the fleet avoids, with the margin (the legs keep the margin
     and a little: DELTA_M)."""
     import shapely

@@ -11,13 +11,12 @@ from pydantic import TypeAdapter
 from .. import __version__
 from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
-from .airspace.zones import zone_list
 from .allocation import Allocation, allocate
-from .channel import expected_gain, flight_energy_j, mb_to_bits
-from .evaluate import Evaluation, energy_of_length_j, evaluate, hover_types
+from .channel import expected_gain, mb_to_bits
+from .evaluate import Evaluation, evaluate, hover_types
 from .hover_points import HoverPoints, choose_hover_points, p1_key
-from .layout import InvalidLayout, LayoutArrays, LayoutRequest
-from .params import J_PER_WH, Params, UavParams
+from .layout import Layout, LayoutRequest
+from .params import J_PER_WH, UavParams
 from .plan import (
     AirspaceOut,
     AllocationOut,
@@ -34,34 +33,18 @@ from .plan import (
     Unassigned,
     ZoneOut,
 )
-from .progress import SearchProgress, SearchReport, StageReport
+from .planners import RouteTask, planner_for
+from .prepare import prepare
+from .progress import StageReport
 from .reasons import Reason
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
-from .routing.heuristic import solve_heuristic
-from .routing.nn2opt import solve_nn2opt
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
 
-DEFAULT_METHOD = "heuristic"
 DEFAULT_TIME_LIMIT_S = 5.0  # a cap: the route search stops when it has converged
 
 
-def check_reachable(req: LayoutRequest, layout: LayoutArrays) -> None:
-    """A battery (of any fleet type) that cannot fly from its depot to the nearest IoTD
-    and back is bad input."""
-    for i, member in enumerate(layout.fleet):
-        u = member.params.uav
-        nearest = float(np.hypot(*(layout.xy - layout.depots_xy[member.depot]).T).min())
-        need = float(flight_energy_j(2.0 * nearest, member.params))
-        if need > u.usable_j:
-            loc = "uav.battery_wh" if req.fleet is None else f"fleet.{i}.uav.battery_wh"
-            less = f" less its {u.reserve_pct:g}% reserve" if u.reserve_pct else ""
-            raise InvalidLayout.one(loc, f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
-                                    f"({nearest:.1f} m from its depot) and come back: that "
-                                    f"flight alone needs {need / J_PER_WH:.3f} Wh")
-
-
-def allocate_by_type(layout: LayoutArrays, hp: HoverPoints) -> list[Allocation]:
+def allocate_by_type(layout: Layout, hp: HoverPoints) -> list[Allocation]:
     """P1 for every fleet type (its altitude and powers set the times and energies);
     types with the same radio and powers share one solution."""
     served = hp.labels >= 0
@@ -89,7 +72,7 @@ def serving_charge_s(allocs: list[Allocation], htype: np.ndarray) -> np.ndarray:
     return np.stack([a.charge_s for a in allocs])[htype, np.arange(htype.shape[0])]
 
 
-def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
+def routing_problem(hp: HoverPoints, layout: Layout,
                     energy_j: np.ndarray | list[np.ndarray],
                     nodes: np.ndarray, legs: Legs | None = None) -> RoutingProblem:
     """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i].
@@ -99,7 +82,7 @@ def routing_problem(req: LayoutRequest, hp: HoverPoints, layout: LayoutArrays,
     served = hp.labels >= 0
     k = hp.xy.shape[0]
     data = np.bincount(hp.labels[served], weights=layout.data_mb[served], minlength=k)
-    if not req.is_fleet:
+    if not layout.is_fleet:
         member = layout.fleet[0]
         u = member.params.uav
         order = np.r_[k + member.depot, nodes]
@@ -122,70 +105,108 @@ def _legs_between(legs: Legs | None, order: np.ndarray) -> np.ndarray | None:
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
                 progress: StageReport | None = None, slm: object | None = None,
                 llm: object | None = None) -> Plan:
-    """Plan a validated layout. method: heuristic | nn2opt | slm | agentic; slm decodes with
-    the given runtime (the caller loads it: `registry.default_runtime`)."""
-    method = method or req.method or DEFAULT_METHOD
-    time_limit_s = time_limit_s or req.time_limit_s or DEFAULT_TIME_LIMIT_S
+    """Plan a request: `prepare` (every check), then `plan`."""
+    return plan(prepare(req), method, time_limit_s, progress, slm, llm)
+
+
+def plan(layout: Layout, method: str | None = None, time_limit_s: float | None = None,
+         progress: StageReport | None = None, slm: object | None = None,
+         llm: object | None = None) -> Plan:
+    """Plan a prepared layout: hover points, P1, legs, routes (the planner of `method`, the
+    request's, else the default), the evaluation, the plan. slm: the runtime the SLM
+    decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""
+    opts = layout.options
+    deadline_s = time_limit_s or opts.time_limit_s or DEFAULT_TIME_LIMIT_S
     timings: dict[str, float] = {}
     t0 = time.perf_counter()
-    layout = LayoutArrays(req)
-    check_reachable(req, layout)
-    params = req.params
-
-    hp = keep_clear(choose_hover_points(req, layout), layout, params)
-    timings["cluster"] = (time.perf_counter() - t0) * 1e3
-    if progress:
-        progress("cluster", {"hover_points": int(hp.xy.shape[0])})
+    hp, allocs, legs = _points_and_legs(layout, timings, progress)
+    served = hp.labels >= 0
+    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
+    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes, legs)
+    spec = planner_for(method or opts.method, problem.is_fleet, asked=opts.method is not None)
+    t = time.perf_counter()
+    # one deadline for the whole plan: routing gets what clustering, P1 and the legs left
+    task = RouteTask(problem, layout, max(0.01, deadline_s - (t - t0)),
+                     _hover_total(problem, allocs, nodes, layout.design), progress, slm, llm)
+    result = _flyable(spec.route(task), problem, _hover_priority(layout, hp)[nodes])
+    timings["route"] = (time.perf_counter() - t) * 1e3
+    labels, unassigned, left_with = _left_out(result, problem, layout, hp, nodes, legs)
+    routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
 
     t = time.perf_counter()
-    served = hp.labels >= 0
-    allocs = allocate_by_type(layout, hp)
-    alloc = allocs[layout.design]
-    timings["allocate"] = (time.perf_counter() - t) * 1e3
+    htype = hover_types(hp.xy.shape[0], routes, result.route_types, layout.design)
+    ev = evaluate(layout, layout.params, hp.xy, hp.ids, labels, routes,
+                  serving_charge_s(allocs, htype), excused=set(unassigned),
+                  route_types=result.route_types, fleet=layout.fleet, legs=legs)
+    timings["evaluate"] = (time.perf_counter() - t) * 1e3
+    info = task.info
+    solver = Solver(method=spec.name, version=__version__, iterations=result.iterations or None,
+                    stopped_by=result.stopped_by, start=info.get("start") or result.start or None,
+                    model=info.get("model"), agentic=info.get("agentic"))
+    if "inference_ms" in info:
+        timings["inference"] = info["inference_ms"]
+    out = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings, left_with,
+                     opts.start_time, result.route_types)
+    out.airspace = airspace_out(layout, legs)
+    out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
+    return out
 
+
+def _points_and_legs(layout: Layout, timings: dict[str, float],
+                     progress: StageReport | None
+                     ) -> tuple[HoverPoints, list[Allocation], Legs | None]:
+    """The hover points (clear of the zones), P1 for every type, and the legs around the
+    zones (None without zones)."""
+    t = time.perf_counter()
+    hp = keep_clear(choose_hover_points(layout), layout, layout.params)
+    timings["cluster"] = (time.perf_counter() - t) * 1e3
+    if progress:
+        progress("cluster", {"hover_points": int(hp.xy.shape[0])})
+    t = time.perf_counter()
+    allocs = allocate_by_type(layout, hp)
+    timings["allocate"] = (time.perf_counter() - t) * 1e3
     t = time.perf_counter()
     legs = plan_legs(layout, hp)
     if legs is not None:
         timings["legs"] = (time.perf_counter() - t) * 1e3
-        t = time.perf_counter()
-    # one deadline for the whole plan: routing gets what clustering, P1 and the legs left
-    time_limit_s = max(0.01, time_limit_s - (t - t0))
-    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
-    problem = routing_problem(req, hp, layout, [a.hover_energy_j for a in allocs], nodes,
-                              legs)
-    hover_total = alloc.hover_energy_j[nodes]
-    if problem.is_fleet:  # the search's cost is in the first type's metres, less the
-        # hover energy the cheapest type would spend (see routing/_moves.py)
-        hover_total = np.min([a.hover_energy_j[nodes] for a in allocs], axis=0)
-    if problem.is_fleet and method != "heuristic":
-        if req.method is not None:
-            raise InvalidLayout.one("method", f"method {method!r} plans one UAV type at one "
-                                    "depot; fleets (several types or depots) are planned by "
-                                    "'heuristic'")
-        method = "heuristic"  # the service's default for the mode
-    model_info: dict = {}
-    if method == "agentic":
-        result = _route_agentic(problem, req, time_limit_s, hover_total, progress, llm,
-                                model_info)
-    else:
-        result = _route(problem, method, time_limit_s, req,
-                        _search_reporter(progress, "route", hover_total, req) if progress else None,
-                        slm, model_info)
-    hover_priority = _hover_priority(layout, hp)
+    return hp, allocs, legs
+
+
+def _hover_total(problem: RoutingProblem, allocs: list[Allocation], nodes: np.ndarray,
+                 design: int) -> np.ndarray:
+    """The hover energy of each routed hover point as progress counts it: the design
+    type's; for fleets the cheapest type's (the search's cost is in the first type's
+    metres less that, see routing/_moves.py)."""
+    if problem.is_fleet:
+        return np.min([a.hover_energy_j[nodes] for a in allocs], axis=0)
+    return allocs[design].hover_energy_j[nodes]
+
+
+def _flyable(result: RoutingResult, problem: RoutingProblem,
+             hover_priority: np.ndarray) -> RoutingResult:
+    """Every route within its type's battery and storage, whatever the planner gave (what
+    had to go joins result.unrouted, lowest priorities first)."""
     if problem.is_fleet:
         result.routes, result.route_types = fleet_flyable(problem, result.routes,
                                                           result.route_types, result.unrouted)
     else:
-        result.routes = make_flyable(problem, result.routes, result.unrouted)  # every method
+        result.routes = make_flyable(problem, result.routes, result.unrouted)
         result.routes = prefer_priority(problem, result.routes, result.unrouted,
-                                        np.r_[0, hover_priority[nodes]])
+                                        np.r_[0, hover_priority])
         result.route_types = [0] * len(result.routes)
-    timings["route"] = (time.perf_counter() - t) * 1e3
+    return result
 
+
+def _left_out(result: RoutingResult, problem: RoutingProblem, layout: Layout,
+              hp: HoverPoints, nodes: np.ndarray, legs: Legs | None
+              ) -> tuple[np.ndarray, dict[int, Reason], dict[int, int]]:
+    """The IoTDs of hover points no route serves join the unassigned, with the reason:
+    (labels, unassigned, left_with: IoTD -> the hover point it was left out with)."""
     unassigned = dict(hp.unassigned)
-    left_with = dict(hp.left_with)  # IoTD index -> the hover point left out with it
+    left_with = dict(hp.left_with)
     labels = hp.labels.copy()
     ranked = np.ptp(layout.priority) > 0
+    hover_priority = _hover_priority(layout, hp)
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
         if legs is not None and reason.code == "unreachable" and min(
@@ -198,120 +219,37 @@ def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: flo
             unassigned[int(i)] = reason.about(f"hover point {hp.ids[k]}")
             left_with[int(i)] = k
             labels[i] = -1
-    routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
-
-    t = time.perf_counter()
-    htype = hover_types(hp.xy.shape[0], routes, result.route_types, layout.design)
-    charge_s = serving_charge_s(allocs, htype)
-    ev = evaluate(layout, params, hp.xy, hp.ids, labels, routes, charge_s,
-                  excused=set(unassigned), route_types=result.route_types, fleet=layout.fleet,
-                  legs=legs)
-    timings["evaluate"] = (time.perf_counter() - t) * 1e3
-    solver = Solver(method=method, version=__version__, iterations=result.iterations or None,
-                    stopped_by=result.stopped_by,
-                    start=model_info.get("start") or result.start or None,
-                    model=model_info.get("model"), agentic=model_info.get("agentic"))
-    if "inference_ms" in model_info:
-        timings["inference"] = model_info["inference_ms"]
-    plan = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings, left_with,
-                      req.start_time, result.route_types)
-    plan.airspace = airspace_out(req, layout, legs)
-    plan.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
-    return plan
+    return labels, unassigned, left_with
 
 
-def plan_legs(layout: LayoutArrays, hp: HoverPoints) -> Legs | None:
+def plan_legs(layout: Layout, hp: HoverPoints) -> Legs | None:
     """The legs between hover points and depots around the zones; None without zones."""
     if layout.obstacles is None:
         return None
     return Legs(np.vstack([hp.xy, layout.depots_xy]), layout.obstacles)
 
 
-def airspace_out(req: LayoutRequest, layout: LayoutArrays, legs: Legs | None
-                 ) -> AirspaceOut | None:
+def airspace_out(layout: Layout, legs: Legs | None) -> AirspaceOut | None:
     """The zones as the plan carries them (request geometry and frame metres)."""
     if not layout.zones:
         return None
-    given = zone_list(req.no_fly_zones)
     flown = {id(z) for z in layout.flown_zones}
     zones = [ZoneOut(id=z.id, floor_m=z.floor_m, ceiling_m=z.ceiling_m,
-                     applies=id(z) in flown, polygon=g.polygon,
+                     applies=id(z) in flown, polygon=given,
                      xy=[[[list(map(float, c)) for c in ring.coords]
                           for ring in [p.exterior, *p.interiors]] for p in z.shape.geoms])
-             for z, g in zip(layout.zones, given, strict=True)]
+             for z, given in zip(layout.zones, layout.zone_polygons, strict=True)]
     return AirspaceOut(given_in="lonlat" if layout.projected else "metres",
                        margin_m=layout.margin_m, zones=zones,
                        blocked_legs=0 if legs is None else legs.blocked_legs)
 
 
-def _hover_priority(layout: LayoutArrays, hp: HoverPoints) -> np.ndarray:
+def _hover_priority(layout: Layout, hp: HoverPoints) -> np.ndarray:
     """A hover point's priority: the highest of its IoTDs'."""
     out = np.full(hp.xy.shape[0], np.iinfo(np.int64).min, dtype=np.int64)
     served = hp.labels >= 0
     np.maximum.at(out, hp.labels[served], layout.priority[served])
     return out
-
-
-def _search_reporter(progress: StageReport, stage: str, hover_energy_j: np.ndarray,
-                     req: LayoutRequest) -> SearchReport:
-    """A route search's progress as a stage event, with the best plan's energy."""
-    params = Params(uav=req.fleet_list()[0].uav, channel=req.channel)  # the reference type
-
-    def report(p: SearchProgress) -> None:
-        energy = energy_of_length_j(p.best_length_m, hover_energy_j, params)
-        progress(stage, {"elapsed_s": round(p.elapsed_s, 3), "iteration": p.iterations,
-                         "best_length_m": round(p.best_length_m, 3),
-                         "best_energy_wh": round(energy / J_PER_WH, 6)})
-    return report
-
-
-def _route(problem: RoutingProblem, method: str, time_limit_s: float, req: LayoutRequest,
-           progress: SearchReport | None, slm: object | None,
-           info: dict) -> RoutingResult:
-    seed = req.seed
-    if method == "slm":
-        from .slm.solve import solve_slm
-
-        if slm is None:
-            raise InvalidLayout.one("method", "no SLM model is loaded (the model registry "
-                                    "did not load or names no default)")
-        result, slm_info = solve_slm(problem, slm, time_limit_s=time_limit_s, seed=seed,
-                                     progress=progress, altitude_m=req.uav.altitude_m)
-        info.update(slm_info)
-        return result
-    if method == "nn2opt":
-        return solve_nn2opt(problem)
-    if method == "heuristic":
-        return solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed, progress=progress)
-    raise InvalidLayout.one("method", f"unknown method {method!r}")
-
-
-def _route_agentic(problem: RoutingProblem, req: LayoutRequest, time_limit_s: float,
-                   hover_total: np.ndarray, progress: StageReport | None, llm: object | None,
-                   info: dict) -> RoutingResult:
-    """Quality mode: the fast plan (the heuristic to convergence, at most half the budget)
-    is the loop's start, so the result is never worse than fast mode's."""
-    from .agentic.loop import AgenticConfig, solve_agentic
-
-    t0 = time.perf_counter()
-    start = solve_heuristic(problem, time_limit_s=0.5 * time_limit_s, seed=req.seed)
-    cfg = AgenticConfig(config=req.agentic_config, seed=req.seed,
-                        time_limit_s=max(0.05, time_limit_s - (time.perf_counter() - t0)))
-
-    report = _search_reporter(progress, "agentic", hover_total, req) if progress else None
-    routed = sorted(i for r in start.routes for i in r)
-    if not routed:
-        return start
-    res = solve_agentic(problem, req.uav.flight_j_per_m, cfg, llm, start.routes, report)
-    routes = res.routes
-    if sorted(i for r in routes for i in r) != routed:  # never trade coverage for length
-        routes = start.routes
-    info["agentic"] = {"config": cfg.config, "backend": res.backend, "degraded": res.degraded,
-                       "rounds": res.rounds, "llm_calls": res.llm_calls,
-                       "llm_tokens": res.llm_tokens, "tool_calls": res.tool_calls,
-                       "start_length_m": round(res.start_length_m, 3)}
-    why = res.stopped_by if start.stopped_by == "converged" else start.stopped_by
-    return RoutingResult(routes, start.unrouted, res.rounds, [], why, "agentic")
 
 
 def with_clock(steps: list[Step], start_time: datetime | None) -> list[Step]:
@@ -328,7 +266,7 @@ def _reserve_j(uav: UavParams) -> float:
     return uav.battery_j - uav.usable_j
 
 
-def _geo(layout: LayoutArrays, xy: np.ndarray) -> list[dict[str, float | None]]:
+def _geo(layout: Layout, xy: np.ndarray) -> list[dict[str, float | None]]:
     """lat, lon of each point (None without a geographic frame)."""
     ll = layout.latlon(xy)
     if ll is None:
@@ -336,14 +274,14 @@ def _geo(layout: LayoutArrays, xy: np.ndarray) -> list[dict[str, float | None]]:
     return [{"lat": float(a), "lon": float(b)} for a, b in zip(*ll, strict=True)]
 
 
-def _geo_steps(layout: LayoutArrays, steps: list[Step]) -> list[Step]:
+def _geo_steps(layout: Layout, steps: list[Step]) -> list[Step]:
     if layout.frame is None:
         return steps
     geo = _geo(layout, np.array([[s.x, s.y] for s in steps]))
     return [s.model_copy(update=g) for s, g in zip(steps, geo, strict=True)]
 
 
-def _frame(layout: LayoutArrays) -> Frame:
+def _frame(layout: Layout) -> Frame:
     if layout.frame is None:
         return Frame(kind="local")
     return Frame(kind="aeqd", origin=GeoPoint(lat=layout.frame.origin_lat,
@@ -355,7 +293,7 @@ _ALLOCATIONS = TypeAdapter(list[AllocationOut])
 _HOVER_POINTS = TypeAdapter(list[HoverPointOut])
 
 
-def build_plan(layout: LayoutArrays, hp: HoverPoints, labels: np.ndarray,
+def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
                routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
                solver: Solver, timings: dict[str, float],
                left_with: dict[int, int] | None = None,

@@ -12,12 +12,13 @@ from pydantic import Field
 
 from ...solvers.layout import LayoutRequest
 from ...solvers.plan import Plan
+from ...solvers.prepare import prepare
 from ..admission import ClientGone, Overloaded
 from ..callbacks import CallbackNotAllowed, check_url
 from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
 from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
-from ..fast import check_fast_budget, fast_limit_s, plan_fast, validate_plan_request
+from ..fast import check_fast_budget, fast_limit_s, limits, plan_fast
 from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
 from ..jobs import IdempotencyConflict, JobBackend, JobHead, JobSpec
 from ..mode import choose_mode
@@ -63,7 +64,9 @@ async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_
                     idempotency_key: Annotated[str | None, Header(max_length=200)] = None
                     ) -> Response:
     """Plan a layout. fast: the plan (200); quality: a job (202); auto picks."""
-    validate_plan_request(req, settings)
+    # every check, once (zones are grown and projected here: off the event loop)
+    layout = await asyncio.get_running_loop().run_in_executor(None, prepare, req,
+                                                              limits(settings))
     choice = choose_mode(req, fast_limit_s(req, settings))
     if choice.mode == "fast":
         check_fast_budget(req, settings)
@@ -71,7 +74,7 @@ async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_
         try:
             async with request.app.state.admission.slot(request):
                 plan = await asyncio.get_running_loop().run_in_executor(
-                    planner.executor, plan_fast, req, choice, settings, planner,
+                    planner.executor, plan_fast, req, layout, choice, settings, planner,
                     time.perf_counter() - arrived)
         except Overloaded as exc:
             return problem(429, "overloaded", "Too busy to plan now", str(exc),

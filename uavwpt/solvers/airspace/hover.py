@@ -13,12 +13,12 @@ import shapely
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..hover_points import HoverPoints
-from ..layout import LayoutArrays
+from ..layout import Layout
 from ..params import J_PER_WH, Params
 from ..reasons import Reason
 
 
-def keep_clear(hp: HoverPoints, layout: LayoutArrays, params: Params) -> HoverPoints:
+def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:
     """hp with its points outside the zones that apply to the fleet (unchanged without);
     params: the design type's, for the reasons' figures."""
     ob = layout.obstacles
@@ -65,7 +65,7 @@ def keep_clear(hp: HoverPoints, layout: LayoutArrays, params: Params) -> HoverPo
                    notes=notes, solved=None)
 
 
-def _zone_of(layout: LayoutArrays, i: int) -> str:
+def _zone_of(layout: Layout, i: int) -> str:
     point = shapely.points(layout.xy[i])
     near = [z for z in layout.flown_zones
             if shapely.distance(point, z.shape) <= layout.margin_m + 1.0]
