@@ -14,8 +14,8 @@ sys.path.insert(0, str(Path(__file__).parent))  # tests/servers.py for the servi
 
 from coldstart import ColdStart, plan_twice_from_cold  # noqa: E402
 
+from uavwpt.schema.request import HoverPointSpec, LayoutRequest  # noqa: E402
 from uavwpt.solvers.generate import generate_layout  # noqa: E402
-from uavwpt.solvers.layout import HoverPointSpec, LayoutRequest  # noqa: E402
 
 COLD_START: list[ColdStart] = []  # the first two plans of a run on an empty cache
 

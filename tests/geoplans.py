@@ -6,9 +6,9 @@ from __future__ import annotations
 import functools
 import json
 
-from uavwpt.solvers.layout import parse_layout
+from uavwpt.schema.plan import Plan
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
-from uavwpt.solvers.plan import Plan
 
 ORIGIN = {"lat": 48.1, "lon": 11.5}
 # two routes on a small battery, and one IoTD too far to reach (unassigned)

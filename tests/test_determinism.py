@@ -10,7 +10,7 @@ import httpx
 import numpy as np
 from servers import api, wait_job
 
-from uavwpt.solvers.layout import parse_layout
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 

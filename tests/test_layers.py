@@ -1,6 +1,8 @@
-"""The layers point one way: the planning core knows nothing of the benchmarks, the view,
-the service or the CLI; the view (the plan's page) nothing of the service, the CLI or the
-benchmarks; the service knows nothing of the benchmarks."""
+"""The layers point one way: the schema (the API's models) knows nothing of the planning
+core or anything above it; the planning core nothing of the benchmarks, the view, the
+service or the CLI; the view (the plan's page) nothing of the service, the CLI or the
+benchmarks; the service nothing of the benchmarks. The request and plan models' old homes
+in the core are gone."""
 
 import ast
 from pathlib import Path
@@ -9,6 +11,8 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "uavwpt"
 FORBIDDEN = {
+    "schema": ("uavwpt.solvers", "uavwpt.bench", "uavwpt.service", "uavwpt.cli",
+               "uavwpt.view"),
     "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view"),
     "view": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli"),
     "service": ("uavwpt.bench",),
@@ -54,3 +58,25 @@ def test_the_check_resolves_relative_imports():
     assert "uavwpt.bench.routing" in names
     assert "uavwpt.cli" in names
     assert "uavwpt.solvers.routing.problem" in names
+
+
+# the models moved to uavwpt.schema (issue 23); solvers.layout keeps only the core's Layout
+GONE = ("uavwpt.solvers.plan", "uavwpt.solvers.params", "uavwpt.solvers.reasons")
+LAYOUT_OWN = {"Layout", "FleetMember", "PlanOptions", "MAX_GEO_RADIUS_M", "FAR_ZONE_M"}
+
+
+def test_the_old_paths_of_the_models_are_gone():
+    import importlib.util
+
+    assert all(importlib.util.find_spec(name) is None for name in GONE)
+    bad = []
+    for top in (PACKAGE, PACKAGE.parent / "tests", PACKAGE.parent / "docs"):
+        for path in sorted(top.rglob("*.py")):
+            package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+            for name in imported_modules(path.read_text(), package):
+                mod, _, attr = name.rpartition(".")
+                if any(name == g or name.startswith(g + ".") for g in GONE) or (
+                        mod == "uavwpt.solvers.layout"
+                                             and attr not in LAYOUT_OWN):
+                    bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
+    assert not bad

@@ -9,8 +9,8 @@ import matplotlib
 import numpy as np
 import pytest
 
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.plot import plot_plan
 

@@ -9,9 +9,9 @@ import json
 
 import numpy as np
 
-from uavwpt.solvers.layout import parse_layout
+from uavwpt.schema.plan import Plan
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
-from uavwpt.solvers.plan import Plan
 
 
 def ring(x0: float, y0: float, x1: float, y1: float) -> list[list[float]]:

@@ -8,7 +8,8 @@ import sys
 import time
 from pathlib import Path
 
-from .solvers.layout import InvalidLayout, parse_layout
+from .schema.errors import InvalidLayout
+from .schema.request import parse_layout
 from .solvers.planners import PLANNERS, needs
 
 
@@ -158,8 +159,8 @@ def cmd_view(args: argparse.Namespace) -> int:
 def cmd_mission(args: argparse.Namespace) -> int:
     from pydantic import ValidationError
 
+    from .schema.plan import Plan
     from .solvers.geo.mission import fence_wpl, mission_qgc, mission_wpl
-    from .solvers.plan import Plan
 
     try:
         raw = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()

@@ -98,7 +98,7 @@ def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1):  # type:
 def runtime_for_request(directory: Path):  # type: ignore[no-untyped-def]
     """`default_runtime` for a request that asked for method slm: a registry fault is the
     request's error (InvalidLayout on `method`), not the server's."""
-    from .solvers.layout import InvalidLayout
+    from .schema.errors import InvalidLayout
 
     try:
         return default_runtime(directory)

@@ -18,7 +18,10 @@ PYVRP_240_M = 56625.5
 PLAN = """
 import sys, time
 sys.path.insert(0, sys.argv[1])
-from uavwpt.solvers.layout import LayoutRequest
+try:  # the request's model moved to uavwpt.schema (issue 23)
+    from uavwpt.schema.request import LayoutRequest
+except ImportError:
+    from uavwpt.solvers.layout import LayoutRequest
 from uavwpt.solvers.pipeline import plan_layout
 req = LayoutRequest.model_validate_json(open(sys.argv[2]).read())
 ref = float(sys.argv[3])

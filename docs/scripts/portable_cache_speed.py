@@ -16,8 +16,8 @@ import json
 import os
 import statistics
 
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.warmup import warm_up
 

@@ -3,9 +3,9 @@
     python docs/scripts/unusual_layouts_violations.py
 """
 
+from uavwpt.schema.params import UavParams
+from uavwpt.schema.request import LayoutRequest
 from uavwpt.solvers.generate import generate_layout, generate_uniform
-from uavwpt.solvers.layout import LayoutRequest
-from uavwpt.solvers.params import UavParams
 from uavwpt.solvers.pipeline import plan_layout
 
 

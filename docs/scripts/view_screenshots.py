@@ -24,8 +24,8 @@ sys.path.insert(0, str(ROOT / "tests" / "view"))
 
 from headless import chromium, open_tab  # noqa: E402
 
+from uavwpt.schema.request import parse_layout  # noqa: E402
 from uavwpt.solvers.generate import generate_layout  # noqa: E402
-from uavwpt.solvers.layout import parse_layout  # noqa: E402
 from uavwpt.solvers.pipeline import plan_layout  # noqa: E402
 from uavwpt.solvers.warmup import warm_up  # noqa: E402
 from uavwpt.view.plan_file import view_html  # noqa: E402

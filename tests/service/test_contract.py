@@ -12,9 +12,9 @@ import httpx
 import pytest
 from servers import REDIS_URL, api, redis_available, service_of, wait_job
 
+from uavwpt.schema.plan import SCHEMA_VERSION, Plan
 from uavwpt.service.callbacks import SIGNATURE_HEADER, verify
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.plan import SCHEMA_VERSION, Plan
 
 pytestmark = pytest.mark.skipif(not redis_available(), reason="needs Redis at " + REDIS_URL)
 SECRET = "test-secret-" + uuid.uuid4().hex[:6]

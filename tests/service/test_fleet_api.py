@@ -82,8 +82,8 @@ def test_bad_fleets_are_422s_naming_the_field(service):
 
 
 def test_the_openapi_fleet_example_plans_with_both_types_at_their_depots():
+    from uavwpt.schema.request import parse_layout
     from uavwpt.service.examples import FLEET_REQUEST
-    from uavwpt.solvers.layout import parse_layout
     from uavwpt.solvers.pipeline import plan_layout
 
     plan = plan_layout(parse_layout(FLEET_REQUEST))

@@ -3,8 +3,8 @@ scrape time (and says when the queue is down)."""
 
 from prometheus_client import generate_latest
 
+from uavwpt.schema.plan import EnergyParts, Solver, Summary
 from uavwpt.service.metrics import Metrics
-from uavwpt.solvers.plan import EnergyParts, Solver, Summary
 
 
 def summary(wh: float, uavs: int) -> Summary:

@@ -3,9 +3,9 @@
 import pytest
 from pydantic import ValidationError
 
+from uavwpt.schema.request import HoverPointSpec, Iotd, LayoutRequest
 from uavwpt.service.mode import AUTO_FAST_MAX_K, choose_mode, stamp_mode
 from uavwpt.service.settings import Settings
-from uavwpt.solvers.layout import HoverPointSpec, Iotd, LayoutRequest
 
 
 def request(**kw) -> LayoutRequest:

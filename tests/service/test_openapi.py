@@ -62,8 +62,8 @@ def test_the_example_plan_is_what_the_service_gives_for_the_example_request():
 def test_the_spec_names_every_error_code_and_reason_code():
     import yaml
 
+    from uavwpt.schema.reasons import REASONS, VIOLATIONS
     from uavwpt.service.errors import ERRORS
-    from uavwpt.solvers.reasons import REASONS, VIOLATIONS
 
     schemas = yaml.safe_load(SPEC.read_text())["components"]["schemas"]
     assert set(schemas["Problem"]["properties"]["code"]["enum"]) == set(ERRORS)

@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 import shapely
 
-from uavwpt.solvers.layout import InvalidLayout, parse_layout
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 BATTERY_J = 28.305 * 3600

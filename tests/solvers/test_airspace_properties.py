@@ -12,8 +12,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from uavwpt.bench.recount import recount
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.geo.frame import LocalFrame, placed
-from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 PLACES = {"metres": None, "antimeridian": (-16.8, 180.0), "south pole": (-89.7, 0.0)}

@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from uavwpt.schema.params import DEFAULT_PARAMS as P
 from uavwpt.solvers.allocation import allocate, collect_s, min_charge_s
 from uavwpt.solvers.channel import expected_gain, hover_energy_j
-from uavwpt.solvers.params import DEFAULT_PARAMS as P
 
 REFERENCE = Path(__file__).parent / "data" / "p1-vectors.json"  # the design's vectors
 

@@ -13,9 +13,10 @@ from hypothesis import strategies as st
 
 from uavwpt.bench.recount import recount
 from uavwpt.registry import default_runtime
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.params import UavParams
+from uavwpt.schema.request import HoverPointSpec, Iotd, LayoutRequest, Point
 from uavwpt.solvers.generate import generate_uniform
-from uavwpt.solvers.layout import HoverPointSpec, InvalidLayout, Iotd, LayoutRequest, Point
-from uavwpt.solvers.params import UavParams
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.routing.heuristic import solve_heuristic
 

@@ -3,6 +3,8 @@ import math
 import numpy as np
 import pytest
 
+from uavwpt.schema.params import DEFAULT_PARAMS as P
+from uavwpt.schema.params import Params, UavParams
 from uavwpt.solvers.channel import (
     expected_gain,
     harvested_energy_j,
@@ -10,8 +12,6 @@ from uavwpt.solvers.channel import (
     los_probability,
     upload_rate_bps,
 )
-from uavwpt.solvers.params import DEFAULT_PARAMS as P
-from uavwpt.solvers.params import Params, UavParams
 
 
 def test_defaults_follow_the_design_table():

@@ -2,8 +2,8 @@
 
 import numpy as np
 
+from uavwpt.schema.params import DEFAULT_PARAMS as P
 from uavwpt.solvers.clustering import ls_fcm, path_loss
-from uavwpt.solvers.params import DEFAULT_PARAMS as P
 
 
 def groups(seed: int = 0, k: int = 6, per: int = 8, spread: float = 4.0) -> np.ndarray:

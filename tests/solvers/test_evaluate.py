@@ -2,12 +2,12 @@
 
 import numpy as np
 
+from uavwpt.schema.params import J_PER_WH
 from uavwpt.solvers.agentic.models import Instance
 from uavwpt.solvers.agentic.tools import evaluate_routes
 from uavwpt.solvers.evaluate import evaluate, fleet_violations, route_violations
 from uavwpt.solvers.hover_points import choose_hover_points
 from uavwpt.solvers.layout import Layout
-from uavwpt.solvers.params import J_PER_WH
 from uavwpt.solvers.routing.problem import RoutingProblem
 
 

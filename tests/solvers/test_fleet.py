@@ -7,11 +7,12 @@ import numpy as np
 import pytest
 
 from uavwpt.bench.recount import recount
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.params import Params, UavParams
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.allocation import allocate
 from uavwpt.solvers.channel import expected_gain, mb_to_bits
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.layout import InvalidLayout, parse_layout
-from uavwpt.solvers.params import Params, UavParams
 from uavwpt.solvers.pipeline import plan_layout
 
 HEXA = {"battery_wh": 60.0, "storage_mb": 80.0, "speed_mps": 12.0, "altitude_m": 30.0,

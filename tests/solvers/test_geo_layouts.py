@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from uavwpt.bench.recount import recount
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.geo.frame import LocalFrame, geodesic_length_m, placed
-from uavwpt.solvers.layout import InvalidLayout, parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 

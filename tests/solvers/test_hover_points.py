@@ -3,9 +3,10 @@ points kept as given, auto K chosen by estimated energy."""
 
 import numpy as np
 
+from uavwpt.schema.params import UavParams
+from uavwpt.schema.request import ExplicitHoverPoint, HoverPointSpec, Iotd
 from uavwpt.solvers.hover_points import auto_k_candidates, choose_hover_points
-from uavwpt.solvers.layout import ExplicitHoverPoint, HoverPointSpec, Iotd, Layout
-from uavwpt.solvers.params import UavParams
+from uavwpt.solvers.layout import Layout
 
 
 def test_count_is_honoured_when_clusters_fit(small_layout):

@@ -3,7 +3,8 @@ import math
 
 import pytest
 
-from uavwpt.solvers.layout import MAX_BODY_BYTES, InvalidLayout, parse_layout
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.request import MAX_BODY_BYTES, parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 

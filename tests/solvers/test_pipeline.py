@@ -6,9 +6,10 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from uavwpt.bench.recount import recount
+from uavwpt.schema.request import HoverPointSpec, LayoutRequest, parse_layout
 from uavwpt.solvers.evaluate import evaluate
 from uavwpt.solvers.hover_points import choose_hover_points
-from uavwpt.solvers.layout import HoverPointSpec, Layout, LayoutRequest, parse_layout
+from uavwpt.solvers.layout import Layout
 from uavwpt.solvers.pipeline import plan_layout
 
 

@@ -6,7 +6,8 @@ import typing
 import pytest
 
 from uavwpt.bench.fleet import fleet_request
-from uavwpt.solvers.layout import InvalidLayout, Method
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.request import Method
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.planners import DEFAULT_PLANNER, FLEET_PLANNER, PLANNERS, planner_for
 

@@ -3,9 +3,11 @@ numeric layout the planning core takes alone."""
 
 import pytest
 
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers import layout as layout_module
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.layout import InvalidLayout, Layout, parse_layout
+from uavwpt.solvers.layout import Layout
 from uavwpt.solvers.pipeline import plan, plan_layout
 from uavwpt.solvers.prepare import Limits, prepare
 

@@ -5,12 +5,12 @@ from typing import get_args
 
 import pytest
 
+from uavwpt.schema.params import UavParams
+from uavwpt.schema.plan import Unassigned
+from uavwpt.schema.reasons import REASONS, ReasonCode
+from uavwpt.schema.request import HoverPointSpec, Iotd, LayoutRequest
 from uavwpt.solvers.generate import generate_layout, generate_uniform
-from uavwpt.solvers.layout import HoverPointSpec, Iotd, LayoutRequest
-from uavwpt.solvers.params import UavParams
 from uavwpt.solvers.pipeline import plan_layout
-from uavwpt.solvers.plan import Unassigned
-from uavwpt.solvers.reasons import REASONS, ReasonCode
 
 
 def codes(plan) -> dict:
@@ -86,7 +86,8 @@ def test_equal_priorities_change_nothing():
 
 @pytest.mark.parametrize("value", [True, 1.5, "3"])
 def test_priority_is_a_strict_integer(value):
-    from uavwpt.solvers.layout import InvalidLayout, parse_layout
+    from uavwpt.schema.errors import InvalidLayout
+    from uavwpt.schema.request import parse_layout
 
     body = generate_layout(20, 4, seed=1).model_dump(mode="json")
     body["iotds"][0]["priority"] = value

@@ -12,9 +12,9 @@ import json
 import pytest
 
 from uavwpt.bench.recount import recount
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.geo.frame import LocalFrame, placed
-from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 

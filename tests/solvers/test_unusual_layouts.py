@@ -8,8 +8,8 @@ import json
 import pytest
 
 from uavwpt.bench.recount import recount
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout, generate_uniform
-from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 WING = {"battery_wh": 12.0, "storage_mb": 8.0, "speed_mps": 16.0, "altitude_m": 30.0,

@@ -16,8 +16,8 @@ from pydantic import ValidationError
 from viewplans import HOSTILE, fleet_plan, hostile_plan, paper_plan
 
 from uavwpt.cli import main
+from uavwpt.schema.plan import Plan
 from uavwpt.service.settings import Settings
-from uavwpt.solvers.plan import Plan
 from uavwpt.view import assets
 from uavwpt.view.basemap import Basemap, InvalidTileUrl, tile_source
 from uavwpt.view.page import DATA_ID, file_page, script_json, served_page, served_policy

@@ -10,8 +10,8 @@ import json
 from pathlib import Path
 from typing import Any
 
+from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
-from uavwpt.solvers.layout import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
 FLEET_REQUEST = Path(__file__).resolve().parents[2] / "docs" / "examples" / "fleet-request.json"

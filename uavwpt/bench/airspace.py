@@ -24,9 +24,9 @@ import time
 import numpy as np
 import shapely
 
+from ..schema.request import parse_layout
 from ..solvers.airspace.legs import Legs, airspace_obstacles
 from ..solvers.generate import generate_layout
-from ..solvers.layout import parse_layout
 from ..solvers.pipeline import plan_layout
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes

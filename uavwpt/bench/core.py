@@ -7,10 +7,11 @@ import statistics
 import time
 from functools import partial
 
+from ..schema.request import HoverPointSpec
 from ..solvers.clustering import ls_fcm
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import allocate_for, choose_hover_points
-from ..solvers.layout import HoverPointSpec, Layout
+from ..solvers.layout import Layout
 from ..solvers.pipeline import plan_layout
 from . import publish
 from .routing import machine

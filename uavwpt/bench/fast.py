@@ -20,8 +20,8 @@ import time
 import httpx
 import numpy as np
 
+from ..schema.request import parse_layout
 from ..solvers.generate import generate_layout
-from ..solvers.layout import parse_layout
 from ..solvers.routing.reference import pyvrp_routes, vroom_routes
 from . import publish
 from .fleet import problem_of

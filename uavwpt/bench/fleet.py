@@ -20,11 +20,13 @@ import time
 
 import numpy as np
 
+from ..schema.plan import Solver
+from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.evaluate import evaluate, hover_types
 from ..solvers.generate import generate_layout
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import Layout, LayoutRequest, parse_layout
+from ..solvers.layout import Layout
 from ..solvers.pipeline import (
     allocate_by_type,
     build_plan,
@@ -32,7 +34,6 @@ from ..solvers.pipeline import (
     routing_problem,
     serving_charge_s,
 )
-from ..solvers.plan import Solver
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
 from . import publish

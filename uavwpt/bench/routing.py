@@ -19,13 +19,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..schema.params import UavParams
+from ..schema.plan import Solver
+from ..schema.request import HoverPointSpec, LayoutRequest
 from ..solvers.evaluate import evaluate
 from ..solvers.generate import generate_layout, generate_uniform
 from ..solvers.hover_points import HoverPoints, allocate_for, choose_hover_points
-from ..solvers.layout import HoverPointSpec, Layout, LayoutRequest
-from ..solvers.params import UavParams
+from ..solvers.layout import Layout
 from ..solvers.pipeline import build_plan, routing_problem
-from ..solvers.plan import Solver
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem

@@ -18,9 +18,10 @@ import tracemalloc
 
 import numpy as np
 
+from ..schema.request import HoverPointSpec, parse_layout
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import HoverPointSpec, Layout, parse_layout
+from ..solvers.layout import Layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from . import publish
 from .routing import machine

@@ -17,9 +17,10 @@ import time
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
+from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import Layout, LayoutRequest, parse_layout
+from ..solvers.layout import Layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes

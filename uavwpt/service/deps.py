@@ -9,7 +9,7 @@ from typing import Annotated, Any
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
-from ..solvers.layout import InvalidLayout
+from ..schema.errors import InvalidLayout
 from . import logs
 from .admission import CALLER_KEY
 from .auth import ANONYMOUS

@@ -13,7 +13,7 @@ from pydantic import BaseModel
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
 
-from ..solvers.layout import InvalidLayout, field_errors
+from ..schema.errors import InvalidLayout, field_errors
 from .auth import Unauthorized
 from .jobs import QueueUnavailable
 from .ratelimit import RateLimited

@@ -55,7 +55,7 @@ REQUEST_EXAMPLES: dict[str, Any] = {
 
 def example_plan() -> dict[str, Any]:
     """Plan EXAMPLE_REQUEST now, as the service's fast mode does."""
-    from ..solvers.layout import parse_layout
+    from ..schema.request import parse_layout
     from ..solvers.pipeline import plan_layout
     from .mode import stamp_mode
 

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from ..solvers.layout import InvalidLayout, Layout, LayoutRequest
+from ..schema.errors import InvalidLayout
+from ..schema.plan import Plan
+from ..schema.request import LayoutRequest
+from ..solvers.layout import Layout
 from ..solvers.pipeline import plan
-from ..solvers.plan import Plan
 from ..solvers.planners import DEFAULT_PLANNER, needs
 from ..solvers.prepare import Limits
 from .deps import Planner

@@ -8,6 +8,8 @@ from typing import Any
 from fastapi import Response
 from fastapi.responses import JSONResponse
 
+from ..schema.errors import InvalidLayout
+from ..schema.plan import Plan
 from ..solvers.geo.geojson import (
     DepotProperties,
     HoverPointProperties,
@@ -16,8 +18,6 @@ from ..solvers.geo.geojson import (
     ZoneProperties,
     plan_feature_collection,
 )
-from ..solvers.layout import InvalidLayout
-from ..solvers.plan import Plan
 from .errors import problem
 
 GEOJSON = "application/geo+json"

@@ -12,7 +12,7 @@ from typing import Any, Literal, Protocol
 
 from pydantic import AwareDatetime, BaseModel, Field
 
-from ..solvers.plan import SCHEMA_VERSION, Plan
+from ..schema.plan import SCHEMA_VERSION, Plan
 from .callbacks import CallbackState
 
 Status = Literal["queued", "running", "succeeded", "failed", "cancelled"]

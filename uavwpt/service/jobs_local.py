@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from typing import Any
 
-from ..solvers.plan import Plan
+from ..schema.plan import Plan
 from .callbacks import CallbackState, deliver_in_background
 from .jobs import (
     OUTCOMES,

@@ -18,7 +18,7 @@ from rq.registry import StartedJobRegistry
 from rq.serializers import JSONSerializer
 from rq.timeouts import TimerDeathPenalty
 
-from ..solvers.plan import Plan
+from ..schema.plan import Plan
 from .callbacks import CallbackState, deliver_in_background
 from .jobs import (
     OUTCOMES,

@@ -5,8 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from ..solvers.layout import LayoutRequest
-from ..solvers.plan import Plan
+from ..schema.plan import Plan
+from ..schema.request import LayoutRequest
 from ..solvers.prepare import clustering_work
 
 AUTO_FAST_TIME_S = 2.0

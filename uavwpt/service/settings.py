@@ -11,7 +11,7 @@ from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from ..registry import DEFAULT_MODELS_DIR
-from ..solvers.layout import MAX_BODY_BYTES, Method
+from ..schema.request import MAX_BODY_BYTES, Method
 from ..view.basemap import Basemap, tile_source
 
 

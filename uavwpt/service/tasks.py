@@ -12,7 +12,7 @@ from typing import Any
 
 from redis.exceptions import RedisError
 
-from ..solvers.layout import parse_layout
+from ..schema.request import parse_layout
 from ..solvers.pipeline import plan_layout
 from ..solvers.planners import needs
 from .mode import stamp_mode

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ..schema.params import Params
 from .channel import hover_energy_j
-from .params import Params
 from .threads import run_all
 
 _LN2 = float(np.log(2.0))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .params import BITS_PER_MB, ChannelParams, Params
+from ..schema.params import BITS_PER_MB, ChannelParams, Params
 
 
 def elevation_deg(horizontal_m: np.ndarray, altitude_m: float) -> np.ndarray:

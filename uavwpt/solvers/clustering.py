@@ -25,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ..schema.params import Params
 from .channel import expected_gain
-from .params import Params
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..schema.params import J_PER_WH, Params
+from ..schema.plan import EnergyParts, Step, Violation
+from ..schema.request import Id
 from .airspace.legs import Legs
 from .allocation import allocate, collect_s
 from .channel import (
@@ -18,9 +21,7 @@ from .channel import (
     hover_parts_j,
     mb_to_bits,
 )
-from .layout import FleetMember, Id, Layout
-from .params import J_PER_WH, Params
-from .plan import EnergyParts, Step, Violation
+from .layout import FleetMember, Layout
 
 REL_TOL = 1e-9
 

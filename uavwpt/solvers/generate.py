@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .layout import Iotd, LayoutRequest, Point
+from ..schema.request import Iotd, LayoutRequest, Point
 
 
 def generate_layout(n_iotds: int = 500, n_centers: int = 100, seed: int = 1,

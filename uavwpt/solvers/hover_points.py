@@ -6,12 +6,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..schema.params import J_PER_WH, Params
+from ..schema.reasons import Reason, battery_reason
+from ..schema.request import Id
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .clustering import lowest_loss_labels, ls_fcm, polish_centres
-from .layout import Id, Layout
-from .params import J_PER_WH, Params
-from .reasons import Reason, battery_reason
+from .layout import Layout
 
 
 @dataclass

@@ -9,15 +9,8 @@ import numpy as np
 from pydantic import TypeAdapter
 
 from .. import __version__
-from .airspace.hover import keep_clear
-from .airspace.legs import UNREACHABLE_M, Legs
-from .allocation import Allocation, allocate
-from .channel import expected_gain, mb_to_bits
-from .evaluate import Evaluation, evaluate, hover_types
-from .hover_points import HoverPoints, choose_hover_points, p1_key
-from .layout import Layout, LayoutRequest
-from .params import J_PER_WH, UavParams
-from .plan import (
+from ..schema.params import J_PER_WH, UavParams
+from ..schema.plan import (
     AirspaceOut,
     AllocationOut,
     DepotOut,
@@ -33,10 +26,18 @@ from .plan import (
     Unassigned,
     ZoneOut,
 )
+from ..schema.reasons import Reason
+from ..schema.request import LayoutRequest
+from .airspace.hover import keep_clear
+from .airspace.legs import UNREACHABLE_M, Legs
+from .allocation import Allocation, allocate
+from .channel import expected_gain, mb_to_bits
+from .evaluate import Evaluation, evaluate, hover_types
+from .hover_points import HoverPoints, choose_hover_points, p1_key
+from .layout import Layout
 from .planners import RouteTask, planner_for
 from .prepare import prepare
 from .progress import StageReport
-from .reasons import Reason
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult

@@ -10,9 +10,10 @@ from typing import Literal
 
 import numpy as np
 
+from ..schema.errors import InvalidLayout
+from ..schema.params import J_PER_WH, Params
 from .evaluate import energy_of_length_j
-from .layout import InvalidLayout, Layout
-from .params import J_PER_WH, Params
+from .layout import Layout
 from .progress import SearchProgress, SearchReport, StageReport
 from .routing.heuristic import solve_heuristic
 from .routing.nn2opt import solve_nn2opt

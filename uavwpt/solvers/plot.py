@@ -10,8 +10,8 @@ from typing import Any
 
 import shapely
 
-from .layout import LayoutRequest
-from .plan import Plan, ZoneOut
+from ..schema.plan import Plan, ZoneOut
+from ..schema.request import LayoutRequest
 
 DEPOT_MARKERS = "sD^vP*Xph"
 LINE_STYLES = ["-", "--", "-.", ":"]

@@ -8,10 +8,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .airspace.zones import vertex_count, zone_list
+from ..schema.errors import InvalidLayout
+from ..schema.params import J_PER_WH
+from ..schema.request import LayoutRequest
+from ..schema.zones import vertex_count, zone_list
 from .channel import flight_energy_j
-from .layout import InvalidLayout, Layout, LayoutRequest
-from .params import J_PER_WH
+from .layout import Layout
 from .planners import planner_for
 
 

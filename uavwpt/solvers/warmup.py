@@ -74,7 +74,7 @@ def warm_up(say: Callable[[str], None] | None = None) -> WarmUp:
 def _plan_everything_once() -> None:
     import numpy as np
 
-    from .layout import parse_layout
+    from ..schema.request import parse_layout
     from .pipeline import plan_layout
     from .routing.heuristic import solve_heuristic
     from .routing.problem import FleetType, RoutingProblem

@@ -11,6 +11,8 @@ from pymavlink.mavwp import MAVWPLoader
 from zoneplans import zone_plan
 
 from uavwpt.cli import main
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.plan import Frame
 from uavwpt.solvers.geo.frame import LocalFrame
 from uavwpt.solvers.geo.lonlat import NotGeographic
 from uavwpt.solvers.geo.mission import (
@@ -20,8 +22,6 @@ from uavwpt.solvers.geo.mission import (
     mission_qgc,
     mission_wpl,
 )
-from uavwpt.solvers.layout import InvalidLayout
-from uavwpt.solvers.plan import Frame
 
 mav = mavutil.mavlink
 

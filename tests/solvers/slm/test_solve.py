@@ -6,7 +6,7 @@ import pytest
 
 import uavwpt.solvers.slm.runtime as runtime_module
 from uavwpt.registry import default_runtime
-from uavwpt.solvers.params import UavParams
+from uavwpt.schema.params import UavParams
 from uavwpt.solvers.pipeline import plan_layout
 
 MODELS = Path(__file__).resolve().parents[3] / "models"
@@ -41,7 +41,7 @@ def test_the_plan_says_which_start_won(runtime, small_layout):
 
 
 def test_slm_without_a_model_is_a_clear_error(small_layout):
-    from uavwpt.solvers.layout import InvalidLayout
+    from uavwpt.schema.errors import InvalidLayout
 
     with pytest.raises(InvalidLayout, match="no SLM model"):
         plan_layout(small_layout, method="slm", time_limit_s=0.2)

@@ -8,7 +8,7 @@ import asyncio
 from fastapi import APIRouter, Request, Response
 from pydantic import BaseModel, ConfigDict, Field
 
-from ...solvers.plan import Plan
+from ...schema.plan import Plan
 from ..deps import CallerDep
 from ..errors import Problem
 from ..geo import GEOJSON_CONTENT, geojson_response

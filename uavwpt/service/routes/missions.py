@@ -11,10 +11,11 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from ...schema.errors import InvalidLayout
+from ...schema.plan import Plan
+from ...schema.request import Integer
 from ...solvers.geo.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
 from ...solvers.geo.qgc_plan import QgcPlan
-from ...solvers.layout import Integer, InvalidLayout
-from ...solvers.plan import Plan
 from ..deps import CallerDep
 from ..errors import Problem
 from ..geo import plan_problem

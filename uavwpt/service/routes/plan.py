@@ -10,8 +10,8 @@ from fastapi import APIRouter, Body, Header, Request, Response
 from fastapi.responses import JSONResponse
 from pydantic import Field
 
-from ...solvers.layout import LayoutRequest
-from ...solvers.plan import Plan
+from ...schema.plan import Plan
+from ...schema.request import LayoutRequest
 from ...solvers.prepare import prepare
 from ..admission import ClientGone, Overloaded
 from ..callbacks import CallbackNotAllowed, check_url

@@ -7,7 +7,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
-from ..params import J_PER_WH
+from ...schema.params import J_PER_WH
 from ..routing.problem import RoutingProblem, energy_of_metres
 
 

@@ -12,11 +12,11 @@ import numpy as np
 from mcp.server import MCPServer
 from mcp.server.mcpserver.utilities.types import Image
 
+from ...schema.params import DEFAULT_PARAMS, J_PER_WH
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..clustering import ls_fcm
 from ..evaluate import fleet_violations, route_energy_j, route_violations
-from ..params import DEFAULT_PARAMS, J_PER_WH
 from ..routing.heuristic import HeuristicParams, solve_heuristic
 from ..routing.problem import RoutingProblem, energy_of_metres
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut

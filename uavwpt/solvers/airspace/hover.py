@@ -10,12 +10,12 @@ from dataclasses import replace
 import numpy as np
 import shapely
 
+from ...schema.params import J_PER_WH, Params
+from ...schema.reasons import Reason
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..hover_points import HoverPoints
 from ..layout import Layout
-from ..params import J_PER_WH, Params
-from ..reasons import Reason
 
 
 def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..plan import Plan
+from ...schema.plan import Plan
 from .frame import LocalFrame
 from .lonlat import NotGeographic
 

@@ -10,8 +10,8 @@ import time
 
 import numpy as np
 
+from ...schema.reasons import Reason, battery_reason
 from ..progress import SearchReport
-from ..reasons import Reason, battery_reason
 from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, rows_used, to_arrays
 from .flyable import shed_until_fits

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..reasons import Reason, battery_reason
+from ...schema.reasons import Reason, battery_reason
 from .construction import cheapest_insertion
 from .problem import RoutingProblem
 

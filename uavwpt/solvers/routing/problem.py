@@ -7,7 +7,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..reasons import Reason
+from ...schema.reasons import Reason
 
 UNREACHABLE_M = 1e9  # a leg no path around the no-fly zones gives: longer than any battery
 

@@ -8,9 +8,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ...schema.params import DEFAULT_PARAMS, Params
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
-from ..params import DEFAULT_PARAMS, Params
 from ..routing.problem import metres_of_flight
 
 

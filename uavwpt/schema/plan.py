@@ -6,9 +6,9 @@ from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field
 
-from .airspace.zones import ZoneGeometry
-from .layout import Id
 from .reasons import ReasonCode, ViolationKind
+from .request import Id
+from .zones import ZoneGeometry
 
 
 class GeoPoint(BaseModel):
