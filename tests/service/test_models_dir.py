@@ -38,7 +38,10 @@ def test_quality_slm_job_reads_models_dir(tmp_path):
     body = {"iotds": [{"id": i, "x": 100.0 + 40 * i, "y": 300.0 + (i % 3) * 50,
                        "data_mb": 0.3} for i in range(12)],
             "hover_points": {"count": 6}, "method": "slm", "seed": 0}
-    env = {**os.environ, "PYTHONPATH": str(site), "UAVWPT_MODELS_DIR": str(models)}
+    # the installed copy's kernels are new files to numba's cache (keyed by their path): run
+    # them as Python on this tiny layout instead of compiling them all again (~45 s)
+    env = {**os.environ, "PYTHONPATH": str(site), "UAVWPT_MODELS_DIR": str(models),
+           "NUMBA_DISABLE_JIT": "1"}
     run = subprocess.run([sys.executable, "-c", JOB, str(site), json.dumps(body)],
                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
     assert run.returncode == 0, run.stderr[-2000:]

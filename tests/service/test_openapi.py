@@ -33,7 +33,7 @@ def server(tmp_path_factory):
 
 
 @schema.parametrize()
-@settings(max_examples=80, deadline=None,
+@settings(max_examples=40, deadline=None,  # per operation: 80 took 25 s each of the suite
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
                                  HealthCheck.function_scoped_fixture])
 def test_every_schemathesis_check_passes(case, server):
