@@ -349,3 +349,26 @@ def test_the_service_counts_a_lat_lon_zone_as_its_cut_edges():
     with pytest.raises(InvalidLayout) as err:
         prepare(req, Limits(max_zone_vertices=100))
     assert err.value.code == "too_many_zone_vertices" and "cut to 0.01 degrees" in str(err.value)
+
+
+@pytest.mark.parametrize("body", [
+    uniform_body(depot=(0.0, 500.0)) | {"no_fly_zones": [
+        {"id": "airport", "polygon": disc(500, 500, 150)}]},
+    uniform_body(seed=2) | {"no_fly_zones": [
+        {"id": "cluster", "polygon": square(100, 100, 400, 400)},
+        {"id": "strip", "polygon": square(600, -10, 640, 1010)}]},
+])
+def test_p1_solved_again_where_points_moved_is_p1_solved_for_all(body):
+    """keep_clear solves P1 again only at the moved hover points (and those that lost
+    IoTDs): to the bit what solving every hover point gives."""
+    from uavwpt.solvers.airspace.hover import keep_clear
+    from uavwpt.solvers.hover_points import allocate_for, choose_hover_points
+    from uavwpt.solvers.prepare import prepare
+
+    layout = prepare(parse_layout(body | {"hover_points": {"count": 40}}))
+    before = choose_hover_points(layout)
+    hp = keep_clear(before, layout, layout.params)
+    assert hp.solved is not None and not np.array_equal(hp.xy, before.xy)
+    full = allocate_for(layout, hp.xy, hp.labels, layout.params)
+    for name in ("charge_s", "collect_s", "max_collect_s", "hover_energy_j"):
+        assert np.array_equal(getattr(hp.solved.allocation, name), getattr(full, name)), name

@@ -43,6 +43,28 @@ class SolvedP1:
         return self.allocation if same else None
 
 
+    def after_moves(self, layout: Layout, xy: np.ndarray, labels: np.ndarray,
+                    changed: np.ndarray, params: Params) -> SolvedP1:
+        """P1 for hover points xy and labels that differ from these only at the hover points
+        `changed` (moved, or with IoTDs taken away): those solved again, the rest kept.
+        Each hover point's P1 is its own, so this is what solving all of them gives."""
+        old = self.allocation
+        changed = np.unique(changed)
+        where = np.full(xy.shape[0], -1, dtype=np.int64)
+        where[changed] = np.arange(changed.size)
+        sub = np.where(labels >= 0, where[np.maximum(labels, 0)], -1)
+        part = allocate_for(layout, xy[changed], sub, params)
+        collect = np.zeros(labels.shape[0])
+        collect[self.labels >= 0] = old.collect_s
+        collect[sub >= 0] = part.collect_s
+        charge, max_collect, energy = (old.charge_s.copy(), old.max_collect_s.copy(),
+                                       old.hover_energy_j.copy())
+        charge[changed], max_collect[changed] = part.charge_s, part.max_collect_s
+        energy[changed] = part.hover_energy_j
+        alloc = Allocation(charge, collect[labels >= 0], max_collect, energy)
+        return SolvedP1(self.key, xy.copy(), labels.copy(), alloc)
+
+
 def p1_key(params: Params) -> tuple:
     u = params.uav
     return (u.altitude_m, u.transmit_power_w, u.hover_power_w,

@@ -3,6 +3,9 @@
 
 from __future__ import annotations
 
+import json
+import threading
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import datetime
@@ -12,7 +15,7 @@ import numpy as np
 from ..schema.errors import InvalidLayout
 from ..schema.params import Params
 from ..schema.request import ExplicitHoverPoint, Id, LayoutRequest, Located
-from ..schema.zones import polygons_of, zone_list
+from ..schema.zones import NoFlyZone, polygons_of, zone_list
 from .airspace.legs import Obstacles, airspace_obstacles
 from .airspace.zones import Zone, project_zones
 from .geo.frame import LocalFrame
@@ -139,11 +142,36 @@ def _explicit_labels(points: list[ExplicitHoverPoint], ids: list[Id]) -> np.ndar
 
 
 def _zones_in_frame(req: LayoutRequest, layout: Layout) -> list[Zone]:
-    """The request's zones in the planning frame; a lat/lon request's zones must be in
-    [lon, lat] degrees, and within the reach of its frame."""
+    """The request's zones in the planning frame, checked and projected. A service is sent
+    the same zones again and again: the last few projections are kept, keyed by the zones
+    as given and the frame (2.5 ms of a fast plan with ten zones)."""
     zones = zone_list(req.no_fly_zones)
     if not zones:
         return []
+    frame = layout.frame
+    key = (json.dumps([z.model_dump(mode="json") for z in zones]), layout.projected,
+           None if frame is None else (frame.origin_lat, frame.origin_lon))
+    with _PROJECTED_LOCK:
+        kept = _PROJECTED.get(key)
+        if kept is not None:
+            _PROJECTED.move_to_end(key)
+            return list(kept)
+    made = _project(zones, layout)
+    with _PROJECTED_LOCK:
+        _PROJECTED[key] = made
+        while len(_PROJECTED) > KEPT_PROJECTIONS:
+            _PROJECTED.popitem(last=False)
+    return list(made)
+
+
+KEPT_PROJECTIONS = 8  # zone sets; a Zone is immutable, so layouts share them
+_PROJECTED: OrderedDict[tuple, list[Zone]] = OrderedDict()
+_PROJECTED_LOCK = threading.Lock()
+
+
+def _project(zones: list[NoFlyZone], layout: Layout) -> list[Zone]:
+    """The zones in the planning frame; a lat/lon request's zones must be in [lon, lat]
+    degrees, and within the reach of its frame."""
     if not layout.projected:
         return project_zones(zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)),
                              False)

@@ -14,7 +14,7 @@ from ...schema.params import J_PER_WH, Params
 from ...schema.reasons import Reason
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
-from ..hover_points import HoverPoints
+from ..hover_points import HoverPoints, p1_key
 from ..layout import Layout
 
 
@@ -39,10 +39,11 @@ def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:
             return allocate(expected_gain(far, p), bits, np.arange(deep.size), deep.size,
                             p).hover_energy_j
 
-        over = np.ones(deep.size, dtype=bool)
-        for member in layout.fleet:
-            over &= alone_j(member.params) > member.params.uav.usable_j
-        alone = alone_j(params)
+        alone_of = [alone_j(m.params) for m in layout.fleet]
+        over = np.logical_and.reduce([a > m.params.uav.usable_j
+                                      for a, m in zip(alone_of, layout.fleet, strict=True)])
+        design = layout.fleet[layout.design].params
+        alone = alone_of[layout.design] if params == design else alone_j(params)
         battery = params.uav.usable_j
         for i, d, e, out in zip(deep.tolist(), far.tolist(), alone.tolist(), over.tolist(),
                                 strict=True):
@@ -61,8 +62,15 @@ def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:
                      f"nearest position {layout.margin_m:g} m clear)")
     if dropped:
         notes.append(f"{dropped} IoTDs too deep in no-fly zones to serve (in_no_fly_zone)")
-    return replace(hp, xy=ob.nearest_allowed(hp.xy), labels=labels, unassigned=unassigned,
-                   notes=notes, solved=None)
+    xy = ob.nearest_allowed(hp.xy)
+    solved = None
+    if hp.solved is not None and hp.solved.key == p1_key(params) and \
+            hp.solved.for_(hp.solved.key, hp.xy, hp.labels) is not None:
+        # P1 again only where it changed: the moved points, and those that lost IoTDs
+        changed = np.r_[np.flatnonzero(inside), hp.labels[labels != hp.labels]]
+        solved = hp.solved.after_moves(layout, xy, labels, changed, params)
+    return replace(hp, xy=xy, labels=labels, unassigned=unassigned, notes=notes,
+                   solved=solved)
 
 
 def _zone_of(layout: Layout, i: int) -> str:
