@@ -6,8 +6,7 @@ a recount, and the best cost returned is the best plan's."""
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_move_kernels import FLEET, fleet_start
-from test_moves import TIGHT, start
+from instances import FLEET, TIGHT, fleet_start, start
 
 from uavwpt.solvers.routing import _ils
 from uavwpt.solvers.routing import _kernels as kernels
