@@ -4,6 +4,7 @@ from pathlib import Path
 
 DOCS = Path(__file__).parent
 SECTIONS = [
+    ("Measured: the figures and their commands", "measured.md"),
     ("Core stages (`uavwpt bench core`)", "bench-core.md"),
     ("Routing, P2 (`uavwpt bench routing`)", "bench-routing.md"),
     ("Routing where the battery binds (`uavwpt bench routing --layouts battery`)",
@@ -33,5 +34,7 @@ for title, name in SECTIONS:
     path = DOCS / name
     if path.exists():
         body = path.read_text().replace("\n### ", "\n#### ")
+        if body.startswith("# "):  # a page of its own: its title is the section's
+            body = body.split("\n", 1)[1]
         parts += [f"## {title}", "", body.strip(), ""]
 (DOCS / "benchmarks.md").write_text("\n".join(parts))
