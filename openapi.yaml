@@ -3811,8 +3811,14 @@ components:
       additionalProperties: false
       properties:
         plan:
-          $ref: '#/components/schemas/Plan'
-          description: a plan as POST /v1/plan or a job gives it, with lat/lon
+          allOf:
+          - $ref: '#/components/schemas/Plan'
+          - properties:
+              routes:
+                minItems: 1
+          description: 'a plan as POST /v1/plan or a job gives it, with lat/lon; a
+            route flown by `uav`, its start and hover steps with lat/lon (format fence:
+            the zones'' lat/lon)'
         uav:
           description: the `uav` of the route to fly
           title: Uav

@@ -256,7 +256,7 @@ def cmd_hash_key(args: argparse.Namespace) -> int:
 def cmd_openapi(args: argparse.Namespace) -> int:
     from .service.openapi import openapi_yaml
 
-    text = openapi_yaml()
+    text = openapi_yaml(with_keys=not args.open)
     if args.output:
         Path(args.output).write_text(text)
     else:
@@ -378,8 +378,11 @@ def build_parser() -> argparse.ArgumentParser:
     hk.add_argument("name", help="the key's name (in logs and job ownership)")
     hk.set_defaults(func=cmd_hash_key)
 
-    o = sub.add_parser("openapi", help="print the OpenAPI document as YAML")
+    o = sub.add_parser("openapi", help="print the OpenAPI document as YAML (of a service "
+                       "with API keys: Bearer auth required)")
     o.add_argument("-o", "--output", default=None)
+    o.add_argument("--open", action="store_true",
+                   help="the document of a service without API keys (no auth)")
     o.set_defaults(func=cmd_openapi)
 
     t = sub.add_parser("train", help="train the SLM route planner (needs the train extra)")

@@ -17,7 +17,46 @@ schema = schemathesis.openapi.from_path(str(SPEC)).exclude(deprecated=True)
 
 
 def test_openapi_yaml_is_in_sync():
+    """openapi.yaml is the document of a service with API keys."""
     assert SPEC.read_text() == openapi_yaml(), "run: uavwpt openapi -o openapi.yaml"
+
+
+def _auth_of(document: str) -> tuple[dict, dict]:
+    """The document's security schemes and each operation's security."""
+    import yaml
+
+    spec = yaml.safe_load(document)
+    ops = {op["operationId"]: op.get("security") for path in spec["paths"].values()
+           for op in path.values()}
+    return spec["components"].get("securitySchemes", {}), ops
+
+
+def test_bearer_auth_is_declared_only_where_the_service_enforces_it():
+    """With API keys every data operation requires Bearer auth (health, readiness and the
+    view take none); an open service declares no auth at all, as it takes none."""
+    schemes, ops = _auth_of(openapi_yaml(with_keys=True))
+    assert schemes == {"HTTPBearer": {"type": "http", "scheme": "bearer", "description":
+                                      "an API key, when the service has them "
+                                      "(UAVWPT_API_KEYS)"}}
+    unauthenticated = {"getHealth", "getReadiness", "getView"}  # /metrics: not in the spec
+    assert unauthenticated <= set(ops)
+    for op, security in ops.items():
+        assert security == (None if op in unauthenticated else [{"HTTPBearer": []}]), op
+    schemes, ops = _auth_of(openapi_yaml(with_keys=False))
+    assert schemes == {} and all(security is None for security in ops.values())
+
+
+def test_an_open_service_serves_the_document_without_auth():
+    from fastapi.testclient import TestClient
+
+    from uavwpt.service.app import create_app
+    from uavwpt.service.settings import Settings
+
+    app = create_app(Settings(redis_url=None, api_keys=None, api_keys_file=None))
+    spec = TestClient(app).get("/openapi.json").json()  # no lifespan: the document alone
+    assert "securitySchemes" not in spec["components"]
+    assert not any("security" in op for path in spec["paths"].values()
+                   for op in path.values())
 
 
 FUZZ_KEY = "fuzz-key-0123456789"

@@ -121,12 +121,18 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 def problem_content_types(app: FastAPI) -> dict[str, Any]:
     """The OpenAPI document, with every error response as application/problem+json (what
     the handlers send) and the bodies parsed by their handlers among the components, built
-    once."""
+    once. Bearer auth is required only when the service has API keys: an open service
+    declares none."""
     if app.openapi_schema is None:
         schema = get_openapi(title=app.title, version=app.version,
                              description=app.description, routes=app.routes)
+        open_service = app.state.keys is None
+        if open_service:
+            schema["components"].pop("securitySchemes", None)
         for path in schema["paths"].values():
             for op in path.values():
+                if open_service:
+                    op.pop("security", None)
                 for status, response in op.get("responses", {}).items():
                     content = response.get("content", {})
                     if status[0] in "45" and "application/json" in content and \

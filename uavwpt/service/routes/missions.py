@@ -4,7 +4,7 @@ QGroundControl .plan), or the plan's geofence as a QGC WPL 110 file."""
 from __future__ import annotations
 
 import asyncio
-from typing import Literal, TypeVar
+from typing import Any, Literal, TypeVar
 
 from fastapi import APIRouter, Request, Response
 from fastapi.exceptions import RequestValidationError
@@ -42,9 +42,24 @@ class MissionRequest(BaseModel):
 
 
 REF = "#/components/schemas/{model}"
-# the body's schema, for the OpenAPI components (the plan's are there already)
-BODY_SCHEMAS = {"MissionRequest": {k: v for k, v in MissionRequest.model_json_schema(
-    ref_template=REF).items() if k != "$defs"}}
+
+
+def _body_schema() -> dict[str, Any]:
+    """MissionRequest's schema, for the OpenAPI components (the plan's are there already),
+    with what the handler needs of any plan stated: a route at least (the one `uav`
+    flies). The rest depends on that route (its start and hover steps in lat/lon) and is
+    a 422 that JSON Schema cannot state."""
+    schema = {k: v for k, v in MissionRequest.model_json_schema(ref_template=REF).items()
+              if k != "$defs"}
+    plan = schema["properties"]["plan"]
+    schema["properties"]["plan"] = {
+        "allOf": [{"$ref": plan["$ref"]}, {"properties": {"routes": {"minItems": 1}}}],
+        "description": plan["description"] + "; a route flown by `uav`, its start and "
+                       "hover steps with lat/lon (format fence: the zones' lat/lon)"}
+    return schema
+
+
+BODY_SCHEMAS = {"MissionRequest": _body_schema()}
 DISPOSITION = {"Content-Disposition": {"description": "attachment; filename=uav<N>.waypoints, "
                                                       "uav<N>.plan or uav<N>.fence.waypoints",
                                        "schema": {"type": "string"}}}
