@@ -37,6 +37,9 @@ def _integral(value: Any) -> Any:
 Integer = Annotated[int, BeforeValidator(_integral), Field(strict=True)]
 Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
+# the whole plan's deadline when neither the request nor the caller names one (the route
+# search stops when it has converged, usually well before): the core's and fast mode's
+DEFAULT_TIME_LIMIT_S = 5.0
 Method = Literal["heuristic", "nn2opt", "slm", "agentic"]
 Mode = Literal["fast", "quality", "auto"]
 COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite

@@ -11,7 +11,7 @@ from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 from ..registry import DEFAULT_MODELS_DIR
-from ..schema.request import MAX_BODY_BYTES, Method
+from ..schema.request import DEFAULT_TIME_LIMIT_S, MAX_BODY_BYTES, Method
 from ..view.basemap import Basemap, tile_source
 
 
@@ -42,9 +42,10 @@ class Settings(BaseSettings):
                                    "zones' corner graph: 1000 vertices 0.7 s, 2000 2.6 s and "
                                    "0.5 GB, 5000 21 s and 2 GB on 2 cores)")
     max_body_bytes: int = Field(MAX_BODY_BYTES, ge=1024, description="larger body: 413")
-    fast_time_limit_s: float = Field(5.0, gt=0, description="cap on the routing time of a "
-                                     "fast plan that names none (the search stops when it "
-                                     "has converged, usually well before)")
+    fast_time_limit_s: float = Field(DEFAULT_TIME_LIMIT_S, gt=0, description="cap on the "
+                                     "routing time of a fast plan that names none (the "
+                                     "search stops when it has converged, usually well "
+                                     "before)")
     fast_max_time_s: float = Field(5.0, gt=0, description="cap on a fast plan's time limit")
     quality_time_limit_s: float = Field(10.0, gt=0, description="default for quality jobs")
     max_job_time_s: float = Field(600.0, gt=0, description="cap on a job's time limit")

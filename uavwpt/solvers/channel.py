@@ -45,11 +45,6 @@ def upload_rate_bps(gain: np.ndarray, energy_j: np.ndarray, collect_s: np.ndarra
     return ch.bandwidth_hz * np.log2(1.0 + snr)
 
 
-def uploaded_bits(gain: np.ndarray, energy_j: np.ndarray, collect_s: np.ndarray,
-                  params: Params) -> np.ndarray:
-    return np.asarray(collect_s) * upload_rate_bps(gain, energy_j, collect_s, params)
-
-
 def hover_energy_j(charge_s: np.ndarray, max_collect_s: np.ndarray, params: Params) -> np.ndarray:
     """e_k = (P^H + P^T) T^E + P^H max T^C."""
     u = params.uav

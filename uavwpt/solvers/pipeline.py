@@ -27,7 +27,7 @@ from ..schema.plan import (
     ZoneOut,
 )
 from ..schema.reasons import Reason
-from ..schema.request import LayoutRequest
+from ..schema.request import DEFAULT_TIME_LIMIT_S, LayoutRequest
 from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
 from .allocation import Allocation, allocate
@@ -41,8 +41,6 @@ from .progress import StageReport
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
-
-DEFAULT_TIME_LIMIT_S = 5.0  # a cap: the route search stops when it has converged
 
 
 def allocate_by_type(layout: Layout, hp: HoverPoints) -> list[Allocation]:

@@ -12,7 +12,21 @@ from typing import TypeVar
 T = TypeVar("T")
 R = TypeVar("R")
 
-THREADS = 2  # the machine the project is measured on has 2 cores
+# the pool's threads: UAVWPT_SOLVER_THREADS, 2 by default (the machine the project is
+# measured on has 2 cores)
+THREADS_ENV = "UAVWPT_SOLVER_THREADS"
+
+
+def pool_threads() -> int:
+    """The pool's size, from the environment (ValueError for a count below 1)."""
+    raw = os.environ.get(THREADS_ENV, "2")
+    try:
+        n = int(raw)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise ValueError(f"{THREADS_ENV}={raw!r}: give a whole number of threads >= 1")
+    return n
 
 _pool: ThreadPoolExecutor | None = None
 _lock = threading.Lock()
@@ -27,7 +41,7 @@ def _pool_now() -> ThreadPoolExecutor:
     global _pool
     with _lock:
         if _pool is None:
-            _pool = ThreadPoolExecutor(THREADS, thread_name_prefix="uavwpt-worker",
+            _pool = ThreadPoolExecutor(pool_threads(), thread_name_prefix="uavwpt-worker",
                                        initializer=_mark)
         return _pool
 

@@ -163,9 +163,32 @@ def test_a_converged_run_stops_where_its_patience_ends():
     patience = 37
     stop = FirstOf(record, NoImprovement(patience))
     start = sum(problem.route_length(r) for r in start_routes)
-    _, _, _, done = run_ils(problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_PARAMS,
-                            None, 0.0)
+    done = run_ils(problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_PARAMS,
+                   None, 0.0).iterations
     improved = [it for (it, b), (_, a) in zip(calls[1:], calls, strict=False) if b < a - 1e-7]
     assert improved, "the search found no better plan: the test shows nothing"
     assert done == improved[-1] + patience
     assert calls[-1][0] == done
+
+
+@pytest.mark.parametrize("bad", [{"neighbours": 0}, {"min_anneal": 0}, {"batch_max": 0},
+                                 {"restarts": -1}, {"temperature": -0.1},
+                                 {"no_improvement_per_hover": 0.0}, {"neighbours": 2.5}])
+def test_heuristic_params_out_of_range_are_refused(bad):
+    from uavwpt.solvers.routing.search import HeuristicParams
+
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        HeuristicParams(**bad)
+
+
+def test_the_solver_threads_come_from_the_environment(monkeypatch):
+    from uavwpt.solvers.threads import THREADS_ENV, pool_threads
+
+    monkeypatch.delenv(THREADS_ENV, raising=False)
+    assert pool_threads() == 2
+    monkeypatch.setenv(THREADS_ENV, "3")
+    assert pool_threads() == 3
+    for bad in ("0", "two"):
+        monkeypatch.setenv(THREADS_ENV, bad)
+        with pytest.raises(ValueError, match=THREADS_ENV):
+            pool_threads()

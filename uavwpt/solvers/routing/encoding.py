@@ -60,11 +60,6 @@ def kernel_args(problem: RoutingProblem) -> tuple:
     return problem.dist, demand, w, cap, scale, ref - ref.min(axis=0)
 
 
-def one_type(n_rows: int) -> None:
-    """rtype of a problem with one UAV type at one depot (see `_moves`)."""
-    return None
-
-
 def neighbour_lists(problem: RoutingProblem, routed: list[int],
                     k: int) -> tuple[np.ndarray, np.ndarray]:
     """(k nearest, all) neighbours of every node, restricted to the routed hover points;

@@ -120,10 +120,11 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
         cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         if len(nodes) > 3 or out:
             run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
-            _, R, size, done = run_ils(problem, R, size, nodes, cost + penalty * out,
-                                        penalty if out else 0.0, run_stop, iterations, params,
-                                        progress, start, rtype)
-            iterations += done
+            ran = run_ils(problem, R, size, nodes, cost + penalty * out,
+                          penalty if out else 0.0, run_stop, iterations, params, progress,
+                          start, rtype)
+            R, size = ran.R, ran.size
+            iterations += ran.iterations
             why = stopped_by(run_stop)
             cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         left = len(nodes) - int(size.sum())

@@ -15,7 +15,7 @@ from ..progress import SearchProgress, SearchReport
 from ..threads import run_all
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
-from .encoding import from_arrays, one_type, to_arrays
+from .encoding import from_arrays, to_arrays
 from .fleet import solve_fleet
 from .flyable import (
     Unrouted,
@@ -91,11 +91,11 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     best: _Best | None = None
     iterations, why = 0, "converged"
     first = _descend_starts(problem, nodes, starts, unrouted, params)
-    kind = "storage" if first is None else binding_limit(problem, first[0], first[1])
+    kind = "storage" if first is None else binding_limit(problem, first.R, first.size)
     restarts = params.restarts_for(len(nodes))
-    if first is not None and len(first[3]) == len(unrouted) and restarts > 0:
+    if first is not None and len(first.left_out) == len(unrouted) and restarts > 0:
         # nothing left out: the runs are independent, two at a time on their own threads
-        m = int(np.count_nonzero(first[1]))
+        m = int(np.count_nonzero(first.size))
         report = _locked(progress, threading.Lock())
 
         def one(run: int) -> tuple[_Best, int, str] | None:
@@ -162,7 +162,7 @@ def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport
     return report
 
 
-def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: tuple,
+def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: Descended,
          stop: StoppingCriterion, seed: int, run: int, done_before: int,
          params: HeuristicParams, progress: SearchReport | None, start: float,
          so_far: float = np.inf, kind: str = "storage") -> tuple[_Best, int, str]:
@@ -170,7 +170,8 @@ def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: t
     binding limit, which sets the patience): the plan, its iterations and why it
     stopped."""
     kernels.seed_rng(seed + 1_000_003 * run)
-    R, size, routed, left_out, label = begun
+    R, size, routed, left_out, label = (begun.R, begun.size, begun.routed, begun.left_out,
+                                        begun.label)
     length = kernels.total_length(R, size, R.shape[0], problem.dist)
     cand = _Best(left_out, length, R.copy(), size.copy(), label)
     capped = len(left_out) > len(unrouted)  # the UAV cap left some out: the search
@@ -185,9 +186,9 @@ def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: t
             progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far), p.iterations))
     # above any plan's length: a plan leaving fewer out is always cheaper
     penalty = (len(nodes) + R.shape[0] + 1) * problem.longest_leg + 1.0 if capped else 0.0
-    _, cand.R, cand.size, done = run_ils(
-        problem, R, size, search, length + penalty * (len(search) - len(routed)),
-        penalty, run_stop, done_before, params, report, start)
+    ran = run_ils(problem, R, size, search, length + penalty * (len(search) - len(routed)),
+                  penalty, run_stop, done_before, params, report, start)
+    cand.R, cand.size, done = ran.R, ran.size, ran.iterations
     cand.length = kernels.total_length(cand.R, cand.size, R.shape[0], problem.dist)
     if capped:
         cand.unrouted = _left_out(problem, nodes, unrouted, cand)
@@ -251,13 +252,25 @@ def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run:
     return starts
 
 
+@dataclass
+class Descended:
+    """A start after the descent: its routes (kernel arrays), the hover points they route,
+    those left out (the unroutable and the UAV cap's) and the start's label."""
+
+    R: np.ndarray
+    size: np.ndarray
+    routed: list[int]
+    left_out: Unrouted
+    label: str
+
+
 def _descend_starts(problem: RoutingProblem, nodes: list[int],
                     starts: dict[str, list[list[int]]], unrouted: Unrouted,
-                    params: HeuristicParams):
+                    params: HeuristicParams) -> Descended | None:
     """Descend every start under the UAV cap; the one leaving fewest out, then shortest.
     Routable hover points a start lacks are left out for the UAV cap."""
     n_nodes = problem.n_hovers + 1
-    chosen = None
+    chosen: tuple[tuple[int, float], Descended] | None = None
     for label, cand in starts.items():
         left_out = list(unrouted)
         routes = enforce_route_cap(problem, cand, left_out)
@@ -270,11 +283,11 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
             continue
         spare = 2 if problem.max_routes is None else max(0, problem.max_routes - len(routes))
         R, size = to_arrays(routes, len(routes) + min(spare, 2), n_nodes)
-        descend(problem, R, size, one_type(R.shape[0]), routed, params.neighbours)
+        descend(problem, R, size, None, routed, params.neighbours)  # one type
         key = (len(left_out), kernels.total_length(R, size, R.shape[0], problem.dist))
         if chosen is None or key < chosen[0]:
-            chosen = (key, R, size, routed, left_out, label)
-    return None if chosen is None else chosen[1:]
+            chosen = (key, Descended(R, size, routed, left_out, label))
+    return None if chosen is None else chosen[1]
 
 
 def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted,

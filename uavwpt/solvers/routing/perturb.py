@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _kernels as kernels
-from .encoding import from_arrays, kernel_args, neighbour_lists, one_type, to_arrays
+from .encoding import from_arrays, kernel_args, neighbour_lists, to_arrays
 from .problem import RoutingProblem
 from .search import descend
 
@@ -24,7 +24,7 @@ def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, see
     args = kernel_args(problem)
     order = np.asarray(routed, dtype=np.int64)
     kernels.seed_rng(seed)
-    rtype = one_type(rows)
+    rtype = None  # one UAV type at one depot (see `_moves`)
     if kernels.ruin_recreate(R, size, rows, rtype, *args, nb_full, order,
                              max(1, min(n_remove, len(routed))), 0.01) > 0:
         return None

@@ -12,7 +12,7 @@ import numpy as np
 from ..progress import SearchProgress, SearchReport
 from . import _ils
 from . import _kernels as kernels
-from .encoding import all_fit, kernel_args, neighbour_lists, one_type
+from .encoding import all_fit, kernel_args, neighbour_lists
 from .problem import RoutingProblem
 from .stop import StoppingCriterion, iterations_left
 
@@ -46,6 +46,27 @@ class HeuristicParams:
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
+
+    def __post_init__(self) -> None:
+        """Every number in its range (ValueError naming the first that is not): counts of
+        at least 1 where the search divides by them or needs one, rates above 0."""
+        at_least = {"neighbours": 1, "anneal_per_hover": 0, "min_anneal": 1,
+                    "min_no_improvement": 0, "no_improvement_from": 1, "restarts": 0,
+                    "small_restarts": 0, "small_below": 0, "fleet_restarts": 0,
+                    "batch_max": 1, "max_remove": 1}
+        for name, low in at_least.items():
+            value = getattr(self, name)
+            if not isinstance(value, int) or value < low:
+                raise ValueError(f"HeuristicParams.{name} must be an integer >= {low}, "
+                                 f"not {value!r}")
+        if not 0.0 <= self.temperature < float("inf"):
+            raise ValueError(f"HeuristicParams.temperature must be >= 0, not "
+                             f"{self.temperature!r}")
+        for name in ("no_improvement_per_hover", "battery_no_improvement_per_hover",
+                     "fleet_no_improvement_per_hover"):
+            value = getattr(self, name)
+            if not 0.0 < value < float("inf"):
+                raise ValueError(f"HeuristicParams.{name} must be > 0, not {value!r}")
 
     def restarts_for(self, n: int) -> int:
         return self.small_restarts if n < self.small_below else self.restarts
@@ -139,18 +160,28 @@ def _queue_in_order(queue: np.ndarray, order, n: int) -> None:
     queue[2 * n + 1] = nodes.size
 
 
+@dataclass
+class IlsRun:
+    """What one ILS run found: the best cost, its routes (kernel arrays) and the run's
+    iterations."""
+
+    cost: float
+    R: np.ndarray
+    size: np.ndarray
+    iterations: int
+
+
 def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
-             best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
-             params: HeuristicParams, progress: SearchReport | None, start: float,
-             rtype: np.ndarray | None = None):
+            best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
+            params: HeuristicParams, progress: SearchReport | None, start: float,
+            rtype: np.ndarray | None = None) -> IlsRun:
     """One ILS run over the hover points `routed`, in batches between which `stop` is asked
     (with the iterations of the whole search; once more with the iteration that found a
     better plan, so that NoImprovement counts from there). A batch ends where a counting
     criterion would fire (`iterations_left`). With out_penalty > 0 some of them may stay
     out, each costing that many metres. rtype: each row's UAV type (one type when not
-    given). Returns the best cost, its routes and the iterations of this run."""
+    given)."""
     args = kernel_args(problem)
-    rtype = one_type(R.shape[0]) if rtype is None else rtype
     _, _, _, _, scale, exc = args
     nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
     routed_arr = np.asarray(routed, dtype=np.int64)
@@ -194,4 +225,4 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
                                        scale, exc)
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         nominal = min(nominal * 2, params.batch_max)
-    return best, best_R, best_size, iterations
+    return IlsRun(best, best_R, best_size, iterations)
