@@ -35,9 +35,11 @@ plan: $(STAMP)
 test: $(VENV)/.installed-train
 	$(PY) -m pytest
 
+# ruff's rules over the tree, mypy (pyproject.toml) over the core, the service and the API
+# models; either failing fails the target
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
-	$(VENV)/bin/ruff format --check uavwpt tests || true
+	$(VENV)/bin/mypy
 
 $(VENV)/.installed-bench: $(STAMP)
 	$(PY) -m pip install -q -e '.[dev,bench]'

@@ -7,10 +7,14 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .schema.errors import InvalidLayout
 from .schema.request import parse_layout
 from .solvers.planners import PLANNERS, needs
+
+if TYPE_CHECKING:  # onnxruntime loads when a runtime is made
+    from .solvers.slm.runtime import SlmRuntime
 
 
 class _Progress:
@@ -206,7 +210,7 @@ def _write_fence(path: str, text: str) -> None:
               file=sys.stderr)
 
 
-def _slm(models_dir: str | None):  # type: ignore[no-untyped-def]
+def _slm(models_dir: str | None) -> SlmRuntime:
     from .registry import runtime_for_request
     from .service.settings import get_settings
 

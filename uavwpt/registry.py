@@ -5,9 +5,12 @@ from __future__ import annotations
 import hashlib
 import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel, Field
+
+if TYPE_CHECKING:  # onnxruntime loads when a runtime is made
+    from .solvers.slm.runtime import SlmRuntime
 
 
 class RegistryError(RuntimeError):
@@ -85,7 +88,7 @@ def load_registry(directory: Path) -> Registry:
 DEFAULT_MODELS_DIR = Path(__file__).resolve().parents[1] / "models"
 
 
-def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1):  # type: ignore[no-untyped-def]
+def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1) -> SlmRuntime:
     """An SLM entry as a ready onnxruntime decoder."""
     from .solvers.slm.runtime import SlmRuntime
 
@@ -95,7 +98,7 @@ def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1):  # type:
                       entry.model, threads=threads)
 
 
-def runtime_for_request(directory: Path):  # type: ignore[no-untyped-def]
+def runtime_for_request(directory: Path) -> SlmRuntime:
     """`default_runtime` for a request that asked for method slm: a registry fault is the
     request's error (InvalidLayout on `method`), not the server's."""
     from .schema.errors import InvalidLayout
@@ -106,7 +109,7 @@ def runtime_for_request(directory: Path):  # type: ignore[no-untyped-def]
         raise InvalidLayout.one("method", f"slm: {exc}") from exc
 
 
-def default_runtime(directory: Path):  # type: ignore[no-untyped-def]
+def default_runtime(directory: Path) -> SlmRuntime:
     """The registry's default SLM in `directory`, ready to decode; RegistryError when the
     registry does not load or names no default."""
     registry = load_registry(directory)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 
@@ -25,7 +26,7 @@ def exp4_instance(k: int, seed: int) -> Instance:
     return make_instance(k, seed, n_iotds=150, side_m=550.0)
 
 
-def _slm_runtime():  # type: ignore[no-untyped-def]
+def _slm_runtime() -> Any:
     from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
 
     registry = load_registry(DEFAULT_MODELS_DIR)

@@ -20,6 +20,7 @@ import json
 import math
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 import shapely
@@ -117,7 +118,7 @@ def scale_row(seed: int) -> dict:
     return row
 
 
-def _extremity(ob, pts: np.ndarray, legs: Legs, sample: int = 300) -> dict:  # type: ignore[no-untyped-def]
+def _extremity(ob: Any, pts: np.ndarray, legs: Legs, sample: int = 300) -> dict:
     """extremitypathfinder on the same grown zones: seconds per blocked leg (a sample), and
     its lengths against ours."""
     try:

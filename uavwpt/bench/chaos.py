@@ -19,6 +19,7 @@ import tempfile
 import time
 import uuid
 from pathlib import Path
+from typing import Any
 
 import httpx
 
@@ -28,7 +29,7 @@ from .routing import machine
 from .service import _env, _free_port, wait_ready
 
 
-def _start(args: list[str], env: dict[str, str], log) -> subprocess.Popen:  # type: ignore[no-untyped-def]
+def _start(args: list[str], env: dict[str, str], log: Any) -> subprocess.Popen:
     return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT,
                             start_new_session=True)
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from typing import Any
 
 import httpx
 import numpy as np
@@ -38,7 +39,7 @@ def bodies(n_layouts: int = 4) -> list[dict]:
     return out
 
 
-def same_hover_points(body: dict, plan: dict):  # type: ignore[no-untyped-def]
+def same_hover_points(body: dict, plan: dict) -> Any:
     """The routing problem of the plan's own hover points (and association)."""
     points = [{"id": h["id"], "x": h["x"], "y": h["y"], "iotd_ids": h["iotd_ids"]}
               for h in plan["hover_points"]]

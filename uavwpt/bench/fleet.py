@@ -17,6 +17,8 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -58,7 +60,7 @@ def fleet_request(seed: int, k: int = 100) -> LayoutRequest:
     return parse_layout(body)
 
 
-def problem_of(req: LayoutRequest):  # type: ignore[no-untyped-def]
+def problem_of(req: LayoutRequest) -> tuple[Any, ...]:
     """The pipeline's stages before routing: (layout, hover points, P1 per type, P2 over
     every hover point)."""
     layout = Layout(req)
@@ -75,7 +77,7 @@ def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
     nodes = np.arange(hp.xy.shape[0])
     rows = []
 
-    def timed(name: str, fn) -> None:  # type: ignore[no-untyped-def]
+    def timed(name: str, fn: Callable[[], tuple[Any, Any]]) -> None:
         t = time.perf_counter()
         routes, types = fn()
         dt = time.perf_counter() - t
@@ -93,7 +95,7 @@ def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
                      "uavs": {m.name: types.count(t) for t, m in enumerate(layout.fleet)},
                      "feasible": ev.feasible and rc.feasible})
 
-    def heuristic():  # type: ignore[no-untyped-def]
+    def heuristic() -> tuple[Any, Any]:
         res = solve_heuristic(problem, time_limit_s=time_limit, seed=0)
         return res.routes, res.route_types
 
@@ -192,6 +194,6 @@ def main(args: argparse.Namespace) -> int:
     return 0
 
 
-def routing_problem_warm():  # type: ignore[no-untyped-def]
+def routing_problem_warm() -> Any:
     """A small fleet problem: compiles the fleet kernels outside the timings."""
     return problem_of(fleet_request(99, k=20))[3]

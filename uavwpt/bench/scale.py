@@ -15,6 +15,8 @@ import argparse
 import dataclasses
 import time
 import tracemalloc
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -31,7 +33,7 @@ from .scale_routing import routing_rows
 SIZES = [(2500, 500), (5000, 1000)]
 
 
-def timed(fn):  # type: ignore[no-untyped-def]
+def timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
     """(result, seconds, peak traced MB) of fn()."""
     tracemalloc.start()
     t = time.perf_counter()

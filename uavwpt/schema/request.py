@@ -222,8 +222,10 @@ class LayoutRequest(BaseModel):
         """The UAV types: `fleet`, or `uav` (count max_uavs) at the only depot."""
         if self.fleet is not None:
             return list(self.fleet)
+        # count None: as many as needed (model_construct does not check it)
         return [FleetEntry.model_construct(id=DEFAULT_TYPE_ID, depot=None,
-                                           count=self.max_uavs, uav=self.uav)]
+                                           count=self.max_uavs,  # type: ignore[arg-type]
+                                           uav=self.uav)]
 
     @property
     def design_index(self) -> int:

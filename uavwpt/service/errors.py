@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import logging
-from typing import Any, Literal, get_args
+from typing import Any, Literal, cast, get_args
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -104,14 +104,15 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
     @app.exception_handler(InvalidLayout)
     async def on_invalid(request: Request, exc: InvalidLayout) -> JSONResponse:
         title = getattr(exc, "title", "The layout is not valid")  # NotGeographic, ...
-        return problem(422, exc.code, title, str(exc), [e.model_dump() for e in exc.errors])
+        return problem(422, cast(ErrorCode, exc.code), title, str(exc),
+                       [e.model_dump() for e in exc.errors])
 
     @app.exception_handler(StarletteHTTPException)
     async def on_http(request: Request, exc: StarletteHTTPException) -> JSONResponse:
         if exc.status_code == 405:  # Allow: every method of the path, not one route's
             allowed = sorted({m for r in app.routes if isinstance(r, APIRoute)
                               and r.matches(request.scope)[0] != Match.NONE
-                              for m in r.methods})
+                              for m in r.methods or ()})
             return problem(405, "method_not_allowed", "Method not allowed",
                            f"{request.method} is not one of {', '.join(allowed)}",
                            headers={"Allow": ", ".join(allowed)})

@@ -3,7 +3,7 @@ OpenAPI document describes it."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 from fastapi import Response
 from fastapi.responses import JSONResponse
@@ -18,7 +18,7 @@ from ..solvers.geo.geojson import (
     ZoneProperties,
     plan_feature_collection,
 )
-from .errors import problem
+from .errors import ErrorCode, problem
 
 GEOJSON = "application/geo+json"
 JSON = "application/json"
@@ -75,7 +75,7 @@ def plan_problem(exc: InvalidLayout, under: str = "") -> JSONResponse:
     """A 422 for a plan these formats cannot be made from, its fields named from the body
     (`under` put before the plan's own field names)."""
     errors = [{"loc": f"{under}{e.loc}", "msg": e.msg} for e in exc.errors]
-    return problem(422, exc.code, getattr(exc, "title", "The plan is not valid"),
+    return problem(422, cast(ErrorCode, exc.code), getattr(exc, "title", "The plan is not valid"),
                    "; ".join(f"{e['loc']}: {e['msg']}" for e in errors), errors)
 
 

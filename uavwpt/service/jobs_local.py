@@ -7,6 +7,7 @@ when the API stops (use Redis for durability).
 
 from __future__ import annotations
 
+import functools
 import multiprocessing as mp
 import multiprocessing.connection
 import threading
@@ -15,7 +16,7 @@ import uuid
 from collections import deque
 from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
-from typing import Any
+from typing import Any, cast
 
 from ..schema.plan import Plan
 from .callbacks import CallbackState, deliver_in_background
@@ -46,10 +47,14 @@ def _slot_main(conn: Connection) -> None:
         job_id, body, time_limit_s, mode_reason = msg
         try:
             plan = plan_job(body, time_limit_s, "quality", mode_reason,
-                            lambda state, j=job_id: conn.send(("progress", j, state)))
+                            functools.partial(_send_progress, conn, job_id))
             conn.send(("done", job_id, plan))
         except Exception as exc:  # a failed plan ends the job, not the slot
             conn.send(("error", job_id, f"{type(exc).__name__}: {exc}"))
+
+
+def _send_progress(conn: Connection, job_id: str, state: Any) -> None:
+    conn.send(("progress", job_id, state))
 
 
 @dataclass
@@ -190,7 +195,7 @@ class LocalJobs:
             assert view is not None
             body, event = callback_body(view)
             deliver_in_background(rec.view.callback.url, body, event, self.settings,
-                                  lambda state, r=rec: self._set_callback(r, state))
+                                  functools.partial(self._set_callback, rec))
 
     def _set_callback(self, rec: _Record, state: CallbackState) -> None:
         with self.lock:
@@ -204,7 +209,7 @@ class LocalJobs:
                 self._dispatch()
                 self._expire()
             conns = [s.conn for s in self.slots]
-            for conn in mp.connection.wait(conns, timeout=0.05):
+            for conn in cast(list[Connection], mp.connection.wait(conns, timeout=0.05)):
                 try:
                     kind, job_id, payload = conn.recv()
                 except (EOFError, OSError):

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import builtins
 import contextlib
+import functools
 import time
 import uuid
 from datetime import UTC, datetime
+from typing import Any, cast
 from urllib.parse import urlsplit
 
 from redis import Redis
@@ -67,7 +70,9 @@ class RedisJobs:
 
     def __init__(self, settings: Settings, connection: Redis | None = None) -> None:
         self.settings = settings
-        self.redis = connection or Redis.from_url(settings.redis_url or "redis://127.0.0.1:6379",
+        # Any: redis-py types a reply as bytes | str whatever the connection decodes (this
+        # one decodes nothing: bytes)
+        self.redis: Any = connection or Redis.from_url(settings.redis_url or "redis://127.0.0.1:6379",
                                                   socket_connect_timeout=2, socket_timeout=5)
         self.queue = Queue(settings.queue_name, connection=self.redis,
                            serializer=JSONSerializer)
@@ -143,7 +148,7 @@ class RedisJobs:
                     self.redis.srem(self.callbacks, member):
                 body, event = callback_body(view)
                 deliver_in_background(view.callback.url, body, event, self.settings,
-                                      lambda state, j=job_id: self._save_callback(j, state))
+                                      functools.partial(self._save_callback, job_id))
 
     def _save_callback(self, job_id: str, state: CallbackState) -> None:
         with contextlib.suppress(RedisError):  # a lost state write does not stop the send
@@ -185,17 +190,17 @@ class RedisJobs:
         return self._view(job, with_plan=True)
 
     def list(self, status: str | None, limit: int, cursor: str | None,
-             owner: str | None = None) -> tuple[list[JobView], str | None]:
+             owner: str | None = None) -> tuple[builtins.list[JobView], str | None]:
         return self._guard(self._list, status, limit, cursor, owner)
 
     def _list(self, status: str | None, limit: int, cursor: str | None,
-              owner: str | None) -> tuple[list[JobView], str | None]:
+              owner: str | None) -> tuple[builtins.list[JobView], str | None]:
         self.redis.zremrangebyscore(self.index, "-inf",
                                     time.time() - self.settings.result_ttl_s - 3600)
         after = read_cursor(cursor) if cursor else (float("inf"), "")
         top: float | str = after[0] if cursor else "+inf"
-        page: list[tuple[float, JobView]] = []
-        expired: list[bytes] = []
+        page: builtins.list[tuple[float, JobView]] = []
+        expired: builtins.list[bytes] = []
         scanned = 0
         try:
             return self._scan(page, expired, scanned, top, after, cursor, status, limit, owner)
@@ -203,9 +208,9 @@ class RedisJobs:
             if expired:
                 self.redis.zrem(self.index, *expired)
 
-    def _scan(self, page: list, expired: list, scanned: int, top: float | str,
+    def _scan(self, page: builtins.list, expired: builtins.list, scanned: int, top: float | str,
               after: tuple[float, str], cursor: str | None, status: str | None, limit: int,
-              owner: str | None) -> tuple[list[JobView], str | None]:
+              owner: str | None) -> tuple[builtins.list[JobView], str | None]:
         while scanned < LIST_SCAN_MAX:
             chunk = self.redis.zrevrangebyscore(self.index, top, "-inf", start=scanned,
                                                 num=100, withscores=True)
@@ -251,7 +256,7 @@ class RedisJobs:
         if raw:
             view.callback = CallbackState.model_validate_json(raw)
         if view.status == "succeeded" and with_plan:
-            view.plan = Plan.model_validate_json(job.return_value())
+            view.plan = Plan.model_validate_json(cast(str, job.return_value()))
         elif view.status == "failed":
             view.reason = meta.get("reason") or _last_line(job)
         elif view.status == "cancelled":

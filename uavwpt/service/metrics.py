@@ -9,6 +9,8 @@ from prometheus_client import CollectorRegistry, Histogram
 from prometheus_client.core import CounterMetricFamily, GaugeMetricFamily, Metric
 from prometheus_client.registry import Collector
 
+from ..schema.plan import Summary
+
 LATENCY_BUCKETS = (0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10, 30)
 STAGES = ("cluster", "allocate", "route", "evaluate")
 
@@ -33,7 +35,7 @@ class Metrics:
             "uavwpt_plan_uavs", "UAVs in returned plans", ["mode"],
             buckets=(1, 2, 3, 4, 5, 6, 8, 10, 15, 20, 50), registry=self.registry)
 
-    def observe_plan(self, summary, mode: str) -> None:  # type: ignore[no-untyped-def]
+    def observe_plan(self, summary: Summary, mode: str) -> None:
         self.plan_energy_wh.labels(mode).observe(summary.total_energy_wh)
         self.plan_uavs.labels(mode).observe(summary.uav_count)
 

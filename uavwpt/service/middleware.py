@@ -99,7 +99,7 @@ class RequestContext:
         rid = given if REQUEST_ID.match(given) else uuid.uuid4().hex
         token = logs.request_id.set(rid)
         start = time.perf_counter()
-        status = {"code": 500, "mode": ""}
+        status: dict[str, Any] = {"code": 500, "mode": ""}
 
         async def send_with_context(message: Message) -> None:
             if message["type"] == "http.response.start":

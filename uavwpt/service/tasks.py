@@ -8,7 +8,7 @@ import time
 from collections.abc import Callable
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from redis.exceptions import RedisError
 
@@ -16,6 +16,13 @@ from ..schema.request import parse_layout
 from ..solvers.pipeline import plan_layout
 from ..solvers.planners import needs
 from .mode import stamp_mode
+
+if TYPE_CHECKING:  # types only: the back ends and the SLM load when a job needs them
+    from rq.job import Job
+
+    from ..solvers.agentic.backends import Backend
+    from ..solvers.slm.runtime import SlmRuntime
+    from .settings import Settings
 
 OUTCOMES_KEY = "uavwpt:job_outcomes"
 ATTEMPT_PREFIX = "uavwpt:attempt:"  # + job id: the number of its latest attempt
@@ -74,7 +81,7 @@ def hold_while(path: Path | None, poll_s: float = 0.05) -> None:
 
 
 @functools.cache
-def slm_runtime(models_dir: str):  # type: ignore[no-untyped-def]
+def slm_runtime(models_dir: str) -> SlmRuntime | None:
     """The default SLM of the worker's models directory (UAVWPT_MODELS_DIR), loaded once
     per worker process."""
     from ..registry import runtime_for_request
@@ -82,7 +89,7 @@ def slm_runtime(models_dir: str):  # type: ignore[no-untyped-def]
     return runtime_for_request(Path(models_dir))
 
 
-def llm_backend(settings):  # type: ignore[no-untyped-def]
+def llm_backend(settings: Settings) -> Backend | None:
     """The agents' back end from the settings (None: offline)."""
     if settings.llm_backend != "openai" or not settings.llm_base_url:
         return None
@@ -149,7 +156,7 @@ def on_stopped(job, connection, *args, **kwargs) -> None:
     connection.hincrby(OUTCOMES_KEY, "cancelled", 1)
 
 
-def superseded(job) -> bool:  # type: ignore[no-untyped-def]
+def superseded(job: Job) -> bool:
     """Has a later attempt of this job started (after this one's worker was judged lost)?
     Only a work horse that ran the job knows its attempt; elsewhere: no."""
     mine = _MY_ATTEMPT.get(job.id)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import time
+from typing import Any
 
 from prometheus_client import Counter, Gauge, Histogram, start_http_server
 from redis import Redis
@@ -47,21 +48,22 @@ class PlanWorker(Worker):
     # Run in the work horse when the job ends: an attempt that a later one superseded (its
     # worker was judged lost, e.g. cut off, yet it went on) stores nothing, so it cannot
     # overwrite the owning attempt's status or result.
-    def handle_job_success(self, job, queue, started_job_registry, execution):  # type: ignore[no-untyped-def]
+    def handle_job_success(self, job: Job, queue: Queue, started_job_registry: Any,
+                           execution: Any) -> None:
         if superseded(job):
             log.warning("job %s: attempt %s was superseded; its result is dropped", job.id,
                         job.meta.get("attempt"))
             return self._forget(job, execution)
         return super().handle_job_success(job, queue, started_job_registry, execution)
 
-    def _forget(self, job, execution) -> None:  # type: ignore[no-untyped-def]
+    def _forget(self, job: Job, execution: Any) -> None:
         """End this attempt's execution record only (no status, no result)."""
         with self.connection.pipeline() as pipeline:
             self.cleanup_execution(job, pipeline=pipeline, execution=execution)
             pipeline.execute()
 
-    def handle_job_failure(self, job, queue, started_job_registry=None, exc_string="",  # type: ignore[no-untyped-def]
-                           execution=None):
+    def handle_job_failure(self, job: Job, queue: Queue, started_job_registry: Any = None,
+                           exc_string: str = "", execution: Any = None) -> None:
         if superseded(job):
             log.warning("job %s: attempt %s was superseded; its failure is dropped", job.id,
                         job.meta.get("attempt"))
@@ -69,7 +71,7 @@ class PlanWorker(Worker):
         return super().handle_job_failure(job, queue, started_job_registry, exc_string,
                                           execution)
 
-    def execute_job(self, job, queue):  # type: ignore[no-untyped-def]
+    def execute_job(self, job: Job, queue: Queue) -> None:
         why = refusal(job)
         if why is not None:
             log.warning("job %s %s", job.id, why)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -84,7 +85,7 @@ def _out_back_j(layout: Layout, xy: np.ndarray, params: Params) -> np.ndarray:
     return flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
 
 
-def _alone_reason(layout: Layout, xy: np.ndarray, k: int, over_data: bool,
+def _alone_reason(layout: Layout, xy: np.ndarray, k: int | np.integer, over_data: bool,
                   data_mb: float, energy_j: float, params: Params) -> Reason:
     """Why hover point k cannot be served by one UAV alone."""
     if len(layout.fleet) > 1:
@@ -152,7 +153,8 @@ def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
         cand = np.flatnonzero((must | beneficial) & (count >= 2))
         if cand.size == 0:
             break
-        new_xy, new_labels, owner = [], labels.copy(), []
+        new_xy, new_labels = [], labels.copy()
+        owner: list[Any] = []  # the hover point (numpy int) each new one split from
         next_id = xy.shape[0]
         for k in cand:
             members = np.flatnonzero(labels == k)

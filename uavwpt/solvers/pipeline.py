@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from datetime import datetime, timedelta
+from typing import TYPE_CHECKING
 
 import numpy as np
 from pydantic import TypeAdapter
@@ -41,6 +42,10 @@ from .progress import StageReport
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
+
+if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
+    from .agentic.backends import Backend
+    from .slm.runtime import SlmRuntime
 
 
 def allocate_by_type(layout: Layout, hp: HoverPoints) -> list[Allocation]:
@@ -102,15 +107,15 @@ def _legs_between(legs: Legs | None, order: np.ndarray) -> np.ndarray | None:
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
-                progress: StageReport | None = None, slm: object | None = None,
-                llm: object | None = None) -> Plan:
+                progress: StageReport | None = None, slm: SlmRuntime | None = None,
+                llm: Backend | None = None) -> Plan:
     """Plan a request: `prepare` (every check), then `plan`."""
     return plan(prepare(req), method, time_limit_s, progress, slm, llm)
 
 
 def plan(layout: Layout, method: str | None = None, time_limit_s: float | None = None,
-         progress: StageReport | None = None, slm: object | None = None,
-         llm: object | None = None) -> Plan:
+         progress: StageReport | None = None, slm: SlmRuntime | None = None,
+         llm: Backend | None = None) -> Plan:
     """Plan a prepared layout: hover points, P1, legs, routes (the planner of `method`, the
     request's, else the default), the evaluation, the plan. slm: the runtime the SLM
     decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""

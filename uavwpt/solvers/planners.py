@@ -6,7 +6,7 @@ from __future__ import annotations
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
@@ -19,6 +19,10 @@ from .routing.heuristic import solve_heuristic
 from .routing.nn2opt import solve_nn2opt
 from .routing.problem import RoutingProblem, RoutingResult
 
+if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
+    from .agentic.backends import Backend
+    from .slm.runtime import SlmRuntime
+
 
 @dataclass
 class RouteTask:
@@ -30,8 +34,8 @@ class RouteTask:
     time_limit_s: float
     hover_energy_j: np.ndarray
     progress: StageReport | None = None
-    slm: object | None = None  # an SLM runtime (`registry.default_runtime`)
-    llm: object | None = None  # an LLM backend for quality mode
+    slm: SlmRuntime | None = None  # an SLM runtime (`registry.default_runtime`)
+    llm: Backend | None = None  # an LLM backend for quality mode
     info: dict = field(default_factory=dict)  # what the planner reports (model, agentic)
 
 

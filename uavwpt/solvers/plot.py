@@ -29,7 +29,7 @@ def _zone_path(zone: ZoneOut) -> Any:
     from matplotlib.path import Path as MplPath
 
     verts: list[list[float]] = []
-    codes: list[int] = []
+    codes: list[Any] = []  # matplotlib's path codes (numpy uint8)
     for rings in zone.xy:
         for k, ring in enumerate(rings):
             ring = [p[:2] for p in ring]
@@ -59,7 +59,7 @@ def _draw_zones(ax: Any, plan: Plan) -> None:
                 ax.plot(*ring, "--", lw=0.6, color=rgb)
 
 
-def _margin_rings(zone: ZoneOut, margin: float) -> list[tuple[list[float], list[float]]]:
+def _margin_rings(zone: ZoneOut, margin: float) -> list[tuple[list[float], ...]]:
     """The rings (xs, ys) of the zone grown by the margin."""
     grown = shapely.MultiPolygon([shapely.Polygon(r[0], r[1:]) for r in zone.xy]).buffer(margin)
     return [tuple(map(list, ring.xy)) for part in getattr(grown, "geoms", [grown])
@@ -74,8 +74,8 @@ def plot_plan(req: LayoutRequest, plan: Plan, path: str | Path, dpi: int = 120) 
 
     fig, ax = plt.subplots(figsize=(7, 7))
     _draw_zones(ax, plan)
-    iotds = [(a.x, a.y) for a in plan.allocations] + [(u.x, u.y) for u in plan.unassigned
-                                                      if u.x is not None]
+    iotds: list[tuple[Any, Any]] = [(a.x, a.y) for a in plan.allocations]
+    iotds += [(u.x, u.y) for u in plan.unassigned if u.x is not None]
     ax.scatter([p[0] for p in iotds], [p[1] for p in iotds], s=4, c="0.6", label="IoTD")
     hp = {h.id: h for h in plan.hover_points}
     ax.scatter([h.x for h in hp.values()], [h.y for h in hp.values()], s=14, c="k",

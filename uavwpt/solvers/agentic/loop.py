@@ -152,7 +152,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
             cand = Candidate(routes=routes, origin=cand.origin)
             if ev.feasible and (best_ev is None or ev.total_length_m < best_ev.total_length_m):
                 best, best_ev = cand.routes, ev
-        if best is None:  # nothing feasible to start from: take the most covering
+        if best is None or best_ev is None:  # nothing feasible: take the most covering
             best = pool[-1].routes
             best_ev = await critic.evaluate(best)
         start_len = best_ev.total_length_m
@@ -175,9 +175,9 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
             if use["actor"]:
                 cands += await asyncio.to_thread(actor, problem, best, rng, suggestions)
             for s in suggestions:
-                routes = moves.apply(problem, best, s)
-                if routes is not None:
-                    cands.append(Candidate(routes=routes, origin=f"reflector {s.move}"))
+                moved = moves.apply(problem, best, s)
+                if moved is not None:
+                    cands.append(Candidate(routes=moved, origin=f"reflector {s.move}"))
             if not cands:
                 cands = [Candidate(routes=best, origin="keep")]
             improved = False
@@ -186,8 +186,8 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                     break
                 routes = await critic.improve(c.routes, int(rng.integers(2**31)))
                 ev = await critic.evaluate(routes)
-                s = score(ev, problem.n_hovers)
-                if s.feasible and ev.total_length_m < best_ev.total_length_m - 1e-6:
+                if score(ev, problem.n_hovers).feasible and \
+                        ev.total_length_m < best_ev.total_length_m - 1e-6:
                     best, best_ev, improved = routes, ev, True
             if use["reflector"]:
                 reflection = await asyncio.to_thread(reflector, problem, best, best_ev)

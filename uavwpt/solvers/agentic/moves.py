@@ -52,7 +52,7 @@ def apply(problem: RoutingProblem, routes: list[list[int]],
     elif s.move == "merge":
         if not ok_route(s.route) or not ok_route(s.other_route) or s.route == s.other_route:
             return None
-        out[s.route] = out[s.route] + out[s.other_route]  # type: ignore[index,operator]
+        out[s.route] = out[s.route] + out[s.other_route]  # type: ignore[index]
         out.pop(s.other_route)  # type: ignore[arg-type]
     else:  # local_search is run by the Critic's tool, not here
         return None

@@ -33,7 +33,7 @@ def crossings(problem: RoutingProblem, routes: list[list[int]]) -> int:
     s = np.array(segs)
     p, q = problem.xy[s[:, 0]], problem.xy[s[:, 1]]
 
-    def orient(a, b, c):  # type: ignore[no-untyped-def]
+    def orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
         return np.sign((b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
                        - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0]))
 
@@ -167,7 +167,7 @@ def render_png(instance: Instance, routes: list[list[int]]) -> bytes:
     for r, route in enumerate(routes):
         pts = problem.xy[[0, *route, 0]]
         ax.plot(pts[:, 0], pts[:, 1], "-", lw=1, label=f"route {r}")
-    ax.scatter(*problem.xy[0], s=60, c="red", marker="s")
+    ax.scatter(problem.xy[0, 0], problem.xy[0, 1], s=60, c="red", marker="s")
     ax.set_aspect("equal")
     ax.legend(fontsize=6)
     buf = io.BytesIO()

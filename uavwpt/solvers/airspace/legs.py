@@ -43,7 +43,7 @@ def grown(shape: shapely.Geometry, by_m: float) -> shapely.Geometry:
     return shapely.buffer(shape, by_m, join_style="mitre", mitre_limit=MITRE_LIMIT)
 
 
-def _cross(ax, ay, bx, by):  # type: ignore[no-untyped-def]
+def _cross(ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray) -> np.ndarray:
     return ax * by - ay * bx
 
 

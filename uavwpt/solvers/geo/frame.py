@@ -9,13 +9,18 @@ held to. A local tangent plane would err as much and has no inverse in PROJ's 2D
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+from numpy.typing import ArrayLike
 from pyproj import CRS, Geod, Transformer
 
 WGS84 = Geod(ellps="WGS84")
+
+# degrees: numbers, or arrays or lists of them (a None is NaN)
+Degrees = ArrayLike | Sequence[float | None]
 
 
 @dataclass(frozen=True)
@@ -53,24 +58,24 @@ class LocalFrame:
         return Transformer.from_crs(CRS.from_proj4(self.crs), CRS.from_epsg(4326),
                                     always_xy=True)
 
-    def to_xy(self, lat, lon) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    def to_xy(self, lat: Degrees, lon: Degrees) -> tuple[np.ndarray, np.ndarray]:
         x, y = self._forward.transform(np.asarray(lon, float), np.asarray(lat, float))
         return np.asarray(x, float), np.asarray(y, float)
 
-    def to_latlon(self, x, y) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    def to_latlon(self, x: ArrayLike, y: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
         lon, lat = self._inverse.transform(np.asarray(x, float), np.asarray(y, float))
         return np.asarray(lat, float), np.asarray(lon, float)
 
-    def distance_m(self, lat, lon) -> np.ndarray:  # type: ignore[no-untyped-def]
+    def distance_m(self, lat: ArrayLike, lon: ArrayLike) -> np.ndarray:
         """WGS84 geodesic distance of each point from the origin."""
-        lat = np.asarray(lat, float)
-        lon = np.asarray(lon, float)
-        _, _, d = WGS84.inv(np.full(lat.shape, self.origin_lon),
-                            np.full(lat.shape, self.origin_lat), lon, lat)
+        lats = np.asarray(lat, float)
+        lons = np.asarray(lon, float)
+        _, _, d = WGS84.inv(np.full(lats.shape, self.origin_lon),
+                            np.full(lats.shape, self.origin_lat), lons, lats)
         return np.asarray(d, float)
 
 
-def geodesic_length_m(lat, lon) -> float:  # type: ignore[no-untyped-def]
+def geodesic_length_m(lat: ArrayLike, lon: ArrayLike) -> float:
     """The WGS84 geodesic length of the polyline through the points, in order."""
     return float(WGS84.line_length(np.asarray(lon, float), np.asarray(lat, float)))
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ...schema.plan import Plan
@@ -27,7 +29,7 @@ def zone_polygons(plan: Plan, i: int) -> list[Rings]:
     zone, loc = plan.airspace.zones[i], f"airspace.zones.{i}"
     frame = _frame(plan, loc)
     if plan.airspace.given_in == "lonlat":
-        coords = zone.polygon.coordinates
+        coords: Any = zone.polygon.coordinates  # a Polygon's rings or a MultiPolygon's
         polys = [coords] if zone.polygon.type == "Polygon" else coords
         return [[[[float(p[0]), float(p[1])] for p in ring] for ring in poly]
                 for poly in polys]

@@ -130,6 +130,7 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
         left = len(nodes) - int(size.sum())
         if best is None or (left, cost) < best[:2]:
             best = (left, cost, R.copy(), size.copy())
+    assert best is not None  # restarts + 1 >= 1 runs
     _, _, R, size = best
     if not all_fit(problem, R, size, rtype):  # a kernel bug: fleet_flyable mends it
         log.error("fleet search produced a route over its type's battery or storage")

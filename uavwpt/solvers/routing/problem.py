@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -12,13 +13,13 @@ from ...schema.reasons import Reason
 UNREACHABLE_M = 1e9  # a leg no path around the no-fly zones gives: longer than any battery
 
 
-def metres_of_flight(energy_j, flight_j_per_m: float):  # type: ignore[no-untyped-def]
+def metres_of_flight(energy_j: Any, flight_j_per_m: float) -> Any:
     """Energy (J, scalar or array) as the metres of flight it would pay for: the unit in
     which routing counts the battery."""
     return energy_j / flight_j_per_m
 
 
-def energy_of_metres(metres, flight_j_per_m: float):  # type: ignore[no-untyped-def]
+def energy_of_metres(metres: Any, flight_j_per_m: float) -> Any:
     """Back from metres of flight to joules."""
     return metres * flight_j_per_m
 
@@ -56,8 +57,15 @@ class RoutingProblem:
     max_routes: int | None = None
     types: tuple[UavType, ...] = ()
     n_depots: int = 1
-    dist: np.ndarray | None = field(default=None, repr=False)  # None: straight legs
+    # the legs' lengths; None: straight legs (__post_init__ sets the matrix either way)
+    dist: np.ndarray = field(default=None, repr=False)  # type: ignore[arg-type]
     bent: bool = field(default=False, init=False)  # dist was given (legs around zones)
+
+    if TYPE_CHECKING:  # the generated __init__ as it is called: dist may be None
+        def __init__(self, xy: np.ndarray, demand: np.ndarray, hover_m: np.ndarray,
+                     cap_data: float, cap_len: float, max_routes: int | None = None,
+                     types: tuple[UavType, ...] = (), n_depots: int = 1,
+                     dist: np.ndarray | None = None) -> None: ...
 
     def __post_init__(self) -> None:
         if self.dist is None:

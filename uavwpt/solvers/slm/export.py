@@ -6,6 +6,7 @@ from __future__ import annotations
 import hashlib
 import json
 from pathlib import Path
+from typing import Any
 
 import torch
 from torch import nn
@@ -21,7 +22,7 @@ class _Encoder(nn.Module):
         super().__init__()
         self.policy = policy
 
-    def forward(self, features: torch.Tensor):  # type: ignore[no-untyped-def]
+    def forward(self, features: torch.Tensor) -> Any:
         return self.policy.encode(features)
 
 
@@ -30,7 +31,8 @@ class _Step(nn.Module):
         super().__init__()
         self.policy = policy
 
-    def forward(self, context, state, keys, dist_row, mask):  # type: ignore[no-untyped-def]
+    def forward(self, context: torch.Tensor, state: Any, keys: torch.Tensor,
+                dist_row: torch.Tensor, mask: torch.Tensor) -> Any:
         return self.policy.step(context, state, keys, dist_row, mask)
 
 

@@ -86,7 +86,7 @@ class SlmPolicy(nn.Module):
         d = cfg.d_model
         if cfg.backbone == "minilm":
             self.encoder: nn.Module = MiniLmEncoder()
-            d = cfg.d_model = self.encoder.width  # type: ignore[assignment]
+            d = cfg.d_model = self.encoder.width
         else:
             self.encoder = nn.Sequential(*[EncoderLayer(d, cfg.heads, cfg.ff)
                                            for _ in range(cfg.layers)])

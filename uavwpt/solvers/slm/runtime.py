@@ -81,7 +81,8 @@ class SlmRuntime:
 
 
 def _routes_of(seq: np.ndarray) -> list[list[int]]:
-    routes, cur = [], []
+    routes: list[list[int]] = []
+    cur: list[int] = []
     for x in seq:
         if x == 0:
             if cur:

@@ -10,6 +10,7 @@ import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -183,7 +184,8 @@ def start_run(cfg: TrainConfig, resume: bool) -> Run:
     log = Log(out / "log.jsonl")
     policy = SlmPolicy(cfg.model)
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.lr)
-    state = {"phase": "warm", "step": 0, "elapsed_s": 0.0, "best_gap": math.inf}
+    state: dict[str, Any] = {"phase": "warm", "step": 0, "elapsed_s": 0.0,
+                             "best_gap": math.inf}
     if resume and ckpt_path.exists():
         ck = torch.load(ckpt_path, weights_only=False)
         policy.load_state_dict(ck["model"])
