@@ -16,12 +16,12 @@ from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes
 from ..solvers.slm.solve import solve_slm
 from . import publish
-from .routing import Instance, machine, make_instance, score
+from .routing import BenchInstance, machine, make_instance, score
 
 FJ = 7.5
 
 
-def exp4_instance(k: int, seed: int) -> Instance:
+def exp4_instance(k: int, seed: int) -> BenchInstance:
     """The paper's Experiment 4: 150 IoTDs in a 550 m square."""
     return make_instance(k, seed, n_iotds=150, side_m=550.0)
 
@@ -33,7 +33,7 @@ def _slm_runtime() -> Any:
     return load_runtime(registry.default, DEFAULT_MODELS_DIR) if registry.default else None
 
 
-def run(inst: Instance, label: str, fn) -> dict:
+def run(inst: BenchInstance, label: str, fn) -> dict:
     t = time.perf_counter()
     routes = fn()
     dt = time.perf_counter() - t

@@ -18,7 +18,7 @@ HEADERS = {"Content-Type": "application/json"}
 SHED = {"count": 0, "without_retry_after": 0, "admitted_ms": [], "admitted_server_ms": []}
 
 
-class Planner(HttpUser):
+class PlanningUser(HttpUser):
     wait_time = constant(0.1)
 
     @task

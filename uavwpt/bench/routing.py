@@ -36,7 +36,7 @@ from .recount import recount
 
 
 @dataclass
-class Instance:
+class BenchInstance:
     k: int
     seed: int
     req: LayoutRequest
@@ -50,7 +50,7 @@ class Instance:
 
 
 def make_instance(k: int, seed: int, n_iotds: int | None = None,
-                  side_m: float = 1000.0) -> Instance:
+                  side_m: float = 1000.0) -> BenchInstance:
     """The paper's layout (5K IoTDs around K centres unless n_iotds), LS-FCM with K."""
     req = generate_layout(n_iotds or 5 * k, k, seed=seed, side_m=side_m)
     return instance_of(req, k, seed)
@@ -59,7 +59,7 @@ def make_instance(k: int, seed: int, n_iotds: int | None = None,
 SMALL_PACK_WH = 2.550 * 3.7  # the paper's 2550 mAh at one cell's 3.7 V
 
 
-def battery_instance(name: str, seed: int) -> Instance:
+def battery_instance(name: str, seed: int) -> BenchInstance:
     """Layouts where the battery binds before storage (`--layouts battery`)."""
     small = UavParams(battery_wh=SMALL_PACK_WH)
     if name.startswith("paper K="):  # paper layout, 3.7 V pack
@@ -85,7 +85,7 @@ BATTERY_LAYOUTS = ["paper K=50", "paper K=100", "paper K=200", "uniform", "remot
                    "corner depot", "small battery"]
 
 
-def instance_of(req: LayoutRequest, k: int, seed: int, name: str = "paper") -> Instance:
+def instance_of(req: LayoutRequest, k: int, seed: int, name: str = "paper") -> BenchInstance:
     """LS-FCM with K hover points on a layout, P1 for their energies."""
     req = req.model_copy(update={"hover_points": HoverPointSpec(count=k)})
     layout = Layout(req)
@@ -94,10 +94,10 @@ def instance_of(req: LayoutRequest, k: int, seed: int, name: str = "paper") -> I
     nodes = np.arange(hp.xy.shape[0])
     multi = routing_problem(hp, layout, alloc.hover_energy_j, nodes)
     single = RoutingProblem(multi.xy, multi.demand, multi.hover_m, np.inf, np.inf, 1)
-    return Instance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, single, name)
+    return BenchInstance(k, seed, req, layout, hp, alloc.hover_energy_j, nodes, multi, single, name)
 
 
-def score(inst: Instance, problem: RoutingProblem, routes: list[list[int]],
+def score(inst: BenchInstance, problem: RoutingProblem, routes: list[list[int]],
           method: str) -> dict:
     """Evaluate routes (node indices of `problem`) with the evaluator and recount them."""
     hover_routes = [[int(inst.nodes[i - 1]) for i in r] for r in routes]
@@ -115,7 +115,7 @@ def score(inst: Instance, problem: RoutingProblem, routes: list[list[int]],
             "evaluator_feasible": ev.feasible, "recount_feasible": rc.feasible}
 
 
-def run_case(inst: Instance, case: str, time_limit: float, ref_time: float) -> list[dict]:
+def run_case(inst: BenchInstance, case: str, time_limit: float, ref_time: float) -> list[dict]:
     problem = inst.multi if case == "multi" else inst.single
     rows = []
 

@@ -19,7 +19,7 @@ from .settings import Settings
 
 
 @dataclass
-class Planner:
+class PlanningResources:
     """What fast mode plans with: the threads, the loaded SLM and the registry's state."""
 
     executor: Any
@@ -42,9 +42,9 @@ async def get_metrics(request: Request) -> Metrics:
     return request.app.state.metrics
 
 
-async def get_planner(request: Request) -> Planner:
+async def get_resources(request: Request) -> PlanningResources:
     s = request.app.state
-    return Planner(s.executor, s.slm, s.registry, s.registry_error)
+    return PlanningResources(s.executor, s.slm, s.registry, s.registry_error)
 
 
 bearer = HTTPBearer(auto_error=False, description="an API key, when the service has them "
@@ -70,7 +70,7 @@ SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
 CallerDep = Annotated[str, Depends(get_caller)]
 JobsDep = Annotated[JobBackend, Depends(get_jobs)]
 MetricsDep = Annotated[Metrics, Depends(get_metrics)]
-PlannerDep = Annotated[Planner, Depends(get_planner)]
+ResourcesDep = Annotated[PlanningResources, Depends(get_resources)]
 
 
 def _query_names(dependant: Any) -> set[str]:

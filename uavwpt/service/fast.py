@@ -9,7 +9,7 @@ from ..solvers.layout import Layout
 from ..solvers.pipeline import plan
 from ..solvers.planners import DEFAULT_PLANNER, needs
 from ..solvers.prepare import Limits
-from .deps import Planner
+from .deps import PlanningResources
 from .mode import ModeChoice, clustering_estimate_s, stamp_mode
 from .settings import Settings
 
@@ -36,24 +36,24 @@ def fast_limit_s(req: LayoutRequest, settings: Settings) -> float:
     return min(req.time_limit_s or settings.fast_time_limit_s, settings.fast_max_time_s)
 
 
-def fast_method(req: LayoutRequest, settings: Settings, planner: Planner) -> str:
+def fast_method(req: LayoutRequest, settings: Settings, resources: PlanningResources) -> str:
     """The request's method, else the configured fast planner when its model is loaded,
-    else the default planner."""
-    use_slm = settings.fast_planner == "slm" and planner.slm is not None
+    else the default resources."""
+    use_slm = settings.fast_planner == "slm" and resources.slm is not None
     method = req.method or ("slm" if use_slm else DEFAULT_PLANNER)
-    if needs(method) == "slm" and planner.slm is None:
+    if needs(method) == "slm" and resources.slm is None:
         raise InvalidLayout.one("method", "no SLM model is loaded: "
-                                f"{planner.registry_error or 'the registry has none'}")
+                                f"{resources.registry_error or 'the registry has none'}")
     return method
 
 
 def plan_fast(req: LayoutRequest, layout: Layout, choice: ModeChoice, settings: Settings,
-              planner: Planner, waited_s: float = 0.0) -> Plan:
+              resources: PlanningResources, waited_s: float = 0.0) -> Plan:
     """Plan the request's prepared layout in the calling thread: the request's time limit
     (or the default) as a cap, counted from the request's arrival (waited_s: the wait for
     this thread)."""
     cap = fast_limit_s(req, settings)
     limit = max(0.1 * cap, cap - waited_s)
-    out = plan(layout, method=fast_method(req, settings, planner), time_limit_s=limit,
-               slm=planner.slm)
+    out = plan(layout, method=fast_method(req, settings, resources), time_limit_s=limit,
+               slm=resources.slm)
     return stamp_mode(out, "fast", choice.reason)

@@ -60,7 +60,7 @@ def fleet_violations(n_routes: int, max_uavs: int | None, subject: str = "fleet"
 
 
 @dataclass
-class Evaluation:
+class PlanEvaluation:
     # per hover point
     hover_data_mb: np.ndarray
     charge_s: np.ndarray
@@ -103,7 +103,7 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
              labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
              excused: set[int] | None = None, max_uavs: int | None = None,
              route_types: list[int] | None = None,
-             fleet: list[FleetMember] | None = None, legs: Legs | None = None) -> Evaluation:
+             fleet: list[FleetMember] | None = None, legs: Legs | None = None) -> PlanEvaluation:
     """Figures of a plan.
 
     labels: hover index per IoTD (-1: not served); routes: hover indices per UAV;
@@ -187,7 +187,7 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
     total = EnergyParts(flight=sum(p.flight for p in parts), hover=sum(p.hover for p in parts),
                         transfer=sum(p.transfer for p in parts), total=0.0)
     total.total = total.flight + total.hover + total.transfer
-    return Evaluation(data, charge_s, max_tc, e_hover, hover_part, transfer_part, all_tc,
+    return PlanEvaluation(data, charge_s, max_tc, e_hover, hover_part, transfer_part, all_tc,
                       harvested, np.asarray(lengths), np.asarray(flights), np.asarray(rdata),
                       parts, np.asarray(used), steps, total, float(sum(lengths)), violations,
                       htype)

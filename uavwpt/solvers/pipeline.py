@@ -33,7 +33,7 @@ from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
 from .allocation import Allocation, allocate
 from .channel import expected_gain, mb_to_bits
-from .evaluate import Evaluation, evaluate, hover_types
+from .evaluate import PlanEvaluation, evaluate, hover_types
 from .hover_points import HoverPoints, choose_hover_points, p1_key
 from .layout import Layout
 from .planners import RouteTask, planner_for
@@ -298,7 +298,7 @@ _HOVER_POINTS = TypeAdapter(list[HoverPointOut])
 
 
 def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
-               routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
+               routes: list[list[int]], ev: PlanEvaluation, unassigned: dict[int, Reason],
                solver: Solver, timings: dict[str, float],
                left_with: dict[int, int] | None = None,
                start_time: datetime | None = None,

@@ -9,7 +9,7 @@ from uavwpt.solvers.routing.encoding import to_arrays
 from uavwpt.solvers.routing.heuristic import solve_heuristic, sweep
 from uavwpt.solvers.routing.nn2opt import solve_nn2opt, two_opt
 from uavwpt.solvers.routing.problem import RoutingProblem
-from uavwpt.solvers.routing.search import DEFAULT_PARAMS, run_ils
+from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC, run_ils
 from uavwpt.solvers.routing.stop import FirstOf, NoImprovement
 
 
@@ -163,7 +163,7 @@ def test_a_converged_run_stops_where_its_patience_ends():
     patience = 37
     stop = FirstOf(record, NoImprovement(patience))
     start = sum(problem.route_length(r) for r in start_routes)
-    done = run_ils(problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_PARAMS,
+    done = run_ils(problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_HEURISTIC,
                    None, 0.0).iterations
     improved = [it for (it, b), (_, a) in zip(calls[1:], calls, strict=False) if b < a - 1e-7]
     assert improved, "the search found no better plan: the test shows nothing"

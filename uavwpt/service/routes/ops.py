@@ -12,7 +12,7 @@ from pydantic import BaseModel, Field
 
 from ... import __version__
 from ...registry import ModelsView
-from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
+from ..deps import CallerDep, JobsDep, MetricsDep, ResourcesDep, SettingsDep
 from ..errors import Problem, problem
 
 router = APIRouter(tags=["operations"])
@@ -33,28 +33,28 @@ async def healthz() -> dict[str, str]:
 
 @router.get("/readyz", response_model=Readiness,
             responses={503: {"model": Readiness, "description": "not ready, and why"}})
-async def readyz(jobs: JobsDep, planner: PlannerDep) -> Response:
+async def readyz(jobs: JobsDep, resources: ResourcesDep) -> Response:
     """Ready: the model registry loaded and the job queue reachable."""
-    checks = {"registry": planner.registry_error or "ok"}
+    checks = {"registry": resources.registry_error or "ok"}
     queue = await asyncio.get_running_loop().run_in_executor(None, jobs.ping)
     checks["queue"] = queue or "ok"
     checks["queue_backend"] = jobs.name
-    ok = planner.registry_error is None and queue is None
+    ok = resources.registry_error is None and queue is None
     body = Readiness(status="ready" if ok else "not ready", checks=checks)
     return JSONResponse(body.model_dump(), status_code=200 if ok else 503)
 
 
 @models_router.get("/models", response_model=ModelsView,
                    responses={401: {"model": Problem}, 503: {"model": Problem}})
-async def models(planner: PlannerDep, settings: SettingsDep, caller: CallerDep) -> Response:
+async def models(resources: ResourcesDep, settings: SettingsDep, caller: CallerDep) -> Response:
     """The model registry: names, versions, default, sizes and measured quality."""
-    if planner.registry is None:
+    if resources.registry is None:
         return problem(503, "registry_unavailable", "The model registry did not load",
-                       planner.registry_error)
-    default = planner.registry.default
+                       resources.registry_error)
+    default = resources.registry.default
     name = (f"slm {default.name} v{default.version}"
-            if planner.slm and settings.fast_planner == "slm" else "heuristic")
-    view = ModelsView(**planner.registry.model_dump(), fast_planner=name)
+            if resources.slm and settings.fast_planner == "slm" else "heuristic")
+    view = ModelsView(**resources.registry.model_dump(), fast_planner=name)
     return JSONResponse(view.model_dump(mode="json"))
 
 

@@ -15,7 +15,7 @@ from ...schema.request import LayoutRequest
 from ...solvers.prepare import prepare
 from ..admission import ClientGone, Overloaded
 from ..callbacks import CallbackNotAllowed, check_url
-from ..deps import CallerDep, JobsDep, MetricsDep, PlannerDep, SettingsDep
+from ..deps import CallerDep, JobsDep, MetricsDep, ResourcesDep, SettingsDep
 from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
 from ..fast import check_fast_budget, fast_limit_s, limits, plan_fast
@@ -60,7 +60,7 @@ JOB_LINKS = {op: {"operationId": op, "parameters": {"job_id": "$response.body#/j
                         503: {"model": Problem}})
 async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_EXAMPLES)],
                     request: Request, caller: CallerDep, settings: SettingsDep, jobs: JobsDep,
-                    planner: PlannerDep, metrics: MetricsDep,
+                    resources: ResourcesDep, metrics: MetricsDep,
                     idempotency_key: Annotated[str | None, Header(max_length=200)] = None
                     ) -> Response:
     """Plan a layout. fast: the plan (200); quality: a job (202); auto picks."""
@@ -74,7 +74,7 @@ async def post_plan(req: Annotated[LayoutRequest, Body(openapi_examples=REQUEST_
         try:
             async with request.app.state.admission.slot(request):
                 plan = await asyncio.get_running_loop().run_in_executor(
-                    planner.executor, plan_fast, req, layout, choice, settings, planner,
+                    resources.executor, plan_fast, req, layout, choice, settings, resources,
                     time.perf_counter() - arrived)
         except Overloaded as exc:
             return problem(429, "overloaded", "Too busy to plan now", str(exc),

@@ -11,7 +11,7 @@ from pydantic import BaseModel, Field
 from ..routing.construction import savings
 from ..routing.flyable import split_unroutable
 from ..routing.heuristic import sweep
-from ..routing.perturb import perturb
+from ..routing.perturb import ruin_recreate_descend
 from ..routing.problem import RoutingProblem
 from . import moves
 from .backends import Backend
@@ -66,7 +66,8 @@ class Actor:
         offline = []
         for c in range(self.n):
             frac = min(0.6, max(0.02, rng.exponential(0.2 * self.temperature)))
-            routes = perturb(problem, best, max(2, int(frac * n)), int(rng.integers(2**31)))
+            routes = ruin_recreate_descend(problem, best, max(2, int(frac * n)),
+                                           int(rng.integers(2**31)))
             if routes is not None:
                 offline.append(Candidate(routes=routes, origin=f"actor sample {c}"))
         prompt = {"routes": best, "temperature": self.temperature,
@@ -81,7 +82,7 @@ class Actor:
         return llm + offline
 
 
-def score(ev: Evaluation, k: int) -> Score:
+def critic_score(ev: Evaluation, k: int) -> Score:
     """The Critic's scores of a plan, each in [0, 1]; plans are compared by feasibility,
     then length (the loop's rule), the parts explain the comparison to the agents."""
     coverage = 1 - len(ev.uncovered) / max(k, 1)

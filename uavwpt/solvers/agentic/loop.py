@@ -16,7 +16,7 @@ from ..progress import SearchProgress, SearchReport
 from ..routing.problem import RoutingProblem
 from ..routing.stop import FirstOf, MaxIterations, MaxRuntime, NoImprovement
 from . import moves
-from .agents import Actor, Initializer, Reflector, score
+from .agents import Actor, Initializer, Reflector, critic_score
 from .backends import Backend, OfflineBackend
 from .models import Candidate, Evaluation, Instance, Suggestion
 from .regions import DECOMPOSE_ABOVE, REGION_HOVER_POINTS, RegionQueue, region_of
@@ -186,7 +186,7 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                     break
                 routes = await critic.improve(c.routes, int(rng.integers(2**31)))
                 ev = await critic.evaluate(routes)
-                if score(ev, problem.n_hovers).feasible and \
+                if critic_score(ev, problem.n_hovers).feasible and \
                         ev.total_length_m < best_ev.total_length_m - 1e-6:
                     best, best_ev, improved = routes, ev, True
             if use["reflector"]:

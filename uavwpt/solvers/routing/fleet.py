@@ -16,7 +16,7 @@ from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, rows_used, to_arrays
 from .flyable import shed_until_fits
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_PARAMS, HeuristicParams, descend, run_ils
+from .search import DEFAULT_HEURISTIC, HeuristicParams, descend, run_ils
 from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
 
 Unrouted = list[tuple[int, Reason]]
@@ -93,7 +93,7 @@ def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
 
 def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
                 progress: SearchReport | None = None, restarts: int = 3,
-                params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
+                params: HeuristicParams = DEFAULT_HEURISTIC) -> RoutingResult:
     """Greedy insertion in a random order, descended, then ILS until it converges; again
     from `restarts` further orders while `stop` allows; the plan leaving fewest hover
     points out, then cheapest (least energy), wins. Every route is within its type's

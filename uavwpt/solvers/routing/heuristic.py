@@ -26,7 +26,7 @@ from .flyable import (
     uav_limit_reason,
 )
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_PARAMS, HeuristicParams, binding_limit, descend, run_ils
+from .search import DEFAULT_HEURISTIC, HeuristicParams, binding_limit, descend, run_ils
 from .stop import (
     FirstOf,
     MaxIterations,
@@ -36,7 +36,7 @@ from .stop import (
     stopped_by,
 )
 
-__all__ = ["DEFAULT_PARAMS", "HeuristicParams", "default_stop", "solve_heuristic", "sweep"]
+__all__ = ["DEFAULT_HEURISTIC", "HeuristicParams", "default_stop", "solve_heuristic", "sweep"]
 log = logging.getLogger(__name__)
 
 
@@ -65,7 +65,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
                     max_iterations: int | None = None, progress: SearchReport | None = None,
                     initial: list[list[int]] | None = None,
                     stop: StoppingCriterion | None = None,
-                    params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
+                    params: HeuristicParams = DEFAULT_HEURISTIC) -> RoutingResult:
     """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
     point and fit), each descended; an ILS run from the better one until it converges, and
     `params.restarts_for(K)` runs from sweep partitions (beside it, on a second thread, when no

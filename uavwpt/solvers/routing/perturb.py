@@ -10,8 +10,8 @@ from .problem import RoutingProblem
 from .search import descend
 
 
-def perturb(problem: RoutingProblem, routes: list[list[int]], n_remove: int, seed: int,
-            neighbours: int = 16) -> list[list[int]] | None:
+def ruin_recreate_descend(problem: RoutingProblem, routes: list[list[int]], n_remove: int,
+                          seed: int, neighbours: int = 16) -> list[list[int]] | None:
     """Ruin a string of n_remove nearby hover points, recreate greedily, then descend.
     None when the recreate found no room (the caller keeps what it had)."""
     routed = sorted(i for r in routes for i in r)

@@ -104,7 +104,7 @@ def binding_limit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray) -> s
     return "battery" if 2 * battery > used else "storage"
 
 
-DEFAULT_PARAMS = HeuristicParams()
+DEFAULT_HEURISTIC = HeuristicParams()
 
 
 def reverse_lists(nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
