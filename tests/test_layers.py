@@ -80,3 +80,31 @@ def test_the_old_paths_of_the_models_are_gone():
                                              and attr not in LAYOUT_OWN):
                     bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
     assert not bad
+
+
+def _imports_of(path: Path) -> list[str]:
+    package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+    return imported_modules(path.read_text(), package)
+
+
+def test_the_recount_imports_nothing_of_the_package():
+    """uavwpt/recount.py checks plans independently: no code shared with what it checks."""
+    assert not [n for n in _imports_of(PACKAGE / "recount.py") if n.startswith("uavwpt")]
+
+
+def test_no_bench_imports_another_benchs_private_helpers():
+    bad = []
+    for path in sorted((PACKAGE / "bench").glob("*.py")):
+        for name in _imports_of(path):
+            mod, _, last = name.rpartition(".")
+            if mod.startswith("uavwpt.bench.") and last.startswith("_"):
+                bad.append(f"{path.name} imports {name}")
+    assert not bad
+
+
+def test_the_tests_take_the_recount_from_its_own_module():
+    tests = Path(__file__).resolve().parent
+    bad = [str(p.relative_to(tests)) for p in sorted(tests.rglob("*.py"))
+           if any(n.startswith("uavwpt.bench.recount")
+                  for n in imported_modules(p.read_text(), "tests"))]
+    assert not bad

@@ -11,7 +11,7 @@ import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from uavwpt.bench.recount import recount
+from uavwpt.recount import recount
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.geo.frame import LocalFrame, placed
 from uavwpt.solvers.pipeline import plan_layout

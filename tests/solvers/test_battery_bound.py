@@ -11,7 +11,7 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from uavwpt.bench.recount import recount
+from uavwpt.recount import recount
 from uavwpt.registry import default_runtime
 from uavwpt.schema.errors import InvalidLayout
 from uavwpt.schema.params import UavParams

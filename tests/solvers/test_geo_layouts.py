@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from uavwpt.bench.recount import recount
+from uavwpt.recount import recount
 from uavwpt.schema.errors import InvalidLayout
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from uavwpt.bench.recount import recount
+from uavwpt.recount import recount
 from uavwpt.schema.request import HoverPointSpec, LayoutRequest, parse_layout
 from uavwpt.solvers.evaluate import evaluate
 from uavwpt.solvers.hover_points import choose_hover_points

@@ -6,7 +6,7 @@ from datetime import UTC, datetime, timedelta
 
 import pytest
 
-from uavwpt.bench.recount import recount
+from uavwpt.recount import recount
 from uavwpt.solvers.generate import generate_layout, generate_uniform
 from uavwpt.solvers.pipeline import plan_layout
 

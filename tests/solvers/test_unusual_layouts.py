@@ -7,7 +7,7 @@ import json
 
 import pytest
 
-from uavwpt.bench.recount import recount
+from uavwpt.recount import recount
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout, generate_uniform
 from uavwpt.solvers.pipeline import plan_layout

@@ -16,7 +16,8 @@ from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes
 from ..solvers.slm.solve import solve_slm
 from . import publish
-from .routing import BenchInstance, machine, make_instance, score
+from .machine import machine
+from .routing import BenchInstance, make_instance, score
 
 FJ = 7.5
 

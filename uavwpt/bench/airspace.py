@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..recount import recount
 from ..schema.request import parse_layout
 from ..solvers.airspace.legs import Legs, airspace_obstacles
 from ..solvers.generate import generate_layout
@@ -32,8 +33,7 @@ from ..solvers.pipeline import plan_layout
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes
 from . import publish
-from .recount import recount
-from .routing import machine
+from .machine import machine
 
 
 def disc(cx: float, cy: float, r: float, n: int = 20) -> dict:

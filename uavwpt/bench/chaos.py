@@ -25,8 +25,8 @@ import httpx
 
 from ..solvers.generate import generate_layout
 from . import publish
-from .routing import machine
-from .service import _env, _free_port, wait_ready
+from .harness import free_port, service_env, wait_ready
+from .machine import machine
 
 
 def _start(args: list[str], env: dict[str, str], log: Any) -> subprocess.Popen:
@@ -63,8 +63,8 @@ def main(args: argparse.Namespace) -> int:
     queue = f"chaos-{uuid.uuid4().hex[:8]}"
     settings = {"redis_url": redis_url, "queue_name": queue, "heartbeat_timeout_s": "6",
                 "job_retries": "5"}
-    env = _env(**settings)
-    port = _free_port()
+    env = service_env(**settings)
+    port = free_port()
     url = f"http://127.0.0.1:{port}"
     api_cmd = [sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
                "--log-level", "warning"]

@@ -14,7 +14,7 @@ from ..solvers.hover_points import allocate_for, choose_hover_points
 from ..solvers.layout import Layout
 from ..solvers.pipeline import plan_layout
 from . import publish
-from .routing import machine
+from .machine import machine
 
 
 def _median_ms(fn, repeat: int) -> float:

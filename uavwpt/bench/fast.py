@@ -26,8 +26,9 @@ from ..solvers.generate import generate_layout
 from ..solvers.routing.reference import pyvrp_routes, vroom_routes
 from . import publish
 from .fleet import problem_of
-from .routing import machine
-from .service import _api, _pct, fast_load
+from .harness import api, percentile
+from .machine import machine
+from .service import fast_load
 
 
 def bodies(n_layouts: int = 4) -> list[dict]:
@@ -61,7 +62,7 @@ def latencies(url: str, body: dict, n: int) -> tuple[list[float], dict]:
 def main(args: argparse.Namespace) -> int:
     layouts = bodies()
     rows = []
-    with _api() as url:
+    with api() as url:
         latencies(url, layouts[0], 3)  # warm the kernels and the process
         for i, body in enumerate(layouts):
             _, plan = latencies(url, body, 1)
@@ -79,9 +80,10 @@ def main(args: argparse.Namespace) -> int:
             fast_len = plan["summary"]["total_length_m"]
             best = min(fast_len, vroom_len, ref_len)
             timings = plan["summary"]["timings_ms"]
-            rows.append({"layout": i + 1, "p50_ms": _pct(lat, 0.5), "p99_ms": _pct(lat, 0.99),
+            rows.append({"layout": i + 1, "p50_ms": percentile(lat, 0.5),
+                         "p99_ms": percentile(lat, 0.99),
                          "vroom_ms": statistics.median(vroom_s) * 1e3,
-                         "ratio": _pct(lat, 0.5) / (statistics.median(vroom_s) * 1e3),
+                         "ratio": percentile(lat, 0.5) / (statistics.median(vroom_s) * 1e3),
                          "gap": fast_len / best - 1, "vroom_gap": vroom_len / best - 1,
                          "stopped_by": plan["summary"]["solver"]["stopped_by"],
                          **{f"{k}_ms": v for k, v in timings.items()}})
@@ -128,7 +130,8 @@ def markdown(rows: list[dict], throughput: list[dict], slm_lat: list[float], slm
     lines += [f"| {t['clients']} | {t['requests']} | {t['errors']} | "
               f"{t['throughput_rps']:.2f} | {t['p50_ms']:.1f} | {t['p99_ms']:.1f} |"
               for t in throughput]
-    lines += ["", f"The SLM (`method: slm`, layout 1): p50 {_pct(slm_lat, 0.5):.1f} ms end to "
+    lines += ["", "The SLM (`method: slm`, layout 1): p50 "
+              f"{percentile(slm_lat, 0.5):.1f} ms end to "
               f"end, decode (timings_ms.inference) "
               f"{'n/a' if inference is None else f'{inference:.1f} ms'}, length "
               f"{slm_plan.get('summary', {}).get('total_length_m', float('nan')):.1f} m.", ""]

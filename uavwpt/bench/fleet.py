@@ -22,6 +22,7 @@ from typing import Any
 
 import numpy as np
 
+from ..recount import recount
 from ..schema.plan import Solver
 from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.evaluate import evaluate, hover_types
@@ -39,8 +40,7 @@ from ..solvers.pipeline import (
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
 from . import publish
-from .recount import recount
-from .routing import machine
+from .machine import machine
 
 WING = {"battery_wh": 50.0, "storage_mb": 60.0, "speed_mps": 16.0, "altitude_m": 30.0,
         "flight_power_w": 60.0, "hover_power_w": 120.0, "transmit_power_w": 10.0}

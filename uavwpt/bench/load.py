@@ -24,8 +24,8 @@ import httpx
 
 from ..solvers.generate import generate_layout, generate_uniform
 from . import publish
-from .routing import machine
-from .service import _api_with_pid, _pct
+from .harness import api_with_pid, percentile
+from .machine import machine
 
 LOCUSTFILE = Path(__file__).with_name("locustfile.py")
 
@@ -83,7 +83,7 @@ def run_locust(url: str, body: dict, users: int, duration_s: int) -> dict:
 
 
 def _pct_or_nan(values: list[float]) -> float:
-    return _pct(values, 0.99) if values else float("nan")
+    return percentile(values, 0.99) if values else float("nan")
 
 
 def hostile(url: str, pid: int) -> list[dict]:
@@ -123,7 +123,7 @@ def main(args: argparse.Namespace) -> int:
     rows = []
     settings = {"fast_threads": str(args.threads), "max_iotds": "5000",
                 "max_body_bytes": str(8 * 2**20)}
-    with _api_with_pid(**settings) as (url, pid):
+    with api_with_pid(**settings) as (url, pid):
         httpx.post(f"{url}/v1/plan", json=body, timeout=60)  # warm
         for users in (48, 96):
             probe = HealthProbe(url)

@@ -12,13 +12,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import time
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..recount import recount
 from ..schema.params import UavParams
 from ..schema.plan import Solver
 from ..schema.request import HoverPointSpec, LayoutRequest
@@ -32,7 +31,7 @@ from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import elkai_route, pyvrp_routes, vroom_routes
 from . import publish
-from .recount import recount
+from .machine import machine
 
 
 @dataclass
@@ -140,16 +139,6 @@ def run_case(inst: BenchInstance, case: str, time_limit: float, ref_time: float)
     for r in rows:
         r["gap_length"] = r["length_m"] / best - 1
     return rows
-
-
-def machine() -> str:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as f:
-            cpu = next(line.split(":", 1)[1].strip() for line in f if "model name" in line)
-    except (OSError, StopIteration):
-        pass
-    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
 def to_markdown(rows: list[dict], args: argparse.Namespace) -> str:

@@ -26,7 +26,7 @@ from ..solvers.hover_points import choose_hover_points
 from ..solvers.layout import Layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from . import publish
-from .routing import machine
+from .machine import machine
 from .scale_routing import markdown as routing_markdown
 from .scale_routing import routing_rows
 

@@ -10,81 +10,17 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
-import socket
-import subprocess
 import sys
-import tempfile
 import threading
 import time
 import uuid
-from collections.abc import Iterator
 
 import httpx
 
 from ..solvers.generate import generate_layout
 from . import publish
-from .routing import machine
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _env(**settings: str) -> dict[str, str]:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("UAVWPT_")}
-    env.update({f"UAVWPT_{k.upper()}": v for k, v in settings.items()})
-    return env
-
-
-@contextlib.contextmanager
-def _process(args: list[str], env: dict[str, str]) -> Iterator[subprocess.Popen]:
-    with tempfile.TemporaryFile() as log:
-        proc = subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT)
-        try:
-            yield proc
-        finally:
-            proc.terminate()
-            try:
-                proc.wait(10)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-
-
-@contextlib.contextmanager
-def _api(**settings: str) -> Iterator[str]:
-    with _api_with_pid(**settings) as (url, _):
-        yield url
-
-
-@contextlib.contextmanager
-def _api_with_pid(**settings: str) -> Iterator[tuple[str, int]]:
-    """A uvicorn on loopback, ready: its URL and process id."""
-    port = _free_port()
-    cmd = [sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
-           "--log-level", "warning"]
-    with _process(cmd, _env(**settings)) as proc:
-        url = f"http://127.0.0.1:{port}"
-        wait_ready(url)
-        yield url, proc.pid
-
-
-def wait_ready(url: str, timeout_s: float = 120.0) -> None:
-    """Until the API at url answers /readyz with 200."""
-    deadline = time.monotonic() + timeout_s
-    while True:
-        with contextlib.suppress(httpx.HTTPError):
-            if httpx.get(url + "/readyz", timeout=2).status_code == 200:
-                return
-        if time.monotonic() > deadline:
-            raise RuntimeError("the API did not start")
-        time.sleep(0.2)
-
-
-def _pct(values: list[float], q: float) -> float:
-    values = sorted(values)
-    return values[min(len(values) - 1, round(q * (len(values) - 1)))]
+from .harness import api, background_process, percentile, service_env
+from .machine import machine
 
 
 def fast_load(url: str, bodies: list[dict], clients: int, per_client: int) -> dict:
@@ -120,10 +56,12 @@ def fast_load(url: str, bodies: list[dict], clients: int, per_client: int) -> di
         t.join()
     wall = time.perf_counter() - start
     return {"clients": clients, "requests": len(latencies), "errors": errors,
-            "throughput_rps": len(latencies) / wall, "p50_ms": _pct(latencies, 0.5),
-            "p99_ms": _pct(latencies, 0.99), "overhead_p50_ms": _pct(overheads, 0.5),
-            "overhead_p99_ms": _pct(overheads, 0.99), "server_p50_ms": _pct(server_share, 0.5),
-            "server_p99_ms": _pct(server_share, 0.99)}
+            "throughput_rps": len(latencies) / wall, "p50_ms": percentile(latencies, 0.5),
+            "p99_ms": percentile(latencies, 0.99),
+            "overhead_p50_ms": percentile(overheads, 0.5),
+            "overhead_p99_ms": percentile(overheads, 0.99),
+            "server_p50_ms": percentile(server_share, 0.5),
+            "server_p99_ms": percentile(server_share, 0.99)}
 
 
 def quality_drain(redis_url: str, bodies: list[dict], workers: int) -> dict:
@@ -131,9 +69,9 @@ def quality_drain(redis_url: str, bodies: list[dict], workers: int) -> dict:
     settings = {"redis_url": redis_url, "queue_name": queue}
     with contextlib.ExitStack() as stack:
         for i in range(workers):
-            stack.enter_context(_process([sys.executable, "-m", "uavwpt.cli", "worker",
-                                          "--name", f"{queue}-{i}"], _env(**settings)))
-        url = stack.enter_context(_api(**settings))
+            stack.enter_context(background_process([sys.executable, "-m", "uavwpt.cli", "worker",
+                                          "--name", f"{queue}-{i}"], service_env(**settings)))
+        url = stack.enter_context(api(**settings))
         time.sleep(3.0)  # let the workers load
         start = time.perf_counter()
         ids = [httpx.post(url + "/plan", json=b, timeout=30).json()["job_id"] for b in bodies]
@@ -159,7 +97,7 @@ def main(args: argparse.Namespace) -> int:
         bodies.append(body | {"hover_points": {"count": 100}, "mode": "fast",
                               "time_limit_s": args.time_limit})
     rows = []
-    with _api(fast_threads=str(args.threads)) as url:
+    with api(fast_threads=str(args.threads)) as url:
         fast_load(url, bodies, 1, 2)  # warm
         for clients in (1, 4, 16):
             per = max(2, args.requests // clients)

@@ -18,7 +18,8 @@ from ..solvers.routing.reference import elkai_route, pyvrp_routes
 from ..solvers.routing.stop import MaxRuntime
 from ..solvers.slm.solve import solve_slm
 from . import publish
-from .routing import machine, make_instance, score
+from .machine import machine
+from .routing import make_instance, score
 
 
 def main(args: argparse.Namespace) -> int:
