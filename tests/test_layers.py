@@ -108,3 +108,32 @@ def test_the_tests_take_the_recount_from_its_own_module():
            if any(n.startswith("uavwpt.bench.recount")
                   for n in imported_modules(p.read_text(), "tests"))]
     assert not bad
+
+
+KERNELS = ("uavwpt.solvers.routing._kernels", "uavwpt.solvers.routing._moves",
+           "uavwpt.solvers.routing._ils")
+
+
+def test_the_routing_kernels_are_imported_only_inside_routing():
+    """Other packages use solvers.routing's public face; the kernels' own tests (in
+    tests/solvers/routing/) are the exception."""
+    root = PACKAGE.parent
+    routing = PACKAGE / "solvers" / "routing"
+    bad = []
+    for path in sorted([*PACKAGE.rglob("*.py"), *(root / "tests").rglob("*.py")]):
+        if routing in path.parents or (root / "tests" / "solvers" / "routing") in path.parents:
+            continue
+        bad += [f"{path.relative_to(root)} imports {n}" for n in _imports_of(path)
+                if n.startswith(KERNELS)]
+    assert not bad
+
+
+def test_the_routing_package_names_its_public_face():
+    import uavwpt.solvers.routing as routing
+    from uavwpt.solvers.routing.problem import RoutingProblem
+
+    assert routing.RoutingProblem is RoutingProblem
+    assert "solve_heuristic" in routing.__all__
+    assert not [n for n in routing.__all__ if n.startswith("_")]
+    with pytest.raises(AttributeError):
+        routing.no_such_name  # noqa: B018

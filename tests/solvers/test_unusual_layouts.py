@@ -73,7 +73,7 @@ def test_the_fleet_start_leaves_out_nothing_that_fits():
     import numpy as np
 
     from uavwpt.bench.fleet import problem_of
-    from uavwpt.solvers.routing import _kernels as kernels
+    from uavwpt.solvers.routing import seed_rng
     from uavwpt.solvers.routing.encoding import kernel_args
     from uavwpt.solvers.routing.fleet import fleet_rows, greedy_start, split_fleet
 
@@ -82,6 +82,6 @@ def test_the_fleet_start_leaves_out_nothing_that_fits():
     assert not unroutable
     rtype = fleet_rows(problem, nodes)
     depots = np.array([problem.types[t].depot for t in rtype])
-    kernels.seed_rng(0)
+    seed_rng(0)
     _, _, out = greedy_start(problem, nodes, rtype, depots, kernel_args(problem), 16)
     assert out == 0
