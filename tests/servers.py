@@ -15,7 +15,7 @@ from pathlib import Path
 
 import httpx
 
-from uavwpt.bench.chaos import descendants
+from uavwpt.procs import descendants
 
 REDIS_URL = os.environ.get("UAVWPT_TEST_REDIS_URL", "redis://127.0.0.1:6379/15")
 

@@ -102,11 +102,12 @@ def test_no_bench_imports_another_benchs_private_helpers():
     assert not bad
 
 
-def test_the_tests_take_the_recount_from_its_own_module():
+def test_the_tests_import_no_bench():
+    """What tests share with the benches lives outside bench/ (the recount, the layout
+    generators, the stages before routing, /proc's processes)."""
     tests = Path(__file__).resolve().parent
     bad = [str(p.relative_to(tests)) for p in sorted(tests.rglob("*.py"))
-           if any(n.startswith("uavwpt.bench.recount")
-                  for n in imported_modules(p.read_text(), "tests"))]
+           if any(n.startswith("uavwpt.bench") for n in _imports_of(p))]
     assert not bad
 
 

@@ -89,10 +89,13 @@ def test_no_route_over_battery_or_storage(req, method):
 def test_remote_sensor_layout_is_flown_whole():
     """The issue's way in: 200 uniform IoTDs and one at (6500, 500), auto K. The savings
     start, the first descent and every later step keep each route within the battery."""
-    from uavwpt.bench.routing import instance_of
+    from uavwpt.schema.request import HoverPointSpec
+    from uavwpt.solvers.layout import Layout
+    from uavwpt.solvers.pipeline import stages_before_routing
 
-    inst = instance_of(generate_uniform(200, seed=0, remote=[(6500.0, 500.0)]), 41, 0)
-    p = inst.multi
+    req = generate_uniform(200, seed=0, remote=[(6500.0, 500.0)])
+    p = stages_before_routing(Layout(req.model_copy(
+        update={"hover_points": HoverPointSpec(count=41)})))[2]
     assert p.alone_fits()[1:].all()
     for n in (0, 200, 1000):
         res = solve_heuristic(p, time_limit_s=60, seed=0, max_iterations=n)

@@ -5,9 +5,9 @@ import typing
 
 import pytest
 
-from uavwpt.bench.fleet import fleet_request
 from uavwpt.schema.errors import InvalidLayout
 from uavwpt.schema.request import Method
+from uavwpt.solvers.generate import generate_fleet_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.planners import DEFAULT_PLANNER, FLEET_PLANNER, PLANNERS, planner_for
 
@@ -33,7 +33,7 @@ def test_an_unknown_method_names_the_planners():
 
 
 def test_a_fleet_planned_with_the_default_says_which_planner_ran():
-    plan = plan_layout(fleet_request(1, k=20), method="nn2opt", time_limit_s=2.0)
+    plan = plan_layout(generate_fleet_layout(1, k=20), method="nn2opt", time_limit_s=2.0)
     assert plan.summary.solver.method == FLEET_PLANNER
 
 
@@ -45,7 +45,7 @@ def test_planners_that_stop_by_time_say_so():
 def test_a_fleet_request_naming_a_one_type_planner_is_refused_when_prepared():
     from uavwpt.solvers.prepare import prepare
 
-    req = fleet_request(1, k=20).model_copy(update={"method": "slm"})
+    req = generate_fleet_layout(1, k=20).model_copy(update={"method": "slm"})
     with pytest.raises(InvalidLayout) as err:
         prepare(req)
     assert err.value.errors[0].loc == "method"

@@ -18,11 +18,11 @@ import sys
 import tempfile
 import time
 import uuid
-from pathlib import Path
 from typing import Any
 
 import httpx
 
+from ..procs import descendants
 from ..solvers.generate import generate_layout
 from . import publish
 from .harness import free_port, service_env, wait_ready
@@ -32,21 +32,6 @@ from .machine import machine
 def _start(args: list[str], env: dict[str, str], log: Any) -> subprocess.Popen:
     return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT,
                             start_new_session=True)
-
-
-def descendants(pid: int) -> list[int]:
-    """Every process below pid (from /proc)."""
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        with contextlib.suppress(OSError, ValueError, IndexError):
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-            children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
-    out, todo = [], [pid]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            out.append(child)
-            todo.append(child)
-    return out
 
 
 def _kill(proc: subprocess.Popen) -> None:

@@ -26,53 +26,32 @@ from ..recount import recount
 from ..schema.plan import Solver
 from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.evaluate import evaluate, hover_types
-from ..solvers.generate import generate_layout
+from ..solvers.generate import generate_fleet_layout, generate_layout
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
-from ..solvers.hover_points import choose_hover_points
 from ..solvers.layout import Layout
 from ..solvers.pipeline import (
-    allocate_by_type,
     build_plan,
     plan_layout,
-    routing_problem,
     serving_charge_s,
+    stages_before_routing,
 )
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
 from . import publish
 from .machine import machine
 
-WING = {"battery_wh": 50.0, "storage_mb": 60.0, "speed_mps": 16.0, "altitude_m": 30.0,
-        "flight_power_w": 60.0, "hover_power_w": 120.0, "transmit_power_w": 10.0}
 PLACES = {"Munich": (48.137, 11.575), "Tromso 70N": (69.65, 18.96),
           "antimeridian": (-16.5, 179.95)}
 
 
-def fleet_request(seed: int, k: int = 100) -> LayoutRequest:
-    body = json.loads(generate_layout(5 * k, k, seed=seed).model_dump_json())
-    for key in ("uav", "max_uavs", "depot"):
-        body.pop(key, None)
-    body.update(depots=[{"id": "north", "x": 500.0, "y": 950.0},
-                        {"id": "southwest", "x": 50.0, "y": 50.0}],
-                fleet=[{"id": "quad", "depot": "north", "count": 2, "uav": {}},
-                       {"id": "wing", "depot": "southwest", "count": 3, "uav": WING}],
-                hover_points={"count": k})
-    return parse_layout(body)
-
-
 def problem_of(req: LayoutRequest) -> tuple[Any, ...]:
-    """The pipeline's stages before routing: (layout, hover points, P1 per type, P2 over
-    every hover point)."""
+    """(layout, hover points, P1 per type, P2 over every hover point, straight legs)."""
     layout = Layout(req)
-    hp = choose_hover_points(layout)
-    allocs = allocate_by_type(layout, hp)
-    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs],
-                              np.arange(hp.xy.shape[0]))
-    return layout, hp, allocs, problem
+    return (layout, *stages_before_routing(layout))
 
 
 def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
-    req = fleet_request(seed)
+    req = generate_fleet_layout(seed)
     layout, hp, allocs, problem = problem_of(req)
     nodes = np.arange(hp.xy.shape[0])
     rows = []
@@ -196,4 +175,4 @@ def main(args: argparse.Namespace) -> int:
 
 def routing_problem_warm() -> Any:
     """A small fleet problem: compiles the fleet kernels outside the timings."""
-    return problem_of(fleet_request(99, k=20))[3]
+    return problem_of(generate_fleet_layout(99, k=20))[3]

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
-from ..schema.request import Iotd, LayoutRequest, Point
+from ..schema.request import Iotd, LayoutRequest, Point, parse_layout
 
 
 def generate_layout(n_iotds: int = 500, n_centers: int = 100, seed: int = 1,
@@ -44,3 +46,22 @@ def generate_uniform(n_iotds: int = 200, seed: int = 0, side_m: float = 1000.0,
         iotds.append(Iotd(id=n_iotds + j, x=x, y=y, data_mb=round(float(np.mean(data_mb)), 6)))
     dx, dy = depot if depot is not None else (side_m / 2, side_m / 2)
     return LayoutRequest(depot=Point(x=dx, y=dy), iotds=iotds)
+
+
+# the fixed wing of the fleet layouts (their `wing` type)
+WING = {"battery_wh": 50.0, "storage_mb": 60.0, "speed_mps": 16.0, "altitude_m": 30.0,
+        "flight_power_w": 60.0, "hover_power_w": 120.0, "transmit_power_w": 10.0}
+
+
+def generate_fleet_layout(seed: int, k: int = 100) -> LayoutRequest:
+    """The paper's layout (5 k IoTDs, k hover points) flown by a fleet: two quadcopters
+    from a depot in the north, three fixed wings (WING) from one in the south-west."""
+    body = json.loads(generate_layout(5 * k, k, seed=seed).model_dump_json())
+    for key in ("uav", "max_uavs", "depot"):
+        body.pop(key, None)
+    body.update(depots=[{"id": "north", "x": 500.0, "y": 950.0},
+                        {"id": "southwest", "x": 50.0, "y": 50.0}],
+                fleet=[{"id": "quad", "depot": "north", "count": 2, "uav": {}},
+                       {"id": "wing", "depot": "southwest", "count": 3, "uav": WING}],
+                hover_points={"count": k})
+    return parse_layout(body)

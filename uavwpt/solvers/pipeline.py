@@ -102,6 +102,16 @@ def routing_problem(hp: HoverPoints, layout: Layout,
                                     dist=_legs_between(legs, order))
 
 
+def stages_before_routing(layout: Layout) -> tuple[HoverPoints, list[Allocation],
+                                                   RoutingProblem]:
+    """The hover points, P1 per fleet type and P2 over every hover point with straight
+    legs: the routing problem alone, for the benches and tests that route it."""
+    hp = choose_hover_points(layout)
+    allocs = allocate_by_type(layout, hp)
+    return hp, allocs, routing_problem(hp, layout, [a.hover_energy_j for a in allocs],
+                                       np.arange(hp.xy.shape[0]))
+
+
 def _legs_between(legs: Legs | None, order: np.ndarray) -> np.ndarray | None:
     return None if legs is None else legs.dist[np.ix_(order, order)]
 
