@@ -51,17 +51,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         if app.state.keys is None:
             log.warning("no API keys (UAVWPT_API_KEYS, UAVWPT_API_KEYS_FILE): the API is "
                         "open to anyone who reaches it")
-        app.state.registry_error = None
-        app.state.slm = None
-        try:
-            app.state.registry = load_registry(settings.models_dir)
-            if app.state.registry.default is not None:
-                app.state.slm = load_runtime(app.state.registry.default, settings.models_dir)
-        except (RegistryError, OSError, ValueError) as exc:
-            app.state.registry = None
-            app.state.registry_error = str(exc)
-            log.error("model registry did not load (fast mode falls back to the heuristic): "
-                      "%s", exc)
+        _load_models(app, settings)
         done = await asyncio.get_running_loop().run_in_executor(None, warm_up, log.warning)
         log.info("planning kernels ready in %.1f s: %s", done.seconds,
                  f"compiled {len(done.compiled)}" if done.cold else "loaded from the cache")
@@ -102,6 +92,28 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
     install_handlers(app, settings.retry_after_s)
     app.openapi = lambda: problem_content_types(app)  # type: ignore[method-assign]
+    _include_routers(app)
+    return app
+
+
+def _load_models(app: FastAPI, settings: Settings) -> None:
+    """The model registry and its default SLM on app.state; a registry that does not load
+    is noted (fast mode falls back to the heuristic), not fatal."""
+    app.state.registry_error = None
+    app.state.slm = None
+    try:
+        app.state.registry = load_registry(settings.models_dir)
+        if app.state.registry.default is not None:
+            app.state.slm = load_runtime(app.state.registry.default, settings.models_dir)
+    except (RegistryError, OSError, ValueError) as exc:
+        app.state.registry = None
+        app.state.registry_error = str(exc)
+        log.error("model registry did not load (fast mode falls back to the heuristic): "
+                  "%s", exc)
+
+
+def _include_routers(app: FastAPI) -> None:
+    """The /v1 routes, their unversioned aliases (deprecated), the view's files and ops."""
     versioned = (plan.router, jobs.router, missions.router, ops.models_router)
     strict = [Depends(reject_unknown_query)]
     for routes in versioned:
@@ -115,7 +127,6 @@ def create_app(settings: Settings | None = None) -> FastAPI:
                            dependencies=strict)
     view.mount_files(app, API_PREFIX)
     app.include_router(ops.router, generate_unique_id_function=operation_id)
-    return app
 
 
 def problem_content_types(app: FastAPI) -> dict[str, Any]:

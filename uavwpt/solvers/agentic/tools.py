@@ -82,6 +82,24 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
                                                     for r in routes]))
 
 
+def improved_routes(instance: Instance, routes: list[list[int]], time_limit_s: float,
+                    seed: int, restarts: int) -> RoutesOut:
+    """The MCP tool improve_routes: the heuristic from `routes` (time limit capped at 60 s,
+    restarts at 8), and `routes` back when it found nothing better than a feasible input."""
+    problem = instance.problem()
+    runs = max(0, min(restarts, 8))
+    params = replace(LOCAL, restarts=runs, small_restarts=runs)
+    res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
+                          seed=seed, initial=routes, params=params)
+    out = res.routes
+    before = evaluate_routes(instance, routes)
+    after = evaluate_routes(instance, out)
+    if before.feasible and (not after.feasible
+                            or after.total_length_m > before.total_length_m):
+        out, after = routes, before
+    return RoutesOut(routes=out, total_length_m=after.total_length_m, feasible=after.feasible)
+
+
 def build_server() -> MCPServer:
     server = MCPServer("uavwpt", version="0.1.0",
                        instructions="Tools of the uavwpt planning core: evaluate a plan, "
@@ -101,19 +119,7 @@ def build_server() -> MCPServer:
         swap and 2-opt* between them (inter_route), in an iterated search until it
         converges or the time limit; `restarts` further runs from sweep partitions. Never
         returns worse than a feasible input."""
-        problem = instance.problem()
-        runs = max(0, min(restarts, 8))
-        params = replace(LOCAL, restarts=runs, small_restarts=runs)
-        res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
-                              seed=seed, initial=routes, params=params)
-        out = res.routes
-        before = evaluate_routes(instance, routes)
-        after = evaluate_routes(instance, out)
-        if before.feasible and (not after.feasible
-                                or after.total_length_m > before.total_length_m):
-            out, after = routes, before
-        return RoutesOut(routes=out, total_length_m=after.total_length_m,
-                         feasible=after.feasible)
+        return improved_routes(instance, routes, time_limit_s, seed, restarts)
 
     @server.tool()
     def optimal_times(offsets_m: list[tuple[float, float]], data_mb: list[float]) -> HoverTimes:
