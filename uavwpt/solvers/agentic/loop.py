@@ -111,6 +111,48 @@ class Critic:
         return data["routes"]
 
 
+def _start_pool(problem: RoutingProblem, use: dict[str, bool], initializer: Initializer,
+                suggestions: list[Suggestion], start: list[list[int]] | None,
+                regions: bool) -> list[Candidate]:
+    """The plans the loop may start from: the Initializer's (or one construction when it
+    is off), and `start` last; with regions, `start` alone (the core's converged plan;
+    whole-plan rounds would cost K)."""
+    if regions:
+        pool = []
+    elif use["initializer"]:
+        pool = [Candidate(routes=r, origin="initializer")
+                for r in initializer(problem, suggestions)]
+    else:  # one agent alone: a single construction
+        from ..routing.construction import savings
+        from ..routing.flyable import split_unroutable
+
+        pool = [Candidate(routes=savings(problem, split_unroutable(problem)[0]),
+                          origin="construction")]
+    if start:
+        pool.append(Candidate(routes=start, origin="start plan"))
+    return pool
+
+
+async def _best_start(pool: list[Candidate], critic: Critic, rng: np.random.Generator,
+                      cfg: AgenticConfig, t0: float) -> tuple[list[list[int]], Evaluation]:
+    """The shortest feasible plan of the pool, each improved by the Critic first (`start`
+    as given), within half the time limit; else the most covering (the last)."""
+    best, best_ev = None, None
+    for cand in pool:
+        if time.monotonic() - t0 >= cfg.time_limit_s / 2:  # the cap only
+            break
+        routes = cand.routes if cand.origin == "start plan" else await critic.improve(
+            cand.routes, int(rng.integers(2**31)))
+        ev = await critic.evaluate(routes)
+        cand = Candidate(routes=routes, origin=cand.origin)
+        if ev.feasible and (best_ev is None or ev.total_length_m < best_ev.total_length_m):
+            best, best_ev = cand.routes, ev
+    if best is None or best_ev is None:  # nothing feasible: take the most covering
+        best = pool[-1].routes
+        best_ev = await critic.evaluate(best)
+    return best, best_ev
+
+
 async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,
                    backend: Backend | None = None, start: list[list[int]] | None = None,
                    progress: SearchReport | None = None) -> LoopResult:
@@ -129,32 +171,8 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
         suggestions: list[Suggestion] = []
         regions = (bool(start) and use["critic"] and use["local_search"]
                    and problem.n_hovers > cfg.decompose_above)
-        if regions:  # the start is the core's converged plan; whole-plan rounds cost K
-            pool = []
-        elif use["initializer"]:
-            pool = [Candidate(routes=r, origin="initializer")
-                    for r in initializer(problem, suggestions)]
-        else:  # one agent alone: a single construction
-            from ..routing.construction import savings
-            from ..routing.flyable import split_unroutable
-
-            pool = [Candidate(routes=savings(problem, split_unroutable(problem)[0]),
-                              origin="construction")]
-        if start:
-            pool.append(Candidate(routes=start, origin="start plan"))
-        best, best_ev = None, None
-        for cand in pool:
-            if time.monotonic() - t0 >= cfg.time_limit_s / 2:  # the cap only
-                break
-            routes = cand.routes if cand.origin == "start plan" else await critic.improve(
-                cand.routes, int(rng.integers(2**31)))
-            ev = await critic.evaluate(routes)
-            cand = Candidate(routes=routes, origin=cand.origin)
-            if ev.feasible and (best_ev is None or ev.total_length_m < best_ev.total_length_m):
-                best, best_ev = cand.routes, ev
-        if best is None or best_ev is None:  # nothing feasible: take the most covering
-            best = pool[-1].routes
-            best_ev = await critic.evaluate(best)
+        pool = _start_pool(problem, use, initializer, suggestions, start, regions)
+        best, best_ev = await _best_start(pool, critic, rng, cfg, t0)
         start_len = best_ev.total_length_m
         history = [{"round": 0, "best_length_m": start_len, "elapsed_s": 0.0}]
         rounds = 0
