@@ -123,6 +123,28 @@ def _two_means(pts: np.ndarray) -> np.ndarray:
     return lab
 
 
+def _split_in_two(layout: Layout, xy: np.ndarray, labels: np.ndarray, cand: np.ndarray,
+                  params: Params) -> tuple[np.ndarray, np.ndarray, list[Any]]:
+    """Each hover point of cand cut in two (2-means of its IoTDs), the new halves after
+    the old points, every centre polished: (the trial centres, labels, and the hover point
+    each new one split from)."""
+    new_xy, new_labels = [], labels.copy()
+    owner: list[Any] = []  # numpy ints, as cand gives them
+    next_id = xy.shape[0]
+    for k in cand:
+        members = np.flatnonzero(labels == k)
+        half = _two_means(layout.xy[members])
+        new_labels[members[half == 1]] = next_id + len(owner)
+        owner.append(k)
+        new_xy.append(layout.xy[members[half == 1]].mean(axis=0))
+    trial_xy = np.vstack([xy, np.asarray(new_xy)]) if new_xy else xy.copy()
+    for k in cand:  # re-centre the remaining halves on their members
+        trial_xy[k] = layout.xy[new_labels == k].mean(axis=0)
+    trial_xy = polish_centres(layout.xy[new_labels >= 0], new_labels[new_labels >= 0],
+                              trial_xy, params)
+    return trial_xy, new_labels, owner
+
+
 def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
            beneficial: bool, max_rounds: int = 12) -> tuple[np.ndarray, np.ndarray,
                                                             dict[int, Reason], int,
@@ -153,20 +175,7 @@ def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
         cand = np.flatnonzero((must | beneficial) & (count >= 2))
         if cand.size == 0:
             break
-        new_xy, new_labels = [], labels.copy()
-        owner: list[Any] = []  # the hover point (numpy int) each new one split from
-        next_id = xy.shape[0]
-        for k in cand:
-            members = np.flatnonzero(labels == k)
-            half = _two_means(layout.xy[members])
-            new_labels[members[half == 1]] = next_id + len(owner)
-            owner.append(k)
-            new_xy.append(layout.xy[members[half == 1]].mean(axis=0))
-        trial_xy = np.vstack([xy, np.asarray(new_xy)]) if new_xy else xy.copy()
-        for k in cand:  # re-centre the remaining halves on their members
-            trial_xy[k] = layout.xy[new_labels == k].mean(axis=0)
-        trial_xy = polish_centres(layout.xy[new_labels >= 0], new_labels[new_labels >= 0],
-                                  trial_xy, params)
+        trial_xy, new_labels, owner = _split_in_two(layout, xy, labels, cand, params)
         trial = allocate_for(layout, trial_xy, new_labels, params)
         accept = np.zeros(trial_xy.shape[0], dtype=bool)
         for j, k in enumerate(owner):
