@@ -80,3 +80,61 @@ def test_the_old_paths_of_the_models_are_gone():
                                              and attr not in LAYOUT_OWN):
                     bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
     assert not bad
+
+
+def _imports_of(path: Path) -> list[str]:
+    package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+    return imported_modules(path.read_text(), package)
+
+
+def test_the_recount_imports_nothing_of_the_package():
+    """uavwpt/recount.py checks plans independently: no code shared with what it checks."""
+    assert not [n for n in _imports_of(PACKAGE / "recount.py") if n.startswith("uavwpt")]
+
+
+def test_no_bench_imports_another_benchs_private_helpers():
+    bad = []
+    for path in sorted((PACKAGE / "bench").glob("*.py")):
+        for name in _imports_of(path):
+            mod, _, last = name.rpartition(".")
+            if mod.startswith("uavwpt.bench.") and last.startswith("_"):
+                bad.append(f"{path.name} imports {name}")
+    assert not bad
+
+
+def test_the_tests_import_no_bench():
+    """What tests share with the benches lives outside bench/ (the recount, the layout
+    generators, the stages before routing, /proc's processes)."""
+    tests = Path(__file__).resolve().parent
+    bad = [str(p.relative_to(tests)) for p in sorted(tests.rglob("*.py"))
+           if any(n.startswith("uavwpt.bench") for n in _imports_of(p))]
+    assert not bad
+
+
+KERNELS = ("uavwpt.solvers.routing._kernels", "uavwpt.solvers.routing._moves",
+           "uavwpt.solvers.routing._ils")
+
+
+def test_the_routing_kernels_are_imported_only_inside_routing():
+    """Other packages use solvers.routing's public face; the kernels' own tests (in
+    tests/solvers/routing/) are the exception."""
+    root = PACKAGE.parent
+    routing = PACKAGE / "solvers" / "routing"
+    bad = []
+    for path in sorted([*PACKAGE.rglob("*.py"), *(root / "tests").rglob("*.py")]):
+        if routing in path.parents or (root / "tests" / "solvers" / "routing") in path.parents:
+            continue
+        bad += [f"{path.relative_to(root)} imports {n}" for n in _imports_of(path)
+                if n.startswith(KERNELS)]
+    assert not bad
+
+
+def test_the_routing_package_names_its_public_face():
+    import uavwpt.solvers.routing as routing
+    from uavwpt.solvers.routing.problem import RoutingProblem
+
+    assert routing.RoutingProblem is RoutingProblem
+    assert "solve_heuristic" in routing.__all__
+    assert not [n for n in routing.__all__ if n.startswith("_")]
+    with pytest.raises(AttributeError):
+        routing.no_such_name  # noqa: B018

@@ -7,10 +7,14 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .schema.errors import InvalidLayout
 from .schema.request import parse_layout
 from .solvers.planners import PLANNERS, needs
+
+if TYPE_CHECKING:  # onnxruntime loads when a runtime is made
+    from .solvers.slm.runtime import SlmRuntime
 
 
 class _Progress:
@@ -206,7 +210,7 @@ def _write_fence(path: str, text: str) -> None:
               file=sys.stderr)
 
 
-def _slm(models_dir: str | None):  # type: ignore[no-untyped-def]
+def _slm(models_dir: str | None) -> SlmRuntime:
     from .registry import runtime_for_request
     from .service.settings import get_settings
 
@@ -256,7 +260,7 @@ def cmd_hash_key(args: argparse.Namespace) -> int:
 def cmd_openapi(args: argparse.Namespace) -> int:
     from .service.openapi import openapi_yaml
 
-    text = openapi_yaml()
+    text = openapi_yaml(with_keys=not args.open)
     if args.output:
         Path(args.output).write_text(text)
     else:
@@ -378,8 +382,11 @@ def build_parser() -> argparse.ArgumentParser:
     hk.add_argument("name", help="the key's name (in logs and job ownership)")
     hk.set_defaults(func=cmd_hash_key)
 
-    o = sub.add_parser("openapi", help="print the OpenAPI document as YAML")
+    o = sub.add_parser("openapi", help="print the OpenAPI document as YAML (of a service "
+                       "with API keys: Bearer auth required)")
     o.add_argument("-o", "--output", default=None)
+    o.add_argument("--open", action="store_true",
+                   help="the document of a service without API keys (no auth)")
     o.set_defaults(func=cmd_openapi)
 
     t = sub.add_parser("train", help="train the SLM route planner (needs the train extra)")

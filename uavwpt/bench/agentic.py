@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 
@@ -15,24 +16,25 @@ from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes
 from ..solvers.slm.solve import solve_slm
 from . import publish
-from .routing import Instance, machine, make_instance, score
+from .machine import machine
+from .routing import BenchInstance, make_instance, score
 
 FJ = 7.5
 
 
-def exp4_instance(k: int, seed: int) -> Instance:
+def exp4_instance(k: int, seed: int) -> BenchInstance:
     """The paper's Experiment 4: 150 IoTDs in a 550 m square."""
     return make_instance(k, seed, n_iotds=150, side_m=550.0)
 
 
-def _slm_runtime():  # type: ignore[no-untyped-def]
+def _slm_runtime() -> Any:
     from ..registry import DEFAULT_MODELS_DIR, load_registry, load_runtime
 
     registry = load_registry(DEFAULT_MODELS_DIR)
     return load_runtime(registry.default, DEFAULT_MODELS_DIR) if registry.default else None
 
 
-def run(inst: Instance, label: str, fn) -> dict:
+def run(inst: BenchInstance, label: str, fn) -> dict:
     t = time.perf_counter()
     routes = fn()
     dt = time.perf_counter() - t

@@ -20,10 +20,12 @@ import json
 import math
 import statistics
 import time
+from typing import Any
 
 import numpy as np
 import shapely
 
+from ..recount import recount
 from ..schema.request import parse_layout
 from ..solvers.airspace.legs import Legs, airspace_obstacles
 from ..solvers.generate import generate_layout
@@ -31,8 +33,7 @@ from ..solvers.pipeline import plan_layout
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes
 from . import publish
-from .recount import recount
-from .routing import machine
+from .machine import machine
 
 
 def disc(cx: float, cy: float, r: float, n: int = 20) -> dict:
@@ -117,7 +118,7 @@ def scale_row(seed: int) -> dict:
     return row
 
 
-def _extremity(ob, pts: np.ndarray, legs: Legs, sample: int = 300) -> dict:  # type: ignore[no-untyped-def]
+def _extremity(ob: Any, pts: np.ndarray, legs: Legs, sample: int = 300) -> dict:
     """extremitypathfinder on the same grown zones: seconds per blocked leg (a sample), and
     its lengths against ours."""
     try:

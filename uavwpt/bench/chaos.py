@@ -18,34 +18,20 @@ import sys
 import tempfile
 import time
 import uuid
-from pathlib import Path
+from typing import Any
 
 import httpx
 
+from ..procs import descendants
 from ..solvers.generate import generate_layout
 from . import publish
-from .routing import machine
-from .service import _env, _free_port, wait_ready
+from .harness import free_port, service_env, wait_ready
+from .machine import machine
 
 
-def _start(args: list[str], env: dict[str, str], log) -> subprocess.Popen:  # type: ignore[no-untyped-def]
+def _start(args: list[str], env: dict[str, str], log: Any) -> subprocess.Popen:
     return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT,
                             start_new_session=True)
-
-
-def descendants(pid: int) -> list[int]:
-    """Every process below pid (from /proc)."""
-    children: dict[int, list[int]] = {}
-    for stat in Path("/proc").glob("[0-9]*/stat"):
-        with contextlib.suppress(OSError, ValueError, IndexError):
-            fields = stat.read_text().rsplit(")", 1)[1].split()
-            children.setdefault(int(fields[1]), []).append(int(stat.parent.name))
-    out, todo = [], [pid]
-    while todo:
-        for child in children.get(todo.pop(), []):
-            out.append(child)
-            todo.append(child)
-    return out
 
 
 def _kill(proc: subprocess.Popen) -> None:
@@ -62,8 +48,8 @@ def main(args: argparse.Namespace) -> int:
     queue = f"chaos-{uuid.uuid4().hex[:8]}"
     settings = {"redis_url": redis_url, "queue_name": queue, "heartbeat_timeout_s": "6",
                 "job_retries": "5"}
-    env = _env(**settings)
-    port = _free_port()
+    env = service_env(**settings)
+    port = free_port()
     url = f"http://127.0.0.1:{port}"
     api_cmd = [sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
                "--log-level", "warning"]

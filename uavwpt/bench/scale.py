@@ -15,6 +15,8 @@ import argparse
 import dataclasses
 import time
 import tracemalloc
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -24,14 +26,14 @@ from ..solvers.hover_points import choose_hover_points
 from ..solvers.layout import Layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from . import publish
-from .routing import machine
+from .machine import machine
 from .scale_routing import markdown as routing_markdown
 from .scale_routing import routing_rows
 
 SIZES = [(2500, 500), (5000, 1000)]
 
 
-def timed(fn):  # type: ignore[no-untyped-def]
+def timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
     """(result, seconds, peak traced MB) of fn()."""
     tracemalloc.start()
     t = time.perf_counter()

@@ -37,6 +37,9 @@ def _integral(value: Any) -> Any:
 Integer = Annotated[int, BeforeValidator(_integral), Field(strict=True)]
 Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
+# the whole plan's deadline when neither the request nor the caller names one (the route
+# search stops when it has converged, usually well before): the core's and fast mode's
+DEFAULT_TIME_LIMIT_S = 5.0
 Method = Literal["heuristic", "nn2opt", "slm", "agentic"]
 Mode = Literal["fast", "quality", "auto"]
 COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite
@@ -219,8 +222,10 @@ class LayoutRequest(BaseModel):
         """The UAV types: `fleet`, or `uav` (count max_uavs) at the only depot."""
         if self.fleet is not None:
             return list(self.fleet)
+        # count None: as many as needed (model_construct does not check it)
         return [FleetEntry.model_construct(id=DEFAULT_TYPE_ID, depot=None,
-                                           count=self.max_uavs, uav=self.uav)]
+                                           count=self.max_uavs,  # type: ignore[arg-type]
+                                           uav=self.uav)]
 
     @property
     def design_index(self) -> int:

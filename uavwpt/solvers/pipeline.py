@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import time
 from datetime import datetime, timedelta
+from typing import TYPE_CHECKING
 
 import numpy as np
 from pydantic import TypeAdapter
@@ -27,12 +28,12 @@ from ..schema.plan import (
     ZoneOut,
 )
 from ..schema.reasons import Reason
-from ..schema.request import LayoutRequest
+from ..schema.request import DEFAULT_TIME_LIMIT_S, LayoutRequest
 from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
 from .allocation import Allocation, allocate
 from .channel import expected_gain, mb_to_bits
-from .evaluate import Evaluation, evaluate, hover_types
+from .evaluate import PlanEvaluation, evaluate, hover_types
 from .hover_points import HoverPoints, choose_hover_points, p1_key
 from .layout import Layout
 from .planners import RouteTask, planner_for
@@ -42,7 +43,9 @@ from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
 
-DEFAULT_TIME_LIMIT_S = 5.0  # a cap: the route search stops when it has converged
+if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
+    from .agentic.backends import Backend
+    from .slm.runtime import SlmRuntime
 
 
 def allocate_by_type(layout: Layout, hp: HoverPoints) -> list[Allocation]:
@@ -99,20 +102,30 @@ def routing_problem(hp: HoverPoints, layout: Layout,
                                     dist=_legs_between(legs, order))
 
 
+def stages_before_routing(layout: Layout) -> tuple[HoverPoints, list[Allocation],
+                                                   RoutingProblem]:
+    """The hover points, P1 per fleet type and P2 over every hover point with straight
+    legs: the routing problem alone, for the benches and tests that route it."""
+    hp = choose_hover_points(layout)
+    allocs = allocate_by_type(layout, hp)
+    return hp, allocs, routing_problem(hp, layout, [a.hover_energy_j for a in allocs],
+                                       np.arange(hp.xy.shape[0]))
+
+
 def _legs_between(legs: Legs | None, order: np.ndarray) -> np.ndarray | None:
     return None if legs is None else legs.dist[np.ix_(order, order)]
 
 
 def plan_layout(req: LayoutRequest, method: str | None = None, time_limit_s: float | None = None,
-                progress: StageReport | None = None, slm: object | None = None,
-                llm: object | None = None) -> Plan:
+                progress: StageReport | None = None, slm: SlmRuntime | None = None,
+                llm: Backend | None = None) -> Plan:
     """Plan a request: `prepare` (every check), then `plan`."""
     return plan(prepare(req), method, time_limit_s, progress, slm, llm)
 
 
 def plan(layout: Layout, method: str | None = None, time_limit_s: float | None = None,
-         progress: StageReport | None = None, slm: object | None = None,
-         llm: object | None = None) -> Plan:
+         progress: StageReport | None = None, slm: SlmRuntime | None = None,
+         llm: Backend | None = None) -> Plan:
     """Plan a prepared layout: hover points, P1, legs, routes (the planner of `method`, the
     request's, else the default), the evaluation, the plan. slm: the runtime the SLM
     decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""
@@ -295,7 +308,7 @@ _HOVER_POINTS = TypeAdapter(list[HoverPointOut])
 
 
 def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
-               routes: list[list[int]], ev: Evaluation, unassigned: dict[int, Reason],
+               routes: list[list[int]], ev: PlanEvaluation, unassigned: dict[int, Reason],
                solver: Solver, timings: dict[str, float],
                left_with: dict[int, int] | None = None,
                start_time: datetime | None = None,

@@ -33,7 +33,7 @@ def crossings(problem: RoutingProblem, routes: list[list[int]]) -> int:
     s = np.array(segs)
     p, q = problem.xy[s[:, 0]], problem.xy[s[:, 1]]
 
-    def orient(a, b, c):  # type: ignore[no-untyped-def]
+    def orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
         return np.sign((b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
                        - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0]))
 
@@ -82,6 +82,24 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
                                                     for r in routes]))
 
 
+def improved_routes(instance: Instance, routes: list[list[int]], time_limit_s: float,
+                    seed: int, restarts: int) -> RoutesOut:
+    """The MCP tool improve_routes: the heuristic from `routes` (time limit capped at 60 s,
+    restarts at 8), and `routes` back when it found nothing better than a feasible input."""
+    problem = instance.problem()
+    runs = max(0, min(restarts, 8))
+    params = replace(LOCAL, restarts=runs, small_restarts=runs)
+    res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
+                          seed=seed, initial=routes, params=params)
+    out = res.routes
+    before = evaluate_routes(instance, routes)
+    after = evaluate_routes(instance, out)
+    if before.feasible and (not after.feasible
+                            or after.total_length_m > before.total_length_m):
+        out, after = routes, before
+    return RoutesOut(routes=out, total_length_m=after.total_length_m, feasible=after.feasible)
+
+
 def build_server() -> MCPServer:
     server = MCPServer("uavwpt", version="0.1.0",
                        instructions="Tools of the uavwpt planning core: evaluate a plan, "
@@ -101,19 +119,7 @@ def build_server() -> MCPServer:
         swap and 2-opt* between them (inter_route), in an iterated search until it
         converges or the time limit; `restarts` further runs from sweep partitions. Never
         returns worse than a feasible input."""
-        problem = instance.problem()
-        runs = max(0, min(restarts, 8))
-        params = replace(LOCAL, restarts=runs, small_restarts=runs)
-        res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
-                              seed=seed, initial=routes, params=params)
-        out = res.routes
-        before = evaluate_routes(instance, routes)
-        after = evaluate_routes(instance, out)
-        if before.feasible and (not after.feasible
-                                or after.total_length_m > before.total_length_m):
-            out, after = routes, before
-        return RoutesOut(routes=out, total_length_m=after.total_length_m,
-                         feasible=after.feasible)
+        return improved_routes(instance, routes, time_limit_s, seed, restarts)
 
     @server.tool()
     def optimal_times(offsets_m: list[tuple[float, float]], data_mb: list[float]) -> HoverTimes:
@@ -167,7 +173,7 @@ def render_png(instance: Instance, routes: list[list[int]]) -> bytes:
     for r, route in enumerate(routes):
         pts = problem.xy[[0, *route, 0]]
         ax.plot(pts[:, 0], pts[:, 1], "-", lw=1, label=f"route {r}")
-    ax.scatter(*problem.xy[0], s=60, c="red", marker="s")
+    ax.scatter(problem.xy[0, 0], problem.xy[0, 1], s=60, c="red", marker="s")
     ax.set_aspect("equal")
     ax.legend(fontsize=6)
     buf = io.BytesIO()

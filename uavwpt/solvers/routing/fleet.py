@@ -16,7 +16,7 @@ from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, rows_used, to_arrays
 from .flyable import shed_until_fits
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_PARAMS, HeuristicParams, descend, run_ils
+from .search import DEFAULT_HEURISTIC, HeuristicParams, descend, run_ils
 from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
 
 Unrouted = list[tuple[int, Reason]]
@@ -93,7 +93,7 @@ def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
 
 def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
                 progress: SearchReport | None = None, restarts: int = 3,
-                params: HeuristicParams = DEFAULT_PARAMS) -> RoutingResult:
+                params: HeuristicParams = DEFAULT_HEURISTIC) -> RoutingResult:
     """Greedy insertion in a random order, descended, then ILS until it converges; again
     from `restarts` further orders while `stop` allows; the plan leaving fewest hover
     points out, then cheapest (least energy), wins. Every route is within its type's
@@ -120,15 +120,17 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
         cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         if len(nodes) > 3 or out:
             run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
-            _, R, size, done = run_ils(problem, R, size, nodes, cost + penalty * out,
-                                        penalty if out else 0.0, run_stop, iterations, params,
-                                        progress, start, rtype)
-            iterations += done
+            ran = run_ils(problem, R, size, nodes, cost + penalty * out,
+                          penalty if out else 0.0, run_stop, iterations, params, progress,
+                          start, rtype)
+            R, size = ran.R, ran.size
+            iterations += ran.iterations
             why = stopped_by(run_stop)
             cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
         left = len(nodes) - int(size.sum())
         if best is None or (left, cost) < best[:2]:
             best = (left, cost, R.copy(), size.copy())
+    assert best is not None  # restarts + 1 >= 1 runs
     _, _, R, size = best
     if not all_fit(problem, R, size, rtype):  # a kernel bug: fleet_flyable mends it
         log.error("fleet search produced a route over its type's battery or storage")
