@@ -31,6 +31,7 @@ from ..solvers.airspace.legs import Legs, airspace_obstacles
 from ..solvers.generate import generate_layout
 from ..solvers.pipeline import plan_layout
 from ..solvers.routing.heuristic import solve_heuristic
+from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes
 from . import publish
 from .machine import machine
@@ -161,36 +162,40 @@ def quality_layouts(seed: int) -> dict[str, dict]:
     return {"airport disc": airport, "river": river}
 
 
-def quality_rows(seed: int, reference_s: float) -> list[dict]:
+def zone_routing_problem(body: dict) -> tuple[RoutingProblem, int]:
+    """The routing problem of a zoned request as the pipeline builds it (hover points kept
+    clear of the zones, P1 there, the legs round the zones), over the hover points one UAV
+    can serve alone (a moved hover point may not be); and its number of blocked legs."""
     from ..solvers.airspace.hover import keep_clear
     from ..solvers.hover_points import choose_hover_points
-    from ..solvers.layout import Layout
     from ..solvers.pipeline import allocate_by_type, plan_legs, routing_problem
+    from ..solvers.prepare import prepare
 
+    layout = prepare(parse_layout(body))
+    hp = keep_clear(choose_hover_points(layout), layout, layout.params)
+    allocs = allocate_by_type(layout, hp)
+    served = hp.labels >= 0
+    nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
+    legs = plan_legs(layout, hp)
+    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes, legs)
+    return (problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes),
+            legs.blocked_legs if legs else 0)
+
+
+def quality_rows(seed: int, reference_s: float) -> list[dict]:
     rows = []
     for name, body in quality_layouts(seed).items():
-        req = parse_layout(body)
-        layout = Layout(req)
-        hp = keep_clear(choose_hover_points(layout), layout, req.params)
-        allocs = allocate_by_type(layout, hp)
-        served = hp.labels >= 0
-        nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
-        legs = plan_legs(layout, hp)
-        problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes,
-                                  legs)
-        # both solvers on the hover points one UAV can serve alone (a moved hover point may
-        # not be), on the same legs
-        problem = problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes)
+        problem, blocked = zone_routing_problem(body)  # both solvers on the same legs
         t = time.perf_counter()
         ours = solve_heuristic(problem, time_limit_s=10.0, seed=0)
         t_ours = time.perf_counter() - t
         ref = pyvrp_routes(problem, reference_s, 0)
-        plan = plan_layout(req, time_limit_s=10.0)
+        plan = plan_layout(parse_layout(body), time_limit_s=10.0)
         rc = recount(body, json.loads(plan.model_dump_json()))
         length = sum(problem.route_length(r) for r in ours.routes)
         ref_len = sum(problem.route_length(r) for r in ref)
         rows.append({"part": "quality", "layout": name, "seed": seed, "k": problem.n_hovers,
-                     "blocked_legs": legs.blocked_legs if legs else 0,
+                     "blocked_legs": blocked,
                      "heuristic_m": length, "heuristic_s": t_ours,
                      "stopped_by": ours.stopped_by, "pyvrp_m": ref_len,
                      "gap": length / ref_len - 1,
