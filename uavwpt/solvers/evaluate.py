@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import itertools
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -118,17 +118,61 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
         fleet = [FleetMember("default", params, layout.fleet[layout.design].depot, max_uavs)]
     route_types = list(route_types) if route_types is not None else [0] * len(routes)
     k = hover_xy.shape[0]
-    served = labels >= 0
     htype = hover_types(k, routes, route_types, layout.design if len(fleet) > 1 else 0)
+    h = _hover_figures(layout, hover_xy, labels, htype, fleet, charge_s)
+    served = labels >= 0
+    violations = _coverage_violations(layout, labels, served, h.collect_s[served], routes,
+                                      hover_ids, k, excused or set())
+    rf = _RouteFigures()
+    for r, route in enumerate(routes):
+        violations += rf.add(f"uav {r}", fleet[route_types[r]], route, layout, hover_xy,
+                             hover_ids, h, legs)
+    for t, member in enumerate(fleet):
+        n_t = sum(1 for r, route in enumerate(routes) if route and route_types[r] == t)
+        violations += (fleet_violations(n_t, member.count) if len(fleet) == 1 else
+                       fleet_violations(n_t, member.count, f"fleet {member.name}", "count"))
+    total = EnergyParts(flight=sum(p.flight for p in rf.parts),
+                        hover=sum(p.hover for p in rf.parts),
+                        transfer=sum(p.transfer for p in rf.parts), total=0.0)
+    total.total = total.flight + total.hover + total.transfer
+    return PlanEvaluation(h.data, h.charge_s, h.max_tc, h.e_hover, h.hover_part,
+                          h.transfer_part, h.collect_s, h.harvested, np.asarray(rf.lengths),
+                          np.asarray(rf.flights), np.asarray(rf.data), rf.parts,
+                          np.asarray(rf.used), rf.steps, total, float(sum(rf.lengths)),
+                          violations, htype)
+
+
+@dataclass
+class _HoverFigures:
+    """P1's figures of every hover point with the type serving it; per IoTD (nan when
+    not served): its collect time and harvested energy."""
+
+    data: np.ndarray
+    charge_s: np.ndarray
+    max_tc: np.ndarray
+    e_hover: np.ndarray
+    hover_part: np.ndarray
+    transfer_part: np.ndarray
+    collect_s: np.ndarray
+    harvested: np.ndarray
+
+
+def _hover_figures(layout: Layout, hover_xy: np.ndarray, labels: np.ndarray,
+                   htype: np.ndarray, fleet: list[FleetMember],
+                   charge_s: np.ndarray | None) -> _HoverFigures:
+    """P1's figures with the serving type's parameters (charge_s: T^E per hover point;
+    None: P1 solved here)."""
+    k = hover_xy.shape[0]
+    served = labels >= 0
     bits = mb_to_bits(layout.data_mb[served])
     charge_given = charge_s is not None
-    charge_s = np.asarray(charge_s, dtype=float) if charge_given else np.zeros(k)
+    charge = np.asarray(charge_s, dtype=float) if charge_given else np.zeros(k)
     tc = np.zeros(int(served.sum()))
     harvested_s = np.zeros(int(served.sum()))
     e_hover, hover_part, transfer_part = np.zeros(k), np.zeros(k), np.zeros(k)
     max_tc = np.zeros(k)
     served_labels = labels[served]
-    for t, member in enumerate(fleet):  # P1's figures with the serving type's parameters
+    for t, member in enumerate(fleet):
         mine = htype[served_labels] == t
         if not mine.any() and not (htype == t).any():
             continue
@@ -137,60 +181,63 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
         gain = expected_gain(horizontal, p)
         if not charge_given:
             alloc = allocate(gain, bits[mine], served_labels[mine], k, p)
-            charge_s = np.where(htype == t, alloc.charge_s, charge_s)
-        tc[mine] = collect_s(gain, bits[mine], charge_s[served_labels[mine]], p)
-        harvested_s[mine] = harvested_energy_j(gain, charge_s[served_labels[mine]], p)
+            charge = np.where(htype == t, alloc.charge_s, charge)
+        tc[mine] = collect_s(gain, bits[mine], charge[served_labels[mine]], p)
+        harvested_s[mine] = harvested_energy_j(gain, charge[served_labels[mine]], p)
         type_tc = np.zeros(k)
         np.maximum.at(type_tc, served_labels[mine], tc[mine])
         here = htype == t
         max_tc[here] = type_tc[here]
-        e_hover[here] = hover_energy_j(charge_s, max_tc, p)[here]
-        hp_part, tr_part = hover_parts_j(charge_s, max_tc, p)
+        e_hover[here] = hover_energy_j(charge, max_tc, p)[here]
+        hp_part, tr_part = hover_parts_j(charge, max_tc, p)
         hover_part[here], transfer_part[here] = hp_part[here], tr_part[here]
     data = np.bincount(served_labels, weights=layout.data_mb[served], minlength=k)
     all_tc = np.full(layout.n, np.nan)
     all_tc[served] = tc
     harvested = np.full(layout.n, np.nan)
     harvested[served] = harvested_s
+    return _HoverFigures(data, charge, max_tc, e_hover, hover_part, transfer_part, all_tc,
+                         harvested)
 
-    violations = _coverage_violations(layout, labels, served, tc, routes, hover_ids, k,
-                                      excused or set())
-    lengths, flights, rdata, parts, used, steps = [], [], [], [], [], []
-    for r, route in enumerate(routes):
-        member = fleet[route_types[r]]
+
+@dataclass
+class _RouteFigures:
+    """Each route's length, flight time, data, energy parts, battery share and steps."""
+
+    lengths: list[float] = field(default_factory=list)
+    flights: list[float] = field(default_factory=list)
+    data: list[float] = field(default_factory=list)
+    parts: list[EnergyParts] = field(default_factory=list)
+    used: list[float] = field(default_factory=list)
+    steps: list[list[Step]] = field(default_factory=list)
+
+    def add(self, name: str, member: FleetMember, route: list[int], layout: Layout,
+            hover_xy: np.ndarray, hover_ids: list[Id], h: _HoverFigures,
+            legs: Legs | None) -> list[Violation]:
+        """The next route's figures; returns its battery and storage violations."""
+        k = hover_xy.shape[0]
         u = member.params.uav
         depot = layout.depots_xy[member.depot]
-        idx = np.asarray([h for h in route if 0 <= h < k], dtype=np.int64)
+        idx = np.asarray([x for x in route if 0 <= x < k], dtype=np.int64)
         flown = None if legs is None else flown_legs(legs, k + member.depot, idx)
-        steps.append(timeline(depot, hover_xy, [hover_ids[h] for h in idx], idx,
-                              charge_s + max_tc, e_hover, data, member.params, flown))
+        self.steps.append(timeline(depot, hover_xy, [hover_ids[x] for x in idx], idx,
+                                   h.charge_s + h.max_tc, h.e_hover, h.data, member.params,
+                                   flown))
         if flown is None:
             pts = np.vstack([depot, hover_xy[idx], depot])
             length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
         else:
             length = float(np.cumsum(flown[0])[-1])
         e = EnergyParts(flight=float(flight_energy_j(length, member.params)),
-                        hover=float(hover_part[idx].sum()),
-                        transfer=float(transfer_part[idx].sum()), total=0.0)
+                        hover=float(h.hover_part[idx].sum()),
+                        transfer=float(h.transfer_part[idx].sum()), total=0.0)
         e.total = e.flight + e.hover + e.transfer
-        lengths.append(length)
-        flights.append(length / u.speed_mps)
-        rdata.append(float(data[idx].sum()))
-        parts.append(e)
-        used.append(e.total / u.battery_j)
-        violations += route_violations(f"uav {r}", e.total, rdata[-1], u.usable_j,
-                                       u.storage_mb)
-    for t, member in enumerate(fleet):
-        n_t = sum(1 for r, route in enumerate(routes) if route and route_types[r] == t)
-        violations += (fleet_violations(n_t, member.count) if len(fleet) == 1 else
-                       fleet_violations(n_t, member.count, f"fleet {member.name}", "count"))
-    total = EnergyParts(flight=sum(p.flight for p in parts), hover=sum(p.hover for p in parts),
-                        transfer=sum(p.transfer for p in parts), total=0.0)
-    total.total = total.flight + total.hover + total.transfer
-    return PlanEvaluation(data, charge_s, max_tc, e_hover, hover_part, transfer_part, all_tc,
-                      harvested, np.asarray(lengths), np.asarray(flights), np.asarray(rdata),
-                      parts, np.asarray(used), steps, total, float(sum(lengths)), violations,
-                      htype)
+        self.lengths.append(length)
+        self.flights.append(length / u.speed_mps)
+        self.data.append(float(h.data[idx].sum()))
+        self.parts.append(e)
+        self.used.append(e.total / u.battery_j)
+        return route_violations(name, e.total, self.data[-1], u.usable_j, u.storage_mb)
 
 
 def _coverage_violations(layout: Layout, labels: np.ndarray, served: np.ndarray,

@@ -318,18 +318,7 @@ def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
     fleet type (the first when not given)."""
     left_with = left_with or {}
     route_types = route_types if route_types is not None else [0] * len(routes)
-    members: dict[int, list] = {}
-    for i in np.flatnonzero(labels >= 0):
-        members.setdefault(int(labels[i]), []).append(layout.ids[i])
-    shown = sorted(members) if members else []
-    hp_geo = _geo(layout, hp.xy)
-    htype = ev.hover_type if ev.hover_type is not None else np.zeros(hp.xy.shape[0], int)
-    hover_points = _HOVER_POINTS.validate_python([
-        {"id": hp.ids[k], "x": float(hp.xy[k, 0]), "y": float(hp.xy[k, 1]), **hp_geo[k],
-         "uav_type": layout.fleet[htype[k]].name, "iotd_ids": members[k],
-         "data_mb": float(ev.hover_data_mb[k]), "charge_s": float(ev.charge_s[k]),
-         "collect_s": float(ev.max_collect_s[k]), "energy_j": float(ev.hover_energy_j[k])}
-        for k in shown])
+    hover_points = _hover_points_out(layout, hp, labels, ev)
     fleet = layout.fleet
     route_out = [RouteOut(uav=r, uav_type=fleet[route_types[r]].name,
                           depot=layout.depot_ids[fleet[route_types[r]].depot],
@@ -342,17 +331,6 @@ def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
                           steps=with_clock(_geo_steps(layout, ev.steps[r]), start_time))
                  for r, route in enumerate(routes)]
     iotd_geo = _geo(layout, layout.xy)
-    # one validation of the whole list (a model per IoTD built one by one was 2 ms of a
-    # 35 ms plan at 500 IoTDs)
-    served = np.flatnonzero(labels >= 0)
-    hover_of = labels[served]
-    allocations = _ALLOCATIONS.validate_python([
-        {"iotd_id": layout.ids[i], "hover_point_id": hp.ids[k], "x": x, "y": y, **iotd_geo[i],
-         "charge_s": charge, "collect_s": collect, "harvested_j": harvested}
-        for i, k, x, y, charge, collect, harvested in zip(
-            served.tolist(), hover_of.tolist(), *layout.xy[served].T.tolist(),
-            ev.charge_s[hover_of].tolist(), ev.collect_s[served].tolist(),
-            ev.harvested_j[served].tolist(), strict=True)])
     wh = EnergyParts(**{k: v / J_PER_WH for k, v in ev.total.model_dump().items()})
     summary = Summary(uav_count=len(routes), hover_point_count=len(hover_points),
                       total_length_m=ev.total_length_m, total_energy_wh=wh.total,
@@ -364,7 +342,8 @@ def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
     return Plan(depots=[DepotOut(id=d, x=float(xy[0]), y=float(xy[1]), **g)
                         for d, xy, g in zip(layout.depot_ids, layout.depots_xy, depot_geo,
                                             strict=True)],
-                hover_points=hover_points, routes=route_out, allocations=allocations,
+                hover_points=hover_points, routes=route_out,
+                allocations=_allocations_out(layout, hp, labels, ev, iotd_geo),
                 unassigned=[Unassigned(id=layout.ids[i], code=r.code, reason=r.text,
                                        x=float(layout.xy[i, 0]), y=float(layout.xy[i, 1]),
                                        **iotd_geo[i],
@@ -372,3 +351,35 @@ def build_plan(layout: Layout, hp: HoverPoints, labels: np.ndarray,
                                        if i in left_with else None)
                             for i, r in sorted(unassigned.items())],
                 summary=summary)
+
+
+def _hover_points_out(layout: Layout, hp: HoverPoints, labels: np.ndarray,
+                      ev: PlanEvaluation) -> list[HoverPointOut]:
+    """The hover points that serve an IoTD, with their IoTDs and times."""
+    members: dict[int, list] = {}
+    for i in np.flatnonzero(labels >= 0):
+        members.setdefault(int(labels[i]), []).append(layout.ids[i])
+    hp_geo = _geo(layout, hp.xy)
+    htype = ev.hover_type if ev.hover_type is not None else np.zeros(hp.xy.shape[0], int)
+    return _HOVER_POINTS.validate_python([
+        {"id": hp.ids[k], "x": float(hp.xy[k, 0]), "y": float(hp.xy[k, 1]), **hp_geo[k],
+         "uav_type": layout.fleet[htype[k]].name, "iotd_ids": members[k],
+         "data_mb": float(ev.hover_data_mb[k]), "charge_s": float(ev.charge_s[k]),
+         "collect_s": float(ev.max_collect_s[k]), "energy_j": float(ev.hover_energy_j[k])}
+        for k in sorted(members)])
+
+
+def _allocations_out(layout: Layout, hp: HoverPoints, labels: np.ndarray,
+                     ev: PlanEvaluation, iotd_geo: list[dict[str, float | None]]
+                     ) -> list[AllocationOut]:
+    """Every served IoTD's hover point and times, validated as one list (a model per IoTD
+    built one by one was 2 ms of a 35 ms plan at 500 IoTDs)."""
+    served = np.flatnonzero(labels >= 0)
+    hover_of = labels[served]
+    return _ALLOCATIONS.validate_python([
+        {"iotd_id": layout.ids[i], "hover_point_id": hp.ids[k], "x": x, "y": y, **iotd_geo[i],
+         "charge_s": charge, "collect_s": collect, "harvested_j": harvested}
+        for i, k, x, y, charge, collect, harvested in zip(
+            served.tolist(), hover_of.tolist(), *layout.xy[served].T.tolist(),
+            ev.charge_s[hover_of].tolist(), ev.collect_s[served].tolist(),
+            ev.harvested_j[served].tolist(), strict=True)])

@@ -7,7 +7,7 @@ import copy
 import logging
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -87,63 +87,94 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
         starts["initial"] = [list(r) for r in initial]
-    history: list[tuple[float, float]] = []
-    best: _Best | None = None
-    iterations, why = 0, "converged"
     first = _descend_starts(problem, nodes, starts, unrouted, params)
     kind = "storage" if first is None else binding_limit(problem, first.R, first.size)
-    restarts = params.restarts_for(len(nodes))
-    if first is not None and len(first.left_out) == len(unrouted) and restarts > 0:
-        # nothing left out: the runs are independent, two at a time on their own threads
-        m = int(np.count_nonzero(first.size))
-        report = _locked(progress, threading.Lock())
-
-        def one(run: int) -> tuple[_Best, int, str] | None:
-            run_stop = copy.deepcopy(stop)  # each run counts its own iterations
-            if run == 0:
-                begun = first
-            elif run_stop(0, np.inf):  # the cap has passed: no further start
-                return None
-            else:  # the sweep start is descended on the run's own thread
-                begun = _descend_starts(problem, nodes, _sweep_start(problem, nodes, m, run,
-                                                                     params),
-                                        unrouted, params)
-            if begun is None:
-                return None
-            return _run(problem, nodes, unrouted, begun, run_stop, seed, run, 0, params,
-                        report, start, kind=kind)
-
-        # each run seeds its own thread's generator, so no plan depends on the thread
-        outs = run_all(one, range(restarts + 1))
-        for out in outs:
-            if out is None:
-                continue
-            cand, done, run_why = out
-            iterations += done
-            why = run_why if why == "converged" else why
-            if best is None or cand.key() < best.key():
-                best = cand
-                history.append((time.perf_counter() - start, best.length))
+    runs = _Runs(problem, nodes, unrouted, stop, seed, params, progress, start, kind)
+    if first is not None and len(first.left_out) == len(unrouted) and \
+            params.restarts_for(len(nodes)) > 0:
+        runs.side_by_side(first)  # nothing left out: the runs are independent
     else:  # the UAV cap leaves some out: each run starts from the best plan so far
-        for run in range(restarts + 1):
-            if run > 0:
-                if why != "converged":
-                    break
-                first = _descend_starts(problem, nodes, _restart(problem, nodes, best, run,
-                                                                  params), unrouted, params)
-            if first is None:
-                continue
-            so_far = best.length if best is not None else np.inf
-            cand, done, why = _run(problem, nodes, unrouted, first, copy.deepcopy(stop), seed,
-                                   run, 0, params, progress, start, so_far, kind)
-            iterations += done
-            if best is None or cand.key() < best.key():
-                best = cand
-                history.append((time.perf_counter() - start, best.length))
+        runs.one_after_another(first)
+    best, iterations, why, history = runs.best, runs.iterations, runs.why, runs.history
     if best is None:
         return RoutingResult([], unrouted, stopped_by="converged")
     routes = make_flyable(problem, from_arrays(best.R, best.size), best.unrouted)
     return RoutingResult(routes, best.unrouted, iterations, history, why, best.start)
+
+
+@dataclass
+class _Runs:
+    """The ILS runs of one search and the best plan of them (`history`: when each better
+    one was found, and its length)."""
+
+    problem: RoutingProblem
+    nodes: list[int]
+    unrouted: Unrouted
+    stop: StoppingCriterion
+    seed: int
+    params: HeuristicParams
+    progress: SearchReport | None
+    start: float
+    kind: str
+    best: _Best | None = None
+    iterations: int = 0
+    why: str = "converged"
+    history: list[tuple[float, float]] = field(default_factory=list)
+
+    def _keep(self, cand: _Best) -> None:
+        if self.best is None or cand.key() < self.best.key():
+            self.best = cand
+            self.history.append((time.perf_counter() - self.start, cand.length))
+
+    def side_by_side(self, first: Descended) -> None:
+        """The first run from `first` and `restarts_for(K)` runs from sweep partitions,
+        two at a time on their own threads (each seeds its own thread's generator, so no
+        plan depends on the thread)."""
+        m = int(np.count_nonzero(first.size))
+        report = _locked(self.progress, threading.Lock())
+        problem, nodes, unrouted, params = self.problem, self.nodes, self.unrouted, self.params
+
+        def one(run: int) -> tuple[_Best, int, str] | None:
+            run_stop = copy.deepcopy(self.stop)  # each run counts its own iterations
+            if run == 0:
+                begun: Descended | None = first
+            elif run_stop(0, np.inf):  # the cap has passed: no further start
+                return None
+            else:  # the sweep start is descended on the run's own thread
+                begun = _descend_starts(problem, nodes, _sweep_start(problem, nodes, m, run,
+                                                                     params), unrouted, params)
+            if begun is None:
+                return None
+            return _run(problem, nodes, unrouted, begun, run_stop, self.seed, run, 0, params,
+                        report, self.start, kind=self.kind)
+
+        for out in run_all(one, range(params.restarts_for(len(nodes)) + 1)):
+            if out is None:
+                continue
+            cand, done, run_why = out
+            self.iterations += done
+            self.why = run_why if self.why == "converged" else self.why
+            self._keep(cand)
+
+    def one_after_another(self, first: Descended | None) -> None:
+        """Runs one after another, each from the best plan so far with as many of the
+        hover points the UAV cap left out inserted as find room (`_restart`)."""
+        for run in range(self.params.restarts_for(len(self.nodes)) + 1):
+            if run > 0:
+                if self.why != "converged":
+                    break
+                first = _descend_starts(self.problem, self.nodes,
+                                        _restart(self.problem, self.nodes, self.best, run,
+                                                 self.params), self.unrouted, self.params)
+            if first is None:
+                continue
+            so_far = self.best.length if self.best is not None else np.inf
+            cand, done, self.why = _run(self.problem, self.nodes, self.unrouted, first,
+                                        copy.deepcopy(self.stop), self.seed, run, 0,
+                                        self.params, self.progress, self.start, so_far,
+                                        self.kind)
+            self.iterations += done
+            self._keep(cand)
 
 
 def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport | None:
