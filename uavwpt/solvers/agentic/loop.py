@@ -153,6 +153,40 @@ async def _best_start(pool: list[Candidate], critic: Critic, rng: np.random.Gene
     return best, best_ev
 
 
+async def _candidates(problem: RoutingProblem, best: list[list[int]], use: dict[str, bool],
+                      actor: Actor, suggestions: list[Suggestion],
+                      rng: np.random.Generator) -> list[Candidate]:
+    """A round's candidates: the Actor's (when on), the Reflector's suggested moves applied
+    to the best plan, else the best plan itself."""
+    cands: list[Candidate] = []
+    if use["actor"]:
+        cands += await asyncio.to_thread(actor, problem, best, rng, suggestions)
+    for s in suggestions:
+        moved = moves.apply(problem, best, s)
+        if moved is not None:
+            cands.append(Candidate(routes=moved, origin=f"reflector {s.move}"))
+    return cands or [Candidate(routes=best, origin="keep")]
+
+
+async def _judge(cands: list[Candidate], critic: Critic, best: list[list[int]],
+                 best_ev: Evaluation, problem: RoutingProblem, rng: np.random.Generator,
+                 cfg: AgenticConfig, t0: float
+                 ) -> tuple[list[list[int]], Evaluation, bool]:
+    """The Critic improves and evaluates each candidate while time is left; the best
+    feasible one shorter than the best plan replaces it. Returns (best, its evaluation,
+    whether it improved)."""
+    improved = False
+    for c in cands:
+        if time.monotonic() - t0 >= cfg.time_limit_s:
+            break
+        routes = await critic.improve(c.routes, int(rng.integers(2**31)))
+        ev = await critic.evaluate(routes)
+        if critic_score(ev, problem.n_hovers).feasible and \
+                ev.total_length_m < best_ev.total_length_m - 1e-6:
+            best, best_ev, improved = routes, ev, True
+    return best, best_ev, improved
+
+
 async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticConfig,
                    backend: Backend | None = None, start: list[list[int]] | None = None,
                    progress: SearchReport | None = None) -> LoopResult:
@@ -189,24 +223,9 @@ async def run_loop(problem: RoutingProblem, flight_j_per_m: float, cfg: AgenticC
                        MaxRuntime(max(0.0, cfg.time_limit_s - (time.monotonic() - t0))))
         while not stop(rounds, best_ev.total_length_m):
             rounds = rnd = rounds + 1
-            cands: list[Candidate] = []
-            if use["actor"]:
-                cands += await asyncio.to_thread(actor, problem, best, rng, suggestions)
-            for s in suggestions:
-                moved = moves.apply(problem, best, s)
-                if moved is not None:
-                    cands.append(Candidate(routes=moved, origin=f"reflector {s.move}"))
-            if not cands:
-                cands = [Candidate(routes=best, origin="keep")]
-            improved = False
-            for c in cands:
-                if time.monotonic() - t0 >= cfg.time_limit_s:
-                    break
-                routes = await critic.improve(c.routes, int(rng.integers(2**31)))
-                ev = await critic.evaluate(routes)
-                if critic_score(ev, problem.n_hovers).feasible and \
-                        ev.total_length_m < best_ev.total_length_m - 1e-6:
-                    best, best_ev, improved = routes, ev, True
+            cands = await _candidates(problem, best, use, actor, suggestions, rng)
+            best, best_ev, improved = await _judge(cands, critic, best, best_ev, problem, rng,
+                                                   cfg, t0)
             if use["reflector"]:
                 reflection = await asyncio.to_thread(reflector, problem, best, best_ev)
                 suggestions = reflection.suggestions
