@@ -9,6 +9,7 @@ capacity is inf (its comparisons then always pass).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -44,3 +45,18 @@ def action_mask(state: DecodeState, d_row: Array, demand: Array, hover: Array,
 def finished(state: DecodeState) -> Array:
     """(B, P) bool: every hover point served and the UAV home."""
     return state.visited[..., 1:].all(-1) & (state.cur == 0)
+
+
+def advance(state: DecodeState, action: Array, visited: Array, step_len: Array,
+            demand_at: Array, hover_at: Array, full_data: Array, full_len: Array,
+            where: Callable[..., Array]) -> DecodeState:
+    """The state once each sequence has taken `action` (B, P): back at the depot (action 0)
+    a fresh UAV, its storage and battery full again (full_data, full_len); at a hover point
+    the storage less its data (demand_at) and the battery less the flight there (step_len)
+    and its hover (hover_at). visited: the caller's, with the action marked (numpy marks it
+    in place, torch makes a new tensor); where: np.where or torch.where."""
+    to_depot = action == 0
+    return DecodeState(action, visited,
+                       where(to_depot, full_data, state.load_left - demand_at),
+                       where(to_depot, full_len, state.len_left - step_len - hover_at))
+

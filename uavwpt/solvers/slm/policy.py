@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass
 import torch
 from torch import nn
 
-from .env import DecodeState, action_mask, finished
+from .env import DecodeState, action_mask, advance, finished
 from .features import N_FEATURES
 
 MASK_VALUE = -1e9  # finite: a row with every option masked stays finite (no NaN)
@@ -201,15 +201,13 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
         to_depot = action == 0
         routes = routes + (at_depot & ~to_depot).float()
         visited = visited | torch.nn.functional.one_hot(action, n1).bool() & ~to_depot[..., None]
-        load_left = torch.where(to_depot, cap_data[:, None].expand(b, p),
-                                load_left - demand.gather(1, action))
-        len_left = torch.where(to_depot, cap_len[:, None].expand(b, p),
-                               len_left - step_len - hover.gather(1, action))
+        moved = advance(state_now, action, visited, step_len, demand.gather(1, action),
+                        hover.gather(1, action), cap_data[:, None].expand(b, p),
+                        cap_len[:, None].expand(b, p), torch.where)
+        cur, load_left, len_left = moved.cur, moved.load_left, moved.len_left
         sum_emb = sum_emb + torch.where(to_depot[..., None], 0.0, h[idx_b, action])
         count = count + (~to_depot).float()
-        cur = action
-        if forced is None and bool(finished(DecodeState(cur, visited, load_left,
-                                                        len_left)).all()):
+        if forced is None and bool(finished(moved).all()):
             break
     unvisited = (~visited[..., 1:]).sum(dim=-1).float()
     return Rollout(torch.stack(actions, dim=-1), log_prob, length, unvisited, routes)

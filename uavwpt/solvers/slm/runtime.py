@@ -11,7 +11,7 @@ import numpy as np
 
 from ..routing.problem import RoutingProblem
 from .augment import d4_transforms
-from .env import DecodeState, action_mask, finished
+from .env import DecodeState, action_mask, advance, finished
 from .features import FeatureSpec, node_features, normalised_dist, scale_of
 
 
@@ -138,12 +138,13 @@ def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.
         step_len = np.take_along_axis(d_row, action[..., None], -1)[..., 0]
         to_depot = action == 0
         visited[ia, np.arange(p)[None, :], action] |= ~to_depot
-        load_left = np.where(to_depot, cap_data, load_left - demand[action]).astype(np.float32)
-        len_left = np.where(to_depot, cap_len, len_left - step_len - hover[action]).astype(
-            np.float32)
+        moved = advance(state_now, action, visited, step_len, demand[action], hover[action],
+                        cap_data, cap_len, np.where)
+        cur = action
+        load_left = moved.load_left.astype(np.float32)
+        len_left = moved.len_left.astype(np.float32)
         sum_emb = sum_emb + np.where(to_depot[..., None], 0.0, h[ia, action])
         count = count + (~to_depot)
-        cur = action
         if finished(DecodeState(cur, visited, load_left, len_left)).all():
             break
     return np.stack(out, axis=-1)
