@@ -1,6 +1,6 @@
 """The layers point one way: the schema (the API's models) knows nothing of the planning
-core or anything above it; the planning core nothing of the benchmarks, the view, the
-service or the CLI; the view (the plan's page) nothing of the service, the CLI or the
+core or anything above it; the planning core nothing of the outputs (GeoJSON, missions),
+the benchmarks, the view, the service or the CLI; the outputs nothing above them; the view (the plan's page) nothing of the service, the CLI or the
 benchmarks; the service nothing of the benchmarks. The request and plan models' old homes
 in the core are gone."""
 
@@ -12,8 +12,10 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "uavwpt"
 FORBIDDEN = {
     "schema": ("uavwpt.solvers", "uavwpt.bench", "uavwpt.service", "uavwpt.cli",
-               "uavwpt.view"),
-    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view"),
+               "uavwpt.view", "uavwpt.outputs"),
+    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view",
+                "uavwpt.outputs"),
+    "outputs": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view"),
     "view": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli"),
     "service": ("uavwpt.bench",),
 }
@@ -61,7 +63,9 @@ def test_the_check_resolves_relative_imports():
 
 
 # the models moved to uavwpt.schema (issue 23); solvers.layout keeps only the core's Layout
-GONE = ("uavwpt.solvers.plan", "uavwpt.solvers.params", "uavwpt.solvers.reasons")
+GONE = ("uavwpt.solvers.plan", "uavwpt.solvers.params", "uavwpt.solvers.reasons",
+        *(f"uavwpt.solvers.geo.{m}" for m in ("geojson", "mission", "qgc_plan", "zones",
+                                              "antimeridian", "lonlat")))
 LAYOUT_OWN = {"Layout", "FleetMember", "PlanOptions", "MAX_GEO_RADIUS_M", "FAR_ZONE_M"}
 
 
@@ -138,3 +142,17 @@ def test_the_routing_package_names_its_public_face():
     assert not [n for n in routing.__all__ if n.startswith("_")]
     with pytest.raises(AttributeError):
         routing.no_such_name  # noqa: B018
+
+
+def test_the_outputs_read_only_the_plan_and_the_frame():
+    """GeoJSON and missions sit above the plan: of the planning core they read only the
+    local frame (the plan's lat/lon and its zones' metres)."""
+    bad = []
+    for path in sorted((PACKAGE / "outputs").rglob("*.py")):
+        package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
+        for name in imported_modules(path.read_text(), package):
+            if name.startswith("uavwpt.solvers") and not name.startswith(
+                    "uavwpt.solvers.geo.frame"):
+                bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
+    assert not bad
+

@@ -101,7 +101,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             print(f"  {e.loc}: {e.msg}", file=sys.stderr)
         return 2
     if args.format == "geojson":
-        from .solvers.geo.geojson import plan_feature_collection
+        from .outputs.geojson import plan_feature_collection
 
         try:
             text = plan_feature_collection(plan).model_dump_json(indent=1)
@@ -163,8 +163,8 @@ def cmd_view(args: argparse.Namespace) -> int:
 def cmd_mission(args: argparse.Namespace) -> int:
     from pydantic import ValidationError
 
+    from .outputs.mission import fence_wpl, mission_qgc, mission_wpl
     from .schema.plan import Plan
-    from .solvers.geo.mission import fence_wpl, mission_qgc, mission_wpl
 
     try:
         raw = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()

@@ -20,8 +20,8 @@ from headless import chromium, drawn_near, needs_browser, open_tab
 from servers import api
 from viewplans import HOSTILE, fleet_plan, hostile_plan, paper_layout, paper_plan
 
+from uavwpt.outputs.geojson import plan_feature_collection
 from uavwpt.schema.plan import Plan
-from uavwpt.solvers.geo.geojson import plan_feature_collection
 from uavwpt.view.basemap import Basemap
 from uavwpt.view.plan_file import view_html
 

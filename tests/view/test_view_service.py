@@ -9,8 +9,8 @@ import pytest
 from servers import api
 from viewplans import fleet_plan, paper_plan
 
+from uavwpt.outputs.geojson import plan_feature_collection
 from uavwpt.schema.plan import Plan
-from uavwpt.solvers.geo.geojson import plan_feature_collection
 from uavwpt.view import assets
 
 KEY = "view-key-0123456789"

@@ -8,9 +8,7 @@ from typing import Any, cast
 from fastapi import Response
 from fastapi.responses import JSONResponse
 
-from ..schema.errors import InvalidLayout
-from ..schema.plan import Plan
-from ..solvers.geo.geojson import (
+from ..outputs.geojson import (
     DepotProperties,
     HoverPointProperties,
     IotdProperties,
@@ -18,6 +16,8 @@ from ..solvers.geo.geojson import (
     ZoneProperties,
     plan_feature_collection,
 )
+from ..schema.errors import InvalidLayout
+from ..schema.plan import Plan
 from .errors import ErrorCode, problem
 
 GEOJSON = "application/geo+json"

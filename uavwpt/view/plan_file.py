@@ -6,11 +6,11 @@ from __future__ import annotations
 import json
 from typing import Any
 
+from ..outputs.geojson import plan_feature_collection
+from ..outputs.mission import fence_wpl, mission_wpl
+from ..outputs.zones import applying_zones
 from ..schema.errors import InvalidLayout
 from ..schema.plan import Plan
-from ..solvers.geo.geojson import plan_feature_collection
-from ..solvers.geo.mission import fence_wpl, mission_wpl
-from ..solvers.geo.zones import applying_zones
 from .basemap import Basemap
 from .page import file_page
 

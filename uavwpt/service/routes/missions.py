@@ -11,11 +11,11 @@ from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from ...outputs.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
+from ...outputs.qgc_plan import QgcPlan
 from ...schema.errors import InvalidLayout
 from ...schema.plan import Plan
 from ...schema.request import Integer
-from ...solvers.geo.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
-from ...solvers.geo.qgc_plan import QgcPlan
 from ..deps import CallerDep
 from ..errors import Problem
 from ..geo import plan_problem

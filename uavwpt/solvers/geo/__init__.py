@@ -1,1 +1,1 @@
-"""Geography of a plan: the local metric frame of a WGS84 layout, GeoJSON, MAVLink missions."""
+"""The local metric frame of a WGS84 layout (`frame`): where the planning core works."""

@@ -9,9 +9,9 @@ from geojson_pydantic import FeatureCollection
 from geoplans import ORIGIN, geographic_plan, metre_plan
 from zoneplans import zone_plan
 
+from uavwpt.outputs.geojson import plan_feature_collection
+from uavwpt.outputs.lonlat import NotGeographic
 from uavwpt.solvers.geo.frame import LocalFrame, geodesic_length_m
-from uavwpt.solvers.geo.geojson import plan_feature_collection
-from uavwpt.solvers.geo.lonlat import NotGeographic
 
 
 @pytest.fixture(scope="module")

@@ -11,17 +11,17 @@ from pymavlink.mavwp import MAVWPLoader
 from zoneplans import zone_plan
 
 from uavwpt.cli import main
-from uavwpt.schema.errors import InvalidLayout
-from uavwpt.schema.plan import Frame
-from uavwpt.solvers.geo.frame import LocalFrame
-from uavwpt.solvers.geo.lonlat import NotGeographic
-from uavwpt.solvers.geo.mission import (
+from uavwpt.outputs.lonlat import NotGeographic
+from uavwpt.outputs.mission import (
     UnknownRoute,
     fence_items,
     fence_wpl,
     mission_qgc,
     mission_wpl,
 )
+from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.plan import Frame
+from uavwpt.solvers.geo.frame import LocalFrame
 
 mav = mavutil.mavlink
 

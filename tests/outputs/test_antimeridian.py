@@ -14,8 +14,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from zoneplans import zone_plan
 
-from uavwpt.solvers.geo.antimeridian import bbox, cut_at_antimeridian, cut_polygon
-from uavwpt.solvers.geo.geojson import plan_feature_collection
+from uavwpt.outputs.antimeridian import bbox, cut_at_antimeridian, cut_polygon
+from uavwpt.outputs.geojson import plan_feature_collection
 
 
 def steps_within_180(parts):

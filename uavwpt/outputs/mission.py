@@ -19,8 +19,8 @@ from dataclasses import dataclass
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from ...schema.errors import FieldError, InvalidLayout
-from ...schema.plan import Plan, RouteOut, Step
+from ..schema.errors import FieldError, InvalidLayout
+from ..schema.plan import Plan, RouteOut, Step
 from .lonlat import lonlat
 from .qgc_plan import (
     QgcFence,

@@ -25,9 +25,9 @@ from geojson_pydantic import (
 from geojson_pydantic.geometries import Geometry
 from pydantic import BaseModel, Field
 
-from ...schema.plan import EnergyParts, Plan, RouteOut
-from ...schema.reasons import ReasonCode
-from ...schema.request import Id
+from ..schema.plan import EnergyParts, Plan, RouteOut
+from ..schema.reasons import ReasonCode
+from ..schema.request import Id
 from .antimeridian import bbox, cut_at_antimeridian, cut_polygon
 from .lonlat import lonlat
 from .zones import zone_polygons

@@ -6,8 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from ...schema.plan import Plan
-from .frame import LocalFrame
+from ..schema.plan import Plan
+from ..solvers.geo.frame import LocalFrame
 from .lonlat import NotGeographic
 
 Rings = list[list[list[float]]]  # a polygon: its exterior, then its holes; [lon, lat]

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ...schema.errors import FieldError, InvalidLayout
-from ...schema.plan import GeoPoint
+from ..schema.errors import FieldError, InvalidLayout
+from ..schema.plan import GeoPoint
 
 
 class NotGeographic(InvalidLayout):
