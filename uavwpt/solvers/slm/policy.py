@@ -137,6 +137,31 @@ class Rollout:
     routes: torch.Tensor  # (B, P) number of UAVs
 
 
+def _fill(state: DecodeState, cap_data: torch.Tensor, cap_len: torch.Tensor) -> torch.Tensor:
+    """(B, P, 2): the share of the storage and the battery left (1 where unlimited)."""
+    frac_data = torch.where(torch.isfinite(cap_data)[:, None],
+                            state.load_left / cap_data[:, None], 1.0)
+    frac_len = torch.where(torch.isfinite(cap_len)[:, None],
+                           state.len_left / cap_len[:, None], 1.0)
+    return torch.stack([frac_data, frac_len], dim=-1)
+
+
+def _choose(policy: SlmPolicy, ctx: torch.Tensor, fill: torch.Tensor, keys: torch.Tensor,
+            d_row: torch.Tensor, allowed: torch.Tensor, teacher: torch.Tensor | None,
+            greedy: bool) -> tuple[torch.Tensor, torch.Tensor]:
+    """The next action of every sequence (the teacher's when given: always allowed; else
+    the most likely or a sample) and its log-probability."""
+    if teacher is not None:
+        allowed = allowed | torch.nn.functional.one_hot(teacher, allowed.shape[-1]).bool()
+    logp = policy.step(ctx, fill, keys, d_row, allowed)
+    if teacher is not None:
+        action = teacher
+    else:
+        action = (logp.argmax(dim=-1) if greedy else
+                  torch.distributions.Categorical(logits=logp).sample())
+    return action, logp.gather(-1, action[..., None]).squeeze(-1)
+
+
 def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, demand: torch.Tensor,
             hover: torch.Tensor, cap_data: torch.Tensor, cap_len: torch.Tensor,
             starts: torch.Tensor, greedy: bool = False,
@@ -158,15 +183,10 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
     visited = torch.zeros(b, p, n1, dtype=torch.bool, device=dev)
     load_left = cap_data[:, None].expand(b, p).clone()
     len_left = cap_len[:, None].expand(b, p).clone()
-    length = torch.zeros(b, p, device=dev)
     sum_emb = torch.zeros(b, p, h.shape[2], device=dev)
-    count = torch.zeros(b, p, device=dev)
-    routes = torch.zeros(b, p, device=dev)
-    log_prob = torch.zeros(b, p, device=dev)
+    length, count, routes, log_prob = (torch.zeros(b, p, device=dev) for _ in range(4))
     home = dist[:, None, 0, :]  # (B, 1, N+1) distance to the depot
     actions = []
-    finite_data = torch.isfinite(cap_data)[:, None]
-    finite_len = torch.isfinite(cap_len)[:, None]
     steps = forced.shape[2] if forced is not None else 2 * n1 + 2
     for t in range(steps):
         d_row = dist[idx_b, cur]  # (B,P,N+1)
@@ -177,22 +197,12 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
         if t == 0:
             action = starts
         else:
-            if policy.cfg.context:
-                mean_visited = sum_emb / count.clamp(min=1.0)[..., None]
-                ctx = mean_visited + h_global + h[idx_b, cur] + h_depot
-            else:
-                ctx = h_global + h[idx_b, cur]
-            frac_data = torch.where(finite_data, load_left / cap_data[:, None], 1.0)
-            frac_len = torch.where(finite_len, len_left / cap_len[:, None], 1.0)
-            state = torch.stack([frac_data, frac_len], dim=-1)
-            if forced is not None:  # the teacher's move is always allowed
-                action = forced[..., t]
-                allowed = allowed | torch.nn.functional.one_hot(action, n1).bool()
-            logp = policy.step(ctx, state, keys, d_row, allowed)
-            if forced is None:
-                action = (logp.argmax(dim=-1) if greedy else
-                          torch.distributions.Categorical(logits=logp).sample())
-            step_lp = logp.gather(-1, action[..., None]).squeeze(-1)
+            mean_visited = sum_emb / count.clamp(min=1.0)[..., None]
+            ctx = (mean_visited + h_global + h[idx_b, cur] + h_depot if policy.cfg.context
+                   else h_global + h[idx_b, cur])
+            action, step_lp = _choose(policy, ctx, _fill(state_now, cap_data, cap_len), keys,
+                                      d_row, allowed, None if forced is None else forced[..., t],
+                                      greedy)
             log_prob = log_prob + torch.where(done, 0.0, step_lp)
         action = torch.where(done, torch.zeros_like(action), action)
         actions.append(action)
