@@ -13,8 +13,10 @@ import json
 import sys
 import time
 
-from uavwpt.bench.fleet import fleet_request, problem_of
 from uavwpt.bench.routing import BATTERY_LAYOUTS, battery_instance, make_instance
+from uavwpt.solvers.generate import generate_fleet_layout
+from uavwpt.solvers.layout import Layout
+from uavwpt.solvers.pipeline import stages_before_routing
 from uavwpt.solvers.routing.heuristic import solve_heuristic
 
 TIME_LIMIT_S = 5.0
@@ -29,6 +31,11 @@ def energy_m(problem, routes, types) -> float:  # type: ignore[no-untyped-def]
         metres = problem.route_length(route, t) + float(ft.hover_m[route].sum())
         total += metres * ft.flight_j_per_m / t0.flight_j_per_m
     return total
+
+
+def fleet_problem(seed: int):  # type: ignore[no-untyped-def]
+    """The routing benches' two-depot, two-type fleet at K=100."""
+    return stages_before_routing(Layout(generate_fleet_layout(seed)))[2]
 
 
 def row(name: str, problem) -> dict:  # type: ignore[no-untyped-def]
@@ -46,7 +53,7 @@ def main() -> None:
              for k in (20, 50, 100, 200) for s in seeds]
     cases += [(f"{n} seed={s}", lambda n=n, s=s: battery_instance(n, s).multi)
               for n in BATTERY_LAYOUTS for s in seeds]
-    cases += [(f"fleet K=100 seed={s}", lambda s=s: problem_of(fleet_request(s))[3])
+    cases += [(f"fleet K=100 seed={s}", lambda s=s: fleet_problem(s))
               for s in range(1, 3 * len(seeds) + 1)]
     solve_heuristic(make_instance(20, 99).multi, time_limit_s=60.0)  # load the kernels
     for name, build in cases:

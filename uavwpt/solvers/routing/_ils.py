@@ -327,6 +327,26 @@ def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
     return br, bp
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def close_up(is_removed, R, size, rtype, place, totals, prefix, cost, stamps, logged, sums,
+             queue, rev_ptr, rev_idx, D, demand, w, scale, exc):
+    """The logged rows (those that held a removed hover point) close up without them."""
+    m = size.shape[0]
+    for i in range(logged[m]):
+        r = logged[i]
+        end = R[r, size[r] + 1]
+        kept = 0
+        for p in range(1, size[r] + 1):
+            if not is_removed[R[r, p]]:
+                kept += 1
+                R[r, kept] = R[r, p]
+        R[r, kept + 1] = end
+        sums[1] -= size[r] - kept
+        size[r] = kept
+        refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue, rev_ptr,
+                rev_idx, D, demand, w, scale, exc, D.shape[0])
+
+
 @njit(cache=True, nogil=True)
 def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size, logged,
             sums, queue, rev_ptr, rev_idx, D, demand, w, cap, scale, exc, neigh, neigh_full,
@@ -336,7 +356,6 @@ def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_si
     its cheapest place near a neighbour (`insert_near`). Returns how many found no room;
     without leave_out the first such one ends the call (the caller restores the plan)."""
     n = D.shape[0]
-    m = size.shape[0]
     seed = routed[np.random.randint(0, routed.shape[0])]
     removed = np.empty(n_remove + (routed.shape[0] if leave_out else 0), np.int64)
     is_removed = np.zeros(n, np.bool_)
@@ -352,19 +371,8 @@ def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_si
         k += 1
         if in_route(c, R, size, place):
             log_row(place[ROUTE, c], R, size, save_R, save_size, logged)
-    for i in range(logged[m]):  # the rows that held them close up
-        r = logged[i]
-        end = R[r, size[r] + 1]
-        kept = 0
-        for p in range(1, size[r] + 1):
-            if not is_removed[R[r, p]]:
-                kept += 1
-                R[r, kept] = R[r, p]
-        R[r, kept + 1] = end
-        sums[1] -= size[r] - kept
-        size[r] = kept
-        refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue, rev_ptr,
-                rev_idx, D, demand, w, scale, exc, n)
+    close_up(is_removed, R, size, rtype, place, totals, prefix, cost, stamps, logged, sums,
+             queue, rev_ptr, rev_idx, D, demand, w, scale, exc)
     if leave_out:
         for c in routed:
             if not is_removed[c] and not in_route(c, R, size, place):
@@ -399,6 +407,16 @@ def copy_rows(src_R, src_size, dst_R, dst_size):
         for p in range(src_size[r] + 2):
             dst_R[r, p] = src_R[r, p]
         dst_size[r] = src_size[r]
+
+
+@njit(cache=True, nogil=True)
+def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1):
+    """Reject the iteration: the logged rows back as they were, the sums as before it."""
+    place, totals, prefix, _, cost, stamps, save_R, save_size, logged, sums, _ = state
+    restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size, logged,
+            D, demand, w, scale, exc)
+    sums[0] = before0
+    sums[1] = before1
 
 
 @njit(cache=True, nogil=True)
@@ -441,10 +459,7 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
                       neigh, neigh_full, routed, n_remove, blink, leave_out)
         if out > 0 and not leave_out:
             clear_queue(queue, n)
-            restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size,
-                    logged, D, demand, w, scale, exc)
-            sums[0] = before0
-            sums[1] = before1
+            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1)
             continue
         descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, save_R,
                        save_size, logged, sums, queue, rev_ptr, rev_idx, D, demand, w, cap,
@@ -458,8 +473,5 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
                 improved_at = it + 1
                 copy_rows(R, size, best_R, best_size)
         else:
-            restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size,
-                    logged, D, demand, w, scale, exc)
-            sums[0] = before0
-            sums[1] = before1
+            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1)
     return best, improved_at

@@ -28,6 +28,40 @@ def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
 
 
 @njit(cache=True, nogil=True)
+def _saving_pairs(idx, D):
+    """Every pair (a, b) of idx, in idx order, and its saving s (depot at node 0)."""
+    k = idx.size
+    pairs = k * (k - 1) // 2
+    a = np.empty(pairs, np.int64)
+    b = np.empty(pairs, np.int64)
+    s = np.empty(pairs)
+    t = 0
+    for x in range(k):
+        for y in range(x + 1, k):
+            a[t] = idx[x]
+            b[t] = idx[y]
+            s[t] = D[0, idx[x]] + D[0, idx[y]] - D[idx[x], idx[y]]
+            t += 1
+    return a, b, s
+
+
+@njit(cache=True, nogil=True)
+def _heads(idx, owner, head):
+    """The first node of every route left, in idx order."""
+    count = 0
+    for i in idx:
+        if owner[i] == i and head[i] >= 0:
+            count += 1
+    heads = np.empty(count, np.int64)
+    count = 0
+    for i in idx:
+        if owner[i] == i and head[i] >= 0:
+            heads[count] = head[i]
+            count += 1
+    return heads
+
+
+@njit(cache=True, nogil=True)
 def _savings(idx, D, demand, hover_m, cap_data, cap_len):
     """The savings merges on linked lists: the first node of every route (in the order of
     idx), and each node's next (-1 at a route's end)."""
@@ -43,20 +77,8 @@ def _savings(idx, D, demand, hover_m, cap_data, cap_len):
         owner[i] = head[i] = tail[i] = i
         load[i] = demand[i]
         cost[i] = 2 * D[0, i] + hover_m[i]
-    k = idx.size
-    pairs = k * (k - 1) // 2
-    a = np.empty(pairs, np.int64)
-    b = np.empty(pairs, np.int64)
-    s = np.empty(pairs)
-    t = 0
-    for x in range(k):
-        for y in range(x + 1, k):
-            a[t] = idx[x]
-            b[t] = idx[y]
-            s[t] = D[0, idx[x]] + D[0, idx[y]] - D[idx[x], idx[y]]
-            t += 1
-    order = np.argsort(-s, kind="mergesort")
-    for t in order:
+    a, b, s = _saving_pairs(idx, D)
+    for t in np.argsort(-s, kind="mergesort"):
         if s[t] <= 0:
             break
         i = a[t]
@@ -84,17 +106,7 @@ def _savings(idx, D, demand, hover_m, cap_data, cap_len):
         load[ri] += load[rj]
         cost[ri] = new_cost
         head[rj] = -1
-    count = 0
-    for i in idx:
-        if owner[i] == i and head[i] >= 0:
-            count += 1
-    heads = np.empty(count, np.int64)
-    count = 0
-    for i in idx:
-        if owner[i] == i and head[i] >= 0:
-            heads[count] = head[i]
-            count += 1
-    return heads, nxt
+    return _heads(idx, owner, head), nxt
 
 
 @njit(cache=True, nogil=True)
