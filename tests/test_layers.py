@@ -1,8 +1,8 @@
 """The layers point one way: the schema (the API's models) knows nothing of the planning
 core or anything above it; the planning core nothing of the outputs (GeoJSON, missions),
-the benchmarks, the view, the service or the CLI; the outputs nothing above them; the view (the plan's page) nothing of the service, the CLI or the
-benchmarks; the service nothing of the benchmarks. The request and plan models' old homes
-in the core are gone."""
+the benchmarks, the view, the service or the CLI; the outputs nothing above them; the
+view (the plan's page) nothing of the service, the CLI or the benchmarks; the service
+nothing of the benchmarks. The request and plan models' old homes in the core are gone."""
 
 import ast
 from pathlib import Path

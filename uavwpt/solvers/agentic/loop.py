@@ -82,6 +82,10 @@ class Critic:
         self.client, self.instance = client, instance
         self.local_search, self.tool_time_s = local_search, tool_time_s
         self.calls: dict[str, int] = {}
+        self._sent = instance.model_dump()  # the instance as every tool call sends it
+
+    def _payload(self, instance: Instance | None) -> dict:
+        return self._sent if instance is None else instance.model_dump()
 
     async def _tool(self, name: str, args: dict) -> dict:
         assert self.client is not None
@@ -94,10 +98,9 @@ class Critic:
     async def evaluate(self, routes: list[list[int]],
                        instance: Instance | None = None) -> Evaluation:
         """The plan's figures and violations (of the whole instance unless given one)."""
-        instance = instance or self.instance
         if self.client is None:  # configurations without a Critic check in code directly
-            return evaluate_routes(instance, routes)
-        data = await self._tool("evaluate_plan", {"instance": instance.model_dump(),
+            return evaluate_routes(instance or self.instance, routes)
+        data = await self._tool("evaluate_plan", {"instance": self._payload(instance),
                                                   "routes": routes})
         return Evaluation.model_validate(data)
 
@@ -106,7 +109,7 @@ class Critic:
         if self.client is None or not self.local_search:
             return routes
         data = await self._tool("improve_routes", {
-            "instance": (instance or self.instance).model_dump(), "routes": routes,
+            "instance": self._payload(instance), "routes": routes,
             "time_limit_s": self.tool_time_s, "seed": seed, "restarts": restarts})
         return data["routes"]
 

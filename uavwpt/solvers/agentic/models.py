@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
 from typing import Annotated, Literal
 
 import numpy as np
@@ -9,6 +11,10 @@ from pydantic import BaseModel, Field, model_validator
 
 from ...schema.params import J_PER_WH
 from ..routing.problem import RoutingProblem, energy_of_metres
+
+KEPT_PROBLEMS = 8  # the instance and its regions' sub-instances of a loop or two
+_PROBLEMS: OrderedDict[str, RoutingProblem] = OrderedDict()
+_PROBLEMS_LOCK = threading.Lock()
 
 
 class HoverPointIn(BaseModel):
@@ -42,6 +48,23 @@ class Instance(BaseModel):
         return self
 
     def problem(self) -> RoutingProblem:
+        """The routing problem. The loop sends the same instance with every tool call (MCP
+        is stateless), so the last few are kept by content: a call neither builds the
+        distances again nor loses the neighbour lists the search keeps on the problem."""
+        key = self.model_dump_json()
+        with _PROBLEMS_LOCK:
+            found = _PROBLEMS.get(key)
+            if found is not None:
+                _PROBLEMS.move_to_end(key)
+                return found
+        made = self._build()
+        with _PROBLEMS_LOCK:
+            _PROBLEMS[key] = made
+            while len(_PROBLEMS) > KEPT_PROBLEMS:
+                _PROBLEMS.popitem(last=False)
+        return made
+
+    def _build(self) -> RoutingProblem:
         pts = sorted(self.hover_points, key=lambda h: h.id)
         if [h.id for h in pts] != list(range(1, len(pts) + 1)):
             raise ValueError("hover point ids must be 1..K")
