@@ -9,7 +9,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .schema.errors import InvalidLayout
+from .schema.errors import InvalidInput
 from .schema.request import parse_layout
 from .solvers.planners import PLANNERS, needs
 
@@ -95,7 +95,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         plan = plan_prepared(layout, method=method, time_limit_s=args.time_limit,
                              progress=_Progress() if not args.quiet else None,
                              slm=_slm(args.models_dir) if needs(method) == "slm" else None)
-    except InvalidLayout as exc:
+    except InvalidInput as exc:
         print("invalid layout:", file=sys.stderr)
         for e in exc.errors:
             print(f"  {e.loc}: {e.msg}", file=sys.stderr)
@@ -105,7 +105,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         try:
             text = plan_feature_collection(plan).model_dump_json(indent=1)
-        except InvalidLayout as exc:  # NotGeographic: a layout in metres without origin
+        except InvalidInput as exc:  # NotGeographic: a layout in metres without origin
             print(f"uavwpt plan: no GeoJSON: {exc}", file=sys.stderr)
             return 2
     else:
@@ -185,7 +185,7 @@ def cmd_mission(args: argparse.Namespace) -> int:
         print(f"uavwpt mission: {source} is not a plan JSON: {where}{first['msg']}{more}",
               file=sys.stderr)
         return 2
-    except InvalidLayout as exc:  # NotGeographic, UnknownRoute, a route without hovers
+    except InvalidInput as exc:  # NotGeographic, UnknownRoute, a route without hovers
         print(f"uavwpt mission: {exc}", file=sys.stderr)
         return 2
     if args.output and args.output != "-":

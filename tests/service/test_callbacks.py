@@ -90,7 +90,7 @@ def test_api_keys_with_base64_padding_are_bare_keys():
 def test_a_non_finite_cursor_is_refused():
     import base64
 
-    from uavwpt.service.jobs import InvalidCursor, read_cursor
+    from uavwpt.service.job_backends import InvalidCursor, read_cursor
 
     forged = base64.urlsafe_b64encode(b'[NaN, "x"]').decode().rstrip("=")
     with pytest.raises(InvalidCursor):

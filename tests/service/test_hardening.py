@@ -202,10 +202,10 @@ def test_work_is_bounded_before_it_starts(tmp_path):
 @pytest.mark.parametrize("field,value", [("seed", False), ("seed", 1.5), ("seed", "3"),
                                          ("time_limit_s", 0.001)])
 def test_lax_values_are_refused(tmp_path_factory, field, value):
-    from uavwpt.schema.errors import InvalidLayout
+    from uavwpt.schema.errors import InvalidInput
     from uavwpt.schema.request import parse_layout
 
-    with pytest.raises(InvalidLayout, match=field):
+    with pytest.raises(InvalidInput, match=field):
         parse_layout(layout() | {field: value})
 
 

@@ -8,7 +8,7 @@ import httpx
 import pytest
 from servers import REDIS_URL, api, descendants, redis_available, wait_job, worker
 
-from uavwpt.service.jobs import JobSpec
+from uavwpt.service.job_backends import JobSpec
 from uavwpt.service.jobs_redis import RedisJobs
 from uavwpt.service.settings import Settings
 from uavwpt.solvers.generate import generate_layout

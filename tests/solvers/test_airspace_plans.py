@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 import shapely
 
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
@@ -205,7 +205,7 @@ def _pole_xy(plan):
 ])
 def test_bad_zones_are_422s_that_name_the_zone(zone, code, text):
     body = uniform_body(n=30, k=5) | {"no_fly_zones": [{"id": "z", "polygon": zone}]}
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == code and text in str(err.value) and "'z'" in str(err.value)
     assert err.value.errors[0].loc.startswith("no_fly_zones.0")
@@ -214,19 +214,19 @@ def test_bad_zones_are_422s_that_name_the_zone(zone, code, text):
 def test_a_lat_lon_request_with_zones_in_metres_is_refused():
     body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "m", "polygon": square(0, 0, 500,
                                                                                    500)}]}
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == "invalid_zone" and "[lon, lat]" in str(err.value)
 
 
 def test_nan_and_a_ceiling_below_the_floor_are_schema_errors():
     bad = {"id": "z", "polygon": square(0, 0, 10, 10), "floor_m": 50, "ceiling_m": 10}
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         parse_layout(uniform_body(n=20, k=4) | {"no_fly_zones": [bad]})
     assert "below floor_m" in str(err.value)
     text = json.dumps(uniform_body(n=20, k=4) | {"no_fly_zones": [
         {"id": "z", "polygon": square(0, 0, 10, 10)}]}).replace("[0, 0]", "[NaN, 0]", 1)
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         parse_layout(text)
     assert "no_fly_zones.0.polygon" in str(err.value)
 
@@ -286,7 +286,7 @@ def test_a_depot_inside_a_zone_only_another_type_must_avoid_is_refused():
              "fleet": [{"id": "low", "depot": "a", "count": 2, "uav": {"altitude_m": 20}},
                        {"id": "high", "depot": "b", "count": 2, "uav": {"altitude_m": 120}}],
              "no_fly_zones": [{"id": "z", "ceiling_m": 50, "polygon": disc(900, 900, 40)}]}
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == "depot_in_no_fly_zone" and "'b'" in str(err.value)
 
@@ -294,13 +294,13 @@ def test_a_depot_inside_a_zone_only_another_type_must_avoid_is_refused():
 def test_duplicate_zone_ids_and_far_zones_are_refused():
     body = uniform_body(n=30, k=5) | {"no_fly_zones": [
         {"id": "z", "polygon": disc(100, 100, 20)}, {"id": "z", "polygon": disc(800, 100, 20)}]}
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == "invalid_zone" and err.value.errors[0].loc == "no_fly_zones.1.id"
     far = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "antipode", "polygon": {
         "type": "Polygon", "coordinates": [[[-168.5, -48.1], [-168.4, -48.1], [-168.4, -48.0],
                                             [-168.5, -48.1]]]}}]}
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(far))
     assert err.value.code == "invalid_zone" and "km from the layout" in str(err.value)
 
@@ -346,7 +346,7 @@ def test_the_service_counts_a_lat_lon_zone_as_its_cut_edges():
                                             [11.6, 48.6], [11.6, 48.2]]]}}]}
     req = parse_layout(body)
     prepare(req, Limits(max_zone_vertices=1000))
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         prepare(req, Limits(max_zone_vertices=100))
     assert err.value.code == "too_many_zone_vertices" and "cut to 0.01 degrees" in str(err.value)
 

@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from uavwpt.recount import recount
 from uavwpt.registry import default_runtime
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.params import UavParams
 from uavwpt.schema.request import HoverPointSpec, Iotd, LayoutRequest, Point
 from uavwpt.solvers.generate import generate_uniform
@@ -69,7 +69,7 @@ def test_no_route_over_battery_or_storage(req, method):
     try:
         plan = plan_layout(req, method=method, time_limit_s=2.0,
                            slm=slm() if method == "slm" else None)
-    except InvalidLayout:  # the battery cannot reach the nearest IoTD: a 422, not a plan
+    except InvalidInput:  # the battery cannot reach the nearest IoTD: a 422, not a plan
         return
     body, out = json.loads(req.model_dump_json()), json.loads(plan.model_dump_json())
     rc = recount(body, out)

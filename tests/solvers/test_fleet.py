@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from uavwpt.recount import recount
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.params import Params, UavParams
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.allocation import allocate
@@ -122,7 +122,7 @@ def test_a_hover_point_only_one_type_reaches_is_served_by_it():
 
 
 def errors_of(body: dict) -> dict[str, str]:
-    with pytest.raises(InvalidLayout) as exc:
+    with pytest.raises(InvalidInput) as exc:
         plan_layout(parse_layout(body))
     return {e.loc: e.msg for e in exc.value.errors}
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from uavwpt.recount import recount
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.geo.frame import LocalFrame, geodesic_length_m, placed
@@ -79,7 +79,7 @@ def test_a_plain_metre_request_has_no_latlon():
 
 
 def errors_of(body: dict) -> dict[str, str]:
-    with pytest.raises(InvalidLayout) as exc:
+    with pytest.raises(InvalidInput) as exc:
         parse_layout(body)
     return {e.loc: e.msg for e in exc.value.errors}
 

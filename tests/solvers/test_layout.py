@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import MAX_BODY_BYTES, parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 
@@ -17,7 +17,7 @@ def body(**over):
 
 
 def errors_of(b) -> dict[str, str]:
-    with pytest.raises(InvalidLayout) as exc:
+    with pytest.raises(InvalidInput) as exc:
         plan_layout(parse_layout(json.dumps(b, allow_nan=True)))
     assert isinstance(exc.value, ValueError)
     out: dict[str, str] = {}
@@ -76,16 +76,16 @@ def test_every_bad_field_is_listed_at_once():
 
 
 def test_body_over_the_size_limit():
-    with pytest.raises(InvalidLayout) as exc:
+    with pytest.raises(InvalidInput) as exc:
         parse_layout(b"{" + b" " * MAX_BODY_BYTES + b"}")
     assert exc.value.errors[0].loc == "body"
     assert "over the limit" in exc.value.errors[0].msg
 
 
 def test_not_json_and_not_an_object():
-    with pytest.raises(InvalidLayout, match="not JSON"):
+    with pytest.raises(InvalidInput, match="not JSON"):
         parse_layout("{nope")
-    with pytest.raises(InvalidLayout, match="expected a JSON object"):
+    with pytest.raises(InvalidInput, match="expected a JSON object"):
         parse_layout("[1, 2]")
 
 

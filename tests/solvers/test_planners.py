@@ -5,7 +5,7 @@ import typing
 
 import pytest
 
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import Method
 from uavwpt.solvers.generate import generate_fleet_layout
 from uavwpt.solvers.pipeline import plan_layout
@@ -19,7 +19,7 @@ def test_the_schema_offers_exactly_the_planners():
 
 @pytest.mark.parametrize("name", [n for n, p in PLANNERS.items() if not p.fleets])
 def test_a_fleet_asked_of_a_one_type_planner_is_refused(name):
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         planner_for(name, fleet=True, asked=True)
     assert err.value.errors[0].loc == "method" and FLEET_PLANNER in str(err.value)
     assert planner_for(name, fleet=True, asked=False).name == FLEET_PLANNER
@@ -27,7 +27,7 @@ def test_a_fleet_asked_of_a_one_type_planner_is_refused(name):
 
 
 def test_an_unknown_method_names_the_planners():
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         planner_for("simplex", fleet=False, asked=True)
     assert all(n in str(err.value) for n in PLANNERS)
 
@@ -46,6 +46,6 @@ def test_a_fleet_request_naming_a_one_type_planner_is_refused_when_prepared():
     from uavwpt.solvers.prepare import prepare
 
     req = generate_fleet_layout(1, k=20).model_copy(update={"method": "slm"})
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         prepare(req)
     assert err.value.errors[0].loc == "method"

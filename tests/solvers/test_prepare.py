@@ -3,7 +3,7 @@ numeric layout the planning core takes alone."""
 
 import pytest
 
-from uavwpt.schema.errors import InvalidLayout
+from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers import layout as layout_module
 from uavwpt.solvers.generate import generate_layout
@@ -66,10 +66,10 @@ def test_plan_of_a_prepared_layout_is_plan_layout_of_its_request():
 
 def test_the_limits_refuse_what_is_over_them():
     req = parse_layout(small_body())
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         prepare(req, Limits(max_iotds=10))
     assert err.value.code == "too_many_iotds"
-    with pytest.raises(InvalidLayout) as err:
+    with pytest.raises(InvalidInput) as err:
         prepare(req, Limits(max_work=100))
     assert err.value.code == "too_much_work"
     assert isinstance(prepare(req, Limits(max_iotds=60, max_work=60 * 20)), Layout)

@@ -86,10 +86,10 @@ def test_equal_priorities_change_nothing():
 
 @pytest.mark.parametrize("value", [True, 1.5, "3"])
 def test_priority_is_a_strict_integer(value):
-    from uavwpt.schema.errors import InvalidLayout
+    from uavwpt.schema.errors import InvalidInput
     from uavwpt.schema.request import parse_layout
 
     body = generate_layout(20, 4, seed=1).model_dump(mode="json")
     body["iotds"][0]["priority"] = value
-    with pytest.raises(InvalidLayout, match="priority"):
+    with pytest.raises(InvalidInput, match="priority"):
         parse_layout(body)

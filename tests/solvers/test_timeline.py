@@ -65,10 +65,10 @@ def test_start_time_gives_rfc3339_times_on_every_step():
 
 
 def test_a_start_time_without_offset_is_refused():
-    from uavwpt.schema.errors import InvalidLayout
+    from uavwpt.schema.errors import InvalidInput
     from uavwpt.schema.request import parse_layout
 
     body = json.loads(generate_layout(20, 4, seed=1).model_dump_json())
     body["start_time"] = "2026-12-14T08:30:00"
-    with pytest.raises(InvalidLayout, match="start_time"):
+    with pytest.raises(InvalidInput, match="start_time"):
         parse_layout(body)

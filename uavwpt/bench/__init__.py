@@ -23,7 +23,7 @@ def run_bench(args: argparse.Namespace) -> int:
 
         return main(args)
     if args.suite == "fast":
-        from .fast import main
+        from .fast_plans import main
 
         return main(args)
     if args.suite == "routing":

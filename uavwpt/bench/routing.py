@@ -197,7 +197,7 @@ def battery_markdown(rows: list[dict], args: argparse.Namespace) -> str:
 
 def main(args: argparse.Namespace) -> int:
     if getattr(args, "layouts", "paper") in ("fleet", "geo"):
-        from .fleet import main as fleet_main
+        from .fleet_routing import main as fleet_main
 
         return fleet_main(args)
     rows: list[dict] = []

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from ..schema.errors import FieldError, InvalidLayout
+from ..schema.errors import FieldError, InvalidInput
 from ..schema.plan import Plan, RouteOut, Step
 from .lonlat import lonlat
 from .qgc_plan import (
@@ -33,7 +33,7 @@ from .qgc_plan import (
 from .zones import applying_zones, zone_polygons
 
 
-class UnknownRoute(InvalidLayout):
+class UnknownRoute(InvalidInput):
     """No route of the plan is flown by this UAV."""
 
     title = "No such route"
@@ -66,7 +66,7 @@ class Mission:
 
 def _finite(value: float, loc: str) -> float:
     if not math.isfinite(value):
-        raise InvalidLayout.one(loc, "not a finite number")
+        raise InvalidInput.one(loc, "not a finite number")
     return value
 
 
@@ -83,21 +83,21 @@ def _waypoint(step: Step, loc: str) -> Item:
     lon, lat = lonlat(step, loc)
     hold = _finite(step.departure_s - step.arrival_s, f"{loc}.departure_s")
     if hold < 0:
-        raise InvalidLayout.one(f"{loc}.departure_s", "departs before it arrives")
+        raise InvalidInput.one(f"{loc}.departure_s", "departs before it arrives")
     return Item(mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
                 param1=hold if step.type == "hover" else 0.0, lat=lat, lon=lon,
                 alt=_finite(step.altitude_m, f"{loc}.altitude_m"))
 
 
 def mission_of(plan: Plan, uav: int) -> Mission:
-    """The mission of `uav`'s route (UnknownRoute, NotGeographic, or InvalidLayout for a
+    """The mission of `uav`'s route (UnknownRoute, NotGeographic, or InvalidInput for a
     route without a start or hover steps)."""
     i, route = route_of(plan, uav)
     where = f"routes.{i}.steps"
     starts = [j for j, s in enumerate(route.steps) if s.type == "start"]
     hovers = [j for j, s in enumerate(route.steps) if s.type == "hover"]
     if not starts or not hovers:
-        raise InvalidLayout.one(where, "a mission needs a start step and a hover step")
+        raise InvalidInput.one(where, "a mission needs a start step and a hover step")
     home_lon, home_lat = lonlat(route.steps[starts[0]], f"{where}.{starts[0]}")
     altitude = _finite(route.steps[hovers[0]].altitude_m, f"{where}.{hovers[0]}.altitude_m")
     items = [Item(mavlink.MAV_CMD_NAV_TAKEOFF, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,

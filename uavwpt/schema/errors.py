@@ -13,7 +13,7 @@ class FieldError(BaseModel):
     msg: str
 
 
-class InvalidLayout(ValueError):
+class InvalidInput(ValueError):
     """Bad input: every offending field with its reason, and the error's stable code
     (`invalid_layout`, `too_many_iotds`, ...)."""
 
@@ -23,7 +23,7 @@ class InvalidLayout(ValueError):
         super().__init__("; ".join(f"{e.loc}: {e.msg}" for e in errors))
 
     @classmethod
-    def one(cls, loc: str, msg: str, code: str = "invalid_layout") -> InvalidLayout:
+    def one(cls, loc: str, msg: str, code: str = "invalid_layout") -> InvalidInput:
         return cls([FieldError(loc=loc, msg=msg)], code)
 
 

@@ -21,7 +21,7 @@ from pydantic import (
     model_validator,
 )
 
-from .errors import ERROR_SEPARATOR, FieldError, InvalidLayout, field_errors
+from .errors import ERROR_SEPARATOR, FieldError, InvalidInput, field_errors
 from .params import ChannelParams, Params, UavParams
 from .zones import AirspaceOptions, NoFlyZone, ZoneFeatureCollection, features_as_zones
 
@@ -328,18 +328,18 @@ def _errors_of(exc: ValidationError) -> list[FieldError]:
 
 def parse_layout(body: bytes | str | dict[str, Any],
                  max_bytes: int = MAX_BODY_BYTES) -> LayoutRequest:
-    """Validate a request body; raise InvalidLayout naming every bad field."""
+    """Validate a request body; raise InvalidInput naming every bad field."""
     if isinstance(body, bytes | str):
         size = len(body.encode() if isinstance(body, str) else body)
         if size > max_bytes:
-            raise InvalidLayout.one("body", f"{size} bytes is over the limit of {max_bytes}")
+            raise InvalidInput.one("body", f"{size} bytes is over the limit of {max_bytes}")
         try:
             body = json.loads(body)
         except json.JSONDecodeError as exc:
-            raise InvalidLayout.one("body", f"not JSON: {exc.msg} at char {exc.pos}") from None
+            raise InvalidInput.one("body", f"not JSON: {exc.msg} at char {exc.pos}") from None
     if not isinstance(body, dict):
-        raise InvalidLayout.one("body", "expected a JSON object")
+        raise InvalidInput.one("body", "expected a JSON object")
     try:
         return LayoutRequest.model_validate(body)
     except ValidationError as exc:
-        raise InvalidLayout(_errors_of(exc)) from None
+        raise InvalidInput(_errors_of(exc)) from None

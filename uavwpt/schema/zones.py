@@ -6,7 +6,7 @@ a lat/lon request; the same shape with `[x, y]` metres in a metre request), hole
 with the altitude band it applies in. `no_fly_zones` is a list of such zones or a GeoJSON
 FeatureCollection of them (properties `id`, `floor_m`, `ceiling_m`), the form zones are
 published in. The schema only checks shapes and numbers; the planner's `project_zones`
-checks the geometry (closed, simple rings) and raises `InvalidLayout`, code `invalid_zone`.
+checks the geometry (closed, simple rings) and raises `InvalidInput`, code `invalid_zone`.
 """
 
 from __future__ import annotations

@@ -21,12 +21,12 @@ from .admission import FastAdmission, ShedEarly
 from .auth import load_keys
 from .deps import reject_unknown_query
 from .errors import PROBLEM, install_handlers, problem
-from .jobs import JobBackend
+from .job_backends import JobBackend
 from .metrics import Metrics
 from .middleware import BodyLimit, BodyTooLarge, RequestContext
 from .ratelimit import make_limiter
-from .routes import geojson, jobs, missions, ops, plan, view
-from .routes.plan import API_PREFIX
+from .routes import geojson, jobs, missions, ops, planning, view
+from .routes.planning import API_PREFIX
 from .settings import Settings, get_settings
 
 log = logging.getLogger("uavwpt.service")
@@ -114,7 +114,7 @@ def _load_models(app: FastAPI, settings: Settings) -> None:
 
 def _include_routers(app: FastAPI) -> None:
     """The /v1 routes, their unversioned aliases (deprecated), the view's files and ops."""
-    versioned = (plan.router, jobs.router, missions.router, ops.models_router)
+    versioned = (planning.router, jobs.router, missions.router, ops.models_router)
     strict = [Depends(reject_unknown_query)]
     for routes in versioned:
         app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,

@@ -9,11 +9,11 @@ from typing import Annotated, Any
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
-from ..schema.errors import InvalidLayout
+from ..schema.errors import InvalidInput
 from . import logs
 from .admission import CALLER_KEY
 from .auth import ANONYMOUS
-from .jobs import JobBackend
+from .job_backends import JobBackend
 from .metrics import Metrics
 from .settings import Settings
 
@@ -89,5 +89,5 @@ async def reject_unknown_query(request: Request) -> None:
     known = _query_names(route.dependant)
     unknown = sorted(set(request.query_params) - known)
     if unknown:
-        raise InvalidLayout.one(f"query.{unknown[0]}", "unknown query parameter; this path "
+        raise InvalidInput.one(f"query.{unknown[0]}", "unknown query parameter; this path "
                                 f"takes {', '.join(sorted(known)) or 'none'}")

@@ -13,9 +13,9 @@ from pydantic import BaseModel
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
 
-from ..schema.errors import InvalidLayout, field_errors
+from ..schema.errors import InvalidInput, field_errors
 from .auth import Unauthorized
-from .jobs import QueueUnavailable
+from .job_backends import QueueUnavailable
 from .ratelimit import RateLimited
 
 PROBLEM = "application/problem+json"
@@ -101,8 +101,8 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
         return problem(422, "invalid_layout", "The layout is not valid",
                        f"{len(errors)} invalid field(s)", errors)
 
-    @app.exception_handler(InvalidLayout)
-    async def on_invalid(request: Request, exc: InvalidLayout) -> JSONResponse:
+    @app.exception_handler(InvalidInput)
+    async def on_invalid(request: Request, exc: InvalidInput) -> JSONResponse:
         title = getattr(exc, "title", "The layout is not valid")  # NotGeographic, ...
         return problem(422, cast(ErrorCode, exc.code), title, str(exc),
                        [e.model_dump() for e in exc.errors])

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from ..schema.errors import InvalidLayout
+from ..schema.errors import InvalidInput
 from ..schema.plan import Plan
 from ..schema.request import LayoutRequest
 from ..solvers.layout import Layout
@@ -25,7 +25,7 @@ def check_fast_budget(req: LayoutRequest, settings: Settings) -> None:
     need = clustering_estimate_s(req)
     cap = fast_limit_s(req, settings)
     if need > cap:
-        raise InvalidLayout.one("hover_points", f"choosing these hover points takes about "
+        raise InvalidInput.one("hover_points", f"choosing these hover points takes about "
                                 f"{need:.1f} s, over the fast limit of {cap:g} s "
                                 "(UAVWPT_FAST_MAX_TIME_S); use mode quality",
                                 code="too_much_work")
@@ -42,7 +42,7 @@ def fast_method(req: LayoutRequest, settings: Settings, resources: PlanningResou
     use_slm = settings.fast_planner == "slm" and resources.slm is not None
     method = req.method or ("slm" if use_slm else DEFAULT_PLANNER)
     if needs(method) == "slm" and resources.slm is None:
-        raise InvalidLayout.one("method", "no SLM model is loaded: "
+        raise InvalidInput.one("method", "no SLM model is loaded: "
                                 f"{resources.registry_error or 'the registry has none'}")
     return method
 

@@ -20,7 +20,7 @@ from typing import Any, cast
 
 from ..schema.plan import Plan
 from .callbacks import CallbackState, deliver_in_background
-from .jobs import (
+from .job_backends import (
     OUTCOMES,
     IdempotencyConflict,
     JobFinished,

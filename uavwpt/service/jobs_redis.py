@@ -23,7 +23,7 @@ from rq.timeouts import TimerDeathPenalty
 
 from ..schema.plan import Plan
 from .callbacks import CallbackState, deliver_in_background
-from .jobs import (
+from .job_backends import (
     OUTCOMES,
     IdempotencyConflict,
     JobFinished,

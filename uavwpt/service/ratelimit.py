@@ -9,7 +9,7 @@ import time
 from limits import parse, storage, strategies
 from redis.exceptions import RedisError
 
-from .jobs import QueueUnavailable
+from .job_backends import QueueUnavailable
 from .settings import Settings
 
 

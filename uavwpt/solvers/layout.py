@@ -12,7 +12,7 @@ from datetime import datetime
 
 import numpy as np
 
-from ..schema.errors import InvalidLayout
+from ..schema.errors import InvalidInput
 from ..schema.params import Params
 from ..schema.request import ExplicitHoverPoint, Id, LayoutRequest, Located
 from ..schema.zones import NoFlyZone, polygons_of, zone_list
@@ -89,7 +89,7 @@ class Layout:
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:
-                raise InvalidLayout.one("iotds", f"the layout reaches {far / 1000:.0f} km "
+                raise InvalidInput.one("iotds", f"the layout reaches {far / 1000:.0f} km "
                                         f"from its centre; lat/lon layouts are planned on a "
                                         f"local frame good to 0.1% within "
                                         f"{MAX_GEO_RADIUS_M / 1000:.0f} km")
@@ -180,12 +180,12 @@ def _project(zones: list[NoFlyZone], layout: Layout) -> list[Zone]:
     for i, zone in enumerate(zones):
         ring_pts = [p for poly in polygons_of(zone.polygon) for r in poly for p in r]
         if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring_pts):
-            raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: the "
+            raise InvalidInput.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: the "
                                     "request is in lat/lon, so its zones are [lon, lat] "
                                     "degrees; these positions are not", "invalid_zone")
         near = frame.distance_m([p[1] for p in ring_pts], [p[0] for p in ring_pts]).min()
         if near > FAR_ZONE_M:
-            raise InvalidLayout.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r} lies "
+            raise InvalidInput.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r} lies "
                                     f"{near / 1000:.0f} km from the layout's centre; zones "
                                     f"must come within {FAR_ZONE_M / 1000:.0f} km of it "
                                     "(leave out the far ones)", "invalid_zone")
@@ -204,7 +204,7 @@ def _check_depots_clear(layout: Layout) -> None:
             gap = float(shapely.distance(shapely.points(xy), z.shape))
             if gap <= layout.margin_m + 2 * DELTA_M:
                 where = "inside" if gap == 0 else f"{gap:.3f} m from"
-                raise InvalidLayout.one(z.loc, f"depot {layout.depot_ids[d]!r} is {where} zone "
+                raise InvalidInput.one(z.loc, f"depot {layout.depot_ids[d]!r} is {where} zone "
                                         f"{z.id!r}; routes start and end there, so it must "
                                         f"lie outside it and airspace.margin_m "
                                         f"({layout.margin_m:g} m) away",

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from ..schema.errors import InvalidLayout
+from ..schema.errors import InvalidInput
 from ..schema.params import J_PER_WH, Params
 from .evaluate import energy_of_length_j
 from .layout import Layout
@@ -82,7 +82,7 @@ def _slm(task: RouteTask) -> RoutingResult:
     from .slm.solve import solve_slm
 
     if task.slm is None:
-        raise InvalidLayout.one("method", "no SLM model is loaded (the model registry did not "
+        raise InvalidInput.one("method", "no SLM model is loaded (the model registry did not "
                                 "load or names no default)")
     result, info = solve_slm(task.problem, task.slm, time_limit_s=task.time_limit_s,
                              seed=task.layout.options.seed, progress=_reporter(task),
@@ -145,11 +145,11 @@ def planner_for(method: str | None, fleet: bool, asked: bool) -> Planner:
     unless the request itself asked for a planner that cannot plan fleets (a 422)."""
     spec = PLANNERS.get(method or DEFAULT_PLANNER)
     if spec is None:
-        raise InvalidLayout.one("method", f"unknown method {method!r} (one of "
+        raise InvalidInput.one("method", f"unknown method {method!r} (one of "
                                 f"{', '.join(PLANNERS)})")
     if fleet and not spec.fleets:
         if asked:
-            raise InvalidLayout.one("method", f"method {spec.name!r} plans one UAV type at "
+            raise InvalidInput.one("method", f"method {spec.name!r} plans one UAV type at "
                                     "one depot; fleets (several types or depots) are planned "
                                     f"by {FLEET_PLANNER!r}")
         spec = PLANNERS[FLEET_PLANNER]

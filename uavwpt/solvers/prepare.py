@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..schema.errors import InvalidLayout
+from ..schema.errors import InvalidInput
 from ..schema.params import J_PER_WH
 from ..schema.request import LayoutRequest
 from ..schema.zones import vertex_count, zone_list
@@ -38,7 +38,7 @@ NO_LIMITS = Limits()
 def prepare(req: LayoutRequest, limits: Limits = NO_LIMITS) -> Layout:
     """The request's layout in numbers, checked: the size limits, the zones (valid, clear
     of every depot, within the vertex limit once cut) and a battery that reaches the
-    nearest IoTD, and a method whose planner plans this fleet. Raises InvalidLayout naming
+    nearest IoTD, and a method whose planner plans this fleet. Raises InvalidInput naming
     the field."""
     _check_sizes(req, limits)
     if req.method is not None:  # a planner that can plan this fleet
@@ -62,18 +62,18 @@ def clustering_work(req: LayoutRequest) -> int:
 
 def _check_sizes(req: LayoutRequest, limits: Limits) -> None:
     if limits.max_iotds is not None and len(req.iotds) > limits.max_iotds:
-        raise InvalidLayout.one("iotds", f"{len(req.iotds)} IoTDs is over the limit of "
+        raise InvalidInput.one("iotds", f"{len(req.iotds)} IoTDs is over the limit of "
                                          f"{limits.max_iotds} (UAVWPT_MAX_IOTDS)",
                                 code="too_many_iotds")
     work = clustering_work(req)
     if limits.max_work is not None and work > limits.max_work:
-        raise InvalidLayout.one("hover_points", f"{len(req.iotds)} IoTDs x "
+        raise InvalidInput.one("hover_points", f"{len(req.iotds)} IoTDs x "
                                 f"{work // len(req.iotds)} hover points = {work} is over the "
                                 f"limit of {limits.max_work} (UAVWPT_MAX_WORK); give fewer "
                                 "hover points", code="too_much_work")
     vertices = sum(vertex_count(z) for z in zone_list(req.no_fly_zones))
     if limits.max_zone_vertices is not None and vertices > limits.max_zone_vertices:
-        raise InvalidLayout.one("no_fly_zones", f"{vertices} zone vertices is over the limit "
+        raise InvalidInput.one("no_fly_zones", f"{vertices} zone vertices is over the limit "
                                 f"of {limits.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
                                 code="too_many_zone_vertices")
 
@@ -85,7 +85,7 @@ def _check_cut_vertices(layout: Layout, limits: Limits) -> None:
     cut = sum(len(ring.coords) - 1 for z in layout.flown_zones for p in z.shape.geoms
               for ring in [p.exterior, *p.interiors])
     if cut > limits.max_zone_vertices:
-        raise InvalidLayout.one("no_fly_zones", f"{cut} zone vertices once their edges are "
+        raise InvalidInput.one("no_fly_zones", f"{cut} zone vertices once their edges are "
                                 "cut to 0.01 degrees (straight in lon/lat) is over the limit "
                                 f"of {limits.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
                                 code="too_many_zone_vertices")
@@ -101,6 +101,6 @@ def check_reachable(layout: Layout) -> None:
         if need > u.usable_j:
             loc = "uav.battery_wh" if not layout.given_fleet else f"fleet.{i}.uav.battery_wh"
             less = f" less its {u.reserve_pct:g}% reserve" if u.reserve_pct else ""
-            raise InvalidLayout.one(loc, f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
+            raise InvalidInput.one(loc, f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
                                     f"({nearest:.1f} m from its depot) and come back: that "
                                     f"flight alone needs {need / J_PER_WH:.3f} Wh")

@@ -9,7 +9,7 @@ from typing import Any
 from ..outputs.geojson import plan_feature_collection
 from ..outputs.mission import fence_wpl, mission_wpl
 from ..outputs.zones import applying_zones
-from ..schema.errors import InvalidLayout
+from ..schema.errors import InvalidInput
 from ..schema.plan import Plan
 from .basemap import Basemap
 from .page import file_page
@@ -23,13 +23,13 @@ def plan_data(plan: Plan, name: str) -> dict[str, Any]:
                             "not_geographic": None}
     try:
         data["geojson"] = json.loads(plan_feature_collection(plan).model_dump_json())
-    except InvalidLayout as exc:  # NotGeographic: metres without origin
+    except InvalidInput as exc:  # NotGeographic: metres without origin
         data["not_geographic"] = str(exc)
         return data
     for route in plan.routes:
         try:
             data["missions"][str(route.uav)] = mission_wpl(plan, route.uav)
-        except InvalidLayout:  # a route without hovers has no mission
+        except InvalidInput:  # a route without hovers has no mission
             continue
     if applying_zones(plan):
         data["fence"] = fence_wpl(plan)

@@ -13,7 +13,7 @@ from pydantic import BaseModel, Field
 from ..deps import CallerDep, JobsDep, SettingsDep
 from ..errors import Problem, problem
 from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
-from ..jobs import InvalidCursor, JobFinished, JobView, Status
+from ..job_backends import InvalidCursor, JobFinished, JobView, Status
 
 router = APIRouter(tags=["jobs"])
 

@@ -13,7 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ...outputs.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
 from ...outputs.qgc_plan import QgcPlan
-from ...schema.errors import InvalidLayout
+from ...schema.errors import InvalidInput
 from ...schema.plan import Plan
 from ...schema.request import Integer
 from ..deps import CallerDep
@@ -115,5 +115,5 @@ async def post_mission(request: Request, caller: CallerDep) -> Response:
                                      await request.body())
     try:
         return await loop.run_in_executor(None, render, req)
-    except InvalidLayout as exc:  # NotGeographic, UnknownRoute, a route without hovers
+    except InvalidInput as exc:  # NotGeographic, UnknownRoute, a route without hovers
         return plan_problem(exc, "" if isinstance(exc, UnknownRoute) else "plan.")

@@ -1,6 +1,6 @@
 """No-fly zones as the planner takes them: shapely polygons in the planning frame's metres,
 projected and checked from the request's (`schema.zones`): closed, simple rings, or an
-`InvalidLayout` with code `invalid_zone`."""
+`InvalidInput` with code `invalid_zone`."""
 
 from __future__ import annotations
 
@@ -46,20 +46,20 @@ def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
                   loc: str = "no_fly_zones") -> list[Zone]:
     """Zones in the planning frame. to_xy(a, b) -> (x, y) maps a position's first two
     numbers (lon, lat or x, y) to metres. Each ring is checked as given (closed, simple:
-    else InvalidLayout `invalid_zone`, naming the zone). A lat/lon ring's longitudes are
+    else InvalidInput `invalid_zone`, naming the zone). A lat/lon ring's longitudes are
     first taken the short way round from its first vertex (a ring across the antimeridian
     stays whole) and its edges cut to DEGREES_PER_EDGE, so that an edge straight in lon/lat
     (RFC 7946's and the autopilots' fences') stays within centimetres of its projection:
     a 7.9 km edge at 45 N projected as one chord is 1.2 m off. Degenerate edges the
     projection makes (a ring closed along a pole) are mended."""
-    from ...schema.errors import InvalidLayout
+    from ...schema.errors import InvalidInput
 
     out = []
     seen: set = set()
     for i, zone in enumerate(zones):
         where = f"{loc}.{i}.polygon"
         if zone.id in seen:
-            raise InvalidLayout.one(f"{loc}.{i}.id", f"zone id {zone.id!r} given twice",
+            raise InvalidInput.one(f"{loc}.{i}.id", f"zone id {zone.id!r} given twice",
                                     "invalid_zone")
         seen.add(zone.id)
         parts = []
@@ -67,7 +67,7 @@ def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
             for ring in poly:
                 bad = _ring_error(ring)
                 if bad:
-                    raise InvalidLayout.one(where, f"zone {zone.id!r}: {bad}", "invalid_zone")
+                    raise InvalidInput.one(where, f"zone {zone.id!r}: {bad}", "invalid_zone")
             rings = [np.asarray([p[:2] for p in ring], dtype=float) for ring in poly]
             if geographic and any((np.abs(np.diff(r[:, 0])) > 180).any() for r in rings):
                 rings = [_unwrapped(r, rings[0][0, 0]) for r in rings]
@@ -80,7 +80,7 @@ def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
             # a ring round a pole along a parallel has no area in lon/lat: as projected
             around = _projected(given, to_xy) if geographic else []
             if not around:
-                raise InvalidLayout.one(where, f"zone {zone.id!r}: not a valid polygon "
+                raise InvalidInput.one(where, f"zone {zone.id!r}: not a valid polygon "
                                         f"({explain_validity(given)}); rings must not cross "
                                         "themselves or each other", "invalid_zone")
             parts += around
@@ -89,7 +89,7 @@ def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
         shape = MultiPolygon([g for g in getattr(shape, "geoms", [shape])
                               if isinstance(g, Polygon) and not g.is_empty])
         if shape.area <= 0:
-            raise InvalidLayout.one(where, f"zone {zone.id!r}: encloses no area",
+            raise InvalidInput.one(where, f"zone {zone.id!r}: encloses no area",
                                     "invalid_zone")
         out.append(Zone(zone.id, shape, zone.floor_m, zone.ceiling_m, f"{loc}.{i}"))
     return out

@@ -25,7 +25,7 @@ from ..schema.request import parse_layout
 from ..solvers.generate import generate_layout
 from ..solvers.routing.reference import pyvrp_routes, vroom_routes
 from . import publish
-from .fleet import problem_of
+from .fleet_routing import problem_of
 from .harness import api, percentile
 from .machine import machine
 from .service import fast_load

@@ -20,7 +20,7 @@ from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
 from ..fast import check_fast_budget, fast_limit_s, limits, plan_fast
 from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
-from ..jobs import IdempotencyConflict, JobBackend, JobHead, JobSpec
+from ..job_backends import IdempotencyConflict, JobBackend, JobHead, JobSpec
 from ..mode import choose_mode
 from ..settings import Settings
 
