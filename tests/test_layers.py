@@ -65,7 +65,11 @@ def test_the_check_resolves_relative_imports():
 # the models moved to uavwpt.schema (issue 23); solvers.layout keeps only the core's Layout
 GONE = ("uavwpt.solvers.plan", "uavwpt.solvers.params", "uavwpt.solvers.reasons",
         *(f"uavwpt.solvers.geo.{m}" for m in ("geojson", "mission", "qgc_plan", "zones",
-                                              "antimeridian", "lonlat")))
+                                              "antimeridian", "lonlat")),
+        # no file name twice: these were plan.py, jobs.py, fleet.py and fast.py again
+        "uavwpt.service.routes.plan", "uavwpt.service.jobs", "uavwpt.bench.fleet",
+        "uavwpt.bench.fast", "uavwpt.service.errors", "uavwpt.solvers.airspace.zones",
+        "uavwpt.service.routes.geojson")
 LAYOUT_OWN = {"Layout", "FleetMember", "PlanOptions", "MAX_GEO_RADIUS_M", "FAR_ZONE_M"}
 
 
@@ -155,4 +159,14 @@ def test_the_outputs_read_only_the_plan_and_the_frame():
                     "uavwpt.solvers.geo.frame"):
                 bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
     assert not bad
+
+
+def test_no_module_name_twice():
+    """A module's file name says one thing: no two modules of the package share one
+    (`__init__.py` aside)."""
+    seen: dict[str, list[str]] = {}
+    for path in PACKAGE.rglob("*.py"):
+        if path.name != "__init__.py":
+            seen.setdefault(path.name, []).append(str(path.relative_to(PACKAGE)))
+    assert {name: where for name, where in seen.items() if len(where) > 1} == {}
 

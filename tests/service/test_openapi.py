@@ -102,7 +102,7 @@ def test_the_spec_names_every_error_code_and_reason_code():
     import yaml
 
     from uavwpt.schema.reasons import REASONS, VIOLATIONS
-    from uavwpt.service.errors import ERRORS
+    from uavwpt.service.problems import ERRORS
 
     schemas = yaml.safe_load(SPEC.read_text())["components"]["schemas"]
     assert set(schemas["Problem"]["properties"]["code"]["enum"]) == set(ERRORS)

@@ -30,7 +30,7 @@ from ..schema.reasons import ReasonCode
 from ..schema.request import Id
 from .antimeridian import bbox, cut_at_antimeridian, cut_polygon
 from .lonlat import lonlat
-from .zones import zone_polygons
+from .zone_features import zone_polygons
 
 
 class DepotProperties(BaseModel):

@@ -30,7 +30,7 @@ from .qgc_plan import (
     QgcPositionItem,
     QgcSimpleItem,
 )
-from .zones import applying_zones, zone_polygons
+from .zone_features import applying_zones, zone_polygons
 
 
 class UnknownRoute(InvalidInput):

@@ -1,5 +1,5 @@
 """No-fly zones as the request gives them (the planner's shapely polygons in the planning
-frame's metres are `solvers.airspace.zones`).
+frame's metres are `solvers.airspace.frame_zones`).
 
 A zone is a GeoJSON Polygon or MultiPolygon geometry (RFC 7946: `[lon, lat]` positions in
 a lat/lon request; the same shape with `[x, y]` metres in a metre request), holes allowed,

@@ -16,7 +16,7 @@ from fastapi import Request, Response
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from .auth import KeyRing, Unauthorized
-from .errors import problem
+from .problems import problem
 
 
 class Overloaded(Exception):

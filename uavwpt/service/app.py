@@ -20,12 +20,12 @@ from ..solvers.warmup import warm_up
 from .admission import FastAdmission, ShedEarly
 from .auth import load_keys
 from .deps import reject_unknown_query
-from .errors import PROBLEM, install_handlers, problem
 from .job_backends import JobBackend
 from .metrics import Metrics
 from .middleware import BodyLimit, BodyTooLarge, RequestContext
+from .problems import PROBLEM, install_handlers, problem
 from .ratelimit import make_limiter
-from .routes import geojson, jobs, missions, ops, planning, view
+from .routes import jobs, missions, ops, plan_geojson, planning, view
 from .routes.planning import API_PREFIX
 from .settings import Settings, get_settings
 
@@ -122,7 +122,7 @@ def _include_routers(app: FastAPI) -> None:
     for routes in versioned:  # the unversioned paths of before /v1, for now
         app.include_router(routes, deprecated=True, dependencies=strict,
                            generate_unique_id_function=lambda r: operation_id(r) + "Legacy")
-    for routes in (geojson.router, view.router):  # new since /v1: no unversioned alias
+    for routes in (plan_geojson.router, view.router):  # new since /v1: no unversioned alias
         app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,
                            dependencies=strict)
     view.mount_files(app, API_PREFIX)
@@ -150,7 +150,7 @@ def problem_content_types(app: FastAPI) -> dict[str, Any]:
                             "Problem" in str(content["application/json"]):
                         content[PROBLEM] = content.pop("application/json")
         schemas = (schema["components"]["schemas"] | missions.BODY_SCHEMAS
-                   | geojson.BODY_SCHEMAS)
+                   | plan_geojson.BODY_SCHEMAS)
         schema["components"]["schemas"] = dict(sorted(schemas.items()))
         app.openapi_schema = schema
     return app.openapi_schema

@@ -18,7 +18,7 @@ from ..outputs.geojson import (
 )
 from ..schema.errors import InvalidInput
 from ..schema.plan import Plan
-from .errors import ErrorCode, problem
+from .problems import ErrorCode, problem
 
 GEOJSON = "application/geo+json"
 JSON = "application/json"

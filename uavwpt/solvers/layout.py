@@ -16,8 +16,8 @@ from ..schema.errors import InvalidInput
 from ..schema.params import Params
 from ..schema.request import ExplicitHoverPoint, Id, LayoutRequest, Located
 from ..schema.zones import NoFlyZone, polygons_of, zone_list
+from .airspace.frame_zones import Zone, project_zones
 from .airspace.legs import Obstacles, airspace_obstacles
-from .airspace.zones import Zone, project_zones
 from .geo.frame import LocalFrame
 
 MAX_GEO_RADIUS_M = 500_000.0  # AEQD scale error (r / R)^2 / 6: 0.1% at 500 km

@@ -8,7 +8,7 @@ from typing import Any
 
 from ..outputs.geojson import plan_feature_collection
 from ..outputs.mission import fence_wpl, mission_wpl
-from ..outputs.zones import applying_zones
+from ..outputs.zone_features import applying_zones
 from ..schema.errors import InvalidInput
 from ..schema.plan import Plan
 from .basemap import Basemap

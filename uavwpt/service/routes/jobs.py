@@ -11,9 +11,9 @@ from fastapi.responses import JSONResponse
 from pydantic import BaseModel, Field
 
 from ..deps import CallerDep, JobsDep, SettingsDep
-from ..errors import Problem, problem
 from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
 from ..job_backends import InvalidCursor, JobFinished, JobView, Status
+from ..problems import Problem, problem
 
 router = APIRouter(tags=["jobs"])
 

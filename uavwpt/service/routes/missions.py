@@ -17,8 +17,8 @@ from ...schema.errors import InvalidInput
 from ...schema.plan import Plan
 from ...schema.request import Integer
 from ..deps import CallerDep
-from ..errors import Problem
 from ..geo import plan_problem
+from ..problems import Problem
 
 router = APIRouter(tags=["missions"])
 

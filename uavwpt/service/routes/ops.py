@@ -13,7 +13,7 @@ from pydantic import BaseModel, Field
 from ... import __version__
 from ...registry import ModelsView
 from ..deps import CallerDep, JobsDep, MetricsDep, ResourcesDep, SettingsDep
-from ..errors import Problem, problem
+from ..problems import Problem, problem
 
 router = APIRouter(tags=["operations"])
 models_router = APIRouter(tags=["models"])

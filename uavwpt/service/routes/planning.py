@@ -16,12 +16,12 @@ from ...solvers.prepare import prepare
 from ..admission import ClientGone, Overloaded
 from ..callbacks import CallbackNotAllowed, check_url
 from ..deps import CallerDep, JobsDep, MetricsDep, ResourcesDep, SettingsDep
-from ..errors import Problem, problem
 from ..examples import PLAN_EXAMPLE, REQUEST_EXAMPLES
 from ..fast import check_fast_budget, fast_limit_s, limits, plan_fast
 from ..geo import GEOJSON_CONTENT, VARY, geojson_response, wants_geojson
 from ..job_backends import IdempotencyConflict, JobBackend, JobHead, JobSpec
 from ..mode import choose_mode
+from ..problems import Problem, problem
 from ..settings import Settings
 
 router = APIRouter(tags=["plans"])

@@ -16,7 +16,7 @@ from ...view.assets import STATIC
 from ...view.basemap import Basemap
 from ...view.page import served_page, served_policy
 from ..deps import SettingsDep
-from ..errors import PROBLEM
+from ..problems import PROBLEM
 
 router = APIRouter(tags=["view"])
 FILES_PATH = "/view/static"

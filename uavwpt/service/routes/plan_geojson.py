@@ -10,8 +10,8 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ...schema.plan import Plan
 from ..deps import CallerDep
-from ..errors import Problem
 from ..geo import GEOJSON_CONTENT, geojson_response
+from ..problems import Problem
 from .missions import REF, strict_body
 
 router = APIRouter(tags=["missions"])
