@@ -142,9 +142,11 @@ def plan(layout: Layout, method: str | None = None, time_limit_s: float | None =
     # one deadline for the whole plan: routing gets what clustering, P1 and the legs left
     task = RouteTask(problem, layout, max(0.01, deadline_s - (t - t0)),
                      _hover_total(problem, allocs, nodes, layout.design), progress, slm, llm)
-    result = _flyable(spec.route(task), problem, _hover_priority(layout, hp)[nodes])
+    priority = _hover_priority(layout, hp)
+    result = _flyable(spec.route(task), problem, priority[nodes])
     timings["route"] = (time.perf_counter() - t) * 1e3
-    labels, unassigned, left_with = _left_out(result, problem, layout, hp, nodes, legs)
+    labels, unassigned, left_with = _left_out(result, problem, layout, hp, nodes, legs,
+                                              priority)
     routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
 
     t = time.perf_counter()
@@ -212,7 +214,8 @@ def _flyable(result: RoutingResult, problem: RoutingProblem,
 
 
 def _left_out(result: RoutingResult, problem: RoutingProblem, layout: Layout,
-              hp: HoverPoints, nodes: np.ndarray, legs: Legs | None
+              hp: HoverPoints, nodes: np.ndarray, legs: Legs | None,
+              hover_priority: np.ndarray
               ) -> tuple[np.ndarray, dict[int, Reason], dict[int, int]]:
     """The IoTDs of hover points no route serves join the unassigned, with the reason:
     (labels, unassigned, left_with: IoTD -> the hover point it was left out with)."""
@@ -220,7 +223,6 @@ def _left_out(result: RoutingResult, problem: RoutingProblem, layout: Layout,
     left_with = dict(hp.left_with)
     labels = hp.labels.copy()
     ranked = np.ptp(layout.priority) > 0
-    hover_priority = _hover_priority(layout, hp)
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
         if legs is not None and reason.code == "unreachable" and min(
