@@ -427,7 +427,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic", "fast", "scale", "airspace"])
+                                     "agentic", "fast", "scale", "airspace", "replan"])
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
     b.add_argument("--no-routing", action="store_true", help="scale: skip the routing rows")
     b.add_argument("--heuristic-time", type=float, default=10.0,
@@ -454,6 +454,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="agentic: seconds per configuration run")
     b.add_argument("--fast-time", type=float, default=0.15,
                    help="slm: fast mode's whole routing time (decode + polish), s")
+    b.add_argument("--repeats", type=int, default=5, help="replan: timed runs per event")
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)
     return p

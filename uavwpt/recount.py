@@ -95,6 +95,9 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         out.problems.append(f"{len(unassigned)} IoTDs unassigned")
     hover_energy = {}
     for hid, h in hovers.items():
+        if h.get("served_before"):  # a re-plan: served by the previous plan, as it said
+            hover_energy[hid] = h["energy_j"]
+            continue
         kind = serving.get(hid, h.get("uav_type"))  # unvisited: the plan's own word
         uav = types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
         t_e, t_c_max = h["charge_s"], 0.0
@@ -113,7 +116,11 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         hover_energy[hid] = e
         if abs(e - h["energy_j"]) > rel * max(1.0, e):
             out.problems.append(f"hover {hid}: energy {h['energy_j']} J, recounted {e} J")
-    visits = Counter(hid for r in plan["routes"] for hid in r["hover_point_ids"])
+    # a re-plan: the hover points served before it count as visited once
+    ended = (plan.get("changes") or {}).get("landed", [])
+    visits = Counter(hid for r in [*plan["routes"], *ended]
+                     for hid in [*r.get("hover_point_ids", []),
+                                 *r.get("served_hover_point_ids", [])])
     for hid in hovers:
         if visits[hid] != 1:
             out.problems.append(f"hover point {hid} visited {visits[hid]} times")
@@ -136,7 +143,9 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
             out.problems.append(f"UAV {r['uav']}: depot {r['depot']}, its type is based at "
                                 f"{kind['depot']}")
         home = depot_xy[kind["depot"]]
-        pts = [home] + [(hovers[h]["x"], hovers[h]["y"]) for h in r["hover_point_ids"]]
+        start = _in_flight(request, r)
+        pts = [home if start is None else start.xy]
+        pts += [(hovers[h]["x"], hovers[h]["y"]) for h in r["hover_point_ids"]]
         pts.append(home)
         legs, bad_steps = _flown_legs(r, pts)
         length = sum(math.dist(a, b) for leg in legs for a, b in itertools.pairwise(leg))
@@ -147,12 +156,14 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         out.total_length_m += length
         out.total_energy_j += energy
         reserve = uav.get("reserve_pct", 0.0)
-        usable = uav["battery_wh"] * 3600 * (1 - reserve / 100)
+        pack = uav["battery_wh"] * 3600 if start is None else start.battery_j
+        usable = pack - uav["battery_wh"] * 3600 * reserve / 100
         if energy > usable * (1 + 1e-9):
             less = f" less its {reserve:g}% reserve" if reserve else ""
             out.problems.append(f"UAV {r['uav']}: {energy / 3600:.3f} Wh over the battery"
-                                f"{less} ({usable / 3600:.3f} Wh)")
-        if data > uav["storage_mb"] * (1 + 1e-9):
+                                f"{' left' if start else ''}{less} ({usable / 3600:.3f} Wh)")
+        on_board = 0.0 if start is None else start.data_mb
+        if data + on_board > uav["storage_mb"] * (1 + 1e-9):
             out.problems.append(f"UAV {r['uav']}: {data:.3f} MB over the storage")
         if abs(length - r["length_m"]) > 1e-6 * max(1.0, length):
             out.problems.append(f"UAV {r['uav']}: length {r['length_m']}, recounted {length}")
@@ -160,8 +171,30 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         if bad_steps:
             out.problems.append(bad_steps)
         elif "steps" in r:
-            out.problems += _recount_steps(r, legs, hovers, hover_energy, iotds, uav, rel)
+            out.problems += _recount_steps(r, legs, hovers, hover_energy, iotds, uav, rel,
+                                           start)
     return out
+
+
+@dataclass
+class _Start:
+    """Where a route in flight starts (a re-plan), from the request's fleet_state."""
+
+    xy: Point
+    battery_j: float
+    data_mb: float
+
+
+def _in_flight(request: dict[str, Any], route: dict) -> _Start | None:
+    """A flying route's start: the request's position (for lat/lon, the plan's own x, y
+    of its first step), battery left and data on board; None for a route from its depot."""
+    if route.get("status") != "flying":
+        return None
+    state = next(s for s in request.get("fleet_state") or [] if s["route"] == route["uav"])
+    pos = state["position"]
+    xy = (pos["x"], pos["y"]) if pos.get("x") is not None else (
+        route["steps"][0]["x"], route["steps"][0]["y"])
+    return _Start(xy, state["battery_left_wh"] * 3600, state.get("data_mb", 0.0))
 
 
 def _flown_legs(route: dict, pts: list[Point]) -> tuple[list[list[Point]], str | None]:
@@ -299,7 +332,8 @@ def _airspace_problems(zones: list[dict], told: dict | None, types: dict[str, di
 
 
 def _recount_steps(route: dict, legs: list[list[Point]], hovers: dict,
-                   hover_energy: dict, iotds: dict, uav: dict, rel: float) -> list[str]:
+                   hover_energy: dict, iotds: dict, uav: dict, rel: float,
+                   start: _Start | None = None) -> list[str]:
     """The route's timeline, step by step: positions, times, distance, energy, battery and
     data on board, recounted from the legs (through their via steps) and the hover points.
     A via step is a bend in flight: no hold, no hover point."""
@@ -307,8 +341,9 @@ def _recount_steps(route: dict, legs: list[list[Point]], hovers: dict,
     ids = iter(route["hover_point_ids"])
     where = [legs[0][0], *(p for leg in legs for p in leg[1:])]  # one per step
     problems = []
-    battery = uav["battery_wh"] * 3600
-    t = dist = energy = data = 0.0
+    battery = uav["battery_wh"] * 3600 if start is None else start.battery_j
+    t = dist = energy = 0.0
+    data = 0.0 if start is None else start.data_mb
     for j, (step, here) in enumerate(zip(steps, where, strict=True)):
         if j > 0:
             leg = math.dist(where[j - 1], here)
@@ -328,7 +363,7 @@ def _recount_steps(route: dict, legs: list[list[Point]], hovers: dict,
         elif step["type"] == "via" and step.get("hover_point_id") is not None:
             problems.append(f"UAV {route['uav']} step {j}: a via step names hover point "
                             f"{step['hover_point_id']}")
-        flying = step["type"] in ("hover", "via")
+        flying = step["type"] in ("hover", "via") or (j == 0 and start is not None)
         want = {"x": here[0], "y": here[1], "arrival_s": arrival, "departure_s": t,
                 "distance_m": dist, "energy_used_j": energy,
                 "battery_left_j": battery - energy, "data_mb": data,

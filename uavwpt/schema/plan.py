@@ -6,8 +6,8 @@ from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field
 
+from .ids import Id
 from .reasons import ReasonCode, ViolationKind
-from .request import Id
 from .zones import ZoneGeometry
 
 
@@ -36,6 +36,9 @@ class HoverPointOut(GeoPoint):
     charge_s: float = Field(description="T^E: the common charging time")
     collect_s: float = Field(description="max T^C_i: the collect phase")
     energy_j: float = Field(description="e_k = (P^H + P^T) T^E + P^H max T^C")
+    served_before: bool = Field(False, description="a re-plan: served before it (by a "
+                                "route's served_hover_point_ids); its figures are the "
+                                "previous plan's")
 
 
 class EnergyParts(BaseModel):
@@ -84,6 +87,14 @@ class RouteOut(BaseModel):
                              "type's battery x reserve_pct / 100 (steps[].battery_left_j "
                              "stays at or above it)")
     steps: list[Step] = Field(description="start, one hover per hover point, end")
+    status: Literal["planned", "flying"] = Field("planned", description="flying (a "
+                                                 "re-plan): in the air; its steps start "
+                                                 "where it is, at the re-plan's time")
+    served_hover_point_ids: list[Id] = Field(default_factory=list, description="a re-plan: "
+                                             "the hover points it served before it")
+    end_shift_s: float | None = Field(None, description="a re-plan: how much later (+) or "
+                                      "sooner (-) it lands than the previous plan had it, "
+                                      "counted from where the UAV is now")
 
 
 class AllocationOut(GeoPoint):
@@ -179,7 +190,73 @@ class AirspaceOut(BaseModel):
                               "straight line a zone blocks (they bend around it)")
 
 
-SCHEMA_VERSION = "1.3"  # of the plan and job JSON; CHANGELOG.md says what each changed
+class Moved(BaseModel):
+    hover_point_id: Id
+    from_route: int
+    to_route: int
+
+
+class Added(BaseModel):
+    hover_point_id: Id
+    to_route: int | None = Field(description="null: no UAV could take it (its IoTDs are "
+                                 "in unassigned)")
+    iotd_ids: list[Id]
+
+
+class Joined(BaseModel):
+    iotd_id: Id
+    hover_point_id: Id
+
+
+class Dropped(BaseModel):
+    hover_point_id: Id
+    from_route: int | None
+    reason: str
+
+
+class Released(BaseModel):
+    hover_point_id: Id
+    from_route: int = Field(description="the lost UAV's route")
+    to_route: int | None
+    iotd_ids: list[Id]
+    data_lost: bool = Field(description="it had been served: the data collected there went "
+                            "with the UAV, so its IoTDs are served again (code data_lost "
+                            "when no UAV can)")
+
+
+class FinishedRoute(BaseModel):
+    route: int
+    served_hover_point_ids: list[Id]
+
+
+class Changes(BaseModel):
+    """What a re-plan changed from the previous plan, and why (docs/replan.md)."""
+
+    disruption_j: float = Field(description="the energy each change had to save")
+    disruption_default: bool = Field(description="whether disruption_j is the default")
+    moved: list[Moved] = Field(description="hover points now flown by another route")
+    added: list[Added] = Field(description="new hover points (of new IoTDs)")
+    joined: list[Joined] = Field(description="new IoTDs served from a kept hover point")
+    dropped: list[Dropped] = Field(description="hover points left with no IoTD")
+    iotds_gone: list[Id] = Field(description="IoTDs of the previous plan not in the request")
+    reordered_routes: list[int] = Field(description="routes whose order of kept hover "
+                                        "points changed (for a started one, or its next "
+                                        "stop: each a change)")
+    released_from_lost: list[Released]
+    landed: list[FinishedRoute]
+    lost: list[FinishedRoute]
+    new_routes: list[int]
+    idle_routes: list[int] = Field(description="routes of the previous plan that no longer "
+                                   "fly: what they had went to others or was dropped")
+    change_count: int = Field(description="moves plus reordered started routes")
+    energy_j: float = Field(description="the re-plan's energy from now on")
+    repaired_energy_j: float = Field(description="the repaired previous plan's (previous "
+                                     "routes less what is gone, plus the cheapest insertion "
+                                     "of what is new): the re-plan is never worse by energy "
+                                     "plus disruption_j per change")
+
+
+SCHEMA_VERSION = "1.4"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
 class Plan(BaseModel):
@@ -194,3 +271,5 @@ class Plan(BaseModel):
     summary: Summary
     airspace: AirspaceOut | None = Field(None, description="the no-fly zones and margin the "
                                          "plan keeps clear of; null without zones")
+    changes: Changes | None = Field(None, description="a re-plan: what changed from "
+                                    "previous_plan; null for a plan from scratch")

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Literal, get_args
 
 ReasonCode = Literal["storage_exceeded_alone", "battery_exceeded_alone", "unreachable",
-                     "uav_limit", "in_no_fly_zone"]
+                     "uav_limit", "in_no_fly_zone", "data_lost"]
 REASONS: dict[str, str] = {
     "storage_exceeded_alone": "its data alone is more than one UAV's storage",
     "battery_exceeded_alone": "flying out and back and hovering there alone needs more than "
@@ -20,6 +20,8 @@ REASONS: dict[str, str] = {
     "in_no_fly_zone": "the IoTD lies so deep in a no-fly zone (with the margin) that no "
                       "allowed hover position can charge it and collect its data on one "
                       "battery",
+    "data_lost": "a re-plan: the UAV that had collected its data was lost, and no UAV left "
+                 "can serve it again",
 }
 
 ViolationKind = Literal["battery", "storage", "too_many_uavs", "iotd_unserved",

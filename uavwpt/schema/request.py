@@ -16,13 +16,17 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
+    PrivateAttr,
     ValidationError,
     field_validator,
     model_validator,
 )
 
 from .errors import ERROR_SEPARATOR, FieldError, InvalidInput, field_errors
+from .ids import Id
 from .params import ChannelParams, Params, UavParams
+from .plan import Plan
+from .replan import ReplanOptions, RouteState, previous_plan
 from .zones import AirspaceOptions, NoFlyZone, ZoneFeatureCollection, features_as_zones
 
 
@@ -35,7 +39,6 @@ def _integral(value: Any) -> Any:
 
 # strict: true, "3" or 3.5 is an error, not an integer
 Integer = Annotated[int, BeforeValidator(_integral), Field(strict=True)]
-Id = int | Annotated[str, Field(max_length=200)]
 MAX_BODY_BYTES = 8 * 1024 * 1024
 # the whole plan's deadline when neither the request nor the caller names one (the route
 # search stops when it has converged, usually well before): the core's and fast mode's
@@ -177,6 +180,16 @@ class LayoutRequest(BaseModel):
                           "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
                           "MultiPolygon features (properties id, floor_m, ceiling_m)")
     airspace: AirspaceOptions = AirspaceOptions()
+    previous_plan: dict[str, Any] | None = Field(
+        None, description="a re-plan: the plan being flown, as this service returned it "
+                          "(any schema_version 1.x); the body's IoTDs and fleet are the "
+                          "layout as it is now (docs/replan.md)")
+    fleet_state: list[RouteState] | None = Field(
+        None, max_length=10_000, description="a re-plan: one entry per started route of "
+                                             "previous_plan (routes without one have not "
+                                             "started)")
+    replan: ReplanOptions | None = None
+    _previous: Plan | None = PrivateAttr(None)
 
     @field_validator("start_time", mode="before")
     @classmethod
@@ -200,7 +213,7 @@ class LayoutRequest(BaseModel):
                 errors.append(f"hover_points.points: {len(hp.points)} hover points for "
                               f"{len(self.iotds)} IoTDs")
             errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
-        errors += _check_places(self) + _check_fleet(self)
+        errors += _check_places(self) + _check_fleet(self) + _check_replan(self)
         if errors:
             raise ValueError(ERROR_SEPARATOR.join(errors))
         return self
@@ -209,6 +222,14 @@ class LayoutRequest(BaseModel):
     def geographic(self) -> bool:
         """Whether the points are in lat/lon (one kind per request)."""
         return self.iotds[0].geographic
+
+    @property
+    def previous(self) -> Plan | None:
+        """previous_plan as a plan (validated once; InvalidInput with code
+        invalid_previous_plan when it is not one)."""
+        if self._previous is None and self.previous_plan is not None:
+            self._previous = previous_plan(self.previous_plan)
+        return self._previous
 
     def depot_list(self) -> list[Depot]:
         """Every depot with its id: `depot` ('depot') first, then `depots`."""
@@ -319,6 +340,27 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
     return errors
 
 
+def _check_replan(req: LayoutRequest) -> list[str]:
+    """fleet_state and replan only with previous_plan; one entry per route; positions of
+    the request's kind."""
+    if req.previous_plan is None:
+        return [f"{name}: only with previous_plan (a re-plan)"
+                for name in ("fleet_state", "replan") if getattr(req, name) is not None]
+    errors = []
+    if req.hover_points is not None:
+        errors.append("hover_points: a re-plan keeps the previous plan's hover points "
+                      "(leave hover_points out)")
+    states = req.fleet_state or []
+    dup = [r for r, c in Counter(s.route for s in states).items() if c > 1]
+    if dup:
+        errors.append(f"fleet_state: routes given twice {dup[:5]}")
+    for i, s in enumerate(states):
+        if s.position is not None and s.position.geographic != req.geographic:
+            kind = "lat/lon" if req.geographic else "x/y metres"
+            errors.append(f"fleet_state.{i}.position: give it in {kind}, as the iotds")
+    return errors
+
+
 def _errors_of(exc: ValidationError) -> list[FieldError]:
     out = []
     for e in exc.errors():
@@ -340,6 +382,8 @@ def parse_layout(body: bytes | str | dict[str, Any],
     if not isinstance(body, dict):
         raise InvalidInput.one("body", "expected a JSON object")
     try:
-        return LayoutRequest.model_validate(body)
+        req = LayoutRequest.model_validate(body)
     except ValidationError as exc:
         raise InvalidInput(_errors_of(exc)) from None
+    req.previous  # noqa: B018 (a bad previous plan is an error here, not later)
+    return req

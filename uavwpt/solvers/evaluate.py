@@ -59,6 +59,17 @@ def fleet_violations(n_routes: int, max_uavs: int | None, subject: str = "fleet"
                       detail=f"{n_routes} routes for {what}={max_uavs}")]
 
 
+@dataclass(frozen=True)
+class RouteStart:
+    """Where a route in flight starts (a re-plan): its position, the charge in its pack
+    and the data on board; leg: its index among the legs' points (None: straight legs)."""
+
+    xy: np.ndarray
+    battery_j: float
+    data_mb: float
+    leg: int | None = None
+
+
 @dataclass
 class PlanEvaluation:
     # per hover point
@@ -103,7 +114,8 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
              labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
              excused: set[int] | None = None, max_uavs: int | None = None,
              route_types: list[int] | None = None,
-             fleet: list[FleetMember] | None = None, legs: Legs | None = None) -> PlanEvaluation:
+             fleet: list[FleetMember] | None = None, legs: Legs | None = None,
+             starts: list[RouteStart | None] | None = None) -> PlanEvaluation:
     """Figures of a plan.
 
     labels: hover index per IoTD (-1: not served); routes: hover indices per UAV;
@@ -112,7 +124,8 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
     IoTD is a violation. fleet (None: `params` and max_uavs at layout.depot) and
     route_types: each route's type, whose altitude, powers, battery, storage and depot
     its figures use. legs: the leg lengths and bends around no-fly zones, over hover_xy
-    then the depots (None: straight legs).
+    then the depots (None: straight legs). starts: per route, where a route in flight
+    starts (None: at its depot, on a full pack).
     """
     if fleet is None:  # params flown from the layout's (design type's) depot
         fleet = [FleetMember("default", params, layout.fleet[layout.design].depot, max_uavs)]
@@ -126,7 +139,7 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
     rf = _RouteFigures()
     for r, route in enumerate(routes):
         violations += rf.add(f"uav {r}", fleet[route_types[r]], route, layout, hover_xy,
-                             hover_ids, h, legs)
+                             hover_ids, h, legs, starts[r] if starts else None)
     for t, member in enumerate(fleet):
         n_t = sum(1 for r, route in enumerate(routes) if route and route_types[r] == t)
         violations += (fleet_violations(n_t, member.count) if len(fleet) == 1 else
@@ -213,18 +226,20 @@ class _RouteFigures:
 
     def add(self, name: str, member: FleetMember, route: list[int], layout: Layout,
             hover_xy: np.ndarray, hover_ids: list[Id], h: _HoverFigures,
-            legs: Legs | None) -> list[Violation]:
+            legs: Legs | None, start: RouteStart | None = None) -> list[Violation]:
         """The next route's figures; returns its battery and storage violations."""
         k = hover_xy.shape[0]
         u = member.params.uav
         depot = layout.depots_xy[member.depot]
         idx = np.asarray([x for x in route if 0 <= x < k], dtype=np.int64)
-        flown = None if legs is None else flown_legs(legs, k + member.depot, idx)
+        begin = k + member.depot if start is None or start.leg is None else start.leg
+        flown = None if legs is None else flown_legs(legs, begin, idx, k + member.depot)
         self.steps.append(timeline(depot, hover_xy, [hover_ids[x] for x in idx], idx,
                                    h.charge_s + h.max_tc, h.e_hover, h.data, member.params,
-                                   flown))
+                                   flown, start))
         if flown is None:
-            pts = np.vstack([depot, hover_xy[idx], depot])
+            first = depot if start is None else start.xy
+            pts = np.vstack([first, hover_xy[idx], depot])
             length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
         else:
             length = float(np.cumsum(flown[0])[-1])
@@ -236,8 +251,14 @@ class _RouteFigures:
         self.flights.append(length / u.speed_mps)
         self.data.append(float(h.data[idx].sum()))
         self.parts.append(e)
-        self.used.append(e.total / u.battery_j)
-        return route_violations(name, e.total, self.data[-1], u.usable_j, u.storage_mb)
+        if start is None:
+            self.used.append(e.total / u.battery_j)
+            return route_violations(name, e.total, self.data[-1], u.usable_j, u.storage_mb)
+        # in flight: the pack as it is, less the reserve; the storage less what is on board
+        self.used.append((u.battery_j - start.battery_j + e.total) / u.battery_j)
+        return route_violations(name, e.total, self.data[-1],
+                                start.battery_j - (u.battery_j - u.usable_j),
+                                u.storage_mb - start.data_mb)
 
 
 def _coverage_violations(layout: Layout, labels: np.ndarray, served: np.ndarray,
@@ -269,28 +290,34 @@ def _coverage_violations(layout: Layout, labels: np.ndarray, served: np.ndarray,
     return violations
 
 
-def flown_legs(legs: Legs, depot: int, route: np.ndarray
+def flown_legs(legs: Legs, depot: int, route: np.ndarray, end: int | None = None
                ) -> tuple[np.ndarray, list[np.ndarray]]:
-    """Each leg's length and bends on depot, route, depot (indices into `legs`)."""
-    seq = np.r_[depot, route, depot].astype(np.int64)
+    """Each leg's length and bends on depot, route, end (indices into `legs`; end: the
+    depot when not given)."""
+    seq = np.r_[depot, route, depot if end is None else end].astype(np.int64)
     return (legs.dist[seq[:-1], seq[1:]],
             [legs.path(int(a), int(b)) for a, b in itertools.pairwise(seq.tolist())])
 
 
 def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.ndarray,
              hover_s: np.ndarray, hover_j: np.ndarray, data_mb: np.ndarray,
-             params: Params, flown: tuple[np.ndarray, list[np.ndarray]] | None = None
-             ) -> list[Step]:
+             params: Params, flown: tuple[np.ndarray, list[np.ndarray]] | None = None,
+             start: RouteStart | None = None) -> list[Step]:
     """A route's steps: take-off, each hover (hover_s long, hover_j spent, data_mb
     collected), landing; flight at the UAV's speed and energy per metre. flown: the legs'
-    lengths and bends (`flown_legs`) where zones bend them; a bend is a `via` step."""
+    lengths and bends (`flown_legs`) where zones bend them; a bend is a `via` step.
+    start: a route in flight starts there (at its altitude, with its pack and data)."""
     u = params.uav
-    pts = np.vstack([depot, hover_xy[route], depot])
+    first = depot if start is None else start.xy
+    pts = np.vstack([first, hover_xy[route], depot])
     legs = np.hypot(*np.diff(pts, axis=0).T) if flown is None else flown[0]
-    t = dist = energy = data = 0.0
-    out = [Step(type="start", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
-                arrival_s=0.0, departure_s=0.0, distance_m=0.0, energy_used_j=0.0,
-                battery_left_j=u.battery_j, data_mb=0.0)]
+    t = dist = energy = 0.0
+    battery = u.battery_j if start is None else start.battery_j
+    data = 0.0 if start is None else start.data_mb
+    out = [Step(type="start", x=float(first[0]), y=float(first[1]),
+                altitude_m=0.0 if start is None else u.altitude_m, arrival_s=0.0,
+                departure_s=0.0, distance_m=0.0, energy_used_j=0.0, battery_left_j=battery,
+                data_mb=data)]
 
     def bends(j: int) -> float:
         """via steps of leg j; returns the metres flown on it up to its last bend."""
@@ -305,7 +332,7 @@ def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.n
             energy += seg * u.flight_j_per_m
             out.append(Step(type="via", x=float(b[0]), y=float(b[1]), altitude_m=u.altitude_m,
                             arrival_s=t, departure_s=t, distance_m=dist + done,
-                            energy_used_j=energy, battery_left_j=u.battery_j - energy,
+                            energy_used_j=energy, battery_left_j=battery - energy,
                             data_mb=data))
             here = b
         return done
@@ -322,12 +349,12 @@ def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.n
         out.append(Step(type="hover", hover_point_id=ids[j], x=float(pts[j + 1, 0]),
                         y=float(pts[j + 1, 1]), altitude_m=u.altitude_m, arrival_s=arrival,
                         departure_s=t, distance_m=dist, energy_used_j=energy,
-                        battery_left_j=u.battery_j - energy, data_mb=data))
+                        battery_left_j=battery - energy, data_mb=data))
     done = bends(len(route))
     dist += float(legs[-1])
     t += float(legs[-1] - done) / u.speed_mps
     energy += float(legs[-1] - done) * u.flight_j_per_m
     out.append(Step(type="end", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
                     arrival_s=t, departure_s=t, distance_m=dist, energy_used_j=energy,
-                    battery_left_j=u.battery_j - energy, data_mb=data))
+                    battery_left_j=battery - energy, data_mb=data))
     return out

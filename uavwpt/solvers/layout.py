@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import threading
 from collections import OrderedDict
@@ -54,12 +55,13 @@ class Layout:
 
     def __init__(self, req: LayoutRequest):
         depots = req.depot_list()
-        self.frame: LocalFrame | None = None
-        if req.geographic:
+        # a re-plan keeps the frame of the plan being flown
+        self.frame: LocalFrame | None = _previous_frame(req)
+        if self.frame is None and req.geographic:
             lat = np.array([p.lat for p in [*depots, *req.iotds]], dtype=float)
             lon = np.array([p.lon for p in [*depots, *req.iotds]], dtype=float)
             self.frame = LocalFrame.centred_on(lat, lon)
-        elif req.origin is not None:
+        elif self.frame is None and req.origin is not None:
             self.frame = LocalFrame(req.origin.lat, req.origin.lon)
         self.projected = req.geographic
         self.ids: list[Id] = [d.id for d in req.iotds]
@@ -101,6 +103,9 @@ class Layout:
         self.flown_zones = [z for z in self.zones if any(z.applies_at(a) for a in altitudes)]
         _check_depots_clear(self)
         self._obstacles: Obstacles | None = None
+        self.previous = req.previous  # a re-plan: the plan being flown (and its state)
+        self.fleet_state = list(req.fleet_state or [])
+        self.disruption_j = req.replan.disruption_j if req.replan else None
 
     def metres(self, points: Sequence[Located]) -> np.ndarray:
         """(n, 2) x, y of the points in the planning frame."""
@@ -121,6 +126,17 @@ class Layout:
     def n(self) -> int:
         return len(self.ids)
 
+    def only(self, iotds: np.ndarray) -> Layout:
+        """The same layout with only these IoTDs (indices), no explicit hover points: what
+        a re-plan plans again."""
+        out = copy.copy(self)
+        idx = np.asarray(iotds, dtype=np.int64)
+        out.ids = [self.ids[i] for i in idx.tolist()]
+        out.xy, out.data_mb, out.priority = self.xy[idx], self.data_mb[idx], self.priority[idx]
+        out.explicit_ids, out.explicit_xy, out.explicit_labels = [], np.zeros((0, 2)), None
+        out.hover_count = None
+        return out
+
     @property
     def obstacles(self) -> Obstacles | None:
         """The zones that apply to the fleet, grown by the margin (built once, on use)."""
@@ -128,6 +144,30 @@ class Layout:
             self._obstacles = airspace_obstacles([z.shape for z in self.flown_zones],
                                                  self.margin_m)
         return self._obstacles
+
+
+def _previous_frame(req: LayoutRequest) -> LocalFrame | None:
+    """A re-plan's frame: the previous plan's, which must be of the request's kind (its
+    x, y are the ones the re-plan keeps); None when not a re-plan or a local frame."""
+    prev = req.previous
+    if prev is None:
+        return None
+    frame = prev.summary.frame
+    loc, code = "previous_plan.summary.frame", "invalid_previous_plan"
+    geographic = req.geographic or req.origin is not None
+    if (frame.kind == "aeqd") != geographic:
+        said = "lat/lon" if frame.kind == "aeqd" else "local metres"
+        raise InvalidInput.one(loc, f"the previous plan is in {said}, the request is not: "
+                               "give the layout in the previous plan's kind", code)
+    if frame.kind == "local":
+        return None
+    assert frame.origin is not None and frame.origin.lat is not None
+    if req.origin is not None and (req.origin.lat, req.origin.lon) != (
+            frame.origin.lat, frame.origin.lon):
+        raise InvalidInput.one("origin", "another frame than the previous plan's origin "
+                               f"({frame.origin.lat}, {frame.origin.lon})", code)
+    assert frame.origin.lon is not None
+    return LocalFrame(frame.origin.lat, frame.origin.lon)
 
 
 def _explicit_labels(points: list[ExplicitHoverPoint], ids: list[Id]) -> np.ndarray | None:

@@ -129,6 +129,10 @@ def plan(layout: Layout, method: str | None = None, time_limit_s: float | None =
     """Plan a prepared layout: hover points, P1, legs, routes (the planner of `method`, the
     request's, else the default), the evaluation, the plan. slm: the runtime the SLM
     decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""
+    if layout.previous is not None:  # a re-plan: from the plan being flown
+        from .replanning.outcome import replan
+
+        return replan(layout)
     opts = layout.options
     deadline_s = time_limit_s or opts.time_limit_s or DEFAULT_TIME_LIMIT_S
     timings: dict[str, float] = {}

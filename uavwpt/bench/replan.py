@@ -1,0 +1,234 @@
+"""`uavwpt bench replan`: re-planning in flight on the paper's K=100 layouts.
+
+Each layout is planned, flown to mid-mission by its own timeline (half the longest route's
+duration, `outputs.fleet_state`), then one event: (a) the UAV with the most left to fly is
+lost; (b) 10 IoTDs are added (uniform over the square); (c) 10 IoTDs not served yet are
+removed; (d) the UAV with the most left to fly has 30% less battery than planned. For each:
+the re-plan's energy from now on and its changes (hover points moved to another route plus
+started routes reordered), its latency (median of --repeats, in one warm process), and
+two plans from scratch of the same remaining work with the UAVs where they are: the
+re-planner's own search with no previous routes and no disruption cost, and PyVRP
+(start and end depots per UAV, battery as shift duration, storage left as capacity) at
+--reference-time. Moves of a plan from scratch: hover points on another route than before
+(its routes matched to the previous ones by most hover points shared). Every re-plan is
+checked by the independent recount.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import itertools
+import json
+import statistics
+import time
+from typing import Any
+
+import numpy as np
+
+from ..outputs.fleet_state import fleet_state_at
+from ..recount import recount
+from ..schema.plan import Plan
+from ..schema.request import parse_layout
+from ..solvers.pipeline import allocate_by_type, plan_layout
+from ..solvers.prepare import prepare
+from ..solvers.replanning.previous import read_previous
+from ..solvers.replanning.remaining import remaining_work
+from ..solvers.replanning.replanner import (
+    RouteSearch,
+    improve,
+    insert_pool,
+    route_search,
+)
+from . import publish
+from .airspace import paper_body
+from .machine import machine
+
+EVENTS = ("lost", "added", "removed", "battery")
+
+
+def mid_mission(plan: Plan) -> float:
+    return max(r.steps[-1].arrival_s for r in plan.routes) / 2
+
+
+def event_body(body: dict, plan: Plan, event: str, seed: int) -> dict:
+    """The re-plan request of one event at mid-mission."""
+    out = {k: v for k, v in body.items() if k != "hover_points"}
+    out["previous_plan"] = json.loads(plan.model_dump_json())
+    state = fleet_state_at(plan, mid_mission(plan))
+    flying = [s for s in state if s["status"] == "flying"]
+    left = {r.uav: len(r.hover_point_ids) for r in plan.routes}
+    busiest = max(flying, key=lambda s: left[s["route"]] - len(s["done"]))
+    rng = np.random.default_rng(seed)
+    if event == "lost":
+        busiest.update(status="lost", position=None, battery_left_wh=None)
+    elif event == "battery":
+        busiest["battery_left_wh"] *= 0.7
+    elif event == "added":
+        top = max(int(d["id"]) for d in body["iotds"]) + 1
+        out["iotds"] = body["iotds"] + [
+            {"id": top + i, "x": float(x), "y": float(y), "data_mb": float(d)}
+            for i, (x, y, d) in enumerate(zip(*rng.uniform(0, 1000, (2, 10)),
+                                              rng.uniform(0.2, 0.5, 10), strict=True))]
+    elif event == "removed":
+        done = {h for s in state for h in s["done"]}
+        todo = [i for h in plan.hover_points if h.id not in done for i in h.iotd_ids]
+        gone = set(rng.choice(todo, 10, replace=False).tolist())
+        out["iotds"] = [d for d in body["iotds"] if d["id"] not in gone]
+    out["fleet_state"] = state
+    return out
+
+
+def _scratch_search(body: dict) -> tuple[RouteSearch, Any]:
+    """The re-plan's remaining work with every hover point off its route, the UAVs where
+    they are: (the search, its remaining work)."""
+    layout = prepare(parse_layout(body))
+    prev = read_previous(layout)
+    rem = remaining_work(layout, prev)
+    s = route_search(layout, rem, allocate_by_type(rem.layout, rem.hp), 0.0)
+    s.size[:] = 0
+    for r, v in enumerate(rem.vehicles):
+        s.R[r, 1] = rem.hp.xy.shape[0] + layout.fleet[v.type].depot
+    s.prev[:] = -1
+    s.started[:] = False
+    return s, (layout, rem, prev)
+
+
+def scratch_plan(body: dict, before: dict[Any, int]) -> dict[str, float]:
+    """The re-planner's search from no routes: energy and moves against `before`."""
+    s, (layout, rem, prev) = _scratch_search(body)
+    insert_pool(s, layout, rem, prev, list(range(rem.hp.xy.shape[0])))
+    improve(s)
+    return {"energy_j": s.energy_j(), "moves": _moves(s, rem, before)}
+
+
+def _moves(s: RouteSearch, rem, before: dict[Any, int], routes: list[list[int]] | None = None
+           ) -> int:
+    """Hover points on another route than before; fresh routes matched to the previous
+    routes they share most hover points with (flying routes keep their UAV)."""
+    routes = routes if routes is not None else [
+        s.R[r, 1:s.size[r] + 1].tolist() for r in range(len(s.vehicles))]
+    ids = [[rem.pending[p].id for p in r] for r in routes]
+    n_fly = sum(1 for v in rem.vehicles if v.start is not None)
+    uav: dict[int, int] = {r: rem.vehicles[r].uav for r in range(n_fly)}
+    free = {v.uav for v in rem.vehicles[n_fly:]}
+    for r in sorted(range(n_fly, len(ids)), key=lambda r: -len(ids[r])):
+        shared = {u: sum(1 for h in ids[r] if before.get(h) == u) for u in free}
+        if shared:
+            u = max(sorted(shared), key=lambda u: shared[u])
+            uav[r] = u
+            free.discard(u)
+    return sum(1 for r, hs in enumerate(ids) for h in hs
+               if h in before and before[h] != uav.get(r, -1))
+
+
+def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float) -> dict[str, float]:
+    """PyVRP on the same remaining work (one UAV type: the hover energy in metres)."""
+    from pyvrp import Model
+    from pyvrp.stop import MaxRuntime
+
+    s, (layout, rem, _) = _scratch_search(body)
+    P, scale = rem.hp.xy.shape[0], 1000
+    fj = float(s.fj[0])
+    m = Model()
+    n_nodes = s.D.shape[0]
+    locs = [m.add_location(x=0.0, y=0.0) for _ in range(n_nodes)]
+    depots = {int(n): m.add_depot(locs[n]) for n in range(P, n_nodes)}
+    for r, v in enumerate(rem.vehicles):
+        if v.start is not None:
+            m.add_vehicle_type(1, capacity=[int(s.sto[r] * 1e6)],
+                               start_depot=depots[int(s.R[r, 0])],
+                               end_depot=depots[int(s.R[r, s.size[r] + 1])],
+                               shift_duration=int(s.bat[r] / fj * scale))
+    home = depots[P + layout.fleet[0].depot]
+    m.add_vehicle_type(P, capacity=[int(layout.fleet[0].params.uav.storage_mb * 1e6)],
+                       start_depot=home, end_depot=home,
+                       shift_duration=int(layout.fleet[0].params.uav.usable_j / fj * scale))
+    for p in range(P):
+        m.add_client(locs[p], delivery=[int(np.ceil(s.dmb[p] * 1e6))],
+                     service_duration=int(np.ceil(s.E[0, p] / fj * scale)))
+    d = np.ceil(s.D * scale).astype(np.int64)
+    for i in range(n_nodes):
+        for j in range(n_nodes):
+            if i != j:
+                m.add_edge(locs[i], locs[j], distance=int(d[i, j]), duration=int(d[i, j]))
+    res = m.solve(stop=MaxRuntime(seconds), display=False, seed=0)
+    vehicles = [v for v in rem.vehicles if v.start is not None]
+    routes: list[list[int]] = [[] for _ in vehicles]
+    extra = []
+    for route in res.best.routes():
+        seq = [int(a.idx) for a in route if a.is_client()]
+        if route.vehicle_type() < len(vehicles):
+            routes[route.vehicle_type()] = seq
+        else:
+            extra.append(seq)
+    for r, seq in enumerate(routes):
+        s.R[r, 1:len(seq) + 1], s.size[r] = seq, len(seq)
+        s.R[r, len(seq) + 1] = P + layout.fleet[0].depot
+    h = P + layout.fleet[0].depot
+    energy = s.energy_j() + sum(
+        fj * (s.D[h, q[0]] + sum(s.D[a, b] for a, b in itertools.pairwise(q)) + s.D[q[-1], h])
+        + float(s.E[0, q].sum()) for q in extra if q)
+    return {"energy_j": energy, "moves": _moves(s, rem, before, routes + extra),
+            "feasible": bool(res.is_feasible())}
+
+
+def _before(plan: Plan) -> dict[Any, int]:
+    return {h: r.uav for r in plan.routes for h in r.hover_point_ids}
+
+
+def event_row(seed: int, event: str, plan: Plan, body: dict, repeats: int,
+              reference_s: float) -> dict[str, Any]:
+    req = event_body(body, plan, event, seed)
+    times = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        out = plan_layout(parse_layout(req))
+        times.append((time.perf_counter() - t) * 1e3)
+    assert out.changes is not None
+    check = recount(req, json.loads(out.model_dump_json()))
+    row: dict[str, Any] = {
+        "seed": seed, "event": event, "energy_j": out.changes.energy_j,
+        "repaired_j": out.changes.repaired_energy_j, "changes": out.changes.change_count,
+        "moved": len(out.changes.moved), "p50_ms": statistics.median(times),
+        "feasible": check.feasible and not out.summary.violations,
+        "unassigned": len(out.unassigned), "problems": check.problems[:3]}
+    row["scratch"] = scratch_plan(req, _before(plan))
+    if reference_s > 0:
+        try:
+            row["pyvrp"] = pyvrp_plan(req, _before(plan), reference_s)
+        except ImportError:
+            row["pyvrp"] = None
+    return row
+
+
+def _gap(row: dict, key: str) -> str:
+    ref = row.get(key)
+    if not ref:
+        return "-"
+    return f"{100 * (row['energy_j'] / ref['energy_j'] - 1):+.2f}% / {ref['moves']}"
+
+
+def table(rows: list[dict[str, Any]]) -> str:
+    out = ["| seed | event | re-plan Wh | changes (moved) | p50 ms | feasible | vs own "
+           "scratch: gap / its moves | vs PyVRP: gap / its moves |",
+           "|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(f"| {r['seed']} | {r['event']} | {r['energy_j'] / 3600:.3f} | "
+                   f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} | {r['feasible']} | "
+                   f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} |")
+    return "\n".join(out) + "\n"
+
+
+def main(args: argparse.Namespace) -> int:
+    rows = []
+    for seed in range(1, args.instances + 1):
+        body = paper_body(seed)
+        plan = plan_layout(parse_layout(copy.deepcopy(body)), time_limit_s=5.0)
+        for event in EVENTS:
+            rows.append(event_row(seed, event, plan, body, args.repeats, args.reference_time))
+    text = (f"# Re-planning in flight\n\n{machine()}\n\n"
+            f"`uavwpt bench replan --instances {args.instances} --repeats {args.repeats} "
+            f"--reference-time {args.reference_time:g}`\n\n" + table(rows))
+    publish(text, args.output, rows)
+    return 0

@@ -1,0 +1,88 @@
+"""A re-plan's inputs: the plan being flown (`previous_plan`), where each started route's UAV
+is (`fleet_state`), and what a change must be worth (`replan`). docs/replan.md."""
+
+from __future__ import annotations
+
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .errors import FieldError, InvalidInput, field_errors
+from .ids import Id
+from .plan import Plan
+
+INVALID_PREVIOUS_PLAN = "invalid_previous_plan"
+
+
+class Position(BaseModel):
+    """Where a UAV is: x, y in the plan's metres, or lat, lon (as the request's points)."""
+
+    model_config = ConfigDict(extra="forbid")
+    x: float | None = Field(None, allow_inf_nan=False, ge=-1e7, le=1e7)
+    y: float | None = Field(None, allow_inf_nan=False, ge=-1e7, le=1e7)
+    lat: float | None = Field(None, ge=-90, le=90, allow_inf_nan=False)
+    lon: float | None = Field(None, ge=-180, le=180, allow_inf_nan=False)
+
+    @model_validator(mode="after")
+    def _one_kind(self) -> Position:
+        metres = self.x is not None and self.y is not None
+        geo = self.lat is not None and self.lon is not None
+        given = [v is not None for v in (self.x, self.y, self.lat, self.lon)]
+        if metres == geo or sum(given) != 2:
+            raise ValueError("give x, y (metres) or lat, lon (degrees)")
+        return self
+
+    @property
+    def geographic(self) -> bool:
+        return self.lat is not None
+
+
+class RouteState(BaseModel):
+    """A started route of the previous plan, as it is now."""
+
+    model_config = ConfigDict(extra="forbid")
+    route: int = Field(ge=0, description="the previous plan's routes[].uav")
+    status: Literal["flying", "landed", "lost"] = Field(
+        description="flying: in the air at `position`; landed: back at its depot, done "
+                    "(what it did not serve is planned again); lost: gone (what it had not "
+                    "served is released, what it had collected is lost and planned again)")
+    position: Position | None = Field(None, description="flying: where the UAV is now")
+    battery_left_wh: float | None = Field(None, ge=0, le=1e6, allow_inf_nan=False,
+                                          description="flying: the charge left in its pack")
+    data_mb: float = Field(0.0, ge=0, le=1e9, allow_inf_nan=False,
+                           description="flying: the data on board")
+    done: list[Id] = Field(default_factory=list, description="the hover points it has "
+                           "served (their IoTDs charged and their data on board)")
+
+    @model_validator(mode="after")
+    def _flying_has_state(self) -> RouteState:
+        if self.status == "flying" and (self.position is None or self.battery_left_wh is None):
+            raise ValueError("a flying route needs its position and battery_left_wh")
+        return self
+
+
+class ReplanOptions(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    disruption_j: float | None = Field(
+        None, ge=0, le=1e9, allow_inf_nan=False,
+        description="the energy a change must save to be made: moving a hover point to "
+                    "another UAV, or changing the order (or the next stop) of a started "
+                    "route; default: 1% of the previous plan's mean route energy "
+                    "(docs/replan.md)")
+
+
+def previous_plan(raw: dict[str, Any]) -> Plan:
+    """The previous plan, validated as a plan of this service (schema_version 1.x); a bad
+    one is an InvalidInput with code invalid_previous_plan naming its fields."""
+    version = raw.get("schema_version")
+    if not isinstance(version, str) or not version.startswith("1."):
+        raise InvalidInput.one("previous_plan.schema_version", f"{version!r}: a plan of this "
+                               "service (schema_version 1.x)", INVALID_PREVIOUS_PLAN)
+    try:
+        return Plan.model_validate(raw)
+    except ValidationError as exc:
+        errors: list[FieldError] = []
+        for e in exc.errors()[:20]:
+            loc = ".".join(["previous_plan", *map(str, e["loc"])])
+            errors += field_errors(loc, e["msg"])
+        raise InvalidInput(errors, INVALID_PREVIOUS_PLAN) from None

@@ -1,0 +1,276 @@
+"""Numba kernels of the re-plan's search: cheapest insertion and a descent (relocate, swap,
+2-opt) over routes that start anywhere (a UAV in flight: its position) and end at their
+depot, each with its own battery and storage left, under a cost of energy plus
+`disruption_j` per change.
+
+Arrays (N nodes: the pending hover points 0..P-1, then depots and positions):
+R[r]: start node, hover points..., end node (size[r] hover points); fj[r]: J per metre;
+E[rtype[r], p]: hover energy; dmb[p]: data; bat[r], sto[r]: energy and storage a route may
+use; active[r]: a route the search may fill. Changes: prev[p] is the route p was on
+(-1: none, so it moves freely); a started route (started[r]) counts as reordered when its
+kept hover points (prev == r) are out of their previous order (rank) or its next stop is
+not the previous one (first[r], while that is still on it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+EPS = 1e-9
+
+
+@njit(cache=True, nogil=True)
+def route_energy(R, size, r, D, fj, E, rtype):
+    ln = 0.0
+    hov = 0.0
+    for i in range(size[r] + 1):
+        ln += D[R[r, i], R[r, i + 1]]
+    for i in range(1, size[r] + 1):
+        hov += E[rtype[r], R[r, i]]
+    return fj[r] * ln + hov
+
+
+@njit(cache=True, nogil=True)
+def route_data(R, size, r, dmb):
+    t = 0.0
+    for i in range(1, size[r] + 1):
+        t += dmb[R[r, i]]
+    return t
+
+
+@njit(cache=True, nogil=True)
+def reordered(R, size, r, prev, rank, first, started):
+    """Whether started route r is out of its previous order (see the module)."""
+    if not started[r]:
+        return False
+    last = -1
+    has_first = False
+    for i in range(1, size[r] + 1):
+        p = R[r, i]
+        if prev[p] == r:
+            if rank[p] < last:
+                return True
+            last = rank[p]
+        if p == first[r]:
+            has_first = True
+    return has_first and R[r, 1] != first[r]
+
+
+@njit(cache=True, nogil=True)
+def _shift_in(R, size, r, j, p):
+    """Insert p after position j of route r."""
+    for i in range(size[r] + 1, j, -1):
+        R[r, i + 1] = R[r, i]
+    R[r, j + 1] = p
+    size[r] += 1
+
+
+@njit(cache=True, nogil=True)
+def _shift_out(R, size, r, i):
+    """Remove the hover point at position i of route r; returns it."""
+    p = R[r, i]
+    for q in range(i, size[r] + 1):
+        R[r, q] = R[r, q + 1]
+    size[r] -= 1
+    return p
+
+
+@njit(cache=True, nogil=True)
+def _flags(R, size, a, b, prev, rank, first, started):
+    n = 1 if reordered(R, size, a, prev, rank, first, started) else 0
+    if b != a and reordered(R, size, b, prev, rank, first, started):
+        n += 1
+    return n
+
+
+@njit(cache=True, nogil=True)
+def best_insertion(p, R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d,
+                   prev, rank, first, started, dj):
+    """The cheapest feasible place for p (not on a route): (route, after position, cost
+    with disruption); route -1 when none fits."""
+    best_r, best_j, best = -1, -1, np.inf
+    for r in range(R.shape[0]):
+        if not active[r] or load_d[r] + dmb[p] > sto[r] * (1 + EPS):
+            continue
+        moved = dj if prev[p] >= 0 and prev[p] != r else 0.0
+        for j in range(size[r] + 1):
+            u, v = R[r, j], R[r, j + 1]
+            de = fj[r] * (D[u, p] + D[p, v] - D[u, v]) + E[rtype[r], p]
+            if load_e[r] + de > bat[r] * (1 + EPS):
+                continue
+            c = de + moved
+            if started[r] and (j == 0 or prev[p] == r) and c - dj < best:
+                f0 = _flags(R, size, r, r, prev, rank, first, started)
+                _shift_in(R, size, r, j, p)
+                f1 = _flags(R, size, r, r, prev, rank, first, started)
+                _shift_out(R, size, r, j + 1)
+                c += dj * (f1 - f0)
+            if c < best - EPS:
+                best_r, best_j, best = r, j, c
+    return best_r, best_j, best
+
+
+@njit(cache=True, nogil=True)
+def insert_all(pool, R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first,
+               started, dj):
+    """Cheapest insertion of the pool's hover points, the cheapest first, into active
+    routes; returns a mask of those that fit nowhere."""
+    n = pool.shape[0]
+    left = np.ones(n, dtype=np.bool_)
+    load_e = np.array([route_energy(R, size, r, D, fj, E, rtype) for r in range(R.shape[0])])
+    load_d = np.array([route_data(R, size, r, dmb) for r in range(R.shape[0])])
+    for _ in range(n):
+        pick, pr, pj, pc = -1, -1, -1, np.inf
+        for k in range(n):
+            if not left[k]:
+                continue
+            r, j, c = best_insertion(pool[k], R, size, D, fj, E, rtype, dmb, bat, sto,
+                                     active, load_e, load_d, prev, rank, first, started, dj)
+            if r >= 0 and c < pc - EPS:
+                pick, pr, pj, pc = k, r, j, c
+        if pick < 0:
+            break
+        _shift_in(R, size, pr, pj, pool[pick])
+        left[pick] = False
+        load_e[pr] = route_energy(R, size, pr, D, fj, E, rtype)
+        load_d[pr] = route_data(R, size, pr, dmb)
+    return left
+
+
+@njit(cache=True, nogil=True)
+def _relocate(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d, prev, rank,
+              first, started, dj, where):
+    """The best relocation of each hover point in turn, made when it pays; returns how
+    many were made."""
+    made = 0
+    for a in range(R.shape[0]):
+        for i in range(1, size[a] + 1):
+            where[R[a, i]] = a
+    for p in range(where.shape[0]):
+        a = where[p]
+        if a < 0:
+            continue
+        i = 1
+        while R[a, i] != p:
+            i += 1
+        u, v = R[a, i - 1], R[a, i + 1]
+        gain = fj[a] * (D[u, p] + D[p, v] - D[u, v]) + E[rtype[a], p]
+        f0 = _flags(R, size, a, a, prev, rank, first, started)
+        _shift_out(R, size, a, i)
+        load_e[a] -= gain
+        load_d[a] -= dmb[p]
+        f1 = _flags(R, size, a, a, prev, rank, first, started)
+        back = dj if prev[p] >= 0 and prev[p] != a else 0.0
+        stay = -gain - back + dj * (f1 - f0)  # the change of taking p off a
+        r, j, c = best_insertion(p, R, size, D, fj, E, rtype, dmb, bat, sto, active,
+                                 load_e, load_d, prev, rank, first, started, dj)
+        if r >= 0 and c + stay < -1e-7 and not (r == a and j == i - 1):
+            _shift_in(R, size, r, j, p)
+            where[p] = r
+            made += 1
+        else:
+            _shift_in(R, size, a, i - 1, p)
+            r = a
+        load_e[a] = route_energy(R, size, a, D, fj, E, rtype)
+        load_d[a] = route_data(R, size, a, dmb)
+        load_e[r] = route_energy(R, size, r, D, fj, E, rtype)
+        load_d[r] = route_data(R, size, r, dmb)
+    return made
+
+
+@njit(cache=True, nogil=True)
+def _swap_cost(R, size, a, i, b, j, D, fj, E, rtype):
+    p, q = R[a, i], R[b, j]
+    ua, va = R[a, i - 1], R[a, i + 1]
+    ub, vb = R[b, j - 1], R[b, j + 1]
+    da = fj[a] * (D[ua, q] + D[q, va] - D[ua, p] - D[p, va]) + E[rtype[a], q] - E[rtype[a], p]
+    db = fj[b] * (D[ub, p] + D[p, vb] - D[ub, q] - D[q, vb]) + E[rtype[b], p] - E[rtype[b], q]
+    return da, db
+
+
+@njit(cache=True, nogil=True)
+def _moved(p, r, prev, dj):
+    return dj if prev[p] >= 0 and prev[p] != r else 0.0
+
+
+@njit(cache=True, nogil=True)
+def _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, first,
+          started, dj):
+    """Swaps of two hover points between routes, each made when it pays."""
+    made = 0
+    for a in range(R.shape[0]):
+        for i in range(1, size[a] + 1):
+            for b in range(a + 1, R.shape[0]):
+                for j in range(1, size[b] + 1):
+                    p, q = R[a, i], R[b, j]
+                    da, db = _swap_cost(R, size, a, i, b, j, D, fj, E, rtype)
+                    if (load_e[a] + da > bat[a] * (1 + EPS)
+                            or load_e[b] + db > bat[b] * (1 + EPS)
+                            or load_d[a] - dmb[p] + dmb[q] > sto[a] * (1 + EPS)
+                            or load_d[b] - dmb[q] + dmb[p] > sto[b] * (1 + EPS)):
+                        continue
+                    c = (da + db + _moved(q, a, prev, dj) + _moved(p, b, prev, dj)
+                         - _moved(p, a, prev, dj) - _moved(q, b, prev, dj))
+                    if c - 2 * dj >= -1e-7:
+                        continue
+                    f0 = _flags(R, size, a, b, prev, rank, first, started)
+                    R[a, i], R[b, j] = q, p
+                    c += dj * (_flags(R, size, a, b, prev, rank, first, started) - f0)
+                    if c < -1e-7:
+                        load_e[a] += da
+                        load_e[b] += db
+                        load_d[a] += dmb[q] - dmb[p]
+                        load_d[b] += dmb[p] - dmb[q]
+                        made += 1
+                    else:
+                        R[a, i], R[b, j] = p, q
+    return made
+
+
+@njit(cache=True, nogil=True)
+def _reverse(R, r, i, j):
+    while i < j:
+        R[r, i], R[r, j] = R[r, j], R[r, i]
+        i += 1
+        j -= 1
+
+
+@njit(cache=True, nogil=True)
+def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj):
+    """Segment reversals within each route, each made when it pays."""
+    made = 0
+    for r in range(R.shape[0]):
+        for i in range(1, size[r]):
+            for j in range(i + 1, size[r] + 1):
+                de = fj[r] * (D[R[r, i - 1], R[r, j]] + D[R[r, i], R[r, j + 1]]
+                              - D[R[r, i - 1], R[r, i]] - D[R[r, j], R[r, j + 1]])
+                if de - dj >= -1e-7 or load_e[r] + de > bat[r] * (1 + EPS):
+                    continue
+                f0 = _flags(R, size, r, r, prev, rank, first, started)
+                _reverse(R, r, i, j)
+                c = de + dj * (_flags(R, size, r, r, prev, rank, first, started) - f0)
+                if c < -1e-7:
+                    load_e[r] += de
+                    made += 1
+                else:
+                    _reverse(R, r, i, j)
+    return made
+
+
+@njit(cache=True, nogil=True)
+def descend(R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, started,
+            dj, max_passes):
+    """Relocate, swap and 2-opt until none pays (or max_passes); returns the passes."""
+    load_e = np.array([route_energy(R, size, r, D, fj, E, rtype) for r in range(R.shape[0])])
+    load_d = np.array([route_data(R, size, r, dmb) for r in range(R.shape[0])])
+    where = np.full(E.shape[1], -1, dtype=np.int64)
+    for it in range(max_passes):
+        made = _relocate(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d,
+                         prev, rank, first, started, dj, where)
+        made += _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank,
+                      first, started, dj)
+        made += _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj)
+        if made == 0:
+            return it + 1
+    return max_passes

@@ -1,0 +1,146 @@
+"""A re-plan, end to end: the previous plan read and checked, what remains, the routes
+repaired and improved, the plan with its `changes` (docs/replan.md)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ... import __version__
+from ...schema.plan import (
+    Added,
+    Changes,
+    Dropped,
+    Moved,
+    Plan,
+    Released,
+    RouteOut,
+    Solver,
+)
+from ...schema.reasons import Reason
+from ..evaluate import evaluate, hover_types
+from ..layout import Layout
+from ..pipeline import airspace_out, allocate_by_type, build_plan, serving_charge_s
+from .previous import PreviousPlan, read_previous
+from .remaining import Remaining, remaining_work
+from .replanner import RouteSearch, improve, insert_pool, route_search, shed_overload
+
+
+def replan(layout: Layout) -> Plan:
+    """Plan the layout again from its previous plan and fleet state."""
+    t0 = time.perf_counter()
+    prev = read_previous(layout)
+    rem = remaining_work(layout, prev)
+    allocs = allocate_by_type(rem.layout, rem.hp)
+    s = route_search(layout, rem, allocs, prev.disruption_j)
+    on_routes = {p for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
+    pool = shed_overload(s) + [p for p in range(rem.hp.xy.shape[0]) if p not in on_routes]
+    left_out = insert_pool(s, layout, rem, prev, pool)
+    repaired_j = s.energy_j()
+    t = time.perf_counter()
+    passes = improve(s)
+    timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
+    out = _plan(layout, rem, prev, s, allocs, left_out, timings, passes)
+    out.changes = _changes(layout, rem, prev, s, left_out, repaired_j)
+    out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
+    return out
+
+
+def _flies(s: RouteSearch, r: int) -> bool:
+    """Whether row r is a route of the re-plan: in flight, or with hover points."""
+    return bool(s.started[r] or s.size[r] > 0)
+
+
+def _plan(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch, allocs,
+          left_out: dict[int, Reason], timings: dict[str, float], passes: int) -> Plan:
+    """The plan of the remaining work, then what was served before added to it."""
+    rows = [r for r in range(len(s.vehicles)) if _flies(s, r)]
+    routes = [s.R[r, 1:s.size[r] + 1].tolist() for r in rows]
+    route_types = [int(s.rtype[r]) for r in rows]
+    hp = rem.hp
+    labels = hp.labels.copy()
+    unassigned = dict(rem.unassigned)
+    left_with: dict[int, int] = {}
+    for p, why in left_out.items():
+        for i in np.flatnonzero(labels == p).tolist():
+            unassigned[i], left_with[i], labels[i] = why, p, -1
+    htype = hover_types(hp.xy.shape[0], routes, route_types, layout.design)
+    starts = [s.vehicles[r].start for r in rows]
+    ev = evaluate(rem.layout, layout.params, hp.xy, hp.ids, labels, routes,
+                  serving_charge_s(allocs, htype), excused=set(unassigned),
+                  route_types=route_types, fleet=layout.fleet, legs=s.legs, starts=starts)
+    solver = Solver(method="replan", version=__version__, iterations=passes,
+                    stopped_by="converged", start="repaired previous plan")
+    out = build_plan(rem.layout, hp, labels, routes, ev, unassigned, solver, timings,
+                     left_with, layout.options.start_time, route_types)
+    out.airspace = airspace_out(layout, s.legs)
+    for route, r in zip(out.routes, rows, strict=True):
+        _as_vehicle(route, s, r)
+    _add_served(out, layout, rem, prev)
+    return out
+
+
+def _as_vehicle(route: RouteOut, s: RouteSearch, r: int) -> None:
+    """The route's id, state and what it served, as the vehicle of row r."""
+    v = s.vehicles[r]
+    route.uav = v.uav
+    route.status = "flying" if v.start is not None else "planned"
+    route.served_hover_point_ids = list(v.served)
+    if v.previous_end_s is not None:
+        route.end_shift_s = route.steps[-1].arrival_s - (v.previous_end_s - v.was_at_s)
+
+
+def _add_served(out: Plan, layout: Layout, rem: Remaining, prev: PreviousPlan) -> None:
+    """The hover points served before the re-plan, and their IoTDs still in the request,
+    with the previous plan's figures."""
+    here = {layout.ids[i] for i in rem.served_iotds}
+    for h in rem.served_hover:
+        hover = prev.hover[h]
+        members = [i for i in hover.iotd_ids if i in here]
+        out.hover_points.append(hover.model_copy(update={"iotd_ids": members,
+                                                         "served_before": True}))
+        out.allocations += [prev.allocation[i] for i in members]
+    out.summary.hover_point_count = len(out.hover_points)
+
+
+def _changes(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch,
+             left_out: dict[int, Reason], repaired_j: float) -> Changes:
+    """What the re-plan changed, route by route and hover point by hover point."""
+    row_of = {int(p): r for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
+    uav = [v.uav for v in s.vehicles]
+    moved, added, released, dropped = [], [], [], list(rem.dropped)
+    for p, pend in enumerate(rem.pending):
+        to = uav[row_of[p]] if p in row_of else None
+        iotds = [layout.ids[i] for i in pend.iotds]
+        if pend.new:
+            added.append(Added(hover_point_id=pend.id, to_route=to, iotd_ids=iotds))
+        elif pend.released_from is not None:
+            released.append(Released(hover_point_id=pend.id, from_route=pend.released_from,
+                                     to_route=to, iotd_ids=iotds, data_lost=pend.data_lost))
+        elif to is None:
+            dropped.append(Dropped(hover_point_id=pend.id, from_route=pend.from_uav
+                                   if pend.from_uav >= 0 else None,
+                                   reason=left_out[p].text))
+        elif pend.from_uav != to:
+            moved.append(Moved(hover_point_id=pend.id, from_route=pend.from_uav
+                               if pend.from_uav >= 0 else _landed_from(prev, pend.id),
+                               to_route=to))
+    reordered = [uav[r] for r in range(len(s.vehicles))
+                 if r < len(rem.vehicles) and s.reordered(r, started_only=False)]
+    n_moves = sum(1 for p in range(len(rem.pending)) if s.prev[p] >= 0
+                  and row_of.get(p, -1) != s.prev[p])
+    n_reorders = sum(1 for r in range(len(rem.vehicles)) if s.reordered(r))
+    idle = [v.uav for r, v in enumerate(rem.vehicles) if not _flies(s, r)]
+    return Changes(disruption_j=s.dj, disruption_default=prev.disruption_default,
+                   moved=moved, added=added, joined=rem.joined, dropped=dropped,
+                   iotds_gone=rem.gone, reordered_routes=reordered,
+                   released_from_lost=released, landed=rem.landed, lost=rem.lost,
+                   new_routes=[v.uav for v in s.vehicles[len(rem.vehicles):]],
+                   idle_routes=idle, change_count=n_moves + n_reorders,
+                   energy_j=s.energy_j(), repaired_energy_j=repaired_j)
+
+
+def _landed_from(prev: PreviousPlan, hover_id) -> int:
+    """The previous route of a hover point a landed UAV left unserved."""
+    return next(r.uav for r in prev.plan.routes if hover_id in r.hover_point_ids)

@@ -1,0 +1,283 @@
+"""What is left to fly in a re-plan: the previous plan with each started route's state
+applied (what is served stays served; a lost UAV's hover points are released; a landed
+UAV is done) and the layout's changes (gone IoTDs leave their hover points, new ones join
+a kept hover point when that costs less hover energy than serving them alone, else LS-FCM
+gives them hover points of their own)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ...schema.ids import Id
+from ...schema.plan import Dropped, FinishedRoute, Joined
+from ...schema.reasons import Reason
+from ..allocation import allocate
+from ..channel import expected_gain, mb_to_bits
+from ..evaluate import RouteStart
+from ..hover_points import HoverPoints, choose_hover_points
+from ..layout import Layout
+from .previous import PreviousPlan
+
+JOIN_CANDIDATES = 3  # the nearest kept hover points a new IoTD may join
+REACH = 2.0  # x the plan's cluster radius: how far from a kept hover point a new IoTD joins
+
+
+@dataclass
+class Vehicle:
+    """A route of the re-plan: a previous one going on (flying or not started yet) or a
+    new one."""
+
+    uav: int
+    type: int  # index into layout.fleet
+    status: str  # flying | planned | new
+    seq: list[int]  # pending hover points (indices into Remaining.hp), in flying order
+    start: RouteStart | None = None  # flying: where it is, its pack and data on board
+    served: list[Id] = field(default_factory=list)  # served before the re-plan
+    was_at_s: float = 0.0  # flying: the previous timeline's time where it is now
+    previous_end_s: float | None = None  # the previous plan's landing time
+
+
+@dataclass
+class Pending:
+    """A hover point still to serve: its previous route (-1: none) and where it came from."""
+
+    id: Id
+    xy: np.ndarray
+    iotds: list[int]  # indices into layout
+    from_uav: int = -1
+    released_from: int | None = None  # a lost UAV's route
+    data_lost: bool = False
+    new: bool = False
+
+
+@dataclass
+class Remaining:
+    layout: Layout  # the IoTDs not served before (what the re-plan plans)
+    hp: HoverPoints  # the pending hover points over `layout`
+    pending: list[Pending]
+    vehicles: list[Vehicle]
+    served_hover: list[Id]  # served before the re-plan (their figures are the previous plan's)
+    served_iotds: list[int]  # indices into the full layout
+    unassigned: dict[int, Reason]  # indices into `layout`: LS-FCM's for new IoTDs
+    dropped: list[Dropped] = field(default_factory=list)
+    joined: list[Joined] = field(default_factory=list)
+    gone: list[Id] = field(default_factory=list)
+    landed: list[FinishedRoute] = field(default_factory=list)
+    lost: list[FinishedRoute] = field(default_factory=list)
+
+
+def remaining_work(layout: Layout, prev: PreviousPlan) -> Remaining:
+    """The re-plan's hover points, routes and IoTDs from the previous plan and the state."""
+    index = {iid: i for i, iid in enumerate(layout.ids)}
+    now = _routes_now(layout, prev)
+    served_iotds = [index[i] for h in now.served for i in prev.hover[h].iotd_ids
+                    if i in index]
+    pending, dropped = _pending(prev, now, index)
+    known = set(served_iotds) | {i for p in pending for i in p.iotds}
+    gone = sorted({i for h in prev.hover.values() for i in h.iotd_ids if i not in index},
+                  key=str)
+    new = [i for i in range(layout.n) if i not in known]
+    joined = _join(layout, pending, new)
+    joined_set = {index[j.iotd_id] for j in joined}
+    fresh = [i for i in new if i not in joined_set]
+    unassigned_full = _new_hover_points(layout, pending, fresh, prev)
+    keep = np.array(sorted(set(range(layout.n)) - set(served_iotds)), dtype=np.int64)
+    sub = layout.only(keep)
+    position = {int(i): j for j, i in enumerate(keep.tolist())}
+    labels = np.full(sub.n, -1, dtype=np.int64)
+    for k, p in enumerate(pending):
+        labels[[position[i] for i in p.iotds]] = k
+    hp = HoverPoints([p.id for p in pending], np.array([p.xy for p in pending]).reshape(-1, 2),
+                     labels, source="re-plan")
+    unassigned = {position[i]: r for i, r in unassigned_full.items()}
+    for v in now.vehicles:  # in the previous order (pending is built route by route)
+        v.seq = [k for k, p in enumerate(pending) if p.from_uav == v.uav]
+    return Remaining(sub, hp, pending, now.vehicles, now.served, served_iotds, unassigned,
+                     dropped, joined, gone, now.landed, now.lost)
+
+
+@dataclass
+class _RoutesNow:
+    served: list[Id] = field(default_factory=list)  # hover points served before
+    vehicles: list[Vehicle] = field(default_factory=list)
+    todo: dict[int, list[Id]] = field(default_factory=dict)  # uav -> pending, in order
+    # uav -> (served, not served, lost): the hover points of routes that ended
+    released: dict[int, tuple[list[Id], list[Id], bool]] = field(default_factory=dict)
+    landed: list[FinishedRoute] = field(default_factory=list)
+    lost: list[FinishedRoute] = field(default_factory=list)
+
+
+def _routes_now(layout: Layout, prev: PreviousPlan) -> _RoutesNow:
+    """Per previous route, by its state: the hover points served before (kept), the routes
+    going on and what each still has to serve, and the hover points of the routes that
+    ended (landed: not served yet; lost: all, with what it had collected)."""
+    now = _RoutesNow(served=[h.id for h in prev.plan.hover_points if h.served_before])
+    for r in prev.plan.routes:
+        st = prev.state.get(r.uav)
+        status = st.status if st else "planned"
+        done_set = set(st.done) if st else set()
+        done = [h for h in r.hover_point_ids if h in done_set]
+        rest = [h for h in r.hover_point_ids if h not in done_set]
+        earlier = list(r.served_hover_point_ids)
+        if status == "lost":
+            now.served = [h for h in now.served if h not in set(earlier)]
+            now.released[r.uav] = (earlier + done, rest, True)
+            now.lost.append(FinishedRoute(route=r.uav, served_hover_point_ids=earlier + done))
+            continue
+        now.served += [h for h in done if h not in now.served]
+        if status == "landed":
+            now.released[r.uav] = ([], rest, False)
+            now.landed.append(FinishedRoute(route=r.uav,
+                                            served_hover_point_ids=earlier + done))
+            continue
+        now.todo[r.uav] = rest
+        now.vehicles.append(_vehicle(layout, prev, r.uav, status, rest, earlier + done))
+    return now
+
+
+def _vehicle(layout: Layout, prev: PreviousPlan, uav: int, status: str, rest: list[Id],
+             served: list[Id]) -> Vehicle:
+    route = prev.routes[uav]
+    t = prev.route_type[uav]
+    v = Vehicle(uav, t, status, [], served=served,
+                previous_end_s=route.steps[-1].arrival_s if route.steps else None)
+    st = prev.state.get(uav)
+    if status == "flying" and st is not None and st.position is not None:
+        pos = st.position
+        if pos.geographic:
+            assert layout.frame is not None
+            x, y = layout.frame.to_xy([pos.lat], [pos.lon])
+            xy = np.array([float(np.ravel(x)[0]), float(np.ravel(y)[0])])
+        else:
+            xy = np.array([pos.x, pos.y], float)
+        assert st.battery_left_wh is not None
+        v.start = RouteStart(xy, st.battery_left_wh * 3600.0, st.data_mb)
+        v.was_at_s = _time_at(route, set(st.done), xy, layout.fleet[t].params.uav.speed_mps)
+    return v
+
+
+def _time_at(route, done: set[Id], xy: np.ndarray, speed_mps: float) -> float:
+    """When the previous timeline had the UAV where it is now: leaving the last hover
+    point it served (or the depot), then flying straight there."""
+    last = route.steps[0] if route.steps else None
+    for s in route.steps:
+        if s.type == "hover" and s.hover_point_id in done:
+            last = s
+    if last is None:
+        return 0.0
+    return last.departure_s + float(np.hypot(xy[0] - last.x, xy[1] - last.y)) / speed_mps
+
+
+def _pending(prev: PreviousPlan, now: _RoutesNow, index: dict[Id, int]
+             ) -> tuple[list[Pending], list[Dropped]]:
+    """The hover points to serve, route by route in their order, then the released ones,
+    with the IoTDs of each that still exist (a hover point left with none is dropped)."""
+    out: list[Pending] = []
+    dropped: list[Dropped] = []
+    items: list[tuple[Id, int, int | None, bool]] = [
+        (h, uav, None, False) for uav, hs in now.todo.items() for h in hs]
+    for uav, (was, rest, lost) in now.released.items():
+        items += [(h, -1, uav if lost else None, h in set(was)) for h in [*was, *rest]]
+    for h, uav, released_from, data_lost in items:
+        hover = prev.hover[h]
+        iotds = [index[i] for i in hover.iotd_ids if i in index]
+        if not iotds:
+            from_route = uav if uav >= 0 else released_from
+            dropped.append(Dropped(hover_point_id=h, from_route=from_route,
+                                   reason="none of its IoTDs is in the request"))
+            continue
+        out.append(Pending(h, np.array([hover.x, hover.y], float), iotds, uav,
+                           released_from, data_lost))
+    return out, dropped
+
+
+def _hover_energy(layout: Layout, xy: np.ndarray, iotds: list[int], params) -> float:
+    """P1's hover energy of one hover point at xy serving these IoTDs."""
+    horizontal = np.hypot(*(layout.xy[iotds] - xy).T)
+    alloc = allocate(expected_gain(horizontal, params), mb_to_bits(layout.data_mb[iotds]),
+                     np.zeros(len(iotds), dtype=np.int64), 1, params)
+    return float(alloc.hover_energy_j[0])
+
+
+def cluster_radius_m(layout: Layout, pending: list[Pending]) -> float:
+    """The median over kept hover points of their farthest IoTD's horizontal distance: how
+    far the plan's hover points reach (the design altitude when there are none)."""
+    radii = [float(np.hypot(*(layout.xy[p.iotds] - p.xy).T).max()) for p in pending if p.iotds]
+    return float(np.median(radii)) if radii else layout.params.uav.altitude_m
+
+
+def _join(layout: Layout, pending: list[Pending], new: list[int]) -> list[Joined]:
+    """New IoTDs joined to a kept hover point within reach (REACH x the plan's cluster
+    radius) when that adds less hover energy than a hover point of their own would spend,
+    within the design type's storage."""
+    if not pending or not new:
+        return []
+    params = layout.params
+    storage = params.uav.storage_mb
+    xy = np.array([p.xy for p in pending])
+    reach = REACH * cluster_radius_m(layout, pending)
+    out = []
+    for i in new:
+        dist = np.hypot(*(xy - layout.xy[i]).T)
+        near = np.argsort(dist, kind="stable")[:JOIN_CANDIDATES]
+        near = near[dist[near] <= reach]
+        if not near.size:
+            continue
+        best, pick = _hover_energy(layout, layout.xy[i], [i], params), -1
+        for k in near.tolist():
+            p = pending[k]
+            if layout.data_mb[[*p.iotds, i]].sum() > storage:
+                continue
+            extra = (_hover_energy(layout, p.xy, [*p.iotds, i], params)
+                     - _hover_energy(layout, p.xy, p.iotds, params))
+            if extra < best:
+                best, pick = extra, k
+        if pick >= 0:
+            pending[pick].iotds.append(i)
+            out.append(Joined(iotd_id=layout.ids[i], hover_point_id=pending[pick].id))
+    return out
+
+
+def _groups(xy: np.ndarray, radius_m: float) -> int:
+    """How many hover points the new IoTDs need: greedy groups of IoTDs within twice the
+    radius of a group's first one (the K their LS-FCM runs with)."""
+    left = list(range(xy.shape[0]))
+    n = 0
+    while left:
+        first = xy[left[0]]
+        left = [i for i in left if np.hypot(*(xy[i] - first)) > 2 * radius_m]
+        n += 1
+    return n
+
+
+def _new_hover_points(layout: Layout, pending: list[Pending], fresh: list[int],
+                      prev: PreviousPlan) -> dict[int, Reason]:
+    """LS-FCM over the new IoTDs that joined no kept hover point; new ids after the
+    previous plan's. Returns what it left out (indices into layout)."""
+    if not fresh:
+        return {}
+    sub = layout.only(np.array(fresh, dtype=np.int64))
+    sub.hover_count = _groups(sub.xy, cluster_radius_m(layout, pending))
+    hp = choose_hover_points(sub)
+    ids = _fresh_ids(prev, hp.xy.shape[0])
+    for k in range(hp.xy.shape[0]):
+        members = [fresh[i] for i in np.flatnonzero(hp.labels == k).tolist()]
+        if members:
+            pending.append(Pending(ids[k], hp.xy[k].copy(), members, new=True))
+    return {fresh[i]: r for i, r in hp.unassigned.items()}
+
+
+def _fresh_ids(prev: PreviousPlan, n: int) -> list[Id]:
+    """Hover point ids no previous hover point has: the next integers."""
+    taken = [h for h in prev.hover if isinstance(h, int)]
+    start = max(taken, default=-1) + 1
+    names = set(map(str, prev.hover))
+    out: list[Id] = []
+    k = start
+    while len(out) < n:
+        if str(k) not in names:
+            out.append(k)
+        k += 1
+    return out

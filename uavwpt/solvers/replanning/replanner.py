@@ -1,0 +1,221 @@
+"""The re-plan's routes: the previous routes with what is left (`remaining`), repaired
+(routes over their battery or storage left give up their cheapest-to-lose hover points,
+then everything not on a route goes in by cheapest insertion, a new route only where
+nothing fits), then improved by relocate, swap and 2-opt, each change made only when it
+saves more than `disruption_j` (`edits`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...schema.reasons import Reason
+from ..airspace.legs import Legs
+from ..allocation import Allocation
+from ..layout import Layout
+from . import edits
+from .previous import PreviousPlan
+from .remaining import Remaining, Vehicle
+
+MAX_PASSES = 50
+
+
+@dataclass
+class RouteSearch:
+    """The kernels' arrays (see `edits`) over the remaining work: rows 0..V-1 the routes
+    going on, then spare rows for new routes."""
+
+    R: np.ndarray
+    size: np.ndarray
+    D: np.ndarray
+    fj: np.ndarray
+    E: np.ndarray
+    rtype: np.ndarray
+    dmb: np.ndarray
+    bat: np.ndarray
+    sto: np.ndarray
+    active: np.ndarray
+    prev: np.ndarray
+    rank: np.ndarray
+    first: np.ndarray
+    started: np.ndarray
+    dj: float
+    vehicles: list[Vehicle]
+    legs: Legs | None
+
+    def args(self) -> tuple:
+        return (self.R, self.size, self.D, self.fj, self.E, self.rtype, self.dmb, self.bat,
+                self.sto, self.active, self.prev, self.rank, self.first, self.started)
+
+    def routes(self) -> list[list[int]]:
+        return [self.R[r, 1:self.size[r] + 1].tolist() for r in range(len(self.vehicles))]
+
+    def energy_j(self) -> float:
+        return float(sum(edits.route_energy(self.R, self.size, r, self.D, self.fj, self.E,
+                                            self.rtype) for r in range(len(self.vehicles))))
+
+    def reordered(self, r: int, started_only: bool = True) -> bool:
+        started = self.started if started_only else np.ones_like(self.started)
+        first = self.first if started_only else np.full_like(self.first, -1)
+        return bool(edits.reordered(self.R, self.size, r, self.prev, self.rank, first,
+                                    started))
+
+
+def route_search(layout: Layout, rem: Remaining, allocs: list[Allocation], dj: float
+                 ) -> RouteSearch:
+    """The arrays of the search: nodes are the pending hover points, the depots, then the
+    flying UAVs' positions (their legs around the zones when there are zones)."""
+    P, n_dep = rem.hp.xy.shape[0], layout.depots_xy.shape[0]
+    flying = [v for v in rem.vehicles if v.start is not None]
+    points = np.vstack([rem.hp.xy, layout.depots_xy,
+                        np.array([v.start.xy for v in flying]).reshape(-1, 2)])  # type: ignore[union-attr]
+    legs = Legs(points, layout.obstacles) if layout.obstacles is not None else None
+    D = legs.dist if legs is not None else np.hypot(*(points[:, None] - points[None]).T)
+    rows = len(rem.vehicles) + P
+    R = np.zeros((rows, P + 2), dtype=np.int64)
+    s = RouteSearch(R, np.zeros(rows, np.int64), np.ascontiguousarray(D), np.zeros(rows),
+                    np.array([a.hover_energy_j for a in allocs]).reshape(len(allocs), P),
+                    np.zeros(rows, np.int64),
+                    np.bincount(rem.hp.labels[rem.hp.labels >= 0], minlength=P,
+                                weights=rem.layout.data_mb[rem.hp.labels >= 0]),
+                    np.zeros(rows), np.zeros(rows), np.zeros(rows, np.bool_),
+                    np.full(P, -1, np.int64), np.zeros(P, np.int64), np.full(rows, -1, np.int64),
+                    np.zeros(rows, np.bool_), dj, list(rem.vehicles), legs)
+    f = 0
+    for r, v in enumerate(rem.vehicles):
+        start = None
+        if v.start is not None:
+            start = P + n_dep + f
+            v.start = type(v.start)(v.start.xy, v.start.battery_j, v.start.data_mb,
+                                    start if legs is not None else None)
+            f += 1
+        _set_row(s, layout, r, v, start)
+    return s
+
+
+def _set_row(s: RouteSearch, layout: Layout, r: int, v: Vehicle, start: int | None) -> None:
+    """Row r: vehicle v's start, hover points, depot, type, battery and storage left."""
+    P = s.prev.shape[0]
+    u = layout.fleet[v.type].params.uav
+    depot = P + layout.fleet[v.type].depot
+    s.R[r, 0] = depot if start is None else start
+    s.R[r, 1:len(v.seq) + 1] = v.seq
+    s.R[r, len(v.seq) + 1] = depot
+    s.size[r] = len(v.seq)
+    s.fj[r], s.rtype[r], s.active[r] = u.flight_j_per_m, v.type, True
+    s.bat[r], s.sto[r] = u.usable_j, u.storage_mb
+    if v.start is not None:
+        s.bat[r] = v.start.battery_j - (u.battery_j - u.usable_j)
+        s.sto[r] = u.storage_mb - v.start.data_mb
+        s.started[r] = True
+        s.first[r] = v.seq[0] if v.seq else -1
+    for i, p in enumerate(v.seq):
+        s.prev[p], s.rank[p] = r, i
+
+
+def shed_overload(s: RouteSearch) -> list[int]:
+    """Hover points taken off the routes over their battery or storage left, the one whose
+    leaving saves the most energy (or data) first; returns them."""
+    out = []
+    for r in range(len(s.vehicles)):
+        while s.size[r] > 0:
+            e = edits.route_energy(s.R, s.size, r, s.D, s.fj, s.E, s.rtype)
+            d = edits.route_data(s.R, s.size, r, s.dmb)
+            if e <= s.bat[r] * (1 + edits.EPS) and d <= s.sto[r] * (1 + edits.EPS):
+                break
+            seq = s.R[r, :s.size[r] + 2]
+            hov = seq[1:-1]
+            if d > s.sto[r] * (1 + edits.EPS):
+                i = int(np.argmax(s.dmb[hov])) + 1
+            else:
+                save = (s.D[seq[:-2], hov] + s.D[hov, seq[2:]] - s.D[seq[:-2], seq[2:]]) \
+                    * s.fj[r] + s.E[s.rtype[r], hov]
+                i = int(np.argmax(save)) + 1
+            out.append(int(seq[i]))
+            s.R[r, i:s.size[r] + 1] = s.R[r, i + 1:s.size[r] + 2].copy()
+            s.size[r] -= 1
+    return out
+
+
+def insert_pool(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
+                pool: list[int]) -> dict[int, Reason]:
+    """The pool's hover points by cheapest insertion; where none fits, a new route of the
+    type whose round trip costs least (within its count). Returns those left out, with why."""
+    left_out: dict[int, Reason] = {}
+    todo = np.array(sorted(pool), dtype=np.int64)
+    while todo.size:
+        left = edits.insert_all(todo, *s.args(), s.dj)
+        todo = todo[left]
+        if not todo.size:
+            break
+        p = int(todo[0])
+        row = _open_route(s, layout, rem, prev, p)
+        if row is None:
+            left_out[p] = _why_alone(s, layout, rem, prev, p)
+            todo = todo[1:]
+    return left_out
+
+
+def _available(layout: Layout, prev: PreviousPlan, s: RouteSearch, t: int) -> bool:
+    """Whether type t has an airframe for one more route (the landed and lost ones are
+    spent)."""
+    count = layout.fleet[t].count
+    if count is None:
+        return True
+    used = sum(1 for r in range(len(s.vehicles)) if s.rtype[r] == t and s.active[r])
+    used += sum(1 for uav, tt in prev.route_type.items()
+                if tt == t and uav in prev.state and prev.state[uav].status != "flying")
+    return used < count
+
+
+def _round_trip(s: RouteSearch, layout: Layout, t: int, p: int) -> float:
+    P = s.prev.shape[0]
+    d = P + layout.fleet[t].depot
+    return float(layout.fleet[t].params.uav.flight_j_per_m * (s.D[d, p] + s.D[p, d])
+                 + s.E[t, p])
+
+
+def _open_route(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
+                p: int) -> int | None:
+    """A new route for p: the feasible type with the cheapest round trip; None if none."""
+    best: tuple[float, int] | None = None
+    for t, member in enumerate(layout.fleet):
+        u = member.params.uav
+        cost = _round_trip(s, layout, t, p)
+        if (cost <= u.usable_j and s.dmb[p] <= u.storage_mb and _available(layout, prev, s, t)
+                and (best is None or cost < best[0])):
+            best = (cost, t)
+    if best is None:
+        return None
+    r = len(s.vehicles)
+    taken = {v.uav for v in s.vehicles} | set(prev.routes)
+    v = Vehicle(max(taken, default=-1) + 1, best[1], "new", [])
+    s.vehicles.append(v)
+    _set_row(s, layout, r, v, None)
+    return r
+
+
+def _why_alone(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
+               p: int) -> Reason:
+    """Why hover point p found no route."""
+    pend = rem.pending[p]
+    if pend.data_lost:
+        return Reason("data_lost", f"hover point {pend.id}: the lost UAV had collected its "
+                      "data, and no UAV left can serve it again")
+    fits = [t for t, m in enumerate(layout.fleet)
+            if _round_trip(s, layout, t, p) <= m.params.uav.usable_j
+            and s.dmb[p] <= m.params.uav.storage_mb]
+    if fits:
+        return Reason("uav_limit", f"hover point {pend.id}: no UAV left to fly it (every "
+                      "airframe of the types that could is on a route, landed or lost)")
+    if all(s.dmb[p] > m.params.uav.storage_mb for m in layout.fleet):
+        return Reason("storage_exceeded_alone", f"hover point {pend.id}: its data alone is "
+                      "more than one UAV's storage")
+    return Reason("battery_exceeded_alone", f"hover point {pend.id}: flying out and back "
+                  "and hovering there alone needs more than one battery")
+
+
+def improve(s: RouteSearch) -> int:
+    """The descent; returns its passes."""
+    return int(edits.descend(*s.args(), s.dj, MAX_PASSES))
