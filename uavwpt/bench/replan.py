@@ -65,11 +65,7 @@ def event_body(body: dict, plan: Plan, event: str, seed: int) -> dict:
     elif event == "battery":
         busiest["battery_left_wh"] *= 0.7
     elif event == "added":
-        top = max(int(d["id"]) for d in body["iotds"]) + 1
-        out["iotds"] = body["iotds"] + [
-            {"id": top + i, "x": float(x), "y": float(y), "data_mb": float(d)}
-            for i, (x, y, d) in enumerate(zip(*rng.uniform(0, 1000, (2, 10)),
-                                              rng.uniform(0.2, 0.5, 10), strict=True))]
+        out["iotds"] = body["iotds"] + new_iotds(body["iotds"], 10, rng)
     elif event == "removed":
         done = {h for s in state for h in s["done"]}
         todo = [i for h in plan.hover_points if h.id not in done for i in h.iotd_ids]
@@ -77,6 +73,17 @@ def event_body(body: dict, plan: Plan, event: str, seed: int) -> dict:
         out["iotds"] = [d for d in body["iotds"] if d["id"] not in gone]
     out["fleet_state"] = state
     return out
+
+
+def new_iotds(iotds: list[dict], n: int, rng: np.random.Generator) -> list[dict]:
+    """n IoTDs uniform over the bounding box of these (in their kind: x/y or lat/lon)."""
+    keys = ("x", "y") if iotds[0].get("x") is not None else ("lat", "lon")
+    box = np.array([[d[k] for k in keys] for d in iotds])
+    top = max(int(d["id"]) for d in iotds) + 1
+    pts = rng.uniform(box.min(axis=0), box.max(axis=0), (n, 2))
+    data = rng.uniform(0.2, 0.5, n)
+    return [{"id": top + i, keys[0]: float(a), keys[1]: float(b), "data_mb": float(d)}
+            for i, ((a, b), d) in enumerate(zip(pts, data, strict=True))]
 
 
 def _scratch_search(body: dict) -> tuple[RouteSearch, Any]:

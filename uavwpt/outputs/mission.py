@@ -93,6 +93,8 @@ def mission_of(plan: Plan, uav: int) -> Mission:
     """The mission of `uav`'s route (UnknownRoute, NotGeographic, or InvalidInput for a
     route without a start or hover steps)."""
     i, route = route_of(plan, uav)
+    if route.status == "flying":
+        return _in_flight(plan, i, route)
     where = f"routes.{i}.steps"
     starts = [j for j, s in enumerate(route.steps) if s.type == "start"]
     hovers = [j for j, s in enumerate(route.steps) if s.type == "hover"]
@@ -104,6 +106,22 @@ def mission_of(plan: Plan, uav: int) -> Mission:
                   lat=home_lat, lon=home_lon, alt=altitude)]
     items += [_waypoint(step, f"{where}.{j}") for j, step in enumerate(route.steps)
               if step.type in ("hover", "via")]
+    items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
+    speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
+    return Mission(home_lat, home_lon, items,
+                   speed if math.isfinite(speed) and speed > 0 else None)
+
+
+def _in_flight(plan: Plan, i: int, route: RouteOut) -> Mission:
+    """The rest of a re-planned route in flight, for a UAV in the air: no take-off, its
+    next stop first, then home (the depot it took off from: its launch point)."""
+    where = f"routes.{i}.steps"
+    depot = next((d for d in plan.depots if d.id == route.depot), None)
+    if depot is None:
+        raise InvalidInput.one(f"routes.{i}.depot", f"no depot {route.depot!r} in the plan")
+    home_lon, home_lat = lonlat(depot, f"depots.{route.depot}")
+    items = [_waypoint(step, f"{where}.{j}") for j, step in enumerate(route.steps)
+             if step.type in ("hover", "via")]
     items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
     speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
     return Mission(home_lat, home_lon, items,

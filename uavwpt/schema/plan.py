@@ -254,6 +254,9 @@ class Changes(BaseModel):
                                      "routes less what is gone, plus the cheapest insertion "
                                      "of what is new): the re-plan is never worse by energy "
                                      "plus disruption_j per change")
+    repaired_change_count: int = Field(description="the repaired plan's changes (a new "
+                                       "hover point before a started route's next stop is "
+                                       "one)")
 
 
 SCHEMA_VERSION = "1.4"  # of the plan and job JSON; CHANGELOG.md says what each changed

@@ -84,10 +84,10 @@ def _plan_everything_once() -> None:
              for i, (x, y) in enumerate(rng.uniform(0, 400, (40, 2)))]
     zone = {"type": "Polygon", "coordinates": [[[150, 150], [250, 150], [250, 250],
                                                 [150, 250], [150, 150]]]}
-    plan_layout(parse_layout({"depot": {"x": 0.0, "y": 0.0}, "iotds": iotds,
-                              "hover_points": {"count": 8},
-                              "no_fly_zones": [{"id": "z", "polygon": zone}]}),
-                time_limit_s=60.0)
+    body = {"depot": {"x": 0.0, "y": 0.0}, "iotds": iotds, "hover_points": {"count": 8},
+            "no_fly_zones": [{"id": "z", "polygon": zone}]}
+    plan = plan_layout(parse_layout(body), time_limit_s=60.0)
+    _replan_once(body, plan)
     # iteration caps, not the clock: a cold call must reach every kernel
     xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
     problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
@@ -97,3 +97,21 @@ def _plan_everything_once() -> None:
                                      np.ones(12), [FleetType("a", 5.0, 1e6, 7.5, hover_j, 0, 3),
                                                    FleetType("b", 4.0, 1e6, 5.0, hover_j, 1, 3)])
     solve_heuristic(fleet, time_limit_s=120.0, max_iterations=4)
+
+
+def _replan_once(body: dict, plan) -> None:
+    """A re-plan of that plan at mid-mission with its first route lost (the re-plan's
+    kernels: insertion and its descent)."""
+    import json
+
+    from ..outputs.fleet_state import fleet_state_at
+    from ..schema.request import parse_layout
+    from .pipeline import plan_layout
+
+    mid = max(r.steps[-1].arrival_s for r in plan.routes) / 2
+    state = fleet_state_at(plan, mid)
+    for s in state[:1]:
+        s.update(status="lost", position=None, battery_left_wh=None)
+    again = {k: v for k, v in body.items() if k != "hover_points"}
+    plan_layout(parse_layout(again | {"previous_plan": json.loads(plan.model_dump_json()),
+                                      "fleet_state": state}))

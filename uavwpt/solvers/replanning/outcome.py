@@ -37,12 +37,12 @@ def replan(layout: Layout) -> Plan:
     on_routes = {p for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
     pool = shed_overload(s) + [p for p in range(rem.hp.xy.shape[0]) if p not in on_routes]
     left_out = insert_pool(s, layout, rem, prev, pool)
-    repaired_j = s.energy_j()
+    repaired = (s.energy_j(), s.change_count())
     t = time.perf_counter()
     passes = improve(s)
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     out = _plan(layout, rem, prev, s, allocs, left_out, timings, passes)
-    out.changes = _changes(layout, rem, prev, s, left_out, repaired_j)
+    out.changes = _changes(layout, rem, prev, s, left_out, repaired)
     out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return out
 
@@ -105,7 +105,7 @@ def _add_served(out: Plan, layout: Layout, rem: Remaining, prev: PreviousPlan) -
 
 
 def _changes(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch,
-             left_out: dict[int, Reason], repaired_j: float) -> Changes:
+             left_out: dict[int, Reason], repaired: tuple[float, int]) -> Changes:
     """What the re-plan changed, route by route and hover point by hover point."""
     row_of = {int(p): r for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
     uav = [v.uav for v in s.vehicles]
@@ -128,17 +128,14 @@ def _changes(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch,
                                to_route=to))
     reordered = [uav[r] for r in range(len(s.vehicles))
                  if r < len(rem.vehicles) and s.reordered(r, started_only=False)]
-    n_moves = sum(1 for p in range(len(rem.pending)) if s.prev[p] >= 0
-                  and row_of.get(p, -1) != s.prev[p])
-    n_reorders = sum(1 for r in range(len(rem.vehicles)) if s.reordered(r))
     idle = [v.uav for r, v in enumerate(rem.vehicles) if not _flies(s, r)]
     return Changes(disruption_j=s.dj, disruption_default=prev.disruption_default,
                    moved=moved, added=added, joined=rem.joined, dropped=dropped,
                    iotds_gone=rem.gone, reordered_routes=reordered,
                    released_from_lost=released, landed=rem.landed, lost=rem.lost,
                    new_routes=[v.uav for v in s.vehicles[len(rem.vehicles):]],
-                   idle_routes=idle, change_count=n_moves + n_reorders,
-                   energy_j=s.energy_j(), repaired_energy_j=repaired_j)
+                   idle_routes=idle, change_count=s.change_count(), energy_j=s.energy_j(),
+                   repaired_energy_j=repaired[0], repaired_change_count=repaired[1])
 
 
 def _landed_from(prev: PreviousPlan, hover_id) -> int:

@@ -55,6 +55,14 @@ class RouteSearch:
         return float(sum(edits.route_energy(self.R, self.size, r, self.D, self.fj, self.E,
                                             self.rtype) for r in range(len(self.vehicles))))
 
+    def change_count(self) -> int:
+        """Hover points off their previous route plus started routes reordered."""
+        on = np.full(self.prev.shape[0], -1, dtype=np.int64)
+        for r in range(len(self.vehicles)):
+            on[self.R[r, 1:self.size[r] + 1]] = r
+        moves = int(np.sum((self.prev >= 0) & (on != self.prev)))
+        return moves + sum(self.reordered(r) for r in range(len(self.vehicles)))
+
     def reordered(self, r: int, started_only: bool = True) -> bool:
         started = self.started if started_only else np.ones_like(self.started)
         first = self.first if started_only else np.full_like(self.first, -1)

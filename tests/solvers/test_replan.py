@@ -1,0 +1,236 @@
+"""Re-planning in flight (issue 25): each event alone and together, in metres and lat/lon,
+with a fleet of two depots; what is served stays served, flying UAVs get home, nothing is
+lost silently, and the no-change re-plan is the previous plan."""
+
+from __future__ import annotations
+
+import copy
+import json
+
+import pytest
+
+from uavwpt.bench.replan import EVENTS, event_body, mid_mission
+from uavwpt.outputs.fleet_state import fleet_state_at
+from uavwpt.outputs.mission import mission_of
+from uavwpt.recount import recount
+from uavwpt.schema.errors import InvalidInput
+from uavwpt.schema.plan import Plan
+from uavwpt.schema.request import parse_layout
+from uavwpt.solvers.generate import generate_fleet_layout, generate_layout
+from uavwpt.solvers.pipeline import plan_layout
+
+
+def _paper(k: int = 30, seed: int = 1) -> dict:
+    return json.loads(generate_layout(5 * k, k, seed=seed).model_dump_json())
+
+
+def _geo(body: dict) -> dict:
+    """The layout in lat/lon near Tromsø (70 N): 1 m is 1e-5 degrees of latitude."""
+    out = copy.deepcopy(body)
+    for p in [out["depot"], *out["iotds"]]:
+        x, y = p.pop("x"), p.pop("y")
+        p["lat"], p["lon"] = 69.6 + y * 9e-6, 18.9 + x * 2.6e-5
+    return out
+
+
+def _fleet() -> dict:
+    req = generate_fleet_layout(3, k=30)
+    return json.loads(req.model_dump_json(exclude_unset=True, exclude={"hover_points"}))
+
+
+@pytest.fixture(scope="module")
+def planned() -> dict[str, tuple[dict, Plan]]:
+    out = {}
+    for name, body in (("metres", _paper()), ("lonlat", _geo(_paper(seed=2))),
+                       ("fleet", _fleet())):
+        out[name] = (body, plan_layout(parse_layout(body), time_limit_s=5.0))
+    return out
+
+
+def _replan(body: dict) -> Plan:
+    return plan_layout(parse_layout(body))
+
+
+def _check(req: dict, before: Plan, after: Plan) -> None:
+    """Feasible by the recount; served stays served; flying UAVs get home within what is
+    left; every IoTD served, unassigned with a code, or served before; never worse than
+    the repaired previous plan."""
+    got = json.loads(after.model_dump_json())
+    check = recount(json.loads(parse_layout(req).model_dump_json()), got)  # with defaults
+    unassigned = {u.id for u in after.unassigned}
+    assert [p for p in check.problems if "unassigned" not in p] == []
+    assert not after.summary.violations
+    served = {a.iotd_id for a in after.allocations}
+    assert served | unassigned == {d["id"] for d in req["iotds"]}
+    assert not served & unassigned
+    state = {s["route"]: s for s in req.get("fleet_state", [])}
+    routes = {r.uav: r for r in after.routes}
+    for uav, s in state.items():
+        if s["status"] == "flying":
+            r = routes[uav]
+            assert r.status == "flying"
+            assert set(s["done"]) <= set(r.served_hover_point_ids)
+            assert r.steps[-1].type == "end" and r.steps[-1].battery_left_j >= r.reserve_j - 1e-6
+            assert r.steps[0].battery_left_j == pytest.approx(s["battery_left_wh"] * 3600)
+    before_depot = {r.uav: r.depot for r in before.routes}
+    for r in after.routes:
+        if r.uav in before_depot:
+            assert r.depot == before_depot[r.uav]
+    ch = after.changes
+    assert ch is not None
+    assert (ch.energy_j + ch.disruption_j * ch.change_count
+            <= ch.repaired_energy_j + ch.disruption_j * ch.repaired_change_count + 1e-6)
+
+
+@pytest.mark.parametrize("frame", ["metres", "lonlat", "fleet"])
+def test_no_change_is_the_previous_plan(planned, frame) -> None:
+    body, before = planned[frame]
+    again = {**body, "previous_plan": json.loads(before.model_dump_json())}
+    after = _replan(again)
+    assert after.changes is not None and after.changes.change_count == 0
+    assert not (after.changes.moved or after.changes.added or after.changes.dropped)
+    assert [r.hover_point_ids for r in after.routes] == [r.hover_point_ids for r in before.routes]
+    assert [r.uav for r in after.routes] == [r.uav for r in before.routes]
+    for a, b in zip(before.routes, after.routes, strict=True):
+        assert [s.model_dump() for s in a.steps] == [s.model_dump() for s in b.steps]
+    assert after.summary.total_energy_wh == before.summary.total_energy_wh
+
+
+@pytest.mark.parametrize("frame", ["metres", "lonlat", "fleet"])
+def test_mid_mission_without_an_event_changes_nothing(planned, frame) -> None:
+    body, before = planned[frame]
+    state = fleet_state_at(before, mid_mission(before))
+    assert any(s["status"] == "flying" for s in state)
+    req = {**body, "previous_plan": json.loads(before.model_dump_json()), "fleet_state": state}
+    after = _replan(req)
+    _check(req, before, after)
+    assert after.changes is not None and after.changes.change_count == 0
+    old = {r.uav: r for r in before.routes}
+    for r in after.routes:
+        assert r.served_hover_point_ids + r.hover_point_ids == old[r.uav].hover_point_ids
+        assert r.end_shift_s == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("event", EVENTS)
+@pytest.mark.parametrize("frame", ["metres", "lonlat", "fleet"])
+def test_each_event(planned, frame, event) -> None:
+    body, before = planned[frame]
+    req = event_body(body, before, event, seed=4)
+    after = _replan(req)
+    _check(req, before, after)
+    ch = after.changes
+    assert ch is not None
+    if event == "lost":
+        assert len(ch.lost) == 1 and ch.released_from_lost
+        assert any(r.data_lost for r in ch.released_from_lost)
+        assert ch.lost[0].route not in {r.uav for r in after.routes}
+    if event == "added":
+        new = {d["id"] for d in req["iotds"]} - {d["id"] for d in body["iotds"]}
+        placed = {i for a in ch.added for i in a.iotd_ids} | {j.iotd_id for j in ch.joined}
+        assert new <= placed | {u.id for u in after.unassigned}
+    if event == "removed":
+        gone = {d["id"] for d in body["iotds"]} - {d["id"] for d in req["iotds"]}
+        assert gone <= set(ch.iotds_gone)
+
+
+@pytest.mark.parametrize("frame", ["metres", "lonlat", "fleet"])
+def test_every_event_together(planned, frame) -> None:
+    body, before = planned[frame]
+    req = event_body(body, before, "added", seed=5)
+    removed = event_body(body, before, "removed", seed=5)
+    gone = {d["id"] for d in body["iotds"]} - {d["id"] for d in removed["iotds"]}
+    req["iotds"] = [d for d in req["iotds"] if d["id"] not in gone]
+    flying = [s for s in req["fleet_state"] if s["status"] == "flying"]
+    flying[0].update(status="lost", position=None, battery_left_wh=None)
+    if len(flying) > 1:
+        flying[1]["battery_left_wh"] *= 0.7
+    after = _replan(req)
+    _check(req, before, after)
+    assert after == _replan(copy.deepcopy(req)).model_copy(
+        update={"summary": after.summary})  # deterministic, timings aside
+
+
+def test_a_lost_uavs_data_is_served_again_or_listed(planned) -> None:
+    body, before = planned["metres"]
+    req = event_body(body, before, "lost", seed=1)
+    after = _replan(req)
+    ch = after.changes
+    assert ch is not None
+    lost_iotds = {i for r in ch.released_from_lost if r.data_lost for i in r.iotd_ids}
+    served = {a.iotd_id for a in after.allocations}
+    unassigned = {u.id: u.code for u in after.unassigned}
+    assert lost_iotds and all(i in served or unassigned.get(i) == "data_lost"
+                              for i in lost_iotds)
+
+
+def test_a_big_disruption_cost_moves_nothing_a_free_one_may(planned) -> None:
+    body, before = planned["metres"]
+    req = event_body(body, before, "lost", seed=1)
+    stiff = _replan({**req, "replan": {"disruption_j": 1e9}})
+    free = _replan({**req, "replan": {"disruption_j": 0.0}})
+    assert stiff.changes is not None and free.changes is not None
+    assert stiff.changes.change_count == 0
+    assert free.changes.energy_j <= stiff.changes.energy_j + 1e-6
+    assert not stiff.changes.disruption_default
+
+
+def test_a_flying_uavs_mission_has_no_take_off(planned) -> None:
+    body, before = planned["lonlat"]
+    req = event_body(body, before, "battery", seed=1)
+    after = _replan(req)
+    flying = [r for r in after.routes if r.status == "flying" and r.hover_point_ids]
+    m = mission_of(after, flying[0].uav)
+    from pymavlink.dialects.v20 import common as mavlink
+
+    assert m.items[0].command == mavlink.MAV_CMD_NAV_WAYPOINT
+    first = next(s for s in flying[0].steps if s.type in ("hover", "via"))
+    assert (m.items[0].lat, m.items[0].lon) == pytest.approx((first.lat, first.lon))
+    assert m.items[-1].command == mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
+
+
+@pytest.mark.parametrize("change, where", [
+    (lambda b: b["fleet_state"].append({"route": 99, "status": "landed"}), "fleet_state.2.route"),
+    (lambda b: b["previous_plan"]["routes"][0].update(uav_type="nope"),
+     "previous_plan.routes.0.uav_type"),
+    (lambda b: b["previous_plan"]["routes"][0]["hover_point_ids"].append("ghost"),
+     "previous_plan.routes.0.hover_point_ids"),
+    (lambda b: b["previous_plan"].update(schema_version="2.0"),
+     "previous_plan.schema_version"),
+    (lambda b: b["fleet_state"][0].update(done=["ghost"]), "fleet_state.0.done"),
+])
+def test_a_previous_plan_that_does_not_fit_is_named(planned, change, where) -> None:
+    body, before = planned["metres"]
+    req = {**copy.deepcopy(body), "previous_plan": json.loads(before.model_dump_json()),
+           "fleet_state": [{"route": r.uav, "status": "landed"} for r in before.routes[:2]]}
+    change(req)
+    with pytest.raises(InvalidInput) as err:
+        _replan(req)
+    assert err.value.code == "invalid_previous_plan"
+    assert where in [e.loc for e in err.value.errors]
+
+
+def test_another_frame_is_refused(planned) -> None:
+    body, before = planned["lonlat"]
+    metres, _ = planned["metres"]
+    with pytest.raises(InvalidInput) as err:
+        _replan({**metres, "previous_plan": json.loads(before.model_dump_json())})
+    assert err.value.code == "invalid_previous_plan"
+
+
+def test_re_plan_fields_need_a_previous_plan() -> None:
+    body = _paper()
+    with pytest.raises(InvalidInput) as err:
+        parse_layout({**body, "fleet_state": []})
+    assert "fleet_state" in [e.loc for e in err.value.errors]
+
+
+def test_fleet_state_at_follows_the_timeline(planned) -> None:
+    _, before = planned["metres"]
+    r = before.routes[0]
+    hover = next(s for s in r.steps if s.type == "hover")
+    leaving = fleet_state_at(before, hover.departure_s + 1e-9)[0]
+    assert leaving["done"] == [hover.hover_point_id]
+    assert leaving["battery_left_wh"] * 3600 == pytest.approx(hover.battery_left_j, rel=1e-6)
+    assert fleet_state_at(before, 0.0) == []
+    done = fleet_state_at(before, r.steps[-1].arrival_s + 1)
+    assert {s["status"] for s in done if s["route"] == r.uav} == {"landed"}
