@@ -22,6 +22,8 @@ def limits(settings: Settings) -> Limits:
 
 def check_fast_budget(req: LayoutRequest, settings: Settings) -> None:
     """A fast request whose clustering alone would outlast fast mode's cap is refused."""
+    if req.previous_plan is not None:  # a re-plan clusters only the new IoTDs
+        return
     need = clustering_estimate_s(req)
     cap = fast_limit_s(req, settings)
     if need > cap:

@@ -49,6 +49,8 @@ def choose_mode(req: LayoutRequest, fast_cap_s: float = float("inf")) -> ModeCho
         return ModeChoice("fast", "requested")
     if req.mode == "quality":
         return ModeChoice("quality", "requested")
+    if req.previous_plan is not None:
+        return ModeChoice("fast", "auto: a re-plan (no clustering but of new IoTDs)")
     need = clustering_estimate_s(req)
     if need > fast_cap_s:
         return ModeChoice("quality", f"auto: choosing the hover points takes about "

@@ -25,7 +25,7 @@ ErrorCode = Literal["invalid_layout", "too_many_iotds", "too_much_work", "body_t
                     "unauthorized", "job_not_found", "job_finished", "idempotency_conflict",
                     "invalid_cursor", "callback_not_allowed", "not_geographic",
                     "unknown_route", "invalid_zone", "depot_in_no_fly_zone",
-                    "too_many_zone_vertices", "rate_limited", "overloaded",
+                    "too_many_zone_vertices", "invalid_previous_plan", "rate_limited", "overloaded",
                     "queue_unavailable", "registry_unavailable", "not_found",
                     "method_not_allowed", "internal_error"]
 ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
@@ -55,6 +55,10 @@ ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
                                   "or within airspace.margin_m of it"),
     "too_many_zone_vertices": (422, "more no-fly zone vertices in all than "
                                     "UAVWPT_MAX_ZONE_VERTICES"),
+    "invalid_previous_plan": (422, "a re-plan whose previous_plan is not a plan of this "
+                                   "service (schema_version 1.x), or does not fit the "
+                                   "request or fleet_state: an unknown route, hover point "
+                                   "or UAV type, another frame (`errors` names each)"),
     "rate_limited": (429, "over UAVWPT_RATE_LIMIT for this API key, or over "
                           "UAVWPT_MAX_QUEUED_JOBS_PER_KEY; retry after Retry-After"),
     "overloaded": (429, "every planning thread busy and UAVWPT_FAST_QUEUE waiting, or "

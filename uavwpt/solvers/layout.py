@@ -106,6 +106,7 @@ class Layout:
         self.previous = req.previous  # a re-plan: the plan being flown (and its state)
         self.fleet_state = list(req.fleet_state or [])
         self.disruption_j = req.replan.disruption_j if req.replan else None
+        self.previous_read: object | None = None  # prepare's replanning.PreviousPlan
 
     def metres(self, points: Sequence[Located]) -> np.ndarray:
         """(n, 2) x, y of the points in the planning frame."""

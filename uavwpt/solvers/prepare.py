@@ -46,6 +46,10 @@ def prepare(req: LayoutRequest, limits: Limits = NO_LIMITS) -> Layout:
     layout = Layout(req)
     _check_cut_vertices(layout, limits)
     check_reachable(layout)
+    if layout.previous is not None:  # a re-plan: the plan being flown, checked here
+        from .replanning.previous import read_previous
+
+        layout.previous_read = read_previous(layout)
     return layout
 
 

@@ -30,7 +30,9 @@ from .replanner import RouteSearch, improve, insert_pool, route_search, shed_ove
 def replan(layout: Layout) -> Plan:
     """Plan the layout again from its previous plan and fleet state."""
     t0 = time.perf_counter()
-    prev = read_previous(layout)
+    prev = layout.previous_read
+    if not isinstance(prev, PreviousPlan):  # a layout built without prepare
+        prev = read_previous(layout)
     rem = remaining_work(layout, prev)
     allocs = allocate_by_type(rem.layout, rem.hp)
     s = route_search(layout, rem, allocs, prev.disruption_j)
