@@ -87,6 +87,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     from .solvers.warmup import warm_up
 
     raw = sys.stdin.read() if args.layout == "-" else Path(args.layout).read_text()
+    if args.previous or args.state:  # a re-plan: the plan being flown, where its UAVs are
+        raw = _with_replan(raw, args.previous, args.state)
     try:
         req = parse_layout(raw)
         layout = prepare(req)  # bad input is said before any compile
@@ -124,6 +126,33 @@ def cmd_plan(args: argparse.Namespace) -> int:
         print(f"wrote {args.plot}", file=sys.stderr)
     if args.view:
         _write_view(plan.model_dump_json(), Path(args.view).stem, args.view)
+    return 0
+
+
+def _with_replan(raw: str, previous: str | None, state: str | None) -> str:
+    """The layout with previous_plan and fleet_state from their files (a layout's own
+    hover_points left out: a re-plan keeps the previous plan's)."""
+    body = json.loads(raw)
+    if previous:
+        body["previous_plan"] = json.loads(Path(previous).read_text())
+        body.pop("hover_points", None)
+    if state:
+        body["fleet_state"] = json.loads(Path(state).read_text())
+    return json.dumps(body)
+
+
+def cmd_fly(args: argparse.Namespace) -> int:
+    from .outputs.fleet_state import fleet_state_at
+    from .schema.plan import Plan
+
+    raw = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()
+    state = fleet_state_at(Plan.model_validate_json(raw), args.at)
+    text = json.dumps(state, indent=1)
+    if args.output:
+        Path(args.output).write_text(text + "\n")
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        print(text)
     return 0
 
 
@@ -341,7 +370,18 @@ def build_parser() -> argparse.ArgumentParser:
                     help="write the plan view (map, timeline, battery, summary) as one HTML "
                          "file that works opened from disk")
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    pl.add_argument("--previous", default=None, metavar="PLAN",
+                    help="re-plan: the plan being flown (its previous_plan)")
+    pl.add_argument("--state", default=None, metavar="STATE",
+                    help="re-plan: the fleet_state JSON (a list; `uavwpt fly` writes one)")
     pl.set_defaults(func=cmd_plan)
+
+    fl = sub.add_parser("fly", help="a plan flown to a moment by its timeline: the "
+                                    "fleet_state a re-plan takes")
+    fl.add_argument("plan", help="plan JSON file, or - for stdin")
+    fl.add_argument("--at", type=float, required=True, help="seconds after take-off")
+    fl.add_argument("-o", "--output", default=None, help="fleet_state JSON file")
+    fl.set_defaults(func=cmd_fly)
 
     mi = sub.add_parser("mission", help="one route of a plan as a MAVLink mission (QGC WPL "
                                         "110 waypoints, or a QGroundControl .plan)")

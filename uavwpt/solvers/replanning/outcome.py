@@ -24,7 +24,14 @@ from ..layout import Layout
 from ..pipeline import airspace_out, allocate_by_type, build_plan, serving_charge_s
 from .previous import PreviousPlan, read_previous
 from .remaining import Remaining, remaining_work
-from .replanner import RouteSearch, improve, insert_pool, route_search, shed_overload
+from .replanner import (
+    RouteSearch,
+    fill_new_routes,
+    improve,
+    insert_pool,
+    route_search,
+    shed_overload,
+)
 
 
 def replan(layout: Layout) -> Plan:
@@ -38,10 +45,16 @@ def replan(layout: Layout) -> Plan:
     s = route_search(layout, rem, allocs, prev.disruption_j)
     on_routes = {p for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
     pool = shed_overload(s) + [p for p in range(rem.hp.xy.shape[0]) if p not in on_routes]
+    fresh = s.copy()
     left_out = insert_pool(s, layout, rem, prev, pool)
     repaired = (s.energy_j(), s.change_count())
     t = time.perf_counter()
     passes = improve(s)
+    if pool:  # the other repair: what is not on a route in new routes first
+        fresh_left = fill_new_routes(fresh, layout, rem, prev, pool)
+        fresh_passes = improve(fresh)
+        if (len(fresh_left), fresh.objective()) < (len(left_out), s.objective() - 1e-6):
+            s, left_out, passes = fresh, fresh_left, fresh_passes
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     out = _plan(layout, rem, prev, s, allocs, left_out, timings, passes)
     out.changes = _changes(layout, rem, prev, s, left_out, repaired)

@@ -6,6 +6,7 @@ saves more than `disruption_j` (`edits`)."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,18 @@ class RouteSearch:
     dj: float
     vehicles: list[Vehicle]
     legs: Legs | None
+
+    def copy(self) -> RouteSearch:
+        """A copy to repair another way (the arrays the search changes, and the routes)."""
+        return dataclasses.replace(self, R=self.R.copy(), size=self.size.copy(),
+                                   fj=self.fj.copy(), rtype=self.rtype.copy(),
+                                   bat=self.bat.copy(), sto=self.sto.copy(),
+                                   active=self.active.copy(), first=self.first.copy(),
+                                   started=self.started.copy(), vehicles=list(self.vehicles))
+
+    def objective(self) -> float:
+        """Energy plus disruption_j per change: what the search lowers."""
+        return self.energy_j() + self.dj * self.change_count()
 
     def args(self) -> tuple:
         return (self.R, self.size, self.D, self.fj, self.E, self.rtype, self.dmb, self.bat,
@@ -163,6 +176,28 @@ def insert_pool(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPl
             left_out[p] = _why_alone(s, layout, rem, prev, p)
             todo = todo[1:]
     return left_out
+
+
+def fill_new_routes(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
+                    pool: list[int]) -> dict[int, Reason]:
+    """The pool in new routes of its own first: each opened for the pool's hover point
+    farthest from its depot and filled by cheapest insertion; what no new route takes (no
+    airframe left) then goes in anywhere (`insert_pool`). A lost UAV's work is often
+    best flown by a fresh UAV with a full pack."""
+    P = s.prev.shape[0]
+    home = P + layout.fleet[layout.design].depot
+    todo = sorted(pool, key=lambda p: (-float(s.D[home, p]), p))
+    while todo:
+        row = _open_route(s, layout, rem, prev, todo[0])
+        if row is None:
+            break
+        only = np.zeros_like(s.active)
+        only[row] = True
+        args = list(s.args())
+        args[9] = only
+        left = edits.insert_all(np.array(todo, dtype=np.int64), *args, s.dj)
+        todo = [p for p, out in zip(todo, left.tolist(), strict=True) if out]
+    return insert_pool(s, layout, rem, prev, todo)
 
 
 def _available(layout: Layout, prev: PreviousPlan, s: RouteSearch, t: int) -> bool:
