@@ -4,7 +4,7 @@ changes, the flying UAV's mission has no take-off, and a bad previous plan is a 
 
 import httpx
 import pytest
-from servers import api
+from servers import api, wait_job
 
 from uavwpt.bench.replan import mid_mission
 from uavwpt.outputs.fleet_state import fleet_state_at
@@ -60,3 +60,16 @@ def test_a_previous_plan_that_does_not_fit_is_a_422(service):
     problem = r.json()
     assert problem["code"] == "invalid_previous_plan"
     assert any(e["loc"] == "fleet_state.0.route" for e in problem["errors"])
+
+
+def test_a_quality_job_takes_a_previous_plan(service):
+    first = httpx.post(f"{service}/v1/plan", json=body(), timeout=60).json()
+    plan = Plan.model_validate(first)
+    state = fleet_state_at(plan, mid_mission(plan))
+    again = {**body(), "previous_plan": first, "fleet_state": state, "mode": "quality"}
+    r = httpx.post(f"{service}/v1/plan", json=again, timeout=60)
+    assert r.status_code == 202, r.text
+    view = wait_job(service, r.json()["job_id"], {"succeeded", "failed"})
+    assert view["status"] == "succeeded", view
+    assert view["plan"]["changes"]["change_count"] == 0
+    assert {x["uav"] for x in view["plan"]["routes"]} <= {x.uav for x in plan.routes}

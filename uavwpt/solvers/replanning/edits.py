@@ -1,5 +1,5 @@
 """Numba kernels of the re-plan's search: cheapest insertion and a descent (relocate, swap,
-2-opt) over routes that start anywhere (a UAV in flight: its position) and end at their
+2-opt, 2-opt*) over routes that start anywhere (a UAV in flight: its position) and end at their
 depot, each with its own battery and storage left, under a cost of energy plus
 `disruption_j` per change.
 
@@ -259,18 +259,126 @@ def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj):
 
 
 @njit(cache=True, nogil=True)
+def _prefix(R, size, r, D, E, dmb, pl, eh, dp):
+    """Route r's length to each position, hover energy (per type) and data up to it."""
+    pl[r, 0] = 0.0
+    dp[r, 0] = 0.0
+    eh[:, r, 0] = 0.0
+    for i in range(1, size[r] + 2):
+        pl[r, i] = pl[r, i - 1] + D[R[r, i - 1], R[r, i]]
+        last = i <= size[r]
+        dp[r, i] = dp[r, i - 1] + (dmb[R[r, i]] if last else 0.0)
+        for t in range(E.shape[0]):
+            eh[t, r, i] = eh[t, r, i - 1] + (E[t, R[r, i]] if last else 0.0)
+
+
+@njit(cache=True, nogil=True)
+def _cross_tails(R, size, a, i, b, j, buf):
+    """Route a keeps its first i hover points then takes b's after its j-th, and b the
+    other way round; each keeps its own start and end. Its own inverse."""
+    na, nb = size[a] - i, size[b] - j
+    for k in range(na):
+        buf[k] = R[a, i + 1 + k]
+    end_a, end_b = R[a, size[a] + 1], R[b, size[b] + 1]
+    for k in range(nb):
+        R[a, i + 1 + k] = R[b, j + 1 + k]
+    R[a, i + 1 + nb] = end_a
+    for k in range(na):
+        R[b, j + 1 + k] = buf[k]
+    R[b, j + 1 + na] = end_b
+    size[a], size[b] = i + nb, j + na
+
+
+@njit(cache=True, nogil=True)
+def _off_route(R, size, r, prev):
+    n = 0
+    for i in range(1, size[r] + 1):
+        if prev[R[r, i]] >= 0 and prev[R[r, i]] != r:
+            n += 1
+    return n
+
+
+@njit(cache=True, nogil=True)
+def _tail_energy(R, size, a, i, b, j, D, fj, rtype, pl, eh):
+    """Route a's energy with b's hover points after its j-th in place of its own after
+    its i-th."""
+    ta = rtype[a]
+    end_a = R[a, size[a] + 1]
+    ln = pl[a, i]
+    if j < size[b]:
+        ln += D[R[a, i], R[b, j + 1]] + pl[b, size[b]] - pl[b, j + 1] + D[R[b, size[b]], end_a]
+    else:
+        ln += D[R[a, i], end_a]
+    return fj[a] * ln + eh[ta, a, i] + eh[ta, b, size[b]] - eh[ta, b, j]
+
+
+@njit(cache=True, nogil=True)
+def _two_opt_star(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d, prev,
+                  rank, first, started, dj, pl, eh, dp, buf):
+    """Tail exchanges between two routes (2-opt*), each made when it pays."""
+    made = 0
+    rows = R.shape[0]
+    for r in range(rows):
+        _prefix(R, size, r, D, E, dmb, pl, eh, dp)
+    for a in range(rows):
+        for b in range(a + 1, rows):
+            if not (active[a] and active[b]) or (size[a] == 0 and size[b] == 0):
+                continue
+            i = 0
+            while i <= size[a]:
+                j = 0
+                while j <= size[b]:
+                    if (i == size[a] and j == size[b]) or (i == 0 and j == 0):
+                        j += 1
+                        continue
+                    ea = _tail_energy(R, size, a, i, b, j, D, fj, rtype, pl, eh)
+                    eb = _tail_energy(R, size, b, j, a, i, D, fj, rtype, pl, eh)
+                    de = ea + eb - load_e[a] - load_e[b]
+                    da = dp[a, i] + dp[b, size[b]] - dp[b, j]
+                    db = dp[b, j] + dp[a, size[a]] - dp[a, i]
+                    bound = dj * (size[a] - i + size[b] - j + 2)
+                    if (de - bound >= -1e-7 or ea > bat[a] * (1 + EPS)
+                            or eb > bat[b] * (1 + EPS) or da > sto[a] * (1 + EPS)
+                            or db > sto[b] * (1 + EPS)):
+                        j += 1
+                        continue
+                    c0 = (_off_route(R, size, a, prev) + _off_route(R, size, b, prev)
+                          + _flags(R, size, a, b, prev, rank, first, started))
+                    _cross_tails(R, size, a, i, b, j, buf)
+                    c1 = (_off_route(R, size, a, prev) + _off_route(R, size, b, prev)
+                          + _flags(R, size, a, b, prev, rank, first, started))
+                    if de + dj * (c1 - c0) < -1e-7:
+                        load_e[a], load_e[b], load_d[a], load_d[b] = ea, eb, da, db
+                        _prefix(R, size, a, D, E, dmb, pl, eh, dp)
+                        _prefix(R, size, b, D, E, dmb, pl, eh, dp)
+                        made += 1
+                    else:
+                        _cross_tails(R, size, a, i, b, j, buf)
+                    j += 1
+                i += 1
+    return made
+
+
+@njit(cache=True, nogil=True)
 def descend(R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, started,
             dj, max_passes):
     """Relocate, swap and 2-opt until none pays (or max_passes); returns the passes."""
     load_e = np.array([route_energy(R, size, r, D, fj, E, rtype) for r in range(R.shape[0])])
     load_d = np.array([route_data(R, size, r, dmb) for r in range(R.shape[0])])
     where = np.full(E.shape[1], -1, dtype=np.int64)
+    width = R.shape[1]
+    pl = np.zeros((R.shape[0], width))
+    dp = np.zeros((R.shape[0], width))
+    eh = np.zeros((E.shape[0], R.shape[0], width))
+    buf = np.zeros(width, dtype=np.int64)
     for it in range(max_passes):
         made = _relocate(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d,
                          prev, rank, first, started, dj, where)
         made += _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank,
                       first, started, dj)
         made += _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj)
+        made += _two_opt_star(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e,
+                              load_d, prev, rank, first, started, dj, pl, eh, dp, buf)
         if made == 0:
             return it + 1
     return max_passes

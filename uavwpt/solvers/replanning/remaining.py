@@ -204,8 +204,15 @@ def _hover_energy(layout: Layout, xy: np.ndarray, iotds: list[int], params) -> f
 def cluster_radius_m(layout: Layout, pending: list[Pending]) -> float:
     """The median over kept hover points of their farthest IoTD's horizontal distance: how
     far the plan's hover points reach (the design altitude when there are none)."""
-    radii = [float(np.hypot(*(layout.xy[p.iotds] - p.xy).T).max()) for p in pending if p.iotds]
-    return float(np.median(radii)) if radii else layout.params.uav.altitude_m
+    owner = np.concatenate([np.full(len(p.iotds), k) for k, p in enumerate(pending)] or [[]])
+    if not owner.size:
+        return layout.params.uav.altitude_m
+    owner = owner.astype(np.int64)
+    iotds = np.concatenate([p.iotds for p in pending]).astype(np.int64)
+    centres = np.array([p.xy for p in pending])
+    far = np.zeros(len(pending))
+    np.maximum.at(far, owner, np.hypot(*(layout.xy[iotds] - centres[owner]).T))
+    return float(np.median(far[[bool(p.iotds) for p in pending]]))
 
 
 def _join(layout: Layout, pending: list[Pending], new: list[int]) -> list[Joined]:
