@@ -527,6 +527,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - data_lost
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -954,6 +955,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - data_lost
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1767,6 +1769,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - data_lost
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2196,6 +2199,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - data_lost
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2661,6 +2665,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - data_lost
                                 - type: 'null'
                                 title: Code
                                 description: 'unassigned: why, as a stable code'
@@ -2890,6 +2895,34 @@ paths:
                 $ref: '#/components/schemas/Readiness'
 components:
   schemas:
+    Added:
+      properties:
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Hover Point Id
+        to_route:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: To Route
+          description: 'null: no UAV could take it (its IoTDs are in unassigned)'
+        iotd_ids:
+          items:
+            anyOf:
+            - type: integer
+            - type: string
+              maxLength: 200
+          type: array
+          title: Iotd Ids
+      type: object
+      required:
+      - hover_point_id
+      - to_route
+      - iotd_ids
+      title: Added
     AirspaceOptions:
       properties:
         margin_m:
@@ -3014,6 +3047,123 @@ components:
       required:
       - url
       title: CallbackState
+    Changes:
+      properties:
+        disruption_j:
+          type: number
+          title: Disruption J
+          description: the energy each change had to save
+        disruption_default:
+          type: boolean
+          title: Disruption Default
+          description: whether disruption_j is the default
+        moved:
+          items:
+            $ref: '#/components/schemas/Moved'
+          type: array
+          title: Moved
+          description: hover points now flown by another route
+        added:
+          items:
+            $ref: '#/components/schemas/Added'
+          type: array
+          title: Added
+          description: new hover points (of new IoTDs)
+        joined:
+          items:
+            $ref: '#/components/schemas/Joined'
+          type: array
+          title: Joined
+          description: new IoTDs served from a kept hover point
+        dropped:
+          items:
+            $ref: '#/components/schemas/Dropped'
+          type: array
+          title: Dropped
+          description: hover points left with no IoTD
+        iotds_gone:
+          items:
+            anyOf:
+            - type: integer
+            - type: string
+              maxLength: 200
+          type: array
+          title: Iotds Gone
+          description: IoTDs of the previous plan not in the request
+        reordered_routes:
+          items:
+            type: integer
+          type: array
+          title: Reordered Routes
+          description: 'routes whose order of kept hover points changed (for a started
+            one, or its next stop: each a change)'
+        released_from_lost:
+          items:
+            $ref: '#/components/schemas/Released'
+          type: array
+          title: Released From Lost
+        landed:
+          items:
+            $ref: '#/components/schemas/FinishedRoute'
+          type: array
+          title: Landed
+        lost:
+          items:
+            $ref: '#/components/schemas/FinishedRoute'
+          type: array
+          title: Lost
+        new_routes:
+          items:
+            type: integer
+          type: array
+          title: New Routes
+        idle_routes:
+          items:
+            type: integer
+          type: array
+          title: Idle Routes
+          description: 'routes of the previous plan that no longer fly: what they
+            had went to others or was dropped'
+        change_count:
+          type: integer
+          title: Change Count
+          description: moves plus reordered started routes
+        energy_j:
+          type: number
+          title: Energy J
+          description: the re-plan's energy from now on
+        repaired_energy_j:
+          type: number
+          title: Repaired Energy J
+          description: 'the repaired previous plan''s (previous routes less what is
+            gone, plus the cheapest insertion of what is new): the re-plan is never
+            worse by energy plus disruption_j per change'
+        repaired_change_count:
+          type: integer
+          title: Repaired Change Count
+          description: the repaired plan's changes (a new hover point before a started
+            route's next stop is one)
+      type: object
+      required:
+      - disruption_j
+      - disruption_default
+      - moved
+      - added
+      - joined
+      - dropped
+      - iotds_gone
+      - reordered_routes
+      - released_from_lost
+      - landed
+      - lost
+      - new_routes
+      - idle_routes
+      - change_count
+      - energy_j
+      - repaired_energy_j
+      - repaired_change_count
+      title: Changes
+      description: What a re-plan changed from the previous plan, and why (docs/replan.md).
     ChannelParams:
       properties:
         bandwidth_hz:
@@ -3166,6 +3316,28 @@ components:
       - x
       - y
       title: DepotOut
+    Dropped:
+      properties:
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Hover Point Id
+        from_route:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: From Route
+        reason:
+          type: string
+          title: Reason
+      type: object
+      required:
+      - hover_point_id
+      - from_route
+      - reason
+      title: Dropped
     EnergyParts:
       properties:
         flight:
@@ -3242,6 +3414,24 @@ components:
       required:
       - id
       title: ExplicitHoverPoint
+    FinishedRoute:
+      properties:
+        route:
+          type: integer
+          title: Route
+        served_hover_point_ids:
+          items:
+            anyOf:
+            - type: integer
+            - type: string
+              maxLength: 200
+          type: array
+          title: Served Hover Point Ids
+      type: object
+      required:
+      - route
+      - served_hover_point_ids
+      title: FinishedRoute
     FleetEntry:
       properties:
         id:
@@ -3412,6 +3602,12 @@ components:
           type: number
           title: Energy J
           description: e_k = (P^H + P^T) T^E + P^H max T^C
+        served_before:
+          type: boolean
+          title: Served Before
+          description: 'a re-plan: served before it (by a route''s served_hover_point_ids);
+            its figures are the previous plan''s'
+          default: false
       type: object
       required:
       - id
@@ -3510,7 +3706,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.3'
+          default: '1.4'
         job_id:
           type: string
           title: Job Id
@@ -3565,7 +3761,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.3'
+          default: '1.4'
         job_id:
           type: string
           title: Job Id
@@ -3648,6 +3844,25 @@ components:
       - job_id
       - status
       title: JobView
+    Joined:
+      properties:
+        iotd_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Iotd Id
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Hover Point Id
+      type: object
+      required:
+      - iotd_id
+      - hover_point_id
+      title: Joined
     LayoutRequest:
       properties:
         depot:
@@ -3801,6 +4016,29 @@ components:
           $ref: '#/components/schemas/AirspaceOptions'
           default:
             margin_m: 10.0
+        previous_plan:
+          anyOf:
+          - additionalProperties: true
+            type: object
+          - type: 'null'
+          title: Previous Plan
+          description: 'a re-plan: the plan being flown, as this service returned
+            it (any schema_version 1.x); the body''s IoTDs and fleet are the layout
+            as it is now (docs/replan.md)'
+        fleet_state:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/RouteState'
+            type: array
+            maxItems: 10000
+          - type: 'null'
+          title: Fleet State
+          description: 'a re-plan: one entry per started route of previous_plan (routes
+            without one have not started)'
+        replan:
+          anyOf:
+          - $ref: '#/components/schemas/ReplanOptions'
+          - type: 'null'
       additionalProperties: false
       type: object
       required:
@@ -3919,6 +4157,26 @@ components:
       title: ModelsView
       description: 'GET /models: the registry and the planner fast mode uses when
         a request names none.'
+    Moved:
+      properties:
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Hover Point Id
+        from_route:
+          type: integer
+          title: From Route
+        to_route:
+          type: integer
+          title: To Route
+      type: object
+      required:
+      - hover_point_id
+      - from_route
+      - to_route
+      title: Moved
     MultiPolygonGeometry:
       properties:
         type:
@@ -3998,7 +4256,7 @@ components:
           title: Schema Version
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
-          default: '1.3'
+          default: '1.4'
         depots:
           items:
             $ref: '#/components/schemas/DepotOut'
@@ -4033,6 +4291,12 @@ components:
           - type: 'null'
           description: the no-fly zones and margin the plan keeps clear of; null without
             zones
+        changes:
+          anyOf:
+          - $ref: '#/components/schemas/Changes'
+          - type: 'null'
+          description: 'a re-plan: what changed from previous_plan; null for a plan
+            from scratch'
       type: object
       required:
       - hover_points
@@ -4103,6 +4367,41 @@ components:
       - type
       - coordinates
       title: PolygonGeometry
+    Position:
+      properties:
+        x:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: X
+        y:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: Y
+        lat:
+          anyOf:
+          - type: number
+            maximum: 90.0
+            minimum: -90.0
+          - type: 'null'
+          title: Lat
+        lon:
+          anyOf:
+          - type: number
+            maximum: 180.0
+            minimum: -180.0
+          - type: 'null'
+          title: Lon
+      additionalProperties: false
+      type: object
+      title: Position
+      description: 'Where a UAV is: x, y in the plan''s metres, or lat, lon (as the
+        request''s points).'
     Problem:
       properties:
         type:
@@ -4133,6 +4432,7 @@ components:
           - invalid_zone
           - depot_in_no_fly_zone
           - too_many_zone_vertices
+          - invalid_previous_plan
           - rate_limited
           - overloaded
           - queue_unavailable
@@ -4463,6 +4763,59 @@ components:
       - status
       - checks
       title: Readiness
+    Released:
+      properties:
+        hover_point_id:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Hover Point Id
+        from_route:
+          type: integer
+          title: From Route
+          description: the lost UAV's route
+        to_route:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: To Route
+        iotd_ids:
+          items:
+            anyOf:
+            - type: integer
+            - type: string
+              maxLength: 200
+          type: array
+          title: Iotd Ids
+        data_lost:
+          type: boolean
+          title: Data Lost
+          description: 'it had been served: the data collected there went with the
+            UAV, so its IoTDs are served again (code data_lost when no UAV can)'
+      type: object
+      required:
+      - hover_point_id
+      - from_route
+      - to_route
+      - iotd_ids
+      - data_lost
+      title: Released
+    ReplanOptions:
+      properties:
+        disruption_j:
+          anyOf:
+          - type: number
+            maximum: 1000000000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Disruption J
+          description: 'the energy a change must save to be made: moving a hover point
+            to another UAV, or changing the order (or the next stop) of a started
+            route; default: 1% of the previous plan''s mean route energy (docs/replan.md)'
+      additionalProperties: false
+      type: object
+      title: ReplanOptions
     RouteOut:
       properties:
         uav:
@@ -4522,6 +4875,31 @@ components:
           type: array
           title: Steps
           description: start, one hover per hover point, end
+        status:
+          type: string
+          enum:
+          - planned
+          - flying
+          title: Status
+          description: 'flying (a re-plan): in the air; its steps start where it is,
+            at the re-plan''s time'
+          default: planned
+        served_hover_point_ids:
+          items:
+            anyOf:
+            - type: integer
+            - type: string
+              maxLength: 200
+          type: array
+          title: Served Hover Point Ids
+          description: 'a re-plan: the hover points it served before it'
+        end_shift_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: End Shift S
+          description: 'a re-plan: how much later (+) or sooner (-) it lands than
+            the previous plan had it, counted from where the UAV is now'
       type: object
       required:
       - uav
@@ -4534,6 +4912,60 @@ components:
       - battery_used
       - steps
       title: RouteOut
+    RouteState:
+      properties:
+        route:
+          type: integer
+          minimum: 0.0
+          title: Route
+          description: the previous plan's routes[].uav
+        status:
+          type: string
+          enum:
+          - flying
+          - landed
+          - lost
+          title: Status
+          description: 'flying: in the air at `position`; landed: back at its depot,
+            done (what it did not serve is planned again); lost: gone (what it had
+            not served is released, what it had collected is lost and planned again)'
+        position:
+          anyOf:
+          - $ref: '#/components/schemas/Position'
+          - type: 'null'
+          description: 'flying: where the UAV is now'
+        battery_left_wh:
+          anyOf:
+          - type: number
+            maximum: 1000000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Battery Left Wh
+          description: 'flying: the charge left in its pack'
+        data_mb:
+          type: number
+          maximum: 1000000000.0
+          minimum: 0.0
+          title: Data Mb
+          description: 'flying: the data on board'
+          default: 0.0
+        done:
+          items:
+            anyOf:
+            - type: integer
+            - type: string
+              maxLength: 200
+          type: array
+          title: Done
+          description: the hover points it has served (their IoTDs charged and their
+            data on board)
+      additionalProperties: false
+      type: object
+      required:
+      - route
+      - status
+      title: RouteState
+      description: A started route of the previous plan, as it is now.
     Solver:
       properties:
         method:
@@ -4842,6 +5274,7 @@ components:
           - unreachable
           - uav_limit
           - in_no_fly_zone
+          - data_lost
           title: Code
           description: why, as a stable code (see the README's table)
         reason:

@@ -234,3 +234,38 @@ def test_fleet_state_at_follows_the_timeline(planned) -> None:
     assert fleet_state_at(before, 0.0) == []
     done = fleet_state_at(before, r.steps[-1].arrival_s + 1)
     assert {s["status"] for s in done if s["route"] == r.uav} == {"landed"}
+
+
+def test_a_flying_uav_short_of_battery_goes_home_and_others_take_its_work(planned) -> None:
+    body, before = planned["fleet"]
+    state = fleet_state_at(before, mid_mission(before))
+    flying = [s for s in state if s["status"] == "flying"]
+    routes = {r.uav: r for r in before.routes}
+    short = max(flying, key=lambda s: len(routes[s["route"]].hover_point_ids) - len(s["done"]))
+    left = [h for h in routes[short["route"]].hover_point_ids if h not in set(short["done"])]
+    assert left
+    r = routes[short["route"]]
+    depot = next(d for d in before.depots if d.id == r.depot)
+    x, y = short["position"]["x"], short["position"]["y"]
+    home_j = ((x - depot.x) ** 2 + (y - depot.y) ** 2) ** 0.5 * r.energy_j.flight / r.length_m
+    short["battery_left_wh"] = (1.2 * home_j + r.reserve_j) / 3600  # home, and a little more
+    req = {**body, "previous_plan": json.loads(before.model_dump_json()), "fleet_state": state}
+    after = _replan(req)
+    _check(req, before, after)
+    mine = next(r for r in after.routes if r.uav == short["route"])
+    assert len(mine.hover_point_ids) < len(left)
+    assert mine.steps[-1].battery_left_j >= mine.reserve_j - 1e-6
+    assert after.changes is not None and after.changes.moved
+
+
+def test_a_flying_uav_that_cannot_get_home_is_a_violation_not_a_secret(planned) -> None:
+    body, before = planned["metres"]
+    state = fleet_state_at(before, mid_mission(before))
+    short = next(s for s in state if s["status"] == "flying")
+    short["battery_left_wh"] = 0.01
+    after = _replan({**body, "previous_plan": json.loads(before.model_dump_json()),
+                     "fleet_state": state})
+    mine = next(r for r in after.routes if r.uav == short["route"])
+    assert mine.hover_point_ids == []  # everything it had went to others, or is listed
+    assert [v.kind for v in after.summary.violations] == ["battery"]
+    assert not after.summary.feasible

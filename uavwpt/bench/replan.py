@@ -39,6 +39,7 @@ from ..solvers.replanning.replanner import (
     improve,
     insert_pool,
     route_search,
+    shed_overload,
 )
 from . import publish
 from .airspace import paper_body
@@ -106,20 +107,19 @@ def scratch_plan(body: dict, before: dict[Any, int]) -> dict[str, float]:
     s, (layout, rem, prev) = _scratch_search(body)
     insert_pool(s, layout, rem, prev, list(range(rem.hp.xy.shape[0])))
     improve(s)
-    return {"energy_j": s.energy_j(), "moves": _moves(s, rem, before)}
+    routes = [s.R[r, 1:s.size[r] + 1].tolist() for r in range(len(s.vehicles))]
+    fixed = [v.uav if v.start is not None else None for v in s.vehicles]
+    return {"energy_j": s.energy_j(), "moves": _moves(rem, before, routes, fixed)}
 
 
-def _moves(s: RouteSearch, rem, before: dict[Any, int], routes: list[list[int]] | None = None
+def _moves(rem, before: dict[Any, int], routes: list[list[int]], fixed: list[int | None]
            ) -> int:
-    """Hover points on another route than before; fresh routes matched to the previous
-    routes they share most hover points with (flying routes keep their UAV)."""
-    routes = routes if routes is not None else [
-        s.R[r, 1:s.size[r] + 1].tolist() for r in range(len(s.vehicles))]
+    """Hover points on another route than before: a flying route is its UAV's (fixed), the
+    others are matched to the previous routes not flying, most hover points shared first."""
     ids = [[rem.pending[p].id for p in r] for r in routes]
-    n_fly = sum(1 for v in rem.vehicles if v.start is not None)
-    uav: dict[int, int] = {r: rem.vehicles[r].uav for r in range(n_fly)}
-    free = {v.uav for v in rem.vehicles[n_fly:]}
-    for r in sorted(range(n_fly, len(ids)), key=lambda r: -len(ids[r])):
+    uav = {r: u for r, u in enumerate(fixed) if u is not None}
+    free = {v.uav for v in rem.vehicles if v.start is None}
+    for r in sorted((r for r in range(len(ids)) if fixed[r] is None), key=lambda r: -len(ids[r])):
         shared = {u: sum(1 for h in ids[r] if before.get(h) == u) for u in free}
         if shared:
             u = max(sorted(shared), key=lambda u: shared[u])
@@ -129,9 +129,25 @@ def _moves(s: RouteSearch, rem, before: dict[Any, int], routes: list[list[int]] 
                if h in before and before[h] != uav.get(r, -1))
 
 
-def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float) -> dict[str, float]:
-    """PyVRP on the same remaining work (one UAV type: the hover energy in metres)."""
-    from pyvrp import Model
+def _repaired(body: dict) -> list[tuple[int | None, list[int]]]:
+    """The repaired previous plan's routes (the re-plan's start): (flying row or None,
+    hover points)."""
+    layout = prepare(parse_layout(body))
+    prev = read_previous(layout)
+    rem = remaining_work(layout, prev)
+    s = route_search(layout, rem, allocate_by_type(rem.layout, rem.hp), prev.disruption_j)
+    on = {p for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
+    insert_pool(s, layout, rem, prev, shed_overload(s) + [
+        p for p in range(rem.hp.xy.shape[0]) if p not in on])
+    return [(r if s.vehicles[r].start is not None else None, s.R[r, 1:s.size[r] + 1].tolist())
+            for r in range(len(s.vehicles)) if s.size[r] or s.vehicles[r].start is not None]
+
+
+def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float, warm: bool = False
+               ) -> dict[str, float]:
+    """PyVRP on the same remaining work (one UAV type: the hover energy in metres), from
+    scratch or (warm) from the repaired previous plan as its initial solution."""
+    from pyvrp import Model, Route, Solution
     from pyvrp.stop import MaxRuntime
 
     s, (layout, rem, _) = _scratch_search(body)
@@ -141,15 +157,15 @@ def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float) -> dict[str, 
     n_nodes = s.D.shape[0]
     locs = [m.add_location(x=0.0, y=0.0) for _ in range(n_nodes)]
     depots = {int(n): m.add_depot(locs[n]) for n in range(P, n_nodes)}
-    for r, v in enumerate(rem.vehicles):
-        if v.start is not None:
-            m.add_vehicle_type(1, capacity=[int(s.sto[r] * 1e6)],
-                               start_depot=depots[int(s.R[r, 0])],
-                               end_depot=depots[int(s.R[r, s.size[r] + 1])],
-                               shift_duration=int(s.bat[r] / fj * scale))
-    home = depots[P + layout.fleet[0].depot]
+    fly_rows = [r for r, v in enumerate(rem.vehicles) if v.start is not None]
+    for r in fly_rows:
+        m.add_vehicle_type(1, capacity=[int(s.sto[r] * 1e6)],
+                           start_depot=depots[int(s.R[r, 0])],
+                           end_depot=depots[int(s.R[r, s.size[r] + 1])],
+                           shift_duration=int(s.bat[r] / fj * scale))
+    h = P + layout.fleet[0].depot
     m.add_vehicle_type(P, capacity=[int(layout.fleet[0].params.uav.storage_mb * 1e6)],
-                       start_depot=home, end_depot=home,
+                       start_depot=depots[h], end_depot=depots[h],
                        shift_duration=int(layout.fleet[0].params.uav.usable_j / fj * scale))
     for p in range(P):
         m.add_client(locs[p], delivery=[int(np.ceil(s.dmb[p] * 1e6))],
@@ -159,24 +175,29 @@ def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float) -> dict[str, 
         for j in range(n_nodes):
             if i != j:
                 m.add_edge(locs[i], locs[j], distance=int(d[i, j]), duration=int(d[i, j]))
-    res = m.solve(stop=MaxRuntime(seconds), display=False, seed=0)
-    vehicles = [v for v in rem.vehicles if v.start is not None]
-    routes: list[list[int]] = [[] for _ in vehicles]
+    initial = None
+    if warm:
+        data = m.data()
+        initial = Solution(data, [Route(data, seq, fly_rows.index(r) if r is not None
+                                        else len(fly_rows)) for r, seq in _repaired(body)])
+    res = m.solve(stop=MaxRuntime(seconds), display=False, seed=0, initial_solution=initial)
+    routes: list[list[int]] = [[] for _ in fly_rows]
     extra = []
     for route in res.best.routes():
         seq = [int(a.idx) for a in route if a.is_client()]
-        if route.vehicle_type() < len(vehicles):
+        if route.vehicle_type() < len(fly_rows):
             routes[route.vehicle_type()] = seq
         else:
             extra.append(seq)
-    for r, seq in enumerate(routes):
-        s.R[r, 1:len(seq) + 1], s.size[r] = seq, len(seq)
-        s.R[r, len(seq) + 1] = P + layout.fleet[0].depot
-    h = P + layout.fleet[0].depot
-    energy = s.energy_j() + sum(
-        fj * (s.D[h, q[0]] + sum(s.D[a, b] for a, b in itertools.pairwise(q)) + s.D[q[-1], h])
-        + float(s.E[0, q].sum()) for q in extra if q)
-    return {"energy_j": energy, "moves": _moves(s, rem, before, routes + extra),
+    energy = sum(fj * (s.D[s.R[r, 0], q[0]] if q else s.D[s.R[r, 0], h]) for r, q in
+                 zip(fly_rows, routes, strict=True))
+    energy += sum(fj * (s.D[q[-1], h] + sum(s.D[a, b] for a, b in itertools.pairwise(q)))
+                  + float(s.E[0, q].sum()) for q in routes if q)
+    energy += sum(fj * s.D[h, q[0]] for q in extra if q)
+    energy += sum(fj * (s.D[q[-1], h] + sum(s.D[a, b] for a, b in itertools.pairwise(q)))
+                  + float(s.E[0, q].sum()) for q in extra if q)
+    fixed = [rem.vehicles[r].uav for r in fly_rows] + [None] * len(extra)
+    return {"energy_j": energy, "moves": _moves(rem, before, routes + extra, fixed),
             "feasible": bool(res.is_feasible())}
 
 
@@ -204,8 +225,9 @@ def event_row(seed: int, event: str, plan: Plan, body: dict, repeats: int,
     if reference_s > 0:
         try:
             row["pyvrp"] = pyvrp_plan(req, _before(plan), reference_s)
+            row["pyvrp_warm"] = pyvrp_plan(req, _before(plan), reference_s, warm=True)
         except ImportError:
-            row["pyvrp"] = None
+            row["pyvrp"] = row["pyvrp_warm"] = None
     return row
 
 
@@ -218,12 +240,13 @@ def _gap(row: dict, key: str) -> str:
 
 def table(rows: list[dict[str, Any]]) -> str:
     out = ["| seed | event | re-plan Wh | changes (moved) | p50 ms | feasible | vs own "
-           "scratch: gap / its moves | vs PyVRP: gap / its moves |",
-           "|---|---|---|---|---|---|---|---|"]
+           "scratch: gap / its moves | vs PyVRP: gap / its moves | vs PyVRP from the "
+           "repaired plan: gap / its moves |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(f"| {r['seed']} | {r['event']} | {r['energy_j'] / 3600:.3f} | "
                    f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} | {r['feasible']} | "
-                   f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} |")
+                   f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} | {_gap(r, 'pyvrp_warm')} |")
     return "\n".join(out) + "\n"
 
 
