@@ -170,7 +170,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.3'
+                schema_version: '1.4'
                 depots:
                 - id: depot
                   x: 500.0
@@ -187,6 +187,7 @@ paths:
                   charge_s: 39.21929047037763
                   collect_s: 5.198516195701565
                   energy_j: 2613.0832380077363
+                  served_before: false
                 - id: 1
                   x: 432.49995634215855
                   y: 624.9999476105903
@@ -198,9 +199,10 @@ paths:
                   charge_s: 49.89464997296867
                   collect_s: 5.852261412224294
                   energy_j: 3286.2920689893353
+                  served_before: false
                 - id: 2
-                  x: 709.9963042948261
-                  y: 500.0073914103475
+                  x: 709.9963042948262
+                  y: 500.00739141034757
                   uav_type: default
                   iotd_ids:
                   - s2
@@ -209,6 +211,7 @@ paths:
                   charge_s: 98.80035850394535
                   collect_s: 9.178654784374785
                   energy_j: 6386.954249455461
+                  served_before: false
                 routes:
                 - uav: 0
                   uav_type: default
@@ -217,12 +220,12 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2462974685342
-                  flight_s: 92.82462974685342
+                  length_m: 928.2462974685343
+                  flight_s: 92.82462974685343
                   duration_s: 300.96836108644567
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.847231014006
+                    flight: 6961.847231014007
                     hover: 10407.186566979615
                     transfer: 1879.1429894729165
                     total: 19248.17678746654
@@ -256,10 +259,10 @@ paths:
                     departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9963042948261
-                    y: 500.0073914103475
+                    x: 709.9963042948262
+                    y: 500.00739141034757
                     altitude_m: 20.0
-                    arrival_s: 100.38772516609207
+                    arrival_s: 100.38772516609208
                     departure_s: 208.3667384544122
                     distance_m: 446.408137808991
                     energy_used_j: 13021.307352012229
@@ -274,9 +277,9 @@ paths:
                     altitude_m: 20.0
                     arrival_s: 235.0738254032413
                     departure_s: 279.4916320693205
-                    distance_m: 713.479007297282
-                    energy_used_j: 17637.422111182146
-                    battery_left_j: 84260.57788881785
+                    distance_m: 713.4790072972821
+                    energy_used_j: 17637.42211118215
+                    battery_left_j: 84260.57788881783
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:03:55.073825Z'
                     departure_time: '2026-12-14T08:04:39.491632Z'
@@ -286,12 +289,14 @@ paths:
                     altitude_m: 0.0
                     arrival_s: 300.96836108644567
                     departure_s: 300.96836108644567
-                    distance_m: 928.2462974685342
-                    energy_used_j: 19248.17678746654
+                    distance_m: 928.2462974685343
+                    energy_used_j: 19248.176787466542
                     battery_left_j: 82649.82321253345
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:05:00.968361Z'
                     departure_time: '2026-12-14T08:05:00.968361Z'
+                  status: planned
+                  served_hover_point_ids: []
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
@@ -305,8 +310,8 @@ paths:
                   x: 445.0
                   y: 640.0
                   charge_s: 49.89464997296867
-                  collect_s: 1.1484050566918311
-                  harvested_j: 7.404846666850585e-05
+                  collect_s: 1.148405056691832
+                  harvested_j: 7.404846666850582e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
@@ -339,10 +344,10 @@ paths:
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2462974685342
+                  total_length_m: 928.2462974685343
                   total_energy_wh: 5.3467157742962605
                   energy_wh:
-                    flight: 1.9338464530594461
+                    flight: 1.9338464530594464
                     hover: 2.8908851574943375
                     transfer: 0.5219841637424768
                     total: 5.3467157742962605
@@ -356,11 +361,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 372.833
-                    allocate: 0.125
-                    route: 31.592
-                    evaluate: 0.666
-                    total: 405.616
+                    cluster: 646.579
+                    allocate: 0.165
+                    route: 93.067
+                    evaluate: 1.243
+                    total: 742.148
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1412,7 +1417,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.3'
+                schema_version: '1.4'
                 depots:
                 - id: depot
                   x: 500.0
@@ -1429,6 +1434,7 @@ paths:
                   charge_s: 39.21929047037763
                   collect_s: 5.198516195701565
                   energy_j: 2613.0832380077363
+                  served_before: false
                 - id: 1
                   x: 432.49995634215855
                   y: 624.9999476105903
@@ -1440,9 +1446,10 @@ paths:
                   charge_s: 49.89464997296867
                   collect_s: 5.852261412224294
                   energy_j: 3286.2920689893353
+                  served_before: false
                 - id: 2
-                  x: 709.9963042948261
-                  y: 500.0073914103475
+                  x: 709.9963042948262
+                  y: 500.00739141034757
                   uav_type: default
                   iotd_ids:
                   - s2
@@ -1451,6 +1458,7 @@ paths:
                   charge_s: 98.80035850394535
                   collect_s: 9.178654784374785
                   energy_j: 6386.954249455461
+                  served_before: false
                 routes:
                 - uav: 0
                   uav_type: default
@@ -1459,12 +1467,12 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2462974685342
-                  flight_s: 92.82462974685342
+                  length_m: 928.2462974685343
+                  flight_s: 92.82462974685343
                   duration_s: 300.96836108644567
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.847231014006
+                    flight: 6961.847231014007
                     hover: 10407.186566979615
                     transfer: 1879.1429894729165
                     total: 19248.17678746654
@@ -1498,10 +1506,10 @@ paths:
                     departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9963042948261
-                    y: 500.0073914103475
+                    x: 709.9963042948262
+                    y: 500.00739141034757
                     altitude_m: 20.0
-                    arrival_s: 100.38772516609207
+                    arrival_s: 100.38772516609208
                     departure_s: 208.3667384544122
                     distance_m: 446.408137808991
                     energy_used_j: 13021.307352012229
@@ -1516,9 +1524,9 @@ paths:
                     altitude_m: 20.0
                     arrival_s: 235.0738254032413
                     departure_s: 279.4916320693205
-                    distance_m: 713.479007297282
-                    energy_used_j: 17637.422111182146
-                    battery_left_j: 84260.57788881785
+                    distance_m: 713.4790072972821
+                    energy_used_j: 17637.42211118215
+                    battery_left_j: 84260.57788881783
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:03:55.073825Z'
                     departure_time: '2026-12-14T08:04:39.491632Z'
@@ -1528,12 +1536,14 @@ paths:
                     altitude_m: 0.0
                     arrival_s: 300.96836108644567
                     departure_s: 300.96836108644567
-                    distance_m: 928.2462974685342
-                    energy_used_j: 19248.17678746654
+                    distance_m: 928.2462974685343
+                    energy_used_j: 19248.176787466542
                     battery_left_j: 82649.82321253345
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:05:00.968361Z'
                     departure_time: '2026-12-14T08:05:00.968361Z'
+                  status: planned
+                  served_hover_point_ids: []
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
@@ -1547,8 +1557,8 @@ paths:
                   x: 445.0
                   y: 640.0
                   charge_s: 49.89464997296867
-                  collect_s: 1.1484050566918311
-                  harvested_j: 7.404846666850585e-05
+                  collect_s: 1.148405056691832
+                  harvested_j: 7.404846666850582e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
@@ -1581,10 +1591,10 @@ paths:
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2462974685342
+                  total_length_m: 928.2462974685343
                   total_energy_wh: 5.3467157742962605
                   energy_wh:
-                    flight: 1.9338464530594461
+                    flight: 1.9338464530594464
                     hover: 2.8908851574943375
                     transfer: 0.5219841637424768
                     total: 5.3467157742962605
@@ -1598,11 +1608,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 372.833
-                    allocate: 0.125
-                    route: 31.592
-                    evaluate: 0.666
-                    total: 405.616
+                    cluster: 646.579
+                    allocate: 0.165
+                    route: 93.067
+                    evaluate: 1.243
+                    total: 742.148
                   notes:
                   - LS-FCM with K=3
                   frame:

@@ -6,7 +6,7 @@ import httpx
 import pytest
 from servers import api, wait_job
 
-from uavwpt.bench.replan import mid_mission
+from uavwpt.flight_events import mid_mission
 from uavwpt.outputs.fleet_state import fleet_state_at
 from uavwpt.schema.plan import Plan
 

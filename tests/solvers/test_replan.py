@@ -9,7 +9,7 @@ import json
 
 import pytest
 
-from uavwpt.bench.replan import EVENTS, event_body, mid_mission
+from uavwpt.flight_events import EVENTS, event_body, mid_mission
 from uavwpt.outputs.fleet_state import fleet_state_at
 from uavwpt.outputs.mission import mission_of
 from uavwpt.recount import recount
@@ -210,7 +210,7 @@ def test_a_previous_plan_that_does_not_fit_is_named(planned, change, where) -> N
 
 
 def test_another_frame_is_refused(planned) -> None:
-    body, before = planned["lonlat"]
+    _, before = planned["lonlat"]
     metres, _ = planned["metres"]
     with pytest.raises(InvalidInput) as err:
         _replan({**metres, "previous_plan": json.loads(before.model_dump_json())})

@@ -55,7 +55,7 @@ def run_bench(args: argparse.Namespace) -> int:
 
         return main(args)
     if args.suite == "replan":
-        from .replan import main
+        from .replans import main
 
         return main(args)
     if args.suite == "service":

@@ -100,18 +100,14 @@ def _plan_everything_once() -> None:
 
 
 def _replan_once(body: dict, plan) -> None:
-    """A re-plan of that plan at mid-mission with its first route lost (the re-plan's
+    """A re-plan of that plan with its first route lost before take-off (the re-plan's
     kernels: insertion and its descent)."""
     import json
 
-    from ..outputs.fleet_state import fleet_state_at
     from ..schema.request import parse_layout
     from .pipeline import plan_layout
 
-    mid = max(r.steps[-1].arrival_s for r in plan.routes) / 2
-    state = fleet_state_at(plan, mid)
-    for s in state[:1]:
-        s.update(status="lost", position=None, battery_left_wh=None)
     again = {k: v for k, v in body.items() if k != "hover_points"}
     plan_layout(parse_layout(again | {"previous_plan": json.loads(plan.model_dump_json()),
-                                      "fleet_state": state}))
+                                      "fleet_state": [{"route": plan.routes[0].uav,
+                                                       "status": "lost"}]}))

@@ -204,7 +204,8 @@ def _hover_energy(layout: Layout, xy: np.ndarray, iotds: list[int], params) -> f
 def cluster_radius_m(layout: Layout, pending: list[Pending]) -> float:
     """The median over kept hover points of their farthest IoTD's horizontal distance: how
     far the plan's hover points reach (the design altitude when there are none)."""
-    owner = np.concatenate([np.full(len(p.iotds), k) for k, p in enumerate(pending)] or [[]])
+    owner = np.concatenate([np.full(len(p.iotds), k) for k, p in enumerate(pending)]
+                           or [np.zeros(0)])
     if not owner.size:
         return layout.params.uav.altitude_m
     owner = owner.astype(np.int64)

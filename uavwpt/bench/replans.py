@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from ..outputs.fleet_state import fleet_state_at
+from ..flight_events import EVENTS, event_body
 from ..recount import recount
 from ..schema.plan import Plan
 from ..schema.request import parse_layout
@@ -44,47 +44,6 @@ from ..solvers.replanning.replanner import (
 from . import publish
 from .airspace import paper_body
 from .machine import machine
-
-EVENTS = ("lost", "added", "removed", "battery")
-
-
-def mid_mission(plan: Plan) -> float:
-    return max(r.steps[-1].arrival_s for r in plan.routes) / 2
-
-
-def event_body(body: dict, plan: Plan, event: str, seed: int) -> dict:
-    """The re-plan request of one event at mid-mission."""
-    out = {k: v for k, v in body.items() if k != "hover_points"}
-    out["previous_plan"] = json.loads(plan.model_dump_json())
-    state = fleet_state_at(plan, mid_mission(plan))
-    flying = [s for s in state if s["status"] == "flying"]
-    left = {r.uav: len(r.hover_point_ids) for r in plan.routes}
-    busiest = max(flying, key=lambda s: left[s["route"]] - len(s["done"]))
-    rng = np.random.default_rng(seed)
-    if event == "lost":
-        busiest.update(status="lost", position=None, battery_left_wh=None)
-    elif event == "battery":
-        busiest["battery_left_wh"] *= 0.7
-    elif event == "added":
-        out["iotds"] = body["iotds"] + new_iotds(body["iotds"], 10, rng)
-    elif event == "removed":
-        done = {h for s in state for h in s["done"]}
-        todo = [i for h in plan.hover_points if h.id not in done for i in h.iotd_ids]
-        gone = set(rng.choice(todo, 10, replace=False).tolist())
-        out["iotds"] = [d for d in body["iotds"] if d["id"] not in gone]
-    out["fleet_state"] = state
-    return out
-
-
-def new_iotds(iotds: list[dict], n: int, rng: np.random.Generator) -> list[dict]:
-    """n IoTDs uniform over the bounding box of these (in their kind: x/y or lat/lon)."""
-    keys = ("x", "y") if iotds[0].get("x") is not None else ("lat", "lon")
-    box = np.array([[d[k] for k in keys] for d in iotds])
-    top = max(int(d["id"]) for d in iotds) + 1
-    pts = rng.uniform(box.min(axis=0), box.max(axis=0), (n, 2))
-    data = rng.uniform(0.2, 0.5, n)
-    return [{"id": top + i, keys[0]: float(a), keys[1]: float(b), "data_mb": float(d)}
-            for i, ((a, b), d) in enumerate(zip(pts, data, strict=True))]
 
 
 def _scratch_search(body: dict) -> tuple[RouteSearch, Any]:
@@ -205,8 +164,27 @@ def _before(plan: Plan) -> dict[Any, int]:
     return {h: r.uav for r in plan.routes for h in r.hover_point_ids}
 
 
+def _service_ms(url: str | None, req: dict, repeats: int) -> float | None:
+    """The median time of POST /v1/plan for the re-plan on a warm service (loopback)."""
+    if url is None:
+        return None
+    import httpx
+
+    body = json.dumps(req).encode()
+    headers = {"Content-Type": "application/json"}
+    times = []
+    with httpx.Client(timeout=60) as client:
+        client.post(f"{url}/v1/plan", content=body, headers=headers)
+        for _ in range(repeats):
+            t = time.perf_counter()
+            r = client.post(f"{url}/v1/plan", content=body, headers=headers)
+            times.append((time.perf_counter() - t) * 1e3)
+            r.raise_for_status()
+    return statistics.median(times)
+
+
 def event_row(seed: int, event: str, plan: Plan, body: dict, repeats: int,
-              reference_s: float) -> dict[str, Any]:
+              reference_s: float, url: str | None = None) -> dict[str, Any]:
     req = event_body(body, plan, event, seed)
     times = []
     for _ in range(repeats):
@@ -219,6 +197,7 @@ def event_row(seed: int, event: str, plan: Plan, body: dict, repeats: int,
         "seed": seed, "event": event, "energy_j": out.changes.energy_j,
         "repaired_j": out.changes.repaired_energy_j, "changes": out.changes.change_count,
         "moved": len(out.changes.moved), "p50_ms": statistics.median(times),
+        "service_p50_ms": _service_ms(url, req, repeats),
         "feasible": check.feasible and not out.summary.violations,
         "unassigned": len(out.unassigned), "problems": check.problems[:3]}
     row["scratch"] = scratch_plan(req, _before(plan))
@@ -238,27 +217,47 @@ def _gap(row: dict, key: str) -> str:
     return f"{100 * (row['energy_j'] / ref['energy_j'] - 1):+.2f}% / {ref['moves']}"
 
 
+def _ms(value: float | None) -> str:
+    return "-" if value is None else f"{value:.1f}"
+
+
 def table(rows: list[dict[str, Any]]) -> str:
-    out = ["| seed | event | re-plan Wh | changes (moved) | p50 ms | feasible | vs own "
+    out = ["| seed | event | re-plan Wh | changes (moved) | p50 ms (in process / service) | "
+           "feasible | vs own "
            "scratch: gap / its moves | vs PyVRP: gap / its moves | vs PyVRP from the "
            "repaired plan: gap / its moves |",
            "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(f"| {r['seed']} | {r['event']} | {r['energy_j'] / 3600:.3f} | "
-                   f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} | {r['feasible']} | "
+                   f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} / "
+                   f"{_ms(r['service_p50_ms'])} | {r['feasible']} | "
                    f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} | {_gap(r, 'pyvrp_warm')} |")
     return "\n".join(out) + "\n"
 
 
 def main(args: argparse.Namespace) -> int:
+    from .harness import api
+
     rows = []
-    for seed in range(1, args.instances + 1):
-        body = paper_body(seed)
-        plan = plan_layout(parse_layout(copy.deepcopy(body)), time_limit_s=5.0)
-        for event in EVENTS:
-            rows.append(event_row(seed, event, plan, body, args.repeats, args.reference_time))
+    with api() as url:
+        for seed in range(1, args.instances + 1):
+            body = paper_body(seed)
+            plan = plan_layout(parse_layout(copy.deepcopy(body)), time_limit_s=5.0)
+            for event in EVENTS:
+                rows.append(event_row(seed, event, plan, body, args.repeats,
+                                      args.reference_time, url))
     text = (f"# Re-planning in flight\n\n{machine()}\n\n"
             f"`uavwpt bench replan --instances {args.instances} --repeats {args.repeats} "
-            f"--reference-time {args.reference_time:g}`\n\n" + table(rows))
+            f"--reference-time {args.reference_time:g}`\n\n" + table(rows) + NOTES)
     publish(text, args.output, rows)
     return 0
+
+
+NOTES = """
+Gaps are the re-plan's energy from now on against the reference's (negative: the re-plan
+uses less); "its moves" are the reference's hover points on another route than before.
+Latency: `plan_layout(parse_layout(body))` in this process, and POST /v1/plan on a warm
+`uavwpt serve` on loopback (the body with its previous plan is about 0.3 MB of JSON), the
+median of --repeats after one untimed call. PyVRP runs --reference-time from scratch and
+again from the repaired previous plan as its initial solution.
+"""
