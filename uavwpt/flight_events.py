@@ -43,11 +43,27 @@ def event_body(body: dict, plan: Plan, event: str, seed: int) -> dict:
 
 
 def new_iotds(iotds: list[dict], n: int, rng: np.random.Generator) -> list[dict]:
-    """n IoTDs uniform over the bounding box of these (in their kind: x/y or lat/lon)."""
-    keys = ("x", "y") if iotds[0].get("x") is not None else ("lat", "lon")
-    box = np.array([[d[k] for k in keys] for d in iotds])
-    top = max(int(d["id"]) for d in iotds) + 1
+    """n IoTDs uniform over the bounding box of these, in their kind (x/y, or lat/lon with
+    longitudes taken the short way round the first one's, so a layout across the
+    antimeridian stays together), with ids none of them has."""
+    geographic = iotds[0].get("x") is None
+    keys = ("lat", "lon") if geographic else ("x", "y")
+    box = np.array([[d[k] for k in keys] for d in iotds], dtype=float)
+    if geographic:
+        box[:, 1] = box[0, 1] + (box[:, 1] - box[0, 1] + 180.0) % 360.0 - 180.0
     pts = rng.uniform(box.min(axis=0), box.max(axis=0), (n, 2))
+    if geographic:
+        pts[:, 1] = (pts[:, 1] + 180.0) % 360.0 - 180.0
     data = rng.uniform(0.2, 0.5, n)
-    return [{"id": top + i, keys[0]: float(a), keys[1]: float(b), "data_mb": float(d)}
-            for i, ((a, b), d) in enumerate(zip(pts, data, strict=True))]
+    taken = {str(d["id"]) for d in iotds}
+    ints = all(isinstance(d["id"], int) for d in iotds)
+    top = max(d["id"] for d in iotds) + 1 if ints else 0
+    ids: list = []
+    k = 0
+    while len(ids) < n:
+        cand = top + k if ints else f"new-{k}"
+        if str(cand) not in taken:
+            ids.append(cand)
+        k += 1
+    return [{"id": i, keys[0]: float(a), keys[1]: float(b), "data_mb": float(d)}
+            for i, (a, b), d in zip(ids, pts, data, strict=True)]

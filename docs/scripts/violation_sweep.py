@@ -5,37 +5,15 @@ unassigned aside). Run from the checkout: python docs/scripts/violation_sweep.py
 """
 
 import json
-import math
 import sys
 
-import numpy as np
-
-sys.path[:0] = ["tests", "tests/solvers"]  # the unusual layouts of the tests
+sys.path[:0] = ["tests", "tests/solvers", "docs/scripts"]  # the unusual layouts of the tests
 from test_unusual_layouts import layouts  # noqa: E402
+from violation_sweep_layouts import geo  # noqa: E402
 
 from uavwpt.recount import recount  # noqa: E402
 from uavwpt.schema.request import parse_layout  # noqa: E402
 from uavwpt.solvers.pipeline import plan_layout  # noqa: E402
-
-
-def geo(lat0, lon0, n=80, spread=0.01, seed=0, zone=False, reserve=0):
-    rng = np.random.default_rng(seed)
-    lats = np.clip(lat0 + rng.uniform(-spread, spread, n), -89.999, 89.999)
-    lons = lon0 + rng.uniform(-spread, spread, n) / max(0.05, math.cos(math.radians(lat0)))
-    lons = (lons + 180) % 360 - 180
-    body = {"depot": {"lat": lat0, "lon": ((lon0 + 180) % 360) - 180},
-            "iotds": [{"id": f"s{i}", "lat": float(a), "lon": float(b), "data_mb": 1.0}
-                      for i, (a, b) in enumerate(zip(lats, lons, strict=True))],
-            "hover_points": {"count": 16}, "uav": {"reserve_pct": reserve}}
-    if zone:
-        d = spread / 3
-        c = lat0 + spread / 2
-        lo = lon0 + spread / 4 / max(0.05, math.cos(math.radians(lat0)))
-        w = d / max(0.05, math.cos(math.radians(lat0)))
-        ring = [[lo, c], [lo + w, c], [lo + w, c + d], [lo, c + d], [lo, c]]
-        ring = [[((x + 180) % 360) - 180, y] for x, y in ring]
-        body["no_fly_zones"] = [{"id": "z", "polygon": {"type": "Polygon", "coordinates": [ring]}}]
-    return body
 
 cases = dict(layouts())
 for lat, lon in ((89.95, 0.0), (-89.95, 30.0), (70.0, 179.995), (-40.0, -179.995), (0.0, 180.0)):

@@ -269,3 +269,25 @@ def test_a_flying_uav_that_cannot_get_home_is_a_violation_not_a_secret(planned) 
     assert mine.hover_point_ids == []  # everything it had went to others, or is listed
     assert [v.kind for v in after.summary.violations] == ["battery"]
     assert not after.summary.feasible
+
+
+def test_new_iotds_by_a_no_fly_zone_get_hover_points_clear_of_it() -> None:
+    zone = {"id": "airport", "polygon": {"type": "Polygon", "coordinates": [
+        [[400, 400], [600, 400], [600, 600], [400, 600], [400, 400]]]}}
+    body = {**_paper(), "no_fly_zones": [zone], "depot": {"x": 0.0, "y": 500.0},
+            "uav": {"reserve_pct": 20}}
+    before = plan_layout(parse_layout(body), time_limit_s=5.0)
+    state = fleet_state_at(before, mid_mission(before))
+    new = [{"id": 1000 + i, "x": 420.0 + 40 * i, "y": 590.0 + 3 * i, "data_mb": 0.3}
+           for i in range(5)]  # inside the zone's edge and just beside it
+    req = {**body, "iotds": body["iotds"] + new, "fleet_state": state,
+           "previous_plan": json.loads(before.model_dump_json())}
+    after = _replan(req)
+    _check(req, before, after)
+    assert after.changes is not None and after.changes.added
+    assert not after.unassigned  # moved out of the zone, with their IoTDs, and flown
+    import shapely
+
+    grown = shapely.box(400, 400, 600, 600).buffer(10 - 1e-6)
+    for h in after.hover_points:
+        assert not grown.contains(shapely.Point(h.x, h.y)), h.id

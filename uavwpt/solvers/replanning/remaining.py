@@ -16,6 +16,7 @@ from ...schema.reasons import Reason
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..evaluate import RouteStart
+from ..airspace.hover import keep_clear
 from ..hover_points import HoverPoints, choose_hover_points
 from ..layout import Layout
 from .previous import PreviousPlan
@@ -268,7 +269,7 @@ def _new_hover_points(layout: Layout, pending: list[Pending], fresh: list[int],
         return {}
     sub = layout.only(np.array(fresh, dtype=np.int64))
     sub.hover_count = _groups(sub.xy, cluster_radius_m(layout, pending))
-    hp = choose_hover_points(sub)
+    hp = keep_clear(choose_hover_points(sub), sub, sub.params)  # out of the zones
     ids = _fresh_ids(prev, hp.xy.shape[0])
     for k in range(hp.xy.shape[0]):
         members = [fresh[i] for i in np.flatnonzero(hp.labels == k).tolist()]
