@@ -13,10 +13,10 @@ import numpy as np
 from ...schema.ids import Id
 from ...schema.plan import Dropped, FinishedRoute, Joined
 from ...schema.reasons import Reason
+from ..airspace.hover import keep_clear
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..evaluate import RouteStart
-from ..airspace.hover import keep_clear
 from ..hover_points import HoverPoints, choose_hover_points
 from ..layout import Layout
 from .previous import PreviousPlan

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ...schema.reasons import Reason
-from ..airspace.legs import Legs
+from ..airspace.legs import UNREACHABLE_M, Legs
 from ..allocation import Allocation
 from ..layout import Layout
 from . import edits
@@ -252,6 +252,10 @@ def _why_alone(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPla
     if fits:
         return Reason("uav_limit", f"hover point {pend.id}: no UAV left to fly it (every "
                       "airframe of the types that could is on a route, landed or lost)")
+    P = s.prev.shape[0]
+    if all(s.D[P + m.depot, p] >= UNREACHABLE_M for m in layout.fleet):
+        return Reason("unreachable", f"hover point {pend.id}: no path around the no-fly "
+                      "zones reaches it")
     if all(s.dmb[p] > m.params.uav.storage_mb for m in layout.fleet):
         return Reason("storage_exceeded_alone", f"hover point {pend.id}: its data alone is "
                       "more than one UAV's storage")
