@@ -257,7 +257,7 @@ NOTES = """
 Gaps are the re-plan's energy from now on against the reference's (negative: the re-plan
 uses less); "its moves" are the reference's hover points on another route than before.
 Latency: `plan_layout(parse_layout(body))` in this process, and POST /v1/plan on a warm
-`uavwpt serve` on loopback (the body with its previous plan is about 0.3 MB of JSON), the
+`uavwpt serve` on loopback (the body with its previous plan is about 0.2 MB of JSON), the
 median of --repeats after one untimed call. PyVRP runs --reference-time from scratch and
 again from the repaired previous plan as its initial solution.
 """
