@@ -291,3 +291,16 @@ def test_new_iotds_by_a_no_fly_zone_get_hover_points_clear_of_it() -> None:
     grown = shapely.box(400, 400, 600, 600).buffer(10 - 1e-6)
     for h in after.hover_points:
         assert not grown.contains(shapely.Point(h.x, h.y)), h.id
+
+
+def test_a_mission_flown_to_its_end_has_nothing_left() -> None:
+    body = _paper(k=12)
+    before = plan_layout(parse_layout(body), time_limit_s=5.0)
+    end = max(r.steps[-1].arrival_s for r in before.routes) + 1
+    req = {**body, "previous_plan": json.loads(before.model_dump_json()),
+           "fleet_state": fleet_state_at(before, end)}
+    after = _replan(req)
+    _check(req, before, after)
+    assert after.routes == [] and after.changes is not None
+    assert {r.route for r in after.changes.landed} == {r.uav for r in before.routes}
+    assert all(h.served_before for h in after.hover_points)

@@ -15,7 +15,8 @@ INVALID_PREVIOUS_PLAN = "invalid_previous_plan"
 
 
 class Position(BaseModel):
-    """Where a UAV is: x, y in the plan's metres, or lat, lon (as the request's points)."""
+    """Where a UAV is: x, y in the previous plan's metres, or lat, lon (WGS84) when the
+    layout is in lat/lon or gives an origin."""
 
     model_config = ConfigDict(extra="forbid")
     x: float | None = Field(None, allow_inf_nan=False, ge=-1e7, le=1e7)

@@ -341,8 +341,8 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
 
 
 def _check_replan(req: LayoutRequest) -> list[str]:
-    """fleet_state and replan only with previous_plan; one entry per route; positions of
-    the request's kind."""
+    """fleet_state and replan only with previous_plan; one entry per route; a lat/lon
+    position only where there is a geographic frame."""
     if req.previous_plan is None:
         return [f"{name}: only with previous_plan (a re-plan)"
                 for name in ("fleet_state", "replan") if getattr(req, name) is not None]
@@ -354,10 +354,11 @@ def _check_replan(req: LayoutRequest) -> list[str]:
     dup = [r for r, c in Counter(s.route for s in states).items() if c > 1]
     if dup:
         errors.append(f"fleet_state: routes given twice {dup[:5]}")
-    for i, s in enumerate(states):
-        if s.position is not None and s.position.geographic != req.geographic:
-            kind = "lat/lon" if req.geographic else "x/y metres"
-            errors.append(f"fleet_state.{i}.position: give it in {kind}, as the iotds")
+    for i, s in enumerate(states):  # x, y: the previous plan's frame; lat, lon need one
+        if s.position is not None and s.position.geographic and not (
+                req.geographic or req.origin is not None):
+            errors.append(f"fleet_state.{i}.position: lat/lon needs a geographic layout "
+                          "(or origin); give x, y in the plan's metres")
     return errors
 
 

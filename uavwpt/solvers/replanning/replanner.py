@@ -98,8 +98,8 @@ def route_search(layout: Layout, rem: Remaining, allocs: list[Allocation], dj: f
     s = RouteSearch(R, np.zeros(rows, np.int64), np.ascontiguousarray(D), np.zeros(rows),
                     np.array([a.hover_energy_j for a in allocs]).reshape(len(allocs), P),
                     np.zeros(rows, np.int64),
-                    np.bincount(rem.hp.labels[rem.hp.labels >= 0], minlength=P,
-                                weights=rem.layout.data_mb[rem.hp.labels >= 0]),
+                    np.bincount(rem.hp.labels[rem.hp.labels >= 0], minlength=P,  # float64
+                                weights=rem.layout.data_mb[rem.hp.labels >= 0]).astype(float),
                     np.zeros(rows), np.zeros(rows), np.zeros(rows, np.bool_),
                     np.full(P, -1, np.int64), np.zeros(P, np.int64), np.full(rows, -1, np.int64),
                     np.zeros(rows, np.bool_), dj, list(rem.vehicles), legs)
