@@ -32,6 +32,21 @@ class UavParams(BaseModel):
     reserve_pct: float = Field(0.0, strict=True, ge=0, lt=100, allow_inf_nan=False,
                                description="the share of the battery a route must not use "
                                            "(landing reserve); 0: the paper's full battery")
+    # sorties (issue 27): how many drones of the type fly the routes, one after another
+    airframes: int | None = Field(None, strict=True, ge=1, le=10_000,
+                                  description="drones of this type, each flying its sorties "
+                                              "one after another; none: one route a drone "
+                                              "(as many as routes)")
+    turnaround_s: float = Field(120.0, strict=True, ge=0, le=86_400, allow_inf_nan=False,
+                                description="between two sorties of one airframe: landing, "
+                                            "pack swap and take-off at the depot, s")
+    packs: int | None = Field(None, strict=True, ge=1, le=100_000,
+                              description="charged batteries on hand for the mission, each "
+                                          "sortie takes one; none: unlimited")
+    recharge_s: float | None = Field(None, strict=True, ge=0, le=864_000, allow_inf_nan=False,
+                                     description="time to recharge a pack at the depot after "
+                                                 "it lands, s; none: packs are not recharged "
+                                                 "during the mission")
 
     @property
     def battery_j(self) -> float:

@@ -84,6 +84,10 @@ class RouteOut(BaseModel):
                              "type's battery x reserve_pct / 100 (steps[].battery_left_j "
                              "stays at or above it)")
     steps: list[Step] = Field(description="start, one hover per hover point, end")
+    airframe: str | None = Field(None, description="the drone flying it, '<uav_type>-<n>' "
+                                 "(one a route when uav.airframes is not given)")
+    sortie: int | None = Field(None, description="its place among its airframe's sorties, "
+                               "1, 2, ...; steps[].arrival_s count from the mission's start")
 
 
 class AllocationOut(GeoPoint):
@@ -154,6 +158,13 @@ class Summary(BaseModel):
     timings_ms: dict[str, float]
     notes: list[str] = []
     frame: Frame = Frame(kind="local")
+    makespan_s: float | None = Field(None, description="when the last airframe lands, s "
+                                     "from the mission's start")
+    makespan_bound_s: float | None = Field(None, description="a lower bound on the makespan "
+                                           "of these sorties: per type, max(longest sortie, "
+                                           "(sum of sorties + turnarounds) / airframes)")
+    packs_used: int | None = Field(None, description="distinct packs the schedule flies "
+                                   "(a recharged pack counts once)")
 
 
 class ZoneOut(BaseModel):
@@ -179,7 +190,29 @@ class AirspaceOut(BaseModel):
                               "straight line a zone blocks (they bend around it)")
 
 
-SCHEMA_VERSION = "1.3"  # of the plan and job JSON; CHANGELOG.md says what each changed
+class SortieOut(BaseModel):
+    """One sortie of an airframe: a route, flown from start_s to end_s on one pack."""
+
+    sortie: int = Field(description="1, 2, ... on this airframe")
+    uav: int = Field(description="the route's `uav`")
+    pack: int = Field(description="the pack it flies on, 1, 2, ... of its type")
+    start_s: float = Field(description="take-off, s from the mission's start")
+    end_s: float = Field(description="landing")
+    start_time: AwareDatetime | None = Field(None, description="RFC 3339, with start_time")
+    end_time: AwareDatetime | None = None
+
+
+class AirframeOut(BaseModel):
+    """One drone's day: its sorties in order."""
+
+    airframe: str
+    uav_type: str
+    depot: Id
+    sorties: list[SortieOut]
+    end_s: float = Field(description="its last landing")
+
+
+SCHEMA_VERSION = "1.4"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
 class Plan(BaseModel):
@@ -194,3 +227,5 @@ class Plan(BaseModel):
     summary: Summary
     airspace: AirspaceOut | None = Field(None, description="the no-fly zones and margin the "
                                          "plan keeps clear of; null without zones")
+    schedule: list[AirframeOut] | None = Field(None, description="per airframe its sorties "
+                                               "in order (one each without uav.airframes)")

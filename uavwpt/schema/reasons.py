@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from typing import Literal, get_args
 
 ReasonCode = Literal["storage_exceeded_alone", "battery_exceeded_alone", "unreachable",
-                     "uav_limit", "in_no_fly_zone"]
+                     "uav_limit", "in_no_fly_zone", "makespan_limit"]
 REASONS: dict[str, str] = {
     "storage_exceeded_alone": "its data alone is more than one UAV's storage",
     "battery_exceeded_alone": "flying out and back and hovering there alone needs more than "
@@ -20,11 +20,13 @@ REASONS: dict[str, str] = {
     "in_no_fly_zone": "the IoTD lies so deep in a no-fly zone (with the margin) that no "
                       "allowed hover position can charge it and collect its data on one "
                       "battery",
+    "makespan_limit": "the airframes cannot also fly it before makespan_limit_s; the "
+                      "lowest-priority ones are left out first",
 }
 
 ViolationKind = Literal["battery", "storage", "too_many_uavs", "iotd_unserved",
                         "charge_too_short", "hover_visited_twice", "hover_not_visited",
-                        "unknown_hover"]
+                        "unknown_hover", "makespan_limit", "schedule"]
 VIOLATIONS: dict[str, str] = {
     "battery": "a route needs more energy than the battery holds",
     "storage": "a route collects more data than the UAV stores",
@@ -34,6 +36,8 @@ VIOLATIONS: dict[str, str] = {
     "hover_visited_twice": "a route set visits a hover point more than once",
     "hover_not_visited": "a hover point serves IoTDs but no route visits it",
     "unknown_hover": "a route names a hover point that does not exist",
+    "makespan_limit": "the last airframe lands after makespan_limit_s",
+    "schedule": "the airframes cannot fly every sortie: more sorties than packs",
 }
 assert set(REASONS) == set(get_args(ReasonCode))
 assert set(VIOLATIONS) == set(get_args(ViolationKind))

@@ -177,6 +177,15 @@ class LayoutRequest(BaseModel):
                           "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
                           "MultiPolygon features (properties id, floor_m, ceiling_m)")
     airspace: AirspaceOptions = AirspaceOptions()
+    objective: Literal["energy", "makespan"] = Field(
+        "energy", description="energy: the least total energy, the routes then scheduled onto "
+                              "the airframes; makespan: the earliest time the last airframe "
+                              "lands, energy second (see uav.airframes)")
+    makespan_limit_s: float | None = Field(
+        None, gt=0, le=1e7, allow_inf_nan=False, strict=True,
+        description="the mission must end by then, s from the start: over it, the energy "
+                    "objective says so (violation makespan_limit), the makespan objective "
+                    "leaves IoTDs out (unassigned, code makespan_limit)")
 
     @field_validator("start_time", mode="before")
     @classmethod

@@ -13,7 +13,7 @@ from datetime import datetime
 import numpy as np
 
 from ..schema.errors import InvalidInput
-from ..schema.params import Params
+from ..schema.params import Params, UavParams
 from ..schema.request import ExplicitHoverPoint, Id, LayoutRequest, Located
 from ..schema.zones import NoFlyZone, polygons_of, zone_list
 from .airspace.frame_zones import Zone, project_zones
@@ -44,6 +44,8 @@ class PlanOptions:
     seed: int
     agentic_config: str
     start_time: datetime | None  # take-off: the steps' clock times
+    objective: str = "energy"  # energy | makespan (issue 27: sorties)
+    makespan_limit_s: float | None = None
 
 
 class Layout:
@@ -70,7 +72,8 @@ class Layout:
         self.depots_xy = self.metres(depots)
         index = {d: i for i, d in enumerate(self.depot_ids)}
         self.fleet = [FleetMember(f.id, Params(uav=f.uav, channel=req.channel),
-                                  0 if f.depot is None else index[f.depot], f.count)
+                                  0 if f.depot is None else index[f.depot],
+                                  _route_cap(f.count, f.uav))
                       for f in req.fleet_list()]
         self.design = req.design_index
         self.depot = self.depots_xy[self.fleet[self.design].depot]
@@ -85,7 +88,7 @@ class Layout:
         # explicit points with their IoTDs: each IoTD's point (-1: none); None: not given
         self.explicit_labels = _explicit_labels(pts, self.ids)
         self.options = PlanOptions(req.method, req.time_limit_s, req.seed, req.agentic_config,
-                                   req.start_time)
+                                   req.start_time, req.objective, req.makespan_limit_s)
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:
@@ -128,6 +131,14 @@ class Layout:
             self._obstacles = airspace_obstacles([z.shape for z in self.flown_zones],
                                                  self.margin_m)
         return self._obstacles
+
+
+def _route_cap(count: int | None, uav: UavParams) -> int | None:
+    """The most routes of a type: its count, and its packs when they are not recharged
+    (each sortie flies one)."""
+    if uav.packs is None or uav.recharge_s is not None:
+        return count
+    return uav.packs if count is None else min(count, uav.packs)
 
 
 def _explicit_labels(points: list[ExplicitHoverPoint], ids: list[Id]) -> np.ndarray | None:

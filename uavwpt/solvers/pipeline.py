@@ -42,6 +42,7 @@ from .progress import StageReport
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
+from .sorties import schedule_plan, shape_sorties
 
 if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
     from .agentic.backends import Backend
@@ -144,6 +145,7 @@ def plan(layout: Layout, method: str | None = None, time_limit_s: float | None =
                      _hover_total(problem, allocs, nodes, layout.design), progress, slm, llm)
     priority = _hover_priority(layout, hp)
     result = _flyable(spec.route(task), problem, priority[nodes])
+    frames = shape_sorties(layout, problem, allocs, nodes, result, t0 + deadline_s, priority)
     timings["route"] = (time.perf_counter() - t) * 1e3
     labels, unassigned, left_with = _left_out(result, problem, layout, hp, nodes, legs,
                                               priority)
@@ -164,6 +166,7 @@ def plan(layout: Layout, method: str | None = None, time_limit_s: float | None =
     out = build_plan(layout, hp, labels, routes, ev, unassigned, solver, timings, left_with,
                      opts.start_time, result.route_types)
     out.airspace = airspace_out(layout, legs)
+    schedule_plan(layout, out, frames)
     out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return out
 

@@ -1,0 +1,7 @@
+"""Sorties (issue 27): fewer airframes than routes, each airframe flying its sorties one
+after another with a pack swap between them; the schedule per airframe and the makespan
+objective."""
+
+from .sortie_plan import schedule_plan, shape_sorties
+
+__all__ = ["schedule_plan", "shape_sorties"]

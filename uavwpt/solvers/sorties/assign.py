@@ -1,0 +1,114 @@
+"""Which airframe flies which sortie, in which order: a list-scheduling start (the longest
+sortie first, onto the airframe that is free first), then a local search that moves a
+sortie of a latest-landing airframe to another airframe, or swaps two, while the schedule
+gets better (the makespan, then how many airframes land last, then the sum of the
+landings). Packs that are recharged make the order on an airframe matter: the moves then
+try every place and the timetable is flown for each; otherwise an airframe's day is its
+sorties plus its turnarounds."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .crew import Crew, timetable
+
+EPS_S = 1e-6
+Sequences = list[list[int]]
+Key = tuple[float, int, float]
+
+
+def packs_bind(crew: Crew) -> bool:
+    """Whether packs can make an airframe wait: limited and recharged (limited and not
+    recharged, they cap the sorties instead)."""
+    return crew.packs is not None and crew.recharge_s is not None
+
+
+def schedule_key(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
+                 crew: Crew) -> Key:
+    """The schedule's worth, smaller better: the makespan, the airframes landing then, the
+    sum of their last landings."""
+    if packs_bind(crew):
+        ends = timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
+    else:
+        ends = [_day(seq, duration_s, crew) for seq in sequences]
+    return _key(ends)
+
+
+def _day(seq: Sequence[int], duration_s: Sequence[float], crew: Crew) -> float:
+    return sum(duration_s[s] for s in seq) + max(0, len(seq) - 1) * crew.turnaround_s
+
+
+def _key(ends: Sequence[float]) -> Key:
+    top = max(ends, default=0.0)
+    return (round(top, 6), sum(1 for e in ends if e >= top - EPS_S), round(sum(ends), 6))
+
+
+def list_schedule(duration_s: Sequence[float], crew: Crew) -> Sequences:
+    """The longest sortie first, each onto the airframe whose day ends first."""
+    order = sorted(range(len(duration_s)), key=lambda s: (-duration_s[s], s))
+    m = crew.frames_for(len(duration_s))
+    out: Sequences = [[] for _ in range(m)]
+    day = [0.0] * m
+    for s in order:
+        a = min(range(m), key=lambda a: (day[a], a))
+        day[a] += duration_s[s] + (crew.turnaround_s if out[a] else 0.0)
+        out[a].append(s)
+    return out
+
+
+def assign(duration_s: Sequence[float], crew: Crew, start: Sequences | None = None,
+           max_rounds: int = 500) -> Sequences:
+    """The sequences of sorties per airframe: from `start` (its airframes' count must be
+    the crew's) and from list scheduling, each improved; the better."""
+    found = [improve(list_schedule(duration_s, crew), duration_s, crew, max_rounds)]
+    if start is not None:
+        found.append(improve([list(s) for s in start], duration_s, crew, max_rounds))
+    return min(found, key=lambda seqs: schedule_key(seqs, duration_s, crew))
+
+
+def improve(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
+            max_rounds: int = 500) -> Sequences:
+    """The best move or swap from a latest-landing airframe, round by round, while one
+    makes the schedule better."""
+    best = schedule_key(sequences, duration_s, crew)
+    for _ in range(max_rounds):
+        found = None
+        for cand in _neighbours(sequences, duration_s, crew):
+            key = schedule_key(cand, duration_s, crew)
+            if key < best:
+                best, found = key, cand
+        if found is None:
+            break
+        sequences = found
+    return sequences
+
+
+def _latest(sequences: Sequences, duration_s: Sequence[float], crew: Crew) -> list[int]:
+    if packs_bind(crew):
+        ends = timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
+    else:
+        ends = [_day(seq, duration_s, crew) for seq in sequences]
+    top = max(ends, default=0.0)
+    return [a for a, e in enumerate(ends) if e >= top - EPS_S]
+
+
+def _neighbours(sequences: Sequences, duration_s: Sequence[float], crew: Crew):
+    """Each sortie of a latest airframe moved to another airframe (every place when packs
+    bind, the end otherwise), or swapped with one of another airframe's."""
+    every_place = packs_bind(crew)
+    for a in _latest(sequences, duration_s, crew):
+        for i, s in enumerate(sequences[a]):
+            for b in range(len(sequences)):
+                if b == a:
+                    continue
+                places = range(len(sequences[b]) + 1) if every_place else [len(sequences[b])]
+                for j in places:
+                    cand = [list(x) for x in sequences]
+                    del cand[a][i]
+                    cand[b].insert(j, s)
+                    yield cand
+                for j, t in enumerate(sequences[b]):
+                    if duration_s[t] < duration_s[s] or every_place:
+                        cand = [list(x) for x in sequences]
+                        cand[a][i], cand[b][j] = t, s
+                        yield cand

@@ -1,0 +1,125 @@
+"""The sorties under search: each one's nodes, type and figures, and each type's airframes
+with the sorties they fly. An emptied sortie keeps its index (flown by no airframe) until
+the plan is read out."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from .assign import Sequences, packs_bind
+from .costs import SortieCosts
+from .crew import timetable
+
+if TYPE_CHECKING:
+    from .makespan import SortiePlan
+
+
+@dataclass
+class SortieState:
+    costs: SortieCosts
+    routes: list[list[int]]
+    types: list[int]
+    length: list[float] = field(default_factory=list)
+    dur: list[float] = field(default_factory=list)
+    energy: list[float] = field(default_factory=list)
+    frames: list[Sequences] = field(default_factory=list)
+
+    @classmethod
+    def of(cls, costs: SortieCosts, routes: Sequence[Sequence[int]],
+           types: Sequence[int]) -> SortieState:
+        state = cls(costs, [], [])
+        for r, t in zip(routes, types, strict=True):
+            state.add_route(list(r), t)
+        return state
+
+    def add_route(self, route: list[int], t: int) -> int:
+        self.routes.append([])
+        self.types.append(t)
+        self.length.append(0.0)
+        self.dur.append(0.0)
+        self.energy.append(0.0)
+        self.set_route(len(self.routes) - 1, route)
+        return len(self.routes) - 1
+
+    def set_route(self, r: int, route: list[int]) -> None:
+        """Sortie r flies `route` (its figures recounted); emptied, no airframe flies it."""
+        self.routes[r] = route
+        length, dur, energy, _ = self.costs.figures(route, self.types[r])
+        self.length[r], self.dur[r], self.energy[r] = length, dur, energy
+        if not route and self.frames:
+            for seq in self.frames[self.types[r]]:
+                if r in seq:
+                    seq.remove(r)
+
+    def copy(self) -> SortieState:
+        return SortieState(self.costs, list(self.routes), list(self.types), list(self.length),
+                           list(self.dur), list(self.energy),
+                           [[list(s) for s in f] for f in self.frames])
+
+    def live(self) -> list[int]:
+        return [r for r, route in enumerate(self.routes) if route]
+
+    def fits(self, route: list[int], t: int) -> bool:
+        return self.costs.fits(self.costs.length_m(route, t), route, t)
+
+    def airframe_ends(self, t: int) -> list[float]:
+        crew = self.costs.types[t].crew
+        if packs_bind(crew):
+            return timetable(self.frames[t], self.dur, crew).ends_by_airframe(
+                len(self.frames[t]))
+        return [sum(self.dur[s] for s in seq) + max(0, len(seq) - 1) * crew.turnaround_s
+                for seq in self.frames[t]]
+
+    def latest(self) -> list[tuple[int, int]]:
+        """(type, airframe) of each airframe that lands last."""
+        ends = {(t, a): e for t in range(len(self.frames))
+                for a, e in enumerate(self.airframe_ends(t))}
+        top = max(ends.values(), default=0.0)
+        return [ta for ta, e in ends.items() if e >= top - 1e-6]
+
+    def latest_routes(self) -> list[int]:
+        return [r for t, a in self.latest() for r in self.frames[t][a]]
+
+    def late_routes(self, limit_s: float) -> list[int]:
+        """The sorties of airframes that land after limit_s."""
+        return [r for t in range(len(self.frames))
+                for a, e in enumerate(self.airframe_ends(t)) if e > limit_s + 1e-6
+                for r in self.frames[t][a]]
+
+    def without(self, r: int, node: int) -> SortieState:
+        out = self.copy()
+        out.set_route(r, [u for u in self.routes[r] if u != node])
+        return out
+
+    def as_plan(self) -> SortiePlan:
+        """The non-empty sorties, renumbered in their order, and the frames with them."""
+        from .makespan import SortiePlan
+
+        keep = self.live()
+        new = {r: i for i, r in enumerate(keep)}
+        frames = [[[new[r] for r in seq if r in new] for seq in f] for f in self.frames]
+        return SortiePlan([self.routes[r] for r in keep], [self.types[r] for r in keep],
+                          frames)
+
+
+def two_opt(costs: SortieCosts, route: list[int], t: int) -> list[int]:
+    """The route with segments reversed while one makes it shorter (first improvement)."""
+    seq = np.r_[costs.types[t].depot, np.asarray(route, dtype=np.int64),
+                costs.types[t].depot]
+    d = costs.dist
+    better = True
+    while better:
+        better = False
+        for i in range(1, len(seq) - 2):
+            a, b = seq[i - 1], seq[i]
+            c, e = seq[i + 1:-1], seq[i + 2:]
+            gain = d[a, b] + d[c, e] - d[a, c] - d[b, e]
+            j = int(np.argmax(gain))
+            if gain[j] > 1e-9:
+                seq[i:i + j + 2] = seq[i:i + j + 2][::-1].copy()
+                better = True
+    return [int(x) for x in seq[1:-1]]
