@@ -15,6 +15,8 @@ from typing import Any
 
 import shapely
 
+from .recount_schedule import schedule_problems
+
 DEFAULT_MARGIN_M = 10.0  # airspace.margin_m when the request gives none
 Point = tuple[float, float]
 
@@ -161,6 +163,7 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
             out.problems.append(bad_steps)
         elif "steps" in r:
             out.problems += _recount_steps(r, legs, hovers, hover_energy, iotds, uav, rel)
+    out.problems += schedule_problems(request, plan, rel)
     return out
 
 
@@ -308,7 +311,8 @@ def _recount_steps(route: dict, legs: list[list[Point]], hovers: dict,
     where = [legs[0][0], *(p for leg in legs for p in leg[1:])]  # one per step
     problems = []
     battery = uav["battery_wh"] * 3600
-    t = dist = energy = data = 0.0
+    dist = energy = data = 0.0
+    t = steps[0]["arrival_s"] if steps else 0.0  # a sortie: when its airframe takes off
     for j, (step, here) in enumerate(zip(steps, where, strict=True)):
         if j > 0:
             leg = math.dist(where[j - 1], here)

@@ -59,7 +59,11 @@ def list_schedule(duration_s: Sequence[float], crew: Crew) -> Sequences:
 def assign(duration_s: Sequence[float], crew: Crew, start: Sequences | None = None,
            max_rounds: int = 500) -> Sequences:
     """The sequences of sorties per airframe: from `start` (its airframes' count must be
-    the crew's) and from list scheduling, each improved; the better."""
+    the crew's) and from list scheduling, each improved; the better. Airframes unlimited:
+    sortie i on airframe i (improved when packs make them wait)."""
+    if crew.airframes is None:
+        alone = [[s] for s in range(len(duration_s))]
+        return improve(alone, duration_s, crew, max_rounds) if packs_bind(crew) else alone
     found = [improve(list_schedule(duration_s, crew), duration_s, crew, max_rounds)]
     if start is not None:
         found.append(improve([list(s) for s in start], duration_s, crew, max_rounds))

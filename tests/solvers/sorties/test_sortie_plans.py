@@ -1,0 +1,132 @@
+"""Plans with sorties, end to end: checked by the independent recount (recount.py and
+recount_schedule.py), against today's plans and against each other."""
+
+import json
+from datetime import UTC, datetime
+
+import pytest
+
+from uavwpt.recount import recount
+from uavwpt.schema.errors import InvalidInput
+from uavwpt.schema.request import parse_layout
+from uavwpt.solvers.generate import generate_layout
+from uavwpt.solvers.pipeline import plan_layout
+
+
+def body(n=120, k=24, seed=3, storage_mb=8.0, **top) -> dict:
+    """A layout whose storage makes several routes; `uav` keys among top go to `uav`."""
+    out = generate_layout(n, k, seed=seed).model_dump(mode="json", include={"depot", "iotds"})
+    out["hover_points"] = {"count": k}
+    uav = {"storage_mb": storage_mb}
+    for key in ("airframes", "turnaround_s", "packs", "recharge_s"):
+        if key in top:
+            uav[key] = top.pop(key)
+    return out | {"uav": uav, "time_limit_s": 5.0} | top
+
+
+def planned(b: dict):
+    req = parse_layout(b)
+    plan = plan_layout(req)
+    rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
+    return plan, rc
+
+
+def test_without_the_new_fields_the_routes_are_todays_and_each_flies_alone():
+    """airframes unlimited: one airframe a route, every sortie at 0, the makespan the
+    longest route; the routes, their steps and figures as without sorties (the same plan
+    but for the new fields)."""
+    plan, rc = planned(body())
+    assert rc.feasible, rc.problems
+    assert len(plan.routes) >= 3
+    assert [r.airframe for r in plan.routes] == [f"default-{i + 1}"
+                                                for i in range(len(plan.routes))]
+    assert {r.sortie for r in plan.routes} == {1}
+    assert all(r.steps[0].arrival_s == 0.0 for r in plan.routes)
+    assert plan.summary.makespan_s == max(r.duration_s for r in plan.routes)
+    assert plan.summary.makespan_s == plan.summary.makespan_bound_s
+    again, _ = planned(body(objective="energy", turnaround_s=300.0))
+    strip = {"airframe", "sortie"}
+    assert [r.model_dump(exclude=strip) for r in again.routes] == \
+        [r.model_dump(exclude=strip) for r in plan.routes]
+
+
+def test_two_airframes_fly_the_same_routes_one_after_another():
+    alone, _ = planned(body())
+    plan, rc = planned(body(airframes=2, start_time="2026-12-18T08:00:00Z"))
+    assert rc.feasible, rc.problems
+    assert [r.hover_point_ids for r in plan.routes] == [r.hover_point_ids for r in alone.routes]
+    assert [a.airframe for a in plan.schedule] == ["default-1", "default-2"]
+    for a in plan.schedule:
+        for x, y in zip(a.sorties, a.sorties[1:], strict=False):
+            assert y.start_s >= x.end_s + 120.0 - 1e-9
+    late = max(plan.routes, key=lambda r: r.steps[0].arrival_s)
+    assert late.sortie >= 2 and late.steps[0].arrival_s > 0
+    assert late.duration_s == pytest.approx(late.steps[-1].arrival_s - late.steps[0].arrival_s)
+    start = datetime(2026, 12, 18, 8, tzinfo=UTC)
+    for step in late.steps:
+        assert (step.arrival_time - start).total_seconds() == pytest.approx(step.arrival_s)
+    first = plan.schedule[0].sorties[-1]
+    assert (first.start_time - start).total_seconds() == pytest.approx(first.start_s)
+    assert plan.summary.makespan_s > alone.summary.makespan_s
+
+
+def test_packs_with_recharge_make_airframes_wait_and_the_recount_checks_them():
+    plan, rc = planned(body(airframes=3, packs=2, recharge_s=1500.0))
+    assert rc.feasible, rc.problems
+    assert plan.summary.packs_used == 2
+    free, _ = planned(body(airframes=3))
+    assert plan.summary.makespan_s > free.summary.makespan_s
+
+
+def test_packs_without_recharge_cap_the_sorties():
+    """One pack short of the routes the storage needs: a sortie a pack, and what the packs
+    cannot carry left out (the cap works as max_uavs does)."""
+    free, _ = planned(body(airframes=1))
+    packs = len(free.routes) - 1
+    plan, rc = planned(body(airframes=1, packs=packs))
+    assert len(plan.routes) == packs and plan.summary.packs_used == packs
+    assert plan.unassigned and {u.code for u in plan.unassigned} == {"uav_limit"}
+    assert [p for p in rc.problems if "unassigned" not in p] == []
+
+
+@pytest.mark.parametrize("airframes", [2, 3])
+def test_the_makespan_objective_lands_sooner_than_the_energy_objectives_schedule(airframes):
+    energy, _ = planned(body(airframes=airframes))
+    plan, rc = planned(body(airframes=airframes, objective="makespan"))
+    assert rc.feasible, rc.problems
+    assert plan.summary.makespan_s < energy.summary.makespan_s
+    assert plan.summary.makespan_s <= plan.summary.makespan_bound_s * 1.05
+    assert plan.summary.total_energy_wh >= energy.summary.total_energy_wh * (1 - 1e-9)
+
+
+def test_a_makespan_limit_is_said_by_the_energy_objective_and_kept_by_the_makespan_one():
+    free, _ = planned(body(airframes=2, objective="makespan"))
+    limit = free.summary.makespan_s * 0.8
+    plan, rc = planned(body(airframes=2, makespan_limit_s=limit))
+    assert [v.kind for v in plan.summary.violations] == ["makespan_limit"]
+    assert not plan.summary.feasible and not plan.unassigned
+    assert rc.feasible, rc.problems  # over the limit, and the plan says so
+    kept, rc = planned(body(airframes=2, objective="makespan", makespan_limit_s=limit))
+    assert kept.summary.makespan_s <= limit
+    assert kept.unassigned and {u.code for u in kept.unassigned} == {"makespan_limit"}
+    assert not kept.summary.violations
+    assert [p for p in rc.problems if "unassigned" not in p] == []
+
+
+@pytest.mark.parametrize(("field", "value", "loc"), [
+    ("airframes", 0, "uav.airframes"), ("turnaround_s", -1.0, "uav.turnaround_s"),
+    ("recharge_s", -5.0, "uav.recharge_s"), ("packs", 0, "uav.packs"),
+    ("makespan_limit_s", -1.0, "makespan_limit_s"), ("objective", "speed", "objective")])
+def test_bad_sortie_input_names_the_field(field, value, loc):
+    with pytest.raises(InvalidInput) as exc:
+        parse_layout(body(**{field: value}))
+    assert loc in {e.loc for e in exc.value.errors}
+
+
+def test_a_fleet_type_has_its_own_airframes():
+    b = body()
+    uav = b.pop("uav")
+    b["fleet"] = [{"id": "quad", "count": 50, "uav": uav | {"airframes": 2}}]
+    plan, rc = planned(b)
+    assert rc.feasible, rc.problems
+    assert {a.airframe for a in plan.schedule} == {"quad-1", "quad-2"}

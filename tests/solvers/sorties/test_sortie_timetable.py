@@ -1,0 +1,75 @@
+"""The crew's timetable and the assignment of sorties to airframes, alone."""
+
+import itertools
+import math
+
+import pytest
+
+from uavwpt.solvers.sorties.assign import assign, schedule_key
+from uavwpt.solvers.sorties.crew import Crew, lower_bound_s, timetable
+
+
+def test_an_airframe_waits_for_its_turnaround_and_flies_its_sorties_in_order():
+    crew = Crew(airframes=1, turnaround_s=100.0, packs=None, recharge_s=None)
+    tt = timetable([[2, 0, 1]], [10.0, 20.0, 30.0], crew)
+    assert [tt.start_s[s] for s in (2, 0, 1)] == [0.0, 130.0, 240.0]
+    assert [tt.place[s] for s in (2, 0, 1)] == [0, 1, 2]
+    assert tt.makespan_s == 260.0 and tt.packs_used == 3
+
+
+def test_a_pack_flies_again_only_after_its_recharge():
+    """Two airframes, two packs recharged in 500 s: the third sortie waits for the first
+    pack back (landed at 100 s), not for its airframe (ready at 150 s)."""
+    crew = Crew(airframes=2, turnaround_s=50.0, packs=2, recharge_s=500.0)
+    tt = timetable([[0, 2], [1]], [100.0, 300.0, 10.0], crew)
+    assert tt.start_s == [0.0, 0.0, 600.0]
+    assert tt.pack[2] == tt.pack[0] and tt.packs_used == 2
+
+
+def test_without_recharge_a_sortie_past_the_packs_never_flies():
+    crew = Crew(airframes=1, turnaround_s=0.0, packs=2, recharge_s=None)
+    tt = timetable([[0, 1, 2]], [1.0, 1.0, 1.0], crew)
+    assert tt.start_s[2] == math.inf and tt.packs_used == 2
+
+
+def test_the_lower_bound_counts_a_turnaround_per_sortie_after_each_airframes_first():
+    crew = Crew(airframes=2, turnaround_s=120.0, packs=None, recharge_s=None)
+    assert lower_bound_s([700.0, 600.0, 500.0, 400.0], crew) == (2200 + 2 * 120) / 2
+    assert lower_bound_s([2000.0, 10.0], crew) == 2000.0
+
+
+def _best_by_brute_force(durations, crew):
+    m = crew.airframes
+    best = math.inf
+    for owners in itertools.product(range(m), repeat=len(durations)):
+        seqs = [[s for s, a in enumerate(owners) if a == b] for b in range(m)]
+        best = min(best, schedule_key(seqs, durations, crew)[0])
+    return best
+
+
+@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("airframes", [2, 3])
+def test_the_assignment_is_within_a_few_percent_of_the_best_one(seed, airframes):
+    """Against every assignment of 7 sorties: list scheduling and the local search land
+    within 5% of the optimum (and never below it)."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    durations = rng.uniform(200, 900, 7).tolist()
+    crew = Crew(airframes=airframes, turnaround_s=120.0, packs=None, recharge_s=None)
+    seqs = assign(durations, crew)
+    assert sorted(s for seq in seqs for s in seq) == list(range(7))
+    got = timetable(seqs, durations, crew).makespan_s
+    best = _best_by_brute_force(durations, crew)
+    assert best - 1e-6 <= got <= best * 1.05
+
+
+def test_the_assignment_keeps_packs_and_recharge():
+    crew = Crew(airframes=3, turnaround_s=60.0, packs=3, recharge_s=900.0)
+    durations = [600.0, 550.0, 500.0, 450.0, 400.0, 350.0]
+    tt = timetable(assign(durations, crew), durations, crew)
+    flights = sorted(zip(tt.pack, tt.start_s, tt.end_s, strict=True))
+    for (p, _, end), (q, start, _) in itertools.pairwise(flights):
+        if p == q:
+            assert start >= end + 900.0 - 1e-9
+    assert tt.packs_used == 3 and math.isfinite(tt.makespan_s)
