@@ -527,6 +527,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -582,6 +583,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -954,6 +973,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1009,6 +1029,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -1196,7 +1234,8 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '422':
           description: the body is not valid (invalid_layout), the plan has no lat/lon
-            (not_geographic), or no route is flown by `uav` (unknown_route)
+            (not_geographic), or no route is flown by `uav` or is that sortie of `airframe`
+            (unknown_route)
           content:
             application/problem+json:
               schema:
@@ -1767,6 +1806,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1822,6 +1862,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -2196,6 +2254,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2251,6 +2310,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -2439,7 +2516,8 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '422':
           description: the body is not valid (invalid_layout), the plan has no lat/lon
-            (not_geographic), or no route is flown by `uav` (unknown_route)
+            (not_geographic), or no route is flown by `uav` or is that sortie of `airframe`
+            (unknown_route)
           content:
             application/problem+json:
               schema:
@@ -2661,6 +2739,7 @@ paths:
                                   - unreachable
                                   - uav_limit
                                   - in_no_fly_zone
+                                  - makespan_limit
                                 - type: 'null'
                                 title: Code
                                 description: 'unassigned: why, as a stable code'
@@ -2715,6 +2794,24 @@ paths:
                               data_mb:
                                 type: number
                                 title: Data Mb
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Airframe
+                                description: the drone flying it (issue 27)
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                title: Sortie
+                                description: its place among the airframe's sorties
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Start S
+                                description: take-off, s from the mission's start
                             type: object
                             required:
                             - uav
@@ -2890,6 +2987,38 @@ paths:
                 $ref: '#/components/schemas/Readiness'
 components:
   schemas:
+    AirframeOut:
+      properties:
+        airframe:
+          type: string
+          title: Airframe
+        uav_type:
+          type: string
+          title: Uav Type
+        depot:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Depot
+        sorties:
+          items:
+            $ref: '#/components/schemas/SortieOut'
+          type: array
+          title: Sorties
+        end_s:
+          type: number
+          title: End S
+          description: its last landing
+      type: object
+      required:
+      - airframe
+      - uav_type
+      - depot
+      - sorties
+      - end_s
+      title: AirframeOut
+      description: 'One drone''s day: its sorties in order.'
     AirspaceOptions:
       properties:
         margin_m:
@@ -3276,6 +3405,7 @@ components:
             hover_power_w: 50.0
             transmit_power_w: 10.0
             reserve_pct: 0.0
+            turnaround_s: 120.0
       additionalProperties: false
       type: object
       required:
@@ -3510,7 +3640,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.3'
+          default: '1.4'
         job_id:
           type: string
           title: Job Id
@@ -3565,7 +3695,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.3'
+          default: '1.4'
         job_id:
           type: string
           title: Job Id
@@ -3703,6 +3833,7 @@ components:
             hover_power_w: 50.0
             transmit_power_w: 10.0
             reserve_pct: 0.0
+            turnaround_s: 120.0
         channel:
           $ref: '#/components/schemas/ChannelParams'
           default:
@@ -3801,6 +3932,26 @@ components:
           $ref: '#/components/schemas/AirspaceOptions'
           default:
             margin_m: 10.0
+        objective:
+          type: string
+          enum:
+          - energy
+          - makespan
+          title: Objective
+          description: 'energy: the least total energy, the routes then scheduled
+            onto the airframes; makespan: the earliest time the last airframe lands,
+            energy second (see uav.airframes)'
+          default: energy
+        makespan_limit_s:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Makespan Limit S
+          description: 'the mission must end by then, s from the start: over it, the
+            energy objective says so (violation makespan_limit), the makespan objective
+            leaves IoTDs out (unassigned, code makespan_limit)'
       additionalProperties: false
       type: object
       required:
@@ -3820,9 +3971,12 @@ components:
             route flown by `uav`, its start and hover steps with lat/lon (format fence:
             the zones'' lat/lon)'
         uav:
-          description: the `uav` of the route to fly
+          anyOf:
+          - type: integer
+          - type: 'null'
+          default: null
+          description: the `uav` of the route to fly (or give `airframe` and `sortie`)
           title: Uav
-          type: integer
         format:
           default: wpl
           description: 'wpl: a QGC WPL 110 waypoint file (text/plain); qgc: a QGroundControl
@@ -3835,9 +3989,23 @@ components:
           - fence
           title: Format
           type: string
+        airframe:
+          anyOf:
+          - maxLength: 200
+            type: string
+          - type: 'null'
+          default: null
+          description: 'instead of `uav`: the airframe flying the route (routes[].airframe),
+            with `sortie`'
+          title: Airframe
+        sortie:
+          default: 1
+          description: 'with `airframe`: its sortie, 1, 2, ...'
+          minimum: 1
+          title: Sortie
+          type: integer
       required:
       - plan
-      - uav
       title: MissionRequest
       type: object
     ModelEntry:
@@ -3998,7 +4166,7 @@ components:
           title: Schema Version
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
-          default: '1.3'
+          default: '1.4'
         depots:
           items:
             $ref: '#/components/schemas/DepotOut'
@@ -4033,6 +4201,14 @@ components:
           - type: 'null'
           description: the no-fly zones and margin the plan keeps clear of; null without
             zones
+        schedule:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/AirframeOut'
+            type: array
+          - type: 'null'
+          title: Schedule
+          description: per airframe its sorties in order (one each without uav.airframes)
       type: object
       required:
       - hover_points
@@ -4522,6 +4698,20 @@ components:
           type: array
           title: Steps
           description: start, one hover per hover point, end
+        airframe:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Airframe
+          description: the drone flying it, '<uav_type>-<n>' (one a route when uav.airframes
+            is not given)
+        sortie:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Sortie
+          description: its place among its airframe's sorties, 1, 2, ...; steps[].arrival_s
+            count from the mission's start
       type: object
       required:
       - uav
@@ -4595,6 +4785,51 @@ components:
       - method
       - version
       title: Solver
+    SortieOut:
+      properties:
+        sortie:
+          type: integer
+          title: Sortie
+          description: 1, 2, ... on this airframe
+        uav:
+          type: integer
+          title: Uav
+          description: the route's `uav`
+        pack:
+          type: integer
+          title: Pack
+          description: the pack it flies on, 1, 2, ... of its type
+        start_s:
+          type: number
+          title: Start S
+          description: take-off, s from the mission's start
+        end_s:
+          type: number
+          title: End S
+          description: landing
+        start_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Start Time
+          description: RFC 3339, with start_time
+        end_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: End Time
+      type: object
+      required:
+      - sortie
+      - uav
+      - pack
+      - start_s
+      - end_s
+      title: SortieOut
+      description: 'One sortie of an airframe: a route, flown from start_s to end_s
+        on one pack.'
     Step:
       properties:
         lat:
@@ -4727,6 +4962,26 @@ components:
           $ref: '#/components/schemas/Frame'
           default:
             kind: local
+        makespan_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Makespan S
+          description: when the last airframe lands, s from the mission's start
+        makespan_bound_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Makespan Bound S
+          description: 'a lower bound on the makespan of these sorties: per type,
+            max(longest sortie, (sum of sorties + turnarounds) / airframes)'
+        packs_used:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Packs Used
+          description: distinct packs the schedule flies (a recharged pack counts
+            once)
       type: object
       required:
       - uav_count
@@ -4797,6 +5052,41 @@ components:
           description: 'the share of the battery a route must not use (landing reserve);
             0: the paper''s full battery'
           default: 0.0
+        airframes:
+          anyOf:
+          - type: integer
+            maximum: 10000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Airframes
+          description: 'drones of this type, each flying its sorties one after another;
+            none: one route a drone (as many as routes)'
+        turnaround_s:
+          type: number
+          maximum: 86400.0
+          minimum: 0.0
+          title: Turnaround S
+          description: 'between two sorties of one airframe: landing, pack swap and
+            take-off at the depot, s'
+          default: 120.0
+        packs:
+          anyOf:
+          - type: integer
+            maximum: 100000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Packs
+          description: 'charged batteries on hand for the mission, each sortie takes
+            one; none: unlimited'
+        recharge_s:
+          anyOf:
+          - type: number
+            maximum: 864000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Recharge S
+          description: 'time to recharge a pack at the depot after it lands, s; none:
+            packs are not recharged during the mission'
       additionalProperties: false
       type: object
       title: UavParams
@@ -4842,6 +5132,7 @@ components:
           - unreachable
           - uav_limit
           - in_no_fly_zone
+          - makespan_limit
           title: Code
           description: why, as a stable code (see the README's table)
         reason:
@@ -4877,6 +5168,8 @@ components:
           - hover_visited_twice
           - hover_not_visited
           - unknown_hover
+          - makespan_limit
+          - schedule
           title: Kind
         subject:
           type: string

@@ -169,6 +169,10 @@ def cmd_mission(args: argparse.Namespace) -> int:
     try:
         raw = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()
         plan = Plan.model_validate_json(raw)
+        if args.airframe is not None:
+            from .outputs.sortie_route import uav_of_sortie
+
+            args.uav = uav_of_sortie(plan, args.airframe, args.sortie)
         if args.format == "qgc":
             text = json.dumps(mission_qgc(plan, args.uav), indent=2) + "\n"
         else:
@@ -185,7 +189,7 @@ def cmd_mission(args: argparse.Namespace) -> int:
         print(f"uavwpt mission: {source} is not a plan JSON: {where}{first['msg']}{more}",
               file=sys.stderr)
         return 2
-    except InvalidInput as exc:  # NotGeographic, UnknownRoute, a route without hovers
+    except InvalidInput as exc:  # NotGeographic, UnknownRoute/Sortie, a route without hovers
         print(f"uavwpt mission: {exc}", file=sys.stderr)
         return 2
     if args.output and args.output != "-":
@@ -346,7 +350,12 @@ def build_parser() -> argparse.ArgumentParser:
     mi = sub.add_parser("mission", help="one route of a plan as a MAVLink mission (QGC WPL "
                                         "110 waypoints, or a QGroundControl .plan)")
     mi.add_argument("plan", help="plan JSON file (with lat/lon), or - for stdin")
-    mi.add_argument("--uav", type=int, required=True, help="the route's uav number")
+    flown = mi.add_mutually_exclusive_group(required=True)
+    flown.add_argument("--uav", type=int, help="the route's uav number")
+    flown.add_argument("--airframe", default=None, help="or the airframe flying it "
+                       "(routes[].airframe, e.g. quad-1), with --sortie")
+    mi.add_argument("--sortie", type=int, default=1, help="with --airframe: its sortie "
+                    "(default 1)")
     mi.add_argument("--format", choices=["wpl", "qgc"], default="wpl")
     mi.add_argument("-o", "--output", default=None, help="mission file (default: stdout)")
     mi.add_argument("--fence", default=None, metavar="FENCE",

@@ -72,6 +72,9 @@ class RouteProperties(BaseModel):
     energy_j: EnergyParts = Field(description="flight, hover, transfer and total, J")
     battery_used: float
     data_mb: float
+    airframe: str | None = Field(None, description="the drone flying it (issue 27)")
+    sortie: int | None = Field(None, description="its place among the airframe's sorties")
+    start_s: float | None = Field(None, description="take-off, s from the mission's start")
 
 
 class ZoneProperties(BaseModel):
@@ -109,7 +112,9 @@ def _route(route: RouteOut, i: int) -> PlanFeature:
     props = RouteProperties(uav=route.uav, uav_type=route.uav_type, depot=route.depot,
                             hover_point_ids=route.hover_point_ids, length_m=route.length_m,
                             duration_s=route.duration_s, energy_j=route.energy_j,
-                            battery_used=route.battery_used, data_mb=route.data_mb)
+                            battery_used=route.battery_used, data_mb=route.data_mb,
+                            airframe=route.airframe, sortie=route.sortie,
+                            start_s=route.steps[0].arrival_s if route.steps else None)
     return PlanFeature(type="Feature", id=f"route/{route.uav}", geometry=_line(line),
                        properties=props)
 

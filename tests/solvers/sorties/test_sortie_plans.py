@@ -1,5 +1,5 @@
-"""Plans with sorties, end to end: checked by the independent recount (recount.py and
-recount_schedule.py), against today's plans and against each other."""
+"""Plans with sorties, end to end: checked by the independent recount (recount.py, with
+its schedule check), against today's plans and against each other."""
 
 import json
 from datetime import UTC, datetime

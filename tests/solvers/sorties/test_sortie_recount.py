@@ -6,7 +6,7 @@ import json
 import pytest
 from test_sortie_plans import body
 
-from uavwpt.recount_schedule import schedule_problems
+from uavwpt.recount import schedule_problems
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 

@@ -4,15 +4,16 @@ QGroundControl .plan), or the plan's geofence as a QGC WPL 110 file."""
 from __future__ import annotations
 
 import asyncio
-from typing import Any, Literal, TypeVar
+from typing import Annotated, Any, Literal, TypeVar
 
 from fastapi import APIRouter, Request, Response
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from ...outputs.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
 from ...outputs.qgc_plan import QgcPlan
+from ...outputs.sortie_route import UnknownSortie, uav_of_sortie
 from ...schema.errors import InvalidInput
 from ...schema.plan import Plan
 from ...schema.request import Integer
@@ -32,13 +33,31 @@ class MissionRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     plan: Plan = Field(description="a plan as POST /v1/plan or a job gives it, with lat/lon")
-    uav: Integer = Field(description="the `uav` of the route to fly")
+    uav: Integer | None = Field(None, description="the `uav` of the route to fly (or give "
+                                "`airframe` and `sortie`)")
     format: MissionFormat = Field("wpl", description="wpl: a QGC WPL 110 waypoint file "
                                   "(text/plain); qgc: a QGroundControl .plan (JSON), the "
                                   "no-fly zones that apply in its geoFence; fence: those "
                                   "zones as a QGC WPL 110 file of fence items "
                                   "(MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION, text/plain; "
                                   "no items without zones)")
+    airframe: Annotated[str, Field(max_length=200)] | None = Field(
+        None, description="instead of `uav`: the airframe flying the route "
+                          "(routes[].airframe), with `sortie`")
+    sortie: Integer = Field(1, ge=1, description="with `airframe`: its sortie, 1, 2, ...")
+
+    @model_validator(mode="after")
+    def _one_route(self) -> MissionRequest:
+        if (self.uav is None) == (self.airframe is None):
+            raise ValueError("give uav, or airframe (and sortie)")
+        return self
+
+    def flown_uav(self) -> int:
+        """The uav of the route asked for (UnknownSortie when no route is that sortie)."""
+        if self.uav is not None:
+            return self.uav
+        assert self.airframe is not None
+        return uav_of_sortie(self.plan, self.airframe, self.sortie)
 
 
 REF = "#/components/schemas/{model}"
@@ -81,14 +100,15 @@ def strict_body(model: type[Body], raw: bytes) -> Body:
 
 def render(req: MissionRequest) -> Response:
     """The mission file, as an attachment."""
+    uav = req.flown_uav()
     headers = {"Content-Disposition":
-               f"attachment; filename={FILE_NAMES[req.format].format(uav=req.uav)}"}
+               f"attachment; filename={FILE_NAMES[req.format].format(uav=uav)}"}
     if req.format == "qgc":
-        return JSONResponse(mission_qgc(req.plan, req.uav), headers=headers)
+        return JSONResponse(mission_qgc(req.plan, uav), headers=headers)
     if req.format == "fence":
-        route_of(req.plan, req.uav)  # the same plan-wide fence for every route it has
+        route_of(req.plan, uav)  # the same plan-wide fence for every route it has
         return Response(fence_wpl(req.plan), media_type="text/plain", headers=headers)
-    return Response(mission_wpl(req.plan, req.uav), media_type="text/plain", headers=headers)
+    return Response(mission_wpl(req.plan, uav), media_type="text/plain", headers=headers)
 
 
 @router.post("/missions", response_class=Response,
@@ -102,7 +122,8 @@ def render(req: MissionRequest) -> Response:
                         401: {"model": Problem}, 413: {"model": Problem},
                         422: {"model": Problem, "description": "the body is not valid "
                               "(invalid_layout), the plan has no lat/lon (not_geographic), "
-                              "or no route is flown by `uav` (unknown_route)"},
+                              "or no route is flown by `uav` or is that sortie of "
+                              "`airframe` (unknown_route)"},
                         429: {"model": Problem}, 503: {"model": Problem}})
 async def post_mission(request: Request, caller: CallerDep) -> Response:
     """A route of a plan as a mission: home at its depot, take-off to the hover altitude,
@@ -116,4 +137,5 @@ async def post_mission(request: Request, caller: CallerDep) -> Response:
     try:
         return await loop.run_in_executor(None, render, req)
     except InvalidInput as exc:  # NotGeographic, UnknownRoute, a route without hovers
-        return plan_problem(exc, "" if isinstance(exc, UnknownRoute) else "plan.")
+        return plan_problem(exc, "" if isinstance(exc, UnknownRoute | UnknownSortie)
+                            else "plan.")

@@ -16,8 +16,8 @@ import numpy as np
 
 from .assign import Sequences, assign, improve, packs_bind, schedule_key
 from .costs import SortieCosts
-from .moves import Candidate, merges, relocations, splits, swaps
 from .reroute import reroute_airframes
+from .sortie_moves import Candidate, merges, relocations, splits, swaps
 from .state import SortieState, two_opt
 
 INF_KEY = (float("inf"), 0, float("inf"))
