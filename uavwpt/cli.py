@@ -436,7 +436,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic", "fast", "scale", "airspace"])
+                                     "agentic", "fast", "scale", "airspace", "sorties"])
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
     b.add_argument("--no-routing", action="store_true", help="scale: skip the routing rows")
     b.add_argument("--heuristic-time", type=float, default=10.0,

@@ -54,6 +54,10 @@ def run_bench(args: argparse.Namespace) -> int:
         from .load import main
 
         return main(args)
+    if args.suite == "sorties":
+        from .sorties import main
+
+        return main(args)
     if args.suite == "service":
         from .service import main
 

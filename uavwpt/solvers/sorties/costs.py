@@ -52,23 +52,49 @@ class SortieCosts:
     def length_m(self, route: Sequence[int], t: int) -> float:
         if not len(route):
             return 0.0
-        seq = np.r_[self.types[t].depot, np.asarray(route, dtype=np.int64),
-                    self.types[t].depot]
+        depot = self.types[t].depot
+        seq = np.array([depot, *route, depot], dtype=np.int64)
         return float(self.dist[seq[:-1], seq[1:]].sum())
 
-    def figures(self, route: Sequence[int], t: int) -> tuple[float, float, float, float]:
-        """(length m, duration s, energy J, data MB) of a sortie; all 0 when empty."""
+    def figures(self, route: Sequence[int], t: int) -> Figures:
+        """A sortie's figures, counted from its nodes; all 0 when empty."""
         if not len(route):
-            return 0.0, 0.0, 0.0, 0.0
+            return self.make(t, 0.0, 0.0, 0.0, 0.0)
         tc = self.types[t]
-        idx = np.asarray(route, dtype=np.int64)
-        length = self.length_m(route, t)
-        return (length, length / tc.speed_mps + float(tc.hover_s[idx].sum()),
-                (length + float(tc.hover_m[idx].sum())) * tc.flight_j_per_m,
-                float(self.demand[idx].sum()))
+        idx = np.array(route, dtype=np.int64)
+        return self.make(t, self.length_m(route, t), float(tc.hover_s[idx].sum()),
+                         float(tc.hover_m[idx].sum()), float(self.demand[idx].sum()))
 
-    def fits(self, length_m: float, route: Sequence[int], t: int) -> bool:
+    def make(self, t: int, length_m: float, hover_s: float, hover_m: float,
+             data_mb: float) -> Figures:
+        """A type-t sortie's figures from its length and its hover points' sums."""
         tc = self.types[t]
-        idx = np.asarray(route, dtype=np.int64)
-        return bool(self.demand[idx].sum() <= tc.cap_data
-                    and length_m + tc.hover_m[idx].sum() <= tc.cap_len)
+        length_m, hover_s, hover_m = float(length_m), float(hover_s), float(hover_m)
+        data_mb = float(data_mb)
+        return Figures(length_m, hover_s, hover_m, data_mb,
+                       length_m / tc.speed_mps + hover_s,
+                       (length_m + hover_m) * tc.flight_j_per_m,
+                       data_mb <= tc.cap_data and length_m + hover_m <= tc.cap_len)
+
+    def changed(self, f: Figures, t: int, d_length: float, node: int, sign: int) -> Figures:
+        """f with its length changed by d_length and `node` added (sign 1) or taken out
+        (-1)."""
+        tc = self.types[t]
+        return self.make(t, f.length_m + d_length, f.hover_s + sign * float(tc.hover_s[node]),
+                         f.hover_m + sign * float(tc.hover_m[node]),
+                         f.data_mb + sign * float(self.demand[node]))
+
+
+@dataclass(frozen=True)
+class Figures:
+    """A sortie's length, the sums of its hover points' stays, hover energy (metres of
+    flight) and data; then its duration, energy and whether it fits its type's battery
+    and storage (routing's test)."""
+
+    length_m: float
+    hover_s: float
+    hover_m: float
+    data_mb: float
+    duration_s: float
+    energy_j: float
+    fits: bool

@@ -9,6 +9,7 @@ unrecharged packs are kept, and every touched sortie is 2-opted."""
 
 from __future__ import annotations
 
+import random
 import time
 from dataclasses import dataclass
 
@@ -16,11 +17,13 @@ import numpy as np
 
 from .assign import Sequences, assign, improve, packs_bind, schedule_key
 from .costs import SortieCosts
+from .kicks import kick
 from .reroute import reroute_airframes
 from .sortie_moves import Candidate, merges, relocations, splits, swaps
 from .state import SortieState, two_opt
 
 INF_KEY = (float("inf"), 0, float("inf"))
+KICKS = 8  # descents from a random step away from the best plan
 Key = tuple[float, int, float]
 
 
@@ -36,7 +39,7 @@ def plan_key(state: SortieState) -> Key:
     flies more sorties than its route cap or its unrecharged packs allow."""
     top, count = 0.0, 0
     for t, tc in enumerate(state.costs.types):
-        n = sum(1 for r in state.live() if state.types[r] == t)
+        n = sum(len(seq) for seq in state.frames[t])
         cap = tc.max_routes
         if cap is not None and n > cap:
             return INF_KEY
@@ -59,12 +62,28 @@ def first_frames(state: SortieState) -> list[Sequences]:
 
 
 def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
-                     deadline: float, max_rounds: int = 3000) -> SortiePlan:
-    """The makespan search from these routes; when no move helps, each airframe's sorties
-    routed again (`reroute_airframes`) and the moves tried anew, until neither helps,
-    after max_rounds or at the deadline (time.perf_counter())."""
+                     deadline: float, seed: int = 0, kicks: int = KICKS) -> SortiePlan:
+    """The makespan search from these routes (`descend`), then from `kicks` random steps
+    away from the best plan so far (`kick`), the best kept; each descent stops when no
+    move helps or at the deadline (time.perf_counter())."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
+    best = descend(state, deadline)
+    best_key = plan_key(best)
+    rng = random.Random(seed)
+    for _ in range(kicks):
+        if time.perf_counter() > deadline:
+            break
+        found = descend(kick(best, rng), deadline)
+        if plan_key(found) < best_key:
+            best, best_key = found, plan_key(found)
+    return best.as_plan()
+
+
+def descend(state: SortieState, deadline: float, max_rounds: int = 3000) -> SortieState:
+    """The best move of each round, from the sorties of the airframes that land last, then
+    from any; when none helps, each airframe's sorties routed again (`reroute_airframes`)
+    and the moves tried anew; until neither helps."""
     key = plan_key(state)
     for _ in range(max_rounds):
         if time.perf_counter() > deadline:
@@ -78,7 +97,7 @@ def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[in
         elif not _rerouted(state, key, deadline):
             break
         key = plan_key(state)
-    return state.as_plan()
+    return state
 
 
 def _rerouted(state: SortieState, key: Key, deadline: float) -> bool:
@@ -86,7 +105,7 @@ def _rerouted(state: SortieState, key: Key, deadline: float) -> bool:
     trial = state.copy()
     if not reroute_airframes(trial, deadline) or not plan_key(trial) < key:
         return False
-    state.routes, state.length, state.dur = trial.routes, trial.length, trial.dur
+    state.routes, state.figures, state.dur = trial.routes, trial.figures, trial.dur
     state.energy, state.frames = trial.energy, trial.frames
     return True
 
@@ -105,8 +124,8 @@ def _best_move(state: SortieState, key: Key, sources: list[int]) -> Candidate | 
 def _polish(state: SortieState, touched: list[int]) -> None:
     """2-opt the touched sorties, then each type's schedule improved again."""
     for r in touched:
-        if state.routes[r]:
-            state.set_route(r, two_opt(state.costs, state.routes[r], state.types[r]))
+        state.set_route(r, two_opt(state.costs, state.routes[r], state.types[r])
+                        if state.routes[r] else [])
     for t, tc in enumerate(state.costs.types):
         if not packs_bind(tc.crew) or len(state.frames[t]) <= 20:
             state.frames[t] = improve(state.frames[t], state.dur, tc.crew, 50)

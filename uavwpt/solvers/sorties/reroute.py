@@ -42,7 +42,7 @@ def reroute_airframes(state: SortieState, deadline: float) -> bool:
         if res.unrouted or len(res.routes) > len(seq):
             continue
         routes = [[nodes[i - 1] for i in r] for r in res.routes]
-        old = sum(state.length[r] for r in seq)
+        old = sum(state.figures[r].length_m for r in seq)
         new = sum(state.costs.length_m(r, t) for r in routes)
         if new >= old - 1e-6:
             continue

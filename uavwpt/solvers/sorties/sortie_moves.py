@@ -12,7 +12,7 @@ import numpy as np
 
 from .state import SortieState
 
-NEAREST = 8  # swap partners per hover point
+NEAREST = 3  # swap partners per hover point and airframe
 
 
 @dataclass
@@ -26,53 +26,80 @@ def _airframe_of(state: SortieState) -> dict[int, tuple[int, int]]:
             for r in seq}
 
 
-def _cheapest_place(state: SortieState, route: list[int], t: int, u: int) -> int:
+def _cheapest_place(state: SortieState, route: list[int], t: int, u: int
+                    ) -> tuple[int, float]:
+    """Where u costs least in the route, and the metres it adds there."""
     depot = state.costs.types[t].depot
-    seq = np.r_[depot, np.asarray(route, dtype=np.int64), depot]
+    seq = np.array([depot, *route, depot], dtype=np.int64)
     d = state.costs.dist
-    return int(np.argmin(d[seq[:-1], u] + d[u, seq[1:]] - d[seq[:-1], seq[1:]]))
+    added = d[seq[:-1], u] + d[u, seq[1:]] - d[seq[:-1], seq[1:]]
+    j = int(np.argmin(added))
+    return j, float(added[j])
+
+
+def _ends(state: SortieState, r: int, i: int) -> tuple[int, int]:
+    """The nodes before and after place i of sortie r (the depot at either end)."""
+    route, depot = state.routes[r], state.costs.types[state.types[r]].depot
+    return (route[i - 1] if i > 0 else depot,
+            route[i + 1] if i + 1 < len(route) else depot)
 
 
 def relocations(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
     """Each hover point of a source sortie into each sortie of another airframe."""
     where = _airframe_of(state)
+    costs, d = state.costs, state.costs.dist
     for r in sources:
-        for u in state.routes[r]:
-            rest = [x for x in state.routes[r] if x != u]
+        tr = state.types[r]
+        for i, u in enumerate(state.routes[r]):
+            a, b = _ends(state, r, i)
+            rest = state.routes[r][:i] + state.routes[r][i + 1:]
+            rest_f = (costs.changed(state.figures[r], tr, d[a, b] - d[a, u] - d[u, b], u, -1)
+                      if rest else costs.figures([], tr))
             for q in state.live():
                 if q == r or where.get(q) == where.get(r):
                     continue
                 tq = state.types[q]
-                j = _cheapest_place(state, state.routes[q], tq, u)
-                grown = [*state.routes[q][:j], u, *state.routes[q][j:]]
-                if not state.fits(grown, tq):
+                j, added = _cheapest_place(state, state.routes[q], tq, u)
+                grown_f = costs.changed(state.figures[q], tq, added, u, 1)
+                if not grown_f.fits:
                     continue
                 cand = state.copy()
-                cand.set_route(r, rest)
-                cand.set_route(q, grown)
+                cand.set_route(r, rest, rest_f)
+                cand.set_route(q, [*state.routes[q][:j], u, *state.routes[q][j:]], grown_f)
                 yield Candidate(cand, [r, q])
 
 
 def swaps(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
-    """Each hover point of a source sortie swapped, in place, with one of its nearest
-    hover points on another airframe."""
+    """Each hover point of a source sortie swapped, in place, with each of its nearest
+    hover points on each other airframe."""
     where = _airframe_of(state)
-    route_of = {u: q for q in state.live() for u in state.routes[q]}
-    d = state.costs.dist
+    place = {u: (q, j) for q in state.live() for j, u in enumerate(state.routes[q])}
+    flown: dict[tuple[int, int], list[int]] = {}
+    for q in state.live():
+        flown.setdefault(where.get(q, (-1, q)), []).extend(state.routes[q])
+    by_frame = {f: np.array(nodes, dtype=np.int64) for f, nodes in flown.items()}
+    costs, d = state.costs, state.costs.dist
     for r in sources:
         for i, u in enumerate(state.routes[r]):
-            near = [v for v in np.argsort(d[u], kind="stable")[1:4 * NEAREST].tolist()
-                    if v in route_of and where.get(route_of[v]) != where.get(r)][:NEAREST]
+            near = [int(v) for f, nodes in by_frame.items() if f != where.get(r, (-1, r))
+                    for v in nodes[np.argsort(d[u, nodes], kind="stable")[:NEAREST]]]
+            a, b = _ends(state, r, i)
             for v in near:
-                q = route_of[v]
-                a = list(state.routes[r])
-                b = list(state.routes[q])
-                a[i], b[b.index(v)] = v, u
-                if not (state.fits(a, state.types[r]) and state.fits(b, state.types[q])):
+                q, j = place[v]
+                c, e = _ends(state, q, j)
+                fa = costs.changed(costs.changed(state.figures[r], state.types[r], d[a, v]
+                                                 + d[v, b] - d[a, u] - d[u, b], u, -1),
+                                   state.types[r], 0.0, v, 1)
+                fb = costs.changed(costs.changed(state.figures[q], state.types[q], d[c, u]
+                                                 + d[u, e] - d[c, v] - d[v, e], v, -1),
+                                   state.types[q], 0.0, u, 1)
+                if not (fa.fits and fb.fits):
                     continue
+                ra, rb = list(state.routes[r]), list(state.routes[q])
+                ra[i], rb[j] = v, u
                 cand = state.copy()
-                cand.set_route(r, a)
-                cand.set_route(q, b)
+                cand.set_route(r, ra, fa)
+                cand.set_route(q, rb, fb)
                 yield Candidate(cand, [r, q])
 
 

@@ -11,7 +11,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .assign import Sequences, packs_bind
-from .costs import SortieCosts
+from .costs import Figures, SortieCosts
 from .crew import timetable
 
 if TYPE_CHECKING:
@@ -23,7 +23,7 @@ class SortieState:
     costs: SortieCosts
     routes: list[list[int]]
     types: list[int]
-    length: list[float] = field(default_factory=list)
+    figures: list[Figures] = field(default_factory=list)
     dur: list[float] = field(default_factory=list)
     energy: list[float] = field(default_factory=list)
     frames: list[Sequences] = field(default_factory=list)
@@ -39,24 +39,25 @@ class SortieState:
     def add_route(self, route: list[int], t: int) -> int:
         self.routes.append([])
         self.types.append(t)
-        self.length.append(0.0)
+        self.figures.append(self.costs.figures([], t))
         self.dur.append(0.0)
         self.energy.append(0.0)
         self.set_route(len(self.routes) - 1, route)
         return len(self.routes) - 1
 
-    def set_route(self, r: int, route: list[int]) -> None:
-        """Sortie r flies `route` (its figures recounted); emptied, no airframe flies it."""
+    def set_route(self, r: int, route: list[int], figures: Figures | None = None) -> None:
+        """Sortie r flies `route` (its figures, given or recounted); emptied, no airframe
+        flies it."""
         self.routes[r] = route
-        length, dur, energy, _ = self.costs.figures(route, self.types[r])
-        self.length[r], self.dur[r], self.energy[r] = length, dur, energy
+        f = figures if figures is not None else self.costs.figures(route, self.types[r])
+        self.figures[r], self.dur[r], self.energy[r] = f, f.duration_s, f.energy_j
         if not route and self.frames:
             for seq in self.frames[self.types[r]]:
                 if r in seq:
                     seq.remove(r)
 
     def copy(self) -> SortieState:
-        return SortieState(self.costs, list(self.routes), list(self.types), list(self.length),
+        return SortieState(self.costs, list(self.routes), list(self.types), list(self.figures),
                            list(self.dur), list(self.energy),
                            [[list(s) for s in f] for f in self.frames])
 
@@ -64,7 +65,7 @@ class SortieState:
         return [r for r, route in enumerate(self.routes) if route]
 
     def fits(self, route: list[int], t: int) -> bool:
-        return self.costs.fits(self.costs.length_m(route, t), route, t)
+        return self.costs.figures(route, t).fits
 
     def airframe_ends(self, t: int) -> list[float]:
         crew = self.costs.types[t].crew

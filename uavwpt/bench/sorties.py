@@ -1,0 +1,108 @@
+"""`uavwpt bench sorties`: fewer airframes than routes (issue 27).
+
+The paper's layout (500 IoTDs around 100 centres, K=100, the default UAV: storage binds)
+planned whole by the pipeline for 2 and 3 airframes (turnaround 120 s, packs unlimited)
+under both objectives, and once more with 4 packs recharged in 1200 s; every plan
+recounted independently (recount.py, its schedule too). The yardstick is the plan's own
+lower bound, max(longest sortie, (sum of sorties + turnarounds) / airframes); energy is
+compared with the energy objective's plan of the same layout (today's routes, which
+airframes do not change)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from typing import Any
+
+import numpy as np
+
+from ..recount import recount
+from ..schema.request import HoverPointSpec, LayoutRequest
+from ..solvers.generate import generate_layout
+from ..solvers.pipeline import plan_layout
+from . import publish
+from .machine import machine
+
+CASES: list[tuple[str, dict[str, Any]]] = [
+    ("2 airframes", {"airframes": 2}),
+    ("3 airframes", {"airframes": 3}),
+    ("3 airframes, 4 packs, recharge 1200 s", {"airframes": 3, "packs": 4,
+                                               "recharge_s": 1200.0}),
+]
+
+
+def paper_request(seed: int, time_limit: float) -> LayoutRequest:
+    req = generate_layout(500, 100, seed=seed)
+    return req.model_copy(update={"hover_points": HoverPointSpec(count=100),
+                                  "time_limit_s": time_limit})
+
+
+def row_of(req: LayoutRequest, case: str, objective: str, crew: dict[str, Any],
+           seed: int) -> dict:
+    req = req.model_copy(update={"uav": req.uav.model_copy(update=crew),
+                                 "objective": objective})
+    req = LayoutRequest.model_validate(json.loads(req.model_dump_json()))
+    t = time.perf_counter()
+    plan = plan_layout(req)
+    dt = time.perf_counter() - t
+    rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
+    s = plan.summary
+    assert s.makespan_s is not None and s.makespan_bound_s is not None
+    return {"seed": seed, "case": case, "objective": objective, "sorties": len(plan.routes),
+            "makespan_s": s.makespan_s, "bound_s": s.makespan_bound_s,
+            "gap": s.makespan_s / s.makespan_bound_s - 1, "energy_wh": s.total_energy_wh,
+            "packs_used": s.packs_used, "time_s": dt,
+            "feasible": s.feasible and rc.feasible, "problems": rc.problems[:3]}
+
+
+def to_markdown(rows: list[dict], args: argparse.Namespace) -> str:
+    lines = [f"Machine: {machine()}.",
+             f"Command: `uavwpt bench sorties --instances {args.instances} --time-limit "
+             f"{args.time_limit:g}`.",
+             "The paper's layout (500 IoTDs, K=100, the default UAV), planned whole; "
+             "turnaround 120 s. Gap: the makespan over the plan's lower bound max(longest "
+             "sortie, (sum of sorties + turnarounds) / airframes). Energy +: over the energy "
+             "objective's plan of the same layout (today's routes). Feasible: the plan and "
+             "the independent recount, its schedule included.", "",
+             "| seed | airframes | objective | sorties | makespan s | bound s | gap | energy Wh "
+             "| energy + | packs used | time s | feasible |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(f"| {r['seed']} | {r['case']} | {r['objective']} | {r['sorties']} | "
+                     f"{r['makespan_s']:.0f} | {r['bound_s']:.0f} | {100 * r['gap']:.2f}% | "
+                     f"{r['energy_wh']:.3f} | {100 * r['energy_plus']:.2f}% | "
+                     f"{r['packs_used']} | {r['time_s']:.2f} | {r['feasible']} |")
+    lines += ["", "| airframes | objective | gap mean | gap max | energy + mean | energy + "
+              "max |", "|---|---|---|---|---|---|"]
+    for case, _ in CASES:
+        for objective in ("energy", "makespan"):
+            g = [r for r in rows if r["case"] == case and r["objective"] == objective]
+            if g:
+                lines.append(f"| {case} | {objective} | "
+                             f"{100 * np.mean([r['gap'] for r in g]):.2f}% | "
+                             f"{100 * max(r['gap'] for r in g):.2f}% | "
+                             f"{100 * np.mean([r['energy_plus'] for r in g]):.2f}% | "
+                             f"{100 * max(r['energy_plus'] for r in g):.2f}% |")
+    return "\n".join([*lines, ""])
+
+
+def main(args: argparse.Namespace) -> int:
+    from ..solvers.warmup import warm_up
+
+    warm_up()
+    rows: list[dict] = []
+    for seed in range(1, args.instances + 1):
+        req = paper_request(seed, args.time_limit)
+        base = plan_layout(req).summary.total_energy_wh
+        for case, crew in CASES:
+            for objective in ("energy", "makespan"):
+                r = row_of(req, case, objective, crew, seed)
+                r["energy_plus"] = r["energy_wh"] / base - 1
+                rows.append(r)
+                print(f"seed={seed} {case:38s} {objective:8s} sorties={r['sorties']} "
+                      f"makespan={r['makespan_s']:.0f} s gap={100 * r['gap']:.2f}% "
+                      f"energy+={100 * r['energy_plus']:.2f}% {r['time_s']:.2f} s "
+                      f"feasible={r['feasible']} {r['problems']}", flush=True)
+    publish(to_markdown(rows, args), args.output, rows)
+    return 0
