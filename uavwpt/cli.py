@@ -47,7 +47,20 @@ def _summary_table(plan) -> str:
     lines.append(f"solver {s.solver.method}  feasible {s.feasible}  unassigned "
                  f"{len(plan.unassigned)}  violations {len(s.violations)}  "
                  f"time {s.timings_ms.get('total', 0):.0f} ms")
-    return "\n".join(lines)
+    return "\n".join(lines + _schedule_lines(plan))
+
+
+def _schedule_lines(plan) -> list[str]:
+    """Each airframe's sorties, when some airframe flies more than one."""
+    if not any(len(a.sorties) > 1 for a in plan.schedule or []):
+        return []
+    s = plan.summary
+    out = [f"makespan {s.makespan_s:.0f} s (lower bound {s.makespan_bound_s:.0f} s), "
+           f"packs used {s.packs_used}"]
+    for a in plan.schedule:
+        out.append(f"  {a.airframe}: " + ", ".join(
+            f"uav {x.uav} {x.start_s:.0f}-{x.end_s:.0f} s" for x in a.sorties))
+    return out
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
@@ -122,6 +135,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         plot_plan(req, plan, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
+        if any(f.uav.airframes is not None for f in req.fleet_list()):
+            from .solvers.schedule_plot import plot_schedule
+
+            gantt = Path(args.plot).with_name(Path(args.plot).stem + "-schedule.png")
+            plot_schedule(plan, gantt)
+            print(f"wrote {gantt} (the schedule per airframe)", file=sys.stderr)
     if args.view:
         _write_view(plan.model_dump_json(), Path(args.view).stem, args.view)
     return 0
@@ -340,7 +359,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the plan JSON, or GeoJSON (needs lat/lon: a layout in lat/lon or "
                          "with origin)")
     pl.add_argument("-o", "--output", default=None, help="plan JSON (or GeoJSON) file")
-    pl.add_argument("--plot", default=None, help="draw the plan to this PNG")
+    pl.add_argument("--plot", default=None, help="draw the plan to this PNG (and, when "
+                    "uav.airframes is given, its schedule per airframe as a Gantt chart to "
+                    "<name>-schedule.png beside it)")
     pl.add_argument("--view", default=None, metavar="HTML",
                     help="write the plan view (map, timeline, battery, summary) as one HTML "
                          "file that works opened from disk")

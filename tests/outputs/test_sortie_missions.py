@@ -65,3 +65,15 @@ def test_geojson_routes_carry_airframe_sortie_and_take_off(plan):
                                                               ("default-1", 2)]
     second = next(p for p in props if p.sortie == 2)
     assert second.start_s >= next(p for p in props if p.sortie == 1).duration_s + 90.0
+
+
+def test_plot_draws_the_schedule_beside_the_map(tmp_path, capsys):
+    layout = tmp_path / "layout.json"
+    layout.write_text(json.dumps(LAYOUT | {"uav": LAYOUT["uav"] | {"airframes": 1}}))
+    png = tmp_path / "map.png"
+    assert main(["plan", str(layout), "-q", "-o", str(tmp_path / "plan.json"),
+                 "--plot", str(png)]) == 0
+    gantt = tmp_path / "map-schedule.png"
+    assert gantt.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.exists()
+    err = capsys.readouterr().err
+    assert "map-schedule.png" in err and "default-1: uav 0" in err
