@@ -170,7 +170,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.3'
+                schema_version: '1.4'
                 depots:
                 - id: depot
                   x: 500.0
@@ -292,6 +292,8 @@ paths:
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:05:00.968361Z'
                     departure_time: '2026-12-14T08:05:00.968361Z'
+                  airframe: default-1
+                  sortie: 1
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
@@ -365,6 +367,22 @@ paths:
                   - LS-FCM with K=3
                   frame:
                     kind: local
+                  makespan_s: 300.96836108644567
+                  makespan_bound_s: 300.96836108644567
+                  packs_used: 1
+                schedule:
+                - airframe: default-1
+                  uav_type: default
+                  depot: depot
+                  sorties:
+                  - sortie: 1
+                    uav: 0
+                    pack: 1
+                    start_s: 0.0
+                    end_s: 300.96836108644567
+                    start_time: '2026-12-14T08:00:00Z'
+                    end_time: '2026-12-14T08:05:00.968361Z'
+                  end_s: 300.96836108644567
             application/geo+json:
               schema:
                 type: object
@@ -1449,7 +1467,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.3'
+                schema_version: '1.4'
                 depots:
                 - id: depot
                   x: 500.0
@@ -1571,6 +1589,8 @@ paths:
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:05:00.968361Z'
                     departure_time: '2026-12-14T08:05:00.968361Z'
+                  airframe: default-1
+                  sortie: 1
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
@@ -1644,6 +1664,22 @@ paths:
                   - LS-FCM with K=3
                   frame:
                     kind: local
+                  makespan_s: 300.96836108644567
+                  makespan_bound_s: 300.96836108644567
+                  packs_used: 1
+                schedule:
+                - airframe: default-1
+                  uav_type: default
+                  depot: depot
+                  sorties:
+                  - sortie: 1
+                    uav: 0
+                    pack: 1
+                    start_s: 0.0
+                    end_s: 300.96836108644567
+                    start_time: '2026-12-14T08:00:00Z'
+                    end_time: '2026-12-14T08:05:00.968361Z'
+                  end_s: 300.96836108644567
             application/geo+json:
               schema:
                 type: object
