@@ -24,6 +24,7 @@ SECTIONS = [
     ("Killed workers and a killed API (`uavwpt bench chaos`)", "bench-chaos.md"),
     ("No-fly zones: legs, fast plans and routing round them (`uavwpt bench airspace`)",
      "bench-airspace.md"),
+    ("Sorties: fewer airframes than routes (`uavwpt bench sorties`)", "bench-sorties.md"),
 ]
 
 parts = ["# Benchmarks", "",

@@ -56,15 +56,21 @@ def row_of(req: LayoutRequest, case: str, objective: str, crew: dict[str, Any],
             "feasible": s.feasible and rc.feasible, "problems": rc.problems[:3]}
 
 
-def to_markdown(rows: list[dict], args: argparse.Namespace) -> str:
+def to_markdown(rows: list[dict], args: argparse.Namespace, reference: bool) -> str:
+    pyvrp = ("PyVRP multi-trip (the depot a reload depot, the turnaround its service time; "
+             "`bench/sorties_reference.py`) minimises the flight length with one vehicle an "
+             "airframe, alone and within a shift of the makespan objective's makespan; its "
+             "makespan is its own assignment of trips to vehicles, its trips recounted "
+             "against the battery. " if reference else "PyVRP (the bench extra) was not "
+             "installed: no reference rows. ")
     lines = [f"Machine: {machine()}.",
              f"Command: `uavwpt bench sorties --instances {args.instances} --time-limit "
-             f"{args.time_limit:g}`.",
+             f"{args.time_limit:g} --reference-time {args.reference_time:g}`.",
              "The paper's layout (500 IoTDs, K=100, the default UAV), planned whole; "
              "turnaround 120 s. Gap: the makespan over the plan's lower bound max(longest "
              "sortie, (sum of sorties + turnarounds) / airframes). Energy +: over the energy "
              "objective's plan of the same layout (today's routes). Feasible: the plan and "
-             "the independent recount, its schedule included.", "",
+             "the independent recount, its schedule included. " + pyvrp, "",
              "| seed | airframes | objective | sorties | makespan s | bound s | gap | energy Wh "
              "| energy + | packs used | time s | feasible |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -74,16 +80,17 @@ def to_markdown(rows: list[dict], args: argparse.Namespace) -> str:
                      f"{r['energy_wh']:.3f} | {100 * r['energy_plus']:.2f}% | "
                      f"{r['packs_used']} | {r['time_s']:.2f} | {r['feasible']} |")
     lines += ["", "| airframes | objective | gap mean | gap max | energy + mean | energy + "
-              "max |", "|---|---|---|---|---|---|"]
+              "max | feasible |", "|---|---|---|---|---|---|---|"]
     for case, _ in CASES:
-        for objective in ("energy", "makespan"):
+        for objective in dict.fromkeys(r["objective"] for r in rows):
             g = [r for r in rows if r["case"] == case and r["objective"] == objective]
             if g:
                 lines.append(f"| {case} | {objective} | "
-                             f"{100 * np.mean([r['gap'] for r in g]):.2f}% | "
-                             f"{100 * max(r['gap'] for r in g):.2f}% | "
-                             f"{100 * np.mean([r['energy_plus'] for r in g]):.2f}% | "
-                             f"{100 * max(r['energy_plus'] for r in g):.2f}% |")
+                             f"{100 * np.nanmean([r['gap'] for r in g]):.2f}% | "
+                             f"{100 * np.nanmax([r['gap'] for r in g]):.2f}% | "
+                             f"{100 * np.nanmean([r['energy_plus'] for r in g]):.2f}% | "
+                             f"{100 * np.nanmax([r['energy_plus'] for r in g]):.2f}% | "
+                             f"{sum(r['feasible'] for r in g)}/{len(g)} |")
     return "\n".join([*lines, ""])
 
 
@@ -91,18 +98,27 @@ def main(args: argparse.Namespace) -> int:
     from ..solvers.warmup import warm_up
 
     warm_up()
+    try:
+        from .sorties_reference import reference_rows
+        reference = True
+    except ImportError:  # the bench extra (pyvrp) is not installed
+        reference = False
     rows: list[dict] = []
     for seed in range(1, args.instances + 1):
         req = paper_request(seed, args.time_limit)
         base = plan_layout(req).summary.total_energy_wh
         for case, crew in CASES:
-            for objective in ("energy", "makespan"):
-                r = row_of(req, case, objective, crew, seed)
+            got = [row_of(req, case, objective, crew, seed)
+                   for objective in ("energy", "makespan")]
+            if reference and "packs" not in crew:  # PyVRP has no packs nor recharge
+                got += [reference_rows(req, case, crew, seed, args.reference_time, shift)
+                        for shift in (None, got[1]["makespan_s"])]
+            for r in got:
                 r["energy_plus"] = r["energy_wh"] / base - 1
                 rows.append(r)
-                print(f"seed={seed} {case:38s} {objective:8s} sorties={r['sorties']} "
+                print(f"seed={seed} {case:38s} {r['objective']:8s} sorties={r['sorties']} "
                       f"makespan={r['makespan_s']:.0f} s gap={100 * r['gap']:.2f}% "
                       f"energy+={100 * r['energy_plus']:.2f}% {r['time_s']:.2f} s "
                       f"feasible={r['feasible']} {r['problems']}", flush=True)
-    publish(to_markdown(rows, args), args.output, rows)
+    publish(to_markdown(rows, args, reference), args.output, rows)
     return 0

@@ -130,3 +130,38 @@ def test_a_fleet_type_has_its_own_airframes():
     plan, rc = planned(b)
     assert rc.feasible, rc.problems
     assert {a.airframe for a in plan.schedule} == {"quad-1", "quad-2"}
+
+
+def test_two_types_each_with_airframes_under_the_makespan_objective():
+    """A fleet of two types at two depots, each with its own airframes and turnaround: the
+    makespan objective's plan recounts (battery, storage, schedule) and lands no later
+    than the energy objective's."""
+    b = body(n=100, k=20)
+    uav = b.pop("uav")
+    b["depots"] = [{"id": "north", "x": 500.0, "y": 950.0},
+                   {"id": "south", "x": 50.0, "y": 50.0}]
+    b.pop("depot", None)
+    b["fleet"] = [{"id": "quad", "depot": "north", "count": 20,
+                   "uav": uav | {"airframes": 1}},
+                  {"id": "wing", "depot": "south", "count": 20,
+                   "uav": uav | {"airframes": 2, "turnaround_s": 60.0, "speed_mps": 16.0}}]
+    energy, rc = planned(b)
+    assert rc.feasible, rc.problems
+    plan, rc = planned(b | {"objective": "makespan"})
+    assert rc.feasible, rc.problems
+    assert {a.airframe for a in plan.schedule} <= {"quad-1", "wing-1", "wing-2"}
+    assert plan.summary.makespan_s <= energy.summary.makespan_s + 1e-6
+
+
+def test_a_sortie_no_pack_is_left_for_is_a_schedule_violation():
+    """Routes planned for unlimited packs, scheduled with one pack and no recharge: the
+    second sortie cannot fly and the plan says so."""
+    from uavwpt.solvers.prepare import prepare
+    from uavwpt.solvers.sorties import schedule_plan
+
+    plan, _ = planned(body(airframes=1))
+    assert len(plan.routes) >= 2
+    schedule_plan(prepare(parse_layout(body(airframes=1, packs=1))), plan)
+    kinds = [v.kind for v in plan.summary.violations]
+    assert kinds.count("schedule") == len(plan.routes) - 1 and not plan.summary.feasible
+    assert [len(a.sorties) for a in plan.schedule] == [1]

@@ -10,14 +10,16 @@ import random
 from .state import SortieState
 
 
-def kick(state: SortieState, rng: random.Random, moves: int = 2) -> SortieState:
+def kick(state: SortieState, rng: random.Random, moves: int = 2,
+         splitting: bool = True) -> SortieState:
+    """`moves` random relocations or (`splitting`) splits from the latest airframes."""
     out = state.copy()
     for _ in range(moves):
         late = [r for r in out.latest_routes() if out.routes[r]]
         if not late:
             break
         r = rng.choice(late)
-        if rng.random() < 0.5 or len(out.routes[r]) < 2:
+        if not splitting or rng.random() < 0.5 or len(out.routes[r]) < 2:
             _relocate_one(out, r, rng)
         else:
             _split_one(out, r, rng)

@@ -11,7 +11,9 @@ from __future__ import annotations
 
 import random
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -25,6 +27,7 @@ from .state import SortieState, two_opt
 INF_KEY = (float("inf"), 0, float("inf"))
 KICKS = 8  # descents from a random step away from the best plan
 Key = tuple[float, int, float]
+KeyFn = Callable[[SortieState], tuple]
 
 
 @dataclass
@@ -61,61 +64,92 @@ def first_frames(state: SortieState) -> list[Sequences]:
     return out
 
 
+def energy_key(cap_s: float) -> KeyFn:
+    """The energy phase's worth: the makespan's excess over cap_s, then the energy."""
+    def key(state: SortieState) -> tuple:
+        ms, _, energy = plan_key(state)
+        return (round(max(0.0, ms - cap_s), 6), energy)
+    return key
+
+
 def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
                      deadline: float, seed: int = 0, kicks: int = KICKS) -> SortiePlan:
-    """The makespan search from these routes (`descend`), then from `kicks` random steps
-    away from the best plan so far (`kick`), the best kept; each descent stops when no
-    move helps or at the deadline (time.perf_counter())."""
+    """The makespan search from these routes twice, first keeping their number of sorties
+    (no splits) and then splitting too, each with half the time left; the better plan (the
+    makespan first, then the energy)."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
-    best = descend(state, deadline)
-    best_key = plan_key(best)
+    now = time.perf_counter()
+    kept = _with_kicks(state, now + (deadline - now) / 2, seed, kicks, False)
+    split = _with_kicks(state, deadline, seed, kicks, True)
+    return min((kept, split), key=lambda x: plan_key(x)[::2]).as_plan()
+
+
+def _with_kicks(state: SortieState, deadline: float, seed: int, kicks: int,
+                splitting: bool) -> SortieState:
+    """`search` from the state, then from `kicks` random steps away from the best plan so
+    far (`kick`), the best kept; stopped at the deadline (time.perf_counter())."""
+    best = search(state, deadline, splitting)
     rng = random.Random(seed)
     for _ in range(kicks):
         if time.perf_counter() > deadline:
             break
-        found = descend(kick(best, rng), deadline)
-        if plan_key(found) < best_key:
-            best, best_key = found, plan_key(found)
-    return best.as_plan()
+        found = search(kick(best, rng, splitting=splitting), deadline, splitting)
+        if plan_key(found)[::2] < plan_key(best)[::2]:
+            best = found
+    return best
 
 
-def descend(state: SortieState, deadline: float, max_rounds: int = 3000) -> SortieState:
-    """The best move of each round, from the sorties of the airframes that land last, then
-    from any; when none helps, each airframe's sorties routed again (`reroute_airframes`)
-    and the moves tried anew; until neither helps."""
-    key = plan_key(state)
+def search(state: SortieState, deadline: float, splitting: bool = True) -> SortieState:
+    """The makespan descent, then the energy descent that keeps its makespan."""
+    state = descend(state, deadline, plan_key, "makespan" if splitting else "balance")
+    return descend(state, deadline, energy_key(plan_key(state)[0]), "energy")
+
+
+def descend(state: SortieState, deadline: float, key_fn: KeyFn, phase: str,
+            max_rounds: int = 3000) -> SortieState:
+    """The best move of each round while key_fn falls: the makespan descent (phase
+    `makespan`, or `balance` without splits) from the sorties of the airframes that land
+    last, then from any; the `energy` descent from any sortie, within an airframe too, no
+    splits. When no move helps, each airframe's sorties routed again
+    (`reroute_airframes`) and the moves tried anew; until neither helps."""
+    key = key_fn(state)
     for _ in range(max_rounds):
         if time.perf_counter() > deadline:
             break
-        best = _best_move(state, key, state.latest_routes())
+        best = None if phase == "energy" else _best_move(state, key, key_fn,
+                                                         state.latest_routes(), phase)
         if best is None:
-            best = _best_move(state, key, state.live())
+            best = _best_move(state, key, key_fn, state.live(), phase)
         if best is not None:
             state = best.state
             _polish(state, best.touched)
-        elif not _rerouted(state, key, deadline):
+        elif not _rerouted(state, key, key_fn, deadline):
             break
-        key = plan_key(state)
+        key = key_fn(state)
     return state
 
 
-def _rerouted(state: SortieState, key: Key, deadline: float) -> bool:
+def _rerouted(state: SortieState, key: tuple, key_fn: KeyFn, deadline: float) -> bool:
     """Whether routing each airframe's points again made the plan better (kept if so)."""
     trial = state.copy()
-    if not reroute_airframes(trial, deadline) or not plan_key(trial) < key:
+    if not reroute_airframes(trial, deadline) or not key_fn(trial) < key:
         return False
     state.routes, state.figures, state.dur = trial.routes, trial.figures, trial.dur
     state.energy, state.frames = trial.energy, trial.frames
     return True
 
 
-def _best_move(state: SortieState, key: Key, sources: list[int]) -> Candidate | None:
+def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int],
+               phase: str) -> Candidate | None:
     best: Candidate | None = None
     best_key = key
-    for gen in (relocations, swaps, splits, merges):
+    moves = {"energy": (partial(relocations, within=True), swaps, merges),
+             "balance": (relocations, swaps, merges),
+             "makespan": (relocations, swaps, splits, merges)}[phase]
+    for gen in moves:
         for cand in gen(state, sources):
-            k = plan_key(cand.state)
+            k = key_fn(cand.state)
             if k < best_key:
                 best, best_key = cand, k
     return best

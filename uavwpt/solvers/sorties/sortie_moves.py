@@ -44,8 +44,10 @@ def _ends(state: SortieState, r: int, i: int) -> tuple[int, int]:
             route[i + 1] if i + 1 < len(route) else depot)
 
 
-def relocations(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
-    """Each hover point of a source sortie into each sortie of another airframe."""
+def relocations(state: SortieState, sources: list[int], within: bool = False
+                ) -> Iterator[Candidate]:
+    """Each hover point of a source sortie into each sortie of another airframe (or of
+    any other sortie, `within`)."""
     where = _airframe_of(state)
     costs, d = state.costs, state.costs.dist
     for r in sources:
@@ -56,7 +58,7 @@ def relocations(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
             rest_f = (costs.changed(state.figures[r], tr, d[a, b] - d[a, u] - d[u, b], u, -1)
                       if rest else costs.figures([], tr))
             for q in state.live():
-                if q == r or where.get(q) == where.get(r):
+                if q == r or (not within and where.get(q) == where.get(r)):
                     continue
                 tq = state.types[q]
                 j, added = _cheapest_place(state, state.routes[q], tq, u)
