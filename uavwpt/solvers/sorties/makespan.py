@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import random
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import partial
 
@@ -28,6 +28,7 @@ INF_KEY = (float("inf"), 0, float("inf"))
 KICKS = 8  # descents from a random step away from the best plan
 Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
+Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
 
 
 @dataclass
@@ -144,10 +145,11 @@ def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int]
                phase: str) -> Candidate | None:
     best: Candidate | None = None
     best_key = key
-    moves = {"energy": (partial(relocations, within=True), swaps, merges),
-             "balance": (relocations, swaps, merges),
-             "makespan": (relocations, swaps, splits, merges)}[phase]
-    for gen in moves:
+    moves: dict[str, tuple[Move, ...]] = {
+        "energy": (partial(relocations, within=True), swaps, merges),
+        "balance": (relocations, swaps, merges),
+        "makespan": (relocations, swaps, splits, merges)}
+    for gen in moves[phase]:
         for cand in gen(state, sources):
             k = key_fn(cand.state)
             if k < best_key:
