@@ -61,8 +61,9 @@ def to_markdown(rows: list[dict], args: argparse.Namespace, reference: bool) -> 
              "`bench/sorties_reference.py`) minimises the flight length with one vehicle an "
              "airframe, alone and within a shift of the makespan objective's makespan; its "
              "makespan is its own assignment of trips to vehicles, its trips recounted "
-             "against the battery. " if reference else "PyVRP (the bench extra) was not "
-             "installed: no reference rows. ")
+             "against the battery; within the makespan: a shift of the makespan objective's "
+             "makespan (plus the turnaround PyVRP spends at the start). " if reference
+             else "PyVRP (the bench extra) was not installed: no reference rows. ")
     lines = [f"Machine: {machine()}.",
              f"Command: `uavwpt bench sorties --instances {args.instances} --time-limit "
              f"{args.time_limit:g} --reference-time {args.reference_time:g}`.",
@@ -75,6 +76,10 @@ def to_markdown(rows: list[dict], args: argparse.Namespace, reference: bool) -> 
              "| energy + | packs used | time s | feasible |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
+        if not r["sorties"]:
+            lines.append(f"| {r['seed']} | {r['case']} | {r['objective']} | none found in "
+                         f"{r['time_s']:.0f} s | | | | | | | | False |")
+            continue
         lines.append(f"| {r['seed']} | {r['case']} | {r['objective']} | {r['sorties']} | "
                      f"{r['makespan_s']:.0f} | {r['bound_s']:.0f} | {100 * r['gap']:.2f}% | "
                      f"{r['energy_wh']:.3f} | {100 * r['energy_plus']:.2f}% | "
@@ -84,7 +89,9 @@ def to_markdown(rows: list[dict], args: argparse.Namespace, reference: bool) -> 
     for case, _ in CASES:
         for objective in dict.fromkeys(r["objective"] for r in rows):
             g = [r for r in rows if r["case"] == case and r["objective"] == objective]
-            if g:
+            if g and not any(r["sorties"] for r in g):
+                lines.append(f"| {case} | {objective} | none found | | | | 0/{len(g)} |")
+            elif g:
                 lines.append(f"| {case} | {objective} | "
                              f"{100 * np.nanmean([r['gap'] for r in g]):.2f}% | "
                              f"{100 * np.nanmax([r['gap'] for r in g]):.2f}% | "

@@ -76,7 +76,7 @@ def reference_rows(req: LayoutRequest, case: str, crew: dict[str, Any], seed: in
     trips = pyvrp_trips(problem, stay, req.uav.speed_mps, crew["airframes"],
                         req.uav.turnaround_s, seconds, seed, shift_s)
     dt = time.perf_counter() - t
-    name = "pyvrp multi-trip" + ("" if shift_s is None else f", shift {shift_s:.0f} s")
+    name = "pyvrp multi-trip" + ("" if shift_s is None else " within the makespan")
     if trips is None:
         nan = float("nan")
         return {"seed": seed, "case": case, "objective": name, "sorties": 0,
