@@ -73,3 +73,17 @@ def test_the_assignment_keeps_packs_and_recharge():
         if p == q:
             assert start >= end + 900.0 - 1e-9
     assert tt.packs_used == 3 and math.isfinite(tt.makespan_s)
+
+
+@pytest.mark.parametrize("crew", [Crew(10, 120.0, None, None), Crew(10, 120.0, 12, 600.0)])
+def test_two_hundred_sorties_on_ten_airframes(crew):
+    """Every sortie flown once; without packs that bind, within 2% of the lower bound."""
+    import numpy as np
+
+    durations = np.random.default_rng(0).uniform(300, 900, 200).tolist()
+    seqs = assign(durations, crew)
+    assert sorted(s for seq in seqs for s in seq) == list(range(200)) and len(seqs) == 10
+    tt = timetable(seqs, durations, crew)
+    assert math.isfinite(tt.makespan_s)
+    if crew.packs is None:
+        assert tt.makespan_s <= lower_bound_s(durations, crew) * 1.02

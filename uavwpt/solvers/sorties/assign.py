@@ -70,21 +70,79 @@ def assign(duration_s: Sequence[float], crew: Crew, start: Sequences | None = No
     return min(found, key=lambda seqs: schedule_key(seqs, duration_s, crew))
 
 
+MAX_WORK = 100_000  # with packs that bind: schedules tried x sorties, at most (work, not s)
+
+
 def improve(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
             max_rounds: int = 500) -> Sequences:
     """The best move or swap from a latest-landing airframe, round by round, while one
-    makes the schedule better."""
+    makes the schedule better. Packs that bind fly the timetable of every trial, at most
+    MAX_WORK / sorties of them (hundreds of sorties stay quick, the result the same on any
+    machine); otherwise airframes' days are counted."""
+    if not packs_bind(crew):
+        return _improve_days(sequences, duration_s, crew, max_rounds)
     best = schedule_key(sequences, duration_s, crew)
+    trials, budget = 0, max(200, MAX_WORK // max(1, len(duration_s)))
     for _ in range(max_rounds):
         found = None
         for cand in _neighbours(sequences, duration_s, crew):
+            trials += 1
             key = schedule_key(cand, duration_s, crew)
             if key < best:
                 best, found = key, cand
-        if found is None:
-            break
+            if trials >= budget:
+                break
+        if found is None or trials >= budget:
+            return found or sequences
         sequences = found
     return sequences
+
+
+def _improve_days(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
+                  max_rounds: int) -> Sequences:
+    """`improve` where an airframe's day is its sorties plus its turnarounds: each move
+    counted on the days alone."""
+    seqs = [list(x) for x in sequences]
+    days = [_day(x, duration_s, crew) for x in seqs]
+    for _ in range(max_rounds):
+        best, move = _key(days), None
+        for cand_days, cand_move in _day_moves(seqs, days, duration_s, crew.turnaround_s):
+            key = _key(cand_days)
+            if key < best:
+                best, move = key, cand_move
+        if move is None:
+            break
+        a, i, b, j = move
+        s = seqs[a].pop(i)
+        if j is None:
+            seqs[b].append(s)
+        else:
+            seqs[a].insert(i, seqs[b][j])
+            seqs[b][j] = s
+        days = [_day(x, duration_s, crew) for x in seqs]
+    return seqs
+
+
+def _day_moves(seqs: Sequences, days: list[float], duration_s: Sequence[float],
+               turn: float):
+    """(the days after, (a, i, b, j)) of each move of sortie i of a latest airframe a to
+    airframe b (j None) or swap with b's sortie j (a shorter one)."""
+    top = max(days, default=0.0)
+    for a in [a for a, e in enumerate(days) if e >= top - EPS_S]:
+        for i, s in enumerate(seqs[a]):
+            left = days[a] - duration_s[s] - (turn if len(seqs[a]) > 1 else 0.0)
+            for b in range(len(seqs)):
+                if b == a:
+                    continue
+                nd = list(days)
+                nd[a], nd[b] = left, days[b] + duration_s[s] + (turn if seqs[b] else 0.0)
+                yield nd, (a, i, b, None)
+                for j, t in enumerate(seqs[b]):
+                    if duration_s[t] < duration_s[s]:
+                        nd = list(days)
+                        nd[a] = days[a] - duration_s[s] + duration_s[t]
+                        nd[b] = days[b] - duration_s[t] + duration_s[s]
+                        yield nd, (a, i, b, j)
 
 
 def _latest(sequences: Sequences, duration_s: Sequence[float], crew: Crew) -> list[int]:
