@@ -11,6 +11,7 @@ airframes do not change)."""
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import time
 from typing import Any
@@ -105,11 +106,9 @@ def main(args: argparse.Namespace) -> int:
     from ..solvers.warmup import warm_up
 
     warm_up()
-    try:
-        from .sorties_reference import reference_rows
-        reference = True
-    except ImportError:  # the bench extra (pyvrp) is not installed
-        reference = False
+    from .sorties_reference import reference_rows
+
+    reference = importlib.util.find_spec("pyvrp") is not None  # the bench extra
     rows: list[dict] = []
     for seed in range(1, args.instances + 1):
         req = paper_request(seed, args.time_limit)
