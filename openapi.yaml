@@ -297,6 +297,8 @@ paths:
                     departure_time: '2026-12-14T08:05:00.968361Z'
                   status: planned
                   served_hover_point_ids: []
+                  airframe: default-1
+                  sortie: 1
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
@@ -361,15 +363,31 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 646.579
-                    allocate: 0.165
-                    route: 93.067
-                    evaluate: 1.243
-                    total: 742.148
+                    cluster: 604.778
+                    allocate: 0.173
+                    route: 100.487
+                    evaluate: 1.445
+                    total: 708.871
                   notes:
                   - LS-FCM with K=3
                   frame:
                     kind: local
+                  makespan_s: 300.96836108644567
+                  makespan_bound_s: 300.96836108644567
+                  packs_used: 1
+                schedule:
+                - airframe: default-1
+                  uav_type: default
+                  depot: depot
+                  sorties:
+                  - sortie: 1
+                    uav: 0
+                    pack: 1
+                    start_s: 0.0
+                    end_s: 300.96836108644567
+                    start_time: '2026-12-14T08:00:00Z'
+                    end_time: '2026-12-14T08:05:00.968361Z'
+                  end_s: 300.96836108644567
             application/geo+json:
               schema:
                 type: object
@@ -533,6 +551,7 @@ paths:
                                   - uav_limit
                                   - in_no_fly_zone
                                   - data_lost
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -588,6 +607,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -961,6 +998,7 @@ paths:
                                   - uav_limit
                                   - in_no_fly_zone
                                   - data_lost
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1016,6 +1054,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -1203,7 +1259,8 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '422':
           description: the body is not valid (invalid_layout), the plan has no lat/lon
-            (not_geographic), or no route is flown by `uav` (unknown_route)
+            (not_geographic), or no route is flown by `uav` or is that sortie of `airframe`
+            (unknown_route)
           content:
             application/problem+json:
               schema:
@@ -1544,6 +1601,8 @@ paths:
                     departure_time: '2026-12-14T08:05:00.968361Z'
                   status: planned
                   served_hover_point_ids: []
+                  airframe: default-1
+                  sortie: 1
                 allocations:
                 - iotd_id: s0
                   hover_point_id: 1
@@ -1608,15 +1667,31 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 646.579
-                    allocate: 0.165
-                    route: 93.067
-                    evaluate: 1.243
-                    total: 742.148
+                    cluster: 604.778
+                    allocate: 0.173
+                    route: 100.487
+                    evaluate: 1.445
+                    total: 708.871
                   notes:
                   - LS-FCM with K=3
                   frame:
                     kind: local
+                  makespan_s: 300.96836108644567
+                  makespan_bound_s: 300.96836108644567
+                  packs_used: 1
+                schedule:
+                - airframe: default-1
+                  uav_type: default
+                  depot: depot
+                  sorties:
+                  - sortie: 1
+                    uav: 0
+                    pack: 1
+                    start_s: 0.0
+                    end_s: 300.96836108644567
+                    start_time: '2026-12-14T08:00:00Z'
+                    end_time: '2026-12-14T08:05:00.968361Z'
+                  end_s: 300.96836108644567
             application/geo+json:
               schema:
                 type: object
@@ -1780,6 +1855,7 @@ paths:
                                   - uav_limit
                                   - in_no_fly_zone
                                   - data_lost
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1835,6 +1911,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -2210,6 +2304,7 @@ paths:
                                   - uav_limit
                                   - in_no_fly_zone
                                   - data_lost
+                                  - makespan_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2265,6 +2360,24 @@ paths:
                               data_mb:
                                 title: Data Mb
                                 type: number
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                description: the drone flying it (issue 27)
+                                title: Airframe
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                description: its place among the airframe's sorties
+                                title: Sortie
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                description: take-off, s from the mission's start
+                                title: Start S
                             required:
                             - uav
                             - uav_type
@@ -2453,7 +2566,8 @@ paths:
                 $ref: '#/components/schemas/Problem'
         '422':
           description: the body is not valid (invalid_layout), the plan has no lat/lon
-            (not_geographic), or no route is flown by `uav` (unknown_route)
+            (not_geographic), or no route is flown by `uav` or is that sortie of `airframe`
+            (unknown_route)
           content:
             application/problem+json:
               schema:
@@ -2676,6 +2790,7 @@ paths:
                                   - uav_limit
                                   - in_no_fly_zone
                                   - data_lost
+                                  - makespan_limit
                                 - type: 'null'
                                 title: Code
                                 description: 'unassigned: why, as a stable code'
@@ -2730,6 +2845,24 @@ paths:
                               data_mb:
                                 type: number
                                 title: Data Mb
+                              airframe:
+                                anyOf:
+                                - type: string
+                                - type: 'null'
+                                title: Airframe
+                                description: the drone flying it (issue 27)
+                              sortie:
+                                anyOf:
+                                - type: integer
+                                - type: 'null'
+                                title: Sortie
+                                description: its place among the airframe's sorties
+                              start_s:
+                                anyOf:
+                                - type: number
+                                - type: 'null'
+                                title: Start S
+                                description: take-off, s from the mission's start
                             type: object
                             required:
                             - uav
@@ -2933,6 +3066,38 @@ components:
       - to_route
       - iotd_ids
       title: Added
+    AirframeOut:
+      properties:
+        airframe:
+          type: string
+          title: Airframe
+        uav_type:
+          type: string
+          title: Uav Type
+        depot:
+          anyOf:
+          - type: integer
+          - type: string
+            maxLength: 200
+          title: Depot
+        sorties:
+          items:
+            $ref: '#/components/schemas/SortieOut'
+          type: array
+          title: Sorties
+        end_s:
+          type: number
+          title: End S
+          description: its last landing
+      type: object
+      required:
+      - airframe
+      - uav_type
+      - depot
+      - sorties
+      - end_s
+      title: AirframeOut
+      description: 'One drone''s day: its sorties in order.'
     AirspaceOptions:
       properties:
         margin_m:
@@ -3476,6 +3641,7 @@ components:
             hover_power_w: 50.0
             transmit_power_w: 10.0
             reserve_pct: 0.0
+            turnaround_s: 120.0
       additionalProperties: false
       type: object
       required:
@@ -3928,6 +4094,7 @@ components:
             hover_power_w: 50.0
             transmit_power_w: 10.0
             reserve_pct: 0.0
+            turnaround_s: 120.0
         channel:
           $ref: '#/components/schemas/ChannelParams'
           default:
@@ -4049,6 +4216,26 @@ components:
           anyOf:
           - $ref: '#/components/schemas/ReplanOptions'
           - type: 'null'
+        objective:
+          type: string
+          enum:
+          - energy
+          - makespan
+          title: Objective
+          description: 'energy: the least total energy, the routes then scheduled
+            onto the airframes; makespan: the earliest time the last airframe lands,
+            energy second (see uav.airframes)'
+          default: energy
+        makespan_limit_s:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Makespan Limit S
+          description: 'the mission must end by then, s from the start: over it, the
+            energy objective says so (violation makespan_limit), the makespan objective
+            leaves IoTDs out (unassigned, code makespan_limit)'
       additionalProperties: false
       type: object
       required:
@@ -4068,9 +4255,12 @@ components:
             route flown by `uav`, its start and hover steps with lat/lon (format fence:
             the zones'' lat/lon)'
         uav:
-          description: the `uav` of the route to fly
+          anyOf:
+          - type: integer
+          - type: 'null'
+          default: null
+          description: the `uav` of the route to fly (or give `airframe` and `sortie`)
           title: Uav
-          type: integer
         format:
           default: wpl
           description: 'wpl: a QGC WPL 110 waypoint file (text/plain); qgc: a QGroundControl
@@ -4083,9 +4273,23 @@ components:
           - fence
           title: Format
           type: string
+        airframe:
+          anyOf:
+          - maxLength: 200
+            type: string
+          - type: 'null'
+          default: null
+          description: 'instead of `uav`: the airframe flying the route (routes[].airframe),
+            with `sortie`'
+          title: Airframe
+        sortie:
+          default: 1
+          description: 'with `airframe`: its sortie, 1, 2, ...'
+          minimum: 1
+          title: Sortie
+          type: integer
       required:
       - plan
-      - uav
       title: MissionRequest
       type: object
     ModelEntry:
@@ -4307,6 +4511,14 @@ components:
           - type: 'null'
           description: 'a re-plan: what changed from previous_plan; null for a plan
             from scratch'
+        schedule:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/AirframeOut'
+            type: array
+          - type: 'null'
+          title: Schedule
+          description: per airframe its sorties in order (one each without uav.airframes)
       type: object
       required:
       - hover_points
@@ -4410,8 +4622,10 @@ components:
       additionalProperties: false
       type: object
       title: Position
-      description: 'Where a UAV is: x, y in the plan''s metres, or lat, lon (as the
-        request''s points).'
+      description: 'Where a UAV is: x, y in the previous plan''s metres, or lat, lon
+        (WGS84) when the
+
+        layout is in lat/lon or gives an origin.'
     Problem:
       properties:
         type:
@@ -4910,6 +5124,20 @@ components:
           title: End Shift S
           description: 'a re-plan: how much later (+) or sooner (-) it lands than
             the previous plan had it, counted from where the UAV is now'
+        airframe:
+          anyOf:
+          - type: string
+          - type: 'null'
+          title: Airframe
+          description: the drone flying it, '<uav_type>-<n>' (one a route when uav.airframes
+            is not given)
+        sortie:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Sortie
+          description: its place among its airframe's sorties, 1, 2, ...; steps[].arrival_s
+            count from the mission's start
       type: object
       required:
       - uav
@@ -5037,6 +5265,51 @@ components:
       - method
       - version
       title: Solver
+    SortieOut:
+      properties:
+        sortie:
+          type: integer
+          title: Sortie
+          description: 1, 2, ... on this airframe
+        uav:
+          type: integer
+          title: Uav
+          description: the route's `uav`
+        pack:
+          type: integer
+          title: Pack
+          description: the pack it flies on, 1, 2, ... of its type
+        start_s:
+          type: number
+          title: Start S
+          description: take-off, s from the mission's start
+        end_s:
+          type: number
+          title: End S
+          description: landing
+        start_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: Start Time
+          description: RFC 3339, with start_time
+        end_time:
+          anyOf:
+          - type: string
+            format: date-time
+          - type: 'null'
+          title: End Time
+      type: object
+      required:
+      - sortie
+      - uav
+      - pack
+      - start_s
+      - end_s
+      title: SortieOut
+      description: 'One sortie of an airframe: a route, flown from start_s to end_s
+        on one pack.'
     Step:
       properties:
         lat:
@@ -5169,6 +5442,26 @@ components:
           $ref: '#/components/schemas/Frame'
           default:
             kind: local
+        makespan_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Makespan S
+          description: when the last airframe lands, s from the mission's start
+        makespan_bound_s:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Makespan Bound S
+          description: 'a lower bound on the makespan of these sorties: per type,
+            max(longest sortie, (sum of sorties + turnarounds) / airframes)'
+        packs_used:
+          anyOf:
+          - type: integer
+          - type: 'null'
+          title: Packs Used
+          description: distinct packs the schedule flies (a recharged pack counts
+            once)
       type: object
       required:
       - uav_count
@@ -5239,6 +5532,41 @@ components:
           description: 'the share of the battery a route must not use (landing reserve);
             0: the paper''s full battery'
           default: 0.0
+        airframes:
+          anyOf:
+          - type: integer
+            maximum: 10000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Airframes
+          description: 'drones of this type, each flying its sorties one after another;
+            none: one route a drone (as many as routes)'
+        turnaround_s:
+          type: number
+          maximum: 86400.0
+          minimum: 0.0
+          title: Turnaround S
+          description: 'between two sorties of one airframe: landing, pack swap and
+            take-off at the depot, s'
+          default: 120.0
+        packs:
+          anyOf:
+          - type: integer
+            maximum: 100000.0
+            minimum: 1.0
+          - type: 'null'
+          title: Packs
+          description: 'charged batteries on hand for the mission, each sortie takes
+            one; none: unlimited'
+        recharge_s:
+          anyOf:
+          - type: number
+            maximum: 864000.0
+            minimum: 0.0
+          - type: 'null'
+          title: Recharge S
+          description: 'time to recharge a pack at the depot after it lands, s; none:
+            packs are not recharged during the mission'
       additionalProperties: false
       type: object
       title: UavParams
@@ -5285,6 +5613,7 @@ components:
           - uav_limit
           - in_no_fly_zone
           - data_lost
+          - makespan_limit
           title: Code
           description: why, as a stable code (see the README's table)
         reason:
@@ -5320,6 +5649,8 @@ components:
           - hover_visited_twice
           - hover_not_visited
           - unknown_hover
+          - makespan_limit
+          - schedule
           title: Kind
         subject:
           type: string

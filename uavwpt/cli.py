@@ -47,7 +47,20 @@ def _summary_table(plan) -> str:
     lines.append(f"solver {s.solver.method}  feasible {s.feasible}  unassigned "
                  f"{len(plan.unassigned)}  violations {len(s.violations)}  "
                  f"time {s.timings_ms.get('total', 0):.0f} ms")
-    return "\n".join(lines)
+    return "\n".join(lines + _schedule_lines(plan))
+
+
+def _schedule_lines(plan) -> list[str]:
+    """Each airframe's sorties, when some airframe flies more than one."""
+    if not any(len(a.sorties) > 1 for a in plan.schedule or []):
+        return []
+    s = plan.summary
+    out = [f"makespan {s.makespan_s:.0f} s (lower bound {s.makespan_bound_s:.0f} s), "
+           f"packs used {s.packs_used}"]
+    for a in plan.schedule:
+        out.append(f"  {a.airframe}: " + ", ".join(
+            f"uav {x.uav} {x.start_s:.0f}-{x.end_s:.0f} s" for x in a.sorties))
+    return out
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
@@ -124,6 +137,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         plot_plan(req, plan, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
+        if any(f.uav.airframes is not None for f in req.fleet_list()):
+            from .solvers.schedule_plot import plot_schedule
+
+            gantt = Path(args.plot).with_name(Path(args.plot).stem + "-schedule.png")
+            plot_schedule(plan, gantt)
+            print(f"wrote {gantt} (the schedule per airframe)", file=sys.stderr)
     if args.view:
         _write_view(plan.model_dump_json(), Path(args.view).stem, args.view)
     return 0
@@ -198,6 +217,10 @@ def cmd_mission(args: argparse.Namespace) -> int:
     try:
         raw = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()
         plan = Plan.model_validate_json(raw)
+        if args.airframe is not None:
+            from .outputs.sortie_route import uav_of_sortie
+
+            args.uav = uav_of_sortie(plan, args.airframe, args.sortie)
         if args.format == "qgc":
             text = json.dumps(mission_qgc(plan, args.uav), indent=2) + "\n"
         else:
@@ -214,7 +237,7 @@ def cmd_mission(args: argparse.Namespace) -> int:
         print(f"uavwpt mission: {source} is not a plan JSON: {where}{first['msg']}{more}",
               file=sys.stderr)
         return 2
-    except InvalidInput as exc:  # NotGeographic, UnknownRoute, a route without hovers
+    except InvalidInput as exc:  # NotGeographic, UnknownRoute/Sortie, a route without hovers
         print(f"uavwpt mission: {exc}", file=sys.stderr)
         return 2
     if args.output and args.output != "-":
@@ -365,7 +388,9 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the plan JSON, or GeoJSON (needs lat/lon: a layout in lat/lon or "
                          "with origin)")
     pl.add_argument("-o", "--output", default=None, help="plan JSON (or GeoJSON) file")
-    pl.add_argument("--plot", default=None, help="draw the plan to this PNG")
+    pl.add_argument("--plot", default=None, help="draw the plan to this PNG (and, when "
+                    "uav.airframes is given, its schedule per airframe as a Gantt chart to "
+                    "<name>-schedule.png beside it)")
     pl.add_argument("--view", default=None, metavar="HTML",
                     help="write the plan view (map, timeline, battery, summary) as one HTML "
                          "file that works opened from disk")
@@ -386,7 +411,12 @@ def build_parser() -> argparse.ArgumentParser:
     mi = sub.add_parser("mission", help="one route of a plan as a MAVLink mission (QGC WPL "
                                         "110 waypoints, or a QGroundControl .plan)")
     mi.add_argument("plan", help="plan JSON file (with lat/lon), or - for stdin")
-    mi.add_argument("--uav", type=int, required=True, help="the route's uav number")
+    flown = mi.add_mutually_exclusive_group(required=True)
+    flown.add_argument("--uav", type=int, help="the route's uav number")
+    flown.add_argument("--airframe", default=None, help="or the airframe flying it "
+                       "(routes[].airframe, e.g. quad-1), with --sortie")
+    mi.add_argument("--sortie", type=int, default=1, help="with --airframe: its sortie "
+                    "(default 1)")
     mi.add_argument("--format", choices=["wpl", "qgc"], default="wpl")
     mi.add_argument("-o", "--output", default=None, help="mission file (default: stdout)")
     mi.add_argument("--fence", default=None, metavar="FENCE",
@@ -467,7 +497,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic", "fast", "scale", "airspace", "replan"])
+                                     "agentic", "fast", "scale", "airspace", "replan",
+                                     "sorties"])
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
     b.add_argument("--no-routing", action="store_true", help="scale: skip the routing rows")
     b.add_argument("--heuristic-time", type=float, default=10.0,

@@ -95,6 +95,10 @@ class RouteOut(BaseModel):
     end_shift_s: float | None = Field(None, description="a re-plan: how much later (+) or "
                                       "sooner (-) it lands than the previous plan had it, "
                                       "counted from where the UAV is now")
+    airframe: str | None = Field(None, description="the drone flying it, '<uav_type>-<n>' "
+                                 "(one a route when uav.airframes is not given)")
+    sortie: int | None = Field(None, description="its place among its airframe's sorties, "
+                               "1, 2, ...; steps[].arrival_s count from the mission's start")
 
 
 class AllocationOut(GeoPoint):
@@ -165,6 +169,13 @@ class Summary(BaseModel):
     timings_ms: dict[str, float]
     notes: list[str] = []
     frame: Frame = Frame(kind="local")
+    makespan_s: float | None = Field(None, description="when the last airframe lands, s "
+                                     "from the mission's start")
+    makespan_bound_s: float | None = Field(None, description="a lower bound on the makespan "
+                                           "of these sorties: per type, max(longest sortie, "
+                                           "(sum of sorties + turnarounds) / airframes)")
+    packs_used: int | None = Field(None, description="distinct packs the schedule flies "
+                                   "(a recharged pack counts once)")
 
 
 class ZoneOut(BaseModel):
@@ -259,6 +270,28 @@ class Changes(BaseModel):
                                        "one)")
 
 
+class SortieOut(BaseModel):
+    """One sortie of an airframe: a route, flown from start_s to end_s on one pack."""
+
+    sortie: int = Field(description="1, 2, ... on this airframe")
+    uav: int = Field(description="the route's `uav`")
+    pack: int = Field(description="the pack it flies on, 1, 2, ... of its type")
+    start_s: float = Field(description="take-off, s from the mission's start")
+    end_s: float = Field(description="landing")
+    start_time: AwareDatetime | None = Field(None, description="RFC 3339, with start_time")
+    end_time: AwareDatetime | None = None
+
+
+class AirframeOut(BaseModel):
+    """One drone's day: its sorties in order."""
+
+    airframe: str
+    uav_type: str
+    depot: Id
+    sorties: list[SortieOut]
+    end_s: float = Field(description="its last landing")
+
+
 SCHEMA_VERSION = "1.4"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
@@ -276,3 +309,5 @@ class Plan(BaseModel):
                                          "plan keeps clear of; null without zones")
     changes: Changes | None = Field(None, description="a re-plan: what changed from "
                                     "previous_plan; null for a plan from scratch")
+    schedule: list[AirframeOut] | None = Field(None, description="per airframe its sorties "
+                                               "in order (one each without uav.airframes)")

@@ -1,0 +1,187 @@
+"""The makespan objective: the routes and the schedule together. From the energy routes
+and their best schedule, moves that shorten the day of an airframe that lands last: a
+hover point relocated to a sortie of another airframe, two swapped between them, a sortie
+split with its tail flown by another airframe, two sorties of one airframe merged; the
+best move of a round is taken when it makes (makespan, airframes landing last, energy)
+smaller. Then, makespan held, moves from any sortie that save energy. Each sortie stays
+within its battery and storage (the same test as routing's), the types' route caps and
+unrecharged packs are kept, and every touched sortie is 2-opted."""
+
+from __future__ import annotations
+
+import random
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from functools import partial
+
+import numpy as np
+
+from .assign import Sequences, assign, improve, packs_bind, schedule_key
+from .costs import SortieCosts
+from .kicks import kick
+from .reroute import reroute_airframes
+from .sortie_moves import Candidate, merges, relocations, splits, swaps
+from .state import SortieState, two_opt
+
+INF_KEY = (float("inf"), 0, float("inf"))
+KICKS = 8  # descents from a random step away from the best plan
+Key = tuple[float, int, float]
+KeyFn = Callable[[SortieState], tuple]
+Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
+
+
+@dataclass
+class SortiePlan:
+    routes: list[list[int]]  # nodes of the routing problem, per sortie
+    types: list[int]
+    frames: list[Sequences]  # per type: the sortie indices each airframe flies, in order
+
+
+def plan_key(state: SortieState) -> Key:
+    """(makespan, airframes landing then, total energy) over every type; inf when a type
+    flies more sorties than its route cap or its unrecharged packs allow."""
+    top, count = 0.0, 0
+    for t, tc in enumerate(state.costs.types):
+        n = sum(len(seq) for seq in state.frames[t])
+        cap = tc.max_routes
+        if cap is not None and n > cap:
+            return INF_KEY
+        ms, at_top, _ = schedule_key(state.frames[t], state.dur, tc.crew)
+        if ms > top + 1e-6:
+            top, count = ms, at_top
+        elif ms >= top - 1e-6:
+            count += at_top
+    return (round(top, 6), count, round(sum(state.energy), 3))
+
+
+def first_frames(state: SortieState) -> list[Sequences]:
+    """Each type's best schedule of its sorties (list scheduling and its local search)."""
+    out = []
+    for t, tc in enumerate(state.costs.types):
+        ids = [r for r in state.live() if state.types[r] == t]
+        local = assign([state.dur[r] for r in ids], tc.crew)
+        out.append([[ids[s] for s in seq] for seq in local])
+    return out
+
+
+def energy_key(cap_s: float) -> KeyFn:
+    """The energy phase's worth: the makespan's excess over cap_s, then the energy."""
+    def key(state: SortieState) -> tuple:
+        ms, _, energy = plan_key(state)
+        return (round(max(0.0, ms - cap_s), 6), energy)
+    return key
+
+
+def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
+                     deadline: float, seed: int = 0, kicks: int = KICKS) -> SortiePlan:
+    """The makespan search from these routes twice, first keeping their number of sorties
+    (no splits) and then splitting too, each with half the time left; the better plan (the
+    makespan first, then the energy)."""
+    state = SortieState.of(costs, routes, types)
+    state.frames = first_frames(state)
+    now = time.perf_counter()
+    kept = _with_kicks(state, now + (deadline - now) / 2, seed, kicks, False)
+    split = _with_kicks(state, deadline, seed, kicks, True)
+    return min((kept, split), key=lambda x: plan_key(x)[::2]).as_plan()
+
+
+def _with_kicks(state: SortieState, deadline: float, seed: int, kicks: int,
+                splitting: bool) -> SortieState:
+    """`search` from the state, then from `kicks` random steps away from the best plan so
+    far (`kick`), the best kept; stopped at the deadline (time.perf_counter())."""
+    best = search(state, deadline, splitting)
+    rng = random.Random(seed)
+    for _ in range(kicks):
+        if time.perf_counter() > deadline:
+            break
+        found = search(kick(best, rng, splitting=splitting), deadline, splitting)
+        if plan_key(found)[::2] < plan_key(best)[::2]:
+            best = found
+    return best
+
+
+def search(state: SortieState, deadline: float, splitting: bool = True) -> SortieState:
+    """The makespan descent, then the energy descent that keeps its makespan."""
+    state = descend(state, deadline, plan_key, "makespan" if splitting else "balance")
+    return descend(state, deadline, energy_key(plan_key(state)[0]), "energy")
+
+
+def descend(state: SortieState, deadline: float, key_fn: KeyFn, phase: str,
+            max_rounds: int = 3000) -> SortieState:
+    """The best move of each round while key_fn falls: the makespan descent (phase
+    `makespan`, or `balance` without splits) from the sorties of the airframes that land
+    last, then from any; the `energy` descent from any sortie, within an airframe too, no
+    splits. When no move helps, each airframe's sorties routed again
+    (`reroute_airframes`) and the moves tried anew; until neither helps."""
+    key = key_fn(state)
+    for _ in range(max_rounds):
+        if time.perf_counter() > deadline:
+            break
+        best = None if phase == "energy" else _best_move(state, key, key_fn,
+                                                         state.latest_routes(), phase)
+        if best is None:
+            best = _best_move(state, key, key_fn, state.live(), phase)
+        if best is not None:
+            state = best.state
+            _polish(state, best.touched)
+        elif not _rerouted(state, key, key_fn, deadline):
+            break
+        key = key_fn(state)
+    return state
+
+
+def _rerouted(state: SortieState, key: tuple, key_fn: KeyFn, deadline: float) -> bool:
+    """Whether routing each airframe's points again made the plan better (kept if so)."""
+    trial = state.copy()
+    if not reroute_airframes(trial, deadline) or not key_fn(trial) < key:
+        return False
+    state.routes, state.figures, state.dur = trial.routes, trial.figures, trial.dur
+    state.energy, state.frames = trial.energy, trial.frames
+    return True
+
+
+def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int],
+               phase: str) -> Candidate | None:
+    best: Candidate | None = None
+    best_key = key
+    moves: dict[str, tuple[Move, ...]] = {
+        "energy": (partial(relocations, within=True), swaps, merges),
+        "balance": (relocations, swaps, merges),
+        "makespan": (relocations, swaps, splits, merges)}
+    for gen in moves[phase]:
+        for cand in gen(state, sources):
+            k = key_fn(cand.state)
+            if k < best_key:
+                best, best_key = cand, k
+    return best
+
+
+def _polish(state: SortieState, touched: list[int]) -> None:
+    """2-opt the touched sorties, then each type's schedule improved again."""
+    for r in touched:
+        state.set_route(r, two_opt(state.costs, state.routes[r], state.types[r])
+                        if state.routes[r] else [])
+    for t, tc in enumerate(state.costs.types):
+        if not packs_bind(tc.crew) or len(state.frames[t]) <= 20:
+            state.frames[t] = improve(state.frames[t], state.dur, tc.crew, 50)
+
+
+def drop_for_limit(plan: SortiePlan, costs: SortieCosts, limit_s: float,
+                   priority: np.ndarray) -> tuple[SortiePlan, list[int]]:
+    """Hover points left out, the lowest priority first (then the one whose leaving
+    shortens the makespan most), from the sorties of airframes that land after limit_s,
+    until none does; returns the plan and the nodes left out."""
+    state = SortieState.of(costs, plan.routes, plan.types)
+    state.frames = [[list(s) for s in f] for f in plan.frames]
+    dropped: list[int] = []
+    while plan_key(state)[0] > limit_s + 1e-6:
+        late = [(r, u) for r in state.late_routes(limit_s) for u in state.routes[r]]
+        if not late:
+            break
+        low = min(priority[u] for _, u in late)
+        options = [(plan_key(s := state.without(r, u)), u, s) for r, u in late
+                   if priority[u] == low]
+        _, u, state = min(options, key=lambda o: (o[0], o[1]))
+        dropped.append(u)
+    return state.as_plan(), dropped
