@@ -4195,10 +4195,8 @@ components:
             margin_m: 10.0
         previous_plan:
           anyOf:
-          - additionalProperties: true
-            type: object
+          - $ref: '#/components/schemas/Plan'
           - type: 'null'
-          title: Previous Plan
           description: 'a re-plan: the plan being flown, as this service returned
             it (any schema_version 1.x); the body''s IoTDs and fleet are the layout
             as it is now (docs/replan.md)'

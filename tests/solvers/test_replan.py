@@ -195,7 +195,7 @@ def test_a_flying_uavs_mission_has_no_take_off(planned) -> None:
     (lambda b: b["previous_plan"]["routes"][0]["hover_point_ids"].append("ghost"),
      "previous_plan.routes.0.hover_point_ids"),
     (lambda b: b["previous_plan"].update(schema_version="2.0"),
-     "previous_plan.schema_version"),
+     "previous_plan"),
     (lambda b: b["fleet_state"][0].update(done=["ghost"]), "fleet_state.0.done"),
 ])
 def test_a_previous_plan_that_does_not_fit_is_named(planned, change, where) -> None:

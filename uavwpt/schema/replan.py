@@ -5,11 +5,9 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
-from .errors import FieldError, InvalidInput, field_errors
 from .ids import Id
-from .plan import Plan
 
 INVALID_PREVIOUS_PLAN = "invalid_previous_plan"
 
@@ -72,18 +70,12 @@ class ReplanOptions(BaseModel):
                     "(docs/replan.md)")
 
 
-def previous_plan(raw: dict[str, Any]) -> Plan:
-    """The previous plan, validated as a plan of this service (schema_version 1.x); a bad
-    one is an InvalidInput with code invalid_previous_plan naming its fields."""
-    version = raw.get("schema_version")
+def check_plan_version(raw: Any) -> Any:
+    """A previous plan must be a plan of this service's major version (schema_version
+    1.x); newer minor versions' fields are ignored."""
+    version = raw.get("schema_version") if isinstance(raw, dict) else getattr(
+        raw, "schema_version", None)
     if not isinstance(version, str) or not version.startswith("1."):
-        raise InvalidInput.one("previous_plan.schema_version", f"{version!r}: a plan of this "
-                               "service (schema_version 1.x)", INVALID_PREVIOUS_PLAN)
-    try:
-        return Plan.model_validate(raw)
-    except ValidationError as exc:
-        errors: list[FieldError] = []
-        for e in exc.errors()[:20]:
-            loc = ".".join(["previous_plan", *map(str, e["loc"])])
-            errors += field_errors(loc, e["msg"])
-        raise InvalidInput(errors, INVALID_PREVIOUS_PLAN) from None
+        raise ValueError(f"schema_version {version!r}: a plan of this service "
+                         "(schema_version 1.x)")
+    return raw

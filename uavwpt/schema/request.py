@@ -16,7 +16,6 @@ from pydantic import (
     BeforeValidator,
     ConfigDict,
     Field,
-    PrivateAttr,
     ValidationError,
     field_validator,
     model_validator,
@@ -26,7 +25,7 @@ from .errors import ERROR_SEPARATOR, FieldError, InvalidInput, field_errors
 from .ids import Id
 from .params import ChannelParams, Params, UavParams
 from .plan import Plan
-from .replan import ReplanOptions, RouteState, previous_plan
+from .replan import INVALID_PREVIOUS_PLAN, ReplanOptions, RouteState, check_plan_version
 from .zones import AirspaceOptions, NoFlyZone, ZoneFeatureCollection, features_as_zones
 
 
@@ -180,7 +179,7 @@ class LayoutRequest(BaseModel):
                           "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
                           "MultiPolygon features (properties id, floor_m, ceiling_m)")
     airspace: AirspaceOptions = AirspaceOptions()
-    previous_plan: dict[str, Any] | None = Field(
+    previous_plan: Annotated[Plan, BeforeValidator(check_plan_version)] | None = Field(
         None, description="a re-plan: the plan being flown, as this service returned it "
                           "(any schema_version 1.x); the body's IoTDs and fleet are the "
                           "layout as it is now (docs/replan.md)")
@@ -189,7 +188,6 @@ class LayoutRequest(BaseModel):
                                              "previous_plan (routes without one have not "
                                              "started)")
     replan: ReplanOptions | None = None
-    _previous: Plan | None = PrivateAttr(None)
     objective: Literal["energy", "makespan"] = Field(
         "energy", description="energy: the least total energy, the routes then scheduled onto "
                               "the airframes; makespan: the earliest time the last airframe "
@@ -234,11 +232,8 @@ class LayoutRequest(BaseModel):
 
     @property
     def previous(self) -> Plan | None:
-        """previous_plan as a plan (validated once; InvalidInput with code
-        invalid_previous_plan when it is not one)."""
-        if self._previous is None and self.previous_plan is not None:
-            self._previous = previous_plan(self.previous_plan)
-        return self._previous
+        """The plan being flown (a re-plan), else None."""
+        return self.previous_plan
 
     def depot_list(self) -> list[Depot]:
         """Every depot with its id: `depot` ('depot') first, then `depots`."""
@@ -380,20 +375,35 @@ def _errors_of(exc: ValidationError) -> list[FieldError]:
 
 def parse_layout(body: bytes | str | dict[str, Any],
                  max_bytes: int = MAX_BODY_BYTES) -> LayoutRequest:
-    """Validate a request body; raise InvalidInput naming every bad field."""
+    """Validate a request body; raise InvalidInput naming every bad field. Text is parsed
+    and validated in one pass (pydantic's JSON parser: a re-plan's 0.2 MB body in 7 ms
+    rather than 17 ms through json.loads)."""
     if isinstance(body, bytes | str):
         size = len(body.encode() if isinstance(body, str) else body)
         if size > max_bytes:
             raise InvalidInput.one("body", f"{size} bytes is over the limit of {max_bytes}")
         try:
+            return LayoutRequest.model_validate_json(body)
+        except ValidationError as exc:
+            if not any(e["type"] in ("json_invalid", "model_type") and not e["loc"]
+                       for e in exc.errors()):
+                errors = _errors_of(exc)
+                raise InvalidInput(errors, error_code([e.loc for e in errors])) from None
+        try:  # not a JSON object: say so as json.loads does
             body = json.loads(body)
         except json.JSONDecodeError as exc:
             raise InvalidInput.one("body", f"not JSON: {exc.msg} at char {exc.pos}") from None
     if not isinstance(body, dict):
         raise InvalidInput.one("body", "expected a JSON object")
     try:
-        req = LayoutRequest.model_validate(body)
+        return LayoutRequest.model_validate(body)
     except ValidationError as exc:
-        raise InvalidInput(_errors_of(exc)) from None
-    req.previous  # noqa: B018 (a bad previous plan is an error here, not later)
-    return req
+        errors = _errors_of(exc)
+        raise InvalidInput(errors, error_code([e.loc for e in errors])) from None
+
+
+def error_code(locs: list[str]) -> str:
+    """invalid_previous_plan when every bad field is in previous_plan, else invalid_layout."""
+    if locs and all(loc.startswith("previous_plan") for loc in locs):
+        return INVALID_PREVIOUS_PLAN
+    return "invalid_layout"

@@ -14,6 +14,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
 
 from ..schema.errors import InvalidInput, field_errors
+from ..schema.request import error_code
 from .auth import Unauthorized
 from .job_backends import QueueUnavailable
 from .ratelimit import RateLimited
@@ -102,7 +103,8 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
                 loc = loc[1:]
             errors += [{"loc": f.loc, "msg": f.msg, "type": e.get("type")}
                        for f in field_errors(".".join(loc) or "body", str(e.get("msg", "")))]
-        return problem(422, "invalid_layout", "The layout is not valid",
+        code = cast(ErrorCode, error_code([e["loc"] for e in errors]))
+        return problem(422, code, "The layout is not valid",
                        f"{len(errors)} invalid field(s)", errors)
 
     @app.exception_handler(InvalidInput)
