@@ -3,11 +3,12 @@ is (`fleet_state`), and what a change must be worth (`replan`). docs/replan.md."
 
 from __future__ import annotations
 
-from typing import Any, Literal
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .ids import Id
+from .plan import Plan
 
 INVALID_PREVIOUS_PLAN = "invalid_previous_plan"
 
@@ -70,12 +71,10 @@ class ReplanOptions(BaseModel):
                     "(docs/replan.md)")
 
 
-def check_plan_version(raw: Any) -> Any:
+def check_plan_version(plan: Plan) -> Plan:
     """A previous plan must be a plan of this service's major version (schema_version
     1.x); newer minor versions' fields are ignored."""
-    version = raw.get("schema_version") if isinstance(raw, dict) else getattr(
-        raw, "schema_version", None)
-    if not isinstance(version, str) or not version.startswith("1."):
-        raise ValueError(f"schema_version {version!r}: a plan of this service "
+    if not plan.schema_version.startswith("1."):
+        raise ValueError(f"schema_version {plan.schema_version!r}: a plan of this service "
                          "(schema_version 1.x)")
-    return raw
+    return plan

@@ -11,6 +11,7 @@ from datetime import datetime
 from typing import Annotated, Any, Literal
 
 from pydantic import (
+    AfterValidator,
     AwareDatetime,
     BaseModel,
     BeforeValidator,
@@ -179,7 +180,7 @@ class LayoutRequest(BaseModel):
                           "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
                           "MultiPolygon features (properties id, floor_m, ceiling_m)")
     airspace: AirspaceOptions = AirspaceOptions()
-    previous_plan: Annotated[Plan, BeforeValidator(check_plan_version)] | None = Field(
+    previous_plan: Annotated[Plan, AfterValidator(check_plan_version)] | None = Field(
         None, description="a re-plan: the plan being flown, as this service returned it "
                           "(any schema_version 1.x); the body's IoTDs and fleet are the "
                           "layout as it is now (docs/replan.md)")
