@@ -25,6 +25,7 @@ SECTIONS = [
     ("No-fly zones: legs, fast plans and routing round them (`uavwpt bench airspace`)",
      "bench-airspace.md"),
     ("Sorties: fewer airframes than routes (`uavwpt bench sorties`)", "bench-sorties.md"),
+    ("Re-planning in flight (`uavwpt bench replan`)", "bench-replan.md"),
 ]
 
 parts = ["# Benchmarks", "",
