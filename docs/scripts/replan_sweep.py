@@ -11,17 +11,14 @@ import sys
 
 sys.path[:0] = ["tests", "tests/solvers", "docs/scripts"]
 from test_unusual_layouts import layouts  # noqa: E402
-from violation_sweep_layouts import geo  # noqa: E402
+from violation_sweep_layouts import sweep_cases  # noqa: E402
 
 from uavwpt.flight_events import EVENTS, event_body  # noqa: E402
 from uavwpt.recount import recount  # noqa: E402
 from uavwpt.schema.request import parse_layout  # noqa: E402
 from uavwpt.solvers.pipeline import plan_layout  # noqa: E402
 
-cases = dict(layouts())
-for lat, lon in ((89.95, 0.0), (-89.95, 30.0), (70.0, 179.995), (-40.0, -179.995), (0.0, 180.0)):
-    for zone in (False, True):
-        cases[f"geo {lat},{lon} zone={zone}"] = geo(lat, lon, zone=zone, reserve=20 if zone else 0)
+cases = sweep_cases(layouts())
 bad = skipped = 0
 for name, body in cases.items():
     try:

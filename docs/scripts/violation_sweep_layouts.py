@@ -23,3 +23,16 @@ def geo(lat0, lon0, n=80, spread=0.01, seed=0, zone=False, reserve=0):
         ring = [[((x + 180) % 360) - 180, y] for x, y in ring]
         body["no_fly_zones"] = [{"id": "z", "polygon": {"type": "Polygon", "coordinates": [ring]}}]
     return body
+
+
+def sweep_cases(unusual):
+    """The unusual layouts, then lat/lon ones at the poles and across the antimeridian, each
+    without and with a zone (and a 20% reserve)."""
+    cases = dict(unusual)
+    for lat, lon in ((89.95, 0.0), (-89.95, 30.0), (70.0, 179.995), (-40.0, -179.995),
+                     (0.0, 180.0)):
+        for zone in (False, True):
+            cases[f"geo {lat},{lon} zone={zone}"] = geo(lat, lon, zone=zone,
+                                                       reserve=20 if zone else 0)
+    return cases
+
