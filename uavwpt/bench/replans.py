@@ -38,8 +38,8 @@ from ..solvers.replanning.replanner import (
     RouteSearch,
     improve,
     insert_pool,
+    off_routes,
     route_search,
-    shed_overload,
 )
 from . import publish
 from .airspace import paper_body
@@ -95,9 +95,7 @@ def _repaired(body: dict) -> list[tuple[int | None, list[int]]]:
     prev = read_previous(layout)
     rem = remaining_work(layout, prev)
     s = route_search(layout, rem, allocate_by_type(rem.layout, rem.hp), prev.disruption_j)
-    on = {p for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
-    insert_pool(s, layout, rem, prev, shed_overload(s) + [
-        p for p in range(rem.hp.xy.shape[0]) if p not in on])
+    insert_pool(s, layout, rem, prev, off_routes(s))
     return [(r if s.vehicles[r].start is not None else None, s.R[r, 1:s.size[r] + 1].tolist())
             for r in range(len(s.vehicles)) if s.size[r] or s.vehicles[r].start is not None]
 

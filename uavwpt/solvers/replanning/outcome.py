@@ -29,8 +29,8 @@ from .replanner import (
     fill_new_routes,
     improve,
     insert_pool,
+    off_routes,
     route_search,
-    shed_overload,
 )
 
 
@@ -43,8 +43,7 @@ def replan(layout: Layout) -> Plan:
     rem = remaining_work(layout, prev)
     allocs = allocate_by_type(rem.layout, rem.hp)
     s = route_search(layout, rem, allocs, prev.disruption_j)
-    on_routes = {p for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
-    pool = shed_overload(s) + [p for p in range(rem.hp.xy.shape[0]) if p not in on_routes]
+    pool = off_routes(s)
     fresh = s.copy()
     left_out = insert_pool(s, layout, rem, prev, pool)
     repaired = (s.energy_j(), s.change_count())

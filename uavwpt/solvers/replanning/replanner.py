@@ -159,6 +159,14 @@ def shed_overload(s: RouteSearch) -> list[int]:
     return out
 
 
+def off_routes(s: RouteSearch) -> list[int]:
+    """What the repair must place: the hover points the overloaded routes shed, then those
+    on no route (released, new)."""
+    shed = shed_overload(s)
+    on = {int(p) for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
+    return shed + [p for p in range(s.prev.shape[0]) if p not in on and p not in shed]
+
+
 def insert_pool(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
                 pool: list[int]) -> dict[int, Reason]:
     """The pool's hover points by cheapest insertion; where none fits, a new route of the
