@@ -19,6 +19,7 @@ import numpy as np
 
 from .assign import Sequences, assign, improve, packs_bind, schedule_key
 from .costs import SortieCosts
+from .energy_moves import chain_relocations, tail_exchanges
 from .kicks import kick
 from .reroute import reroute_airframes
 from .sortie_moves import Candidate, merges, relocations, splits, swaps
@@ -146,7 +147,8 @@ def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int]
     best: Candidate | None = None
     best_key = key
     moves: dict[str, tuple[Move, ...]] = {
-        "energy": (partial(relocations, within=True), swaps, merges),
+        "energy": (partial(relocations, within=True), swaps, merges, tail_exchanges,
+                   chain_relocations),
         "balance": (relocations, swaps, merges),
         "makespan": (relocations, swaps, splits, merges)}
     for gen in moves[phase]:
