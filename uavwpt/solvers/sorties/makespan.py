@@ -27,6 +27,9 @@ from .state import SortieState, two_opt
 
 INF_KEY = (float("inf"), 0, float("inf"))
 KICKS = 8  # descents from a random step away from the best plan
+SEARCH_SHARE = 0.8  # of the time given: the makespan search's; the rest saves energy
+PATIENCE = 3  # kicks in a row that find no better plan: the search has converged
+STARTS = 3  # plans the last energy descent starts from
 Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
 Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
@@ -75,31 +78,51 @@ def energy_key(cap_s: float) -> KeyFn:
 
 
 def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
-                     deadline: float, seed: int = 0, kicks: int = KICKS) -> SortiePlan:
+                     deadline: float, seed: int = 0, kicks: int = KICKS,
+                     tolerance_pct: float = 0.0) -> SortiePlan:
     """The makespan search from these routes twice, first keeping their number of sorties
-    (no splits) and then splitting too, each with half the time left; the better plan (the
-    makespan first, then the energy)."""
+    (no splits) and then splitting too, each with SEARCH_SHARE / 2 of the time left; then
+    the energy descent from the plans found within tolerance_pct of the best makespan,
+    holding the makespan within it (`save_energy`); the plan of least energy."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
     now = time.perf_counter()
-    kept = _with_kicks(state, now + (deadline - now) / 2, seed, kicks, False)
-    split = _with_kicks(state, deadline, seed, kicks, True)
-    return min((kept, split), key=lambda x: plan_key(x)[::2]).as_plan()
+    share = (deadline - now) * SEARCH_SHARE
+    found = _with_kicks(state, now + share / 2, seed, kicks, False)
+    found += _with_kicks(state, now + share, seed, kicks, True)
+    return save_energy(found, deadline, tolerance_pct).as_plan()
+
+
+def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float
+                ) -> SortieState:
+    """The energy descent, the makespan held within tolerance_pct of the best of `found`,
+    from each distinct plan of `found` within it (at most STARTS, the least energy first);
+    the plan of least energy (the best makespan's when none is better)."""
+    top = min(plan_key(x)[0] for x in found)
+    cap = top * (1 + tolerance_pct / 100)
+    starts = {plan_key(x)[::2]: x for x in found if plan_key(x)[0] <= cap + 1e-6}
+    picked = [starts[k] for k in sorted(starts, key=lambda k: k[1])[:STARTS]]
+    key = energy_key(cap)
+    return min((descend(x, deadline, key, "energy") for x in picked), key=key)
 
 
 def _with_kicks(state: SortieState, deadline: float, seed: int, kicks: int,
-                splitting: bool) -> SortieState:
+                splitting: bool) -> list[SortieState]:
     """`search` from the state, then from `kicks` random steps away from the best plan so
-    far (`kick`), the best kept; stopped at the deadline (time.perf_counter())."""
+    far (`kick`); every plan found, the best last. Stopped at the deadline
+    (time.perf_counter())."""
     best = search(state, deadline, splitting)
+    found = [best]
     rng = random.Random(seed)
+    stale = 0
     for _ in range(kicks):
-        if time.perf_counter() > deadline:
+        if time.perf_counter() > deadline or stale >= PATIENCE:
             break
-        found = search(kick(best, rng, splitting=splitting), deadline, splitting)
-        if plan_key(found)[::2] < plan_key(best)[::2]:
-            best = found
-    return best
+        found.append(search(kick(best, rng, splitting=splitting), deadline, splitting))
+        stale += 1
+        if plan_key(found[-1])[::2] < plan_key(best)[::2]:
+            best, stale = found[-1], 0
+    return found
 
 
 def search(state: SortieState, deadline: float, splitting: bool = True) -> SortieState:
