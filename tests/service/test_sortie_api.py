@@ -26,6 +26,9 @@ def body(**uav) -> dict:
     ({"airframes": 0}, {}, "uav.airframes"), ({"turnaround_s": -1}, {}, "uav.turnaround_s"),
     ({"recharge_s": -60}, {}, "uav.recharge_s"), ({"packs": 0}, {}, "uav.packs"),
     ({}, {"makespan_limit_s": 0}, "makespan_limit_s"),
+    ({}, {"makespan_tolerance_pct": -1}, "makespan_tolerance_pct"),
+    ({}, {"makespan_tolerance_pct": 60}, "makespan_tolerance_pct"),
+    ({}, {"makespan_tolerance_pct": "3"}, "makespan_tolerance_pct"),
     ({}, {"objective": "time"}, "objective")])
 def test_bad_crew_input_is_a_422_naming_the_field(client, uav, top, loc):
     r = client.post("/v1/plan", json=body(**uav) | top)

@@ -56,6 +56,7 @@ Longitude = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False, strict=
 MAX_DEPOTS = 100
 DEFAULT_DEPOT_ID = "depot"  # the id of the request's `depot`
 DEFAULT_TYPE_ID = "default"  # the UAV type of the request's `uav`
+DEFAULT_MAKESPAN_TOLERANCE_PCT = 3.0  # measured in docs/bench-sorties.md
 
 
 class Located(BaseModel):
@@ -198,6 +199,11 @@ class LayoutRequest(BaseModel):
         description="the mission must end by then, s from the start: over it, the energy "
                     "objective says so (violation makespan_limit), the makespan objective "
                     "leaves IoTDs out (unassigned, code makespan_limit)")
+    makespan_tolerance_pct: float = Field(
+        DEFAULT_MAKESPAN_TOLERANCE_PCT, ge=0, le=50, allow_inf_nan=False, strict=True,
+        description="the makespan objective: its energy phase may lengthen the best "
+                    "makespan found by up to this many percent to save energy (0: strictly "
+                    "the makespan first, energy second); makespan_limit_s still holds")
 
     @field_validator("start_time", mode="before")
     @classmethod

@@ -47,6 +47,7 @@ class PlanOptions:
     start_time: datetime | None  # take-off: the steps' clock times
     objective: str = "energy"  # energy | makespan (issue 27: sorties)
     makespan_limit_s: float | None = None
+    makespan_tolerance_pct: float = 0.0  # the energy phase's slack on the best makespan
 
 
 class Layout:
@@ -90,7 +91,8 @@ class Layout:
         # explicit points with their IoTDs: each IoTD's point (-1: none); None: not given
         self.explicit_labels = _explicit_labels(pts, self.ids)
         self.options = PlanOptions(req.method, req.time_limit_s, req.seed, req.agentic_config,
-                                   req.start_time, req.objective, req.makespan_limit_s)
+                                   req.start_time, req.objective, req.makespan_limit_s,
+                                   req.makespan_tolerance_pct)
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:

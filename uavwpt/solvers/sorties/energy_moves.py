@@ -47,7 +47,7 @@ def tail_exchanges(state: SortieState, sources: list[int]) -> Iterator[Candidate
     for r in sources:
         a = _closed(state, r)
         for q in live:
-            if q <= r and q in sources or q == r or state.types[q] != state.types[r]:
+            if (q <= r and q in sources) or q == r or state.types[q] != state.types[r]:
                 continue
             b = _closed(state, q)
             old = d[a[:-1], a[1:]][:, None] + d[b[:-1], b[1:]][None, :]

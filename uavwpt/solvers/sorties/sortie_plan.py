@@ -37,7 +37,8 @@ def shape_sorties(layout: Layout, problem: RoutingProblem, allocs: list[Allocati
     now = time.perf_counter()
     types = result.route_types or [0] * len(result.routes)
     plan = shorten_makespan(costs, result.routes, types,
-                            now + max(0.05, (deadline - now) * SEARCH_SHARE))
+                            now + max(0.05, (deadline - now) * SEARCH_SHARE),
+                            tolerance_pct=opts.makespan_tolerance_pct)
     if opts.makespan_limit_s is not None:
         plan, dropped = drop_for_limit(plan, costs, opts.makespan_limit_s,
                                        np.r_[0, hover_priority[nodes]])
