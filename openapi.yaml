@@ -4234,6 +4234,15 @@ components:
           description: 'the mission must end by then, s from the start: over it, the
             energy objective says so (violation makespan_limit), the makespan objective
             leaves IoTDs out (unassigned, code makespan_limit)'
+        makespan_tolerance_pct:
+          type: number
+          maximum: 50.0
+          minimum: 0.0
+          title: Makespan Tolerance Pct
+          description: 'the makespan objective: its energy phase may lengthen the
+            best makespan found by up to this many percent to save energy (0: strictly
+            the makespan first, energy second); makespan_limit_s still holds'
+          default: 3.0
       additionalProperties: false
       type: object
       required:

@@ -27,7 +27,7 @@ from .state import SortieState, two_opt
 
 INF_KEY = (float("inf"), 0, float("inf"))
 KICKS = 8  # descents from a random step away from the best plan
-SEARCH_SHARE = 0.8  # of the time given: the makespan search's; the rest saves energy
+KICK_SHARE = 0.8  # of the time given: the makespan search with kicks; the rest saves energy
 PATIENCE = 3  # kicks in a row that find no better plan: the search has converged
 STARTS = 3  # plans the last energy descent starts from
 Key = tuple[float, int, float]
@@ -81,13 +81,13 @@ def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[in
                      deadline: float, seed: int = 0, kicks: int = KICKS,
                      tolerance_pct: float = 0.0) -> SortiePlan:
     """The makespan search from these routes twice, first keeping their number of sorties
-    (no splits) and then splitting too, each with SEARCH_SHARE / 2 of the time left; then
+    (no splits) and then splitting too, each with KICK_SHARE / 2 of the time left; then
     the energy descent from the plans found within tolerance_pct of the best makespan,
     holding the makespan within it (`save_energy`); the plan of least energy."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
     now = time.perf_counter()
-    share = (deadline - now) * SEARCH_SHARE
+    share = (deadline - now) * KICK_SHARE
     found = _with_kicks(state, now + share / 2, seed, kicks, False)
     found += _with_kicks(state, now + share, seed, kicks, True)
     return save_energy(found, deadline, tolerance_pct).as_plan()
