@@ -92,7 +92,8 @@ def test_packs_without_recharge_cap_the_sorties():
 @pytest.mark.parametrize("airframes", [2, 3])
 def test_the_makespan_objective_lands_sooner_than_the_energy_objectives_schedule(airframes):
     energy, _ = planned(body(airframes=airframes))
-    plan, rc = planned(body(airframes=airframes, objective="makespan"))
+    plan, rc = planned(body(airframes=airframes, objective="makespan",
+                            makespan_tolerance_pct=0.0))  # strictly makespan first
     assert rc.feasible, rc.problems
     assert plan.summary.makespan_s < energy.summary.makespan_s
     assert plan.summary.makespan_s <= plan.summary.makespan_bound_s * 1.05
