@@ -1,10 +1,12 @@
 """`uavwpt bench routing --layouts fleet|geo`: real fleets and WGS84 layouts.
 
-fleet: the paper's layout (500 IoTDs, K=100) flown from two depots by two UAV types
-unlike in every parameter (a quadrotor and a VTOL wing: battery, storage, speed, altitude,
-flight, hover and transmit power), P1 per type; the heuristic against PyVRP with one
-vehicle type and routing profile per UAV type (cost = energy). Every plan is evaluated
-and recounted independently.
+fleet: the paper's layout flown by fleets (FLEET_LAYOUTS): two depots and two UAV types
+unlike in every parameter at K=100 (a quadrotor and a VTOL wing: battery, storage, speed,
+altitude, flight, hover and transmit power), three depots with 9.4 Wh quads at K=200
+(the battery binds), three types from three depots at K=300; P1 per type; the heuristic
+to convergence and stopped at half that time, against PyVRP with one vehicle type and
+routing profile per UAV type (cost = energy). Every plan is evaluated and recounted
+independently.
 
 geo: the same layouts placed in lat/lon at three places (Munich, Tromso at 70 N, across
 the antimeridian) and planned from lat/lon: route lengths against the WGS84 geodesic
@@ -26,7 +28,12 @@ from ..recount import recount
 from ..schema.plan import Solver
 from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.evaluate import evaluate, hover_types
-from ..solvers.generate import generate_fleet_layout, generate_layout
+from ..solvers.generate import (
+    generate_battery_fleet_layout,
+    generate_fleet_layout,
+    generate_layout,
+    generate_three_type_layout,
+)
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
 from ..solvers.layout import Layout
 from ..solvers.pipeline import (
@@ -50,15 +57,34 @@ def problem_of(req: LayoutRequest) -> tuple[Any, ...]:
     return (layout, *stages_before_routing(layout))
 
 
+# the fleet layouts: (name, generator); each row's PyVRP runs with one vehicle type and
+# routing profile per UAV type
+FLEET_LAYOUTS: list[tuple[str, Callable[[int], LayoutRequest]]] = [
+    ("two types K=100", generate_fleet_layout),
+    ("battery, 3 depots K=200", generate_battery_fleet_layout),
+    ("three types K=300", generate_three_type_layout),
+]
+
+
 def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
-    req = generate_fleet_layout(seed)
+    rows = []
+    for name, make in FLEET_LAYOUTS:
+        rows += fleet_layout_rows(name, make(seed), seed, time_limit, ref_time)
+    return rows
+
+
+def fleet_layout_rows(name: str, req: LayoutRequest, seed: int, time_limit: float,
+                      ref_time: float) -> list[dict]:
+    """The heuristic (capped at time_limit), the heuristic stopped at half the time it
+    took, and PyVRP at ref_time, each evaluated and recounted."""
     layout, hp, allocs, problem = problem_of(req)
     nodes = np.arange(hp.xy.shape[0])
-    rows = []
+    rows: list[dict] = []
 
-    def timed(name: str, fn: Callable[[], tuple[Any, Any]]) -> None:
+    def timed(solver: str, fn: Callable[[], Any]) -> float:
         t = time.perf_counter()
-        routes, types = fn()
+        res = fn()
+        routes, types = (res.routes, res.route_types) if hasattr(res, "routes") else res
         dt = time.perf_counter() - t
         hover_routes = [[int(nodes[i - 1]) for i in r] for r in routes]
         htype = hover_types(hp.xy.shape[0], hover_routes, types, layout.design)
@@ -66,20 +92,22 @@ def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
         ev = evaluate(layout, req.params, hp.xy, hp.ids, hp.labels, hover_routes, charge,
                       route_types=types, fleet=layout.fleet)
         plan = build_plan(layout, hp, hp.labels, hover_routes, ev, {},
-                          Solver(method=name, version="bench"), {}, route_types=types)
+                          Solver(method=solver, version="bench"), {}, route_types=types)
         rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
-        rows.append({"layout": "fleet K=100", "k": int(hp.xy.shape[0]), "seed": seed,
-                     "solver": name, "time_s": dt, "energy_wh": ev.total.total / 3600,
-                     "recount_wh": rc.total_energy_j / 3600,
+        rows.append({"layout": name, "k": int(hp.xy.shape[0]), "seed": seed,
+                     "solver": solver, "time_s": dt, "energy_wh": ev.total.total / 3600,
+                     "recount_wh": rc.total_energy_j / 3600, "routes": len(routes),
                      "uavs": {m.name: types.count(t) for t, m in enumerate(layout.fleet)},
+                     "stopped_by": getattr(res, "stopped_by", "time_limit"),
                      "feasible": ev.feasible and rc.feasible})
+        return dt
 
-    def heuristic() -> tuple[Any, Any]:
-        res = solve_heuristic(problem, time_limit_s=time_limit, seed=0)
-        return res.routes, res.route_types
-
-    timed(f"heuristic {time_limit:g}s", heuristic)
-    timed(f"pyvrp {ref_time:g}s", lambda: pyvrp_fleet_routes(problem, ref_time, 0))
+    took = timed("heuristic", lambda: solve_heuristic(problem, time_limit_s=time_limit,
+                                                      seed=0))
+    timed("heuristic, half its time",
+          lambda: solve_heuristic(problem, time_limit_s=took / 2, seed=0))
+    if ref_time > 0:
+        timed(f"pyvrp {ref_time:g}s", lambda: pyvrp_fleet_routes(problem, ref_time, 0))
     best = min(r["energy_wh"] for r in rows if r["feasible"])
     for r in rows:
         r["gap_energy"] = r["energy_wh"] / best - 1
@@ -114,24 +142,36 @@ def fleet_markdown(rows: list[dict], args: argparse.Namespace) -> str:
     lines = [f"Machine: {machine()}.",
              f"Command: `uavwpt bench routing --layouts fleet --instances {args.instances} "
              f"--time-limit {args.time_limit:g} --reference-time {args.reference_time:g}`.",
-             "The paper's layout (500 IoTDs, K=100) from two depots, north (500, 950) and "
-             "southwest (50, 50): 2 quads (the default UAV) at north and 3 VTOL wings at "
-             "southwest (50 Wh, 60 MB, 16 m/s, 30 m altitude, 60 W flight, 120 W hover, "
-             "10 W transmit), P1 per type; PyVRP with one vehicle type and profile per UAV "
-             "type (`pyvrp_fleet_routes`). Gap: energy over the best feasible energy of "
-             "the instance; feasible: the evaluator and the independent recount.", "",
-             "| seed | solver | energy Wh | recount Wh | UAVs (quad, wing) | gap | time s | "
-             "feasible |", "|---|---|---|---|---|---|---|---|"]
+             "The paper's layout (5 K IoTDs around K centres) flown by fleets "
+             "(`uavwpt/solvers/generate.py`): two types K=100, 2 quads (the default UAV) "
+             "from the north (500, 950) and 3 VTOL wings from the south-west (50, 50) (50 "
+             "Wh, 60 MB, 16 m/s, 30 m altitude, 60 W flight, 120 W hover, 10 W transmit); "
+             "battery, 3 depots K=200, quads on 9.4 Wh packs from the south-west, the "
+             "south-east (950, 50) and the north; three types K=300, quads from the north, "
+             "quads on 12 Wh packs from the south-west and wings from the south-east. P1 "
+             "per type; K is what LS-FCM keeps. The heuristic runs until it converges or "
+             "--time-limit, then again stopped at half the time it took; PyVRP with one "
+             "vehicle type and profile per UAV type (`pyvrp_fleet_routes`). Gap: energy "
+             "over the best feasible energy of the instance; feasible: the evaluator and "
+             "the independent recount.", "",
+             "| layout | K | seed | solver | energy Wh | routes (per type) | gap | time s | "
+             "stopped by | feasible |", "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['seed']} | {r['solver']} | {r['energy_wh']:.3f} | "
-                     f"{r['recount_wh']:.3f} | {r['uavs']['quad']}, {r['uavs']['wing']} | "
-                     f"{100 * r['gap_energy']:.2f}% | {r['time_s']:.2f} | {r['feasible']} |")
-    for solver in dict.fromkeys(r["solver"] for r in rows):
-        g = [r for r in rows if r["solver"] == solver]
-        lines.append(f"| mean | {solver} | {np.mean([r['energy_wh'] for r in g]):.3f} | | | "
-                     f"{100 * np.mean([r['gap_energy'] for r in g]):.2f}% (max "
-                     f"{100 * max(r['gap_energy'] for r in g):.2f}%) | "
+        per_type = ", ".join(f"{v}" for v in r["uavs"].values())
+        lines.append(f"| {r['layout']} | {r['k']} | {r['seed']} | {r['solver']} | "
+                     f"{r['energy_wh']:.3f} | {r['routes']} ({per_type}) | "
+                     f"{100 * r['gap_energy']:.2f}% | {r['time_s']:.2f} | "
+                     f"{r['stopped_by']} | {r['feasible']} |")
+    lines += ["", "| layout | solver | gap mean | gap max | time mean s | time max s | "
+              "converged | feasible |", "|---|---|---|---|---|---|---|---|"]
+    for layout, solver in dict.fromkeys((r["layout"], r["solver"]) for r in rows):
+        g = [r for r in rows if r["layout"] == layout and r["solver"] == solver]
+        lines.append(f"| {layout} | {solver} | "
+                     f"{100 * np.mean([r['gap_energy'] for r in g]):.2f}% | "
+                     f"{100 * max(r['gap_energy'] for r in g):.2f}% | "
                      f"{np.mean([r['time_s'] for r in g]):.2f} | "
+                     f"{max(r['time_s'] for r in g):.2f} | "
+                     f"{sum(r['stopped_by'] == 'converged' for r in g)}/{len(g)} | "
                      f"{sum(r['feasible'] for r in g)}/{len(g)} |")
     return "\n".join([*lines, ""])
 

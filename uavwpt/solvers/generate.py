@@ -65,3 +65,39 @@ def generate_fleet_layout(seed: int, k: int = 100) -> LayoutRequest:
                        {"id": "wing", "depot": "southwest", "count": 3, "uav": WING}],
                 hover_points={"count": k})
     return parse_layout(body)
+
+
+def generate_battery_fleet_layout(seed: int, k: int = 200,
+                                  battery_wh: float = 9.4) -> LayoutRequest:
+    """The paper's layout (5 k IoTDs, k hover points) from three depots (south-west,
+    south-east, north), each with 12 quadcopters (the default UAV, more than a plan
+    needs) on battery_wh packs: the battery binds, not the storage."""
+    body = json.loads(generate_layout(5 * k, k, seed=seed).model_dump_json())
+    for key in ("uav", "max_uavs", "depot"):
+        body.pop(key, None)
+    places = {"southwest": (50.0, 50.0), "southeast": (950.0, 50.0), "north": (500.0, 950.0)}
+    body.update(depots=[{"id": name, "x": x, "y": y} for name, (x, y) in places.items()],
+                fleet=[{"id": f"quad-{name}", "depot": name, "count": 12,
+                        "uav": {"battery_wh": battery_wh}}
+                       for name in places],
+                hover_points={"count": k})
+    return parse_layout(body)
+
+
+def generate_three_type_layout(seed: int, k: int = 300) -> LayoutRequest:
+    """The paper's layout (5 k IoTDs, k hover points) flown by three types from three
+    depots: quadcopters (the default UAV) from the north, small quadcopters (the default
+    on 12 Wh packs) from the south-west, fixed wings (WING) from the south-east; 12 of
+    each (more than a plan needs)."""
+    body = json.loads(generate_layout(5 * k, k, seed=seed).model_dump_json())
+    for key in ("uav", "max_uavs", "depot"):
+        body.pop(key, None)
+    body.update(depots=[{"id": "north", "x": 500.0, "y": 950.0},
+                        {"id": "southwest", "x": 50.0, "y": 50.0},
+                        {"id": "southeast", "x": 950.0, "y": 50.0}],
+                fleet=[{"id": "quad", "depot": "north", "count": 12, "uav": {}},
+                       {"id": "small", "depot": "southwest", "count": 12,
+                        "uav": {"battery_wh": 12.0}},
+                       {"id": "wing", "depot": "southeast", "count": 12, "uav": WING}],
+                hover_points={"count": k})
+    return parse_layout(body)

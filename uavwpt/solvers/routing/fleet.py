@@ -5,18 +5,21 @@ random orders (savings assumes one type at one depot)."""
 
 from __future__ import annotations
 
+import copy
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
 from ...schema.reasons import Reason, battery_reason
 from ..progress import SearchReport
+from ..threads import run_all
 from . import _kernels as kernels
 from .encoding import all_fit, kernel_args, rows_used, to_arrays
 from .flyable import shed_until_fits
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_HEURISTIC, HeuristicParams, descend, run_ils
+from .search import DEFAULT_HEURISTIC, HeuristicParams, descend, locked_report, run_ils
 from .stop import FirstOf, NoImprovement, StoppingCriterion, stopped_by
 
 Unrouted = list[tuple[int, Reason]]
@@ -91,13 +94,76 @@ def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
     return R, size, out
 
 
+def drop_routes(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
+                rtype: np.ndarray, nodes: list[int], neighbours: int
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Routes emptied, the one with fewest hover points first: its hover points inserted
+    where they cost least in the other routes (the rows reordered so that the insertion
+    sees no empty row), then the descent; kept when every one fits and the plan costs no
+    more. Until no route can go. Returns the rows, their sizes and their types (in the
+    new row order)."""
+    args = kernel_args(problem)
+    D, _, _, _, scale, exc = args
+    n_rows = rtype.shape[0]
+    cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
+    dropped = True
+    while dropped:
+        dropped = False
+        used = sorted(rows_used(size), key=lambda r: (int(size[r]), r))
+        for victim in used if len(used) > 1 else []:
+            others = [r for r in used if r != victim]
+            order = np.asarray(others + [r for r in range(n_rows) if r not in others])
+            R2, size2, rt2 = R[order].copy(), size[order].copy(), rtype[order].copy()
+            removed = R[victim, 1:size[victim] + 1].copy()
+            at = len(others) + int(np.flatnonzero(order[len(others):] == victim)[0])
+            size2[at] = 0
+            R2[at, 1] = R2[at, 0]  # an empty row: depot, depot
+            if kernels.recreate(R2, size2, len(others), rt2, *args, removed, removed.size,
+                                0.0, False):
+                continue
+            descend(problem, R2, size2, rt2, nodes, neighbours)
+            found = kernels.total_cost(R2, size2, n_rows, rt2, D, scale, exc)
+            if found <= cost + 1e-6 and all_fit(problem, R2, size2, rt2):
+                R, size, rtype, cost, dropped = R2, size2, rt2, found, True
+                break
+    return R, size, rtype
+
+
+def trim_rows(R: np.ndarray, size: np.ndarray, rtype: np.ndarray, spare: int
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The used rows and at most `spare` empty ones of each type (the search's moves try
+    every row: more empty rows of one type are the same choice, tried again)."""
+    keep, empty = [], dict.fromkeys(range(int(rtype.max()) + 1), 0)
+    for r in range(rtype.shape[0]):
+        if size[r] > 0 or empty[int(rtype[r])] < spare:
+            keep.append(r)
+            empty[int(rtype[r])] += size[r] == 0
+    return R[keep].copy(), size[keep].copy(), rtype[keep].copy()
+
+
+@dataclass
+class FleetRun:
+    """One start's best plan: hover points left out, cost, rows and their types."""
+
+    out: int
+    cost: float
+    R: np.ndarray
+    size: np.ndarray
+    rtype: np.ndarray
+
+
 def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
-                progress: SearchReport | None = None, restarts: int = 3,
+                progress: SearchReport | None = None, restarts: int | None = None,
                 params: HeuristicParams = DEFAULT_HEURISTIC) -> RoutingResult:
-    """Greedy insertion in a random order, descended, then ILS until it converges; again
-    from `restarts` further orders while `stop` allows; the plan leaving fewest hover
-    points out, then cheapest (least energy), wins. Every route is within its type's
-    battery and storage."""
+    """Greedy insertion in a random order, descended, then ILS until it converges, then
+    again from its best plan (annealed anew) while that finds a better one
+    (`params.fleet_reheats_for(n)`); all that from `restarts` further orders (default
+    `params.fleet_restarts_for(n)`), two at a time on their own threads (each seeds its
+    own generator, so no plan depends on the thread; `stop` copied per start: iterations
+    count per start, a deadline is shared). The plan leaving fewest hover points out,
+    then cheapest (least energy), then the earliest start wins; then routes it can do
+    without are dropped (`drop_routes`). Every route is within its type's battery and
+    storage."""
     start = time.perf_counter()
     nodes, unrouted = split_fleet(problem)
     if not nodes:
@@ -105,34 +171,29 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     rtype = fleet_rows(problem, nodes)
     depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
     args = kernel_args(problem)
-    D, _, _, _, scale, exc = args
-    n_rows = rtype.shape[0]
-    # above any plan's cost: a plan leaving fewer out is always cheaper
-    penalty = ((len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
-               + float(exc.max()) * len(nodes) + 1.0)
-    kernels.seed_rng(seed)
-    best: tuple[int, float, np.ndarray, np.ndarray] | None = None
-    iterations, why = 0, "converged"
-    for _run in range(restarts + 1):
-        if why != "converged":
-            break
+    report = locked_report(progress)
+    if restarts is None:
+        restarts = params.fleet_restarts_for(len(nodes))
+
+    def one(run: int) -> tuple[FleetRun, list] | None:
+        run_stop = copy.deepcopy(stop)
+        if run > 0 and run_stop(0, np.inf):  # the cap has passed: no further start
+            return None
+        kernels.seed_rng(seed + 1_000_003 * run)
         R, size, out = greedy_start(problem, nodes, rtype, depots, args, params.neighbours)
-        cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
-        if len(nodes) > 3 or out:
-            run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
-            ran = run_ils(problem, R, size, nodes, cost + penalty * out,
-                          penalty if out else 0.0, run_stop, iterations, params, progress,
-                          start, rtype)
-            R, size = ran.R, ran.size
-            iterations += ran.iterations
-            why = stopped_by(run_stop)
-            cost = kernels.total_cost(R, size, n_rows, rtype, D, scale, exc)
-        left = len(nodes) - int(size.sum())
-        if best is None or (left, cost) < best[:2]:
-            best = (left, cost, R.copy(), size.copy())
-    assert best is not None  # restarts + 1 >= 1 runs
-    _, _, R, size = best
-    if not all_fit(problem, R, size, rtype):  # a kernel bug: fleet_flyable mends it
+        counted: list = [0, "converged"]  # iterations, why the last run stopped
+        begun = FleetRun(out, 0.0, *trim_rows(R, size, rtype, 2))
+        return _reheated(problem, nodes, begun, run_stop, params, report, start,
+                         counted), counted
+
+    done = [x for x in run_all(one, range(restarts + 1)) if x is not None]
+    best = min((x[0] for x in done), key=lambda f: (f.out, f.cost))  # stable: earliest
+    iterations = sum(int(c[0]) for _, c in done)
+    why = next((str(c[1]) for _, c in done if c[1] != "converged"), "converged")
+    kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
+    R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes,
+                              params.neighbours)
+    if not all_fit(problem, R, size, rt):  # a kernel bug: fleet_flyable mends it
         log.error("fleet search produced a route over its type's battery or storage")
     used = rows_used(size)
     routes = [[int(x) for x in R[r, 1:size[r] + 1]] for r in used]
@@ -140,7 +201,39 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     reason = fleet_limit_reason(problem, why == "time_limit")
     unrouted += [(c, reason) for c in nodes if c not in routed]
     return RoutingResult(routes, unrouted, iterations, [], why, "insertion",
-                         [int(rtype[r]) for r in used])
+                         [int(rt[r]) for r in used])
+
+
+def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
+              stop: StoppingCriterion, params: HeuristicParams,
+              progress: SearchReport | None, start: float, counted: list) -> FleetRun:
+    """ILS runs from the start, each from the best plan so far, until
+    fleet_reheats_for(n) in a row find nothing better by params.fleet_reheat_gain (a
+    smaller gain is kept), or one is not converged; counted:
+    the search's iterations and the last run's stop, updated."""
+    D, _, _, _, scale, exc = kernel_args(problem)
+    n_rows = run.rtype.shape[0]
+    run.cost = kernels.total_cost(run.R, run.size, n_rows, run.rtype, D, scale, exc)
+    # above any plan's cost: a plan leaving fewer out is always cheaper
+    penalty = ((len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
+               + float(exc.max()) * len(nodes) + 1.0)
+    fails = 0
+    while len(nodes) > 3 or run.out:
+        run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
+        ran = run_ils(problem, run.R, run.size, nodes, run.cost + penalty * run.out,
+                      penalty if run.out else 0.0, run_stop, counted[0], params, progress,
+                      start, run.rtype)
+        counted[0] += ran.iterations
+        counted[1] = stopped_by(run_stop)
+        found = (len(nodes) - int(ran.size.sum()),
+                 kernels.total_cost(ran.R, ran.size, n_rows, run.rtype, D, scale, exc))
+        gained = found < (run.out, run.cost * (1.0 - params.fleet_reheat_gain))
+        if found < (run.out, run.cost - 1e-6):
+            run = FleetRun(*found, ran.R, ran.size, run.rtype)
+        fails = 0 if gained else fails + 1
+        if counted[1] != "converged" or fails > params.fleet_reheats_for(len(nodes)):
+            break
+    return run
 
 
 def fleet_flyable(problem: RoutingProblem, routes: list[list[int]], route_types: list[int],

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import copy
 import logging
-import threading
 import time
 from dataclasses import dataclass, field
 
@@ -26,7 +25,14 @@ from .flyable import (
     uav_limit_reason,
 )
 from .problem import RoutingProblem, RoutingResult
-from .search import DEFAULT_HEURISTIC, HeuristicParams, binding_limit, descend, run_ils
+from .search import (
+    DEFAULT_HEURISTIC,
+    HeuristicParams,
+    binding_limit,
+    descend,
+    locked_report,
+    run_ils,
+)
 from .stop import (
     FirstOf,
     MaxIterations,
@@ -79,7 +85,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     start = time.perf_counter()
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
-        return solve_fleet(problem, stop, seed, progress, params.fleet_restarts, params)
+        return solve_fleet(problem, stop, seed, progress, None, params)
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
@@ -131,7 +137,7 @@ class _Runs:
         two at a time on their own threads (each seeds its own thread's generator, so no
         plan depends on the thread)."""
         m = int(np.count_nonzero(first.size))
-        report = _locked(self.progress, threading.Lock())
+        report = locked_report(self.progress)
         problem, nodes, unrouted, params = self.problem, self.nodes, self.unrouted, self.params
 
         def one(run: int) -> tuple[_Best, int, str] | None:
@@ -175,22 +181,6 @@ class _Runs:
                                         self.kind)
             self.iterations += done
             self._keep(cand)
-
-
-def _locked(progress: SearchReport | None, lock: threading.Lock) -> SearchReport | None:
-    """One report for the runs on two threads: a report at a time, the best length of
-    both and the iterations of both (each run reports its own running count)."""
-    if progress is None:
-        return None
-    shown = [np.inf]
-    counts: dict[int, int] = {}
-
-    def report(p: SearchProgress) -> None:
-        with lock:
-            shown[0] = min(shown[0], p.best_length_m)
-            counts[threading.get_ident()] = p.iterations
-            progress(SearchProgress(p.elapsed_s, shown[0], sum(counts.values())))
-    return report
 
 
 def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: Descended,

@@ -4,6 +4,7 @@ and the tuning numbers of both."""
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from dataclasses import dataclass
 
@@ -36,13 +37,19 @@ class HeuristicParams:
     min_anneal: int = 200  # ... and at least this many
     no_improvement_per_hover: float = 0.5  # a run has converged after this many iterations
     battery_no_improvement_per_hover: float = 2.0  # per hover point without a better plan
-    fleet_no_improvement_per_hover: float = 1.0  # (storage-bound / battery-bound / fleets),
+    fleet_no_improvement_per_hover: float = 2.0  # (storage-bound / battery-bound / fleets),
     min_no_improvement: int = 5000  # at least this / n, times (n / no_improvement_from)^2
     no_improvement_from: int = 100  # above this many hover points
+    fleet_growth: float = 0.5  # the power of that growth for fleets
     restarts: int = 1  # further runs from sweep partitions at evenly spread angles ...
     small_restarts: int = 3  # ... and this many below small_below hover points, where
     small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
-    fleet_restarts: int = 3  # further runs of a fleet search (its starts are random)
+    fleet_restarts: int = 3  # further starts of a fleet search (random orders, two at a
+    fleet_large_restarts: int = 0  # time), and this many from fleet_large_from hover points
+    fleet_large_from: int = 150
+    fleet_reheats: int = 1  # a start's runs again from its best until this many in a row
+    fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many)
+    fleet_reheat_gain: float = 0.001  # find nothing better by this share of its cost
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
@@ -53,15 +60,18 @@ class HeuristicParams:
         at_least = {"neighbours": 1, "anneal_per_hover": 0, "min_anneal": 1,
                     "min_no_improvement": 0, "no_improvement_from": 1, "restarts": 0,
                     "small_restarts": 0, "small_below": 0, "fleet_restarts": 0,
+                    "fleet_large_restarts": 0, "fleet_large_from": 1, "fleet_reheats": 0,
+                    "fleet_large_reheats": 0,
                     "batch_max": 1, "max_remove": 1}
         for name, low in at_least.items():
             value = getattr(self, name)
             if not isinstance(value, int) or value < low:
                 raise ValueError(f"HeuristicParams.{name} must be an integer >= {low}, "
                                  f"not {value!r}")
-        if not 0.0 <= self.temperature < float("inf"):
-            raise ValueError(f"HeuristicParams.temperature must be >= 0, not "
-                             f"{self.temperature!r}")
+        for name in ("temperature", "fleet_growth", "fleet_reheat_gain"):
+            if not 0.0 <= getattr(self, name) < float("inf"):
+                raise ValueError(f"HeuristicParams.{name} must be >= 0, not "
+                                 f"{getattr(self, name)!r}")
         for name in ("no_improvement_per_hover", "battery_no_improvement_per_hover",
                      "fleet_no_improvement_per_hover"):
             value = getattr(self, name)
@@ -71,20 +81,29 @@ class HeuristicParams:
     def restarts_for(self, n: int) -> int:
         return self.small_restarts if n < self.small_below else self.restarts
 
+    def fleet_restarts_for(self, n: int) -> int:
+        return self.fleet_restarts if n < self.fleet_large_from else self.fleet_large_restarts
+
+    def fleet_reheats_for(self, n: int) -> int:
+        return self.fleet_reheats if n < self.fleet_large_from else self.fleet_large_reheats
+
     def anneal_iterations(self, n: int) -> int:
         return max(self.min_anneal, self.anneal_per_hover * n)
 
     def no_improvement(self, n: int, kind: str = "storage") -> int:
         """Iterations without a better plan after which a run over n hover points has
         converged: at K=100 n / 2 where storage binds, 2 n where the battery binds (a
-        ruin finds room less often among full batteries), n for fleets; at least 5000 / n
-        (small instances are cheap: an iteration costs about n), and times (n / 100)^2
-        above K=100 (a better plan is rarer per iteration when one iteration changes a
-        smaller share of the plan). kind: storage, battery or fleet."""
+        ruin finds room less often among full batteries), 2 n for fleets; at least
+        5000 / n (small instances are cheap: an iteration costs about n), and times
+        (n / 100)^2 above K=100 (a better plan is rarer per iteration when one iteration
+        changes a smaller share of the plan), (n / 100)^0.5 for fleets (whose runs are
+        repeated from their best plan: `fleet_reheats`). kind: storage, battery or
+        fleet."""
         per_hover = {"storage": self.no_improvement_per_hover,
                      "battery": self.battery_no_improvement_per_hover,
                      "fleet": self.fleet_no_improvement_per_hover}[kind]
-        grow = max(1.0, n / self.no_improvement_from) ** 2
+        grow = max(1.0, n / self.no_improvement_from) ** (self.fleet_growth if kind == "fleet"
+                                                          else 2.0)
         return max(round(self.min_no_improvement / max(n, 1)), round(per_hover * n * grow))
 
 
@@ -226,3 +245,20 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         nominal = min(nominal * 2, params.batch_max)
     return IlsRun(best, best_R, best_size, iterations)
+
+
+def locked_report(progress: SearchReport | None) -> SearchReport | None:
+    """One report for the runs on two threads: a report at a time, the best length of
+    both and the iterations of both (each run reports its own running count)."""
+    if progress is None:
+        return None
+    lock = threading.Lock()
+    shown = [np.inf]
+    counts: dict[int, int] = {}
+
+    def report(p: SearchProgress) -> None:
+        with lock:
+            shown[0] = min(shown[0], p.best_length_m)
+            counts[threading.get_ident()] = p.iterations
+            progress(SearchProgress(p.elapsed_s, shown[0], sum(counts.values())))
+    return report

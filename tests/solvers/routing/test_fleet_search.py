@@ -1,0 +1,78 @@
+"""The fleet search's parts: rows trimmed to the used ones and a few spare, routes the
+plan can do without dropped, runs repeated from their best plan."""
+
+import dataclasses
+
+import numpy as np
+from hypothesis import given, settings
+from instances import FLEET, fleet_problem, fleet_start
+
+from uavwpt.solvers.routing import _kernels as kernels
+from uavwpt.solvers.routing.encoding import all_fit, from_arrays, kernel_args, to_arrays
+from uavwpt.solvers.routing.fleet import drop_routes, solve_fleet, trim_rows
+from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
+from uavwpt.solvers.routing.stop import MaxIterations
+
+
+def cost(problem, R, size, rtype) -> float:
+    D, _, _, _, scale, exc = kernel_args(problem)
+    return kernels.total_cost(R, size, rtype.shape[0], rtype, D, scale, exc)
+
+
+def test_trim_rows_keeps_every_route_and_two_empty_rows_of_each_type():
+    problem = fleet_problem(1, 12, 400.0)
+    rtype = np.array([0, 0, 0, 0, 1, 1, 1, 1, 1], dtype=np.int64)
+    depots = np.array([problem.types[t].depot for t in rtype])
+    routes = [[1, 2], [], [], [], [3], [], [4, 5], [], []]
+    R, size = to_arrays(routes, len(routes), problem.n_nodes, depots)
+    R2, size2, rt2 = trim_rows(R, size, rtype, 2)
+    assert from_arrays(R2, size2) == [[1, 2], [3], [4, 5]]
+    assert rt2.tolist() == [0, 0, 0, 1, 1, 1, 1]  # rows in order: 2 empty per type
+    assert (size2 == 0).sum() == 4
+
+
+def test_a_route_whose_hover_points_fit_elsewhere_at_no_cost_is_dropped():
+    # a route cut in two: flown whole it costs less (one flight out and home, not two)
+    problem = fleet_problem(3, 8, 300.0)
+    R, size, rtype, routed = fleet_start(problem)
+    rows = [R[r, 1:size[r] + 1].tolist() for r in range(len(size))]
+    whole = next(r for r in range(len(size)) if size[r] >= 2)
+    spare = next(r for r in range(len(size)) if size[r] == 0 and rtype[r] == rtype[whole])
+    rows[whole], rows[spare] = rows[whole][:1], rows[whole][1:]
+    depots = np.array([problem.types[t].depot for t in rtype])
+    R2, size2 = to_arrays(rows, len(rows), problem.n_nodes, depots)
+    before = cost(problem, R2, size2, rtype)
+    R3, size3, rt3 = drop_routes(problem, R2, size2, rtype, routed, 12)
+    assert len(from_arrays(R3, size3)) < len(from_arrays(R2, size2))
+    assert cost(problem, R3, size3, rt3) < before
+    assert all_fit(problem, R3, size3, rt3)
+    assert sorted(i for r in from_arrays(R3, size3) for i in r) == routed
+
+
+@settings(max_examples=25, deadline=None)
+@given(FLEET)
+def test_dropping_routes_never_costs_more_and_every_route_still_fits(problem):
+    R, size, rtype, routed = fleet_start(problem)
+    if not routed:
+        return
+    before = cost(problem, R, size, rtype)
+    R2, size2, rt2 = drop_routes(problem, R, size, rtype, routed, 12)
+    assert cost(problem, R2, size2, rt2) <= before + 1e-6
+    assert len(from_arrays(R2, size2)) <= len(from_arrays(R, size))
+    assert all_fit(problem, R2, size2, rt2)
+    assert sorted(i for r in from_arrays(R2, size2) for i in r) == routed
+    for r in range(len(size2)):  # each row still has its type's depot at both ends
+        depot = problem.types[int(rt2[r])].depot
+        assert R2[r, 0] == depot == R2[r, size2[r] + 1]
+
+
+def test_runs_repeated_from_their_best_plan_search_on_and_stay_deterministic():
+    problem = fleet_problem(5, 40, 800.0)
+    once = dataclasses.replace(DEFAULT_HEURISTIC, fleet_reheats=0, fleet_reheat_gain=1.0)
+    more = dataclasses.replace(DEFAULT_HEURISTIC, fleet_reheats=3, fleet_reheat_gain=0.0)
+    a = solve_fleet(problem, MaxIterations(100_000), seed=2, restarts=0, params=once)
+    b = solve_fleet(problem, MaxIterations(100_000), seed=2, restarts=0, params=more)
+    again = solve_fleet(problem, MaxIterations(100_000), seed=2, restarts=0, params=more)
+    assert b.iterations > a.iterations  # at least 3 more runs, each to its convergence
+    assert (b.routes, b.route_types) == (again.routes, again.route_types)
+    assert a.stopped_by == b.stopped_by == "converged"
