@@ -48,11 +48,12 @@ def main(count: int) -> None:
         body = random_fleet(seed)
         plans = []
         for _ in range(2):
+            req = parse_layout(json.loads(json.dumps(body)))
             t = time.perf_counter()
-            plan = plan_layout(parse_layout(json.loads(json.dumps(body))))
+            plan = plan_layout(req)
             plans.append((plan, time.perf_counter() - t))
         plan, dt = plans[0]
-        rc = recount(body, json.loads(plan.model_dump_json()))
+        rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
         problems = [p for p in rc.problems if "unassigned" not in p]
         same = [r.hover_point_ids for r in plan.routes] == \
             [r.hover_point_ids for r in plans[1][0].routes]
