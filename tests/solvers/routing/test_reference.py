@@ -87,3 +87,44 @@ def test_pyvrp_fleet_plans_fit_each_type():
     assert ours.stopped_by == "converged"  # leaves room for compiling the fleet kernels
     assert not ours.unrouted
     assert energy(ours.routes, ours.route_types) <= energy(routes, types) * 1.01
+
+
+def airport_problem(seed: int) -> RoutingProblem:
+    """The paper's K=100 layout flown from a depot at the west edge round an airport disc
+    (r 150 m) in the middle: the routing problem as the pipeline builds it, over the
+    hover points one UAV serves alone."""
+    import json
+    import math
+
+    from uavwpt.schema.request import parse_layout
+    from uavwpt.solvers.airspace.hover import keep_clear
+    from uavwpt.solvers.generate import generate_layout
+    from uavwpt.solvers.hover_points import choose_hover_points
+    from uavwpt.solvers.pipeline import allocate_by_type, plan_legs, routing_problem
+    from uavwpt.solvers.prepare import prepare
+
+    ring = [[500 + 150 * math.cos(t), 500 + 150 * math.sin(t)]
+            for t in np.linspace(0, 2 * np.pi, 20, endpoint=False)]
+    body = json.loads(generate_layout(500, 100, seed=seed).model_dump_json())
+    body |= {"hover_points": {"count": 100}, "depot": {"x": 0.0, "y": 500.0},
+             "no_fly_zones": [{"id": "airport", "polygon": {"type": "Polygon",
+                                                            "coordinates": [ring + ring[:1]]}}]}
+    layout = prepare(parse_layout(body))
+    hp = keep_clear(choose_hover_points(layout), layout, layout.params)
+    allocs = allocate_by_type(layout, hp)
+    nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0],
+                                       minlength=hp.xy.shape[0]) > 0)
+    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes,
+                              plan_legs(layout, hp))
+    return problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes)
+
+
+def test_on_legs_round_a_zone_the_heuristic_is_within_half_a_percent_of_pyvrp():
+    # seed 2 was 4.4% over PyVRP before the search on bent legs got more starts and patience
+    p = airport_problem(2)
+    assert p.bent
+    ref = pyvrp_routes(p, 5.0, 0)
+    res = solve_heuristic(p, time_limit_s=10.0, seed=0)
+    assert res.stopped_by == "converged" and not res.unrouted
+    ours = sum(p.route_length(r) for r in res.routes)
+    assert ours <= 1.005 * sum(p.route_length(r) for r in ref)

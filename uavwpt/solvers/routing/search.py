@@ -3,6 +3,7 @@ and the tuning numbers of both."""
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import threading
 import time
@@ -50,6 +51,8 @@ class HeuristicParams:
     fleet_reheats: int = 1  # a start's runs again from its best until this many in a row
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many)
     fleet_reheat_gain: float = 0.001  # find nothing better by this share of its cost
+    zone_restarts: int = 5  # on legs bent round no-fly zones: at least this many restarts
+    zone_no_improvement_per_hover: float = 2.0  # and this patience where storage binds
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
@@ -61,7 +64,7 @@ class HeuristicParams:
                     "min_no_improvement": 0, "no_improvement_from": 1, "restarts": 0,
                     "small_restarts": 0, "small_below": 0, "fleet_restarts": 0,
                     "fleet_large_restarts": 0, "fleet_large_from": 1, "fleet_reheats": 0,
-                    "fleet_large_reheats": 0,
+                    "fleet_large_reheats": 0, "zone_restarts": 0,
                     "batch_max": 1, "max_remove": 1}
         for name, low in at_least.items():
             value = getattr(self, name)
@@ -73,10 +76,21 @@ class HeuristicParams:
                 raise ValueError(f"HeuristicParams.{name} must be >= 0, not "
                                  f"{getattr(self, name)!r}")
         for name in ("no_improvement_per_hover", "battery_no_improvement_per_hover",
-                     "fleet_no_improvement_per_hover"):
+                     "fleet_no_improvement_per_hover", "zone_no_improvement_per_hover"):
             value = getattr(self, name)
             if not 0.0 < value < float("inf"):
                 raise ValueError(f"HeuristicParams.{name} must be > 0, not {value!r}")
+
+    def on_bent_legs(self) -> HeuristicParams:
+        """The search on legs bent round no-fly zones: more starts and, where storage
+        binds, more patience (the zones split the layout into pockets that a partition
+        rarely changes between; on the airport and river layouts of `bench airspace`
+        this takes the gap to PyVRP 60 s from +4.36% to +0.21% at most)."""
+        return dataclasses.replace(
+            self, restarts=max(self.restarts, self.zone_restarts),
+            small_restarts=max(self.small_restarts, self.zone_restarts),
+            no_improvement_per_hover=max(self.no_improvement_per_hover,
+                                         self.zone_no_improvement_per_hover))
 
     def restarts_for(self, n: int) -> int:
         return self.small_restarts if n < self.small_below else self.restarts
