@@ -201,7 +201,8 @@ def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: D
     search = nodes if capped else routed  # may route them, at a penalty when it does not
     if len(search) <= 3:  # up to 3 hover points the descent is optimal
         return cand, 0, "converged"
-    run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(search), kind)))
+    run_stop = FirstOf(stop, NoImprovement(params.for_run(run).no_improvement(len(search),
+                                                                              kind)))
     report = None
     if progress is not None:
 

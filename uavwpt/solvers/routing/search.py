@@ -53,6 +53,8 @@ class HeuristicParams:
     fleet_reheat_gain: float = 0.001  # find nothing better by this share of its cost
     zone_restarts: int = 5  # on legs bent round no-fly zones: at least this many restarts
     zone_no_improvement_per_hover: float = 2.0  # and this patience where storage binds
+    # (for the first run: `on_bent_legs`)
+    first_no_improvement_per_hover: float | None = None  # the first run's, when set
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
@@ -71,6 +73,10 @@ class HeuristicParams:
             if not isinstance(value, int) or value < low:
                 raise ValueError(f"HeuristicParams.{name} must be an integer >= {low}, "
                                  f"not {value!r}")
+        first = self.first_no_improvement_per_hover
+        if first is not None and not 0.0 < first < float("inf"):
+            raise ValueError(f"HeuristicParams.first_no_improvement_per_hover must be > 0 "
+                             f"or None, not {first!r}")
         for name in ("temperature", "fleet_growth", "fleet_reheat_gain"):
             if not 0.0 <= getattr(self, name) < float("inf"):
                 raise ValueError(f"HeuristicParams.{name} must be >= 0, not "
@@ -82,15 +88,22 @@ class HeuristicParams:
                 raise ValueError(f"HeuristicParams.{name} must be > 0, not {value!r}")
 
     def on_bent_legs(self) -> HeuristicParams:
-        """The search on legs bent round no-fly zones: more starts and, where storage
-        binds, more patience (the zones split the layout into pockets that a partition
-        rarely changes between; on the airport and river layouts of `bench airspace`
-        this takes the gap to PyVRP 60 s from +4.36% to +0.21% at most)."""
+        """The search on legs bent round no-fly zones: more starts and, for the first run
+        (from savings) where storage binds, more patience (the zones split the layout
+        into pockets that a partition rarely changes between; on the airport and river
+        layouts of `bench airspace` this takes the gap to PyVRP 60 s from +4.36% to
+        +0.42% at most)."""
         return dataclasses.replace(
             self, restarts=max(self.restarts, self.zone_restarts),
             small_restarts=max(self.small_restarts, self.zone_restarts),
-            no_improvement_per_hover=max(self.no_improvement_per_hover,
-                                         self.zone_no_improvement_per_hover))
+            first_no_improvement_per_hover=self.zone_no_improvement_per_hover)
+
+    def for_run(self, run: int) -> HeuristicParams:
+        """The numbers of run `run` of a search (0: the first, from savings)."""
+        first = self.first_no_improvement_per_hover
+        if run > 0 or first is None or first <= self.no_improvement_per_hover:
+            return self
+        return dataclasses.replace(self, no_improvement_per_hover=first)
 
     def restarts_for(self, n: int) -> int:
         return self.small_restarts if n < self.small_below else self.restarts
