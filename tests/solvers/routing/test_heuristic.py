@@ -173,12 +173,26 @@ def test_a_converged_run_stops_where_its_patience_ends():
 
 @pytest.mark.parametrize("bad", [{"neighbours": 0}, {"min_anneal": 0}, {"batch_max": 0},
                                  {"restarts": -1}, {"temperature": -0.1},
-                                 {"no_improvement_per_hover": 0.0}, {"neighbours": 2.5}])
+                                 {"no_improvement_per_hover": 0.0}, {"neighbours": 2.5},
+                                 {"fleet_growth": -1.0}, {"fleet_reheat_gain": -0.1},
+                                 {"first_no_improvement_per_hover": 0.0},
+                                 {"fleet_reheats": -1}, {"zone_restarts": -1}])
 def test_heuristic_params_out_of_range_are_refused(bad):
     from uavwpt.solvers.routing.search import HeuristicParams
 
     with pytest.raises(ValueError, match=next(iter(bad))):
         HeuristicParams(**bad)
+
+
+def test_on_bent_legs_the_search_restarts_more_and_its_first_run_waits_longer():
+    from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
+
+    bent = DEFAULT_HEURISTIC.on_bent_legs()
+    assert bent.restarts_for(100) == bent.restarts_for(50) == DEFAULT_HEURISTIC.zone_restarts
+    first, later = bent.for_run(0), bent.for_run(1)
+    assert first.no_improvement(100) == 4 * later.no_improvement(100)  # 2 K, K / 2
+    assert later.no_improvement(100) == DEFAULT_HEURISTIC.no_improvement(100)
+    assert DEFAULT_HEURISTIC.for_run(0) is DEFAULT_HEURISTIC  # straight legs: unchanged
 
 
 def test_the_solver_threads_come_from_the_environment(monkeypatch):
