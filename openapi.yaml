@@ -4605,6 +4605,7 @@ components:
             minimum: -10000000.0
           - type: 'null'
           title: X
+          description: metres, with y (or give lat, lon)
         y:
           anyOf:
           - type: number
@@ -4617,13 +4618,16 @@ components:
           - type: number
             maximum: 90.0
             minimum: -90.0
+            description: WGS84 degrees
           - type: 'null'
           title: Lat
+          description: WGS84 degrees, with lon (or give x, y)
         lon:
           anyOf:
           - type: number
             maximum: 180.0
             minimum: -180.0
+            description: WGS84 degrees
           - type: 'null'
           title: Lon
       additionalProperties: false

@@ -9,32 +9,14 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from .ids import Id
 from .plan import Plan
+from .points import Located
 
 INVALID_PREVIOUS_PLAN = "invalid_previous_plan"
 
 
-class Position(BaseModel):
+class Position(Located):
     """Where a UAV is: x, y in the previous plan's metres, or lat, lon (WGS84) when the
     layout is in lat/lon or gives an origin."""
-
-    model_config = ConfigDict(extra="forbid")
-    x: float | None = Field(None, allow_inf_nan=False, ge=-1e7, le=1e7)
-    y: float | None = Field(None, allow_inf_nan=False, ge=-1e7, le=1e7)
-    lat: float | None = Field(None, ge=-90, le=90, allow_inf_nan=False)
-    lon: float | None = Field(None, ge=-180, le=180, allow_inf_nan=False)
-
-    @model_validator(mode="after")
-    def _one_kind(self) -> Position:
-        metres = self.x is not None and self.y is not None
-        geo = self.lat is not None and self.lon is not None
-        given = [v is not None for v in (self.x, self.y, self.lat, self.lon)]
-        if metres == geo or sum(given) != 2:
-            raise ValueError("give x, y (metres) or lat, lon (degrees)")
-        return self
-
-    @property
-    def geographic(self) -> bool:
-        return self.lat is not None
 
 
 class RouteState(BaseModel):
