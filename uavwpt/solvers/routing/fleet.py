@@ -143,13 +143,16 @@ def trim_rows(R: np.ndarray, size: np.ndarray, rtype: np.ndarray, spare: int
 
 @dataclass
 class FleetRun:
-    """One start's best plan: hover points left out, cost, rows and their types."""
+    """One start's best plan: hover points left out, cost, rows and their types; the
+    start's iterations and why its last run stopped."""
 
     out: int
     cost: float
     R: np.ndarray
     size: np.ndarray
     rtype: np.ndarray
+    iterations: int = 0
+    stopped_by: str = "converged"
 
 
 def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
@@ -175,21 +178,19 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     if restarts is None:
         restarts = params.fleet_restarts_for(len(nodes))
 
-    def one(run: int) -> tuple[FleetRun, list] | None:
+    def one(run: int) -> FleetRun | None:
         run_stop = copy.deepcopy(stop)
         if run > 0 and run_stop(0, np.inf):  # the cap has passed: no further start
             return None
         kernels.seed_rng(seed + 1_000_003 * run)
         R, size, out = greedy_start(problem, nodes, rtype, depots, args, params.neighbours)
-        counted: list = [0, "converged"]  # iterations, why the last run stopped
         begun = FleetRun(out, 0.0, *trim_rows(R, size, rtype, 2))
-        return _reheated(problem, nodes, begun, run_stop, params, report, start,
-                         counted), counted
+        return _reheated(problem, nodes, begun, run_stop, params, report, start)
 
     done = [x for x in run_all(one, range(restarts + 1)) if x is not None]
-    best = min((x[0] for x in done), key=lambda f: (f.out, f.cost))  # stable: earliest
-    iterations = sum(int(c[0]) for _, c in done)
-    why = next((str(c[1]) for _, c in done if c[1] != "converged"), "converged")
+    best = min(done, key=lambda f: (f.out, f.cost))  # stable: the earliest start
+    iterations = sum(f.iterations for f in done)
+    why = next((f.stopped_by for f in done if f.stopped_by != "converged"), "converged")
     kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
     R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes,
                               params.neighbours)
@@ -206,11 +207,11 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
 
 def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
               stop: StoppingCriterion, params: HeuristicParams,
-              progress: SearchReport | None, start: float, counted: list) -> FleetRun:
+              progress: SearchReport | None, start: float) -> FleetRun:
     """ILS runs from the start, each from the best plan so far, until
     fleet_reheats_for(n) in a row find nothing better by params.fleet_reheat_gain (a
-    smaller gain is kept), or one is not converged; counted:
-    the search's iterations and the last run's stop, updated."""
+    smaller gain is kept), or one is not converged. The plan returned carries the
+    start's iterations and its last run's stop."""
     D, _, _, _, scale, exc = kernel_args(problem)
     n_rows = run.rtype.shape[0]
     run.cost = kernels.total_cost(run.R, run.size, n_rows, run.rtype, D, scale, exc)
@@ -221,17 +222,17 @@ def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
     while len(nodes) > 3 or run.out:
         run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
         ran = run_ils(problem, run.R, run.size, nodes, run.cost + penalty * run.out,
-                      penalty if run.out else 0.0, run_stop, counted[0], params, progress,
-                      start, run.rtype)
-        counted[0] += ran.iterations
-        counted[1] = stopped_by(run_stop)
+                      penalty if run.out else 0.0, run_stop, run.iterations, params,
+                      progress, start, run.rtype)
+        iterations, why = run.iterations + ran.iterations, stopped_by(run_stop)
         found = (len(nodes) - int(ran.size.sum()),
                  kernels.total_cost(ran.R, ran.size, n_rows, run.rtype, D, scale, exc))
         gained = found < (run.out, run.cost * (1.0 - params.fleet_reheat_gain))
         if found < (run.out, run.cost - 1e-6):
             run = FleetRun(*found, ran.R, ran.size, run.rtype)
+        run.iterations, run.stopped_by = iterations, why
         fails = 0 if gained else fails + 1
-        if counted[1] != "converged" or fails > params.fleet_reheats_for(len(nodes)):
+        if why != "converged" or fails > params.fleet_reheats_for(len(nodes)):
             break
     return run
 
