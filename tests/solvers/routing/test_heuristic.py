@@ -176,7 +176,8 @@ def test_a_converged_run_stops_where_its_patience_ends():
                                  {"no_improvement_per_hover": 0.0}, {"neighbours": 2.5},
                                  {"fleet_growth": -1.0}, {"fleet_reheat_gain": -0.1},
                                  {"first_no_improvement_per_hover": 0.0},
-                                 {"fleet_reheats": -1}, {"zone_restarts": -1}])
+                                 {"fleet_reheats": -1}, {"off_centre_restarts": -1},
+                                 {"off_centre_from": -0.5}])
 def test_heuristic_params_out_of_range_are_refused(bad):
     from uavwpt.solvers.routing.search import HeuristicParams
 
@@ -184,15 +185,30 @@ def test_heuristic_params_out_of_range_are_refused(bad):
         HeuristicParams(**bad)
 
 
-def test_on_bent_legs_the_search_restarts_more_and_its_first_run_waits_longer():
+def test_off_centre_the_search_restarts_more_and_its_first_run_waits_longer():
     from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
 
-    bent = DEFAULT_HEURISTIC.on_bent_legs()
-    assert bent.restarts_for(100) == bent.restarts_for(50) == DEFAULT_HEURISTIC.zone_restarts
-    first, later = bent.for_run(0), bent.for_run(1)
+    off = DEFAULT_HEURISTIC.off_centre()
+    assert off.restarts_for(100) == off.restarts_for(50) == DEFAULT_HEURISTIC.off_centre_restarts
+    first, later = off.for_run(0), off.for_run(1)
     assert first.no_improvement(100) == 4 * later.no_improvement(100)  # 2 K, K / 2
     assert later.no_improvement(100) == DEFAULT_HEURISTIC.no_improvement(100)
-    assert DEFAULT_HEURISTIC.for_run(0) is DEFAULT_HEURISTIC  # straight legs: unchanged
+    assert DEFAULT_HEURISTIC.for_run(0) is DEFAULT_HEURISTIC  # depot in the middle: unchanged
+
+
+def test_the_depot_offset_is_zero_in_the_middle_and_grows_towards_the_edge():
+    from uavwpt.solvers.routing.problem import RoutingProblem
+
+    ring = np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 8,
+                                                                  endpoint=False)])
+    def offset(depot):
+        xy = np.vstack([depot, 100.0 * ring + 500.0])
+        p = RoutingProblem(xy, np.ones(9), np.zeros(9), 10.0, 1e6)
+        return p.depot_offset(list(range(1, 9)))
+
+    assert offset([500.0, 500.0]) == pytest.approx(0.0, abs=1e-12)
+    assert offset([550.0, 500.0]) == pytest.approx(0.5)
+    assert offset([400.0, 500.0]) == pytest.approx(1.0)  # on the ring: its radius away
 
 
 def test_the_solver_threads_come_from_the_environment(monkeypatch):
@@ -206,3 +222,22 @@ def test_the_solver_threads_come_from_the_environment(monkeypatch):
         monkeypatch.setenv(THREADS_ENV, bad)
         with pytest.raises(ValueError, match=THREADS_ENV):
             pool_threads()
+
+
+def test_sweep_starts_from_a_depot_at_the_edge_begin_where_the_hover_points_are():
+    from uavwpt.solvers.routing.heuristic import sweep_offset
+
+    rng = np.random.default_rng(4)
+    pts = rng.uniform(0.0, 1000.0, (60, 2))
+    nodes = list(range(1, 61))
+    centre = RoutingProblem(np.vstack([[500.0, 500.0], pts]), np.ones(61), np.zeros(61),
+                            10.0, 1e6)
+    assert [sweep_offset(centre, nodes, run, 5) for run in (1, 2, 3)] == \
+        pytest.approx([0.0, 2 * np.pi / 5, 4 * np.pi / 5])  # no empty sector: as before
+    edge = RoutingProblem(np.vstack([[0.0, 500.0], pts]), np.ones(61), np.zeros(61), 10.0,
+                          1e6)
+    firsts = []
+    for run in range(1, 6):
+        order = sweep(edge, nodes, 1, sweep_offset(edge, nodes, run, 5))[0]
+        firsts.append(order[0])
+    assert len(set(firsts)) == 5  # five different first hover points: five partitions

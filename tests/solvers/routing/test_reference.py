@@ -89,10 +89,10 @@ def test_pyvrp_fleet_plans_fit_each_type():
     assert energy(ours.routes, ours.route_types) <= energy(routes, types) * 1.01
 
 
-def airport_problem(seed: int) -> RoutingProblem:
+def airport_problem(seed: int, zone: bool = True) -> RoutingProblem:
     """The paper's K=100 layout flown from a depot at the west edge round an airport disc
-    (r 150 m) in the middle: the routing problem as the pipeline builds it, over the
-    hover points one UAV serves alone."""
+    (r 150 m) in the middle (without it: `zone` False): the routing problem as the pipeline
+    builds it, over the hover points one UAV serves alone."""
     import json
     import math
 
@@ -106,9 +106,10 @@ def airport_problem(seed: int) -> RoutingProblem:
     ring = [[500 + 150 * math.cos(t), 500 + 150 * math.sin(t)]
             for t in np.linspace(0, 2 * np.pi, 20, endpoint=False)]
     body = json.loads(generate_layout(500, 100, seed=seed).model_dump_json())
-    body |= {"hover_points": {"count": 100}, "depot": {"x": 0.0, "y": 500.0},
-             "no_fly_zones": [{"id": "airport", "polygon": {"type": "Polygon",
-                                                            "coordinates": [ring + ring[:1]]}}]}
+    body |= {"hover_points": {"count": 100}, "depot": {"x": 0.0, "y": 500.0}}
+    if zone:
+        body["no_fly_zones"] = [{"id": "airport", "polygon": {
+            "type": "Polygon", "coordinates": [ring + ring[:1]]}}]
     layout = prepare(parse_layout(body))
     hp = keep_clear(choose_hover_points(layout), layout, layout.params)
     allocs = allocate_by_type(layout, hp)
@@ -120,9 +121,22 @@ def airport_problem(seed: int) -> RoutingProblem:
 
 
 def test_on_legs_round_a_zone_the_heuristic_is_within_half_a_percent_of_pyvrp():
-    # seed 2 was 4.4% over PyVRP before the search on bent legs got more starts and patience
+    # seed 2 was 4.4% over PyVRP before the search with its depot off-centre got more starts
+    # and patience (the depot is at the middle of an edge, the airport disc in the middle)
     p = airport_problem(2)
     assert p.bent
+    ref = pyvrp_routes(p, 5.0, 0)
+    res = solve_heuristic(p, time_limit_s=10.0, seed=0)
+    assert res.stopped_by == "converged" and not res.unrouted
+    ours = sum(p.route_length(r) for r in res.routes)
+    assert ours <= 1.005 * sum(p.route_length(r) for r in ref)
+
+
+def test_from_a_depot_at_the_edge_the_heuristic_is_within_half_a_percent_of_pyvrp():
+    # 2.9% over PyVRP 30 s before a depot off its hover points' centre got the stronger
+    # search and sweep starts spread over the angles the hover points fill (0.08% after)
+    p = airport_problem(3, zone=False)
+    assert not p.bent and p.depot_offset(list(range(1, p.n_hovers + 1))) > 1.0
     ref = pyvrp_routes(p, 5.0, 0)
     res = solve_heuristic(p, time_limit_s=10.0, seed=0)
     assert res.stopped_by == "converged" and not res.unrouted

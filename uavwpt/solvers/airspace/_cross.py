@@ -94,3 +94,21 @@ def to_corners(sight: np.ndarray, between: np.ndarray, out: np.ndarray) -> None:
                 x = m + between[c, k]
                 if x < out[r, k]:
                     out[r, k] = x
+
+
+@njit(cache=True, nogil=True)
+def through_corners(to: np.ndarray, sight: np.ndarray, seen_ptr: np.ndarray,
+                    seen_idx: np.ndarray, ra: np.ndarray, rb: np.ndarray, out: np.ndarray
+                    ) -> None:
+    """out[k] = min over the corners c that point rb[k] sees (seen_idx[seen_ptr[rb[k]]:
+    seen_ptr[rb[k] + 1]]) of to[ra[k], c] + sight[rb[k], c]."""
+    for k in range(ra.shape[0]):
+        a = ra[k]
+        b = rb[k]
+        best = np.inf
+        for i in range(seen_ptr[b], seen_ptr[b + 1]):
+            c = seen_idx[i]
+            x = to[a, c] + sight[b, c]
+            if x < best:
+                best = x
+        out[k] = best

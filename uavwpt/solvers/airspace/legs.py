@@ -32,7 +32,7 @@ from shapely.geometry.polygon import orient
 
 from ..routing.problem import UNREACHABLE_M
 from ..threads import run_all
-from ._cross import segments_touch, to_corners
+from ._cross import segments_touch, through_corners, to_corners
 
 _SPLIT = 20_000  # segments above which the test runs on the planner's two threads
 DELTA_M = 0.01
@@ -248,7 +248,6 @@ def _sight(points: np.ndarray, ob: Obstacles) -> np.ndarray:
     return out
 
 
-_DENSE = 4_000_000  # at most this many sums at once in a dense numpy step
 
 
 def _to_corners(sight: np.ndarray, between: np.ndarray) -> np.ndarray:
@@ -266,20 +265,13 @@ def _to_corners(sight: np.ndarray, between: np.ndarray) -> np.ndarray:
 
 def _through_corners(to: np.ndarray, sight: np.ndarray, ra: np.ndarray, rb: np.ndarray
                      ) -> np.ndarray:
-    """min over corners c of to[ra[k], c] + sight[rb[k], c], per pair k."""
-    v = sight.shape[1]
+    """min over the corners c that point rb[k] sees of to[ra[k], c] + sight[rb[k], c], per
+    pair k (inf where it sees none)."""
+    rows, seen = np.nonzero(np.isfinite(sight))
+    seen_ptr = np.searchsorted(rows, np.arange(sight.shape[0] + 1)).astype(np.int64)
     out = np.full(ra.shape[0], np.inf)
-    if v <= 256:
-        step = max(1, _DENSE // max(1, v))
-        for s in range(0, ra.shape[0], step):
-            out[s:s + step] = (to[ra[s:s + step]] + sight[rb[s:s + step]]).min(axis=1)
-        return out
-    order = np.argsort(rb, kind="stable")  # by the far end: only the corners it sees
-    cuts = np.flatnonzero(np.diff(rb[order])) + 1
-    for group in np.split(order, cuts):
-        seen = np.flatnonzero(np.isfinite(sight[rb[group[0]]]))
-        if seen.size:
-            out[group] = (to[np.ix_(ra[group], seen)] + sight[rb[group[0]], seen]).min(axis=1)
+    through_corners(to, sight, seen_ptr, seen.astype(np.int64), ra.astype(np.int64),
+                    rb.astype(np.int64), out)
     return out
 
 

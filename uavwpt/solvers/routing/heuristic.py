@@ -86,11 +86,11 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
         return solve_fleet(problem, stop, seed, progress, None, params)
-    if problem.bent:
-        params = params.on_bent_legs()
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
+    if problem.depot_offset(nodes) >= params.off_centre_from:
+        params = params.off_centre()
     starts = {"savings": savings(problem, nodes)}
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
@@ -224,7 +224,23 @@ def _sweep_start(problem: RoutingProblem, nodes: list[int], m: int, run: int,
     if problem.max_routes is not None:
         m = min(m, problem.max_routes)
     runs = params.restarts_for(len(nodes))
-    return {f"sweep {run}": sweep(problem, nodes, m, 2 * np.pi * (run - 1) / runs)}
+    return {f"sweep {run}": sweep(problem, nodes, m, sweep_offset(problem, nodes, run, runs))}
+
+
+def sweep_offset(problem: RoutingProblem, nodes: list[int], run: int, runs: int) -> float:
+    """Where run `run` (1..runs) of the sweep starts begins its sweep: evenly spread angles
+    round the depot, or, when the hover points leave a sector wider than that spacing
+    empty (a depot at the layout's edge), evenly spread over the angles they do fill, so
+    that no two starts begin in the empty sector and give the same partition."""
+    step = 2 * np.pi / runs
+    rel = problem.xy[nodes] - problem.xy[0]
+    angle = np.sort(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * np.pi))
+    gaps = np.diff(np.r_[angle, angle[0] + 2 * np.pi])
+    widest = int(np.argmax(gaps))
+    if gaps[widest] <= step:
+        return step * (run - 1)
+    first = angle[(widest + 1) % len(angle)]  # the first filled angle after the gap
+    return float(first + (2 * np.pi - gaps[widest]) * (run - 1) / runs - 1e-9)
 
 
 def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,

@@ -159,6 +159,15 @@ class RoutingProblem:
         out_back = 2.0 * self.dist[ut.depot]
         return (self.demand <= ut.cap_data) & (out_back + ut.hover_m <= ut.cap_len)
 
+    def depot_offset(self, nodes: list[int]) -> float:
+        """How far the depot (node 0) lies from the centroid of the hover points `nodes`,
+        over their mean distance from it (0 at the centre; about 1.3 at the middle of an
+        edge of a square of uniform points, 1.9 at its corner)."""
+        pts = self.xy[np.asarray(nodes, dtype=np.int64)]
+        centre = pts.mean(axis=0)
+        spread = float(np.sqrt(((pts - centre) ** 2).sum(axis=1)).mean())
+        return float(np.hypot(*(self.xy[0] - centre))) / max(spread, 1e-9)
+
     @cached_property
     def _nearest_first(self) -> np.ndarray:
         """Every node's hover points by distance (itself and the depots last); sorted once."""

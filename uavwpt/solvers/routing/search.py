@@ -51,9 +51,10 @@ class HeuristicParams:
     fleet_reheats: int = 1  # a start's runs again from its best until this many in a row
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many)
     fleet_reheat_gain: float = 0.001  # find nothing better by this share of its cost
-    zone_restarts: int = 5  # on legs bent round no-fly zones: at least this many restarts
-    zone_no_improvement_per_hover: float = 2.0  # and this patience where storage binds
-    # (for the first run: `on_bent_legs`)
+    off_centre_from: float = 0.5  # a depot this far off its hover points' centre (in their
+    # mean distance from it) gets at least off_centre_restarts restarts, and the first run
+    off_centre_restarts: int = 5  # this patience where storage binds: `off_centre`
+    off_centre_no_improvement_per_hover: float = 2.0
     first_no_improvement_per_hover: float | None = None  # the first run's, when set
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
@@ -66,7 +67,7 @@ class HeuristicParams:
                     "min_no_improvement": 0, "no_improvement_from": 1, "restarts": 0,
                     "small_restarts": 0, "small_below": 0, "fleet_restarts": 0,
                     "fleet_large_restarts": 0, "fleet_large_from": 1, "fleet_reheats": 0,
-                    "fleet_large_reheats": 0, "zone_restarts": 0,
+                    "fleet_large_reheats": 0, "off_centre_restarts": 0,
                     "batch_max": 1, "max_remove": 1}
         for name, low in at_least.items():
             value = getattr(self, name)
@@ -77,26 +78,29 @@ class HeuristicParams:
         if first is not None and not 0.0 < first < float("inf"):
             raise ValueError(f"HeuristicParams.first_no_improvement_per_hover must be > 0 "
                              f"or None, not {first!r}")
-        for name in ("temperature", "fleet_growth", "fleet_reheat_gain"):
+        for name in ("temperature", "fleet_growth", "fleet_reheat_gain", "off_centre_from"):
             if not 0.0 <= getattr(self, name) < float("inf"):
                 raise ValueError(f"HeuristicParams.{name} must be >= 0, not "
                                  f"{getattr(self, name)!r}")
         for name in ("no_improvement_per_hover", "battery_no_improvement_per_hover",
-                     "fleet_no_improvement_per_hover", "zone_no_improvement_per_hover"):
+                     "fleet_no_improvement_per_hover",
+                     "off_centre_no_improvement_per_hover"):
             value = getattr(self, name)
             if not 0.0 < value < float("inf"):
                 raise ValueError(f"HeuristicParams.{name} must be > 0, not {value!r}")
 
-    def on_bent_legs(self) -> HeuristicParams:
-        """The search on legs bent round no-fly zones: more starts and, for the first run
-        (from savings) where storage binds, more patience (the zones split the layout
-        into pockets that a partition rarely changes between; on the airport and river
-        layouts of `bench airspace` this takes the gap to PyVRP 60 s from +4.36% to
-        +0.42% at most)."""
+    def off_centre(self) -> HeuristicParams:
+        """The search when the depot lies off its hover points' centre (at the layout's
+        edge, or beyond it): more starts and, for the first run (from savings) where
+        storage binds, more patience. Every route then flies the same long way out and
+        back and the routes are long thin petals that a ruin of neighbours rarely
+        re-cuts: on the paper's K=100 layouts with the depot at the middle of an edge
+        the default search lands 1.7-2.9% above PyVRP 30 s (0.0-0.8% with it in the
+        middle), with or without no-fly zones (docs/airspace.md)."""
         return dataclasses.replace(
-            self, restarts=max(self.restarts, self.zone_restarts),
-            small_restarts=max(self.small_restarts, self.zone_restarts),
-            first_no_improvement_per_hover=self.zone_no_improvement_per_hover)
+            self, restarts=max(self.restarts, self.off_centre_restarts),
+            small_restarts=max(self.small_restarts, self.off_centre_restarts),
+            first_no_improvement_per_hover=self.off_centre_no_improvement_per_hover)
 
     def for_run(self, run: int) -> HeuristicParams:
         """The numbers of run `run` of a search (0: the first, from savings)."""
