@@ -75,8 +75,10 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
     point and fit), each descended; an ILS run from the better one until it converges, and
     `params.restarts_for(K)` runs from sweep partitions (beside it, on a second thread, when no
-    hover point is left out; after it, from its plan, when the UAV cap leaves some out);
-    the best plan wins. `stop` (default: the time limit, and max_iterations when given)
+    hover point is left out; after it, from its plan, when the UAV cap leaves some out;
+    at least `off_centre_restarts`, the first run more patient, when the depot lies off
+    its hover points' centre and none is left out: `HeuristicParams.off_centre`); the
+    best plan wins. `stop` (default: the time limit, and max_iterations when given)
     caps each run (a copy per run: iterations count per run, a deadline is shared). The
     temperature falls with iterations and each run seeds its own generator, so a search
     that the clock does not stop is the same for a seed on any machine. Every route of the
@@ -89,17 +91,18 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     nodes, unrouted = split_unroutable(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
-    if problem.depot_offset(nodes) >= params.off_centre_from:
-        params = params.off_centre()
     starts = {"savings": savings(problem, nodes)}
     if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
             and all(problem.route_fits(r) for r in initial):
         starts["initial"] = [list(r) for r in initial]
     first = _descend_starts(problem, nodes, starts, unrouted, params)
     kind = "storage" if first is None else binding_limit(problem, first.R, first.size)
+    independent = first is not None and len(first.left_out) == len(unrouted)
+    if independent and problem.depot_offset(nodes) >= params.off_centre_from:
+        params = params.off_centre()  # not where the UAV cap leaves some out: its runs
+        # follow one another, and there six would not converge within fast mode's 5 s
     runs = _Runs(problem, nodes, unrouted, stop, seed, params, progress, start, kind)
-    if first is not None and len(first.left_out) == len(unrouted) and \
-            params.restarts_for(len(nodes)) > 0:
+    if independent and params.restarts_for(len(nodes)) > 0:
         runs.side_by_side(first)  # nothing left out: the runs are independent
     else:  # the UAV cap leaves some out: each run starts from the best plan so far
         runs.one_after_another(first)
