@@ -49,8 +49,8 @@ class HeuristicParams:
     fleet_large_restarts: int = 1  # time), and this many from fleet_large_from hover points
     fleet_large_from: int = 150
     fleet_reheats: int = 3  # a start's runs again from its best until this many in a row
-    fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many)
-    fleet_reheat_gain: float = 0.001  # find nothing better by this share of its cost
+    fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many), and
+    fleet_reheat_gain: float = 0.001  # one more, find nothing better by this share
     off_centre_from: float = 0.5  # a depot this far off its hover points' centre (in their
     # mean distance from it) gets at least off_centre_restarts restarts, and the first run
     off_centre_restarts: int = 5  # this patience where storage binds: `off_centre`
