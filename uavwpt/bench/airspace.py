@@ -20,6 +20,7 @@ import json
 import math
 import statistics
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -266,11 +267,17 @@ def main(args: argparse.Namespace) -> int:
     plan_layout(parse_layout(paper_body(99, 20) | {"no_fly_zones": ten_zones(99, (500, 500))}),
                 time_limit_s=5.0)  # compile or load every kernel outside the timings
     rows: list[dict] = []
-    for seed in range(1, args.instances + 1):
-        new = [fast_rows(seed, args.requests), scale_row(seed),
-               *quality_rows(seed, args.reference_time)]
-        for r in new:
-            print(r, flush=True)
-        rows += new
+    seeds = range(1, args.instances + 1)
+    # the fast rows first: minutes of PyVRP at full load leave a 2-core VM slower for a while
+    # (seed 3's fast row after seed 2's PyVRP 60 s runs: +21.7 and +21.9 ms in two runs,
+    # after 2 s runs +10.3 ms)
+    parts: list[Callable[[int], list[dict]]] = [
+        lambda s: [fast_rows(s, args.requests)], lambda s: [scale_row(s)],
+        lambda s: quality_rows(s, args.reference_time)]
+    for part in parts:
+        for seed in seeds:
+            for r in part(seed):
+                print(r, flush=True)
+                rows.append(r)
     publish(markdown(rows, args), args.output, rows)
     return 0

@@ -102,7 +102,7 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
         params = params.off_centre()  # not where the UAV cap leaves some out: its runs
         # follow one another, and there six would not converge within fast mode's 5 s
     runs = _Runs(problem, nodes, unrouted, stop, seed, params, progress, start, kind)
-    if independent and params.restarts_for(len(nodes)) > 0:
+    if first is not None and independent and params.restarts_for(len(nodes)) > 0:
         runs.side_by_side(first)  # nothing left out: the runs are independent
     else:  # the UAV cap leaves some out: each run starts from the best plan so far
         runs.one_after_another(first)
