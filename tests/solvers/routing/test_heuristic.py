@@ -241,3 +241,24 @@ def test_sweep_starts_from_a_depot_at_the_edge_begin_where_the_hover_points_are(
         order = sweep(edge, nodes, 1, sweep_offset(edge, nodes, run, 5))[0]
         firsts.append(order[0])
     assert len(set(firsts)) == 5  # five different first hover points: five partitions
+
+
+def test_the_off_centre_search_runs_from_an_edge_depot_unless_the_uav_cap_leaves_points_out():
+    import dataclasses
+
+    rng = np.random.default_rng(7)
+    xy = np.vstack([[0.0, 500.0], rng.uniform(0.0, 1000.0, (60, 2))])
+    demand = np.r_[0.0, np.full(60, 1.0)]
+
+    def solved(max_routes, params):
+        p = RoutingProblem(xy, demand, np.zeros(61), 10.0, 1e6, max_routes)
+        assert p.depot_offset(list(range(1, 61))) > 1.0
+        res = solve_heuristic(p, time_limit_s=30.0, seed=0, params=params)
+        return res.routes, res.iterations, res.stopped_by
+
+    never = dataclasses.replace(DEFAULT_HEURISTIC, off_centre_from=None)
+    free, free_never = solved(None, DEFAULT_HEURISTIC), solved(None, never)
+    assert free[2] == free_never[2] == "converged"
+    assert free[1] > free_never[1]  # more runs, a more patient first one
+    capped = solved(4, DEFAULT_HEURISTIC)  # 4 routes of 10 leave 20 hover points out
+    assert capped == solved(4, never)

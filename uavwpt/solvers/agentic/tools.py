@@ -21,8 +21,9 @@ from ..routing.heuristic import HeuristicParams, solve_heuristic
 from ..routing.problem import RoutingProblem, energy_of_metres
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut
 
-# improve_routes: one run from the routes given (restarts on request)
-LOCAL = HeuristicParams(restarts=0, small_restarts=0)
+# improve_routes: one run from the routes given (restarts on request, also from a depot
+# off its hover points' centre, as a region's is)
+LOCAL = HeuristicParams(restarts=0, small_restarts=0, off_centre_from=None)
 
 
 def crossings(problem: RoutingProblem, routes: list[list[int]]) -> int:

@@ -1,6 +1,7 @@
-"""Which segments touch a set of polygons: the inner loop of the leg check, in numba
-(shapely's vectorised intersects took 3.4-4.7 s for the 500 500 legs of K=1000 against 50
-zones; this loop about a tenth of that, see docs/bench-airspace.md)."""
+"""The legs' inner loops in numba: which segments touch a set of polygons (shapely's
+vectorised intersects took 3.4-4.7 s for the 500 500 legs of K=1000 against 50 zones; this
+loop about a tenth of that, see docs/bench-airspace.md), and the shortest way from a point
+to each corner and from one end of a blocked leg to the other through the corners."""
 
 from __future__ import annotations
 

@@ -248,8 +248,6 @@ def _sight(points: np.ndarray, ob: Obstacles) -> np.ndarray:
     return out
 
 
-
-
 def _to_corners(sight: np.ndarray, between: np.ndarray) -> np.ndarray:
     """(n, V): from each point to every corner, the shortest length through a corner it
     sees (inf: none); the rows split over the planner's two threads."""

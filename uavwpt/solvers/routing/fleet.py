@@ -209,7 +209,7 @@ def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
               stop: StoppingCriterion, params: HeuristicParams,
               progress: SearchReport | None, start: float) -> FleetRun:
     """ILS runs from the start, each from the best plan so far, until
-    fleet_reheats_for(n) in a row find nothing better by params.fleet_reheat_gain (a
+    fleet_reheats_for(n) + 1 in a row find nothing better by params.fleet_reheat_gain (a
     smaller gain is kept), or one is not converged. The plan returned carries the
     start's iterations and its last run's stop."""
     D, _, _, _, scale, exc = kernel_args(problem)

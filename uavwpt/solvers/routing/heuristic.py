@@ -98,7 +98,8 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     first = _descend_starts(problem, nodes, starts, unrouted, params)
     kind = "storage" if first is None else binding_limit(problem, first.R, first.size)
     independent = first is not None and len(first.left_out) == len(unrouted)
-    if independent and problem.depot_offset(nodes) >= params.off_centre_from:
+    far = params.off_centre_from
+    if independent and far is not None and problem.depot_offset(nodes) >= far:
         params = params.off_centre()  # not where the UAV cap leaves some out: its runs
         # follow one another, and there six would not converge within fast mode's 5 s
     runs = _Runs(problem, nodes, unrouted, stop, seed, params, progress, start, kind)
@@ -237,6 +238,9 @@ def sweep_offset(problem: RoutingProblem, nodes: list[int], run: int, runs: int)
     that no two starts begin in the empty sector and give the same partition."""
     step = 2 * np.pi / runs
     rel = problem.xy[nodes] - problem.xy[0]
+    rel = rel[np.hypot(rel[:, 0], rel[:, 1]) > 1e-9]  # a point on the depot has no angle
+    if rel.shape[0] == 0:
+        return step * (run - 1)
     angle = np.sort(np.mod(np.arctan2(rel[:, 1], rel[:, 0]), 2 * np.pi))
     gaps = np.diff(np.r_[angle, angle[0] + 2 * np.pi])
     widest = int(np.argmax(gaps))

@@ -50,10 +50,12 @@ class HeuristicParams:
     fleet_large_from: int = 150
     fleet_reheats: int = 3  # a start's runs again from its best until this many in a row
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many), and
-    fleet_reheat_gain: float = 0.001  # one more, find nothing better by this share
-    off_centre_from: float = 0.5  # a depot this far off its hover points' centre (in their
-    # mean distance from it) gets at least off_centre_restarts restarts, and the first run
-    off_centre_restarts: int = 5  # this patience where storage binds: `off_centre`
+    fleet_reheat_gain: float = 0.001  # one more, gain under this share of its cost
+    # a depot this far off its hover points' centre (in their mean distance from it; None:
+    # never) gets at least off_centre_restarts restarts, and the first run the patience
+    # off_centre_no_improvement_per_hover where storage binds (`off_centre`)
+    off_centre_from: float | None = 0.5
+    off_centre_restarts: int = 5
     off_centre_no_improvement_per_hover: float = 2.0
     first_no_improvement_per_hover: float | None = None  # the first run's, when set
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
@@ -79,6 +81,8 @@ class HeuristicParams:
             raise ValueError(f"HeuristicParams.first_no_improvement_per_hover must be > 0 "
                              f"or None, not {first!r}")
         for name in ("temperature", "fleet_growth", "fleet_reheat_gain", "off_centre_from"):
+            if name == "off_centre_from" and self.off_centre_from is None:
+                continue
             if not 0.0 <= getattr(self, name) < float("inf"):
                 raise ValueError(f"HeuristicParams.{name} must be >= 0, not "
                                  f"{getattr(self, name)!r}")
