@@ -46,7 +46,7 @@ class HeuristicParams:
     small_restarts: int = 3  # ... and this many below small_below hover points, where
     small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
     fleet_restarts: int = 3  # further starts of a fleet search (random orders, two at a
-    fleet_large_restarts: int = 1  # time), and this many from fleet_large_from hover points
+    fleet_large_restarts: int = 0  # time), and this many from fleet_large_from hover points
     fleet_large_from: int = 150
     fleet_reheats: int = 3  # a start's runs again from its best until this many in a row
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many), and
