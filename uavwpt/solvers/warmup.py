@@ -3,7 +3,8 @@
 numba compiles a kernel on its first call and caches it on disk (`NUMBA_CACHE_DIR`, else
 `__pycache__` beside the sources); a later process loads them all in under a second.
 `warm_up` plans a tiny layout with a no-fly zone (LS-FCM, P1, savings, the ILS and its
-moves, the legs' segment test) and runs the route search on a tiny single-type and a tiny
+moves, the legs' segment test), again on 2 airframes for the makespan (the held-makespan
+search), and runs the route search on a tiny single-type and a tiny
 fleet problem (the starts' descent and the fleet versions of every kernel); the SLM's
 polish and quality mode run these same kernels. It reports each kernel it had to compile
 (numba's compile events fire only on a cache miss), so a caller can say so while it
@@ -88,6 +89,9 @@ def _plan_everything_once() -> None:
             "no_fly_zones": [{"id": "z", "polygon": zone}]}
     plan = plan_layout(parse_layout(body), time_limit_s=60.0)
     _replan_once(body, plan)
+    # sorties on 2 airframes, the makespan objective: the held-makespan search
+    plan_layout(parse_layout(body | {"uav": {"airframes": 2}, "objective": "makespan"}),
+                time_limit_s=60.0)
     # iteration caps, not the clock: a cold call must reach every kernel
     xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
     problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)

@@ -1,11 +1,13 @@
-"""The makespan objective: the routes and the schedule together. From the energy routes
-and their best schedule, moves that shorten the day of an airframe that lands last: a
-hover point relocated to a sortie of another airframe, two swapped between them, a sortie
-split with its tail flown by another airframe, two sorties of one airframe merged; the
-best move of a round is taken when it makes (makespan, airframes landing last, energy)
-smaller. Then, makespan held, moves from any sortie that save energy. Each sortie stays
-within its battery and storage (the same test as routing's), the types' route caps and
-unrecharged packs are kept, and every touched sortie is 2-opted."""
+"""The makespan objective: the routes and the schedule together, from the energy routes
+and their best schedule. First the held-makespan search (`held`: ruin and recreate with
+every airframe's day under a cap that falls while the search reaches it). Where packs
+are recharged, also the move search: moves that shorten the day of an airframe that lands
+last (a hover point relocated to a sortie of another airframe, two swapped between them,
+a sortie split with its tail flown by another airframe, two sorties of one airframe
+merged; the best move of a round taken when it makes (makespan, airframes landing last,
+energy) smaller), then, makespan held, moves from any sortie that save energy. Each
+sortie stays within its battery and storage (the same test as routing's), the types'
+route caps and unrecharged packs are kept, and every touched sortie is 2-opted."""
 
 from __future__ import annotations
 
@@ -17,9 +19,11 @@ from functools import partial
 
 import numpy as np
 
+from ..threads import run_all
 from .assign import Sequences, assign, improve, packs_bind, schedule_key
 from .costs import SortieCosts
 from .energy_moves import chain_relocations, tail_exchanges
+from .held import HeldSearch, lower_makespan
 from .kicks import kick
 from .reroute import reroute_airframes
 from .sortie_moves import Candidate, merges, relocations, splits, swaps
@@ -29,6 +33,8 @@ INF_KEY = (float("inf"), 0, float("inf"))
 KICKS = 8  # descents from a random step away from the best plan
 KICK_SHARE = 0.8  # of the time given: the makespan search with kicks; the rest saves energy
 PATIENCE = 3  # kicks in a row that find no better plan: the search has converged
+RUNS = 2  # held-makespan searches, one a solver thread
+RELAX = 10000  # held-search iterations per start within the tolerance
 STARTS = 3  # plans the last energy descent starts from
 Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
@@ -80,17 +86,40 @@ def energy_key(cap_s: float) -> KeyFn:
 def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
                      deadline: float, seed: int = 0, kicks: int = KICKS,
                      tolerance_pct: float = 0.0) -> SortiePlan:
-    """The makespan search from these routes twice, first keeping their number of sorties
-    (no splits) and then splitting too, each with KICK_SHARE / 2 of the time left; then
-    the energy descent from the plans found within tolerance_pct of the best makespan,
-    holding the makespan within it (`save_energy`); the plan of least energy."""
+    """The held-makespan search (`held.lower_makespan`) from these routes, RUNS seeds on
+    the solver threads; where packs are recharged (an airframe may wait for one, which
+    that search's days do not count), the move search with kicks too, on the time left.
+    The plan of least (makespan, airframes landing then, energy); with tolerance_pct,
+    the least energy within it of that makespan (`relax`)."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
-    now = time.perf_counter()
-    share = (deadline - now) * KICK_SHARE
-    found = _with_kicks(state, now + share / 2, seed, kicks, False)
-    found += _with_kicks(state, now + share, seed, kicks, True)
-    return save_energy(found, deadline, tolerance_pct).as_plan()
+    found = run_all(lambda s: lower_makespan(state, deadline, seed * RUNS + s), range(RUNS))
+    if any(packs_bind(tc.crew) for tc in costs.types):
+        now = time.perf_counter()
+        share = (deadline - now) * KICK_SHARE
+        found += _with_kicks(state, now + share / 2, seed, kicks, False)
+        found += _with_kicks(state, now + share, seed, kicks, True)
+    best = min(found, key=plan_key)
+    if tolerance_pct > 0:
+        best = relax([best, *found, state], plan_key(best)[0] * (1 + tolerance_pct / 100),
+                     deadline, seed)
+    return best.as_plan()
+
+
+def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int
+          ) -> SortieState:
+    """The plan of least energy landing by cap_s: the held search at cap_s from each
+    start (the first must land by it) on the solver threads, then the move search's
+    energy descent from the plans found."""
+    def held(i: int) -> SortieState | None:
+        if time.perf_counter() > deadline:
+            return None
+        out, clear = HeldSearch(starts[i], seed * len(starts) + i).run(starts[i], cap_s, RELAX)
+        return out if clear and plan_key(out)[0] <= cap_s + 1e-6 else None
+
+    found = [starts[0], *(x for x in run_all(held, range(len(starts))) if x is not None)]
+    top = min(plan_key(x)[0] for x in found)
+    return save_energy(found, deadline, max(0.0, (cap_s / top - 1) * 100))
 
 
 def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float
