@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _held
+from .assign import packs_bind
+from .crew import Crew
 from .state import SortieState
 
 PENALTY_S = 200.0  # per second of day over the cap, in J a second of flight costs
@@ -30,6 +32,15 @@ TRIES = 1000  # iterations that try to reach a cap
 POLISH = 3000  # iterations that save energy at each cap reached
 HOLD = 3000  # iterations that save energy at the makespan reached
 SPARE = 4  # rows for new sorties, and airframes of an unlimited type, beyond today's
+
+
+def _sortie_cap(max_routes: int | None, crew: Crew) -> int:
+    """A type's most sorties for the kernels (-1: no cap): its route cap, and where
+    packs are recharged no more than its packs (so that none waits for a recharge,
+    which the kernels' days do not count)."""
+    caps = [c for c in (max_routes, crew.packs if packs_bind(crew) else None)
+            if c is not None]
+    return min(caps) if caps else -1
 
 
 @dataclass
@@ -57,8 +68,8 @@ class HeldSearch:
         self.cap_len = np.array([tc.cap_len for tc in types], dtype=np.float64)
         self.speed = np.array([tc.speed_mps for tc in types], dtype=np.float64)
         self.jpm = np.array([tc.flight_j_per_m for tc in types], dtype=np.float64)
-        self.max_routes = np.array([-1 if tc.max_routes is None else tc.max_routes
-                                    for tc in types], dtype=np.int64)
+        self.max_routes = np.array([_sortie_cap(tc.max_routes, tc.crew) for tc in types],
+                                   dtype=np.int64)
         flight = max(tc.flight_j_per_m * tc.speed_mps for tc in types)
         self.pen = np.array([PENALTY_S * flight, PENALTY_MB * flight,
                              PENALTY_M * float(self.jpm.max())])
@@ -125,26 +136,37 @@ class HeldSearch:
 
 
 def makespan_s(state: SortieState) -> float:
+    """The last landing by the timetable (recharged packs can make airframes wait)."""
     return max((e for t in range(len(state.frames)) for e in state.airframe_ends(t)),
                default=0.0)
 
 
+def longest_day_s(state: SortieState) -> float:
+    """The longest airframe's sorties plus turnarounds: the makespan the kernels count."""
+    return max((sum(state.dur[r] for r in seq) + max(0, len(seq) - 1) * tc.crew.turnaround_s
+                for tc, f in zip(state.costs.types, state.frames, strict=True) for seq in f),
+               default=0.0)
+
+
 def lower_makespan(state: SortieState, deadline: float, seed: int = 0) -> SortieState:
-    """The cap cut by STEP below the makespan reached while the search reaches it (the
-    cut halved when it does not, until LEAST_STEP), energy saved at each cap reached,
-    then HOLD iterations at the last; the plan of the least makespan found."""
+    """The cap cut by STEP below the longest day reached while the search reaches it and
+    the timetable's makespan falls (the cut halved when not, until LEAST_STEP), energy
+    saved at each cap reached, then HOLD iterations at the last; the plan of least
+    (makespan, airframes landing then, energy) found."""
+    from .makespan import plan_key
+
     search = HeldSearch(state, seed)
     best, step = state, STEP
     while step >= LEAST_STEP and time.perf_counter() < deadline:
-        cap = makespan_s(best) * (1 - step)
+        cap = longest_day_s(best) * (1 - step)
         found, clear = search.run(best, cap, TRIES, until_clear=True)
-        if not clear:
+        if not clear or makespan_s(found) >= makespan_s(best) - 1e-6:
             step /= 2
             continue
         polished, clear = search.run(found, cap, POLISH)
         best = polished if clear else found
     if time.perf_counter() < deadline:
-        held, clear = search.run(best, makespan_s(best), HOLD)
-        if clear:
+        held, clear = search.run(best, longest_day_s(best), HOLD)
+        if clear and plan_key(held) < plan_key(best):
             best = held
     return best

@@ -11,7 +11,6 @@ route caps and unrecharged packs are kept, and every touched sortie is 2-opted."
 
 from __future__ import annotations
 
-import random
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -24,21 +23,20 @@ from .assign import Sequences, assign, improve, packs_bind, schedule_key
 from .costs import SortieCosts
 from .energy_moves import chain_relocations, tail_exchanges
 from .held import HeldSearch, lower_makespan
-from .kicks import kick
 from .reroute import reroute_airframes
-from .sortie_moves import Candidate, merges, relocations, splits, swaps
+from .sortie_moves import Candidate, merges, relocations, swaps
 from .state import SortieState, two_opt
 
 INF_KEY = (float("inf"), 0, float("inf"))
-KICKS = 8  # descents from a random step away from the best plan
-KICK_SHARE = 0.8  # of the time given: the makespan search with kicks; the rest saves energy
-PATIENCE = 3  # kicks in a row that find no better plan: the search has converged
 RUNS = 2  # held-makespan searches, one a solver thread
 RELAX = 10000  # held-search iterations per start within the tolerance
 STARTS = 3  # plans the last energy descent starts from
 Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
 Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
+# the energy descent's moves, from any sortie into any other
+ENERGY_MOVES: tuple[Move, ...] = (partial(relocations, within=True), swaps, merges,
+                                  tail_exchanges, chain_relocations)
 
 
 @dataclass
@@ -84,21 +82,16 @@ def energy_key(cap_s: float) -> KeyFn:
 
 
 def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
-                     deadline: float, seed: int = 0, kicks: int = KICKS,
-                     tolerance_pct: float = 0.0) -> SortiePlan:
+                     deadline: float, seed: int = 0, tolerance_pct: float = 0.0
+                     ) -> SortiePlan:
     """The held-makespan search (`held.lower_makespan`) from these routes, RUNS seeds on
-    the solver threads; where packs are recharged (an airframe may wait for one, which
-    that search's days do not count), the move search with kicks too, on the time left.
-    The plan of least (makespan, airframes landing then, energy); with tolerance_pct,
-    the least energy within it of that makespan (`relax`)."""
+    the solver threads; the plan of least (makespan, airframes landing then, energy),
+    its schedule flown by the timetable (recharged packs can make an airframe wait,
+    which the search's days do not count); with tolerance_pct, the least energy within
+    it of that makespan (`relax` from that plan, each run's and the energy routes)."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
     found = run_all(lambda s: lower_makespan(state, deadline, seed * RUNS + s), range(RUNS))
-    if any(packs_bind(tc.crew) for tc in costs.types):
-        now = time.perf_counter()
-        share = (deadline - now) * KICK_SHARE
-        found += _with_kicks(state, now + share / 2, seed, kicks, False)
-        found += _with_kicks(state, now + share, seed, kicks, True)
     best = min(found, key=plan_key)
     if tolerance_pct > 0:
         best = relax([best, *found, state], plan_key(best)[0] * (1 + tolerance_pct / 100),
@@ -132,49 +125,19 @@ def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float
     starts = {plan_key(x)[::2]: x for x in found if plan_key(x)[0] <= cap + 1e-6}
     picked = [starts[k] for k in sorted(starts, key=lambda k: k[1])[:STARTS]]
     key = energy_key(cap)
-    return min((descend(x, deadline, key, "energy") for x in picked), key=key)
+    return min((descend(x, deadline, key) for x in picked), key=key)
 
 
-def _with_kicks(state: SortieState, deadline: float, seed: int, kicks: int,
-                splitting: bool) -> list[SortieState]:
-    """`search` from the state, then from `kicks` random steps away from the best plan so
-    far (`kick`); every plan found, the best last. Stopped at the deadline
-    (time.perf_counter())."""
-    best = search(state, deadline, splitting)
-    found = [best]
-    rng = random.Random(seed)
-    stale = 0
-    for _ in range(kicks):
-        if time.perf_counter() > deadline or stale >= PATIENCE:
-            break
-        found.append(search(kick(best, rng, splitting=splitting), deadline, splitting))
-        stale += 1
-        if plan_key(found[-1])[::2] < plan_key(best)[::2]:
-            best, stale = found[-1], 0
-    return found
-
-
-def search(state: SortieState, deadline: float, splitting: bool = True) -> SortieState:
-    """The makespan descent, then the energy descent that keeps its makespan."""
-    state = descend(state, deadline, plan_key, "makespan" if splitting else "balance")
-    return descend(state, deadline, energy_key(plan_key(state)[0]), "energy")
-
-
-def descend(state: SortieState, deadline: float, key_fn: KeyFn, phase: str,
+def descend(state: SortieState, deadline: float, key_fn: KeyFn,
             max_rounds: int = 3000) -> SortieState:
-    """The best move of each round while key_fn falls: the makespan descent (phase
-    `makespan`, or `balance` without splits) from the sorties of the airframes that land
-    last, then from any; the `energy` descent from any sortie, within an airframe too, no
-    splits. When no move helps, each airframe's sorties routed again
-    (`reroute_airframes`) and the moves tried anew; until neither helps."""
+    """The best move of each round from any sortie (`ENERGY_MOVES`) while key_fn falls;
+    when none helps, each airframe's sorties routed again (`reroute_airframes`) and the
+    moves tried anew; until neither helps."""
     key = key_fn(state)
     for _ in range(max_rounds):
         if time.perf_counter() > deadline:
             break
-        best = None if phase == "energy" else _best_move(state, key, key_fn,
-                                                         state.latest_routes(), phase)
-        if best is None:
-            best = _best_move(state, key, key_fn, state.live(), phase)
+        best = _best_move(state, key, key_fn, state.live())
         if best is not None:
             state = best.state
             _polish(state, best.touched)
@@ -194,16 +157,11 @@ def _rerouted(state: SortieState, key: tuple, key_fn: KeyFn, deadline: float) ->
     return True
 
 
-def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int],
-               phase: str) -> Candidate | None:
+def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int]
+               ) -> Candidate | None:
     best: Candidate | None = None
     best_key = key
-    moves: dict[str, tuple[Move, ...]] = {
-        "energy": (partial(relocations, within=True), swaps, merges, tail_exchanges,
-                   chain_relocations),
-        "balance": (relocations, swaps, merges),
-        "makespan": (relocations, swaps, splits, merges)}
-    for gen in moves[phase]:
+    for gen in ENERGY_MOVES:
         for cand in gen(state, sources):
             k = key_fn(cand.state)
             if k < best_key:

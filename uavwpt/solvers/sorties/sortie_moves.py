@@ -1,7 +1,7 @@
-"""The makespan search's moves, each a new state and the sorties it touched: a hover point
-of a source sortie relocated into another airframe's sortie (its cheapest place), swapped
-with one of its nearest hover points there, a source sortie split with its tail flown by
-another airframe of its type, two sorties of one airframe merged."""
+"""The energy descent's moves, each a new state and the sorties it touched: a hover point
+of a source sortie relocated into another sortie (of another airframe, or any with
+`within`) at its cheapest place, swapped with one of its nearest hover points on another
+airframe, two sorties of one airframe merged."""
 
 from __future__ import annotations
 
@@ -103,28 +103,6 @@ def swaps(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
                 cand.set_route(r, ra, fa)
                 cand.set_route(q, rb, fb)
                 yield Candidate(cand, [r, q])
-
-
-def splits(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
-    """Each source sortie cut in two, its tail a new sortie at the end of another airframe
-    of its type (a new airframe when the type's are unlimited)."""
-    where = _airframe_of(state)
-    for r in sources:
-        if r not in where or len(state.routes[r]) < 2:
-            continue
-        t, a = where[r]
-        others = [b for b in range(len(state.frames[t])) if b != a]
-        if state.costs.types[t].crew.airframes is None:
-            others.append(len(state.frames[t]))
-        for c in range(1, len(state.routes[r])):
-            for b in others:
-                cand = state.copy()
-                cand.set_route(r, state.routes[r][:c])
-                new = cand.add_route(state.routes[r][c:], t)
-                if b == len(cand.frames[t]):
-                    cand.frames[t].append([])
-                cand.frames[t][b].append(new)
-                yield Candidate(cand, [r, new])
 
 
 def merges(state: SortieState, sources: list[int]) -> Iterator[Candidate]:

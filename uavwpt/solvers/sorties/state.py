@@ -75,16 +75,6 @@ class SortieState:
         return [sum(self.dur[s] for s in seq) + max(0, len(seq) - 1) * crew.turnaround_s
                 for seq in self.frames[t]]
 
-    def latest(self) -> list[tuple[int, int]]:
-        """(type, airframe) of each airframe that lands last."""
-        ends = {(t, a): e for t in range(len(self.frames))
-                for a, e in enumerate(self.airframe_ends(t))}
-        top = max(ends.values(), default=0.0)
-        return [ta for ta, e in ends.items() if e >= top - 1e-6]
-
-    def latest_routes(self) -> list[int]:
-        return [r for t, a in self.latest() for r in self.frames[t][a]]
-
     def late_routes(self, limit_s: float) -> list[int]:
         """The sorties of airframes that land after limit_s."""
         return [r for t in range(len(self.frames))
