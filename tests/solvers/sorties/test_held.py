@@ -12,8 +12,9 @@ import uavwpt.solvers.sorties.sortie_plan as sortie_plan
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.sorties.held import HeldSearch, lower_makespan, makespan_s
-from uavwpt.solvers.sorties.makespan import first_frames, plan_key
+from uavwpt.solvers.sorties.makespan import first_frames, plan_key, shorten_makespan
 from uavwpt.solvers.sorties.state import SortieState
+from uavwpt.solvers.threads import run_all
 
 
 def captured(**kw):
@@ -104,25 +105,61 @@ def test_pack_and_unpack_give_the_plan_back(three_airframes):
     start = start_of(costs, routes, types)
     search = HeldSearch(start)
     back = search.unpack(search.pack(start))
-    assert [back.routes[r] for seq in back.frames[0] for r in seq] == \
-        [start.routes[r] for seq in start.frames[0] for r in seq]
+    assert [[back.routes[r] for r in seq] for f in back.frames for seq in f] == \
+        [[start.routes[r] for r in seq] for f in start.frames for seq in f]
+
+
+def test_two_threads_give_what_one_gives(three_airframes):
+    costs, routes, types = three_airframes
+    start = start_of(costs, routes, types)
+    alone = [lower_makespan(start, time.perf_counter() + 30.0, seed=s) for s in (0, 1)]
+    paired = run_all(lambda s: lower_makespan(start, time.perf_counter() + 30.0, seed=s),
+                     [0, 1])
+    assert [x.routes for x in alone] == [x.routes for x in paired]
 
 
 def test_unrecharged_packs_cap_the_sorties():
-    """4 packs, not recharged: a type flies at most 4 sorties however the search cuts."""
-    costs, routes, types = captured(airframes=2, packs=len(captured(airframes=2)[1]))
+    """As many packs as the energy plan has sorties, not recharged: the search never flies
+    more sorties, however it cuts."""
+    n = len(captured(airframes=2)[1])
+    costs, routes, types = captured(airframes=2, packs=n)
     start = start_of(costs, routes, types)
-    assert costs.types[0].max_routes == len(routes)
+    assert costs.types[0].max_routes == n
     got = lower_makespan(start, time.perf_counter() + 30.0, seed=0)
     check_sound(got, routes)
 
 
-def test_unlimited_airframes_may_split_the_longest_sortie():
-    """airframes unlimited (one a sortie): the makespan is the longest sortie, and the
-    search may fly it as two on two airframes."""
+def test_recharged_packs_fewer_than_sorties_never_make_the_plan_later():
+    """3 packs recharged in 600 s for more sorties than that: airframes wait for packs,
+    which the kernels' days do not count; the search's plan still lands no later, by
+    the timetable, than the energy routes' own schedule, and shorten_makespan's (with a
+    tolerance) lands within it of the strict plan."""
+    costs, routes, types = captured(airframes=2, packs=3, recharge_s=600.0)
+    assert len(routes) > 3
+    start = start_of(costs, routes, types)
+    got = lower_makespan(start, time.perf_counter() + 30.0, seed=0)
+    check_sound(got, routes)
+    assert makespan_s(got) <= makespan_s(start) + 1e-6
+    strict = shorten_makespan(costs, routes, types, time.perf_counter() + 30.0)
+    loose = shorten_makespan(costs, routes, types, time.perf_counter() + 30.0,
+                             tolerance_pct=3.0)
+    ms = [plan_key(state_of(costs, p))[0] for p in (strict, loose)]
+    assert ms[0] <= makespan_s(start) + 1e-6
+    assert ms[1] <= ms[0] * 1.03 + 1e-6
+
+
+def test_unlimited_airframes_fly_one_sortie_each_and_shorten_the_longest():
+    """airframes unlimited (one a sortie): the makespan is the longest sortie; the search
+    cuts it (more sorties, each on its own airframe)."""
     costs, routes, types = captured()
     start = start_of(costs, routes, types)
     got = lower_makespan(start, time.perf_counter() + 30.0, seed=0)
     check_sound(got, routes)
     assert all(len(seq) == 1 for seq in got.frames[0])
-    assert plan_key(got)[0] <= plan_key(start)[0] + 1e-6
+    assert plan_key(got)[0] < plan_key(start)[0] * 0.99
+
+
+def state_of(costs, plan) -> SortieState:
+    state = SortieState.of(costs, plan.routes, plan.types)
+    state.frames = plan.frames
+    return state

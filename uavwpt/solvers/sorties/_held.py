@@ -70,10 +70,10 @@ def _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen):
         energy += (st[r, 0] + st[r, 2]) * jpm[t]
         mb = st[r, 3] - cap_data[t]
         m = st[r, 0] + st[r, 2] - cap_len[t]
-        if mb > 1e-9:
+        if mb > 1e-9 * cap_data[t]:  # rounding; the caller checks routing's own test
             over += pen[1] * mb
             clear = False
-        if m > 1e-6:
+        if m > 1e-9 * cap_len[t]:
             over += pen[2] * m
             clear = False
     for a in range(day.shape[0]):
@@ -168,7 +168,8 @@ def _price(t, u, metres, r_st, a_day, turn_s, D, demand, hm, hs, cap_data, cap_l
 def _insert(R, size, rtype, rframe, where, st, day, n_on, u, D, demand, hm, hs, depot,
             cap_data, cap_len, speed, jpm, max_routes, a_type, turn, alone, cap_s, pen):
     """u at its cheapest place: within a sortie or alone in a new one at the end of an
-    airframe's day (a free row, the type's cap kept); the row, or -1 when none is free."""
+    airframe's day (a free row, the type's cap kept); the row, or -1 when there is no
+    place (no free row, or every airframe closed to a new sortie)."""
     best_c = np.inf
     best_r = -1
     best_p = 0
@@ -260,8 +261,8 @@ def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len,
     """Ruin and recreate from (R0, size0, rtype0, rframe0) for `iterations`, a plan
     accepted within threshold * (1 - i / iterations) of the current one's cost.
     Returns the plan of least energy whose days all keep under cap_s and nothing goes
-    over (or, when none does, the least cost), whether it is that clear one, and the
-    iterations run (with until_clear, it stops at the first clear plan)."""
+    over (or, when none does, the least cost) and whether it is that clear one (with
+    until_clear, it stops at the first clear plan)."""
     np.random.seed(seed)
     n_rows = R0.shape[0]
     st = np.zeros((n_rows, 4))
@@ -279,11 +280,9 @@ def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len,
     removed = np.empty(D.shape[0], dtype=np.int64)
     where = np.full(D.shape[0], -1, dtype=np.int64)
     touched = np.zeros(n_rows, dtype=np.bool_)
-    done = 0
     for it in range(iterations):
         if until_clear and found:
             break
-        done += 1
         R, size, rtype, rframe = cur[0].copy(), cur[1].copy(), cur[2].copy(), cur[3].copy()
         if not _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D,
                           demand, hm, hs, depot, cap_data, cap_len, speed, jpm, max_routes,
@@ -300,4 +299,4 @@ def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len,
         if e + o < cur_cost + threshold * (1.0 - it / iterations) * abs(cur_cost):
             cur = (R, size, rtype, rframe)
             cur_cost = e + o
-    return best[0], best[1], best[2], best[3], found, done
+    return best[0], best[1], best[2], best[3], found

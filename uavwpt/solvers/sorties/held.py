@@ -5,9 +5,10 @@ of a place its energy plus penalties per second a day goes over the cap and per 
 metre a sortie goes over its storage or battery. `lower_makespan` cuts the cap below the
 makespan reached while the search reaches it, saving energy at each cap reached (the
 makespan objective's `relax` runs it at a cap of its own). Iterations are counted, not
-timed: the same input gives the same plan on any machine (the deadline only guards,
-between calls). Its days are sorties plus turnarounds: where recharged packs make an
-airframe wait, the caller counts the timetable."""
+timed (set at K=100, scaled by 100 / K above it): the same input gives the same plan on
+any machine that is done before the deadline, which is read between kernel calls. Its
+days are sorties plus turnarounds: recharged packs cap its sorties at the packs, so that
+none waits, and every plan is judged by the timetable."""
 
 from __future__ import annotations
 
@@ -45,16 +46,22 @@ def _sortie_cap(max_routes: int | None, crew: Crew) -> int:
 
 @dataclass
 class Packed:
-    """A plan's sorties as the kernels' arrays."""
+    """A plan's sorties as the kernels' arrays, and its airframes: each type's as the
+    plan has them, SPARE more of a type with unlimited airframes."""
 
     R: np.ndarray
     size: np.ndarray
     rtype: np.ndarray
     rframe: np.ndarray
+    a_type: np.ndarray
+    turn: np.ndarray
+    alone: np.ndarray  # of a type with unlimited airframes: one sortie at most
+    frame_ids: list[list[int]]  # per type: its airframes' ids
 
 
 class HeldSearch:
-    """The kernels' fixed inputs for one SortieState's costs and airframes."""
+    """The kernels' fixed inputs for one SortieCosts (the routed hover points of the
+    state it is made from)."""
 
     def __init__(self, state: SortieState, seed: int = 0) -> None:
         costs = state.costs
@@ -73,49 +80,56 @@ class HeldSearch:
         flight = max(tc.flight_j_per_m * tc.speed_mps for tc in types)
         self.pen = np.array([PENALTY_S * flight, PENALTY_MB * flight,
                              PENALTY_M * float(self.jpm.max())])
-        # airframes: each type's as the state has them, an unlimited type SPARE more
-        self.frame_ids: list[list[int]] = []
-        a_type: list[int] = []
-        for t, tc in enumerate(types):
-            n = len(state.frames[t]) + (SPARE if tc.crew.airframes is None else 0)
-            self.frame_ids.append(list(range(len(a_type), len(a_type) + n)))
-            a_type += [t] * n
-        self.a_type = np.array(a_type, dtype=np.int64)
-        self.turn = np.array([types[t].crew.turnaround_s for t in a_type], dtype=np.float64)
-        self.alone = np.array([types[t].crew.airframes is None for t in a_type], dtype=np.bool_)
         routed = np.array(sorted(u for r in state.live() for u in state.routes[r]),
                           dtype=np.int64)
-        n = costs.dist.shape[0]
-        self.neigh = np.zeros((n, len(routed)), dtype=np.int64)
+        self.neigh = np.zeros((costs.dist.shape[0], len(routed)), dtype=np.int64)
         for u in routed:
             self.neigh[u] = routed[np.argsort(costs.dist[u, routed], kind="stable")]
         self.calls = 0
 
+    def scaled(self, iterations: int) -> int:
+        """A count of iterations set at K=100, scaled by 100 / K above it (an iteration
+        costs about K), at least 100."""
+        k = max(1, self.neigh.shape[1])
+        return max(100, int(iterations * min(1.0, 100 / k)))
+
     def pack(self, state: SortieState) -> Packed:
         """Each airframe's sorties as rows in its order, SPARE empty rows after."""
-        rows = len(state.live()) + SPARE
+        types = self.costs.types
+        frame_ids: list[list[int]] = []
+        a_type: list[int] = []
+        for t, tc in enumerate(types):
+            n = len(state.frames[t]) + (SPARE if tc.crew.airframes is None else 0)
+            frame_ids.append(list(range(len(a_type), len(a_type) + n)))
+            a_type += [t] * n
+        order = [(t, a, r) for t, f in enumerate(state.frames) for a, seq in enumerate(f)
+                 for r in seq if state.routes[r]]
+        assert sorted(r for _, _, r in order) == state.live(), "a sortie no airframe flies"
+        rows = len(order) + SPARE
         R = np.zeros((rows, self.costs.dist.shape[0]), dtype=np.int64)
         size = np.zeros(rows, dtype=np.int64)
         rtype = np.zeros(rows, dtype=np.int64)
         rframe = np.full(rows, -1, dtype=np.int64)
-        order = [(t, a, r) for t, f in enumerate(state.frames) for a, seq in enumerate(f)
-                 for r in seq if state.routes[r]]
         for i, (t, a, r) in enumerate(order):
             route = state.routes[r]
             R[i, :len(route)] = route
-            size[i], rtype[i], rframe[i] = len(route), t, self.frame_ids[t][a]
-        return Packed(R, size, rtype, rframe)
+            size[i], rtype[i], rframe[i] = len(route), t, frame_ids[t][a]
+        return Packed(R, size, rtype, rframe, np.array(a_type, dtype=np.int64),
+                      np.array([types[t].crew.turnaround_s for t in a_type], dtype=np.float64),
+                      np.array([types[t].crew.airframes is None for t in a_type], dtype=np.bool_),
+                      frame_ids)
 
     def unpack(self, packed: Packed) -> SortieState:
-        """The plan as a SortieState, each type's airframes in the state's order."""
+        """The plan as a SortieState, each type's airframes in the packed order (a type
+        with unlimited airframes: those that fly)."""
         out = SortieState(self.costs, [], [])
-        frames: list[list[list[int]]] = [[[] for _ in ids] for ids in self.frame_ids]
+        frames: list[list[list[int]]] = [[[] for _ in ids] for ids in packed.frame_ids]
         for i in range(packed.size.shape[0]):
             if packed.size[i] == 0:
                 continue
             t = int(packed.rtype[i])
             r = out.add_route([int(u) for u in packed.R[i, :packed.size[i]]], t)
-            frames[t][self.frame_ids[t].index(int(packed.rframe[i]))].append(r)
+            frames[t][packed.frame_ids[t].index(int(packed.rframe[i]))].append(r)
         out.frames = [[seq for seq in f if seq] if self.costs.types[t].crew.airframes
                       is None else f for t, f in enumerate(frames)]
         return out
@@ -123,16 +137,19 @@ class HeldSearch:
     def run(self, state: SortieState, cap_s: float, iterations: int,
             until_clear: bool = False) -> tuple[SortieState, bool]:
         """The kernel's search from `state` (seeded by this search's seed and its count
-        of calls): its plan, and whether it keeps under cap_s with nothing over."""
+        of calls): its plan, and whether that keeps every day under cap_s and every
+        sortie within its battery and storage by routing's own test."""
         p = self.pack(state)
         self.calls += 1
-        R, size, rtype, rframe, clear, _ = _held.lns(
+        R, size, rtype, rframe, clear = _held.lns(
             p.R, p.size, p.rtype, p.rframe, self.costs.dist, self.costs.demand, self.hm,
             self.hs, self.depot, self.cap_data, self.cap_len, self.speed, self.jpm,
-            self.max_routes, self.a_type, self.turn, self.alone, float(cap_s), self.pen,
+            self.max_routes, p.a_type, p.turn, p.alone, float(cap_s), self.pen,
             self.neigh, iterations, self.seed * 1_000_003 + self.calls, until_clear,
             RUIN[0], RUIN[1], THRESHOLD)
-        return self.unpack(Packed(R, size, rtype, rframe)), bool(clear)
+        out = self.unpack(Packed(R, size, rtype, rframe, p.a_type, p.turn, p.alone,
+                                 p.frame_ids))
+        return out, bool(clear) and all(out.figures[r].fits for r in out.live())
 
 
 def makespan_s(state: SortieState) -> float:
@@ -151,22 +168,24 @@ def longest_day_s(state: SortieState) -> float:
 def lower_makespan(state: SortieState, deadline: float, seed: int = 0) -> SortieState:
     """The cap cut by STEP below the longest day reached while the search reaches it and
     the timetable's makespan falls (the cut halved when not, until LEAST_STEP), energy
-    saved at each cap reached, then HOLD iterations at the last; the plan of least
-    (makespan, airframes landing then, energy) found."""
+    saved under each cap reached (kept when the timetable lands by the cap too), then
+    HOLD iterations at the last cap (kept when better). Never a later makespan than
+    `state`'s by the timetable."""
     from .makespan import plan_key
 
     search = HeldSearch(state, seed)
+    tries, polish, hold = (search.scaled(n) for n in (TRIES, POLISH, HOLD))
     best, step = state, STEP
     while step >= LEAST_STEP and time.perf_counter() < deadline:
         cap = longest_day_s(best) * (1 - step)
-        found, clear = search.run(best, cap, TRIES, until_clear=True)
+        found, clear = search.run(best, cap, tries, until_clear=True)
         if not clear or makespan_s(found) >= makespan_s(best) - 1e-6:
             step /= 2
             continue
-        polished, clear = search.run(found, cap, POLISH)
-        best = polished if clear else found
+        polished, clear = search.run(found, cap, polish)
+        best = polished if clear and makespan_s(polished) <= cap + 1e-6 else found
     if time.perf_counter() < deadline:
-        held, clear = search.run(best, longest_day_s(best), HOLD)
+        held, clear = search.run(best, longest_day_s(best), hold)
         if clear and plan_key(held) < plan_key(best):
             best = held
     return best

@@ -1,20 +1,18 @@
 """The makespan objective: the routes and the schedule together, from the energy routes
-and their best schedule. First the held-makespan search (`held`: ruin and recreate with
-every airframe's day under a cap that falls while the search reaches it). Where packs
-are recharged, also the move search: moves that shorten the day of an airframe that lands
-last (a hover point relocated to a sortie of another airframe, two swapped between them,
-a sortie split with its tail flown by another airframe, two sorties of one airframe
-merged; the best move of a round taken when it makes (makespan, airframes landing last,
-energy) smaller), then, makespan held, moves from any sortie that save energy. Each
-sortie stays within its battery and storage (the same test as routing's), the types'
-route caps and unrecharged packs are kept, and every touched sortie is 2-opted."""
+and their best schedule. The held-makespan search (`held`: ruin and recreate with every
+airframe's day under a cap that falls while the search reaches it) finds the makespan;
+within `makespan_tolerance_pct` of it, the same search at the relaxed cap and a descent
+of moves between sorties that save energy (`sortie_moves`, `energy_moves`: a hover point
+relocated or swapped, two sorties of an airframe merged, tails exchanged, chains moved,
+each airframe's points routed again) find the plan of least energy. Each sortie stays
+within its battery and storage (the same test as routing's), the types' route caps and
+unrecharged packs are kept, and every plan is judged by its timetable."""
 
 from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from functools import partial
 
 import numpy as np
 
@@ -29,14 +27,15 @@ from .state import SortieState, two_opt
 
 INF_KEY = (float("inf"), 0, float("inf"))
 RUNS = 2  # held-makespan searches, one a solver thread
-RELAX = 10000  # held-search iterations per start within the tolerance
+RELAX = 10000  # held-search iterations per start within the tolerance (at K=100)
+HELD_SHARE = 0.6  # of the time given: the makespan's search, when a tolerance follows
 STARTS = 3  # plans the last energy descent starts from
 Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
 Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
 # the energy descent's moves, from any sortie into any other
-ENERGY_MOVES: tuple[Move, ...] = (partial(relocations, within=True), swaps, merges,
-                                  tail_exchanges, chain_relocations)
+ENERGY_MOVES: tuple[Move, ...] = (relocations, swaps, merges, tail_exchanges,
+                                  chain_relocations)
 
 
 @dataclass
@@ -85,14 +84,17 @@ def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[in
                      deadline: float, seed: int = 0, tolerance_pct: float = 0.0
                      ) -> SortiePlan:
     """The held-makespan search (`held.lower_makespan`) from these routes, RUNS seeds on
-    the solver threads; the plan of least (makespan, airframes landing then, energy),
-    its schedule flown by the timetable (recharged packs can make an airframe wait,
-    which the search's days do not count); with tolerance_pct, the least energy within
-    it of that makespan (`relax` from that plan, each run's and the energy routes)."""
+    the solver threads (with a tolerance, on HELD_SHARE of the time); the plan of least
+    (makespan, airframes landing then, energy), the energy routes' own schedule included,
+    each judged by the timetable (recharged packs can make an airframe wait); with
+    tolerance_pct, the least energy within it of that makespan (`relax` from that plan,
+    each run's and the energy routes)."""
     state = SortieState.of(costs, routes, types)
     state.frames = first_frames(state)
-    found = run_all(lambda s: lower_makespan(state, deadline, seed * RUNS + s), range(RUNS))
-    best = min(found, key=plan_key)
+    now = time.perf_counter()
+    held_by = now + (deadline - now) * (HELD_SHARE if tolerance_pct > 0 else 1.0)
+    found = run_all(lambda s: lower_makespan(state, held_by, seed * RUNS + s), range(RUNS))
+    best = min([*found, state], key=plan_key)
     if tolerance_pct > 0:
         best = relax([best, *found, state], plan_key(best)[0] * (1 + tolerance_pct / 100),
                      deadline, seed)
@@ -102,12 +104,13 @@ def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[in
 def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int
           ) -> SortieState:
     """The plan of least energy landing by cap_s: the held search at cap_s from each
-    start (the first must land by it) on the solver threads, then the move search's
-    energy descent from the plans found."""
+    start (the first must land by it; a start given twice runs on two seeds) on the
+    solver threads, then the energy descent from the plans found."""
     def held(i: int) -> SortieState | None:
         if time.perf_counter() > deadline:
             return None
-        out, clear = HeldSearch(starts[i], seed * len(starts) + i).run(starts[i], cap_s, RELAX)
+        search = HeldSearch(starts[i], seed * len(starts) + i)
+        out, clear = search.run(starts[i], cap_s, search.scaled(RELAX))
         return out if clear and plan_key(out)[0] <= cap_s + 1e-6 else None
 
     found = [starts[0], *(x for x in run_all(held, range(len(starts))) if x is not None)]

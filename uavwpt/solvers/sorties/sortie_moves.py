@@ -1,7 +1,6 @@
 """The energy descent's moves, each a new state and the sorties it touched: a hover point
-of a source sortie relocated into another sortie (of another airframe, or any with
-`within`) at its cheapest place, swapped with one of its nearest hover points on another
-airframe, two sorties of one airframe merged."""
+of a source sortie relocated into another sortie at its cheapest place, swapped with one
+of its nearest hover points on another airframe, two sorties of one airframe merged."""
 
 from __future__ import annotations
 
@@ -44,11 +43,8 @@ def _ends(state: SortieState, r: int, i: int) -> tuple[int, int]:
             route[i + 1] if i + 1 < len(route) else depot)
 
 
-def relocations(state: SortieState, sources: list[int], within: bool = False
-                ) -> Iterator[Candidate]:
-    """Each hover point of a source sortie into each sortie of another airframe (or of
-    any other sortie, `within`)."""
-    where = _airframe_of(state)
+def relocations(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
+    """Each hover point of a source sortie into each other sortie."""
     costs, d = state.costs, state.costs.dist
     for r in sources:
         tr = state.types[r]
@@ -58,7 +54,7 @@ def relocations(state: SortieState, sources: list[int], within: bool = False
             rest_f = (costs.changed(state.figures[r], tr, d[a, b] - d[a, u] - d[u, b], u, -1)
                       if rest else costs.figures([], tr))
             for q in state.live():
-                if q == r or (not within and where.get(q) == where.get(r)):
+                if q == r:
                     continue
                 tq = state.types[q]
                 j, added = _cheapest_place(state, state.routes[q], tq, u)
