@@ -76,3 +76,32 @@ def test_runs_repeated_from_their_best_plan_search_on_and_stay_deterministic():
     assert b.iterations > a.iterations  # at least 3 more runs, each to its convergence
     assert (b.routes, b.route_types) == (again.routes, again.route_types)
     assert a.stopped_by == b.stopped_by == "converged"
+
+
+
+def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
+    """A battery-bound fleet from three depots (K=196) whose converged search keeps a
+    route of one hover point: the phase places it in the others (no row left to open)
+    for at most fleet_route_worth more energy; every route fits, every point is routed."""
+    from uavwpt.solvers.generate import generate_battery_fleet_layout
+    from uavwpt.solvers.layout import Layout
+    from uavwpt.solvers.pipeline import stages_before_routing
+
+    _, _, problem = stages_before_routing(Layout(generate_battery_fleet_layout(3)))
+    stop = MaxIterations(10**7)
+    without = solve_fleet(problem, stop, params=dataclasses.replace(DEFAULT_HEURISTIC,
+                                                                    fleet_fewer_tries=0))
+    got = solve_fleet(problem, stop)
+    assert min(len(r) for r in without.routes) <= 2
+    assert len(got.routes) < len(without.routes)
+    D, _, _, _, scale, exc = kernel_args(problem)
+
+    def energy(res):  # the search's cost: scaled length plus each type's hover excess
+        return sum(float(scale[t]) * problem.route_length(r, t) + float(exc[t, r].sum())
+                   for r, t in zip(res.routes, res.route_types, strict=True))
+
+    assert energy(got) <= energy(without) * (1 + DEFAULT_HEURISTIC.fleet_route_worth) + 1e-6
+    assert all(problem.route_fits(r, t) for r, t in zip(got.routes, got.route_types,
+                                                         strict=True))
+    assert sorted(i for r in got.routes for i in r) == \
+        sorted(i for r in without.routes for i in r)

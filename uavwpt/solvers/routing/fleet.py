@@ -191,6 +191,10 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     best = min(done, key=lambda f: (f.out, f.cost))  # stable: the earliest start
     iterations = sum(f.iterations for f in done)
     why = next((f.stopped_by for f in done if f.stopped_by != "converged"), "converged")
+    if why == "converged" and not best.out:
+        kernels.seed_rng(seed)  # the same phase on any thread
+        best = _fewer_routes(problem, nodes, best, stop, params, report, start)
+        iterations += best.iterations
     kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
     R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes,
                               params.neighbours)
@@ -235,6 +239,31 @@ def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
         if why != "converged" or fails > params.fleet_reheats_for(len(nodes)):
             break
     return run
+
+
+def _fewer_routes(problem: RoutingProblem, nodes: list[int], best: FleetRun,
+                  stop: StoppingCriterion, params: HeuristicParams,
+                  progress: SearchReport | None, start: float) -> FleetRun:
+    """The route-minimising phase: a route of at most half the mean hover points (the
+    fewest first, at most params.fleet_fewer_tries of them) taken out with no row left to
+    open, its hover points left out for the ILS to place (`_reheated`); the first plan
+    that places them all for at most params.fleet_route_worth more energy. Its
+    `iterations` are the phase's own."""
+    used = rows_used(best.size)
+    mean = float(best.size[used].mean()) if used else 0.0
+    small = sorted((r for r in used if best.size[r] <= mean / 2), key=lambda r: (best.size[r], r))
+    tried = 0
+    for victim in small[:params.fleet_fewer_tries] if len(used) > 1 else []:
+        keep = [r for r in used if r != victim]
+        trial = FleetRun(int(best.size[victim]), 0.0, best.R[keep].copy(),
+                         best.size[keep].copy(), best.rtype[keep].copy())
+        got = _reheated(problem, nodes, trial, copy.deepcopy(stop), params, progress, start)
+        tried += got.iterations
+        if got.out == 0 and got.cost <= best.cost * (1.0 + params.fleet_route_worth):
+            got.iterations = tried
+            return got
+    best.iterations = tried
+    return best
 
 
 def fleet_flyable(problem: RoutingProblem, routes: list[list[int]], route_types: list[int],

@@ -51,6 +51,8 @@ class HeuristicParams:
     fleet_reheats: int = 3  # a start's runs again from its best until this many in a row
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many), and
     fleet_reheat_gain: float = 0.001  # one more, gain under this share of its cost
+    fleet_fewer_tries: int = 2  # small routes the route-minimising phase tries to empty,
+    fleet_route_worth: float = 0.001  # a route fewer worth this share of more energy
     # a depot this far off its hover points' centre (in their mean distance from it; None:
     # never) gets at least off_centre_restarts restarts, and the first run the patience
     # off_centre_no_improvement_per_hover where storage binds (`off_centre`)
@@ -69,6 +71,7 @@ class HeuristicParams:
                     "min_no_improvement": 0, "no_improvement_from": 1, "restarts": 0,
                     "small_restarts": 0, "small_below": 0, "fleet_restarts": 0,
                     "fleet_large_restarts": 0, "fleet_large_from": 1, "fleet_reheats": 0,
+                    "fleet_fewer_tries": 0,
                     "fleet_large_reheats": 0, "off_centre_restarts": 0,
                     "batch_max": 1, "max_remove": 1}
         for name, low in at_least.items():
@@ -80,7 +83,8 @@ class HeuristicParams:
         if first is not None and not 0.0 < first < float("inf"):
             raise ValueError(f"HeuristicParams.first_no_improvement_per_hover must be > 0 "
                              f"or None, not {first!r}")
-        for name in ("temperature", "fleet_growth", "fleet_reheat_gain", "off_centre_from"):
+        for name in ("temperature", "fleet_growth", "fleet_reheat_gain", "fleet_route_worth",
+                     "off_centre_from"):
             if name == "off_centre_from" and self.off_centre_from is None:
                 continue
             if not 0.0 <= getattr(self, name) < float("inf"):
