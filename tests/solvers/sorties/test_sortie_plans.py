@@ -166,3 +166,22 @@ def test_a_sortie_no_pack_is_left_for_is_a_schedule_violation():
     kinds = [v.kind for v in plan.summary.violations]
     assert kinds.count("schedule") == len(plan.routes) - 1 and not plan.summary.feasible
     assert [len(a.sorties) for a in plan.schedule] == [1]
+
+
+def test_a_mixed_fleets_makespan_plan_lands_before_its_energy_plan():
+    """Two types from two depots, 2 airframes each, one with 3 packs recharged in 900 s:
+    the makespan objective lands earlier than the energy objective's schedule (its
+    makespan search once saw every mixed fleet's makespan as inf), and recounts clean."""
+    out = generate_layout(160, 32, seed=3).model_dump(mode="json", include={"iotds"})
+    out |= {"hover_points": {"count": 32}, "time_limit_s": 10.0,
+            "depots": [{"id": "w", "x": 100.0, "y": 500.0}, {"id": "e", "x": 900.0, "y": 500.0}],
+            "fleet": [{"id": "a", "depot": "w", "count": 6,
+                       "uav": {"storage_mb": 8.0, "airframes": 2}},
+                      {"id": "b", "depot": "e", "count": 6,
+                       "uav": {"storage_mb": 10.0, "airframes": 2, "packs": 3,
+                               "recharge_s": 900.0}}]}
+    energy, _ = planned(out | {"objective": "energy"})
+    plan, rc = planned(out | {"objective": "makespan"})
+    assert rc.feasible, rc.problems
+    assert len({r.uav_type for r in plan.routes}) == 2
+    assert plan.summary.makespan_s < energy.summary.makespan_s * 0.97

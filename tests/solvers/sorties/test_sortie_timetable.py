@@ -87,3 +87,15 @@ def test_two_hundred_sorties_on_ten_airframes(crew):
     assert math.isfinite(tt.makespan_s)
     if crew.packs is None:
         assert tt.makespan_s <= lower_bound_s(durations, crew) * 1.02
+
+
+def test_sorties_of_another_type_do_not_count_in_a_types_timetable():
+    """The durations of every sortie, three of them flown by this type's airframes: the
+    other two (another type's) neither start nor count in any airframe's landing, also
+    with recharged packs (a mixed fleet's makespan was inf before)."""
+    crew = Crew(airframes=2, turnaround_s=100.0, packs=3, recharge_s=900.0)
+    tt = timetable([[0, 2], [4]], [300.0, 50.0, 200.0, 70.0, 400.0], crew)
+    assert tt.ends_by_airframe(2) == [600.0, 400.0]
+    assert tt.airframe[1] == tt.airframe[3] == -1
+    assert schedule_key([[0, 2], [4]], [300.0, 50.0, 200.0, 70.0, 400.0], crew)[0] == 600.0
+    assert tt.packs_used == 3

@@ -34,7 +34,8 @@ class Crew:
 
 @dataclass
 class Timetable:
-    """Per sortie (by index): its airframe, place on it, pack, start and end."""
+    """Per sortie (by index): its airframe (-1: in none of the sequences flown, e.g. of
+    another type), place on it, pack, start and end."""
 
     airframe: list[int]
     place: list[int]
@@ -47,9 +48,11 @@ class Timetable:
         return max(self.end_s, default=0.0)
 
     def ends_by_airframe(self, n_frames: int) -> list[float]:
+        """Each airframe's last landing (inf when one of its sorties finds no pack)."""
         out = [0.0] * n_frames
         for a, e in zip(self.airframe, self.end_s, strict=True):
-            out[a] = max(out[a], e)
+            if a >= 0:
+                out[a] = max(out[a], e)
         return out
 
     @property
@@ -65,7 +68,7 @@ def timetable(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
     they are ready (ties: the lower airframe); a sortie no pack is left for never starts
     (start and end inf)."""
     n = len(duration_s)
-    out = Timetable([0] * n, [0] * n, [-1] * n, [NEVER] * n, [NEVER] * n)
+    out = Timetable([-1] * n, [0] * n, [-1] * n, [NEVER] * n, [NEVER] * n)
     packs = [(0.0, p) for p in range(crew.packs if crew.packs is not None else n)]
     ready = [(0.0, a) for a, seq in enumerate(sequences) if seq]
     heapq.heapify(ready)
