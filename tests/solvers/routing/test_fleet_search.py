@@ -94,7 +94,7 @@ def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
     got = solve_fleet(problem, stop)
     assert min(len(r) for r in without.routes) <= 2
     assert len(got.routes) < len(without.routes)
-    D, _, _, _, scale, exc = kernel_args(problem)
+    _, _, _, _, scale, exc = kernel_args(problem)
 
     def energy(res):  # the search's cost: scaled length plus each type's hover excess
         return sum(float(scale[t]) * problem.route_length(r, t) + float(exc[t, r].sum())
