@@ -4,8 +4,8 @@ numba compiles a kernel on its first call and caches it on disk (`NUMBA_CACHE_DI
 `__pycache__` beside the sources); a later process loads them all in under a second.
 `warm_up` plans a tiny layout with a no-fly zone (LS-FCM, P1, savings, the ILS and its
 moves, the legs' segment test), again on 2 airframes for the makespan (the held-makespan
-search), and runs the route search on a tiny single-type and a tiny
-fleet problem (the starts' descent and the fleet versions of every kernel); the SLM's
+search), and runs the route search on a tiny single-type and a tiny fleet problem (the
+starts' descent and the fleet versions of every kernel); the SLM's
 polish and quality mode run these same kernels. It reports each kernel it had to compile
 (numba's compile events fire only on a cache miss), so a caller can say so while it
 happens.

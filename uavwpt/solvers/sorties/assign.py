@@ -30,11 +30,13 @@ def schedule_key(sequences: Sequence[Sequence[int]], duration_s: Sequence[float]
     if packs_bind(crew):
         ends = timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
     else:
-        ends = [_day(seq, duration_s, crew) for seq in sequences]
+        ends = [day_s(seq, duration_s, crew) for seq in sequences]
     return _key(ends)
 
 
-def _day(seq: Sequence[int], duration_s: Sequence[float], crew: Crew) -> float:
+def day_s(seq: Sequence[int], duration_s: Sequence[float], crew: Crew) -> float:
+    """An airframe's day flying seq: its sorties plus a turnaround between each two (no
+    waiting for packs)."""
     return sum(duration_s[s] for s in seq) + max(0, len(seq) - 1) * crew.turnaround_s
 
 
@@ -103,7 +105,7 @@ def _improve_days(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
     """`improve` where an airframe's day is its sorties plus its turnarounds: each move
     counted on the days alone."""
     seqs = [list(x) for x in sequences]
-    days = [_day(x, duration_s, crew) for x in seqs]
+    days = [day_s(x, duration_s, crew) for x in seqs]
     for _ in range(max_rounds):
         best, move = _key(days), None
         for cand_days, cand_move in _day_moves(seqs, days, duration_s, crew.turnaround_s):
@@ -119,7 +121,7 @@ def _improve_days(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
         else:
             seqs[a].insert(i, seqs[b][j])
             seqs[b][j] = s
-        days = [_day(x, duration_s, crew) for x in seqs]
+        days = [day_s(x, duration_s, crew) for x in seqs]
     return seqs
 
 
@@ -149,7 +151,7 @@ def _latest(sequences: Sequences, duration_s: Sequence[float], crew: Crew) -> li
     if packs_bind(crew):
         ends = timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
     else:
-        ends = [_day(seq, duration_s, crew) for seq in sequences]
+        ends = [day_s(seq, duration_s, crew) for seq in sequences]
     top = max(ends, default=0.0)
     return [a for a, e in enumerate(ends) if e >= top - EPS_S]
 

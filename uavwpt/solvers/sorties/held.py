@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _held
-from .assign import packs_bind
+from .assign import day_s, packs_bind
 from .crew import Crew
 from .state import SortieState
 
@@ -160,7 +160,7 @@ def makespan_s(state: SortieState) -> float:
 
 def longest_day_s(state: SortieState) -> float:
     """The longest airframe's sorties plus turnarounds: the makespan the kernels count."""
-    return max((sum(state.dur[r] for r in seq) + max(0, len(seq) - 1) * tc.crew.turnaround_s
+    return max((day_s(seq, state.dur, tc.crew)
                 for tc, f in zip(state.costs.types, state.frames, strict=True) for seq in f),
                default=0.0)
 

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .assign import Sequences, packs_bind
+from .assign import Sequences, day_s, packs_bind
 from .costs import Figures, SortieCosts
 from .crew import timetable
 
@@ -72,8 +72,7 @@ class SortieState:
         if packs_bind(crew):
             return timetable(self.frames[t], self.dur, crew).ends_by_airframe(
                 len(self.frames[t]))
-        return [sum(self.dur[s] for s in seq) + max(0, len(seq) - 1) * crew.turnaround_s
-                for seq in self.frames[t]]
+        return [day_s(seq, self.dur, crew) for seq in self.frames[t]]
 
     def late_routes(self, limit_s: float) -> list[int]:
         """The sorties of airframes that land after limit_s."""
