@@ -2,7 +2,8 @@
 
 The paper's layout (500 IoTDs around 100 centres, K=100, the default UAV: storage binds)
 planned whole by the pipeline for 2 and 3 airframes (turnaround 120 s, packs unlimited)
-under both objectives, and once more with 4 packs recharged in 1200 s; every plan
+under both objectives (the makespan objective at its default tolerance and at none), and
+once more with 4 packs recharged in 1200 s; every plan
 recounted independently (recount.py, its schedule too). The yardstick is the plan's own
 lower bound, max(longest sortie, (sum of sorties + turnarounds) / airframes); energy is
 compared with the energy objective's plan of the same layout (today's routes, which
@@ -39,10 +40,19 @@ def paper_request(seed: int, time_limit: float) -> LayoutRequest:
                                   "time_limit_s": time_limit})
 
 
+# the rows per case: the energy objective, the makespan objective at its default
+# tolerance and at none (the makespan strictly first)
+OBJECTIVES: list[tuple[str, dict[str, Any]]] = [
+    ("energy", {"objective": "energy"}),
+    ("makespan", {"objective": "makespan"}),
+    ("makespan, tolerance 0", {"objective": "makespan", "makespan_tolerance_pct": 0.0}),
+]
+
+
 def row_of(req: LayoutRequest, case: str, objective: str, crew: dict[str, Any],
-           seed: int) -> dict:
+           seed: int, update: dict[str, Any] | None = None) -> dict:
     req = req.model_copy(update={"uav": req.uav.model_copy(update=crew),
-                                 "objective": objective})
+                                 **(update or {"objective": objective})})
     req = LayoutRequest.model_validate(json.loads(req.model_dump_json()))
     t = time.perf_counter()
     plan = plan_layout(req)
@@ -114,15 +124,15 @@ def main(args: argparse.Namespace) -> int:
         req = paper_request(seed, args.time_limit)
         base = plan_layout(req).summary.total_energy_wh
         for case, crew in CASES:
-            got = [row_of(req, case, objective, crew, seed)
-                   for objective in ("energy", "makespan")]
+            got = [row_of(req, case, label, crew, seed, update)
+                   for label, update in OBJECTIVES]
             if reference and "packs" not in crew:  # PyVRP has no packs nor recharge
                 got += [reference_rows(req, case, crew, seed, args.reference_time, shift)
                         for shift in (None, got[1]["makespan_s"])]
             for r in got:
                 r["energy_plus"] = r["energy_wh"] / base - 1
                 rows.append(r)
-                print(f"seed={seed} {case:38s} {r['objective']:8s} sorties={r['sorties']} "
+                print(f"seed={seed} {case:38s} {r['objective']:21s} sorties={r['sorties']} "
                       f"makespan={r['makespan_s']:.0f} s gap={100 * r['gap']:.2f}% "
                       f"energy+={100 * r['energy_plus']:.2f}% {r['time_s']:.2f} s "
                       f"feasible={r['feasible']} {r['problems']}", flush=True)

@@ -145,6 +145,48 @@ def _ruin(R, size, neigh, where, k, removed):
 
 
 @njit(cache=True, nogil=True)
+def _reassign(size, rtype, rframe, a_type, alone):
+    """A random sortie moved to another random airframe of its type (not to one of an
+    unlimited type's, each of which flies one sortie at most)."""
+    live = np.empty(size.shape[0], dtype=np.int64)
+    m = 0
+    for r in range(size.shape[0]):
+        if size[r] > 0:
+            live[m] = r
+            m += 1
+    if m == 0:
+        return
+    r = live[np.random.randint(m)]
+    a = np.random.randint(a_type.shape[0])
+    if a_type[a] != rtype[r] or alone[a] or a == rframe[r]:
+        return
+    rframe[r] = a
+
+
+@njit(cache=True, nogil=True)
+def _ruin_sortie(R, size, where, removed):
+    """Every hover point of a random sortie taken out; their count."""
+    live = np.empty(size.shape[0], dtype=np.int64)
+    m = 0
+    for r in range(size.shape[0]):
+        if size[r] > 0:
+            live[m] = r
+            m += 1
+    if m == 0:
+        return 0
+    r = live[np.random.randint(m)]
+    n = size[r]
+    for i in range(n):
+        removed[i] = R[r, i]
+        where[R[r, i]] = -1
+    size[r] = 0
+    for i in range(n - 1, 0, -1):
+        j = np.random.randint(i + 1)
+        removed[i], removed[j] = removed[j], removed[i]
+    return n
+
+
+@njit(cache=True, nogil=True)
 def _over(x, cap):
     return x - cap if x > cap else 0.0
 
@@ -223,9 +265,11 @@ def _insert(R, size, rtype, rframe, where, st, day, n_on, u, D, demand, hm, hs, 
 @njit(cache=True, nogil=True)
 def _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D, demand,
                hm, hs, depot, cap_data, cap_len, speed, jpm, max_routes, a_type, turn, alone,
-               cap_s, pen, neigh, ruin_lo, ruin_hi):
-    """One ruin and recreate of the plan in (R, size, rtype, rframe), in place, its
-    touched sorties 2-opted and st, day up to date; whether every point found a place."""
+               cap_s, pen, neigh, ruin_lo, ruin_hi, p_frame, p_sortie):
+    """One ruin and recreate of the plan in (R, size, rtype, rframe), in place (with
+    probability p_frame a random sortie first moved to another airframe; with p_sortie the
+    ruin a whole sortie), its touched sorties 2-opted and st, day up to date; whether
+    every point found a place."""
     n_rows = R.shape[0]
     where[:] = -1
     for r in range(n_rows):
@@ -233,7 +277,12 @@ def _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D
             where[R[r, p]] = r
     k = ruin_lo + np.random.randint(ruin_hi - ruin_lo + 1)
     touched[:] = False
-    n = _ruin(R, size, neigh, where, k, removed)
+    if np.random.random() < p_frame:
+        _reassign(size, rtype, rframe, a_type, alone)
+    if np.random.random() < p_sortie:
+        n = _ruin_sortie(R, size, where, removed)
+    else:
+        n = _ruin(R, size, neigh, where, k, removed)
     for r in range(n_rows):
         _route_stats(R, size, rtype, r, D, demand, hm, hs, depot, st)
     _days(size, rtype, rframe, st, speed, turn, day, n_on)
@@ -257,7 +306,7 @@ def _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D
 @njit(cache=True, nogil=True)
 def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len, speed,
         jpm, max_routes, a_type, turn, alone, cap_s, pen, neigh, iterations, seed,
-        until_clear, ruin_lo, ruin_hi, threshold):
+        until_clear, ruin_lo, ruin_hi, threshold, p_frame, p_sortie):
     """Ruin and recreate from (R0, size0, rtype0, rframe0) for `iterations`, a plan
     accepted within threshold * (1 - i / iterations) of the current one's cost.
     Returns the plan of least energy whose days all keep under cap_s and nothing goes
@@ -286,7 +335,8 @@ def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len,
         R, size, rtype, rframe = cur[0].copy(), cur[1].copy(), cur[2].copy(), cur[3].copy()
         if not _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D,
                           demand, hm, hs, depot, cap_data, cap_len, speed, jpm, max_routes,
-                          a_type, turn, alone, cap_s, pen, neigh, ruin_lo, ruin_hi):
+                          a_type, turn, alone, cap_s, pen, neigh, ruin_lo, ruin_hi,
+                          p_frame, p_sortie):
             continue
         e, o, cl = _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen)
         if cl and e < clear_energy - 1e-9:

@@ -1,6 +1,7 @@
 """The makespan searched by ruin and recreate with every airframe's day held under a cap
-(kernels in `_held`): hover points near a random one taken out and put back one by one at
-their cheapest place over all sorties (or alone in a new sortie on an airframe), the cost
+(kernels in `_held`): hover points near a random one (or a whole random sortie) taken out
+and put back one by one at their cheapest place over all sorties (or alone in a new sortie
+on an airframe), now and then after a random sortie moved to another airframe; the cost
 of a place its energy plus penalties per second a day goes over the cap and per MB or
 metre a sortie goes over its storage or battery. `lower_makespan` cuts the cap below the
 makespan reached while the search reaches it, saving energy at each cap reached (the
@@ -26,6 +27,8 @@ PENALTY_S = 200.0  # per second of day over the cap, in J a second of flight cos
 PENALTY_MB = 1000.0  # per MB over storage, in J a second of flight costs
 PENALTY_M = 1000.0  # per metre over battery, in J a metre of flight costs
 RUIN = (5, 20)  # hover points taken out per iteration, fewest and most
+P_FRAME = 0.1  # iterations that first move a random sortie to another airframe
+P_SORTIE = 0.05  # iterations whose ruin is a whole random sortie
 THRESHOLD = 0.02  # acceptance over the current plan's cost, falling to 0 over a call
 STEP = 0.01  # the first cut of the cap below the makespan reached
 LEAST_STEP = 0.001  # a cut below this: the makespan has converged
@@ -146,7 +149,7 @@ class HeldSearch:
             self.hs, self.depot, self.cap_data, self.cap_len, self.speed, self.jpm,
             self.max_routes, p.a_type, p.turn, p.alone, float(cap_s), self.pen,
             self.neigh, iterations, self.seed * 1_000_003 + self.calls, until_clear,
-            RUIN[0], RUIN[1], THRESHOLD)
+            RUIN[0], RUIN[1], THRESHOLD, P_FRAME, P_SORTIE)
         out = self.unpack(Packed(R, size, rtype, rframe, p.a_type, p.turn, p.alone,
                                  p.frame_ids))
         return out, bool(clear) and all(out.figures[r].fits for r in out.live())
