@@ -304,3 +304,47 @@ def test_a_mission_flown_to_its_end_has_nothing_left() -> None:
     assert after.routes == [] and after.changes is not None
     assert {r.route for r in after.changes.landed} == {r.uav for r in before.routes}
     assert all(h.served_before for h in after.hover_points)
+
+
+@pytest.fixture(scope="module")
+def sorties() -> tuple[dict, Plan, float]:
+    """Two airframes flying more routes than two, flown to just before the first sortie
+    lands (every first sortie in the air, no later one begun)."""
+    body = _paper() | {"uav": {"storage_mb": 8.0, "airframes": 2, "turnaround_s": 120.0}}
+    plan = plan_layout(parse_layout(body), time_limit_s=5.0)
+    assert len(plan.routes) >= 3 and any(r.sortie and r.sortie > 1 for r in plan.routes)
+    return body, plan, min(r.steps[-1].arrival_s for r in plan.routes if r.sortie == 1) - 10.0
+
+
+def test_a_sortie_not_yet_flown_has_no_state(sorties) -> None:
+    """`uavwpt fly` once raised on a sortie whose airframe takes off later."""
+    _, plan, at = sorties
+    state = fleet_state_at(plan, at)
+    begun = {r.uav for r in plan.routes if r.steps[0].arrival_s <= at}
+    assert {s["route"] for s in state} == begun != {r.uav for r in plan.routes}
+
+
+@pytest.mark.parametrize("event", ["none", "lost"])
+def test_a_re_plan_of_sorties_keeps_the_flying_ones_on_their_airframes(sorties, event) -> None:
+    """The routes in flight stay first on their airframes, from now; the others are
+    sortied after them (turnarounds kept, by the recount's schedule check), never on a
+    lost UAV's airframe; a later sortie not yet flown has no end shift."""
+    body, plan, at = sorties
+    req = {**body, "previous_plan": json.loads(plan.model_dump_json()),
+           "fleet_state": fleet_state_at(plan, at)}
+    flying = [s for s in req["fleet_state"] if s["status"] == "flying"]
+    assert flying
+    if event == "lost":
+        flying[0].update(status="lost", position=None, battery_left_wh=None)
+    after = _replan(req)
+    _check(req, plan, after)
+    was = {r.uav: r.airframe for r in plan.routes}
+    lost = {was[s["route"]] for s in req["fleet_state"] if s["status"] == "lost"}
+    assert after.schedule is not None and after.summary.makespan_s is not None
+    for r in after.routes:
+        if r.status == "flying":
+            assert (r.airframe, r.sortie, r.steps[0].arrival_s) == (was[r.uav], 1, 0.0)
+        else:
+            assert r.airframe not in lost and r.end_shift_s is None
+            assert r.steps[0].arrival_s >= 120.0 - 1e-6
+    assert {r.status for r in after.routes} == {"flying", "planned"}

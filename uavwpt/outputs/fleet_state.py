@@ -12,13 +12,17 @@ from ..schema.plan import Plan, RouteOut, Step
 def fleet_state_at(plan: Plan, t_s: float) -> list[dict[str, Any]]:
     """The state of every route started by t_s seconds into the plan: landed once its last
     step is reached, else flying, where its timeline has it (a UAV hovering counts the
-    hover point as served once it leaves it). Routes not started by t_s have no entry."""
+    hover point as served once it leaves it). Routes not started by t_s (a sortie whose
+    airframe takes off later; at 0, any route not already flying) have no entry."""
     out = []
     geographic = plan.summary.frame.kind == "aeqd" and plan.depots and plan.depots[0].lat \
         is not None
     for route in plan.routes:
         steps = route.steps
-        if len(steps) < 2 or (t_s <= 0 and route.status != "flying"):
+        if len(steps) < 2:
+            continue
+        begins = steps[0].arrival_s
+        if t_s < begins or (t_s <= begins and route.status != "flying"):
             continue
         if t_s >= steps[-1].arrival_s:
             out.append({"route": route.uav, "status": "landed",

@@ -22,6 +22,7 @@ from ...schema.reasons import Reason
 from ..evaluate import evaluate, hover_types
 from ..layout import Layout
 from ..pipeline import airspace_out, allocate_by_type, build_plan, serving_charge_s
+from ..sorties.sortie_plan import InFlight, schedule_plan
 from .previous import PreviousPlan, read_previous
 from .remaining import Remaining, remaining_work
 from .replanner import (
@@ -56,9 +57,47 @@ def replan(layout: Layout) -> Plan:
             s, left_out, passes = fresh, fresh_left, fresh_passes
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     out = _plan(layout, rem, prev, s, allocs, left_out, timings, passes)
+    if any(m.params.uav.airframes is not None for m in layout.fleet):
+        schedule_plan(layout, out, flying=[_in_flight(layout, prev, out, t)
+                                           for t in range(len(layout.fleet))])
     out.changes = _changes(layout, rem, prev, s, left_out, repaired)
     out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return out
+
+
+def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFlight | None:
+    """Type t's airframes now: each with the route it flies (the previous plan's airframe
+    of that route where it names one, else the first free), none, or None when its UAV
+    was lost. None when the type's airframes are unlimited, or fewer than its routes in
+    flight (then it is scheduled as a new plan)."""
+    member = layout.fleet[t]
+    count = member.params.uav.airframes
+    if count is None:
+        return None
+    frames: InFlight = [[] for _ in range(count)]
+
+    def airframe_of(uav: int) -> int | None:
+        name = prev.routes[uav].airframe or ""
+        tail = name.removeprefix(f"{member.name}-")
+        a = int(tail) - 1 if tail.isdigit() and tail != name else -1
+        return a if 0 <= a < count and frames[a] == [] else None
+
+    for uav, st in sorted(prev.state.items()):
+        if st.status == "lost" and prev.route_type.get(uav) == t:
+            a = airframe_of(uav)
+            if a is not None:
+                frames[a] = None
+    flying = [(i, r.uav) for i, r in enumerate(out.routes)
+              if r.uav_type == member.name and r.status == "flying"]
+    for i, uav in flying:
+        a = airframe_of(uav) if uav in prev.routes else None
+        free = [b for b, f in enumerate(frames) if f == []]
+        if a is None and not free:
+            return None
+        frames[free[0] if a is None else a] = [i]
+    if all(f is None for f in frames):  # every airframe lost: the plan says what is left
+        return None
+    return frames
 
 
 def _flies(s: RouteSearch, r: int) -> bool:

@@ -142,8 +142,11 @@ def _vehicle(layout: Layout, prev: PreviousPlan, uav: int, status: str, rest: li
              served: list[Id]) -> Vehicle:
     route = prev.routes[uav]
     t = prev.route_type[uav]
+    # a later sortie not yet flown: its landing is on the mission's clock, not from now
+    later = status != "flying" and bool(route.steps) and route.steps[0].arrival_s > 0
     v = Vehicle(uav, t, status, [], served=served,
-                previous_end_s=route.steps[-1].arrival_s if route.steps else None)
+                previous_end_s=route.steps[-1].arrival_s if route.steps and not later
+                else None)
     st = prev.state.get(uav)
     if status == "flying" and st is not None and st.position is not None:
         pos = st.position

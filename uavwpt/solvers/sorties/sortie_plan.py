@@ -15,12 +15,15 @@ from ...schema.reasons import REASONS, Reason
 from ..allocation import Allocation
 from ..layout import Layout
 from ..routing.problem import RoutingProblem, RoutingResult
-from .assign import Sequences, assign
+from .assign import Sequences, after_flying, assign
 from .costs import SortieCosts
 from .crew import NEVER, Crew, Timetable, lower_bound_s, timetable
 from .makespan import drop_for_limit, shorten_makespan
 
 SEARCH_SHARE = 0.5  # of the time routing left: the makespan search's cap
+# a re-plan's airframes of one type: the route each flies now (indices into the plan's
+# routes; none, or None when the airframe is lost)
+InFlight = list[list[int] | None]
 
 
 def shape_sorties(layout: Layout, problem: RoutingProblem, allocs: list[Allocation],
@@ -48,12 +51,14 @@ def shape_sorties(layout: Layout, problem: RoutingProblem, allocs: list[Allocati
     return plan.frames
 
 
-def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = None) -> None:
+def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = None,
+                  flying: list[InFlight | None] | None = None) -> None:
     """Every route of the built plan on an airframe of its type (the best schedule found
-    from `frames`, the makespan search's, and from list scheduling): airframe, sortie, the
-    steps shifted to the mission's clock, `schedule`, summary.makespan_s,
-    makespan_bound_s and packs_used; a makespan over makespan_limit_s or a sortie without
-    a pack is a violation."""
+    from `frames`, the makespan search's, and from list scheduling; in a re-plan, a type
+    with its `flying` entry: the routes in flight kept on their airframes and the others
+    after them, `after_flying`): airframe, sortie, the steps shifted to the mission's
+    clock, `schedule`, summary.makespan_s, makespan_bound_s and packs_used; a makespan
+    over makespan_limit_s or a sortie without a pack is a violation."""
     schedule: list[AirframeOut] = []
     unflown: list[RouteOut] = []
     bound, packs = 0.0, 0
@@ -69,7 +74,9 @@ def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = No
             [local[r] for r in seq if r in local] for seq in frames[t]]
         if start is not None and len(start) != crew.frames_for(len(ids)):
             start = None
-        seqs = assign(durations, crew, start)
+        now = None if flying is None or t >= len(flying) else flying[t]
+        seqs = assign(durations, crew, start) if now is None else after_flying(
+            durations, crew, [None if seq is None else [local[r] for r in seq] for seq in now])
         tt = timetable(seqs, durations, crew)
         _put_on_airframes([out.routes[i] for i in ids], tt, member.name, start_time)
         schedule += _airframes_out(out, ids, seqs, tt, member.name, start_time)
