@@ -348,3 +348,66 @@ def test_a_re_plan_of_sorties_keeps_the_flying_ones_on_their_airframes(sorties, 
             assert r.airframe not in lost and r.end_shift_s is None
             assert r.steps[0].arrival_s >= 120.0 - 1e-6
     assert {r.status for r in after.routes} == {"flying", "planned"}
+
+
+def test_routes_in_flight_take_the_packs_first() -> None:
+    """3 airframes and 2 packs recharged in 900 s, flown to when two sorties are in the
+    air and an airframe numbered below one of theirs waits with work left: the re-plan
+    keeps both in flight from 0 (the waiting airframe once took a pack first and pushed
+    a flying route a recharge later)."""
+    body = _paper() | {"uav": {"storage_mb": 8.0, "airframes": 3, "packs": 2,
+                               "recharge_s": 900.0}}
+    plan = plan_layout(parse_layout(body), time_limit_s=5.0)
+
+    def waiting_below(t: float) -> bool:
+        up = [r.airframe for r in plan.routes if r.steps[0].arrival_s < t < r.steps[-1].arrival_s]
+        later = {r.airframe for r in plan.routes if r.steps[0].arrival_s > t}
+        return len(up) == 2 and any(a not in up and a < max(up) for a in later)
+
+    at = next(t for t in sorted(r.steps[0].arrival_s + 5 for r in plan.routes)
+              if waiting_below(t))
+    req = {**body, "previous_plan": json.loads(plan.model_dump_json()),
+           "fleet_state": fleet_state_at(plan, at)}
+    assert sum(s["status"] == "flying" for s in req["fleet_state"]) == 2
+    after = _replan(req)
+    _check(req, plan, after)
+    flying = [r for r in after.routes if r.status == "flying"]
+    assert len(flying) == 2 and all(r.steps[0].arrival_s == 0.0 for r in flying)
+    assert any(r.status == "planned" for r in after.routes)
+
+
+def test_a_sorties_re_plan_from_the_start_shifts_each_end_by_its_schedule(sorties) -> None:
+    """Nothing flown yet: every route planned; a first sortie's end_shift_s counts when
+    the re-plan's schedule has it take off (new landing minus the previous one), a later
+    sortie's is null (its previous landing is on the mission's clock)."""
+    body, plan, _ = sorties
+    after = _replan({**body, "previous_plan": json.loads(plan.model_dump_json())})
+    was = {r.uav: (r.steps[0].arrival_s, r.steps[-1].arrival_s) for r in plan.routes}
+    assert after.schedule is not None
+    for r in after.routes:
+        assert r.status == "planned"
+        began, ended = was[r.uav]
+        if began > 0:
+            assert r.end_shift_s is None
+        else:
+            assert r.end_shift_s == pytest.approx(r.steps[-1].arrival_s - ended, abs=1e-6)
+    assert any(was[r.uav][0] == 0 and r.steps[0].arrival_s > 0 for r in after.routes)
+
+
+def test_every_airframe_lost_leaves_the_rest_unflown_and_says_so(sorties) -> None:
+    """Both airframes' UAVs lost: what is left is on no airframe, each a schedule
+    violation naming why; more routes in flight than airframes is refused."""
+    body, plan, at = sorties
+    state = fleet_state_at(plan, at)
+    for s in state:
+        s.update(status="lost", position=None, battery_left_wh=None)
+    after = _replan({**body, "previous_plan": json.loads(plan.model_dump_json()),
+                     "fleet_state": state})
+    assert after.routes and all(r.airframe is None for r in after.routes)
+    kinds = {(v.kind, v.detail) for v in after.summary.violations}
+    assert ("schedule", "no airframe of its type is left (every one was lost)") in kinds
+    one = {**body, "uav": {**body["uav"], "airframes": 1},
+           "previous_plan": json.loads(plan.model_dump_json()),
+           "fleet_state": fleet_state_at(plan, at)}
+    with pytest.raises(InvalidInput, match="airframes"):
+        _replan(one)

@@ -201,3 +201,28 @@ def test_sorties_moved_between_airframes_stay_on_their_type(monkeypatch):
     assert [len(f) for f in got.frames] == [2, 2]
     if clear:
         assert max(days(got)) <= cap + 1e-6
+
+
+def test_reassign_moves_a_sortie_only_to_another_airframe_of_its_type():
+    """Airframes 0-1 of type 0, 2 of type 1, 3-4 alone (an unlimited type 2): many draws
+    move sorties, each to an airframe of its own type that is not alone."""
+    import numpy as np
+
+    from uavwpt.solvers.sorties import _held
+
+    a_type = np.array([0, 0, 1, 2, 2])
+    alone = np.array([False, False, False, True, True])
+    size = np.array([3, 2, 4, 1, 0])
+    rtype = np.array([0, 0, 1, 2, 0])
+    rframe = np.array([0, 1, 2, 3, -1])
+    moved = 0
+    for _ in range(2000):
+        before = rframe.copy()
+        _held._reassign(size, rtype, rframe, a_type, alone)
+        changed = np.flatnonzero(rframe != before)
+        assert len(changed) <= 1
+        for r in changed:
+            moved += 1
+            assert a_type[rframe[r]] == rtype[r] and not alone[rframe[r]]
+    assert moved > 100
+    assert rframe[3] == 3 and rframe[2] == 2  # an alone sortie, and the one of type 1

@@ -60,6 +60,9 @@ def replan(layout: Layout) -> Plan:
     if any(m.params.uav.airframes is not None for m in layout.fleet):
         schedule_plan(layout, out, flying=[_in_flight(layout, prev, out, t)
                                            for t in range(len(layout.fleet))])
+        for route in out.routes:  # a route not begun may now take off later
+            if route.status == "planned" and route.end_shift_s is not None:
+                route.end_shift_s += route.steps[0].arrival_s
     out.changes = _changes(layout, rem, prev, s, left_out, repaired)
     out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
     return out
@@ -67,36 +70,37 @@ def replan(layout: Layout) -> Plan:
 
 def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFlight | None:
     """Type t's airframes now: each with the route it flies (the previous plan's airframe
-    of that route where it names one, else the first free), none, or None when its UAV
-    was lost. None when the type's airframes are unlimited, or fewer than its routes in
-    flight (then it is scheduled as a new plan)."""
+    of that route where it names a free one, else the first free), none, or None when its
+    UAV was lost. None when the type's airframes are unlimited."""
     member = layout.fleet[t]
     count = member.params.uav.airframes
     if count is None:
         return None
     frames: InFlight = [[] for _ in range(count)]
 
-    def airframe_of(uav: int) -> int | None:
-        name = prev.routes[uav].airframe or ""
-        tail = name.removeprefix(f"{member.name}-")
-        a = int(tail) - 1 if tail.isdigit() and tail != name else -1
-        return a if 0 <= a < count and frames[a] == [] else None
+    def named(uav: int) -> int | None:
+        name = prev.routes[uav].airframe if uav in prev.routes else None
+        tail = (name or "").removeprefix(f"{member.name}-")
+        a = int(tail) - 1 if name and tail != name and tail.isdecimal() else -1
+        return a if 0 <= a < count else None
 
     for uav, st in sorted(prev.state.items()):
-        if st.status == "lost" and prev.route_type.get(uav) == t:
-            a = airframe_of(uav)
-            if a is not None:
-                frames[a] = None
+        a = named(uav)
+        if st.status == "lost" and prev.route_type.get(uav) == t and a is not None:
+            frames[a] = None
     flying = [(i, r.uav) for i, r in enumerate(out.routes)
               if r.uav_type == member.name and r.status == "flying"]
-    for i, uav in flying:
-        a = airframe_of(uav) if uav in prev.routes else None
-        free = [b for b, f in enumerate(frames) if f == []]
-        if a is None and not free:
-            return None
-        frames[free[0] if a is None else a] = [i]
-    if all(f is None for f in frames):  # every airframe lost: the plan says what is left
-        return None
+    unnamed = []
+    for i, uav in flying:  # those on the airframe the previous plan names first
+        a = named(uav)
+        if a is not None and frames[a] == []:
+            frames[a] = [i]
+        else:
+            unnamed.append(i)
+    for i in unnamed:  # read_previous refuses more in flight than airframes
+        a = next((b for b, f in enumerate(frames) if f == []),
+                 next(b for b, f in enumerate(frames) if f is None))
+        frames[a] = [i]
     return frames
 
 

@@ -45,6 +45,14 @@ def read_previous(layout: Layout) -> PreviousPlan:
     state = {s.route: s for s in layout.fleet_state}
     for i, s in enumerate(layout.fleet_state):
         errors += _state_errors(f"fleet_state.{i}", s, routes)
+    for t, member in enumerate(layout.fleet):
+        frames = member.params.uav.airframes
+        aloft = sum(1 for s in layout.fleet_state
+                    if s.status == "flying" and route_type.get(s.route) == t)
+        if frames is not None and aloft > frames:
+            errors.append(FieldError(loc="fleet_state", msg=f"{aloft} routes of "
+                                     f"{member.name!r} in flight, more than its {frames} "
+                                     "airframes"))
     if errors:
         raise InvalidInput(errors, INVALID_PREVIOUS_PLAN)
     energies = [r.energy_j.total for r in plan.routes if r.hover_point_ids]

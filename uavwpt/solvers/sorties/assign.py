@@ -63,13 +63,14 @@ def after_flying(duration_s: Sequence[float], crew: Crew,
     """A re-plan's schedule: per airframe its sortie in flight (or none; None: the
     airframe is lost) kept first, the airframe ready again at its landing plus the
     turnaround; the other sorties, the longest first, each onto the airframe whose day
-    ends first (never a lost one)."""
+    ends first (never a lost one; with every airframe lost, they are on none)."""
     out: Sequences = [list(seq or []) for seq in flying]
     open_ = [a for a, seq in enumerate(flying) if seq is not None]
     day = [day_s(seq, duration_s, crew) for seq in out]
     taken = {s for seq in out for s in seq}
-    for s in sorted((s for s in range(len(duration_s)) if s not in taken),
-                    key=lambda s: (-duration_s[s], s)):
+    rest = sorted((s for s in range(len(duration_s)) if s not in taken),
+                  key=lambda s: (-duration_s[s], s))
+    for s in rest if open_ else []:
         a = min(open_, key=lambda a: (day[a], a))
         day[a] += duration_s[s] + (crew.turnaround_s if out[a] else 0.0)
         out[a].append(s)

@@ -61,20 +61,22 @@ class Timetable:
 
 
 def timetable(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
-              crew: Crew) -> Timetable:
+              crew: Crew, aloft: Sequence[int] = ()) -> Timetable:
     """Fly each airframe's sorties in order: an airframe takes off when it is ready (at 0,
     or its last landing plus the turnaround) and a charged pack is (the earliest ready
     one); a landed pack is ready again recharge_s later. Airframes are served in the order
-    they are ready (ties: the lower airframe); a sortie no pack is left for never starts
+    they are ready (ties: those in `aloft`, a re-plan's airframes whose first sortie is in
+    the air now, then the lower airframe); a sortie no pack is left for never starts
     (start and end inf)."""
     n = len(duration_s)
     out = Timetable([-1] * n, [0] * n, [-1] * n, [NEVER] * n, [NEVER] * n)
     packs = [(0.0, p) for p in range(crew.packs if crew.packs is not None else n)]
-    ready = [(0.0, a) for a, seq in enumerate(sequences) if seq]
+    first = set(aloft)
+    ready = [(0.0, a not in first, a) for a, seq in enumerate(sequences) if seq]
     heapq.heapify(ready)
     place = [0] * len(sequences)
     while ready:
-        t, a = heapq.heappop(ready)
+        t, _, a = heapq.heappop(ready)
         s = sequences[a][place[a]]
         out.airframe[s], out.place[s] = a, place[a]
         place[a] += 1
@@ -87,7 +89,7 @@ def timetable(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
         if crew.recharge_s is not None:
             heapq.heappush(packs, (end + crew.recharge_s, p))
         if place[a] < len(sequences[a]):
-            heapq.heappush(ready, (end + crew.turnaround_s, a))
+            heapq.heappush(ready, (end + crew.turnaround_s, True, a))
     _mark_unflown(sequences, out, place)
     return out
 

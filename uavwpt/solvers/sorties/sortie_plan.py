@@ -77,7 +77,8 @@ def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = No
         now = None if flying is None or t >= len(flying) else flying[t]
         seqs = assign(durations, crew, start) if now is None else after_flying(
             durations, crew, [None if seq is None else [local[r] for r in seq] for seq in now])
-        tt = timetable(seqs, durations, crew)
+        tt = timetable(seqs, durations, crew,
+                       [] if now is None else [a for a, seq in enumerate(now) if seq])
         _put_on_airframes([out.routes[i] for i in ids], tt, member.name, start_time)
         schedule += _airframes_out(out, ids, seqs, tt, member.name, start_time)
         bound = max(bound, lower_bound_s(durations, crew))
@@ -95,6 +96,9 @@ def _put_on_airframes(routes: list[RouteOut], tt: Timetable, name: str,
                       start_time: datetime | None) -> None:
     """Each route's airframe and sortie, and its steps from its take-off."""
     for j, route in enumerate(routes):
+        if tt.airframe[j] < 0:  # a re-plan's route with every airframe of its type lost
+            route.airframe, route.sortie = None, None
+            continue
         route.airframe = f"{name}-{tt.airframe[j] + 1}"
         route.sortie = tt.place[j] + 1
         offset = tt.start_s[j] if tt.start_s[j] < NEVER else 0.0
@@ -129,7 +133,9 @@ def _airframes_out(out: Plan, ids: list[int], seqs: Sequences, tt: Timetable, na
 def _schedule_violations(layout: Layout, unflown: list[RouteOut],
                          makespan_s: float) -> list[Violation]:
     out = [Violation(kind="schedule", subject=f"uav {r.uav}",
-                     detail=f"sortie {r.sortie} of {r.airframe}: no charged pack is left")
+                     detail=f"sortie {r.sortie} of {r.airframe}: no charged pack is left"
+                     if r.airframe is not None else "no airframe of its type is left "
+                     "(every one was lost)")
            for r in unflown]
     limit = layout.options.makespan_limit_s
     if limit is not None and makespan_s > limit * (1 + 1e-9):
