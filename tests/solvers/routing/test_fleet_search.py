@@ -2,6 +2,8 @@
 plan can do without dropped, runs repeated from their best plan."""
 
 import dataclasses
+import json
+from pathlib import Path
 
 import numpy as np
 from hypothesis import given, settings
@@ -12,6 +14,8 @@ from uavwpt.solvers.routing.encoding import all_fit, from_arrays, kernel_args, t
 from uavwpt.solvers.routing.fleet import drop_routes, solve_fleet, trim_rows
 from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
 from uavwpt.solvers.routing.stop import MaxIterations
+
+DATA = Path(__file__).parent.parent / "data"
 
 
 def cost(problem, R, size, rtype) -> float:
@@ -80,14 +84,20 @@ def test_runs_repeated_from_their_best_plan_search_on_and_stay_deterministic():
 
 
 def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
-    """A battery-bound fleet from three depots (K=196) whose converged search keeps a
+    """A battery-bound fleet from three depots (K=188) whose converged search keeps a
     route of one hover point: the phase places it in the others (no row left to open)
-    for at most fleet_route_worth more energy; every route fits, every point is routed."""
+    for at most fleet_route_worth more energy; every route fits, every point is routed.
+    Its hover points are given (LS-FCM's, frozen: they differ by a few between CPUs)."""
+    from uavwpt.schema.request import ExplicitHoverPoint, HoverPointSpec
     from uavwpt.solvers.generate import generate_battery_fleet_layout
     from uavwpt.solvers.layout import Layout
     from uavwpt.solvers.pipeline import stages_before_routing
 
-    _, _, problem = stages_before_routing(Layout(generate_battery_fleet_layout(3)))
+    frozen = json.loads((DATA / "battery-fleet-4-hover-points.json").read_text())
+    points = [ExplicitHoverPoint(**p) for p in frozen["points"]]
+    req = generate_battery_fleet_layout(4).model_copy(
+        update={"hover_points": HoverPointSpec(points=points)})
+    _, _, problem = stages_before_routing(Layout(req))
     stop = MaxIterations(10**7)
     without = solve_fleet(problem, stop, params=dataclasses.replace(DEFAULT_HEURISTIC,
                                                                     fleet_fewer_tries=0))
