@@ -6,12 +6,11 @@ seed."""
 import time
 
 import pytest
-from test_sortie_plans import body
+from test_sortie_plans import body, two_types
 
 import uavwpt.solvers.sorties.held as held
 import uavwpt.solvers.sorties.sortie_plan as sortie_plan
 from uavwpt.schema.request import parse_layout
-from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.sorties.held import HeldSearch, lower_makespan, makespan_s
 from uavwpt.solvers.sorties.makespan import first_frames, plan_key, shorten_makespan
@@ -33,19 +32,6 @@ def captured(layout: dict | None = None, **kw):
         mp.setattr(sortie_plan, "shorten_makespan", capture)
         plan_layout(parse_layout(layout or body(n=160, k=32, objective="makespan", **kw)))
     return got["x"]
-
-
-def two_types() -> dict:
-    """Two types at two depots, 2 airframes each, one with 3 packs recharged in 900 s."""
-    out = generate_layout(160, 32, seed=3).model_dump(mode="json", include={"iotds"})
-    return out | {
-        "hover_points": {"count": 32}, "time_limit_s": 5.0, "objective": "makespan",
-        "depots": [{"id": "w", "x": 100.0, "y": 500.0}, {"id": "e", "x": 900.0, "y": 500.0}],
-        "fleet": [{"id": "a", "depot": "w", "count": 6,
-                   "uav": {"storage_mb": 8.0, "airframes": 2}},
-                  {"id": "b", "depot": "e", "count": 6,
-                   "uav": {"storage_mb": 10.0, "airframes": 2, "packs": 3,
-                           "recharge_s": 900.0}}]}
 
 
 @pytest.fixture(scope="module")
@@ -191,7 +177,7 @@ def test_sorties_moved_between_airframes_stay_on_their_type(monkeypatch):
     clear keeps every day under the cap."""
     monkeypatch.setattr(held, "P_FRAME", 1.0)
     monkeypatch.setattr(held, "P_SORTIE", 0.5)
-    costs, routes, types = captured(two_types())
+    costs, routes, types = captured(two_types(5.0) | {"objective": "makespan"})
     start = start_of(costs, routes, types)
     assert len(set(types)) == 2
     cap = held.longest_day_s(start) * 0.98

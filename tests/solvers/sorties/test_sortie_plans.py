@@ -168,18 +168,24 @@ def test_a_sortie_no_pack_is_left_for_is_a_schedule_violation():
     assert [len(a.sorties) for a in plan.schedule] == [1]
 
 
+def two_types(time_limit_s: float) -> dict:
+    """Two types at two depots, 2 airframes each, one with 3 packs recharged in 900 s."""
+    out = generate_layout(160, 32, seed=3).model_dump(mode="json", include={"iotds"})
+    return out | {
+        "hover_points": {"count": 32}, "time_limit_s": time_limit_s,
+        "depots": [{"id": "w", "x": 100.0, "y": 500.0}, {"id": "e", "x": 900.0, "y": 500.0}],
+        "fleet": [{"id": "a", "depot": "w", "count": 6,
+                   "uav": {"storage_mb": 8.0, "airframes": 2}},
+                  {"id": "b", "depot": "e", "count": 6,
+                   "uav": {"storage_mb": 10.0, "airframes": 2, "packs": 3,
+                           "recharge_s": 900.0}}]}
+
+
 def test_a_mixed_fleets_makespan_plan_lands_before_its_energy_plan():
     """Two types from two depots, 2 airframes each, one with 3 packs recharged in 900 s:
     the makespan objective lands earlier than the energy objective's schedule (its
     makespan search once saw every mixed fleet's makespan as inf), and recounts clean."""
-    out = generate_layout(160, 32, seed=3).model_dump(mode="json", include={"iotds"})
-    out |= {"hover_points": {"count": 32}, "time_limit_s": 10.0,
-            "depots": [{"id": "w", "x": 100.0, "y": 500.0}, {"id": "e", "x": 900.0, "y": 500.0}],
-            "fleet": [{"id": "a", "depot": "w", "count": 6,
-                       "uav": {"storage_mb": 8.0, "airframes": 2}},
-                      {"id": "b", "depot": "e", "count": 6,
-                       "uav": {"storage_mb": 10.0, "airframes": 2, "packs": 3,
-                               "recharge_s": 900.0}}]}
+    out = two_types(10.0)
     energy, _ = planned(out | {"objective": "energy"})
     plan, rc = planned(out | {"objective": "makespan"})
     assert rc.feasible, rc.problems

@@ -145,18 +145,29 @@ def _ruin(R, size, neigh, where, k, removed):
 
 
 @njit(cache=True, nogil=True)
+def _random_sortie(size):
+    """A random row with hover points; -1 when there is none."""
+    m = 0
+    for r in range(size.shape[0]):
+        m += size[r] > 0
+    if m == 0:
+        return -1
+    k = np.random.randint(m)
+    for r in range(size.shape[0]):
+        if size[r] > 0:
+            if k == 0:
+                return r
+            k -= 1
+    return -1
+
+
+@njit(cache=True, nogil=True)
 def _reassign(size, rtype, rframe, a_type, alone):
     """A random sortie moved to another random airframe of its type (not to one of an
     unlimited type's, each of which flies one sortie at most)."""
-    live = np.empty(size.shape[0], dtype=np.int64)
-    m = 0
-    for r in range(size.shape[0]):
-        if size[r] > 0:
-            live[m] = r
-            m += 1
-    if m == 0:
+    r = _random_sortie(size)
+    if r < 0:
         return
-    r = live[np.random.randint(m)]
     a = np.random.randint(a_type.shape[0])
     if a_type[a] != rtype[r] or alone[a] or a == rframe[r]:
         return
@@ -166,15 +177,9 @@ def _reassign(size, rtype, rframe, a_type, alone):
 @njit(cache=True, nogil=True)
 def _ruin_sortie(R, size, where, removed):
     """Every hover point of a random sortie taken out; their count."""
-    live = np.empty(size.shape[0], dtype=np.int64)
-    m = 0
-    for r in range(size.shape[0]):
-        if size[r] > 0:
-            live[m] = r
-            m += 1
-    if m == 0:
+    r = _random_sortie(size)
+    if r < 0:
         return 0
-    r = live[np.random.randint(m)]
     n = size[r]
     for i in range(n):
         removed[i] = R[r, i]
