@@ -348,6 +348,8 @@ def test_a_re_plan_of_sorties_keeps_the_flying_ones_on_their_airframes(sorties, 
             assert r.airframe not in lost and r.end_shift_s is None
             assert r.steps[0].arrival_s >= 120.0 - 1e-6
     assert {r.status for r in after.routes} == {"flying", "planned"}
+    if event == "lost":  # one airframe left flies everything in turn: the bound is met
+        assert after.summary.makespan_bound_s == pytest.approx(after.summary.makespan_s)
 
 
 def test_routes_in_flight_take_the_packs_first() -> None:

@@ -6,6 +6,7 @@ the schedule per airframe and the summary's makespan."""
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 from datetime import datetime, timedelta
 
 import numpy as np
@@ -81,7 +82,9 @@ def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = No
                        [] if now is None else [a for a, seq in enumerate(now) if seq])
         _put_on_airframes([out.routes[i] for i in ids], tt, member.name, start_time)
         schedule += _airframes_out(out, ids, seqs, tt, member.name, start_time)
-        bound = max(bound, lower_bound_s(durations, crew))
+        left = crew if now is None else replace(  # a re-plan: the airframes not lost
+            crew, airframes=max(1, sum(seq is not None for seq in now)))
+        bound = max(bound, lower_bound_s(durations, left))
         packs += tt.packs_used
         unflown += [out.routes[i] for j, i in enumerate(ids) if tt.start_s[j] >= NEVER]
     out.schedule = schedule
