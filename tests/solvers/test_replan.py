@@ -413,3 +413,18 @@ def test_every_airframe_lost_leaves_the_rest_unflown_and_says_so(sorties) -> Non
            "fleet_state": fleet_state_at(plan, at)}
     with pytest.raises(InvalidInput, match="airframes"):
         _replan(one)
+
+
+def test_routes_in_flight_without_an_airframe_name_get_one_each(sorties) -> None:
+    """A previous plan whose routes name no airframe (planned before sorties): the routes
+    in flight go onto free airframes, one each, from now."""
+    body, plan, at = sorties
+    previous = json.loads(plan.model_dump_json())
+    for r in previous["routes"]:
+        r["airframe"] = None
+    req = {**body, "previous_plan": previous, "fleet_state": fleet_state_at(plan, at)}
+    after = _replan(req)
+    _check(req, plan, after)
+    flying = [r for r in after.routes if r.status == "flying"]
+    assert flying and all(r.steps[0].arrival_s == 0.0 and r.sortie == 1 for r in flying)
+    assert len({r.airframe for r in flying}) == len(flying)

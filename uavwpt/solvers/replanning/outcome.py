@@ -98,9 +98,9 @@ def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFligh
         else:
             unnamed.append(i)
     for i in unnamed:  # read_previous refuses more in flight than airframes
-        a = next((b for b, f in enumerate(frames) if f == []),
-                 next(b for b, f in enumerate(frames) if f is None))
-        frames[a] = [i]
+        free = [b for b, f in enumerate(frames) if f == []] or [
+            b for b, f in enumerate(frames) if f is None]
+        frames[free[0]] = [i]
     return frames
 
 
