@@ -138,10 +138,16 @@ def _ruin(R, size, neigh, where, k, removed):
                 w += 1
         size[r] = w
         where[removed[i]] = -1
-    for i in range(n - 1, 0, -1):  # their order of re-insertion
+    _shuffle(removed, n)
+    return n
+
+
+@njit(cache=True, nogil=True)
+def _shuffle(removed, n):
+    """The first n of removed in a random order: their order of re-insertion."""
+    for i in range(n - 1, 0, -1):
         j = np.random.randint(i + 1)
         removed[i], removed[j] = removed[j], removed[i]
-    return n
 
 
 @njit(cache=True, nogil=True)
@@ -185,9 +191,7 @@ def _ruin_sortie(R, size, where, removed):
         removed[i] = R[r, i]
         where[R[r, i]] = -1
     size[r] = 0
-    for i in range(n - 1, 0, -1):
-        j = np.random.randint(i + 1)
-        removed[i], removed[j] = removed[j], removed[i]
+    _shuffle(removed, n)
     return n
 
 

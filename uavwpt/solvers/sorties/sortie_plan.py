@@ -75,11 +75,12 @@ def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = No
             [local[r] for r in seq if r in local] for seq in frames[t]]
         if start is not None and len(start) != crew.frames_for(len(ids)):
             start = None
-        now = None if flying is None or t >= len(flying) else flying[t]
+        frames_now = None if flying is None else flying[t]
+        now = None if frames_now is None else [
+            None if seq is None else [local[r] for r in seq] for seq in frames_now]
         seqs = assign(durations, crew, start) if now is None else after_flying(
-            durations, crew, [None if seq is None else [local[r] for r in seq] for seq in now])
-        tt = timetable(seqs, durations, crew,
-                       [] if now is None else [a for a, seq in enumerate(now) if seq])
+            durations, crew, now)
+        tt = timetable(seqs, durations, crew, [a for a, seq in enumerate(now or []) if seq])
         _put_on_airframes([out.routes[i] for i in ids], tt, member.name, start_time)
         schedule += _airframes_out(out, ids, seqs, tt, member.name, start_time)
         left = crew if now is None else replace(  # a re-plan: the airframes not lost
