@@ -83,11 +83,10 @@ def test_runs_repeated_from_their_best_plan_search_on_and_stay_deterministic():
 
 
 
-def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
-    """A battery-bound fleet from three depots (K=188) whose converged search keeps a
-    route of one hover point: the phase places it in the others (no row left to open)
-    for at most fleet_route_worth more energy; every route fits, every point is routed.
-    Its hover points are given (LS-FCM's, frozen: they differ by a few between CPUs)."""
+def battery_fleet_4():
+    """A battery-bound fleet from three depots (K=188) whose converged search, routes
+    free, keeps a route of one hover point. Its hover points are given (LS-FCM's, frozen:
+    they differ by a few between CPUs)."""
     from uavwpt.schema.request import ExplicitHoverPoint, HoverPointSpec
     from uavwpt.solvers.generate import generate_battery_fleet_layout
     from uavwpt.solvers.layout import Layout
@@ -97,21 +96,71 @@ def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
     points = [ExplicitHoverPoint(**p) for p in frozen["points"]]
     req = generate_battery_fleet_layout(4).model_copy(
         update={"hover_points": HoverPointSpec(points=points)})
-    _, _, problem = stages_before_routing(Layout(req))
+    return stages_before_routing(Layout(req))[2]
+
+
+def search_energy(problem, res) -> float:
+    """The search's cost of a result: scaled length plus each type's hover excess."""
+    _, _, _, _, scale, exc = kernel_args(problem)
+    return sum(float(scale[t]) * problem.route_length(r, t) + float(exc[t, r].sum())
+               for r, t in zip(res.routes, res.route_types, strict=True))
+
+
+FREE = dataclasses.replace(DEFAULT_HEURISTIC, fleet_route_cost=0.0)
+
+
+def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
+    """Routes free: the phase places the one-point route's hover point in the others (no
+    row left to open) for at most fleet_route_worth more energy; every route fits, every
+    point is routed."""
+    problem = battery_fleet_4()
     stop = MaxIterations(10**7)
-    without = solve_fleet(problem, stop, params=dataclasses.replace(DEFAULT_HEURISTIC,
+    without = solve_fleet(problem, stop, params=dataclasses.replace(FREE,
                                                                     fleet_fewer_tries=0))
-    got = solve_fleet(problem, stop)
+    got = solve_fleet(problem, stop, params=FREE)
     assert min(len(r) for r in without.routes) <= 2
     assert len(got.routes) < len(without.routes)
-    _, _, _, _, scale, exc = kernel_args(problem)
-
-    def energy(res):  # the search's cost: scaled length plus each type's hover excess
-        return sum(float(scale[t]) * problem.route_length(r, t) + float(exc[t, r].sum())
-                   for r, t in zip(res.routes, res.route_types, strict=True))
-
-    assert energy(got) <= energy(without) * (1 + DEFAULT_HEURISTIC.fleet_route_worth) + 1e-6
+    assert search_energy(problem, got) <= \
+        search_energy(problem, without) * (1 + FREE.fleet_route_worth) + 1e-6
     assert all(problem.route_fits(r, t) for r, t in zip(got.routes, got.route_types,
                                                          strict=True))
     assert sorted(i for r in got.routes for i in r) == \
         sorted(i for r in without.routes for i in r)
+
+
+def test_a_priced_route_is_longer_by_its_price_and_fits_where_it_fitted():
+    problem = fleet_problem(2, 30, 600.0)
+    priced = problem.priced(250.0)
+    rng = np.random.default_rng(0)
+    for _ in range(50):
+        t = int(rng.integers(len(problem.types)))
+        route = rng.permutation(np.arange(1, problem.n_hovers + 1))[:int(rng.integers(1, 8))]
+        assert np.isclose(priced.route_length(route, t), problem.route_length(route, t) + 250)
+        assert priced.route_fits(route, t) == problem.route_fits(route, t)
+    assert np.array_equal(priced.alone_fits(0), problem.alone_fits(0))
+    assert priced.route_length([], 0) == 0.0  # a route not flown costs nothing
+
+
+def test_priced_routes_keep_no_small_route_even_without_the_phase():
+    """With routes priced (the default) the search alone leaves no route of one or two
+    hover points on the layout where free routes keep one, at no more energy than the
+    free search plus one route's price per route it saves."""
+    from uavwpt.solvers.routing.fleet import fleet_rows, route_price_m, split_fleet
+
+    problem = battery_fleet_4()
+    stop = MaxIterations(10**7)
+    free = solve_fleet(problem, stop, params=dataclasses.replace(FREE, fleet_fewer_tries=0))
+    priced = solve_fleet(problem, stop, params=dataclasses.replace(DEFAULT_HEURISTIC,
+                                                                   fleet_fewer_tries=0))
+    assert min(len(r) for r in free.routes) <= 2 < min(len(r) for r in priced.routes)
+    assert len(priced.routes) < len(free.routes)
+    nodes, _ = split_fleet(problem)
+    rtype = fleet_rows(problem, nodes)
+    depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
+    price_m = route_price_m(problem, nodes, rtype, depots, 0, DEFAULT_HEURISTIC)
+    saved = len(free.routes) - len(priced.routes)
+    assert search_energy(problem, priced) <= search_energy(problem, free) + \
+        saved * price_m * max(float(t.flight_j_per_m) for t in problem.types) / \
+        float(problem.types[0].flight_j_per_m) + 1e-6
+    assert all(problem.route_fits(r, t) for r, t in zip(priced.routes, priced.route_types,
+                                                         strict=True))

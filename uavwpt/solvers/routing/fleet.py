@@ -166,13 +166,18 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     count per start, a deadline is shared). The plan leaving fewest hover points out,
     then cheapest (least energy), then the earliest start wins; then routes it can do
     without are dropped (`drop_routes`). Every route is within its type's battery and
-    storage."""
+    storage. The search prices every route (`route_price_m`, on `problem.priced`): its
+    plans trade up to that much energy for a route fewer; the energy returned is the
+    plan's own."""
     start = time.perf_counter()
     nodes, unrouted = split_fleet(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
     rtype = fleet_rows(problem, nodes)
     depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
+    given = problem
+    if params.fleet_route_cost > 0.0:
+        problem = problem.priced(route_price_m(problem, nodes, rtype, depots, seed, params))
     args = kernel_args(problem)
     report = locked_report(progress)
     if restarts is None:
@@ -198,7 +203,7 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
     R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes,
                               params.neighbours)
-    if not all_fit(problem, R, size, rt):  # a kernel bug: fleet_flyable mends it
+    if not all_fit(given, R, size, rt):  # a kernel bug: fleet_flyable mends it
         log.error("fleet search produced a route over its type's battery or storage")
     used = rows_used(size)
     routes = [[int(x) for x in R[r, 1:size[r] + 1]] for r in used]
@@ -207,6 +212,21 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     unrouted += [(c, reason) for c in nodes if c not in routed]
     return RoutingResult(routes, unrouted, iterations, [], why, "insertion",
                          [int(rt[r]) for r in used])
+
+
+def route_price_m(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
+                  depots: np.ndarray, seed: int, params: HeuristicParams) -> float:
+    """The search's price of a route, in metres of flight: params.fleet_route_cost times
+    the energy of the first start's greedy plan (its flight and hover energy in metres
+    of the first type's flight), so that routes the search would not keep at that price
+    are not in a plan stopped early either."""
+    args = kernel_args(problem)
+    D, _, w, _, scale, exc = args
+    kernels.seed_rng(seed)
+    R, size, _ = greedy_start(problem, nodes, rtype, depots, args, params.neighbours)
+    cost = kernels.total_cost(R, size, rtype.shape[0], rtype, D, scale, exc)
+    hover = float((scale[:, None] * w).min(axis=0)[nodes].sum())  # what exc leaves out
+    return params.fleet_route_cost * (cost + hover)
 
 
 def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import TYPE_CHECKING, Any
@@ -123,6 +124,22 @@ class RoutingProblem:
         return RoutingProblem(self.xy[idx], self.demand[idx], self.hover_m[idx], self.cap_data,
                               self.cap_len, max_routes,
                               dist=self.dist[np.ix_(idx, idx)] if self.bent else None)
+
+    def priced(self, route_m: float) -> RoutingProblem:
+        """The same problem with every route route_m metres longer (half on the leg out
+        of its depot, half on the leg back) and every battery route_m metres larger
+        (less 1e-12 of it, against rounding): the same routes fit, and each costs
+        route_m metres of its type's flight more. The fleet search's price of a route."""
+        dist = self.dist.copy()
+        hovers = np.arange(1, self.n_hovers + 1)
+        for depot in sorted({t.depot for t in self.types}):
+            dist[depot, hovers] += route_m / 2
+            dist[hovers, depot] += route_m / 2
+        types = tuple(dataclasses.replace(t, cap_len=(t.cap_len + route_m) * (1 - 1e-12))
+                      for t in self.types)
+        first = types[0]
+        return RoutingProblem(self.xy, self.demand, first.hover_m, first.cap_data,
+                              first.cap_len, self.max_routes, types, self.n_depots, dist)
 
     @property
     def n_hovers(self) -> int:

@@ -46,13 +46,15 @@ class HeuristicParams:
     small_restarts: int = 3  # ... and this many below small_below hover points, where
     small_below: int = 80  # runs are cheap and one run alone often stays in a local optimum
     fleet_restarts: int = 3  # further starts of a fleet search (random orders, two at a
-    fleet_large_restarts: int = 0  # time), and this many from fleet_large_from hover points
+    fleet_large_restarts: int = 1  # time), and this many from fleet_large_from hover points
     fleet_large_from: int = 150
     fleet_reheats: int = 3  # a start's runs again from its best until this many in a row
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many), and
     fleet_reheat_gain: float = 0.001  # one more, gain under this share of its cost
     fleet_fewer_tries: int = 2  # small routes the route-minimising phase tries to empty,
     fleet_route_worth: float = 0.001  # a route fewer worth this share of more energy
+    fleet_route_cost: float = 0.003  # each route's price in the fleet search: this share
+    # of its first greedy plan's energy (`fleet.route_price_m`); 0: routes are free
     # a depot this far off its hover points' centre (in their mean distance from it; None:
     # never) gets at least off_centre_restarts restarts, and the first run the patience
     # off_centre_no_improvement_per_hover where storage binds (`off_centre`)
@@ -84,7 +86,7 @@ class HeuristicParams:
             raise ValueError(f"HeuristicParams.first_no_improvement_per_hover must be > 0 "
                              f"or None, not {first!r}")
         for name in ("temperature", "fleet_growth", "fleet_reheat_gain", "fleet_route_worth",
-                     "off_centre_from"):
+                     "fleet_route_cost", "off_centre_from"):
             if name == "off_centre_from" and self.off_centre_from is None:
                 continue
             if not 0.0 <= getattr(self, name) < float("inf"):
