@@ -29,8 +29,11 @@ class HeuristicParams:
     (eight K=100 paper layouts: 0.36% over the best known plans, 216 iterations for the
     longest run, was 0.14% in 360) and doubled where the battery binds (fourteen
     battery-bound layouts: 0.15%, was 0.28%); ruins up to 60 hover points (K=500, five
-    seeds: 0.14% over PyVRP at 240 s, was 0.35% with 30). `uavwpt bench fast`, `bench
-    routing --layouts battery`, `bench scale`."""
+    seeds: 0.14% over PyVRP at 240 s, was 0.35% with 30). Fleets: each route priced at
+    0.3% of the first greedy plan's energy and two starts side by side from 150 hover
+    points (8 seeds of the fleet bench's layouts: 0.15-0.18% over the best plan found,
+    was 0.24-0.43%; docs/measured.md). `uavwpt bench fast`, `bench routing --layouts
+    battery|fleet`, `bench scale`."""
 
     neighbours: int = 12  # granular neighbourhood of the descent
     temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
