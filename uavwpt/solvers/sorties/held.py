@@ -31,6 +31,11 @@ P_FRAME = 0.1  # iterations that first move a random sortie to another airframe
 P_SORTIE = 0.05  # iterations whose ruin is a whole random sortie
 THRESHOLD = 0.02  # acceptance over the current plan's cost, falling to 0 over a call
 STEP = 0.01  # the first cut of the cap below the makespan reached
+# with several UAV types, until a cut is first missed, the next cut after a cap reached:
+# STEP_GROWTH times the last, at most MAX_STEP (the energy routes split the work between
+# the types by energy, not time: their first makespan is often far above the least)
+STEP_GROWTH = 2.0
+MAX_STEP = 0.16
 LEAST_STEP = 0.001  # a cut below this: the makespan has converged
 TRIES = 1000  # iterations that try to reach a cap
 POLISH = 3000  # iterations that save energy at each cap reached
@@ -170,23 +175,27 @@ def longest_day_s(state: SortieState) -> float:
 
 def lower_makespan(state: SortieState, deadline: float, seed: int = 0) -> SortieState:
     """The cap cut by STEP below the longest day reached while the search reaches it and
-    the timetable's makespan falls (the cut halved when not, until LEAST_STEP), energy
-    saved under each cap reached (kept when the timetable lands by the cap too), then
-    HOLD iterations at the last cap (kept when better). Never a later makespan than
-    `state`'s by the timetable."""
+    the timetable's makespan falls (the cut halved when not, until LEAST_STEP; with
+    several types doubled after each cap reached until one is first missed, up to
+    MAX_STEP), energy saved under each cap reached (kept when the timetable lands by the
+    cap too), then HOLD iterations at the last cap (kept when better). Never a later
+    makespan than `state`'s by the timetable."""
     from .makespan import plan_key
 
     search = HeldSearch(state, seed)
     tries, polish, hold = (search.scaled(n) for n in (TRIES, POLISH, HOLD))
     best, step = state, STEP
+    missed = len(state.costs.types) == 1  # one type: one STEP at a time
     while step >= LEAST_STEP and time.perf_counter() < deadline:
         cap = longest_day_s(best) * (1 - step)
         found, clear = search.run(best, cap, tries, until_clear=True)
         if not clear or makespan_s(found) >= makespan_s(best) - 1e-6:
-            step /= 2
+            step, missed = step / 2, True
             continue
         polished, clear = search.run(found, cap, polish)
         best = polished if clear and makespan_s(polished) <= cap + 1e-6 else found
+        if not missed:
+            step = min(step * STEP_GROWTH, MAX_STEP)
     if time.perf_counter() < deadline:
         held, clear = search.run(best, longest_day_s(best), hold)
         if clear and plan_key(held) < plan_key(best):
