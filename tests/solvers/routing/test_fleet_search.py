@@ -164,3 +164,16 @@ def test_priced_routes_keep_no_small_route_even_without_the_phase():
         float(problem.types[0].flight_j_per_m) + 1e-6
     assert all(problem.route_fits(r, t) for r, t in zip(priced.routes, priced.route_types,
                                                          strict=True))
+
+
+def test_progress_shows_the_plans_own_energy_not_its_price():
+    """The progress events of a priced search carry the unpriced cost: the last best
+    shown is the returned plan's own (the price of its 8-9 routes would add ~2.5%)."""
+    import pytest
+
+    problem = battery_fleet_4()
+    shown: list[float] = []
+    got = solve_fleet(problem, MaxIterations(10**7), progress=lambda p: shown.append(
+        p.best_length_m), params=dataclasses.replace(DEFAULT_HEURISTIC, fleet_fewer_tries=0))
+    assert shown
+    assert min(shown) == pytest.approx(search_energy(problem, got), rel=1e-3)

@@ -212,3 +212,31 @@ def test_reassign_moves_a_sortie_only_to_another_airframe_of_its_type():
             assert a_type[rframe[r]] == rtype[r] and not alone[rframe[r]]
     assert moved > 100
     assert rframe[3] == 3 and rframe[2] == 2  # an alone sortie, and the one of type 1
+
+
+def cuts_tried(monkeypatch, start: SortieState) -> list[float]:
+    """The cuts below the longest day reached that lower_makespan tries, in order."""
+    cuts: list[float] = []
+    real = HeldSearch.run
+
+    def run(self, state, cap_s, iterations, until_clear=False):
+        if until_clear:
+            cuts.append(1 - cap_s / held.longest_day_s(state))
+        return real(self, state, cap_s, iterations, until_clear)
+
+    monkeypatch.setattr(HeldSearch, "run", run)
+    lower_makespan(start, time.perf_counter() + 30.0, seed=0)
+    monkeypatch.undo()
+    return cuts
+
+
+def test_the_cut_grows_with_several_types_and_is_one_step_with_one(monkeypatch,
+                                                                   three_airframes):
+    """One type: no cut above STEP. Two types (their energy routes' makespan far above the
+    least): after a cut reached the next doubles, so a cut above STEP is tried."""
+    one = cuts_tried(monkeypatch, start_of(*three_airframes))
+    assert one and max(one) <= held.STEP + 1e-9
+    costs, routes, types = captured(two_types(5.0) | {"objective": "makespan"})
+    several = cuts_tried(monkeypatch, start_of(costs, routes, types))
+    assert several[0] == pytest.approx(held.STEP)
+    assert max(several) >= 2 * held.STEP - 1e-9

@@ -167,8 +167,9 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
     then cheapest (least energy), then the earliest start wins; then routes it can do
     without are dropped (`drop_routes`). Every route is within its type's battery and
     storage. The search prices every route (`route_price_m`, on `problem.priced`): its
-    plans trade up to that much energy for a route fewer; the energy returned is the
-    plan's own."""
+    plans trade up to that much energy for a route fewer, and the tolerances of
+    `_fewer_routes` and `drop_routes` count the price too; progress shows the plan's
+    own energy."""
     start = time.perf_counter()
     nodes, unrouted = split_fleet(problem)
     if not nodes:
@@ -217,9 +218,10 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
 def route_price_m(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
                   depots: np.ndarray, seed: int, params: HeuristicParams) -> float:
     """The search's price of a route, in metres of flight: params.fleet_route_cost times
-    the energy of the first start's greedy plan (its flight and hover energy in metres
-    of the first type's flight), so that routes the search would not keep at that price
-    are not in a plan stopped early either."""
+    the energy of a greedy plan (the first start's order, routes free; its flight and
+    hover energy in metres of the first type's flight; a route of another type pays those
+    metres of its own flight), so that routes the search would not keep at that price
+    are not in a plan stopped early either. Not under the stop: one greedy insertion."""
     args = kernel_args(problem)
     D, _, w, _, scale, exc = args
     kernels.seed_rng(seed)

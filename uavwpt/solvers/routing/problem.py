@@ -60,13 +60,14 @@ class RoutingProblem:
     n_depots: int = 1
     # the legs' lengths; None: straight legs (__post_init__ sets the matrix either way)
     dist: np.ndarray = field(default=None, repr=False)  # type: ignore[arg-type]
+    route_m: float = 0.0  # the metres every route's legs carry as its price (`priced`)
     bent: bool = field(default=False, init=False)  # dist was given (legs around zones)
 
     if TYPE_CHECKING:  # the generated __init__ as it is called: dist may be None
         def __init__(self, xy: np.ndarray, demand: np.ndarray, hover_m: np.ndarray,
                      cap_data: float, cap_len: float, max_routes: int | None = None,
                      types: tuple[UavType, ...] = (), n_depots: int = 1,
-                     dist: np.ndarray | None = None) -> None: ...
+                     dist: np.ndarray | None = None, route_m: float = 0.0) -> None: ...
 
     def __post_init__(self) -> None:
         if self.dist is None:
@@ -139,7 +140,19 @@ class RoutingProblem:
                       for t in self.types)
         first = types[0]
         return RoutingProblem(self.xy, self.demand, first.hover_m, first.cap_data,
-                              first.cap_len, self.max_routes, types, self.n_depots, dist)
+                              first.cap_len, self.max_routes, types, self.n_depots, dist,
+                              self.route_m + route_m)
+
+    def price_of(self, size: np.ndarray, rtype: np.ndarray | None, scale: np.ndarray
+                 ) -> float:
+        """What the rows' routes carry as their price, in the kernels' cost (metres of
+        the first type's flight): route_m times each flown row's type scale."""
+        if self.route_m == 0.0:
+            return 0.0
+        flown = size > 0
+        scales = scale[rtype[flown]] if rtype is not None else np.full(int(flown.sum()),
+                                                                       scale[0])
+        return self.route_m * float(scales.sum())
 
     @property
     def n_hovers(self) -> int:

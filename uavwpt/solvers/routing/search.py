@@ -30,8 +30,8 @@ class HeuristicParams:
     longest run, was 0.14% in 360) and doubled where the battery binds (fourteen
     battery-bound layouts: 0.15%, was 0.28%); ruins up to 60 hover points (K=500, five
     seeds: 0.14% over PyVRP at 240 s, was 0.35% with 30). Fleets: each route priced at
-    0.3% of the first greedy plan's energy and two starts side by side from 150 hover
-    points (8 seeds of the fleet bench's layouts: 0.15-0.18% over the best plan found,
+    0.3% of a greedy plan's energy (`fleet_route_cost`) and two starts side by side from
+    150 hover points (8 seeds of the fleet bench's layouts: 0.15-0.18% over the best plan found,
     was 0.24-0.43%; docs/measured.md). `uavwpt bench fast`, `bench routing --layouts
     battery|fleet`, `bench scale`."""
 
@@ -285,7 +285,7 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
         iterations += batch
         if progress:
             shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
-                                       scale, exc)
+                                       scale, exc) - problem.price_of(best_size, rtype, scale)
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         nominal = min(nominal * 2, params.batch_max)
     return IlsRun(best, best_R, best_size, iterations)
