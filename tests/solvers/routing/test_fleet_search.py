@@ -6,12 +6,14 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from instances import FLEET, fleet_problem, fleet_start
 
 from uavwpt.solvers.routing import _kernels as kernels
 from uavwpt.solvers.routing.encoding import all_fit, from_arrays, kernel_args, to_arrays
 from uavwpt.solvers.routing.fleet import drop_routes, solve_fleet, trim_rows
+from uavwpt.solvers.routing.problem import RoutingProblem
 from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
 from uavwpt.solvers.routing.stop import MaxIterations
 
@@ -128,17 +130,43 @@ def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
         sorted(i for r in without.routes for i in r)
 
 
-def test_a_priced_route_is_longer_by_its_price_and_fits_where_it_fitted():
-    problem = fleet_problem(2, 30, 600.0)
+def bent_fleet_problem() -> RoutingProblem:
+    """fleet_problem(2, 30, 600) with its legs given, a fifth of the hover-to-hover legs
+    unreachable (as round a no-fly zone) and the rest 10% longer than straight."""
+    from uavwpt.solvers.routing.problem import UNREACHABLE_M
+
+    straight = fleet_problem(2, 30, 600.0)
+    rng = np.random.default_rng(1)
+    dist = straight.dist * 1.1
+    hovers = np.arange(1, straight.n_hovers + 1)
+    cut = rng.random((hovers.size, hovers.size)) < 0.2
+    cut = np.triu(cut, 1) | np.triu(cut, 1).T
+    dist[np.ix_(hovers, hovers)] = np.where(cut, UNREACHABLE_M, dist[np.ix_(hovers, hovers)])
+    return RoutingProblem(straight.xy, straight.demand, straight.hover_m, straight.cap_data,
+                          straight.cap_len, straight.max_routes, straight.types,
+                          straight.n_depots, dist)
+
+
+@pytest.mark.parametrize("bent", [False, True])
+def test_a_priced_route_is_longer_by_its_price_and_fits_where_it_fitted(bent):
+    """Random routes of 1-7 hover points, some within their battery and some not (on
+    legs given round zones, some through an unreachable leg): the priced problem's route
+    is route_m longer and fits exactly where the route fitted."""
+    problem = bent_fleet_problem() if bent else fleet_problem(2, 30, 600.0)
     priced = problem.priced(250.0)
     rng = np.random.default_rng(0)
-    for _ in range(50):
+    fitted = []
+    for _ in range(200):
         t = int(rng.integers(len(problem.types)))
         route = rng.permutation(np.arange(1, problem.n_hovers + 1))[:int(rng.integers(1, 8))]
         assert np.isclose(priced.route_length(route, t), problem.route_length(route, t) + 250)
-        assert priced.route_fits(route, t) == problem.route_fits(route, t)
-    assert np.array_equal(priced.alone_fits(0), problem.alone_fits(0))
+        fitted.append(problem.route_fits(route, t))
+        assert priced.route_fits(route, t) == fitted[-1]
+    assert 0 < sum(fitted) < len(fitted)  # both kinds tried
+    for t in range(len(problem.types)):
+        assert np.array_equal(priced.alone_fits(t), problem.alone_fits(t))
     assert priced.route_length([], 0) == 0.0  # a route not flown costs nothing
+    assert priced.route_m == 250.0 and priced.priced(50.0).route_m == 300.0
 
 
 def test_priced_routes_keep_no_small_route_even_without_the_phase():
@@ -169,8 +197,6 @@ def test_priced_routes_keep_no_small_route_even_without_the_phase():
 def test_progress_shows_the_plans_own_energy_not_its_price():
     """The progress events of a priced search carry the unpriced cost: the last best
     shown is the returned plan's own (the price of its 8-9 routes would add ~2.5%)."""
-    import pytest
-
     problem = battery_fleet_4()
     shown: list[float] = []
     got = solve_fleet(problem, MaxIterations(10**7), progress=lambda p: shown.append(
