@@ -32,9 +32,23 @@ def plan_twice_from_cold(tmp: Path) -> ColdStart:
     out = ColdStart([], [], [])
     for i in range(2):
         t = time.perf_counter()
-        run = subprocess.run([sys.executable, "-m", "uavwpt.cli", "plan", str(layout),
-                              "--time-limit", str(TIME_LIMIT_S), "-o", str(tmp / f"{i}.json")],
-                             capture_output=True, text=True, env=dict(os.environ), timeout=1200)
+        run = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "uavwpt.cli",
+                "plan",
+                str(layout),
+                "--time-limit",
+                str(TIME_LIMIT_S),
+                "-o",
+                str(tmp / f"{i}.json"),
+            ],
+            capture_output=True,
+            text=True,
+            env=dict(os.environ),
+            timeout=1200,
+        )
         out.seconds.append(time.perf_counter() - t)
         assert run.returncode == 0, run.stderr
         out.stderr.append(run.stderr)

@@ -38,7 +38,8 @@ def numba_kernels(tmp_path_factory) -> None:
 def paper_layout() -> LayoutRequest:
     """The paper's setting with K = 100 hover points."""
     return generate_layout(500, 100, seed=1).model_copy(
-        update={"hover_points": HoverPointSpec(count=100)})
+        update={"hover_points": HoverPointSpec(count=100)}
+    )
 
 
 @pytest.fixture(scope="session")

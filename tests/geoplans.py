@@ -12,13 +12,19 @@ from uavwpt.solvers.pipeline import plan_layout
 
 ORIGIN = {"lat": 48.1, "lon": 11.5}
 # two routes on a small battery, and one IoTD too far to reach (unassigned)
-LAYOUT = {"depot": {"x": 0, "y": 0},
-          "iotds": [{"id": "a", "x": 300, "y": 0, "data_mb": 0.3},
-                    {"id": "b", "x": 305, "y": 8, "data_mb": 0.2},
-                    {"id": "c", "x": -300, "y": 40, "data_mb": 0.4},
-                    {"id": "d", "x": 0, "y": 320, "data_mb": 0.3},
-                    {"id": "far", "x": 9000, "y": 0, "data_mb": 0.3}],
-          "uav": {"battery_wh": 3.0}, "method": "nn2opt", "seed": 0}
+LAYOUT = {
+    "depot": {"x": 0, "y": 0},
+    "iotds": [
+        {"id": "a", "x": 300, "y": 0, "data_mb": 0.3},
+        {"id": "b", "x": 305, "y": 8, "data_mb": 0.2},
+        {"id": "c", "x": -300, "y": 40, "data_mb": 0.4},
+        {"id": "d", "x": 0, "y": 320, "data_mb": 0.3},
+        {"id": "far", "x": 9000, "y": 0, "data_mb": 0.3},
+    ],
+    "uav": {"battery_wh": 3.0},
+    "method": "nn2opt",
+    "seed": 0,
+}
 
 
 @functools.cache

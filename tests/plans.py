@@ -33,8 +33,11 @@ def plan_differences(a: Any, b: Any, where: str = "plan", rel: float = REL) -> l
     if isinstance(a, list) and isinstance(b, list):
         if len(a) != len(b):
             return [f"{where}: {len(a)} items != {len(b)}"]
-        return [d for i, (x, y) in enumerate(zip(a, b, strict=True))
-                for d in plan_differences(x, y, f"{where}[{i}]", rel)]
+        return [
+            d
+            for i, (x, y) in enumerate(zip(a, b, strict=True))
+            for d in plan_differences(x, y, f"{where}[{i}]", rel)
+        ]
     return [] if a == b else [f"{where}: {a!r} != {b!r}"]
 
 

@@ -39,8 +39,9 @@ class Proc:
     def __init__(self, args: list[str], env: dict[str, str], log: Path) -> None:
         self.log = log
         self.handle = log.open("w")
-        self.popen = subprocess.Popen(args, env=env, stdout=self.handle, stderr=subprocess.STDOUT,
-                                      start_new_session=True)
+        self.popen = subprocess.Popen(
+            args, env=env, stdout=self.handle, stderr=subprocess.STDOUT, start_new_session=True
+        )
 
     def kill(self, sig: int = signal.SIGKILL) -> None:
         """Signal the process, its group and every descendant (an RQ work horse starts a
@@ -77,8 +78,10 @@ def wait_ready(url: str, proc: Proc, timeout: float = 90.0, status: int = 200) -
             raise RuntimeError(f"server exited:\n{proc.output()}")
         with contextlib.suppress(httpx.HTTPError):
             # readyz may be 503 by design (queue down); healthz says the app is up
-            if (httpx.get(url + "/healthz", timeout=2).status_code == 200
-                    and httpx.get(url + "/readyz", timeout=5).status_code == status):
+            if (
+                httpx.get(url + "/healthz", timeout=2).status_code == 200
+                and httpx.get(url + "/readyz", timeout=5).status_code == status
+            ):
                 return
         time.sleep(0.2)
     raise RuntimeError(f"server not ready in {timeout} s:\n{proc.output()}")
@@ -92,11 +95,24 @@ class Url(str):
 
 
 @contextlib.contextmanager
-def api(tmp: Path, ready_status: int = 200, log_level: str = "warning",
-        **settings: str) -> Iterator[Url]:
+def api(
+    tmp: Path, ready_status: int = 200, log_level: str = "warning", **settings: str
+) -> Iterator[Url]:
     port = free_port()
-    proc = Proc([sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
-                 "--log-level", log_level], env_with(**settings), tmp / f"api-{port}.log")
+    proc = Proc(
+        [
+            sys.executable,
+            "-m",
+            "uavwpt.cli",
+            "serve",
+            "--port",
+            str(port),
+            "--log-level",
+            log_level,
+        ],
+        env_with(**settings),
+        tmp / f"api-{port}.log",
+    )
     url = Url(f"http://127.0.0.1:{port}")
     url.pid = proc.popen.pid
     url.log = proc.log
@@ -108,8 +124,11 @@ def api(tmp: Path, ready_status: int = 200, log_level: str = "warning",
 
 
 def worker(tmp: Path, name: str, **settings: str) -> Proc:
-    return Proc([sys.executable, "-m", "uavwpt.cli", "worker", "--name", name],
-                env_with(**settings), tmp / f"worker-{name}.log")
+    return Proc(
+        [sys.executable, "-m", "uavwpt.cli", "worker", "--name", name],
+        env_with(**settings),
+        tmp / f"worker-{name}.log",
+    )
 
 
 def wait_job(url: str, job_id: str, until: set[str], timeout: float = 120.0) -> dict:

@@ -5,8 +5,13 @@ from pathlib import Path
 
 
 def run(*args: str, stdin: str | None = None) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "uavwpt.cli", *args], input=stdin,
-                          capture_output=True, text=True, timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "uavwpt.cli", *args],
+        input=stdin,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
 
 
 def test_generate_then_plan_then_plot(tmp_path: Path):
@@ -18,8 +23,18 @@ def test_generate_then_plan_then_plot(tmp_path: Path):
     data = [d["data_mb"] for d in body["iotds"]]
     assert min(data) >= 0.2 and max(data) <= 0.5
     out, png = tmp_path / "plan.json", tmp_path / "map.png"
-    r = run("plan", str(layout), "--method", "nn2opt", "--time-limit", "0.2", "-o", str(out),
-            "--plot", str(png))
+    r = run(
+        "plan",
+        str(layout),
+        "--method",
+        "nn2opt",
+        "--time-limit",
+        "0.2",
+        "-o",
+        str(out),
+        "--plot",
+        str(png),
+    )
     assert r.returncode == 0, r.stderr
     plan = json.loads(out.read_text())
     assert plan["summary"]["solver"]["method"] == "nn2opt"
@@ -37,9 +52,13 @@ def test_generate_is_seeded():
 
 
 def test_plan_reads_stdin_and_writes_json_to_a_pipe():
-    body = {"iotds": [{"id": "a", "x": 490, "y": 500, "data_mb": 0.3},
-                      {"id": "b", "x": 520, "y": 505, "data_mb": 0.2}],
-            "method": "nn2opt"}
+    body = {
+        "iotds": [
+            {"id": "a", "x": 490, "y": 500, "data_mb": 0.3},
+            {"id": "b", "x": 520, "y": 505, "data_mb": 0.2},
+        ],
+        "method": "nn2opt",
+    }
     r = run("plan", "-", "-q", stdin=json.dumps(body))
     assert r.returncode == 0, r.stderr
     plan = json.loads(r.stdout)
@@ -61,8 +80,20 @@ def test_bench_routing_runs_end_to_end(tmp_path: Path):
 
     pytest.importorskip("pyvrp")
     out = tmp_path / "bench.md"
-    r = run("bench", "routing", "--sizes", "10", "--instances", "1", "--time-limit", "0.2",
-            "--reference-time", "0.3", "-o", str(out))
+    r = run(
+        "bench",
+        "routing",
+        "--sizes",
+        "10",
+        "--instances",
+        "1",
+        "--time-limit",
+        "0.2",
+        "--reference-time",
+        "0.3",
+        "-o",
+        str(out),
+    )
     assert r.returncode == 0, r.stderr[-2000:]
     assert "| 10 | heuristic" in out.read_text()
 
@@ -76,8 +107,16 @@ def test_plan_as_geojson(tmp_path: Path):
     features = FeatureCollection.model_validate(json.loads(r.stdout)).features
     assert [f.properties["kind"] for f in features].count("route") == 2
     out = tmp_path / "plan.geojson"
-    r = run("plan", "-", "-q", "--format", "geojson", "-o", str(out),
-            stdin=json.dumps(LAYOUT | {"origin": ORIGIN}))
+    r = run(
+        "plan",
+        "-",
+        "-q",
+        "--format",
+        "geojson",
+        "-o",
+        str(out),
+        stdin=json.dumps(LAYOUT | {"origin": ORIGIN}),
+    )
     assert r.returncode == 0 and json.loads(out.read_text())["type"] == "FeatureCollection"
 
 
@@ -111,11 +150,12 @@ def test_mission_of_a_plan_file_and_of_stdin(tmp_path: Path):
 def test_mission_errors_are_one_clear_line(tmp_path: Path):
     from geoplans import geographic_plan, metre_plan
 
-    cases = {"unknown uav": (geographic_plan().model_dump_json(), "7", "no route is flown "
-                                                                        "by uav 7"),
-             "no lat/lon": (metre_plan().model_dump_json(), "0", "origin"),
-             "not a plan": ('{"routes": []}', "0", "is not a plan JSON"),
-             "not JSON": ("QGC WPL 110", "0", "is not a plan JSON")}
+    cases = {
+        "unknown uav": (geographic_plan().model_dump_json(), "7", "no route is flown by uav 7"),
+        "no lat/lon": (metre_plan().model_dump_json(), "0", "origin"),
+        "not a plan": ('{"routes": []}', "0", "is not a plan JSON"),
+        "not JSON": ("QGC WPL 110", "0", "is not a plan JSON"),
+    }
     for stdin, uav, says in cases.values():
         r = run("mission", "-", "--uav", uav, stdin=stdin)
         assert r.returncode == 2 and says in r.stderr, r.stderr

@@ -42,8 +42,9 @@ def test_warm_up_says_what_it_did():
     import subprocess
     import sys
 
-    run = subprocess.run([sys.executable, "-m", "uavwpt.cli", "warm-up"], capture_output=True,
-                         text=True, timeout=600)
+    run = subprocess.run(
+        [sys.executable, "-m", "uavwpt.cli", "warm-up"], capture_output=True, text=True, timeout=600
+    )
     assert run.returncode == 0, run.stderr
     assert "planning kernels ready in" in run.stdout
     assert "every kernel loaded from the cache" in run.stdout  # the session compiled them

@@ -23,15 +23,20 @@ def random_layout(seed: int) -> dict:
         xy = rng.uniform(0, 1000, (n, 2))
     elif kind == "clustered":
         centres = rng.uniform(0, 1000, (n // 5, 2))
-        xy = np.clip(centres[rng.integers(0, len(centres), n)] + rng.normal(0, 4, (n, 2)),
-                     0, 1000)
+        xy = np.clip(centres[rng.integers(0, len(centres), n)] + rng.normal(0, 4, (n, 2)), 0, 1000)
     else:
         t = rng.uniform(0, 1000, n)
         xy = np.c_[t, 500 + 0.3 * (t - 500) + rng.normal(0, 10, n)]
     depot = {"x": 500.0, "y": 500.0} if seed % 2 else {"x": 0.0, "y": 500.0}
-    return {"depot": depot, "seed": seed, "hover_points": {"count": int(rng.integers(10, 61))},
-            "iotds": [{"id": i, "x": float(x), "y": float(y),
-                       "data_mb": float(rng.uniform(0.2, 0.5))} for i, (x, y) in enumerate(xy)]}
+    return {
+        "depot": depot,
+        "seed": seed,
+        "hover_points": {"count": int(rng.integers(10, 61))},
+        "iotds": [
+            {"id": i, "x": float(x), "y": float(y), "data_mb": float(rng.uniform(0.2, 0.5))}
+            for i, (x, y) in enumerate(xy)
+        ],
+    }
 
 
 BODIES = [random_layout(s) for s in range(24)]
@@ -74,22 +79,42 @@ def test_cli_service_and_quality_job_agree(tmp_path):
     for i, body in enumerate(bodies):
         path = tmp_path / f"layout-{i}.json"
         path.write_text(json.dumps(body | {"time_limit_s": 30}))
-        out = subprocess.run([sys.executable, "-m", "uavwpt.cli", "plan", str(path),
-                              "--method", "heuristic", "-o", "-", "--quiet"],
-                             capture_output=True, text=True, check=True, timeout=300)
+        out = subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "uavwpt.cli",
+                "plan",
+                str(path),
+                "--method",
+                "heuristic",
+                "-o",
+                "-",
+                "--quiet",
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=300,
+        )
         cli.append(json.loads(out.stdout))
     with api(tmp_path, fast_threads="2") as url:
+
         def fast(body: dict) -> dict:
-            r = httpx.post(f"{url}/plan", json=body | {"mode": "fast", "time_limit_s": 30},
-                           timeout=120)
+            r = httpx.post(
+                f"{url}/plan", json=body | {"mode": "fast", "time_limit_s": 30}, timeout=120
+            )
             assert r.status_code == 200, r.text
             return r.json()
 
         with ThreadPoolExecutor(2) as pool:  # both planning threads busy
             served = list(pool.map(fast, bodies + bodies))
             every = list(pool.map(fast, BODIES + BODIES[::-1]))
-        job = httpx.post(f"{url}/plan", json=bodies[0] | {"mode": "quality", "time_limit_s": 30,
-                                                          "method": "heuristic"}, timeout=30)
+        job = httpx.post(
+            f"{url}/plan",
+            json=bodies[0] | {"mode": "quality", "time_limit_s": 30, "method": "heuristic"},
+            timeout=30,
+        )
         assert job.status_code == 202, job.text
         view = wait_job(url, job.json()["job_id"], {"succeeded", "failed"})
     for i in range(3):
@@ -112,8 +137,10 @@ def test_slm_and_the_agentic_loop_follow_the_same_rule(small_layout):
     body = json.loads(small_layout.model_dump_json())
     a, b = (plan_json(body, method="slm", time_limit_s=30, slm=runtime) for _ in range(2))
     assert routes(a) == routes(b) and a["summary"]["solver"]["stopped_by"] == "converged"
-    a, b = (plan_json(body | {"agentic_config": "A6"}, method="agentic", time_limit_s=60)
-            for _ in range(2))
+    a, b = (
+        plan_json(body | {"agentic_config": "A6"}, method="agentic", time_limit_s=60)
+        for _ in range(2)
+    )
     assert routes(a) == routes(b)
     assert a["summary"]["solver"]["stopped_by"] == "converged"
 
@@ -133,8 +160,9 @@ def test_a_quality_job_on_an_rq_worker_gives_the_cli_plan(tmp_path):
     w = worker(tmp_path, "det", **settings)
     try:
         with api(tmp_path, **settings) as url:
-            job = httpx.post(f"{url}/plan", json=body | {"mode": "quality",
-                                                         "method": "heuristic"}, timeout=30)
+            job = httpx.post(
+                f"{url}/plan", json=body | {"mode": "quality", "method": "heuristic"}, timeout=30
+            )
             assert job.status_code == 202, job.text
             view = wait_job(url, job.json()["job_id"], {"succeeded", "failed"})
     finally:

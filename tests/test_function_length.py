@@ -19,8 +19,9 @@ def long_functions(folder: Path) -> list[str]:
             if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
                 lines = node.end_lineno - node.lineno + 1
                 if lines > MAX_LINES:
-                    out.append(f"{path.relative_to(folder)}:{node.lineno} "
-                               f"{node.name} ({lines} lines)")
+                    out.append(
+                        f"{path.relative_to(folder)}:{node.lineno} {node.name} ({lines} lines)"
+                    )
     return out
 
 

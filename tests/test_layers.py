@@ -11,10 +11,15 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "uavwpt"
 FORBIDDEN = {
-    "schema": ("uavwpt.solvers", "uavwpt.bench", "uavwpt.service", "uavwpt.cli",
-               "uavwpt.view", "uavwpt.outputs"),
-    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view",
-                "uavwpt.outputs"),
+    "schema": (
+        "uavwpt.solvers",
+        "uavwpt.bench",
+        "uavwpt.service",
+        "uavwpt.cli",
+        "uavwpt.view",
+        "uavwpt.outputs",
+    ),
+    "solvers": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view", "uavwpt.outputs"),
     "outputs": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli", "uavwpt.view"),
     "view": ("uavwpt.bench", "uavwpt.service", "uavwpt.cli"),
     "service": ("uavwpt.bench",),
@@ -30,7 +35,7 @@ def imported_modules(source: str, package: str) -> list[str]:
         elif isinstance(node, ast.ImportFrom):
             base = package.split(".")
             if node.level:
-                base = base[:len(base) - node.level + 1]
+                base = base[: len(base) - node.level + 1]
                 mod = ".".join([*base, node.module] if node.module else base)
             else:
                 mod = node.module or ""
@@ -55,21 +60,34 @@ def test_no_wrong_way_imports(layer):
 
 
 def test_the_check_resolves_relative_imports():
-    names = imported_modules("from ...bench.routing import pyvrp_routes\nimport uavwpt.cli\n"
-                             "from ..routing import problem\n", "uavwpt.solvers.agentic")
+    names = imported_modules(
+        "from ...bench.routing import pyvrp_routes\nimport uavwpt.cli\n"
+        "from ..routing import problem\n",
+        "uavwpt.solvers.agentic",
+    )
     assert "uavwpt.bench.routing" in names
     assert "uavwpt.cli" in names
     assert "uavwpt.solvers.routing.problem" in names
 
 
 # the models moved to uavwpt.schema (issue 23); solvers.layout keeps only the core's Layout
-GONE = ("uavwpt.solvers.plan", "uavwpt.solvers.params", "uavwpt.solvers.reasons",
-        *(f"uavwpt.solvers.geo.{m}" for m in ("geojson", "mission", "qgc_plan", "zones",
-                                              "antimeridian", "lonlat")),
-        # no file name twice: these were plan.py, jobs.py, fleet.py and fast.py again
-        "uavwpt.service.routes.plan", "uavwpt.service.jobs", "uavwpt.bench.fleet",
-        "uavwpt.bench.fast", "uavwpt.service.errors", "uavwpt.solvers.airspace.zones",
-        "uavwpt.service.routes.geojson")
+GONE = (
+    "uavwpt.solvers.plan",
+    "uavwpt.solvers.params",
+    "uavwpt.solvers.reasons",
+    *(
+        f"uavwpt.solvers.geo.{m}"
+        for m in ("geojson", "mission", "qgc_plan", "zones", "antimeridian", "lonlat")
+    ),
+    # no file name twice: these were plan.py, jobs.py, fleet.py and fast.py again
+    "uavwpt.service.routes.plan",
+    "uavwpt.service.jobs",
+    "uavwpt.bench.fleet",
+    "uavwpt.bench.fast",
+    "uavwpt.service.errors",
+    "uavwpt.solvers.airspace.zones",
+    "uavwpt.service.routes.geojson",
+)
 LAYOUT_OWN = {"Layout", "FleetMember", "PlanOptions", "MAX_GEO_RADIUS_M", "FAR_ZONE_M"}
 
 
@@ -84,8 +102,8 @@ def test_the_old_paths_of_the_models_are_gone():
             for name in imported_modules(path.read_text(), package):
                 mod, _, attr = name.rpartition(".")
                 if any(name == g or name.startswith(g + ".") for g in GONE) or (
-                        mod == "uavwpt.solvers.layout"
-                                             and attr not in LAYOUT_OWN):
+                    mod == "uavwpt.solvers.layout" and attr not in LAYOUT_OWN
+                ):
                     bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
     assert not bad
 
@@ -114,13 +132,19 @@ def test_the_tests_import_no_bench():
     """What tests share with the benches lives outside bench/ (the recount, the layout
     generators, the stages before routing, /proc's processes)."""
     tests = Path(__file__).resolve().parent
-    bad = [str(p.relative_to(tests)) for p in sorted(tests.rglob("*.py"))
-           if any(n.startswith("uavwpt.bench") for n in _imports_of(p))]
+    bad = [
+        str(p.relative_to(tests))
+        for p in sorted(tests.rglob("*.py"))
+        if any(n.startswith("uavwpt.bench") for n in _imports_of(p))
+    ]
     assert not bad
 
 
-KERNELS = ("uavwpt.solvers.routing._kernels", "uavwpt.solvers.routing._moves",
-           "uavwpt.solvers.routing._ils")
+KERNELS = (
+    "uavwpt.solvers.routing._kernels",
+    "uavwpt.solvers.routing._moves",
+    "uavwpt.solvers.routing._ils",
+)
 
 
 def test_the_routing_kernels_are_imported_only_inside_routing():
@@ -132,8 +156,11 @@ def test_the_routing_kernels_are_imported_only_inside_routing():
     for path in sorted([*PACKAGE.rglob("*.py"), *(root / "tests").rglob("*.py")]):
         if routing in path.parents or (root / "tests" / "solvers" / "routing") in path.parents:
             continue
-        bad += [f"{path.relative_to(root)} imports {n}" for n in _imports_of(path)
-                if n.startswith(KERNELS)]
+        bad += [
+            f"{path.relative_to(root)} imports {n}"
+            for n in _imports_of(path)
+            if n.startswith(KERNELS)
+        ]
     assert not bad
 
 
@@ -156,7 +183,8 @@ def test_the_outputs_read_only_the_plan_and_the_frame():
         package = ".".join(path.relative_to(PACKAGE.parent).parts[:-1])
         for name in imported_modules(path.read_text(), package):
             if name.startswith("uavwpt.solvers") and not name.startswith(
-                    "uavwpt.solvers.geo.frame"):
+                "uavwpt.solvers.geo.frame"
+            ):
                 bad.append(f"{path.relative_to(PACKAGE.parent)} imports {name}")
     assert not bad
 
@@ -169,4 +197,3 @@ def test_no_module_name_twice():
         if path.name != "__init__.py":
             seen.setdefault(path.name, []).append(str(path.relative_to(PACKAGE)))
     assert {name: where for name, where in seen.items() if len(where) > 1} == {}
-

@@ -21,10 +21,20 @@ def square(x0: float, y0: float, x1: float, y1: float) -> list[list[float]]:
     return [[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]
 
 
-ZONES = [{"id": "holed", "polygon": {"type": "Polygon", "coordinates": [
-             square(600, 300, 800, 700), square(650, 450, 750, 550)]}},
-         {"id": "high", "floor_m": 50.0, "polygon": {"type": "Polygon",
-                                                     "coordinates": [square(100, 100, 300, 200)]}}]
+ZONES = [
+    {
+        "id": "holed",
+        "polygon": {
+            "type": "Polygon",
+            "coordinates": [square(600, 300, 800, 700), square(650, 450, 750, 550)],
+        },
+    },
+    {
+        "id": "high",
+        "floor_m": 50.0,
+        "polygon": {"type": "Polygon", "coordinates": [square(100, 100, 300, 200)]},
+    },
+]
 
 
 @pytest.fixture(scope="module")
@@ -54,7 +64,7 @@ def redness(fig, xy: tuple[float, float], half: int = 4) -> float:
     rgba = np.asarray(fig.canvas.buffer_rgba(), dtype=float)
     px, py = fig.axes[0].transData.transform(xy)
     row, col = round(rgba.shape[0] - float(py)), round(float(px))
-    window = rgba[row - half:row + half + 1, col - half:col + half + 1]
+    window = rgba[row - half : row + half + 1, col - half : col + half + 1]
     return float(np.mean(window[..., 0] - window[..., 1]))
 
 

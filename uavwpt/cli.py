@@ -28,25 +28,49 @@ class _Progress:
         if stage == "route" and now - self.last < 0.25:
             return
         self.last = now
-        print(f"[{stage}] " + " ".join(f"{k}={v}" for k, v in info.items()), file=sys.stderr,
-              flush=True)
+        print(
+            f"[{stage}] " + " ".join(f"{k}={v}" for k, v in info.items()),
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 def _summary_table(plan) -> str:
     s = plan.summary
     rows = [("uav", "type", "depot", "hovers", "length m", "data MB", "energy Wh", "battery")]
     for r in plan.routes:
-        rows.append((str(r.uav), r.uav_type, str(r.depot), str(len(r.hover_point_ids)),
-                     f"{r.length_m:.1f}", f"{r.data_mb:.2f}", f"{r.energy_j.total / 3600:.3f}",
-                     f"{r.battery_used:.1%}"))
-    rows.append(("all", "", "", str(s.hover_point_count), f"{s.total_length_m:.1f}",
-                 f"{sum(r.data_mb for r in plan.routes):.2f}", f"{s.total_energy_wh:.3f}", ""))
+        rows.append(
+            (
+                str(r.uav),
+                r.uav_type,
+                str(r.depot),
+                str(len(r.hover_point_ids)),
+                f"{r.length_m:.1f}",
+                f"{r.data_mb:.2f}",
+                f"{r.energy_j.total / 3600:.3f}",
+                f"{r.battery_used:.1%}",
+            )
+        )
+    rows.append(
+        (
+            "all",
+            "",
+            "",
+            str(s.hover_point_count),
+            f"{s.total_length_m:.1f}",
+            f"{sum(r.data_mb for r in plan.routes):.2f}",
+            f"{s.total_energy_wh:.3f}",
+            "",
+        )
+    )
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     lines = ["  ".join(c.rjust(w) for c, w in zip(row, widths, strict=True)) for row in rows]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    lines.append(f"solver {s.solver.method}  feasible {s.feasible}  unassigned "
-                 f"{len(plan.unassigned)}  violations {len(s.violations)}  "
-                 f"time {s.timings_ms.get('total', 0):.0f} ms")
+    lines.append(
+        f"solver {s.solver.method}  feasible {s.feasible}  unassigned "
+        f"{len(plan.unassigned)}  violations {len(s.violations)}  "
+        f"time {s.timings_ms.get('total', 0):.0f} ms"
+    )
     return "\n".join(lines + _schedule_lines(plan))
 
 
@@ -55,19 +79,24 @@ def _schedule_lines(plan) -> list[str]:
     if not any(len(a.sorties) > 1 for a in plan.schedule or []):
         return []
     s = plan.summary
-    out = [f"makespan {s.makespan_s:.0f} s (lower bound {s.makespan_bound_s:.0f} s), "
-           f"packs used {s.packs_used}"]
+    out = [
+        f"makespan {s.makespan_s:.0f} s (lower bound {s.makespan_bound_s:.0f} s), "
+        f"packs used {s.packs_used}"
+    ]
     for a in plan.schedule:
-        out.append(f"  {a.airframe}: " + ", ".join(
-            f"uav {x.uav} {x.start_s:.0f}-{x.end_s:.0f} s" for x in a.sorties))
+        out.append(
+            f"  {a.airframe}: "
+            + ", ".join(f"uav {x.uav} {x.start_s:.0f}-{x.end_s:.0f} s" for x in a.sorties)
+        )
     return out
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
     from .solvers.generate import generate_layout
 
-    req = generate_layout(args.iotds, args.centers, args.seed, side_m=args.side,
-                          spread_m=args.spread)
+    req = generate_layout(
+        args.iotds, args.centers, args.seed, side_m=args.side, spread_m=args.spread
+    )
     body = req.model_dump(include={"depot", "iotds"}, exclude_none=True)  # x, y: no lat/lon
     if args.hover_points:
         body["hover_points"] = {"count": args.hover_points}
@@ -88,8 +117,11 @@ def cmd_warm_up(args: argparse.Namespace) -> int:
     from .solvers.warmup import warm_up
 
     done = warm_up(say=None if args.quiet else _say)
-    what = (f"compiled {len(done.compiled)} kernels" if done.cold
-            else "every kernel loaded from the cache")
+    what = (
+        f"compiled {len(done.compiled)} kernels"
+        if done.cold
+        else "every kernel loaded from the cache"
+    )
     print(f"planning kernels ready in {done.seconds:.1f} s: {what}")
     return 0
 
@@ -107,9 +139,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
         layout = prepare(req)  # bad input is said before any compile
         warm_up(say=None if args.quiet else _say)  # before the plan's clock starts
         method = args.method or req.method
-        plan = plan_prepared(layout, method=method, time_limit_s=args.time_limit,
-                             progress=_Progress() if not args.quiet else None,
-                             slm=_slm(args.models_dir) if needs(method) == "slm" else None)
+        plan = plan_prepared(
+            layout,
+            method=method,
+            time_limit_s=args.time_limit,
+            progress=_Progress() if not args.quiet else None,
+            slm=_slm(args.models_dir) if needs(method) == "slm" else None,
+        )
     except InvalidInput as exc:
         print("invalid layout:", file=sys.stderr)
         for e in exc.errors:
@@ -192,8 +228,9 @@ def cmd_view(args: argparse.Namespace) -> int:
     from pydantic import ValidationError
 
     source = "stdin" if args.plan == "-" else args.plan
-    output = args.output or ("-" if args.plan == "-" else str(Path(args.plan).with_suffix(
-        ".html").name))
+    output = args.output or (
+        "-" if args.plan == "-" else str(Path(args.plan).with_suffix(".html").name)
+    )
     try:
         text = sys.stdin.read() if args.plan == "-" else Path(args.plan).read_text()
         _write_view(text, "plan" if args.plan == "-" else Path(args.plan).name, output)
@@ -202,8 +239,10 @@ def cmd_view(args: argparse.Namespace) -> int:
         return 2
     except (ValueError, ValidationError) as exc:  # not JSON, not a plan nor its GeoJSON
         first = str(exc).splitlines()[0]
-        print(f"uavwpt view: {source} is not a plan JSON or a plan's GeoJSON: {first}",
-              file=sys.stderr)
+        print(
+            f"uavwpt view: {source} is not a plan JSON or a plan's GeoJSON: {first}",
+            file=sys.stderr,
+        )
         return 2
     return 0
 
@@ -234,8 +273,10 @@ def cmd_mission(args: argparse.Namespace) -> int:
         where = ".".join(map(str, first["loc"])) + ": " if first["loc"] else ""
         more = f" (and {exc.error_count() - 1} more)" if exc.error_count() > 1 else ""
         source = "stdin" if args.plan == "-" else args.plan
-        print(f"uavwpt mission: {source} is not a plan JSON: {where}{first['msg']}{more}",
-              file=sys.stderr)
+        print(
+            f"uavwpt mission: {source} is not a plan JSON: {where}{first['msg']}{more}",
+            file=sys.stderr,
+        )
         return 2
     except InvalidInput as exc:  # NotGeographic, UnknownRoute/Sortie, a route without hovers
         print(f"uavwpt mission: {exc}", file=sys.stderr)
@@ -258,8 +299,10 @@ def _write_fence(path: str, text: str) -> None:
     if vertices:
         print(f"wrote {path} ({vertices} fence vertices)", file=sys.stderr)
     else:
-        print(f"wrote {path}: the plan has no no-fly zones that apply, so the fence is empty",
-              file=sys.stderr)
+        print(
+            f"wrote {path}: the plan has no no-fly zones that apply, so the fence is empty",
+            file=sys.stderr,
+        )
 
 
 def _slm(models_dir: str | None) -> SlmRuntime:
@@ -283,8 +326,14 @@ def cmd_serve(args: argparse.Namespace) -> int:
     from .service.settings import get_settings
 
     logs.configure(args.log_level)  # JSON lines, with the request id
-    uvicorn.run(create_app(get_settings()), host=args.host, port=args.port,
-                log_level=args.log_level, access_log=False, log_config=None)
+    uvicorn.run(
+        create_app(get_settings()),
+        host=args.host,
+        port=args.port,
+        log_level=args.log_level,
+        access_log=False,
+        log_config=None,
+    )
     return 0
 
 
@@ -324,14 +373,26 @@ def cmd_train(args: argparse.Namespace) -> int:
     from .solvers.slm.policy import SlmConfig
     from .solvers.slm.train import TrainConfig, train
 
-    model = SlmConfig(backbone=args.backbone, d_model=args.d_model, layers=args.layers,
-                      angles=not args.no_angles, context=not args.no_context,
-                      geometry=not args.no_geometry)
-    cfg = TrainConfig(out=args.out, minutes=args.minutes,
-                      sizes=tuple(int(s) for s in args.sizes.split(",")),
-                      warm_instances=args.warm_start, warm_epochs=args.warm_epochs,
-                      warm_share=args.warm_share, seed=args.seed, threads=args.threads,
-                      starts=args.starts, model=model)
+    model = SlmConfig(
+        backbone=args.backbone,
+        d_model=args.d_model,
+        layers=args.layers,
+        angles=not args.no_angles,
+        context=not args.no_context,
+        geometry=not args.no_geometry,
+    )
+    cfg = TrainConfig(
+        out=args.out,
+        minutes=args.minutes,
+        sizes=tuple(int(s) for s in args.sizes.split(",")),
+        warm_instances=args.warm_start,
+        warm_epochs=args.warm_epochs,
+        warm_share=args.warm_share,
+        seed=args.seed,
+        threads=args.threads,
+        starts=args.starts,
+        model=model,
+    )
     train(cfg, resume=args.resume)
     return 0
 
@@ -340,8 +401,14 @@ def cmd_export(args: argparse.Namespace) -> int:
     from .solvers.slm.export import export
 
     quality = json.loads(Path(args.quality).read_text()) if args.quality else None
-    export(Path(args.checkpoint), Path(args.models_dir), args.name, args.version,
-           make_default=not args.not_default, quality=quality)
+    export(
+        Path(args.checkpoint),
+        Path(args.models_dir),
+        args.name,
+        args.version,
+        make_default=not args.not_default,
+        quality=quality,
+    )
     return 0
 
 
@@ -372,69 +439,116 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("-o", "--output", default=None)
     g.set_defaults(func=cmd_generate)
 
-    w = sub.add_parser("warm-up", help="compile (or load) every planning kernel and cache it "
-                       "for this machine; says what it compiled and how long it took")
+    w = sub.add_parser(
+        "warm-up",
+        help="compile (or load) every planning kernel and cache it "
+        "for this machine; says what it compiled and how long it took",
+    )
     w.add_argument("-q", "--quiet", action="store_true", help="no line per kernel")
     w.set_defaults(func=cmd_warm_up)
 
     pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
     pl.add_argument("layout", help="layout JSON file, or - for stdin")
-    pl.add_argument("--method", choices=list(PLANNERS), default=None,
-                    help="; ".join(f"{p.name}: {p.what}" for p in PLANNERS.values()))
-    pl.add_argument("--models-dir", default=None,
-                    help="model registry for --method slm (default: UAVWPT_MODELS_DIR)")
+    pl.add_argument(
+        "--method",
+        choices=list(PLANNERS),
+        default=None,
+        help="; ".join(f"{p.name}: {p.what}" for p in PLANNERS.values()),
+    )
+    pl.add_argument(
+        "--models-dir",
+        default=None,
+        help="model registry for --method slm (default: UAVWPT_MODELS_DIR)",
+    )
     pl.add_argument("--time-limit", type=float, default=None, help="routing time limit, s")
-    pl.add_argument("--format", choices=["json", "geojson"], default="json",
-                    help="the plan JSON, or GeoJSON (needs lat/lon: a layout in lat/lon or "
-                         "with origin)")
+    pl.add_argument(
+        "--format",
+        choices=["json", "geojson"],
+        default="json",
+        help="the plan JSON, or GeoJSON (needs lat/lon: a layout in lat/lon or with origin)",
+    )
     pl.add_argument("-o", "--output", default=None, help="plan JSON (or GeoJSON) file")
-    pl.add_argument("--plot", default=None, help="draw the plan to this PNG (and, when "
-                    "uav.airframes is given, its schedule per airframe as a Gantt chart to "
-                    "<name>-schedule.png beside it)")
-    pl.add_argument("--view", default=None, metavar="HTML",
-                    help="write the plan view (map, timeline, battery, summary) as one HTML "
-                         "file that works opened from disk")
+    pl.add_argument(
+        "--plot",
+        default=None,
+        help="draw the plan to this PNG (and, when "
+        "uav.airframes is given, its schedule per airframe as a Gantt chart to "
+        "<name>-schedule.png beside it)",
+    )
+    pl.add_argument(
+        "--view",
+        default=None,
+        metavar="HTML",
+        help="write the plan view (map, timeline, battery, summary) as one HTML "
+        "file that works opened from disk",
+    )
     pl.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
-    pl.add_argument("--previous", default=None, metavar="PLAN",
-                    help="re-plan: the plan being flown (its previous_plan)")
-    pl.add_argument("--state", default=None, metavar="STATE",
-                    help="re-plan: the fleet_state JSON (a list; `uavwpt fly` writes one)")
+    pl.add_argument(
+        "--previous",
+        default=None,
+        metavar="PLAN",
+        help="re-plan: the plan being flown (its previous_plan)",
+    )
+    pl.add_argument(
+        "--state",
+        default=None,
+        metavar="STATE",
+        help="re-plan: the fleet_state JSON (a list; `uavwpt fly` writes one)",
+    )
     pl.set_defaults(func=cmd_plan)
 
-    fl = sub.add_parser("fly", help="a plan flown to a moment by its timeline: the "
-                                    "fleet_state a re-plan takes")
+    fl = sub.add_parser(
+        "fly", help="a plan flown to a moment by its timeline: the fleet_state a re-plan takes"
+    )
     fl.add_argument("plan", help="plan JSON file, or - for stdin")
     fl.add_argument("--at", type=float, required=True, help="seconds after take-off")
     fl.add_argument("-o", "--output", default=None, help="fleet_state JSON file")
     fl.set_defaults(func=cmd_fly)
 
-    mi = sub.add_parser("mission", help="one route of a plan as a MAVLink mission (QGC WPL "
-                                        "110 waypoints, or a QGroundControl .plan)")
+    mi = sub.add_parser(
+        "mission",
+        help="one route of a plan as a MAVLink mission (QGC WPL "
+        "110 waypoints, or a QGroundControl .plan)",
+    )
     mi.add_argument("plan", help="plan JSON file (with lat/lon), or - for stdin")
     flown = mi.add_mutually_exclusive_group(required=True)
     flown.add_argument("--uav", type=int, help="the route's uav number")
-    flown.add_argument("--airframe", default=None, help="or the airframe flying it "
-                       "(routes[].airframe, e.g. quad-1), with --sortie")
-    mi.add_argument("--sortie", type=int, default=1, help="with --airframe: its sortie "
-                    "(default 1)")
+    flown.add_argument(
+        "--airframe",
+        default=None,
+        help="or the airframe flying it (routes[].airframe, e.g. quad-1), with --sortie",
+    )
+    mi.add_argument("--sortie", type=int, default=1, help="with --airframe: its sortie (default 1)")
     mi.add_argument("--format", choices=["wpl", "qgc"], default="wpl")
     mi.add_argument("-o", "--output", default=None, help="mission file (default: stdout)")
-    mi.add_argument("--fence", default=None, metavar="FENCE",
-                    help="also write the no-fly zones that apply as a geofence, a QGC WPL "
-                         "110 file of exclusion polygon vertices (MAVProxy: fence load); "
-                         "without zones that apply, an empty fence. (The qgc .plan has "
-                         "them in its geoFence already.)")
+    mi.add_argument(
+        "--fence",
+        default=None,
+        metavar="FENCE",
+        help="also write the no-fly zones that apply as a geofence, a QGC WPL "
+        "110 file of exclusion polygon vertices (MAVProxy: fence load); "
+        "without zones that apply, an empty fence. (The qgc .plan has "
+        "them in its geoFence already.)",
+    )
     mi.set_defaults(func=cmd_mission)
 
-    vw = sub.add_parser("view", help="a plan (or its GeoJSON) as one self-contained HTML "
-                                     "page: map, timeline, battery, summary, exports")
+    vw = sub.add_parser(
+        "view",
+        help="a plan (or its GeoJSON) as one self-contained HTML "
+        "page: map, timeline, battery, summary, exports",
+    )
     vw.add_argument("plan", help="plan JSON or GeoJSON file, or - for stdin")
-    vw.add_argument("-o", "--output", default=None, help="HTML file (default: the plan's "
-                    "name with .html, here; stdout for -)")
+    vw.add_argument(
+        "-o",
+        "--output",
+        default=None,
+        help="HTML file (default: the plan's name with .html, here; stdout for -)",
+    )
     vw.set_defaults(func=cmd_view)
 
-    sv = sub.add_parser("serve", help="run the HTTP service (jobs in-process unless "
-                                      "UAVWPT_REDIS_URL is set)")
+    sv = sub.add_parser(
+        "serve", help="run the HTTP service (jobs in-process unless UAVWPT_REDIS_URL is set)"
+    )
     sv.add_argument("--host", default="127.0.0.1")
     sv.add_argument("--port", type=int, default=8000)
     sv.add_argument("--log-level", default="info")
@@ -443,32 +557,46 @@ def build_parser() -> argparse.ArgumentParser:
     w = sub.add_parser("worker", help="run an RQ worker for quality jobs (UAVWPT_REDIS_URL)")
     w.add_argument("--burst", action="store_true", help="exit when the queue is empty")
     w.add_argument("--name", default=None)
-    w.add_argument("--metrics-port", type=int, default=None,
-                   help="serve this worker's Prometheus metrics on this port")
+    w.add_argument(
+        "--metrics-port",
+        type=int,
+        default=None,
+        help="serve this worker's Prometheus metrics on this port",
+    )
     w.set_defaults(func=cmd_worker)
 
-    hk = sub.add_parser("hash-key", help="print a UAVWPT_API_KEYS_FILE line for the API "
-                                         "key read from stdin")
+    hk = sub.add_parser(
+        "hash-key", help="print a UAVWPT_API_KEYS_FILE line for the API key read from stdin"
+    )
     hk.add_argument("name", help="the key's name (in logs and job ownership)")
     hk.set_defaults(func=cmd_hash_key)
 
-    o = sub.add_parser("openapi", help="print the OpenAPI document as YAML (of a service "
-                       "with API keys: Bearer auth required)")
+    o = sub.add_parser(
+        "openapi",
+        help="print the OpenAPI document as YAML (of a service "
+        "with API keys: Bearer auth required)",
+    )
     o.add_argument("-o", "--output", default=None)
-    o.add_argument("--open", action="store_true",
-                   help="the document of a service without API keys (no auth)")
+    o.add_argument(
+        "--open", action="store_true", help="the document of a service without API keys (no auth)"
+    )
     o.set_defaults(func=cmd_openapi)
 
     t = sub.add_parser("train", help="train the SLM route planner (needs the train extra)")
     t.add_argument("--out", default="runs/slm")
     t.add_argument("--minutes", type=float, default=60.0)
     t.add_argument("--sizes", default="20,50,100")
-    t.add_argument("--warm-start", type=int, default=1500,
-                   help="instances solved by the heuristic for imitation (0: none)")
+    t.add_argument(
+        "--warm-start",
+        type=int,
+        default=1500,
+        help="instances solved by the heuristic for imitation (0: none)",
+    )
     t.add_argument("--starts", type=int, default=20, help="POMO starts per instance")
     t.add_argument("--warm-epochs", type=int, default=6)
-    t.add_argument("--warm-share", type=float, default=0.2,
-                   help="at most this share of the time for imitation")
+    t.add_argument(
+        "--warm-share", type=float, default=0.2, help="at most this share of the time for imitation"
+    )
     t.add_argument("--backbone", choices=["small", "minilm"], default="small")
     t.add_argument("--d-model", type=int, default=128)
     t.add_argument("--layers", type=int, default=3)
@@ -496,35 +624,65 @@ def build_parser() -> argparse.ArgumentParser:
     m.set_defaults(func=cmd_mcp)
 
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
-    b.add_argument("suite", choices=["routing", "core", "service", "load", "chaos", "slm",
-                                     "agentic", "fast", "scale", "airspace", "replan",
-                                     "sorties"])
+    b.add_argument(
+        "suite",
+        choices=[
+            "routing",
+            "core",
+            "service",
+            "load",
+            "chaos",
+            "slm",
+            "agentic",
+            "fast",
+            "scale",
+            "airspace",
+            "replan",
+            "sorties",
+        ],
+    )
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
     b.add_argument("--no-routing", action="store_true", help="scale: skip the routing rows")
-    b.add_argument("--heuristic-time", type=float, default=10.0,
-                   help="scale: the heuristic's time limit (a cap) and PyVRP's short run, s")
-    b.add_argument("--quality-time", type=float, default=60.0,
-                   help="scale: quality mode's time limit, s")
+    b.add_argument(
+        "--heuristic-time",
+        type=float,
+        default=10.0,
+        help="scale: the heuristic's time limit (a cap) and PyVRP's short run, s",
+    )
+    b.add_argument(
+        "--quality-time", type=float, default=60.0, help="scale: quality mode's time limit, s"
+    )
     b.add_argument("--jobs", type=int, default=16, help="chaos: quality jobs")
-    b.add_argument("--kill-every", type=float, default=4.0,
-                   help="chaos: seconds between worker kills")
+    b.add_argument(
+        "--kill-every", type=float, default=4.0, help="chaos: seconds between worker kills"
+    )
     b.add_argument("--max-time", type=float, default=300.0, help="chaos: give up after, s")
     b.add_argument("--duration", type=int, default=60, help="load: seconds per client level")
     b.add_argument("--sizes", default="20,50,100,200")
-    b.add_argument("--layouts", choices=["paper", "battery", "fleet", "geo"], default="paper",
-                   help="routing: the paper's layouts, layouts where the battery binds, two "
-                        "depots and two UAV types (fleet), or lat/lon layouts (geo)")
+    b.add_argument(
+        "--layouts",
+        choices=["paper", "battery", "fleet", "geo"],
+        default="paper",
+        help="routing: the paper's layouts, layouts where the battery binds, two "
+        "depots and two UAV types (fleet), or lat/lon layouts (geo)",
+    )
     b.add_argument("--instances", type=int, default=2)
     b.add_argument("--time-limit", type=float, default=1.0)
-    b.add_argument("--reference-time", type=float, default=30.0,
-                   help="PyVRP time limit per instance, s")
+    b.add_argument(
+        "--reference-time", type=float, default=30.0, help="PyVRP time limit per instance, s"
+    )
     b.add_argument("--requests", type=int, default=48, help="service: requests per level")
     b.add_argument("--job-time", type=float, default=2.0, help="service: quality job limit, s")
     b.add_argument("--threads", type=int, default=2, help="service: fast planning threads")
-    b.add_argument("--agent-time", type=float, default=5.0,
-                   help="agentic: seconds per configuration run")
-    b.add_argument("--fast-time", type=float, default=0.15,
-                   help="slm: fast mode's whole routing time (decode + polish), s")
+    b.add_argument(
+        "--agent-time", type=float, default=5.0, help="agentic: seconds per configuration run"
+    )
+    b.add_argument(
+        "--fast-time",
+        type=float,
+        default=0.15,
+        help="slm: fast mode's whole routing time (decode + polish), s",
+    )
     b.add_argument("--repeats", type=int, default=5, help="replan: timed runs per event")
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)

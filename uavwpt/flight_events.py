@@ -65,5 +65,7 @@ def new_iotds(iotds: list[dict], n: int, rng: np.random.Generator) -> list[dict]
         if str(cand) not in taken:
             ids.append(cand)
         k += 1
-    return [{"id": i, keys[0]: float(a), keys[1]: float(b), "data_mb": float(d)}
-            for i, (a, b), d in zip(ids, pts, data, strict=True)]
+    return [
+        {"id": i, keys[0]: float(a), keys[1]: float(b), "data_mb": float(d)}
+        for i, (a, b), d in zip(ids, pts, data, strict=True)
+    ]

@@ -37,8 +37,9 @@ def _gain(horizontal: float, uav: dict, ch: dict) -> float:
     p = min(1.0, max(0.0, p))
     d = math.hypot(horizontal, alt)
     beta0 = 10 ** (ch["beta0_db"] / 10)
-    return beta0 * (p * d ** -ch["alpha_los"] + (1 - p) * ch["nlos_attenuation"]
-                    * d ** -ch["alpha_nlos"])
+    return beta0 * (
+        p * d ** -ch["alpha_los"] + (1 - p) * ch["nlos_attenuation"] * d ** -ch["alpha_nlos"]
+    )
 
 
 def _fleet(request: dict[str, Any]) -> tuple[dict[str, dict], dict[str, tuple[float, float]]]:
@@ -50,14 +51,25 @@ def _fleet(request: dict[str, Any]) -> tuple[dict[str, dict], dict[str, tuple[fl
     for d in request.get("depots") or []:
         depots[d["id"]] = d
     if request.get("fleet"):
-        types = {f["id"]: {"uav": f["uav"], "depot": f["depot"] if f.get("depot") is not None
-                           else next(iter(depots)),
-                           "count": f["count"]} for f in request["fleet"]}
+        types = {
+            f["id"]: {
+                "uav": f["uav"],
+                "depot": f["depot"] if f.get("depot") is not None else next(iter(depots)),
+                "count": f["count"],
+            }
+            for f in request["fleet"]
+        }
     else:
-        types = {"default": {"uav": request["uav"], "depot": next(iter(depots)),
-                             "count": request.get("max_uavs")}}
-    return types, {k: (d["x"], d["y"]) if d.get("x") is not None else None
-                   for k, d in depots.items()}
+        types = {
+            "default": {
+                "uav": request["uav"],
+                "depot": next(iter(depots)),
+                "count": request.get("max_uavs"),
+            }
+        }
+    return types, {
+        k: (d["x"], d["y"]) if d.get("x") is not None else None for k, d in depots.items()
+    }
 
 
 def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) -> Recount:
@@ -73,12 +85,16 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
     iotds = {d["id"]: d for d in request["iotds"]}
     for a in [*plan["allocations"], *plan["unassigned"]]:
         if iotds[a.get("iotd_id", a.get("id"))].get("x") is None:
-            iotds[a.get("iotd_id", a.get("id"))] = {**iotds[a.get("iotd_id", a.get("id"))],
-                                                    "x": a["x"], "y": a["y"]}
+            iotds[a.get("iotd_id", a.get("id"))] = {
+                **iotds[a.get("iotd_id", a.get("id"))],
+                "x": a["x"],
+                "y": a["y"],
+            }
     hovers = {h["id"]: h for h in plan["hover_points"]}
     alloc = {a["iotd_id"]: a for a in plan["allocations"]}
-    serving = {h: r.get("uav_type", "default") for r in plan["routes"]
-               for h in r["hover_point_ids"]}
+    serving = {
+        h: r.get("uav_type", "default") for r in plan["routes"] for h in r["hover_point_ids"]
+    }
     per_type = Counter(r.get("uav_type", "default") for r in plan["routes"])
     for name, n in per_type.items():
         if name not in types:
@@ -89,8 +105,9 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
     served = Counter(a["iotd_id"] for a in plan["allocations"])
     for iid in iotds:
         if served[iid] + (iid in unassigned) != 1:
-            out.problems.append(f"IoTD {iid} served {served[iid]} times, "
-                                f"unassigned={iid in unassigned}")
+            out.problems.append(
+                f"IoTD {iid} served {served[iid]} times, unassigned={iid in unassigned}"
+            )
     if unassigned:
         out.problems.append(f"{len(unassigned)} IoTDs unassigned")
     hover_energy = {}
@@ -108,19 +125,21 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
             t_c = a["collect_s"]
             bits = t_c * ch["bandwidth_hz"] * math.log2(1 + g * energy / (noise * t_c))
             if bits < d["data_mb"] * 8e6 * (1 - rel):
-                out.problems.append(f"IoTD {iid} uploads {bits:.0f} of "
-                                    f"{d['data_mb'] * 8e6:.0f} bits")
+                out.problems.append(
+                    f"IoTD {iid} uploads {bits:.0f} of {d['data_mb'] * 8e6:.0f} bits"
+                )
             t_c_max = max(t_c_max, t_c)
-        e = ((uav["hover_power_w"] + uav["transmit_power_w"]) * t_e
-             + uav["hover_power_w"] * t_c_max)
+        e = (uav["hover_power_w"] + uav["transmit_power_w"]) * t_e + uav["hover_power_w"] * t_c_max
         hover_energy[hid] = e
         if abs(e - h["energy_j"]) > rel * max(1.0, e):
             out.problems.append(f"hover {hid}: energy {h['energy_j']} J, recounted {e} J")
     # a re-plan: the hover points served before it count as visited once
     ended = (plan.get("changes") or {}).get("landed", [])
-    visits = Counter(hid for r in [*plan["routes"], *ended]
-                     for hid in [*r.get("hover_point_ids", []),
-                                 *r.get("served_hover_point_ids", [])])
+    visits = Counter(
+        hid
+        for r in [*plan["routes"], *ended]
+        for hid in [*r.get("hover_point_ids", []), *r.get("served_hover_point_ids", [])]
+    )
     for hid in hovers:
         if visits[hid] != 1:
             out.problems.append(f"hover point {hid} visited {visits[hid]} times")
@@ -132,16 +151,18 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         uav = types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
         for z in _applying(zones, uav):
             if _too_close(shapely.Point(h["x"], h["y"]), z, margin):
-                out.problems.append(f"hover point {hid} lies within {margin:g} m of zone "
-                                    f"{z['id']!r}")
+                out.problems.append(
+                    f"hover point {hid} lies within {margin:g} m of zone {z['id']!r}"
+                )
     for r in plan["routes"]:
         kind = types.get(r.get("uav_type", "default"))
         if kind is None:
             continue
         uav = kind["uav"]
         if r.get("depot", kind["depot"]) != kind["depot"]:
-            out.problems.append(f"UAV {r['uav']}: depot {r['depot']}, its type is based at "
-                                f"{kind['depot']}")
+            out.problems.append(
+                f"UAV {r['uav']}: depot {r['depot']}, its type is based at {kind['depot']}"
+            )
         home = depot_xy[kind["depot"]]
         start = _in_flight(request, r)
         pts = [home if start is None else start.xy]
@@ -149,10 +170,10 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         pts.append(home)
         legs, bad_steps = _flown_legs(r, pts)
         length = sum(math.dist(a, b) for leg in legs for a, b in itertools.pairwise(leg))
-        energy = (uav["flight_power_w"] * length / uav["speed_mps"]
-                  + sum(hover_energy[h] for h in r["hover_point_ids"]))
-        data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"]
-                   for i in hovers[h]["iotd_ids"])
+        energy = uav["flight_power_w"] * length / uav["speed_mps"] + sum(
+            hover_energy[h] for h in r["hover_point_ids"]
+        )
+        data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"] for i in hovers[h]["iotd_ids"])
         out.total_length_m += length
         out.total_energy_j += energy
         reserve = uav.get("reserve_pct", 0.0)
@@ -160,8 +181,10 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         usable = pack - uav["battery_wh"] * 3600 * reserve / 100
         if energy > usable * (1 + 1e-9):
             less = f" less its {reserve:g}% reserve" if reserve else ""
-            out.problems.append(f"UAV {r['uav']}: {energy / 3600:.3f} Wh over the battery"
-                                f"{' left' if start else ''}{less} ({usable / 3600:.3f} Wh)")
+            out.problems.append(
+                f"UAV {r['uav']}: {energy / 3600:.3f} Wh over the battery"
+                f"{' left' if start else ''}{less} ({usable / 3600:.3f} Wh)"
+            )
         on_board = 0.0 if start is None else start.data_mb
         if data + on_board > uav["storage_mb"] * (1 + 1e-9):
             out.problems.append(f"UAV {r['uav']}: {data:.3f} MB over the storage")
@@ -171,8 +194,7 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         if bad_steps:
             out.problems.append(bad_steps)
         elif "steps" in r:
-            out.problems += _recount_steps(r, legs, hovers, hover_energy, iotds, uav, rel,
-                                           start)
+            out.problems += _recount_steps(r, legs, hovers, hover_energy, iotds, uav, rel, start)
     out.problems += schedule_problems(request, plan, rel)
     return out
 
@@ -193,8 +215,11 @@ def _in_flight(request: dict[str, Any], route: dict) -> _Start | None:
         return None
     state = next(s for s in request.get("fleet_state") or [] if s["route"] == route["uav"])
     pos = state["position"]
-    xy = (pos["x"], pos["y"]) if pos.get("x") is not None else (
-        route["steps"][0]["x"], route["steps"][0]["y"])
+    xy = (
+        (pos["x"], pos["y"])
+        if pos.get("x") is not None
+        else (route["steps"][0]["x"], route["steps"][0]["y"])
+    )
     return _Start(xy, state["battery_left_wh"] * 3600, state.get("data_mb", 0.0))
 
 
@@ -221,8 +246,9 @@ def _flown_legs(route: dict, pts: list[Point]) -> tuple[list[list[Point]], str |
     return legs, None
 
 
-def _check_legs(uav_no: int, legs: list[list[Point]], zones: list[dict], margin: float
-                ) -> list[str]:
+def _check_legs(
+    uav_no: int, legs: list[list[Point]], zones: list[dict], margin: float
+) -> list[str]:
     """Each leg no shorter than its straight chord, and no segment of it within the margin
     of a zone."""
     problems = []
@@ -234,9 +260,11 @@ def _check_legs(uav_no: int, legs: list[list[Point]], zones: list[dict], margin:
         line = shapely.LineString(leg) if len(set(leg)) > 1 else shapely.Point(leg[0])
         for z in zones:
             if _too_close(line, z, margin):
-                problems.append(f"UAV {uav_no} leg {j} ({leg[0]} -> {leg[-1]}, "
-                                f"{len(leg) - 2} via steps) comes {line.distance(z['shape']):.6g}"
-                                f" m from zone {z['id']!r}, margin {margin:g} m")
+                problems.append(
+                    f"UAV {uav_no} leg {j} ({leg[0]} -> {leg[-1]}, "
+                    f"{len(leg) - 2} via steps) comes {line.distance(z['shape']):.6g}"
+                    f" m from zone {z['id']!r}, margin {margin:g} m"
+                )
     return problems
 
 
@@ -263,10 +291,19 @@ def _request_zones(request: dict[str, Any]) -> list[dict]:
     (GeoJSON), floor_m, ceiling_m, with the schema's defaults."""
     given = request.get("no_fly_zones") or []
     if isinstance(given, dict):  # a FeatureCollection: the band in each feature's properties
-        given = [{**(f.get("properties") or {}), "polygon": f["geometry"],
-                  "id": _feature_id(f, i)} for i, f in enumerate(given.get("features", []))]
-    return [{"id": z["id"], "geometry": z["polygon"], "floor_m": z.get("floor_m", 0.0),
-             "ceiling_m": z.get("ceiling_m")} for z in given]
+        given = [
+            {**(f.get("properties") or {}), "polygon": f["geometry"], "id": _feature_id(f, i)}
+            for i, f in enumerate(given.get("features", []))
+        ]
+    return [
+        {
+            "id": z["id"],
+            "geometry": z["polygon"],
+            "floor_m": z.get("floor_m", 0.0),
+            "ceiling_m": z.get("ceiling_m"),
+        }
+        for z in given
+    ]
 
 
 def _feature_id(feature: dict, i: int) -> Any:
@@ -279,13 +316,17 @@ def _feature_id(feature: dict, i: int) -> Any:
 
 def _shape(polygons: list[list[list[list[float]]]]) -> shapely.Geometry:
     """The union of polygons given as rings of positions (the first two numbers: x, y)."""
-    return shapely.union_all([shapely.Polygon([p[:2] for p in rings[0]],
-                                              [[p[:2] for p in r] for r in rings[1:]])
-                              for rings in polygons])
+    return shapely.union_all(
+        [
+            shapely.Polygon([p[:2] for p in rings[0]], [[p[:2] for p in r] for r in rings[1:]])
+            for rings in polygons
+        ]
+    )
 
 
-def _zone_shapes(request: dict[str, Any], plan: dict[str, Any], types: dict[str, dict]
-                 ) -> tuple[list[dict], list[str]]:
+def _zone_shapes(
+    request: dict[str, Any], plan: dict[str, Any], types: dict[str, dict]
+) -> tuple[list[dict], list[str]]:
     """The request's zones with their metric shape: from the request's own coordinates,
     or for a lat/lon request the plan's `airspace.zones[].xy` (matched in order, by id);
     and what the plan's airspace block gets wrong."""
@@ -299,9 +340,15 @@ def _zone_shapes(request: dict[str, Any], plan: dict[str, Any], types: dict[str,
         return [], problems  # no metric shape to check against
     for i, z in enumerate(zones):
         geometry = z["geometry"]
-        z["shape"] = _shape(told["zones"][i]["xy"] if geographic else (
-            [geometry["coordinates"]] if geometry["type"] == "Polygon"
-            else geometry["coordinates"]))
+        z["shape"] = _shape(
+            told["zones"][i]["xy"]
+            if geographic
+            else (
+                [geometry["coordinates"]]
+                if geometry["type"] == "Polygon"
+                else geometry["coordinates"]
+            )
+        )
         if _margin(request) <= 1e-6:
             z["core"] = z["shape"].buffer(-1e-6)  # its inside, for a margin of 0
     return zones, problems
@@ -311,8 +358,9 @@ def _margin(request: dict[str, Any]) -> float:
     return (request.get("airspace") or {}).get("margin_m", DEFAULT_MARGIN_M)
 
 
-def _airspace_problems(zones: list[dict], told: dict | None, types: dict[str, dict],
-                       margin: float) -> list[str]:
+def _airspace_problems(
+    zones: list[dict], told: dict | None, types: dict[str, dict], margin: float
+) -> list[str]:
     """Where the plan's airspace block differs from the request: its margin, its zones'
     ids and bands, and whether each applies to a type of the fleet."""
     if told is None:
@@ -327,14 +375,22 @@ def _airspace_problems(zones: list[dict], told: dict | None, types: dict[str, di
     for z, t in zip(zones, told["zones"], strict=False):
         applies = any(_applies(z, k["uav"]) for k in types.values())
         if t["applies"] != applies:
-            problems.append(f"plan airspace zone {z['id']!r}: applies {t['applies']}, "
-                            f"recounted {applies}")
+            problems.append(
+                f"plan airspace zone {z['id']!r}: applies {t['applies']}, recounted {applies}"
+            )
     return problems
 
 
-def _recount_steps(route: dict, legs: list[list[Point]], hovers: dict,
-                   hover_energy: dict, iotds: dict, uav: dict, rel: float,
-                   start: _Start | None = None) -> list[str]:
+def _recount_steps(
+    route: dict,
+    legs: list[list[Point]],
+    hovers: dict,
+    hover_energy: dict,
+    iotds: dict,
+    uav: dict,
+    rel: float,
+    start: _Start | None = None,
+) -> list[str]:
     """The route's timeline, step by step: positions, times, distance, energy, battery and
     data on board, recounted from the legs (through their via steps) and the hover points.
     A via step is a bend in flight: no hold, no hover point."""
@@ -357,23 +413,35 @@ def _recount_steps(route: dict, legs: list[list[Point]], hovers: dict,
             hid = next(ids)
             h = hovers[hid]
             if step["hover_point_id"] != hid:
-                problems.append(f"UAV {route['uav']} step {j}: hover point "
-                                f"{step['hover_point_id']}, route says {hid}")
+                problems.append(
+                    f"UAV {route['uav']} step {j}: hover point "
+                    f"{step['hover_point_id']}, route says {hid}"
+                )
             t += h["charge_s"] + h["collect_s"]
             energy += hover_energy[hid]
             data += sum(iotds[i]["data_mb"] for i in h["iotd_ids"])
         elif step["type"] == "via" and step.get("hover_point_id") is not None:
-            problems.append(f"UAV {route['uav']} step {j}: a via step names hover point "
-                            f"{step['hover_point_id']}")
+            problems.append(
+                f"UAV {route['uav']} step {j}: a via step names hover point "
+                f"{step['hover_point_id']}"
+            )
         flying = step["type"] in ("hover", "via") or (j == 0 and start is not None)
-        want = {"x": here[0], "y": here[1], "arrival_s": arrival, "departure_s": t,
-                "distance_m": dist, "energy_used_j": energy,
-                "battery_left_j": battery - energy, "data_mb": data,
-                "altitude_m": uav["altitude_m"] if flying else 0.0}
+        want = {
+            "x": here[0],
+            "y": here[1],
+            "arrival_s": arrival,
+            "departure_s": t,
+            "distance_m": dist,
+            "energy_used_j": energy,
+            "battery_left_j": battery - energy,
+            "data_mb": data,
+            "altitude_m": uav["altitude_m"] if flying else 0.0,
+        }
         for key, value in want.items():
             if abs(step[key] - value) > rel * max(1.0, abs(value)):
-                problems.append(f"UAV {route['uav']} step {j}: {key} {step[key]}, "
-                                f"recounted {value}")
+                problems.append(
+                    f"UAV {route['uav']} step {j}: {key} {step[key]}, recounted {value}"
+                )
     return problems
 
 
@@ -392,14 +460,20 @@ def crews(request: dict[str, Any]) -> dict[str, dict]:
         given = {f["id"]: f.get("uav") or {} for f in request["fleet"]}
     else:
         given = {"default": request.get("uav") or {}}
-    return {name: {"airframes": u.get("airframes"),
-                   "turnaround_s": u.get("turnaround_s", TURNAROUND_S),
-                   "packs": u.get("packs"), "recharge_s": u.get("recharge_s")}
-            for name, u in given.items()}
+    return {
+        name: {
+            "airframes": u.get("airframes"),
+            "turnaround_s": u.get("turnaround_s", TURNAROUND_S),
+            "packs": u.get("packs"),
+            "recharge_s": u.get("recharge_s"),
+        }
+        for name, u in given.items()
+    }
 
 
-def schedule_problems(request: dict[str, Any], plan: dict[str, Any],
-                      rel: float = 1e-6) -> list[str]:
+def schedule_problems(
+    request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6
+) -> list[str]:
     """What is wrong with the plan's schedule; nothing for a plan without one."""
     schedule = plan.get("schedule")
     if schedule is None:
@@ -434,12 +508,13 @@ def _coverage(schedule: list[dict], routes: dict[int, dict]) -> list[str]:
             if r is None:
                 problems.append(f"airframe {a['airframe']} flies uav {s['uav']}: no route")
             elif (r.get("airframe"), r.get("sortie")) != (a["airframe"], s["sortie"]):
-                problems.append(f"uav {s['uav']}: airframe {r.get('airframe')} sortie "
-                                f"{r.get('sortie')}, the schedule says {a['airframe']} "
-                                f"sortie {s['sortie']}")
+                problems.append(
+                    f"uav {s['uav']}: airframe {r.get('airframe')} sortie "
+                    f"{r.get('sortie')}, the schedule says {a['airframe']} "
+                    f"sortie {s['sortie']}"
+                )
             elif r.get("uav_type", "default") != a["uav_type"] or r["depot"] != a["depot"]:
-                problems.append(f"uav {s['uav']}: type or depot unlike airframe "
-                                f"{a['airframe']}'s")
+                problems.append(f"uav {s['uav']}: type or depot unlike airframe {a['airframe']}'s")
     for uav in routes:
         if seen[uav] != 1:
             problems.append(f"uav {uav} flown in {seen[uav]} sorties")
@@ -462,29 +537,38 @@ def _airframe_day(a: dict, routes: dict[int, dict], crew: dict, rel: float) -> l
         if s["start_s"] < -rel:
             problems.append(f"{where}: takes off at {s['start_s']} s, before the start")
         if last_end is not None and s["start_s"] < last_end + crew["turnaround_s"] - rel * max(
-                1.0, last_end):
-            problems.append(f"{where}: takes off at {s['start_s']:.3f} s, the last landing "
-                            f"{last_end:.3f} s + turnaround {crew['turnaround_s']} s")
+            1.0, last_end
+        ):
+            problems.append(
+                f"{where}: takes off at {s['start_s']:.3f} s, the last landing "
+                f"{last_end:.3f} s + turnaround {crew['turnaround_s']} s"
+            )
         last_end = s["end_s"]
         r = routes.get(s["uav"])
         if r is None:
             continue
         steps = r.get("steps") or []
         if not _near(s["end_s"] - s["start_s"], r["duration_s"], rel):
-            problems.append(f"{where}: {s['end_s'] - s['start_s']} s long, uav {s['uav']}'s "
-                            f"route {r['duration_s']} s")
-        if steps and not (_near(steps[0]["arrival_s"], s["start_s"], rel)
-                          and _near(steps[-1]["arrival_s"], s["end_s"], rel)):
-            problems.append(f"{where}: uav {s['uav']}'s steps run {steps[0]['arrival_s']} "
-                            f"to {steps[-1]['arrival_s']} s")
+            problems.append(
+                f"{where}: {s['end_s'] - s['start_s']} s long, uav {s['uav']}'s "
+                f"route {r['duration_s']} s"
+            )
+        if steps and not (
+            _near(steps[0]["arrival_s"], s["start_s"], rel)
+            and _near(steps[-1]["arrival_s"], s["end_s"], rel)
+        ):
+            problems.append(
+                f"{where}: uav {s['uav']}'s steps run {steps[0]['arrival_s']} "
+                f"to {steps[-1]['arrival_s']} s"
+            )
     if not _near(a["end_s"], last_end or 0.0, rel):
-        problems.append(f"airframe {a['airframe']}: end_s {a['end_s']}, last landing "
-                        f"{last_end}")
+        problems.append(f"airframe {a['airframe']}: end_s {a['end_s']}, last landing {last_end}")
     return problems
 
 
-def _pack_problems(schedule: list[dict], kinds: dict[str, dict], packs_used: int | None,
-                   rel: float) -> list[str]:
+def _pack_problems(
+    schedule: list[dict], kinds: dict[str, dict], packs_used: int | None, rel: float
+) -> list[str]:
     """Per type: pack numbers within its packs, each pack's sorties apart by its recharge
     (once only without recharge)."""
     uses: dict[tuple[str, int], list[tuple[float, float]]] = defaultdict(list)
@@ -500,30 +584,36 @@ def _pack_problems(schedule: list[dict], kinds: dict[str, dict], packs_used: int
             problems.append(f"type {name}: pack {pack} of {crew['packs']}")
         flights.sort()
         if crew["recharge_s"] is None and len(flights) > 1:
-            problems.append(f"type {name}: pack {pack} flies {len(flights)} sorties and is "
-                            "not recharged")
+            problems.append(
+                f"type {name}: pack {pack} flies {len(flights)} sorties and is not recharged"
+            )
             continue
         for (_, end), (start, _) in itertools.pairwise(flights):
             if start < end + (crew["recharge_s"] or 0.0) - rel * max(1.0, end):
-                problems.append(f"type {name}: pack {pack} takes off at {start:.3f} s, "
-                                f"landed at {end:.3f} s, recharge {crew['recharge_s']} s")
+                problems.append(
+                    f"type {name}: pack {pack} takes off at {start:.3f} s, "
+                    f"landed at {end:.3f} s, recharge {crew['recharge_s']} s"
+                )
     if packs_used is not None and packs_used != len(uses):
         problems.append(f"summary.packs_used {packs_used}, the schedule flies {len(uses)}")
     return problems
 
 
-def _makespan_problems(request: dict[str, Any], plan: dict[str, Any], schedule: list[dict],
-                       rel: float) -> list[str]:
+def _makespan_problems(
+    request: dict[str, Any], plan: dict[str, Any], schedule: list[dict], rel: float
+) -> list[str]:
     summary = plan["summary"]
     makespan = max((s["end_s"] for a in schedule for s in a["sorties"]), default=0.0)
     problems = []
-    if summary.get("makespan_s") is not None and not _near(summary["makespan_s"], makespan,
-                                                           rel):
-        problems.append(f"summary.makespan_s {summary['makespan_s']}, the schedule's last "
-                        f"landing {makespan}")
+    if summary.get("makespan_s") is not None and not _near(summary["makespan_s"], makespan, rel):
+        problems.append(
+            f"summary.makespan_s {summary['makespan_s']}, the schedule's last landing {makespan}"
+        )
     limit = request.get("makespan_limit_s")
     said = any(v["kind"] == "makespan_limit" for v in summary.get("violations", []))
     if limit is not None and makespan > limit * (1 + rel) and not said:
-        problems.append(f"the last landing {makespan:.1f} s is over makespan_limit_s {limit} "
-                        "and the plan does not say so")
+        problems.append(
+            f"the last landing {makespan:.1f} s is over makespan_limit_s {limit} "
+            "and the plan does not say so"
+        )
     return problems

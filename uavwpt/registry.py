@@ -78,8 +78,10 @@ def load_registry(directory: Path) -> Registry:
                 raise RegistryError(f"model {m.name} {m.version}: file {path} is missing")
             digest = _sha256(path)
             if digest != m.sha256.get(name):
-                raise RegistryError(f"model {m.name} {m.version}: {name} has sha256 {digest}, "
-                                    f"the manifest says {m.sha256.get(name)}")
+                raise RegistryError(
+                    f"model {m.name} {m.version}: {name} has sha256 {digest}, "
+                    f"the manifest says {m.sha256.get(name)}"
+                )
             total += path.stat().st_size
         m.size_bytes = total
     return Registry(directory=str(directory), models=manifest.models)
@@ -94,8 +96,9 @@ def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1) -> SlmRun
 
     enc = next(f for f in entry.files if f.endswith("-encoder.onnx"))
     step = next(f for f in entry.files if f.endswith("-step.onnx"))
-    return SlmRuntime(directory / enc, directory / step, entry.name, entry.version,
-                      entry.model, threads=threads)
+    return SlmRuntime(
+        directory / enc, directory / step, entry.name, entry.version, entry.model, threads=threads
+    )
 
 
 def runtime_for_request(directory: Path) -> SlmRuntime:

@@ -31,9 +31,11 @@ def main() -> None:
             t = time.perf_counter()
             res = solve_heuristic(problem, time_limit_s=30.0, seed=0, params=params)
             length = sum(problem.route_length(r) for r in res.routes)
-            print(f"seed {seed} {label:34s} {length:9.1f} m {100 * (length / reference - 1):+6.2f}%"
-                  f" {time.perf_counter() - t:5.2f} s {res.stopped_by} {res.iterations} it",
-                  flush=True)
+            print(
+                f"seed {seed} {label:34s} {length:9.1f} m {100 * (length / reference - 1):+6.2f}%"
+                f" {time.perf_counter() - t:5.2f} s {res.stopped_by} {res.iterations} it",
+                flush=True,
+            )
 
 
 if __name__ == "__main__":

@@ -47,8 +47,10 @@ def instances() -> list[tuple[str, object]]:
     for k in (20, 50, 100, 200):
         for seed in (1, 2):
             inst = make_instance(k, seed)
-            out += [(f"K={k} seed {seed} multi", inst.multi),
-                    (f"K={k} seed {seed} single", inst.single)]
+            out += [
+                (f"K={k} seed {seed} multi", inst.multi),
+                (f"K={k} seed {seed} single", inst.single),
+            ]
     for name in BATTERY_LAYOUTS:
         for seed in (1, 2):
             out.append((f"{name} seed {seed}", battery_instance(name, seed).multi))
@@ -56,8 +58,9 @@ def instances() -> list[tuple[str, object]]:
 
 
 def plan_with(checkout: str, path: str) -> list[list]:
-    done = subprocess.run([sys.executable, "-c", PLAN, checkout, path], check=True,
-                          capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-c", PLAN, checkout, path], check=True, capture_output=True, text=True
+    )
     return [json.loads(line) for line in done.stdout.splitlines() if line.startswith("[")]
 
 
@@ -66,14 +69,18 @@ def main() -> None:
     cases = instances()
     arrays = {"count": len(cases)}
     for i, (_, p) in enumerate(cases):
-        arrays |= {f"xy{i}": p.xy, f"demand{i}": p.demand, f"hover{i}": p.hover_m,
-                   f"cap{i}": np.array([p.cap_data, p.cap_len,
-                                        -1 if p.max_routes is None else p.max_routes])}
+        arrays |= {
+            f"xy{i}": p.xy,
+            f"demand{i}": p.demand,
+            f"hover{i}": p.hover_m,
+            f"cap{i}": np.array(
+                [p.cap_data, p.cap_len, -1 if p.max_routes is None else p.max_routes]
+            ),
+        }
     with tempfile.NamedTemporaryFile(suffix=".npz", delete=False) as f:
         np.savez(f, **arrays)
     before, after = plan_with(then, f.name), plan_with(now, f.name)
-    print("| instance | length then m | iterations then | length now m | iterations now "
-          "| change |")
+    print("| instance | length then m | iterations then | length now m | iterations now | change |")
     print("|---|---|---|---|---|---|")
     for (name, _), (l0, i0, _), (l1, i1, _) in zip(cases, before, after, strict=True):
         print(f"| {name} | {l0:.1f} | {i0} | {l1:.1f} | {i1} | {100 * (l1 / l0 - 1):+.3f}% |")

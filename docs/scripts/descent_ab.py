@@ -42,19 +42,32 @@ def row(name: str, problem) -> dict:  # type: ignore[no-untyped-def]
     t = time.perf_counter()
     res = solve_heuristic(problem, time_limit_s=TIME_LIMIT_S, seed=0)
     took = time.perf_counter() - t
-    return {"instance": name, "cost_m": energy_m(problem, res.routes, res.route_types),
-            "routes": len(res.routes), "left_out": len(res.unrouted),
-            "stopped_by": res.stopped_by, "seconds": round(took, 3)}
+    return {
+        "instance": name,
+        "cost_m": energy_m(problem, res.routes, res.route_types),
+        "routes": len(res.routes),
+        "left_out": len(res.unrouted),
+        "stopped_by": res.stopped_by,
+        "seconds": round(took, 3),
+    }
 
 
 def main() -> None:
     seeds = range(1, int(sys.argv[1]) + 1) if len(sys.argv) > 1 else (1, 2)
-    cases = [(f"paper K={k} seed={s}", lambda k=k, s=s: make_instance(k, s).multi)
-             for k in (20, 50, 100, 200) for s in seeds]
-    cases += [(f"{n} seed={s}", lambda n=n, s=s: battery_instance(n, s).multi)
-              for n in BATTERY_LAYOUTS for s in seeds]
-    cases += [(f"fleet K=100 seed={s}", lambda s=s: fleet_problem(s))
-              for s in range(1, 3 * len(seeds) + 1)]
+    cases = [
+        (f"paper K={k} seed={s}", lambda k=k, s=s: make_instance(k, s).multi)
+        for k in (20, 50, 100, 200)
+        for s in seeds
+    ]
+    cases += [
+        (f"{n} seed={s}", lambda n=n, s=s: battery_instance(n, s).multi)
+        for n in BATTERY_LAYOUTS
+        for s in seeds
+    ]
+    cases += [
+        (f"fleet K=100 seed={s}", lambda s=s: fleet_problem(s))
+        for s in range(1, 3 * len(seeds) + 1)
+    ]
     solve_heuristic(make_instance(20, 99).multi, time_limit_s=60.0)  # load the kernels
     for name, build in cases:
         print(json.dumps(row(name, build())), flush=True)

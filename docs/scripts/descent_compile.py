@@ -36,8 +36,10 @@ def main() -> None:
         t = cpu_s()
         res = solve_heuristic(big, time_limit_s=600, seed=0, max_iterations=3000)
         length = sum(big.route_length(r) for r in res.routes)
-        print(f"K=1000, {res.iterations} iterations: {cpu_s() - t:.2f} s CPU, {length:.1f} m",
-              flush=True)
+        print(
+            f"K=1000, {res.iterations} iterations: {cpu_s() - t:.2f} s CPU, {length:.1f} m",
+            flush=True,
+        )
 
 
 if __name__ == "__main__":

@@ -43,8 +43,9 @@ def main() -> None:
     checkout, seeds = sys.argv[1], sys.argv[2:] or ["1"]
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         f.write(kmeans_request(2500, 500, 1).model_dump_json())
-    subprocess.run([sys.executable, "-c", PLAN, checkout, f.name, str(PYVRP_240_M), *seeds],
-                   check=True)
+    subprocess.run(
+        [sys.executable, "-c", PLAN, checkout, f.name, str(PYVRP_240_M), *seeds], check=True
+    )
 
 
 if __name__ == "__main__":

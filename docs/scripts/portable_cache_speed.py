@@ -24,8 +24,10 @@ from uavwpt.solvers.warmup import warm_up
 
 def main() -> None:
     done = warm_up()
-    print(f"NUMBA_CPU_NAME={os.environ.get('NUMBA_CPU_NAME', '(host)')}: warm-up "
-          f"{done.seconds:.1f} s, {len(done.compiled)} kernels compiled")
+    print(
+        f"NUMBA_CPU_NAME={os.environ.get('NUMBA_CPU_NAME', '(host)')}: warm-up "
+        f"{done.seconds:.1f} s, {len(done.compiled)} kernels compiled"
+    )
     for seed in (1, 2, 3, 4):
         body = json.loads(generate_layout(500, 100, seed=seed).model_dump_json())
         body["hover_points"] = {"count": 100}
@@ -35,9 +37,11 @@ def main() -> None:
             plan = plan_layout(req, time_limit_s=5.0)
             total.append(plan.summary.timings_ms["total"])
             route.append(plan.summary.timings_ms["route"])
-        print(f"seed {seed}: plan {statistics.median(total):.1f} ms, route "
-              f"{statistics.median(route):.1f} ms, {plan.summary.total_energy_wh:.6f} Wh, "
-              f"{plan.summary.solver.stopped_by}")
+        print(
+            f"seed {seed}: plan {statistics.median(total):.1f} ms, route "
+            f"{statistics.median(route):.1f} ms, {plan.summary.total_energy_wh:.6f} Wh, "
+            f"{plan.summary.solver.stopped_by}"
+        )
 
 
 if __name__ == "__main__":

@@ -54,13 +54,16 @@ for name, body in cases().items():
             skipped += 1
             continue
         after = plan_layout(parse_layout(req))
-        rc = recount(json.loads(parse_layout(req).model_dump_json()),
-                     json.loads(after.model_dump_json()))
+        rc = recount(
+            json.loads(parse_layout(req).model_dump_json()), json.loads(after.model_dump_json())
+        )
         problems = [p for p in rc.problems if "unassigned" not in p]
         kinds = [v.kind for v in after.summary.violations]
         n += 1
         bad += bool(problems or kinds)
         if problems or kinds:
             print(f"{name:45s} {event:8s} violations={kinds} recount={problems[:3]}")
-print(f"{n} re-plans, {bad} with violations or recount problems, {skipped} events skipped "
-      "(no UAV in the air at mid-mission)")
+print(
+    f"{n} re-plans, {bad} with violations or recount problems, {skipped} events skipped "
+    "(no UAV in the air at mid-mission)"
+)

@@ -35,14 +35,16 @@ for name, body in cases.items():
             print(f"{name:34s} {event:8s} no such event here ({type(e).__name__})")
             continue
         out = plan_layout(parse_layout(req))
-        rc = recount(json.loads(parse_layout(req).model_dump_json()),
-                     json.loads(out.model_dump_json()))
+        rc = recount(
+            json.loads(parse_layout(req).model_dump_json()), json.loads(out.model_dump_json())
+        )
         probs = [x for x in rc.problems if "unassigned" not in x]
         v = out.summary.violations
         bad += bool(v or probs)
         ch = out.changes
-        print(f"{name:34s} {event:8s} routes={len(out.routes):2d} "
-              f"unassigned={len(out.unassigned):3d} changes={ch.change_count} "
-              f"violations={[x.kind for x in v]} recount={'ok' if not probs else probs[:2]}")
-print("re-plans with violations or recount problems:", bad, "events that did not apply:",
-      skipped)
+        print(
+            f"{name:34s} {event:8s} routes={len(out.routes):2d} "
+            f"unassigned={len(out.unassigned):3d} changes={ch.change_count} "
+            f"violations={[x.kind for x in v]} recount={'ok' if not probs else probs[:2]}"
+        )
+print("re-plans with violations or recount problems:", bad, "events that did not apply:", skipped)

@@ -48,22 +48,26 @@ def main(count: int) -> None:
         _, energy, _ = planned(body, "energy")
         rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
         problems = [p for p in rc.problems if "unassigned" not in p]
-        same = ([r.hover_point_ids for r in plan.routes] ==
-                [r.hover_point_ids for r in again.routes]
-                and plan.summary.makespan_s == again.summary.makespan_s)
+        same = [r.hover_point_ids for r in plan.routes] == [
+            r.hover_point_ids for r in again.routes
+        ] and plan.summary.makespan_s == again.summary.makespan_s
         ms, me = plan.summary.makespan_s or 0.0, energy.summary.makespan_s or 0.0
         served = len(plan.unassigned) <= len(energy.unassigned)
         bad += bool(problems)
         differ += not same
         later += ms > me + 1e-6 and served
         frames = [m["uav"]["airframes"] for m in body["fleet"]]
-        print(f"{seed:2d} iotds={len(body['iotds']):3d} types={len(body['fleet'])} "
-              f"airframes={frames} sorties={len(plan.routes):2d} makespan={ms:7.0f} "
-              f"(energy objective {me:7.0f}) unassigned={len(plan.unassigned):3d} "
-              f"time={dt:.2f}s same={same} recount={'ok' if not problems else problems[:2]}",
-              flush=True)
-    print(f"{count} fleets: {bad} with a recount problem, {differ} differ between two "
-          f"identical calls, {later} land later than the energy objective's plan")
+        print(
+            f"{seed:2d} iotds={len(body['iotds']):3d} types={len(body['fleet'])} "
+            f"airframes={frames} sorties={len(plan.routes):2d} makespan={ms:7.0f} "
+            f"(energy objective {me:7.0f}) unassigned={len(plan.unassigned):3d} "
+            f"time={dt:.2f}s same={same} recount={'ok' if not problems else problems[:2]}",
+            flush=True,
+        )
+    print(
+        f"{count} fleets: {bad} with a recount problem, {differ} differ between two "
+        f"identical calls, {later} land later than the energy objective's plan"
+    )
 
 
 if __name__ == "__main__":

@@ -23,14 +23,18 @@ import tempfile
 from pathlib import Path
 
 VERSION = "1.9.4"
-FILES = {"package/dist/leaflet.js": "leaflet.js", "package/dist/leaflet.css": "leaflet.css",
-         "package/LICENSE": "LICENSE"}
+FILES = {
+    "package/dist/leaflet.js": "leaflet.js",
+    "package/dist/leaflet.css": "leaflet.css",
+    "package/LICENSE": "LICENSE",
+}
 VENDOR = Path(__file__).resolve().parents[2] / "uavwpt" / "view" / "static" / "vendor"
 
 
 def npm(*args: str, cwd: Path | None = None) -> str:
-    return subprocess.run(["npm", *args], check=True, capture_output=True, text=True,
-                          cwd=cwd).stdout.strip()
+    return subprocess.run(
+        ["npm", *args], check=True, capture_output=True, text=True, cwd=cwd
+    ).stdout.strip()
 
 
 def main(version: str = VERSION) -> None:
@@ -38,8 +42,9 @@ def main(version: str = VERSION) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         name = npm("pack", f"leaflet@{version}", "--silent", cwd=Path(tmp)).splitlines()[-1]
         tarball = Path(tmp) / name
-        digest = "sha512-" + base64.b64encode(hashlib.sha512(tarball.read_bytes()).digest()
-                                              ).decode()
+        digest = (
+            "sha512-" + base64.b64encode(hashlib.sha512(tarball.read_bytes()).digest()).decode()
+        )
         if digest != published:
             raise SystemExit(f"{name}: integrity {digest} is not the registry's {published}")
         out = VENDOR / "leaflet"
@@ -50,9 +55,16 @@ def main(version: str = VERSION) -> None:
                 data = tar.extractfile(member).read()  # type: ignore[union-attr]
                 (out / target).write_bytes(data)
                 files[f"leaflet/{target}"] = hashlib.sha256(data).hexdigest()
-    manifest = {"leaflet": {"version": version, "registry": "npm",
-                            "tarball": f"leaflet-{version}.tgz", "integrity": digest,
-                            "licence": "BSD-2-Clause", "files": files}}
+    manifest = {
+        "leaflet": {
+            "version": version,
+            "registry": "npm",
+            "tarball": f"leaflet-{version}.tgz",
+            "integrity": digest,
+            "licence": "BSD-2-Clause",
+            "files": files,
+        }
+    }
     (VENDOR / "manifest.json").write_text(json.dumps(manifest, indent=1) + "\n")
     print(f"vendored leaflet {version} ({digest[:20]}...) into {out}")
 

@@ -37,8 +37,10 @@ from uavwpt.view.plan_file import view_html  # noqa: E402
 def weight() -> dict[str, int]:
     """Bytes of the served page and each file it loads (raw, and gzipped in all)."""
     parts = {"page (GET /v1/view)": served_page(None, keys=True).encode()}
-    parts |= {name: (assets.STATIC / name).read_bytes()
-              for name in (*assets.SCRIPTS, *assets.STYLES, assets.ICON)}
+    parts |= {
+        name: (assets.STATIC / name).read_bytes()
+        for name in (*assets.SCRIPTS, *assets.STYLES, assets.ICON)
+    }
     out = {name: len(data) for name, data in parts.items()}
     out["all"] = sum(out.values())
     out["all, gzipped"] = sum(len(gzip.compress(data, 9)) for data in parts.values())
@@ -71,15 +73,20 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         html = Path(tmp) / "plan.html"
         html.write_text(view_html(text, Path(args.plan).name), encoding="utf-8")
-        print(f"plan: {len(plan['hover_points'])} hover points, {len(plan['routes'])} routes, "
-              f"{len(plan['allocations']) + len(plan['unassigned'])} IoTDs; "
-              f"its JSON {len(text.encode()) / 1024:.0f} kB, "
-              f"the uavwpt view file {html.stat().st_size / 1024:.0f} kB")
+        print(
+            f"plan: {len(plan['hover_points'])} hover points, {len(plan['routes'])} routes, "
+            f"{len(plan['allocations']) + len(plan['unassigned'])} IoTDs; "
+            f"its JSON {len(text.encode()) / 1024:.0f} kB, "
+            f"the uavwpt view file {html.stat().st_size / 1024:.0f} kB"
+        )
         draws, readies = draw_times(html, args.runs)
     for what, values in (("draw", draws), ("ready", readies)):
-        print(f"{what:>5}: median {statistics.median(values):7.1f} ms  (min "
-              f"{min(values):.1f}, max {max(values):.1f}; {args.runs} runs: "
-              + ", ".join(f"{v:.0f}" for v in values) + ")")
+        print(
+            f"{what:>5}: median {statistics.median(values):7.1f} ms  (min "
+            f"{min(values):.1f}, max {max(values):.1f}; {args.runs} runs: "
+            + ", ".join(f"{v:.0f}" for v in values)
+            + ")"
+        )
 
 
 if __name__ == "__main__":

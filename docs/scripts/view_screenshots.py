@@ -34,22 +34,30 @@ IMG = ROOT / "docs" / "img"
 
 
 def paper() -> dict:
-    return generate_layout(500, 100, seed=1).model_dump(mode="json",
-                                                         include={"depot", "iotds"})
+    return generate_layout(500, 100, seed=1).model_dump(mode="json", include={"depot", "iotds"})
 
 
 def unassigned() -> dict:
     body = paper()
-    body["iotds"] += [{"id": "camera-7", "x": 820.0, "y": 180.0, "data_mb": 75.0},
-                      {"id": "mast-2", "x": 990.0, "y": 990.0, "data_mb": 0.4}]
-    return body | {"uav": {"battery_wh": 10.5, "reserve_pct": 15}, "max_uavs": 4,
-                   "start_time": "2026-12-14T08:00:00+01:00"}
+    body["iotds"] += [
+        {"id": "camera-7", "x": 820.0, "y": 180.0, "data_mb": 75.0},
+        {"id": "mast-2", "x": 990.0, "y": 990.0, "data_mb": 0.4},
+    ]
+    return body | {
+        "uav": {"battery_wh": 10.5, "reserve_pct": 15},
+        "max_uavs": 4,
+        "start_time": "2026-12-14T08:00:00+01:00",
+    }
 
 
-SHOTS = {"view-paper.png": (paper, 1),
-         "view-fleet.png": (lambda: json.loads((ROOT / "docs" / "examples" /
-                                                "fleet-request.json").read_text()), None),
-         "view-unassigned.png": (unassigned, None)}
+SHOTS = {
+    "view-paper.png": (paper, 1),
+    "view-fleet.png": (
+        lambda: json.loads((ROOT / "docs" / "examples" / "fleet-request.json").read_text()),
+        None,
+    ),
+    "view-unassigned.png": (unassigned, None),
+}
 
 
 def main() -> None:
@@ -58,8 +66,9 @@ def main() -> None:
         for name, (layout, selected) in SHOTS.items():
             plan = plan_layout(parse_layout(json.dumps(layout())))
             html = Path(tmp) / (Path(name).stem + ".html")
-            html.write_text(view_html(plan.model_dump_json(), Path(name).stem + ".json"),
-                            encoding="utf-8")
+            html.write_text(
+                view_html(plan.model_dump_json(), Path(name).stem + ".json"), encoding="utf-8"
+            )
             tab = open_tab(browser)
             tab.page.goto(html.as_uri())
             tab.ready()
@@ -68,8 +77,10 @@ def main() -> None:
                 tab.page.wait_for_timeout(200)
             tab.page.screenshot(path=str(IMG / name))
             assert tab.problems() == [], tab.problems()
-            print(f"wrote docs/img/{name}: {len(plan.routes)} routes, "
-                  f"{len(plan.hover_points)} hover points, {len(plan.unassigned)} unassigned")
+            print(
+                f"wrote docs/img/{name}: {len(plan.routes)} routes, "
+                f"{len(plan.hover_points)} hover points, {len(plan.unassigned)} unassigned"
+            )
             tab.page.context.close()
 
 

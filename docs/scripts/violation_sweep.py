@@ -23,11 +23,12 @@ for name, body in cases.items():
     except Exception as e:
         print(f"{name:40s} REFUSED {type(e).__name__}: {str(e)[:100]}")
         continue
-    rc = recount(json.loads(parse_layout(body).model_dump_json()),
-                 json.loads(p.model_dump_json()))
+    rc = recount(json.loads(parse_layout(body).model_dump_json()), json.loads(p.model_dump_json()))
     probs = [x for x in rc.problems if "unassigned" not in x]
     v = p.summary.violations
     bad += bool(v or probs)
-    print(f"{name:40s} routes={len(p.routes):2d} unassigned={len(p.unassigned):3d} "
-          f"violations={len(v)} recount={'ok' if not probs else probs[:2]}")
+    print(
+        f"{name:40s} routes={len(p.routes):2d} unassigned={len(p.unassigned):3d} "
+        f"violations={len(v)} recount={'ok' if not probs else probs[:2]}"
+    )
 print("plans with violations or recount problems:", bad)

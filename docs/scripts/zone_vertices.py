@@ -37,8 +37,10 @@ def main(n: int) -> None:
     Legs(pts, ob)
     legs = time.perf_counter() - t
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"{n} zones x 20 vertices: {ob.corners.shape[0]} corners, obstacles {grow:.2f} s, "
-          f"legs between 200 points {legs:.2f} s, peak RSS {peak:.0f} MB")
+    print(
+        f"{n} zones x 20 vertices: {ob.corners.shape[0]} corners, obstacles {grow:.2f} s, "
+        f"legs between 200 points {legs:.2f} s, peak RSS {peak:.0f} MB"
+    )
 
 
 if __name__ == "__main__":

@@ -21,8 +21,11 @@ from uavwpt.outputs.geojson import plan_feature_collection
 def steps_within_180(parts):
     """No step jumps more than 180 degrees of longitude (but along a pole, where a polar
     polygon goes from -180 to 180)."""
-    return all(abs(b[0] - a[0]) <= 180.0 or abs(a[1]) == abs(b[1]) == 90.0
-               for part in parts for a, b in itertools.pairwise(part))
+    return all(
+        abs(b[0] - a[0]) <= 180.0 or abs(a[1]) == abs(b[1]) == 90.0
+        for part in parts
+        for a, b in itertools.pairwise(part)
+    )
 
 
 def test_a_line_that_does_not_cross_is_one_part_as_it_is():
@@ -31,11 +34,14 @@ def test_a_line_that_does_not_cross_is_one_part_as_it_is():
     assert cut_at_antimeridian([[1.0, 1.0], [1.0, 1.0]]) == [[[1.0, 1.0], [1.0, 1.0]]]
 
 
-@pytest.mark.parametrize(("a", "b", "end", "start"), [
-    ([179.99, -16.5], [-179.99, -16.6], [180.0, -16.55], [-180.0, -16.55]),  # eastwards
-    ([-179.99, -16.5], [179.99, -16.6], [-180.0, -16.55], [180.0, -16.55]),  # westwards
-    ([170.0, 0.0], [-160.0, 3.0], [180.0, 1.0], [-180.0, 1.0]),  # a third of the way
-])
+@pytest.mark.parametrize(
+    ("a", "b", "end", "start"),
+    [
+        ([179.99, -16.5], [-179.99, -16.6], [180.0, -16.55], [-180.0, -16.55]),  # eastwards
+        ([-179.99, -16.5], [179.99, -16.6], [-180.0, -16.55], [180.0, -16.55]),  # westwards
+        ([170.0, 0.0], [-160.0, 3.0], [180.0, 1.0], [-180.0, 1.0]),  # a third of the way
+    ],
+)
 def test_a_step_across_180_is_cut_at_its_latitude_there(a, b, end, start):
     first, second = cut_at_antimeridian([a, b])
     assert first[0] == a and second[-1] == b
@@ -58,19 +64,20 @@ def test_an_altitude_is_interpolated_with_the_latitude():
 
 def test_a_position_on_180_is_not_repeated_and_no_part_is_a_single_position():
     assert cut_at_antimeridian([[180.0, 1.0], [-179.0, 1.0], [-178.0, 2.0]]) == [
-        [[-180.0, 1.0], [-179.0, 1.0], [-178.0, 2.0]]]
+        [[-180.0, 1.0], [-179.0, 1.0], [-178.0, 2.0]]
+    ]
     assert cut_at_antimeridian([[170.0, 0.0], [180.0, 1.0], [-170.0, 2.0]]) == [
-        [[170.0, 0.0], [180.0, 1.0]], [[-180.0, 1.0], [-170.0, 2.0]]]
+        [[170.0, 0.0], [180.0, 1.0]],
+        [[-180.0, 1.0], [-170.0, 2.0]],
+    ]
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(st.floats(-180, 180), st.floats(-90, 90)), min_size=2,
-                max_size=12))
+@given(st.lists(st.tuples(st.floats(-180, 180), st.floats(-90, 90)), min_size=2, max_size=12))
 def test_no_part_steps_more_than_180_degrees(line):
     parts = cut_at_antimeridian([list(p) for p in line])
     assert parts and steps_within_180(parts)
-    assert all(-180.0 <= p[0] <= 180.0 and -90.0 <= p[1] <= 90.0
-               for part in parts for p in part)
+    assert all(-180.0 <= p[0] <= 180.0 and -90.0 <= p[1] <= 90.0 for part in parts for p in part)
 
 
 def test_bbox_is_the_shortest_longitude_interval_holding_everything():
@@ -81,8 +88,7 @@ def test_bbox_is_the_shortest_longitude_interval_holding_everything():
     line = cut_at_antimeridian([[179.9, 1.0], [-179.8, 2.0]])
     assert bbox(line) == [179.9, 1.0, -179.8, 2.0]
     assert bbox([[[170.0, 0.0]], [[-170.0, 0.0]]]) == [170.0, 0.0, -170.0, 0.0]
-    assert bbox([[[-170.0, 0.0]], [[170.0, 0.0]], [[100.0, 0.0]]]) == [100.0, 0.0, -170.0,
-                                                                       0.0]
+    assert bbox([[[-170.0, 0.0]], [[170.0, 0.0]], [[100.0, 0.0]]]) == [100.0, 0.0, -170.0, 0.0]
 
 
 def test_bbox_counts_the_steps_not_only_the_positions():
@@ -190,7 +196,8 @@ def test_a_layout_across_180_has_a_bbox_with_west_east_of_east():
     assert zone["geometry"]["type"] == "MultiPolygon"
     sides = sorted(shapely.Polygon(p[0]).bounds for p in zone["geometry"]["coordinates"])
     assert [b for side in sides for b in side] == pytest.approx(
-        [-180.0, -16.506, -179.9996, -16.505, 179.9996, -16.506, 180.0, -16.505])
+        [-180.0, -16.506, -179.9996, -16.505, 179.9996, -16.506, 180.0, -16.505]
+    )
 
 
 def test_a_route_round_the_south_pole_has_a_bbox_round_the_globe():

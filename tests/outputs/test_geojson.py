@@ -49,11 +49,11 @@ def test_positions_are_lon_then_lat(plan, features):
         assert abs(lat - 48.1) < 0.01 and abs(lon - 11.5) < 0.02  # not swapped
 
 
-def test_a_route_leaves_its_depot_visits_its_hover_points_in_order_and_returns(plan,
-                                                                              features):
+def test_a_route_leaves_its_depot_visits_its_hover_points_in_order_and_returns(plan, features):
     depot = tuple(of_kind(features, "depot")[0].geometry.coordinates)
-    hovers = {f.properties["id"]: tuple(f.geometry.coordinates)
-              for f in of_kind(features, "hover_point")}
+    hovers = {
+        f.properties["id"]: tuple(f.geometry.coordinates) for f in of_kind(features, "hover_point")
+    }
     for route, feature in zip(plan.routes, of_kind(features, "route"), strict=True):
         line = [tuple(p) for p in feature.geometry.coordinates]
         assert line[0] == pytest.approx(depot) and line[-1] == pytest.approx(depot)
@@ -73,8 +73,11 @@ def test_properties_carry_the_figures(plan, features):
     assert props["energy_j"] == route.energy_j.model_dump()
     assert set(props["energy_j"]) == {"flight", "hover", "transfer", "total"}
     h, hp = plan.hover_points[0], of_kind(features, "hover_point")[0].properties
-    assert (hp["charge_s"], hp["collect_s"], hp["energy_j"]) == (h.charge_s, h.collect_s,
-                                                                 h.energy_j)
+    assert (hp["charge_s"], hp["collect_s"], hp["energy_j"]) == (
+        h.charge_s,
+        h.collect_s,
+        h.energy_j,
+    )
     assert hp["iotd_ids"] == h.iotd_ids and "uav_type" in hp
 
 
@@ -100,14 +103,20 @@ def test_the_collection_has_a_bbox_holding_every_position(plan):
     doc = json.loads(plan_feature_collection(plan).model_dump_json())
     west, south, east, north = doc["bbox"]
     assert west < east and south < north
-    points = [f["geometry"]["coordinates"] for f in doc["features"]
-              if f["geometry"] and f["geometry"]["type"] == "Point"]
+    points = [
+        f["geometry"]["coordinates"]
+        for f in doc["features"]
+        if f["geometry"] and f["geometry"]["type"] == "Point"
+    ]
     assert west == min(p[0] for p in points) and north == max(p[1] for p in points)
 
 
 def zone_features(doc):
-    return {f["properties"]["id"]: f for f in doc["features"]
-            if f["properties"]["kind"] == "no_fly_zone"}
+    return {
+        f["properties"]["id"]: f
+        for f in doc["features"]
+        if f["properties"]["kind"] == "no_fly_zone"
+    }
 
 
 def test_zones_are_polygon_features_and_routes_bend_round_them():
@@ -120,16 +129,19 @@ def test_zones_are_polygon_features_and_routes_bend_round_them():
         f = zones[zone.id]
         assert f["id"] == f"no_fly_zone/{zone.id}"
         assert f["geometry"] == zone.polygon.model_dump()  # the request's polygon, as given
-        assert f["properties"] == {"kind": "no_fly_zone", "id": zone.id,
-                                   "floor_m": zone.floor_m, "ceiling_m": zone.ceiling_m,
-                                   "applies": zone.applies}
+        assert f["properties"] == {
+            "kind": "no_fly_zone",
+            "id": zone.id,
+            "floor_m": zone.floor_m,
+            "ceiling_m": zone.ceiling_m,
+            "applies": zone.applies,
+        }
     assert zones["z1"]["properties"]["applies"] and not zones["high"]["properties"]["applies"]
     (route,) = plan.routes
     assert "via" in {s.type for s in route.steps}
     (line,) = [f for f in doc["features"] if f["properties"]["kind"] == "route"]
     assert line["geometry"]["type"] == "LineString"
-    assert line["geometry"]["coordinates"] == [pytest.approx([s.lon, s.lat])
-                                               for s in route.steps]
+    assert line["geometry"]["coordinates"] == [pytest.approx([s.lon, s.lat]) for s in route.steps]
     # the zones are in the bbox too: "high" is west and south of every other position
     assert doc["bbox"][:2] == [11.495, 48.098]
 
@@ -145,7 +157,6 @@ def test_a_metre_zone_is_converted_with_the_plans_frame_holes_and_all():
     frame = LocalFrame(ORIGIN["lat"], ORIGIN["lon"])
     for ring, xy in zip(rings, zone.xy[0], strict=True):
         lat, lon = frame.to_latlon([p[0] for p in xy], [p[1] for p in xy])
-        assert ring == [pytest.approx([a, b], abs=1e-12) for a, b in zip(lon, lat,
-                                                                         strict=True)]
+        assert ring == [pytest.approx([a, b], abs=1e-12) for a, b in zip(lon, lat, strict=True)]
     x0, y0 = frame.to_xy([rings[0][0][1]], [rings[0][0][0]])
     assert (float(x0[0]), float(y0[0])) == pytest.approx(tuple(zone.xy[0][0][0]), abs=1e-6)

@@ -46,8 +46,11 @@ def test_the_wpl_file_flies_the_route(plan, index, tmp_path):
     hovers = [s for s in route.steps if s.type == "hover"]
     assert count == 1 + 1 + len(route.hover_point_ids) + 1  # home, take-off, hovers, RTL
     assert [w.command for w in items] == [
-        mav.MAV_CMD_NAV_WAYPOINT, mav.MAV_CMD_NAV_TAKEOFF,
-        *[mav.MAV_CMD_NAV_WAYPOINT] * len(hovers), mav.MAV_CMD_NAV_RETURN_TO_LAUNCH]
+        mav.MAV_CMD_NAV_WAYPOINT,
+        mav.MAV_CMD_NAV_TAKEOFF,
+        *[mav.MAV_CMD_NAV_WAYPOINT] * len(hovers),
+        mav.MAV_CMD_NAV_RETURN_TO_LAUNCH,
+    ]
     assert [w.seq for w in items] == list(range(count))
     assert [w.current for w in items] == [1] + [0] * (count - 1)
     assert all(w.autocontinue == 1 for w in items)
@@ -78,8 +81,7 @@ def test_the_wpl_text_is_tab_separated_qgc_wpl_110(plan):
 def test_the_qgc_plan_has_qgroundcontrols_structure(plan):
     route = plan.routes[1]
     doc = json.loads(json.dumps(mission_qgc(plan, route.uav), allow_nan=False))
-    assert (doc["fileType"], doc["version"], doc["groundStation"]) == ("Plan", 1,
-                                                                       "QGroundControl")
+    assert (doc["fileType"], doc["version"], doc["groundStation"]) == ("Plan", 1, "QGroundControl")
     assert doc["geoFence"] == {"version": 2, "polygons": [], "circles": []}
     assert doc["rallyPoints"] == {"version": 2, "points": []}
     mission = doc["mission"]
@@ -91,8 +93,10 @@ def test_the_qgc_plan_has_qgroundcontrols_structure(plan):
 
     items = mission["items"]
     assert [i["command"] for i in items] == [
-        mav.MAV_CMD_NAV_TAKEOFF, *[mav.MAV_CMD_NAV_WAYPOINT] * len(route.hover_point_ids),
-        mav.MAV_CMD_NAV_RETURN_TO_LAUNCH]
+        mav.MAV_CMD_NAV_TAKEOFF,
+        *[mav.MAV_CMD_NAV_WAYPOINT] * len(route.hover_point_ids),
+        mav.MAV_CMD_NAV_RETURN_TO_LAUNCH,
+    ]
     assert [i["doJumpId"] for i in items] == list(range(1, len(items) + 1))
     for item in items:
         assert item["type"] == "SimpleItem" and item["autoContinue"] is True
@@ -144,21 +148,22 @@ def test_bends_round_a_zone_are_waypoints_without_a_hold(name, tmp_path):
     count, items = load_wpl(mission_wpl(plan, route.uav), tmp_path)
     assert count == 1 + 1 + len(flown) + 1  # home, take-off, hovers and vias, RTL
     assert [w.command for w in items] == [
-        mav.MAV_CMD_NAV_WAYPOINT, mav.MAV_CMD_NAV_TAKEOFF,
-        *[mav.MAV_CMD_NAV_WAYPOINT] * len(flown), mav.MAV_CMD_NAV_RETURN_TO_LAUNCH]
+        mav.MAV_CMD_NAV_WAYPOINT,
+        mav.MAV_CMD_NAV_TAKEOFF,
+        *[mav.MAV_CMD_NAV_WAYPOINT] * len(flown),
+        mav.MAV_CMD_NAV_RETURN_TO_LAUNCH,
+    ]
     for w, step in zip(items[2:-1], flown, strict=True):
         assert (w.x, w.y) == pytest.approx((step.lat, step.lon), abs=1e-6)
         assert w.z == pytest.approx(step.altitude_m) and w.z > 0
         assert w.frame == mav.MAV_FRAME_GLOBAL_RELATIVE_ALT
         hold = step.departure_s - step.arrival_s
         assert w.param1 == pytest.approx(hold if step.type == "hover" else 0.0, abs=1e-5)
-    assert all(w.param1 == 0.0 for w, s in zip(items[2:-1], flown, strict=True)
-               if s.type == "via")
+    assert all(w.param1 == 0.0 for w, s in zip(items[2:-1], flown, strict=True) if s.type == "via")
     doc = mission_qgc(plan, route.uav)
     qgc = doc["mission"]["items"][1:-1]
     assert [i["params"][4:6] for i in qgc] == [pytest.approx([s.lat, s.lon]) for s in flown]
-    assert [i["params"][0] for i in qgc] == [pytest.approx(w.param1, abs=1e-5)
-                                             for w in items[2:-1]]
+    assert [i["params"][0] for i in qgc] == [pytest.approx(w.param1, abs=1e-5) for w in items[2:-1]]
 
 
 def exterior_latlon(plan, zone):
@@ -167,8 +172,9 @@ def exterior_latlon(plan, zone):
     origin = plan.summary.frame.origin
     if zone.polygon.type == "MultiPolygon":  # zone_metres: [x, y]
         xy = zone.xy[0][0]
-        lat, lon = LocalFrame(origin.lat, origin.lon).to_latlon([p[0] for p in xy],
-                                                                [p[1] for p in xy])
+        lat, lon = LocalFrame(origin.lat, origin.lon).to_latlon(
+            [p[0] for p in xy], [p[1] for p in xy]
+        )
         return list(zip(lat, lon, strict=True))[:-1]
     return [(lat, lon) for lon, lat in zone.polygon.coordinates[0]][:-1]
 
@@ -184,7 +190,8 @@ def test_the_qgc_plan_fences_off_the_zones_that_apply(name):
     # one polygon per exterior ring of a zone that applies; a hole cannot be fenced
     assert [p["polygon"] for p in fence["polygons"]] == [
         [pytest.approx([lat, lon], abs=1e-12) for lat, lon in exterior_latlon(plan, z)]
-        for z in applying]
+        for z in applying
+    ]
     for p in fence["polygons"]:
         assert p["inclusion"] is False and p["version"] == 1
         assert len(p["polygon"]) == 4 and p["polygon"][0] != p["polygon"][-1]  # not closed
@@ -222,13 +229,29 @@ def test_a_fence_needs_lat_lon():
 def test_the_cli_writes_the_fence_beside_the_mission(tmp_path, capsys):
     plan_file, fence, out = tmp_path / "plan.json", tmp_path / "fence.txt", tmp_path / "m.txt"
     plan_file.write_text(zone_plan("zone_latlon").model_dump_json())
-    assert main(["mission", str(plan_file), "--uav", "0", "--format", "wpl", "-o", str(out),
-                 "--fence", str(fence)]) == 0
+    assert (
+        main(
+            [
+                "mission",
+                str(plan_file),
+                "--uav",
+                "0",
+                "--format",
+                "wpl",
+                "-o",
+                str(out),
+                "--fence",
+                str(fence),
+            ]
+        )
+        == 0
+    )
     assert "4 fence vertices" in capsys.readouterr().err
     assert MAVWPLoader().load(str(fence)) == 4
     assert out.read_text() == mission_wpl(zone_plan("zone_latlon"), 0)
     plan_file.write_text(geographic_plan().model_dump_json())
-    assert main(["mission", str(plan_file), "--uav", "0", "-o", str(out),
-                 "--fence", str(fence)]) == 0
+    assert (
+        main(["mission", str(plan_file), "--uav", "0", "-o", str(out), "--fence", str(fence)]) == 0
+    )
     assert "no no-fly zones" in capsys.readouterr().err
     assert fence.read_text() == "QGC WPL 110\n"

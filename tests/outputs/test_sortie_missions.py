@@ -61,8 +61,7 @@ def test_post_missions_takes_airframe_and_sortie(plan):
 def test_geojson_routes_carry_airframe_sortie_and_take_off(plan):
     fc = plan_feature_collection(plan)
     props = [f.properties for f in fc.features if f.properties.kind == "route"]
-    assert sorted((p.airframe, p.sortie) for p in props) == [("default-1", 1),
-                                                              ("default-1", 2)]
+    assert sorted((p.airframe, p.sortie) for p in props) == [("default-1", 1), ("default-1", 2)]
     second = next(p for p in props if p.sortie == 2)
     assert second.start_s >= next(p for p in props if p.sortie == 1).duration_s + 90.0
 
@@ -71,8 +70,10 @@ def test_plot_draws_the_schedule_beside_the_map(tmp_path, capsys):
     layout = tmp_path / "layout.json"
     layout.write_text(json.dumps(LAYOUT | {"uav": LAYOUT["uav"] | {"airframes": 1}}))
     png = tmp_path / "map.png"
-    assert main(["plan", str(layout), "-q", "-o", str(tmp_path / "plan.json"),
-                 "--plot", str(png)]) == 0
+    assert (
+        main(["plan", str(layout), "-q", "-o", str(tmp_path / "plan.json"), "--plot", str(png)])
+        == 0
+    )
     gantt = tmp_path / "map-schedule.png"
     assert gantt.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.exists()
     err = capsys.readouterr().err

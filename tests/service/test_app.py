@@ -22,8 +22,14 @@ def layout(n=100, k=20, seed=4, **extra) -> dict:
 @pytest.fixture(scope="module", params=["local", "redis"])
 def service(request, tmp_path_factory):
     tmp = tmp_path_factory.mktemp(request.param)
-    with service_of(request.param, tmp, max_iotds="400", heartbeat_timeout_s="5",
-                    retry_after_s="1", test_hold_file=str(tmp / "hold")) as url:
+    with service_of(
+        request.param,
+        tmp,
+        max_iotds="400",
+        heartbeat_timeout_s="5",
+        retry_after_s="1",
+        test_hold_file=str(tmp / "hold"),
+    ) as url:
         url.hold = tmp / "hold"
         yield url, request.param
 
@@ -70,7 +76,8 @@ def test_quality_job_runs_to_a_plan_with_progress(service):
     assert view["status"] == "succeeded", view
     assert view["plan"]["summary"]["feasible"]
     assert view["progress"]["best_energy_wh"] == pytest.approx(
-        view["plan"]["summary"]["total_energy_wh"], rel=1e-3)
+        view["plan"]["summary"]["total_energy_wh"], rel=1e-3
+    )
     assert view["attempt"] == 1 and view["retried"] == []
 
 
@@ -105,8 +112,9 @@ def test_cancel_a_running_job(service):
 def test_cancel_a_queued_job(service):
     url, _ = service
     with held(url):  # the one slot or worker is busy with `long` until it is cancelled
-        long = httpx.post(f"{url}/plan", json=layout(400, 80, seed=3, mode="quality",
-                                                     time_limit_s=60)).json()["job_id"]
+        long = httpx.post(
+            f"{url}/plan", json=layout(400, 80, seed=3, mode="quality", time_limit_s=60)
+        ).json()["job_id"]
         queued = httpx.post(f"{url}/plan", json=layout(mode="quality", seed=2)).json()["job_id"]
         wait_job(url, long, {"running"})
         assert httpx.get(f"{url}/jobs/{queued}").json()["status"] == "queued"
@@ -160,11 +168,15 @@ def test_health_models_and_metrics(service):
     for m in models["models"]:
         assert all(len(h) == 64 for h in m["sha256"].values()) and m["size_bytes"] > 0
     text = httpx.get(f"{url}/metrics").text
-    for name in ("uavwpt_http_request_duration_seconds_bucket",
-                 "uavwpt_plan_stage_duration_seconds_bucket", "uavwpt_plan_energy_wh_bucket",
-                 "uavwpt_plan_uavs_bucket", f'uavwpt_queue_up{{backend="{backend}"}} 1.0',
-                 'uavwpt_queue_jobs{backend="' + backend + '",state="queued"}',
-                 'uavwpt_jobs_total{backend="' + backend + '",outcome="succeeded"}'):
+    for name in (
+        "uavwpt_http_request_duration_seconds_bucket",
+        "uavwpt_plan_stage_duration_seconds_bucket",
+        "uavwpt_plan_energy_wh_bucket",
+        "uavwpt_plan_uavs_bucket",
+        f'uavwpt_queue_up{{backend="{backend}"}} 1.0',
+        'uavwpt_queue_jobs{backend="' + backend + '",state="queued"}',
+        'uavwpt_jobs_total{backend="' + backend + '",outcome="succeeded"}',
+    ):
         assert name in text, name
     assert 'route="/jobs/{job_id}"' in text  # templates, not raw paths: bounded labels
 
@@ -185,11 +197,24 @@ def test_redis_down_fast_works_quality_is_503(tmp_path):
 def test_a_bad_model_registry_is_reported_and_fast_mode_still_plans(tmp_path):
     models = tmp_path / "models"
     models.mkdir()
-    (models / "manifest.json").write_text(json.dumps({"models": [{
-        "name": "slm-broken", "version": "9", "default": True,
-        "files": ["slm-broken-v9-encoder.onnx", "slm-broken-v9-step.onnx"],
-        "sha256": {"slm-broken-v9-encoder.onnx": "0" * 64,
-                   "slm-broken-v9-step.onnx": "0" * 64}}]}))
+    (models / "manifest.json").write_text(
+        json.dumps(
+            {
+                "models": [
+                    {
+                        "name": "slm-broken",
+                        "version": "9",
+                        "default": True,
+                        "files": ["slm-broken-v9-encoder.onnx", "slm-broken-v9-step.onnx"],
+                        "sha256": {
+                            "slm-broken-v9-encoder.onnx": "0" * 64,
+                            "slm-broken-v9-step.onnx": "0" * 64,
+                        },
+                    }
+                ]
+            }
+        )
+    )
     (models / "slm-broken-v9-encoder.onnx").write_bytes(b"not a model")
     with api(tmp_path, ready_status=503, models_dir=str(models)) as url:
         ready = httpx.get(f"{url}/readyz").json()

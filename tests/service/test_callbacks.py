@@ -10,8 +10,14 @@ from uavwpt.service.settings import Settings
 
 
 def settings(**kw) -> Settings:
-    return Settings(callback_secret="s3cret", callback_allowed_hosts="127.0.0.1",
-                    callback_attempts=3, callback_backoff_s=0.5, callback_timeout_s=1, **kw)
+    return Settings(
+        callback_secret="s3cret",
+        callback_allowed_hosts="127.0.0.1",
+        callback_attempts=3,
+        callback_backoff_s=0.5,
+        callback_timeout_s=1,
+        **kw,
+    )
 
 
 def free_port() -> int:
@@ -36,8 +42,14 @@ def test_signature_checks_secret_body_and_age():
 
 def test_an_unreachable_receiver_is_tried_then_given_up_with_doubling_waits():
     waits, updates = [], []
-    state = deliver(f"http://127.0.0.1:{free_port()}/hook", b"{}", "job.succeeded",
-                    settings(), updates.append, sleep=waits.append)
+    state = deliver(
+        f"http://127.0.0.1:{free_port()}/hook",
+        b"{}",
+        "job.succeeded",
+        settings(),
+        updates.append,
+        sleep=waits.append,
+    )
     assert state.status == "failed" and state.attempts == 3
     assert waits == [0.5, 1.0]
     assert state.last_error and [u.attempts for u in updates] == [1, 2, 3, 3]
@@ -47,14 +59,20 @@ def test_an_unreachable_receiver_is_tried_then_given_up_with_doubling_waits():
 def test_addresses_outside_the_allowed_ones_are_refused():
     s = settings()
     check_url("http://127.0.0.1:8080/x", s)  # allowed by name/network
-    for url in ("http://10.0.0.1/x", "http://[::1]/x", "http://169.254.169.254/x",
-                "file:///etc/passwd", "http://no-such-host.invalid/x"):
+    for url in (
+        "http://10.0.0.1/x",
+        "http://[::1]/x",
+        "http://169.254.169.254/x",
+        "file:///etc/passwd",
+        "http://no-such-host.invalid/x",
+    ):
         with pytest.raises(CallbackNotAllowed):
             check_url(url, s)
     with pytest.raises(CallbackNotAllowed, match="UAVWPT_CALLBACK_SECRET"):
         check_url("http://127.0.0.1/x", Settings(callback_allowed_hosts="127.0.0.1"))
-    check_url("http://10.9.8.7/x", settings().model_copy(
-        update={"callback_allowed_hosts": "10.0.0.0/8"}))
+    check_url(
+        "http://10.9.8.7/x", settings().model_copy(update={"callback_allowed_hosts": "10.0.0.0/8"})
+    )
 
 
 def test_a_callback_connects_to_the_address_it_checked():
@@ -63,8 +81,9 @@ def test_a_callback_connects_to_the_address_it_checked():
     from uavwpt.service.callbacks import _pinned
 
     s = settings()
-    address = check_url("http://localhost:8080/hook", s.model_copy(
-        update={"callback_allowed_hosts": "localhost"}))
+    address = check_url(
+        "http://localhost:8080/hook", s.model_copy(update={"callback_allowed_hosts": "localhost"})
+    )
     assert address in ("127.0.0.1", "::1")
     url, host, tls = _pinned("https://hooks.example:8443/x?y=1", "203.0.113.7")
     assert url == "https://203.0.113.7:8443/x?y=1"

@@ -24,6 +24,7 @@ COMPOSE = yaml.safe_load((DOCKER / "compose.yaml").read_text())
 
 def substitute(value: str, env: dict[str, str]) -> str:
     """Compose's ${VAR:?message} and ${VAR:-default} with the given variables."""
+
     def one(m: re.Match) -> str:
         name, op, rest = m.group(1), m.group(2), m.group(3)
         if env.get(name):
@@ -31,6 +32,7 @@ def substitute(value: str, env: dict[str, str]) -> str:
         if op == ":?":
             raise KeyError(f"{name}: {rest}")
         return rest
+
     return re.sub(r"\$\{(\w+)(:[?-])?([^}]*)\}", one, value)
 
 
@@ -38,8 +40,12 @@ def test_compose_has_the_stack():
     s = COMPOSE["services"]
     assert {"redis", "api", "worker", "prometheus", "grafana"} <= set(s)
     scrape = yaml.safe_load((DOCKER / "prometheus.yml").read_text())
-    static = {t for job in scrape["scrape_configs"] for c in job.get("static_configs", [])
-              for t in c["targets"]}
+    static = {
+        t
+        for job in scrape["scrape_configs"]
+        for c in job.get("static_configs", [])
+        for t in c["targets"]
+    }
     dns = [c for job in scrape["scrape_configs"] for c in job.get("dns_sd_configs", [])]
     assert "api:8000" in static and dns == [{"names": ["worker"], "type": "A", "port": 9100}]
 
@@ -48,11 +54,14 @@ def test_the_image_installs_the_locked_versions():
     dockerfile = (DOCKER / "Dockerfile").read_text()
     assert "--require-hashes -r requirements.lock" in dockerfile and "--no-deps ." in dockerfile
     lock = (DOCKER / "requirements.lock").read_text()
-    pinned = {m.group(1).lower().replace("_", "-")
-              for m in re.finditer(r"^([A-Za-z0-9_.-]+)==", lock, re.M)}
+    pinned = {
+        m.group(1).lower().replace("_", "-")
+        for m in re.finditer(r"^([A-Za-z0-9_.-]+)==", lock, re.M)
+    }
     project = tomllib.loads((DOCKER.parent / "pyproject.toml").read_text())["project"]
-    needed = {re.split(r"[<>=\[ ]", d)[0].lower().replace("_", "-")
-              for d in project["dependencies"]}
+    needed = {
+        re.split(r"[<>=\[ ]", d)[0].lower().replace("_", "-") for d in project["dependencies"]
+    }
     assert needed <= pinned, needed - pinned
     assert lock.count("--hash=sha256:") >= len(pinned)
 
@@ -79,8 +88,11 @@ def test_compose_is_fit_to_run_exposed():
     assert "USER uavwpt" in dockerfile and "torch" not in dockerfile.replace("no torch", "")
     dash = json.loads((DOCKER / "grafana" / "dashboards" / "uavwpt.json").read_text())
     exprs = " ".join(t["expr"] for p in dash["panels"] for t in p["targets"])
-    for metric in ("uavwpt_http_request_duration_seconds_bucket", "uavwpt_queue_jobs",
-                   "uavwpt_jobs_total"):
+    for metric in (
+        "uavwpt_http_request_duration_seconds_bucket",
+        "uavwpt_queue_jobs",
+        "uavwpt_jobs_total",
+    ):
         assert metric in exprs
 
 
@@ -107,11 +119,16 @@ def test_compose_stack_natively_survives_a_killed_worker(tmp_path):
     redis_cmd += ["--port", str(redis_port), "--bind", "127.0.0.1", "--dir", str(tmp_path)]
     procs = [Proc(redis_cmd, env_with(), tmp_path / "redis.log")]
     try:
-        env = {k.removeprefix("UAVWPT_").lower(): substitute(str(v), dot_env).replace(
-            "redis:6379", f"127.0.0.1:{redis_port}") for k, v in s["api"]["environment"].items()}
+        env = {
+            k.removeprefix("UAVWPT_").lower(): substitute(str(v), dot_env).replace(
+                "redis:6379", f"127.0.0.1:{redis_port}"
+            )
+            for k, v in s["api"]["environment"].items()
+        }
         env = {k: v for k, v in env.items() if v}
-        api = Proc(native(s["api"]["command"], {"8000": api_port}), env_with(**env),
-                   tmp_path / "api.log")
+        api = Proc(
+            native(s["api"]["command"], {"8000": api_port}), env_with(**env), tmp_path / "api.log"
+        )
         procs.append(api)
         workers = {}
         for name in ("worker-a", "worker-b"):  # two replicas; named here to find them
@@ -121,15 +138,13 @@ def test_compose_stack_natively_survives_a_killed_worker(tmp_path):
         url = f"http://127.0.0.1:{api_port}"
         wait_ready(url, api)
 
-        small = generate_layout(100, 20, seed=1).model_dump(mode="json",
-                                                             include={"depot", "iotds"})
+        small = generate_layout(100, 20, seed=1).model_dump(mode="json", include={"depot", "iotds"})
         r = httpx.post(f"{url}/plan", json=small | {"mode": "quality", "time_limit_s": 1})
         assert r.status_code == 202
         view = wait_job(url, r.json()["job_id"], {"succeeded", "failed"})
         assert view["status"] == "succeeded" and view["worker"] in workers
 
-        big = generate_layout(750, 150, seed=2).model_dump(mode="json",
-                                                           include={"depot", "iotds"})
+        big = generate_layout(750, 150, seed=2).model_dump(mode="json", include={"depot", "iotds"})
         big |= {"hover_points": {"count": 150}, "mode": "quality", "time_limit_s": 8}
         job = httpx.post(f"{url}/plan", json=big).json()["job_id"]
         view = wait_job(url, job, {"running"})

@@ -47,16 +47,20 @@ class Receiver:
 
 
 def layout(seed: int = 4, **extra) -> dict:
-    body = generate_layout(60, 12, seed=seed).model_dump(mode="json",
-                                                         include={"depot", "iotds"})
+    body = generate_layout(60, 12, seed=seed).model_dump(mode="json", include={"depot", "iotds"})
     return body | {"hover_points": {"count": 12}} | extra
 
 
 @pytest.fixture(scope="module", params=["local", "redis"])
 def service(request, tmp_path_factory):
-    with service_of(request.param, tmp_path_factory.mktemp(request.param),
-                    retry_after_s="1", callback_secret=SECRET,
-                    callback_allowed_hosts="127.0.0.1", callback_backoff_s="0.2") as url:
+    with service_of(
+        request.param,
+        tmp_path_factory.mktemp(request.param),
+        retry_after_s="1",
+        callback_secret=SECRET,
+        callback_allowed_hosts="127.0.0.1",
+        callback_backoff_s="0.2",
+    ) as url:
         yield url
 
 
@@ -77,8 +81,7 @@ def test_v1_fast_plan_and_the_deprecated_alias(service):
 
 
 def test_v1_quality_job_is_typed_and_timed_in_rfc3339(service):
-    r = httpx.post(f"{service}/v1/plan", json=layout(mode="quality", time_limit_s=0.5),
-                   timeout=30)
+    r = httpx.post(f"{service}/v1/plan", json=layout(mode="quality", time_limit_s=0.5), timeout=30)
     assert r.status_code == 202, r.text
     loc = r.headers["location"]
     assert loc == f"/v1/jobs/{r.json()['job_id']}" and int(r.headers["retry-after"]) >= 1
@@ -94,8 +97,9 @@ def test_v1_quality_job_is_typed_and_timed_in_rfc3339(service):
 def test_the_job_list_is_newest_first_with_a_cursor(service):
     ids = []
     for seed in (1, 2, 3):
-        r = httpx.post(f"{service}/v1/plan", json=layout(seed, mode="quality",
-                                                         time_limit_s=0.3), timeout=30)
+        r = httpx.post(
+            f"{service}/v1/plan", json=layout(seed, mode="quality", time_limit_s=0.3), timeout=30
+        )
         ids.append(r.json()["job_id"])
     for job_id in ids:
         wait(service, f"/v1/jobs/{job_id}", {"succeeded", "failed"})
@@ -124,9 +128,11 @@ def test_the_job_list_is_newest_first_with_a_cursor(service):
 def test_a_callback_is_signed_retried_and_delivered(service):
     receiver = Receiver(fail_first=1)
     try:
-        r = httpx.post(f"{service}/v1/plan", json=layout(mode="quality", time_limit_s=0.3,
-                                                          callback_url=receiver.url),
-                       timeout=30)
+        r = httpx.post(
+            f"{service}/v1/plan",
+            json=layout(mode="quality", time_limit_s=0.3, callback_url=receiver.url),
+            timeout=30,
+        )
         assert r.status_code == 202, r.text
         job_id = r.json()["job_id"]
         view = wait(service, f"/v1/jobs/{job_id}", {"succeeded", "failed"})
@@ -152,8 +158,16 @@ def test_a_callback_is_signed_retried_and_delivered(service):
         receiver.close()
 
 
-@pytest.mark.parametrize("url", ["http://10.1.2.3/hook", "http://169.254.169.254/latest",
-                                 "http://[::1]:9/hook", "http://192.168.1.20/h", "ftp://example.com/x"])
+@pytest.mark.parametrize(
+    "url",
+    [
+        "http://10.1.2.3/hook",
+        "http://169.254.169.254/latest",
+        "http://[::1]:9/hook",
+        "http://192.168.1.20/h",
+        "ftp://example.com/x",
+    ],
+)
 def test_callbacks_to_internal_addresses_are_refused(service, url):
     r = httpx.post(f"{service}/v1/plan", json=layout(mode="quality", callback_url=url))
     assert r.status_code == 422, r.text
@@ -165,7 +179,8 @@ def test_callbacks_to_internal_addresses_are_refused(service, url):
 
 def test_callbacks_need_a_secret(tmp_path):
     with api(tmp_path, callback_allowed_hosts="127.0.0.1") as url:
-        r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality",
-                                                     callback_url="http://127.0.0.1:9/x"))
+        r = httpx.post(
+            f"{url}/v1/plan", json=layout(mode="quality", callback_url="http://127.0.0.1:9/x")
+        )
         assert r.status_code == 422 and r.json()["code"] == "callback_not_allowed"
         assert "UAVWPT_CALLBACK_SECRET" in r.json()["detail"]

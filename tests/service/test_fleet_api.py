@@ -10,8 +10,15 @@ from servers import api
 from uavwpt.solvers.geo.frame import LocalFrame
 
 FRAME = LocalFrame(48.137, 11.575)
-WING = {"battery_wh": 200.0, "storage_mb": 2.0, "speed_mps": 16.0, "altitude_m": 30.0,
-        "flight_power_w": 60.0, "hover_power_w": 120.0, "transmit_power_w": 10.0}
+WING = {
+    "battery_wh": 200.0,
+    "storage_mb": 2.0,
+    "speed_mps": 16.0,
+    "altitude_m": 30.0,
+    "flight_power_w": 60.0,
+    "hover_power_w": 120.0,
+    "transmit_power_w": 10.0,
+}
 
 
 def at(x: float, y: float) -> dict[str, float]:
@@ -20,14 +27,26 @@ def at(x: float, y: float) -> dict[str, float]:
 
 
 def body() -> dict:
-    iotds = [{"id": f"s{i}", **at(80.0 * (i % 6) - 200, 70.0 * (i // 6) - 150),
-              "data_mb": 0.5} for i in range(24)]
-    return {"depots": [{"id": "north", **at(0, 400)}, {"id": "south", **at(0, -400)}],
-            "fleet": [{"id": "quad", "depot": "north", "count": 1,
-                       "uav": {"storage_mb": 6.0, "battery_wh": 200.0}},
-                      {"id": "wing", "depot": "south", "count": 8, "uav": WING}],
-            "iotds": iotds, "hover_points": {"count": 12}, "mode": "fast",
-            "time_limit_s": 2.0}
+    iotds = [
+        {"id": f"s{i}", **at(80.0 * (i % 6) - 200, 70.0 * (i // 6) - 150), "data_mb": 0.5}
+        for i in range(24)
+    ]
+    return {
+        "depots": [{"id": "north", **at(0, 400)}, {"id": "south", **at(0, -400)}],
+        "fleet": [
+            {
+                "id": "quad",
+                "depot": "north",
+                "count": 1,
+                "uav": {"storage_mb": 6.0, "battery_wh": 200.0},
+            },
+            {"id": "wing", "depot": "south", "count": 8, "uav": WING},
+        ],
+        "iotds": iotds,
+        "hover_points": {"count": 12},
+        "mode": "fast",
+        "time_limit_s": 2.0,
+    }
 
 
 @pytest.fixture(scope="module")
@@ -50,16 +69,20 @@ def test_a_fleet_in_latlon_is_planned_drawn_and_flown(service):
     assert plan["summary"]["frame"]["kind"] == "aeqd"
     assert plan["summary"]["feasible"], (plan["unassigned"][:3], plan["summary"]["violations"])
 
-    geo = httpx.post(f"{service}/v1/plan", json=body(), timeout=60,
-                     headers={"Accept": "application/geo+json"})
+    geo = httpx.post(
+        f"{service}/v1/plan", json=body(), timeout=60, headers={"Accept": "application/geo+json"}
+    )
     assert geo.status_code == 200, geo.text
     fc = FeatureCollection.model_validate(geo.json())
     lines = [f for f in fc.features if f.geometry.type == "LineString"]
     assert {f.properties["uav_type"] for f in lines} == {"quad", "wing"}
 
     wing = next(r for r in plan["routes"] if r["uav_type"] == "wing")
-    m = httpx.post(f"{service}/v1/missions", json={"plan": plan, "uav": wing["uav"],
-                                                   "format": "wpl"}, timeout=30)
+    m = httpx.post(
+        f"{service}/v1/missions",
+        json={"plan": plan, "uav": wing["uav"], "format": "wpl"},
+        timeout=30,
+    )
     assert m.status_code == 200, m.text
     lines = m.text.splitlines()
     assert lines[0] == "QGC WPL 110"

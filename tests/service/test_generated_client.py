@@ -20,9 +20,25 @@ def client_package(tmp_path_factory):
     out = tmp_path_factory.mktemp("client")
     cfg = out / "config.yaml"
     cfg.write_text("package_name_override: uavwpt_client\npost_hooks: []\n")
-    subprocess.run([sys.executable, "-m", "openapi_python_client", "generate", "--path",
-                    str(SPEC), "--config", str(cfg), "--meta", "none", "--output-path",
-                    str(out / "uavwpt_client")], check=True, capture_output=True, cwd=out)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "openapi_python_client",
+            "generate",
+            "--path",
+            str(SPEC),
+            "--config",
+            str(cfg),
+            "--meta",
+            "none",
+            "--output-path",
+            str(out / "uavwpt_client"),
+        ],
+        check=True,
+        capture_output=True,
+        cwd=out,
+    )
     sys.path.insert(0, str(out))
     try:
         yield importlib.import_module("uavwpt_client")
@@ -49,8 +65,9 @@ def test_a_generated_client_plans_and_reads_a_typed_job(client_package, tmp_path
         assert steps[0].type_.value == "start" and steps[-1].type_.value == "end"
         assert steps[-1].distance_m == pytest.approx(plan.routes[0].length_m)
 
-        accepted = create_plan.sync(client=client, body=LayoutRequest.from_dict(
-            body(mode="quality", time_limit_s=0.5)))
+        accepted = create_plan.sync(
+            client=client, body=LayoutRequest.from_dict(body(mode="quality", time_limit_s=0.5))
+        )
         assert isinstance(accepted, JobAccepted)
         deadline = time.monotonic() + 60
         while True:

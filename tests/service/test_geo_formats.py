@@ -19,10 +19,15 @@ from uavwpt.service.geo import GEOJSON, wants_geojson
 
 KEY = "geo-key-0123456789"
 AUTH = {"Authorization": f"Bearer {KEY}"}
-LAYOUT = {"iotds": [{"id": "a", "x": 420.0, "y": 510.0, "data_mb": 0.35},
-                    {"id": "b", "x": 423.5, "y": 507.2, "data_mb": 0.25},
-                    {"id": "c", "x": 610.0, "y": 580.0, "data_mb": 0.4}],
-          "method": "nn2opt", "time_limit_s": 0.2}
+LAYOUT = {
+    "iotds": [
+        {"id": "a", "x": 420.0, "y": 510.0, "data_mb": 0.35},
+        {"id": "b", "x": 423.5, "y": 507.2, "data_mb": 0.25},
+        {"id": "c", "x": 610.0, "y": 580.0, "data_mb": 0.4},
+    ],
+    "method": "nn2opt",
+    "time_limit_s": 0.2,
+}
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +43,9 @@ def mission(url, body, path="/v1/missions", headers=AUTH):
 def wait_for(job_url: str) -> httpx.Response:
     """GET the job as GeoJSON until it is more than the job view (queued, running)."""
     deadline = time.monotonic() + 60
-    while (view := httpx.get(job_url, headers=AUTH | {"Accept": GEOJSON}, timeout=10)
-           ).headers["content-type"] == "application/json":
+    while (view := httpx.get(job_url, headers=AUTH | {"Accept": GEOJSON}, timeout=10)).headers[
+        "content-type"
+    ] == "application/json":
         assert view.json()["status"] in ("queued", "running"), view.text  # the view until then
         assert time.monotonic() < deadline
         time.sleep(0.2)
@@ -66,17 +72,21 @@ def test_a_mission_file_in_either_format_and_under_the_deprecated_path(service, 
 
 def test_mission_errors_have_their_code_and_name_the_field(service):
     plan = geographic_plan().model_dump(mode="json")
-    cases = [({"plan": metre_plan().model_dump(mode="json"), "uav": 0}, "not_geographic",
-              "plan.routes.0.steps.0"),
-             ({"plan": plan, "uav": 9}, "unknown_route", "uav"),
-             ({"plan": plan, "uav": 0, "format": "kml"}, "invalid_layout", "format"),
-             ({"plan": plan, "uav": "0"}, "invalid_layout", "uav"),
-             ({"plan": plan, "uav": 0, "extra": 1}, "invalid_layout", "extra"),
-             ({"uav": 0}, "invalid_layout", "plan")]
+    cases = [
+        (
+            {"plan": metre_plan().model_dump(mode="json"), "uav": 0},
+            "not_geographic",
+            "plan.routes.0.steps.0",
+        ),
+        ({"plan": plan, "uav": 9}, "unknown_route", "uav"),
+        ({"plan": plan, "uav": 0, "format": "kml"}, "invalid_layout", "format"),
+        ({"plan": plan, "uav": "0"}, "invalid_layout", "uav"),
+        ({"plan": plan, "uav": 0, "extra": 1}, "invalid_layout", "extra"),
+        ({"uav": 0}, "invalid_layout", "plan"),
+    ]
     number_as_text = json.loads(json.dumps(plan))
     number_as_text["routes"][0]["length_m"] = "5"  # the schema says number: refused
-    cases.append(({"plan": number_as_text, "uav": 0}, "invalid_layout",
-                  "plan.routes.0.length_m"))
+    cases.append(({"plan": number_as_text, "uav": 0}, "invalid_layout", "plan.routes.0.length_m"))
     for body, code, loc in cases:
         r = mission(service, body)
         assert r.status_code == 422, (body.get("uav"), r.text)
@@ -98,8 +108,7 @@ def test_missions_need_a_valid_key_before_the_body_is_read(service):
 
 def test_geojson_of_a_plan_in_metres_is_a_422_not_geographic(service):
     body = LAYOUT | {"mode": "fast"}
-    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60,
-                   headers=AUTH | {"Accept": GEOJSON})
+    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60, headers=AUTH | {"Accept": GEOJSON})
     assert r.status_code == 422 and r.json()["code"] == "not_geographic", r.text
     assert r.json()["errors"][0]["loc"] == "depots.0"
     r = httpx.post(f"{service}/v1/plan", json=body, headers=AUTH, timeout=60)
@@ -108,8 +117,9 @@ def test_geojson_of_a_plan_in_metres_is_a_422_not_geographic(service):
 
 
 def test_geojson_of_a_job_once_it_has_succeeded(service):
-    r = httpx.post(f"{service}/v1/plan", json=LAYOUT | {"mode": "quality"}, headers=AUTH,
-                   timeout=30)
+    r = httpx.post(
+        f"{service}/v1/plan", json=LAYOUT | {"mode": "quality"}, headers=AUTH, timeout=30
+    )
     assert r.status_code == 202, r.text
     job_url = f"{service}{r.headers['location']}"
     view = wait_for(job_url)  # the plan of a layout in metres has no lat/lon
@@ -121,8 +131,12 @@ def test_geojson_of_a_job_once_it_has_succeeded(service):
 
 def test_a_fast_plan_as_geojson(service):
     body = LAYOUT | {"mode": "fast", "origin": ORIGIN}
-    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60,
-                   headers=AUTH | {"Accept": f"{GEOJSON}, application/json;q=0.5"})
+    r = httpx.post(
+        f"{service}/v1/plan",
+        json=body,
+        timeout=60,
+        headers=AUTH | {"Accept": f"{GEOJSON}, application/json;q=0.5"},
+    )
     assert r.status_code == 200, r.text
     assert r.headers["content-type"] == GEOJSON and r.headers["vary"] == "Accept"
     features = FeatureCollection.model_validate(r.json()).features
@@ -135,22 +149,39 @@ def test_a_fast_plan_as_geojson(service):
 
 
 def test_a_succeeded_jobs_plan_as_geojson(service):
-    r = httpx.post(f"{service}/v1/plan", json=LAYOUT | {"mode": "quality", "origin": ORIGIN},
-                   headers=AUTH, timeout=30)
+    r = httpx.post(
+        f"{service}/v1/plan",
+        json=LAYOUT | {"mode": "quality", "origin": ORIGIN},
+        headers=AUTH,
+        timeout=30,
+    )
     assert r.status_code == 202, r.text
     view = wait_for(f"{service}{r.headers['location']}")
     assert view.status_code == 200 and view.headers["content-type"] == GEOJSON, view.text
     plan = httpx.get(f"{service}{r.headers['location']}", headers=AUTH).json()["plan"]
-    routes = [f for f in FeatureCollection.model_validate(view.json()).features
-              if f.properties["kind"] == "route"]
+    routes = [
+        f
+        for f in FeatureCollection.model_validate(view.json()).features
+        if f.properties["kind"] == "route"
+    ]
     assert [f.properties["uav"] for f in routes] == [r["uav"] for r in plan["routes"]]
 
 
-@pytest.mark.parametrize(("accept", "geo"), [
-    (None, False), ("*/*", False), ("application/json", False), (GEOJSON, True),
-    (f"{GEOJSON};q=0", False), (f"application/json, {GEOJSON}", False),
-    (f"application/json;q=0.5, {GEOJSON}", True), (f"{GEOJSON}, */*;q=0.1", True),
-    (f"{GEOJSON};q=0.2, */*", False), (f"{GEOJSON};q=bad", False)])
+@pytest.mark.parametrize(
+    ("accept", "geo"),
+    [
+        (None, False),
+        ("*/*", False),
+        ("application/json", False),
+        (GEOJSON, True),
+        (f"{GEOJSON};q=0", False),
+        (f"application/json, {GEOJSON}", False),
+        (f"application/json;q=0.5, {GEOJSON}", True),
+        (f"{GEOJSON}, */*;q=0.1", True),
+        (f"{GEOJSON};q=0.2, */*", False),
+        (f"{GEOJSON};q=bad", False),
+    ],
+)
 def test_content_negotiation(accept, geo):
     assert wants_geojson(accept) is geo
 
@@ -164,20 +195,22 @@ def test_the_openapi_document_names_the_media_types(service):
     assert op["operationId"] == "createMission" and op["security"] == [{"HTTPBearer": []}]
     assert list(op["responses"]["200"]["content"]) == ["text/plain", "application/json"]
     assert op["requestBody"]["content"]["application/json"]["schema"]["$ref"].endswith(
-        "/MissionRequest")
+        "/MissionRequest"
+    )
     assert "MissionRequest" in spec["components"]["schemas"]
     assert spec["paths"]["/missions"]["post"]["deprecated"] is True
 
 
 def test_a_plan_with_a_zone_as_geojson_mission_and_fence(service, tmp_path):
     body = ZONE_LATLON | {"mode": "fast", "method": "nn2opt"}
-    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60,
-                   headers=AUTH | {"Accept": GEOJSON})
+    r = httpx.post(f"{service}/v1/plan", json=body, timeout=60, headers=AUTH | {"Accept": GEOJSON})
     assert r.status_code == 200 and r.headers["content-type"] == GEOJSON, r.text
     doc = r.json()
     zones = [f for f in doc["features"] if f["properties"]["kind"] == "no_fly_zone"]
     assert {f["properties"]["id"]: f["geometry"]["type"] for f in zones} == {
-        "z1": "Polygon", "high": "Polygon"}
+        "z1": "Polygon",
+        "high": "Polygon",
+    }
     assert len(doc["bbox"]) == 4 and doc["bbox"][0] < doc["bbox"][2]
     plan = httpx.post(f"{service}/v1/plan", json=body, headers=AUTH, timeout=60).json()
     uav = plan["routes"][0]["uav"]
@@ -189,7 +222,8 @@ def test_a_plan_with_a_zone_as_geojson_mission_and_fence(service, tmp_path):
     loader = MAVWPLoader()
     assert loader.load(str(path)) == 4  # z1's four corners; "high" does not apply
     assert {loader.wp(i).command for i in range(4)} == {
-        mavutil.mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION}
+        mavutil.mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION
+    }
     fence = mission(service, {"plan": plan, "uav": uav, "format": "qgc"}).json()["geoFence"]
     assert [len(p["polygon"]) for p in fence["polygons"]] == [4]
     vias = sum(s["type"] == "via" for s in plan["routes"][0]["steps"])

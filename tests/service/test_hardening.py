@@ -46,14 +46,24 @@ def rss_kb(pid: int) -> int:
 def keyed(tmp_path_factory):
     """An API with two keys (one from the hashed file), jobs on Redis."""
     tmp = tmp_path_factory.mktemp("keys")
-    line = subprocess.run([sys.executable, "-m", "uavwpt.cli", "hash-key", "bob"], input=BOB,
-                          capture_output=True, text=True, check=True).stdout
+    line = subprocess.run(
+        [sys.executable, "-m", "uavwpt.cli", "hash-key", "bob"],
+        input=BOB,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
     assert BOB not in line
     keys_file = tmp / "keys.txt"
     keys_file.write_text("# the service's keys\n" + line)
     queue = f"test-{uuid.uuid4().hex[:8]}"
-    settings = {"api_keys": f"alice={ALICE}", "api_keys_file": str(keys_file),
-                "redis_url": REDIS_URL, "queue_name": queue, "retry_after_s": "1"}
+    settings = {
+        "api_keys": f"alice={ALICE}",
+        "api_keys_file": str(keys_file),
+        "redis_url": REDIS_URL,
+        "queue_name": queue,
+        "retry_after_s": "1",
+    }
     w = worker(tmp, f"w-{queue}", **settings)
     try:
         with api(tmp, log_level="info", **settings) as url:
@@ -73,41 +83,65 @@ def test_data_endpoints_need_a_valid_key_and_ops_ones_do_not(keyed):
     assert httpx.delete(f"{url}/v1/jobs/abc").status_code == 401
     for path in ("/healthz", "/readyz", "/metrics"):
         assert httpx.get(f"{url}{path}").status_code == 200
-    assert httpx.post(f"{url}/v1/plan", json=layout(mode="fast"), headers=auth(ALICE),
-                      timeout=60).status_code == 200
-    assert httpx.post(f"{url}/v1/plan", json=layout(mode="fast"), headers=auth(BOB),
-                      timeout=60).status_code == 200
+    assert (
+        httpx.post(
+            f"{url}/v1/plan", json=layout(mode="fast"), headers=auth(ALICE), timeout=60
+        ).status_code
+        == 200
+    )
+    assert (
+        httpx.post(
+            f"{url}/v1/plan", json=layout(mode="fast"), headers=auth(BOB), timeout=60
+        ).status_code
+        == 200
+    )
 
 
 def test_a_job_belongs_to_its_key(keyed):
     url, _, _ = keyed
     same = uuid.uuid4().hex
-    r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                   headers=auth(ALICE) | {"Idempotency-Key": same}, timeout=30)
+    r = httpx.post(
+        f"{url}/v1/plan",
+        json=layout(mode="quality", time_limit_s=0.3),
+        headers=auth(ALICE) | {"Idempotency-Key": same},
+        timeout=30,
+    )
     assert r.status_code == 202
     job = r.json()["job_id"]
     assert httpx.get(f"{url}/v1/jobs/{job}", headers=auth(BOB)).status_code == 404
     assert httpx.delete(f"{url}/v1/jobs/{job}", headers=auth(BOB)).status_code == 404
-    assert job not in [j["job_id"] for j in
-                       httpx.get(f"{url}/v1/jobs", headers=auth(BOB)).json()["jobs"]]
-    assert job in [j["job_id"] for j in
-                   httpx.get(f"{url}/v1/jobs", headers=auth(ALICE)).json()["jobs"]]
+    assert job not in [
+        j["job_id"] for j in httpx.get(f"{url}/v1/jobs", headers=auth(BOB)).json()["jobs"]
+    ]
+    assert job in [
+        j["job_id"] for j in httpx.get(f"{url}/v1/jobs", headers=auth(ALICE)).json()["jobs"]
+    ]
     # idempotency keys are per API key: bob's is another job
-    other = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                       headers=auth(BOB) | {"Idempotency-Key": same}, timeout=30)
+    other = httpx.post(
+        f"{url}/v1/plan",
+        json=layout(mode="quality", time_limit_s=0.3),
+        headers=auth(BOB) | {"Idempotency-Key": same},
+        timeout=30,
+    )
     assert other.status_code == 202 and other.json()["job_id"] != job
-    again = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                       headers=auth(ALICE) | {"Idempotency-Key": same}, timeout=30)
+    again = httpx.post(
+        f"{url}/v1/plan",
+        json=layout(mode="quality", time_limit_s=0.3),
+        headers=auth(ALICE) | {"Idempotency-Key": same},
+        timeout=30,
+    )
     assert again.json()["job_id"] == job
     deadline = time.monotonic() + 60
-    while httpx.get(f"{url}/v1/jobs/{job}", headers=auth(ALICE)).json()["status"] in (
-            "queued", "running") and time.monotonic() < deadline:
+    while (
+        httpx.get(f"{url}/v1/jobs/{job}", headers=auth(ALICE)).json()["status"]
+        in ("queued", "running")
+        and time.monotonic() < deadline
+    ):
         time.sleep(0.2)
     # a finished job cannot be cancelled, and keeps its status
     r = httpx.delete(f"{url}/v1/jobs/{job}", headers=auth(ALICE))
     assert r.status_code == 409 and r.json()["code"] == "job_finished"
-    assert httpx.get(f"{url}/v1/jobs/{job}", headers=auth(ALICE)).json()["status"] == \
-        "succeeded"
+    assert httpx.get(f"{url}/v1/jobs/{job}", headers=auth(ALICE)).json()["status"] == "succeeded"
 
 
 def test_keys_never_reach_the_logs_and_requests_carry_their_id(keyed):
@@ -130,10 +164,15 @@ def test_workers_run_only_uavwpt_tasks(keyed, tmp_path):
     conn = redis.Redis.from_url(REDIS_URL)
     proof_json, proof_pickle = tmp_path / "json-owned", tmp_path / "pickle-owned"
     foreign = Queue(queue, connection=conn, serializer=JSONSerializer).enqueue(
-        "os.system", f"touch {proof_json}")
+        "os.system", f"touch {proof_json}"
+    )
     pickled = Queue(queue, connection=conn).enqueue("os.system", f"touch {proof_pickle}")
-    r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", time_limit_s=0.3),
-                   headers=auth(ALICE), timeout=30)
+    r = httpx.post(
+        f"{url}/v1/plan",
+        json=layout(mode="quality", time_limit_s=0.3),
+        headers=auth(ALICE),
+        timeout=30,
+    )
     job = r.json()["job_id"]
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
@@ -170,8 +209,12 @@ def test_a_chunked_body_over_the_limit_is_refused_without_being_held(tmp_path):
             for _ in range(1024):  # 64 MiB, no Content-Length
                 yield chunk
 
-        r = httpx.post(f"{url}/v1/plan", content=body(), timeout=60,
-                       headers={"content-type": "application/json"})
+        r = httpx.post(
+            f"{url}/v1/plan",
+            content=body(),
+            timeout=60,
+            headers={"content-type": "application/json"},
+        )
         assert r.status_code == 413 and r.json()["code"] == "body_too_large"
         assert r.request.headers["transfer-encoding"] == "chunked"
         assert rss_kb(url.pid) - before < 30_000  # KiB: the 64 MiB were never held
@@ -182,15 +225,18 @@ def test_work_is_bounded_before_it_starts(tmp_path):
     big = generate_uniform(5000, seed=1).model_dump(mode="json", include={"depot", "iotds"})
     with api(tmp_path, max_iotds="5000", fast_max_time_s="2") as url:
         t = time.monotonic()
-        r = httpx.post(f"{url}/v1/plan", json=big | {"mode": "fast",
-                                                     "hover_points": {"count": 4500}})
+        r = httpx.post(
+            f"{url}/v1/plan", json=big | {"mode": "fast", "hover_points": {"count": 4500}}
+        )
         assert r.status_code == 422 and r.json()["code"] == "too_much_work"
         assert time.monotonic() - t < 5
-        r = httpx.post(f"{url}/v1/plan", json=big | {"mode": "fast",
-                                                     "hover_points": {"count": 800}})
+        r = httpx.post(
+            f"{url}/v1/plan", json=big | {"mode": "fast", "hover_points": {"count": 800}}
+        )
         assert r.status_code == 422 and "fast limit" in r.json()["detail"]
-        auto = httpx.post(f"{url}/v1/plan", json=big | {"hover_points": {"count": 800},
-                                                        "time_limit_s": 1.0})
+        auto = httpx.post(
+            f"{url}/v1/plan", json=big | {"hover_points": {"count": 800}, "time_limit_s": 1.0}
+        )
         assert auto.status_code == 202 and "hover points takes" in auto.json()["mode_reason"]
         httpx.delete(f"{url}{auto.headers['location']}")
         small = layout()
@@ -199,8 +245,9 @@ def test_work_is_bounded_before_it_starts(tmp_path):
         assert r.status_code == 422
 
 
-@pytest.mark.parametrize("field,value", [("seed", False), ("seed", 1.5), ("seed", "3"),
-                                         ("time_limit_s", 0.001)])
+@pytest.mark.parametrize(
+    "field,value", [("seed", False), ("seed", 1.5), ("seed", "3"), ("time_limit_s", 0.001)]
+)
 def test_lax_values_are_refused(tmp_path_factory, field, value):
     from uavwpt.schema.errors import InvalidInput
     from uavwpt.schema.request import parse_layout
@@ -211,8 +258,7 @@ def test_lax_values_are_refused(tmp_path_factory, field, value):
 
 def test_fast_plans_beyond_the_waiting_room_are_shed_with_429(tmp_path):
     with api(tmp_path, fast_threads="1", fast_queue="1", retry_after_s="3") as url:
-        body = generate_uniform(400, seed=2).model_dump(mode="json",
-                                                       include={"depot", "iotds"})
+        body = generate_uniform(400, seed=2).model_dump(mode="json", include={"depot", "iotds"})
         body |= {"mode": "fast", "hover_points": {"count": 150}, "time_limit_s": 2.0}
         answers: list[httpx.Response] = []
 
@@ -233,8 +279,7 @@ def test_fast_plans_beyond_the_waiting_room_are_shed_with_429(tmp_path):
 
 def test_a_rate_limit_per_key(tmp_path):
     with api(tmp_path, api_keys=f"alice={ALICE}", rate_limit="3/minute") as url:
-        codes = [httpx.get(f"{url}/v1/jobs", headers=auth(ALICE)).status_code
-                 for _ in range(4)]
+        codes = [httpx.get(f"{url}/v1/jobs", headers=auth(ALICE)).status_code for _ in range(4)]
         assert codes == [200, 200, 200, 429]
         r = httpx.get(f"{url}/v1/jobs", headers=auth(ALICE))
         assert r.json()["code"] == "rate_limited" and int(r.headers["retry-after"]) >= 1
@@ -247,8 +292,9 @@ def test_the_in_process_watchdog_stops_a_job_past_its_limit(tmp_path):
         job = r.json()["job_id"]
         view = wait_job(url, job, ENDED, timeout=60)
         assert view["status"] == "failed" and "watchdog" in view["reason"]
-        ok = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", method="heuristic",
-                                                      time_limit_s=1.0))  # done in time
+        ok = httpx.post(
+            f"{url}/v1/plan", json=layout(mode="quality", method="heuristic", time_limit_s=1.0)
+        )  # done in time
         job = ok.json()["job_id"]
         deadline = time.monotonic() + 60
         while httpx.get(f"{url}/v1/jobs/{job}").json()["status"] in ("queued", "running"):
@@ -268,8 +314,11 @@ def test_one_idempotency_key_is_one_job_across_two_api_processes(tmp_path):
 
         def ask(url):
             barrier.wait()
-            answers.append(httpx.post(f"{url}/v1/plan", json=body, timeout=30,
-                                      headers={"Idempotency-Key": key}))
+            answers.append(
+                httpx.post(
+                    f"{url}/v1/plan", json=body, timeout=30, headers={"Idempotency-Key": key}
+                )
+            )
 
         threads = [threading.Thread(target=ask, args=(u,)) for u in [one, two] * 4]
         for t in threads:
@@ -290,8 +339,11 @@ def test_a_plan_that_fails_is_not_retried_only_a_lost_worker_is(tmp_path):
     w = worker(tmp_path, f"w-{queue}", **settings, models_dir=str(tmp_path / "no-models"))
     try:
         with api(tmp_path, **settings) as url:
-            r = httpx.post(f"{url}/v1/plan", json=layout(mode="quality", method="slm",
-                                                         time_limit_s=0.5), timeout=30)
+            r = httpx.post(
+                f"{url}/v1/plan",
+                json=layout(mode="quality", method="slm", time_limit_s=0.5),
+                timeout=30,
+            )
             job = r.json()["job_id"]
             view = wait_job(url, job, ENDED, timeout=60)
             assert view["status"] == "failed" and view["attempt"] == 1, view
@@ -311,11 +363,20 @@ def test_an_attempt_superseded_by_a_later_one_stores_nothing(tmp_path):
     w = worker(tmp_path, f"w-{queue}", **settings)
     try:
         with api(tmp_path, **settings) as url:
-            big = generate_layout(750, 150, seed=2).model_dump(mode="json",
-                                                               include={"depot", "iotds"})
-            r = httpx.post(f"{url}/v1/plan", json=big | {
-                "mode": "quality", "method": "heuristic", "hover_points": {"count": 150},
-                "time_limit_s": 3.0}, timeout=30)
+            big = generate_layout(750, 150, seed=2).model_dump(
+                mode="json", include={"depot", "iotds"}
+            )
+            r = httpx.post(
+                f"{url}/v1/plan",
+                json=big
+                | {
+                    "mode": "quality",
+                    "method": "heuristic",
+                    "hover_points": {"count": 150},
+                    "time_limit_s": 3.0,
+                },
+                timeout=30,
+            )
             job_id = r.json()["job_id"]
             deadline = time.monotonic() + 60
             while conn.get(f"uavwpt:attempt:{job_id}") is None:

@@ -21,8 +21,11 @@ class FlakyJob:
 
     def __init__(self):
         self.meta = {}
-        self.connection = type("Conn", (), {"incr": lambda s, k: 1, "get": lambda s, k: b"1",
-                                            "expire": lambda s, k, t: None})()
+        self.connection = type(
+            "Conn",
+            (),
+            {"incr": lambda s, k: 1, "get": lambda s, k: b"1", "expire": lambda s, k, t: None},
+        )()
         self.writes = 0
 
     def save_meta(self):
@@ -44,14 +47,22 @@ def test_lost_is_judged_by_the_redis_clock(monkeypatch):
 
     backend = jobs_redis.RedisJobs(Settings(redis_url=REDIS_URL, queue_name="clock-test"))
     seen = {}
-    monkeypatch.setattr(jobs_redis.StartedJobRegistry, "cleanup",
-                        lambda self, timestamp=None: seen.setdefault("cutoff", timestamp))
+    monkeypatch.setattr(
+        jobs_redis.StartedJobRegistry,
+        "cleanup",
+        lambda self, timestamp=None: seen.setdefault("cutoff", timestamp),
+    )
     monkeypatch.setattr(jobs_redis.time, "time", lambda: 0.0)  # this host's clock is wrong
     backend.sweep_lost()
     seconds, micros = backend.redis.time()
     s = backend.settings
-    expected = (seconds + micros / 1e6 + jobs_redis.RQ_HEARTBEAT_SLACK_S
-                + s.worker_heartbeat_s - s.heartbeat_timeout_s)
+    expected = (
+        seconds
+        + micros / 1e6
+        + jobs_redis.RQ_HEARTBEAT_SLACK_S
+        + s.worker_heartbeat_s
+        - s.heartbeat_timeout_s
+    )
     assert seen["cutoff"] == pytest.approx(expected, abs=2.0)
     assert seen["cutoff"] > 1e9  # not from the host's clock (0 here)
     backend.close()

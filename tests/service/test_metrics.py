@@ -9,9 +9,17 @@ from uavwpt.service.metrics import Metrics
 
 def summary(wh: float, uavs: int) -> Summary:
     parts = EnergyParts(flight=wh, hover=0.0, transfer=0.0, total=wh)
-    return Summary(uav_count=uavs, hover_point_count=3, total_length_m=1.0, total_energy_wh=wh,
-                   energy_wh=parts, feasible=True, violations=[],
-                   solver=Solver(method="heuristic", version="t"), timings_ms={})
+    return Summary(
+        uav_count=uavs,
+        hover_point_count=3,
+        total_length_m=1.0,
+        total_energy_wh=wh,
+        energy_wh=parts,
+        feasible=True,
+        violations=[],
+        solver=Solver(method="heuristic", version="t"),
+        timings_ms={},
+    )
 
 
 def test_stage_and_plan_histograms():

@@ -13,13 +13,16 @@ def request(**kw) -> LayoutRequest:
     return LayoutRequest(iotds=iotds, **kw)
 
 
-@pytest.mark.parametrize(("kw", "mode", "why"), [
-    ({"mode": "fast"}, "fast", "requested"),
-    ({"mode": "quality"}, "quality", "requested"),
-    ({"time_limit_s": 0.5}, "fast", "time_limit_s 0.5 < 2 s"),
-    ({"time_limit_s": 2.0}, "quality", "time_limit_s 2 >= 2 s"),
-    ({"hover_points": HoverPointSpec(count=10)}, "fast", "K=10 <= 200"),
-])
+@pytest.mark.parametrize(
+    ("kw", "mode", "why"),
+    [
+        ({"mode": "fast"}, "fast", "requested"),
+        ({"mode": "quality"}, "quality", "requested"),
+        ({"time_limit_s": 0.5}, "fast", "time_limit_s 0.5 < 2 s"),
+        ({"time_limit_s": 2.0}, "quality", "time_limit_s 2 >= 2 s"),
+        ({"hover_points": HoverPointSpec(count=10)}, "fast", "K=10 <= 200"),
+    ],
+)
 def test_auto_and_requested_modes(kw, mode, why):
     choice = choose_mode(request(**kw))
     assert choice.mode == mode and why in choice.reason
@@ -41,9 +44,12 @@ def test_stamp_mode_is_the_one_place(small_layout):
 def test_settings_take_only_known_values(monkeypatch):
     monkeypatch.setenv("UAVWPT_FAST_PLANNER", "slm")
     assert Settings().fast_planner == "slm"
-    for name, bad in (("UAVWPT_FAST_PLANNER", "genetic"), ("UAVWPT_LLM_BACKEND", "gpt"),
-                      ("UAVWPT_QUALITY_METHOD", "nearest"),
-                      ("UAVWPT_LLM_OUTPUT_METHOD", "xml")):
+    for name, bad in (
+        ("UAVWPT_FAST_PLANNER", "genetic"),
+        ("UAVWPT_LLM_BACKEND", "gpt"),
+        ("UAVWPT_QUALITY_METHOD", "nearest"),
+        ("UAVWPT_LLM_OUTPUT_METHOD", "xml"),
+    ):
         monkeypatch.setenv(name, bad)
         with pytest.raises(ValidationError):
             Settings()

@@ -31,19 +31,49 @@ def _has_setuptools_68() -> bool:
 def test_quality_slm_job_reads_models_dir(tmp_path):
     site = tmp_path / "site"
     offline = ["--no-build-isolation"] if _has_setuptools_68() else []
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", *offline,
-                    "--target", str(site), str(REPO)], check=True, cwd=tmp_path)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            *offline,
+            "--target",
+            str(site),
+            str(REPO),
+        ],
+        check=True,
+        cwd=tmp_path,
+    )
     models = tmp_path / "elsewhere" / "models"
     shutil.copytree(REPO / "models", models)
-    body = {"iotds": [{"id": i, "x": 100.0 + 40 * i, "y": 300.0 + (i % 3) * 50,
-                       "data_mb": 0.3} for i in range(12)],
-            "hover_points": {"count": 6}, "method": "slm", "seed": 0}
+    body = {
+        "iotds": [
+            {"id": i, "x": 100.0 + 40 * i, "y": 300.0 + (i % 3) * 50, "data_mb": 0.3}
+            for i in range(12)
+        ],
+        "hover_points": {"count": 6},
+        "method": "slm",
+        "seed": 0,
+    }
     # the installed copy's kernels are new files to numba's cache (keyed by their path): run
     # them as Python on this tiny layout instead of compiling them all again (~45 s)
-    env = {**os.environ, "PYTHONPATH": str(site), "UAVWPT_MODELS_DIR": str(models),
-           "NUMBA_DISABLE_JIT": "1"}
-    run = subprocess.run([sys.executable, "-c", JOB, str(site), json.dumps(body)],
-                         cwd=tmp_path, env=env, capture_output=True, text=True, timeout=300)
+    env = {
+        **os.environ,
+        "PYTHONPATH": str(site),
+        "UAVWPT_MODELS_DIR": str(models),
+        "NUMBA_DISABLE_JIT": "1",
+    }
+    run = subprocess.run(
+        [sys.executable, "-c", JOB, str(site), json.dumps(body)],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stderr[-2000:]
     plan = json.loads(run.stdout.strip().splitlines()[-1])
     assert plan["summary"]["solver"]["method"] == "slm"

@@ -26,8 +26,11 @@ def _auth_of(document: str) -> tuple[dict, dict]:
     import yaml
 
     spec = yaml.safe_load(document)
-    ops = {op["operationId"]: op.get("security") for path in spec["paths"].values()
-           for op in path.values()}
+    ops = {
+        op["operationId"]: op.get("security")
+        for path in spec["paths"].values()
+        for op in path.values()
+    }
     return spec["components"].get("securitySchemes", {}), ops
 
 
@@ -35,9 +38,13 @@ def test_bearer_auth_is_declared_only_where_the_service_enforces_it():
     """With API keys every data operation requires Bearer auth (health, readiness and the
     view take none); an open service declares no auth at all, as it takes none."""
     schemes, ops = _auth_of(openapi_yaml(with_keys=True))
-    assert schemes == {"HTTPBearer": {"type": "http", "scheme": "bearer", "description":
-                                      "an API key, when the service has them "
-                                      "(UAVWPT_API_KEYS)"}}
+    assert schemes == {
+        "HTTPBearer": {
+            "type": "http",
+            "scheme": "bearer",
+            "description": "an API key, when the service has them (UAVWPT_API_KEYS)",
+        }
+    }
     unauthenticated = {"getHealth", "getReadiness", "getView"}  # /metrics: not in the spec
     assert unauthenticated <= set(ops)
     for op, security in ops.items():
@@ -55,8 +62,7 @@ def test_an_open_service_serves_the_document_without_auth():
     app = create_app(Settings(redis_url=None, api_keys=None, api_keys_file=None))
     spec = TestClient(app).get("/openapi.json").json()  # no lifespan: the document alone
     assert "securitySchemes" not in spec["components"]
-    assert not any("security" in op for path in spec["paths"].values()
-                   for op in path.values())
+    assert not any("security" in op for path in spec["paths"].values() for op in path.values())
 
 
 FUZZ_KEY = "fuzz-key-0123456789"
@@ -65,24 +71,36 @@ AUTH = {"Authorization": f"Bearer {FUZZ_KEY}"}
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    with api(tmp_path_factory.mktemp("fuzz"), max_iotds="60", fast_max_time_s="0.1",
-             quality_time_limit_s="0.2", max_job_time_s="0.5",
-             api_keys=f"fuzz={FUZZ_KEY}") as url:
+    with api(
+        tmp_path_factory.mktemp("fuzz"),
+        max_iotds="60",
+        fast_max_time_s="0.1",
+        quality_time_limit_s="0.2",
+        max_job_time_s="0.5",
+        api_keys=f"fuzz={FUZZ_KEY}",
+    ) as url:
         yield url
 
 
 @schema.parametrize()
-@settings(max_examples=40, deadline=None,  # per operation: 80 took 25 s each of the suite
-          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much,
-                                 HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=40,
+    deadline=None,  # per operation: 80 took 25 s each of the suite
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.filter_too_much,
+        HealthCheck.function_scoped_fixture,
+    ],
+)
 def test_every_schemathesis_check_passes(case, server):
     """All of schemathesis's checks: no server error, status codes, content types and
     bodies as the spec says, authentication enforced, schema-violating input refused, and
     so on. One is left out: that schema-valid input is accepted, since some 422s are rules
     JSON Schema cannot state (more hover points than IoTDs, a callback without a secret,
     the work limit)."""
-    case.call_and_validate(base_url=server, timeout=60, headers=AUTH,
-                           excluded_checks=[positive_data_acceptance])
+    case.call_and_validate(
+        base_url=server, timeout=60, headers=AUTH, excluded_checks=[positive_data_acceptance]
+    )
 
 
 def test_the_example_plan_is_what_the_service_gives_for_the_example_request():
@@ -125,9 +143,19 @@ def test_stateful_links_from_a_job_to_its_status_and_cancel(server):
 
         def validate_response(self, response, case, additional_checks=None, **kwargs):
             # and use_after_free: DELETE cancels a job, which stays readable as cancelled
-            case.validate_response(response, additional_checks=additional_checks,
-                                   excluded_checks=[positive_data_acceptance, use_after_free],
-                                   transport_kwargs=kwargs or None, recorder=self.recorder)
+            case.validate_response(
+                response,
+                additional_checks=additional_checks,
+                excluded_checks=[positive_data_acceptance, use_after_free],
+                transport_kwargs=kwargs or None,
+                recorder=self.recorder,
+            )
 
-    Workflow.run(settings=settings(max_examples=15, stateful_step_count=5, deadline=None,
-                                   suppress_health_check=list(HealthCheck)))
+    Workflow.run(
+        settings=settings(
+            max_examples=15,
+            stateful_step_count=5,
+            deadline=None,
+            suppress_health_check=list(HealthCheck),
+        )
+    )

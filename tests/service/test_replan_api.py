@@ -12,10 +12,21 @@ from uavwpt.schema.plan import Plan
 
 
 def body() -> dict:
-    iotds = [{"id": f"s{i}", "lat": 60.0 + 0.0008 * (i % 8), "lon": 10.0 + 0.0016 * (i // 8),
-              "data_mb": 4.0} for i in range(40)]
-    return {"depot": {"lat": 60.0025, "lon": 10.004}, "iotds": iotds, "mode": "fast",
-            "time_limit_s": 2.0}
+    iotds = [
+        {
+            "id": f"s{i}",
+            "lat": 60.0 + 0.0008 * (i % 8),
+            "lon": 10.0 + 0.0016 * (i // 8),
+            "data_mb": 4.0,
+        }
+        for i in range(40)
+    ]
+    return {
+        "depot": {"lat": 60.0025, "lon": 10.004},
+        "iotds": iotds,
+        "mode": "fast",
+        "time_limit_s": 2.0,
+    }
 
 
 @pytest.fixture(scope="module")
@@ -46,15 +57,15 @@ def test_a_lost_uav_is_replanned_in_fast_mode(service):
     assert served == {d["id"] for d in body()["iotds"]}
     going = [x for x in out["routes"] if x["status"] == "flying" and x["hover_point_ids"]]
     if going:
-        m = httpx.post(f"{service}/v1/missions", json={"plan": out, "uav": going[0]["uav"]},
-                       timeout=30)
+        m = httpx.post(
+            f"{service}/v1/missions", json={"plan": out, "uav": going[0]["uav"]}, timeout=30
+        )
         assert m.status_code == 200, m.text
 
 
 def test_a_previous_plan_that_does_not_fit_is_a_422(service):
     first = httpx.post(f"{service}/v1/plan", json=body(), timeout=60).json()
-    bad = {**body(), "previous_plan": first,
-           "fleet_state": [{"route": 77, "status": "landed"}]}
+    bad = {**body(), "previous_plan": first, "fleet_state": [{"route": 77, "status": "landed"}]}
     r = httpx.post(f"{service}/v1/plan", json=bad, timeout=60)
     assert r.status_code == 422, r.text
     problem = r.json()

@@ -18,18 +18,23 @@ def client():
 
 def body(**uav) -> dict:
     out = generate_layout(60, 12, seed=2).model_dump(mode="json", include={"depot", "iotds"})
-    return out | {"hover_points": {"count": 12}, "mode": "fast",
-                  "uav": {"storage_mb": 5.0} | uav}
+    return out | {"hover_points": {"count": 12}, "mode": "fast", "uav": {"storage_mb": 5.0} | uav}
 
 
-@pytest.mark.parametrize(("uav", "top", "loc"), [
-    ({"airframes": 0}, {}, "uav.airframes"), ({"turnaround_s": -1}, {}, "uav.turnaround_s"),
-    ({"recharge_s": -60}, {}, "uav.recharge_s"), ({"packs": 0}, {}, "uav.packs"),
-    ({}, {"makespan_limit_s": 0}, "makespan_limit_s"),
-    ({}, {"makespan_tolerance_pct": -1}, "makespan_tolerance_pct"),
-    ({}, {"makespan_tolerance_pct": 60}, "makespan_tolerance_pct"),
-    ({}, {"makespan_tolerance_pct": "3"}, "makespan_tolerance_pct"),
-    ({}, {"objective": "time"}, "objective")])
+@pytest.mark.parametrize(
+    ("uav", "top", "loc"),
+    [
+        ({"airframes": 0}, {}, "uav.airframes"),
+        ({"turnaround_s": -1}, {}, "uav.turnaround_s"),
+        ({"recharge_s": -60}, {}, "uav.recharge_s"),
+        ({"packs": 0}, {}, "uav.packs"),
+        ({}, {"makespan_limit_s": 0}, "makespan_limit_s"),
+        ({}, {"makespan_tolerance_pct": -1}, "makespan_tolerance_pct"),
+        ({}, {"makespan_tolerance_pct": 60}, "makespan_tolerance_pct"),
+        ({}, {"makespan_tolerance_pct": "3"}, "makespan_tolerance_pct"),
+        ({}, {"objective": "time"}, "objective"),
+    ],
+)
 def test_bad_crew_input_is_a_422_naming_the_field(client, uav, top, loc):
     r = client.post("/v1/plan", json=body(**uav) | top)
     assert r.status_code == 422 and r.json()["code"] == "invalid_layout"

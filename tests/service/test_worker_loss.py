@@ -23,8 +23,12 @@ def long_body() -> dict:
 
 def test_redis_job_without_retries_fails_with_the_reason(tmp_path):
     queue = f"test-loss-{uuid.uuid4().hex[:8]}"
-    settings = {"redis_url": REDIS_URL, "queue_name": queue, "job_retries": "0",
-                "heartbeat_timeout_s": "4"}
+    settings = {
+        "redis_url": REDIS_URL,
+        "queue_name": queue,
+        "job_retries": "0",
+        "heartbeat_timeout_s": "4",
+    }
     jobs = RedisJobs(Settings(**{k: v for k, v in settings.items()}))
     w = worker(tmp_path, f"w-{queue}", **settings)
     try:

@@ -19,8 +19,7 @@ BATTERY_J = 28.305 * 3600
 
 
 def square(x0, y0, x1, y1):
-    return {"type": "Polygon", "coordinates": [[[x0, y0], [x1, y0], [x1, y1], [x0, y1],
-                                                [x0, y0]]]}
+    return {"type": "Polygon", "coordinates": [[[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]]}
 
 
 def disc(cx, cy, r, n=20):
@@ -32,19 +31,28 @@ def disc(cx, cy, r, n=20):
 def uniform_body(n=200, k=40, seed=0, depot=(500.0, 500.0), size=1000.0):
     rng = np.random.default_rng(seed)
     xy = rng.uniform(0, size, (n, 2))
-    return {"depot": {"x": depot[0], "y": depot[1]}, "hover_points": {"count": k},
-            "iotds": [{"id": i, "x": float(x), "y": float(y),
-                       "data_mb": float(rng.uniform(0.2, 0.5))} for i, (x, y) in enumerate(xy)]}
+    return {
+        "depot": {"x": depot[0], "y": depot[1]},
+        "hover_points": {"count": k},
+        "iotds": [
+            {"id": i, "x": float(x), "y": float(y), "data_mb": float(rng.uniform(0.2, 0.5))}
+            for i, (x, y) in enumerate(xy)
+        ],
+    }
 
 
 def plan_of(body, **kw):
-    return json.loads(plan_layout(parse_layout(body), time_limit_s=kw.pop("t", 5)
-                                  ).model_dump_json())
+    return json.loads(
+        plan_layout(parse_layout(body), time_limit_s=kw.pop("t", 5)).model_dump_json()
+    )
 
 
 def metric_zones(plan):
-    return [shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in z["xy"]])
-            for z in plan["airspace"]["zones"] if z["applies"]]
+    return [
+        shapely.MultiPolygon([shapely.Polygon(p[0], p[1:]) for p in z["xy"]])
+        for z in plan["airspace"]["zones"]
+        if z["applies"]
+    ]
 
 
 def check_clear(body, plan, reserve_pct=0.0):
@@ -74,7 +82,8 @@ def check_clear(body, plan, reserve_pct=0.0):
 
 def test_an_airport_disc_in_the_middle_of_uniform_sensors():
     body = uniform_body(seed=1, depot=(0.0, 500.0)) | {
-        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 180)}]}
+        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 180)}]
+    }
     plan = plan_of(body)
     listed = check_clear(body, plan)
     # a hover point moved out keeps its IoTDs: where that breaks a battery it is left out
@@ -88,7 +97,8 @@ def test_a_river_of_three_thin_zones_with_bridges():
     river = [square(-50, 480, 300, 520), square(340, 470, 660, 530), square(700, 480, 1050, 520)]
     body = uniform_body(seed=2, depot=(500.0, 100.0)) | {
         "no_fly_zones": [{"id": f"river-{i}", "polygon": p} for i, p in enumerate(river)],
-        "airspace": {"margin_m": 5.0}}
+        "airspace": {"margin_m": 5.0},
+    }
     plan = plan_of(body)
     check_clear(body, plan)
     north = [h for h in plan["hover_points"] if h["y"] > 530]
@@ -97,14 +107,22 @@ def test_a_river_of_three_thin_zones_with_bridges():
 
 def test_a_zone_over_a_whole_cluster_and_a_fence_that_cuts_the_layout_in_two():
     body = uniform_body(n=150, k=30, seed=3, depot=(100.0, 100.0))
-    body["iotds"] += [{"id": f"c{i}", "x": 700.0 + dx, "y": 300.0 + dy, "data_mb": 0.3}
-                      for i, (dx, dy) in enumerate([(0, 0), (5, 3), (-4, 6), (2, -5)])]
+    body["iotds"] += [
+        {"id": f"c{i}", "x": 700.0 + dx, "y": 300.0 + dy, "data_mb": 0.3}
+        for i, (dx, dy) in enumerate([(0, 0), (5, 3), (-4, 6), (2, -5)])
+    ]
     # a closed fence round the north of the layout: what lies inside it is cut off
-    fence = {"type": "Polygon", "coordinates": [
-        [[-100, 780], [1100, 780], [1100, 1200], [-100, 1200], [-100, 780]],
-        [[-50, 830], [-50, 1150], [1050, 1150], [1050, 830], [-50, 830]]]}
-    body["no_fly_zones"] = [{"id": "cluster", "polygon": disc(700, 300, 90)},
-                            {"id": "fence", "polygon": fence}]
+    fence = {
+        "type": "Polygon",
+        "coordinates": [
+            [[-100, 780], [1100, 780], [1100, 1200], [-100, 1200], [-100, 780]],
+            [[-50, 830], [-50, 1150], [1050, 1150], [1050, 830], [-50, 830]],
+        ],
+    }
+    body["no_fly_zones"] = [
+        {"id": "cluster", "polygon": disc(700, 300, 90)},
+        {"id": "fence", "polygon": fence},
+    ]
     plan = plan_of(body)
     listed = check_clear(body, plan)
     assert all(listed.get(f"c{i}") == "in_no_fly_zone" for i in range(4))
@@ -125,12 +143,20 @@ def test_a_battery_reserve_is_kept_and_battery_left_reports_the_real_pack():
 
 
 def test_zones_as_a_feature_collection_with_floors_and_ceilings():
-    low = {"type": "Feature", "properties": {"id": "crane", "ceiling_m": 15},
-           "geometry": disc(300, 300, 80)}
-    high = {"type": "Feature", "id": "tfr", "properties": {"floor_m": 0},
-            "geometry": square(600, 600, 800, 800)}
-    body = uniform_body(seed=5) | {"no_fly_zones": {"type": "FeatureCollection",
-                                                    "features": [low, high]}}
+    low = {
+        "type": "Feature",
+        "properties": {"id": "crane", "ceiling_m": 15},
+        "geometry": disc(300, 300, 80),
+    }
+    high = {
+        "type": "Feature",
+        "id": "tfr",
+        "properties": {"floor_m": 0},
+        "geometry": square(600, 600, 800, 800),
+    }
+    body = uniform_body(seed=5) | {
+        "no_fly_zones": {"type": "FeatureCollection", "features": [low, high]}
+    }
     plan = plan_of(body)
     zones = {z["id"]: z["applies"] for z in plan["airspace"]["zones"]}
     assert zones == {"crane": False, "tfr": True}  # the UAV flies at 20 m, above the crane
@@ -150,22 +176,43 @@ def test_the_same_zone_request_gives_the_same_plan():
 def geo_body(lat0, lon0, n=60, spread_deg=0.01, seed=0, k=12):
     rng = np.random.default_rng(seed)
     lats = lat0 + rng.uniform(-spread_deg, spread_deg, n)
-    lons = ((lon0 + rng.uniform(-spread_deg, spread_deg, n) / max(0.05, math.cos(math.radians(
-        lat0))) + 180) % 360) - 180
-    return {"depot": {"lat": lat0 - spread_deg, "lon": lon0},
-            "hover_points": {"count": k},
-            "iotds": [{"id": i, "lat": float(a), "lon": float(b), "data_mb": 0.3}
-                      for i, (a, b) in enumerate(zip(lats, lons, strict=True))]}
+    lons = (
+        (
+            lon0
+            + rng.uniform(-spread_deg, spread_deg, n) / max(0.05, math.cos(math.radians(lat0)))
+            + 180
+        )
+        % 360
+    ) - 180
+    return {
+        "depot": {"lat": lat0 - spread_deg, "lon": lon0},
+        "hover_points": {"count": k},
+        "iotds": [
+            {"id": i, "lat": float(a), "lon": float(b), "data_mb": 0.3}
+            for i, (a, b) in enumerate(zip(lats, lons, strict=True))
+        ],
+    }
 
 
 def test_a_zone_across_the_antimeridian_cut_as_rfc_7946_says():
     body = geo_body(-16.8, 180.0, seed=7)
-    west = [[179.998, -16.803], [180.0, -16.803], [180.0, -16.797], [179.998, -16.797],
-            [179.998, -16.803]]
-    east = [[-180.0, -16.803], [-179.998, -16.803], [-179.998, -16.797], [-180.0, -16.797],
-            [-180.0, -16.803]]
-    body["no_fly_zones"] = [{"id": "dateline", "polygon": {"type": "MultiPolygon",
-                                                          "coordinates": [[west], [east]]}}]
+    west = [
+        [179.998, -16.803],
+        [180.0, -16.803],
+        [180.0, -16.797],
+        [179.998, -16.797],
+        [179.998, -16.803],
+    ]
+    east = [
+        [-180.0, -16.803],
+        [-179.998, -16.803],
+        [-179.998, -16.797],
+        [-180.0, -16.797],
+        [-180.0, -16.803],
+    ]
+    body["no_fly_zones"] = [
+        {"id": "dateline", "polygon": {"type": "MultiPolygon", "coordinates": [[west], [east]]}}
+    ]
     plan = plan_of(body)
     (zone,) = metric_zones(plan)
     assert len(zone.geoms) == 1  # the two halves are one zone again
@@ -193,16 +240,25 @@ def _pole_xy(plan):
     return float(x[0]), float(y[0])
 
 
-@pytest.mark.parametrize(("zone", "code", "text"), [
-    ({"type": "Polygon", "coordinates": [[[0, 0], [100, 100], [100, 0], [0, 100], [0, 0]]]},
-     "invalid_zone", "not a valid polygon"),
-    ({"type": "Polygon", "coordinates": [[[0, 0], [100, 0], [100, 100], [0, 100]]]},
-     "invalid_zone", "not closed"),
-    (square(450, 450, 550, 550), "depot_in_no_fly_zone", "inside"),
-    (square(505, 450, 600, 550), "depot_in_no_fly_zone", "5.000 m from"),
-    # the legs keep the margin and 2 cm: a depot within that cannot take off
-    (square(510.005, 450, 600, 550), "depot_in_no_fly_zone", "10.005 m from"),
-])
+@pytest.mark.parametrize(
+    ("zone", "code", "text"),
+    [
+        (
+            {"type": "Polygon", "coordinates": [[[0, 0], [100, 100], [100, 0], [0, 100], [0, 0]]]},
+            "invalid_zone",
+            "not a valid polygon",
+        ),
+        (
+            {"type": "Polygon", "coordinates": [[[0, 0], [100, 0], [100, 100], [0, 100]]]},
+            "invalid_zone",
+            "not closed",
+        ),
+        (square(450, 450, 550, 550), "depot_in_no_fly_zone", "inside"),
+        (square(505, 450, 600, 550), "depot_in_no_fly_zone", "5.000 m from"),
+        # the legs keep the margin and 2 cm: a depot within that cannot take off
+        (square(510.005, 450, 600, 550), "depot_in_no_fly_zone", "10.005 m from"),
+    ],
+)
 def test_bad_zones_are_422s_that_name_the_zone(zone, code, text):
     body = uniform_body(n=30, k=5) | {"no_fly_zones": [{"id": "z", "polygon": zone}]}
     with pytest.raises(InvalidInput) as err:
@@ -212,8 +268,7 @@ def test_bad_zones_are_422s_that_name_the_zone(zone, code, text):
 
 
 def test_a_lat_lon_request_with_zones_in_metres_is_refused():
-    body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "m", "polygon": square(0, 0, 500,
-                                                                                   500)}]}
+    body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "m", "polygon": square(0, 0, 500, 500)}]}
     with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == "invalid_zone" and "[lon, lat]" in str(err.value)
@@ -224,8 +279,9 @@ def test_nan_and_a_ceiling_below_the_floor_are_schema_errors():
     with pytest.raises(InvalidInput) as err:
         parse_layout(uniform_body(n=20, k=4) | {"no_fly_zones": [bad]})
     assert "below floor_m" in str(err.value)
-    text = json.dumps(uniform_body(n=20, k=4) | {"no_fly_zones": [
-        {"id": "z", "polygon": square(0, 0, 10, 10)}]}).replace("[0, 0]", "[NaN, 0]", 1)
+    text = json.dumps(
+        uniform_body(n=20, k=4) | {"no_fly_zones": [{"id": "z", "polygon": square(0, 0, 10, 10)}]}
+    ).replace("[0, 0]", "[NaN, 0]", 1)
     with pytest.raises(InvalidInput) as err:
         parse_layout(text)
     assert "no_fly_zones.0.polygon" in str(err.value)
@@ -238,12 +294,17 @@ def test_every_planner_flies_around_the_zones(method):
     from uavwpt.registry import default_runtime
 
     body = uniform_body(n=120, k=24, seed=9, depot=(0.0, 500.0)) | {
-        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 150)},
-                         {"id": "tower", "polygon": square(250, 200, 300, 800)}]}
-    slm = default_runtime(Path(__file__).resolve().parents[2] / "models") \
-        if method == "slm" else None
-    plan = json.loads(plan_layout(parse_layout(body), method=method, time_limit_s=3,
-                                  slm=slm).model_dump_json())
+        "no_fly_zones": [
+            {"id": "airport", "polygon": disc(500, 500, 150)},
+            {"id": "tower", "polygon": square(250, 200, 300, 800)},
+        ]
+    }
+    slm = (
+        default_runtime(Path(__file__).resolve().parents[2] / "models") if method == "slm" else None
+    )
+    plan = json.loads(
+        plan_layout(parse_layout(body), method=method, time_limit_s=3, slm=slm).model_dump_json()
+    )
     assert plan["summary"]["solver"]["method"] == method
     check_clear(body, plan)
     assert any(s["type"] == "via" for r in plan["routes"] for s in r["steps"])
@@ -258,21 +319,24 @@ def test_the_mcp_tools_take_the_bent_legs():
     from uavwpt.solvers.pipeline import allocate_by_type, plan_legs, routing_problem
 
     body = uniform_body(n=80, k=16, seed=10, depot=(0.0, 500.0)) | {
-        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 200)}]}
+        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 200)}]
+    }
     req = parse_layout(body)
     layout = Layout(req)
     hp = keep_clear(choose_hover_points(layout), layout, req.params)
     nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0], minlength=len(hp.xy)) > 0)
     allocs = allocate_by_type(layout, hp)
-    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes,
-                              plan_legs(layout, hp))
+    problem = routing_problem(
+        hp, layout, [a.hover_energy_j for a in allocs], nodes, plan_legs(layout, hp)
+    )
     inst = Instance.model_validate_json(Instance.of(problem, 7.5).model_dump_json())
     again = inst.problem()
     assert again.bent and np.array_equal(again.dist, problem.dist)
     route = list(range(1, problem.n_hovers + 1))
     assert evaluate_routes(inst, [route]).total_length_m == pytest.approx(
-        problem.route_length(route), rel=1e-12)
-    assert inst.bent_legs and len(inst.bent_legs) < problem.n_nodes ** 2 / 2
+        problem.route_length(route), rel=1e-12
+    )
+    assert inst.bent_legs and len(inst.bent_legs) < problem.n_nodes**2 / 2
     straight = Instance.model_validate(inst.model_dump() | {"bent_legs": None})
     assert evaluate_routes(straight, [route]).total_length_m < problem.route_length(route)
 
@@ -282,24 +346,42 @@ def test_a_depot_inside_a_zone_only_another_type_must_avoid_is_refused():
     could not take off."""
     body = uniform_body(n=30, k=5)
     body.pop("depot")
-    body |= {"depots": [{"id": "a", "x": 100.0, "y": 100.0}, {"id": "b", "x": 900.0, "y": 900.0}],
-             "fleet": [{"id": "low", "depot": "a", "count": 2, "uav": {"altitude_m": 20}},
-                       {"id": "high", "depot": "b", "count": 2, "uav": {"altitude_m": 120}}],
-             "no_fly_zones": [{"id": "z", "ceiling_m": 50, "polygon": disc(900, 900, 40)}]}
+    body |= {
+        "depots": [{"id": "a", "x": 100.0, "y": 100.0}, {"id": "b", "x": 900.0, "y": 900.0}],
+        "fleet": [
+            {"id": "low", "depot": "a", "count": 2, "uav": {"altitude_m": 20}},
+            {"id": "high", "depot": "b", "count": 2, "uav": {"altitude_m": 120}},
+        ],
+        "no_fly_zones": [{"id": "z", "ceiling_m": 50, "polygon": disc(900, 900, 40)}],
+    }
     with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == "depot_in_no_fly_zone" and "'b'" in str(err.value)
 
 
 def test_duplicate_zone_ids_and_far_zones_are_refused():
-    body = uniform_body(n=30, k=5) | {"no_fly_zones": [
-        {"id": "z", "polygon": disc(100, 100, 20)}, {"id": "z", "polygon": disc(800, 100, 20)}]}
+    body = uniform_body(n=30, k=5) | {
+        "no_fly_zones": [
+            {"id": "z", "polygon": disc(100, 100, 20)},
+            {"id": "z", "polygon": disc(800, 100, 20)},
+        ]
+    }
     with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(body))
     assert err.value.code == "invalid_zone" and err.value.errors[0].loc == "no_fly_zones.1.id"
-    far = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "antipode", "polygon": {
-        "type": "Polygon", "coordinates": [[[-168.5, -48.1], [-168.4, -48.1], [-168.4, -48.0],
-                                            [-168.5, -48.1]]]}}]}
+    far = geo_body(48.1, 11.5) | {
+        "no_fly_zones": [
+            {
+                "id": "antipode",
+                "polygon": {
+                    "type": "Polygon",
+                    "coordinates": [
+                        [[-168.5, -48.1], [-168.4, -48.1], [-168.4, -48.0], [-168.5, -48.1]]
+                    ],
+                },
+            }
+        ]
+    }
     with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(far))
     assert err.value.code == "invalid_zone" and "km from the layout" in str(err.value)
@@ -309,8 +391,9 @@ def test_a_pole_zone_as_rfc_7946_writes_it_closed_along_the_pole():
     body = geo_body(-89.95, 0.0, seed=8, spread_deg=0.03)
     lons = [float(x) for x in np.linspace(-180, 180, 13)]
     ring = [[lon, -89.99] for lon in lons] + [[180.0, -90.0], [-180.0, -90.0], [-180.0, -89.99]]
-    body["no_fly_zones"] = [{"id": "station", "polygon": {"type": "Polygon",
-                                                         "coordinates": [ring]}}]
+    body["no_fly_zones"] = [
+        {"id": "station", "polygon": {"type": "Polygon", "coordinates": [ring]}}
+    ]
     plan = plan_of(body)
     (zone,) = metric_zones(plan)
     assert zone.contains(shapely.Point(*_pole_xy(plan)))
@@ -323,16 +406,28 @@ def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
     from uavwpt.solvers.geo.frame import LocalFrame
     from uavwpt.solvers.layout import Layout
 
-    body = geo_body(45.0, 10.0, spread_deg=0.005) | {"no_fly_zones": [{"id": "long", "polygon": {
-        "type": "Polygon", "coordinates": [[[9.81, 45.05], [10.19, 45.05], [10.19, 45.2],
-                                            [9.81, 45.2], [9.81, 45.05]]]}}]}
+    body = geo_body(45.0, 10.0, spread_deg=0.005) | {
+        "no_fly_zones": [
+            {
+                "id": "long",
+                "polygon": {
+                    "type": "Polygon",
+                    "coordinates": [
+                        [[9.81, 45.05], [10.19, 45.05], [10.19, 45.2], [9.81, 45.2], [9.81, 45.05]]
+                    ],
+                },
+            }
+        ]
+    }
     layout = Layout(parse_layout(body))
     frame = layout.frame
     assert isinstance(frame, LocalFrame)
     x, y = frame.to_xy([45.05], [10.0])
-    gap = layout.zones[0].shape.exterior.distance(shapely.Point(float(x[0]), float(y[0]))) \
-        if hasattr(layout.zones[0].shape, "exterior") else \
-        layout.zones[0].shape.boundary.distance(shapely.Point(float(x[0]), float(y[0])))
+    gap = (
+        layout.zones[0].shape.exterior.distance(shapely.Point(float(x[0]), float(y[0])))
+        if hasattr(layout.zones[0].shape, "exterior")
+        else layout.zones[0].shape.boundary.distance(shapely.Point(float(x[0]), float(y[0])))
+    )
     assert gap < 0.05
 
 
@@ -341,9 +436,19 @@ def test_the_service_counts_a_lat_lon_zone_as_its_cut_edges():
     0.01 degrees: the service's vertex limit counts those (the corner graph gets them)."""
     from uavwpt.solvers.prepare import Limits, prepare
 
-    body = geo_body(48.1, 11.5) | {"no_fly_zones": [{"id": "wide", "polygon": {
-        "type": "Polygon", "coordinates": [[[11.6, 48.2], [12.6, 48.2], [12.6, 48.6],
-                                            [11.6, 48.6], [11.6, 48.2]]]}}]}
+    body = geo_body(48.1, 11.5) | {
+        "no_fly_zones": [
+            {
+                "id": "wide",
+                "polygon": {
+                    "type": "Polygon",
+                    "coordinates": [
+                        [[11.6, 48.2], [12.6, 48.2], [12.6, 48.6], [11.6, 48.6], [11.6, 48.2]]
+                    ],
+                },
+            }
+        ]
+    }
     req = parse_layout(body)
     prepare(req, Limits(max_zone_vertices=1000))
     with pytest.raises(InvalidInput) as err:
@@ -351,13 +456,20 @@ def test_the_service_counts_a_lat_lon_zone_as_its_cut_edges():
     assert err.value.code == "too_many_zone_vertices" and "cut to 0.01 degrees" in str(err.value)
 
 
-@pytest.mark.parametrize("body", [
-    uniform_body(depot=(0.0, 500.0)) | {"no_fly_zones": [
-        {"id": "airport", "polygon": disc(500, 500, 150)}]},
-    uniform_body(seed=2) | {"no_fly_zones": [
-        {"id": "cluster", "polygon": square(100, 100, 400, 400)},
-        {"id": "strip", "polygon": square(600, -10, 640, 1010)}]},
-])
+@pytest.mark.parametrize(
+    "body",
+    [
+        uniform_body(depot=(0.0, 500.0))
+        | {"no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 150)}]},
+        uniform_body(seed=2)
+        | {
+            "no_fly_zones": [
+                {"id": "cluster", "polygon": square(100, 100, 400, 400)},
+                {"id": "strip", "polygon": square(600, -10, 640, 1010)},
+            ]
+        },
+    ],
+)
 def test_p1_solved_again_where_points_moved_is_p1_solved_for_all(body):
     """keep_clear solves P1 again only at the moved hover points (and those that lost
     IoTDs): to the bit what solving every hover point gives."""

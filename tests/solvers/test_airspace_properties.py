@@ -33,10 +33,17 @@ def zone_polygon(rng: np.random.Generator, kind: int) -> shapely.Polygon:
         t = float(rng.uniform(0, np.pi))
         d = np.array([math.cos(t), math.sin(t)])
         n = np.array([-d[1], d[0]])
-        return shapely.Polygon([c - 3 * r * d - 8 * n, c + 3 * r * d - 8 * n,
-                                c + 3 * r * d + 8 * n, c - 3 * r * d + 8 * n])
+        return shapely.Polygon(
+            [
+                c - 3 * r * d - 8 * n,
+                c + 3 * r * d - 8 * n,
+                c + 3 * r * d + 8 * n,
+                c - 3 * r * d + 8 * n,
+            ]
+        )
     return shapely.buffer(shapely.Point(c), r, quad_segs=4).difference(  # a ring
-        shapely.buffer(shapely.Point(c), r / 2, quad_segs=4))
+        shapely.buffer(shapely.Point(c), r / 2, quad_segs=4)
+    )
 
 
 def geometry(poly: shapely.Polygon) -> dict:
@@ -53,12 +60,18 @@ def random_body(seed: int, n_zones: int, margin: float, reserve: float) -> dict:
         poly = zone_polygon(rng, i % 4)
         if poly.distance(shapely.Point(depot)) > margin + 1.0:  # else: a 422, tested apart
             zones.append({"id": f"z{i}", "polygon": geometry(poly)})
-    return {"depot": {"x": depot[0], "y": depot[1]}, "seed": seed,
-            "hover_points": {"count": int(rng.integers(6, 20))},
-            "uav": {"reserve_pct": reserve}, "airspace": {"margin_m": margin},
-            "no_fly_zones": zones,
-            "iotds": [{"id": i, "x": float(x), "y": float(y),
-                       "data_mb": float(rng.uniform(0.2, 0.5))} for i, (x, y) in enumerate(xy)]}
+    return {
+        "depot": {"x": depot[0], "y": depot[1]},
+        "seed": seed,
+        "hover_points": {"count": int(rng.integers(6, 20))},
+        "uav": {"reserve_pct": reserve},
+        "airspace": {"margin_m": margin},
+        "no_fly_zones": zones,
+        "iotds": [
+            {"id": i, "x": float(x), "y": float(y), "data_mb": float(rng.uniform(0.2, 0.5))}
+            for i, (x, y) in enumerate(xy)
+        ],
+    }
 
 
 def in_lat_lon(body: dict, origin: tuple[float, float]) -> dict:
@@ -73,9 +86,13 @@ def in_lat_lon(body: dict, origin: tuple[float, float]) -> dict:
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 100_000), n_zones=st.integers(1, 50),
-       margin=st.sampled_from([0.0, 10.0, 25.0]), reserve=st.sampled_from([0.0, 20.0]),
-       place=st.sampled_from(sorted(PLACES)))
+@given(
+    seed=st.integers(0, 100_000),
+    n_zones=st.integers(1, 50),
+    margin=st.sampled_from([0.0, 10.0, 25.0]),
+    reserve=st.sampled_from([0.0, 20.0]),
+    place=st.sampled_from(sorted(PLACES)),
+)
 def test_random_zone_layouts_plan_clear_of_every_zone(seed, n_zones, margin, reserve, place):
     body = random_body(seed, n_zones, margin, reserve)
     if PLACES[place] is not None:

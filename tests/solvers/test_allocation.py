@@ -36,7 +36,8 @@ def _upload_bits(gain, charge, tc):
 
 
 clusters = st.lists(
-    st.tuples(st.floats(0, 25), st.floats(0, 25), st.floats(0.2, 0.5)), min_size=1, max_size=8)
+    st.tuples(st.floats(0, 25), st.floats(0, 25), st.floats(0.2, 0.5)), min_size=1, max_size=8
+)
 
 
 @settings(max_examples=40, deadline=None)

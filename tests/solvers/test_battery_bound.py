@@ -29,23 +29,34 @@ def layouts(draw) -> LayoutRequest:
     if draw(st.booleans()):  # clustered, spread 4..80 m
         centres = rng.uniform(0, side, (max(1, n // 4), 2))
         xy = centres[rng.integers(0, len(centres), n)] + rng.normal(
-            0, draw(st.floats(4.0, 80.0)), (n, 2))
+            0, draw(st.floats(4.0, 80.0)), (n, 2)
+        )
     else:
         xy = rng.uniform(0, side, (n, 2))
     for _ in range(draw(st.integers(0, 2))):  # remote sensors, kilometres out
         xy = np.vstack([xy, rng.uniform(side, side + draw(st.floats(500, 5000)), 2)])
     depot = draw(st.sampled_from(["centre", "corner", "edge", "inside"]))
-    d = {"centre": (side / 2, side / 2), "corner": (0.0, 0.0), "edge": (side / 2, 0.0),
-         "inside": tuple(rng.uniform(0, side, 2))}[depot]
-    iotds = [Iotd(id=i, x=float(x), y=float(y), data_mb=float(rng.uniform(0.2, 0.5)))
-             for i, (x, y) in enumerate(xy)]
+    d = {
+        "centre": (side / 2, side / 2),
+        "corner": (0.0, 0.0),
+        "edge": (side / 2, 0.0),
+        "inside": tuple(rng.uniform(0, side, 2)),
+    }[depot]
+    iotds = [
+        Iotd(id=i, x=float(x), y=float(y), data_mb=float(rng.uniform(0.2, 0.5)))
+        for i, (x, y) in enumerate(xy)
+    ]
     k = draw(st.integers(1, min(20, len(iotds))))
     return LayoutRequest(
-        depot=Point(x=float(d[0]), y=float(d[1])), iotds=iotds,
+        depot=Point(x=float(d[0]), y=float(d[1])),
+        iotds=iotds,
         hover_points=HoverPointSpec(count=k),
-        uav=UavParams(battery_wh=draw(st.floats(3.0, 60.0)),
-                      storage_mb=draw(st.sampled_from([2.0, 5.0, 50.0]))),
-        max_uavs=draw(st.one_of(st.none(), st.integers(1, 6))))
+        uav=UavParams(
+            battery_wh=draw(st.floats(3.0, 60.0)),
+            storage_mb=draw(st.sampled_from([2.0, 5.0, 50.0])),
+        ),
+        max_uavs=draw(st.one_of(st.none(), st.integers(1, 6))),
+    )
 
 
 def fits_alone(req: LayoutRequest, plan) -> bool:
@@ -67,8 +78,9 @@ def slm():
 @given(req=layouts(), method=st.sampled_from(["heuristic", "nn2opt", "slm"]))
 def test_no_route_over_battery_or_storage(req, method):
     try:
-        plan = plan_layout(req, method=method, time_limit_s=2.0,
-                           slm=slm() if method == "slm" else None)
+        plan = plan_layout(
+            req, method=method, time_limit_s=2.0, slm=slm() if method == "slm" else None
+        )
     except InvalidInput:  # the battery cannot reach the nearest IoTD: a 422, not a plan
         return
     body, out = json.loads(req.model_dump_json()), json.loads(plan.model_dump_json())
@@ -94,8 +106,9 @@ def test_remote_sensor_layout_is_flown_whole():
     from uavwpt.solvers.pipeline import stages_before_routing
 
     req = generate_uniform(200, seed=0, remote=[(6500.0, 500.0)])
-    p = stages_before_routing(Layout(req.model_copy(
-        update={"hover_points": HoverPointSpec(count=41)})))[2]
+    p = stages_before_routing(
+        Layout(req.model_copy(update={"hover_points": HoverPointSpec(count=41)}))
+    )[2]
     assert p.alone_fits()[1:].all()
     for n in (0, 200, 1000):
         res = solve_heuristic(p, time_limit_s=60, seed=0, max_iterations=n)

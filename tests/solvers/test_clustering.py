@@ -34,8 +34,10 @@ def test_every_iotd_goes_to_its_lowest_path_loss_hover_point():
     s = ((c.centres[:, None, :] - xy[None]) ** 2).sum(axis=2)
     loss = path_loss(s, P)
     chosen = loss[c.labels, np.arange(xy.shape[0])]
-    assert np.all(chosen <= loss.min(axis=0) * (1 + 1e-6) + 1e-12) or \
-        np.mean(chosen <= loss.min(axis=0) * (1 + 1e-6)) > 0.95  # centres polished after
+    assert (
+        np.all(chosen <= loss.min(axis=0) * (1 + 1e-6) + 1e-12)
+        or np.mean(chosen <= loss.min(axis=0) * (1 + 1e-6)) > 0.95
+    )  # centres polished after
 
 
 def test_the_loss_table_agrees_with_the_formula():

@@ -15,18 +15,29 @@ from uavwpt.solvers.channel import expected_gain, mb_to_bits
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.pipeline import plan_layout
 
-HEXA = {"battery_wh": 60.0, "storage_mb": 80.0, "speed_mps": 12.0, "altitude_m": 30.0,
-        "flight_power_w": 140.0, "hover_power_w": 90.0, "transmit_power_w": 15.0}
+HEXA = {
+    "battery_wh": 60.0,
+    "storage_mb": 80.0,
+    "speed_mps": 12.0,
+    "altitude_m": 30.0,
+    "flight_power_w": 140.0,
+    "hover_power_w": 90.0,
+    "transmit_power_w": 15.0,
+}
 
 
 def fleet_body(quads: int = 1, hexas: int = 3, n: int = 150, k: int = 30) -> dict:
     body = json.loads(generate_layout(n, k, seed=3).model_dump_json())
     for key in ("uav", "max_uavs", "depot"):
         body.pop(key, None)
-    body["depots"] = [{"id": "north", "x": 500.0, "y": 950.0},
-                      {"id": "south", "x": 100.0, "y": 50.0}]
-    body["fleet"] = [{"id": "quad", "depot": "north", "count": quads, "uav": {}},
-                     {"id": "hexa", "depot": "south", "count": hexas, "uav": HEXA}]
+    body["depots"] = [
+        {"id": "north", "x": 500.0, "y": 950.0},
+        {"id": "south", "x": 100.0, "y": 50.0},
+    ]
+    body["fleet"] = [
+        {"id": "quad", "depot": "north", "count": quads, "uav": {}},
+        {"id": "hexa", "depot": "south", "count": hexas, "uav": HEXA},
+    ]
     body["hover_points"] = {"count": k}
     body["time_limit_s"] = 2.0
     return body
@@ -50,8 +61,7 @@ def test_mixed_fleet_routes_stay_within_their_own_type(mixed):
         assert r.data_mb <= kind.uav.storage_mb + 1e-9
         assert r.energy_j.total == pytest.approx(r.battery_used * kind.uav.battery_wh * 3600)
         home = next(d for d in plan.depots if d.id == kind.depot)
-        assert (r.steps[0].x, r.steps[0].y) == (home.x, home.y) == (r.steps[-1].x,
-                                                                    r.steps[-1].y)
+        assert (r.steps[0].x, r.steps[0].y) == (home.x, home.y) == (r.steps[-1].x, r.steps[-1].y)
         assert all(s.altitude_m == kind.uav.altitude_m for s in r.steps[1:-1])
     for name, f in types.items():
         assert sum(r.uav_type == name for r in plan.routes) <= f.count
@@ -81,8 +91,9 @@ def test_p1_is_solved_for_the_type_that_serves_each_hover_point(mixed):
         other = UavParams(**HEXA) if h.uav_type == "quad" else UavParams()
         p_other = Params(uav=other, channel=req.channel)
         g_other = expected_gain(np.hypot(*(xy - [h.x, h.y]).T), p_other)
-        e_other = allocate(g_other, bits, np.zeros(len(xy), dtype=np.int64), 1,
-                           p_other).hover_energy_j[0]
+        e_other = allocate(
+            g_other, bits, np.zeros(len(xy), dtype=np.int64), 1, p_other
+        ).hover_energy_j[0]
         assert abs(e_other - h.energy_j) > 1e-6 * h.energy_j  # the types really differ
         seen.add(h.uav_type)
     assert seen == {"quad", "hexa"}
@@ -157,12 +168,18 @@ def test_methods_for_one_type_refuse_a_fleet():
 def test_a_sensor_only_a_far_depots_type_reaches_is_served():
     """Hover points are chosen for the largest-storage type, but one that type cannot
     reach from its depot is kept when another type reaches it from its own."""
-    body = {"depots": [{"id": "a", "x": 0.0, "y": 0.0}, {"id": "b", "x": 20_000.0, "y": 0.0}],
-            "fleet": [{"id": "big", "depot": "a", "count": 2, "uav": {"storage_mb": 100.0}},
-                      {"id": "small", "depot": "b", "count": 2, "uav": {}}],
-            "iotds": [{"id": "near_a", "x": 100.0, "y": 50.0, "data_mb": 0.5},
-                      {"id": "near_b", "x": 19_900.0, "y": 50.0, "data_mb": 0.5}],
-            "hover_points": {"count": 2}}
+    body = {
+        "depots": [{"id": "a", "x": 0.0, "y": 0.0}, {"id": "b", "x": 20_000.0, "y": 0.0}],
+        "fleet": [
+            {"id": "big", "depot": "a", "count": 2, "uav": {"storage_mb": 100.0}},
+            {"id": "small", "depot": "b", "count": 2, "uav": {}},
+        ],
+        "iotds": [
+            {"id": "near_a", "x": 100.0, "y": 50.0, "data_mb": 0.5},
+            {"id": "near_b", "x": 19_900.0, "y": 50.0, "data_mb": 0.5},
+        ],
+        "hover_points": {"count": 2},
+    }
     plan = plan_layout(parse_layout(body))
     assert not plan.unassigned, plan.unassigned
     by_type = {r.uav_type: r for r in plan.routes}
@@ -173,8 +190,15 @@ def test_a_sensor_only_a_far_depots_type_reaches_is_served():
 def test_many_types_are_planned():
     """More UAV types than numpy's choose takes (64)."""
     body = fleet_body(quads=1, hexas=1, n=60, k=12)
-    body["fleet"] = [{"id": f"t{i}", "depot": "north" if i % 2 else "south", "count": 1,
-                      "uav": {"battery_wh": 20.0 + i}} for i in range(70)]
+    body["fleet"] = [
+        {
+            "id": f"t{i}",
+            "depot": "north" if i % 2 else "south",
+            "count": 1,
+            "uav": {"battery_wh": 20.0 + i},
+        }
+        for i in range(70)
+    ]
     plan = plan_layout(parse_layout(body))
     assert plan.summary.feasible
     assert all(r.battery_used <= 1 + 1e-9 for r in plan.routes)

@@ -31,8 +31,7 @@ def test_a_layout_in_latlon_gives_the_plan_of_the_same_layout_in_metres(origin):
     geo = plan_layout(geo_req)
     assert len(geo.hover_points) == len(plain.hover_points)
     assert len(geo.routes) == len(plain.routes)
-    assert geo.summary.total_energy_wh == pytest.approx(plain.summary.total_energy_wh,
-                                                        rel=1e-2)
+    assert geo.summary.total_energy_wh == pytest.approx(plain.summary.total_energy_wh, rel=1e-2)
     assert geo.summary.frame.kind == "aeqd" and "+proj=aeqd" in geo.summary.frame.crs
     for h in geo.hover_points:
         assert -90 <= h.lat <= 90 and -180 <= h.lon <= 180
@@ -40,9 +39,10 @@ def test_a_layout_in_latlon_gives_the_plan_of_the_same_layout_in_metres(origin):
     assert rc.feasible, rc.problems[:3]
 
 
-@pytest.mark.parametrize("origin,side_m", [((48.137, 11.575), 1000.0),
-                                            ((69.65, 18.96), 20_000.0),
-                                            ((0.5, 179.9), 30_000.0)])
+@pytest.mark.parametrize(
+    "origin,side_m",
+    [((48.137, 11.575), 1000.0), ((69.65, 18.96), 20_000.0), ((0.5, 179.9), 30_000.0)],
+)
 def test_route_lengths_agree_with_the_geodesic_length(origin, side_m):
     """Within 0.2% of the WGS84 geodesic length of depot -> hover points -> depot, also
     for a 30 km layout across the antimeridian and one at 70 N."""

@@ -22,19 +22,20 @@ def test_a_cluster_over_the_storage_is_split(small_layout):
     req = small_layout.model_copy(update={"hover_points": HoverPointSpec(count=1), "uav": uav})
     hp = choose_hover_points(Layout(req))
     assert hp.xy.shape[0] >= 3
-    per = np.bincount(hp.labels[hp.labels >= 0],
-                      weights=[d.data_mb for d, lab in zip(req.iotds, hp.labels, strict=True)
-                               if lab >= 0])
+    per = np.bincount(
+        hp.labels[hp.labels >= 0],
+        weights=[d.data_mb for d, lab in zip(req.iotds, hp.labels, strict=True) if lab >= 0],
+    )
     assert per.max() <= uav.storage_mb
     assert any("split" in n for n in hp.notes)
 
 
 def test_explicit_points_are_kept_and_iotds_go_to_the_best_channel(small_layout):
-    pts = [ExplicitHoverPoint(id="a", x=0.0, y=0.0), ExplicitHoverPoint(id="b", x=1000.0,
-                                                                         y=1000.0)]
+    pts = [ExplicitHoverPoint(id="a", x=0.0, y=0.0), ExplicitHoverPoint(id="b", x=1000.0, y=1000.0)]
     iotds = [Iotd(id=1, x=10.0, y=5.0, data_mb=0.3), Iotd(id=2, x=990.0, y=995.0, data_mb=0.3)]
-    req = small_layout.model_copy(update={"iotds": iotds,
-                                          "hover_points": HoverPointSpec(points=pts)})
+    req = small_layout.model_copy(
+        update={"iotds": iotds, "hover_points": HoverPointSpec(points=pts)}
+    )
     hp = choose_hover_points(Layout(req))
     assert hp.ids == ["a", "b"] and hp.labels.tolist() == [0, 1]
 

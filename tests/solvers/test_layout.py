@@ -9,9 +9,13 @@ from uavwpt.solvers.pipeline import plan_layout
 
 
 def body(**over):
-    b = {"iotds": [{"id": 1, "x": 10.0, "y": 20.0, "data_mb": 0.3},
-                   {"id": 2, "x": 12.0, "y": 21.0, "data_mb": 0.4}],
-         "depot": {"x": 0.0, "y": 0.0}}
+    b = {
+        "iotds": [
+            {"id": 1, "x": 10.0, "y": 20.0, "data_mb": 0.3},
+            {"id": 2, "x": 12.0, "y": 21.0, "data_mb": 0.4},
+        ],
+        "depot": {"x": 0.0, "y": 0.0},
+    }
     b.update(over)
     return b
 
@@ -94,8 +98,10 @@ def test_unknown_fields_are_rejected():
 
 
 def test_explicit_points_must_assign_each_iotd_once():
-    pts = [{"id": "a", "x": 10, "y": 20, "iotd_ids": [1, 1]},
-           {"id": "b", "x": 12, "y": 21, "iotd_ids": [3]}]
+    pts = [
+        {"id": "a", "x": 10, "y": 20, "iotd_ids": [1, 1]},
+        {"id": "b", "x": 12, "y": 21, "iotd_ids": [3]},
+    ]
     (msg,) = errors_of(body(hover_points={"points": pts})).values()
     assert "unknown IoTDs [3]" in msg and "assigned twice [1]" in msg
     assert "not assigned [2]" in msg

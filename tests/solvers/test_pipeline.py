@@ -113,8 +113,9 @@ def test_the_evaluator_lists_every_violation(small_layout):
     ev = evaluate(layout, req.params, hp.xy, hp.ids, labels, routes)
     kinds = {v.kind for v in ev.violations}
     assert {"iotd_unserved", "hover_visited_twice", "hover_not_visited"} <= kinds
-    tiny = req.params.model_copy(update={"uav": req.uav.model_copy(
-        update={"battery_wh": 0.5, "storage_mb": 1.0})})
+    tiny = req.params.model_copy(
+        update={"uav": req.uav.model_copy(update={"battery_wh": 0.5, "storage_mb": 1.0})}
+    )
     ev = evaluate(layout, tiny, hp.xy, hp.ids, hp.labels, [list(range(k))])
     assert {"battery", "storage"} <= {v.kind for v in ev.violations}
     short = np.full(k, 1e-3)
@@ -126,13 +127,21 @@ iotd = st.tuples(st.floats(0, 600), st.floats(0, 600), st.floats(0.05, 3.0))
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(st.lists(iotd, min_size=1, max_size=40),
-       st.floats(2.0, 40.0), st.floats(2.0, 60.0), st.one_of(st.none(), st.integers(1, 4)),
-       st.one_of(st.none(), st.integers(1, 15)), st.sampled_from(["heuristic", "nn2opt"]))
+@given(
+    st.lists(iotd, min_size=1, max_size=40),
+    st.floats(2.0, 40.0),
+    st.floats(2.0, 60.0),
+    st.one_of(st.none(), st.integers(1, 4)),
+    st.one_of(st.none(), st.integers(1, 15)),
+    st.sampled_from(["heuristic", "nn2opt"]),
+)
 def test_random_layouts_are_planned_or_explained(pts, battery, storage, max_uavs, k, method):
-    body = {"depot": {"x": 300.0, "y": 300.0},
-            "iotds": [{"id": i, "x": x, "y": y, "data_mb": d} for i, (x, y, d) in enumerate(pts)],
-            "uav": {"battery_wh": battery, "storage_mb": storage}, "max_uavs": max_uavs}
+    body = {
+        "depot": {"x": 300.0, "y": 300.0},
+        "iotds": [{"id": i, "x": x, "y": y, "data_mb": d} for i, (x, y, d) in enumerate(pts)],
+        "uav": {"battery_wh": battery, "storage_mb": storage},
+        "max_uavs": max_uavs,
+    }
     if k is not None:
         body["hover_points"] = {"count": min(k, len(pts))}
     try:

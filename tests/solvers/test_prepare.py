@@ -60,8 +60,9 @@ def test_the_cli_prepares_once(layouts_built, tmp_path, monkeypatch, capsys):
 
 def test_plan_of_a_prepared_layout_is_plan_layout_of_its_request():
     req = parse_layout(small_body())
-    assert plan(prepare(req), time_limit_s=5).model_dump(exclude={"summary"}) == \
-        plan_layout(req, time_limit_s=5).model_dump(exclude={"summary"})
+    assert plan(prepare(req), time_limit_s=5).model_dump(exclude={"summary"}) == plan_layout(
+        req, time_limit_s=5
+    ).model_dump(exclude={"summary"})
 
 
 def test_the_limits_refuse_what_is_over_them():
@@ -78,8 +79,12 @@ def test_the_limits_refuse_what_is_over_them():
 
 
 def test_the_layout_carries_what_the_core_reads_of_the_request():
-    body = small_body() | {"seed": 7, "method": "nn2opt", "time_limit_s": 2.5,
-                           "start_time": "2026-12-17T08:00:00Z"}
+    body = small_body() | {
+        "seed": 7,
+        "method": "nn2opt",
+        "time_limit_s": 2.5,
+        "start_time": "2026-12-17T08:00:00Z",
+    }
     layout = prepare(parse_layout(body))
     assert layout.options.seed == 7 and layout.options.method == "nn2opt"
     assert layout.options.time_limit_s == 2.5 and layout.options.start_time is not None

@@ -19,8 +19,7 @@ def codes(plan) -> dict:
 
 def test_the_openapi_enum_is_the_reason_table():
     schema = Unassigned.model_json_schema()
-    assert set(schema["properties"]["code"]["enum"]) == set(get_args(ReasonCode)) == \
-        set(REASONS)
+    assert set(schema["properties"]["code"]["enum"]) == set(get_args(ReasonCode)) == set(REASONS)
 
 
 def test_data_over_the_storage_is_storage_exceeded_alone():
@@ -35,9 +34,9 @@ def test_far_sensors_are_unreachable_or_over_the_battery_with_hover():
     charge far from the sensor); at 60 km the flight alone does not."""
     req = generate_uniform(40, seed=2, remote=[(5500.0, 500.0)])
     iotds = [*req.iotds, Iotd(id="far", x=60_000.0, y=500.0, data_mb=0.3)]
-    plan = plan_layout(req.model_copy(update={"iotds": iotds,
-                                              "uav": UavParams(battery_wh=12.0)}),
-                       time_limit_s=0.2)
+    plan = plan_layout(
+        req.model_copy(update={"iotds": iotds, "uav": UavParams(battery_wh=12.0)}), time_limit_s=0.2
+    )
     got = codes(plan)
     assert got["far"] == "unreachable"
     remote = [u for u in plan.unassigned if u.id not in ("far",)]
@@ -46,7 +45,8 @@ def test_far_sensors_are_unreachable_or_over_the_battery_with_hover():
 
 def test_the_uav_limit_is_uav_limit_with_its_hover_point():
     req = generate_layout(300, 60, seed=1).model_copy(
-        update={"max_uavs": 1, "hover_points": HoverPointSpec(count=60)})
+        update={"max_uavs": 1, "hover_points": HoverPointSpec(count=60)}
+    )
     plan = plan_layout(req, time_limit_s=0.3)
     assert plan.unassigned and set(codes(plan).values()) == {"uav_limit"}
     left = {u.hover_point_id for u in plan.unassigned}
@@ -54,16 +54,21 @@ def test_the_uav_limit_is_uav_limit_with_its_hover_point():
 
 
 def with_priorities(req: LayoutRequest, high: set) -> LayoutRequest:
-    return req.model_copy(update={"iotds": [d.model_copy(update={"priority": 5 if d.id in high
-                                                                 else 0})
-                                            for d in req.iotds]})
+    return req.model_copy(
+        update={
+            "iotds": [
+                d.model_copy(update={"priority": 5 if d.id in high else 0}) for d in req.iotds
+            ]
+        }
+    )
 
 
 def test_priorities_decide_what_the_uav_limit_leaves_out():
     """Two UAVs carry about 60% of the data: the IoTDs left out without priorities, given a
     higher priority, are all served, and what is left out instead is priority 0."""
     req = generate_layout(500, 100, seed=1).model_copy(
-        update={"max_uavs": 2, "hover_points": HoverPointSpec(count=100)})
+        update={"max_uavs": 2, "hover_points": HoverPointSpec(count=100)}
+    )
     before = plan_layout(req, time_limit_s=0.3)
     left = {u.id for u in before.unassigned}
     assert left
@@ -76,12 +81,14 @@ def test_priorities_decide_what_the_uav_limit_leaves_out():
 
 def test_equal_priorities_change_nothing():
     req = generate_layout(300, 60, seed=1).model_copy(
-        update={"max_uavs": 1, "hover_points": HoverPointSpec(count=60)})
+        update={"max_uavs": 1, "hover_points": HoverPointSpec(count=60)}
+    )
     plain = plan_layout(req, time_limit_s=0.3)
     same = plan_layout(with_priorities(req, {d.id for d in req.iotds}), time_limit_s=0.3)
     assert [r.hover_point_ids for r in same.routes] == [r.hover_point_ids for r in plain.routes]
-    assert [(u.id, u.code, u.reason) for u in same.unassigned] == \
-        [(u.id, u.code, u.reason) for u in plain.unassigned]
+    assert [(u.id, u.code, u.reason) for u in same.unassigned] == [
+        (u.id, u.code, u.reason) for u in plain.unassigned
+    ]
 
 
 @pytest.mark.parametrize("value", [True, 1.5, "3"])

@@ -28,19 +28,38 @@ def box(x0: float, y0: float, x1: float, y1: float) -> list[tuple[float, float]]
 
 
 AIRPORT = {"id": "airport", "polygon": polygon(box(600, 300, 800, 700))}
-U_SHAPE = {"id": "u", "polygon": polygon([(550, 250), (850, 250), (850, 750), (800, 750),
-                                          (800, 300), (600, 300), (600, 750), (550, 750)])}
+U_SHAPE = {
+    "id": "u",
+    "polygon": polygon(
+        [
+            (550, 250),
+            (850, 250),
+            (850, 750),
+            (800, 750),
+            (800, 300),
+            (600, 300),
+            (600, 750),
+            (550, 750),
+        ]
+    ),
+}
 HOLED = {"id": "holed", "polygon": polygon(box(150, 550, 450, 850), box(250, 650, 350, 750))}
-TWO_PARTS = {"id": "two", "polygon": {"type": "MultiPolygon", "coordinates": [
-    polygon(box(150, 150, 350, 300))["coordinates"],
-    polygon(box(650, 650, 850, 800))["coordinates"]]}}
+TWO_PARTS = {
+    "id": "two",
+    "polygon": {
+        "type": "MultiPolygon",
+        "coordinates": [
+            polygon(box(150, 150, 350, 300))["coordinates"],
+            polygon(box(650, 650, 850, 800))["coordinates"],
+        ],
+    },
+}
 ZONES = {"square": [AIRPORT], "u": [U_SHAPE], "hole": [HOLED], "multi": [TWO_PARTS]}
 
 
 def layout(zones: list[dict], **extra: object) -> dict:
     body = json.loads(generate_layout(80, 16, seed=6).model_dump_json())
-    body.update(hover_points={"count": 16}, no_fly_zones=zones, uav={"reserve_pct": 20.0},
-                **extra)
+    body.update(hover_points={"count": 16}, no_fly_zones=zones, uav={"reserve_pct": 20.0}, **extra)
     return body
 
 
@@ -152,8 +171,11 @@ def test_a_zone_above_the_uavs_is_not_one_the_legs_avoid():
     """A FeatureCollection (as the body gives it; the parsed request lists its zones): the
     airport applies at 20 m, a band at 50..80 m does not and the straight legs cross it;
     the recount says so only when the request's band is moved down to them."""
-    high = {"type": "Feature", "geometry": polygon(box(100, 100, 900, 200)),
-            "properties": {"id": "high", "floor_m": 50.0, "ceiling_m": 80.0}}
+    high = {
+        "type": "Feature",
+        "geometry": polygon(box(100, 100, 900, 200)),
+        "properties": {"id": "high", "floor_m": 50.0, "ceiling_m": 80.0},
+    }
     low = {"type": "Feature", "id": "airport", "geometry": AIRPORT["polygon"]}
     collection = {"type": "FeatureCollection", "features": [high, low]}
     req, plan = planned(layout(collection))

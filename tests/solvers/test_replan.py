@@ -41,8 +41,7 @@ def _fleet() -> dict:
 @pytest.fixture(scope="module")
 def planned() -> dict[str, tuple[dict, Plan]]:
     out = {}
-    for name, body in (("metres", _paper()), ("lonlat", _geo(_paper(seed=2))),
-                       ("fleet", _fleet())):
+    for name, body in (("metres", _paper()), ("lonlat", _geo(_paper(seed=2))), ("fleet", _fleet())):
         out[name] = (body, plan_layout(parse_layout(body), time_limit_s=5.0))
     return out
 
@@ -78,8 +77,10 @@ def _check(req: dict, before: Plan, after: Plan) -> None:
             assert r.depot == before_depot[r.uav]
     ch = after.changes
     assert ch is not None
-    assert (ch.energy_j + ch.disruption_j * ch.change_count
-            <= ch.repaired_energy_j + ch.disruption_j * ch.repaired_change_count + 1e-6)
+    assert (
+        ch.energy_j + ch.disruption_j * ch.change_count
+        <= ch.repaired_energy_j + ch.disruption_j * ch.repaired_change_count + 1e-6
+    )
 
 
 @pytest.mark.parametrize("frame", ["metres", "lonlat", "fleet"])
@@ -147,7 +148,8 @@ def test_every_event_together(planned, frame) -> None:
     after = _replan(req)
     _check(req, before, after)
     assert after == _replan(copy.deepcopy(req)).model_copy(
-        update={"summary": after.summary})  # deterministic, timings aside
+        update={"summary": after.summary}
+    )  # deterministic, timings aside
 
 
 def test_a_lost_uavs_data_is_served_again_or_listed(planned) -> None:
@@ -159,8 +161,7 @@ def test_a_lost_uavs_data_is_served_again_or_listed(planned) -> None:
     lost_iotds = {i for r in ch.released_from_lost if r.data_lost for i in r.iotd_ids}
     served = {a.iotd_id for a in after.allocations}
     unassigned = {u.id: u.code for u in after.unassigned}
-    assert lost_iotds and all(i in served or unassigned.get(i) == "data_lost"
-                              for i in lost_iotds)
+    assert lost_iotds and all(i in served or unassigned.get(i) == "data_lost" for i in lost_iotds)
 
 
 def test_a_big_disruption_cost_moves_nothing_a_free_one_may(planned) -> None:
@@ -188,20 +189,32 @@ def test_a_flying_uavs_mission_has_no_take_off(planned) -> None:
     assert m.items[-1].command == mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
 
 
-@pytest.mark.parametrize("change, where", [
-    (lambda b: b["fleet_state"].append({"route": 99, "status": "landed"}), "fleet_state.2.route"),
-    (lambda b: b["previous_plan"]["routes"][0].update(uav_type="nope"),
-     "previous_plan.routes.0.uav_type"),
-    (lambda b: b["previous_plan"]["routes"][0]["hover_point_ids"].append("ghost"),
-     "previous_plan.routes.0.hover_point_ids"),
-    (lambda b: b["previous_plan"].update(schema_version="2.0"),
-     "previous_plan"),
-    (lambda b: b["fleet_state"][0].update(done=["ghost"]), "fleet_state.0.done"),
-])
+@pytest.mark.parametrize(
+    "change, where",
+    [
+        (
+            lambda b: b["fleet_state"].append({"route": 99, "status": "landed"}),
+            "fleet_state.2.route",
+        ),
+        (
+            lambda b: b["previous_plan"]["routes"][0].update(uav_type="nope"),
+            "previous_plan.routes.0.uav_type",
+        ),
+        (
+            lambda b: b["previous_plan"]["routes"][0]["hover_point_ids"].append("ghost"),
+            "previous_plan.routes.0.hover_point_ids",
+        ),
+        (lambda b: b["previous_plan"].update(schema_version="2.0"), "previous_plan"),
+        (lambda b: b["fleet_state"][0].update(done=["ghost"]), "fleet_state.0.done"),
+    ],
+)
 def test_a_previous_plan_that_does_not_fit_is_named(planned, change, where) -> None:
     body, before = planned["metres"]
-    req = {**copy.deepcopy(body), "previous_plan": json.loads(before.model_dump_json()),
-           "fleet_state": [{"route": r.uav, "status": "landed"} for r in before.routes[:2]]}
+    req = {
+        **copy.deepcopy(body),
+        "previous_plan": json.loads(before.model_dump_json()),
+        "fleet_state": [{"route": r.uav, "status": "landed"} for r in before.routes[:2]],
+    }
     change(req)
     with pytest.raises(InvalidInput) as err:
         _replan(req)
@@ -263,8 +276,9 @@ def test_a_flying_uav_that_cannot_get_home_is_a_violation_not_a_secret(planned) 
     state = fleet_state_at(before, mid_mission(before))
     short = next(s for s in state if s["status"] == "flying")
     short["battery_left_wh"] = 0.01
-    after = _replan({**body, "previous_plan": json.loads(before.model_dump_json()),
-                     "fleet_state": state})
+    after = _replan(
+        {**body, "previous_plan": json.loads(before.model_dump_json()), "fleet_state": state}
+    )
     mine = next(r for r in after.routes if r.uav == short["route"])
     assert mine.hover_point_ids == []  # everything it had went to others, or is listed
     assert [v.kind for v in after.summary.violations] == ["battery"]
@@ -272,16 +286,30 @@ def test_a_flying_uav_that_cannot_get_home_is_a_violation_not_a_secret(planned) 
 
 
 def test_new_iotds_by_a_no_fly_zone_get_hover_points_clear_of_it() -> None:
-    zone = {"id": "airport", "polygon": {"type": "Polygon", "coordinates": [
-        [[400, 400], [600, 400], [600, 600], [400, 600], [400, 400]]]}}
-    body = {**_paper(), "no_fly_zones": [zone], "depot": {"x": 0.0, "y": 500.0},
-            "uav": {"reserve_pct": 20}}
+    zone = {
+        "id": "airport",
+        "polygon": {
+            "type": "Polygon",
+            "coordinates": [[[400, 400], [600, 400], [600, 600], [400, 600], [400, 400]]],
+        },
+    }
+    body = {
+        **_paper(),
+        "no_fly_zones": [zone],
+        "depot": {"x": 0.0, "y": 500.0},
+        "uav": {"reserve_pct": 20},
+    }
     before = plan_layout(parse_layout(body), time_limit_s=5.0)
     state = fleet_state_at(before, mid_mission(before))
-    new = [{"id": 1000 + i, "x": 420.0 + 40 * i, "y": 590.0 + 3 * i, "data_mb": 0.3}
-           for i in range(5)]  # inside the zone's edge and just beside it
-    req = {**body, "iotds": body["iotds"] + new, "fleet_state": state,
-           "previous_plan": json.loads(before.model_dump_json())}
+    new = [
+        {"id": 1000 + i, "x": 420.0 + 40 * i, "y": 590.0 + 3 * i, "data_mb": 0.3} for i in range(5)
+    ]  # inside the zone's edge and just beside it
+    req = {
+        **body,
+        "iotds": body["iotds"] + new,
+        "fleet_state": state,
+        "previous_plan": json.loads(before.model_dump_json()),
+    }
     after = _replan(req)
     _check(req, before, after)
     assert after.changes is not None and after.changes.added
@@ -297,8 +325,11 @@ def test_a_mission_flown_to_its_end_has_nothing_left() -> None:
     body = _paper(k=12)
     before = plan_layout(parse_layout(body), time_limit_s=5.0)
     end = max(r.steps[-1].arrival_s for r in before.routes) + 1
-    req = {**body, "previous_plan": json.loads(before.model_dump_json()),
-           "fleet_state": fleet_state_at(before, end)}
+    req = {
+        **body,
+        "previous_plan": json.loads(before.model_dump_json()),
+        "fleet_state": fleet_state_at(before, end),
+    }
     after = _replan(req)
     _check(req, before, after)
     assert after.routes == [] and after.changes is not None
@@ -330,8 +361,11 @@ def test_a_re_plan_of_sorties_keeps_the_flying_ones_on_their_airframes(sorties, 
     sortied after them (turnarounds kept, by the recount's schedule check), never on a
     lost UAV's airframe; a later sortie not yet flown has no end shift."""
     body, plan, at = sorties
-    req = {**body, "previous_plan": json.loads(plan.model_dump_json()),
-           "fleet_state": fleet_state_at(plan, at)}
+    req = {
+        **body,
+        "previous_plan": json.loads(plan.model_dump_json()),
+        "fleet_state": fleet_state_at(plan, at),
+    }
     flying = [s for s in req["fleet_state"] if s["status"] == "flying"]
     assert flying
     if event == "lost":
@@ -357,8 +391,7 @@ def test_routes_in_flight_take_the_packs_first() -> None:
     air and an airframe numbered below one of theirs waits with work left: the re-plan
     keeps both in flight from 0 (the waiting airframe once took a pack first and pushed
     a flying route a recharge later)."""
-    body = _paper() | {"uav": {"storage_mb": 8.0, "airframes": 3, "packs": 2,
-                               "recharge_s": 900.0}}
+    body = _paper() | {"uav": {"storage_mb": 8.0, "airframes": 3, "packs": 2, "recharge_s": 900.0}}
     plan = plan_layout(parse_layout(body), time_limit_s=5.0)
 
     def waiting_below(t: float) -> bool:
@@ -366,10 +399,12 @@ def test_routes_in_flight_take_the_packs_first() -> None:
         later = {r.airframe for r in plan.routes if r.steps[0].arrival_s > t}
         return len(up) == 2 and any(a not in up and a < max(up) for a in later)
 
-    at = next(t for t in sorted(r.steps[0].arrival_s + 5 for r in plan.routes)
-              if waiting_below(t))
-    req = {**body, "previous_plan": json.loads(plan.model_dump_json()),
-           "fleet_state": fleet_state_at(plan, at)}
+    at = next(t for t in sorted(r.steps[0].arrival_s + 5 for r in plan.routes) if waiting_below(t))
+    req = {
+        **body,
+        "previous_plan": json.loads(plan.model_dump_json()),
+        "fleet_state": fleet_state_at(plan, at),
+    }
     assert sum(s["status"] == "flying" for s in req["fleet_state"]) == 2
     after = _replan(req)
     _check(req, plan, after)
@@ -403,14 +438,18 @@ def test_every_airframe_lost_leaves_the_rest_unflown_and_says_so(sorties) -> Non
     state = fleet_state_at(plan, at)
     for s in state:
         s.update(status="lost", position=None, battery_left_wh=None)
-    after = _replan({**body, "previous_plan": json.loads(plan.model_dump_json()),
-                     "fleet_state": state})
+    after = _replan(
+        {**body, "previous_plan": json.loads(plan.model_dump_json()), "fleet_state": state}
+    )
     assert after.routes and all(r.airframe is None for r in after.routes)
     kinds = {(v.kind, v.detail) for v in after.summary.violations}
     assert ("schedule", "no airframe of its type is left (every one was lost)") in kinds
-    one = {**body, "uav": {**body["uav"], "airframes": 1},
-           "previous_plan": json.loads(plan.model_dump_json()),
-           "fleet_state": fleet_state_at(plan, at)}
+    one = {
+        **body,
+        "uav": {**body["uav"], "airframes": 1},
+        "previous_plan": json.loads(plan.model_dump_json()),
+        "fleet_state": fleet_state_at(plan, at),
+    }
     with pytest.raises(InvalidInput, match="airframes"):
         _replan(one)
 

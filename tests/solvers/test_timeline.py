@@ -11,8 +11,11 @@ from uavwpt.solvers.generate import generate_layout, generate_uniform
 from uavwpt.solvers.pipeline import plan_layout
 
 
-@pytest.mark.parametrize("req", [generate_layout(150, 30, seed=2),
-                                 generate_uniform(120, seed=3)], ids=["paper", "uniform"])
+@pytest.mark.parametrize(
+    "req",
+    [generate_layout(150, 30, seed=2), generate_uniform(120, seed=3)],
+    ids=["paper", "uniform"],
+)
 def test_steps_agree_with_the_route_and_the_recount(req):
     plan = plan_layout(req, time_limit_s=0.3)
     assert plan.routes
@@ -43,8 +46,9 @@ def test_steps_agree_with_the_route_and_the_recount(req):
 
 def test_the_recount_catches_a_wrong_step():
     req = generate_layout(60, 12, seed=1)
-    body, plan = (json.loads(m.model_dump_json())
-                  for m in (req, plan_layout(req, time_limit_s=0.2)))
+    body, plan = (
+        json.loads(m.model_dump_json()) for m in (req, plan_layout(req, time_limit_s=0.2))
+    )
     plan["routes"][0]["steps"][1]["arrival_s"] += 1.0
     plan["routes"][0]["steps"][-1]["battery_left_j"] *= 1.01
     problems = recount(body, plan).problems

@@ -14,8 +14,16 @@ from typing import Any
 import pytest
 
 CHROMIUM = Path("/usr/bin/chromium")
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 VIEWPORT = {"width": 1600, "height": 950}
 
 
@@ -53,9 +61,11 @@ class Tab:
 
     def problems(self) -> list[str]:
         """Console errors and warnings (a CSP refusal is one), uncaught errors, alerts."""
-        return ([f"console {t}: {m}" for t, m in self.console if t in ("error", "warning")]
-                + [f"page error: {e}" for e in self.errors]
-                + [f"dialog: {d}" for d in self.dialogs])
+        return (
+            [f"console {t}: {m}" for t, m in self.console if t in ("error", "warning")]
+            + [f"page error: {e}" for e in self.errors]
+            + [f"dialog: {d}" for d in self.dialogs]
+        )
 
     def ready(self, timeout_ms: float = 15_000) -> None:
         """Wait until the page has drawn a plan."""
@@ -81,18 +91,19 @@ def needs_browser() -> pytest.MarkDecorator:
     return pytest.mark.skipif(reason is not None, reason=reason or "")
 
 
-def drawn_near(page: Any, x: float, y: float, colour: str, tolerance: int = 30,
-               half: int = 4) -> bool:
+def drawn_near(
+    page: Any, x: float, y: float, colour: str, tolerance: int = 30, half: int = 4
+) -> bool:
     """Whether a pixel of the page within `half` px of (x, y) is within `tolerance` (per
     channel) of `colour` (#rrggbb): a mark that the map says it drew is on screen."""
     from io import BytesIO
 
     from PIL import Image
 
-    png = page.screenshot(clip={"x": x - half, "y": y - half, "width": 2 * half + 1,
-                                "height": 2 * half + 1})
-    want = tuple(int(colour[i:i + 2], 16) for i in (1, 3, 5))
+    png = page.screenshot(
+        clip={"x": x - half, "y": y - half, "width": 2 * half + 1, "height": 2 * half + 1}
+    )
+    want = tuple(int(colour[i : i + 2], 16) for i in (1, 3, 5))
     image = Image.open(BytesIO(png)).convert("RGB")
     pixels = [image.getpixel((i, j)) for i in range(image.width) for j in range(image.height)]
-    return any(max(abs(a - b) for a, b in zip(p, want, strict=True)) <= tolerance
-               for p in pixels)
+    return any(max(abs(a - b) for a, b in zip(p, want, strict=True)) <= tolerance for p in pixels)

@@ -55,10 +55,13 @@ def write(tmp_path: Path, name: str, doc: dict) -> Path:
 
 def on_screen(page, x_m: float, y_m: float) -> tuple[float, float]:
     """Where the map (in metres) draws the point (x_m, y_m), in page pixels."""
-    return page.evaluate("""([x, y]) => {
+    return page.evaluate(
+        """([x, y]) => {
         const map = window.uavwptView.map, p = map.latLngToContainerPoint([y, x]),
               box = map.getContainer().getBoundingClientRect();
-        return [box.left + p.x, box.top + p.y]; }""", [x_m, y_m])
+        return [box.left + p.x, box.top + p.y]; }""",
+        [x_m, y_m],
+    )
 
 
 def finished_job(server: str, body: dict) -> tuple[str, dict]:
@@ -76,8 +79,7 @@ def finished_job(server: str, body: dict) -> tuple[str, dict]:
 
 
 def test_a_job_is_shown_once_the_key_is_entered_and_the_key_is_kept(browser, server):
-    job, plan = finished_job(server, paper_layout() | {"mode": "quality",
-                                                       "method": "heuristic"})
+    job, plan = finished_job(server, paper_layout() | {"mode": "quality", "method": "heuristic"})
     tab = open_tab(browser)
     page = tab.page
     page.goto(f"{server}/v1/view?job={job}")
@@ -132,17 +134,18 @@ def test_a_pasted_layout_is_planned_as_a_fast_plan(browser, server):
 
 
 def test_a_dropped_geojson_is_drawn_without_a_timeline(browser, server):
-    features = plan_feature_collection(Plan.model_validate(fleet_plan())).model_dump(
-        mode="json")
+    features = plan_feature_collection(Plan.model_validate(fleet_plan())).model_dump(mode="json")
     tab = open_tab(browser)
     page = tab.page
     page.goto(f"{server}/v1/view")
-    page.evaluate("""(text) => {
+    page.evaluate(
+        """(text) => {
         const dt = new DataTransfer();
         dt.items.add(new File([text], "fleet.geojson", {type: "application/geo+json"}));
         document.dispatchEvent(new DragEvent("drop", {dataTransfer: dt, bubbles: true,
                                                       cancelable: true})); }""",
-                  json.dumps(features))
+        json.dumps(features),
+    )
     tab.ready()
     assert legend_count(page) == len(fleet_plan()["routes"])
     assert page.locator(".timeline-row").count() == 0
@@ -166,15 +169,16 @@ def test_the_served_page_exports_geojson_and_missions(browser, server, tmp_path)
     assert features == want and got.value.suggested_filename == "fleet.geojson"
     uav = plan["routes"][-1]["uav"]
     page.select_option("#mission-uav", str(uav))
-    for fmt, name, head in (("wpl", f"uav{uav}.waypoints", "QGC WPL 110\n"),
-                            ("qgc", f"uav{uav}.plan", '{"fileType"'),
-                            ("fence", f"uav{uav}.fence.waypoints", "QGC WPL 110\n")):
+    for fmt, name, head in (
+        ("wpl", f"uav{uav}.waypoints", "QGC WPL 110\n"),
+        ("qgc", f"uav{uav}.plan", '{"fileType"'),
+        ("fence", f"uav{uav}.fence.waypoints", "QGC WPL 110\n"),
+    ):
         page.select_option("#mission-format", fmt)
         with page.expect_download() as got:
             page.click("#export-mission")
         assert got.value.suggested_filename == name
-        assert Path(got.value.path()).read_text().replace(" ", "").startswith(
-            head.replace(" ", ""))
+        assert Path(got.value.path()).read_text().replace(" ", "").startswith(head.replace(" ", ""))
     assert tab.problems() == []
 
 
@@ -190,8 +194,9 @@ def file_tab(browser, tmp_path: Path, plan: dict, basemap: Basemap | None = None
 
 
 @pytest.mark.parametrize("name", ["paper", "fleet"])
-def test_the_file_page_highlights_a_clicked_route_and_ends_its_battery_right(browser, tmp_path,
-                                                                             name):
+def test_the_file_page_highlights_a_clicked_route_and_ends_its_battery_right(
+    browser, tmp_path, name
+):
     plan = paper_plan() if name == "paper" else fleet_plan()
     tab = file_tab(browser, tmp_path, plan)
     page = tab.page
@@ -207,20 +212,19 @@ def test_the_file_page_highlights_a_clicked_route_and_ends_its_battery_right(bro
     page.mouse.click(x, y)
     assert page.evaluate("window.uavwptView.selected") == last
     row = page.locator(f".timeline-row[data-index='{last}']")
-    assert "selected" in row.get_attribute("class") and row.get_attribute("aria-selected") == \
-        "true"
+    assert "selected" in row.get_attribute("class") and row.get_attribute("aria-selected") == "true"
     assert page.locator(".timeline-row.selected").count() == 1
-    assert page.locator(f"#summary tr[data-index='{last}']").get_attribute("class") == \
-        "selected"
-    assert "selected" in page.locator(f".legend-route[data-index='{last}']").get_attribute(
-        "class")
+    assert page.locator(f"#summary tr[data-index='{last}']").get_attribute("class") == "selected"
+    assert "selected" in page.locator(f".legend-route[data-index='{last}']").get_attribute("class")
     page.locator(".timeline-row[data-index='0']").click()
     assert page.evaluate("window.uavwptView.selected") == 0
     page.click("#summary th[data-key=energy]")
-    energies = [r["energy_j"]["total"] for r in sorted(plan["routes"],
-                                                       key=lambda r: r["energy_j"]["total"])]
+    energies = [
+        r["energy_j"]["total"] for r in sorted(plan["routes"], key=lambda r: r["energy_j"]["total"])
+    ]
     shown = page.locator("#summary tbody tr").evaluate_all(
-        "rows => rows.map(r => Number(r.dataset.index))")
+        "rows => rows.map(r => Number(r.dataset.index))"
+    )
     assert [plan["routes"][i]["energy_j"]["total"] for i in shown] == energies
     assert all(u.startswith(("file:", "data:", "blob:")) for u in tab.requests), tab.requests
     assert tab.problems() == []
@@ -243,9 +247,11 @@ def test_the_file_page_exports_offline(browser, tmp_path):
 class Tiles(BaseHTTPRequestHandler):
     """Any tile: a 1x1 PNG (grey), counted."""
 
-    PNG = bytes.fromhex("89504e470d0a1a0a0000000d49484452000000010000000108000000003a7e9b"
-                        "550000000a49444154789c63b80700008100806f1a1fa00000000049454e44ae"
-                        "426082")
+    PNG = bytes.fromhex(
+        "89504e470d0a1a0a0000000d49484452000000010000000108000000003a7e9b"
+        "550000000a49444154789c63b80700008100806f1a1fa00000000049454e44ae"
+        "426082"
+    )
     served: ClassVar[list[str]] = []
 
     def do_GET(self):
@@ -268,8 +274,7 @@ def tile_server():
     srv.shutdown()
 
 
-def test_tiles_come_from_the_tile_url_with_its_attribution_as_text(browser, tmp_path,
-                                                                    tile_server):
+def test_tiles_come_from_the_tile_url_with_its_attribution_as_text(browser, tmp_path, tile_server):
     basemap = Basemap(tile_server + "/{z}/{x}/{y}.png", "© Tiles <b>bold</b>")
     tab = file_tab(browser, tmp_path, fleet_plan(), basemap)
     page = tab.page

@@ -97,8 +97,11 @@ def test_the_served_policy_allows_the_service_and_the_tile_host_only():
 def test_the_file_page_allows_exactly_its_inline_scripts_and_styles_by_hash():
     page = view_html(json.dumps(hostile_plan()), "hostile.json")
     found = Elements(page)
-    meta = [a["content"] for a in (a for a, _ in found.of("meta"))
-            if a.get("http-equiv") == "Content-Security-Policy"]
+    meta = [
+        a["content"]
+        for a in (a for a, _ in found.of("meta"))
+        if a.get("http-equiv") == "Content-Security-Policy"
+    ]
     assert len(meta) == 1
     policy = dict(d.strip().split(" ", 1) for d in meta[0].split(";"))
     code = [t for a, t in found.of("script") if a.get("type") != "application/json"]
@@ -143,12 +146,16 @@ def test_what_is_neither_a_plan_nor_its_geojson_is_refused(text):
 def test_tile_urls(monkeypatch):
     assert tile_source("https://tile.example.org/{z}/{x}/{y}.png") == "https://tile.example.org"
     assert tile_source("http://127.0.0.1:8080/t/{z}/{x}/{y}") == "http://127.0.0.1:8080"
-    assert tile_source("https://{s}.tiles.example/{z}/{x}/{y}{r}.png") == \
-        "https://*.tiles.example"
-    for bad in ("ftp://t.example/{z}/{x}/{y}", "https://t.example/{z}/{x}.png",
-                "https://user:pw@t.example/{z}/{x}/{y}", "https://t.example;x/{z}/{x}/{y}",
-                "https://a.{s}.example/{z}/{x}/{y}", "https://t.example:8o/{z}/{x}/{y}",
-                "https://t.example/{z}/{x}/{y}' 'unsafe-inline"):
+    assert tile_source("https://{s}.tiles.example/{z}/{x}/{y}{r}.png") == "https://*.tiles.example"
+    for bad in (
+        "ftp://t.example/{z}/{x}/{y}",
+        "https://t.example/{z}/{x}.png",
+        "https://user:pw@t.example/{z}/{x}/{y}",
+        "https://t.example;x/{z}/{x}/{y}",
+        "https://a.{s}.example/{z}/{x}/{y}",
+        "https://t.example:8o/{z}/{x}/{y}",
+        "https://t.example/{z}/{x}/{y}' 'unsafe-inline",
+    ):
         with pytest.raises(InvalidTileUrl):
             tile_source(bad)
     monkeypatch.setenv("UAVWPT_TILE_URL", "https://t.example/{z}/{x}.png")
@@ -181,6 +188,7 @@ def test_uavwpt_plan_writes_the_view_beside_the_plan(tmp_path, monkeypatch):
     monkeypatch.delenv("UAVWPT_TILE_URL", raising=False)
     layout, out, html = tmp_path / "layout.json", tmp_path / "plan.json", tmp_path / "p.html"
     from viewplans import paper_layout
+
     layout.write_text(json.dumps(paper_layout()))
     assert main(["plan", str(layout), "-q", "-o", str(out), "--view", str(html)]) == 0
     assert data_of(html.read_text())["plan"] == json.loads(out.read_text())
@@ -188,10 +196,14 @@ def test_uavwpt_plan_writes_the_view_beside_the_plan(tmp_path, monkeypatch):
 
 def test_the_package_ships_every_file_of_the_view():
     globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"][
-        "package-data"]["uavwpt.view"]
+        "package-data"
+    ]["uavwpt.view"]
     here = ROOT / "uavwpt" / "view"
-    files = [str(p.relative_to(here)) for p in here.rglob("*")
-             if p.is_file() and p.suffix not in (".py", ".pyc")]
+    files = [
+        str(p.relative_to(here))
+        for p in here.rglob("*")
+        if p.is_file() and p.suffix not in (".py", ".pyc")
+    ]
     unshipped = [f for f in files if not any(fnmatch.fnmatch(f, g) for g in globs)]
     assert files and not unshipped
 

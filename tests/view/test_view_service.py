@@ -20,8 +20,12 @@ TILES = "https://{s}.tiles.example.org/{z}/{x}/{y}.png"
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
-    with api(tmp_path_factory.mktemp("view"), api_keys=f"ops={KEY}", tile_url=TILES,
-             tile_attribution="© Example <contributors>") as url:
+    with api(
+        tmp_path_factory.mktemp("view"),
+        api_keys=f"ops={KEY}",
+        tile_url=TILES,
+        tile_attribution="© Example <contributors>",
+    ) as url:
         yield url
 
 
@@ -33,8 +37,7 @@ def test_the_page_is_public_with_its_policy(server):
     assert r.headers["x-content-type-options"] == "nosniff"
     assert r.headers["x-frame-options"] == "DENY"
     assert '"keys":true' in r.text and "\\u003ccontributors\\u003e" in r.text
-    assert httpx.get(f"{server}/v1/view", params={"jbo": "1"}).json()["code"] == \
-        "invalid_layout"
+    assert httpx.get(f"{server}/v1/view", params={"jbo": "1"}).json()["code"] == "invalid_layout"
 
 
 @pytest.mark.parametrize("name", [*assets.SCRIPTS, *assets.STYLES])

@@ -11,8 +11,13 @@ from uavwpt.view.assets import SCRIPTS, STATIC, STYLES
 
 VENDOR = STATIC / "vendor"
 # the release and the npm tarball's integrity (`npm view leaflet@1.9.4 dist.integrity`)
-PINNED = {"leaflet": ("1.9.4", "sha512-nxS1ynzJOmOlHp+iL3FyWqK89GtNL8U8rvlMOsQdTTssxZwCXh8N2N"
-                               "B3GDQOL+YR3XnWyZAxwQixURb+FA74PA==")}
+PINNED = {
+    "leaflet": (
+        "1.9.4",
+        "sha512-nxS1ynzJOmOlHp+iL3FyWqK89GtNL8U8rvlMOsQdTTssxZwCXh8N2N"
+        "B3GDQOL+YR3XnWyZAxwQixURb+FA74PA==",
+    )
+}
 
 
 def manifest() -> dict:
@@ -29,10 +34,12 @@ def test_the_manifest_names_the_pinned_versions_and_their_tarballs():
 
 
 def test_every_vendored_file_is_the_one_taken_from_the_tarball():
-    listed = {path: digest for lib in manifest().values() for path, digest in
-              lib["files"].items()}
-    on_disk = {str(p.relative_to(VENDOR)) for p in VENDOR.rglob("*")
-               if p.is_file() and p.name != "manifest.json"}
+    listed = {path: digest for lib in manifest().values() for path, digest in lib["files"].items()}
+    on_disk = {
+        str(p.relative_to(VENDOR))
+        for p in VENDOR.rglob("*")
+        if p.is_file() and p.name != "manifest.json"
+    }
     assert on_disk == set(listed), "a vendored file not in the manifest, or one missing"
     for path, digest in listed.items():
         assert hashlib.sha256((VENDOR / path).read_bytes()).hexdigest() == digest, path

@@ -20,13 +20,17 @@ HOSTILE = "<script>alert('id')</script><img src=x onerror=alert(1)>"
 
 def paper_layout() -> dict[str, Any]:
     body = generate_layout(120, 25, seed=2).model_dump(mode="json", include={"depot", "iotds"})
-    return body | {"hover_points": {"count": 25}, "uav": {"reserve_pct": 10, "storage_mb": 15.0},
-                   "start_time": "2026-12-14T08:00:00+01:00", "time_limit_s": 1.0}
+    return body | {
+        "hover_points": {"count": 25},
+        "uav": {"reserve_pct": 10, "storage_mb": 15.0},
+        "start_time": "2026-12-14T08:00:00+01:00",
+        "time_limit_s": 1.0,
+    }
 
 
 @functools.cache
 def _plan(name: str) -> str:
-    body = (json.dumps(paper_layout()) if name == "paper" else FLEET_REQUEST.read_text())
+    body = json.dumps(paper_layout()) if name == "paper" else FLEET_REQUEST.read_text()
     return plan_layout(parse_layout(body)).model_dump_json()
 
 
@@ -48,9 +52,18 @@ def hostile_plan() -> dict[str, Any]:
     plan["allocations"][0]["iotd_id"] = HOSTILE
     for h in plan["hover_points"]:
         h["iotd_ids"] = [HOSTILE if i == old else i for i in h["iotd_ids"]]
-    plan["unassigned"].append({"id": HOSTILE, "x": 10.0, "y": 10.0, "lat": None, "lon": None,
-                               "code": "unreachable", "reason": "<b>far</b> " + HOSTILE,
-                               "hover_point_id": None})
+    plan["unassigned"].append(
+        {
+            "id": HOSTILE,
+            "x": 10.0,
+            "y": 10.0,
+            "lat": None,
+            "lon": None,
+            "code": "unreachable",
+            "reason": "<b>far</b> " + HOSTILE,
+            "hover_point_id": None,
+        }
+    )
     plan["depots"][0]["id"] = "<i>depot</i>" + HOSTILE
     for r in plan["routes"]:
         r["depot"] = plan["depots"][0]["id"]

@@ -45,8 +45,7 @@ def disc(cx: float, cy: float, r: float, n: int = 20) -> dict:
 
 
 def box(x0: float, y0: float, x1: float, y1: float) -> dict:
-    return {"type": "Polygon", "coordinates": [[[x0, y0], [x1, y0], [x1, y1], [x0, y1],
-                                                [x0, y0]]]}
+    return {"type": "Polygon", "coordinates": [[[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]]}
 
 
 def ten_zones(seed: int, depot: tuple[float, float]) -> list[dict]:
@@ -85,11 +84,17 @@ def fast_rows(seed: int, repeats: int) -> dict:
                 plan = p
     assert plan is not None
     rc = recount(zoned, json.loads(plan.model_dump_json()))
-    return {"part": "fast", "seed": seed, "plain_ms": 1e3 * statistics.median(times["plain"]),
-            "zones_ms": 1e3 * statistics.median(times["zones"]), "first_ms": first_ms,
-            "legs_ms": statistics.median(legs_ms),
-            "blocked_legs": plan.airspace.blocked_legs if plan.airspace else 0,
-            "unassigned": len(plan.unassigned), "feasible_recount": _clear(rc.problems)}
+    return {
+        "part": "fast",
+        "seed": seed,
+        "plain_ms": 1e3 * statistics.median(times["plain"]),
+        "zones_ms": 1e3 * statistics.median(times["zones"]),
+        "first_ms": first_ms,
+        "legs_ms": statistics.median(legs_ms),
+        "blocked_legs": plan.airspace.blocked_legs if plan.airspace else 0,
+        "unassigned": len(plan.unassigned),
+        "feasible_recount": _clear(rc.problems),
+    }
 
 
 def scale_zones(seed: int) -> list[shapely.Polygon]:
@@ -113,9 +118,16 @@ def scale_row(seed: int) -> dict:
     t = time.perf_counter()
     legs = Legs(pts, ob)
     t_legs = time.perf_counter() - t
-    row = {"part": "scale", "seed": seed, "points": int(pts.shape[0]),
-           "corners": int(ob.corners.shape[0]), "grow_graph_s": t_ob, "legs_s": t_legs,
-           "total_s": t_ob + t_legs, "blocked_legs": legs.blocked_legs}
+    row = {
+        "part": "scale",
+        "seed": seed,
+        "points": int(pts.shape[0]),
+        "corners": int(ob.corners.shape[0]),
+        "grow_graph_s": t_ob,
+        "legs_s": t_legs,
+        "total_s": t_ob + t_legs,
+        "blocked_legs": legs.blocked_legs,
+    }
     row.update(_extremity(ob, pts, legs))
     return row
 
@@ -138,8 +150,11 @@ def _extremity(ob: Any, pts: np.ndarray, legs: Legs, sample: int = 300) -> dict:
     env.store(boundary, holes, validate=False)
     env.prepare()
     t_prep = time.perf_counter() - t
-    ia, ib = np.nonzero(np.triu(legs.dist > np.hypot(*(pts[:, None] - pts[None]).transpose(
-        2, 0, 1)) * (1 + 1e-12), 1))
+    ia, ib = np.nonzero(
+        np.triu(
+            legs.dist > np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1)) * (1 + 1e-12), 1
+        )
+    )
     pick = np.random.default_rng(0).choice(ia.size, min(sample, ia.size), replace=False)
     ratios, t = [], time.perf_counter()
     for i, j in zip(ia[pick].tolist(), ib[pick].tolist(), strict=True):
@@ -147,19 +162,27 @@ def _extremity(ob: Any, pts: np.ndarray, legs: Legs, sample: int = 300) -> dict:
         if length is not None and math.isfinite(length):
             ratios.append(legs.dist[i, j] / length)
     per_leg = (time.perf_counter() - t) / max(1, pick.size)
-    return {"epf_prepare_s": t_prep, "epf_s_per_leg": per_leg,
-            "epf_all_blocked_s": t_prep + per_leg * ia.size,
-            "ours_over_epf_max": max(ratios) if ratios else None}
+    return {
+        "epf_prepare_s": t_prep,
+        "epf_s_per_leg": per_leg,
+        "epf_all_blocked_s": t_prep + per_leg * ia.size,
+        "ours_over_epf_max": max(ratios) if ratios else None,
+    }
 
 
 def quality_layouts(seed: int) -> dict[str, dict]:
     body = paper_body(seed)
-    airport = body | {"depot": {"x": 0.0, "y": 500.0},
-                      "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 150)}]}
-    river = body | {"no_fly_zones": [
-        {"id": "river-w", "polygon": box(-100, 620, 330, 650)},
-        {"id": "river-m", "polygon": box(380, 610, 620, 660)},
-        {"id": "river-e", "polygon": box(670, 620, 1100, 650)}]}
+    airport = body | {
+        "depot": {"x": 0.0, "y": 500.0},
+        "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 150)}],
+    }
+    river = body | {
+        "no_fly_zones": [
+            {"id": "river-w", "polygon": box(-100, 620, 330, 650)},
+            {"id": "river-m", "polygon": box(380, 610, 620, 660)},
+            {"id": "river-e", "polygon": box(670, 620, 1100, 650)},
+        ]
+    }
     return {"airport disc": airport, "river": river}
 
 
@@ -179,8 +202,10 @@ def zone_routing_problem(body: dict) -> tuple[RoutingProblem, int]:
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
     legs = plan_legs(layout, hp)
     problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes, legs)
-    return (problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes),
-            legs.blocked_legs if legs else 0)
+    return (
+        problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes),
+        legs.blocked_legs if legs else 0,
+    )
 
 
 def quality_rows(seed: int, reference_s: float) -> list[dict]:
@@ -195,14 +220,25 @@ def quality_rows(seed: int, reference_s: float) -> list[dict]:
         rc = recount(body, json.loads(plan.model_dump_json()))
         length = sum(problem.route_length(r) for r in ours.routes)
         ref_len = sum(problem.route_length(r) for r in ref)
-        rows.append({"part": "quality", "layout": name, "seed": seed, "k": problem.n_hovers,
-                     "blocked_legs": blocked,
-                     "heuristic_m": length, "heuristic_s": t_ours,
-                     "stopped_by": ours.stopped_by, "pyvrp_m": ref_len,
-                     "gap": length / ref_len - 1,
-                     "routes": len(ours.routes), "pyvrp_routes": len(ref),
-                     "plan_feasible_recount": _clear(rc.problems),
-                     "unassigned": len(plan.unassigned), "recount_problems": rc.problems[:3]})
+        rows.append(
+            {
+                "part": "quality",
+                "layout": name,
+                "seed": seed,
+                "k": problem.n_hovers,
+                "blocked_legs": blocked,
+                "heuristic_m": length,
+                "heuristic_s": t_ours,
+                "stopped_by": ours.stopped_by,
+                "pyvrp_m": ref_len,
+                "gap": length / ref_len - 1,
+                "routes": len(ours.routes),
+                "pyvrp_routes": len(ref),
+                "plan_feasible_recount": _clear(rc.problems),
+                "unassigned": len(plan.unassigned),
+                "recount_problems": rc.problems[:3],
+            }
+        )
     return rows
 
 
@@ -215,65 +251,92 @@ def markdown(rows: list[dict], args: argparse.Namespace) -> str:
     fast = [r for r in rows if r["part"] == "fast"]
     scale = [r for r in rows if r["part"] == "scale"]
     quality = [r for r in rows if r["part"] == "quality"]
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench airspace --instances {args.instances} "
-             f"--reference-time {args.reference_time:g}`.", "",
-             "Fast plan, the paper's K=100 layouts without and with 10 zones (median of "
-             f"{args.requests} plans each, in one process, all converged; the zones' grown "
-             "shapes and corner graph are kept for the next request with the same zones, so "
-             "the first plan with them is also given):", "",
-             "| seed | plain ms | 10 zones ms | added ms | first with these zones ms | "
-             "legs ms | blocked legs | unassigned | recount clear |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench airspace --instances {args.instances} "
+        f"--reference-time {args.reference_time:g}`.",
+        "",
+        "Fast plan, the paper's K=100 layouts without and with 10 zones (median of "
+        f"{args.requests} plans each, in one process, all converged; the zones' grown "
+        "shapes and corner graph are kept for the next request with the same zones, so "
+        "the first plan with them is also given):",
+        "",
+        "| seed | plain ms | 10 zones ms | added ms | first with these zones ms | "
+        "legs ms | blocked legs | unassigned | recount clear |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in fast:
-        lines.append(f"| {r['seed']} | {r['plain_ms']:.1f} | {r['zones_ms']:.1f} | "
-                     f"{r['zones_ms'] - r['plain_ms']:+.1f} | {r['first_ms']:.1f} | "
-                     f"{r['legs_ms']:.1f} | "
-                     f"{r['blocked_legs']} | {r['unassigned']} | {r['feasible_recount']} |")
-    lines += ["", "Legs at scale: 1000 points and a depot in a 10 km square, 50 zones of 20 "
-              "vertices (margin 10 m); extremitypathfinder on the same grown zones (its time "
-              "for every blocked leg extrapolated from 300 queries):", "",
-              "| seed | corners | grow + graph s | legs s | total s | blocked legs | "
-              "extremitypathfinder s | ours / its length (max) |",
-              "|---|---|---|---|---|---|---|---|"]
+        lines.append(
+            f"| {r['seed']} | {r['plain_ms']:.1f} | {r['zones_ms']:.1f} | "
+            f"{r['zones_ms'] - r['plain_ms']:+.1f} | {r['first_ms']:.1f} | "
+            f"{r['legs_ms']:.1f} | "
+            f"{r['blocked_legs']} | {r['unassigned']} | {r['feasible_recount']} |"
+        )
+    lines += [
+        "",
+        "Legs at scale: 1000 points and a depot in a 10 km square, 50 zones of 20 "
+        "vertices (margin 10 m); extremitypathfinder on the same grown zones (its time "
+        "for every blocked leg extrapolated from 300 queries):",
+        "",
+        "| seed | corners | grow + graph s | legs s | total s | blocked legs | "
+        "extremitypathfinder s | ours / its length (max) |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for r in scale:
-        epf = "not installed" if r.get("epf_s_per_leg") is None else \
-            f"{r['epf_all_blocked_s']:.0f} ({1e3 * r['epf_s_per_leg']:.2f} ms a leg)"
+        epf = (
+            "not installed"
+            if r.get("epf_s_per_leg") is None
+            else f"{r['epf_all_blocked_s']:.0f} ({1e3 * r['epf_s_per_leg']:.2f} ms a leg)"
+        )
         ratio = r.get("ours_over_epf_max")
-        lines.append(f"| {r['seed']} | {r['corners']} | {r['grow_graph_s']:.2f} | "
-                     f"{r['legs_s']:.2f} | {r['total_s']:.2f} | {r['blocked_legs']} | {epf} | "
-                     f"{'' if ratio is None else f'{ratio:.6f}'} |")
-    lines += ["", f"Routing on the zone legs, K=100 (the hover points one UAV can serve "
-              f"alone; the heuristic to convergence, PyVRP {args.reference_time:g} s on the "
-              "same leg matrix; recount clear: the whole plan checked independently, legs "
-              "against the zones included, nothing found but the IoTDs it lists as left out "
-              "in zones):", "",
-              "| layout | seed | K | blocked legs | heuristic m | time s | stop | PyVRP m | "
-              "gap | routes (PyVRP) | unassigned | recount clear |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+        lines.append(
+            f"| {r['seed']} | {r['corners']} | {r['grow_graph_s']:.2f} | "
+            f"{r['legs_s']:.2f} | {r['total_s']:.2f} | {r['blocked_legs']} | {epf} | "
+            f"{'' if ratio is None else f'{ratio:.6f}'} |"
+        )
+    lines += [
+        "",
+        f"Routing on the zone legs, K=100 (the hover points one UAV can serve "
+        f"alone; the heuristic to convergence, PyVRP {args.reference_time:g} s on the "
+        "same leg matrix; recount clear: the whole plan checked independently, legs "
+        "against the zones included, nothing found but the IoTDs it lists as left out "
+        "in zones):",
+        "",
+        "| layout | seed | K | blocked legs | heuristic m | time s | stop | PyVRP m | "
+        "gap | routes (PyVRP) | unassigned | recount clear |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in quality:
-        lines.append(f"| {r['layout']} | {r['seed']} | {r['k']} | {r['blocked_legs']} | "
-                     f"{r['heuristic_m']:.1f} | {r['heuristic_s']:.2f} | {r['stopped_by']} | "
-                     f"{r['pyvrp_m']:.1f} | {100 * r['gap']:+.2f}% | {r['routes']} "
-                     f"({r['pyvrp_routes']}) | {r['unassigned']} | {r['plan_feasible_recount']} |")
+        lines.append(
+            f"| {r['layout']} | {r['seed']} | {r['k']} | {r['blocked_legs']} | "
+            f"{r['heuristic_m']:.1f} | {r['heuristic_s']:.2f} | {r['stopped_by']} | "
+            f"{r['pyvrp_m']:.1f} | {100 * r['gap']:+.2f}% | {r['routes']} "
+            f"({r['pyvrp_routes']}) | {r['unassigned']} | {r['plan_feasible_recount']} |"
+        )
     if quality:
         gaps = [r["gap"] for r in quality]
-        lines.append(f"| mean | | | | | | | | {100 * statistics.mean(gaps):+.2f}% (max "
-                     f"{100 * max(gaps):+.2f}%) | | | |")
+        lines.append(
+            f"| mean | | | | | | | | {100 * statistics.mean(gaps):+.2f}% (max "
+            f"{100 * max(gaps):+.2f}%) | | | |"
+        )
     return "\n".join([*lines, ""])
 
 
 def main(args: argparse.Namespace) -> int:
-    plan_layout(parse_layout(paper_body(99, 20) | {"no_fly_zones": ten_zones(99, (500, 500))}),
-                time_limit_s=5.0)  # compile or load every kernel outside the timings
+    plan_layout(
+        parse_layout(paper_body(99, 20) | {"no_fly_zones": ten_zones(99, (500, 500))}),
+        time_limit_s=5.0,
+    )  # compile or load every kernel outside the timings
     rows: list[dict] = []
     seeds = range(1, args.instances + 1)
     # the fast rows first: minutes of PyVRP at full load leave a 2-core VM slower for a while
     # (seed 3's fast row after seed 2's PyVRP 60 s runs: +21.7 and +21.9 ms in two runs,
     # after 2 s runs +10.3 ms)
     parts: list[Callable[[int], list[dict]]] = [
-        lambda s: [fast_rows(s, args.requests)], lambda s: [scale_row(s)],
-        lambda s: quality_rows(s, args.reference_time)]
+        lambda s: [fast_rows(s, args.requests)],
+        lambda s: [scale_row(s)],
+        lambda s: quality_rows(s, args.reference_time),
+    ]
     for part in parts:
         for seed in seeds:
             for r in part(seed):

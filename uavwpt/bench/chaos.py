@@ -30,8 +30,9 @@ from .machine import machine
 
 
 def _start(args: list[str], env: dict[str, str], log: Any) -> subprocess.Popen:
-    return subprocess.Popen(args, env=env, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True)
+    return subprocess.Popen(
+        args, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+    )
 
 
 def _kill(proc: subprocess.Popen) -> None:
@@ -46,29 +47,46 @@ def _kill(proc: subprocess.Popen) -> None:
 def main(args: argparse.Namespace) -> int:
     redis_url = os.environ.get("UAVWPT_REDIS_URL", "redis://127.0.0.1:6379/14")
     queue = f"chaos-{uuid.uuid4().hex[:8]}"
-    settings = {"redis_url": redis_url, "queue_name": queue, "heartbeat_timeout_s": "6",
-                "job_retries": "5"}
+    settings = {
+        "redis_url": redis_url,
+        "queue_name": queue,
+        "heartbeat_timeout_s": "6",
+        "job_retries": "5",
+    }
     env = service_env(**settings)
     port = free_port()
     url = f"http://127.0.0.1:{port}"
-    api_cmd = [sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
-               "--log-level", "warning"]
+    api_cmd = [
+        sys.executable,
+        "-m",
+        "uavwpt.cli",
+        "serve",
+        "--port",
+        str(port),
+        "--log-level",
+        "warning",
+    ]
     rng = random.Random(0)
     worker_kills = api_kills = 0
     with tempfile.TemporaryFile() as log:
-        workers = {f"{queue}-{i}": _start([sys.executable, "-m", "uavwpt.cli", "worker",
-                                           "--name", f"{queue}-{i}"], env, log)
-                   for i in range(2)}
+        workers = {
+            f"{queue}-{i}": _start(
+                [sys.executable, "-m", "uavwpt.cli", "worker", "--name", f"{queue}-{i}"], env, log
+            )
+            for i in range(2)
+        }
         api = _start(api_cmd, env, log)
         try:
             wait_ready(url)
             time.sleep(3.0)  # the workers load their kernels
-            bodies = [generate_layout(300, 60, seed=s).model_dump(
-                mode="json", include={"depot", "iotds"}) | {
-                "hover_points": {"count": 60}, "mode": "quality",
-                "time_limit_s": args.job_time} for s in range(args.jobs)]
-            ids = [httpx.post(f"{url}/v1/plan", json=b, timeout=30).json()["job_id"]
-                   for b in bodies]
+            bodies = [
+                generate_layout(300, 60, seed=s).model_dump(mode="json", include={"depot", "iotds"})
+                | {"hover_points": {"count": 60}, "mode": "quality", "time_limit_s": args.job_time}
+                for s in range(args.jobs)
+            ]
+            ids = [
+                httpx.post(f"{url}/v1/plan", json=b, timeout=30).json()["job_id"] for b in bodies
+            ]
             start = time.monotonic()
             views: dict[str, dict] = {}
             next_kill = start + args.kill_every
@@ -79,8 +97,18 @@ def main(args: argparse.Namespace) -> int:
                     name = rng.choice(sorted(workers))
                     _kill(workers[name])
                     worker_kills += 1
-                    workers[name] = _start([sys.executable, "-m", "uavwpt.cli", "worker",
-                                            "--name", f"{name}-{worker_kills}"], env, log)
+                    workers[name] = _start(
+                        [
+                            sys.executable,
+                            "-m",
+                            "uavwpt.cli",
+                            "worker",
+                            "--name",
+                            f"{name}-{worker_kills}",
+                        ],
+                        env,
+                        log,
+                    )
                     workers[f"{name}-{worker_kills}"] = workers.pop(name)
                     next_kill = now + args.kill_every
                 if not api_killed and now - start > args.kill_every * 1.5:
@@ -105,19 +133,30 @@ def main(args: argparse.Namespace) -> int:
     succeeded = sum(v["status"] == "succeeded" for v in views.values())
     retried = sum(len(v.get("retried", [])) for v in views.values())
     lost = len(ids) - succeeded
-    row = {"jobs": len(ids), "succeeded": succeeded, "lost": lost, "worker_kills": worker_kills,
-           "api_kills": api_kills, "retries": retried, "wall_s": round(wall, 1)}
+    row = {
+        "jobs": len(ids),
+        "succeeded": succeeded,
+        "lost": lost,
+        "worker_kills": worker_kills,
+        "api_kills": api_kills,
+        "retries": retried,
+        "wall_s": round(wall, 1),
+    }
     print(row, flush=True)
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench chaos --jobs {args.jobs} --job-time {args.job_time:g} "
-             f"--kill-every {args.kill_every:g}` (Redis {redis_url.rsplit('/', 1)[0]}/..., "
-             "two RQ workers and the API on loopback).", "",
-             "Quality jobs (300 IoTDs, K=60) while a worker is killed with SIGKILL every "
-             f"{args.kill_every:g} s and started again, and the API is killed once and "
-             "started again. Lost = jobs that did not end succeeded.", "",
-             "| jobs | succeeded | lost | worker kills | API kills | retries | wall s |",
-             "|---|---|---|---|---|---|---|",
-             f"| {row['jobs']} | {row['succeeded']} | {row['lost']} | {row['worker_kills']} | "
-             f"{row['api_kills']} | {row['retries']} | {row['wall_s']} |"]
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench chaos --jobs {args.jobs} --job-time {args.job_time:g} "
+        f"--kill-every {args.kill_every:g}` (Redis {redis_url.rsplit('/', 1)[0]}/..., "
+        "two RQ workers and the API on loopback).",
+        "",
+        "Quality jobs (300 IoTDs, K=60) while a worker is killed with SIGKILL every "
+        f"{args.kill_every:g} s and started again, and the API is killed once and "
+        "started again. Lost = jobs that did not end succeeded.",
+        "",
+        "| jobs | succeeded | lost | worker kills | API kills | retries | wall s |",
+        "|---|---|---|---|---|---|---|",
+        f"| {row['jobs']} | {row['succeeded']} | {row['lost']} | {row['worker_kills']} | "
+        f"{row['api_kills']} | {row['retries']} | {row['wall_s']} |",
+    ]
     publish("\n".join(lines) + "\n", args.output, [row])
     return 0 if lost == 0 else 1

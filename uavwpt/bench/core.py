@@ -34,20 +34,49 @@ def main(args: argparse.Namespace) -> int:
         layout = Layout(fixed)
         hp = choose_hover_points(layout)
         params = req.params
-        rows.append(("LS-FCM, 500 IoTDs, K=100", seed,
-                     _median_ms(partial(ls_fcm, layout.xy, 100, params, seed=seed), 5)))
-        rows.append(("hover points (LS-FCM + splits), K=100", seed,
-                     _median_ms(partial(choose_hover_points, layout), 5)))
-        rows.append((f"P1 for {hp.xy.shape[0]} hover points", seed,
-                     _median_ms(partial(allocate_for, layout, hp.xy, hp.labels, params), 20)))
-        rows.append(("hover points, auto K (3 LS-FCM runs + splits)", seed,
-                     _median_ms(partial(choose_hover_points, req, layout), 3)))
-        rows.append((f"whole plan, K=100, heuristic {args.time_limit:g} s", seed,
-                     _median_ms(partial(plan_layout, fixed, time_limit_s=args.time_limit), 1)))
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench core --instances {args.instances} --time-limit "
-             f"{args.time_limit:g}` (median of repeats per instance, ms).", "",
-             "| stage | instance (seed) | median ms |", "|---|---|---|"]
+        rows.append(
+            (
+                "LS-FCM, 500 IoTDs, K=100",
+                seed,
+                _median_ms(partial(ls_fcm, layout.xy, 100, params, seed=seed), 5),
+            )
+        )
+        rows.append(
+            (
+                "hover points (LS-FCM + splits), K=100",
+                seed,
+                _median_ms(partial(choose_hover_points, layout), 5),
+            )
+        )
+        rows.append(
+            (
+                f"P1 for {hp.xy.shape[0]} hover points",
+                seed,
+                _median_ms(partial(allocate_for, layout, hp.xy, hp.labels, params), 20),
+            )
+        )
+        rows.append(
+            (
+                "hover points, auto K (3 LS-FCM runs + splits)",
+                seed,
+                _median_ms(partial(choose_hover_points, req, layout), 3),
+            )
+        )
+        rows.append(
+            (
+                f"whole plan, K=100, heuristic {args.time_limit:g} s",
+                seed,
+                _median_ms(partial(plan_layout, fixed, time_limit_s=args.time_limit), 1),
+            )
+        )
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench core --instances {args.instances} --time-limit "
+        f"{args.time_limit:g}` (median of repeats per instance, ms).",
+        "",
+        "| stage | instance (seed) | median ms |",
+        "|---|---|---|",
+    ]
     lines += [f"| {name} | {seed} | {ms:.1f} |" for name, seed, ms in rows]
     text = "\n".join(lines) + "\n"
     publish(text, args.output)

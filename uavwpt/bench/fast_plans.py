@@ -34,16 +34,19 @@ from .service import fast_load
 def bodies(n_layouts: int = 4) -> list[dict]:
     out = []
     for seed in range(1, n_layouts + 1):
-        body = generate_layout(500, 100, seed=seed).model_dump(mode="json",
-                                                               include={"depot", "iotds"})
+        body = generate_layout(500, 100, seed=seed).model_dump(
+            mode="json", include={"depot", "iotds"}
+        )
         out.append(body | {"hover_points": {"count": 100}, "mode": "fast"})
     return out
 
 
 def same_hover_points(body: dict, plan: dict) -> Any:
     """The routing problem of the plan's own hover points (and association)."""
-    points = [{"id": h["id"], "x": h["x"], "y": h["y"], "iotd_ids": h["iotd_ids"]}
-              for h in plan["hover_points"]]
+    points = [
+        {"id": h["id"], "x": h["x"], "y": h["y"], "iotd_ids": h["iotd_ids"]}
+        for h in plan["hover_points"]
+    ]
     return problem_of(parse_layout(body | {"hover_points": {"points": points}}))[3]
 
 
@@ -80,59 +83,89 @@ def main(args: argparse.Namespace) -> int:
             fast_len = plan["summary"]["total_length_m"]
             best = min(fast_len, vroom_len, ref_len)
             timings = plan["summary"]["timings_ms"]
-            rows.append({"layout": i + 1, "p50_ms": percentile(lat, 0.5),
-                         "p99_ms": percentile(lat, 0.99),
-                         "vroom_ms": statistics.median(vroom_s) * 1e3,
-                         "ratio": percentile(lat, 0.5) / (statistics.median(vroom_s) * 1e3),
-                         "gap": fast_len / best - 1, "vroom_gap": vroom_len / best - 1,
-                         "stopped_by": plan["summary"]["solver"]["stopped_by"],
-                         **{f"{k}_ms": v for k, v in timings.items()}})
+            rows.append(
+                {
+                    "layout": i + 1,
+                    "p50_ms": percentile(lat, 0.5),
+                    "p99_ms": percentile(lat, 0.99),
+                    "vroom_ms": statistics.median(vroom_s) * 1e3,
+                    "ratio": percentile(lat, 0.5) / (statistics.median(vroom_s) * 1e3),
+                    "gap": fast_len / best - 1,
+                    "vroom_gap": vroom_len / best - 1,
+                    "stopped_by": plan["summary"]["solver"]["stopped_by"],
+                    **{f"{k}_ms": v for k, v in timings.items()},
+                }
+            )
             print(rows[-1], flush=True)
         slm = [b | {"method": "slm"} for b in layouts]
         slm_lat, slm_plan = latencies(url, slm[0], max(3, args.requests // 2))
-        throughput = [fast_load(url, layouts, clients, max(2, args.requests // clients))
-                      for clients in (1, 2, 4)]
+        throughput = [
+            fast_load(url, layouts, clients, max(2, args.requests // clients))
+            for clients in (1, 2, 4)
+        ]
     publish(markdown(rows, throughput, slm_lat, slm_plan, args), args.output, rows)
     return 0
 
 
-def markdown(rows: list[dict], throughput: list[dict], slm_lat: list[float], slm_plan: dict,
-             args: argparse.Namespace) -> str:
+def markdown(
+    rows: list[dict],
+    throughput: list[dict],
+    slm_lat: list[float],
+    slm_plan: dict,
+    args: argparse.Namespace,
+) -> str:
     stages = ["cluster", "allocate", "route", "evaluate", "total"]
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench fast --requests {args.requests} --reference-time "
-             f"{args.reference_time:g}`.",
-             "A default fast request (500 IoTDs, `hover_points.count` 100, no time limit) to "
-             "a real uvicorn, 1 client; VROOM level 0 (2 threads) routing the plan's own "
-             "hover points alone, a request and a VROOM run in turn; ratio = fast p50 / "
-             "VROOM median. Gap: "
-             "length over the best length found on those hover points (fast plan, VROOM, "
-             f"PyVRP {args.reference_time:g} s).", "",
-             "| layout | fast p50 ms | p99 ms | VROOM l0 ms | ratio | fast gap | VROOM gap | "
-             + " | ".join(f"{s} ms" for s in stages) + " | stopped by |",
-             "|---|---|---|---|---|---|---|" + "---|" * len(stages) + "---|"]
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench fast --requests {args.requests} --reference-time "
+        f"{args.reference_time:g}`.",
+        "A default fast request (500 IoTDs, `hover_points.count` 100, no time limit) to "
+        "a real uvicorn, 1 client; VROOM level 0 (2 threads) routing the plan's own "
+        "hover points alone, a request and a VROOM run in turn; ratio = fast p50 / "
+        "VROOM median. Gap: "
+        "length over the best length found on those hover points (fast plan, VROOM, "
+        f"PyVRP {args.reference_time:g} s).",
+        "",
+        "| layout | fast p50 ms | p99 ms | VROOM l0 ms | ratio | fast gap | VROOM gap | "
+        + " | ".join(f"{s} ms" for s in stages)
+        + " | stopped by |",
+        "|---|---|---|---|---|---|---|" + "---|" * len(stages) + "---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['layout']} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | "
-                     f"{r['vroom_ms']:.1f} | {r['ratio']:.2f}x | {100 * r['gap']:.2f}% | "
-                     f"{100 * r['vroom_gap']:.2f}% | "
-                     + " | ".join(f"{r.get(f'{s}_ms', float('nan')):.1f}" for s in stages)
-                     + f" | {r['stopped_by']} |")
-    lines.append(f"| mean | {np.mean([r['p50_ms'] for r in rows]):.1f} | | "
-                 f"{np.mean([r['vroom_ms'] for r in rows]):.1f} | "
-                 f"{np.mean([r['ratio'] for r in rows]):.2f}x | "
-                 f"{100 * np.mean([r['gap'] for r in rows]):.2f}% | "
-                 f"{100 * np.mean([r['vroom_gap'] for r in rows]):.2f}% |" + " |" * len(stages)
-                 + " |")
+        lines.append(
+            f"| {r['layout']} | {r['p50_ms']:.1f} | {r['p99_ms']:.1f} | "
+            f"{r['vroom_ms']:.1f} | {r['ratio']:.2f}x | {100 * r['gap']:.2f}% | "
+            f"{100 * r['vroom_gap']:.2f}% | "
+            + " | ".join(f"{r.get(f'{s}_ms', float('nan')):.1f}" for s in stages)
+            + f" | {r['stopped_by']} |"
+        )
+    lines.append(
+        f"| mean | {np.mean([r['p50_ms'] for r in rows]):.1f} | | "
+        f"{np.mean([r['vroom_ms'] for r in rows]):.1f} | "
+        f"{np.mean([r['ratio'] for r in rows]):.2f}x | "
+        f"{100 * np.mean([r['gap'] for r in rows]):.2f}% | "
+        f"{100 * np.mean([r['vroom_gap'] for r in rows]):.2f}% |" + " |" * len(stages) + " |"
+    )
     inference = slm_plan.get("summary", {}).get("timings_ms", {}).get("inference")
-    lines += ["", "Throughput (the four layouts in turn, default fast requests):", "",
-              "| clients | requests | errors | req/s | p50 ms | p99 ms |",
-              "|---|---|---|---|---|---|"]
-    lines += [f"| {t['clients']} | {t['requests']} | {t['errors']} | "
-              f"{t['throughput_rps']:.2f} | {t['p50_ms']:.1f} | {t['p99_ms']:.1f} |"
-              for t in throughput]
-    lines += ["", "The SLM (`method: slm`, layout 1): p50 "
-              f"{percentile(slm_lat, 0.5):.1f} ms end to "
-              f"end, decode (timings_ms.inference) "
-              f"{'n/a' if inference is None else f'{inference:.1f} ms'}, length "
-              f"{slm_plan.get('summary', {}).get('total_length_m', float('nan')):.1f} m.", ""]
+    lines += [
+        "",
+        "Throughput (the four layouts in turn, default fast requests):",
+        "",
+        "| clients | requests | errors | req/s | p50 ms | p99 ms |",
+        "|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {t['clients']} | {t['requests']} | {t['errors']} | "
+        f"{t['throughput_rps']:.2f} | {t['p50_ms']:.1f} | {t['p99_ms']:.1f} |"
+        for t in throughput
+    ]
+    lines += [
+        "",
+        "The SLM (`method: slm`, layout 1): p50 "
+        f"{percentile(slm_lat, 0.5):.1f} ms end to "
+        f"end, decode (timings_ms.inference) "
+        f"{'n/a' if inference is None else f'{inference:.1f} ms'}, length "
+        f"{slm_plan.get('summary', {}).get('total_length_m', float('nan')):.1f} m.",
+        "",
+    ]
     return "\n".join(lines)

@@ -47,8 +47,7 @@ from ..solvers.routing.reference import pyvrp_fleet_routes
 from . import publish
 from .machine import machine
 
-PLACES = {"Munich": (48.137, 11.575), "Tromso 70N": (69.65, 18.96),
-          "antimeridian": (-16.5, 179.95)}
+PLACES = {"Munich": (48.137, 11.575), "Tromso 70N": (69.65, 18.96), "antimeridian": (-16.5, 179.95)}
 
 
 def problem_of(req: LayoutRequest) -> tuple[Any, ...]:
@@ -73,8 +72,9 @@ def fleet_rows(seed: int, time_limit: float, ref_time: float) -> list[dict]:
     return rows
 
 
-def fleet_layout_rows(name: str, req: LayoutRequest, seed: int, time_limit: float,
-                      ref_time: float) -> list[dict]:
+def fleet_layout_rows(
+    name: str, req: LayoutRequest, seed: int, time_limit: float, ref_time: float
+) -> list[dict]:
     """The heuristic (capped at time_limit), the heuristic stopped at half the time it
     took, and PyVRP at ref_time, each evaluated and recounted."""
     layout, hp, allocs, problem = problem_of(req)
@@ -89,23 +89,50 @@ def fleet_layout_rows(name: str, req: LayoutRequest, seed: int, time_limit: floa
         hover_routes = [[int(nodes[i - 1]) for i in r] for r in routes]
         htype = hover_types(hp.xy.shape[0], hover_routes, types, layout.design)
         charge = serving_charge_s(allocs, htype)
-        ev = evaluate(layout, req.params, hp.xy, hp.ids, hp.labels, hover_routes, charge,
-                      route_types=types, fleet=layout.fleet)
-        plan = build_plan(layout, hp, hp.labels, hover_routes, ev, {},
-                          Solver(method=solver, version="bench"), {}, route_types=types)
+        ev = evaluate(
+            layout,
+            req.params,
+            hp.xy,
+            hp.ids,
+            hp.labels,
+            hover_routes,
+            charge,
+            route_types=types,
+            fleet=layout.fleet,
+        )
+        plan = build_plan(
+            layout,
+            hp,
+            hp.labels,
+            hover_routes,
+            ev,
+            {},
+            Solver(method=solver, version="bench"),
+            {},
+            route_types=types,
+        )
         rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
-        rows.append({"layout": name, "k": int(hp.xy.shape[0]), "seed": seed,
-                     "solver": solver, "time_s": dt, "energy_wh": ev.total.total / 3600,
-                     "recount_wh": rc.total_energy_j / 3600, "routes": len(routes),
-                     "uavs": {m.name: types.count(t) for t, m in enumerate(layout.fleet)},
-                     "stopped_by": getattr(res, "stopped_by", "time_limit"),
-                     "feasible": ev.feasible and rc.feasible})
+        rows.append(
+            {
+                "layout": name,
+                "k": int(hp.xy.shape[0]),
+                "seed": seed,
+                "solver": solver,
+                "time_s": dt,
+                "energy_wh": ev.total.total / 3600,
+                "recount_wh": rc.total_energy_j / 3600,
+                "routes": len(routes),
+                "uavs": {m.name: types.count(t) for t, m in enumerate(layout.fleet)},
+                "stopped_by": getattr(res, "stopped_by", "time_limit"),
+                "feasible": ev.feasible and rc.feasible,
+            }
+        )
         return dt
 
-    took = timed("heuristic", lambda: solve_heuristic(problem, time_limit_s=time_limit,
-                                                      seed=0))
-    timed("heuristic, half its time",
-          lambda: solve_heuristic(problem, time_limit_s=took / 2, seed=0))
+    took = timed("heuristic", lambda: solve_heuristic(problem, time_limit_s=time_limit, seed=0))
+    timed(
+        "heuristic, half its time", lambda: solve_heuristic(problem, time_limit_s=took / 2, seed=0)
+    )
     if ref_time > 0:
         timed(f"pyvrp {ref_time:g}s", lambda: pyvrp_fleet_routes(problem, ref_time, 0))
     best = min(r["energy_wh"] for r in rows if r["feasible"])
@@ -117,8 +144,7 @@ def fleet_layout_rows(name: str, req: LayoutRequest, seed: int, time_limit: floa
 def geo_rows(seed: int, time_limit: float) -> list[dict]:
     rows = []
     for side_m in (1000.0, 20_000.0):
-        body = json.loads(generate_layout(500, 100, seed=seed, side_m=side_m)
-                          .model_dump_json())
+        body = json.loads(generate_layout(500, 100, seed=seed, side_m=side_m).model_dump_json())
         body.update(hover_points={"count": 100}, time_limit_s=time_limit)
         if side_m > 1000.0:
             body["uav"] = {"battery_wh": 2000.0, "storage_mb": 50.0}
@@ -127,71 +153,97 @@ def geo_rows(seed: int, time_limit: float) -> list[dict]:
             t = time.perf_counter()
             plan = plan_layout(parse_layout(placed(body, LocalFrame(*origin))))
             dt = time.perf_counter() - t
-            ratios = [r.length_m / geodesic_length_m([s.lat for s in r.steps],
-                                                     [s.lon for s in r.steps])
-                      for r in plan.routes]
-            rows.append({"layout": f"{side_m / 1000:g} km square", "place": name,
-                         "seed": seed, "routes": len(plan.routes),
-                         "max_geodesic_gap": float(max(abs(x - 1) for x in ratios)),
-                         "energy_vs_metres": plan.summary.total_energy_wh
-                         / metres.summary.total_energy_wh - 1, "time_s": dt})
+            ratios = [
+                r.length_m / geodesic_length_m([s.lat for s in r.steps], [s.lon for s in r.steps])
+                for r in plan.routes
+            ]
+            rows.append(
+                {
+                    "layout": f"{side_m / 1000:g} km square",
+                    "place": name,
+                    "seed": seed,
+                    "routes": len(plan.routes),
+                    "max_geodesic_gap": float(max(abs(x - 1) for x in ratios)),
+                    "energy_vs_metres": plan.summary.total_energy_wh
+                    / metres.summary.total_energy_wh
+                    - 1,
+                    "time_s": dt,
+                }
+            )
     return rows
 
 
 def fleet_markdown(rows: list[dict], args: argparse.Namespace) -> str:
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench routing --layouts fleet --instances {args.instances} "
-             f"--time-limit {args.time_limit:g} --reference-time {args.reference_time:g}`.",
-             "The paper's layout (5 K IoTDs around K centres) flown by fleets "
-             "(`uavwpt/solvers/generate.py`): two types K=100, 2 quads (the default UAV) "
-             "from the north (500, 950) and 3 VTOL wings from the south-west (50, 50) (50 "
-             "Wh, 60 MB, 16 m/s, 30 m altitude, 60 W flight, 120 W hover, 10 W transmit); "
-             "battery, 3 depots K=200, quads on 9.4 Wh packs from the south-west, the "
-             "south-east (950, 50) and the north; three types K=300, quads from the north, "
-             "quads on 12 Wh packs from the south-west and wings from the south-east. P1 "
-             "per type; K is what LS-FCM keeps. The heuristic runs until it converges or "
-             "--time-limit, then again stopped at half the time it took; PyVRP with one "
-             "vehicle type and profile per UAV type (`pyvrp_fleet_routes`). Gap: energy "
-             "over the best feasible energy of the instance; feasible: the evaluator and "
-             "the independent recount.", "",
-             "| layout | K | seed | solver | energy Wh | routes (per type) | gap | time s | "
-             "stopped by | feasible |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench routing --layouts fleet --instances {args.instances} "
+        f"--time-limit {args.time_limit:g} --reference-time {args.reference_time:g}`.",
+        "The paper's layout (5 K IoTDs around K centres) flown by fleets "
+        "(`uavwpt/solvers/generate.py`): two types K=100, 2 quads (the default UAV) "
+        "from the north (500, 950) and 3 VTOL wings from the south-west (50, 50) (50 "
+        "Wh, 60 MB, 16 m/s, 30 m altitude, 60 W flight, 120 W hover, 10 W transmit); "
+        "battery, 3 depots K=200, quads on 9.4 Wh packs from the south-west, the "
+        "south-east (950, 50) and the north; three types K=300, quads from the north, "
+        "quads on 12 Wh packs from the south-west and wings from the south-east. P1 "
+        "per type; K is what LS-FCM keeps. The heuristic runs until it converges or "
+        "--time-limit, then again stopped at half the time it took; PyVRP with one "
+        "vehicle type and profile per UAV type (`pyvrp_fleet_routes`). Gap: energy "
+        "over the best feasible energy of the instance; feasible: the evaluator and "
+        "the independent recount.",
+        "",
+        "| layout | K | seed | solver | energy Wh | routes (per type) | gap | time s | "
+        "stopped by | feasible |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
         per_type = ", ".join(f"{v}" for v in r["uavs"].values())
-        lines.append(f"| {r['layout']} | {r['k']} | {r['seed']} | {r['solver']} | "
-                     f"{r['energy_wh']:.3f} | {r['routes']} ({per_type}) | "
-                     f"{100 * r['gap_energy']:.2f}% | {r['time_s']:.2f} | "
-                     f"{r['stopped_by']} | {r['feasible']} |")
-    lines += ["", "| layout | solver | gap mean | gap max | time mean s | time max s | "
-              "converged | feasible |", "|---|---|---|---|---|---|---|---|"]
+        lines.append(
+            f"| {r['layout']} | {r['k']} | {r['seed']} | {r['solver']} | "
+            f"{r['energy_wh']:.3f} | {r['routes']} ({per_type}) | "
+            f"{100 * r['gap_energy']:.2f}% | {r['time_s']:.2f} | "
+            f"{r['stopped_by']} | {r['feasible']} |"
+        )
+    lines += [
+        "",
+        "| layout | solver | gap mean | gap max | time mean s | time max s | "
+        "converged | feasible |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for layout, solver in dict.fromkeys((r["layout"], r["solver"]) for r in rows):
         g = [r for r in rows if r["layout"] == layout and r["solver"] == solver]
-        lines.append(f"| {layout} | {solver} | "
-                     f"{100 * np.mean([r['gap_energy'] for r in g]):.2f}% | "
-                     f"{100 * max(r['gap_energy'] for r in g):.2f}% | "
-                     f"{np.mean([r['time_s'] for r in g]):.2f} | "
-                     f"{max(r['time_s'] for r in g):.2f} | "
-                     f"{sum(r['stopped_by'] == 'converged' for r in g)}/{len(g)} | "
-                     f"{sum(r['feasible'] for r in g)}/{len(g)} |")
+        lines.append(
+            f"| {layout} | {solver} | "
+            f"{100 * np.mean([r['gap_energy'] for r in g]):.2f}% | "
+            f"{100 * max(r['gap_energy'] for r in g):.2f}% | "
+            f"{np.mean([r['time_s'] for r in g]):.2f} | "
+            f"{max(r['time_s'] for r in g):.2f} | "
+            f"{sum(r['stopped_by'] == 'converged' for r in g)}/{len(g)} | "
+            f"{sum(r['feasible'] for r in g)}/{len(g)} |"
+        )
     return "\n".join([*lines, ""])
 
 
 def geo_markdown(rows: list[dict], args: argparse.Namespace) -> str:
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench routing --layouts geo --instances {args.instances} "
-             f"--time-limit {args.time_limit:g}`.",
-             "The paper's generator (500 IoTDs, K=100) in a 1 km and a 20 km square (the "
-             "latter with a 2000 Wh battery so that routes span it), placed in lat/lon at "
-             "three places and planned from lat/lon. Geodesic gap: the largest |route "
-             "length / WGS84 geodesic length of its polyline - 1| over the plan's routes "
-             "(the issue's bound: 0.2%); energy vs metres: the plan's energy over that of "
-             "the same layout given in metres.", "",
-             "| layout | place | seed | routes | max geodesic gap | energy vs metres | "
-             "time s |", "|---|---|---|---|---|---|---|"]
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench routing --layouts geo --instances {args.instances} "
+        f"--time-limit {args.time_limit:g}`.",
+        "The paper's generator (500 IoTDs, K=100) in a 1 km and a 20 km square (the "
+        "latter with a 2000 Wh battery so that routes span it), placed in lat/lon at "
+        "three places and planned from lat/lon. Geodesic gap: the largest |route "
+        "length / WGS84 geodesic length of its polyline - 1| over the plan's routes "
+        "(the issue's bound: 0.2%); energy vs metres: the plan's energy over that of "
+        "the same layout given in metres.",
+        "",
+        "| layout | place | seed | routes | max geodesic gap | energy vs metres | time s |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        lines.append(f"| {r['layout']} | {r['place']} | {r['seed']} | {r['routes']} | "
-                     f"{100 * r['max_geodesic_gap']:.5f}% | "
-                     f"{100 * r['energy_vs_metres']:+.4f}% | {r['time_s']:.2f} |")
+        lines.append(
+            f"| {r['layout']} | {r['place']} | {r['seed']} | {r['routes']} | "
+            f"{100 * r['max_geodesic_gap']:.5f}% | "
+            f"{100 * r['energy_vs_metres']:+.4f}% | {r['time_s']:.2f} |"
+        )
     return "\n".join([*lines, ""])
 
 

@@ -52,8 +52,16 @@ def api(**settings: str) -> Iterator[str]:
 def api_with_pid(**settings: str) -> Iterator[tuple[str, int]]:
     """A uvicorn on loopback, ready: its URL and process id."""
     port = free_port()
-    cmd = [sys.executable, "-m", "uavwpt.cli", "serve", "--port", str(port),
-           "--log-level", "warning"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "uavwpt.cli",
+        "serve",
+        "--port",
+        str(port),
+        "--log-level",
+        "warning",
+    ]
     with background_process(cmd, service_env(**settings)) as proc:
         url = f"http://127.0.0.1:{port}"
         wait_ready(url)

@@ -23,8 +23,9 @@ class PlanningUser(HttpUser):
 
     @task
     def plan(self) -> None:
-        with self.client.post("/v1/plan", data=BODY, headers=HEADERS, catch_response=True,
-                              name="POST /v1/plan") as r:
+        with self.client.post(
+            "/v1/plan", data=BODY, headers=HEADERS, catch_response=True, name="POST /v1/plan"
+        ) as r:
             if r.status_code == 200:
                 SHED["admitted_ms"].append(r.request_meta["response_time"])
                 timing = r.headers.get("Server-Timing", "")  # app;dur=<ms>

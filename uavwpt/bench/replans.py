@@ -66,13 +66,12 @@ def scratch_plan(body: dict, before: dict[Any, int]) -> dict[str, float]:
     s, (layout, rem, prev) = _scratch_search(body)
     insert_pool(s, layout, rem, prev, list(range(rem.hp.xy.shape[0])))
     improve(s)
-    routes = [s.R[r, 1:s.size[r] + 1].tolist() for r in range(len(s.vehicles))]
+    routes = [s.R[r, 1 : s.size[r] + 1].tolist() for r in range(len(s.vehicles))]
     fixed = [v.uav if v.start is not None else None for v in s.vehicles]
     return {"energy_j": s.energy_j(), "moves": _moves(rem, before, routes, fixed)}
 
 
-def _moves(rem, before: dict[Any, int], routes: list[list[int]], fixed: list[int | None]
-           ) -> int:
+def _moves(rem, before: dict[Any, int], routes: list[list[int]], fixed: list[int | None]) -> int:
     """Hover points on another route than before: a flying route is its UAV's (fixed), the
     others are matched to the previous routes not flying, most hover points shared first."""
     ids = [[rem.pending[p].id for p in r] for r in routes]
@@ -84,8 +83,9 @@ def _moves(rem, before: dict[Any, int], routes: list[list[int]], fixed: list[int
             u = max(sorted(shared), key=lambda u: shared[u])
             uav[r] = u
             free.discard(u)
-    return sum(1 for r, hs in enumerate(ids) for h in hs
-               if h in before and before[h] != uav.get(r, -1))
+    return sum(
+        1 for r, hs in enumerate(ids) for h in hs if h in before and before[h] != uav.get(r, -1)
+    )
 
 
 def _repaired(body: dict) -> list[tuple[int | None, list[int]]]:
@@ -96,12 +96,16 @@ def _repaired(body: dict) -> list[tuple[int | None, list[int]]]:
     rem = remaining_work(layout, prev)
     s = route_search(layout, rem, allocate_by_type(rem.layout, rem.hp), prev.disruption_j)
     insert_pool(s, layout, rem, prev, off_routes(s))
-    return [(r if s.vehicles[r].start is not None else None, s.R[r, 1:s.size[r] + 1].tolist())
-            for r in range(len(s.vehicles)) if s.size[r] or s.vehicles[r].start is not None]
+    return [
+        (r if s.vehicles[r].start is not None else None, s.R[r, 1 : s.size[r] + 1].tolist())
+        for r in range(len(s.vehicles))
+        if s.size[r] or s.vehicles[r].start is not None
+    ]
 
 
-def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float, warm: bool = False
-               ) -> dict[str, float]:
+def pyvrp_plan(
+    body: dict, before: dict[Any, int], seconds: float, warm: bool = False
+) -> dict[str, float]:
     """PyVRP on the same remaining work (one UAV type: the hover energy in metres), from
     scratch or (warm) from the repaired previous plan as its initial solution."""
     from pyvrp import Model, Route, Solution
@@ -116,17 +120,27 @@ def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float, warm: bool = 
     depots = {int(n): m.add_depot(locs[n]) for n in range(P, n_nodes)}
     fly_rows = [r for r, v in enumerate(rem.vehicles) if v.start is not None]
     for r in fly_rows:
-        m.add_vehicle_type(1, capacity=[int(s.sto[r] * 1e6)],
-                           start_depot=depots[int(s.R[r, 0])],
-                           end_depot=depots[int(s.R[r, s.size[r] + 1])],
-                           shift_duration=int(s.bat[r] / fj * scale))
+        m.add_vehicle_type(
+            1,
+            capacity=[int(s.sto[r] * 1e6)],
+            start_depot=depots[int(s.R[r, 0])],
+            end_depot=depots[int(s.R[r, s.size[r] + 1])],
+            shift_duration=int(s.bat[r] / fj * scale),
+        )
     h = P + layout.fleet[0].depot
-    m.add_vehicle_type(P, capacity=[int(layout.fleet[0].params.uav.storage_mb * 1e6)],
-                       start_depot=depots[h], end_depot=depots[h],
-                       shift_duration=int(layout.fleet[0].params.uav.usable_j / fj * scale))
+    m.add_vehicle_type(
+        P,
+        capacity=[int(layout.fleet[0].params.uav.storage_mb * 1e6)],
+        start_depot=depots[h],
+        end_depot=depots[h],
+        shift_duration=int(layout.fleet[0].params.uav.usable_j / fj * scale),
+    )
     for p in range(P):
-        m.add_client(locs[p], delivery=[int(np.ceil(s.dmb[p] * 1e6))],
-                     service_duration=int(np.ceil(s.E[0, p] / fj * scale)))
+        m.add_client(
+            locs[p],
+            delivery=[int(np.ceil(s.dmb[p] * 1e6))],
+            service_duration=int(np.ceil(s.E[0, p] / fj * scale)),
+        )
     d = np.ceil(s.D * scale).astype(np.int64)
     for i in range(n_nodes):
         for j in range(n_nodes):
@@ -135,8 +149,13 @@ def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float, warm: bool = 
     initial = None
     if warm:
         data = m.data()
-        initial = Solution(data, [Route(data, seq, fly_rows.index(r) if r is not None
-                                        else len(fly_rows)) for r, seq in _repaired(body)])
+        initial = Solution(
+            data,
+            [
+                Route(data, seq, fly_rows.index(r) if r is not None else len(fly_rows))
+                for r, seq in _repaired(body)
+            ],
+        )
     res = m.solve(stop=MaxRuntime(seconds), display=False, seed=0, initial_solution=initial)
     routes: list[list[int]] = [[] for _ in fly_rows]
     extra = []
@@ -146,16 +165,29 @@ def pyvrp_plan(body: dict, before: dict[Any, int], seconds: float, warm: bool = 
             routes[route.vehicle_type()] = seq
         else:
             extra.append(seq)
-    energy = sum(fj * (s.D[s.R[r, 0], q[0]] if q else s.D[s.R[r, 0], h]) for r, q in
-                 zip(fly_rows, routes, strict=True))
-    energy += sum(fj * (s.D[q[-1], h] + sum(s.D[a, b] for a, b in itertools.pairwise(q)))
-                  + float(s.E[0, q].sum()) for q in routes if q)
+    energy = sum(
+        fj * (s.D[s.R[r, 0], q[0]] if q else s.D[s.R[r, 0], h])
+        for r, q in zip(fly_rows, routes, strict=True)
+    )
+    energy += sum(
+        fj * (s.D[q[-1], h] + sum(s.D[a, b] for a, b in itertools.pairwise(q)))
+        + float(s.E[0, q].sum())
+        for q in routes
+        if q
+    )
     energy += sum(fj * s.D[h, q[0]] for q in extra if q)
-    energy += sum(fj * (s.D[q[-1], h] + sum(s.D[a, b] for a, b in itertools.pairwise(q)))
-                  + float(s.E[0, q].sum()) for q in extra if q)
+    energy += sum(
+        fj * (s.D[q[-1], h] + sum(s.D[a, b] for a, b in itertools.pairwise(q)))
+        + float(s.E[0, q].sum())
+        for q in extra
+        if q
+    )
     fixed = [rem.vehicles[r].uav for r in fly_rows] + [None] * len(extra)
-    return {"energy_j": energy, "moves": _moves(rem, before, routes + extra, fixed),
-            "feasible": bool(res.is_feasible())}
+    return {
+        "energy_j": energy,
+        "moves": _moves(rem, before, routes + extra, fixed),
+        "feasible": bool(res.is_feasible()),
+    }
 
 
 def _before(plan: Plan) -> dict[Any, int]:
@@ -181,8 +213,15 @@ def _service_ms(url: str | None, req: dict, repeats: int) -> float | None:
     return statistics.median(times)
 
 
-def event_row(seed: int, event: str, plan: Plan, body: dict, repeats: int,
-              reference_s: float, url: str | None = None) -> dict[str, Any]:
+def event_row(
+    seed: int,
+    event: str,
+    plan: Plan,
+    body: dict,
+    repeats: int,
+    reference_s: float,
+    url: str | None = None,
+) -> dict[str, Any]:
     req = event_body(body, plan, event, seed)
     times = []
     for _ in range(repeats):
@@ -192,12 +231,18 @@ def event_row(seed: int, event: str, plan: Plan, body: dict, repeats: int,
     assert out.changes is not None
     check = recount(req, json.loads(out.model_dump_json()))
     row: dict[str, Any] = {
-        "seed": seed, "event": event, "energy_j": out.changes.energy_j,
-        "repaired_j": out.changes.repaired_energy_j, "changes": out.changes.change_count,
-        "moved": len(out.changes.moved), "p50_ms": statistics.median(times),
+        "seed": seed,
+        "event": event,
+        "energy_j": out.changes.energy_j,
+        "repaired_j": out.changes.repaired_energy_j,
+        "changes": out.changes.change_count,
+        "moved": len(out.changes.moved),
+        "p50_ms": statistics.median(times),
         "service_p50_ms": _service_ms(url, req, repeats),
         "feasible": check.feasible and not out.summary.violations,
-        "unassigned": len(out.unassigned), "problems": check.problems[:3]}
+        "unassigned": len(out.unassigned),
+        "problems": check.problems[:3],
+    }
     row["scratch"] = scratch_plan(req, _before(plan))
     if reference_s > 0:
         try:
@@ -220,16 +265,20 @@ def _ms(value: float | None) -> str:
 
 
 def table(rows: list[dict[str, Any]]) -> str:
-    out = ["| seed | event | re-plan Wh | changes (moved) | p50 ms (in process / service) | "
-           "feasible | vs own "
-           "scratch: gap / its moves | vs PyVRP: gap / its moves | vs PyVRP from the "
-           "repaired plan: gap / its moves |",
-           "|---|---|---|---|---|---|---|---|---|"]
+    out = [
+        "| seed | event | re-plan Wh | changes (moved) | p50 ms (in process / service) | "
+        "feasible | vs own "
+        "scratch: gap / its moves | vs PyVRP: gap / its moves | vs PyVRP from the "
+        "repaired plan: gap / its moves |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for r in rows:
-        out.append(f"| {r['seed']} | {r['event']} | {r['energy_j'] / 3600:.3f} | "
-                   f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} / "
-                   f"{_ms(r['service_p50_ms'])} | {r['feasible']} | "
-                   f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} | {_gap(r, 'pyvrp_warm')} |")
+        out.append(
+            f"| {r['seed']} | {r['event']} | {r['energy_j'] / 3600:.3f} | "
+            f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} / "
+            f"{_ms(r['service_p50_ms'])} | {r['feasible']} | "
+            f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} | {_gap(r, 'pyvrp_warm')} |"
+        )
     return "\n".join(out) + "\n"
 
 
@@ -242,11 +291,14 @@ def main(args: argparse.Namespace) -> int:
             body = paper_body(seed)
             plan = plan_layout(parse_layout(copy.deepcopy(body)), time_limit_s=5.0)
             for event in EVENTS:
-                rows.append(event_row(seed, event, plan, body, args.repeats,
-                                      args.reference_time, url))
-    text = (f"# Re-planning in flight\n\n{machine()}\n\n"
-            f"`uavwpt bench replan --instances {args.instances} --repeats {args.repeats} "
-            f"--reference-time {args.reference_time:g}`\n\n" + table(rows) + NOTES)
+                rows.append(
+                    event_row(seed, event, plan, body, args.repeats, args.reference_time, url)
+                )
+    text = (
+        f"# Re-planning in flight\n\n{machine()}\n\n"
+        f"`uavwpt bench replan --instances {args.instances} --repeats {args.repeats} "
+        f"--reference-time {args.reference_time:g}`\n\n" + table(rows) + NOTES
+    )
     publish(text, args.output, rows)
     return 0
 

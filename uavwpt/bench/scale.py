@@ -50,8 +50,9 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
     rows = []
 
     def row(stage: str, dt: float, peak: float, **extra: object) -> None:
-        rows.append({"n": n, "k": k, "seed": seed, "stage": stage, "time_s": dt,
-                     "peak_mb": peak, **extra})
+        rows.append(
+            {"n": n, "k": k, "seed": seed, "stage": stage, "time_s": dt, "peak_mb": peak, **extra}
+        )
 
     req, dt, peak = timed(lambda: parse_layout(text))
     row("parse", dt, peak)
@@ -63,8 +64,9 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
     allocs, dt, peak = timed(lambda: allocate_by_type(layout, unsolved))
     row("P1", dt, peak)
     nodes = np.arange(hp.xy.shape[0])
-    _, dt, peak = timed(lambda: routing_problem(hp, layout,
-                                                [a.hover_energy_j for a in allocs], nodes))
+    _, dt, peak = timed(
+        lambda: routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes)
+    )
     row("routing problem", dt, peak)
     if auto:
         free = req.model_copy(update={"hover_points": None})
@@ -75,7 +77,8 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
 
 def main(args: argparse.Namespace) -> int:
     warm = generate_layout(100, 20, seed=99).model_copy(
-        update={"hover_points": HoverPointSpec(count=20)})
+        update={"hover_points": HoverPointSpec(count=20)}
+    )
     plan_layout(warm, time_limit_s=5.0)  # load the numba kernels outside the timings
     rows: list[dict] = []
     routing: list[dict] = []
@@ -87,25 +90,30 @@ def main(args: argparse.Namespace) -> int:
                 print(r, flush=True)
             if not args.no_routing:
                 routing += routing_rows(n, k, seed, args)
-    lines = [f"Machine: {machine()}.",
-             f"Command: `uavwpt bench scale --instances {args.instances}"
-             f"{' --no-auto-k' if args.no_auto_k else ''}"
-             f"{' --no-routing' if args.no_routing else ''}"
-             f" --reference-time {args.reference_time:g}`.",
-             "The paper's generator at N IoTDs around K centres in a square of side "
-             "1000 m x sqrt(N / 500); peak MB: the largest traced Python allocation (numpy "
-             "arrays included) during the stage.", "",
-             "| N | K | stage | time s (mean) | peak MB (max) | hover points |",
-             "|---|---|---|---|---|---|"]
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench scale --instances {args.instances}"
+        f"{' --no-auto-k' if args.no_auto_k else ''}"
+        f"{' --no-routing' if args.no_routing else ''}"
+        f" --reference-time {args.reference_time:g}`.",
+        "The paper's generator at N IoTDs around K centres in a square of side "
+        "1000 m x sqrt(N / 500); peak MB: the largest traced Python allocation (numpy "
+        "arrays included) during the stage.",
+        "",
+        "| N | K | stage | time s (mean) | peak MB (max) | hover points |",
+        "|---|---|---|---|---|---|",
+    ]
     for n, k in SIZES:
         for stage in dict.fromkeys(r["stage"] for r in rows):
             g = [r for r in rows if r["n"] == n and r["stage"] == stage]
             if not g:
                 continue
             hps = {r.get("hover_points") for r in g} - {None}
-            lines.append(f"| {n} | {k} | {stage} | {np.mean([r['time_s'] for r in g]):.3f} | "
-                         f"{max(r['peak_mb'] for r in g):.1f} | "
-                         f"{', '.join(str(h) for h in sorted(hps)) or ''} |")
+            lines.append(
+                f"| {n} | {k} | {stage} | {np.mean([r['time_s'] for r in g]):.3f} | "
+                f"{max(r['peak_mb'] for r in g):.1f} | "
+                f"{', '.join(str(h) for h in sorted(hps)) or ''} |"
+            )
     if routing:
         lines += routing_markdown(routing, args)
     publish("\n".join([*lines, ""]), args.output, rows + routing)

@@ -39,44 +39,75 @@ def main(args: argparse.Namespace) -> int:
             alt = inst.req.uav.altitude_m
             found = []
 
-            def timed(label: str, fn, inst=inst, problem=problem, found=found,
-                      case=case, k=k, seed=seed) -> float:
+            def timed(
+                label: str, fn, inst=inst, problem=problem, found=found, case=case, k=k, seed=seed
+            ) -> float:
                 t = time.perf_counter()
                 routes = fn()
                 dt = time.perf_counter() - t
-                found.append({"case": case, "k": k, "seed": seed, "solver": label,
-                              "time_ms": dt * 1e3, **score(inst, problem, routes, label)})
+                found.append(
+                    {
+                        "case": case,
+                        "k": k,
+                        "seed": seed,
+                        "solver": label,
+                        "time_ms": dt * 1e3,
+                        **score(inst, problem, routes, label),
+                    }
+                )
                 return dt
 
             timed("nn2opt", lambda p=problem: solve_nn2opt(p).routes)
-            timed("slm greedy, 1 start, no images", lambda p=problem, alt=alt: runtime.decode(
-                p, starts=1, augment=1, altitude_m=alt).routes)
-            timed("slm 16 starts x 8 images", lambda p=problem, alt=alt: runtime.decode(
-                p, starts=16, augment=8, altitude_m=alt).routes)
-            fast = timed(f"fast: slm + polish ({args.fast_time:g} s)",
-                         lambda p=problem, alt=alt: solve_slm(p, runtime, args.fast_time,
-                                                             altitude_m=alt)[0].routes)
-            timed("heuristic, same time", lambda p=problem, f=fast: solve_heuristic(
-                p, seed=0, stop=MaxRuntime(f)).routes)
+            timed(
+                "slm greedy, 1 start, no images",
+                lambda p=problem, alt=alt: (
+                    runtime.decode(p, starts=1, augment=1, altitude_m=alt).routes
+                ),
+            )
+            timed(
+                "slm 16 starts x 8 images",
+                lambda p=problem, alt=alt: (
+                    runtime.decode(p, starts=16, augment=8, altitude_m=alt).routes
+                ),
+            )
+            fast = timed(
+                f"fast: slm + polish ({args.fast_time:g} s)",
+                lambda p=problem, alt=alt: (
+                    solve_slm(p, runtime, args.fast_time, altitude_m=alt)[0].routes
+                ),
+            )
+            timed(
+                "heuristic, same time",
+                lambda p=problem, f=fast: solve_heuristic(p, seed=0, stop=MaxRuntime(f)).routes,
+            )
             if case == "multi":
-                timed(f"pyvrp {args.reference_time:g}s",
-                      lambda p=problem: pyvrp_routes(p, args.reference_time, 0))
+                timed(
+                    f"pyvrp {args.reference_time:g}s",
+                    lambda p=problem: pyvrp_routes(p, args.reference_time, 0),
+                )
             else:
                 timed("lkh (elkai)", lambda p=problem: elkai_route(p))
             best = min(r["length_m"] for r in found if r["feasible"])
             for r in found:
                 r["gap"] = r["length_m"] / best - 1 if r["feasible"] else float("nan")
-                print(f"{case} K={k} seed={seed} {r['solver']:34s} {r['length_m']:9.1f} m "
-                      f"gap {100 * r['gap']:6.2f}% {r['time_ms']:8.1f} ms "
-                      f"feasible={r['feasible']}", flush=True)
+                print(
+                    f"{case} K={k} seed={seed} {r['solver']:34s} {r['length_m']:9.1f} m "
+                    f"gap {100 * r['gap']:6.2f}% {r['time_ms']:8.1f} ms "
+                    f"feasible={r['feasible']}",
+                    flush=True,
+                )
             rows += found
-    lines = [f"Machine: {machine()}. Model: {name}.",
-             f"Command: `uavwpt bench slm --instances {args.instances} --fast-time "
-             f"{args.fast_time:g} --reference-time {args.reference_time:g}`.",
-             "Gap: length over the best feasible length of the instance (any row). "
-             "Feasible: by the evaluator and the independent recount.", "",
-             "| case | K | solver | length m | energy Wh | gap mean | gap max | feasible | "
-             "latency p50 ms |", "|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"Machine: {machine()}. Model: {name}.",
+        f"Command: `uavwpt bench slm --instances {args.instances} --fast-time "
+        f"{args.fast_time:g} --reference-time {args.reference_time:g}`.",
+        "Gap: length over the best feasible length of the instance (any row). "
+        "Feasible: by the evaluator and the independent recount.",
+        "",
+        "| case | K | solver | length m | energy Wh | gap mean | gap max | feasible | "
+        "latency p50 ms |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     for case, k in cases:
         sel = [r for r in rows if r["case"] == case and r["k"] == k]
         for label in dict.fromkeys(r["solver"] for r in sel):
@@ -88,7 +119,8 @@ def main(args: argparse.Namespace) -> int:
                 f"{100 * np.mean(gaps) if gaps else float('nan'):.2f}% | "
                 f"{100 * max(gaps) if gaps else float('nan'):.2f}% | "
                 f"{sum(r['feasible'] for r in g)}/{len(g)} | "
-                f"{statistics.median(r['time_ms'] for r in g):.1f} |")
+                f"{statistics.median(r['time_ms'] for r in g):.1f} |"
+            )
     text = "\n".join(lines) + "\n"
     publish(text, args.output, rows)
     return 0

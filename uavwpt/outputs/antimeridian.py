@@ -64,8 +64,9 @@ def _east_of_zero(rings: Sequence[Sequence[Sequence[float]]]) -> Polygon:
 
 def _as_lists(poly: Polygon) -> list[list[Position]]:
     poly = orient(poly, 1.0)  # RFC 7946's right-hand rule: exterior anticlockwise
-    return [[[float(x), float(y)] for x, y in ring.coords]
-            for ring in [poly.exterior, *poly.interiors]]
+    return [
+        [[float(x), float(y)] for x, y in ring.coords] for ring in [poly.exterior, *poly.interiors]
+    ]
 
 
 def _winding(ring: Sequence[Sequence[float]]) -> float:
@@ -108,16 +109,21 @@ def cut_polygon(rings: Sequence[Sequence[Sequence[float]]]) -> list[list[list[Po
         return _as_given(rings)
     east = shape.intersection(box(0.0, -90.0, 180.0, 90.0))
     west = translate(shape.intersection(box(180.0, -90.0, 360.0, 90.0)), xoff=-360.0)
-    parts = [g for half in (east, west) for g in getattr(half, "geoms", [half])
-             if isinstance(g, Polygon) and not g.is_empty]
+    parts = [
+        g
+        for half in (east, west)
+        for g in getattr(half, "geoms", [half])
+        if isinstance(g, Polygon) and not g.is_empty
+    ]
     return [_as_lists(p) for p in parts]
 
 
 def _covered(lines: Sequence[Sequence[Sequence[float]]]) -> list[tuple[float, float]]:
     """The longitude intervals the lines' positions and steps cover, merged, in order."""
-    spans = sorted([(p[0], p[0]) for line in lines for p in line]
-                   + [(min(a[0], b[0]), max(a[0], b[0])) for line in lines
-                      for a, b in pairwise(line)])
+    spans = sorted(
+        [(p[0], p[0]) for line in lines for p in line]
+        + [(min(a[0], b[0]), max(a[0], b[0])) for line in lines for a, b in pairwise(line)]
+    )
     merged: list[tuple[float, float]] = []
     for lo, hi in spans:
         if merged and lo <= merged[-1][1]:

@@ -15,8 +15,9 @@ def fleet_state_at(plan: Plan, t_s: float) -> list[dict[str, Any]]:
     hover point as served once it leaves it). Routes not started by t_s (a sortie whose
     airframe takes off later; at 0, any route not already flying) have no entry."""
     out = []
-    geographic = plan.summary.frame.kind == "aeqd" and plan.depots and plan.depots[0].lat \
-        is not None
+    geographic = (
+        plan.summary.frame.kind == "aeqd" and plan.depots and plan.depots[0].lat is not None
+    )
     for route in plan.routes:
         steps = route.steps
         if len(steps) < 2:
@@ -25,15 +26,15 @@ def fleet_state_at(plan: Plan, t_s: float) -> list[dict[str, Any]]:
         if t_s < begins or (t_s <= begins and route.status != "flying"):
             continue
         if t_s >= steps[-1].arrival_s:
-            out.append({"route": route.uav, "status": "landed",
-                        "done": list(route.hover_point_ids)})
+            out.append(
+                {"route": route.uav, "status": "landed", "done": list(route.hover_point_ids)}
+            )
             continue
         out.append(_flying(route, steps, t_s, bool(geographic)))
     return out
 
 
-def _flying(route: RouteOut, steps: list[Step], t_s: float, geographic: bool
-            ) -> dict[str, Any]:
+def _flying(route: RouteOut, steps: list[Step], t_s: float, geographic: bool) -> dict[str, Any]:
     """Where the route's timeline has the UAV at t_s: between two steps (flying the leg at
     its speed), or at a hover point (from its arrival until it leaves)."""
     done = [s.hover_point_id for s in steps if s.type == "hover" and s.departure_s <= t_s]
@@ -55,8 +56,14 @@ def _flying(route: RouteOut, steps: list[Step], t_s: float, geographic: bool
         lon = None if here.lon is None or nxt.lon is None else _lon_between(here.lon, nxt.lon, f)
     battery = steps[0].battery_left_j - energy
     position = {"lat": lat, "lon": lon} if geographic else {"x": x, "y": y}
-    return {"route": route.uav, "status": "flying", "position": position,
-            "battery_left_wh": battery / J_PER_WH, "data_mb": data, "done": done}
+    return {
+        "route": route.uav,
+        "status": "flying",
+        "position": position,
+        "battery_left_wh": battery / J_PER_WH,
+        "data_mb": data,
+        "done": done,
+    }
 
 
 def _lon_between(a: float, b: float, f: float) -> float:

@@ -52,8 +52,9 @@ class HoverPointProperties(BaseModel):
 class IotdProperties(BaseModel):
     kind: Literal["iotd"] = "iotd"
     id: Id
-    hover_point_id: Id | None = Field(description="the hover point serving it; for an "
-                                      "unassigned IoTD, the one left out with it")
+    hover_point_id: Id | None = Field(
+        description="the hover point serving it; for an unassigned IoTD, the one left out with it"
+    )
     charge_s: float | None = None
     collect_s: float | None = None
     harvested_j: float | None = None
@@ -82,12 +83,14 @@ class ZoneProperties(BaseModel):
     id: int | str
     floor_m: float
     ceiling_m: float | None = Field(description="none: unlimited")
-    applies: bool = Field(description="whether the routes avoid it (it applies to a UAV "
-                          "type of the fleet)")
+    applies: bool = Field(
+        description="whether the routes avoid it (it applies to a UAV type of the fleet)"
+    )
 
 
-Properties = (DepotProperties | HoverPointProperties | IotdProperties | RouteProperties
-              | ZoneProperties)
+Properties = (
+    DepotProperties | HoverPointProperties | IotdProperties | RouteProperties | ZoneProperties
+)
 PlanGeometry = Point | LineString | MultiLineString | Polygon | MultiPolygon
 PlanFeature = Feature[PlanGeometry, Properties]
 PlanFeatureCollection = FeatureCollection[PlanFeature]
@@ -109,14 +112,23 @@ def _line(positions: list[tuple[float, float]]) -> LineString | MultiLineString 
 def _route(route: RouteOut, i: int) -> PlanFeature:
     """Through every step in order: start, hovers, vias (bends round zones), end."""
     line = [lonlat(step, f"routes.{i}.steps.{j}") for j, step in enumerate(route.steps)]
-    props = RouteProperties(uav=route.uav, uav_type=route.uav_type, depot=route.depot,
-                            hover_point_ids=route.hover_point_ids, length_m=route.length_m,
-                            duration_s=route.duration_s, energy_j=route.energy_j,
-                            battery_used=route.battery_used, data_mb=route.data_mb,
-                            airframe=route.airframe, sortie=route.sortie,
-                            start_s=route.steps[0].arrival_s if route.steps else None)
-    return PlanFeature(type="Feature", id=f"route/{route.uav}", geometry=_line(line),
-                       properties=props)
+    props = RouteProperties(
+        uav=route.uav,
+        uav_type=route.uav_type,
+        depot=route.depot,
+        hover_point_ids=route.hover_point_ids,
+        length_m=route.length_m,
+        duration_s=route.duration_s,
+        energy_j=route.energy_j,
+        battery_used=route.battery_used,
+        data_mb=route.data_mb,
+        airframe=route.airframe,
+        sortie=route.sortie,
+        start_s=route.steps[0].arrival_s if route.steps else None,
+    )
+    return PlanFeature(
+        type="Feature", id=f"route/{route.uav}", geometry=_line(line), properties=props
+    )
 
 
 def _zone(plan: Plan, i: int) -> PlanFeature:
@@ -125,12 +137,16 @@ def _zone(plan: Plan, i: int) -> PlanFeature:
     zone = plan.airspace.zones[i]
     polys = [part for poly in zone_polygons(plan, i) for part in cut_polygon(poly)]
     geometry: Polygon | MultiPolygon = (
-        Polygon(type="Polygon", coordinates=polys[0]) if len(polys) == 1
-        else MultiPolygon(type="MultiPolygon", coordinates=polys))
-    props = ZoneProperties(id=zone.id, floor_m=zone.floor_m, ceiling_m=zone.ceiling_m,
-                           applies=zone.applies)
-    return PlanFeature(type="Feature", id=f"no_fly_zone/{zone.id}", geometry=geometry,
-                       properties=props)
+        Polygon(type="Polygon", coordinates=polys[0])
+        if len(polys) == 1
+        else MultiPolygon(type="MultiPolygon", coordinates=polys)
+    )
+    props = ZoneProperties(
+        id=zone.id, floor_m=zone.floor_m, ceiling_m=zone.ceiling_m, applies=zone.applies
+    )
+    return PlanFeature(
+        type="Feature", id=f"no_fly_zone/{zone.id}", geometry=geometry, properties=props
+    )
 
 
 def _lines_of(geometry: Geometry | None) -> list:
@@ -151,30 +167,60 @@ def _lines_of(geometry: Geometry | None) -> list:
 def plan_feature_collection(plan: Plan) -> PlanFeatureCollection:
     """The plan's depots, hover points, IoTDs, routes and no-fly zones as features, with
     their bbox; NotGeographic when the plan has no lat/lon."""
-    features = [PlanFeature(type="Feature", id=f"depot/{d.id}",
-                            geometry=_point(lonlat(d, f"depots.{i}")),
-                            properties=DepotProperties(id=d.id))
-                for i, d in enumerate(plan.depots)]
-    features += [PlanFeature(type="Feature", id=f"hover_point/{h.id}",
-                             geometry=_point(lonlat(h, f"hover_points.{i}")),
-                             properties=HoverPointProperties(
-                                 id=h.id, uav_type=h.uav_type, iotd_ids=h.iotd_ids,
-                                 data_mb=h.data_mb, charge_s=h.charge_s,
-                                 collect_s=h.collect_s, energy_j=h.energy_j))
-                 for i, h in enumerate(plan.hover_points)]
-    features += [PlanFeature(type="Feature", id=f"iotd/{a.iotd_id}",
-                             geometry=_point(lonlat(a, f"allocations.{i}")),
-                             properties=IotdProperties(
-                                 id=a.iotd_id, hover_point_id=a.hover_point_id,
-                                 charge_s=a.charge_s, collect_s=a.collect_s,
-                                 harvested_j=a.harvested_j))
-                 for i, a in enumerate(plan.allocations)]
-    features += [PlanFeature(type="Feature", id=f"iotd/{u.id}",
-                             geometry=_point(lonlat(u, f"unassigned.{i}"))
-                             if u.x is not None or u.lat is not None else None,
-                             properties=IotdProperties(id=u.id, hover_point_id=u.hover_point_id,
-                                                       code=u.code, reason=u.reason))
-                 for i, u in enumerate(plan.unassigned)]
+    features = [
+        PlanFeature(
+            type="Feature",
+            id=f"depot/{d.id}",
+            geometry=_point(lonlat(d, f"depots.{i}")),
+            properties=DepotProperties(id=d.id),
+        )
+        for i, d in enumerate(plan.depots)
+    ]
+    features += [
+        PlanFeature(
+            type="Feature",
+            id=f"hover_point/{h.id}",
+            geometry=_point(lonlat(h, f"hover_points.{i}")),
+            properties=HoverPointProperties(
+                id=h.id,
+                uav_type=h.uav_type,
+                iotd_ids=h.iotd_ids,
+                data_mb=h.data_mb,
+                charge_s=h.charge_s,
+                collect_s=h.collect_s,
+                energy_j=h.energy_j,
+            ),
+        )
+        for i, h in enumerate(plan.hover_points)
+    ]
+    features += [
+        PlanFeature(
+            type="Feature",
+            id=f"iotd/{a.iotd_id}",
+            geometry=_point(lonlat(a, f"allocations.{i}")),
+            properties=IotdProperties(
+                id=a.iotd_id,
+                hover_point_id=a.hover_point_id,
+                charge_s=a.charge_s,
+                collect_s=a.collect_s,
+                harvested_j=a.harvested_j,
+            ),
+        )
+        for i, a in enumerate(plan.allocations)
+    ]
+    features += [
+        PlanFeature(
+            type="Feature",
+            id=f"iotd/{u.id}",
+            geometry=_point(lonlat(u, f"unassigned.{i}"))
+            if u.x is not None or u.lat is not None
+            else None,
+            properties=IotdProperties(
+                id=u.id, hover_point_id=u.hover_point_id, code=u.code, reason=u.reason
+            ),
+        )
+        for i, u in enumerate(plan.unassigned)
+    ]
     features += [_route(r, i) for i, r in enumerate(plan.routes)]
     zones = plan.airspace.zones if plan.airspace is not None else []
     features += [_zone(plan, i) for i in range(len(zones))]

@@ -12,9 +12,16 @@ class NotGeographic(InvalidInput):
     title = "The plan has no lat/lon"
 
     def __init__(self, loc: str) -> None:
-        super().__init__([FieldError(loc=loc, msg="no lat/lon: the plan is not geographic "
-                                     "(send the layout in lat/lon, or give `origin`)")],
-                         code="not_geographic")
+        super().__init__(
+            [
+                FieldError(
+                    loc=loc,
+                    msg="no lat/lon: the plan is not geographic "
+                    "(send the layout in lat/lon, or give `origin`)",
+                )
+            ],
+            code="not_geographic",
+        )
 
 
 def lonlat(point: GeoPoint, loc: str) -> tuple[float, float]:

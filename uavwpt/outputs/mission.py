@@ -40,8 +40,14 @@ class UnknownRoute(InvalidInput):
 
     def __init__(self, uav: int, known: list[int]) -> None:
         flown = ", ".join(map(str, known)) or "none"
-        super().__init__([FieldError(loc="uav", msg=f"no route is flown by uav {uav}; the "
-                                     f"plan's uavs: {flown}")], code="unknown_route")
+        super().__init__(
+            [
+                FieldError(
+                    loc="uav", msg=f"no route is flown by uav {uav}; the plan's uavs: {flown}"
+                )
+            ],
+            code="unknown_route",
+        )
 
 
 @dataclass(frozen=True)
@@ -84,9 +90,14 @@ def _waypoint(step: Step, loc: str) -> Item:
     hold = _finite(step.departure_s - step.arrival_s, f"{loc}.departure_s")
     if hold < 0:
         raise InvalidInput.one(f"{loc}.departure_s", "departs before it arrives")
-    return Item(mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                param1=hold if step.type == "hover" else 0.0, lat=lat, lon=lon,
-                alt=_finite(step.altitude_m, f"{loc}.altitude_m"))
+    return Item(
+        mavlink.MAV_CMD_NAV_WAYPOINT,
+        mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+        param1=hold if step.type == "hover" else 0.0,
+        lat=lat,
+        lon=lon,
+        alt=_finite(step.altitude_m, f"{loc}.altitude_m"),
+    )
 
 
 def mission_of(plan: Plan, uav: int) -> Mission:
@@ -102,14 +113,23 @@ def mission_of(plan: Plan, uav: int) -> Mission:
         raise InvalidInput.one(where, "a mission needs a start step and a hover step")
     home_lon, home_lat = lonlat(route.steps[starts[0]], f"{where}.{starts[0]}")
     altitude = _finite(route.steps[hovers[0]].altitude_m, f"{where}.{hovers[0]}.altitude_m")
-    items = [Item(mavlink.MAV_CMD_NAV_TAKEOFF, mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
-                  lat=home_lat, lon=home_lon, alt=altitude)]
-    items += [_waypoint(step, f"{where}.{j}") for j, step in enumerate(route.steps)
-              if step.type in ("hover", "via")]
+    items = [
+        Item(
+            mavlink.MAV_CMD_NAV_TAKEOFF,
+            mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+            lat=home_lat,
+            lon=home_lon,
+            alt=altitude,
+        )
+    ]
+    items += [
+        _waypoint(step, f"{where}.{j}")
+        for j, step in enumerate(route.steps)
+        if step.type in ("hover", "via")
+    ]
     items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
     speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
-    return Mission(home_lat, home_lon, items,
-                   speed if math.isfinite(speed) and speed > 0 else None)
+    return Mission(home_lat, home_lon, items, speed if math.isfinite(speed) and speed > 0 else None)
 
 
 def _in_flight(plan: Plan, i: int, route: RouteOut) -> Mission:
@@ -120,12 +140,14 @@ def _in_flight(plan: Plan, i: int, route: RouteOut) -> Mission:
     if depot is None:
         raise InvalidInput.one(f"routes.{i}.depot", f"no depot {route.depot!r} in the plan")
     home_lon, home_lat = lonlat(depot, f"depots.{route.depot}")
-    items = [_waypoint(step, f"{where}.{j}") for j, step in enumerate(route.steps)
-             if step.type in ("hover", "via")]
+    items = [
+        _waypoint(step, f"{where}.{j}")
+        for j, step in enumerate(route.steps)
+        if step.type in ("hover", "via")
+    ]
     items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
     speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
-    return Mission(home_lat, home_lon, items,
-                   speed if math.isfinite(speed) and speed > 0 else None)
+    return Mission(home_lat, home_lon, items, speed if math.isfinite(speed) and speed > 0 else None)
 
 
 def fence_polygons(plan: Plan) -> list[list[tuple[float, float]]]:
@@ -146,9 +168,17 @@ def fence_items(plan: Plan) -> list[Item]:
     """The fence as MAVLink items (MAV_MISSION_TYPE_FENCE): a
     MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION per vertex, param1 its polygon's vertex
     count."""
-    return [Item(mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION, mavlink.MAV_FRAME_GLOBAL,
-                 param1=float(len(ring)), lat=lat, lon=lon)
-            for ring in fence_polygons(plan) for lat, lon in ring]
+    return [
+        Item(
+            mavlink.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION,
+            mavlink.MAV_FRAME_GLOBAL,
+            param1=float(len(ring)),
+            lat=lat,
+            lon=lon,
+        )
+        for ring in fence_polygons(plan)
+        for lat, lon in ring
+    ]
 
 
 def _wpl(rows: list[tuple[int, int, Item]]) -> str:
@@ -157,9 +187,20 @@ def _wpl(rows: list[tuple[int, int, Item]]) -> str:
     lines = ["QGC WPL 110"]
     for k, (current, autocontinue, it) in enumerate(rows):
         lat, lon = (0.0, 0.0) if it.lat is None or it.lon is None else (it.lat, it.lon)
-        fields = [str(k), str(current), str(it.frame), str(it.command), f"{it.param1:.6f}",
-                  "0", "0", "0", f"{lat:.8f}", f"{lon:.8f}", f"{it.alt:.3f}",
-                  str(autocontinue)]
+        fields = [
+            str(k),
+            str(current),
+            str(it.frame),
+            str(it.command),
+            f"{it.param1:.6f}",
+            "0",
+            "0",
+            "0",
+            f"{lat:.8f}",
+            f"{lon:.8f}",
+            f"{it.alt:.3f}",
+            str(autocontinue),
+        ]
         lines.append("\t".join(fields))
     return "\n".join(lines) + "\n"
 
@@ -168,8 +209,9 @@ def mission_wpl(plan: Plan, uav: int) -> str:
     """`uav`'s mission as a QGC WPL 110 file: tab-separated index, current, frame, command,
     param1..4, lat, lon, alt, autocontinue; item 0 is home."""
     m = mission_of(plan, uav)
-    home = Item(mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL, lat=m.home_lat,
-                lon=m.home_lon)
+    home = Item(
+        mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_FRAME_GLOBAL, lat=m.home_lat, lon=m.home_lon
+    )
     return _wpl([(1, 1, home), *((0, 1, it) for it in m.items)])
 
 
@@ -191,17 +233,31 @@ def mission_qgc(plan: Plan, uav: int) -> dict:
     items: list[QgcPositionItem | QgcSimpleItem] = []
     for k, it in enumerate(m.items, 1):
         if it.lat is None:
-            items.append(QgcSimpleItem(command=it.command, frame=it.frame,
-                                       params=[0.0] * 7, doJumpId=k))
+            items.append(
+                QgcSimpleItem(command=it.command, frame=it.frame, params=[0.0] * 7, doJumpId=k)
+            )
         else:
-            items.append(QgcPositionItem(command=it.command, frame=it.frame,
-                                         params=[it.param1, 0.0, 0.0, None, it.lat, it.lon,
-                                                 it.alt], doJumpId=k, Altitude=it.alt))
-    mission = QgcMission(firmwareType=mavlink.MAV_AUTOPILOT_GENERIC,
-                         vehicleType=mavlink.MAV_TYPE_QUADROTOR,
-                         cruiseSpeed=m.speed_mps or QGC_CRUISE_MPS,
-                         hoverSpeed=m.speed_mps or QGC_HOVER_MPS,
-                         plannedHomePosition=[m.home_lat, m.home_lon, 0.0], items=items)
-    fence = QgcFence(polygons=[QgcFencePolygon(polygon=[[lat, lon] for lat, lon in ring])
-                               for ring in fence_polygons(plan)])
+            items.append(
+                QgcPositionItem(
+                    command=it.command,
+                    frame=it.frame,
+                    params=[it.param1, 0.0, 0.0, None, it.lat, it.lon, it.alt],
+                    doJumpId=k,
+                    Altitude=it.alt,
+                )
+            )
+    mission = QgcMission(
+        firmwareType=mavlink.MAV_AUTOPILOT_GENERIC,
+        vehicleType=mavlink.MAV_TYPE_QUADROTOR,
+        cruiseSpeed=m.speed_mps or QGC_CRUISE_MPS,
+        hoverSpeed=m.speed_mps or QGC_HOVER_MPS,
+        plannedHomePosition=[m.home_lat, m.home_lon, 0.0],
+        items=items,
+    )
+    fence = QgcFence(
+        polygons=[
+            QgcFencePolygon(polygon=[[lat, lon] for lat, lon in ring])
+            for ring in fence_polygons(plan)
+        ]
+    )
     return QgcPlan(mission=mission, geoFence=fence).model_dump(mode="json")

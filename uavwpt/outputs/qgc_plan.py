@@ -16,8 +16,11 @@ class QgcSimpleItem(BaseModel):
     type: Literal["SimpleItem"] = "SimpleItem"
     command: int = Field(description="MAV_CMD")
     frame: int = Field(description="MAV_FRAME")
-    params: list[float | None] = Field(min_length=7, max_length=7, description="param1..7; "
-                                       "null is NaN (e.g. yaw: the autopilot's own)")
+    params: list[float | None] = Field(
+        min_length=7,
+        max_length=7,
+        description="param1..7; null is NaN (e.g. yaw: the autopilot's own)",
+    )
     autoContinue: bool = True
     doJumpId: int = Field(description="1, 2, ... in mission order")
 
@@ -38,7 +41,8 @@ class QgcMission(BaseModel):
     cruiseSpeed: float = Field(description="m/s, QGC's time estimates")
     hoverSpeed: float = Field(description="m/s, QGC's time estimates")
     plannedHomePosition: list[float] = Field(
-        min_length=3, max_length=3, description="[lat, lon, altitude AMSL]")
+        min_length=3, max_length=3, description="[lat, lon, altitude AMSL]"
+    )
     items: list[QgcPositionItem | QgcSimpleItem]
 
 

@@ -13,9 +13,16 @@ class UnknownSortie(InvalidInput):
 
     def __init__(self, airframe: str, sortie: int, known: list[str]) -> None:
         flown = ", ".join(known[:20]) or "none"
-        super().__init__([FieldError(loc="airframe", msg=f"airframe {airframe!r} flies no "
-                                     f"sortie {sortie}; the plan's sorties: {flown}")],
-                         code="unknown_route")
+        super().__init__(
+            [
+                FieldError(
+                    loc="airframe",
+                    msg=f"airframe {airframe!r} flies no "
+                    f"sortie {sortie}; the plan's sorties: {flown}",
+                )
+            ],
+            code="unknown_route",
+        )
 
 
 def uav_of_sortie(plan: Plan, airframe: str, sortie: int = 1) -> int:
@@ -24,5 +31,8 @@ def uav_of_sortie(plan: Plan, airframe: str, sortie: int = 1) -> int:
     for route in plan.routes:
         if route.airframe == airframe and route.sortie == sortie:
             return route.uav
-    raise UnknownSortie(airframe, sortie, [f"{r.airframe} sortie {r.sortie}"
-                                           for r in plan.routes if r.airframe is not None])
+    raise UnknownSortie(
+        airframe,
+        sortie,
+        [f"{r.airframe} sortie {r.sortie}" for r in plan.routes if r.airframe is not None],
+    )

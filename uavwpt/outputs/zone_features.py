@@ -15,8 +15,12 @@ Rings = list[list[list[float]]]  # a polygon: its exterior, then its holes; [lon
 
 def _frame(plan: Plan, loc: str) -> LocalFrame:
     origin = plan.summary.frame.origin
-    if plan.summary.frame.kind != "aeqd" or origin is None or origin.lat is None \
-            or origin.lon is None:
+    if (
+        plan.summary.frame.kind != "aeqd"
+        or origin is None
+        or origin.lat is None
+        or origin.lon is None
+    ):
         raise NotGeographic(loc)
     return LocalFrame(origin.lat, origin.lon)
 
@@ -31,8 +35,7 @@ def zone_polygons(plan: Plan, i: int) -> list[Rings]:
     if plan.airspace.given_in == "lonlat":
         coords: Any = zone.polygon.coordinates  # a Polygon's rings or a MultiPolygon's
         polys = [coords] if zone.polygon.type == "Polygon" else coords
-        return [[[[float(p[0]), float(p[1])] for p in ring] for ring in poly]
-                for poly in polys]
+        return [[[[float(p[0]), float(p[1])] for p in ring] for ring in poly] for poly in polys]
     out = []
     for poly in zone.xy:
         rings = []

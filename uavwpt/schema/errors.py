@@ -37,6 +37,5 @@ def field_errors(loc: str, msg: str) -> list[FieldError]:
     for part in msg.split(ERROR_SEPARATOR):
         field_loc, sep, rest = part.partition(": ")
         named = bool(sep) and " " not in field_loc
-        out.append(FieldError(loc=field_loc if named else "body",
-                              msg=rest if named else part))
+        out.append(FieldError(loc=field_loc if named else "body", msg=rest if named else part))
     return out

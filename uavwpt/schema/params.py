@@ -16,37 +16,76 @@ class UavParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    battery_wh: float = Field(2.550 * 11.1, strict=True, gt=0, le=1e6, allow_inf_nan=False,
-                              description="E_max: 2550 mAh at 11.1 V (3S LiPo nominal)")
-    storage_mb: float = Field(50.0, strict=True, gt=0, le=1e9, allow_inf_nan=False,
-                              description="C_max")
+    battery_wh: float = Field(
+        2.550 * 11.1,
+        strict=True,
+        gt=0,
+        le=1e6,
+        allow_inf_nan=False,
+        description="E_max: 2550 mAh at 11.1 V (3S LiPo nominal)",
+    )
+    storage_mb: float = Field(
+        50.0, strict=True, gt=0, le=1e9, allow_inf_nan=False, description="C_max"
+    )
     speed_mps: float = Field(10.0, strict=True, ge=0.1, le=500, allow_inf_nan=False)
-    altitude_m: float = Field(20.0, strict=True, ge=1, le=10_000, allow_inf_nan=False,
-                              description="H")
-    flight_power_w: float = Field(75.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False,
-                                  description="P^F")
-    hover_power_w: float = Field(50.0, strict=True, ge=0, le=1e6, allow_inf_nan=False,
-                                 description="P^H")
-    transmit_power_w: float = Field(10.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False,
-                                    description="P^T")
-    reserve_pct: float = Field(0.0, strict=True, ge=0, lt=100, allow_inf_nan=False,
-                               description="the share of the battery a route must not use "
-                                           "(landing reserve); 0: the paper's full battery")
+    altitude_m: float = Field(
+        20.0, strict=True, ge=1, le=10_000, allow_inf_nan=False, description="H"
+    )
+    flight_power_w: float = Field(
+        75.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False, description="P^F"
+    )
+    hover_power_w: float = Field(
+        50.0, strict=True, ge=0, le=1e6, allow_inf_nan=False, description="P^H"
+    )
+    transmit_power_w: float = Field(
+        10.0, strict=True, ge=1e-3, le=1e6, allow_inf_nan=False, description="P^T"
+    )
+    reserve_pct: float = Field(
+        0.0,
+        strict=True,
+        ge=0,
+        lt=100,
+        allow_inf_nan=False,
+        description="the share of the battery a route must not use "
+        "(landing reserve); 0: the paper's full battery",
+    )
     # sorties (issue 27): how many drones of the type fly the routes, one after another
-    airframes: int | None = Field(None, strict=True, ge=1, le=10_000,
-                                  description="drones of this type, each flying its sorties "
-                                              "one after another; none: one route a drone "
-                                              "(as many as routes)")
-    turnaround_s: float = Field(120.0, strict=True, ge=0, le=86_400, allow_inf_nan=False,
-                                description="between two sorties of one airframe: landing, "
-                                            "pack swap and take-off at the depot, s")
-    packs: int | None = Field(None, strict=True, ge=1, le=100_000,
-                              description="charged batteries on hand for the mission, each "
-                                          "sortie takes one; none: unlimited")
-    recharge_s: float | None = Field(None, strict=True, ge=0, le=864_000, allow_inf_nan=False,
-                                     description="time to recharge a pack at the depot after "
-                                                 "it lands, s; none: packs are not recharged "
-                                                 "during the mission")
+    airframes: int | None = Field(
+        None,
+        strict=True,
+        ge=1,
+        le=10_000,
+        description="drones of this type, each flying its sorties "
+        "one after another; none: one route a drone "
+        "(as many as routes)",
+    )
+    turnaround_s: float = Field(
+        120.0,
+        strict=True,
+        ge=0,
+        le=86_400,
+        allow_inf_nan=False,
+        description="between two sorties of one airframe: landing, "
+        "pack swap and take-off at the depot, s",
+    )
+    packs: int | None = Field(
+        None,
+        strict=True,
+        ge=1,
+        le=100_000,
+        description="charged batteries on hand for the mission, each "
+        "sortie takes one; none: unlimited",
+    )
+    recharge_s: float | None = Field(
+        None,
+        strict=True,
+        ge=0,
+        le=864_000,
+        allow_inf_nan=False,
+        description="time to recharge a pack at the depot after "
+        "it lands, s; none: packs are not recharged "
+        "during the mission",
+    )
 
     @property
     def battery_j(self) -> float:
@@ -73,8 +112,9 @@ class ChannelParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    bandwidth_hz: float = Field(2e6, strict=True, ge=1e3, le=1e10, allow_inf_nan=False,
-                                description="B")
+    bandwidth_hz: float = Field(
+        2e6, strict=True, ge=1e3, le=1e10, allow_inf_nan=False, description="B"
+    )
     beta0_db: float = Field(-30.0, strict=True, ge=-100, le=0, description="gain at 1 m, LoS")
     noise_dbw: float = Field(-110.0, strict=True, ge=-200, le=0, description="sigma^2")
     nlos_attenuation: float = Field(0.8, strict=True, gt=0, le=1, description="mu")

@@ -29,16 +29,22 @@ class HoverPointOut(GeoPoint):
     id: Id
     x: float
     y: float
-    uav_type: str | None = Field(None, description="the UAV type that serves it (its "
-                                 "altitude and transmit power set the times below)")
+    uav_type: str | None = Field(
+        None,
+        description="the UAV type that serves it (its "
+        "altitude and transmit power set the times below)",
+    )
     iotd_ids: list[Id]
     data_mb: float
     charge_s: float = Field(description="T^E: the common charging time")
     collect_s: float = Field(description="max T^C_i: the collect phase")
     energy_j: float = Field(description="e_k = (P^H + P^T) T^E + P^H max T^C")
-    served_before: bool = Field(False, description="a re-plan: served before it (by a "
-                                "route's served_hover_point_ids); its figures are the "
-                                "previous plan's")
+    served_before: bool = Field(
+        False,
+        description="a re-plan: served before it (by a "
+        "route's served_hover_point_ids); its figures are the "
+        "previous plan's",
+    )
 
 
 class EnergyParts(BaseModel):
@@ -52,8 +58,9 @@ class Step(GeoPoint):
     """One stop of a route's timeline. Times are seconds from take-off; the cumulative
     figures are as the UAV leaves the stop (at the end: as it lands)."""
 
-    type: Literal["start", "hover", "via", "end"] = Field(description="via: a bend of a leg "
-                                                         "around a no-fly zone (no hold)")
+    type: Literal["start", "hover", "via", "end"] = Field(
+        description="via: a bend of a leg around a no-fly zone (no hold)"
+    )
     hover_point_id: Id | None = Field(None, description="for hover steps")
     x: float
     y: float
@@ -64,41 +71,61 @@ class Step(GeoPoint):
     energy_used_j: float = Field(description="flight and hover energy spent so far")
     battery_left_j: float
     data_mb: float = Field(description="data on board")
-    arrival_time: AwareDatetime | None = Field(None, description="RFC 3339, when the "
-                                               "request gives start_time")
+    arrival_time: AwareDatetime | None = Field(
+        None, description="RFC 3339, when the request gives start_time"
+    )
     departure_time: AwareDatetime | None = None
 
 
 class RouteOut(BaseModel):
     uav: int
-    uav_type: str = Field("default", description="the fleet type flying it ('default': the "
-                          "request's `uav`)")
-    depot: Id = Field("depot", description="the depot it starts and ends at ('depot': the "
-                      "request's `depot`)")
-    hover_point_ids: list[Id] = Field(description="visiting order; the depot is implicit "
-                                                  "at both ends")
+    uav_type: str = Field(
+        "default", description="the fleet type flying it ('default': the request's `uav`)"
+    )
+    depot: Id = Field(
+        "depot", description="the depot it starts and ends at ('depot': the request's `depot`)"
+    )
+    hover_point_ids: list[Id] = Field(
+        description="visiting order; the depot is implicit at both ends"
+    )
     length_m: float
     flight_s: float
     duration_s: float = Field(description="take-off to landing: flight plus every hover")
     data_mb: float
     energy_j: EnergyParts
     battery_used: float = Field(description="total energy / battery, 0..1 when feasible")
-    reserve_j: float = Field(0.0, description="the battery the route must not use: its "
-                             "type's battery x reserve_pct / 100 (steps[].battery_left_j "
-                             "stays at or above it)")
+    reserve_j: float = Field(
+        0.0,
+        description="the battery the route must not use: its "
+        "type's battery x reserve_pct / 100 (steps[].battery_left_j "
+        "stays at or above it)",
+    )
     steps: list[Step] = Field(description="start, one hover per hover point, end")
-    status: Literal["planned", "flying"] = Field("planned", description="flying (a "
-                                                 "re-plan): in the air; its steps start "
-                                                 "where it is, at the re-plan's time")
-    served_hover_point_ids: list[Id] = Field(default_factory=list, description="a re-plan: "
-                                             "the hover points it served before it")
-    end_shift_s: float | None = Field(None, description="a re-plan: how much later (+) or "
-                                      "sooner (-) it lands than the previous plan had it, "
-                                      "counted from where the UAV is now")
-    airframe: str | None = Field(None, description="the drone flying it, '<uav_type>-<n>' "
-                                 "(one a route when uav.airframes is not given)")
-    sortie: int | None = Field(None, description="its place among its airframe's sorties, "
-                               "1, 2, ...; steps[].arrival_s count from the mission's start")
+    status: Literal["planned", "flying"] = Field(
+        "planned",
+        description="flying (a "
+        "re-plan): in the air; its steps start "
+        "where it is, at the re-plan's time",
+    )
+    served_hover_point_ids: list[Id] = Field(
+        default_factory=list, description="a re-plan: the hover points it served before it"
+    )
+    end_shift_s: float | None = Field(
+        None,
+        description="a re-plan: how much later (+) or "
+        "sooner (-) it lands than the previous plan had it, "
+        "counted from where the UAV is now",
+    )
+    airframe: str | None = Field(
+        None,
+        description="the drone flying it, '<uav_type>-<n>' "
+        "(one a route when uav.airframes is not given)",
+    )
+    sortie: int | None = Field(
+        None,
+        description="its place among its airframe's sorties, "
+        "1, 2, ...; steps[].arrival_s count from the mission's start",
+    )
 
 
 class AllocationOut(GeoPoint):
@@ -119,8 +146,10 @@ class Unassigned(GeoPoint):
     y: float | None = None
     code: ReasonCode = Field(description="why, as a stable code (see the README's table)")
     reason: str = Field(description="why, in words")
-    hover_point_id: Id | None = Field(None, description="the hover point left out with it, "
-                                      "when the whole hover point found no UAV")
+    hover_point_id: Id | None = Field(
+        None,
+        description="the hover point left out with it, when the whole hover point found no UAV",
+    )
 
 
 class Violation(BaseModel):
@@ -135,24 +164,34 @@ class Solver(BaseModel):
     model: str | None = None
     iterations: int | None = None
     stopped_by: Literal["converged", "iterations", "time_limit"] | None = Field(
-        None, description="why the route search stopped: converged (no better plan in the "
-                          "last iterations, counted in work: the same request and seed give "
-                          "the same plan), iterations, or time_limit (the cap on the clock: "
-                          "only then may two runs differ)")
-    start: str | None = Field(None, description="the start the returned routes grew from: "
-                              "savings, slm (the SLM's decoded plan), sweep i, ...")
+        None,
+        description="why the route search stopped: converged (no better plan in the "
+        "last iterations, counted in work: the same request and seed give "
+        "the same plan), iterations, or time_limit (the cap on the clock: "
+        "only then may two runs differ)",
+    )
+    start: str | None = Field(
+        None,
+        description="the start the returned routes grew from: "
+        "savings, slm (the SLM's decoded plan), sweep i, ...",
+    )
     mode: str | None = None
     mode_reason: str | None = None
-    agentic: dict | None = Field(None, description="quality mode: configuration, back end, "
-                                                   "degraded, LLM calls and tokens, tool calls")
+    agentic: dict | None = Field(
+        None,
+        description="quality mode: configuration, back end, "
+        "degraded, LLM calls and tokens, tool calls",
+    )
 
 
 class Frame(BaseModel):
     """The metric frame the plan's x, y are in."""
 
-    kind: Literal["local", "aeqd"] = Field(description="local: the request's own metres, "
-                                           "no geography; aeqd: azimuthal equidistant "
-                                           "projection of WGS84 centred on origin")
+    kind: Literal["local", "aeqd"] = Field(
+        description="local: the request's own metres, "
+        "no geography; aeqd: azimuthal equidistant "
+        "projection of WGS84 centred on origin"
+    )
     origin: GeoPoint | None = Field(None, description="the (lat, lon) of the frame's (0, 0)")
     crs: str | None = Field(None, description="the projection as a PROJ string")
 
@@ -169,13 +208,18 @@ class Summary(BaseModel):
     timings_ms: dict[str, float]
     notes: list[str] = []
     frame: Frame = Frame(kind="local")
-    makespan_s: float | None = Field(None, description="when the last airframe lands, s "
-                                     "from the mission's start")
-    makespan_bound_s: float | None = Field(None, description="a lower bound on the makespan "
-                                           "of these sorties: per type, max(longest sortie, "
-                                           "(sum of sorties + turnarounds) / airframes)")
-    packs_used: int | None = Field(None, description="distinct packs the schedule flies "
-                                   "(a recharged pack counts once)")
+    makespan_s: float | None = Field(
+        None, description="when the last airframe lands, s from the mission's start"
+    )
+    makespan_bound_s: float | None = Field(
+        None,
+        description="a lower bound on the makespan "
+        "of these sorties: per type, max(longest sortie, "
+        "(sum of sorties + turnarounds) / airframes)",
+    )
+    packs_used: int | None = Field(
+        None, description="distinct packs the schedule flies (a recharged pack counts once)"
+    )
 
 
 class ZoneOut(BaseModel):
@@ -184,21 +228,26 @@ class ZoneOut(BaseModel):
     id: int | str
     floor_m: float
     ceiling_m: float | None
-    applies: bool = Field(description="whether it applies to a UAV type of the fleet (its "
-                          "altitude within floor_m..ceiling_m); the legs avoid it when so")
+    applies: bool = Field(
+        description="whether it applies to a UAV type of the fleet (its "
+        "altitude within floor_m..ceiling_m); the legs avoid it when so"
+    )
     polygon: ZoneGeometry = Field(description="the request's GeoJSON geometry, as given")
     xy: list[list[Annotated[list[list[float]], Field(min_length=4)]]] = Field(
-        description="the zone in the plan's frame, metres: polygons, their rings (closed), "
-                    "[x, y]")
+        description="the zone in the plan's frame, metres: polygons, their rings (closed), [x, y]"
+    )
 
 
 class AirspaceOut(BaseModel):
-    given_in: Literal["lonlat", "metres"] = Field(description="the kind of the zones' "
-                                                  "`polygon` positions, as the request's")
+    given_in: Literal["lonlat", "metres"] = Field(
+        description="the kind of the zones' `polygon` positions, as the request's"
+    )
     margin_m: float
     zones: list[ZoneOut]
-    blocked_legs: int = Field(description="legs between hover points and depots whose "
-                              "straight line a zone blocks (they bend around it)")
+    blocked_legs: int = Field(
+        description="legs between hover points and depots whose "
+        "straight line a zone blocks (they bend around it)"
+    )
 
 
 class Moved(BaseModel):
@@ -209,8 +258,9 @@ class Moved(BaseModel):
 
 class Added(BaseModel):
     hover_point_id: Id
-    to_route: int | None = Field(description="null: no UAV could take it (its IoTDs are "
-                                 "in unassigned)")
+    to_route: int | None = Field(
+        description="null: no UAV could take it (its IoTDs are in unassigned)"
+    )
     iotd_ids: list[Id]
 
 
@@ -230,9 +280,11 @@ class Released(BaseModel):
     from_route: int = Field(description="the lost UAV's route")
     to_route: int | None
     iotd_ids: list[Id]
-    data_lost: bool = Field(description="it had been served: the data collected there went "
-                            "with the UAV, so its IoTDs are served again (code data_lost "
-                            "when no UAV can)")
+    data_lost: bool = Field(
+        description="it had been served: the data collected there went "
+        "with the UAV, so its IoTDs are served again (code data_lost "
+        "when no UAV can)"
+    )
 
 
 class FinishedRoute(BaseModel):
@@ -250,24 +302,32 @@ class Changes(BaseModel):
     joined: list[Joined] = Field(description="new IoTDs served from a kept hover point")
     dropped: list[Dropped] = Field(description="hover points left with no IoTD")
     iotds_gone: list[Id] = Field(description="IoTDs of the previous plan not in the request")
-    reordered_routes: list[int] = Field(description="routes whose order of kept hover "
-                                        "points changed (for a started one, or its next "
-                                        "stop: each a change)")
+    reordered_routes: list[int] = Field(
+        description="routes whose order of kept hover "
+        "points changed (for a started one, or its next "
+        "stop: each a change)"
+    )
     released_from_lost: list[Released]
     landed: list[FinishedRoute]
     lost: list[FinishedRoute]
     new_routes: list[int]
-    idle_routes: list[int] = Field(description="routes of the previous plan that no longer "
-                                   "fly: what they had went to others or was dropped")
+    idle_routes: list[int] = Field(
+        description="routes of the previous plan that no longer "
+        "fly: what they had went to others or was dropped"
+    )
     change_count: int = Field(description="moves plus reordered started routes")
     energy_j: float = Field(description="the re-plan's energy from now on")
-    repaired_energy_j: float = Field(description="the repaired previous plan's (previous "
-                                     "routes less what is gone, plus the cheapest insertion "
-                                     "of what is new): the re-plan is never worse by energy "
-                                     "plus disruption_j per change")
-    repaired_change_count: int = Field(description="the repaired plan's changes (a new "
-                                       "hover point before a started route's next stop is "
-                                       "one)")
+    repaired_energy_j: float = Field(
+        description="the repaired previous plan's (previous "
+        "routes less what is gone, plus the cheapest insertion "
+        "of what is new): the re-plan is never worse by energy "
+        "plus disruption_j per change"
+    )
+    repaired_change_count: int = Field(
+        description="the repaired plan's changes (a new "
+        "hover point before a started route's next stop is "
+        "one)"
+    )
 
 
 class SortieOut(BaseModel):
@@ -296,18 +356,26 @@ SCHEMA_VERSION = "1.4"  # of the plan and job JSON; CHANGELOG.md says what each 
 
 
 class Plan(BaseModel):
-    schema_version: str = Field(SCHEMA_VERSION, description="the plan JSON's version: a "
-                                "minor step adds fields, a major one changes or removes")
-    depots: list[DepotOut] = Field(default_factory=list, description="every depot of the "
-                                   "request (one, 'depot', without `depots`)")
+    schema_version: str = Field(
+        SCHEMA_VERSION,
+        description="the plan JSON's version: a "
+        "minor step adds fields, a major one changes or removes",
+    )
+    depots: list[DepotOut] = Field(
+        default_factory=list,
+        description="every depot of the request (one, 'depot', without `depots`)",
+    )
     hover_points: list[HoverPointOut]
     routes: list[RouteOut]
     allocations: list[AllocationOut]
     unassigned: list[Unassigned]
     summary: Summary
-    airspace: AirspaceOut | None = Field(None, description="the no-fly zones and margin the "
-                                         "plan keeps clear of; null without zones")
-    changes: Changes | None = Field(None, description="a re-plan: what changed from "
-                                    "previous_plan; null for a plan from scratch")
-    schedule: list[AirframeOut] | None = Field(None, description="per airframe its sorties "
-                                               "in order (one each without uav.airframes)")
+    airspace: AirspaceOut | None = Field(
+        None, description="the no-fly zones and margin the plan keeps clear of; null without zones"
+    )
+    changes: Changes | None = Field(
+        None, description="a re-plan: what changed from previous_plan; null for a plan from scratch"
+    )
+    schedule: list[AirframeOut] | None = Field(
+        None, description="per airframe its sorties in order (one each without uav.airframes)"
+    )

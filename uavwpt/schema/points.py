@@ -8,12 +8,15 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 COORD_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: keeps squared distances finite
 # strict: a number must be a JSON number ("12.5" or true is an error, not a coordinate)
-Finite = Annotated[float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False,
-                                strict=True)]
-Latitude = Annotated[float, Field(ge=-90, le=90, allow_inf_nan=False, strict=True,
-                                  description="WGS84 degrees")]
-Longitude = Annotated[float, Field(ge=-180, le=180, allow_inf_nan=False, strict=True,
-                                   description="WGS84 degrees")]
+Finite = Annotated[
+    float, Field(ge=-COORD_LIMIT_M, le=COORD_LIMIT_M, allow_inf_nan=False, strict=True)
+]
+Latitude = Annotated[
+    float, Field(ge=-90, le=90, allow_inf_nan=False, strict=True, description="WGS84 degrees")
+]
+Longitude = Annotated[
+    float, Field(ge=-180, le=180, allow_inf_nan=False, strict=True, description="WGS84 degrees")
+]
 
 
 class Located(BaseModel):

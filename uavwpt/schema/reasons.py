@@ -7,28 +7,44 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal, get_args
 
-ReasonCode = Literal["storage_exceeded_alone", "battery_exceeded_alone", "unreachable",
-                     "uav_limit", "in_no_fly_zone", "data_lost", "makespan_limit"]
+ReasonCode = Literal[
+    "storage_exceeded_alone",
+    "battery_exceeded_alone",
+    "unreachable",
+    "uav_limit",
+    "in_no_fly_zone",
+    "data_lost",
+    "makespan_limit",
+]
 REASONS: dict[str, str] = {
     "storage_exceeded_alone": "its data alone is more than one UAV's storage",
     "battery_exceeded_alone": "flying out and back and hovering there alone needs more than "
-                              "one battery",
+    "one battery",
     "unreachable": "the flight out and back alone, without hovering, needs more than one "
-                   "battery, or no path around the no-fly zones reaches it",
+    "battery, or no path around the no-fly zones reaches it",
     "uav_limit": "max_uavs UAVs cannot carry every hover point; with priorities, the "
-                 "lowest-priority ones are left out first",
+    "lowest-priority ones are left out first",
     "in_no_fly_zone": "the IoTD lies so deep in a no-fly zone (with the margin) that no "
-                      "allowed hover position can charge it and collect its data on one "
-                      "battery",
+    "allowed hover position can charge it and collect its data on one "
+    "battery",
     "data_lost": "a re-plan: the UAV that had collected its data was lost, and no UAV left "
-                 "can serve it again",
+    "can serve it again",
     "makespan_limit": "the airframes cannot also fly it before makespan_limit_s; the "
-                      "lowest-priority ones are left out first",
+    "lowest-priority ones are left out first",
 }
 
-ViolationKind = Literal["battery", "storage", "too_many_uavs", "iotd_unserved",
-                        "charge_too_short", "hover_visited_twice", "hover_not_visited",
-                        "unknown_hover", "makespan_limit", "schedule"]
+ViolationKind = Literal[
+    "battery",
+    "storage",
+    "too_many_uavs",
+    "iotd_unserved",
+    "charge_too_short",
+    "hover_visited_twice",
+    "hover_not_visited",
+    "unknown_hover",
+    "makespan_limit",
+    "schedule",
+]
 VIOLATIONS: dict[str, str] = {
     "battery": "a route needs more energy than the battery holds",
     "storage": "a route collects more data than the UAV stores",

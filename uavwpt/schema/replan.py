@@ -26,15 +26,20 @@ class RouteState(BaseModel):
     route: int = Field(ge=0, description="the previous plan's routes[].uav")
     status: Literal["flying", "landed", "lost"] = Field(
         description="flying: in the air at `position`; landed: back at its depot, done "
-                    "(what it did not serve is planned again); lost: gone (what it had not "
-                    "served is released, what it had collected is lost and planned again)")
+        "(what it did not serve is planned again); lost: gone (what it had not "
+        "served is released, what it had collected is lost and planned again)"
+    )
     position: Position | None = Field(None, description="flying: where the UAV is now")
-    battery_left_wh: float | None = Field(None, ge=0, le=1e6, allow_inf_nan=False,
-                                          description="flying: the charge left in its pack")
-    data_mb: float = Field(0.0, ge=0, le=1e9, allow_inf_nan=False,
-                           description="flying: the data on board")
-    done: list[Id] = Field(default_factory=list, description="the hover points it has "
-                           "served (their IoTDs charged and their data on board)")
+    battery_left_wh: float | None = Field(
+        None, ge=0, le=1e6, allow_inf_nan=False, description="flying: the charge left in its pack"
+    )
+    data_mb: float = Field(
+        0.0, ge=0, le=1e9, allow_inf_nan=False, description="flying: the data on board"
+    )
+    done: list[Id] = Field(
+        default_factory=list,
+        description="the hover points it has served (their IoTDs charged and their data on board)",
+    )
 
     @model_validator(mode="after")
     def _flying_has_state(self) -> RouteState:
@@ -46,17 +51,22 @@ class RouteState(BaseModel):
 class ReplanOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
     disruption_j: float | None = Field(
-        None, ge=0, le=1e9, allow_inf_nan=False,
+        None,
+        ge=0,
+        le=1e9,
+        allow_inf_nan=False,
         description="the energy a change must save to be made: moving a hover point to "
-                    "another UAV, or changing the order (or the next stop) of a started "
-                    "route; default: 1% of the previous plan's mean route energy "
-                    "(docs/replan.md)")
+        "another UAV, or changing the order (or the next stop) of a started "
+        "route; default: 1% of the previous plan's mean route energy "
+        "(docs/replan.md)",
+    )
 
 
 def check_plan_version(plan: Plan) -> Plan:
     """A previous plan must be a plan of this service's major version (schema_version
     1.x); newer minor versions' fields are ignored."""
     if not plan.schema_version.startswith("1."):
-        raise ValueError(f"schema_version {plan.schema_version!r}: a plan of this service "
-                         "(schema_version 1.x)")
+        raise ValueError(
+            f"schema_version {plan.schema_version!r}: a plan of this service (schema_version 1.x)"
+        )
     return plan

@@ -71,20 +71,29 @@ class FleetEntry(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     id: Annotated[str, Field(min_length=1, max_length=100)] = Field(
-        description="the type's name: routes[].uav_type")
-    depot: Id | None = Field(None, description="a depot id (of `depots`, or 'depot' for "
-                             "`depot`); may be left out when there is one depot")
+        description="the type's name: routes[].uav_type"
+    )
+    depot: Id | None = Field(
+        None,
+        description="a depot id (of `depots`, or 'depot' for "
+        "`depot`); may be left out when there is one depot",
+    )
     count: Integer = Field(ge=1, le=10_000, description="airframes of this type there")
     uav: UavParams = UavParams()
 
 
 class Iotd(Located):
     id: Id
-    data_mb: float = Field(ge=1e-6, le=1e6, allow_inf_nan=False, strict=True,
-                           description="at least one byte")
-    priority: Integer = Field(0, ge=-1_000_000, le=1_000_000,
-                          description="higher first: when the UAVs cannot carry everything, "
-                                      "the lowest-priority IoTDs are left out first")
+    data_mb: float = Field(
+        ge=1e-6, le=1e6, allow_inf_nan=False, strict=True, description="at least one byte"
+    )
+    priority: Integer = Field(
+        0,
+        ge=-1_000_000,
+        le=1_000_000,
+        description="higher first: when the UAVs cannot carry everything, "
+        "the lowest-priority IoTDs are left out first",
+    )
 
 
 class ExplicitHoverPoint(Located):
@@ -110,16 +119,27 @@ class LayoutRequest(BaseModel):
     """The body of POST /plan and the input of `uavwpt plan`."""
 
     model_config = ConfigDict(extra="forbid")
-    depot: Point | None = Field(None, description="the depot (id 'depot'); default x=500, "
-                                "y=500 when neither depot nor depots is given")
-    depots: list[Depot] | None = Field(None, min_length=1, max_length=MAX_DEPOTS,
-                                       description="depots with ids, next to or instead "
-                                                   "of `depot`")
-    origin: GeoOrigin | None = Field(None, description="metre requests: the (lat, lon) of "
-                                     "(0, 0); the plan then carries lat, lon too")
-    fleet: list[FleetEntry] | None = Field(None, min_length=1, max_length=100,
-                                           description="UAV types by depot, instead of "
-                                                       "`uav` and `max_uavs`")
+    depot: Point | None = Field(
+        None,
+        description="the depot (id 'depot'); default x=500, "
+        "y=500 when neither depot nor depots is given",
+    )
+    depots: list[Depot] | None = Field(
+        None,
+        min_length=1,
+        max_length=MAX_DEPOTS,
+        description="depots with ids, next to or instead of `depot`",
+    )
+    origin: GeoOrigin | None = Field(
+        None,
+        description="metre requests: the (lat, lon) of (0, 0); the plan then carries lat, lon too",
+    )
+    fleet: list[FleetEntry] | None = Field(
+        None,
+        min_length=1,
+        max_length=100,
+        description="UAV types by depot, instead of `uav` and `max_uavs`",
+    )
     iotds: list[Iotd] = Field(min_length=1)
     hover_points: HoverPointSpec | None = None
     uav: UavParams = UavParams()
@@ -127,48 +147,83 @@ class LayoutRequest(BaseModel):
     max_uavs: Integer | None = Field(None, ge=1, le=10_000)
     mode: Mode = "auto"
     method: Method | None = None
-    time_limit_s: float | None = Field(None, ge=0.01, le=3600, allow_inf_nan=False, strict=True,
-                                       description="the whole plan's deadline, s: choosing "
-                                                   "hover points, P1 and routing together")
+    time_limit_s: float | None = Field(
+        None,
+        ge=0.01,
+        le=3600,
+        allow_inf_nan=False,
+        strict=True,
+        description="the whole plan's deadline, s: choosing hover points, P1 and routing together",
+    )
     seed: Integer = Field(0, ge=0, le=2**32 - 1)
     callback_url: Annotated[str, Field(max_length=2000, pattern=r"^https?://")] | None = Field(
-        None, description="quality jobs: POST the job view here when it ends (signed; see "
-                          "the README's callbacks section); a fast answer has none")
+        None,
+        description="quality jobs: POST the job view here when it ends (signed; see "
+        "the README's callbacks section); a fast answer has none",
+    )
     start_time: AwareDatetime | None = Field(
-        None, description="take-off time (RFC 3339, with its offset): every step of the "
-                          "plan then carries arrival_time and departure_time")
+        None,
+        description="take-off time (RFC 3339, with its offset): every step of the "
+        "plan then carries arrival_time and departure_time",
+    )
     agentic_config: Literal["A1", "A2", "A3", "A4", "A5", "A6"] = Field(
-        "A6", description="quality mode's agent configuration (the paper's A1..A6)")
-    no_fly_zones: Annotated[list[NoFlyZone], BeforeValidator(
-        features_as_zones, json_schema_input_type=list[NoFlyZone] | ZoneFeatureCollection)
-    ] | None = Field(
-        None, description="airspace no leg or hover point may enter (with airspace.margin_m): "
-                          "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
-                          "MultiPolygon features (properties id, floor_m, ceiling_m)")
+        "A6", description="quality mode's agent configuration (the paper's A1..A6)"
+    )
+    no_fly_zones: (
+        Annotated[
+            list[NoFlyZone],
+            BeforeValidator(
+                features_as_zones, json_schema_input_type=list[NoFlyZone] | ZoneFeatureCollection
+            ),
+        ]
+        | None
+    ) = Field(
+        None,
+        description="airspace no leg or hover point may enter (with airspace.margin_m): "
+        "a list of zones, or a GeoJSON FeatureCollection of Polygon / "
+        "MultiPolygon features (properties id, floor_m, ceiling_m)",
+    )
     airspace: AirspaceOptions = AirspaceOptions()
     previous_plan: Annotated[Plan, AfterValidator(check_plan_version)] | None = Field(
-        None, description="a re-plan: the plan being flown, as this service returned it "
-                          "(any schema_version 1.x); the body's IoTDs and fleet are the "
-                          "layout as it is now (docs/replan.md)")
+        None,
+        description="a re-plan: the plan being flown, as this service returned it "
+        "(any schema_version 1.x); the body's IoTDs and fleet are the "
+        "layout as it is now (docs/replan.md)",
+    )
     fleet_state: list[RouteState] | None = Field(
-        None, max_length=10_000, description="a re-plan: one entry per started route of "
-                                             "previous_plan (routes without one have not "
-                                             "started)")
+        None,
+        max_length=10_000,
+        description="a re-plan: one entry per started route of "
+        "previous_plan (routes without one have not "
+        "started)",
+    )
     replan: ReplanOptions | None = None
     objective: Literal["energy", "makespan"] = Field(
-        "energy", description="energy: the least total energy, the routes then scheduled onto "
-                              "the airframes; makespan: the earliest time the last airframe "
-                              "lands, energy second (see uav.airframes)")
+        "energy",
+        description="energy: the least total energy, the routes then scheduled onto "
+        "the airframes; makespan: the earliest time the last airframe "
+        "lands, energy second (see uav.airframes)",
+    )
     makespan_limit_s: float | None = Field(
-        None, gt=0, le=1e7, allow_inf_nan=False, strict=True,
+        None,
+        gt=0,
+        le=1e7,
+        allow_inf_nan=False,
+        strict=True,
         description="the mission must end by then, s from the start: over it, the energy "
-                    "objective says so (violation makespan_limit), the makespan objective "
-                    "leaves IoTDs out (unassigned, code makespan_limit)")
+        "objective says so (violation makespan_limit), the makespan objective "
+        "leaves IoTDs out (unassigned, code makespan_limit)",
+    )
     makespan_tolerance_pct: float = Field(
-        DEFAULT_MAKESPAN_TOLERANCE_PCT, ge=0, le=50, allow_inf_nan=False, strict=True,
+        DEFAULT_MAKESPAN_TOLERANCE_PCT,
+        ge=0,
+        le=50,
+        allow_inf_nan=False,
+        strict=True,
         description="the makespan objective: its energy phase may lengthen the best "
-                    "makespan found by up to this many percent to save energy (0: strictly "
-                    "the makespan first, energy second); makespan_limit_s still holds")
+        "makespan found by up to this many percent to save energy (0: strictly "
+        "the makespan first, energy second); makespan_limit_s still holds",
+    )
 
     @field_validator("start_time", mode="before")
     @classmethod
@@ -185,12 +240,15 @@ class LayoutRequest(BaseModel):
             errors.append(f"iotds: duplicate ids {dup[:5]}")
         hp = self.hover_points
         if hp is not None and hp.count is not None and hp.count > len(self.iotds):
-            errors.append(f"hover_points.count: {hp.count} hover points for "
-                          f"{len(self.iotds)} IoTDs")
+            errors.append(
+                f"hover_points.count: {hp.count} hover points for {len(self.iotds)} IoTDs"
+            )
         if hp is not None and hp.points is not None:
             if len(hp.points) > len(self.iotds):
-                errors.append(f"hover_points.points: {len(hp.points)} hover points for "
-                              f"{len(self.iotds)} IoTDs")
+                errors.append(
+                    f"hover_points.points: {len(hp.points)} hover points for "
+                    f"{len(self.iotds)} IoTDs"
+                )
             errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
         errors += _check_places(self) + _check_fleet(self) + _check_replan(self)
         if errors:
@@ -220,9 +278,14 @@ class LayoutRequest(BaseModel):
         if self.fleet is not None:
             return list(self.fleet)
         # count None: as many as needed (model_construct does not check it)
-        return [FleetEntry.model_construct(id=DEFAULT_TYPE_ID, depot=None,
-                                           count=self.max_uavs,  # type: ignore[arg-type]
-                                           uav=self.uav)]
+        return [
+            FleetEntry.model_construct(
+                id=DEFAULT_TYPE_ID,
+                depot=None,
+                count=self.max_uavs,  # type: ignore[arg-type]
+                uav=self.uav,
+            )
+        ]
 
     @property
     def design_index(self) -> int:
@@ -277,11 +340,15 @@ def _check_places(req: LayoutRequest) -> list[str]:
     if geo and metres:
         first, other = (metres, geo) if len(metres) <= len(geo) else (geo, metres)
         kind = "x/y" if first is metres else "lat/lon"
-        errors.append(f"{first[0]}: mixed coordinate kinds, {', '.join(first[:3])} in {kind} "
-                      f"but {', '.join(other[:3])} not (one kind per request)")
+        errors.append(
+            f"{first[0]}: mixed coordinate kinds, {', '.join(first[:3])} in {kind} "
+            f"but {', '.join(other[:3])} not (one kind per request)"
+        )
     if geo and req.origin is not None:
-        errors.append("origin: only for requests in x/y metres (lat/lon requests are "
-                      "projected about their own centre)")
+        errors.append(
+            "origin: only for requests in x/y metres (lat/lon requests are "
+            "projected about their own centre)"
+        )
     if geo and req.depot is None and req.depots is None:
         errors.append("depot: a lat/lon request must give its depot (or depots) in lat/lon")
     ids = [d.id for d in req.depots or []] + ([DEFAULT_DEPOT_ID] if req.depot else [])
@@ -309,8 +376,7 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
         if entry.depot is None and len(depots) > 1:
             errors.append(f"fleet.{i}.depot: name one of the depots {depots[:10]}")
         elif entry.depot is not None and entry.depot not in depots:
-            errors.append(f"fleet.{i}.depot: unknown depot {entry.depot!r} (depots: "
-                          f"{depots[:10]})")
+            errors.append(f"fleet.{i}.depot: unknown depot {entry.depot!r} (depots: {depots[:10]})")
     if sum(f.count for f in req.fleet) > 10_000:
         errors.append("fleet: more than 10000 UAVs in all")
     return errors
@@ -320,21 +386,31 @@ def _check_replan(req: LayoutRequest) -> list[str]:
     """fleet_state and replan only with previous_plan; one entry per route; a lat/lon
     position only where there is a geographic frame."""
     if req.previous_plan is None:
-        return [f"{name}: only with previous_plan (a re-plan)"
-                for name in ("fleet_state", "replan") if getattr(req, name) is not None]
+        return [
+            f"{name}: only with previous_plan (a re-plan)"
+            for name in ("fleet_state", "replan")
+            if getattr(req, name) is not None
+        ]
     errors = []
     if req.hover_points is not None:
-        errors.append("hover_points: a re-plan keeps the previous plan's hover points "
-                      "(leave hover_points out)")
+        errors.append(
+            "hover_points: a re-plan keeps the previous plan's hover points "
+            "(leave hover_points out)"
+        )
     states = req.fleet_state or []
     dup = [r for r, c in Counter(s.route for s in states).items() if c > 1]
     if dup:
         errors.append(f"fleet_state: routes given twice {dup[:5]}")
     for i, s in enumerate(states):  # x, y: the previous plan's frame; lat, lon need one
-        if s.position is not None and s.position.geographic and not (
-                req.geographic or req.origin is not None):
-            errors.append(f"fleet_state.{i}.position: lat/lon needs a geographic layout "
-                          "(or origin); give x, y in the plan's metres")
+        if (
+            s.position is not None
+            and s.position.geographic
+            and not (req.geographic or req.origin is not None)
+        ):
+            errors.append(
+                f"fleet_state.{i}.position: lat/lon needs a geographic layout "
+                "(or origin); give x, y in the plan's metres"
+            )
     return errors
 
 
@@ -345,8 +421,9 @@ def _errors_of(exc: ValidationError) -> list[FieldError]:
     return out
 
 
-def parse_layout(body: bytes | str | dict[str, Any],
-                 max_bytes: int = MAX_BODY_BYTES) -> LayoutRequest:
+def parse_layout(
+    body: bytes | str | dict[str, Any], max_bytes: int = MAX_BODY_BYTES
+) -> LayoutRequest:
     """Validate a request body; raise InvalidInput naming every bad field. Text is parsed
     and validated in one pass (pydantic's JSON parser: a re-plan's 0.2 MB body in 7 ms
     rather than 17 ms through json.loads)."""
@@ -357,8 +434,9 @@ def parse_layout(body: bytes | str | dict[str, Any],
         try:
             return LayoutRequest.model_validate_json(body)
         except ValidationError as exc:
-            if not any(e["type"] in ("json_invalid", "model_type") and not e["loc"]
-                       for e in exc.errors()):
+            if not any(
+                e["type"] in ("json_invalid", "model_type") and not e["loc"] for e in exc.errors()
+            ):
                 errors = _errors_of(exc)
                 raise InvalidInput(errors, error_code([e.loc for e in errors])) from None
         try:  # not a JSON object: say so as json.loads does

@@ -17,8 +17,9 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 DEFAULT_MARGIN_M = 10.0
 COORD_LIMIT = 1e7  # as the points': |x|, |y| at most 10 000 km
-Coordinate = Annotated[float, Field(ge=-COORD_LIMIT, le=COORD_LIMIT, allow_inf_nan=False,
-                                    strict=True)]
+Coordinate = Annotated[
+    float, Field(ge=-COORD_LIMIT, le=COORD_LIMIT, allow_inf_nan=False, strict=True)
+]
 Position = Annotated[list[Coordinate], Field(min_length=2, max_length=3)]
 Ring = list[Position]
 ZoneId = int | Annotated[str, Field(max_length=200)]
@@ -33,8 +34,7 @@ class PolygonGeometry(BaseModel):
 class MultiPolygonGeometry(BaseModel):
     model_config = ConfigDict(extra="ignore")
     type: Literal["MultiPolygon"]
-    coordinates: Annotated[list[Annotated[list[Ring], Field(min_length=1)]],
-                           Field(min_length=1)]
+    coordinates: Annotated[list[Annotated[list[Ring], Field(min_length=1)]], Field(min_length=1)]
 
 
 ZoneGeometry = Annotated[PolygonGeometry | MultiPolygonGeometry, Field(discriminator="type")]
@@ -46,17 +46,21 @@ class NoFlyZone(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
     id: ZoneId
-    polygon: ZoneGeometry = Field(description="GeoJSON Polygon or MultiPolygon: [lon, lat] "
-                                  "in a lat/lon request, [x, y] metres in a metre request")
+    polygon: ZoneGeometry = Field(
+        description="GeoJSON Polygon or MultiPolygon: [lon, lat] "
+        "in a lat/lon request, [x, y] metres in a metre request"
+    )
     floor_m: float = Field(0.0, ge=0, le=1e5, allow_inf_nan=False, strict=True)
-    ceiling_m: float | None = Field(None, ge=0, le=1e5, allow_inf_nan=False, strict=True,
-                                    description="none: unlimited")
+    ceiling_m: float | None = Field(
+        None, ge=0, le=1e5, allow_inf_nan=False, strict=True, description="none: unlimited"
+    )
 
     @model_validator(mode="after")
     def _band(self) -> NoFlyZone:
         if self.ceiling_m is not None and self.ceiling_m < self.floor_m:
             raise ValueError(f"ceiling_m {self.ceiling_m} is below floor_m {self.floor_m}")
         return self
+
 
 class ZoneProperties(BaseModel):
     id: ZoneId | None = None
@@ -105,9 +109,14 @@ def features_as_zones(value: Any) -> Any:
 
 class AirspaceOptions(BaseModel):
     model_config = ConfigDict(extra="forbid")
-    margin_m: float = Field(DEFAULT_MARGIN_M, ge=0, le=10_000, allow_inf_nan=False,
-                            strict=True, description="the distance every leg and hover "
-                            "point keeps from a no-fly zone")
+    margin_m: float = Field(
+        DEFAULT_MARGIN_M,
+        ge=0,
+        le=10_000,
+        allow_inf_nan=False,
+        strict=True,
+        description="the distance every leg and hover point keeps from a no-fly zone",
+    )
 
 
 def zone_list(zones: list[NoFlyZone] | None) -> list[NoFlyZone]:
@@ -115,8 +124,7 @@ def zone_list(zones: list[NoFlyZone] | None) -> list[NoFlyZone]:
 
 
 def polygons_of(geometry: PolygonGeometry | MultiPolygonGeometry) -> list[list[Ring]]:
-    return [geometry.coordinates] if isinstance(geometry, PolygonGeometry) else \
-        geometry.coordinates
+    return [geometry.coordinates] if isinstance(geometry, PolygonGeometry) else geometry.coordinates
 
 
 def vertex_count(zone: NoFlyZone) -> int:

@@ -85,16 +85,24 @@ class ShedEarly:
     once) is not parsed whole before the first of it reaches a thread. Quality requests go
     through (their queue has its own bound)."""
 
-    def __init__(self, app: ASGIApp, admission_of: Callable[[], FastAdmission | None],
-                 retry_after_s: int, keys_of: Callable[[], KeyRing | None] = lambda: None
-                 ) -> None:
+    def __init__(
+        self,
+        app: ASGIApp,
+        admission_of: Callable[[], FastAdmission | None],
+        retry_after_s: int,
+        keys_of: Callable[[], KeyRing | None] = lambda: None,
+    ) -> None:
         self.app, self.admission_of, self.retry_after_s = app, admission_of, retry_after_s
         self.keys_of = keys_of
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         admission = self.admission_of()
-        if (scope["type"] != "http" or scope["method"] != "POST"
-                or scope["path"] not in PLAN_PATHS or admission is None):
+        if (
+            scope["type"] != "http"
+            or scope["method"] != "POST"
+            or scope["path"] not in PLAN_PATHS
+            or admission is None
+        ):
             return await self.app(scope, receive, send)
         chunks, more = [], True
         while more:
@@ -107,18 +115,28 @@ class ShedEarly:
         keys = self.keys_of()
         if keys is not None:
             try:  # no capacity for requests without a valid key
-                scope[CALLER_KEY] = keys.identify(dict(scope["headers"]).get(
-                    b"authorization", b"").decode("latin-1"))
+                scope[CALLER_KEY] = keys.identify(
+                    dict(scope["headers"]).get(b"authorization", b"").decode("latin-1")
+                )
             except Unauthorized as exc:
-                response = problem(401, "unauthorized", "An API key is needed", str(exc),
-                                   headers={"WWW-Authenticate": "Bearer"})
+                response = problem(
+                    401,
+                    "unauthorized",
+                    "An API key is needed",
+                    str(exc),
+                    headers={"WWW-Authenticate": "Bearer"},
+                )
                 return await response(scope, receive, send)
         fast = not QUALITY.search(body)
         if fast and (admission.full() or admission.inside >= admission.capacity):
-            response = problem(429, "overloaded", "Too busy to plan now",
-                               f"{admission.inside} fast plans are already being made or "
-                               "wait for a planning thread",
-                               headers={"Retry-After": str(self.retry_after_s)})
+            response = problem(
+                429,
+                "overloaded",
+                "Too busy to plan now",
+                f"{admission.inside} fast plans are already being made or "
+                "wait for a planning thread",
+                headers={"Retry-After": str(self.retry_after_s)},
+            )
             return await response(scope, receive, send)
 
         replayed = False

@@ -49,12 +49,17 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
         app.state.metrics = Metrics()
         if app.state.keys is None:
-            log.warning("no API keys (UAVWPT_API_KEYS, UAVWPT_API_KEYS_FILE): the API is "
-                        "open to anyone who reaches it")
+            log.warning(
+                "no API keys (UAVWPT_API_KEYS, UAVWPT_API_KEYS_FILE): the API is "
+                "open to anyone who reaches it"
+            )
         _load_models(app, settings)
         done = await asyncio.get_running_loop().run_in_executor(None, warm_up, log.warning)
-        log.info("planning kernels ready in %.1f s: %s", done.seconds,
-                 f"compiled {len(done.compiled)}" if done.cold else "loaded from the cache")
+        log.info(
+            "planning kernels ready in %.1f s: %s",
+            done.seconds,
+            f"compiled {len(done.compiled)}" if done.cold else "loaded from the cache",
+        )
         app.state.executor = ThreadPoolExecutor(settings.fast_threads, "fast-plan")
         app.state.admission = FastAdmission(settings.fast_threads, settings.fast_queue)
         app.state.jobs = make_backend(settings)
@@ -69,26 +74,41 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             app.state.executor.shutdown(wait=False, cancel_futures=True)
             backend.close()
 
-    app = FastAPI(title="uavwpt", version=__version__, lifespan=lifespan,
-                  description="Plans UAV-enabled wireless power transfer and data collection: "
-                              "hover points, one route per UAV, charge and collect times.")
+    app = FastAPI(
+        title="uavwpt",
+        version=__version__,
+        lifespan=lifespan,
+        description="Plans UAV-enabled wireless power transfer and data collection: "
+        "hover points, one route per UAV, charge and collect times.",
+    )
     app.state.settings = settings
 
     app.state.keys = load_keys(settings)
     app.state.limiter = make_limiter(settings)
     # outermost first: the request's context (id, metrics, a 500 for any escaped error),
     # the body limit, then shedding fast plans before their bodies are parsed
-    app.add_middleware(ShedEarly, admission_of=lambda: getattr(app.state, "admission", None),
-                       retry_after_s=settings.retry_after_s, keys_of=lambda: app.state.keys)
-    app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes,
-                       drain_bytes=max(64 * 2**20, 8 * settings.max_body_bytes))
-    app.add_middleware(RequestContext,
-                       metrics_of=lambda: getattr(app.state, "metrics", None))
+    app.add_middleware(
+        ShedEarly,
+        admission_of=lambda: getattr(app.state, "admission", None),
+        retry_after_s=settings.retry_after_s,
+        keys_of=lambda: app.state.keys,
+    )
+    app.add_middleware(
+        BodyLimit,
+        max_bytes=settings.max_body_bytes,
+        drain_bytes=max(64 * 2**20, 8 * settings.max_body_bytes),
+    )
+    app.add_middleware(RequestContext, metrics_of=lambda: getattr(app.state, "metrics", None))
 
     @app.exception_handler(BodyTooLarge)
     async def on_too_large(request: Request, exc: BodyTooLarge) -> Response:
-        return problem(413, "body_too_large", "Request body too large", exc.detail,
-                       headers={"Connection": "close"})
+        return problem(
+            413,
+            "body_too_large",
+            "Request body too large",
+            exc.detail,
+            headers={"Connection": "close"},
+        )
 
     install_handlers(app, settings.retry_after_s)
     app.openapi = lambda: problem_content_types(app)  # type: ignore[method-assign]
@@ -108,8 +128,7 @@ def _load_models(app: FastAPI, settings: Settings) -> None:
     except (RegistryError, OSError, ValueError) as exc:
         app.state.registry = None
         app.state.registry_error = str(exc)
-        log.error("model registry did not load (fast mode falls back to the heuristic): "
-                  "%s", exc)
+        log.error("model registry did not load (fast mode falls back to the heuristic): %s", exc)
 
 
 def _include_routers(app: FastAPI) -> None:
@@ -117,14 +136,20 @@ def _include_routers(app: FastAPI) -> None:
     versioned = (planning.router, jobs.router, missions.router, ops.models_router)
     strict = [Depends(reject_unknown_query)]
     for routes in versioned:
-        app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,
-                           dependencies=strict)
+        app.include_router(
+            routes, prefix=API_PREFIX, generate_unique_id_function=operation_id, dependencies=strict
+        )
     for routes in versioned:  # the unversioned paths of before /v1, for now
-        app.include_router(routes, deprecated=True, dependencies=strict,
-                           generate_unique_id_function=lambda r: operation_id(r) + "Legacy")
+        app.include_router(
+            routes,
+            deprecated=True,
+            dependencies=strict,
+            generate_unique_id_function=lambda r: operation_id(r) + "Legacy",
+        )
     for routes in (plan_geojson.router, view.router):  # new since /v1: no unversioned alias
-        app.include_router(routes, prefix=API_PREFIX, generate_unique_id_function=operation_id,
-                           dependencies=strict)
+        app.include_router(
+            routes, prefix=API_PREFIX, generate_unique_id_function=operation_id, dependencies=strict
+        )
     view.mount_files(app, API_PREFIX)
     app.include_router(ops.router, generate_unique_id_function=operation_id)
 
@@ -135,8 +160,9 @@ def problem_content_types(app: FastAPI) -> dict[str, Any]:
     once. Bearer auth is required only when the service has API keys: an open service
     declares none."""
     if app.openapi_schema is None:
-        schema = get_openapi(title=app.title, version=app.version,
-                             description=app.description, routes=app.routes)
+        schema = get_openapi(
+            title=app.title, version=app.version, description=app.description, routes=app.routes
+        )
         open_service = app.state.keys is None
         if open_service:
             schema["components"].pop("securitySchemes", None)
@@ -146,21 +172,33 @@ def problem_content_types(app: FastAPI) -> dict[str, Any]:
                     op.pop("security", None)
                 for status, response in op.get("responses", {}).items():
                     content = response.get("content", {})
-                    if status[0] in "45" and "application/json" in content and \
-                            "Problem" in str(content["application/json"]):
+                    if (
+                        status[0] in "45"
+                        and "application/json" in content
+                        and "Problem" in str(content["application/json"])
+                    ):
                         content[PROBLEM] = content.pop("application/json")
-        schemas = (schema["components"]["schemas"] | missions.BODY_SCHEMAS
-                   | plan_geojson.BODY_SCHEMAS)
+        schemas = (
+            schema["components"]["schemas"] | missions.BODY_SCHEMAS | plan_geojson.BODY_SCHEMAS
+        )
         schema["components"]["schemas"] = dict(sorted(schemas.items()))
         app.openapi_schema = schema
     return app.openapi_schema
 
 
-OPERATION_IDS = {"post_plan": "createPlan", "list_jobs": "listJobs", "get_job": "getJob",
-                 "cancel_job": "cancelJob", "post_mission": "createMission",
-                 "post_geojson": "createGeojson", "view": "getView",
-                 "models": "getModels", "healthz": "getHealth",
-                 "readyz": "getReadiness", "metrics": "getMetrics"}
+OPERATION_IDS = {
+    "post_plan": "createPlan",
+    "list_jobs": "listJobs",
+    "get_job": "getJob",
+    "cancel_job": "cancelJob",
+    "post_mission": "createMission",
+    "post_geojson": "createGeojson",
+    "view": "getView",
+    "models": "getModels",
+    "healthz": "getHealth",
+    "readyz": "getReadiness",
+    "metrics": "getMetrics",
+}
 
 
 def operation_id(route: APIRoute) -> str:

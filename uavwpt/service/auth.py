@@ -69,7 +69,8 @@ def _read_file(path: Path) -> list[tuple[str, bytes]]:
         name, _, digest = line.rpartition(":")
         digest = digest.strip().lower()
         if len(digest) != 64 or any(c not in "0123456789abcdef" for c in digest):
-            raise ValueError(f"{path}:{n}: not a SHA-256 hex digest (make one with "
-                             "`uavwpt hash-key`)")
+            raise ValueError(
+                f"{path}:{n}: not a SHA-256 hex digest (make one with `uavwpt hash-key`)"
+            )
         out.append((name.strip() or f"file{n}", bytes.fromhex(digest)))
     return out

@@ -45,8 +45,7 @@ class CallbackState(BaseModel):
 
 
 def signature(secret: str, timestamp: int, body: bytes) -> str:
-    return hmac.new(secret.encode(), f"{timestamp}.".encode() + body,
-                    hashlib.sha256).hexdigest()
+    return hmac.new(secret.encode(), f"{timestamp}.".encode() + body, hashlib.sha256).hexdigest()
 
 
 def verify(secret: str, header: str, body: bytes, max_age_s: float = 300) -> bool:
@@ -60,8 +59,9 @@ def verify(secret: str, header: str, body: bytes, max_age_s: float = 300) -> boo
     return fresh and hmac.compare_digest(parts.get("v1", ""), signature(secret, t, body))
 
 
-def _allowed(settings: Settings) -> tuple[set[str], list[ipaddress.IPv4Network |
-                                                      ipaddress.IPv6Network]]:
+def _allowed(
+    settings: Settings,
+) -> tuple[set[str], list[ipaddress.IPv4Network | ipaddress.IPv6Network]]:
     names, nets = set(), []
     for item in filter(None, (s.strip() for s in settings.callback_allowed_hosts.split(","))):
         try:
@@ -85,15 +85,17 @@ def check_url(url: str, settings: Settings) -> str:
             raise ValueError
         infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
     except (ValueError, UnicodeError, OSError):
-        raise CallbackNotAllowed("callback_url must be an http(s) URL whose host "
-                                 "resolves") from None
+        raise CallbackNotAllowed(
+            "callback_url must be an http(s) URL whose host resolves"
+        ) from None
     names, nets = _allowed(settings)
     chosen = None
     for info in infos:
         addr = ipaddress.ip_address(info[4][0])
         if not (host in names or any(addr in net for net in nets) or addr.is_global):
-            raise CallbackNotAllowed(f"{host} is not a public address; allow it with "
-                                     "UAVWPT_CALLBACK_ALLOWED_HOSTS")
+            raise CallbackNotAllowed(
+                f"{host} is not a public address; allow it with UAVWPT_CALLBACK_ALLOWED_HOSTS"
+            )
         chosen = chosen or str(addr)
     if chosen is None:
         raise CallbackNotAllowed(f"{host} has no address")
@@ -107,13 +109,21 @@ def _pinned(url: str, address: str) -> tuple[str, dict[str, str], dict[str, str]
     literal = f"[{address}]" if ":" in address else address
     netloc = literal + (f":{parts.port}" if parts.port else "")
     port = f":{parts.port}" if parts.port else ""
-    return (urlunsplit(parts._replace(netloc=netloc)), {"Host": host + port},
-            {"sni_hostname": host})
+    return (
+        urlunsplit(parts._replace(netloc=netloc)),
+        {"Host": host + port},
+        {"sni_hostname": host},
+    )
 
 
-def deliver(url: str, body: bytes, event: str, settings: Settings,
-            on_update: Callable[[CallbackState], None] = lambda s: None,
-            sleep: Callable[[float], None] = time.sleep) -> CallbackState:
+def deliver(
+    url: str,
+    body: bytes,
+    event: str,
+    settings: Settings,
+    on_update: Callable[[CallbackState], None] = lambda s: None,
+    sleep: Callable[[float], None] = time.sleep,
+) -> CallbackState:
     """POST body to url until a 2xx answer or settings.callback_attempts tries, waiting
     callback_backoff_s, then twice as long each time. on_update sees every attempt."""
     state = CallbackState(url=url)
@@ -125,13 +135,22 @@ def deliver(url: str, body: bytes, event: str, settings: Settings,
         try:
             target, host, tls = _pinned(url, check_url(url, settings))
             t = int(time.time())
-            with httpx.Client(timeout=settings.callback_timeout_s,
-                              follow_redirects=False) as client:
+            with httpx.Client(
+                timeout=settings.callback_timeout_s, follow_redirects=False
+            ) as client:
                 r = client.request(
-                    "POST", target, content=body, extensions=tls,
-                    headers={"Content-Type": "application/json",
-                             SIGNATURE_HEADER: f"t={t},v1={signature(secret, t, body)}",
-                             "X-Uavwpt-Event": event, "X-Uavwpt-Delivery": delivery, **host})
+                    "POST",
+                    target,
+                    content=body,
+                    extensions=tls,
+                    headers={
+                        "Content-Type": "application/json",
+                        SIGNATURE_HEADER: f"t={t},v1={signature(secret, t, body)}",
+                        "X-Uavwpt-Event": event,
+                        "X-Uavwpt-Delivery": delivery,
+                        **host,
+                    },
+                )
             if 200 <= r.status_code < 300:
                 state.status = "delivered"
                 state.delivered_at = datetime.now(UTC)
@@ -155,9 +174,15 @@ def deliver(url: str, body: bytes, event: str, settings: Settings,
     return state
 
 
-def deliver_in_background(url: str, body: bytes, event: str, settings: Settings,
-                          on_update: Callable[[CallbackState], None]) -> threading.Thread:
-    thread = threading.Thread(target=deliver, args=(url, body, event, settings, on_update),
-                              name="callback", daemon=True)
+def deliver_in_background(
+    url: str,
+    body: bytes,
+    event: str,
+    settings: Settings,
+    on_update: Callable[[CallbackState], None],
+) -> threading.Thread:
+    thread = threading.Thread(
+        target=deliver, args=(url, body, event, settings, on_update), name="callback", daemon=True
+    )
     thread.start()
     return thread

@@ -47,22 +47,24 @@ async def get_resources(request: Request) -> PlanningResources:
     return PlanningResources(s.executor, s.slm, s.registry, s.registry_error)
 
 
-bearer = HTTPBearer(auto_error=False, description="an API key, when the service has them "
-                                                 "(UAVWPT_API_KEYS)")
+bearer = HTTPBearer(
+    auto_error=False, description="an API key, when the service has them (UAVWPT_API_KEYS)"
+)
 
 
-async def get_caller(request: Request,
-                     _: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer)]) -> str:
+async def get_caller(
+    request: Request, _: Annotated[HTTPAuthorizationCredentials | None, Depends(bearer)]
+) -> str:
     """The API key's name (raises Unauthorized), counted against the rate limit."""
     ring = request.app.state.keys
     caller = request.scope.get(CALLER_KEY)  # POST /plan: checked before its body was parsed
     if caller is None:
-        caller = ANONYMOUS if ring is None else ring.identify(
-            request.headers.get("authorization"))
+        caller = ANONYMOUS if ring is None else ring.identify(request.headers.get("authorization"))
     logs.caller.set(caller)
     if request.app.state.limiter is not None:
-        await asyncio.get_running_loop().run_in_executor(None, request.app.state.limiter.hit,
-                                                         caller)
+        await asyncio.get_running_loop().run_in_executor(
+            None, request.app.state.limiter.hit, caller
+        )
     return caller
 
 
@@ -89,5 +91,7 @@ async def reject_unknown_query(request: Request) -> None:
     known = _query_names(route.dependant)
     unknown = sorted(set(request.query_params) - known)
     if unknown:
-        raise InvalidInput.one(f"query.{unknown[0]}", "unknown query parameter; this path "
-                                f"takes {', '.join(sorted(known)) or 'none'}")
+        raise InvalidInput.one(
+            f"query.{unknown[0]}",
+            f"unknown query parameter; this path takes {', '.join(sorted(known)) or 'none'}",
+        )

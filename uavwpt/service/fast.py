@@ -27,10 +27,13 @@ def check_fast_budget(req: LayoutRequest, settings: Settings) -> None:
     need = clustering_estimate_s(req)
     cap = fast_limit_s(req, settings)
     if need > cap:
-        raise InvalidInput.one("hover_points", f"choosing these hover points takes about "
-                                f"{need:.1f} s, over the fast limit of {cap:g} s "
-                                "(UAVWPT_FAST_MAX_TIME_S); use mode quality",
-                                code="too_much_work")
+        raise InvalidInput.one(
+            "hover_points",
+            f"choosing these hover points takes about "
+            f"{need:.1f} s, over the fast limit of {cap:g} s "
+            "(UAVWPT_FAST_MAX_TIME_S); use mode quality",
+            code="too_much_work",
+        )
 
 
 def fast_limit_s(req: LayoutRequest, settings: Settings) -> float:
@@ -44,18 +47,27 @@ def fast_method(req: LayoutRequest, settings: Settings, resources: PlanningResou
     use_slm = settings.fast_planner == "slm" and resources.slm is not None
     method = req.method or ("slm" if use_slm else DEFAULT_PLANNER)
     if needs(method) == "slm" and resources.slm is None:
-        raise InvalidInput.one("method", "no SLM model is loaded: "
-                                f"{resources.registry_error or 'the registry has none'}")
+        raise InvalidInput.one(
+            "method",
+            f"no SLM model is loaded: {resources.registry_error or 'the registry has none'}",
+        )
     return method
 
 
-def plan_fast(req: LayoutRequest, layout: Layout, choice: ModeChoice, settings: Settings,
-              resources: PlanningResources, waited_s: float = 0.0) -> Plan:
+def plan_fast(
+    req: LayoutRequest,
+    layout: Layout,
+    choice: ModeChoice,
+    settings: Settings,
+    resources: PlanningResources,
+    waited_s: float = 0.0,
+) -> Plan:
     """Plan the request's prepared layout in the calling thread: the request's time limit
     (or the default) as a cap, counted from the request's arrival (waited_s: the wait for
     this thread)."""
     cap = fast_limit_s(req, settings)
     limit = max(0.1 * cap, cap - waited_s)
-    out = plan(layout, method=fast_method(req, settings, resources), time_limit_s=limit,
-               slm=resources.slm)
+    out = plan(
+        layout, method=fast_method(req, settings, resources), time_limit_s=limit, slm=resources.slm
+    )
     return stamp_mode(out, "fast", choice.reason)

@@ -60,8 +60,9 @@ def wants_geojson(accept: str | None) -> bool:
     return geo > json or (geo == json and JSON not in ranges)
 
 
-def geojson_response(plan: Plan, under: str = "", headers: dict[str, str] | None = None
-                     ) -> Response:
+def geojson_response(
+    plan: Plan, under: str = "", headers: dict[str, str] | None = None
+) -> Response:
     """The plan as a FeatureCollection; a 422 `not_geographic` (or invalid_layout) naming
     the point, its field under `under` (e.g. `plan.` in a job view), if it cannot be."""
     try:
@@ -75,14 +76,24 @@ def plan_problem(exc: InvalidInput, under: str = "") -> JSONResponse:
     """A 422 for a plan these formats cannot be made from, its fields named from the body
     (`under` put before the plan's own field names)."""
     errors = [{"loc": f"{under}{e.loc}", "msg": e.msg} for e in exc.errors]
-    return problem(422, cast(ErrorCode, exc.code), getattr(exc, "title", "The plan is not valid"),
-                   "; ".join(f"{e['loc']}: {e['msg']}" for e in errors), errors)
+    return problem(
+        422,
+        cast(ErrorCode, exc.code),
+        getattr(exc, "title", "The plan is not valid"),
+        "; ".join(f"{e['loc']}: {e['msg']}" for e in errors),
+        errors,
+    )
 
 
 def _properties_schema() -> list[dict[str, Any]]:
     schemas = []
-    for model in (DepotProperties, HoverPointProperties, IotdProperties, RouteProperties,
-                  ZoneProperties):
+    for model in (
+        DepotProperties,
+        HoverPointProperties,
+        IotdProperties,
+        RouteProperties,
+        ZoneProperties,
+    ):
         schema = model.model_json_schema(ref_template="#/components/schemas/{model}")
         schema.pop("$defs", None)  # EnergyParts: a component already, the plan's
         schemas.append(schema)
@@ -93,32 +104,58 @@ GEOJSON_SCHEMA: dict[str, Any] = {
     "type": "object",
     "title": "PlanFeatureCollection",
     "description": "RFC 7946, WGS84 positions [lon, lat]: depots, hover points and IoTDs "
-                   "as Points, each route a LineString from its depot back to it (a "
-                   "MultiLineString when cut at the antimeridian), each no-fly zone a "
-                   "Polygon or MultiPolygon; properties.kind says which",
+    "as Points, each route a LineString from its depot back to it (a "
+    "MultiLineString when cut at the antimeridian), each no-fly zone a "
+    "Polygon or MultiPolygon; properties.kind says which",
     "required": ["type", "features"],
     "properties": {
         "type": {"const": "FeatureCollection"},
-        "bbox": {"type": "array", "items": {"type": "number"}, "minItems": 4, "maxItems": 4,
-                 "description": "[west, south, east, north]; west > east across the "
-                                "antimeridian"},
-        "features": {"type": "array", "items": {
-            "type": "object",
-            "required": ["type", "geometry", "properties"],
-            "properties": {
-                "type": {"const": "Feature"},
-                "id": {"type": "string", "description": "kind/id, e.g. hover_point/3"},
-                "geometry": {"anyOf": [
-                    {"type": "object", "required": ["type", "coordinates"],
-                     "properties": {"type": {"enum": ["Point", "LineString",
-                                                     "MultiLineString", "Polygon",
-                                                     "MultiPolygon"]},
-                                    "coordinates": {"type": "array"}}},
-                    {"type": "null"}]},
-                "properties": {"anyOf": _properties_schema()},
-            }}},
+        "bbox": {
+            "type": "array",
+            "items": {"type": "number"},
+            "minItems": 4,
+            "maxItems": 4,
+            "description": "[west, south, east, north]; west > east across the antimeridian",
+        },
+        "features": {
+            "type": "array",
+            "items": {
+                "type": "object",
+                "required": ["type", "geometry", "properties"],
+                "properties": {
+                    "type": {"const": "Feature"},
+                    "id": {"type": "string", "description": "kind/id, e.g. hover_point/3"},
+                    "geometry": {
+                        "anyOf": [
+                            {
+                                "type": "object",
+                                "required": ["type", "coordinates"],
+                                "properties": {
+                                    "type": {
+                                        "enum": [
+                                            "Point",
+                                            "LineString",
+                                            "MultiLineString",
+                                            "Polygon",
+                                            "MultiPolygon",
+                                        ]
+                                    },
+                                    "coordinates": {"type": "array"},
+                                },
+                            },
+                            {"type": "null"},
+                        ]
+                    },
+                    "properties": {"anyOf": _properties_schema()},
+                },
+            },
+        },
     },
 }
 GEOJSON_CONTENT = {GEOJSON: {"schema": GEOJSON_SCHEMA}}
-VARY = {"Vary": {"description": "Accept: the answer depends on it (JSON or GeoJSON)",
-                 "schema": {"type": "string"}}}
+VARY = {
+    "Vary": {
+        "description": "Accept: the answer depends on it (JSON or GeoJSON)",
+        "schema": {"type": "string"},
+    }
+}

@@ -72,8 +72,9 @@ class JobSpec:
 
 
 def body_hash(body: dict[str, Any]) -> str:
-    return hashlib.sha256(json.dumps(body, sort_keys=True, separators=(",", ":"))
-                          .encode()).hexdigest()
+    return hashlib.sha256(
+        json.dumps(body, sort_keys=True, separators=(",", ":")).encode()
+    ).hexdigest()
 
 
 class InvalidCursor(ValueError):
@@ -96,9 +97,11 @@ def read_cursor(cursor: str) -> tuple[float, str]:
         raise InvalidCursor(f"cursor {cursor[:40]!r} is not one this service gave") from exc
 
 
-def page_of(views: list[JobView], status: str | None, limit: int,
-            cursor: str | None) -> tuple[list[JobView], str | None]:
+def page_of(
+    views: list[JobView], status: str | None, limit: int, cursor: str | None
+) -> tuple[list[JobView], str | None]:
     """Newest first, after the cursor, of one status if given: a page and the next cursor."""
+
     def key(v: JobView) -> tuple[float, str]:
         return v.created_at.timestamp() if v.created_at else 0.0, v.job_id
 
@@ -142,8 +145,9 @@ class JobBackend(Protocol):
     def get(self, job_id: str, owner: str | None = None) -> JobView | None:
         """The job (None: no such job, or owner given and not its owner)."""
 
-    def list(self, status: str | None, limit: int, cursor: str | None,
-             owner: str | None = None) -> tuple[list[JobView], str | None]:
+    def list(
+        self, status: str | None, limit: int, cursor: str | None, owner: str | None = None
+    ) -> tuple[list[JobView], str | None]:
         """Jobs newest first without their plans: a page and the cursor of the next."""
 
     def cancel(self, job_id: str, owner: str | None = None) -> JobView | None:

@@ -46,8 +46,13 @@ def _slot_main(conn: Connection) -> None:
             return
         job_id, body, time_limit_s, mode_reason = msg
         try:
-            plan = plan_job(body, time_limit_s, "quality", mode_reason,
-                            functools.partial(_send_progress, conn, job_id))
+            plan = plan_job(
+                body,
+                time_limit_s,
+                "quality",
+                mode_reason,
+                functools.partial(_send_progress, conn, job_id),
+            )
             conn.send(("done", job_id, plan))
         except Exception as exc:  # a failed plan ends the job, not the slot
             conn.send(("error", job_id, f"{type(exc).__name__}: {exc}"))
@@ -107,14 +112,17 @@ class LocalJobs:
                 known = self.idempotency.get(spec.idempotency_key)
                 if known is not None:
                     if known[0] != spec.body_hash:
-                        raise IdempotencyConflict("this Idempotency-Key was used with another "
-                                                  "body")
+                        raise IdempotencyConflict("this Idempotency-Key was used with another body")
                     if known[1] in self.jobs:
                         return self.jobs[known[1]].view.model_copy(), False
             job_id = uuid.uuid4().hex
-            view = JobView(job_id=job_id, status="queued", mode_reason=spec.mode_reason,
-                           created_at=now(), callback=CallbackState(url=spec.callback_url)
-                           if spec.callback_url else None)
+            view = JobView(
+                job_id=job_id,
+                status="queued",
+                mode_reason=spec.mode_reason,
+                created_at=now(),
+                callback=CallbackState(url=spec.callback_url) if spec.callback_url else None,
+            )
             self.jobs[job_id] = _Record(view, spec)
             if spec.idempotency_key:
                 self.idempotency[spec.idempotency_key] = (spec.body_hash, job_id)
@@ -131,17 +139,24 @@ class LocalJobs:
                 view.plan = Plan.model_validate_json(rec.plan_json)
             return view
 
-    def list(self, status: str | None, limit: int, cursor: str | None,
-             owner: str | None = None) -> tuple[list[JobView], str | None]:
+    def list(
+        self, status: str | None, limit: int, cursor: str | None, owner: str | None = None
+    ) -> tuple[list[JobView], str | None]:
         with self.lock:
-            views = [r.view.model_copy(deep=True) for r in self.jobs.values()
-                     if owner is None or r.spec.owner == owner]
+            views = [
+                r.view.model_copy(deep=True)
+                for r in self.jobs.values()
+                if owner is None or r.spec.owner == owner
+            ]
         return page_of(views, status, limit, cursor)
 
     def active(self, owner: str) -> int:
         with self.lock:
-            return sum(1 for r in self.jobs.values() if r.spec.owner == owner
-                       and r.view.status in ("queued", "running"))
+            return sum(
+                1
+                for r in self.jobs.values()
+                if r.spec.owner == owner and r.view.status in ("queued", "running")
+            )
 
     def cancel(self, job_id: str, owner: str | None = None) -> JobView | None:
         with self.lock:
@@ -164,8 +179,10 @@ class LocalJobs:
 
     def depth(self) -> dict[str, int]:
         with self.lock:
-            return {"queued": len(self.pending),
-                    "running": sum(1 for s in self.slots if s.job_id is not None)}
+            return {
+                "queued": len(self.pending),
+                "running": sum(1 for s in self.slots if s.job_id is not None),
+            }
 
     def outcomes(self) -> dict[str, int]:
         with self.lock:
@@ -184,8 +201,9 @@ class LocalJobs:
 
     # --- the dispatcher thread
 
-    def _end(self, rec: _Record, status: str, reason: str | None = None,
-             outcome: str | None = None) -> None:
+    def _end(
+        self, rec: _Record, status: str, reason: str | None = None, outcome: str | None = None
+    ) -> None:
         rec.view.status = status  # type: ignore[assignment]
         rec.view.ended_at = now()
         rec.view.reason = reason
@@ -194,8 +212,13 @@ class LocalJobs:
             view = self.get(rec.view.job_id)
             assert view is not None
             body, event = callback_body(view)
-            deliver_in_background(rec.view.callback.url, body, event, self.settings,
-                                  functools.partial(self._set_callback, rec))
+            deliver_in_background(
+                rec.view.callback.url,
+                body,
+                event,
+                self.settings,
+                functools.partial(self._set_callback, rec),
+            )
 
     def _set_callback(self, rec: _Record, state: CallbackState) -> None:
         with self.lock:
@@ -267,8 +290,12 @@ class LocalJobs:
                 slot.process.terminate()
                 slot.process.join(5)
                 self.slots[i] = self._spawn()
-                self._end(rec, "failed", f"ran past its time limit of {limit:g} s plus "
-                                         f"{grace:g} s of grace: stopped by the watchdog")
+                self._end(
+                    rec,
+                    "failed",
+                    f"ran past its time limit of {limit:g} s plus "
+                    f"{grace:g} s of grace: stopped by the watchdog",
+                )
 
     def _dispatch(self) -> None:
         for slot in self.slots:
@@ -288,8 +315,11 @@ class LocalJobs:
     def _expire(self) -> None:
         t = now()
         ttl = self.settings.result_ttl_s
-        old = [j for j, r in self.jobs.items()
-               if r.view.ended_at is not None and (t - r.view.ended_at).total_seconds() > ttl]
+        old = [
+            j
+            for j, r in self.jobs.items()
+            if r.view.ended_at is not None and (t - r.view.ended_at).total_seconds() > ttl
+        ]
         for j in old:
             del self.jobs[j]
         if old:

@@ -52,9 +52,14 @@ JOB_TIMEOUT_MARGIN_S = 60
 RQ_HEARTBEAT_SLACK_S = 60
 
 _STATUS = {
-    JobStatus.QUEUED: "queued", JobStatus.DEFERRED: "queued", JobStatus.SCHEDULED: "queued",
-    JobStatus.STARTED: "running", JobStatus.FINISHED: "succeeded", JobStatus.FAILED: "failed",
-    JobStatus.STOPPED: "cancelled", JobStatus.CANCELED: "cancelled",
+    JobStatus.QUEUED: "queued",
+    JobStatus.DEFERRED: "queued",
+    JobStatus.SCHEDULED: "queued",
+    JobStatus.STARTED: "running",
+    JobStatus.FINISHED: "succeeded",
+    JobStatus.FAILED: "failed",
+    JobStatus.STOPPED: "cancelled",
+    JobStatus.CANCELED: "cancelled",
 }
 
 
@@ -72,10 +77,12 @@ class RedisJobs:
         self.settings = settings
         # Any: redis-py types a reply as bytes | str whatever the connection decodes (this
         # one decodes nothing: bytes)
-        self.redis: Any = connection or Redis.from_url(settings.redis_url or "redis://127.0.0.1:6379",
-                                                  socket_connect_timeout=2, socket_timeout=5)
-        self.queue = Queue(settings.queue_name, connection=self.redis,
-                           serializer=JSONSerializer)
+        self.redis: Any = connection or Redis.from_url(
+            settings.redis_url or "redis://127.0.0.1:6379",
+            socket_connect_timeout=2,
+            socket_timeout=5,
+        )
+        self.queue = Queue(settings.queue_name, connection=self.redis, serializer=JSONSerializer)
         self.index = INDEX_PREFIX + settings.queue_name
         self.where = redact_url(settings.redis_url)
         self.callbacks = CALLBACKS_PREFIX + settings.queue_name
@@ -84,8 +91,9 @@ class RedisJobs:
         try:
             return fn(*args)
         except RedisError as exc:
-            raise QueueUnavailable(f"Redis at {self.where}: {_redacted(exc, self.settings)}"
-                                   ) from exc
+            raise QueueUnavailable(
+                f"Redis at {self.where}: {_redacted(exc, self.settings)}"
+            ) from exc
 
     def submit(self, spec: JobSpec) -> tuple[JobView, bool]:
         return self._guard(self._submit, spec)
@@ -109,16 +117,25 @@ class RedisJobs:
         ttl = self.settings.result_ttl_s
         created = time.time()
         self.queue.enqueue_call(
-            rq_plan_job, kwargs={"body": spec.body, "time_limit_s": spec.time_limit_s,
-                                 "mode": "quality", "mode_reason": spec.mode_reason},
-            timeout=int(spec.time_limit_s + JOB_TIMEOUT_MARGIN_S), result_ttl=ttl,
-            failure_ttl=ttl, ttl=ttl, job_id=job_id,
+            rq_plan_job,
+            kwargs={
+                "body": spec.body,
+                "time_limit_s": spec.time_limit_s,
+                "mode": "quality",
+                "mode_reason": spec.mode_reason,
+            },
+            timeout=int(spec.time_limit_s + JOB_TIMEOUT_MARGIN_S),
+            result_ttl=ttl,
+            failure_ttl=ttl,
+            ttl=ttl,
+            job_id=job_id,
             retry=Retry(max=self.settings.job_retries) if self.settings.job_retries else None,
-            on_success=Callback(on_success), on_failure=Callback(on_failure),
+            on_success=Callback(on_success),
+            on_failure=Callback(on_failure),
             on_stopped=Callback(on_stopped),
-            meta={"mode_reason": spec.mode_reason, "created_at": created,
-                  "owner": spec.owner},
-            description=f"plan {len(spec.body.get('iotds', []))} IoTDs")
+            meta={"mode_reason": spec.mode_reason, "created_at": created, "owner": spec.owner},
+            description=f"plan {len(spec.body.get('iotds', []))} IoTDs",
+        )
         self.redis.zadd(self.index, {job_id: created})
         self.redis.sadd(ACTIVE_PREFIX + spec.owner, job_id)
         if spec.callback_url:
@@ -132,8 +149,13 @@ class RedisJobs:
         """Retry or fail running jobs whose worker stopped sending heartbeats."""
         registry = StartedJobRegistry(queue=self.queue, death_penalty_class=TimerDeathPenalty)
         seconds, micros = self.redis.time()  # Redis's clock, not this host's
-        cutoff = (seconds + micros / 1e6 + RQ_HEARTBEAT_SLACK_S + self.settings.worker_heartbeat_s
-                  - self.settings.heartbeat_timeout_s)
+        cutoff = (
+            seconds
+            + micros / 1e6
+            + RQ_HEARTBEAT_SLACK_S
+            + self.settings.worker_heartbeat_s
+            - self.settings.heartbeat_timeout_s
+        )
         registry.cleanup(timestamp=cutoff)
 
     def deliver_ended(self) -> None:
@@ -144,16 +166,27 @@ class RedisJobs:
             view = self._get(job_id)
             if view is None:
                 self.redis.srem(self.callbacks, member)
-            elif view.status in ("succeeded", "failed", "cancelled") and view.callback and \
-                    self.redis.srem(self.callbacks, member):
+            elif (
+                view.status in ("succeeded", "failed", "cancelled")
+                and view.callback
+                and self.redis.srem(self.callbacks, member)
+            ):
                 body, event = callback_body(view)
-                deliver_in_background(view.callback.url, body, event, self.settings,
-                                      functools.partial(self._save_callback, job_id))
+                deliver_in_background(
+                    view.callback.url,
+                    body,
+                    event,
+                    self.settings,
+                    functools.partial(self._save_callback, job_id),
+                )
 
     def _save_callback(self, job_id: str, state: CallbackState) -> None:
         with contextlib.suppress(RedisError):  # a lost state write does not stop the send
-            self.redis.set(CALLBACK_STATE_PREFIX + job_id, state.model_dump_json(),
-                           ex=self.settings.result_ttl_s)
+            self.redis.set(
+                CALLBACK_STATE_PREFIX + job_id,
+                state.model_dump_json(),
+                ex=self.settings.result_ttl_s,
+            )
 
     def get(self, job_id: str, owner: str | None = None) -> JobView | None:
         return self._guard(self._get, job_id, owner)
@@ -178,6 +211,7 @@ class RedisJobs:
                 else:
                     n += 1
             return n
+
         return self._guard(count)
 
     def _get(self, job_id: str, owner: str | None = None) -> JobView | None:
@@ -189,14 +223,17 @@ class RedisJobs:
         job.refresh()
         return self._view(job, with_plan=True)
 
-    def list(self, status: str | None, limit: int, cursor: str | None,
-             owner: str | None = None) -> tuple[builtins.list[JobView], str | None]:
+    def list(
+        self, status: str | None, limit: int, cursor: str | None, owner: str | None = None
+    ) -> tuple[builtins.list[JobView], str | None]:
         return self._guard(self._list, status, limit, cursor, owner)
 
-    def _list(self, status: str | None, limit: int, cursor: str | None,
-              owner: str | None) -> tuple[builtins.list[JobView], str | None]:
-        self.redis.zremrangebyscore(self.index, "-inf",
-                                    time.time() - self.settings.result_ttl_s - 3600)
+    def _list(
+        self, status: str | None, limit: int, cursor: str | None, owner: str | None
+    ) -> tuple[builtins.list[JobView], str | None]:
+        self.redis.zremrangebyscore(
+            self.index, "-inf", time.time() - self.settings.result_ttl_s - 3600
+        )
         after = read_cursor(cursor) if cursor else (float("inf"), "")
         top: float | str = after[0] if cursor else "+inf"
         page: builtins.list[tuple[float, JobView]] = []
@@ -208,12 +245,22 @@ class RedisJobs:
             if expired:
                 self.redis.zrem(self.index, *expired)
 
-    def _scan(self, page: builtins.list, expired: builtins.list, scanned: int, top: float | str,
-              after: tuple[float, str], cursor: str | None, status: str | None, limit: int,
-              owner: str | None) -> tuple[builtins.list[JobView], str | None]:
+    def _scan(
+        self,
+        page: builtins.list,
+        expired: builtins.list,
+        scanned: int,
+        top: float | str,
+        after: tuple[float, str],
+        cursor: str | None,
+        status: str | None,
+        limit: int,
+        owner: str | None,
+    ) -> tuple[builtins.list[JobView], str | None]:
         while scanned < LIST_SCAN_MAX:
-            chunk = self.redis.zrevrangebyscore(self.index, top, "-inf", start=scanned,
-                                                num=100, withscores=True)
+            chunk = self.redis.zrevrangebyscore(
+                self.index, top, "-inf", start=scanned, num=100, withscores=True
+            )
             if not chunk:
                 return [v for _, v in page], None
             scanned += len(chunk)
@@ -244,13 +291,18 @@ class RedisJobs:
     def _view(self, job: Job, with_plan: bool) -> JobView:
         status = job.get_status(refresh=False)
         meta = job.meta or {}
-        view = JobView(job_id=job.id, status=_STATUS.get(status, "queued"),
-                       mode_reason=meta.get("mode_reason"), created_at=meta.get("created_at"),
-                       started_at=_ts(job.started_at), ended_at=_ts(job.ended_at),
-                       attempt=self._attempt(job.id, meta), worker=job.worker_name,
-                       retried=_retried(meta.get("failures", []), status))
-        if meta.get("progress") and view.status in ("running", "succeeded", "failed",
-                                                    "cancelled"):
+        view = JobView(
+            job_id=job.id,
+            status=_STATUS.get(status, "queued"),
+            mode_reason=meta.get("mode_reason"),
+            created_at=meta.get("created_at"),
+            started_at=_ts(job.started_at),
+            ended_at=_ts(job.ended_at),
+            attempt=self._attempt(job.id, meta),
+            worker=job.worker_name,
+            retried=_retried(meta.get("failures", []), status),
+        )
+        if meta.get("progress") and view.status in ("running", "succeeded", "failed", "cancelled"):
             view.progress = Progress(**meta["progress"])
         raw = self.redis.get(CALLBACK_STATE_PREFIX + job.id)
         if raw:
@@ -272,14 +324,19 @@ class RedisJobs:
         if job is None:
             return None
         status = job.get_status(refresh=True)
-        if status not in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED,
-                          JobStatus.STARTED):
+        if status not in (
+            JobStatus.QUEUED,
+            JobStatus.DEFERRED,
+            JobStatus.SCHEDULED,
+            JobStatus.STARTED,
+        ):
             view = self._get(job_id)
             assert view is not None
             raise JobFinished(view)  # the reason it ended with stays as it is
         # the API's word in a key of its own: the worker writes the job's meta meanwhile
-        self.redis.set(CANCEL_PREFIX + job_id, "cancelled by DELETE /jobs/{id}",
-                       ex=self.settings.result_ttl_s)
+        self.redis.set(
+            CANCEL_PREFIX + job_id, "cancelled by DELETE /jobs/{id}", ex=self.settings.result_ttl_s
+        )
         if status in (JobStatus.QUEUED, JobStatus.DEFERRED, JobStatus.SCHEDULED):
             try:
                 job.cancel()
@@ -301,8 +358,11 @@ class RedisJobs:
 
     def depth(self) -> dict[str, int]:
         def read() -> dict[str, int]:
-            return {"queued": self.queue.count,
-                    "running": StartedJobRegistry(queue=self.queue).count}
+            return {
+                "queued": self.queue.count,
+                "running": StartedJobRegistry(queue=self.queue).count,
+            }
+
         return self._guard(read)
 
     def outcomes(self) -> dict[str, int]:

@@ -15,9 +15,13 @@ access = logging.getLogger("uavwpt.access")
 
 class JsonFormatter(logging.Formatter):
     def format(self, record: logging.LogRecord) -> str:
-        out = {"ts": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(record.created))
-               + f".{int(record.msecs):03d}Z", "level": record.levelname.lower(),
-               "logger": record.name, "msg": record.getMessage()}
+        out = {
+            "ts": time.strftime("%Y-%m-%dT%H:%M:%S", time.gmtime(record.created))
+            + f".{int(record.msecs):03d}Z",
+            "level": record.levelname.lower(),
+            "logger": record.name,
+            "msg": record.getMessage(),
+        }
         if request_id.get():
             out["request_id"] = request_id.get()
         if caller.get():
@@ -40,6 +44,18 @@ def configure(level: str = "info") -> None:
 
 
 def log_request(method: str, path: str, status: int, ms: float, **fields: object) -> None:
-    access.info("%s %s %d", method, path, status,
-                extra={"fields": {"method": method, "path": path, "status": status,
-                                  "ms": round(ms, 2), **fields}})
+    access.info(
+        "%s %s %d",
+        method,
+        path,
+        status,
+        extra={
+            "fields": {
+                "method": method,
+                "path": path,
+                "status": status,
+                "ms": round(ms, 2),
+                **fields,
+            }
+        },
+    )

@@ -19,21 +19,40 @@ class Metrics:
     def __init__(self) -> None:
         self.registry = CollectorRegistry()
         self.request_seconds = Histogram(
-            "uavwpt_http_request_duration_seconds", "HTTP request latency",
-            ["route", "method", "mode", "status"], buckets=LATENCY_BUCKETS,
-            registry=self.registry)
+            "uavwpt_http_request_duration_seconds",
+            "HTTP request latency",
+            ["route", "method", "mode", "status"],
+            buckets=LATENCY_BUCKETS,
+            registry=self.registry,
+        )
         self.stage_seconds = Histogram(
-            "uavwpt_plan_stage_duration_seconds", "Planning stage duration (fast plans)",
-            ["stage"], buckets=LATENCY_BUCKETS, registry=self.registry)
+            "uavwpt_plan_stage_duration_seconds",
+            "Planning stage duration (fast plans)",
+            ["stage"],
+            buckets=LATENCY_BUCKETS,
+            registry=self.registry,
+        )
         self.inference_seconds = Histogram(
-            "uavwpt_model_inference_duration_seconds", "SLM decoding time (ONNX), fast plans",
-            ["model"], buckets=LATENCY_BUCKETS, registry=self.registry)
+            "uavwpt_model_inference_duration_seconds",
+            "SLM decoding time (ONNX), fast plans",
+            ["model"],
+            buckets=LATENCY_BUCKETS,
+            registry=self.registry,
+        )
         self.plan_energy_wh = Histogram(
-            "uavwpt_plan_energy_wh", "Total energy of returned plans, Wh", ["mode"],
-            buckets=(1, 2, 5, 10, 20, 50, 100, 200, 500, 1000), registry=self.registry)
+            "uavwpt_plan_energy_wh",
+            "Total energy of returned plans, Wh",
+            ["mode"],
+            buckets=(1, 2, 5, 10, 20, 50, 100, 200, 500, 1000),
+            registry=self.registry,
+        )
         self.plan_uavs = Histogram(
-            "uavwpt_plan_uavs", "UAVs in returned plans", ["mode"],
-            buckets=(1, 2, 3, 4, 5, 6, 8, 10, 15, 20, 50), registry=self.registry)
+            "uavwpt_plan_uavs",
+            "UAVs in returned plans",
+            ["mode"],
+            buckets=(1, 2, 3, 4, 5, 6, 8, 10, 15, 20, 50),
+            registry=self.registry,
+        )
 
     def observe_plan(self, summary: Summary, mode: str) -> None:
         self.plan_energy_wh.labels(mode).observe(summary.total_energy_wh)
@@ -46,8 +65,12 @@ class Metrics:
         if model and "inference" in timings_ms:
             self.inference_seconds.labels(model).observe(timings_ms["inference"] / 1e3)
 
-    def watch_jobs(self, depth: Callable[[], dict[str, int]],
-                   outcomes: Callable[[], dict[str, int]], backend: str) -> None:
+    def watch_jobs(
+        self,
+        depth: Callable[[], dict[str, int]],
+        outcomes: Callable[[], dict[str, int]],
+        backend: str,
+    ) -> None:
         self.registry.register(_JobCollector(depth, outcomes, backend))
 
 
@@ -56,12 +79,15 @@ class _JobCollector(Collector):
         self.depth, self.outcomes, self.backend = depth, outcomes, backend
 
     def collect(self) -> Iterable[Metric]:
-        up = GaugeMetricFamily("uavwpt_queue_up", "1 when the job queue answered this scrape",
-                               labels=["backend"])
-        depth = GaugeMetricFamily("uavwpt_queue_jobs", "Jobs in the queue now, by state",
-                                  labels=["backend", "state"])
-        done = CounterMetricFamily("uavwpt_jobs", "Jobs ended, by outcome",
-                                   labels=["backend", "outcome"])
+        up = GaugeMetricFamily(
+            "uavwpt_queue_up", "1 when the job queue answered this scrape", labels=["backend"]
+        )
+        depth = GaugeMetricFamily(
+            "uavwpt_queue_jobs", "Jobs in the queue now, by state", labels=["backend", "state"]
+        )
+        done = CounterMetricFamily(
+            "uavwpt_jobs", "Jobs ended, by outcome", labels=["backend", "outcome"]
+        )
         try:
             d, o = self.depth(), self.outcomes()
         except Exception:  # the queue is down: say so, keep the rest of the scrape

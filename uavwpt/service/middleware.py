@@ -39,9 +39,13 @@ class BodyLimit:
         state = {"seen": 0, "over": False, "done": False}
         length = dict(scope["headers"]).get(b"content-length", b"")
         if length.isdigit() and int(length) > self.max_bytes:
-            response = problem(413, "body_too_large", "Request body too large",
-                               f"{int(length)} bytes is over the limit of {self.max_bytes}",
-                               headers={"Connection": "close"})
+            response = problem(
+                413,
+                "body_too_large",
+                "Request body too large",
+                f"{int(length)} bytes is over the limit of {self.max_bytes}",
+                headers={"Connection": "close"},
+            )
             await response(scope, receive, send)
             return await self._drain(receive, state)
 
@@ -67,8 +71,13 @@ class BodyLimit:
         except BodyTooLarge as exc:  # read outside FastAPI (e.g. by ShedEarly): answer here
             if started:
                 raise
-            response = problem(413, "body_too_large", "Request body too large", exc.detail,
-                               headers={"Connection": "close"})
+            response = problem(
+                413,
+                "body_too_large",
+                "Request body too large",
+                exc.detail,
+                headers={"Connection": "close"},
+            )
             await response(scope, receive, send)
         if state["over"]:
             await self._drain(receive, state)
@@ -107,8 +116,10 @@ class RequestContext:
                 headers = list(message.get("headers", []))
                 status["mode"] = dict(headers).get(b"x-uavwpt-mode", b"").decode()
                 elapsed = (time.perf_counter() - start) * 1e3
-                headers += [(b"x-request-id", rid.encode()),
-                            (b"server-timing", f"app;dur={elapsed:.2f}".encode())]
+                headers += [
+                    (b"x-request-id", rid.encode()),
+                    (b"server-timing", f"app;dur={elapsed:.2f}".encode()),
+                ]
                 message = {**message, "headers": headers}
             await send(message)
 
@@ -116,8 +127,12 @@ class RequestContext:
             await self.app(scope, receive, send_with_context)
         except Exception:
             logs.access.exception("unhandled error")
-            response = problem(500, "internal_error", "Internal error",
-                               f"logged on the server with request id {rid}")
+            response = problem(
+                500,
+                "internal_error",
+                "Internal error",
+                f"logged on the server with request id {rid}",
+            )
             await response(scope, receive, send_with_context)
         finally:
             elapsed = time.perf_counter() - start
@@ -125,9 +140,15 @@ class RequestContext:
             template = getattr(route, "path", "unmatched")
             metrics = self.metrics_of()
             if metrics is not None:
-                metrics.request_seconds.labels(template, scope["method"], status["mode"],
-                                               str(status["code"])).observe(elapsed)
-            logs.log_request(scope["method"], scope["path"], status["code"], elapsed * 1e3,
-                             route=template, **({"mode": status["mode"]}
-                                                if status["mode"] else {}))
+                metrics.request_seconds.labels(
+                    template, scope["method"], status["mode"], str(status["code"])
+                ).observe(elapsed)
+            logs.log_request(
+                scope["method"],
+                scope["path"],
+                status["code"],
+                elapsed * 1e3,
+                route=template,
+                **({"mode": status["mode"]} if status["mode"] else {}),
+            )
             logs.request_id.reset(token)

@@ -53,14 +53,19 @@ def choose_mode(req: LayoutRequest, fast_cap_s: float = float("inf")) -> ModeCho
         return ModeChoice("fast", "auto: a re-plan (no clustering but of new IoTDs)")
     need = clustering_estimate_s(req)
     if need > fast_cap_s:
-        return ModeChoice("quality", f"auto: choosing the hover points takes about "
-                                     f"{need:.1f} s, over fast mode's {fast_cap_s:g} s")
+        return ModeChoice(
+            "quality",
+            f"auto: choosing the hover points takes about "
+            f"{need:.1f} s, over fast mode's {fast_cap_s:g} s",
+        )
     if req.time_limit_s is not None:
         if req.time_limit_s < AUTO_FAST_TIME_S:
-            return ModeChoice("fast", f"auto: time_limit_s {req.time_limit_s:g} < "
-                                 f"{AUTO_FAST_TIME_S:g} s")
-        return ModeChoice("quality", f"auto: time_limit_s {req.time_limit_s:g} >= "
-                                f"{AUTO_FAST_TIME_S:g} s")
+            return ModeChoice(
+                "fast", f"auto: time_limit_s {req.time_limit_s:g} < {AUTO_FAST_TIME_S:g} s"
+            )
+        return ModeChoice(
+            "quality", f"auto: time_limit_s {req.time_limit_s:g} >= {AUTO_FAST_TIME_S:g} s"
+        )
     k = expected_hover_points(req)
     if k <= AUTO_FAST_MAX_K:
         return ModeChoice("fast", f"auto: no time limit and K={k} <= {AUTO_FAST_MAX_K}")

@@ -15,6 +15,7 @@ PLACEHOLDER_KEYS = SecretStr("openapi=placeholder-key")
 
 def openapi_yaml(with_keys: bool = True) -> str:
     """The OpenAPI document as YAML, of a service with API keys or of an open one."""
-    settings = Settings(redis_url=None, api_keys=PLACEHOLDER_KEYS if with_keys else None,
-                        api_keys_file=None)
+    settings = Settings(
+        redis_url=None, api_keys=PLACEHOLDER_KEYS if with_keys else None, api_keys_file=None
+    )
     return yaml.safe_dump(create_app(settings).openapi(), sort_keys=False, allow_unicode=True)

@@ -24,10 +24,10 @@ class RateLimiter:
         self.text = settings.rate_limit
         self.item = parse(settings.rate_limit)
         uri = settings.redis_url or "memory://"
-        options = {"socket_timeout": 2, "socket_connect_timeout": 2} if settings.redis_url \
-            else {}
+        options = {"socket_timeout": 2, "socket_connect_timeout": 2} if settings.redis_url else {}
         self.limiter = strategies.MovingWindowRateLimiter(
-            storage.storage_from_string(uri, **options))
+            storage.storage_from_string(uri, **options)
+        )
 
     def hit(self, caller: str) -> None:
         """Count one request of `caller`; raise RateLimited when over the limit, and

@@ -51,8 +51,13 @@ class ThrottledProgress:
             self.report(dict(self.state))
 
 
-def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: str,
-             report: Report | None = None) -> str:
+def plan_job(
+    body: dict[str, Any],
+    time_limit_s: float,
+    mode: str,
+    mode_reason: str,
+    report: Report | None = None,
+) -> str:
     """Plan a validated body; returns the plan JSON."""
     from .settings import get_settings
 
@@ -61,15 +66,24 @@ def plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reason: 
     progress = ThrottledProgress(report) if report else None
     hold_while(settings.test_hold_file)
     method = req.method or settings.quality_method
-    plan = plan_layout(req, method=method, time_limit_s=time_limit_s, progress=progress,
-                       llm=llm_backend(settings) if needs(method) == "llm" else None,
-                       slm=slm_runtime(str(settings.models_dir)) if needs(method) == "slm"
-                       else None)
+    plan = plan_layout(
+        req,
+        method=method,
+        time_limit_s=time_limit_s,
+        progress=progress,
+        llm=llm_backend(settings) if needs(method) == "llm" else None,
+        slm=slm_runtime(str(settings.models_dir)) if needs(method) == "slm" else None,
+    )
     stamp_mode(plan, mode, mode_reason)
     if progress:  # the last word: what the plan reached
-        progress("done", {"best_energy_wh": round(plan.summary.total_energy_wh, 6),
-                          "best_length_m": round(plan.summary.total_length_m, 3),
-                          "iteration": plan.summary.solver.iterations})
+        progress(
+            "done",
+            {
+                "best_energy_wh": round(plan.summary.total_energy_wh, 6),
+                "best_length_m": round(plan.summary.total_length_m, 3),
+                "iteration": plan.summary.solver.iterations,
+            },
+        )
     return plan.model_dump_json()
 
 
@@ -95,10 +109,16 @@ def llm_backend(settings: Settings) -> Backend | None:
         return None
     from ..solvers.agentic.backends import OpenAIBackend, OpenAISettings
 
-    return OpenAIBackend(OpenAISettings(
-        base_url=settings.llm_base_url, model=settings.llm_model, api_key=settings.llm_api_key,
-        output_method=settings.llm_output_method, max_calls=settings.llm_max_calls,
-        timeout_s=settings.llm_timeout_s))
+    return OpenAIBackend(
+        OpenAISettings(
+            base_url=settings.llm_base_url,
+            model=settings.llm_model,
+            api_key=settings.llm_api_key,
+            output_method=settings.llm_output_method,
+            max_calls=settings.llm_max_calls,
+            timeout_s=settings.llm_timeout_s,
+        )
+    )
 
 
 # --- RQ: the function a worker runs, and the callbacks that count outcomes in Redis
@@ -119,7 +139,8 @@ def rq_plan_job(body: dict[str, Any], time_limit_s: float, mode: str, mode_reaso
         # the attempt's number in a key of its own (INCR: atomic), not in the meta that a
         # stale attempt's progress writes could set back
         job.meta["attempt"] = _MY_ATTEMPT[job.id] = int(
-            job.connection.incr(ATTEMPT_PREFIX + job.id))
+            job.connection.incr(ATTEMPT_PREFIX + job.id)
+        )
         job.connection.expire(ATTEMPT_PREFIX + job.id, 7 * 24 * 3600)
         job.meta.pop("progress", None)
         with contextlib.suppress(RedisError):  # the view's copy; the key is what counts
@@ -138,8 +159,11 @@ def on_failure(job, connection, exc_type=None, exc_value=None, tb=None, *args, *
     if superseded(job):  # a later attempt owns the job's meta and outcome
         return
     lost = exc_type is AbandonedJobError or isinstance(exc_value, AbandonedJobError)
-    reason = ("the worker running it stopped sending heartbeats (killed or lost)" if lost
-              else f"{getattr(exc_type, '__name__', 'error')}: {exc_value}")
+    reason = (
+        "the worker running it stopped sending heartbeats (killed or lost)"
+        if lost
+        else f"{getattr(exc_type, '__name__', 'error')}: {exc_value}"
+    )
     job.meta.setdefault("failures", []).append(reason)
     if not lost:  # a plan that failed fails again: retries are for lost workers only
         job.retries_left = 0
@@ -147,8 +171,9 @@ def on_failure(job, connection, exc_type=None, exc_value=None, tb=None, *args, *
     job.meta["reason"] = reason
     job.meta["retrying"] = will_retry
     job.save_meta()
-    outcome = ("retried" if will_retry else "lost") if lost else (
-        "retried" if will_retry else "failed")
+    outcome = (
+        ("retried" if will_retry else "lost") if lost else ("retried" if will_retry else "failed")
+    )
     connection.hincrby(OUTCOMES_KEY, outcome, 1)
 
 

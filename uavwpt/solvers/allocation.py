@@ -112,16 +112,18 @@ def _collect_all(a, need):
     return out
 
 
-def collect_s(gain: np.ndarray, data_bits: np.ndarray, charge_s: np.ndarray,
-              params: Params) -> np.ndarray:
+def collect_s(
+    gain: np.ndarray, data_bits: np.ndarray, charge_s: np.ndarray, params: Params
+) -> np.ndarray:
     """Exact T^C_i for the given T^E (inf where T^E is below the IoTD's minimum)."""
     gain, data_bits = np.asarray(gain, float), np.asarray(data_bits, float)
     a = _snr_scale(gain, params) * charge_s
     need = data_bits * _LN2 / params.channel.bandwidth_hz  # nats
     a, need = np.broadcast_arrays(np.asarray(a, float), need)
     shape = a.shape
-    return _collect_all(np.ascontiguousarray(a).ravel(),
-                        np.ascontiguousarray(need).ravel()).reshape(shape)
+    return _collect_all(
+        np.ascontiguousarray(a).ravel(), np.ascontiguousarray(need).ravel()
+    ).reshape(shape)
 
 
 @njit(cache=True, nogil=True)
@@ -170,8 +172,9 @@ def _golden_charge(snr, need, starts, p_hover, p_transmit, span, iterations, gol
     return out
 
 
-def allocate(gain: np.ndarray, data_bits: np.ndarray, hover_index: np.ndarray,
-             n_hovers: int, params: Params) -> Allocation:
+def allocate(
+    gain: np.ndarray, data_bits: np.ndarray, hover_index: np.ndarray, n_hovers: int, params: Params
+) -> Allocation:
     """Solve P1 for every hover point at once.
 
     gain, data_bits, hover_index: one entry per IoTD (hover_index in [0, n_hovers)).
@@ -200,8 +203,16 @@ def allocate(gain: np.ndarray, data_bits: np.ndarray, hover_index: np.ndarray,
     cuts = [0, used.size // 2, used.size] if used.size >= PARALLEL_HOVERS else [0, used.size]
 
     def part(j: int) -> np.ndarray:
-        return _golden_charge(snr, need, bounds[cuts[j]:cuts[j + 1] + 1], u.hover_power_w,
-                              u.transmit_power_w, _SEARCH_SPAN, _ITERATIONS, _GOLDEN)
+        return _golden_charge(
+            snr,
+            need,
+            bounds[cuts[j] : cuts[j + 1] + 1],
+            u.hover_power_w,
+            u.transmit_power_w,
+            _SEARCH_SPAN,
+            _ITERATIONS,
+            _GOLDEN,
+        )
 
     t_best = np.concatenate(run_all(part, range(len(cuts) - 1)))
     tc_sorted = _collect_all(snr * t_best[member], need)

@@ -31,14 +31,16 @@ def received_power_w(gain: np.ndarray, params: Params) -> np.ndarray:
     return np.asarray(gain) * params.uav.transmit_power_w
 
 
-def harvested_energy_j(gain: np.ndarray, charge_s: np.ndarray | float,
-                       params: Params) -> np.ndarray:
+def harvested_energy_j(
+    gain: np.ndarray, charge_s: np.ndarray | float, params: Params
+) -> np.ndarray:
     """E_i = eta h_i P^T T^E."""
     return params.channel.harvest_efficiency * received_power_w(gain, params) * charge_s
 
 
-def upload_rate_bps(gain: np.ndarray, energy_j: np.ndarray, collect_s: np.ndarray,
-                    params: Params) -> np.ndarray:
+def upload_rate_bps(
+    gain: np.ndarray, energy_j: np.ndarray, collect_s: np.ndarray, params: Params
+) -> np.ndarray:
     """B log2(1 + h E / (sigma^2 T^C)): the IoTD spends E evenly over T^C."""
     ch = params.channel
     snr = np.asarray(gain) * energy_j / (ch.noise_w * np.asarray(collect_s))
@@ -51,8 +53,9 @@ def hover_energy_j(charge_s: np.ndarray, max_collect_s: np.ndarray, params: Para
     return (u.hover_power_w + u.transmit_power_w) * charge_s + u.hover_power_w * max_collect_s
 
 
-def hover_parts_j(charge_s: np.ndarray, max_collect_s: np.ndarray,
-                  params: Params) -> tuple[np.ndarray, np.ndarray]:
+def hover_parts_j(
+    charge_s: np.ndarray, max_collect_s: np.ndarray, params: Params
+) -> tuple[np.ndarray, np.ndarray]:
     """(hover, transfer) parts of e_k: P^H (T^E + max T^C) and P^T T^E."""
     u = params.uav
     hover = u.hover_power_w * (np.asarray(charge_s) + np.asarray(max_collect_s))

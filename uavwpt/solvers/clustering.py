@@ -57,8 +57,10 @@ def _loss_and_slope(s: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarr
     dtheta_ds = -np.degrees(alt / (2.0 * r * d2))
     dp_ds = np.where(inside, ch.b4 * ch.b2 * sig * (1.0 - sig) * dtheta_ds, 0.0)
     h = ch.beta0 * (p * los + (1.0 - p) * nlos)
-    dh_ds = ch.beta0 * (dp_ds * (los - nlos) - (p * 0.5 * ch.alpha_los * los
-                                               + (1.0 - p) * 0.5 * ch.alpha_nlos * nlos) / d2)
+    dh_ds = ch.beta0 * (
+        dp_ds * (los - nlos)
+        - (p * 0.5 * ch.alpha_los * los + (1.0 - p) * 0.5 * ch.alpha_nlos * nlos) / d2
+    )
     return 1.0 / h, -dh_ds / (h * h)
 
 
@@ -82,8 +84,9 @@ def loss_table(params: Params, r_max_m: float, steps: int = 65536) -> LossTable:
     r = np.arange(steps + 2) * step  # one step past r_max for the interpolation
     loss, slope = _loss_and_slope(r * r, params)
     r_slope = np.maximum(r, MIN_R_M) * slope
-    return LossTable(step, np.column_stack([loss, r_slope]),
-                     np.column_stack([1.0 / loss, slope, r_slope]))
+    return LossTable(
+        step, np.column_stack([loss, r_slope]), np.column_stack([1.0 / loss, slope, r_slope])
+    )
 
 
 def table_loss_and_slope(table: LossTable, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -146,7 +149,7 @@ def _sweep_sums(xy, centres, step, table, fuzzifier, num, den):
             i = min(int(q), top)
             f = q - i
             h = table[i, 0] + f * (table[i + 1, 0] - table[i, 0])
-            a = h if expo == 1.0 else h ** expo  # the affinity (1/h(d))^(-1/(m-1))
+            a = h if expo == 1.0 else h**expo  # the affinity (1/h(d))^(-1/(m-1))
             if i >= NEAR_STEPS:
                 slp[c] = table[i, 1] + f * (table[i + 1, 1] - table[i, 1])
             else:
@@ -156,14 +159,13 @@ def _sweep_sums(xy, centres, step, table, fuzzifier, num, den):
         inv_total = 1.0 / total
         for c in range(k):
             u = aff[c] * inv_total
-            wgt = (u * u if fuzzifier == 2.0 else u ** fuzzifier) * slp[c]
+            wgt = (u * u if fuzzifier == 2.0 else u**fuzzifier) * slp[c]
             num[c, 0] += wgt * x
             num[c, 1] += wgt * y
             den[c] += wgt
 
 
-def _sweep(xy: np.ndarray, centres: np.ndarray, table: LossTable,
-           fuzzifier: float) -> np.ndarray:
+def _sweep(xy: np.ndarray, centres: np.ndarray, table: LossTable, fuzzifier: float) -> np.ndarray:
     """One FCM sweep: the centres' fixed-point step from the memberships of every IoTD
     (an empty cluster keeps its centre). Split over two threads it was slower on the
     2-core machine: waking a thread costs about what half a K=100 sweep does."""
@@ -195,8 +197,12 @@ def _lowest_loss(xy, centres, step, table):
 def lowest_loss_labels(xy: np.ndarray, centres: np.ndarray, params: Params) -> np.ndarray:
     """The hover point of lowest path loss for every point of xy (top membership)."""
     table = table_for(xy, params, centres)
-    return _lowest_loss(np.ascontiguousarray(xy, dtype=float),
-                        np.ascontiguousarray(centres, dtype=float), table.step_m, table.values)
+    return _lowest_loss(
+        np.ascontiguousarray(xy, dtype=float),
+        np.ascontiguousarray(centres, dtype=float),
+        table.step_m,
+        table.values,
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -234,8 +240,15 @@ def _seed_centres(xy: np.ndarray, k: int, rng: np.random.Generator) -> np.ndarra
     return xy[_kmeans_pp(xy, first, rng.random(k - 1))].copy()
 
 
-def ls_fcm(xy: np.ndarray, k: int, params: Params, seed: int = 0, fuzzifier: float = 2.0,
-           tol_m: float = 5e-2, max_iter: int = 100) -> Clustering:
+def ls_fcm(
+    xy: np.ndarray,
+    k: int,
+    params: Params,
+    seed: int = 0,
+    fuzzifier: float = 2.0,
+    tol_m: float = 5e-2,
+    max_iter: int = 100,
+) -> Clustering:
     """Cluster IoTDs at xy (n, 2) into at most k hover points; empty clusters are dropped.
     Sweeps until no centre moves tol_m (5 cm: on ten 500-IoTD layouts the plans' energy
     within 0.4% of 1 cm's, mixed in sign, in 15-23 sweeps instead of 21-36; at 20 cm one
@@ -264,8 +277,9 @@ def _compact(centres: np.ndarray, labels: np.ndarray) -> tuple[np.ndarray, np.nd
     return centres[used], labels
 
 
-def polish_centres(xy: np.ndarray, labels: np.ndarray, centres: np.ndarray, params: Params,
-                   steps: int = 5) -> np.ndarray:
+def polish_centres(
+    xy: np.ndarray, labels: np.ndarray, centres: np.ndarray, params: Params, steps: int = 5
+) -> np.ndarray:
     """With the association fixed, move each centre to minimise its members' path loss
     (the fixed-point step over each centre's own members: O(n) per step)."""
     k = centres.shape[0]
@@ -273,8 +287,13 @@ def polish_centres(xy: np.ndarray, labels: np.ndarray, centres: np.ndarray, para
         s = ((centres[labels] - xy) ** 2).sum(axis=1)
         _, slope = _loss_and_slope(s, params)
         total = np.bincount(labels, weights=slope, minlength=k)
-        new = np.column_stack([np.bincount(labels, weights=slope * xy[:, 0], minlength=k),
-                               np.bincount(labels, weights=slope * xy[:, 1], minlength=k)])
-        centres = np.where(total[:, None] > 0, new / np.where(total > 0, total, 1.0)[:, None],
-                           centres)
+        new = np.column_stack(
+            [
+                np.bincount(labels, weights=slope * xy[:, 0], minlength=k),
+                np.bincount(labels, weights=slope * xy[:, 1], minlength=k),
+            ]
+        )
+        centres = np.where(
+            total[:, None] > 0, new / np.where(total > 0, total, 1.0)[:, None], centres
+        )
     return centres

@@ -36,27 +36,41 @@ def route_energy_j(length_m: float, flight_j_per_m: float, hover_energy_j: float
     return float(length_m) * flight_j_per_m + hover_energy_j
 
 
-def route_violations(subject: str, energy_j: float, data_mb: float, battery_j: float,
-                     storage_mb: float) -> list[Violation]:
+def route_violations(
+    subject: str, energy_j: float, data_mb: float, battery_j: float, storage_mb: float
+) -> list[Violation]:
     """A route over its battery or its storage (within the evaluator's tolerance)."""
     out = []
     if energy_j > battery_j * (1 + REL_TOL):
-        out.append(Violation(kind="battery", subject=subject,
-                             detail=f"needs {energy_j / J_PER_WH:.3f} Wh of "
-                                    f"{battery_j / J_PER_WH:.3f} Wh"))
+        out.append(
+            Violation(
+                kind="battery",
+                subject=subject,
+                detail=f"needs {energy_j / J_PER_WH:.3f} Wh of {battery_j / J_PER_WH:.3f} Wh",
+            )
+        )
     if data_mb > storage_mb * (1 + REL_TOL):
-        out.append(Violation(kind="storage", subject=subject,
-                             detail=f"collects {data_mb:.3f} MB of {storage_mb:.3f} MB"))
+        out.append(
+            Violation(
+                kind="storage",
+                subject=subject,
+                detail=f"collects {data_mb:.3f} MB of {storage_mb:.3f} MB",
+            )
+        )
     return out
 
 
-def fleet_violations(n_routes: int, max_uavs: int | None, subject: str = "fleet",
-                     what: str = "max_uavs") -> list[Violation]:
+def fleet_violations(
+    n_routes: int, max_uavs: int | None, subject: str = "fleet", what: str = "max_uavs"
+) -> list[Violation]:
     """More routes than the request's max_uavs (or a fleet type's count)."""
     if max_uavs is None or n_routes <= max_uavs:
         return []
-    return [Violation(kind="too_many_uavs", subject=subject,
-                      detail=f"{n_routes} routes for {what}={max_uavs}")]
+    return [
+        Violation(
+            kind="too_many_uavs", subject=subject, detail=f"{n_routes} routes for {what}={max_uavs}"
+        )
+    ]
 
 
 @dataclass(frozen=True)
@@ -100,8 +114,9 @@ class PlanEvaluation:
         return not self.violations
 
 
-def hover_types(k: int, routes: list[list[int]], route_types: list[int], default: int
-                ) -> np.ndarray:
+def hover_types(
+    k: int, routes: list[list[int]], route_types: list[int], default: int
+) -> np.ndarray:
     """The fleet type serving each hover point: its route's (default where none)."""
     out = np.full(k, default, dtype=np.int64)
     for route, t in zip(routes, route_types, strict=True):
@@ -110,12 +125,21 @@ def hover_types(k: int, routes: list[list[int]], route_types: list[int], default
     return out
 
 
-def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: list[Id],
-             labels: np.ndarray, routes: list[list[int]], charge_s: np.ndarray | None = None,
-             excused: set[int] | None = None, max_uavs: int | None = None,
-             route_types: list[int] | None = None,
-             fleet: list[FleetMember] | None = None, legs: Legs | None = None,
-             starts: list[RouteStart | None] | None = None) -> PlanEvaluation:
+def evaluate(
+    layout: Layout,
+    params: Params,
+    hover_xy: np.ndarray,
+    hover_ids: list[Id],
+    labels: np.ndarray,
+    routes: list[list[int]],
+    charge_s: np.ndarray | None = None,
+    excused: set[int] | None = None,
+    max_uavs: int | None = None,
+    route_types: list[int] | None = None,
+    fleet: list[FleetMember] | None = None,
+    legs: Legs | None = None,
+    starts: list[RouteStart | None] | None = None,
+) -> PlanEvaluation:
     """Figures of a plan.
 
     labels: hover index per IoTD (-1: not served); routes: hover indices per UAV;
@@ -134,25 +158,56 @@ def evaluate(layout: Layout, params: Params, hover_xy: np.ndarray, hover_ids: li
     htype = hover_types(k, routes, route_types, layout.design if len(fleet) > 1 else 0)
     h = _hover_figures(layout, hover_xy, labels, htype, fleet, charge_s)
     served = labels >= 0
-    violations = _coverage_violations(layout, labels, served, h.collect_s[served], routes,
-                                      hover_ids, k, excused or set())
+    violations = _coverage_violations(
+        layout, labels, served, h.collect_s[served], routes, hover_ids, k, excused or set()
+    )
     rf = _RouteFigures()
     for r, route in enumerate(routes):
-        violations += rf.add(f"uav {r}", fleet[route_types[r]], route, layout, hover_xy,
-                             hover_ids, h, legs, starts[r] if starts else None)
+        violations += rf.add(
+            f"uav {r}",
+            fleet[route_types[r]],
+            route,
+            layout,
+            hover_xy,
+            hover_ids,
+            h,
+            legs,
+            starts[r] if starts else None,
+        )
     for t, member in enumerate(fleet):
         n_t = sum(1 for r, route in enumerate(routes) if route and route_types[r] == t)
-        violations += (fleet_violations(n_t, member.count) if len(fleet) == 1 else
-                       fleet_violations(n_t, member.count, f"fleet {member.name}", "count"))
-    total = EnergyParts(flight=sum(p.flight for p in rf.parts),
-                        hover=sum(p.hover for p in rf.parts),
-                        transfer=sum(p.transfer for p in rf.parts), total=0.0)
+        violations += (
+            fleet_violations(n_t, member.count)
+            if len(fleet) == 1
+            else fleet_violations(n_t, member.count, f"fleet {member.name}", "count")
+        )
+    total = EnergyParts(
+        flight=sum(p.flight for p in rf.parts),
+        hover=sum(p.hover for p in rf.parts),
+        transfer=sum(p.transfer for p in rf.parts),
+        total=0.0,
+    )
     total.total = total.flight + total.hover + total.transfer
-    return PlanEvaluation(h.data, h.charge_s, h.max_tc, h.e_hover, h.hover_part,
-                          h.transfer_part, h.collect_s, h.harvested, np.asarray(rf.lengths),
-                          np.asarray(rf.flights), np.asarray(rf.data), rf.parts,
-                          np.asarray(rf.used), rf.steps, total, float(sum(rf.lengths)),
-                          violations, htype)
+    return PlanEvaluation(
+        h.data,
+        h.charge_s,
+        h.max_tc,
+        h.e_hover,
+        h.hover_part,
+        h.transfer_part,
+        h.collect_s,
+        h.harvested,
+        np.asarray(rf.lengths),
+        np.asarray(rf.flights),
+        np.asarray(rf.data),
+        rf.parts,
+        np.asarray(rf.used),
+        rf.steps,
+        total,
+        float(sum(rf.lengths)),
+        violations,
+        htype,
+    )
 
 
 @dataclass
@@ -170,9 +225,14 @@ class _HoverFigures:
     harvested: np.ndarray
 
 
-def _hover_figures(layout: Layout, hover_xy: np.ndarray, labels: np.ndarray,
-                   htype: np.ndarray, fleet: list[FleetMember],
-                   charge_s: np.ndarray | None) -> _HoverFigures:
+def _hover_figures(
+    layout: Layout,
+    hover_xy: np.ndarray,
+    labels: np.ndarray,
+    htype: np.ndarray,
+    fleet: list[FleetMember],
+    charge_s: np.ndarray | None,
+) -> _HoverFigures:
     """P1's figures with the serving type's parameters (charge_s: T^E per hover point;
     None: P1 solved here)."""
     k = hover_xy.shape[0]
@@ -209,8 +269,9 @@ def _hover_figures(layout: Layout, hover_xy: np.ndarray, labels: np.ndarray,
     all_tc[served] = tc
     harvested = np.full(layout.n, np.nan)
     harvested[served] = harvested_s
-    return _HoverFigures(data, charge, max_tc, e_hover, hover_part, transfer_part, all_tc,
-                         harvested)
+    return _HoverFigures(
+        data, charge, max_tc, e_hover, hover_part, transfer_part, all_tc, harvested
+    )
 
 
 @dataclass
@@ -224,9 +285,18 @@ class _RouteFigures:
     used: list[float] = field(default_factory=list)
     steps: list[list[Step]] = field(default_factory=list)
 
-    def add(self, name: str, member: FleetMember, route: list[int], layout: Layout,
-            hover_xy: np.ndarray, hover_ids: list[Id], h: _HoverFigures,
-            legs: Legs | None, start: RouteStart | None = None) -> list[Violation]:
+    def add(
+        self,
+        name: str,
+        member: FleetMember,
+        route: list[int],
+        layout: Layout,
+        hover_xy: np.ndarray,
+        hover_ids: list[Id],
+        h: _HoverFigures,
+        legs: Legs | None,
+        start: RouteStart | None = None,
+    ) -> list[Violation]:
         """The next route's figures; returns its battery and storage violations."""
         k = hover_xy.shape[0]
         u = member.params.uav
@@ -234,18 +304,32 @@ class _RouteFigures:
         idx = np.asarray([x for x in route if 0 <= x < k], dtype=np.int64)
         begin = k + member.depot if start is None or start.leg is None else start.leg
         flown = None if legs is None else flown_legs(legs, begin, idx, k + member.depot)
-        self.steps.append(timeline(depot, hover_xy, [hover_ids[x] for x in idx], idx,
-                                   h.charge_s + h.max_tc, h.e_hover, h.data, member.params,
-                                   flown, start))
+        self.steps.append(
+            timeline(
+                depot,
+                hover_xy,
+                [hover_ids[x] for x in idx],
+                idx,
+                h.charge_s + h.max_tc,
+                h.e_hover,
+                h.data,
+                member.params,
+                flown,
+                start,
+            )
+        )
         if flown is None:
             first = depot if start is None else start.xy
             pts = np.vstack([first, hover_xy[idx], depot])
             length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
         else:
             length = float(np.cumsum(flown[0])[-1])
-        e = EnergyParts(flight=float(flight_energy_j(length, member.params)),
-                        hover=float(h.hover_part[idx].sum()),
-                        transfer=float(h.transfer_part[idx].sum()), total=0.0)
+        e = EnergyParts(
+            flight=float(flight_energy_j(length, member.params)),
+            hover=float(h.hover_part[idx].sum()),
+            transfer=float(h.transfer_part[idx].sum()),
+            total=0.0,
+        )
         e.total = e.flight + e.hover + e.transfer
         self.lengths.append(length)
         self.flights.append(length / u.speed_mps)
@@ -256,53 +340,99 @@ class _RouteFigures:
             return route_violations(name, e.total, self.data[-1], u.usable_j, u.storage_mb)
         # in flight: the pack as it is, less the reserve; the storage less what is on board
         self.used.append((u.battery_j - start.battery_j + e.total) / u.battery_j)
-        return route_violations(name, e.total, self.data[-1],
-                                start.battery_j - (u.battery_j - u.usable_j),
-                                u.storage_mb - start.data_mb)
+        return route_violations(
+            name,
+            e.total,
+            self.data[-1],
+            start.battery_j - (u.battery_j - u.usable_j),
+            u.storage_mb - start.data_mb,
+        )
 
 
-def _coverage_violations(layout: Layout, labels: np.ndarray, served: np.ndarray,
-                         tc: np.ndarray, routes: list[list[int]], hover_ids: list[Id], k: int,
-                         excused: set[int]) -> list[Violation]:
+def _coverage_violations(
+    layout: Layout,
+    labels: np.ndarray,
+    served: np.ndarray,
+    tc: np.ndarray,
+    routes: list[list[int]],
+    hover_ids: list[Id],
+    k: int,
+    excused: set[int],
+) -> list[Violation]:
     """IoTDs unserved or unable to upload, hover points visited twice, never or unknown."""
     violations: list[Violation] = []
     for i in np.flatnonzero(~served):
         if int(i) not in excused:
-            violations.append(Violation(kind="iotd_unserved", subject=str(layout.ids[i]),
-                                        detail="IoTD has no hover point"))
+            violations.append(
+                Violation(
+                    kind="iotd_unserved",
+                    subject=str(layout.ids[i]),
+                    detail="IoTD has no hover point",
+                )
+            )
     for i in np.flatnonzero(served)[~np.isfinite(tc)]:
-        violations.append(Violation(kind="charge_too_short", subject=str(layout.ids[i]),
-                                    detail="the charge time leaves too little energy to "
-                                           "upload the data"))
+        violations.append(
+            Violation(
+                kind="charge_too_short",
+                subject=str(layout.ids[i]),
+                detail="the charge time leaves too little energy to upload the data",
+            )
+        )
     visits = Counter(h for r in routes for h in r)
     has_iotds = np.bincount(labels[served], minlength=k) > 0
     for h in range(k):
         if visits[h] > 1:
-            violations.append(Violation(kind="hover_visited_twice", subject=str(hover_ids[h]),
-                                        detail=f"visited {visits[h]} times"))
+            violations.append(
+                Violation(
+                    kind="hover_visited_twice",
+                    subject=str(hover_ids[h]),
+                    detail=f"visited {visits[h]} times",
+                )
+            )
         if visits[h] == 0 and has_iotds[h]:
-            violations.append(Violation(kind="hover_not_visited", subject=str(hover_ids[h]),
-                                        detail="serves IoTDs but no route visits it"))
+            violations.append(
+                Violation(
+                    kind="hover_not_visited",
+                    subject=str(hover_ids[h]),
+                    detail="serves IoTDs but no route visits it",
+                )
+            )
     bad = [h for h in visits if not 0 <= h < k]
     if bad:
-        violations.append(Violation(kind="unknown_hover", subject=str(bad[:5]),
-                                    detail="routes name hover points that do not exist"))
+        violations.append(
+            Violation(
+                kind="unknown_hover",
+                subject=str(bad[:5]),
+                detail="routes name hover points that do not exist",
+            )
+        )
     return violations
 
 
-def flown_legs(legs: Legs, depot: int, route: np.ndarray, end: int | None = None
-               ) -> tuple[np.ndarray, list[np.ndarray]]:
+def flown_legs(
+    legs: Legs, depot: int, route: np.ndarray, end: int | None = None
+) -> tuple[np.ndarray, list[np.ndarray]]:
     """Each leg's length and bends on depot, route, end (indices into `legs`; end: the
     depot when not given)."""
     seq = np.r_[depot, route, depot if end is None else end].astype(np.int64)
-    return (legs.dist[seq[:-1], seq[1:]],
-            [legs.path(int(a), int(b)) for a, b in itertools.pairwise(seq.tolist())])
+    return (
+        legs.dist[seq[:-1], seq[1:]],
+        [legs.path(int(a), int(b)) for a, b in itertools.pairwise(seq.tolist())],
+    )
 
 
-def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.ndarray,
-             hover_s: np.ndarray, hover_j: np.ndarray, data_mb: np.ndarray,
-             params: Params, flown: tuple[np.ndarray, list[np.ndarray]] | None = None,
-             start: RouteStart | None = None) -> list[Step]:
+def timeline(
+    depot: np.ndarray,
+    hover_xy: np.ndarray,
+    ids: list[Id],
+    route: np.ndarray,
+    hover_s: np.ndarray,
+    hover_j: np.ndarray,
+    data_mb: np.ndarray,
+    params: Params,
+    flown: tuple[np.ndarray, list[np.ndarray]] | None = None,
+    start: RouteStart | None = None,
+) -> list[Step]:
     """A route's steps: take-off, each hover (hover_s long, hover_j spent, data_mb
     collected), landing; flight at the UAV's speed and energy per metre. flown: the legs'
     lengths and bends (`flown_legs`) where zones bend them; a bend is a `via` step.
@@ -314,10 +444,20 @@ def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.n
     t = dist = energy = 0.0
     battery = u.battery_j if start is None else start.battery_j
     data = 0.0 if start is None else start.data_mb
-    out = [Step(type="start", x=float(first[0]), y=float(first[1]),
-                altitude_m=0.0 if start is None else u.altitude_m, arrival_s=0.0,
-                departure_s=0.0, distance_m=0.0, energy_used_j=0.0, battery_left_j=battery,
-                data_mb=data)]
+    out = [
+        Step(
+            type="start",
+            x=float(first[0]),
+            y=float(first[1]),
+            altitude_m=0.0 if start is None else u.altitude_m,
+            arrival_s=0.0,
+            departure_s=0.0,
+            distance_m=0.0,
+            energy_used_j=0.0,
+            battery_left_j=battery,
+            data_mb=data,
+        )
+    ]
 
     def bends(j: int) -> float:
         """via steps of leg j; returns the metres flown on it up to its last bend."""
@@ -330,10 +470,20 @@ def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.n
             done += seg
             t += seg / u.speed_mps
             energy += seg * u.flight_j_per_m
-            out.append(Step(type="via", x=float(b[0]), y=float(b[1]), altitude_m=u.altitude_m,
-                            arrival_s=t, departure_s=t, distance_m=dist + done,
-                            energy_used_j=energy, battery_left_j=battery - energy,
-                            data_mb=data))
+            out.append(
+                Step(
+                    type="via",
+                    x=float(b[0]),
+                    y=float(b[1]),
+                    altitude_m=u.altitude_m,
+                    arrival_s=t,
+                    departure_s=t,
+                    distance_m=dist + done,
+                    energy_used_j=energy,
+                    battery_left_j=battery - energy,
+                    data_mb=data,
+                )
+            )
             here = b
         return done
 
@@ -346,15 +496,37 @@ def timeline(depot: np.ndarray, hover_xy: np.ndarray, ids: list[Id], route: np.n
         t += float(hover_s[h])
         energy += float(hover_j[h])
         data += float(data_mb[h])
-        out.append(Step(type="hover", hover_point_id=ids[j], x=float(pts[j + 1, 0]),
-                        y=float(pts[j + 1, 1]), altitude_m=u.altitude_m, arrival_s=arrival,
-                        departure_s=t, distance_m=dist, energy_used_j=energy,
-                        battery_left_j=battery - energy, data_mb=data))
+        out.append(
+            Step(
+                type="hover",
+                hover_point_id=ids[j],
+                x=float(pts[j + 1, 0]),
+                y=float(pts[j + 1, 1]),
+                altitude_m=u.altitude_m,
+                arrival_s=arrival,
+                departure_s=t,
+                distance_m=dist,
+                energy_used_j=energy,
+                battery_left_j=battery - energy,
+                data_mb=data,
+            )
+        )
     done = bends(len(route))
     dist += float(legs[-1])
     t += float(legs[-1] - done) / u.speed_mps
     energy += float(legs[-1] - done) * u.flight_j_per_m
-    out.append(Step(type="end", x=float(depot[0]), y=float(depot[1]), altitude_m=0.0,
-                    arrival_s=t, departure_s=t, distance_m=dist, energy_used_j=energy,
-                    battery_left_j=battery - energy, data_mb=data))
+    out.append(
+        Step(
+            type="end",
+            x=float(depot[0]),
+            y=float(depot[1]),
+            altitude_m=0.0,
+            arrival_s=t,
+            departure_s=t,
+            distance_m=dist,
+            energy_used_j=energy,
+            battery_left_j=battery - energy,
+            data_mb=data,
+        )
+    )
     return out

@@ -39,13 +39,22 @@ class SolvedP1:
 
     def for_(self, key: tuple, xy: np.ndarray, labels: np.ndarray) -> Allocation | None:
         """The allocation when it was solved for these inputs, else None."""
-        same = (key == self.key and xy.shape == self.xy.shape and np.array_equal(xy, self.xy)
-                and np.array_equal(labels, self.labels))
+        same = (
+            key == self.key
+            and xy.shape == self.xy.shape
+            and np.array_equal(xy, self.xy)
+            and np.array_equal(labels, self.labels)
+        )
         return self.allocation if same else None
 
-
-    def after_moves(self, layout: Layout, xy: np.ndarray, labels: np.ndarray,
-                    changed: np.ndarray, params: Params) -> SolvedP1:
+    def after_moves(
+        self,
+        layout: Layout,
+        xy: np.ndarray,
+        labels: np.ndarray,
+        changed: np.ndarray,
+        params: Params,
+    ) -> SolvedP1:
         """P1 for hover points xy and labels that differ from these only at the hover points
         `changed` (moved, or with IoTDs taken away): those solved again, the rest kept.
         Each hover point's P1 is its own, so this is what solving all of them gives."""
@@ -58,8 +67,11 @@ class SolvedP1:
         collect = np.zeros(labels.shape[0])
         collect[self.labels >= 0] = old.collect_s
         collect[sub >= 0] = part.collect_s
-        charge, max_collect, energy = (old.charge_s.copy(), old.max_collect_s.copy(),
-                                       old.hover_energy_j.copy())
+        charge, max_collect, energy = (
+            old.charge_s.copy(),
+            old.max_collect_s.copy(),
+            old.hover_energy_j.copy(),
+        )
         charge[changed], max_collect[changed] = part.charge_s, part.max_collect_s
         energy[changed] = part.hover_energy_j
         alloc = Allocation(charge, collect[labels >= 0], max_collect, energy)
@@ -68,22 +80,35 @@ class SolvedP1:
 
 def p1_key(params: Params) -> tuple:
     u = params.uav
-    return (u.altitude_m, u.transmit_power_w, u.hover_power_w,
-            tuple(sorted(params.channel.model_dump().items())))
+    return (
+        u.altitude_m,
+        u.transmit_power_w,
+        u.hover_power_w,
+        tuple(sorted(params.channel.model_dump().items())),
+    )
 
 
-def allocate_for(layout: Layout, xy: np.ndarray, labels: np.ndarray,
-                 params: Params) -> Allocation:
+def allocate_for(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params) -> Allocation:
     """P1 for hover points xy with the given association (IoTDs with label -1 skipped)."""
     served = labels >= 0
     horizontal = np.hypot(*(layout.xy[served] - xy[labels[served]]).T)
-    return allocate(expected_gain(horizontal, params), mb_to_bits(layout.data_mb[served]),
-                    labels[served], xy.shape[0], params)
+    return allocate(
+        expected_gain(horizontal, params),
+        mb_to_bits(layout.data_mb[served]),
+        labels[served],
+        xy.shape[0],
+        params,
+    )
 
 
-def _breaks_alone(layout: Layout, xy: np.ndarray, labels: np.ndarray,
-                  data_mb: np.ndarray, energy_j: np.ndarray,
-                  params: Params) -> tuple[np.ndarray, np.ndarray]:
+def _breaks_alone(
+    layout: Layout,
+    xy: np.ndarray,
+    labels: np.ndarray,
+    data_mb: np.ndarray,
+    energy_j: np.ndarray,
+    params: Params,
+) -> tuple[np.ndarray, np.ndarray]:
     """Which hover points no UAV can serve alone: over the storage, or over the battery
     with the flight out and back. For a fleet: over every type's storage, or over every
     type's battery from its own depot with its own P1 energy (energy_j is the design
@@ -94,10 +119,14 @@ def _breaks_alone(layout: Layout, xy: np.ndarray, labels: np.ndarray,
     storage = max(m.params.uav.storage_mb for m in layout.fleet)
     over_energy = np.ones(xy.shape[0], dtype=bool)
     for i, member in enumerate(layout.fleet):
-        e = energy_j if i == layout.design else \
-            allocate_for(layout, xy, labels, member.params).hover_energy_j
-        out_back = flight_energy_j(2.0 * np.hypot(*(xy - layout.depots_xy[member.depot]).T),
-                                   member.params)
+        e = (
+            energy_j
+            if i == layout.design
+            else allocate_for(layout, xy, labels, member.params).hover_energy_j
+        )
+        out_back = flight_energy_j(
+            2.0 * np.hypot(*(xy - layout.depots_xy[member.depot]).T), member.params
+        )
         over_energy &= out_back + e > member.params.uav.usable_j
     return data_mb > storage, over_energy
 
@@ -107,25 +136,41 @@ def _out_back_j(layout: Layout, xy: np.ndarray, params: Params) -> np.ndarray:
     return flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
 
 
-def _alone_reason(layout: Layout, xy: np.ndarray, k: int | np.integer, over_data: bool,
-                  data_mb: float, energy_j: float, params: Params) -> Reason:
+def _alone_reason(
+    layout: Layout,
+    xy: np.ndarray,
+    k: int | np.integer,
+    over_data: bool,
+    data_mb: float,
+    energy_j: float,
+    params: Params,
+) -> Reason:
     """Why hover point k cannot be served by one UAV alone."""
     if len(layout.fleet) > 1:
         if over_data:
-            return Reason("storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds every "
-                          "UAV type's storage")
-        flights = [float(flight_energy_j(2.0 * np.hypot(*(xy[k] - layout.depots_xy[m.depot])),
-                                         m.params)) > m.params.uav.usable_j
-                   for m in layout.fleet]
-        return battery_reason("no UAV type can fly out from its depot, hover there and come "
-                              "back on one battery", all(flights))
+            return Reason(
+                "storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds every UAV type's storage"
+            )
+        flights = [
+            float(flight_energy_j(2.0 * np.hypot(*(xy[k] - layout.depots_xy[m.depot])), m.params))
+            > m.params.uav.usable_j
+            for m in layout.fleet
+        ]
+        return battery_reason(
+            "no UAV type can fly out from its depot, hover there and come back on one battery",
+            all(flights),
+        )
     if over_data:
-        return Reason("storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds the UAV "
-                      f"storage {params.uav.storage_mb:.3f} MB")
-    flight = float(_out_back_j(layout, xy[k:k + 1], params)[0])
-    return battery_reason(f"hover energy {energy_j / J_PER_WH:.2f} Wh plus the flight there "
-                          f"and back ({flight / J_PER_WH:.2f} Wh) exceeds one battery",
-                          flight > params.uav.usable_j)
+        return Reason(
+            "storage_exceeded_alone",
+            f"data {data_mb:.3f} MB exceeds the UAV storage {params.uav.storage_mb:.3f} MB",
+        )
+    flight = float(_out_back_j(layout, xy[k : k + 1], params)[0])
+    return battery_reason(
+        f"hover energy {energy_j / J_PER_WH:.2f} Wh plus the flight there "
+        f"and back ({flight / J_PER_WH:.2f} Wh) exceeds one battery",
+        flight > params.uav.usable_j,
+    )
 
 
 def _two_means(pts: np.ndarray) -> np.ndarray:
@@ -145,8 +190,9 @@ def _two_means(pts: np.ndarray) -> np.ndarray:
     return lab
 
 
-def _split_in_two(layout: Layout, xy: np.ndarray, labels: np.ndarray, cand: np.ndarray,
-                  params: Params) -> tuple[np.ndarray, np.ndarray, list[Any]]:
+def _split_in_two(
+    layout: Layout, xy: np.ndarray, labels: np.ndarray, cand: np.ndarray, params: Params
+) -> tuple[np.ndarray, np.ndarray, list[Any]]:
     """Each hover point of cand cut in two (2-means of its IoTDs), the new halves after
     the old points, every centre polished: (the trial centres, labels, and the hover point
     each new one split from)."""
@@ -162,15 +208,20 @@ def _split_in_two(layout: Layout, xy: np.ndarray, labels: np.ndarray, cand: np.n
     trial_xy = np.vstack([xy, np.asarray(new_xy)]) if new_xy else xy.copy()
     for k in cand:  # re-centre the remaining halves on their members
         trial_xy[k] = layout.xy[new_labels == k].mean(axis=0)
-    trial_xy = polish_centres(layout.xy[new_labels >= 0], new_labels[new_labels >= 0],
-                              trial_xy, params)
+    trial_xy = polish_centres(
+        layout.xy[new_labels >= 0], new_labels[new_labels >= 0], trial_xy, params
+    )
     return trial_xy, new_labels, owner
 
 
-def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
-           beneficial: bool, max_rounds: int = 12) -> tuple[np.ndarray, np.ndarray,
-                                                            dict[int, Reason], int,
-                                                            SolvedP1 | None]:
+def refine(
+    layout: Layout,
+    xy: np.ndarray,
+    labels: np.ndarray,
+    params: Params,
+    beneficial: bool,
+    max_rounds: int = 12,
+) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int, SolvedP1 | None]:
     """Split hover points that break storage or battery alone, and (beneficial=True) those
     whose hover energy exceeds that of two halves plus the flight between them (there and
     back, an upper bound of the detour). Single IoTDs that still break are unassigned.
@@ -183,16 +234,23 @@ def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
         alloc = allocate_for(layout, xy, labels, params)
         solved = SolvedP1(p1_key(params), xy.copy(), labels.copy(), alloc)
         served = labels >= 0
-        data = np.bincount(labels[served], weights=layout.data_mb[served],
-                           minlength=xy.shape[0])
+        data = np.bincount(labels[served], weights=layout.data_mb[served], minlength=xy.shape[0])
         count = np.bincount(labels[served], minlength=xy.shape[0])
-        over_data, over_energy = _breaks_alone(layout, xy, labels, data, alloc.hover_energy_j,
-                                               params)
+        over_data, over_energy = _breaks_alone(
+            layout, xy, labels, data, alloc.hover_energy_j, params
+        )
         must = over_data | over_energy
         for k in np.flatnonzero(must & (count == 1)):
             i = int(np.flatnonzero(labels == k)[0])
-            unassigned[i] = _alone_reason(layout, xy, k, bool(over_data[k]), float(data[k]),
-                                          float(alloc.hover_energy_j[k]), params)
+            unassigned[i] = _alone_reason(
+                layout,
+                xy,
+                k,
+                bool(over_data[k]),
+                float(data[k]),
+                float(alloc.hover_energy_j[k]),
+                params,
+            )
             labels[i] = -1
         cand = np.flatnonzero((must | beneficial) & (count >= 2))
         if cand.size == 0:
@@ -203,13 +261,14 @@ def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
         for j, k in enumerate(owner):
             b = xy.shape[0] + j
             gap = flight_energy_j(2.0 * np.hypot(*(trial_xy[k] - trial_xy[b])), params)
-            better = trial.hover_energy_j[k] + trial.hover_energy_j[b] + gap < \
-                alloc.hover_energy_j[k]
+            better = (
+                trial.hover_energy_j[k] + trial.hover_energy_j[b] + gap < alloc.hover_energy_j[k]
+            )
             if must[k] or better:
                 accept[k] = accept[b] = True
         if not accept.any():
             break
-        keep_new = accept[xy.shape[0]:]
+        keep_new = accept[xy.shape[0] :]
         for j, k in enumerate(owner):
             if not keep_new[j]:
                 new_labels[new_labels == xy.shape[0] + j] = k
@@ -217,30 +276,36 @@ def refine(layout: Layout, xy: np.ndarray, labels: np.ndarray, params: Params,
         kept = np.r_[np.ones(xy.shape[0], dtype=bool), keep_new]
         remap[kept] = np.arange(kept.sum())
         labels = np.where(new_labels >= 0, remap[np.maximum(new_labels, 0)], -1)
-        xy = np.vstack([np.where(accept[:xy.shape[0], None], trial_xy[:xy.shape[0]], xy),
-                        trial_xy[xy.shape[0]:][keep_new]])
+        xy = np.vstack(
+            [
+                np.where(accept[: xy.shape[0], None], trial_xy[: xy.shape[0]], xy),
+                trial_xy[xy.shape[0] :][keep_new],
+            ]
+        )
         xy = polish_centres(layout.xy[labels >= 0], labels[labels >= 0], xy, params)
         splits += int(keep_new.sum())
     return xy, labels, unassigned, splits, solved
 
 
-def _flight_estimate_j(layout: Layout, xy: np.ndarray, data: np.ndarray,
-                       energy_j: np.ndarray, params: Params) -> float:
+def _flight_estimate_j(
+    layout: Layout, xy: np.ndarray, data: np.ndarray, energy_j: np.ndarray, params: Params
+) -> float:
     """Flight energy of a savings construction: the cheap yardstick of the K search."""
     from .routing.construction import savings
     from .routing.problem import RoutingProblem
 
     u = params.uav
-    problem = RoutingProblem.from_energy(layout.depot, xy, data, energy_j, u.storage_mb,
-                                         u.usable_j, u.flight_j_per_m)
+    problem = RoutingProblem.from_energy(
+        layout.depot, xy, data, energy_j, u.storage_mb, u.usable_j, u.flight_j_per_m
+    )
     nodes = [i + 1 for i in range(xy.shape[0]) if problem.alone_fits()[i + 1]]
     routes = savings(problem, nodes)
     return float(flight_energy_j(sum(problem.route_length(r) for r in routes), params))
 
 
-def _lsfcm(layout: Layout, k: int, params: Params, seed: int,
-           beneficial: bool) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int,
-                                      SolvedP1 | None]:
+def _lsfcm(
+    layout: Layout, k: int, params: Params, seed: int, beneficial: bool
+) -> tuple[np.ndarray, np.ndarray, dict[int, Reason], int, SolvedP1 | None]:
     c = ls_fcm(layout.xy, k, params, seed=seed)
     return refine(layout, c.centres, c.labels, params, beneficial)
 
@@ -257,14 +322,17 @@ def choose_hover_points(layout: Layout) -> HoverPoints:
     if layout.explicit_ids:
         return _explicit(layout)
     if layout.hover_count is not None:
-        xy, labels, unassigned, splits, solved = _lsfcm(layout, layout.hover_count, params,
-                                                        seed, False)
+        xy, labels, unassigned, splits, solved = _lsfcm(
+            layout, layout.hover_count, params, seed, False
+        )
         notes = [f"LS-FCM with K={layout.hover_count}"]
         if splits:
-            notes.append(f"{splits} hover points split off clusters that broke storage or "
-                         "battery alone")
-        return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm", notes,
-                           solved=solved)
+            notes.append(
+                f"{splits} hover points split off clusters that broke storage or battery alone"
+            )
+        return HoverPoints(
+            list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm", notes, solved=solved
+        )
     best: tuple[float, int, tuple] | None = None
     tried = []
     for k in auto_k_candidates(layout.n):
@@ -274,20 +342,23 @@ def choose_hover_points(layout: Layout) -> HoverPoints:
             alloc = allocate_for(layout, xy, labels, params)
             solved = SolvedP1(p1_key(params), xy.copy(), labels.copy(), alloc)
         served = labels >= 0
-        data = np.bincount(labels[served], weights=layout.data_mb[served],
-                           minlength=xy.shape[0])
+        data = np.bincount(labels[served], weights=layout.data_mb[served], minlength=xy.shape[0])
         total = float(alloc.hover_energy_j.sum()) + _flight_estimate_j(
-            layout, xy, data, alloc.hover_energy_j, params)
+            layout, xy, data, alloc.hover_energy_j, params
+        )
         total += 1e12 * len(unassigned)  # never prefer leaving IoTDs out
         tried.append(f"K0={k}->{xy.shape[0]}: {total / J_PER_WH:.2f} Wh")
         if best is None or total < best[0]:
             best = (total, k, (xy, labels, unassigned, solved))
     assert best is not None
     xy, labels, unassigned, solved = best[2]
-    notes = [f"auto K: LS-FCM from K0 in {auto_k_candidates(layout.n)} with energy-driven "
-             f"splits, estimated totals {'; '.join(tried)}; chose K={xy.shape[0]}"]
-    return HoverPoints(list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm-auto", notes,
-                       solved=solved)
+    notes = [
+        f"auto K: LS-FCM from K0 in {auto_k_candidates(layout.n)} with energy-driven "
+        f"splits, estimated totals {'; '.join(tried)}; chose K={xy.shape[0]}"
+    ]
+    return HoverPoints(
+        list(range(xy.shape[0])), xy, labels, unassigned, "ls-fcm-auto", notes, solved=solved
+    )
 
 
 def _explicit(layout: Layout) -> HoverPoints:
@@ -302,16 +373,29 @@ def _explicit(layout: Layout) -> HoverPoints:
         source = "explicit"
     alloc = allocate_for(layout, xy, labels, params)
     data = np.bincount(labels, weights=layout.data_mb, minlength=xy.shape[0])
-    over_data, over_energy = _breaks_alone(layout, xy, labels, data, alloc.hover_energy_j,
-                                           params)
+    over_data, over_energy = _breaks_alone(layout, xy, labels, data, alloc.hover_energy_j, params)
     unassigned: dict[int, Reason] = {}
     left_with: dict[int, int] = {}
     for k in np.flatnonzero(over_data | over_energy):
-        why = _alone_reason(layout, xy, k, bool(over_data[k]), float(data[k]),
-                            float(alloc.hover_energy_j[k]), params).about(f"hover point {ids[k]}")
+        why = _alone_reason(
+            layout,
+            xy,
+            k,
+            bool(over_data[k]),
+            float(data[k]),
+            float(alloc.hover_energy_j[k]),
+            params,
+        ).about(f"hover point {ids[k]}")
         for i in np.flatnonzero(labels == k):
             unassigned[int(i)] = why
             left_with[int(i)] = int(k)
             labels[i] = -1
-    return HoverPoints(ids, xy, labels, unassigned, source, [f"{len(ids)} explicit hover "
-                                                             f"points ({source})"], left_with)
+    return HoverPoints(
+        ids,
+        xy,
+        labels,
+        unassigned,
+        source,
+        [f"{len(ids)} explicit hover points ({source})"],
+        left_with,
+    )

@@ -74,10 +74,15 @@ class Layout:
         self.depot_ids: list[Id] = [d.id for d in depots]
         self.depots_xy = self.metres(depots)
         index = {d: i for i, d in enumerate(self.depot_ids)}
-        self.fleet = [FleetMember(f.id, Params(uav=f.uav, channel=req.channel),
-                                  0 if f.depot is None else index[f.depot],
-                                  _route_cap(f.count, f.uav))
-                      for f in req.fleet_list()]
+        self.fleet = [
+            FleetMember(
+                f.id,
+                Params(uav=f.uav, channel=req.channel),
+                0 if f.depot is None else index[f.depot],
+                _route_cap(f.count, f.uav),
+            )
+            for f in req.fleet_list()
+        ]
         self.design = req.design_index
         self.depot = self.depots_xy[self.fleet[self.design].depot]
         self.params = req.params  # the design type's (hover points are chosen for it)
@@ -90,16 +95,26 @@ class Layout:
         self.explicit_xy = self.metres(pts) if pts else np.zeros((0, 2))
         # explicit points with their IoTDs: each IoTD's point (-1: none); None: not given
         self.explicit_labels = _explicit_labels(pts, self.ids)
-        self.options = PlanOptions(req.method, req.time_limit_s, req.seed, req.agentic_config,
-                                   req.start_time, req.objective, req.makespan_limit_s,
-                                   req.makespan_tolerance_pct)
+        self.options = PlanOptions(
+            req.method,
+            req.time_limit_s,
+            req.seed,
+            req.agentic_config,
+            req.start_time,
+            req.objective,
+            req.makespan_limit_s,
+            req.makespan_tolerance_pct,
+        )
         if self.projected:
             far = float(np.hypot(*np.vstack([self.xy, self.depots_xy]).T).max())
             if far > MAX_GEO_RADIUS_M:
-                raise InvalidInput.one("iotds", f"the layout reaches {far / 1000:.0f} km "
-                                        f"from its centre; lat/lon layouts are planned on a "
-                                        f"local frame good to 0.1% within "
-                                        f"{MAX_GEO_RADIUS_M / 1000:.0f} km")
+                raise InvalidInput.one(
+                    "iotds",
+                    f"the layout reaches {far / 1000:.0f} km "
+                    f"from its centre; lat/lon layouts are planned on a "
+                    f"local frame good to 0.1% within "
+                    f"{MAX_GEO_RADIUS_M / 1000:.0f} km",
+                )
         self.margin_m = req.airspace.margin_m
         self.zones = _zones_in_frame(req, self)
         self.zone_polygons = [z.polygon for z in zone_list(req.no_fly_zones)]  # as given
@@ -147,8 +162,7 @@ class Layout:
     def obstacles(self) -> Obstacles | None:
         """The zones that apply to the fleet, grown by the margin (built once, on use)."""
         if self._obstacles is None and self.flown_zones:
-            self._obstacles = airspace_obstacles([z.shape for z in self.flown_zones],
-                                                 self.margin_m)
+            self._obstacles = airspace_obstacles([z.shape for z in self.flown_zones], self.margin_m)
         return self._obstacles
 
 
@@ -163,15 +177,25 @@ def _previous_frame(req: LayoutRequest) -> LocalFrame | None:
     geographic = req.geographic or req.origin is not None
     if (frame.kind == "aeqd") != geographic:
         said = "lat/lon" if frame.kind == "aeqd" else "local metres"
-        raise InvalidInput.one(loc, f"the previous plan is in {said}, the request is not: "
-                               "give the layout in the previous plan's kind", code)
+        raise InvalidInput.one(
+            loc,
+            f"the previous plan is in {said}, the request is not: "
+            "give the layout in the previous plan's kind",
+            code,
+        )
     if frame.kind == "local":
         return None
     assert frame.origin is not None and frame.origin.lat is not None
     if req.origin is not None and (req.origin.lat, req.origin.lon) != (
-            frame.origin.lat, frame.origin.lon):
-        raise InvalidInput.one("origin", "another frame than the previous plan's origin "
-                               f"({frame.origin.lat}, {frame.origin.lon})", code)
+        frame.origin.lat,
+        frame.origin.lon,
+    ):
+        raise InvalidInput.one(
+            "origin",
+            "another frame than the previous plan's origin "
+            f"({frame.origin.lat}, {frame.origin.lon})",
+            code,
+        )
     assert frame.origin.lon is not None
     return LocalFrame(frame.origin.lat, frame.origin.lon)
 
@@ -203,8 +227,11 @@ def _zones_in_frame(req: LayoutRequest, layout: Layout) -> list[Zone]:
     if not zones:
         return []
     frame = layout.frame
-    key = (json.dumps([z.model_dump(mode="json") for z in zones]), layout.projected,
-           None if frame is None else (frame.origin_lat, frame.origin_lon))
+    key = (
+        json.dumps([z.model_dump(mode="json") for z in zones]),
+        layout.projected,
+        None if frame is None else (frame.origin_lat, frame.origin_lon),
+    )
     with _PROJECTED_LOCK:
         kept = _PROJECTED.get(key)
         if kept is not None:
@@ -227,22 +254,31 @@ def _project(zones: list[NoFlyZone], layout: Layout) -> list[Zone]:
     """The zones in the planning frame; a lat/lon request's zones must be in [lon, lat]
     degrees, and within the reach of its frame."""
     if not layout.projected:
-        return project_zones(zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)),
-                             False)
+        return project_zones(
+            zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)), False
+        )
     assert layout.frame is not None
     frame = layout.frame
     for i, zone in enumerate(zones):
         ring_pts = [p for poly in polygons_of(zone.polygon) for r in poly for p in r]
         if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring_pts):
-            raise InvalidInput.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r}: the "
-                                    "request is in lat/lon, so its zones are [lon, lat] "
-                                    "degrees; these positions are not", "invalid_zone")
+            raise InvalidInput.one(
+                f"no_fly_zones.{i}.polygon",
+                f"zone {zone.id!r}: the "
+                "request is in lat/lon, so its zones are [lon, lat] "
+                "degrees; these positions are not",
+                "invalid_zone",
+            )
         near = frame.distance_m([p[1] for p in ring_pts], [p[0] for p in ring_pts]).min()
         if near > FAR_ZONE_M:
-            raise InvalidInput.one(f"no_fly_zones.{i}.polygon", f"zone {zone.id!r} lies "
-                                    f"{near / 1000:.0f} km from the layout's centre; zones "
-                                    f"must come within {FAR_ZONE_M / 1000:.0f} km of it "
-                                    "(leave out the far ones)", "invalid_zone")
+            raise InvalidInput.one(
+                f"no_fly_zones.{i}.polygon",
+                f"zone {zone.id!r} lies "
+                f"{near / 1000:.0f} km from the layout's centre; zones "
+                f"must come within {FAR_ZONE_M / 1000:.0f} km of it "
+                "(leave out the far ones)",
+                "invalid_zone",
+            )
     return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon), True)
 
 
@@ -258,8 +294,11 @@ def _check_depots_clear(layout: Layout) -> None:
             gap = float(shapely.distance(shapely.points(xy), z.shape))
             if gap <= layout.margin_m + 2 * DELTA_M:
                 where = "inside" if gap == 0 else f"{gap:.3f} m from"
-                raise InvalidInput.one(z.loc, f"depot {layout.depot_ids[d]!r} is {where} zone "
-                                        f"{z.id!r}; routes start and end there, so it must "
-                                        f"lie outside it and airspace.margin_m "
-                                        f"({layout.margin_m:g} m) away",
-                                        "depot_in_no_fly_zone")
+                raise InvalidInput.one(
+                    z.loc,
+                    f"depot {layout.depot_ids[d]!r} is {where} zone "
+                    f"{z.id!r}; routes start and end there, so it must "
+                    f"lie outside it and airspace.margin_m "
+                    f"({layout.margin_m:g} m) away",
+                    "depot_in_no_fly_zone",
+                )

@@ -50,16 +50,24 @@ class Planner:
     route: Callable[[RouteTask], RoutingResult]
 
 
-def search_reporter(progress: StageReport, stage: str, hover_energy_j: np.ndarray,
-                    layout: Layout) -> SearchReport:
+def search_reporter(
+    progress: StageReport, stage: str, hover_energy_j: np.ndarray, layout: Layout
+) -> SearchReport:
     """A route search's progress as a stage event, with the best plan's energy."""
     params = Params(uav=layout.fleet[0].params.uav, channel=layout.channel)  # the reference
 
     def report(p: SearchProgress) -> None:
         energy = energy_of_length_j(p.best_length_m, hover_energy_j, params)
-        progress(stage, {"elapsed_s": round(p.elapsed_s, 3), "iteration": p.iterations,
-                         "best_length_m": round(p.best_length_m, 3),
-                         "best_energy_wh": round(energy / J_PER_WH, 6)})
+        progress(
+            stage,
+            {
+                "elapsed_s": round(p.elapsed_s, 3),
+                "iteration": p.iterations,
+                "best_length_m": round(p.best_length_m, 3),
+                "best_energy_wh": round(energy / J_PER_WH, 6),
+            },
+        )
+
     return report
 
 
@@ -70,8 +78,12 @@ def _reporter(task: RouteTask, stage: str = "route") -> SearchReport | None:
 
 
 def _heuristic(task: RouteTask) -> RoutingResult:
-    return solve_heuristic(task.problem, time_limit_s=task.time_limit_s,
-                           seed=task.layout.options.seed, progress=_reporter(task))
+    return solve_heuristic(
+        task.problem,
+        time_limit_s=task.time_limit_s,
+        seed=task.layout.options.seed,
+        progress=_reporter(task),
+    )
 
 
 def _nn2opt(task: RouteTask) -> RoutingResult:
@@ -82,11 +94,17 @@ def _slm(task: RouteTask) -> RoutingResult:
     from .slm.solve import solve_slm
 
     if task.slm is None:
-        raise InvalidInput.one("method", "no SLM model is loaded (the model registry did not "
-                                "load or names no default)")
-    result, info = solve_slm(task.problem, task.slm, time_limit_s=task.time_limit_s,
-                             seed=task.layout.options.seed, progress=_reporter(task),
-                             altitude_m=task.layout.params.uav.altitude_m)
+        raise InvalidInput.one(
+            "method", "no SLM model is loaded (the model registry did not load or names no default)"
+        )
+    result, info = solve_slm(
+        task.problem,
+        task.slm,
+        time_limit_s=task.time_limit_s,
+        seed=task.layout.options.seed,
+        progress=_reporter(task),
+        altitude_m=task.layout.params.uav.altitude_m,
+    )
     task.info.update(info)
     return result
 
@@ -99,37 +117,82 @@ def _agentic(task: RouteTask) -> RoutingResult:
     t0 = time.perf_counter()
     opts = task.layout.options
     start = solve_heuristic(task.problem, time_limit_s=0.5 * task.time_limit_s, seed=opts.seed)
-    cfg = AgenticConfig(config=opts.agentic_config, seed=opts.seed,
-                        time_limit_s=max(0.05, task.time_limit_s - (time.perf_counter() - t0)))
+    cfg = AgenticConfig(
+        config=opts.agentic_config,
+        seed=opts.seed,
+        time_limit_s=max(0.05, task.time_limit_s - (time.perf_counter() - t0)),
+    )
     routed = sorted(i for r in start.routes for i in r)
     if not routed:
         return start
-    res = solve_agentic(task.problem, task.layout.params.uav.flight_j_per_m, cfg, task.llm,
-                        start.routes, _reporter(task, "agentic"))
+    res = solve_agentic(
+        task.problem,
+        task.layout.params.uav.flight_j_per_m,
+        cfg,
+        task.llm,
+        start.routes,
+        _reporter(task, "agentic"),
+    )
     routes = res.routes
     if sorted(i for r in routes for i in r) != routed:  # never trade coverage for length
         routes = start.routes
-    task.info["agentic"] = {"config": cfg.config, "backend": res.backend,
-                            "degraded": res.degraded, "rounds": res.rounds,
-                            "llm_calls": res.llm_calls, "llm_tokens": res.llm_tokens,
-                            "tool_calls": res.tool_calls,
-                            "start_length_m": round(res.start_length_m, 3)}
+    task.info["agentic"] = {
+        "config": cfg.config,
+        "backend": res.backend,
+        "degraded": res.degraded,
+        "rounds": res.rounds,
+        "llm_calls": res.llm_calls,
+        "llm_tokens": res.llm_tokens,
+        "tool_calls": res.tool_calls,
+        "start_length_m": round(res.start_length_m, 3),
+    }
     why = res.stopped_by if start.stopped_by == "converged" else start.stopped_by
     return RoutingResult(routes, start.unrouted, res.rounds, [], why, "agentic")
 
 
-PLANNERS: dict[str, Planner] = {p.name: p for p in [
-    Planner("heuristic", "savings and sweep starts, then the iterated local search until it "
-            "converges (fast mode's planner)", fleets=True, time_limit=True, progress=True,
-            needs=None, route=_heuristic),
-    Planner("nn2opt", "nearest neighbour, then 2-opt: the paper's baseline", fleets=False,
-            time_limit=False, progress=False, needs=None, route=_nn2opt),
-    Planner("slm", "the small transformer's routes (ONNX), polished by the local search",
-            fleets=False, time_limit=True, progress=True, needs="slm", route=_slm),
-    Planner("agentic", "quality mode: the fast plan, then the Initializer / Actor / Critic / "
-            "Reflector loop with its tools", fleets=False, time_limit=True, progress=True,
-            needs="llm", route=_agentic),
-]}
+PLANNERS: dict[str, Planner] = {
+    p.name: p
+    for p in [
+        Planner(
+            "heuristic",
+            "savings and sweep starts, then the iterated local search until it "
+            "converges (fast mode's planner)",
+            fleets=True,
+            time_limit=True,
+            progress=True,
+            needs=None,
+            route=_heuristic,
+        ),
+        Planner(
+            "nn2opt",
+            "nearest neighbour, then 2-opt: the paper's baseline",
+            fleets=False,
+            time_limit=False,
+            progress=False,
+            needs=None,
+            route=_nn2opt,
+        ),
+        Planner(
+            "slm",
+            "the small transformer's routes (ONNX), polished by the local search",
+            fleets=False,
+            time_limit=True,
+            progress=True,
+            needs="slm",
+            route=_slm,
+        ),
+        Planner(
+            "agentic",
+            "quality mode: the fast plan, then the Initializer / Actor / Critic / "
+            "Reflector loop with its tools",
+            fleets=False,
+            time_limit=True,
+            progress=True,
+            needs="llm",
+            route=_agentic,
+        ),
+    ]
+}
 DEFAULT_PLANNER = "heuristic"
 FLEET_PLANNER = "heuristic"  # plans fleets when the request names no method
 
@@ -145,12 +208,16 @@ def planner_for(method: str | None, fleet: bool, asked: bool) -> Planner:
     unless the request itself asked for a planner that cannot plan fleets (a 422)."""
     spec = PLANNERS.get(method or DEFAULT_PLANNER)
     if spec is None:
-        raise InvalidInput.one("method", f"unknown method {method!r} (one of "
-                                f"{', '.join(PLANNERS)})")
+        raise InvalidInput.one(
+            "method", f"unknown method {method!r} (one of {', '.join(PLANNERS)})"
+        )
     if fleet and not spec.fleets:
         if asked:
-            raise InvalidInput.one("method", f"method {spec.name!r} plans one UAV type at "
-                                    "one depot; fleets (several types or depots) are planned "
-                                    f"by {FLEET_PLANNER!r}")
+            raise InvalidInput.one(
+                "method",
+                f"method {spec.name!r} plans one UAV type at "
+                "one depot; fleets (several types or depots) are planned "
+                f"by {FLEET_PLANNER!r}",
+            )
         spec = PLANNERS[FLEET_PLANNER]
     return spec

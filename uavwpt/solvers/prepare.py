@@ -66,33 +66,49 @@ def clustering_work(req: LayoutRequest) -> int:
 
 def _check_sizes(req: LayoutRequest, limits: Limits) -> None:
     if limits.max_iotds is not None and len(req.iotds) > limits.max_iotds:
-        raise InvalidInput.one("iotds", f"{len(req.iotds)} IoTDs is over the limit of "
-                                         f"{limits.max_iotds} (UAVWPT_MAX_IOTDS)",
-                                code="too_many_iotds")
+        raise InvalidInput.one(
+            "iotds",
+            f"{len(req.iotds)} IoTDs is over the limit of {limits.max_iotds} (UAVWPT_MAX_IOTDS)",
+            code="too_many_iotds",
+        )
     work = clustering_work(req)
     if limits.max_work is not None and work > limits.max_work:
-        raise InvalidInput.one("hover_points", f"{len(req.iotds)} IoTDs x "
-                                f"{work // len(req.iotds)} hover points = {work} is over the "
-                                f"limit of {limits.max_work} (UAVWPT_MAX_WORK); give fewer "
-                                "hover points", code="too_much_work")
+        raise InvalidInput.one(
+            "hover_points",
+            f"{len(req.iotds)} IoTDs x "
+            f"{work // len(req.iotds)} hover points = {work} is over the "
+            f"limit of {limits.max_work} (UAVWPT_MAX_WORK); give fewer "
+            "hover points",
+            code="too_much_work",
+        )
     vertices = sum(vertex_count(z) for z in zone_list(req.no_fly_zones))
     if limits.max_zone_vertices is not None and vertices > limits.max_zone_vertices:
-        raise InvalidInput.one("no_fly_zones", f"{vertices} zone vertices is over the limit "
-                                f"of {limits.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
-                                code="too_many_zone_vertices")
+        raise InvalidInput.one(
+            "no_fly_zones",
+            f"{vertices} zone vertices is over the limit "
+            f"of {limits.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
+            code="too_many_zone_vertices",
+        )
 
 
 def _check_cut_vertices(layout: Layout, limits: Limits) -> None:
     """A lat/lon zone's edges are cut to 0.01 degrees: count what the corner graph gets."""
     if limits.max_zone_vertices is None:
         return
-    cut = sum(len(ring.coords) - 1 for z in layout.flown_zones for p in z.shape.geoms
-              for ring in [p.exterior, *p.interiors])
+    cut = sum(
+        len(ring.coords) - 1
+        for z in layout.flown_zones
+        for p in z.shape.geoms
+        for ring in [p.exterior, *p.interiors]
+    )
     if cut > limits.max_zone_vertices:
-        raise InvalidInput.one("no_fly_zones", f"{cut} zone vertices once their edges are "
-                                "cut to 0.01 degrees (straight in lon/lat) is over the limit "
-                                f"of {limits.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
-                                code="too_many_zone_vertices")
+        raise InvalidInput.one(
+            "no_fly_zones",
+            f"{cut} zone vertices once their edges are "
+            "cut to 0.01 degrees (straight in lon/lat) is over the limit "
+            f"of {limits.max_zone_vertices} (UAVWPT_MAX_ZONE_VERTICES)",
+            code="too_many_zone_vertices",
+        )
 
 
 def check_reachable(layout: Layout) -> None:
@@ -105,6 +121,9 @@ def check_reachable(layout: Layout) -> None:
         if need > u.usable_j:
             loc = "uav.battery_wh" if not layout.given_fleet else f"fleet.{i}.uav.battery_wh"
             less = f" less its {u.reserve_pct:g}% reserve" if u.reserve_pct else ""
-            raise InvalidInput.one(loc, f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
-                                    f"({nearest:.1f} m from its depot) and come back: that "
-                                    f"flight alone needs {need / J_PER_WH:.3f} Wh")
+            raise InvalidInput.one(
+                loc,
+                f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
+                f"({nearest:.1f} m from its depot) and come back: that "
+                f"flight alone needs {need / J_PER_WH:.3f} Wh",
+            )

@@ -28,6 +28,7 @@ def pool_threads() -> int:
         raise ValueError(f"{THREADS_ENV}={raw!r}: give a whole number of threads >= 1")
     return n
 
+
 _pool: ThreadPoolExecutor | None = None
 _lock = threading.Lock()
 _local = threading.local()
@@ -41,8 +42,9 @@ def _pool_now() -> ThreadPoolExecutor:
     global _pool
     with _lock:
         if _pool is None:
-            _pool = ThreadPoolExecutor(pool_threads(), thread_name_prefix="uavwpt-worker",
-                                       initializer=_mark)
+            _pool = ThreadPoolExecutor(
+                pool_threads(), thread_name_prefix="uavwpt-worker", initializer=_mark
+            )
         return _pool
 
 

@@ -45,9 +45,11 @@ class _Compiles(event.Listener):
     def on_start(self, ev: event.Event) -> None:
         if self.depth == 0:
             if not self.out.compiled and self.say:
-                self.say(f"compiling the planning kernels once for this machine, about "
-                         f"{COLD_COMPILE_S} s on 2 cores (later starts load them from the "
-                         "cache)")
+                self.say(
+                    f"compiling the planning kernels once for this machine, about "
+                    f"{COLD_COMPILE_S} s on 2 cores (later starts load them from the "
+                    "cache)"
+                )
             self.started = time.perf_counter()
         self.depth += 1
 
@@ -81,25 +83,40 @@ def _plan_everything_once() -> None:
     from .routing.problem import FleetType, RoutingProblem
 
     rng = np.random.default_rng(0)
-    iotds = [{"id": i, "x": float(x), "y": float(y), "data_mb": 0.3}
-             for i, (x, y) in enumerate(rng.uniform(0, 400, (40, 2)))]
-    zone = {"type": "Polygon", "coordinates": [[[150, 150], [250, 150], [250, 250],
-                                                [150, 250], [150, 150]]]}
-    body = {"depot": {"x": 0.0, "y": 0.0}, "iotds": iotds, "hover_points": {"count": 8},
-            "no_fly_zones": [{"id": "z", "polygon": zone}]}
+    iotds = [
+        {"id": i, "x": float(x), "y": float(y), "data_mb": 0.3}
+        for i, (x, y) in enumerate(rng.uniform(0, 400, (40, 2)))
+    ]
+    zone = {
+        "type": "Polygon",
+        "coordinates": [[[150, 150], [250, 150], [250, 250], [150, 250], [150, 150]]],
+    }
+    body = {
+        "depot": {"x": 0.0, "y": 0.0},
+        "iotds": iotds,
+        "hover_points": {"count": 8},
+        "no_fly_zones": [{"id": "z", "polygon": zone}],
+    }
     plan = plan_layout(parse_layout(body), time_limit_s=60.0)
     _replan_once(body, plan)
     # sorties on 2 airframes, the makespan objective: the held-makespan search
-    plan_layout(parse_layout(body | {"uav": {"airframes": 2}, "objective": "makespan"}),
-                time_limit_s=60.0)
+    plan_layout(
+        parse_layout(body | {"uav": {"airframes": 2}, "objective": "makespan"}), time_limit_s=60.0
+    )
     # iteration caps, not the clock: a cold call must reach every kernel
     xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
     problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
     solve_heuristic(problem, time_limit_s=120.0, max_iterations=4)
     hover_j = rng.uniform(0, 100, 12)
-    fleet = RoutingProblem.for_fleet(np.array([[0.0, 0.0], [100.0, 100.0]]), xy[1:],
-                                     np.ones(12), [FleetType("a", 5.0, 1e6, 7.5, hover_j, 0, 3),
-                                                   FleetType("b", 4.0, 1e6, 5.0, hover_j, 1, 3)])
+    fleet = RoutingProblem.for_fleet(
+        np.array([[0.0, 0.0], [100.0, 100.0]]),
+        xy[1:],
+        np.ones(12),
+        [
+            FleetType("a", 5.0, 1e6, 7.5, hover_j, 0, 3),
+            FleetType("b", 4.0, 1e6, 5.0, hover_j, 1, 3),
+        ],
+    )
     solve_heuristic(fleet, time_limit_s=120.0, max_iterations=4)
 
 
@@ -112,6 +129,12 @@ def _replan_once(body: dict, plan) -> None:
     from .pipeline import plan_layout
 
     again = {k: v for k, v in body.items() if k != "hover_points"}
-    plan_layout(parse_layout(again | {"previous_plan": json.loads(plan.model_dump_json()),
-                                      "fleet_state": [{"route": plan.routes[0].uav,
-                                                       "status": "lost"}]}))
+    plan_layout(
+        parse_layout(
+            again
+            | {
+                "previous_plan": json.loads(plan.model_dump_json()),
+                "fleet_state": [{"route": plan.routes[0].uav, "status": "lost"}],
+            }
+        )
+    )

@@ -12,8 +12,17 @@ STATIC = Path(__file__).with_name("static")
 TEMPLATE = Path(__file__).with_name("page.html")
 # classic scripts sharing one namespace (window.uavwpt), each needing the ones before it:
 # no modules, so that the same files run inlined in a file opened from disk
-SCRIPTS = ("vendor/leaflet/leaflet.js", "js/format.js", "js/model.js", "js/marks.js",
-           "js/map.js", "js/timeline.js", "js/table.js", "js/sources.js", "js/app.js")
+SCRIPTS = (
+    "vendor/leaflet/leaflet.js",
+    "js/format.js",
+    "js/model.js",
+    "js/marks.js",
+    "js/map.js",
+    "js/timeline.js",
+    "js/table.js",
+    "js/sources.js",
+    "js/app.js",
+)
 STYLES = ("vendor/leaflet/leaflet.css", "view.css")
 ICON = "icon.svg"  # the served page's (a file opened from disk asks for none)
 
@@ -42,5 +51,4 @@ def version() -> str:
 
 def csp_hash(source: str) -> str:
     """The CSP hash source ('sha256-<base64>') of an inline script's or style's text."""
-    return "'sha256-" + base64.b64encode(hashlib.sha256(source.encode()).digest()).decode() \
-        + "'"
+    return "'sha256-" + base64.b64encode(hashlib.sha256(source.encode()).digest()).decode() + "'"

@@ -15,10 +15,14 @@ DATA_ID = "uavwpt-data"
 # a JSON text inside <script type="application/json">: nothing in it may end the element or
 # start a comment, so <, > and & go as \u escapes (valid in JSON strings, the only place
 # they can occur); U+2028/2029 as well, for any reader that takes the block as JavaScript
-_ESCAPES = {"<": "\\u003c", ">": "\\u003e", "&": "\\u0026", "\u2028": "\\u2028",
-            "\u2029": "\\u2029"}
-_COMMON = ("default-src 'none'", "base-uri 'none'", "form-action 'none'",
-           "object-src 'none'")
+_ESCAPES = {
+    "<": "\\u003c",
+    ">": "\\u003e",
+    "&": "\\u0026",
+    "\u2028": "\\u2028",
+    "\u2029": "\\u2029",
+}
+_COMMON = ("default-src 'none'", "base-uri 'none'", "form-action 'none'", "object-src 'none'")
 
 
 def script_json(data: Any) -> str:
@@ -32,16 +36,23 @@ def _data_block(data: dict[str, Any]) -> str:
 
 
 def _tiles(basemap: Basemap | None) -> dict[str, str] | None:
-    return None if basemap is None else {"url": basemap.url,
-                                         "attribution": basemap.attribution}
+    return None if basemap is None else {"url": basemap.url, "attribution": basemap.attribution}
 
 
 def served_policy(basemap: Basemap | None) -> str:
     """The page's Content-Security-Policy header: scripts, styles and data from the
     service only (no inline script at all), images from the service and the tile host."""
     images = "'self'" + (f" {basemap.source}" if basemap else "")
-    return "; ".join((*_COMMON, "script-src 'self'", "style-src 'self'",
-                      f"img-src {images}", "connect-src 'self'", "frame-ancestors 'none'"))
+    return "; ".join(
+        (
+            *_COMMON,
+            "script-src 'self'",
+            "style-src 'self'",
+            f"img-src {images}",
+            "connect-src 'self'",
+            "frame-ancestors 'none'",
+        )
+    )
 
 
 def served_page(basemap: Basemap | None, keys: bool) -> str:
@@ -49,11 +60,13 @@ def served_page(basemap: Basemap | None, keys: bool) -> str:
     works behind a proxy that mounts the API under a prefix) and a plan once it is given;
     `keys`: the data endpoints need an API key (the page asks for it before it calls)."""
     v = assets.version()
-    styles = "\n".join([f'<link rel="icon" href="view/static/{assets.ICON}?v={v}">',
-                        *(f'<link rel="stylesheet" href="view/static/{n}?v={v}">'
-                          for n in assets.STYLES)])
-    scripts = "\n".join(f'<script src="view/static/{n}?v={v}"></script>'
-                        for n in assets.SCRIPTS)
+    styles = "\n".join(
+        [
+            f'<link rel="icon" href="view/static/{assets.ICON}?v={v}">',
+            *(f'<link rel="stylesheet" href="view/static/{n}?v={v}">' for n in assets.STYLES),
+        ]
+    )
+    scripts = "\n".join(f'<script src="view/static/{n}?v={v}"></script>' for n in assets.SCRIPTS)
     data = _data_block({"mode": "served", "tiles": _tiles(basemap), "keys": keys})
     return _fill(csp="", styles=styles, data=data, scripts=scripts)
 
@@ -69,13 +82,23 @@ def file_page(data: dict[str, Any], basemap: Basemap | None) -> str:
         if "</script" in lowered or "</style" in lowered or "<!--" in lowered:
             raise ValueError("an asset would end its inline element early")
     images = basemap.source if basemap else "'none'"
-    policy = "; ".join((*_COMMON, f"script-src {assets.csp_hash(script)}",
-                        "style-src " + " ".join(assets.csp_hash(s) for s in styles),
-                        f"img-src {images}", "connect-src 'none'"))
+    policy = "; ".join(
+        (
+            *_COMMON,
+            f"script-src {assets.csp_hash(script)}",
+            "style-src " + " ".join(assets.csp_hash(s) for s in styles),
+            f"img-src {images}",
+            "connect-src 'none'",
+        )
+    )
     csp = f'<meta http-equiv="Content-Security-Policy" content="{html.escape(policy)}">'
     block = _data_block({"mode": "file", "tiles": _tiles(basemap), **data})
-    return _fill(csp=csp, styles="\n".join(f"<style>{s}</style>" for s in styles),
-                 data=block, scripts=f"<script>{script}</script>")
+    return _fill(
+        csp=csp,
+        styles="\n".join(f"<style>{s}</style>" for s in styles),
+        data=block,
+        scripts=f"<script>{script}</script>",
+    )
 
 
 def _fill(**parts: str) -> str:

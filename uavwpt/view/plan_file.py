@@ -18,9 +18,14 @@ from .page import file_page
 def plan_data(plan: Plan, name: str) -> dict[str, Any]:
     """What the file carries: the plan, and when it has lat/lon its GeoJSON, a QGC WPL 110
     mission per route and the geofence of the zones that apply."""
-    data: dict[str, Any] = {"name": name, "plan": plan.model_dump(mode="json"),
-                            "geojson": None, "missions": {}, "fence": None,
-                            "not_geographic": None}
+    data: dict[str, Any] = {
+        "name": name,
+        "plan": plan.model_dump(mode="json"),
+        "geojson": None,
+        "missions": {},
+        "fence": None,
+        "not_geographic": None,
+    }
     try:
         data["geojson"] = json.loads(plan_feature_collection(plan).model_dump_json())
     except InvalidInput as exc:  # NotGeographic: metres without origin
@@ -39,8 +44,14 @@ def plan_data(plan: Plan, name: str) -> dict[str, Any]:
 def geojson_data(features: dict[str, Any], name: str) -> dict[str, Any]:
     """A plan's GeoJSON (as `uavwpt plan --format geojson` writes it) without the plan: the
     map and the summary, no timeline."""
-    return {"name": name, "plan": None, "geojson": features, "missions": {}, "fence": None,
-            "not_geographic": None}
+    return {
+        "name": name,
+        "plan": None,
+        "geojson": features,
+        "missions": {},
+        "fence": None,
+        "not_geographic": None,
+    }
 
 
 def view_html(text: str, name: str, basemap: Basemap | None = None) -> str:

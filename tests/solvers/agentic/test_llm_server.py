@@ -33,10 +33,27 @@ def gguf_path(tmp: Path) -> Path:
 def llm_url(tmp_path_factory):
     port = free_port()
     tmp = tmp_path_factory.mktemp("llm")
-    proc = Proc([sys.executable, "-m", "llama_cpp.server", "--model", str(gguf_path(tmp)),
-                 "--chat_format", "gemma", "--n_threads", "1", "--n_ctx", "4096",
-                 "--host", "127.0.0.1", "--port", str(port)], env_with(),
-                tmp / "llama.log")
+    proc = Proc(
+        [
+            sys.executable,
+            "-m",
+            "llama_cpp.server",
+            "--model",
+            str(gguf_path(tmp)),
+            "--chat_format",
+            "gemma",
+            "--n_threads",
+            "1",
+            "--n_ctx",
+            "4096",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            str(port),
+        ],
+        env_with(),
+        tmp / "llama.log",
+    )
     url = f"http://127.0.0.1:{port}/v1"
     deadline = time.monotonic() + 180
     try:
@@ -57,17 +74,24 @@ def problem() -> RoutingProblem:
     rng = np.random.default_rng(7)
     n = 12
     xy = np.vstack([[500.0, 500.0], rng.uniform(0, 1000, (n, 2))])
-    return RoutingProblem(xy, np.r_[0.0, rng.uniform(0.5, 2.0, n)],
-                          np.r_[0.0, rng.uniform(20, 120, n)], 8.0, 5000.0)
+    return RoutingProblem(
+        xy, np.r_[0.0, rng.uniform(0.5, 2.0, n)], np.r_[0.0, rng.uniform(20, 120, n)], 8.0, 5000.0
+    )
 
 
 @pytest.mark.parametrize("method", ["json_object", "tool_call"])
 def test_real_llm_ends_in_a_valid_plan(llm_url, method):
-    backend = OpenAIBackend(OpenAISettings(base_url=llm_url, model="gemma3-270m",
-                                           output_method=method, timeout_s=60,
-                                           max_tokens_per_call=160, max_calls=3))
+    backend = OpenAIBackend(
+        OpenAISettings(
+            base_url=llm_url,
+            model="gemma3-270m",
+            output_method=method,
+            timeout_s=60,
+            max_tokens_per_call=160,
+            max_calls=3,
+        )
+    )
     p = problem()
-    res = solve_agentic(p, 7.5, AgenticConfig(config="A5", rounds=2, time_limit_s=120),
-                        backend)
+    res = solve_agentic(p, 7.5, AgenticConfig(config="A5", rounds=2, time_limit_s=120), backend)
     assert evaluate_routes(Instance.of(p, 7.5), res.routes).feasible
     assert res.llm_calls > 0 and res.transcript

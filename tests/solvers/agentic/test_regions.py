@@ -19,8 +19,9 @@ FJ = 7.5
 def problem(n: int = 120, seed: int = 0) -> RoutingProblem:
     rng = np.random.default_rng(seed)
     xy = np.vstack([[0.0, 500.0], rng.uniform(0, 1000, (n, 2))])  # depot at the edge
-    return RoutingProblem(xy, np.r_[0.0, rng.uniform(0.5, 2.0, n)],
-                          np.r_[0.0, rng.uniform(20, 120, n)], 8.0, 6000.0)
+    return RoutingProblem(
+        xy, np.r_[0.0, rng.uniform(0.5, 2.0, n)], np.r_[0.0, rng.uniform(20, 120, n)], 8.0, 6000.0
+    )
 
 
 def test_a_region_is_the_seed_and_its_nearest_routes_and_merges_back():
@@ -34,8 +35,10 @@ def test_a_region_is_the_seed_and_its_nearest_routes_and_merges_back():
     local = region.sub_routes(routes)
     assert sorted(i for r in local for i in r) == list(range(1, sub.n_hovers + 1))
     # the sub-plan's length is the region's length in the whole plan
-    assert np.isclose(sum(sub.route_length(r) for r in local),
-                      sum(p.route_length(routes[r]) for r in region.routes))
+    assert np.isclose(
+        sum(sub.route_length(r) for r in local),
+        sum(p.route_length(routes[r]) for r in region.routes),
+    )
     merged = region.merged(routes, [list(reversed(r)) for r in local])
     assert sorted(i for r in merged for i in r) == list(range(1, p.n_hovers + 1))
     assert len(merged) == len(routes)
@@ -56,8 +59,9 @@ def test_region_rounds_give_a_feasible_plan_no_worse_than_the_start():
     p = problem(120, seed=5)
     start = solve_heuristic(p, time_limit_s=5, seed=0, max_iterations=10).routes
     start_len = sum(p.route_length(r) for r in start)
-    cfg = AgenticConfig(time_limit_s=60, tool_time_s=0.2, decompose_above=50,
-                        region_hover_points=30)
+    cfg = AgenticConfig(
+        time_limit_s=60, tool_time_s=0.2, decompose_above=50, region_hover_points=30
+    )
     res = solve_agentic(p, FJ, cfg, OfflineBackend(), start)
     assert evaluate_routes(Instance.of(p, FJ), res.routes).feasible
     assert sorted(i for r in res.routes for i in r) == list(range(1, 121))

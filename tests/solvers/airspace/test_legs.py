@@ -35,18 +35,26 @@ def test_a_square_is_flown_round_its_grown_corners():
 
 
 def test_an_enclosed_point_is_unreachable():
-    ring = Polygon([(0, 0), (1000, 0), (1000, 1000), (0, 1000)],
-                   [[(300, 300), (700, 300), (700, 700), (300, 700)]])
+    ring = Polygon(
+        [(0, 0), (1000, 0), (1000, 1000), (0, 1000)],
+        [[(300, 300), (700, 300), (700, 700), (300, 700)]],
+    )
     legs = Legs(np.array([[500.0, 500.0], [-100.0, -100.0]]), airspace_obstacles([ring], 10.0))
     assert legs.dist[0, 1] == UNREACHABLE_M and len(legs.path(0, 1)) == 0
 
 
 def test_the_segment_kernel_agrees_with_shapely():
     rng = np.random.default_rng(3)
-    zones = [shapely.buffer(shapely.Point(rng.uniform(0, 1000, 2)), rng.uniform(20, 120),
-                            quad_segs=3) for _ in range(6)]
-    zones.append(Polygon([(100, 100), (900, 100), (900, 900), (100, 900)],
-                         [[(400, 400), (600, 400), (600, 600), (400, 600)]]))
+    zones = [
+        shapely.buffer(shapely.Point(rng.uniform(0, 1000, 2)), rng.uniform(20, 120), quad_segs=3)
+        for _ in range(6)
+    ]
+    zones.append(
+        Polygon(
+            [(100, 100), (900, 100), (900, 900), (100, 900)],
+            [[(400, 400), (600, 400), (600, 600), (400, 600)]],
+        )
+    )
     ob = airspace_obstacles(zones, 5.0)
     a, b = rng.uniform(-100, 1100, (4000, 2)), rng.uniform(-100, 1100, (4000, 2))
     ours = segments_touch(a, b, ob.edges, ob.part_start, ob.bounds)
@@ -70,18 +78,35 @@ def zone_shapes(draw_rng: np.random.Generator, n: int) -> list:
             out.append(Polygon(np.c_[c[0] + rr * np.cos(a), c[1] + rr * np.sin(a)]))
         elif kind == 2:
             x, y = c
-            out.append(Polygon([(x, y), (x + r, y), (x + r, y + r), (x + 0.7 * r, y + r),
-                                (x + 0.7 * r, y + 0.3 * r), (x + 0.3 * r, y + 0.3 * r),
-                                (x + 0.3 * r, y + r), (x, y + r)]))
+            out.append(
+                Polygon(
+                    [
+                        (x, y),
+                        (x + r, y),
+                        (x + r, y + r),
+                        (x + 0.7 * r, y + r),
+                        (x + 0.7 * r, y + 0.3 * r),
+                        (x + 0.3 * r, y + 0.3 * r),
+                        (x + 0.3 * r, y + r),
+                        (x, y + r),
+                    ]
+                )
+            )
         else:
-            out.append(shapely.buffer(shapely.Point(c), r).difference(
-                shapely.buffer(shapely.Point(c), r / 2)))
+            out.append(
+                shapely.buffer(shapely.Point(c), r).difference(
+                    shapely.buffer(shapely.Point(c), r / 2)
+                )
+            )
     return out
 
 
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(seed=st.integers(0, 10_000), n_zones=st.integers(1, 50),
-       margin=st.sampled_from([0.0, 5.0, 10.0, 30.0]))
+@given(
+    seed=st.integers(0, 10_000),
+    n_zones=st.integers(1, 50),
+    margin=st.sampled_from([0.0, 5.0, 10.0, 30.0]),
+)
 def test_no_leg_comes_within_the_margin(seed, n_zones, margin):
     rng = np.random.default_rng(seed)
     zones = zone_shapes(rng, n_zones)
@@ -100,7 +125,8 @@ def test_no_leg_comes_within_the_margin(seed, n_zones, margin):
                 assert clearance(legs, zones, i, j) >= margin * (1 - 1e-9)
                 bent = np.vstack([pts[i], legs.path(i, j), pts[j]])
                 assert np.hypot(*np.diff(bent, axis=0).T).sum() == pytest.approx(
-                    legs.dist[i, j], rel=1e-9)
+                    legs.dist[i, j], rel=1e-9
+                )
     # shortest: no leg is longer than two legs through another point (within rounding)
     d = np.where(reach, legs.dist, np.inf)
     via = (d[:, :, None] + d[None, :, :].transpose(1, 0, 2)).min(axis=1)

@@ -21,8 +21,13 @@ def tight_problem(seed: int, n: int, spread: float, battery_share: float) -> Rou
     return RoutingProblem(xy, demand, hover_m, 8.0, far * (1 + battery_share))
 
 
-TIGHT = st.builds(tight_problem, st.integers(0, 10_000), st.integers(4, 30),
-                  st.floats(50.0, 3000.0), st.floats(0.0, 1.5))
+TIGHT = st.builds(
+    tight_problem,
+    st.integers(0, 10_000),
+    st.integers(4, 30),
+    st.floats(50.0, 3000.0),
+    st.floats(0.0, 1.5),
+)
 
 
 def start(problem: RoutingProblem) -> tuple[np.ndarray, np.ndarray, list[int]]:
@@ -40,10 +45,26 @@ def fleet_problem(seed: int, n: int, spread: float, wing_j_per_m: float = 3.0) -
     data = rng.uniform(0.5, 3.0, n)
     hover_j = rng.uniform(0.0, 50.0 * spread, n)
     far = 2 * np.hypot(*(hover_xy[:, None] - depots[None]).T).max()
-    types = [FleetType("quad", 9.0, 7.5 * (far * (1.6 + rng.uniform(0, 1.5)) + hover_j.max()),
-                       7.5, hover_j, 0, 3),
-             FleetType("wing", 6.0, wing_j_per_m * (far * (1.4 + rng.uniform(0, 1.5))) + 2.0
-                       * hover_j.max(), wing_j_per_m, 2.0 * hover_j, 1, 3)]
+    types = [
+        FleetType(
+            "quad",
+            9.0,
+            7.5 * (far * (1.6 + rng.uniform(0, 1.5)) + hover_j.max()),
+            7.5,
+            hover_j,
+            0,
+            3,
+        ),
+        FleetType(
+            "wing",
+            6.0,
+            wing_j_per_m * (far * (1.4 + rng.uniform(0, 1.5))) + 2.0 * hover_j.max(),
+            wing_j_per_m,
+            2.0 * hover_j,
+            1,
+            3,
+        ),
+    ]
     return RoutingProblem.for_fleet(depots, hover_xy, data, types)
 
 
@@ -67,5 +88,10 @@ def fleet_start(problem: RoutingProblem):
 
 # J per metre of the second type from a tenth to ten times the first's: a segment of 2 or
 # 3 moved between types changes the cost of its inner edges too
-FLEET = st.builds(fleet_problem, st.integers(0, 10_000), st.integers(4, 24),
-                  st.floats(50.0, 3000.0), st.sampled_from([0.75, 3.0, 30.0, 75.0]))
+FLEET = st.builds(
+    fleet_problem,
+    st.integers(0, 10_000),
+    st.integers(4, 24),
+    st.floats(50.0, 3000.0),
+    st.sampled_from([0.75, 3.0, 30.0, 75.0]),
+)

@@ -27,8 +27,10 @@ def test_descent_keeps_every_route_flyable(problem):
     assert all_fit(problem, R, size), [problem.route_fits(r) for r in routes]
     assert sorted(i for r in routes for i in r) == nodes
     after = kernels.total_length(R, size, R.shape[0], problem.dist)
-    assert after == np.float64(sum(problem.route_length(r) for r in routes)) or \
-        abs(after - sum(problem.route_length(r) for r in routes)) < 1e-6
+    assert (
+        after == np.float64(sum(problem.route_length(r) for r in routes))
+        or abs(after - sum(problem.route_length(r) for r in routes)) < 1e-6
+    )
     assert after <= before + 1e-6
 
 

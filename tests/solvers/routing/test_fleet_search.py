@@ -41,7 +41,7 @@ def test_a_route_whose_hover_points_fit_elsewhere_at_no_cost_is_dropped():
     # a route cut in two: flown whole it costs less (one flight out and home, not two)
     problem = fleet_problem(3, 8, 300.0)
     R, size, rtype, routed = fleet_start(problem)
-    rows = [R[r, 1:size[r] + 1].tolist() for r in range(len(size))]
+    rows = [R[r, 1 : size[r] + 1].tolist() for r in range(len(size))]
     whole = next(r for r in range(len(size)) if size[r] >= 2)
     spare = next(r for r in range(len(size)) if size[r] == 0 and rtype[r] == rtype[whole])
     rows[whole], rows[spare] = rows[whole][:1], rows[whole][1:]
@@ -84,7 +84,6 @@ def test_runs_repeated_from_their_best_plan_search_on_and_stay_deterministic():
     assert a.stopped_by == b.stopped_by == "converged"
 
 
-
 def battery_fleet_4():
     """A battery-bound fleet from three depots (K=188) whose converged search, routes
     free, keeps a route of one hover point. Its hover points are given (LS-FCM's, frozen:
@@ -97,15 +96,18 @@ def battery_fleet_4():
     frozen = json.loads((DATA / "battery-fleet-4-hover-points.json").read_text())
     points = [ExplicitHoverPoint(**p) for p in frozen["points"]]
     req = generate_battery_fleet_layout(4).model_copy(
-        update={"hover_points": HoverPointSpec(points=points)})
+        update={"hover_points": HoverPointSpec(points=points)}
+    )
     return stages_before_routing(Layout(req))[2]
 
 
 def search_energy(problem, res) -> float:
     """The search's cost of a result: scaled length plus each type's hover excess."""
     _, _, _, _, scale, exc = kernel_args(problem)
-    return sum(float(scale[t]) * problem.route_length(r, t) + float(exc[t, r].sum())
-               for r, t in zip(res.routes, res.route_types, strict=True))
+    return sum(
+        float(scale[t]) * problem.route_length(r, t) + float(exc[t, r].sum())
+        for r, t in zip(res.routes, res.route_types, strict=True)
+    )
 
 
 FREE = dataclasses.replace(DEFAULT_HEURISTIC, fleet_route_cost=0.0)
@@ -117,17 +119,16 @@ def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
     point is routed."""
     problem = battery_fleet_4()
     stop = MaxIterations(10**7)
-    without = solve_fleet(problem, stop, params=dataclasses.replace(FREE,
-                                                                    fleet_fewer_tries=0))
+    without = solve_fleet(problem, stop, params=dataclasses.replace(FREE, fleet_fewer_tries=0))
     got = solve_fleet(problem, stop, params=FREE)
     assert min(len(r) for r in without.routes) <= 2
     assert len(got.routes) < len(without.routes)
-    assert search_energy(problem, got) <= \
-        search_energy(problem, without) * (1 + FREE.fleet_route_worth) + 1e-6
-    assert all(problem.route_fits(r, t) for r, t in zip(got.routes, got.route_types,
-                                                         strict=True))
-    assert sorted(i for r in got.routes for i in r) == \
-        sorted(i for r in without.routes for i in r)
+    assert (
+        search_energy(problem, got)
+        <= search_energy(problem, without) * (1 + FREE.fleet_route_worth) + 1e-6
+    )
+    assert all(problem.route_fits(r, t) for r, t in zip(got.routes, got.route_types, strict=True))
+    assert sorted(i for r in got.routes for i in r) == sorted(i for r in without.routes for i in r)
 
 
 def bent_fleet_problem() -> RoutingProblem:
@@ -142,9 +143,17 @@ def bent_fleet_problem() -> RoutingProblem:
     cut = rng.random((hovers.size, hovers.size)) < 0.2
     cut = np.triu(cut, 1) | np.triu(cut, 1).T
     dist[np.ix_(hovers, hovers)] = np.where(cut, UNREACHABLE_M, dist[np.ix_(hovers, hovers)])
-    return RoutingProblem(straight.xy, straight.demand, straight.hover_m, straight.cap_data,
-                          straight.cap_len, straight.max_routes, straight.types,
-                          straight.n_depots, dist)
+    return RoutingProblem(
+        straight.xy,
+        straight.demand,
+        straight.hover_m,
+        straight.cap_data,
+        straight.cap_len,
+        straight.max_routes,
+        straight.types,
+        straight.n_depots,
+        dist,
+    )
 
 
 @pytest.mark.parametrize("bent", [False, True])
@@ -158,7 +167,7 @@ def test_a_priced_route_is_longer_by_its_price_and_fits_where_it_fitted(bent):
     fitted = []
     for _ in range(200):
         t = int(rng.integers(len(problem.types)))
-        route = rng.permutation(np.arange(1, problem.n_hovers + 1))[:int(rng.integers(1, 8))]
+        route = rng.permutation(np.arange(1, problem.n_hovers + 1))[: int(rng.integers(1, 8))]
         assert np.isclose(priced.route_length(route, t), problem.route_length(route, t) + 250)
         fitted.append(problem.route_fits(route, t))
         assert priced.route_fits(route, t) == fitted[-1]
@@ -178,8 +187,9 @@ def test_priced_routes_keep_no_small_route_even_without_the_phase():
     problem = battery_fleet_4()
     stop = MaxIterations(10**7)
     free = solve_fleet(problem, stop, params=dataclasses.replace(FREE, fleet_fewer_tries=0))
-    priced = solve_fleet(problem, stop, params=dataclasses.replace(DEFAULT_HEURISTIC,
-                                                                   fleet_fewer_tries=0))
+    priced = solve_fleet(
+        problem, stop, params=dataclasses.replace(DEFAULT_HEURISTIC, fleet_fewer_tries=0)
+    )
     assert min(len(r) for r in free.routes) <= 2 < min(len(r) for r in priced.routes)
     assert len(priced.routes) < len(free.routes)
     nodes, _ = split_fleet(problem)
@@ -187,11 +197,18 @@ def test_priced_routes_keep_no_small_route_even_without_the_phase():
     depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
     price_m = route_price_m(problem, nodes, rtype, depots, 0, DEFAULT_HEURISTIC)
     saved = len(free.routes) - len(priced.routes)
-    assert search_energy(problem, priced) <= search_energy(problem, free) + \
-        saved * price_m * max(float(t.flight_j_per_m) for t in problem.types) / \
-        float(problem.types[0].flight_j_per_m) + 1e-6
-    assert all(problem.route_fits(r, t) for r, t in zip(priced.routes, priced.route_types,
-                                                         strict=True))
+    assert (
+        search_energy(problem, priced)
+        <= search_energy(problem, free)
+        + saved
+        * price_m
+        * max(float(t.flight_j_per_m) for t in problem.types)
+        / float(problem.types[0].flight_j_per_m)
+        + 1e-6
+    )
+    assert all(
+        problem.route_fits(r, t) for r, t in zip(priced.routes, priced.route_types, strict=True)
+    )
 
 
 def test_progress_shows_the_plans_own_energy_not_its_price():
@@ -199,7 +216,11 @@ def test_progress_shows_the_plans_own_energy_not_its_price():
     shown is the returned plan's own (the price of its 8-9 routes would add ~2.5%)."""
     problem = battery_fleet_4()
     shown: list[float] = []
-    got = solve_fleet(problem, MaxIterations(10**7), progress=lambda p: shown.append(
-        p.best_length_m), params=dataclasses.replace(DEFAULT_HEURISTIC, fleet_fewer_tries=0))
+    got = solve_fleet(
+        problem,
+        MaxIterations(10**7),
+        progress=lambda p: shown.append(p.best_length_m),
+        params=dataclasses.replace(DEFAULT_HEURISTIC, fleet_fewer_tries=0),
+    )
     assert shown
     assert min(shown) == pytest.approx(search_energy(problem, got), rel=1e-3)

@@ -8,8 +8,9 @@ from uavwpt.solvers.routing.problem import RoutingProblem
 
 def line(n: int = 6, cap_len: float = 1000.0, max_routes: int | None = None) -> RoutingProblem:
     xy = np.vstack([[0.0, 0.0], np.c_[np.arange(1, n + 1) * 50.0, np.zeros(n)]])
-    return RoutingProblem(xy, np.r_[0.0, np.ones(n)], np.r_[0.0, np.full(n, 10.0)], 3.0,
-                          cap_len, max_routes)
+    return RoutingProblem(
+        xy, np.r_[0.0, np.ones(n)], np.r_[0.0, np.full(n, 10.0)], 3.0, cap_len, max_routes
+    )
 
 
 def test_make_flyable_splits_a_route_over_the_battery():

@@ -85,8 +85,12 @@ def test_two_opt_removes_crossings():
     m = len(seq)
     for i in range(m - 3):
         for j in range(i + 2, m - 1):
-            delta = d[seq[i], seq[j]] + d[seq[i + 1], seq[j + 1]] - d[seq[i], seq[i + 1]] \
+            delta = (
+                d[seq[i], seq[j]]
+                + d[seq[i + 1], seq[j + 1]]
+                - d[seq[i], seq[i + 1]]
                 - d[seq[j], seq[j + 1]]
+            )
             assert delta > -1e-6
 
 
@@ -137,12 +141,18 @@ def test_sweep_by_running_sums_cuts_where_the_recount_does(seed):
     first = sweep_by_recount(base, nodes, 3, 0.5 * seed)[0]
     exact_len = base.route_length(first) + float(base.hover_m[first].sum())
     exact_data = float(base.demand[first].sum())
-    for cap_data, cap_len in ((6.0, 3000.0), (6.0, exact_len), (exact_data, 3000.0),
-                              (6.0, 900.0), (np.inf, np.inf)):
+    for cap_data, cap_len in (
+        (6.0, 3000.0),
+        (6.0, exact_len),
+        (exact_data, 3000.0),
+        (6.0, 900.0),
+        (np.inf, np.inf),
+    ):
         problem = RoutingProblem(base.xy, base.demand, base.hover_m, cap_data, cap_len)
         for n_routes in (1, 3, 6):
-            assert sweep(problem, nodes, n_routes, 0.5 * seed) == \
-                sweep_by_recount(problem, nodes, n_routes, 0.5 * seed)
+            assert sweep(problem, nodes, n_routes, 0.5 * seed) == sweep_by_recount(
+                problem, nodes, n_routes, 0.5 * seed
+            )
 
 
 def test_a_converged_run_stops_where_its_patience_ends():
@@ -163,21 +173,33 @@ def test_a_converged_run_stops_where_its_patience_ends():
     patience = 37
     stop = FirstOf(record, NoImprovement(patience))
     start = sum(problem.route_length(r) for r in start_routes)
-    done = run_ils(problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_HEURISTIC,
-                   None, 0.0).iterations
+    done = run_ils(
+        problem, R, size, nodes, start, 0.0, stop, 0, DEFAULT_HEURISTIC, None, 0.0
+    ).iterations
     improved = [it for (it, b), (_, a) in zip(calls[1:], calls, strict=False) if b < a - 1e-7]
     assert improved, "the search found no better plan: the test shows nothing"
     assert done == improved[-1] + patience
     assert calls[-1][0] == done
 
 
-@pytest.mark.parametrize("bad", [{"neighbours": 0}, {"min_anneal": 0}, {"batch_max": 0},
-                                 {"restarts": -1}, {"temperature": -0.1},
-                                 {"no_improvement_per_hover": 0.0}, {"neighbours": 2.5},
-                                 {"fleet_growth": -1.0}, {"fleet_reheat_gain": -0.1},
-                                 {"first_no_improvement_per_hover": 0.0},
-                                 {"fleet_reheats": -1}, {"off_centre_restarts": -1},
-                                 {"off_centre_from": -0.5}])
+@pytest.mark.parametrize(
+    "bad",
+    [
+        {"neighbours": 0},
+        {"min_anneal": 0},
+        {"batch_max": 0},
+        {"restarts": -1},
+        {"temperature": -0.1},
+        {"no_improvement_per_hover": 0.0},
+        {"neighbours": 2.5},
+        {"fleet_growth": -1.0},
+        {"fleet_reheat_gain": -0.1},
+        {"first_no_improvement_per_hover": 0.0},
+        {"fleet_reheats": -1},
+        {"off_centre_restarts": -1},
+        {"off_centre_from": -0.5},
+    ],
+)
 def test_heuristic_params_out_of_range_are_refused(bad):
     from uavwpt.solvers.routing.search import HeuristicParams
 
@@ -199,8 +221,8 @@ def test_off_centre_the_search_restarts_more_and_its_first_run_waits_longer():
 def test_the_depot_offset_is_zero_in_the_middle_and_grows_towards_the_edge():
     from uavwpt.solvers.routing.problem import RoutingProblem
 
-    ring = np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 8,
-                                                                  endpoint=False)])
+    ring = np.array([[np.cos(a), np.sin(a)] for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)])
+
     def offset(depot):
         xy = np.vstack([depot, 100.0 * ring + 500.0])
         p = RoutingProblem(xy, np.ones(9), np.zeros(9), 10.0, 1e6)
@@ -230,12 +252,11 @@ def test_sweep_starts_from_a_depot_at_the_edge_begin_where_the_hover_points_are(
     rng = np.random.default_rng(4)
     pts = rng.uniform(0.0, 1000.0, (60, 2))
     nodes = list(range(1, 61))
-    centre = RoutingProblem(np.vstack([[500.0, 500.0], pts]), np.ones(61), np.zeros(61),
-                            10.0, 1e6)
-    assert [sweep_offset(centre, nodes, run, 5) for run in (1, 2, 3)] == \
-        pytest.approx([0.0, 2 * np.pi / 5, 4 * np.pi / 5])  # no empty sector: as before
-    edge = RoutingProblem(np.vstack([[0.0, 500.0], pts]), np.ones(61), np.zeros(61), 10.0,
-                          1e6)
+    centre = RoutingProblem(np.vstack([[500.0, 500.0], pts]), np.ones(61), np.zeros(61), 10.0, 1e6)
+    assert [sweep_offset(centre, nodes, run, 5) for run in (1, 2, 3)] == pytest.approx(
+        [0.0, 2 * np.pi / 5, 4 * np.pi / 5]
+    )  # no empty sector: as before
+    edge = RoutingProblem(np.vstack([[0.0, 500.0], pts]), np.ones(61), np.zeros(61), 10.0, 1e6)
     firsts = []
     for run in range(1, 6):
         order = sweep(edge, nodes, 1, sweep_offset(edge, nodes, run, 5))[0]

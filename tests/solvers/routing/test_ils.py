@@ -30,10 +30,28 @@ def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0
     best_R, best_size = R.copy(), size.copy()
     kernels.seed_rng(seed)
     n = len(nodes)
-    best, improved_at = _ils.ils(R, size, rtype, state, best_R, best_size, np.inf, *args,
-                                 nb, nb_full, rev_ptr, rev_idx,
-                                 np.asarray(nodes, dtype=np.int64), iterations, temperature,
-                                 0.0, min(3, n), min(n, 6), 0.01, penalty)
+    best, improved_at = _ils.ils(
+        R,
+        size,
+        rtype,
+        state,
+        best_R,
+        best_size,
+        np.inf,
+        *args,
+        nb,
+        nb_full,
+        rev_ptr,
+        rev_idx,
+        np.asarray(nodes, dtype=np.int64),
+        iterations,
+        temperature,
+        0.0,
+        min(3, n),
+        min(n, 6),
+        0.01,
+        penalty,
+    )
     run.improved_at = improved_at
     return state, best, best_R, best_size
 
@@ -77,7 +95,7 @@ def test_fleet_search_keeps_each_route_within_its_type(problem, seed):
 def test_with_a_penalty_hover_points_may_stay_out_but_never_twice(problem, seed):
     R, size, nodes = start(problem)
     R[1:], size[1:] = 0, 0  # one route only: some hover points find no room
-    first = [int(c) for c in R[0, 1:size[0] + 1]]
+    first = [int(c) for c in R[0, 1 : size[0] + 1]]
     penalty = 10 * float(problem.dist.max()) + 1.0
     _, best, best_R, best_size = run(problem, R, size, None, nodes, seed, 40, 0.0, penalty)
     for arrays in ((R, size), (best_R, best_size)):
@@ -113,8 +131,7 @@ def test_the_kernel_names_the_iteration_that_found_its_best(problem, seed):
     _, best_k, _, _ = run(problem, R0.copy(), size0.copy(), None, nodes, seed, k, 0.0)
     assert best_k == best
     if k > 0:
-        _, best_before, _, _ = run(problem, R0.copy(), size0.copy(), None, nodes, seed, k - 1,
-                                   0.0)
+        _, best_before, _, _ = run(problem, R0.copy(), size0.copy(), None, nodes, seed, k - 1, 0.0)
         assert best_before > best + 1e-9
 
 

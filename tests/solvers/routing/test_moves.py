@@ -24,8 +24,9 @@ KINDS = ["relocate", "swap", "two_opt", "two_opt_star"]
 
 def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype) -> tuple:
     D, demand, w, _, scale, exc = kernel_args(problem)
-    place, totals, prefix, buf = moves.new_state(R, D.shape[0],
-                                                 0 if rtype is None else scale.shape[0])
+    place, totals, prefix, buf = moves.new_state(
+        R, D.shape[0], 0 if rtype is None else scale.shape[0]
+    )
     for r in range(R.shape[0]):
         moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
     return place, totals, prefix, buf
@@ -37,14 +38,20 @@ def apply(kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=Non
     place, totals, prefix, buf = route_state(problem, R, size, rtype)
     same_route = place[moves.ROUTE, u] == place[moves.ROUTE, v]
     if kind == "relocate":
-        return moves.relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap,
-                              scale, exc)
+        return moves.relocate(
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+        )
     if kind == "swap":
         return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
     if kind == "two_opt":
         return moves.two_opt(u, v, R, rtype, place, D, scale) if same_route else 0.0
-    return 0.0 if same_route else moves.two_opt_star(u, v, R, size, rtype, place, totals,
-                                                     prefix, buf, D, w, cap, scale, exc)
+    return (
+        0.0
+        if same_route
+        else moves.two_opt_star(
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+        )
+    )
 
 
 def plan_length(problem: RoutingProblem, R, size) -> float:
@@ -56,7 +63,7 @@ def plan_energy(problem: RoutingProblem, R, size, rtype) -> float:
     total = 0.0
     for r in range(R.shape[0]):
         t = problem.types[rtype[r]]
-        nodes = R[r, :size[r] + 2]
+        nodes = R[r, : size[r] + 2]
         length = float(np.hypot(*np.diff(problem.xy[nodes], axis=0).T).sum())
         total += t.flight_j_per_m * (length + t.hover_m[nodes[1:-1]].sum())
     return total
@@ -89,8 +96,7 @@ def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
 @pytest.mark.parametrize("kind", KINDS)
 @settings(max_examples=40, deadline=None)
 @given(problem=FLEET)
-def test_fleet_move_delta_is_the_energy_change_and_routes_stay_within_their_type(kind,
-                                                                                 problem):
+def test_fleet_move_delta_is_the_energy_change_and_routes_stay_within_their_type(kind, problem):
     R0, size0, rtype, nodes = fleet_start(problem)
     ref = problem.types[0].flight_j_per_m
     before = plan_energy(problem, R0, size0, rtype)
@@ -107,7 +113,7 @@ def test_fleet_move_delta_is_the_energy_change_and_routes_stay_within_their_type
             change = (plan_energy(problem, R, size, rtype) - before) / ref
             assert change == pytest.approx(delta, abs=1e-6 * max(1.0, abs(before / ref)))
             assert all_fit(problem, R, size, rtype)
-            assert sorted(i for r in rows_used(size) for i in R[r, 1:size[r] + 1]) == nodes
+            assert sorted(i for r in rows_used(size) for i in R[r, 1 : size[r] + 1]) == nodes
 
 
 @pytest.mark.parametrize("kind", ["relocate", "swap", "two_opt", "two_opt_star"])
@@ -131,14 +137,24 @@ def test_each_move_finds_something_on_a_poor_plan(kind):
 def test_each_move_finds_something_on_a_poor_fleet_plan(kind):
     problem = fleet_problem(3, 24, 500.0)
     problem = RoutingProblem.for_fleet(
-        problem.xy[[0, problem.n_nodes - 1]], problem.xy[1:-1], np.ones(24),
-        [FleetType(t.name, 1e9, 1e12, t.flight_j_per_m, np.zeros(24), i, 2)
-         for i, t in enumerate(problem.types)])
-    routes = [list(range(1, 25, 4)), list(range(2, 25, 4)), list(range(3, 25, 4)),
-              list(range(4, 25, 4))]
+        problem.xy[[0, problem.n_nodes - 1]],
+        problem.xy[1:-1],
+        np.ones(24),
+        [
+            FleetType(t.name, 1e9, 1e12, t.flight_j_per_m, np.zeros(24), i, 2)
+            for i, t in enumerate(problem.types)
+        ],
+    )
+    routes = [
+        list(range(1, 25, 4)),
+        list(range(2, 25, 4)),
+        list(range(3, 25, 4)),
+        list(range(4, 25, 4)),
+    ]
     rtype = np.array([0, 0, 1, 1], dtype=np.int64)
-    R0, size0 = to_arrays(routes, 4, problem.n_nodes,
-                          np.array([problem.types[t].depot for t in rtype]))
+    R0, size0 = to_arrays(
+        routes, 4, problem.n_nodes, np.array([problem.types[t].depot for t in rtype])
+    )
     found = 0
     for u in range(1, 25):
         for v in range(1, 25):
@@ -158,13 +174,22 @@ def test_fleet_move_delta_on_poor_plans(kind, seed, ratio):
     n = 12
     hover_j = rng.uniform(0.0, 500.0, n)
     problem = RoutingProblem.for_fleet(
-        np.array([[0.0, 0.0], [1000.0, 1000.0]]), rng.uniform(0, 1000, (n, 2)), np.ones(n),
-        [FleetType("a", 1e9, 1e12, 7.5, hover_j, 0, 2),
-         FleetType("b", 1e9, 1e12, 7.5 * ratio, 3.0 * hover_j, 1, 2)])
+        np.array([[0.0, 0.0], [1000.0, 1000.0]]),
+        rng.uniform(0, 1000, (n, 2)),
+        np.ones(n),
+        [
+            FleetType("a", 1e9, 1e12, 7.5, hover_j, 0, 2),
+            FleetType("b", 1e9, 1e12, 7.5 * ratio, 3.0 * hover_j, 1, 2),
+        ],
+    )
     rtype = np.array([0, 0, 1, 1], dtype=np.int64)
     perm = rng.permutation(np.arange(1, n + 1))
-    R0, size0 = to_arrays([[int(c) for c in perm[i::4]] for i in range(4)], 4,
-                          problem.n_nodes, np.array([problem.types[t].depot for t in rtype]))
+    R0, size0 = to_arrays(
+        [[int(c) for c in perm[i::4]] for i in range(4)],
+        4,
+        problem.n_nodes,
+        np.array([problem.types[t].depot for t in rtype]),
+    )
     ref = problem.types[0].flight_j_per_m
     before = plan_energy(problem, R0, size0, rtype)
     applied = 0

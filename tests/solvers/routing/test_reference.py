@@ -70,18 +70,24 @@ def test_pyvrp_fleet_plans_fit_each_type():
     rng = np.random.default_rng(3)
     hover_xy = rng.uniform(0, 1000, (16, 2))
     hover_j = rng.uniform(500, 5000, 16)
-    p = RoutingProblem.for_fleet(np.array([[0.0, 0.0], [1000.0, 1000.0]]), hover_xy,
-                                 rng.uniform(0.5, 2.0, 16),
-                                 [FleetType("a", 8.0, 60_000.0, 7.5, hover_j, 0, 3),
-                                  FleetType("b", 6.0, 50_000.0, 4.0, 1.5 * hover_j, 1, 3)])
+    p = RoutingProblem.for_fleet(
+        np.array([[0.0, 0.0], [1000.0, 1000.0]]),
+        hover_xy,
+        rng.uniform(0.5, 2.0, 16),
+        [
+            FleetType("a", 8.0, 60_000.0, 7.5, hover_j, 0, 3),
+            FleetType("b", 6.0, 50_000.0, 4.0, 1.5 * hover_j, 1, 3),
+        ],
+    )
     routes, types = pyvrp_fleet_routes(p, 2.0, 0)
     assert sorted(i for r in routes for i in r) == list(range(1, 17))
     assert all(p.route_fits(r, t) for r, t in zip(routes, types, strict=True))
 
     def energy(routes, types):
-        return sum(p.types[t].flight_j_per_m * (p.route_length(r, t)
-                                                + p.types[t].hover_m[r].sum())
-                   for r, t in zip(routes, types, strict=True))
+        return sum(
+            p.types[t].flight_j_per_m * (p.route_length(r, t) + p.types[t].hover_m[r].sum())
+            for r, t in zip(routes, types, strict=True)
+        )
 
     ours = solve_heuristic(p, time_limit_s=120.0, seed=0)  # converges; the cap only
     assert ours.stopped_by == "converged"  # leaves room for compiling the fleet kernels
@@ -103,20 +109,23 @@ def airport_problem(seed: int, zone: bool = True) -> RoutingProblem:
     from uavwpt.solvers.pipeline import allocate_by_type, plan_legs, routing_problem
     from uavwpt.solvers.prepare import prepare
 
-    ring = [[500 + 150 * math.cos(t), 500 + 150 * math.sin(t)]
-            for t in np.linspace(0, 2 * np.pi, 20, endpoint=False)]
+    ring = [
+        [500 + 150 * math.cos(t), 500 + 150 * math.sin(t)]
+        for t in np.linspace(0, 2 * np.pi, 20, endpoint=False)
+    ]
     body = json.loads(generate_layout(500, 100, seed=seed).model_dump_json())
     body |= {"hover_points": {"count": 100}, "depot": {"x": 0.0, "y": 500.0}}
     if zone:
-        body["no_fly_zones"] = [{"id": "airport", "polygon": {
-            "type": "Polygon", "coordinates": [ring + ring[:1]]}}]
+        body["no_fly_zones"] = [
+            {"id": "airport", "polygon": {"type": "Polygon", "coordinates": [ring + ring[:1]]}}
+        ]
     layout = prepare(parse_layout(body))
     hp = keep_clear(choose_hover_points(layout), layout, layout.params)
     allocs = allocate_by_type(layout, hp)
-    nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0],
-                                       minlength=hp.xy.shape[0]) > 0)
-    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes,
-                              plan_legs(layout, hp))
+    nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0], minlength=hp.xy.shape[0]) > 0)
+    problem = routing_problem(
+        hp, layout, [a.hover_energy_j for a in allocs], nodes, plan_legs(layout, hp)
+    )
     return problem.sub(np.flatnonzero(problem.alone_fits()), problem.max_routes)
 
 

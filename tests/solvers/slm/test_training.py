@@ -22,9 +22,17 @@ from uavwpt.solvers.slm.train import TrainConfig, spec_of, tensors, train  # noq
 @pytest.fixture(scope="module")
 def trained(tmp_path_factory) -> Path:
     out = tmp_path_factory.mktemp("slm")
-    cfg = TrainConfig(out=str(out), minutes=0.15, sizes=(10,), warm_instances=8,
-                      warm_epochs=1, starts=5, val_instances=3, val_time_s=0.02,
-                      model=SlmConfig(d_model=32, heads=4, layers=1, ff=64))
+    cfg = TrainConfig(
+        out=str(out),
+        minutes=0.15,
+        sizes=(10,),
+        warm_instances=8,
+        warm_epochs=1,
+        starts=5,
+        val_instances=3,
+        val_time_s=0.02,
+        model=SlmConfig(d_model=32, heads=4, layers=1, ff=64),
+    )
     train(cfg)
     log = [json.loads(line) for line in (out / "log.jsonl").read_text().splitlines()]
     assert any(r["event"] == "warm" for r in log) and log[-1]["event"] == "final"
@@ -34,16 +42,24 @@ def trained(tmp_path_factory) -> Path:
 
 def test_training_resumes_from_its_checkpoint(trained, tmp_path):
     ck = torch.load(trained, weights_only=False)
-    cfg = TrainConfig(**{**ck["config"], "model": SlmConfig(**ck["config"]["model"]),
-                         "sizes": tuple(ck["config"]["sizes"]),
-                         "size_share": tuple(ck["config"]["size_share"]),
-                         "out": str(tmp_path), "minutes": ck["state"]["elapsed_s"] / 60 + 0.05})
+    cfg = TrainConfig(
+        **{
+            **ck["config"],
+            "model": SlmConfig(**ck["config"]["model"]),
+            "sizes": tuple(ck["config"]["sizes"]),
+            "size_share": tuple(ck["config"]["size_share"]),
+            "out": str(tmp_path),
+            "minutes": ck["state"]["elapsed_s"] / 60 + 0.05,
+        }
+    )
     (tmp_path / "checkpoint.pt").write_bytes(trained.read_bytes())
     train(cfg, resume=True)
     log = (tmp_path / "log.jsonl").read_text()
     assert '"event": "resume"' in log
-    assert torch.load(tmp_path / "checkpoint.pt", weights_only=False)["state"]["step"] > \
-        ck["state"]["step"]
+    assert (
+        torch.load(tmp_path / "checkpoint.pt", weights_only=False)["state"]["step"]
+        > ck["state"]["step"]
+    )
 
 
 def test_d4_images_keep_distances():
@@ -91,19 +107,40 @@ def test_torch_and_onnxruntime_decode_the_same_tours(exported, trained, k):
     from uavwpt.solvers.slm.runtime import _greedy, _routes_of  # the decoder itself
 
     for i in range(2):
-
-        one = Batch(batch.xy[i:i + 1], batch.demand[i:i + 1], batch.hover_m[i:i + 1],
-                    batch.cap_data[i:i + 1], batch.cap_len[i:i + 1])
+        one = Batch(
+            batch.xy[i : i + 1],
+            batch.demand[i : i + 1],
+            batch.hover_m[i : i + 1],
+            batch.cap_data[i : i + 1],
+            batch.cap_len[i : i + 1],
+        )
         t = tensors(one, spec_of(policy.cfg), None)
         starts = torch.tensor([[1, k // 2 + 1, k]])
         with torch.no_grad():
-            r = rollout(policy, t["features"], t["dist"], t["demand"], t["hover"],
-                        t["cap_data"], t["cap_len"], starts, greedy=True)
+            r = rollout(
+                policy,
+                t["features"],
+                t["dist"],
+                t["demand"],
+                t["hover"],
+                t["cap_data"],
+                t["cap_len"],
+                starts,
+                greedy=True,
+            )
         h, keys = runtime.encoder.run(None, {"features": t["features"].numpy()})
-        ort_actions = _greedy(runtime.step, h, keys, t["dist"].numpy()[0],
-                              t["demand"].numpy()[0], t["hover"].numpy()[0],
-                              float(t["cap_data"][0]), float(t["cap_len"][0]),
-                              starts.numpy()[0], policy.cfg.context)[0]
+        ort_actions = _greedy(
+            runtime.step,
+            h,
+            keys,
+            t["dist"].numpy()[0],
+            t["demand"].numpy()[0],
+            t["hover"].numpy()[0],
+            float(t["cap_data"][0]),
+            float(t["cap_len"][0]),
+            starts.numpy()[0],
+            policy.cfg.context,
+        )[0]
         torch_actions = r.actions[0].numpy()
         for p in range(3):
             assert _routes_of(ort_actions[p]) == _routes_of(torch_actions[p])
@@ -115,8 +152,9 @@ def test_decoded_plans_respect_storage_and_battery(exported):
     assert isinstance(runtime, SlmRuntime)
     batch = sample_batch(2, 40, np.random.default_rng(1))
     for i in range(2):
-        problem = RoutingProblem(batch.xy[i], batch.demand[i], batch.hover_m[i], 12.0,
-                                 float(batch.cap_len[i]) / 3)
+        problem = RoutingProblem(
+            batch.xy[i], batch.demand[i], batch.hover_m[i], 12.0, float(batch.cap_len[i]) / 3
+        )
         res = runtime.decode(problem, starts=4, augment=8, altitude_m=20.0)
         assert res.candidates == 32
         assert res.feasible_candidates >= 1

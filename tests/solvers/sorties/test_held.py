@@ -50,8 +50,11 @@ def days(state: SortieState) -> list[float]:
     out = []
     for t, f in enumerate(state.frames):
         turn = state.costs.types[t].crew.turnaround_s
-        out += [sum(state.costs.figures(state.routes[r], t).duration_s for r in seq)
-                + max(0, len(seq) - 1) * turn for seq in f]
+        out += [
+            sum(state.costs.figures(state.routes[r], t).duration_s for r in seq)
+            + max(0, len(seq) - 1) * turn
+            for seq in f
+        ]
     return out
 
 
@@ -101,8 +104,9 @@ def test_a_held_run_that_says_clear_lands_by_its_cap(three_airframes):
     assert max(days(got)) <= cap + 1e-6
     stuck, clear = HeldSearch(start, 1).run(start, 1.0, 200)
     assert not clear
-    assert sorted(u for r in stuck.live() for u in stuck.routes[r]) == \
-        sorted(u for r in routes for u in r)
+    assert sorted(u for r in stuck.live() for u in stuck.routes[r]) == sorted(
+        u for r in routes for u in r
+    )
 
 
 def test_pack_and_unpack_give_the_plan_back(three_airframes):
@@ -110,16 +114,16 @@ def test_pack_and_unpack_give_the_plan_back(three_airframes):
     start = start_of(costs, routes, types)
     search = HeldSearch(start)
     back = search.unpack(search.pack(start))
-    assert [[back.routes[r] for r in seq] for f in back.frames for seq in f] == \
-        [[start.routes[r] for r in seq] for f in start.frames for seq in f]
+    assert [[back.routes[r] for r in seq] for f in back.frames for seq in f] == [
+        [start.routes[r] for r in seq] for f in start.frames for seq in f
+    ]
 
 
 def test_two_threads_give_what_one_gives(three_airframes):
     costs, routes, types = three_airframes
     start = start_of(costs, routes, types)
     alone = [lower_makespan(start, time.perf_counter() + 30.0, seed=s) for s in (0, 1)]
-    paired = run_all(lambda s: lower_makespan(start, time.perf_counter() + 30.0, seed=s),
-                     [0, 1])
+    paired = run_all(lambda s: lower_makespan(start, time.perf_counter() + 30.0, seed=s), [0, 1])
     assert [x.routes for x in alone] == [x.routes for x in paired]
 
 
@@ -146,8 +150,7 @@ def test_recharged_packs_fewer_than_sorties_never_make_the_plan_later():
     check_sound(got, routes)
     assert makespan_s(got) <= makespan_s(start) + 1e-6
     strict = shorten_makespan(costs, routes, types, time.perf_counter() + 30.0)
-    loose = shorten_makespan(costs, routes, types, time.perf_counter() + 30.0,
-                             tolerance_pct=3.0)
+    loose = shorten_makespan(costs, routes, types, time.perf_counter() + 30.0, tolerance_pct=3.0)
     ms = [plan_key(state_of(costs, p))[0] for p in (strict, loose)]
     assert ms[0] <= makespan_s(start) + 1e-6
     assert ms[1] <= ms[0] * 1.03 + 1e-6
@@ -230,8 +233,7 @@ def cuts_tried(monkeypatch, start: SortieState) -> list[float]:
     return cuts
 
 
-def test_the_cut_grows_with_several_types_and_is_one_step_with_one(monkeypatch,
-                                                                   three_airframes):
+def test_the_cut_grows_with_several_types_and_is_one_step_with_one(monkeypatch, three_airframes):
     """One type: no cut above STEP. Two types (their energy routes' makespan far above the
     least): after a cut reached the next doubles, so a cut above STEP is tried."""
     one = cuts_tried(monkeypatch, start_of(*three_airframes))

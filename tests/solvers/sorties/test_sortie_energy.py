@@ -42,9 +42,12 @@ def spoiled(costs, routes, types):
     for i in range(1, len(a)):
         for j in range(1, len(b)):
             x, y = a[:i] + b[j:], b[:j] + a[i:]
-            if costs.figures(x, types[0]).fits and costs.figures(y, types[1]).fits and \
-                    costs.length_m(x, 0) + costs.length_m(y, 0) > \
-                    costs.length_m(a, 0) + costs.length_m(b, 0) + 1.0:
+            if (
+                costs.figures(x, types[0]).fits
+                and costs.figures(y, types[1]).fits
+                and costs.length_m(x, 0) + costs.length_m(y, 0)
+                > costs.length_m(a, 0) + costs.length_m(b, 0) + 1.0
+            ):
                 return [x, y, *routes[2:]]
     raise AssertionError("no spoiled pair")
 
@@ -58,8 +61,9 @@ def test_the_energy_moves_shorten_and_fit(search_input):
         for cand in gen(state, state.live()):
             seen += 1
             assert sum(cand.state.energy) < sum(state.energy)
-            assert sorted(u for r in cand.state.live() for u in cand.state.routes[r]) == \
-                sorted(u for r in routes for u in r)
+            assert sorted(u for r in cand.state.live() for u in cand.state.routes[r]) == sorted(
+                u for r in routes for u in r
+            )
             for r in cand.touched:
                 assert costs.figures(cand.state.routes[r], types[0]).fits
     assert seen > 0
@@ -70,14 +74,17 @@ def test_the_energy_phase_holds_the_makespan_within_the_tolerance(search_input, 
     """From the plans the makespan search found: the makespan within tolerance of the
     best, the energy no more than the best makespan's plan's, every sortie fits."""
     costs, routes, types = search_input
-    found = [SortieState.of(costs, p.routes, p.types) for p in
-             (shorten_makespan(costs, routes, types, time.perf_counter() + 2.0, seed=s)
-              for s in (0, 1))]
+    found = [
+        SortieState.of(costs, p.routes, p.types)
+        for p in (
+            shorten_makespan(costs, routes, types, time.perf_counter() + 2.0, seed=s)
+            for s in (0, 1)
+        )
+    ]
     for x in found:
         x.frames = first_frames(x)
     top = min(plan_key(x)[0] for x in found)
-    strict = min((x for x in found if plan_key(x)[0] <= top + 1e-6),
-                 key=lambda x: plan_key(x)[2])
+    strict = min((x for x in found if plan_key(x)[0] <= top + 1e-6), key=lambda x: plan_key(x)[2])
     got = save_energy(found, time.perf_counter() + 2.0, tolerance)
     ms, _, energy = plan_key(got)
     assert ms <= top * (1 + tolerance / 100) + 1e-6
@@ -88,10 +95,12 @@ def test_the_energy_phase_holds_the_makespan_within_the_tolerance(search_input, 
 def test_a_tolerance_saves_energy_and_the_recount_is_clean():
     """The same layout with tolerance 0 and 5: the tolerant plan recounts clean, spends
     no more energy and lands within 5% of the strict one's makespan."""
-    strict, _ = planned(body(n=160, k=32, airframes=3, objective="makespan",
-                             makespan_tolerance_pct=0.0))
-    loose, rc = planned(body(n=160, k=32, airframes=3, objective="makespan",
-                             makespan_tolerance_pct=5.0))
+    strict, _ = planned(
+        body(n=160, k=32, airframes=3, objective="makespan", makespan_tolerance_pct=0.0)
+    )
+    loose, rc = planned(
+        body(n=160, k=32, airframes=3, objective="makespan", makespan_tolerance_pct=5.0)
+    )
     assert rc.feasible, rc.problems
     assert loose.summary.total_energy_wh <= strict.summary.total_energy_wh * (1 + 1e-9)
     assert loose.summary.makespan_s <= strict.summary.makespan_s * 1.05 + 1e-6

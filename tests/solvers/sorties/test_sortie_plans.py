@@ -38,16 +38,18 @@ def test_without_the_new_fields_the_routes_are_todays_and_each_flies_alone():
     plan, rc = planned(body())
     assert rc.feasible, rc.problems
     assert len(plan.routes) >= 3
-    assert [r.airframe for r in plan.routes] == [f"default-{i + 1}"
-                                                for i in range(len(plan.routes))]
+    assert [r.airframe for r in plan.routes] == [
+        f"default-{i + 1}" for i in range(len(plan.routes))
+    ]
     assert {r.sortie for r in plan.routes} == {1}
     assert all(r.steps[0].arrival_s == 0.0 for r in plan.routes)
     assert plan.summary.makespan_s == max(r.duration_s for r in plan.routes)
     assert plan.summary.makespan_s == plan.summary.makespan_bound_s
     again, _ = planned(body(objective="energy", turnaround_s=300.0))
     strip = {"airframe", "sortie"}
-    assert [r.model_dump(exclude=strip) for r in again.routes] == \
-        [r.model_dump(exclude=strip) for r in plan.routes]
+    assert [r.model_dump(exclude=strip) for r in again.routes] == [
+        r.model_dump(exclude=strip) for r in plan.routes
+    ]
 
 
 def test_two_airframes_fly_the_same_routes_one_after_another():
@@ -92,8 +94,9 @@ def test_packs_without_recharge_cap_the_sorties():
 @pytest.mark.parametrize("airframes", [2, 3])
 def test_the_makespan_objective_lands_sooner_than_the_energy_objectives_schedule(airframes):
     energy, _ = planned(body(airframes=airframes))
-    plan, rc = planned(body(airframes=airframes, objective="makespan",
-                            makespan_tolerance_pct=0.0))  # strictly makespan first
+    plan, rc = planned(
+        body(airframes=airframes, objective="makespan", makespan_tolerance_pct=0.0)
+    )  # strictly makespan first
     assert rc.feasible, rc.problems
     assert plan.summary.makespan_s < energy.summary.makespan_s
     assert plan.summary.makespan_s <= plan.summary.makespan_bound_s * 1.05
@@ -114,10 +117,17 @@ def test_a_makespan_limit_is_said_by_the_energy_objective_and_kept_by_the_makesp
     assert [p for p in rc.problems if "unassigned" not in p] == []
 
 
-@pytest.mark.parametrize(("field", "value", "loc"), [
-    ("airframes", 0, "uav.airframes"), ("turnaround_s", -1.0, "uav.turnaround_s"),
-    ("recharge_s", -5.0, "uav.recharge_s"), ("packs", 0, "uav.packs"),
-    ("makespan_limit_s", -1.0, "makespan_limit_s"), ("objective", "speed", "objective")])
+@pytest.mark.parametrize(
+    ("field", "value", "loc"),
+    [
+        ("airframes", 0, "uav.airframes"),
+        ("turnaround_s", -1.0, "uav.turnaround_s"),
+        ("recharge_s", -5.0, "uav.recharge_s"),
+        ("packs", 0, "uav.packs"),
+        ("makespan_limit_s", -1.0, "makespan_limit_s"),
+        ("objective", "speed", "objective"),
+    ],
+)
 def test_bad_sortie_input_names_the_field(field, value, loc):
     with pytest.raises(InvalidInput) as exc:
         parse_layout(body(**{field: value}))
@@ -139,13 +149,17 @@ def test_two_types_each_with_airframes_under_the_makespan_objective():
     than the energy objective's."""
     b = body(n=100, k=20)
     uav = b.pop("uav")
-    b["depots"] = [{"id": "north", "x": 500.0, "y": 950.0},
-                   {"id": "south", "x": 50.0, "y": 50.0}]
+    b["depots"] = [{"id": "north", "x": 500.0, "y": 950.0}, {"id": "south", "x": 50.0, "y": 50.0}]
     b.pop("depot", None)
-    b["fleet"] = [{"id": "quad", "depot": "north", "count": 20,
-                   "uav": uav | {"airframes": 1}},
-                  {"id": "wing", "depot": "south", "count": 20,
-                   "uav": uav | {"airframes": 2, "turnaround_s": 60.0, "speed_mps": 16.0}}]
+    b["fleet"] = [
+        {"id": "quad", "depot": "north", "count": 20, "uav": uav | {"airframes": 1}},
+        {
+            "id": "wing",
+            "depot": "south",
+            "count": 20,
+            "uav": uav | {"airframes": 2, "turnaround_s": 60.0, "speed_mps": 16.0},
+        },
+    ]
     energy, rc = planned(b)
     assert rc.feasible, rc.problems
     plan, rc = planned(b | {"objective": "makespan"})
@@ -172,13 +186,19 @@ def two_types(time_limit_s: float) -> dict:
     """Two types at two depots, 2 airframes each, one with 3 packs recharged in 900 s."""
     out = generate_layout(160, 32, seed=3).model_dump(mode="json", include={"iotds"})
     return out | {
-        "hover_points": {"count": 32}, "time_limit_s": time_limit_s,
+        "hover_points": {"count": 32},
+        "time_limit_s": time_limit_s,
         "depots": [{"id": "w", "x": 100.0, "y": 500.0}, {"id": "e", "x": 900.0, "y": 500.0}],
-        "fleet": [{"id": "a", "depot": "w", "count": 6,
-                   "uav": {"storage_mb": 8.0, "airframes": 2}},
-                  {"id": "b", "depot": "e", "count": 6,
-                   "uav": {"storage_mb": 10.0, "airframes": 2, "packs": 3,
-                           "recharge_s": 900.0}}]}
+        "fleet": [
+            {"id": "a", "depot": "w", "count": 6, "uav": {"storage_mb": 8.0, "airframes": 2}},
+            {
+                "id": "b",
+                "depot": "e",
+                "count": 6,
+                "uav": {"storage_mb": 10.0, "airframes": 2, "packs": 3, "recharge_s": 900.0},
+            },
+        ],
+    }
 
 
 def test_a_mixed_fleets_makespan_plan_lands_before_its_energy_plan():

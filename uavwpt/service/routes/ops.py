@@ -21,8 +21,9 @@ models_router = APIRouter(tags=["models"])
 
 class Readiness(BaseModel):
     status: Literal["ready", "not ready"]
-    checks: dict[str, str] = Field(description="registry, queue: ok or why not; "
-                                               "queue_backend: redis or local")
+    checks: dict[str, str] = Field(
+        description="registry, queue: ok or why not; queue_backend: redis or local"
+    )
 
 
 @router.get("/healthz")
@@ -31,8 +32,11 @@ async def healthz() -> dict[str, str]:
     return {"status": "ok", "version": __version__}
 
 
-@router.get("/readyz", response_model=Readiness,
-            responses={503: {"model": Readiness, "description": "not ready, and why"}})
+@router.get(
+    "/readyz",
+    response_model=Readiness,
+    responses={503: {"model": Readiness, "description": "not ready, and why"}},
+)
 async def readyz(jobs: JobsDep, resources: ResourcesDep) -> Response:
     """Ready: the model registry loaded and the job queue reachable."""
     checks = {"registry": resources.registry_error or "ok"}
@@ -44,22 +48,28 @@ async def readyz(jobs: JobsDep, resources: ResourcesDep) -> Response:
     return JSONResponse(body.model_dump(), status_code=200 if ok else 503)
 
 
-@models_router.get("/models", response_model=ModelsView,
-                   responses={401: {"model": Problem}, 503: {"model": Problem}})
+@models_router.get(
+    "/models",
+    response_model=ModelsView,
+    responses={401: {"model": Problem}, 503: {"model": Problem}},
+)
 async def models(resources: ResourcesDep, settings: SettingsDep, caller: CallerDep) -> Response:
     """The model registry: names, versions, default, sizes and measured quality."""
     if resources.registry is None:
-        return problem(503, "registry_unavailable", "The model registry did not load",
-                       resources.registry_error)
+        return problem(
+            503, "registry_unavailable", "The model registry did not load", resources.registry_error
+        )
     default = resources.registry.default
-    name = (f"slm {default.name} v{default.version}"
-            if resources.slm and settings.fast_planner == "slm" else "heuristic")
+    name = (
+        f"slm {default.name} v{default.version}"
+        if resources.slm and settings.fast_planner == "slm"
+        else "heuristic"
+    )
     view = ModelsView(**resources.registry.model_dump(), fast_planner=name)
     return JSONResponse(view.model_dump(mode="json"))
 
 
 @router.get("/metrics", include_in_schema=False)
 async def metrics(metrics: MetricsDep) -> Response:
-    data = await asyncio.get_running_loop().run_in_executor(None, generate_latest,
-                                                            metrics.registry)
+    data = await asyncio.get_running_loop().run_in_executor(None, generate_latest, metrics.registry)
     return Response(data, media_type=CONTENT_TYPE_LATEST)

@@ -23,16 +23,34 @@ class GeojsonRequest(BaseModel):
     plan: Plan = Field(description="a plan as POST /v1/plan or a job gives it, with lat/lon")
 
 
-@router.post("/geojson", response_class=Response,
-             openapi_extra={"requestBody": {"required": True, "content": {
-                 "application/json": {"schema": {"$ref": REF.format(model="GeojsonRequest")}}}}},
-             responses={200: {"description": "the plan as a FeatureCollection (RFC 7946), "
-                                             "as a fast plan or a job gives it",
-                              "content": GEOJSON_CONTENT},
-                        401: {"model": Problem}, 413: {"model": Problem},
-                        422: {"model": Problem, "description": "the body is not valid "
-                              "(invalid_layout) or the plan has no lat/lon (not_geographic)"},
-                        429: {"model": Problem}, 503: {"model": Problem}})
+@router.post(
+    "/geojson",
+    response_class=Response,
+    openapi_extra={
+        "requestBody": {
+            "required": True,
+            "content": {
+                "application/json": {"schema": {"$ref": REF.format(model="GeojsonRequest")}}
+            },
+        }
+    },
+    responses={
+        200: {
+            "description": "the plan as a FeatureCollection (RFC 7946), "
+            "as a fast plan or a job gives it",
+            "content": GEOJSON_CONTENT,
+        },
+        401: {"model": Problem},
+        413: {"model": Problem},
+        422: {
+            "model": Problem,
+            "description": "the body is not valid "
+            "(invalid_layout) or the plan has no lat/lon (not_geographic)",
+        },
+        429: {"model": Problem},
+        503: {"model": Problem},
+    },
+)
 async def post_geojson(request: Request, caller: CallerDep) -> Response:
     """A plan's depots, hover points, IoTDs, routes and no-fly zones as GeoJSON, the same
     FeatureCollection `Accept: application/geo+json` gives on POST /v1/plan and jobs. The
@@ -43,5 +61,8 @@ async def post_geojson(request: Request, caller: CallerDep) -> Response:
 
 
 # the body's schema, for the OpenAPI components (the plan's are there already)
-BODY_SCHEMAS = {"GeojsonRequest": {k: v for k, v in GeojsonRequest.model_json_schema(
-    ref_template=REF).items() if k != "$defs"}}
+BODY_SCHEMAS = {
+    "GeojsonRequest": {
+        k: v for k, v in GeojsonRequest.model_json_schema(ref_template=REF).items() if k != "$defs"
+    }
+}

@@ -28,25 +28,47 @@ def _page(basemap: Basemap | None, keys: bool) -> tuple[str, str]:
     return served_page(basemap, keys), served_policy(basemap)
 
 
-@router.get("/view", response_class=HTMLResponse,
-            responses={200: {"description": "the page (text/html) with its "
-                                            "Content-Security-Policy",
-                             "content": {"text/html": {"schema": {"type": "string"}}}},
-                       422: {"description": "a query parameter it does not take, or a job "
-                             "id over 200 characters", "content": {PROBLEM: {"schema": {
-                                 "$ref": "#/components/schemas/Problem"}}}}})
-async def view(request: Request, settings: SettingsDep,
-               job: Annotated[str | None, Query(max_length=200, description="a job id: the "
-                              "page shows its plan (asking for the API key once, kept in "
-                              "the tab's session storage)")] = None) -> Response:
+@router.get(
+    "/view",
+    response_class=HTMLResponse,
+    responses={
+        200: {
+            "description": "the page (text/html) with its Content-Security-Policy",
+            "content": {"text/html": {"schema": {"type": "string"}}},
+        },
+        422: {
+            "description": "a query parameter it does not take, or a job id over 200 characters",
+            "content": {PROBLEM: {"schema": {"$ref": "#/components/schemas/Problem"}}},
+        },
+    },
+)
+async def view(
+    request: Request,
+    settings: SettingsDep,
+    job: Annotated[
+        str | None,
+        Query(
+            max_length=200,
+            description="a job id: the "
+            "page shows its plan (asking for the API key once, kept in "
+            "the tab's session storage)",
+        ),
+    ] = None,
+) -> Response:
     """The operator's view: a map of the plan (depots, hover points in route order, routes
     per UAV, IoTDs, unassigned IoTDs with their code, no-fly zones), a timeline and battery
     curve per route, and the summary. The plan comes from a job (`?job=`), a plan or
     GeoJSON file dropped or pasted, or a layout planned from the page as a fast plan."""
     page, policy = _page(settings.basemap, request.app.state.keys is not None)
-    return HTMLResponse(page, headers={"Content-Security-Policy": policy,
-                                       "X-Frame-Options": "DENY", "Cache-Control": "no-cache",
-                                       **SECURITY_HEADERS})
+    return HTMLResponse(
+        page,
+        headers={
+            "Content-Security-Policy": policy,
+            "X-Frame-Options": "DENY",
+            "Cache-Control": "no-cache",
+            **SECURITY_HEADERS,
+        },
+    )
 
 
 class ViewFiles(StaticFiles):

@@ -21,8 +21,12 @@ from .models import Candidate, Evaluation, Reflection, Score, Suggestion
 class InitializerOut(BaseModel):
     construction: Literal["savings", "sweep"] = "savings"
     n_routes: int | None = Field(None, ge=1, description="for sweep: how many routes")
-    sweeps: int = Field(8, ge=0, le=32, description="sweep partitions at evenly spread start "
-                                                    "angles, besides the main construction")
+    sweeps: int = Field(
+        8,
+        ge=0,
+        le=32,
+        description="sweep partitions at evenly spread start angles, besides the main construction",
+    )
 
 
 class ActorOut(BaseModel):
@@ -35,18 +39,28 @@ class Initializer:
     def __init__(self, backend: Backend) -> None:
         self.backend = backend
 
-    def __call__(self, problem: RoutingProblem,
-                 suggestions: list[Suggestion]) -> list[list[list[int]]]:
+    def __call__(
+        self, problem: RoutingProblem, suggestions: list[Suggestion]
+    ) -> list[list[list[int]]]:
         """Feasible initial partitions: the chosen construction first, then sweeps."""
         nodes, _ = split_unroutable(problem)
-        prompt = {"hover_points": problem.n_hovers, "storage_mb": problem.cap_data,
-                  "total_data_mb": float(problem.demand.sum()),
-                  "suggestions": [s.model_dump() for s in suggestions]}
+        prompt = {
+            "hover_points": problem.n_hovers,
+            "storage_mb": problem.cap_data,
+            "total_data_mb": float(problem.demand.sum()),
+            "suggestions": [s.model_dump() for s in suggestions],
+        }
         out = self.backend.decide("Initializer", prompt, InitializerOut, InitializerOut())
-        bound = max(1, int(np.ceil(problem.demand[nodes].sum() / problem.cap_data - 1e-9))) \
-            if np.isfinite(problem.cap_data) else 1
-        first = (sweep(problem, nodes, out.n_routes or bound) if out.construction == "sweep"
-                 else savings(problem, nodes))
+        bound = (
+            max(1, int(np.ceil(problem.demand[nodes].sum() / problem.cap_data - 1e-9)))
+            if np.isfinite(problem.cap_data)
+            else 1
+        )
+        first = (
+            sweep(problem, nodes, out.n_routes or bound)
+            if out.construction == "sweep"
+            else savings(problem, nodes)
+        )
         plans = [first]
         for i in range(out.sweeps):
             for m in (bound, bound + 1):
@@ -60,18 +74,27 @@ class Actor:
     def __init__(self, backend: Backend, temperature: float = 0.7, candidates: int = 4) -> None:
         self.backend, self.temperature, self.n = backend, temperature, candidates
 
-    def __call__(self, problem: RoutingProblem, best: list[list[int]], rng: np.random.Generator,
-                 suggestions: list[Suggestion]) -> list[Candidate]:
+    def __call__(
+        self,
+        problem: RoutingProblem,
+        best: list[list[int]],
+        rng: np.random.Generator,
+        suggestions: list[Suggestion],
+    ) -> list[Candidate]:
         n = problem.n_hovers
         offline = []
         for c in range(self.n):
             frac = min(0.6, max(0.02, rng.exponential(0.2 * self.temperature)))
-            routes = ruin_recreate_descend(problem, best, max(2, int(frac * n)),
-                                           int(rng.integers(2**31)))
+            routes = ruin_recreate_descend(
+                problem, best, max(2, int(frac * n)), int(rng.integers(2**31))
+            )
             if routes is not None:
                 offline.append(Candidate(routes=routes, origin=f"actor sample {c}"))
-        prompt = {"routes": best, "temperature": self.temperature,
-                  "suggestions": [s.model_dump() for s in suggestions]}
+        prompt = {
+            "routes": best,
+            "temperature": self.temperature,
+            "suggestions": [s.model_dump() for s in suggestions],
+        }
         out = self.backend.decide("Actor", prompt, ActorOut, ActorOut())
         llm = []
         for i, proposal in enumerate(out.candidates):
@@ -91,8 +114,13 @@ def critic_score(ev: Evaluation, k: int) -> Score:
     used = [r.battery_used for r in ev.routes] or [0.0]
     balance = 1 - min(1.0, float(np.std(used)))
     constraints = 1 / (1 + len(ev.violations))
-    parts = {"coverage": coverage, "closure": closure, "geometry": geometry,
-             "balance": balance, "constraints": constraints}
+    parts = {
+        "coverage": coverage,
+        "closure": closure,
+        "geometry": geometry,
+        "balance": balance,
+        "constraints": constraints,
+    }
     return Score(**parts, length_m=ev.total_length_m, feasible=ev.feasible)
 
 
@@ -100,21 +128,33 @@ class Reflector:
     def __init__(self, backend: Backend) -> None:
         self.backend = backend
 
-    def __call__(self, problem: RoutingProblem, best: list[list[int]],
-                 ev: Evaluation) -> Reflection:
-        return self.backend.decide("Reflector", {"routes": best, "evaluation": ev.model_dump()},
-                                   Reflection, diagnose(problem, best, ev))
+    def __call__(
+        self, problem: RoutingProblem, best: list[list[int]], ev: Evaluation
+    ) -> Reflection:
+        return self.backend.decide(
+            "Reflector",
+            {"routes": best, "evaluation": ev.model_dump()},
+            Reflection,
+            diagnose(problem, best, ev),
+        )
 
 
 def diagnose(problem: RoutingProblem, routes: list[list[int]], ev: Evaluation) -> Reflection:
     """Rules: uncovered hover points, violations, crossings, imbalance -> targeted moves."""
     notes, out = [], []
     for node in ev.uncovered[:3]:
-        target = int(np.argmin([r.storage_used + r.battery_used for r in ev.routes])) \
-            if ev.routes else 0
+        target = (
+            int(np.argmin([r.storage_used + r.battery_used for r in ev.routes])) if ev.routes else 0
+        )
         notes.append(f"hover point {node} is not covered")
-        out.append(Suggestion(move="relocate", node=node, other_route=target,
-                              why="cover it in the least loaded route"))
+        out.append(
+            Suggestion(
+                move="relocate",
+                node=node,
+                other_route=target,
+                why="cover it in the least loaded route",
+            )
+        )
     for r, fig in enumerate(ev.routes):
         if fig.battery_used > 1 or fig.storage_used > 1:
             notes.append(f"route {r} breaks its battery or storage")
@@ -129,13 +169,15 @@ def diagnose(problem: RoutingProblem, routes: list[list[int]], ev: Evaluation) -
         if route:
             far = max(route, key=lambda n: problem.dist[0, n])
             notes.append(f"routes {hi} and {lo} are unbalanced")
-            out.append(Suggestion(move="relocate", node=far, other_route=lo,
-                                  why="balance battery use"))
+            out.append(
+                Suggestion(move="relocate", node=far, other_route=lo, why="balance battery use")
+            )
     if len(routes) >= 2:
         smallest = int(np.argmin([len(r) for r in routes]))
         other = int(np.argsort([len(r) for r in routes])[1])
-        out.append(Suggestion(move="merge", route=other, other_route=smallest,
-                              why="try one UAV fewer"))
+        out.append(
+            Suggestion(move="merge", route=other, other_route=smallest, why="try one UAV fewer")
+        )
     if not notes:
         notes.append("no violation, no crossing, balanced")
     return Reflection(diagnosis=notes, suggestions=out)

@@ -35,8 +35,14 @@ class Backend(Protocol):
     name: str
     usage: Usage
 
-    def decide(self, agent: str, prompt: dict[str, Any], schema: type[T], offline: T,
-               image_png: bytes | None = None) -> T:
+    def decide(
+        self,
+        agent: str,
+        prompt: dict[str, Any],
+        schema: type[T],
+        offline: T,
+        image_png: bytes | None = None,
+    ) -> T:
         """The agent's decision: schema-valid, or the offline decision."""
 
 
@@ -46,8 +52,14 @@ class OfflineBackend:
     def __init__(self) -> None:
         self.usage = Usage()
 
-    def decide(self, agent: str, prompt: dict[str, Any], schema: type[T], offline: T,
-               image_png: bytes | None = None) -> T:
+    def decide(
+        self,
+        agent: str,
+        prompt: dict[str, Any],
+        schema: type[T],
+        offline: T,
+        image_png: bytes | None = None,
+    ) -> T:
         return offline
 
 
@@ -65,10 +77,12 @@ class OpenAISettings:
     temperature: float = 0.7
 
 
-SYSTEM = ("You plan routes for UAVs that charge IoT devices by radio and collect their data. "
-          "Each UAV starts and ends at the depot (node 0) and must stay within its battery "
-          "(flight energy = P^F * length / v plus each hover point's energy) and its storage. "
-          "Answer with one JSON object that follows the given JSON schema, nothing else.")
+SYSTEM = (
+    "You plan routes for UAVs that charge IoT devices by radio and collect their data. "
+    "Each UAV starts and ends at the depot (node 0) and must stay within its battery "
+    "(flight energy = P^F * length / v plus each hover point's energy) and its storage. "
+    "Answer with one JSON object that follows the given JSON schema, nothing else."
+)
 
 
 class OpenAIBackend:
@@ -77,9 +91,12 @@ class OpenAIBackend:
     def __init__(self, settings: OpenAISettings, transport: httpx.BaseTransport | None = None):
         self.s = settings
         self.usage = Usage()
-        self.http = httpx.Client(base_url=settings.base_url.rstrip("/"),
-                                 timeout=settings.timeout_s, transport=transport,
-                                 headers={"Authorization": f"Bearer {settings.api_key}"})
+        self.http = httpx.Client(
+            base_url=settings.base_url.rstrip("/"),
+            timeout=settings.timeout_s,
+            transport=transport,
+            headers={"Authorization": f"Bearer {settings.api_key}"},
+        )
         self.started = time.monotonic()
 
     def _over_budget(self) -> str | None:
@@ -92,8 +109,14 @@ class OpenAIBackend:
             return "time budget spent"
         return None
 
-    def decide(self, agent: str, prompt: dict[str, Any], schema: type[T], offline: T,
-               image_png: bytes | None = None) -> T:
+    def decide(
+        self,
+        agent: str,
+        prompt: dict[str, Any],
+        schema: type[T],
+        offline: T,
+        image_png: bytes | None = None,
+    ) -> T:
         messages = self._messages(agent, prompt, schema, image_png)
         for attempt in range(2):
             why = self._over_budget()
@@ -103,20 +126,34 @@ class OpenAIBackend:
             try:
                 text = self._call(messages, schema)
                 value = schema.model_validate_json(_json_part(text))
-                self.usage.transcript.append({"agent": agent, "attempt": attempt,
-                                              "ok": True, "reply": text[:2000]})
+                self.usage.transcript.append(
+                    {"agent": agent, "attempt": attempt, "ok": True, "reply": text[:2000]}
+                )
                 return value
             except ValidationError as exc:
                 self.usage.failures += 1
-                self.usage.transcript.append({"agent": agent, "attempt": attempt, "ok": False,
-                                              "error": str(exc)[:1000]})
-                messages = [*messages, {"role": "user", "content":
-                            "Your answer did not validate: " + str(exc)[:800]
-                            + "\nAnswer again with JSON that follows the schema."}]
+                self.usage.transcript.append(
+                    {"agent": agent, "attempt": attempt, "ok": False, "error": str(exc)[:1000]}
+                )
+                messages = [
+                    *messages,
+                    {
+                        "role": "user",
+                        "content": "Your answer did not validate: "
+                        + str(exc)[:800]
+                        + "\nAnswer again with JSON that follows the schema.",
+                    },
+                ]
             except (httpx.HTTPError, KeyError, IndexError, ValueError) as exc:
                 self.usage.failures += 1
-                self.usage.transcript.append({"agent": agent, "attempt": attempt, "ok": False,
-                                              "error": f"{type(exc).__name__}: {exc}"[:1000]})
+                self.usage.transcript.append(
+                    {
+                        "agent": agent,
+                        "attempt": attempt,
+                        "ok": False,
+                        "error": f"{type(exc).__name__}: {exc}"[:1000],
+                    }
+                )
         self._fallback(agent, "no valid answer after a retry")
         return offline
 
@@ -124,33 +161,50 @@ class OpenAIBackend:
         self.usage.fallbacks += 1
         self.usage.transcript.append({"agent": agent, "fallback": why})
 
-    def _messages(self, agent: str, prompt: dict[str, Any], schema: type[BaseModel],
-                  image_png: bytes | None) -> list[dict[str, Any]]:
-        body = (f"You are the {agent}.\nTask and state:\n{json.dumps(prompt)[:12000]}\n"
-                f"JSON schema of your answer:\n{json.dumps(schema.model_json_schema())}")
+    def _messages(
+        self, agent: str, prompt: dict[str, Any], schema: type[BaseModel], image_png: bytes | None
+    ) -> list[dict[str, Any]]:
+        body = (
+            f"You are the {agent}.\nTask and state:\n{json.dumps(prompt)[:12000]}\n"
+            f"JSON schema of your answer:\n{json.dumps(schema.model_json_schema())}"
+        )
         content: Any = body
         if image_png is not None:
             import base64
 
-            content = [{"type": "text", "text": body},
-                       {"type": "image_url", "image_url": {
-                           "url": "data:image/png;base64," + base64.b64encode(image_png)
-                           .decode()}}]
+            content = [
+                {"type": "text", "text": body},
+                {
+                    "type": "image_url",
+                    "image_url": {
+                        "url": "data:image/png;base64," + base64.b64encode(image_png).decode()
+                    },
+                },
+            ]
         return [{"role": "system", "content": SYSTEM}, {"role": "user", "content": content}]
 
     def _call(self, messages: list[dict[str, Any]], schema: type[BaseModel]) -> str:
-        req: dict[str, Any] = {"model": self.s.model, "messages": messages,
-                               "max_tokens": self.s.max_tokens_per_call,
-                               "temperature": self.s.temperature}
+        req: dict[str, Any] = {
+            "model": self.s.model,
+            "messages": messages,
+            "max_tokens": self.s.max_tokens_per_call,
+            "temperature": self.s.temperature,
+        }
         js = schema.model_json_schema()
         if self.s.output_method == "json_schema":
-            req["response_format"] = {"type": "json_schema", "json_schema": {
-                "name": schema.__name__, "schema": js, "strict": False}}
+            req["response_format"] = {
+                "type": "json_schema",
+                "json_schema": {"name": schema.__name__, "schema": js, "strict": False},
+            }
         elif self.s.output_method == "json_object":
             req["response_format"] = {"type": "json_object", "schema": js}
         elif self.s.output_method == "tool_call":
-            req["tools"] = [{"type": "function", "function": {
-                "name": "answer", "description": "the decision", "parameters": js}}]
+            req["tools"] = [
+                {
+                    "type": "function",
+                    "function": {"name": "answer", "description": "the decision", "parameters": js},
+                }
+            ]
             req["tool_choice"] = {"type": "function", "function": {"name": "answer"}}
         t = time.monotonic()
         self.usage.calls += 1
@@ -172,4 +226,4 @@ def _json_part(text: str) -> str:
     start, end = text.find("{"), text.rfind("}")
     if start < 0 or end <= start:
         raise ValueError("no JSON object in the reply")
-    return text[start:end + 1]
+    return text[start : end + 1]

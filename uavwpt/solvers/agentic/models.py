@@ -35,9 +35,11 @@ class Instance(BaseModel):
     flight_j_per_m: float = Field(gt=0)
     max_uavs: int | None = None
     bent_legs: list[tuple[int, int, Annotated[float, Field(ge=0)]]] | None = Field(
-        None, description="[i, j, metres] for the legs no-fly zones bend (nodes: 0 the "
-                          "depot, 1..K the hover points; i < j, the leg is the same both "
-                          "ways); every other leg is straight")
+        None,
+        description="[i, j, metres] for the legs no-fly zones bend (nodes: 0 the "
+        "depot, 1..K the hover points; i < j, the leg is the same both "
+        "ways); every other leg is straight",
+    )
 
     @model_validator(mode="after")
     def _legs_known(self) -> Instance:
@@ -71,9 +73,14 @@ class Instance(BaseModel):
         return RoutingProblem.from_energy(
             np.array(self.depot, dtype=float),
             np.array([(h.x, h.y) for h in pts], dtype=float).reshape(-1, 2),
-            np.array([h.data_mb for h in pts]), np.array([h.energy_j for h in pts]),
-            self.storage_mb, self.battery_wh * J_PER_WH, self.flight_j_per_m, self.max_uavs,
-            dist=self._dist())
+            np.array([h.data_mb for h in pts]),
+            np.array([h.energy_j for h in pts]),
+            self.storage_mb,
+            self.battery_wh * J_PER_WH,
+            self.flight_j_per_m,
+            self.max_uavs,
+            dist=self._dist(),
+        )
 
     def _dist(self) -> np.ndarray | None:
         """The straight legs (RoutingProblem's arithmetic) with the bent ones set."""
@@ -89,17 +96,24 @@ class Instance(BaseModel):
 
     @classmethod
     def of(cls, problem: RoutingProblem, flight_j_per_m: float) -> Instance:
-        return cls(depot=(float(problem.xy[0, 0]), float(problem.xy[0, 1])),
-                   hover_points=[HoverPointIn(id=i, x=float(problem.xy[i, 0]),
-                                              y=float(problem.xy[i, 1]),
-                                              data_mb=float(problem.demand[i]),
-                                              energy_j=float(energy_of_metres(
-                                                  problem.hover_m[i], flight_j_per_m)))
-                                 for i in range(1, problem.n_hovers + 1)],
-                   battery_wh=float(energy_of_metres(problem.cap_len, flight_j_per_m))
-                   / J_PER_WH,
-                   storage_mb=float(problem.cap_data), flight_j_per_m=flight_j_per_m,
-                   max_uavs=problem.max_routes, bent_legs=_bent(problem))
+        return cls(
+            depot=(float(problem.xy[0, 0]), float(problem.xy[0, 1])),
+            hover_points=[
+                HoverPointIn(
+                    id=i,
+                    x=float(problem.xy[i, 0]),
+                    y=float(problem.xy[i, 1]),
+                    data_mb=float(problem.demand[i]),
+                    energy_j=float(energy_of_metres(problem.hover_m[i], flight_j_per_m)),
+                )
+                for i in range(1, problem.n_hovers + 1)
+            ],
+            battery_wh=float(energy_of_metres(problem.cap_len, flight_j_per_m)) / J_PER_WH,
+            storage_mb=float(problem.cap_data),
+            flight_j_per_m=flight_j_per_m,
+            max_uavs=problem.max_routes,
+            bent_legs=_bent(problem),
+        )
 
 
 def _bent(problem: RoutingProblem) -> list[tuple[int, int, float]] | None:

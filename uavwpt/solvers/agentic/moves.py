@@ -9,8 +9,9 @@ from ..routing.problem import RoutingProblem
 from .models import Suggestion
 
 
-def apply(problem: RoutingProblem, routes: list[list[int]],
-          s: Suggestion) -> list[list[int]] | None:
+def apply(
+    problem: RoutingProblem, routes: list[list[int]], s: Suggestion
+) -> list[list[int]] | None:
     """The routes after the move, or None when the move does not apply (bad ids, an empty
     result). Capacities are not checked here: the Critic does that."""
     out = copy.deepcopy(routes)
@@ -26,8 +27,9 @@ def apply(problem: RoutingProblem, routes: list[list[int]],
         r, i = where[s.node]
         out[r].pop(i)
         dest = out[s.other_route]  # type: ignore[index]
-        pos = min(max(s.i if s.i is not None else _best_position(problem, dest, s.node), 0),
-                  len(dest))
+        pos = min(
+            max(s.i if s.i is not None else _best_position(problem, dest, s.node), 0), len(dest)
+        )
         dest.insert(pos, s.node)
     elif s.move == "swap":
         if s.node not in where or s.other_node not in where or s.node == s.other_node:
@@ -41,7 +43,7 @@ def apply(problem: RoutingProblem, routes: list[list[int]],
         i, j = sorted((s.i, s.j))
         if not (0 <= i < j < len(route)):
             return None
-        route[i:j + 1] = route[i:j + 1][::-1]
+        route[i : j + 1] = route[i : j + 1][::-1]
     elif s.move == "split":
         if not ok_route(s.route) or len(out[s.route]) < 2:  # type: ignore[index]
             return None
@@ -63,6 +65,7 @@ def apply(problem: RoutingProblem, routes: list[list[int]],
 def _best_position(problem: RoutingProblem, route: list[int], node: int) -> int:
     d = problem.dist
     seq = [0, *route, 0]
-    costs = [d[seq[p], node] + d[node, seq[p + 1]] - d[seq[p], seq[p + 1]]
-             for p in range(len(seq) - 1)]
+    costs = [
+        d[seq[p], node] + d[node, seq[p + 1]] - d[seq[p], seq[p + 1]] for p in range(len(seq) - 1)
+    ]
     return int(min(range(len(costs)), key=costs.__getitem__))

@@ -47,8 +47,12 @@ def route_centres(problem: RoutingProblem, routes: list[list[int]]) -> np.ndarra
     return np.array([problem.xy[r].mean(axis=0) if r else problem.xy[0] for r in routes])
 
 
-def region_of(problem: RoutingProblem, routes: list[list[int]], seed: int,
-              max_hover_points: int = REGION_HOVER_POINTS) -> Region:
+def region_of(
+    problem: RoutingProblem,
+    routes: list[list[int]],
+    seed: int,
+    max_hover_points: int = REGION_HOVER_POINTS,
+) -> Region:
     """The seed route and the routes of nearest centre while the region holds at most
     max_hover_points (always at least two routes when the plan has two)."""
     centres = route_centres(problem, routes)

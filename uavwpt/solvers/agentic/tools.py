@@ -35,12 +35,15 @@ def crossings(problem: RoutingProblem, routes: list[list[int]]) -> int:
     p, q = problem.xy[s[:, 0]], problem.xy[s[:, 1]]
 
     def orient(a: np.ndarray, b: np.ndarray, c: np.ndarray) -> np.ndarray:
-        return np.sign((b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
-                       - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0]))
+        return np.sign(
+            (b[..., 0] - a[..., 0]) * (c[..., 1] - a[..., 1])
+            - (b[..., 1] - a[..., 1]) * (c[..., 0] - a[..., 0])
+        )
 
     i, j = np.triu_indices(len(segs), k=1)
-    share = ((s[i, 0] == s[j, 0]) | (s[i, 0] == s[j, 1]) | (s[i, 1] == s[j, 0])
-             | (s[i, 1] == s[j, 1]))
+    share = (
+        (s[i, 0] == s[j, 0]) | (s[i, 0] == s[j, 1]) | (s[i, 1] == s[j, 0]) | (s[i, 1] == s[j, 1])
+    )
     o1 = orient(p[i], q[i], p[j])
     o2 = orient(p[i], q[i], q[j])
     o3 = orient(p[j], q[j], p[i])
@@ -69,43 +72,61 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
         hover_j = float(energy_of_metres(problem.hover_m[idx].sum(), instance.flight_j_per_m))
         energy = route_energy_j(length, instance.flight_j_per_m, hover_j)
         data = float(problem.demand[idx].sum())
-        figures.append(RouteFigures(length_m=length, energy_wh=energy / J_PER_WH,
-                                    data_mb=data, battery_used=energy / battery_j,
-                                    storage_used=data / instance.storage_mb))
+        figures.append(
+            RouteFigures(
+                length_m=length,
+                energy_wh=energy / J_PER_WH,
+                data_mb=data,
+                battery_used=energy / battery_j,
+                storage_used=data / instance.storage_mb,
+            )
+        )
         found += route_violations(f"route {r}", energy, data, battery_j, instance.storage_mb)
     found += fleet_violations(sum(1 for r in routes if r), instance.max_uavs)
     violations += [f"{v.kind}: {v.subject} {v.detail}" for v in found]
-    return Evaluation(feasible=not violations,
-                      total_length_m=sum(f.length_m for f in figures),
-                      total_energy_wh=sum(f.energy_wh for f in figures), routes=figures,
-                      uncovered=uncovered, duplicated=duplicated, violations=violations,
-                      crossings=crossings(problem, [[i for i in r if 1 <= i <= k]
-                                                    for r in routes]))
+    return Evaluation(
+        feasible=not violations,
+        total_length_m=sum(f.length_m for f in figures),
+        total_energy_wh=sum(f.energy_wh for f in figures),
+        routes=figures,
+        uncovered=uncovered,
+        duplicated=duplicated,
+        violations=violations,
+        crossings=crossings(problem, [[i for i in r if 1 <= i <= k] for r in routes]),
+    )
 
 
-def improved_routes(instance: Instance, routes: list[list[int]], time_limit_s: float,
-                    seed: int, restarts: int) -> RoutesOut:
+def improved_routes(
+    instance: Instance, routes: list[list[int]], time_limit_s: float, seed: int, restarts: int
+) -> RoutesOut:
     """The MCP tool improve_routes: the heuristic from `routes` (time limit capped at 60 s,
     restarts at 8), and `routes` back when it found nothing better than a feasible input."""
     problem = instance.problem()
     runs = max(0, min(restarts, 8))
     params = replace(LOCAL, restarts=runs, small_restarts=runs)
-    res = solve_heuristic(problem, time_limit_s=max(0.0, min(time_limit_s, 60.0)),
-                          seed=seed, initial=routes, params=params)
+    res = solve_heuristic(
+        problem,
+        time_limit_s=max(0.0, min(time_limit_s, 60.0)),
+        seed=seed,
+        initial=routes,
+        params=params,
+    )
     out = res.routes
     before = evaluate_routes(instance, routes)
     after = evaluate_routes(instance, out)
-    if before.feasible and (not after.feasible
-                            or after.total_length_m > before.total_length_m):
+    if before.feasible and (not after.feasible or after.total_length_m > before.total_length_m):
         out, after = routes, before
     return RoutesOut(routes=out, total_length_m=after.total_length_m, feasible=after.feasible)
 
 
 def build_server() -> MCPServer:
-    server = MCPServer("uavwpt", version="0.1.0",
-                       instructions="Tools of the uavwpt planning core: evaluate a plan, "
-                                    "improve routes by local search, P1 times, LS-FCM "
-                                    "clustering, a map rendering and a reference solver.")
+    server = MCPServer(
+        "uavwpt",
+        version="0.1.0",
+        instructions="Tools of the uavwpt planning core: evaluate a plan, "
+        "improve routes by local search, P1 times, LS-FCM "
+        "clustering, a map rendering and a reference solver.",
+    )
 
     @server.tool()
     def evaluate_plan(instance: Instance, routes: list[list[int]]) -> Evaluation:
@@ -114,8 +135,14 @@ def build_server() -> MCPServer:
         return evaluate_routes(instance, routes)
 
     @server.tool()
-    def improve_routes(instance: Instance, routes: list[list[int]], time_limit_s: float = 0.5,
-                       seed: int = 0, inter_route: bool = True, restarts: int = 0) -> RoutesOut:
+    def improve_routes(
+        instance: Instance,
+        routes: list[list[int]],
+        time_limit_s: float = 0.5,
+        seed: int = 0,
+        inter_route: bool = True,
+        restarts: int = 0,
+    ) -> RoutesOut:
         """Local search from the given routes: 2-opt and Or-opt inside routes, relocate,
         swap and 2-opt* between them (inter_route), in an iterated search until it
         converges or the time limit; `restarts` further runs from sweep partitions. Never
@@ -130,17 +157,22 @@ def build_server() -> MCPServer:
             raise ValueError("give one offset per data size, at least one")
         off = np.asarray(offsets_m, dtype=float)
         gain = expected_gain(np.hypot(off[:, 0], off[:, 1]), DEFAULT_PARAMS)
-        a = allocate(gain, mb_to_bits(np.asarray(data_mb)), np.zeros(len(gain), int), 1,
-                     DEFAULT_PARAMS)
-        return HoverTimes(charge_s=float(a.charge_s[0]), collect_s=a.collect_s.tolist(),
-                          energy_j=float(a.hover_energy_j[0]))
+        a = allocate(
+            gain, mb_to_bits(np.asarray(data_mb)), np.zeros(len(gain), int), 1, DEFAULT_PARAMS
+        )
+        return HoverTimes(
+            charge_s=float(a.charge_s[0]),
+            collect_s=a.collect_s.tolist(),
+            energy_j=float(a.hover_energy_j[0]),
+        )
 
     @server.tool()
     def cluster(iotds: list[tuple[float, float]], k: int, seed: int = 0) -> ClusterOut:
         """LS-FCM: k hover points for IoTDs at these positions, and each IoTD's hover point."""
         res = ls_fcm(np.asarray(iotds, dtype=float), k, DEFAULT_PARAMS, seed=seed)
-        return ClusterOut(hover_points=[tuple(c) for c in res.centres.tolist()],
-                          labels=res.labels.tolist())
+        return ClusterOut(
+            hover_points=[tuple(c) for c in res.centres.tolist()], labels=res.labels.tolist()
+        )
 
     @server.tool()
     def render_map(instance: Instance, routes: list[list[int]]) -> Image:

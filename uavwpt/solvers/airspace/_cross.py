@@ -21,8 +21,9 @@ def _on(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> boo
 
 
 @njit(cache=True)
-def _touch(px: float, py: float, qx: float, qy: float, ax: float, ay: float, bx: float,
-           by: float) -> bool:
+def _touch(
+    px: float, py: float, qx: float, qy: float, ax: float, ay: float, bx: float, by: float
+) -> bool:
     """Closed segments p-q and a-b share a point."""
     d1 = _orient(ax, ay, bx, by, px, py)
     d2 = _orient(ax, ay, bx, by, qx, qy)
@@ -51,8 +52,9 @@ def _inside(px: float, py: float, edges: np.ndarray, start: int, stop: int) -> b
 
 
 @njit(cache=True, nogil=True)
-def segments_touch(a: np.ndarray, b: np.ndarray, edges: np.ndarray, part_start: np.ndarray,
-                   bounds: np.ndarray) -> np.ndarray:
+def segments_touch(
+    a: np.ndarray, b: np.ndarray, edges: np.ndarray, part_start: np.ndarray, bounds: np.ndarray
+) -> np.ndarray:
     """For each segment a[i]-b[i]: does it touch a part (a polygon with holes, whose ring
     edges are edges[part_start[p]:part_start[p + 1]] as x0, y0, x1, y1)?"""
     n = a.shape[0]
@@ -62,14 +64,12 @@ def segments_touch(a: np.ndarray, b: np.ndarray, edges: np.ndarray, part_start: 
         lox, hix = min(px, qx), max(px, qx)
         loy, hiy = min(py, qy), max(py, qy)
         for p in range(bounds.shape[0]):
-            if lox > bounds[p, 2] or hix < bounds[p, 0] or loy > bounds[p, 3] \
-                    or hiy < bounds[p, 1]:
+            if lox > bounds[p, 2] or hix < bounds[p, 0] or loy > bounds[p, 3] or hiy < bounds[p, 1]:
                 continue
             hit = False
             for e in range(part_start[p], part_start[p + 1]):
                 ax, ay, bx, by = edges[e, 0], edges[e, 1], edges[e, 2], edges[e, 3]
-                if max(ax, bx) < lox or min(ax, bx) > hix or max(ay, by) < loy \
-                        or min(ay, by) > hiy:
+                if max(ax, bx) < lox or min(ax, bx) > hix or max(ay, by) < loy or min(ay, by) > hiy:
                     continue
                 if _touch(px, py, qx, qy, ax, ay, bx, by):
                     hit = True
@@ -98,9 +98,15 @@ def to_corners(sight: np.ndarray, between: np.ndarray, out: np.ndarray) -> None:
 
 
 @njit(cache=True, nogil=True)
-def through_corners(to: np.ndarray, sight: np.ndarray, seen_ptr: np.ndarray,
-                    seen_idx: np.ndarray, ra: np.ndarray, rb: np.ndarray, out: np.ndarray
-                    ) -> None:
+def through_corners(
+    to: np.ndarray,
+    sight: np.ndarray,
+    seen_ptr: np.ndarray,
+    seen_idx: np.ndarray,
+    ra: np.ndarray,
+    rb: np.ndarray,
+    out: np.ndarray,
+) -> None:
     """out[k] = min over the corners c that point rb[k] sees (seen_idx[seen_ptr[rb[k]]:
     seen_ptr[rb[k] + 1]]) of to[ra[k], c] + sight[rb[k], c]."""
     for k in range(ra.shape[0]):

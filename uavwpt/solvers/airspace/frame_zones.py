@@ -42,8 +42,9 @@ def _ring_error(ring: Ring) -> str | None:
 DEGREES_PER_EDGE = 0.01  # lat/lon edges cut to this before projecting (see below)
 
 
-def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
-                  loc: str = "no_fly_zones") -> list[Zone]:
+def project_zones(
+    zones: list[NoFlyZone], to_xy: Any, geographic: bool, loc: str = "no_fly_zones"
+) -> list[Zone]:
     """Zones in the planning frame. to_xy(a, b) -> (x, y) maps a position's first two
     numbers (lon, lat or x, y) to metres. Each ring is checked as given (closed, simple:
     else InvalidInput `invalid_zone`, naming the zone). A lat/lon ring's longitudes are
@@ -59,8 +60,9 @@ def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
     for i, zone in enumerate(zones):
         where = f"{loc}.{i}.polygon"
         if zone.id in seen:
-            raise InvalidInput.one(f"{loc}.{i}.id", f"zone id {zone.id!r} given twice",
-                                    "invalid_zone")
+            raise InvalidInput.one(
+                f"{loc}.{i}.id", f"zone id {zone.id!r} given twice", "invalid_zone"
+            )
         seen.add(zone.id)
         parts = []
         for poly in polygons_of(zone.polygon):
@@ -80,17 +82,25 @@ def project_zones(zones: list[NoFlyZone], to_xy: Any, geographic: bool,
             # a ring round a pole along a parallel has no area in lon/lat: as projected
             around = _projected(given, to_xy) if geographic else []
             if not around:
-                raise InvalidInput.one(where, f"zone {zone.id!r}: not a valid polygon "
-                                        f"({explain_validity(given)}); rings must not cross "
-                                        "themselves or each other", "invalid_zone")
+                raise InvalidInput.one(
+                    where,
+                    f"zone {zone.id!r}: not a valid polygon "
+                    f"({explain_validity(given)}); rings must not cross "
+                    "themselves or each other",
+                    "invalid_zone",
+                )
             parts += around
         # the parts' union: a zone cut at the antimeridian (RFC 7946 3.1.9) is whole again
         shape = shapely.union_all(parts) if parts else Polygon()
-        shape = MultiPolygon([g for g in getattr(shape, "geoms", [shape])
-                              if isinstance(g, Polygon) and not g.is_empty])
+        shape = MultiPolygon(
+            [
+                g
+                for g in getattr(shape, "geoms", [shape])
+                if isinstance(g, Polygon) and not g.is_empty
+            ]
+        )
         if shape.area <= 0:
-            raise InvalidInput.one(where, f"zone {zone.id!r}: encloses no area",
-                                    "invalid_zone")
+            raise InvalidInput.one(where, f"zone {zone.id!r}: encloses no area", "invalid_zone")
         out.append(Zone(zone.id, shape, zone.floor_m, zone.ceiling_m, f"{loc}.{i}"))
     return out
 
@@ -113,5 +123,4 @@ def _projected(given: Polygon, to_xy: Any) -> list[Polygon]:
     if poly.is_valid:
         return [poly]
     fixed = shapely.make_valid(shapely.remove_repeated_points(poly, 1e-6))
-    return [g for g in getattr(fixed, "geoms", [fixed])
-            if isinstance(g, Polygon) and g.area > 0]
+    return [g for g in getattr(fixed, "geoms", [fixed]) if isinstance(g, Polygon) and g.area > 0]

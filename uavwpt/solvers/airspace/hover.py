@@ -33,49 +33,60 @@ def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:
         nearest = ob.nearest_allowed(layout.xy[deep])
         far = np.hypot(*(nearest - layout.xy[deep]).T)
         bits = mb_to_bits(layout.data_mb[deep])
+
         # over every type's battery (its altitude, powers and reserve), the design type's
         # figures in the reason
         def alone_j(p: Params) -> np.ndarray:
-            return allocate(expected_gain(far, p), bits, np.arange(deep.size), deep.size,
-                            p).hover_energy_j
+            return allocate(
+                expected_gain(far, p), bits, np.arange(deep.size), deep.size, p
+            ).hover_energy_j
 
         alone_of = [alone_j(m.params) for m in layout.fleet]
-        over = np.logical_and.reduce([a > m.params.uav.usable_j
-                                      for a, m in zip(alone_of, layout.fleet, strict=True)])
+        over = np.logical_and.reduce(
+            [a > m.params.uav.usable_j for a, m in zip(alone_of, layout.fleet, strict=True)]
+        )
         design = layout.fleet[layout.design].params
         alone = alone_of[layout.design] if params == design else alone_j(params)
         battery = params.uav.usable_j
-        for i, d, e, out in zip(deep.tolist(), far.tolist(), alone.tolist(), over.tolist(),
-                                strict=True):
+        for i, d, e, out in zip(
+            deep.tolist(), far.tolist(), alone.tolist(), over.tolist(), strict=True
+        ):
             if out:
-                unassigned[i] = Reason("in_no_fly_zone", f"{d:.0f} m from the nearest allowed "
-                                       f"hover position (zone {_zone_of(layout, i)}): alone "
-                                       f"its hover there needs {e / J_PER_WH:.1f} Wh of a "
-                                       f"{battery / J_PER_WH:.1f} Wh battery")
+                unassigned[i] = Reason(
+                    "in_no_fly_zone",
+                    f"{d:.0f} m from the nearest allowed "
+                    f"hover position (zone {_zone_of(layout, i)}): alone "
+                    f"its hover there needs {e / J_PER_WH:.1f} Wh of a "
+                    f"{battery / J_PER_WH:.1f} Wh battery",
+                )
                 labels[i] = -1
                 dropped += 1
     if not inside.any() and not dropped:
         return hp
     notes = list(hp.notes)
     if inside.any():
-        notes.append(f"{int(inside.sum())} hover points moved out of no-fly zones (to the "
-                     f"nearest position {layout.margin_m:g} m clear)")
+        notes.append(
+            f"{int(inside.sum())} hover points moved out of no-fly zones (to the "
+            f"nearest position {layout.margin_m:g} m clear)"
+        )
     if dropped:
         notes.append(f"{dropped} IoTDs too deep in no-fly zones to serve (in_no_fly_zone)")
     xy = ob.nearest_allowed(hp.xy)
     solved = None
-    if hp.solved is not None and hp.solved.key == p1_key(params) and \
-            hp.solved.for_(hp.solved.key, hp.xy, hp.labels) is not None:
+    if (
+        hp.solved is not None
+        and hp.solved.key == p1_key(params)
+        and hp.solved.for_(hp.solved.key, hp.xy, hp.labels) is not None
+    ):
         # P1 again only where it changed: the moved points, and those that lost IoTDs
         changed = np.r_[np.flatnonzero(inside), hp.labels[labels != hp.labels]]
         solved = hp.solved.after_moves(layout, xy, labels, changed, params)
-    return replace(hp, xy=xy, labels=labels, unassigned=unassigned, notes=notes,
-                   solved=solved)
+    return replace(hp, xy=xy, labels=labels, unassigned=unassigned, notes=notes, solved=solved)
 
 
 def _zone_of(layout: Layout, i: int) -> str:
     point = shapely.points(layout.xy[i])
-    near = [z for z in layout.flown_zones
-            if shapely.distance(point, z.shape) <= layout.margin_m + 1.0]
+    near = [
+        z for z in layout.flown_zones if shapely.distance(point, z.shape) <= layout.margin_m + 1.0
+    ]
     return ", ".join(repr(z.id) for z in near) or "?"
-

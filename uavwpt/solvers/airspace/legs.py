@@ -74,8 +74,19 @@ class Obstacles:
         edges, part_start = _edges(parts)
         corners, prev, nxt = _convex_corners(outer)
         between, pred = _corner_paths(corners, prev, nxt, edges, part_start, bounds)
-        return cls(margin_m, blocked, outer.boundary, bounds, edges, part_start, corners,
-                   prev, nxt, between, pred)
+        return cls(
+            margin_m,
+            blocked,
+            outer.boundary,
+            bounds,
+            edges,
+            part_start,
+            corners,
+            prev,
+            nxt,
+            between,
+            pred,
+        )
 
     def inside(self, xy: np.ndarray) -> np.ndarray:
         """Which points are too close to a zone (within the margin)."""
@@ -101,9 +112,10 @@ class Obstacles:
         if a.shape[0] < _SPLIT:
             return segments_touch(a, b, self.edges, self.part_start, self.bounds)
         cut = a.shape[0] // 2  # the kernel releases the GIL: both halves at once
-        halves = run_all(lambda s: segments_touch(a[s], b[s], self.edges, self.part_start,
-                                                  self.bounds),
-                         [slice(0, cut), slice(cut, None)])
+        halves = run_all(
+            lambda s: segments_touch(a[s], b[s], self.edges, self.part_start, self.bounds),
+            [slice(0, cut), slice(cut, None)],
+        )
         return np.concatenate(halves)
 
     def corner_path(self, a: int, b: int) -> list[int]:
@@ -120,10 +132,11 @@ def _edges(parts: list[shapely.Geometry]) -> tuple[np.ndarray, np.ndarray]:
         for ring in [part.exterior, *part.interiors]:
             c = np.asarray(ring.coords, dtype=float)
             edges.append(np.hstack([c[:-1], c[1:]]))
-        start.append(start[-1] + sum(len(r.coords) - 1 for r in [part.exterior,
-                                                                 *part.interiors]))
-    return (np.ascontiguousarray(np.vstack(edges)) if edges else np.zeros((0, 4)),
-            np.asarray(start, dtype=np.int64))
+        start.append(start[-1] + sum(len(r.coords) - 1 for r in [part.exterior, *part.interiors]))
+    return (
+        np.ascontiguousarray(np.vstack(edges)) if edges else np.zeros((0, 4)),
+        np.asarray(start, dtype=np.int64),
+    )
 
 
 def _convex_corners(outer: shapely.Geometry) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -138,8 +151,9 @@ def _convex_corners(outer: shapely.Geometry) -> tuple[np.ndarray, np.ndarray, np
             if c.shape[0] < 3:
                 continue
             p, n = np.roll(c, 1, axis=0), np.roll(c, -1, axis=0)
-            turn = _cross(c[:, 0] - p[:, 0], c[:, 1] - p[:, 1], n[:, 0] - c[:, 0],
-                          n[:, 1] - c[:, 1])
+            turn = _cross(
+                c[:, 0] - p[:, 0], c[:, 1] - p[:, 1], n[:, 0] - c[:, 0], n[:, 1] - c[:, 1]
+            )
             keep = turn > 0
             pts.append(c[keep])
             prev.append(p[keep])
@@ -159,22 +173,36 @@ def _tangent(v: np.ndarray, prev: np.ndarray, nxt: np.ndarray, w: np.ndarray) ->
     s1, s2 = _cross(dx, dy, px, py), _cross(dx, dy, nx, ny)
     # along an edge (w on it, or beyond) s is 0 up to rounding: tangent too
     eps = 1e-9 * np.hypot(dx, dy)
-    return (s1 * s2 >= 0) | (np.abs(s1) <= eps * np.hypot(px, py)) \
+    return (
+        (s1 * s2 >= 0)
+        | (np.abs(s1) <= eps * np.hypot(px, py))
         | (np.abs(s2) <= eps * np.hypot(nx, ny))
+    )
 
 
-def _corner_paths(corners: np.ndarray, prev: np.ndarray, nxt: np.ndarray, edges: np.ndarray,
-                  part_start: np.ndarray, bounds: np.ndarray
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def _corner_paths(
+    corners: np.ndarray,
+    prev: np.ndarray,
+    nxt: np.ndarray,
+    edges: np.ndarray,
+    part_start: np.ndarray,
+    bounds: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
     v = corners.shape[0]
     if v == 0:
         return np.zeros((0, 0)), np.zeros((0, 0), dtype=np.int32)
     ia, ib = np.triu_indices(v, 1)
-    keep = (_tangent(corners[ia], prev[ia], nxt[ia], corners[ib])
-            & _tangent(corners[ib], prev[ib], nxt[ib], corners[ia]))
+    keep = _tangent(corners[ia], prev[ia], nxt[ia], corners[ib]) & _tangent(
+        corners[ib], prev[ib], nxt[ib], corners[ia]
+    )
     ia, ib = ia[keep], ib[keep]
-    ok = ~segments_touch(np.ascontiguousarray(corners[ia]), np.ascontiguousarray(corners[ib]),
-                         edges, part_start, bounds)
+    ok = ~segments_touch(
+        np.ascontiguousarray(corners[ia]),
+        np.ascontiguousarray(corners[ib]),
+        edges,
+        part_start,
+        bounds,
+    )
     ia, ib = ia[ok], ib[ok]
     w = np.hypot(*(corners[ia] - corners[ib]).T)
     graph = csr_matrix((w, (ia, ib)), shape=(v, v))
@@ -219,7 +247,8 @@ class Legs:
 
     def blocked(self, i: int, j: int) -> bool:
         return self.obstacles is not None and bool(
-            self.dist[i, j] > np.hypot(*(self.points[i] - self.points[j])) * (1 + 1e-12))
+            self.dist[i, j] > np.hypot(*(self.points[i] - self.points[j])) * (1 + 1e-12)
+        )
 
     def path(self, i: int, j: int) -> np.ndarray:
         """The bends (m, 2) of the leg from point i to point j; empty when it is straight
@@ -261,15 +290,17 @@ def _to_corners(sight: np.ndarray, between: np.ndarray) -> np.ndarray:
     return to
 
 
-def _through_corners(to: np.ndarray, sight: np.ndarray, ra: np.ndarray, rb: np.ndarray
-                     ) -> np.ndarray:
+def _through_corners(
+    to: np.ndarray, sight: np.ndarray, ra: np.ndarray, rb: np.ndarray
+) -> np.ndarray:
     """min over the corners c that point rb[k] sees of to[ra[k], c] + sight[rb[k], c], per
     pair k (inf where it sees none)."""
     rows, seen = np.nonzero(np.isfinite(sight))
     seen_ptr = np.searchsorted(rows, np.arange(sight.shape[0] + 1)).astype(np.int64)
     out = np.full(ra.shape[0], np.inf)
-    through_corners(to, sight, seen_ptr, seen.astype(np.int64), ra.astype(np.int64),
-                    rb.astype(np.int64), out)
+    through_corners(
+        to, sight, seen_ptr, seen.astype(np.int64), ra.astype(np.int64), rb.astype(np.int64), out
+    )
     return out
 
 

@@ -45,18 +45,18 @@ class LocalFrame:
 
     @cached_property
     def crs(self) -> str:
-        return (f"+proj=aeqd +lat_0={self.origin_lat:.9f} +lon_0={self.origin_lon:.9f} "
-                "+x_0=0 +y_0=0 +ellps=WGS84 +units=m +no_defs")
+        return (
+            f"+proj=aeqd +lat_0={self.origin_lat:.9f} +lon_0={self.origin_lon:.9f} "
+            "+x_0=0 +y_0=0 +ellps=WGS84 +units=m +no_defs"
+        )
 
     @cached_property
     def _forward(self) -> Transformer:
-        return Transformer.from_crs(CRS.from_epsg(4326), CRS.from_proj4(self.crs),
-                                    always_xy=True)
+        return Transformer.from_crs(CRS.from_epsg(4326), CRS.from_proj4(self.crs), always_xy=True)
 
     @cached_property
     def _inverse(self) -> Transformer:
-        return Transformer.from_crs(CRS.from_proj4(self.crs), CRS.from_epsg(4326),
-                                    always_xy=True)
+        return Transformer.from_crs(CRS.from_proj4(self.crs), CRS.from_epsg(4326), always_xy=True)
 
     def to_xy(self, lat: Degrees, lon: Degrees) -> tuple[np.ndarray, np.ndarray]:
         x, y = self._forward.transform(np.asarray(lon, float), np.asarray(lat, float))
@@ -70,8 +70,9 @@ class LocalFrame:
         """WGS84 geodesic distance of each point from the origin."""
         lats = np.asarray(lat, float)
         lons = np.asarray(lon, float)
-        _, _, d = WGS84.inv(np.full(lats.shape, self.origin_lon),
-                            np.full(lats.shape, self.origin_lat), lons, lats)
+        _, _, d = WGS84.inv(
+            np.full(lats.shape, self.origin_lon), np.full(lats.shape, self.origin_lat), lons, lats
+        )
         return np.asarray(d, float)
 
 
@@ -84,8 +85,12 @@ def placed(body: dict, frame: LocalFrame) -> dict:
     """A layout body in metres as the same layout in lat/lon, its (0, 0) at the frame's
     origin (every point with x, y: depot, depots, IoTDs, explicit hover points)."""
     out = json.loads(json.dumps(body))
-    points = [out.get("depot"), *(out.get("depots") or []), *out["iotds"],
-              *((out.get("hover_points") or {}).get("points") or [])]
+    points = [
+        out.get("depot"),
+        *(out.get("depots") or []),
+        *out["iotds"],
+        *((out.get("hover_points") or {}).get("points") or []),
+    ]
     for p in points:
         if p is not None and "x" in p:
             lat, lon = frame.to_latlon(p.pop("x"), p.pop("y"))

@@ -85,8 +85,26 @@ def _flags(R, size, a, b, prev, rank, first, started):
 
 
 @njit(cache=True, nogil=True)
-def best_insertion(p, R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d,
-                   prev, rank, first, started, dj):
+def best_insertion(
+    p,
+    R,
+    size,
+    D,
+    fj,
+    E,
+    rtype,
+    dmb,
+    bat,
+    sto,
+    active,
+    load_e,
+    load_d,
+    prev,
+    rank,
+    first,
+    started,
+    dj,
+):
     """The cheapest feasible place for p (not on a route): (route, after position, cost
     with disruption); route -1 when none fits."""
     best_r, best_j, best = -1, -1, np.inf
@@ -112,8 +130,9 @@ def best_insertion(p, R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, l
 
 
 @njit(cache=True, nogil=True)
-def insert_all(pool, R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first,
-               started, dj):
+def insert_all(
+    pool, R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, started, dj
+):
     """Cheapest insertion of the pool's hover points, the cheapest first, into active
     routes; returns a mask of those that fit nowhere."""
     n = pool.shape[0]
@@ -125,8 +144,26 @@ def insert_all(pool, R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank
         for k in range(n):
             if not left[k]:
                 continue
-            r, j, c = best_insertion(pool[k], R, size, D, fj, E, rtype, dmb, bat, sto,
-                                     active, load_e, load_d, prev, rank, first, started, dj)
+            r, j, c = best_insertion(
+                pool[k],
+                R,
+                size,
+                D,
+                fj,
+                E,
+                rtype,
+                dmb,
+                bat,
+                sto,
+                active,
+                load_e,
+                load_d,
+                prev,
+                rank,
+                first,
+                started,
+                dj,
+            )
             if r >= 0 and c < pc - EPS:
                 pick, pr, pj, pc = k, r, j, c
         if pick < 0:
@@ -139,8 +176,26 @@ def insert_all(pool, R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank
 
 
 @njit(cache=True, nogil=True)
-def _relocate(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d, prev, rank,
-              first, started, dj, where):
+def _relocate(
+    R,
+    size,
+    D,
+    fj,
+    E,
+    rtype,
+    dmb,
+    bat,
+    sto,
+    active,
+    load_e,
+    load_d,
+    prev,
+    rank,
+    first,
+    started,
+    dj,
+    where,
+):
     """The best relocation of each hover point in turn, made when it pays; returns how
     many were made."""
     made = 0
@@ -163,8 +218,26 @@ def _relocate(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d, p
         f1 = _flags(R, size, a, a, prev, rank, first, started)
         back = dj if prev[p] >= 0 and prev[p] != a else 0.0
         stay = -gain - back + dj * (f1 - f0)  # the change of taking p off a
-        r, j, c = best_insertion(p, R, size, D, fj, E, rtype, dmb, bat, sto, active,
-                                 load_e, load_d, prev, rank, first, started, dj)
+        r, j, c = best_insertion(
+            p,
+            R,
+            size,
+            D,
+            fj,
+            E,
+            rtype,
+            dmb,
+            bat,
+            sto,
+            active,
+            load_e,
+            load_d,
+            prev,
+            rank,
+            first,
+            started,
+            dj,
+        )
         if r >= 0 and c + stay < -1e-7 and not (r == a and j == i - 1):
             _shift_in(R, size, r, j, p)
             where[p] = r
@@ -195,8 +268,7 @@ def _moved(p, r, prev, dj):
 
 
 @njit(cache=True, nogil=True)
-def _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, first,
-          started, dj):
+def _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, first, started, dj):
     """Swaps of two hover points between routes, each made when it pays."""
     made = 0
     for a in range(R.shape[0]):
@@ -205,13 +277,21 @@ def _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, f
                 for j in range(1, size[b] + 1):
                     p, q = R[a, i], R[b, j]
                     da, db = _swap_cost(R, size, a, i, b, j, D, fj, E, rtype)
-                    if (load_e[a] + da > bat[a] * (1 + EPS)
-                            or load_e[b] + db > bat[b] * (1 + EPS)
-                            or load_d[a] - dmb[p] + dmb[q] > sto[a] * (1 + EPS)
-                            or load_d[b] - dmb[q] + dmb[p] > sto[b] * (1 + EPS)):
+                    if (
+                        load_e[a] + da > bat[a] * (1 + EPS)
+                        or load_e[b] + db > bat[b] * (1 + EPS)
+                        or load_d[a] - dmb[p] + dmb[q] > sto[a] * (1 + EPS)
+                        or load_d[b] - dmb[q] + dmb[p] > sto[b] * (1 + EPS)
+                    ):
                         continue
-                    c = (da + db + _moved(q, a, prev, dj) + _moved(p, b, prev, dj)
-                         - _moved(p, a, prev, dj) - _moved(q, b, prev, dj))
+                    c = (
+                        da
+                        + db
+                        + _moved(q, a, prev, dj)
+                        + _moved(p, b, prev, dj)
+                        - _moved(p, a, prev, dj)
+                        - _moved(q, b, prev, dj)
+                    )
                     if c - 2 * dj >= -1e-7:
                         continue
                     f0 = _flags(R, size, a, b, prev, rank, first, started)
@@ -243,8 +323,12 @@ def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj):
     for r in range(R.shape[0]):
         for i in range(1, size[r]):
             for j in range(i + 1, size[r] + 1):
-                de = fj[r] * (D[R[r, i - 1], R[r, j]] + D[R[r, i], R[r, j + 1]]
-                              - D[R[r, i - 1], R[r, i]] - D[R[r, j], R[r, j + 1]])
+                de = fj[r] * (
+                    D[R[r, i - 1], R[r, j]]
+                    + D[R[r, i], R[r, j + 1]]
+                    - D[R[r, i - 1], R[r, i]]
+                    - D[R[r, j], R[r, j + 1]]
+                )
                 if de - dj >= -1e-7 or load_e[r] + de > bat[r] * (1 + EPS):
                     continue
                 f0 = _flags(R, size, r, r, prev, rank, first, started)
@@ -313,8 +397,29 @@ def _tail_energy(R, size, a, i, b, j, D, fj, rtype, pl, eh):
 
 
 @njit(cache=True, nogil=True)
-def _two_opt_star(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d, prev,
-                  rank, first, started, dj, pl, eh, dp, buf):
+def _two_opt_star(
+    R,
+    size,
+    D,
+    fj,
+    E,
+    rtype,
+    dmb,
+    bat,
+    sto,
+    active,
+    load_e,
+    load_d,
+    prev,
+    rank,
+    first,
+    started,
+    dj,
+    pl,
+    eh,
+    dp,
+    buf,
+):
     """Tail exchanges between two routes (2-opt*), each made when it pays."""
     made = 0
     rows = R.shape[0]
@@ -337,16 +442,26 @@ def _two_opt_star(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_
                     da = dp[a, i] + dp[b, size[b]] - dp[b, j]
                     db = dp[b, j] + dp[a, size[a]] - dp[a, i]
                     bound = dj * (size[a] - i + size[b] - j + 2)
-                    if (de - bound >= -1e-7 or ea > bat[a] * (1 + EPS)
-                            or eb > bat[b] * (1 + EPS) or da > sto[a] * (1 + EPS)
-                            or db > sto[b] * (1 + EPS)):
+                    if (
+                        de - bound >= -1e-7
+                        or ea > bat[a] * (1 + EPS)
+                        or eb > bat[b] * (1 + EPS)
+                        or da > sto[a] * (1 + EPS)
+                        or db > sto[b] * (1 + EPS)
+                    ):
                         j += 1
                         continue
-                    c0 = (_off_route(R, size, a, prev) + _off_route(R, size, b, prev)
-                          + _flags(R, size, a, b, prev, rank, first, started))
+                    c0 = (
+                        _off_route(R, size, a, prev)
+                        + _off_route(R, size, b, prev)
+                        + _flags(R, size, a, b, prev, rank, first, started)
+                    )
                     _cross_tails(R, size, a, i, b, j, buf)
-                    c1 = (_off_route(R, size, a, prev) + _off_route(R, size, b, prev)
-                          + _flags(R, size, a, b, prev, rank, first, started))
+                    c1 = (
+                        _off_route(R, size, a, prev)
+                        + _off_route(R, size, b, prev)
+                        + _flags(R, size, a, b, prev, rank, first, started)
+                    )
                     if de + dj * (c1 - c0) < -1e-7:
                         load_e[a], load_e[b], load_d[a], load_d[b] = ea, eb, da, db
                         _prefix(R, size, a, D, E, dmb, pl, eh, dp)
@@ -360,8 +475,9 @@ def _two_opt_star(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_
 
 
 @njit(cache=True, nogil=True)
-def descend(R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, started,
-            dj, max_passes):
+def descend(
+    R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, started, dj, max_passes
+):
     """Relocate, swap and 2-opt until none pays (or max_passes); returns the passes."""
     load_e = np.array([route_energy(R, size, r, D, fj, E, rtype) for r in range(R.shape[0])])
     load_d = np.array([route_data(R, size, r, dmb) for r in range(R.shape[0])])
@@ -372,13 +488,53 @@ def descend(R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, 
     eh = np.zeros((E.shape[0], R.shape[0], width))
     buf = np.zeros(width, dtype=np.int64)
     for it in range(max_passes):
-        made = _relocate(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e, load_d,
-                         prev, rank, first, started, dj, where)
-        made += _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank,
-                      first, started, dj)
+        made = _relocate(
+            R,
+            size,
+            D,
+            fj,
+            E,
+            rtype,
+            dmb,
+            bat,
+            sto,
+            active,
+            load_e,
+            load_d,
+            prev,
+            rank,
+            first,
+            started,
+            dj,
+            where,
+        )
+        made += _swap(
+            R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, first, started, dj
+        )
         made += _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj)
-        made += _two_opt_star(R, size, D, fj, E, rtype, dmb, bat, sto, active, load_e,
-                              load_d, prev, rank, first, started, dj, pl, eh, dp, buf)
+        made += _two_opt_star(
+            R,
+            size,
+            D,
+            fj,
+            E,
+            rtype,
+            dmb,
+            bat,
+            sto,
+            active,
+            load_e,
+            load_d,
+            prev,
+            rank,
+            first,
+            started,
+            dj,
+            pl,
+            eh,
+            dp,
+            buf,
+        )
         if made == 0:
             return it + 1
     return max_passes

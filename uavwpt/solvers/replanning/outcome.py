@@ -58,8 +58,9 @@ def replan(layout: Layout) -> Plan:
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     out = _plan(layout, rem, prev, s, allocs, left_out, timings, passes)
     if any(m.params.uav.airframes is not None for m in layout.fleet):
-        schedule_plan(layout, out, flying=[_in_flight(layout, prev, out, t)
-                                           for t in range(len(layout.fleet))])
+        schedule_plan(
+            layout, out, flying=[_in_flight(layout, prev, out, t) for t in range(len(layout.fleet))]
+        )
         for route in out.routes:  # a route not begun may now take off later
             if route.status == "planned" and route.end_shift_s is not None:
                 route.end_shift_s += route.steps[0].arrival_s
@@ -88,8 +89,11 @@ def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFligh
         a = named(uav)
         if st.status == "lost" and prev.route_type.get(uav) == t and a is not None:
             frames[a] = None
-    flying = [(i, r.uav) for i, r in enumerate(out.routes)
-              if r.uav_type == member.name and r.status == "flying"]
+    flying = [
+        (i, r.uav)
+        for i, r in enumerate(out.routes)
+        if r.uav_type == member.name and r.status == "flying"
+    ]
     unnamed = []
     for i, uav in flying:  # those on the airframe the previous plan names first
         a = named(uav)
@@ -99,7 +103,8 @@ def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFligh
             unnamed.append(i)
     for i in unnamed:  # read_previous refuses more in flight than airframes
         free = [b for b, f in enumerate(frames) if f == []] or [
-            b for b, f in enumerate(frames) if f is None]
+            b for b, f in enumerate(frames) if f is None
+        ]
         frames[free[0]] = [i]
     return frames
 
@@ -109,11 +114,19 @@ def _flies(s: RouteSearch, r: int) -> bool:
     return bool(s.started[r] or s.size[r] > 0)
 
 
-def _plan(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch, allocs,
-          left_out: dict[int, Reason], timings: dict[str, float], passes: int) -> Plan:
+def _plan(
+    layout: Layout,
+    rem: Remaining,
+    prev: PreviousPlan,
+    s: RouteSearch,
+    allocs,
+    left_out: dict[int, Reason],
+    timings: dict[str, float],
+    passes: int,
+) -> Plan:
     """The plan of the remaining work, then what was served before added to it."""
     rows = [r for r in range(len(s.vehicles)) if _flies(s, r)]
-    routes = [s.R[r, 1:s.size[r] + 1].tolist() for r in rows]
+    routes = [s.R[r, 1 : s.size[r] + 1].tolist() for r in rows]
     route_types = [int(s.rtype[r]) for r in rows]
     hp = rem.hp
     labels = hp.labels.copy()
@@ -124,13 +137,40 @@ def _plan(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch, al
             unassigned[i], left_with[i], labels[i] = why, p, -1
     htype = hover_types(hp.xy.shape[0], routes, route_types, layout.design)
     starts = [s.vehicles[r].start for r in rows]
-    ev = evaluate(rem.layout, layout.params, hp.xy, hp.ids, labels, routes,
-                  serving_charge_s(allocs, htype), excused=set(unassigned),
-                  route_types=route_types, fleet=layout.fleet, legs=s.legs, starts=starts)
-    solver = Solver(method="replan", version=__version__, iterations=passes,
-                    stopped_by="converged", start="repaired previous plan")
-    out = build_plan(rem.layout, hp, labels, routes, ev, unassigned, solver, timings,
-                     left_with, layout.options.start_time, route_types)
+    ev = evaluate(
+        rem.layout,
+        layout.params,
+        hp.xy,
+        hp.ids,
+        labels,
+        routes,
+        serving_charge_s(allocs, htype),
+        excused=set(unassigned),
+        route_types=route_types,
+        fleet=layout.fleet,
+        legs=s.legs,
+        starts=starts,
+    )
+    solver = Solver(
+        method="replan",
+        version=__version__,
+        iterations=passes,
+        stopped_by="converged",
+        start="repaired previous plan",
+    )
+    out = build_plan(
+        rem.layout,
+        hp,
+        labels,
+        routes,
+        ev,
+        unassigned,
+        solver,
+        timings,
+        left_with,
+        layout.options.start_time,
+        route_types,
+    )
     out.airspace = airspace_out(layout, s.legs)
     for route, r in zip(out.routes, rows, strict=True):
         _as_vehicle(route, s, r)
@@ -155,16 +195,23 @@ def _add_served(out: Plan, layout: Layout, rem: Remaining, prev: PreviousPlan) -
     for h in rem.served_hover:
         hover = prev.hover[h]
         members = [i for i in hover.iotd_ids if i in here]
-        out.hover_points.append(hover.model_copy(update={"iotd_ids": members,
-                                                         "served_before": True}))
+        out.hover_points.append(
+            hover.model_copy(update={"iotd_ids": members, "served_before": True})
+        )
         out.allocations += [prev.allocation[i] for i in members]
     out.summary.hover_point_count = len(out.hover_points)
 
 
-def _changes(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch,
-             left_out: dict[int, Reason], repaired: tuple[float, int]) -> Changes:
+def _changes(
+    layout: Layout,
+    rem: Remaining,
+    prev: PreviousPlan,
+    s: RouteSearch,
+    left_out: dict[int, Reason],
+    repaired: tuple[float, int],
+) -> Changes:
     """What the re-plan changed, route by route and hover point by hover point."""
-    row_of = {int(p): r for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
+    row_of = {int(p): r for r in range(len(s.vehicles)) for p in s.R[r, 1 : s.size[r] + 1]}
     uav = [v.uav for v in s.vehicles]
     moved, added, released, dropped = [], [], [], list(rem.dropped)
     for p, pend in enumerate(rem.pending):
@@ -173,26 +220,56 @@ def _changes(layout: Layout, rem: Remaining, prev: PreviousPlan, s: RouteSearch,
         if pend.new:
             added.append(Added(hover_point_id=pend.id, to_route=to, iotd_ids=iotds))
         elif pend.released_from is not None:
-            released.append(Released(hover_point_id=pend.id, from_route=pend.released_from,
-                                     to_route=to, iotd_ids=iotds, data_lost=pend.data_lost))
+            released.append(
+                Released(
+                    hover_point_id=pend.id,
+                    from_route=pend.released_from,
+                    to_route=to,
+                    iotd_ids=iotds,
+                    data_lost=pend.data_lost,
+                )
+            )
         elif to is None:
-            dropped.append(Dropped(hover_point_id=pend.id, from_route=pend.from_uav
-                                   if pend.from_uav >= 0 else None,
-                                   reason=left_out[p].text))
+            dropped.append(
+                Dropped(
+                    hover_point_id=pend.id,
+                    from_route=pend.from_uav if pend.from_uav >= 0 else None,
+                    reason=left_out[p].text,
+                )
+            )
         elif pend.from_uav != to:
-            moved.append(Moved(hover_point_id=pend.id, from_route=pend.from_uav
-                               if pend.from_uav >= 0 else _landed_from(prev, pend.id),
-                               to_route=to))
-    reordered = [uav[r] for r in range(len(s.vehicles))
-                 if r < len(rem.vehicles) and s.reordered(r, started_only=False)]
+            moved.append(
+                Moved(
+                    hover_point_id=pend.id,
+                    from_route=pend.from_uav if pend.from_uav >= 0 else _landed_from(prev, pend.id),
+                    to_route=to,
+                )
+            )
+    reordered = [
+        uav[r]
+        for r in range(len(s.vehicles))
+        if r < len(rem.vehicles) and s.reordered(r, started_only=False)
+    ]
     idle = [v.uav for r, v in enumerate(rem.vehicles) if not _flies(s, r)]
-    return Changes(disruption_j=s.dj, disruption_default=prev.disruption_default,
-                   moved=moved, added=added, joined=rem.joined, dropped=dropped,
-                   iotds_gone=rem.gone, reordered_routes=reordered,
-                   released_from_lost=released, landed=rem.landed, lost=rem.lost,
-                   new_routes=[v.uav for v in s.vehicles[len(rem.vehicles):]],
-                   idle_routes=idle, change_count=s.change_count(), energy_j=s.energy_j(),
-                   repaired_energy_j=repaired[0], repaired_change_count=repaired[1])
+    return Changes(
+        disruption_j=s.dj,
+        disruption_default=prev.disruption_default,
+        moved=moved,
+        added=added,
+        joined=rem.joined,
+        dropped=dropped,
+        iotds_gone=rem.gone,
+        reordered_routes=reordered,
+        released_from_lost=released,
+        landed=rem.landed,
+        lost=rem.lost,
+        new_routes=[v.uav for v in s.vehicles[len(rem.vehicles) :]],
+        idle_routes=idle,
+        change_count=s.change_count(),
+        energy_j=s.energy_j(),
+        repaired_energy_j=repaired[0],
+        repaired_change_count=repaired[1],
+    )
 
 
 def _landed_from(prev: PreviousPlan, hover_id) -> int:

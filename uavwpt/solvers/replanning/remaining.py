@@ -73,12 +73,10 @@ def remaining_work(layout: Layout, prev: PreviousPlan) -> Remaining:
     """The re-plan's hover points, routes and IoTDs from the previous plan and the state."""
     index = {iid: i for i, iid in enumerate(layout.ids)}
     now = _routes_now(layout, prev)
-    served_iotds = [index[i] for h in now.served for i in prev.hover[h].iotd_ids
-                    if i in index]
+    served_iotds = [index[i] for h in now.served for i in prev.hover[h].iotd_ids if i in index]
     pending, dropped = _pending(prev, now, index)
     known = set(served_iotds) | {i for p in pending for i in p.iotds}
-    gone = sorted({i for h in prev.hover.values() for i in h.iotd_ids if i not in index},
-                  key=str)
+    gone = sorted({i for h in prev.hover.values() for i in h.iotd_ids if i not in index}, key=str)
     new = [i for i in range(layout.n) if i not in known]
     joined = _join(layout, pending, new)
     joined_set = {index[j.iotd_id] for j in joined}
@@ -90,13 +88,29 @@ def remaining_work(layout: Layout, prev: PreviousPlan) -> Remaining:
     labels = np.full(sub.n, -1, dtype=np.int64)
     for k, p in enumerate(pending):
         labels[[position[i] for i in p.iotds]] = k
-    hp = HoverPoints([p.id for p in pending], np.array([p.xy for p in pending]).reshape(-1, 2),
-                     labels, source="re-plan")
+    hp = HoverPoints(
+        [p.id for p in pending],
+        np.array([p.xy for p in pending]).reshape(-1, 2),
+        labels,
+        source="re-plan",
+    )
     unassigned = {position[i]: r for i, r in unassigned_full.items()}
     for v in now.vehicles:  # in the previous order (pending is built route by route)
         v.seq = [k for k, p in enumerate(pending) if p.from_uav == v.uav]
-    return Remaining(sub, hp, pending, now.vehicles, now.served, served_iotds, unassigned,
-                     dropped, joined, gone, now.landed, now.lost)
+    return Remaining(
+        sub,
+        hp,
+        pending,
+        now.vehicles,
+        now.served,
+        served_iotds,
+        unassigned,
+        dropped,
+        joined,
+        gone,
+        now.landed,
+        now.lost,
+    )
 
 
 @dataclass
@@ -130,23 +144,28 @@ def _routes_now(layout: Layout, prev: PreviousPlan) -> _RoutesNow:
         now.served += [h for h in done if h not in now.served]
         if status == "landed":
             now.released[r.uav] = ([], rest, False)
-            now.landed.append(FinishedRoute(route=r.uav,
-                                            served_hover_point_ids=earlier + done))
+            now.landed.append(FinishedRoute(route=r.uav, served_hover_point_ids=earlier + done))
             continue
         now.todo[r.uav] = rest
         now.vehicles.append(_vehicle(layout, prev, r.uav, status, rest, earlier + done))
     return now
 
 
-def _vehicle(layout: Layout, prev: PreviousPlan, uav: int, status: str, rest: list[Id],
-             served: list[Id]) -> Vehicle:
+def _vehicle(
+    layout: Layout, prev: PreviousPlan, uav: int, status: str, rest: list[Id], served: list[Id]
+) -> Vehicle:
     route = prev.routes[uav]
     t = prev.route_type[uav]
     # a later sortie not yet flown: its landing is on the mission's clock, not from now
     later = status != "flying" and bool(route.steps) and route.steps[0].arrival_s > 0
-    v = Vehicle(uav, t, status, [], served=served,
-                previous_end_s=route.steps[-1].arrival_s if route.steps and not later
-                else None)
+    v = Vehicle(
+        uav,
+        t,
+        status,
+        [],
+        served=served,
+        previous_end_s=route.steps[-1].arrival_s if route.steps and not later else None,
+    )
     st = prev.state.get(uav)
     if status == "flying" and st is not None and st.position is not None:
         pos = st.position
@@ -174,14 +193,16 @@ def _time_at(route, done: set[Id], xy: np.ndarray, speed_mps: float) -> float:
     return last.departure_s + float(np.hypot(xy[0] - last.x, xy[1] - last.y)) / speed_mps
 
 
-def _pending(prev: PreviousPlan, now: _RoutesNow, index: dict[Id, int]
-             ) -> tuple[list[Pending], list[Dropped]]:
+def _pending(
+    prev: PreviousPlan, now: _RoutesNow, index: dict[Id, int]
+) -> tuple[list[Pending], list[Dropped]]:
     """The hover points to serve, route by route in their order, then the released ones,
     with the IoTDs of each that still exist (a hover point left with none is dropped)."""
     out: list[Pending] = []
     dropped: list[Dropped] = []
     items: list[tuple[Id, int, int | None, bool]] = [
-        (h, uav, None, False) for uav, hs in now.todo.items() for h in hs]
+        (h, uav, None, False) for uav, hs in now.todo.items() for h in hs
+    ]
     for uav, (was, rest, lost) in now.released.items():
         items += [(h, -1, uav if lost else None, h in set(was)) for h in [*was, *rest]]
     for h, uav, released_from, data_lost in items:
@@ -189,27 +210,39 @@ def _pending(prev: PreviousPlan, now: _RoutesNow, index: dict[Id, int]
         iotds = [index[i] for i in hover.iotd_ids if i in index]
         if not iotds:
             from_route = uav if uav >= 0 else released_from
-            dropped.append(Dropped(hover_point_id=h, from_route=from_route,
-                                   reason="none of its IoTDs is in the request"))
+            dropped.append(
+                Dropped(
+                    hover_point_id=h,
+                    from_route=from_route,
+                    reason="none of its IoTDs is in the request",
+                )
+            )
             continue
-        out.append(Pending(h, np.array([hover.x, hover.y], float), iotds, uav,
-                           released_from, data_lost))
+        out.append(
+            Pending(h, np.array([hover.x, hover.y], float), iotds, uav, released_from, data_lost)
+        )
     return out, dropped
 
 
 def _hover_energy(layout: Layout, xy: np.ndarray, iotds: list[int], params) -> float:
     """P1's hover energy of one hover point at xy serving these IoTDs."""
     horizontal = np.hypot(*(layout.xy[iotds] - xy).T)
-    alloc = allocate(expected_gain(horizontal, params), mb_to_bits(layout.data_mb[iotds]),
-                     np.zeros(len(iotds), dtype=np.int64), 1, params)
+    alloc = allocate(
+        expected_gain(horizontal, params),
+        mb_to_bits(layout.data_mb[iotds]),
+        np.zeros(len(iotds), dtype=np.int64),
+        1,
+        params,
+    )
     return float(alloc.hover_energy_j[0])
 
 
 def cluster_radius_m(layout: Layout, pending: list[Pending]) -> float:
     """The median over kept hover points of their farthest IoTD's horizontal distance: how
     far the plan's hover points reach (the design altitude when there are none)."""
-    owner = np.concatenate([np.full(len(p.iotds), k) for k, p in enumerate(pending)]
-                           or [np.zeros(0)])
+    owner = np.concatenate(
+        [np.full(len(p.iotds), k) for k, p in enumerate(pending)] or [np.zeros(0)]
+    )
     if not owner.size:
         return layout.params.uav.altitude_m
     owner = owner.astype(np.int64)
@@ -242,8 +275,9 @@ def _join(layout: Layout, pending: list[Pending], new: list[int]) -> list[Joined
             p = pending[k]
             if layout.data_mb[[*p.iotds, i]].sum() > storage:
                 continue
-            extra = (_hover_energy(layout, p.xy, [*p.iotds, i], params)
-                     - _hover_energy(layout, p.xy, p.iotds, params))
+            extra = _hover_energy(layout, p.xy, [*p.iotds, i], params) - _hover_energy(
+                layout, p.xy, p.iotds, params
+            )
             if extra < best:
                 best, pick = extra, k
         if pick >= 0:
@@ -264,8 +298,9 @@ def _groups(xy: np.ndarray, radius_m: float) -> int:
     return n
 
 
-def _new_hover_points(layout: Layout, pending: list[Pending], fresh: list[int],
-                      prev: PreviousPlan) -> dict[int, Reason]:
+def _new_hover_points(
+    layout: Layout, pending: list[Pending], fresh: list[int], prev: PreviousPlan
+) -> dict[int, Reason]:
     """LS-FCM over the new IoTDs that joined no kept hover point; new ids after the
     previous plan's. Returns what it left out (indices into layout)."""
     if not fresh:

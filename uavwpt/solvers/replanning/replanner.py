@@ -47,69 +47,112 @@ class RouteSearch:
 
     def copy(self) -> RouteSearch:
         """A copy to repair another way (the arrays the search changes, and the routes)."""
-        return dataclasses.replace(self, R=self.R.copy(), size=self.size.copy(),
-                                   fj=self.fj.copy(), rtype=self.rtype.copy(),
-                                   bat=self.bat.copy(), sto=self.sto.copy(),
-                                   active=self.active.copy(), first=self.first.copy(),
-                                   started=self.started.copy(), vehicles=list(self.vehicles))
+        return dataclasses.replace(
+            self,
+            R=self.R.copy(),
+            size=self.size.copy(),
+            fj=self.fj.copy(),
+            rtype=self.rtype.copy(),
+            bat=self.bat.copy(),
+            sto=self.sto.copy(),
+            active=self.active.copy(),
+            first=self.first.copy(),
+            started=self.started.copy(),
+            vehicles=list(self.vehicles),
+        )
 
     def objective(self) -> float:
         """Energy plus disruption_j per change: what the search lowers."""
         return self.energy_j() + self.dj * self.change_count()
 
     def args(self) -> tuple:
-        return (self.R, self.size, self.D, self.fj, self.E, self.rtype, self.dmb, self.bat,
-                self.sto, self.active, self.prev, self.rank, self.first, self.started)
+        return (
+            self.R,
+            self.size,
+            self.D,
+            self.fj,
+            self.E,
+            self.rtype,
+            self.dmb,
+            self.bat,
+            self.sto,
+            self.active,
+            self.prev,
+            self.rank,
+            self.first,
+            self.started,
+        )
 
     def routes(self) -> list[list[int]]:
-        return [self.R[r, 1:self.size[r] + 1].tolist() for r in range(len(self.vehicles))]
+        return [self.R[r, 1 : self.size[r] + 1].tolist() for r in range(len(self.vehicles))]
 
     def energy_j(self) -> float:
-        return float(sum(edits.route_energy(self.R, self.size, r, self.D, self.fj, self.E,
-                                            self.rtype) for r in range(len(self.vehicles))))
+        return float(
+            sum(
+                edits.route_energy(self.R, self.size, r, self.D, self.fj, self.E, self.rtype)
+                for r in range(len(self.vehicles))
+            )
+        )
 
     def change_count(self) -> int:
         """Hover points off their previous route plus started routes reordered."""
         on = np.full(self.prev.shape[0], -1, dtype=np.int64)
         for r in range(len(self.vehicles)):
-            on[self.R[r, 1:self.size[r] + 1]] = r
+            on[self.R[r, 1 : self.size[r] + 1]] = r
         moves = int(np.sum((self.prev >= 0) & (on != self.prev)))
         return moves + sum(self.reordered(r) for r in range(len(self.vehicles)))
 
     def reordered(self, r: int, started_only: bool = True) -> bool:
         started = self.started if started_only else np.ones_like(self.started)
         first = self.first if started_only else np.full_like(self.first, -1)
-        return bool(edits.reordered(self.R, self.size, r, self.prev, self.rank, first,
-                                    started))
+        return bool(edits.reordered(self.R, self.size, r, self.prev, self.rank, first, started))
 
 
-def route_search(layout: Layout, rem: Remaining, allocs: list[Allocation], dj: float
-                 ) -> RouteSearch:
+def route_search(
+    layout: Layout, rem: Remaining, allocs: list[Allocation], dj: float
+) -> RouteSearch:
     """The arrays of the search: nodes are the pending hover points, the depots, then the
     flying UAVs' positions (their legs around the zones when there are zones)."""
     P, n_dep = rem.hp.xy.shape[0], layout.depots_xy.shape[0]
     flying = [v for v in rem.vehicles if v.start is not None]
-    points = np.vstack([rem.hp.xy, layout.depots_xy,
-                        np.array([v.start.xy for v in flying]).reshape(-1, 2)])  # type: ignore[union-attr]
+    points = np.vstack(
+        [rem.hp.xy, layout.depots_xy, np.array([v.start.xy for v in flying]).reshape(-1, 2)]
+    )  # type: ignore[union-attr]
     legs = Legs(points, layout.obstacles) if layout.obstacles is not None else None
     D = legs.dist if legs is not None else np.hypot(*(points[:, None] - points[None]).T)
     rows = len(rem.vehicles) + P
     R = np.zeros((rows, P + 2), dtype=np.int64)
-    s = RouteSearch(R, np.zeros(rows, np.int64), np.ascontiguousarray(D), np.zeros(rows),
-                    np.array([a.hover_energy_j for a in allocs]).reshape(len(allocs), P),
-                    np.zeros(rows, np.int64),
-                    np.bincount(rem.hp.labels[rem.hp.labels >= 0], minlength=P,  # float64
-                                weights=rem.layout.data_mb[rem.hp.labels >= 0]).astype(float),
-                    np.zeros(rows), np.zeros(rows), np.zeros(rows, np.bool_),
-                    np.full(P, -1, np.int64), np.zeros(P, np.int64), np.full(rows, -1, np.int64),
-                    np.zeros(rows, np.bool_), dj, list(rem.vehicles), legs)
+    s = RouteSearch(
+        R,
+        np.zeros(rows, np.int64),
+        np.ascontiguousarray(D),
+        np.zeros(rows),
+        np.array([a.hover_energy_j for a in allocs]).reshape(len(allocs), P),
+        np.zeros(rows, np.int64),
+        np.bincount(
+            rem.hp.labels[rem.hp.labels >= 0],
+            minlength=P,  # float64
+            weights=rem.layout.data_mb[rem.hp.labels >= 0],
+        ).astype(float),
+        np.zeros(rows),
+        np.zeros(rows),
+        np.zeros(rows, np.bool_),
+        np.full(P, -1, np.int64),
+        np.zeros(P, np.int64),
+        np.full(rows, -1, np.int64),
+        np.zeros(rows, np.bool_),
+        dj,
+        list(rem.vehicles),
+        legs,
+    )
     f = 0
     for r, v in enumerate(rem.vehicles):
         start = None
         if v.start is not None:
             start = P + n_dep + f
-            v.start = type(v.start)(v.start.xy, v.start.battery_j, v.start.data_mb,
-                                    start if legs is not None else None)
+            v.start = type(v.start)(
+                v.start.xy, v.start.battery_j, v.start.data_mb, start if legs is not None else None
+            )
             f += 1
         _set_row(s, layout, r, v, start)
     return s
@@ -121,7 +164,7 @@ def _set_row(s: RouteSearch, layout: Layout, r: int, v: Vehicle, start: int | No
     u = layout.fleet[v.type].params.uav
     depot = P + layout.fleet[v.type].depot
     s.R[r, 0] = depot if start is None else start
-    s.R[r, 1:len(v.seq) + 1] = v.seq
+    s.R[r, 1 : len(v.seq) + 1] = v.seq
     s.R[r, len(v.seq) + 1] = depot
     s.size[r] = len(v.seq)
     s.fj[r], s.rtype[r], s.active[r] = u.flight_j_per_m, v.type, True
@@ -145,16 +188,17 @@ def shed_overload(s: RouteSearch) -> list[int]:
             d = edits.route_data(s.R, s.size, r, s.dmb)
             if e <= s.bat[r] * (1 + edits.EPS) and d <= s.sto[r] * (1 + edits.EPS):
                 break
-            seq = s.R[r, :s.size[r] + 2]
+            seq = s.R[r, : s.size[r] + 2]
             hov = seq[1:-1]
             if d > s.sto[r] * (1 + edits.EPS):
                 i = int(np.argmax(s.dmb[hov])) + 1
             else:
-                save = (s.D[seq[:-2], hov] + s.D[hov, seq[2:]] - s.D[seq[:-2], seq[2:]]) \
-                    * s.fj[r] + s.E[s.rtype[r], hov]
+                save = (s.D[seq[:-2], hov] + s.D[hov, seq[2:]] - s.D[seq[:-2], seq[2:]]) * s.fj[
+                    r
+                ] + s.E[s.rtype[r], hov]
                 i = int(np.argmax(save)) + 1
             out.append(int(seq[i]))
-            s.R[r, i:s.size[r] + 1] = s.R[r, i + 1:s.size[r] + 2].copy()
+            s.R[r, i : s.size[r] + 1] = s.R[r, i + 1 : s.size[r] + 2].copy()
             s.size[r] -= 1
     return out
 
@@ -163,12 +207,13 @@ def off_routes(s: RouteSearch) -> list[int]:
     """What the repair must place: the hover points the overloaded routes shed, then those
     on no route (released, new)."""
     shed = shed_overload(s)
-    on = {int(p) for r in range(len(s.vehicles)) for p in s.R[r, 1:s.size[r] + 1]}
+    on = {int(p) for r in range(len(s.vehicles)) for p in s.R[r, 1 : s.size[r] + 1]}
     return shed + [p for p in range(s.prev.shape[0]) if p not in on and p not in shed]
 
 
-def insert_pool(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
-                pool: list[int]) -> dict[int, Reason]:
+def insert_pool(
+    s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan, pool: list[int]
+) -> dict[int, Reason]:
     """The pool's hover points by cheapest insertion; where none fits, a new route of the
     type whose round trip costs least (within its count). Returns those left out, with why."""
     left_out: dict[int, Reason] = {}
@@ -186,8 +231,9 @@ def insert_pool(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPl
     return left_out
 
 
-def fill_new_routes(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
-                    pool: list[int]) -> dict[int, Reason]:
+def fill_new_routes(
+    s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan, pool: list[int]
+) -> dict[int, Reason]:
     """The pool in new routes of its own first: each opened for the pool's hover point
     farthest from its depot and filled by cheapest insertion; what no new route takes (no
     airframe left) then goes in anywhere (`insert_pool`). A lost UAV's work is often
@@ -215,27 +261,34 @@ def _available(layout: Layout, prev: PreviousPlan, s: RouteSearch, t: int) -> bo
     if count is None:
         return True
     used = sum(1 for r in range(len(s.vehicles)) if s.rtype[r] == t and s.active[r])
-    used += sum(1 for uav, tt in prev.route_type.items()
-                if tt == t and uav in prev.state and prev.state[uav].status != "flying")
+    used += sum(
+        1
+        for uav, tt in prev.route_type.items()
+        if tt == t and uav in prev.state and prev.state[uav].status != "flying"
+    )
     return used < count
 
 
 def _round_trip(s: RouteSearch, layout: Layout, t: int, p: int) -> float:
     P = s.prev.shape[0]
     d = P + layout.fleet[t].depot
-    return float(layout.fleet[t].params.uav.flight_j_per_m * (s.D[d, p] + s.D[p, d])
-                 + s.E[t, p])
+    return float(layout.fleet[t].params.uav.flight_j_per_m * (s.D[d, p] + s.D[p, d]) + s.E[t, p])
 
 
-def _open_route(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
-                p: int) -> int | None:
+def _open_route(
+    s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan, p: int
+) -> int | None:
     """A new route for p: the feasible type with the cheapest round trip; None if none."""
     best: tuple[float, int] | None = None
     for t, member in enumerate(layout.fleet):
         u = member.params.uav
         cost = _round_trip(s, layout, t, p)
-        if (cost <= u.usable_j and s.dmb[p] <= u.storage_mb and _available(layout, prev, s, t)
-                and (best is None or cost < best[0])):
+        if (
+            cost <= u.usable_j
+            and s.dmb[p] <= u.storage_mb
+            and _available(layout, prev, s, t)
+            and (best is None or cost < best[0])
+        ):
             best = (cost, t)
     if best is None:
         return None
@@ -247,28 +300,44 @@ def _open_route(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPl
     return r
 
 
-def _why_alone(s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan,
-               p: int) -> Reason:
+def _why_alone(
+    s: RouteSearch, layout: Layout, rem: Remaining, prev: PreviousPlan, p: int
+) -> Reason:
     """Why hover point p found no route."""
     pend = rem.pending[p]
     if pend.data_lost:
-        return Reason("data_lost", f"hover point {pend.id}: the lost UAV had collected its "
-                      "data, and no UAV left can serve it again")
-    fits = [t for t, m in enumerate(layout.fleet)
-            if _round_trip(s, layout, t, p) <= m.params.uav.usable_j
-            and s.dmb[p] <= m.params.uav.storage_mb]
+        return Reason(
+            "data_lost",
+            f"hover point {pend.id}: the lost UAV had collected its "
+            "data, and no UAV left can serve it again",
+        )
+    fits = [
+        t
+        for t, m in enumerate(layout.fleet)
+        if _round_trip(s, layout, t, p) <= m.params.uav.usable_j
+        and s.dmb[p] <= m.params.uav.storage_mb
+    ]
     if fits:
-        return Reason("uav_limit", f"hover point {pend.id}: no UAV left to fly it (every "
-                      "airframe of the types that could is on a route, landed or lost)")
+        return Reason(
+            "uav_limit",
+            f"hover point {pend.id}: no UAV left to fly it (every "
+            "airframe of the types that could is on a route, landed or lost)",
+        )
     P = s.prev.shape[0]
     if all(s.D[P + m.depot, p] >= UNREACHABLE_M for m in layout.fleet):
-        return Reason("unreachable", f"hover point {pend.id}: no path around the no-fly "
-                      "zones reaches it")
+        return Reason(
+            "unreachable", f"hover point {pend.id}: no path around the no-fly zones reaches it"
+        )
     if all(s.dmb[p] > m.params.uav.storage_mb for m in layout.fleet):
-        return Reason("storage_exceeded_alone", f"hover point {pend.id}: its data alone is "
-                      "more than one UAV's storage")
-    return Reason("battery_exceeded_alone", f"hover point {pend.id}: flying out and back "
-                  "and hovering there alone needs more than one battery")
+        return Reason(
+            "storage_exceeded_alone",
+            f"hover point {pend.id}: its data alone is more than one UAV's storage",
+        )
+    return Reason(
+        "battery_exceeded_alone",
+        f"hover point {pend.id}: flying out and back "
+        "and hovering there alone needs more than one battery",
+    )
 
 
 def improve(s: RouteSearch) -> int:

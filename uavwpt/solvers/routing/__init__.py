@@ -11,20 +11,35 @@ import importlib
 from typing import Any
 
 _HOME = {
-    "RoutingProblem": "problem", "RoutingResult": "problem", "FleetType": "problem",
-    "UavType": "problem", "UNREACHABLE_M": "problem", "energy_of_metres": "problem",
+    "RoutingProblem": "problem",
+    "RoutingResult": "problem",
+    "FleetType": "problem",
+    "UavType": "problem",
+    "UNREACHABLE_M": "problem",
+    "energy_of_metres": "problem",
     "metres_of_flight": "problem",
-    "solve_heuristic": "heuristic", "sweep": "heuristic",
-    "HeuristicParams": "search", "DEFAULT_HEURISTIC": "search",
-    "solve_nn2opt": "nn2opt", "savings": "construction",
-    "fleet_flyable": "fleet", "make_flyable": "flyable", "prefer_priority": "flyable",
-    "split_unroutable": "flyable", "ruin_recreate_descend": "perturb",
-    "FirstOf": "stop", "MaxIterations": "stop", "MaxRuntime": "stop",
-    "NoImprovement": "stop", "StoppingCriterion": "stop",
+    "solve_heuristic": "heuristic",
+    "sweep": "heuristic",
+    "HeuristicParams": "search",
+    "DEFAULT_HEURISTIC": "search",
+    "solve_nn2opt": "nn2opt",
+    "savings": "construction",
+    "fleet_flyable": "fleet",
+    "make_flyable": "flyable",
+    "prefer_priority": "flyable",
+    "split_unroutable": "flyable",
+    "ruin_recreate_descend": "perturb",
+    "FirstOf": "stop",
+    "MaxIterations": "stop",
+    "MaxRuntime": "stop",
+    "NoImprovement": "stop",
+    "StoppingCriterion": "stop",
     "seed_rng": "_kernels",  # the kernels' random generator, for a test that replays one
     # the reference solvers, from the `bench` extra
-    "pyvrp_routes": "reference", "pyvrp_fleet_routes": "reference",
-    "vroom_routes": "reference", "elkai_route": "reference",
+    "pyvrp_routes": "reference",
+    "pyvrp_fleet_routes": "reference",
+    "vroom_routes": "reference",
+    "elkai_route": "reference",
 }
 __all__ = sorted(_HOME)
 

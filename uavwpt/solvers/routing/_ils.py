@@ -74,8 +74,19 @@ def new_search(R, size, rtype, D, demand, w, scale, exc):
     for r in range(m):
         for p in range(1, size[r] + 1):
             enqueue(R[r, p], queue, n)
-    return (place, totals, prefix, buf, cost, stamps, np.zeros_like(R), np.zeros(m, np.int64),
-            np.zeros(2 * m + 1, np.int64), sums, queue)
+    return (
+        place,
+        totals,
+        prefix,
+        buf,
+        cost,
+        stamps,
+        np.zeros_like(R),
+        np.zeros(m, np.int64),
+        np.zeros(2 * m + 1, np.int64),
+        sums,
+        queue,
+    )
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -145,8 +156,7 @@ def row_cost(r, size, rtype, totals, prefix, scale, exc):
     if rtype is None:
         return totals[LENGTH, r]
     n_types = exc.shape[0]
-    return (scale[rtype[r]] * totals[LENGTH, r]
-            + prefix[3 + n_types + rtype[r], r, size[r] + 1])
+    return scale[rtype[r]] * totals[LENGTH, r] + prefix[3 + n_types + rtype[r], r, size[r] + 1]
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -171,8 +181,27 @@ def log_row(r, R, size, save_R, save_size, logged):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue, rev_ptr,
-            rev_idx, D, demand, w, scale, exc, n_nodes):
+def refresh(
+    r,
+    R,
+    size,
+    rtype,
+    place,
+    totals,
+    prefix,
+    cost,
+    stamps,
+    sums,
+    queue,
+    rev_ptr,
+    rev_idx,
+    D,
+    demand,
+    w,
+    scale,
+    exc,
+    n_nodes,
+):
     """Row r changed: rebuild its state, its cost and the sums; stamp it modified and queue
     the nodes with pairs to test again."""
     rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
@@ -186,8 +215,24 @@ def refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue,
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size, logged,
-            D, demand, w, scale, exc):
+def restore(
+    R,
+    size,
+    rtype,
+    place,
+    totals,
+    prefix,
+    cost,
+    stamps,
+    save_R,
+    save_size,
+    logged,
+    D,
+    demand,
+    w,
+    scale,
+    exc,
+):
     """Put the logged rows back as they were and empty the log. The stamps stay: the
     plan is again the local optimum it was, so no pair needs a new test (the links are
     noted again without a stamp)."""
@@ -213,8 +258,31 @@ def forget(logged, m):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, save_R, save_size,
-                   logged, sums, queue, rev_ptr, rev_idx, D, demand, w, cap, scale, exc, neigh):
+def descend_queued(
+    R,
+    size,
+    rtype,
+    place,
+    totals,
+    prefix,
+    buf,
+    cost,
+    stamps,
+    save_R,
+    save_size,
+    logged,
+    sums,
+    queue,
+    rev_ptr,
+    rev_idx,
+    D,
+    demand,
+    w,
+    cap,
+    scale,
+    exc,
+    neigh,
+):
     """First-improvement descent over the queued nodes u (until the queue is empty) and
     the pairs (u, v) that may have changed since u was last tested: on two routes, when
     either route changed; on one route, when a link of u, of the next two hover points
@@ -239,39 +307,82 @@ def descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, sav
                     continue
             else:
                 pu = place[POS, u]
-                if (_linked(u, stamps, n, m) <= since and _linked(v, stamps, n, m) <= since
-                        and _linked(R[ru, pu + 1], stamps, n, m) <= since
-                        and _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m) <= since):
+                if (
+                    _linked(u, stamps, n, m) <= since
+                    and _linked(v, stamps, n, m) <= since
+                    and _linked(R[ru, pu + 1], stamps, n, m) <= since
+                    and _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m) <= since
+                ):
                     continue
             if not in_route(v, R, size, place):
                 continue
             log_row(ru, R, size, save_R, save_size, logged)
             log_row(rv, R, size, save_R, save_size, logged)
-            delta = relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap,
-                             scale, exc)
+            delta = relocate(
+                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+            )
             if delta == 0.0:
                 delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
             if delta == 0.0 and ru == rv:
                 delta = two_opt(u, v, R, rtype, place, D, scale)
             if delta == 0.0 and ru != rv:
-                delta = two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D,
-                                     w, cap, scale, exc)
+                delta = two_opt_star(
+                    u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+                )
             if delta == 0.0:
                 continue
-            refresh(ru, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue,
-                    rev_ptr, rev_idx, D, demand, w, scale, exc, n)
+            refresh(
+                ru,
+                R,
+                size,
+                rtype,
+                place,
+                totals,
+                prefix,
+                cost,
+                stamps,
+                sums,
+                queue,
+                rev_ptr,
+                rev_idx,
+                D,
+                demand,
+                w,
+                scale,
+                exc,
+                n,
+            )
             if rv != ru:
-                refresh(rv, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue,
-                        rev_ptr, rev_idx, D, demand, w, scale, exc, n)
+                refresh(
+                    rv,
+                    R,
+                    size,
+                    rtype,
+                    place,
+                    totals,
+                    prefix,
+                    cost,
+                    stamps,
+                    sums,
+                    queue,
+                    rev_ptr,
+                    rev_idx,
+                    D,
+                    demand,
+                    w,
+                    scale,
+                    exc,
+                    n,
+                )
             moves += 1
     return moves
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _fits(t, rtype, r, c, add, totals, demand, w, cap):
-    return (totals[LOAD, r] + demand[c] <= data_cap(cap, rtype, t)
-            and totals[LENGTH, r] + add + totals[HOVER, r] + hover(w, rtype, t, c)
-            <= len_cap(cap, rtype, t))
+    return totals[LOAD, r] + demand[c] <= data_cap(cap, rtype, t) and totals[
+        LENGTH, r
+    ] + add + totals[HOVER, r] + hover(w, rtype, t, c) <= len_cap(cap, rtype, t)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -287,8 +398,7 @@ def _insert_cost(r, p, c, R, rtype, D, scale, exc):
 
 
 @njit(cache=True, nogil=True)
-def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh,
-                blink):
+def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh, blink):
     """The cheapest fitting place for c next to one of its neighbours (before or after) or
     in an empty row (each empty row of a fleet, the first with one type); every place of
     every row when none of those fits. A place is skipped with chance `blink`. Returns
@@ -305,8 +415,11 @@ def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
         t = type_of(rtype, r)
         for p in (place[POS, v] - 1, place[POS, v]):
             cost, add = _insert_cost(r, p, c, R, rtype, D, scale, exc)
-            if cost < best and _fits(t, rtype, r, c, add, totals, demand, w, cap) \
-                    and np.random.random() >= blink:
+            if (
+                cost < best
+                and _fits(t, rtype, r, c, add, totals, demand, w, cap)
+                and np.random.random() >= blink
+            ):
                 best, br, bp = cost, r, p
     for r in range(m):
         if size[r] != 0:
@@ -328,8 +441,27 @@ def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def close_up(is_removed, R, size, rtype, place, totals, prefix, cost, stamps, logged, sums,
-             queue, rev_ptr, rev_idx, D, demand, w, scale, exc):
+def close_up(
+    is_removed,
+    R,
+    size,
+    rtype,
+    place,
+    totals,
+    prefix,
+    cost,
+    stamps,
+    logged,
+    sums,
+    queue,
+    rev_ptr,
+    rev_idx,
+    D,
+    demand,
+    w,
+    scale,
+    exc,
+):
     """The logged rows (those that held a removed hover point) close up without them."""
     m = size.shape[0]
     for i in range(logged[m]):
@@ -343,14 +475,59 @@ def close_up(is_removed, R, size, rtype, place, totals, prefix, cost, stamps, lo
         R[r, kept + 1] = end
         sums[1] -= size[r] - kept
         size[r] = kept
-        refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue, rev_ptr,
-                rev_idx, D, demand, w, scale, exc, D.shape[0])
+        refresh(
+            r,
+            R,
+            size,
+            rtype,
+            place,
+            totals,
+            prefix,
+            cost,
+            stamps,
+            sums,
+            queue,
+            rev_ptr,
+            rev_idx,
+            D,
+            demand,
+            w,
+            scale,
+            exc,
+            D.shape[0],
+        )
 
 
 @njit(cache=True, nogil=True)
-def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size, logged,
-            sums, queue, rev_ptr, rev_idx, D, demand, w, cap, scale, exc, neigh, neigh_full,
-            routed, n_remove, blink, leave_out):
+def perturb(
+    R,
+    size,
+    rtype,
+    place,
+    totals,
+    prefix,
+    cost,
+    stamps,
+    save_R,
+    save_size,
+    logged,
+    sums,
+    queue,
+    rev_ptr,
+    rev_idx,
+    D,
+    demand,
+    w,
+    cap,
+    scale,
+    exc,
+    neigh,
+    neigh_full,
+    routed,
+    n_remove,
+    blink,
+    leave_out,
+):
     """Ruin a seed hover point and its nearest neighbours (with leave_out, those in no
     route get another try too), then recreate them one by one in random order, each at
     its cheapest place near a neighbour (`insert_near`). Returns how many found no room;
@@ -371,8 +548,27 @@ def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_si
         k += 1
         if in_route(c, R, size, place):
             log_row(place[ROUTE, c], R, size, save_R, save_size, logged)
-    close_up(is_removed, R, size, rtype, place, totals, prefix, cost, stamps, logged, sums,
-             queue, rev_ptr, rev_idx, D, demand, w, scale, exc)
+    close_up(
+        is_removed,
+        R,
+        size,
+        rtype,
+        place,
+        totals,
+        prefix,
+        cost,
+        stamps,
+        logged,
+        sums,
+        queue,
+        rev_ptr,
+        rev_idx,
+        D,
+        demand,
+        w,
+        scale,
+        exc,
+    )
     if leave_out:
         for c in routed:
             if not is_removed[c] and not in_route(c, R, size, place):
@@ -383,8 +579,9 @@ def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_si
     out = 0
     for i in range(k):
         c = removed[i]
-        r, p = insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
-                           neigh, blink)
+        r, p = insert_near(
+            c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh, blink
+        )
         if r < 0:
             out += 1
             if not leave_out:
@@ -396,8 +593,27 @@ def perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_si
         R[r, p + 1] = c
         size[r] += 1
         sums[1] += 1
-        refresh(r, R, size, rtype, place, totals, prefix, cost, stamps, sums, queue, rev_ptr,
-                rev_idx, D, demand, w, scale, exc, n)
+        refresh(
+            r,
+            R,
+            size,
+            rtype,
+            place,
+            totals,
+            prefix,
+            cost,
+            stamps,
+            sums,
+            queue,
+            rev_ptr,
+            rev_idx,
+            D,
+            demand,
+            w,
+            scale,
+            exc,
+            n,
+        )
     return out
 
 
@@ -413,16 +629,56 @@ def copy_rows(src_R, src_size, dst_R, dst_size):
 def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1):
     """Reject the iteration: the logged rows back as they were, the sums as before it."""
     place, totals, prefix, _, cost, stamps, save_R, save_size, logged, sums, _ = state
-    restore(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size, logged,
-            D, demand, w, scale, exc)
+    restore(
+        R,
+        size,
+        rtype,
+        place,
+        totals,
+        prefix,
+        cost,
+        stamps,
+        save_R,
+        save_size,
+        logged,
+        D,
+        demand,
+        w,
+        scale,
+        exc,
+    )
     sums[0] = before0
     sums[1] = before1
 
 
 @njit(cache=True, nogil=True)
-def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale, exc, neigh,
-        neigh_full, rev_ptr, rev_idx, routed, iterations, temperature0, temperature1, remove_min,
-        remove_max, blink, out_penalty):
+def ils(
+    R,
+    size,
+    rtype,
+    state,
+    best_R,
+    best_size,
+    best,
+    D,
+    demand,
+    w,
+    cap,
+    scale,
+    exc,
+    neigh,
+    neigh_full,
+    rev_ptr,
+    rev_idx,
+    routed,
+    iterations,
+    temperature0,
+    temperature1,
+    remove_min,
+    remove_max,
+    blink,
+    out_penalty,
+):
     """`iterations` of the iterated local search from the current plan (R, size) and its
     `state` (`new_search`), simulated-annealing acceptance with the temperature falling
     linearly from temperature0 to temperature1 (metres). With out_penalty > 0 hover points
@@ -437,8 +693,31 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
     n_routed = routed.shape[0]
     m = size.shape[0]
     # a new search's queue holds every node: its start is descended first
-    descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, save_R, save_size,
-                   logged, sums, queue, rev_ptr, rev_idx, D, demand, w, cap, scale, exc, neigh)
+    descend_queued(
+        R,
+        size,
+        rtype,
+        place,
+        totals,
+        prefix,
+        buf,
+        cost,
+        stamps,
+        save_R,
+        save_size,
+        logged,
+        sums,
+        queue,
+        rev_ptr,
+        rev_idx,
+        D,
+        demand,
+        w,
+        cap,
+        scale,
+        exc,
+        neigh,
+    )
     forget(logged, m)
     sums[0] = 0.0
     for r in range(size.shape[0]):  # no drift from the running sum between calls
@@ -454,16 +733,64 @@ def ils(R, size, rtype, state, best_R, best_size, best, D, demand, w, cap, scale
         before0 = sums[0]
         before1 = sums[1]
         n_remove = np.random.randint(remove_min, remove_max + 1)
-        out = perturb(R, size, rtype, place, totals, prefix, cost, stamps, save_R, save_size,
-                      logged, sums, queue, rev_ptr, rev_idx, D, demand, w, cap, scale, exc,
-                      neigh, neigh_full, routed, n_remove, blink, leave_out)
+        out = perturb(
+            R,
+            size,
+            rtype,
+            place,
+            totals,
+            prefix,
+            cost,
+            stamps,
+            save_R,
+            save_size,
+            logged,
+            sums,
+            queue,
+            rev_ptr,
+            rev_idx,
+            D,
+            demand,
+            w,
+            cap,
+            scale,
+            exc,
+            neigh,
+            neigh_full,
+            routed,
+            n_remove,
+            blink,
+            leave_out,
+        )
         if out > 0 and not leave_out:
             clear_queue(queue, n)
             undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1)
             continue
-        descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps, save_R,
-                       save_size, logged, sums, queue, rev_ptr, rev_idx, D, demand, w, cap,
-                       scale, exc, neigh)
+        descend_queued(
+            R,
+            size,
+            rtype,
+            place,
+            totals,
+            prefix,
+            buf,
+            cost,
+            stamps,
+            save_R,
+            save_size,
+            logged,
+            sums,
+            queue,
+            rev_ptr,
+            rev_idx,
+            D,
+            demand,
+            w,
+            cap,
+            scale,
+            exc,
+            neigh,
+        )
         val = sums[0] + out_penalty * (n_routed - sums[1])
         if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
             forget(logged, m)

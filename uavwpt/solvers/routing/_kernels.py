@@ -101,8 +101,7 @@ def ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out):
 
 
 @njit(cache=True, nogil=True)
-def recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k, blink,
-             leave_out):
+def recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k, blink, leave_out):
     """Reinsert removed[:k] in random order, each at its cheapest position that fits, a
     position skipped with chance `blink`. Returns how many found no room: without
     leave_out the first such one ends the call (R is then unusable)."""
@@ -150,13 +149,29 @@ def recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k
 
 
 @njit(cache=True, nogil=True)
-def ruin_recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, neigh_full,
-                  routed, n_remove, blink, leave_out=False):
+def ruin_recreate(
+    R,
+    size,
+    n_routes,
+    rtype,
+    D,
+    demand,
+    w,
+    cap,
+    scale,
+    exc,
+    neigh_full,
+    routed,
+    n_remove,
+    blink,
+    leave_out=False,
+):
     """The ILS perturbation: `ruin` then `recreate`. Returns the number of hover points
     that found no room (with leave_out they stay out, else R is unusable)."""
     removed, k = ruin(R, size, n_routes, neigh_full, routed, n_remove, leave_out)
-    return recreate(R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k,
-                    blink, leave_out)
+    return recreate(
+        R, size, n_routes, rtype, D, demand, w, cap, scale, exc, removed, k, blink, leave_out
+    )
 
 
 @njit(cache=True, nogil=True)

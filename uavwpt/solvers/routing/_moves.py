@@ -80,8 +80,12 @@ def new_state(R, n_nodes, n_types=0):
     """Zeroed (place, totals, prefix, buf) for routes R over n_nodes nodes; buf is scratch
     for rewriting one route. n_types: 0 for one type (rtype None)."""
     m, k = R.shape
-    return (np.zeros((2, n_nodes), np.int64), np.zeros((3, m)),
-            np.zeros((3 + 2 * n_types, m, k)), np.empty(k, np.int64))
+    return (
+        np.zeros((2, n_nodes), np.int64),
+        np.zeros((3, m)),
+        np.zeros((3 + 2 * n_types, m, k)),
+        np.empty(k, np.int64),
+    )
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -197,8 +201,7 @@ def swap_tails(r1, p1, r2, p2, flip, R, size, buf):
         m = put_run(buf, put_run(buf, k, R, r2, 1, p2 + 1, 1), R, r1, p1 + 1, size[r1] + 1, 1)
     else:
         k = put_run(buf, put_run(buf, 0, R, r1, 1, p1 + 1, 1), R, r2, p2, 0, -1)
-        m = put_run(buf, put_run(buf, k, R, r1, size[r1], p1, -1), R, r2, p2 + 1,
-                    size[r2] + 1, 1)
+        m = put_run(buf, put_run(buf, k, R, r1, size[r1], p1, -1), R, r2, p2 + 1, size[r2] + 1, 1)
     set_route(r1, buf, 0, k, R, size)
     set_route(r2, buf, k, m - k, R, size)
 
@@ -250,14 +253,19 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                     delta = add - gain
                 else:
                     # the segment's inner edges are flown by the other type too
-                    delta = (scale[tv] * add - scale[tu] * gain
-                             + (scale[tv] - scale[tu]) * seg_len + seg_exc)
+                    delta = (
+                        scale[tv] * add
+                        - scale[tu] * gain
+                        + (scale[tv] - scale[tu]) * seg_len
+                        + seg_exc
+                    )
                 if delta > -EPS:
                     continue
                 if ru != rv and (
-                        totals[LOAD, rv] + seg_load > data_cap(cap, rtype, tv)
-                        or totals[LENGTH, rv] + add + seg_len + totals[HOVER, rv] + seg_w
-                        > len_cap(cap, rtype, tv)):
+                    totals[LOAD, rv] + seg_load > data_cap(cap, rtype, tv)
+                    or totals[LENGTH, rv] + add + seg_len + totals[HOVER, rv] + seg_w
+                    > len_cap(cap, rtype, tv)
+                ):
                     continue
                 move_segment(ru, pu, L, rev == 1, rv, pa, R, size, buf)
                 return delta
@@ -284,19 +292,20 @@ def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc):
     if rtype is None:
         delta = du + dv
     else:
-        delta = (scale[tu] * du + scale[tv] * dv + exc[tu, v] - exc[tu, u] + exc[tv, u]
-                 - exc[tv, v])
+        delta = scale[tu] * du + scale[tv] * dv + exc[tu, v] - exc[tu, u] + exc[tv, u] - exc[tv, v]
     if delta >= -EPS:
         return 0.0
     if ru != rv:
         dl = demand[v] - demand[u]
-        if (totals[LOAD, ru] + dl > data_cap(cap, rtype, tu)
-                or totals[LOAD, rv] - dl > data_cap(cap, rtype, tv)):
+        if totals[LOAD, ru] + dl > data_cap(cap, rtype, tu) or totals[LOAD, rv] - dl > data_cap(
+            cap, rtype, tv
+        ):
             return 0.0
-        if (totals[LENGTH, ru] + du + totals[HOVER, ru]
-                + (hover(w, rtype, tu, v) - hover(w, rtype, tu, u)) > len_cap(cap, rtype, tu)
-                or totals[LENGTH, rv] + dv + totals[HOVER, rv]
-                + (hover(w, rtype, tv, u) - hover(w, rtype, tv, v)) > len_cap(cap, rtype, tv)):
+        if totals[LENGTH, ru] + du + totals[HOVER, ru] + (
+            hover(w, rtype, tu, v) - hover(w, rtype, tu, u)
+        ) > len_cap(cap, rtype, tu) or totals[LENGTH, rv] + dv + totals[HOVER, rv] + (
+            hover(w, rtype, tv, u) - hover(w, rtype, tv, v)
+        ) > len_cap(cap, rtype, tv):
             return 0.0
     R[ru, pu] = v
     R[rv, pv] = u
@@ -393,14 +402,16 @@ def run_sums(prefix, r, first, last, t_from, t_to, n_types):
         return 0.0, 0.0
     metres = prefix[3 + t_to, r, last] - prefix[3 + t_to, r, first - 1]
     x = 3 + n_types
-    extra = (prefix[x + t_to, r, last] - prefix[x + t_to, r, first - 1]
-             - (prefix[x + t_from, r, last] - prefix[x + t_from, r, first - 1]))
+    extra = (
+        prefix[x + t_to, r, last]
+        - prefix[x + t_to, r, first - 1]
+        - (prefix[x + t_from, r, last] - prefix[x + t_from, r, first - 1])
+    )
     return metres, extra
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals,
-                  prefix):
+def tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix):
     """tails_delta for routes of any types and depots: the cost change of that rejoining,
     or inf when a route would be over its storage or battery. Each row keeps its depots."""
     n1 = size[r1]
@@ -414,47 +425,69 @@ def tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, t
         a1, b1 = 1, q2
         l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, 1, q2, True, e1, prefix, D)
         y2 = R[r2, q2 + 1]
-        l2 = joined_length(R[r2, 0], R, r1, q1 + 1, n1, True, y2, prefix, D) \
-            + totals[LENGTH, r2] - prefix[LENGTH, r2, q2 + 1]
+        l2 = (
+            joined_length(R[r2, 0], R, r1, q1 + 1, n1, True, y2, prefix, D)
+            + totals[LENGTH, r2]
+            - prefix[LENGTH, r2, q2 + 1]
+        )
         c1 = prefix[LOAD, r1, q1] + prefix[LOAD, r2, q2]
         keep2_load = totals[LOAD, r2] - prefix[LOAD, r2, q2]
         keep2_hover = totals[HOVER, r2] - prefix[HOVER, r2, q2]
     else:  # each head takes the other's tail
         a1, b1 = q2 + 1, n2
-        l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, q2 + 1, n2, False, e1, prefix,
-                                                    D)
-        l2 = prefix[LENGTH, r2, q2] + joined_length(R[r2, q2], R, r1, q1 + 1, n1, False, e2,
-                                                    prefix, D)
+        l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, q2 + 1, n2, False, e1, prefix, D)
+        l2 = prefix[LENGTH, r2, q2] + joined_length(
+            R[r2, q2], R, r1, q1 + 1, n1, False, e2, prefix, D
+        )
         c1 = prefix[LOAD, r1, q1] + totals[LOAD, r2] - prefix[LOAD, r2, q2]
         keep2_load = prefix[LOAD, r2, q2]
         keep2_hover = prefix[HOVER, r2, q2]
     c2 = keep2_load + totals[LOAD, r1] - prefix[LOAD, r1, q1]
     h_in1, x_in1 = run_sums(prefix, r2, a1, b1, t2, t1, exc.shape[0])
     h_in2, x_in2 = run_sums(prefix, r1, q1 + 1, n1, t1, t2, exc.shape[0])
-    if (c1 > data_cap(cap, rtype, t1) or c2 > data_cap(cap, rtype, t2)
-            or l1 + prefix[HOVER, r1, q1] + h_in1 > len_cap(cap, rtype, t1)
-            or l2 + keep2_hover + h_in2 > len_cap(cap, rtype, t2)):
+    if (
+        c1 > data_cap(cap, rtype, t1)
+        or c2 > data_cap(cap, rtype, t2)
+        or l1 + prefix[HOVER, r1, q1] + h_in1 > len_cap(cap, rtype, t1)
+        or l2 + keep2_hover + h_in2 > len_cap(cap, rtype, t2)
+    ):
         return np.inf
-    return (scale[t1] * (l1 - totals[LENGTH, r1]) + scale[t2] * (l2 - totals[LENGTH, r2])
-            + x_in1 + x_in2)
+    return (
+        scale[t1] * (l1 - totals[LENGTH, r1])
+        + scale[t2] * (l2 - totals[LENGTH, r2])
+        + x_in1
+        + x_in2
+    )
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def tails_try(r1, q1, r2, q2, flip, simple, best, R, size, rtype, D, w, cap, totals, prefix,
-              scale, exc):
+def tails_try(
+    r1, q1, r2, q2, flip, simple, best, R, size, rtype, D, w, cap, totals, prefix, scale, exc
+):
     """The cost change of a 2-opt* rejoining when it is below best and fits, else inf;
     `simple`: both routes of one type at one depot (the length change, prefix sums only)."""
     if simple:
         delta = tails_delta(r1, q1, r2, q2, flip, R, D)
         if rtype is not None:
             delta *= scale[type_of(rtype, r1)]
-        if delta < best and tails_fit(r1, q1, r2, q2, flip, R, D, totals, prefix,
-                                      data_cap(cap, rtype, type_of(rtype, r1)),
-                                      len_cap(cap, rtype, type_of(rtype, r1))):
+        if delta < best and tails_fit(
+            r1,
+            q1,
+            r2,
+            q2,
+            flip,
+            R,
+            D,
+            totals,
+            prefix,
+            data_cap(cap, rtype, type_of(rtype, r1)),
+            len_cap(cap, rtype, type_of(rtype, r1)),
+        ):
             return delta
         return np.inf
-    return tails_general(r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals,
-                         prefix)
+    return tails_general(
+        r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix
+    )
 
 
 # not inlined into the descent (the other moves are): half the descent's compile (54 -> 32 s
@@ -472,27 +505,83 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
     if rtype is None:  # one type, one depot
         simple = True
     else:
-        simple = (rtype[ru] == rtype[rv] and R[rv, 0] == depot
-                  and R[ru, size[ru] + 1] == depot and R[rv, size[rv] + 1] == depot)
+        simple = (
+            rtype[ru] == rtype[rv]
+            and R[rv, 0] == depot
+            and R[ru, size[ru] + 1] == depot
+            and R[rv, size[rv] + 1] == depot
+        )
     best = -EPS
     q1 = q2 = -1
     flip = False
     # the four ways, unrolled (as a loop the descent ran 12% slower): cut after u and
     # before v, cut before u and after v, then the same two with both pieces reversed
-    delta = tails_try(ru, pu, rv, pv - 1, False, simple, best, R, size, rtype, D, w, cap,
-                      totals, prefix, scale, exc)
+    delta = tails_try(
+        ru,
+        pu,
+        rv,
+        pv - 1,
+        False,
+        simple,
+        best,
+        R,
+        size,
+        rtype,
+        D,
+        w,
+        cap,
+        totals,
+        prefix,
+        scale,
+        exc,
+    )
     if delta < best:
         best, q1, q2, flip = delta, pu, pv - 1, False
-    delta = tails_try(ru, pu - 1, rv, pv, False, simple, best, R, size, rtype, D, w, cap,
-                      totals, prefix, scale, exc)
+    delta = tails_try(
+        ru,
+        pu - 1,
+        rv,
+        pv,
+        False,
+        simple,
+        best,
+        R,
+        size,
+        rtype,
+        D,
+        w,
+        cap,
+        totals,
+        prefix,
+        scale,
+        exc,
+    )
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv, False
-    delta = tails_try(ru, pu, rv, pv, True, simple, best, R, size, rtype, D, w, cap,
-                      totals, prefix, scale, exc)
+    delta = tails_try(
+        ru, pu, rv, pv, True, simple, best, R, size, rtype, D, w, cap, totals, prefix, scale, exc
+    )
     if delta < best:
         best, q1, q2, flip = delta, pu, pv, True
-    delta = tails_try(ru, pu - 1, rv, pv - 1, True, simple, best, R, size, rtype, D, w, cap,
-                      totals, prefix, scale, exc)
+    delta = tails_try(
+        ru,
+        pu - 1,
+        rv,
+        pv - 1,
+        True,
+        simple,
+        best,
+        R,
+        size,
+        rtype,
+        D,
+        w,
+        cap,
+        totals,
+        prefix,
+        scale,
+        exc,
+    )
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv - 1, True
     if q1 < 0:

@@ -15,8 +15,14 @@ def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
     idx = np.asarray(nodes, dtype=np.int64)
     if idx.size < 2:
         return [[int(i)] for i in idx]
-    heads, nxt = _savings(idx, problem.dist, problem.demand, problem.hover_m,
-                          float(problem.cap_data), float(problem.cap_len))
+    heads, nxt = _savings(
+        idx,
+        problem.dist,
+        problem.demand,
+        problem.hover_m,
+        float(problem.cap_data),
+        float(problem.cap_len),
+    )
     routes = []
     for head in heads:
         route, node = [], int(head)
@@ -153,8 +159,9 @@ def nearest_neighbour(problem: RoutingProblem, nodes: list[int]) -> list[list[in
     return routes
 
 
-def cheapest_insertion(problem: RoutingProblem, routes: list[list[int]],
-                       nodes: list[int]) -> list[int]:
+def cheapest_insertion(
+    problem: RoutingProblem, routes: list[list[int]], nodes: list[int]
+) -> list[int]:
     """Insert nodes one by one at their cheapest feasible place; return those left out."""
     d = problem.dist
     left_out = []
@@ -164,8 +171,12 @@ def cheapest_insertion(problem: RoutingProblem, routes: list[list[int]],
             idx = np.asarray(route, dtype=np.int64)
             if problem.demand[idx].sum() + problem.demand[c] > problem.cap_data:
                 continue
-            room = (problem.cap_len - problem.route_length(route) - problem.hover_m[idx].sum()
-                    - problem.hover_m[c])
+            room = (
+                problem.cap_len
+                - problem.route_length(route)
+                - problem.hover_m[idx].sum()
+                - problem.hover_m[c]
+            )
             seq = [0, *route, 0]
             for p in range(len(seq) - 1):
                 add = d[seq[p], c] + d[c, seq[p + 1]] - d[seq[p], seq[p + 1]]

@@ -8,14 +8,15 @@ import numpy as np
 from .problem import RoutingProblem
 
 
-def to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int,
-              depots: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def to_arrays(
+    routes: list[list[int]], n_rows: int, n_nodes: int, depots: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """Rows for the routes (then empty ones up to n_rows); depots: each row's depot node
     (node 0 when not given)."""
     R = np.zeros((n_rows, n_nodes + 2), dtype=np.int64)
     size = np.zeros(n_rows, dtype=np.int64)
     for r, route in enumerate(routes):
-        R[r, 1:len(route) + 1] = route
+        R[r, 1 : len(route) + 1] = route
         size[r] = len(route)
     if depots is not None:
         R[:, 0] = depots
@@ -24,7 +25,7 @@ def to_arrays(routes: list[list[int]], n_rows: int, n_nodes: int,
 
 
 def from_arrays(R: np.ndarray, size: np.ndarray) -> list[list[int]]:
-    return [[int(x) for x in R[r, 1:size[r] + 1]] for r in range(R.shape[0]) if size[r] > 0]
+    return [[int(x) for x in R[r, 1 : size[r] + 1]] for r in range(R.shape[0]) if size[r] > 0]
 
 
 def rows_used(size: np.ndarray) -> list[int]:
@@ -60,8 +61,9 @@ def kernel_args(problem: RoutingProblem) -> tuple:
     return problem.dist, demand, w, cap, scale, ref - ref.min(axis=0)
 
 
-def neighbour_lists(problem: RoutingProblem, routed: list[int],
-                    k: int) -> tuple[np.ndarray, np.ndarray]:
+def neighbour_lists(
+    problem: RoutingProblem, routed: list[int], k: int
+) -> tuple[np.ndarray, np.ndarray]:
     """(k nearest, all) neighbours of every node, restricted to the routed hover points;
     kept on the problem for the next run or start that asks the same (no caller writes
     to them; not flagged read-only, which numba would compile again for)."""
@@ -70,8 +72,10 @@ def neighbour_lists(problem: RoutingProblem, routed: list[int],
     if found is None:
         mask = np.zeros(problem.n_nodes, dtype=bool)
         mask[routed] = True
-        found = (restrict(problem.neighbours(k), mask),
-                 restrict(problem.neighbours(problem.n_hovers + 1), mask))
+        found = (
+            restrict(problem.neighbours(k), mask),
+            restrict(problem.neighbours(problem.n_hovers + 1), mask),
+        )
         # a quality loop asks for many subsets (the search keeps each one's reverse
         # lists here too)
         if len(problem.neighbour_cache) >= 16:
@@ -80,14 +84,15 @@ def neighbour_lists(problem: RoutingProblem, routed: list[int],
     return found
 
 
-def all_fit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
-            rtype: np.ndarray | None = None) -> bool:
+def all_fit(
+    problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype: np.ndarray | None = None
+) -> bool:
     """Every row within its type's battery and storage (and at its type's depot)."""
     for r in rows_used(size):
         t = 0 if rtype is None else int(rtype[r])
         depot = problem.types[t].depot
         if R[r, 0] != depot or R[r, size[r] + 1] != depot:
             return False
-        if not problem.route_fits(R[r, 1:size[r] + 1], t):
+        if not problem.route_fits(R[r, 1 : size[r] + 1], t):
             return False
     return True

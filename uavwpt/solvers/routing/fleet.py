@@ -38,16 +38,30 @@ def split_fleet(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
         if fits[i]:
             ok.append(i)
         elif problem.demand[i] > storage:
-            bad.append((i, Reason("storage_exceeded_alone",
-                                  f"data {problem.demand[i]:.3f} MB exceeds the largest "
-                                  f"UAV storage of the fleet, {storage:.3f} MB")))
+            bad.append(
+                (
+                    i,
+                    Reason(
+                        "storage_exceeded_alone",
+                        f"data {problem.demand[i]:.3f} MB exceeds the largest "
+                        f"UAV storage of the fleet, {storage:.3f} MB",
+                    ),
+                )
+            )
         else:
-            flight_over = all(2.0 * problem.dist[t.depot, i] > t.cap_len
-                              for t in problem.types)
-            bad.append((i, battery_reason(
-                "no UAV type of the fleet can fly out from its depot and back" if flight_over
-                else "no UAV type of the fleet can fly out, hover and come back on one "
-                     "battery", flight_over)))
+            flight_over = all(2.0 * problem.dist[t.depot, i] > t.cap_len for t in problem.types)
+            bad.append(
+                (
+                    i,
+                    battery_reason(
+                        "no UAV type of the fleet can fly out from its depot and back"
+                        if flight_over
+                        else "no UAV type of the fleet can fly out, hover and come back on one "
+                        "battery",
+                        flight_over,
+                    ),
+                )
+            )
     return ok, bad
 
 
@@ -68,13 +82,22 @@ def fleet_rows(problem: RoutingProblem, nodes: list[int]) -> np.ndarray:
 def fleet_limit_reason(problem: RoutingProblem, timed_out: bool = False) -> Reason:
     counts = ", ".join(f"{t.count} {t.name}" for t in problem.types)
     when = " before the time limit stopped the search" if timed_out else ""
-    return Reason("uav_limit", f"the fleet ({counts}) cannot carry every hover point within "
-                  f"each type's storage and battery; this one found no room{when}")
+    return Reason(
+        "uav_limit",
+        f"the fleet ({counts}) cannot carry every hover point within "
+        f"each type's storage and battery; this one found no room{when}",
+    )
 
 
-def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
-                 depots: np.ndarray, args: tuple, neighbours: int,
-                 rounds: int = 3) -> tuple[np.ndarray, np.ndarray, int]:
+def greedy_start(
+    problem: RoutingProblem,
+    nodes: list[int],
+    rtype: np.ndarray,
+    depots: np.ndarray,
+    args: tuple,
+    neighbours: int,
+    rounds: int = 3,
+) -> tuple[np.ndarray, np.ndarray, int]:
     """Cheapest insertion in a random order, descended; what found no room is inserted
     again into the shorter routes the descent left, up to `rounds` times (a random order
     spreads early hover points over many rows and fills batteries with detours). Returns
@@ -87,16 +110,21 @@ def greedy_start(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
     for _ in range(rounds):
         if out == 0:
             break
-        routed = {int(c) for r in rows_used(size) for c in R[r, 1:size[r] + 1]}
+        routed = {int(c) for r in rows_used(size) for c in R[r, 1 : size[r] + 1]}
         left = np.array([c for c in nodes if c not in routed], dtype=np.int64)
         out = kernels.recreate(R, size, n_rows, rtype, *args, left, left.shape[0], 0.0, True)
         descend(problem, R, size, rtype, nodes, neighbours, order)
     return R, size, out
 
 
-def drop_routes(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
-                rtype: np.ndarray, nodes: list[int], neighbours: int
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def drop_routes(
+    problem: RoutingProblem,
+    R: np.ndarray,
+    size: np.ndarray,
+    rtype: np.ndarray,
+    nodes: list[int],
+    neighbours: int,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Routes emptied, the one with fewest hover points first: its hover points inserted
     where they cost least in the other routes (the rows reordered so that the insertion
     sees no empty row), then the descent; kept when every one fits and the plan costs no
@@ -114,12 +142,13 @@ def drop_routes(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
             others = [r for r in used if r != victim]
             order = np.asarray(others + [r for r in range(n_rows) if r not in others])
             R2, size2, rt2 = R[order].copy(), size[order].copy(), rtype[order].copy()
-            removed = R[victim, 1:size[victim] + 1].copy()
-            at = len(others) + int(np.flatnonzero(order[len(others):] == victim)[0])
+            removed = R[victim, 1 : size[victim] + 1].copy()
+            at = len(others) + int(np.flatnonzero(order[len(others) :] == victim)[0])
             size2[at] = 0
             R2[at, 1] = R2[at, 0]  # an empty row: depot, depot
-            if kernels.recreate(R2, size2, len(others), rt2, *args, removed, removed.size,
-                                0.0, False):
+            if kernels.recreate(
+                R2, size2, len(others), rt2, *args, removed, removed.size, 0.0, False
+            ):
                 continue
             descend(problem, R2, size2, rt2, nodes, neighbours)
             found = kernels.total_cost(R2, size2, n_rows, rt2, D, scale, exc)
@@ -129,8 +158,9 @@ def drop_routes(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
     return R, size, rtype
 
 
-def trim_rows(R: np.ndarray, size: np.ndarray, rtype: np.ndarray, spare: int
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def trim_rows(
+    R: np.ndarray, size: np.ndarray, rtype: np.ndarray, spare: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The used rows and at most `spare` empty ones of each type (the search's moves try
     every row: more empty rows of one type are the same choice, tried again)."""
     keep, empty = [], dict.fromkeys(range(int(rtype.max()) + 1), 0)
@@ -155,9 +185,14 @@ class FleetRun:
     stopped_by: str = "converged"
 
 
-def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
-                progress: SearchReport | None = None, restarts: int | None = None,
-                params: HeuristicParams = DEFAULT_HEURISTIC) -> RoutingResult:
+def solve_fleet(
+    problem: RoutingProblem,
+    stop: StoppingCriterion,
+    seed: int = 0,
+    progress: SearchReport | None = None,
+    restarts: int | None = None,
+    params: HeuristicParams = DEFAULT_HEURISTIC,
+) -> RoutingResult:
     """Greedy insertion in a random order, descended, then ILS until it converges, then
     again from its best plan (annealed anew) while that finds a better one
     (`params.fleet_reheats_for(n)`); all that from `restarts` further orders (default
@@ -202,21 +237,27 @@ def solve_fleet(problem: RoutingProblem, stop: StoppingCriterion, seed: int = 0,
         best = _fewer_routes(problem, nodes, best, stop, params, report, start)
         iterations += best.iterations
     kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
-    R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes,
-                              params.neighbours)
+    R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes, params.neighbours)
     if not all_fit(given, R, size, rt):  # a kernel bug: fleet_flyable mends it
         log.error("fleet search produced a route over its type's battery or storage")
     used = rows_used(size)
-    routes = [[int(x) for x in R[r, 1:size[r] + 1]] for r in used]
+    routes = [[int(x) for x in R[r, 1 : size[r] + 1]] for r in used]
     routed = {i for r in routes for i in r}
     reason = fleet_limit_reason(problem, why == "time_limit")
     unrouted += [(c, reason) for c in nodes if c not in routed]
-    return RoutingResult(routes, unrouted, iterations, [], why, "insertion",
-                         [int(rt[r]) for r in used])
+    return RoutingResult(
+        routes, unrouted, iterations, [], why, "insertion", [int(rt[r]) for r in used]
+    )
 
 
-def route_price_m(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
-                  depots: np.ndarray, seed: int, params: HeuristicParams) -> float:
+def route_price_m(
+    problem: RoutingProblem,
+    nodes: list[int],
+    rtype: np.ndarray,
+    depots: np.ndarray,
+    seed: int,
+    params: HeuristicParams,
+) -> float:
     """The search's price of a route, in metres of flight: params.fleet_route_cost times
     the energy of a greedy plan (the first start's order, routes free; its flight and
     hover energy in metres of the first type's flight; a route of another type pays those
@@ -231,9 +272,15 @@ def route_price_m(problem: RoutingProblem, nodes: list[int], rtype: np.ndarray,
     return params.fleet_route_cost * (cost + hover)
 
 
-def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
-              stop: StoppingCriterion, params: HeuristicParams,
-              progress: SearchReport | None, start: float) -> FleetRun:
+def _reheated(
+    problem: RoutingProblem,
+    nodes: list[int],
+    run: FleetRun,
+    stop: StoppingCriterion,
+    params: HeuristicParams,
+    progress: SearchReport | None,
+    start: float,
+) -> FleetRun:
     """ILS runs from the start, each from the best plan so far, until
     fleet_reheats_for(n) + 1 in a row find nothing better by params.fleet_reheat_gain (a
     smaller gain is kept), or one is not converged. The plan returned carries the
@@ -242,17 +289,33 @@ def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
     n_rows = run.rtype.shape[0]
     run.cost = kernels.total_cost(run.R, run.size, n_rows, run.rtype, D, scale, exc)
     # above any plan's cost: a plan leaving fewer out is always cheaper
-    penalty = ((len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
-               + float(exc.max()) * len(nodes) + 1.0)
+    penalty = (
+        (len(nodes) + n_rows + 1) * float(D.max()) * float(scale.max())
+        + float(exc.max()) * len(nodes)
+        + 1.0
+    )
     fails = 0
     while len(nodes) > 3 or run.out:
         run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
-        ran = run_ils(problem, run.R, run.size, nodes, run.cost + penalty * run.out,
-                      penalty if run.out else 0.0, run_stop, run.iterations, params,
-                      progress, start, run.rtype)
+        ran = run_ils(
+            problem,
+            run.R,
+            run.size,
+            nodes,
+            run.cost + penalty * run.out,
+            penalty if run.out else 0.0,
+            run_stop,
+            run.iterations,
+            params,
+            progress,
+            start,
+            run.rtype,
+        )
         iterations, why = run.iterations + ran.iterations, stopped_by(run_stop)
-        found = (len(nodes) - int(ran.size.sum()),
-                 kernels.total_cost(ran.R, ran.size, n_rows, run.rtype, D, scale, exc))
+        found = (
+            len(nodes) - int(ran.size.sum()),
+            kernels.total_cost(ran.R, ran.size, n_rows, run.rtype, D, scale, exc),
+        )
         gained = found < (run.out, run.cost * (1.0 - params.fleet_reheat_gain))
         if found < (run.out, run.cost - 1e-6):
             run = FleetRun(*found, ran.R, ran.size, run.rtype)
@@ -263,9 +326,15 @@ def _reheated(problem: RoutingProblem, nodes: list[int], run: FleetRun,
     return run
 
 
-def _fewer_routes(problem: RoutingProblem, nodes: list[int], best: FleetRun,
-                  stop: StoppingCriterion, params: HeuristicParams,
-                  progress: SearchReport | None, start: float) -> FleetRun:
+def _fewer_routes(
+    problem: RoutingProblem,
+    nodes: list[int],
+    best: FleetRun,
+    stop: StoppingCriterion,
+    params: HeuristicParams,
+    progress: SearchReport | None,
+    start: float,
+) -> FleetRun:
     """The route-minimising phase: a route of at most half the mean hover points (the
     fewest first, at most params.fleet_fewer_tries of them) taken out with no row left to
     open, its hover points left out for the ILS to place (`_reheated`); the first plan
@@ -275,10 +344,15 @@ def _fewer_routes(problem: RoutingProblem, nodes: list[int], best: FleetRun,
     mean = float(best.size[used].mean()) if used else 0.0
     small = sorted((r for r in used if best.size[r] <= mean / 2), key=lambda r: (best.size[r], r))
     tried = 0
-    for victim in small[:params.fleet_fewer_tries] if len(used) > 1 else []:
+    for victim in small[: params.fleet_fewer_tries] if len(used) > 1 else []:
         keep = [r for r in used if r != victim]
-        trial = FleetRun(int(best.size[victim]), 0.0, best.R[keep].copy(),
-                         best.size[keep].copy(), best.rtype[keep].copy())
+        trial = FleetRun(
+            int(best.size[victim]),
+            0.0,
+            best.R[keep].copy(),
+            best.size[keep].copy(),
+            best.rtype[keep].copy(),
+        )
         got = _reheated(problem, nodes, trial, copy.deepcopy(stop), params, progress, start)
         tried += got.iterations
         if got.out == 0 and got.cost <= best.cost * (1.0 + params.fleet_route_worth):
@@ -288,8 +362,9 @@ def _fewer_routes(problem: RoutingProblem, nodes: list[int], best: FleetRun,
     return best
 
 
-def fleet_flyable(problem: RoutingProblem, routes: list[list[int]], route_types: list[int],
-                  unrouted: Unrouted) -> tuple[list[list[int]], list[int]]:
+def fleet_flyable(
+    problem: RoutingProblem, routes: list[list[int]], route_types: list[int], unrouted: Unrouted
+) -> tuple[list[list[int]], list[int]]:
     """Every route within its own type's battery and storage, whatever produced it: a
     route over either gives up hover points (the one whose removal saves the most first)
     until it fits; those join `unrouted`. Routes that fit are returned unchanged."""

@@ -20,16 +20,29 @@ def split_unroutable(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
         if fits[i]:
             ok.append(i)
         elif problem.demand[i] > problem.cap_data:
-            bad.append((i, Reason("storage_exceeded_alone",
-                                  f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
-                                  f"{problem.cap_data:.3f} MB")))
+            bad.append(
+                (
+                    i,
+                    Reason(
+                        "storage_exceeded_alone",
+                        f"data {problem.demand[i]:.3f} MB exceeds the UAV storage "
+                        f"{problem.cap_data:.3f} MB",
+                    ),
+                )
+            )
         else:
             out_back = 2.0 * problem.dist[0, i]
-            bad.append((i, battery_reason(
-                "out-and-back flight alone needs more than one battery" if
-                out_back > problem.cap_len else
-                "out-and-back flight plus hover needs more than one battery",
-                out_back > problem.cap_len)))
+            bad.append(
+                (
+                    i,
+                    battery_reason(
+                        "out-and-back flight alone needs more than one battery"
+                        if out_back > problem.cap_len
+                        else "out-and-back flight plus hover needs more than one battery",
+                        out_back > problem.cap_len,
+                    ),
+                )
+            )
     return ok, bad
 
 
@@ -43,20 +56,25 @@ def capacity_bound(problem: RoutingProblem, nodes: list[int]) -> int:
 
 
 def uav_limit_reason(problem: RoutingProblem, need: int) -> Reason:
-    return Reason("uav_limit", f"max_uavs={problem.max_routes} UAVs cannot carry every hover "
-                  f"point (storage and battery need at least {need}); this one found no room")
+    return Reason(
+        "uav_limit",
+        f"max_uavs={problem.max_routes} UAVs cannot carry every hover "
+        f"point (storage and battery need at least {need}); this one found no room",
+    )
 
 
-def enforce_route_cap(problem: RoutingProblem, routes: list[list[int]],
-                      unrouted: Unrouted) -> list[list[int]]:
+def enforce_route_cap(
+    problem: RoutingProblem, routes: list[list[int]], unrouted: Unrouted
+) -> list[list[int]]:
     """At most max_routes routes: the lightest routes are dissolved into the others;
     what finds no room joins `unrouted` with the reason."""
     cap = problem.max_routes
     routes = [r for r in routes if r]
     if cap is None or len(routes) <= cap:
         return routes
-    routes = sorted(routes, key=lambda r: problem.demand[np.asarray(r, dtype=np.int64)].sum(),
-                    reverse=True)
+    routes = sorted(
+        routes, key=lambda r: problem.demand[np.asarray(r, dtype=np.int64)].sum(), reverse=True
+    )
     need = capacity_bound(problem, [i for r in routes for i in r])
     while len(routes) > cap:
         victim = routes.pop()
@@ -72,15 +90,20 @@ def shed_until_fits(problem: RoutingProblem, route: list[int], t: int = 0) -> li
     shed = []
     while route and not problem.route_fits(route, t):
         seq = [depot, *route, depot]
-        saves = [problem.dist[seq[p - 1], seq[p]] + problem.dist[seq[p], seq[p + 1]]
-                 - problem.dist[seq[p - 1], seq[p + 1]] + hover_m[seq[p]]
-                 for p in range(1, len(seq) - 1)]
+        saves = [
+            problem.dist[seq[p - 1], seq[p]]
+            + problem.dist[seq[p], seq[p + 1]]
+            - problem.dist[seq[p - 1], seq[p + 1]]
+            + hover_m[seq[p]]
+            for p in range(1, len(seq) - 1)
+        ]
         shed.append(route.pop(int(np.argmax(saves))))
     return shed
 
 
-def make_flyable(problem: RoutingProblem, routes: list[list[int]],
-                 unrouted: Unrouted) -> list[list[int]]:
+def make_flyable(
+    problem: RoutingProblem, routes: list[list[int]], unrouted: Unrouted
+) -> list[list[int]]:
     """Every route within battery and storage, whatever produced it. A route over either
     gives up hover points (the one whose removal saves the most first) until it fits;
     those are inserted elsewhere, on a new UAV while max_routes allows, or join
@@ -108,8 +131,9 @@ def make_flyable(problem: RoutingProblem, routes: list[list[int]],
     return out
 
 
-def prefer_priority(problem: RoutingProblem, routes: list[list[int]], unrouted: Unrouted,
-                    priority: np.ndarray) -> list[list[int]]:
+def prefer_priority(
+    problem: RoutingProblem, routes: list[list[int]], unrouted: Unrouted, priority: np.ndarray
+) -> list[list[int]]:
     """What the UAV limit leaves out, lowest priority first. priority: per node (index 0
     the depot). For each hover point left out for the limit, highest priority first:
     take routed hover points of lower priority out (lowest first, nearest first) until it
@@ -120,8 +144,10 @@ def prefer_priority(problem: RoutingProblem, routes: list[list[int]], unrouted: 
         return routes
     out = set(capped)
     for c in sorted(capped, key=lambda c: -priority[c]):
-        lower = sorted((i for r in routes for i in r if priority[i] < priority[c]),
-                       key=lambda i: (priority[i], problem.dist[c, i]))
+        lower = sorted(
+            (i for r in routes for i in r if priority[i] < priority[c]),
+            key=lambda i: (priority[i], problem.dist[c, i]),
+        )
         trial = [list(r) for r in routes]
         taken: list[int] = []
         for i in lower:

@@ -67,11 +67,16 @@ class _Best:
         return len(self.unrouted), self.length
 
 
-def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: int = 0,
-                    max_iterations: int | None = None, progress: SearchReport | None = None,
-                    initial: list[list[int]] | None = None,
-                    stop: StoppingCriterion | None = None,
-                    params: HeuristicParams = DEFAULT_HEURISTIC) -> RoutingResult:
+def solve_heuristic(
+    problem: RoutingProblem,
+    time_limit_s: float = 1.0,
+    seed: int = 0,
+    max_iterations: int | None = None,
+    progress: SearchReport | None = None,
+    initial: list[list[int]] | None = None,
+    stop: StoppingCriterion | None = None,
+    params: HeuristicParams = DEFAULT_HEURISTIC,
+) -> RoutingResult:
     """Savings (and `initial`, e.g. the SLM's routes, when they cover every routable hover
     point and fit), each descended; an ILS run from the better one until it converges, and
     `params.restarts_for(K)` runs from sweep partitions (beside it, on a second thread, when no
@@ -92,8 +97,11 @@ def solve_heuristic(problem: RoutingProblem, time_limit_s: float = 1.0, seed: in
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
     starts = {"savings": savings(problem, nodes)}
-    if initial is not None and sorted(i for r in initial for i in r) == sorted(nodes) \
-            and all(problem.route_fits(r) for r in initial):
+    if (
+        initial is not None
+        and sorted(i for r in initial for i in r) == sorted(nodes)
+        and all(problem.route_fits(r) for r in initial)
+    ):
         starts["initial"] = [list(r) for r in initial]
     first = _descend_starts(problem, nodes, starts, unrouted, params)
     kind = "storage" if first is None else binding_limit(problem, first.R, first.size)
@@ -153,12 +161,25 @@ class _Runs:
             elif run_stop(0, np.inf):  # the cap has passed: no further start
                 return None
             else:  # the sweep start is descended on the run's own thread
-                begun = _descend_starts(problem, nodes, _sweep_start(problem, nodes, m, run,
-                                                                     params), unrouted, params)
+                begun = _descend_starts(
+                    problem, nodes, _sweep_start(problem, nodes, m, run, params), unrouted, params
+                )
             if begun is None:
                 return None
-            return _run(problem, nodes, unrouted, begun, run_stop, self.seed, run, 0, params,
-                        report, self.start, kind=self.kind)
+            return _run(
+                problem,
+                nodes,
+                unrouted,
+                begun,
+                run_stop,
+                self.seed,
+                run,
+                0,
+                params,
+                report,
+                self.start,
+                kind=self.kind,
+            )
 
         for out in run_all(one, range(params.restarts_for(len(nodes)) + 1)):
             if out is None:
@@ -175,47 +196,89 @@ class _Runs:
             if run > 0:
                 if self.why != "converged":
                     break
-                first = _descend_starts(self.problem, self.nodes,
-                                        _restart(self.problem, self.nodes, self.best, run,
-                                                 self.params), self.unrouted, self.params)
+                first = _descend_starts(
+                    self.problem,
+                    self.nodes,
+                    _restart(self.problem, self.nodes, self.best, run, self.params),
+                    self.unrouted,
+                    self.params,
+                )
             if first is None:
                 continue
             so_far = self.best.length if self.best is not None else np.inf
-            cand, done, self.why = _run(self.problem, self.nodes, self.unrouted, first,
-                                        copy.deepcopy(self.stop), self.seed, run, 0,
-                                        self.params, self.progress, self.start, so_far,
-                                        self.kind)
+            cand, done, self.why = _run(
+                self.problem,
+                self.nodes,
+                self.unrouted,
+                first,
+                copy.deepcopy(self.stop),
+                self.seed,
+                run,
+                0,
+                self.params,
+                self.progress,
+                self.start,
+                so_far,
+                self.kind,
+            )
             self.iterations += done
             self._keep(cand)
 
 
-def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: Descended,
-         stop: StoppingCriterion, seed: int, run: int, done_before: int,
-         params: HeuristicParams, progress: SearchReport | None, start: float,
-         so_far: float = np.inf, kind: str = "storage") -> tuple[_Best, int, str]:
+def _run(
+    problem: RoutingProblem,
+    nodes: list[int],
+    unrouted: Unrouted,
+    begun: Descended,
+    stop: StoppingCriterion,
+    seed: int,
+    run: int,
+    done_before: int,
+    params: HeuristicParams,
+    progress: SearchReport | None,
+    start: float,
+    so_far: float = np.inf,
+    kind: str = "storage",
+) -> tuple[_Best, int, str]:
     """One ILS run from a descended start until it converges (or `stop`; kind: the
     binding limit, which sets the patience): the plan, its iterations and why it
     stopped."""
     kernels.seed_rng(seed + 1_000_003 * run)
-    R, size, routed, left_out, label = (begun.R, begun.size, begun.routed, begun.left_out,
-                                        begun.label)
+    R, size, routed, left_out, label = (
+        begun.R,
+        begun.size,
+        begun.routed,
+        begun.left_out,
+        begun.label,
+    )
     length = kernels.total_length(R, size, R.shape[0], problem.dist)
     cand = _Best(left_out, length, R.copy(), size.copy(), label)
     capped = len(left_out) > len(unrouted)  # the UAV cap left some out: the search
     search = nodes if capped else routed  # may route them, at a penalty when it does not
     if len(search) <= 3:  # up to 3 hover points the descent is optimal
         return cand, 0, "converged"
-    run_stop = FirstOf(stop, NoImprovement(params.for_run(run).no_improvement(len(search),
-                                                                              kind)))
+    run_stop = FirstOf(stop, NoImprovement(params.for_run(run).no_improvement(len(search), kind)))
     report = None
     if progress is not None:
 
         def report(p: SearchProgress) -> None:
             progress(SearchProgress(p.elapsed_s, min(p.best_length_m, so_far), p.iterations))
+
     # above any plan's length: a plan leaving fewer out is always cheaper
     penalty = (len(nodes) + R.shape[0] + 1) * problem.longest_leg + 1.0 if capped else 0.0
-    ran = run_ils(problem, R, size, search, length + penalty * (len(search) - len(routed)),
-                  penalty, run_stop, done_before, params, report, start)
+    ran = run_ils(
+        problem,
+        R,
+        size,
+        search,
+        length + penalty * (len(search) - len(routed)),
+        penalty,
+        run_stop,
+        done_before,
+        params,
+        report,
+        start,
+    )
     cand.R, cand.size, done = ran.R, ran.size, ran.iterations
     cand.length = kernels.total_length(cand.R, cand.size, R.shape[0], problem.dist)
     if capped:
@@ -223,8 +286,9 @@ def _run(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, begun: D
     return cand, done, stopped_by(run_stop)
 
 
-def _sweep_start(problem: RoutingProblem, nodes: list[int], m: int, run: int,
-                 params: HeuristicParams) -> dict[str, list[list[int]]]:
+def _sweep_start(
+    problem: RoutingProblem, nodes: list[int], m: int, run: int, params: HeuristicParams
+) -> dict[str, list[list[int]]]:
     if problem.max_routes is not None:
         m = min(m, problem.max_routes)
     runs = params.restarts_for(len(nodes))
@@ -250,8 +314,9 @@ def sweep_offset(problem: RoutingProblem, nodes: list[int], run: int, runs: int)
     return float(first + (2 * np.pi - gaps[widest]) * (run - 1) / runs - 1e-9)
 
 
-def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
-          offset_rad: float = 0.0) -> list[list[int]]:
+def sweep(
+    problem: RoutingProblem, nodes: list[int], n_routes: int, offset_rad: float = 0.0
+) -> list[list[int]]:
     """Hover points by angle around the depot (from offset_rad), cut into routes as they
     fill up (about len(nodes) / n_routes each, fewer when a route is full)."""
     rel = problem.xy[nodes] - problem.xy[0]
@@ -283,8 +348,9 @@ def sweep(problem: RoutingProblem, nodes: list[int], n_routes: int,
     return routes
 
 
-def _restart(problem: RoutingProblem, nodes: list[int], best: _Best | None, run: int,
-             params: HeuristicParams) -> dict[str, list[list[int]]]:
+def _restart(
+    problem: RoutingProblem, nodes: list[int], best: _Best | None, run: int, params: HeuristicParams
+) -> dict[str, list[list[int]]]:
     """The start of a further run: when the UAV cap left hover points out, the best plan
     with as many of them inserted as now find room (its routes are shorter than at the
     start); otherwise (or also) a sweep partition at the run's angle."""
@@ -311,9 +377,13 @@ class Descended:
     label: str
 
 
-def _descend_starts(problem: RoutingProblem, nodes: list[int],
-                    starts: dict[str, list[list[int]]], unrouted: Unrouted,
-                    params: HeuristicParams) -> Descended | None:
+def _descend_starts(
+    problem: RoutingProblem,
+    nodes: list[int],
+    starts: dict[str, list[list[int]]],
+    unrouted: Unrouted,
+    params: HeuristicParams,
+) -> Descended | None:
     """Descend every start under the UAV cap; the one leaving fewest out, then shortest.
     Routable hover points a start lacks are left out for the UAV cap."""
     n_nodes = problem.n_hovers + 1
@@ -337,8 +407,9 @@ def _descend_starts(problem: RoutingProblem, nodes: list[int],
     return None if chosen is None else chosen[1]
 
 
-def _left_out(problem: RoutingProblem, nodes: list[int], unrouted: Unrouted,
-              plan: _Best) -> Unrouted:
+def _left_out(
+    problem: RoutingProblem, nodes: list[int], unrouted: Unrouted, plan: _Best
+) -> Unrouted:
     routed = {i for r in from_arrays(plan.R, plan.size) for i in r}
     reason = uav_limit_reason(problem, capacity_bound(problem, nodes))
     return [*unrouted, *((c, reason) for c in nodes if c not in routed)]

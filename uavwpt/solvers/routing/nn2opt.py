@@ -27,11 +27,15 @@ def two_opt(dist: np.ndarray, route: list[int]) -> list[int]:
     while True:
         a, b = seq[:-1], seq[1:]
         # delta[i, j] for reversing seq[i+1..j]: d(a_i, a_j) + d(b_i, b_j) - d(a_i,b_i) - d(a_j,b_j)
-        delta = (dist[a[:, None], a[None, :]] + dist[b[:, None], b[None, :]]
-                 - dist[a, b][:, None] - dist[a, b][None, :])
+        delta = (
+            dist[a[:, None], a[None, :]]
+            + dist[b[:, None], b[None, :]]
+            - dist[a, b][:, None]
+            - dist[a, b][None, :]
+        )
         delta = np.triu(delta, k=2)
         i, j = np.unravel_index(int(np.argmin(delta)), delta.shape)
         if delta[i, j] >= -1e-9:
             break
-        seq[i + 1:j + 1] = seq[i + 1:j + 1][::-1]
+        seq[i + 1 : j + 1] = seq[i + 1 : j + 1][::-1]
     return [int(x) for x in seq[1:-1]]

@@ -64,10 +64,20 @@ class RoutingProblem:
     bent: bool = field(default=False, init=False)  # dist was given (legs around zones)
 
     if TYPE_CHECKING:  # the generated __init__ as it is called: dist may be None
-        def __init__(self, xy: np.ndarray, demand: np.ndarray, hover_m: np.ndarray,
-                     cap_data: float, cap_len: float, max_routes: int | None = None,
-                     types: tuple[UavType, ...] = (), n_depots: int = 1,
-                     dist: np.ndarray | None = None, route_m: float = 0.0) -> None: ...
+
+        def __init__(
+            self,
+            xy: np.ndarray,
+            demand: np.ndarray,
+            hover_m: np.ndarray,
+            cap_data: float,
+            cap_len: float,
+            max_routes: int | None = None,
+            types: tuple[UavType, ...] = (),
+            n_depots: int = 1,
+            dist: np.ndarray | None = None,
+            route_m: float = 0.0,
+        ) -> None: ...
 
     def __post_init__(self) -> None:
         if self.dist is None:
@@ -77,39 +87,84 @@ class RoutingProblem:
             object.__setattr__(self, "dist", np.ascontiguousarray(self.dist, dtype=float))
             object.__setattr__(self, "bent", True)
         if not self.types:
-            object.__setattr__(self, "types", (UavType(
-                "default", self.cap_data, self.cap_len, self.hover_m, 1.0, 0,
-                self.max_routes),))
+            object.__setattr__(
+                self,
+                "types",
+                (
+                    UavType(
+                        "default",
+                        self.cap_data,
+                        self.cap_len,
+                        self.hover_m,
+                        1.0,
+                        0,
+                        self.max_routes,
+                    ),
+                ),
+            )
 
     @classmethod
-    def from_energy(cls, depot_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
-                    hover_energy_j: np.ndarray, storage_mb: float, battery_j: float,
-                    flight_j_per_m: float, max_routes: int | None = None,
-                    dist: np.ndarray | None = None) -> RoutingProblem:
+    def from_energy(
+        cls,
+        depot_xy: np.ndarray,
+        hover_xy: np.ndarray,
+        data_mb: np.ndarray,
+        hover_energy_j: np.ndarray,
+        storage_mb: float,
+        battery_j: float,
+        flight_j_per_m: float,
+        max_routes: int | None = None,
+        dist: np.ndarray | None = None,
+    ) -> RoutingProblem:
         """P2 from the model's units: hover energy and battery in joules."""
-        return cls(np.vstack([np.reshape(depot_xy, (1, 2)), hover_xy]),
-                   np.r_[0.0, data_mb],
-                   np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)],
-                   float(storage_mb), float(metres_of_flight(battery_j, flight_j_per_m)),
-                   max_routes, dist=dist)
+        return cls(
+            np.vstack([np.reshape(depot_xy, (1, 2)), hover_xy]),
+            np.r_[0.0, data_mb],
+            np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)],
+            float(storage_mb),
+            float(metres_of_flight(battery_j, flight_j_per_m)),
+            max_routes,
+            dist=dist,
+        )
 
     @classmethod
-    def for_fleet(cls, depots_xy: np.ndarray, hover_xy: np.ndarray, data_mb: np.ndarray,
-                  types: list[FleetType], dist: np.ndarray | None = None) -> RoutingProblem:
+    def for_fleet(
+        cls,
+        depots_xy: np.ndarray,
+        hover_xy: np.ndarray,
+        data_mb: np.ndarray,
+        types: list[FleetType],
+        dist: np.ndarray | None = None,
+    ) -> RoutingProblem:
         """P2 of a fleet: several depots (node 0 and K+1..), several UAV types each with
         its own hover energies (J, per hover point), battery, storage and J per metre."""
         k = hover_xy.shape[0]
         n_extra = depots_xy.shape[0] - 1
         pad = np.zeros(n_extra)
-        made = tuple(UavType(
-            t.name, float(t.storage_mb), float(metres_of_flight(t.battery_j, t.flight_j_per_m)),
-            np.r_[0.0, metres_of_flight(np.asarray(t.hover_energy_j), t.flight_j_per_m), pad],
-            float(t.flight_j_per_m), 0 if t.depot == 0 else k + t.depot, t.count)
-            for t in types)
+        made = tuple(
+            UavType(
+                t.name,
+                float(t.storage_mb),
+                float(metres_of_flight(t.battery_j, t.flight_j_per_m)),
+                np.r_[0.0, metres_of_flight(np.asarray(t.hover_energy_j), t.flight_j_per_m), pad],
+                float(t.flight_j_per_m),
+                0 if t.depot == 0 else k + t.depot,
+                t.count,
+            )
+            for t in types
+        )
         first = made[0]
-        return cls(np.vstack([depots_xy[:1], hover_xy, depots_xy[1:]]),
-                   np.r_[0.0, data_mb, pad], first.hover_m, first.cap_data, first.cap_len,
-                   first.count if len(made) == 1 else None, made, depots_xy.shape[0], dist)
+        return cls(
+            np.vstack([depots_xy[:1], hover_xy, depots_xy[1:]]),
+            np.r_[0.0, data_mb, pad],
+            first.hover_m,
+            first.cap_data,
+            first.cap_len,
+            first.count if len(made) == 1 else None,
+            made,
+            depots_xy.shape[0],
+            dist,
+        )
 
     @cached_property
     def longest_leg(self) -> float:
@@ -122,9 +177,15 @@ class RoutingProblem:
     def sub(self, idx: np.ndarray, max_routes: int | None) -> RoutingProblem:
         """The single-type problem over nodes idx (idx[0] its depot), with these legs."""
         idx = np.asarray(idx, dtype=np.int64)
-        return RoutingProblem(self.xy[idx], self.demand[idx], self.hover_m[idx], self.cap_data,
-                              self.cap_len, max_routes,
-                              dist=self.dist[np.ix_(idx, idx)] if self.bent else None)
+        return RoutingProblem(
+            self.xy[idx],
+            self.demand[idx],
+            self.hover_m[idx],
+            self.cap_data,
+            self.cap_len,
+            max_routes,
+            dist=self.dist[np.ix_(idx, idx)] if self.bent else None,
+        )
 
     def priced(self, route_m: float) -> RoutingProblem:
         """The same problem with every route route_m metres longer (half on the leg out
@@ -136,22 +197,30 @@ class RoutingProblem:
         for depot in sorted({t.depot for t in self.types}):
             dist[depot, hovers] += route_m / 2
             dist[hovers, depot] += route_m / 2
-        types = tuple(dataclasses.replace(t, cap_len=(t.cap_len + route_m) * (1 - 1e-12))
-                      for t in self.types)
+        types = tuple(
+            dataclasses.replace(t, cap_len=(t.cap_len + route_m) * (1 - 1e-12)) for t in self.types
+        )
         first = types[0]
-        return RoutingProblem(self.xy, self.demand, first.hover_m, first.cap_data,
-                              first.cap_len, self.max_routes, types, self.n_depots, dist,
-                              self.route_m + route_m)
+        return RoutingProblem(
+            self.xy,
+            self.demand,
+            first.hover_m,
+            first.cap_data,
+            first.cap_len,
+            self.max_routes,
+            types,
+            self.n_depots,
+            dist,
+            self.route_m + route_m,
+        )
 
-    def price_of(self, size: np.ndarray, rtype: np.ndarray | None, scale: np.ndarray
-                 ) -> float:
+    def price_of(self, size: np.ndarray, rtype: np.ndarray | None, scale: np.ndarray) -> float:
         """What the rows' routes carry as their price, in the kernels' cost (metres of
         the first type's flight): route_m times each flown row's type scale."""
         if self.route_m == 0.0:
             return 0.0
         flown = size > 0
-        scales = scale[rtype[flown]] if rtype is not None else np.full(int(flown.sum()),
-                                                                       scale[0])
+        scales = scale[rtype[flown]] if rtype is not None else np.full(int(flown.sum()), scale[0])
         return self.route_m * float(scales.sum())
 
     @property
@@ -204,7 +273,7 @@ class RoutingProblem:
         d = self.dist.copy()
         np.fill_diagonal(d, np.inf)
         d[:, 0] = np.inf
-        d[:, self.n_hovers + 1:] = np.inf
+        d[:, self.n_hovers + 1 :] = np.inf
         return np.argsort(d, axis=1, kind="stable").astype(np.int64)
 
     @cached_property

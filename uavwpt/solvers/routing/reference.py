@@ -24,9 +24,11 @@ def pyvrp_routes(problem: RoutingProblem, seconds: float, seed: int) -> list[lis
     if single:
         m.add_vehicle_type(num_available=1)
     else:
-        m.add_vehicle_type(num_available=min(n, problem.max_routes or n),
-                           capacity=[int(problem.cap_data * 1e6)],
-                           shift_duration=int(problem.cap_len * SCALE))
+        m.add_vehicle_type(
+            num_available=min(n, problem.max_routes or n),
+            capacity=[int(problem.cap_data * 1e6)],
+            shift_duration=int(problem.cap_len * SCALE),
+        )
     locs = [m.add_location(x=float(x), y=float(y)) for x, y in problem.xy]
     m.add_depot(locs[0])
     for i in range(1, n + 1):
@@ -34,8 +36,11 @@ def pyvrp_routes(problem: RoutingProblem, seconds: float, seed: int) -> list[lis
             m.add_client(locs[i])
         else:
             # ceil the demand and hover time so PyVRP's routes are feasible for us too
-            m.add_client(locs[i], delivery=[int(np.ceil(problem.demand[i] * 1e6))],
-                         service_duration=int(np.ceil(problem.hover_m[i] * SCALE)))
+            m.add_client(
+                locs[i],
+                delivery=[int(np.ceil(problem.demand[i] * 1e6))],
+                service_duration=int(np.ceil(problem.hover_m[i] * SCALE)),
+            )
     d = np.ceil(problem.dist * SCALE).astype(np.int64)
     for i, a in enumerate(locs):
         for j, b in enumerate(locs):
@@ -58,8 +63,9 @@ def elkai_route(problem: RoutingProblem) -> list[list[int]]:
     return [[int(v) for v in tour[1:]]]
 
 
-def pyvrp_fleet_routes(problem: RoutingProblem, seconds: float,
-                       seed: int) -> tuple[list[list[int]], list[int]]:
+def pyvrp_fleet_routes(
+    problem: RoutingProblem, seconds: float, seed: int
+) -> tuple[list[list[int]], list[int]]:
     """A fleet (several types and depots) in PyVRP: one vehicle type and one routing
     profile per UAV type. A profile's edge distance is the flight energy of the edge plus
     half the hover energy at either end, in metres of the reference type's flight (so a
@@ -79,23 +85,33 @@ def pyvrp_fleet_routes(problem: RoutingProblem, seconds: float,
     for t in problem.types:
         profile = m.add_profile(name=t.name)
         profiles.append(profile)
-        m.add_vehicle_type(num_available=min(n, t.count or n),
-                           capacity=[int(t.cap_data * 1e6)], start_depot=depots[t.depot],
-                           end_depot=depots[t.depot],
-                           shift_duration=int(np.floor(t.cap_len * SCALE)), profile=profile,
-                           name=t.name)
+        m.add_vehicle_type(
+            num_available=min(n, t.count or n),
+            capacity=[int(t.cap_data * 1e6)],
+            start_depot=depots[t.depot],
+            end_depot=depots[t.depot],
+            shift_duration=int(np.floor(t.cap_len * SCALE)),
+            profile=profile,
+            name=t.name,
+        )
     for i in range(1, n + 1):
         m.add_client(locs[i], delivery=[int(np.ceil(problem.demand[i] * 1e6))])
     for t, profile in zip(problem.types, profiles, strict=True):
         half = t.hover_m / 2.0
         duration = np.ceil((problem.dist + half[:, None] + half[None, :]) * SCALE)
-        cost = np.rint((problem.dist + half[:, None] + half[None, :]) * SCALE
-                       * t.flight_j_per_m / ref)
+        cost = np.rint(
+            (problem.dist + half[:, None] + half[None, :]) * SCALE * t.flight_j_per_m / ref
+        )
         for i, a in enumerate(locs):
             for j, b in enumerate(locs):
                 if i != j:
-                    m.add_edge(a, b, distance=int(cost[i, j]), duration=int(duration[i, j]),
-                               profile=profile)
+                    m.add_edge(
+                        a,
+                        b,
+                        distance=int(cost[i, j]),
+                        duration=int(duration[i, j]),
+                        profile=profile,
+                    )
     res = m.solve(stop=MaxRuntime(seconds), display=False, seed=seed)
     if not res.is_feasible():
         raise NoFeasiblePlan("PyVRP found no feasible solution")
@@ -106,8 +122,9 @@ def pyvrp_fleet_routes(problem: RoutingProblem, seconds: float,
     return routes, types
 
 
-def vroom_routes(problem: RoutingProblem, exploration_level: int = 0,
-                 threads: int = 2) -> list[list[int]]:
+def vroom_routes(
+    problem: RoutingProblem, exploration_level: int = 0, threads: int = 2
+) -> list[list[int]]:
     """One UAV type in VROOM (pyvroom): the battery as the vehicle's time window, each
     hover point's energy (in metres of flight) as its service time, storage as capacity;
     durations are metres of flight, rounded up so VROOM's plans fit ours. VROOM minimises
@@ -118,16 +135,23 @@ def vroom_routes(problem: RoutingProblem, exploration_level: int = 0,
     durations = np.ceil(problem.dist * SCALE).astype(np.uint32)
     inp = vroom.Input()
     inp.set_durations_matrix(profile="car", matrix_input=durations)
-    battery = int(np.floor(problem.cap_len * SCALE)) if np.isfinite(problem.cap_len) \
-        else 2**31
+    battery = int(np.floor(problem.cap_len * SCALE)) if np.isfinite(problem.cap_len) else 2**31
     storage = int(problem.cap_data * 1e6) if np.isfinite(problem.cap_data) else 2**31
     for v in range(min(n, problem.max_routes or n)):
-        inp.add_vehicle(vroom.Vehicle(id=v, start=0, end=0, capacity=[storage],
-                                      time_window=vroom.TimeWindow(0, battery)))
+        inp.add_vehicle(
+            vroom.Vehicle(
+                id=v, start=0, end=0, capacity=[storage], time_window=vroom.TimeWindow(0, battery)
+            )
+        )
     for i in range(1, n + 1):
-        inp.add_job(vroom.Job(id=i, location=i,
-                              delivery=[int(np.ceil(problem.demand[i] * 1e6))],
-                              default_service=int(np.ceil(problem.hover_m[i] * SCALE))))
+        inp.add_job(
+            vroom.Job(
+                id=i,
+                location=i,
+                delivery=[int(np.ceil(problem.demand[i] * 1e6))],
+                default_service=int(np.ceil(problem.hover_m[i] * SCALE)),
+            )
+        )
     sol = inp.solve(exploration_level=exploration_level, nb_threads=threads)
     if sol.summary.unassigned:
         raise NoFeasiblePlan(f"VROOM left {sol.summary.unassigned} hover points out")

@@ -72,32 +72,56 @@ class HeuristicParams:
     def __post_init__(self) -> None:
         """Every number in its range (ValueError naming the first that is not): counts of
         at least 1 where the search divides by them or needs one, rates above 0."""
-        at_least = {"neighbours": 1, "anneal_per_hover": 0, "min_anneal": 1,
-                    "min_no_improvement": 0, "no_improvement_from": 1, "restarts": 0,
-                    "small_restarts": 0, "small_below": 0, "fleet_restarts": 0,
-                    "fleet_large_restarts": 0, "fleet_large_from": 1, "fleet_reheats": 0,
-                    "fleet_fewer_tries": 0,
-                    "fleet_large_reheats": 0, "off_centre_restarts": 0,
-                    "batch_max": 1, "max_remove": 1}
+        at_least = {
+            "neighbours": 1,
+            "anneal_per_hover": 0,
+            "min_anneal": 1,
+            "min_no_improvement": 0,
+            "no_improvement_from": 1,
+            "restarts": 0,
+            "small_restarts": 0,
+            "small_below": 0,
+            "fleet_restarts": 0,
+            "fleet_large_restarts": 0,
+            "fleet_large_from": 1,
+            "fleet_reheats": 0,
+            "fleet_fewer_tries": 0,
+            "fleet_large_reheats": 0,
+            "off_centre_restarts": 0,
+            "batch_max": 1,
+            "max_remove": 1,
+        }
         for name, low in at_least.items():
             value = getattr(self, name)
             if not isinstance(value, int) or value < low:
-                raise ValueError(f"HeuristicParams.{name} must be an integer >= {low}, "
-                                 f"not {value!r}")
+                raise ValueError(
+                    f"HeuristicParams.{name} must be an integer >= {low}, not {value!r}"
+                )
         first = self.first_no_improvement_per_hover
         if first is not None and not 0.0 < first < float("inf"):
-            raise ValueError(f"HeuristicParams.first_no_improvement_per_hover must be > 0 "
-                             f"or None, not {first!r}")
-        for name in ("temperature", "fleet_growth", "fleet_reheat_gain", "fleet_route_worth",
-                     "fleet_route_cost", "off_centre_from"):
+            raise ValueError(
+                f"HeuristicParams.first_no_improvement_per_hover must be > 0 or None, not {first!r}"
+            )
+        for name in (
+            "temperature",
+            "fleet_growth",
+            "fleet_reheat_gain",
+            "fleet_route_worth",
+            "fleet_route_cost",
+            "off_centre_from",
+        ):
             if name == "off_centre_from" and self.off_centre_from is None:
                 continue
             if not 0.0 <= getattr(self, name) < float("inf"):
-                raise ValueError(f"HeuristicParams.{name} must be >= 0, not "
-                                 f"{getattr(self, name)!r}")
-        for name in ("no_improvement_per_hover", "battery_no_improvement_per_hover",
-                     "fleet_no_improvement_per_hover",
-                     "off_centre_no_improvement_per_hover"):
+                raise ValueError(
+                    f"HeuristicParams.{name} must be >= 0, not {getattr(self, name)!r}"
+                )
+        for name in (
+            "no_improvement_per_hover",
+            "battery_no_improvement_per_hover",
+            "fleet_no_improvement_per_hover",
+            "off_centre_no_improvement_per_hover",
+        ):
             value = getattr(self, name)
             if not 0.0 < value < float("inf"):
                 raise ValueError(f"HeuristicParams.{name} must be > 0, not {value!r}")
@@ -111,9 +135,11 @@ class HeuristicParams:
         the default search lands 1.7-2.9% above PyVRP 30 s (0.0-0.8% with it in the
         middle), with or without no-fly zones (docs/airspace.md)."""
         return dataclasses.replace(
-            self, restarts=max(self.restarts, self.off_centre_restarts),
+            self,
+            restarts=max(self.restarts, self.off_centre_restarts),
             small_restarts=max(self.small_restarts, self.off_centre_restarts),
-            first_no_improvement_per_hover=self.off_centre_no_improvement_per_hover)
+            first_no_improvement_per_hover=self.off_centre_no_improvement_per_hover,
+        )
 
     def for_run(self, run: int) -> HeuristicParams:
         """The numbers of run `run` of a search (0: the first, from savings)."""
@@ -143,11 +169,14 @@ class HeuristicParams:
         changes a smaller share of the plan), (n / 100)^0.5 for fleets (whose runs are
         repeated from their best plan: `fleet_reheats`). kind: storage, battery or
         fleet."""
-        per_hover = {"storage": self.no_improvement_per_hover,
-                     "battery": self.battery_no_improvement_per_hover,
-                     "fleet": self.fleet_no_improvement_per_hover}[kind]
-        grow = max(1.0, n / self.no_improvement_from) ** (self.fleet_growth if kind == "fleet"
-                                                          else 2.0)
+        per_hover = {
+            "storage": self.no_improvement_per_hover,
+            "battery": self.battery_no_improvement_per_hover,
+            "fleet": self.fleet_no_improvement_per_hover,
+        }[kind]
+        grow = max(1.0, n / self.no_improvement_from) ** (
+            self.fleet_growth if kind == "fleet" else 2.0
+        )
         return max(round(self.min_no_improvement / max(n, 1)), round(per_hover * n * grow))
 
 
@@ -159,11 +188,10 @@ def binding_limit(problem: RoutingProblem, R: np.ndarray, size: np.ndarray) -> s
     for r in range(R.shape[0]):
         if size[r] == 0:
             continue
-        route = [int(c) for c in R[r, 1:size[r] + 1]]
+        route = [int(c) for c in R[r, 1 : size[r] + 1]]
         energy = problem.route_length(route) + float(problem.hover_m[route].sum())
         used += 1
-        battery += energy / problem.cap_len > float(problem.demand[route].sum()) / \
-            problem.cap_data
+        battery += energy / problem.cap_len > float(problem.demand[route].sum()) / problem.cap_data
     return "battery" if 2 * battery > used else "storage"
 
 
@@ -182,8 +210,9 @@ def reverse_lists(nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return rev_ptr, u.astype(np.int64)
 
 
-def _reverse_lists_of(problem: RoutingProblem, routed: list[int], k: int,
-                      nb: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _reverse_lists_of(
+    problem: RoutingProblem, routed: list[int], k: int, nb: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """reverse_lists(nb) of `neighbour_lists(problem, routed, k)`, kept beside them."""
     key = ("reverse", k, tuple(routed))
     found = problem.neighbour_cache.get(key)
@@ -192,9 +221,15 @@ def _reverse_lists_of(problem: RoutingProblem, routed: list[int], k: int,
     return found
 
 
-def descend(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
-            rtype: np.ndarray | None, routed: list[int], neighbours: int,
-            order: np.ndarray | None = None) -> int:
+def descend(
+    problem: RoutingProblem,
+    R: np.ndarray,
+    size: np.ndarray,
+    rtype: np.ndarray | None,
+    routed: list[int],
+    neighbours: int,
+    order: np.ndarray | None = None,
+) -> int:
     """Descend the rows (R, size) in place to a local optimum of the search's moves
     (relocate, swap, 2-opt, 2-opt*) over the routed hover points' neighbour lists: the ILS
     kernel's own descent from a fresh state, so that no second descent is compiled. The
@@ -207,9 +242,28 @@ def descend(problem: RoutingProblem, R: np.ndarray, size: np.ndarray,
     state = _ils.new_search(R, size, rtype, *args[:3], scale, exc)
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     _queue_in_order(queue, routed if order is None else order, problem.n_nodes)
-    return int(_ils.descend_queued(R, size, rtype, place, totals, prefix, buf, cost, stamps,
-                                   save_R, save_size, logged, sums, queue, rev_ptr, rev_idx,
-                                   *args, nb))
+    return int(
+        _ils.descend_queued(
+            R,
+            size,
+            rtype,
+            place,
+            totals,
+            prefix,
+            buf,
+            cost,
+            stamps,
+            save_R,
+            save_size,
+            logged,
+            sums,
+            queue,
+            rev_ptr,
+            rev_idx,
+            *args,
+            nb,
+        )
+    )
 
 
 def _queue_in_order(queue: np.ndarray, order, n: int) -> None:
@@ -218,7 +272,7 @@ def _queue_in_order(queue: np.ndarray, order, n: int) -> None:
     nodes = np.asarray(order, dtype=np.int64)
     nodes = nodes[np.sort(np.unique(nodes, return_index=True)[1])]
     queue[:] = 0
-    queue[:nodes.size] = nodes
+    queue[: nodes.size] = nodes
     queue[n + nodes] = 1
     queue[2 * n + 1] = nodes.size
 
@@ -234,10 +288,20 @@ class IlsRun:
     iterations: int
 
 
-def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: list[int],
-            best: float, out_penalty: float, stop: StoppingCriterion, done_before: int,
-            params: HeuristicParams, progress: SearchReport | None, start: float,
-            rtype: np.ndarray | None = None) -> IlsRun:
+def run_ils(
+    problem: RoutingProblem,
+    R: np.ndarray,
+    size: np.ndarray,
+    routed: list[int],
+    best: float,
+    out_penalty: float,
+    stop: StoppingCriterion,
+    done_before: int,
+    params: HeuristicParams,
+    progress: SearchReport | None,
+    start: float,
+    rtype: np.ndarray | None = None,
+) -> IlsRun:
     """One ILS run over the hover points `routed`, in batches between which `stop` is asked
     (with the iterations of the whole search; once more with the iteration that found a
     better plan, so that NoImprovement counts from there). A batch ends where a counting
@@ -271,9 +335,28 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
         t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
         t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
         before = best
-        best, improved_at = _ils.ils(R, size, rtype, state, best_R, best_size, best, *args,
-                                     nb, nb_full, rev_ptr, rev_idx, routed_arr, batch, t_from,
-                                     t_to, remove_min, remove_max, 0.01, out_penalty)
+        best, improved_at = _ils.ils(
+            R,
+            size,
+            rtype,
+            state,
+            best_R,
+            best_size,
+            best,
+            *args,
+            nb,
+            nb_full,
+            rev_ptr,
+            rev_idx,
+            routed_arr,
+            batch,
+            t_from,
+            t_to,
+            remove_min,
+            remove_max,
+            0.01,
+            out_penalty,
+        )
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
                 kept_R[:], kept_size[:] = best_R, best_size
@@ -284,8 +367,9 @@ def run_ils(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, routed: li
                 best_R[:], best_size[:], best = kept_R, kept_size, before
         iterations += batch
         if progress:
-            shown = kernels.total_cost(best_R, best_size, R.shape[0], rtype, problem.dist,
-                                       scale, exc) - problem.price_of(best_size, rtype, scale)
+            shown = kernels.total_cost(
+                best_R, best_size, R.shape[0], rtype, problem.dist, scale, exc
+            ) - problem.price_of(best_size, rtype, scale)
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         nominal = min(nominal * 2, params.batch_max)
     return IlsRun(best, best_R, best_size, iterations)
@@ -305,4 +389,5 @@ def locked_report(progress: SearchReport | None) -> SearchReport | None:
             shown[0] = min(shown[0], p.best_length_m)
             counts[threading.get_ident()] = p.iterations
             progress(SearchProgress(p.elapsed_s, shown[0], sum(counts.values())))
+
     return report

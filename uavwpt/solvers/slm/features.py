@@ -24,9 +24,15 @@ def scale_of(xy: np.ndarray) -> np.ndarray:
     return np.maximum(np.sqrt((rel**2).sum(axis=2)).max(axis=1), 1e-9)
 
 
-def node_features(xy: np.ndarray, demand: np.ndarray, hover_m: np.ndarray, cap_data: np.ndarray,
-                  cap_len: np.ndarray, altitude_m: float, spec: FeatureSpec = FeatureSpec()
-                  ) -> np.ndarray:
+def node_features(
+    xy: np.ndarray,
+    demand: np.ndarray,
+    hover_m: np.ndarray,
+    cap_data: np.ndarray,
+    cap_len: np.ndarray,
+    altitude_m: float,
+    spec: FeatureSpec = FeatureSpec(),
+) -> np.ndarray:
     """(B, N+1, 7) features. xy (B, N+1, 2) with the depot first; demand and hover_m
     (B, N+1); cap_data and cap_len (B,) (inf for no limit)."""
     scale = scale_of(xy)

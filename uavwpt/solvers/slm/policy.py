@@ -88,8 +88,9 @@ class SlmPolicy(nn.Module):
             self.encoder: nn.Module = MiniLmEncoder()
             d = cfg.d_model = self.encoder.width
         else:
-            self.encoder = nn.Sequential(*[EncoderLayer(d, cfg.heads, cfg.ff)
-                                           for _ in range(cfg.layers)])
+            self.encoder = nn.Sequential(
+                *[EncoderLayer(d, cfg.heads, cfg.ff) for _ in range(cfg.layers)]
+            )
         self.embed_node = nn.Linear(N_FEATURES, d)
         self.embed_depot = nn.Linear(N_FEATURES, d)
         self.state = nn.Linear(2, d)
@@ -101,15 +102,22 @@ class SlmPolicy(nn.Module):
 
     def encode(self, features: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """features (B, N+1, F) -> node embeddings H (B, N+1, d), keys (B, heads, N+1, dk)."""
-        emb = torch.cat([self.embed_depot(features[:, :1]), self.embed_node(features[:, 1:])],
-                        dim=1)
+        emb = torch.cat(
+            [self.embed_depot(features[:, :1]), self.embed_node(features[:, 1:])], dim=1
+        )
         h = self.encoder(emb)
         b, n, d = h.shape
         keys = self.wk(h).view(b, n, self.cfg.heads, d // self.cfg.heads).transpose(1, 2)
         return h, keys
 
-    def step(self, context: torch.Tensor, state: torch.Tensor, keys: torch.Tensor,
-             dist_row: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+    def step(
+        self,
+        context: torch.Tensor,
+        state: torch.Tensor,
+        keys: torch.Tensor,
+        dist_row: torch.Tensor,
+        mask: torch.Tensor,
+    ) -> torch.Tensor:
         """One decoder step for P decoders per instance.
 
         context (B, P, d): the query's embedding sum; state (B, P, 2): remaining storage and
@@ -139,16 +147,23 @@ class Rollout:
 
 def _fill(state: DecodeState, cap_data: torch.Tensor, cap_len: torch.Tensor) -> torch.Tensor:
     """(B, P, 2): the share of the storage and the battery left (1 where unlimited)."""
-    frac_data = torch.where(torch.isfinite(cap_data)[:, None],
-                            state.load_left / cap_data[:, None], 1.0)
-    frac_len = torch.where(torch.isfinite(cap_len)[:, None],
-                           state.len_left / cap_len[:, None], 1.0)
+    frac_data = torch.where(
+        torch.isfinite(cap_data)[:, None], state.load_left / cap_data[:, None], 1.0
+    )
+    frac_len = torch.where(torch.isfinite(cap_len)[:, None], state.len_left / cap_len[:, None], 1.0)
     return torch.stack([frac_data, frac_len], dim=-1)
 
 
-def _choose(policy: SlmPolicy, ctx: torch.Tensor, fill: torch.Tensor, keys: torch.Tensor,
-            d_row: torch.Tensor, allowed: torch.Tensor, teacher: torch.Tensor | None,
-            greedy: bool) -> tuple[torch.Tensor, torch.Tensor]:
+def _choose(
+    policy: SlmPolicy,
+    ctx: torch.Tensor,
+    fill: torch.Tensor,
+    keys: torch.Tensor,
+    d_row: torch.Tensor,
+    allowed: torch.Tensor,
+    teacher: torch.Tensor | None,
+    greedy: bool,
+) -> tuple[torch.Tensor, torch.Tensor]:
     """The next action of every sequence (the teacher's when given: always allowed; else
     the most likely or a sample) and its log-probability."""
     if teacher is not None:
@@ -157,15 +172,24 @@ def _choose(policy: SlmPolicy, ctx: torch.Tensor, fill: torch.Tensor, keys: torc
     if teacher is not None:
         action = teacher
     else:
-        action = (logp.argmax(dim=-1) if greedy else
-                  torch.distributions.Categorical(logits=logp).sample())
+        action = (
+            logp.argmax(dim=-1) if greedy else torch.distributions.Categorical(logits=logp).sample()
+        )
     return action, logp.gather(-1, action[..., None]).squeeze(-1)
 
 
-def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, demand: torch.Tensor,
-            hover: torch.Tensor, cap_data: torch.Tensor, cap_len: torch.Tensor,
-            starts: torch.Tensor, greedy: bool = False,
-            forced: torch.Tensor | None = None) -> Rollout:
+def rollout(
+    policy: SlmPolicy,
+    features: torch.Tensor,
+    dist: torch.Tensor,
+    demand: torch.Tensor,
+    hover: torch.Tensor,
+    cap_data: torch.Tensor,
+    cap_len: torch.Tensor,
+    starts: torch.Tensor,
+    greedy: bool = False,
+    forced: torch.Tensor | None = None,
+) -> Rollout:
     """Decode P sequences per instance (POMO: sequence p starts at hover point starts[b, p]).
 
     Normalised units: dist, hover and cap_len over the layout scale; demand and cap_data
@@ -198,11 +222,21 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
             action = starts
         else:
             mean_visited = sum_emb / count.clamp(min=1.0)[..., None]
-            ctx = (mean_visited + h_global + h[idx_b, cur] + h_depot if policy.cfg.context
-                   else h_global + h[idx_b, cur])
-            action, step_lp = _choose(policy, ctx, _fill(state_now, cap_data, cap_len), keys,
-                                      d_row, allowed, None if forced is None else forced[..., t],
-                                      greedy)
+            ctx = (
+                mean_visited + h_global + h[idx_b, cur] + h_depot
+                if policy.cfg.context
+                else h_global + h[idx_b, cur]
+            )
+            action, step_lp = _choose(
+                policy,
+                ctx,
+                _fill(state_now, cap_data, cap_len),
+                keys,
+                d_row,
+                allowed,
+                None if forced is None else forced[..., t],
+                greedy,
+            )
             log_prob = log_prob + torch.where(done, 0.0, step_lp)
         action = torch.where(done, torch.zeros_like(action), action)
         actions.append(action)
@@ -211,9 +245,17 @@ def rollout(policy: SlmPolicy, features: torch.Tensor, dist: torch.Tensor, deman
         to_depot = action == 0
         routes = routes + (at_depot & ~to_depot).float()
         visited = visited | torch.nn.functional.one_hot(action, n1).bool() & ~to_depot[..., None]
-        moved = advance(state_now, action, visited, step_len, demand.gather(1, action),
-                        hover.gather(1, action), cap_data[:, None].expand(b, p),
-                        cap_len[:, None].expand(b, p), torch.where)
+        moved = advance(
+            state_now,
+            action,
+            visited,
+            step_len,
+            demand.gather(1, action),
+            hover.gather(1, action),
+            cap_data[:, None].expand(b, p),
+            cap_len[:, None].expand(b, p),
+            torch.where,
+        )
         cur, load_left, len_left = moved.cur, moved.load_left, moved.len_left
         sum_emb = sum_emb + torch.where(to_depot[..., None], 0.0, h[idx_b, action])
         count = count + (~to_depot).float()

@@ -27,8 +27,15 @@ class DecodeResult:
 class SlmRuntime:
     """A registry model ready to decode; `name` and `version` go into every plan."""
 
-    def __init__(self, encoder_path: Path, step_path: Path, name: str, version: str,
-                 model_cfg: dict, threads: int = 1) -> None:
+    def __init__(
+        self,
+        encoder_path: Path,
+        step_path: Path,
+        name: str,
+        version: str,
+        model_cfg: dict,
+        threads: int = 1,
+    ) -> None:
         import onnxruntime as ort
 
         opts = ort.SessionOptions()
@@ -41,19 +48,27 @@ class SlmRuntime:
         self.cfg = model_cfg
         self.spec = FeatureSpec(angles=bool(model_cfg.get("angles", True)))
 
-    def decode(self, problem: RoutingProblem, starts: int = 16, augment: int = 8, *,
-               altitude_m: float) -> DecodeResult:
+    def decode(
+        self, problem: RoutingProblem, starts: int = 16, augment: int = 8, *, altitude_m: float
+    ) -> DecodeResult:
         t0 = time.perf_counter()
         k = problem.n_hovers
         rel = problem.xy - problem.xy[0]
-        images = d4_transforms(rel)[:max(1, min(augment, 8))] + problem.xy[0]  # (A, K+1, 2)
+        images = d4_transforms(rel)[: max(1, min(augment, 8))] + problem.xy[0]  # (A, K+1, 2)
         a = images.shape[0]
         demand = np.broadcast_to(problem.demand, (a, k + 1))
         sc = scale_of(images)
         cap_data = np.full(a, problem.cap_data)
         cap_len_m = np.full(a, problem.cap_len)
-        f = node_features(images, demand, np.broadcast_to(problem.hover_m, (a, k + 1)),
-                          cap_data, cap_len_m, altitude_m, self.spec)
+        f = node_features(
+            images,
+            demand,
+            np.broadcast_to(problem.hover_m, (a, k + 1)),
+            cap_data,
+            cap_len_m,
+            altitude_m,
+            self.spec,
+        )
         h, keys = self.encoder.run(None, {"features": f})
         dist = normalised_dist(images)[0]  # the same for every image
         hover = (problem.hover_m / sc[0]).astype(np.float32)
@@ -62,9 +77,18 @@ class SlmRuntime:
         # spread the starts: every k/p-th hover point by angle from the depot
         order = np.argsort(np.arctan2(rel[1:, 1], rel[1:, 0]))
         start_nodes = order[np.linspace(0, k - 1, p).round().astype(int)] + 1
-        actions = _greedy(self.step, h, keys, dist, problem.demand.astype(np.float32), hover,
-                          float(problem.cap_data), float(cap_len), start_nodes,
-                          bool(self.cfg.get("context", True)))
+        actions = _greedy(
+            self.step,
+            h,
+            keys,
+            dist,
+            problem.demand.astype(np.float32),
+            hover,
+            float(problem.cap_data),
+            float(cap_len),
+            start_nodes,
+            bool(self.cfg.get("context", True)),
+        )
         best, best_len, feasible = None, np.inf, 0
         for seq in actions.reshape(-1, actions.shape[-1]):
             routes = _routes_of(seq)
@@ -76,8 +100,13 @@ class SlmRuntime:
             length = sum(problem.route_length(r) for r in routes)
             if length < best_len:
                 best, best_len = routes, length
-        return DecodeResult(best or [], float(best_len), actions.shape[0] * actions.shape[1],
-                            feasible, (time.perf_counter() - t0) * 1e3)
+        return DecodeResult(
+            best or [],
+            float(best_len),
+            actions.shape[0] * actions.shape[1],
+            feasible,
+            (time.perf_counter() - t0) * 1e3,
+        )
 
 
 def _routes_of(seq: np.ndarray) -> list[list[int]]:
@@ -95,9 +124,18 @@ def _routes_of(seq: np.ndarray) -> list[list[int]]:
     return routes
 
 
-def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.ndarray,
-            hover: np.ndarray, cap_data: float, cap_len: float, start_nodes: np.ndarray,
-            context: bool) -> np.ndarray:
+def _greedy(
+    step,
+    h: np.ndarray,
+    keys: np.ndarray,
+    dist: np.ndarray,
+    demand: np.ndarray,
+    hover: np.ndarray,
+    cap_data: float,
+    cap_len: float,
+    start_nodes: np.ndarray,
+    context: bool,
+) -> np.ndarray:
     """(A, P, T) greedy decoding, the numpy twin of policy.rollout(greedy=True)."""
     a, n1, d = h.shape
     p = start_nodes.size
@@ -116,8 +154,7 @@ def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.
     for t in range(2 * n1 + 2):
         d_row = dist[cur]  # (A,P,N+1)
         state_now = DecodeState(cur, visited, load_left, len_left)
-        allowed = action_mask(state_now, d_row, demand[None, None, :], hover[None, None, :],
-                              home)
+        allowed = action_mask(state_now, d_row, demand[None, None, :], hover[None, None, :], home)
         done = finished(state_now)
         if t == 0:
             action = np.broadcast_to(start_nodes, (a, p)).copy()
@@ -127,19 +164,40 @@ def _greedy(step, h: np.ndarray, keys: np.ndarray, dist: np.ndarray, demand: np.
                 ctx = sum_emb / np.maximum(count, 1.0)[..., None] + h_global + h_cur + h_depot
             else:
                 ctx = h_global + h_cur
-            state = np.stack([load_left / cap_data if finite_data else np.ones_like(load_left),
-                              len_left / cap_len if finite_len else np.ones_like(len_left)],
-                             axis=-1).astype(np.float32)
-            (logp,) = step.run(None, {"context": ctx.astype(np.float32), "state": state,
-                                      "keys": keys, "dist_row": d_row, "mask": allowed})
+            state = np.stack(
+                [
+                    load_left / cap_data if finite_data else np.ones_like(load_left),
+                    len_left / cap_len if finite_len else np.ones_like(len_left),
+                ],
+                axis=-1,
+            ).astype(np.float32)
+            (logp,) = step.run(
+                None,
+                {
+                    "context": ctx.astype(np.float32),
+                    "state": state,
+                    "keys": keys,
+                    "dist_row": d_row,
+                    "mask": allowed,
+                },
+            )
             action = logp.argmax(axis=-1)
         action = np.where(done, 0, action)
         out.append(action)
         step_len = np.take_along_axis(d_row, action[..., None], -1)[..., 0]
         to_depot = action == 0
         visited[ia, np.arange(p)[None, :], action] |= ~to_depot
-        moved = advance(state_now, action, visited, step_len, demand[action], hover[action],
-                        cap_data, cap_len, np.where)
+        moved = advance(
+            state_now,
+            action,
+            visited,
+            step_len,
+            demand[action],
+            hover[action],
+            cap_data,
+            cap_len,
+            np.where,
+        )
         cur = action
         load_left = moved.load_left.astype(np.float32)
         len_left = moved.len_left.astype(np.float32)

@@ -18,10 +18,16 @@ def sub_problem(problem: RoutingProblem, nodes: list[int]) -> RoutingProblem:
     return problem.sub(idx, problem.max_routes)
 
 
-def solve_slm(problem: RoutingProblem, runtime: SlmRuntime, time_limit_s: float = 0.1,
-              seed: int = 0, starts: int = 16, augment: int = 8,
-              progress: SearchReport | None = None,
-              altitude_m: float = 20.0) -> tuple[RoutingResult, dict]:
+def solve_slm(
+    problem: RoutingProblem,
+    runtime: SlmRuntime,
+    time_limit_s: float = 0.1,
+    seed: int = 0,
+    starts: int = 16,
+    augment: int = 8,
+    progress: SearchReport | None = None,
+    altitude_m: float = 20.0,
+) -> tuple[RoutingResult, dict]:
     """The SLM's best decoded plan (features at the UAV's altitude_m), polished by the
     heuristic's local search for what is left of time_limit_s. Returns the result and
     inference figures; `start` says which start the returned plan grew from (slm, savings
@@ -33,14 +39,18 @@ def solve_slm(problem: RoutingProblem, runtime: SlmRuntime, time_limit_s: float 
     if nodes:
         sub = sub_problem(problem, nodes)
         decoded = runtime.decode(sub, starts=starts, augment=augment, altitude_m=altitude_m)
-        info.update(inference_ms=round(decoded.inference_ms, 3),
-                    decoded_length_m=round(decoded.length, 3),
-                    candidates=decoded.candidates, feasible_candidates=decoded.feasible_candidates)
+        info.update(
+            inference_ms=round(decoded.inference_ms, 3),
+            decoded_length_m=round(decoded.length, 3),
+            candidates=decoded.candidates,
+            feasible_candidates=decoded.feasible_candidates,
+        )
         if decoded.routes:
             initial = [[nodes[i - 1] for i in r] for r in decoded.routes]
     left = max(0.0, time_limit_s - (time.perf_counter() - t0))
-    result = solve_heuristic(problem, time_limit_s=left, seed=seed, progress=progress,
-                             initial=initial)
+    result = solve_heuristic(
+        problem, time_limit_s=left, seed=seed, progress=progress, initial=initial
+    )
     info["start"] = "slm" if result.start == "initial" else result.start  # which start won
     info["polished"] = result.start == "initial"
     return result, info

@@ -56,27 +56,37 @@ def tensors(batch: Batch, spec: FeatureSpec, rng: np.random.Generator | None) ->
         pick = rng.integers(0, 8, size=len(batch))
         xy = images[pick, np.arange(len(batch))] + xy[:, :1]
     sc = scale_of(xy)
-    f = node_features(xy, batch.demand, batch.hover_m, batch.cap_data, batch.cap_len,
-                      ALTITUDE_M, spec)
-    return {"features": torch.tensor(f), "dist": torch.tensor(normalised_dist(xy)),
-            "demand": torch.tensor(batch.demand, dtype=torch.float32),
-            "hover": torch.tensor(batch.hover_m / sc[:, None], dtype=torch.float32),
-            "cap_data": torch.tensor(batch.cap_data, dtype=torch.float32),
-            "cap_len": torch.tensor(batch.cap_len / sc, dtype=torch.float32),
-            "scale": sc}
+    f = node_features(
+        xy, batch.demand, batch.hover_m, batch.cap_data, batch.cap_len, ALTITUDE_M, spec
+    )
+    return {
+        "features": torch.tensor(f),
+        "dist": torch.tensor(normalised_dist(xy)),
+        "demand": torch.tensor(batch.demand, dtype=torch.float32),
+        "hover": torch.tensor(batch.hover_m / sc[:, None], dtype=torch.float32),
+        "cap_data": torch.tensor(batch.cap_data, dtype=torch.float32),
+        "cap_len": torch.tensor(batch.cap_len / sc, dtype=torch.float32),
+        "scale": sc,
+    }
 
 
 def spec_of(cfg: SlmConfig) -> FeatureSpec:
     return FeatureSpec(angles=cfg.angles)
 
 
-def teacher_sequences(batch: Batch, time_limit_s: float, seed: int) -> tuple[np.ndarray,
-                                                                              np.ndarray]:
+def teacher_sequences(
+    batch: Batch, time_limit_s: float, seed: int
+) -> tuple[np.ndarray, np.ndarray]:
     """The heuristic's routes as forced actions: r1..., 0, r2..., 0, padded with 0."""
     seqs = []
     for i in range(len(batch)):
-        problem = RoutingProblem(batch.xy[i], batch.demand[i], batch.hover_m[i],
-                                 float(batch.cap_data[i]), float(batch.cap_len[i]))
+        problem = RoutingProblem(
+            batch.xy[i],
+            batch.demand[i],
+            batch.hover_m[i],
+            float(batch.cap_data[i]),
+            float(batch.cap_len[i]),
+        )
         res = solve_heuristic(problem, time_limit_s=time_limit_s, seed=seed + i)
         seq = []
         for r in res.routes:
@@ -85,17 +95,23 @@ def teacher_sequences(batch: Batch, time_limit_s: float, seed: int) -> tuple[np.
     width = max(len(s) for s in seqs)
     out = np.zeros((len(batch), width), dtype=np.int64)
     for i, s in enumerate(seqs):
-        out[i, :len(s)] = s
+        out[i, : len(s)] = s
     return out[:, :1], out
 
 
-def validation_set(k: int = 50, n: int = 24, seed: int = 12345,
-                   time_s: float = 0.5) -> tuple[Batch, np.ndarray]:
+def validation_set(
+    k: int = 50, n: int = 24, seed: int = 12345, time_s: float = 0.5
+) -> tuple[Batch, np.ndarray]:
     batch = sample_batch(n, k, np.random.default_rng(seed))
     ref = []
     for i in range(n):
-        problem = RoutingProblem(batch.xy[i], batch.demand[i], batch.hover_m[i],
-                                 float(batch.cap_data[i]), float(batch.cap_len[i]))
+        problem = RoutingProblem(
+            batch.xy[i],
+            batch.demand[i],
+            batch.hover_m[i],
+            float(batch.cap_data[i]),
+            float(batch.cap_len[i]),
+        )
         res = solve_heuristic(problem, time_limit_s=time_s, seed=0)
         ref.append(sum(problem.route_length(r) for r in res.routes))
     return batch, np.asarray(ref)
@@ -108,8 +124,17 @@ def validate(policy: SlmPolicy, batch: Batch, ref: np.ndarray) -> tuple[float, f
     t = tensors(batch, spec_of(policy.cfg), None)
     k = batch.xy.shape[1] - 1
     starts = torch.arange(1, k + 1)[None].expand(len(batch), k)
-    r = rollout(policy, t["features"], t["dist"], t["demand"], t["hover"], t["cap_data"],
-                t["cap_len"], starts, greedy=True)
+    r = rollout(
+        policy,
+        t["features"],
+        t["dist"],
+        t["demand"],
+        t["hover"],
+        t["cap_data"],
+        t["cap_len"],
+        starts,
+        greedy=True,
+    )
     length = r.length * torch.tensor(t["scale"], dtype=torch.float32)[:, None]
     length = torch.where(r.unvisited > 0, torch.full_like(length, math.inf), length)
     best = length.min(dim=1).values.numpy()
@@ -128,8 +153,13 @@ class Log:
         row = {"t_s": round(time.monotonic() - self.start, 1), **row}
         with self.path.open("a") as f:
             f.write(json.dumps(row) + "\n")
-        print(" ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
-                       for k, v in row.items()), file=sys.stderr, flush=True)
+        print(
+            " ".join(
+                f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in row.items()
+            ),
+            file=sys.stderr,
+            flush=True,
+        )
 
 
 @dataclass
@@ -152,16 +182,29 @@ class Run:
 
     def save(self, tag: str = "checkpoint") -> None:
         self.state["elapsed_s"] = self.elapsed()
-        torch.save({"model": self.policy.state_dict(), "optim": self.opt.state_dict(),
-                    "state": self.state, "config": asdict(self.cfg)}, self.out / f"{tag}.pt")
+        torch.save(
+            {
+                "model": self.policy.state_dict(),
+                "optim": self.opt.state_dict(),
+                "state": self.state,
+                "config": asdict(self.cfg),
+            },
+            self.out / f"{tag}.pt",
+        )
 
     def validate_and_save(self, event: str = "val", every_s: float = 120.0) -> None:
         """Validate, keep the best model, checkpoint; at most every `every_s`."""
         if time.monotonic() - self.last_ckpt < every_s:
             return
         gap, feas = validate(self.policy, self.val_batch, self.val_ref)
-        self.log(event=event, phase=self.state["phase"], step=self.state["step"],
-                 val_gap=gap, val_feasible=feas, elapsed_min=self.elapsed() / 60)
+        self.log(
+            event=event,
+            phase=self.state["phase"],
+            step=self.state["step"],
+            val_gap=gap,
+            val_feasible=feas,
+            elapsed_min=self.elapsed() / 60,
+        )
         if gap < self.state["best_gap"]:
             self.state["best_gap"] = gap
             self.save("best")
@@ -184,8 +227,7 @@ def start_run(cfg: TrainConfig, resume: bool) -> Run:
     log = Log(out / "log.jsonl")
     policy = SlmPolicy(cfg.model)
     opt = torch.optim.Adam(policy.parameters(), lr=cfg.lr)
-    state: dict[str, Any] = {"phase": "warm", "step": 0, "elapsed_s": 0.0,
-                             "best_gap": math.inf}
+    state: dict[str, Any] = {"phase": "warm", "step": 0, "elapsed_s": 0.0, "best_gap": math.inf}
     if resume and ckpt_path.exists():
         ck = torch.load(ckpt_path, weights_only=False)
         policy.load_state_dict(ck["model"])
@@ -212,14 +254,23 @@ def imitation_phase(run: Run, rng: np.random.Generator) -> None:
         loss = torch.zeros(())
         for b, starts, forced in data:
             t = tensors(b, spec, None)
-            r = rollout(run.policy, t["features"], t["dist"], t["demand"], t["hover"],
-                        t["cap_data"], t["cap_len"], torch.tensor(starts),
-                        forced=torch.tensor(forced)[:, None, :])
+            r = rollout(
+                run.policy,
+                t["features"],
+                t["dist"],
+                t["demand"],
+                t["hover"],
+                t["cap_data"],
+                t["cap_len"],
+                torch.tensor(starts),
+                forced=torch.tensor(forced)[:, None, :],
+            )
             loss = -r.log_prob.mean() / forced.shape[1]
             run.update(loss)
         gap, feas = validate(run.policy, run.val_batch, run.val_ref)
-        run.log(event="warm", epoch=epoch, loss=float(loss.detach()), val_gap=gap,
-                val_feasible=feas)
+        run.log(
+            event="warm", epoch=epoch, loss=float(loss.detach()), val_gap=gap, val_feasible=feas
+        )
         if run.elapsed() > cfg.warm_share * cfg.minutes * 60.0:
             break
 
@@ -232,11 +283,18 @@ def reinforce_step(run: Run, k: int, rng: np.random.Generator) -> tuple[float, d
     t = tensors(sample_batch(bsz, k, rng), spec_of(cfg.model), rng)
     p = min(cfg.starts, k)
     starts = torch.stack([torch.randperm(k)[:p] + 1 for _ in range(bsz)])
-    r = rollout(run.policy, t["features"], t["dist"], t["demand"], t["hover"], t["cap_data"],
-                t["cap_len"], starts)
+    r = rollout(
+        run.policy,
+        t["features"],
+        t["dist"],
+        t["demand"],
+        t["hover"],
+        t["cap_data"],
+        t["cap_len"],
+        starts,
+    )
     reward = -(r.length + cfg.penalty * r.unvisited)
-    adv = (reward - reward.mean(dim=1, keepdim=True)) / (reward.std(dim=1, keepdim=True)
-                                                          + 1e-6)
+    adv = (reward - reward.mean(dim=1, keepdim=True)) / (reward.std(dim=1, keepdim=True) + 1e-6)
     loss = -(adv.detach() * r.log_prob).mean()
     run.update(loss)
     return float(loss.detach()), t, r
@@ -249,8 +307,7 @@ def reinforce_phase(run: Run, rng: np.random.Generator) -> None:
     budget = cfg.minutes * 60.0
     rl_start = run.elapsed()
     rl_budget = max(1.0, budget - rl_start)
-    share = (cfg.size_share if len(cfg.size_share) == len(cfg.sizes)
-             else (1.0,) * len(cfg.sizes))
+    share = cfg.size_share if len(cfg.size_share) == len(cfg.sizes) else (1.0,) * len(cfg.sizes)
     shares = np.cumsum(share) / np.sum(share)
     last_print = 0.0
     while run.elapsed() < budget:
@@ -259,9 +316,15 @@ def reinforce_phase(run: Run, rng: np.random.Generator) -> None:
         loss, t, r = reinforce_step(run, k, rng)
         if time.monotonic() - last_print > 30:
             last_print = time.monotonic()
-            run.log(event="rl", step=run.state["step"], k=k, loss=loss,
-                    length=float((r.length * torch.tensor(t["scale"])[:, None]).mean()),
-                    unvisited=float(r.unvisited.mean()), elapsed_min=run.elapsed() / 60)
+            run.log(
+                event="rl",
+                step=run.state["step"],
+                k=k,
+                loss=loss,
+                length=float((r.length * torch.tensor(t["scale"])[:, None]).mean()),
+                unvisited=float(r.unvisited.mean()),
+                elapsed_min=run.elapsed() / 60,
+            )
         run.validate_and_save()
 
 

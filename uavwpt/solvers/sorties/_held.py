@@ -201,8 +201,9 @@ def _over(x, cap):
 
 
 @njit(cache=True, nogil=True)
-def _price(t, u, metres, r_st, a_day, turn_s, D, demand, hm, hs, cap_data, cap_len,
-           speed, jpm, cap_s, pen):
+def _price(
+    t, u, metres, r_st, a_day, turn_s, D, demand, hm, hs, cap_data, cap_len, speed, jpm, cap_s, pen
+):
     """u's cost where it adds `metres` of flight to a sortie with figures r_st (length,
     hover s, hover m, data) flown on an airframe whose day is a_day (turn_s more when it
     opens a sortie there)."""
@@ -216,8 +217,32 @@ def _price(t, u, metres, r_st, a_day, turn_s, D, demand, hm, hs, cap_data, cap_l
 
 
 @njit(cache=True, nogil=True)
-def _insert(R, size, rtype, rframe, where, st, day, n_on, u, D, demand, hm, hs, depot,
-            cap_data, cap_len, speed, jpm, max_routes, a_type, turn, alone, cap_s, pen):
+def _insert(
+    R,
+    size,
+    rtype,
+    rframe,
+    where,
+    st,
+    day,
+    n_on,
+    u,
+    D,
+    demand,
+    hm,
+    hs,
+    depot,
+    cap_data,
+    cap_len,
+    speed,
+    jpm,
+    max_routes,
+    a_type,
+    turn,
+    alone,
+    cap_s,
+    pen,
+):
     """u at its cheapest place: within a sortie or alone in a new one at the end of an
     airframe's day (a free row, the type's cap kept); the row, or -1 when there is no
     place (no free row, or every airframe closed to a new sortie)."""
@@ -240,19 +265,50 @@ def _insert(R, size, rtype, rframe, where, st, day, n_on, u, D, demand, hm, hs, 
             a = dp if p == 0 else R[r, p - 1]
             b = dp if p == size[r] else R[r, p]
             metres = D[a, u] + D[u, b] - D[a, b]
-            c = _price(t, u, metres, st[r], day[rframe[r]], 0.0, D, demand, hm, hs,
-                       cap_data, cap_len, speed, jpm, cap_s, pen)
+            c = _price(
+                t,
+                u,
+                metres,
+                st[r],
+                day[rframe[r]],
+                0.0,
+                D,
+                demand,
+                hm,
+                hs,
+                cap_data,
+                cap_len,
+                speed,
+                jpm,
+                cap_s,
+                pen,
+            )
             if c < best_c:
                 best_c, best_r, best_p, best_a = c, r, p, -1
     if free >= 0:
         for a in range(a_type.shape[0]):
             t = a_type[a]
-            if (max_routes[t] >= 0 and n_type[t] >= max_routes[t]) or (alone[a] and
-                                                                      n_on[a] > 0):
+            if (max_routes[t] >= 0 and n_type[t] >= max_routes[t]) or (alone[a] and n_on[a] > 0):
                 continue
             metres = 2.0 * D[depot[t], u]
-            c = _price(t, u, metres, fresh, day[a], turn[a] if n_on[a] > 0 else 0.0, D,
-                       demand, hm, hs, cap_data, cap_len, speed, jpm, cap_s, pen)
+            c = _price(
+                t,
+                u,
+                metres,
+                fresh,
+                day[a],
+                turn[a] if n_on[a] > 0 else 0.0,
+                D,
+                demand,
+                hm,
+                hs,
+                cap_data,
+                cap_len,
+                speed,
+                jpm,
+                cap_s,
+                pen,
+            )
             if c < best_c:
                 best_c, best_r, best_p, best_a = c, free, 0, a
     if best_r < 0:
@@ -272,9 +328,38 @@ def _insert(R, size, rtype, rframe, where, st, day, n_on, u, D, demand, hm, hs, 
 
 
 @njit(cache=True, nogil=True)
-def _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D, demand,
-               hm, hs, depot, cap_data, cap_len, speed, jpm, max_routes, a_type, turn, alone,
-               cap_s, pen, neigh, ruin_lo, ruin_hi, p_frame, p_sortie):
+def _candidate(
+    R,
+    size,
+    rtype,
+    rframe,
+    st,
+    day,
+    n_on,
+    where,
+    removed,
+    touched,
+    D,
+    demand,
+    hm,
+    hs,
+    depot,
+    cap_data,
+    cap_len,
+    speed,
+    jpm,
+    max_routes,
+    a_type,
+    turn,
+    alone,
+    cap_s,
+    pen,
+    neigh,
+    ruin_lo,
+    ruin_hi,
+    p_frame,
+    p_sortie,
+):
     """One ruin and recreate of the plan in (R, size, rtype, rframe), in place (with
     probability p_frame a random sortie first moved to another airframe; with p_sortie the
     ruin a whole sortie), its touched sorties 2-opted and st, day up to date; whether
@@ -296,9 +381,32 @@ def _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D
         _route_stats(R, size, rtype, r, D, demand, hm, hs, depot, st)
     _days(size, rtype, rframe, st, speed, turn, day, n_on)
     for i in range(n):
-        r = _insert(R, size, rtype, rframe, where, st, day, n_on, removed[i], D, demand,
-                    hm, hs, depot, cap_data, cap_len, speed, jpm, max_routes, a_type,
-                    turn, alone, cap_s, pen)
+        r = _insert(
+            R,
+            size,
+            rtype,
+            rframe,
+            where,
+            st,
+            day,
+            n_on,
+            removed[i],
+            D,
+            demand,
+            hm,
+            hs,
+            depot,
+            cap_data,
+            cap_len,
+            speed,
+            jpm,
+            max_routes,
+            a_type,
+            turn,
+            alone,
+            cap_s,
+            pen,
+        )
         if r < 0:
             return False
         touched[r] = True
@@ -313,9 +421,36 @@ def _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D
 
 
 @njit(cache=True, nogil=True)
-def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len, speed,
-        jpm, max_routes, a_type, turn, alone, cap_s, pen, neigh, iterations, seed,
-        until_clear, ruin_lo, ruin_hi, threshold, p_frame, p_sortie):
+def lns(
+    R0,
+    size0,
+    rtype0,
+    rframe0,
+    D,
+    demand,
+    hm,
+    hs,
+    depot,
+    cap_data,
+    cap_len,
+    speed,
+    jpm,
+    max_routes,
+    a_type,
+    turn,
+    alone,
+    cap_s,
+    pen,
+    neigh,
+    iterations,
+    seed,
+    until_clear,
+    ruin_lo,
+    ruin_hi,
+    threshold,
+    p_frame,
+    p_sortie,
+):
     """Ruin and recreate from (R0, size0, rtype0, rframe0) for `iterations`, a plan
     accepted within threshold * (1 - i / iterations) of the current one's cost.
     Returns the plan of least energy whose days all keep under cap_s and nothing goes
@@ -342,10 +477,38 @@ def lns(R0, size0, rtype0, rframe0, D, demand, hm, hs, depot, cap_data, cap_len,
         if until_clear and found:
             break
         R, size, rtype, rframe = cur[0].copy(), cur[1].copy(), cur[2].copy(), cur[3].copy()
-        if not _candidate(R, size, rtype, rframe, st, day, n_on, where, removed, touched, D,
-                          demand, hm, hs, depot, cap_data, cap_len, speed, jpm, max_routes,
-                          a_type, turn, alone, cap_s, pen, neigh, ruin_lo, ruin_hi,
-                          p_frame, p_sortie):
+        if not _candidate(
+            R,
+            size,
+            rtype,
+            rframe,
+            st,
+            day,
+            n_on,
+            where,
+            removed,
+            touched,
+            D,
+            demand,
+            hm,
+            hs,
+            depot,
+            cap_data,
+            cap_len,
+            speed,
+            jpm,
+            max_routes,
+            a_type,
+            turn,
+            alone,
+            cap_s,
+            pen,
+            neigh,
+            ruin_lo,
+            ruin_hi,
+            p_frame,
+            p_sortie,
+        ):
             continue
         e, o, cl = _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen)
         if cl and e < clear_energy - 1e-9:

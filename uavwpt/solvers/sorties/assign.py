@@ -23,8 +23,9 @@ def packs_bind(crew: Crew) -> bool:
     return crew.packs is not None and crew.recharge_s is not None
 
 
-def schedule_key(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
-                 crew: Crew) -> Key:
+def schedule_key(
+    sequences: Sequence[Sequence[int]], duration_s: Sequence[float], crew: Crew
+) -> Key:
     """The schedule's worth, smaller better: the makespan, the airframes landing then, the
     sum of their last landings."""
     if packs_bind(crew):
@@ -58,8 +59,9 @@ def list_schedule(duration_s: Sequence[float], crew: Crew) -> Sequences:
     return out
 
 
-def after_flying(duration_s: Sequence[float], crew: Crew,
-                 flying: Sequence[Sequence[int] | None]) -> Sequences:
+def after_flying(
+    duration_s: Sequence[float], crew: Crew, flying: Sequence[Sequence[int] | None]
+) -> Sequences:
     """A re-plan's schedule: per airframe its sortie in flight (or none; None: the
     airframe is lost) kept first, the airframe ready again at its landing plus the
     turnaround; the other sorties, the longest first, each onto the airframe whose day
@@ -68,8 +70,9 @@ def after_flying(duration_s: Sequence[float], crew: Crew,
     open_ = [a for a, seq in enumerate(flying) if seq is not None]
     day = [day_s(seq, duration_s, crew) for seq in out]
     taken = {s for seq in out for s in seq}
-    rest = sorted((s for s in range(len(duration_s)) if s not in taken),
-                  key=lambda s: (-duration_s[s], s))
+    rest = sorted(
+        (s for s in range(len(duration_s)) if s not in taken), key=lambda s: (-duration_s[s], s)
+    )
     for s in rest if open_ else []:
         a = min(open_, key=lambda a: (day[a], a))
         day[a] += duration_s[s] + (crew.turnaround_s if out[a] else 0.0)
@@ -77,8 +80,9 @@ def after_flying(duration_s: Sequence[float], crew: Crew,
     return out
 
 
-def assign(duration_s: Sequence[float], crew: Crew, start: Sequences | None = None,
-           max_rounds: int = 500) -> Sequences:
+def assign(
+    duration_s: Sequence[float], crew: Crew, start: Sequences | None = None, max_rounds: int = 500
+) -> Sequences:
     """The sequences of sorties per airframe: from `start` (its airframes' count must be
     the crew's) and from list scheduling, each improved; the better. Airframes unlimited:
     sortie i on airframe i (improved when packs make them wait)."""
@@ -94,8 +98,9 @@ def assign(duration_s: Sequence[float], crew: Crew, start: Sequences | None = No
 MAX_WORK = 100_000  # with packs that bind: schedules tried x sorties, at most (work, not s)
 
 
-def improve(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
-            max_rounds: int = 500) -> Sequences:
+def improve(
+    sequences: Sequences, duration_s: Sequence[float], crew: Crew, max_rounds: int = 500
+) -> Sequences:
     """The best move or swap from a latest-landing airframe, round by round, while one
     makes the schedule better. Packs that bind fly the timetable of every trial, at most
     MAX_WORK / sorties of them (hundreds of sorties stay quick, the result the same on any
@@ -119,8 +124,9 @@ def improve(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
     return sequences
 
 
-def _improve_days(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
-                  max_rounds: int) -> Sequences:
+def _improve_days(
+    sequences: Sequences, duration_s: Sequence[float], crew: Crew, max_rounds: int
+) -> Sequences:
     """`improve` where an airframe's day is its sorties plus its turnarounds: each move
     counted on the days alone."""
     seqs = [list(x) for x in sequences]
@@ -144,8 +150,7 @@ def _improve_days(sequences: Sequences, duration_s: Sequence[float], crew: Crew,
     return seqs
 
 
-def _day_moves(seqs: Sequences, days: list[float], duration_s: Sequence[float],
-               turn: float):
+def _day_moves(seqs: Sequences, days: list[float], duration_s: Sequence[float], turn: float):
     """(the days after, (a, i, b, j)) of each move of sortie i of a latest airframe a to
     airframe b (j None) or swap with b's sortie j (a shorter one)."""
     top = max(days, default=0.0)

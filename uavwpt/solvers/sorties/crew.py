@@ -60,8 +60,12 @@ class Timetable:
         return len({p for p, s in zip(self.pack, self.start_s, strict=True) if s < NEVER})
 
 
-def timetable(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
-              crew: Crew, aloft: Sequence[int] = ()) -> Timetable:
+def timetable(
+    sequences: Sequence[Sequence[int]],
+    duration_s: Sequence[float],
+    crew: Crew,
+    aloft: Sequence[int] = (),
+) -> Timetable:
     """Fly each airframe's sorties in order: an airframe takes off when it is ready (at 0,
     or its last landing plus the turnaround) and a charged pack is (the earliest ready
     one); a landed pack is ready again recharge_s later. Airframes are served in the order
@@ -94,8 +98,7 @@ def timetable(sequences: Sequence[Sequence[int]], duration_s: Sequence[float],
     return out
 
 
-def _mark_unflown(sequences: Sequence[Sequence[int]], out: Timetable,
-                  place: list[int]) -> None:
+def _mark_unflown(sequences: Sequence[Sequence[int]], out: Timetable, place: list[int]) -> None:
     """The airframe and place of the sorties after one that found no pack."""
     for a, seq in enumerate(sequences):
         for j in range(place[a], len(seq)):

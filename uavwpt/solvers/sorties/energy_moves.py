@@ -23,8 +23,9 @@ def _closed(state: SortieState, r: int) -> np.ndarray:
     return np.array([depot, *state.routes[r], depot], dtype=np.int64)
 
 
-def _pair(state: SortieState, r: int, q: int, new_r: list[int], new_q: list[int]
-          ) -> Candidate | None:
+def _pair(
+    state: SortieState, r: int, q: int, new_r: list[int], new_q: list[int]
+) -> Candidate | None:
     """Sorties r and q flown as new_r and new_q, when both fit and the energy falls."""
     costs = state.costs
     fr, fq = costs.figures(new_r, state.types[r]), costs.figures(new_q, state.types[q])
@@ -79,19 +80,20 @@ def chain_relocations(state: SortieState, sources: list[int]) -> Iterator[Candid
                 yield from _chain_into(state, r, i, size, float(saved))
 
 
-def _chain_into(state: SortieState, r: int, i: int, size: int, saved: float
-                ) -> Iterator[Candidate]:
+def _chain_into(state: SortieState, r: int, i: int, size: int, saved: float) -> Iterator[Candidate]:
     d = state.costs.dist
     route = state.routes[r]
-    chain = route[i:i + size]
-    rest = route[:i] + route[i + size:]
+    chain = route[i : i + size]
+    rest = route[:i] + route[i + size :]
     for q in state.live():
         if q == r:
             continue
         b = _closed(state, q)
         base = d[b[:-1], b[1:]]
-        ways = (d[b[:-1], chain[0]] + d[chain[-1], b[1:]] - base,
-                d[b[:-1], chain[-1]] + d[chain[0], b[1:]] - base)
+        ways = (
+            d[b[:-1], chain[0]] + d[chain[-1], b[1:]] - base,
+            d[b[:-1], chain[-1]] + d[chain[0], b[1:]] - base,
+        )
         for way, added in enumerate(ways):
             j = int(np.argmin(added))
             if added[j] >= saved - GAIN_M:

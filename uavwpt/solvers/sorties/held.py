@@ -47,8 +47,7 @@ def _sortie_cap(max_routes: int | None, crew: Crew) -> int:
     """A type's most sorties for the kernels (-1: no cap): its route cap, and where
     packs are recharged no more than its packs (so that none waits for a recharge,
     which the kernels' days do not count)."""
-    caps = [c for c in (max_routes, crew.packs if packs_bind(crew) else None)
-            if c is not None]
+    caps = [c for c in (max_routes, crew.packs if packs_bind(crew) else None) if c is not None]
     return min(caps) if caps else -1
 
 
@@ -83,13 +82,14 @@ class HeldSearch:
         self.cap_len = np.array([tc.cap_len for tc in types], dtype=np.float64)
         self.speed = np.array([tc.speed_mps for tc in types], dtype=np.float64)
         self.jpm = np.array([tc.flight_j_per_m for tc in types], dtype=np.float64)
-        self.max_routes = np.array([_sortie_cap(tc.max_routes, tc.crew) for tc in types],
-                                   dtype=np.int64)
+        self.max_routes = np.array(
+            [_sortie_cap(tc.max_routes, tc.crew) for tc in types], dtype=np.int64
+        )
         flight = max(tc.flight_j_per_m * tc.speed_mps for tc in types)
-        self.pen = np.array([PENALTY_S * flight, PENALTY_MB * flight,
-                             PENALTY_M * float(self.jpm.max())])
-        routed = np.array(sorted(u for r in state.live() for u in state.routes[r]),
-                          dtype=np.int64)
+        self.pen = np.array(
+            [PENALTY_S * flight, PENALTY_MB * flight, PENALTY_M * float(self.jpm.max())]
+        )
+        routed = np.array(sorted(u for r in state.live() for u in state.routes[r]), dtype=np.int64)
         self.neigh = np.zeros((costs.dist.shape[0], len(routed)), dtype=np.int64)
         for u in routed:
             self.neigh[u] = routed[np.argsort(costs.dist[u, routed], kind="stable")]
@@ -110,8 +110,13 @@ class HeldSearch:
             n = len(state.frames[t]) + (SPARE if tc.crew.airframes is None else 0)
             frame_ids.append(list(range(len(a_type), len(a_type) + n)))
             a_type += [t] * n
-        order = [(t, a, r) for t, f in enumerate(state.frames) for a, seq in enumerate(f)
-                 for r in seq if state.routes[r]]
+        order = [
+            (t, a, r)
+            for t, f in enumerate(state.frames)
+            for a, seq in enumerate(f)
+            for r in seq
+            if state.routes[r]
+        ]
         assert sorted(r for _, _, r in order) == state.live(), "a sortie no airframe flies"
         rows = len(order) + SPARE
         R = np.zeros((rows, self.costs.dist.shape[0]), dtype=np.int64)
@@ -120,12 +125,18 @@ class HeldSearch:
         rframe = np.full(rows, -1, dtype=np.int64)
         for i, (t, a, r) in enumerate(order):
             route = state.routes[r]
-            R[i, :len(route)] = route
+            R[i, : len(route)] = route
             size[i], rtype[i], rframe[i] = len(route), t, frame_ids[t][a]
-        return Packed(R, size, rtype, rframe, np.array(a_type, dtype=np.int64),
-                      np.array([types[t].crew.turnaround_s for t in a_type], dtype=np.float64),
-                      np.array([types[t].crew.airframes is None for t in a_type], dtype=np.bool_),
-                      frame_ids)
+        return Packed(
+            R,
+            size,
+            rtype,
+            rframe,
+            np.array(a_type, dtype=np.int64),
+            np.array([types[t].crew.turnaround_s for t in a_type], dtype=np.float64),
+            np.array([types[t].crew.airframes is None for t in a_type], dtype=np.bool_),
+            frame_ids,
+        )
 
     def unpack(self, packed: Packed) -> SortieState:
         """The plan as a SortieState, each type's airframes in the packed order (a type
@@ -136,41 +147,71 @@ class HeldSearch:
             if packed.size[i] == 0:
                 continue
             t = int(packed.rtype[i])
-            r = out.add_route([int(u) for u in packed.R[i, :packed.size[i]]], t)
+            r = out.add_route([int(u) for u in packed.R[i, : packed.size[i]]], t)
             frames[t][packed.frame_ids[t].index(int(packed.rframe[i]))].append(r)
-        out.frames = [[seq for seq in f if seq] if self.costs.types[t].crew.airframes
-                      is None else f for t, f in enumerate(frames)]
+        out.frames = [
+            [seq for seq in f if seq] if self.costs.types[t].crew.airframes is None else f
+            for t, f in enumerate(frames)
+        ]
         return out
 
-    def run(self, state: SortieState, cap_s: float, iterations: int,
-            until_clear: bool = False) -> tuple[SortieState, bool]:
+    def run(
+        self, state: SortieState, cap_s: float, iterations: int, until_clear: bool = False
+    ) -> tuple[SortieState, bool]:
         """The kernel's search from `state` (seeded by this search's seed and its count
         of calls): its plan, and whether that keeps every day under cap_s and every
         sortie within its battery and storage by routing's own test."""
         p = self.pack(state)
         self.calls += 1
         R, size, rtype, rframe, clear = _held.lns(
-            p.R, p.size, p.rtype, p.rframe, self.costs.dist, self.costs.demand, self.hm,
-            self.hs, self.depot, self.cap_data, self.cap_len, self.speed, self.jpm,
-            self.max_routes, p.a_type, p.turn, p.alone, float(cap_s), self.pen,
-            self.neigh, iterations, self.seed * 1_000_003 + self.calls, until_clear,
-            RUIN[0], RUIN[1], THRESHOLD, P_FRAME, P_SORTIE)
-        out = self.unpack(Packed(R, size, rtype, rframe, p.a_type, p.turn, p.alone,
-                                 p.frame_ids))
+            p.R,
+            p.size,
+            p.rtype,
+            p.rframe,
+            self.costs.dist,
+            self.costs.demand,
+            self.hm,
+            self.hs,
+            self.depot,
+            self.cap_data,
+            self.cap_len,
+            self.speed,
+            self.jpm,
+            self.max_routes,
+            p.a_type,
+            p.turn,
+            p.alone,
+            float(cap_s),
+            self.pen,
+            self.neigh,
+            iterations,
+            self.seed * 1_000_003 + self.calls,
+            until_clear,
+            RUIN[0],
+            RUIN[1],
+            THRESHOLD,
+            P_FRAME,
+            P_SORTIE,
+        )
+        out = self.unpack(Packed(R, size, rtype, rframe, p.a_type, p.turn, p.alone, p.frame_ids))
         return out, bool(clear) and all(out.figures[r].fits for r in out.live())
 
 
 def makespan_s(state: SortieState) -> float:
     """The last landing by the timetable (recharged packs can make airframes wait)."""
-    return max((e for t in range(len(state.frames)) for e in state.airframe_ends(t)),
-               default=0.0)
+    return max((e for t in range(len(state.frames)) for e in state.airframe_ends(t)), default=0.0)
 
 
 def longest_day_s(state: SortieState) -> float:
     """The longest airframe's sorties plus turnarounds: the makespan the kernels count."""
-    return max((day_s(seq, state.dur, tc.crew)
-                for tc, f in zip(state.costs.types, state.frames, strict=True) for seq in f),
-               default=0.0)
+    return max(
+        (
+            day_s(seq, state.dur, tc.crew)
+            for tc, f in zip(state.costs.types, state.frames, strict=True)
+            for seq in f
+        ),
+        default=0.0,
+    )
 
 
 def lower_makespan(state: SortieState, deadline: float, seed: int = 0) -> SortieState:

@@ -34,8 +34,7 @@ Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
 Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
 # the energy descent's moves, from any sortie into any other
-ENERGY_MOVES: tuple[Move, ...] = (relocations, swaps, merges, tail_exchanges,
-                                  chain_relocations)
+ENERGY_MOVES: tuple[Move, ...] = (relocations, swaps, merges, tail_exchanges, chain_relocations)
 
 
 @dataclass
@@ -74,15 +73,22 @@ def first_frames(state: SortieState) -> list[Sequences]:
 
 def energy_key(cap_s: float) -> KeyFn:
     """The energy phase's worth: the makespan's excess over cap_s, then the energy."""
+
     def key(state: SortieState) -> tuple:
         ms, _, energy = plan_key(state)
         return (round(max(0.0, ms - cap_s), 6), energy)
+
     return key
 
 
-def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[int],
-                     deadline: float, seed: int = 0, tolerance_pct: float = 0.0
-                     ) -> SortiePlan:
+def shorten_makespan(
+    costs: SortieCosts,
+    routes: list[list[int]],
+    types: list[int],
+    deadline: float,
+    seed: int = 0,
+    tolerance_pct: float = 0.0,
+) -> SortiePlan:
     """The held-makespan search (`held.lower_makespan`) from these routes, RUNS seeds on
     the solver threads (with a tolerance, on HELD_SHARE of the time); the plan of least
     (makespan, airframes landing then, energy), the energy routes' own schedule included,
@@ -96,16 +102,17 @@ def shorten_makespan(costs: SortieCosts, routes: list[list[int]], types: list[in
     found = run_all(lambda s: lower_makespan(state, held_by, seed * RUNS + s), range(RUNS))
     best = min([*found, state], key=plan_key)
     if tolerance_pct > 0:
-        best = relax([best, *found, state], plan_key(best)[0] * (1 + tolerance_pct / 100),
-                     deadline, seed)
+        best = relax(
+            [best, *found, state], plan_key(best)[0] * (1 + tolerance_pct / 100), deadline, seed
+        )
     return best.as_plan()
 
 
-def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int
-          ) -> SortieState:
+def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int) -> SortieState:
     """The plan of least energy landing by cap_s: the held search at cap_s from each
     start (the first must land by it; a start given twice runs on two seeds) on the
     solver threads, then the energy descent from the plans found."""
+
     def held(i: int) -> SortieState | None:
         if time.perf_counter() > deadline:
             return None
@@ -118,8 +125,7 @@ def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int
     return save_energy(found, deadline, max(0.0, (cap_s / top - 1) * 100))
 
 
-def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float
-                ) -> SortieState:
+def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float) -> SortieState:
     """The energy descent, the makespan held within tolerance_pct of the best of `found`,
     from each distinct plan of `found` within it (at most STARTS, the least energy first);
     the plan of least energy (the best makespan's when none is better)."""
@@ -131,8 +137,9 @@ def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float
     return min((descend(x, deadline, key) for x in picked), key=key)
 
 
-def descend(state: SortieState, deadline: float, key_fn: KeyFn,
-            max_rounds: int = 3000) -> SortieState:
+def descend(
+    state: SortieState, deadline: float, key_fn: KeyFn, max_rounds: int = 3000
+) -> SortieState:
     """The best move of each round from any sortie (`ENERGY_MOVES`) while key_fn falls;
     when none helps, each airframe's sorties routed again (`reroute_airframes`) and the
     moves tried anew; until neither helps."""
@@ -160,8 +167,9 @@ def _rerouted(state: SortieState, key: tuple, key_fn: KeyFn, deadline: float) ->
     return True
 
 
-def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int]
-               ) -> Candidate | None:
+def _best_move(
+    state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int]
+) -> Candidate | None:
     best: Candidate | None = None
     best_key = key
     for gen in ENERGY_MOVES:
@@ -175,15 +183,17 @@ def _best_move(state: SortieState, key: tuple, key_fn: KeyFn, sources: list[int]
 def _polish(state: SortieState, touched: list[int]) -> None:
     """2-opt the touched sorties, then each type's schedule improved again."""
     for r in touched:
-        state.set_route(r, two_opt(state.costs, state.routes[r], state.types[r])
-                        if state.routes[r] else [])
+        state.set_route(
+            r, two_opt(state.costs, state.routes[r], state.types[r]) if state.routes[r] else []
+        )
     for t, tc in enumerate(state.costs.types):
         if not packs_bind(tc.crew) or len(state.frames[t]) <= 20:
             state.frames[t] = improve(state.frames[t], state.dur, tc.crew, 50)
 
 
-def drop_for_limit(plan: SortiePlan, costs: SortieCosts, limit_s: float,
-                   priority: np.ndarray) -> tuple[SortiePlan, list[int]]:
+def drop_for_limit(
+    plan: SortiePlan, costs: SortieCosts, limit_s: float, priority: np.ndarray
+) -> tuple[SortiePlan, list[int]]:
     """Hover points left out, the lowest priority first (then the one whose leaving
     shortens the makespan most), from the sorties of airframes that land after limit_s,
     until none does; returns the plan and the nodes left out."""
@@ -195,8 +205,9 @@ def drop_for_limit(plan: SortiePlan, costs: SortieCosts, limit_s: float,
         if not late:
             break
         low = min(priority[u] for _, u in late)
-        options = [(plan_key(s := state.without(r, u)), u, s) for r, u in late
-                   if priority[u] == low]
+        options = [
+            (plan_key(s := state.without(r, u)), u, s) for r, u in late if priority[u] == low
+        ]
         _, u, state = min(options, key=lambda o: (o[0], o[1]))
         dropped.append(u)
     return state.as_plan(), dropped

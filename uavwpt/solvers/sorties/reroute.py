@@ -15,13 +15,19 @@ from .costs import SortieCosts
 from .state import SortieState
 
 
-def sub_problem(costs: SortieCosts, t: int, nodes: list[int], max_routes: int
-                ) -> RoutingProblem:
+def sub_problem(costs: SortieCosts, t: int, nodes: list[int], max_routes: int) -> RoutingProblem:
     """P2 of type t over these nodes (node i+1 of the result is nodes[i])."""
     tc = costs.types[t]
     idx = np.r_[tc.depot, np.asarray(nodes, dtype=np.int64)]
-    return RoutingProblem(costs.xy[idx], costs.demand[idx], tc.hover_m[idx], tc.cap_data,
-                          tc.cap_len, max_routes, dist=costs.dist[np.ix_(idx, idx)])
+    return RoutingProblem(
+        costs.xy[idx],
+        costs.demand[idx],
+        tc.hover_m[idx],
+        tc.cap_data,
+        tc.cap_len,
+        max_routes,
+        dist=costs.dist[np.ix_(idx, idx)],
+    )
 
 
 def reroute_airframes(state: SortieState, deadline: float) -> bool:
@@ -37,8 +43,7 @@ def reroute_airframes(state: SortieState, deadline: float) -> bool:
         sub = sub_problem(state.costs, t, nodes, len(seq))
         local = {u: i + 1 for i, u in enumerate(nodes)}
         initial = [[local[u] for u in state.routes[r]] for r in seq]
-        res = solve_heuristic(sub, time_limit_s=left / (len(jobs) - n), seed=0,
-                              initial=initial)
+        res = solve_heuristic(sub, time_limit_s=left / (len(jobs) - n), seed=0, initial=initial)
         if res.unrouted or len(res.routes) > len(seq):
             continue
         routes = [[nodes[i - 1] for i in r] for r in res.routes]

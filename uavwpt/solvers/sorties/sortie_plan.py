@@ -27,9 +27,15 @@ SEARCH_SHARE = 0.5  # of the time routing left: the makespan search's cap
 InFlight = list[list[int] | None]
 
 
-def shape_sorties(layout: Layout, problem: RoutingProblem, allocs: list[Allocation],
-                  nodes: np.ndarray, result: RoutingResult, deadline: float,
-                  hover_priority: np.ndarray) -> list[Sequences] | None:
+def shape_sorties(
+    layout: Layout,
+    problem: RoutingProblem,
+    allocs: list[Allocation],
+    nodes: np.ndarray,
+    result: RoutingResult,
+    deadline: float,
+    hover_priority: np.ndarray,
+) -> list[Sequences] | None:
     """The makespan objective: result's routes (and types) replaced by the makespan
     search's, hover points it leaves out for makespan_limit_s joining result.unrouted;
     returns each type's airframes' sorties (indices into result.routes). None for the
@@ -40,20 +46,29 @@ def shape_sorties(layout: Layout, problem: RoutingProblem, allocs: list[Allocati
     costs = SortieCosts.of(problem, layout, allocs, nodes)
     now = time.perf_counter()
     types = result.route_types or [0] * len(result.routes)
-    plan = shorten_makespan(costs, result.routes, types,
-                            now + max(0.05, (deadline - now) * SEARCH_SHARE),
-                            tolerance_pct=opts.makespan_tolerance_pct)
+    plan = shorten_makespan(
+        costs,
+        result.routes,
+        types,
+        now + max(0.05, (deadline - now) * SEARCH_SHARE),
+        tolerance_pct=opts.makespan_tolerance_pct,
+    )
     if opts.makespan_limit_s is not None:
-        plan, dropped = drop_for_limit(plan, costs, opts.makespan_limit_s,
-                                       np.r_[0, hover_priority[nodes]])
+        plan, dropped = drop_for_limit(
+            plan, costs, opts.makespan_limit_s, np.r_[0, hover_priority[nodes]]
+        )
         reason = Reason("makespan_limit", REASONS["makespan_limit"])
         result.unrouted += [(u, reason) for u in dropped]
     result.routes, result.route_types = plan.routes, plan.types
     return plan.frames
 
 
-def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = None,
-                  flying: list[InFlight | None] | None = None) -> None:
+def schedule_plan(
+    layout: Layout,
+    out: Plan,
+    frames: list[Sequences] | None = None,
+    flying: list[InFlight | None] | None = None,
+) -> None:
     """Every route of the built plan on an airframe of its type (the best schedule found
     from `frames`, the makespan search's, and from list scheduling; in a re-plan, a type
     with its `flying` entry: the routes in flight kept on their airframes and the others
@@ -71,20 +86,30 @@ def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = No
         crew = Crew.of(member.params.uav)
         durations = [out.routes[i].duration_s for i in ids]
         local = {r: j for j, r in enumerate(ids)}
-        start = None if frames is None or t >= len(frames) else [
-            [local[r] for r in seq if r in local] for seq in frames[t]]
+        start = (
+            None
+            if frames is None or t >= len(frames)
+            else [[local[r] for r in seq if r in local] for seq in frames[t]]
+        )
         if start is not None and len(start) != crew.frames_for(len(ids)):
             start = None
         frames_now = None if flying is None else flying[t]
-        now = None if frames_now is None else [
-            None if seq is None else [local[r] for r in seq] for seq in frames_now]
-        seqs = assign(durations, crew, start) if now is None else after_flying(
-            durations, crew, now)
+        now = (
+            None
+            if frames_now is None
+            else [None if seq is None else [local[r] for r in seq] for seq in frames_now]
+        )
+        seqs = assign(durations, crew, start) if now is None else after_flying(durations, crew, now)
         tt = timetable(seqs, durations, crew, [a for a, seq in enumerate(now or []) if seq])
         _put_on_airframes([out.routes[i] for i in ids], tt, member.name, start_time)
         schedule += _airframes_out(out, ids, seqs, tt, member.name, start_time)
-        left = crew if now is None else replace(  # a re-plan: the airframes not lost
-            crew, airframes=max(1, sum(seq is not None for seq in now)))
+        left = (
+            crew
+            if now is None
+            else replace(  # a re-plan: the airframes not lost
+                crew, airframes=max(1, sum(seq is not None for seq in now))
+            )
+        )
         bound = max(bound, lower_bound_s(durations, left))
         packs += tt.packs_used
         unflown += [out.routes[i] for j, i in enumerate(ids) if tt.start_s[j] >= NEVER]
@@ -96,8 +121,9 @@ def schedule_plan(layout: Layout, out: Plan, frames: list[Sequences] | None = No
     s.feasible = s.feasible and not s.violations
 
 
-def _put_on_airframes(routes: list[RouteOut], tt: Timetable, name: str,
-                      start_time: datetime | None) -> None:
+def _put_on_airframes(
+    routes: list[RouteOut], tt: Timetable, name: str, start_time: datetime | None
+) -> None:
     """Each route's airframe and sortie, and its steps from its take-off."""
     for j, route in enumerate(routes):
         if tt.airframe[j] < 0:  # a re-plan's route with every airframe of its type lost
@@ -116,34 +142,65 @@ def _put_on_airframes(routes: list[RouteOut], tt: Timetable, name: str,
                 step.departure_time = start_time + timedelta(seconds=step.departure_s)
 
 
-def _airframes_out(out: Plan, ids: list[int], seqs: Sequences, tt: Timetable, name: str,
-                   start_time: datetime | None) -> list[AirframeOut]:
+def _airframes_out(
+    out: Plan,
+    ids: list[int],
+    seqs: Sequences,
+    tt: Timetable,
+    name: str,
+    start_time: datetime | None,
+) -> list[AirframeOut]:
     def clock(s: float) -> datetime | None:
         return None if start_time is None or s >= NEVER else start_time + timedelta(seconds=s)
 
     frames = []
     for a, seq in enumerate(seqs):
-        sorties = [SortieOut(sortie=tt.place[j] + 1, uav=out.routes[ids[j]].uav,
-                             pack=tt.pack[j] + 1, start_s=tt.start_s[j], end_s=tt.end_s[j],
-                             start_time=clock(tt.start_s[j]), end_time=clock(tt.end_s[j]))
-                   for j in seq if tt.start_s[j] < NEVER]
+        sorties = [
+            SortieOut(
+                sortie=tt.place[j] + 1,
+                uav=out.routes[ids[j]].uav,
+                pack=tt.pack[j] + 1,
+                start_s=tt.start_s[j],
+                end_s=tt.end_s[j],
+                start_time=clock(tt.start_s[j]),
+                end_time=clock(tt.end_s[j]),
+            )
+            for j in seq
+            if tt.start_s[j] < NEVER
+        ]
         depot = out.routes[ids[seq[0]]].depot if seq else out.routes[ids[0]].depot
-        frames.append(AirframeOut(airframe=f"{name}-{a + 1}", uav_type=name, depot=depot,
-                                  sorties=sorties,
-                                  end_s=max((x.end_s for x in sorties), default=0.0)))
+        frames.append(
+            AirframeOut(
+                airframe=f"{name}-{a + 1}",
+                uav_type=name,
+                depot=depot,
+                sorties=sorties,
+                end_s=max((x.end_s for x in sorties), default=0.0),
+            )
+        )
     return frames
 
 
-def _schedule_violations(layout: Layout, unflown: list[RouteOut],
-                         makespan_s: float) -> list[Violation]:
-    out = [Violation(kind="schedule", subject=f"uav {r.uav}",
-                     detail=f"sortie {r.sortie} of {r.airframe}: no charged pack is left"
-                     if r.airframe is not None else "no airframe of its type is left "
-                     "(every one was lost)")
-           for r in unflown]
+def _schedule_violations(
+    layout: Layout, unflown: list[RouteOut], makespan_s: float
+) -> list[Violation]:
+    out = [
+        Violation(
+            kind="schedule",
+            subject=f"uav {r.uav}",
+            detail=f"sortie {r.sortie} of {r.airframe}: no charged pack is left"
+            if r.airframe is not None
+            else "no airframe of its type is left (every one was lost)",
+        )
+        for r in unflown
+    ]
     limit = layout.options.makespan_limit_s
     if limit is not None and makespan_s > limit * (1 + 1e-9):
-        out.append(Violation(kind="makespan_limit", subject="schedule",
-                             detail=f"the last airframe lands at {makespan_s:.1f} s, "
-                                    f"makespan_limit_s {limit:g}"))
+        out.append(
+            Violation(
+                kind="makespan_limit",
+                subject="schedule",
+                detail=f"the last airframe lands at {makespan_s:.1f} s, makespan_limit_s {limit:g}",
+            )
+        )
     return out

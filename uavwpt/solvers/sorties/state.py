@@ -29,8 +29,9 @@ class SortieState:
     frames: list[Sequences] = field(default_factory=list)
 
     @classmethod
-    def of(cls, costs: SortieCosts, routes: Sequence[Sequence[int]],
-           types: Sequence[int]) -> SortieState:
+    def of(
+        cls, costs: SortieCosts, routes: Sequence[Sequence[int]], types: Sequence[int]
+    ) -> SortieState:
         state = cls(costs, [], [])
         for r, t in zip(routes, types, strict=True):
             state.add_route(list(r), t)
@@ -57,9 +58,15 @@ class SortieState:
                     seq.remove(r)
 
     def copy(self) -> SortieState:
-        return SortieState(self.costs, list(self.routes), list(self.types), list(self.figures),
-                           list(self.dur), list(self.energy),
-                           [[list(s) for s in f] for f in self.frames])
+        return SortieState(
+            self.costs,
+            list(self.routes),
+            list(self.types),
+            list(self.figures),
+            list(self.dur),
+            list(self.energy),
+            [[list(s) for s in f] for f in self.frames],
+        )
 
     def live(self) -> list[int]:
         return [r for r, route in enumerate(self.routes) if route]
@@ -70,15 +77,18 @@ class SortieState:
     def airframe_ends(self, t: int) -> list[float]:
         crew = self.costs.types[t].crew
         if packs_bind(crew):
-            return timetable(self.frames[t], self.dur, crew).ends_by_airframe(
-                len(self.frames[t]))
+            return timetable(self.frames[t], self.dur, crew).ends_by_airframe(len(self.frames[t]))
         return [day_s(seq, self.dur, crew) for seq in self.frames[t]]
 
     def late_routes(self, limit_s: float) -> list[int]:
         """The sorties of airframes that land after limit_s."""
-        return [r for t in range(len(self.frames))
-                for a, e in enumerate(self.airframe_ends(t)) if e > limit_s + 1e-6
-                for r in self.frames[t][a]]
+        return [
+            r
+            for t in range(len(self.frames))
+            for a, e in enumerate(self.airframe_ends(t))
+            if e > limit_s + 1e-6
+            for r in self.frames[t][a]
+        ]
 
     def without(self, r: int, node: int) -> SortieState:
         out = self.copy()
@@ -92,24 +102,22 @@ class SortieState:
         keep = self.live()
         new = {r: i for i, r in enumerate(keep)}
         frames = [[[new[r] for r in seq if r in new] for seq in f] for f in self.frames]
-        return SortiePlan([self.routes[r] for r in keep], [self.types[r] for r in keep],
-                          frames)
+        return SortiePlan([self.routes[r] for r in keep], [self.types[r] for r in keep], frames)
 
 
 def two_opt(costs: SortieCosts, route: list[int], t: int) -> list[int]:
     """The route with segments reversed while one makes it shorter (first improvement)."""
-    seq = np.r_[costs.types[t].depot, np.asarray(route, dtype=np.int64),
-                costs.types[t].depot]
+    seq = np.r_[costs.types[t].depot, np.asarray(route, dtype=np.int64), costs.types[t].depot]
     d = costs.dist
     better = True
     while better:
         better = False
         for i in range(1, len(seq) - 2):
             a, b = seq[i - 1], seq[i]
-            c, e = seq[i + 1:-1], seq[i + 2:]
+            c, e = seq[i + 1 : -1], seq[i + 2 :]
             gain = d[a, b] + d[c, e] - d[a, c] - d[b, e]
             j = int(np.argmax(gain))
             if gain[j] > 1e-9:
-                seq[i:i + j + 2] = seq[i:i + j + 2][::-1].copy()
+                seq[i : i + j + 2] = seq[i : i + j + 2][::-1].copy()
                 better = True
     return [int(x) for x in seq[1:-1]]
