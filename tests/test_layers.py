@@ -2,7 +2,8 @@
 core or anything above it; the planning core nothing of the outputs (GeoJSON, missions),
 the benchmarks, the view, the service or the CLI; the outputs nothing above them; the
 view (the plan's page) nothing of the service, the CLI or the benchmarks; the service
-nothing of the benchmarks. The request and plan models' old homes in the core are gone."""
+nothing of the benchmarks. The request and plan models' old homes in the core are gone, and
+so are the plots' (they are outputs)."""
 
 import ast
 from pathlib import Path
@@ -70,7 +71,8 @@ def test_the_check_resolves_relative_imports():
     assert "uavwpt.solvers.routing.problem" in names
 
 
-# the models moved to uavwpt.schema (issue 23); solvers.layout keeps only the core's Layout
+# the models moved to uavwpt.schema, the plots to uavwpt.outputs; solvers.layout keeps only
+# the core's Layout
 GONE = (
     "uavwpt.solvers.plan",
     "uavwpt.solvers.params",
@@ -87,6 +89,8 @@ GONE = (
     "uavwpt.service.errors",
     "uavwpt.solvers.airspace.zones",
     "uavwpt.service.routes.geojson",
+    "uavwpt.solvers.plot",
+    "uavwpt.solvers.schedule_plot",
 )
 LAYOUT_OWN = {"Layout", "FleetMember", "PlanOptions", "MAX_GEO_RADIUS_M", "FAR_ZONE_M"}
 

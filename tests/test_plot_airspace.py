@@ -9,10 +9,10 @@ import matplotlib
 import numpy as np
 import pytest
 
+from uavwpt.outputs.plot import plot_plan
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.pipeline import plan_layout
-from uavwpt.solvers.plot import plot_plan
 
 matplotlib.use("Agg")
 

@@ -169,12 +169,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if sys.stdout.isatty() or (args.output and args.output != "-"):
         print(_summary_table(plan), file=sys.stdout if sys.stdout.isatty() else sys.stderr)
     if args.plot:
-        from .solvers.plot import plot_plan
+        from .outputs.plot import plot_plan
 
         plot_plan(req, plan, args.plot)
         print(f"wrote {args.plot}", file=sys.stderr)
         if any(f.uav.airframes is not None for f in req.fleet_list()):
-            from .solvers.schedule_plot import plot_schedule
+            from .outputs.schedule_plot import plot_schedule
 
             gantt = Path(args.plot).with_name(Path(args.plot).stem + "-schedule.png")
             plot_schedule(plan, gantt)

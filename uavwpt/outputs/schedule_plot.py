@@ -1,4 +1,4 @@
-"""A plan's schedule as a Gantt chart (issue 27): a row per airframe, a bar per sortie
+"""A plan's schedule as a Gantt chart: a row per airframe, a bar per sortie
 from take-off to landing (labelled with its uav and pack), the turnarounds and waits
 between them blank, the makespan and its lower bound as vertical lines."""
 
