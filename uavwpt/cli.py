@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 from .schema.errors import InvalidInput
 from .schema.request import parse_layout
 from .solvers.planners import PLANNERS, needs
+from .units import j_to_wh
 
 if TYPE_CHECKING:  # onnxruntime loads when a runtime is made
     from .solvers.slm.runtime import SlmRuntime
@@ -47,7 +48,7 @@ def _summary_table(plan) -> str:
                 str(len(r.hover_point_ids)),
                 f"{r.length_m:.1f}",
                 f"{r.data_mb:.2f}",
-                f"{r.energy_j.total / 3600:.3f}",
+                f"{j_to_wh(r.energy_j.total):.3f}",
                 f"{r.battery_used:.1%}",
             )
         )

@@ -16,6 +16,8 @@ from typing import Any
 import shapely
 
 DEFAULT_MARGIN_M = 10.0  # airspace.margin_m when the request gives none
+# its own constant, as the rest: the recount shares no code with the planner (uavwpt.units)
+J_PER_WH = 3600.0
 Point = tuple[float, float]
 
 
@@ -177,13 +179,13 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         out.total_length_m += length
         out.total_energy_j += energy
         reserve = uav.get("reserve_pct", 0.0)
-        pack = uav["battery_wh"] * 3600 if start is None else start.battery_j
-        usable = pack - uav["battery_wh"] * 3600 * reserve / 100
+        pack = uav["battery_wh"] * J_PER_WH if start is None else start.battery_j
+        usable = pack - uav["battery_wh"] * J_PER_WH * reserve / 100
         if energy > usable * (1 + 1e-9):
             less = f" less its {reserve:g}% reserve" if reserve else ""
             out.problems.append(
-                f"UAV {r['uav']}: {energy / 3600:.3f} Wh over the battery"
-                f"{' left' if start else ''}{less} ({usable / 3600:.3f} Wh)"
+                f"UAV {r['uav']}: {energy / J_PER_WH:.3f} Wh over the battery"
+                f"{' left' if start else ''}{less} ({usable / J_PER_WH:.3f} Wh)"
             )
         on_board = 0.0 if start is None else start.data_mb
         if data + on_board > uav["storage_mb"] * (1 + 1e-9):
@@ -220,7 +222,7 @@ def _in_flight(request: dict[str, Any], route: dict) -> _Start | None:
         if pos.get("x") is not None
         else (route["steps"][0]["x"], route["steps"][0]["y"])
     )
-    return _Start(xy, state["battery_left_wh"] * 3600, state.get("data_mb", 0.0))
+    return _Start(xy, state["battery_left_wh"] * J_PER_WH, state.get("data_mb", 0.0))
 
 
 def _flown_legs(route: dict, pts: list[Point]) -> tuple[list[list[Point]], str | None]:
@@ -398,7 +400,7 @@ def _recount_steps(
     ids = iter(route["hover_point_ids"])
     where = [legs[0][0], *(p for leg in legs for p in leg[1:])]  # one per step
     problems = []
-    battery = uav["battery_wh"] * 3600 if start is None else start.battery_j
+    battery = uav["battery_wh"] * J_PER_WH if start is None else start.battery_j
     dist = energy = 0.0
     data = 0.0 if start is None else start.data_mb
     t = steps[0]["arrival_s"] if steps else 0.0  # a sortie: when its airframe takes off
@@ -445,7 +447,7 @@ def _recount_steps(
     return problems
 
 
-# The schedule (issue 27): every route flown once as a sortie of an airframe of its type,
+# The schedule: every route flown once as a sortie of an airframe of its type,
 # no airframe flying two sorties at once nor taking off before its turnaround is over,
 # each sortie as long as its route, no pack flying two sorties without its recharge between
 # them (nor twice when packs are not recharged), no more airframes or packs than the

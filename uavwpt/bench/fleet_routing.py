@@ -44,6 +44,7 @@ from ..solvers.pipeline import (
 )
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
+from ..units import j_to_wh
 from . import publish
 from .machine import machine
 
@@ -119,8 +120,8 @@ def fleet_layout_rows(
                 "seed": seed,
                 "solver": solver,
                 "time_s": dt,
-                "energy_wh": ev.total.total / 3600,
-                "recount_wh": rc.total_energy_j / 3600,
+                "energy_wh": j_to_wh(ev.total.total),
+                "recount_wh": j_to_wh(rc.total_energy_j),
                 "routes": len(routes),
                 "uavs": {m.name: types.count(t) for t, m in enumerate(layout.fleet)},
                 "stopped_by": getattr(res, "stopped_by", "time_limit"),

@@ -41,6 +41,7 @@ from ..solvers.replanning.replanner import (
     off_routes,
     route_search,
 )
+from ..units import j_to_wh
 from . import publish
 from .airspace import paper_body
 from .machine import machine
@@ -274,7 +275,7 @@ def table(rows: list[dict[str, Any]]) -> str:
     ]
     for r in rows:
         out.append(
-            f"| {r['seed']} | {r['event']} | {r['energy_j'] / 3600:.3f} | "
+            f"| {r['seed']} | {r['event']} | {j_to_wh(r['energy_j']):.3f} | "
             f"{r['changes']} ({r['moved']}) | {r['p50_ms']:.1f} / "
             f"{_ms(r['service_p50_ms'])} | {r['feasible']} | "
             f"{_gap(r, 'scratch')} | {_gap(r, 'pyvrp')} | {_gap(r, 'pyvrp_warm')} |"

@@ -30,6 +30,7 @@ from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import elkai_route, pyvrp_routes, vroom_routes
+from ..units import j_to_wh, mah_to_wh
 from . import publish
 from .machine import machine
 
@@ -56,7 +57,7 @@ def make_instance(
     return instance_of(req, k, seed)
 
 
-SMALL_PACK_WH = 2.550 * 3.7  # the paper's 2550 mAh at one cell's 3.7 V
+SMALL_PACK_WH = mah_to_wh(2550, 3.7)  # the paper's 2550 mAh at one cell's 3.7 V
 
 
 def battery_instance(name: str, seed: int) -> BenchInstance:
@@ -128,7 +129,7 @@ def score(
     rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
     return {
         "length_m": ev.total_length_m,
-        "energy_wh": ev.total.total / 3600,
+        "energy_wh": j_to_wh(ev.total.total),
         "uavs": len(routes),
         "feasible": ev.feasible and rc.feasible,
         "evaluator_feasible": ev.feasible,

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from ..schema.params import J_PER_WH
 from ..schema.plan import Plan, RouteOut, Step
+from ..units import j_to_wh
 
 
 def fleet_state_at(plan: Plan, t_s: float) -> list[dict[str, Any]]:
@@ -60,7 +60,7 @@ def _flying(route: RouteOut, steps: list[Step], t_s: float, geographic: bool) ->
         "route": route.uav,
         "status": "flying",
         "position": position,
-        "battery_left_wh": battery / J_PER_WH,
+        "battery_left_wh": j_to_wh(battery),
         "data_mb": data,
         "done": done,
     }

@@ -6,8 +6,10 @@ import math
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from ..units import J_PER_WH as J_PER_WH  # re-exported: the schema's users read it here
+from ..units import mah_to_wh, wh_to_j
+
 BITS_PER_MB = 8e6  # 1 MB = 10^6 bytes
-J_PER_WH = 3600.0
 
 
 class UavParams(BaseModel):
@@ -17,7 +19,7 @@ class UavParams(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
     battery_wh: float = Field(
-        2.550 * 11.1,
+        mah_to_wh(2550, 11.1),
         strict=True,
         gt=0,
         le=1e6,
@@ -89,7 +91,7 @@ class UavParams(BaseModel):
 
     @property
     def battery_j(self) -> float:
-        return self.battery_wh * J_PER_WH
+        return wh_to_j(self.battery_wh)
 
     @property
     def usable_j(self) -> float:

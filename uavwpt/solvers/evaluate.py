@@ -8,9 +8,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..schema.params import J_PER_WH, Params
+from ..schema.params import Params
 from ..schema.plan import EnergyParts, Step, Violation
 from ..schema.request import Id
+from ..units import j_to_wh
 from .airspace.legs import Legs
 from .allocation import allocate, collect_s
 from .channel import (
@@ -46,7 +47,7 @@ def route_violations(
             Violation(
                 kind="battery",
                 subject=subject,
-                detail=f"needs {energy_j / J_PER_WH:.3f} Wh of {battery_j / J_PER_WH:.3f} Wh",
+                detail=f"needs {j_to_wh(energy_j):.3f} Wh of {j_to_wh(battery_j):.3f} Wh",
             )
         )
     if data_mb > storage_mb * (1 + REL_TOL):

@@ -7,9 +7,10 @@ from typing import Any
 
 import numpy as np
 
-from ..schema.params import J_PER_WH, Params
+from ..schema.params import Params
 from ..schema.reasons import Reason, battery_reason
 from ..schema.request import Id
+from ..units import j_to_wh
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .clustering import lowest_loss_labels, ls_fcm, polish_centres
@@ -167,8 +168,8 @@ def _alone_reason(
         )
     flight = float(_out_back_j(layout, xy[k : k + 1], params)[0])
     return battery_reason(
-        f"hover energy {energy_j / J_PER_WH:.2f} Wh plus the flight there "
-        f"and back ({flight / J_PER_WH:.2f} Wh) exceeds one battery",
+        f"hover energy {j_to_wh(energy_j):.2f} Wh plus the flight there "
+        f"and back ({j_to_wh(flight):.2f} Wh) exceeds one battery",
         flight > params.uav.usable_j,
     )
 
@@ -347,7 +348,7 @@ def choose_hover_points(layout: Layout) -> HoverPoints:
             layout, xy, data, alloc.hover_energy_j, params
         )
         total += 1e12 * len(unassigned)  # never prefer leaving IoTDs out
-        tried.append(f"K0={k}->{xy.shape[0]}: {total / J_PER_WH:.2f} Wh")
+        tried.append(f"K0={k}->{xy.shape[0]}: {j_to_wh(total):.2f} Wh")
         if best is None or total < best[0]:
             best = (total, k, (xy, labels, unassigned, solved))
     assert best is not None

@@ -10,7 +10,7 @@ import numpy as np
 from pydantic import TypeAdapter
 
 from .. import __version__
-from ..schema.params import J_PER_WH, UavParams
+from ..schema.params import UavParams
 from ..schema.plan import (
     AirspaceOut,
     AllocationOut,
@@ -29,6 +29,7 @@ from ..schema.plan import (
 )
 from ..schema.reasons import Reason
 from ..schema.request import DEFAULT_TIME_LIMIT_S, LayoutRequest
+from ..units import j_to_wh
 from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
 from .allocation import Allocation, allocate
@@ -455,7 +456,7 @@ def build_plan(
         for r, route in enumerate(routes)
     ]
     iotd_geo = _geo(layout, layout.xy)
-    wh = EnergyParts(**{k: v / J_PER_WH for k, v in ev.total.model_dump().items()})
+    wh = EnergyParts(**{k: j_to_wh(v) for k, v in ev.total.model_dump().items()})
     summary = Summary(
         uav_count=len(routes),
         hover_point_count=len(hover_points),

@@ -11,7 +11,8 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from ..schema.errors import InvalidInput
-from ..schema.params import J_PER_WH, Params
+from ..schema.params import Params
+from ..units import j_to_wh
 from .evaluate import energy_of_length_j
 from .layout import Layout
 from .progress import SearchProgress, SearchReport, StageReport
@@ -64,7 +65,7 @@ def search_reporter(
                 "elapsed_s": round(p.elapsed_s, 3),
                 "iteration": p.iterations,
                 "best_length_m": round(p.best_length_m, 3),
-                "best_energy_wh": round(energy / J_PER_WH, 6),
+                "best_energy_wh": round(j_to_wh(energy), 6),
             },
         )
 

@@ -9,9 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..schema.errors import InvalidInput
-from ..schema.params import J_PER_WH
 from ..schema.request import LayoutRequest
 from ..schema.zones import vertex_count, zone_list
+from ..units import j_to_wh
 from .channel import flight_energy_j
 from .layout import Layout
 from .planners import planner_for
@@ -125,5 +125,5 @@ def check_reachable(layout: Layout) -> None:
                 loc,
                 f"{u.battery_wh} Wh{less} cannot reach the nearest IoTD "
                 f"({nearest:.1f} m from its depot) and come back: that "
-                f"flight alone needs {need / J_PER_WH:.3f} Wh",
+                f"flight alone needs {j_to_wh(need):.3f} Wh",
             )

@@ -9,7 +9,7 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
-from ...schema.params import J_PER_WH
+from ...units import j_to_wh, wh_to_j
 from ..routing.problem import RoutingProblem, energy_of_metres
 
 KEPT_PROBLEMS = 8  # the instance and its regions' sub-instances of a loop or two
@@ -76,7 +76,7 @@ class Instance(BaseModel):
             np.array([h.data_mb for h in pts]),
             np.array([h.energy_j for h in pts]),
             self.storage_mb,
-            self.battery_wh * J_PER_WH,
+            wh_to_j(self.battery_wh),
             self.flight_j_per_m,
             self.max_uavs,
             dist=self._dist(),
@@ -108,7 +108,7 @@ class Instance(BaseModel):
                 )
                 for i in range(1, problem.n_hovers + 1)
             ],
-            battery_wh=float(energy_of_metres(problem.cap_len, flight_j_per_m)) / J_PER_WH,
+            battery_wh=j_to_wh(float(energy_of_metres(problem.cap_len, flight_j_per_m))),
             storage_mb=float(problem.cap_data),
             flight_j_per_m=flight_j_per_m,
             max_uavs=problem.max_routes,

@@ -12,7 +12,8 @@ import numpy as np
 from mcp.server import MCPServer
 from mcp.server.mcpserver.utilities.types import Image
 
-from ...schema.params import DEFAULT_PARAMS, J_PER_WH
+from ...schema.params import DEFAULT_PARAMS
+from ...units import j_to_wh, wh_to_j
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..clustering import ls_fcm
@@ -63,7 +64,7 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
     violations += [f"hover point {i} visited {seen[i]} times" for i in duplicated]
     violations += [f"unknown hover point {i}" for i in bad]
     figures = []
-    battery_j = instance.battery_wh * J_PER_WH
+    battery_j = wh_to_j(instance.battery_wh)
     found = []
     for r, route in enumerate(routes):
         route = [i for i in route if 1 <= i <= k]
@@ -75,7 +76,7 @@ def evaluate_routes(instance: Instance, routes: list[list[int]]) -> Evaluation:
         figures.append(
             RouteFigures(
                 length_m=length,
-                energy_wh=energy / J_PER_WH,
+                energy_wh=j_to_wh(energy),
                 data_mb=data,
                 battery_used=energy / battery_j,
                 storage_used=data / instance.storage_mb,

@@ -10,8 +10,9 @@ from dataclasses import replace
 import numpy as np
 import shapely
 
-from ...schema.params import J_PER_WH, Params
+from ...schema.params import Params
 from ...schema.reasons import Reason
+from ...units import j_to_wh
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..hover_points import HoverPoints, p1_key
@@ -56,8 +57,8 @@ def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:
                     "in_no_fly_zone",
                     f"{d:.0f} m from the nearest allowed "
                     f"hover position (zone {_zone_of(layout, i)}): alone "
-                    f"its hover there needs {e / J_PER_WH:.1f} Wh of a "
-                    f"{battery / J_PER_WH:.1f} Wh battery",
+                    f"its hover there needs {j_to_wh(e):.1f} Wh of a "
+                    f"{j_to_wh(battery):.1f} Wh battery",
                 )
                 labels[i] = -1
                 dropped += 1

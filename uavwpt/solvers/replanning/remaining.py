@@ -13,6 +13,7 @@ import numpy as np
 from ...schema.ids import Id
 from ...schema.plan import Dropped, FinishedRoute, Joined
 from ...schema.reasons import Reason
+from ...units import wh_to_j
 from ..airspace.hover import keep_clear
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
@@ -176,7 +177,7 @@ def _vehicle(
         else:
             xy = np.array([pos.x, pos.y], float)
         assert st.battery_left_wh is not None
-        v.start = RouteStart(xy, st.battery_left_wh * 3600.0, st.data_mb)
+        v.start = RouteStart(xy, wh_to_j(st.battery_left_wh), st.data_mb)
         v.was_at_s = _time_at(route, set(st.done), xy, layout.fleet[t].params.uav.speed_mps)
     return v
 
