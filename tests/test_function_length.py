@@ -1,5 +1,5 @@
 """Every function of the planning core, the service, the schema and the outputs is at most
-60 lines (issue 23: a longer one does several things; split it where its parts have
+60 lines (a longer one does several things; split it where its parts have
 names)."""
 
 import ast

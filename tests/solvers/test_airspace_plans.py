@@ -56,7 +56,9 @@ def metric_zones(plan):
 
 
 def check_clear(body, plan, reserve_pct=0.0):
-    """What the issue asks of every zone plan, by shapely alone."""
+    """What every zone plan must hold, checked by shapely alone: legs and hover points the
+    margin clear of the zones, each route within its battery less the reserve, every IoTD
+    served or listed."""
     margin = (body.get("airspace") or {}).get("margin_m", 10.0)
     zones = metric_zones(plan)
     tol = 1e-6

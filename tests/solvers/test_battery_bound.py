@@ -99,7 +99,7 @@ def test_no_route_over_battery_or_storage(req, method):
 
 
 def test_remote_sensor_layout_is_flown_whole():
-    """The issue's way in: 200 uniform IoTDs and one at (6500, 500), auto K. The savings
+    """A sensor far out: 200 uniform IoTDs and one at (6500, 500), auto K. The savings
     start, the first descent and every later step keep each route within the battery."""
     from uavwpt.schema.request import HoverPointSpec
     from uavwpt.solvers.layout import Layout

@@ -1,4 +1,4 @@
-"""Re-planning in flight (issue 25): each event alone and together, in metres and lat/lon,
+"""Re-planning in flight: each event alone and together, in metres and lat/lon,
 with a fleet of two depots; what is served stays served, flying UAVs get home, nothing is
 lost silently, and the no-change re-plan is the previous plan."""
 

@@ -329,9 +329,8 @@ def main(args: argparse.Namespace) -> int:
     )  # compile or load every kernel outside the timings
     rows: list[dict] = []
     seeds = range(1, args.instances + 1)
-    # the fast rows first: minutes of PyVRP at full load leave a 2-core VM slower for a while
-    # (seed 3's fast row after seed 2's PyVRP 60 s runs: +21.7 and +21.9 ms in two runs,
-    # after 2 s runs +10.3 ms)
+    # the fast rows first: minutes of PyVRP at full load leave a 2-core VM slower for a while,
+    # which the fast rows' timings would carry (docs/measured.md)
     parts: list[Callable[[int], list[dict]]] = [
         lambda s: [fast_rows(s, args.requests)],
         lambda s: [scale_row(s)],

@@ -1,4 +1,4 @@
-"""`uavwpt bench sorties`: fewer airframes than routes (issue 27).
+"""`uavwpt bench sorties`: fewer airframes than routes.
 
 The paper's layout (500 IoTDs around 100 centres, K=100, the default UAV: storage binds)
 planned whole by the pipeline for 2 and 3 airframes (turnaround 120 s, packs unlimited)

@@ -1,8 +1,9 @@
 """PyVRP's multi-trip plan of the sorties bench's layouts, as a reference: one vehicle a
 airframe, the depot a reload depot (a reload resets the load, storage, never a battery:
-PyVRP issue 642), the turnaround its service time; minimum flight length (energy: the
-hovers are fixed), optionally within a shift (a makespan). Its trips are the sorties, each
-checked against the battery by the evaluator and the recount like any plan."""
+github.com/PyVRP/PyVRP/issues/642), the turnaround its service time; minimum flight
+length (energy: the hovers are fixed), optionally within a shift (a makespan). Its trips
+are the sorties, each checked against the battery by the evaluator and the recount like
+any plan."""
 
 from __future__ import annotations
 

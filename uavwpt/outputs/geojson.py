@@ -73,7 +73,7 @@ class RouteProperties(BaseModel):
     energy_j: EnergyParts = Field(description="flight, hover, transfer and total, J")
     battery_used: float
     data_mb: float
-    airframe: str | None = Field(None, description="the drone flying it (issue 27)")
+    airframe: str | None = Field(None, description="the drone flying it")
     sortie: int | None = Field(None, description="its place among the airframe's sorties")
     start_s: float | None = Field(None, description="take-off, s from the mission's start")
 

@@ -1,4 +1,4 @@
-"""A route of a plan named by its airframe and sortie (issue 27), for the missions."""
+"""A route of a plan named by its airframe and sortie, for the missions."""
 
 from __future__ import annotations
 

@@ -51,7 +51,7 @@ class UavParams(BaseModel):
         description="the share of the battery a route must not use "
         "(landing reserve); 0: the paper's full battery",
     )
-    # sorties (issue 27): how many drones of the type fly the routes, one after another
+    # sorties: how many drones of the type fly the routes, one after another
     airframes: int | None = Field(
         None,
         strict=True,

@@ -425,8 +425,8 @@ def parse_layout(
     body: bytes | str | dict[str, Any], max_bytes: int = MAX_BODY_BYTES
 ) -> LayoutRequest:
     """Validate a request body; raise InvalidInput naming every bad field. Text is parsed
-    and validated in one pass (pydantic's JSON parser: a re-plan's 0.2 MB body in 7 ms
-    rather than 17 ms through json.loads)."""
+    and validated in one pass by pydantic's JSON parser, with no json.loads before it
+    (docs/measured.md: what that saves on a re-plan's body)."""
     if isinstance(body, bytes | str):
         size = len(body.encode() if isinstance(body, str) else body)
         if size > max_bytes:

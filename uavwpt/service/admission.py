@@ -79,8 +79,8 @@ PLAN_PATHS = ("/v1/plan", "/plan")
 class ShedEarly:
     """While fast mode is full, a POST /plan not marked `"mode": "quality"` is answered 429
     from its raw bytes, before any JSON parsing or validation: under overload the refusals
-    must cost next to nothing, or they starve the plans being made (measured: parsing
-    170 refused 500-IoTD bodies a second took the planners' CPU on 2 cores). "Full" counts
+    must cost next to nothing, or parsing the refused bodies takes the CPU the plans being
+    made need (docs/measured.md). "Full" counts
     the requests already let in and still being parsed, so that a burst (96 clients at
     once) is not parsed whole before the first of it reaches a thread. Quality requests go
     through (their queue has its own bound)."""

@@ -11,9 +11,8 @@ from ..solvers.prepare import clustering_work
 
 AUTO_FAST_TIME_S = 2.0
 AUTO_FAST_MAX_K = 200
-# LS-FCM's cost per IoTD x hover point with a margin: measured 1.3e-7 s at 500 x 100
-# (`uavwpt bench fast`), 3.6e-7 s at 2500 x 500 and 6.7e-7 s at 5000 x 1000 (`uavwpt
-# bench scale`) on a 2-core EPYC; the auto-K search runs it about four times
+# LS-FCM's cost per IoTD x hover point, above what `uavwpt bench fast` and `bench scale`
+# measure at every size (docs/measured.md); the auto-K search runs it about four times
 CLUSTER_S_PER_UNIT = 1e-6
 AUTO_K_RUNS = 4
 

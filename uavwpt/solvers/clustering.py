@@ -11,11 +11,11 @@ from a table over the horizontal distance r (`LossTable`: linear interpolation o
 of 65536 steps up to the layout's diameter, rounded up to a power of two metres, cached),
 so a pair costs a few nanoseconds (and no division) instead of a logarithm, three
 exponentials and an arctan. Within NEAR_STEPS of the UAV, where the slope grows like 1/r,
-it is read as r x slope and divided by r (at least 1 cm, as in `_loss_and_slope`); a
-sweep at K=100 takes 0.27 ms (it was 0.46 ms with the division per pair, measured
-side by side on a 2-core EPYC). Against the formula, for a table reaching
-2048 m (layouts up to 1.4 km square): under 1e-5 relative error for both at the paper's
-altitude (tests/solvers/test_clustering.py); the error grows with the square of the step.
+it is read as r x slope and divided by r (at least 1 cm, as in `_loss_and_slope`), so
+that no pair pays a division (docs/measured.md: a sweep's time with and without).
+Against the formula, for a table reaching 2048 m (layouts up to 1.4 km square): under
+1e-5 relative error for both at the paper's altitude (tests/solvers/test_clustering.py);
+the error grows with the square of the step.
 """
 
 from __future__ import annotations
@@ -167,8 +167,8 @@ def _sweep_sums(xy, centres, step, table, fuzzifier, num, den):
 
 def _sweep(xy: np.ndarray, centres: np.ndarray, table: LossTable, fuzzifier: float) -> np.ndarray:
     """One FCM sweep: the centres' fixed-point step from the memberships of every IoTD
-    (an empty cluster keeps its centre). Split over two threads it was slower on the
-    2-core machine: waking a thread costs about what half a K=100 sweep does."""
+    (an empty cluster keeps its centre). One thread: a sweep is too short for a second
+    thread to pay for its wake-up (docs/measured.md)."""
     k = centres.shape[0]
     num, den = np.zeros((k, 2)), np.zeros(k)
     _sweep_sums(xy, centres, table.step_m, table.sweep_values, fuzzifier, num, den)
@@ -250,9 +250,8 @@ def ls_fcm(
     max_iter: int = 100,
 ) -> Clustering:
     """Cluster IoTDs at xy (n, 2) into at most k hover points; empty clusters are dropped.
-    Sweeps until no centre moves tol_m (5 cm: on ten 500-IoTD layouts the plans' energy
-    within 0.4% of 1 cm's, mixed in sign, in 15-23 sweeps instead of 21-36; at 20 cm one
-    uniform layout's rose 5.7%)."""
+    Sweeps until no centre moves tol_m (5 cm: fewer sweeps than 1 cm for about the same
+    plans, where 20 cm costs energy; docs/measured.md)."""
     n = xy.shape[0]
     k = max(1, min(k, n))
     xy = np.ascontiguousarray(xy, dtype=float)

@@ -45,7 +45,7 @@ class PlanOptions:
     seed: int
     agentic_config: str
     start_time: datetime | None  # take-off: the steps' clock times
-    objective: str = "energy"  # energy | makespan (issue 27: sorties)
+    objective: str = "energy"  # energy | makespan (sorties)
     makespan_limit_s: float | None = None
     makespan_tolerance_pct: float = 0.0  # the energy phase's slack on the best makespan
 
@@ -222,7 +222,7 @@ def _explicit_labels(points: list[ExplicitHoverPoint], ids: list[Id]) -> np.ndar
 def _zones_in_frame(req: LayoutRequest, layout: Layout) -> list[Zone]:
     """The request's zones in the planning frame, checked and projected. A service is sent
     the same zones again and again: the last few projections are kept, keyed by the zones
-    as given and the frame (2.5 ms of a fast plan with ten zones)."""
+    as given and the frame, so that a repeated set is not projected again."""
     zones = zone_list(req.no_fly_zones)
     if not zones:
         return []

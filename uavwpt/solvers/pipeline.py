@@ -530,8 +530,8 @@ def _allocations_out(
     ev: PlanEvaluation,
     iotd_geo: list[dict[str, float | None]],
 ) -> list[AllocationOut]:
-    """Every served IoTD's hover point and times, validated as one list (a model per IoTD
-    built one by one was 2 ms of a 35 ms plan at 500 IoTDs)."""
+    """Every served IoTD's hover point and times, validated as one list (cheaper than a model
+    per IoTD built one by one; docs/measured.md)."""
     served = np.flatnonzero(labels >= 0)
     hover_of = labels[served]
     return _ALLOCATIONS.validate_python(

@@ -19,7 +19,8 @@ from dataclasses import dataclass, field
 
 from numba.core import event
 
-# a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`, README)
+# a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`,
+# docs/cold-start.md)
 COLD_COMPILE_S = 100
 
 

@@ -120,7 +120,7 @@ async def post_plan(
         metrics.observe_stages(plan.summary.timings_ms, plan.summary.solver.model)
         metrics.observe_plan(plan.summary, "fast")
         headers = {"x-uavwpt-mode": "fast", "Vary": "Accept"}
-        if wants_geojson(request.headers.get("accept")):  # ~20 ms at 500 IoTDs: off the loop
+        if wants_geojson(request.headers.get("accept")):  # CPU work: off the event loop
             return await asyncio.get_running_loop().run_in_executor(
                 None, geojson_response, plan, "", headers
             )

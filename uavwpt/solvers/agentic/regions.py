@@ -17,7 +17,7 @@ import numpy as np
 
 from ..routing.problem import RoutingProblem
 
-REGION_HOVER_POINTS = 150  # about the size where the core search converges in ~0.1 s
+REGION_HOVER_POINTS = 150  # a region the core search converges on quickly (docs/measured.md)
 DECOMPOSE_ABOVE = 300  # hover points: above this, rounds work on regions
 
 

@@ -1,6 +1,6 @@
-"""The legs' inner loops in numba: which segments touch a set of polygons (shapely's
-vectorised intersects took 3.4-4.7 s for the 500 500 legs of K=1000 against 50 zones; this
-loop about a tenth of that, see docs/bench-airspace.md), and the shortest way from a point
+"""The legs' inner loops in numba: which segments touch a set of polygons (a loop
+over each segment's polygon edges, in place of shapely's vectorised intersects: the
+times of both are in docs/airspace.md), and the shortest way from a point
 to each corner and from one end of a blocked leg to the other through the corners."""
 
 from __future__ import annotations

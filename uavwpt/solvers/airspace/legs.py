@@ -328,6 +328,6 @@ def airspace_obstacles(zones: list[shapely.Geometry], margin_m: float) -> Obstac
     return made
 
 
-KEPT_ZONE_SETS = 8  # at most ~12 MB each at 1000 corners (the corner distances, V x V)
+KEPT_ZONE_SETS = 8  # each holds its corner distances, V x V floats for V corners
 _KEPT: OrderedDict[tuple, Obstacles] = OrderedDict()
 _KEPT_LOCK = threading.Lock()

@@ -14,15 +14,15 @@ cost change (0.0 when none); the caller then brings the route state up to date w
 
 One type: rtype is None. numba then compiles a second version of every kernel in which
 the type branches below are gone (`if rtype is None` is decided at compile time), so a
-single-type search runs the arithmetic it ran before fleets existed: carrying the types
-cost it 25% (measured).
+single-type search carries none of the types' arithmetic (docs/measured.md: what it would
+cost).
 
 Every function here but `new_state` is compiled without NRT (`_nrt=False`: no reference
 counting), and the moves but 2-opt* are inlined into the descent (`inline="always"`). A
-move called with NRT cost ~50 ns per pair in reference counts of its array arguments, more
-than the move itself: the descent ran 1.8x slower than as one function. Without NRT a call
-costs less: 2-opt* called, not inlined, is as fast and halves the descent's compile; all
-four called ran the ILS 30% slower (`docs/cold-start.md`).
+move called with NRT pays reference counts of its array arguments on every pair, more
+than the move itself. Without NRT a call costs less: 2-opt* called, not inlined, is as
+fast and halves the descent's compile, while all four called slow the ILS down
+(`docs/cold-start.md`, `docs/measured.md`).
 """
 
 from __future__ import annotations
@@ -490,8 +490,8 @@ def tails_try(
     )
 
 
-# not inlined into the descent (the other moves are): half the descent's compile (54 -> 32 s
-# CPU per version), no slower (K=1000, 3000 ILS iterations: 6.3-6.9 s CPU either way)
+# not inlined into the descent (the other moves are): it halves the descent's compile and
+# runs as fast (docs/cold-start.md)
 @njit(cache=True, nogil=True, _nrt=False)
 def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc):
     """Between two routes: cut both next to u and v and rejoin them to create edge (u, v),
@@ -514,7 +514,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
     best = -EPS
     q1 = q2 = -1
     flip = False
-    # the four ways, unrolled (as a loop the descent ran 12% slower): cut after u and
+    # the four ways, unrolled (a loop is slower; docs/measured.md): cut after u and
     # before v, cut before u and after v, then the same two with both pieces reversed
     delta = tails_try(
         ru,

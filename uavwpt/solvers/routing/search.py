@@ -25,15 +25,11 @@ log = logging.getLogger(__name__)
 class HeuristicParams:
     """The heuristic's tuning numbers. Chosen by a sweep over restarts, patience and
     neighbourhood (restarts 1-3, 0.25-10 iterations per hover point, 8-16 neighbours) on
-    six K=100 instances and two K=1000 ones, then: the patience halved where storage binds
-    (eight K=100 paper layouts: 0.36% over the best known plans, 216 iterations for the
-    longest run, was 0.14% in 360) and doubled where the battery binds (fourteen
-    battery-bound layouts: 0.15%, was 0.28%); ruins up to 60 hover points (K=500, five
-    seeds: 0.14% over PyVRP at 240 s, was 0.35% with 30). Fleets: each route priced at
-    0.3% of a greedy plan's energy (`fleet_route_cost`) and two starts side by side from
-    150 hover points (8 seeds of the fleet bench's layouts: 0.15-0.18% over the best plan found,
-    was 0.24-0.43%; docs/measured.md). `uavwpt bench fast`, `bench routing --layouts
-    battery|fleet`, `bench scale`."""
+    K=100 and K=1000 instances, then: the patience halved where storage binds and doubled
+    where the battery binds, ruins up to 60 hover points, and for fleets each route priced
+    at 0.3% of a greedy plan's energy (`fleet_route_cost`) with two starts side by side
+    from 150 hover points; what each choice gave is in docs/measured.md. `uavwpt bench
+    fast`, `bench routing --layouts battery|fleet`, `bench scale`."""
 
     neighbours: int = 12  # granular neighbourhood of the descent
     temperature: float = 0.01  # start temperature: this share of the length / sqrt(n)
@@ -131,9 +127,8 @@ class HeuristicParams:
         edge, or beyond it): more starts and, for the first run (from savings) where
         storage binds, more patience. Every route then flies the same long way out and
         back and the routes are long thin petals that a ruin of neighbours rarely
-        re-cuts: on the paper's K=100 layouts with the depot at the middle of an edge
-        the default search lands 1.7-2.9% above PyVRP 30 s (0.0-0.8% with it in the
-        middle), with or without no-fly zones (docs/airspace.md)."""
+        re-cuts, so the default search lands further from PyVRP's plans there than
+        from a depot in the middle, with or without no-fly zones (docs/airspace.md)."""
         return dataclasses.replace(
             self,
             restarts=max(self.restarts, self.off_centre_restarts),

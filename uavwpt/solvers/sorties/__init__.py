@@ -1,4 +1,4 @@
-"""Sorties (issue 27): fewer airframes than routes, each airframe flying its sorties one
+"""Sorties: fewer airframes than routes, each airframe flying its sorties one
 after another with a pack swap between them; the schedule per airframe and the makespan
 objective."""
 
