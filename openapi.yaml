@@ -611,7 +611,7 @@ paths:
                                 anyOf:
                                 - type: string
                                 - type: 'null'
-                                description: the drone flying it (issue 27)
+                                description: the drone flying it
                                 title: Airframe
                               sortie:
                                 anyOf:
@@ -1058,7 +1058,7 @@ paths:
                                 anyOf:
                                 - type: string
                                 - type: 'null'
-                                description: the drone flying it (issue 27)
+                                description: the drone flying it
                                 title: Airframe
                               sortie:
                                 anyOf:
@@ -1915,7 +1915,7 @@ paths:
                                 anyOf:
                                 - type: string
                                 - type: 'null'
-                                description: the drone flying it (issue 27)
+                                description: the drone flying it
                                 title: Airframe
                               sortie:
                                 anyOf:
@@ -2364,7 +2364,7 @@ paths:
                                 anyOf:
                                 - type: string
                                 - type: 'null'
-                                description: the drone flying it (issue 27)
+                                description: the drone flying it
                                 title: Airframe
                               sortie:
                                 anyOf:
@@ -2850,7 +2850,7 @@ paths:
                                 - type: string
                                 - type: 'null'
                                 title: Airframe
-                                description: the drone flying it (issue 27)
+                                description: the drone flying it
                               sortie:
                                 anyOf:
                                 - type: integer
@@ -4157,7 +4157,7 @@ components:
           - type: 'null'
           title: Callback Url
           description: 'quality jobs: POST the job view here when it ends (signed;
-            see the README''s callbacks section); a fast answer has none'
+            see Callbacks in docs/service.md); a fast answer has none'
         start_time:
           anyOf:
           - type: string
@@ -5626,7 +5626,7 @@ components:
           - data_lost
           - makespan_limit
           title: Code
-          description: why, as a stable code (see the README's table)
+          description: why, as a stable code (docs/codes.md)
         reason:
           type: string
           title: Reason

@@ -1,4 +1,4 @@
-"""The plan JSON (README "The plan"), as pydantic models."""
+"""The plan JSON (docs/plan.md), as pydantic models."""
 
 from __future__ import annotations
 
@@ -144,7 +144,7 @@ class Unassigned(GeoPoint):
     id: Id = Field(description="the IoTD's id")
     x: float | None = Field(None, description="the IoTD's position")
     y: float | None = None
-    code: ReasonCode = Field(description="why, as a stable code (see the README's table)")
+    code: ReasonCode = Field(description="why, as a stable code (docs/codes.md)")
     reason: str = Field(description="why, in words")
     hover_point_id: Id | None = Field(
         None,

@@ -1,6 +1,6 @@
 """Why something is left out of a plan, or wrong with it: stable codes a client can
 match on, each with a sentence for people. The codes are part of the API (the OpenAPI
-enums and the README's table come from here)."""
+enums and the tables of docs/codes.md come from here)."""
 
 from __future__ import annotations
 

@@ -159,7 +159,7 @@ class LayoutRequest(BaseModel):
     callback_url: Annotated[str, Field(max_length=2000, pattern=r"^https?://")] | None = Field(
         None,
         description="quality jobs: POST the job view here when it ends (signed; see "
-        "the README's callbacks section); a fast answer has none",
+        "Callbacks in docs/service.md); a fast answer has none",
     )
     start_time: AwareDatetime | None = Field(
         None,

@@ -1,5 +1,5 @@
 /* uavwpt plan view: what a loaded document is, and the one model the page draws, made from
-   a plan JSON (README "The plan") or a plan's GeoJSON FeatureCollection. */
+   a plan JSON (docs/plan.md) or a plan's GeoJSON FeatureCollection. */
 (function (ns) {
   "use strict";
 
