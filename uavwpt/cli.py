@@ -17,6 +17,9 @@ from .units import j_to_wh
 if TYPE_CHECKING:  # onnxruntime loads when a runtime is made
     from .solvers.slm.runtime import SlmRuntime
 
+    # what add_subparsers() returns: each _add_* below adds its commands to it
+    Subparsers = argparse._SubParsersAction[argparse.ArgumentParser]
+
 
 class _Progress:
     """Progress lines on stderr, at most a few per second."""
@@ -426,10 +429,8 @@ def cmd_mcp(args: argparse.Namespace) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="uavwpt", description=__doc__)
-    sub = p.add_subparsers(dest="command", required=True)
-
+def _add_generate(sub: Subparsers) -> None:
+    """`generate` and `warm-up`."""
     g = sub.add_parser("generate", help="write a seeded layout in the paper's setting")
     g.add_argument("--iotds", type=int, default=500)
     g.add_argument("--centers", type=int, default=100)
@@ -448,6 +449,9 @@ def build_parser() -> argparse.ArgumentParser:
     w.add_argument("-q", "--quiet", action="store_true", help="no line per kernel")
     w.set_defaults(func=cmd_warm_up)
 
+
+def _add_plan(sub: Subparsers) -> None:
+    """`plan`: a layout JSON planned, its outputs written."""
     pl = sub.add_parser("plan", help="plan a layout JSON (the body of POST /plan)")
     pl.add_argument("layout", help="layout JSON file, or - for stdin")
     pl.add_argument(
@@ -498,6 +502,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     pl.set_defaults(func=cmd_plan)
 
+
+def _add_fly_mission_view(sub: Subparsers) -> None:
+    """`fly`, `mission` and `view`: what is made of a plan."""
     fl = sub.add_parser(
         "fly", help="a plan flown to a moment by its timeline: the fleet_state a re-plan takes"
     )
@@ -547,6 +554,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     vw.set_defaults(func=cmd_view)
 
+
+def _add_service(sub: Subparsers) -> None:
+    """`serve`, `worker`, `hash-key` and `openapi`: the service."""
     sv = sub.add_parser(
         "serve", help="run the HTTP service (jobs in-process unless UAVWPT_REDIS_URL is set)"
     )
@@ -583,6 +593,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     o.set_defaults(func=cmd_openapi)
 
+
+def _add_slm(sub: Subparsers) -> None:
+    """`train` and `export`: the SLM route planner."""
     t = sub.add_parser("train", help="train the SLM route planner (needs the train extra)")
     t.add_argument("--out", default="runs/slm")
     t.add_argument("--minutes", type=float, default=60.0)
@@ -618,12 +631,18 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--quality", default=None, help="JSON file of measured quality figures")
     ex.set_defaults(func=cmd_export)
 
+
+def _add_mcp(sub: Subparsers) -> None:
+    """`mcp`: the planning tools over MCP."""
     m = sub.add_parser("mcp", help="serve the planning tools over MCP (stdio by default)")
     m.add_argument("--http", action="store_true", help="streamable HTTP instead of stdio")
     m.add_argument("--host", default="127.0.0.1")
     m.add_argument("--port", type=int, default=8001)
     m.set_defaults(func=cmd_mcp)
 
+
+def _add_bench(sub: Subparsers) -> None:
+    """`bench`: the benchmarks."""
     b = sub.add_parser("bench", help="benchmarks; results as a markdown table")
     b.add_argument(
         "suite",
@@ -687,6 +706,18 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--repeats", type=int, default=5, help="replan: timed runs per event")
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="uavwpt", description=__doc__)
+    sub = p.add_subparsers(dest="command", required=True)
+    _add_generate(sub)
+    _add_plan(sub)
+    _add_fly_mission_view(sub)
+    _add_service(sub)
+    _add_slm(sub)
+    _add_mcp(sub)
+    _add_bench(sub)
     return p
 
 

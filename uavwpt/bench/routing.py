@@ -21,11 +21,13 @@ from ..recount import recount
 from ..schema.params import UavParams
 from ..schema.plan import Solver
 from ..schema.request import HoverPointSpec, LayoutRequest
+from ..solvers.assemble import routes_plan
 from ..solvers.evaluate import evaluate
 from ..solvers.generate import generate_layout, generate_uniform
 from ..solvers.hover_points import HoverPoints, allocate_for, choose_hover_points
 from ..solvers.layout import Layout
-from ..solvers.pipeline import build_plan, routing_problem
+from ..solvers.pipeline import routing_problem
+from ..solvers.prepare import layout_of
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
@@ -97,7 +99,7 @@ BATTERY_LAYOUTS = [
 def instance_of(req: LayoutRequest, k: int, seed: int, name: str = "paper") -> BenchInstance:
     """LS-FCM with K hover points on a layout, P1 for their energies."""
     req = req.model_copy(update={"hover_points": HoverPointSpec(count=k)})
-    layout = Layout(req)
+    layout = layout_of(req)
     hp = choose_hover_points(layout)
     alloc = allocate_for(layout, hp.xy, hp.labels, req.params)
     nodes = np.arange(hp.xy.shape[0])
@@ -116,15 +118,8 @@ def score(
         uav = req.uav.model_copy(update={"battery_wh": 1e12, "storage_mb": 1e12})
         req = req.model_copy(update={"uav": uav})
     ev = evaluate(inst.layout, req.params, inst.hp.xy, inst.hp.ids, inst.hp.labels, hover_routes)
-    plan = build_plan(
-        inst.layout,
-        inst.hp,
-        inst.hp.labels,
-        hover_routes,
-        ev,
-        {},
-        Solver(method=method, version="bench"),
-        {},
+    plan = routes_plan(
+        inst.layout, inst.hp, hover_routes, ev, Solver(method=method, version="bench")
     )
     rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
     return {

@@ -16,9 +16,10 @@ import numpy as np
 from ..recount import recount
 from ..schema.plan import Solver
 from ..schema.request import LayoutRequest
+from ..solvers.assemble import routes_plan
 from ..solvers.evaluate import evaluate
-from ..solvers.layout import Layout
-from ..solvers.pipeline import build_plan, serving_charge_s, stages_before_routing
+from ..solvers.pipeline import serving_charge_s, stages_before_routing
+from ..solvers.prepare import layout_of
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.sorties import schedule_plan
 
@@ -89,7 +90,7 @@ def reference_rows(
     airframes (its makespan is that assignment's), evaluated, scheduled and recounted."""
     req = req.model_copy(update={"uav": req.uav.model_copy(update=crew)})
     req = LayoutRequest.model_validate(json.loads(req.model_dump_json()))
-    layout = Layout(req)
+    layout = layout_of(req)
     hp, allocs, problem = stages_before_routing(layout)
     stay = np.r_[0.0, allocs[0].charge_s + allocs[0].max_collect_s]
     t = time.perf_counter()
@@ -131,9 +132,7 @@ def reference_rows(
         routes,
         serving_charge_s(allocs, np.zeros(hp.xy.shape[0], dtype=np.int64)),
     )
-    plan = build_plan(
-        layout, hp, hp.labels, routes, ev, {}, Solver(method="pyvrp", version="bench"), {}
-    )
+    plan = routes_plan(layout, hp, routes, ev, Solver(method="pyvrp", version="bench"))
     ids = iter(range(len(routes)))
     frames = [[next(ids) for _ in v] for v in trips]
     frames += [[] for _ in range(crew["airframes"] - len(frames))]

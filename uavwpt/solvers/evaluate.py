@@ -5,11 +5,12 @@ from __future__ import annotations
 import itertools
 from collections import Counter
 from dataclasses import dataclass, field
+from typing import Literal
 
 import numpy as np
 
 from ..schema.params import Params
-from ..schema.plan import EnergyParts, Step, Violation
+from ..schema.plan import EnergyParts, Violation
 from ..schema.request import Id
 from ..units import j_to_wh
 from .airspace.legs import Legs
@@ -75,6 +76,25 @@ def fleet_violations(
 
 
 @dataclass(frozen=True)
+class TimelineStep:
+    """One stop of a route's timeline: seconds from take-off; the cumulative figures as
+    the UAV leaves the stop (at the end: as it lands). type: start, hover, via (a bend of a
+    leg round a no-fly zone) or end."""
+
+    type: Literal["start", "hover", "via", "end"]
+    x: float
+    y: float
+    altitude_m: float
+    arrival_s: float
+    departure_s: float
+    distance_m: float
+    energy_used_j: float
+    battery_left_j: float
+    data_mb: float
+    hover_point_id: Id | None = None
+
+
+@dataclass(frozen=True)
 class RouteStart:
     """Where a route in flight starts (a re-plan): its position, the charge in its pack
     and the data on board; leg: its index among the legs' points (None: straight legs)."""
@@ -103,7 +123,7 @@ class PlanEvaluation:
     route_data_mb: np.ndarray
     route_energy: list[EnergyParts]
     battery_used: np.ndarray
-    steps: list[list[Step]]  # the timeline of each route
+    steps: list[list[TimelineStep]]  # the timeline of each route
     # totals
     total: EnergyParts
     total_length_m: float
@@ -284,7 +304,7 @@ class _RouteFigures:
     data: list[float] = field(default_factory=list)
     parts: list[EnergyParts] = field(default_factory=list)
     used: list[float] = field(default_factory=list)
-    steps: list[list[Step]] = field(default_factory=list)
+    steps: list[list[TimelineStep]] = field(default_factory=list)
 
     def add(
         self,
@@ -433,7 +453,7 @@ def timeline(
     params: Params,
     flown: tuple[np.ndarray, list[np.ndarray]] | None = None,
     start: RouteStart | None = None,
-) -> list[Step]:
+) -> list[TimelineStep]:
     """A route's steps: take-off, each hover (hover_s long, hover_j spent, data_mb
     collected), landing; flight at the UAV's speed and energy per metre. flown: the legs'
     lengths and bends (`flown_legs`) where zones bend them; a bend is a `via` step.
@@ -446,7 +466,7 @@ def timeline(
     battery = u.battery_j if start is None else start.battery_j
     data = 0.0 if start is None else start.data_mb
     out = [
-        Step(
+        TimelineStep(
             type="start",
             x=float(first[0]),
             y=float(first[1]),
@@ -472,7 +492,7 @@ def timeline(
             t += seg / u.speed_mps
             energy += seg * u.flight_j_per_m
             out.append(
-                Step(
+                TimelineStep(
                     type="via",
                     x=float(b[0]),
                     y=float(b[1]),
@@ -498,7 +518,7 @@ def timeline(
         energy += float(hover_j[h])
         data += float(data_mb[h])
         out.append(
-            Step(
+            TimelineStep(
                 type="hover",
                 hover_point_id=ids[j],
                 x=float(pts[j + 1, 0]),
@@ -517,7 +537,7 @@ def timeline(
     t += float(legs[-1] - done) / u.speed_mps
     energy += float(legs[-1] - done) * u.flight_j_per_m
     out.append(
-        Step(
+        TimelineStep(
             type="end",
             x=float(depot[0]),
             y=float(depot[1]),

@@ -14,6 +14,7 @@ from ..units import j_to_wh
 from .allocation import Allocation, allocate
 from .channel import expected_gain, flight_energy_j, mb_to_bits
 from .clustering import lowest_loss_labels, ls_fcm, polish_centres
+from .costs import over_alone, straight_trip_j
 from .layout import Layout
 
 
@@ -115,8 +116,7 @@ def _breaks_alone(
     type's battery from its own depot with its own P1 energy (energy_j is the design
     type's)."""
     if len(layout.fleet) == 1:
-        out_back = _out_back_j(layout, xy, params)
-        return data_mb > params.uav.storage_mb, out_back + energy_j > params.uav.usable_j
+        return over_alone(_out_back_j(layout, xy, params), energy_j, data_mb, params.uav)
     storage = max(m.params.uav.storage_mb for m in layout.fleet)
     over_energy = np.ones(xy.shape[0], dtype=bool)
     for i, member in enumerate(layout.fleet):
@@ -125,16 +125,14 @@ def _breaks_alone(
             if i == layout.design
             else allocate_for(layout, xy, labels, member.params).hover_energy_j
         )
-        out_back = flight_energy_j(
-            2.0 * np.hypot(*(xy - layout.depots_xy[member.depot]).T), member.params
-        )
-        over_energy &= out_back + e > member.params.uav.usable_j
+        out_back = straight_trip_j(layout.depots_xy[member.depot], xy, member.params)
+        over_energy &= over_alone(out_back, e, data_mb, member.params.uav)[1]
     return data_mb > storage, over_energy
 
 
 def _out_back_j(layout: Layout, xy: np.ndarray, params: Params) -> np.ndarray:
     """The flight from the depot to each point and back."""
-    return flight_energy_j(2.0 * np.hypot(*(xy - layout.depot).T), params)
+    return straight_trip_j(layout.depot, xy, params)
 
 
 def _alone_reason(
@@ -153,8 +151,14 @@ def _alone_reason(
                 "storage_exceeded_alone", f"data {data_mb:.3f} MB exceeds every UAV type's storage"
             )
         flights = [
-            float(flight_energy_j(2.0 * np.hypot(*(xy[k] - layout.depots_xy[m.depot])), m.params))
-            > m.params.uav.usable_j
+            bool(
+                over_alone(
+                    straight_trip_j(layout.depots_xy[m.depot], xy[k], m.params),
+                    0.0,
+                    0.0,
+                    m.params.uav,
+                )[1]
+            )
             for m in layout.fleet
         ]
         return battery_reason(
@@ -261,7 +265,7 @@ def refine(
         accept = np.zeros(trial_xy.shape[0], dtype=bool)
         for j, k in enumerate(owner):
             b = xy.shape[0] + j
-            gap = flight_energy_j(2.0 * np.hypot(*(trial_xy[k] - trial_xy[b])), params)
+            gap = straight_trip_j(trial_xy[b], trial_xy[k], params)
             better = (
                 trial.hover_energy_j[k] + trial.hover_energy_j[b] + gap < alloc.hover_energy_j[k]
             )

@@ -3,79 +3,35 @@
 from __future__ import annotations
 
 import time
-from datetime import datetime, timedelta
 from typing import TYPE_CHECKING
 
 import numpy as np
-from pydantic import TypeAdapter
 
 from .. import __version__
-from ..schema.params import UavParams
-from ..schema.plan import (
-    AirspaceOut,
-    AllocationOut,
-    DepotOut,
-    EnergyParts,
-    Frame,
-    GeoPoint,
-    HoverPointOut,
-    Plan,
-    RouteOut,
-    Solver,
-    Step,
-    Summary,
-    Unassigned,
-    ZoneOut,
-)
+from ..schema.plan import Plan, Solver
 from ..schema.reasons import Reason
 from ..schema.request import DEFAULT_TIME_LIMIT_S, LayoutRequest
-from ..units import j_to_wh
 from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
-from .allocation import Allocation, allocate
-from .channel import expected_gain, mb_to_bits
+from .allocation import Allocation
+from .assemble import to_plan
 from .evaluate import PlanEvaluation, evaluate, hover_types
-from .hover_points import HoverPoints, choose_hover_points, p1_key
+from .hover_points import HoverPoints, choose_hover_points
 from .layout import Layout
 from .planners import RouteTask, planner_for
 from .prepare import prepare
 from .progress import StageReport
+from .replanning.outcome import replan_plan
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
+from .serving import allocate_by_type, serving_charge_s
+from .solution import Solution
 from .sorties import schedule_plan, shape_sorties
 
 if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
     from .agentic.backends import Backend
     from .slm.runtime import SlmRuntime
-
-
-def allocate_by_type(layout: Layout, hp: HoverPoints) -> list[Allocation]:
-    """P1 for every fleet type (its altitude and powers set the times and energies);
-    types with the same radio and powers share one solution."""
-    served = hp.labels >= 0
-    horizontal = np.hypot(*(layout.xy[served] - hp.xy[hp.labels[served]]).T)
-    bits = mb_to_bits(layout.data_mb[served])
-    done: dict[tuple, Allocation] = {}
-    out = []
-    for member in layout.fleet:
-        key = p1_key(member.params)
-        if key not in done and hp.solved is not None:  # choosing the points solved it
-            found = hp.solved.for_(key, hp.xy, hp.labels)
-            if found is not None:
-                done[key] = found
-        if key not in done:
-            gain = expected_gain(horizontal, member.params)
-            done[key] = allocate(gain, bits, hp.labels[served], hp.xy.shape[0], member.params)
-        out.append(done[key])
-    return out
-
-
-def serving_charge_s(allocs: list[Allocation], htype: np.ndarray) -> np.ndarray:
-    """T^E of each hover point as P1 solved it for the type serving it."""
-    if len(allocs) == 1:
-        return allocs[0].charge_s
-    return np.stack([a.charge_s for a in allocs])[htype, np.arange(htype.shape[0])]
 
 
 def routing_problem(
@@ -84,11 +40,14 @@ def routing_problem(
     energy_j: np.ndarray | list[np.ndarray],
     nodes: np.ndarray,
     legs: Legs | None = None,
+    stays_s: list[np.ndarray] | None = None,
 ) -> RoutingProblem:
     """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i].
     energy_j: the hover energies, one array per fleet type (or one array); legs: over
-    hp.xy then the depots (around no-fly zones), None for straight legs."""
+    hp.xy then the depots (around no-fly zones), None for straight legs; stays_s: each
+    hover point's charge plus collect time, one array per fleet type (None: unknown)."""
     by_type = energy_j if isinstance(energy_j, list) else [energy_j]
+    stays: list[np.ndarray | None] = list(stays_s) if stays_s else [None] * len(by_type)
     served = hp.labels >= 0
     k = hp.xy.shape[0]
     data = np.bincount(hp.labels[served], weights=layout.data_mb[served], minlength=k)
@@ -106,6 +65,8 @@ def routing_problem(
             u.flight_j_per_m,
             member.count,
             dist=_legs_between(legs, order),
+            speed_mps=u.speed_mps,
+            hover_s=None if stays[0] is None else stays[0][nodes],
         )
     types = [
         FleetType(
@@ -116,8 +77,10 @@ def routing_problem(
             e[nodes],
             m.depot,
             m.count,
+            m.params.uav.speed_mps,
+            None if stay is None else stay[nodes],
         )
-        for m, e in zip(layout.fleet, by_type, strict=True)
+        for m, e, stay in zip(layout.fleet, by_type, stays, strict=True)
     ]
     order = np.r_[k, nodes, k + np.arange(1, layout.depots_xy.shape[0])]
     return RoutingProblem.for_fleet(
@@ -165,9 +128,24 @@ def plan(
     request's, else the default), the evaluation, the plan. slm: the runtime the SLM
     decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""
     if layout.previous is not None:  # a re-plan: from the plan being flown
-        from .replanning.outcome import replan
+        return replan_plan(layout)
+    solution, frames = solve(layout, method, time_limit_s, progress, slm, llm)
+    out = to_plan(layout, solution)
+    schedule_plan(layout, out, frames)
+    out.summary.timings_ms["total"] = round((time.perf_counter() - solution.started_s) * 1e3, 3)
+    return out
 
-        return replan(layout)
+
+def solve(
+    layout: Layout,
+    method: str | None = None,
+    time_limit_s: float | None = None,
+    progress: StageReport | None = None,
+    slm: SlmRuntime | None = None,
+    llm: Backend | None = None,
+) -> tuple[Solution, list | None]:
+    """The hover points, P1, the legs, the routes and their evaluation of a plan from
+    scratch; with the sortie search's airframe sequences."""
     opts = layout.options
     deadline_s = time_limit_s or opts.time_limit_s or DEFAULT_TIME_LIMIT_S
     timings: dict[str, float] = {}
@@ -175,7 +153,14 @@ def plan(
     hp, allocs, legs = _points_and_legs(layout, timings, progress)
     served = hp.labels >= 0
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
-    problem = routing_problem(hp, layout, [a.hover_energy_j for a in allocs], nodes, legs)
+    problem = routing_problem(
+        hp,
+        layout,
+        [a.hover_energy_j for a in allocs],
+        nodes,
+        legs,
+        [a.charge_s + a.max_collect_s for a in allocs],
+    )
     spec = planner_for(method or opts.method, problem.is_fleet, asked=opts.method is not None)
     t = time.perf_counter()
     # one deadline for the whole plan: routing gets what clustering, P1 and the legs left
@@ -194,10 +179,41 @@ def plan(
     timings["route"] = (time.perf_counter() - t) * 1e3
     labels, unassigned, left_with = _left_out(result, problem, layout, hp, nodes, legs, priority)
     routes = [[int(nodes[i - 1]) for i in r] for r in result.routes]
-
     t = time.perf_counter()
-    htype = hover_types(hp.xy.shape[0], routes, result.route_types, layout.design)
-    ev = evaluate(
+    ev = _evaluate(layout, hp, allocs, labels, routes, result.route_types, unassigned, legs)
+    timings["evaluate"] = (time.perf_counter() - t) * 1e3
+    if "inference_ms" in task.info:
+        timings["inference"] = task.info["inference_ms"]
+    solution = Solution(
+        iotds=layout,
+        hover_points=hp,
+        labels=labels,
+        routes=tuple(tuple(r) for r in routes),
+        route_types=tuple(result.route_types),
+        evaluation=ev,
+        unassigned=unassigned,
+        left_with=left_with,
+        solver=_solver(spec.name, result, task.info),
+        timings_ms=timings,
+        legs=legs,
+        started_s=t0,
+    )
+    return solution, frames
+
+
+def _evaluate(
+    layout: Layout,
+    hp: HoverPoints,
+    allocs: list[Allocation],
+    labels: np.ndarray,
+    routes: list[list[int]],
+    route_types: list[int],
+    unassigned: dict[int, Reason],
+    legs: Legs | None,
+) -> PlanEvaluation:
+    """The evaluation of the routes, each hover point charged for the type serving it."""
+    htype = hover_types(hp.xy.shape[0], routes, route_types, layout.design)
+    return evaluate(
         layout,
         layout.params,
         hp.xy,
@@ -206,14 +222,16 @@ def plan(
         routes,
         serving_charge_s(allocs, htype),
         excused=set(unassigned),
-        route_types=result.route_types,
+        route_types=route_types,
         fleet=layout.fleet,
         legs=legs,
     )
-    timings["evaluate"] = (time.perf_counter() - t) * 1e3
-    info = task.info
-    solver = Solver(
-        method=spec.name,
+
+
+def _solver(method: str, result: RoutingResult, info: dict) -> Solver:
+    """What the planner says of its search."""
+    return Solver(
+        method=method,
         version=__version__,
         iterations=result.iterations or None,
         stopped_by=result.stopped_by,
@@ -221,25 +239,6 @@ def plan(
         model=info.get("model"),
         agentic=info.get("agentic"),
     )
-    if "inference_ms" in info:
-        timings["inference"] = info["inference_ms"]
-    out = build_plan(
-        layout,
-        hp,
-        labels,
-        routes,
-        ev,
-        unassigned,
-        solver,
-        timings,
-        left_with,
-        opts.start_time,
-        result.route_types,
-    )
-    out.airspace = airspace_out(layout, legs)
-    schedule_plan(layout, out, frames)
-    out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
-    return out
 
 
 def _points_and_legs(
@@ -334,226 +333,9 @@ def plan_legs(layout: Layout, hp: HoverPoints) -> Legs | None:
     return Legs(np.vstack([hp.xy, layout.depots_xy]), layout.obstacles)
 
 
-def airspace_out(layout: Layout, legs: Legs | None) -> AirspaceOut | None:
-    """The zones as the plan carries them (request geometry and frame metres)."""
-    if not layout.zones:
-        return None
-    flown = {id(z) for z in layout.flown_zones}
-    zones = [
-        ZoneOut(
-            id=z.id,
-            floor_m=z.floor_m,
-            ceiling_m=z.ceiling_m,
-            applies=id(z) in flown,
-            polygon=given,
-            xy=[
-                [[list(map(float, c)) for c in ring.coords] for ring in [p.exterior, *p.interiors]]
-                for p in z.shape.geoms
-            ],
-        )
-        for z, given in zip(layout.zones, layout.zone_polygons, strict=True)
-    ]
-    return AirspaceOut(
-        given_in="lonlat" if layout.projected else "metres",
-        margin_m=layout.margin_m,
-        zones=zones,
-        blocked_legs=0 if legs is None else legs.blocked_legs,
-    )
-
-
 def _hover_priority(layout: Layout, hp: HoverPoints) -> np.ndarray:
     """A hover point's priority: the highest of its IoTDs'."""
     out = np.full(hp.xy.shape[0], np.iinfo(np.int64).min, dtype=np.int64)
     served = hp.labels >= 0
     np.maximum.at(out, hp.labels[served], layout.priority[served])
     return out
-
-
-def with_clock(steps: list[Step], start_time: datetime | None) -> list[Step]:
-    """Steps with arrival_time / departure_time from the take-off time, when one is given."""
-    if start_time is None:
-        return steps
-    return [
-        s.model_copy(
-            update={
-                "arrival_time": start_time + timedelta(seconds=s.arrival_s),
-                "departure_time": start_time + timedelta(seconds=s.departure_s),
-            }
-        )
-        for s in steps
-    ]
-
-
-def _reserve_j(uav: UavParams) -> float:
-    """The battery a route of this type keeps: its reserve_pct of the pack."""
-    return uav.battery_j - uav.usable_j
-
-
-def _geo(layout: Layout, xy: np.ndarray) -> list[dict[str, float | None]]:
-    """lat, lon of each point (None without a geographic frame)."""
-    ll = layout.latlon(xy)
-    if ll is None:
-        return [{"lat": None, "lon": None}] * len(xy)
-    return [{"lat": float(a), "lon": float(b)} for a, b in zip(*ll, strict=True)]
-
-
-def _geo_steps(layout: Layout, steps: list[Step]) -> list[Step]:
-    if layout.frame is None:
-        return steps
-    geo = _geo(layout, np.array([[s.x, s.y] for s in steps]))
-    return [s.model_copy(update=g) for s, g in zip(steps, geo, strict=True)]
-
-
-def _frame(layout: Layout) -> Frame:
-    if layout.frame is None:
-        return Frame(kind="local")
-    return Frame(
-        kind="aeqd",
-        origin=GeoPoint(lat=layout.frame.origin_lat, lon=layout.frame.origin_lon),
-        crs=layout.frame.crs,
-    )
-
-
-_ALLOCATIONS = TypeAdapter(list[AllocationOut])
-_HOVER_POINTS = TypeAdapter(list[HoverPointOut])
-
-
-def build_plan(
-    layout: Layout,
-    hp: HoverPoints,
-    labels: np.ndarray,
-    routes: list[list[int]],
-    ev: PlanEvaluation,
-    unassigned: dict[int, Reason],
-    solver: Solver,
-    timings: dict[str, float],
-    left_with: dict[int, int] | None = None,
-    start_time: datetime | None = None,
-    route_types: list[int] | None = None,
-) -> Plan:
-    """The plan JSON from the evaluation. left_with: IoTD -> the hover point it was left
-    out with; start_time: take-off, for the steps' clock times; route_types: each route's
-    fleet type (the first when not given)."""
-    left_with = left_with or {}
-    route_types = route_types if route_types is not None else [0] * len(routes)
-    hover_points = _hover_points_out(layout, hp, labels, ev)
-    fleet = layout.fleet
-    route_out = [
-        RouteOut(
-            uav=r,
-            uav_type=fleet[route_types[r]].name,
-            depot=layout.depot_ids[fleet[route_types[r]].depot],
-            hover_point_ids=[hp.ids[k] for k in route],
-            length_m=float(ev.length_m[r]),
-            flight_s=float(ev.flight_s[r]),
-            duration_s=ev.steps[r][-1].arrival_s,
-            data_mb=float(ev.route_data_mb[r]),
-            energy_j=ev.route_energy[r],
-            battery_used=float(ev.battery_used[r]),
-            reserve_j=_reserve_j(fleet[route_types[r]].params.uav),
-            steps=with_clock(_geo_steps(layout, ev.steps[r]), start_time),
-        )
-        for r, route in enumerate(routes)
-    ]
-    iotd_geo = _geo(layout, layout.xy)
-    wh = EnergyParts(**{k: j_to_wh(v) for k, v in ev.total.model_dump().items()})
-    summary = Summary(
-        uav_count=len(routes),
-        hover_point_count=len(hover_points),
-        total_length_m=ev.total_length_m,
-        total_energy_wh=wh.total,
-        energy_wh=wh,
-        feasible=ev.feasible and not unassigned,
-        violations=ev.violations,
-        solver=solver,
-        timings_ms={k: round(v, 3) for k, v in timings.items()},
-        notes=hp.notes,
-        frame=_frame(layout),
-    )
-    depot_geo = _geo(layout, layout.depots_xy)
-    return Plan(
-        depots=[
-            DepotOut(id=d, x=float(xy[0]), y=float(xy[1]), **g)
-            for d, xy, g in zip(layout.depot_ids, layout.depots_xy, depot_geo, strict=True)
-        ],
-        hover_points=hover_points,
-        routes=route_out,
-        allocations=_allocations_out(layout, hp, labels, ev, iotd_geo),
-        unassigned=[
-            Unassigned(
-                id=layout.ids[i],
-                code=r.code,
-                reason=r.text,
-                x=float(layout.xy[i, 0]),
-                y=float(layout.xy[i, 1]),
-                **iotd_geo[i],
-                hover_point_id=hp.ids[left_with[i]] if i in left_with else None,
-            )
-            for i, r in sorted(unassigned.items())
-        ],
-        summary=summary,
-    )
-
-
-def _hover_points_out(
-    layout: Layout, hp: HoverPoints, labels: np.ndarray, ev: PlanEvaluation
-) -> list[HoverPointOut]:
-    """The hover points that serve an IoTD, with their IoTDs and times."""
-    members: dict[int, list] = {}
-    for i in np.flatnonzero(labels >= 0):
-        members.setdefault(int(labels[i]), []).append(layout.ids[i])
-    hp_geo = _geo(layout, hp.xy)
-    htype = ev.hover_type if ev.hover_type is not None else np.zeros(hp.xy.shape[0], int)
-    return _HOVER_POINTS.validate_python(
-        [
-            {
-                "id": hp.ids[k],
-                "x": float(hp.xy[k, 0]),
-                "y": float(hp.xy[k, 1]),
-                **hp_geo[k],
-                "uav_type": layout.fleet[htype[k]].name,
-                "iotd_ids": members[k],
-                "data_mb": float(ev.hover_data_mb[k]),
-                "charge_s": float(ev.charge_s[k]),
-                "collect_s": float(ev.max_collect_s[k]),
-                "energy_j": float(ev.hover_energy_j[k]),
-            }
-            for k in sorted(members)
-        ]
-    )
-
-
-def _allocations_out(
-    layout: Layout,
-    hp: HoverPoints,
-    labels: np.ndarray,
-    ev: PlanEvaluation,
-    iotd_geo: list[dict[str, float | None]],
-) -> list[AllocationOut]:
-    """Every served IoTD's hover point and times, validated as one list (cheaper than a model
-    per IoTD built one by one; docs/measured.md)."""
-    served = np.flatnonzero(labels >= 0)
-    hover_of = labels[served]
-    return _ALLOCATIONS.validate_python(
-        [
-            {
-                "iotd_id": layout.ids[i],
-                "hover_point_id": hp.ids[k],
-                "x": x,
-                "y": y,
-                **iotd_geo[i],
-                "charge_s": charge,
-                "collect_s": collect,
-                "harvested_j": harvested,
-            }
-            for i, k, x, y, charge, collect, harvested in zip(
-                served.tolist(),
-                hover_of.tolist(),
-                *layout.xy[served].T.tolist(),
-                ev.charge_s[hover_of].tolist(),
-                ev.collect_s[served].tolist(),
-                ev.harvested_j[served].tolist(),
-                strict=True,
-            )
-        ]
-    )

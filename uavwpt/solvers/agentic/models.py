@@ -10,7 +10,8 @@ import numpy as np
 from pydantic import BaseModel, Field, model_validator
 
 from ...units import j_to_wh, wh_to_j
-from ..routing.problem import RoutingProblem, energy_of_metres
+from ..costs import energy_of_metres
+from ..routing.problem import RoutingProblem
 
 KEPT_PROBLEMS = 8  # the instance and its regions' sub-instances of a loop or two
 _PROBLEMS: OrderedDict[str, RoutingProblem] = OrderedDict()

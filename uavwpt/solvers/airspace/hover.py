@@ -15,6 +15,7 @@ from ...schema.reasons import Reason
 from ...units import j_to_wh
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
+from ..costs import over_alone
 from ..hover_points import HoverPoints, p1_key
 from ..layout import Layout
 
@@ -44,7 +45,10 @@ def keep_clear(hp: HoverPoints, layout: Layout, params: Params) -> HoverPoints:
 
         alone_of = [alone_j(m.params) for m in layout.fleet]
         over = np.logical_and.reduce(
-            [a > m.params.uav.usable_j for a, m in zip(alone_of, layout.fleet, strict=True)]
+            [
+                over_alone(0.0, a, 0.0, m.params.uav)[1]
+                for a, m in zip(alone_of, layout.fleet, strict=True)
+            ]
         )
         design = layout.fleet[layout.design].params
         alone = alone_of[layout.design] if params == design else alone_j(params)

@@ -3,27 +3,32 @@ repaired and improved, the plan with its `changes` (docs/replan.md)."""
 
 from __future__ import annotations
 
+import dataclasses
 import time
+from dataclasses import asdict
 
 import numpy as np
 
 from ... import __version__
 from ...schema.plan import (
     Added,
+    AllocationOut,
     Changes,
     Dropped,
+    HoverPointOut,
     Moved,
     Plan,
     Released,
-    RouteOut,
     Solver,
 )
 from ...schema.reasons import Reason
+from ..assemble import to_plan
 from ..evaluate import evaluate, hover_types
 from ..layout import Layout
-from ..pipeline import airspace_out, allocate_by_type, build_plan, serving_charge_s
+from ..serving import allocate_by_type, serving_charge_s
+from ..solution import ServedBefore, Solution, Vehicle
 from ..sorties.sortie_plan import InFlight, schedule_plan
-from .previous import PreviousPlan, read_previous
+from .previous import PreviousPlan
 from .remaining import Remaining, remaining_work
 from .replanner import (
     RouteSearch,
@@ -35,12 +40,12 @@ from .replanner import (
 )
 
 
-def replan(layout: Layout) -> Plan:
-    """Plan the layout again from its previous plan and fleet state."""
+def replan(layout: Layout) -> tuple[Solution, PreviousPlan]:
+    """Plan the layout again from its previous plan and fleet state: the solution, and the
+    previous plan as read."""
     t0 = time.perf_counter()
-    prev = layout.previous_read
-    if not isinstance(prev, PreviousPlan):  # a layout built without prepare
-        prev = read_previous(layout)
+    prev = layout.previous
+    assert prev is not None
     rem = remaining_work(layout, prev)
     allocs = allocate_by_type(rem.layout, rem.hp)
     s = route_search(layout, rem, allocs, prev.disruption_j)
@@ -56,7 +61,15 @@ def replan(layout: Layout) -> Plan:
         if (len(fresh_left), fresh.objective()) < (len(left_out), s.objective() - 1e-6):
             s, left_out, passes = fresh, fresh_left, fresh_passes
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
-    out = _plan(layout, rem, prev, s, allocs, left_out, timings, passes)
+    solution = _solution(layout, rem, prev, s, allocs, left_out, timings, passes, t0)
+    changes = _changes(layout, rem, prev, s, left_out, repaired)
+    return dataclasses.replace(solution, changes=changes), prev
+
+
+def replan_plan(layout: Layout) -> Plan:
+    """The re-plan's Plan: its solution assembled, its routes on their airframes."""
+    solution, prev = replan(layout)
+    out = to_plan(layout, solution)
     if any(m.params.uav.airframes is not None for m in layout.fleet):
         schedule_plan(
             layout, out, flying=[_in_flight(layout, prev, out, t) for t in range(len(layout.fleet))]
@@ -64,8 +77,7 @@ def replan(layout: Layout) -> Plan:
         for route in out.routes:  # a route not begun may now take off later
             if route.status == "planned" and route.end_shift_s is not None:
                 route.end_shift_s += route.steps[0].arrival_s
-    out.changes = _changes(layout, rem, prev, s, left_out, repaired)
-    out.summary.timings_ms["total"] = round((time.perf_counter() - t0) * 1e3, 3)
+    out.summary.timings_ms["total"] = round((time.perf_counter() - solution.started_s) * 1e3, 3)
     return out
 
 
@@ -114,7 +126,7 @@ def _flies(s: RouteSearch, r: int) -> bool:
     return bool(s.started[r] or s.size[r] > 0)
 
 
-def _plan(
+def _solution(
     layout: Layout,
     rem: Remaining,
     prev: PreviousPlan,
@@ -123,8 +135,9 @@ def _plan(
     left_out: dict[int, Reason],
     timings: dict[str, float],
     passes: int,
-) -> Plan:
-    """The plan of the remaining work, then what was served before added to it."""
+    t0: float,
+) -> Solution:
+    """The solution of the remaining work, with what was served before."""
     rows = [r for r in range(len(s.vehicles)) if _flies(s, r)]
     routes = [s.R[r, 1 : s.size[r] + 1].tolist() for r in rows]
     route_types = [int(s.rtype[r]) for r in rows]
@@ -158,48 +171,60 @@ def _plan(
         stopped_by="converged",
         start="repaired previous plan",
     )
-    out = build_plan(
-        rem.layout,
-        hp,
-        labels,
-        routes,
-        ev,
-        unassigned,
-        solver,
-        timings,
-        left_with,
-        layout.options.start_time,
-        route_types,
+    vehicles = tuple(
+        Vehicle(
+            uav=v.uav,
+            flying=v.start is not None,
+            served_hover_point_ids=tuple(v.served),
+            previous_end_s=v.previous_end_s,
+            was_at_s=v.was_at_s,
+        )
+        for v in (s.vehicles[r] for r in rows)
     )
-    out.airspace = airspace_out(layout, s.legs)
-    for route, r in zip(out.routes, rows, strict=True):
-        _as_vehicle(route, s, r)
-    _add_served(out, layout, rem, prev)
-    return out
+    return Solution(
+        iotds=rem.layout,
+        hover_points=hp,
+        labels=labels,
+        routes=tuple(tuple(r) for r in routes),
+        route_types=tuple(route_types),
+        evaluation=ev,
+        unassigned=unassigned,
+        left_with=left_with,
+        solver=solver,
+        timings_ms=timings,
+        legs=s.legs,
+        started_s=t0,
+        vehicles=vehicles,
+        served_before=_served_before(layout, rem, prev),
+    )
 
 
-def _as_vehicle(route: RouteOut, s: RouteSearch, r: int) -> None:
-    """The route's id, state and what it served, as the vehicle of row r."""
-    v = s.vehicles[r]
-    route.uav = v.uav
-    route.status = "flying" if v.start is not None else "planned"
-    route.served_hover_point_ids = list(v.served)
-    if v.previous_end_s is not None:
-        route.end_shift_s = route.steps[-1].arrival_s - (v.previous_end_s - v.was_at_s)
-
-
-def _add_served(out: Plan, layout: Layout, rem: Remaining, prev: PreviousPlan) -> None:
+def _served_before(layout: Layout, rem: Remaining, prev: PreviousPlan) -> ServedBefore:
     """The hover points served before the re-plan, and their IoTDs still in the request,
     with the previous plan's figures."""
     here = {layout.ids[i] for i in rem.served_iotds}
+    hover_points, allocations = [], []
     for h in rem.served_hover:
         hover = prev.hover[h]
         members = [i for i in hover.iotd_ids if i in here]
-        out.hover_points.append(
-            hover.model_copy(update={"iotd_ids": members, "served_before": True})
+        hover_points.append(
+            HoverPointOut(
+                lat=hover.lat,
+                lon=hover.lon,
+                id=hover.id,
+                x=hover.x,
+                y=hover.y,
+                uav_type=hover.uav_type,
+                iotd_ids=members,
+                data_mb=hover.data_mb,
+                charge_s=hover.charge_s,
+                collect_s=hover.collect_s,
+                energy_j=hover.energy_j,
+                served_before=True,
+            )
         )
-        out.allocations += [prev.allocation[i] for i in members]
-    out.summary.hover_point_count = len(out.hover_points)
+        allocations += [AllocationOut(**asdict(prev.allocation[i])) for i in members]
+    return ServedBefore(tuple(hover_points), tuple(allocations))
 
 
 def _changes(
@@ -274,4 +299,4 @@ def _changes(
 
 def _landed_from(prev: PreviousPlan, hover_id) -> int:
     """The previous route of a hover point a landed UAV left unserved."""
-    return next(r.uav for r in prev.plan.routes if hover_id in r.hover_point_ids)
+    return next(r.uav for r in prev.routes.values() if hover_id in r.hover_point_ids)

@@ -14,6 +14,7 @@ import numpy as np
 from ...schema.reasons import Reason
 from ..airspace.legs import UNREACHABLE_M, Legs
 from ..allocation import Allocation
+from ..costs import round_trip_j
 from ..layout import Layout
 from . import edits
 from .previous import PreviousPlan
@@ -272,7 +273,7 @@ def _available(layout: Layout, prev: PreviousPlan, s: RouteSearch, t: int) -> bo
 def _round_trip(s: RouteSearch, layout: Layout, t: int, p: int) -> float:
     P = s.prev.shape[0]
     d = P + layout.fleet[t].depot
-    return float(layout.fleet[t].params.uav.flight_j_per_m * (s.D[d, p] + s.D[p, d]) + s.E[t, p])
+    return float(round_trip_j(s.D[d, p], s.D[p, d], layout.fleet[t].params) + s.E[t, p])
 
 
 def _open_route(

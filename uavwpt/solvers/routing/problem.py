@@ -5,39 +5,17 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ...schema.reasons import Reason
+from ..costs import FleetCosts, TypeCosts, metres_of_flight
 
 UNREACHABLE_M = 1e9  # a leg no path around the no-fly zones gives: longer than any battery
 
-
-def metres_of_flight(energy_j: Any, flight_j_per_m: float) -> Any:
-    """Energy (J, scalar or array) as the metres of flight it would pay for: the unit in
-    which routing counts the battery."""
-    return energy_j / flight_j_per_m
-
-
-def energy_of_metres(metres: Any, flight_j_per_m: float) -> Any:
-    """Back from metres of flight to joules."""
-    return metres * flight_j_per_m
-
-
-@dataclass(frozen=True)
-class UavType:
-    """One UAV type of the fleet as routing sees it: a route of this type is feasible when
-    its data <= cap_data and its length + the sum of hover_m over its hover points <=
-    cap_len (the battery in metres of this type's flight)."""
-
-    name: str
-    cap_data: float
-    cap_len: float
-    hover_m: np.ndarray  # per node: hover energy in metres of this type's flight
-    flight_j_per_m: float = 1.0
-    depot: int = 0  # the node its routes start and end at
-    count: int | None = None  # airframes; None: as many as needed (up to max_routes)
+# a UAV type as routing sees it: its figures live in the one cost model
+UavType = TypeCosts
 
 
 @dataclass(frozen=True)
@@ -115,15 +93,32 @@ class RoutingProblem:
         flight_j_per_m: float,
         max_routes: int | None = None,
         dist: np.ndarray | None = None,
+        speed_mps: float = 1.0,
+        hover_s: np.ndarray | None = None,
     ) -> RoutingProblem:
-        """P2 from the model's units: hover energy and battery in joules."""
+        """P2 from the model's units: hover energy and battery in joules; speed_mps and
+        hover_s (each hover point's stay) for the routes' durations."""
+        hover_m = np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)]
+        cap_len = float(metres_of_flight(battery_j, flight_j_per_m))
+        only = UavType(
+            "default",
+            float(storage_mb),
+            cap_len,
+            hover_m,
+            float(flight_j_per_m),
+            0,
+            max_routes,
+            float(speed_mps),
+            None if hover_s is None else np.r_[0.0, hover_s],
+        )
         return cls(
             np.vstack([np.reshape(depot_xy, (1, 2)), hover_xy]),
             np.r_[0.0, data_mb],
-            np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)],
+            hover_m,
             float(storage_mb),
-            float(metres_of_flight(battery_j, flight_j_per_m)),
+            cap_len,
             max_routes,
+            (only,),
             dist=dist,
         )
 
@@ -150,6 +145,8 @@ class RoutingProblem:
                 float(t.flight_j_per_m),
                 0 if t.depot == 0 else k + t.depot,
                 t.count,
+                float(t.speed_mps),
+                None if t.hover_s is None else np.r_[0.0, t.hover_s, pad],
             )
             for t in types
         )
@@ -236,27 +233,21 @@ class RoutingProblem:
         """More than one type or depot: the fleet search (routing/fleet.py) plans it."""
         return len(self.types) > 1 or self.n_depots > 1 or self.types[0].depot != 0
 
+    @cached_property
+    def costs(self) -> FleetCosts:
+        """The cost model over these nodes: every rule of a leg's, a route's and a hover
+        point's cost and fit."""
+        return FleetCosts(self.dist, self.demand, self.types)
+
     def route_length(self, route: list[int] | np.ndarray, t: int = 0) -> float:
-        """Depot, the route, depot; summed leg by leg in order (cumsum, not numpy's
-        pairwise sum), so that the same route always gives the same float."""
-        idx = np.asarray(route, dtype=np.int64)
-        nodes = np.empty(idx.shape[0] + 2, dtype=np.int64)
-        nodes[0] = nodes[-1] = self.types[t].depot
-        nodes[1:-1] = idx
-        return float(np.cumsum(self.dist[nodes[:-1], nodes[1:]])[-1])
+        return self.costs.route_length(route, t)
 
     def route_fits(self, route: list[int] | np.ndarray, t: int = 0) -> bool:
-        idx = np.asarray(route, dtype=np.int64)
-        ut = self.types[t]
-        if not self.demand[idx].sum() <= ut.cap_data:
-            return False
-        return bool(self.route_length(idx, t) + ut.hover_m[idx].sum() <= ut.cap_len)
+        return self.costs.route_fits(route, t)
 
     def alone_fits(self, t: int = 0) -> np.ndarray:
         """Which nodes one UAV of type t can serve on its own (out and back)."""
-        ut = self.types[t]
-        out_back = 2.0 * self.dist[ut.depot]
-        return (self.demand <= ut.cap_data) & (out_back + ut.hover_m <= ut.cap_len)
+        return self.costs.alone_fits(t)
 
     def depot_offset(self, nodes: list[int]) -> float:
         """How far the depot (node 0) lies from the centroid of the hover points `nodes`,
@@ -299,6 +290,8 @@ class FleetType:
     hover_energy_j: np.ndarray  # per hover point, as this type spends it
     depot: int  # index into the depots
     count: int | None
+    speed_mps: float = 1.0
+    hover_s: np.ndarray | None = None  # per hover point: charge plus collect time
 
 
 @dataclass

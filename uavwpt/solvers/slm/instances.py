@@ -11,7 +11,7 @@ import numpy as np
 from ...schema.params import DEFAULT_PARAMS, Params
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
-from ..routing.problem import metres_of_flight
+from ..costs import metres_of_flight
 
 
 @dataclass

@@ -1,71 +1,65 @@
 """What a sortie costs in time and energy, per UAV type, over the routing problem's nodes:
-the legs (straight, or bent round no-fly zones), each hover point's stay and energy as the
-type serving it has them, the type's speed, battery, storage and crew."""
+the one cost model (`solvers/costs.py`) of the routing problem, each type with its crew."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..allocation import Allocation
+from ..costs import FleetCosts, TypeCosts
 from ..layout import Layout
 from ..routing.problem import RoutingProblem
 from .crew import Crew
 
 
 @dataclass(frozen=True)
-class TypeCosts:
-    depot: int  # the node its sorties start and end at
-    cap_data: float
-    cap_len: float  # the usable battery in metres of this type's flight
-    hover_m: np.ndarray  # per node: hover energy in metres of flight
-    hover_s: np.ndarray  # per node: charge plus collect time
-    speed_mps: float
-    flight_j_per_m: float
-    crew: Crew
-    max_routes: int | None  # the type's count, max_uavs or unrecharged packs
+class SortieType(TypeCosts):
+    """A type's costs with the crew that flies its sorties (airframes, packs, turnaround)."""
+
+    hover_s: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)
+    crew: Crew = field(kw_only=True)
+
+    @property
+    def max_routes(self) -> int | None:
+        """The type's count, max_uavs or unrecharged packs."""
+        return self.count
 
 
 @dataclass(frozen=True)
-class SortieCosts:
-    xy: np.ndarray
-    dist: np.ndarray
-    demand: np.ndarray
-    types: list[TypeCosts]
+class SortieCosts(FleetCosts):
+    xy: np.ndarray = field(kw_only=True)
+    types: tuple[SortieType, ...]
 
     @classmethod
     def of(
         cls, problem: RoutingProblem, layout: Layout, allocs: list[Allocation], nodes: np.ndarray
     ) -> SortieCosts:
-        """node i+1 is hover point nodes[i]; nodes past the hover points are depots."""
+        """The routing problem's costs, each type with its crew; node i+1 is hover point
+        nodes[i], nodes past the hover points are depots. A type without its stays takes
+        them from P1 (allocs)."""
         pad = np.zeros(problem.n_nodes - 1 - nodes.shape[0])
         types = []
         for ut, member, alloc in zip(problem.types, layout.fleet, allocs, strict=True):
-            u = member.params.uav
-            stay = alloc.charge_s[nodes] + alloc.max_collect_s[nodes]
-            types.append(
-                TypeCosts(
-                    ut.depot,
-                    ut.cap_data,
-                    ut.cap_len,
-                    ut.hover_m,
-                    np.r_[0.0, stay, pad],
-                    u.speed_mps,
-                    u.flight_j_per_m,
-                    Crew.of(u),
-                    ut.count,
-                )
-            )
-        return cls(problem.xy, problem.dist, problem.demand, types)
+            given = _fields_of(ut)
+            if ut.hover_s is None:
+                given["hover_s"] = np.r_[
+                    0.0, alloc.charge_s[nodes] + alloc.max_collect_s[nodes], pad
+                ]
+            given["speed_mps"] = member.params.uav.speed_mps
+            given["flight_j_per_m"] = member.params.uav.flight_j_per_m
+            types.append(SortieType(**given, crew=Crew.of(member.params.uav)))
+        return cls(problem.dist, problem.demand, tuple(types), xy=problem.xy)
+
+    @property
+    def dist(self) -> np.ndarray:
+        return self.legs_m
 
     def length_m(self, route: Sequence[int], t: int) -> float:
-        if not len(route):
-            return 0.0
-        depot = self.types[t].depot
-        seq = np.array([depot, *route, depot], dtype=np.int64)
-        return float(self.dist[seq[:-1], seq[1:]].sum())
+        return self.route_length(route, t)
 
     def figures(self, route: Sequence[int], t: int) -> Figures:
         """A sortie's figures, counted from its nodes; all 0 when empty."""
@@ -93,9 +87,9 @@ class SortieCosts:
             hover_s,
             hover_m,
             data_mb,
-            length_m / tc.speed_mps + hover_s,
-            (length_m + hover_m) * tc.flight_j_per_m,
-            data_mb <= tc.cap_data and length_m + hover_m <= tc.cap_len,
+            tc.duration_s(length_m, hover_s),
+            tc.energy_j(length_m, hover_m),
+            tc.fits(length_m, hover_m, data_mb),
         )
 
     def changed(self, f: Figures, t: int, d_length: float, node: int, sign: int) -> Figures:
@@ -124,3 +118,8 @@ class Figures:
     duration_s: float
     energy_j: float
     fits: bool
+
+
+def _fields_of(ut: TypeCosts) -> dict:
+    """A type's cost fields, to extend it."""
+    return {f.name: getattr(ut, f.name) for f in dataclasses.fields(TypeCosts)}
