@@ -15,8 +15,8 @@ import time
 
 from uavwpt.bench.routing import BATTERY_LAYOUTS, battery_instance, make_instance
 from uavwpt.solvers.generate import generate_fleet_layout
-from uavwpt.solvers.layout import Layout
 from uavwpt.solvers.pipeline import stages_before_routing
+from uavwpt.solvers.prepare import layout_of
 from uavwpt.solvers.routing.heuristic import solve_heuristic
 
 TIME_LIMIT_S = 5.0
@@ -35,7 +35,7 @@ def energy_m(problem, routes, types) -> float:  # type: ignore[no-untyped-def]
 
 def fleet_problem(seed: int):  # type: ignore[no-untyped-def]
     """The routing benches' two-depot, two-type fleet at K=100."""
-    return stages_before_routing(Layout(generate_fleet_layout(seed)))[2]
+    return stages_before_routing(layout_of(generate_fleet_layout(seed)))[2]
 
 
 def row(name: str, problem) -> dict:  # type: ignore[no-untyped-def]

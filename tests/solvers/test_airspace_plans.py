@@ -317,14 +317,14 @@ def test_the_mcp_tools_take_the_bent_legs():
     from uavwpt.solvers.agentic.tools import evaluate_routes
     from uavwpt.solvers.airspace.hover import keep_clear
     from uavwpt.solvers.hover_points import choose_hover_points
-    from uavwpt.solvers.layout import Layout
     from uavwpt.solvers.pipeline import allocate_by_type, plan_legs, routing_problem
+    from uavwpt.solvers.prepare import layout_of
 
     body = uniform_body(n=80, k=16, seed=10, depot=(0.0, 500.0)) | {
         "no_fly_zones": [{"id": "airport", "polygon": disc(500, 500, 200)}]
     }
     req = parse_layout(body)
-    layout = Layout(req)
+    layout = layout_of(req)
     hp = keep_clear(choose_hover_points(layout), layout, req.params)
     nodes = np.flatnonzero(np.bincount(hp.labels[hp.labels >= 0], minlength=len(hp.xy)) > 0)
     allocs = allocate_by_type(layout, hp)
@@ -406,7 +406,7 @@ def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
     """A 30 km edge along the 45th parallel: its middle, straight in lon/lat, lies on the
     zone's projected edge within centimetres (one chord would pass 19 m off it)."""
     from uavwpt.solvers.geo.frame import LocalFrame
-    from uavwpt.solvers.layout import Layout
+    from uavwpt.solvers.prepare import layout_of
 
     body = geo_body(45.0, 10.0, spread_deg=0.005) | {
         "no_fly_zones": [
@@ -421,7 +421,7 @@ def test_a_long_lat_lon_edge_is_straight_in_lon_lat_as_geojson_means_it():
             }
         ]
     }
-    layout = Layout(parse_layout(body))
+    layout = layout_of(parse_layout(body))
     frame = layout.frame
     assert isinstance(frame, LocalFrame)
     x, y = frame.to_xy([45.05], [10.0])

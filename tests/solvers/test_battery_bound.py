@@ -102,12 +102,12 @@ def test_remote_sensor_layout_is_flown_whole():
     """A sensor far out: 200 uniform IoTDs and one at (6500, 500), auto K. The savings
     start, the first descent and every later step keep each route within the battery."""
     from uavwpt.schema.request import HoverPointSpec
-    from uavwpt.solvers.layout import Layout
     from uavwpt.solvers.pipeline import stages_before_routing
+    from uavwpt.solvers.prepare import layout_of
 
     req = generate_uniform(200, seed=0, remote=[(6500.0, 500.0)])
     p = stages_before_routing(
-        Layout(req.model_copy(update={"hover_points": HoverPointSpec(count=41)}))
+        layout_of(req.model_copy(update={"hover_points": HoverPointSpec(count=41)}))
     )[2]
     assert p.alone_fits()[1:].all()
     for n in (0, 200, 1000):

@@ -7,7 +7,7 @@ from uavwpt.solvers.agentic.models import Instance
 from uavwpt.solvers.agentic.tools import evaluate_routes
 from uavwpt.solvers.evaluate import evaluate, fleet_violations, route_violations
 from uavwpt.solvers.hover_points import choose_hover_points
-from uavwpt.solvers.layout import Layout
+from uavwpt.solvers.prepare import layout_of
 from uavwpt.solvers.routing.problem import RoutingProblem
 
 
@@ -20,7 +20,7 @@ def test_route_violations_name_battery_and_storage():
 def test_too_many_uavs_is_a_violation_of_both_evaluators(small_layout):
     assert fleet_violations(3, None) == [] and fleet_violations(3, 3) == []
     assert [v.kind for v in fleet_violations(4, 3)] == ["too_many_uavs"]
-    layout = Layout(small_layout)
+    layout = layout_of(small_layout)
     hp = choose_hover_points(layout)
     routes = [[k] for k in range(hp.xy.shape[0])]
     ev = evaluate(layout, small_layout.params, hp.xy, hp.ids, hp.labels, routes, max_uavs=2)

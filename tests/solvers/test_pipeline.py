@@ -9,8 +9,8 @@ from uavwpt.recount import recount
 from uavwpt.schema.request import HoverPointSpec, LayoutRequest, parse_layout
 from uavwpt.solvers.evaluate import evaluate
 from uavwpt.solvers.hover_points import choose_hover_points
-from uavwpt.solvers.layout import Layout
 from uavwpt.solvers.pipeline import plan_layout
+from uavwpt.solvers.prepare import layout_of
 
 
 def as_dicts(req: LayoutRequest, plan) -> tuple[dict, dict]:
@@ -96,15 +96,15 @@ def test_auto_k_picks_hover_points_and_says_how(small_layout):
 
 def test_same_request_same_hover_points(small_layout):
     req = small_layout.model_copy(update={"hover_points": HoverPointSpec(count=12)})
-    a = choose_hover_points(Layout(req))
-    b = choose_hover_points(Layout(req))
+    a = choose_hover_points(layout_of(req))
+    b = choose_hover_points(layout_of(req))
     np.testing.assert_array_equal(a.xy, b.xy)
     np.testing.assert_array_equal(a.labels, b.labels)
 
 
 def test_the_evaluator_lists_every_violation(small_layout):
     req = small_layout.model_copy(update={"hover_points": HoverPointSpec(count=12)})
-    layout = Layout(req)
+    layout = layout_of(req)
     hp = choose_hover_points(layout)
     k = hp.xy.shape[0]
     labels = hp.labels.copy()

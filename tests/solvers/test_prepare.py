@@ -5,7 +5,7 @@ import pytest
 
 from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import parse_layout
-from uavwpt.solvers import layout as layout_module
+from uavwpt.solvers import prepare as prepare_module
 from uavwpt.solvers.generate import generate_layout
 from uavwpt.solvers.layout import Layout
 from uavwpt.solvers.pipeline import plan, plan_layout
@@ -14,16 +14,16 @@ from uavwpt.solvers.prepare import Limits, prepare
 
 @pytest.fixture
 def layouts_built(monkeypatch) -> list[int]:
-    """The IoTD counts of the Layouts built (only `prepare` builds one for a request; the
+    """The IoTD counts of the Layouts built from a request (only `prepare` builds one; the
     warm-up plans a layout of its own)."""
     built: list[int] = []
-    real = layout_module.Layout.__init__
+    real = prepare_module.layout_of
 
-    def counting(self, req):  # type: ignore[no-untyped-def]
+    def counting(req):  # type: ignore[no-untyped-def]
         built.append(len(req.iotds))
-        real(self, req)
+        return real(req)
 
-    monkeypatch.setattr(layout_module.Layout, "__init__", counting)
+    monkeypatch.setattr(prepare_module, "layout_of", counting)
     return built
 
 

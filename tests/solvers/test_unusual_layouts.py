@@ -100,13 +100,13 @@ def test_the_fleet_start_leaves_out_nothing_that_fits():
     reported them as uav_limit. The start reinserts them after its descent."""
     import numpy as np
 
-    from uavwpt.solvers.layout import Layout
     from uavwpt.solvers.pipeline import stages_before_routing
+    from uavwpt.solvers.prepare import layout_of
     from uavwpt.solvers.routing import seed_rng
     from uavwpt.solvers.routing.encoding import kernel_args
     from uavwpt.solvers.routing.fleet import fleet_rows, greedy_start, split_fleet
 
-    problem = stages_before_routing(Layout(parse_layout(layouts()["fleet, 6 km, 3 depots"])))[2]
+    problem = stages_before_routing(layout_of(parse_layout(layouts()["fleet, 6 km, 3 depots"])))[2]
     nodes, unroutable = split_fleet(problem)
     assert not unroutable
     rtype = fleet_rows(problem, nodes)

@@ -11,8 +11,8 @@ from ..schema.request import HoverPointSpec
 from ..solvers.clustering import ls_fcm
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import allocate_for, choose_hover_points
-from ..solvers.layout import Layout
 from ..solvers.pipeline import plan_layout
+from ..solvers.prepare import layout_of
 from . import publish
 from .machine import machine
 
@@ -31,7 +31,7 @@ def main(args: argparse.Namespace) -> int:
     for seed in range(1, args.instances + 1):
         req = generate_layout(500, 100, seed=seed)
         fixed = req.model_copy(update={"hover_points": HoverPointSpec(count=100)})
-        layout = Layout(fixed)
+        layout = layout_of(fixed)
         hp = choose_hover_points(layout)
         params = req.params
         rows.append(

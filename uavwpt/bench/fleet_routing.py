@@ -35,13 +35,13 @@ from ..solvers.generate import (
     generate_three_type_layout,
 )
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
-from ..solvers.layout import Layout
 from ..solvers.pipeline import (
     build_plan,
     plan_layout,
     serving_charge_s,
     stages_before_routing,
 )
+from ..solvers.prepare import layout_of
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
 from ..units import j_to_wh
@@ -53,7 +53,7 @@ PLACES = {"Munich": (48.137, 11.575), "Tromso 70N": (69.65, 18.96), "antimeridia
 
 def problem_of(req: LayoutRequest) -> tuple[Any, ...]:
     """(layout, hover points, P1 per type, P2 over every hover point, straight legs)."""
-    layout = Layout(req)
+    layout = layout_of(req)
     return (layout, *stages_before_routing(layout))
 
 

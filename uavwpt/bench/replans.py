@@ -32,7 +32,6 @@ from ..schema.plan import Plan
 from ..schema.request import parse_layout
 from ..solvers.pipeline import allocate_by_type, plan_layout
 from ..solvers.prepare import prepare
-from ..solvers.replanning.previous import read_previous
 from ..solvers.replanning.remaining import remaining_work
 from ..solvers.replanning.replanner import (
     RouteSearch,
@@ -51,7 +50,8 @@ def _scratch_search(body: dict) -> tuple[RouteSearch, Any]:
     """The re-plan's remaining work with every hover point off its route, the UAVs where
     they are: (the search, its remaining work)."""
     layout = prepare(parse_layout(body))
-    prev = read_previous(layout)
+    prev = layout.previous
+    assert prev is not None  # a re-plan
     rem = remaining_work(layout, prev)
     s = route_search(layout, rem, allocate_by_type(rem.layout, rem.hp), 0.0)
     s.size[:] = 0
@@ -93,7 +93,8 @@ def _repaired(body: dict) -> list[tuple[int | None, list[int]]]:
     """The repaired previous plan's routes (the re-plan's start): (flying row or None,
     hover points)."""
     layout = prepare(parse_layout(body))
-    prev = read_previous(layout)
+    prev = layout.previous
+    assert prev is not None  # a re-plan
     rem = remaining_work(layout, prev)
     s = route_search(layout, rem, allocate_by_type(rem.layout, rem.hp), prev.disruption_j)
     insert_pool(s, layout, rem, prev, off_routes(s))

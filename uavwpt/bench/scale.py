@@ -23,8 +23,8 @@ import numpy as np
 from ..schema.request import HoverPointSpec, parse_layout
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import Layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
+from ..solvers.prepare import layout_of
 from . import publish
 from .machine import machine
 from .scale_routing import markdown as routing_markdown
@@ -57,7 +57,7 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
     req, dt, peak = timed(lambda: parse_layout(text))
     row("parse", dt, peak)
     req = req.model_copy(update={"hover_points": HoverPointSpec(count=k)})
-    layout = Layout(req)
+    layout = layout_of(req)
     hp, dt, peak = timed(lambda: choose_hover_points(layout))
     row("LS-FCM (K given)", dt, peak, hover_points=int(hp.xy.shape[0]))
     unsolved = dataclasses.replace(hp, solved=None)  # P1 itself, not the reuse of it
@@ -70,7 +70,7 @@ def stage_rows(n: int, k: int, seed: int, auto: bool) -> list[dict]:
     row("routing problem", dt, peak)
     if auto:
         free = req.model_copy(update={"hover_points": None})
-        hp_auto, dt, peak = timed(lambda: choose_hover_points(Layout(free)))
+        hp_auto, dt, peak = timed(lambda: choose_hover_points(layout_of(free)))
         row("auto-K search", dt, peak, hover_points=int(hp_auto.xy.shape[0]))
     return rows
 

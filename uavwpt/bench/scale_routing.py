@@ -20,8 +20,8 @@ from scipy.cluster.vq import kmeans2
 from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
-from ..solvers.layout import Layout
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
+from ..solvers.prepare import layout_of
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes
 
@@ -53,7 +53,7 @@ def pipeline_problem(req: LayoutRequest) -> tuple[RoutingProblem, int]:
     """The routing problem the pipeline solves for req: the hover points that serve an
     IoTD (a k-means cluster whose hover energy alone is over the battery is left out with
     its IoTDs, as the pipeline does); and how many IoTDs are left out."""
-    layout = Layout(req)
+    layout = layout_of(req)
     hp = choose_hover_points(layout)
     allocs = allocate_by_type(layout, hp)
     served = hp.labels >= 0

@@ -10,7 +10,6 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
-from ..schema.errors import InvalidInput
 from ..schema.params import Params
 from ..units import j_to_wh
 from .evaluate import energy_of_length_j
@@ -23,6 +22,15 @@ from .routing.problem import RoutingProblem, RoutingResult
 if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
     from .agentic.backends import Backend
     from .slm.runtime import SlmRuntime
+
+
+class NoPlanner(ValueError):
+    """A method no planner plans this layout with: unknown, one that plans one UAV type
+    asked of a fleet, or one whose runtime is not loaded (`msg` says which)."""
+
+    def __init__(self, msg: str) -> None:
+        self.msg = msg
+        super().__init__(f"method: {msg}")
 
 
 @dataclass
@@ -95,8 +103,8 @@ def _slm(task: RouteTask) -> RoutingResult:
     from .slm.solve import solve_slm
 
     if task.slm is None:
-        raise InvalidInput.one(
-            "method", "no SLM model is loaded (the model registry did not load or names no default)"
+        raise NoPlanner(
+            "no SLM model is loaded (the model registry did not load or names no default)"
         )
     result, info = solve_slm(
         task.problem,
@@ -206,16 +214,13 @@ def needs(method: str | None) -> str | None:
 
 def planner_for(method: str | None, fleet: bool, asked: bool) -> Planner:
     """The planner for a method (the default when None); a fleet gets FLEET_PLANNER
-    unless the request itself asked for a planner that cannot plan fleets (a 422)."""
+    unless the request itself asked for a planner that cannot plan fleets (NoPlanner)."""
     spec = PLANNERS.get(method or DEFAULT_PLANNER)
     if spec is None:
-        raise InvalidInput.one(
-            "method", f"unknown method {method!r} (one of {', '.join(PLANNERS)})"
-        )
+        raise NoPlanner(f"unknown method {method!r} (one of {', '.join(PLANNERS)})")
     if fleet and not spec.fleets:
         if asked:
-            raise InvalidInput.one(
-                "method",
+            raise NoPlanner(
                 f"method {spec.name!r} plans one UAV type at "
                 "one depot; fleets (several types or depots) are planned "
                 f"by {FLEET_PLANNER!r}",

@@ -90,15 +90,15 @@ def battery_fleet_4():
     they differ by a few between CPUs)."""
     from uavwpt.schema.request import ExplicitHoverPoint, HoverPointSpec
     from uavwpt.solvers.generate import generate_battery_fleet_layout
-    from uavwpt.solvers.layout import Layout
     from uavwpt.solvers.pipeline import stages_before_routing
+    from uavwpt.solvers.prepare import layout_of
 
     frozen = json.loads((DATA / "battery-fleet-4-hover-points.json").read_text())
     points = [ExplicitHoverPoint(**p) for p in frozen["points"]]
     req = generate_battery_fleet_layout(4).model_copy(
         update={"hover_points": HoverPointSpec(points=points)}
     )
-    return stages_before_routing(Layout(req))[2]
+    return stages_before_routing(layout_of(req))[2]
 
 
 def search_energy(problem, res) -> float:

@@ -1,6 +1,6 @@
 """No-fly zones as the planner takes them: shapely polygons in the planning frame's metres,
-projected and checked from the request's (`schema.zones`): closed, simple rings, or an
-`InvalidInput` with code `invalid_zone`."""
+projected and checked from the request's (`schema.zones`): closed, simple rings, or a
+`ZoneError` naming the zone."""
 
 from __future__ import annotations
 
@@ -14,6 +14,15 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.validation import explain_validity
 
 from ...schema.zones import NoFlyZone, Ring, ZoneId, polygons_of
+
+
+class ZoneError(ValueError):
+    """A zone that cannot be projected: where the request gives it (`loc`) and why."""
+
+    def __init__(self, loc: str, msg: str) -> None:
+        self.loc = loc
+        self.msg = msg
+        super().__init__(f"{loc}: {msg}")
 
 
 @dataclass(frozen=True)
@@ -47,29 +56,25 @@ def project_zones(
 ) -> list[Zone]:
     """Zones in the planning frame. to_xy(a, b) -> (x, y) maps a position's first two
     numbers (lon, lat or x, y) to metres. Each ring is checked as given (closed, simple:
-    else InvalidInput `invalid_zone`, naming the zone). A lat/lon ring's longitudes are
+    else ZoneError, naming the zone). A lat/lon ring's longitudes are
     first taken the short way round from its first vertex (a ring across the antimeridian
     stays whole) and its edges cut to DEGREES_PER_EDGE, so that an edge straight in lon/lat
     (RFC 7946's and the autopilots' fences') stays within centimetres of its projection:
     a 7.9 km edge at 45 N projected as one chord is 1.2 m off. Degenerate edges the
     projection makes (a ring closed along a pole) are mended."""
-    from ...schema.errors import InvalidInput
-
     out = []
     seen: set = set()
     for i, zone in enumerate(zones):
         where = f"{loc}.{i}.polygon"
         if zone.id in seen:
-            raise InvalidInput.one(
-                f"{loc}.{i}.id", f"zone id {zone.id!r} given twice", "invalid_zone"
-            )
+            raise ZoneError(f"{loc}.{i}.id", f"zone id {zone.id!r} given twice")
         seen.add(zone.id)
         parts = []
         for poly in polygons_of(zone.polygon):
             for ring in poly:
                 bad = _ring_error(ring)
                 if bad:
-                    raise InvalidInput.one(where, f"zone {zone.id!r}: {bad}", "invalid_zone")
+                    raise ZoneError(where, f"zone {zone.id!r}: {bad}")
             rings = [np.asarray([p[:2] for p in ring], dtype=float) for ring in poly]
             if geographic and any((np.abs(np.diff(r[:, 0])) > 180).any() for r in rings):
                 rings = [_unwrapped(r, rings[0][0, 0]) for r in rings]
@@ -82,12 +87,11 @@ def project_zones(
             # a ring round a pole along a parallel has no area in lon/lat: as projected
             around = _projected(given, to_xy) if geographic else []
             if not around:
-                raise InvalidInput.one(
+                raise ZoneError(
                     where,
                     f"zone {zone.id!r}: not a valid polygon "
                     f"({explain_validity(given)}); rings must not cross "
                     "themselves or each other",
-                    "invalid_zone",
                 )
             parts += around
         # the parts' union: a zone cut at the antimeridian (RFC 7946 3.1.9) is whole again
@@ -100,7 +104,7 @@ def project_zones(
             ]
         )
         if shape.area <= 0:
-            raise InvalidInput.one(where, f"zone {zone.id!r}: encloses no area", "invalid_zone")
+            raise ZoneError(where, f"zone {zone.id!r}: encloses no area")
         out.append(Zone(zone.id, shape, zone.floor_m, zone.ceiling_m, f"{loc}.{i}"))
     return out
 

@@ -1,133 +1,108 @@
-"""The plan being flown, read against the request of a re-plan: its routes by `uav`, their
-fleet types and depots, its hover points, and each started route's state, checked (a
-mismatch is an InvalidInput with code invalid_previous_plan naming the field)."""
+"""The plan being flown, as the re-planner takes it: its routes by `uav` with their fleet
+types, their steps' positions and times, its hover points and allocations, and each
+started route's state now, in the planning frame. `checks.previous_plan` builds it from a
+re-plan request, checked against the request's fleet and depots."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ...schema.errors import FieldError, InvalidInput
+import numpy as np
+
 from ...schema.ids import Id
-from ...schema.plan import AllocationOut, HoverPointOut, Plan, RouteOut
-from ...schema.replan import INVALID_PREVIOUS_PLAN, RouteState
-from ..layout import Layout
 
 DEFAULT_DISRUPTION_SHARE = 0.01  # of the previous plan's mean route energy
 
 
-@dataclass
+@dataclass(frozen=True)
+class PreviousStep:
+    """A step of a previous route: its kind, its hover point (hover steps), where and
+    when."""
+
+    type: str  # start | hover | via | end
+    hover_point_id: Id | None
+    x: float
+    y: float
+    arrival_s: float
+    departure_s: float
+
+
+@dataclass(frozen=True)
+class PreviousRoute:
+    """A route of the plan being flown: its UAV, its fleet type (an index into
+    Layout.fleet), its hover points and its steps."""
+
+    uav: int
+    type: int
+    airframe: str | None
+    hover_point_ids: tuple[Id, ...]
+    served_hover_point_ids: tuple[Id, ...]  # served before that plan (it was a re-plan)
+    steps: tuple[PreviousStep, ...]
+
+
+@dataclass(frozen=True)
+class PreviousHoverPoint:
+    """A hover point of the plan being flown, with its figures as that plan gave them."""
+
+    id: Id
+    x: float
+    y: float
+    lat: float | None
+    lon: float | None
+    uav_type: str | None
+    iotd_ids: tuple[Id, ...]
+    data_mb: float
+    charge_s: float
+    collect_s: float
+    energy_j: float
+    served_before: bool
+
+
+@dataclass(frozen=True)
+class PreviousAllocation:
+    """An IoTD's allocation in the plan being flown, as that plan gave it."""
+
+    iotd_id: Id
+    hover_point_id: Id
+    x: float
+    y: float
+    lat: float | None
+    lon: float | None
+    charge_s: float
+    collect_s: float
+    harvested_j: float
+
+
+@dataclass(frozen=True, eq=False)  # compared by identity: it holds an array
+class RouteNow:
+    """A started route's state: flying (at `xy` in the planning frame, with the charge and
+    data on board), landed or lost, and the hover points it has served."""
+
+    route: int  # the previous route's uav
+    status: str  # flying | landed | lost
+    xy: np.ndarray | None  # flying: where the UAV is
+    battery_left_wh: float | None
+    data_mb: float
+    done: tuple[Id, ...]
+
+
+@dataclass(frozen=True)
 class PreviousPlan:
-    plan: Plan
-    hover: dict[Id, HoverPointOut]
-    routes: dict[int, RouteOut]  # by uav
-    route_type: dict[int, int]  # uav -> index into layout.fleet
-    allocation: dict[Id, AllocationOut]  # by IoTD
-    state: dict[int, RouteState]  # uav -> its state (started routes)
+    """The plan being flown and its fleet state, read and checked once."""
+
+    routes: dict[int, PreviousRoute]  # by uav, in the plan's order
+    route_type: dict[int, int]  # uav -> its route's type (an index into Layout.fleet)
+    hover_points: tuple[PreviousHoverPoint, ...]  # in the plan's order
+    hover: dict[Id, PreviousHoverPoint]  # by id
+    allocation: dict[Id, PreviousAllocation]  # by IoTD
+    state: dict[int, RouteNow]  # uav -> its state (started routes)
     disruption_j: float
     disruption_default: bool
 
 
-def read_previous(layout: Layout) -> PreviousPlan:
-    """The layout's previous plan and fleet state, checked against the request."""
-    plan = layout.previous
-    assert plan is not None
-    errors: list[FieldError] = []
-    types = {m.name: t for t, m in enumerate(layout.fleet)}
-    hover = {h.id: h for h in plan.hover_points}
-    route_type: dict[int, int] = {}
-    for i, r in enumerate(plan.routes):
-        errors += _route_errors(layout, f"previous_plan.routes.{i}", r, types, hover)
-        if r.uav_type in types:
-            route_type[r.uav] = types[r.uav_type]
-    routes = {r.uav: r for r in plan.routes}
-    if len(routes) != len(plan.routes):
-        errors.append(FieldError(loc="previous_plan.routes", msg="two routes with one uav"))
-    state = {s.route: s for s in layout.fleet_state}
-    for i, s in enumerate(layout.fleet_state):
-        errors += _state_errors(f"fleet_state.{i}", s, routes)
-    for t, member in enumerate(layout.fleet):
-        frames = member.params.uav.airframes
-        aloft = sum(
-            1 for s in layout.fleet_state if s.status == "flying" and route_type.get(s.route) == t
-        )
-        if frames is not None and aloft > frames:
-            errors.append(
-                FieldError(
-                    loc="fleet_state",
-                    msg=f"{aloft} routes of "
-                    f"{member.name!r} in flight, more than its {frames} "
-                    "airframes",
-                )
-            )
-    if errors:
-        raise InvalidInput(errors, INVALID_PREVIOUS_PLAN)
-    energies = [r.energy_j.total for r in plan.routes if r.hover_point_ids]
-    default = layout.disruption_j is None
-    dj = (
-        (DEFAULT_DISRUPTION_SHARE * sum(energies) / len(energies) if energies else 0.0)
-        if default
-        else float(layout.disruption_j or 0.0)
-    )
-    return PreviousPlan(
-        plan,
-        hover,
-        routes,
-        route_type,
-        {a.iotd_id: a for a in plan.allocations},
-        state,
-        dj,
-        default,
-    )
-
-
-def _route_errors(
-    layout: Layout, loc: str, route: RouteOut, types: dict[str, int], hover: dict[Id, HoverPointOut]
-) -> list[FieldError]:
-    """A previous route of a type the fleet has, based where the type is, over known
-    hover points."""
-    if route.uav_type not in types:
-        return [
-            FieldError(
-                loc=f"{loc}.uav_type",
-                msg=f"UAV type {route.uav_type!r} is not in the request's fleet {list(types)[:10]}",
-            )
-        ]
-    member = layout.fleet[types[route.uav_type]]
-    out = []
-    if route.depot != layout.depot_ids[member.depot]:
-        out.append(
-            FieldError(
-                loc=f"{loc}.depot",
-                msg=f"depot {route.depot!r}, the request "
-                f"bases {route.uav_type!r} at "
-                f"{layout.depot_ids[member.depot]!r}",
-            )
-        )
-    unknown = [h for h in [*route.hover_point_ids, *route.served_hover_point_ids] if h not in hover]
-    if unknown:
-        out.append(
-            FieldError(loc=f"{loc}.hover_point_ids", msg=f"unknown hover points {unknown[:5]}")
-        )
-    return out
-
-
-def _state_errors(loc: str, state: RouteState, routes: dict[int, RouteOut]) -> list[FieldError]:
-    """A state of a route the previous plan has, done on that route."""
-    route = routes.get(state.route)
-    if route is None:
-        return [
-            FieldError(
-                loc=f"{loc}.route",
-                msg=f"unknown route {state.route} (the "
-                f"previous plan's routes[].uav: {sorted(routes)[:10]})",
-            )
-        ]
-    own = set(route.hover_point_ids) | set(route.served_hover_point_ids)
-    other = [h for h in state.done if h not in own]
-    if other:
-        return [
-            FieldError(
-                loc=f"{loc}.done", msg=f"hover points {other[:5]} are not on route {state.route}"
-            )
-        ]
-    return []
+def default_disruption_j(route_energies_j: list[float]) -> float:
+    """The default energy a change must save: a share of the mean energy of the previous
+    routes with hover points (0 without any)."""
+    if not route_energies_j:
+        return 0.0
+    return DEFAULT_DISRUPTION_SHARE * sum(route_energies_j) / len(route_energies_j)

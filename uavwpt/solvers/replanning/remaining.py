@@ -20,7 +20,7 @@ from ..channel import expected_gain, mb_to_bits
 from ..evaluate import RouteStart
 from ..hover_points import HoverPoints, choose_hover_points
 from ..layout import Layout
-from .previous import PreviousPlan
+from .previous import PreviousPlan, PreviousRoute
 
 JOIN_CANDIDATES = 3  # the nearest kept hover points a new IoTD may join
 REACH = 2.0  # x the plan's cluster radius: how far from a kept hover point a new IoTD joins
@@ -129,8 +129,8 @@ def _routes_now(layout: Layout, prev: PreviousPlan) -> _RoutesNow:
     """Per previous route, by its state: the hover points served before (kept), the routes
     going on and what each still has to serve, and the hover points of the routes that
     ended (landed: not served yet; lost: all, with what it had collected)."""
-    now = _RoutesNow(served=[h.id for h in prev.plan.hover_points if h.served_before])
-    for r in prev.plan.routes:
+    now = _RoutesNow(served=[h.id for h in prev.hover_points if h.served_before])
+    for r in prev.routes.values():
         st = prev.state.get(r.uav)
         status = st.status if st else "planned"
         done_set = set(st.done) if st else set()
@@ -168,21 +168,15 @@ def _vehicle(
         previous_end_s=route.steps[-1].arrival_s if route.steps and not later else None,
     )
     st = prev.state.get(uav)
-    if status == "flying" and st is not None and st.position is not None:
-        pos = st.position
-        if pos.geographic:
-            assert layout.frame is not None
-            x, y = layout.frame.to_xy([pos.lat], [pos.lon])
-            xy = np.array([float(np.ravel(x)[0]), float(np.ravel(y)[0])])
-        else:
-            xy = np.array([pos.x, pos.y], float)
+    if status == "flying" and st is not None and st.xy is not None:
+        xy = st.xy
         assert st.battery_left_wh is not None
         v.start = RouteStart(xy, wh_to_j(st.battery_left_wh), st.data_mb)
         v.was_at_s = _time_at(route, set(st.done), xy, layout.fleet[t].params.uav.speed_mps)
     return v
 
 
-def _time_at(route, done: set[Id], xy: np.ndarray, speed_mps: float) -> float:
+def _time_at(route: PreviousRoute, done: set[Id], xy: np.ndarray, speed_mps: float) -> float:
     """When the previous timeline had the UAV where it is now: leaving the last hover
     point it served (or the depot), then flying straight there."""
     last = route.steps[0] if route.steps else None
@@ -306,8 +300,8 @@ def _new_hover_points(
     previous plan's. Returns what it left out (indices into layout)."""
     if not fresh:
         return {}
-    sub = layout.only(np.array(fresh, dtype=np.int64))
-    sub.hover_count = _groups(sub.xy, cluster_radius_m(layout, pending))
+    idx = np.array(fresh, dtype=np.int64)
+    sub = layout.only(idx, hover_count=_groups(layout.xy[idx], cluster_radius_m(layout, pending)))
     hp = keep_clear(choose_hover_points(sub), sub, sub.params)  # out of the zones
     ids = _fresh_ids(prev, hp.xy.shape[0])
     for k in range(hp.xy.shape[0]):

@@ -1,0 +1,338 @@
+"""The request's checks that need the layout's numbers, as `prepare.layout_of` runs them
+while it builds the Layout: a re-plan's frame, the reach of a lat/lon layout, the zones
+(valid, in the request's kind, near the layout; projected once), no depot in a zone, and
+the plan being flown against the request. Each raises InvalidInput naming the field."""
+
+from __future__ import annotations
+
+import json
+import threading
+from collections import OrderedDict
+
+import numpy as np
+
+from ..schema.errors import FieldError, InvalidInput
+from ..schema.ids import Id
+from ..schema.plan import RouteOut
+from ..schema.replan import INVALID_PREVIOUS_PLAN, RouteState
+from ..schema.request import LayoutRequest
+from ..schema.zones import NoFlyZone, polygons_of, zone_list
+from .airspace.frame_zones import Zone, ZoneError, project_zones
+from .geo.frame import LocalFrame
+from .layout import FAR_ZONE_M, MAX_GEO_RADIUS_M, FleetMember
+from .replanning.previous import (
+    PreviousAllocation,
+    PreviousHoverPoint,
+    PreviousPlan,
+    PreviousRoute,
+    PreviousStep,
+    RouteNow,
+    default_disruption_j,
+)
+
+
+def previous_frame(req: LayoutRequest) -> LocalFrame | None:
+    """A re-plan's frame: the previous plan's, which must be of the request's kind (its
+    x, y are the ones the re-plan keeps); None when not a re-plan or a local frame."""
+    prev = req.previous
+    if prev is None:
+        return None
+    frame = prev.summary.frame
+    loc, code = "previous_plan.summary.frame", "invalid_previous_plan"
+    geographic = req.geographic or req.origin is not None
+    if (frame.kind == "aeqd") != geographic:
+        said = "lat/lon" if frame.kind == "aeqd" else "local metres"
+        raise InvalidInput.one(
+            loc,
+            f"the previous plan is in {said}, the request is not: "
+            "give the layout in the previous plan's kind",
+            code,
+        )
+    if frame.kind == "local":
+        return None
+    assert frame.origin is not None and frame.origin.lat is not None
+    if req.origin is not None and (req.origin.lat, req.origin.lon) != (
+        frame.origin.lat,
+        frame.origin.lon,
+    ):
+        raise InvalidInput.one(
+            "origin",
+            "another frame than the previous plan's origin "
+            f"({frame.origin.lat}, {frame.origin.lon})",
+            code,
+        )
+    assert frame.origin.lon is not None
+    return LocalFrame(frame.origin.lat, frame.origin.lon)
+
+
+def check_reach(xy: np.ndarray, depots_xy: np.ndarray) -> None:
+    """A lat/lon layout within MAX_GEO_RADIUS_M of its frame's centre."""
+    far = float(np.hypot(*np.vstack([xy, depots_xy]).T).max())
+    if far > MAX_GEO_RADIUS_M:
+        raise InvalidInput.one(
+            "iotds",
+            f"the layout reaches {far / 1000:.0f} km "
+            f"from its centre; lat/lon layouts are planned on a "
+            f"local frame good to 0.1% within "
+            f"{MAX_GEO_RADIUS_M / 1000:.0f} km",
+        )
+
+
+def zones_in_frame(req: LayoutRequest, frame: LocalFrame | None, projected: bool) -> list[Zone]:
+    """The request's zones in the planning frame, checked and projected. A service is sent
+    the same zones again and again: the last few projections are kept, keyed by the zones
+    as given and the frame (2.5 ms of a fast plan with ten zones)."""
+    zones = zone_list(req.no_fly_zones)
+    if not zones:
+        return []
+    key = (
+        json.dumps([z.model_dump(mode="json") for z in zones]),
+        projected,
+        None if frame is None else (frame.origin_lat, frame.origin_lon),
+    )
+    with _PROJECTED_LOCK:
+        kept = _PROJECTED.get(key)
+        if kept is not None:
+            _PROJECTED.move_to_end(key)
+            return list(kept)
+    try:
+        made = _project(zones, frame, projected)
+    except ZoneError as exc:
+        raise InvalidInput.one(exc.loc, exc.msg, "invalid_zone") from exc
+    with _PROJECTED_LOCK:
+        _PROJECTED[key] = made
+        while len(_PROJECTED) > KEPT_PROJECTIONS:
+            _PROJECTED.popitem(last=False)
+    return list(made)
+
+
+KEPT_PROJECTIONS = 8  # zone sets; a Zone is immutable, so layouts share them
+_PROJECTED: OrderedDict[tuple, list[Zone]] = OrderedDict()
+_PROJECTED_LOCK = threading.Lock()
+
+
+def _project(zones: list[NoFlyZone], frame: LocalFrame | None, projected: bool) -> list[Zone]:
+    """The zones in the planning frame; a lat/lon request's zones must be in [lon, lat]
+    degrees, and within the reach of its frame."""
+    if not projected:
+        return project_zones(
+            zones, lambda x, y: (np.asarray(x, float), np.asarray(y, float)), False
+        )
+    assert frame is not None
+    for i, zone in enumerate(zones):
+        ring_pts = [p for poly in polygons_of(zone.polygon) for r in poly for p in r]
+        if any(not (-180 <= p[0] <= 180 and -90 <= p[1] <= 90) for p in ring_pts):
+            raise ZoneError(
+                f"no_fly_zones.{i}.polygon",
+                f"zone {zone.id!r}: the "
+                "request is in lat/lon, so its zones are [lon, lat] "
+                "degrees; these positions are not",
+            )
+        near = frame.distance_m([p[1] for p in ring_pts], [p[0] for p in ring_pts]).min()
+        if near > FAR_ZONE_M:
+            raise ZoneError(
+                f"no_fly_zones.{i}.polygon",
+                f"zone {zone.id!r} lies "
+                f"{near / 1000:.0f} km from the layout's centre; zones "
+                f"must come within {FAR_ZONE_M / 1000:.0f} km of it "
+                "(leave out the far ones)",
+            )
+    return project_zones(zones, lambda lon, lat: frame.to_xy(lat, lon), True)
+
+
+def check_depots_clear(
+    depot_ids: list[Id], depots_xy: np.ndarray, flown_zones: list[Zone], margin_m: float
+) -> None:
+    """No depot within a zone the fleet avoids, with the margin (the legs keep the margin
+    and a little: DELTA_M)."""
+    import shapely
+
+    from .airspace.legs import DELTA_M
+
+    for d, xy in enumerate(depots_xy):
+        for z in flown_zones:
+            gap = float(shapely.distance(shapely.points(xy), z.shape))
+            if gap <= margin_m + 2 * DELTA_M:
+                where = "inside" if gap == 0 else f"{gap:.3f} m from"
+                raise InvalidInput.one(
+                    z.loc,
+                    f"depot {depot_ids[d]!r} is {where} zone "
+                    f"{z.id!r}; routes start and end there, so it must "
+                    f"lie outside it and airspace.margin_m "
+                    f"({margin_m:g} m) away",
+                    "depot_in_no_fly_zone",
+                )
+
+
+def previous_plan(
+    req: LayoutRequest, fleet: list[FleetMember], depot_ids: list[Id], frame: LocalFrame | None
+) -> PreviousPlan | None:
+    """A re-plan's previous plan and fleet state, checked against the request (a mismatch
+    is an InvalidInput with code invalid_previous_plan naming each field), as the
+    re-planner takes them; None when the request is not a re-plan."""
+    plan = req.previous
+    if plan is None:
+        return None
+    fleet_state = list(req.fleet_state or [])
+    errors: list[FieldError] = []
+    types = {m.name: t for t, m in enumerate(fleet)}
+    hover = {h.id for h in plan.hover_points}
+    route_type: dict[int, int] = {}
+    for i, r in enumerate(plan.routes):
+        errors += _route_errors(fleet, depot_ids, f"previous_plan.routes.{i}", r, types, hover)
+        if r.uav_type in types:
+            route_type[r.uav] = types[r.uav_type]
+    routes = {r.uav: r for r in plan.routes}
+    if len(routes) != len(plan.routes):
+        errors.append(FieldError(loc="previous_plan.routes", msg="two routes with one uav"))
+    for i, s in enumerate(fleet_state):
+        errors += _state_errors(f"fleet_state.{i}", s, routes)
+    for t, member in enumerate(fleet):
+        frames = member.params.uav.airframes
+        aloft = sum(1 for s in fleet_state if s.status == "flying" and route_type.get(s.route) == t)
+        if frames is not None and aloft > frames:
+            errors.append(
+                FieldError(
+                    loc="fleet_state",
+                    msg=f"{aloft} routes of "
+                    f"{member.name!r} in flight, more than its {frames} "
+                    "airframes",
+                )
+            )
+    if errors:
+        raise InvalidInput(errors, INVALID_PREVIOUS_PLAN)
+    given = req.replan.disruption_j if req.replan else None
+    default = given is None
+    dj = (
+        default_disruption_j([r.energy_j.total for r in plan.routes if r.hover_point_ids])
+        if default
+        else float(given or 0.0)
+    )
+    hover_points = tuple(
+        PreviousHoverPoint(
+            h.id,
+            h.x,
+            h.y,
+            h.lat,
+            h.lon,
+            h.uav_type,
+            tuple(h.iotd_ids),
+            h.data_mb,
+            h.charge_s,
+            h.collect_s,
+            h.energy_j,
+            h.served_before,
+        )
+        for h in plan.hover_points
+    )
+    return PreviousPlan(
+        routes={uav: _route(r, route_type[uav]) for uav, r in routes.items()},
+        route_type=route_type,
+        hover_points=hover_points,
+        hover={h.id: h for h in hover_points},
+        allocation={
+            a.iotd_id: PreviousAllocation(
+                a.iotd_id,
+                a.hover_point_id,
+                a.x,
+                a.y,
+                a.lat,
+                a.lon,
+                a.charge_s,
+                a.collect_s,
+                a.harvested_j,
+            )
+            for a in plan.allocations
+        },
+        state={s.route: _route_now(s, frame) for s in fleet_state},
+        disruption_j=dj,
+        disruption_default=default,
+    )
+
+
+def _route(route: RouteOut, type_: int) -> PreviousRoute:
+    return PreviousRoute(
+        route.uav,
+        type_,
+        route.airframe,
+        tuple(route.hover_point_ids),
+        tuple(route.served_hover_point_ids),
+        tuple(
+            PreviousStep(s.type, s.hover_point_id, s.x, s.y, s.arrival_s, s.departure_s)
+            for s in route.steps
+        ),
+    )
+
+
+def _route_now(state: RouteState, frame: LocalFrame | None) -> RouteNow:
+    """A started route's state, its position (flying) in the planning frame."""
+    xy = None
+    pos = state.position
+    if state.status == "flying" and pos is not None:
+        if pos.geographic:
+            assert frame is not None
+            x, y = frame.to_xy([pos.lat], [pos.lon])
+            xy = np.array([float(np.ravel(x)[0]), float(np.ravel(y)[0])])
+        else:
+            xy = np.array([pos.x, pos.y], float)
+    return RouteNow(
+        state.route, state.status, xy, state.battery_left_wh, state.data_mb, tuple(state.done)
+    )
+
+
+def _route_errors(
+    fleet: list[FleetMember],
+    depot_ids: list[Id],
+    loc: str,
+    route: RouteOut,
+    types: dict[str, int],
+    hover: set[Id],
+) -> list[FieldError]:
+    """A previous route of a type the fleet has, based where the type is, over known
+    hover points."""
+    if route.uav_type not in types:
+        return [
+            FieldError(
+                loc=f"{loc}.uav_type",
+                msg=f"UAV type {route.uav_type!r} is not in the request's fleet {list(types)[:10]}",
+            )
+        ]
+    member = fleet[types[route.uav_type]]
+    out = []
+    if route.depot != depot_ids[member.depot]:
+        out.append(
+            FieldError(
+                loc=f"{loc}.depot",
+                msg=f"depot {route.depot!r}, the request "
+                f"bases {route.uav_type!r} at "
+                f"{depot_ids[member.depot]!r}",
+            )
+        )
+    unknown = [h for h in [*route.hover_point_ids, *route.served_hover_point_ids] if h not in hover]
+    if unknown:
+        out.append(
+            FieldError(loc=f"{loc}.hover_point_ids", msg=f"unknown hover points {unknown[:5]}")
+        )
+    return out
+
+
+def _state_errors(loc: str, state: RouteState, routes: dict[int, RouteOut]) -> list[FieldError]:
+    """A state of a route the previous plan has, done on that route."""
+    route = routes.get(state.route)
+    if route is None:
+        return [
+            FieldError(
+                loc=f"{loc}.route",
+                msg=f"unknown route {state.route} (the "
+                f"previous plan's routes[].uav: {sorted(routes)[:10]})",
+            )
+        ]
+    own = set(route.hover_point_ids) | set(route.served_hover_point_ids)
+    other = [h for h in state.done if h not in own]
+    if other:
+        return [
+            FieldError(
+                loc=f"{loc}.done", msg=f"hover points {other[:5]} are not on route {state.route}"
+            )
+        ]
+    return []
