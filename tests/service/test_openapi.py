@@ -126,9 +126,9 @@ def test_the_spec_names_every_error_code_and_reason_code():
     assert set(schemas["Problem"]["properties"]["code"]["enum"]) == set(ERRORS)
     assert set(schemas["Unassigned"]["properties"]["code"]["enum"]) == set(REASONS)
     assert set(schemas["Violation"]["properties"]["kind"]["enum"]) == set(VIOLATIONS)
-    readme = (SPEC.parent / "README.md").read_text()
+    codes = (SPEC.parent / "docs" / "codes.md").read_text()
     for code in (*ERRORS, *REASONS, *VIOLATIONS):
-        assert f"`{code}`" in readme, f"README: no {code}"
+        assert f"`{code}`" in codes, f"docs/codes.md: no {code}"
 
 
 def test_stateful_links_from_a_job_to_its_status_and_cancel(server):
