@@ -44,8 +44,9 @@ def _gain(horizontal: float, uav: dict, ch: dict) -> float:
     )
 
 
-def _fleet(request: dict[str, Any]) -> tuple[dict[str, dict], dict[str, tuple[float, float]]]:
-    """UAV types by name (uav, depot, count) and depot positions by id, from the request."""
+def _fleet(request: dict[str, Any]) -> tuple[dict[str, dict], dict[str, Point | None]]:
+    """UAV types by name (uav, depot, count) and depot positions by id, from the request
+    (None for a depot given by lat/lon)."""
     depots = {}
     if request.get("depot") is not None or not request.get("depots"):
         d = request.get("depot") or {"x": 500.0, "y": 500.0}
@@ -78,12 +79,39 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
     """Recount a plan. Positions: the request's x, y; for a lat/lon request the plan's own
     x, y of its depots and IoTDs (the projection is checked apart: geodesic lengths)."""
     out = Recount()
-    ch = request["channel"]
     types, depot_xy = _fleet(request)
     for d in plan.get("depots", []):
         if depot_xy.get(d["id"]) is None:
             depot_xy[d["id"]] = (d["x"], d["y"])
-    noise = 10 ** (ch["noise_dbw"] / 10)
+    iotds = _placed_iotds(request, plan)
+    hovers = {h["id"]: h for h in plan["hover_points"]}
+    serving = {
+        h: r.get("uav_type", "default") for r in plan["routes"] for h in r["hover_point_ids"]
+    }
+    out.problems += _coverage_problems(plan, types, iotds)
+    hover_energy = _hover_energies(request, plan, hovers, types, serving, iotds, rel, out.problems)
+    out.problems += _visit_problems(plan, hovers)
+    zones, zone_problems = _zone_shapes(request, plan, types)
+    out.problems += zone_problems
+    margin = _margin(request)
+    for hid, h in hovers.items():
+        uav = _hover_uav(types, serving, hid, h)
+        for z in _applying(zones, uav):
+            if _too_close(shapely.Point(h["x"], h["y"]), z, margin):
+                out.problems.append(
+                    f"hover point {hid} lies within {margin:g} m of zone {z['id']!r}"
+                )
+    seen = _Seen(request, rel, depot_xy, iotds, hovers, hover_energy, zones, margin)
+    for r in plan["routes"]:
+        kind = types.get(r.get("uav_type", "default"))
+        if kind is not None:
+            _recount_route(out, r, kind, seen)
+    out.problems += schedule_problems(request, plan, rel)
+    return out
+
+
+def _placed_iotds(request: dict[str, Any], plan: dict[str, Any]) -> dict[Any, dict]:
+    """The request's IoTDs by id; for a lat/lon request with the plan's own x, y."""
     iotds = {d["id"]: d for d in request["iotds"]}
     for a in [*plan["allocations"], *plan["unassigned"]]:
         if iotds[a.get("iotd_id", a.get("id"))].get("x") is None:
@@ -92,33 +120,60 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
                 "x": a["x"],
                 "y": a["y"],
             }
-    hovers = {h["id"]: h for h in plan["hover_points"]}
-    alloc = {a["iotd_id"]: a for a in plan["allocations"]}
-    serving = {
-        h: r.get("uav_type", "default") for r in plan["routes"] for h in r["hover_point_ids"]
-    }
+    return iotds
+
+
+def _coverage_problems(plan: dict[str, Any], types: dict[str, dict], iotds: dict) -> list[str]:
+    """Routes of each type within its count, every IoTD served once or said unassigned,
+    and none unassigned."""
+    problems = []
     per_type = Counter(r.get("uav_type", "default") for r in plan["routes"])
     for name, n in per_type.items():
         if name not in types:
-            out.problems.append(f"routes of unknown UAV type {name}")
+            problems.append(f"routes of unknown UAV type {name}")
         elif types[name]["count"] is not None and n > types[name]["count"]:
-            out.problems.append(f"{n} routes of type {name}, count {types[name]['count']}")
+            problems.append(f"{n} routes of type {name}, count {types[name]['count']}")
     unassigned = {u["id"] for u in plan["unassigned"]}
     served = Counter(a["iotd_id"] for a in plan["allocations"])
     for iid in iotds:
         if served[iid] + (iid in unassigned) != 1:
-            out.problems.append(
+            problems.append(
                 f"IoTD {iid} served {served[iid]} times, unassigned={iid in unassigned}"
             )
     if unassigned:
-        out.problems.append(f"{len(unassigned)} IoTDs unassigned")
+        problems.append(f"{len(unassigned)} IoTDs unassigned")
+    return problems
+
+
+def _hover_uav(types: dict[str, dict], serving: dict, hid: Any, hover: dict) -> dict:
+    """The UAV of the type that serves a hover point (unvisited: the type the plan names,
+    else the first type)."""
+    kind = serving.get(hid, hover.get("uav_type"))
+    return types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
+
+
+def _hover_energies(
+    request: dict[str, Any],
+    plan: dict[str, Any],
+    hovers: dict,
+    types: dict[str, dict],
+    serving: dict,
+    iotds: dict,
+    rel: float,
+    problems: list[str],
+) -> dict[Any, float]:
+    """Each hover point's energy, recounted from its charge and collect times; into
+    `problems`: an IoTD that uploads less than its data, a hover energy the plan gets
+    wrong. A hover point served before a re-plan keeps the energy the plan says."""
+    ch = request["channel"]
+    noise = 10 ** (ch["noise_dbw"] / 10)
+    alloc = {a["iotd_id"]: a for a in plan["allocations"]}
     hover_energy = {}
     for hid, h in hovers.items():
         if h.get("served_before"):  # a re-plan: served by the previous plan, as it said
             hover_energy[hid] = h["energy_j"]
             continue
-        kind = serving.get(hid, h.get("uav_type"))  # unvisited: the plan's own word
-        uav = types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
+        uav = _hover_uav(types, serving, hid, h)
         t_e, t_c_max = h["charge_s"], 0.0
         for iid in h["iotd_ids"]:
             d, a = iotds[iid], alloc[iid]
@@ -127,78 +182,86 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
             t_c = a["collect_s"]
             bits = t_c * ch["bandwidth_hz"] * math.log2(1 + g * energy / (noise * t_c))
             if bits < d["data_mb"] * 8e6 * (1 - rel):
-                out.problems.append(
-                    f"IoTD {iid} uploads {bits:.0f} of {d['data_mb'] * 8e6:.0f} bits"
-                )
+                problems.append(f"IoTD {iid} uploads {bits:.0f} of {d['data_mb'] * 8e6:.0f} bits")
             t_c_max = max(t_c_max, t_c)
         e = (uav["hover_power_w"] + uav["transmit_power_w"]) * t_e + uav["hover_power_w"] * t_c_max
         hover_energy[hid] = e
         if abs(e - h["energy_j"]) > rel * max(1.0, e):
-            out.problems.append(f"hover {hid}: energy {h['energy_j']} J, recounted {e} J")
-    # a re-plan: the hover points served before it count as visited once
+            problems.append(f"hover {hid}: energy {h['energy_j']} J, recounted {e} J")
+    return hover_energy
+
+
+def _visit_problems(plan: dict[str, Any], hovers: dict) -> list[str]:
+    """Every hover point visited once (a re-plan: those served before it count)."""
     ended = (plan.get("changes") or {}).get("landed", [])
     visits = Counter(
         hid
         for r in [*plan["routes"], *ended]
         for hid in [*r.get("hover_point_ids", []), *r.get("served_hover_point_ids", [])]
     )
-    for hid in hovers:
-        if visits[hid] != 1:
-            out.problems.append(f"hover point {hid} visited {visits[hid]} times")
-    zones, zone_problems = _zone_shapes(request, plan, types)
-    out.problems += zone_problems
-    margin = _margin(request)
-    for hid, h in hovers.items():
-        kind = serving.get(hid, h.get("uav_type"))
-        uav = types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
-        for z in _applying(zones, uav):
-            if _too_close(shapely.Point(h["x"], h["y"]), z, margin):
-                out.problems.append(
-                    f"hover point {hid} lies within {margin:g} m of zone {z['id']!r}"
-                )
-    for r in plan["routes"]:
-        kind = types.get(r.get("uav_type", "default"))
-        if kind is None:
-            continue
-        uav = kind["uav"]
-        if r.get("depot", kind["depot"]) != kind["depot"]:
-            out.problems.append(
-                f"UAV {r['uav']}: depot {r['depot']}, its type is based at {kind['depot']}"
-            )
-        home = depot_xy[kind["depot"]]
-        start = _in_flight(request, r)
-        pts = [home if start is None else start.xy]
-        pts += [(hovers[h]["x"], hovers[h]["y"]) for h in r["hover_point_ids"]]
-        pts.append(home)
-        legs, bad_steps = _flown_legs(r, pts)
-        length = sum(math.dist(a, b) for leg in legs for a, b in itertools.pairwise(leg))
-        energy = uav["flight_power_w"] * length / uav["speed_mps"] + sum(
-            hover_energy[h] for h in r["hover_point_ids"]
+    return [f"hover point {hid} visited {visits[hid]} times" for hid in hovers if visits[hid] != 1]
+
+
+@dataclass
+class _Seen:
+    """What the routes are recounted against: the request, the positions, the recounted
+    hover energies and the zones with their margin."""
+
+    request: dict[str, Any]
+    rel: float
+    depot_xy: dict[str, Point | None]
+    iotds: dict
+    hovers: dict
+    hover_energy: dict
+    zones: list[dict]
+    margin: float
+
+
+def _recount_route(out: Recount, r: dict, kind: dict, seen: _Seen) -> None:
+    """A route's depot, legs, length, energy within the battery, data within the storage,
+    clearance of the zones and (when it has them) its steps; its length and energy added
+    to the totals."""
+    uav = kind["uav"]
+    if r.get("depot", kind["depot"]) != kind["depot"]:
+        out.problems.append(
+            f"UAV {r['uav']}: depot {r['depot']}, its type is based at {kind['depot']}"
         )
-        data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"] for i in hovers[h]["iotd_ids"])
-        out.total_length_m += length
-        out.total_energy_j += energy
-        reserve = uav.get("reserve_pct", 0.0)
-        pack = uav["battery_wh"] * J_PER_WH if start is None else start.battery_j
-        usable = pack - uav["battery_wh"] * J_PER_WH * reserve / 100
-        if energy > usable * (1 + 1e-9):
-            less = f" less its {reserve:g}% reserve" if reserve else ""
-            out.problems.append(
-                f"UAV {r['uav']}: {energy / J_PER_WH:.3f} Wh over the battery"
-                f"{' left' if start else ''}{less} ({usable / J_PER_WH:.3f} Wh)"
-            )
-        on_board = 0.0 if start is None else start.data_mb
-        if data + on_board > uav["storage_mb"] * (1 + 1e-9):
-            out.problems.append(f"UAV {r['uav']}: {data:.3f} MB over the storage")
-        if abs(length - r["length_m"]) > 1e-6 * max(1.0, length):
-            out.problems.append(f"UAV {r['uav']}: length {r['length_m']}, recounted {length}")
-        out.problems += _check_legs(r["uav"], legs, _applying(zones, uav), margin)
-        if bad_steps:
-            out.problems.append(bad_steps)
-        elif "steps" in r:
-            out.problems += _recount_steps(r, legs, hovers, hover_energy, iotds, uav, rel, start)
-    out.problems += schedule_problems(request, plan, rel)
-    return out
+    home = seen.depot_xy[kind["depot"]]
+    assert home is not None, f"depot {kind['depot']} has no position"
+    start = _in_flight(seen.request, r)
+    hovers, iotds = seen.hovers, seen.iotds
+    pts = [home if start is None else start.xy]
+    pts += [(hovers[h]["x"], hovers[h]["y"]) for h in r["hover_point_ids"]]
+    pts.append(home)
+    legs, bad_steps = _flown_legs(r, pts)
+    length = sum(math.dist(a, b) for leg in legs for a, b in itertools.pairwise(leg))
+    energy = uav["flight_power_w"] * length / uav["speed_mps"] + sum(
+        seen.hover_energy[h] for h in r["hover_point_ids"]
+    )
+    data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"] for i in hovers[h]["iotd_ids"])
+    out.total_length_m += length
+    out.total_energy_j += energy
+    reserve = uav.get("reserve_pct", 0.0)
+    pack = uav["battery_wh"] * J_PER_WH if start is None else start.battery_j
+    usable = pack - uav["battery_wh"] * J_PER_WH * reserve / 100
+    if energy > usable * (1 + 1e-9):
+        less = f" less its {reserve:g}% reserve" if reserve else ""
+        out.problems.append(
+            f"UAV {r['uav']}: {energy / J_PER_WH:.3f} Wh over the battery"
+            f"{' left' if start else ''}{less} ({usable / J_PER_WH:.3f} Wh)"
+        )
+    on_board = 0.0 if start is None else start.data_mb
+    if data + on_board > uav["storage_mb"] * (1 + 1e-9):
+        out.problems.append(f"UAV {r['uav']}: {data:.3f} MB over the storage")
+    if abs(length - r["length_m"]) > 1e-6 * max(1.0, length):
+        out.problems.append(f"UAV {r['uav']}: length {r['length_m']}, recounted {length}")
+    out.problems += _check_legs(r["uav"], legs, _applying(seen.zones, uav), seen.margin)
+    if bad_steps:
+        out.problems.append(bad_steps)
+    elif "steps" in r:
+        out.problems += _recount_steps(
+            r, legs, hovers, seen.hover_energy, iotds, uav, seen.rel, start
+        )
 
 
 @dataclass
@@ -344,7 +407,7 @@ def _zone_shapes(
         geometry = z["geometry"]
         z["shape"] = _shape(
             told["zones"][i]["xy"]
-            if geographic
+            if geographic and told is not None
             else (
                 [geometry["coordinates"]]
                 if geometry["type"] == "Polygon"

@@ -18,6 +18,7 @@ import sys
 import tempfile
 import time
 import uuid
+from dataclasses import dataclass
 from typing import Any
 
 import httpx
@@ -44,6 +45,116 @@ def _kill(proc: subprocess.Popen) -> None:
     proc.wait(10)
 
 
+def _worker_cmd(name: str) -> list[str]:
+    return [sys.executable, "-m", "uavwpt.cli", "worker", "--name", name]
+
+
+@dataclass
+class _Cluster:
+    """The RQ workers and the API on one environment and one log, and how often each was
+    killed."""
+
+    env: dict[str, str]
+    log: Any
+    api_cmd: list[str]
+    url: str
+    workers: dict[str, subprocess.Popen]
+    api: subprocess.Popen
+    worker_kills: int = 0
+    api_kills: int = 0
+
+    @classmethod
+    def start(
+        cls, env: dict[str, str], log: Any, api_cmd: list[str], url: str, queue: str
+    ) -> _Cluster:
+        """Two workers on `queue`, then the API."""
+        workers = {f"{queue}-{i}": _start(_worker_cmd(f"{queue}-{i}"), env, log) for i in range(2)}
+        return cls(env, log, api_cmd, url, workers, _start(api_cmd, env, log))
+
+    def kill_a_worker(self, rng: random.Random) -> None:
+        """SIGKILL to a worker drawn by `rng`, and a new one started in its place."""
+        name = rng.choice(sorted(self.workers))
+        _kill(self.workers[name])
+        self.worker_kills += 1
+        self.workers[name] = _start(_worker_cmd(f"{name}-{self.worker_kills}"), self.env, self.log)
+        self.workers[f"{name}-{self.worker_kills}"] = self.workers.pop(name)
+
+    def restart_api(self) -> None:
+        """SIGKILL to the API, then the API again on the same port."""
+        _kill(self.api)
+        self.api_kills += 1
+        self.api = _start(self.api_cmd, self.env, self.log)
+        wait_ready(self.url)
+
+    def stop(self) -> None:
+        for proc in [*self.workers.values(), self.api]:
+            with contextlib.suppress(Exception):
+                _kill(proc)
+
+
+def _queue_jobs(url: str, args: argparse.Namespace) -> list[str]:
+    """`args.jobs` quality jobs (300 IoTDs, K=60), their job ids."""
+    bodies = [
+        generate_layout(300, 60, seed=s).model_dump(mode="json", include={"depot", "iotds"})
+        | {"hover_points": {"count": 60}, "mode": "quality", "time_limit_s": args.job_time}
+        for s in range(args.jobs)
+    ]
+    return [httpx.post(f"{url}/v1/plan", json=b, timeout=30).json()["job_id"] for b in bodies]
+
+
+def _poll(url: str, ids: list[str], views: dict[str, dict]) -> None:
+    """Each job that has ended since the last poll, into `views`."""
+    for job_id in ids:
+        if job_id in views:
+            continue
+        with contextlib.suppress(httpx.HTTPError):
+            view = httpx.get(f"{url}/v1/jobs/{job_id}", timeout=10).json()
+            if view.get("status") in ("succeeded", "failed", "cancelled"):
+                views[job_id] = view
+
+
+def _run_with_kills(
+    cluster: _Cluster, ids: list[str], args: argparse.Namespace
+) -> tuple[dict[str, dict], float]:
+    """Wait for the jobs while a worker is killed every `args.kill_every` s and the API
+    once, midway: the jobs' last views and the wall time."""
+    rng = random.Random(0)
+    start = time.monotonic()
+    views: dict[str, dict] = {}
+    next_kill = start + args.kill_every
+    api_killed = False
+    while len(views) < len(ids) and time.monotonic() - start < args.max_time:
+        now = time.monotonic()
+        if now >= next_kill:
+            cluster.kill_a_worker(rng)
+            next_kill = now + args.kill_every
+        if not api_killed and now - start > args.kill_every * 1.5:
+            cluster.restart_api()
+            api_killed = True
+        _poll(cluster.url, ids, views)
+        time.sleep(0.2)
+    return views, time.monotonic() - start
+
+
+def _report(args: argparse.Namespace, redis_url: str, row: dict[str, Any]) -> None:
+    lines = [
+        f"Machine: {machine()}.",
+        f"Command: `uavwpt bench chaos --jobs {args.jobs} --job-time {args.job_time:g} "
+        f"--kill-every {args.kill_every:g}` (Redis {redis_url.rsplit('/', 1)[0]}/..., "
+        "two RQ workers and the API on loopback).",
+        "",
+        "Quality jobs (300 IoTDs, K=60) while a worker is killed with SIGKILL every "
+        f"{args.kill_every:g} s and started again, and the API is killed once and "
+        "started again. Lost = jobs that did not end succeeded.",
+        "",
+        "| jobs | succeeded | lost | worker kills | API kills | retries | wall s |",
+        "|---|---|---|---|---|---|---|",
+        f"| {row['jobs']} | {row['succeeded']} | {row['lost']} | {row['worker_kills']} | "
+        f"{row['api_kills']} | {row['retries']} | {row['wall_s']} |",
+    ]
+    publish("\n".join(lines) + "\n", args.output, [row])
+
+
 def main(args: argparse.Namespace) -> int:
     redis_url = os.environ.get("UAVWPT_REDIS_URL", "redis://127.0.0.1:6379/14")
     queue = f"chaos-{uuid.uuid4().hex[:8]}"
@@ -66,70 +177,15 @@ def main(args: argparse.Namespace) -> int:
         "--log-level",
         "warning",
     ]
-    rng = random.Random(0)
-    worker_kills = api_kills = 0
     with tempfile.TemporaryFile() as log:
-        workers = {
-            f"{queue}-{i}": _start(
-                [sys.executable, "-m", "uavwpt.cli", "worker", "--name", f"{queue}-{i}"], env, log
-            )
-            for i in range(2)
-        }
-        api = _start(api_cmd, env, log)
+        cluster = _Cluster.start(env, log, api_cmd, url, queue)
         try:
             wait_ready(url)
             time.sleep(3.0)  # the workers load their kernels
-            bodies = [
-                generate_layout(300, 60, seed=s).model_dump(mode="json", include={"depot", "iotds"})
-                | {"hover_points": {"count": 60}, "mode": "quality", "time_limit_s": args.job_time}
-                for s in range(args.jobs)
-            ]
-            ids = [
-                httpx.post(f"{url}/v1/plan", json=b, timeout=30).json()["job_id"] for b in bodies
-            ]
-            start = time.monotonic()
-            views: dict[str, dict] = {}
-            next_kill = start + args.kill_every
-            api_killed = False
-            while len(views) < len(ids) and time.monotonic() - start < args.max_time:
-                now = time.monotonic()
-                if now >= next_kill:
-                    name = rng.choice(sorted(workers))
-                    _kill(workers[name])
-                    worker_kills += 1
-                    workers[name] = _start(
-                        [
-                            sys.executable,
-                            "-m",
-                            "uavwpt.cli",
-                            "worker",
-                            "--name",
-                            f"{name}-{worker_kills}",
-                        ],
-                        env,
-                        log,
-                    )
-                    workers[f"{name}-{worker_kills}"] = workers.pop(name)
-                    next_kill = now + args.kill_every
-                if not api_killed and now - start > args.kill_every * 1.5:
-                    _kill(api)
-                    api_kills += 1
-                    api = _start(api_cmd, env, log)
-                    wait_ready(url)
-                    api_killed = True
-                for job_id in ids:
-                    if job_id in views:
-                        continue
-                    with contextlib.suppress(httpx.HTTPError):
-                        view = httpx.get(f"{url}/v1/jobs/{job_id}", timeout=10).json()
-                        if view.get("status") in ("succeeded", "failed", "cancelled"):
-                            views[job_id] = view
-                time.sleep(0.2)
-            wall = time.monotonic() - start
+            ids = _queue_jobs(url, args)
+            views, wall = _run_with_kills(cluster, ids, args)
         finally:
-            for proc in [*workers.values(), api]:
-                with contextlib.suppress(Exception):
-                    _kill(proc)
+            cluster.stop()
     succeeded = sum(v["status"] == "succeeded" for v in views.values())
     retried = sum(len(v.get("retried", [])) for v in views.values())
     lost = len(ids) - succeeded
@@ -137,26 +193,11 @@ def main(args: argparse.Namespace) -> int:
         "jobs": len(ids),
         "succeeded": succeeded,
         "lost": lost,
-        "worker_kills": worker_kills,
-        "api_kills": api_kills,
+        "worker_kills": cluster.worker_kills,
+        "api_kills": cluster.api_kills,
         "retries": retried,
         "wall_s": round(wall, 1),
     }
     print(row, flush=True)
-    lines = [
-        f"Machine: {machine()}.",
-        f"Command: `uavwpt bench chaos --jobs {args.jobs} --job-time {args.job_time:g} "
-        f"--kill-every {args.kill_every:g}` (Redis {redis_url.rsplit('/', 1)[0]}/..., "
-        "two RQ workers and the API on loopback).",
-        "",
-        "Quality jobs (300 IoTDs, K=60) while a worker is killed with SIGKILL every "
-        f"{args.kill_every:g} s and started again, and the API is killed once and "
-        "started again. Lost = jobs that did not end succeeded.",
-        "",
-        "| jobs | succeeded | lost | worker kills | API kills | retries | wall s |",
-        "|---|---|---|---|---|---|---|",
-        f"| {row['jobs']} | {row['succeeded']} | {row['lost']} | {row['worker_kills']} | "
-        f"{row['api_kills']} | {row['retries']} | {row['wall_s']} |",
-    ]
-    publish("\n".join(lines) + "\n", args.output, [row])
+    _report(args, redis_url, row)
     return 0 if lost == 0 else 1
