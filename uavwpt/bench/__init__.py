@@ -6,8 +6,9 @@ import argparse
 import json
 
 
-def publish(text: str, output: str | None, rows: list | None = None) -> None:
-    """Print a benchmark's markdown; write it (and its rows as JSON beside it) to output."""
+def publish(text: str, output: str | None, rows: list | dict | None = None) -> None:
+    """Print a benchmark's markdown; write it (and its rows, a list or a dict of lists, as
+    JSON beside it) to output."""
     print(text)
     if output:
         with open(output, "w") as f:

@@ -48,7 +48,7 @@ def run(inst: BenchInstance, label: str, fn) -> dict:
 
 
 def table(rows: list[dict], title: str) -> list[str]:
-    best = {}
+    best: dict[tuple[int, int], float] = {}
     for r in rows:
         if r["feasible"]:
             key = (r["k"], r["seed"])
@@ -75,7 +75,8 @@ def table(rows: list[dict], title: str) -> list[str]:
 
 
 def main(args: argparse.Namespace) -> int:
-    ablation, quality = [], []
+    ablation: list[dict] = []
+    quality: list[dict] = []
     for k in (30, 40, 50):
         for seed in range(1, args.instances + 1):
             inst = exp4_instance(k, seed)

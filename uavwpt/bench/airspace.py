@@ -56,7 +56,8 @@ def ten_zones(seed: int, depot: tuple[float, float]) -> list[dict]:
         r = float(rng.uniform(20, 60))
         if math.dist(c, depot) > r + 40:
             n = 20 if len(zones) % 2 else int(rng.integers(4, 9))
-            zones.append({"id": f"z{len(zones)}", "polygon": disc(*c, r, n)})
+            cx, cy = c
+            zones.append({"id": f"z{len(zones)}", "polygon": disc(cx, cy, r, n)})
     return zones
 
 
@@ -113,6 +114,7 @@ def scale_row(seed: int) -> dict:
     t = time.perf_counter()
     ob = airspace_obstacles(zones, 10.0)
     t_ob = time.perf_counter() - t
+    assert ob is not None  # scale_zones gives zones
     pts = rng.uniform(0, 10_000, (1400, 2))
     pts = np.vstack([[5000.0, 5000.0], pts[~ob.inside(pts)][:1000]])
     t = time.perf_counter()

@@ -59,7 +59,7 @@ def main(args: argparse.Namespace) -> int:
             (
                 "hover points, auto K (3 LS-FCM runs + splits)",
                 seed,
-                _median_ms(partial(choose_hover_points, req, layout), 3),
+                _median_ms(partial(choose_hover_points, layout), 3),
             )
         )
         rows.append(

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from ..recount import recount
-from ..schema.plan import Solver
+from ..schema.plan import RouteOut, Solver
 from ..schema.request import LayoutRequest, parse_layout
 from ..solvers.evaluate import evaluate, hover_types
 from ..solvers.generate import (
@@ -142,6 +142,14 @@ def fleet_layout_rows(
     return rows
 
 
+def _geodesic_m(route: RouteOut) -> float:
+    """A lat/lon route's WGS84 length through its steps."""
+    lat = [s.lat for s in route.steps if s.lat is not None]
+    lon = [s.lon for s in route.steps if s.lon is not None]
+    assert len(lat) == len(lon) == len(route.steps), "a plan of a lat/lon layout has lat/lon"
+    return geodesic_length_m(lat, lon)
+
+
 def geo_rows(seed: int, time_limit: float) -> list[dict]:
     rows = []
     for side_m in (1000.0, 20_000.0):
@@ -154,10 +162,7 @@ def geo_rows(seed: int, time_limit: float) -> list[dict]:
             t = time.perf_counter()
             plan = plan_layout(parse_layout(placed(body, LocalFrame(*origin))))
             dt = time.perf_counter() - t
-            ratios = [
-                r.length_m / geodesic_length_m([s.lat for s in r.steps], [s.lon for s in r.steps])
-                for r in plan.routes
-            ]
+            ratios = [r.length_m / _geodesic_m(r) for r in plan.routes]
             rows.append(
                 {
                     "layout": f"{side_m / 1000:g} km square",

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+from typing import Any
 
 import gevent
 from locust import HttpUser, constant, events, task
@@ -15,7 +16,13 @@ from locust import HttpUser, constant, events, task
 # the body encoded once: the load generator shares the cores with the service
 BODY = os.environ.get("UAVWPT_LOAD_BODY", "{}").encode()
 HEADERS = {"Content-Type": "application/json"}
-SHED = {"count": 0, "without_retry_after": 0, "admitted_ms": [], "admitted_server_ms": []}
+# counts (count, without_retry_after) and latencies in ms (admitted_ms, admitted_server_ms)
+SHED: dict[str, Any] = {
+    "count": 0,
+    "without_retry_after": 0,
+    "admitted_ms": [],
+    "admitted_server_ms": [],
+}
 
 
 class PlanningUser(HttpUser):

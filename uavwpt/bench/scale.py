@@ -108,7 +108,7 @@ def main(args: argparse.Namespace) -> int:
             g = [r for r in rows if r["n"] == n and r["stage"] == stage]
             if not g:
                 continue
-            hps = {r.get("hover_points") for r in g} - {None}
+            hps = {r["hover_points"] for r in g if r.get("hover_points") is not None}
             lines.append(
                 f"| {n} | {k} | {stage} | {np.mean([r['time_s'] for r in g]):.3f} | "
                 f"{max(r['peak_mb'] for r in g):.1f} | "

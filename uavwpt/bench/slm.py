@@ -37,7 +37,7 @@ def main(args: argparse.Namespace) -> int:
             inst = make_instance(k, seed)
             problem = inst.multi if case == "multi" else inst.single
             alt = inst.req.uav.altitude_m
-            found = []
+            found: list[dict] = []
 
             def timed(
                 label: str, fn, inst=inst, problem=problem, found=found, case=case, k=k, seed=seed

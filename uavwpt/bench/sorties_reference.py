@@ -46,7 +46,9 @@ def pyvrp_trips(
     depot = m.add_depot(locs[0], service_duration=round(turnaround_s * SCALE))
     # PyVRP spends the depot's service time at the start too (at each reload after it):
     # its shift is the makespan plus one turnaround
-    shift = {} if shift_s is None else {"shift_duration": int((shift_s + turnaround_s) * SCALE)}
+    shift: dict[str, Any] = (
+        {} if shift_s is None else {"shift_duration": int((shift_s + turnaround_s) * SCALE)}
+    )
     m.add_vehicle_type(
         num_available=airframes,
         capacity=[int(problem.cap_data * 1e6)],
@@ -71,9 +73,9 @@ def pyvrp_trips(
     out = []
     for route in res.best.routes():
         trips: dict[int, list[int]] = {}
-        for a in route.schedule():
-            if a.is_client():  # clients by their index among clients: nodes 1..K
-                trips.setdefault(int(a.trip), []).append(int(a.idx) + 1)
+        for visit in route.schedule():
+            if visit.is_client():  # clients by their index among clients: nodes 1..K
+                trips.setdefault(int(visit.trip), []).append(int(visit.idx) + 1)
         out.append([trips[t] for t in sorted(trips)])
     return out
 
