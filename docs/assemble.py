@@ -40,14 +40,15 @@ parts = [
     "# Benchmarks",
     "",
     "Every table below was written by the command named in it, on the machine named in "
-    "it; `python docs/assemble.py` gathers them here. Targets are in the issues and the "
-    "README; they are checked against these numbers, not in tests.",
+    "it; `python docs/assemble.py` gathers them here. The targets stand beside the "
+    "figures in measured.md (the first section); they are checked against these numbers, "
+    "not in tests.",
     "",
 ]
 for title, name in SECTIONS:
     path = DOCS / name
     if path.exists():
-        body = path.read_text().replace("\n### ", "\n#### ")
+        body = path.read_text().replace("\n### ", "\n#### ").replace("\n## ", "\n### ")
         if body.startswith("# "):  # a page of its own: its title is the section's
             body = body.split("\n", 1)[1]
         parts += [f"## {title}", "", body.strip(), ""]
