@@ -201,3 +201,45 @@ def test_no_module_name_twice():
         if path.name != "__init__.py":
             seen.setdefault(path.name, []).append(str(path.relative_to(PACKAGE)))
     assert {name: where for name, where in seen.items() if len(where) > 1} == {}
+
+
+CHECKS = ("uavwpt/schema/", "uavwpt/solvers/prepare.py", "uavwpt/solvers/checks.py")
+
+
+def invalid_input_raised(source: str) -> list[int]:
+    """The lines that raise InvalidInput (`raise InvalidInput(...)`, `.one(...)`, the bare
+    class) or define a class derived from it."""
+    lines = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Raise) and node.exc is not None:
+            exc = node.exc.func if isinstance(node.exc, ast.Call) else node.exc
+            if isinstance(exc, ast.Attribute):
+                exc = exc.value
+            if isinstance(exc, ast.Name) and exc.id == "InvalidInput":
+                lines.append(node.lineno)
+        elif isinstance(node, ast.ClassDef) and any(
+            isinstance(b, ast.Name) and b.id == "InvalidInput" for b in node.bases
+        ):
+            lines.append(node.lineno)
+    return sorted(lines)
+
+
+def test_invalid_input_is_raised_only_where_the_request_is_checked():
+    """The request is checked once: by its schema (on parsing) and by `prepare` with its
+    checks; the core, the outputs and the service raise errors of their own."""
+    root = PACKAGE.parent
+    bad = [
+        f"{path.relative_to(root)}:{line}"
+        for path in sorted(PACKAGE.rglob("*.py"))
+        if not str(path.relative_to(root)).startswith(CHECKS)
+        for line in invalid_input_raised(path.read_text())
+    ]
+    assert not bad
+
+
+def test_the_raise_check_finds_each_form():
+    source = (
+        "raise InvalidInput([], 'x')\nraise InvalidInput.one('a', 'b')\n"
+        "raise InvalidInput\nclass Mine(InvalidInput): pass\nraise ValueError('c')\n"
+    )
+    assert invalid_input_raised(source) == [1, 2, 3, 4]

@@ -9,9 +9,10 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from .outputs.unfit import UnfitPlan
 from .schema.errors import InvalidInput
 from .schema.request import parse_layout
-from .solvers.planners import PLANNERS, needs
+from .solvers.planners import PLANNERS, NoPlanner, needs
 from .units import j_to_wh
 
 if TYPE_CHECKING:  # onnxruntime loads when a runtime is made
@@ -150,7 +151,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
             progress=_Progress() if not args.quiet else None,
             slm=_slm(args.models_dir) if needs(method) == "slm" else None,
         )
-    except InvalidInput as exc:
+    except (InvalidInput, NoPlanner) as exc:  # NoPlanner: --method, or no SLM model
         print("invalid layout:", file=sys.stderr)
         for e in exc.errors:
             print(f"  {e.loc}: {e.msg}", file=sys.stderr)
@@ -160,7 +161,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
         try:
             text = plan_feature_collection(plan).model_dump_json(indent=1)
-        except InvalidInput as exc:  # NotGeographic: a layout in metres without origin
+        except UnfitPlan as exc:  # NotGeographic: a layout in metres without origin
             print(f"uavwpt plan: no GeoJSON: {exc}", file=sys.stderr)
             return 2
     else:
@@ -282,7 +283,7 @@ def cmd_mission(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         return 2
-    except InvalidInput as exc:  # NotGeographic, UnknownRoute/Sortie, a route without hovers
+    except UnfitPlan as exc:  # NotGeographic, UnknownRoute/Sortie, a route without hovers
         print(f"uavwpt mission: {exc}", file=sys.stderr)
         return 2
     if args.output and args.output != "-":

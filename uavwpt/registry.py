@@ -103,13 +103,13 @@ def load_runtime(entry: ModelEntry, directory: Path, threads: int = 1) -> SlmRun
 
 def runtime_for_request(directory: Path) -> SlmRuntime:
     """`default_runtime` for a request that asked for method slm: a registry fault is the
-    request's error (InvalidInput on `method`), not the server's."""
-    from .schema.errors import InvalidInput
+    request's error (NoPlanner: its `method`), not the server's."""
+    from .solvers.planners import NoPlanner
 
     try:
         return default_runtime(directory)
     except RegistryError as exc:
-        raise InvalidInput.one("method", f"slm: {exc}") from exc
+        raise NoPlanner(f"slm: {exc}") from exc
 
 
 def default_runtime(directory: Path) -> SlmRuntime:

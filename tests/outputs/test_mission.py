@@ -19,7 +19,7 @@ from uavwpt.outputs.mission import (
     mission_qgc,
     mission_wpl,
 )
-from uavwpt.schema.errors import InvalidInput
+from uavwpt.outputs.unfit import UnfitPlan
 from uavwpt.schema.plan import Frame
 from uavwpt.solvers.geo.frame import LocalFrame
 
@@ -131,11 +131,11 @@ def test_a_plan_without_lat_lon_is_a_clear_error():
 def test_a_route_that_cannot_be_flown_is_named(plan):
     broken = plan.model_copy(deep=True)
     broken.routes[0].steps = broken.routes[0].steps[:1]  # the start alone
-    with pytest.raises(InvalidInput, match=r"routes\.0\.steps: a mission needs"):
+    with pytest.raises(UnfitPlan, match=r"routes\.0\.steps: a mission needs"):
         mission_wpl(broken, broken.routes[0].uav)
     broken = plan.model_copy(deep=True)
     broken.routes[0].steps[1].lat = 91.0
-    with pytest.raises(InvalidInput, match=r"routes\.0\.steps\.1\.lat"):
+    with pytest.raises(UnfitPlan, match=r"routes\.0\.steps\.1\.lat"):
         mission_qgc(broken, broken.routes[0].uav)
 
 

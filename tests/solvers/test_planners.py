@@ -9,7 +9,13 @@ from uavwpt.schema.errors import InvalidInput
 from uavwpt.schema.request import Method
 from uavwpt.solvers.generate import generate_fleet_layout
 from uavwpt.solvers.pipeline import plan_layout
-from uavwpt.solvers.planners import DEFAULT_PLANNER, FLEET_PLANNER, PLANNERS, planner_for
+from uavwpt.solvers.planners import (
+    DEFAULT_PLANNER,
+    FLEET_PLANNER,
+    PLANNERS,
+    NoPlanner,
+    planner_for,
+)
 
 
 def test_the_schema_offers_exactly_the_planners():
@@ -19,7 +25,7 @@ def test_the_schema_offers_exactly_the_planners():
 
 @pytest.mark.parametrize("name", [n for n, p in PLANNERS.items() if not p.fleets])
 def test_a_fleet_asked_of_a_one_type_planner_is_refused(name):
-    with pytest.raises(InvalidInput) as err:
+    with pytest.raises(NoPlanner) as err:
         planner_for(name, fleet=True, asked=True)
     assert err.value.errors[0].loc == "method" and FLEET_PLANNER in str(err.value)
     assert planner_for(name, fleet=True, asked=False).name == FLEET_PLANNER
@@ -27,7 +33,7 @@ def test_a_fleet_asked_of_a_one_type_planner_is_refused(name):
 
 
 def test_an_unknown_method_names_the_planners():
-    with pytest.raises(InvalidInput) as err:
+    with pytest.raises(NoPlanner) as err:
         planner_for("simplex", fleet=False, asked=True)
     assert all(n in str(err.value) for n in PLANNERS)
 

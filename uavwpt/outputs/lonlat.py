@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from ..schema.errors import FieldError, InvalidInput
+from ..schema.errors import FieldError
 from ..schema.plan import GeoPoint
+from .unfit import UnfitPlan
 
 
-class NotGeographic(InvalidInput):
+class NotGeographic(UnfitPlan):
     """A plan whose points have no lat/lon: its layout was in metres without an origin."""
 
     title = "The plan has no lat/lon"
@@ -25,12 +26,12 @@ class NotGeographic(InvalidInput):
 
 
 def lonlat(point: GeoPoint, loc: str) -> tuple[float, float]:
-    """(lon, lat) in degrees, GeoJSON's order; NotGeographic without them, InvalidInput
+    """(lon, lat) in degrees, GeoJSON's order; NotGeographic without them, UnfitPlan
     for degrees off the globe (NaN included)."""
     if point.lat is None or point.lon is None:
         raise NotGeographic(loc)
     if not -90.0 <= point.lat <= 90.0:
-        raise InvalidInput.one(f"{loc}.lat", "not a latitude: give degrees in [-90, 90]")
+        raise UnfitPlan.one(f"{loc}.lat", "not a latitude: give degrees in [-90, 90]")
     if not -180.0 <= point.lon <= 180.0:
-        raise InvalidInput.one(f"{loc}.lon", "not a longitude: give degrees in [-180, 180]")
+        raise UnfitPlan.one(f"{loc}.lon", "not a longitude: give degrees in [-180, 180]")
     return point.lon, point.lat

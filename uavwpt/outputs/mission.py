@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from ..schema.errors import FieldError, InvalidInput
+from ..schema.errors import FieldError
 from ..schema.plan import Plan, RouteOut, Step
 from .lonlat import lonlat
 from .qgc_plan import (
@@ -30,10 +30,11 @@ from .qgc_plan import (
     QgcPositionItem,
     QgcSimpleItem,
 )
+from .unfit import UnfitPlan
 from .zone_features import applying_zones, zone_polygons
 
 
-class UnknownRoute(InvalidInput):
+class UnknownRoute(UnfitPlan):
     """No route of the plan is flown by this UAV."""
 
     title = "No such route"
@@ -72,7 +73,7 @@ class Mission:
 
 def _finite(value: float, loc: str) -> float:
     if not math.isfinite(value):
-        raise InvalidInput.one(loc, "not a finite number")
+        raise UnfitPlan.one(loc, "not a finite number")
     return value
 
 
@@ -89,7 +90,7 @@ def _waypoint(step: Step, loc: str) -> Item:
     lon, lat = lonlat(step, loc)
     hold = _finite(step.departure_s - step.arrival_s, f"{loc}.departure_s")
     if hold < 0:
-        raise InvalidInput.one(f"{loc}.departure_s", "departs before it arrives")
+        raise UnfitPlan.one(f"{loc}.departure_s", "departs before it arrives")
     return Item(
         mavlink.MAV_CMD_NAV_WAYPOINT,
         mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
@@ -101,7 +102,7 @@ def _waypoint(step: Step, loc: str) -> Item:
 
 
 def mission_of(plan: Plan, uav: int) -> Mission:
-    """The mission of `uav`'s route (UnknownRoute, NotGeographic, or InvalidInput for a
+    """The mission of `uav`'s route (UnknownRoute, NotGeographic, or UnfitPlan for a
     route without a start or hover steps)."""
     i, route = route_of(plan, uav)
     if route.status == "flying":
@@ -110,7 +111,7 @@ def mission_of(plan: Plan, uav: int) -> Mission:
     starts = [j for j, s in enumerate(route.steps) if s.type == "start"]
     hovers = [j for j, s in enumerate(route.steps) if s.type == "hover"]
     if not starts or not hovers:
-        raise InvalidInput.one(where, "a mission needs a start step and a hover step")
+        raise UnfitPlan.one(where, "a mission needs a start step and a hover step")
     home_lon, home_lat = lonlat(route.steps[starts[0]], f"{where}.{starts[0]}")
     altitude = _finite(route.steps[hovers[0]].altitude_m, f"{where}.{hovers[0]}.altitude_m")
     items = [
@@ -138,7 +139,7 @@ def _in_flight(plan: Plan, i: int, route: RouteOut) -> Mission:
     where = f"routes.{i}.steps"
     depot = next((d for d in plan.depots if d.id == route.depot), None)
     if depot is None:
-        raise InvalidInput.one(f"routes.{i}.depot", f"no depot {route.depot!r} in the plan")
+        raise UnfitPlan.one(f"routes.{i}.depot", f"no depot {route.depot!r} in the plan")
     home_lon, home_lat = lonlat(depot, f"depots.{route.depot}")
     items = [
         _waypoint(step, f"{where}.{j}")

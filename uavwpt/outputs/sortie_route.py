@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from ..schema.errors import FieldError, InvalidInput
+from ..schema.errors import FieldError
 from ..schema.plan import Plan
+from .unfit import UnfitPlan
 
 
-class UnknownSortie(InvalidInput):
+class UnknownSortie(UnfitPlan):
     """No route of the plan is that sortie of that airframe."""
 
     title = "No such route"

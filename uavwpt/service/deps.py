@@ -9,12 +9,12 @@ from typing import Annotated, Any
 from fastapi import Depends, Request
 from fastapi.security import HTTPAuthorizationCredentials, HTTPBearer
 
-from ..schema.errors import InvalidInput
 from . import logs
 from .admission import CALLER_KEY
 from .auth import ANONYMOUS
 from .job_backends import JobBackend
 from .metrics import Metrics
+from .problems import Refused
 from .settings import Settings
 
 
@@ -91,7 +91,7 @@ async def reject_unknown_query(request: Request) -> None:
     known = _query_names(route.dependant)
     unknown = sorted(set(request.query_params) - known)
     if unknown:
-        raise InvalidInput.one(
+        raise Refused(
             f"query.{unknown[0]}",
             f"unknown query parameter; this path takes {', '.join(sorted(known)) or 'none'}",
         )

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from ..schema.errors import InvalidInput
 from ..schema.plan import Plan
 from ..schema.request import LayoutRequest
 from ..solvers.layout import Layout
@@ -11,6 +10,7 @@ from ..solvers.planners import DEFAULT_PLANNER, needs
 from ..solvers.prepare import Limits
 from .deps import PlanningResources
 from .mode import ModeChoice, clustering_estimate_s, stamp_mode
+from .problems import Refused
 from .settings import Settings
 
 
@@ -27,7 +27,7 @@ def check_fast_budget(req: LayoutRequest, settings: Settings) -> None:
     need = clustering_estimate_s(req)
     cap = fast_limit_s(req, settings)
     if need > cap:
-        raise InvalidInput.one(
+        raise Refused(
             "hover_points",
             f"choosing these hover points takes about "
             f"{need:.1f} s, over the fast limit of {cap:g} s "
@@ -47,7 +47,7 @@ def fast_method(req: LayoutRequest, settings: Settings, resources: PlanningResou
     use_slm = settings.fast_planner == "slm" and resources.slm is not None
     method = req.method or ("slm" if use_slm else DEFAULT_PLANNER)
     if needs(method) == "slm" and resources.slm is None:
-        raise InvalidInput.one(
+        raise Refused(
             "method",
             f"no SLM model is loaded: {resources.registry_error or 'the registry has none'}",
         )

@@ -16,7 +16,7 @@ from ..outputs.geojson import (
     ZoneProperties,
     plan_feature_collection,
 )
-from ..schema.errors import InvalidInput
+from ..outputs.unfit import UnfitPlan
 from ..schema.plan import Plan
 from .problems import ErrorCode, problem
 
@@ -67,12 +67,12 @@ def geojson_response(
     the point, its field under `under` (e.g. `plan.` in a job view), if it cannot be."""
     try:
         features = plan_feature_collection(plan)
-    except InvalidInput as exc:
+    except UnfitPlan as exc:
         return plan_problem(exc, under)
     return Response(features.model_dump_json(), media_type=GEOJSON, headers=headers)
 
 
-def plan_problem(exc: InvalidInput, under: str = "") -> JSONResponse:
+def plan_problem(exc: UnfitPlan, under: str = "") -> JSONResponse:
     """A 422 for a plan these formats cannot be made from, its fields named from the body
     (`under` put before the plan's own field names)."""
     errors = [{"loc": f"{under}{e.loc}", "msg": e.msg} for e in exc.errors]

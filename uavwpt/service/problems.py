@@ -13,8 +13,10 @@ from pydantic import BaseModel
 from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.routing import Match
 
-from ..schema.errors import InvalidInput, field_errors
+from ..outputs.unfit import UnfitPlan
+from ..schema.errors import FieldError, InvalidInput, field_errors
 from ..schema.request import error_code
+from ..solvers.planners import NoPlanner
 from .auth import Unauthorized
 from .job_backends import QueueUnavailable
 from .ratelimit import RateLimited
@@ -116,6 +118,21 @@ ERRORS: dict[str, tuple[int, str]] = {  # code: (HTTP status, when)
 assert set(ERRORS) == set(get_args(ErrorCode))
 
 
+class Refused(ValueError):
+    """A request the service refuses by its own rules (an unknown query parameter, a fast
+    plan over the fast limit, no SLM model loaded): the field, why, and the code."""
+
+    def __init__(self, loc: str, msg: str, code: ErrorCode = "invalid_layout") -> None:
+        self.errors = [FieldError(loc=loc, msg=msg)]
+        self.code = code
+        super().__init__(f"{loc}: {msg}")
+
+
+# bad input, each kind from where it is found (a 422 with the same body): the request's
+# checks, a plan the formats cannot take, a method without its planner, the service's rules
+BAD_INPUT = (InvalidInput, UnfitPlan, NoPlanner, Refused)
+
+
 class Problem(BaseModel):
     """An error, as RFC 9457 problem details with a stable `code`."""
 
@@ -158,12 +175,16 @@ def install_handlers(app: FastAPI, retry_after_s: int) -> None:
             422, code, "The layout is not valid", f"{len(errors)} invalid field(s)", errors
         )
 
-    @app.exception_handler(InvalidInput)
-    async def on_invalid(request: Request, exc: InvalidInput) -> JSONResponse:
+    async def on_invalid(
+        request: Request, exc: InvalidInput | UnfitPlan | NoPlanner | Refused
+    ) -> JSONResponse:
         title = getattr(exc, "title", "The layout is not valid")  # NotGeographic, ...
         return problem(
             422, cast(ErrorCode, exc.code), title, str(exc), [e.model_dump() for e in exc.errors]
         )
+
+    for kind in BAD_INPUT:
+        app.add_exception_handler(kind, on_invalid)  # type: ignore[arg-type]
 
     @app.exception_handler(StarletteHTTPException)
     async def on_http(request: Request, exc: StarletteHTTPException) -> JSONResponse:

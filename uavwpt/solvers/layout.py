@@ -80,7 +80,7 @@ class Layout:
     flown_zones: list[Zone]  # the zones of any type: one set of legs for the fleet
     previous: PreviousPlan | None = None  # a re-plan: the plan being flown, and its state
     # the zones grown by the margin, built on first use and shared by `only`'s layouts
-    _obstacles: dict[str, Obstacles] = field(default_factory=dict, compare=False, repr=False)
+    _obstacles: dict[str, Obstacles | None] = field(default_factory=dict, compare=False, repr=False)
 
     def metres(self, points: Sequence[Located]) -> np.ndarray:
         """(n, 2) x, y of the points in the planning frame."""

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING, Literal
 
 import numpy as np
 
+from ..schema.errors import FieldError
 from ..schema.params import Params
 from ..units import j_to_wh
 from .evaluate import energy_of_length_j
@@ -28,9 +29,16 @@ class NoPlanner(ValueError):
     """A method no planner plans this layout with: unknown, one that plans one UAV type
     asked of a fleet, or one whose runtime is not loaded (`msg` says which)."""
 
+    code = "invalid_layout"
+
     def __init__(self, msg: str) -> None:
         self.msg = msg
         super().__init__(f"method: {msg}")
+
+    @property
+    def errors(self) -> list[FieldError]:
+        """The request's field it is about: `method`."""
+        return [FieldError(loc="method", msg=self.msg)]
 
 
 @dataclass

@@ -8,8 +8,8 @@ from typing import Any
 
 from ..outputs.geojson import plan_feature_collection
 from ..outputs.mission import fence_wpl, mission_wpl
+from ..outputs.unfit import UnfitPlan
 from ..outputs.zone_features import applying_zones
-from ..schema.errors import InvalidInput
 from ..schema.plan import Plan
 from .basemap import Basemap
 from .page import file_page
@@ -28,13 +28,13 @@ def plan_data(plan: Plan, name: str) -> dict[str, Any]:
     }
     try:
         data["geojson"] = json.loads(plan_feature_collection(plan).model_dump_json())
-    except InvalidInput as exc:  # NotGeographic: metres without origin
+    except UnfitPlan as exc:  # NotGeographic: metres without origin
         data["not_geographic"] = str(exc)
         return data
     for route in plan.routes:
         try:
             data["missions"][str(route.uav)] = mission_wpl(plan, route.uav)
-        except InvalidInput:  # a route without hovers has no mission
+        except UnfitPlan:  # a route without hovers has no mission
             continue
     if applying_zones(plan):
         data["fence"] = fence_wpl(plan)

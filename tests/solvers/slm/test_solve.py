@@ -41,7 +41,7 @@ def test_the_plan_says_which_start_won(runtime, small_layout):
 
 
 def test_slm_without_a_model_is_a_clear_error(small_layout):
-    from uavwpt.schema.errors import InvalidInput
+    from uavwpt.solvers.planners import NoPlanner
 
-    with pytest.raises(InvalidInput, match="no SLM model"):
+    with pytest.raises(NoPlanner, match="no SLM model"):
         plan_layout(small_layout, method="slm", time_limit_s=0.2)

@@ -14,7 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 from ...outputs.mission import UnknownRoute, fence_wpl, mission_qgc, mission_wpl, route_of
 from ...outputs.qgc_plan import QgcPlan
 from ...outputs.sortie_route import UnknownSortie, uav_of_sortie
-from ...schema.errors import InvalidInput
+from ...outputs.unfit import UnfitPlan
 from ...schema.plan import Plan
 from ...schema.request import Integer
 from ..deps import CallerDep
@@ -171,5 +171,5 @@ async def post_mission(request: Request, caller: CallerDep) -> Response:
     req = await loop.run_in_executor(None, strict_body, MissionRequest, await request.body())
     try:
         return await loop.run_in_executor(None, render, req)
-    except InvalidInput as exc:  # NotGeographic, UnknownRoute, a route without hovers
+    except UnfitPlan as exc:  # NotGeographic, UnknownRoute, a route without hovers
         return plan_problem(exc, "" if isinstance(exc, UnknownRoute | UnknownSortie) else "plan.")
