@@ -12,6 +12,8 @@ os.environ.setdefault("NUMBA_CPU_NAME", "generic")
 os.environ.setdefault("NUMBA_CACHE_DIR", str(ROOT / ".numba-cache"))
 sys.path.insert(0, str(Path(__file__).parent))  # tests/servers.py for the service tests
 
+# the hooks: under CI a skip for a missing extra, browser or Redis fails (tests/ci_skips.py)
+from ci_skips import pytest_make_collect_report, pytest_runtest_makereport  # noqa: E402, F401
 from coldstart import ColdStart, plan_twice_from_cold  # noqa: E402
 
 from uavwpt.schema.request import HoverPointSpec, LayoutRequest  # noqa: E402
