@@ -27,6 +27,7 @@ import numpy as np
 from ..recount import recount
 from ..schema.plan import RouteOut, Solver
 from ..schema.request import LayoutRequest, parse_layout
+from ..solvers.assemble import routes_plan
 from ..solvers.evaluate import evaluate, hover_types
 from ..solvers.generate import (
     generate_battery_fleet_layout,
@@ -36,7 +37,6 @@ from ..solvers.generate import (
 )
 from ..solvers.geo.frame import LocalFrame, geodesic_length_m, placed
 from ..solvers.pipeline import (
-    build_plan,
     plan_layout,
     serving_charge_s,
     stages_before_routing,
@@ -101,16 +101,8 @@ def fleet_layout_rows(
             route_types=types,
             fleet=layout.fleet,
         )
-        plan = build_plan(
-            layout,
-            hp,
-            hp.labels,
-            hover_routes,
-            ev,
-            {},
-            Solver(method=solver, version="bench"),
-            {},
-            route_types=types,
+        plan = routes_plan(
+            layout, hp, hover_routes, ev, Solver(method=solver, version="bench"), route_types=types
         )
         rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
         rows.append(
