@@ -35,10 +35,11 @@ plan: $(STAMP)
 test: $(VENV)/.installed-train
 	$(PY) -m pytest
 
-# ruff's rules over the tree, mypy (pyproject.toml) over the core, the service and the API
-# models; either failing fails the target
+# ruff's rules and its format over the tree, mypy (pyproject.toml) over the whole package;
+# any of them failing fails the target (CI runs it before the tests)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 	$(VENV)/bin/mypy
 
 $(VENV)/.installed-bench: $(STAMP)

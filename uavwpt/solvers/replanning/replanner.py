@@ -117,8 +117,12 @@ def route_search(
     P, n_dep = rem.hp.xy.shape[0], layout.depots_xy.shape[0]
     flying = [v for v in rem.vehicles if v.start is not None]
     points = np.vstack(
-        [rem.hp.xy, layout.depots_xy, np.array([v.start.xy for v in flying]).reshape(-1, 2)]
-    )  # type: ignore[union-attr]
+        [
+            rem.hp.xy,
+            layout.depots_xy,
+            np.array([v.start.xy for v in flying if v.start is not None]).reshape(-1, 2),
+        ]
+    )
     legs = Legs(points, layout.obstacles) if layout.obstacles is not None else None
     D = legs.dist if legs is not None else np.hypot(*(points[:, None] - points[None]).T)
     rows = len(rem.vehicles) + P
