@@ -13,7 +13,9 @@ import uavwpt.solvers.sorties.sortie_plan as sortie_plan
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.sorties.held import HeldSearch, lower_makespan, makespan_s
-from uavwpt.solvers.sorties.makespan import first_frames, plan_key, shorten_makespan
+from uavwpt.solvers.sorties.makespan import first_frames, shorten_makespan
+from uavwpt.solvers.sorties.plans import plan_key
+from uavwpt.solvers.sorties.sortie_params import DEFAULT_SORTIE, SortieParams
 from uavwpt.solvers.sorties.state import SortieState
 from uavwpt.solvers.threads import run_all
 
@@ -173,15 +175,14 @@ def state_of(costs, plan) -> SortieState:
     return state
 
 
-def test_sorties_moved_between_airframes_stay_on_their_type(monkeypatch):
+def test_sorties_moved_between_airframes_stay_on_their_type():
     """Every iteration moving a random sortie to another airframe and every other one
     ruining a whole sortie, on two types: each sortie stays on an airframe of its own
     type (unpack finds it there), every point once, every sortie sound, and a plan said
     clear keeps every day under the cap."""
-    monkeypatch.setattr(held, "P_FRAME", 1.0)
-    monkeypatch.setattr(held, "P_SORTIE", 0.5)
     costs, routes, types = captured(two_types(5.0) | {"objective": "makespan"})
     start = start_of(costs, routes, types)
+    start.params = SortieParams(p_frame=1.0, p_sortie=0.5)
     assert len(set(types)) == 2
     cap = held.longest_day_s(start) * 0.98
     search = HeldSearch(start, seed=1)
@@ -234,11 +235,13 @@ def cuts_tried(monkeypatch, start: SortieState) -> list[float]:
 
 
 def test_the_cut_grows_with_several_types_and_is_one_step_with_one(monkeypatch, three_airframes):
-    """One type: no cut above STEP. Two types (their energy routes' makespan far above the
-    least): after a cut reached the next doubles, so a cut above STEP is tried."""
+    """One type: no cut above the first step. Two types (their energy routes' makespan
+    far above the least): after a cut reached the next doubles, so a cut above the first
+    step is tried."""
+    step = DEFAULT_SORTIE.step
     one = cuts_tried(monkeypatch, start_of(*three_airframes))
-    assert one and max(one) <= held.STEP + 1e-9
+    assert one and max(one) <= step + 1e-9
     costs, routes, types = captured(two_types(5.0) | {"objective": "makespan"})
     several = cuts_tried(monkeypatch, start_of(costs, routes, types))
-    assert several[0] == pytest.approx(held.STEP)
-    assert max(several) >= 2 * held.STEP - 1e-9
+    assert several[0] == pytest.approx(step)
+    assert max(several) >= 2 * step - 1e-9

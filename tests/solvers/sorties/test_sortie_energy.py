@@ -10,7 +10,8 @@ import uavwpt.solvers.sorties.sortie_plan as sortie_plan
 from uavwpt.schema.request import parse_layout
 from uavwpt.solvers.pipeline import plan_layout
 from uavwpt.solvers.sorties.energy_moves import chain_relocations, tail_exchanges
-from uavwpt.solvers.sorties.makespan import first_frames, plan_key, save_energy, shorten_makespan
+from uavwpt.solvers.sorties.makespan import first_frames, save_energy, shorten_makespan
+from uavwpt.solvers.sorties.plans import plan_key
 from uavwpt.solvers.sorties.state import SortieState
 
 

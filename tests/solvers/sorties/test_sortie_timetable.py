@@ -99,3 +99,64 @@ def test_sorties_of_another_type_do_not_count_in_a_types_timetable():
     assert tt.airframe[1] == tt.airframe[3] == -1
     assert schedule_key([[0, 2], [4]], [300.0, 50.0, 200.0, 70.0, 400.0], crew)[0] == 600.0
     assert tt.packs_used == 3
+
+
+def _random_days(seed: int):
+    """Random airframes' sequences over random durations (some airframes idle), and a
+    crew whose packs never make a sortie wait (unlimited, recharged or not)."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    n, m = int(rng.integers(1, 40)), int(rng.integers(1, 8))
+    durations = rng.uniform(30.0, 2500.0, n).tolist()
+    owners = rng.integers(0, m, n)
+    order = rng.permutation(n)
+    seqs = [[int(s) for s in order if owners[s] == a] for a in range(m)]
+    recharge = None if seed % 2 else float(rng.uniform(0.0, 3000.0))
+    crew = Crew(
+        airframes=m, turnaround_s=float(rng.uniform(0.0, 400.0)), packs=None, recharge_s=recharge
+    )
+    return seqs, durations, crew
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_day_s_is_the_timetables_landing_when_no_sortie_waits(seed):
+    """Packs unlimited: each airframe's last landing by the timetable is day_s of its
+    sequence, to the bit, and so are airframe_ends (with packs that bind, the timetable's
+    own ends)."""
+    from uavwpt.solvers.sorties.crew import airframe_ends, day_s
+
+    seqs, durations, crew = _random_days(seed)
+    tt = timetable(seqs, durations, crew)
+    assert tt.ends_by_airframe(len(seqs)) == [day_s(seq, durations, crew) for seq in seqs]
+    assert airframe_ends(seqs, durations, crew) == [day_s(seq, durations, crew) for seq in seqs]
+    bind = Crew(crew.airframes, crew.turnaround_s, 2, 900.0)
+    assert bind.packs_bind and not crew.packs_bind
+    assert airframe_ends(seqs, durations, bind) == timetable(
+        seqs, durations, bind
+    ).ends_by_airframe(len(seqs))
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_the_held_kernels_days_are_day_s(seed):
+    """The held search's kernel (`_held._days`) over the same sequences, each row a sortie
+    whose duration is its length at speed 1 plus no hover: every airframe's day is day_s
+    of its sequence, to the bit, and its count of sorties."""
+    import numpy as np
+
+    from uavwpt.solvers.sorties import _held
+    from uavwpt.solvers.sorties.crew import day_s
+
+    seqs, durations, crew = _random_days(seed)
+    rows = [(a, s) for a, seq in enumerate(seqs) for s in seq] + [(-1, 0)]  # a spare row
+    size = np.array([1] * (len(rows) - 1) + [0], dtype=np.int64)
+    rtype = np.zeros(len(rows), dtype=np.int64)
+    rframe = np.array([a for a, _ in rows], dtype=np.int64)
+    st = np.zeros((len(rows), 4))
+    st[:, 0] = [durations[s] for _, s in rows]
+    day = np.zeros(len(seqs))
+    n_on = np.zeros(len(seqs), dtype=np.int64)
+    turn = np.full(len(seqs), crew.turnaround_s)
+    _held._days(size, rtype, rframe, st, np.array([1.0]), turn, day, n_on)
+    assert day.tolist() == [day_s(seq, durations, crew) for seq in seqs]
+    assert n_on.tolist() == [len(seq) for seq in seqs]

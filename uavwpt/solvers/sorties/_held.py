@@ -44,7 +44,9 @@ def _route_stats(R, size, rtype, r, D, demand, hm, hs, depot, st):
 
 @njit(cache=True, nogil=True)
 def _days(size, rtype, rframe, st, speed, turn, day, n_on):
-    """Each airframe's day and how many sorties it flies."""
+    """Each airframe's day and how many sorties it flies: `crew.day_s` of its rows in
+    their order (the same sums in the same order, each row's duration its length over
+    the speed plus its hover seconds)."""
     day[:] = 0.0
     n_on[:] = 0
     for r in range(size.shape[0]):

@@ -4,46 +4,33 @@ sortie of a latest-landing airframe to another airframe, or swaps two, while the
 gets better (the makespan, then how many airframes land last, then the sum of the
 landings). Packs that are recharged make the order on an airframe matter: the moves then
 try every place and the timetable is flown for each; otherwise an airframe's day is its
-sorties plus its turnarounds."""
+sorties plus its turnarounds (`crew.day_s`)."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
-from .crew import Crew, timetable
+from .crew import Crew, airframe_ends, day_s
+from .sortie_params import DEFAULT_SORTIE, SortieParams
 
-EPS_S = 1e-6
 Sequences = list[list[int]]
 Key = tuple[float, int, float]
 
 
-def packs_bind(crew: Crew) -> bool:
-    """Whether packs can make an airframe wait: limited and recharged (limited and not
-    recharged, they cap the sorties instead)."""
-    return crew.packs is not None and crew.recharge_s is not None
-
-
 def schedule_key(
-    sequences: Sequence[Sequence[int]], duration_s: Sequence[float], crew: Crew
+    sequences: Sequence[Sequence[int]],
+    duration_s: Sequence[float],
+    crew: Crew,
+    params: SortieParams = DEFAULT_SORTIE,
 ) -> Key:
     """The schedule's worth, smaller better: the makespan, the airframes landing then, the
     sum of their last landings."""
-    if packs_bind(crew):
-        ends = timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
-    else:
-        ends = [day_s(seq, duration_s, crew) for seq in sequences]
-    return _key(ends)
+    return _key(airframe_ends(sequences, duration_s, crew), params.eps_s)
 
 
-def day_s(seq: Sequence[int], duration_s: Sequence[float], crew: Crew) -> float:
-    """An airframe's day flying seq: its sorties plus a turnaround between each two (no
-    waiting for packs)."""
-    return sum(duration_s[s] for s in seq) + max(0, len(seq) - 1) * crew.turnaround_s
-
-
-def _key(ends: Sequence[float]) -> Key:
+def _key(ends: Sequence[float], eps_s: float) -> Key:
     top = max(ends, default=0.0)
-    return (round(top, 6), sum(1 for e in ends if e >= top - EPS_S), round(sum(ends), 6))
+    return (round(top, 6), sum(1 for e in ends if e >= top - eps_s), round(sum(ends), 6))
 
 
 def list_schedule(duration_s: Sequence[float], crew: Crew) -> Sequences:
@@ -54,8 +41,8 @@ def list_schedule(duration_s: Sequence[float], crew: Crew) -> Sequences:
     day = [0.0] * m
     for s in order:
         a = min(range(m), key=lambda a: (day[a], a))
-        day[a] += duration_s[s] + (crew.turnaround_s if out[a] else 0.0)
         out[a].append(s)
+        day[a] = day_s(out[a], duration_s, crew)
     return out
 
 
@@ -75,45 +62,51 @@ def after_flying(
     )
     for s in rest if open_ else []:
         a = min(open_, key=lambda a: (day[a], a))
-        day[a] += duration_s[s] + (crew.turnaround_s if out[a] else 0.0)
         out[a].append(s)
+        day[a] = day_s(out[a], duration_s, crew)
     return out
 
 
 def assign(
-    duration_s: Sequence[float], crew: Crew, start: Sequences | None = None, max_rounds: int = 500
+    duration_s: Sequence[float],
+    crew: Crew,
+    start: Sequences | None = None,
+    params: SortieParams = DEFAULT_SORTIE,
 ) -> Sequences:
     """The sequences of sorties per airframe: from `start` (its airframes' count must be
-    the crew's) and from list scheduling, each improved; the better. Airframes unlimited:
-    sortie i on airframe i (improved when packs make them wait)."""
+    the crew's) and from list scheduling, each improved (params.assign_rounds at most);
+    the better. Airframes unlimited: sortie i on airframe i (improved when packs make them
+    wait)."""
+    rounds = params.assign_rounds
     if crew.airframes is None:
         alone = [[s] for s in range(len(duration_s))]
-        return improve(alone, duration_s, crew, max_rounds) if packs_bind(crew) else alone
-    found = [improve(list_schedule(duration_s, crew), duration_s, crew, max_rounds)]
+        return improve(alone, duration_s, crew, rounds, params) if crew.packs_bind else alone
+    found = [improve(list_schedule(duration_s, crew), duration_s, crew, rounds, params)]
     if start is not None:
-        found.append(improve([list(s) for s in start], duration_s, crew, max_rounds))
-    return min(found, key=lambda seqs: schedule_key(seqs, duration_s, crew))
-
-
-MAX_WORK = 100_000  # with packs that bind: schedules tried x sorties, at most (work, not s)
+        found.append(improve([list(s) for s in start], duration_s, crew, rounds, params))
+    return min(found, key=lambda seqs: schedule_key(seqs, duration_s, crew, params))
 
 
 def improve(
-    sequences: Sequences, duration_s: Sequence[float], crew: Crew, max_rounds: int = 500
+    sequences: Sequences,
+    duration_s: Sequence[float],
+    crew: Crew,
+    max_rounds: int,
+    params: SortieParams = DEFAULT_SORTIE,
 ) -> Sequences:
     """The best move or swap from a latest-landing airframe, round by round, while one
     makes the schedule better. Packs that bind fly the timetable of every trial, at most
-    MAX_WORK / sorties of them (hundreds of sorties stay quick, the result the same on any
-    machine); otherwise airframes' days are counted."""
-    if not packs_bind(crew):
-        return _improve_days(sequences, duration_s, crew, max_rounds)
-    best = schedule_key(sequences, duration_s, crew)
-    trials, budget = 0, max(200, MAX_WORK // max(1, len(duration_s)))
+    params.max_work / sorties of them (hundreds of sorties stay quick, the result the same
+    on any machine); otherwise airframes' days are counted."""
+    if not crew.packs_bind:
+        return _improve_days(sequences, duration_s, crew, max_rounds, params.eps_s)
+    best = schedule_key(sequences, duration_s, crew, params)
+    trials, budget = 0, max(200, params.max_work // max(1, len(duration_s)))
     for _ in range(max_rounds):
         found = None
-        for cand in _neighbours(sequences, duration_s, crew):
+        for cand in _neighbours(sequences, duration_s, crew, params.eps_s):
             trials += 1
-            key = schedule_key(cand, duration_s, crew)
+            key = schedule_key(cand, duration_s, crew, params)
             if key < best:
                 best, found = key, cand
             if trials >= budget:
@@ -125,16 +118,17 @@ def improve(
 
 
 def _improve_days(
-    sequences: Sequences, duration_s: Sequence[float], crew: Crew, max_rounds: int
+    sequences: Sequences, duration_s: Sequence[float], crew: Crew, max_rounds: int, eps_s: float
 ) -> Sequences:
     """`improve` where an airframe's day is its sorties plus its turnarounds: each move
-    counted on the days alone."""
+    counted on the days alone (the days after it by difference; the days again by
+    `day_s` once it is made)."""
     seqs = [list(x) for x in sequences]
     days = [day_s(x, duration_s, crew) for x in seqs]
     for _ in range(max_rounds):
-        best, move = _key(days), None
-        for cand_days, cand_move in _day_moves(seqs, days, duration_s, crew.turnaround_s):
-            key = _key(cand_days)
+        best, move = _key(days, eps_s), None
+        for cand_days, cand_move in _day_moves(seqs, days, duration_s, crew.turnaround_s, eps_s):
+            key = _key(cand_days, eps_s)
             if key < best:
                 best, move = key, cand_move
         if move is None:
@@ -150,11 +144,13 @@ def _improve_days(
     return seqs
 
 
-def _day_moves(seqs: Sequences, days: list[float], duration_s: Sequence[float], turn: float):
+def _day_moves(
+    seqs: Sequences, days: list[float], duration_s: Sequence[float], turn: float, eps_s: float
+) -> Iterator[tuple[list[float], tuple[int, int, int, int | None]]]:
     """(the days after, (a, i, b, j)) of each move of sortie i of a latest airframe a to
     airframe b (j None) or swap with b's sortie j (a shorter one)."""
     top = max(days, default=0.0)
-    for a in [a for a, e in enumerate(days) if e >= top - EPS_S]:
+    for a in [a for a, e in enumerate(days) if e >= top - eps_s]:
         for i, s in enumerate(seqs[a]):
             left = days[a] - duration_s[s] - (turn if len(seqs[a]) > 1 else 0.0)
             for b in range(len(seqs)):
@@ -171,20 +167,21 @@ def _day_moves(seqs: Sequences, days: list[float], duration_s: Sequence[float], 
                         yield nd, (a, i, b, j)
 
 
-def _latest(sequences: Sequences, duration_s: Sequence[float], crew: Crew) -> list[int]:
-    if packs_bind(crew):
-        ends = timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
-    else:
-        ends = [day_s(seq, duration_s, crew) for seq in sequences]
+def _latest(
+    sequences: Sequences, duration_s: Sequence[float], crew: Crew, eps_s: float
+) -> list[int]:
+    ends = airframe_ends(sequences, duration_s, crew)
     top = max(ends, default=0.0)
-    return [a for a, e in enumerate(ends) if e >= top - EPS_S]
+    return [a for a, e in enumerate(ends) if e >= top - eps_s]
 
 
-def _neighbours(sequences: Sequences, duration_s: Sequence[float], crew: Crew):
+def _neighbours(
+    sequences: Sequences, duration_s: Sequence[float], crew: Crew, eps_s: float
+) -> Iterator[Sequences]:
     """Each sortie of a latest airframe moved to another airframe (every place when packs
     bind, the end otherwise), or swapped with one of another airframe's."""
-    every_place = packs_bind(crew)
-    for a in _latest(sequences, duration_s, crew):
+    every_place = crew.packs_bind
+    for a in _latest(sequences, duration_s, crew, eps_s):
         for i, s in enumerate(sequences[a]):
             for b in range(len(sequences)):
                 if b == a:

@@ -1,5 +1,7 @@
 """A UAV type's crew at the depot: its airframes, turnaround, packs and recharge, and the
-timetable of sorties flown in a given order on each airframe."""
+timetable of sorties flown in a given order on each airframe: the one schedule every
+airframe's day, landing and makespan is read from (`day_s` its shortcut where no sortie
+waits for a pack)."""
 
 from __future__ import annotations
 
@@ -30,6 +32,12 @@ class Crew:
     def frames_for(self, n_sorties: int) -> int:
         """How many airframes fly n sorties."""
         return max(1, n_sorties) if self.airframes is None else self.airframes
+
+    @property
+    def packs_bind(self) -> bool:
+        """Whether packs can make an airframe wait: limited and recharged (limited and
+        not recharged, they cap the sorties instead)."""
+        return self.packs is not None and self.recharge_s is not None
 
 
 @dataclass
@@ -96,6 +104,27 @@ def timetable(
             heapq.heappush(ready, (end + crew.turnaround_s, True, a))
     _mark_unflown(sequences, out, place)
     return out
+
+
+def day_s(seq: Sequence[int], duration_s: Sequence[float], crew: Crew) -> float:
+    """An airframe's last landing flying seq where no sortie waits for a pack: exactly
+    `timetable`'s (the same sums in the same order: each take-off the last landing plus
+    the turnaround, each landing the take-off plus the sortie), 0 for none. Where packs
+    bind (`Crew.packs_bind`) only the timetable knows the waits; where packs are limited
+    and not recharged, the caller keeps the sorties within them."""
+    end = 0.0
+    for k, s in enumerate(seq):
+        end = (end + crew.turnaround_s if k else end) + duration_s[s]
+    return end
+
+
+def airframe_ends(
+    sequences: Sequence[Sequence[int]], duration_s: Sequence[float], crew: Crew
+) -> list[float]:
+    """Each airframe's last landing: by the timetable where packs bind, else its day."""
+    if crew.packs_bind:
+        return timetable(sequences, duration_s, crew).ends_by_airframe(len(sequences))
+    return [day_s(seq, duration_s, crew) for seq in sequences]
 
 
 def _mark_unflown(sequences: Sequence[Sequence[int]], out: Timetable, place: list[int]) -> None:

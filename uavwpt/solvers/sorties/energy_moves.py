@@ -2,8 +2,8 @@
 flight and both sorties still fit their battery and storage (the makespan is the
 descent's key to judge): the tails of two sorties of a type exchanged (2-opt*: either
 head with the other's tail, or the two heads together and the two tails together), and a
-chain of CHAIN hover points moved, either way round, to its cheapest place in another
-sortie."""
+chain of hover points (`SortieParams.chain` long) moved, either way round, to its
+cheapest place in another sortie."""
 
 from __future__ import annotations
 
@@ -13,9 +13,6 @@ import numpy as np
 
 from .sortie_moves import Candidate
 from .state import SortieState
-
-CHAIN = (2, 3)  # the lengths of the chains moved whole
-GAIN_M = 1e-6  # the least shortening that counts
 
 
 def _closed(state: SortieState, r: int) -> np.ndarray:
@@ -43,7 +40,7 @@ def tail_exchanges(state: SortieState, sources: list[int]) -> Iterator[Candidate
     """Each pair of sorties of a type cut once each (after i of r's nodes, j of q's):
     r's head with q's tail and q's head with r's tail, or r's head with q's head reversed
     and r's tail reversed with q's tail; those that shorten the two."""
-    d = state.costs.dist
+    d, gain_m = state.costs.dist, state.params.gain_m
     live = state.live()
     for r in sources:
         a = _closed(state, r)
@@ -56,7 +53,7 @@ def tail_exchanges(state: SortieState, sources: list[int]) -> Iterator[Candidate
             crossed = d[a[:-1][:, None], b[:-1][None, :]] + d[a[1:][:, None], b[1:][None, :]]
             ra, rb = state.routes[r], state.routes[q]
             for gain, flip in ((old - straight, False), (old - crossed, True)):
-                for i, j in zip(*np.nonzero(gain > GAIN_M), strict=True):
+                for i, j in zip(*np.nonzero(gain > gain_m), strict=True):
                     if flip:
                         new_r, new_q = ra[:i] + rb[:j][::-1], ra[i:][::-1] + rb[j:]
                     else:
@@ -66,14 +63,14 @@ def tail_exchanges(state: SortieState, sources: list[int]) -> Iterator[Candidate
 
 
 def chain_relocations(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
-    """Each chain of CHAIN consecutive hover points of a source sortie moved into its
+    """Each chain of params.chain consecutive hover points of a source sortie moved into its
     cheapest place, as it is or reversed, in each other sortie; those that shorten the
     two."""
     d = state.costs.dist
     for r in sources:
         a = _closed(state, r)
         route = state.routes[r]
-        for size in CHAIN:
+        for size in state.params.chain:
             for i in range(len(route) - size + 1):
                 s0, s1 = route[i], route[i + size - 1]
                 saved = d[a[i], s0] + d[s1, a[i + size + 1]] - d[a[i], a[i + size + 1]]
@@ -96,7 +93,7 @@ def _chain_into(state: SortieState, r: int, i: int, size: int, saved: float) -> 
         )
         for way, added in enumerate(ways):
             j = int(np.argmin(added))
-            if added[j] >= saved - GAIN_M:
+            if added[j] >= saved - state.params.gain_m:
                 continue
             piece = chain if way == 0 else chain[::-1]
             grown = [*state.routes[q][:j], *piece, *state.routes[q][j:]]

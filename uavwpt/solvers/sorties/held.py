@@ -6,10 +6,11 @@ of a place its energy plus penalties per second a day goes over the cap and per 
 metre a sortie goes over its storage or battery. `lower_makespan` cuts the cap below the
 makespan reached while the search reaches it, saving energy at each cap reached (the
 makespan objective's `relax` runs it at a cap of its own). Iterations are counted, not
-timed (set at K=100, scaled by 100 / K above it): the same input gives the same plan on
-any machine that is done before the deadline, which is read between kernel calls. Its
-days are sorties plus turnarounds: recharged packs cap its sorties at the packs, so that
-none waits, and every plan is judged by the timetable."""
+timed (`SortieParams`: set at K=100, scaled by 100 / K above it): the same input gives
+the same plan on any machine that is done before the deadline, read between kernel
+calls. Its days are sorties plus turnarounds (`_held._days`, the twin of `crew.day_s`):
+recharged packs cap its sorties at the packs, so that none waits, and every plan is
+judged by the timetable."""
 
 from __future__ import annotations
 
@@ -19,42 +20,23 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _held
-from .assign import day_s, packs_bind
-from .crew import Crew
+from .crew import Crew, day_s
+from .plans import plan_key
 from .state import SortieState
-
-PENALTY_S = 200.0  # per second of day over the cap, in J a second of flight costs
-PENALTY_MB = 1000.0  # per MB over storage, in J a second of flight costs
-PENALTY_M = 1000.0  # per metre over battery, in J a metre of flight costs
-RUIN = (5, 20)  # hover points taken out per iteration, fewest and most
-P_FRAME = 0.1  # iterations that first move a random sortie to another airframe
-P_SORTIE = 0.05  # iterations whose ruin is a whole random sortie
-THRESHOLD = 0.02  # acceptance over the current plan's cost, falling to 0 over a call
-STEP = 0.01  # the first cut of the cap below the makespan reached
-# with several UAV types, until a cut is first missed, the next cut after a cap reached:
-# STEP_GROWTH times the last, at most MAX_STEP (the energy routes split the work between
-# the types by energy, not time: their first makespan is often far above the least)
-STEP_GROWTH = 2.0
-MAX_STEP = 0.16
-LEAST_STEP = 0.001  # a cut below this: the makespan has converged
-TRIES = 1000  # iterations that try to reach a cap
-POLISH = 3000  # iterations that save energy at each cap reached
-HOLD = 3000  # iterations that save energy at the makespan reached
-SPARE = 4  # rows for new sorties, and airframes of an unlimited type, beyond today's
 
 
 def _sortie_cap(max_routes: int | None, crew: Crew) -> int:
     """A type's most sorties for the kernels (-1: no cap): its route cap, and where
     packs are recharged no more than its packs (so that none waits for a recharge,
     which the kernels' days do not count)."""
-    caps = [c for c in (max_routes, crew.packs if packs_bind(crew) else None) if c is not None]
+    caps = [c for c in (max_routes, crew.packs if crew.packs_bind else None) if c is not None]
     return min(caps) if caps else -1
 
 
 @dataclass
 class Packed:
     """A plan's sorties as the kernels' arrays, and its airframes: each type's as the
-    plan has them, SPARE more of a type with unlimited airframes."""
+    plan has them, params.spare more of a type with unlimited airframes."""
 
     R: np.ndarray
     size: np.ndarray
@@ -68,11 +50,12 @@ class Packed:
 
 class HeldSearch:
     """The kernels' fixed inputs for one SortieCosts (the routed hover points of the
-    state it is made from)."""
+    state it is made from, and its tuning numbers)."""
 
     def __init__(self, state: SortieState, seed: int = 0) -> None:
         costs = state.costs
         types = costs.types
+        p = self.params = state.params
         self.costs = costs
         self.seed = seed
         self.hm = np.stack([tc.hover_m for tc in types]).astype(np.float64)
@@ -87,7 +70,7 @@ class HeldSearch:
         )
         flight = max(tc.flight_j_per_m * tc.speed_mps for tc in types)
         self.pen = np.array(
-            [PENALTY_S * flight, PENALTY_MB * flight, PENALTY_M * float(self.jpm.max())]
+            [p.penalty_s * flight, p.penalty_mb * flight, p.penalty_m * float(self.jpm.max())]
         )
         routed = np.array(sorted(u for r in state.live() for u in state.routes[r]), dtype=np.int64)
         self.neigh = np.zeros((costs.dist.shape[0], len(routed)), dtype=np.int64)
@@ -102,12 +85,12 @@ class HeldSearch:
         return max(100, int(iterations * min(1.0, 100 / k)))
 
     def pack(self, state: SortieState) -> Packed:
-        """Each airframe's sorties as rows in its order, SPARE empty rows after."""
-        types = self.costs.types
+        """Each airframe's sorties as rows in its order, params.spare empty rows after."""
+        types, spare = self.costs.types, self.params.spare
         frame_ids: list[list[int]] = []
         a_type: list[int] = []
         for t, tc in enumerate(types):
-            n = len(state.frames[t]) + (SPARE if tc.crew.airframes is None else 0)
+            n = len(state.frames[t]) + (spare if tc.crew.airframes is None else 0)
             frame_ids.append(list(range(len(a_type), len(a_type) + n)))
             a_type += [t] * n
         order = [
@@ -118,7 +101,7 @@ class HeldSearch:
             if state.routes[r]
         ]
         assert sorted(r for _, _, r in order) == state.live(), "a sortie no airframe flies"
-        rows = len(order) + SPARE
+        rows = len(order) + spare
         R = np.zeros((rows, self.costs.dist.shape[0]), dtype=np.int64)
         size = np.zeros(rows, dtype=np.int64)
         rtype = np.zeros(rows, dtype=np.int64)
@@ -141,7 +124,7 @@ class HeldSearch:
     def unpack(self, packed: Packed) -> SortieState:
         """The plan as a SortieState, each type's airframes in the packed order (a type
         with unlimited airframes: those that fly)."""
-        out = SortieState(self.costs, [], [])
+        out = SortieState(self.costs, [], [], params=self.params)
         frames: list[list[list[int]]] = [[[] for _ in ids] for ids in packed.frame_ids]
         for i in range(packed.size.shape[0]):
             if packed.size[i] == 0:
@@ -187,11 +170,11 @@ class HeldSearch:
             iterations,
             self.seed * 1_000_003 + self.calls,
             until_clear,
-            RUIN[0],
-            RUIN[1],
-            THRESHOLD,
-            P_FRAME,
-            P_SORTIE,
+            self.params.ruin[0],
+            self.params.ruin[1],
+            self.params.threshold,
+            self.params.p_frame,
+            self.params.p_sortie,
         )
         out = self.unpack(Packed(R, size, rtype, rframe, p.a_type, p.turn, p.alone, p.frame_ids))
         return out, bool(clear) and all(out.figures[r].fits for r in out.live())
@@ -215,19 +198,19 @@ def longest_day_s(state: SortieState) -> float:
 
 
 def lower_makespan(state: SortieState, deadline: float, seed: int = 0) -> SortieState:
-    """The cap cut by STEP below the longest day reached while the search reaches it and
-    the timetable's makespan falls (the cut halved when not, until LEAST_STEP; with
-    several types doubled after each cap reached until one is first missed, up to
-    MAX_STEP), energy saved under each cap reached (kept when the timetable lands by the
-    cap too), then HOLD iterations at the last cap (kept when better). Never a later
-    makespan than `state`'s by the timetable."""
-    from .makespan import plan_key
-
+    """The cap cut by `step` below the longest day reached while the search reaches it
+    and the timetable's makespan falls (the cut halved when not, until `least_step`; with
+    several types grown by `step_growth` after each cap reached until one is first
+    missed, up to `max_step`), energy saved under each cap reached (kept when the
+    timetable lands by the cap too), then `hold` iterations at the last cap (kept when
+    better); the numbers state.params'. Never a later makespan than `state`'s by the
+    timetable."""
+    p = state.params
     search = HeldSearch(state, seed)
-    tries, polish, hold = (search.scaled(n) for n in (TRIES, POLISH, HOLD))
-    best, step = state, STEP
-    missed = len(state.costs.types) == 1  # one type: one STEP at a time
-    while step >= LEAST_STEP and time.perf_counter() < deadline:
+    tries, polish, hold = (search.scaled(n) for n in (p.tries, p.polish, p.hold))
+    best, step = state, p.step
+    missed = len(state.costs.types) == 1  # one type: one step at a time
+    while step >= p.least_step and time.perf_counter() < deadline:
         cap = longest_day_s(best) * (1 - step)
         found, clear = search.run(best, cap, tries, until_clear=True)
         if not clear or makespan_s(found) >= makespan_s(best) - 1e-6:
@@ -236,7 +219,7 @@ def lower_makespan(state: SortieState, deadline: float, seed: int = 0) -> Sortie
         polished, clear = search.run(found, cap, polish)
         best = polished if clear and makespan_s(polished) <= cap + 1e-6 else found
         if not missed:
-            step = min(step * STEP_GROWTH, MAX_STEP)
+            step = min(step * p.step_growth, p.max_step)
     if time.perf_counter() < deadline:
         held, clear = search.run(best, longest_day_s(best), hold)
         if clear and plan_key(held) < plan_key(best):

@@ -12,53 +12,24 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..threads import run_all
-from .assign import Sequences, assign, improve, packs_bind, schedule_key
+from .assign import Sequences, assign, improve
 from .costs import SortieCosts
 from .energy_moves import chain_relocations, tail_exchanges
 from .held import HeldSearch, lower_makespan
+from .plans import SortiePlan, plan_key, plan_of
 from .reroute import reroute_airframes
 from .sortie_moves import Candidate, merges, relocations, swaps
+from .sortie_params import DEFAULT_SORTIE, SortieParams
 from .state import SortieState, two_opt
 
-INF_KEY = (float("inf"), 0, float("inf"))
-RUNS = 2  # held-makespan searches, one a solver thread
-RELAX = 10000  # held-search iterations per start within the tolerance (at K=100)
-HELD_SHARE = 0.6  # of the time given: the makespan's search, when a tolerance follows
-STARTS = 3  # plans the last energy descent starts from
-Key = tuple[float, int, float]
 KeyFn = Callable[[SortieState], tuple]
 Move = Callable[[SortieState, list[int]], Iterator[Candidate]]
 # the energy descent's moves, from any sortie into any other
 ENERGY_MOVES: tuple[Move, ...] = (relocations, swaps, merges, tail_exchanges, chain_relocations)
-
-
-@dataclass
-class SortiePlan:
-    routes: list[list[int]]  # nodes of the routing problem, per sortie
-    types: list[int]
-    frames: list[Sequences]  # per type: the sortie indices each airframe flies, in order
-
-
-def plan_key(state: SortieState) -> Key:
-    """(makespan, airframes landing then, total energy) over every type; inf when a type
-    flies more sorties than its route cap or its unrecharged packs allow."""
-    top, count = 0.0, 0
-    for t, tc in enumerate(state.costs.types):
-        n = sum(len(seq) for seq in state.frames[t])
-        cap = tc.max_routes
-        if cap is not None and n > cap:
-            return INF_KEY
-        ms, at_top, _ = schedule_key(state.frames[t], state.dur, tc.crew)
-        if ms > top + 1e-6:
-            top, count = ms, at_top
-        elif ms >= top - 1e-6:
-            count += at_top
-    return (round(top, 6), count, round(sum(state.energy), 3))
 
 
 def first_frames(state: SortieState) -> list[Sequences]:
@@ -66,7 +37,7 @@ def first_frames(state: SortieState) -> list[Sequences]:
     out = []
     for t, tc in enumerate(state.costs.types):
         ids = [r for r in state.live() if state.types[r] == t]
-        local = assign([state.dur[r] for r in ids], tc.crew)
+        local = assign([state.dur[r] for r in ids], tc.crew, params=state.params)
         out.append([[ids[s] for s in seq] for seq in local])
     return out
 
@@ -88,36 +59,40 @@ def shorten_makespan(
     deadline: float,
     seed: int = 0,
     tolerance_pct: float = 0.0,
+    params: SortieParams = DEFAULT_SORTIE,
 ) -> SortiePlan:
-    """The held-makespan search (`held.lower_makespan`) from these routes, RUNS seeds on
-    the solver threads (with a tolerance, on HELD_SHARE of the time); the plan of least
+    """The held-makespan search (`held.lower_makespan`) from these routes, params.runs
+    seeds on the solver threads (with a tolerance, on params.held_share of the time),
+    every search with these params; the plan of least
     (makespan, airframes landing then, energy), the energy routes' own schedule included,
     each judged by the timetable (recharged packs can make an airframe wait); with
     tolerance_pct, the least energy within it of that makespan (`relax` from that plan,
     each run's and the energy routes)."""
-    state = SortieState.of(costs, routes, types)
+    state = SortieState.of(costs, routes, types, params)
     state.frames = first_frames(state)
+    runs = params.runs
     now = time.perf_counter()
-    held_by = now + (deadline - now) * (HELD_SHARE if tolerance_pct > 0 else 1.0)
-    found = run_all(lambda s: lower_makespan(state, held_by, seed * RUNS + s), range(RUNS))
+    held_by = now + (deadline - now) * (params.held_share if tolerance_pct > 0 else 1.0)
+    found = run_all(lambda s: lower_makespan(state, held_by, seed * runs + s), range(runs))
     best = min([*found, state], key=plan_key)
     if tolerance_pct > 0:
         best = relax(
             [best, *found, state], plan_key(best)[0] * (1 + tolerance_pct / 100), deadline, seed
         )
-    return best.as_plan()
+    return plan_of(best)
 
 
 def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int) -> SortieState:
     """The plan of least energy landing by cap_s: the held search at cap_s from each
     start (the first must land by it; a start given twice runs on two seeds) on the
-    solver threads, then the energy descent from the plans found."""
+    solver threads (params.relax iterations each), then the
+    energy descent from the plans found."""
 
     def held(i: int) -> SortieState | None:
         if time.perf_counter() > deadline:
             return None
         search = HeldSearch(starts[i], seed * len(starts) + i)
-        out, clear = search.run(starts[i], cap_s, search.scaled(RELAX))
+        out, clear = search.run(starts[i], cap_s, search.scaled(search.params.relax))
         return out if clear and plan_key(out)[0] <= cap_s + 1e-6 else None
 
     found = [starts[0], *(x for x in run_all(held, range(len(starts))) if x is not None)]
@@ -127,24 +102,23 @@ def relax(starts: list[SortieState], cap_s: float, deadline: float, seed: int) -
 
 def save_energy(found: list[SortieState], deadline: float, tolerance_pct: float) -> SortieState:
     """The energy descent, the makespan held within tolerance_pct of the best of `found`,
-    from each distinct plan of `found` within it (at most STARTS, the least energy first);
-    the plan of least energy (the best makespan's when none is better)."""
+    from each distinct plan of `found` within it (at most params.starts of the first, the
+    least energy first); the plan of least energy (the best makespan's when none is
+    better)."""
     top = min(plan_key(x)[0] for x in found)
     cap = top * (1 + tolerance_pct / 100)
     starts = {plan_key(x)[::2]: x for x in found if plan_key(x)[0] <= cap + 1e-6}
-    picked = [starts[k] for k in sorted(starts, key=lambda k: k[1])[:STARTS]]
+    picked = [starts[k] for k in sorted(starts, key=lambda k: k[1])[: found[0].params.starts]]
     key = energy_key(cap)
     return min((descend(x, deadline, key) for x in picked), key=key)
 
 
-def descend(
-    state: SortieState, deadline: float, key_fn: KeyFn, max_rounds: int = 3000
-) -> SortieState:
+def descend(state: SortieState, deadline: float, key_fn: KeyFn) -> SortieState:
     """The best move of each round from any sortie (`ENERGY_MOVES`) while key_fn falls;
     when none helps, each airframe's sorties routed again (`reroute_airframes`) and the
-    moves tried anew; until neither helps."""
+    moves tried anew; until neither helps (params.descent_rounds at most)."""
     key = key_fn(state)
-    for _ in range(max_rounds):
+    for _ in range(state.params.descent_rounds):
         if time.perf_counter() > deadline:
             break
         best = _best_move(state, key, key_fn, state.live())
@@ -181,23 +155,29 @@ def _best_move(
 
 
 def _polish(state: SortieState, touched: list[int]) -> None:
-    """2-opt the touched sorties, then each type's schedule improved again."""
+    """2-opt the touched sorties, then each type's schedule improved again
+    (params.polish_rounds; with packs that bind, up to params.polish_frames airframes)."""
+    p = state.params
     for r in touched:
         state.set_route(
             r, two_opt(state.costs, state.routes[r], state.types[r]) if state.routes[r] else []
         )
     for t, tc in enumerate(state.costs.types):
-        if not packs_bind(tc.crew) or len(state.frames[t]) <= 20:
-            state.frames[t] = improve(state.frames[t], state.dur, tc.crew, 50)
+        if not tc.crew.packs_bind or len(state.frames[t]) <= p.polish_frames:
+            state.frames[t] = improve(state.frames[t], state.dur, tc.crew, p.polish_rounds, p)
 
 
 def drop_for_limit(
-    plan: SortiePlan, costs: SortieCosts, limit_s: float, priority: np.ndarray
+    plan: SortiePlan,
+    costs: SortieCosts,
+    limit_s: float,
+    priority: np.ndarray,
+    params: SortieParams = DEFAULT_SORTIE,
 ) -> tuple[SortiePlan, list[int]]:
     """Hover points left out, the lowest priority first (then the one whose leaving
     shortens the makespan most), from the sorties of airframes that land after limit_s,
     until none does; returns the plan and the nodes left out."""
-    state = SortieState.of(costs, plan.routes, plan.types)
+    state = SortieState.of(costs, plan.routes, plan.types, params)
     state.frames = [[list(s) for s in f] for f in plan.frames]
     dropped: list[int] = []
     while plan_key(state)[0] > limit_s + 1e-6:
@@ -210,4 +190,4 @@ def drop_for_limit(
         ]
         _, u, state = min(options, key=lambda o: (o[0], o[1]))
         dropped.append(u)
-    return state.as_plan(), dropped
+    return plan_of(state), dropped

@@ -1,6 +1,7 @@
 """The energy descent's moves, each a new state and the sorties it touched: a hover point
 of a source sortie relocated into another sortie at its cheapest place, swapped with one
-of its nearest hover points on another airframe, two sorties of one airframe merged."""
+of its nearest hover points on another airframe (`SortieParams.nearest`), two sorties of
+one airframe merged."""
 
 from __future__ import annotations
 
@@ -10,8 +11,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .state import SortieState
-
-NEAREST = 3  # swap partners per hover point and airframe
 
 
 @dataclass
@@ -83,7 +82,7 @@ def swaps(state: SortieState, sources: list[int]) -> Iterator[Candidate]:
                 int(v)
                 for f, nodes in by_frame.items()
                 if f != where.get(r, (-1, r))
-                for v in nodes[np.argsort(d[u, nodes], kind="stable")[:NEAREST]]
+                for v in nodes[np.argsort(d[u, nodes], kind="stable")[: state.params.nearest]]
             ]
             a, b = _ends(state, r, i)
             for v in near:

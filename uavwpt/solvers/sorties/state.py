@@ -6,20 +6,20 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .assign import Sequences, day_s, packs_bind
+from .assign import Sequences
 from .costs import Figures, SortieCosts
-from .crew import timetable
-
-if TYPE_CHECKING:
-    from .makespan import SortiePlan
+from .crew import airframe_ends
+from .sortie_params import DEFAULT_SORTIE, SortieParams
 
 
 @dataclass
 class SortieState:
+    """The sorties (nodes, type, figures, duration, energy; an emptied one keeps its
+    index), each type's airframes' sequences of them, and the searches' tuning numbers."""
+
     costs: SortieCosts
     routes: list[list[int]]
     types: list[int]
@@ -27,12 +27,17 @@ class SortieState:
     dur: list[float] = field(default_factory=list)
     energy: list[float] = field(default_factory=list)
     frames: list[Sequences] = field(default_factory=list)
+    params: SortieParams = DEFAULT_SORTIE
 
     @classmethod
     def of(
-        cls, costs: SortieCosts, routes: Sequence[Sequence[int]], types: Sequence[int]
+        cls,
+        costs: SortieCosts,
+        routes: Sequence[Sequence[int]],
+        types: Sequence[int],
+        params: SortieParams = DEFAULT_SORTIE,
     ) -> SortieState:
-        state = cls(costs, [], [])
+        state = cls(costs, [], [], params=params)
         for r, t in zip(routes, types, strict=True):
             state.add_route(list(r), t)
         return state
@@ -66,6 +71,7 @@ class SortieState:
             list(self.dur),
             list(self.energy),
             [[list(s) for s in f] for f in self.frames],
+            self.params,
         )
 
     def live(self) -> list[int]:
@@ -75,10 +81,8 @@ class SortieState:
         return self.costs.figures(route, t).fits
 
     def airframe_ends(self, t: int) -> list[float]:
-        crew = self.costs.types[t].crew
-        if packs_bind(crew):
-            return timetable(self.frames[t], self.dur, crew).ends_by_airframe(len(self.frames[t]))
-        return [day_s(seq, self.dur, crew) for seq in self.frames[t]]
+        """Type t's airframes' last landings (`crew.airframe_ends`)."""
+        return airframe_ends(self.frames[t], self.dur, self.costs.types[t].crew)
 
     def late_routes(self, limit_s: float) -> list[int]:
         """The sorties of airframes that land after limit_s."""
@@ -94,15 +98,6 @@ class SortieState:
         out = self.copy()
         out.set_route(r, [u for u in self.routes[r] if u != node])
         return out
-
-    def as_plan(self) -> SortiePlan:
-        """The non-empty sorties, renumbered in their order, and the frames with them."""
-        from .makespan import SortiePlan
-
-        keep = self.live()
-        new = {r: i for i, r in enumerate(keep)}
-        frames = [[[new[r] for r in seq if r in new] for seq in f] for f in self.frames]
-        return SortiePlan([self.routes[r] for r in keep], [self.types[r] for r in keep], frames)
 
 
 def two_opt(costs: SortieCosts, route: list[int], t: int) -> list[int]:
