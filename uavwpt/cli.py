@@ -418,11 +418,11 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_mcp(args: argparse.Namespace) -> int:
-    from .solvers.agentic.tools import build_server
+    from .mcp_server import build_full_server
     from .solvers.warmup import warm_up
 
     warm_up(say=_say)  # stderr: stdout is the stdio transport
-    server = build_server()
+    server = build_full_server()
     if args.http:
         server.run("streamable-http", host=args.host, port=args.port)
     else:

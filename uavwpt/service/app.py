@@ -117,18 +117,23 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 
 
 def _load_models(app: FastAPI, settings: Settings) -> None:
-    """The model registry and its default SLM on app.state; a registry that does not load
-    is noted (fast mode falls back to the heuristic), not fatal."""
-    app.state.registry_error = None
-    app.state.slm = None
+    """The model registry and its default SLM on app.state."""
+    app.state.registry, app.state.slm, app.state.registry_error = load_models(settings)
+
+
+def load_models(settings: Settings) -> tuple[Any | None, Any | None, str | None]:
+    """The model registry, its default SLM and why the registry did not load (None when
+    it did); a registry that does not load is noted (fast mode falls back to the
+    heuristic), not fatal."""
+    registry, slm = None, None
     try:
-        app.state.registry = load_registry(settings.models_dir)
-        if app.state.registry.default is not None:
-            app.state.slm = load_runtime(app.state.registry.default, settings.models_dir)
+        registry = load_registry(settings.models_dir)
+        if registry.default is not None:
+            slm = load_runtime(registry.default, settings.models_dir)
     except (RegistryError, OSError, ValueError) as exc:
-        app.state.registry = None
-        app.state.registry_error = str(exc)
         log.error("model registry did not load (fast mode falls back to the heuristic): %s", exc)
+        return None, None, str(exc)
+    return registry, slm, None
 
 
 def _include_routers(app: FastAPI) -> None:

@@ -129,6 +129,12 @@ def render(req: MissionRequest) -> Response:
     return Response(mission_wpl(req.plan, uav), media_type="text/plain", headers=headers)
 
 
+def error_under(exc: UnfitPlan) -> str:
+    """Where the fields a mission's error names sit in its body: a route the plan lacks is
+    the body's own `uav` (or `airframe`, `sortie`); anything else is in `plan`."""
+    return "" if isinstance(exc, UnknownRoute | UnknownSortie) else "plan."
+
+
 @router.post(
     "/missions",
     response_class=Response,
@@ -172,4 +178,4 @@ async def post_mission(request: Request, caller: CallerDep) -> Response:
     try:
         return await loop.run_in_executor(None, render, req)
     except UnfitPlan as exc:  # NotGeographic, UnknownRoute, a route without hovers
-        return plan_problem(exc, "" if isinstance(exc, UnknownRoute | UnknownSortie) else "plan.")
+        return plan_problem(exc, error_under(exc))

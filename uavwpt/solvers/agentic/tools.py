@@ -6,10 +6,12 @@ from __future__ import annotations
 
 import io
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import replace
 
 import numpy as np
 from mcp.server import MCPServer
+from mcp.server.mcpserver.tools import Tool
 from mcp.server.mcpserver.utilities.types import Image
 
 from ...schema.params import DEFAULT_PARAMS
@@ -17,9 +19,10 @@ from ...units import j_to_wh, wh_to_j
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
 from ..clustering import ls_fcm
+from ..costs import energy_of_metres
 from ..evaluate import fleet_violations, route_energy_j, route_violations
 from ..routing.heuristic import HeuristicParams, solve_heuristic
-from ..routing.problem import RoutingProblem, energy_of_metres
+from ..routing.problem import RoutingProblem
 from .models import ClusterOut, Evaluation, HoverTimes, Instance, RouteFigures, RoutesOut
 
 # improve_routes: one run from the routes given (restarts on request, also from a depot
@@ -120,14 +123,15 @@ def improved_routes(
     return RoutesOut(routes=out, total_length_m=after.total_length_m, feasible=after.feasible)
 
 
-def build_server() -> MCPServer:
-    server = MCPServer(
-        "uavwpt",
-        version="0.1.0",
-        instructions="Tools of the uavwpt planning core: evaluate a plan, "
-        "improve routes by local search, P1 times, LS-FCM "
-        "clustering, a map rendering and a reference solver.",
-    )
+CORE_INSTRUCTIONS = (
+    "Tools of the uavwpt planning core: evaluate a plan, improve routes by local search, "
+    "P1 times, LS-FCM clustering, a map rendering and a reference solver."
+)
+
+
+def build_server(tools: Sequence[Tool] = (), instructions: str = CORE_INSTRUCTIONS) -> MCPServer:
+    """The planning core's tools, after `tools` (built elsewhere: the API's operations)."""
+    server = MCPServer("uavwpt", version="0.1.0", instructions=instructions, tools=list(tools))
 
     @server.tool()
     def evaluate_plan(instance: Instance, routes: list[list[int]]) -> Evaluation:
