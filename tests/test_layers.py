@@ -243,3 +243,17 @@ def test_the_raise_check_finds_each_form():
         "raise InvalidInput\nclass Mine(InvalidInput): pass\nraise ValueError('c')\n"
     )
     assert invalid_input_raised(source) == [1, 2, 3, 4]
+
+
+def test_the_layout_and_the_plan_being_flown_import_no_request_models():
+    """The core's Layout and the re-plan's previous plan are values of their own, built
+    from the request by prepare: they import none of the request's or the plan's models."""
+    models = ("uavwpt.schema.request", "uavwpt.schema.plan", "uavwpt.schema.replan")
+    bad = [
+        f"{path} imports {name}"
+        for path in ("solvers/layout.py", "solvers/replanning/previous.py")
+        for name in _imports_of(PACKAGE / path)
+        if name.startswith(models)
+    ]
+    assert not bad
+    assert "uavwpt.schema.request.LayoutRequest" in _imports_of(PACKAGE / "solvers/prepare.py")

@@ -467,3 +467,48 @@ def test_routes_in_flight_without_an_airframe_name_get_one_each(sorties) -> None
     flying = [r for r in after.routes if r.status == "flying"]
     assert flying and all(r.steps[0].arrival_s == 0.0 and r.sortie == 1 for r in flying)
     assert len({r.airframe for r in flying}) == len(flying)
+
+
+def _models_in(value: object) -> list[object]:
+    """The pydantic models anywhere in a value (dataclasses, dicts, lists, tuples)."""
+    import dataclasses
+
+    from pydantic import BaseModel
+
+    if isinstance(value, BaseModel):
+        return [value]
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        return [m for f in dataclasses.fields(value) for m in _models_in(getattr(value, f.name))]
+    if isinstance(value, dict):
+        return [m for k, v in value.items() for m in [*_models_in(k), *_models_in(v)]]
+    if isinstance(value, list | tuple):
+        return [m for v in value for m in _models_in(v)]
+    return []
+
+
+def test_the_plan_being_flown_is_read_once_into_core_values(planned) -> None:
+    """prepare reads the previous plan and fleet state into frozen core values with no
+    pydantic model in them, a flying UAV's position in the planning frame; the Layout it
+    builds is frozen too."""
+    import dataclasses
+
+    import numpy as np
+
+    from uavwpt.solvers.prepare import prepare
+
+    body, before = planned["lonlat"]
+    req = event_body(body, before, "battery", seed=1)
+    layout = prepare(parse_layout(req))
+    prev = layout.previous
+    assert prev is not None and list(prev.routes) == [r.uav for r in before.routes]
+    assert _models_in(prev) == [] and _models_in(layout.fleet) != []  # Params are models
+    assert [h.id for h in prev.hover_points] == [h.id for h in before.hover_points]
+    flying = [s for s in req["fleet_state"] if s["status"] == "flying"]
+    assert flying and layout.frame is not None
+    for s in flying:
+        x, y = layout.frame.to_xy([s["position"]["lat"]], [s["position"]["lon"]])
+        assert prev.state[s["route"]].xy.tolist() == [float(np.ravel(x)[0]), float(np.ravel(y)[0])]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        layout.xy = layout.xy  # type: ignore[misc]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        prev.disruption_j = 0.0  # type: ignore[misc]
