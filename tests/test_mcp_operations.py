@@ -27,7 +27,14 @@ from uavwpt.service.settings import Settings
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "docs" / "examples"
 OPERATIONS = ("plan", "replan", "mission", "evaluate")
-CRITIC = ("evaluate_plan", "improve_routes", "optimal_times", "cluster", "render_map")
+CRITIC = (
+    "evaluate_plan",
+    "improve_routes",
+    "optimal_times",
+    "cluster",
+    "render_map",
+    "reference_solver",
+)
 
 
 def geo_body() -> dict[str, Any]:
@@ -45,7 +52,7 @@ def geo_body() -> dict[str, Any]:
         "depot": {"lat": 60.0025, "lon": 10.004},
         "iotds": iotds,
         "mode": "fast",
-        "time_limit_s": 1.0,  # converges well before it, on a busy machine too: one plan
+        "time_limit_s": 1.0,  # the search converges well before it, on a busy machine too
         "seed": 3,
     }
 
