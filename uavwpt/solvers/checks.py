@@ -13,7 +13,7 @@ import numpy as np
 
 from ..schema.errors import FieldError, InvalidInput
 from ..schema.ids import Id
-from ..schema.plan import RouteOut
+from ..schema.plan import AllocationOut, HoverPointOut, Plan, RouteOut
 from ..schema.replan import INVALID_PREVIOUS_PLAN, RouteState
 from ..schema.request import LayoutRequest
 from ..schema.zones import NoFlyZone, polygons_of, zone_list
@@ -167,13 +167,39 @@ def check_depots_clear(
 def previous_plan(
     req: LayoutRequest, fleet: list[FleetMember], depot_ids: list[Id], frame: LocalFrame | None
 ) -> PreviousPlan | None:
-    """A re-plan's previous plan and fleet state, checked against the request (a mismatch
-    is an InvalidInput with code invalid_previous_plan naming each field), as the
-    re-planner takes them; None when the request is not a re-plan."""
+    """A re-plan's previous plan and fleet state, checked against the request
+    (`_check_previous`), as the re-planner takes them; None when the request is not a
+    re-plan."""
     plan = req.previous
     if plan is None:
         return None
     fleet_state = list(req.fleet_state or [])
+    route_type = _check_previous(plan, fleet_state, fleet, depot_ids)
+    given = req.replan.disruption_j if req.replan else None
+    default = given is None
+    dj = (
+        default_disruption_j([r.energy_j.total for r in plan.routes if r.hover_point_ids])
+        if default
+        else float(given or 0.0)
+    )
+    hover_points = tuple(_hover_point(h) for h in plan.hover_points)
+    return PreviousPlan(
+        routes={r.uav: _route(r, route_type[r.uav]) for r in plan.routes},
+        route_type=route_type,
+        hover_points=hover_points,
+        hover={h.id: h for h in hover_points},
+        allocation={a.iotd_id: _allocation(a) for a in plan.allocations},
+        state={s.route: _route_now(s, frame) for s in fleet_state},
+        disruption_j=dj,
+        disruption_default=default,
+    )
+
+
+def _check_previous(
+    plan: Plan, fleet_state: list[RouteState], fleet: list[FleetMember], depot_ids: list[Id]
+) -> dict[int, int]:
+    """Each previous route's fleet type (uav -> index into fleet); a mismatch with the
+    request is an InvalidInput with code invalid_previous_plan naming each field."""
     errors: list[FieldError] = []
     types = {m.name: t for t, m in enumerate(fleet)}
     hover = {h.id for h in plan.hover_points}
@@ -201,52 +227,29 @@ def previous_plan(
             )
     if errors:
         raise InvalidInput(errors, INVALID_PREVIOUS_PLAN)
-    given = req.replan.disruption_j if req.replan else None
-    default = given is None
-    dj = (
-        default_disruption_j([r.energy_j.total for r in plan.routes if r.hover_point_ids])
-        if default
-        else float(given or 0.0)
+    return route_type
+
+
+def _hover_point(h: HoverPointOut) -> PreviousHoverPoint:
+    return PreviousHoverPoint(
+        h.id,
+        h.x,
+        h.y,
+        h.lat,
+        h.lon,
+        h.uav_type,
+        tuple(h.iotd_ids),
+        h.data_mb,
+        h.charge_s,
+        h.collect_s,
+        h.energy_j,
+        h.served_before,
     )
-    hover_points = tuple(
-        PreviousHoverPoint(
-            h.id,
-            h.x,
-            h.y,
-            h.lat,
-            h.lon,
-            h.uav_type,
-            tuple(h.iotd_ids),
-            h.data_mb,
-            h.charge_s,
-            h.collect_s,
-            h.energy_j,
-            h.served_before,
-        )
-        for h in plan.hover_points
-    )
-    return PreviousPlan(
-        routes={uav: _route(r, route_type[uav]) for uav, r in routes.items()},
-        route_type=route_type,
-        hover_points=hover_points,
-        hover={h.id: h for h in hover_points},
-        allocation={
-            a.iotd_id: PreviousAllocation(
-                a.iotd_id,
-                a.hover_point_id,
-                a.x,
-                a.y,
-                a.lat,
-                a.lon,
-                a.charge_s,
-                a.collect_s,
-                a.harvested_j,
-            )
-            for a in plan.allocations
-        },
-        state={s.route: _route_now(s, frame) for s in fleet_state},
-        disruption_j=dj,
-        disruption_default=default,
+
+
+def _allocation(a: AllocationOut) -> PreviousAllocation:
+    return PreviousAllocation(
+        a.iotd_id, a.hover_point_id, a.x, a.y, a.lat, a.lon, a.charge_s, a.collect_s, a.harvested_j
     )
 
 
