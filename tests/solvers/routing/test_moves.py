@@ -25,10 +25,10 @@ KINDS = ["relocate", "swap", "two_opt", "two_opt_star"]
 def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype) -> tuple:
     D, demand, w, _, scale, exc = kernel_args(problem)
     place, totals, prefix, buf = moves.new_state(
-        R, D.shape[0], 0 if rtype is None else scale.shape[0]
+        R, D.shape[0], 0 if rtype is None else scale.shape[0], problem.directed
     )
     for r in range(R.shape[0]):
-        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
+        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, problem.directed)
     return place, totals, prefix, buf
 
 
@@ -37,19 +37,22 @@ def apply(kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=Non
     D, demand, w, cap, scale, exc = kernel_args(problem)
     place, totals, prefix, buf = route_state(problem, R, size, rtype)
     same_route = place[moves.ROUTE, u] == place[moves.ROUTE, v]
+    directed = problem.directed
     if kind == "relocate":
         return moves.relocate(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
         )
     if kind == "swap":
         return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
     if kind == "two_opt":
-        return moves.two_opt(u, v, R, rtype, place, D, scale) if same_route else 0.0
+        return (
+            moves.two_opt(u, v, R, rtype, place, prefix, D, scale, directed) if same_route else 0.0
+        )
     return (
         0.0
         if same_route
         else moves.two_opt_star(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
         )
     )
 

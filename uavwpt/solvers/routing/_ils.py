@@ -50,18 +50,18 @@ from ._moves import (
 
 
 @njit(cache=True, nogil=True)
-def new_search(R, size, rtype, D, demand, w, scale, exc):
+def new_search(R, size, rtype, D, demand, w, scale, exc, directed):
     """The state of a search from (R, size); every row counts as modified (the first
-    descent tries every pair)."""
+    descent tries every pair). directed: D is not symmetric (see `_moves`)."""
     n_types = 0 if rtype is None else exc.shape[0]
-    place, totals, prefix, buf = new_state(R, D.shape[0], n_types)
+    place, totals, prefix, buf = new_state(R, D.shape[0], n_types, directed)
     m = R.shape[0]
     cost = np.zeros(m)
     stamps = np.zeros(4 * D.shape[0] + m + 1, np.int64)
     sums = np.zeros(2)
     stamps[-1] = 1
     for r in range(m):
-        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
+        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         sums[0] += cost[r]
         sums[1] += size[r]
@@ -201,10 +201,11 @@ def refresh(
     scale,
     exc,
     n_nodes,
+    directed,
 ):
     """Row r changed: rebuild its state, its cost and the sums; stamp it modified and queue
     the nodes with pairs to test again."""
-    rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
+    rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
     new = row_cost(r, size, rtype, totals, prefix, scale, exc)
     sums[0] += new - cost[r]
     cost[r] = new
@@ -232,6 +233,7 @@ def restore(
     w,
     scale,
     exc,
+    directed,
 ):
     """Put the logged rows back as they were and empty the log. The stamps stay: the
     plan is again the local optimum it was, so no pair needs a new test (the links are
@@ -242,7 +244,7 @@ def restore(
         for p in range(save_size[r] + 2):
             R[r, p] = save_R[r, p]
         size[r] = save_size[r]
-        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc)
+        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         relink(r, R, size, stamps, D.shape[0], False)
         logged[m + 1 + r] = 0
@@ -282,13 +284,15 @@ def descend_queued(
     scale,
     exc,
     neigh,
+    directed,
 ):
     """First-improvement descent over the queued nodes u (until the queue is empty) and
     the pairs (u, v) that may have changed since u was last tested: on two routes, when
     either route changed; on one route, when a link of u, of the next two hover points
     (u's segments) or of v changed (a move inside a route depends on those links only:
-    its length change, and it fits when it shortens the route). Every row a move may
-    change is logged first. Returns moves applied."""
+    its length change, and it fits when it shortens the route; with directed legs a
+    2-opt's also depends on the stretch it reverses: then when u's route changed). Every
+    row a move may change is logged first. Returns moves applied."""
     n = D.shape[0]
     m = size.shape[0]
     moves = 0
@@ -305,6 +309,9 @@ def descend_queued(
             if ru != rv:
                 if stamps[n + ru] <= since and stamps[n + rv] <= since:
                     continue
+            elif directed:
+                if stamps[n + ru] <= since:
+                    continue
             else:
                 pu = place[POS, u]
                 if (
@@ -319,15 +326,29 @@ def descend_queued(
             log_row(ru, R, size, save_R, save_size, logged)
             log_row(rv, R, size, save_R, save_size, logged)
             delta = relocate(
-                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
             )
             if delta == 0.0:
                 delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
             if delta == 0.0 and ru == rv:
-                delta = two_opt(u, v, R, rtype, place, D, scale)
+                delta = two_opt(u, v, R, rtype, place, prefix, D, scale, directed)
             if delta == 0.0 and ru != rv:
                 delta = two_opt_star(
-                    u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc
+                    u,
+                    v,
+                    R,
+                    size,
+                    rtype,
+                    place,
+                    totals,
+                    prefix,
+                    buf,
+                    D,
+                    w,
+                    cap,
+                    scale,
+                    exc,
+                    directed,
                 )
             if delta == 0.0:
                 continue
@@ -351,6 +372,7 @@ def descend_queued(
                 scale,
                 exc,
                 n,
+                directed,
             )
             if rv != ru:
                 refresh(
@@ -373,6 +395,7 @@ def descend_queued(
                     scale,
                     exc,
                     n,
+                    directed,
                 )
             moves += 1
     return moves
@@ -461,6 +484,7 @@ def close_up(
     w,
     scale,
     exc,
+    directed,
 ):
     """The logged rows (those that held a removed hover point) close up without them."""
     m = size.shape[0]
@@ -495,6 +519,7 @@ def close_up(
             scale,
             exc,
             D.shape[0],
+            directed,
         )
 
 
@@ -527,6 +552,7 @@ def perturb(
     n_remove,
     blink,
     leave_out,
+    directed,
 ):
     """Ruin a seed hover point and its nearest neighbours (with leave_out, those in no
     route get another try too), then recreate them one by one in random order, each at
@@ -568,6 +594,7 @@ def perturb(
         w,
         scale,
         exc,
+        directed,
     )
     if leave_out:
         for c in routed:
@@ -613,6 +640,7 @@ def perturb(
             scale,
             exc,
             n,
+            directed,
         )
     return out
 
@@ -626,7 +654,7 @@ def copy_rows(src_R, src_size, dst_R, dst_size):
 
 
 @njit(cache=True, nogil=True)
-def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1):
+def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, directed):
     """Reject the iteration: the logged rows back as they were, the sums as before it."""
     place, totals, prefix, _, cost, stamps, save_R, save_size, logged, sums, _ = state
     restore(
@@ -646,6 +674,7 @@ def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1):
         w,
         scale,
         exc,
+        directed,
     )
     sums[0] = before0
     sums[1] = before1
@@ -678,6 +707,7 @@ def ils(
     remove_max,
     blink,
     out_penalty,
+    directed,
 ):
     """`iterations` of the iterated local search from the current plan (R, size) and its
     `state` (`new_search`), simulated-annealing acceptance with the temperature falling
@@ -686,7 +716,7 @@ def ils(
     current plan after the call; best_R, best_size the best. Returns the best cost (given
     as `best`) and the iteration of this call (1..iterations) that last lowered it, 0 when
     no iteration did (the first descent may still have; the convergence stop counts from
-    there)."""
+    there). directed: D is not symmetric (see `_moves`)."""
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     n = D.shape[0]
     leave_out = out_penalty > 0
@@ -717,6 +747,7 @@ def ils(
         scale,
         exc,
         neigh,
+        directed,
     )
     forget(logged, m)
     sums[0] = 0.0
@@ -761,10 +792,11 @@ def ils(
             n_remove,
             blink,
             leave_out,
+            directed,
         )
         if out > 0 and not leave_out:
             clear_queue(queue, n)
-            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1)
+            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, directed)
             continue
         descend_queued(
             R,
@@ -790,6 +822,7 @@ def ils(
             scale,
             exc,
             neigh,
+            directed,
         )
         val = sums[0] + out_penalty * (n_routed - sums[1])
         if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
@@ -800,5 +833,5 @@ def ils(
                 improved_at = it + 1
                 copy_rows(R, size, best_R, best_size)
         else:
-            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1)
+            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, directed)
     return best, improved_at

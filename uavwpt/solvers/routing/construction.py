@@ -11,7 +11,9 @@ from .problem import RoutingProblem
 def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
     """Clarke-Wright parallel savings over the given hover points: pairs by saving
     d(0, a) + d(0, b) - d(a, b), largest first (ties in pair order), each joining the two
-    routes that end in a and b when the joined route fits storage and battery."""
+    routes that end in a and b when the joined route fits storage and battery. With
+    directed legs, ordered pairs a -> b by saving d(a, 0) + d(0, b) - d(a, b), each joining
+    the route that ends in a to the route that starts at b (no route is reversed)."""
     idx = np.asarray(nodes, dtype=np.int64)
     if idx.size < 2:
         return [[int(i)] for i in idx]
@@ -22,6 +24,7 @@ def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
         problem.hover_m,
         float(problem.cap_data),
         float(problem.cap_len),
+        problem.directed,
     )
     routes = []
     for head in heads:
@@ -34,10 +37,11 @@ def savings(problem: RoutingProblem, nodes: list[int]) -> list[list[int]]:
 
 
 @njit(cache=True, nogil=True)
-def _saving_pairs(idx, D):
-    """Every pair (a, b) of idx, in idx order, and its saving s (depot at node 0)."""
+def _saving_pairs(idx, D, directed):
+    """Every pair (a, b) of idx, in idx order, and its saving s (depot at node 0); directed:
+    both (a, b) and (b, a), the saving of flying a -> b."""
     k = idx.size
-    pairs = k * (k - 1) // 2
+    pairs = k * (k - 1) // 2 * (2 if directed else 1)
     a = np.empty(pairs, np.int64)
     b = np.empty(pairs, np.int64)
     s = np.empty(pairs)
@@ -46,8 +50,15 @@ def _saving_pairs(idx, D):
         for y in range(x + 1, k):
             a[t] = idx[x]
             b[t] = idx[y]
-            s[t] = D[0, idx[x]] + D[0, idx[y]] - D[idx[x], idx[y]]
-            t += 1
+            if not directed:
+                s[t] = D[0, idx[x]] + D[0, idx[y]] - D[idx[x], idx[y]]
+                t += 1
+                continue
+            s[t] = D[idx[x], 0] + D[0, idx[y]] - D[idx[x], idx[y]]
+            a[t + 1] = idx[y]
+            b[t + 1] = idx[x]
+            s[t + 1] = D[idx[y], 0] + D[0, idx[x]] - D[idx[y], idx[x]]
+            t += 2
     return a, b, s
 
 
@@ -68,9 +79,10 @@ def _heads(idx, owner, head):
 
 
 @njit(cache=True, nogil=True)
-def _savings(idx, D, demand, hover_m, cap_data, cap_len):
+def _savings(idx, D, demand, hover_m, cap_data, cap_len, directed):
     """The savings merges on linked lists: the first node of every route (in the order of
-    idx), and each node's next (-1 at a route's end)."""
+    idx), and each node's next (-1 at a route's end). directed: pair (i, j) joins only the
+    route ending in i to the route starting at j."""
     n = D.shape[0]
     nxt = np.full(n, -1, np.int64)
     prv = np.full(n, -1, np.int64)
@@ -82,8 +94,8 @@ def _savings(idx, D, demand, hover_m, cap_data, cap_len):
     for i in idx:
         owner[i] = head[i] = tail[i] = i
         load[i] = demand[i]
-        cost[i] = 2 * D[0, i] + hover_m[i]
-    a, b, s = _saving_pairs(idx, D)
+        cost[i] = (D[0, i] + D[i, 0] if directed else 2 * D[0, i]) + hover_m[i]
+    a, b, s = _saving_pairs(idx, D, directed)
     for t in np.argsort(-s, kind="mergesort"):
         if s[t] <= 0:
             break
@@ -92,6 +104,8 @@ def _savings(idx, D, demand, hover_m, cap_data, cap_len):
         ri = owner[i]
         rj = owner[j]
         if ri == rj or (head[ri] != i and tail[ri] != i) or (head[rj] != j and tail[rj] != j):
+            continue
+        if directed and (tail[ri] != i or head[rj] != j):
             continue
         if load[ri] + load[rj] > cap_data:
             continue

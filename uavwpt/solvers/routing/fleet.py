@@ -49,7 +49,10 @@ def split_fleet(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
                 )
             )
         else:
-            flight_over = all(2.0 * problem.dist[t.depot, i] > t.cap_len for t in problem.types)
+            flight_over = all(
+                problem.dist[t.depot, i] + problem.dist[i, t.depot] > t.cap_len
+                for t in problem.types
+            )
             bad.append(
                 (
                     i,

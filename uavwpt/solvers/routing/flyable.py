@@ -31,7 +31,7 @@ def split_unroutable(problem: RoutingProblem) -> tuple[list[int], Unrouted]:
                 )
             )
         else:
-            out_back = 2.0 * problem.dist[0, i]
+            out_back = problem.dist[0, i] + problem.dist[i, 0]
             bad.append(
                 (
                     i,

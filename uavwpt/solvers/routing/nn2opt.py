@@ -14,12 +14,13 @@ def solve_nn2opt(problem: RoutingProblem) -> RoutingResult:
     if not nodes:
         return RoutingResult([], unrouted)
     routes = enforce_route_cap(problem, nearest_neighbour(problem, nodes), unrouted)
-    routes = [two_opt(problem.dist, r) for r in routes]
+    routes = [two_opt(problem.dist, r, problem.directed) for r in routes]
     return RoutingResult(routes, unrouted, stopped_by="converged")
 
 
-def two_opt(dist: np.ndarray, route: list[int]) -> list[int]:
-    """Best-improvement 2-opt on one closed route through the depot (vectorised scan)."""
+def two_opt(dist: np.ndarray, route: list[int], directed: bool = False) -> list[int]:
+    """Best-improvement 2-opt on one closed route through the depot (vectorised scan);
+    directed: dist is not symmetric, a reversed stretch is priced as flown backwards."""
     seq = np.array([0, *route, 0], dtype=np.int64)
     m = seq.size
     if m < 5:
@@ -33,6 +34,9 @@ def two_opt(dist: np.ndarray, route: list[int]) -> list[int]:
             - dist[a, b][:, None]
             - dist[a, b][None, :]
         )
+        if directed:  # seq[i+1..j] reversed: its legs flown backwards, turn[j] - turn[i+1]
+            turn = np.r_[0.0, np.cumsum(dist[b, a] - dist[a, b])]
+            delta += turn[None, :-1] - turn[1:, None]
         delta = np.triu(delta, k=2)
         i, j = np.unravel_index(int(np.argmin(delta)), delta.shape)
         if delta[i, j] >= -1e-9:

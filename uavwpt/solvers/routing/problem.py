@@ -171,6 +171,12 @@ class RoutingProblem:
         flown = self.dist[self.dist < UNREACHABLE_M]
         return float(flown.max()) if flown.size else 0.0
 
+    @cached_property
+    def directed(self) -> bool:
+        """Whether a leg's length depends on its direction (dist is not symmetric): the
+        route searches then price a reversed stretch of a route as flown backwards."""
+        return not np.array_equal(self.dist, self.dist.T)
+
     def sub(self, idx: np.ndarray, max_routes: int | None) -> RoutingProblem:
         """The single-type problem over nodes idx (idx[0] its depot), with these legs."""
         idx = np.asarray(idx, dtype=np.int64)

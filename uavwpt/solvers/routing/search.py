@@ -234,7 +234,7 @@ def descend(
     scale, exc = args[4], args[5]
     nb, _ = neighbour_lists(problem, routed, neighbours)
     rev_ptr, rev_idx = _reverse_lists_of(problem, routed, neighbours, nb)
-    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc)
+    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc, problem.directed)
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     _queue_in_order(queue, routed if order is None else order, problem.n_nodes)
     return int(
@@ -257,6 +257,7 @@ def descend(
             rev_idx,
             *args,
             nb,
+            problem.directed,
         )
     )
 
@@ -311,7 +312,7 @@ def run_ils(
     remove_min = min(n, 3)
     remove_max = max(remove_min, min(n, max(4, n // 6), params.max_remove))
     R, size = R.copy(), size.copy()
-    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc)
+    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc, problem.directed)
     length = kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
     temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
     horizon = params.anneal_iterations(n)
@@ -351,6 +352,7 @@ def run_ils(
             remove_max,
             0.01,
             out_penalty,
+            problem.directed,
         )
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
