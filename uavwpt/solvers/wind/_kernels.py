@@ -19,7 +19,10 @@ from .power import CONSTANT, ROTARY_WING, TABLE
 
 NEWTON_STEPS = 60
 POLISH_STEPS = 8
-ACCEPT_S = 1e-3  # m/s: a Newton step this small is the last
+# m/s: a Newton step this small is the last: on the smooth rotary-wing curve the error
+# after it is of the order of its square; a table's P'' jumps at its airspeeds
+ACCEPT_S = 1e-3
+ACCEPT_TABLE_S = 1e-7
 # a piece of a leg in a field is at most this long, m
 PIECE_M = 50.0
 INSIDE_EPS = 1e-12  # a barycentric coordinate this far below 0 still counts as inside
@@ -233,7 +236,7 @@ def _polish(kind, prm, xs, coef, s, lo, hi, closed, c, wpar):
             nxt = hi
         elif nxt <= lo:
             nxt = lo if closed else 0.5 * (s + lo)
-        elif abs(step) < ACCEPT_S:
+        elif abs(step) < (ACCEPT_TABLE_S if kind == TABLE else ACCEPT_S):
             vn = _airspeed(nxt, c)
             if kind == TABLE:  # P'' jumps at the table's airspeeds: no Taylor across them
                 return nxt, vn, power3(kind, prm, xs, coef, vn)[0]
