@@ -9,7 +9,9 @@ E[rtype[r], p]: hover energy; dmb[p]: data; bat[r], sto[r]: energy and storage a
 use; active[r]: a route the search may fill. Changes: prev[p] is the route p was on
 (-1: none, so it moves freely); a started route (started[r]) counts as reordered when its
 kept hover points (prev == r) are out of their previous order (rank) or its next stop is
-not the previous one (first[r], while that is still on it).
+not the previous one (first[r], while that is still on it). D[a, b] is the leg from a to b:
+when D is not symmetric (directed legs) a reversed stretch of a route is priced as flown
+backwards.
 """
 
 from __future__ import annotations
@@ -317,11 +319,24 @@ def _reverse(R, r, i, j):
 
 
 @njit(cache=True, nogil=True)
-def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj):
-    """Segment reversals within each route, each made when it pays."""
+def is_directed(D):
+    """Whether some leg's length depends on its direction."""
+    for a in range(D.shape[0]):
+        for b in range(a):
+            if D[a, b] != D[b, a]:
+                return True
+    return False
+
+
+@njit(cache=True, nogil=True)
+def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed):
+    """Segment reversals within each route, each made when it pays (directed: the reversed
+    segment's legs flown backwards, their sums running with the segment's end)."""
     made = 0
     for r in range(R.shape[0]):
         for i in range(1, size[r]):
+            fwd = 0.0  # the legs inside R[r, i..j], as flown and backwards
+            bwd = 0.0
             for j in range(i + 1, size[r] + 1):
                 de = fj[r] * (
                     D[R[r, i - 1], R[r, j]]
@@ -329,6 +344,10 @@ def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj):
                     - D[R[r, i - 1], R[r, i]]
                     - D[R[r, j], R[r, j + 1]]
                 )
+                if directed:
+                    fwd += D[R[r, j - 1], R[r, j]]
+                    bwd += D[R[r, j], R[r, j - 1]]
+                    de += fj[r] * (bwd - fwd)
                 if de - dj >= -1e-7 or load_e[r] + de > bat[r] * (1 + EPS):
                     continue
                 f0 = _flags(R, size, r, r, prev, rank, first, started)
@@ -337,6 +356,7 @@ def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj):
                 if c < -1e-7:
                     load_e[r] += de
                     made += 1
+                    fwd, bwd = bwd, fwd
                 else:
                     _reverse(R, r, i, j)
     return made
@@ -478,7 +498,8 @@ def _two_opt_star(
 def descend(
     R, size, D, fj, E, rtype, dmb, bat, sto, active, prev, rank, first, started, dj, max_passes
 ):
-    """Relocate, swap and 2-opt until none pays (or max_passes); returns the passes."""
+    """Relocate, swap, 2-opt and 2-opt* until none pays (or max_passes); returns the
+    passes."""
     load_e = np.array([route_energy(R, size, r, D, fj, E, rtype) for r in range(R.shape[0])])
     load_d = np.array([route_data(R, size, r, dmb) for r in range(R.shape[0])])
     where = np.full(E.shape[1], -1, dtype=np.int64)
@@ -487,6 +508,7 @@ def descend(
     dp = np.zeros((R.shape[0], width))
     eh = np.zeros((E.shape[0], R.shape[0], width))
     buf = np.zeros(width, dtype=np.int64)
+    directed = is_directed(D)
     for it in range(max_passes):
         made = _relocate(
             R,
@@ -511,7 +533,7 @@ def descend(
         made += _swap(
             R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, first, started, dj
         )
-        made += _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj)
+        made += _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed)
         made += _two_opt_star(
             R,
             size,

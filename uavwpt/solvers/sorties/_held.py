@@ -86,22 +86,44 @@ def _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen):
 
 
 @njit(cache=True, nogil=True)
+def _legs_directed(R, r, n, dp, D):
+    """Whether a leg between two of sortie r's nodes (its depot dp included) depends on
+    its direction: the only legs a reversal of its segments flies."""
+    for p in range(-1, n):
+        a = dp if p < 0 else R[r, p]
+        for q in range(p + 1, n):
+            if D[a, R[r, q]] != D[R[r, q], a]:
+                return True
+    return False
+
+
+@njit(cache=True, nogil=True)
 def _two_opt(R, size, rtype, r, D, depot):
-    """Segments of sortie r reversed while one shortens it (first improvement)."""
+    """Segments of sortie r reversed while one shortens it (first improvement); with
+    directed legs a reversed segment is priced as flown backwards (its legs' sums run with
+    the segment's end)."""
     n = size[r]
     if n < 3:
         return
     dp = depot[rtype[r]]
+    directed = _legs_directed(R, r, n, dp, D)
     better = True
     while better:
         better = False
         for i in range(n - 1):
             a = dp if i == 0 else R[r, i - 1]
             b = R[r, i]
+            fwd = 0.0  # the legs inside R[r, i..j], as flown and backwards
+            bwd = 0.0
             for j in range(i + 1, n):
                 c = R[r, j]
                 e = dp if j == n - 1 else R[r, j + 1]
-                if D[a, b] + D[c, e] - D[a, c] - D[b, e] > 1e-9:
+                gain = D[a, b] + D[c, e] - D[a, c] - D[b, e]
+                if directed:
+                    fwd += D[R[r, j - 1], c]
+                    bwd += D[c, R[r, j - 1]]
+                    gain -= bwd - fwd
+                if gain > 1e-9:
                     lo, hi = i, j
                     while lo < hi:
                         R[r, lo], R[r, hi] = R[r, hi], R[r, lo]
@@ -109,6 +131,7 @@ def _two_opt(R, size, rtype, r, D, depot):
                         hi -= 1
                     better = True
                     b = R[r, i]
+                    fwd, bwd = bwd, fwd
 
 
 @njit(cache=True, nogil=True)

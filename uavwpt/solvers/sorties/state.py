@@ -101,9 +101,12 @@ class SortieState:
 
 
 def two_opt(costs: SortieCosts, route: list[int], t: int) -> list[int]:
-    """The route with segments reversed while one makes it shorter (first improvement)."""
+    """The route with segments reversed while one makes it shorter (first improvement);
+    with directed legs a reversed segment is priced as flown backwards."""
     seq = np.r_[costs.types[t].depot, np.asarray(route, dtype=np.int64), costs.types[t].depot]
     d = costs.dist
+    legs = d[np.ix_(seq, seq)]  # every leg a reversal can fly
+    directed = not np.array_equal(legs, legs.T)
     better = True
     while better:
         better = False
@@ -111,6 +114,9 @@ def two_opt(costs: SortieCosts, route: list[int], t: int) -> list[int]:
             a, b = seq[i - 1], seq[i]
             c, e = seq[i + 1 : -1], seq[i + 2 :]
             gain = d[a, b] + d[c, e] - d[a, c] - d[b, e]
+            if directed:  # seq[i..j] reversed: its legs flown backwards
+                inner = seq[i : len(seq) - 1]
+                gain -= np.cumsum(d[inner[1:], inner[:-1]] - d[inner[:-1], inner[1:]])
             j = int(np.argmax(gain))
             if gain[j] > 1e-9:
                 seq[i : i + j + 2] = seq[i : i + j + 2][::-1].copy()
