@@ -178,7 +178,7 @@ def test_the_sortie_two_opts_leave_no_reversal_that_shortens_the_sortie(seed, n,
     _held._two_opt(R, np.array([n]), np.zeros(1, dtype=np.int64), 0, D, np.zeros(1, np.int64))
     held = [int(c) for c in R[0]]
     costs = SimpleNamespace(dist=D, types=[SimpleNamespace(depot=0)])
-    state = two_opt(costs, route, 0)  # type: ignore[arg-type]
+    state = two_opt(costs, route, 0)
     for got in (held, state):
         assert sorted(got) == sorted(route)
         assert length(D, 0, got) <= before + 1e-9
