@@ -43,7 +43,7 @@ def test_each_types_routes_fly_by_the_timetable():
     assert got.makespan_s == max(flown) and math.isfinite(got.makespan_s)
     assert got.bound_s == max(ts.bound_s for ts in got.types)
     assert got.packs_used == 3 + 2
-    assert got.sorties()[3] == got.types[0].sorties[2]
+    assert got.by_route()[3] == got.types[0].sorties[2]
     with pytest.raises(dataclasses.FrozenInstanceError):
         got.makespan_s = 0.0  # type: ignore[misc]
 
@@ -90,7 +90,7 @@ def test_a_plans_schedule_is_the_schedules_value():
     assert plan.summary.makespan_bound_s == got.bound_s
     start = datetime(2026, 12, 18, 8, tzinfo=UTC)
     for i, route in enumerate(plan.routes):
-        x = got.sorties()[i]
+        x = got.by_route()[i]
         place = placement(x, "default")
         assert (route.airframe, route.sortie) == (place.airframe, place.sortie)
         assert route.steps[0].arrival_s == x.start_s
@@ -99,12 +99,12 @@ def test_a_plans_schedule_is_the_schedules_value():
     assert flown == [
         (
             f"default-{a + 1}",
-            [(plan.routes[r].uav, got.sorties()[r].start_s, got.sorties()[r].end_s) for r in seq],
+            [(plan.routes[r].uav, got.by_route()[r].start_s, got.by_route()[r].end_s) for r in seq],
         )
         for a, seq in enumerate(got.types[0].airframes)
     ]
     late = max(plan.routes, key=lambda r: r.steps[0].arrival_s)
-    place = placement(got.sorties()[plan.routes.index(late)], "quad")
+    place = placement(got.by_route()[plan.routes.index(late)], "quad")
     back = placed_route(late, dataclasses.replace(place, offset_s=-late.steps[0].arrival_s), start)
     assert back.steps[0].arrival_s == 0.0 and back.steps[0].arrival_time == start
     assert back.airframe == late.airframe.replace("default", "quad")

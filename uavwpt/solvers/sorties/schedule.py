@@ -57,7 +57,7 @@ class Schedule:
     bound_s: float
     packs_used: int
 
-    def sorties(self) -> dict[int, FlownSortie]:
+    def by_route(self) -> dict[int, FlownSortie]:
         """Each scheduled route's sortie, by its index in the plan's routes."""
         return {x.route: x for ts in self.types for x in ts.sorties}
 

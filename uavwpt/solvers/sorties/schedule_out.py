@@ -31,6 +31,7 @@ class Placement:
 
 
 def placement(sortie: FlownSortie, type_name: str) -> Placement:
+    """Where a route of type `type_name` flies as `sortie`."""
     if sortie.airframe < 0:
         return Placement(None, None, 0.0)
     return Placement(

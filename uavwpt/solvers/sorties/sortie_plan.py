@@ -16,11 +16,11 @@ from ..allocation import Allocation
 from ..layout import Layout
 from ..routing.problem import RoutingProblem, RoutingResult
 from .assign import Sequences
-from .costs import SortieCosts
 from .crew import Crew
 from .makespan import drop_for_limit, shorten_makespan
 from .schedule import InFlight, schedule_routes
 from .schedule_out import schedule_out
+from .sortie_costs import SortieCosts
 from .sortie_params import DEFAULT_SORTIE, SortieParams
 
 __all__ = ["InFlight", "schedule_plan", "shape_sorties"]
@@ -91,10 +91,7 @@ def schedule_plan(
     got = schedule_out(schedule, out.routes, names, opts.start_time, opts.makespan_limit_s)
     out.routes, out.schedule = got.routes, got.airframes
     s = out.summary
-    s.makespan_s, s.makespan_bound_s, s.packs_used = (
-        got.makespan_s,
-        got.makespan_bound_s,
-        got.packs_used,
-    )
+    s.makespan_s, s.makespan_bound_s = got.makespan_s, got.makespan_bound_s
+    s.packs_used = got.packs_used
     s.violations += got.violations
     s.feasible = s.feasible and not s.violations
