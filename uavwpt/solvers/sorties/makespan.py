@@ -17,11 +17,11 @@ import numpy as np
 
 from ..threads import run_all
 from .assign import Sequences, assign, improve
-from .costs import SortieCosts
 from .energy_moves import chain_relocations, tail_exchanges
 from .held import HeldSearch, lower_makespan
 from .plans import SortiePlan, plan_key, plan_of
 from .reroute import reroute_airframes
+from .sortie_costs import SortieCosts
 from .sortie_moves import Candidate, merges, relocations, swaps
 from .sortie_params import DEFAULT_SORTIE, SortieParams
 from .state import SortieState, two_opt

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..routing.heuristic import solve_heuristic
 from ..routing.problem import RoutingProblem
-from .costs import SortieCosts
+from .sortie_costs import SortieCosts
 from .state import SortieState
 
 

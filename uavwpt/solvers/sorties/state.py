@@ -10,8 +10,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .assign import Sequences
-from .costs import Figures, SortieCosts
 from .crew import airframe_ends
+from .sortie_costs import Figures, SortieCosts
 from .sortie_params import DEFAULT_SORTIE, SortieParams
 
 
