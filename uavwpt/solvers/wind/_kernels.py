@@ -28,24 +28,23 @@ PIECE_M = 50.0
 INSIDE_EPS = 1e-12  # a barycentric coordinate this far below 0 still counts as inside
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _rotary(prm, v):
     """(P, dP/dV, d2P/dV2) of the rotary-wing model at airspeed v."""
-    p0, pi, tip, v0, k = prm[2], prm[3], prm[4], prm[5], prm[6]
-    a = 1.0 / (v0 * v0)
+    p0, pi, k, a, u2 = prm[2], prm[3], prm[6], prm[7], prm[8]
     x = 0.5 * v * v * a
     r = math.sqrt(1.0 + x * x)
+    ir = 1.0 / r
     sq = math.sqrt(1.0 / (r + x))  # (sqrt(1 + x^2) - x)^(1/2)
-    i_x = -0.5 * pi * sq / r
-    i_xx = 0.5 * pi * sq / (r * r) * (0.5 + x / r)
-    u2 = 1.0 / (tip * tip)
+    i_x = -0.5 * pi * sq * ir
+    i_xx = 0.5 * pi * sq * ir * ir * (0.5 + x * ir)
     p = p0 * (1.0 + 3.0 * v * v * u2) + pi * sq + k * v * v * v
     dp = 6.0 * p0 * v * u2 + i_x * v * a + 3.0 * k * v * v
     d2p = 6.0 * p0 * u2 + i_xx * (v * a) ** 2 + i_x * a + 6.0 * k * v
     return p, dp, d2p
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _table(xs, coef, v):
     """(P, dP/dV, d2P/dV2) of the table's cubic on the interval of v."""
     i = np.searchsorted(xs, v, side="right") - 1
@@ -59,7 +58,7 @@ def _table(xs, coef, v):
     )
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def power3(kind, prm, xs, coef, v):
     if kind == CONSTANT:
         return prm[2], 0.0, 0.0
@@ -77,7 +76,7 @@ def power_curve(kind, prm, xs, coef, v):
     return out
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _airspeed(s, c):
     return s if c == 0.0 else math.sqrt(s * s + c * c)
 
@@ -87,8 +86,9 @@ def _slope(kind, prm, xs, coef, s, c, wpar):
     """(F, dF/ds) with F = (s + wpar)^2 df/ds: its sign is that of f's slope."""
     v = _airspeed(s, c)
     p, dp, d2p = power3(kind, prm, xs, coef, v)
-    ratio = s / v if v > 0.0 else 1.0  # dV/ds (1 at V = 0, which only c = 0 reaches)
-    curl = c * c / (v * v * v) if c > 0.0 else 0.0  # d2V/ds2
+    iv = 1.0 / v
+    ratio = s * iv if v > 0.0 else 1.0  # dV/ds (1 at V = 0, which only c = 0 reaches)
+    curl = c * c * iv * iv * iv if c > 0.0 else 0.0  # d2V/ds2
     g = s + wpar
     return dp * ratio * g - p, g * (d2p * ratio * ratio + dp * curl)
 
@@ -154,13 +154,13 @@ def _best_s(kind, prm, xs, coef, nodes, lo, hi, closed, c, wpar):
     return best
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _airspeed_s(v, c):
     """s of airspeed v in a crosswind c."""
     return v if c == 0.0 else math.sqrt(v * v - c * c)
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _bounds(prm, wpar, c):
     """(lo, hi, closed) of s for a track: hi at the max airspeed, lo at the min airspeed
     (`closed`: lo can be flown) or where the ground speed reaches 0 (lo cannot); hi < 0
@@ -198,13 +198,14 @@ def guess_table(kind, prm, xs, coef, nodes, w0, h, nw, nc):
     return out
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _guess(guess, ggrid, wpar, c):
-    """best_s read off the guess table, bilinear (NaN outside it or next to a NaN)."""
+    """best_s read off the guess table (ggrid [w0, step, 1 / step]), bilinear (NaN
+    outside it or next to a NaN)."""
     if guess.shape[0] < 2:
         return np.nan
-    fi = (wpar - ggrid[0]) / ggrid[1]
-    fj = c / ggrid[1]
+    fi = (wpar - ggrid[0]) * ggrid[2]
+    fj = c * ggrid[2]
     if not (0.0 <= fi < guess.shape[0] - 1 and 0.0 <= fj < guess.shape[1] - 1):
         return np.nan
     i, j = int(fi), int(fj)
@@ -214,7 +215,7 @@ def _guess(guess, ggrid, wpar, c):
     return a + ti * (b - a)
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _polish(kind, prm, xs, coef, s, lo, hi, closed, c, wpar):
     """Newton steps from s to the least cost on [lo, hi] (f having one minimum there):
     (s, V, P), or s NaN when it does not settle. A step under ACCEPT_S is taken and P
@@ -222,10 +223,11 @@ def _polish(kind, prm, xs, coef, s, lo, hi, closed, c, wpar):
     for _ in range(POLISH_STEPS):
         v = _airspeed(s, c)
         p, dp, d2p = power3(kind, prm, xs, coef, v)
-        ratio = s / v if v > 0.0 else 1.0
+        iv = 1.0 / v
+        ratio = s * iv if v > 0.0 else 1.0
         g = s + wpar
         fs = dp * ratio * g - p
-        ds = g * (d2p * ratio * ratio + dp * (c * c / (v * v * v) if c > 0.0 else 0.0))
+        ds = g * (d2p * ratio * ratio + dp * (c * c * iv * iv * iv if c > 0.0 else 0.0))
         if (s == hi and fs <= 0.0) or (s == lo and closed and fs >= 0.0):
             return s, v, p
         if not ds > 0.0:
@@ -237,22 +239,23 @@ def _polish(kind, prm, xs, coef, s, lo, hi, closed, c, wpar):
         elif nxt <= lo:
             nxt = lo if closed else 0.5 * (s + lo)
         elif abs(step) < (ACCEPT_TABLE_S if kind == TABLE else ACCEPT_S):
-            vn = _airspeed(nxt, c)
             if kind == TABLE:  # P'' jumps at the table's airspeeds: no Taylor across them
+                vn = _airspeed(nxt, c)
                 return nxt, vn, power3(kind, prm, xs, coef, vn)[0]
-            dv = vn - v
-            return nxt, vn, p + dv * (dp + 0.5 * d2p * dv)
+            # V and P carried to the step by their Taylor series (V: error of the step cubed)
+            dv = step * (ratio + 0.5 * step * (c * c * iv * iv * iv if c > 0.0 else 0.0))
+            return nxt, v + dv, p + dv * (dp + 0.5 * d2p * dv)
         s = nxt
     return np.nan, np.nan, np.nan
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def fly_piece(model, wpar, wperp):
     """(airspeed, ground speed, power) of the cheapest flight along a track in wind wpar
     (along it) and wperp (across it); airspeed NaN and power inf when none can fly it.
     model: (kind, prm, xs, coef, nodes, guess, ggrid): `power.kernel_model`'s arrays,
     the airspeeds between which `_best_s` looks for minima, and the start points of the
-    Newton steps (`guess_table` over ggrid [w0, h]; empty where f has several minima)."""
+    Newton steps (`guess_table` over ggrid [w0, h, 1 / h]; empty where f has several minima)."""
     kind, prm, xs, coef, nodes, guess, ggrid = model
     c = abs(wperp)
     lo, hi, closed = _bounds(prm, wpar, c)
@@ -277,7 +280,7 @@ def fly_piece(model, wpar, wperp):
     return v, s + wpar, p
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _nearest(px, py, xy, uv, idx, lo, hi, every):
     """The wind of the nearest of the points idx[lo:hi] (of xy[lo:hi] with `every`)."""
     best, bd = 0, np.inf
@@ -289,10 +292,11 @@ def _nearest(px, py, xy, uv, idx, lo, hi, every):
     return uv[best, 0], uv[best, 1]
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _in_triangle(px, py, t, loc):
-    """(u, v, True) when triangle t holds (px, py), linear in it as scipy's
-    LinearNDInterpolator (the same barycentric coordinates); else (0, 0, False)."""
+    """(u, v, True, -) when triangle t holds (px, py), linear in it as scipy's
+    LinearNDInterpolator (the same barycentric coordinates); else (0, 0, False, k) with k
+    the corner whose coordinate is lowest: the point is beyond the side facing it."""
     uv, simplices, tr = loc[1], loc[2], loc[3]
     dx = px - tr[t, 2, 0]
     dy = py - tr[t, 2, 1]
@@ -302,19 +306,26 @@ def _in_triangle(px, py, t, loc):
     if b0 >= -INSIDE_EPS and b1 >= -INSIDE_EPS and b2 >= -INSIDE_EPS:
         i0, i1, i2 = simplices[t, 0], simplices[t, 1], simplices[t, 2]
         u = b0 * uv[i0, 0] + b1 * uv[i1, 0] + b2 * uv[i2, 0]
-        return u, b0 * uv[i0, 1] + b1 * uv[i1, 1] + b2 * uv[i2, 1], True
-    return 0.0, 0.0, False
+        return u, b0 * uv[i0, 1] + b1 * uv[i1, 1] + b2 * uv[i2, 1], True, -1
+    k = 0 if b0 <= b1 and b0 <= b2 else (1 if b1 <= b2 else 2)
+    return 0.0, 0.0, False, k
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def wind_at(px, py, loc, hint):
     """(u, v, triangle) of a field (a `Locator` as a tuple) at (px, py): linear in the
-    triangle that holds it (tried first: `hint`, the last one found, or -1), else the
-    nearest point's wind (triangle -1)."""
+    triangle that holds it (tried first: `hint`, the last one found, or -1, then its
+    neighbour on the side the point is beyond), else the nearest point's wind
+    (triangle -1)."""
     if hint >= 0:
-        u, v, inside = _in_triangle(px, py, hint, loc)
+        u, v, inside, k = _in_triangle(px, py, hint, loc)
         if inside:
             return u, v, hint
+        step = loc[10][hint, k]
+        if step >= 0:
+            u, v, inside, _ = _in_triangle(px, py, step, loc)
+            if inside:
+                return u, v, step
     xy, uv, grid, shape = loc[0], loc[1], loc[4], loc[5]
     tri_start, tri_idx, near_start, near_idx = loc[6], loc[7], loc[8], loc[9]
     nx, ny = shape[0], shape[1]
@@ -327,14 +338,14 @@ def wind_at(px, py, loc, hint):
     for k in range(tri_start[cell], tri_start[cell + 1]):
         t = tri_idx[k]
         if t != hint:
-            u, v, inside = _in_triangle(px, py, t, loc)
+            u, v, inside, _ = _in_triangle(px, py, t, loc)
             if inside:
                 return u, v, t
     u, v = _nearest(px, py, xy, uv, near_idx, near_start[cell], near_start[cell + 1], False)
     return u, v, -1
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _heading_deg(east, north):
     """Degrees clockwise from north of the direction (east, north), in [0, 360)."""
     h = math.degrees(math.atan2(east, north))
@@ -344,7 +355,7 @@ def _heading_deg(east, north):
 NOT_FLOWN = (np.inf, np.inf, np.nan, np.nan)
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _one_piece(length, ux, uy, wu, wv, model):
     """(joules, seconds, airspeed, heading) of a leg flown in one piece in wind (wu, wv)."""
     va, vg, p = fly_piece(model, wu * ux + wv * uy, wv * ux - wu * uy)
@@ -353,7 +364,7 @@ def _one_piece(length, ux, uy, wu, wv, model):
     return length * (p / vg), length / vg, va, _heading_deg(vg * ux - wu, vg * uy - wv)
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _add(acc, first, va, vg, p, wu, wv, ux, uy):
     """A piece added to a leg's sums: cost per metre and time per metre as their offsets
     from the first piece's (so that equal pieces give the first's exactly), airspeed by
@@ -361,19 +372,20 @@ def _add(acc, first, va, vg, p, wu, wv, ux, uy):
     c0, g0, dc, dg, va_t, t_sum, air_e, air_n = acc
     if first:
         c0, g0 = p / vg, vg
+    per_m = 1.0 / vg
     return (
         c0,
         g0,
         dc + (p / vg - c0),
         dg + (g0 / vg - 1.0),
-        va_t + va / vg,
-        t_sum + 1.0 / vg,
-        air_e + (ux - wu / vg),
-        air_n + (uy - wv / vg),
+        va_t + va * per_m,
+        t_sum + per_m,
+        air_e + (ux - wu * per_m),
+        air_n + (uy - wv * per_m),
     )
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _total(acc, length, m):
     """(joules, seconds, airspeed, heading) of a leg of m pieces from its sums."""
     c0, g0, dc, dg, va_t, t_sum, air_e, air_n = acc
@@ -434,12 +446,18 @@ def fly_legs(a, b, model, in_field, wu, wv, loc, out):
 @njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def leg_rows(points, rows, model, in_field, wu, wv, loc, out):
     """Each leg i -> j and j -> i, i in rows and j > i, into out[:, i, j] and
-    out[:, j, i]; the diagonal 0 s and 0 J."""
+    out[:, j, i] (joules, seconds, airspeed, heading, length); the diagonal 0 s, 0 J."""
     n = points.shape[0]
     for i in rows:
         out[0, i, i], out[1, i, i], out[2, i, i], out[3, i, i] = 0.0, 0.0, np.nan, np.nan
+        out[4, i, i] = 0.0
         ax, ay = points[i, 0], points[i, 1]
         for j in range(i + 1, n):
-            r, q = fly_pair(ax, ay, points[j, 0], points[j, 1], model, in_field, wu, wv, loc)
+            bx, by = points[j, 0], points[j, 1]
+            r, q = fly_pair(ax, ay, bx, by, model, in_field, wu, wv, loc)
             out[0, i, j], out[1, i, j], out[2, i, j], out[3, i, j] = r
             out[0, j, i], out[1, j, i], out[2, j, i], out[3, j, i] = q
+            dx, dy = ax - bx, ay - by  # as the routing problem's matrix
+            out[4, i, j] = math.sqrt(dx * dx + dy * dy)
+            dx, dy = bx - ax, by - ay
+            out[4, j, i] = math.sqrt(dx * dx + dy * dy)

@@ -62,6 +62,7 @@ class Locator(NamedTuple):
     tri_idx: np.ndarray
     near_start: np.ndarray  # (nx ny + 1,) cell c's candidate nearest points
     near_idx: np.ndarray
+    neighbors: np.ndarray  # (t, 3) the triangle beyond the side facing each corner, or -1
 
 
 @dataclass(frozen=True)
@@ -184,4 +185,5 @@ def build_locator(xy: np.ndarray, uv: np.ndarray, tri: Delaunay, extent: np.ndar
         tri_idx,
         near_start,
         near_idx,
+        np.ascontiguousarray(tri.neighbors, dtype=np.int64),
     )

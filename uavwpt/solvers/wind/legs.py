@@ -30,6 +30,7 @@ _NO_FIELD = (
     np.zeros(0, np.int64),
     np.zeros(2, np.int64),
     np.zeros(0, np.int64),
+    np.zeros((0, 3), np.int64),
 )
 
 
@@ -85,9 +86,9 @@ def kernel_args(model: PowerModel) -> tuple[Any, ...]:
     the airspeeds between which minima are looked for (none when `one_minimum`: a table's
     own, else 65 even steps), then, with one minimum, the table of the best s over winds
     along (-max to max airspeed) and across a track (0 to max), where the Newton steps
-    start, and that table's [w0, step]."""
+    start, and that table's [w0, step, 1 / step]."""
     kind, prm, xs, coef = kernel_model(model)
-    no_guess = np.zeros((0, 0)), np.zeros(2)
+    no_guess = np.zeros((0, 0)), np.zeros(3)
     if kind == CONSTANT or prm[0] == prm[1]:
         return kind, prm, xs, coef, np.zeros(0), *no_guess
     if not one_minimum(model):
@@ -97,7 +98,7 @@ def kernel_args(model: PowerModel) -> tuple[Any, ...]:
     n = int(np.ceil(vmax / GUESS_STEP)) + 1
     nodes = np.zeros(0)
     guess = _kernels.guess_table(kind, prm, xs, coef, nodes, -vmax, GUESS_STEP, 2 * n, n)
-    return kind, prm, xs, coef, nodes, guess, np.array([-vmax, GUESS_STEP])
+    return kind, prm, xs, coef, nodes, guess, np.array([-vmax, GUESS_STEP, 1 / GUESS_STEP])
 
 
 def _wind_args(wind: Wind, extent: np.ndarray) -> tuple[bool, float, float, tuple[Any, ...]]:
@@ -147,8 +148,7 @@ def leg_matrix(points: Any, wind: Wind, model: PowerModel) -> Legs:
     n = pts.shape[0]
     in_field, u, v, loc = _wind_args(wind, pts)
     km = kernel_args(model)
-    out = np.empty((4, n, n))
+    out = np.empty((5, n, n))
     chunks = _row_chunks(n, max(1, min(pool_threads(), n)))
     run_all(lambda rows: _kernels.leg_rows(pts, rows, km, in_field, u, v, loc, out), chunks)
-    diff = pts[:, None, :] - pts[None, :, :]
-    return Legs(np.sqrt((diff**2).sum(axis=2)), *out)
+    return Legs(out[4], *out[:4])

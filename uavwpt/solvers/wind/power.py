@@ -169,7 +169,8 @@ def hover_power_w(model: PowerModel, wind_speed_mps: float) -> float:
 
 def kernel_model(model: PowerModel) -> tuple[int, np.ndarray, np.ndarray, np.ndarray]:
     """(kind, prm, xs, coef) for the kernels: prm = [min airspeed, max airspeed, ...] then
-    the constant model's flight power or the rotary-wing's P0, Pi, U, v0, d0 rho s A / 2;
+    the constant model's flight power or the rotary-wing's P0, Pi, U, v0, d0 rho s A / 2,
+    1 / v0^2, 1 / U^2;
     a table's airspeeds xs and its cubics coef (4, m - 1); empty arrays where unused."""
     none = np.zeros((4, 0))
     if isinstance(model, ConstantPower):
@@ -184,6 +185,8 @@ def kernel_model(model: PowerModel) -> tuple[int, np.ndarray, np.ndarray, np.nda
             model.tip_speed_mps,
             model.mean_induced_velocity_mps,
             model.parasite_coef,
+            1.0 / model.mean_induced_velocity_mps**2,
+            1.0 / model.tip_speed_mps**2,
         ]
         return ROTARY_WING, np.array(prm, dtype=float), np.zeros(0), none
     xs = np.array(model.airspeeds_mps, dtype=float)
