@@ -21,7 +21,8 @@ from ..solvers.evaluate import evaluate
 from ..solvers.pipeline import serving_charge_s, stages_before_routing
 from ..solvers.prepare import layout_of
 from ..solvers.routing.problem import RoutingProblem
-from ..solvers.sorties import schedule_plan
+from ..solvers.sorties.crew import Crew
+from ..solvers.sorties.schedule import schedule_routes
 
 SCALE = 1000  # millimetres and milliseconds
 
@@ -134,15 +135,20 @@ def reference_rows(
         routes,
         serving_charge_s(allocs, np.zeros(hp.xy.shape[0], dtype=np.int64)),
     )
-    plan = routes_plan(layout, hp, routes, ev, Solver(method="pyvrp", version="bench"))
     ids = iter(range(len(routes)))
     frames = [[next(ids) for _ in v] for v in trips]
     frames += [[] for _ in range(crew["airframes"] - len(frames))]
+    durations = ev.durations_s()
     own = max(
-        sum(plan.routes[r].duration_s for r in seq) + max(0, len(seq) - 1) * req.uav.turnaround_s
+        sum(durations[r] for r in seq) + max(0, len(seq) - 1) * req.uav.turnaround_s
         for seq in frames
     )
-    schedule_plan(layout, plan, [frames])
+    schedule = schedule_routes(
+        [0] * len(routes), durations, [Crew.of(m.params.uav) for m in layout.fleet], [frames]
+    )
+    plan = routes_plan(
+        layout, hp, routes, ev, Solver(method="pyvrp", version="bench"), schedule=schedule
+    )
     rc = recount(json.loads(req.model_dump_json()), json.loads(plan.model_dump_json()))
     s = plan.summary
     assert s.makespan_bound_s is not None

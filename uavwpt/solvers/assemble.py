@@ -4,7 +4,7 @@ with their timelines, allocations, the unassigned with their reasons, the summar
 from __future__ import annotations
 
 import time
-from datetime import datetime, timedelta
+from datetime import datetime
 
 import numpy as np
 from pydantic import TypeAdapter
@@ -32,6 +32,14 @@ from .evaluate import PlanEvaluation, TimelineStep
 from .hover_points import HoverPoints
 from .layout import Layout
 from .solution import Solution, Vehicle
+from .sorties.schedule import Schedule
+from .sorties.schedule_out import (
+    Placement,
+    airframes_out,
+    clock,
+    placement,
+    schedule_violations,
+)
 
 _ALLOCATIONS = TypeAdapter(list[AllocationOut])
 _HOVER_POINTS = TypeAdapter(list[HoverPointOut])
@@ -40,34 +48,63 @@ _STEPS = TypeAdapter(list[Step])
 
 def to_plan(layout: Layout, solution: Solution) -> Plan:
     """The plan of `solution` for `layout` (the request's; the solution's `iotds` is the
-    layout its labels index)."""
+    layout its labels index), built once."""
     s = solution
     lay = s.iotds
     ev = s.evaluation
+    opts = layout.options
+    names = [m.name for m in layout.fleet]
+    places = _placements(s.schedule, names)
+    routes = [_route_out(lay, s, r, opts.start_time, places.get(r)) for r in range(len(s.routes))]
     hover_points = _hover_points_out(lay, s.hover_points, s.labels, ev)
-    routes = [_route_out(lay, s, r, layout.options.start_time) for r in range(len(s.routes))]
     iotd_geo = _geo(lay, lay.xy)
     allocations = _allocations_out(lay, s.hover_points, s.labels, ev, iotd_geo)
     if s.served_before is not None:
         hover_points += list(s.served_before.hover_points)
         allocations += list(s.served_before.allocations)
-    timings = {k: round(v, 3) for k, v in s.timings_ms.items()}
-    plan = Plan(
+    summary = _summary(lay, s, len(hover_points))
+    airframes = None
+    if s.schedule is not None:
+        airframes = airframes_out(s.schedule, routes, names, opts.start_time)
+        late = schedule_violations(s.schedule, routes, names, opts.makespan_limit_s)
+        violations = summary.violations + late
+        summary = summary.model_copy(
+            update={
+                "makespan_s": s.schedule.makespan_s,
+                "makespan_bound_s": s.schedule.bound_s,
+                "packs_used": s.schedule.packs_used,
+                "violations": violations,
+                "feasible": summary.feasible and not violations,
+            }
+        )
+    summary.timings_ms["total"] = round((time.perf_counter() - s.started_s) * 1e3, 3)
+    return Plan(
         depots=_depots_out(lay),
         hover_points=hover_points,
         routes=routes,
         allocations=allocations,
         unassigned=_unassigned_out(lay, s, iotd_geo),
-        summary=_summary(lay, s, len(hover_points), timings),
+        summary=summary,
         airspace=airspace_out(layout, s.legs),
         changes=s.changes,
+        schedule=airframes,
     )
-    plan.summary.timings_ms["total"] = round((time.perf_counter() - s.started_s) * 1e3, 3)
-    return plan
 
 
-def _route_out(layout: Layout, s: Solution, r: int, start_time: datetime | None) -> RouteOut:
-    """Route r with its figures and timeline (as its vehicle, in a re-plan)."""
+def _placements(schedule: Schedule | None, names: list[str]) -> dict[int, Placement]:
+    """Each scheduled route's airframe, sortie and take-off."""
+    if schedule is None:
+        return {}
+    return {
+        x.route: placement(x, names[ts.fleet_type]) for ts in schedule.types for x in ts.sorties
+    }
+
+
+def _route_out(
+    layout: Layout, s: Solution, r: int, start_time: datetime | None, place: Placement | None
+) -> RouteOut:
+    """Route r with its figures and timeline, from its take-off on its airframe (a
+    schedule's), as its vehicle (a re-plan's)."""
     ev = s.evaluation
     member = layout.fleet[s.route_types[r]]
     route = RouteOut(
@@ -82,20 +119,31 @@ def _route_out(layout: Layout, s: Solution, r: int, start_time: datetime | None)
         energy_j=ev.route_energy[r],
         battery_used=float(ev.battery_used[r]),
         reserve_j=_reserve_j(member.params.uav),
-        steps=steps_out(layout, ev.steps[r], start_time),
+        steps=steps_out(layout, ev.steps[r], start_time, place.offset_s if place else 0.0),
+        airframe=place.airframe if place else None,
+        sortie=place.sortie if place else None,
     )
-    if s.vehicles is not None:
-        _as_vehicle(route, s.vehicles[r])
-    return route
+    if s.vehicles is None:
+        return route
+    return _as_vehicle(route, s.vehicles[r], place is not None)
 
 
-def _as_vehicle(route: RouteOut, v: Vehicle) -> None:
-    """The route's id, state and what it served, as its vehicle in a re-plan."""
-    route.uav = v.uav
-    route.status = "flying" if v.flying else "planned"
-    route.served_hover_point_ids = list(v.served_hover_point_ids)
+def _as_vehicle(route: RouteOut, v: Vehicle, scheduled: bool) -> RouteOut:
+    """The route as its vehicle in a re-plan: its id, state and what it served; its end
+    shift counts a later take-off of a route not begun (scheduled on its airframe)."""
+    end_shift_s = None
     if v.previous_end_s is not None:
-        route.end_shift_s = route.steps[-1].arrival_s - (v.previous_end_s - v.was_at_s)
+        end_shift_s = route.duration_s - (v.previous_end_s - v.was_at_s)
+        if scheduled and not v.flying:
+            end_shift_s += route.steps[0].arrival_s
+    return route.model_copy(
+        update={
+            "uav": v.uav,
+            "status": "flying" if v.flying else "planned",
+            "served_hover_point_ids": list(v.served_hover_point_ids),
+            "end_shift_s": end_shift_s,
+        }
+    )
 
 
 def steps_out(
@@ -114,14 +162,12 @@ def steps_out(
             row.update(g)
     if start_time is not None:
         for row in rows:
-            row["arrival_time"] = start_time + timedelta(seconds=row["arrival_s"])
-            row["departure_time"] = start_time + timedelta(seconds=row["departure_s"])
+            row["arrival_time"] = clock(start_time, row["arrival_s"])
+            row["departure_time"] = clock(start_time, row["departure_s"])
     return _STEPS.validate_python(rows)
 
 
-def _summary(
-    layout: Layout, s: Solution, n_hover_points: int, timings: dict[str, float]
-) -> Summary:
+def _summary(layout: Layout, s: Solution, n_hover_points: int) -> Summary:
     ev = s.evaluation
     wh = EnergyParts(**{k: j_to_wh(v) for k, v in ev.total.model_dump().items()})
     return Summary(
@@ -133,7 +179,7 @@ def _summary(
         feasible=ev.feasible and not s.unassigned,
         violations=ev.violations,
         solver=s.solver,
-        timings_ms=timings,
+        timings_ms={k: round(v, 3) for k, v in s.timings_ms.items()},
         notes=s.hover_points.notes,
         frame=_frame(layout),
     )
@@ -286,9 +332,11 @@ def routes_plan(
     ev: PlanEvaluation,
     solver: Solver,
     route_types: list[int] | None = None,
+    schedule: Schedule | None = None,
 ) -> Plan:
     """The plan of given routes over hp (every IoTD served by its hover point) with their
-    evaluation: a reference solver's plan, as the benches check it."""
+    evaluation (and their schedule on the airframes): a reference solver's plan, as the
+    benches check it."""
     types = route_types if route_types is not None else [0] * len(routes)
     return to_plan(
         layout,
@@ -305,5 +353,6 @@ def routes_plan(
             timings_ms={},
             legs=None,
             started_s=time.perf_counter(),
+            schedule=schedule,
         ),
     )

@@ -134,6 +134,10 @@ class PlanEvaluation:
     def feasible(self) -> bool:
         return not self.violations
 
+    def durations_s(self) -> list[float]:
+        """Each route's time from take-off to landing (its timeline's last arrival)."""
+        return [steps[-1].arrival_s for steps in self.steps]
+
 
 def hover_types(
     k: int, routes: list[list[int]], route_types: list[int], default: int

@@ -21,13 +21,15 @@ from .layout import Layout
 from .planners import RouteTask, planner_for
 from .prepare import prepare
 from .progress import StageReport
-from .replanning.outcome import replan_plan
+from .replanning.outcome import replan
 from .routing.fleet import fleet_flyable
 from .routing.flyable import make_flyable, prefer_priority
 from .routing.problem import FleetType, RoutingProblem, RoutingResult
 from .serving import allocate_by_type, serving_charge_s
 from .solution import Solution
-from .sorties import schedule_plan, shape_sorties
+from .sorties import shape_sorties
+from .sorties.crew import Crew
+from .sorties.schedule import schedule_routes
 
 if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
     from .agentic.backends import Backend
@@ -128,12 +130,8 @@ def plan(
     request's, else the default), the evaluation, the plan. slm: the runtime the SLM
     decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""
     if layout.previous is not None:  # a re-plan: from the plan being flown
-        return replan_plan(layout)
-    solution, frames = solve(layout, method, time_limit_s, progress, slm, llm)
-    out = to_plan(layout, solution)
-    schedule_plan(layout, out, frames)
-    out.summary.timings_ms["total"] = round((time.perf_counter() - solution.started_s) * 1e3, 3)
-    return out
+        return to_plan(layout, replan(layout))
+    return to_plan(layout, solve(layout, method, time_limit_s, progress, slm, llm))
 
 
 def solve(
@@ -143,9 +141,9 @@ def solve(
     progress: StageReport | None = None,
     slm: SlmRuntime | None = None,
     llm: Backend | None = None,
-) -> tuple[Solution, list | None]:
-    """The hover points, P1, the legs, the routes and their evaluation of a plan from
-    scratch; with the sortie search's airframe sequences."""
+) -> Solution:
+    """The hover points, P1, the legs, the routes, their evaluation and their schedule on
+    the airframes (the sortie search's, when it ran) of a plan from scratch."""
     opts = layout.options
     deadline_s = time_limit_s or opts.time_limit_s or DEFAULT_TIME_LIMIT_S
     timings: dict[str, float] = {}
@@ -197,8 +195,14 @@ def solve(
         timings_ms=timings,
         legs=legs,
         started_s=t0,
+        schedule=schedule_routes(
+            result.route_types,
+            ev.durations_s(),
+            [Crew.of(m.params.uav) for m in layout.fleet],
+            frames,
+        ),
     )
-    return solution, frames
+    return solution
 
 
 def _evaluate(

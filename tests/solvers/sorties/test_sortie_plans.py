@@ -171,12 +171,23 @@ def test_two_types_each_with_airframes_under_the_makespan_objective():
 def test_a_sortie_no_pack_is_left_for_is_a_schedule_violation():
     """Routes planned for unlimited packs, scheduled with one pack and no recharge: the
     second sortie cannot fly and the plan says so."""
-    from uavwpt.solvers.prepare import prepare
-    from uavwpt.solvers.sorties import schedule_plan
+    import dataclasses
 
-    plan, _ = planned(body(airframes=1))
-    assert len(plan.routes) >= 2
-    schedule_plan(prepare(parse_layout(body(airframes=1, packs=1))), plan)
+    from uavwpt.solvers.assemble import to_plan
+    from uavwpt.solvers.pipeline import solve
+    from uavwpt.solvers.prepare import prepare
+    from uavwpt.solvers.sorties.crew import Crew
+    from uavwpt.solvers.sorties.schedule import schedule_routes
+
+    solution = solve(prepare(parse_layout(body(airframes=1))))
+    assert len(solution.routes) >= 2
+    one_pack = prepare(parse_layout(body(airframes=1, packs=1)))
+    schedule = schedule_routes(
+        solution.route_types,
+        solution.evaluation.durations_s(),
+        [Crew.of(m.params.uav) for m in one_pack.fleet],
+    )
+    plan = to_plan(one_pack, dataclasses.replace(solution, schedule=schedule))
     kinds = [v.kind for v in plan.summary.violations]
     assert kinds.count("schedule") == len(plan.routes) - 1 and not plan.summary.feasible
     assert [len(a.sorties) for a in plan.schedule] == [1]

@@ -12,7 +12,7 @@ from test_sortie_plans import body, planned
 from uavwpt.solvers.sorties.assign import assign
 from uavwpt.solvers.sorties.crew import Crew, lower_bound_s, timetable
 from uavwpt.solvers.sorties.schedule import schedule_routes
-from uavwpt.solvers.sorties.schedule_out import clock, placed_route, placement
+from uavwpt.solvers.sorties.schedule_out import clock, placement
 
 QUAD = Crew(airframes=2, turnaround_s=100.0, packs=None, recharge_s=None)
 WING = Crew(airframes=1, turnaround_s=50.0, packs=2, recharge_s=None)
@@ -80,8 +80,8 @@ def test_clock_times_are_the_start_time_plus_the_seconds():
 def test_a_plans_schedule_is_the_schedules_value():
     """A plan of two airframes with a start time: its routes' airframes, sorties, steps
     and clock times, its schedule per airframe and its makespan are those of
-    schedule_routes over its routes' durations; a route placed again from 0 comes back
-    to the plan's steps."""
+    schedule_routes over its routes' durations; a later sortie's steps start at its
+    take-off."""
     plan, rc = planned(body(airframes=2, start_time="2026-12-18T08:00:00Z"))
     assert rc.feasible, rc.problems
     crew = Crew(airframes=2, turnaround_s=120.0, packs=None, recharge_s=None)
@@ -104,8 +104,5 @@ def test_a_plans_schedule_is_the_schedules_value():
         for a, seq in enumerate(got.types[0].airframes)
     ]
     late = max(plan.routes, key=lambda r: r.steps[0].arrival_s)
-    place = placement(got.by_route()[plan.routes.index(late)], "quad")
-    back = placed_route(late, dataclasses.replace(place, offset_s=-late.steps[0].arrival_s), start)
-    assert back.steps[0].arrival_s == 0.0 and back.steps[0].arrival_time == start
-    assert back.airframe == late.airframe.replace("default", "quad")
-    assert late.steps[0].arrival_s > 0.0  # a copy moved, not the plan's route
+    assert late.steps[0].arrival_s > 0.0  # a sortie after another on its airframe
+    assert late.steps[-1].arrival_s - late.steps[0].arrival_s == pytest.approx(late.duration_s)

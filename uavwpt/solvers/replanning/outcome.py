@@ -17,17 +17,16 @@ from ...schema.plan import (
     Dropped,
     HoverPointOut,
     Moved,
-    Plan,
     Released,
     Solver,
 )
 from ...schema.reasons import Reason
-from ..assemble import to_plan
 from ..evaluate import evaluate, hover_types
 from ..layout import Layout
 from ..serving import allocate_by_type, serving_charge_s
 from ..solution import ServedBefore, Solution, Vehicle
-from ..sorties.sortie_plan import InFlight, schedule_plan
+from ..sorties.crew import Crew
+from ..sorties.schedule import InFlight, Schedule, schedule_routes
 from .previous import PreviousPlan
 from .remaining import Remaining, remaining_work
 from .replanner import (
@@ -40,9 +39,9 @@ from .replanner import (
 )
 
 
-def replan(layout: Layout) -> tuple[Solution, PreviousPlan]:
-    """Plan the layout again from its previous plan and fleet state: the solution, and the
-    previous plan as read."""
+def replan(layout: Layout) -> Solution:
+    """Plan the layout again from its previous plan and fleet state; with airframes, the
+    routes in flight stay on theirs and the others are sortied after them."""
     t0 = time.perf_counter()
     prev = layout.previous
     assert prev is not None
@@ -62,26 +61,26 @@ def replan(layout: Layout) -> tuple[Solution, PreviousPlan]:
             s, left_out, passes = fresh, fresh_left, fresh_passes
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     solution = _solution(layout, rem, prev, s, allocs, left_out, timings, passes, t0)
-    changes = _changes(layout, rem, prev, s, left_out, repaired)
-    return dataclasses.replace(solution, changes=changes), prev
+    return dataclasses.replace(
+        solution,
+        changes=_changes(layout, rem, prev, s, left_out, repaired),
+        schedule=_schedule(layout, prev, solution),
+    )
 
 
-def replan_plan(layout: Layout) -> Plan:
-    """The re-plan's Plan: its solution assembled, its routes on their airframes."""
-    solution, prev = replan(layout)
-    out = to_plan(layout, solution)
-    if any(m.params.uav.airframes is not None for m in layout.fleet):
-        schedule_plan(
-            layout, out, flying=[_in_flight(layout, prev, out, t) for t in range(len(layout.fleet))]
-        )
-        for route in out.routes:  # a route not begun may now take off later
-            if route.status == "planned" and route.end_shift_s is not None:
-                route.end_shift_s += route.steps[0].arrival_s
-    out.summary.timings_ms["total"] = round((time.perf_counter() - solution.started_s) * 1e3, 3)
-    return out
+def _schedule(layout: Layout, prev: PreviousPlan, solution: Solution) -> Schedule | None:
+    """With airframes: every route on one of its type's, those in flight on their own."""
+    if all(m.params.uav.airframes is None for m in layout.fleet):
+        return None
+    return schedule_routes(
+        solution.route_types,
+        solution.evaluation.durations_s(),
+        [Crew.of(m.params.uav) for m in layout.fleet],
+        flying=[_in_flight(layout, prev, solution, t) for t in range(len(layout.fleet))],
+    )
 
 
-def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFlight | None:
+def _in_flight(layout: Layout, prev: PreviousPlan, solution: Solution, t: int) -> InFlight | None:
     """Type t's airframes now: each with the route it flies (the previous plan's airframe
     of that route where it names a free one, else the first free), none, or None when its
     UAV was lost. None when the type's airframes are unlimited."""
@@ -101,10 +100,11 @@ def _in_flight(layout: Layout, prev: PreviousPlan, out: Plan, t: int) -> InFligh
         a = named(uav)
         if st.status == "lost" and prev.route_type.get(uav) == t and a is not None:
             frames[a] = None
+    vehicles = solution.vehicles or ()
     flying = [
-        (i, r.uav)
-        for i, r in enumerate(out.routes)
-        if r.uav_type == member.name and r.status == "flying"
+        (i, v.uav)
+        for i, (v, rt) in enumerate(zip(vehicles, solution.route_types, strict=True))
+        if rt == t and v.flying
     ]
     unnamed = []
     for i, uav in flying:  # those on the airframe the previous plan names first

@@ -2,6 +2,6 @@
 after another with a pack swap between them; the schedule per airframe and the makespan
 objective."""
 
-from .sortie_plan import schedule_plan, shape_sorties
+from .sortie_plan import shape_sorties
 
-__all__ = ["schedule_plan", "shape_sorties"]
+__all__ = ["shape_sorties"]

@@ -1,7 +1,7 @@
-"""A `Schedule` as the plan's fields: each route's airframe, sortie and steps from its
-take-off, the schedule per airframe, the summary's makespan, bound and packs used, and
-the violations (a sortie without a pack, a makespan over makespan_limit_s). Clock times
-are read off the mission's start_time in one place (`clock`)."""
+"""A `Schedule` as the plan's fields: each route's airframe, sortie and take-off
+(`placement`), the schedule per airframe and the violations (a sortie without a pack, a
+makespan over makespan_limit_s). Clock times are read off the mission's start_time in one
+place (`clock`)."""
 
 from __future__ import annotations
 
@@ -39,32 +39,6 @@ def placement(sortie: FlownSortie, type_name: str) -> Placement:
         sortie.place + 1,
         sortie.start_s if sortie.flown else 0.0,
     )
-
-
-def placed_route(route: RouteOut, place: Placement, start_time: datetime | None) -> RouteOut:
-    """The route on its airframe: a copy with its airframe, sortie and steps shifted to
-    its take-off (their clock times with them)."""
-    update: dict[str, object] = {"airframe": place.airframe, "sortie": place.sortie}
-    if place.offset_s != 0.0:
-        steps = []
-        for step in route.steps:
-            arrival_s = step.arrival_s + place.offset_s
-            departure_s = step.departure_s + place.offset_s
-            times = (
-                {}
-                if start_time is None
-                else {
-                    "arrival_time": clock(start_time, arrival_s),
-                    "departure_time": clock(start_time, departure_s),
-                }
-            )
-            steps.append(
-                step.model_copy(
-                    update={"arrival_s": arrival_s, "departure_s": departure_s, **times}
-                )
-            )
-        update["steps"] = steps
-    return route.model_copy(update=update)
 
 
 def airframes_out(
@@ -138,40 +112,3 @@ def schedule_violations(
             )
         )
     return out
-
-
-@dataclass(frozen=True)
-class ScheduleOut:
-    """The plan's fields of a schedule: its routes on their airframes (in the plan's
-    order), the schedule per airframe, the summary's figures and the violations."""
-
-    routes: list[RouteOut]
-    airframes: list[AirframeOut]
-    makespan_s: float
-    makespan_bound_s: float
-    packs_used: int
-    violations: list[Violation]
-
-
-def schedule_out(
-    schedule: Schedule,
-    routes: Sequence[RouteOut],
-    type_names: Sequence[str],
-    start_time: datetime | None,
-    makespan_limit_s: float | None,
-) -> ScheduleOut:
-    """The plan's fields of `schedule` over `routes` (the plan's, as built: steps from
-    0); a route of no scheduled type stays as it is."""
-    sorties = {x.route: (x, type_names[ts.fleet_type]) for ts in schedule.types for x in ts.sorties}
-    placed = [
-        placed_route(r, placement(*sorties[i]), start_time) if i in sorties else r
-        for i, r in enumerate(routes)
-    ]
-    return ScheduleOut(
-        placed,
-        airframes_out(schedule, routes, type_names, start_time),
-        schedule.makespan_s,
-        schedule.bound_s,
-        schedule.packs_used,
-        schedule_violations(schedule, routes, type_names, makespan_limit_s),
-    )
