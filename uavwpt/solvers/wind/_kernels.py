@@ -122,7 +122,7 @@ def _cost(kind, prm, xs, coef, s, c, wpar):
 def _best_s(kind, prm, xs, coef, nodes, lo, hi, closed, c, wpar):
     """The s in [lo, hi] (lo itself only when `closed`) of least f: the top end, the bottom
     end or a local minimum between two of the airspeeds `nodes` (or the ends). With no
-    nodes f has one minimum (`power.one_minimum`): the first found is it."""
+    nodes f has one minimum (`legs.one_minimum`): the first found is it."""
     best, best_f = hi, _cost(kind, prm, xs, coef, hi, c, wpar)
     f_hi = _slope(kind, prm, xs, coef, hi, c, wpar)[0]
     if f_hi <= 0.0 and nodes.shape[0] == 0:
@@ -218,8 +218,9 @@ def _guess(guess, ggrid, wpar, c):
 @njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
 def _polish(kind, prm, xs, coef, s, lo, hi, closed, c, wpar):
     """Newton steps from s to the least cost on [lo, hi] (f having one minimum there):
-    (s, V, P), or s NaN when it does not settle. A step under ACCEPT_S is taken and P
-    carried to it by its Taylor series (the error is of the order of the step squared)."""
+    (s, V, P), or s NaN when it does not settle. The step under ACCEPT_S (a table's:
+    ACCEPT_TABLE_S) is the last: taken, with V and P carried to it by their Taylor series
+    (a table's P evaluated there)."""
     for _ in range(POLISH_STEPS):
         v = _airspeed(s, c)
         p, dp, d2p = power3(kind, prm, xs, coef, v)
