@@ -16,12 +16,12 @@ from uavwpt.solvers.wind import (
     RotaryWingPower,
     TablePower,
     WindField,
-    _kernels,
+    _wind_kernels,
     fly_legs,
     hover_power_w,
     leg_matrix,
 )
-from uavwpt.solvers.wind.legs import kernel_args, one_minimum
+from uavwpt.solvers.wind.wind_legs import kernel_args, one_minimum
 
 UAV = DEFAULT_PARAMS.uav
 CONSTANT = ConstantPower(UAV.flight_power_w, UAV.speed_mps, UAV.hover_power_w)
@@ -177,7 +177,7 @@ def test_the_rotary_wing_power_is_the_papers_formula() -> None:
         + 0.5 * 0.6 * 1.225 * 0.05 * 0.503 * v**3
     )
     assert np.allclose(ROTARY.power_w(v), paper, rtol=1e-12)
-    p, dp, d2p = _kernels.power_curve(*kernel_args(ROTARY)[:4], v)
+    p, dp, d2p = _wind_kernels.power_curve(*kernel_args(ROTARY)[:4], v)
     assert np.array_equal(p, ROTARY.power_w(v)) or np.allclose(p, paper, rtol=1e-14)
     h = 1e-4  # the kernel's derivatives against central differences
     up, down = ROTARY.power_w(v[1:] + h), ROTARY.power_w(v[1:] - h)
@@ -214,8 +214,8 @@ def test_the_fast_search_agrees_with_the_careful_one() -> None:
         args = kernel_args(model)
         assert args[5].size > 0 and one_minimum(model)
         for wpar, wperp in rng.uniform(-30, 30, (3000, 2)):
-            va, vg, _ = _kernels.fly_piece(args, wpar, wperp)
-            s = _kernels.best_s(*args[:5], wpar, abs(wperp))
+            va, vg, _ = _wind_kernels.fly_piece(args, wpar, wperp)
+            s = _wind_kernels.best_s(*args[:5], wpar, abs(wperp))
             assert math.isnan(va) == math.isnan(s)
             if not math.isnan(s):
                 assert vg == pytest.approx(s + wpar, abs=1e-7)
@@ -309,7 +309,7 @@ def test_the_kernels_field_is_scipys() -> None:
     pts = rng.uniform(-400, 1400, (3000, 2))
     loc = tuple(field.locator(pts[:2000]))  # the last 1000 may fall outside its grid
     u, v = field.at(pts)
-    got = np.array([_kernels.wind_at(x, y, loc, -1)[:2] for x, y in pts])
+    got = np.array([_wind_kernels.wind_at(x, y, loc, -1)[:2] for x, y in pts])
     assert np.allclose(got[:, 0], u, atol=1e-12) and np.allclose(got[:, 1], v, atol=1e-12)
 
 

@@ -2,8 +2,8 @@
 cost of directed legs flown crabbed at the cheapest allowed airspeed."""
 
 from .field import ConstantWind, Wind, WindField
-from .legs import Legs, fly_legs, leg_matrix
 from .power import ConstantPower, PowerModel, RotaryWingPower, TablePower, hover_power_w
+from .wind_legs import Legs, fly_legs, leg_matrix
 
 __all__ = [
     "ConstantPower",

@@ -122,7 +122,7 @@ def _cost(kind, prm, xs, coef, s, c, wpar):
 def _best_s(kind, prm, xs, coef, nodes, lo, hi, closed, c, wpar):
     """The s in [lo, hi] (lo itself only when `closed`) of least f: the top end, the bottom
     end or a local minimum between two of the airspeeds `nodes` (or the ends). With no
-    nodes f has one minimum (`legs.one_minimum`): the first found is it."""
+    nodes f has one minimum (`wind_legs.one_minimum`): the first found is it."""
     best, best_f = hi, _cost(kind, prm, xs, coef, hi, c, wpar)
     f_hi = _slope(kind, prm, xs, coef, hi, c, wpar)[0]
     if f_hi <= 0.0 and nodes.shape[0] == 0:

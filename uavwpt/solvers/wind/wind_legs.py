@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from ..threads import pool_threads, run_all
-from . import _kernels
+from . import _wind_kernels
 from .field import ConstantWind, Wind, WindField
 from .power import CONSTANT, TABLE, PowerModel, kernel_model
 
@@ -75,14 +75,14 @@ def one_minimum(model: PowerModel) -> bool:
         ends = np.r_[2 * coef[1, first:], 6 * coef[0, first:] * h[first:] + 2 * coef[1, first:]]
         return bool(np.all(ends >= -1e-12 * np.abs(coef[1:3]).max()))
     v = np.linspace(prm[0], prm[1], 4001)
-    _, dp, d2p = _kernels.power_curve(kind, prm, xs, coef, v)
+    _, dp, d2p = _wind_kernels.power_curve(kind, prm, xs, coef, v)
     rising = np.flatnonzero(dp > 0)
     return rising.size == 0 or bool(np.all(d2p[rising[0] :] >= 0))
 
 
 @lru_cache(maxsize=32)
 def kernel_args(model: PowerModel) -> tuple[Any, ...]:
-    """The model as the kernels take it (`_kernels.fly_piece`): `kernel_model`'s arrays,
+    """The model as the kernels take it (`_wind_kernels.fly_piece`): `kernel_model`'s arrays,
     the airspeeds between which minima are looked for (none when `one_minimum`: a table's
     own, else 65 even steps), then, with one minimum, the table of the best s over winds
     along (-max to max airspeed) and across a track (0 to max), where the Newton steps
@@ -97,7 +97,7 @@ def kernel_args(model: PowerModel) -> tuple[Any, ...]:
     vmax = float(prm[1])
     n = int(np.ceil(vmax / GUESS_STEP)) + 1
     nodes = np.zeros(0)
-    guess = _kernels.guess_table(kind, prm, xs, coef, nodes, -vmax, GUESS_STEP, 2 * n, n)
+    guess = _wind_kernels.guess_table(kind, prm, xs, coef, nodes, -vmax, GUESS_STEP, 2 * n, n)
     return kind, prm, xs, coef, nodes, guess, np.array([-vmax, GUESS_STEP, 1 / GUESS_STEP])
 
 
@@ -125,7 +125,7 @@ def fly_legs(start: Any, end: Any, wind: Wind, model: PowerModel) -> Legs:
         raise ValueError("as many ends as starts")
     in_field, u, v, loc = _wind_args(wind, np.vstack([a, b]))
     out = np.empty((4, a.shape[0]))
-    _kernels.fly_legs(a, b, kernel_args(model), in_field, u, v, loc, out)
+    _wind_kernels.fly_legs(a, b, kernel_args(model), in_field, u, v, loc, out)
     d = b - a
     length = np.sqrt((d**2).sum(axis=1))
     return Legs(length.reshape(shape), *(x.reshape(shape) for x in out))
@@ -150,5 +150,5 @@ def leg_matrix(points: Any, wind: Wind, model: PowerModel) -> Legs:
     km = kernel_args(model)
     out = np.empty((5, n, n))
     chunks = _row_chunks(n, max(1, min(pool_threads(), n)))
-    run_all(lambda rows: _kernels.leg_rows(pts, rows, km, in_field, u, v, loc, out), chunks)
+    run_all(lambda rows: _wind_kernels.leg_rows(pts, rows, km, in_field, u, v, loc, out), chunks)
     return Legs(out[4], *out[:4])
