@@ -19,6 +19,7 @@ from .power import CONSTANT, TABLE, PowerModel, kernel_model
 # the guess table's step in wind along and across a track, m/s
 GUESS_STEP = 0.25
 
+# the `field.Locator` the kernels take in a constant wind (they never read it)
 _NO_FIELD = (
     np.zeros((1, 2)),
     np.zeros((1, 2)),
