@@ -175,7 +175,12 @@ def test_the_sortie_two_opts_leave_no_reversal_that_shortens_the_sortie(seed, n,
     route = [int(c) for c in rng.permutation(np.arange(1, n + 1))]
     before = length(D, 0, route)
     R = np.array([route], dtype=np.int64)
+    told = R.copy()  # told whether the legs are directed, not looking at them
     _held._two_opt(R, np.array([n]), np.zeros(1, dtype=np.int64), 0, D, np.zeros(1, np.int64))
+    _held._two_opt(
+        told, np.array([n]), np.zeros(1, np.int64), 0, D, np.zeros(1, np.int64), skew > 0.0
+    )
+    assert (told == R).all()
     held = [int(c) for c in R[0]]
     costs = SimpleNamespace(dist=D, types=[SimpleNamespace(depot=0)])
     state = two_opt(costs, route, 0)

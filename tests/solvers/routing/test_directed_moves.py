@@ -20,6 +20,7 @@ from uavwpt.solvers.routing import _moves as moves
 from uavwpt.solvers.routing.construction import savings
 from uavwpt.solvers.routing.encoding import (
     all_fit,
+    backward_sums,
     from_arrays,
     kernel_args,
     neighbour_lists,
@@ -99,32 +100,34 @@ def plan_cost(problem: RoutingProblem, R, size, rtype=None) -> float:
 
 
 def route_state(problem: RoutingProblem, R, size, rtype, directed: bool) -> tuple:
+    """The route state the moves read; directed: with the backward legs' sums (back)."""
     D, demand, w, _, scale, exc = kernel_args(problem)
     n_types = 0 if rtype is None else scale.shape[0]
-    place, totals, prefix, buf = moves.new_state(R, D.shape[0], n_types, directed)
+    place, totals, prefix, buf = moves.new_state(R, D.shape[0], n_types)
+    back = np.zeros(R.shape) if directed else None
     for r in range(R.shape[0]):
-        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
-    return place, totals, prefix, buf
+        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back)
+    return place, totals, prefix, buf, back
 
 
 def apply(kind: str, problem, u: int, v: int, R, size, rtype=None, directed=None) -> float:
     """One move kernel called the way the descent calls it; returns its delta."""
     directed = problem.directed if directed is None else directed
     D, demand, w, cap, scale, exc = kernel_args(problem)
-    place, totals, prefix, buf = route_state(problem, R, size, rtype, directed)
+    place, totals, prefix, buf, back = route_state(problem, R, size, rtype, directed)
     same = place[moves.ROUTE, u] == place[moves.ROUTE, v]
     if kind == "relocate":
         return moves.relocate(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
         )
     if kind == "swap":
         return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
     if kind == "two_opt":
-        return moves.two_opt(u, v, R, rtype, place, prefix, D, scale, directed) if same else 0.0
+        return moves.two_opt(u, v, R, rtype, place, prefix, D, scale, back) if same else 0.0
     if same:
         return 0.0
     return moves.two_opt_star(
-        u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
+        u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
     )
 
 
@@ -240,7 +243,7 @@ def test_every_tail_exchange_is_priced_as_flown(seed, n, fleet_rows):
     before = plan_cost(problem, R0, size0, rtype)
     for flip, q1, q2 in itertools.product((False, True), range(size0[0] + 1), range(size0[1] + 1)):
         R, size = R0.copy(), size0.copy()
-        _, totals, prefix, buf = route_state(problem, R, size, rtype, True)
+        _, totals, prefix, buf, back = route_state(problem, R, size, rtype, True)
         delta = moves.tails_try(
             0,
             q1,
@@ -259,7 +262,7 @@ def test_every_tail_exchange_is_priced_as_flown(seed, n, fleet_rows):
             prefix,
             scale,
             exc,
-            True,
+            back,
         )
         moves.swap_tails(0, q1, 1, q2, flip, R, size, buf)
         change = plan_cost(problem, R, size, rtype) - before
@@ -272,8 +275,9 @@ def test_every_tail_exchange_is_priced_as_flown(seed, n, fleet_rows):
 def test_on_symmetric_legs_the_directed_arithmetic_prices_every_move_the_same(
     kind, seed, n, fleet_rows
 ):
-    """Symmetric legs: a leg flown backwards is the same float, so a kernel told the legs
-    are directed returns the same delta and the same rows as told they are not."""
+    """Symmetric legs: a leg flown backwards is the same float, so a kernel given the
+    backward legs' sums returns the same delta and the same rows as the kernel compiled
+    without them."""
     rng = np.random.default_rng(seed)
     if fleet_rows:
         problem = fleet(seed, n, 0.0, 3.0)
@@ -308,7 +312,8 @@ def ils(problem, R, size, rtype, seed: int, iterations: int):
     nodes = sorted(int(c) for r in rows_used(size) for c in R[r, 1 : size[r] + 1])
     nb, nb_full = neighbour_lists(problem, nodes, 8)
     rev_ptr, rev_idx = reverse_lists(nb)
-    state = _ils.new_search(R, size, rtype, D, demand, w, scale, exc, problem.directed)
+    back = backward_sums(problem, R)
+    state = _ils.new_search(R, size, rtype, D, demand, w, scale, exc, back)
     best_R, best_size = R.copy(), size.copy()
     kernels.seed_rng(seed)
     n = len(nodes)
@@ -333,7 +338,7 @@ def ils(problem, R, size, rtype, seed: int, iterations: int):
         min(n, 6),
         0.01,
         0.0,
-        problem.directed,
+        back,
     )
     return state, best, best_R, best_size, nodes
 

@@ -12,6 +12,7 @@ from uavwpt.solvers.routing import _ils
 from uavwpt.solvers.routing import _kernels as kernels
 from uavwpt.solvers.routing.encoding import (
     all_fit,
+    backward_sums,
     from_arrays,
     kernel_args,
     neighbour_lists,
@@ -26,7 +27,8 @@ def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0
     D, demand, w, _, scale, exc = args
     nb, nb_full = neighbour_lists(problem, nodes, 8)
     rev_ptr, rev_idx = reverse_lists(nb)
-    state = _ils.new_search(R, size, rtype, D, demand, w, scale, exc, problem.directed)
+    back = backward_sums(problem, R)
+    state = _ils.new_search(R, size, rtype, D, demand, w, scale, exc, back)
     best_R, best_size = R.copy(), size.copy()
     kernels.seed_rng(seed)
     n = len(nodes)
@@ -51,7 +53,7 @@ def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0
         min(n, 6),
         0.01,
         penalty,
-        problem.directed,
+        back,
     )
     run.improved_at = improved_at
     return state, best, best_R, best_size

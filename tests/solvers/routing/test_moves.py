@@ -12,6 +12,7 @@ from instances import FLEET, TIGHT, fleet_problem, fleet_start, start
 from uavwpt.solvers.routing import _moves as moves
 from uavwpt.solvers.routing.encoding import (
     all_fit,
+    backward_sums,
     from_arrays,
     kernel_args,
     rows_used,
@@ -25,34 +26,32 @@ KINDS = ["relocate", "swap", "two_opt", "two_opt_star"]
 def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype) -> tuple:
     D, demand, w, _, scale, exc = kernel_args(problem)
     place, totals, prefix, buf = moves.new_state(
-        R, D.shape[0], 0 if rtype is None else scale.shape[0], problem.directed
+        R, D.shape[0], 0 if rtype is None else scale.shape[0]
     )
+    back = backward_sums(problem, R)
     for r in range(R.shape[0]):
-        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, problem.directed)
-    return place, totals, prefix, buf
+        moves.rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back)
+    return place, totals, prefix, buf, back
 
 
 def apply(kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=None) -> float:
     """Call one move kernel the way the descent does; returns its delta."""
     D, demand, w, cap, scale, exc = kernel_args(problem)
-    place, totals, prefix, buf = route_state(problem, R, size, rtype)
+    place, totals, prefix, buf, back = route_state(problem, R, size, rtype)
     same_route = place[moves.ROUTE, u] == place[moves.ROUTE, v]
-    directed = problem.directed
     if kind == "relocate":
         return moves.relocate(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
         )
     if kind == "swap":
         return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
     if kind == "two_opt":
-        return (
-            moves.two_opt(u, v, R, rtype, place, prefix, D, scale, directed) if same_route else 0.0
-        )
+        return moves.two_opt(u, v, R, rtype, place, prefix, D, scale, back) if same_route else 0.0
     return (
         0.0
         if same_route
         else moves.two_opt_star(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
         )
     )
 

@@ -38,7 +38,8 @@ from ._moves import (
     type_of,
 )
 
-# The search's state between kernel calls, one tuple of arrays (see `new_search`):
+# The search's state between kernel calls, one tuple of arrays (see `new_search`; with
+# directed legs also `back`, passed beside it):
 #   place, totals, prefix, buf: the route state of `_moves`
 #   cost (m,): each row's cost; stamps (4 n + m + 1,): tested[u] for nodes, modified[r]
 #   for rows, linked[x] (when x's predecessor or successor last changed), x's predecessor
@@ -50,18 +51,19 @@ from ._moves import (
 
 
 @njit(cache=True, nogil=True)
-def new_search(R, size, rtype, D, demand, w, scale, exc, directed):
+def new_search(R, size, rtype, D, demand, w, scale, exc, back):
     """The state of a search from (R, size); every row counts as modified (the first
-    descent tries every pair). directed: D is not symmetric (see `_moves`)."""
+    descent tries every pair). back: room for the backward legs' prefix sums when D is
+    not symmetric, else None (see `_moves`)."""
     n_types = 0 if rtype is None else exc.shape[0]
-    place, totals, prefix, buf = new_state(R, D.shape[0], n_types, directed)
+    place, totals, prefix, buf = new_state(R, D.shape[0], n_types)
     m = R.shape[0]
     cost = np.zeros(m)
     stamps = np.zeros(4 * D.shape[0] + m + 1, np.int64)
     sums = np.zeros(2)
     stamps[-1] = 1
     for r in range(m):
-        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
+        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         sums[0] += cost[r]
         sums[1] += size[r]
@@ -201,11 +203,11 @@ def refresh(
     scale,
     exc,
     n_nodes,
-    directed,
+    back,
 ):
     """Row r changed: rebuild its state, its cost and the sums; stamp it modified and queue
     the nodes with pairs to test again."""
-    rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
+    rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back)
     new = row_cost(r, size, rtype, totals, prefix, scale, exc)
     sums[0] += new - cost[r]
     cost[r] = new
@@ -233,7 +235,7 @@ def restore(
     w,
     scale,
     exc,
-    directed,
+    back,
 ):
     """Put the logged rows back as they were and empty the log. The stamps stay: the
     plan is again the local optimum it was, so no pair needs a new test (the links are
@@ -244,7 +246,7 @@ def restore(
         for p in range(save_size[r] + 2):
             R[r, p] = save_R[r, p]
         size[r] = save_size[r]
-        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed)
+        rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
         relink(r, R, size, stamps, D.shape[0], False)
         logged[m + 1 + r] = 0
@@ -284,7 +286,7 @@ def descend_queued(
     scale,
     exc,
     neigh,
-    directed,
+    back,
 ):
     """First-improvement descent over the queued nodes u (until the queue is empty) and
     the pairs (u, v) that may have changed since u was last tested: on two routes, when
@@ -309,7 +311,7 @@ def descend_queued(
             if ru != rv:
                 if stamps[n + ru] <= since and stamps[n + rv] <= since:
                     continue
-            elif directed:
+            elif back is not None:
                 if stamps[n + ru] <= since:
                     continue
             else:
@@ -326,12 +328,12 @@ def descend_queued(
             log_row(ru, R, size, save_R, save_size, logged)
             log_row(rv, R, size, save_R, save_size, logged)
             delta = relocate(
-                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed
+                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
             )
             if delta == 0.0:
                 delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
             if delta == 0.0 and ru == rv:
-                delta = two_opt(u, v, R, rtype, place, prefix, D, scale, directed)
+                delta = two_opt(u, v, R, rtype, place, prefix, D, scale, back)
             if delta == 0.0 and ru != rv:
                 delta = two_opt_star(
                     u,
@@ -348,7 +350,7 @@ def descend_queued(
                     cap,
                     scale,
                     exc,
-                    directed,
+                    back,
                 )
             if delta == 0.0:
                 continue
@@ -372,7 +374,7 @@ def descend_queued(
                 scale,
                 exc,
                 n,
-                directed,
+                back,
             )
             if rv != ru:
                 refresh(
@@ -395,7 +397,7 @@ def descend_queued(
                     scale,
                     exc,
                     n,
-                    directed,
+                    back,
                 )
             moves += 1
     return moves
@@ -484,7 +486,7 @@ def close_up(
     w,
     scale,
     exc,
-    directed,
+    back,
 ):
     """The logged rows (those that held a removed hover point) close up without them."""
     m = size.shape[0]
@@ -519,7 +521,7 @@ def close_up(
             scale,
             exc,
             D.shape[0],
-            directed,
+            back,
         )
 
 
@@ -552,7 +554,7 @@ def perturb(
     n_remove,
     blink,
     leave_out,
-    directed,
+    back,
 ):
     """Ruin a seed hover point and its nearest neighbours (with leave_out, those in no
     route get another try too), then recreate them one by one in random order, each at
@@ -594,7 +596,7 @@ def perturb(
         w,
         scale,
         exc,
-        directed,
+        back,
     )
     if leave_out:
         for c in routed:
@@ -640,7 +642,7 @@ def perturb(
             scale,
             exc,
             n,
-            directed,
+            back,
         )
     return out
 
@@ -654,7 +656,7 @@ def copy_rows(src_R, src_size, dst_R, dst_size):
 
 
 @njit(cache=True, nogil=True)
-def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, directed):
+def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back):
     """Reject the iteration: the logged rows back as they were, the sums as before it."""
     place, totals, prefix, _, cost, stamps, save_R, save_size, logged, sums, _ = state
     restore(
@@ -674,7 +676,7 @@ def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, dire
         w,
         scale,
         exc,
-        directed,
+        back,
     )
     sums[0] = before0
     sums[1] = before1
@@ -707,7 +709,7 @@ def ils(
     remove_max,
     blink,
     out_penalty,
-    directed,
+    back,
 ):
     """`iterations` of the iterated local search from the current plan (R, size) and its
     `state` (`new_search`), simulated-annealing acceptance with the temperature falling
@@ -716,7 +718,8 @@ def ils(
     current plan after the call; best_R, best_size the best. Returns the best cost (given
     as `best`) and the iteration of this call (1..iterations) that last lowered it, 0 when
     no iteration did (the first descent may still have; the convergence stop counts from
-    there). directed: D is not symmetric (see `_moves`)."""
+    there). back: the backward legs' prefix sums when D is not symmetric, else None (see
+    `_moves`)."""
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     n = D.shape[0]
     leave_out = out_penalty > 0
@@ -747,7 +750,7 @@ def ils(
         scale,
         exc,
         neigh,
-        directed,
+        back,
     )
     forget(logged, m)
     sums[0] = 0.0
@@ -792,11 +795,11 @@ def ils(
             n_remove,
             blink,
             leave_out,
-            directed,
+            back,
         )
         if out > 0 and not leave_out:
             clear_queue(queue, n)
-            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, directed)
+            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back)
             continue
         descend_queued(
             R,
@@ -822,7 +825,7 @@ def ils(
             scale,
             exc,
             neigh,
-            directed,
+            back,
         )
         val = sums[0] + out_penalty * (n_routed - sums[1])
         if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
@@ -833,5 +836,5 @@ def ils(
                 improved_at = it + 1
                 copy_rows(R, size, best_R, best_size)
         else:
-            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, directed)
+            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back)
     return best, improved_at

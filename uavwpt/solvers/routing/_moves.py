@@ -8,10 +8,13 @@ of that type's flight, w[t, node] (so the battery is one length budget). The cos
 route is scale[t] * length + the sum of exc[t, node] over its hover points: its energy in
 metres of the reference type's flight, less the hover energy the cheapest type would
 spend (so with one type the cost is the length). Legs may be directed (D[a, b] is the leg
-from a to b, D[b, a] may differ): with `directed` the route state also keeps the prefix
-sums of the legs flown backwards, so that a move that reverses a stretch of a route prices
-it in O(1) the way it is then flown; without it (a symmetric D) no move reads them and every
-move does the arithmetic it did before directed legs. A move looks at one pair (u, v) of
+from a to b, D[b, a] may differ): then `back` (m, k) holds each route's prefix sums of its
+legs flown backwards, back[r, p] = sum of D[R[r, q], R[r, q - 1]] for q <= p, kept by
+`rebuild` beside `prefix`, so that a move that reverses a stretch of a route prices it in
+O(1) the way it is then flown. With symmetric legs back is None: numba then compiles a
+version of every kernel without the backward legs (`if back is not None` is decided at
+compile time), which does the arithmetic it did before directed legs. A move looks at one
+pair (u, v) of
 neighbours, applies the first improving move that fits to R and size, and returns its
 cost change (0.0 when none); the caller then brings the route state up to date with
 `rebuild`.
@@ -43,9 +46,7 @@ EPS = 1e-7
 #     flight, [LENGTH] flight metres
 #   prefix (3, m, k): the same as sums up to each position of the route; for fleets
 #     (3 + 2 T, m, k): then also, from row 3 + t, the hover metres as type t would spend
-#     them, and from row 3 + T + t their excess cost exc[t] (2-opt* between types); with
-#     directed legs one row more, the last: the metres of each leg up to the position
-#     flown backwards, sum of D[R[r, q], R[r, q - 1]] (`back_row`)
+#     them, and from row 3 + T + t their excess cost exc[t] (2-opt* between types)
 ROUTE, POS = 0, 1
 LOAD, HOVER, LENGTH = 0, 1, 2
 DATA, LEN = 0, 1  # rows of cap (2, n_types): storage (MB), battery (metres of flight)
@@ -82,37 +83,27 @@ def len_cap(cap, rtype, t):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def back_row(prefix):
-    """The row of prefix that sums the legs flown backwards (directed legs only)."""
-    return prefix.shape[0] - 1
-
-
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
-def turned(prefix, r, first, last):
+def turned(prefix, back, r, first, last):
     """How much longer route r's stretch from position first to position last is flown
-    the other way round (directed legs; the prefix sums of both directions)."""
-    b = back_row(prefix)
-    return (prefix[b, r, last] - prefix[b, r, first]) - (
-        prefix[LENGTH, r, last] - prefix[LENGTH, r, first]
-    )
+    the other way round (directed legs: the prefix sums of both directions)."""
+    return (back[r, last] - back[r, first]) - (prefix[LENGTH, r, last] - prefix[LENGTH, r, first])
 
 
 @njit(cache=True, nogil=True)
-def new_state(R, n_nodes, n_types=0, directed=False):
+def new_state(R, n_nodes, n_types=0):
     """Zeroed (place, totals, prefix, buf) for routes R over n_nodes nodes; buf is scratch
-    for rewriting one route. n_types: 0 for one type (rtype None); directed: a row more in
-    prefix for the legs flown backwards."""
+    for rewriting one route. n_types: 0 for one type (rtype None)."""
     m, k = R.shape
     return (
         np.zeros((2, n_nodes), np.int64),
         np.zeros((3, m)),
-        np.zeros((3 + 2 * n_types + (1 if directed else 0), m, k)),
+        np.zeros((3 + 2 * n_types, m, k)),
         np.empty(k, np.int64),
     )
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directed):
+def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back):
     """Recompute route r's figures after R[r] changed."""
     m = size[r]
     t = type_of(rtype, r)
@@ -137,11 +128,10 @@ def rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, directe
                 b = R[r, p]
                 prefix[3 + t2, r, p] = prefix[3 + t2, r, p - 1] + w[t2, b]
                 prefix[3 + n_types + t2, r, p] = prefix[3 + n_types + t2, r, p - 1] + exc[t2, b]
-    if directed:  # every leg flown the other way
-        bk = back_row(prefix)
-        prefix[bk, r, 0] = 0.0
+    if back is not None:  # every leg flown the other way
+        back[r, 0] = 0.0
         for p in range(1, m + 2):
-            prefix[bk, r, p] = prefix[bk, r, p - 1] + D[R[r, p], R[r, p - 1]]
+            back[r, p] = back[r, p - 1] + D[R[r, p], R[r, p - 1]]
     totals[LENGTH, r] = prefix[LENGTH, r, m + 1]
     totals[LOAD, r] = prefix[LOAD, r, m + 1]
     totals[HOVER, r] = prefix[HOVER, r, m + 1]
@@ -235,7 +225,7 @@ def swap_tails(r1, p1, r2, p2, flip, R, size, buf):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed):
+def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back):
     """Or-opt: the segment of 1..3 starting at u goes after or before v, either way round
     (reversed, its inner legs are flown backwards)."""
     ru = place[ROUTE, u]
@@ -280,12 +270,12 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                     continue
                 else:
                     add = D[a, se] + D[s0, b] - D[a, b]
-                    if directed:
-                        turn = turned(prefix, ru, pu, pu + L - 1)
+                    if back is not None:
+                        turn = turned(prefix, back, ru, pu, pu + L - 1)
                         seg_in = seg_len + turn
                 if rtype is None:
                     delta = add - gain
-                    if directed:
+                    if back is not None:
                         delta += turn
                 else:
                     # the segment's inner edges are flown by the other type too
@@ -295,7 +285,7 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                         + (scale[tv] - scale[tu]) * seg_len
                         + seg_exc
                     )
-                    if directed:
+                    if back is not None:
                         delta += scale[tv] * turn
                 if delta > -EPS:
                     continue
@@ -351,7 +341,7 @@ def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def two_opt(u, v, R, rtype, place, prefix, D, scale, directed):
+def two_opt(u, v, R, rtype, place, prefix, D, scale, back):
     """Inside one route: reverse the stretch between u and v to create edge (u, v); with
     directed legs the reversed stretch is priced as flown backwards."""
     r = place[ROUTE, u]
@@ -371,9 +361,9 @@ def two_opt(u, v, R, rtype, place, prefix, D, scale, directed):
     xp = R[r, i - 1]
     yp = R[r, j - 1]
     d2 = D[xp, yp] + D[x, y] - D[xp, x] - D[yp, y]
-    if directed:  # the stretch reversed: R[i+1..j], R[i..j-1]
-        d1 += turned(prefix, r, i + 1, j)
-        d2 += turned(prefix, r, i, j - 1)
+    if back is not None:  # the stretch reversed: R[i+1..j], R[i..j-1]
+        d1 += turned(prefix, back, r, i + 1, j)
+        d2 += turned(prefix, back, r, i, j - 1)
     s = 1.0 if rtype is None else scale[type_of(rtype, r)]
     if d1 < -EPS and d1 <= d2:
         reverse(r, i + 1, j, R)
@@ -385,10 +375,10 @@ def two_opt(u, v, R, rtype, place, prefix, D, scale, directed):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, directed):
+def tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, back):
     """Length change of cutting routes r1, r2 after positions q1, q2 and rejoining them.
     flip=False: each head takes the other's tail; flip=True: r1's head with r2's head
-    reversed, r1's tail reversed with r2's tail (directed: both flown backwards, r2's
+    reversed, r1's tail reversed with r2's tail (with directed legs: both flown backwards, r2's
     from its first leg and r1's to its last)."""
     x1 = R[r1, q1]
     y1 = R[r1, q1 + 1]
@@ -396,14 +386,16 @@ def tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, directed):
     y2 = R[r2, q2 + 1]
     if flip:
         delta = D[x1, x2] + D[y1, y2] - D[x1, y1] - D[x2, y2]
-        if directed:
-            delta += turned(prefix, r2, 0, q2) + turned(prefix, r1, q1 + 1, size[r1] + 1)
+        if back is not None:
+            delta += turned(prefix, back, r2, 0, q2) + turned(
+                prefix, back, r1, q1 + 1, size[r1] + 1
+            )
         return delta
     return D[x1, y2] + D[x2, y1] - D[x1, y1] - D[x2, y2]
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap_data, cap_len, directed):
+def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap_data, cap_len, back):
     """Would both routes of that rejoining (of one type, at one depot) be within storage
     and battery?"""
     tail1 = totals[LENGTH, r1] - prefix[LENGTH, r1, q1 + 1]
@@ -421,10 +413,9 @@ def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap_data, cap_le
         w2 = prefix[HOVER, r2, q2] + totals[HOVER, r1] - prefix[HOVER, r1, q1]
     else:
         head2 = prefix[LENGTH, r2, q2]  # r2's head and r1's tail, then flown backwards
-        if directed:
-            bk = back_row(prefix)
-            head2 = prefix[bk, r2, q2]
-            tail1 = prefix[bk, r1, size[r1] + 1] - prefix[bk, r1, q1 + 1]
+        if back is not None:
+            head2 = back[r2, q2]
+            tail1 = back[r1, size[r1] + 1] - back[r1, q1 + 1]
         l1 = prefix[LENGTH, r1, q1] + D[x1, x2] + head2
         l2 = tail1 + D[y1, y2] + tail2
         c1 = prefix[LOAD, r1, q1] + prefix[LOAD, r2, q2]
@@ -435,7 +426,7 @@ def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap_data, cap_le
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def joined_length(x, R, r, first, last, reverse_run, end, prefix, D, directed):
+def joined_length(x, R, r, first, last, reverse_run, end, prefix, D, back):
     """Length from node x through R[r, first..last] (backwards if reverse_run: with
     directed legs, its legs flown backwards) to node end; x straight to end when the run
     is empty."""
@@ -443,9 +434,8 @@ def joined_length(x, R, r, first, last, reverse_run, end, prefix, D, directed):
         return D[x, end]
     a = R[r, last] if reverse_run else R[r, first]
     b = R[r, first] if reverse_run else R[r, last]
-    if directed and reverse_run:
-        bk = back_row(prefix)
-        return D[x, a] + prefix[bk, r, last] - prefix[bk, r, first] + D[b, end]
+    if back is not None and reverse_run:
+        return D[x, a] + back[r, last] - back[r, first] + D[b, end]
     return D[x, a] + prefix[LENGTH, r, last] - prefix[LENGTH, r, first] + D[b, end]
 
 
@@ -467,7 +457,7 @@ def run_sums(prefix, r, first, last, t_from, t_to, n_types):
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def tails_general(
-    r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, directed
+    r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back
 ):
     """tails_delta for routes of any types and depots: the cost change of that rejoining,
     or inf when a route would be over its storage or battery. Each row keeps its depots."""
@@ -480,10 +470,10 @@ def tails_general(
     e2 = R[r2, n2 + 1]
     if flip:  # r1 = head1 + reversed head2; r2 = reversed tail1 + tail2
         a1, b1 = 1, q2
-        l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, 1, q2, True, e1, prefix, D, directed)
+        l1 = prefix[LENGTH, r1, q1] + joined_length(x1, R, r2, 1, q2, True, e1, prefix, D, back)
         y2 = R[r2, q2 + 1]
         l2 = (
-            joined_length(R[r2, 0], R, r1, q1 + 1, n1, True, y2, prefix, D, directed)
+            joined_length(R[r2, 0], R, r1, q1 + 1, n1, True, y2, prefix, D, back)
             + totals[LENGTH, r2]
             - prefix[LENGTH, r2, q2 + 1]
         )
@@ -493,10 +483,10 @@ def tails_general(
     else:  # each head takes the other's tail
         a1, b1 = q2 + 1, n2
         l1 = prefix[LENGTH, r1, q1] + joined_length(
-            x1, R, r2, q2 + 1, n2, False, e1, prefix, D, directed
+            x1, R, r2, q2 + 1, n2, False, e1, prefix, D, back
         )
         l2 = prefix[LENGTH, r2, q2] + joined_length(
-            R[r2, q2], R, r1, q1 + 1, n1, False, e2, prefix, D, directed
+            R[r2, q2], R, r1, q1 + 1, n1, False, e2, prefix, D, back
         )
         c1 = prefix[LOAD, r1, q1] + totals[LOAD, r2] - prefix[LOAD, r2, q2]
         keep2_load = prefix[LOAD, r2, q2]
@@ -538,12 +528,12 @@ def tails_try(
     prefix,
     scale,
     exc,
-    directed,
+    back,
 ):
     """The cost change of a 2-opt* rejoining when it is below best and fits, else inf;
     `simple`: both routes of one type at one depot (the length change, prefix sums only)."""
     if simple:
-        delta = tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, directed)
+        delta = tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, back)
         if rtype is not None:
             delta *= scale[type_of(rtype, r1)]
         if delta < best and tails_fit(
@@ -559,19 +549,19 @@ def tails_try(
             prefix,
             data_cap(cap, rtype, type_of(rtype, r1)),
             len_cap(cap, rtype, type_of(rtype, r1)),
-            directed,
+            back,
         ):
             return delta
         return np.inf
     return tails_general(
-        r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, directed
+        r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back
     )
 
 
 # not inlined into the descent (the other moves are): it halves the descent's compile and
 # runs as fast (docs/cold-start.md)
 @njit(cache=True, nogil=True, _nrt=False)
-def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, directed):
+def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back):
     """Between two routes: cut both next to u and v and rejoin them to create edge (u, v),
     the best of the four ways (tails exchanged or both reversed, cut after or before u)
     that fits."""
@@ -612,7 +602,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         prefix,
         scale,
         exc,
-        directed,
+        back,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu, pv - 1, False
@@ -634,7 +624,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         prefix,
         scale,
         exc,
-        directed,
+        back,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv, False
@@ -656,7 +646,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         prefix,
         scale,
         exc,
-        directed,
+        back,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu, pv, True
@@ -678,7 +668,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         prefix,
         scale,
         exc,
-        directed,
+        back,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv - 1, True

@@ -61,6 +61,12 @@ def kernel_args(problem: RoutingProblem) -> tuple:
     return problem.dist, demand, w, cap, scale, ref - ref.min(axis=0)
 
 
+def backward_sums(problem: RoutingProblem, R: np.ndarray) -> np.ndarray | None:
+    """Room for every row's prefix sums of its legs flown backwards when the problem's legs
+    are directed (`_moves`: back), else None (the kernels compiled without them)."""
+    return np.zeros(R.shape) if problem.directed else None
+
+
 def neighbour_lists(
     problem: RoutingProblem, routed: list[int], k: int
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -14,7 +14,7 @@ import numpy as np
 from ..progress import SearchProgress, SearchReport
 from . import _ils
 from . import _kernels as kernels
-from .encoding import all_fit, kernel_args, neighbour_lists
+from .encoding import all_fit, backward_sums, kernel_args, neighbour_lists
 from .problem import RoutingProblem
 from .stop import StoppingCriterion, iterations_left
 
@@ -234,7 +234,8 @@ def descend(
     scale, exc = args[4], args[5]
     nb, _ = neighbour_lists(problem, routed, neighbours)
     rev_ptr, rev_idx = _reverse_lists_of(problem, routed, neighbours, nb)
-    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc, problem.directed)
+    back = backward_sums(problem, R)
+    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc, back)
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     _queue_in_order(queue, routed if order is None else order, problem.n_nodes)
     return int(
@@ -257,7 +258,7 @@ def descend(
             rev_idx,
             *args,
             nb,
-            problem.directed,
+            back,
         )
     )
 
@@ -312,7 +313,8 @@ def run_ils(
     remove_min = min(n, 3)
     remove_max = max(remove_min, min(n, max(4, n // 6), params.max_remove))
     R, size = R.copy(), size.copy()
-    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc, problem.directed)
+    back = backward_sums(problem, R)
+    state = _ils.new_search(R, size, rtype, *args[:3], scale, exc, back)
     length = kernels.total_cost(R, size, R.shape[0], rtype, problem.dist, scale, exc)
     temp0 = params.temperature * length / max(1.0, np.sqrt(n))  # metres
     horizon = params.anneal_iterations(n)
@@ -352,7 +354,7 @@ def run_ils(
             remove_max,
             0.01,
             out_penalty,
-            problem.directed,
+            back,
         )
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):

@@ -98,15 +98,16 @@ def _legs_directed(R, r, n, dp, D):
 
 
 @njit(cache=True, nogil=True)
-def _two_opt(R, size, rtype, r, D, depot):
+def _two_opt(R, size, rtype, r, D, depot, directed=None):
     """Segments of sortie r reversed while one shortens it (first improvement); with
     directed legs a reversed segment is priced as flown backwards (its legs' sums run with
-    the segment's end)."""
+    the segment's end). directed: whether some leg depends on its direction (None: told
+    from the sortie's own legs, a look at each pair of them)."""
     n = size[r]
     if n < 3:
         return
     dp = depot[rtype[r]]
-    directed = _legs_directed(R, r, n, dp, D)
+    turns = _legs_directed(R, r, n, dp, D) if directed is None else directed
     better = True
     while better:
         better = False
@@ -119,7 +120,7 @@ def _two_opt(R, size, rtype, r, D, depot):
                 c = R[r, j]
                 e = dp if j == n - 1 else R[r, j + 1]
                 gain = D[a, b] + D[c, e] - D[a, c] - D[b, e]
-                if directed:
+                if turns:
                     fwd += D[R[r, j - 1], c]
                     bwd += D[c, R[r, j - 1]]
                     gain -= bwd - fwd
