@@ -97,3 +97,28 @@ def test_the_index_links_every_page_of_docs():
     pages_of_docs = {p.name for p in (ROOT / "docs").glob("*.md")} - {INDEX.name}
     missing = sorted(pages_of_docs - linked)
     assert not missing, f"docs/index.md has no line for {missing}"
+
+
+def code_layout() -> dict[str, list[str]]:
+    """docs/code.md's sections: a package's folder and the files its table names."""
+    sections: dict[str, list[str]] = {}
+    folder = None
+    for line in (ROOT / "docs" / "code.md").read_text().splitlines():
+        heading = re.match(r"^## `(uavwpt/[^`]*)`$", line)
+        if heading:
+            folder = heading.group(1)
+            sections[folder] = []
+        elif folder and line.startswith("| `"):
+            sections[folder] += re.findall(r"`([^`]+)`", line.split(" | ")[0])
+    return sections
+
+
+def test_the_code_layout_is_true_to_the_tree():
+    sections = code_layout()
+    packages = {f"{p.parent.relative_to(ROOT)}/" for p in (ROOT / "uavwpt").rglob("__init__.py")}
+    unnamed = sorted(packages - set(sections))
+    assert not unnamed, f"docs/code.md has no section for {unnamed}"
+    assert all(sections.values()), "docs/code.md: a table of files in each section"
+    named = [f"{folder}{name}" for folder, names in sections.items() for name in names]
+    gone = [path for path in named if not (ROOT / path).exists()]
+    assert not gone, f"docs/code.md names files that are not in the tree: {gone}"
