@@ -86,6 +86,17 @@ def _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen):
 
 
 @njit(cache=True, nogil=True)
+def _is_directed(D):
+    """Whether some leg of D depends on its direction."""
+    n = D.shape[0]
+    for i in range(n):
+        for j in range(i + 1, n):
+            if D[i, j] != D[j, i]:
+                return True
+    return False
+
+
+@njit(cache=True, nogil=True)
 def _legs_directed(R, r, n, dp, D):
     """Whether a leg between two of sortie r's nodes (its depot dp included) depends on
     its direction: the only legs a reversal of its segments flies."""
@@ -385,6 +396,7 @@ def _candidate(
     ruin_hi,
     p_frame,
     p_sortie,
+    directed,
 ):
     """One ruin and recreate of the plan in (R, size, rtype, rframe), in place (with
     probability p_frame a random sortie first moved to another airframe; with p_sortie the
@@ -440,7 +452,7 @@ def _candidate(
         if size[r] == 0:
             rframe[r] = -1
         elif touched[r]:
-            _two_opt(R, size, rtype, r, D, depot)
+            _two_opt(R, size, rtype, r, D, depot, directed)
             _route_stats(R, size, rtype, r, D, demand, hm, hs, depot, st)
     _days(size, rtype, rframe, st, speed, turn, day, n_on)
     return True
@@ -499,6 +511,7 @@ def lns(
     removed = np.empty(D.shape[0], dtype=np.int64)
     where = np.full(D.shape[0], -1, dtype=np.int64)
     touched = np.zeros(n_rows, dtype=np.bool_)
+    directed = _is_directed(D)
     for it in range(iterations):
         if until_clear and found:
             break
@@ -534,6 +547,7 @@ def lns(
             ruin_hi,
             p_frame,
             p_sortie,
+            directed,
         ):
             continue
         e, o, cl = _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen)
