@@ -225,6 +225,36 @@ def swap_tails(r1, p1, r2, p2, flip, R, size, buf):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def segment_hover(ru, pu, L, R, rtype, prefix, w, exc, tu, tv):
+    """The hover metres of route ru's segment of L from pu as type tv spends them, and
+    what its hover energy changes by in the cost (0 for the same type)."""
+    if tu == tv:
+        return prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1], 0.0
+    seg_w = 0.0
+    seg_exc = 0.0
+    for p in range(pu, pu + L):
+        seg_w += hover(w, rtype, tv, R[ru, p])
+        seg_exc += exc[tv, R[ru, p]] - exc[tu, R[ru, p]]
+    return seg_w, seg_exc
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def relocation_delta(add, gain, turn, seg_len, seg_exc, rtype, back, scale, tu, tv):
+    """An Or-opt's cost change: the legs added less those taken out (turn: the reversed
+    segment's inner legs flown backwards); for fleets in each type's metres, the
+    segment's inner legs flown by the other type too."""
+    if rtype is None:
+        delta = add - gain
+        if back is not None:
+            delta += turn
+        return delta
+    delta = scale[tv] * add - scale[tu] * gain + (scale[tv] - scale[tu]) * seg_len + seg_exc
+    if back is not None:
+        delta += scale[tv] * turn
+    return delta
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back):
     """Or-opt: the segment of 1..3 starting at u goes after or before v, either way round
     (reversed, its inner legs are flown backwards)."""
@@ -246,15 +276,7 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
         gain = D[a0, s0] + D[se, b0] - D[a0, b0]
         seg_load = prefix[LOAD, ru, pu + L - 1] - prefix[LOAD, ru, pu - 1]
         seg_len = prefix[LENGTH, ru, pu + L - 1] - prefix[LENGTH, ru, pu]  # inside it
-        if tu == tv:
-            seg_w = prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1]
-            seg_exc = 0.0
-        else:  # the segment's hover energy as the other type spends it
-            seg_w = 0.0
-            seg_exc = 0.0
-            for p in range(pu, pu + L):
-                seg_w += hover(w, rtype, tv, R[ru, p])
-                seg_exc += exc[tv, R[ru, p]] - exc[tu, R[ru, p]]
+        seg_w, seg_exc = segment_hover(ru, pu, L, R, rtype, prefix, w, exc, tu, tv)
         for side in range(2):
             pa = pv if side == 0 else pv - 1
             if ru == rv and (pa == pu - 1 or pa == pu + L - 1):
@@ -273,20 +295,9 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                     if back is not None:
                         turn = turned(prefix, back, ru, pu, pu + L - 1)
                         seg_in = seg_len + turn
-                if rtype is None:
-                    delta = add - gain
-                    if back is not None:
-                        delta += turn
-                else:
-                    # the segment's inner edges are flown by the other type too
-                    delta = (
-                        scale[tv] * add
-                        - scale[tu] * gain
-                        + (scale[tv] - scale[tu]) * seg_len
-                        + seg_exc
-                    )
-                    if back is not None:
-                        delta += scale[tv] * turn
+                delta = relocation_delta(
+                    add, gain, turn, seg_len, seg_exc, rtype, back, scale, tu, tv
+                )
                 if delta > -EPS:
                     continue
                 if ru != rv and (
