@@ -17,22 +17,8 @@ import uavwpt
 
 # import edges (importer, imported) of circles not yet taken apart, left out of the graph
 # until they are gone: each must still be in the source (an edge no longer there fails
-# the test below, so that it leaves this list). The bench package's run_bench imports
-# each suite, and each suite imports the package's `publish`.
-KNOWN: list[tuple[str, str]] = [
-    ("uavwpt.bench", "uavwpt.bench.agentic"),
-    ("uavwpt.bench", "uavwpt.bench.airspace"),
-    ("uavwpt.bench", "uavwpt.bench.chaos"),
-    ("uavwpt.bench", "uavwpt.bench.core"),
-    ("uavwpt.bench", "uavwpt.bench.fast_plans"),
-    ("uavwpt.bench", "uavwpt.bench.load"),
-    ("uavwpt.bench", "uavwpt.bench.replans"),
-    ("uavwpt.bench", "uavwpt.bench.routing"),
-    ("uavwpt.bench", "uavwpt.bench.scale"),
-    ("uavwpt.bench", "uavwpt.bench.service"),
-    ("uavwpt.bench", "uavwpt.bench.slm"),
-    ("uavwpt.bench", "uavwpt.bench.sorties"),
-]
+# the test below, so that it leaves this list). None today.
+KNOWN: list[tuple[str, str]] = []
 
 
 def module_names(root: Path, package: str) -> dict[str, Path]:

@@ -15,8 +15,8 @@ from ..solvers.agentic.loop import CONFIGS, AgenticConfig, solve_agentic
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_routes
 from ..solvers.slm.solve import solve_slm
-from . import publish
 from .machine import machine
+from .report import publish
 from .routing import BenchInstance, make_instance, score
 
 FJ = 7.5

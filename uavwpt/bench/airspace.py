@@ -34,8 +34,8 @@ from ..solvers.pipeline import plan_layout
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes
-from . import publish
 from .machine import machine
+from .report import publish
 
 
 def disc(cx: float, cy: float, r: float, n: int = 20) -> dict:

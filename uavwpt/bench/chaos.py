@@ -25,9 +25,9 @@ import httpx
 
 from ..procs import descendants
 from ..solvers.generate import generate_layout
-from . import publish
 from .harness import free_port, service_env, wait_ready
 from .machine import machine
+from .report import publish
 
 
 def _start(args: list[str], env: dict[str, str], log: Any) -> subprocess.Popen:

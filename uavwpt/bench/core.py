@@ -13,8 +13,8 @@ from ..solvers.generate import generate_layout
 from ..solvers.hover_points import allocate_for, choose_hover_points
 from ..solvers.pipeline import plan_layout
 from ..solvers.prepare import layout_of
-from . import publish
 from .machine import machine
+from .report import publish
 
 
 def _median_ms(fn, repeat: int) -> float:

@@ -24,10 +24,10 @@ import numpy as np
 from ..schema.request import parse_layout
 from ..solvers.generate import generate_layout
 from ..solvers.routing.reference import pyvrp_routes, vroom_routes
-from . import publish
 from .fleet_routing import problem_of
 from .harness import api, percentile
 from .machine import machine
+from .report import publish
 from .service import fast_load
 
 

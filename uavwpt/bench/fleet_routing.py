@@ -45,8 +45,8 @@ from ..solvers.prepare import layout_of
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.reference import pyvrp_fleet_routes
 from ..units import j_to_wh
-from . import publish
 from .machine import machine
+from .report import publish
 
 PLACES = {"Munich": (48.137, 11.575), "Tromso 70N": (69.65, 18.96), "antimeridian": (-16.5, 179.95)}
 

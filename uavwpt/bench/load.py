@@ -23,9 +23,9 @@ from pathlib import Path
 import httpx
 
 from ..solvers.generate import generate_layout, generate_uniform
-from . import publish
 from .harness import api_with_pid, percentile
 from .machine import machine
+from .report import publish
 
 LOCUSTFILE = Path(__file__).with_name("locustfile.py")
 

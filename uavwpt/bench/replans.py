@@ -41,9 +41,9 @@ from ..solvers.replanning.replanner import (
     route_search,
 )
 from ..units import j_to_wh
-from . import publish
 from .airspace import paper_body
 from .machine import machine
+from .report import publish
 
 
 def _scratch_search(body: dict) -> tuple[RouteSearch, Any]:

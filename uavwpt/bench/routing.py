@@ -33,8 +33,8 @@ from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import elkai_route, pyvrp_routes, vroom_routes
 from ..units import j_to_wh, mah_to_wh
-from . import publish
 from .machine import machine
+from .report import publish
 
 
 @dataclass

@@ -25,8 +25,8 @@ from ..solvers.generate import generate_layout
 from ..solvers.hover_points import choose_hover_points
 from ..solvers.pipeline import allocate_by_type, plan_layout, routing_problem
 from ..solvers.prepare import layout_of
-from . import publish
 from .machine import machine
+from .report import publish
 from .scale_routing import markdown as routing_markdown
 from .scale_routing import routing_rows
 

@@ -18,9 +18,9 @@ import uuid
 import httpx
 
 from ..solvers.generate import generate_layout
-from . import publish
 from .harness import api, background_process, percentile, service_env
 from .machine import machine
+from .report import publish
 
 
 def fast_load(url: str, bodies: list[dict], clients: int, per_client: int) -> dict:

@@ -17,8 +17,8 @@ from ..solvers.routing.nn2opt import solve_nn2opt
 from ..solvers.routing.reference import elkai_route, pyvrp_routes
 from ..solvers.routing.stop import MaxRuntime
 from ..solvers.slm.solve import solve_slm
-from . import publish
 from .machine import machine
+from .report import publish
 from .routing import make_instance, score
 
 

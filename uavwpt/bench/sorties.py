@@ -23,8 +23,8 @@ from ..recount import recount
 from ..schema.request import HoverPointSpec, LayoutRequest
 from ..solvers.generate import generate_layout
 from ..solvers.pipeline import plan_layout
-from . import publish
 from .machine import machine
+from .report import publish
 
 CASES: list[tuple[str, dict[str, Any]]] = [
     ("2 airframes", {"airframes": 2}),
