@@ -81,7 +81,7 @@ def check_reach(xy: np.ndarray, depots_xy: np.ndarray) -> None:
 def zones_in_frame(req: LayoutRequest, frame: LocalFrame | None, projected: bool) -> list[Zone]:
     """The request's zones in the planning frame, checked and projected. A service is sent
     the same zones again and again: the last few projections are kept, keyed by the zones
-    as given and the frame (2.5 ms of a fast plan with ten zones)."""
+    as given and the frame, so that a repeated set is not projected again."""
     zones = zone_list(req.no_fly_zones)
     if not zones:
         return []
