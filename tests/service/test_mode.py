@@ -4,7 +4,7 @@ import pytest
 from pydantic import ValidationError
 
 from uavwpt.schema.request import HoverPointSpec, Iotd, LayoutRequest
-from uavwpt.service.mode import AUTO_FAST_MAX_K, choose_mode, stamp_mode
+from uavwpt.service.mode import AUTO_FAST_MAX_K, choose_mode
 from uavwpt.service.settings import Settings
 
 
@@ -34,11 +34,13 @@ def test_many_hover_points_go_to_quality():
     assert choice.mode == "quality" and f"> {AUTO_FAST_MAX_K}" in choice.reason
 
 
-def test_stamp_mode_is_the_one_place(small_layout):
+def test_the_plan_is_built_with_its_mode(small_layout):
     from uavwpt.solvers.pipeline import plan_layout
 
-    plan = stamp_mode(plan_layout(small_layout, time_limit_s=1), "fast", "requested")
+    plan = plan_layout(small_layout, time_limit_s=1, mode=("fast", "requested"))
     assert (plan.summary.solver.mode, plan.summary.solver.mode_reason) == ("fast", "requested")
+    plain = plan_layout(small_layout, time_limit_s=1)
+    assert (plain.summary.solver.mode, plain.summary.solver.mode_reason) == (None, None)
 
 
 def test_settings_take_only_known_values(monkeypatch):

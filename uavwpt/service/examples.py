@@ -92,10 +92,14 @@ def example_plan() -> dict[str, Any]:
     """Plan EXAMPLE_REQUEST now, as the service's fast mode does."""
     from ..schema.request import parse_layout
     from ..solvers.pipeline import plan_layout
-    from .mode import stamp_mode
 
-    plan = plan_layout(parse_layout(EXAMPLE_REQUEST), method="heuristic", time_limit_s=1.0)
-    return json.loads(stamp_mode(plan, "fast", "requested").model_dump_json())
+    plan = plan_layout(
+        parse_layout(EXAMPLE_REQUEST),
+        method="heuristic",
+        time_limit_s=1.0,
+        mode=("fast", "requested"),
+    )
+    return json.loads(plan.model_dump_json())
 
 
 def _load() -> dict[str, Any]:

@@ -9,7 +9,7 @@ from ..solvers.pipeline import plan
 from ..solvers.planners import DEFAULT_PLANNER, needs
 from ..solvers.prepare import Limits
 from .deps import PlanningResources
-from .mode import ModeChoice, clustering_estimate_s, stamp_mode
+from .mode import ModeChoice, clustering_estimate_s
 from .problems import Refused
 from .settings import Settings
 
@@ -67,7 +67,10 @@ def plan_fast(
     this thread)."""
     cap = fast_limit_s(req, settings)
     limit = max(0.1 * cap, cap - waited_s)
-    out = plan(
-        layout, method=fast_method(req, settings, resources), time_limit_s=limit, slm=resources.slm
+    return plan(
+        layout,
+        method=fast_method(req, settings, resources),
+        time_limit_s=limit,
+        slm=resources.slm,
+        mode=("fast", choice.reason),
     )
-    return stamp_mode(out, "fast", choice.reason)

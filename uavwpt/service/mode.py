@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
-from ..schema.plan import Plan
 from ..schema.request import LayoutRequest
 from ..solvers.prepare import clustering_work
 
@@ -69,10 +68,3 @@ def choose_mode(req: LayoutRequest, fast_cap_s: float = float("inf")) -> ModeCho
     if k <= AUTO_FAST_MAX_K:
         return ModeChoice("fast", f"auto: no time limit and K={k} <= {AUTO_FAST_MAX_K}")
     return ModeChoice("quality", f"auto: no time limit and K={k} > {AUTO_FAST_MAX_K}")
-
-
-def stamp_mode(plan: Plan, mode: str, reason: str) -> Plan:
-    """The one place a plan is told which mode made it and why."""
-    plan.summary.solver.mode = mode
-    plan.summary.solver.mode_reason = reason
-    return plan

@@ -15,7 +15,6 @@ from redis.exceptions import RedisError
 from ..schema.request import parse_layout
 from ..solvers.pipeline import plan_layout
 from ..solvers.planners import needs
-from .mode import stamp_mode
 
 if TYPE_CHECKING:  # types only: the back ends and the SLM load when a job needs them
     from rq.job import Job
@@ -73,8 +72,8 @@ def plan_job(
         progress=progress,
         llm=llm_backend(settings) if needs(method) == "llm" else None,
         slm=slm_runtime(str(settings.models_dir)) if needs(method) == "slm" else None,
+        mode=(mode, mode_reason),
     )
-    stamp_mode(plan, mode, mode_reason)
     if progress:  # the last word: what the plan reached
         progress(
             "done",

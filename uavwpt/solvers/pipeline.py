@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from typing import TYPE_CHECKING
 
@@ -30,6 +31,9 @@ from .solution import Solution
 from .sorties import shape_sorties
 from .sorties.crew import Crew
 from .sorties.schedule import schedule_routes
+
+# the service's mode that plans a layout (fast | quality) and why
+Mode = tuple[str, str]
 
 if TYPE_CHECKING:  # types only: the runtimes load when a planner needs them
     from .agentic.backends import Backend
@@ -113,9 +117,10 @@ def plan_layout(
     progress: StageReport | None = None,
     slm: SlmRuntime | None = None,
     llm: Backend | None = None,
+    mode: Mode | None = None,
 ) -> Plan:
     """Plan a request: `prepare` (every check), then `plan`."""
-    return plan(prepare(req), method, time_limit_s, progress, slm, llm)
+    return plan(prepare(req), method, time_limit_s, progress, slm, llm, mode)
 
 
 def plan(
@@ -125,13 +130,20 @@ def plan(
     progress: StageReport | None = None,
     slm: SlmRuntime | None = None,
     llm: Backend | None = None,
+    mode: Mode | None = None,
 ) -> Plan:
     """Plan a prepared layout: hover points, P1, legs, routes (the planner of `method`, the
     request's, else the default), the evaluation, the plan. slm: the runtime the SLM
-    decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's."""
+    decodes with (the caller loads it: `registry.default_runtime`); llm: quality mode's;
+    mode: the service's mode that plans it and why, for the plan's solver."""
     if layout.previous is not None:  # a re-plan: from the plan being flown
-        return to_plan(layout, replan(layout))
-    return to_plan(layout, solve(layout, method, time_limit_s, progress, slm, llm))
+        solution = replan(layout)
+    else:
+        solution = solve(layout, method, time_limit_s, progress, slm, llm)
+    if mode is not None:
+        solver = solution.solver.model_copy(update={"mode": mode[0], "mode_reason": mode[1]})
+        solution = dataclasses.replace(solution, solver=solver)
+    return to_plan(layout, solution)
 
 
 def solve(

@@ -113,7 +113,7 @@ def _in_flight(layout: Layout, prev: PreviousPlan, solution: Solution, t: int) -
             frames[a] = [i]
         else:
             unnamed.append(i)
-    for i in unnamed:  # read_previous refuses more in flight than airframes
+    for i in unnamed:  # the checks refuse more in flight than airframes
         free = [b for b, f in enumerate(frames) if f == []] or [
             b for b, f in enumerate(frames) if f is None
         ]

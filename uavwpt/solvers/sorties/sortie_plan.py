@@ -15,11 +15,10 @@ from ..layout import Layout
 from ..routing.problem import RoutingProblem, RoutingResult
 from .assign import Sequences
 from .makespan import drop_for_limit, shorten_makespan
-from .schedule import InFlight
 from .sortie_costs import SortieCosts
 from .sortie_params import DEFAULT_SORTIE, SortieParams
 
-__all__ = ["InFlight", "shape_sorties"]
+__all__ = ["shape_sorties"]
 
 
 def shape_sorties(
