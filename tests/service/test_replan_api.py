@@ -84,3 +84,28 @@ def test_a_quality_job_takes_a_previous_plan(service):
     assert view["status"] == "succeeded", view
     assert view["plan"]["changes"]["change_count"] == 0
     assert {x["uav"] for x in view["plan"]["routes"]} <= {x.uav for x in plan.routes}
+
+
+def test_a_re_plan_takes_explicit_hover_points_and_refuses_a_moved_served_one(service):
+    first = httpx.post(f"{service}/v1/plan", json=body(), timeout=60).json()
+    plan = Plan.model_validate(first)
+    state = fleet_state_at(plan, mid_mission(plan))
+    done = {h for s in state for h in s["done"]}
+    rests = [[h for h in r.hover_point_ids if h not in done] for r in plan.routes]
+    gone = next(rest[-1] for rest in rests if len(rest) > 1)  # not a next stop
+    points = [{"id": h.id, "lat": h.lat, "lon": h.lon} for h in plan.hover_points if h.id != gone]
+    again = {**body(), "previous_plan": first, "fleet_state": state}
+    r = httpx.post(f"{service}/v1/plan", json={**again, "hover_points": {"points": points}})
+    assert r.status_code == 200, r.text
+    out = r.json()
+    why = {d["hover_point_id"]: d["reason"] for d in out["changes"]["dropped"]}
+    assert why[gone] == "left out of hover_points.points"
+    assert gone not in {h for x in out["routes"] for h in x["hover_point_ids"]}
+    assert {a["iotd_id"] for a in out["allocations"]} | {u["id"] for u in out["unassigned"]} == {
+        d["id"] for d in body()["iotds"]
+    }
+    k = next(k for k, p in enumerate(points) if p["id"] in done)
+    points[k]["lat"] += 0.001
+    r = httpx.post(f"{service}/v1/plan", json={**again, "hover_points": {"points": points}})
+    assert r.status_code == 422, r.text
+    assert [e["loc"] for e in r.json()["errors"]] == [f"hover_points.points.{k}"]

@@ -512,3 +512,98 @@ def test_the_plan_being_flown_is_read_once_into_core_values(planned) -> None:
         layout.xy = layout.xy  # type: ignore[misc]
     with pytest.raises(dataclasses.FrozenInstanceError):
         prev.disruption_j = 0.0  # type: ignore[misc]
+
+
+def _explicit_replan(body: dict, before: Plan, with_iotds: bool = True) -> tuple[dict, dict]:
+    """A mid-mission re-plan giving its hover points: the previous plan's, one pending
+    point left out (its IoTDs and a new one served from a new point, 1000), another
+    pending one moved 5 m. Returns the request and the ids by role."""
+    state = fleet_state_at(before, mid_mission(before))
+    done = {h for s in state for h in s["done"]}
+    nexts = set()
+    for s in state:
+        rest = [h for h in next(r for r in before.routes if r.uav == s["route"]).hover_point_ids]
+        rest = [h for h in rest if h not in done]
+        if s["status"] == "flying" and rest:
+            nexts.add(rest[0])
+    free = [h for r in before.routes for h in r.hover_point_ids if h not in done | nexts]
+    gone, moved = free[-1], free[0]
+    hover = {h.id: h for h in before.hover_points}
+    g = hover[gone]
+    iotds = [*body["iotds"], {"id": "n1", "x": g.x + 8.0, "y": g.y, "data_mb": 0.5}]
+    points = []
+    for h in before.hover_points:
+        if h.id != gone:
+            dx = 5.0 if h.id == moved else 0.0
+            points.append({"id": h.id, "x": h.x + dx, "y": h.y, "iotd_ids": list(h.iotd_ids)})
+    points.append({"id": 1000, "x": g.x + 3.0, "y": g.y, "iotd_ids": [*g.iotd_ids, "n1"]})
+    if not with_iotds:
+        for p in points:
+            del p["iotd_ids"]
+    req = {
+        **body,
+        "iotds": iotds,
+        "hover_points": {"points": points},
+        "previous_plan": json.loads(before.model_dump_json()),
+        "fleet_state": state,
+    }
+    ids = {"gone": gone, "moved": moved, "done": done, "next": nexts, "kept": set(hover) - {gone}}
+    return req, ids
+
+
+@pytest.mark.parametrize("with_iotds", [True, False])
+def test_explicit_hover_points_in_a_re_plan(planned, with_iotds) -> None:
+    body, before = planned["metres"]
+    req, ids = _explicit_replan(body, before, with_iotds)
+    after = _replan(req)
+    _check(req, before, after)  # the recount finds it feasible
+    ch = after.changes
+    assert ch is not None
+    assert [d.reason for d in ch.dropped if d.hover_point_id == ids["gone"]] == [
+        "left out of hover_points.points"
+    ]
+    flown = {h for r in after.routes for h in r.hover_point_ids}
+    served = {h.id for h in after.hover_points if h.served_before}  # landed routes' too
+    assert {h for r in after.routes for h in r.served_hover_point_ids} <= served
+    assert ids["gone"] not in flown | {h.id for h in after.hover_points}
+    assert ids["done"] <= served
+    assert {a.hover_point_id for a in ch.added} == {1000} and 1000 in flown
+    hover = {h.id: h for h in after.hover_points}
+    assert hover[1000].x == pytest.approx(req["hover_points"]["points"][-1]["x"])
+    if ids["moved"] in hover:  # a pending point may move
+        assert hover[ids["moved"]].x == pytest.approx(before_x(before, ids["moved"]) + 5.0)
+    if with_iotds:
+        where = {a.iotd_id: a.hover_point_id for a in after.allocations}
+        assert where["n1"] == 1000
+        assert ids["kept"] - {ids["moved"]} <= flown | served | {
+            d.hover_point_id for d in ch.dropped
+        }
+
+
+def before_x(plan: Plan, hover_id) -> float:
+    return next(h.x for h in plan.hover_points if h.id == hover_id)
+
+
+@pytest.mark.parametrize("role", ["done", "next"])
+def test_a_moved_served_or_in_flight_hover_point_is_refused(planned, role) -> None:
+    body, before = planned["metres"]
+    req, ids = _explicit_replan(body, before)
+    points = req["hover_points"]["points"]
+    k, p = next((k, p) for k, p in enumerate(points) if p["id"] in ids[role])
+    p["y"] += 20.0
+    with pytest.raises(InvalidInput) as err:
+        plan_layout(parse_layout(req))
+    assert [e.loc for e in err.value.errors] == [f"hover_points.points.{k}"]
+    assert "previous plan" in err.value.errors[0].msg
+
+
+def test_a_re_plan_refuses_a_count_and_an_iotd_left_without_a_point(planned) -> None:
+    body, before = planned["metres"]
+    req, _ = _explicit_replan(body, before)
+    with pytest.raises(InvalidInput) as err:
+        parse_layout({**req, "hover_points": {"count": 5}})
+    assert [e.loc for e in err.value.errors] == ["hover_points.count"]
+    req["hover_points"]["points"][-1]["iotd_ids"] = ["n1"]  # the gone point's IoTDs: none
+    with pytest.raises(InvalidInput) as err:
+        plan_layout(parse_layout(req))
+    assert [e.loc for e in err.value.errors] == ["hover_points.points.iotd_ids"]

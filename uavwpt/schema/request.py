@@ -249,7 +249,8 @@ class LayoutRequest(BaseModel):
                     f"hover_points.points: {len(hp.points)} hover points for "
                     f"{len(self.iotds)} IoTDs"
                 )
-            errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}))
+            replan = self.previous_plan is not None
+            errors.extend(_check_explicit(hp.points, {d.id for d in self.iotds}, replan))
         errors += _check_places(self) + _check_fleet(self) + _check_replan(self)
         if errors:
             raise ValueError(ERROR_SEPARATOR.join(errors))
@@ -305,7 +306,11 @@ class LayoutRequest(BaseModel):
         return len(self.fleet_list()) > 1 or len(self.depot_list()) > 1
 
 
-def _check_explicit(points: list[ExplicitHoverPoint], iotd_ids: set[Id]) -> list[str]:
+def _check_explicit(
+    points: list[ExplicitHoverPoint], iotd_ids: set[Id], replan: bool = False
+) -> list[str]:
+    """Unique ids; iotd_ids for every point or none, each IoTD once (and every one, but
+    in a re-plan, where the IoTDs served before need none: `checks.replan_points`)."""
     errors = []
     dup = [i for i, c in Counter(p.id for p in points).items() if c > 1]
     if dup:
@@ -322,7 +327,7 @@ def _check_explicit(points: list[ExplicitHoverPoint], iotd_ids: set[Id]) -> list
             errors.append(f"hover_points.points.iotd_ids: unknown IoTDs {unknown[:5]}")
         if twice:
             errors.append(f"hover_points.points.iotd_ids: IoTDs assigned twice {twice[:5]}")
-        if missing:
+        if missing and not replan:
             errors.append(f"hover_points.points.iotd_ids: IoTDs not assigned {missing[:5]}")
     return errors
 
@@ -383,8 +388,9 @@ def _check_fleet(req: LayoutRequest) -> list[str]:
 
 
 def _check_replan(req: LayoutRequest) -> list[str]:
-    """fleet_state and replan only with previous_plan; one entry per route; a lat/lon
-    position only where there is a geographic frame."""
+    """fleet_state and replan only with previous_plan; no hover_points.count beside it
+    (its explicit points are checked against it in `solvers.checks`); one entry per
+    route; a lat/lon position only where there is a geographic frame."""
     if req.previous_plan is None:
         return [
             f"{name}: only with previous_plan (a re-plan)"
@@ -392,10 +398,12 @@ def _check_replan(req: LayoutRequest) -> list[str]:
             if getattr(req, name) is not None
         ]
     errors = []
-    if req.hover_points is not None:
+    if req.hover_points is not None and req.hover_points.count is not None:
         errors.append(
-            "hover_points: a re-plan keeps the previous plan's hover points "
-            "(leave hover_points out)"
+            "hover_points.count: a re-plan keeps the previous plan's hover points, so "
+            "there is no count to cluster for; give hover_points.points (the previous "
+            "plan's ids at their positions, new ids for new points) or leave "
+            "hover_points out"
         )
     states = req.fleet_state or []
     dup = [r for r, c in Counter(s.route for s in states).items() if c > 1]

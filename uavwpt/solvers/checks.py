@@ -15,7 +15,7 @@ from ..schema.errors import FieldError, InvalidInput
 from ..schema.ids import Id
 from ..schema.plan import AllocationOut, HoverPointOut, Plan, RouteOut
 from ..schema.replan import INVALID_PREVIOUS_PLAN, RouteState
-from ..schema.request import LayoutRequest
+from ..schema.request import ExplicitHoverPoint, LayoutRequest
 from ..schema.zones import NoFlyZone, polygons_of, zone_list
 from .airspace.frame_zones import Zone, ZoneError, project_zones
 from .geo.frame import LocalFrame
@@ -336,6 +336,109 @@ def _state_errors(loc: str, state: RouteState, routes: dict[int, RouteOut]) -> l
         return [
             FieldError(
                 loc=f"{loc}.done", msg=f"hover points {other[:5]} are not on route {state.route}"
+            )
+        ]
+    return []
+
+
+POSITION_TOLERANCE_M = 0.01  # a kept hover point's position given again, read as the same
+
+
+def fixed_hover_points(prev: PreviousPlan) -> tuple[dict[Id, str], dict[Id, str]]:
+    """The previous plan's hover points a re-plan cannot move, each with why: those
+    served (by a route not lost: the data is collected there) and the next stops of
+    flying UAVs (each hovers there or is on its way)."""
+    served = {h.id: "was served before" for h in prev.hover_points if h.served_before}
+    next_stops: dict[Id, str] = {}
+    for r in prev.routes.values():
+        st = prev.state.get(r.uav)
+        if st is None:
+            continue
+        if st.status == "lost":  # what it served is released: served again
+            for h in r.served_hover_point_ids:
+                served.pop(h, None)
+            continue
+        served |= {h: f"was served by route {r.uav}" for h in st.done}
+        rest = [h for h in r.hover_point_ids if h not in set(st.done)]
+        if st.status == "flying" and rest:
+            next_stops[rest[0]] = f"is the next stop of route {r.uav}, in flight"
+    return served, next_stops
+
+
+def replan_points(
+    points: list[ExplicitHoverPoint], xy: np.ndarray, ids: list[Id], prev: PreviousPlan
+) -> None:
+    """A re-plan's explicit hover points against the plan being flown: a served or
+    in-flight one at its position; a served one serving only its own IoTDs; with
+    iotd_ids, every IoTD not served yet given a point; without, a point left to fly."""
+    served, next_stops = fixed_hover_points(prev)
+    fixed = served | next_stops
+    errors: list[FieldError] = []
+    for k, p in enumerate(points):
+        if p.id not in fixed:
+            continue
+        h = prev.hover[p.id]
+        if float(np.hypot(xy[k, 0] - h.x, xy[k, 1] - h.y)) > POSITION_TOLERANCE_M:
+            errors.append(
+                FieldError(
+                    loc=f"hover_points.points.{k}",
+                    msg=f"hover point {p.id!r} {fixed[p.id]}, so it keeps its position "
+                    f"in the previous plan (x={h.x:.2f}, y={h.y:.2f} m): give it there, "
+                    "or leave it out",
+                )
+            )
+    at = {i: h for h in served for i in prev.hover[h].iotd_ids}  # IoTD -> where served
+    for k, p in enumerate(points):
+        other = [i for i in p.iotd_ids or [] if i in at and at[i] != p.id]
+        if other:
+            errors.append(
+                FieldError(
+                    loc=f"hover_points.points.{k}.iotd_ids",
+                    msg=f"IoTDs {other[:5]} were served before the re-plan (at hover "
+                    f"points {sorted({at[i] for i in other}, key=str)[:5]})",
+                )
+            )
+        if p.id in served:
+            more = [i for i in p.iotd_ids or [] if at.get(i) != p.id]
+            if more:
+                errors.append(
+                    FieldError(
+                        loc=f"hover_points.points.{k}.iotd_ids",
+                        msg=f"hover point {p.id!r} {fixed[p.id]} and is not flown again: "
+                        f"give IoTDs {more[:5]} another point",
+                    )
+                )
+    errors += _unserved_errors(points, ids, at, set(served))
+    if errors:
+        raise InvalidInput(errors)
+
+
+def _unserved_errors(
+    points: list[ExplicitHoverPoint], ids: list[Id], at: dict[Id, Id], served: set[Id]
+) -> list[FieldError]:
+    """Every IoTD not served yet has a point to be served from: with iotd_ids, one that
+    names it; without, any point that is not served already."""
+    todo = [i for i in ids if i not in at]
+    if not todo:
+        return []
+    if points[0].iotd_ids is not None:
+        given = {i for p in points for i in p.iotd_ids or []}
+        missing = [i for i in todo if i not in given]
+        if missing:
+            return [
+                FieldError(
+                    loc="hover_points.points.iotd_ids",
+                    msg=f"IoTDs not assigned {missing[:5]}: not served yet, each needs "
+                    "a point (a left-out point's IoTDs too)",
+                )
+            ]
+        return []
+    if all(p.id in served for p in points):
+        return [
+            FieldError(
+                loc="hover_points.points",
+                msg=f"every point given was served before: IoTDs {todo[:5]} not served "
+                "yet need a point to be served from",
             )
         ]
     return []

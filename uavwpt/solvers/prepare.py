@@ -17,7 +17,14 @@ from ..schema.points import Located
 from ..schema.request import ExplicitHoverPoint, LayoutRequest
 from ..schema.zones import vertex_count, zone_list
 from ..units import j_to_wh
-from .checks import check_depots_clear, check_reach, previous_frame, previous_plan, zones_in_frame
+from .checks import (
+    check_depots_clear,
+    check_reach,
+    previous_frame,
+    previous_plan,
+    replan_points,
+    zones_in_frame,
+)
 from .costs import over_alone, round_trip_j
 from .geo.frame import LocalFrame
 from .layout import FleetMember, Layout, PlanOptions
@@ -92,6 +99,10 @@ def layout_of(req: LayoutRequest) -> Layout:
     # the zones of any type: one set of legs for the fleet (see docs/airspace.md)
     flown_zones = [z for z in zones if any(z.applies_at(a) for a in altitudes)]
     check_depots_clear(depot_ids, depots_xy, flown_zones, req.airspace.margin_m)
+    previous = previous_plan(req, fleet, depot_ids, frame)
+    explicit_xy = _metres(pts, frame, projected) if pts else np.zeros((0, 2))
+    if previous is not None and pts:
+        replan_points(pts, explicit_xy, ids, previous)
     return Layout(
         frame=frame,
         projected=projected,
@@ -109,7 +120,7 @@ def layout_of(req: LayoutRequest) -> Layout:
         channel=req.channel,
         hover_count=req.hover_points.count if req.hover_points else None,
         explicit_ids=[p.id for p in pts],
-        explicit_xy=_metres(pts, frame, projected) if pts else np.zeros((0, 2)),
+        explicit_xy=explicit_xy,
         explicit_labels=_explicit_labels(pts, ids),
         options=PlanOptions(
             req.method,
@@ -125,7 +136,7 @@ def layout_of(req: LayoutRequest) -> Layout:
         zones=zones,
         zone_polygons=[z.polygon for z in zone_list(req.no_fly_zones)],  # as given
         flown_zones=flown_zones,
-        previous=previous_plan(req, fleet, depot_ids, frame),
+        previous=previous,
     )
 
 

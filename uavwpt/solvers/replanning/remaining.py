@@ -2,7 +2,7 @@
 applied (what is served stays served; a lost UAV's hover points are released; a landed
 UAV is done) and the layout's changes (gone IoTDs leave their hover points, new ones join
 a kept hover point when that costs less hover energy than serving them alone, else LS-FCM
-gives them hover points of their own)."""
+gives them hover points of their own), or the request's own hover points in their place."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ from ...units import wh_to_j
 from ..airspace.hover import keep_clear
 from ..allocation import allocate
 from ..channel import expected_gain, mb_to_bits
+from ..clustering import lowest_loss_labels
 from ..evaluate import RouteStart
 from ..hover_points import HoverPoints, choose_hover_points
 from ..layout import Layout
@@ -75,14 +76,14 @@ def remaining_work(layout: Layout, prev: PreviousPlan) -> Remaining:
     index = {iid: i for i, iid in enumerate(layout.ids)}
     now = _routes_now(layout, prev)
     served_iotds = [index[i] for h in now.served for i in prev.hover[h].iotd_ids if i in index]
-    pending, dropped = _pending(prev, now, index)
-    known = set(served_iotds) | {i for p in pending for i in p.iotds}
+    if layout.explicit_ids:  # the request's hover points
+        pending, dropped, joined = _explicit_pending(layout, prev, now, set(served_iotds))
+        unassigned_full: dict[int, Reason] = {}
+    else:
+        pending, dropped, joined, unassigned_full = _from_previous(
+            layout, prev, now, index, served_iotds
+        )
     gone = sorted({i for h in prev.hover.values() for i in h.iotd_ids if i not in index}, key=str)
-    new = [i for i in range(layout.n) if i not in known]
-    joined = _join(layout, pending, new)
-    joined_set = {index[j.iotd_id] for j in joined}
-    fresh = [i for i in new if i not in joined_set]
-    unassigned_full = _new_hover_points(layout, pending, fresh, prev)
     keep = np.array(sorted(set(range(layout.n)) - set(served_iotds)), dtype=np.int64)
     sub = layout.only(keep)
     position = {int(i): j for j, i in enumerate(keep.tolist())}
@@ -112,6 +113,89 @@ def remaining_work(layout: Layout, prev: PreviousPlan) -> Remaining:
         now.landed,
         now.lost,
     )
+
+
+def _from_previous(
+    layout: Layout, prev: PreviousPlan, now: _RoutesNow, index: dict[Id, int], served: list[int]
+) -> tuple[list[Pending], list[Dropped], list[Joined], dict[int, Reason]]:
+    """The previous plan's hover points left to fly, new IoTDs joined to them or given
+    their own by LS-FCM, and what LS-FCM left out (indices into layout)."""
+    pending, dropped = _pending(prev, now, index)
+    known = set(served) | {i for p in pending for i in p.iotds}
+    new = [i for i in range(layout.n) if i not in known]
+    joined = _join(layout, pending, new)
+    joined_set = {index[j.iotd_id] for j in joined}
+    fresh = [i for i in new if i not in joined_set]
+    return pending, dropped, joined, _new_hover_points(layout, pending, fresh, prev)
+
+
+def _explicit_pending(
+    layout: Layout, prev: PreviousPlan, now: _RoutesNow, served: set[int]
+) -> tuple[list[Pending], list[Dropped], list[Joined]]:
+    """A re-plan's explicit hover points (checked: `checks.replan_points`): a previous
+    plan's id is that hover point, at the position given, on its route; a new id is a new
+    hover point; a pending one left out is gone (dropped), its IoTDs served from the
+    points given. Those served before stay served, given or not."""
+    ids = layout.explicit_ids
+    given = {h: k for k, h in enumerate(ids)}
+    done = set(now.served)
+    todo = [k for k, h in enumerate(ids) if h not in done]
+    members = _explicit_members(layout, prev, todo, served)
+    out: list[Pending] = []
+    dropped: list[Dropped] = []
+    items = _previous_items(now)
+    for h, uav, released_from, data_lost in items:
+        from_route = uav if uav >= 0 else released_from
+        k = given.get(h)
+        if k is None or not members.get(k):
+            why = "left out of hover_points.points" if k is None else "no IoTD assigned to it"
+            dropped.append(Dropped(hover_point_id=h, from_route=from_route, reason=why))
+            continue
+        xy = layout.explicit_xy[k].copy()
+        out.append(Pending(h, xy, members[k], uav, released_from, data_lost))
+    kept = {h for h, *_ in items}
+    for k in todo:
+        if ids[k] not in kept and members.get(k):
+            out.append(Pending(ids[k], layout.explicit_xy[k].copy(), members[k], new=True))
+    before = {i for h in prev.hover.values() for i in h.iotd_ids}
+    joined = [
+        Joined(iotd_id=layout.ids[i], hover_point_id=p.id)
+        for p in out
+        if not p.new
+        for i in p.iotds
+        if layout.ids[i] not in before
+    ]
+    return out, dropped, joined
+
+
+def _explicit_members(
+    layout: Layout, prev: PreviousPlan, todo: list[int], served: set[int]
+) -> dict[int, list[int]]:
+    """The IoTDs not served yet of each explicit point left to fly (indices into
+    layout): as iotd_ids gives them; without, each keeps its previous hover point where
+    that is given, the others (new, or a left-out point's) go to the best channel's."""
+    labels = layout.explicit_labels
+    if labels is not None:
+        return {
+            k: [i for i in np.flatnonzero(labels == k).tolist() if i not in served] for k in todo
+        }
+    out: dict[int, list[int]] = {k: [] for k in todo}
+    point = {layout.explicit_ids[k]: k for k in todo}
+    was = {i: point[h.id] for h in prev.hover_points if h.id in point for i in h.iotd_ids}
+    left = []
+    for i in range(layout.n):
+        if i in served:
+            continue
+        k = was.get(layout.ids[i])
+        if k is None:
+            left.append(i)
+        else:
+            out[k].append(i)
+    if todo and left:
+        best = lowest_loss_labels(layout.xy[left], layout.explicit_xy[todo], layout.params)
+        for i, b in zip(left, best.tolist(), strict=True):
+            out[todo[b]].append(i)
+    return out
 
 
 @dataclass
@@ -195,12 +279,7 @@ def _pending(
     with the IoTDs of each that still exist (a hover point left with none is dropped)."""
     out: list[Pending] = []
     dropped: list[Dropped] = []
-    items: list[tuple[Id, int, int | None, bool]] = [
-        (h, uav, None, False) for uav, hs in now.todo.items() for h in hs
-    ]
-    for uav, (was, rest, lost) in now.released.items():
-        items += [(h, -1, uav if lost else None, h in set(was)) for h in [*was, *rest]]
-    for h, uav, released_from, data_lost in items:
+    for h, uav, released_from, data_lost in _previous_items(now):
         hover = prev.hover[h]
         iotds = [index[i] for i in hover.iotd_ids if i in index]
         if not iotds:
@@ -217,6 +296,18 @@ def _pending(
             Pending(h, np.array([hover.x, hover.y], float), iotds, uav, released_from, data_lost)
         )
     return out, dropped
+
+
+def _previous_items(now: _RoutesNow) -> list[tuple[Id, int, int | None, bool]]:
+    """The previous hover points not served: (id, its route going on or -1, the lost
+    route it was released from, whether its data went with it), route by route in their
+    order, then the released ones."""
+    items: list[tuple[Id, int, int | None, bool]] = [
+        (h, uav, None, False) for uav, hs in now.todo.items() for h in hs
+    ]
+    for uav, (was, rest, lost) in now.released.items():
+        items += [(h, -1, uav if lost else None, h in set(was)) for h in [*was, *rest]]
+    return items
 
 
 def _hover_energy(layout: Layout, xy: np.ndarray, iotds: list[int], params) -> float:
