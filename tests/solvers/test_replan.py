@@ -607,3 +607,26 @@ def test_a_re_plan_refuses_a_count_and_an_iotd_left_without_a_point(planned) -> 
     with pytest.raises(InvalidInput) as err:
         plan_layout(parse_layout(req))
     assert [e.loc for e in err.value.errors] == ["hover_points.points.iotd_ids"]
+
+
+def test_an_explicit_hover_point_in_a_no_fly_zone_is_refused(planned) -> None:
+    """A re-plan flies its explicit points where they are given: a new one inside a zone
+    (with its margin) is a 422 naming it; the same request without the zone plans."""
+    body, before = planned["metres"]
+    req, _ = _explicit_replan(body, before)
+    new = req["hover_points"]["points"][-1]
+    x, y = new["x"], new["y"]
+    square = [[x - 1.0, y - 1.0], [x + 1.0, y - 1.0], [x + 1.0, y + 1.0], [x - 1.0, y + 1.0]]
+    zoned = {
+        **req,
+        "no_fly_zones": [
+            {"id": "crane", "polygon": {"type": "Polygon", "coordinates": [[*square, square[0]]]}}
+        ],
+        "airspace": {"margin_m": 1.0},
+    }
+    with pytest.raises(InvalidInput) as err:
+        plan_layout(parse_layout(zoned))
+    k = len(req["hover_points"]["points"]) - 1
+    assert f"hover_points.points.{k}" in [e.loc for e in err.value.errors]
+    assert "no-fly zone" in err.value.errors[0].msg
+    assert plan_layout(parse_layout(req)).changes is not None

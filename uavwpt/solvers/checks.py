@@ -19,7 +19,7 @@ from ..schema.request import ExplicitHoverPoint, LayoutRequest
 from ..schema.zones import NoFlyZone, polygons_of, zone_list
 from .airspace.frame_zones import Zone, ZoneError, project_zones
 from .geo.frame import LocalFrame
-from .layout import FAR_ZONE_M, MAX_GEO_RADIUS_M, FleetMember
+from .layout import FAR_ZONE_M, MAX_GEO_RADIUS_M, FleetMember, Layout
 from .replanning.previous import (
     PreviousAllocation,
     PreviousHoverPoint,
@@ -409,6 +409,28 @@ def replan_points(
                     )
                 )
     errors += _unserved_errors(points, ids, at, set(served))
+    if errors:
+        raise InvalidInput(errors)
+
+
+def replan_points_clear(layout: Layout, prev: PreviousPlan) -> None:
+    """A re-plan flies its explicit hover points where they are given: each one left to
+    fly lies outside every no-fly zone the fleet flies in, with the margin."""
+    ob = layout.obstacles
+    if ob is None or not layout.explicit_ids:
+        return
+    served, _ = fixed_hover_points(prev)
+    inside = ob.inside(layout.explicit_xy)
+    errors = [
+        FieldError(
+            loc=f"hover_points.points.{k}",
+            msg=f"hover point {layout.explicit_ids[k]!r} lies in a no-fly zone or within its "
+            f"{layout.margin_m:g} m margin: a re-plan flies to its hover points where they "
+            "are given",
+        )
+        for k in np.flatnonzero(inside).tolist()
+        if layout.explicit_ids[k] not in served
+    ]
     if errors:
         raise InvalidInput(errors)
 

@@ -23,6 +23,7 @@ from .checks import (
     previous_frame,
     previous_plan,
     replan_points,
+    replan_points_clear,
     zones_in_frame,
 )
 from .costs import over_alone, round_trip_j
@@ -103,7 +104,7 @@ def layout_of(req: LayoutRequest) -> Layout:
     explicit_xy = _metres(pts, frame, projected) if pts else np.zeros((0, 2))
     if previous is not None and pts:
         replan_points(pts, explicit_xy, ids, previous)
-    return Layout(
+    layout = Layout(
         frame=frame,
         projected=projected,
         ids=ids,
@@ -138,6 +139,9 @@ def layout_of(req: LayoutRequest) -> Layout:
         flown_zones=flown_zones,
         previous=previous,
     )
+    if previous is not None and pts:
+        replan_points_clear(layout, previous)
+    return layout
 
 
 def _metres(points: Sequence[Located], frame: LocalFrame | None, projected: bool) -> np.ndarray:
