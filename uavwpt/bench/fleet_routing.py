@@ -230,7 +230,7 @@ def geo_markdown(rows: list[dict], args: argparse.Namespace) -> str:
         "latter with a 2000 Wh battery so that routes span it), placed in lat/lon at "
         "three places and planned from lat/lon. Geodesic gap: the largest |route "
         "length / WGS84 geodesic length of its polyline - 1| over the plan's routes "
-        "(the issue's bound: 0.2%); energy vs metres: the plan's energy over that of "
+        "(the target: at most 0.2%); energy vs metres: the plan's energy over that of "
         "the same layout given in metres.",
         "",
         "| layout | place | seed | routes | max geodesic gap | energy vs metres | time s |",
