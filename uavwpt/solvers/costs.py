@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -97,6 +98,12 @@ class FleetCosts:
     legs_m: np.ndarray
     demand: np.ndarray
     types: tuple[TypeCosts, ...]
+
+    @cached_property
+    def directed(self) -> bool:
+        """Whether a leg's cost depends on its direction (the matrix is not symmetric):
+        the searches then price a reversed stretch of a route as flown backwards."""
+        return not np.array_equal(self.legs_m, self.legs_m.T)
 
     def leg_j(self, t: int = 0) -> np.ndarray:
         """The directed leg energies of type t (J)."""

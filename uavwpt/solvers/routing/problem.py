@@ -171,11 +171,10 @@ class RoutingProblem:
         flown = self.dist[self.dist < UNREACHABLE_M]
         return float(flown.max()) if flown.size else 0.0
 
-    @cached_property
+    @property
     def directed(self) -> bool:
-        """Whether a leg's length depends on its direction (dist is not symmetric): the
-        route searches then price a reversed stretch of a route as flown backwards."""
-        return not np.array_equal(self.dist, self.dist.T)
+        """Whether a leg's length depends on its direction (the cost model's)."""
+        return self.costs.directed
 
     def sub(self, idx: np.ndarray, max_routes: int | None) -> RoutingProblem:
         """The single-type problem over nodes idx (idx[0] its depot), with these legs."""

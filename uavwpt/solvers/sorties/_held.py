@@ -86,17 +86,6 @@ def _cost(size, rtype, st, day, cap_data, cap_len, jpm, cap_s, pen):
 
 
 @njit(cache=True, nogil=True)
-def _is_directed(D):
-    """Whether some leg of D depends on its direction."""
-    n = D.shape[0]
-    for i in range(n):
-        for j in range(i + 1, n):
-            if D[i, j] != D[j, i]:
-                return True
-    return False
-
-
-@njit(cache=True, nogil=True)
 def _legs_directed(R, r, n, dp, D):
     """Whether a leg between two of sortie r's nodes (its depot dp included) depends on
     its direction: the only legs a reversal of its segments flies."""
@@ -488,12 +477,14 @@ def lns(
     threshold,
     p_frame,
     p_sortie,
+    directed,
 ):
     """Ruin and recreate from (R0, size0, rtype0, rframe0) for `iterations`, a plan
     accepted within threshold * (1 - i / iterations) of the current one's cost.
     Returns the plan of least energy whose days all keep under cap_s and nothing goes
     over (or, when none does, the least cost) and whether it is that clear one (with
-    until_clear, it stops at the first clear plan)."""
+    until_clear, it stops at the first clear plan). directed: whether some leg of D
+    depends on its direction (the cost model says)."""
     np.random.seed(seed)
     n_rows = R0.shape[0]
     st = np.zeros((n_rows, 4))
@@ -511,7 +502,6 @@ def lns(
     removed = np.empty(D.shape[0], dtype=np.int64)
     where = np.full(D.shape[0], -1, dtype=np.int64)
     touched = np.zeros(n_rows, dtype=np.bool_)
-    directed = _is_directed(D)
     for it in range(iterations):
         if until_clear and found:
             break

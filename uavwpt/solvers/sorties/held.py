@@ -175,6 +175,7 @@ class HeldSearch:
             self.params.threshold,
             self.params.p_frame,
             self.params.p_sortie,
+            self.costs.directed,
         )
         out = self.unpack(Packed(R, size, rtype, rframe, p.a_type, p.turn, p.alone, p.frame_ids))
         return out, bool(clear) and all(out.figures[r].fits for r in out.live())
