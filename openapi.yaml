@@ -552,6 +552,7 @@ paths:
                                   - in_no_fly_zone
                                   - data_lost
                                   - makespan_limit
+                                  - wind_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -999,6 +1000,7 @@ paths:
                                   - in_no_fly_zone
                                   - data_lost
                                   - makespan_limit
+                                  - wind_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -1856,6 +1858,7 @@ paths:
                                   - in_no_fly_zone
                                   - data_lost
                                   - makespan_limit
+                                  - wind_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2305,6 +2308,7 @@ paths:
                                   - in_no_fly_zone
                                   - data_lost
                                   - makespan_limit
+                                  - wind_limit
                                   type: string
                                 - type: 'null'
                                 description: 'unassigned: why, as a stable code'
@@ -2791,6 +2795,7 @@ paths:
                                   - in_no_fly_zone
                                   - data_lost
                                   - makespan_limit
+                                  - wind_limit
                                 - type: 'null'
                                 title: Code
                                 description: 'unassigned: why, as a stable code'
@@ -3416,6 +3421,20 @@ components:
       type: object
       title: ChannelParams
       description: Radio channel and harvesting; dB figures as in the paper's table.
+    ConstantModel:
+      properties:
+        kind:
+          type: string
+          const: constant
+          title: Kind
+          default: constant
+      additionalProperties: false
+      type: object
+      title: ConstantModel
+      description: '`flight_power_w` at airspeed `speed_mps` on every leg, `hover_power_w`
+        when hovering
+
+        (the paper''s model, and the default).'
     Depot:
       properties:
         x:
@@ -3642,6 +3661,9 @@ components:
             transmit_power_w: 10.0
             reserve_pct: 0.0
             turnaround_s: 120.0
+            power_model:
+              kind: constant
+            route_cost_wh: 0.0
       additionalProperties: false
       type: object
       required:
@@ -4095,6 +4117,9 @@ components:
             transmit_power_w: 10.0
             reserve_pct: 0.0
             turnaround_s: 120.0
+            power_model:
+              kind: constant
+            route_cost_wh: 0.0
         channel:
           $ref: '#/components/schemas/ChannelParams'
           default:
@@ -4193,6 +4218,13 @@ components:
           $ref: '#/components/schemas/AirspaceOptions'
           default:
             margin_m: 10.0
+        wind:
+          anyOf:
+          - $ref: '#/components/schemas/Wind'
+          - type: 'null'
+          description: 'the wind the UAVs fly in: {speed_mps, from_deg}, {u_mps, v_mps}
+            or a field {points}; none: still air (docs/wind.md). A re-plan may give
+            a new one'
         previous_plan:
           anyOf:
           - $ref: '#/components/schemas/Plan'
@@ -5051,6 +5083,92 @@ components:
       additionalProperties: false
       type: object
       title: ReplanOptions
+    RotaryWingModel:
+      properties:
+        kind:
+          type: string
+          const: rotary_wing
+          title: Kind
+        blade_profile_w:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Blade Profile W
+          description: P0, blade profile power, W
+          default: 79.86
+        induced_w:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Induced W
+          description: Pi, induced power in hover, W
+          default: 88.63
+        tip_speed_mps:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Tip Speed Mps
+          description: U, rotor blade tip speed
+          default: 120.0
+        mean_induced_velocity_mps:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Mean Induced Velocity Mps
+          description: v0, mean rotor induced velocity in hover
+          default: 4.03
+        fuselage_drag_ratio:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Fuselage Drag Ratio
+          description: d0
+          default: 0.6
+        air_density:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Air Density
+          description: rho, kg/m^3
+          default: 1.225
+        rotor_solidity:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Rotor Solidity
+          description: s
+          default: 0.05
+        rotor_disc_area_m2:
+          type: number
+          maximum: 1000000.0
+          exclusiveMinimum: 0.0
+          title: Rotor Disc Area M2
+          description: A, m^2
+          default: 0.503
+        min_airspeed_mps:
+          type: number
+          maximum: 500.0
+          minimum: 0.0
+          title: Min Airspeed Mps
+          description: the slowest airspeed a leg is flown at
+          default: 0.0
+        max_airspeed_mps:
+          type: number
+          maximum: 500.0
+          exclusiveMinimum: 0.0
+          title: Max Airspeed Mps
+          description: the fastest airspeed a leg is flown at
+          default: 30.0
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      title: RotaryWingModel
+      description: 'Zeng, Xu, Zhang 2019, eq. 12, with the defaults of its table;
+        each leg flies the
+
+        airspeed in [min_airspeed_mps, max_airspeed_mps] that costs the least per
+        metre.'
     RouteOut:
       properties:
         uav:
@@ -5382,6 +5500,26 @@ components:
           type: number
           title: Data Mb
           description: data on board
+        airspeed_mps:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Airspeed Mps
+          description: 'the leg that leaves this step: its airspeed (mean over its
+            time)'
+        ground_speed_mps:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Ground Speed Mps
+          description: 'the leg that leaves this step: its length over its time'
+        heading_deg:
+          anyOf:
+          - type: number
+          - type: 'null'
+          title: Heading Deg
+          description: 'the leg that leaves this step: the nose''s direction, degrees
+            clockwise from north, crabbed into the wind'
         arrival_time:
           anyOf:
           - type: string
@@ -5473,6 +5611,11 @@ components:
           title: Packs Used
           description: distinct packs the schedule flies (a recharged pack counts
             once)
+        wind:
+          anyOf:
+          - $ref: '#/components/schemas/Wind'
+          - type: 'null'
+          description: the wind the plan was made for, as the request gave it
       type: object
       required:
       - uav_count
@@ -5485,6 +5628,41 @@ components:
       - solver
       - timings_ms
       title: Summary
+    TableModel:
+      properties:
+        kind:
+          type: string
+          const: table
+          title: Kind
+        airspeed_mps:
+          items:
+            type: number
+            maximum: 500.0
+            minimum: 0.0
+          type: array
+          maxItems: 1000
+          minItems: 2
+          title: Airspeed Mps
+        power_w:
+          items:
+            type: number
+            maximum: 1000000.0
+            exclusiveMinimum: 0.0
+          type: array
+          maxItems: 1000
+          minItems: 2
+          title: Power W
+      additionalProperties: false
+      type: object
+      required:
+      - kind
+      - airspeed_mps
+      - power_w
+      title: TableModel
+      description: 'A measured power curve: power_w[i] at airspeed_mps[i], from airspeed
+        0 (the hover
+
+        power) strictly increasing, interpolated monotonically (PCHIP).'
     UavParams:
       properties:
         battery_wh:
@@ -5578,6 +5756,39 @@ components:
           title: Recharge S
           description: 'time to recharge a pack at the depot after it lands, s; none:
             packs are not recharged during the mission'
+        power_model:
+          oneOf:
+          - $ref: '#/components/schemas/ConstantModel'
+          - $ref: '#/components/schemas/RotaryWingModel'
+          - $ref: '#/components/schemas/TableModel'
+          title: Power Model
+          description: 'flight power against airspeed: constant (flight_power_w at
+            speed_mps, the default), rotary_wing or a measured table (docs/wind.md)'
+          default:
+            kind: constant
+          discriminator:
+            propertyName: kind
+            mapping:
+              constant: '#/components/schemas/ConstantModel'
+              rotary_wing: '#/components/schemas/RotaryWingModel'
+              table: '#/components/schemas/TableModel'
+        max_wind_mps:
+          anyOf:
+          - type: number
+            maximum: 100.0
+            exclusiveMinimum: 0.0
+          - type: 'null'
+          title: Max Wind Mps
+          description: 'the strongest wind this type flies in; above it its work is
+            unassigned (code wind_limit); none: no limit'
+        route_cost_wh:
+          type: number
+          maximum: 1000000.0
+          minimum: 0.0
+          title: Route Cost Wh
+          description: 'a fixed cost per route of this type, Wh, that the search adds
+            to the energy (fewer routes for a larger one); 0: the least energy'
+          default: 0.0
       additionalProperties: false
       type: object
       title: UavParams
@@ -5625,6 +5836,7 @@ components:
           - in_no_fly_zone
           - data_lost
           - makespan_limit
+          - wind_limit
           title: Code
           description: why, as a stable code (docs/codes.md)
         reason:
@@ -5675,6 +5887,115 @@ components:
       - subject
       - detail
       title: Violation
+    Wind:
+      properties:
+        speed_mps:
+          anyOf:
+          - type: number
+            maximum: 100.0
+            minimum: 0.0
+          - type: 'null'
+          title: Speed Mps
+          description: m/s
+        from_deg:
+          anyOf:
+          - type: number
+            exclusiveMaximum: 360.0
+            minimum: 0.0
+          - type: 'null'
+          title: From Deg
+          description: where it blows from, degrees clockwise from true north
+        u_mps:
+          anyOf:
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: 'null'
+          title: U Mps
+          description: towards the east, m/s
+        v_mps:
+          anyOf:
+          - type: number
+            maximum: 100.0
+            minimum: -100.0
+          - type: 'null'
+          title: V Mps
+          description: towards the north, m/s
+        points:
+          anyOf:
+          - items:
+              $ref: '#/components/schemas/WindPoint'
+            type: array
+            maxItems: 10000
+            minItems: 3
+          - type: 'null'
+          title: Points
+          description: 'a wind field: at least 3 points, each at its own place'
+      additionalProperties: false
+      type: object
+      title: Wind
+      description: 'One of three forms: {speed_mps, from_deg} (meteorological: where
+        it blows from,
+
+        degrees clockwise from true north), {u_mps, v_mps} (towards the east and the
+        north), or
+
+        {points: [...]} (a field, linear over the points'' Delaunay triangulation,
+        the nearest
+
+        point''s wind outside it).'
+    WindPoint:
+      properties:
+        x:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: X
+          description: metres, with y (or give lat, lon)
+        y:
+          anyOf:
+          - type: number
+            maximum: 10000000.0
+            minimum: -10000000.0
+          - type: 'null'
+          title: Y
+        lat:
+          anyOf:
+          - type: number
+            maximum: 90.0
+            minimum: -90.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lat
+          description: WGS84 degrees, with lon (or give x, y)
+        lon:
+          anyOf:
+          - type: number
+            maximum: 180.0
+            minimum: -180.0
+            description: WGS84 degrees
+          - type: 'null'
+          title: Lon
+        u_mps:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: U Mps
+        v_mps:
+          type: number
+          maximum: 100.0
+          minimum: -100.0
+          title: V Mps
+      additionalProperties: false
+      type: object
+      required:
+      - u_mps
+      - v_mps
+      title: WindPoint
+      description: 'A measured or forecast wind at a point: (u, v) towards the east
+        and the north, m/s.'
     ZoneFeature:
       properties:
         type:

@@ -8,6 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from ..units import J_PER_WH as J_PER_WH  # re-exported: the schema's users read it here
 from ..units import mah_to_wh, wh_to_j
+from .air import ConstantModel, PowerModelSpec
 
 BITS_PER_MB = 8e6  # 1 MB = 10^6 bytes
 
@@ -87,6 +88,30 @@ class UavParams(BaseModel):
         description="time to recharge a pack at the depot after "
         "it lands, s; none: packs are not recharged "
         "during the mission",
+    )
+
+    power_model: PowerModelSpec = Field(
+        ConstantModel(),
+        description="flight power against airspeed: constant (flight_power_w at "
+        "speed_mps, the default), rotary_wing or a measured table (docs/wind.md)",
+    )
+    max_wind_mps: float | None = Field(
+        None,
+        gt=0,
+        le=100,
+        allow_inf_nan=False,
+        strict=True,
+        description="the strongest wind this type flies in; above it its work is "
+        "unassigned (code wind_limit); none: no limit",
+    )
+    route_cost_wh: float = Field(
+        0.0,
+        ge=0,
+        le=1e6,
+        allow_inf_nan=False,
+        strict=True,
+        description="a fixed cost per route of this type, Wh, that the search adds to "
+        "the energy (fewer routes for a larger one); 0: the least energy",
     )
 
     @property

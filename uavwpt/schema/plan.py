@@ -6,6 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import AwareDatetime, BaseModel, Field
 
+from .air import Wind
 from .ids import Id
 from .reasons import ReasonCode, ViolationKind
 from .zones import ZoneGeometry
@@ -71,6 +72,17 @@ class Step(GeoPoint):
     energy_used_j: float = Field(description="flight and hover energy spent so far")
     battery_left_j: float
     data_mb: float = Field(description="data on board")
+    airspeed_mps: float | None = Field(
+        None, description="the leg that leaves this step: its airspeed (mean over its time)"
+    )
+    ground_speed_mps: float | None = Field(
+        None, description="the leg that leaves this step: its length over its time"
+    )
+    heading_deg: float | None = Field(
+        None,
+        description="the leg that leaves this step: the nose's direction, degrees "
+        "clockwise from north, crabbed into the wind",
+    )
     arrival_time: AwareDatetime | None = Field(
         None, description="RFC 3339, when the request gives start_time"
     )
@@ -219,6 +231,9 @@ class Summary(BaseModel):
     )
     packs_used: int | None = Field(
         None, description="distinct packs the schedule flies (a recharged pack counts once)"
+    )
+    wind: Wind | None = Field(
+        None, description="the wind the plan was made for, as the request gave it"
     )
 
 

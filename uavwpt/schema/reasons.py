@@ -15,6 +15,7 @@ ReasonCode = Literal[
     "in_no_fly_zone",
     "data_lost",
     "makespan_limit",
+    "wind_limit",
 ]
 REASONS: dict[str, str] = {
     "storage_exceeded_alone": "its data alone is more than one UAV's storage",
@@ -31,6 +32,8 @@ REASONS: dict[str, str] = {
     "can serve it again",
     "makespan_limit": "the airframes cannot also fly it before makespan_limit_s; the "
     "lowest-priority ones are left out first",
+    "wind_limit": "the wind is stronger than every type's max_wind_mps, or no allowed "
+    "airspeed flies the legs that reach it",
 }
 
 ViolationKind = Literal[

@@ -22,6 +22,7 @@ from pydantic import (
     model_validator,
 )
 
+from .air import Wind
 from .errors import ERROR_SEPARATOR, FieldError, InvalidInput, field_errors
 from .ids import Id
 from .params import ChannelParams, Params, UavParams
@@ -184,6 +185,11 @@ class LayoutRequest(BaseModel):
         "MultiPolygon features (properties id, floor_m, ceiling_m)",
     )
     airspace: AirspaceOptions = AirspaceOptions()
+    wind: Wind | None = Field(
+        None,
+        description="the wind the UAVs fly in: {speed_mps, from_deg}, {u_mps, v_mps} or "
+        "a field {points}; none: still air (docs/wind.md). A re-plan may give a new one",
+    )
     previous_plan: Annotated[Plan, AfterValidator(check_plan_version)] | None = Field(
         None,
         description="a re-plan: the plan being flown, as this service returned it "
