@@ -71,6 +71,7 @@ class TypeCosts:
     count: int | None = None  # airframes; None: as many as needed (up to max_routes)
     speed_mps: float = 1.0  # on every leg
     hover_s: np.ndarray | None = field(default=None, repr=False)  # per node: charge + collect
+    route_cost_j: float = 0.0  # the fixed cost per route of this type the search adds
 
     def fits(self, length_m: float, hover_m: float, data_mb: float) -> bool:
         """A route of these sums within this type's storage and battery."""

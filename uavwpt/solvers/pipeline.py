@@ -12,6 +12,7 @@ from .. import __version__
 from ..schema.plan import Plan, Solver
 from ..schema.reasons import Reason
 from ..schema.request import DEFAULT_TIME_LIMIT_S, LayoutRequest
+from ..units import wh_to_j
 from .airspace.hover import keep_clear
 from .airspace.legs import UNREACHABLE_M, Legs
 from .allocation import Allocation
@@ -73,6 +74,7 @@ def routing_problem(
             dist=_legs_between(legs, order),
             speed_mps=u.speed_mps,
             hover_s=None if stays[0] is None else stays[0][nodes],
+            route_cost_j=wh_to_j(u.route_cost_wh),
         )
     types = [
         FleetType(
@@ -85,6 +87,7 @@ def routing_problem(
             m.count,
             m.params.uav.speed_mps,
             None if stay is None else stay[nodes],
+            wh_to_j(m.params.uav.route_cost_wh),
         )
         for m, e, stay in zip(layout.fleet, by_type, stays, strict=True)
     ]

@@ -95,9 +95,11 @@ class RoutingProblem:
         dist: np.ndarray | None = None,
         speed_mps: float = 1.0,
         hover_s: np.ndarray | None = None,
+        route_cost_j: float = 0.0,
     ) -> RoutingProblem:
         """P2 from the model's units: hover energy and battery in joules; speed_mps and
-        hover_s (each hover point's stay) for the routes' durations."""
+        hover_s (each hover point's stay) for the routes' durations; route_cost_j the
+        fixed cost per route the search adds."""
         hover_m = np.r_[0.0, metres_of_flight(np.asarray(hover_energy_j), flight_j_per_m)]
         cap_len = float(metres_of_flight(battery_j, flight_j_per_m))
         only = UavType(
@@ -110,6 +112,7 @@ class RoutingProblem:
             max_routes,
             float(speed_mps),
             None if hover_s is None else np.r_[0.0, hover_s],
+            float(route_cost_j),
         )
         return cls(
             np.vstack([np.reshape(depot_xy, (1, 2)), hover_xy]),
@@ -147,6 +150,7 @@ class RoutingProblem:
                 t.count,
                 float(t.speed_mps),
                 None if t.hover_s is None else np.r_[0.0, t.hover_s, pad],
+                float(t.route_cost_j),
             )
             for t in types
         )
@@ -297,6 +301,7 @@ class FleetType:
     count: int | None
     speed_mps: float = 1.0
     hover_s: np.ndarray | None = None  # per hover point: charge plus collect time
+    route_cost_j: float = 0.0  # the fixed cost per route the search adds
 
 
 @dataclass
