@@ -182,6 +182,7 @@ def _summary(layout: Layout, s: Solution, n_hover_points: int) -> Summary:
         timings_ms={k: round(v, 3) for k, v in s.timings_ms.items()},
         notes=s.hover_points.notes,
         frame=_frame(layout),
+        wind=layout.wind,
     )
 
 

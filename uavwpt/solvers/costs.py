@@ -72,6 +72,9 @@ class TypeCosts:
     speed_mps: float = 1.0  # on every leg
     hover_s: np.ndarray | None = field(default=None, repr=False)  # per node: charge + collect
     route_cost_j: float = 0.0  # the fixed cost per route of this type the search adds
+    # this type's own directed legs in its metres of flight (a fleet in wind); None: the
+    # problem's shared matrix
+    legs_m: np.ndarray | None = field(default=None, repr=False)
 
     def fits(self, length_m: float, hover_m: float, data_mb: float) -> bool:
         """A route of these sums within this type's storage and battery."""
@@ -102,17 +105,24 @@ class FleetCosts:
 
     @cached_property
     def directed(self) -> bool:
-        """Whether a leg's cost depends on its direction (the matrix is not symmetric):
-        the searches then price a reversed stretch of a route as flown backwards."""
+        """Whether a leg's cost depends on its direction (the shared matrix is not
+        symmetric): the searches then price a reversed stretch of a route as flown
+        backwards."""
         return not np.array_equal(self.legs_m, self.legs_m.T)
+
+    def legs_of(self, t: int = 0) -> np.ndarray:
+        """Type t's directed legs in metres of its flight: its own where it has them."""
+        own = self.types[t].legs_m
+        return self.legs_m if own is None else own
 
     def leg_j(self, t: int = 0) -> np.ndarray:
         """The directed leg energies of type t (J)."""
-        return np.asarray(energy_of_metres(self.legs_m, self.types[t].flight_j_per_m))
+        return np.asarray(energy_of_metres(self.legs_of(t), self.types[t].flight_j_per_m))
 
     def leg_s(self, t: int = 0) -> np.ndarray:
-        """The directed leg times of type t (s)."""
-        return self.legs_m / self.types[t].speed_mps
+        """The directed leg times of type t (s): its legs' energy over its flight power
+        (exact for the constant power model, in wind or not)."""
+        return self.legs_of(t) / self.types[t].speed_mps
 
     def route_length(self, route: Sequence[int] | np.ndarray, t: int = 0) -> float:
         """Depot, the route, depot, summed leg by leg in order (cumsum, not numpy's
@@ -123,7 +133,7 @@ class FleetCosts:
         nodes = np.empty(idx.shape[0] + 2, dtype=np.int64)
         nodes[0] = nodes[-1] = self.types[t].depot
         nodes[1:-1] = idx
-        return float(np.cumsum(self.legs_m[nodes[:-1], nodes[1:]])[-1])
+        return float(np.cumsum(self.legs_of(t)[nodes[:-1], nodes[1:]])[-1])
 
     def route_fits(self, route: Sequence[int] | np.ndarray, t: int = 0) -> bool:
         idx = np.asarray(route, dtype=np.int64)
@@ -148,5 +158,6 @@ class FleetCosts:
     def alone_fits(self, t: int = 0) -> np.ndarray:
         """Which nodes one UAV of type t can serve on its own (out and back)."""
         ut = self.types[t]
-        out_back = self.legs_m[ut.depot] + self.legs_m[:, ut.depot]
+        legs = self.legs_of(t)
+        out_back = legs[ut.depot] + legs[:, ut.depot]
         return (self.demand <= ut.cap_data) & (out_back + ut.hover_m <= ut.cap_len)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 from collections import Counter
 from dataclasses import dataclass, field
@@ -24,6 +25,8 @@ from .channel import (
     mb_to_bits,
 )
 from .layout import FleetMember, Layout
+from .wind.air import Air
+from .wind.wind_legs import Legs as AirLegs
 
 REL_TOL = 1e-9
 
@@ -92,6 +95,10 @@ class TimelineStep:
     battery_left_j: float
     data_mb: float
     hover_point_id: Id | None = None
+    # the leg that leaves the stop, in wind (None in still air with constant power)
+    airspeed_mps: float | None = None
+    ground_speed_mps: float | None = None
+    heading_deg: float | None = None
 
 
 @dataclass(frozen=True)
@@ -329,6 +336,20 @@ class _RouteFigures:
         idx = np.asarray([x for x in route if 0 <= x < k], dtype=np.int64)
         begin = k + member.depot if start is None or start.leg is None else start.leg
         flown = None if legs is None else flown_legs(legs, begin, idx, k + member.depot)
+        if layout.air is not None:
+            steps = air_timeline(
+                layout.air,
+                _type_index(layout, member),
+                depot,
+                hover_xy,
+                [hover_ids[x] for x in idx],
+                idx,
+                h,
+                member.params,
+                flown,
+                start,
+            )
+            return self._count(name, member, steps, h, idx, start)
         self.steps.append(
             timeline(
                 depot,
@@ -358,6 +379,43 @@ class _RouteFigures:
         e.total = e.flight + e.hover + e.transfer
         self.lengths.append(length)
         self.flights.append(length / u.speed_mps)
+        return self._close(name, member, e, h, idx, start)
+
+    def _count(
+        self,
+        name: str,
+        member: FleetMember,
+        steps: list[TimelineStep],
+        h: _HoverFigures,
+        idx: np.ndarray,
+        start: RouteStart | None,
+    ) -> list[Violation]:
+        """A route in wind: its figures from its timeline (the legs as flown)."""
+        self.steps.append(steps)
+        hovering = float(sum(s.departure_s - s.arrival_s for s in steps if s.type == "hover"))
+        spent = steps[-1].energy_used_j - float(h.e_hover[idx].sum())
+        e = EnergyParts(
+            flight=spent,
+            hover=float(h.hover_part[idx].sum()),
+            transfer=float(h.transfer_part[idx].sum()),
+            total=0.0,
+        )
+        e.total = e.flight + e.hover + e.transfer
+        self.lengths.append(steps[-1].distance_m)
+        self.flights.append(steps[-1].arrival_s - hovering)
+        return self._close(name, member, e, h, idx, start)
+
+    def _close(
+        self,
+        name: str,
+        member: FleetMember,
+        e: EnergyParts,
+        h: _HoverFigures,
+        idx: np.ndarray,
+        start: RouteStart | None,
+    ) -> list[Violation]:
+        """The route's data, energy and battery share, and its violations."""
+        u = member.params.uav
         self.data.append(float(h.data[idx].sum()))
         self.parts.append(e)
         if start is None:
@@ -555,3 +613,102 @@ def timeline(
         )
     )
     return out
+
+
+def air_timeline(
+    air: Air,
+    t: int,
+    depot: np.ndarray,
+    hover_xy: np.ndarray,
+    ids: list[Id],
+    route: np.ndarray,
+    h: _HoverFigures,
+    params: Params,
+    flown: tuple[np.ndarray, list[np.ndarray]] | None = None,
+    start: RouteStart | None = None,
+) -> list[TimelineStep]:
+    """`timeline` in wind: each straight piece (a leg, or a leg's stretch between its
+    bends) flown by type t at its own airspeed, ground speed and heading."""
+    u = params.uav
+    first = depot if start is None else start.xy
+    stops = np.vstack([first, hover_xy[route], depot])
+    ways = [
+        np.vstack([stops[j], *([] if flown is None else [flown[1][j]]), stops[j + 1]])
+        for j in range(stops.shape[0] - 1)
+    ]
+    pieces = air.fly(t, np.vstack([w[:-1] for w in ways]), np.vstack([w[1:] for w in ways]))
+    hover_s = h.charge_s + h.max_tc
+    clock = distance = energy = arrived = 0.0
+    battery = u.battery_j if start is None else start.battery_j
+    data = 0.0 if start is None else start.data_mb
+    out: list[TimelineStep] = []
+    p = 0
+    for j, way in enumerate(ways):
+        for b in range(way.shape[0] - 1):
+            kind = "via" if b else ("start" if j == 0 else "hover")
+            altitude = 0.0 if kind == "start" and start is None else u.altitude_m
+            step = _stop(kind, way[b], altitude, clock, distance, energy, battery, data, pieces, p)
+            if kind == "hover":
+                step = dataclasses.replace(step, hover_point_id=ids[j - 1], arrival_s=arrived)
+            out.append(step)
+            distance += float(pieces.length_m[p])
+            clock += float(pieces.seconds[p])
+            energy += float(pieces.joules[p])
+            p += 1
+        arrived = clock
+        if j < len(route):
+            clock += float(hover_s[route[j]])
+            energy += float(h.e_hover[route[j]])
+            data += float(h.data[route[j]])
+    end = TimelineStep(
+        type="end",
+        x=float(depot[0]),
+        y=float(depot[1]),
+        altitude_m=0.0,
+        arrival_s=clock,
+        departure_s=clock,
+        distance_m=distance,
+        energy_used_j=energy,
+        battery_left_j=battery - energy,
+        data_mb=data,
+    )
+    return [*out, end]
+
+
+def _stop(
+    kind: str,
+    xy: np.ndarray,
+    altitude: float,
+    clock: float,
+    distance: float,
+    energy: float,
+    battery: float,
+    data: float,
+    pieces: AirLegs,
+    p: int,
+) -> TimelineStep:
+    """A stop of a route in wind, with the piece p that leaves it."""
+
+    def finite(v: float) -> float | None:
+        return float(v) if np.isfinite(v) else None
+
+    return TimelineStep(
+        type=kind,  # type: ignore[arg-type]
+        x=float(xy[0]),
+        y=float(xy[1]),
+        altitude_m=altitude,
+        arrival_s=clock,
+        departure_s=clock,
+        distance_m=distance,
+        energy_used_j=energy,
+        battery_left_j=battery - energy,
+        data_mb=data,
+        airspeed_mps=finite(pieces.airspeed_mps[p]),
+        ground_speed_mps=finite(pieces.ground_speed_mps[p]),
+        heading_deg=finite(pieces.heading_deg[p]),
+    )
+
+
+def _type_index(layout: Layout, member: FleetMember) -> int:
+    """The fleet type a member is (by its name; the first for a stand-in)."""
+    return next((t for t, m in enumerate(layout.fleet) if m.name == member.name), 0)

@@ -9,6 +9,7 @@ from datetime import datetime
 
 import numpy as np
 
+from ..schema.air import Wind as WindSpec
 from ..schema.ids import Id
 from ..schema.params import ChannelParams, Params
 from ..schema.points import Located
@@ -17,6 +18,7 @@ from .airspace.frame_zones import Zone
 from .airspace.legs import Obstacles, airspace_obstacles
 from .geo.frame import LocalFrame
 from .replanning.previous import PreviousPlan
+from .wind.air import Air
 
 MAX_GEO_RADIUS_M = 500_000.0  # AEQD scale error (r / R)^2 / 6: 0.1% at 500 km
 FAR_ZONE_M = 2 * MAX_GEO_RADIUS_M  # a zone's nearest vertex at most this far from it
@@ -79,6 +81,9 @@ class Layout:
     zone_polygons: list[ZoneGeometry]  # as given
     flown_zones: list[Zone]  # the zones of any type: one set of legs for the fleet
     previous: PreviousPlan | None = None  # a re-plan: the plan being flown, and its state
+    # the wind and the types' power models; None: still air, constant power (docs/model.md)
+    air: Air | None = None
+    wind: WindSpec | None = None  # the request's wind, as given
     # the zones grown by the margin, built on first use and shared by `only`'s layouts
     _obstacles: dict[str, Obstacles | None] = field(default_factory=dict, compare=False, repr=False)
 

@@ -32,6 +32,7 @@ from .solution import Solution
 from .sorties import shape_sorties
 from .sorties.crew import Crew
 from .sorties.schedule import schedule_routes
+from .wind.air import flight_metres
 
 # the service's mode that plans a layout (fast | quality) and why
 Mode = tuple[str, str]
@@ -48,11 +49,14 @@ def routing_problem(
     nodes: np.ndarray,
     legs: Legs | None = None,
     stays_s: list[np.ndarray] | None = None,
+    in_air: list[np.ndarray] | None = None,
 ) -> RoutingProblem:
     """P2 over the hover points `nodes` (indices into hp.xy); node i+1 is nodes[i].
     energy_j: the hover energies, one array per fleet type (or one array); legs: over
     hp.xy then the depots (around no-fly zones), None for straight legs; stays_s: each
-    hover point's charge plus collect time, one array per fleet type (None: unknown)."""
+    hover point's charge plus collect time, one array per fleet type (None: unknown);
+    in_air: each type's directed legs in wind (`air.flight_metres`, over the same points),
+    None in still air."""
     by_type = energy_j if isinstance(energy_j, list) else [energy_j]
     stays: list[np.ndarray | None] = list(stays_s) if stays_s else [None] * len(by_type)
     served = hp.labels >= 0
@@ -71,7 +75,7 @@ def routing_problem(
             u.usable_j,
             u.flight_j_per_m,
             member.count,
-            dist=_legs_between(legs, order),
+            dist=_legs_between(legs, order) if in_air is None else in_air[0][np.ix_(order, order)],
             speed_mps=u.speed_mps,
             hover_s=None if stays[0] is None else stays[0][nodes],
             route_cost_j=wh_to_j(u.route_cost_wh),
@@ -92,9 +96,38 @@ def routing_problem(
         for m, e, stay in zip(layout.fleet, by_type, stays, strict=True)
     ]
     order = np.r_[k, nodes, k + np.arange(1, layout.depots_xy.shape[0])]
-    return RoutingProblem.for_fleet(
-        layout.depots_xy, hp.xy[nodes], data[nodes], types, dist=_legs_between(legs, order)
+    if in_air is None:
+        return RoutingProblem.for_fleet(
+            layout.depots_xy, hp.xy[nodes], data[nodes], types, dist=_legs_between(legs, order)
+        )
+    return _fleet_in_air(layout, hp, data, nodes, types, [m[np.ix_(order, order)] for m in in_air])
+
+
+def _fleet_in_air(
+    layout: Layout,
+    hp: HoverPoints,
+    data: np.ndarray,
+    nodes: np.ndarray,
+    types: list[FleetType],
+    in_air: list[np.ndarray],
+) -> RoutingProblem:
+    """A fleet's P2 in wind: every type checked on its own directed legs; the searches
+    share one matrix, the mean of the flying types' (each type's cost in it scaled by its
+    J per metre, as in still air); a grounded type flies no route."""
+    air = layout.air
+    assert air is not None
+    flying = [t for t in range(len(types)) if not air.grounded(t)] or [0]
+    shared = np.mean([in_air[t] for t in flying], axis=0)
+    types = [
+        t if not air.grounded(i) else dataclasses.replace(t, count=0) for i, t in enumerate(types)
+    ]
+    problem = RoutingProblem.for_fleet(
+        layout.depots_xy, hp.xy[nodes], data[nodes], types, dist=shared
     )
+    own = tuple(
+        dataclasses.replace(ut, legs_m=m) for ut, m in zip(problem.types, in_air, strict=True)
+    )
+    return dataclasses.replace(problem, types=own)
 
 
 def stages_before_routing(layout: Layout) -> tuple[HoverPoints, list[Allocation], RoutingProblem]:
@@ -173,6 +206,7 @@ def solve(
         nodes,
         legs,
         [a.charge_s + a.max_collect_s for a in allocs],
+        air_legs(layout, hp, legs),
     )
     spec = planner_for(method or opts.method, problem.is_fleet, asked=opts.method is not None)
     t = time.perf_counter()
@@ -326,6 +360,7 @@ def _left_out(
     ranked = np.ptp(layout.priority) > 0
     for node, reason in result.unrouted:
         k = int(nodes[node - 1])
+        reason = _in_wind(layout, problem, node, _zone_blocked(layout, legs, k), reason)
         if (
             legs is not None
             and reason.code == "unreachable"
@@ -343,6 +378,52 @@ def _left_out(
             left_with[int(i)] = k
             labels[i] = -1
     return labels, unassigned, left_with
+
+
+def air_legs(layout: Layout, hp: HoverPoints, legs: Legs | None) -> list[np.ndarray] | None:
+    """Each type's directed legs in the layout's wind over hp.xy then the depots (round
+    the zones of `legs`); None in still air with constant power."""
+    if layout.air is None:
+        return None
+    points = legs if legs is not None else Legs(np.vstack([hp.xy, layout.depots_xy]), None)
+    return flight_metres(layout.air, [m.params.uav for m in layout.fleet], points)
+
+
+def _zone_blocked(layout: Layout, legs: Legs | None, k: int) -> list[bool]:
+    """Per type: whether no path round the zones joins hover point k and its depot."""
+    if legs is None:
+        return [False] * len(layout.fleet)
+    n = legs.points.shape[0] - layout.depots_xy.shape[0]
+    return [
+        bool(max(legs.dist[k, n + m.depot], legs.dist[n + m.depot, k]) >= UNREACHABLE_M)
+        for m in layout.fleet
+    ]
+
+
+def _in_wind(
+    layout: Layout, problem: RoutingProblem, node: int, zone_blocked: list[bool], reason: Reason
+) -> Reason:
+    """wind_limit for a hover point no type may fly to in the wind: every type grounded
+    (over its max_wind_mps, or unable to hold a hover), or its legs out and back not
+    flyable at any allowed airspeed where the still air would let it fly them."""
+    air = layout.air
+    if air is None:
+        return reason
+    for t, ut in enumerate(problem.types):
+        if air.grounded(t):
+            continue
+        legs = problem.costs.legs_of(t)
+        if max(legs[ut.depot, node], legs[node, ut.depot]) < UNREACHABLE_M:
+            return reason
+        if zone_blocked[t]:
+            return reason  # no path round the zones: not the wind's doing
+    if all(air.grounded(t) for t in range(len(problem.types))):
+        return Reason(
+            "wind_limit",
+            f"the wind ({air.peak_mps:.1f} m/s at its strongest) is over every type's "
+            "max_wind_mps, or too strong to hover in",
+        )
+    return Reason("wind_limit", "no allowed airspeed flies the legs to it and back in the wind")
 
 
 def plan_legs(layout: Layout, hp: HoverPoints) -> Legs | None:

@@ -6,7 +6,7 @@ builder of a Layout from a request (its checks: `checks`)."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -30,6 +30,8 @@ from .costs import over_alone, round_trip_j
 from .geo.frame import LocalFrame
 from .layout import FleetMember, Layout, PlanOptions
 from .planners import NoPlanner, planner_for
+from .wind.air import Air, air_of
+from .wind.power import ConstantPower
 
 
 @dataclass(frozen=True)
@@ -104,6 +106,9 @@ def layout_of(req: LayoutRequest) -> Layout:
     explicit_xy = _metres(pts, frame, projected) if pts else np.zeros((0, 2))
     if previous is not None and pts:
         replan_points(pts, explicit_xy, ids, previous)
+    air = _air(req, frame)
+    if air is not None:
+        fleet = _hovering_in(air, fleet)
     layout = Layout(
         frame=frame,
         projected=projected,
@@ -115,7 +120,7 @@ def layout_of(req: LayoutRequest) -> Layout:
         depots_xy=depots_xy,
         fleet=fleet,
         design=req.design_index,
-        params=req.params,
+        params=req.params if air is None else fleet[req.design_index].params,
         is_fleet=req.is_fleet,
         given_fleet=req.fleet is not None,
         channel=req.channel,
@@ -138,10 +143,43 @@ def layout_of(req: LayoutRequest) -> Layout:
         zone_polygons=[z.polygon for z in zone_list(req.no_fly_zones)],  # as given
         flown_zones=flown_zones,
         previous=previous,
+        air=air,
+        wind=req.wind,
     )
     if previous is not None and pts:
         replan_points_clear(layout, previous)
     return layout
+
+
+def _air(req: LayoutRequest, frame: LocalFrame | None) -> Air | None:
+    """The request's wind in the planning frame with each type's power model (None: still
+    air, constant power); a field whose points do not fit the layout is bad input."""
+    spec = req.wind
+    if spec is not None and spec.points is not None:
+        if spec.geographic and frame is None:
+            raise InvalidInput.one(
+                "wind.points", "lat, lon points need a lat/lon layout or an origin"
+            )
+        if not spec.geographic and req.geographic:
+            raise InvalidInput.one("wind.points", "give lat, lon as the layout's points are")
+    try:
+        return air_of(spec, frame, [f.uav for f in req.fleet_list()])
+    except ValueError as exc:
+        raise InvalidInput.one("wind.points", str(exc)) from None
+
+
+def _hovering_in(air: Air, fleet: list[FleetMember]) -> list[FleetMember]:
+    """Each type's hover power in the air: P(|w|) on a power curve (the constant model's
+    own otherwise, and where the type cannot hold a hover: it does not fly)."""
+    out = []
+    for t, m in enumerate(fleet):
+        power = air.hover_power_w(t)
+        if isinstance(air.models[t], ConstantPower) or not np.isfinite(power):
+            out.append(m)
+            continue
+        uav = m.params.uav.model_copy(update={"hover_power_w": power})
+        out.append(replace(m, params=m.params.model_copy(update={"uav": uav})))
+    return out
 
 
 def _metres(points: Sequence[Located], frame: LocalFrame | None, projected: bool) -> np.ndarray:
@@ -245,6 +283,8 @@ def check_reachable(layout: Layout) -> None:
     and back is bad input."""
     for i, member in enumerate(layout.fleet):
         u = member.params.uav
+        if u.power_model.kind != "constant":  # a curve: routing says what it cannot reach
+            continue
         nearest = float(np.hypot(*(layout.xy - layout.depots_xy[member.depot]).T).min())
         need = float(round_trip_j(nearest, nearest, member.params))
         if over_alone(need, 0.0, 0.0, u)[1]:

@@ -16,6 +16,7 @@ from ..airspace.legs import UNREACHABLE_M, Legs
 from ..allocation import Allocation
 from ..costs import round_trip_j
 from ..layout import Layout
+from ..wind.air import shared_metres
 from . import edits
 from .previous import PreviousPlan
 from .remaining import Remaining, Vehicle
@@ -125,6 +126,9 @@ def route_search(
     )
     legs = Legs(points, layout.obstacles) if layout.obstacles is not None else None
     D = legs.dist if legs is not None else np.hypot(*(points[:, None] - points[None]).T)
+    if layout.air is not None:  # the legs in wind, directed
+        uavs = [m.params.uav for m in layout.fleet]
+        D = shared_metres(layout.air, uavs, legs if legs is not None else Legs(points, None))
     rows = len(rem.vehicles) + P
     R = np.zeros((rows, P + 2), dtype=np.int64)
     s = RouteSearch(
