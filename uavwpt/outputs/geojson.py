@@ -3,6 +3,7 @@
 Depots, hover points and IoTDs are Points, each route a LineString from its depot through
 its steps (hover points, and the bends round no-fly zones) and back, each no-fly zone a
 Polygon or MultiPolygon; `properties.kind` says which, and carries the plan's figures.
+A plan whose steps carry airspeeds gives each route its legs' `airspeeds_mps`.
 An unassigned IoTD without a position has a null geometry (RFC 7946, 3.2). A route or
 zone across the antimeridian is cut there (a MultiLineString, a MultiPolygon: 3.1.9); the
 collection's `bbox` then has west > east (5.2), or spans -180..180 when a route goes
@@ -11,6 +12,7 @@ round a pole.
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 from geojson_pydantic import (
@@ -76,6 +78,13 @@ class RouteProperties(BaseModel):
     airframe: str | None = Field(None, description="the drone flying it")
     sortie: int | None = Field(None, description="its place among the airframe's sorties")
     start_s: float | None = Field(None, description="take-off, s from the mission's start")
+    airspeeds_mps: list[float | None] | None = Field(
+        None,
+        exclude_if=lambda v: v is None,
+        description="each leg's airspeed, m/s, in the order of the line's steps (the leg "
+        "that leaves each step; null where unknown); only when the plan's steps carry "
+        "airspeeds",
+    )
 
 
 class ZoneProperties(BaseModel):
@@ -109,7 +118,23 @@ def _line(positions: list[tuple[float, float]]) -> LineString | MultiLineString 
     return LineString(type="LineString", coordinates=parts[0]) if parts else None
 
 
-def _route(route: RouteOut, i: int) -> PlanFeature:
+def has_airspeeds(plan: Plan) -> bool:
+    """Whether a step of the plan carries an airspeed (a plan made in wind or with a power
+    curve)."""
+    return any(s.airspeed_mps is not None for r in plan.routes for s in r.steps)
+
+
+def leg_airspeeds(route: RouteOut) -> list[float | None]:
+    """The airspeed of each leg between consecutive steps (the one its first step
+    carries), None where unknown or not finite."""
+    out: list[float | None] = []
+    for step in route.steps[:-1]:
+        v = step.airspeed_mps
+        out.append(v if v is not None and math.isfinite(v) else None)
+    return out
+
+
+def _route(route: RouteOut, i: int, airspeeds: bool) -> PlanFeature:
     """Through every step in order: start, hovers, vias (bends round zones), end."""
     line = [lonlat(step, f"routes.{i}.steps.{j}") for j, step in enumerate(route.steps)]
     props = RouteProperties(
@@ -125,6 +150,7 @@ def _route(route: RouteOut, i: int) -> PlanFeature:
         airframe=route.airframe,
         sortie=route.sortie,
         start_s=route.steps[0].arrival_s if route.steps else None,
+        airspeeds_mps=leg_airspeeds(route) if airspeeds else None,
     )
     return PlanFeature(
         type="Feature", id=f"route/{route.uav}", geometry=_line(line), properties=props
@@ -221,7 +247,8 @@ def plan_feature_collection(plan: Plan) -> PlanFeatureCollection:
         )
         for i, u in enumerate(plan.unassigned)
     ]
-    features += [_route(r, i) for i, r in enumerate(plan.routes)]
+    airspeeds = has_airspeeds(plan)
+    features += [_route(r, i, airspeeds) for i, r in enumerate(plan.routes)]
     zones = plan.airspace.zones if plan.airspace is not None else []
     features += [_zone(plan, i) for i in range(len(zones))]
     out = PlanFeatureCollection(type="FeatureCollection", features=features)

@@ -8,6 +8,12 @@ departure - arrival), with a waypoint without a hold at each bend round a no-fly
 home. Yaw is left to the autopilot: NaN (null) in the .plan as QGC writes it, 0 in the
 WPL file, which some readers cannot parse NaN in and ArduPilot ignores for waypoints.
 
+A plan whose steps carry airspeeds (made in wind, or with a power curve) commands them: a
+MAV_CMD_DO_CHANGE_SPEED (airspeed, throttle unchanged) before each leg whose airspeed,
+rounded to 0.01 m/s, differs from the last one commanded: the first right after take-off
+(in flight: first of all). A leg without one (null, or not finite: a leg of length 0)
+keeps the last. Without airspeeds the mission is as before.
+
 The zones that apply are a geofence: exclusion polygons in the .plan's geoFence, or
 MAV_MISSION_TYPE_FENCE items in a WPL file of their own (`fence_wpl`).
 """
@@ -53,7 +59,8 @@ class UnknownRoute(UnfitPlan):
 
 @dataclass(frozen=True)
 class Item:
-    """A mission item after home: param1 (hold time), then the position if it has one."""
+    """A mission item after home: param1 (hold time), params 2..4 (a speed change's), then
+    the position if it has one."""
 
     command: int
     frame: int
@@ -61,6 +68,9 @@ class Item:
     lat: float | None = None
     lon: float | None = None
     alt: float = 0.0
+    param2: float = 0.0
+    param3: float = 0.0
+    param4: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -101,6 +111,48 @@ def _waypoint(step: Step, loc: str) -> Item:
     )
 
 
+SPEED_TYPE_AIRSPEED = 0.0  # DO_CHANGE_SPEED param1
+THROTTLE_UNCHANGED = -1.0  # param3
+AIRSPEED_DIGITS = 2  # the commanded airspeed, rounded to 0.01 m/s
+
+
+def _change_speed(airspeed_mps: float) -> Item:
+    """Fly `airspeed_mps` (absolute, throttle unchanged) from here on."""
+    return Item(
+        mavlink.MAV_CMD_DO_CHANGE_SPEED,
+        mavlink.MAV_FRAME_MISSION,
+        param1=SPEED_TYPE_AIRSPEED,
+        param2=airspeed_mps,
+        param3=THROTTLE_UNCHANGED,
+    )
+
+
+def _flown(route: RouteOut, where: str, first: list[Item]) -> list[Item]:
+    """`first`, then per hover and via step its waypoint, with a speed change before each
+    leg whose airspeed differs from the last commanded (the start's leg: after `first`),
+    then return to launch."""
+    items = list(first)
+    commanded: float | None = None
+    for j, step in enumerate(route.steps):
+        if step.type in ("hover", "via"):
+            items.append(_waypoint(step, f"{where}.{j}"))
+        airspeed = step.airspeed_mps
+        if step.type == "end" or airspeed is None or not math.isfinite(airspeed):
+            continue
+        rounded = round(airspeed, AIRSPEED_DIGITS)
+        if rounded != commanded:
+            items.append(_change_speed(rounded))
+            commanded = rounded
+    items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
+    return items
+
+
+def _mean_speed(route: RouteOut) -> float | None:
+    """Length over flight time; None when the route does not say."""
+    speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
+    return speed if math.isfinite(speed) and speed > 0 else None
+
+
 def mission_of(plan: Plan, uav: int) -> Mission:
     """The mission of `uav`'s route (UnknownRoute, NotGeographic, or UnfitPlan for a
     route without a start or hover steps)."""
@@ -114,23 +166,14 @@ def mission_of(plan: Plan, uav: int) -> Mission:
         raise UnfitPlan.one(where, "a mission needs a start step and a hover step")
     home_lon, home_lat = lonlat(route.steps[starts[0]], f"{where}.{starts[0]}")
     altitude = _finite(route.steps[hovers[0]].altitude_m, f"{where}.{hovers[0]}.altitude_m")
-    items = [
-        Item(
-            mavlink.MAV_CMD_NAV_TAKEOFF,
-            mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
-            lat=home_lat,
-            lon=home_lon,
-            alt=altitude,
-        )
-    ]
-    items += [
-        _waypoint(step, f"{where}.{j}")
-        for j, step in enumerate(route.steps)
-        if step.type in ("hover", "via")
-    ]
-    items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
-    speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
-    return Mission(home_lat, home_lon, items, speed if math.isfinite(speed) and speed > 0 else None)
+    takeoff = Item(
+        mavlink.MAV_CMD_NAV_TAKEOFF,
+        mavlink.MAV_FRAME_GLOBAL_RELATIVE_ALT,
+        lat=home_lat,
+        lon=home_lon,
+        alt=altitude,
+    )
+    return Mission(home_lat, home_lon, _flown(route, where, [takeoff]), _mean_speed(route))
 
 
 def _in_flight(plan: Plan, i: int, route: RouteOut) -> Mission:
@@ -141,14 +184,7 @@ def _in_flight(plan: Plan, i: int, route: RouteOut) -> Mission:
     if depot is None:
         raise UnfitPlan.one(f"routes.{i}.depot", f"no depot {route.depot!r} in the plan")
     home_lon, home_lat = lonlat(depot, f"depots.{route.depot}")
-    items = [
-        _waypoint(step, f"{where}.{j}")
-        for j, step in enumerate(route.steps)
-        if step.type in ("hover", "via")
-    ]
-    items.append(Item(mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH, mavlink.MAV_FRAME_MISSION))
-    speed = route.length_m / route.flight_s if route.flight_s > 0 else math.nan
-    return Mission(home_lat, home_lon, items, speed if math.isfinite(speed) and speed > 0 else None)
+    return Mission(home_lat, home_lon, _flown(route, where, []), _mean_speed(route))
 
 
 def fence_polygons(plan: Plan) -> list[list[tuple[float, float]]]:
@@ -182,6 +218,11 @@ def fence_items(plan: Plan) -> list[Item]:
     ]
 
 
+def _param(value: float) -> str:
+    """params 2..4 in a WPL line: "0" as ever, else six decimals."""
+    return "0" if value == 0 else f"{value:.6f}"
+
+
 def _wpl(rows: list[tuple[int, int, Item]]) -> str:
     """QGC WPL 110 text: per (current, autocontinue, item) a tab-separated line of index,
     current, frame, command, param1..4, lat, lon, alt, autocontinue."""
@@ -194,9 +235,9 @@ def _wpl(rows: list[tuple[int, int, Item]]) -> str:
             str(it.frame),
             str(it.command),
             f"{it.param1:.6f}",
-            "0",
-            "0",
-            "0",
+            _param(it.param2),
+            _param(it.param3),
+            _param(it.param4),
             f"{lat:.8f}",
             f"{lon:.8f}",
             f"{it.alt:.3f}",
@@ -235,7 +276,12 @@ def mission_qgc(plan: Plan, uav: int) -> dict:
     for k, it in enumerate(m.items, 1):
         if it.lat is None:
             items.append(
-                QgcSimpleItem(command=it.command, frame=it.frame, params=[0.0] * 7, doJumpId=k)
+                QgcSimpleItem(
+                    command=it.command,
+                    frame=it.frame,
+                    params=[it.param1, it.param2, it.param3, it.param4, 0.0, 0.0, 0.0],
+                    doJumpId=k,
+                )
             )
         else:
             items.append(
