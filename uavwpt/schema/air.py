@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections import Counter
 from typing import Annotated, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from .points import Located
 
@@ -73,24 +73,26 @@ class Wind(BaseModel):
             MAX_WIND_MPS**2
         ):
             raise ValueError(f"a wind of more than {MAX_WIND_MPS:g} m/s")
-        if self.points is not None:
-            self._check_points(self.points)
         return self
 
-    @staticmethod
-    def _check_points(points: list[WindPoint]) -> None:
+    @field_validator("points")
+    @classmethod
+    def _check_points(cls, points: list[WindPoint] | None) -> list[WindPoint] | None:
+        if points is None:
+            return None
         kinds = {p.geographic for p in points}
         if len(kinds) > 1:
-            raise ValueError("points: all in x, y or all in lat, lon")
+            raise ValueError("all in x, y or all in lat, lon")
         places = Counter((p.x, p.y, p.lat, p.lon) for p in points)
         twice = [k for k, c in places.items() if c > 1]
         if twice:
             x, y, lat, lon = twice[0]
             where = f"lat {lat}, lon {lon}" if lat is not None else f"x {x}, y {y}"
-            raise ValueError(f"points: two winds at one place ({where})")
+            raise ValueError(f"two winds at one place ({where})")
         for i, p in enumerate(points):
             if p.u_mps**2 + p.v_mps**2 > MAX_WIND_MPS**2:
-                raise ValueError(f"points[{i}]: a wind of more than {MAX_WIND_MPS:g} m/s")
+                raise ValueError(f"[{i}]: a wind of more than {MAX_WIND_MPS:g} m/s")
+        return points
 
     @property
     def is_field(self) -> bool:

@@ -254,6 +254,26 @@ def solve(
     return solution
 
 
+def flown_in(layout: Layout, solution: Solution) -> PlanEvaluation:
+    """A solution's routes, hover points and charge times as they would fly in another
+    layout's air (the same IoTDs and fleet): the still-air plan flown in a wind."""
+    hp = solution.hover_points
+    routes = [list(r) for r in solution.routes]
+    return evaluate(
+        layout,
+        layout.params,
+        hp.xy,
+        hp.ids,
+        solution.labels,
+        routes,
+        solution.evaluation.charge_s,
+        excused=set(solution.unassigned),
+        route_types=list(solution.route_types),
+        fleet=layout.fleet,
+        legs=solution.legs,
+    )
+
+
 def _evaluate(
     layout: Layout,
     hp: HoverPoints,

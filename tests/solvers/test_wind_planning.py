@@ -1,0 +1,221 @@
+"""Plans in wind through the whole pipeline: zero wind plans as still air, legs priced in
+the wind's direction, timelines flown at ground speed, grounded types and legs no airspeed
+flies left out as wind_limit, and every bad wind or power model a 422 naming its field."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from uavwpt.schema.errors import InvalidInput
+from uavwpt.schema.request import parse_layout
+from uavwpt.solvers.pipeline import air_legs, flown_in, plan_layout, solve
+from uavwpt.solvers.prepare import prepare
+from uavwpt.solvers.wind.power import RotaryWingPower
+
+FIELD_ZEROS = [
+    {"x": 0.0, "y": 0.0, "u_mps": 0.0, "v_mps": 0.0},
+    {"x": 900.0, "y": 0.0, "u_mps": 0.0, "v_mps": 0.0},
+    {"x": 0.0, "y": 900.0, "u_mps": 0.0, "v_mps": 0.0},
+]
+
+
+def layout(**extra: object) -> dict:
+    """Forty IoTDs in four clumps round a depot at the centre: the search converges."""
+    rng = np.random.default_rng(7)
+    centres = [(150.0, 500.0), (850.0, 500.0), (500.0, 150.0), (500.0, 850.0)]
+    iotds = [
+        {"id": f"{c}-{i}", "x": float(x), "y": float(y), "data_mb": 0.5}
+        for c, (cx, cy) in enumerate(centres)
+        for i, (x, y) in enumerate(rng.normal((cx, cy), 30.0, (10, 2)))
+    ]
+    body = {"depot": {"x": 500.0, "y": 500.0}, "iotds": iotds, "time_limit_s": 30.0}
+    return body | extra
+
+
+def plan_of(body: dict):  # type: ignore[no-untyped-def]
+    return plan_layout(parse_layout(json.dumps(body)))
+
+
+def routes_of(plan) -> list[list]:  # type: ignore[no-untyped-def]
+    return [r.hover_point_ids for r in plan.routes]
+
+
+@pytest.mark.parametrize(
+    "wind",
+    [{"speed_mps": 0.0, "from_deg": 123.0}, {"u_mps": 0.0, "v_mps": 0.0}, {"points": FIELD_ZEROS}],
+)
+def test_zero_wind_plans_what_still_air_plans(wind: dict) -> None:
+    still = plan_of(layout())
+    calm = plan_of(layout(wind=wind))
+    assert prepare(parse_layout(json.dumps(layout(wind=wind)))).air is None
+    assert still.summary.solver.stopped_by == "converged"
+    assert routes_of(calm) == routes_of(still)
+    assert calm.summary.total_energy_wh == still.summary.total_energy_wh
+    assert [s.airspeed_mps for r in calm.routes for s in r.steps] == [None] * sum(
+        len(r.steps) for r in calm.routes
+    )
+    assert calm.summary.wind is not None and still.summary.wind is None
+
+
+def test_a_leg_costs_its_flight_power_over_its_ground_speed() -> None:
+    req = parse_layout(json.dumps(layout(wind={"u_mps": 4.0, "v_mps": 0.0})))
+    lay = prepare(req)
+    from uavwpt.solvers.hover_points import HoverPoints
+
+    xy = np.array([[0.0, 0.0], [300.0, 0.0], [300.0, 400.0]])
+    hp = HoverPoints(xy=xy, labels=np.zeros(lay.n, np.int64), ids=["a", "b", "c"])
+    metres = air_legs(lay, hp, None)
+    assert metres is not None
+    v, w = 10.0, 4.0  # the default type's airspeed; the wind blows towards +x
+    assert metres[0][0, 1] == pytest.approx(300.0 * v / (v + w), rel=1e-12)
+    assert metres[0][1, 0] == pytest.approx(300.0 * v / (v - w), rel=1e-12)
+    cross = 400.0 * v / math.sqrt(v * v - w * w)
+    assert metres[0][1, 2] == pytest.approx(cross, rel=1e-12)
+    assert metres[0][2, 1] == pytest.approx(cross, rel=1e-12)
+
+
+@pytest.mark.parametrize("from_deg", [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0])
+def test_plans_in_wind_from_every_direction_hold_in_it(from_deg: float) -> None:
+    plan = plan_of(layout(wind={"speed_mps": 6.0, "from_deg": from_deg}))
+    assert plan.summary.feasible
+    assert not plan.unassigned
+    for r in plan.routes:
+        assert r.battery_used <= 1 + 1e-9
+        for a, b in zip(r.steps, r.steps[1:], strict=False):
+            assert a.airspeed_mps == pytest.approx(10.0)
+            leg = math.hypot(b.x - a.x, b.y - a.y)
+            assert b.arrival_s - a.departure_s == pytest.approx(leg / a.ground_speed_mps)
+        assert r.steps[-1].airspeed_mps is None
+
+
+def test_the_still_air_plan_runs_short_where_the_wind_plan_holds() -> None:
+    tight = {"battery_wh": 5.0}
+    still = prepare(parse_layout(layout(uav=tight)))
+    windy = prepare(parse_layout(layout(uav=tight, wind={"speed_mps": 8.0, "from_deg": 270.0})))
+    planned = solve(windy)
+    assert planned.evaluation.feasible and not planned.unassigned
+    flown = flown_in(windy, solve(still))
+    assert not flown.feasible
+    assert {v.kind for v in flown.violations} == {"battery"}
+    assert max(flown.battery_used) > 1.0 >= max(planned.evaluation.battery_used) - 1e-9
+
+
+def test_a_rotary_wing_type_flies_its_cheapest_airspeed_and_hovers_at_p_of_w() -> None:
+    model = {"kind": "rotary_wing"}
+    plan = plan_of(layout(uav={"power_model": model}, wind={"u_mps": 0.0, "v_mps": 8.0}))
+    assert plan.summary.feasible
+    speeds = {round(s.airspeed_mps, 6) for r in plan.routes for s in r.steps[:-1]}
+    assert len(speeds) > 1 and all(0 < v <= 30.0 for v in speeds)
+    # the hover energy is priced at P(8 m/s), not at hover_power_w
+    hover = plan.hover_points[0]
+    p8 = float(RotaryWingPower().power_w(8.0))
+    transmit = 10.0
+    expected = (p8 + transmit) * hover.charge_s + p8 * hover.collect_s
+    assert hover.energy_j == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_type_over_its_wind_limit_leaves_its_work_as_wind_limit() -> None:
+    plan = plan_of(layout(uav={"max_wind_mps": 5.0}, wind={"speed_mps": 6.0, "from_deg": 10.0}))
+    assert not plan.routes
+    assert {u.code for u in plan.unassigned} == {"wind_limit"}
+    assert len(plan.unassigned) == 40
+
+
+def test_a_fleet_flies_the_type_the_wind_allows() -> None:
+    body = layout(wind={"speed_mps": 6.0, "from_deg": 200.0})
+    body.pop("depot")
+    body["depots"] = [{"id": "d", "x": 500.0, "y": 500.0}]
+    body["fleet"] = [
+        {"id": "light", "depot": "d", "count": 4, "uav": {"max_wind_mps": 4.0}},
+        {"id": "heavy", "depot": "d", "count": 4, "uav": {"battery_wh": 40.0}},
+    ]
+    plan = plan_of(body)
+    assert plan.routes and not plan.unassigned
+    assert {r.uav_type for r in plan.routes} == {"heavy"}
+    assert plan.summary.feasible
+
+
+def test_legs_no_airspeed_can_fly_leave_their_hover_points_out() -> None:
+    plan = plan_of(layout(wind={"speed_mps": 12.0, "from_deg": 90.0}))
+    assert not plan.routes
+    assert {u.code for u in plan.unassigned} == {"wind_limit"}
+
+
+def test_a_field_that_varies_across_the_layout_is_flown_piece_by_piece() -> None:
+    points = [
+        {"x": 0.0, "y": 0.0, "u_mps": 6.0, "v_mps": 0.0},
+        {"x": 1000.0, "y": 0.0, "u_mps": -2.0, "v_mps": 3.0},
+        {"x": 0.0, "y": 1000.0, "u_mps": 0.0, "v_mps": -5.0},
+        {"x": 1000.0, "y": 1000.0, "u_mps": 4.0, "v_mps": 4.0},
+    ]
+    plan = plan_of(layout(wind={"points": points}))
+    assert plan.summary.feasible and not plan.unassigned
+    grounds = [s.ground_speed_mps for r in plan.routes for s in r.steps[:-1]]
+    assert max(grounds) - min(grounds) > 2.0
+
+
+BAD = [
+    ({"wind": {"speed_mps": -1.0, "from_deg": 0.0}}, "wind.speed_mps"),
+    ({"wind": {"speed_mps": 101.0, "from_deg": 0.0}}, "wind.speed_mps"),
+    ({"wind": {"speed_mps": 5.0, "from_deg": 360.0}}, "wind.from_deg"),
+    ({"wind": {"speed_mps": 5.0, "from_deg": -0.5}}, "wind.from_deg"),
+    ({"wind": {"u_mps": float("nan"), "v_mps": 0.0}}, "wind.u_mps"),
+    ({"wind": {"u_mps": 80.0, "v_mps": 80.0}}, "wind"),
+    ({"wind": {"speed_mps": 5.0, "from_deg": 10.0, "u_mps": 1.0, "v_mps": 1.0}}, "wind"),
+    ({"wind": {"speed_mps": 5.0}}, "wind"),
+    ({"wind": {"points": FIELD_ZEROS[:2]}}, "wind.points"),
+    ({"wind": {"points": [FIELD_ZEROS[0], FIELD_ZEROS[0], FIELD_ZEROS[1]]}}, "wind.points"),
+    (
+        {"wind": {"points": [p | {"x": 300.0 * i, "y": 0.0} for i, p in enumerate(FIELD_ZEROS)]}},
+        "wind.points",
+    ),
+    ({"uav": {"power_model": {"kind": "rotary_wing", "induced_w": 0.0}}}, "uav.power_model"),
+    (
+        {"uav": {"power_model": {"kind": "rotary_wing", "air_density": -1.0}}},
+        "uav.power_model",
+    ),
+    (
+        {
+            "uav": {
+                "power_model": {
+                    "kind": "rotary_wing",
+                    "min_airspeed_mps": 20.0,
+                    "max_airspeed_mps": 10.0,
+                }
+            }
+        },
+        "uav.power_model",
+    ),
+    (
+        {
+            "uav": {
+                "power_model": {"kind": "table", "airspeed_mps": [0, 5, 5], "power_w": [1, 2, 3]}
+            }
+        },
+        "uav.power_model",
+    ),
+    (
+        {"uav": {"power_model": {"kind": "table", "airspeed_mps": [0, 5], "power_w": [1, 0]}}},
+        "uav.power_model",
+    ),
+    (
+        {"uav": {"power_model": {"kind": "table", "airspeed_mps": [0, 5], "power_w": [1]}}},
+        "uav.power_model",
+    ),
+    ({"uav": {"power_model": {"kind": "jet"}}}, "uav.power_model"),
+    ({"uav": {"max_wind_mps": 0.0}}, "uav.max_wind_mps"),
+]
+
+
+@pytest.mark.parametrize(("extra", "field"), BAD)
+def test_a_bad_wind_or_power_model_is_invalid_input_naming_its_field(
+    extra: dict, field: str
+) -> None:
+    with pytest.raises(InvalidInput) as err:
+        prepare(parse_layout(layout(**extra)))
+    locs = [e.loc for e in err.value.errors]
+    assert any(loc.startswith(field) for loc in locs), locs
