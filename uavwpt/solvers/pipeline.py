@@ -132,13 +132,16 @@ def _fleet_in_air(
 
 def stages_before_routing(layout: Layout) -> tuple[HoverPoints, list[Allocation], RoutingProblem]:
     """The hover points, P1 per fleet type and P2 over every hover point with straight
-    legs: the routing problem alone, for the benches and tests that route it."""
+    legs (in the layout's wind, directed): the routing problem alone, for the benches and
+    tests that route it."""
     hp = choose_hover_points(layout)
     allocs = allocate_by_type(layout, hp)
+    energies = [a.hover_energy_j for a in allocs]
+    every = np.arange(hp.xy.shape[0])
     return (
         hp,
         allocs,
-        routing_problem(hp, layout, [a.hover_energy_j for a in allocs], np.arange(hp.xy.shape[0])),
+        routing_problem(hp, layout, energies, every, None, None, air_legs(layout, hp, None)),
     )
 
 
