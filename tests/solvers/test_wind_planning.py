@@ -219,3 +219,43 @@ def test_a_bad_wind_or_power_model_is_invalid_input_naming_its_field(
         prepare(parse_layout(layout(**extra)))
     locs = [e.loc for e in err.value.errors]
     assert any(loc.startswith(field) for loc in locs), locs
+
+
+@pytest.mark.parametrize("method", ["heuristic", "nn2opt", "slm", "agentic"])
+def test_every_planner_plans_round_a_zone_in_the_wind(method: str) -> None:
+    from pathlib import Path
+
+    from uavwpt.recount import recount
+    from uavwpt.registry import default_runtime
+
+    zone = [[[450.0, 250.0], [550.0, 250.0], [550.0, 420.0], [450.0, 420.0], [450.0, 250.0]]]
+    body = layout(
+        wind={"speed_mps": 5.0, "from_deg": 300.0},
+        uav={"power_model": {"kind": "rotary_wing"}},
+        no_fly_zones=[{"id": "z", "polygon": {"type": "Polygon", "coordinates": zone}}],
+    )
+    models = Path(__file__).resolve().parents[2] / "models"
+    slm = default_runtime(models) if method == "slm" else None
+    plan = plan_layout(parse_layout(body), method=method, time_limit_s=3, slm=slm)
+    assert plan.summary.solver.method == method
+    assert plan.summary.feasible and not plan.unassigned
+    assert any(s.type == "via" for r in plan.routes for s in r.steps)
+    assert all(s.airspeed_mps is not None for r in plan.routes for s in r.steps[:-1])
+    request = parse_layout(body).model_dump(mode="json")
+    found = recount(request, json.loads(plan.model_dump_json()))
+    assert found.feasible, found.problems[:3]
+
+
+def test_the_mcp_instance_carries_the_directed_legs() -> None:
+    from uavwpt.solvers.agentic.models import Instance
+    from uavwpt.solvers.pipeline import stages_before_routing
+
+    rotary = {"power_model": {"kind": "rotary_wing"}}
+    lay = prepare(parse_layout(layout(wind={"u_mps": 5.0, "v_mps": 2.0}, uav=rotary)))
+    _, _, problem = stages_before_routing(lay)
+    assert problem.directed
+    again = Instance.of(problem, lay.params.uav.flight_j_per_m).problem()
+    np.testing.assert_array_equal(again.dist, problem.dist)
+    route = list(range(1, problem.n_hovers + 1))[:6]
+    assert again.route_length(route) == problem.route_length(route)
+    assert again.route_length(route) != again.route_length(route[::-1])

@@ -42,9 +42,20 @@ class Instance(BaseModel):
         "ways); every other leg is straight",
     )
 
+    legs_m: list[list[Annotated[float, Field(ge=0)]]] | None = Field(
+        None,
+        description="directed legs (in wind): legs_m[i][j] the leg i -> j in metres of "
+        "still-air flight (its energy over flight_j_per_m), nodes 0 the depot, 1..K the "
+        "hover points; instead of bent_legs",
+    )
+
     @model_validator(mode="after")
     def _legs_known(self) -> Instance:
         n = len(self.hover_points) + 1
+        if self.legs_m is not None and (
+            len(self.legs_m) != n or any(len(row) != n for row in self.legs_m)
+        ):
+            raise ValueError(f"legs_m: give {n} rows of {n} legs")
         bad = [leg for leg in self.bent_legs or [] if not 0 <= leg[0] < leg[1] < n]
         if bad:
             raise ValueError(f"bent_legs: {bad[:3]}: give node pairs i < j below {n}")
@@ -84,7 +95,10 @@ class Instance(BaseModel):
         )
 
     def _dist(self) -> np.ndarray | None:
-        """The straight legs (RoutingProblem's arithmetic) with the bent ones set."""
+        """The straight legs (RoutingProblem's arithmetic) with the bent ones set, or the
+        directed legs as given."""
+        if self.legs_m is not None:
+            return np.array(self.legs_m, dtype=float)
         if not self.bent_legs:
             return None
         pts = sorted(self.hover_points, key=lambda h: h.id)
@@ -113,7 +127,8 @@ class Instance(BaseModel):
             storage_mb=float(problem.cap_data),
             flight_j_per_m=flight_j_per_m,
             max_uavs=problem.max_routes,
-            bent_legs=_bent(problem),
+            bent_legs=None if problem.directed else _bent(problem),
+            legs_m=problem.dist.tolist() if problem.directed else None,
         )
 
 
