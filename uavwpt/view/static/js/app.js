@@ -306,6 +306,7 @@
     get selected() { return state.sel; },
     get model() { return state.model; },
     get map() { return state.views ? state.views.map.map : null; },
+    get windArrows() { return state.views ? state.views.map.windArrows : null; },
     select: select,
     load: function (doc, name) { return Promise.resolve(load(doc, name)).catch(failed); },
     routeAnchor: function (i) { return state.views.map.anchor(i); },

@@ -7,6 +7,10 @@
   var fmt = ns.fmt, marks = ns.marks, el = fmt.el;
   var LABEL_SPACING_PX = 24;
   var GROUP_M = 60;  // unassigned IoTDs of one code this close share a label  // hover numbers shown once route neighbours are this far apart
+  var MAX_WIND_ARROWS = 200;  // a wind field's points drawn at most (evenly taken)
+  var WIND_COLOUR = "#0f766e";
+  var COMPASS = ["N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW",
+                 "W", "WNW", "NW", "NNW"];
 
   function escapeHtml(s) {  // the tile attribution is shown as text (Leaflet takes HTML)
     return String(s).replace(/[&<>"']/g, function (c) {
@@ -112,20 +116,28 @@
       return h ? h.route : null;
     };
 
+    var windArrows = drawWind(map, model, at, geo, points);
+
     points(model.iotds, {radius: 2, stroke: false, fillColor: "#6b7280", fillOpacity: 0.85},
            function (d) { return ["IoTD " + d.id, "hover point " + d.hover]; },
            function (d) { return d.hover; }, function (d) { return routeOfHover(d.hover); });
 
     var lines = model.routes.map(function (r) {
-      var path = r.path.map(at).filter(Boolean);
-      return L.polyline(path, {color: r.colour, weight: 3, opacity: 0.9, dashArray: r.dash,
-                               lineJoin: "round"})
-        .bindTooltip(tipOf([r.label + " · " + r.type, r.hoverIds.length + " hover points, " +
-                            fmt.metres(r.length_m) + ", " + fmt.fixed(r.energy_wh, 2) + " Wh"]),
-                     {sticky: true})
+      var path = r.path.map(at).filter(Boolean), leg = -1;
+      var line = L.polyline(path, {color: r.colour, weight: 3, opacity: 0.9, dashArray: r.dash,
+                                   lineJoin: "round"})
+        .bindTooltip(routeTip(r, -1), {sticky: true})
         .on("click", function (e) { L.DomEvent.stopPropagation(e); handlers.select(r.index); })
         .addTo(map);
+      if (r.legs) {  // the tooltip names the leg under the mouse and its airspeed
+        line.on("mousemove", function (e) {
+          var k = nearestLeg(map, r, at, e.containerPoint);
+          if (k !== leg) { leg = k; line.setTooltipContent(routeTip(r, k)); }
+        });
+      }
+      return line;
     });
+    var legLabels = model.routes.map(function (r) { return drawLegLabels(map, r, at); });
     model.routes.forEach(function (r) {
       var vias = r.path.filter(function (p) { return p.type === "via"; });
       if (vias.length) {
@@ -189,6 +201,11 @@
           layer.setStyle({fillOpacity: mine ? 1 : 0.3, opacity: mine ? 1 : 0.3});
           if (sel !== null && mine) layer.bringToFront();  // over its route's wider line
         });
+        legLabels.forEach(function (layer, i) {
+          if (!layer) return;
+          layer.setStyle({fillOpacity: sel === null || i === sel ? 1 : 0.3});
+          if (i === sel) layer.bringToFront();
+        });
         legend.highlight(sel);
       },
       /* A point on a route (the middle of its longest leg on screen), in page pixels. */
@@ -203,8 +220,139 @@
         return best ? {x: box.left + (best[0].x + best[1].x) / 2,
                        y: box.top + (best[0].y + best[1].y) / 2} : null;
       },
+      windArrows: windArrows,
       remove: function () { map.remove(); }
     };
+  }
+
+  /* A route's tooltip: its figures, and leg k's airspeed (ground speed, heading) when the
+     route's steps carry one (k < 0: none). */
+  function routeTip(r, k) {
+    var lines = [r.label + " · " + r.type, r.hoverIds.length + " hover points, " +
+                 fmt.metres(r.length_m) + ", " + fmt.fixed(r.energy_wh, 2) + " Wh"];
+    var leg = r.legs && k >= 0 ? r.legs[k] : null;
+    if (leg && leg.airspeed !== null) {
+      lines.push("leg " + (k + 1) + " of " + r.legs.length + ": airspeed " +
+                 fmt.fixed(leg.airspeed, 1) + " m/s" +
+                 (leg.ground === null ? "" : ", ground " + fmt.fixed(leg.ground, 1) + " m/s") +
+                 (leg.heading === null ? "" : ", heading " + fmt.fixed(leg.heading, 0) + "°"));
+    }
+    return tipOf(lines);
+  }
+
+  /* The leg of route r nearest to the container point p (-1 if none is on the map). */
+  function nearestLeg(map, r, at, p) {
+    var best = -1, within = Infinity;
+    for (var k = 0; k + 1 < r.path.length; k++) {
+      var a = at(r.path[k]), b = at(r.path[k + 1]);
+      if (!a || !b) continue;
+      var d = L.LineUtil.pointToSegmentDistance(p, map.latLngToContainerPoint(a),
+                                                map.latLngToContainerPoint(b));
+      if (d < within) { within = d; best = k; }
+    }
+    return best;
+  }
+
+  /* Each leg's airspeed at its middle, in the route's colour outlined in white, shown with
+     the hover numbers (zoomed in far enough); null for a route without airspeeds. */
+  function drawLegLabels(map, r, at) {
+    if (!r.legs) return null;
+    var mids = [], texts = [];
+    r.legs.forEach(function (leg, k) {
+      var a = r.path[k] && at(r.path[k]), b = r.path[k + 1] && at(r.path[k + 1]);
+      if (leg.airspeed === null || !a || !b) return;
+      mids.push([(a[0] + b[0]) / 2, (a[1] + b[1]) / 2]);
+      texts.push(fmt.fixed(leg.airspeed, 1) + " m/s");
+    });
+    if (!mids.length) return null;
+    return new marks.Points(mids, {shape: "none", fill: false, stroke: false, radius: 26,
+                                   fillOpacity: 1, labels: texts, labelColour: r.colour,
+                                   labelHalo: true, interactive: false}).addTo(map);
+  }
+
+  /* Where the map draws a wind field's point: the fields at() reads (lat, lon on tiles,
+     x, y in metres), through the plan's affine fit where the point is in the other kind;
+     null where it cannot be placed. */
+  function windPlace(model, geo) {
+    var fit = null;
+    return function (p) {
+      if (geo && p.lat !== null) return {lat: p.lat, lon: p.lon};
+      if (!geo && p.x !== null) return {x: p.x, y: p.y};
+      fit = fit || (geo ? ns.model.affineToLatLon(model) : ns.model.affineToXY(model));
+      if (!fit) return null;
+      var q = geo ? fit(p.x, p.y) : fit(p.lat, p.lon);
+      return geo ? {lat: q[0], lon: q[1]} : {x: q[0], y: q[1]};
+    };
+  }
+
+  /* The plan's wind: a constant one in the corner, an arrow with its speed and where it
+     blows from; a field as an arrow at each point (at most MAX_WIND_ARROWS, evenly taken),
+     its length growing with the wind's speed, and a note in the corner. The count of
+     arrows drawn. */
+  function drawWind(map, model, at, geo, points) {
+    var w = model.wind;
+    if (!w) return 0;
+    var drawn = 1;
+    if (w.kind === "field") {
+      var place = windPlace(model, geo), n = w.points.length, cap = MAX_WIND_ARROWS;
+      var shown = w.points.filter(function (p, i) {
+        return n <= cap || Math.floor(i * cap / n) !== Math.floor((i - 1) * cap / n);
+      }).map(function (p) {
+        var q = place(p);
+        return q && Object.assign({}, p, {x: null, y: null, lat: null, lon: null}, q);
+      }).filter(function (q) { return q && at(q); });
+      var top = Math.max.apply(null, shown.map(function (q) { return q.speed; }).concat([1e-9]));
+      var arrows = shown.map(function (q) {
+        var px = 8 + 14 * q.speed / top;
+        return [q.u / q.speed * px || 0, -q.v / q.speed * px || 0];  // the screen's y is down
+      });
+      var layer = points(shown, {shape: "arrow", radius: 11, color: WIND_COLOUR, weight: 2,
+                                 fill: false, arrows: arrows},
+                         function (q) {
+                           return [windText(q), "u " + fmt.fixed(q.u, 1) + " m/s, v " +
+                                   fmt.fixed(q.v, 1) + " m/s"];
+                         }, null, null);
+      drawn = layer ? shown.length : 0;
+    }
+    windBox(map, w, drawn);
+    return drawn;
+  }
+
+  function windText(w) {
+    return "wind " + fmt.fixed(w.speed, 1) + " m/s from " + fmt.fixed(w.from, 0) + "° (" +
+      COMPASS[Math.round(w.from / 22.5) % 16] + ")";
+  }
+
+  /* The corner's wind box: a constant wind's arrow (pointing where it blows) and figures,
+     or a field's points and range of speeds. */
+  function windBox(map, w, drawn) {
+    var Box = L.Control.extend({
+      options: {position: "bottomleft"},
+      onAdd: function () {
+        var box = el("div", {class: "wind leaflet-bar", id: "wind", "data-kind": w.kind});
+        if (w.kind === "constant") {
+          var s = fmt.svg("svg", {width: 34, height: 34, viewBox: "0 0 34 34",
+                                  class: "wind-arrow", role: "img",
+                                  "aria-label": "wind arrow, blowing towards " +
+                                    fmt.fixed((w.from + 180) % 360, 0) + "°"});
+          s.appendChild(fmt.svg("circle", {cx: 17, cy: 17, r: 15.5}));
+          s.appendChild(fmt.svg("path", {d: "M17 28 V6 M11 12 L17 6 L23 12",
+                                         transform: "rotate(" +
+                                           fmt.fixed((w.from + 180) % 360, 1) + " 17 17)"}));
+          box.appendChild(s);
+          box.appendChild(el("span", {text: windText(w)}));
+        } else {
+          var speeds = w.points.map(function (p) { return p.speed; });
+          box.appendChild(el("span", {text: "wind field: " + w.points.length + " points" +
+            (drawn < w.points.length ? " (" + drawn + " drawn)" : "") + ", " +
+            fmt.fixed(Math.min.apply(null, speeds), 1) + "–" +
+            fmt.fixed(Math.max.apply(null, speeds), 1) + " m/s"}));
+        }
+        L.DomEvent.disableClickPropagation(box);
+        return box;
+      }
+    });
+    new Box().addTo(map);
   }
 
   /* The unassigned IoTDs in groups that share one label: those of a hover point left out

@@ -1,6 +1,7 @@
 /* uavwpt plan view: the map's marks, drawn on Leaflet's canvas renderer (one canvas for
    thousands of points): hover points numbered in route order, depot squares, unassigned
-   IoTDs' crosses with their reason codes, and the metric grid. Labels are canvas text:
+   IoTDs' crosses with their reason codes, wind arrows, legs' airspeeds, and the metric
+   grid. Labels are canvas text:
    whatever a plan's ids hold, they are never markup. (Points implements the hooks
    Leaflet 1.9.4's canvas renderer calls on its paths, _project, _update, _updatePath and
    _containsPoint: pinned with the vendored version.) */
@@ -12,24 +13,43 @@
   /* Whether the map is zoomed in far enough for labels: set by the map for each zoom. */
   var labels = {shown: false};
 
-  function text(ctx, label, x, y, colour, align, alpha) {
+  function text(ctx, label, x, y, colour, align, alpha, halo) {
     ctx.save();
     ctx.globalAlpha = alpha === undefined ? 1 : alpha;
     ctx.font = FONT;
     ctx.textAlign = align || "center";
     ctx.textBaseline = "middle";
+    if (halo) {  // a white outline: readable on the line it labels
+      ctx.strokeStyle = "#fff";
+      ctx.lineWidth = 3;
+      ctx.lineJoin = "round";
+      ctx.strokeText(label, x, y);
+    }
     ctx.fillStyle = colour;
     ctx.fillText(label, x, y);
     ctx.restore();
   }
 
+  /* An arrow centred on p along d (pixels, tail to tip), its head 5 px long. */
+  function arrow(ctx, p, d) {
+    var n = Math.hypot(d[0], d[1]);
+    if (!(n > 0)) return;
+    var ux = d[0] / n, uy = d[1] / n, tx = p.x + d[0] / 2, ty = p.y + d[1] / 2;
+    ctx.moveTo(p.x - d[0] / 2, p.y - d[1] / 2); ctx.lineTo(tx, ty);
+    ctx.moveTo(tx - 5 * ux + 3 * uy, ty - 5 * uy - 3 * ux); ctx.lineTo(tx, ty);
+    ctx.lineTo(tx - 5 * ux - 3 * uy, ty - 5 * uy + 3 * ux);
+  }
+
   /* Many points as one canvas layer (one draw, one hit test, one projection loop: a K=1000
-     plan has 5000 IoTDs): circles, squares (depots) or crosses (unassigned IoTDs), each
-     with an optional label, centred (hover numbers) or to the right (reason codes).
+     plan has 5000 IoTDs): circles, squares (depots), crosses (unassigned IoTDs), arrows
+     (`arrows`: per point [dx, dy] in pixels, the wind) or nothing ("none": a label alone),
+     each with an optional label, centred (hover numbers; `labelHalo`: outlined in white,
+     the legs' airspeeds) or to the right (reason codes).
      `hit` is the index of the point under the mouse after Leaflet's hit test. */
   var Points = L.Path.extend({
     options: {shape: "circle", radius: 4, bigRadius: null, fill: true, labels: null,
-              labelColour: "#fff", labelRight: false, labelAlways: false},
+              labelColour: "#fff", labelRight: false, labelAlways: false, labelHalo: false,
+              arrows: null},
 
     initialize: function (latlngs, options) {
       L.setOptions(this, options);
@@ -75,8 +95,11 @@
       if (!ren._drawing || this._empty()) return;
       var ctx = ren._ctx, r = Math.max(Math.round(this._r), 1), o = this.options;
       ctx.beginPath();
-      this._pts.forEach(function (p) {
-        if (o.shape === "square") {
+      this._pts.forEach(function (p, i) {
+        if (o.shape === "none") return;
+        if (o.shape === "arrow") {
+          arrow(ctx, p, o.arrows[i]);
+        } else if (o.shape === "square") {
           ctx.rect(p.x - r, p.y - r, 2 * r, 2 * r);
         } else if (o.shape === "cross") {
           ctx.moveTo(p.x - r, p.y - r); ctx.lineTo(p.x + r, p.y + r);
@@ -93,7 +116,9 @@
         if (!o.labels[i]) continue;
         var p = this._pts[i];
         if (o.labelRight) text(ctx, o.labels[i], p.x + r + 3, p.y, o.color, "left", alpha);
-        else text(ctx, o.labels[i], p.x, p.y + 0.5, o.labelColour, "center", alpha);
+        else {
+          text(ctx, o.labels[i], p.x, p.y + 0.5, o.labelColour, "center", alpha, o.labelHalo);
+        }
       }
     },
 

@@ -26,7 +26,54 @@
   function empty(source) {
     return {source: source, geographic: false, types: [], depots: [], hovers: [],
             hoverById: {}, routes: [], iotds: [], unassigned: [], zones: [], clock: null,
-            plan: null, geojson: null, feasible: null};
+            plan: null, geojson: null, feasible: null, wind: null};
+  }
+
+  /* A leg's airspeed, ground speed and heading, or null when no leg carries an airspeed:
+     from the plan's steps (the leg that leaves each) or a GeoJSON route's airspeeds_mps. */
+  function legsOf(r) {
+    var legs;
+    if (Array.isArray(r.steps)) {
+      legs = r.steps.slice(0, -1).map(function (s) {
+        return {airspeed: num(s.airspeed_mps), ground: num(s.ground_speed_mps),
+                heading: num(s.heading_deg)};
+      });
+    } else if (Array.isArray(r.airspeeds_mps)) {
+      legs = r.airspeeds_mps.map(function (v) {
+        return {airspeed: num(v), ground: null, heading: null};
+      });
+    } else return null;
+    return legs.some(function (l) { return l.airspeed !== null; }) ? legs : null;
+  }
+
+  /* Where a wind (u towards the east, v towards the north) blows from, degrees clockwise
+     from north. */
+  function fromDeg(u, v) {
+    return u === 0 && v === 0 ? 0 : (Math.atan2(-u, -v) / RAD + 360) % 360;
+  }
+
+  function vector(u, v) {
+    return {u: u, v: v, speed: Math.hypot(u, v), from: fromDeg(u, v)};
+  }
+
+  /* The plan's summary.wind as {kind: "constant", u, v, speed, from} or {kind: "field",
+     points: [{x, y, lat, lon, u, v, speed, from}]}; null without one. */
+  function windOf(w) {
+    if (!w || typeof w !== "object") return null;
+    if (Array.isArray(w.points)) {
+      var points = w.points.map(function (p) {
+        var u = num(p.u_mps), v = num(p.v_mps);
+        return u === null || v === null ? null : Object.assign(point(p), vector(u, v));
+      }).filter(Boolean);
+      return points.length ? {kind: "field", points: points} : null;
+    }
+    var speed = num(w.speed_mps), from = num(w.from_deg);
+    if (speed !== null && from !== null) {
+      return Object.assign(vector(-speed * Math.sin(from * RAD), -speed * Math.cos(from * RAD)),
+                           {kind: "constant", speed: speed, from: from});
+    }
+    var u = num(w.u_mps), v = num(w.v_mps);
+    return u === null || v === null ? null : Object.assign(vector(u, v), {kind: "constant"});
   }
 
   /* Route records shared by both sources; `r` has the plan's route fields. */
@@ -44,7 +91,7 @@
       duration_s: num(r.duration_s), energy_wh: num(e.total) === null ? null : e.total / 3600,
       battery_used: num(r.battery_used), data_mb: num(r.data_mb),
       reserve_j: num(r.reserve_j), steps: r.steps || null, path: path,
-      colour: fmt.routeColour(i)
+      legs: legsOf(r), colour: fmt.routeColour(i)
     };
   }
 
@@ -102,6 +149,7 @@
     var first = plan.routes.length && plan.routes[0].steps && plan.routes[0].steps[0];
     m.clock = first ? fmt.clockOf(first.arrival_time) : null;
     m.feasible = plan.summary ? !!plan.summary.feasible : null;
+    m.wind = windOf(plan.summary && plan.summary.wind);
     return number(m);
   }
 
@@ -190,23 +238,44 @@
   /* Least squares (x, y) -> (lat, lon), affine, from the plan's points with both: zones a
      plan gives in metres are drawn on tiles with it (a few metres off at 10 km). */
   function affineToLatLon(m) {
+    return affine(m, function (p) { return [p.x, p.y]; },
+                  function (p, lon0) { return [p.lat, lon0 + wrap(p.lon - lon0)]; });
+  }
+
+  /* The other way, (lat, lon) -> (x, y): a wind field given in lat/lon on a map in metres. */
+  function affineToXY(m) {
+    var lon0 = null;
+    var fit = affine(m, function (p, first) {
+      lon0 = first;
+      return [p.lat, first + wrap(p.lon - first)];
+    }, function (p) { return [p.x, p.y]; });
+    return fit && function (lat, lon) { return fit(lat, lon0 + wrap(lon - lon0)); };
+  }
+
+  /* The affine map, fitted by least squares, from inOf(p) to outOf(p) over the plan's
+     points with both x, y and lat, lon (each given the first's longitude); null for fewer
+     than 3 or points on a line. */
+  function affine(m, inOf, outOf) {
     var pts = m.depots.concat(m.hovers, m.iotds).filter(function (p) {
       return p.x !== null && p.lat !== null;
     });
     if (pts.length < 3) return null;
-    var ata = [[0, 0, 0], [0, 0, 0], [0, 0, 0]], atLat = [0, 0, 0], atLon = [0, 0, 0];
-    var lon0 = pts[0].lon;
+    var ata = [[0, 0, 0], [0, 0, 0], [0, 0, 0]], at0 = [0, 0, 0], at1 = [0, 0, 0];
+    var lon0 = pts[0].lon, c = inOf(pts[0], lon0);  // inputs from the first: well conditioned
     pts.forEach(function (p) {
-      var row = [p.x, p.y, 1], lon = lon0 + wrap(p.lon - lon0);
+      var q = inOf(p, lon0), out = outOf(p, lon0), row = [q[0] - c[0], q[1] - c[1], 1];
       for (var i = 0; i < 3; i++) {
         for (var j = 0; j < 3; j++) ata[i][j] += row[i] * row[j];
-        atLat[i] += row[i] * p.lat;
-        atLon[i] += row[i] * lon;
+        at0[i] += row[i] * out[0];
+        at1[i] += row[i] * out[1];
       }
     });
-    var a = solve3(ata, atLat), b = solve3(ata, atLon);
+    var a = solve3(ata, at0), b = solve3(ata, at1);
     if (!a || !b) return null;
-    return function (x, y) { return [a[0] * x + a[1] * y + a[2], b[0] * x + b[1] * y + b[2]]; };
+    return function (x, y) {
+      x -= c[0]; y -= c[1];
+      return [a[0] * x + a[1] * y + a[2], b[0] * x + b[1] * y + b[2]];
+    };
   }
 
   function det3(m) {
@@ -272,6 +341,6 @@
   }
 
   ns.model = {kindOf: kindOf, fromPlan: fromPlan, fromGeojson: fromGeojson,
-              affineToLatLon: affineToLatLon, batteryCurve: batteryCurve, phases: phases,
-              wrap: wrap};
+              affineToLatLon: affineToLatLon, affineToXY: affineToXY, batteryCurve: batteryCurve,
+              phases: phases, wrap: wrap, windOf: windOf};
 })(window.uavwpt = window.uavwpt || {});
