@@ -259,3 +259,45 @@ def test_the_mcp_instance_carries_the_directed_legs() -> None:
     route = list(range(1, problem.n_hovers + 1))[:6]
     assert again.route_length(route) == problem.route_length(route)
     assert again.route_length(route) != again.route_length(route[::-1])
+
+
+def _replan_body(wind: dict | None, battery_left_wh: float | None = None) -> dict:
+    from pathlib import Path
+
+    examples = Path(__file__).resolve().parents[2] / "docs" / "examples"
+    body = json.loads((examples / "replan-layout.json").read_text())
+    body["previous_plan"] = json.loads((examples / "replan-plan.json").read_text())
+    body["fleet_state"] = json.loads((examples / "replan-state.json").read_text())
+    if battery_left_wh is not None:
+        body["fleet_state"][0]["battery_left_wh"] = battery_left_wh
+    return body if wind is None else body | {"wind": wind}
+
+
+def test_a_replan_in_a_new_wind_costs_the_remaining_legs_in_it() -> None:
+    from uavwpt.recount import recount
+
+    still = plan_of(_replan_body(None))
+    body = _replan_body({"speed_mps": 9.0, "from_deg": 200.0})
+    windy = plan_of(body)
+    assert windy.summary.feasible and not windy.unassigned
+    assert windy.summary.total_energy_wh > still.summary.total_energy_wh
+    flying = [r for r in windy.routes if r.status == "flying"]
+    assert flying and all(s.ground_speed_mps for r in flying for s in r.steps[:-1])
+    found = recount(parse_layout(body).model_dump(mode="json"), json.loads(windy.model_dump_json()))
+    assert found.feasible, found.problems[:3]
+
+
+def test_a_flying_pack_is_checked_against_the_new_wind() -> None:
+    wind = {"speed_mps": 9.0, "from_deg": 200.0}
+    home = next(r for r in plan_of(_replan_body(wind)).routes if r.uav == 0)
+    need_wh = home.energy_j.total / 3600.0
+    # a pack short of that: in the wind it sheds a hover point and still lands
+    short = plan_of(_replan_body(wind, battery_left_wh=need_wh * 0.9))
+    assert short.summary.feasible and not short.unassigned
+    mine = next(r for r in short.routes if r.uav == 0)
+    assert len(mine.hover_point_ids) < len(home.hover_point_ids)
+    assert mine.battery_used <= 1.0
+    # one that cannot bring it home into the wind is a battery violation, not a silent plan
+    empty = plan_of(_replan_body(wind, battery_left_wh=need_wh * 0.2))
+    assert [v.kind for v in empty.summary.violations] == ["battery"]
+    assert empty.summary.violations[0].subject == "uav 0"
