@@ -2,7 +2,9 @@
 
 Plain-Python arithmetic straight from docs/model.md, sharing no code with the solvers, so that
 a benchmark's "feasible" does not rest on the evaluator it is checking. No-fly zones are
-checked with shapely's own distance (the solvers' segment test is not used).
+checked with shapely's own distance (the solvers' segment test is not used). In a wind, or
+with a power curve, every leg is flown again in the request's wind with this module's own
+airspeed search (docs/wind.md, "The recount").
 """
 
 from __future__ import annotations
@@ -10,10 +12,16 @@ from __future__ import annotations
 import itertools
 import math
 from collections import Counter, defaultdict
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
 import shapely
+from pyproj import Transformer
+from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator, PchipInterpolator
+from scipy.optimize import minimize_scalar
+from scipy.spatial import QhullError
 
 DEFAULT_MARGIN_M = 10.0  # airspace.margin_m when the request gives none
 # its own constant, as the rest: the recount shares no code with the planner (uavwpt.units)
@@ -89,7 +97,11 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
         h: r.get("uav_type", "default") for r in plan["routes"] for h in r["hover_point_ids"]
     }
     out.problems += _coverage_problems(plan, types, iotds)
-    hover_energy = _hover_energies(request, plan, hovers, types, serving, iotds, rel, out.problems)
+    air, air_problems = _request_air(request, plan, types)
+    out.problems += air_problems + _summary_wind_problems(request, plan)
+    hover_energy = _hover_energies(
+        request, plan, hovers, types, serving, iotds, rel, out.problems, air
+    )
     out.problems += _visit_problems(plan, hovers)
     zones, zone_problems = _zone_shapes(request, plan, types)
     out.problems += zone_problems
@@ -101,11 +113,13 @@ def recount(request: dict[str, Any], plan: dict[str, Any], rel: float = 1e-6) ->
                 out.problems.append(
                     f"hover point {hid} lies within {margin:g} m of zone {z['id']!r}"
                 )
-    seen = _Seen(request, rel, depot_xy, iotds, hovers, hover_energy, zones, margin)
+    seen = _Seen(request, rel, depot_xy, iotds, hovers, hover_energy, zones, margin, air)
     for r in plan["routes"]:
         kind = types.get(r.get("uav_type", "default"))
         if kind is not None:
             _recount_route(out, r, kind, seen)
+    if air is not None:
+        out.problems += _grounded_problems(plan, types, air)
     out.problems += schedule_problems(request, plan, rel)
     return out
 
@@ -145,11 +159,16 @@ def _coverage_problems(plan: dict[str, Any], types: dict[str, dict], iotds: dict
     return problems
 
 
-def _hover_uav(types: dict[str, dict], serving: dict, hid: Any, hover: dict) -> dict:
-    """The UAV of the type that serves a hover point (unvisited: the type the plan names,
-    else the first type)."""
+def _hover_type(types: dict[str, dict], serving: dict, hid: Any, hover: dict) -> str:
+    """The type that serves a hover point (unvisited: the type the plan names, else the
+    first type)."""
     kind = serving.get(hid, hover.get("uav_type"))
-    return types[kind]["uav"] if kind in types else next(iter(types.values()))["uav"]
+    return kind if kind in types else next(iter(types))
+
+
+def _hover_uav(types: dict[str, dict], serving: dict, hid: Any, hover: dict) -> dict:
+    """The UAV of the type that serves a hover point."""
+    return types[_hover_type(types, serving, hid, hover)]["uav"]
 
 
 def _hover_energies(
@@ -161,10 +180,12 @@ def _hover_energies(
     iotds: dict,
     rel: float,
     problems: list[str],
+    air: _Air | None = None,
 ) -> dict[Any, float]:
-    """Each hover point's energy, recounted from its charge and collect times; into
-    `problems`: an IoTD that uploads less than its data, a hover energy the plan gets
-    wrong. A hover point served before a re-plan keeps the energy the plan says."""
+    """Each hover point's energy, recounted from its charge and collect times (in a wind or
+    on a curve with its type's hover power there); into `problems`: an IoTD that uploads
+    less than its data, a hover energy the plan gets wrong. A hover point served before a
+    re-plan keeps the energy the plan says."""
     ch = request["channel"]
     noise = 10 ** (ch["noise_dbw"] / 10)
     alloc = {a["iotd_id"]: a for a in plan["allocations"]}
@@ -173,7 +194,9 @@ def _hover_energies(
         if h.get("served_before"):  # a re-plan: served by the previous plan, as it said
             hover_energy[hid] = h["energy_j"]
             continue
-        uav = _hover_uav(types, serving, hid, h)
+        kind = _hover_type(types, serving, hid, h)
+        uav = types[kind]["uav"]
+        hover_w = uav["hover_power_w"] if air is None else air.curves[kind].hover_w
         t_e, t_c_max = h["charge_s"], 0.0
         for iid in h["iotd_ids"]:
             d, a = iotds[iid], alloc[iid]
@@ -184,7 +207,7 @@ def _hover_energies(
             if bits < d["data_mb"] * 8e6 * (1 - rel):
                 problems.append(f"IoTD {iid} uploads {bits:.0f} of {d['data_mb'] * 8e6:.0f} bits")
             t_c_max = max(t_c_max, t_c)
-        e = (uav["hover_power_w"] + uav["transmit_power_w"]) * t_e + uav["hover_power_w"] * t_c_max
+        e = (hover_w + uav["transmit_power_w"]) * t_e + hover_w * t_c_max
         hover_energy[hid] = e
         if abs(e - h["energy_j"]) > rel * max(1.0, e):
             problems.append(f"hover {hid}: energy {h['energy_j']} J, recounted {e} J")
@@ -205,7 +228,8 @@ def _visit_problems(plan: dict[str, Any], hovers: dict) -> list[str]:
 @dataclass
 class _Seen:
     """What the routes are recounted against: the request, the positions, the recounted
-    hover energies and the zones with their margin."""
+    hover energies, the zones with their margin and the air (None: still air, constant
+    power)."""
 
     request: dict[str, Any]
     rel: float
@@ -215,6 +239,7 @@ class _Seen:
     hover_energy: dict
     zones: list[dict]
     margin: float
+    air: _Air | None = None
 
 
 def _recount_route(out: Recount, r: dict, kind: dict, seen: _Seen) -> None:
@@ -235,9 +260,13 @@ def _recount_route(out: Recount, r: dict, kind: dict, seen: _Seen) -> None:
     pts.append(home)
     legs, bad_steps = _flown_legs(r, pts)
     length = sum(math.dist(a, b) for leg in legs for a, b in itertools.pairwise(leg))
-    energy = uav["flight_power_w"] * length / uav["speed_mps"] + sum(
-        seen.hover_energy[h] for h in r["hover_point_ids"]
-    )
+    hover_j = sum(seen.hover_energy[h] for h in r["hover_point_ids"])
+    flown = _fly_route(legs, seen.air, r)
+    if flown is None:
+        energy = uav["flight_power_w"] * length / uav["speed_mps"] + hover_j
+    else:
+        energy = sum(f.joules for f in flown) + hover_j
+        out.problems += _wind_route_problems(r, flown, hover_j, seen.rel)
     data = sum(iotds[i]["data_mb"] for h in r["hover_point_ids"] for i in hovers[h]["iotd_ids"])
     out.total_length_m += length
     out.total_energy_j += energy
@@ -260,8 +289,11 @@ def _recount_route(out: Recount, r: dict, kind: dict, seen: _Seen) -> None:
         out.problems.append(bad_steps)
     elif "steps" in r:
         out.problems += _recount_steps(
-            r, legs, hovers, seen.hover_energy, iotds, uav, seen.rel, start
+            r, legs, hovers, seen.hover_energy, iotds, uav, seen.rel, start, flown
         )
+        if flown is not None and seen.air is not None:
+            curve = seen.air.curves[r.get("uav_type", "default")]
+            out.problems += _step_air_problems(r, flown, curve, seen.rel)
 
 
 @dataclass
@@ -455,10 +487,12 @@ def _recount_steps(
     uav: dict,
     rel: float,
     start: _Start | None = None,
+    flown: list[_Leg] | None = None,
 ) -> list[str]:
     """The route's timeline, step by step: positions, times, distance, energy, battery and
     data on board, recounted from the legs (through their via steps) and the hover points.
-    A via step is a bend in flight: no hold, no hover point."""
+    A via step is a bend in flight: no hold, no hover point. flown: each pair of
+    consecutive steps flown in the wind (None: at the UAV's speed and flight power)."""
     steps = route["steps"]
     ids = iter(route["hover_point_ids"])
     where = [legs[0][0], *(p for leg in legs for p in leg[1:])]  # one per step
@@ -471,8 +505,12 @@ def _recount_steps(
         if j > 0:
             leg = math.dist(where[j - 1], here)
             dist += leg
-            t += leg / uav["speed_mps"]
-            energy += uav["flight_power_w"] * leg / uav["speed_mps"]
+            if flown is None:
+                t += leg / uav["speed_mps"]
+                energy += uav["flight_power_w"] * leg / uav["speed_mps"]
+            else:
+                t += flown[j - 1].seconds
+                energy += flown[j - 1].joules
         arrival = t
         if step["type"] == "hover":
             hid = next(ids)
@@ -508,6 +546,338 @@ def _recount_steps(
                     f"UAV {route['uav']} step {j}: {key} {step[key]}, recounted {value}"
                 )
     return problems
+
+
+# Wind: the request's wind in the plan's frame, each type's power curve, and every straight
+# piece of a route flown in it by the airspeed this module finds (docs/wind.md).
+
+PIECE_M = 50.0  # a leg in a field is flown in pieces of at most this length
+NORTH_STEP_DEG = 1e-4  # the latitude step either side of a field point that finds its north
+AIRSPEED_GRID = 257  # airspeeds tried across the allowed range before the bounded search
+HEADING_TOL_DEG = 1e-6
+ROTARY_WING = {  # Zeng 2019 eq. 12 as the schema's defaults give it
+    "blade_profile_w": 79.86,
+    "induced_w": 88.63,
+    "tip_speed_mps": 120.0,
+    "mean_induced_velocity_mps": 4.03,
+    "fuselage_drag_ratio": 0.6,
+    "air_density": 1.225,
+    "rotor_solidity": 0.05,
+    "rotor_disc_area_m2": 0.503,
+    "min_airspeed_mps": 0.0,
+    "max_airspeed_mps": 30.0,
+}
+
+
+@dataclass(frozen=True)
+class Curve:
+    """A UAV type's flight power against airspeed (W), the airspeeds it may fly, lo to hi,
+    and its hover power in the request's wind."""
+
+    lo: float
+    hi: float
+    power_w: Callable[[Any], Any]
+    hover_w: float = math.nan
+
+
+def power_curve(uav: dict, hover_speed_mps: float = 0.0) -> Curve:
+    """The curve of a UAV's `power_model` (constant: flight_power_w at speed_mps only), with
+    its hover power in a wind of hover_speed_mps: the constant model's hover_power_w, a
+    curve's power at that airspeed (inf above its fastest: it cannot hold)."""
+    spec = uav.get("power_model") or {"kind": "constant"}
+    if spec["kind"] == "constant":
+        flight_w = uav["flight_power_w"]
+        speed = uav["speed_mps"]
+        return Curve(speed, speed, lambda v: flight_w + 0.0 * v, uav["hover_power_w"])
+    if spec["kind"] == "rotary_wing":
+        c = {**ROTARY_WING, **spec}
+        power, lo, hi = _rotary_wing(c), c["min_airspeed_mps"], c["max_airspeed_mps"]
+    else:
+        power = PchipInterpolator(spec["airspeed_mps"], spec["power_w"])
+        lo, hi = spec["airspeed_mps"][0], spec["airspeed_mps"][-1]
+    hover_w = float(power(hover_speed_mps)) if hover_speed_mps <= hi else math.inf
+    return Curve(lo, hi, power, hover_w)
+
+
+def _rotary_wing(c: dict) -> Callable[[Any], Any]:
+    """P(V) = P0 (1 + 3 V^2 / U^2) + Pi (sqrt(1 + x^2) - x)^(1/2) + d0 rho s A V^3 / 2 with
+    x = V^2 / (2 v0^2); the induced term as Pi (1 / (sqrt(1 + x^2) + x))^(1/2)."""
+    p0, pi, tip = c["blade_profile_w"], c["induced_w"], c["tip_speed_mps"]
+    v0 = c["mean_induced_velocity_mps"]
+    drag = (
+        c["fuselage_drag_ratio"]
+        * c["air_density"]
+        * c["rotor_solidity"]
+        * c["rotor_disc_area_m2"]
+        / 2
+    )
+
+    def power(v: Any) -> Any:
+        v = np.asarray(v, dtype=float)
+        x = v * v / (2 * v0 * v0)
+        induced = pi * np.sqrt(1 / (np.sqrt(1 + x * x) + x))
+        return p0 * (1 + 3 * v * v / (tip * tip)) + induced + drag * v**3
+
+    return power
+
+
+def cheapest_airspeed(curve: Curve, w_par: float, w_perp: float) -> float:
+    """The airspeed a piece is flown at in a wind w_par along its track and w_perp across:
+    of those allowed with V_a > |w_perp| and a ground speed above 0, the one that costs the
+    least per metre over the ground, P(V_a) / (sqrt(V_a^2 - w_perp^2) + w_par); nan when
+    none flies it. Searched over s = sqrt(V_a^2 - w_perp^2), where the cost is smooth."""
+    cross = abs(w_perp)
+    if curve.hi <= cross:
+        return math.nan
+    s_hi = math.sqrt(curve.hi**2 - cross**2)
+    if s_hi + w_par <= 0:
+        return math.nan
+    if curve.lo >= curve.hi:
+        return curve.hi
+    s_lo = max(math.sqrt(max(curve.lo**2 - cross**2, 0.0)), -w_par)
+
+    def cost(s: Any) -> Any:
+        ground = np.asarray(s, dtype=float) + w_par
+        power = curve.power_w(np.sqrt(np.square(s) + cross * cross))
+        return np.where(ground > 0, power / np.where(ground > 0, ground, 1.0), math.inf)
+
+    s = _least(cost, s_lo, s_hi)
+    return math.sqrt(s * s + cross * cross)
+
+
+def _least(cost: Callable[[Any], Any], lo: float, hi: float) -> float:
+    """Where cost is least on [lo, hi]: the best of a grid's points and of a bounded Brent
+    search between the neighbours of each grid point no dearer than they are."""
+    grid = np.linspace(lo, hi, AIRSPEED_GRID)
+    g = cost(grid)
+    best = int(np.argmin(g))
+    best_s, best_cost = float(grid[best]), float(g[best])
+    padded = np.concatenate([[math.inf], g, [math.inf]])
+    dips = np.flatnonzero(np.isfinite(g) & (g <= padded[:-2]) & (g <= padded[2:]))
+    for i in dips[np.argsort(g[dips])][:8]:
+        found = minimize_scalar(
+            lambda s: float(cost(s)),
+            bounds=(grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]),
+            method="bounded",
+            options={"xatol": 1e-12},
+        )
+        if found.fun < best_cost:
+            best_s, best_cost = float(found.x), float(found.fun)
+    return best_s
+
+
+@dataclass
+class _Air:
+    """The request's wind in the plan's frame (a constant (u, v), or a field's linear
+    interpolator, None where the points are on one line, and its nearest point's wind),
+    the wind speed a hover holds against, the strongest wind, and each type's curve."""
+
+    uv: Point = (0.0, 0.0)
+    interpolators: tuple[Any, Any] | None = None
+    hover_speed_mps: float = 0.0
+    strongest_mps: float = 0.0
+    curves: dict[str, Curve] = field(default_factory=dict)
+
+    def at(self, xy: np.ndarray) -> np.ndarray:
+        """The wind (u, v) at each of the points, (m, 2)."""
+        if self.interpolators is None:
+            return np.tile(np.asarray(self.uv, dtype=float), (len(xy), 1))
+        linear, nearest = self.interpolators
+        inside = np.full(xy.shape, math.nan) if linear is None else linear(xy)
+        return np.where(np.isnan(inside), nearest(xy), inside)
+
+
+def _request_air(
+    request: dict[str, Any], plan: dict[str, Any], types: dict[str, dict]
+) -> tuple[_Air | None, list[str]]:
+    """The air the plan is recounted in, and what keeps it from being read; None in still
+    air with every type on the constant model (the figures of docs/model.md)."""
+    wind = request.get("wind")
+    kinds = [(k["uav"].get("power_model") or {}).get("kind", "constant") for k in types.values()]
+    if wind is None and all(k == "constant" for k in kinds):
+        return None, []
+    air, problems = _Air(), list[str]()
+    if wind is not None and wind.get("points") is not None:
+        air.interpolators, speeds, problems = _field(wind["points"], plan)
+        air.hover_speed_mps, air.strongest_mps = float(np.mean(speeds)), float(np.max(speeds))
+    elif wind is not None and wind.get("speed_mps") is not None:
+        speed, rad = wind["speed_mps"], math.radians(wind["from_deg"])
+        air.uv = (-speed * math.sin(rad), -speed * math.cos(rad))
+        air.hover_speed_mps = air.strongest_mps = speed
+    elif wind is not None:
+        air.uv = (wind["u_mps"], wind["v_mps"])
+        air.hover_speed_mps = air.strongest_mps = math.hypot(*air.uv)
+    air.curves = {name: power_curve(k["uav"], air.hover_speed_mps) for name, k in types.items()}
+    return air, problems
+
+
+def _field(points: list[dict], plan: dict[str, Any]) -> tuple[Any, np.ndarray, list[str]]:
+    """A field's interpolators in the plan's frame (lat/lon points projected and their
+    winds turned into it), each point's wind speed, and what is wrong with it."""
+    uv = np.array([[p["u_mps"], p["v_mps"]] for p in points], dtype=float)
+    speeds = np.hypot(uv[:, 0], uv[:, 1])
+    problems = []
+    if points[0].get("lat") is None:
+        xy = np.array([[p["x"], p["y"]] for p in points], dtype=float)
+    else:
+        crs = ((plan.get("summary") or {}).get("frame") or {}).get("crs")
+        if crs is None:
+            return None, speeds, ["the wind's points are in lat/lon, the plan has no frame crs"]
+        xy, uv = _into_frame(points, uv, crs)
+    try:
+        linear = LinearNDInterpolator(xy, uv)
+    except QhullError:
+        linear = None
+        problems.append("the wind's points lie on one line: no field over them")
+    return (linear, NearestNDInterpolator(xy, uv)), speeds, problems
+
+
+def _into_frame(points: list[dict], uv: np.ndarray, crs: str) -> tuple[np.ndarray, np.ndarray]:
+    """Lat/lon points projected into the frame, their (east, north) winds as the frame's
+    (x, y): north at a point from the projections of NORTH_STEP_DEG south and north of it,
+    east that turned 90 degrees clockwise."""
+    to_frame = Transformer.from_crs("EPSG:4326", crs, always_xy=True)
+    lat = np.array([p["lat"] for p in points], dtype=float)
+    lon = np.array([p["lon"] for p in points], dtype=float)
+    x, y = to_frame.transform(lon, lat)
+    xs, ys = to_frame.transform(lon, np.maximum(lat - NORTH_STEP_DEG, -90.0))
+    xn, yn = to_frame.transform(lon, np.minimum(lat + NORTH_STEP_DEG, 90.0))
+    north = np.column_stack([np.asarray(xn) - xs, np.asarray(yn) - ys])
+    north /= np.hypot(north[:, 0], north[:, 1])[:, None]
+    east = np.column_stack([north[:, 1], -north[:, 0]])
+    return np.column_stack([x, y]), uv[:, :1] * east + uv[:, 1:] * north
+
+
+@dataclass(frozen=True)
+class _Leg:
+    """A straight piece of a route flown in the wind: its length, joules, seconds, airspeed
+    (mean over its time) and heading (the mean air velocity's direction, degrees clockwise
+    from +y); inf joules and seconds where it cannot be flown, airspeed and heading nan
+    then and for a length of 0."""
+
+    length_m: float
+    joules: float
+    seconds: float
+    airspeed_mps: float = math.nan
+    heading_deg: float = math.nan
+
+    @property
+    def flyable(self) -> bool:
+        return math.isfinite(self.seconds)
+
+
+def fly(a: Point, b: Point, air: _Air, curve: Curve) -> _Leg:
+    """The straight piece a -> b, in a field cut into ceil(length / PIECE_M) equal parts
+    each flown in the wind at its middle (one part in a constant wind): the UAV crabs, its
+    ground speed sqrt(V_a^2 - w_perp^2) + w_par, P(V_a) joules a second."""
+    length = math.dist(a, b)
+    if length == 0:
+        return _Leg(0.0, 0.0, 0.0)
+    m = math.ceil(length / PIECE_M) if air.interpolators is not None else 1
+    t = ((b[0] - a[0]) / length, (b[1] - a[1]) / length)
+    n = (-t[1], t[0])  # t turned 90 degrees to the left
+    middle = (np.arange(m) + 0.5) / m
+    winds = air.at(np.column_stack([a[0] + middle * (b[0] - a[0]), a[1] + middle * (b[1] - a[1])]))
+    joules = seconds = flown_m = 0.0
+    along = across = 0.0  # the air velocity's parts along t and n, times the seconds
+    for u, v in winds:
+        w_par, w_perp = u * t[0] + v * t[1], u * n[0] + v * n[1]
+        airspeed = cheapest_airspeed(curve, w_par, w_perp)
+        if math.isnan(airspeed):
+            return _Leg(length, math.inf, math.inf)
+        s = math.sqrt(airspeed**2 - w_perp**2)
+        piece_s = length / m / (s + w_par)
+        joules += float(curve.power_w(airspeed)) * piece_s
+        seconds += piece_s
+        flown_m += airspeed * piece_s
+        along += s * piece_s
+        across -= w_perp * piece_s
+    east, north = along * t[0] + across * n[0], along * t[1] + across * n[1]
+    heading = math.degrees(math.atan2(east, north)) % 360.0
+    return _Leg(length, joules, seconds, flown_m / seconds, 0.0 if heading >= 360 else heading)
+
+
+def _fly_route(legs: list[list[Point]], air: _Air | None, route: dict) -> list[_Leg] | None:
+    """Each straight piece of the route's legs flown in the air, in order (one per pair of
+    consecutive steps); None in still air on the constant model."""
+    if air is None:
+        return None
+    curve = air.curves[route.get("uav_type", "default")]
+    return [fly(a, b, air, curve) for leg in legs for a, b in itertools.pairwise(leg)]
+
+
+def _wind_route_problems(r: dict, flown: list[_Leg], hover_j: float, rel: float) -> list[str]:
+    """A leg no allowed airspeed flies, and the route's flight seconds, flight joules and
+    total joules where they differ from its legs flown in the wind."""
+    problems = [
+        f"UAV {r['uav']} leg {j}: no allowed airspeed flies it in the wind"
+        for j, leg in enumerate(flown)
+        if not leg.flyable
+    ]
+    flight_j = sum(leg.joules for leg in flown)
+    told = r.get("energy_j") or {}
+    for what, said, want in (
+        ("flight_s", r.get("flight_s"), sum(leg.seconds for leg in flown)),
+        ("energy_j.flight", told.get("flight"), flight_j),
+        ("energy_j.total", told.get("total"), flight_j + hover_j),
+    ):
+        if said is not None and not _near(said, want, rel):
+            problems.append(f"UAV {r['uav']}: {what} {said}, recounted {want}")
+    return problems
+
+
+def _step_air_problems(r: dict, flown: list[_Leg], curve: Curve, rel: float) -> list[str]:
+    """Each step's leg (the one leaving it): its airspeed outside the type's range, its
+    ground speed and heading unlike the recount's."""
+    problems = []
+    for j, (step, leg) in enumerate(zip(r["steps"], flown, strict=False)):
+        if leg.length_m == 0 or not leg.flyable:
+            continue
+        where = f"UAV {r['uav']} step {j}"
+        said = step.get("airspeed_mps")
+        if said is not None and not (
+            curve.lo - rel * max(1.0, curve.lo) <= said <= curve.hi + rel * max(1.0, curve.hi)
+        ):
+            problems.append(f"{where}: airspeed_mps {said}, outside {curve.lo}..{curve.hi}")
+        said = step.get("ground_speed_mps")
+        if said is not None and not _near(said, leg.length_m / leg.seconds, rel):
+            problems.append(
+                f"{where}: ground_speed_mps {said}, recounted {leg.length_m / leg.seconds}"
+            )
+        said = step.get("heading_deg")
+        if said is not None and abs((said - leg.heading_deg + 180) % 360 - 180) > HEADING_TOL_DEG:
+            problems.append(f"{where}: heading_deg {said}, recounted {leg.heading_deg}")
+    return problems
+
+
+def _grounded_problems(plan: dict[str, Any], types: dict[str, dict], air: _Air) -> list[str]:
+    """A route of a type whose max_wind_mps the wind (its strongest point) is over."""
+    problems = []
+    for r in plan["routes"]:
+        name = r.get("uav_type", "default")
+        limit = types[name]["uav"].get("max_wind_mps") if name in types else None
+        if limit is not None and air.strongest_mps > limit:
+            problems.append(
+                f"UAV {r['uav']}: type {name} flies in winds up to {limit:g} m/s, "
+                f"the wind is {air.strongest_mps:g} m/s"
+            )
+    return problems
+
+
+def _summary_wind_problems(request: dict[str, Any], plan: dict[str, Any]) -> list[str]:
+    """summary.wind unlike the request's wind (its fields given, nulls left out)."""
+    said = _given((plan.get("summary") or {}).get("wind"))
+    want = _given(request.get("wind"))
+    return [] if said == want else [f"summary.wind {said}, the request's wind {want}"]
+
+
+def _given(value: Any) -> Any:
+    """A JSON value with its null fields left out, at every depth."""
+    if isinstance(value, dict):
+        return {k: _given(v) for k, v in value.items() if v is not None}
+    if isinstance(value, list):
+        return [_given(v) for v in value]
+    return value
 
 
 # The schedule: every route flown once as a sortie of an airframe of its type,
