@@ -626,6 +626,19 @@ paths:
                                 - type: 'null'
                                 description: take-off, s from the mission's start
                                 title: Start S
+                              airspeeds_mps:
+                                anyOf:
+                                - items:
+                                    anyOf:
+                                    - type: number
+                                    - type: 'null'
+                                  type: array
+                                - type: 'null'
+                                description: each leg's airspeed, m/s, in the order
+                                  of the line's steps (the leg that leaves each step;
+                                  null where unknown); only when the plan's steps
+                                  carry airspeeds
+                                title: Airspeeds Mps
                             required:
                             - uav
                             - uav_type
@@ -1074,6 +1087,19 @@ paths:
                                 - type: 'null'
                                 description: take-off, s from the mission's start
                                 title: Start S
+                              airspeeds_mps:
+                                anyOf:
+                                - items:
+                                    anyOf:
+                                    - type: number
+                                    - type: 'null'
+                                  type: array
+                                - type: 'null'
+                                description: each leg's airspeed, m/s, in the order
+                                  of the line's steps (the leg that leaves each step;
+                                  null where unknown); only when the plan's steps
+                                  carry airspeeds
+                                title: Airspeeds Mps
                             required:
                             - uav
                             - uav_type
@@ -1932,6 +1958,19 @@ paths:
                                 - type: 'null'
                                 description: take-off, s from the mission's start
                                 title: Start S
+                              airspeeds_mps:
+                                anyOf:
+                                - items:
+                                    anyOf:
+                                    - type: number
+                                    - type: 'null'
+                                  type: array
+                                - type: 'null'
+                                description: each leg's airspeed, m/s, in the order
+                                  of the line's steps (the leg that leaves each step;
+                                  null where unknown); only when the plan's steps
+                                  carry airspeeds
+                                title: Airspeeds Mps
                             required:
                             - uav
                             - uav_type
@@ -2382,6 +2421,19 @@ paths:
                                 - type: 'null'
                                 description: take-off, s from the mission's start
                                 title: Start S
+                              airspeeds_mps:
+                                anyOf:
+                                - items:
+                                    anyOf:
+                                    - type: number
+                                    - type: 'null'
+                                  type: array
+                                - type: 'null'
+                                description: each leg's airspeed, m/s, in the order
+                                  of the line's steps (the leg that leaves each step;
+                                  null where unknown); only when the plan's steps
+                                  carry airspeeds
+                                title: Airspeeds Mps
                             required:
                             - uav
                             - uav_type
@@ -2868,6 +2920,19 @@ paths:
                                 - type: 'null'
                                 title: Start S
                                 description: take-off, s from the mission's start
+                              airspeeds_mps:
+                                anyOf:
+                                - items:
+                                    anyOf:
+                                    - type: number
+                                    - type: 'null'
+                                  type: array
+                                - type: 'null'
+                                title: Airspeeds Mps
+                                description: each leg's airspeed, m/s, in the order
+                                  of the line's steps (the leg that leaves each step;
+                                  null where unknown); only when the plan's steps
+                                  carry airspeeds
                             type: object
                             required:
                             - uav
