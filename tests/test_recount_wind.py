@@ -3,7 +3,8 @@ figures are worked out here from the case's own arithmetic (a headwind's P^F / (
 crosswind's P^F / sqrt(v^2 - w^2), a fine grid search for a curve's airspeed, a linear
 field summed over 50 m pieces, a lat/lon point's wind turned by pyproj's meridian
 convergence), the recount finds them right, and finds a wrong energy, a wrong arrival, an
-airspeed over the maximum, a route of a grounded type and a still-air figure in a wind."""
+airspeed over the maximum, a route of a grounded type and a still-air figure in a wind. The
+pipeline's plans in a wind and in a lat/lon field recount clean."""
 
 from __future__ import annotations
 
@@ -22,6 +23,9 @@ from scipy.interpolate import PchipInterpolator
 
 from uavwpt.recount import cheapest_airspeed, power_curve, recount
 from uavwpt.schema.request import parse_layout
+from uavwpt.solvers.generate import generate_layout
+from uavwpt.solvers.geo.frame import LocalFrame, placed
+from uavwpt.solvers.pipeline import plan_layout
 
 Point = tuple[float, float]
 J_PER_WH = 3600.0
@@ -457,3 +461,39 @@ def test_a_summary_wind_unlike_the_requests_is_reported(rotary_plan):
     req, plan = rotary_plan
     plan["summary"]["wind"] = {"speed_mps": 6.0, "from_deg": 20.0}
     assert any(p.startswith("summary.wind") for p in problems(req, plan))
+
+
+def _planned_in_wind(geographic: bool) -> tuple[dict, dict, dict]:
+    """60 IoTDs planned by the pipeline for a rotary-wing type: in a 6 m/s wind, or (in
+    lat/lon) in a field of points given in lat/lon; the request, its plan, and the request
+    without its wind."""
+    body = json.loads(generate_layout(60, 12, seed=3).model_dump_json())
+    body["uav"] = {"power_model": ROTARY}
+    body["wind"] = {"speed_mps": 6.0, "from_deg": 250.0}
+    if geographic:
+        frame = LocalFrame(59.9, 10.7)
+        body = placed(body, frame)
+        rng = np.random.default_rng(1)
+        places = rng.uniform(-600.0, 600.0, (12, 2))
+        lat, lon = frame.to_latlon(places[:, 0], places[:, 1])
+        winds = rng.normal(0.0, 4.0, (12, 2))
+        body["wind"] = {
+            "points": [
+                {"lat": float(a), "lon": float(o), "u_mps": float(u), "v_mps": float(v)}
+                for a, o, (u, v) in zip(lat, lon, winds, strict=True)
+            ]
+        }
+    req = parse_layout(body)
+    plan = json.loads(plan_layout(req, time_limit_s=1.0).model_dump_json())
+    still = json.loads(parse_layout({**body, "wind": None}).model_dump_json())
+    return json.loads(req.model_dump_json()), plan, still
+
+
+@pytest.mark.parametrize("geographic", [False, True])
+def test_the_pipelines_plan_in_wind_recounts_clean(geographic):
+    req, plan, still = _planned_in_wind(geographic)
+    steps = [s for r in plan["routes"] for s in r["steps"]]
+    assert sum(s["airspeed_mps"] is not None for s in steps) >= 10
+    assert plan["summary"]["feasible"] and problems(req, plan) == []
+    said = problems(still, plan)  # the same plan recounted in still air
+    assert any("energy_j.flight" in p for p in said) and any("summary.wind" in p for p in said)

@@ -20,7 +20,7 @@ import numpy as np
 import shapely
 from pyproj import Transformer
 from scipy.interpolate import LinearNDInterpolator, NearestNDInterpolator, PchipInterpolator
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq
 from scipy.spatial import QhullError
 
 DEFAULT_MARGIN_M = 10.0  # airspace.margin_m when the request gives none
@@ -571,12 +571,13 @@ ROTARY_WING = {  # Zeng 2019 eq. 12 as the schema's defaults give it
 
 @dataclass(frozen=True)
 class Curve:
-    """A UAV type's flight power against airspeed (W), the airspeeds it may fly, lo to hi,
-    and its hover power in the request's wind."""
+    """A UAV type's flight power against airspeed (W) and its slope (W per m/s), the
+    airspeeds it may fly, lo to hi, and its hover power in the request's wind."""
 
     lo: float
     hi: float
     power_w: Callable[[Any], Any]
+    slope_w: Callable[[Any], Any]
     hover_w: float = math.nan
 
 
@@ -588,20 +589,22 @@ def power_curve(uav: dict, hover_speed_mps: float = 0.0) -> Curve:
     if spec["kind"] == "constant":
         flight_w = uav["flight_power_w"]
         speed = uav["speed_mps"]
-        return Curve(speed, speed, lambda v: flight_w + 0.0 * v, uav["hover_power_w"])
+        flat = (lambda v: flight_w + 0.0 * v, lambda v: 0.0 * v)
+        return Curve(speed, speed, *flat, uav["hover_power_w"])
     if spec["kind"] == "rotary_wing":
         c = {**ROTARY_WING, **spec}
-        power, lo, hi = _rotary_wing(c), c["min_airspeed_mps"], c["max_airspeed_mps"]
+        (power, slope), lo, hi = _rotary_wing(c), c["min_airspeed_mps"], c["max_airspeed_mps"]
     else:
         power = PchipInterpolator(spec["airspeed_mps"], spec["power_w"])
+        slope = power.derivative()
         lo, hi = spec["airspeed_mps"][0], spec["airspeed_mps"][-1]
     hover_w = float(power(hover_speed_mps)) if hover_speed_mps <= hi else math.inf
-    return Curve(lo, hi, power, hover_w)
+    return Curve(lo, hi, power, slope, hover_w)
 
 
-def _rotary_wing(c: dict) -> Callable[[Any], Any]:
+def _rotary_wing(c: dict) -> tuple[Callable[[Any], Any], Callable[[Any], Any]]:
     """P(V) = P0 (1 + 3 V^2 / U^2) + Pi (sqrt(1 + x^2) - x)^(1/2) + d0 rho s A V^3 / 2 with
-    x = V^2 / (2 v0^2); the induced term as Pi (1 / (sqrt(1 + x^2) + x))^(1/2)."""
+    x = V^2 / (2 v0^2), the induced term as Pi (1 / (sqrt(1 + x^2) + x))^(1/2); and dP/dV."""
     p0, pi, tip = c["blade_profile_w"], c["induced_w"], c["tip_speed_mps"]
     v0 = c["mean_induced_velocity_mps"]
     drag = (
@@ -618,7 +621,14 @@ def _rotary_wing(c: dict) -> Callable[[Any], Any]:
         induced = pi * np.sqrt(1 / (np.sqrt(1 + x * x) + x))
         return p0 * (1 + 3 * v * v / (tip * tip)) + induced + drag * v**3
 
-    return power
+    def slope(v: Any) -> Any:
+        v = np.asarray(v, dtype=float)
+        x = v * v / (2 * v0 * v0)
+        root = np.sqrt(1 + x * x)
+        induced = -pi * np.sqrt(1 / (root + x)) * v / (2 * v0 * v0 * root)
+        return p0 * 6 * v / (tip * tip) + induced + 3 * drag * v * v
+
+    return power, slope
 
 
 def cheapest_airspeed(curve: Curve, w_par: float, w_perp: float) -> float:
@@ -641,13 +651,22 @@ def cheapest_airspeed(curve: Curve, w_par: float, w_perp: float) -> float:
         power = curve.power_w(np.sqrt(np.square(s) + cross * cross))
         return np.where(ground > 0, power / np.where(ground > 0, ground, 1.0), math.inf)
 
-    s = _least(cost, s_lo, s_hi)
+    def rising(s: float) -> float:
+        """The sign of d cost / ds: P'(V) (s / V) (s + w_par) - P(V)."""
+        v = math.sqrt(s * s + cross * cross)
+        dv = s / v if v > 0 else 1.0
+        return float(curve.slope_w(v)) * dv * (s + w_par) - float(curve.power_w(v))
+
+    s = _least(cost, rising, s_lo, s_hi)
     return math.sqrt(s * s + cross * cross)
 
 
-def _least(cost: Callable[[Any], Any], lo: float, hi: float) -> float:
-    """Where cost is least on [lo, hi]: the best of a grid's points and of a bounded Brent
-    search between the neighbours of each grid point no dearer than they are."""
+def _least(
+    cost: Callable[[Any], Any], rising: Callable[[float], float], lo: float, hi: float
+) -> float:
+    """Where cost is least on [lo, hi]: the best of a grid's points and of the points
+    between the neighbours of each grid point no dearer than they are where the cost's
+    slope (its sign: rising) turns from falling to rising (scipy's brentq)."""
     grid = np.linspace(lo, hi, AIRSPEED_GRID)
     g = cost(grid)
     best = int(np.argmin(g))
@@ -655,14 +674,12 @@ def _least(cost: Callable[[Any], Any], lo: float, hi: float) -> float:
     padded = np.concatenate([[math.inf], g, [math.inf]])
     dips = np.flatnonzero(np.isfinite(g) & (g <= padded[:-2]) & (g <= padded[2:]))
     for i in dips[np.argsort(g[dips])][:8]:
-        found = minimize_scalar(
-            lambda s: float(cost(s)),
-            bounds=(grid[max(i - 1, 0)], grid[min(i + 1, len(grid) - 1)]),
-            method="bounded",
-            options={"xatol": 1e-12},
-        )
-        if found.fun < best_cost:
-            best_s, best_cost = float(found.x), float(found.fun)
+        a, b = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, len(grid) - 1)])
+        if not rising(a) < 0 < rising(b):
+            continue  # the least is at an end of [lo, hi], a grid point
+        s = brentq(rising, a, b, xtol=1e-14)
+        if float(cost(s)) < best_cost:
+            best_s, best_cost = s, float(cost(s))
     return best_s
 
 
