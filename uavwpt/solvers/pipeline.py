@@ -202,6 +202,10 @@ def solve(
     hp, allocs, legs = _points_and_legs(layout, timings, progress)
     served = hp.labels >= 0
     nodes = np.flatnonzero(np.bincount(hp.labels[served], minlength=hp.xy.shape[0]) > 0)
+    t = time.perf_counter()
+    in_air = air_legs(layout, hp, legs)
+    if in_air is not None:
+        timings["wind"] = (time.perf_counter() - t) * 1e3
     problem = routing_problem(
         hp,
         layout,
@@ -209,7 +213,7 @@ def solve(
         nodes,
         legs,
         [a.charge_s + a.max_collect_s for a in allocs],
-        air_legs(layout, hp, legs),
+        in_air,
     )
     spec = planner_for(method or opts.method, problem.is_fleet, asked=opts.method is not None)
     t = time.perf_counter()

@@ -73,6 +73,7 @@ class WindField:
     xy: np.ndarray
     uv: np.ndarray
     _tri: Delaunay = field(init=False, repr=False, compare=False)
+    _locators: list = field(init=False, repr=False, compare=False, default_factory=list)
 
     def __post_init__(self) -> None:
         xy = np.array(self.xy, dtype=float, ndmin=2)
@@ -108,8 +109,16 @@ class WindField:
 
     def locator(self, extent: np.ndarray) -> Locator:
         """The kernels' buckets over the field's points and the points of `extent`
-        ((k, 2): where it will be asked); asked elsewhere a kernel scans every point."""
-        return build_locator(self.xy, self.uv, self._tri, np.asarray(extent, dtype=float))
+        ((k, 2): where it will be asked); asked elsewhere a kernel scans every point.
+        One built for a box that holds `extent` is used again."""
+        pts = np.asarray(extent, dtype=float).reshape(-1, 2)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        for box_lo, box_hi, found in self._locators:
+            if np.all(box_lo <= lo) and np.all(hi <= box_hi):
+                return found
+        made = build_locator(self.xy, self.uv, self._tri, pts)
+        self._locators.append((lo, hi, made))
+        return made
 
 
 Wind = ConstantWind | WindField
@@ -169,6 +178,22 @@ def _cell_nearest(xy: np.ndarray, grid: np.ndarray, shape: np.ndarray):
     return _csr([np.flatnonzero(row) for row in near <= bound * (1 + 1e-12) + 1e-9])
 
 
+def _barycentric(xy: np.ndarray, simplices: np.ndarray) -> np.ndarray:
+    """scipy's `Delaunay.transform` of each triangle ((t, 3, 2): the inverse of T, whose
+    columns are corner 0 and corner 1 less corner 2, then corner 2), by the closed form of a
+    2 x 2 inverse: scipy's own goes through LAPACK once a triangle, slow while other
+    threads hold the cores."""
+    c = xy[simplices]  # (t, 3, 2)
+    r = c[:, 2]
+    a, b = c[:, 0] - r, c[:, 1] - r  # T = [[a_x, b_x], [a_y, b_y]]
+    det = a[:, 0] * b[:, 1] - b[:, 0] * a[:, 1]
+    out = np.empty((len(simplices), 3, 2))
+    out[:, 0, 0], out[:, 0, 1] = b[:, 1] / det, -b[:, 0] / det
+    out[:, 1, 0], out[:, 1, 1] = -a[:, 1] / det, a[:, 0] / det
+    out[:, 2] = r
+    return out
+
+
 def build_locator(xy: np.ndarray, uv: np.ndarray, tri: Delaunay, extent: np.ndarray) -> Locator:
     simplices = np.ascontiguousarray(tri.simplices, dtype=np.int64)
     grid, shape = _grid(xy, extent, len(simplices))
@@ -178,7 +203,7 @@ def build_locator(xy: np.ndarray, uv: np.ndarray, tri: Delaunay, extent: np.ndar
         np.ascontiguousarray(xy),
         np.ascontiguousarray(uv),
         simplices,
-        np.ascontiguousarray(tri.transform, dtype=float),
+        _barycentric(xy, simplices),
         grid,
         shape,
         tri_start,
