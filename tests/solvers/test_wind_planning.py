@@ -301,3 +301,60 @@ def test_a_flying_pack_is_checked_against_the_new_wind() -> None:
     empty = plan_of(_replan_body(wind, battery_left_wh=need_wh * 0.2))
     assert [v.kind for v in empty.summary.violations] == ["battery"]
     assert empty.summary.violations[0].subject == "uav 0"
+
+
+def _latlon_layout(lat0: float, lon0: float, wind: dict) -> dict:
+    """Thirty IoTDs within about 1 km of (lat0, lon0), in lat/lon."""
+    rng = np.random.default_rng(11)
+    north = rng.uniform(-900.0, 900.0, 30) / 111_320.0
+    east = rng.uniform(-900.0, 900.0, 30) / (111_320.0 * math.cos(math.radians(lat0)))
+    lons = (lon0 + east + 180.0) % 360.0 - 180.0
+    iotds = [
+        {"id": i, "lat": float(lat0 + n), "lon": float(e), "data_mb": 0.4}
+        for i, (n, e) in enumerate(zip(north, lons, strict=True))
+    ]
+    return {"depot": {"lat": lat0, "lon": lon0}, "iotds": iotds, "wind": wind, "seed": 1}
+
+
+def _field_round(lat0: float, lon0: float, u: float, v: float) -> dict:
+    ring = [(-0.02, -0.05), (0.02, -0.05), (0.02, 0.05), (-0.02, 0.05)]
+    points = []
+    for dlat, dlon in ring:
+        lon = (lon0 + dlon / max(0.02, math.cos(math.radians(lat0))) + 180.0) % 360.0 - 180.0
+        points.append({"lat": min(89.999, lat0 + dlat), "lon": lon, "u_mps": u, "v_mps": v})
+    return {"points": points}
+
+
+@pytest.mark.parametrize(
+    ("lat0", "lon0", "wind"),
+    [
+        (89.95, 20.0, {"speed_mps": 6.0, "from_deg": 0.0}),
+        (-89.9, -120.0, _field_round(-89.9, -120.0, 3.0, -4.0)),
+        (10.0, 179.995, {"u_mps": -5.0, "v_mps": 2.0}),
+        (-45.0, -179.99, _field_round(-45.0, -179.99, 4.0, 4.0)),
+    ],
+)
+def test_latlon_wind_near_the_poles_and_across_the_antimeridian(
+    lat0: float, lon0: float, wind: dict
+) -> None:
+    from uavwpt.recount import recount
+
+    body = _latlon_layout(lat0, lon0, wind)
+    plan = plan_of(body)
+    assert plan.summary.feasible and not plan.unassigned
+    assert all(s.ground_speed_mps for r in plan.routes for s in r.steps[:-1])
+    found = recount(parse_layout(body).model_dump(mode="json"), json.loads(plan.model_dump_json()))
+    assert found.feasible, found.problems[:3]
+
+
+def test_a_field_in_latlon_is_turned_onto_the_frame_at_each_point() -> None:
+    from uavwpt.solvers.wind.field import WindField
+
+    body = _latlon_layout(89.9, 0.0, _field_round(89.9, 0.0, 0.0, 5.0))
+    lay = prepare(parse_layout(body))
+    assert lay.air is not None and isinstance(lay.air.wind, WindField)
+    # a wind towards true north everywhere: on the frame, towards the pole from each point
+    pole = np.array(lay.frame.to_xy(90.0, 0.0)).ravel()
+    towards = pole - lay.air.wind.xy
+    towards /= np.hypot(*towards.T)[:, None]
+    np.testing.assert_allclose(lay.air.wind.uv / 5.0, towards, atol=1e-4)
