@@ -1,8 +1,8 @@
 """The wind in the operator's view (the file `uavwpt view` writes, in headless Chromium): a
 constant wind as an arrow in the map's corner with its speed and where it blows from, a
 field as an arrow at each point (at most 200), each leg's airspeed at its middle and in the
-route's tooltip; a still-air plan without any of it. Every page ends with no console error
-or warning, no uncaught error and no alert."""
+route's tooltip (from a GeoJSON's airspeeds_mps too); a still-air plan without any of it.
+Every page ends with no console error or warning, no uncaught error and no alert."""
 
 from __future__ import annotations
 
@@ -13,8 +13,9 @@ from pathlib import Path
 
 import pytest
 from headless import chromium, drawn_near, needs_browser, open_tab
-from windplans import ORIGIN, airspeed_plan, still_plan
+from windplans import LEG_AIRSPEEDS, ORIGIN, airspeed_plan, still_plan
 
+from uavwpt.outputs.geojson import plan_feature_collection
 from uavwpt.schema.air import Wind, WindPoint
 from uavwpt.solvers.geo.frame import LocalFrame
 from uavwpt.view.basemap import Basemap
@@ -79,6 +80,21 @@ def test_a_constant_wind_is_an_arrow_in_the_corner_and_legs_show_their_airspeed(
     route = plan.routes[0]
     text = leg_tooltip(page, route, 2)  # the third leg: 15.456 m/s
     assert "leg 3 of 6: airspeed 15.5 m/s, ground 14.5 m/s, heading 20°" in text
+    assert tab.problems() == []
+
+
+def test_a_geojson_with_airspeeds_names_each_legs_airspeed(browser, tmp_path):
+    plan = airspeed_plan()
+    html = tmp_path / "plan.html"
+    features = plan_feature_collection(plan).model_dump_json()
+    html.write_text(view_html(features, "plan.geojson"), encoding="utf-8")
+    tab = open_tab(browser)
+    page = tab.page
+    page.goto(html.as_uri())
+    tab.ready()
+    assert page.locator("#wind").count() == 0  # a GeoJSON has no summary
+    legs = page.evaluate("window.uavwptView.model.routes[0].legs.map(l => l.airspeed)")
+    assert legs == list(LEG_AIRSPEEDS)
     assert tab.problems() == []
 
 
