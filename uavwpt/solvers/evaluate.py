@@ -25,7 +25,7 @@ from .channel import (
     mb_to_bits,
 )
 from .layout import FleetMember, Layout
-from .wind.air import Air
+from .wind.layout_air import Air
 from .wind.wind_legs import Legs as AirLegs
 
 REL_TOL = 1e-9

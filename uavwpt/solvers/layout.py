@@ -18,7 +18,7 @@ from .airspace.frame_zones import Zone
 from .airspace.legs import Obstacles, airspace_obstacles
 from .geo.frame import LocalFrame
 from .replanning.previous import PreviousPlan
-from .wind.air import Air
+from .wind.layout_air import Air
 
 MAX_GEO_RADIUS_M = 500_000.0  # AEQD scale error (r / R)^2 / 6: 0.1% at 500 km
 FAR_ZONE_M = 2 * MAX_GEO_RADIUS_M  # a zone's nearest vertex at most this far from it

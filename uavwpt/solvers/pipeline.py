@@ -32,7 +32,7 @@ from .solution import Solution
 from .sorties import shape_sorties
 from .sorties.crew import Crew
 from .sorties.schedule import schedule_routes
-from .wind.air import flight_metres
+from .wind.layout_air import flight_metres
 
 # the service's mode that plans a layout (fast | quality) and why
 Mode = tuple[str, str]

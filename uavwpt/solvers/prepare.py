@@ -30,7 +30,7 @@ from .costs import over_alone, round_trip_j
 from .geo.frame import LocalFrame
 from .layout import FleetMember, Layout, PlanOptions
 from .planners import NoPlanner, planner_for
-from .wind.air import Air, air_of
+from .wind.layout_air import Air, air_of
 from .wind.power import ConstantPower
 
 

@@ -16,7 +16,7 @@ from ..airspace.legs import UNREACHABLE_M, Legs
 from ..allocation import Allocation
 from ..costs import round_trip_j
 from ..layout import Layout
-from ..wind.air import shared_metres
+from ..wind.layout_air import shared_metres
 from . import edits
 from .previous import PreviousPlan
 from .remaining import Remaining, Vehicle
