@@ -317,10 +317,22 @@ def _slm(models_dir: str | None) -> SlmRuntime:
     return runtime_for_request(Path(models_dir) if models_dir else get_settings().models_dir)
 
 
+# PyVRP's time limit per instance where `bench --reference-time` is not given, s
+REFERENCE_TIME_S = {"wind": 60.0}
+DEFAULT_REFERENCE_TIME_S = 30.0
+
+
+def with_reference_time(args: argparse.Namespace) -> argparse.Namespace:
+    """The bench's arguments with --reference-time at its suite's default where not given."""
+    if args.reference_time is None:
+        args.reference_time = REFERENCE_TIME_S.get(args.suite, DEFAULT_REFERENCE_TIME_S)
+    return args
+
+
 def cmd_bench(args: argparse.Namespace) -> int:
     from .bench import run_bench
 
-    return run_bench(args)
+    return run_bench(with_reference_time(args))
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -660,6 +672,7 @@ def _add_bench(sub: Subparsers) -> None:
             "airspace",
             "replan",
             "sorties",
+            "wind",
         ],
     )
     b.add_argument("--no-auto-k", action="store_true", help="scale: skip the auto-K search")
@@ -668,7 +681,8 @@ def _add_bench(sub: Subparsers) -> None:
         "--heuristic-time",
         type=float,
         default=10.0,
-        help="scale: the heuristic's time limit (a cap) and PyVRP's short run, s",
+        help="scale: the heuristic's time limit (a cap) and PyVRP's short run; wind: the "
+        "heuristic's time limit, s",
     )
     b.add_argument(
         "--quality-time", type=float, default=60.0, help="scale: quality mode's time limit, s"
@@ -690,7 +704,10 @@ def _add_bench(sub: Subparsers) -> None:
     b.add_argument("--instances", type=int, default=2)
     b.add_argument("--time-limit", type=float, default=1.0)
     b.add_argument(
-        "--reference-time", type=float, default=30.0, help="PyVRP time limit per instance, s"
+        "--reference-time",
+        type=float,
+        default=None,
+        help="PyVRP time limit per instance, s (default 30; wind: 60)",
     )
     b.add_argument("--requests", type=int, default=48, help="service: requests per level")
     b.add_argument("--job-time", type=float, default=2.0, help="service: quality job limit, s")
@@ -704,7 +721,18 @@ def _add_bench(sub: Subparsers) -> None:
         default=0.15,
         help="slm: fast mode's whole routing time (decode + polish), s",
     )
-    b.add_argument("--repeats", type=int, default=5, help="replan: timed runs per event")
+    b.add_argument(
+        "--repeats",
+        type=int,
+        default=5,
+        help="replan: timed runs per event; wind: timed plans and leg matrices per case",
+    )
+    b.add_argument(
+        "--quick",
+        action="store_true",
+        help="wind: a smoke run: the paper's K=20 layout alone, one wind, the rotary-wing "
+        "model, a 40-point leg matrix",
+    )
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)
 

@@ -54,4 +54,8 @@ def run_bench(args: argparse.Namespace) -> int:
         from .service import main
 
         return main(args)
+    if args.suite == "wind":
+        from .wind import main
+
+        return main(args)
     raise SystemExit(f"unknown suite {args.suite}")
