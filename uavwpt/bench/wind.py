@@ -19,7 +19,7 @@ import os
 import statistics
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -45,6 +45,7 @@ BATTERY_LAYOUT = "corner depot"  # battery_instance's: K=100, depot at (0, 0), 9
 SPEED_WIND = {"speed_mps": 6.0, "from_deg": 270.0}  # the fast plan's constant wind
 FIELD_SD_MPS = 3.0  # the fast plan's field: each point's u and v normal about 0
 MATRIX_SD_MPS = 4.0  # leg_matrix's field (as docs/wind.md measures it)
+REFERENCE_S = 60.0  # PyVRP's default time a case (the CLI's --reference-time for this bench)
 
 # (speed m/s, from degrees); speed 0 is still air
 WindCase = tuple[float, float]
@@ -58,12 +59,11 @@ class WindBench:
     winds: list[WindCase]
     models: Sequence[str] = MODELS
     heuristic_s: float = 10.0
-    reference_s: float = 60.0
+    reference_s: float = REFERENCE_S
     repeats: int = 5
     speed_request: LayoutRequest | None = None  # the fast plan's layout; None: no speed rows
     matrix_points: int = 1000
     seed: int = 1
-    notes: list[str] = field(default_factory=list)
 
 
 def paper_request(k: int = 100, seed: int = 1) -> LayoutRequest:
@@ -357,8 +357,8 @@ def flown_markdown(rows: list[dict]) -> list[str]:
         "",
         "Both with the pipeline's default time limit; the still-air plan is the same "
         "model's. Over: routes whose energy is over the usable battery; worst: the "
-        "largest share of the battery a route uses; left out: hover points the wind plan "
-        "leaves out (wind_limit: no allowed airspeed flies there and back).",
+        "largest share of the battery a route uses; left out: IoTDs the wind plan leaves "
+        "out (wind_limit: no allowed airspeed flies their hover point's legs there and back).",
         "",
         "| layout | model | wind m/s from deg | still: over / routes | worst | Wh | "
         "in wind: over / routes | worst | Wh | left out |",
@@ -420,13 +420,15 @@ def speed_markdown(rows: list[dict], cfg: WindBench) -> list[str]:
 
 
 def markdown(rows: list[dict], cfg: WindBench, command: str, load: tuple[float, float]) -> str:
+    shared = "; other work shared the cores" if load[0] >= 1.0 else ""
     lines = [
-        f"Machine: {machine()}; load average {load[0]:.1f} at the start, {load[1]:.1f} at "
-        "the end (1 minute).",
+        f"Machine: {machine()}; 1-minute load average {load[0]:.1f} as the bench started "
+        f"(before any work of its own) and {load[1]:.1f} as it ended{shared}.",
         f"Command: `{command}`.",
-        *cfg.notes,
-        "",
     ]
+    if cfg.reference_s != REFERENCE_S:
+        lines.append(f"PyVRP got {cfg.reference_s:g} s a case, not the default {REFERENCE_S:g} s.")
+    lines.append("")
     if any(r["part"] == "speed" for r in rows):
         lines += speed_markdown(rows, cfg)
     lines += quality_markdown([r for r in rows if r["part"] == "quality"], cfg)
