@@ -170,7 +170,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.4'
+                schema_version: '1.5'
                 depots:
                 - id: depot
                   x: 500.0
@@ -201,8 +201,8 @@ paths:
                   energy_j: 3286.2920689893353
                   served_before: false
                 - id: 2
-                  x: 709.9963042948261
-                  y: 500.0073914103475
+                  x: 709.9963042948262
+                  y: 500.00739141034757
                   uav_type: default
                   iotd_ids:
                   - s2
@@ -220,12 +220,12 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2462974685342
-                  flight_s: 92.82462974685342
+                  length_m: 928.2462974685343
+                  flight_s: 92.82462974685343
                   duration_s: 300.96836108644567
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.847231014006
+                    flight: 6961.847231014007
                     hover: 10407.186566979615
                     transfer: 1879.1429894729165
                     total: 19248.17678746654
@@ -259,10 +259,10 @@ paths:
                     departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9963042948261
-                    y: 500.0073914103475
+                    x: 709.9963042948262
+                    y: 500.00739141034757
                     altitude_m: 20.0
-                    arrival_s: 100.38772516609207
+                    arrival_s: 100.38772516609208
                     departure_s: 208.3667384544122
                     distance_m: 446.408137808991
                     energy_used_j: 13021.307352012229
@@ -277,9 +277,9 @@ paths:
                     altitude_m: 20.0
                     arrival_s: 235.0738254032413
                     departure_s: 279.4916320693205
-                    distance_m: 713.479007297282
-                    energy_used_j: 17637.422111182146
-                    battery_left_j: 84260.57788881785
+                    distance_m: 713.4790072972821
+                    energy_used_j: 17637.42211118215
+                    battery_left_j: 84260.57788881783
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:03:55.073825Z'
                     departure_time: '2026-12-14T08:04:39.491632Z'
@@ -289,8 +289,8 @@ paths:
                     altitude_m: 0.0
                     arrival_s: 300.96836108644567
                     departure_s: 300.96836108644567
-                    distance_m: 928.2462974685342
-                    energy_used_j: 19248.17678746654
+                    distance_m: 928.2462974685343
+                    energy_used_j: 19248.176787466542
                     battery_left_j: 82649.82321253345
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:05:00.968361Z'
@@ -312,8 +312,8 @@ paths:
                   x: 445.0
                   y: 640.0
                   charge_s: 49.89464997296867
-                  collect_s: 1.1484050566918311
-                  harvested_j: 7.404846666850585e-05
+                  collect_s: 1.148405056691832
+                  harvested_j: 7.404846666850582e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
@@ -346,10 +346,10 @@ paths:
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2462974685342
+                  total_length_m: 928.2462974685343
                   total_energy_wh: 5.3467157742962605
                   energy_wh:
-                    flight: 1.9338464530594461
+                    flight: 1.9338464530594464
                     hover: 2.8908851574943375
                     transfer: 0.5219841637424768
                     total: 5.3467157742962605
@@ -363,11 +363,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 315.56
-                    allocate: 0.1
-                    route: 36.44
-                    evaluate: 0.661
-                    total: 353.581
+                    cluster: 544.767
+                    allocate: 0.084
+                    route: 111.194
+                    evaluate: 0.515
+                    total: 657.361
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -1502,7 +1502,7 @@ paths:
               schema:
                 $ref: '#/components/schemas/Plan'
               example:
-                schema_version: '1.4'
+                schema_version: '1.5'
                 depots:
                 - id: depot
                   x: 500.0
@@ -1533,8 +1533,8 @@ paths:
                   energy_j: 3286.2920689893353
                   served_before: false
                 - id: 2
-                  x: 709.9963042948261
-                  y: 500.0073914103475
+                  x: 709.9963042948262
+                  y: 500.00739141034757
                   uav_type: default
                   iotd_ids:
                   - s2
@@ -1552,12 +1552,12 @@ paths:
                   - 1
                   - 2
                   - 0
-                  length_m: 928.2462974685342
-                  flight_s: 92.82462974685342
+                  length_m: 928.2462974685343
+                  flight_s: 92.82462974685343
                   duration_s: 300.96836108644567
                   data_mb: 2.0999999999999996
                   energy_j:
-                    flight: 6961.847231014006
+                    flight: 6961.847231014007
                     hover: 10407.186566979615
                     transfer: 1879.1429894729165
                     total: 19248.17678746654
@@ -1591,10 +1591,10 @@ paths:
                     departure_time: '2026-12-14T08:01:09.952981Z'
                   - type: hover
                     hover_point_id: 2
-                    x: 709.9963042948261
-                    y: 500.0073914103475
+                    x: 709.9963042948262
+                    y: 500.00739141034757
                     altitude_m: 20.0
-                    arrival_s: 100.38772516609207
+                    arrival_s: 100.38772516609208
                     departure_s: 208.3667384544122
                     distance_m: 446.408137808991
                     energy_used_j: 13021.307352012229
@@ -1609,9 +1609,9 @@ paths:
                     altitude_m: 20.0
                     arrival_s: 235.0738254032413
                     departure_s: 279.4916320693205
-                    distance_m: 713.479007297282
-                    energy_used_j: 17637.422111182146
-                    battery_left_j: 84260.57788881785
+                    distance_m: 713.4790072972821
+                    energy_used_j: 17637.42211118215
+                    battery_left_j: 84260.57788881783
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:03:55.073825Z'
                     departure_time: '2026-12-14T08:04:39.491632Z'
@@ -1621,8 +1621,8 @@ paths:
                     altitude_m: 0.0
                     arrival_s: 300.96836108644567
                     departure_s: 300.96836108644567
-                    distance_m: 928.2462974685342
-                    energy_used_j: 19248.17678746654
+                    distance_m: 928.2462974685343
+                    energy_used_j: 19248.176787466542
                     battery_left_j: 82649.82321253345
                     data_mb: 2.0999999999999996
                     arrival_time: '2026-12-14T08:05:00.968361Z'
@@ -1644,8 +1644,8 @@ paths:
                   x: 445.0
                   y: 640.0
                   charge_s: 49.89464997296867
-                  collect_s: 1.1484050566918311
-                  harvested_j: 7.404846666850585e-05
+                  collect_s: 1.148405056691832
+                  harvested_j: 7.404846666850582e-05
                 - iotd_id: s2
                   hover_point_id: 2
                   x: 700.0
@@ -1678,10 +1678,10 @@ paths:
                 summary:
                   uav_count: 1
                   hover_point_count: 3
-                  total_length_m: 928.2462974685342
+                  total_length_m: 928.2462974685343
                   total_energy_wh: 5.3467157742962605
                   energy_wh:
-                    flight: 1.9338464530594461
+                    flight: 1.9338464530594464
                     hover: 2.8908851574943375
                     transfer: 0.5219841637424768
                     total: 5.3467157742962605
@@ -1695,11 +1695,11 @@ paths:
                     mode: fast
                     mode_reason: requested
                   timings_ms:
-                    cluster: 315.56
-                    allocate: 0.1
-                    route: 36.44
-                    evaluate: 0.661
-                    total: 353.581
+                    cluster: 544.767
+                    allocate: 0.084
+                    route: 111.194
+                    evaluate: 0.515
+                    total: 657.361
                   notes:
                   - LS-FCM with K=3
                   frame:
@@ -3969,7 +3969,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.4'
+          default: '1.5'
         job_id:
           type: string
           title: Job Id
@@ -4024,7 +4024,7 @@ components:
         schema_version:
           type: string
           title: Schema Version
-          default: '1.4'
+          default: '1.5'
         job_id:
           type: string
           title: Job Id
@@ -4574,7 +4574,7 @@ components:
           title: Schema Version
           description: 'the plan JSON''s version: a minor step adds fields, a major
             one changes or removes'
-          default: '1.4'
+          default: '1.5'
         depots:
           items:
             $ref: '#/components/schemas/DepotOut'

@@ -367,7 +367,7 @@ class AirframeOut(BaseModel):
     end_s: float = Field(description="its last landing")
 
 
-SCHEMA_VERSION = "1.4"  # of the plan and job JSON; CHANGELOG.md says what each changed
+SCHEMA_VERSION = "1.5"  # of the plan and job JSON; CHANGELOG.md says what each changed
 
 
 class Plan(BaseModel):
