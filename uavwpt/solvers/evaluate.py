@@ -598,21 +598,26 @@ def timeline(
     dist += float(legs[-1])
     t += float(legs[-1] - done) / u.speed_mps
     energy += float(legs[-1] - done) * u.flight_j_per_m
-    out.append(
-        TimelineStep(
-            type="end",
-            x=float(depot[0]),
-            y=float(depot[1]),
-            altitude_m=0.0,
-            arrival_s=t,
-            departure_s=t,
-            distance_m=dist,
-            energy_used_j=energy,
-            battery_left_j=battery - energy,
-            data_mb=data,
-        )
-    )
+    out.append(_landing(depot, t, dist, energy, battery, data))
     return out
+
+
+def _landing(
+    depot: np.ndarray, t: float, distance: float, energy: float, battery: float, data: float
+) -> TimelineStep:
+    """A route's last step: landed at its depot."""
+    return TimelineStep(
+        type="end",
+        x=float(depot[0]),
+        y=float(depot[1]),
+        altitude_m=0.0,
+        arrival_s=t,
+        departure_s=t,
+        distance_m=distance,
+        energy_used_j=energy,
+        battery_left_j=battery - energy,
+        data_mb=data,
+    )
 
 
 def air_timeline(
@@ -660,19 +665,7 @@ def air_timeline(
             clock += float(hover_s[route[j]])
             energy += float(h.e_hover[route[j]])
             data += float(h.data[route[j]])
-    end = TimelineStep(
-        type="end",
-        x=float(depot[0]),
-        y=float(depot[1]),
-        altitude_m=0.0,
-        arrival_s=clock,
-        departure_s=clock,
-        distance_m=distance,
-        energy_used_j=energy,
-        battery_left_j=battery - energy,
-        data_mb=data,
-    )
-    return [*out, end]
+    return [*out, _landing(depot, clock, distance, energy, battery, data)]
 
 
 def _stop(
