@@ -434,8 +434,9 @@ FROZEN_ONE = [
     [12, 15, 16, 10, 17],
 ]
 FROZEN_ONE_M = 11631.919383806422
-FROZEN_FLEET = [[4, 10, 14, 1, 15], [5, 7, 8, 11], [3, 12, 9, 6], [2, 16, 13]]
-FROZEN_FLEET_TYPES = [0, 0, 0, 1]
+# the fleet's as the search plans it since its plan pays no price on routes
+FROZEN_FLEET = [[14, 3, 9, 6], [4, 10, 1, 15], [5, 7, 8, 11], [13, 16, 2], [12]]
+FROZEN_FLEET_TYPES = [0, 0, 0, 1, 1]
 FROZEN_NN2OPT = [
     [17, 10, 22, 18, 3, 9],
     [2, 24, 11],

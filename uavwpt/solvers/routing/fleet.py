@@ -202,25 +202,76 @@ def solve_fleet(
     `params.fleet_restarts_for(n)`), two at a time on their own threads (each seeds its
     own generator, so no plan depends on the thread; `stop` copied per start: iterations
     count per start, a deadline is shared). The plan leaving fewest hover points out,
-    then cheapest (least energy), then the earliest start wins; then routes it can do
-    without are dropped (`drop_routes`). Every route is within its type's battery and
-    storage. The search prices every route (`route_price_m`, on `problem.priced`): its
-    plans trade up to that much energy for a route fewer, and the tolerances of
-    `_fewer_routes` and `drop_routes` count the price too; progress shows the plan's
-    own energy."""
+    then cheapest, then the earliest start goes on to the route-minimising phase
+    (`_fewer_routes`). The objective is the plan's energy plus each type's fixed cost
+    per route (route_cost_j, `RoutingProblem.with_route_costs`). The search may price
+    every route besides (`params.fleet_route_cost`, `route_price_m`, on
+    `problem.priced`) to steer it to fewer routes; that price is never paid: the plan
+    it found is searched on without it (`_unpriced`), and the plan of least objective
+    found is kept. Then routes it can do without are dropped (`drop_routes`). Every
+    route is within its type's battery and storage; progress shows the plan's own
+    energy."""
     start = time.perf_counter()
     nodes, unrouted = split_fleet(problem)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
     rtype = fleet_rows(problem, nodes)
-    depots = np.array([problem.types[t].depot for t in rtype], dtype=np.int64)
-    given = problem
+    given, objective = problem, problem.with_route_costs()  # each type's cost per route
+    depots = np.array([objective.types[t].depot for t in rtype], dtype=np.int64)
+    searched = objective
     if params.fleet_route_cost > 0.0:
-        problem = problem.priced(route_price_m(problem, nodes, rtype, depots, seed, params))
-    args = kernel_args(problem)
+        price_m = route_price_m(objective, nodes, rtype, depots, seed, params)
+        searched = objective.priced(price_m)
     report = locked_report(progress)
     if restarts is None:
         restarts = params.fleet_restarts_for(len(nodes))
+    found, iterations, why = _starts(
+        searched, nodes, rtype, depots, stop, seed, restarts, params, report, start
+    )
+    kernels.seed_rng(seed)  # the phases after the starts: the same on any thread
+    best = found[0]
+    if why == "converged" and not best.out:
+        best = _fewer_routes(searched, nodes, best, stop, params, report, start)
+        iterations += best.iterations
+        found.append(best)
+    if searched is not objective:
+        best = _unpriced(objective, nodes, best, copy.deepcopy(stop), params, report, start)
+        iterations += best.iterations
+        why = best.stopped_by if why == "converged" else why
+        found.append(best)
+    best = min(found, key=lambda f: (f.out, _cost(objective, f)))  # stable: the earliest
+    kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
+    R, size, rt = drop_routes(objective, best.R, best.size, best.rtype, nodes, params.neighbours)
+    used = rows_used(size)
+    routes = [[int(x) for x in R[r, 1 : size[r] + 1]] for r in used]
+    if not all_fit(objective, R, size, rt) or not all(
+        given.route_fits(route, int(rt[r])) for route, r in zip(routes, used, strict=True)
+    ):  # a kernel bug: fleet_flyable mends it
+        log.error("fleet search produced a route over its type's battery or storage")
+    routed = {i for r in routes for i in r}
+    reason = fleet_limit_reason(problem, why == "time_limit")
+    unrouted += [(c, reason) for c in nodes if c not in routed]
+    return RoutingResult(
+        routes, unrouted, iterations, [], why, "insertion", [int(rt[r]) for r in used]
+    )
+
+
+def _starts(
+    problem: RoutingProblem,
+    nodes: list[int],
+    rtype: np.ndarray,
+    depots: np.ndarray,
+    stop: StoppingCriterion,
+    seed: int,
+    restarts: int,
+    params: HeuristicParams,
+    report: SearchReport | None,
+    start: float,
+) -> tuple[list[FleetRun], int, str]:
+    """Every start's best plan (`_reheated` from a greedy insertion), the one leaving
+    fewest out, then cheapest, then the earliest first; their iterations, and why they
+    stopped (converged when every one did)."""
+    args = kernel_args(problem)
 
     def one(run: int) -> FleetRun | None:
         run_stop = copy.deepcopy(stop)
@@ -232,25 +283,32 @@ def solve_fleet(
         return _reheated(problem, nodes, begun, run_stop, params, report, start)
 
     done = [x for x in run_all(one, range(restarts + 1)) if x is not None]
-    best = min(done, key=lambda f: (f.out, f.cost))  # stable: the earliest start
+    done.sort(key=lambda f: (f.out, f.cost))  # stable: the earliest start first
     iterations = sum(f.iterations for f in done)
     why = next((f.stopped_by for f in done if f.stopped_by != "converged"), "converged")
-    if why == "converged" and not best.out:
-        kernels.seed_rng(seed)  # the same phase on any thread
-        best = _fewer_routes(problem, nodes, best, stop, params, report, start)
-        iterations += best.iterations
-    kernels.seed_rng(seed)  # the insertions of drop_routes: the same on any thread
-    R, size, rt = drop_routes(problem, best.R, best.size, best.rtype, nodes, params.neighbours)
-    if not all_fit(given, R, size, rt):  # a kernel bug: fleet_flyable mends it
-        log.error("fleet search produced a route over its type's battery or storage")
-    used = rows_used(size)
-    routes = [[int(x) for x in R[r, 1 : size[r] + 1]] for r in used]
-    routed = {i for r in routes for i in r}
-    reason = fleet_limit_reason(problem, why == "time_limit")
-    unrouted += [(c, reason) for c in nodes if c not in routed]
-    return RoutingResult(
-        routes, unrouted, iterations, [], why, "insertion", [int(rt[r]) for r in used]
-    )
+    return done, iterations, why
+
+
+def _cost(problem: RoutingProblem, run: FleetRun) -> float:
+    """A plan's cost on this problem's legs (the kernels' cost)."""
+    D, _, _, _, scale, exc = kernel_args(problem)
+    return float(kernels.total_cost(run.R, run.size, run.rtype.shape[0], run.rtype, D, scale, exc))
+
+
+def _unpriced(
+    objective: RoutingProblem,
+    nodes: list[int],
+    found: FleetRun,
+    stop: StoppingCriterion,
+    params: HeuristicParams,
+    report: SearchReport | None,
+    start: float,
+) -> FleetRun:
+    """The priced search's plan searched on without the price (`_reheated` on the
+    objective's legs: the same nodes, the routes' price gone); its `iterations` are this
+    phase's own."""
+    begun = FleetRun(found.out, 0.0, found.R.copy(), found.size.copy(), found.rtype.copy())
+    return _reheated(objective, nodes, begun, stop, params, report, start)
 
 
 def route_price_m(

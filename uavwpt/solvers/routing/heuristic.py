@@ -15,7 +15,7 @@ from ..threads import run_all
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
 from .encoding import from_arrays, to_arrays
-from .fleet import solve_fleet
+from .fleet import drop_routes, solve_fleet
 from .flyable import (
     Unrouted,
     capacity_bound,
@@ -86,14 +86,17 @@ def solve_heuristic(
     best plan wins. `stop` (default: the time limit, and max_iterations when given)
     caps each run (a copy per run: iterations count per run, a deadline is shared). The
     temperature falls with iterations and each run seeds its own generator, so a search
-    that the clock does not stop is the same for a seed on any machine. Every route of the
-    result is within battery and storage. A fleet (several types or depots) is planned by
+    that the clock does not stop is the same for a seed on any machine. The type's fixed
+    cost per route (route_cost_j) is in the search's objective, not in the plan's energy
+    (`RoutingProblem.with_route_costs`). Every route of the result is within battery and
+    storage. A fleet (several types or depots) is planned by
     `fleet.solve_fleet` under the same stop."""
     start = time.perf_counter()
     stop = stop if stop is not None else default_stop(time_limit_s, max_iterations)
     if problem.is_fleet:
         return solve_fleet(problem, stop, seed, progress, None, params)
-    nodes, unrouted = split_unroutable(problem)
+    given, problem = problem, problem.with_route_costs()  # the type's cost per route
+    nodes, unrouted = split_unroutable(given)
     if not nodes:
         return RoutingResult([], unrouted, stopped_by="converged")
     starts = {"savings": savings(problem, nodes)}
@@ -118,7 +121,9 @@ def solve_heuristic(
     best, iterations, why, history = runs.best, runs.iterations, runs.why, runs.history
     if best is None:
         return RoutingResult([], unrouted, stopped_by="converged")
-    routes = make_flyable(problem, from_arrays(best.R, best.size), best.unrouted)
+    if problem is not given:  # its routes carry their cost: do without those it can
+        _drop_routes(problem, best, seed, params)
+    routes = make_flyable(given, from_arrays(best.R, best.size), best.unrouted)
     return RoutingResult(routes, best.unrouted, iterations, history, why, best.start)
 
 
@@ -144,7 +149,11 @@ class _Runs:
     def _keep(self, cand: _Best) -> None:
         if self.best is None or cand.key() < self.best.key():
             self.best = cand
-            self.history.append((time.perf_counter() - self.start, cand.length))
+            self.history.append((time.perf_counter() - self.start, self.energy_m(cand)))
+
+    def energy_m(self, plan: _Best) -> float:
+        """A plan's own length, without the price its routes carry (`with_route_costs`)."""
+        return plan.length - self.problem.price_of(plan.size, None, np.ones(1))
 
     def side_by_side(self, first: Descended) -> None:
         """The first run from `first` and `restarts_for(K)` runs from sweep partitions,
@@ -205,7 +214,7 @@ class _Runs:
                 )
             if first is None:
                 continue
-            so_far = self.best.length if self.best is not None else np.inf
+            so_far = self.energy_m(self.best) if self.best is not None else np.inf
             cand, done, self.why = _run(
                 self.problem,
                 self.nodes,
@@ -284,6 +293,17 @@ def _run(
     if capped:
         cand.unrouted = _left_out(problem, nodes, unrouted, cand)
     return cand, done, stopped_by(run_stop)
+
+
+def _drop_routes(problem: RoutingProblem, best: _Best, seed: int, params: HeuristicParams) -> None:
+    """The fleet search's `drop_routes` on the plan, in place: where routes carry a cost,
+    a route emptied into the others where the plan then costs no more (a ruin takes a few
+    hover points out, seldom a whole route)."""
+    routed = sorted(i for r in from_arrays(best.R, best.size) for i in r)
+    rtype = np.zeros(best.size.shape[0], dtype=np.int64)  # the one type
+    kernels.seed_rng(seed)  # its insertions: the same on any thread
+    best.R, best.size, _ = drop_routes(problem, best.R, best.size, rtype, routed, params.neighbours)
+    best.length = kernels.total_length(best.R, best.size, best.R.shape[0], problem.dist)
 
 
 def _sweep_start(

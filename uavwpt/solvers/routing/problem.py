@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -39,6 +40,8 @@ class RoutingProblem:
     # the legs' lengths; None: straight legs (__post_init__ sets the matrix either way)
     dist: np.ndarray = field(default=None, repr=False)  # type: ignore[arg-type]
     route_m: float = 0.0  # the metres every route's legs carry as its price (`priced`)
+    # per type: the metres of its flight its routes' legs carry besides route_m (`priced`)
+    type_route_m: tuple[float, ...] = ()
     bent: bool = field(default=False, init=False)  # dist was given (legs around zones)
 
     if TYPE_CHECKING:  # the generated __init__ as it is called: dist may be None
@@ -55,6 +58,7 @@ class RoutingProblem:
             n_depots: int = 1,
             dist: np.ndarray | None = None,
             route_m: float = 0.0,
+            type_route_m: tuple[float, ...] = (),
         ) -> None: ...
 
     def __post_init__(self) -> None:
@@ -193,41 +197,104 @@ class RoutingProblem:
             dist=self.dist[np.ix_(idx, idx)] if self.bent else None,
         )
 
-    def priced(self, route_m: float) -> RoutingProblem:
-        """The same problem with every route route_m metres longer (half on the leg out
-        of its depot, half on the leg back) and every battery route_m metres larger
-        (less 1e-12 of it, against rounding): the same routes fit, and each costs
-        route_m metres of its type's flight more. The fleet search's price of a route."""
-        dist = self.dist.copy()
-        hovers = np.arange(1, self.n_hovers + 1)
-        for depot in sorted({t.depot for t in self.types}):
-            dist[depot, hovers] += route_m / 2
-            dist[hovers, depot] += route_m / 2
+    def priced(self, route_m: float, by_type: Sequence[float] | None = None) -> RoutingProblem:
+        """The same problem with every route of type t route_m + by_type[t] metres longer
+        (half on the leg out of its depot, half on the leg back) and its battery as much
+        larger (less 1e-12 of it, against rounding): the same routes fit, and each costs
+        those metres of its type's flight more. route_m: the fleet search's price of a
+        route; by_type: each type's fixed cost per route (`route_costs_m`), which then
+        lives in the legs (route_cost_j 0). Types at one depot whose by_type differ get
+        their own copy of it (a node at the same place, after the depots), so that each
+        depot's legs carry one price."""
+        extra = [0.0] * len(self.types) if by_type is None else [float(m) for m in by_type]
+        problem = self._depot_per_price(extra)
+        dist = problem.dist.copy()
+        hovers = np.arange(1, problem.n_hovers + 1)
+        for t, ut in enumerate(problem.types):
+            at = next(s for s, u in enumerate(problem.types) if u.depot == ut.depot)
+            if at == t:  # each depot's legs priced once (its types' prices agree)
+                dist[ut.depot, hovers] += (route_m + extra[t]) / 2
+                dist[hovers, ut.depot] += (route_m + extra[t]) / 2
         types = tuple(
-            dataclasses.replace(t, cap_len=(t.cap_len + route_m) * (1 - 1e-12)) for t in self.types
+            dataclasses.replace(
+                ut,
+                cap_len=(ut.cap_len + route_m + extra[t]) * (1 - 1e-12),
+                route_cost_j=ut.route_cost_j if by_type is None else 0.0,
+            )
+            for t, ut in enumerate(problem.types)
         )
-        first = types[0]
-        return RoutingProblem(
-            self.xy,
-            self.demand,
-            first.hover_m,
-            first.cap_data,
-            first.cap_len,
-            self.max_routes,
-            types,
-            self.n_depots,
-            dist,
-            self.route_m + route_m,
+        before = problem.type_route_m or (0.0,) * len(types)
+        return problem._with(
+            types=types,
+            dist=dist,
+            route_m=problem.route_m + route_m,
+            type_route_m=tuple(b + e for b, e in zip(before, extra, strict=True)),
         )
+
+    def route_costs_m(self) -> list[float]:
+        """Each type's fixed cost per route (route_cost_j) in metres of its own flight."""
+        return [float(metres_of_flight(t.route_cost_j, t.flight_j_per_m)) for t in self.types]
+
+    def with_route_costs(self) -> RoutingProblem:
+        """The problem the searches plan: each type's fixed cost per route in its legs
+        (`priced`); this one when no type has one."""
+        costs = self.route_costs_m()
+        return self.priced(0.0, costs) if any(m > 0.0 for m in costs) else self
+
+    def _depot_per_price(self, by_type: list[float]) -> RoutingProblem:
+        """This problem, with a copy of a depot (its place and legs, after the depots) for
+        each further price its types carry; those types start and end there."""
+        first: dict[tuple[int, float], int] = {}
+        copies: list[int] = []  # the depot each new node copies
+        moved: dict[int, int] = {}  # type -> its new depot node
+        for t, ut in enumerate(self.types):
+            if (ut.depot, by_type[t]) in first:
+                moved[t] = first[ut.depot, by_type[t]]
+            elif any(d == ut.depot for d, _ in first):
+                moved[t] = first[ut.depot, by_type[t]] = self.n_nodes + len(copies)
+                copies.append(ut.depot)
+            else:
+                first[ut.depot, by_type[t]] = ut.depot
+        if not copies:
+            return self
+        idx = np.r_[np.arange(self.n_nodes), copies].astype(np.int64)
+        pad = np.zeros(len(copies))
+        types = tuple(
+            dataclasses.replace(
+                ut,
+                depot=moved.get(t, ut.depot),
+                hover_m=np.r_[ut.hover_m, pad],
+                hover_s=None if ut.hover_s is None else np.r_[ut.hover_s, pad],
+            )
+            for t, ut in enumerate(self.types)
+        )
+        return self._with(
+            xy=self.xy[idx],
+            demand=np.r_[self.demand, pad],
+            types=types,
+            n_depots=self.n_depots + len(copies),
+            dist=self.dist[np.ix_(idx, idx)],
+        )
+
+    def _with(self, **changed: Any) -> RoutingProblem:
+        """This problem with some fields changed (its legs given: bent), the first
+        type's figures as its own."""
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.init}
+        fields.update(changed)
+        first = fields["types"][0]
+        fields.update(hover_m=first.hover_m, cap_data=first.cap_data, cap_len=first.cap_len)
+        return RoutingProblem(**fields)
 
     def price_of(self, size: np.ndarray, rtype: np.ndarray | None, scale: np.ndarray) -> float:
         """What the rows' routes carry as their price, in the kernels' cost (metres of
-        the first type's flight): route_m times each flown row's type scale."""
-        if self.route_m == 0.0:
+        the first type's flight): route_m plus the type's type_route_m, times each flown
+        row's type scale."""
+        if self.route_m == 0.0 and not any(self.type_route_m):
             return 0.0
         flown = size > 0
-        scales = scale[rtype[flown]] if rtype is not None else np.full(int(flown.sum()), scale[0])
-        return self.route_m * float(scales.sum())
+        types = rtype[flown] if rtype is not None else np.zeros(int(flown.sum()), dtype=np.int64)
+        per_type = self.route_m + np.asarray(self.type_route_m or (0.0,) * len(self.types))
+        return float((per_type[types] * scale[types]).sum())
 
     @property
     def n_hovers(self) -> int:

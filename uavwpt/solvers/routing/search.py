@@ -27,8 +27,9 @@ class HeuristicParams:
     neighbourhood (restarts 1-3, 0.25-10 iterations per hover point, 8-16 neighbours) on
     K=100 and K=1000 instances, then: the patience halved where storage binds and doubled
     where the battery binds, ruins up to 60 hover points, and for fleets each route priced
-    at 0.3% of a greedy plan's energy (`fleet_route_cost`) with two starts side by side
-    from 150 hover points; what each choice gave is in docs/measured.md. `uavwpt bench
+    at 0.3% of a greedy plan's energy while searching (`fleet_route_cost`; the plan
+    returned is then searched on unpriced) with two starts side by side from 150 hover
+    points; what each choice gave is in docs/measured.md. `uavwpt bench
     fast`, `bench routing --layouts battery|fleet`, `bench scale`."""
 
     neighbours: int = 12  # granular neighbourhood of the descent
@@ -51,9 +52,11 @@ class HeuristicParams:
     fleet_large_reheats: int = 0  # (from fleet_large_from hover points: this many), and
     fleet_reheat_gain: float = 0.001  # one more, gain under this share of its cost
     fleet_fewer_tries: int = 2  # small routes the route-minimising phase tries to empty,
-    fleet_route_worth: float = 0.001  # a route fewer worth this share of more energy
-    fleet_route_cost: float = 0.003  # each route's price in the fleet search: this share
-    # of its first greedy plan's energy (`fleet.route_price_m`); 0: routes are free
+    fleet_route_worth: float = 0.001  # the phase's plan: a route fewer for up to this share
+    # more cost (the plan returned is still the cheapest found)
+    fleet_route_cost: float = 0.003  # each route's price steering the fleet search: this
+    # share of its first greedy plan's energy (`fleet.route_price_m`), never in the plan
+    # returned (searched on without it, the cheapest kept); 0: no price
     # a depot this far off its hover points' centre (in their mean distance from it; None:
     # never) gets at least off_centre_restarts restarts, and the first run the patience
     # off_centre_no_improvement_per_hover where storage binds (`off_centre`)
