@@ -34,6 +34,7 @@ SECTIONS = [
     ),
     ("Sorties: fewer airframes than routes (`uavwpt bench sorties`)", "bench-sorties.md"),
     ("Re-planning in flight (`uavwpt bench replan`)", "bench-replan.md"),
+    ("Plans in wind against PyVRP on directed legs (`uavwpt bench wind`)", "bench-wind.md"),
 ]
 
 parts = [

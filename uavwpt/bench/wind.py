@@ -107,12 +107,25 @@ def _energy_j(
     return energy, legs, served and all(problem.route_fits(r) for r in full)
 
 
-def quality_row(name: str, req: LayoutRequest, model: str, wind: WindCase, cfg: WindBench) -> dict:
-    """Our heuristic and PyVRP on the same directed problem in one wind."""
+def case_problem(
+    req: LayoutRequest, model: str, wind: WindCase
+) -> tuple[RoutingProblem, np.ndarray, RoutingProblem]:
+    """A case's routing problem in its wind (directed), the nodes one UAV can serve alone
+    (idx, the depot first) and the problem over those nodes that both solvers route."""
     layout = prepare(in_wind(req, model, wind_spec(wind)))
     _, _, problem = stages_before_routing(layout)
     idx = np.r_[0, np.flatnonzero(problem.alone_fits()[1:]) + 1]
-    sub = problem.sub(idx, problem.max_routes)
+    return problem, idx, problem.sub(idx, problem.max_routes)
+
+
+def plan_energy_wh(problem: RoutingProblem, idx: np.ndarray, routes: list[list[int]]) -> float:
+    """The energy (Wh) of routes over the nodes idx of problem, counted in problem."""
+    return j_to_wh(_energy_j(problem, idx, routes)[0])
+
+
+def quality_row(name: str, req: LayoutRequest, model: str, wind: WindCase, cfg: WindBench) -> dict:
+    """Our heuristic and PyVRP on the same directed problem in one wind."""
+    problem, idx, sub = case_problem(req, model, wind)
     t = time.perf_counter()
     ours = solve_heuristic(sub, time_limit_s=cfg.heuristic_s, seed=0)
     ours_s = time.perf_counter() - t
