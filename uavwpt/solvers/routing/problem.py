@@ -336,8 +336,10 @@ class RoutingProblem:
 
     @cached_property
     def _nearest_first(self) -> np.ndarray:
-        """Every node's hover points by distance (itself and the depots last); sorted once."""
-        d = self.dist.copy()
+        """Every node's hover points by distance (itself and the depots last); sorted once.
+        Directed legs are sorted by their mean both ways: the legs out of a node alone would
+        list only the hover points downwind of it."""
+        d = (self.dist + self.dist.T) / 2 if self.directed else self.dist.copy()
         np.fill_diagonal(d, np.inf)
         d[:, 0] = np.inf
         d[:, self.n_hovers + 1 :] = np.inf
