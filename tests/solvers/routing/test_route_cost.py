@@ -115,3 +115,24 @@ def test_the_plans_energy_excludes_the_route_cost(layout):
     assert rc.total_energy_j / 3600 == pytest.approx(costly.summary.total_energy_wh, rel=1e-6)
     routes_wh = sum(r.energy_j.total for r in costly.routes) / 3600
     assert routes_wh == pytest.approx(costly.summary.total_energy_wh, rel=1e-9)
+
+
+@pytest.mark.parametrize("costly", ["a", "b"])
+def test_types_at_one_depot_each_pay_their_own_route_cost(costly):
+    """Two types alike but for their cost per route, at one depot (the search copies the
+    depot so that each type's legs carry its own cost): every route is flown by the type
+    whose routes cost nothing."""
+    body = petals(0.0)
+    uav = body.pop("uav")
+    body["depots"] = [{"id": "centre", **body.pop("depot")}]
+    body["fleet"] = [
+        {
+            "id": t,
+            "depot": "centre",
+            "count": 3,
+            "uav": {**uav, "route_cost_wh": 10.0 * (t == costly)},
+        }
+        for t in ("a", "b")
+    ]
+    plan = planned(body)
+    assert {r.uav_type for r in plan.routes} == {"b" if costly == "a" else "a"}
