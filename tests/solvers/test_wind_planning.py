@@ -68,14 +68,27 @@ def test_a_leg_costs_its_flight_power_over_its_ground_speed() -> None:
 
     xy = np.array([[0.0, 0.0], [300.0, 0.0], [300.0, 400.0]])
     hp = HoverPoints(xy=xy, labels=np.zeros(lay.n, np.int64), ids=["a", "b", "c"])
-    metres = air_legs(lay, hp, None)
-    assert metres is not None
+    from uavwpt.solvers.airspace.legs import Legs
+    from uavwpt.solvers.wind.layout_air import flight_metres
+
+    assert lay.air is not None
+    points = Legs(np.vstack([hp.xy, lay.depots_xy]), None)
+    metres = flight_metres(lay.air, [lay.params.uav], points)
     v, w = 10.0, 4.0  # the default type's airspeed; the wind blows towards +x
     assert metres[0][0, 1] == pytest.approx(300.0 * v / (v + w), rel=1e-12)
     assert metres[0][1, 0] == pytest.approx(300.0 * v / (v - w), rel=1e-12)
     cross = 400.0 * v / math.sqrt(v * v - w * w)
     assert metres[0][1, 2] == pytest.approx(cross, rel=1e-12)
     assert metres[0][2, 1] == pytest.approx(cross, rel=1e-12)
+    # routing's legs: their mean both ways, on which every closed route costs the same
+    mean = air_legs(lay, hp, None)
+    assert mean is not None
+    np.testing.assert_array_equal(mean[0], mean[0].T)
+    rng = np.random.default_rng(3)
+    for _ in range(50):
+        tour = np.r_[3, rng.permutation(3)[: rng.integers(1, 4)], 3]
+        flown = metres[0][tour[:-1], tour[1:]].sum()
+        assert mean[0][tour[:-1], tour[1:]].sum() == pytest.approx(flown, rel=1e-12)
 
 
 @pytest.mark.parametrize("from_deg", [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0])

@@ -413,7 +413,7 @@ def air_legs(layout: Layout, hp: HoverPoints, legs: Legs | None) -> list[np.ndar
     if layout.air is None:
         return None
     points = legs if legs is not None else Legs(np.vstack([hp.xy, layout.depots_xy]), None)
-    return flight_metres(layout.air, [m.params.uav for m in layout.fleet], points)
+    return flight_metres(layout.air, [m.params.uav for m in layout.fleet], points, closed=True)
 
 
 def _zone_blocked(layout: Layout, legs: Legs | None, k: int) -> list[bool]:

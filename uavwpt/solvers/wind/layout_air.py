@@ -179,17 +179,31 @@ def air_of(
     return Air(wind, models, limits)
 
 
-def flight_metres(air: Air, uavs: Sequence[UavParams], zone_legs: ZoneLegs) -> list[np.ndarray]:
+def flight_metres(
+    air: Air, uavs: Sequence[UavParams], zone_legs: ZoneLegs, closed: bool = False
+) -> list[np.ndarray]:
     """Each type's directed legs between zone_legs.points in metres of its still-air flight
     (joules over its J per metre: the unit routing counts the battery in); a leg no
-    airspeed flies, no path reaches, or a grounded type's, is UNREACHABLE_M."""
+    airspeed flies, no path reaches, or a grounded type's, is UNREACHABLE_M.
+
+    closed: every route starts and ends at one depot. A type flying the constant model in
+    a constant wind then gets the legs' mean both ways, (D + D^T) / 2: a leg's time is
+    L sqrt(v^2 - w_perp^2) / (v^2 - w^2) less (w . d) / (v^2 - w^2) for its displacement
+    d, and that second part sums to 0 round any closed route (bends included), so every
+    route costs the same on the mean as on the directed legs, and the searches take the
+    symmetric problem."""
     out = []
+    uniform = isinstance(air.wind, ConstantWind)
     for t, uav in enumerate(uavs):
         joules, _ = air.leg_costs(t, zone_legs)
         metres = joules / uav.flight_j_per_m
         metres[~np.isfinite(metres)] = UNREACHABLE_M
         if air.grounded(t):
             metres = np.where(np.eye(metres.shape[0], dtype=bool), 0.0, UNREACHABLE_M)
+        elif closed and uniform and isinstance(air.models[t], ConstantPower):
+            # (a wind that stops a leg one way stops every closed route: keep it stopped)
+            lost = np.maximum(metres, metres.T) >= UNREACHABLE_M
+            metres = np.where(lost, UNREACHABLE_M, (metres + metres.T) / 2)
         out.append(metres)
     return out
 
