@@ -1,7 +1,8 @@
 """Why the heuristic misses PyVRP on some directed problems of `uavwpt bench wind`: each
 quality case of a bench report (its JSON) routed again by our heuristic, with the granular
-neighbour lists as the search builds them (each row of the leg matrix sorted: the legs out of
-a node) and sorted on the symmetrised matrix (D + D^T) / 2, against the report's PyVRP
+neighbour lists of each row of the leg matrix sorted (the legs out of a node: how the search
+built them before it sorted directed legs by their mean both ways) and sorted on the
+symmetrised matrix (D + D^T) / 2, as it does now, against the report's PyVRP
 energies; and, with --from-pyvrp, PyVRP run again on each case over 0.5% and our heuristic
 started from its plan (a move priced wrongly on directed legs would leave it worse).
 
@@ -27,9 +28,17 @@ from uavwpt.solvers.routing.reference import pyvrp_routes
 ORIGINAL = RoutingProblem.__dict__["_nearest_first"]
 
 
+def nearest_on_legs_out(problem: RoutingProblem) -> np.ndarray:
+    """The neighbour lists from the legs out of each node alone (each row of D sorted)."""
+    return _sorted(problem.dist.copy(), problem)
+
+
 def nearest_on_symmetrised(problem: RoutingProblem) -> np.ndarray:
-    """`RoutingProblem._nearest_first` on (D + D^T) / 2 (D itself when symmetric)."""
-    d = (problem.dist + problem.dist.T) / 2
+    """`RoutingProblem._nearest_first` as it is: on (D + D^T) / 2."""
+    return _sorted((problem.dist + problem.dist.T) / 2, problem)
+
+
+def _sorted(d: np.ndarray, problem: RoutingProblem) -> np.ndarray:
     np.fill_diagonal(d, np.inf)
     d[:, 0] = np.inf
     d[:, problem.n_hovers + 1 :] = np.inf
@@ -54,11 +63,11 @@ def main() -> None:
         "paper K=100": paper_request(),
         f"{BATTERY_LAYOUT}, 9.4 Wh": battery_instance(BATTERY_LAYOUT, 1).req,
     }
-    for name, fn in (("legs out", None), ("symmetrised", nearest_on_symmetrised)):
+    for name, fn in (("legs out", nearest_on_legs_out), ("symmetrised", nearest_on_symmetrised)):
         use_neighbours(fn)
         gaps: dict[tuple[str, str], list[float]] = {}
         for r in rows:
-            problem, idx, sub = case_problem(
+            problem, idx, sub, _ = case_problem(
                 reqs[r["layout"]], r["model"], (r["wind_mps"], r["from_deg"])
             )
             ours = plan_energy_wh(problem, idx, solve_heuristic(sub, 10.0, 0).routes)
@@ -71,7 +80,7 @@ def main() -> None:
     use_neighbours(None)
     if "--from-pyvrp" in sys.argv:
         for r in (r for r in rows if r["gap"] > 0.005):
-            problem, idx, sub = case_problem(
+            problem, idx, sub, _ = case_problem(
                 reqs[r["layout"]], r["model"], (r["wind_mps"], r["from_deg"])
             )
             ref = pyvrp_routes(sub, 10.0, 0)

@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import statistics
 import time
@@ -25,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from ..schema.request import HoverPointSpec, LayoutRequest, parse_layout
+from ..solvers.airspace.legs import Legs
 from ..solvers.generate import generate_layout
 from ..solvers.pipeline import flown_in, plan_layout, solve, stages_before_routing
 from ..solvers.prepare import prepare
@@ -33,6 +35,7 @@ from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import pyvrp_routes
 from ..solvers.threads import pool_threads
 from ..solvers.wind import ConstantWind, RotaryWingPower, WindField, leg_matrix
+from ..solvers.wind.layout_air import flight_metres
 from ..units import j_to_wh
 from .machine import machine
 from .report import publish
@@ -109,13 +112,23 @@ def _energy_j(
 
 def case_problem(
     req: LayoutRequest, model: str, wind: WindCase
-) -> tuple[RoutingProblem, np.ndarray, RoutingProblem]:
-    """A case's routing problem in its wind (directed), the nodes one UAV can serve alone
-    (idx, the depot first) and the problem over those nodes that both solvers route."""
+) -> tuple[RoutingProblem, np.ndarray, RoutingProblem, RoutingProblem]:
+    """A case's routing problem on the directed legs of its wind, the nodes one UAV can
+    serve alone (idx, the depot first), the problem over those nodes that our search
+    routes (routing's legs: in a constant wind with the constant model their mean both
+    ways, on which every route costs the same, see `layout_air.flight_metres`) and the
+    same nodes on the directed legs, which PyVRP routes."""
     layout = prepare(in_wind(req, model, wind_spec(wind)))
-    _, _, problem = stages_before_routing(layout)
+    hp, _, routed = stages_before_routing(layout)
+    problem = routed
+    if layout.air is not None:
+        k = hp.xy.shape[0]
+        points = Legs(np.vstack([hp.xy, layout.depots_xy]), None)
+        directed = flight_metres(layout.air, [layout.params.uav], points)[0]
+        order = np.r_[k + layout.fleet[0].depot, np.arange(k)]
+        problem = dataclasses.replace(routed, dist=directed[np.ix_(order, order)])
     idx = np.r_[0, np.flatnonzero(problem.alone_fits()[1:]) + 1]
-    return problem, idx, problem.sub(idx, problem.max_routes)
+    return problem, idx, routed.sub(idx, routed.max_routes), problem.sub(idx, problem.max_routes)
 
 
 def plan_energy_wh(problem: RoutingProblem, idx: np.ndarray, routes: list[list[int]]) -> float:
@@ -125,11 +138,11 @@ def plan_energy_wh(problem: RoutingProblem, idx: np.ndarray, routes: list[list[i
 
 def quality_row(name: str, req: LayoutRequest, model: str, wind: WindCase, cfg: WindBench) -> dict:
     """Our heuristic and PyVRP on the same directed problem in one wind."""
-    problem, idx, sub = case_problem(req, model, wind)
+    problem, idx, sub, directed = case_problem(req, model, wind)
     t = time.perf_counter()
     ours = solve_heuristic(sub, time_limit_s=cfg.heuristic_s, seed=0)
     ours_s = time.perf_counter() - t
-    ref = pyvrp_routes(sub, cfg.reference_s, 0)
+    ref = pyvrp_routes(directed, cfg.reference_s, 0)
     e_ours, f_ours, ok_ours = _energy_j(problem, idx, ours.routes)
     e_ref, f_ref, ok_ref = _energy_j(problem, idx, ref)
     return {
