@@ -4,10 +4,13 @@ large one they fly fewer routes; the plan's energy never includes it. Through th
 pipeline, on small layouts whose hover points are given (no clustering: the same points
 on any CPU)."""
 
+import dataclasses
 import json
 import math
 
+import numpy as np
 import pytest
+from instances import fleet_problem
 
 from uavwpt.recount import recount
 from uavwpt.schema.plan import Plan
@@ -136,3 +139,29 @@ def test_types_at_one_depot_each_pay_their_own_route_cost(costly):
     ]
     plan = planned(body)
     assert {r.uav_type for r in plan.routes} == {"b" if costly == "a" else "a"}
+
+
+def test_each_types_own_legs_carry_its_route_cost_and_fit_where_they_fitted():
+    """Two types at one depot, each with its own legs (as in wind) and its own cost per
+    route: the priced problem copies the depot for the second; a route of type t is its
+    cost longer on the type's legs and fits exactly where it fitted."""
+    base = fleet_problem(2, 30, 600.0)
+    rng = np.random.default_rng(3)
+    types = tuple(
+        dataclasses.replace(t, depot=0, legs_m=base.dist * rng.uniform(1.0, 1.3, base.dist.shape))
+        for t in base.types
+    )
+    problem = dataclasses.replace(base, types=types)
+    costs = [40.0, 90.0]  # metres of each type's flight
+    priced = problem.priced(0.0, costs)
+    assert priced.n_depots == problem.n_depots + 1
+    assert priced.types[0].depot == 0 and priced.types[1].depot == problem.n_nodes
+    fitted = []
+    for _ in range(200):
+        t = int(rng.integers(2))
+        route = rng.permutation(np.arange(1, problem.n_hovers + 1))[: int(rng.integers(1, 8))]
+        longer = priced.route_length(route, t) - problem.route_length(route, t)
+        assert longer == pytest.approx(costs[t], rel=1e-9)
+        fitted.append(problem.route_fits(route, t))
+        assert priced.route_fits(route, t) == fitted[-1]
+    assert 0 < sum(fitted) < len(fitted)  # both kinds tried

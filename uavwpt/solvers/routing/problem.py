@@ -205,21 +205,24 @@ class RoutingProblem:
         route; by_type: each type's fixed cost per route (`route_costs_m`), which then
         lives in the legs (route_cost_j 0). Types at one depot whose by_type differ get
         their own copy of it (a node at the same place, after the depots), so that each
-        depot's legs carry one price."""
+        depot's legs carry one price. A type's own legs (legs_m, in wind) carry its
+        price too."""
         extra = [0.0] * len(self.types) if by_type is None else [float(m) for m in by_type]
         problem = self._depot_per_price(extra)
-        dist = problem.dist.copy()
+        dist = problem.dist
         hovers = np.arange(1, problem.n_hovers + 1)
         for t, ut in enumerate(problem.types):
             at = next(s for s, u in enumerate(problem.types) if u.depot == ut.depot)
             if at == t:  # each depot's legs priced once (its types' prices agree)
-                dist[ut.depot, hovers] += (route_m + extra[t]) / 2
-                dist[hovers, ut.depot] += (route_m + extra[t]) / 2
+                dist = _depot_legs_longer(dist, ut.depot, hovers, route_m + extra[t])
         types = tuple(
             dataclasses.replace(
                 ut,
                 cap_len=(ut.cap_len + route_m + extra[t]) * (1 - 1e-12),
                 route_cost_j=ut.route_cost_j if by_type is None else 0.0,
+                legs_m=None
+                if ut.legs_m is None
+                else _depot_legs_longer(ut.legs_m, ut.depot, hovers, route_m + extra[t]),
             )
             for t, ut in enumerate(problem.types)
         )
@@ -265,6 +268,7 @@ class RoutingProblem:
                 depot=moved.get(t, ut.depot),
                 hover_m=np.r_[ut.hover_m, pad],
                 hover_s=None if ut.hover_s is None else np.r_[ut.hover_s, pad],
+                legs_m=None if ut.legs_m is None else ut.legs_m[np.ix_(idx, idx)],
             )
             for t, ut in enumerate(self.types)
         )
@@ -355,6 +359,17 @@ class RoutingProblem:
         """(n_nodes, k) nearest hover points of every node, depot rows unused."""
         k = max(1, min(k, self.n_hovers - 1)) if self.n_hovers > 1 else 1
         return self._nearest_first[:, :k]
+
+
+def _depot_legs_longer(
+    legs: np.ndarray, depot: int, hovers: np.ndarray, metres: float
+) -> np.ndarray:
+    """A copy of the legs with those out of the depot to the hover points and back each
+    metres / 2 longer."""
+    out = legs.copy()
+    out[depot, hovers] += metres / 2
+    out[hovers, depot] += metres / 2
+    return out
 
 
 @dataclass(frozen=True)
