@@ -112,23 +112,120 @@ def best_insertion(
     best_r, best_j, best = -1, -1, np.inf
     for r in range(R.shape[0]):
         if not active[r] or load_d[r] + dmb[p] > sto[r] * (1 + EPS):
-            continue
-        moved = dj if prev[p] >= 0 and prev[p] != r else 0.0
-        for j in range(size[r] + 1):
-            u, v = R[r, j], R[r, j + 1]
-            de = fj[r] * (D[u, p] + D[p, v] - D[u, v]) + E[rtype[r], p]
-            if load_e[r] + de > bat[r] * (1 + EPS):
-                continue
-            c = de + moved
-            if started[r] and (j == 0 or prev[p] == r) and c - dj < best:
-                f0 = _flags(R, size, r, r, prev, rank, first, started)
-                _shift_in(R, size, r, j, p)
-                f1 = _flags(R, size, r, r, prev, rank, first, started)
-                _shift_out(R, size, r, j + 1)
-                c += dj * (f1 - f0)
-            if c < best - EPS:
-                best_r, best_j, best = r, j, c
+            continue  # (best_in_route's own test, without the call)
+        j, c = best_in_route(
+            p,
+            r,
+            R,
+            size,
+            D,
+            fj,
+            E,
+            rtype,
+            dmb,
+            bat,
+            sto,
+            active,
+            load_e,
+            load_d,
+            prev,
+            rank,
+            first,
+            started,
+            dj,
+            best,
+        )
+        if j >= 0:
+            best_r, best_j, best = r, j, c
     return best_r, best_j, best
+
+
+@njit(cache=True, nogil=True)
+def _order_scan(R, size, r, prev, rank, first, p):
+    """Route r's kept hover points (prev == r): whether they are out of their previous
+    order, whether r's previous next stop (first[r]) is on it, and how many rank below p."""
+    last, below, has_first = -1, 0, False
+    bad = False
+    for i in range(1, size[r] + 1):
+        q = R[r, i]
+        if prev[q] == r:
+            bad = bad or rank[q] < last
+            last = rank[q]
+            below += 1 if rank[q] < rank[p] else 0
+        has_first = has_first or q == first[r]
+    return bad, has_first, below
+
+
+@njit(cache=True, nogil=True)
+def best_in_route(
+    p,
+    r,
+    R,
+    size,
+    D,
+    fj,
+    E,
+    rtype,
+    dmb,
+    bat,
+    sto,
+    active,
+    load_e,
+    load_d,
+    prev,
+    rank,
+    first,
+    started,
+    dj,
+    best,
+):
+    """The cheapest feasible place for p on route r below `best` by more than EPS: (after
+    position, cost with disruption); position -1 when none. A started route's order flag
+    after p goes in is counted from one scan of the route (`_order_scan`), as
+    `reordered` would count it."""
+    best_j = -1
+    if not active[r] or load_d[r] + dmb[p] > sto[r] * (1 + EPS):
+        return best_j, best
+    moved = dj if prev[p] >= 0 and prev[p] != r else 0.0
+    flagged = dj > 0.0 and started[r]
+    bad, has_first, below = _order_scan(R, size, r, prev, rank, first, p)
+    f0 = 1 if bad or (has_first and R[r, 1] != first[r]) else 0
+    has_first = has_first or p == first[r]
+    kept = prev[p] == r
+    last, seen = -1, 0  # the last kept hover point's rank before the place; how many below p
+    for j in range(size[r] + 1):
+        if j > 0 and prev[R[r, j]] == r:
+            last = rank[R[r, j]]
+            seen += 1 if rank[R[r, j]] < rank[p] else 0
+        u, v = R[r, j], R[r, j + 1]
+        de = fj[r] * (D[u, p] + D[p, v] - D[u, v]) + E[rtype[r], p]
+        if load_e[r] + de > bat[r] * (1 + EPS):
+            continue
+        c = de + moved
+        if flagged:
+            out_of_order = bad or (kept and (last > rank[p] or seen < below))
+            stop = p if j == 0 else R[r, 1]
+            f1 = 1 if out_of_order or (has_first and stop != first[r]) else 0
+            c += dj * (f1 - f0)
+        if c < best - EPS:
+            best_j, best = j, c
+    return best_j, best
+    moved = dj if prev[p] >= 0 and prev[p] != r else 0.0
+    for j in range(size[r] + 1):
+        u, v = R[r, j], R[r, j + 1]
+        de = fj[r] * (D[u, p] + D[p, v] - D[u, v]) + E[rtype[r], p]
+        if load_e[r] + de > bat[r] * (1 + EPS):
+            continue
+        c = de + moved
+        if dj > 0.0 and started[r] and (j == 0 or prev[p] == r) and c - dj < best:
+            f0 = _flags(R, size, r, r, prev, rank, first, started)
+            _shift_in(R, size, r, j, p)
+            f1 = _flags(R, size, r, r, prev, rank, first, started)
+            _shift_out(R, size, r, j + 1)
+            c += dj * (f1 - f0)
+        if c < best - EPS:
+            best_j, best = j, c
+    return best_j, best
 
 
 @njit(cache=True, nogil=True)
@@ -255,30 +352,19 @@ def _relocate(
 
 
 @njit(cache=True, nogil=True)
-def _swap_cost(R, size, a, i, b, j, D, fj, E, rtype):
-    p, q = R[a, i], R[b, j]
-    ua, va = R[a, i - 1], R[a, i + 1]
-    ub, vb = R[b, j - 1], R[b, j + 1]
-    da = fj[a] * (D[ua, q] + D[q, va] - D[ua, p] - D[p, va]) + E[rtype[a], q] - E[rtype[a], p]
-    db = fj[b] * (D[ub, p] + D[p, vb] - D[ub, q] - D[q, vb]) + E[rtype[b], p] - E[rtype[b], q]
-    return da, db
-
-
-@njit(cache=True, nogil=True)
-def _moved(p, r, prev, dj):
-    return dj if prev[p] >= 0 and prev[p] != r else 0.0
-
-
-@njit(cache=True, nogil=True)
 def _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, first, started, dj):
-    """Swaps of two hover points between routes, each made when it pays."""
+    """Swaps of two hover points between routes, each made when it pays (the costs
+    written out in the loop: a call per pair costs more than the pair)."""
     made = 0
     for a in range(R.shape[0]):
         for i in range(1, size[a] + 1):
             for b in range(a + 1, R.shape[0]):
                 for j in range(1, size[b] + 1):
                     p, q = R[a, i], R[b, j]
-                    da, db = _swap_cost(R, size, a, i, b, j, D, fj, E, rtype)
+                    ua, va, ub, vb = R[a, i - 1], R[a, i + 1], R[b, j - 1], R[b, j + 1]
+                    ta, tb = rtype[a], rtype[b]
+                    da = fj[a] * (D[ua, q] + D[q, va] - D[ua, p] - D[p, va]) + E[ta, q] - E[ta, p]
+                    db = fj[b] * (D[ub, p] + D[p, vb] - D[ub, q] - D[q, vb]) + E[tb, p] - E[tb, q]
                     if (
                         load_e[a] + da > bat[a] * (1 + EPS)
                         or load_e[b] + db > bat[b] * (1 + EPS)
@@ -289,10 +375,10 @@ def _swap(R, size, D, fj, E, rtype, dmb, bat, sto, load_e, load_d, prev, rank, f
                     c = (
                         da
                         + db
-                        + _moved(q, a, prev, dj)
-                        + _moved(p, b, prev, dj)
-                        - _moved(p, a, prev, dj)
-                        - _moved(q, b, prev, dj)
+                        + (dj if prev[q] >= 0 and prev[q] != a else 0.0)
+                        + (dj if prev[p] >= 0 and prev[p] != b else 0.0)
+                        - (dj if prev[p] >= 0 and prev[p] != a else 0.0)
+                        - (dj if prev[q] >= 0 and prev[q] != b else 0.0)
                     )
                     if c - 2 * dj >= -1e-7:
                         continue
@@ -377,6 +463,15 @@ def _prefix(R, size, r, D, E, dmb, pl, eh, dp):
 
 
 @njit(cache=True, nogil=True)
+def _off_prefix(R, size, r, prev, op):
+    """How many of route r's first i hover points are off their previous route, each i."""
+    op[r, 0] = 0
+    for i in range(1, size[r] + 1):
+        p = R[r, i]
+        op[r, i] = op[r, i - 1] + (1 if prev[p] >= 0 and prev[p] != r else 0)
+
+
+@njit(cache=True, nogil=True)
 def _cross_tails(R, size, a, i, b, j, buf):
     """Route a keeps its first i hover points then takes b's after its j-th, and b the
     other way round; each keeps its own start and end. Its own inverse."""
@@ -400,20 +495,6 @@ def _off_route(R, size, r, prev):
         if prev[R[r, i]] >= 0 and prev[R[r, i]] != r:
             n += 1
     return n
-
-
-@njit(cache=True, nogil=True)
-def _tail_energy(R, size, a, i, b, j, D, fj, rtype, pl, eh):
-    """Route a's energy with b's hover points after its j-th in place of its own after
-    its i-th."""
-    ta = rtype[a]
-    end_a = R[a, size[a] + 1]
-    ln = pl[a, i]
-    if j < size[b]:
-        ln += D[R[a, i], R[b, j + 1]] + pl[b, size[b]] - pl[b, j + 1] + D[R[b, size[b]], end_a]
-    else:
-        ln += D[R[a, i], end_a]
-    return fj[a] * ln + eh[ta, a, i] + eh[ta, b, size[b]] - eh[ta, b, j]
 
 
 @njit(cache=True, nogil=True)
@@ -443,55 +524,137 @@ def _two_opt_star(
     """Tail exchanges between two routes (2-opt*), each made when it pays."""
     made = 0
     rows = R.shape[0]
+    op = np.zeros(pl.shape, dtype=np.int64)  # off their previous route, to each position
     for r in range(rows):
         _prefix(R, size, r, D, E, dmb, pl, eh, dp)
+        _off_prefix(R, size, r, prev, op)
     for a in range(rows):
         for b in range(a + 1, rows):
             if not (active[a] and active[b]) or (size[a] == 0 and size[b] == 0):
                 continue
-            i = 0
-            while i <= size[a]:
-                j = 0
-                while j <= size[b]:
-                    if (i == size[a] and j == size[b]) or (i == 0 and j == 0):
-                        j += 1
-                        continue
-                    ea = _tail_energy(R, size, a, i, b, j, D, fj, rtype, pl, eh)
-                    eb = _tail_energy(R, size, b, j, a, i, D, fj, rtype, pl, eh)
-                    de = ea + eb - load_e[a] - load_e[b]
-                    da = dp[a, i] + dp[b, size[b]] - dp[b, j]
-                    db = dp[b, j] + dp[a, size[a]] - dp[a, i]
-                    bound = dj * (size[a] - i + size[b] - j + 2)
-                    if (
-                        de - bound >= -1e-7
-                        or ea > bat[a] * (1 + EPS)
-                        or eb > bat[b] * (1 + EPS)
-                        or da > sto[a] * (1 + EPS)
-                        or db > sto[b] * (1 + EPS)
-                    ):
-                        j += 1
-                        continue
-                    c0 = (
-                        _off_route(R, size, a, prev)
-                        + _off_route(R, size, b, prev)
-                        + _flags(R, size, a, b, prev, rank, first, started)
-                    )
-                    _cross_tails(R, size, a, i, b, j, buf)
-                    c1 = (
-                        _off_route(R, size, a, prev)
-                        + _off_route(R, size, b, prev)
-                        + _flags(R, size, a, b, prev, rank, first, started)
-                    )
-                    if de + dj * (c1 - c0) < -1e-7:
-                        load_e[a], load_e[b], load_d[a], load_d[b] = ea, eb, da, db
-                        _prefix(R, size, a, D, E, dmb, pl, eh, dp)
-                        _prefix(R, size, b, D, E, dmb, pl, eh, dp)
-                        made += 1
-                    else:
-                        _cross_tails(R, size, a, i, b, j, buf)
-                    j += 1
-                i += 1
+            made += _star_pair(
+                a,
+                b,
+                R,
+                size,
+                D,
+                fj,
+                E,
+                rtype,
+                dmb,
+                bat,
+                sto,
+                load_e,
+                load_d,
+                prev,
+                rank,
+                first,
+                started,
+                dj,
+                pl,
+                eh,
+                dp,
+                op,
+                buf,
+            )
     return made
+
+
+@njit(cache=True, nogil=True)
+def _star_pair(
+    a,
+    b,
+    R,
+    size,
+    D,
+    fj,
+    E,
+    rtype,
+    dmb,
+    bat,
+    sto,
+    load_e,
+    load_d,
+    prev,
+    rank,
+    first,
+    started,
+    dj,
+    pl,
+    eh,
+    dp,
+    op,
+    buf,
+):
+    """The tail exchanges between routes a and b, each made when it pays. Each is priced
+    from the prefix sums (written out here: a call per exchange costs more than it), and
+    tried only when its energy saving could outweigh the changes it may undo: the tails'
+    hover points off their previous route come home at best, and each route's order
+    flag."""
+    made = 0
+    ta, tb = rtype[a], rtype[b]
+    i = 0
+    while i <= size[a]:
+        j = 0
+        while j <= size[b]:
+            sa, sb = size[a], size[b]
+            if (i == sa and j == sb) or (i == 0 and j == 0):
+                j += 1
+                continue
+            end_a, end_b = R[a, sa + 1], R[b, sb + 1]
+            ln = pl[a, i]  # a: its first i, then b's after its j-th
+            if j < sb:
+                ln += D[R[a, i], R[b, j + 1]] + pl[b, sb] - pl[b, j + 1] + D[R[b, sb], end_a]
+            else:
+                ln += D[R[a, i], end_a]
+            ea = fj[a] * ln + eh[ta, a, i] + eh[ta, b, sb] - eh[ta, b, j]
+            ln = pl[b, j]  # b: its first j, then a's after its i-th
+            if i < sa:
+                ln += D[R[b, j], R[a, i + 1]] + pl[a, sa] - pl[a, i + 1] + D[R[a, sa], end_b]
+            else:
+                ln += D[R[b, j], end_b]
+            eb = fj[b] * ln + eh[tb, b, j] + eh[tb, a, sa] - eh[tb, a, i]
+            de = ea + eb - load_e[a] - load_e[b]
+            da = dp[a, i] + dp[b, sb] - dp[b, j]
+            db = dp[b, j] + dp[a, sa] - dp[a, i]
+            bound = dj * (op[a, sa] - op[a, i] + op[b, sb] - op[b, j] + 2)
+            if not (
+                de - bound >= -1e-7
+                or ea > bat[a] * (1 + EPS)
+                or eb > bat[b] * (1 + EPS)
+                or da > sto[a] * (1 + EPS)
+                or db > sto[b] * (1 + EPS)
+            ) and _cross_if_pays(a, i, b, j, de, R, size, prev, rank, first, started, dj, buf):
+                load_e[a], load_e[b], load_d[a], load_d[b] = ea, eb, da, db
+                _prefix(R, size, a, D, E, dmb, pl, eh, dp)
+                _prefix(R, size, b, D, E, dmb, pl, eh, dp)
+                _off_prefix(R, size, a, prev, op)
+                _off_prefix(R, size, b, prev, op)
+                made += 1
+            j += 1
+        i += 1
+    return made
+
+
+@njit(cache=True, nogil=True)
+def _cross_if_pays(a, i, b, j, de, R, size, prev, rank, first, started, dj, buf):
+    """The tail exchange made when de plus dj per change it makes is below zero; whether
+    it was."""
+    c0 = (
+        _off_route(R, size, a, prev)
+        + _off_route(R, size, b, prev)
+        + _flags(R, size, a, b, prev, rank, first, started)
+    )
+    _cross_tails(R, size, a, i, b, j, buf)
+    c1 = (
+        _off_route(R, size, a, prev)
+        + _off_route(R, size, b, prev)
+        + _flags(R, size, a, b, prev, rank, first, started)
+    )
+    if de + dj * (c1 - c0) < -1e-7:
+        return True
+    _cross_tails(R, size, a, i, b, j, buf)
+    return False
 
 
 @njit(cache=True, nogil=True)

@@ -30,7 +30,9 @@ from ..sorties.schedule import InFlight, Schedule, schedule_routes
 from .previous import PreviousPlan
 from .remaining import Remaining, remaining_work
 from .replanner import (
+    REPLAN_ANNEALING,
     RouteSearch,
+    anneal,
     fill_new_routes,
     improve,
     insert_pool,
@@ -59,6 +61,10 @@ def replan(layout: Layout) -> Solution:
         fresh_passes = improve(fresh)
         if (len(fresh_left), fresh.objective()) < (len(left_out), s.objective() - 1e-6):
             s, left_out, passes = fresh, fresh_left, fresh_passes
+    if pool or rem.dropped:  # something to place or room made: a wider search
+        s = min(
+            (anneal(s, layout, prev, how) for how in REPLAN_ANNEALING), key=RouteSearch.objective
+        )
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     solution = _solution(layout, rem, prev, s, allocs, left_out, timings, passes, t0)
     return dataclasses.replace(

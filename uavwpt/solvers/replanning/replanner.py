@@ -2,7 +2,8 @@
 (routes over their battery or storage left give up their cheapest-to-lose hover points,
 then everything not on a route goes in by cheapest insertion, a new route only where
 nothing fits), then improved by relocate, swap and 2-opt, each change made only when it
-saves more than `disruption_j` (`edits`)."""
+saves more than `disruption_j` (`edits`), then by ruin and recreate over every route
+(`ruin`)."""
 
 from __future__ import annotations
 
@@ -17,11 +18,56 @@ from ..allocation import Allocation
 from ..costs import round_trip_j
 from ..layout import Layout
 from ..wind.layout_air import shared_metres
-from . import edits
+from . import edits, ruin
 from .previous import PreviousPlan
 from .remaining import Remaining, Vehicle
 
 MAX_PASSES = 50
+
+
+@dataclass(frozen=True)
+class Annealing:
+    """A ruin and recreate search (`ruin.anneal`): its rounds, its seeds (one run each,
+    the best kept), the temperature as a share of the best objective at the first and the
+    last round, the fewest and most hover points a round takes off, the most a route taken
+    off whole may have; with full_up_to, over more hover points than that the rounds
+    shrink in proportion (a round costs about as many)."""
+
+    rounds: int
+    seeds: int
+    t_start: float
+    t_end: float
+    min_ruin: int
+    max_ruin: int
+    max_route: int
+    full_up_to: int | None = None
+
+    def rounds_for(self, points: int) -> int:
+        if self.full_up_to is None or points <= self.full_up_to:
+            return self.rounds
+        return max(1, self.rounds * self.full_up_to // points)
+
+    def knobs(self) -> np.ndarray:
+        k = np.zeros(5)
+        k[[ruin.T_START, ruin.T_END, ruin.MIN_RUIN, ruin.MAX_RUIN, ruin.MAX_ROUTE]] = (
+            self.t_start,
+            self.t_end,
+            self.min_ruin,
+            self.max_ruin,
+            self.max_route,
+        )
+        return k
+
+
+# the re-plan's, after its descent: a cold search and a hot one with larger ruins, the
+# better kept (docs/measured.md: their rounds and what they cost)
+REPLAN_ANNEALING = (
+    Annealing(200, 1, 3e-3, 1e-4, 5, 25, 30, full_up_to=100),
+    Annealing(200, 1, 5e-2, 3e-4, 5, 40, 60, full_up_to=100),
+)
+# a plan from scratch of the remaining work (the bench's and the tests' reference): hotter
+# and longer, from no routes
+SCRATCH_ANNEALING = Annealing(3000, 3, 5e-2, 3e-4, 5, 40, 60)
 
 
 @dataclass
@@ -267,15 +313,17 @@ def _available(layout: Layout, prev: PreviousPlan, s: RouteSearch, t: int) -> bo
     """Whether type t has an airframe for one more route (the landed and lost ones are
     spent)."""
     count = layout.fleet[t].count
-    if count is None:
-        return True
+    return count is None or _used(layout, prev, s, t) < count
+
+
+def _used(layout: Layout, prev: PreviousPlan, s: RouteSearch, t: int) -> int:
+    """Type t's airframes on a route of s, landed or lost."""
     used = sum(1 for r in range(len(s.vehicles)) if s.rtype[r] == t and s.active[r])
-    used += sum(
+    return used + sum(
         1
         for uav, tt in prev.route_type.items()
         if tt == t and uav in prev.state and prev.state[uav].status != "flying"
     )
-    return used < count
 
 
 def _round_trip(s: RouteSearch, layout: Layout, t: int, p: int) -> float:
@@ -352,3 +400,64 @@ def _why_alone(
 def improve(s: RouteSearch) -> int:
     """The descent; returns its passes."""
     return int(edits.descend(*s.args(), s.dj, MAX_PASSES))
+
+
+def anneal(s: RouteSearch, layout: Layout, prev: PreviousPlan, how: Annealing) -> RouteSearch:
+    """Ruin and recreate over every route from s (`ruin.anneal`) from each of how's seeds,
+    new routes within each type's airframes: the best found (s itself when it is best),
+    its vehicles naming the new routes."""
+    fixed = sum(1 for v in s.vehicles if v.status != "new")
+    rows = s.R.shape[0]
+    spare = [
+        rows if m.count is None else m.count - _used(layout, prev, s, t)
+        for t, m in enumerate(layout.fleet)
+    ]
+    P = s.prev.shape[0]
+    found = []
+    for seed in range(how.seeds):
+        c = s.copy()
+        types = (
+            np.array([P + m.depot for m in layout.fleet], dtype=np.int64),
+            np.array([m.params.uav.flight_j_per_m for m in layout.fleet]),
+            np.array([m.params.uav.usable_j for m in layout.fleet]),
+            np.array([m.params.uav.storage_mb for m in layout.fleet]),
+            np.array(spare, dtype=np.int64),
+        )
+        args = (c.dj, fixed, types, how.rounds_for(P), seed, MAX_PASSES, how.knobs())
+        ruin.anneal(*c.args(), *args)
+        _new_rows(c, prev, fixed)
+        found.append(c)
+    return min([s, *found], key=lambda c: c.objective())
+
+
+def _new_rows(s: RouteSearch, prev: PreviousPlan, fixed: int) -> None:
+    """The new routes the search left open moved to the rows after those going on, each
+    a new vehicle (ids after every previous route's), the other rows closed."""
+    opened = [r for r in range(fixed, s.R.shape[0]) if s.active[r] and s.size[r] > 0]
+    rest = [r for r in range(fixed, s.R.shape[0]) if r not in set(opened)]
+    order = np.array([*range(fixed), *opened, *rest], dtype=np.int64)
+    for a in (s.R, s.size, s.fj, s.rtype, s.bat, s.sto, s.active, s.first, s.started):
+        a[:] = a[order]
+    n = fixed + len(opened)
+    s.active[n:], s.size[n:] = False, 0
+    vehicles = s.vehicles[:fixed]
+    top = max({v.uav for v in vehicles} | set(prev.routes), default=-1)
+    s.vehicles = vehicles + [
+        Vehicle(top + 1 + i, int(s.rtype[fixed + i]), "new", []) for i in range(len(opened))
+    ]
+
+
+def scratch_search(
+    layout: Layout, rem: Remaining, allocs: list[Allocation], prev: PreviousPlan
+) -> RouteSearch:
+    """The remaining work planned from scratch: no route holds a hover point, no change has
+    a price, the UAVs in the air where they are with what their packs have left; cheapest
+    insertion, the descent, then SCRATCH_ANNEALING."""
+    s = route_search(layout, rem, allocs, 0.0)
+    s.size[:] = 0
+    for r in range(len(s.vehicles)):
+        s.R[r, 1] = s.prev.shape[0] + layout.fleet[s.vehicles[r].type].depot
+    s.prev[:], s.started[:], s.first[:] = -1, False, -1
+    insert_pool(s, layout, rem, prev, list(range(s.prev.shape[0])))
+    improve(s)
+    return anneal(s, layout, prev, SCRATCH_ANNEALING)
