@@ -62,8 +62,8 @@ class Annealing:
 # the re-plan's, after its descent: a cold search and a hot one with larger ruins, the
 # better kept (docs/measured.md: their rounds and what they cost)
 REPLAN_ANNEALING = (
-    Annealing(200, 1, 3e-3, 1e-4, 5, 25, 30, full_up_to=100),
-    Annealing(200, 1, 5e-2, 3e-4, 5, 40, 60, full_up_to=100),
+    Annealing(200, 1, 3e-3, 1e-4, 3, 15, 20, full_up_to=100),
+    Annealing(200, 1, 5e-2, 3e-4, 3, 20, 30, full_up_to=100),
 )
 # a plan from scratch of the remaining work (the bench's and the tests' reference): hotter
 # and longer, from no routes
