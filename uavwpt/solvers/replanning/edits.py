@@ -188,7 +188,9 @@ def best_in_route(
         return best_j, best
     moved = dj if prev[p] >= 0 and prev[p] != r else 0.0
     flagged = dj > 0.0 and started[r]
-    bad, has_first, below = _order_scan(R, size, r, prev, rank, first, p)
+    bad, has_first, below = False, False, 0
+    if flagged:
+        bad, has_first, below = _order_scan(R, size, r, prev, rank, first, p)
     f0 = 1 if bad or (has_first and R[r, 1] != first[r]) else 0
     has_first = has_first or p == first[r]
     kept = prev[p] == r
@@ -416,35 +418,46 @@ def is_directed(D):
 
 @njit(cache=True, nogil=True)
 def _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed):
-    """Segment reversals within each route, each made when it pays (directed: the reversed
-    segment's legs flown backwards, their sums running with the segment's end)."""
+    """Segment reversals within each route, each made when it pays (`two_opt_route`)."""
     made = 0
     for r in range(R.shape[0]):
-        for i in range(1, size[r]):
-            fwd = 0.0  # the legs inside R[r, i..j], as flown and backwards
-            bwd = 0.0
-            for j in range(i + 1, size[r] + 1):
-                de = fj[r] * (
-                    D[R[r, i - 1], R[r, j]]
-                    + D[R[r, i], R[r, j + 1]]
-                    - D[R[r, i - 1], R[r, i]]
-                    - D[R[r, j], R[r, j + 1]]
-                )
-                if directed:
-                    fwd += D[R[r, j - 1], R[r, j]]
-                    bwd += D[R[r, j], R[r, j - 1]]
-                    de += fj[r] * (bwd - fwd)
-                if de - dj >= -1e-7 or load_e[r] + de > bat[r] * (1 + EPS):
-                    continue
-                f0 = _flags(R, size, r, r, prev, rank, first, started)
+        if size[r] > 1:
+            made += two_opt_route(
+                r, R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed
+            )
+    return made
+
+
+@njit(cache=True, nogil=True)
+def two_opt_route(r, R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed):
+    """Segment reversals within route r, each made when it pays (directed: the reversed
+    segment's legs flown backwards, their sums running with the segment's end)."""
+    made = 0
+    for i in range(1, size[r]):
+        fwd = 0.0  # the legs inside R[r, i..j], as flown and backwards
+        bwd = 0.0
+        for j in range(i + 1, size[r] + 1):
+            de = fj[r] * (
+                D[R[r, i - 1], R[r, j]]
+                + D[R[r, i], R[r, j + 1]]
+                - D[R[r, i - 1], R[r, i]]
+                - D[R[r, j], R[r, j + 1]]
+            )
+            if directed:
+                fwd += D[R[r, j - 1], R[r, j]]
+                bwd += D[R[r, j], R[r, j - 1]]
+                de += fj[r] * (bwd - fwd)
+            if de - dj >= -1e-7 or load_e[r] + de > bat[r] * (1 + EPS):
+                continue
+            f0 = _flags(R, size, r, r, prev, rank, first, started)
+            _reverse(R, r, i, j)
+            c = de + dj * (_flags(R, size, r, r, prev, rank, first, started) - f0)
+            if c < -1e-7:
+                load_e[r] += de
+                made += 1
+                fwd, bwd = bwd, fwd
+            else:
                 _reverse(R, r, i, j)
-                c = de + dj * (_flags(R, size, r, r, prev, rank, first, started) - f0)
-                if c < -1e-7:
-                    load_e[r] += de
-                    made += 1
-                    fwd, bwd = bwd, fwd
-                else:
-                    _reverse(R, r, i, j)
     return made
 
 

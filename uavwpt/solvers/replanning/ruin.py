@@ -18,13 +18,13 @@ from numba import njit
 from .edits import (
     EPS,
     _shift_in,
-    _two_opt,
     best_in_route,
     descend,
     is_directed,
     reordered,
     route_data,
     route_energy,
+    two_opt_route,
 )
 
 # knobs[]: the annealing's temperature as a share of the best objective at the first and
@@ -297,6 +297,17 @@ def _state(R, size, fj, rtype, bat, sto, active, spare):
 
 
 @njit(cache=True, nogil=True)
+def _changed(R, size, r, was):
+    """Whether route r is not what it was (was: `_state`'s arrays)."""
+    same = size[r] == was[1][r]
+    i = 1
+    while same and i <= size[r]:
+        same = R[r, i] == was[0][r, i]
+        i += 1
+    return not same
+
+
+@njit(cache=True, nogil=True)
 def one_round(
     R,
     size,
@@ -317,9 +328,11 @@ def one_round(
     types,
     knobs,
     directed,
+    was,
 ):
-    """Ruin, recreate and 2-opt on the routes; their objective, inf when a hover point
-    taken off fits nowhere again (or there was none to take)."""
+    """Ruin, recreate and 2-opt on the routes that changed (from `was`, the routes before
+    the round); their objective, inf when a hover point taken off fits nowhere again (or
+    there was none to take)."""
     pool = choose_ruin(R, size, D, active, knobs)
     if pool.shape[0] == 0:
         return np.inf
@@ -345,8 +358,11 @@ def one_round(
         types,
     ):
         return np.inf
-    load_e = np.array([route_energy(R, size, r, D, fj, E, rtype) for r in range(R.shape[0])])
-    _two_opt(R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed)
+    load_e = np.zeros(R.shape[0])
+    for r in range(R.shape[0]):
+        if active[r] and size[r] > 1 and _changed(R, size, r, was):
+            load_e[r] = route_energy(R, size, r, D, fj, E, rtype)
+            two_opt_route(r, R, size, D, fj, bat, load_e, prev, rank, first, started, dj, directed)
     return objective(R, size, D, fj, E, rtype, active, prev, rank, first, started, dj)
 
 
@@ -408,6 +424,7 @@ def anneal(
             types,
             knobs,
             directed,
+            cur,
         )
         temp = knobs[T_START] * (knobs[T_END] / knobs[T_START]) ** (k / rounds) * best_obj
         if obj < cur_obj - temp * np.log(1.0 - np.random.random()):
