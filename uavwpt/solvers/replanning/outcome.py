@@ -62,9 +62,7 @@ def replan(layout: Layout) -> Solution:
         if (len(fresh_left), fresh.objective()) < (len(left_out), s.objective() - 1e-6):
             s, left_out, passes = fresh, fresh_left, fresh_passes
     if pool or rem.dropped:  # something to place or room made: a wider search
-        s = min(
-            (anneal(s, layout, prev, how) for how in REPLAN_ANNEALING), key=RouteSearch.objective
-        )
+        s = anneal(s, layout, prev, REPLAN_ANNEALING)
     timings = {"repair": (t - t0) * 1e3, "route": (time.perf_counter() - t) * 1e3}
     solution = _solution(layout, rem, prev, s, allocs, left_out, timings, passes, t0)
     return dataclasses.replace(

@@ -8,6 +8,7 @@ saves more than `disruption_j` (`edits`), then by ruin and recreate over every r
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,7 @@ from ..airspace.legs import UNREACHABLE_M, Legs
 from ..allocation import Allocation
 from ..costs import round_trip_j
 from ..layout import Layout
+from ..threads import run_all
 from ..wind.layout_air import shared_metres
 from . import edits, ruin
 from .previous import PreviousPlan
@@ -402,32 +404,40 @@ def improve(s: RouteSearch) -> int:
     return int(edits.descend(*s.args(), s.dj, MAX_PASSES))
 
 
-def anneal(s: RouteSearch, layout: Layout, prev: PreviousPlan, how: Annealing) -> RouteSearch:
-    """Ruin and recreate over every route from s (`ruin.anneal`) from each of how's seeds,
-    new routes within each type's airframes: the best found (s itself when it is best),
-    its vehicles naming the new routes."""
+def anneal(
+    s: RouteSearch, layout: Layout, prev: PreviousPlan, hows: Sequence[Annealing]
+) -> RouteSearch:
+    """Ruin and recreate over every route from s (`ruin.anneal`), a run for each seed of
+    each of hows, side by side on the solver's threads (the kernels release the GIL), new
+    routes within each type's airframes: the lowest objective found (s itself when none is
+    lower; the first on a tie), its vehicles naming the new routes."""
+    runs = [(how, seed) for how in hows for seed in range(how.seeds)]
+    found = run_all(lambda run: _anneal_once(s, layout, prev, *run), runs)
+    return min([s, *found], key=RouteSearch.objective)
+
+
+def _anneal_once(
+    s: RouteSearch, layout: Layout, prev: PreviousPlan, how: Annealing, seed: int
+) -> RouteSearch:
+    """One run of `anneal` on a copy of s."""
     fixed = sum(1 for v in s.vehicles if v.status != "new")
-    rows = s.R.shape[0]
     spare = [
-        rows if m.count is None else m.count - _used(layout, prev, s, t)
+        s.R.shape[0] if m.count is None else m.count - _used(layout, prev, s, t)
         for t, m in enumerate(layout.fleet)
     ]
     P = s.prev.shape[0]
-    found = []
-    for seed in range(how.seeds):
-        c = s.copy()
-        types = (
-            np.array([P + m.depot for m in layout.fleet], dtype=np.int64),
-            np.array([m.params.uav.flight_j_per_m for m in layout.fleet]),
-            np.array([m.params.uav.usable_j for m in layout.fleet]),
-            np.array([m.params.uav.storage_mb for m in layout.fleet]),
-            np.array(spare, dtype=np.int64),
-        )
-        args = (c.dj, fixed, types, how.rounds_for(P), seed, MAX_PASSES, how.knobs())
-        ruin.anneal(*c.args(), *args)
-        _new_rows(c, prev, fixed)
-        found.append(c)
-    return min([s, *found], key=lambda c: c.objective())
+    types = (
+        np.array([P + m.depot for m in layout.fleet], dtype=np.int64),
+        np.array([m.params.uav.flight_j_per_m for m in layout.fleet]),
+        np.array([m.params.uav.usable_j for m in layout.fleet]),
+        np.array([m.params.uav.storage_mb for m in layout.fleet]),
+        np.array(spare, dtype=np.int64),
+    )
+    c = s.copy()
+    args = (c.dj, fixed, types, how.rounds_for(P), seed, MAX_PASSES, how.knobs())
+    ruin.anneal(*c.args(), *args)
+    _new_rows(c, prev, fixed)
+    return c
 
 
 def _new_rows(s: RouteSearch, prev: PreviousPlan, fixed: int) -> None:
@@ -460,4 +470,4 @@ def scratch_search(
     s.prev[:], s.started[:], s.first[:] = -1, False, -1
     insert_pool(s, layout, rem, prev, list(range(s.prev.shape[0])))
     improve(s)
-    return anneal(s, layout, prev, SCRATCH_ANNEALING)
+    return anneal(s, layout, prev, (SCRATCH_ANNEALING,))
