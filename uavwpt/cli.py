@@ -733,6 +733,7 @@ def _add_bench(sub: Subparsers) -> None:
         help="wind: a smoke run: the paper's K=20 layout alone, one wind, the rotary-wing "
         "model, a 40-point leg matrix",
     )
+    b.add_argument("--events", action="store_true", help="replan: several events at once")
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)
 
