@@ -5829,8 +5829,6 @@ components:
           title: Power Model
           description: 'flight power against airspeed: constant (flight_power_w at
             speed_mps, the default), rotary_wing or a measured table (docs/wind.md)'
-          default:
-            kind: constant
           discriminator:
             propertyName: kind
             mapping:

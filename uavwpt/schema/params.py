@@ -91,7 +91,7 @@ class UavParams(BaseModel):
     )
 
     power_model: PowerModelSpec = Field(
-        ConstantModel(),
+        default_factory=ConstantModel,
         description="flight power against airspeed: constant (flight_power_w at "
         "speed_mps, the default), rotary_wing or a measured table (docs/wind.md)",
     )
