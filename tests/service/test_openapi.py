@@ -6,6 +6,7 @@ from pathlib import Path
 import pytest
 import schemathesis
 from hypothesis import HealthCheck, settings
+from hypothesis.errors import FlakyStrategyDefinition
 from schemathesis.specs.openapi.checks import positive_data_acceptance, use_after_free
 from servers import api
 
@@ -151,11 +152,21 @@ def test_stateful_links_from_a_job_to_its_status_and_cancel(server):
                 recorder=self.recorder,
             )
 
-    Workflow.run(
-        settings=settings(
-            max_examples=15,
-            stateful_step_count=5,
-            deadline=None,
-            suppress_health_check=list(HealthCheck),
-        )
-    )
+    # the bundles hold what the server answered, and a job's answers change as it runs: a
+    # replayed sequence can find a bundle empty that was not (hypothesis then calls the
+    # data generation flaky); such a run is run again, a failed check fails at once
+    for attempt in range(3):
+        try:
+            Workflow.run(
+                settings=settings(
+                    max_examples=15,
+                    stateful_step_count=5,
+                    deadline=None,
+                    suppress_health_check=list(HealthCheck),
+                    database=None,
+                )
+            )
+            break
+        except FlakyStrategyDefinition:
+            if attempt == 2:
+                raise
