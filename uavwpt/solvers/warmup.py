@@ -5,8 +5,7 @@ numba compiles a kernel on its first call and caches it on disk (`NUMBA_CACHE_DI
 `warm_up` plans a tiny layout with a no-fly zone (LS-FCM, P1, savings, the ILS and its
 moves, the legs' segment test), again on 2 airframes for the makespan (the held-makespan
 search), and runs the route search on a tiny single-type and a tiny fleet problem (the
-starts' descent and the fleet versions of every kernel), and plans it again in a wind field
-with a rotary-wing type (the wind kernels, the directed searches, a re-plan); the SLM's
+starts' descent and the fleet versions of every kernel); the SLM's
 polish and quality mode run these same kernels. It reports each kernel it had to compile
 (numba's compile events fire only on a cache miss), so a caller can say so while it
 happens.
@@ -14,7 +13,6 @@ happens.
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -121,24 +119,6 @@ def _plan_everything_once() -> None:
         ],
     )
     solve_heuristic(fleet, time_limit_s=120.0, max_iterations=4)
-    _in_wind_once(body)
-    d = np.hypot(*(fleet.xy[:, None] - fleet.xy[None]).T)
-    directed = dataclasses.replace(fleet, dist=d * (1 + 0.1 * np.triu(np.ones_like(d))))
-    solve_heuristic(directed, time_limit_s=120.0, max_iterations=4)
-
-
-def _in_wind_once(body: dict) -> None:
-    """The layout in a wind field with a rotary-wing type (the wind kernels, the directed
-    searches) and its re-plan."""
-    from ..schema.request import parse_layout
-    from .pipeline import plan_layout
-
-    points = [{"x": 0.0, "y": 0.0, "u_mps": 4.0, "v_mps": 1.0}]
-    points += [{"x": 400.0, "y": 0.0, "u_mps": 3.0, "v_mps": -1.0}]
-    points += [{"x": 0.0, "y": 400.0, "u_mps": 5.0, "v_mps": 0.0}]
-    windy = body | {"wind": {"points": points}, "uav": {"power_model": {"kind": "rotary_wing"}}}
-    plan = plan_layout(parse_layout(windy), time_limit_s=60.0)
-    _replan_once(windy, plan)
 
 
 def _replan_once(body: dict, plan) -> None:
