@@ -85,3 +85,32 @@ def test_the_gaps_are_the_energies_and_both_plans_fit(tiny: tuple[list[dict], st
 )
 def test_pyvrp_gets_60_s_in_the_wind_bench_unless_told(argv: list[str], expected: float) -> None:
     assert with_reference_time(build_parser().parse_args(argv)).reference_time == expected
+
+
+def test_pyvrp_routes_are_kept_by_case_and_solved_again_when_the_problem_changed(
+    tmp_path,
+) -> None:
+    from uavwpt.bench.wind import WindBench, compute_references, paper_request, quality_row
+
+    cache = tmp_path / "pyvrp.json"
+    cfg = WindBench(
+        layouts={"paper K=12": paper_request(12)},
+        winds=[(6.0, 90.0)],
+        models=("rotary_wing",),
+        heuristic_s=1.0,
+        reference_s=0.5,
+        reference_cache=cache,
+    )
+    refs, solved = compute_references(cfg, echo=False)
+    assert solved == set(refs) and len(refs) == 1
+    (key,) = refs
+    assert key == "paper K=12 | rotary_wing | 6 from 90 | 0.5 s"
+    again, solved_again = compute_references(cfg, echo=False)  # all from the file
+    assert solved_again == set() and again == json.loads(cache.read_text()) == refs
+    req = cfg.layouts["paper K=12"]
+    row = quality_row("paper K=12", req, "rotary_wing", (6.0, 90.0), cfg, again)
+    assert row["reference"] == "cache" and row["fit"]
+    assert row["pyvrp_routes"] == len(refs[key]["routes"])
+    changed = {key: {**refs[key], "digest": "another problem"}}
+    row = quality_row("paper K=12", req, "rotary_wing", (6.0, 90.0), cfg, changed)
+    assert row["reference"] == "run" and row["fit"]

@@ -734,6 +734,19 @@ def _add_bench(sub: Subparsers) -> None:
         "model, a 40-point leg matrix",
     )
     b.add_argument("--events", action="store_true", help="replan: several events at once")
+    b.add_argument(
+        "--reference-jobs",
+        type=int,
+        default=1,
+        help="wind: PyVRP runs at a time, each in its own process (before ours, which run alone)",
+    )
+    b.add_argument(
+        "--reference-cache",
+        type=Path,
+        default=None,
+        help="wind: keep PyVRP's routes by case in this JSON file and reuse those whose "
+        "problem is unchanged",
+    )
     b.add_argument("-o", "--output", default=None, help="write the markdown here")
     b.set_defaults(func=cmd_bench)
 

@@ -16,11 +16,16 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import hashlib
+import json
+import multiprocessing
 import os
 import statistics
 import time
 from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -32,7 +37,7 @@ from ..solvers.pipeline import flown_in, plan_layout, solve, stages_before_routi
 from ..solvers.prepare import prepare
 from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.problem import RoutingProblem
-from ..solvers.routing.reference import pyvrp_routes
+from ..solvers.routing.reference import SCALE, pyvrp_routes
 from ..solvers.threads import pool_threads
 from ..solvers.wind import ConstantWind, RotaryWingPower, WindField, leg_matrix
 from ..solvers.wind.layout_air import flight_metres
@@ -67,6 +72,8 @@ class WindBench:
     speed_request: LayoutRequest | None = None  # the fast plan's layout; None: no speed rows
     matrix_points: int = 1000
     seed: int = 1
+    reference_jobs: int = 1  # PyVRP runs at a time (each on one core), before ours
+    reference_cache: Path | None = None  # PyVRP's routes by case, JSON; None: none kept
 
 
 def paper_request(k: int = 100, seed: int = 1) -> LayoutRequest:
@@ -136,13 +143,90 @@ def plan_energy_wh(problem: RoutingProblem, idx: np.ndarray, routes: list[list[i
     return j_to_wh(_energy_j(problem, idx, routes)[0])
 
 
-def quality_row(name: str, req: LayoutRequest, model: str, wind: WindCase, cfg: WindBench) -> dict:
-    """Our heuristic and PyVRP on the same directed problem in one wind."""
+def problem_digest(problem: RoutingProblem) -> str:
+    """What PyVRP is given of a problem (its legs as PyVRP takes them, demands, hover
+    energies, caps), hashed: a cached reference stands only for the problem it solved."""
+    h = hashlib.sha256()
+    h.update(np.ceil(problem.dist * SCALE).astype(np.int64).tobytes())
+    h.update(np.ceil(problem.demand * 1e6).astype(np.int64).tobytes())
+    h.update(np.ceil(problem.hover_m * SCALE).astype(np.int64).tobytes())
+    h.update(np.array([problem.cap_data, problem.cap_len, problem.max_routes or 0]).tobytes())
+    return h.hexdigest()[:16]
+
+
+def case_key(name: str, model: str, wind: WindCase, reference_s: float) -> str:
+    return f"{name} | {model} | {wind[0]:g} from {wind[1]:g} | {reference_s:g} s"
+
+
+def _reference(
+    name: str, req: LayoutRequest, model: str, wind: WindCase, reference_s: float
+) -> tuple[str, dict]:
+    """PyVRP on one case's directed problem (run in a worker process)."""
+    _, _, _, directed = case_problem(req, model, wind)
+    t = time.perf_counter()
+    routes = pyvrp_routes(directed, reference_s, 0)
+    entry = {
+        "digest": problem_digest(directed),
+        "routes": routes,
+        "seconds": time.perf_counter() - t,
+        "machine": machine(),
+    }
+    return case_key(name, model, wind, reference_s), entry
+
+
+def load_references(cfg: WindBench) -> dict[str, dict]:
+    if cfg.reference_cache is None or not cfg.reference_cache.exists():
+        return {}
+    return json.loads(cfg.reference_cache.read_text())
+
+
+def compute_references(cfg: WindBench, echo: bool = True) -> tuple[dict[str, dict], set[str]]:
+    """PyVRP's routes for every case the cache lacks, cfg.reference_jobs at a time (in
+    spawned processes: PyVRP is single-threaded), the cache rewritten after each; and the
+    keys of those this run solved."""
+    cache = load_references(cfg)
+    todo = [
+        (name, req, model, wind, cfg.reference_s)
+        for name, req in cfg.layouts.items()
+        for model in cfg.models
+        for wind in cfg.winds
+        if case_key(name, model, wind, cfg.reference_s) not in cache
+    ]
+    if not todo:
+        return cache, set()
+    ctx = multiprocessing.get_context("spawn")
+    with ProcessPoolExecutor(max(1, cfg.reference_jobs), mp_context=ctx) as pool:
+        for key, entry in pool.map(_reference, *zip(*todo, strict=True)):
+            cache[key] = entry
+            if echo:
+                print(f"PyVRP {key}: {len(entry['routes'])} routes", flush=True)
+            if cfg.reference_cache is not None:
+                cfg.reference_cache.write_text(json.dumps(cache, indent=0, sort_keys=True))
+    return cache, {case_key(*case[:1], *case[2:]) for case in todo}
+
+
+def quality_row(
+    name: str,
+    req: LayoutRequest,
+    model: str,
+    wind: WindCase,
+    cfg: WindBench,
+    references: dict[str, dict] | None = None,
+    solved_now: frozenset[str] | set[str] = frozenset(),
+) -> dict:
+    """Our heuristic and PyVRP on the same directed problem in one wind (PyVRP's routes
+    from `references` when it holds this very problem's)."""
     problem, idx, sub, directed = case_problem(req, model, wind)
     t = time.perf_counter()
     ours = solve_heuristic(sub, time_limit_s=cfg.heuristic_s, seed=0)
     ours_s = time.perf_counter() - t
-    ref = pyvrp_routes(directed, cfg.reference_s, 0)
+    key = case_key(name, model, wind, cfg.reference_s)
+    cached = (references or {}).get(key)
+    fresh = cached is None or cached["digest"] != problem_digest(directed)
+    if fresh:
+        ref = pyvrp_routes(directed, cfg.reference_s, 0)
+    else:
+        ref = [list(r) for r in cached["routes"]]
     e_ours, f_ours, ok_ours = _energy_j(problem, idx, ours.routes)
     e_ref, f_ref, ok_ref = _energy_j(problem, idx, ref)
     return {
@@ -163,6 +247,7 @@ def quality_row(name: str, req: LayoutRequest, model: str, wind: WindCase, cfg: 
         "routes": len(ours.routes),
         "pyvrp_routes": len(ref),
         "fit": ok_ours and ok_ref,
+        "reference": "run" if fresh or key in solved_now else "cache",
     }
 
 
@@ -308,7 +393,8 @@ def matrix_rows(n: int, repeats: int, seed: int) -> list[dict]:
 
 def run(cfg: WindBench, echo: bool = True) -> list[dict]:
     """Every row of the bench: the speed rows first (minutes of PyVRP at full load leave a
-    2-core machine slower for a while), then quality, then the still-air plans flown."""
+    2-core machine slower for a while), then PyVRP's routes for every case the cache
+    lacks, then ours (alone) against them, then the still-air plans flown."""
     rows: list[dict] = []
 
     def add(new: list[dict]) -> None:
@@ -320,10 +406,11 @@ def run(cfg: WindBench, echo: bool = True) -> list[dict]:
     if cfg.speed_request is not None:
         add(speed_rows(cfg.speed_request, cfg.repeats, cfg.seed))
         add(matrix_rows(cfg.matrix_points, cfg.repeats, cfg.seed))
+    references, solved_now = compute_references(cfg, echo)
     for name, req in cfg.layouts.items():
         for model in cfg.models:
             for wind in cfg.winds:
-                add([quality_row(name, req, model, wind, cfg)])
+                add([quality_row(name, req, model, wind, cfg, references, solved_now)])
     for name, req in cfg.layouts.items():
         for model in cfg.models:
             add(flown_rows(name, req, model, cfg.winds))
@@ -334,6 +421,18 @@ def _wind_cell(r: dict) -> str:
     return "still" if r["wind_mps"] == 0.0 else f"{r['wind_mps']:g} from {r['from_deg']:g}"
 
 
+def reference_note(rows: list[dict], cfg: WindBench) -> str:
+    """Where PyVRP's routes came from: this run, or the cache (and when they were made)."""
+    cached = [r for r in rows if r.get("reference") == "cache"]
+    if not cached:
+        return f"PyVRP ran {cfg.reference_jobs} case(s) at a time, each in its own process."
+    return (
+        f"PyVRP's routes of {len(cached)} of {len(rows)} cases from `{cfg.reference_cache}` "
+        f"(each solved once, {cfg.reference_s:g} s, seed 0, and kept with the digest of "
+        "the problem it solved; a case whose problem changed is solved again)."
+    )
+
+
 def quality_markdown(rows: list[dict], cfg: WindBench) -> list[str]:
     lines = [
         f"### Against PyVRP on the same directed legs (ours {cfg.heuristic_s:g} s, PyVRP "
@@ -342,7 +441,7 @@ def quality_markdown(rows: list[dict], cfg: WindBench) -> list[str]:
         "Energy: each plan's routes counted by the cost model (legs in wind and hover "
         "energies, Wh); gap: ours over PyVRP's; flight gap: the legs alone (the hover "
         "energies, the same in both, left out). Routable: the hover points one UAV can "
-        "serve alone in that wind (both solvers route those).",
+        "serve alone in that wind (both solvers route those). " + reference_note(rows, cfg),
         "",
         "| layout | model | wind m/s from deg | routable / K | ours Wh | PyVRP Wh | gap | "
         "flight gap | ours s | stop | routes (PyVRP) | fit |",
@@ -482,6 +581,8 @@ def config(args: argparse.Namespace) -> WindBench:
             heuristic_s=args.heuristic_time,
             reference_s=args.reference_time,
             repeats=args.repeats,
+            reference_jobs=args.reference_jobs,
+            reference_cache=args.reference_cache,
             speed_request=small,
             matrix_points=40,
         )
@@ -494,6 +595,8 @@ def config(args: argparse.Namespace) -> WindBench:
         heuristic_s=args.heuristic_time,
         reference_s=args.reference_time,
         repeats=args.repeats,
+        reference_jobs=args.reference_jobs,
+        reference_cache=args.reference_cache,
         speed_request=paper_request(),
     )
 
@@ -503,7 +606,8 @@ def main(args: argparse.Namespace) -> int:
     command = (
         f"uavwpt bench wind{' --quick' if args.quick else ''} --heuristic-time "
         f"{args.heuristic_time:g} --reference-time {args.reference_time:g} --repeats "
-        f"{args.repeats}"
+        f"{args.repeats} --reference-jobs {args.reference_jobs}"
+        + (f" --reference-cache {args.reference_cache}" if args.reference_cache else "")
     )
     load0 = os.getloadavg()[0]
     _warm_up()
