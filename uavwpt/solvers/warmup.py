@@ -1,18 +1,29 @@
 """Load (or compile) every numba kernel the planners use, before any plan's clock starts.
 
 numba compiles a kernel on its first call and caches it on disk (`NUMBA_CACHE_DIR`, else
-`__pycache__` beside the sources); a later process loads them all in under a second.
+`__pycache__` beside the sources); a later process loads them all in a second or two.
 `warm_up` plans a tiny layout with a no-fly zone (LS-FCM, P1, savings, the ILS and its
 moves, the legs' segment test), again on 2 airframes for the makespan (the held-makespan
 search), and runs the route search on a tiny single-type and a tiny fleet problem (the
-starts' descent and the fleet versions of every kernel); the SLM's
-polish and quality mode run these same kernels. It reports each kernel it had to compile
-(numba's compile events fire only on a cache miss), so a caller can say so while it
-happens.
+starts' descent and the fleet versions of every kernel). Then it plans the layout in a wind
+field with a rotary-wing type and re-plans that plan (the wind kernels: the leg matrix, a
+leg's pieces round the zones, the power curve's tables; and the one-type searches on
+directed legs, which numba compiles apart, with the legs' backward sums), and searches the
+fleet problem on directed legs (the fleet versions of those). A constant wind, the table
+model, fleets and airframes in wind, the SLM's polish and quality mode run these same
+kernels.
+
+Each plan here gets a deadline no compile reaches (`UNTIMED_S`), each search an iteration
+cap: a plan's clock runs while its kernels compile, and a search that the clock stopped
+before it called a kernel leaves that kernel to compile in the next process (a kernel's
+argument types follow the kind of problem, one type or several, symmetric or directed legs,
+not its data). It reports each kernel it had to compile (numba's compile events fire only
+on a cache miss), so a caller can say so while it happens.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -21,7 +32,10 @@ from numba.core import event
 
 # a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`,
 # docs/cold-start.md)
-COLD_COMPILE_S = 100
+COLD_COMPILE_S = 200
+# each plan's deadline here: longer than any compile inside it (the tiny problems converge
+# long before it)
+UNTIMED_S = 3600.0
 
 
 @dataclass
@@ -98,16 +112,17 @@ def _plan_everything_once() -> None:
         "hover_points": {"count": 8},
         "no_fly_zones": [{"id": "z", "polygon": zone}],
     }
-    plan = plan_layout(parse_layout(body), time_limit_s=60.0)
+    plan = plan_layout(parse_layout(body), time_limit_s=UNTIMED_S)
     _replan_once(body, plan)
     # sorties on 2 airframes, the makespan objective: the held-makespan search
     plan_layout(
-        parse_layout(body | {"uav": {"airframes": 2}, "objective": "makespan"}), time_limit_s=60.0
+        parse_layout(body | {"uav": {"airframes": 2}, "objective": "makespan"}),
+        time_limit_s=UNTIMED_S,
     )
     # iteration caps, not the clock: a cold call must reach every kernel
     xy = np.vstack([[0.0, 0.0], rng.uniform(0, 100, (12, 2))])
     problem = RoutingProblem(xy, np.r_[0.0, np.ones(12)], np.zeros(13), 5.0, 1e6)
-    solve_heuristic(problem, time_limit_s=120.0, max_iterations=4)
+    solve_heuristic(problem, time_limit_s=UNTIMED_S, max_iterations=4)
     hover_j = rng.uniform(0, 100, 12)
     fleet = RoutingProblem.for_fleet(
         np.array([[0.0, 0.0], [100.0, 100.0]]),
@@ -118,7 +133,26 @@ def _plan_everything_once() -> None:
             FleetType("b", 4.0, 1e6, 5.0, hover_j, 1, 3),
         ],
     )
-    solve_heuristic(fleet, time_limit_s=120.0, max_iterations=4)
+    solve_heuristic(fleet, time_limit_s=UNTIMED_S, max_iterations=4)
+    # the fleet on directed legs (longer one way): the fleet versions of the directed
+    # kernels, which wind plans of fleets run
+    d = fleet.dist * (1 + 0.1 * np.triu(np.ones_like(fleet.dist)))
+    solve_heuristic(dataclasses.replace(fleet, dist=d), time_limit_s=UNTIMED_S, max_iterations=4)
+    _in_wind_once(body)
+
+
+def _in_wind_once(body: dict) -> None:
+    """The layout in a wind field with a rotary-wing type, and its re-plan: the wind
+    kernels and the one-type searches on directed legs."""
+    from ..schema.request import parse_layout
+    from .pipeline import plan_layout
+
+    points = [{"x": 0.0, "y": 0.0, "u_mps": 4.0, "v_mps": 1.0}]
+    points += [{"x": 400.0, "y": 0.0, "u_mps": 3.0, "v_mps": -1.0}]
+    points += [{"x": 0.0, "y": 400.0, "u_mps": 5.0, "v_mps": 0.0}]
+    windy = body | {"wind": {"points": points}, "uav": {"power_model": {"kind": "rotary_wing"}}}
+    plan = plan_layout(parse_layout(windy), time_limit_s=UNTIMED_S)
+    _replan_once(windy, plan)
 
 
 def _replan_once(body: dict, plan) -> None:
