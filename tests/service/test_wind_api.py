@@ -26,12 +26,7 @@ def windy() -> dict:
 
 @pytest.fixture(scope="module")
 def service(tmp_path_factory):
-    # the wind kernels compile on first use (the warm-up does not plan in wind): once here,
-    # into the run's shared cache, so that the service loads them within a request's time
-    from uavwpt.schema.request import parse_layout
-    from uavwpt.solvers.pipeline import plan_layout
-
-    plan_layout(parse_layout(windy()))
+    # the session's warm-up compiled the wind kernels (tests/test_warmup_wind.py)
     with api(tmp_path_factory.mktemp("wind")) as url:
         yield url
 
