@@ -6,6 +6,10 @@ field as the arrays of a `field.Locator`. On a track with wind wpar along it and
 across it, the UAV crabs: its airspeed V splits into s = sqrt(V^2 - wperp^2) along the
 track and -wperp across it, so its ground speed is g = s + wpar, and a metre costs
 f = P(V) / g. The search runs over s, in which f is smooth down to V = |wperp|.
+
+`inline="always"` (numba inlines at IR level, which is slow to compile) is kept only on
+the callees of the legs' inner loops that run slower as calls (docs/cold-start.md); the
+other helpers are left to LLVM.
 """
 
 from __future__ import annotations
@@ -28,7 +32,7 @@ PIECE_M = 50.0
 INSIDE_EPS = 1e-12  # a barycentric coordinate this far below 0 still counts as inside
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _rotary(prm, v):
     """(P, dP/dV, d2P/dV2) of the rotary-wing model at airspeed v."""
     p0, pi, k, a, u2 = prm[2], prm[3], prm[6], prm[7], prm[8]
@@ -44,7 +48,7 @@ def _rotary(prm, v):
     return p, dp, d2p
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _table(xs, coef, v):
     """(P, dP/dV, d2P/dV2) of the table's cubic on the interval of v."""
     i = np.searchsorted(xs, v, side="right") - 1
@@ -76,7 +80,7 @@ def power_curve(kind, prm, xs, coef, v):
     return out
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _airspeed(s, c):
     return s if c == 0.0 else math.sqrt(s * s + c * c)
 
@@ -154,13 +158,13 @@ def _best_s(kind, prm, xs, coef, nodes, lo, hi, closed, c, wpar):
     return best
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _airspeed_s(v, c):
     """s of airspeed v in a crosswind c."""
     return v if c == 0.0 else math.sqrt(v * v - c * c)
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _bounds(prm, wpar, c):
     """(lo, hi, closed) of s for a track: hi at the max airspeed, lo at the min airspeed
     (`closed`: lo can be flown) or where the ground speed reaches 0 (lo cannot); hi < 0
@@ -198,7 +202,7 @@ def guess_table(kind, prm, xs, coef, nodes, w0, h, nw, nc):
     return out
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _guess(guess, ggrid, wpar, c):
     """best_s read off the guess table (ggrid [w0, step, 1 / step]), bilinear (NaN
     outside it or next to a NaN)."""
@@ -281,7 +285,7 @@ def fly_piece(model, wpar, wperp):
     return v, s + wpar, p
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _nearest(px, py, xy, uv, idx, lo, hi, every):
     """The wind of the nearest of the points idx[lo:hi] (of xy[lo:hi] with `every`)."""
     best, bd = 0, np.inf
@@ -346,7 +350,7 @@ def wind_at(px, py, loc, hint):
     return u, v, -1
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _heading_deg(east, north):
     """Degrees clockwise from north of the direction (east, north), in [0, 360)."""
     h = math.degrees(math.atan2(east, north))
@@ -365,7 +369,7 @@ def _one_piece(length, ux, uy, wu, wv, model):
     return length * (p / vg), length / vg, va, _heading_deg(vg * ux - wu, vg * uy - wv)
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _add(acc, first, va, vg, p, wu, wv, ux, uy):
     """A piece added to a leg's sums: cost per metre and time per metre as their offsets
     from the first piece's (so that equal pieces give the first's exactly), airspeed by
@@ -386,7 +390,7 @@ def _add(acc, first, va, vg, p, wu, wv, ux, uy):
     )
 
 
-@njit(cache=True, nogil=True, _nrt=False, error_model="numpy", inline="always")
+@njit(cache=True, nogil=True, _nrt=False, error_model="numpy")
 def _total(acc, length, m):
     """(joules, seconds, airspeed, heading) of a leg of m pieces from its sums."""
     c0, g0, dc, dg, va_t, t_sum, air_e, air_n = acc
