@@ -68,11 +68,13 @@ def _loss_and_slope(s: np.ndarray, params: Params) -> tuple[np.ndarray, np.ndarr
 class LossTable:
     """Rows (1/h, r x d(1/h)/ds) at horizontal distances r = 0, step, 2 step, ...; and
     for the sweep rows (h, d(1/h)/ds, r x d(1/h)/ds), so that a pair needs no division
-    (the slope is read as r x slope / r below NEAR_STEPS steps, where it grows like 1/r)."""
+    (the slope is read as r x slope / r below NEAR_STEPS steps, where it grows like 1/r),
+    each followed by its step to the next row (row i+1 - row i, zero on the last), so that
+    a pair reads one row: the same subtraction as reading two, done once per row."""
 
     step_m: float
     values: np.ndarray  # (steps + 2, 2)
-    sweep_values: np.ndarray  # (steps + 2, 3)
+    sweep_values: np.ndarray  # (steps + 2, 6): 3 columns, then their steps to the next row
 
 
 MIN_R_M = 1e-2  # the slope's distance floor (s >= 1e-4 in _loss_and_slope)
@@ -84,8 +86,11 @@ def loss_table(params: Params, r_max_m: float, steps: int = 65536) -> LossTable:
     r = np.arange(steps + 2) * step  # one step past r_max for the interpolation
     loss, slope = _loss_and_slope(r * r, params)
     r_slope = np.maximum(r, MIN_R_M) * slope
+    sweep = np.column_stack([1.0 / loss, slope, r_slope])
     return LossTable(
-        step, np.column_stack([loss, r_slope]), np.column_stack([1.0 / loss, slope, r_slope])
+        step,
+        np.column_stack([loss, r_slope]),
+        np.hstack([sweep, np.diff(sweep, axis=0, append=sweep[-1:])]),
     )
 
 
@@ -130,30 +135,36 @@ def _lookup(r, step, table):
 @njit(cache=True, nogil=True)
 def _sweep_sums(xy, centres, step, table, fuzzifier, num, den):
     """Add every IoTD's terms of the centres' fixed-point step to num (k, 2), den (k,).
-    table: `LossTable.sweep_values`."""
+    table: `LossTable.sweep_values`. An IoTD's distances to the centres come first, in a
+    loop of their own (which the compiler vectorises), then the table's rows."""
     k = centres.shape[0]
     expo = 1.0 / (fuzzifier - 1.0)
     inv_step = 1.0 / step
     top = table.shape[0] - 2
+    cx = np.ascontiguousarray(centres[:, 0])
+    cy = np.ascontiguousarray(centres[:, 1])
+    dist = np.empty(k)
     aff = np.empty(k)
     slp = np.empty(k)
     for j in range(xy.shape[0]):
         x = xy[j, 0]
         y = xy[j, 1]
+        for c in range(k):
+            dx = cx[c] - x
+            dy = cy[c] - y
+            dist[c] = np.sqrt(dx * dx + dy * dy)
         total = 0.0
         for c in range(k):
-            dx = centres[c, 0] - x
-            dy = centres[c, 1] - y
-            r = np.sqrt(dx * dx + dy * dy)
+            r = dist[c]
             q = r * inv_step
             i = min(int(q), top)
             f = q - i
-            h = table[i, 0] + f * (table[i + 1, 0] - table[i, 0])
+            h = table[i, 0] + f * table[i, 3]
             a = h if expo == 1.0 else h**expo  # the affinity (1/h(d))^(-1/(m-1))
             if i >= NEAR_STEPS:
-                slp[c] = table[i, 1] + f * (table[i + 1, 1] - table[i, 1])
+                slp[c] = table[i, 1] + f * table[i, 4]
             else:
-                slp[c] = (table[i, 2] + f * (table[i + 1, 2] - table[i, 2])) / max(r, MIN_R_M)
+                slp[c] = (table[i, 2] + f * table[i, 5]) / max(r, MIN_R_M)
             aff[c] = a
             total += a
         inv_total = 1.0 / total
