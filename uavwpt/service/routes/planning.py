@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import time
-from typing import Annotated
+from collections.abc import Callable, Coroutine
+from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Header, Request, Response
 from fastapi.responses import JSONResponse
-from pydantic import Field
+from fastapi.routing import APIRoute
+from pydantic import Field, ValidationError
 
 from ...schema.plan import Plan
 from ...schema.request import LayoutRequest
@@ -24,7 +27,31 @@ from ..mode import choose_mode
 from ..problems import Problem, problem
 from ..settings import Settings
 
-router = APIRouter(tags=["plans"])
+
+class ParsedInOnePass(APIRoute):
+    """POST /plan's body parsed and validated in one pass from its bytes by pydantic's
+    JSON parser, with no json.loads before it; FastAPI is handed the LayoutRequest where
+    it reads the body's JSON (Starlette's `Request.json` keeps what it parsed in
+    `_json`) and takes the model as it is. A body that pass refuses goes through FastAPI's
+    own json.loads and validation as before, so that every error is the one it gives."""
+
+    def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        handler = super().get_route_handler()
+
+        async def parsed_first(request: Request) -> Response:
+            try:
+                body = await request.body()
+            except Exception:  # FastAPI meets the same failure reading it: its answer
+                return await handler(request)
+            if body:
+                with contextlib.suppress(ValidationError):
+                    request._json = LayoutRequest.model_validate_json(body)
+            return await handler(request)
+
+        return parsed_first
+
+
+router = APIRouter(tags=["plans"], route_class=ParsedInOnePass)
 API_PREFIX = "/v1"
 
 
