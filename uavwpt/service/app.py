@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import gc
 import logging
 from collections.abc import AsyncIterator
 from concurrent.futures import ThreadPoolExecutor
@@ -66,6 +67,11 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         backend = app.state.jobs
         app.state.metrics.watch_jobs(backend.depth, backend.outcomes, backend.name)
         sweeper = asyncio.create_task(_sweep(backend)) if backend.name == "redis" else None
+        # what the start made (modules, the app, its schemas, the kernels) is kept out of
+        # the collector's later scans: a full collection during a request walks the
+        # objects made since, not the whole process
+        gc.collect()
+        gc.freeze()
         try:
             yield
         finally:
