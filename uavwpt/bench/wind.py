@@ -202,7 +202,7 @@ def compute_references(cfg: WindBench, echo: bool = True) -> tuple[dict[str, dic
                 print(f"PyVRP {key}: {len(entry['routes'])} routes", flush=True)
             if cfg.reference_cache is not None:
                 cfg.reference_cache.write_text(json.dumps(cache, indent=0, sort_keys=True))
-    return cache, {case_key(*case[:1], *case[2:]) for case in todo}
+    return cache, {case_key(name, model, wind, secs) for name, _, model, wind, secs in todo}
 
 
 def quality_row(
@@ -222,11 +222,10 @@ def quality_row(
     ours_s = time.perf_counter() - t
     key = case_key(name, model, wind, cfg.reference_s)
     cached = (references or {}).get(key)
-    fresh = cached is None or cached["digest"] != problem_digest(directed)
-    if fresh:
-        ref = pyvrp_routes(directed, cfg.reference_s, 0)
+    if cached is not None and cached["digest"] == problem_digest(directed):
+        ref, fresh = [list(r) for r in cached["routes"]], False
     else:
-        ref = [list(r) for r in cached["routes"]]
+        ref, fresh = pyvrp_routes(directed, cfg.reference_s, 0), True
     e_ours, f_ours, ok_ours = _energy_j(problem, idx, ours.routes)
     e_ref, f_ref, ok_ref = _energy_j(problem, idx, ref)
     return {
