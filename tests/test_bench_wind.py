@@ -90,27 +90,29 @@ def test_pyvrp_gets_60_s_in_the_wind_bench_unless_told(argv: list[str], expected
 def test_pyvrp_routes_are_kept_by_case_and_solved_again_when_the_problem_changed(
     tmp_path,
 ) -> None:
-    from uavwpt.bench.wind import WindBench, compute_references, paper_request, quality_row
-
     cache = tmp_path / "pyvrp.json"
-    cfg = WindBench(
-        layouts={"paper K=12": paper_request(12)},
-        winds=[(6.0, 90.0)],
-        models=("rotary_wing",),
-        heuristic_s=1.0,
-        reference_s=0.5,
-        reference_cache=cache,
-    )
-    refs, solved = compute_references(cfg, echo=False)
-    assert solved == set(refs) and len(refs) == 1
-    (key,) = refs
-    assert key == "paper K=12 | rotary_wing | 6 from 90 | 0.5 s"
-    again, solved_again = compute_references(cfg, echo=False)  # all from the file
-    assert solved_again == set() and again == json.loads(cache.read_text()) == refs
-    req = cfg.layouts["paper K=12"]
-    row = quality_row("paper K=12", req, "rotary_wing", (6.0, 90.0), cfg, again)
-    assert row["reference"] == "cache" and row["fit"]
-    assert row["pyvrp_routes"] == len(refs[key]["routes"])
-    changed = {key: {**refs[key], "digest": "another problem"}}
-    row = quality_row("paper K=12", req, "rotary_wing", (6.0, 90.0), cfg, changed)
-    assert row["reference"] == "run" and row["fit"]
+    out = tmp_path / "bench-wind.md"
+    argv = ["bench", "wind", "--quick", "--heuristic-time", "1", "--reference-time", "1"]
+    argv += ["--repeats", "1", "--reference-cache", str(cache), "-o", str(out)]
+
+    def quality() -> list[dict]:
+        assert main(argv) == 0
+        return [r for r in json.loads(out.with_suffix(".json").read_text()) if "gap" in r]
+
+    first = quality()  # solved by this run, then kept by case
+    assert [r["reference"] for r in first] == ["run", "run"]
+    kept = json.loads(cache.read_text())
+    assert sorted(kept) == [
+        "paper K=20 | rotary_wing | 0 from 0 | 1 s",
+        "paper K=20 | rotary_wing | 6 from 90 | 1 s",
+    ]
+    again = quality()  # every case from the file: the same routes, so the same energy
+    assert [r["reference"] for r in again] == ["cache", "cache"]
+    assert [r["pyvrp_wh"] for r in again] == [r["pyvrp_wh"] for r in first]
+    assert json.loads(cache.read_text()) == kept
+    assert "from `" in out.read_text() and str(cache) in out.read_text()
+    key = "paper K=20 | rotary_wing | 6 from 90 | 1 s"
+    cache.write_text(json.dumps(kept | {key: {**kept[key], "digest": "another problem"}}))
+    changed = quality()  # a case whose problem is not the one kept is solved again
+    assert [r["reference"] for r in changed] == ["cache", "run"]
+    assert all(r["fit"] for r in changed)
