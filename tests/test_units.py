@@ -21,6 +21,7 @@ ALLOWED_3600 = {
     "service/settings.py": 1,  # result_ttl_s: a day
     "service/jobs_redis.py": 1,  # the index keeps an hour past the results' ttl
     "service/tasks.py": 1,  # an attempt counter lives a week
+    "solvers/warmup.py": 1,  # the warm-up plans' deadline: an hour
 }
 
 
