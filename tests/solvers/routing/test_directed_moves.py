@@ -110,24 +110,27 @@ def route_state(problem: RoutingProblem, R, size, rtype, directed: bool) -> tupl
     return place, totals, prefix, buf, back
 
 
-def apply(kind: str, problem, u: int, v: int, R, size, rtype=None, directed=None) -> float:
-    """One move kernel called the way the descent calls it; returns its delta."""
+def apply(
+    kind: str, problem, u: int, v: int, R, size, rtype=None, directed=None, pen=None
+) -> float:
+    """One move kernel called the way the descent calls it (pen: the penalised search's
+    price of being over the caps); returns its delta."""
     directed = problem.directed if directed is None else directed
     D, demand, w, cap, scale, exc = kernel_args(problem)
     place, totals, prefix, buf, back = route_state(problem, R, size, rtype, directed)
     same = place[moves.ROUTE, u] == place[moves.ROUTE, v]
     if kind == "relocate":
         return moves.relocate(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
         )
     if kind == "swap":
-        return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
+        return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc, pen)
     if kind == "two_opt":
         return moves.two_opt(u, v, R, rtype, place, prefix, D, scale, back) if same else 0.0
     if same:
         return 0.0
     return moves.two_opt_star(
-        u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
+        u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
     )
 
 
@@ -263,6 +266,7 @@ def test_every_tail_exchange_is_priced_as_flown(seed, n, fleet_rows):
             scale,
             exc,
             back,
+            None,
         )
         moves.swap_tails(0, q1, 1, q2, flip, R, size, buf)
         change = plan_cost(problem, R, size, rtype) - before
@@ -339,6 +343,7 @@ def ils(problem, R, size, rtype, seed: int, iterations: int):
         0.01,
         0.0,
         back,
+        None,
     )
     return state, best, best_R, best_size, nodes
 

@@ -54,6 +54,7 @@ def run(problem, R, size, rtype, nodes, seed, iterations, temperature, penalty=0
         0.01,
         penalty,
         back,
+        None,
     )
     run.improved_at = improved_at
     return state, best, best_R, best_size

@@ -34,24 +34,26 @@ def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype)
     return place, totals, prefix, buf, back
 
 
-def apply(kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=None) -> float:
+def apply(
+    kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=None, pen=None
+) -> float:
     """Call one move kernel the way the descent does; returns its delta."""
     D, demand, w, cap, scale, exc = kernel_args(problem)
     place, totals, prefix, buf, back = route_state(problem, R, size, rtype)
     same_route = place[moves.ROUTE, u] == place[moves.ROUTE, v]
     if kind == "relocate":
         return moves.relocate(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
         )
     if kind == "swap":
-        return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
+        return moves.swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc, pen)
     if kind == "two_opt":
         return moves.two_opt(u, v, R, rtype, place, prefix, D, scale, back) if same_route else 0.0
     return (
         0.0
         if same_route
         else moves.two_opt_star(
-            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
+            u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
         )
     )
 

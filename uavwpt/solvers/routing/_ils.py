@@ -30,6 +30,7 @@ from ._moves import (
     hover,
     len_cap,
     new_state,
+    over_price,
     rebuild,
     relocate,
     swap,
@@ -287,6 +288,7 @@ def descend_queued(
     exc,
     neigh,
     back,
+    pen,
 ):
     """First-improvement descent over the queued nodes u (until the queue is empty) and
     the pairs (u, v) that may have changed since u was last tested: on two routes, when
@@ -294,7 +296,8 @@ def descend_queued(
     (u's segments) or of v changed (a move inside a route depends on those links only:
     its length change, and it fits when it shortens the route; with directed legs a
     2-opt's also depends on the stretch it reverses: then when u's route changed). Every
-    row a move may change is logged first. Returns moves applied."""
+    row a move may change is logged first. pen: None, or the price of being over the caps
+    (the penalised search, see `_moves.relocate`). Returns moves applied."""
     n = D.shape[0]
     m = size.shape[0]
     moves = 0
@@ -328,10 +331,10 @@ def descend_queued(
             log_row(ru, R, size, save_R, save_size, logged)
             log_row(rv, R, size, save_R, save_size, logged)
             delta = relocate(
-                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back
+                u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
             )
             if delta == 0.0:
-                delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc)
+                delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc, pen)
             if delta == 0.0 and ru == rv:
                 delta = two_opt(u, v, R, rtype, place, prefix, D, scale, back)
             if delta == 0.0 and ru != rv:
@@ -351,6 +354,7 @@ def descend_queued(
                     scale,
                     exc,
                     back,
+                    pen,
                 )
             if delta == 0.0:
                 continue
@@ -411,6 +415,33 @@ def _fits(t, rtype, r, c, add, totals, demand, w, cap):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
+def _insert_price(t, rtype, r, c, add, totals, demand, w, cap, pen):
+    """How row r's over_price changes when c goes in at `add` more metres."""
+    load = totals[LOAD, r]
+    energy = totals[LENGTH, r] + totals[HOVER, r]
+    return over_price(
+        load + demand[c], energy + add + hover(w, rtype, t, c), cap, rtype, t, pen
+    ) - over_price(load, energy, cap, rtype, t, pen)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def plan_price(size, rtype, totals, cap, pen):
+    """The plan's over_price summed over its rows (0.0 when every row fits)."""
+    price = 0.0
+    for r in range(size.shape[0]):
+        if size[r] > 0:
+            price += over_price(
+                totals[LOAD, r],
+                totals[LENGTH, r] + totals[HOVER, r],
+                cap,
+                rtype,
+                type_of(rtype, r),
+                pen,
+            )
+    return price
+
+
+@njit(cache=True, nogil=True, _nrt=False)
 def _insert_cost(r, p, c, R, rtype, D, scale, exc):
     """(cost, length) of putting c after position p of row r."""
     a = R[r, p]
@@ -423,10 +454,11 @@ def _insert_cost(r, p, c, R, rtype, D, scale, exc):
 
 
 @njit(cache=True, nogil=True)
-def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh, blink):
+def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh, blink, pen):
     """The cheapest fitting place for c next to one of its neighbours (before or after) or
     in an empty row (each empty row of a fleet, the first with one type); every place of
-    every row when none of those fits. A place is skipped with chance `blink`. Returns
+    every row when none of those fits. pen given: every place fits, its cost then includes
+    how the row's over_price changes. A place is skipped with chance `blink`. Returns
     (row, position after which c goes) or (-1, -1)."""
     best = np.inf
     br = -1
@@ -440,9 +472,11 @@ def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
         t = type_of(rtype, r)
         for p in (place[POS, v] - 1, place[POS, v]):
             cost, add = _insert_cost(r, p, c, R, rtype, D, scale, exc)
+            if pen is not None:
+                cost += _insert_price(t, rtype, r, c, add, totals, demand, w, cap, pen)
             if (
                 cost < best
-                and _fits(t, rtype, r, c, add, totals, demand, w, cap)
+                and (pen is not None or _fits(t, rtype, r, c, add, totals, demand, w, cap))
                 and np.random.random() >= blink
             ):
                 best, br, bp = cost, r, p
@@ -450,7 +484,11 @@ def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
         if size[r] != 0:
             continue
         cost, add = _insert_cost(r, 0, c, R, rtype, D, scale, exc)
-        if cost < best and _fits(type_of(rtype, r), rtype, r, c, add, totals, demand, w, cap):
+        if pen is not None:
+            cost += _insert_price(type_of(rtype, r), rtype, r, c, add, totals, demand, w, cap, pen)
+        if cost < best and (
+            pen is not None or _fits(type_of(rtype, r), rtype, r, c, add, totals, demand, w, cap)
+        ):
             best, br, bp = cost, r, 0
         if rtype is None:
             break
@@ -460,7 +498,11 @@ def insert_near(c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc,
         t = type_of(rtype, r)
         for p in range(size[r] + 1):
             cost, add = _insert_cost(r, p, c, R, rtype, D, scale, exc)
-            if cost < best and _fits(t, rtype, r, c, add, totals, demand, w, cap):
+            if pen is not None:
+                cost += _insert_price(t, rtype, r, c, add, totals, demand, w, cap, pen)
+            if cost < best and (
+                pen is not None or _fits(t, rtype, r, c, add, totals, demand, w, cap)
+            ):
                 best, br, bp = cost, r, p
     return br, bp
 
@@ -555,6 +597,7 @@ def perturb(
     blink,
     leave_out,
     back,
+    pen,
 ):
     """Ruin a seed hover point and its nearest neighbours (with leave_out, those in no
     route get another try too), then recreate them one by one in random order, each at
@@ -609,7 +652,7 @@ def perturb(
     for i in range(k):
         c = removed[i]
         r, p = insert_near(
-            c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh, blink
+            c, R, size, rtype, place, totals, D, demand, w, cap, scale, exc, neigh, blink, pen
         )
         if r < 0:
             out += 1
@@ -710,6 +753,7 @@ def ils(
     blink,
     out_penalty,
     back,
+    pen,
 ):
     """`iterations` of the iterated local search from the current plan (R, size) and its
     `state` (`new_search`), simulated-annealing acceptance with the temperature falling
@@ -719,7 +763,9 @@ def ils(
     as `best`) and the iteration of this call (1..iterations) that last lowered it, 0 when
     no iteration did (the first descent may still have; the convergence stop counts from
     there). back: the backward legs' prefix sums when D is not symmetric, else None (see
-    `_moves`)."""
+    `_moves`). pen: None, or the price of being over the caps (`_moves.over_price`): the
+    search then goes through plans over them at that price, and best (and best_R) is the
+    best plan within them."""
     place, totals, prefix, buf, cost, stamps, save_R, save_size, logged, sums, queue = state
     n = D.shape[0]
     leave_out = out_penalty > 0
@@ -751,6 +797,7 @@ def ils(
         exc,
         neigh,
         back,
+        pen,
     )
     forget(logged, m)
     sums[0] = 0.0
@@ -758,9 +805,11 @@ def ils(
         sums[0] += cost[r]
     cur = sums[0] + out_penalty * (n_routed - sums[1])
     improved_at = 0
-    if cur < best - EPS:
+    price = 0.0 if pen is None else plan_price(size, rtype, totals, cap, pen)
+    if price == 0.0 and cur < best - EPS:
         best = cur
         copy_rows(R, size, best_R, best_size)
+    cur += price
     for it in range(iterations):
         frac = it / max(iterations, 1)
         temp = temperature0 + (temperature1 - temperature0) * frac
@@ -796,6 +845,7 @@ def ils(
             blink,
             leave_out,
             back,
+            pen,
         )
         if out > 0 and not leave_out:
             clear_queue(queue, n)
@@ -826,12 +876,15 @@ def ils(
             exc,
             neigh,
             back,
+            pen,
         )
         val = sums[0] + out_penalty * (n_routed - sums[1])
-        if val < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(val - cur) / temp)):
+        price = 0.0 if pen is None else plan_price(size, rtype, totals, cap, pen)
+        priced = val + price
+        if priced < cur - EPS or (temp > 0 and np.random.random() < np.exp(-(priced - cur) / temp)):
             forget(logged, m)
-            cur = val
-            if val < best - EPS:
+            cur = priced
+            if price == 0.0 and val < best - EPS:
                 best = val
                 improved_at = it + 1
                 copy_rows(R, size, best_R, best_size)

@@ -50,6 +50,7 @@ EPS = 1e-7
 ROUTE, POS = 0, 1
 LOAD, HOVER, LENGTH = 0, 1, 2
 DATA, LEN = 0, 1  # rows of cap (2, n_types): storage (MB), battery (metres of flight)
+LOAD_OVER, ENERGY_OVER = 0, 1  # pen (2,): the price per MB and per metre over the caps
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -87,6 +88,29 @@ def turned(prefix, back, r, first, last):
     """How much longer route r's stretch from position first to position last is flown
     the other way round (directed legs: the prefix sums of both directions)."""
     return (back[r, last] - back[r, first]) - (prefix[LENGTH, r, last] - prefix[LENGTH, r, first])
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def over_price(load, energy, cap, rtype, t, pen):
+    """What a route of type t with that data on board and that energy (metres of flight,
+    hovers included) pays for being over its storage and battery: pen[LOAD_OVER] per MB,
+    pen[ENERGY_OVER] per metre (the penalised search; see `relocate`)."""
+    price = 0.0
+    over_data = load - data_cap(cap, rtype, t)
+    if over_data > 0.0:
+        price += pen[LOAD_OVER] * over_data
+    over_len = energy - len_cap(cap, rtype, t)
+    if over_len > 0.0:
+        price += pen[ENERGY_OVER] * over_len
+    return price
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def price_change(r, load, energy, totals, cap, rtype, t, pen):
+    """How route r's over_price changes when its data and energy become load, energy."""
+    return over_price(load, energy, cap, rtype, t, pen) - over_price(
+        totals[LOAD, r], totals[LENGTH, r] + totals[HOVER, r], cap, rtype, t, pen
+    )
 
 
 @njit(cache=True, nogil=True)
@@ -255,9 +279,11 @@ def relocation_delta(add, gain, turn, seg_len, seg_exc, rtype, back, scale, tu, 
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back):
+def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen):
     """Or-opt: the segment of 1..3 starting at u goes after or before v, either way round
-    (reversed, its inner legs are flown backwards)."""
+    (reversed, its inner legs are flown backwards). pen None: a move must keep both
+    routes within storage and battery; pen given (the penalised search): any move may be
+    made, its cost change then includes how both routes' over_price change."""
     ru = place[ROUTE, u]
     pu = place[POS, u]
     rv = place[ROUTE, v]
@@ -298,12 +324,37 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                 delta = relocation_delta(
                     add, gain, turn, seg_len, seg_exc, rtype, back, scale, tu, tv
                 )
+                if pen is not None and ru != rv:
+                    seg_wu = prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1]
+                    delta += price_change(
+                        ru,
+                        totals[LOAD, ru] - seg_load,
+                        totals[LENGTH, ru] - gain - seg_len + totals[HOVER, ru] - seg_wu,
+                        totals,
+                        cap,
+                        rtype,
+                        tu,
+                        pen,
+                    ) + price_change(
+                        rv,
+                        totals[LOAD, rv] + seg_load,
+                        totals[LENGTH, rv] + add + seg_in + totals[HOVER, rv] + seg_w,
+                        totals,
+                        cap,
+                        rtype,
+                        tv,
+                        pen,
+                    )
                 if delta > -EPS:
                     continue
-                if ru != rv and (
-                    totals[LOAD, rv] + seg_load > data_cap(cap, rtype, tv)
-                    or totals[LENGTH, rv] + add + seg_in + totals[HOVER, rv] + seg_w
-                    > len_cap(cap, rtype, tv)
+                if (
+                    pen is None
+                    and ru != rv
+                    and (
+                        totals[LOAD, rv] + seg_load > data_cap(cap, rtype, tv)
+                        or totals[LENGTH, rv] + add + seg_in + totals[HOVER, rv] + seg_w
+                        > len_cap(cap, rtype, tv)
+                    )
                 ):
                     continue
                 move_segment(ru, pu, L, rev == 1, rv, pa, R, size, buf)
@@ -312,8 +363,8 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc):
-    """Exchange u and v (not neighbours on one route)."""
+def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc, pen):
+    """Exchange u and v (not neighbours on one route); pen as in `relocate`."""
     ru = place[ROUTE, u]
     pu = place[POS, u]
     rv = place[ROUTE, v]
@@ -332,9 +383,38 @@ def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc):
         delta = du + dv
     else:
         delta = scale[tu] * du + scale[tv] * dv + exc[tu, v] - exc[tu, u] + exc[tv, u] - exc[tv, v]
+    if pen is not None and ru != rv:
+        dl = demand[v] - demand[u]
+        delta += price_change(
+            ru,
+            totals[LOAD, ru] + dl,
+            totals[LENGTH, ru]
+            + du
+            + totals[HOVER, ru]
+            + hover(w, rtype, tu, v)
+            - hover(w, rtype, tu, u),
+            totals,
+            cap,
+            rtype,
+            tu,
+            pen,
+        ) + price_change(
+            rv,
+            totals[LOAD, rv] - dl,
+            totals[LENGTH, rv]
+            + dv
+            + totals[HOVER, rv]
+            + hover(w, rtype, tv, u)
+            - hover(w, rtype, tv, v),
+            totals,
+            cap,
+            rtype,
+            tv,
+            pen,
+        )
     if delta >= -EPS:
         return 0.0
-    if ru != rv:
+    if pen is None and ru != rv:
         dl = demand[v] - demand[u]
         if totals[LOAD, ru] + dl > data_cap(cap, rtype, tu) or totals[LOAD, rv] - dl > data_cap(
             cap, rtype, tv
@@ -406,9 +486,10 @@ def tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, back):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap_data, cap_len, back):
-    """Would both routes of that rejoining (of one type, at one depot) be within storage
-    and battery?"""
+def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap, rtype, t, back, pen):
+    """pen None: 0.0 when both routes of that rejoining (of one type t, at one depot)
+    would be within storage and battery, else inf; pen given: how their over_price
+    changes."""
     tail1 = totals[LENGTH, r1] - prefix[LENGTH, r1, q1 + 1]
     tail2 = totals[LENGTH, r2] - prefix[LENGTH, r2, q2 + 1]
     x1 = R[r1, q1]
@@ -433,7 +514,15 @@ def tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap_data, cap_le
         c2 = totals[LOAD, r1] + totals[LOAD, r2] - c1
         w1 = prefix[HOVER, r1, q1] + prefix[HOVER, r2, q2]
         w2 = totals[HOVER, r1] + totals[HOVER, r2] - w1
-    return c1 <= cap_data and c2 <= cap_data and l1 + w1 <= cap_len and l2 + w2 <= cap_len
+    if pen is not None:
+        return price_change(r1, c1, l1 + w1, totals, cap, rtype, t, pen) + price_change(
+            r2, c2, l2 + w2, totals, cap, rtype, t, pen
+        )
+    cap_data = data_cap(cap, rtype, t)
+    cap_len = len_cap(cap, rtype, t)
+    if c1 <= cap_data and c2 <= cap_data and l1 + w1 <= cap_len and l2 + w2 <= cap_len:
+        return 0.0
+    return np.inf
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -468,10 +557,11 @@ def run_sums(prefix, r, first, last, t_from, t_to, n_types):
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def tails_general(
-    r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back
+    r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back, pen
 ):
     """tails_delta for routes of any types and depots: the cost change of that rejoining,
-    or inf when a route would be over its storage or battery. Each row keeps its depots."""
+    or inf when a route would be over its storage or battery (pen given: any rejoining,
+    with the change of both routes' over_price). Each row keeps its depots."""
     n1 = size[r1]
     n2 = size[r2]
     t1 = type_of(rtype, r1)
@@ -505,7 +595,12 @@ def tails_general(
     c2 = keep2_load + totals[LOAD, r1] - prefix[LOAD, r1, q1]
     h_in1, x_in1 = run_sums(prefix, r2, a1, b1, t2, t1, exc.shape[0])
     h_in2, x_in2 = run_sums(prefix, r1, q1 + 1, n1, t1, t2, exc.shape[0])
-    if (
+    priced = 0.0
+    if pen is not None:
+        priced = price_change(
+            r1, c1, l1 + prefix[HOVER, r1, q1] + h_in1, totals, cap, rtype, t1, pen
+        ) + price_change(r2, c2, l2 + keep2_hover + h_in2, totals, cap, rtype, t2, pen)
+    elif (
         c1 > data_cap(cap, rtype, t1)
         or c2 > data_cap(cap, rtype, t2)
         or l1 + prefix[HOVER, r1, q1] + h_in1 > len_cap(cap, rtype, t1)
@@ -517,6 +612,7 @@ def tails_general(
         + scale[t2] * (l2 - totals[LENGTH, r2])
         + x_in1
         + x_in2
+        + priced
     )
 
 
@@ -540,42 +636,36 @@ def tails_try(
     scale,
     exc,
     back,
+    pen,
 ):
-    """The cost change of a 2-opt* rejoining when it is below best and fits, else inf;
-    `simple`: both routes of one type at one depot (the length change, prefix sums only)."""
+    """The cost change of a 2-opt* rejoining when it is below best and fits (pen given:
+    with the change of the routes' over_price), else inf; `simple`: both routes of one
+    type at one depot (the length change, prefix sums only)."""
     if simple:
         delta = tails_delta(r1, q1, r2, q2, flip, R, size, D, prefix, back)
+        t = type_of(rtype, r1)
         if rtype is not None:
-            delta *= scale[type_of(rtype, r1)]
-        if delta < best and tails_fit(
-            r1,
-            q1,
-            r2,
-            q2,
-            flip,
-            R,
-            size,
-            D,
-            totals,
-            prefix,
-            data_cap(cap, rtype, type_of(rtype, r1)),
-            len_cap(cap, rtype, type_of(rtype, r1)),
-            back,
-        ):
-            return delta
-        return np.inf
+            delta *= scale[t]
+        if pen is None and delta >= best:
+            return np.inf
+        delta += tails_fit(
+            r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap, rtype, t, back, pen
+        )
+        return delta if delta < best else np.inf
     return tails_general(
-        r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back
+        r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back, pen
     )
 
 
 # not inlined into the descent (the other moves are): it halves the descent's compile and
 # runs as fast (docs/cold-start.md)
 @njit(cache=True, nogil=True, _nrt=False)
-def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back):
+def two_opt_star(
+    u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
+):
     """Between two routes: cut both next to u and v and rejoin them to create edge (u, v),
     the best of the four ways (tails exchanged or both reversed, cut after or before u)
-    that fits."""
+    that fits (pen given: the cheapest with the change of the routes' over_price)."""
     ru = place[ROUTE, u]
     pu = place[POS, u]
     rv = place[ROUTE, v]
@@ -614,6 +704,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         scale,
         exc,
         back,
+        pen,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu, pv - 1, False
@@ -636,6 +727,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         scale,
         exc,
         back,
+        pen,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv, False
@@ -658,6 +750,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         scale,
         exc,
         back,
+        pen,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu, pv, True
@@ -680,6 +773,7 @@ def two_opt_star(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, sc
         scale,
         exc,
         back,
+        pen,
     )
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv - 1, True

@@ -14,7 +14,7 @@ from ..progress import SearchProgress, SearchReport
 from ..threads import run_all
 from . import _kernels as kernels
 from .construction import cheapest_insertion, savings
-from .encoding import from_arrays, to_arrays
+from .encoding import all_fit, from_arrays, to_arrays
 from .fleet import drop_routes, solve_fleet
 from .flyable import (
     Unrouted,
@@ -28,6 +28,7 @@ from .problem import RoutingProblem, RoutingResult
 from .search import (
     DEFAULT_HEURISTIC,
     HeuristicParams,
+    OverPrice,
     binding_limit,
     descend,
     locked_report,
@@ -118,6 +119,8 @@ def solve_heuristic(
         runs.side_by_side(first)  # nothing left out: the runs are independent
     else:  # the UAV cap leaves some out: each run starts from the best plan so far
         runs.one_after_another(first)
+    if runs.best is not None and len(runs.best.unrouted) == len(unrouted):
+        runs.fewer_routes()
     best, iterations, why, history = runs.best, runs.iterations, runs.why, runs.history
     if best is None:
         return RoutingResult([], unrouted, stopped_by="converged")
@@ -197,6 +200,66 @@ class _Runs:
             self.iterations += done
             self.why = run_why if self.why == "converged" else self.why
             self._keep(cand)
+
+    def fewer_routes(self) -> None:
+        """Empty the best plan's least-energy route into the others (`_without_route`)
+        and search the plan a route fewer through plans over the battery and storage at a
+        price (`OverPrice`) until one within them costs less than the best, or
+        `fewer_routes_per_hover` iterations per hover point find none; then the next of the
+        `fewer_routes_choices` least-energy routes (in turn, each try with a seed of its
+        own), until `fewer_routes_tries` in a row find none. A search
+        that moves only between plans within the caps seldom finds one a route fewer
+        whose routes all fly close to a full battery. Tried only when the plan's energy
+        and data would fit in one battery and store fewer (times 1 + fewer_routes_slack)."""
+        params, problem = self.params, self.problem
+        failed = 0
+        while failed < params.fewer_routes_tries and self.best is not None:
+            best = self.best
+            routes = from_arrays(best.R, best.size)
+            if not _may_lose_a_route(problem, routes, params.fewer_routes_slack):
+                return
+            stop = copy.deepcopy(self.stop)
+            if stop(0, np.inf):
+                return
+            energy = [
+                problem.route_length(r) + float(problem.types[0].hover_m[r].sum()) for r in routes
+            ]
+            order = sorted(range(len(routes)), key=lambda i: (energy[i], i))
+            drop = order[failed % min(len(order), params.fewer_routes_choices)]
+            kernels.seed_rng(self.seed + 7_919 * (failed + 1) + len(routes))
+            over = OverPrice.for_problem(problem)
+            rows = _without_route(problem, routes, drop, over.pen)
+            R, size = to_arrays(rows, len(rows), problem.n_hovers + 1)
+            routed = sorted(i for r in rows for i in r)
+            patience = max(1, round(params.fewer_routes_per_hover * len(routed)))
+            run_stop = FirstOf(stop, NoImprovement(patience))
+            ran = run_ils(
+                problem,
+                R,
+                size,
+                routed,
+                best.length,
+                0.0,
+                run_stop,
+                0,
+                params,
+                None,
+                self.start,
+                over_price=over,
+            )
+            self.iterations += ran.iterations
+            length = kernels.total_length(ran.R, ran.size, ran.R.shape[0], problem.dist)
+            # ran.R is its start (over the caps) unless a plan within them beat the best
+            if ran.cost < best.length - 1e-7 and all_fit(problem, ran.R, ran.size):
+                label = (
+                    best.start
+                    if best.start.endswith("a route fewer")
+                    else (f"{best.start}, a route fewer")
+                )
+                self._keep(_Best(best.unrouted, length, ran.R, ran.size, label))
+                failed = 0
+            else:
+                failed += 1
 
     def one_after_another(self, first: Descended | None) -> None:
         """Runs one after another, each from the best plan so far with as many of the
@@ -293,6 +356,53 @@ def _run(
     if capped:
         cand.unrouted = _left_out(problem, nodes, unrouted, cand)
     return cand, done, stopped_by(run_stop)
+
+
+def _may_lose_a_route(problem: RoutingProblem, routes: list[list[int]], slack: float) -> bool:
+    """Could the routes' hover points fit in one route fewer: their data in that many
+    stores, and the energy they fly now in that many batteries times 1 + slack (a plan a
+    route fewer flies one depot round trip less, and may fly the rest longer)?"""
+    if len(routes) < 2:
+        return False
+    ut = problem.types[0]
+    nodes = [i for r in routes for i in r]
+    energy = sum(problem.route_length(r) for r in routes) + float(ut.hover_m[nodes].sum())
+    data = float(problem.demand[nodes].sum())
+    fewer = len(routes) - 1
+    return data <= fewer * ut.cap_data and energy <= fewer * ut.cap_len * (1.0 + slack)
+
+
+def _without_route(
+    problem: RoutingProblem, routes: list[list[int]], drop: int, pen: np.ndarray
+) -> list[list[int]]:
+    """The routes but routes[drop], whose hover points each go (nearest the depot first)
+    where they cost least with the price pen of going over a battery or store
+    (`_moves.over_price`): the start of `_Runs.fewer_routes`'s search."""
+    ut = problem.types[0]
+    dist, demand, hover_m = problem.dist, problem.demand, ut.hover_m
+    rows = [list(r) for i, r in enumerate(routes) if i != drop]
+    load = [float(demand[r].sum()) for r in rows]
+    energy = [problem.route_length(r) + float(hover_m[r].sum()) for r in rows]
+
+    def price(data: float, metres: float) -> float:
+        return pen[0] * max(0.0, data - ut.cap_data) + pen[1] * max(0.0, metres - ut.cap_len)
+
+    for c in sorted(routes[drop], key=lambda c: (dist[0, c], c)):
+        chosen = (np.inf, -1, -1, 0.0)
+        for i, row in enumerate(rows):
+            seq = np.array([0, *row, 0], dtype=np.int64)
+            add = dist[seq[:-1], c] + dist[c, seq[1:]] - dist[seq[:-1], seq[1:]]
+            p = int(np.argmin(add))
+            extra = float(add[p])
+            cost = extra + price(load[i] + demand[c], energy[i] + extra + hover_m[c])
+            cost -= price(load[i], energy[i])
+            if cost < chosen[0]:
+                chosen = (cost, i, p, extra)
+        _, i, p, extra = chosen
+        rows[i].insert(p, int(c))
+        load[i] += float(demand[c])
+        energy[i] += extra + float(hover_m[c])
+    return rows
 
 
 def _drop_routes(problem: RoutingProblem, best: _Best, seed: int, params: HeuristicParams) -> None:

@@ -7,7 +7,7 @@ import dataclasses
 import logging
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -64,6 +64,10 @@ class HeuristicParams:
     off_centre_restarts: int = 5
     off_centre_no_improvement_per_hover: float = 2.0
     first_no_improvement_per_hover: float | None = None  # the first run's, when set
+    fewer_routes_tries: int = 2  # one type: tries in a row without a cheaper plan a route
+    fewer_routes_choices: int = 3  # fewer, each emptying one of this many least-energy
+    fewer_routes_per_hover: float = 4.0  # routes in turn, its patience per hover point,
+    fewer_routes_slack: float = 0.02  # and when it is tried (`heuristic._Runs.fewer_routes`)
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
@@ -85,6 +89,8 @@ class HeuristicParams:
             "fleet_large_from": 1,
             "fleet_reheats": 0,
             "fleet_fewer_tries": 0,
+            "fewer_routes_tries": 0,
+            "fewer_routes_choices": 1,
             "fleet_large_reheats": 0,
             "off_centre_restarts": 0,
             "batch_max": 1,
@@ -108,6 +114,7 @@ class HeuristicParams:
             "fleet_route_worth",
             "fleet_route_cost",
             "off_centre_from",
+            "fewer_routes_slack",
         ):
             if name == "off_centre_from" and self.off_centre_from is None:
                 continue
@@ -120,6 +127,7 @@ class HeuristicParams:
             "battery_no_improvement_per_hover",
             "fleet_no_improvement_per_hover",
             "off_centre_no_improvement_per_hover",
+            "fewer_routes_per_hover",
         ):
             value = getattr(self, name)
             if not 0.0 < value < float("inf"):
@@ -262,6 +270,7 @@ def descend(
             *args,
             nb,
             back,
+            None,
         )
     )
 
@@ -301,13 +310,15 @@ def run_ils(
     progress: SearchReport | None,
     start: float,
     rtype: np.ndarray | None = None,
+    over_price: OverPrice | None = None,
 ) -> IlsRun:
     """One ILS run over the hover points `routed`, in batches between which `stop` is asked
     (with the iterations of the whole search; once more with the iteration that found a
     better plan, so that NoImprovement counts from there). A batch ends where a counting
     criterion would fire (`iterations_left`). With out_penalty > 0 some of them may stay
     out, each costing that many metres. rtype: each row's UAV type (one type when not
-    given)."""
+    given). over_price: search through plans over the caps at that price, adapted
+    between batches (`OverPrice`); the run's best is still the best plan within them."""
     args = kernel_args(problem)
     _, _, _, _, scale, exc = args
     nb, nb_full = neighbour_lists(problem, routed, params.neighbours)
@@ -325,6 +336,7 @@ def run_ils(
     kept_R, kept_size = best_R.copy(), best_size.copy()  # the best plan checked to fit
     rev_ptr, rev_idx = _reverse_lists_of(problem, routed, params.neighbours, nb)
     iterations, nominal = 0, 8
+    pen = None if over_price is None else over_price.pen
     while not stop(done_before + iterations, best):
         left = iterations_left(stop, done_before + iterations)
         # a batch ends where a counting criterion would stop, and not past the horizon (the
@@ -358,7 +370,38 @@ def run_ils(
             0.01,
             out_penalty,
             back,
+            pen,
         )
+        if over_price is not None and _ils.plan_price(size, rtype, state[1], args[3], pen) > 0:
+            # the plan ends over the caps: a copy descends at a higher price (as PyVRP
+            # repairs), which keeps it as the best when it then fits and costs less
+            R_c, size_c = R.copy(), size.copy()
+            back_c = backward_sums(problem, R_c)
+            state_c = _ils.new_search(R_c, size_c, rtype, *args[:3], scale, exc, back_c)
+            best, _ = _ils.ils(
+                R_c,
+                size_c,
+                rtype,
+                state_c,
+                best_R,
+                best_size,
+                best,
+                *args,
+                nb,
+                nb_full,
+                rev_ptr,
+                rev_idx,
+                routed_arr,
+                0,
+                0.0,
+                0.0,
+                remove_min,
+                remove_max,
+                0.01,
+                out_penalty,
+                back_c,
+                pen * over_price.repair,
+            )
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
                 kept_R[:], kept_size[:] = best_R, best_size
@@ -374,7 +417,44 @@ def run_ils(
             ) - problem.price_of(best_size, rtype, scale)
             progress(SearchProgress(time.perf_counter() - start, shown, done_before + iterations))
         nominal = min(nominal * 2, params.batch_max)
+        if over_price is not None:
+            nominal = min(nominal, over_price.batch)
+            over_price.adapt(_ils.plan_price(size, rtype, state[1], args[3], over_price.pen) > 0)
     return IlsRun(best, best_R, best_size, iterations)
+
+
+@dataclass
+class OverPrice:
+    """The price of being over the caps in a penalised search (as PyVRP's penalty
+    manager keeps it): pen = [per MB over storage, per metre over battery], raised by
+    `up` after a batch that ends over the caps and lowered by `down` after one that ends
+    within them, inside [low, high] times its start, so that the search keeps crossing
+    between plans over and within them."""
+
+    pen: np.ndarray
+    up: float = 1.3
+    down: float = 0.9
+    low: float = 0.01
+    high: float = 1e5
+    batch: int = 16  # the most iterations between two adaptations
+    repair: float = 10.0  # a plan over the caps descends again at this many times the price
+    start: np.ndarray = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.pen = np.ascontiguousarray(self.pen, dtype=float)
+        self.start = self.pen.copy()
+
+    @classmethod
+    def for_problem(cls, problem: RoutingProblem, per_metre: float = 1.0) -> OverPrice:
+        """per_metre per metre over the battery; a storage's share over as much as the
+        same share of the battery (the first type's caps)."""
+        first = problem.types[0]
+        per_mb = per_metre * first.cap_len / max(first.cap_data, 1e-12)
+        return cls(np.array([per_mb, per_metre]))
+
+    def adapt(self, over: bool) -> None:
+        factor = self.up if over else self.down
+        self.pen[:] = np.clip(self.pen * factor, self.start * self.low, self.start * self.high)
 
 
 def locked_report(progress: SearchReport | None) -> SearchReport | None:
