@@ -39,6 +39,7 @@ from ..solvers.routing.heuristic import solve_heuristic
 from ..solvers.routing.problem import RoutingProblem
 from ..solvers.routing.reference import SCALE, pyvrp_routes
 from ..solvers.threads import pool_threads
+from ..solvers.warmup import warm_up
 from ..solvers.wind import ConstantWind, RotaryWingPower, WindField, leg_matrix
 from ..solvers.wind.layout_air import flight_metres
 from ..units import j_to_wh
@@ -562,6 +563,7 @@ def markdown(rows: list[dict], cfg: WindBench, command: str, load: tuple[float, 
 
 def _warm_up() -> None:
     """Compile or load every kernel a plan in wind uses, outside the timings."""
+    warm_up()
     req = paper_request(20, 99)
     for model in MODELS:
         plan_layout(in_wind(req, model, {"speed_mps": 5.0, "from_deg": 45.0}), method="heuristic")

@@ -27,8 +27,12 @@ import dataclasses
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from numba.core import event
+
+if TYPE_CHECKING:
+    from .routing.problem import RoutingProblem
 
 # a cold compile of every kernel, measured with an empty cache (`uavwpt warm-up`,
 # docs/cold-start.md)
@@ -138,7 +142,38 @@ def _plan_everything_once() -> None:
     # kernels, which wind plans of fleets run
     d = fleet.dist * (1 + 0.1 * np.triu(np.ones_like(fleet.dist)))
     solve_heuristic(dataclasses.replace(fleet, dist=d), time_limit_s=UNTIMED_S, max_iterations=4)
+    one_way = problem.dist * (1 + 0.1 * np.triu(np.ones_like(problem.dist)))
+    for priced in (problem, dataclasses.replace(problem, dist=one_way)):
+        _over_the_caps_once(priced)
     _in_wind_once(body)
+
+
+def _over_the_caps_once(problem: RoutingProblem) -> None:
+    """The penalised search (plans over the caps at a price, the route-fewer phase's) on
+    one type: its versions of the move kernels and the ILS."""
+    import numpy as np
+
+    from .routing.encoding import to_arrays
+    from .routing.search import DEFAULT_HEURISTIC, OverPrice, run_ils
+    from .routing.stop import MaxIterations
+
+    nodes = list(range(1, problem.n_hovers + 1))
+    R, size = to_arrays([nodes[::2], nodes[1::2]], 3, problem.n_nodes)
+    over = OverPrice.for_problem(problem)
+    run_ils(
+        problem,
+        R,
+        size,
+        nodes,
+        np.inf,
+        0.0,
+        MaxIterations(4),
+        0,
+        DEFAULT_HEURISTIC,
+        None,
+        time.perf_counter(),
+        over_price=over,
+    )
 
 
 def _in_wind_once(body: dict) -> None:

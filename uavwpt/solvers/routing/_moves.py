@@ -19,6 +19,13 @@ neighbours, applies the first improving move that fits to R and size, and return
 cost change (0.0 when none); the caller then brings the route state up to date with
 `rebuild`.
 
+The penalised search (the route-fewer phase, `search.OverPrice`) passes pen (2,): the
+price per MB over a route's storage and per metre over its battery (`over_price`). A move
+between two routes may then leave either over its caps; its cost change includes how
+both routes' price changes. A move inside one route is taken only when it shortens the
+route, so its price can only fall, and it returns its cost change alone. pen None: every
+move keeps both routes within the caps, and numba compiles the version without a price.
+
 One type: rtype is None. numba then compiles a second version of every kernel in which
 the type branches below are gone (`if rtype is None` is decided at compile time), so a
 single-type search carries none of the types' arithmetic (docs/measured.md: what it would

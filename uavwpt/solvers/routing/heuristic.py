@@ -205,13 +205,15 @@ class _Runs:
         """Empty the best plan's least-energy route into the others (`_without_route`)
         and search the plan a route fewer through plans over the battery and storage at a
         price (`OverPrice`) until one within them costs less than the best, or
-        `fewer_routes_per_hover` iterations per hover point find none; then the next of the
+        `fewer_routes_per_hover` iterations per hover point (at most `fewer_routes_share`
+        of the iterations the search took before the phase) find none; then the next of the
         `fewer_routes_choices` least-energy routes (in turn, each try with a seed of its
         own), until `fewer_routes_tries` in a row find none. A search
         that moves only between plans within the caps seldom finds one a route fewer
         whose routes all fly close to a full battery. Tried only when the plan's energy
         and data would fit in one battery and store fewer (times 1 + fewer_routes_slack)."""
         params, problem = self.params, self.problem
+        searched = self.iterations  # the search's before the phase
         failed = 0
         while failed < params.fewer_routes_tries and self.best is not None:
             best = self.best
@@ -231,7 +233,15 @@ class _Runs:
             rows = _without_route(problem, routes, drop, over.pen)
             R, size = to_arrays(rows, len(rows), problem.n_hovers + 1)
             routed = sorted(i for r in rows for i in r)
-            patience = max(1, round(params.fewer_routes_per_hover * len(routed)))
+            patience = max(
+                1,
+                round(
+                    min(
+                        params.fewer_routes_per_hover * len(routed),
+                        params.fewer_routes_share * searched,
+                    )
+                ),
+            )
             run_stop = FirstOf(stop, NoImprovement(patience))
             ran = run_ils(
                 problem,

@@ -66,8 +66,9 @@ class HeuristicParams:
     first_no_improvement_per_hover: float | None = None  # the first run's, when set
     fewer_routes_tries: int = 2  # one type: tries in a row without a cheaper plan a route
     fewer_routes_choices: int = 3  # fewer, each emptying one of this many least-energy
-    fewer_routes_per_hover: float = 4.0  # routes in turn, its patience per hover point,
-    fewer_routes_slack: float = 0.02  # and when it is tried (`heuristic._Runs.fewer_routes`)
+    fewer_routes_per_hover: float = 100.0  # routes in turn, its patience per hover point
+    fewer_routes_share: float = 1.0  # and at most this share of the search's iterations
+    fewer_routes_slack: float = 0.02  # before it, and when it is tried (`_Runs.fewer_routes`)
     batch_max: int = 64  # the most iterations per kernel call (8, 16, ... cut where a
     # counting criterion would fire; the criteria are read between calls)
     max_remove: int = 60  # the most hover points one ruin takes out (and at most n / 6)
@@ -128,6 +129,7 @@ class HeuristicParams:
             "fleet_no_improvement_per_hover",
             "off_centre_no_improvement_per_hover",
             "fewer_routes_per_hover",
+            "fewer_routes_share",
         ):
             value = getattr(self, name)
             if not 0.0 < value < float("inf"):
@@ -400,7 +402,7 @@ def run_ils(
                 0.01,
                 out_penalty,
                 back_c,
-                pen * over_price.repair,
+                over_price.pen * over_price.repair,
             )
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
@@ -435,9 +437,9 @@ class OverPrice:
     up: float = 1.3
     down: float = 0.9
     low: float = 0.01
-    high: float = 1e5
+    high: float = 1e3
     batch: int = 16  # the most iterations between two adaptations
-    repair: float = 10.0  # a plan over the caps descends again at this many times the price
+    repair: float = 100.0  # a plan over the caps descends again at this many times the price
     start: np.ndarray = field(init=False)
 
     def __post_init__(self) -> None:

@@ -138,27 +138,22 @@ def _grid(xy: np.ndarray, extent: np.ndarray, n_tri: int) -> tuple[np.ndarray, n
     return np.array([lo[0], lo[1], h[0], h[1], hi[0], hi[1]]), shape
 
 
-def _csr(lists: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    start = np.zeros(len(lists) + 1, dtype=np.int64)
-    start[1:] = np.cumsum([len(x) for x in lists])
-    idx = np.concatenate(lists).astype(np.int64) if lists else np.zeros(0, np.int64)
-    return start, idx
-
-
 def _cell_triangles(xy: np.ndarray, simplices: np.ndarray, grid: np.ndarray, shape: np.ndarray):
-    """For each cell (row-major in x), the triangles whose bounding box meets it."""
+    """For each cell (row-major in x), the triangles whose bounding box meets it, in order."""
     nx, ny = int(shape[0]), int(shape[1])
     corners = xy[simplices]  # (t, 3, 2)
     lo = np.floor((corners.min(axis=1) - grid[:2]) / grid[2:4]).astype(np.int64)
     hi = np.floor((corners.max(axis=1) - grid[:2]) / grid[2:4]).astype(np.int64)
     lo = np.clip(lo, 0, [nx - 1, ny - 1])
     hi = np.clip(hi, 0, [nx - 1, ny - 1])
-    cells: list[list[int]] = [[] for _ in range(nx * ny)]
-    for t in range(len(simplices)):
-        for ix in range(lo[t, 0], hi[t, 0] + 1):
-            for iy in range(lo[t, 1], hi[t, 1] + 1):
-                cells[iy * nx + ix].append(t)
-    return _csr([np.array(c, dtype=np.int64) for c in cells])
+    tall = hi[:, 1] - lo[:, 1] + 1
+    count = (hi[:, 0] - lo[:, 0] + 1) * tall
+    t = np.repeat(np.arange(len(simplices), dtype=np.int64), count)
+    k = np.arange(int(count.sum()), dtype=np.int64) - np.repeat(np.cumsum(count) - count, count)
+    cell = (lo[t, 1] + k % tall[t]) * nx + lo[t, 0] + k // tall[t]
+    start = np.zeros(nx * ny + 1, dtype=np.int64)
+    start[1:] = np.cumsum(np.bincount(cell, minlength=nx * ny))
+    return start, t[np.argsort(cell, kind="stable")]
 
 
 def _cell_nearest(xy: np.ndarray, grid: np.ndarray, shape: np.ndarray):
@@ -170,12 +165,15 @@ def _cell_nearest(xy: np.ndarray, grid: np.ndarray, shape: np.ndarray):
     y0 = (grid[1] + iy * grid[3]).ravel()[:, None]
     x1, y1 = x0 + grid[2], y0 + grid[3]
     px, py = xy[:, 0][None, :], xy[:, 1][None, :]
-    near = np.hypot(
-        np.maximum(0, np.maximum(x0 - px, px - x1)), np.maximum(0, np.maximum(y0 - py, py - y1))
-    )
-    far = np.hypot(np.maximum(px - x0, x1 - px), np.maximum(py - y0, y1 - py))
-    bound = far.min(axis=1, keepdims=True)
-    return _csr([np.flatnonzero(row) for row in near <= bound * (1 + 1e-12) + 1e-9])
+    gx = np.maximum(0.0, np.maximum(x0 - px, px - x1))
+    gy = np.maximum(0.0, np.maximum(y0 - py, py - y1))
+    fx = np.maximum(px - x0, x1 - px)
+    fy = np.maximum(py - y0, y1 - py)
+    bound = np.sqrt((fx * fx + fy * fy).min(axis=1, keepdims=True)) * (1 + 1e-12) + 1e-9
+    mask = gx * gx + gy * gy <= bound * bound  # squared: no square root a pair
+    start = np.zeros(mask.shape[0] + 1, dtype=np.int64)
+    start[1:] = np.cumsum(mask.sum(axis=1))
+    return start, np.nonzero(mask)[1].astype(np.int64)
 
 
 def _barycentric(xy: np.ndarray, simplices: np.ndarray) -> np.ndarray:
