@@ -12,18 +12,11 @@ import dataclasses
 import sys
 import time
 
-from uavwpt.bench.routing import battery_instance
+from uavwpt.bench.routing import BATTERY_LAYOUTS, battery_instance
 from uavwpt.solvers.routing.heuristic import solve_heuristic
 from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
 
-LAYOUTS = (
-    "paper K=100",
-    "paper K=200",
-    "uniform",
-    "remote sensor",
-    "corner depot",
-    "small battery",
-)
+LAYOUTS = [name for name in BATTERY_LAYOUTS if name != "paper K=50"]
 
 
 def main() -> None:
