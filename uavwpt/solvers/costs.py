@@ -135,6 +135,11 @@ class FleetCosts:
         nodes[1:-1] = idx
         return float(np.cumsum(self.legs_of(t)[nodes[:-1], nodes[1:]])[-1])
 
+    def route_metres(self, route: Sequence[int] | np.ndarray, t: int = 0) -> float:
+        """The route's legs and hovers in metres of type t's flight (its battery's unit)."""
+        idx = np.asarray(route, dtype=np.int64)
+        return self.route_length(idx, t) + float(self.types[t].hover_m[idx].sum())
+
     def route_fits(self, route: Sequence[int] | np.ndarray, t: int = 0) -> bool:
         idx = np.asarray(route, dtype=np.int64)
         ut = self.types[t]

@@ -150,16 +150,19 @@ def _plan_everything_once() -> None:
 
 def _over_the_caps_once(problem: RoutingProblem) -> None:
     """The penalised search (plans over the caps at a price, the route-fewer phase's) on
-    one type: its versions of the move kernels and the ILS."""
+    one type from a route emptied into the others: its versions of the move kernels and
+    the ILS, and the price as Python asks it."""
     import numpy as np
 
     from .routing.encoding import to_arrays
+    from .routing.heuristic import _without_route
     from .routing.search import DEFAULT_HEURISTIC, OverPrice, run_ils
     from .routing.stop import MaxIterations
 
     nodes = list(range(1, problem.n_hovers + 1))
-    R, size = to_arrays([nodes[::2], nodes[1::2]], 3, problem.n_nodes)
     over = OverPrice.for_problem(problem)
+    rows = _without_route(problem, [nodes[::3], nodes[1::3], nodes[2::3]], 2, over.pen)
+    R, size = to_arrays(rows, 3, problem.n_nodes)
     run_ils(
         problem,
         R,

@@ -13,8 +13,9 @@ import numpy as np
 from ..progress import SearchProgress, SearchReport
 from ..threads import run_all
 from . import _kernels as kernels
+from ._moves import over_price
 from .construction import cheapest_insertion, savings
-from .encoding import all_fit, from_arrays, to_arrays
+from .encoding import all_fit, from_arrays, kernel_args, to_arrays
 from .fleet import drop_routes, solve_fleet
 from .flyable import (
     Unrouted,
@@ -223,9 +224,7 @@ class _Runs:
             stop = copy.deepcopy(self.stop)
             if stop(0, np.inf):
                 return
-            energy = [
-                problem.route_length(r) + float(problem.types[0].hover_m[r].sum()) for r in routes
-            ]
+            energy = [problem.route_metres(r) for r in routes]
             order = sorted(range(len(routes)), key=lambda i: (energy[i], i))
             drop = order[failed % min(len(order), params.fewer_routes_choices)]
             kernels.seed_rng(self.seed + 7_919 * (failed + 1) + len(routes))
@@ -375,9 +374,8 @@ def _may_lose_a_route(problem: RoutingProblem, routes: list[list[int]], slack: f
     if len(routes) < 2:
         return False
     ut = problem.types[0]
-    nodes = [i for r in routes for i in r]
-    energy = sum(problem.route_length(r) for r in routes) + float(ut.hover_m[nodes].sum())
-    data = float(problem.demand[nodes].sum())
+    energy = sum(problem.route_metres(r) for r in routes)
+    data = float(problem.demand[[i for r in routes for i in r]].sum())
     fewer = len(routes) - 1
     return data <= fewer * ut.cap_data and energy <= fewer * ut.cap_len * (1.0 + slack)
 
@@ -388,14 +386,14 @@ def _without_route(
     """The routes but routes[drop], whose hover points each go (nearest the depot first)
     where they cost least with the price pen of going over a battery or store
     (`_moves.over_price`): the start of `_Runs.fewer_routes`'s search."""
-    ut = problem.types[0]
-    dist, demand, hover_m = problem.dist, problem.demand, ut.hover_m
+    dist, demand, hover_m = problem.dist, problem.demand, problem.types[0].hover_m
+    cap = kernel_args(problem)[3]
     rows = [list(r) for i, r in enumerate(routes) if i != drop]
     load = [float(demand[r].sum()) for r in rows]
-    energy = [problem.route_length(r) + float(hover_m[r].sum()) for r in rows]
+    energy = [problem.route_metres(r) for r in rows]
 
     def price(data: float, metres: float) -> float:
-        return pen[0] * max(0.0, data - ut.cap_data) + pen[1] * max(0.0, metres - ut.cap_len)
+        return over_price(data, metres, cap, None, 0, pen)
 
     for c in sorted(routes[drop], key=lambda c: (dist[0, c], c)):
         chosen = (np.inf, -1, -1, 0.0)

@@ -322,6 +322,9 @@ class RoutingProblem:
     def route_length(self, route: list[int] | np.ndarray, t: int = 0) -> float:
         return self.costs.route_length(route, t)
 
+    def route_metres(self, route: list[int] | np.ndarray, t: int = 0) -> float:
+        return self.costs.route_metres(route, t)
+
     def route_fits(self, route: list[int] | np.ndarray, t: int = 0) -> bool:
         return self.costs.route_fits(route, t)
 

@@ -339,18 +339,20 @@ def run_ils(
     rev_ptr, rev_idx = _reverse_lists_of(problem, routed, params.neighbours, nb)
     iterations, nominal = 0, 8
     pen = None if over_price is None else over_price.pen
-    while not stop(done_before + iterations, best):
-        left = iterations_left(stop, done_before + iterations)
-        # a batch ends where a counting criterion would stop, and not past the horizon (the
-        # temperature falls linearly inside a batch), so how the iterations are cut into
-        # batches does not change the search
-        batch = nominal if left is None else max(1, min(nominal, left))
-        if iterations < horizon:
-            batch = min(batch, horizon - iterations)
-        t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
-        t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
-        before = best
-        best, improved_at = _ils.ils(
+
+    def batch_of(
+        R: np.ndarray,
+        size: np.ndarray,
+        state: tuple,
+        back: np.ndarray | None,
+        pen: np.ndarray | None,
+        batch: int,
+        t_from: float,
+        t_to: float,
+        best: float,
+    ) -> tuple[float, int]:
+        """`_ils.ils` on these rows: batch iterations (0: a descent alone) at this price."""
+        return _ils.ils(
             R,
             size,
             rtype,
@@ -374,36 +376,19 @@ def run_ils(
             back,
             pen,
         )
+
+    while not stop(done_before + iterations, best):
+        batch, t_from, t_to = _next_batch(stop, done_before, iterations, nominal, horizon, temp0)
+        before = best
+        best, improved_at = batch_of(R, size, state, back, pen, batch, t_from, t_to, best)
         if over_price is not None and _ils.plan_price(size, rtype, state[1], args[3], pen) > 0:
             # the plan ends over the caps: a copy descends at a higher price (as PyVRP
             # repairs), which keeps it as the best when it then fits and costs less
             R_c, size_c = R.copy(), size.copy()
             back_c = backward_sums(problem, R_c)
             state_c = _ils.new_search(R_c, size_c, rtype, *args[:3], scale, exc, back_c)
-            best, _ = _ils.ils(
-                R_c,
-                size_c,
-                rtype,
-                state_c,
-                best_R,
-                best_size,
-                best,
-                *args,
-                nb,
-                nb_full,
-                rev_ptr,
-                rev_idx,
-                routed_arr,
-                0,
-                0.0,
-                0.0,
-                remove_min,
-                remove_max,
-                0.01,
-                out_penalty,
-                back_c,
-                over_price.pen * over_price.repair,
-            )
+            repaired = over_price.pen * over_price.repair
+            best, _ = batch_of(R_c, size_c, state_c, back_c, repaired, 0, 0.0, 0.0, best)
         if best < before - 1e-7:
             if all_fit(problem, best_R, best_size, rtype):
                 kept_R[:], kept_size[:] = best_R, best_size
@@ -423,6 +408,27 @@ def run_ils(
             nominal = min(nominal, over_price.batch)
             over_price.adapt(_ils.plan_price(size, rtype, state[1], args[3], over_price.pen) > 0)
     return IlsRun(best, best_R, best_size, iterations)
+
+
+def _next_batch(
+    stop: StoppingCriterion,
+    done_before: int,
+    iterations: int,
+    nominal: int,
+    horizon: int,
+    temp0: float,
+) -> tuple[int, float, float]:
+    """The next batch's iterations and its temperatures at its start and end. A batch ends
+    where a counting criterion would stop, and not past the horizon (the temperature falls
+    linearly inside a batch), so how the iterations are cut into batches does not change
+    the search."""
+    left = iterations_left(stop, done_before + iterations)
+    batch = nominal if left is None else max(1, min(nominal, left))
+    if iterations < horizon:
+        batch = min(batch, horizon - iterations)
+    t_from = temp0 * max(0.0, 1.0 - iterations / horizon)
+    t_to = temp0 * max(0.0, 1.0 - (iterations + batch) / horizon)
+    return batch, t_from, t_to
 
 
 @dataclass
