@@ -12,7 +12,7 @@ from instances import FLEET, fleet_problem, fleet_start
 
 from uavwpt.solvers.routing import _kernels as kernels
 from uavwpt.solvers.routing.encoding import all_fit, from_arrays, kernel_args, to_arrays
-from uavwpt.solvers.routing.fleet import drop_routes, solve_fleet, trim_rows
+from uavwpt.solvers.routing.fleet import _EarlierFound, drop_routes, solve_fleet, trim_rows
 from uavwpt.solvers.routing.problem import RoutingProblem
 from uavwpt.solvers.routing.search import DEFAULT_HEURISTIC
 from uavwpt.solvers.routing.stop import MaxIterations
@@ -129,6 +129,25 @@ def test_the_route_minimising_phase_empties_a_small_route_for_little_energy():
     )
     assert all(problem.route_fits(r, t) for r, t in zip(got.routes, got.route_types, strict=True))
     assert sorted(i for r in got.routes for i in r) == sorted(i for r in without.routes for i in r)
+
+
+def test_the_phases_tries_side_by_side_give_one_plan_on_every_call():
+    """The phase's tries run on two threads; the plan taken is the first in order that
+    gives a route fewer, whichever try ends first."""
+    problem = battery_fleet_4()
+    stop = MaxIterations(10**7)
+    plans = [solve_fleet(problem, stop, params=FREE) for _ in range(3)]
+    assert len({(tuple(map(tuple, p.routes)), tuple(p.route_types)) for p in plans}) == 1
+    assert len({p.iterations for p in plans}) == 1  # the tries up to the plan taken
+
+
+def test_a_later_try_stops_once_an_earlier_one_has_found_its_plan():
+    found = [False, False, False]
+    assert not _EarlierFound(found, 2)(0, 1.0)
+    found[2] = True  # a try's own plan, or a later one's, stops nothing before it
+    assert not _EarlierFound(found, 2)(0, 1.0) and not _EarlierFound(found, 0)(0, 1.0)
+    found[1] = True
+    assert _EarlierFound(found, 2)(0, 1.0) and not _EarlierFound(found, 1)(0, 1.0)
 
 
 def bent_fleet_problem() -> RoutingProblem:

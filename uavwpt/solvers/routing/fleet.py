@@ -9,6 +9,7 @@ import copy
 import logging
 import time
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -231,7 +232,7 @@ def solve_fleet(
     kernels.seed_rng(seed)  # the phases after the starts: the same on any thread
     best = found[0]
     if why == "converged" and not best.out:
-        best = _fewer_routes(searched, nodes, best, stop, params, report, start)
+        best = _fewer_routes(searched, nodes, best, stop, seed, params, report, start)
         iterations += best.iterations
         found.append(best)
     if searched is not objective:
@@ -341,10 +342,13 @@ def _reheated(
     params: HeuristicParams,
     progress: SearchReport | None,
     start: float,
+    placing: bool = False,
 ) -> FleetRun:
     """ILS runs from the start, each from the best plan so far, until
     fleet_reheats_for(n) + 1 in a row find nothing better by params.fleet_reheat_gain (a
-    smaller gain is kept), or one is not converged. The plan returned carries the
+    smaller gain is kept), or one is not converged; placing (the route-minimising
+    phase, whose plan must place every hover point): also once a run ends with hover
+    points out and none placed that were out before it. The plan returned carries the
     start's iterations and its last run's stop."""
     D, _, _, _, scale, exc = kernel_args(problem)
     n_rows = run.rtype.shape[0]
@@ -357,6 +361,7 @@ def _reheated(
     )
     fails = 0
     while len(nodes) > 3 or run.out:
+        out_before = run.out
         run_stop = FirstOf(stop, NoImprovement(params.no_improvement(len(nodes), "fleet")))
         ran = run_ils(
             problem,
@@ -384,6 +389,8 @@ def _reheated(
         fails = 0 if gained else fails + 1
         if why != "converged" or fails > params.fleet_reheats_for(len(nodes)):
             break
+        if placing and run.out > 0 and found[0] >= out_before:
+            break
     return run
 
 
@@ -392,6 +399,7 @@ def _fewer_routes(
     nodes: list[int],
     best: FleetRun,
     stop: StoppingCriterion,
+    seed: int,
     params: HeuristicParams,
     progress: SearchReport | None,
     start: float,
@@ -399,28 +407,52 @@ def _fewer_routes(
     """The route-minimising phase: a route of at most half the mean hover points (the
     fewest first, at most params.fleet_fewer_tries of them) taken out with no row left to
     open, its hover points left out for the ILS to place (`_reheated`); the first plan
-    that places them all for at most params.fleet_route_worth more energy. Its
-    `iterations` are the phase's own."""
+    in that order that places them all for at most params.fleet_route_worth more energy.
+    The tries run side by side (each seeds its own generator); a try stops once an
+    earlier one has found its plan (`_EarlierFound`), so the plan is the one the tries
+    give one after another. Its `iterations` are those of the tries up to that plan."""
     used = rows_used(best.size)
     mean = float(best.size[used].mean()) if used else 0.0
     small = sorted((r for r in used if best.size[r] <= mean / 2), key=lambda r: (best.size[r], r))
-    tried = 0
-    for victim in small[: params.fleet_fewer_tries] if len(used) > 1 else []:
-        keep = [r for r in used if r != victim]
+    victims = small[: params.fleet_fewer_tries] if len(used) > 1 else []
+    found = [False] * len(victims)
+
+    def one(i: int) -> FleetRun:
+        keep = [r for r in used if r != victims[i]]
         trial = FleetRun(
-            int(best.size[victim]),
+            int(best.size[victims[i]]),
             0.0,
             best.R[keep].copy(),
             best.size[keep].copy(),
             best.rtype[keep].copy(),
         )
-        got = _reheated(problem, nodes, trial, copy.deepcopy(stop), params, progress, start)
+        kernels.seed_rng(seed + 7_919 * (i + 1))
+        try_stop = FirstOf(copy.deepcopy(stop), _EarlierFound(found, i))
+        got = _reheated(problem, nodes, trial, try_stop, params, progress, start, placing=True)
+        found[i] = got.out == 0 and got.cost <= best.cost * (1.0 + params.fleet_route_worth)
+        return got
+
+    tried = 0
+    for i, got in enumerate(run_all(one, range(len(victims)))):
         tried += got.iterations
-        if got.out == 0 and got.cost <= best.cost * (1.0 + params.fleet_route_worth):
+        if found[i]:
             got.iterations = tried
             return got
     best.iterations = tried
     return best
+
+
+@dataclass
+class _EarlierFound:
+    """Fires once a try before try `index` of `_fewer_routes` has found its plan: this
+    try's plan is then not the one taken."""
+
+    found: list[bool]
+    index: int
+    reason: ClassVar[str] = "cancelled"
+
+    def __call__(self, iterations: int, best_length: float) -> bool:
+        return any(self.found[: self.index])
 
 
 def fleet_flyable(
