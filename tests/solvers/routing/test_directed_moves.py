@@ -142,7 +142,7 @@ def check_every_pair(kind: str, problem, R0, size0, rtype=None) -> int:
     for u, v in itertools.permutations(nodes, 2):
         R, size = R0.copy(), size0.copy()
         delta = apply(kind, problem, u, v, R, size, rtype)
-        if delta == 0.0:
+        if delta >= 0.0:  # no move (REFUSED: one that shortens the plan was over a cap)
             assert (R == R0).all() and (size == size0).all()
             continue
         applied += 1

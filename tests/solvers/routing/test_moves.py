@@ -35,10 +35,13 @@ def route_state(problem: RoutingProblem, R: np.ndarray, size: np.ndarray, rtype)
 
 
 def apply(
-    kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=None, pen=None
+    kind: str, problem: RoutingProblem, u: int, v: int, R, size, rtype=None, pen=None, cap=None
 ) -> float:
-    """Call one move kernel the way the descent does; returns its delta."""
-    D, demand, w, cap, scale, exc = kernel_args(problem)
+    """Call one move kernel the way the descent does (cap: the caps' array, the problem's
+    when not given); returns its delta: < 0 for the move made, else 0.0, or
+    `moves.REFUSED` where a move that shortens the plan was over a cap."""
+    D, demand, w, own_cap, scale, exc = kernel_args(problem)
+    cap = own_cap if cap is None else cap
     place, totals, prefix, buf, back = route_state(problem, R, size, rtype)
     same_route = place[moves.ROUTE, u] == place[moves.ROUTE, v]
     if kind == "relocate":
@@ -86,7 +89,8 @@ def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
                 continue
             R, size = R0.copy(), size0.copy()
             delta = apply(kind, problem, u, v, R, size)
-            if delta == 0.0:
+            if delta >= 0.0:
+                assert delta in (0.0, moves.REFUSED)
                 assert (R == R0).all() and (size == size0).all()
                 continue
             assert delta < 0
@@ -95,6 +99,29 @@ def test_move_delta_is_the_length_change_and_routes_stay_flyable(kind, problem):
             assert sorted(i for r in from_arrays(R, size) for i in r) == nodes
             if kind == "two_opt":  # inside one route: no hover point changes route
                 assert [set(r) for r in from_arrays(R, size)] == members
+
+
+@pytest.mark.parametrize("kind", ["relocate", "swap", "two_opt_star"])
+@settings(max_examples=15, deadline=None)
+@given(problem=TIGHT)
+def test_a_move_refused_is_one_that_shortens_the_plan_over_a_cap(kind, problem):
+    """What the descent relies on to test a pair again only when its links change: a move
+    that makes no move and refuses none (0.0) makes none with the caps lifted either; one
+    that refuses (REFUSED) makes one with them lifted."""
+    R0, size0, nodes = start(problem)
+    lifted = kernel_args(problem)[3] * 1e9
+    for u in nodes:
+        for v in nodes:
+            if u == v:
+                continue
+            delta = apply(kind, problem, u, v, R0.copy(), size0.copy())
+            if delta < 0.0:
+                continue
+            free = apply(kind, problem, u, v, R0.copy(), size0.copy(), cap=lifted)
+            if delta == moves.REFUSED:
+                assert free < 0.0
+            else:
+                assert delta == 0.0 and free == 0.0
 
 
 @pytest.mark.parametrize("kind", KINDS)
@@ -110,7 +137,8 @@ def test_fleet_move_delta_is_the_energy_change_and_routes_stay_within_their_type
                 continue
             R, size = R0.copy(), size0.copy()
             delta = apply(kind, problem, u, v, R, size, rtype)
-            if delta == 0.0:
+            if delta >= 0.0:
+                assert delta in (0.0, moves.REFUSED)
                 assert (R == R0).all() and (size == size0).all()
                 continue
             assert delta < 0
@@ -203,7 +231,7 @@ def test_fleet_move_delta_on_poor_plans(kind, seed, ratio):
                 continue
             R, size = R0.copy(), size0.copy()
             delta = apply(kind, problem, u, v, R, size, rtype)
-            if delta == 0.0:
+            if delta >= 0.0:
                 continue
             applied += 1
             change = (plan_energy(problem, R, size, rtype) - before) / ref

@@ -42,9 +42,10 @@ from ._moves import (
 # The search's state between kernel calls, one tuple of arrays (see `new_search`; with
 # directed legs also `back`, passed beside it):
 #   place, totals, prefix, buf: the route state of `_moves`
-#   cost (m,): each row's cost; stamps (4 n + m + 1,): tested[u] for nodes, modified[r]
+#   cost (m,): each row's cost; stamps (5 n + m + 1,): tested[u] for nodes, modified[r]
 #   for rows, linked[x] (when x's predecessor or successor last changed), x's predecessor
-#   and successor then, the clock (see `_linked`); save_R (m, k), save_size (m,): the
+#   and successor then, a mask per node (`descend_queued`), the clock (see `_linked`);
+#   save_R (m, k), save_size (m,): the
 #   logged rows;
 #   logged (2 m + 1,): the log's rows in order, their count, then a flag per row;
 #   sums (2,): total cost, hover points in routes; queue (2 n + 2,): the nodes to test
@@ -60,7 +61,7 @@ def new_search(R, size, rtype, D, demand, w, scale, exc, back):
     place, totals, prefix, buf = new_state(R, D.shape[0], n_types)
     m = R.shape[0]
     cost = np.zeros(m)
-    stamps = np.zeros(4 * D.shape[0] + m + 1, np.int64)
+    stamps = np.zeros(5 * D.shape[0] + m + 1, np.int64)
     sums = np.zeros(2)
     stamps[-1] = 1
     for r in range(m):
@@ -301,6 +302,12 @@ def descend_queued(
     n = D.shape[0]
     m = size.shape[0]
     moves = 0
+    # one type, legs the same both ways, capped: a move between two routes changes the
+    # length by what the links of u, its next two and v give, so a pair whose last test
+    # made no move and refused none (its bit clear in u's mask) needs no new test while
+    # those links stay (`_moves.REFUSED`)
+    by_links = rtype is None and back is None and pen is None and neigh.shape[1] <= 63
+    masks = 4 * n + m  # stamps[masks + u]: bit jn set when pair (u, neigh[u, jn]) refused one
     while queue[2 * n + 1] > 0:
         u = dequeue(queue, n)
         if not in_route(u, R, size, place):
@@ -314,6 +321,15 @@ def descend_queued(
             if ru != rv:
                 if stamps[n + ru] <= since and stamps[n + rv] <= since:
                     continue
+                if by_links and (stamps[masks + u] >> jn) & 1 == 0:
+                    pu = place[POS, u]
+                    if (
+                        _linked(u, stamps, n, m) <= since
+                        and _linked(v, stamps, n, m) <= since
+                        and _linked(R[ru, pu + 1], stamps, n, m) <= since
+                        and _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m) <= since
+                    ):
+                        continue
             elif back is not None:
                 if stamps[n + ru] <= since:
                     continue
@@ -333,11 +349,13 @@ def descend_queued(
             delta = relocate(
                 u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale, exc, back, pen
             )
-            if delta == 0.0:
+            refused = delta > 0.0
+            if delta >= 0.0:
                 delta = swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc, pen)
-            if delta == 0.0 and ru == rv:
+                refused = refused or delta > 0.0
+            if delta >= 0.0 and ru == rv:
                 delta = two_opt(u, v, R, rtype, place, prefix, D, scale, back)
-            if delta == 0.0 and ru != rv:
+            if delta >= 0.0 and ru != rv:
                 delta = two_opt_star(
                     u,
                     v,
@@ -356,7 +374,13 @@ def descend_queued(
                     back,
                     pen,
                 )
-            if delta == 0.0:
+                refused = refused or delta > 0.0
+            if by_links and ru != rv:
+                if refused:
+                    stamps[masks + u] |= 1 << jn
+                else:
+                    stamps[masks + u] &= ~(1 << jn)
+            if delta >= 0.0:
                 continue
             refresh(
                 ru,
@@ -699,9 +723,16 @@ def copy_rows(src_R, src_size, dst_R, dst_size):
 
 
 @njit(cache=True, nogil=True)
-def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back):
-    """Reject the iteration: the logged rows back as they were, the sums as before it."""
+def undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back, tested_from):
+    """Reject the iteration: the logged rows back as they were, the sums as before it.
+    Every node tested since stamp tested_from has its pairs tested again when a route
+    changes, whatever its links: their masks (`descend_queued`) were set on the plan
+    rejected."""
     place, totals, prefix, _, cost, stamps, save_R, save_size, logged, sums, _ = state
+    masks = 4 * D.shape[0] + size.shape[0]
+    for x in range(D.shape[0]):
+        if stamps[x] >= tested_from:
+            stamps[masks + x] = -1
     restore(
         R,
         size,
@@ -815,6 +846,7 @@ def ils(
         temp = temperature0 + (temperature1 - temperature0) * frac
         before0 = sums[0]
         before1 = sums[1]
+        tested_from = stamps[-1]
         n_remove = np.random.randint(remove_min, remove_max + 1)
         out = perturb(
             R,
@@ -849,7 +881,9 @@ def ils(
         )
         if out > 0 and not leave_out:
             clear_queue(queue, n)
-            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back)
+            undo(
+                R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back, tested_from
+            )
             continue
         descend_queued(
             R,
@@ -889,5 +923,7 @@ def ils(
                 improved_at = it + 1
                 copy_rows(R, size, best_R, best_size)
         else:
-            undo(R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back)
+            undo(
+                R, size, rtype, state, D, demand, w, scale, exc, before0, before1, back, tested_from
+            )
     return best, improved_at

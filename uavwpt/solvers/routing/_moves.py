@@ -45,6 +45,11 @@ import numpy as np
 from numba import njit
 
 EPS = 1e-7
+# what relocate, swap and two_opt_star return when they made no move but one that
+# shortens the plan was refused for a battery or store (capped search only): the descent
+# then tests that pair again when a route's totals change (`_ils.descend_queued`)
+REFUSED = 1.0
+REFUSED_TAILS = 1e300  # tails_try's: above any best, so no caller takes it
 
 # The route state the moves read, kept current by `rebuild` (n nodes, m route rows, k the
 # row width of R), three arrays so that a move's call stays cheap:
@@ -297,6 +302,7 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
     pv = place[POS, v]
     tu = type_of(rtype, ru)
     tv = type_of(rtype, rv)
+    refused = False
     for L in range(1, 4):
         if pu + L - 1 > size[ru]:
             break
@@ -363,10 +369,11 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                         > len_cap(cap, rtype, tv)
                     )
                 ):
+                    refused = True
                     continue
                 move_segment(ru, pu, L, rev == 1, rv, pa, R, size, buf)
                 return delta
-    return 0.0
+    return REFUSED if refused else 0.0
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -426,13 +433,13 @@ def swap(u, v, R, rtype, place, totals, D, demand, w, cap, scale, exc, pen):
         if totals[LOAD, ru] + dl > data_cap(cap, rtype, tu) or totals[LOAD, rv] - dl > data_cap(
             cap, rtype, tv
         ):
-            return 0.0
+            return REFUSED
         if totals[LENGTH, ru] + du + totals[HOVER, ru] + (
             hover(w, rtype, tu, v) - hover(w, rtype, tu, u)
         ) > len_cap(cap, rtype, tu) or totals[LENGTH, rv] + dv + totals[HOVER, rv] + (
             hover(w, rtype, tv, u) - hover(w, rtype, tv, v)
         ) > len_cap(cap, rtype, tv):
-            return 0.0
+            return REFUSED
     R[ru, pu] = v
     R[rv, pv] = u
     return delta
@@ -655,9 +662,10 @@ def tails_try(
             delta *= scale[t]
         if pen is None and delta >= best:
             return np.inf
-        delta += tails_fit(
-            r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap, rtype, t, back, pen
-        )
+        fit = tails_fit(r1, q1, r2, q2, flip, R, size, D, totals, prefix, cap, rtype, t, back, pen)
+        if pen is None and fit > 0.0:
+            return REFUSED_TAILS
+        delta += fit
         return delta if delta < best else np.inf
     return tails_general(
         r1, q1, r2, q2, flip, R, size, rtype, D, w, cap, scale, exc, totals, prefix, back, pen
@@ -690,6 +698,7 @@ def two_opt_star(
     best = -EPS
     q1 = q2 = -1
     flip = False
+    refused = False
     # the four ways, unrolled (a loop is slower; docs/measured.md): cut after u and
     # before v, cut before u and after v, then the same two with both pieces reversed
     delta = tails_try(
@@ -713,6 +722,7 @@ def two_opt_star(
         back,
         pen,
     )
+    refused = refused or delta == REFUSED_TAILS
     if delta < best:
         best, q1, q2, flip = delta, pu, pv - 1, False
     delta = tails_try(
@@ -736,6 +746,7 @@ def two_opt_star(
         back,
         pen,
     )
+    refused = refused or delta == REFUSED_TAILS
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv, False
     delta = tails_try(
@@ -759,6 +770,7 @@ def two_opt_star(
         back,
         pen,
     )
+    refused = refused or delta == REFUSED_TAILS
     if delta < best:
         best, q1, q2, flip = delta, pu, pv, True
     delta = tails_try(
@@ -782,9 +794,10 @@ def two_opt_star(
         back,
         pen,
     )
+    refused = refused or delta == REFUSED_TAILS
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv - 1, True
     if q1 < 0:
-        return 0.0
+        return REFUSED if refused else 0.0
     swap_tails(ru, q1, rv, q2, flip, R, size, buf)
     return best
