@@ -42,9 +42,10 @@ from ._moves import (
 # The search's state between kernel calls, one tuple of arrays (see `new_search`; with
 # directed legs also `back`, passed beside it):
 #   place, totals, prefix, buf: the route state of `_moves`
-#   cost (m,): each row's cost; stamps (5 n + m + 1,): tested[u] for nodes, modified[r]
+#   cost (m,): each row's cost; stamps (6 n + m + 1,): tested[u] for nodes, modified[r]
 #   for rows, linked[x] (when x's predecessor or successor last changed), x's predecessor
-#   and successor then, a mask per node (`descend_queued`), the clock (see `_linked`);
+#   and successor then, a mask per node (`descend_queued`), its row's type and depot
+#   then, the clock (see `_linked`);
 #   save_R (m, k), save_size (m,): the
 #   logged rows;
 #   logged (2 m + 1,): the log's rows in order, their count, then a flag per row;
@@ -61,7 +62,7 @@ def new_search(R, size, rtype, D, demand, w, scale, exc, back):
     place, totals, prefix, buf = new_state(R, D.shape[0], n_types)
     m = R.shape[0]
     cost = np.zeros(m)
-    stamps = np.zeros(5 * D.shape[0] + m + 1, np.int64)
+    stamps = np.zeros(6 * D.shape[0] + m + 1, np.int64)
     sums = np.zeros(2)
     stamps[-1] = 1
     for r in range(m):
@@ -70,7 +71,7 @@ def new_search(R, size, rtype, D, demand, w, scale, exc, back):
         sums[0] += cost[r]
         sums[1] += size[r]
         stamps[D.shape[0] + r] = 1
-        relink(r, R, size, stamps, D.shape[0], False)
+        relink(r, R, size, rtype, stamps, D.shape[0], False)
         for p in range(1, size[r] + 1):  # every pair is tested first
             stamps[D.shape[0] + m + R[r, p]] = 1
     n = D.shape[0]
@@ -131,25 +132,29 @@ def enqueue_row(r, R, size, queue, rev_ptr, rev_idx):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def relink(r, R, size, stamps, n, stamp):
-    """Note row r's links: each hover point's predecessor and successor; with stamp, a
-    point whose links changed is stamped linked now."""
+def relink(r, R, size, rtype, stamps, n, stamp):
+    """Note row r's links: each hover point's predecessor and successor, and its row's
+    type and depot; with stamp, a point whose links or row kind changed is stamped
+    linked now."""
     m = size.shape[0]
     base = n + m
+    kinds = 5 * n + m
+    kind = 0 if rtype is None else rtype[r] * n + R[r, 0]
     for p in range(1, size[r] + 1):
         x = R[r, p]
         a = R[r, p - 1]
         b = R[r, p + 1]
-        if stamps[base + n + x] != a or stamps[base + 2 * n + x] != b:
+        if stamps[base + n + x] != a or stamps[base + 2 * n + x] != b or stamps[kinds + x] != kind:
             stamps[base + n + x] = a
             stamps[base + 2 * n + x] = b
+            stamps[kinds + x] = kind
             if stamp:
                 stamps[base + x] = stamps[-1]
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _linked(x, stamps, n, m):
-    """When node x's predecessor or successor last changed (a depot's stays 0)."""
+    """When node x's predecessor, successor or row kind last changed (a depot's stays 0)."""
     return stamps[n + m + x]
 
 
@@ -215,7 +220,7 @@ def refresh(
     cost[r] = new
     stamps[-1] += 1
     stamps[n_nodes + r] = stamps[-1]
-    relink(r, R, size, stamps, n_nodes, True)
+    relink(r, R, size, rtype, stamps, n_nodes, True)
     enqueue_row(r, R, size, queue, rev_ptr, rev_idx)
 
 
@@ -250,7 +255,7 @@ def restore(
         size[r] = save_size[r]
         rebuild(r, R, size, rtype, place, totals, prefix, D, demand, w, exc, back)
         cost[r] = row_cost(r, size, rtype, totals, prefix, scale, exc)
-        relink(r, R, size, stamps, D.shape[0], False)
+        relink(r, R, size, rtype, stamps, D.shape[0], False)
         logged[m + 1 + r] = 0
     logged[m] = 0
 
@@ -302,11 +307,12 @@ def descend_queued(
     n = D.shape[0]
     m = size.shape[0]
     moves = 0
-    # one type, legs the same both ways, capped: a move between two routes changes the
-    # length by what the links of u, its next two and v give, so a pair whose last test
-    # made no move and refused none (its bit clear in u's mask) needs no new test while
-    # those links stay (`_moves.REFUSED`)
-    by_links = rtype is None and back is None and pen is None and neigh.shape[1] <= 63
+    # legs the same both ways, capped: a move between two routes changes the cost by what
+    # the links of u, its next two and v and their rows' types give (a 2-opt* between
+    # rows of two types or depots refuses: it reads whole tails), so a pair whose last
+    # test made no move and refused none (its bit clear in u's mask) needs no new test
+    # while those links and rows' kinds stay (`_moves.REFUSED`)
+    by_links = back is None and pen is None and neigh.shape[1] <= 63
     masks = 4 * n + m  # stamps[masks + u]: bit jn set when pair (u, neigh[u, jn]) refused one
     while queue[2 * n + 1] > 0:
         u = dequeue(queue, n)

@@ -797,7 +797,7 @@ def two_opt_star(
     refused = refused or delta == REFUSED_TAILS
     if delta < best:
         best, q1, q2, flip = delta, pu - 1, pv - 1, True
-    if q1 < 0:
-        return REFUSED if refused else 0.0
+    if q1 < 0:  # between rows of two types or depots its change reads whole tails
+        return REFUSED if refused or (pen is None and not simple) else 0.0
     swap_tails(ru, q1, rv, q2, flip, R, size, buf)
     return best
