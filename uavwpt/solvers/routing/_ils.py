@@ -159,6 +159,20 @@ def _linked(x, stamps, n, m):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _links_since(u, v, R, size, place, stamps, n, m):
+    """The latest stamp of what a move of pair (u, v) reads on u's route and v's: the links
+    of u, of its next two hover points (u's segments) and of v (`_linked`)."""
+    ru = place[ROUTE, u]
+    pu = place[POS, u]
+    return max(
+        _linked(u, stamps, n, m),
+        _linked(v, stamps, n, m),
+        _linked(R[ru, pu + 1], stamps, n, m),
+        _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m),
+    )
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def row_cost(r, size, rtype, totals, prefix, scale, exc):
     """Row r's cost from its built state: its length with one type, else scale * length
     plus its hover points' excess cost."""
@@ -327,27 +341,17 @@ def descend_queued(
             if ru != rv:
                 if stamps[n + ru] <= since and stamps[n + rv] <= since:
                     continue
-                if by_links and (stamps[masks + u] >> jn) & 1 == 0:
-                    pu = place[POS, u]
-                    if (
-                        _linked(u, stamps, n, m) <= since
-                        and _linked(v, stamps, n, m) <= since
-                        and _linked(R[ru, pu + 1], stamps, n, m) <= since
-                        and _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m) <= since
-                    ):
-                        continue
+                if (
+                    by_links
+                    and (stamps[masks + u] >> jn) & 1 == 0
+                    and _links_since(u, v, R, size, place, stamps, n, m) <= since
+                ):
+                    continue
             elif back is not None:
                 if stamps[n + ru] <= since:
                     continue
-            else:
-                pu = place[POS, u]
-                if (
-                    _linked(u, stamps, n, m) <= since
-                    and _linked(v, stamps, n, m) <= since
-                    and _linked(R[ru, pu + 1], stamps, n, m) <= since
-                    and _linked(R[ru, min(pu + 2, size[ru] + 1)], stamps, n, m) <= since
-                ):
-                    continue
+            elif _links_since(u, v, R, size, place, stamps, n, m) <= since:
+                continue
             if not in_route(v, R, size, place):
                 continue
             log_row(ru, R, size, save_R, save_size, logged)
