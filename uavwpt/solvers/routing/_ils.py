@@ -159,6 +159,15 @@ def _linked(x, stamps, n, m):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _note_refused(stamps, at, jn, refused):
+    """Set (refused) or clear bit jn of the mask stamps[at]."""
+    if refused:
+        stamps[at] |= 1 << jn
+    else:
+        stamps[at] &= ~(1 << jn)
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _links_since(u, v, R, size, place, stamps, n, m):
     """The latest stamp of what a move of pair (u, v) reads on u's route and v's: the links
     of u, of its next two hover points (u's segments) and of v (`_linked`)."""
@@ -386,10 +395,7 @@ def descend_queued(
                 )
                 refused = refused or delta > 0.0
             if by_links and ru != rv:
-                if refused:
-                    stamps[masks + u] |= 1 << jn
-                else:
-                    stamps[masks + u] &= ~(1 << jn)
+                _note_refused(stamps, masks + u, jn, refused)
             if delta >= 0.0:
                 continue
             refresh(

@@ -118,6 +118,16 @@ def over_price(load, energy, cap, rtype, t, pen):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def over_cap(r, load, add, seg_in, seg_w, totals, cap, rtype, t):
+    """Would row r be over its type's store with load more MB, or over its battery with
+    add + seg_in metres more flight and seg_w more hover?"""
+    data_over = totals[LOAD, r] + load > data_cap(cap, rtype, t)
+    return data_over or totals[LENGTH, r] + add + seg_in + totals[HOVER, r] + seg_w > len_cap(
+        cap, rtype, t
+    )
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def price_change(r, load, energy, totals, cap, rtype, t, pen):
     """How route r's over_price changes when its data and energy become load, energy."""
     return over_price(load, energy, cap, rtype, t, pen) - over_price(
@@ -338,11 +348,14 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                     add, gain, turn, seg_len, seg_exc, rtype, back, scale, tu, tv
                 )
                 if pen is not None and ru != rv:
-                    seg_wu = prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1]
                     delta += price_change(
                         ru,
                         totals[LOAD, ru] - seg_load,
-                        totals[LENGTH, ru] - gain - seg_len + totals[HOVER, ru] - seg_wu,
+                        totals[LENGTH, ru]
+                        - gain
+                        - seg_len
+                        + totals[HOVER, ru]
+                        - (prefix[HOVER, ru, pu + L - 1] - prefix[HOVER, ru, pu - 1]),
                         totals,
                         cap,
                         rtype,
@@ -363,11 +376,7 @@ def relocate(u, v, R, size, rtype, place, totals, prefix, buf, D, w, cap, scale,
                 if (
                     pen is None
                     and ru != rv
-                    and (
-                        totals[LOAD, rv] + seg_load > data_cap(cap, rtype, tv)
-                        or totals[LENGTH, rv] + add + seg_in + totals[HOVER, rv] + seg_w
-                        > len_cap(cap, rtype, tv)
-                    )
+                    and over_cap(rv, seg_load, add, seg_in, seg_w, totals, cap, rtype, tv)
                 ):
                     refused = True
                     continue
